@@ -1,0 +1,54 @@
+#pragma once
+// Turns payload bytes into named, scaled values by a PacketLayout, and back.
+// Repeated groups come out as one array per child, named "group.child".
+
+#include "protocol_layout.h"
+
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace cairn {
+
+struct FieldValue {
+  std::string name;
+  const FieldSpec *spec = nullptr;  ///< points into the layout, which outlives the value
+  std::vector<double> values;       ///< scaled; one value unless repeated
+  bool repeated = false;
+
+  double value() const { return values.empty() ? 0.0 : values.front(); }
+};
+
+struct DecodedPayload {
+  std::vector<FieldValue> fields;
+  std::string error;  ///< empty when the payload matched the layout
+
+  bool ok() const { return error.empty(); }
+  const FieldValue *find(std::string_view name) const;
+  double value(std::string_view name, double fallback = 0.0) const;
+};
+
+DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t> payload);
+
+/// Field values by name; a single value is a one-element vector. A count field may be
+/// left out: it is taken from the length of the arrays it counts.
+using FieldInputs = std::map<std::string, std::vector<double>, std::less<>>;
+
+struct EncodedPayload {
+  std::vector<uint8_t> bytes;
+  std::string error;
+  bool ok() const { return error.empty(); }
+};
+
+/// Encodes values; fails (with the field named) when one is missing, not finite or does
+/// not fit its wire type, or when the payload would exceed 253 bytes.
+EncodedPayload encodePayload(const PacketLayout &layout, const FieldInputs &inputs);
+
+/// Values outside the layout's min/max, one message per violation.
+std::vector<std::string> rangeViolations(const PacketLayout &layout, const FieldInputs &inputs);
+
+/// The inputs that reproduce a decoded payload (decoded → edited → encoded).
+FieldInputs toInputs(const DecodedPayload &decoded);
+
+}  // namespace cairn

@@ -1,0 +1,47 @@
+# Test programs: one QtTest executable per unit, registered with CTest.
+# Labels: unit, integration, gui, slow. Data the tests read lives in tests/<area>/data.
+
+set(CAIRN_TEST_RUNTIME_DIR ${CMAKE_BINARY_DIR}/test-runtime)
+file(MAKE_DIRECTORY ${CAIRN_TEST_RUNTIME_DIR})
+file(CHMOD ${CAIRN_TEST_RUNTIME_DIR} DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+if(DEFINED ENV{CAIRN_DATA})
+  set(CAIRN_DATA_DIR "$ENV{CAIRN_DATA}")
+else()
+  get_filename_component(CAIRN_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+endif()
+find_program(XVFB_RUN xvfb-run)
+
+# cairn_add_test(NAME SOURCES a.cpp... [LIBS ...] [LABELS ...] [TIMEOUT s] [GUI])
+#   GUI: the test needs OpenGL, so it runs under xvfb-run with the xcb platform;
+#   every other test runs with Qt's offscreen platform.
+function(cairn_add_test NAME)
+  cmake_parse_arguments(T "GUI" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${NAME} ${T_SOURCES})
+  target_link_libraries(${NAME} PRIVATE Qt6::Test ${T_LIBS})
+  target_compile_definitions(${NAME} PRIVATE
+    CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    CAIRN_TESTS_DIR="${CMAKE_SOURCE_DIR}/tests"
+    CAIRN_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 120)
+  endif()
+  if(NOT T_LABELS)
+    set(T_LABELS unit)
+  endif()
+  if(T_GUI AND XVFB_RUN)
+    add_test(NAME ${NAME} COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x800x24" $<TARGET_FILE:${NAME}>)
+    set(platform xcb)
+  else()
+    add_test(NAME ${NAME} COMMAND ${NAME})
+    set(platform offscreen)
+  endif()
+  set_tests_properties(${NAME} PROPERTIES
+    LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "QT_QPA_PLATFORM=${platform};XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_DATA=${CAIRN_DATA_DIR};SDL_VIDEODRIVER=dummy")
+endfunction()
+
+foreach(area protocol firmware links team app slam store sim maps view)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()

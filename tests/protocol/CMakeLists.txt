@@ -1,0 +1,5 @@
+cairn_add_test(test_packet_framer SOURCES test_packet_framer.cpp LIBS cairn_protocol)
+cairn_add_test(test_protocol_layout SOURCES test_protocol_layout.cpp LIBS cairn_protocol)
+cairn_add_test(test_payload_codec SOURCES test_payload_codec.cpp LIBS cairn_protocol)
+cairn_add_test(test_laser_scan_assembler SOURCES test_laser_scan_assembler.cpp LIBS cairn_protocol)
+cairn_add_test(test_protocol_vectors SOURCES test_protocol_vectors.cpp LIBS cairn_protocol)

@@ -1,0 +1,124 @@
+// Laser fragment reassembly: complete scans, lost, duplicated and contradictory fragments.
+#include "protocol/laser_scan_assembler.h"
+#include "protocol/layout_loader.h"
+
+#include <QtTest>
+
+using namespace cairn;
+
+namespace {
+
+// Splits a scan into fragments of at most 122 ranges, as the firmware sends them.
+std::vector<DecodedPayload> fragmentsOf(uint16_t scanId, const std::vector<double> &ranges, double angleMinDeg = -90,
+                                        double stepDeg = 0.5) {
+  const auto *layout = builtinRobotLayout()->findByName("LaserData");
+  const std::size_t per = 122;
+  const std::size_t count = (ranges.size() + per - 1) / per;
+  std::vector<DecodedPayload> out;
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t first = k * per;
+    const std::size_t n = std::min(per, ranges.size() - first);
+    FieldInputs in{{"scan_id", {double(scanId)}}, {"fragment", {double(k)}}, {"fragment_count", {double(count)}},
+                   {"first_index", {double(first)}}, {"angle_min", {angleMinDeg}}, {"angle_step", {stepDeg}},
+                   {"range", std::vector<double>(ranges.begin() + long(first), ranges.begin() + long(first + n))}};
+    auto enc = encodePayload(*layout, in);
+    Q_ASSERT(enc.ok());
+    out.push_back(decodePayload(*layout, enc.bytes));
+  }
+  return out;
+}
+
+std::vector<double> sampleRanges(std::size_t n) {
+  std::vector<double> r(n);
+  for (std::size_t i = 0; i < n; ++i) r[i] = 0.5 + 0.001 * double(i);
+  return r;
+}
+
+}  // namespace
+
+class TestLaserScanAssembler : public QObject {
+  Q_OBJECT
+ private slots:
+  void a361BeamScanIsThreeFragments() {
+    auto frags = fragmentsOf(7, sampleRanges(361));
+    QCOMPARE(frags.size(), std::size_t{3});
+    LaserScanAssembler a;
+    QVERIFY(a.add(3, frags[0], 0.0).empty());
+    QVERIFY(a.add(3, frags[2], 0.01).empty());  // out of order is fine
+    auto done = a.add(3, frags[1], 0.02);
+    QCOMPARE(done.size(), std::size_t{1});
+    const auto &scan = done[0];
+    QVERIFY(scan.complete);
+    QCOMPARE(scan.robot, uint8_t{3});
+    QCOMPARE(scan.scanId, uint16_t{7});
+    QCOMPARE(scan.ranges.size(), std::size_t{361});
+    QVERIFY(std::abs(scan.ranges[360] - 0.86) < 1e-9);
+    QVERIFY(std::abs(scan.angleMin + M_PI / 2) < 1e-9);
+    QVERIFY(std::abs(scan.angleStep - M_PI / 360) < 1e-9);
+    QCOMPARE(a.stats().scansComplete, uint64_t{1});
+  }
+
+  void aLostFragmentGivesAPartialScanWhenTheNextBegins() {
+    LaserScanAssembler a;
+    auto first = fragmentsOf(1, sampleRanges(361));
+    auto second = fragmentsOf(2, sampleRanges(361));
+    a.add(1, first[0], 0);
+    a.add(1, first[2], 0);  // fragment 1 lost
+    auto done = a.add(1, second[0], 0.2);
+    QCOMPARE(done.size(), std::size_t{1});
+    QVERIFY(!done[0].complete);
+    QCOMPARE(done[0].scanId, uint16_t{1});
+    QCOMPARE(done[0].ranges.size(), std::size_t{361});
+    QVERIFY(std::isnan(done[0].ranges[122]));
+    QVERIFY(std::isnan(done[0].ranges[243]));
+    QVERIFY(!std::isnan(done[0].ranges[244]));
+    QCOMPARE(a.stats().scansPartial, uint64_t{1});
+  }
+
+  void aLostLastFragmentExpires() {
+    LaserScanAssembler a(1.0);
+    auto frags = fragmentsOf(5, sampleRanges(361));
+    a.add(2, frags[0], 10.0);
+    a.add(2, frags[1], 10.0);
+    QVERIFY(a.expire(10.5).empty());
+    auto done = a.expire(11.5);
+    QCOMPARE(done.size(), std::size_t{1});
+    QVERIFY(!done[0].complete);
+    QCOMPARE(done[0].ranges.size(), std::size_t{244});  // the length is unknown without the last fragment
+  }
+
+  void robotsDoNotMix() {
+    LaserScanAssembler a;
+    auto frags = fragmentsOf(9, sampleRanges(200));
+    a.add(1, frags[0], 0);
+    a.add(2, frags[0], 0);
+    QCOMPARE(a.add(1, frags[1], 0).size(), std::size_t{1});
+    QCOMPARE(a.add(2, frags[1], 0).size(), std::size_t{1});
+    QCOMPARE(a.stats().scansPartial, uint64_t{0});
+  }
+
+  void duplicatesAndContradictionsAreCounted() {
+    LaserScanAssembler a;
+    auto frags = fragmentsOf(4, sampleRanges(361));
+    a.add(1, frags[0], 0);
+    QVERIFY(a.add(1, frags[0], 0).empty());
+    QCOMPARE(a.stats().duplicates, uint64_t{1});
+    auto other = fragmentsOf(4, sampleRanges(361), -45.0);  // same scan id, other angles
+    QVERIFY(a.add(1, other[1], 0).empty());
+    QCOMPARE(a.stats().scansInconsistent, uint64_t{1});
+    QVERIFY(a.expire(100).empty());  // the contradictory scan was dropped
+  }
+
+  void noReturnIsNaN() {
+    std::vector<double> r = sampleRanges(10);
+    r[3] = 0;
+    LaserScanAssembler a;
+    auto done = a.add(1, fragmentsOf(1, r)[0], 0);
+    QCOMPARE(done.size(), std::size_t{1});
+    QVERIFY(std::isnan(done[0].ranges[3]));
+    QVERIFY(done[0].complete);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestLaserScanAssembler)
+#include "test_laser_scan_assembler.moc"
