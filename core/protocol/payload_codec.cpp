@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -248,6 +249,20 @@ std::vector<std::string> rangeViolations(const PacketLayout &layout, const Field
       check(f, f.name);
   }
   return problems;
+}
+
+std::string formatValue(const FieldSpec &spec, double value) {
+  if (!std::isfinite(value)) return std::isnan(value) ? "NaN" : (value > 0 ? "Infinity" : "-Infinity");
+  char buf[64];
+  if (spec.type == FieldType::F32) {
+    std::snprintf(buf, sizeof buf, "%.7g", value);
+  } else {
+    const double digits = std::ceil(-std::log10(std::abs(spec.scale)) - 1e-9);
+    const int decimals = digits > 0 ? static_cast<int>(std::min(digits, 12.0)) : 0;
+    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals)) value = 0.0;  // no "-0.000"
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  }
+  return buf;
 }
 
 FieldInputs toInputs(const DecodedPayload &decoded) {

@@ -48,6 +48,10 @@ EncodedPayload encodePayload(const PacketLayout &layout, const FieldInputs &inpu
 /// Values outside the layout's min/max, one message per violation.
 std::vector<std::string> rangeViolations(const PacketLayout &layout, const FieldInputs &inputs);
 
+/// A value as text with as many decimals as its scale carries (0.001 → 3), so 1.234
+/// prints as "1.234", not "1.2340000000000002"; f32 values with 7 significant digits.
+std::string formatValue(const FieldSpec &spec, double value);
+
 /// The inputs that reproduce a decoded payload (decoded → edited → encoded).
 FieldInputs toInputs(const DecodedPayload &decoded);
 

@@ -1,0 +1,9 @@
+# The `cairn` executable: the console window and the command-line subcommands.
+add_executable(cairn
+  main.cpp
+  cli/subcommands.cpp cli/subcommands.h
+  cli/decode_command.cpp
+  console/console_main.cpp console/console_main.h)
+target_include_directories(cairn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(cairn PRIVATE cairn_protocol Qt6::Widgets)
+install(TARGETS cairn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

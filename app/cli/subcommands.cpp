@@ -1,0 +1,34 @@
+#include "subcommands.h"
+
+#include <QTextStream>
+
+namespace cairn::cli {
+
+const std::vector<Subcommand> &subcommands() {
+  static const std::vector<Subcommand> table{
+      {"decode", "[--id N] [--layout FILE] [--show-garbage]",
+       "read a raw byte stream on stdin and print every accepted and rejected frame as JSON lines",
+       &runDecodeCommand},
+  };
+  return table;
+}
+
+const Subcommand *findSubcommand(const QString &name) {
+  for (const auto &s : subcommands())
+    if (name == QLatin1String(s.name)) return &s;
+  return nullptr;
+}
+
+QString usage() {
+  QString text;
+  QTextStream out(&text);
+  out << "Cairn — operator console for teams of mapping robots\n\n"
+      << "usage: cairn                 open the console window\n"
+      << "       cairn SUBCOMMAND …    run a tool without a display\n\n"
+      << "subcommands:\n";
+  for (const auto &s : subcommands()) out << "  " << s.name << " " << s.synopsis << "\n      " << s.summary << "\n";
+  out << "\n`cairn SUBCOMMAND --help` describes one subcommand.\n";
+  return text;
+}
+
+}  // namespace cairn::cli
