@@ -21,7 +21,7 @@ namespace frame {
 constexpr uint8_t kBroadcastId = 0;
 constexpr uint8_t kConsoleId = 254;        ///< default ID of the coordinator
 constexpr std::size_t kHeaderBytes = 2;
-constexpr std::size_t kOverheadBytes = 6;  ///< header, dst, size, checksum + src, type
+constexpr std::size_t kOverheadBytes = 7;  ///< header(2), dst, size, src, type, checksum
 constexpr std::size_t kMaxPayload = 253;
 constexpr std::size_t kMaxFrame = kMaxPayload + kOverheadBytes;
 constexpr uint8_t kMinSizeField = 2;       ///< src + type with an empty payload

@@ -1,0 +1,141 @@
+#include "link.h"
+
+#include "link_worker.h"
+
+#include <QThread>
+#include <QUrl>
+
+namespace cairn {
+
+QString toString(LinkState state) {
+  switch (state) {
+    case LinkState::Closed: return QStringLiteral("closed");
+    case LinkState::Connecting: return QStringLiteral("connecting");
+    case LinkState::Up: return QStringLiteral("up");
+    case LinkState::Lost: return QStringLiteral("lost");
+  }
+  return {};
+}
+
+QString toString(LinkKind kind) {
+  switch (kind) {
+    case LinkKind::Serial: return QStringLiteral("serial");
+    case LinkKind::Udp: return QStringLiteral("udp");
+    case LinkKind::TcpClient: return QStringLiteral("tcp");
+  }
+  return {};
+}
+
+std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *error) {
+  auto fail = [&](const QString &why) -> std::optional<LinkSettings> {
+    if (error) *error = QStringLiteral("link '%1': %2").arg(uri, why);
+    return std::nullopt;
+  };
+  auto port = [](const QString &text, bool *ok) {
+    const uint v = text.toUInt(ok);
+    *ok = *ok && v > 0 && v < 65536;
+    return static_cast<quint16>(v);
+  };
+  LinkSettings s;
+  s.name = uri;
+  const qsizetype colon = uri.indexOf(':');
+  if (colon < 0) return fail(QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT] or tcp:HOST:PORT"));
+  const QString scheme = uri.left(colon);
+  const QString rest = uri.mid(colon + 1);
+  bool ok = true;
+  if (scheme == "serial") {
+    s.kind = LinkKind::Serial;
+    const qsizetype at = rest.lastIndexOf('@');
+    s.serialPort = at < 0 ? rest : rest.left(at);
+    if (at >= 0) {
+      s.baudRate = rest.mid(at + 1).toInt(&ok);
+      if (!ok || s.baudRate <= 0) return fail(QStringLiteral("'%1' is not a baud rate").arg(rest.mid(at + 1)));
+    }
+    if (s.serialPort.isEmpty()) return fail(QStringLiteral("no serial device given"));
+  } else if (scheme == "udp") {
+    s.kind = LinkKind::Udp;
+    const qsizetype arrow = rest.indexOf('>');
+    s.localPort = port(arrow < 0 ? rest : rest.left(arrow), &ok);
+    if (!ok) return fail(QStringLiteral("'%1' is not a port").arg(arrow < 0 ? rest : rest.left(arrow)));
+    if (arrow >= 0) {
+      const QString peer = rest.mid(arrow + 1);
+      const qsizetype c = peer.lastIndexOf(':');
+      if (c < 0) return fail(QStringLiteral("peer must be HOST:PORT"));
+      s.host = peer.left(c);
+      s.port = port(peer.mid(c + 1), &ok);
+      if (!ok) return fail(QStringLiteral("'%1' is not a port").arg(peer.mid(c + 1)));
+    }
+  } else if (scheme == "tcp") {
+    s.kind = LinkKind::TcpClient;
+    const qsizetype c = rest.lastIndexOf(':');
+    if (c <= 0) return fail(QStringLiteral("expected tcp:HOST:PORT"));
+    s.host = rest.left(c);
+    s.port = port(rest.mid(c + 1), &ok);
+    if (!ok) return fail(QStringLiteral("'%1' is not a port").arg(rest.mid(c + 1)));
+  } else {
+    return fail(QStringLiteral("unknown link kind '%1'").arg(scheme));
+  }
+  return s;
+}
+
+QString LinkSettings::uri() const {
+  switch (kind) {
+    case LinkKind::Serial: return QStringLiteral("serial:%1@%2").arg(serialPort).arg(baudRate);
+    case LinkKind::Udp:
+      return port ? QStringLiteral("udp:%1>%2:%3").arg(localPort).arg(host).arg(port) : QStringLiteral("udp:%1").arg(localPort);
+    case LinkKind::TcpClient: return QStringLiteral("tcp:%1:%2").arg(host).arg(port);
+  }
+  return {};
+}
+
+Link::Link(LinkSettings settings, QObject *parent) : QObject(parent), settings_(std::move(settings)) {
+  static const bool registered = [] {
+    qRegisterMetaType<LinkState>();
+    qRegisterMetaType<ReceivedPacket>();
+    qRegisterMetaType<QList<ReceivedPacket>>();
+    qRegisterMetaType<Rejection>();
+    qRegisterMetaType<LinkStatistics>();
+    return true;
+  }();
+  Q_UNUSED(registered);
+  if (settings_.name.isEmpty()) settings_.name = settings_.uri();
+  thread_ = new QThread(this);
+  thread_->setObjectName(QStringLiteral("link %1").arg(settings_.name));
+  worker_ = LinkWorker::create(settings_);
+  worker_->moveToThread(thread_);
+  connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(worker_, &LinkWorker::stateChanged, this, [this](LinkState s, const QString &reason) {
+    state_ = s;
+    stateReason_ = reason;
+    emit stateChanged(s, reason);
+  });
+  connect(worker_, &LinkWorker::packetsReceived, this, &Link::packetsReceived);
+  connect(worker_, &LinkWorker::frameRejected, this, &Link::frameRejected);
+  connect(worker_, &LinkWorker::statisticsUpdated, this, [this](const LinkStatistics &s) {
+    stats_ = s;
+    emit statisticsUpdated(s);
+  });
+  thread_->start();
+}
+
+Link::~Link() {
+  QMetaObject::invokeMethod(worker_, &LinkWorker::stop, Qt::BlockingQueuedConnection);
+  thread_->quit();
+  thread_->wait();
+}
+
+void Link::start() { QMetaObject::invokeMethod(worker_, &LinkWorker::start, Qt::QueuedConnection); }
+void Link::stop() { QMetaObject::invokeMethod(worker_, &LinkWorker::stop, Qt::QueuedConnection); }
+
+bool Link::send(const Packet &packet) {
+  if (packet.payloadSize > frame::kMaxPayload) return false;
+  const auto bytes = buildFrame(packet);
+  sendRaw(QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size())));
+  return true;
+}
+
+void Link::sendRaw(const QByteArray &frameBytes) {
+  QMetaObject::invokeMethod(worker_, [w = worker_, frameBytes] { w->write(frameBytes); }, Qt::QueuedConnection);
+}
+
+}  // namespace cairn

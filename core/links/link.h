@@ -1,0 +1,100 @@
+#pragma once
+// Links: one interface over serial (Qt SerialPort), UDP and TCP. Each link runs a
+// LinkWorker on its own QThread; the Link facade lives on the owner's thread and talks
+// to the worker only through queued signals and invocations (no shared mutable state).
+
+#include "protocol/packet_framer.h"
+
+#include <QByteArray>
+#include <QList>
+#include <QMetaType>
+#include <QObject>
+#include <QString>
+
+#include <memory>
+#include <optional>
+
+class QThread;
+
+namespace cairn {
+
+enum class LinkKind { Serial, Udp, TcpClient };
+enum class LinkState { Closed, Connecting, Up, Lost };
+QString toString(LinkState state);
+QString toString(LinkKind kind);
+
+/// Everything a link needs to open; copied into the worker (immutable snapshot).
+struct LinkSettings {
+  LinkKind kind = LinkKind::Serial;
+  QString name;                ///< shown to the user; unique per console
+  QString serialPort;          ///< device path or port name, e.g. /dev/ttyUSB0
+  qint32 baudRate = 57600;
+  QString host = QStringLiteral("127.0.0.1");  ///< UDP peer or TCP server
+  quint16 port = 0;            ///< UDP peer port (0: answer whoever sent last) or TCP port
+  quint16 localPort = 0;       ///< UDP port to listen on
+  FramerOptions framing{true, false, false, frame::kConsoleId};  ///< the console takes reports
+  int reconnectMinMs = 250;    ///< back-off after a failure doubles up to reconnectMaxMs
+  int reconnectMaxMs = 4000;
+
+  /// "serial:/dev/ttyUSB0@57600", "udp:5600", "udp:5600>10.0.0.7:5601", "tcp:host:port".
+  static std::optional<LinkSettings> fromUri(const QString &uri, QString *error = nullptr);
+  QString uri() const;
+};
+
+/// An accepted packet with when it arrived (ms since the epoch, the console's clock).
+struct ReceivedPacket {
+  Packet packet;
+  qint64 receivedAtMs = 0;
+};
+
+struct LinkStatistics {
+  quint64 bytesIn = 0;
+  quint64 bytesOut = 0;
+  quint64 packetsOut = 0;
+  FramerStats framer;        ///< packets in, rejections by reason
+  double bytesInPerSecond = 0;
+  double packetsInPerSecond = 0;
+  int reconnects = 0;
+};
+
+class LinkWorker;
+
+/// Owner-side handle of one link. Thread affinity: the thread that created it.
+class Link : public QObject {
+  Q_OBJECT
+ public:
+  explicit Link(LinkSettings settings, QObject *parent = nullptr);
+  ~Link() override;
+
+  const LinkSettings &settings() const { return settings_; }
+  LinkState state() const { return state_; }
+  QString stateReason() const { return stateReason_; }
+  const LinkStatistics &statistics() const { return stats_; }
+
+  void start();  ///< opens, and keeps reopening with back-off after a failure
+  void stop();
+  /// Queues a frame for sending; returns false (and sends nothing) when it does not fit.
+  bool send(const Packet &packet);
+  void sendRaw(const QByteArray &frameBytes);
+
+ signals:
+  void stateChanged(cairn::LinkState state, const QString &reason);
+  void packetsReceived(const QList<cairn::ReceivedPacket> &packets);
+  void frameRejected(const cairn::Rejection &rejection);
+  void statisticsUpdated(const cairn::LinkStatistics &stats);
+
+ private:
+  LinkSettings settings_;
+  LinkState state_ = LinkState::Closed;
+  QString stateReason_;
+  LinkStatistics stats_;
+  QThread *thread_ = nullptr;
+  LinkWorker *worker_ = nullptr;
+};
+
+}  // namespace cairn
+
+Q_DECLARE_METATYPE(cairn::LinkState)
+Q_DECLARE_METATYPE(cairn::ReceivedPacket)
+Q_DECLARE_METATYPE(cairn::Rejection)
+Q_DECLARE_METATYPE(cairn::LinkStatistics)

@@ -1,0 +1,119 @@
+#include "link_worker.h"
+
+#include "serial_link_worker.h"
+#include "tcp_link_worker.h"
+#include "udp_link_worker.h"
+
+#include <QDateTime>
+
+namespace cairn {
+
+namespace {
+// Collects one read's packets so the owner gets one queued signal per read, not per packet.
+class BatchSink final : public FrameSink {
+ public:
+  void onPacket(const Packet &p, uint64_t) override { batch.append(ReceivedPacket{p, now}); }
+  void onRejection(const Rejection &r) override { rejections.append(r); }
+  QList<ReceivedPacket> batch;
+  QList<Rejection> rejections;
+  qint64 now = QDateTime::currentMSecsSinceEpoch();
+};
+}  // namespace
+
+LinkWorker::LinkWorker(LinkSettings settings)
+    : settings_(std::move(settings)), framer_(settings_.framing), backoffMs_(settings_.reconnectMinMs),
+      reconnectTimer_(this), statsTimer_(this) {
+  reconnectTimer_.setSingleShot(true);
+  connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
+    if (!running_) return;
+    setState(LinkState::Connecting, QStringLiteral("opening %1").arg(settings_.uri()));
+    openTransport();
+  });
+  statsTimer_.setInterval(1000);
+  connect(&statsTimer_, &QTimer::timeout, this, &LinkWorker::publishStatistics);
+}
+
+LinkWorker *LinkWorker::create(const LinkSettings &settings) {
+  switch (settings.kind) {
+    case LinkKind::Serial: return new SerialLinkWorker(settings);
+    case LinkKind::Udp: return new UdpLinkWorker(settings);
+    case LinkKind::TcpClient: return new TcpLinkWorker(settings);
+  }
+  return nullptr;
+}
+
+void LinkWorker::start() {
+  if (running_) return;
+  running_ = true;
+  backoffMs_ = settings_.reconnectMinMs;
+  rateClock_.start();
+  statsTimer_.start();
+  setState(LinkState::Connecting, QStringLiteral("opening %1").arg(settings_.uri()));
+  openTransport();
+}
+
+void LinkWorker::stop() {
+  running_ = false;
+  reconnectTimer_.stop();
+  statsTimer_.stop();
+  closeTransport();
+  framer_.reset();
+  setState(LinkState::Closed, QStringLiteral("stopped"));
+  publishStatistics();
+}
+
+void LinkWorker::write(const QByteArray &bytes) {
+  if (state_ != LinkState::Up) return;  // a command to a lost link is dropped, not queued for later
+  const qint64 n = writeTransport(bytes);
+  if (n < 0) return;
+  stats_.bytesOut += static_cast<quint64>(n);
+  ++stats_.packetsOut;
+}
+
+void LinkWorker::setUp() {
+  backoffMs_ = settings_.reconnectMinMs;
+  setState(LinkState::Up, QStringLiteral("connected to %1").arg(settings_.uri()));
+}
+
+void LinkWorker::failed(const QString &reason) {
+  closeTransport();
+  framer_.reset();  // a half frame from before the loss must not join bytes after it
+  if (!running_) return;
+  setState(LinkState::Lost, reason);
+  ++stats_.reconnects;
+  reconnectTimer_.start(backoffMs_);
+  backoffMs_ = std::min(backoffMs_ * 2, settings_.reconnectMaxMs);
+}
+
+QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n) {
+  QList<uint8_t> sources;
+  if (n <= 0) return sources;
+  BatchSink sink;
+  framer_.feed(std::span(reinterpret_cast<const uint8_t *>(data), static_cast<std::size_t>(n)), sink);
+  rateBytes_ += static_cast<quint64>(n);
+  ratePackets_ += static_cast<quint64>(sink.batch.size());
+  if (!sink.batch.isEmpty()) emit packetsReceived(sink.batch);
+  for (const auto &r : sink.rejections)
+    if (r.reason != RejectReason::Garbage) emit frameRejected(r);
+  for (const auto &rp : sink.batch)
+    if (!sources.contains(rp.packet.src)) sources.append(rp.packet.src);
+  return sources;
+}
+
+void LinkWorker::setState(LinkState state, const QString &reason) {
+  if (state == state_ && state != LinkState::Lost) return;
+  state_ = state;
+  emit stateChanged(state, reason);
+}
+
+void LinkWorker::publishStatistics() {
+  const double seconds = std::max(0.001, rateClock_.restart() / 1000.0);
+  stats_.framer = framer_.stats();
+  stats_.bytesIn = framer_.stats().bytes;
+  stats_.bytesInPerSecond = static_cast<double>(rateBytes_) / seconds;
+  stats_.packetsInPerSecond = static_cast<double>(ratePackets_) / seconds;
+  rateBytes_ = ratePackets_ = 0;
+  emit statisticsUpdated(stats_);
+}
+
+}  // namespace cairn

@@ -1,0 +1,60 @@
+#pragma once
+// The part of a link that lives on the link's own thread: opens the transport, frames
+// incoming bytes, reconnects with back-off, counts. Subclasses only move bytes.
+
+#include "link.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QTimer>
+
+namespace cairn {
+
+class LinkWorker : public QObject {
+  Q_OBJECT
+ public:
+  explicit LinkWorker(LinkSettings settings);
+  static LinkWorker *create(const LinkSettings &settings);
+
+ public slots:
+  void start();
+  void stop();
+  void write(const QByteArray &bytes);
+
+ signals:
+  void stateChanged(cairn::LinkState state, const QString &reason);
+  void packetsReceived(const QList<cairn::ReceivedPacket> &packets);
+  void frameRejected(const cairn::Rejection &rejection);
+  void statisticsUpdated(const cairn::LinkStatistics &stats);
+
+ protected:
+  /// Opens the transport; report the outcome with setUp() or failed().
+  virtual void openTransport() = 0;
+  virtual void closeTransport() = 0;
+  /// Writes bytes; returns the count written or -1.
+  virtual qint64 writeTransport(const QByteArray &bytes) = 0;
+
+  void setUp();
+  void failed(const QString &reason);  ///< lost or could not open: close, retry later
+  /// Frames and forwards received bytes; returns the sources of the packets found.
+  QList<uint8_t> deliver(const char *data, qint64 n);
+
+  const LinkSettings settings_;
+
+ private:
+  void setState(LinkState state, const QString &reason);
+  void publishStatistics();
+
+  PacketFramer framer_;
+  LinkStatistics stats_;
+  LinkState state_ = LinkState::Closed;
+  bool running_ = false;
+  int backoffMs_;
+  QTimer reconnectTimer_;
+  QTimer statsTimer_;
+  QElapsedTimer rateClock_;
+  quint64 rateBytes_ = 0;
+  quint64 ratePackets_ = 0;
+};
+
+}  // namespace cairn

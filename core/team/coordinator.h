@@ -1,0 +1,135 @@
+#pragma once
+// The ground coordinator's core (SPEC §1, §3): finds robots by their reports, decodes
+// every packet by the sending robot's layout, and runs the module commands with
+// replies, retries and read-back. No widgets: the console and the tests drive it.
+// Thread affinity: the thread that created it (the links deliver by queued signals).
+
+#include "links/link.h"
+#include "protocol/laser_scan_assembler.h"
+#include "protocol/payload_codec.h"
+#include "protocol/protocol_layout.h"
+
+#include <QHash>
+#include <QList>
+#include <QObject>
+#include <QPointer>
+#include <QTimer>
+
+namespace cairn {
+
+struct RobotInfo {
+  uint8_t id = 0;
+  QString linkName;
+  ProtocolLayoutPtr layout;
+  int firmwareVersion = -1;  ///< from the boot-up report; -1 until one arrived
+  int robotClass = -1;
+  quint32 moduleMask = 0;
+  int bootCount = -1;
+  qint64 lastSeenMs = 0;
+  quint64 packets = 0;
+  quint64 decodeErrors = 0;
+};
+
+/// A report decoded by its robot's layout; holds the layout so the field specs stay valid.
+struct DecodedReport {
+  uint8_t robot = 0;
+  qint64 receivedAtMs = 0;
+  Packet packet;
+  ProtocolLayoutPtr layout;
+  const PacketLayout *packetLayout = nullptr;
+  DecodedPayload values;
+};
+
+/// What a finished request reports.
+struct RequestResult {
+  quint64 id = 0;
+  uint8_t robot = 0;
+  uint8_t module = 0;
+  bool ok = false;
+  QString message;          ///< for people: what happened, what to do
+  DecodedPayload settings;  ///< read-back settings (Get, Update, Default)
+  QStringList mismatches;   ///< Update: fields the robot holds differently from what was sent
+};
+
+struct CoordinatorOptions {
+  uint8_t consoleId = frame::kConsoleId;
+  int replyTimeoutMs = 400;  ///< per attempt
+  int attempts = 3;
+};
+
+class Coordinator : public QObject {
+  Q_OBJECT
+ public:
+  explicit Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions options = {}, QObject *parent = nullptr);
+
+  void addLink(Link *link);
+  void setRobotLayout(uint8_t robot, ProtocolLayoutPtr layout);
+  ProtocolLayoutPtr layoutOf(uint8_t robot) const;
+
+  QList<RobotInfo> robots() const;
+  std::optional<RobotInfo> robot(uint8_t id) const;
+
+  /// Encodes and sends any command packet of the robot's layout. Returns an error
+  /// message, empty when the packet went out.
+  QString sendCommand(uint8_t robot, const QString &packetName, const FieldInputs &values);
+  QString sendVelocity(uint8_t robot, double v, double w);
+
+  // Asynchronous module commands; each ends with requestFinished(result).
+  quint64 requestModuleSettings(uint8_t robot, uint8_t module);
+  quint64 requestModuleData(uint8_t robot, uint8_t module);
+  /// Sends new settings, waits for the Ack (when the robot sends one), reads them back.
+  quint64 updateModuleSettings(uint8_t robot, uint8_t module, const FieldInputs &settings);
+  quint64 restoreModuleDefaults(uint8_t robot, uint8_t module);
+
+ signals:
+  void robotDiscovered(uint8_t robot);
+  void robotRebooted(uint8_t robot, int bootCount);
+  void reportReceived(const cairn::DecodedReport &report);
+  void laserScanReceived(const cairn::LaserScan &scan);
+  void ackReceived(uint8_t robot, int command, int module, int status);
+  void decodeFailed(uint8_t robot, const cairn::ReceivedPacket &packet, const QString &error);
+  void requestFinished(const cairn::RequestResult &result);
+  void linkStateChanged(const QString &linkName, cairn::LinkState state, const QString &reason);
+
+ private:
+  enum class Step { AwaitSettings, AwaitData, AwaitAck };
+  struct Request {
+    quint64 id = 0;
+    uint8_t robot = 0;
+    uint8_t module = 0;
+    Step step = Step::AwaitSettings;
+    QByteArray frame;          ///< resent on timeout
+    int attemptsLeft = 0;
+    qint64 deadlineMs = 0;
+    bool readBackAfterAck = false;
+    FieldInputs sent;          ///< Update: what was asked for
+    QString ackOutcome;        ///< Update/Default: what the Ack said
+  };
+
+  void onPackets(Link *link, const QList<ReceivedPacket> &packets);
+  void handleReport(Link *link, const ReceivedPacket &rp);
+  void onTick();
+  quint64 startRequest(Request request, const QString &packetName, const FieldInputs &values);
+  QString transmit(uint8_t robot, const QByteArray &frame);
+  QByteArray encodeCommand(uint8_t robot, const QString &packetName, const FieldInputs &values, QString *error) const;
+  void finish(Request &request, bool ok, const QString &message, DecodedPayload settings = {});
+  void readBack(Request &request);
+  void matchReply(const DecodedReport &report);
+
+  ProtocolLayoutPtr defaultLayout_;
+  CoordinatorOptions options_;
+  QList<QPointer<Link>> links_;
+  QHash<uint8_t, RobotInfo> robots_;
+  QHash<uint8_t, ProtocolLayoutPtr> layouts_;
+  QHash<uint8_t, QPointer<Link>> robotLinks_;  ///< where each robot was last heard
+  QList<Request> requests_;
+  quint64 nextRequestId_ = 1;
+  QTimer tick_;
+  LaserScanAssembler laser_;
+};
+
+}  // namespace cairn
+
+Q_DECLARE_METATYPE(cairn::DecodedReport)
+Q_DECLARE_METATYPE(cairn::RequestResult)
+Q_DECLARE_METATYPE(cairn::LaserScan)
