@@ -40,7 +40,7 @@ function(cairn_add_test NAME)
     ENVIRONMENT "QT_QPA_PLATFORM=${platform};XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_DATA=${CAIRN_DATA_DIR};SDL_VIDEODRIVER=dummy")
 endfunction()
 
-foreach(area protocol firmware links team app slam store sim maps view)
+foreach(area protocol firmware links team cli app slam store sim maps view)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

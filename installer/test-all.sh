@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian 12 machine and runs the whole test suite headless:
+# installs the packages, configures with warnings as errors, builds, runs every CTest
+# test (GL tests under xvfb-run), then prints the benchmark figures.
+#   ./installer/test-all.sh [BUILD_DIR]     (default: build)
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+top="$(cd "$here/.." && pwd)"
+build="${1:-$top/build}"
+
+"$here/install-deps.sh"
+cmake -S "$top" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAIRN_WERROR=ON
+cmake --build "$build" --parallel "$(nproc)"
+
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+chmod 700 "$XDG_RUNTIME_DIR"
+ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 600
+
+# Speed is measured, not asserted: print the benchmark figures.
+if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
+  for bench in "$build"/bin/bench_*; do
+    [ -x "$bench" ] || continue
+    echo "== $(basename "$bench")"
+    "$bench" --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING'
+  done
+fi

@@ -1,0 +1,2 @@
+cairn_add_test(test_cli_decode SOURCES test_cli_decode.cpp LIBS cairn_protocol LABELS integration)
+add_dependencies(test_cli_decode cairn)
