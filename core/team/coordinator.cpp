@@ -124,7 +124,8 @@ void Coordinator::matchReply(const DecodedReport &report) {
     Request &r = requests_[i];
     if (r.robot != report.robot) continue;
     if (r.step == Step::AwaitAck && report.packet.type == packet_type::kAck &&
-        static_cast<int>(report.values.value("module")) == r.module) {
+        static_cast<int>(report.values.value("module")) == r.module &&
+        static_cast<int>(report.values.value("command")) == r.commandType) {
       const int status = static_cast<int>(report.values.value("status"));
       if (status != 0) {
         const FieldSpec *spec = pl.field("status");
@@ -238,6 +239,7 @@ quint64 Coordinator::startRequest(Request r, const QString &packetName, const Fi
   r.attemptsLeft = options_.attempts;
   QString error;
   r.frame = encodeCommand(r.robot, packetName, values, &error);
+  if (!r.frame.isEmpty()) r.commandType = static_cast<uint8_t>(r.frame[5]);
   if (r.frame.isEmpty() || !(error = transmit(r.robot, r.frame)).isEmpty()) {
     const RequestResult res{r.id, r.robot, r.module, false, error, {}, {}};
     QMetaObject::invokeMethod(this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);

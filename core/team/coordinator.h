@@ -98,6 +98,7 @@ class Coordinator : public QObject {
     uint8_t robot = 0;
     uint8_t module = 0;
     Step step = Step::AwaitSettings;
+    uint8_t commandType = 0;   ///< packet type sent; an Ack names it
     QByteArray frame;          ///< resent on timeout
     int attemptsLeft = 0;
     qint64 deadlineMs = 0;

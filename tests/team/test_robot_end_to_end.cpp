@@ -40,18 +40,13 @@ class TestRobotEndToEnd : public QObject {
     QVERIFY2(robot_.waitForStarted(5000), qPrintable(robot_.errorString()));
   }
 
+  QHash<quint64, RequestResult> results_;  ///< every finished request, collected from the start
+
   RequestResult await(quint64 id) {
-    QSignalSpy spy(coordinator_.get(), &Coordinator::requestFinished);
     QElapsedTimer t;
     t.start();
-    while (t.elapsed() < kTimeoutMs) {
-      for (const auto &args : spy) {
-        const auto r = args.at(0).value<RequestResult>();
-        if (r.id == id) return r;
-      }
-      spy.wait(100);
-    }
-    return RequestResult{id, 0, 0, false, QStringLiteral("test timed out waiting for request %1").arg(id), {}, {}};
+    while (t.elapsed() < kTimeoutMs && !results_.contains(id)) QTest::qWait(10);
+    return results_.value(id, RequestResult{id, 0, 0, false, QStringLiteral("test timed out waiting for request %1").arg(id), {}, {}});
   }
 
   // Counts a report type over a window of real time.
@@ -87,6 +82,7 @@ class TestRobotEndToEnd : public QObject {
     link_ = std::make_unique<Link>(*settings);
     coordinator_ = std::make_unique<Coordinator>(layout_);
     coordinator_->addLink(link_.get());
+    connect(coordinator_.get(), &Coordinator::requestFinished, this, [this](const RequestResult &r) { results_[r.id] = r; });
   }
 
   void discoversTheRobotByItsBootUpReport() {
