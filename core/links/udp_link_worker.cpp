@@ -38,8 +38,8 @@ void UdpLinkWorker::closeTransport() {
 }
 
 qint64 UdpLinkWorker::writeTransport(const QByteArray &bytes) {
-  if (!socket_ || bytes.size() < 3) return -1;
-  const auto dst = static_cast<uint8_t>(bytes[2]);
+  if (!socket_ || bytes.size() <= static_cast<qsizetype>(frame::kDstOffset)) return -1;
+  const auto dst = static_cast<uint8_t>(bytes[frame::kDstOffset]);
   if (dst != frame::kBroadcastId && robotEndpoints_.contains(dst)) {
     const Endpoint &e = robotEndpoints_[dst];
     return socket_->writeDatagram(bytes, e.address, e.port);

@@ -25,6 +25,11 @@ constexpr std::size_t kOverheadBytes = 7;  ///< header(2), dst, size, src, type,
 constexpr std::size_t kMaxPayload = 253;
 constexpr std::size_t kMaxFrame = kMaxPayload + kOverheadBytes;
 constexpr uint8_t kMinSizeField = 2;       ///< src + type with an empty payload
+// Byte positions inside a whole frame.
+constexpr std::size_t kDstOffset = 2;
+constexpr std::size_t kSizeOffset = 3;
+constexpr std::size_t kSrcOffset = 4;
+constexpr std::size_t kTypeOffset = 5;
 }  // namespace frame
 
 std::string_view toString(PacketKind kind);

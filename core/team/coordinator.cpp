@@ -239,7 +239,7 @@ quint64 Coordinator::startRequest(Request r, const QString &packetName, const Fi
   r.attemptsLeft = options_.attempts;
   QString error;
   r.frame = encodeCommand(r.robot, packetName, values, &error);
-  if (!r.frame.isEmpty()) r.commandType = static_cast<uint8_t>(r.frame[5]);
+  if (!r.frame.isEmpty()) r.commandType = static_cast<uint8_t>(r.frame[frame::kTypeOffset]);
   if (r.frame.isEmpty() || !(error = transmit(r.robot, r.frame)).isEmpty()) {
     const RequestResult res{r.id, r.robot, r.module, false, error, {}, {}};
     QMetaObject::invokeMethod(this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);

@@ -1,0 +1,55 @@
+# Cairn robot firmware.
+#   cairn_firmware       portable C99 core and modules (no POSIX, no heap): the MCU part
+#   cairn_firmware_host  host HAL: room physics, simulated sensors, file-backed EEPROM,
+#                        transports; lets the console embed simulated robots in-process
+#   cairn-robot          the virtual robot executable
+
+set(CAIRN_FIRMWARE_MODULES
+  communication dead_reckoning motor_driver velocity_pid ultrasonic compass infrared
+  bumpers imu battery waypoint_navigation obstacle_avoidance gps laser)
+set(cairn_firmware_module_sources)
+foreach(module ${CAIRN_FIRMWARE_MODULES})
+  list(APPEND cairn_firmware_module_sources core/modules/mod_${module}.c core/modules/mod_${module}.h)
+endforeach()
+
+add_library(cairn_firmware STATIC
+  core/cr_commands.c core/cr_commands.h
+  core/cr_config.h
+  core/cr_eeprom.c core/cr_eeprom.h
+  core/cr_frame.c core/cr_frame.h
+  core/cr_hal.h
+  core/cr_layout.c core/cr_layout.h
+  core/cr_math.c core/cr_math.h
+  core/cr_module.h
+  core/cr_modules.c
+  core/cr_packets.c core/cr_packets.h
+  core/cr_protocol.h
+  core/cr_record_queue.c core/cr_record_queue.h
+  core/cr_robot.c core/cr_robot.h
+  core/cr_wire.c core/cr_wire.h
+  ${cairn_firmware_module_sources})
+target_include_directories(cairn_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+# Plain C: keep Qt's project-wide AUTOMOC/AUTOUIC/AUTORCC away from these targets.
+set(cairn_c_target_properties C_EXTENSIONS OFF AUTOMOC OFF AUTOUIC OFF AUTORCC OFF LINKER_LANGUAGE C)
+set_target_properties(cairn_firmware PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)
+find_library(CAIRN_LIBM m)
+if(CAIRN_LIBM)
+  target_link_libraries(cairn_firmware PUBLIC ${CAIRN_LIBM})
+endif()
+
+add_library(cairn_firmware_host STATIC
+  host/sim_world.c host/sim_world.h
+  host/sim_body.c host/sim_body.h
+  host/sim_robot.c host/sim_robot.h
+  host/eeprom_file.c host/eeprom_file.h)
+target_include_directories(cairn_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
+target_link_libraries(cairn_firmware_host PUBLIC cairn_firmware)
+# fsync, rename and mkdir of the EEPROM file are POSIX.
+target_compile_definitions(cairn_firmware_host PRIVATE _POSIX_C_SOURCE=200809L)
+set_target_properties(cairn_firmware_host PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)
+
+add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h)
+target_link_libraries(cairn-robot PRIVATE cairn_firmware_host util)
+target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+set_target_properties(cairn-robot PROPERTIES ${cairn_c_target_properties})
+install(TARGETS cairn-robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,38 @@
+/* Compile-time sizes of the Cairn firmware. Everything is statically allocated, so
+ * these numbers fix the RAM a robot needs; override them with -D for a smaller MCU. */
+#ifndef CR_CONFIG_H
+#define CR_CONFIG_H
+
+#define CR_FIRMWARE_VERSION 0x0100u /* major * 256 + minor */
+#define CR_ROBOT_CLASS_GROUND 0u
+
+/* Bytes of the report queue (frames are stored back to back with a 2-byte length). */
+#ifndef CR_REPORT_QUEUE_BYTES
+#define CR_REPORT_QUEUE_BYTES 2048u
+#endif
+/* Bytes of the command queue between the receiver and the processing phase. */
+#ifndef CR_COMMAND_QUEUE_BYTES
+#define CR_COMMAND_QUEUE_BYTES 1024u
+#endif
+/* Waypoints the navigation module holds (a Waypoints packet carries at most 25). */
+#ifndef CR_MAX_WAYPOINTS
+#define CR_MAX_WAYPOINTS 64u
+#endif
+/* Ranges of one laser scan (fov / resolution + 1), e.g. 360 degrees at 0.5. */
+#ifndef CR_LASER_MAX_RANGES
+#define CR_LASER_MAX_RANGES 721u
+#endif
+#define CR_MAX_RANGE_SENSORS 16u
+#define CR_MAX_BUMPERS 8u
+
+/* A velocity command holds this long; then the robot stops (manual) or navigation
+ * takes over again (semi-autonomous). */
+#define CR_VELOCITY_TIMEOUT_MS 1000u
+/* Speed of sound the firmware uses for obstacle avoidance; the coordinator converts
+ * the reported echo times with its own setting. */
+#define CR_SPEED_OF_SOUND_M_S 343.0f
+/* A failing sensor is reported when it starts failing and then every this many polls,
+ * so a dead sensor cannot flood the report queue. */
+#define CR_POLL_FAILURE_REPEAT 50u
+
+#endif

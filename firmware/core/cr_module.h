@@ -1,0 +1,56 @@
+/* What every firmware module has in common: the four general settings and a
+ * descriptor that the robot core walks in its phases. */
+#ifndef CR_MODULE_H
+#define CR_MODULE_H
+
+#include <stdint.h>
+
+#include "cr_hal.h"
+#include "cr_layout.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+struct cr_robot;
+
+typedef struct cr_general_settings {
+    uint8_t enable;
+    uint8_t scan_interval;   /* ticks between acquisitions */
+    uint8_t auto_report;
+    uint8_t report_interval; /* ticks between periodic data reports */
+} cr_general_settings;
+
+extern const cr_layout cr_general_settings_layout;
+
+typedef struct cr_module_info {
+    uint8_t id;
+    const char *name;                   /* snake_case, as in the layout file */
+    const cr_layout *settings_layout;   /* module-specific part; general settings precede it */
+    const cr_layout *data_layout;
+    uint16_t settings_offset;           /* offsetof(cr_robot, <module>.settings) */
+    uint16_t settings_size;
+    uint16_t data_offset;               /* offsetof(cr_robot, <module>.data) */
+    const void *default_settings;
+    cr_general_settings default_general;
+    /* 1 when the board has the hardware; NULL = always (virtual modules). */
+    int (*fitted)(const cr_hal *hal);
+    /* Input phase, every scan_interval ticks while enabled. */
+    void (*acquire)(struct cr_robot *robot);
+    /* Fills the data struct from the module state just before a data report. */
+    void (*refresh_data)(struct cr_robot *robot);
+    /* Sends the data report itself instead of the generic single packet (laser). */
+    void (*send_data)(struct cr_robot *robot);
+    /* Rules across fields that a per-field range cannot say; 1 = acceptable. */
+    int (*check_settings)(const struct cr_robot *robot, const void *settings);
+    /* Runs after the settings changed (update, default, EEPROM load). */
+    void (*settings_changed)(struct cr_robot *robot);
+} cr_module_info;
+
+/* The descriptor of module id (1..CR_MODULE_COUNT), NULL for any other id. */
+const cr_module_info *cr_module_find(uint8_t id);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

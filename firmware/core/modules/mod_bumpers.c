@@ -1,0 +1,71 @@
+#include "mod_bumpers.h"
+
+#include "../cr_robot.h"
+
+#define S cr_bumpers_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 8),
+    CR_FIELD_RANGE(S, stop_on_contact, "stop_on_contact", CR_T_U8, 0, 0, 1),
+};
+#undef S
+#define D cr_bumpers_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, count, "count", CR_T_U8, 0),
+    CR_FIELD(D, pressed, "pressed", CR_T_U8, 0),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("bumpers", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("bumpers", data_fields);
+
+static const cr_bumpers_settings defaults = {2u, 1u}; /* front and rear */
+
+static void acquire(cr_robot *robot)
+{
+    cr_bumpers *b = &robot->bumpers;
+    uint8_t pressed = 0;
+    uint8_t mask = (uint8_t)((1u << b->settings.sensor_count) - 1u);
+    uint8_t new_contacts;
+    int status = robot->hal.bumpers(robot->hal.user, &pressed);
+    cr_robot_poll_result(robot, CR_MOD_BUMPERS, status, 0);
+    if (status != 0)
+        return;
+    pressed &= mask;
+    new_contacts = (uint8_t)(pressed & (uint8_t)~b->pressed);
+    b->pressed = pressed;
+    if (new_contacts) {
+        cr_robot_report_error(robot, CR_MOD_BUMPERS, CR_ERR_BUMPER_CONTACT, pressed);
+        if (b->settings.stop_on_contact) {
+            /* The operator may drive away with a new command; navigation waits. */
+            cr_robot_cancel_velocity(robot);
+            b->holding = 1;
+        }
+    }
+    if (!pressed)
+        b->holding = 0;
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    robot->bumpers.data.count = robot->bumpers.settings.sensor_count;
+    robot->bumpers.data.pressed = robot->bumpers.pressed;
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->bumpers != NULL;
+}
+
+const cr_module_info cr_module_bumpers = {
+    .id = CR_MOD_BUMPERS,
+    .name = "bumpers",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, bumpers.settings),
+    .settings_size = sizeof(cr_bumpers_settings),
+    .data_offset = offsetof(cr_robot, bumpers.data),
+    .default_settings = &defaults,
+    .default_general = {1, 1, 0, 10},
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+};

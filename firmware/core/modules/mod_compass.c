@@ -1,0 +1,82 @@
+#include "mod_compass.h"
+
+#include <math.h>
+
+#include "../cr_math.h"
+#include "../cr_robot.h"
+
+#define S cr_compass_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, field_threshold_percent, "field_threshold", CR_T_U8, 0, 0, 100),
+    CR_FIELD_RANGE(S, declination_cdeg, "declination", CR_T_I16, -2, -18000, 18000),
+};
+#undef S
+#define D cr_compass_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, heading_cdeg, "heading", CR_T_U16, -2),
+    CR_FIELD(D, mx_tenth_ut, "mx", CR_T_I16, -1),
+    CR_FIELD(D, my_tenth_ut, "my", CR_T_I16, -1),
+    CR_FIELD(D, mz_tenth_ut, "mz", CR_T_I16, -1),
+    CR_FIELD(D, field_tenth_ut, "field", CR_T_U16, -1),
+    CR_FIELD(D, accepted, "accepted", CR_T_U8, 0),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("compass", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("compass", data_fields);
+
+static const cr_compass_settings defaults = {20u, 0};
+
+static void acquire(cr_robot *robot)
+{
+    cr_compass *c = &robot->compass;
+    cr_compass_sample sample;
+    int status = robot->hal.compass(robot->hal.user, &sample);
+    cr_robot_poll_result(robot, CR_MOD_COMPASS, status, 0);
+    if (status != 0)
+        return;
+    c->sample = sample;
+    c->heading_deg = fmodf(sample.heading_deg + (float)c->settings.declination_cdeg * 0.01f, 360.0f);
+    if (c->heading_deg < 0.0f)
+        c->heading_deg += 360.0f;
+    c->field_ut = sqrtf(sample.mx_ut * sample.mx_ut + sample.my_ut * sample.my_ut + sample.mz_ut * sample.mz_ut);
+    /* Near iron or motors the field changes; the heading is then not to be trusted. */
+    if (!c->has_reference) {
+        c->reference_field_ut = c->field_ut;
+        c->has_reference = 1;
+    }
+    c->accepted = fabsf(c->field_ut - c->reference_field_ut) <=
+                  (float)c->settings.field_threshold_percent * 0.01f * c->reference_field_ut;
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_compass *c = &robot->compass;
+    c->data.heading_cdeg = cr_round_u16(c->heading_deg * 100.0f);
+    if (c->data.heading_cdeg >= 36000u)
+        c->data.heading_cdeg = 0;
+    c->data.mx_tenth_ut = cr_round_i16(c->sample.mx_ut * 10.0f);
+    c->data.my_tenth_ut = cr_round_i16(c->sample.my_ut * 10.0f);
+    c->data.mz_tenth_ut = cr_round_i16(c->sample.mz_ut * 10.0f);
+    c->data.field_tenth_ut = cr_round_u16(c->field_ut * 10.0f);
+    c->data.accepted = c->accepted;
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->compass != NULL;
+}
+
+const cr_module_info cr_module_compass = {
+    .id = CR_MOD_COMPASS,
+    .name = "compass",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, compass.settings),
+    .settings_size = sizeof(cr_compass_settings),
+    .data_offset = offsetof(cr_robot, compass.data),
+    .default_settings = &defaults,
+    .default_general = {1, 5, 1, 50}, /* a heading report every second */
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+};

@@ -1,0 +1,63 @@
+#include "mod_gps.h"
+
+#include "../cr_robot.h"
+
+#define S cr_gps_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, origin_lat_e7, "origin_lat", CR_T_I32, -7, -900000000L, 900000000L),
+    CR_FIELD_RANGE(S, origin_lon_e7, "origin_lon", CR_T_I32, -7, -1800000000L, 1800000000L),
+};
+#undef S
+#define D cr_gps_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, lat_e7, "lat", CR_T_I32, -7),
+    CR_FIELD(D, lon_e7, "lon", CR_T_I32, -7),
+    CR_FIELD(D, alt_cm, "alt", CR_T_I32, -2),
+    CR_FIELD(D, fix, "fix", CR_T_U8, 0),
+    CR_FIELD(D, satellites, "satellites", CR_T_U8, 0),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("gps", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("gps", data_fields);
+
+/* Zagreb, where the thesis robots ran; the host simulator puts its room there too. */
+static const cr_gps_settings defaults = {458150000L, 159819000L};
+
+static void acquire(cr_robot *robot)
+{
+    cr_gps_sample sample;
+    int status = robot->hal.gps(robot->hal.user, &sample);
+    cr_robot_poll_result(robot, CR_MOD_GPS, status, 0);
+    if (status == 0)
+        robot->gps.sample = sample;
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_gps *g = &robot->gps;
+    g->data.lat_e7 = g->sample.lat_e7;
+    g->data.lon_e7 = g->sample.lon_e7;
+    g->data.alt_cm = g->sample.alt_cm;
+    g->data.fix = g->sample.fix;
+    g->data.satellites = g->sample.satellites;
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->gps != NULL;
+}
+
+const cr_module_info cr_module_gps = {
+    .id = CR_MOD_GPS,
+    .name = "gps",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, gps.settings),
+    .settings_size = sizeof(cr_gps_settings),
+    .data_offset = offsetof(cr_robot, gps.data),
+    .default_settings = &defaults,
+    .default_general = {1, 50, 1, 50},
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+};

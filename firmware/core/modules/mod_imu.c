@@ -1,0 +1,81 @@
+#include "mod_imu.h"
+
+#include "../cr_math.h"
+#include "../cr_robot.h"
+
+#define S cr_imu_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, gyro_range_dps, "gyro_range", CR_T_U16, 0, 125, 2000),
+    CR_FIELD_RANGE(S, accel_range_g, "accel_range", CR_T_U8, 0, 2, 16),
+};
+#undef S
+#define D cr_imu_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, time_ms, "time", CR_T_U32, -3),
+    CR_FIELD(D, ax_mm_s2, "ax", CR_T_I16, -3),
+    CR_FIELD(D, ay_mm_s2, "ay", CR_T_I16, -3),
+    CR_FIELD(D, az_mm_s2, "az", CR_T_I16, -3),
+    CR_FIELD(D, gx_mrad_s, "gx", CR_T_I16, -3),
+    CR_FIELD(D, gy_mrad_s, "gy", CR_T_I16, -3),
+    CR_FIELD(D, gz_mrad_s, "gz", CR_T_I16, -3),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("imu", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("imu", data_fields);
+
+static const cr_imu_settings defaults = {250u, 2u};
+
+#define STANDARD_GRAVITY 9.80665f
+#define DEG_TO_RAD (CR_PI / 180.0f)
+
+static void acquire(cr_robot *robot)
+{
+    cr_imu *imu = &robot->imu;
+    cr_imu_sample sample;
+    int status = robot->hal.imu(robot->hal.user, &sample);
+    cr_robot_poll_result(robot, CR_MOD_IMU, status, 0);
+    if (status != 0)
+        return;
+    imu->sample = sample;
+    imu->sample_time_ms = robot->hal.now_ms(robot->hal.user);
+}
+
+static int16_t clip(float value, float range, float to_wire)
+{
+    return cr_round_i16(cr_clampf(value, -range, range) * to_wire);
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_imu *imu = &robot->imu;
+    /* The sensor saturates at its configured range; the wire saturates at +-32.767. */
+    float a = (float)imu->settings.accel_range_g * STANDARD_GRAVITY;
+    float g = (float)imu->settings.gyro_range_dps * DEG_TO_RAD;
+    imu->data.time_ms = imu->sample_time_ms;
+    imu->data.ax_mm_s2 = clip(imu->sample.ax, a, 1e3f);
+    imu->data.ay_mm_s2 = clip(imu->sample.ay, a, 1e3f);
+    imu->data.az_mm_s2 = clip(imu->sample.az, a, 1e3f);
+    imu->data.gx_mrad_s = clip(imu->sample.gx, g, 1e3f);
+    imu->data.gy_mrad_s = clip(imu->sample.gy, g, 1e3f);
+    imu->data.gz_mrad_s = clip(imu->sample.gz, g, 1e3f);
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->imu != NULL;
+}
+
+const cr_module_info cr_module_imu = {
+    .id = CR_MOD_IMU,
+    .name = "imu",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, imu.settings),
+    .settings_size = sizeof(cr_imu_settings),
+    .data_offset = offsetof(cr_robot, imu.data),
+    .default_settings = &defaults,
+    .default_general = {1, 1, 1, 5},
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+};

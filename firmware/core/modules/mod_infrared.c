@@ -1,0 +1,70 @@
+#include "mod_infrared.h"
+
+#include <string.h>
+
+#include "../cr_robot.h"
+
+#define S cr_infrared_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 16),
+    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 50, 10000),
+};
+#undef S
+#define D cr_infrared_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, count, "count", CR_T_U8, 0),
+    CR_ARRAY_COUNTED(D, range_mm, "range", CR_T_U16, -3, count),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("infrared", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("infrared", data_fields);
+
+/* Four Sharp-style sensors of 1.5 m reach. */
+static const cr_infrared_settings defaults = {4u, 1500u};
+
+static void acquire(cr_robot *robot)
+{
+    cr_infrared *ir = &robot->infrared;
+    uint8_t i;
+    for (i = 0; i < ir->settings.sensor_count; ++i) {
+        uint16_t range = 0;
+        int status = robot->hal.infrared_range(robot->hal.user, i, &range);
+        cr_robot_poll_result(robot, CR_MOD_INFRARED, status, i);
+        if (status != 0)
+            continue;
+        ir->range_mm[i] = range > ir->settings.max_range_mm ? 0 : range;
+    }
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_infrared *ir = &robot->infrared;
+    ir->data.count = ir->settings.sensor_count;
+    memcpy(ir->data.range_mm, ir->range_mm, sizeof ir->range_mm);
+}
+
+static void settings_changed(cr_robot *robot)
+{
+    memset(robot->infrared.range_mm, 0, sizeof robot->infrared.range_mm);
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->infrared_range != NULL;
+}
+
+const cr_module_info cr_module_infrared = {
+    .id = CR_MOD_INFRARED,
+    .name = "infrared",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, infrared.settings),
+    .settings_size = sizeof(cr_infrared_settings),
+    .data_offset = offsetof(cr_robot, infrared.data),
+    .default_settings = &defaults,
+    .default_general = {1, 2, 1, 10},
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+    .settings_changed = settings_changed,
+};

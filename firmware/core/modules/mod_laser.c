@@ -1,0 +1,113 @@
+#include "mod_laser.h"
+
+#include <string.h>
+
+#include "../cr_robot.h"
+
+#define S cr_laser_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, fov_cdeg, "fov", CR_T_U16, -2, 100, 36000),
+    CR_FIELD_RANGE(S, resolution_cdeg, "resolution", CR_T_U8, -2, 1, 255),
+    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 100, 65000),
+};
+#undef S
+#define D cr_laser_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, scan_id, "scan_id", CR_T_U16, 0),
+    CR_FIELD(D, fragment, "fragment", CR_T_U8, 0),
+    CR_FIELD(D, fragment_count, "fragment_count", CR_T_U8, 0),
+    CR_FIELD(D, first_index, "first_index", CR_T_U16, 0),
+    CR_FIELD(D, angle_min_cdeg, "angle_min", CR_T_I16, -2),
+    CR_FIELD(D, angle_step_cdeg, "angle_step", CR_T_U8, -2),
+    CR_ARRAY_REST(D, range_mm, "range", CR_T_U16, -3, range_count),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("laser", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("laser", data_fields);
+
+/* A SICK-style 180 degree scanner at 0.5 degree: 361 ranges, three fragments. */
+static const cr_laser_settings defaults = {18000u, 50u, 20000u};
+
+uint16_t cr_laser_range_count(const cr_laser_settings *s)
+{
+    return (uint16_t)(s->fov_cdeg / s->resolution_cdeg + 1u);
+}
+
+static void acquire(cr_robot *robot)
+{
+    cr_laser *l = &robot->laser;
+    cr_laser_request request;
+    int status;
+    request.count = cr_laser_range_count(&l->settings);
+    request.angle_step_cdeg = l->settings.resolution_cdeg;
+    request.angle_min_cdeg = (int16_t)-(int16_t)(l->settings.fov_cdeg / 2u);
+    request.max_range_mm = l->settings.max_range_mm;
+    status = robot->hal.laser_scan(robot->hal.user, &request, l->ranges_mm);
+    cr_robot_poll_result(robot, CR_MOD_LASER, status, 0);
+    if (status != 0)
+        return;
+    l->scan = request;
+    l->scan_id++;
+    l->has_scan = 1;
+}
+
+/* Every fragment repeats the scan geometry so the console can place it alone. */
+static void send_data(cr_robot *robot)
+{
+    cr_laser *l = &robot->laser;
+    uint16_t first;
+    uint8_t fragment = 0;
+    uint8_t fragment_count;
+    if (!l->has_scan && robot->hal.laser_scan)
+        acquire(robot);
+    if (!l->has_scan)
+        return;
+    fragment_count = (uint8_t)((l->scan.count + CR_LASER_RANGES_PER_FRAGMENT - 1u) / CR_LASER_RANGES_PER_FRAGMENT);
+    for (first = 0; first < l->scan.count; first = (uint16_t)(first + CR_LASER_RANGES_PER_FRAGMENT)) {
+        uint16_t n = (uint16_t)(l->scan.count - first);
+        if (n > CR_LASER_RANGES_PER_FRAGMENT)
+            n = CR_LASER_RANGES_PER_FRAGMENT;
+        l->data.scan_id = l->scan_id;
+        l->data.fragment = fragment++;
+        l->data.fragment_count = fragment_count;
+        l->data.first_index = first;
+        l->data.angle_min_cdeg = l->scan.angle_min_cdeg;
+        l->data.angle_step_cdeg = l->scan.angle_step_cdeg;
+        l->data.range_count = n;
+        memcpy(l->data.range_mm, l->ranges_mm + first, (size_t)n * sizeof l->ranges_mm[0]);
+        cr_robot_send_layout(robot, (uint8_t)(CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), &data_layout, &l->data);
+    }
+}
+
+static int check_settings(const cr_robot *robot, const void *settings)
+{
+    (void)robot;
+    return cr_laser_range_count((const cr_laser_settings *)settings) <= CR_LASER_MAX_RANGES;
+}
+
+static void settings_changed(cr_robot *robot)
+{
+    robot->laser.has_scan = 0; /* the old scan has the old geometry */
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->laser_scan != NULL;
+}
+
+const cr_module_info cr_module_laser = {
+    .id = CR_MOD_LASER,
+    .name = "laser",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, laser.settings),
+    .settings_size = sizeof(cr_laser_settings),
+    .data_offset = offsetof(cr_robot, laser.data),
+    .default_settings = &defaults,
+    .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick */
+    .fitted = fitted,
+    .acquire = acquire,
+    .send_data = send_data,
+    .check_settings = check_settings,
+    .settings_changed = settings_changed,
+};

@@ -1,0 +1,116 @@
+#include "mod_obstacle_avoidance.h"
+
+#include "../cr_math.h"
+#include "../cr_robot.h"
+
+#define S cr_obstacle_avoidance_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, stop_distance_mm, "stop_distance", CR_T_U16, -3, 10, 5000),
+    CR_FIELD_RANGE(S, slow_distance_mm, "slow_distance", CR_T_U16, -3, 10, 10000),
+};
+#undef S
+#define D cr_obstacle_avoidance_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, nearest_mm, "nearest", CR_T_U16, -3),
+    CR_FIELD(D, action, "action", CR_T_U8, 0),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("obstacle_avoidance", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("obstacle_avoidance", data_fields);
+
+static const cr_obstacle_avoidance_settings defaults = {250u, 600u};
+
+/* Sensors within this angle of straight ahead watch the path (ring convention of
+ * cr_hal.h: sensor i of n at 360*i/n degrees). */
+#define FRONT_HALF_ANGLE_DEG 60u
+/* In the slow zone the robot keeps at least this share of its speed, so it reaches
+ * the stop distance instead of creeping towards it forever. */
+#define SLOW_ZONE_MIN_FRACTION 0.2f
+
+static int faces_front(uint8_t index, uint8_t count)
+{
+    uint16_t bearing = (uint16_t)(360u * index / count);
+    return bearing <= FRONT_HALF_ANGLE_DEG || bearing >= 360u - FRONT_HALF_ANGLE_DEG;
+}
+
+static void consider(float *nearest, float range_m)
+{
+    if (range_m > 0.0f && (*nearest < 0.0f || range_m < *nearest))
+        *nearest = range_m;
+}
+
+static void acquire(cr_robot *robot)
+{
+    cr_obstacle_avoidance *oa = &robot->obstacle_avoidance;
+    float nearest = -1.0f;
+    uint8_t i;
+    if (robot->general[CR_MOD_ULTRASONIC].enable && cr_robot_module_fitted(robot, CR_MOD_ULTRASONIC)) {
+        const cr_ultrasonic *us = &robot->ultrasonic;
+        for (i = 0; i < us->settings.sensor_count; ++i)
+            if (faces_front(i, us->settings.sensor_count))
+                consider(&nearest, (float)us->echo_us[i] * 1e-6f * CR_SPEED_OF_SOUND_M_S * 0.5f);
+    }
+    if (robot->general[CR_MOD_INFRARED].enable && cr_robot_module_fitted(robot, CR_MOD_INFRARED)) {
+        const cr_infrared *ir = &robot->infrared;
+        for (i = 0; i < ir->settings.sensor_count; ++i)
+            if (faces_front(i, ir->settings.sensor_count))
+                consider(&nearest, (float)ir->range_mm[i] * 1e-3f);
+    }
+    oa->nearest_m = nearest;
+    if (nearest < 0.0f || nearest >= (float)oa->settings.slow_distance_mm * 1e-3f)
+        oa->action = CR_AVOID_CLEAR;
+    else if (nearest < (float)oa->settings.stop_distance_mm * 1e-3f)
+        oa->action = CR_AVOID_STOP;
+    else
+        oa->action = CR_AVOID_SLOW;
+}
+
+float cr_obstacle_avoidance_limit(cr_robot *robot, float v)
+{
+    cr_obstacle_avoidance *oa = &robot->obstacle_avoidance;
+    float stop = (float)oa->settings.stop_distance_mm * 1e-3f;
+    float slow = (float)oa->settings.slow_distance_mm * 1e-3f;
+    if (!robot->general[CR_MOD_OBSTACLE_AVOIDANCE].enable || v <= 0.0f)
+        return v;
+    if (oa->action == CR_AVOID_STOP)
+        return 0.0f;
+    if (oa->action == CR_AVOID_SLOW && slow > stop)
+        return v * cr_clampf((oa->nearest_m - stop) / (slow - stop), SLOW_ZONE_MIN_FRACTION, 1.0f);
+    return v;
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_obstacle_avoidance *oa = &robot->obstacle_avoidance;
+    oa->data.nearest_mm = oa->nearest_m < 0.0f ? 65535u : cr_round_u16(oa->nearest_m * 1e3f);
+    oa->data.action = oa->action;
+}
+
+static int check_settings(const cr_robot *robot, const void *settings)
+{
+    const cr_obstacle_avoidance_settings *s = (const cr_obstacle_avoidance_settings *)settings;
+    (void)robot;
+    return s->stop_distance_mm <= s->slow_distance_mm;
+}
+
+static void settings_changed(cr_robot *robot)
+{
+    robot->obstacle_avoidance.nearest_m = -1.0f;
+    robot->obstacle_avoidance.action = CR_AVOID_CLEAR;
+}
+
+const cr_module_info cr_module_obstacle_avoidance = {
+    .id = CR_MOD_OBSTACLE_AVOIDANCE,
+    .name = "obstacle_avoidance",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, obstacle_avoidance.settings),
+    .settings_size = sizeof(cr_obstacle_avoidance_settings),
+    .data_offset = offsetof(cr_robot, obstacle_avoidance.data),
+    .default_settings = &defaults,
+    .default_general = {1, 1, 0, 10},
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+    .check_settings = check_settings,
+    .settings_changed = settings_changed,
+};

@@ -1,0 +1,75 @@
+#include "mod_ultrasonic.h"
+
+#include <string.h>
+
+#include "../cr_robot.h"
+
+#define S cr_ultrasonic_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 16),
+    CR_FIELD_RANGE(S, max_echo_us, "max_echo", CR_T_U16, 0, 100, 60000),
+};
+#undef S
+#define D cr_ultrasonic_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, count, "count", CR_T_U8, 0),
+    CR_ARRAY_COUNTED(D, echo_us, "echo", CR_T_U16, 0, count),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("ultrasonic", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("ultrasonic", data_fields);
+
+/* Eight sensors in a ring; 30 ms is an echo from about 5 m. */
+static const cr_ultrasonic_settings defaults = {8u, 30000u};
+
+static void acquire(cr_robot *robot)
+{
+    cr_ultrasonic *us = &robot->ultrasonic;
+    uint8_t index = us->next_sensor;
+    uint16_t echo = 0;
+    int status;
+    if (us->settings.sensor_count == 0)
+        return;
+    if (index >= us->settings.sensor_count)
+        index = 0;
+    status = robot->hal.ultrasonic_echo(robot->hal.user, index, us->settings.max_echo_us, &echo);
+    if (status == 0)
+        us->echo_us[index] = echo > us->settings.max_echo_us ? 0 : echo;
+    cr_robot_poll_result(robot, CR_MOD_ULTRASONIC, status, index);
+    us->next_sensor = (uint8_t)((index + 1u) % us->settings.sensor_count);
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_ultrasonic *us = &robot->ultrasonic;
+    us->data.count = us->settings.sensor_count;
+    memcpy(us->data.echo_us, us->echo_us, sizeof us->echo_us);
+}
+
+static void settings_changed(cr_robot *robot)
+{
+    cr_ultrasonic *us = &robot->ultrasonic;
+    memset(us->echo_us, 0, sizeof us->echo_us);
+    us->next_sensor = 0;
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->ultrasonic_echo != NULL;
+}
+
+const cr_module_info cr_module_ultrasonic = {
+    .id = CR_MOD_ULTRASONIC,
+    .name = "ultrasonic",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, ultrasonic.settings),
+    .settings_size = sizeof(cr_ultrasonic_settings),
+    .data_offset = offsetof(cr_robot, ultrasonic.data),
+    .default_settings = &defaults,
+    .default_general = {1, 2, 1, 10},
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+    .settings_changed = settings_changed,
+};

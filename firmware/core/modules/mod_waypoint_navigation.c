@@ -1,0 +1,147 @@
+#include "mod_waypoint_navigation.h"
+
+#include <math.h>
+
+#include "../cr_math.h"
+#include "../cr_robot.h"
+
+#define S cr_waypoint_navigation_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_F32_RANGE(S, k_rho, "k_rho", 0.0f, 10.0f),
+    CR_FIELD_F32_RANGE(S, k_alpha, "k_alpha", 0.0f, 20.0f),
+    CR_FIELD_F32_RANGE(S, k_heading, "k_heading", 0.0f, 20.0f),
+    CR_FIELD_RANGE(S, position_tolerance_mm, "position_tolerance", CR_T_U16, -3, 5, 5000),
+    CR_FIELD_RANGE(S, heading_tolerance_mrad, "heading_tolerance", CR_T_U16, -3, 1, 3140),
+    CR_FIELD_RANGE(S, max_v_mm_s, "max_v", CR_T_U16, -3, 10, 10000),
+    CR_FIELD_RANGE(S, max_w_mrad_s, "max_w", CR_T_U16, -3, 10, 20000),
+};
+#undef S
+#define D cr_waypoint_navigation_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, mode, "mode", CR_T_U8, 0),
+    CR_FIELD(D, phase, "phase", CR_T_U8, 0),
+    CR_FIELD(D, index, "index", CR_T_U8, 0),
+    CR_FIELD(D, count, "count", CR_T_U8, 0),
+    CR_FIELD(D, distance_mm, "distance", CR_T_U16, -3),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("waypoint_navigation", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("waypoint_navigation", data_fields);
+
+/* k_alpha > k_rho > 0 keeps the polar controller stable (SPEC §9). */
+static const cr_waypoint_navigation_settings defaults = {0.8f, 2.0f, 1.5f, 50u, 50u, 300u, 1000u};
+
+uint8_t cr_navigation_set_waypoints(cr_robot *robot, uint8_t append, const cr_waypoint *points, uint8_t n)
+{
+    cr_waypoint_navigation *nav = &robot->waypoint_navigation;
+    uint8_t start = append ? nav->count : 0;
+    uint8_t i;
+    if (append > 1)
+        return CR_ACK_OUT_OF_RANGE;
+    if ((uint16_t)start + n > CR_MAX_WAYPOINTS)
+        return CR_ACK_OUT_OF_RANGE;
+    for (i = 0; i < n; ++i)
+        nav->list[start + i] = points[i];
+    nav->count = (uint8_t)(start + n);
+    if (!append) {
+        nav->index = 0;
+        nav->phase = CR_NAV_IDLE;
+    }
+    return CR_ACK_OK;
+}
+
+int cr_navigation_step(cr_robot *robot, float *v, float *w)
+{
+    cr_waypoint_navigation *nav = &robot->waypoint_navigation;
+    const cr_waypoint_navigation_settings *s = &nav->settings;
+    const cr_dead_reckoning *pose = &robot->dead_reckoning;
+    float position_tolerance = (float)s->position_tolerance_mm * 1e-3f;
+    float heading_tolerance = (float)s->heading_tolerance_mrad * 1e-3f;
+    float max_v = (float)s->max_v_mm_s * 1e-3f;
+    float max_w = (float)s->max_w_mrad_s * 1e-3f;
+    int transitions;
+
+    *v = 0.0f;
+    *w = 0.0f;
+    if (!robot->general[CR_MOD_WAYPOINT_NAVIGATION].enable || robot->mode == CR_MODE_MANUAL || nav->index >= nav->count) {
+        nav->phase = CR_NAV_IDLE;
+        nav->distance = 0.0f;
+        return 0;
+    }
+    if (nav->phase == CR_NAV_IDLE)
+        nav->phase = CR_NAV_TURN_TO_GOAL;
+
+    /* A phase may finish at once (already facing the goal, already there); the
+     * bounded loop moves on within the same tick. */
+    for (transitions = 0; transitions < 8; ++transitions) {
+        const cr_waypoint *goal = &nav->list[nav->index];
+        float dx = goal->x - pose->x;
+        float dy = goal->y - pose->y;
+        float rho = sqrtf(dx * dx + dy * dy);
+        float bearing_error = cr_wrap_angle(atan2f(dy, dx) - pose->theta);
+        nav->distance = rho;
+        if (nav->phase == CR_NAV_TURN_TO_GOAL) {
+            if (rho < position_tolerance) {
+                nav->phase = CR_NAV_TURN_TO_HEADING;
+                continue;
+            }
+            if (fabsf(bearing_error) < heading_tolerance) {
+                nav->phase = CR_NAV_DRIVE;
+                continue;
+            }
+            *w = s->k_heading * bearing_error;
+        } else if (nav->phase == CR_NAV_DRIVE) {
+            if (rho < position_tolerance) {
+                nav->phase = CR_NAV_TURN_TO_HEADING;
+                continue;
+            }
+            if (fabsf(bearing_error) > 0.5f * CR_PI) {
+                /* Overshot or pushed aside: face the goal again rather than drive away. */
+                nav->phase = CR_NAV_TURN_TO_GOAL;
+                continue;
+            }
+            *v = s->k_rho * rho;
+            *w = s->k_alpha * bearing_error;
+        } else {
+            float heading_error = cr_wrap_angle(goal->theta - pose->theta);
+            if (fabsf(heading_error) < heading_tolerance) {
+                nav->index++;
+                if (nav->index >= nav->count) {
+                    nav->phase = CR_NAV_IDLE;
+                    nav->distance = 0.0f;
+                    return 0;
+                }
+                nav->phase = CR_NAV_TURN_TO_GOAL;
+                continue;
+            }
+            *w = s->k_heading * heading_error;
+        }
+        break;
+    }
+    *v = cr_clampf(*v, 0.0f, max_v);
+    *w = cr_clampf(*w, -max_w, max_w);
+    return 1;
+}
+
+static void refresh_data(cr_robot *robot)
+{
+    cr_waypoint_navigation *nav = &robot->waypoint_navigation;
+    nav->data.mode = robot->mode;
+    nav->data.phase = nav->phase;
+    nav->data.index = nav->index;
+    nav->data.count = nav->count;
+    nav->data.distance_mm = cr_round_u16(nav->distance * 1e3f);
+}
+
+const cr_module_info cr_module_waypoint_navigation = {
+    .id = CR_MOD_WAYPOINT_NAVIGATION,
+    .name = "waypoint_navigation",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, waypoint_navigation.settings),
+    .settings_size = sizeof(cr_waypoint_navigation_settings),
+    .data_offset = offsetof(cr_robot, waypoint_navigation.data),
+    .default_settings = &defaults,
+    .default_general = {1, 1, 1, 25},
+    .refresh_data = refresh_data,
+};

@@ -1,0 +1,135 @@
+/* cairn-robot: the Cairn firmware on simulated hardware, in real time. */
+#include <errno.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "options.h"
+#include "sim_robot.h"
+#include "transport.h"
+
+/* Set by the signal handler; the only mutable global, as a handler needs one. */
+static volatile sig_atomic_t stop_requested = 0;
+
+static void on_stop_signal(int signal_number)
+{
+    (void)signal_number;
+    stop_requested = 1;
+}
+
+static void install_signals(void)
+{
+    struct sigaction action;
+    memset(&action, 0, sizeof action);
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, NULL);
+    sigaction(SIGTERM, &action, NULL);
+    action.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &action, NULL);
+}
+
+/* mkdir -p of the directory part of path. */
+static int make_parent_directories(const char *path)
+{
+    char buffer[OPTIONS_PATH_MAX];
+    char *p;
+    snprintf(buffer, sizeof buffer, "%s", path);
+    for (p = buffer + 1; *p; ++p) {
+        if (*p != '/')
+            continue;
+        *p = '\0';
+        if (mkdir(buffer, 0755) != 0 && errno != EEXIST)
+            return -1;
+        *p = '/';
+    }
+    return 0;
+}
+
+static size_t write_to_link(void *context, const uint8_t *bytes, size_t n)
+{
+    return transport_write((transport *)context, bytes, n);
+}
+
+static void add_ms(struct timespec *t, long ms)
+{
+    t->tv_nsec += ms * 1000000L;
+    while (t->tv_nsec >= 1000000000L) {
+        t->tv_nsec -= 1000000000L;
+        t->tv_sec++;
+    }
+}
+
+static double seconds_between(const struct timespec *a, const struct timespec *b)
+{
+    return (double)(b->tv_sec - a->tv_sec) + (double)(b->tv_nsec - a->tv_nsec) * 1e-9;
+}
+
+int main(int argc, char **argv)
+{
+    robot_options options;
+    char error[512];
+    transport link;
+    sim_world world;
+    sim_config config;
+    /* Large (several kB): static storage rather than the stack. */
+    static cr_sim_robot robot;
+    struct timespec deadline, now;
+    uint8_t buffer[512];
+
+    if (options_parse(&options, argc, argv, error, sizeof error) != 0) {
+        fprintf(stderr, "cairn-robot: %s\nTry 'cairn-robot --help'.\n", error);
+        return 2;
+    }
+    if (options.help) {
+        options_usage(stdout);
+        return 0;
+    }
+    install_signals();
+    if (make_parent_directories(options.eeprom_path) != 0) {
+        fprintf(stderr, "cairn-robot: cannot create the directory of %s: %s\n", options.eeprom_path, strerror(errno));
+        return 1;
+    }
+    if (transport_open(&link, &options, error, sizeof error) != 0) {
+        fprintf(stderr, "cairn-robot: %s\n", error);
+        return 1;
+    }
+    if (options.transport == TRANSPORT_PTY) {
+        printf("PTY %s\n", link.slave_path);
+        fflush(stdout);
+    }
+
+    sim_world_init_room(&world);
+    sim_config_defaults(&config);
+    config.seed = options.seed;
+    config.left_wheel_error = options.wheel_error;
+    config.right_wheel_error = -options.wheel_error;
+    if (cr_sim_robot_init(&robot, &world, &config, (uint8_t)options.id, options.eeprom_path, write_to_link, &link) != 0) {
+        fprintf(stderr, "cairn-robot: unusable EEPROM path %s\n", options.eeprom_path);
+        transport_close(&link);
+        return 1;
+    }
+    if (robot.firmware.eeprom_status > 0)
+        fprintf(stderr, "cairn-robot: %s was corrupt; defaults loaded\n", options.eeprom_path);
+
+    /* Absolute deadlines: a slow tick delays the next one, but no drift accumulates. */
+    clock_gettime(CLOCK_MONOTONIC, &deadline);
+    while (!stop_requested) {
+        size_t n;
+        while ((n = transport_read(&link, buffer, sizeof buffer)) > 0)
+            cr_sim_robot_receive(&robot, buffer, n);
+        cr_sim_robot_step(&robot);
+
+        add_ms(&deadline, cr_sim_robot_tick_ms(&robot));
+        clock_gettime(CLOCK_MONOTONIC, &now);
+        if (seconds_between(&deadline, &now) > 1.0)
+            deadline = now; /* suspended or stalled: resynchronise instead of racing */
+        while (!stop_requested && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, NULL) == EINTR) {
+        }
+    }
+    transport_close(&link);
+    return 0;
+}

@@ -1,0 +1,175 @@
+#include "options.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+void options_usage(FILE *out)
+{
+    fputs("Usage: cairn-robot --id N TRANSPORT [options]\n"
+          "Runs a virtual Cairn robot: the robot firmware on simulated hardware in an\n"
+          "8 m x 6 m room, in real time, talking the Cairn packet protocol.\n"
+          "\n"
+          "Transport (exactly one):\n"
+          "  --pty                 create a pseudo-terminal; prints \"PTY /dev/pts/N\"\n"
+          "    --pty-link PATH     also make PATH a symlink to it (removed on exit)\n"
+          "  --serial DEVICE       a serial port\n"
+          "    --baud B            its baud rate (default 115200)\n"
+          "  --udp HOST:PORT       send reports to HOST:PORT, take commands on the socket\n"
+          "    --listen PORT       local UDP port (default: any)\n"
+          "  --tcp-listen PORT     accept one console at a time on this TCP port\n"
+          "\n"
+          "Options:\n"
+          "  --id N                robot ID, 1-255 (required)\n"
+          "  --eeprom FILE         settings storage (default:\n"
+          "                        $XDG_DATA_HOME/cairn/robot-N.eeprom or\n"
+          "                        ~/.local/share/cairn/robot-N.eeprom)\n"
+          "  --seed S              seed of the sensor noise (default: the ID)\n"
+          "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
+          "                        (default 0.002)\n"
+          "  --help                show this text\n",
+          out);
+}
+
+static int parse_long(const char *text, long lo, long hi, long *out)
+{
+    char *end;
+    long v;
+    errno = 0;
+    v = strtol(text, &end, 10);
+    if (errno || end == text || *end || v < lo || v > hi)
+        return -1;
+    *out = v;
+    return 0;
+}
+
+static int fail(char *error, size_t size, const char *what, const char *arg)
+{
+    snprintf(error, size, "%s%s%s", what, arg ? ": " : "", arg ? arg : "");
+    return -1;
+}
+
+static int set_transport(robot_options *o, transport_kind kind, char *error, size_t size)
+{
+    if (o->transport != TRANSPORT_NONE)
+        return fail(error, size, "give exactly one of --pty, --serial, --udp, --tcp-listen", NULL);
+    o->transport = kind;
+    return 0;
+}
+
+static int default_eeprom_path(robot_options *o, char *error, size_t size)
+{
+    const char *data = getenv("XDG_DATA_HOME");
+    const char *home = getenv("HOME");
+    int n;
+    if (data && *data)
+        n = snprintf(o->eeprom_path, sizeof o->eeprom_path, "%s/cairn/robot-%d.eeprom", data, o->id);
+    else if (home && *home)
+        n = snprintf(o->eeprom_path, sizeof o->eeprom_path, "%s/.local/share/cairn/robot-%d.eeprom", home, o->id);
+    else
+        return fail(error, size, "neither XDG_DATA_HOME nor HOME is set; give --eeprom FILE", NULL);
+    if (n < 0 || (size_t)n >= sizeof o->eeprom_path)
+        return fail(error, size, "the default EEPROM path is too long; give --eeprom FILE", NULL);
+    return 0;
+}
+
+int options_parse(robot_options *o, int argc, char **argv, char *error, size_t size)
+{
+    int i;
+    int seed_given = 0;
+    int baud_given = 0;
+    long value;
+    memset(o, 0, sizeof *o);
+    o->baud = 115200;
+    o->wheel_error = 0.002;
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i];
+        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
+        int takes_value = strcmp(arg, "--id") == 0 || strcmp(arg, "--pty-link") == 0 ||
+                          strcmp(arg, "--serial") == 0 || strcmp(arg, "--baud") == 0 ||
+                          strcmp(arg, "--udp") == 0 || strcmp(arg, "--listen") == 0 ||
+                          strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
+                          strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0;
+        if (takes_value) {
+            if (!next)
+                return fail(error, size, "missing value after", arg);
+            ++i;
+        }
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            o->help = 1;
+        } else if (strcmp(arg, "--id") == 0) {
+            if (parse_long(next, 1, 255, &value))
+                return fail(error, size, "--id needs a number from 1 to 255, not", next);
+            o->id = (int)value;
+        } else if (strcmp(arg, "--pty") == 0) {
+            if (set_transport(o, TRANSPORT_PTY, error, size))
+                return -1;
+        } else if (strcmp(arg, "--pty-link") == 0) {
+            o->pty_link = next;
+        } else if (strcmp(arg, "--serial") == 0) {
+            if (set_transport(o, TRANSPORT_SERIAL, error, size))
+                return -1;
+            o->serial_device = next;
+        } else if (strcmp(arg, "--baud") == 0) {
+            if (parse_long(next, 50, 4000000, &value))
+                return fail(error, size, "--baud needs a baud rate, not", next);
+            o->baud = value;
+            baud_given = 1;
+        } else if (strcmp(arg, "--udp") == 0) {
+            const char *colon = strrchr(next, ':');
+            size_t host_length = colon ? (size_t)(colon - next) : 0;
+            if (set_transport(o, TRANSPORT_UDP, error, size))
+                return -1;
+            if (!colon || host_length == 0 || host_length >= sizeof o->udp_host || parse_long(colon + 1, 1, 65535, &value))
+                return fail(error, size, "--udp needs HOST:PORT, not", next);
+            memcpy(o->udp_host, next, host_length);
+            o->udp_host[host_length] = '\0';
+            o->udp_port = (int)value;
+        } else if (strcmp(arg, "--listen") == 0) {
+            if (parse_long(next, 1, 65535, &value))
+                return fail(error, size, "--listen needs a port from 1 to 65535, not", next);
+            o->listen_port = (int)value;
+        } else if (strcmp(arg, "--tcp-listen") == 0) {
+            if (set_transport(o, TRANSPORT_TCP, error, size))
+                return -1;
+            if (parse_long(next, 1, 65535, &value))
+                return fail(error, size, "--tcp-listen needs a port from 1 to 65535, not", next);
+            o->tcp_port = (int)value;
+        } else if (strcmp(arg, "--eeprom") == 0) {
+            if (strlen(next) == 0 || strlen(next) >= sizeof o->eeprom_path - 8)
+                return fail(error, size, "--eeprom needs a file name of reasonable length", NULL);
+            strcpy(o->eeprom_path, next);
+        } else if (strcmp(arg, "--seed") == 0) {
+            char *end;
+            errno = 0;
+            o->seed = strtoull(next, &end, 10);
+            if (errno || end == next || *end || next[0] == '-')
+                return fail(error, size, "--seed needs a non-negative integer, not", next);
+            seed_given = 1;
+        } else if (strcmp(arg, "--wheel-error") == 0) {
+            char *end;
+            o->wheel_error = strtod(next, &end);
+            if (end == next || *end || o->wheel_error < -0.2 || o->wheel_error > 0.2)
+                return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
+        } else {
+            return fail(error, size, "unknown argument", arg);
+        }
+    }
+    if (o->help)
+        return 0;
+    if (o->id == 0)
+        return fail(error, size, "--id N is required", NULL);
+    if (o->transport == TRANSPORT_NONE)
+        return fail(error, size, "give one transport: --pty, --serial, --udp or --tcp-listen", NULL);
+    if (o->pty_link && o->transport != TRANSPORT_PTY)
+        return fail(error, size, "--pty-link goes with --pty", NULL);
+    if (baud_given && o->transport != TRANSPORT_SERIAL)
+        return fail(error, size, "--baud goes with --serial", NULL);
+    if (o->listen_port && o->transport != TRANSPORT_UDP)
+        return fail(error, size, "--listen goes with --udp", NULL);
+    if (!seed_given)
+        o->seed = (uint64_t)o->id;
+    if (!o->eeprom_path[0] && default_eeprom_path(o, error, size))
+        return -1;
+    return 0;
+}

@@ -1,0 +1,38 @@
+/* Command line of cairn-robot. */
+#ifndef OPTIONS_H
+#define OPTIONS_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+typedef enum transport_kind {
+    TRANSPORT_NONE,
+    TRANSPORT_PTY,
+    TRANSPORT_SERIAL,
+    TRANSPORT_UDP,
+    TRANSPORT_TCP
+} transport_kind;
+
+#define OPTIONS_PATH_MAX 1024
+
+typedef struct robot_options {
+    int id;
+    transport_kind transport;
+    const char *pty_link;      /* --pty-link */
+    const char *serial_device; /* --serial */
+    long baud;
+    char udp_host[256];        /* --udp HOST:PORT */
+    int udp_port;
+    int listen_port;           /* --listen, 0 = any */
+    int tcp_port;              /* --tcp-listen */
+    char eeprom_path[OPTIONS_PATH_MAX];
+    uint64_t seed;
+    double wheel_error;
+    int help;
+} robot_options;
+
+/* Returns 0, or -1 with a one-line reason in error. */
+int options_parse(robot_options *options, int argc, char **argv, char *error, size_t error_size);
+void options_usage(FILE *out);
+
+#endif
