@@ -9,6 +9,9 @@ const std::vector<Subcommand> &subcommands() {
       {"decode", "[--id N] [--layout FILE] [--show-garbage]",
        "read a raw byte stream on stdin and print every accepted and rejected frame as JSON lines",
        &runDecodeCommand},
+      {"slam", "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb] [--alone] --report FILE.json",
+       "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON",
+       &runSlamCommand},
   };
   return table;
 }

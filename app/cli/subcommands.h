@@ -21,5 +21,6 @@ const Subcommand *findSubcommand(const QString &name);
 QString usage();
 
 int runDecodeCommand(const QStringList &args);
+int runSlamCommand(const QStringList &args);
 
 }  // namespace cairn::cli

@@ -1,0 +1,30 @@
+# cairn_slam: the cooperative EKF-SLAM core. Plain C++20 + Eigen + nanoflann; no Qt, no VTK.
+find_package(nanoflann 1.4 REQUIRED CONFIG PATHS /usr/share/nanoflann/cmake)
+
+add_library(cairn_slam STATIC
+  Angle.h
+  ChiSquare.cpp ChiSquare.h
+  DifferentialDriveModel.cpp DifferentialDriveModel.h
+  EkfSlam.cpp EkfSlam.h EkfSlamOptions.h
+  EkfState.cpp EkfState.h
+  FeatureIndex.cpp FeatureIndex.h
+  FeatureKind.h
+  LinearisedObservation.h
+  LineModel.cpp LineModel.h
+  LineSegment.cpp LineSegment.h
+  MrclamDataset.cpp MrclamDataset.h
+  MrclamRunner.cpp MrclamRunner.h
+  OdometryIncrement.cpp OdometryIncrement.h
+  PlaneModel.cpp PlaneModel.h
+  RangeBearingModel.cpp RangeBearingModel.h
+  RobotRangeBearingModel.cpp RobotRangeBearingModel.h
+  SlamObservations.h
+  SlamReport.cpp SlamReport.h
+  SlamSnapshot.h
+  TrajectoryMetrics.cpp TrajectoryMetrics.h
+)
+target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann)
+target_compile_features(cairn_slam PUBLIC cxx_std_20)
+# No -march=native here: Eigen's fixed-size types change alignment with the instruction set,
+# so the library and every user must be built with the same flags (a mismatch crashed).

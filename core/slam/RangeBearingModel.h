@@ -1,0 +1,33 @@
+#pragma once
+// Range-bearing observation of a point landmark (SPEC §7, [2.2.1]):
+// r = √(Δx² + Δy²), b = atan2(Δy, Δx) − θ, with its inverse for augmentation.
+
+#include <Eigen/Core>
+
+namespace cairn::slam {
+
+class RangeBearingModel {
+public:
+    static constexpr int MeasurementDim = 2;
+    static constexpr int FeatureDim = 2;
+    using Measurement = Eigen::Vector2d; ///< (range, bearing)
+    using Feature = Eigen::Vector2d;     ///< (x, y) in the global frame
+
+    struct Prediction {
+        Measurement z;
+        Eigen::Matrix<double, 2, 3> Hr; ///< ∂h/∂robot
+        Eigen::Matrix2d Hf;             ///< ∂h/∂feature
+    };
+    struct Inverse {
+        Feature feature;
+        Eigen::Matrix<double, 2, 3> Gr; ///< ∂g/∂robot
+        Eigen::Matrix2d Gz;             ///< ∂g/∂z
+    };
+
+    static Prediction predict(const Eigen::Vector3d &robot, const Feature &point);
+    static Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z);
+    /// z − ẑ with the bearing normalised.
+    static Measurement residual(const Measurement &z, const Measurement &predicted);
+};
+
+} // namespace cairn::slam

@@ -1,0 +1,64 @@
+#pragma once
+// A plain copy of what the filter knows, for drawing and reports: no pointers into the
+// filter, so the UI can hold it on another thread while the filter runs on.
+
+#include "LineSegment.h"
+
+#include <Eigen/Core>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace cairn::slam {
+
+struct SlamStatistics {
+    long predictions = 0;
+    long updates = 0;                  ///< calls of the covariance update (each one P pass)
+    long measurementsUsed = 0;
+    long featuresAugmented = 0;
+    long tentativesDropped = 0;
+    long duplicatesMerged = 0;
+    long recoveries = 0;
+    long failedUpdates = 0;
+    long consistencyFailures = 0;
+    std::map<std::string, long> rejected; ///< reason → count
+    std::string lastError;                ///< last failed update or consistency check
+};
+
+struct SlamSnapshot {
+    struct Robot {
+        int id = 0;
+        Eigen::Vector3d pose;
+        Eigen::Matrix3d covariance;
+    };
+    struct Point {
+        int id = 0;
+        int signature = -1;
+        Eigen::Vector2d position;
+        Eigen::Matrix2d covariance;
+        int observations = 0;
+    };
+    struct Line {
+        int id = 0;
+        Eigen::Vector2d params; ///< (ρ, α)
+        Eigen::Matrix2d covariance;
+        LineSegment segment;
+        int observations = 0;
+    };
+    struct Plane {
+        int id = 0;
+        Eigen::Vector3d params; ///< (ρ, θ, φ)
+        Eigen::Matrix3d covariance;
+        int observations = 0;
+    };
+    double time = 0.0;
+    std::vector<Robot> robots;
+    std::vector<Point> points;
+    std::vector<Line> lines;
+    std::vector<Plane> planes;
+    int tentativeFeatures = 0;
+    SlamStatistics statistics;
+};
+
+} // namespace cairn::slam

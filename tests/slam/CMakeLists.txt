@@ -1,0 +1,16 @@
+# Tests of the SLAM core (tests/slam). Dataset tests read CAIRN_DATA and skip without it.
+cairn_add_test(test_slam_models SOURCES test_slam_models.cpp SlamTestHelpers.h LIBS cairn_slam)
+target_include_directories(test_slam_models PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+cairn_add_test(test_slam_filter SOURCES test_slam_filter.cpp SlamTestHelpers.h LIBS cairn_slam)
+target_include_directories(test_slam_filter PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+cairn_add_test(test_slam_association SOURCES test_slam_association.cpp SlamTestHelpers.h LIBS cairn_slam)
+target_include_directories(test_slam_association PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+cairn_add_test(test_slam_consistency SOURCES test_slam_consistency.cpp LIBS cairn_slam TIMEOUT 300)
+cairn_add_test(test_slam_bad_data SOURCES test_slam_bad_data.cpp LIBS cairn_slam)
+cairn_add_test(test_slam_mrclam SOURCES test_slam_mrclam.cpp LIBS cairn_slam LABELS slow TIMEOUT 600)
+
+if(CAIRN_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_slam_step bench/bench_slam_step.cpp)
+  target_link_libraries(bench_slam_step PRIVATE cairn_slam benchmark::benchmark)
+endif()
