@@ -1,17 +1,55 @@
 #include "console_main.h"
 
+#include "console_options.h"
+#include "main_window.h"
+
+#include "cli/subcommands.h"
+
 #include <QApplication>
-#include <QLabel>
+#include <QPixmap>
+#include <QTextStream>
+#include <QTimer>
 
 namespace cairn::console {
 
-QString windowOptionsHelp() { return {}; }
+QString windowOptionsHelp() { return consoleOptionsHelp(); }
 
 int runConsole(int argc, char **argv) {
+  // Parsed before QApplication exists, so --help and a mistyped option need no display.
+  QStringList arguments;
+  for (int i = 1; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
+  const ConsoleOptionsParse parsed = parseConsoleOptions(arguments);
+  if (parsed.helpRequested) {
+    QTextStream(stdout) << cli::usage() << windowOptionsHelp();
+    return 0;
+  }
+  if (!parsed.ok()) {
+    QTextStream(stderr) << "cairn: " << parsed.error << "\n" << windowOptionsHelp();
+    return 2;
+  }
+  const ConsoleOptions options = parsed.options;
+
   QApplication app(argc, argv);
-  QLabel label("Cairn");
-  label.show();
-  return app.exec();
+  QApplication::setApplicationName(QStringLiteral("cairn"));
+  QApplication::setApplicationDisplayName(QStringLiteral("Cairn"));
+
+  MainWindow window(options);
+  window.resize(1400, 900);
+  window.show();
+  window.start();
+
+  int exitCode = 0;
+  if (options.quitAfterSeconds > 0) {
+    QTimer::singleShot(static_cast<int>(options.quitAfterSeconds * 1000), &window, [&window, &exitCode, options] {
+      if (!options.screenshotPath.isEmpty() && !window.grab().save(options.screenshotPath)) {
+        QTextStream(stderr) << "cairn: cannot write the screenshot " << options.screenshotPath << "\n";
+        exitCode = 1;
+      }
+      window.close();
+    });
+  }
+  const int appCode = app.exec();
+  return exitCode ? exitCode : appCode;
 }
 
 }  // namespace cairn::console

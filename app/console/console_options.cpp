@@ -1,0 +1,101 @@
+#include "console_options.h"
+
+#include "links/link.h"
+
+namespace cairn::console {
+
+QString consoleOptionsHelp() {
+  return QStringLiteral(
+      "\nwindow options:\n"
+      "  --no-sim              do not start the built-in simulated team\n"
+      "  --sim-robots N        number of simulated robots, ids 1..N (default 3, at most %1)\n"
+      "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
+      "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT or tcp:HOST:PORT\n"
+      "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
+      "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
+      "  --tab NAME            show this tab first: packets, settings or links\n"
+      "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
+      "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
+      .arg(kMaxSimulatedRobots);
+}
+
+namespace {
+// QApplication's own options: single dash. They are parsed before the QApplication exists
+// (so --help and mistakes need no display) and left for Qt to take.
+bool isQtOption(const QString &arg) { return arg.startsWith(QLatin1Char('-')) && !arg.startsWith(QLatin1String("--")) && arg != QLatin1String("-h"); }
+bool qtOptionTakesValue(const QString &arg) {
+  static const QStringList withValue{
+      QStringLiteral("-platform"), QStringLiteral("-platformpluginpath"), QStringLiteral("-platformtheme"),
+      QStringLiteral("-plugin"), QStringLiteral("-qmljsdebugger"), QStringLiteral("-style"), QStringLiteral("-stylesheet"),
+      QStringLiteral("-session"), QStringLiteral("-display"), QStringLiteral("-geometry"), QStringLiteral("-title"),
+      QStringLiteral("-name"), QStringLiteral("-qwindowgeometry"), QStringLiteral("-qwindowtitle"), QStringLiteral("-qwindowicon")};
+  return withValue.contains(arg);
+}
+}  // namespace
+
+ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
+  ConsoleOptionsParse result;
+  ConsoleOptions &o = result.options;
+  auto valueOf = [&](qsizetype &i, const QString &option) -> std::optional<QString> {
+    if (i + 1 >= arguments.size()) {
+      result.error = QStringLiteral("%1 needs a value").arg(option);
+      return std::nullopt;
+    }
+    return arguments[++i];
+  };
+  for (qsizetype i = 0; i < arguments.size() && result.ok(); ++i) {
+    QString arg = arguments[i];
+    QString inlineValue;
+    bool hasInline = false;
+    if (arg.startsWith(QLatin1String("--")) && arg.contains(QLatin1Char('='))) {  // --link=URI
+      inlineValue = arg.mid(arg.indexOf(QLatin1Char('=')) + 1);
+      arg = arg.left(arg.indexOf(QLatin1Char('=')));
+      hasInline = true;
+    }
+    auto value = [&]() -> std::optional<QString> { return hasInline ? std::optional<QString>(inlineValue) : valueOf(i, arg); };
+    if (isQtOption(arg)) {
+      if (qtOptionTakesValue(arg) && !arg.contains(QLatin1Char('='))) ++i;
+    } else if (arg == QLatin1String("--help") || arg == QLatin1String("-h")) {
+      result.helpRequested = true;
+    } else if (arg == QLatin1String("--no-sim")) {
+      o.simulate = false;
+    } else if (arg == QLatin1String("--sim-robots")) {
+      const auto v = value();
+      if (!v) break;
+      bool ok = false;
+      const int n = v->toInt(&ok);
+      if (!ok || n < 0 || n > kMaxSimulatedRobots)
+        result.error = QStringLiteral("--sim-robots: '%1' is not a number from 0 to %2").arg(*v).arg(kMaxSimulatedRobots);
+      o.simulatedRobots = n;
+    } else if (arg == QLatin1String("--link")) {
+      const auto v = value();
+      if (!v) break;
+      QString why;
+      if (!LinkSettings::fromUri(*v, &why)) result.error = why;
+      o.linkUris << *v;
+    } else if (arg == QLatin1String("--screenshot")) {
+      const auto v = value();
+      if (!v) break;
+      o.screenshotPath = *v;
+    } else if (arg == QLatin1String("--quit-after")) {
+      const auto v = value();
+      if (!v) break;
+      bool ok = false;
+      o.quitAfterSeconds = v->toDouble(&ok);
+      if (!ok || o.quitAfterSeconds <= 0) result.error = QStringLiteral("--quit-after: '%1' is not a positive number of seconds").arg(*v);
+    } else if (arg == QLatin1String("--tab")) {
+      const auto v = value();
+      if (!v) break;
+      if (!QStringList{QStringLiteral("packets"), QStringLiteral("settings"), QStringLiteral("links")}.contains(*v))
+        result.error = QStringLiteral("--tab: '%1' is not packets, settings or links").arg(*v);
+      o.initialTab = *v;
+    } else {
+      result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);
+    }
+  }
+  if (result.ok() && !o.screenshotPath.isEmpty() && o.quitAfterSeconds <= 0) o.quitAfterSeconds = 5;
+  if (o.simulatedRobots == 0) o.simulate = false;
+  return result;
+}
+
+}  // namespace cairn::console

@@ -1,0 +1,97 @@
+#pragma once
+// The console window: wires the Coordinator and the links to the widgets. Packets only
+// reach the widgets' buffers; one frame timer (~25 Hz) redraws everything.
+// Thread affinity: the GUI thread; links deliver to it by queued signals.
+
+#include "console_options.h"
+
+#include "links/link.h"
+#include "team/coordinator.h"
+
+#include <QHash>
+#include <QList>
+#include <QMainWindow>
+#include <QTimer>
+
+#include <optional>
+
+class QLabel;
+class QTabWidget;
+
+namespace cairn::widgets {
+class LinkStatusWidget;
+class ModuleSettingsWidget;
+class PacketLogWidget;
+class RobotListWidget;
+}  // namespace cairn::widgets
+
+namespace cairn::console {
+
+class SimulatedTeam;
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(ConsoleOptions options, QWidget *parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens the links of the options and starts the simulated team. Call once.
+  void start();
+  /// Opens one more link and hands it to the coordinator.
+  Link *addLink(const LinkSettings &settings);
+
+  Coordinator *coordinator() const { return coordinator_; }
+  const QList<Link *> &links() const { return links_; }
+  widgets::RobotListWidget *robotList() const { return robotList_; }
+  widgets::PacketLogWidget *packetLog() const { return packetLog_; }
+  widgets::ModuleSettingsWidget *moduleSettings() const { return moduleSettings_; }
+  widgets::LinkStatusWidget *linkStatus() const { return linkStatus_; }
+  /// The team summary shown in the status bar.
+  QString summaryText() const;
+  /// Why the simulated team is not running, or empty.
+  QString simulationProblem() const { return simulationProblem_; }
+
+ protected:
+  void closeEvent(QCloseEvent *event) override;
+
+ private:
+  enum class RequestKind { Get, Update, Default, Data };
+  struct PendingRequest {
+    RequestKind kind = RequestKind::Get;
+    QString action;        ///< "Get", "Update", … for the result line
+    bool announce = true;  ///< false: a background read, only a failure is worth a line
+  };
+
+  void buildMenus();
+  void startSimulatedTeam();
+  void shutDown();
+  void redraw();
+  void onRobotSelected(int robot);
+  void onReport(const DecodedReport &report);
+  void onRequestFinished(const RequestResult &result);
+  void track(quint64 requestId, RequestKind kind, const QString &action, bool announce = true);
+  /// Reads the shown module's settings and data from the selected robot.
+  void requestSelectedModuleState();
+  void showProblem(const QString &message);
+
+  ConsoleOptions options_;
+  Coordinator *coordinator_ = nullptr;
+  SimulatedTeam *team_ = nullptr;
+  QList<Link *> links_;
+  QHash<quint64, PendingRequest> pending_;
+  std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
+  bool moduleDataDirty_ = false;
+  QString simulationProblem_;
+  bool shutDown_ = false;
+
+  widgets::RobotListWidget *robotList_ = nullptr;
+  widgets::PacketLogWidget *packetLog_ = nullptr;
+  widgets::ModuleSettingsWidget *moduleSettings_ = nullptr;
+  widgets::LinkStatusWidget *linkStatus_ = nullptr;
+  QTabWidget *tabs_ = nullptr;
+  QLabel *summary_ = nullptr;
+  QLabel *problem_ = nullptr;
+  QTimer frameTimer_;
+};
+
+}  // namespace cairn::console

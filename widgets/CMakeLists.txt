@@ -1,0 +1,12 @@
+# cairn_widgets: reusable widgets of the console. They show and edit values handed to
+# them (core types as snapshots) and emit what the user asked for; app/ wires them.
+add_library(cairn_widgets STATIC
+  robot_list_widget.cpp robot_list_widget.h
+  packet_log_entry.cpp packet_log_entry.h
+  packet_log_model.cpp packet_log_model.h
+  packet_log_widget.cpp packet_log_widget.h
+  settings_field_editor.cpp settings_field_editor.h
+  module_settings_widget.cpp module_settings_widget.h
+  link_status_widget.cpp link_status_widget.h)
+target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)

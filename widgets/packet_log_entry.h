@@ -1,0 +1,37 @@
+#pragma once
+// One line of the packet log, formatted once when it arrives so redraws only copy text.
+
+#include "links/link.h"
+#include "team/coordinator.h"
+
+#include <QString>
+
+namespace cairn::widgets {
+
+struct PacketLogEntry {
+  enum class Kind { Report, DecodeFailure, Rejection };
+
+  Kind kind = Kind::Report;
+  qint64 timeMs = 0;  ///< console clock, ms since the epoch
+  int robot = -1;     ///< source ID; -1 for a rejected frame (it belongs to a link, not a robot)
+  QString link;       ///< link name, set for rejections
+  int type = -1;      ///< packet type byte; -1 for rejections
+  QString name;       ///< layout name, or "rejected: <reason>"
+  QString fields;     ///< "name=value unit, …", the decode error, or the rejection's place
+  QString rawHex;     ///< the whole frame as hex bytes
+
+  /// The key the per-type counts use: the name, or the type number when the layout has none.
+  QString typeKey() const;
+  QString directionText() const;
+
+  static PacketLogEntry fromReport(const DecodedReport &report);
+  static PacketLogEntry fromDecodeFailure(uint8_t robot, const ReceivedPacket &packet, const QString &error);
+  static PacketLogEntry fromRejection(const QString &link, const Rejection &rejection, qint64 nowMs);
+};
+
+/// "heading=123.45 deg, accepted=1"; long arrays are cut after a few values.
+QString formatFields(const DecodedPayload &payload);
+/// "2A 2A 00 0A …" of the frame the packet came in.
+QString frameHex(const Packet &packet);
+
+}  // namespace cairn::widgets
