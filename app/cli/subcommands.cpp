@@ -1,4 +1,5 @@
 #include "subcommands.h"
+#include "store_commands.h"
 
 #include <QTextStream>
 
@@ -12,6 +13,10 @@ const std::vector<Subcommand> &subcommands() {
       {"slam", "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb] [--alone] --report FILE.json",
        "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON",
        &runSlamCommand},
+      {"import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
+       "import a dataset into the team database as one session", &runImportCommand},
+      {"export", "DB --table NAME --csv FILE|-", "write one database table as CSV", &runExportCommand},
+      {"db", "check DB", "schema version, integrity and rows per table of a team database", &runDbCommand},
   };
   return table;
 }

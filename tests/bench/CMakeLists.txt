@@ -3,3 +3,7 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_packet_framer bench_packet_framer.cpp)
 target_link_libraries(bench_packet_framer PRIVATE cairn_protocol benchmark::benchmark)
+
+# Team database ingest and query (issue 3); CAIRN_BENCH_PG_URL adds PostgreSQL.
+add_executable(bench_store bench_store.cpp)
+target_link_libraries(bench_store PRIVATE cairn_store benchmark::benchmark)

@@ -1,0 +1,29 @@
+# cairn_store: the team database (SPEC §5, issue 3) — schema and migrations, the batched
+# writer thread, queries, dataset importers and CSV export. QtCore + QtSql only.
+find_package(ZLIB REQUIRED)
+add_library(cairn_store STATIC
+  store_settings.cpp store_settings.h
+  store_connection.cpp store_connection.h
+  schema.cpp schema.h
+  report_rows.h
+  report_batch.cpp report_batch.h
+  float_blob.cpp float_blob.h
+  import_summary.h
+  batch_inserter.cpp batch_inserter.h
+  catalog.cpp catalog.h
+  writer_queue.cpp writer_queue.h
+  report_writer_worker.cpp report_writer_worker.h
+  report_writer.cpp report_writer.h
+  report_queries.cpp report_queries.h
+  store_check.cpp store_check.h
+  csv_exporter.cpp csv_exporter.h
+  mrclam_importer.cpp mrclam_importer.h
+  carmen_importer.cpp carmen_importer.h)
+target_include_directories(cairn_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cairn_store PUBLIC cairn_protocol Qt6::Core Qt6::Sql PRIVATE ZLIB::ZLIB)
+
+# cairn_recorder: maps the coordinator's stream onto the store. A target of its own because
+# it needs cairn_team, and cairn_links (below cairn_team) links cairn_store for replay.
+add_library(cairn_recorder STATIC session_recorder.cpp session_recorder.h)
+target_include_directories(cairn_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cairn_recorder PUBLIC cairn_store cairn_team Qt6::Core)

@@ -1,0 +1,25 @@
+#pragma once
+// `cairn import carmen FILE.log[.gz]`: a CARMEN log as one session (read through zlib, so
+// plain and gzip files alike). FLASER → laser_scans (angle_min −π/2, angle_step π/n,
+// the CARMEN front-laser convention) and its laser pose → estimated_poses (source
+// carmen_flaser); ODOM → odometry (x, y, θ, tv, rv); PARAM → the session's notes as JSON.
+// Other messages are counted as skipped. All or nothing, like MrclamImporter.
+
+#include "import_summary.h"
+#include "store_connection.h"
+
+#include <QString>
+
+namespace cairn {
+
+class CarmenImporter {
+ public:
+  explicit CarmenImporter(StoreConnection &connection) : connection_(connection) {}
+  ImportSummary run(const QString &path, const QString &sessionName = {});
+
+ private:
+  QString importAll(const QString &path, const QString &sessionName, ImportSummary *summary);
+  StoreConnection &connection_;
+};
+
+}  // namespace cairn

@@ -1,0 +1,195 @@
+#include "mrclam_importer.h"
+
+#include "batch_inserter.h"
+#include "catalog.h"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QHash>
+#include <QSqlError>
+#include <QSqlQuery>
+#include <QVariant>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace cairn {
+
+namespace {
+
+constexpr std::size_t kRowsPerInsert = 20000;
+
+// Reads a MRCLAM table: '#' comment lines, then rows of `columns` numbers separated by
+// whitespace. Calls `row` for each; stops with "FILE:LINE: …" at the first bad line.
+QString readTable(const QString &path, int columns, const std::function<QString(const double *)> &row) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly | QIODevice::Text)) return QStringLiteral("%1: cannot open: %2").arg(path, file.errorString());
+  double values[8];
+  qint64 lineNo = 0;
+  while (!file.atEnd()) {
+    const QByteArray line = file.readLine();
+    ++lineNo;
+    const QByteArray text = line.trimmed();
+    if (text.isEmpty() || text.startsWith('#')) continue;
+    const QList<QByteArray> parts = text.simplified().split(' ');
+    if (parts.size() != columns)
+      return QStringLiteral("%1:%2: expected %3 numbers, found %4: '%5'")
+          .arg(path).arg(lineNo).arg(columns).arg(parts.size()).arg(QString::fromUtf8(text.left(80)));
+    for (int i = 0; i < columns; ++i) {
+      bool ok = false;
+      values[i] = parts[i].toDouble(&ok);
+      if (!ok) return QStringLiteral("%1:%2: '%3' is not a number").arg(path).arg(lineNo).arg(QString::fromUtf8(parts[i].left(40)));
+    }
+    if (QString error = row(values); !error.isEmpty()) return QStringLiteral("%1:%2: %3").arg(path).arg(lineNo).arg(error);
+  }
+  if (file.error() != QFileDevice::NoError) return QStringLiteral("%1: read error: %2").arg(path, file.errorString());
+  return {};
+}
+
+}  // namespace
+
+ImportSummary MrclamImporter::run(const QString &dir, const QString &sessionName) {
+  ImportSummary summary;
+  QSqlDatabase db = connection_.database();
+  if (!db.transaction()) {
+    summary.error = QStringLiteral("cannot begin the import transaction: %1").arg(db.lastError().text());
+    return summary;
+  }
+  summary.error = importAll(dir, sessionName, &summary);
+  if (summary.error.isEmpty() && !db.commit()) summary.error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
+  if (!summary.error.isEmpty()) {
+    db.rollback();
+    summary.rows.clear();
+    summary.sessionId = 0;
+  }
+  return summary;
+}
+
+QString MrclamImporter::importAll(const QString &dirPath, const QString &sessionName, ImportSummary *summary) {
+  const QDir dir(dirPath);
+  if (!dir.exists()) return QStringLiteral("%1: no such folder").arg(dirPath);
+  for (const char *name : {"Barcodes.dat", "Landmark_Groundtruth.dat", "Robot1_Odometry.dat"})
+    if (!dir.exists(QLatin1String(name)))
+      return QStringLiteral("%1 is not a MRCLAM dataset folder: %2 is missing").arg(dirPath, QLatin1String(name));
+  int robotCount = 0;
+  while (dir.exists(QStringLiteral("Robot%1_Odometry.dat").arg(robotCount + 1))) ++robotCount;
+
+  Catalog catalog(connection_);
+  const QString name = sessionName.isEmpty() ? QFileInfo(dir.absolutePath()).fileName() : sessionName;
+  const IdResult session = catalog.createSession(name, QStringLiteral("mrclam"), 0, QStringLiteral("imported from %1").arg(dir.absolutePath()));
+  if (!session.ok()) return session.error;
+  summary->sessionId = session.id;
+
+  // Robots are subjects 1..robotCount; barcodes name every subject (robots and landmarks).
+  struct RobotIds { qint64 robot = 0, odometry = 0, camera = 0; };
+  QHash<int, RobotIds> robots;
+  for (int n = 1; n <= robotCount; ++n) {
+    RobotRecord record;
+    record.name = QStringLiteral("mrclam robot %1").arg(n);
+    record.networkId = n;
+    const IdResult robot = catalog.ensureRobot(record);
+    if (!robot.ok()) return robot.error;
+    const IdResult odometry = catalog.ensureSensor(robot.id, QStringLiteral("odometry"), QStringLiteral("odometry"));
+    if (!odometry.ok()) return odometry.error;
+    const IdResult camera = catalog.ensureSensor(robot.id, QStringLiteral("range_bearing"), QStringLiteral("camera"));
+    if (!camera.ok()) return camera.error;
+    robots.insert(n, {robot.id, odometry.id, camera.id});
+  }
+
+  QHash<qint64, qint64> subjectOfBarcode;
+  QSqlQuery barcodeInsert(connection_.database());
+  barcodeInsert.prepare(QStringLiteral("INSERT INTO barcodes (session_id, subject, barcode, robot_id) VALUES (?, ?, ?, ?)"));
+  QString error = readTable(dir.filePath(QStringLiteral("Barcodes.dat")), 2, [&](const double *v) -> QString {
+    const auto subject = static_cast<qint64>(v[0]), barcode = static_cast<qint64>(v[1]);
+    subjectOfBarcode.insert(barcode, subject);
+    barcodeInsert.bindValue(0, session.id);
+    barcodeInsert.bindValue(1, subject);
+    barcodeInsert.bindValue(2, barcode);
+    barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].robot)
+                                                                         : QVariant(QMetaType(QMetaType::LongLong)));
+    if (!barcodeInsert.exec()) return barcodeInsert.lastError().text();
+    ++summary->rows[QStringLiteral("barcodes")];
+    return {};
+  });
+  if (!error.isEmpty()) return error;
+
+  QSqlQuery landmarkInsert(connection_.database());
+  landmarkInsert.prepare(QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
+  error = readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
+    landmarkInsert.bindValue(0, session.id);
+    landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
+    for (int i = 1; i < 5; ++i) landmarkInsert.bindValue(i + 1, v[i]);
+    if (!landmarkInsert.exec()) return landmarkInsert.lastError().text();
+    ++summary->rows[QStringLiteral("reference_landmarks")];
+    return {};
+  });
+  if (!error.isEmpty()) return error;
+
+  BatchInserter inserter(connection_);
+  ReportBatch batch;
+  double first = std::numeric_limits<double>::infinity(), last = -first;
+  auto flushIfFull = [&]() -> QString {
+    if (batch.rowCount() < kRowsPerInsert) return {};
+    QString e = inserter.insert(batch);
+    batch.clear();
+    return e;
+  };
+  auto span = [&](double t) {
+    first = std::min(first, t);
+    last = std::max(last, t);
+  };
+  for (int n = 1; n <= robotCount; ++n) {
+    const RobotIds ids = robots[n];
+    error = readTable(dir.filePath(QStringLiteral("Robot%1_Odometry.dat").arg(n)), 3, [&](const double *v) -> QString {
+      OdometryRow r;
+      r.stamp = {session.id, ids.robot, ids.odometry, v[0]};
+      r.v = v[1];
+      r.w = v[2];
+      span(v[0]);
+      batch.odometry.push_back(r);
+      ++summary->rows[QStringLiteral("odometry")];
+      return flushIfFull();
+    });
+    if (!error.isEmpty()) return error;
+    const QString measurements = dir.filePath(QStringLiteral("Robot%1_Measurement.dat").arg(n));
+    if (QFile::exists(measurements)) {
+      error = readTable(measurements, 4, [&](const double *v) -> QString {
+        RangeBearingRow r;
+        r.stamp = {session.id, ids.robot, ids.camera, v[0]};
+        r.barcode = static_cast<qint64>(v[1]);
+        r.subject = subjectOfBarcode.value(r.barcode, 0);
+        r.rangeM = v[2];
+        r.bearingRad = v[3];
+        span(v[0]);
+        batch.rangeBearing.push_back(r);
+        ++summary->rows[QStringLiteral("range_bearing")];
+        return flushIfFull();
+      });
+      if (!error.isEmpty()) return error;
+    }
+    const QString truth = dir.filePath(QStringLiteral("Robot%1_Groundtruth.dat").arg(n));
+    if (QFile::exists(truth)) {
+      error = readTable(truth, 4, [&](const double *v) -> QString {
+        PoseRow r;
+        r.stamp = {session.id, ids.robot, 0, v[0]};
+        r.x = v[1];
+        r.y = v[2];
+        r.theta = v[3];
+        r.source = QStringLiteral("mrclam_groundtruth");
+        span(v[0]);
+        batch.referencePoses.push_back(std::move(r));
+        ++summary->rows[QStringLiteral("reference_poses")];
+        return flushIfFull();
+      });
+      if (!error.isEmpty()) return error;
+    }
+  }
+  if (error = inserter.insert(batch); !error.isEmpty()) return error;
+  inserter.reset();
+  if (std::isfinite(first)) return catalog.setSessionSpan(session.id, first, last);
+  return {};
+}
+
+}  // namespace cairn

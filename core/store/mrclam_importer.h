@@ -1,0 +1,26 @@
+#pragma once
+// `cairn import mrclam DIR`: the UTIAS Multi-Robot Cooperative Localization and Mapping
+// dataset (formats in its file headers) as one session: odometry (v, ω), range-bearing
+// measurements by barcode, robot ground truth as reference poses, landmark ground
+// truth, barcodes. All or nothing: one transaction, rolled back on the first bad line.
+// Thread affinity: the thread of its connection.
+
+#include "import_summary.h"
+#include "store_connection.h"
+
+#include <QString>
+
+namespace cairn {
+
+class MrclamImporter {
+ public:
+  explicit MrclamImporter(StoreConnection &connection) : connection_(connection) {}
+  /// `sessionName` defaults to the folder's name.
+  ImportSummary run(const QString &dir, const QString &sessionName = {});
+
+ private:
+  QString importAll(const QString &dir, const QString &sessionName, ImportSummary *summary);
+  StoreConnection &connection_;
+};
+
+}  // namespace cairn

@@ -1,0 +1,93 @@
+#include "report_writer_worker.h"
+
+#include "schema.h"
+
+#include <QElapsedTimer>
+
+namespace cairn {
+
+ReportWriterWorker::ReportWriterWorker(StoreSettings settings, ReportWriterOptions options, WriterQueue *queue)
+    : settings_(std::move(settings)), options_(options), queue_(queue), flushTimer_(this),
+      retryAt_(QDeadlineTimer(0)), retryDelayMs_(options.retryMinMs) {
+  flushTimer_.setInterval(options_.flushIntervalMs);
+  connect(&flushTimer_, &QTimer::timeout, this, &ReportWriterWorker::writePending);
+}
+
+ReportWriterWorker::~ReportWriterWorker() {
+  inserter_.reset();
+  connection_.reset();
+}
+
+QString ReportWriterWorker::reconnect() {
+  inserter_.reset();  // prepared statements belong to the old connection
+  connection_ = std::make_unique<StoreConnection>(settings_);
+  if (QString error = Schema::openAndMigrate(*connection_); !error.isEmpty()) {
+    connection_.reset();
+    return error;
+  }
+  inserter_ = std::make_unique<BatchInserter>(*connection_);
+  return {};
+}
+
+QString ReportWriterWorker::open() {
+  const QString error = reconnect();
+  flushTimer_.start();  // even after a failure: rows queue up and the timer retries
+  if (!error.isEmpty()) {
+    failing_ = true;
+    retryAt_.setRemainingTime(retryDelayMs_);
+  }
+  return error;
+}
+
+void ReportWriterWorker::writePending() {
+  if (!retryAt_.hasExpired()) return;
+  attempt();
+}
+
+bool ReportWriterWorker::writeNow() {
+  attempt();
+  return queue_->idle();
+}
+
+bool ReportWriterWorker::attempt() {
+  inFlight_.append(queue_->take());  // after a failure, new rows join the kept ones in one transaction
+  if (inFlight_.empty()) return true;
+  QElapsedTimer clock;
+  clock.start();
+  QString error;
+  if (!inserter_) error = reconnect();
+  if (error.isEmpty()) error = inserter_->write(inFlight_);
+  if (!error.isEmpty()) {
+    queue_->failedAttempt();
+    // Reopen before the next try: a lost PostgreSQL connection does not come back by itself.
+    inserter_.reset();
+    connection_.reset();
+    failing_ = true;
+    emit writeFailed(QStringLiteral("writing %1 rows to %2 failed: %3; the rows are kept in memory, retrying in %4 ms")
+                         .arg(inFlight_.rowCount()).arg(settings_.describe(), error).arg(retryDelayMs_));
+    retryAt_.setRemainingTime(retryDelayMs_);
+    retryDelayMs_ = std::min(retryDelayMs_ * 2, options_.retryMaxMs);
+    return false;
+  }
+  const std::size_t rows = inFlight_.rowCount();
+  inFlight_.clear();
+  queue_->committed(rows);
+  retryDelayMs_ = options_.retryMinMs;
+  if (failing_) {
+    failing_ = false;
+    emit recovered();
+  }
+  emit batchWritten(rows, static_cast<double>(clock.nsecsElapsed()) / 1e6);
+  return true;
+}
+
+quint64 ReportWriterWorker::close() {
+  flushTimer_.stop();
+  attempt();
+  const WriterStatistics s = queue_->statistics();
+  inserter_.reset();
+  connection_.reset();
+  return s.queuedRows + s.inFlightRows;
+}
+
+}  // namespace cairn

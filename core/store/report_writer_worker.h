@@ -1,0 +1,64 @@
+#pragma once
+// The writer thread's side of ReportWriter: every flush interval it takes what is queued
+// and commits it in one transaction. A failed transaction keeps its rows in memory,
+// reconnects and retries with back-off; new rows keep queueing up to the bound.
+// Thread affinity: the writer thread (moved there by ReportWriter).
+
+#include "batch_inserter.h"
+#include "store_connection.h"
+#include "writer_queue.h"
+
+#include <QDeadlineTimer>
+#include <QObject>
+#include <QTimer>
+
+#include <memory>
+
+namespace cairn {
+
+struct ReportWriterOptions {
+  int flushIntervalMs = 100;           ///< the batch interval: rows older than this are on disk
+  std::size_t earlyFlushRows = 20000;  ///< write before the interval when this many wait
+  std::size_t capacityRows = 500000;   ///< bound on queued + unwritten rows; beyond it submit() refuses
+  int retryMinMs = 100;                ///< back-off after a failed write doubles up to retryMaxMs
+  int retryMaxMs = 5000;
+};
+
+class ReportWriterWorker : public QObject {
+  Q_OBJECT
+ public:
+  ReportWriterWorker(StoreSettings settings, ReportWriterOptions options, WriterQueue *queue);
+  ~ReportWriterWorker() override;
+
+ public slots:
+  /// Opens the connection, migrates, starts the flush timer. Returns an error message.
+  QString open();
+  /// Writes what is queued unless a back-off is running.
+  void writePending();
+  /// Writes now, back-off or not; true when nothing is left unwritten.
+  bool writeNow();
+  /// A last attempt, then closes. Returns the rows that could not be written.
+  quint64 close();
+
+ signals:
+  void batchWritten(quint64 rows, double milliseconds);
+  void writeFailed(const QString &message);
+  void recovered();
+
+ private:
+  bool attempt();
+  QString reconnect();
+
+  const StoreSettings settings_;
+  const ReportWriterOptions options_;
+  WriterQueue *queue_;
+  std::unique_ptr<StoreConnection> connection_;
+  std::unique_ptr<BatchInserter> inserter_;
+  ReportBatch inFlight_;        ///< taken from the queue, not committed yet
+  QTimer flushTimer_;
+  QDeadlineTimer retryAt_;      ///< no attempt before this after a failure
+  int retryDelayMs_ = 0;
+  bool failing_ = false;
+};
+
+}  // namespace cairn

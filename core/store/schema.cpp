@@ -1,0 +1,218 @@
+#include "schema.h"
+
+#include <QDateTime>
+#include <QSqlError>
+#include <QSqlQuery>
+#include <QVariant>
+
+#include <algorithm>
+
+namespace cairn {
+
+namespace {
+
+constexpr auto kReportColumns =
+    "id {pk}, "
+    "session_id BIGINT NOT NULL REFERENCES sessions(id), "
+    "robot_id BIGINT NOT NULL REFERENCES robots(id), "
+    "sensor_id BIGINT REFERENCES sensors(id), "
+    "time_s DOUBLE PRECISION NOT NULL";  // seconds since the Unix epoch, console clock or dataset clock
+
+// A report table and the indexes its queries use: the team in a time window, one robot
+// over time, one session over time.
+QStringList reportTable(const QString &name, const QString &columns) {
+  return {QStringLiteral("CREATE TABLE %1 (%2, %3)").arg(name, QLatin1String(kReportColumns), columns),
+          QStringLiteral("CREATE INDEX idx_%1_time ON %1 (time_s)").arg(name),
+          QStringLiteral("CREATE INDEX idx_%1_robot_time ON %1 (robot_id, time_s)").arg(name),
+          QStringLiteral("CREATE INDEX idx_%1_session_time ON %1 (session_id, time_s)").arg(name)};
+}
+
+Migration identityTables() {
+  return {1, QStringLiteral("robots, sensors, protocol layouts, module settings, sessions, raw packet log"),
+          {QStringLiteral("CREATE TABLE protocol_layouts (id {pk}, name TEXT NOT NULL, version BIGINT NOT NULL, "
+                          "layout_json TEXT NOT NULL, stored_at_s DOUBLE PRECISION NOT NULL, UNIQUE (name, version))"),
+           QStringLiteral("CREATE TABLE robots (id {pk}, network_id BIGINT, name TEXT NOT NULL UNIQUE, "
+                          "robot_class TEXT NOT NULL DEFAULT 'ground', kinematics TEXT NOT NULL DEFAULT 'differential', "
+                          "parameters_json TEXT NOT NULL DEFAULT '{}', model_ref TEXT, "
+                          "layout_id BIGINT REFERENCES protocol_layouts(id))"),
+           QStringLiteral("CREATE TABLE sensors (id {pk}, robot_id BIGINT NOT NULL REFERENCES robots(id), "
+                          "sensor_type TEXT NOT NULL, name TEXT NOT NULL, "
+                          "x DOUBLE PRECISION NOT NULL DEFAULT 0, y DOUBLE PRECISION NOT NULL DEFAULT 0, "
+                          "z DOUBLE PRECISION NOT NULL DEFAULT 0, roll DOUBLE PRECISION NOT NULL DEFAULT 0, "
+                          "pitch DOUBLE PRECISION NOT NULL DEFAULT 0, yaw DOUBLE PRECISION NOT NULL DEFAULT 0, "
+                          "settings_json TEXT NOT NULL DEFAULT '{}', UNIQUE (robot_id, name))"),
+           QStringLiteral("CREATE TABLE sessions (id {pk}, name TEXT NOT NULL, source TEXT NOT NULL, "
+                          "started_at_s DOUBLE PRECISION NOT NULL, ended_at_s DOUBLE PRECISION, notes TEXT NOT NULL DEFAULT '')"),
+           QStringLiteral("CREATE TABLE module_settings (robot_id BIGINT NOT NULL REFERENCES robots(id), "
+                          "module BIGINT NOT NULL, module_name TEXT NOT NULL, settings_json TEXT NOT NULL, "
+                          "changed_at_s DOUBLE PRECISION NOT NULL, changed_by TEXT NOT NULL, PRIMARY KEY (robot_id, module))"),
+           QStringLiteral("CREATE TABLE module_settings_history (id {pk}, robot_id BIGINT NOT NULL REFERENCES robots(id), "
+                          "module BIGINT NOT NULL, module_name TEXT NOT NULL, settings_json TEXT NOT NULL, "
+                          "changed_at_s DOUBLE PRECISION NOT NULL, changed_by TEXT NOT NULL, "
+                          "session_id BIGINT REFERENCES sessions(id))"),
+           QStringLiteral("CREATE INDEX idx_module_settings_history_robot ON module_settings_history (robot_id, module, changed_at_s)"),
+           // direction: 'in' (report from a robot) or 'out' (command to it); frame: every byte from the header to the checksum.
+           QStringLiteral("CREATE TABLE raw_packets (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+                          "link TEXT NOT NULL, time_s DOUBLE PRECISION NOT NULL, direction TEXT NOT NULL, "
+                          "robot_network_id BIGINT NOT NULL, packet_type BIGINT NOT NULL, frame {blob} NOT NULL)"),
+           QStringLiteral("CREATE INDEX idx_raw_packets_session_time ON raw_packets (session_id, time_s)")}};
+}
+
+Migration sensorTables() {
+  // Arrays are blobs of little-endian float32 (float_blob.h): compact, and identical in both engines.
+  QStringList s;
+  s << reportTable(QStringLiteral("odometry"),
+                   QStringLiteral("x DOUBLE PRECISION, y DOUBLE PRECISION, theta DOUBLE PRECISION, "
+                                  "v DOUBLE PRECISION, w DOUBLE PRECISION, device_time_s DOUBLE PRECISION"))
+    << reportTable(QStringLiteral("encoders"), QStringLiteral("left_ticks BIGINT NOT NULL, right_ticks BIGINT NOT NULL"))
+    << reportTable(QStringLiteral("laser_scans"),
+                   QStringLiteral("angle_min DOUBLE PRECISION NOT NULL, angle_step DOUBLE PRECISION NOT NULL, "
+                                  "range_count BIGINT NOT NULL, ranges {blob} NOT NULL, max_range DOUBLE PRECISION, "
+                                  "complete SMALLINT NOT NULL DEFAULT 1"))
+    << reportTable(QStringLiteral("ultrasonic"),
+                   QStringLiteral("sensor_count BIGINT NOT NULL, echo_us {blob} NOT NULL, ranges {blob} NOT NULL, "
+                                  "speed_of_sound DOUBLE PRECISION NOT NULL"))
+    << reportTable(QStringLiteral("infrared"), QStringLiteral("sensor_count BIGINT NOT NULL, ranges {blob} NOT NULL"))
+    << reportTable(QStringLiteral("bumpers"), QStringLiteral("sensor_count BIGINT NOT NULL, pressed_mask BIGINT NOT NULL"))
+    << reportTable(QStringLiteral("compass"),
+                   QStringLiteral("heading_deg DOUBLE PRECISION NOT NULL, mx DOUBLE PRECISION, my DOUBLE PRECISION, "
+                                  "mz DOUBLE PRECISION, field DOUBLE PRECISION, accepted SMALLINT NOT NULL DEFAULT 1"))
+    << reportTable(QStringLiteral("imu"),
+                   QStringLiteral("device_time_s DOUBLE PRECISION, ax DOUBLE PRECISION NOT NULL, ay DOUBLE PRECISION NOT NULL, "
+                                  "az DOUBLE PRECISION NOT NULL, gx DOUBLE PRECISION NOT NULL, gy DOUBLE PRECISION NOT NULL, "
+                                  "gz DOUBLE PRECISION NOT NULL"))
+    << reportTable(QStringLiteral("gps"),
+                   QStringLiteral("latitude_deg DOUBLE PRECISION NOT NULL, longitude_deg DOUBLE PRECISION NOT NULL, "
+                                  "altitude_m DOUBLE PRECISION, fix SMALLINT NOT NULL, satellites BIGINT NOT NULL"))
+    << reportTable(QStringLiteral("battery"),
+                   QStringLiteral("voltage DOUBLE PRECISION NOT NULL, current DOUBLE PRECISION, charge_percent DOUBLE PRECISION"))
+    << reportTable(QStringLiteral("point_clouds"), QStringLiteral("point_count BIGINT NOT NULL, points {blob} NOT NULL"))
+    << reportTable(QStringLiteral("range_bearing"),
+                   QStringLiteral("barcode BIGINT NOT NULL, subject BIGINT, range_m DOUBLE PRECISION NOT NULL, "
+                                  "bearing_rad DOUBLE PRECISION NOT NULL"));
+  return {2, QStringLiteral("one report table per sensor type"), s};
+}
+
+Migration posesAndMaps() {
+  QStringList s;
+  s << reportTable(QStringLiteral("estimated_poses"),
+                   QStringLiteral("x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, theta DOUBLE PRECISION NOT NULL, "
+                                  "covariance {blob}, source TEXT NOT NULL"))
+    << reportTable(QStringLiteral("reference_poses"),
+                   QStringLiteral("x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, theta DOUBLE PRECISION NOT NULL, "
+                                  "source TEXT NOT NULL"))
+    << QStringLiteral("CREATE TABLE reference_landmarks (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+                      "subject BIGINT NOT NULL, x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, "
+                      "x_std DOUBLE PRECISION, y_std DOUBLE PRECISION, UNIQUE (session_id, subject))")
+    << QStringLiteral("CREATE TABLE barcodes (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+                      "subject BIGINT NOT NULL, barcode BIGINT NOT NULL, robot_id BIGINT REFERENCES robots(id), "
+                      "UNIQUE (session_id, barcode))")
+    // features_json: [{"type": "line", "params": [rho, alpha], "covariance": [..], "endpoints": [..]}, …]
+    << QStringLiteral("CREATE TABLE map_snapshots (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+                      "robot_id BIGINT REFERENCES robots(id), time_s DOUBLE PRECISION NOT NULL, map_kind TEXT NOT NULL, "
+                      "feature_count BIGINT NOT NULL, features_json TEXT NOT NULL)")
+    << QStringLiteral("CREATE INDEX idx_map_snapshots_session_time ON map_snapshots (session_id, time_s)");
+  return {3, QStringLiteral("estimated and reference poses, landmarks, barcodes, map snapshots"), s};
+}
+
+QStringList existingTables(StoreConnection &connection) {
+  QStringList tables = connection.database().tables(QSql::Tables);
+  tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
+  for (QString &t : tables) t = t.toLower();
+  std::sort(tables.begin(), tables.end());
+  return tables;
+}
+
+}  // namespace
+
+const std::vector<Migration> &Schema::migrations() {
+  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps()};
+  return list;
+}
+
+int Schema::latestVersion() { return migrations().back().version; }
+
+QStringList Schema::tables() {
+  QStringList list{QStringLiteral("schema_version"), QStringLiteral("protocol_layouts"), QStringLiteral("robots"),
+                   QStringLiteral("sensors"), QStringLiteral("sessions"), QStringLiteral("module_settings"),
+                   QStringLiteral("module_settings_history"), QStringLiteral("raw_packets")};
+  list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots");
+  return list;
+}
+
+QStringList Schema::reportTables() {
+  return {QStringLiteral("odometry"), QStringLiteral("encoders"), QStringLiteral("laser_scans"),
+          QStringLiteral("ultrasonic"), QStringLiteral("infrared"), QStringLiteral("bumpers"),
+          QStringLiteral("compass"), QStringLiteral("imu"), QStringLiteral("gps"),
+          QStringLiteral("battery"), QStringLiteral("point_clouds"), QStringLiteral("range_bearing"),
+          QStringLiteral("estimated_poses"), QStringLiteral("reference_poses")};
+}
+
+QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
+  SchemaState found;
+  found.tables = existingTables(connection);
+  const QString where = connection.settings().describe();
+  if (state) *state = found;
+  if (!found.tables.contains(QLatin1String("schema_version"))) {
+    if (!found.tables.isEmpty())
+      return QStringLiteral("%1 is not a Cairn database: it holds tables (%2) but no schema_version; "
+                            "nothing was written — choose another file or database")
+          .arg(where, found.tables.mid(0, 6).join(QStringLiteral(", ")));
+    if (state) *state = found;
+    return {};
+  }
+  {
+    QSqlQuery q(connection.database());
+    if (!q.exec(QStringLiteral("SELECT MAX(version) FROM schema_version")) || !q.next())
+      return QStringLiteral("%1: cannot read schema_version: %2").arg(where, q.lastError().text());
+    found.version = q.value(0).toInt();
+  }
+  if (found.version > latestVersion())
+    return QStringLiteral("%1 has schema version %2, newer than this Cairn knows (%3); "
+                          "open it with a newer Cairn — nothing was written")
+        .arg(where).arg(found.version).arg(latestVersion());
+  if (state) *state = found;
+  return {};
+}
+
+QString Schema::migrate(StoreConnection &connection, int targetVersion) {
+  if (targetVersion < 0) targetVersion = latestVersion();
+  SchemaState state;
+  if (QString error = inspect(connection, &state); !error.isEmpty()) return error;
+  if (state.version >= targetVersion) return {};
+  QSqlDatabase db = connection.database();
+  auto failed = [&](const Migration &m, const QString &why) {
+    db.rollback();
+    return QStringLiteral("%1: migration to schema version %2 (%3) failed, nothing of it was kept: %4")
+        .arg(connection.settings().describe()).arg(m.version).arg(m.description, why);
+  };
+  if (state.version == 0) {
+    if (QString error = connection.exec(QStringLiteral("CREATE TABLE IF NOT EXISTS schema_version (version BIGINT PRIMARY KEY, "
+                                                       "description TEXT NOT NULL, applied_at_s DOUBLE PRECISION NOT NULL)"));
+        !error.isEmpty())
+      return QStringLiteral("%1: cannot create schema_version: %2").arg(connection.settings().describe(), error);
+  }
+  for (const Migration &m : migrations()) {
+    if (m.version <= state.version || m.version > targetVersion) continue;
+    if (!db.transaction()) return failed(m, db.lastError().text());
+    for (const QString &statement : m.statements)
+      if (QString error = connection.exec(connection.dialect(statement)); !error.isEmpty()) return failed(m, error);
+    {
+      QSqlQuery q(db);
+      q.prepare(QStringLiteral("INSERT INTO schema_version (version, description, applied_at_s) VALUES (?, ?, ?)"));
+      q.addBindValue(m.version);
+      q.addBindValue(m.description);
+      q.addBindValue(QDateTime::currentMSecsSinceEpoch() / 1000.0);
+      if (!q.exec()) return failed(m, q.lastError().text());
+    }
+    if (!db.commit()) return failed(m, db.lastError().text());
+  }
+  return {};
+}
+
+QString Schema::openAndMigrate(StoreConnection &connection) {
+  if (QString error = connection.open(); !error.isEmpty()) return error;
+  return migrate(connection);
+}
+
+}  // namespace cairn

@@ -1,0 +1,47 @@
+#pragma once
+// The versioned schema of the team database and its migrations (SPEC §5, issue 3).
+// Migrations are ordered steps; each runs in one transaction and records itself in
+// schema_version. A database newer than this code, or one that is not Cairn's, is
+// refused before anything is written.
+
+#include "store_connection.h"
+
+#include <QString>
+#include <QStringList>
+
+#include <vector>
+
+namespace cairn {
+
+struct Migration {
+  int version = 0;
+  QString description;
+  QStringList statements;  ///< SQL with {pk}/{blob} placeholders (StoreConnection::dialect)
+};
+
+struct SchemaState {
+  int version = 0;     ///< 0: an empty database, nothing created yet
+  QStringList tables;  ///< every table found, sorted
+};
+
+class Schema {
+ public:
+  static const std::vector<Migration> &migrations();
+  static int latestVersion();
+
+  /// Every table of the latest schema, in creation order (parents before children).
+  static QStringList tables();
+  /// Tables whose rows are reports: session_id, robot_id, sensor_id, time_s first.
+  static QStringList reportTables();
+
+  /// Reads the version. Fails with a message when the database is foreign (tables but
+  /// no schema_version) or newer than latestVersion().
+  static QString inspect(StoreConnection &connection, SchemaState *state);
+  /// Brings the database to `targetVersion` (default: the latest). Writes nothing when
+  /// inspect() fails.
+  static QString migrate(StoreConnection &connection, int targetVersion = -1);
+  /// Opens the connection and migrates: what every writer of the database calls first.
+  static QString openAndMigrate(StoreConnection &connection);
+};
+
+}  // namespace cairn

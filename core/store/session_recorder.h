@@ -1,0 +1,75 @@
+#pragma once
+// Records a live session (issue 3): every raw packet of the attached links, and every
+// decoded report mapped by its layout name onto the sensor tables (DeadReckoningData →
+// odometry + encoders, CompassData → compass, …; LaserScan → laser_scans). A packet no
+// table knows is still kept in raw_packets. Rows go to a ReportWriter, never to the disk
+// from here. Thread affinity: the thread that created it (the coordinator's).
+
+#include "catalog.h"
+#include "report_writer.h"
+#include "store_connection.h"
+
+#include "links/link.h"
+#include "team/coordinator.h"
+
+#include <QHash>
+#include <QObject>
+
+#include <memory>
+
+namespace cairn {
+
+struct SessionRecorderOptions {
+  double speedOfSound = 343.0;  ///< m/s: ultrasonic echo times become ranges (SPEC §3)
+  bool recordRawPackets = true;
+};
+
+struct SessionRecorderStatistics {
+  quint64 rawPackets = 0;
+  quint64 mappedReports = 0;    ///< reports stored in a sensor table
+  quint64 unmappedReports = 0;  ///< reports kept only as raw packets
+  quint64 laserScans = 0;
+  quint64 refusedRows = 0;      ///< the writer's queue was full
+};
+
+class SessionRecorder : public QObject {
+  Q_OBJECT
+ public:
+  SessionRecorder(StoreSettings settings, ReportWriter *writer, SessionRecorderOptions options = {}, QObject *parent = nullptr);
+  ~SessionRecorder() override;
+
+  /// Opens the catalog connection and creates the session. Returns an error message.
+  QString begin(const QString &sessionName, const QString &source = QStringLiteral("live"));
+  /// Marks the session ended; the writer keeps writing what it holds.
+  void end();
+  qint64 sessionId() const { return sessionId_; }
+
+  void attachCoordinator(Coordinator *coordinator);
+  void attachLink(Link *link);
+  const SessionRecorderStatistics &statistics() const { return stats_; }
+
+ public slots:
+  void recordPackets(const QString &linkName, const QList<cairn::ReceivedPacket> &packets);
+  void recordReport(const cairn::DecodedReport &report);
+  void recordLaserScan(const cairn::LaserScan &scan);
+
+ signals:
+  /// A robot or sensor could not be added, or the writer refused rows.
+  void recordingError(const QString &message);
+
+ private:
+  qint64 robotId(uint8_t networkId);
+  qint64 sensorId(uint8_t networkId, const QString &sensorType);
+  void submit(ReportBatch batch);
+
+  const StoreSettings settings_;
+  ReportWriter *writer_;
+  const SessionRecorderOptions options_;
+  std::unique_ptr<StoreConnection> connection_;
+  qint64 sessionId_ = 0;
+  QHash<uint8_t, qint64> robots_;
+  QHash<QString, qint64> sensors_;  ///< "network id/sensor type" → sensor row
+  SessionRecorderStatistics stats_;
+};
+
+}  // namespace cairn

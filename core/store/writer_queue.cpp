@@ -1,0 +1,53 @@
+#include "writer_queue.h"
+
+#include <QMutexLocker>
+
+namespace cairn {
+
+bool WriterQueue::push(ReportBatch &&batch, std::size_t *queuedAfter) {
+  const std::size_t rows = batch.rowCount();
+  QMutexLocker lock(&mutex_);
+  if (stats_.queuedRows + stats_.inFlightRows + rows > capacity_) {
+    stats_.rejectedRows += rows;
+    if (queuedAfter) *queuedAfter = stats_.queuedRows;
+    return false;
+  }
+  queued_.append(std::move(batch));
+  stats_.queuedRows += rows;
+  stats_.acceptedRows += rows;
+  if (queuedAfter) *queuedAfter = stats_.queuedRows;
+  return true;
+}
+
+ReportBatch WriterQueue::take() {
+  QMutexLocker lock(&mutex_);
+  ReportBatch out;
+  out.append(std::move(queued_));
+  stats_.inFlightRows += stats_.queuedRows;
+  stats_.queuedRows = 0;
+  return out;
+}
+
+void WriterQueue::committed(std::size_t rows) {
+  QMutexLocker lock(&mutex_);
+  stats_.inFlightRows -= std::min(rows, stats_.inFlightRows);
+  stats_.writtenRows += rows;
+  ++stats_.batchesWritten;
+}
+
+void WriterQueue::failedAttempt() {
+  QMutexLocker lock(&mutex_);
+  ++stats_.failedAttempts;
+}
+
+WriterStatistics WriterQueue::statistics() const {
+  QMutexLocker lock(&mutex_);
+  return stats_;
+}
+
+bool WriterQueue::idle() const {
+  QMutexLocker lock(&mutex_);
+  return stats_.queuedRows == 0 && stats_.inFlightRows == 0;
+}
+
+}  // namespace cairn

@@ -1,0 +1,49 @@
+#pragma once
+// The bounded hand-over between the threads that produce reports and the writer thread.
+// Thread-safe: every member locks one mutex for a few moves, never around disk I/O.
+
+#include "report_batch.h"
+
+#include <QMutex>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+namespace cairn {
+
+struct WriterStatistics {
+  quint64 acceptedRows = 0;  ///< taken into the queue
+  quint64 rejectedRows = 0;  ///< refused because the queue was full: reported, never silent
+  quint64 writtenRows = 0;   ///< committed
+  quint64 batchesWritten = 0;
+  quint64 failedAttempts = 0;  ///< transactions that failed and were retried
+  std::size_t queuedRows = 0;  ///< accepted, waiting for the next batch
+  std::size_t inFlightRows = 0;  ///< taken by the writer, not yet committed (kept across retries)
+};
+
+class WriterQueue {
+ public:
+  explicit WriterQueue(std::size_t capacityRows) : capacity_(capacityRows) {}
+
+  /// Takes every row of `batch` or none: false when queued + in-flight rows would exceed
+  /// the capacity. Returns the rows queued after the push in `*queuedAfter`.
+  bool push(ReportBatch &&batch, std::size_t *queuedAfter = nullptr);
+  /// Everything queued, for the writer; the rows count as in flight until finished().
+  ReportBatch take();
+  /// The writer committed `rows` of its in-flight rows.
+  void committed(std::size_t rows);
+  void failedAttempt();
+
+  WriterStatistics statistics() const;
+  bool idle() const;  ///< nothing queued and nothing in flight
+  std::size_t capacity() const { return capacity_; }
+
+ private:
+  const std::size_t capacity_;
+  mutable QMutex mutex_;
+  ReportBatch queued_;
+  WriterStatistics stats_;
+};
+
+}  // namespace cairn

@@ -1,0 +1,27 @@
+# Store tests (issue 3). The integration suite runs twice: on SQLite, and on a real
+# PostgreSQL server that the store_postgres fixture starts on a spare loopback port.
+set(CAIRN_TEST_PG_DIR ${CMAKE_CURRENT_BINARY_DIR}/postgres)
+add_test(NAME store_postgres_start COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/postgres_fixture.sh start ${CAIRN_TEST_PG_DIR})
+add_test(NAME store_postgres_stop COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/postgres_fixture.sh stop ${CAIRN_TEST_PG_DIR})
+set_tests_properties(store_postgres_start PROPERTIES FIXTURES_SETUP cairn_postgres LABELS integration TIMEOUT 60)
+set_tests_properties(store_postgres_stop PROPERTIES FIXTURES_CLEANUP cairn_postgres LABELS integration TIMEOUT 60)
+
+add_library(cairn_store_testing STATIC test_database.cpp test_database.h)
+target_link_libraries(cairn_store_testing PUBLIC cairn_store)
+
+cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recorder LABELS integration TIMEOUT 180)
+add_test(NAME test_store_suite_postgres COMMAND test_store_suite)
+set_tests_properties(test_store_suite_postgres PROPERTIES
+  FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 180
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
+
+add_executable(store_crash_writer store_crash_writer.cpp)
+target_link_libraries(store_crash_writer PRIVATE cairn_store)
+cairn_add_test(test_store_crash SOURCES test_store_crash.cpp LIBS cairn_store LABELS integration TIMEOUT 60)
+add_dependencies(test_store_crash store_crash_writer)
+
+cairn_add_test(test_store_import
+  SOURCES test_store_import.cpp ${CMAKE_SOURCE_DIR}/app/cli/store_commands.cpp ${CMAKE_SOURCE_DIR}/app/cli/store_commands.h
+  LIBS cairn_store LABELS integration)
+target_include_directories(test_store_import PRIVATE ${CMAKE_SOURCE_DIR}/app)
+cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)

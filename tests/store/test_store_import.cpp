@@ -1,0 +1,197 @@
+// Importers and the database subcommands on small hand-made datasets: what is stored,
+// all-or-nothing on a bad line (named by file and line), a missing folder, a damaged
+// gzip file; export to CSV and `db check` on good, foreign, damaged and newer databases.
+#include "cli/store_commands.h"
+#include "store/carmen_importer.h"
+#include "store/mrclam_importer.h"
+#include "store/report_queries.h"
+#include "store/schema.h"
+
+#include <QDir>
+#include <QFile>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+#include <QtTest>
+
+using namespace cairn;
+
+namespace {
+
+const char *kHeader = "# UTIAS Multi-Robot Cooperative Localization and Mapping Dataset\n# Format\n";
+
+void writeFile(const QString &path, const QByteArray &text) {
+  QFile f(path);
+  QVERIFY(f.open(QIODevice::WriteOnly));
+  f.write(text);
+}
+
+// Two robots, three landmarks: barcodes 5/14 are robots, 41/32/23 landmarks.
+void writeMrclam(const QString &dir) {
+  QDir().mkpath(dir);
+  writeFile(dir + "/Barcodes.dat", QByteArray(kHeader) + "  1 \t 5\n  2 \t 14\n  3 \t 41\n  4 \t 32\n  5 \t 23\n");
+  writeFile(dir + "/Landmark_Groundtruth.dat", QByteArray(kHeader) + "3 1.0 2.0 0.001 0.002\n4 -1.5 0.5 0.001 0.001\n5 0 0 0 0\n");
+  for (int n = 1; n <= 2; ++n) {
+    writeFile(dir + QStringLiteral("/Robot%1_Odometry.dat").arg(n),
+              QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t 0.1 \t 0\n1248444187.2 \t 0.2 \t 0.1\n");
+    writeFile(dir + QStringLiteral("/Robot%1_Measurement.dat").arg(n),
+              QByteArray(kHeader) + "1248444189.599 \t 41 \t 3.787 \t -0.257\n1248444189.6 \t 99 \t 1.0 \t 0.5\n");
+    writeFile(dir + QStringLiteral("/Robot%1_Groundtruth.dat").arg(n),
+              QByteArray(kHeader) + "1248444175.103 \t 1.41277290 \t -3.89107760 \t 2.26960000\n");
+  }
+}
+
+QByteArray carmenLog() {
+  QByteArray log = "# CARMEN Logfile\nPARAM robot_frontlaser_offset 0.0 nohost 0\n";
+  log += "ODOM 0 0 0 0 0 0 0.000246 pippo 0.000246\nODOM 0.1 0 0.01 0.2 0.05 0 0.2 pippo 0.2\n";
+  QByteArray ranges;
+  for (int i = 0; i < 180; ++i) ranges += QByteArray::number(1.0 + i * 0.01) + ' ';
+  log += "FLASER 180 " + ranges + "0.6 -0.03 -0.35 0.6 -0.03 -0.35 32.9068 pippo 32.9068\n";
+  log += "NEFF 15\n";
+  return log;
+}
+
+qint64 count(StoreConnection &c, const QString &table) {
+  QSqlQuery q(c.database());
+  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
+  return q.value(0).toLongLong();
+}
+
+}  // namespace
+
+class TestStoreImport : public QObject {
+  Q_OBJECT
+  QTemporaryDir tmp_;
+
+  StoreSettings freshDb(const QString &name) { return StoreSettings::sqliteFile(tmp_.filePath(name)); }
+
+ private slots:
+  void mrclamImportStoresEveryRecordAsOneSession() {
+    const QString dir = tmp_.filePath(QStringLiteral("mrclam"));
+    writeMrclam(dir);
+    StoreConnection c(freshDb(QStringLiteral("m.db")));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY2(s.ok(), qPrintable(s.error));
+    QCOMPARE(count(c, QStringLiteral("odometry")), 6);
+    QCOMPARE(count(c, QStringLiteral("range_bearing")), 4);
+    QCOMPARE(count(c, QStringLiteral("reference_poses")), 2);
+    QCOMPARE(count(c, QStringLiteral("reference_landmarks")), 3);
+    QCOMPARE(count(c, QStringLiteral("barcodes")), 5);
+    QCOMPARE(count(c, QStringLiteral("robots")), 2);
+    QCOMPARE(s.rows.value(QStringLiteral("odometry")), 6);
+    std::vector<RangeBearingRow> seen;
+    QCOMPARE(ReportQueries(c).rangeBearing({}, &seen), QString());
+    QCOMPARE(seen.front().barcode, 41);
+    QCOMPARE(seen.front().subject, 3);  // resolved through Barcodes.dat
+    QCOMPARE(seen.back().subject, 0);   // barcode 99 names no subject
+    QSqlQuery span(c.database());
+    QVERIFY(span.exec(QStringLiteral("SELECT started_at_s, ended_at_s, source FROM sessions")) && span.next());
+    QCOMPARE(span.value(0).toDouble(), 1248444175.103);
+    QCOMPARE(span.value(1).toDouble(), 1248444189.6);
+    QCOMPARE(span.value(2).toString(), QStringLiteral("mrclam"));
+  }
+
+  void mrclamBadLineIsNamedAndNothingIsStored() {
+    const QString dir = tmp_.filePath(QStringLiteral("mrclam-bad"));
+    writeMrclam(dir);
+    writeFile(dir + "/Robot2_Odometry.dat", QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t zero \t 0\n");
+    StoreConnection c(freshDb(QStringLiteral("mbad.db")));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(QLatin1String("Robot2_Odometry.dat:4")) && s.error.contains(QLatin1String("'zero'")), qPrintable(s.error));
+    QCOMPARE(count(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(count(c, QStringLiteral("odometry")), 0);
+    QVERIFY(MrclamImporter(c).run(tmp_.filePath(QStringLiteral("nowhere"))).error.contains(QLatin1String("no such folder")));
+    QVERIFY(MrclamImporter(c).run(tmp_.path()).error.contains(QLatin1String("is not a MRCLAM dataset folder")));
+  }
+
+  void carmenImportStoresScansPosesAndOdometry() {
+    const QString path = tmp_.filePath(QStringLiteral("small.log"));
+    writeFile(path, carmenLog());
+    StoreConnection c(freshDb(QStringLiteral("c.db")));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = CarmenImporter(c).run(path);
+    QVERIFY2(s.ok(), qPrintable(s.error));
+    QCOMPARE(s.skipped.value(QStringLiteral("NEFF")), 1);
+    std::vector<LaserScanRow> scans;
+    QCOMPARE(ReportQueries(c).laserScans({}, &scans), QString());
+    QCOMPARE(scans.size(), 1u);
+    QCOMPARE(scans[0].ranges.size(), 180u);
+    QCOMPARE(scans[0].ranges[10], 1.1f);
+    QCOMPARE(scans[0].stamp.timeS, 32.9068);
+    QCOMPARE(scans[0].angleMin, -M_PI / 2);
+    std::vector<PoseRow> poses;
+    QCOMPARE(ReportQueries(c).poses(QStringLiteral("estimated_poses"), {}, &poses), QString());
+    QCOMPARE(poses.size(), 1u);
+    QCOMPARE(poses[0].theta, -0.35);
+    std::vector<OdometryRow> odometry;
+    QCOMPARE(ReportQueries(c).odometry({}, &odometry), QString());
+    QCOMPARE(odometry.size(), 2u);
+    QCOMPARE(odometry[1].v, 0.2);
+    QCOMPARE(odometry[1].w, 0.05);
+  }
+
+  void carmenBadRecordAndDamagedGzipAreNamed() {
+    const QString path = tmp_.filePath(QStringLiteral("bad.log"));
+    writeFile(path, "ODOM 0 0 0 0 0 0 0.1 pippo 0.1\nFLASER 180 1 2 3\n");
+    StoreConnection c(freshDb(QStringLiteral("cbad.db")));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    ImportSummary s = CarmenImporter(c).run(path);
+    QVERIFY2(s.error.contains(QLatin1String("bad.log:2")) && s.error.contains(QLatin1String("needs 191 fields")), qPrintable(s.error));
+    QCOMPARE(count(c, QStringLiteral("odometry")), 0);
+    // A gzip file cut short: zlib reports the damage, with the line it reached.
+    const QString gz = tmp_.filePath(QStringLiteral("cut.log.gz"));
+    QProcess gzip;
+    gzip.start(QStringLiteral("gzip"), {QStringLiteral("-c")});
+    QVERIFY(gzip.waitForStarted());
+    QByteArray big;
+    for (int i = 0; i < 2000; ++i) big += carmenLog();
+    gzip.write(big);
+    gzip.closeWriteChannel();
+    QVERIFY(gzip.waitForFinished());
+    const QByteArray compressed = gzip.readAllStandardOutput();
+    writeFile(gz, compressed.left(compressed.size() / 2));
+    s = CarmenImporter(c).run(gz);
+    QVERIFY2(!s.ok() && s.error.contains(QLatin1String("cut.log.gz:")), qPrintable(s.error));
+    QCOMPARE(count(c, QStringLiteral("laser_scans")), 0);
+  }
+
+  void subcommandsImportExportAndCheck() {
+    const QString dir = tmp_.filePath(QStringLiteral("mrclam-cli"));
+    writeMrclam(dir);
+    const QString db = tmp_.filePath(QStringLiteral("cli.db"));
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), db}), 0);
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir}), 2);  // no --db
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), tmp_.filePath(QStringLiteral("missing")), QStringLiteral("--db"), db}), 1);
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), db}), 0);
+    const QString csv = tmp_.filePath(QStringLiteral("odometry.csv"));
+    QCOMPARE(cli::runExportCommand({db, QStringLiteral("--table"), QStringLiteral("odometry"), QStringLiteral("--csv"), csv}), 0);
+    QFile f(csv);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    const QList<QByteArray> lines = f.readAll().trimmed().split('\n');
+    QCOMPARE(lines.size(), 7);
+    QCOMPARE(lines[0], QByteArray("id,session_id,robot_id,sensor_id,time_s,x,y,theta,v,w,device_time_s"));
+    QVERIFY2(lines[1].endsWith(",1248444187.156,,,,0.086,-0.398,"), lines[1].constData());
+    QCOMPARE(cli::runExportCommand({db, QStringLiteral("--table"), QStringLiteral("customers"), QStringLiteral("--csv"), csv}), 1);
+
+    // A file that is not a database, a foreign database, a newer schema: refused, untouched.
+    const QString junk = tmp_.filePath(QStringLiteral("junk.db"));
+    writeFile(junk, QByteArray(2048, 'j'));
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), junk}), 1);
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), junk}), 1);
+    QCOMPARE(QFileInfo(junk).size(), 2048);
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), tmp_.filePath(QStringLiteral("absent.db"))}), 1);
+    QVERIFY(!QFile::exists(tmp_.filePath(QStringLiteral("absent.db"))));
+    {
+      StoreConnection c(StoreSettings::sqliteFile(tmp_.filePath(QStringLiteral("newer.db"))));
+      QCOMPARE(Schema::openAndMigrate(c), QString());
+      QCOMPARE(c.exec(QStringLiteral("INSERT INTO schema_version VALUES (42, 'future', 0)")), QString());
+    }
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), tmp_.filePath(QStringLiteral("newer.db"))}), 1);
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp_.filePath(QStringLiteral("newer.db"))}), 1);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestStoreImport)
+#include "test_store_import.moc"

@@ -1,0 +1,448 @@
+// The store's integration suite, run twice by CTest: on SQLite, and on a real PostgreSQL
+// server started by the store_postgres_start fixture (CAIRN_TEST_STORE_ENGINE=postgres).
+// Schema and migrations, refusal of foreign and newer databases, the writer thread
+// (round trip of every table, overload, retry after a failure), queries, catalog, recorder.
+#include "test_database.h"
+
+#include "protocol/layout_loader.h"
+#include "store/batch_inserter.h"
+#include "store/catalog.h"
+#include "store/float_blob.h"
+#include "store/report_queries.h"
+#include "store/report_writer.h"
+#include "store/schema.h"
+#include "store/session_recorder.h"
+#include "store/store_check.h"
+
+#include <QSignalSpy>
+#include <QSqlQuery>
+#include <QtTest>
+
+#include <cmath>
+
+using namespace cairn;
+using cairn::test::TestDatabase;
+
+namespace {
+
+RobotRecord robotNamed(const QString &name, int networkId) {
+  RobotRecord r;
+  r.name = name;
+  r.networkId = networkId;
+  return r;
+}
+
+struct Team {
+  qint64 session = 0, robot1 = 0, robot2 = 0, laser1 = 0, laser2 = 0;
+};
+
+Team makeTeam(StoreConnection &c) {
+  Catalog catalog(c);
+  Team t;
+  t.session = catalog.createSession(QStringLiteral("test"), QStringLiteral("test"), 1000).id;
+  t.robot1 = catalog.ensureRobot(robotNamed(QStringLiteral("robot 1"), 1)).id;
+  t.robot2 = catalog.ensureRobot(robotNamed(QStringLiteral("robot 2"), 2)).id;
+  t.laser1 = catalog.ensureSensor(t.robot1, QStringLiteral("laser"), QStringLiteral("front laser"), {0.1, 0, 0.3, 0, 0, 0}).id;
+  t.laser2 = catalog.ensureSensor(t.robot2, QStringLiteral("laser"), QStringLiteral("front laser")).id;
+  return t;
+}
+
+qint64 countRows(StoreConnection &c, const QString &table) {
+  QSqlQuery q(c.database());
+  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
+  return q.value(0).toLongLong();
+}
+
+LaserScanRow scan(qint64 session, qint64 robot, qint64 sensor, double t, int beams = 361) {
+  LaserScanRow r;
+  r.stamp = {session, robot, sensor, t};
+  r.angleMin = -M_PI / 2;
+  r.angleStep = M_PI / 360;
+  for (int i = 0; i < beams; ++i) r.ranges.push_back(i % 50 == 7 ? std::nanf("") : 0.5f + 0.01f * static_cast<float>(i));
+  r.maxRange = 30;
+  return r;
+}
+
+}  // namespace
+
+class TestStoreSuite : public QObject {
+  Q_OBJECT
+  std::unique_ptr<TestDatabase> db_;
+
+ private slots:
+  void init() {
+    QString skip;
+    db_ = TestDatabase::create(&skip);
+    if (!db_) QSKIP(qPrintable(skip));
+  }
+  void cleanup() { db_.reset(); }
+
+  void migratesAnEmptyDatabaseToTheLatestVersion() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    SchemaState state;
+    QCOMPARE(Schema::inspect(c, &state), QString());
+    QCOMPARE(state.version, Schema::latestVersion());
+    for (const QString &table : Schema::tables()) QVERIFY2(state.tables.contains(table), qPrintable(table));
+    QCOMPARE(Schema::migrate(c), QString());  // a second run is a no-op
+    QCOMPARE(countRows(c, QStringLiteral("schema_version")), static_cast<qint64>(Schema::migrations().size()));
+  }
+
+  void migrationsRunInOrderAndKeepTheData() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(c.open(), QString());
+    QCOMPARE(Schema::migrate(c, 1), QString());
+    SchemaState state;
+    QCOMPARE(Schema::inspect(c, &state), QString());
+    QCOMPARE(state.version, 1);
+    QVERIFY(!state.tables.contains(QStringLiteral("odometry")));
+    QVERIFY(Catalog(c).ensureRobot(robotNamed(QStringLiteral("early robot"), 9)).ok());
+    QCOMPARE(Schema::migrate(c), QString());
+    QCOMPARE(Schema::inspect(c, &state), QString());
+    QCOMPARE(state.version, Schema::latestVersion());
+    QCOMPARE(countRows(c, QStringLiteral("robots")), 1);
+    QVERIFY(state.tables.contains(QStringLiteral("odometry")));
+  }
+
+  void refusesANewerSchemaWithoutWriting() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QCOMPARE(c.exec(QStringLiteral("INSERT INTO schema_version (version, description, applied_at_s) VALUES (99, 'from the future', 0)")),
+             QString());
+    const QString error = Schema::migrate(c);
+    QVERIFY2(error.contains(QLatin1String("newer than this Cairn")) && error.contains(QLatin1String("99")), qPrintable(error));
+    QVERIFY(error.contains(QLatin1String("nothing was written")));
+    QCOMPARE(countRows(c, QStringLiteral("schema_version")), static_cast<qint64>(Schema::migrations().size()) + 1);
+    // The writer refuses it the same way, and the caller keeps running.
+    ReportWriter writer(db_->settings());
+    QVERIFY(writer.start().contains(QLatin1String("newer than this Cairn")));
+    const StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY(!check.ok());
+    QVERIFY(check.error.contains(QLatin1String("99")));
+  }
+
+  void refusesAForeignDatabase() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(c.open(), QString());
+    QCOMPARE(c.exec(QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")), QString());
+    const QString error = Schema::migrate(c);
+    QVERIFY2(error.contains(QLatin1String("not a Cairn database")) && error.contains(QLatin1String("customers")), qPrintable(error));
+    SchemaState state;
+    Schema::inspect(c, &state);
+    QCOMPARE(state.tables, QStringList{QStringLiteral("customers")});
+  }
+
+  void refusesAFileThatIsNotADatabase() {
+    if (db_->isPostgres()) QSKIP("an SQLite file check; PostgreSQL has no database files to damage");
+    const QString path = db_->folder() + QStringLiteral("/notes.db");
+    QFile f(path);
+    QVERIFY(f.open(QIODevice::WriteOnly));
+    f.write(QByteArray(4096, 'x'));
+    f.close();
+    StoreConnection c(StoreSettings::sqliteFile(path));
+    const QString error = c.open();
+    QVERIFY2(error.contains(QLatin1String("is not an SQLite database")), qPrintable(error));
+    QFile again(path);
+    QVERIFY(again.open(QIODevice::ReadOnly));
+    QCOMPARE(again.readAll(), QByteArray(4096, 'x'));  // untouched
+  }
+
+  void writerRoundTripsEveryReportTable() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    ReportBatch b;
+    OdometryRow odo;
+    odo.stamp = {t.session, t.robot1, 0, 1248444175.103};
+    odo.x = 1.41277290;
+    odo.y = -3.89107760;
+    odo.theta = 0.1 + 0.2;
+    odo.v = 0.086;
+    odo.w = -0.398;
+    b.odometry.push_back(odo);
+    b.encoders.push_back({{t.session, t.robot1, 0, 1001}, -123456789, 987654321});
+    b.laserScans.push_back(scan(t.session, t.robot1, t.laser1, 1002));
+    b.ultrasonic.push_back({{t.session, t.robot1, 0, 1003}, {1000, 0}, {0.1715f, std::nanf("")}, 343});
+    b.infrared.push_back({{t.session, t.robot1, 0, 1004}, {0.25f, 0.5f}});
+    b.bumpers.push_back({{t.session, t.robot1, 0, 1005}, 4, 5});
+    b.compass.push_back({{t.session, t.robot1, 0, 1006}, 359.99, 1, 2, 3, 45.5, false});
+    b.imu.push_back({{t.session, t.robot1, 0, 1007}, 12.5, 0.1, 0.2, 9.81, 0.01, 0.02, 0.03});
+    b.gps.push_back({{t.session, t.robot1, 0, 1008}, 43.6532, -79.3832, 76.5, 2, 9});
+    b.battery.push_back({{t.session, t.robot1, 0, 1009}, 12.6, -1.5, 87});
+    b.pointClouds.push_back({{t.session, t.robot1, 0, 1010}, {1, 2, 3, 4, 5, 6}});
+    b.rangeBearing.push_back({{t.session, t.robot1, 0, 1011}, 14, 2, 3.787, -0.257});
+    b.estimatedPoses.push_back({{t.session, t.robot1, 0, 1012}, 1, 2, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}, QStringLiteral("ekf")});
+    b.referencePoses.push_back({{t.session, t.robot1, 0, 1013}, 4, 5, 6, {}, QStringLiteral("truth")});
+    RawPacketRow raw;
+    raw.sessionId = t.session;
+    raw.link = QStringLiteral("serial:/dev/ttyUSB0");
+    raw.timeS = 1014;
+    raw.robotNetworkId = 1;
+    raw.packetType = 0x32;
+    raw.frame = QByteArray::fromHex("2a2afe0401320037");
+    b.rawPackets.push_back(raw);
+    const auto submitted = static_cast<qint64>(b.rowCount());
+    {
+      ReportWriter writer(db_->settings());
+      QCOMPARE(writer.start(), QString());
+      QVERIFY(writer.submit(std::move(b)));
+      QVERIFY(writer.flush());
+      QCOMPARE(static_cast<qint64>(writer.statistics().writtenRows), submitted);
+    }
+    for (const QString &table : Schema::reportTables()) QCOMPARE(countRows(c, table), 1);
+    QCOMPARE(countRows(c, QStringLiteral("raw_packets")), 1);
+
+    ReportQueries q(c);
+    std::vector<OdometryRow> odometry;
+    QCOMPARE(q.odometry({}, &odometry), QString());
+    QCOMPARE(odometry.size(), 1u);
+    // Doubles come back bit for bit on both engines: the replay and import tests rely on it.
+    QCOMPARE(odometry[0].stamp, odo.stamp);
+    QCOMPARE(odometry[0].x, odo.x);
+    QCOMPARE(odometry[0].theta, 0.1 + 0.2);
+    QCOMPARE(odometry[0].w, odo.w);
+    QVERIFY(std::isnan(odometry[0].deviceTimeS));
+    std::vector<LaserScanRow> scans;
+    QCOMPARE(q.laserScans({}, &scans), QString());
+    QCOMPARE(scans.size(), 1u);
+    const LaserScanRow expected = scan(t.session, t.robot1, t.laser1, 1002);
+    QCOMPARE(scans[0].ranges.size(), 361u);
+    for (std::size_t i = 0; i < 361; ++i)
+      QVERIFY(std::isnan(expected.ranges[i]) ? std::isnan(scans[0].ranges[i]) : scans[0].ranges[i] == expected.ranges[i]);
+    QCOMPARE(scans[0].angleStep, expected.angleStep);
+    QCOMPARE(scans[0].stamp.sensorId, t.laser1);
+    std::vector<PoseRow> poses;
+    QCOMPARE(q.poses(QStringLiteral("estimated_poses"), {}, &poses), QString());
+    QCOMPARE(poses.size(), 1u);
+    QCOMPARE(poses[0].covariance.size(), 9u);
+    QCOMPARE(poses[0].source, QStringLiteral("ekf"));
+    QSqlQuery frame(c.database());
+    QVERIFY(frame.exec(QStringLiteral("SELECT frame, direction FROM raw_packets")) && frame.next());
+    QCOMPARE(frame.value(0).toByteArray(), raw.frame);
+    QCOMPARE(frame.value(1).toString(), QStringLiteral("in"));
+  }
+
+  void queriesBySensorTypeRobotTimeAndLatestPose() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    ReportBatch b;
+    for (int i = 0; i < 50; ++i) {
+      b.laserScans.push_back(scan(t.session, t.robot1, t.laser1, 100 + i, 16));
+      b.laserScans.push_back(scan(t.session, t.robot2, t.laser2, 100.5 + i, 16));
+      b.estimatedPoses.push_back({{t.session, t.robot1, 0, 100.0 + i}, 1.0 * i, 0, 0, {}, QStringLiteral("ekf")});
+      b.estimatedPoses.push_back({{t.session, t.robot2, 0, 100.0 + 2 * i}, -1.0 * i, 0, 0, {}, QStringLiteral("ekf")});
+    }
+    QCOMPARE(BatchInserter(c).write(b), QString());
+    ReportQueries q(c);
+    std::vector<LaserScanRow> scans;
+    ReportFilter window;
+    window.fromS = 110;
+    window.toS = 119.9;
+    QCOMPARE(q.laserScans(window, &scans), QString());
+    QCOMPARE(scans.size(), 20u);  // both robots: the whole team's scans in the window
+    for (std::size_t i = 1; i < scans.size(); ++i) QVERIFY(scans[i - 1].stamp.timeS <= scans[i].stamp.timeS);
+    window.robotId = t.robot2;
+    QCOMPARE(q.laserScans(window, &scans), QString());
+    QCOMPARE(scans.size(), 10u);
+    for (const auto &s : scans) QCOMPARE(s.stamp.robotId, t.robot2);
+    qint64 n = 0;
+    ReportFilter oneRobot;
+    oneRobot.sessionId = t.session;
+    oneRobot.robotId = t.robot1;
+    QCOMPARE(q.count(QStringLiteral("laser_scans"), oneRobot, &n), QString());
+    QCOMPARE(n, 50);
+    std::vector<PoseRow> latest;
+    QCOMPARE(q.latestPoses(QStringLiteral("estimated_poses"), t.session, &latest), QString());
+    QCOMPARE(latest.size(), 2u);
+    QCOMPARE(latest[0].stamp.robotId, t.robot1);
+    QCOMPARE(latest[0].stamp.timeS, 149.0);
+    QCOMPARE(latest[0].x, 49.0);
+    QCOMPARE(latest[1].stamp.timeS, 198.0);
+    QCOMPARE(q.laserScans(ReportFilter{}, &scans), QString());
+    QCOMPARE(scans.size(), 100u);
+    QVERIFY(q.count(QStringLiteral("robots; DROP TABLE robots"), {}, &n).contains(QLatin1String("not a report table")));
+  }
+
+  void catalogKeepsModuleSettingsHistoryAndLayouts() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    Catalog catalog(c);
+    ModuleSettingsChange change{t.robot1, 6, QStringLiteral("compass"), QJsonObject{{QStringLiteral("declination"), 2.5}},
+                                QStringLiteral("operator"), 1000.5, t.session};
+    QCOMPARE(catalog.saveModuleSettings(change), QString());
+    change.settings = QJsonObject{{QStringLiteral("declination"), -1.25}};
+    change.changedBy = QStringLiteral("console");
+    change.changedAtS = 1001.5;
+    QCOMPARE(catalog.saveModuleSettings(change), QString());
+    const auto current = catalog.moduleSettings(t.robot1, 6);
+    QVERIFY(current);
+    QCOMPARE(current->value(QStringLiteral("declination")).toDouble(), -1.25);
+    QSqlQuery h(c.database());
+    QVERIFY(h.exec(QStringLiteral("SELECT changed_by, changed_at_s FROM module_settings_history ORDER BY changed_at_s")));
+    QVERIFY(h.next());
+    QCOMPARE(h.value(0).toString(), QStringLiteral("operator"));
+    QVERIFY(h.next());
+    QCOMPARE(h.value(1).toDouble(), 1001.5);
+    QVERIFY(!h.next());
+
+    const auto layout = builtinRobotLayout();
+    const IdResult stored = catalog.storeLayout(*layout, 5);
+    QVERIFY(stored.ok());
+    QCOMPARE(catalog.storeLayout(*layout, 6).id, stored.id);  // same name and version: kept once
+    QCOMPARE(catalog.setRobotLayout(t.robot1, stored.id), QString());
+    QSqlQuery j(c.database());
+    QVERIFY(j.exec(QStringLiteral("SELECT layout_json FROM protocol_layouts")) && j.next());
+    const auto parsed = parseLayout(j.value(0).toString().toUtf8());
+    QVERIFY2(parsed.ok(), qPrintable(parsed.error));
+    QCOMPARE(parsed.layout->packets().size(), layout->packets().size());
+  }
+
+  void overloadIsReportedAndAcceptedRowsAreAllWritten() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    ReportWriterOptions o;
+    o.capacityRows = 100;
+    o.flushIntervalMs = 200;
+    ReportWriter writer(db_->settings(), o);
+    QCOMPARE(writer.start(), QString());
+    QSignalSpy overload(&writer, &ReportWriter::overloaded);
+    int accepted = 0;
+    for (int i = 0; i < 1000; ++i) {
+      ReportBatch b;
+      b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 0, 0, 0, 0.1, 0, kNotMeasured});
+      accepted += writer.submit(std::move(b)) ? 1 : 0;
+    }
+    QVERIFY(accepted < 1000);
+    QVERIFY(overload.count() >= 1);
+    QVERIFY(overload.first().at(1).toString().contains(QLatin1String("refused")));
+    QVERIFY(writer.flush());
+    const WriterStatistics s = writer.statistics();
+    QCOMPARE(s.acceptedRows, static_cast<quint64>(accepted));
+    QCOMPARE(s.rejectedRows, static_cast<quint64>(1000 - accepted));
+    QCOMPARE(s.writtenRows, static_cast<quint64>(accepted));
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), accepted);
+  }
+
+  void aFailedWriteIsRetriedWithoutLosingRows() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    StoreSettings s = db_->settings();
+    s.busyTimeoutMs = 50;
+    ReportWriterOptions o;
+    o.flushIntervalMs = 20;
+    o.retryMinMs = 20;
+    o.retryMaxMs = 100;
+    ReportWriter writer(s, o);
+    QCOMPARE(writer.start(), QString());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QSignalSpy recovered(&writer, &ReportWriter::recovered);
+    auto rows = [&](int from, int n) {
+      ReportBatch b;
+      for (int i = from; i < from + n; ++i) b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 0, 0, 0, 0, 0, kNotMeasured});
+      return b;
+    };
+    QVERIFY(writer.submit(rows(0, 10)));
+    QVERIFY(writer.flush());
+    if (db_->isPostgres()) {
+      // The server drops the writer's connection, as a restart or a network loss would.
+      QCOMPARE(db_->adminExec(QStringLiteral("SELECT pg_terminate_backend(pid) FROM pg_stat_activity WHERE datname = '%1' "
+                                             "AND pid <> pg_backend_pid()")
+                                  .arg(s.database)),
+               QString());
+      QVERIFY(writer.submit(rows(10, 10)));
+      QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
+      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+    } else {
+      // Another connection holds the write lock: the writer's transaction times out.
+      StoreConnection blocker(db_->settings());
+      QCOMPARE(blocker.open(), QString());
+      QCOMPARE(blocker.exec(QStringLiteral("BEGIN IMMEDIATE")), QString());
+      QVERIFY(writer.submit(rows(10, 10)));
+      QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
+      QVERIFY(writer.submit(rows(20, 10)));  // still accepted while failing
+      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+      QCOMPARE(blocker.exec(QStringLiteral("ROLLBACK")), QString());
+    }
+    QVERIFY(writer.flush(10000));
+    QTRY_VERIFY(recovered.count() >= 1);
+    StoreConnection check(db_->settings());
+    QCOMPARE(check.open(), QString());
+    const qint64 expected = db_->isPostgres() ? 20 : 30;
+    QCOMPARE(countRows(check, QStringLiteral("odometry")), expected);
+    QCOMPARE(writer.statistics().writtenRows, static_cast<quint64>(expected));
+    QVERIFY(writer.statistics().failedAttempts >= 1);
+  }
+
+  void recorderMapsReportsByLayoutNameOntoSensorTables() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const auto layout = builtinRobotLayout();
+    ReportWriter writer(db_->settings());
+    QCOMPARE(writer.start(), QString());
+    SessionRecorder recorder(db_->settings(), &writer);
+    QCOMPARE(recorder.begin(QStringLiteral("live test")), QString());
+    auto report = [&](const char *name, const FieldInputs &values, qint64 atMs) {
+      DecodedReport r;
+      r.robot = 3;
+      r.receivedAtMs = atMs;
+      r.layout = layout;
+      r.packetLayout = layout->findByName(name);
+      const auto enc = encodePayload(*r.packetLayout, values);
+      r.packet.kind = PacketKind::Report;
+      r.packet.dst = 254;
+      r.packet.src = 3;
+      r.packet.type = r.packetLayout->type;
+      r.packet.setPayload(enc.bytes);
+      r.values = decodePayload(*r.packetLayout, r.packet.payload());
+      return r;
+    };
+    const DecodedReport odo = report("DeadReckoningData",
+                                     {{"time", {12.5}}, {"x", {1.25}}, {"y", {-0.5}}, {"theta", {0.7854}}, {"v", {0.2}},
+                                      {"w", {-0.1}}, {"left_ticks", {1000}}, {"right_ticks", {-20}}},
+                                     1700000000123);
+    recorder.recordPackets(QStringLiteral("serial:/dev/pts/9"), {ReceivedPacket{odo.packet, odo.receivedAtMs}});
+    recorder.recordReport(odo);
+    recorder.recordReport(report("UltrasonicData", {{"count", {2}}, {"echo", {5831, 0}}}, 1700000000200));
+    recorder.recordReport(report("CompassData", {{"heading", {90.5}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {50}}, {"accepted", {1}}},
+                                 1700000000300));
+    recorder.recordReport(report("Ack", {{"command", {0x51}}, {"module", {6}}, {"status", {0}}}, 1700000000400));
+    LaserScan s;
+    s.robot = 3;
+    s.angleMin = -M_PI / 2;
+    s.angleStep = M_PI / 360;
+    s.ranges.assign(361, 2.5);
+    s.receivedAt = 1700000000.5;
+    recorder.recordLaserScan(s);
+    QVERIFY(writer.flush());
+    QCOMPARE(recorder.statistics().mappedReports, 3u);
+    QCOMPARE(recorder.statistics().unmappedReports, 1u);
+    for (const char *table : {"odometry", "encoders", "ultrasonic", "compass", "laser_scans", "raw_packets"})
+      QCOMPARE(countRows(c, QLatin1String(table)), 1);
+    ReportQueries q(c);
+    std::vector<OdometryRow> odometry;
+    QCOMPARE(q.odometry({}, &odometry), QString());
+    QCOMPARE(odometry[0].stamp.timeS, 1700000000.123);
+    QCOMPARE(odometry[0].x, 1.25);
+    QCOMPARE(odometry[0].deviceTimeS, 12.5);
+    QSqlQuery u(c.database());
+    QVERIFY(u.exec(QStringLiteral("SELECT ranges FROM ultrasonic")) && u.next());
+    std::vector<float> ranges;
+    QVERIFY(decodeFloatBlob(u.value(0).toByteArray(), &ranges));
+    QCOMPARE(ranges.size(), 2u);
+    QVERIFY(std::abs(ranges[0] - 1.0f) < 1e-3);  // 5831 µs round trip at 343 m/s
+    QVERIFY(std::isnan(ranges[1]));
+    QSqlQuery names(c.database());
+    QVERIFY(names.exec(QStringLiteral("SELECT r.name, s.sensor_type FROM sensors s JOIN robots r ON r.id = s.robot_id ORDER BY s.id")));
+    QVERIFY(names.next());
+    QCOMPARE(names.value(0).toString(), QStringLiteral("robot 3"));
+    QCOMPARE(names.value(1).toString(), QStringLiteral("odometry"));
+    recorder.end();
+  }
+};
+
+QTEST_GUILESS_MAIN(TestStoreSuite)
+#include "test_store_suite.moc"
