@@ -1,4 +1,5 @@
 #include "subcommands.h"
+#include "map_commands.h"
 #include "store_commands.h"
 
 #include <QTextStream>
@@ -16,6 +17,12 @@ const std::vector<Subcommand> &subcommands() {
       {"import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
        "import a dataset into the team database as one session", &runImportCommand},
       {"export", "DB --table NAME --csv FILE|-", "write one database table as CSV", &runExportCommand},
+      {"grid-from-plan", "PLAN --cell WxH --free P --unknown P [--cm-per-px S] --out FILE.xml|FILE.yaml",
+       "turn a floor-plan image into an occupancy grid (MAPINFO XML or map_server YAML+PGM)", &runGridFromPlanCommand},
+      {"lines-from-plan", "PLAN [--cm-per-px S] --out FILE.xml",
+       "extract wall line segments from a floor-plan image (Canny + probabilistic Hough)", &runLinesFromPlanCommand},
+      {"plan-path", "MAP --from X,Y --to X,Y[;X,Y…] --algorithm astar|dijkstra|greedy --heuristic manhattan|chebyshev|euclidean --out FILE.json",
+       "plan a path on an occupancy grid (metres in, path and cost out)", &runPlanPathCommand},
       {"db", "check DB", "schema version, integrity and rows per table of a team database", &runDbCommand},
   };
   return table;

@@ -7,3 +7,7 @@ target_link_libraries(bench_packet_framer PRIVATE cairn_protocol benchmark::benc
 # Team database ingest and query (issue 3); CAIRN_BENCH_PG_URL adds PostgreSQL.
 add_executable(bench_store bench_store.cpp)
 target_link_libraries(bench_store PRIVATE cairn_store benchmark::benchmark)
+add_executable(bench_maps bench_maps.cpp)
+target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
+add_executable(bench_planner bench_planner.cpp)
+target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)

@@ -1,0 +1,295 @@
+// GridPlanner and WorldPathPlanner: optimality against an independent reference and
+// Dijkstra, valid moves, several goals, inflation, tie-breaks, the cost field, errors.
+#include "maps/grid_planner.h"
+#include "maps/world_path_planner.h"
+
+#include <QtTest>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+using namespace cairn::maps;
+
+namespace {
+
+PlanningGrid randomGrid(int sx, int sy, int sz, double density, std::mt19937 &rng) {
+  PlanningGrid g(sx, sy, sz);
+  std::bernoulli_distribution blocked(density);
+  for (auto &b : g.blockedMask()) b = blocked(rng) ? 1 : 0;
+  return g;
+}
+
+GridCell randomFreeCell(const PlanningGrid &g, std::mt19937 &rng) {
+  std::uniform_int_distribution<int> x(0, g.sizeX() - 1), y(0, g.sizeY() - 1), z(0, g.sizeZ() - 1);
+  for (;;) {
+    const GridCell c{x(rng), y(rng), z(rng)};
+    if (!g.isBlocked(c)) return c;
+  }
+}
+
+bool legalStep(const PlanningGrid &g, GridCell a, GridCell b, double &cost) {
+  const int dx = b.x - a.x, dy = b.y - a.y, dz = b.z - a.z;
+  if (std::abs(dx) > 1 || std::abs(dy) > 1 || std::abs(dz) > 1 || (dx == 0 && dy == 0 && dz == 0)) return false;
+  if (!g.contains(b) || g.isBlocked(b)) return false;
+  // No corner cutting: every cell reached by a subset of the step's components is free.
+  for (int mask = 1; mask < 8; ++mask) {
+    const GridCell c{a.x + ((mask & 1) ? dx : 0), a.y + ((mask & 2) ? dy : 0), a.z + ((mask & 4) ? dz : 0)};
+    if (g.isBlocked(c)) return false;
+  }
+  cost = std::sqrt(double(std::abs(dx) + std::abs(dy) + std::abs(dz)));
+  return true;
+}
+
+// Independent reference: relax every cell until nothing changes (Bellman–Ford on the grid).
+std::vector<double> referenceCosts(const PlanningGrid &g, GridCell start) {
+  std::vector<double> d(g.cellCount(), std::numeric_limits<double>::infinity());
+  d[g.indexOf(start)] = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (std::size_t i = 0; i < g.cellCount(); ++i) {
+      if (d[i] == std::numeric_limits<double>::infinity()) continue;
+      const GridCell a = g.cellOfIndex(i);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const GridCell b{a.x + dx, a.y + dy, a.z + dz};
+            double step;
+            if (!g.contains(b) || !legalStep(g, a, b, step)) continue;
+            if (d[i] + step < d[g.indexOf(b)] - 1e-12) {
+              d[g.indexOf(b)] = d[i] + step;
+              changed = true;
+            }
+          }
+    }
+  }
+  return d;
+}
+
+void checkPath(const PlanningGrid &g, const GridPlan &plan, GridCell start, GridCell goal) {
+  QVERIFY(!plan.cells.empty());
+  QCOMPARE(plan.cells.front(), start);
+  QCOMPARE(plan.cells.back(), goal);
+  double sum = 0;
+  for (std::size_t i = 1; i < plan.cells.size(); ++i) {
+    double step = 0;
+    QVERIFY(legalStep(g, plan.cells[i - 1], plan.cells[i], step));
+    sum += step;
+  }
+  QVERIFY(std::abs(sum - plan.cost) < 1e-9);
+}
+
+GridPlannerOptions with(SearchAlgorithm a, Heuristic h = Heuristic::Euclidean, TieBreak t = TieBreak::LowestH) {
+  GridPlannerOptions o;
+  o.algorithm = a;
+  o.heuristic = h;
+  o.tieBreak = t;
+  return o;
+}
+
+}  // namespace
+
+class TestGridPlanner : public QObject {
+  Q_OBJECT
+ private slots:
+  void admissibleAStarMatchesDijkstraOnRandomGrids() {
+    std::mt19937 rng(2024);
+    int solved = 0, unsolvable = 0;
+    for (int trial = 0; trial < 120; ++trial) {
+      const bool threeD = trial % 4 == 3;
+      const PlanningGrid grid = threeD ? randomGrid(12, 10, 6, 0.3, rng) : randomGrid(50, 35, 1, 0.25 + 0.1 * (trial % 3), rng);
+      const GridCell start = randomFreeCell(grid, rng), goal = randomFreeCell(grid, rng);
+      const double reference = referenceCosts(grid, start)[grid.indexOf(goal)];
+      GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra));
+      const auto d = dijkstra.plan(grid, start, {goal});
+      if (!std::isfinite(reference)) {
+        QVERIFY(!d.ok());
+        QVERIFY(d.error().find("no path") != std::string::npos);
+        ++unsolvable;
+        continue;
+      }
+      QVERIFY2(d.ok(), d.error().c_str());
+      QVERIFY(std::abs(d->cost - reference) < 1e-9);
+      checkPath(grid, d.value(), start, goal);
+      for (Heuristic h : {Heuristic::Chebyshev, Heuristic::Euclidean}) {
+        for (TieBreak t : {TieBreak::LowestH, TieBreak::CrossProduct}) {
+          GridPlanner astar(with(SearchAlgorithm::AStar, h, t));
+          const auto a = astar.plan(grid, start, {goal});
+          QVERIFY2(a.ok(), a.error().c_str());
+          QVERIFY2(std::abs(a->cost - d->cost) < 1e-9, qPrintable(QString("trial %1 %2/%3: %4 vs %5").arg(trial).arg(toString(h)).arg(toString(t)).arg(a->cost).arg(d->cost)));
+          QVERIFY(a->expandedCells <= d->expandedCells);
+          checkPath(grid, a.value(), start, goal);
+        }
+      }
+      // Inadmissible or greedy: a valid path, never shorter than the optimum.
+      for (const auto &o : {with(SearchAlgorithm::AStar, Heuristic::Manhattan), with(SearchAlgorithm::GreedyBestFirst, Heuristic::Euclidean)}) {
+        GridPlanner p(o);
+        const auto r = p.plan(grid, start, {goal});
+        QVERIFY2(r.ok(), r.error().c_str());
+        QVERIFY(r->cost >= d->cost - 1e-9);
+        checkPath(grid, r.value(), start, goal);
+      }
+      ++solved;
+    }
+    QVERIFY(solved > 50);
+    QVERIFY(unsolvable > 0);
+  }
+
+  void admissibility() {
+    QVERIFY(isAdmissible(Heuristic::Chebyshev));
+    QVERIFY(isAdmissible(Heuristic::Euclidean));
+    QVERIFY(!isAdmissible(Heuristic::Manhattan));
+  }
+
+  void severalGoalsPickTheNearestByPath() {
+    PlanningGrid grid(60, 60);
+    // Goal 1 is nearer as the crow flies but walled in except for a far opening.
+    for (int y = 20; y <= 40; ++y) grid.setBlocked({25, y, 0}, true);
+    for (int x = 25; x <= 59; ++x) grid.setBlocked({x, 20, 0}, true);
+    for (int x = 25; x <= 55; ++x) grid.setBlocked({x, 40, 0}, true);
+    const GridCell start{20, 30, 0};
+    const std::vector<GridCell> goals{{30, 30, 0}, {5, 55, 0}, {50, 5, 0}};
+    for (const auto &o : {with(SearchAlgorithm::AStar, Heuristic::Euclidean), with(SearchAlgorithm::AStar, Heuristic::Chebyshev), with(SearchAlgorithm::Dijkstra)}) {
+      GridPlanner planner(o);
+      double best = std::numeric_limits<double>::infinity();
+      std::size_t bestIndex = 0;
+      for (std::size_t i = 0; i < goals.size(); ++i) {
+        const auto single = planner.plan(grid, start, {goals[i]});
+        QVERIFY(single.ok());
+        if (single->cost < best) {
+          best = single->cost;
+          bestIndex = i;
+        }
+      }
+      const auto multi = planner.plan(grid, start, goals);
+      QVERIFY2(multi.ok(), multi.error().c_str());
+      QCOMPARE(multi->goalIndex, bestIndex);
+      QVERIFY(std::abs(multi->cost - best) < 1e-9);
+      QVERIFY(bestIndex != 0);  // the crow-flies nearest is not the nearest by path
+    }
+  }
+
+  void costFieldIsTheExploredG() {
+    PlanningGrid grid(40, 30);
+    GridPlanner astar(with(SearchAlgorithm::AStar));
+    const auto a = astar.plan(grid, {2, 2, 0}, {{35, 20, 0}});
+    QVERIFY(a.ok());
+    QCOMPARE(a->costField.size(), grid.cellCount());
+    QCOMPARE(a->costField[grid.indexOf({2, 2, 0})], 0.0);
+    QVERIFY(std::abs(a->costField[grid.indexOf({35, 20, 0})] - a->cost) < 1e-12);
+    QVERIFY(std::isinf(a->costField[grid.indexOf({39, 0, 0})]));  // far behind the start: never reached
+    QVERIFY(a->planningMs >= 0.0);
+    GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra));
+    const auto d = dijkstra.plan(grid, {2, 2, 0}, {{35, 20, 0}});
+    QVERIFY(d.ok());
+    QVERIFY(d->expandedCells > 3 * a->expandedCells);
+    GridPlannerOptions noField;
+    noField.keepCostField = false;
+    GridPlanner lean(noField);
+    QVERIFY(lean.plan(grid, {2, 2, 0}, {{35, 20, 0}})->costField.empty());
+  }
+
+  void tieBreaksKeepTheOptimumAndCrossProductFollowsTheLine() {
+    // Both rules only order equal f, so A* and Dijkstra stay optimal with either. With
+    // 8 neighbours A*'s f rarely ties; greedy search with Chebyshev ties all the time.
+    PlanningGrid grid(80, 80);
+    const GridCell start{5, 5, 0}, goal{70, 35, 0};
+    const double lx = goal.x - start.x, ly = goal.y - start.y, len = std::hypot(lx, ly);
+    auto worstDeviation = [&](const GridPlan &p) {
+      double worst = 0;
+      for (const GridCell &c : p.cells) worst = std::max(worst, std::abs((c.x - start.x) * ly - (c.y - start.y) * lx) / len);
+      return worst;
+    };
+    for (SearchAlgorithm a : {SearchAlgorithm::AStar, SearchAlgorithm::Dijkstra, SearchAlgorithm::GreedyBestFirst}) {
+      for (Heuristic h : {Heuristic::Chebyshev, Heuristic::Euclidean}) {
+        GridPlanner lowest(with(a, h, TieBreak::LowestH)), cross(with(a, h, TieBreak::CrossProduct));
+        const auto l = lowest.plan(grid, start, {goal}), c = cross.plan(grid, start, {goal});
+        QVERIFY(l.ok() && c.ok());
+        if (a != SearchAlgorithm::GreedyBestFirst) QVERIFY(std::abs(l->cost - c->cost) < 1e-9);
+        if (a == SearchAlgorithm::GreedyBestFirst && h == Heuristic::Chebyshev) {
+          // f = h = max(|Δx|, |Δy|) ties everywhere: here the rule shows.
+          QVERIFY(worstDeviation(c.value()) <= 1.5);
+          QVERIFY(worstDeviation(c.value()) < worstDeviation(l.value()));
+        }
+        qInfo("%s/%s: deviation from the line %.2f (lowest h) vs %.2f (cross product) cells; expanded %zu vs %zu", toString(a), toString(h),
+              worstDeviation(l.value()), worstDeviation(c.value()), l->expandedCells, c->expandedCells);
+      }
+    }
+  }
+
+  void threeDimensionalGridsUse26Neighbours() {
+    PlanningGrid grid(10, 10, 10);
+    GridPlanner planner;
+    const auto r = planner.plan(grid, {0, 0, 0}, {{9, 9, 9}});
+    QVERIFY(r.ok());
+    QVERIFY(std::abs(r->cost - 9 * std::sqrt(3.0)) < 1e-9);
+    QCOMPARE(r->cells.size(), std::size_t(10));
+  }
+
+  void errorsAreValuesWithAMessage() {
+    PlanningGrid grid(10, 10);
+    grid.setBlocked({5, 5, 0}, true);
+    for (int i = 0; i < 10; ++i) grid.setBlocked({i, 8, 0}, true);  // row 9 is cut off
+    GridPlanner p;
+    QVERIFY(p.plan(grid, {5, 5, 0}, {{1, 1, 0}}).error().find("start (5, 5) lies in an obstacle") != std::string::npos);
+    QVERIFY(p.plan(grid, {1, 1, 0}, {{2, 2, 0}, {5, 5, 0}}).error().find("goal 2 (5, 5) lies in an obstacle") != std::string::npos);
+    QVERIFY(p.plan(grid, {1, 1, 0}, {{12, 2, 0}}).error().find("outside the grid") != std::string::npos);
+    QVERIFY(p.plan(grid, {1, 1, 0}, {}).error().find("no goal") != std::string::npos);
+    QVERIFY(p.plan(grid, {1, 1, 0}, {{3, 9, 0}}).error().find("no path") != std::string::npos);
+    QVERIFY(!p.plan(PlanningGrid(), {0, 0, 0}, {{0, 0, 0}}).ok());
+    const auto same = p.plan(grid, {1, 1, 0}, {{1, 1, 0}});
+    QVERIFY(same.ok());
+    QCOMPARE(same->cost, 0.0);
+  }
+
+  void inflationKeepsThePathClearOfWalls() {
+    // 10 × 6 m room at 10 cm cells, a wall across it with a 1.0 m and a 0.5 m doorway.
+    OccupancyGrid map(100, 60, 0.1, 0.1, {0, 0}, CellState::Free);
+    for (int r = 0; r < 60; ++r) {
+      if ((r >= 10 && r < 20) || (r >= 40 && r < 45)) continue;
+      map.set(50, r, CellState::Occupied);
+    }
+    for (int c = 0; c < 100; ++c) map.set(c, 0, CellState::Occupied), map.set(c, 59, CellState::Occupied);
+    const double radius = 0.3;
+    PlanningGridOptions gridOptions;
+    gridOptions.robotRadiusMetres = radius;
+    WorldPathPlanner planner(map, gridOptions);
+    const auto path = planner.plan({2.0, 4.5}, {{8.0, 4.5}});
+    QVERIFY2(path.ok(), path.error().c_str());
+    QVERIFY(path->lengthMetres > 6.0);
+    for (const WorldPoint &p : path->points) {
+      for (std::size_t i = 0; i < map.cellCount(); ++i) {
+        if (map.cells()[i] != CellState::Occupied) continue;
+        const WorldPoint c = map.cellCentre(map.cellOfIndex(i));
+        const double dx = std::max(std::abs(p.x - c.x) - 0.05, 0.0), dy = std::max(std::abs(p.y - c.y) - 0.05, 0.0);
+        QVERIFY2(std::hypot(dx, dy) >= radius - 1e-9, qPrintable(QString("(%1, %2) too near a wall").arg(p.x).arg(p.y)));
+      }
+    }
+    // It went through the wide door (rows 10–19), not the narrow one.
+    bool wideDoor = false;
+    for (const GridCell &c : path->plan.cells)
+      if (c.x == 50) wideDoor = c.y >= 10 && c.y < 20;
+    QVERIFY(wideDoor);
+    // Without inflation the narrow door is the shorter way.
+    WorldPathPlanner point(map);
+    const auto direct = point.plan({2.0, 4.5}, {{8.0, 4.5}});
+    QVERIFY(direct.ok());
+    QVERIFY(direct->lengthMetres < path->lengthMetres);
+  }
+
+  void worldErrorsNameThePointInMetres() {
+    OccupancyGrid map(20, 20, 0.1, 0.1, {0, 0}, CellState::Free);
+    map.set(10, 10, CellState::Occupied);
+    map.set(3, 3, CellState::Unknown);
+    PlanningGridOptions o;
+    o.robotRadiusMetres = 0.2;
+    WorldPathPlanner planner(map, o);
+    QVERIFY(planner.plan({1.05, 1.05}, {{0.5, 0.5}}).error().find("start (1.05, 1.05) m lies in an occupied cell") != std::string::npos);
+    QVERIFY(planner.plan({0.5, 0.5}, {{1.2, 1.05}}).error().find("goal (1.2, 1.05) m lies within the robot's radius (0.2 m)") != std::string::npos);
+    QVERIFY(planner.plan({0.5, 0.5}, {{0.35, 0.35}}).error().find("unknown cell") != std::string::npos);
+    QVERIFY(planner.plan({0.5, 0.5}, {{5, 0.5}}).error().find("outside the map") != std::string::npos);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestGridPlanner)
+#include "test_grid_planner.moc"
