@@ -2,6 +2,8 @@
 #   cairn_firmware       portable C99 core and modules (no POSIX, no heap): the MCU part
 #   cairn_firmware_host  host HAL: room physics, simulated sensors, file-backed EEPROM,
 #                        transports; lets the console embed simulated robots in-process
+#   cairn_firmware_world C++ glue: the firmware's HAL fed by a core/sim robot in a
+#                        loaded world (cairn-robot --world)
 #   cairn-robot          the virtual robot executable
 
 set(CAIRN_FIRMWARE_MODULES
@@ -48,8 +50,13 @@ target_link_libraries(cairn_firmware_host PUBLIC cairn_firmware)
 target_compile_definitions(cairn_firmware_host PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(cairn_firmware_host PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)
 
+add_library(cairn_firmware_world STATIC host/world_robot.cpp host/world_robot.h)
+target_link_libraries(cairn_firmware_world PUBLIC cairn_firmware_host cairn_sim)
+set_target_properties(cairn_firmware_world PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF POSITION_INDEPENDENT_CODE ON)
+
 add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h)
-target_link_libraries(cairn-robot PRIVATE cairn_firmware_host util)
+target_link_libraries(cairn-robot PRIVATE cairn_firmware_world util)
 target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
-set_target_properties(cairn-robot PROPERTIES ${cairn_c_target_properties})
+# main.c stays C; the world glue brings C++ (and cairn_maps' Qt and OpenCV) in.
+set_target_properties(cairn-robot PROPERTIES ${cairn_c_target_properties} LINKER_LANGUAGE CXX)
 install(TARGETS cairn-robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

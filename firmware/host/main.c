@@ -10,6 +10,7 @@
 #include "options.h"
 #include "sim_robot.h"
 #include "transport.h"
+#include "world_robot.h"
 
 /* Set by the signal handler; the only mutable global, as a handler needs one. */
 static volatile sig_atomic_t stop_requested = 0;
@@ -77,6 +78,8 @@ int main(int argc, char **argv)
     sim_config config;
     /* Large (several kB): static storage rather than the stack. */
     static cr_sim_robot robot;
+    cr_world_robot *world_robot = NULL; /* with --world: the simulator's world instead of the room */
+    cr_robot *firmware;
     struct timespec deadline, now;
     uint8_t buffer[512];
 
@@ -107,23 +110,48 @@ int main(int argc, char **argv)
     config.seed = options.seed;
     config.left_wheel_error = options.wheel_error;
     config.right_wheel_error = -options.wheel_error;
-    if (cr_sim_robot_init(&robot, &world, &config, (uint8_t)options.id, options.eeprom_path, write_to_link, &link) != 0) {
-        fprintf(stderr, "cairn-robot: unusable EEPROM path %s\n", options.eeprom_path);
-        transport_close(&link);
-        return 1;
+    if (options.world_path) {
+        world_robot = cr_world_robot_create(options.world_path, options.pose_given ? options.pose : NULL, &config,
+                                            (uint8_t)options.id, options.eeprom_path, write_to_link, &link, error,
+                                            sizeof error);
+        if (!world_robot) {
+            fprintf(stderr, "cairn-robot: %s\n", error);
+            transport_close(&link);
+            return 1;
+        }
+        firmware = cr_world_robot_firmware(world_robot);
+    } else {
+        if (options.pose_given) {
+            config.start_x = options.pose[0];
+            config.start_y = options.pose[1];
+            config.start_theta = options.pose[2];
+        }
+        if (cr_sim_robot_init(&robot, &world, &config, (uint8_t)options.id, options.eeprom_path, write_to_link, &link) != 0) {
+            fprintf(stderr, "cairn-robot: unusable EEPROM path %s\n", options.eeprom_path);
+            transport_close(&link);
+            return 1;
+        }
+        firmware = &robot.firmware;
     }
-    if (robot.firmware.eeprom_status > 0)
+    if (firmware->eeprom_status > 0)
         fprintf(stderr, "cairn-robot: %s was corrupt; defaults loaded\n", options.eeprom_path);
 
     /* Absolute deadlines: a slow tick delays the next one, but no drift accumulates. */
     clock_gettime(CLOCK_MONOTONIC, &deadline);
     while (!stop_requested) {
         size_t n;
-        while ((n = transport_read(&link, buffer, sizeof buffer)) > 0)
-            cr_sim_robot_receive(&robot, buffer, n);
-        cr_sim_robot_step(&robot);
+        while ((n = transport_read(&link, buffer, sizeof buffer)) > 0) {
+            if (world_robot)
+                cr_world_robot_receive(world_robot, buffer, n);
+            else
+                cr_sim_robot_receive(&robot, buffer, n);
+        }
+        if (world_robot)
+            cr_world_robot_step(world_robot);
+        else
+            cr_sim_robot_step(&robot);
 
-        add_ms(&deadline, cr_sim_robot_tick_ms(&robot));
+        add_ms(&deadline, world_robot ? cr_world_robot_tick_ms(world_robot) : cr_sim_robot_tick_ms(&robot));
         clock_gettime(CLOCK_MONOTONIC, &now);
         if (seconds_between(&deadline, &now) > 1.0)
             deadline = now; /* suspended or stalled: resynchronise instead of racing */
@@ -131,5 +159,6 @@ int main(int argc, char **argv)
         }
     }
     transport_close(&link);
+    cr_world_robot_destroy(world_robot);
     return 0;
 }

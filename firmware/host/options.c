@@ -1,6 +1,7 @@
 #include "options.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -8,7 +9,8 @@ void options_usage(FILE *out)
 {
     fputs("Usage: cairn-robot --id N TRANSPORT [options]\n"
           "Runs a virtual Cairn robot: the robot firmware on simulated hardware in an\n"
-          "8 m x 6 m room, in real time, talking the Cairn packet protocol.\n"
+          "8 m x 6 m room (or a world of the Cairn simulator), in real time, talking\n"
+          "the Cairn packet protocol.\n"
           "\n"
           "Transport (exactly one):\n"
           "  --pty                 create a pseudo-terminal; prints \"PTY /dev/pts/N\"\n"
@@ -27,6 +29,11 @@ void options_usage(FILE *out)
           "  --seed S              seed of the sensor noise (default: the ID)\n"
           "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
           "                        (default 0.002)\n"
+          "  --world FILE          drive in this world instead of the room: an occupancy\n"
+          "                        grid (MAPINFO .xml, map_server .yaml), a line map\n"
+          "                        (LINEMAP .xml) or a floor plan image at 2 cm/px\n"
+          "  --pose X,Y,THETA      start pose in metres and radians (default: the room's\n"
+          "                        centre, or a free spot near the world's centre)\n"
           "  --help                show this text\n",
           out);
 }
@@ -89,7 +96,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
                           strcmp(arg, "--serial") == 0 || strcmp(arg, "--baud") == 0 ||
                           strcmp(arg, "--udp") == 0 || strcmp(arg, "--listen") == 0 ||
                           strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
-                          strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0;
+                          strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0 ||
+                          strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0;
         if (takes_value) {
             if (!next)
                 return fail(error, size, "missing value after", arg);
@@ -151,6 +159,16 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
             o->wheel_error = strtod(next, &end);
             if (end == next || *end || o->wheel_error < -0.2 || o->wheel_error > 0.2)
                 return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
+        } else if (strcmp(arg, "--world") == 0) {
+            if (strlen(next) == 0)
+                return fail(error, size, "--world needs a file name", NULL);
+            o->world_path = next;
+        } else if (strcmp(arg, "--pose") == 0) {
+            char tail;
+            if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 ||
+                !isfinite(o->pose[0]) || !isfinite(o->pose[1]) || !isfinite(o->pose[2]))
+                return fail(error, size, "--pose needs X,Y,THETA (metres, metres, radians), not", next);
+            o->pose_given = 1;
         } else {
             return fail(error, size, "unknown argument", arg);
         }

@@ -11,3 +11,8 @@ add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
 add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
+
+# Simulator speed, 4 robots with all sensors (issue 5); target ≥ 50 simulated s per s.
+add_executable(bench_sim bench_sim.cpp)
+target_link_libraries(bench_sim PRIVATE cairn_sim benchmark::benchmark)
+target_compile_definitions(bench_sim PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -7,3 +7,6 @@ cairn_add_test(test_fw_motion SOURCES test_fw_motion.cpp fake_robot.h LIBS cairn
 cairn_add_test(test_fw_vectors SOURCES test_fw_vectors.cpp fake_robot.h LIBS cairn_firmware LABELS unit)
 cairn_add_test(test_fw_process SOURCES test_fw_process.cpp LIBS cairn_firmware Qt6::Network LABELS integration TIMEOUT 60)
 add_dependencies(test_fw_process cairn-robot)
+# cairn-robot --world (issue 5): the process in resources/maps' office world.
+cairn_add_test(test_fw_world SOURCES test_fw_world.cpp LIBS cairn_firmware Qt6::Network LABELS integration TIMEOUT 60)
+add_dependencies(test_fw_world cairn-robot)

@@ -1,0 +1,45 @@
+#pragma once
+// Simulator: one world and any number of robots, advanced together in fixed physics
+// steps. Robots do not collide with one another (the thesis's USARSim runs kept them
+// apart); each sees the walls only. Not thread-safe: one owner thread drives it.
+#include "sim/robot.h"
+#include "sim/world.h"
+
+#include <memory>
+#include <vector>
+
+namespace cairn::sim {
+
+struct SimulatorOptions {
+  double physicsStep = 0.01;  ///< s; sensor times are multiples of it
+  uint64_t seed = 1;          ///< robot i's streams derive from (seed, i) unless it sets its own
+};
+
+class Simulator {
+ public:
+  explicit Simulator(World world, SimulatorOptions options = {});
+  Simulator(const Simulator &) = delete;
+  Simulator &operator=(const Simulator &) = delete;
+
+  /// Adds a robot; options.seed 0 means "derive it from the simulator's seed".
+  Robot &addRobot(RobotOptions options);
+  std::size_t robotCount() const { return robots_.size(); }
+  Robot &robot(std::size_t i) { return *robots_[i]; }
+  const Robot &robot(std::size_t i) const { return *robots_[i]; }
+  const World &world() const { return *world_; }
+  World &world() { return *world_; }
+
+  void step();                 ///< one physics step for every robot
+  void run(double seconds);    ///< whole physics steps covering `seconds`
+  double time() const { return time_; }
+  const SimulatorOptions &options() const { return options_; }
+
+ private:
+  std::unique_ptr<World> world_;  // stable address: robots keep a reference
+  SimulatorOptions options_;
+  std::vector<std::unique_ptr<Robot>> robots_;
+  double time_ = 0.0;
+  uint64_t steps_ = 0;
+};
+
+}  // namespace cairn::sim

@@ -1,0 +1,283 @@
+#include "world_robot.h"
+
+#include "sim/robot.h"
+#include "sim/world.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+
+namespace {
+
+using cairn::sim::Robot;
+using cairn::sim::World;
+
+constexpr double kSpeedOfSound = 343.0;
+
+}  // namespace
+
+struct cr_world_robot {
+  std::unique_ptr<World> ownedWorld;  // set when the robot loaded the world itself
+  std::unique_ptr<Robot> body;
+  cr_robot firmware;
+  sim_eeprom eeprom;
+  cr_hal hal;
+  cr_sim_write_fn write = nullptr;
+  void *writeContext = nullptr;
+  uint32_t nowMs = 0;
+};
+
+namespace {
+
+cr_world_robot *self(void *user) { return static_cast<cr_world_robot *>(user); }
+
+uint32_t halNowMs(void *user) { return self(user)->nowMs; }
+
+size_t halWrite(void *user, const uint8_t *bytes, size_t n) {
+  cr_world_robot *r = self(user);
+  return r->write ? r->write(r->writeContext, bytes, n) : n;
+}
+
+int halEepromRead(void *user, uint16_t address, uint8_t *bytes, uint16_t n) {
+  return sim_eeprom_read(&self(user)->eeprom, address, bytes, n);
+}
+
+int halEepromWrite(void *user, uint16_t address, const uint8_t *bytes, uint16_t n) {
+  return sim_eeprom_write(&self(user)->eeprom, address, bytes, n);
+}
+
+int halMotorOutput(void *user, const cr_motor_output *out) {
+  self(user)->body->setWheelDuty(out->left_duty_percent, out->right_duty_percent);
+  return 0;
+}
+
+int halMotorStatus(void *user, cr_motor_status *status) {
+  const Robot &b = *self(user)->body;
+  const double top = b.options().body.topSpeed;
+  const double left = std::fabs(b.state().targetLeft) / top * 100.0, right = std::fabs(b.state().targetRight) / top * 100.0;
+  status->left_current_dA = uint8_t(left * 0.25 + 0.5);
+  status->right_current_dA = uint8_t(right * 0.25 + 0.5);
+  status->temperature_c = uint8_t(30.0 + (left + right) * 0.05);
+  return 0;
+}
+
+int halEncoders(void *user, int32_t *left, int32_t *right) {
+  const Robot &b = *self(user)->body;
+  *left = int32_t(uint32_t(uint64_t(b.leftTicks())));  // counters wrap freely
+  *right = int32_t(uint32_t(uint64_t(b.rightTicks())));
+  return 0;
+}
+
+int halUltrasonic(void *user, uint8_t index, uint16_t maxEchoUs, uint16_t *echoUs) {
+  Robot &b = *self(user)->body;
+  if (index >= b.options().sensors.ultrasonic.count) return -1;  // no such transducer
+  const double maxRange = maxEchoUs * 1e-6 * kSpeedOfSound / 2.0;
+  const double range = b.ultrasonicRange(index);
+  *echoUs = (range < 0.0 || range > maxRange) ? 0 : uint16_t(2.0 * range / kSpeedOfSound * 1e6 + 0.5);
+  return 0;
+}
+
+int halInfrared(void *user, uint8_t index, uint16_t *rangeMm) {
+  Robot &b = *self(user)->body;
+  if (index >= b.options().sensors.infrared.count) return -1;
+  const double range = b.infraredRange(index);
+  *rangeMm = range < 0.0 ? 0 : uint16_t(range * 1000.0 + 0.5);
+  return 0;
+}
+
+int halBumpers(void *user, uint8_t *pressed) {
+  const cairn::sim::BumperReading r = self(user)->body->bumpers();
+  *pressed = uint8_t((r.front ? 0x01u : 0u) | (r.rear ? 0x02u : 0u));
+  return 0;
+}
+
+int halCompass(void *user, cr_compass_sample *sample) {
+  const cairn::sim::CompassReading r = self(user)->body->compass();
+  sample->heading_deg = float(r.headingDeg);
+  sample->mx_ut = float(r.mx);
+  sample->my_ut = float(r.my);
+  sample->mz_ut = float(r.mz);
+  return 0;
+}
+
+int halImu(void *user, cr_imu_sample *sample) {
+  Robot &b = *self(user)->body;
+  const cairn::sim::AccelReading a = b.accelerometer();
+  const cairn::sim::GyroReading g = b.gyro();
+  sample->ax = float(a.ax);
+  sample->ay = float(a.ay);
+  sample->az = float(a.az);
+  sample->gx = 0.0f;
+  sample->gy = 0.0f;
+  sample->gz = float(g.wz);
+  return 0;
+}
+
+int halBattery(void *user, cr_battery_sample *sample) {
+  const cairn::sim::BatteryReading r = self(user)->body->battery();
+  sample->voltage_v = float(r.voltage);
+  sample->current_a = float(r.current);
+  return 0;
+}
+
+int halGps(void *user, cr_gps_sample *sample) {
+  const cairn::sim::GpsReading r = self(user)->body->gps();
+  sample->lat_e7 = int32_t(std::floor(r.latDeg * 1e7 + 0.5));
+  sample->lon_e7 = int32_t(std::floor(r.lonDeg * 1e7 + 0.5));
+  sample->alt_cm = 12000;
+  sample->fix = 2;
+  sample->satellites = 9;
+  return 0;
+}
+
+int halLaser(void *user, const cr_laser_request *request, uint16_t *rangesMm) {
+  Robot &b = *self(user)->body;
+  const double maxRange = request->max_range_mm * 1e-3;
+  for (uint16_t i = 0; i < request->count; ++i) {
+    const double bearing = (request->angle_min_cdeg + double(i) * request->angle_step_cdeg) * M_PI / 18000.0;
+    const double range = b.laserRange(bearing, maxRange);
+    rangesMm[i] = range <= 0.0 ? 0 : uint16_t(std::lround(range * 1000.0));
+  }
+  return 0;
+}
+
+cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
+  cairn::sim::RobotOptions o;
+  o.name = "robot-" + std::to_string(id);
+  o.seed = c.seed ? c.seed : id;
+  auto &b = o.body;
+  b.wheelDiameter = c.wheel_diameter;
+  b.wheelBase = c.wheel_base;
+  b.gearRatio = c.gear_ratio;
+  b.pulsesPerRev = c.pulses_per_rev;
+  b.leftWheelError = c.left_wheel_error;
+  b.rightWheelError = c.right_wheel_error;
+  b.wheelBaseError = c.wheel_base_error;
+  b.topSpeed = c.top_speed;
+  b.motorTimeConstant = c.motor_time_constant;
+  b.radius = c.radius;
+  b.batteryCapacityAh = c.battery_capacity_ah;
+  auto &s = o.sensors;
+  s.ultrasonic.count = c.ultrasonic_count;
+  s.ultrasonic.ringRadius = c.ring_radius;
+  s.ultrasonic.sigma = c.ultrasonic_sigma;
+  s.ultrasonic.maxRange = 6.0;  // the firmware's echo timeout cuts it shorter
+  s.infrared.count = c.infrared_count;
+  s.infrared.ringRadius = c.ring_radius;
+  s.infrared.sigma = c.infrared_sigma;
+  s.laser.sigma = c.laser_sigma;
+  s.laser.maxRange = 80.0;  // the firmware's request sets the real limit
+  s.compass.sigmaDeg = c.compass_sigma_deg;
+  s.gps.enabled = true;
+  s.gps.sigma = c.gps_sigma;
+  s.gps.originLat = c.gps_origin_lat;
+  s.gps.originLon = c.gps_origin_lon;
+  return o;
+}
+
+void setError(char *error, size_t size, const std::string &message) {
+  if (error && size) std::snprintf(error, size, "%s", message.c_str());
+}
+
+}  // namespace
+
+cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose, const sim_config *config, uint8_t id,
+                                         const char *eeprom_path, cr_sim_write_fn write, void *write_context,
+                                         char *error, size_t error_size, double slip_sigma) {
+  cairn::sim::RobotOptions options = bodyOptions(*config, id);
+  if (slip_sigma >= 0.0) options.body.slipSigma = slip_sigma;
+  if (pose) {
+    options.start = {pose[0], pose[1], pose[2]};
+    if (!world.isFree(pose[0], pose[1], config->radius)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the pose %.3g,%.3g lies within the robot's radius (%.2g m) of a wall", pose[0],
+                    pose[1], config->radius);
+      setError(error, error_size, text);
+      return nullptr;
+    }
+  } else {
+    const auto free = world.freePoseNearCentre(config->radius);
+    if (!free) {
+      setError(error, error_size, "the world has no free spot for the robot; give --pose X,Y,THETA");
+      return nullptr;
+    }
+    options.start = *free;
+  }
+  auto robot = std::make_unique<cr_world_robot>();
+  if (sim_eeprom_open(&robot->eeprom, eeprom_path) != 0) {
+    setError(error, error_size, std::string("unusable EEPROM path ") + (eeprom_path ? eeprom_path : "(memory)"));
+    return nullptr;
+  }
+  robot->body = std::make_unique<Robot>(world, std::move(options));
+  robot->body->setScheduledReadings(false);  // the firmware polls at its own rates
+  robot->write = write;
+  robot->writeContext = write_context;
+  cr_hal *hal = &robot->hal;
+  std::memset(hal, 0, sizeof *hal);
+  hal->user = robot.get();
+  hal->now_ms = halNowMs;
+  hal->write = halWrite;
+  hal->eeprom_read = halEepromRead;
+  hal->eeprom_write = halEepromWrite;
+  hal->motor_output = halMotorOutput;
+  hal->motor_status = halMotorStatus;
+  hal->encoders = halEncoders;
+  hal->ultrasonic_echo = halUltrasonic;
+  hal->infrared_range = halInfrared;
+  hal->bumpers = halBumpers;
+  hal->compass = halCompass;
+  hal->imu = halImu;
+  hal->battery = halBattery;
+  hal->gps = halGps;
+  hal->laser_scan = halLaser;
+  cr_robot_init(&robot->firmware, hal, id);
+  return robot.release();
+}
+
+cr_world_robot *cr_world_robot_create(const char *world_path, const double *pose, const sim_config *config, uint8_t id,
+                                      const char *eeprom_path, cr_sim_write_fn write, void *write_context,
+                                      char *error, size_t error_size) {
+  auto loaded = World::load(world_path ? world_path : "");
+  if (!loaded) {
+    setError(error, error_size, loaded.error());
+    return nullptr;
+  }
+  auto world = std::make_unique<World>(std::move(loaded).value());
+  char reason[400] = "";
+  cr_world_robot *robot =
+      cr_world_robot_create_in(*world, pose, config, id, eeprom_path, write, write_context, reason, sizeof reason);
+  if (!robot) {
+    setError(error, error_size, std::string(world_path) + ": " + reason);
+    return nullptr;
+  }
+  robot->ownedWorld = std::move(world);
+  return robot;
+}
+
+void cr_world_robot_destroy(cr_world_robot *robot) { delete robot; }
+
+void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t n) {
+  cr_robot_receive(&robot->firmware, bytes, n);
+}
+
+void cr_world_robot_step(cr_world_robot *robot) {
+  const uint8_t tickMs = cr_robot_tick_ms(&robot->firmware);
+  robot->body->step(tickMs * 1e-3);
+  robot->nowMs += tickMs;
+  cr_robot_tick(&robot->firmware);
+}
+
+uint8_t cr_world_robot_tick_ms(const cr_world_robot *robot) { return cr_robot_tick_ms(&robot->firmware); }
+
+cr_robot *cr_world_robot_firmware(cr_world_robot *robot) { return &robot->firmware; }
+
+void cr_world_robot_pose(const cr_world_robot *robot, double *x, double *y, double *theta) {
+  const auto &p = robot->body->pose();
+  *x = p.x;
+  *y = p.y;
+  *theta = p.theta;
+}
+
+const Robot &cr_world_robot_body(const cr_world_robot *robot) { return *robot->body; }

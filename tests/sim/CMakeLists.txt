@@ -1,0 +1,7 @@
+# Simulator tests: worlds and ray casting, robots and sensors, the firmware driving a
+# simulated robot through the office world.
+cairn_add_test(test_sim_world SOURCES test_sim_world.cpp LIBS cairn_sim)
+cairn_add_test(test_sim_robot SOURCES test_sim_robot.cpp LIBS cairn_sim)
+cairn_add_test(test_sim_firmware SOURCES test_sim_firmware.cpp ${CMAKE_SOURCE_DIR}/tests/firmware/fake_robot.h
+  LIBS cairn_firmware_world LABELS integration TIMEOUT 120)
+target_include_directories(test_sim_firmware PRIVATE ${CMAKE_SOURCE_DIR}/tests/firmware)
