@@ -1,5 +1,6 @@
 #include "subcommands.h"
 
+#include "CarmenRunner.h"
 #include "MrclamRunner.h"
 
 #include <QDir>
@@ -30,7 +31,17 @@ void printUsage()
              "  --association    known: landmark IDs from the barcodes; unknown: nearest neighbour;\n"
              "                   jcbb: joint compatibility (default known)\n"
              "  --alone          one filter per robot instead of all robots in one filter\n"
-             "  --report FILE    JSON report (ATE, RPE, NEES, trajectories, map statistics)\n";
+             "  --report FILE    JSON report (ATE, RPE, NEES, trajectories, map statistics)\n"
+             "   or: cairn slam --carmen FILE.log[.gz] [--odometry-noise SPEC] [--seed N]\n"
+             "                  [--break-rule dietmayer|lee|abd] [--lines iepf|tracking|sef]\n"
+             "                  [--max-scans N] [--no-trajectories] --report FILE.json\n"
+             "  --carmen FILE    CARMEN corrected log: its FLASER poses are the ground truth,\n"
+             "                   line features come from its laser scans\n"
+             "  --odometry-noise SPEC  drift added to the true increments, \"s_s,s_t[,k_s,k_t]\":\n"
+             "                   random walk sigma_s [m/sqrt(m)] on distance and sigma_t [rad/sqrt(rad)\n"
+             "                   and rad/sqrt(m)] on heading, systematic scale error k_s and heading\n"
+             "                   drift k_t [rad/m]; default 0.05,0.02,0.01,0.005\n"
+             "  --seed N         seed of the synthesised drift (default 1)\n";
     err().flush();
 }
 
@@ -39,6 +50,49 @@ int fail(const QString &message, int code)
     err() << "cairn slam: " << message << "\n";
     err().flush();
     return code;
+}
+
+int writeReport(const cairn::slam::SlamReport &report, const QString &reportPath, bool withTrajectories)
+{
+    QFile file(reportPath);
+    if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
+        return fail("cannot write " + reportPath + ": " + file.errorString(), 1);
+    const std::string json = cairn::slam::toJson(report, withTrajectories);
+    file.write(json.data(), static_cast<qint64>(json.size()));
+    file.close();
+    return 0;
+}
+
+int runCarmenCommand(const QString &path, cairn::slam::CarmenOptions options, const QString &reportPath,
+                     bool withTrajectories)
+{
+    using namespace cairn::slam;
+    if (!QFileInfo(path).isFile())
+        return fail("log " + path + " not found", 1);
+    options.logPath = QFileInfo(path).absoluteFilePath().toStdString();
+    const SlamReport report = runCarmen(options);
+    if (!report.ok)
+        return fail(QString::fromStdString(report.error), 1);
+    if (const int rc = writeReport(report, reportPath, withTrajectories))
+        return rc;
+    for (const auto &[id, r] : report.robots) {
+        out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (%5x), RPE %6 m, NEES %7\n")
+                     .arg(id)
+                     .arg(r.ateRmse, 0, 'f', 3)
+                     .arg(r.ateRmseUnaligned, 0, 'f', 3)
+                     .arg(r.deadReckoningAteRmse, 0, 'f', 3)
+                     .arg(r.ateRmse > 0 ? r.deadReckoningAteRmse / r.ateRmse : 0.0, 0, 'f', 1)
+                     .arg(r.rpe, 0, 'f', 3)
+                     .arg(r.neesMean, 0, 'f', 2);
+    }
+    out() << QString("map: %1 lines, %2 duplicate pairs; %3 s, %4 us per scan\n%5\n")
+                 .arg(report.lines)
+                 .arg(report.duplicates)
+                 .arg(report.wallSeconds, 0, 'f', 2)
+                 .arg(report.updateMicrosMean, 0, 'f', 0)
+                 .arg(QString::fromStdString(report.mode));
+    out().flush();
+    return 0;
 }
 
 } // namespace
@@ -50,6 +104,9 @@ int runSlamCommand(const QStringList &args)
     using namespace cairn::slam;
     MrclamOptions options;
     QString mrclamDir;
+    QString carmenPath;
+    CarmenOptions carmen;
+    carmen.noise = {0.05, 0.02, 0.01, 0.005};
     QString reportPath;
     bool withTrajectories = true;
     for (int i = 0; i < args.size(); ++i) {
@@ -96,23 +153,75 @@ int runSlamCommand(const QStringList &args)
                 options.association = AssociationMethod::Jcbb;
             else
                 return fail("unknown association '" + v + "' (known, unknown or jcbb)", 2);
+            carmen.filter.association.method = options.association == AssociationMethod::KnownIds
+                                                   ? AssociationMethod::NearestNeighbour
+                                                   : options.association;
         } else if (a == "--alone") {
             options.alone = true;
         } else if (a == "--no-trajectories") {
             withTrajectories = false;
         } else if (a == "--carmen") {
-            return fail("--carmen is not implemented yet", 2);
+            if (!value(carmenPath))
+                return fail("--carmen needs a log file", 2);
+        } else if (a == "--odometry-noise") {
+            if (!value(v))
+                return fail("--odometry-noise needs s_s,s_t[,k_s,k_t]", 2);
+            std::string why;
+            const auto spec = OdometryNoiseSpec::parse(v.toStdString(), &why);
+            if (!spec)
+                return fail(QString::fromStdString(why), 2);
+            carmen.noise = *spec;
+        } else if (a == "--seed") {
+            if (!value(v))
+                return fail("--seed needs a number", 2);
+            bool ok = false;
+            carmen.seed = v.toUInt(&ok);
+            if (!ok)
+                return fail("--seed '" + v + "' is not a non-negative integer", 2);
+        } else if (a == "--max-scans") {
+            if (!value(v))
+                return fail("--max-scans needs a number", 2);
+            bool ok = false;
+            carmen.maxScans = v.toInt(&ok);
+            if (!ok || carmen.maxScans < 1)
+                return fail("--max-scans '" + v + "' is not a positive integer", 2);
+        } else if (a == "--break-rule") {
+            if (!value(v))
+                return fail("--break-rule needs dietmayer, lee or abd", 2);
+            if (v == "dietmayer")
+                carmen.lines.breakRule = BreakRule::Dietmayer;
+            else if (v == "lee")
+                carmen.lines.breakRule = BreakRule::Lee;
+            else if (v == "abd" || v == "adaptive-breakpoint")
+                carmen.lines.breakRule = BreakRule::AdaptiveBreakpoint;
+            else
+                return fail("unknown break rule '" + v + "' (dietmayer, lee or abd)", 2);
+        } else if (a == "--lines") {
+            if (!value(v))
+                return fail("--lines needs iepf, tracking or sef", 2);
+            if (v == "iepf" || v == "split-and-merge")
+                carmen.lines.algorithm = LineAlgorithm::SplitAndMerge;
+            else if (v == "tracking" || v == "line-tracking")
+                carmen.lines.algorithm = LineAlgorithm::LineTracking;
+            else if (v == "sef" || v == "successive-edge-following")
+                carmen.lines.algorithm = LineAlgorithm::SuccessiveEdgeFollowing;
+            else
+                return fail("unknown line algorithm '" + v + "' (iepf, tracking or sef)", 2);
         } else {
             printUsage();
             return fail("unknown argument '" + a + "'", 2);
         }
     }
-    if (mrclamDir.isEmpty()) {
+    if (!carmenPath.isEmpty() && !mrclamDir.isEmpty())
+        return fail("give either --mrclam or --carmen, not both", 2);
+    if (mrclamDir.isEmpty() && carmenPath.isEmpty()) {
         printUsage();
-        return fail("--mrclam DIR is required", 2);
+        return fail("--mrclam DIR or --carmen FILE is required", 2);
     }
     if (reportPath.isEmpty())
         return fail("--report FILE.json is required", 2);
+    if (!carmenPath.isEmpty())
+        return runCarmenCommand(carmenPath, carmen, reportPath, withTrajectories);
     if (!QFileInfo(mrclamDir).isDir())
         return fail("dataset folder " + mrclamDir + " not found", 1);
 
@@ -121,12 +230,8 @@ int runSlamCommand(const QStringList &args)
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
 
-    QFile file(reportPath);
-    if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
-        return fail("cannot write " + reportPath + ": " + file.errorString(), 1);
-    const std::string json = toJson(report, withTrajectories);
-    file.write(json.data(), static_cast<qint64>(json.size()));
-    file.close();
+    if (const int rc = writeReport(report, reportPath, withTrajectories))
+        return rc;
 
     for (const auto &[id, r] : report.robots) {
         out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m, RPE %5 m, NEES %6\n")

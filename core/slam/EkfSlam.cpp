@@ -10,6 +10,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <ctime>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -19,6 +20,14 @@ namespace cairn::slam {
 namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// CPU time of the calling thread [s]: the filter's own timing is not inflated by other load.
+double threadSeconds()
+{
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double mahalanobis2(const EkfState &state, const LinearisedObservation &obs)
 {
@@ -430,10 +439,13 @@ int EkfSlam::appendFeatureRecord(FeatureKind kind, int offset, int signature)
 }
 
 int EkfSlam::addFeature(FeatureKind kind, const Eigen::VectorXd &params,
-                        const Eigen::MatrixXd &covariance, int signature)
+                        const Eigen::MatrixXd &covariance, int signature, const LineSegment &segment)
 {
     const int offset = state_.appendUncorrelated(params, covariance);
-    return appendFeatureRecord(kind, offset, signature);
+    const int id = appendFeatureRecord(kind, offset, signature);
+    if (kind == FeatureKind::Line)
+        features_.back().segment = segment.projectedOnto(params(0), params(1));
+    return id;
 }
 
 void EkfSlam::removeFeatureAt(int index)
@@ -502,6 +514,7 @@ template <class Traits> void EkfSlam::refreshIndex(const Traits &)
         maxVar = std::max(maxVar, trace);
     }
     indices_[slot].rebuild(std::move(coords), std::move(keys));
+    ++stats_.indexRebuilds;
     maxFeatureVariance_[slot] = maxVar;
     indexDirty_[slot] = false;
     shiftSinceBuild_[slot] = 0.0;
@@ -526,6 +539,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
                                             const Traits &traits)
 {
     ObservationOutcome outcome;
+    const double tStart = threadSeconds();
     RobotRecord *robot = findRobot(robotId);
     if (!robot) {
         reject("observation by an unknown robot", static_cast<int>(all.size()));
@@ -571,6 +585,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             const auto &o = obs[i];
             // Returns false when the feature cannot be the one seen (segments apart).
             auto consider = [&](const FeatureRecord &f) {
+                ++stats_.candidatesConsidered;
                 const Eigen::VectorXd params = state_.mean().segment(f.offset, Traits::dim);
                 if (!traits.extentCompatible(f.segment, params, o, pose, ao.segmentOverlapTolerance))
                     return false;
@@ -681,9 +696,12 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
         matchedObs.push_back(i);
         touched.push_back(c.obs.blocks[1].offset);
     }
+    const double tAssociated = threadSeconds();
+    stats_.associationSeconds += tAssociated - tStart;
     if (!stack.empty()) {
         const UpdateResult result = state_.update(stack, options_.covarianceForm, angleIndices_);
         noteUpdate(result, touched);
+        stats_.updateSeconds += threadSeconds() - tAssociated;
         if (!result.ok) {
             outcome.updateFailed = true;
             reject("update refused: " + result.error, static_cast<int>(stack.size()));
@@ -789,6 +807,8 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
         }
     }
     std::erase_if(tentatives_, [](const TentativeFeature &t) { return t.observations < 0; });
+    stats_.observeSeconds += threadSeconds() - tStart;
+    ++stats_.observeCalls;
     return outcome;
 }
 
@@ -814,6 +834,7 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time,
                                           const std::vector<RobotObservation> &observations)
 {
     ObservationOutcome outcome;
+    const double tStart = threadSeconds();
     const RobotRecord *observer = findRobot(robotId);
     if (!observer) {
         reject("observation by an unknown robot", static_cast<int>(observations.size()));
@@ -851,9 +872,12 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time,
         stack.push_back(std::move(L));
         touched.push_back(target->offset);
     }
+    const double tAssociated = threadSeconds();
+    stats_.associationSeconds += tAssociated - tStart;
     if (!stack.empty()) {
         const UpdateResult result = state_.update(stack, options_.covarianceForm, angleIndices_);
         noteUpdate(result, touched);
+        stats_.updateSeconds += threadSeconds() - tAssociated;
         if (result.ok) {
             outcome.matched = static_cast<int>(stack.size());
             stats_.measurementsUsed += outcome.matched;
@@ -925,7 +949,11 @@ int EkfSlam::tryMergeAround(int featureIndex)
         L.blocks[0] = {f.offset, Eigen::MatrixXd::Identity(dim, dim)};
         L.blocks[1] = {g.offset, -Eigen::MatrixXd::Identity(dim, dim)};
         L.blockCount = 2;
-        if (mahalanobis2(state_, L) >= gate)
+        const auto &ao = options_.association;
+        const bool sameWall = f.kind == FeatureKind::Line && ao.lineDuplicateRho > 0.0 &&
+                              std::abs(diff(0)) < ao.lineDuplicateRho &&
+                              std::abs(diff(1)) < ao.lineDuplicateAlpha;
+        if (!sameWall && mahalanobis2(state_, L) >= gate)
             continue;
         // Keep the older, better-observed feature.
         const bool keepOther = g.observations >= f.observations;

@@ -49,9 +49,10 @@ public:
     ObservationOutcome observePlanes(int robotId, double time,
                                      const std::vector<PlaneObservation> &observations);
 
-    /// Adds a feature directly (tests, prior maps). Returns its ID.
+    /// Adds a feature directly (tests, prior maps, benchmarks); a line keeps `segment` as its
+    /// extent. Returns its ID.
     int addFeature(FeatureKind kind, const Eigen::VectorXd &params, const Eigen::MatrixXd &covariance,
-                   int signature = -1);
+                   int signature = -1, const LineSegment &segment = {});
     /// Fuses every pair of features that pass the duplicate test; returns how many were removed.
     int mergeDuplicates();
 

@@ -25,6 +25,10 @@ struct AssociationOptions {
     double lostSearchRadius = 1.0;        ///< [m] a failed match with a feature this close counts as a rejection
     bool mergeDuplicates = true;          ///< fuse two features that are statistically the same
     double duplicateProbability = 0.95;   ///< χ² quantile of the difference test for duplicates
+    /// Overlapping lines closer than this in ρ [m] and α [rad] are one wall even when the χ²
+    /// test fails (an over-confident pair would otherwise stay doubled); 0 = χ² test only.
+    double lineDuplicateRho = 0.0;
+    double lineDuplicateAlpha = 0.0;
     int jcbbMaxMeasurements = 12;         ///< larger scans fall back to nearest neighbour
 };
 

@@ -2,6 +2,10 @@
 // The one input of the differential-drive motion model (SPEC §7 Odometry) and its adapters:
 // velocities over a time step, pose increments, or encoder ticks with UMBmark factors.
 
+#include <Eigen/Core>
+
+#include <vector>
+
 namespace cairn::slam {
 
 /// Wheel and encoder geometry of one robot (SPEC §7: c_m = π D_n / (n C_e)).
@@ -36,5 +40,11 @@ struct OdometryIncrement {
                                               const EncoderCalibration &calibration,
                                               double dt = 0.0);
 };
+
+/// The motion between two poses (x, y, θ) as rotate–translate–rotate increments, exact under
+/// the motion model; a backwards displacement becomes a negative distance, not a half turn.
+/// Used for odometry that reports poses (dead-reckoning reports, corrected logs).
+std::vector<OdometryIncrement> incrementsBetween(const Eigen::Vector3d &from, const Eigen::Vector3d &to,
+                                                 double dt = 0.0);
 
 } // namespace cairn::slam

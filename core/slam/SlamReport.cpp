@@ -84,7 +84,17 @@ std::string toJson(const SlamReport &r, bool withTrajectories)
         j += (first ? "" : ", ") + quoted(reason) + ": " + std::to_string(count);
         first = false;
     }
-    j += "}}\n}\n";
+    j += "}";
+    if (!r.counters.empty()) {
+        j += ", \"counters\": {";
+        first = true;
+        for (const auto &[name, count] : r.counters) {
+            j += (first ? "" : ", ") + quoted(name) + ": " + std::to_string(count);
+            first = false;
+        }
+        j += "}";
+    }
+    j += "}\n}\n";
     return j;
 }
 

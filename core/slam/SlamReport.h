@@ -34,6 +34,7 @@ struct SlamReport {
     std::map<std::string, long> rejected;
     long recoveries = 0;
     long consistencyFailures = 0;
+    std::map<std::string, long> counters; ///< runner-specific counts (line extraction, log lines skipped)
     std::string mode;
 };
 

@@ -1,0 +1,106 @@
+#pragma once
+// Runs the cooperative EKF-SLAM core (core/slam) for the console, fed with decoded data by
+// queued signals, and publishes a copy of the map (SlamSnapshot) at most `maxSnapshotRate`
+// times a second. SPEC Table 6.1: odometry → predict that robot; scan → segment, fit lines,
+// associate, update or queue as tentative.
+//
+// Thread affinity: create it, then moveToThread() onto its own QThread (it is not a
+// QThread); call its slots only through queued connections or QMetaObject::invokeMethod.
+// Everything inside runs on that thread; no locks. snapshotReady carries a value copy, so the
+// receiver may keep it on any thread. Delete it on its thread (connect QThread::finished to
+// deleteLater).
+
+#include "protocol/laser_scan_assembler.h"
+
+#include "EkfSlamOptions.h"
+#include "LaserLineExtractor.h"
+#include "SlamSnapshot.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QString>
+
+#include <Eigen/Core>
+
+#include <map>
+#include <memory>
+
+class QTimer;
+
+namespace cairn::slam {
+class EkfSlam;
+}
+
+namespace cairn::console {
+
+struct SlamWorkerOptions {
+    slam::EkfSlamOptions filter;             ///< association, gates, motion noise
+    slam::LineExtractionOptions lines;       ///< laser line pipeline
+    double rhoSigmaFloor = 0.05;             ///< [m] added to each fitted line's σ_ρ
+    double alphaSigmaFloor = 0.03;           ///< [rad] added to σ_α
+    double initialPoseSigma = 0.05;          ///< [m, rad] of a robot that joins
+    double maxSnapshotRate = 30.0;           ///< [Hz] snapshots published at most this often
+    double duplicateCheckPeriod = 10.0;      ///< [s] of data time between duplicate fusions
+};
+
+/// What the worker did, for a status line.
+struct SlamWorkerCounters {
+    long odometryReports = 0;
+    long odometryBeforeJoin = 0; ///< reports of robots that have not joined (used as reference only)
+    long scans = 0;
+    long scansOfUnknownRobots = 0;
+    long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
+    long snapshots = 0;
+};
+
+class SlamWorker : public QObject {
+    Q_OBJECT
+public:
+    explicit SlamWorker(SlamWorkerOptions options = {}, QObject *parent = nullptr);
+    ~SlamWorker() override;
+
+    /// Valid on the worker's thread only (tests call it after the thread has stopped).
+    const SlamWorkerCounters &counters() const { return counters_; }
+
+public slots:
+    /// A robot joins the map at a known pose (x, y [m], θ [rad]) with the configured σ.
+    void addRobot(int robot, double x, double y, double theta, double time);
+    /// A DeadReckoningData report: the robot's own pose estimate (x, y, θ) at `time` [s].
+    /// The increment since the previous report of that robot drives the prediction.
+    void deadReckoning(int robot, double x, double y, double theta, double time);
+    /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
+    void laserScan(const cairn::LaserScan &scan);
+    /// Forgets the map and every robot.
+    void reset();
+    /// Publishes a snapshot now (e.g. when a view opens).
+    void publishNow();
+
+signals:
+    void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
+    /// Something a person may need to act on: a failed consistency check, bad input.
+    void problem(const QString &message);
+
+private:
+    void changed();
+    void publish();
+
+    SlamWorkerOptions options_;
+    std::unique_ptr<slam::EkfSlam> slam_;
+    slam::LaserLineExtractor extractor_;
+    struct RobotTrack {
+        Eigen::Vector3d lastReport = Eigen::Vector3d::Zero();
+        double lastTime = 0.0;
+        bool hasReport = false;
+    };
+    std::map<int, RobotTrack> tracks_;
+    QTimer *throttle_ = nullptr;   ///< child, so it moves with the worker
+    QElapsedTimer clock_;          ///< monotonic, for the snapshot rate
+    qint64 lastPublishMs_ = -1;
+    double lastDataTime_ = 0.0;
+    double lastDuplicateCheck_ = 0.0;
+    bool dirty_ = false;
+    long reportedConsistencyFailures_ = 0;
+    SlamWorkerCounters counters_;
+};
+
+} // namespace cairn::console
