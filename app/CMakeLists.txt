@@ -1,4 +1,6 @@
 # The `cairn` executable: the console window and the command-line subcommands.
+# SDL2's game-controller API reads joysticks and gamepads for teleop.
+find_package(SDL2 REQUIRED)
 add_executable(cairn
   main.cpp
   cli/subcommands.cpp cli/subcommands.h
@@ -9,7 +11,10 @@ add_executable(cairn
   console/console_main.cpp console/console_main.h
   console/console_options.cpp console/console_options.h
   console/simulated_team.cpp console/simulated_team.h
-  console/main_window.cpp console/main_window.h)
+  console/main_window.cpp console/main_window.h
+  console/gamepad_source.cpp console/gamepad_source.h
+  console/teleop_controller.cpp console/teleop_controller.h
+  console/waypoint_commands.cpp console/waypoint_commands.h)
 target_include_directories(cairn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(cairn PRIVATE cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets Qt6::Widgets)
+target_link_libraries(cairn PRIVATE cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets Qt6::Widgets SDL2::SDL2)
 install(TARGETS cairn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

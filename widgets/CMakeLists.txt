@@ -7,6 +7,14 @@ add_library(cairn_widgets STATIC
   packet_log_widget.cpp packet_log_widget.h
   settings_field_editor.cpp settings_field_editor.h
   module_settings_widget.cpp module_settings_widget.h
-  link_status_widget.cpp link_status_widget.h)
+  link_status_widget.cpp link_status_widget.h
+  coordinator_settings.cpp coordinator_settings.h
+  coordinator_settings_dialog.cpp coordinator_settings_dialog.h
+  teleop_widget.cpp teleop_widget.h
+  waypoint_list_widget.cpp waypoint_list_widget.h
+  time_plot_widget.cpp time_plot_widget.h
+  sensor_data_widget.cpp sensor_data_widget.h
+  packet_debugger_tree.cpp packet_debugger_tree.h
+  command_composer_widget.cpp command_composer_widget.h)
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)

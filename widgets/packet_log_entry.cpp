@@ -56,6 +56,7 @@ QString PacketLogEntry::directionText() const {
     case Kind::Report: return QStringLiteral("in");
     case Kind::DecodeFailure: return QStringLiteral("in ✗");
     case Kind::Rejection: return QStringLiteral("rejected");
+    case Kind::Command: return QStringLiteral("out");
   }
   return {};
 }
@@ -91,6 +92,23 @@ PacketLogEntry PacketLogEntry::fromRejection(const QString &link, const Rejectio
   e.name = QStringLiteral("rejected: %1").arg(QString::fromUtf8(toString(rejection.reason).data(),
                                                                  static_cast<qsizetype>(toString(rejection.reason).size())));
   e.fields = QStringLiteral("%1: %2 bytes at offset %3").arg(link).arg(rejection.length).arg(rejection.offset);
+  return e;
+}
+
+PacketLogEntry PacketLogEntry::fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs) {
+  PacketLogEntry e;
+  e.kind = Kind::Command;
+  e.timeMs = nowMs;
+  e.robot = robot;
+  e.type = packet.type;
+  if (const PacketLayout *pl = layout.find(PacketKind::Command, packet.type)) {
+    e.name = QString::fromStdString(pl->name);
+    const DecodedPayload values = decodePayload(*pl, packet.payload());
+    e.fields = values.ok() ? formatFields(values) : QString::fromStdString(values.error);
+  } else {
+    e.fields = QStringLiteral("command type 0x%1 is not in the layout").arg(packet.type, 2, 16, QLatin1Char('0'));
+  }
+  e.rawHex = frameHex(packet);
   return e;
 }
 

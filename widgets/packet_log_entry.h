@@ -9,11 +9,11 @@
 namespace cairn::widgets {
 
 struct PacketLogEntry {
-  enum class Kind { Report, DecodeFailure, Rejection };
+  enum class Kind { Report, DecodeFailure, Rejection, Command };
 
   Kind kind = Kind::Report;
   qint64 timeMs = 0;  ///< console clock, ms since the epoch
-  int robot = -1;     ///< source ID; -1 for a rejected frame (it belongs to a link, not a robot)
+  int robot = -1;     ///< source ID (a command: its destination); -1 for a rejected frame (it belongs to a link)
   QString link;       ///< link name, set for rejections
   int type = -1;      ///< packet type byte; -1 for rejections
   QString name;       ///< layout name, or "rejected: <reason>"
@@ -27,6 +27,10 @@ struct PacketLogEntry {
   static PacketLogEntry fromReport(const DecodedReport &report);
   static PacketLogEntry fromDecodeFailure(uint8_t robot, const ReceivedPacket &packet, const QString &error);
   static PacketLogEntry fromRejection(const QString &link, const Rejection &rejection, qint64 nowMs);
+  /// A command the console sent, decoded by the robot's layout; `robot` is its destination.
+  static PacketLogEntry fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs);
+
+  bool isOutgoing() const { return kind == Kind::Command; }
 };
 
 /// "heading=123.45 deg, accepted=1"; long arrays are cut after a few values.

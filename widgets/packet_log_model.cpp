@@ -12,6 +12,16 @@ namespace cairn::widgets {
 bool PacketLogFilter::matches(const PacketLogEntry &entry) const {
   if (robot >= 0 && entry.robot != robot) return false;
   if (!nameContains.isEmpty() && !entry.typeKey().contains(nameContains, Qt::CaseInsensitive)) return false;
+  using Kind = PacketLogEntry::Kind;
+  switch (direction) {
+    case Direction::Any: break;
+    case Direction::In: if (entry.kind != Kind::Report && entry.kind != Kind::DecodeFailure) return false; break;
+    case Direction::Out: if (entry.kind != Kind::Command) return false; break;
+    case Direction::Rejected: if (entry.kind != Kind::Rejection && entry.kind != Kind::DecodeFailure) return false; break;
+  }
+  if (!textContains.isEmpty() && !entry.fields.contains(textContains, Qt::CaseInsensitive) &&
+      !entry.rawHex.contains(textContains, Qt::CaseInsensitive) && !entry.name.contains(textContains, Qt::CaseInsensitive))
+    return false;
   return true;
 }
 
@@ -100,6 +110,7 @@ int PacketLogModel::columnCount(const QModelIndex &parent) const { return parent
 QVariant PacketLogModel::data(const QModelIndex &index, int role) const {
   const PacketLogEntry *e = entryAt(index.row());
   if (!e) return {};
+  if (role == Qt::ForegroundRole && e->kind == PacketLogEntry::Kind::Command) return QBrush(QColor(0x10, 0x50, 0xA0));
   if (role == Qt::ForegroundRole && e->kind != PacketLogEntry::Kind::Report) return QBrush(QColor(0xB0, 0x20, 0x20));
   if (role == Qt::ToolTipRole && index.column() >= FieldsColumn)
     return index.column() == FieldsColumn ? e->fields : e->rawHex;

@@ -14,8 +14,11 @@
 namespace cairn::widgets {
 
 struct PacketLogFilter {
+  enum class Direction { Any, In, Out, Rejected };
   int robot = -1;         ///< -1: every robot and the rejected frames; else that robot only
   QString nameContains;   ///< case-insensitive part of the packet name; empty: any
+  Direction direction = Direction::Any;  ///< In: reports and decode failures; Rejected: frames and decode failures
+  QString textContains;   ///< case-insensitive part of the fields or raw bytes; empty: any
 
   bool matches(const PacketLogEntry &entry) const;
 };

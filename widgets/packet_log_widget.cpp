@@ -1,10 +1,19 @@
 #include "packet_log_widget.h"
 
 #include <QCheckBox>
+#include <QDateTime>
+#include <QFile>
+#include <QFileDialog>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QPlainTextEdit>
+#include <QTextStream>
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QItemSelectionModel>
 #include <QLabel>
+#include <QFontDatabase>
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollBar>
@@ -32,8 +41,21 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   nameFilter_->setObjectName(QStringLiteral("packetNameFilter"));
   nameFilter_->setPlaceholderText(tr("packet name contains…"));
   nameFilter_->setClearButtonEnabled(true);
+  directionChooser_ = new QComboBox(this);
+  directionChooser_->setObjectName(QStringLiteral("directionFilter"));
+  directionChooser_->addItem(tr("Both directions"), int(PacketLogFilter::Direction::Any));
+  directionChooser_->addItem(tr("In (reports)"), int(PacketLogFilter::Direction::In));
+  directionChooser_->addItem(tr("Out (commands)"), int(PacketLogFilter::Direction::Out));
+  directionChooser_->addItem(tr("Rejected / undecodable"), int(PacketLogFilter::Direction::Rejected));
+  search_ = new QLineEdit(this);
+  search_->setObjectName(QStringLiteral("packetSearch"));
+  search_->setPlaceholderText(tr("search fields and bytes…"));
+  search_->setClearButtonEnabled(true);
   pause_ = new QCheckBox(tr("Pause"), this);
   auto *clear = new QPushButton(tr("Clear"), this);
+  auto *exportButton = new QPushButton(tr("Export…"), this);
+  exportButton->setObjectName(QStringLiteral("packetExport"));
+  exportButton->setToolTip(tr("Write the selected rows (all shown rows when none is selected) as CSV or JSON lines"));
   summary_ = new QLabel(this);
 
   auto *filters = new QHBoxLayout;
@@ -41,8 +63,11 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   filters->addWidget(robotChooser_);
   filters->addWidget(new QLabel(tr("Packet"), this));
   filters->addWidget(nameFilter_, 1);
+  filters->addWidget(directionChooser_);
+  filters->addWidget(search_, 1);
   filters->addWidget(pause_);
   filters->addWidget(clear);
+  filters->addWidget(exportButton);
   filters->addWidget(summary_);
 
   view_ = new QTableView(this);
@@ -75,12 +100,30 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   typeCounts_->setColumnWidth(1, digit * 8);
   typeCounts_->setColumnWidth(2, digit * 7);
 
+  tree_ = new PacketTreeWidget(this);
+  detail_ = new QPlainTextEdit(this);
+  detail_->setObjectName(QStringLiteral("packetDetail"));
+  detail_->setReadOnly(true);
+  detail_->setPlaceholderText(tr("choose a packet in the table or the tree"));
+  detail_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+
+  auto *left = new QSplitter(Qt::Vertical, this);
+  left->addWidget(tree_);
+  left->addWidget(typeCounts_);
+  left->setStretchFactor(0, 3);
+  left->setStretchFactor(1, 1);
+  auto *middle = new QSplitter(Qt::Vertical, this);
+  middle->addWidget(view_);
+  middle->addWidget(detail_);
+  middle->setStretchFactor(0, 4);
+  middle->setStretchFactor(1, 1);
+  middle->setSizes({500, 130});
   auto *splitter = new QSplitter(Qt::Horizontal, this);
-  splitter->addWidget(view_);
-  splitter->addWidget(typeCounts_);
-  splitter->setStretchFactor(0, 4);
-  splitter->setStretchFactor(1, 1);
-  splitter->setSizes({900, 260});
+  splitter->addWidget(left);
+  splitter->addWidget(middle);
+  splitter->setStretchFactor(0, 1);
+  splitter->setStretchFactor(1, 3);
+  splitter->setSizes({420, 820});
 
   auto *layout = new QVBoxLayout(this);
   layout->addLayout(filters);
@@ -88,22 +131,130 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
 
   connect(robotChooser_, &QComboBox::currentIndexChanged, this, [this] { applyFilter(); });
   connect(nameFilter_, &QLineEdit::textChanged, this, [this] { applyFilter(); });
+  connect(directionChooser_, &QComboBox::currentIndexChanged, this, [this] { applyFilter(); });
+  connect(search_, &QLineEdit::textChanged, this, [this] { applyFilter(); });
+  connect(exportButton, &QPushButton::clicked, this, &PacketLogWidget::exportSelection);
+  connect(tree_, &PacketTreeWidget::entrySelected, this, &PacketLogWidget::showDetail);
+  connect(view_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex &current) {
+    if (const PacketLogEntry *e = model_->entryAt(current.row())) showDetail(*e);
+  });
   connect(pause_, &QCheckBox::toggled, this, [this](bool on) { paused_ = on; });
   connect(clear, &QPushButton::clicked, this, [this] {
     model_->clear();
+    tree_->clear();
+    detail_->clear();
     typeCounts_->setRowCount(0);
   });
 }
 
-void PacketLogWidget::addReport(const DecodedReport &report) { model_->append(PacketLogEntry::fromReport(report)); }
+void PacketLogWidget::addReport(const DecodedReport &report) {
+  PacketLogEntry e = PacketLogEntry::fromReport(report);
+  tree_->add(e);
+  model_->append(std::move(e));
+}
 
 void PacketLogWidget::addDecodeFailure(uint8_t robot, const ReceivedPacket &packet, const QString &error) {
-  model_->append(PacketLogEntry::fromDecodeFailure(robot, packet, error));
+  PacketLogEntry e = PacketLogEntry::fromDecodeFailure(robot, packet, error);
+  tree_->add(e);
+  model_->append(std::move(e));
 }
 
 void PacketLogWidget::addRejection(const QString &link, const Rejection &rejection, qint64 nowMs) {
-  model_->append(PacketLogEntry::fromRejection(link, rejection, nowMs));
+  PacketLogEntry e = PacketLogEntry::fromRejection(link, rejection, nowMs);
+  tree_->add(e);
+  model_->append(std::move(e));
 }
+
+void PacketLogWidget::addCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs) {
+  PacketLogEntry e = PacketLogEntry::fromCommand(robot, packet, layout, nowMs);
+  tree_->add(e);
+  model_->append(std::move(e));
+}
+
+void PacketLogWidget::setDirectionFilter(PacketLogFilter::Direction direction) {
+  directionChooser_->setCurrentIndex(directionChooser_->findData(int(direction)));
+}
+
+void PacketLogWidget::setSearchText(const QString &text) { search_->setText(text); }
+
+QList<int> PacketLogWidget::selectedRows() const {
+  QList<int> rows;
+  for (const QModelIndex &i : view_->selectionModel()->selectedRows()) rows << i.row();
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+bool PacketLogWidget::exportRows(const QList<int> &rows, const QString &path, QString *error) const {
+  QFile file(path);
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text)) {
+    if (error) *error = tr("cannot write %1: %2").arg(path, file.errorString());
+    return false;
+  }
+  QTextStream out(&file);
+  const bool csv = path.endsWith(QLatin1String(".csv"), Qt::CaseInsensitive);
+  auto quoted = [](QString s) { return QLatin1Char('"') + s.replace(QLatin1Char('"'), QStringLiteral("\"\"")) + QLatin1Char('"'); };
+  if (csv) out << "time,robot,link,direction,type,name,fields,raw\n";
+  for (int row : rows) {
+    const PacketLogEntry *e = model_->entryAt(row);
+    if (!e) continue;
+    const QString time = QDateTime::fromMSecsSinceEpoch(e->timeMs).toString(Qt::ISODateWithMs);
+    if (csv) {
+      out << time << ',' << (e->robot >= 0 ? QString::number(e->robot) : QString()) << ',' << quoted(e->link) << ','
+          << e->directionText() << ',' << (e->type >= 0 ? QString::number(e->type) : QString()) << ',' << quoted(e->name) << ','
+          << quoted(e->fields) << ',' << quoted(e->rawHex) << '\n';
+    } else {
+      QJsonObject o{{QStringLiteral("time"), time}, {QStringLiteral("time_ms"), double(e->timeMs)},
+                    {QStringLiteral("direction"), e->directionText()}, {QStringLiteral("name"), e->name},
+                    {QStringLiteral("fields"), e->fields}, {QStringLiteral("raw"), e->rawHex}};
+      if (e->robot >= 0) o.insert(QStringLiteral("robot"), e->robot);
+      if (!e->link.isEmpty()) o.insert(QStringLiteral("link"), e->link);
+      if (e->type >= 0) o.insert(QStringLiteral("type"), e->type);
+      out << QJsonDocument(o).toJson(QJsonDocument::Compact) << '\n';
+    }
+  }
+  out.flush();
+  if (file.error() != QFileDevice::NoError) {
+    if (error) *error = tr("cannot write %1: %2").arg(path, file.errorString());
+    return false;
+  }
+  return true;
+}
+
+void PacketLogWidget::exportSelection() {
+  QList<int> rows = selectedRows();
+  if (rows.isEmpty())
+    for (int r = 0; r < model_->rowCount(); ++r) rows << r;
+  const QString path = QFileDialog::getSaveFileName(this, tr("Export packets"), QStringLiteral("packets.jsonl"),
+                                                    tr("JSON lines (*.jsonl);;CSV (*.csv)"));
+  if (path.isEmpty()) return;
+  QString error;
+  summary_->setText(exportRows(rows, path, &error) ? tr("%1 rows written to %2").arg(rows.size()).arg(path) : error);
+}
+
+void PacketLogWidget::showDetail(const PacketLogEntry &e) {
+  QString text = QStringLiteral("%1  %2  %3  %4\n")
+                     .arg(QDateTime::fromMSecsSinceEpoch(e.timeMs).toString(QStringLiteral("HH:mm:ss.zzz")), e.directionText(),
+                          e.robot >= 0 ? tr("robot %1").arg(e.robot) : e.link, e.name);
+  if (e.type >= 0) text += tr("type 0x%1\n").arg(e.type, 2, 16, QLatin1Char('0'));
+  // One field a line: split at the top-level commas only (arrays keep theirs).
+  int depth = 0;
+  QString line;
+  for (QChar c : e.fields) {
+    if (c == QLatin1Char('[')) ++depth;
+    if (c == QLatin1Char(']')) --depth;
+    if (c == QLatin1Char(',') && depth == 0) {
+      text += QStringLiteral("  ") + line.trimmed() + QLatin1Char('\n');
+      line.clear();
+      continue;
+    }
+    line += c;
+  }
+  if (!line.trimmed().isEmpty()) text += QStringLiteral("  ") + line.trimmed() + QLatin1Char('\n');
+  if (!e.rawHex.isEmpty()) text += tr("raw: %1").arg(e.rawHex);
+  detail_->setPlainText(text);
+}
+
+QString PacketLogWidget::detailText() const { return detail_->toPlainText(); }
 
 void PacketLogWidget::refresh(qint64 nowMs) {
   if (!paused_) {
@@ -113,6 +264,7 @@ void PacketLogWidget::refresh(qint64 nowMs) {
     if (following) view_->scrollToBottom();
   }
   refreshRobotChooser();
+  if (!paused_) tree_->refresh(nowMs);
   if (lastRateMs_ == 0) lastRateMs_ = nowMs;
   if (nowMs - lastRateMs_ >= kRateIntervalMs) {
     model_->updateRates((nowMs - lastRateMs_) / 1000.0);
@@ -146,7 +298,10 @@ void PacketLogWidget::applyFilter() {
   PacketLogFilter filter;
   filter.robot = robotChooser_->currentData().toInt();
   filter.nameContains = nameFilter_->text().trimmed();
+  filter.direction = static_cast<PacketLogFilter::Direction>(directionChooser_->currentData().toInt());
+  filter.textContains = search_->text().trimmed();
   model_->setFilter(filter);
+  tree_->setFilter(filter);
   view_->scrollToBottom();
 }
 

@@ -13,7 +13,7 @@ QString consoleOptionsHelp() {
       "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT or tcp:HOST:PORT\n"
       "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
       "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
-      "  --tab NAME            show this tab first: packets, settings or links\n"
+      "  --tab NAME            show this tab first: sensors, waypoints, settings, packets or links\n"
       "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
       "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
       .arg(kMaxSimulatedRobots);
@@ -86,8 +86,9 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
     } else if (arg == QLatin1String("--tab")) {
       const auto v = value();
       if (!v) break;
-      if (!QStringList{QStringLiteral("packets"), QStringLiteral("settings"), QStringLiteral("links")}.contains(*v))
-        result.error = QStringLiteral("--tab: '%1' is not packets, settings or links").arg(*v);
+      if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"), QStringLiteral("settings"),
+                       QStringLiteral("links")}.contains(*v))
+        result.error = QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets or links").arg(*v);
       o.initialTab = *v;
     } else {
       result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);

@@ -12,7 +12,7 @@ struct ConsoleOptions {
   QStringList linkUris;           ///< extra links, LinkSettings::fromUri() syntax
   QString screenshotPath;         ///< save a picture of the window before quitting
   double quitAfterSeconds = 0;    ///< 0: run until closed
-  QString initialTab;             ///< "packets", "settings" or "links": the tab shown first
+  QString initialTab;             ///< "sensors", "waypoints", "settings", "packets" or "links": the tab shown first
 };
 
 struct ConsoleOptionsParse {

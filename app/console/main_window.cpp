@@ -1,12 +1,20 @@
 #include "main_window.h"
 
+#include "gamepad_source.h"
 #include "simulated_team.h"
+#include "teleop_controller.h"
+#include "waypoint_commands.h"
 
 #include "protocol/layout_loader.h"
 #include "widgets/link_status_widget.h"
 #include "widgets/module_settings_widget.h"
 #include "widgets/packet_log_widget.h"
 #include "widgets/robot_list_widget.h"
+#include "widgets/command_composer_widget.h"
+#include "widgets/coordinator_settings_dialog.h"
+#include "widgets/sensor_data_widget.h"
+#include "widgets/teleop_widget.h"
+#include "widgets/waypoint_list_widget.h"
 
 #include <QAction>
 #include <QCloseEvent>
@@ -16,6 +24,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -25,32 +34,60 @@ namespace cairn::console {
 Q_LOGGING_CATEGORY(lcConsole, "cairn.console")
 
 namespace {
-constexpr int kFrameIntervalMs = 40;  // ~25 Hz: packets are buffered, the views catch up per frame
 constexpr int kStatusMessageMs = 5000;
+constexpr qint64 kSilentRobotMs = 2500;  // odometry comes at 10 Hz: this long without a report means trouble
+constexpr uint8_t kWaypointNavigationModule = 11;
 qint64 nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
+
+QSettings settingsStore() {
+  return QSettings(QSettings::IniFormat, QSettings::UserScope, QStringLiteral("cairn"), QStringLiteral("console"));
+}
 }  // namespace
 
 MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(parent), options_(std::move(options)) {
   setWindowTitle(tr("Cairn — operator console"));
   coordinator_ = new Coordinator(builtinRobotLayout(), CoordinatorOptions{}, this);
+  {
+    QSettings store = settingsStore();
+    settings_ = widgets::CoordinatorSettings::load(store);
+  }
 
   robotList_ = new widgets::RobotListWidget(this);
   packetLog_ = new widgets::PacketLogWidget(20000, this);
   moduleSettings_ = new widgets::ModuleSettingsWidget(this);
   linkStatus_ = new widgets::LinkStatusWidget(this);
+  sensorData_ = new widgets::SensorDataWidget(this);
+  waypoints_ = new widgets::WaypointListWidget(this);
+  teleopWidget_ = new widgets::TeleopWidget(this);
   tabs_ = new QTabWidget(this);
-  tabs_->addTab(packetLog_, tr("Packets"));
+  tabs_->addTab(sensorData_, tr("Robot Sensor Data"));
+  tabs_->addTab(waypoints_, tr("Waypoints"));
   tabs_->addTab(moduleSettings_, tr("Module Settings"));
+  composer_ = new widgets::CommandComposerWidget(this);
+  auto *packets = new QSplitter(Qt::Horizontal, this);
+  packets->addWidget(packetLog_);
+  packets->addWidget(composer_);
+  packets->setStretchFactor(0, 4);
+  packets->setStretchFactor(1, 1);
+  packets->setSizes({1100, 300});
+  packetsPage_ = packets;
+  tabs_->addTab(packetsPage_, tr("Packet Debugger"));
   tabs_->addTab(linkStatus_, tr("Links"));
 
+  // The team and the teleop panel stay visible above every tab.
+  auto *top = new QSplitter(Qt::Horizontal, this);
+  top->addWidget(robotList_);
+  top->addWidget(teleopWidget_);
+  top->setStretchFactor(0, 3);
+  top->setStretchFactor(1, 1);
+  top->setSizes({1000, 400});
   auto *splitter = new QSplitter(Qt::Vertical, this);
-  splitter->addWidget(robotList_);
+  splitter->addWidget(top);
   splitter->addWidget(tabs_);
   splitter->setStretchFactor(0, 1);
   splitter->setStretchFactor(1, 4);
-  splitter->setSizes({150, 650});
-  if (options_.initialTab == QLatin1String("settings")) tabs_->setCurrentWidget(moduleSettings_);
-  if (options_.initialTab == QLatin1String("links")) tabs_->setCurrentWidget(linkStatus_);
+  splitter->setSizes({160, 640});
+  if (!options_.initialTab.isEmpty()) showTab(options_.initialTab);
   setCentralWidget(splitter);
 
   problem_ = new QLabel(this);
@@ -64,11 +101,17 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
 
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
     packetLog_->addReport(report);
+    sensorData_->addReport(report);
     onReport(report);
+  });
+  connect(coordinator_, &Coordinator::ackReceived, this, &MainWindow::onAck);
+  connect(coordinator_, &Coordinator::commandSent, this, [this](uint8_t robot, const Packet &packet) {
+    packetLog_->addCommand(robot, packet, *coordinator_->layoutOf(robot), nowMs());
   });
   connect(coordinator_, &Coordinator::decodeFailed, this,
           [this](uint8_t robot, const ReceivedPacket &packet, const QString &error) { packetLog_->addDecodeFailure(robot, packet, error); });
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) {
+    if (teleop_ && teleop_->controlledRobot() < 0) teleop_->setControlledRobot(robot);
     const auto info = coordinator_->robot(robot);
     statusBar()->showMessage(tr("robot %1 found on %2").arg(robot).arg(info ? info->linkName : QString()), kStatusMessageMs);
   });
@@ -99,8 +142,144 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     track(coordinator_->requestModuleData(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Data, tr("GetData"));
   });
 
-  frameTimer_.setInterval(kFrameIntervalMs);
+  connect(waypoints_, &widgets::WaypointListWidget::sendRequested, this, &MainWindow::sendTour);
+  connect(waypoints_, &widgets::WaypointListWidget::modeRequested, this, &MainWindow::sendMode);
+
+  connect(composer_, &widgets::CommandComposerWidget::sendRequested, this,
+          [this](int robot, const QString &command, const FieldInputs &inputs) {
+            const QString error = coordinator_->sendCommand(uint8_t(robot), command, inputs);
+            composer_->showResult(error.isEmpty() ? tr("%1 sent to robot %2 at %3").arg(command).arg(robot)
+                                                        .arg(QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss")))
+                                                  : error,
+                                  error.isEmpty());
+          });
+
+  buildTeleop();
   connect(&frameTimer_, &QTimer::timeout, this, &MainWindow::redraw);
+  applyCoordinatorSettings(settings_, false);
+}
+
+bool MainWindow::showTab(const QString &name) {
+  QWidget *page = name == QLatin1String("sensors")     ? static_cast<QWidget *>(sensorData_)
+                  : name == QLatin1String("waypoints") ? static_cast<QWidget *>(waypoints_)
+                  : name == QLatin1String("settings")  ? static_cast<QWidget *>(moduleSettings_)
+                  : name == QLatin1String("packets")   ? packetsPage_
+                  : name == QLatin1String("links")     ? static_cast<QWidget *>(linkStatus_)
+                                                       : nullptr;
+  if (!page) return false;
+  tabs_->setCurrentWidget(page);
+  return true;
+}
+
+void MainWindow::buildTeleop() {
+  auto gamepad = std::make_unique<GamepadSource>();
+  if (!gamepad->available()) statusBar()->showMessage(gamepad->error(), kStatusMessageMs);
+  teleop_ = new TeleopController(coordinator_, std::move(gamepad), this);
+  teleop_->setLinkCheck([this](int robot) { return linkProblem(robot); });
+  connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
+  connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_, [this] { teleop_->stop(tr("stopped by the operator")); });
+  connect(teleopWidget_, &widgets::TeleopWidget::nextRobotRequested, teleop_, [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
+  connect(teleop_, &TeleopController::nextRobotRequested, teleop_, [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
+  connect(teleopWidget_, &widgets::TeleopWidget::takeSelectedRequested, teleop_, [this] {
+    if (robotList_->selectedRobot() >= 0) teleop_->setControlledRobot(robotList_->selectedRobot());
+  });
+  // The panel follows the controller at once: a stop must show without waiting for a frame.
+  connect(teleop_, &TeleopController::statusChanged, teleopWidget_, [this] { teleopWidget_->showStatus(teleop_->status()); });
+}
+
+int MainWindow::nextRobot(int after) const {
+  const QList<RobotInfo> robots = coordinator_->robots();
+  if (robots.isEmpty()) return -1;
+  for (const RobotInfo &r : robots)
+    if (r.id > after) return r.id;
+  return robots.first().id;
+}
+
+QString MainWindow::linkProblem(int robot) const {
+  const auto info = coordinator_->robot(uint8_t(robot));
+  if (!info) return tr("robot %1 has not been heard from").arg(robot);
+  for (const Link *link : links_) {
+    if (link->settings().name != info->linkName) continue;
+    if (link->state() != LinkState::Up) return tr("robot %1's link %2 is %3").arg(robot).arg(info->linkName, toString(link->state()));
+    break;
+  }
+  const qint64 silent = nowMs() - info->lastSeenMs;
+  if (silent > kSilentRobotMs) return tr("robot %1 silent for %2 s").arg(robot).arg(silent / 1000.0, 0, 'f', 1);
+  return {};
+}
+
+void MainWindow::applyCoordinatorSettings(const widgets::CoordinatorSettings &in, bool save) {
+  settings_ = in.sanitized();
+  teleop_->setLimits({settings_.maxLinearVelocity, settings_.maxAngularVelocity, settings_.deadZone});
+  teleop_->setMapping({settings_.linearAxis, settings_.angularAxis, settings_.deadmanButton, settings_.switchRobotButton});
+  sensorData_->setSpeedOfSound(settings_.speedOfSound);
+  sensorData_->setTimeSpan(settings_.plotSeconds);
+  frameTimer_.setInterval(1000 / settings_.viewUpdateHz);
+  if (save) {
+    QSettings store = settingsStore();
+    settings_.save(store);
+    store.sync();
+    if (store.status() != QSettings::NoError) showProblem(tr("coordinator settings not saved to %1").arg(store.fileName()));
+  }
+}
+
+void MainWindow::showCoordinatorSettingsDialog() {
+  widgets::CoordinatorSettingsDialog dialog(settings_, this);
+  if (dialog.exec() == QDialog::Accepted) applyCoordinatorSettings(dialog.settings());
+}
+
+void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
+  const int robot = waypoints_->robot();
+  if (robot < 0) return;
+  const std::vector<FieldInputs> packets = waypointPackets(tour);
+  for (std::size_t i = 0; i < packets.size(); ++i) {
+    const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packets[i]);
+    if (!error.isEmpty()) {
+      waypoints_->showStatus(tr("tour not sent (packet %1 of %2): %3").arg(i + 1).arg(packets.size()).arg(error), false);
+      pendingTourAcks_ = 0;
+      return;
+    }
+  }
+  pendingTourAcks_ = int(packets.size());
+  pendingTourRobot_ = robot;
+  pendingTourSize_ = int(tour.size());
+  waypoints_->showStatus(tour.isEmpty() ? tr("clearing robot %1's tour…").arg(robot)
+                                        : tr("%1 waypoints sent to robot %2 in %3 packet(s); waiting for its Ack…")
+                                              .arg(tour.size()).arg(robot).arg(packets.size()),
+                         true);
+}
+
+void MainWindow::sendMode(int mode) {
+  const int robot = waypoints_->robot();
+  if (robot < 0) return;
+  const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Mode"), modeInputs(static_cast<ControlMode>(mode)));
+  static const QStringList names{tr("manual"), tr("semi-autonomous"), tr("autonomous")};
+  const QString name = names.value(mode, QString::number(mode));
+  waypoints_->showStatus(error.isEmpty() ? tr("mode %1 sent to robot %2…").arg(name).arg(robot) : tr("mode not sent: %1").arg(error),
+                         error.isEmpty());
+}
+
+void MainWindow::onAck(uint8_t robot, int command, int module, int status) {
+  Q_UNUSED(module);
+  const bool tour = command == 0x55, mode = command == 0x54;
+  if ((!tour && !mode) || robot != waypoints_->robot()) return;
+  QString statusName = QString::number(status);
+  if (const PacketLayout *ack = coordinator_->layoutOf(robot)->findByName("Ack"))
+    if (const FieldSpec *f = ack->field("status"))
+      if (const std::string n = f->enumName(status); !n.empty()) statusName = QString::fromStdString(n);
+  if (tour) {
+    if (status != 0) {
+      waypoints_->showStatus(tr("robot %1 refused the tour: %2").arg(robot).arg(statusName), false);
+      pendingTourAcks_ = 0;
+    } else if (pendingTourAcks_ > 0 && pendingTourRobot_ == robot && --pendingTourAcks_ == 0) {
+      waypoints_->showStatus(pendingTourSize_ ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(pendingTourSize_)
+                                              : tr("robot %1's tour is cleared").arg(robot),
+                             true);
+    }
+  } else {
+    waypoints_->showStatus(status == 0 ? tr("robot %1 took the mode").arg(robot) : tr("robot %1 refused the mode: %2").arg(robot).arg(statusName),
+                           status == 0);
+  }
 }
 
 MainWindow::~MainWindow() { shutDown(); }
@@ -109,6 +288,8 @@ void MainWindow::buildMenus() {
   QMenu *file = menuBar()->addMenu(tr("&File"));
   QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+  QMenu *settings = menuBar()->addMenu(tr("&Settings"));
+  settings->addAction(tr("&Coordinator settings…"), this, &MainWindow::showCoordinatorSettingsDialog);
   QMenu *help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About Cairn"), this, [this] {
     QMessageBox::about(this, tr("About Cairn"),
@@ -182,6 +363,7 @@ void MainWindow::shutDown() {
   if (shutDown_) return;
   shutDown_ = true;
   frameTimer_.stop();
+  if (teleop_ && teleop_->controlledRobot() >= 0 && teleop_->isDriving()) teleop_->stop(tr("console closing"));
   // Links first, so no link is left reading a terminal whose robot is being stopped.
   qDeleteAll(links_);
   links_.clear();
@@ -195,10 +377,21 @@ void MainWindow::redraw() {
     linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri()});
     linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), link->statistics());
   }
-  robotList_->showRobots(coordinator_->robots(), linkSummaries, now);
+  const QList<RobotInfo> robots = coordinator_->robots();
+  robotList_->showRobots(robots, linkSummaries, now);
+  QList<QPair<int, ProtocolLayoutPtr>> composerRobots;
+  for (const RobotInfo &r : robots) composerRobots.append({r.id, r.layout});
+  composer_->setRobots(composerRobots);
   if (robotList_->selectedRobot() < 0 && robotList_->rowCount() > 0)
     robotList_->selectRobot(robotList_->cellText(0, widgets::RobotListWidget::IdColumn).toInt());
   packetLog_->refresh(now);
+  sensorData_->refresh(now);
+  if (navigationDirty_ && latestNavigation_) {
+    waypoints_->showNavigation(latestNavigation_->values, latestNavigation_->receivedAtMs);
+    navigationDirty_ = false;
+  }
+  waypoints_->showAge(now);
+  teleopWidget_->showStatus(teleop_->status());
   if (moduleDataDirty_ && latestModuleData_) {
     moduleSettings_->showData(latestModuleData_->packetLayout->module, latestModuleData_->values, latestModuleData_->receivedAtMs);
     moduleDataDirty_ = false;
@@ -224,6 +417,13 @@ QString MainWindow::summaryText() const {
 }
 
 void MainWindow::onRobotSelected(int robot) {
+  sensorData_->setRobot(robot, robot >= 0 ? coordinator_->layoutOf(uint8_t(robot)) : nullptr);
+  if (robot != waypoints_->robot()) {
+    latestNavigation_.reset();
+    pendingTourAcks_ = 0;
+    waypoints_->setRobot(robot);
+    if (robot >= 0) coordinator_->requestModuleData(uint8_t(robot), kWaypointNavigationModule);  // shows the mode at once
+  }
   moduleSettings_->setRobot(robot, robot >= 0 ? coordinator_->layoutOf(uint8_t(robot)) : nullptr);
   latestModuleData_.reset();
   requestSelectedModuleState();
@@ -247,7 +447,13 @@ void MainWindow::track(quint64 requestId, RequestKind kind, const QString &actio
 }
 
 void MainWindow::onReport(const DecodedReport &report) {
-  if (report.robot != moduleSettings_->robot() || !report.packetLayout) return;
+  if (!report.packetLayout) return;
+  if (report.robot == waypoints_->robot() && report.packetLayout->role == ModuleRole::Data &&
+      report.packetLayout->module == kWaypointNavigationModule) {
+    latestNavigation_ = report;
+    navigationDirty_ = true;
+  }
+  if (report.robot != moduleSettings_->robot()) return;
   if (report.packetLayout->role != ModuleRole::Data || report.packetLayout->module != moduleSettings_->currentModule()) return;
   latestModuleData_ = report;
   moduleDataDirty_ = true;

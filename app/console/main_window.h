@@ -5,6 +5,8 @@
 
 #include "console_options.h"
 
+#include "widgets/coordinator_settings.h"
+
 #include "links/link.h"
 #include "team/coordinator.h"
 
@@ -23,11 +25,17 @@ class LinkStatusWidget;
 class ModuleSettingsWidget;
 class PacketLogWidget;
 class RobotListWidget;
+class CommandComposerWidget;
+class SensorDataWidget;
+class TeleopWidget;
+class WaypointListWidget;
+struct Waypoint;
 }  // namespace cairn::widgets
 
 namespace cairn::console {
 
 class SimulatedTeam;
+class TeleopController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -46,6 +54,21 @@ class MainWindow : public QMainWindow {
   widgets::PacketLogWidget *packetLog() const { return packetLog_; }
   widgets::ModuleSettingsWidget *moduleSettings() const { return moduleSettings_; }
   widgets::LinkStatusWidget *linkStatus() const { return linkStatus_; }
+  widgets::SensorDataWidget *sensorData() const { return sensorData_; }
+  widgets::WaypointListWidget *waypoints() const { return waypoints_; }
+  widgets::TeleopWidget *teleopPanel() const { return teleopWidget_; }
+  TeleopController *teleop() const { return teleop_; }
+  QTabWidget *tabs() const { return tabs_; }
+  widgets::CommandComposerWidget *commandComposer() const { return composer_; }
+  /// Shows a tab by its --tab name: sensors, waypoints, settings, packets, links.
+  bool showTab(const QString &name);
+
+  const widgets::CoordinatorSettings &coordinatorSettings() const { return settings_; }
+  /// Applies new coordinator settings to teleop, the views and the timer; `save` stores them.
+  void applyCoordinatorSettings(const widgets::CoordinatorSettings &settings, bool save = true);
+  void showCoordinatorSettingsDialog();
+  /// Why the robot cannot be driven now (link down, silent), or empty.
+  QString linkProblem(int robot) const;
   /// The team summary shown in the status bar.
   QString summaryText() const;
   /// Why the simulated team is not running, or empty.
@@ -73,6 +96,12 @@ class MainWindow : public QMainWindow {
   /// Reads the shown module's settings and data from the selected robot.
   void requestSelectedModuleState();
   void showProblem(const QString &message);
+  void buildTeleop();
+  void sendTour(const QList<widgets::Waypoint> &tour);
+  void sendMode(int mode);
+  void onAck(uint8_t robot, int command, int module, int status);
+  /// The robot after the controlled one in ID order (wrapping), or −1.
+  int nextRobot(int after) const;
 
   ConsoleOptions options_;
   Coordinator *coordinator_ = nullptr;
@@ -81,6 +110,12 @@ class MainWindow : public QMainWindow {
   QHash<quint64, PendingRequest> pending_;
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
   bool moduleDataDirty_ = false;
+  std::optional<DecodedReport> latestNavigation_;  ///< newest WaypointNavigationData of the Waypoints tab's robot
+  bool navigationDirty_ = false;
+  int pendingTourAcks_ = 0;      ///< Waypoints packets of the last tour not acknowledged yet
+  int pendingTourRobot_ = -1;
+  int pendingTourSize_ = 0;
+  widgets::CoordinatorSettings settings_;
   QString simulationProblem_;
   bool shutDown_ = false;
 
@@ -88,6 +123,12 @@ class MainWindow : public QMainWindow {
   widgets::PacketLogWidget *packetLog_ = nullptr;
   widgets::ModuleSettingsWidget *moduleSettings_ = nullptr;
   widgets::LinkStatusWidget *linkStatus_ = nullptr;
+  widgets::SensorDataWidget *sensorData_ = nullptr;
+  widgets::WaypointListWidget *waypoints_ = nullptr;
+  widgets::TeleopWidget *teleopWidget_ = nullptr;
+  TeleopController *teleop_ = nullptr;
+  widgets::CommandComposerWidget *composer_ = nullptr;
+  QWidget *packetsPage_ = nullptr;  ///< the packet debugger and the command composer
   QTabWidget *tabs_ = nullptr;
   QLabel *summary_ = nullptr;
   QLabel *problem_ = nullptr;

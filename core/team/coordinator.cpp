@@ -27,6 +27,7 @@ Coordinator::Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions opt
     qRegisterMetaType<DecodedReport>();
     qRegisterMetaType<RequestResult>();
     qRegisterMetaType<LaserScan>();
+    qRegisterMetaType<Packet>();
     return true;
   }();
   Q_UNUSED(registered);
@@ -212,6 +213,7 @@ QString Coordinator::transmit(uint8_t robot, const QByteArray &frame) {
     if (link->state() != LinkState::Up)
       return QStringLiteral("robot %1's link %2 is %3").arg(robot).arg(link->settings().name, toString(link->state()));
     link->sendRaw(frame);
+    announceSent(robot, frame);
     return {};
   }
   int sent = 0;  // never heard from: try every open link
@@ -220,7 +222,21 @@ QString Coordinator::transmit(uint8_t robot, const QByteArray &frame) {
       link->sendRaw(frame);
       ++sent;
     }
-  return sent ? QString() : QStringLiteral("no open link to reach robot %1").arg(robot);
+  if (!sent) return QStringLiteral("no open link to reach robot %1").arg(robot);
+  announceSent(robot, frame);
+  return {};
+}
+
+void Coordinator::announceSent(uint8_t robot, const QByteArray &frame) {
+  if (frame.size() < static_cast<qsizetype>(frame::kOverheadBytes)) return;
+  const auto *bytes = reinterpret_cast<const uint8_t *>(frame.constData());
+  Packet p;
+  p.kind = static_cast<PacketKind>(bytes[0]);
+  p.dst = bytes[frame::kDstOffset];
+  p.src = bytes[frame::kSrcOffset];
+  p.type = bytes[frame::kTypeOffset];
+  p.setPayload({bytes + frame::kTypeOffset + 1, static_cast<std::size_t>(frame.size()) - frame::kOverheadBytes});
+  emit commandSent(robot, p);
 }
 
 QString Coordinator::sendCommand(uint8_t robot, const QString &packetName, const FieldInputs &values) {

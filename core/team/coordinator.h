@@ -90,6 +90,8 @@ class Coordinator : public QObject {
   void decodeFailed(uint8_t robot, const cairn::ReceivedPacket &packet, const QString &error);
   void requestFinished(const cairn::RequestResult &result);
   void linkStateChanged(const QString &linkName, cairn::LinkState state, const QString &reason);
+  /// A command frame went out to a robot's link (also a retry), so logs show both directions.
+  void commandSent(uint8_t robot, const cairn::Packet &packet);
 
  private:
   enum class Step { AwaitSettings, AwaitData, AwaitAck };
@@ -112,6 +114,7 @@ class Coordinator : public QObject {
   void onTick();
   quint64 startRequest(Request request, const QString &packetName, const FieldInputs &values);
   QString transmit(uint8_t robot, const QByteArray &frame);
+  void announceSent(uint8_t robot, const QByteArray &frame);
   QByteArray encodeCommand(uint8_t robot, const QString &packetName, const FieldInputs &values, QString *error) const;
   void finish(Request &request, bool ok, const QString &message, DecodedPayload settings = {});
   void readBack(Request &request);
@@ -131,6 +134,7 @@ class Coordinator : public QObject {
 
 }  // namespace cairn
 
+Q_DECLARE_METATYPE(cairn::Packet)
 Q_DECLARE_METATYPE(cairn::DecodedReport)
 Q_DECLARE_METATYPE(cairn::RequestResult)
 Q_DECLARE_METATYPE(cairn::LaserScan)

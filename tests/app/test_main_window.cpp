@@ -105,6 +105,8 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QCOMPARE(robots->cellText(0, RobotListWidget::LinkStateColumn), QStringLiteral("up"));
   QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::PacketsColumn), QStringLiteral("2"), 2000);
 
+  // The log holds both directions; the reports alone are the incoming ones.
+  window.packetLog()->setDirectionFilter(widgets::PacketLogFilter::Direction::In);
   PacketLogModel *log = window.packetLog()->model();
   QTRY_COMPARE_WITH_TIMEOUT(log->rowCount(), 2, 2000);
   QCOMPARE(log->entryAt(0)->name, QStringLiteral("BootUp"));
@@ -125,6 +127,13 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
                                  {"field_threshold", {20}}, {"declination", {-2.5}}})));
   QTRY_COMPARE_WITH_TIMEOUT(settings->editor(QStringLiteral("declination"))->spinBox()->value(), -2.5, 3000);
   QVERIFY(settings->statusText().contains(QStringLiteral("read from robot 5")));
+  // The commands the console sent are in the log too.
+  window.packetLog()->setDirectionFilter(widgets::PacketLogFilter::Direction::Out);
+  QTRY_VERIFY_WITH_TIMEOUT(log->rowCount() >= 1, 2000);
+  bool getSettings = false;
+  for (int row = 0; row < log->rowCount(); ++row)
+    getSettings = getSettings || (log->entryAt(row)->name == QStringLiteral("GetModuleSettings") && log->entryAt(row)->robot == int(kRobot));
+  QVERIFY(getSettings);
 
   // Links tab and status bar follow on the frame timer.
   QTRY_COMPARE_WITH_TIMEOUT(window.linkStatus()->rowCount(), 1, 2000);

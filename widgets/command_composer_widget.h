@@ -1,0 +1,68 @@
+#pragma once
+// Compose and send any command packet of a robot's layout: pick the robot and the
+// command; the form is built from the layout's fields (units, ranges, enum names,
+// module names; arrays and groups as comma-separated values). Emits what to send; the
+// owner sends it and hands back the outcome.
+
+#include "protocol/payload_codec.h"
+#include "protocol/protocol_layout.h"
+
+#include <QList>
+#include <QPair>
+#include <QWidget>
+
+#include <optional>
+
+class QComboBox;
+class QFormLayout;
+class QLabel;
+class QPushButton;
+
+namespace cairn::widgets {
+
+class CommandComposerWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit CommandComposerWidget(QWidget *parent = nullptr);
+
+  /// The robots to choose from with their layouts; the chosen robot and command are kept.
+  void setRobots(const QList<QPair<int, ProtocolLayoutPtr>> &robots);
+  int robot() const;
+  QString commandName() const;
+  bool selectCommand(const QString &name);
+  bool selectRobot(int robot);
+
+  /// Sets a field's text or value: "0.25", an enum name, or "1, 2, 3" for arrays.
+  bool setFieldText(const QString &field, const QString &text);
+  /// The values of the form; empty with `error` set when one does not parse or is out of range.
+  std::optional<FieldInputs> inputs(QString *error) const;
+  void showResult(const QString &text, bool ok);
+  QString resultText() const;
+
+ signals:
+  void sendRequested(int robot, const QString &command, const cairn::FieldInputs &inputs);
+
+ private:
+  struct Input {
+    QString key;           ///< FieldInputs key ("v", "waypoint.x")
+    const FieldSpec *spec;
+    QWidget *editor;       ///< QDoubleSpinBox, QComboBox (enum, module) or QLineEdit (arrays)
+    bool array = false;
+  };
+  void rebuildCommands();
+  void rebuildForm();
+  ProtocolLayoutPtr currentLayout() const;
+
+  QList<QPair<int, ProtocolLayoutPtr>> robots_;
+  const PacketLayout *packet_ = nullptr;
+  QList<Input> inputs_;
+  QComboBox *robotChooser_ = nullptr;
+  QComboBox *commandChooser_ = nullptr;
+  QWidget *formHost_ = nullptr;
+  QFormLayout *form_ = nullptr;
+  QLabel *description_ = nullptr;
+  QPushButton *send_ = nullptr;
+  QLabel *result_ = nullptr;
+};
+
+}  // namespace cairn::widgets

@@ -1,0 +1,193 @@
+#include "time_plot_widget.h"
+
+#include <QMouseEvent>
+#include <QPainter>
+#include <QPainterPath>
+#include <QPen>
+#include <QWheelEvent>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cairn::widgets {
+
+TimePlotWidget::TimePlotWidget(QWidget *parent) : QWidget(parent) {
+  setObjectName(QStringLiteral("timePlot"));
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setToolTip(tr("Wheel: zoom time · Ctrl+wheel: zoom values · double-click: reset"));
+}
+
+QColor TimePlotWidget::colorFor(int index) {
+  static const QColor colors[] = {QColor(0x1f, 0x77, 0xb4), QColor(0xd6, 0x27, 0x28), QColor(0x2c, 0xa0, 0x2c),
+                                  QColor(0xff, 0x7f, 0x0e), QColor(0x94, 0x67, 0xbd), QColor(0x8c, 0x56, 0x4b),
+                                  QColor(0xe3, 0x77, 0xc2), QColor(0x17, 0xbe, 0xcf)};
+  return colors[static_cast<std::size_t>(index) % std::size(colors)];
+}
+
+double TimePlotWidget::niceStep(double range, int target) {
+  if (!(range > 0) || target < 1) return 1;
+  const double raw = range / target;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  const double f = raw / magnitude;
+  const double nice = f < 1.5 ? 1 : f < 3.5 ? 2 : f < 7.5 ? 5 : 10;
+  return nice * magnitude;
+}
+
+void TimePlotWidget::setSeries(QList<PlotSeries> series) {
+  series_ = std::move(series);
+  fitValues();
+  update();
+}
+
+void TimePlotWidget::setTimeSpan(double seconds) {
+  seconds = std::clamp(seconds, 1.0, 3600.0);
+  defaultSpan_ = seconds;
+  if (span_ == seconds) return;
+  span_ = seconds;
+  fitValues();
+  update();
+}
+
+void TimePlotWidget::setValueZoom(double zoom) {
+  valueZoom_ = std::clamp(zoom, 0.05, 1000.0);
+  fitValues();
+  update();
+}
+
+void TimePlotWidget::resetZoom() {
+  valueZoom_ = 1;
+  if (span_ != defaultSpan_) {
+    span_ = defaultSpan_;
+    emit timeSpanChanged(span_);
+  }
+  fitValues();
+  update();
+}
+
+void TimePlotWidget::fitValues() {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const PlotSeries &s : series_)
+    for (const QPointF &p : s.points)
+      if (p.x() >= -span_ && std::isfinite(p.y())) {
+        lo = std::min(lo, p.y());
+        hi = std::max(hi, p.y());
+      }
+  if (!std::isfinite(lo)) {
+    lo = 0;
+    hi = 1;
+  }
+  if (hi - lo < 1e-9) {  // a flat line: give it room around its value
+    const double pad = std::max(std::abs(lo) * 0.1, 0.05);
+    lo -= pad;
+    hi += pad;
+  }
+  const double margin = (hi - lo) * 0.06;
+  lo -= margin;
+  hi += margin;
+  const double mid = (lo + hi) / 2, half = (hi - lo) / 2 / valueZoom_;
+  yMin_ = mid - half;
+  yMax_ = mid + half;
+}
+
+void TimePlotWidget::paintEvent(QPaintEvent *) {
+  QPainter p(this);
+  p.fillRect(rect(), palette().base());
+  const QFontMetrics fm = fontMetrics();
+  const int left = fm.horizontalAdvance(QStringLiteral("-00000.00")) + 8;
+  const int bottom = fm.height() + 8;
+  const QRectF plot(left, 6, std::max(10, width() - left - 10), std::max(10, height() - bottom - 6));
+
+  // Grid and labels.
+  const QColor gridColor = palette().mid().color();
+  p.setPen(QPen(gridColor, 0, Qt::DotLine));
+  const double yStep = niceStep(yMax_ - yMin_, std::max(2, int(plot.height() / (fm.height() * 2.5))));
+  const int yDecimals = std::max(0, int(-std::floor(std::log10(yStep))));
+  auto yPixel = [&](double v) { return plot.bottom() - (v - yMin_) / (yMax_ - yMin_) * plot.height(); };
+  auto xPixel = [&](double t) { return plot.right() + t / span_ * plot.width(); };
+  for (double v = std::ceil(yMin_ / yStep) * yStep; v <= yMax_ + 1e-12; v += yStep) {
+    const double y = yPixel(v);
+    p.setPen(QPen(gridColor, 0, Qt::DotLine));
+    p.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
+    p.setPen(palette().text().color());
+    const double shown = std::abs(v) < yStep * 1e-6 ? 0.0 : v;
+    p.drawText(QRectF(0, y - fm.height() / 2.0, left - 4, fm.height()), Qt::AlignRight | Qt::AlignVCenter,
+               QString::number(shown, 'f', std::min(yDecimals, 6)));
+  }
+  const double tStep = niceStep(span_, std::max(2, int(plot.width() / (fm.horizontalAdvance(QStringLiteral("-000 s")) * 2))));
+  for (double t = 0; t >= -span_ - 1e-9; t -= tStep) {
+    const double x = xPixel(t);
+    p.setPen(QPen(gridColor, 0, Qt::DotLine));
+    p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
+    p.setPen(palette().text().color());
+    const QString label = t == 0 ? tr("now") : tr("%1 s").arg(t, 0, 'g', 4);
+    p.drawText(QRectF(x - 40, plot.bottom() + 2, 80, fm.height() + 4), Qt::AlignHCenter | Qt::AlignTop, label);
+  }
+  p.setPen(QPen(palette().text().color(), 1));
+  p.drawRect(plot);
+
+  // Series, clipped to the plot.
+  p.save();
+  p.setClipRect(plot.adjusted(1, 1, -1, -1));
+  p.setRenderHint(QPainter::Antialiasing, true);
+  for (const PlotSeries &s : series_) {
+    QPainterPath path;
+    bool pen = false;
+    for (const QPointF &pt : s.points) {
+      if (pt.x() < -span_ * 1.02 || !std::isfinite(pt.y())) {
+        pen = false;  // a gap (no echo, no value) breaks the line
+        continue;
+      }
+      const QPointF px(xPixel(pt.x()), yPixel(pt.y()));
+      if (pen) path.lineTo(px);
+      else path.moveTo(px);
+      pen = true;
+    }
+    p.setPen(QPen(s.color, 1.6));
+    p.drawPath(path);
+  }
+  p.restore();
+
+  // Legend with the newest value of each series.
+  int y = int(plot.top()) + 4;
+  for (const PlotSeries &s : series_) {
+    QString text = s.name;
+    if (!s.points.empty() && std::isfinite(s.points.back().y()))
+      text += QStringLiteral(" = %1").arg(s.points.back().y(), 0, 'g', 5);
+    if (!s.unit.isEmpty()) text += QLatin1Char(' ') + s.unit;
+    const QRect box(int(plot.left()) + 6, y, fm.horizontalAdvance(text) + 22, fm.height() + 2);
+    QColor back = palette().base().color();
+    back.setAlpha(210);
+    p.fillRect(box, back);
+    p.fillRect(QRect(box.left() + 3, box.center().y() - 1, 12, 3), s.color);
+    p.setPen(palette().text().color());
+    p.drawText(box.adjusted(18, 0, 0, 0), Qt::AlignVCenter | Qt::AlignLeft, text);
+    y += fm.height() + 3;
+  }
+  if (series_.isEmpty()) {
+    p.setPen(palette().mid().color());
+    p.drawText(plot, Qt::AlignCenter, tr("tick values in the list to plot them"));
+  }
+}
+
+void TimePlotWidget::wheelEvent(QWheelEvent *event) {
+  const double steps = event->angleDelta().y() / 120.0;
+  if (steps == 0) return;
+  const double factor = std::pow(1.25, steps);
+  if (event->modifiers() & Qt::ControlModifier) {
+    setValueZoom(valueZoom_ * factor);
+  } else {
+    span_ = std::clamp(span_ / factor, 1.0, 3600.0);
+    fitValues();
+    update();
+    emit timeSpanChanged(span_);
+  }
+  event->accept();
+}
+
+void TimePlotWidget::mouseDoubleClickEvent(QMouseEvent *event) {
+  resetZoom();
+  event->accept();
+}
+
+}  // namespace cairn::widgets

@@ -1,0 +1,66 @@
+#pragma once
+// A small live plot drawn with QPainter: several series over the last N seconds, grid,
+// legend with the newest values. The owner hands in copies of the visible points on its
+// redraw timer; the widget never sees packets. Wheel zooms time, Ctrl+wheel zooms the
+// value axis, double-click resets the zoom.
+
+#include <QColor>
+#include <QList>
+#include <QPointF>
+#include <QString>
+#include <QWidget>
+
+#include <vector>
+
+namespace cairn::widgets {
+
+struct PlotSeries {
+  QString name;
+  QString unit;
+  QColor color;
+  std::vector<QPointF> points;  ///< x: seconds relative to the right edge (≤ 0), y: value
+};
+
+class TimePlotWidget : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TimePlotWidget(QWidget *parent = nullptr);
+
+  void setSeries(QList<PlotSeries> series);
+  const QList<PlotSeries> &series() const { return series_; }
+  /// Seconds shown, right edge = now.
+  void setTimeSpan(double seconds);
+  double timeSpan() const { return span_; }
+  /// Value-axis zoom: 1 = fit the data, 2 = twice as close around the middle.
+  void setValueZoom(double zoom);
+  double valueZoom() const { return valueZoom_; }
+  void resetZoom();
+  /// The value range drawn last (after fitting and zoom).
+  QPair<double, double> valueRange() const { return {yMin_, yMax_}; }
+
+  QSize sizeHint() const override { return {480, 260}; }
+  QSize minimumSizeHint() const override { return {200, 120}; }
+
+  static QColor colorFor(int index);
+  /// Round steps (1, 2, 5 × 10^k) for about `target` grid lines over `range`.
+  static double niceStep(double range, int target);
+
+ signals:
+  void timeSpanChanged(double seconds);
+
+ protected:
+  void paintEvent(QPaintEvent *event) override;
+  void wheelEvent(QWheelEvent *event) override;
+  void mouseDoubleClickEvent(QMouseEvent *event) override;
+
+ private:
+  void fitValues();
+
+  QList<PlotSeries> series_;
+  double span_ = 30;
+  double defaultSpan_ = 30;
+  double valueZoom_ = 1;
+  double yMin_ = 0, yMax_ = 1;
+};
+
+}  // namespace cairn::widgets
