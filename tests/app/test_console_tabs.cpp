@@ -66,6 +66,8 @@ void TestConsoleTabs::tabsAgainstARealRobot() {
   window.start();
   QVERIFY2(window.simulationProblem().isEmpty(), qPrintable(window.simulationProblem()));
   QTRY_COMPARE_WITH_TIMEOUT(window.robotList()->rowCount(), 3, 10000);
+  // The window selects the first robot it hears from; which one that is depends on timing.
+  window.robotList()->selectRobot(1);
   QTRY_COMPARE_WITH_TIMEOUT(window.robotList()->selectedRobot(), 1, 3000);
 
   // Sensor tab: every data report of robot 1 by its layout, ultrasonic ranges, plots.

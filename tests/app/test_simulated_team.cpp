@@ -69,6 +69,8 @@ void TestSimulatedTeam::teamComesUpAndTakesAnUpdate() {
   QVERIFY(team);
   QCOMPARE(team->robotIds(), (QList<int>{1, 2}));
   QTRY_COMPARE_WITH_TIMEOUT(window->robotList()->rowCount(), 2, 10000);
+  // The window selects the first robot it hears from; which one that is depends on timing.
+  window->robotList()->selectRobot(1);
   QTRY_COMPARE_WITH_TIMEOUT(window->robotList()->selectedRobot(), 1, 2000);
 
   // The form fills from the robot, an edit goes out and is read back.
