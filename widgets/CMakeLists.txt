@@ -18,3 +18,4 @@ add_library(cairn_widgets STATIC
   command_composer_widget.cpp command_composer_widget.h)
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)
+add_subdirectory(view3d)

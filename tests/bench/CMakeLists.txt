@@ -12,6 +12,13 @@ target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
 add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
 
+# The live 3D view under load (issue 8): needs OpenGL, run it under xvfb-run.
+if(TARGET cairn_view3d_testing)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${CAIRN_VIEW3D_VTK_MODULES})
+  add_executable(bench_view3d bench_view3d.cpp)
+  target_link_libraries(bench_view3d PRIVATE cairn_view3d_testing)
+  vtk_module_autoinit(TARGETS bench_view3d MODULES ${VTK_LIBRARIES})
+endif()
 # Simulator speed, 4 robots with all sensors (issue 5); target ≥ 50 simulated s per s.
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE cairn_sim benchmark::benchmark)
