@@ -16,11 +16,17 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 chmod 700 "$XDG_RUNTIME_DIR"
 ctest --test-dir "$build" --output-on-failure --parallel "$(nproc)" --timeout 600
 
-# Speed is measured, not asserted: print the benchmark figures.
+# Speed is measured, not asserted: print the benchmark figures. A benchmark that fails
+# or runs too long is reported, not fatal; GL benchmarks run under xvfb-run.
 if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
   for bench in "$build"/bin/bench_*; do
     [ -x "$bench" ] || continue
     echo "== $(basename "$bench")"
-    "$bench" --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING'
+    runner=()
+    case "$(basename "$bench")" in
+      bench_view3d) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24") ;;
+    esac
+    timeout 300 "${runner[@]}" "$bench" --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING' \
+      || echo "($(basename "$bench") did not finish cleanly)"
   done
 fi
