@@ -12,12 +12,35 @@
 #include <QApplication>
 #include <QTextStream>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
 
 using namespace cairn;
 using namespace cairn::view3d;
+
+namespace {
+
+/// The pose at a fraction (0…1) of the way along a polyline, heading along its segment.
+Eigen::Vector3d routePose(const std::vector<Eigen::Vector2d> &route, double fraction)
+{
+    double total = 0;
+    for (std::size_t i = 1; i < route.size(); ++i) total += (route[i] - route[i - 1]).norm();
+    double s = std::clamp(fraction, 0.0, 1.0) * total;
+    for (std::size_t i = 1; i < route.size(); ++i) {
+        const Eigen::Vector2d d = route[i] - route[i - 1];
+        const double length = d.norm();
+        if (s <= length || i + 1 == route.size()) {
+            const Eigen::Vector2d p = route[i - 1] + d * (std::min(s, length) / length);
+            return {p.x(), p.y(), std::atan2(d.y(), d.x())};
+        }
+        s -= length;
+    }
+    return {route.front().x(), route.front().y(), 0.0};
+}
+
+} // namespace
 
 int main(int argc, char **argv)
 {
@@ -53,13 +76,18 @@ int main(int argc, char **argv)
     scene.setSensorMounts(2, {laser2, head2});
     view.setFloor(office.grid(0.1));
 
-    // 80 s of driving at 5 Hz: robot 1 along the corridor and into a room, robot 2 round the
-    // rooms on the far side. Scans of 181 beams over 270°, 8 m range, from a jittered pose.
+    // 80 s of driving at 5 Hz through the doors: robot 1 along the corridor into the south
+    // rooms, robot 2 into the north rooms. Scans of 181 beams over 270°, 8 m range, from a
+    // jittered pose (a SLAM estimate is never exact).
     std::mt19937 rng(3);
     std::normal_distribution<double> jitter(0.0, 0.01);
-    const auto pose1 = [](double t) { return testing::loopPose(1.0, 4.5, 15.0, 5.5, 0.45 * t); };
-    const auto pose2 = [](double t) { return testing::loopPose(2.0, 7.0, 14.0, 8.8, 0.40 * t + 4.0); };
+    const std::vector<Eigen::Vector2d> route1 = {{1.2, 5.0}, {8.0, 5.0}, {8.0, 2.6}, {6.3, 1.6}, {9.7, 1.6}, {8.0, 2.6},
+                                                 {8.0, 5.0}, {13.33, 5.0}, {13.33, 2.8}, {12.2, 2.0}};
+    const std::vector<Eigen::Vector2d> route2 = {{14.8, 5.2}, {2.67, 5.2}, {2.67, 7.2}, {1.3, 8.6}, {4.1, 8.6}, {2.67, 7.2},
+                                                 {2.67, 5.2}, {8.0, 5.2}, {8.0, 7.0}, {8.3, 7.7}};
     const double duration = 80.0;
+    const auto pose1 = [&](double t) { return routePose(route1, t / duration); };
+    const auto pose2 = [&](double t) { return routePose(route2, t / duration); };
     for (int tick = 0; tick <= static_cast<int>(duration / 0.2); ++tick) {
         const double t = tick * 0.2;
         int robot = 1;
@@ -114,7 +142,7 @@ int main(int argc, char **argv)
     view.showSnapshot(snapshot);
     RobotPath path;
     const Eigen::Vector3d here = pose1(duration);
-    path.waypoints = {here.head<2>(), {here.x() + 1.5, 5.0}, {8.0, 5.0}, {8.0, 2.5}, {6.5, 1.5}};
+    path.waypoints = {here.head<2>(), {13.33, 2.8}, {13.33, 5.0}, {10.0, 5.0}, {8.0, 5.0}, {8.0, 6.6}};
     view.setPath(1, path);
 
     // An oblique view from the south, the office and the team in the frame.

@@ -65,7 +65,7 @@ struct SceneOptions {
     /// Metres: a scan point is drawn only when no point is drawn yet in its voxel of this
     /// size; the others are kept (exported) but not drawn. A software renderer pays per
     /// point drawn, and a wall seen a thousand times needs its points drawn once. 0 draws all.
-    double pointVoxel = 0.02;
+    double pointVoxel = 0.05;
     double planeExtent = 2.0;         ///< metres, side of the square drawn for a plane feature
     double ellipseSigma = 2.0;        ///< covariance ellipses at this many standard deviations
     int ellipseSegments = 32;

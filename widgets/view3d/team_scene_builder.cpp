@@ -244,7 +244,7 @@ TeamSceneBuilder::TeamSceneBuilder(vtkRenderer *renderer, SceneOptions options)
 
     featureWalls_ = makeOverlay(options_.featureColour, 1.0, true);
     // A SLAM wall stands where the scans' wall is: see-through, and drawn in front of it.
-    featureWalls_.actor->GetProperty()->SetOpacity(0.55);
+    featureWalls_.actor->GetProperty()->SetOpacity(0.35);
     featureWalls_.actor->GetMapper()->SetRelativeCoincidentTopologyPolygonOffsetParameters(-2, -2);
     featurePlanes_ = makeOverlay(PlaneColour, 1.0, true);
     featurePlanes_.actor->GetProperty()->SetOpacity(0.35);
