@@ -1,20 +1,31 @@
 # The `cairn` executable: the console window and the command-line subcommands.
+# Both halves are static libraries so the tests link the same code the executable runs.
 # SDL2's game-controller API reads joysticks and gamepads for teleop.
 find_package(SDL2 REQUIRED)
-add_executable(cairn
-  main.cpp
+
+add_library(cairn_cli STATIC
   cli/subcommands.cpp cli/subcommands.h
   cli/decode_command.cpp
   cli/slam_command.cpp
   cli/store_commands.cpp cli/store_commands.h
-  cli/map_commands.cpp cli/map_commands.h
+  cli/map_commands.cpp cli/map_commands.h)
+target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(cairn_cli PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_maps Qt6::Core)
+
+add_library(cairn_console STATIC
   console/console_main.cpp console/console_main.h
   console/console_options.cpp console/console_options.h
   console/simulated_team.cpp console/simulated_team.h
   console/main_window.cpp console/main_window.h
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
-  console/waypoint_commands.cpp console/waypoint_commands.h)
-target_include_directories(cairn PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(cairn PRIVATE cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets Qt6::Widgets SDL2::SDL2)
+  console/waypoint_commands.cpp console/waypoint_commands.h
+  console/slam_worker.cpp console/slam_worker.h)
+target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
+  ${CMAKE_SOURCE_DIR}/core)
+target_link_libraries(cairn_console PUBLIC cairn_cli cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets
+  Qt6::Widgets SDL2::SDL2)
+
+add_executable(cairn main.cpp)
+target_link_libraries(cairn PRIVATE cairn_cli cairn_console)
 install(TARGETS cairn RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,7 +21,6 @@ cairn_add_test(test_store_crash SOURCES test_store_crash.cpp LIBS cairn_store LA
 add_dependencies(test_store_crash store_crash_writer)
 
 cairn_add_test(test_store_import
-  SOURCES test_store_import.cpp ${CMAKE_SOURCE_DIR}/app/cli/store_commands.cpp ${CMAKE_SOURCE_DIR}/app/cli/store_commands.h
-  LIBS cairn_store LABELS integration)
-target_include_directories(test_store_import PRIVATE ${CMAKE_SOURCE_DIR}/app)
+  SOURCES test_store_import.cpp
+  LIBS cairn_cli LABELS integration)
 cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)
