@@ -64,6 +64,19 @@ static void add_ms(struct timespec *t, long ms)
     }
 }
 
+/* One ground-truth line: Unix time, firmware time, the true pose. The Unix time lets a
+ * console match the poses with what it received; the firmware time orders them. */
+static void write_truth(FILE *file, const cr_world_robot *robot, unsigned long device_ms)
+{
+    struct timespec wall;
+    double x, y, theta;
+    clock_gettime(CLOCK_REALTIME, &wall);
+    cr_world_robot_pose(robot, &x, &y, &theta);
+    fprintf(file, "%.3f %.3f %.4f %.4f %.5f\n", (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9,
+            (double)device_ms * 1e-3, x, y, theta);
+    fflush(file);
+}
+
 static double seconds_between(const struct timespec *a, const struct timespec *b)
 {
     return (double)(b->tv_sec - a->tv_sec) + (double)(b->tv_nsec - a->tv_nsec) * 1e-9;
@@ -82,6 +95,9 @@ int main(int argc, char **argv)
     cr_robot *firmware;
     struct timespec deadline, now;
     uint8_t buffer[512];
+    FILE *truth = NULL;           /* --truth */
+    unsigned long device_ms = 0;  /* firmware time, for the truth lines */
+    unsigned long next_truth_ms = 0;
 
     if (options_parse(&options, argc, argv, error, sizeof error) != 0) {
         fprintf(stderr, "cairn-robot: %s\nTry 'cairn-robot --help'.\n", error);
@@ -120,6 +136,14 @@ int main(int argc, char **argv)
             return 1;
         }
         firmware = cr_world_robot_firmware(world_robot);
+        if (options.truth_path) {
+            if (make_parent_directories(options.truth_path) != 0 || !(truth = fopen(options.truth_path, "w"))) {
+                fprintf(stderr, "cairn-robot: cannot write the ground truth to %s: %s\n", options.truth_path, strerror(errno));
+                cr_world_robot_destroy(world_robot);
+                transport_close(&link);
+                return 1;
+            }
+        }
     } else {
         if (options.pose_given) {
             config.start_x = options.pose[0];
@@ -146,10 +170,16 @@ int main(int argc, char **argv)
             else
                 cr_sim_robot_receive(&robot, buffer, n);
         }
-        if (world_robot)
+        if (truth && device_ms >= next_truth_ms) {
+            write_truth(truth, world_robot, device_ms);
+            next_truth_ms += 100;
+        }
+        if (world_robot) {
+            device_ms += cr_world_robot_tick_ms(world_robot);
             cr_world_robot_step(world_robot);
-        else
+        } else {
             cr_sim_robot_step(&robot);
+        }
 
         add_ms(&deadline, world_robot ? cr_world_robot_tick_ms(world_robot) : cr_sim_robot_tick_ms(&robot));
         clock_gettime(CLOCK_MONOTONIC, &now);
@@ -159,6 +189,8 @@ int main(int argc, char **argv)
         }
     }
     transport_close(&link);
+    if (truth)
+        fclose(truth);
     cr_world_robot_destroy(world_robot);
     return 0;
 }

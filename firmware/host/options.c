@@ -34,6 +34,9 @@ void options_usage(FILE *out)
           "                        (LINEMAP .xml) or a floor plan image at 2 cm/px\n"
           "  --pose X,Y,THETA      start pose in metres and radians (default: the room's\n"
           "                        centre, or a free spot near the world's centre)\n"
+          "  --truth FILE          with --world: write the true pose (ground truth) ten\n"
+          "                        times a second as lines \"WALL_S DEVICE_S X Y THETA\"\n"
+          "                        (Unix time and firmware time in seconds, metres, radians)\n"
           "  --help                show this text\n",
           out);
 }
@@ -97,7 +100,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
                           strcmp(arg, "--udp") == 0 || strcmp(arg, "--listen") == 0 ||
                           strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
                           strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0 ||
-                          strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0;
+                          strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0 ||
+                          strcmp(arg, "--truth") == 0;
         if (takes_value) {
             if (!next)
                 return fail(error, size, "missing value after", arg);
@@ -169,6 +173,10 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
                 !isfinite(o->pose[0]) || !isfinite(o->pose[1]) || !isfinite(o->pose[2]))
                 return fail(error, size, "--pose needs X,Y,THETA (metres, metres, radians), not", next);
             o->pose_given = 1;
+        } else if (strcmp(arg, "--truth") == 0) {
+            if (strlen(next) == 0)
+                return fail(error, size, "--truth needs a file name", NULL);
+            o->truth_path = next;
         } else {
             return fail(error, size, "unknown argument", arg);
         }
@@ -185,6 +193,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         return fail(error, size, "--baud goes with --serial", NULL);
     if (o->listen_port && o->transport != TRANSPORT_UDP)
         return fail(error, size, "--listen goes with --udp", NULL);
+    if (o->truth_path && !o->world_path)
+        return fail(error, size, "--truth goes with --world", NULL);
     if (!seed_given)
         o->seed = (uint64_t)o->id;
     if (!o->eeprom_path[0] && default_eeprom_path(o, error, size))

@@ -31,6 +31,7 @@ typedef struct robot_options {
     const char *world_path;    /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
     int pose_given;            /* --pose X,Y,THETA */
     double pose[3];
+    const char *truth_path;    /* --truth: ground-truth poses written here (with --world) */
     int help;
 } robot_options;
 
