@@ -22,6 +22,7 @@ QString toString(LinkKind kind) {
     case LinkKind::Serial: return QStringLiteral("serial");
     case LinkKind::Udp: return QStringLiteral("udp");
     case LinkKind::TcpClient: return QStringLiteral("tcp");
+    case LinkKind::Replay: return QStringLiteral("replay");
   }
   return {};
 }
@@ -39,7 +40,9 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
   LinkSettings s;
   s.name = uri;
   const qsizetype colon = uri.indexOf(':');
-  if (colon < 0) return fail(QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT] or tcp:HOST:PORT"));
+  if (colon < 0)
+    return fail(QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT], tcp:HOST:PORT or "
+                               "replay:DBFILE[#SESSION][@SPEED]"));
   const QString scheme = uri.left(colon);
   const QString rest = uri.mid(colon + 1);
   bool ok = true;
@@ -72,6 +75,37 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
     s.host = rest.left(c);
     s.port = port(rest.mid(c + 1), &ok);
     if (!ok) return fail(QStringLiteral("'%1' is not a port").arg(rest.mid(c + 1)));
+  } else if (scheme == "replay") {
+    s.kind = LinkKind::Replay;
+    QString db = rest;
+    // The speed is the part after the last '@' when it reads as one; a postgresql://
+    // user@host has an '@' too, but what follows it is no speed.
+    if (const qsizetype at = db.lastIndexOf('@'); at >= 0) {
+      QString speed = db.mid(at + 1).toLower();
+      if (speed == QLatin1String("max")) {
+        s.replaySpeed = 0;
+        db = db.left(at);
+      } else {
+        if (speed.endsWith('x')) speed.chop(1);
+        bool isNumber = false;
+        const double v = speed.toDouble(&isNumber);
+        if (isNumber) {
+          if (!(v > 0) || v > 1e6) return fail(QStringLiteral("replay speed '%1' must be above 0 (or max)").arg(db.mid(at + 1)));
+          s.replaySpeed = v;
+          db = db.left(at);
+        } else if (!db.contains(QLatin1String("://"))) {
+          return fail(QStringLiteral("'%1' is not a replay speed (1, 4x, 0.5, max)").arg(db.mid(at + 1)));
+        }
+      }
+    }
+    if (const qsizetype hash = db.lastIndexOf('#'); hash >= 0) {
+      const qlonglong id = db.mid(hash + 1).toLongLong(&ok);
+      if (!ok || id <= 0) return fail(QStringLiteral("'%1' is not a session number").arg(db.mid(hash + 1)));
+      s.replaySession = id;
+      db = db.left(hash);
+    }
+    if (db.isEmpty()) return fail(QStringLiteral("no database given (replay:DBFILE[#SESSION][@SPEED])"));
+    s.replayDatabase = db;
   } else {
     return fail(QStringLiteral("unknown link kind '%1'").arg(scheme));
   }
@@ -84,6 +118,11 @@ QString LinkSettings::uri() const {
     case LinkKind::Udp:
       return port ? QStringLiteral("udp:%1>%2:%3").arg(localPort).arg(host).arg(port) : QStringLiteral("udp:%1").arg(localPort);
     case LinkKind::TcpClient: return QStringLiteral("tcp:%1:%2").arg(host).arg(port);
+    case LinkKind::Replay: {
+      QString u = QStringLiteral("replay:") + replayDatabase;
+      if (replaySession > 0) u += QStringLiteral("#%1").arg(replaySession);
+      return u + (replaySpeed > 0 ? QStringLiteral("@%1x").arg(replaySpeed) : QStringLiteral("@max"));
+    }
   }
   return {};
 }
@@ -95,6 +134,7 @@ Link::Link(LinkSettings settings, QObject *parent) : QObject(parent), settings_(
     qRegisterMetaType<QList<ReceivedPacket>>();
     qRegisterMetaType<Rejection>();
     qRegisterMetaType<LinkStatistics>();
+    qRegisterMetaType<ReplayProgress>();
     return true;
   }();
   Q_UNUSED(registered);
@@ -109,7 +149,14 @@ Link::Link(LinkSettings settings, QObject *parent) : QObject(parent), settings_(
     stateReason_ = reason;
     emit stateChanged(s, reason);
   });
-  connect(worker_, &LinkWorker::packetsReceived, this, &Link::packetsReceived);
+  connect(worker_, &LinkWorker::packetsReceived, this, [this](const QList<ReceivedPacket> &packets) {
+    worker_->batchConsumed();  // lets a replay running as fast as possible send the next
+    emit packetsReceived(packets);
+  });
+  connect(worker_, &LinkWorker::replayProgressed, this, [this](const ReplayProgress &p) {
+    replay_ = p;
+    emit replayProgressed(p);
+  });
   connect(worker_, &LinkWorker::frameRejected, this, &Link::frameRejected);
   connect(worker_, &LinkWorker::statisticsUpdated, this, [this](const LinkStatistics &s) {
     stats_ = s;
@@ -132,6 +179,18 @@ bool Link::send(const Packet &packet) {
   const auto bytes = buildFrame(packet);
   sendRaw(QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size())));
   return true;
+}
+
+void Link::setReplayPaused(bool paused) {
+  QMetaObject::invokeMethod(worker_, [w = worker_, paused] { w->setReplayPaused(paused); }, Qt::QueuedConnection);
+}
+
+void Link::seekReplay(double positionS) {
+  QMetaObject::invokeMethod(worker_, [w = worker_, positionS] { w->seekReplay(positionS); }, Qt::QueuedConnection);
+}
+
+void Link::setReplaySpeed(double speed) {
+  QMetaObject::invokeMethod(worker_, [w = worker_, speed] { w->setReplaySpeed(speed); }, Qt::QueuedConnection);
 }
 
 void Link::sendRaw(const QByteArray &frameBytes) {

@@ -18,7 +18,7 @@ class QThread;
 
 namespace cairn {
 
-enum class LinkKind { Serial, Udp, TcpClient };
+enum class LinkKind { Serial, Udp, TcpClient, Replay };
 enum class LinkState { Closed, Connecting, Up, Lost };
 QString toString(LinkState state);
 QString toString(LinkKind kind);
@@ -35,8 +35,13 @@ struct LinkSettings {
   FramerOptions framing{true, false, false, frame::kConsoleId};  ///< the console takes reports
   int reconnectMinMs = 250;    ///< back-off after a failure doubles up to reconnectMaxMs
   int reconnectMaxMs = 4000;
+  // Replay (replay_link_worker.h): a recorded session's raw packets sent again.
+  QString replayDatabase;      ///< an SQLite file or a postgresql:// URI (StoreSettings::fromUri)
+  qint64 replaySession = 0;    ///< 0: the newest session with raw packets
+  double replaySpeed = 1.0;    ///< 1: real time, N: N times faster, 0: as fast as possible
 
-  /// "serial:/dev/ttyUSB0@57600", "udp:5600", "udp:5600>10.0.0.7:5601", "tcp:host:port".
+  /// "serial:/dev/ttyUSB0@57600", "udp:5600", "udp:5600>10.0.0.7:5601", "tcp:host:port",
+  /// "replay:DBFILE[#SESSION][@SPEED]" (SPEED: 1, 4x, 0.5, max).
   static std::optional<LinkSettings> fromUri(const QString &uri, QString *error = nullptr);
   QString uri() const;
 };
@@ -55,6 +60,19 @@ struct LinkStatistics {
   double bytesInPerSecond = 0;
   double packetsInPerSecond = 0;
   int reconnects = 0;
+};
+
+/// Where a replay link is in its session (positions in seconds from its first packet).
+struct ReplayProgress {
+  qint64 sessionId = 0;
+  QString sessionName;
+  double positionS = 0;   ///< time of the last packet sent
+  double durationS = 0;
+  double speed = 1.0;     ///< 0: as fast as possible
+  quint64 packetsSent = 0;
+  quint64 corruptRows = 0;  ///< rows skipped: not a whole frame, or no usable time
+  bool paused = false;
+  bool finished = false;  ///< the end of the session was reached
 };
 
 class LinkWorker;
@@ -77,17 +95,25 @@ class Link : public QObject {
   bool send(const Packet &packet);
   void sendRaw(const QByteArray &frameBytes);
 
+  // Replay links only; other kinds ignore them.
+  void setReplayPaused(bool paused);
+  void seekReplay(double positionS);  ///< seconds from the session's first packet
+  void setReplaySpeed(double speed);  ///< 0: as fast as possible
+  const ReplayProgress &replayProgress() const { return replay_; }
+
  signals:
   void stateChanged(cairn::LinkState state, const QString &reason);
   void packetsReceived(const QList<cairn::ReceivedPacket> &packets);
   void frameRejected(const cairn::Rejection &rejection);
   void statisticsUpdated(const cairn::LinkStatistics &stats);
+  void replayProgressed(const cairn::ReplayProgress &progress);
 
  private:
   LinkSettings settings_;
   LinkState state_ = LinkState::Closed;
   QString stateReason_;
   LinkStatistics stats_;
+  ReplayProgress replay_;
   QThread *thread_ = nullptr;
   LinkWorker *worker_ = nullptr;
 };
@@ -98,3 +124,4 @@ Q_DECLARE_METATYPE(cairn::LinkState)
 Q_DECLARE_METATYPE(cairn::ReceivedPacket)
 Q_DECLARE_METATYPE(cairn::Rejection)
 Q_DECLARE_METATYPE(cairn::LinkStatistics)
+Q_DECLARE_METATYPE(cairn::ReplayProgress)

@@ -1,5 +1,6 @@
 #include "link_worker.h"
 
+#include "replay_link_worker.h"
 #include "serial_link_worker.h"
 #include "tcp_link_worker.h"
 #include "udp_link_worker.h"
@@ -38,6 +39,7 @@ LinkWorker *LinkWorker::create(const LinkSettings &settings) {
     case LinkKind::Serial: return new SerialLinkWorker(settings);
     case LinkKind::Udp: return new UdpLinkWorker(settings);
     case LinkKind::TcpClient: return new TcpLinkWorker(settings);
+    case LinkKind::Replay: return new ReplayLinkWorker(settings);
   }
   return nullptr;
 }
@@ -92,12 +94,37 @@ QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n) {
   framer_.feed(std::span(reinterpret_cast<const uint8_t *>(data), static_cast<std::size_t>(n)), sink);
   rateBytes_ += static_cast<quint64>(n);
   ratePackets_ += static_cast<quint64>(sink.batch.size());
-  if (!sink.batch.isEmpty()) emit packetsReceived(sink.batch);
+  if (!sink.batch.isEmpty()) {
+    batchesInFlight_.fetch_add(1, std::memory_order_relaxed);
+    emit packetsReceived(sink.batch);
+  }
   for (const auto &r : sink.rejections)
     if (r.reason != RejectReason::Garbage) emit frameRejected(r);
   for (const auto &rp : sink.batch)
     if (!sources.contains(rp.packet.src)) sources.append(rp.packet.src);
   return sources;
+}
+
+void LinkWorker::deliverTimed(const QList<TimedBytes> &chunks) {
+  BatchSink sink;
+  for (const TimedBytes &c : chunks) {
+    sink.now = c.atMs;
+    framer_.feed(std::span(reinterpret_cast<const uint8_t *>(c.bytes.constData()), static_cast<std::size_t>(c.bytes.size())), sink);
+    rateBytes_ += static_cast<quint64>(c.bytes.size());
+  }
+  ratePackets_ += static_cast<quint64>(sink.batch.size());
+  if (!sink.batch.isEmpty()) {
+    batchesInFlight_.fetch_add(1, std::memory_order_relaxed);
+    emit packetsReceived(sink.batch);
+  }
+  for (const auto &r : sink.rejections)
+    if (r.reason != RejectReason::Garbage) emit frameRejected(r);
+}
+
+void LinkWorker::ended(const QString &reason) {
+  framer_.reset();
+  setState(LinkState::Closed, reason);
+  publishStatistics();
 }
 
 void LinkWorker::setState(LinkState state, const QString &reason) {

@@ -8,6 +8,8 @@
 #include <QObject>
 #include <QTimer>
 
+#include <atomic>
+
 namespace cairn {
 
 class LinkWorker : public QObject {
@@ -15,17 +17,24 @@ class LinkWorker : public QObject {
  public:
   explicit LinkWorker(LinkSettings settings);
   static LinkWorker *create(const LinkSettings &settings);
+  /// Called on the owner's thread when it has handled a packetsReceived batch.
+  void batchConsumed() { batchesInFlight_.fetch_sub(1, std::memory_order_relaxed); }
 
  public slots:
   void start();
   void stop();
   void write(const QByteArray &bytes);
+  // Replay controls (ReplayLinkWorker); a live link has nothing to pause or seek.
+  virtual void setReplayPaused(bool) {}
+  virtual void seekReplay(double) {}
+  virtual void setReplaySpeed(double) {}
 
  signals:
   void stateChanged(cairn::LinkState state, const QString &reason);
   void packetsReceived(const QList<cairn::ReceivedPacket> &packets);
   void frameRejected(const cairn::Rejection &rejection);
   void statisticsUpdated(const cairn::LinkStatistics &stats);
+  void replayProgressed(const cairn::ReplayProgress &progress);
 
  protected:
   /// Opens the transport; report the outcome with setUp() or failed().
@@ -38,6 +47,17 @@ class LinkWorker : public QObject {
   void failed(const QString &reason);  ///< lost or could not open: close, retry later
   /// Frames and forwards received bytes; returns the sources of the packets found.
   QList<uint8_t> deliver(const char *data, qint64 n);
+  /// Frames bytes that arrived at known times (a replay): one batch, each packet with its time.
+  struct TimedBytes {
+    QByteArray bytes;
+    qint64 atMs = 0;
+  };
+  void deliverTimed(const QList<TimedBytes> &chunks);
+  /// The transport has nothing more to send (a replay at its end): Closed with the reason,
+  /// without retrying. A later setUp() (a seek back) brings the link up again.
+  void ended(const QString &reason);
+  /// Batches emitted that the owner has not handled yet.
+  int batchesInFlight() const { return batchesInFlight_.load(std::memory_order_relaxed); }
 
   const LinkSettings settings_;
 
@@ -55,6 +75,7 @@ class LinkWorker : public QObject {
   QElapsedTimer rateClock_;
   quint64 rateBytes_ = 0;
   quint64 ratePackets_ = 0;
+  std::atomic<int> batchesInFlight_{0};
 };
 
 }  // namespace cairn

@@ -15,6 +15,7 @@ add_library(cairn_store STATIC
   report_writer_worker.cpp report_writer_worker.h
   report_writer.cpp report_writer.h
   report_queries.cpp report_queries.h
+  replay_reader.cpp replay_reader.h
   store_check.cpp store_check.h
   csv_exporter.cpp csv_exporter.h
   mrclam_importer.cpp mrclam_importer.h

@@ -24,3 +24,10 @@ cairn_add_test(test_store_import
   SOURCES test_store_import.cpp
   LIBS cairn_cli LABELS integration)
 cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)
+
+# Replay as a link: record a live UDP session, replay it through a coordinator (SQLite and PostgreSQL).
+cairn_add_test(test_replay_link SOURCES test_replay_link.cpp LIBS cairn_store_testing cairn_recorder LABELS integration TIMEOUT 120)
+add_test(NAME test_replay_link_postgres COMMAND test_replay_link)
+set_tests_properties(test_replay_link_postgres PROPERTIES
+  FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 120
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")

@@ -1,0 +1,72 @@
+#pragma once
+// Reads a recorded session's raw packets back for replay (issue 3): the sessions that
+// have any, and their incoming frames in time order, a chunk at a time, so a long session
+// is never held in memory. Opens the database read-only: a replay never changes it.
+// Thread affinity: the thread that called open() (its connection is that thread's).
+
+#include "store_connection.h"
+
+#include <QByteArray>
+#include <QString>
+#include <QVariant>
+
+#include <memory>
+#include <vector>
+
+namespace cairn {
+
+/// A session as the replay chooser shows it.
+struct RecordedSession {
+  qint64 id = 0;
+  QString name;
+  QString source;            ///< "live", "mrclam", …
+  double startedAtS = 0;     ///< when the session began (seconds since the epoch)
+  qint64 packets = 0;        ///< incoming raw packets, the ones a replay sends
+  double firstS = 0;         ///< time of the first and last of them
+  double lastS = 0;
+  double durationS() const { return packets > 0 ? lastS - firstS : 0.0; }
+};
+
+/// One stored frame. `timeOk` false: the row's time is not a number (a damaged row).
+struct RecordedFrame {
+  qint64 id = 0;
+  double timeS = 0;
+  bool timeOk = true;
+  QByteArray frame;  ///< header to checksum, as received
+};
+
+class ReplayReader {
+ public:
+  /// `settings` is used read-only whatever it says.
+  explicit ReplayReader(StoreSettings settings);
+  ~ReplayReader();
+
+  /// Every session with at least one incoming raw packet, oldest first. Returns an error.
+  static QString listSessions(const StoreSettings &settings, std::vector<RecordedSession> *sessions);
+
+  /// Opens the database and finds the session (0: the newest one with raw packets).
+  /// Fails with a message naming the problem: no file, not a Cairn database, no such
+  /// session, a session without raw packets.
+  QString open(qint64 sessionId);
+  void close();
+  const RecordedSession &session() const { return session_; }
+
+  /// The next read starts at the first frame at or after `timeS` (seconds since the epoch).
+  void seek(double timeS);
+  /// Up to `maxRows` next frames in (time, id) order; none left: `rows` empty. Returns an
+  /// error (the connection was lost, the table is unreadable).
+  QString next(int maxRows, std::vector<RecordedFrame> *rows);
+
+ private:
+  const StoreSettings settings_;
+  std::unique_ptr<StoreConnection> connection_;
+  RecordedSession session_;
+  // Keyset cursor: the (time_s, id) of the last row read, as the database returned the
+  // time (a damaged row's text time still orders where the database puts it).
+  QVariant cursorTime_;
+  qint64 cursorId_ = 0;
+  bool fromStart_ = true;   ///< no row read yet since open or seek
+  double seekS_ = 0;        ///< with fromStart_: the first time to read
+};
+
+}  // namespace cairn
