@@ -1,6 +1,7 @@
 #include "grid_planner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -9,37 +10,46 @@ namespace cairn::maps {
 
 namespace {
 
-constexpr uint8_t kClosed = 1;
+constexpr uint8_t kBlocked = 1;
 constexpr uint8_t kGoal = 2;
-constexpr uint8_t kBlocked = 4;
 constexpr uint32_t kNoParent = std::numeric_limits<uint32_t>::max();
+constexpr int64_t kKeyUnitsPerCell = 1000000000;
+// Buckets of 1/16 cell: f-values are sums of 1, √2 and h, so a bucket holds few distinct
+// f and its heap stays small; wider ones let the heap grow to ~40k entries on the office.
+constexpr int64_t kKeyUnitsPerBucket = kKeyUnitsPerCell / 16;
 
+// A step on the padded grid: offsets are plain index differences, the border is blocked.
 struct Move {
-  int dx, dy, dz;
-  std::ptrdiff_t offset;  // index step
+  int32_t offset;
+  int8_t dx, dy, dz;
+  uint8_t cornerCount;
+  std::array<int32_t, 6> corners;  // index offsets that must be free (no corner cutting)
   double cost;
-  std::vector<std::ptrdiff_t> corners;  // index offsets that must be free (no corner cutting)
 };
 
-std::vector<Move> movesFor(const PlanningGrid &grid) {
-  const std::ptrdiff_t sx = grid.sizeX(), sxy = static_cast<std::ptrdiff_t>(grid.sizeX()) * grid.sizeY();
-  const int zRange = grid.is3D() ? 1 : 0;
+std::vector<Move> movesFor(bool is3D, int32_t sx, int32_t sxy) {
+  const int zRange = is3D ? 1 : 0;
   std::vector<Move> moves;
   for (int dz = -zRange; dz <= zRange; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
         const int axes = (dx != 0) + (dy != 0) + (dz != 0);
         if (axes == 0) continue;
-        Move m{dx, dy, dz, dx + dy * sx + dz * sxy, std::sqrt(static_cast<double>(axes)), {}};
+        Move m{};
+        m.offset = dx + dy * sx + dz * sxy;
+        m.dx = static_cast<int8_t>(dx);
+        m.dy = static_cast<int8_t>(dy);
+        m.dz = static_cast<int8_t>(dz);
+        m.cost = std::sqrt(static_cast<double>(axes));
         // Every proper sub-move (drop some of the non-zero components) passes a corner.
         for (int mask = 1; mask < 7; ++mask) {
           const int sdx = (mask & 1) ? dx : 0, sdy = (mask & 2) ? dy : 0, sdz = (mask & 4) ? dz : 0;
           const int subAxes = (sdx != 0) + (sdy != 0) + (sdz != 0);
           if (subAxes == 0 || subAxes == axes) continue;
-          const std::ptrdiff_t off = sdx + sdy * sx + sdz * sxy;
-          if (std::find(m.corners.begin(), m.corners.end(), off) == m.corners.end()) m.corners.push_back(off);
+          const int32_t off = sdx + sdy * sx + sdz * sxy;
+          if (std::find(m.corners.begin(), m.corners.begin() + m.cornerCount, off) == m.corners.begin() + m.cornerCount) m.corners[m.cornerCount++] = off;
         }
-        moves.push_back(std::move(m));
+        moves.push_back(m);
       }
   return moves;
 }
@@ -70,6 +80,7 @@ const char *toString(Heuristic h) {
     case Heuristic::Manhattan: return "manhattan";
     case Heuristic::Chebyshev: return "chebyshev";
     case Heuristic::Euclidean: return "euclidean";
+    case Heuristic::Octile: return "octile";
   }
   return "euclidean";
 }
@@ -92,28 +103,56 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     if (grid.isBlocked(goals[i])) return Result::failure(name + cellText(goals[i], is3D) + " lies in an obstacle (or within the robot's radius of one)");
   }
 
-  const std::size_t n = grid.cellCount();
-  g_.assign(n, std::numeric_limits<double>::infinity());
-  parent_.assign(n, kNoParent);
-  // One byte per cell for blocked, closed and goal: one memory access per neighbour.
-  const std::vector<uint8_t> &mask = grid.blockedMask();
-  flags_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) flags_[i] = mask[i] ? kBlocked : 0;
-  open_.clear();
-  for (const GridCell &goal : goals) flags_[grid.indexOf(goal)] |= kGoal;
-  const std::vector<Move> moves = movesFor(grid);
-  uint8_t *flags = flags_.data();
-  double *g = g_.data();
+  // The padded grid: one blocked cell around the grid (in z too for 3D grids).
   const int sx = grid.sizeX(), sy = grid.sizeY(), sz = grid.sizeZ();
-  const std::size_t sxy = static_cast<std::size_t>(sx) * static_cast<std::size_t>(sy);
+  const int pad = 1, padZ = is3D ? 1 : 0;
+  const int32_t px = sx + 2 * pad, py = sy + 2 * pad, pz = sz + 2 * padZ;
+  const int32_t pxy = px * py;
+  const std::size_t padded = static_cast<std::size_t>(pxy) * static_cast<std::size_t>(pz);
+  if (padded >= std::numeric_limits<int32_t>::max()) return Result::failure("planning: the grid is too large");
+  auto paddedIndex = [&](int x, int y, int z) { return static_cast<uint32_t>((z + padZ) * pxy + (y + pad) * px + (x + pad)); };
+  flags_.assign(padded, kBlocked);
+  const std::vector<uint8_t> &mask = grid.blockedMask();
+  for (int z = 0; z < sz; ++z)
+    for (int y = 0; y < sy; ++y) {
+      const uint8_t *src = mask.data() + (static_cast<std::size_t>(z) * sy + y) * sx;
+      uint8_t *dst = flags_.data() + paddedIndex(0, y, z);
+      for (int x = 0; x < sx; ++x) dst[x] = src[x] ? kBlocked : 0;
+    }
+  for (const GridCell &goal : goals) flags_[paddedIndex(goal.x, goal.y, goal.z)] |= kGoal;
+
+  if (nodes_.size() != padded) {
+    nodes_.assign(padded, Node{0.0, kNoParent, 0});
+    generation_ = 1;
+  } else if (generation_ >= std::numeric_limits<uint32_t>::max() - 4) {
+    for (Node &node : nodes_) node.stamp = 0;
+    generation_ = 1;
+  } else {
+    generation_ += 2;
+  }
+  const uint32_t reachedStamp = generation_, closedStamp = generation_ + 1;
+  clearOpen();
+
+  const std::vector<Move> moves = movesFor(is3D, px, pxy);
+  const uint8_t *flags = flags_.data();
+  Node *nodes = nodes_.data();
 
   const SearchAlgorithm algorithm = options_.algorithm;
   const Heuristic heuristic = options_.heuristic;
   const bool crossTie = options_.tieBreak == TieBreak::CrossProduct;
+  constexpr double kSqrt2m1 = 0.41421356237309504880, kSqrt3mSqrt2 = 0.31783724519578224;
   auto distance = [heuristic](double ax, double ay, double az) {
     switch (heuristic) {
       case Heuristic::Manhattan: return ax + ay + az;
       case Heuristic::Chebyshev: return std::max({ax, ay, az});
+      case Heuristic::Octile: {
+        // Sorted |Δ| a ≥ b ≥ c: c √3-steps, b − c √2-steps, a − b straight steps.
+        double a = ax, b = ay, c = az;
+        if (a < b) std::swap(a, b);
+        if (b < c) std::swap(b, c);
+        if (a < b) std::swap(a, b);
+        return a + kSqrt2m1 * b + kSqrt3mSqrt2 * c;
+      }
       case Heuristic::Euclidean: break;
     }
     return std::sqrt(ax * ax + ay * ay + az * az);
@@ -139,75 +178,185 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     }
     return best;
   };
-  // f is rounded to 1e-9 so sums of √2 that are equal on paper tie despite rounding;
-  // the tie key then decides. Paths stay optimal to 1e-9 cells.
+  // f in units of 1e-9 cells, as an integer: sums of √2 that are equal on paper tie
+  // despite rounding, and the tie key then decides. Paths stay optimal to 1e-9 cells.
+  // (A cast, not std::round: that is a library call, and f ≥ 0.)
   auto priority = [algorithm](double g, double h) {
     const double f = algorithm == SearchAlgorithm::AStar ? g + h : algorithm == SearchAlgorithm::Dijkstra ? g : h;
-    return std::round(f * 1e9) * 1e-9;
+    return static_cast<int64_t>(f * kKeyUnitsPerCell + 0.5);
   };
-  // std heap is a max-heap: "a < b" means a is served later.
-  auto later = [](const OpenEntry &a, const OpenEntry &b) { return a.f > b.f || (a.f == b.f && a.tie > b.tie); };
 
-  const std::size_t startIndex = grid.indexOf(start);
-  g[startIndex] = 0.0;
+  const uint32_t startIndex = paddedIndex(start.x, start.y, start.z);
+  nodes[startIndex] = {0.0, kNoParent, reachedStamp};
   double tie = 0.0;
   const double h0 = estimate(start.x, start.y, start.z, tie);
-  open_.push_back({priority(0.0, h0), static_cast<float>(tie), static_cast<uint32_t>(startIndex)});
+  const OpenEntry first{priority(0.0, h0), static_cast<float>(tie), startIndex};
+  currentBucket_ = static_cast<std::size_t>(first.f / kKeyUnitsPerBucket);
+  pushOpen(first);
 
   std::size_t expanded = 0;
   int64_t reached = -1;
-  while (!open_.empty()) {
-    std::pop_heap(open_.begin(), open_.end(), later);
-    const std::size_t cur = open_.back().index;
-    open_.pop_back();
+  OpenEntry top{};
+  while (popOpen(top)) {
+    const uint32_t cur = top.index;
+    Node &curNode = nodes[cur];
     // A cell may sit in the list several times; its first pop has the best g (consistent h).
-    if (flags[cur] & kClosed) continue;
-    flags[cur] |= kClosed;
+    if (curNode.stamp == closedStamp) continue;
+    curNode.stamp = closedStamp;
     ++expanded;
     if (flags[cur] & kGoal) {
-      reached = static_cast<int64_t>(cur);
+      reached = cur;
       break;
     }
-    const int cz = static_cast<int>(cur / sxy);
-    const std::size_t inLayer = cur - static_cast<std::size_t>(cz) * sxy;
-    const int cy = static_cast<int>(inLayer / static_cast<std::size_t>(sx)), cx = static_cast<int>(inLayer % static_cast<std::size_t>(sx));
-    const double gCur = g[cur];
+    const int cz = is3D ? static_cast<int>(cur / static_cast<uint32_t>(pxy)) : 0;
+    const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
+    const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
+    const double gCur = curNode.g;
     for (const Move &m : moves) {
-      const int x = cx + m.dx, y = cy + m.dy, z = cz + m.dz;
-      if (x < 0 || y < 0 || z < 0 || x >= sx || y >= sy || z >= sz) continue;
-      const std::size_t next = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(cur) + m.offset);
-      if (flags[next] & (kBlocked | kClosed)) continue;
+      const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
+      if (flags[next] & kBlocked) continue;
+      Node &node = nodes[next];
+      if (node.stamp == closedStamp) continue;
       bool cutsCorner = false;
-      for (std::ptrdiff_t off : m.corners)
-        if (flags[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(cur) + off)] & kBlocked) {
+      for (uint8_t k = 0; k < m.cornerCount; ++k)
+        if (flags[static_cast<int32_t>(cur) + m.corners[k]] & kBlocked) {
           cutsCorner = true;
           break;
         }
       if (cutsCorner) continue;
       const double gNext = gCur + m.cost;
-      if (gNext >= g[next]) continue;
-      g[next] = gNext;
-      parent_[next] = static_cast<uint32_t>(cur);
-      const double h = estimate(x, y, z, tie);
-      open_.push_back({priority(gNext, h), static_cast<float>(tie), static_cast<uint32_t>(next)});
-      std::push_heap(open_.begin(), open_.end(), later);
+      if (node.stamp == reachedStamp && gNext >= node.g) continue;
+      node = {gNext, cur, reachedStamp};
+      // Grid coordinates (the padding taken off) for the heuristic.
+      const double h = estimate(cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ, tie);
+      pushOpen({priority(gNext, h), static_cast<float>(tie), next});
     }
   }
+  clearOpen();
 
-  const double elapsedMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
+  auto cellOfPadded = [&](uint32_t i) {
+    const int z = static_cast<int>(i / static_cast<uint32_t>(pxy));
+    const uint32_t r = i - static_cast<uint32_t>(z) * static_cast<uint32_t>(pxy);
+    return GridCell{static_cast<int>(r % static_cast<uint32_t>(px)) - pad, static_cast<int>(r / static_cast<uint32_t>(px)) - pad, z - padZ};
+  };
   if (reached < 0)
     return Result::failure("no path: no goal can be reached from the start " + cellText(start, is3D) + " (" + std::to_string(expanded) + " cells explored)");
 
   GridPlan plan;
-  plan.cost = g_[static_cast<std::size_t>(reached)];
+  plan.cost = nodes[static_cast<std::size_t>(reached)].g;
   plan.expandedCells = expanded;
-  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = parent_[i]) plan.cells.push_back(grid.cellOfIndex(i));
+  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = nodes[i].parent) plan.cells.push_back(cellOfPadded(i));
   std::reverse(plan.cells.begin(), plan.cells.end());
   const GridCell goalCell = plan.cells.back();
   plan.goalIndex = static_cast<std::size_t>(std::find(goals.begin(), goals.end(), goalCell) - goals.begin());
-  if (options_.keepCostField) plan.costField = std::move(g_);  // the next plan() reallocates
-  plan.planningMs = elapsedMs;
+  if (options_.keepCostField) {
+    plan.costField.assign(grid.cellCount(), std::numeric_limits<double>::infinity());
+    double *field = plan.costField.data();
+    for (int z = 0; z < sz; ++z)
+      for (int y = 0; y < sy; ++y) {
+        const Node *row = nodes + paddedIndex(0, y, z);
+        double *out = field + (static_cast<std::size_t>(z) * sy + y) * sx;
+        for (int x = 0; x < sx; ++x)
+          if (row[x].stamp >= reachedStamp) out[x] = row[x].g;
+      }
+  }
+  plan.planningMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
   return plan;
+}
+
+// The current bucket's heap: 4-ary (half the levels of a binary heap, and the four
+// children share a cache line), a min-heap on (f, tie).
+namespace {
+// Bitwise, not short-circuit: no branch to mispredict, so the compiler can use cmov.
+inline bool before(const auto &a, const auto &b) { return (a.f < b.f) | ((a.f == b.f) & (a.tie < b.tie)); }
+
+template <typename Entry>
+void siftUp(std::vector<Entry> &heap, std::size_t i) {
+  const Entry e = heap[i];
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!before(e, heap[parent])) break;
+    heap[i] = heap[parent];
+    i = parent;
+  }
+  heap[i] = e;
+}
+
+template <typename Entry>
+void siftDown(std::vector<Entry> &heap, std::size_t i) {
+  const std::size_t n = heap.size();
+  const Entry e = heap[i];
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    std::size_t best = first;
+    if (first + 4 <= n) {
+      // All four children: pick the least without branches.
+      const std::size_t a = before(heap[first + 1], heap[first]) ? first + 1 : first;
+      const std::size_t b = before(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
+      best = before(heap[b], heap[a]) ? b : a;
+    } else {
+      for (std::size_t c = first + 1; c < n; ++c)
+        if (before(heap[c], heap[best])) best = c;
+    }
+    if (!before(heap[best], e)) break;
+    heap[i] = heap[best];
+    i = best;
+  }
+  heap[i] = e;
+}
+}  // namespace
+
+void GridPlanner::pushOpen(const OpenEntry &e) {
+  const std::size_t b = static_cast<std::size_t>(e.f / kKeyUnitsPerBucket);
+  if (b <= currentBucket_) {
+    // Below the heap's minimum (A* with the lowest-h rule stepping along a plateau of
+    // equal f does this all the time): the small front heap, all of it served first.
+    std::vector<OpenEntry> &target = !heap_.empty() && before(e, heap_.front()) ? front_ : heap_;
+    target.push_back(e);
+    siftUp(target, target.size() - 1);
+    return;
+  }
+  if (b >= buckets_.size()) buckets_.resize(std::max(b + 1, buckets_.size() * 3 / 2));
+  buckets_[b].push_back(e);
+  ++bucketed_;
+}
+
+bool GridPlanner::popOpen(OpenEntry &e) {
+  // Invariants: every front_ entry orders before every heap_ entry; front_ is empty
+  // whenever heap_ is (it only grows while heap_ has a minimum to compare with).
+  std::vector<OpenEntry> *source = &front_;
+  if (front_.empty()) {
+    source = &heap_;
+    if (heap_.empty()) {
+      if (bucketed_ == 0) return false;
+      // Everything left lies in later buckets: take the next non-empty one as the heap.
+      do ++currentBucket_;
+      while (buckets_[currentBucket_].empty());
+      std::vector<OpenEntry> &bucket = buckets_[currentBucket_];
+      bucketed_ -= bucket.size();
+      // Copied, not swapped: every buffer keeps its capacity, so after the first plans
+      // nothing is allocated (swapping moved buffers between buckets and reallocated).
+      heap_.assign(bucket.begin(), bucket.end());
+      bucket.clear();
+      if (heap_.size() > 1)
+        for (std::size_t i = (heap_.size() - 2) / 4 + 1; i-- > 0;) siftDown(heap_, i);
+    }
+  }
+  std::vector<OpenEntry> &h = *source;
+  e = h.front();
+  h.front() = h.back();
+  h.pop_back();
+  if (!h.empty()) siftDown(h, 0);
+  return true;
+}
+
+void GridPlanner::clearOpen() {
+  heap_.clear();
+  front_.clear();
+  if (bucketed_ > 0)
+    for (auto &bucket : buckets_) bucket.clear();
+  bucketed_ = 0;
 }
 
 }  // namespace cairn::maps

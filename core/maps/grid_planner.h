@@ -4,10 +4,22 @@
 // blocked cell. f = g + h for A*, h = 0 for Dijkstra, f = h for greedy best-first.
 // Several goals: h is the minimum over the goals and the first goal popped wins.
 //
-// Heuristics for these step costs: Chebyshev (max |Δ|) and Euclidean never overestimate
-// and are consistent, so A* with them returns optimal paths (as Dijkstra does); Manhattan
-// (Σ |Δ|) overestimates every diagonal step (2 > √2), so A* with it is fast but may
-// return a longer path. Closed cells are never reopened.
+// Heuristics for these step costs: Octile (the exact cost of the best path on an empty
+// grid: (√2−1)·min + max in 2D, √3/√2/1 by the sorted |Δ| in 3D), Chebyshev (max |Δ|)
+// and Euclidean never overestimate and are consistent, so A* with them returns optimal
+// paths (as Dijkstra does); Octile is the tightest, so it expands the fewest cells.
+// Manhattan (Σ |Δ|) overestimates every diagonal step (2 > √2), so A* with it is fast but
+// may return a longer path. Closed cells are never reopened.
+//
+// Speed (1000 × 1000 grids, tests/bench/bench_planner.cpp): the search runs on a copy
+// of the grid padded with a blocked border, so a neighbour needs no bounds test; per cell
+// one 16-byte node (g, parent, generation stamp), so nothing is cleared between plans;
+// the open list is a bucket queue on f (1/16-cell buckets) whose current bucket is a
+// 4-ary heap, plus a front heap for entries pushed below that heap's minimum (A* with
+// the lowest-h rule walking a plateau of equal f: otherwise a 40k-entry heap on the
+// office grid). The pop order is exactly that of one global heap on (f, tie) — a push
+// below the current bucket goes into the heaps — but the heaps stay small and in cache.
+// Nothing is allocated per expansion once the buffers have grown.
 //
 // Ties between equal f (f rounded to 1e-9): LowestH prefers the cell nearer the goal
 // (deeper, fewer expansions); CrossProduct prefers cells near the straight start–goal
@@ -25,12 +37,12 @@
 namespace cairn::maps {
 
 enum class SearchAlgorithm { AStar, Dijkstra, GreedyBestFirst };
-enum class Heuristic { Manhattan, Chebyshev, Euclidean };
+enum class Heuristic { Manhattan, Chebyshev, Euclidean, Octile };
 enum class TieBreak { LowestH, CrossProduct };
 
 struct GridPlannerOptions {
   SearchAlgorithm algorithm = SearchAlgorithm::AStar;
-  Heuristic heuristic = Heuristic::Euclidean;
+  Heuristic heuristic = Heuristic::Octile;
   TieBreak tieBreak = TieBreak::LowestH;
   bool keepCostField = true;  ///< hand out g per cell for drawing (costs a copy-free move of the buffer)
 };
@@ -58,21 +70,38 @@ class GridPlanner {
  private:
   // 16 bytes, so the open list stays cache-friendly on million-cell grids.
   struct OpenEntry {
-    double f;        ///< priority
+    int64_t f;       ///< priority: f in 1e-9 cells
     float tie;       ///< second key among equal f
-    uint32_t index;  ///< cell
+    uint32_t index;  ///< cell of the padded grid
   };
+  // One per padded cell: g and parent are valid when stamp ≥ generation_ (reached), the
+  // cell is closed when stamp == generation_ + 1. 16 bytes: one cache line access per neighbour.
+  struct Node {
+    double g;
+    uint32_t parent;
+    uint32_t stamp;
+  };
+  void pushOpen(const OpenEntry &e);
+  bool popOpen(OpenEntry &e);
+  void clearOpen();
+
   GridPlannerOptions options_;
-  std::vector<double> g_;
-  std::vector<uint32_t> parent_;
-  std::vector<uint8_t> flags_;  ///< blocked / closed / goal per cell
-  std::vector<OpenEntry> open_;
+  std::vector<Node> nodes_;
+  uint32_t generation_ = 1;
+  std::vector<uint8_t> flags_;  ///< padded grid: blocked / goal per cell
+  // Bucket queue: bucket b holds f in [b, b + 1); heap_ holds the current bucket (and
+  // anything pushed below it, which an inconsistent heuristic can do).
+  std::vector<std::vector<OpenEntry>> buckets_;
+  std::vector<OpenEntry> heap_;
+  std::vector<OpenEntry> front_;  ///< entries pushed below heap_'s minimum, served first
+  std::size_t currentBucket_ = 0;
+  std::size_t bucketed_ = 0;  ///< entries in buckets_ (not in heap_)
 };
 
 const char *toString(SearchAlgorithm a);
 const char *toString(Heuristic h);
 const char *toString(TieBreak t);
-/// True for the heuristics that never overestimate with 1/√2/√3 step costs.
+/// True for the heuristics that never overestimate with 1/√2/√3 step costs (all but Manhattan).
 bool isAdmissible(Heuristic h);
 
 }  // namespace cairn::maps

@@ -1,6 +1,10 @@
 // Planner benchmarks (issue #5): plan time on 1000 × 1000 grids — open, maze, office —
 // for A* with each heuristic, Dijkstra and greedy best-first, corner to corner.
 // Target: the office grid with A* well under 50 ms on one core.
+// Each benchmark plans once before timing, as a robot's planner does: it keeps its
+// buffers (16 bytes per cell) between plans, so the first plan's page faults are not
+// what a replan costs. The cost field (a copy of g for drawing) is off except in the
+// "_costfield" rows, which show what handing it out adds.
 #include "maps/grid_planner.h"
 
 #include <benchmark/benchmark.h>
@@ -85,11 +89,16 @@ const PlanningGrid &officeGrid() {
   return g;
 }
 
-void runPlan(benchmark::State &state, const PlanningGrid &grid, GridCell start, GridCell goal, SearchAlgorithm a, Heuristic h) {
+void runPlan(benchmark::State &state, const PlanningGrid &grid, GridCell start, GridCell goal, SearchAlgorithm a, Heuristic h, bool costField) {
   GridPlannerOptions o;
   o.algorithm = a;
   o.heuristic = h;
+  o.keepCostField = costField;
   GridPlanner planner(o);
+  if (!planner.plan(grid, start, {goal})) {
+    state.SkipWithError("no path");
+    return;
+  }
   std::size_t expanded = 0;
   double cost = 0;
   for (auto _ : state) {
@@ -122,21 +131,25 @@ struct Variant {
   const char *name;
   SearchAlgorithm algorithm;
   Heuristic heuristic;
+  bool costField = false;
 };
 
 const Variant kVariants[] = {
     {"astar_manhattan", SearchAlgorithm::AStar, Heuristic::Manhattan},
     {"astar_chebyshev", SearchAlgorithm::AStar, Heuristic::Chebyshev},
     {"astar_euclidean", SearchAlgorithm::AStar, Heuristic::Euclidean},
+    {"astar_octile", SearchAlgorithm::AStar, Heuristic::Octile},
+    {"astar_octile_costfield", SearchAlgorithm::AStar, Heuristic::Octile, true},
     {"dijkstra", SearchAlgorithm::Dijkstra, Heuristic::Euclidean},
     {"greedy_euclidean", SearchAlgorithm::GreedyBestFirst, Heuristic::Euclidean},
+    {"greedy_octile", SearchAlgorithm::GreedyBestFirst, Heuristic::Octile},
 };
 
 const bool kRegistered = [] {
   for (const Scenario &s : kScenarios)
     for (const Variant &v : kVariants)
       benchmark::RegisterBenchmark((std::string("BM_Plan1000/") + s.name + "/" + v.name).c_str(),
-                                   [s, v](benchmark::State &st) { runPlan(st, s.grid(), s.start, s.goal, v.algorithm, v.heuristic); })
+                                   [s, v](benchmark::State &st) { runPlan(st, s.grid(), s.start, s.goal, v.algorithm, v.heuristic, v.costField); })
           ->Unit(benchmark::kMillisecond);
   return true;
 }();

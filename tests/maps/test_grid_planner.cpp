@@ -111,7 +111,7 @@ class TestGridPlanner : public QObject {
       QVERIFY2(d.ok(), d.error().c_str());
       QVERIFY(std::abs(d->cost - reference) < 1e-9);
       checkPath(grid, d.value(), start, goal);
-      for (Heuristic h : {Heuristic::Chebyshev, Heuristic::Euclidean}) {
+      for (Heuristic h : {Heuristic::Chebyshev, Heuristic::Euclidean, Heuristic::Octile}) {
         for (TieBreak t : {TieBreak::LowestH, TieBreak::CrossProduct}) {
           GridPlanner astar(with(SearchAlgorithm::AStar, h, t));
           const auto a = astar.plan(grid, start, {goal});
@@ -138,6 +138,7 @@ class TestGridPlanner : public QObject {
   void admissibility() {
     QVERIFY(isAdmissible(Heuristic::Chebyshev));
     QVERIFY(isAdmissible(Heuristic::Euclidean));
+    QVERIFY(isAdmissible(Heuristic::Octile));
     QVERIFY(!isAdmissible(Heuristic::Manhattan));
   }
 
@@ -214,6 +215,43 @@ class TestGridPlanner : public QObject {
         qInfo("%s/%s: deviation from the line %.2f (lowest h) vs %.2f (cross product) cells; expanded %zu vs %zu", toString(a), toString(h),
               worstDeviation(l.value()), worstDeviation(c.value()), l->expandedCells, c->expandedCells);
       }
+    }
+  }
+
+  void octileIsExactOnAnEmptyGridAndExpandsLeast() {
+    // On an empty grid the octile distance is the path cost itself, so A* walks straight
+    // to the goal; Euclidean and Chebyshev underestimate and expand more.
+    for (const GridCell goal : {GridCell{37, 11, 0}, GridCell{3, 29, 0}, GridCell{20, 20, 0}}) {
+      PlanningGrid grid(40, 30);
+      GridPlanner octile(with(SearchAlgorithm::AStar, Heuristic::Octile)), chebyshev(with(SearchAlgorithm::AStar, Heuristic::Chebyshev));
+      const auto o = octile.plan(grid, {1, 1, 0}, {goal}), e = chebyshev.plan(grid, {1, 1, 0}, {goal});
+      QVERIFY(o.ok() && e.ok());
+      const double dx = std::abs(goal.x - 1), dy = std::abs(goal.y - 1);
+      QVERIFY(std::abs(o->cost - (std::max(dx, dy) + (std::sqrt(2.0) - 1) * std::min(dx, dy))) < 1e-9);
+      QCOMPARE(o->expandedCells, o->cells.size());
+      QVERIFY(o->expandedCells <= e->expandedCells);
+    }
+    // 3D: √3 steps first, then √2, then straight.
+    PlanningGrid cube(12, 10, 8);
+    GridPlanner octile(with(SearchAlgorithm::AStar, Heuristic::Octile));
+    const auto r = octile.plan(cube, {0, 0, 0}, {{11, 6, 3}});
+    QVERIFY(r.ok());
+    QVERIFY(std::abs(r->cost - (3 * std::sqrt(3.0) + 3 * std::sqrt(2.0) + 5)) < 1e-9);
+    QCOMPARE(r->expandedCells, r->cells.size());
+  }
+
+  void replansReuseTheBuffersWithoutStaleState() {
+    // The generation stamps replace clearing: a second plan on another grid, and many
+    // plans in a row, must see nothing of the earlier ones.
+    std::mt19937 rng(77);
+    GridPlanner planner(with(SearchAlgorithm::AStar, Heuristic::Octile));
+    for (int trial = 0; trial < 30; ++trial) {
+      const PlanningGrid grid = randomGrid(30 + trial % 3, 20, 1, 0.3, rng);
+      const GridCell start = randomFreeCell(grid, rng), goal = randomFreeCell(grid, rng);
+      const double reference = referenceCosts(grid, start)[grid.indexOf(goal)];
+      const auto r = planner.plan(grid, start, {goal});
+      QCOMPARE(r.ok(), std::isfinite(reference));
+      if (r.ok()) QVERIFY(std::abs(r->cost - reference) < 1e-9);
     }
   }
 

@@ -1,7 +1,9 @@
 // The real firmware driving a core/sim robot in the office world (in process, through
 // cr_world_robot): a waypoint tour through doors into three rooms reaches every
 // waypoint within tolerance without touching a wall, and a robot driven at a wall by
-// velocity commands stops at it with its bumper pressed.
+// velocity commands stops at it with its bumper pressed. A waypoint inside a wall: the
+// robot stops at the wall (bumper contact, with an Error report) or short of it (obstacle
+// avoidance in autonomous mode), and stays stopped.
 #include <QtTest>
 
 #include <cmath>
@@ -33,11 +35,17 @@ std::vector<uint8_t> waypoints(const std::vector<Goal> &goals) {
 }
 
 size_t discard(void *, const uint8_t *, size_t n) { return n; }
+size_t capture(void *context, const uint8_t *bytes, size_t n) {
+  auto *out = static_cast<std::vector<uint8_t> *>(context);
+  out->insert(out->end(), bytes, bytes + n);
+  return n;
+}
 
 struct OfficeRobot {
   World world;
   cr_world_robot *robot = nullptr;
-  explicit OfficeRobot(const double pose[3]) {
+  std::vector<uint8_t> sent;  ///< every byte the firmware wrote
+  explicit OfficeRobot(const double pose[3], bool keepOutput = false) {
     auto loaded = World::load(CAIRN_SOURCE_DIR "/resources/maps/office.xml");
     if (!loaded) qFatal("%s", loaded.error().c_str());
     world = std::move(loaded).value();
@@ -49,7 +57,8 @@ struct OfficeRobot {
     char error[256];
     // Little random slip: the firmware navigates on odometry alone, and the test judges
     // the controller and the physics, not how far pure dead reckoning drifts.
-    robot = cr_world_robot_create_in(world, pose, &config, 5, nullptr, discard, nullptr, error, sizeof error, 0.0002);
+    robot = cr_world_robot_create_in(world, pose, &config, 5, nullptr, keepOutput ? capture : discard, keepOutput ? &sent : nullptr, error,
+                                     sizeof error, 0.0002);
     if (!robot) qFatal("%s", error);
   }
   ~OfficeRobot() { cr_world_robot_destroy(robot); }
@@ -127,6 +136,51 @@ class TestSimFirmware : public QObject {
     QVERIFY2(s.body().pose().y > 6.0 + face - 0.2 - 0.03, qPrintable(QString::number(s.body().pose().y)));
     QVERIFY(s.body().bumpers().front);
     QVERIFY(pressed);
+  }
+
+  void waypointInsideAWallStopsAtTheWall_data() {
+    QTest::addColumn<int>("mode");
+    QTest::newRow("semi-autonomous: the bumper stops it") << int(CR_MODE_SEMI_AUTONOMOUS);
+    QTest::newRow("autonomous: obstacle avoidance stops it short") << int(CR_MODE_AUTONOMOUS);
+  }
+
+  void waypointInsideAWallStopsAtTheWall() {
+    QFETCH(int, mode);
+    const double start[3] = {10.0, 6.0, M_PI / 2};  // in the corridor, facing its north wall
+    OfficeRobot s(start, true);
+    const double face = s.world.castRay(10.0, 6.0, M_PI / 2, 5.0);
+    QVERIFY(face > 0.8 && face < 1.0);
+    // 5 cm behind the wall's face: inside the wall.
+    const double goalY = 6.0 + face + 0.05;
+    QVERIFY(s.world.castRay(10.0, goalY, -M_PI / 2, 0.2) < 0.1);  // the goal lies in solid wall
+    // Odometry frame: origin and x axis at the start pose, so straight ahead is +x.
+    s.send(CR_PT_WAYPOINTS, waypoints({{goalY - start[1], 0.0, 0.0}}));
+    s.send(CR_PT_MODE, {uint8_t(mode)});
+    double elapsed = 0, maxY = 0;
+    while (elapsed < 20) {
+      cr_world_robot_step(s.robot);
+      elapsed += cr_world_robot_tick_ms(s.robot) * 1e-3;
+      maxY = std::max(maxY, s.body().pose().y);
+    }
+    qInfo("after %.0f s: body at y %.3f (wall face at %.3f), waypoint %d of %d, bumpers %d", elapsed, s.body().pose().y, 6.0 + face,
+          int(s.nav().index), int(s.nav().count), int(cr_world_robot_firmware(s.robot)->bumpers.pressed));
+    // Never through: the body (0.2 m radius) ends at or before the wall, not at the waypoint.
+    QVERIFY2(maxY <= 6.0 + face - 0.2 + 1e-9, qPrintable(QString::number(maxY)));
+    QVERIFY2(std::abs(s.body().state().v) < 1e-3, qPrintable(QString("still moving at %1 m/s").arg(s.body().state().v)));
+    QVERIFY(s.nav().index < s.nav().count);  // the waypoint was not reached, and not skipped
+    if (mode == CR_MODE_SEMI_AUTONOMOUS) {
+      // The clear message: an Error report from the bumpers module, code bumper_contact.
+      bool reported = false;
+      for (std::size_t i = 0; i + 7 < s.sent.size(); ++i)
+        if (s.sent[i] == 0x2A && s.sent[i + 1] == 0x2A && s.sent[i + 4] == 5 && s.sent[i + 5] == CR_PT_ERROR &&
+            s.sent[i + 6] == CR_MOD_BUMPERS && s.sent[i + 7] == CR_ERR_BUMPER_CONTACT)
+          reported = true;
+      QVERIFY2(reported, "no bumper-contact Error report");
+      QVERIFY(maxY > 6.0 + face - 0.2 - 0.03);  // at the wall
+    }
+    const double yAtStop = s.body().pose().y;
+    for (int i = 0; i < 500; ++i) cr_world_robot_step(s.robot);  // it stays stopped
+    QVERIFY(std::abs(s.body().pose().y - yAtStop) < 0.01);
   }
 };
 
