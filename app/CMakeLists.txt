@@ -3,6 +3,22 @@
 # SDL2's game-controller API reads joysticks and gamepads for teleop.
 find_package(SDL2 REQUIRED)
 
+# The team's headless back end (SLAM thread, session recorder, scenarios, the simulated
+# team's processes): no widgets, so both the window and `cairn run` use it.
+add_library(cairn_team_runtime STATIC
+  console/team_runtime.cpp console/team_runtime.h
+  console/scenario.cpp console/scenario.h
+  console/scenario_run.cpp console/scenario_run.h
+  console/simulated_team.cpp console/simulated_team.h
+  console/slam_worker.cpp console/slam_worker.h)
+target_include_directories(cairn_team_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
+  ${CMAKE_SOURCE_DIR}/core)
+target_compile_definitions(cairn_team_runtime PRIVATE CAIRN_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
+target_link_libraries(cairn_team_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_recorder cairn_sim cairn_maps
+  Qt6::Core)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios ${CMAKE_SOURCE_DIR}/resources/maps
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)
+
 add_library(cairn_cli STATIC
   cli/subcommands.cpp cli/subcommands.h
   cli/decode_command.cpp
@@ -10,20 +26,18 @@ add_library(cairn_cli STATIC
   cli/store_commands.cpp cli/store_commands.h
   cli/map_commands.cpp cli/map_commands.h)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(cairn_cli PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_maps Qt6::Core)
+target_link_libraries(cairn_cli PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_team_runtime Qt6::Core)
 
 add_library(cairn_console STATIC
   console/console_main.cpp console/console_main.h
   console/console_options.cpp console/console_options.h
-  console/simulated_team.cpp console/simulated_team.h
   console/main_window.cpp console/main_window.h
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
-  console/waypoint_commands.cpp console/waypoint_commands.h
-  console/slam_worker.cpp console/slam_worker.h)
+  console/waypoint_commands.cpp console/waypoint_commands.h)
 target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
   ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(cairn_console PUBLIC cairn_cli cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets
+target_link_libraries(cairn_console PUBLIC cairn_cli cairn_team_runtime cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets
   Qt6::Widgets SDL2::SDL2)
 
 add_executable(cairn main.cpp)

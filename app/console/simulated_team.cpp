@@ -1,5 +1,7 @@
 #include "simulated_team.h"
 
+#include "scenario.h"
+
 #include <QCoreApplication>
 #include <QDeadlineTimer>
 #include <QDir>
@@ -36,6 +38,34 @@ QString SimulatedTeam::findRobotProgram(QString *why) {
 }
 
 bool SimulatedTeam::start(int count, QString *error) {
+  QList<Spec> specs;
+  for (int id = 1; id <= count; ++id) specs.append(Spec{id, {}, {}});
+  return startRobots(specs, error);
+}
+
+bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
+  if (!truthDirectory_.isEmpty() && !QDir().mkpath(truthDirectory_)) {
+    if (error) *error = QStringLiteral("no simulated robots: cannot make %1").arg(truthDirectory_);
+    return false;
+  }
+  QList<Spec> specs;
+  for (const ScenarioRobot &r : scenario.robots) {
+    Spec spec;
+    spec.id = r.id;
+    spec.extraArguments = {QStringLiteral("--world"), scenario.worldPath, QStringLiteral("--pose"),
+                           QStringLiteral("%1,%2,%3").arg(r.x, 0, 'g', 10).arg(r.y, 0, 'g', 10).arg(r.theta, 0, 'g', 10)};
+    if (r.seed) spec.extraArguments << QStringLiteral("--seed") << QString::number(*r.seed);
+    if (r.wheelError) spec.extraArguments << QStringLiteral("--wheel-error") << QString::number(*r.wheelError, 'g', 10);
+    if (!truthDirectory_.isEmpty()) {
+      spec.truthPath = QDir(truthDirectory_).absoluteFilePath(QStringLiteral("robot-%1.truth").arg(r.id));
+      spec.extraArguments << QStringLiteral("--truth") << spec.truthPath;
+    }
+    specs.append(spec);
+  }
+  return startRobots(specs, error);
+}
+
+bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
   auto fail = [error](const QString &why) {
     if (error) *error = why;
     return false;
@@ -53,9 +83,11 @@ bool SimulatedTeam::start(int count, QString *error) {
   if (!QDir().mkpath(dataDir)) return fail(QStringLiteral("no simulated robots: cannot make %1").arg(dataDir));
 
   stopping_ = false;
-  for (int id = 1; id <= count; ++id) {
+  for (const Spec &spec : specs) {
+    const int id = spec.id;
     Robot robot;
     robot.id = id;
+    robot.truthPath = spec.truthPath;
     robot.ptyLink = runtimeDir_->filePath(QStringLiteral("robot-%1.pty").arg(id));
     robot.process = new QProcess(this);
     robot.process->setProcessChannelMode(QProcess::MergedChannels);
@@ -64,9 +96,14 @@ bool SimulatedTeam::start(int count, QString *error) {
     // If the console dies without stop() (a crash, SIGKILL), the kernel ends the robots too.
     robot.process->setChildProcessModifier([] { ::prctl(PR_SET_PDEATHSIG, SIGTERM); });
 #endif
-    robot.process->setArguments({QStringLiteral("--id"), QString::number(id), QStringLiteral("--pty"), QStringLiteral("--pty-link"),
-                                 robot.ptyLink, QStringLiteral("--eeprom"),
-                                 dataDir + QStringLiteral("/robot-%1.eeprom").arg(id)});
+    // Scenario robots start from the firmware defaults every run (an EEPROM in the private
+    // folder), so a scenario is repeatable; the plain team keeps its settings between runs.
+    const QString eeprom = spec.extraArguments.isEmpty() ? dataDir + QStringLiteral("/robot-%1.eeprom").arg(id)
+                                                         : runtimeDir_->filePath(QStringLiteral("robot-%1.eeprom").arg(id));
+    QStringList arguments{QStringLiteral("--id"), QString::number(id), QStringLiteral("--pty"), QStringLiteral("--pty-link"),
+                          robot.ptyLink, QStringLiteral("--eeprom"), eeprom};
+    arguments += spec.extraArguments;
+    robot.process->setArguments(arguments);
     QProcess *process = robot.process;
     connect(process, &QProcess::readyRead, this, [this, process] {
       if (Robot *r = robotOf(process)) readOutput(*r);
@@ -131,6 +168,12 @@ void SimulatedTeam::stop(int graceMs) {
 QString SimulatedTeam::ptyLinkPath(int id) const {
   for (const Robot &r : robots_)
     if (r.id == id) return r.ptyLink;
+  return {};
+}
+
+QString SimulatedTeam::truthPath(int id) const {
+  for (const Robot &r : robots_)
+    if (r.id == id) return r.truthPath;
   return {};
 }
 

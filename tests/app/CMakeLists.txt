@@ -29,3 +29,11 @@ cairn_add_test(test_slam_worker
   SOURCES test_slam_worker.cpp ${CMAKE_SOURCE_DIR}/tests/slam/LaserTestHelpers.h
   LIBS cairn_console LABELS integration TIMEOUT 60)
 target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam)
+
+# The team runtime headless: the thesis scenario's real cairn-robot processes → links →
+# recorder (SQLite) → SLAM for 25 s, and the scenario parser on broken files.
+cairn_add_test(test_team_runtime SOURCES test_team_runtime.cpp
+  LIBS cairn_team_runtime Qt6::Sql LABELS integration slow TIMEOUT 90)
+if(TARGET cairn-robot)
+  add_dependencies(test_team_runtime cairn-robot)
+endif()

@@ -1,0 +1,77 @@
+#pragma once
+// A scenario run without a window (`cairn run`, the end-to-end test): the scenario's
+// simulated robots on pseudo-terminals → serial links → Coordinator → session recorder and
+// SLAM (TeamRuntime) for `duration` seconds of real time, then the evaluation against the
+// simulator's ground truth: per-robot ATE of SLAM and of dead reckoning, and the line map
+// against the world's true walls (distance and angle errors, missed walls, duplicates).
+// Needs a running QCoreApplication; blocks in a local event loop for the duration.
+
+#include "scenario.h"
+
+#include <QJsonObject>
+#include <QString>
+
+#include <map>
+
+namespace cairn::console {
+
+struct ScenarioRunOptions {
+  Scenario scenario;
+  double duration = 0.0;         ///< seconds; ≤ 0: the scenario's
+  QString databaseUri;           ///< empty: the default SQLite file
+  bool withTrajectories = false; ///< put the trajectories into the JSON
+  double matchDistance = 0.25;   ///< [m] a map line lies on a true wall when both its end points are this close …
+  double matchAngleDeg = 10.0;   ///< … and its direction is within this angle
+  double minWallLength = 0.5;    ///< [m] shorter true walls are not counted as missed
+  int minBeamsSeen = 12;         ///< a true wall counts as seen after this many beams of one scan hit it
+  double joinTimeout = 15.0;     ///< [s] every robot must be heard within this
+};
+
+struct RobotRunFigures {
+  double ateRmse = 0.0;               ///< [m] SE(2)-aligned, SLAM
+  double ateRmseUnaligned = 0.0;      ///< [m] in the world frame
+  double rpe = 0.0;                   ///< [m] over 1 s
+  double deadReckoningAteRmse = 0.0;  ///< [m] aligned
+  double deadReckoningAteUnaligned = 0.0;
+  double neesMean = 0.0;
+  double distance = 0.0;              ///< [m] driven (ground truth)
+  int samples = 0;
+  bool tourSent = false;
+};
+
+struct MapRunFigures {
+  int lines = 0;            ///< line features in the final map
+  int matchedLines = 0;     ///< lying on a true wall
+  int spuriousLines = 0;    ///< on no true wall
+  int duplicates = 0;       ///< pairs of map lines on the same true wall that overlap along it
+  int walls = 0;            ///< true walls at least minWallLength long
+  int wallsSeen = 0;        ///< … hit by the simulated laser along the true paths
+  int wallsMapped = 0;      ///< … of those, with a map line on them
+  int missedWalls = 0;      ///< seen but not mapped
+  double lineRmse = 0.0;    ///< [m] RMS distance of matched lines' end points from their wall
+  double angleRmseDeg = 0.0;///< [deg] RMS direction error of matched lines
+};
+
+struct ScenarioRunResult {
+  bool ok = false;
+  QString error;
+  std::map<int, RobotRunFigures> robots;
+  MapRunFigures map;
+  qint64 sessionId = 0;
+  QString database;
+  quint64 rowsWritten = 0;
+  quint64 rowsRefused = 0;
+  double wallSeconds = 0.0;
+  double cpuSeconds = 0.0;       ///< this process (links, decoder, recorder, SLAM threads)
+  double robotCpuSeconds = 0.0;  ///< the cairn-robot processes
+  double updateMicrosMean = 0.0; ///< SLAM: mean thread CPU time of one observation call
+  long scans = 0;
+  long odometryReports = 0;
+  int problems = 0;
+  QString lastProblem;
+  QJsonObject json;              ///< the report (the shape of `cairn slam --report`)
+};
+
+ScenarioRunResult runScenario(const ScenarioRunOptions &options);
+
+}  // namespace cairn::console

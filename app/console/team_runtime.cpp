@@ -1,0 +1,294 @@
+#include "team/coordinator.h"  // first: it declares the meta-types slam_worker.h uses
+
+#include "team_runtime.h"
+
+#include "Angle.h"
+
+#include "links/link.h"
+#include "store/report_writer.h"
+#include "store/session_recorder.h"
+
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QLoggingCategory>
+#include <QThread>
+
+#include <cmath>
+
+namespace cairn::console {
+
+Q_LOGGING_CATEGORY(lcRuntime, "cairn.console.runtime")
+
+namespace {
+
+constexpr int kModeCommand = 0x54;
+constexpr int kWaypointsCommand = 0x55;
+constexpr int kWaypointsPerPacket = 25;  // 2 + 25 × 10 = 252 payload bytes (docs/protocol.md)
+
+double field(const DecodedPayload &d, std::string_view name) {
+  const FieldValue *f = d.find(name);
+  return f && !f->values.empty() ? f->values.front() : std::nan("");
+}
+
+Eigen::Vector3d compose(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), slam::normaliseAngle(a.z() + b.z())};
+}
+
+/// a⁻¹ ⊕ b: b seen from a.
+Eigen::Vector3d relative(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  return {c * dx + s * dy, -s * dx + c * dy, slam::normaliseAngle(b.z() - a.z())};
+}
+
+}  // namespace
+
+QString TeamRuntimeStatus::summary() const {
+  QStringList parts;
+  if (recording)
+    parts << QStringLiteral("session %1 · %2 rows written").arg(sessionId).arg(rowsWritten) +
+                 (rowsRefused ? QStringLiteral(" (%1 refused)").arg(rowsRefused) : QString());
+  else
+    parts << QStringLiteral("not recording");
+  if (slamRunning)
+    parts << QStringLiteral("SLAM %1 robot%2, %3 lines, %4 tentative")
+                 .arg(slamRobots).arg(slamRobots == 1 ? "" : "s").arg(lineFeatures).arg(tentativeFeatures);
+  else
+    parts << QStringLiteral("SLAM stopped");
+  parts << (problems == 1 ? QStringLiteral("1 problem") : QStringLiteral("%1 problems").arg(problems));
+  return parts.join(QStringLiteral(" · "));
+}
+
+TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, QObject *parent)
+    : QObject(parent), coordinator_(coordinator), options_(std::move(options)) {
+  qRegisterMetaType<cairn::slam::SlamSnapshot>();
+  qRegisterMetaType<cairn::LaserScan>();
+}
+
+TeamRuntime::~TeamRuntime() { shutDown(); }
+
+void TeamRuntime::report(const QString &message) {
+  ++problems_;
+  lastProblem_ = message;
+  qCWarning(lcRuntime).noquote() << message;
+  emit problem(message);
+}
+
+QString TeamRuntime::start() {
+  if (started_) return QStringLiteral("the team runtime is already running");
+  started_ = true;
+  originMs_ = QDateTime::currentMSecsSinceEpoch();
+  QString failure;
+
+  if (options_.record) {
+    QString why;
+    const QString uri = options_.databaseUri.isEmpty() ? StoreSettings::defaultSqlitePath() : options_.databaseUri;
+    if (const auto settings = StoreSettings::fromUri(uri, &why)) {
+      store_ = *settings;
+      writer_ = std::make_unique<ReportWriter>(store_);
+      connect(writer_.get(), &ReportWriter::writeFailed, this, [this](const QString &m) { report(QStringLiteral("database: ") + m); });
+      connect(writer_.get(), &ReportWriter::overloaded, this, [this](quint64, const QString &m) { report(QStringLiteral("database: ") + m); });
+      if (QString error = writer_->start(); !error.isEmpty()) {
+        failure = QStringLiteral("not recording: %1").arg(error);
+        writer_.reset();
+      } else {
+        recorder_ = std::make_unique<SessionRecorder>(store_, writer_.get());
+        const QString name = options_.sessionName.isEmpty()
+                                 ? QStringLiteral("live %1").arg(QDateTime::currentDateTime().toString(Qt::ISODate))
+                                 : options_.sessionName;
+        if (QString error = recorder_->begin(name, options_.sessionSource); !error.isEmpty()) {
+          failure = QStringLiteral("not recording: %1").arg(error);
+          recorder_.reset();
+          writer_.reset();
+        } else {
+          recorder_->attachCoordinator(coordinator_);
+          connect(recorder_.get(), &SessionRecorder::recordingError, this, [this](const QString &m) { report(QStringLiteral("recorder: ") + m); });
+          recording_ = true;
+          sessionId_ = recorder_->sessionId();
+        }
+      }
+    } else {
+      failure = QStringLiteral("not recording: %1").arg(why);
+    }
+    if (!failure.isEmpty()) report(failure);
+  }
+
+  slamThread_ = new QThread(this);
+  slamThread_->setObjectName(QStringLiteral("cairn-slam"));
+  worker_ = new SlamWorker(options_.slam);
+  worker_->moveToThread(slamThread_);
+  connect(slamThread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(worker_, &SlamWorker::snapshotReady, this, &TeamRuntime::onSnapshot);
+  connect(worker_, &SlamWorker::problem, this, &TeamRuntime::report);
+  slamThread_->start();
+
+  connect(coordinator_, &Coordinator::reportReceived, this, &TeamRuntime::onReport);
+  connect(coordinator_, &Coordinator::laserScanReceived, this, &TeamRuntime::onLaserScan);
+  connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) { sendTourNow(robot); });
+  connect(coordinator_, &Coordinator::ackReceived, this, [this](uint8_t robot, int command, int, int status) {
+    if ((command == kWaypointsCommand || command == kModeCommand) && status != 0)
+      report(QStringLiteral("robot %1 refused the %2 command (status %3)")
+                 .arg(robot).arg(command == kWaypointsCommand ? QStringLiteral("Waypoints") : QStringLiteral("Mode")).arg(status));
+  });
+  return failure;
+}
+
+void TeamRuntime::attachLink(Link *link) {
+  if (recorder_) recorder_->attachLink(link);
+}
+
+void TeamRuntime::setStartPose(int robot, double x, double y, double theta) { startPoses_.insert(robot, Eigen::Vector3d(x, y, theta)); }
+
+void TeamRuntime::useScenario(const Scenario &scenario) {
+  for (const ScenarioRobot &r : scenario.robots) {
+    setStartPose(r.id, r.x, r.y, r.theta);
+    if (!r.tour.isEmpty()) setTour(r.id, r.tour);
+  }
+}
+
+void TeamRuntime::setTour(int robot, const QList<ScenarioWaypoint> &tour) {
+  tours_.insert(robot, tour);
+  if (coordinator_->robot(uint8_t(robot))) sendTourNow(robot);
+}
+
+std::vector<FieldInputs> TeamRuntime::tourPackets(const QList<ScenarioWaypoint> &tour) {
+  std::vector<FieldInputs> packets;
+  qsizetype first = 0;
+  do {
+    const qsizetype n = std::min<qsizetype>(kWaypointsPerPacket, tour.size() - first);
+    FieldInputs in;
+    in["append"] = {first == 0 ? 0.0 : 1.0};
+    in["count"] = {double(n)};
+    auto &xs = in["waypoint.x"], &ys = in["waypoint.y"], &ts = in["waypoint.theta"];
+    for (qsizetype i = first; i < first + n; ++i) {
+      xs.push_back(tour[i].x);
+      ys.push_back(tour[i].y);
+      ts.push_back(tour[i].theta);
+    }
+    packets.push_back(std::move(in));
+    first += n;
+  } while (first < tour.size());
+  return packets;
+}
+
+void TeamRuntime::sendTourNow(int robot) {
+  const auto it = tours_.find(robot);
+  if (it == tours_.end() || shutDown_) return;
+  const Eigen::Vector3d start = startPoses_.value(robot, Eigen::Vector3d::Zero());
+  QList<ScenarioWaypoint> local;
+  for (const ScenarioWaypoint &w : *it) {
+    const Eigen::Vector3d p = relative(start, Eigen::Vector3d(w.x, w.y, w.theta));
+    local.append({p.x(), p.y(), p.z()});
+  }
+  const int count = int(it->size());
+  tours_.erase(it);
+  for (const FieldInputs &packet : tourPackets(local)) {
+    if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packet); !error.isEmpty()) {
+      report(QStringLiteral("robot %1's tour not sent: %2").arg(robot).arg(error));
+      return;
+    }
+  }
+  if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Mode"), {{"mode", {2.0}}}); !error.isEmpty()) {
+    report(QStringLiteral("robot %1 not switched to autonomous: %2").arg(robot).arg(error));
+    return;
+  }
+  qCInfo(lcRuntime) << "robot" << robot << "drives a tour of" << count << "waypoints";
+  emit tourSent(robot, count);
+}
+
+void TeamRuntime::onReport(const DecodedReport &report) {
+  if (!worker_ || !report.packetLayout || report.packetLayout->name != "DeadReckoningData") return;
+  const int robot = report.robot;
+  const Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
+  const double t = secondsOf(report.receivedAtMs);
+  const auto start = startPoses_.constFind(robot);
+  const Eigen::Vector3d origin = start != startPoses_.constEnd() ? *start : Eigen::Vector3d::Zero();
+  if (!joined_.value(robot) && dr.allFinite()) {
+    joined_.insert(robot, true);
+    const Eigen::Vector3d pose = compose(origin, dr);
+    QMetaObject::invokeMethod(worker_, [w = worker_, robot, pose, t] { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); },
+                              Qt::QueuedConnection);
+  }
+  if (options_.keepTrajectories && dr.allFinite()) drTrack_[robot].push_back({t, compose(origin, dr), Eigen::Matrix3d::Zero()});
+  QMetaObject::invokeMethod(worker_, [w = worker_, robot, dr, t] { w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t); },
+                            Qt::QueuedConnection);
+}
+
+void TeamRuntime::onLaserScan(const LaserScan &scan) {
+  if (!worker_) return;
+  LaserScan copy = scan;
+  copy.receivedAt = scan.receivedAt - originMs_ / 1000.0;
+  QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->laserScan(copy); }, Qt::QueuedConnection);
+}
+
+void TeamRuntime::onSnapshot(const slam::SlamSnapshot &snapshot) {
+  if (options_.keepTrajectories)
+    for (const auto &r : snapshot.robots) {
+      auto &track = slamTrack_[r.id];
+      if (track.empty() || snapshot.time > track.back().time) track.push_back({snapshot.time, r.pose, r.covariance});
+    }
+  latest_ = snapshot;
+  emit snapshotReady(snapshot);
+}
+
+void TeamRuntime::shutDown() {
+  if (shutDown_) return;
+  shutDown_ = true;
+  disconnect(coordinator_, nullptr, this, nullptr);
+  if (worker_ && slamThread_) {
+    // Everything queued before this runs first; the last snapshot is then delivered below.
+    SlamWorkerCounters counters;
+    QMetaObject::invokeMethod(worker_, [w = worker_, &counters] {
+      w->publishNow();
+      counters = w->counters();
+    }, Qt::BlockingQueuedConnection);
+    finalCounters_ = counters;
+    slamThread_->quit();
+    slamThread_->wait();
+    worker_ = nullptr;
+    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);  // the snapshots still queued for us
+  }
+  if (recorder_) {
+    recorder_->end();
+    disconnect(recorder_.get(), nullptr, this, nullptr);
+  }
+  if (writer_ && !writer_->flush(10000)) qCWarning(lcRuntime) << "the database writer could not write everything before the end";
+  recorder_.reset();
+  if (writer_) {
+    const WriterStatistics w = writer_->statistics();
+    finalRowsWritten_ = w.writtenRows;
+    finalRowsRefused_ = w.rejectedRows;
+  }
+  writer_.reset();  // writes what is left and stops its thread
+  recording_ = false;
+}
+
+TeamRuntimeStatus TeamRuntime::status() const {
+  TeamRuntimeStatus s;
+  s.recording = recording_;
+  s.sessionId = sessionId_;
+  s.database = store_.describe();
+  if (writer_) {
+    const WriterStatistics w = writer_->statistics();
+    s.rowsWritten = w.writtenRows;
+    s.rowsQueued = w.queuedRows + w.inFlightRows;
+    s.rowsRefused = w.rejectedRows;
+  } else {
+    s.rowsWritten = finalRowsWritten_;
+    s.rowsRefused = finalRowsRefused_;
+  }
+  s.slamRunning = worker_ != nullptr;
+  if (latest_) {
+    s.slamRobots = int(latest_->robots.size());
+    s.lineFeatures = int(latest_->lines.size());
+    s.pointFeatures = int(latest_->points.size());
+    s.tentativeFeatures = latest_->tentativeFeatures;
+    s.slamTime = latest_->time;
+  }
+  s.problems = problems_;
+  s.lastProblem = lastProblem_;
+  return s;
+}
+
+}  // namespace cairn::console
