@@ -62,7 +62,10 @@ EkfSlamOptions defaultCarmenFilterOptions()
     EkfSlamOptions o;
     o.association.method = AssociationMethod::NearestNeighbour;
     o.association.gateProbability = 0.99;
-    o.association.segmentOverlapTolerance = 0.3;
+    // Collinear wall pieces separated by a door (≈ 1 m) are one wall: with 0.3 m every piece
+    // became its own feature and a corridor gave no heading fix (seeds 1–40 on Intel: 34 of 40
+    // within 5× of dead reckoning with 1.0 m, 28 with 0.3 m; see README).
+    o.association.segmentOverlapTolerance = 1.0;
     o.association.tentativeTimeout = 30.0;
     o.association.lineDuplicateRho = 0.1;
     o.association.lineDuplicateAlpha = 3.0 * std::numbers::pi / 180.0;

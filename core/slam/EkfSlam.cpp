@@ -573,6 +573,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
     std::vector<double> minD2;
     std::vector<bool> near;
     std::vector<bool> unseenSignature;
+    std::vector<bool> inconsistent;
     for (int attempt = 0; attempt < 2; ++attempt) {
         const Eigen::Vector3d pose = state_.mean().segment<3>(robot->offset);
         candidates.assign(M, {});
@@ -633,6 +634,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             std::sort(c.begin(), c.end(), [](const auto &a, const auto &b) { return a.d2 < b.d2; });
 
         choice.assign(M, -1);
+        inconsistent.assign(M, false);
         if (ao.method == AssociationMethod::Jcbb && static_cast<int>(M) <= ao.jcbbMaxMeasurements) {
             choice = JointCompatibility(state_, candidates, ao.gateProbability).solve();
         } else {
@@ -655,6 +657,47 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
                     continue;
                 choice[p.i] = p.c;
                 usedFeatures.push_back(fid);
+            }
+        }
+
+        // Scan consistency: pairings that each pass the gate can still disagree about where the
+        // robot is (one wall taken for its neighbour). While the joint distance of the chosen set
+        // fails the χ² test, drop the pairing whose removal lowers it most.
+        if (!known && ao.jointConsistency) {
+            for (;;) {
+                std::vector<size_t> chosen;
+                for (size_t i = 0; i < M; ++i)
+                    if (choice[i] >= 0)
+                        chosen.push_back(i);
+                if (chosen.size() < 2)
+                    break;
+                auto jointOf = [&](size_t skip, int &dof) {
+                    std::vector<LinearisedObservation> st;
+                    dof = 0;
+                    for (const size_t i : chosen)
+                        if (i != skip) {
+                            st.push_back(candidates[i][static_cast<size_t>(choice[i])].obs);
+                            dof += st.back().dimension();
+                        }
+                    return jointMahalanobis2(state_, st);
+                };
+                int dof = 0;
+                const double all = jointOf(M, dof);
+                if (all < chiSquareQuantile(dof, ao.gateProbability))
+                    break;
+                size_t worst = chosen.front();
+                double bestRest = kInfinity;
+                for (const size_t i : chosen) {
+                    int d = 0;
+                    const double rest = jointOf(i, d);
+                    if (rest < bestRest) {
+                        bestRest = rest;
+                        worst = i;
+                    }
+                }
+                choice[worst] = -1;
+                inconsistent[worst] = true;
+                reject("jointly inconsistent with the scan");
             }
         }
 
@@ -740,6 +783,10 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             }
             continue;
         }
+        if (inconsistent[i]) {
+            ++outcome.rejected; // counted above; it matched something, so it is no new feature
+            continue;
+        }
         if (minD2[i] < newGate) {
             reject(minD2[i] < gate ? "lost to a better pairing" : "ambiguous");
             ++outcome.rejected;
@@ -758,15 +805,27 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
                 std::find(touchedTentatives.begin(), touchedTentatives.end(), static_cast<int>(t)) !=
                     touchedTentatives.end())
                 continue;
-            double et[4] = {0, 0, 0, 0};
-            Traits::embed(tf.params, et);
             double d = 0.0;
-            for (int k = 0; k < 4; ++k)
-                d += (et[k] - e[k]) * (et[k] - e[k]);
-            d = std::sqrt(d);
-            if (Traits::kind == FeatureKind::Line &&
-                !seg.overlaps(tf.segment.projectedOnto(g.feature(0), g.feature(1)), ao.segmentOverlapTolerance))
-                continue;
+            if constexpr (Traits::kind == FeatureKind::Line) {
+                // Origin-free test: distance of the new segment's end points from the tentative
+                // line, and the angle between them. A difference in global ρ would carry the
+                // lever arm of the α error (σ_ρ ≈ |foot point − segment| σ_α), so far from the
+                // origin the same wall seen twice failed a ρ test and never got validated.
+                if (!seg.overlaps(tf.segment.projectedOnto(g.feature(0), g.feature(1)), ao.segmentOverlapTolerance))
+                    continue;
+                const double ta = tf.params(1);
+                const Eigen::Vector2d n(std::cos(ta), std::sin(ta));
+                const double da = std::abs(normaliseAngle(g.feature(1) - ta));
+                if (da > ao.tentativeLineAngle)
+                    continue;
+                d = std::max(std::abs(n.dot(seg.a) - tf.params(0)), std::abs(n.dot(seg.b) - tf.params(0)));
+            } else {
+                double et[4] = {0, 0, 0, 0};
+                Traits::embed(tf.params, et);
+                for (int k = 0; k < 4; ++k)
+                    d += (et[k] - e[k]) * (et[k] - e[k]);
+                d = std::sqrt(d);
+            }
             if (d < bestDist) {
                 bestDist = d;
                 best = static_cast<int>(t);
@@ -785,6 +844,8 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             auto &tf = tentatives_[static_cast<size_t>(best)];
             ++tf.observations;
             tf.lastSeen = time;
+            // Follow the latest sighting, so the robot's drift during validation does not add up.
+            tf.params = g.feature;
             if (Traits::kind == FeatureKind::Line)
                 tf.segment = LineSegment::merged(tf.segment, seg, g.feature(0), g.feature(1));
         }

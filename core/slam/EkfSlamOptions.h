@@ -19,7 +19,9 @@ struct AssociationOptions {
     double newFeatureProbability = 0.999; ///< beyond this quantile of every feature a measurement is new
     int validationObservations = 4;       ///< a tentative feature joins the map at this count
     double tentativeTimeout = 20.0;       ///< [s] a tentative feature not seen for this long is dropped
-    double tentativeMatchDistance = 0.3;  ///< [m or m-equivalent] re-sighting radius of a tentative point
+    double tentativeMatchDistance = 0.3;  ///< [m or m-equivalent] re-sighting radius of a tentative feature
+    double tentativeLineAngle = 0.1;      ///< [rad] a tentative line is re-sighted within this angle (and
+                                          ///< tentativeMatchDistance of its end points from the line)
     double segmentOverlapTolerance = 0.2; ///< [m] lines almost touching still count as overlapping
     double indexMargin = 0.5;             ///< [m] rebuild the KD-tree after this much accumulated correction
     double lostSearchRadius = 1.0;        ///< [m] a failed match with a feature this close counts as a rejection
@@ -29,6 +31,9 @@ struct AssociationOptions {
     /// test fails (an over-confident pair would otherwise stay doubled); 0 = χ² test only.
     double lineDuplicateRho = 0.0;
     double lineDuplicateAlpha = 0.0;
+    /// Nearest-neighbour pairings of one batch must also pass the joint χ² test; the worst are
+    /// dropped until they do (a cheap stand-in for JCBB that catches one wrong wall in a scan).
+    bool jointConsistency = true;
     int jcbbMaxMeasurements = 12;         ///< larger scans fall back to nearest neighbour
 };
 

@@ -1,5 +1,6 @@
 // Association: known IDs, nearest neighbour with the 4-observation validation gate,
-// JCBB on an ambiguous scene, line segments (overlap, merge, no duplicates), duplicate
+// JCBB on an ambiguous scene, line segments (overlap, merge, no duplicates, validation far
+// from the origin), duplicate
 // fusion and the recovery of a robot that drifted outside its covariance.
 
 #include "EkfSlam.h"
@@ -154,6 +155,32 @@ private slots:
         for (int k = 12; k < 30; ++k)
             slam.observeLines(1, k, {obs(0.5, 3), obs(8.5, 9.5)});
         QCOMPARE(slam.featureCount(FeatureKind::Line), 2);
+    }
+
+    void wallFarFromTheOriginIsValidated()
+    {
+        // 72 m from the origin a 0.01 rad error of the fitted direction moves the wall's global
+        // ρ by ≈ 0.7 m: the re-sighting test of a tentative line must not compare global ρ.
+        EkfSlamOptions opt;
+        opt.association.validationObservations = 4;
+        EkfSlam slam(opt);
+        const Eigen::Vector3d pose(60, 40, 0.3);
+        slam.addRobot(1, pose, Eigen::Matrix3d::Identity() * 1e-6);
+        std::mt19937 rng(7);
+        std::normal_distribution<double> g(0, 1);
+        const double sa = 0.01;
+        for (int k = 0; k < 4; ++k) {
+            LineObservation o;
+            const double da = sa * g(rng);
+            o.z = Eigen::Vector2d(2.0 + 0.01 * g(rng), std::numbers::pi / 2 + da);
+            o.noise = Eigen::Vector2d(1e-4, sa * sa).asDiagonal();
+            // End points on the measured line, 1 m behind to 3 m ahead of the robot.
+            const Eigen::Vector2d n(std::cos(o.z(1)), std::sin(o.z(1))), t(-n(1), n(0));
+            o.segment = {o.z(0) * n + 1.0 * t, o.z(0) * n - 3.0 * t};
+            slam.observeLines(1, k, {o});
+        }
+        QCOMPARE(slam.featureCount(FeatureKind::Line), 1);
+        QCOMPARE(slam.tentativeCount(), 0);
     }
 
     void duplicatesAreFused()
