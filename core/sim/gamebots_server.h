@@ -1,0 +1,107 @@
+#pragma once
+// GamebotsServer: the built-in simulator served over TCP in USARSim's Gamebots protocol
+// (SPEC §10, thesis App. D), so a USARSim client — Cairn's own usarsim link or any other
+// — can drive simulated robots. One robot per connection, as in USARSim: INIT spawns it
+// (ClassName from the robot classes, Location x,y,z in metres, Rotation r,p,y with yaw
+// in radians counter-clockwise in the world frame), DRIVE {Left}{Right}[{Normalized}]
+// sets its wheel spin (rad/s, or −100..100 of top speed), and the server sends STA and
+// SEN messages (RangeScanner, Odometry, Sonar, IR, INS, GPS, Encoder, Touch, RFIDTag)
+// as the robot's sensors fire. The world stepped in real time (or faster).
+//
+// Bad input never stops the server: a malformed or unknown command gets an
+// `ERR {Command …} {Message …}` line back and a log line; the connection stays. A
+// dropped connection stops its robot at once (it stays in the world, parked).
+// Thread affinity: the thread that created it (its sockets and timer live there).
+
+#include "sim/simulator.h"
+
+#include <QElapsedTimer>
+#include <QHostAddress>
+#include <QList>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+class QTcpServer;
+class QTcpSocket;
+
+namespace cairn::gamebots {
+
+class LineSplitter;
+struct Message;
+
+/// What INIT {ClassName …} may spawn: a body and sensor set (start pose and name ignored).
+struct RobotClass {
+  std::string className = "USARBot.P2AT";
+  sim::RobotOptions robot;
+  bool ins = true;      ///< SEN {Type INS} with each odometry reading
+  bool encoder = true;  ///< SEN {Type Encoder} with each odometry reading
+};
+
+struct ServerOptions {
+  QHostAddress address = QHostAddress::Any;
+  quint16 port = 3000;        ///< 0: any free port (see port())
+  int tickMs = 20;            ///< how often the world is advanced and messages go out
+  double speed = 1.0;         ///< simulated seconds per wall second
+  double staRateHz = 1.0;     ///< STA messages per robot
+  uint64_t seed = 1;
+  double gpsSatellites = 8;
+};
+
+/// The classes a server offers when no --robots file is given: USARBot.P2AT with a
+/// laser, odometry and encoders, sonar ring, bumpers, RFID (landmark) reader and GPS.
+std::vector<RobotClass> defaultRobotClasses();
+
+/// Reads a --robots file (JSON, see docs in gamebots_server.cpp and
+/// resources/sim/gamebots-robots.json). Errors name the file and the field.
+std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QString *error);
+
+class Server : public QObject {
+  Q_OBJECT
+ public:
+  Server(sim::World world, std::vector<RobotClass> classes, ServerOptions options = {}, QObject *parent = nullptr);
+  ~Server() override;
+
+  bool listen(QString *error);
+  quint16 port() const;
+  int clientCount() const { return static_cast<int>(sessions_.size()); }
+  sim::Simulator &simulator() { return sim_; }
+  /// The robot spawned as `name`, or null.
+  const sim::Robot *robotNamed(const std::string &name) const;
+
+ signals:
+  void robotSpawned(const QString &name);
+  void clientDropped(const QString &robotName);
+  void logLine(const QString &line);  ///< also written with qInfo/qWarning
+
+ private:
+  struct Session;
+  void accept();
+  void received(Session *session);
+  void handle(Session *session, const Message &message);
+  void handleInit(Session *session, const Message &message);
+  void handleDrive(Session *session, const Message &message);
+  void reply(Session *session, const std::string &command, const std::string &text);
+  void drop(Session *session);
+  void tick();
+  void publish(Session *session);
+  void send(Session *session, const Message &message);
+  void log(const QString &line, bool warning = false);
+
+  sim::Simulator sim_;
+  std::vector<RobotClass> classes_;
+  ServerOptions options_;
+  QTcpServer *server_ = nullptr;
+  std::vector<std::unique_ptr<Session>> sessions_;
+  std::vector<std::string> spawnedNames_;  ///< per simulator robot index
+  QTimer timer_;
+  QElapsedTimer wall_;
+  double wallOffset_ = 0.0;
+};
+
+}  // namespace cairn::gamebots
