@@ -23,6 +23,7 @@ QString toString(LinkKind kind) {
     case LinkKind::Udp: return QStringLiteral("udp");
     case LinkKind::TcpClient: return QStringLiteral("tcp");
     case LinkKind::Replay: return QStringLiteral("replay");
+    case LinkKind::Usarsim: return QStringLiteral("usarsim");
   }
   return {};
 }
@@ -106,6 +107,19 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
     }
     if (db.isEmpty()) return fail(QStringLiteral("no database given (replay:DBFILE[#SESSION][@SPEED])"));
     s.replayDatabase = db;
+  } else if (scheme == "usarsim") {
+    s.kind = LinkKind::Usarsim;
+    const qsizetype question = rest.indexOf('?');
+    const QString address = question < 0 ? rest : rest.left(question);
+    const qsizetype c = address.lastIndexOf(':');
+    if (c <= 0) return fail(QStringLiteral("expected usarsim:HOST:PORT?robots=ID@X,Y,YAW[;…]"));
+    s.host = address.left(c);
+    s.port = port(address.mid(c + 1), &ok);
+    if (!ok) return fail(QStringLiteral("'%1' is not a port").arg(address.mid(c + 1)));
+    QString why;
+    const auto usarsim = UsarsimSettings::fromQuery(question < 0 ? QString() : rest.mid(question + 1), &why);
+    if (!usarsim) return fail(why);
+    s.usarsim = *usarsim;
   } else {
     return fail(QStringLiteral("unknown link kind '%1'").arg(scheme));
   }
@@ -118,6 +132,7 @@ QString LinkSettings::uri() const {
     case LinkKind::Udp:
       return port ? QStringLiteral("udp:%1>%2:%3").arg(localPort).arg(host).arg(port) : QStringLiteral("udp:%1").arg(localPort);
     case LinkKind::TcpClient: return QStringLiteral("tcp:%1:%2").arg(host).arg(port);
+    case LinkKind::Usarsim: return QStringLiteral("usarsim:%1:%2?%3").arg(host).arg(port).arg(usarsim.query());
     case LinkKind::Replay: {
       QString u = QStringLiteral("replay:") + replayDatabase;
       if (replaySession > 0) u += QStringLiteral("#%1").arg(replaySession);

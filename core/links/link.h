@@ -4,6 +4,7 @@
 // to the worker only through queued signals and invocations (no shared mutable state).
 
 #include "protocol/packet_framer.h"
+#include "usarsim_settings.h"
 
 #include <QByteArray>
 #include <QList>
@@ -18,7 +19,7 @@ class QThread;
 
 namespace cairn {
 
-enum class LinkKind { Serial, Udp, TcpClient, Replay };
+enum class LinkKind { Serial, Udp, TcpClient, Replay, Usarsim };
 enum class LinkState { Closed, Connecting, Up, Lost };
 QString toString(LinkState state);
 QString toString(LinkKind kind);
@@ -39,9 +40,12 @@ struct LinkSettings {
   QString replayDatabase;      ///< an SQLite file or a postgresql:// URI (StoreSettings::fromUri)
   qint64 replaySession = 0;    ///< 0: the newest session with raw packets
   double replaySpeed = 1.0;    ///< 1: real time, N: N times faster, 0: as fast as possible
+  // USARSim (usarsim_link_worker.h): robots spawned on a Gamebots server at host:port.
+  UsarsimSettings usarsim;
 
   /// "serial:/dev/ttyUSB0@57600", "udp:5600", "udp:5600>10.0.0.7:5601", "tcp:host:port",
-  /// "replay:DBFILE[#SESSION][@SPEED]" (SPEED: 1, 4x, 0.5, max).
+  /// "replay:DBFILE[#SESSION][@SPEED]" (SPEED: 1, 4x, 0.5, max),
+  /// "usarsim:HOST:PORT?robots=ID@X,Y,YAW[;…][&class=…&wheelbase=…&wheelradius=…&maxrange=…]".
   static std::optional<LinkSettings> fromUri(const QString &uri, QString *error = nullptr);
   QString uri() const;
 };

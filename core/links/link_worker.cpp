@@ -1,6 +1,7 @@
 #include "link_worker.h"
 
 #include "replay_link_worker.h"
+#include "usarsim_link_worker.h"
 #include "serial_link_worker.h"
 #include "tcp_link_worker.h"
 #include "udp_link_worker.h"
@@ -40,6 +41,7 @@ LinkWorker *LinkWorker::create(const LinkSettings &settings) {
     case LinkKind::Udp: return new UdpLinkWorker(settings);
     case LinkKind::TcpClient: return new TcpLinkWorker(settings);
     case LinkKind::Replay: return new ReplayLinkWorker(settings);
+    case LinkKind::Usarsim: return new UsarsimLinkWorker(settings);
   }
   return nullptr;
 }

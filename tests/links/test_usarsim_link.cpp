@@ -1,0 +1,165 @@
+// The USARSim client link against the built-in Gamebots server, both in this process:
+// the link spawns a robot with INIT, its SEN/STA messages reach the coordinator as the
+// firmware's own report packets (BootUp, laser scans, dead reckoning, sonar, bumpers,
+// GPS), a Velocity command becomes DRIVE and moves the robot, stopping the link stops
+// the robot, and a server that goes away is reported as a lost link.
+#include <QtTest>
+
+#include <cmath>
+
+#include "links/link.h"
+#include "protocol/layout_loader.h"
+#include "sim/gamebots_server.h"
+#include "team/coordinator.h"
+
+using namespace cairn;
+
+namespace {
+sim::World officeWorld() {
+  auto loaded = sim::World::load(CAIRN_SOURCE_DIR "/resources/maps/office.xml");
+  if (!loaded) qFatal("%s", loaded.error().c_str());
+  return std::move(loaded).value();
+}
+}  // namespace
+
+class TestUsarsimLink : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    qRegisterMetaType<DecodedReport>();
+    qRegisterMetaType<cairn::LaserScan>();
+  }
+
+  void uriNamesTheProblem() {
+    QString error;
+    const auto s = LinkSettings::fromUri("usarsim:localhost:3000?robots=1@1,6,0;2@19,6,3.14&class=USARBot.P2DX&wheelbase=0.33", &error);
+    QVERIFY2(s, qPrintable(error));
+    QVERIFY(s->kind == LinkKind::Usarsim);
+    QCOMPARE(s->port, quint16(3000));
+    QCOMPARE(s->usarsim.robots.size(), 2);
+    QCOMPARE(int(s->usarsim.robots[1].id), 2);
+    QCOMPARE(s->usarsim.robots[1].yaw, 3.14);
+    QCOMPARE(s->usarsim.robotClass, QString("USARBot.P2DX"));
+    QCOMPARE(s->usarsim.wheelBase, 0.33);
+    const auto again = LinkSettings::fromUri(s->uri(), &error);  // uri() round-trips
+    QVERIFY2(again, qPrintable(error));
+    QCOMPARE(again->usarsim.robots.size(), 2);
+    struct Case {
+      const char *uri, *expect;
+    } cases[] = {
+        {"usarsim:localhost:3000", "no robots"},
+        {"usarsim:localhost:3000?robots=0@1,2", "1 to 253"},
+        {"usarsim:localhost:3000?robots=1@1", "x,y[,yaw]"},
+        {"usarsim:localhost:3000?robots=1@1,a", "not a number"},
+        {"usarsim:localhost:3000?robots=1;1", "given twice"},
+        {"usarsim:localhost:3000?robots=1&wheelradius=-1", "wheelradius"},
+        {"usarsim:localhost:3000?robots=1&speed=3", "unknown option 'speed'"},
+        {"usarsim:localhost?robots=1", "HOST:PORT"},
+        {"usarsim:localhost:99999?robots=1", "not a port"},
+    };
+    for (const Case &c : cases) {
+      QVERIFY2(!LinkSettings::fromUri(c.uri, &error), c.uri);
+      QVERIFY2(error.contains(c.expect), qPrintable(QString("%1 → %2").arg(c.uri, error)));
+    }
+  }
+
+  void spawnsReportsDrivesAndStops() {
+    auto server = std::make_unique<gamebots::Server>(officeWorld(), gamebots::defaultRobotClasses(),
+                                                     gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
+    QString error;
+    QVERIFY2(server->listen(&error), qPrintable(error));
+    auto settings = LinkSettings::fromUri(QStringLiteral("usarsim:127.0.0.1:%1?robots=3@3,6,0").arg(server->port()), &error);
+    QVERIFY2(settings, qPrintable(error));
+    settings->reconnectMinMs = 200;
+    Link link(*settings);
+    Coordinator coordinator(builtinRobotLayout());
+    coordinator.addLink(&link);
+    QSignalSpy discovered(&coordinator, &Coordinator::robotDiscovered);
+    QSignalSpy states(&link, &Link::stateChanged);
+    QSignalSpy decodeFailures(&coordinator, &Coordinator::decodeFailed);
+    QList<cairn::LaserScan> scans;
+    QList<DecodedReport> odometry, sonar, bumpers, gps;
+    connect(&coordinator, &Coordinator::laserScanReceived, this, [&](const cairn::LaserScan &s) { scans.append(s); });
+    connect(&coordinator, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
+      if (!r.packetLayout) return;
+      const std::string &name = r.packetLayout->name;
+      if (name == "DeadReckoningData") odometry.append(r);
+      else if (name == "UltrasonicData") sonar.append(r);
+      else if (name == "BumpersData") bumpers.append(r);
+      else if (name == "GpsData") gps.append(r);
+    });
+    link.start();
+    QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Up, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(discovered.count(), 1, 5000);
+    QCOMPARE(discovered.at(0).at(0).value<uint8_t>(), uint8_t(3));
+    QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == 256, 3000);  // from the BootUp report
+    const sim::Robot *robot = server->robotNamed("Cairn3");
+    QVERIFY(robot);
+
+    // A laser scan, reassembled from its fragments by the coordinator.
+    QTRY_VERIFY_WITH_TIMEOUT(!scans.isEmpty(), 5000);
+    const cairn::LaserScan scan = scans.last();
+    QCOMPARE(int(scan.robot), 3);
+    QVERIFY(scan.complete);
+    QCOMPARE(scan.ranges.size(), std::size_t(361));
+    QVERIFY(std::abs(scan.angleMin + M_PI / 2) < 1e-3);
+    QVERIFY(std::abs(scan.angleStep - 0.5 * M_PI / 180) < 1e-4);
+    const double trueLeft = server->simulator().world().castRay(3.0, 6.0, M_PI / 2, 20);
+    QVERIFY2(std::abs(scan.ranges.back() - trueLeft) < 0.06, qPrintable(QString("%1 vs %2").arg(scan.ranges.back()).arg(trueLeft)));
+    // Dead reckoning, sonar, bumpers and GPS, decoded by the robot layout.
+    QTRY_VERIFY_WITH_TIMEOUT(!odometry.isEmpty() && !sonar.isEmpty() && !bumpers.isEmpty() && !gps.isEmpty(), 5000);
+    QVERIFY(std::abs(odometry.last().values.value("x")) < 0.02);
+    QCOMPARE(sonar.last().values.find("echo")->values.size(), std::size_t(8));
+    QCOMPARE(bumpers.last().values.value("count"), 2.0);
+    QVERIFY(std::abs(gps.last().values.value("lat") - 45.815) < 0.01);
+    QCOMPARE(decodeFailures.count(), 0);
+
+    // A velocity command drives it (refreshed like the console's teleop does).
+    const double x0 = robot->pose().x;
+    for (int i = 0; i < 6; ++i) {
+      QCOMPARE(coordinator.sendVelocity(3, 0.4, 0.0), QString());
+      QTest::qWait(250);
+    }
+    QVERIFY2(robot->pose().x > x0 + 0.5, qPrintable(QString("%1 → %2").arg(x0).arg(robot->pose().x)));
+    QTRY_VERIFY_WITH_TIMEOUT(odometry.last().values.value("x") > 0.4, 3000);
+    QVERIFY(odometry.last().values.value("v") > 0.2);
+    // Not refreshed: after the firmware's 1 s timeout the link sends DRIVE 0 and it stops.
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().v) < 0.01, 4000);
+
+    // The link stops while the robot drives: the server stops the robot.
+    QCOMPARE(coordinator.sendVelocity(3, 0.4, 0.0), QString());
+    QTRY_VERIFY_WITH_TIMEOUT(robot->state().v > 0.2, 2000);
+    link.stop();
+    QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Closed, 2000);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().v) < 0.01, 3000);
+
+    // Started again: a new robot is spawned. Then the server goes away: a lost link, with why.
+    link.start();
+    QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Up, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(server->clientCount(), 1, 3000);
+    states.clear();
+    server.reset();
+    QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Lost, 5000);
+    QVERIFY2(link.stateReason().contains("usarsim 127.0.0.1"), qPrintable(link.stateReason()));
+    qInfo("lost: %s", qPrintable(link.stateReason()));
+    link.stop();
+  }
+
+  void aRefusedInitIsALostLinkWithTheServersReason() {
+    gamebots::Server server(officeWorld(), gamebots::defaultRobotClasses(), gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 1.0, 1.0, 2});
+    QString error;
+    QVERIFY(server.listen(&error));
+    // A start pose inside the corridor's north wall.
+    auto settings = LinkSettings::fromUri(QStringLiteral("usarsim:127.0.0.1:%1?robots=4@6,6.95,0").arg(server.port()), &error);
+    QVERIFY(settings);
+    settings->reconnectMinMs = 2000;
+    Link link(*settings);
+    link.start();
+    QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Lost, 5000);
+    QVERIFY2(link.stateReason().contains("robot 4 not spawned") && link.stateReason().contains("wall"), qPrintable(link.stateReason()));
+    link.stop();
+  }
+};
+
+QTEST_GUILESS_MAIN(TestUsarsimLink)
+#include "test_usarsim_link.moc"
