@@ -28,3 +28,14 @@ target_link_libraries(cairn_store PUBLIC cairn_protocol Qt6::Core Qt6::Sql PRIVA
 add_library(cairn_recorder STATIC session_recorder.cpp session_recorder.h)
 target_include_directories(cairn_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_recorder PUBLIC cairn_store cairn_team Qt6::Core)
+
+# cairn_robot_catalog: the team robots the robot wizard describes (issue 6) — definition and
+# checks, model file probe, layout table, storage. Its own target: the link check needs
+# cairn_links, which sits above cairn_store.
+add_library(cairn_robot_catalog STATIC
+  robot_definition.cpp robot_definition.h
+  model_file_probe.cpp model_file_probe.h
+  layout_table.cpp layout_table.h
+  robot_catalog.cpp robot_catalog.h)
+target_include_directories(cairn_robot_catalog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cairn_robot_catalog PUBLIC cairn_store cairn_links cairn_protocol Qt6::Core Qt6::Sql)

@@ -115,6 +115,15 @@ Migration posesAndMaps() {
   return {3, QStringLiteral("estimated and reference poses, landmarks, barcodes, map snapshots"), s};
 }
 
+// The robots the team is made of (the robot wizard): one row per radio ID, so an ID is
+// unique in the team while dataset robots (MRCLAM, CARMEN) keep theirs in robots.network_id.
+Migration teamRobots() {
+  return {4, QStringLiteral("team robots: radio ID, link and the robot's row"),
+          {QStringLiteral("CREATE TABLE team_robots (network_id BIGINT PRIMARY KEY, "
+                          "robot_id BIGINT NOT NULL UNIQUE REFERENCES robots(id), link_uri TEXT NOT NULL DEFAULT '', "
+                          "updated_at_s DOUBLE PRECISION NOT NULL)")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -126,7 +135,7 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots()};
   return list;
 }
 
@@ -136,7 +145,8 @@ QStringList Schema::tables() {
   QStringList list{QStringLiteral("schema_version"), QStringLiteral("protocol_layouts"), QStringLiteral("robots"),
                    QStringLiteral("sensors"), QStringLiteral("sessions"), QStringLiteral("module_settings"),
                    QStringLiteral("module_settings_history"), QStringLiteral("raw_packets")};
-  list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots");
+  list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots")
+       << QStringLiteral("team_robots");
   return list;
 }
 

@@ -47,6 +47,12 @@ void Coordinator::addLink(Link *link) {
 void Coordinator::setRobotLayout(uint8_t robot, ProtocolLayoutPtr layout) {
   layouts_[robot] = std::move(layout);
   if (robots_.contains(robot)) robots_[robot].layout = layoutOf(robot);
+  emit robotLayoutChanged(robot);
+}
+
+void Coordinator::setRobotName(uint8_t robot, const QString &name) {
+  names_[robot] = name;
+  if (robots_.contains(robot)) robots_[robot].name = name;
 }
 
 ProtocolLayoutPtr Coordinator::layoutOf(uint8_t robot) const { return layouts_.value(robot, defaultLayout_); }
@@ -74,6 +80,7 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   RobotInfo &info = robots_[src];
   if (!known) {
     info.id = src;
+    info.name = names_.value(src);
     info.layout = layoutOf(src);
   }
   info.linkName = link ? link->settings().name : QString();

@@ -19,6 +19,7 @@ namespace cairn {
 
 struct RobotInfo {
   uint8_t id = 0;
+  QString name;  ///< from the team database (setRobotName); empty for a robot only heard
   QString linkName;
   ProtocolLayoutPtr layout;
   int firmwareVersion = -1;  ///< from the boot-up report; -1 until one arrived
@@ -63,7 +64,11 @@ class Coordinator : public QObject {
   explicit Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions options = {}, QObject *parent = nullptr);
 
   void addLink(Link *link);
+  /// Registers or replaces the layout robot `robot` is decoded by, from its next packet on
+  /// (a robot described in the wizard: no restart). Emits robotLayoutChanged.
   void setRobotLayout(uint8_t robot, ProtocolLayoutPtr layout);
+  /// The name shown for the robot (kept for a robot not heard yet).
+  void setRobotName(uint8_t robot, const QString &name);
   ProtocolLayoutPtr layoutOf(uint8_t robot) const;
 
   QList<RobotInfo> robots() const;
@@ -84,6 +89,8 @@ class Coordinator : public QObject {
  signals:
   void robotDiscovered(uint8_t robot);
   void robotRebooted(uint8_t robot, int bootCount);
+  /// setRobotLayout() changed what the robot is decoded by: views holding its layout refresh.
+  void robotLayoutChanged(uint8_t robot);
   void reportReceived(const cairn::DecodedReport &report);
   void laserScanReceived(const cairn::LaserScan &scan);
   void ackReceived(uint8_t robot, int command, int module, int status);
@@ -125,6 +132,7 @@ class Coordinator : public QObject {
   QList<QPointer<Link>> links_;
   QHash<uint8_t, RobotInfo> robots_;
   QHash<uint8_t, ProtocolLayoutPtr> layouts_;
+  QHash<uint8_t, QString> names_;
   QHash<uint8_t, QPointer<Link>> robotLinks_;  ///< where each robot was last heard
   QList<Request> requests_;
   quint64 nextRequestId_ = 1;
