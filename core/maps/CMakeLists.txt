@@ -20,6 +20,8 @@ add_library(cairn_maps STATIC
   planning_grid.cpp planning_grid.h
   grid_planner.cpp grid_planner.h
   world_path_planner.cpp world_path_planner.h
+  grid_edit.cpp grid_edit.h
+  line_map_edit.cpp line_map_edit.h
 )
 target_include_directories(cairn_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(cairn_maps SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

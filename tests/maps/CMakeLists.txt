@@ -8,3 +8,5 @@ cairn_add_test(test_map_commands
   SOURCES test_map_commands.cpp
   LIBS cairn_cli LABELS integration)
 cairn_add_test(test_sample_worlds SOURCES test_sample_worlds.cpp LIBS cairn_maps)
+# The grid editor driven with mouse events (offscreen).
+cairn_add_test(test_grid_editor SOURCES test_grid_editor.cpp LIBS cairn_map_widgets LABELS unit gui)

@@ -1,0 +1,99 @@
+#pragma once
+// The console's "Map" tab: a 2D top view of the world's occupancy grid with the live team
+// over it — each robot's pose (dead reckoning, or the SLAM estimate with its covariance
+// ellipse), its latest laser scan, the SLAM line and point features, waypoints and planned
+// paths. Setters only store; refresh() (the window's frame timer) repaints when something
+// changed, so a burst of packets costs one repaint.
+// Mouse: left drag pans, the wheel zooms, a click on a robot emits robotPicked,
+// a double click fits the map. Thread affinity: the GUI thread.
+
+#include "map_canvas.h"
+
+#include "SlamSnapshot.h"
+#include "maps/occupancy_grid.h"
+#include "protocol/laser_scan_assembler.h"
+
+#include <Eigen/Core>
+
+#include <QColor>
+#include <QList>
+#include <QPointF>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace cairn::widgets {
+
+class TeamMapView : public MapCanvas {
+  Q_OBJECT
+ public:
+  explicit TeamMapView(QWidget *parent = nullptr);
+
+  void setGrid(const maps::OccupancyGrid &grid);
+  const maps::OccupancyGrid &grid() const { return grid_; }
+  /// Robot colours (the 3D view's palette, so a robot looks the same in both).
+  void setRobotColours(std::function<QColor(int)> colourOf);
+
+  /// The robot's own estimate (x, y, θ).
+  void setRobotPose(int robot, const Eigen::Vector3d &pose);
+  /// The scan replaces the robot's previous one; drawn as points from the pose at the scan.
+  void setLaserScan(const LaserScan &scan, const Eigen::Vector3d &poseAtScan);
+  /// SLAM poses (with covariance) take precedence over dead reckoning for the robots in it.
+  void showSnapshot(const slam::SlamSnapshot &snapshot);
+  void setWaypoints(int robot, const QList<QPointF> &waypoints);
+  void setPath(int robot, const QList<QPointF> &path);
+  void setSelectedRobot(int robot);
+  int selectedRobot() const { return selected_; }
+
+  /// Repaints if anything changed since the last call; true when it did.
+  bool refresh();
+  /// Shows the grid (or, without one, everything drawn) whole.
+  void fitAll();
+  /// The robot drawn at a widget position, or −1.
+  int robotAt(QPointF widgetPosition) const;
+  /// Where a robot is drawn (SLAM pose if any, else dead reckoning).
+  std::optional<Eigen::Vector3d> drawnPose(int robot) const;
+  long paints() const { return paints_; }
+  /// World points of the robot's latest scan as drawn.
+  std::vector<QPointF> scanPoints(int robot) const;
+
+ signals:
+  void robotPicked(int robot);
+
+ protected:
+  void paintEvent(QPaintEvent *event) override;
+  void mousePressEvent(QMouseEvent *event) override;
+  void mouseMoveEvent(QMouseEvent *event) override;
+  void mouseReleaseEvent(QMouseEvent *event) override;
+  void mouseDoubleClickEvent(QMouseEvent *event) override;
+  void wheelEvent(QWheelEvent *event) override;
+
+ private:
+  struct RobotView {
+    std::optional<Eigen::Vector3d> deadReckoning;
+    std::optional<Eigen::Vector3d> slamPose;
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    std::vector<QPointF> scan;  ///< world points of the latest scan
+    QList<QPointF> waypoints;
+    QList<QPointF> path;
+  };
+  QColor colourOf(int robot) const;
+  void markDirty() { dirty_ = true; }
+
+  maps::OccupancyGrid grid_;
+  QImage gridImage_;
+  std::function<QColor(int)> colourOf_;
+  std::map<int, RobotView> robots_;
+  std::vector<slam::SlamSnapshot::Line> lines_;
+  std::vector<slam::SlamSnapshot::Point> points_;
+  int selected_ = -1;
+  bool dirty_ = true;
+  bool fitted_ = false;
+  long paints_ = 0;
+  QPointF pressAt_, lastAt_;
+  bool dragging_ = false;
+};
+
+}  // namespace cairn::widgets
