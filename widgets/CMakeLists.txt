@@ -19,4 +19,5 @@ add_library(cairn_widgets STATIC
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)
 add_subdirectory(view3d)
+add_subdirectory(robot_wizard)
 add_subdirectory(maps)

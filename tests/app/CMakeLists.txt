@@ -37,3 +37,8 @@ cairn_add_test(test_team_runtime SOURCES test_team_runtime.cpp
 if(TARGET cairn-robot)
   add_dependencies(test_team_runtime cairn-robot)
 endif()
+
+# The robot wizard (issue 6): the pages against a real SQLite file; then live, a robot added
+# by the wizard decoded by a real cairn-robot's reports without restart.
+cairn_add_test(test_robot_wizard SOURCES test_robot_wizard.cpp
+  LIBS cairn_robot_wizard LABELS unit gui TIMEOUT 60)

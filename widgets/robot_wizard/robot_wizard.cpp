@@ -1,0 +1,52 @@
+#include "robot_wizard.h"
+
+#include "layout_editor_widget.h"
+#include "robot_wizard_pages.h"
+
+#include "protocol/layout_loader.h"
+
+namespace cairn::widgets {
+
+RobotWizard::RobotWizard(const RobotDefinition &initial, const TeamRoster &roster, const QStringList &knownLinks, QWidget *parent)
+    : QWizard(parent), initial_(initial), roster_(roster) {
+  setObjectName(QStringLiteral("robotWizard"));
+  setWindowTitle(editing() ? tr("Edit robot %1").arg(initial.networkId) : tr("Add robot"));
+  setWizardStyle(QWizard::ClassicStyle);  // the same look on every platform, and in the screenshots
+  setOption(QWizard::NoBackButtonOnStartPage);
+  originalLayout_ = initial.layoutJson.isEmpty() ? layoutToJson(*builtinRobotLayout()) : initial.layoutJson;
+  pages_ = {new IdentityPage(this), new PhysicalPage(this), new SensorsPage(this), new LayoutPage(this),
+            new ModelPage(this),    new LinkPage(this, knownLinks), new SummaryPage(this)};
+  for (int i = 0; i < int(pages_.size()); ++i) setPage(i, pages_[i]);
+  // Load everything first, then check: a page's check reads the other pages too.
+  for (RobotWizardPage *page : pages_) page->load(initial_);
+  for (RobotWizardPage *page : pages_) page->refresh();
+  resize(980, 640);
+}
+
+RobotDefinition RobotWizard::definition() const {
+  RobotDefinition r = initial_;
+  for (const RobotWizardPage *page : pages_) page->store(r);
+  return r;
+}
+
+QString RobotWizard::problem(PageId page) const { return pages_.value(page) ? pages_[page]->problem() : QString(); }
+
+LayoutEditorWidget *RobotWizard::layoutEditor() const { return static_cast<LayoutPage *>(pages_[LayoutStep])->editor(); }
+
+void RobotWizard::accept() {
+  const RobotDefinition robot = definition();
+  // Finish is only enabled on complete pages, but the team may have changed meanwhile.
+  QStringList problems = robot_checks::all(robot, roster_);
+  for (const RobotWizardPage *page : pages_)
+    if (const QString p = page->problem(); !p.isEmpty() && !problems.contains(p)) problems << p;
+  QString error = problems.join(QLatin1Char('\n'));
+  if (error.isEmpty() && commit_) error = commit_(robot, roster_.editing);
+  if (!error.isEmpty()) {
+    static_cast<SummaryPage *>(pages_[SummaryStep])->showCommitProblem(tr("Not stored — %1").arg(error));
+    return;
+  }
+  emit robotCommitted(robot);
+  QWizard::accept();
+}
+
+}  // namespace cairn::widgets
