@@ -13,10 +13,17 @@ namespace {
 constexpr uint8_t kBlocked = 1;
 constexpr uint8_t kGoal = 2;
 constexpr uint32_t kNoParent = std::numeric_limits<uint32_t>::max();
-constexpr int64_t kKeyUnitsPerCell = 1000000000;
+// The open list orders by one 64-bit key: f in 2^-20 cells (about 1e-6) in the upper 40
+// bits, the tie key scaled to 24 bits below it, so a comparison is one integer compare.
+// f up to 2^20 cells (a million; larger f saturate and lose their order). Distinct path
+// costs a + b√2 on grids up to thousands of cells differ by far more than 2^-20.
+constexpr int kFractionBits = 20;
+constexpr int kTieBits = 24;
+constexpr uint64_t kTieMax = (uint64_t(1) << kTieBits) - 1;
+constexpr uint64_t kFMax = (uint64_t(1) << (64 - kTieBits)) - 1;
 // Buckets of 1/16 cell: f-values are sums of 1, √2 and h, so a bucket holds few distinct
 // f and its heap stays small; wider ones let the heap grow to ~40k entries on the office.
-constexpr int64_t kKeyUnitsPerBucket = kKeyUnitsPerCell / 16;
+constexpr int kBucketShift = kTieBits + kFractionBits - 4;
 
 // A step on the padded grid: offsets are plain index differences, the border is blocked.
 struct Move {
@@ -178,20 +185,24 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     }
     return best;
   };
-  // f in units of 1e-9 cells, as an integer: sums of √2 that are equal on paper tie
-  // despite rounding, and the tie key then decides. Paths stay optimal to 1e-9 cells.
-  // (A cast, not std::round: that is a library call, and f ≥ 0.)
-  auto priority = [algorithm](double g, double h) {
+  // f as an integer: sums of √2 that are equal on paper tie despite rounding, and the
+  // tie key then decides. (A cast, not std::round: that is a library call, and f ≥ 0.)
+  // The tie key's scale: its largest value (h, or the cross product) maps to kTieMax.
+  const double span = static_cast<double>(sx) + sy + sz;
+  const double tieScale = static_cast<double>(kTieMax) / (crossTie ? 3.0 * span * span : 2.0 * span);
+  auto priority = [algorithm, tieScale](double g, double h, double tie) {
     const double f = algorithm == SearchAlgorithm::AStar ? g + h : algorithm == SearchAlgorithm::Dijkstra ? g : h;
-    return static_cast<int64_t>(f * kKeyUnitsPerCell + 0.5);
+    const uint64_t fq = std::min(static_cast<uint64_t>(f * (1 << kFractionBits) + 0.5), kFMax);
+    const uint64_t tq = std::min(static_cast<uint64_t>(tie * tieScale + 0.5), kTieMax);
+    return (fq << kTieBits) | tq;
   };
 
   const uint32_t startIndex = paddedIndex(start.x, start.y, start.z);
   nodes[startIndex] = {0.0, kNoParent, reachedStamp};
   double tie = 0.0;
   const double h0 = estimate(start.x, start.y, start.z, tie);
-  const OpenEntry first{priority(0.0, h0), static_cast<float>(tie), startIndex};
-  currentBucket_ = static_cast<std::size_t>(first.f / kKeyUnitsPerBucket);
+  const OpenEntry first{priority(0.0, h0, tie), startIndex};
+  currentBucket_ = static_cast<std::size_t>(first.key >> kBucketShift);
   pushOpen(first);
 
   std::size_t expanded = 0;
@@ -229,7 +240,7 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
       node = {gNext, cur, reachedStamp};
       // Grid coordinates (the padding taken off) for the heuristic.
       const double h = estimate(cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ, tie);
-      pushOpen({priority(gNext, h), static_cast<float>(tie), next});
+      pushOpen({priority(gNext, h, tie), next});
     }
   }
   clearOpen();
@@ -265,10 +276,9 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
 }
 
 // The current bucket's heap: 4-ary (half the levels of a binary heap, and the four
-// children share a cache line), a min-heap on (f, tie).
+// children share a cache line), a min-heap on the key (f, then tie).
 namespace {
-// Bitwise, not short-circuit: no branch to mispredict, so the compiler can use cmov.
-inline bool before(const auto &a, const auto &b) { return (a.f < b.f) | ((a.f == b.f) & (a.tie < b.tie)); }
+inline bool before(const auto &a, const auto &b) { return a.key < b.key; }
 
 template <typename Entry>
 void siftUp(std::vector<Entry> &heap, std::size_t i) {
@@ -308,7 +318,7 @@ void siftDown(std::vector<Entry> &heap, std::size_t i) {
 }  // namespace
 
 void GridPlanner::pushOpen(const OpenEntry &e) {
-  const std::size_t b = static_cast<std::size_t>(e.f / kKeyUnitsPerBucket);
+  const std::size_t b = static_cast<std::size_t>(e.key >> kBucketShift);
   if (b <= currentBucket_) {
     // Below the heap's minimum (A* with the lowest-h rule stepping along a plateau of
     // equal f does this all the time): the small front heap, all of it served first.

@@ -21,7 +21,7 @@
 // below the current bucket goes into the heaps — but the heaps stay small and in cache.
 // Nothing is allocated per expansion once the buffers have grown.
 //
-// Ties between equal f (f rounded to 1e-9): LowestH prefers the cell nearer the goal
+// Ties between equal f (f rounded to 2^-20 cells): LowestH prefers the cell nearer the goal
 // (deeper, fewer expansions); CrossProduct prefers cells near the straight start–goal
 // line, by |Δ(cell, goal) × Δ(start, goal)|. Neither changes f, so optimality is kept;
 // with 8 neighbours A*'s f seldom ties, greedy search's (f = h) often does.
@@ -70,8 +70,7 @@ class GridPlanner {
  private:
   // 16 bytes, so the open list stays cache-friendly on million-cell grids.
   struct OpenEntry {
-    int64_t f;       ///< priority: f in 1e-9 cells
-    float tie;       ///< second key among equal f
+    uint64_t key;    ///< f (upper 40 bits, 2^-20 cells) then the tie key (lower 24 bits)
     uint32_t index;  ///< cell of the padded grid
   };
   // One per padded cell: g and parent are valid when stamp ≥ generation_ (reached), the

@@ -152,6 +152,7 @@ struct Server::Session {
   std::string name;
   sim::Pose2D start;
   double nextSta = 0;
+  double spawnTime = 0;  ///< world time at INIT: a robot's own clock starts at 0 there
   double heading = 0;  ///< latest compass heading as a CCW world yaw, for INS
   bool haveHeading = false;
 };
@@ -265,6 +266,7 @@ void Server::handleInit(Session *s, const Message &m) {
   s->name = name;
   s->start = robot.pose();
   s->nextSta = sim_.time();
+  s->spawnTime = sim_.time();
   log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad)")
           .arg(QString::fromStdString(c->className), QString::fromStdString(name))
           .arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(yaw, 0, 'f', 3));
@@ -350,10 +352,11 @@ void Server::send(Session *s, const Message &m) {
 void Server::publish(Session *s) {
   sim::Robot &robot = sim_.robot(static_cast<std::size_t>(s->robot));
   const RobotClass &c = *s->robotClass;
-  auto sen = [](double time, const char *type) {
+  // Times are the world's (seconds since the server started), as UT's are.
+  auto sen = [s](double robotTime, const char *type) {
     Message m;
     m.type = "SEN";
-    m.add("Time", formatNumber(time, 3));
+    m.add("Time", formatNumber(s->spawnTime + robotTime, 3));
     m.add("Type", type);
     return m;
   };
