@@ -24,6 +24,8 @@ const std::vector<Subcommand> &subcommands() {
       {"plan-path", "MAP --from X,Y --to X,Y[;X,Y…] --algorithm astar|dijkstra|greedy --heuristic manhattan|chebyshev|euclidean --out FILE.json",
        "plan a path on an occupancy grid (metres in, path and cost out)", &runPlanPathCommand},
       {"db", "check DB", "schema version, integrity and rows per table of a team database", &runDbCommand},
+      {"sim", "--gamebots PORT --world FILE [--robots FILE] [--speed X] [--seed N] [--duration S]",
+       "serve the built-in simulator over TCP in USARSim's Gamebots protocol (INIT, DRIVE, STA, SEN)", &runSimCommand},
   };
   return table;
 }

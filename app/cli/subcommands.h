@@ -22,5 +22,6 @@ QString usage();
 
 int runDecodeCommand(const QStringList &args);
 int runSlamCommand(const QStringList &args);
+int runSimCommand(const QStringList &args);
 
 }  // namespace cairn::cli
