@@ -250,7 +250,8 @@ void WaypointListWidget::removeCurrent() {
   const int row = currentRow();
   if (row < 0) return;
   table_->removeRow(row);
-  if (table_->rowCount() > 0) setCurrentRow(std::min(row, table_->rowCount() - 1));
+  const int last = table_->rowCount() - 1;  // a named value: GCC -O3 flags std::min on a temporary
+  if (last >= 0) setCurrentRow(row < last ? row : last);
   highlight(-1);
   updateButtons();
 }
