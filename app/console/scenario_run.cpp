@@ -177,6 +177,7 @@ MapRunFigures evaluateMap(const slam::SlamSnapshot &snapshot, const std::vector<
       }
   }
   m.duplicates = int(duplicatePairs.size());
+  for (const auto &[a, b] : duplicatePairs) m.duplicatePairs.push_back({snapshot.lines[a].id, snapshot.lines[b].id});
 
   // Walls seen: the laser cast from the true poses; a beam hitting within 2 cm of a wall counts for it.
   std::vector<bool> seen(walls.size(), false);
@@ -365,7 +366,16 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       walls.push_back({Eigen::Vector2d(s.start.x, s.start.y) + shift, Eigen::Vector2d(s.end.x, s.end.y) + shift});
     result.map = evaluateMap(snapshot, walls, world.value(), truth, options);
     const MapRunFigures &m = result.map;
+    QJsonArray pairs, features;
+    for (const auto &[a, b] : m.duplicatePairs) pairs.append(QJsonArray{a, b});
+    // The final map's lines: id, ρ, α, end points, observations (for plots next to the walls).
+    auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+    for (const auto &l : snapshot.lines)
+      features.append(QJsonArray{l.id, r4(l.params(0)), r4(l.params(1)), r4(l.segment.a.x()), r4(l.segment.a.y()), r4(l.segment.b.x()),
+                                 r4(l.segment.b.y()), l.observations});
     mapJson = QJsonObject{{"walls_file", scenario.wallsPath},
+                          {"duplicate_pairs", pairs},
+                          {"line_features", features},
                           {"lines", m.lines},
                           {"matched_lines", m.matchedLines},
                           {"spurious_lines", m.spuriousLines},

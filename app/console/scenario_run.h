@@ -12,6 +12,8 @@
 #include <QString>
 
 #include <map>
+#include <utility>
+#include <vector>
 
 namespace cairn::console {
 
@@ -50,6 +52,7 @@ struct MapRunFigures {
   int missedWalls = 0;      ///< seen but not mapped
   double lineRmse = 0.0;    ///< [m] RMS distance of matched lines' end points from their wall
   double angleRmseDeg = 0.0;///< [deg] RMS direction error of matched lines
+  std::vector<std::pair<int, int>> duplicatePairs;  ///< feature ids
 };
 
 struct ScenarioRunResult {

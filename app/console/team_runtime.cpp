@@ -5,6 +5,7 @@
 #include "Angle.h"
 
 #include "links/link.h"
+#include "maps/line_map_format.h"
 #include "store/report_writer.h"
 #include "store/session_recorder.h"
 
@@ -14,6 +15,7 @@
 #include <QThread>
 
 #include <cmath>
+#include <limits>
 
 namespace cairn::console {
 
@@ -140,7 +142,45 @@ void TeamRuntime::attachLink(Link *link) {
 
 void TeamRuntime::setStartPose(int robot, double x, double y, double theta) { startPoses_.insert(robot, Eigen::Vector3d(x, y, theta)); }
 
+Eigen::Vector2d TeamRuntime::originAwayFromWalls(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> &walls) {
+  if (walls.empty()) return Eigen::Vector2d::Zero();
+  Eigen::Vector2d lo = walls.front().first, hi = lo;
+  for (const auto &[a, b] : walls) {
+    lo = lo.cwiseMin(a).cwiseMin(b);
+    hi = hi.cwiseMax(a).cwiseMax(b);
+  }
+  Eigen::Vector2d best = (lo + hi) / 2.0;
+  double bestClearance = -1.0;
+  const double step = std::max((hi - lo).maxCoeff() / 200.0, 0.05);
+  for (double x = lo.x(); x <= hi.x(); x += step)
+    for (double y = lo.y(); y <= hi.y(); y += step) {
+      double clearance = std::numeric_limits<double>::infinity();
+      for (const auto &[a, b] : walls) {
+        const Eigen::Vector2d d = b - a;
+        const double n = d.norm();
+        if (n < 1e-9) continue;
+        clearance = std::min(clearance, std::abs(d.x() * (y - a.y()) - d.y() * (x - a.x())) / n);
+      }
+      if (clearance > bestClearance) {
+        bestClearance = clearance;
+        best = {x, y};
+      }
+    }
+  return best;
+}
+
 void TeamRuntime::useScenario(const Scenario &scenario) {
+  if (!scenario.wallsPath.isEmpty()) {
+    if (const auto map = maps::readLineMapFile(scenario.wallsPath.toStdString())) {
+      // The line map's image-centre frame shifted into the world frame (as sim::World does).
+      const Eigen::Vector2d shift(map->imageWidth() * map->cmPerPixel() / 200.0, map->imageHeight() * map->cmPerPixel() / 200.0);
+      std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> walls;
+      for (const auto &w : map->segments())
+        walls.push_back({Eigen::Vector2d(w.start.x, w.start.y) + shift, Eigen::Vector2d(w.end.x, w.end.y) + shift});
+      mapOrigin_ = originAwayFromWalls(walls);
+      qCInfo(lcRuntime) << "SLAM frame origin at" << mapOrigin_.x() << mapOrigin_.y() << "of the world";
+    }
+  }
   for (const ScenarioRobot &r : scenario.robots) {
     setStartPose(r.id, r.x, r.y, r.theta);
     if (!r.tour.isEmpty()) setTour(r.id, r.tour);
@@ -206,7 +246,7 @@ void TeamRuntime::onReport(const DecodedReport &report) {
   const Eigen::Vector3d origin = start != startPoses_.constEnd() ? *start : Eigen::Vector3d::Zero();
   if (!joined_.value(robot) && dr.allFinite()) {
     joined_.insert(robot, true);
-    const Eigen::Vector3d pose = compose(origin, dr);
+    const Eigen::Vector3d pose = compose(origin, dr) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
     QMetaObject::invokeMethod(worker_, [w = worker_, robot, pose, t] { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); },
                               Qt::QueuedConnection);
   }
@@ -222,7 +262,32 @@ void TeamRuntime::onLaserScan(const LaserScan &scan) {
   QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->laserScan(copy); }, Qt::QueuedConnection);
 }
 
-void TeamRuntime::onSnapshot(const slam::SlamSnapshot &snapshot) {
+void TeamRuntime::onSnapshot(const slam::SlamSnapshot &filterFrame) {
+  // Into the world frame: translate by the map origin; a line's ρ grows by the origin's
+  // projection on its normal, which also couples ρ with α in the covariance.
+  slam::SlamSnapshot snapshot = filterFrame;
+  const Eigen::Vector2d o = mapOrigin_;
+  if (!o.isZero()) {
+    for (auto &r : snapshot.robots) r.pose.head<2>() += o;
+    for (auto &p : snapshot.points) p.position += o;
+    for (auto &l : snapshot.lines) {
+      const double alpha = l.params(1);
+      double rho = l.params(0) + o.x() * std::cos(alpha) + o.y() * std::sin(alpha);
+      Eigen::Matrix2d J;
+      J << 1.0, -o.x() * std::sin(alpha) + o.y() * std::cos(alpha), 0.0, 1.0;
+      double a = alpha;
+      if (rho < 0) {  // keep ρ ≥ 0: the same line with the opposite normal
+        rho = -rho;
+        a = slam::normaliseAngle(alpha + M_PI);
+        J.row(0) *= -1.0;
+      }
+      l.params = Eigen::Vector2d(rho, a);
+      l.covariance = J * l.covariance * J.transpose();
+      l.segment.a += o;
+      l.segment.b += o;
+    }
+    // Planes (depth camera) are not produced by the simulated team; left in the filter's frame.
+  }
   if (options_.keepTrajectories)
     for (const auto &r : snapshot.robots) {
       auto &track = slamTrack_[r.id];

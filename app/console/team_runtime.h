@@ -10,6 +10,11 @@
 // All times given to SLAM are seconds since start() on the console's clock (the time a
 // report was received), so odometry and scans share one clock.
 //
+// The filter's own frame is the world frame shifted by a map origin (setMapOrigin; for a
+// scenario, the point of the world farthest from every wall's line): a line through the
+// frame's origin has ρ ≈ 0, where its Hessian normal flips and one wall becomes two
+// features. Snapshots are turned back into the world frame before anyone sees them.
+//
 // Waypoint tours are given in the world frame and sent in the robot's odometry frame
 // (start⁻¹ ⊕ waypoint) with the Mode command "autonomous", as soon as the robot is heard.
 //
@@ -33,6 +38,7 @@
 #include <Eigen/Core>
 
 #include <map>
+#include <utility>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -100,7 +106,12 @@ class TeamRuntime : public QObject {
   void attachLink(Link *link);
   /// Robot `robot` joins SLAM at this world pose (x, y [m], θ [rad]) at its first report.
   void setStartPose(int robot, double x, double y, double theta);
-  /// The scenario's start poses and tours.
+  /// Where the filter's frame origin lies in the world frame (see above); call before start().
+  void setMapOrigin(double x, double y) { mapOrigin_ = Eigen::Vector2d(x, y); }
+  Eigen::Vector2d mapOrigin() const { return mapOrigin_; }
+  /// The point of the walls' bounding box farthest from every wall's infinite line.
+  static Eigen::Vector2d originAwayFromWalls(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> &walls);
+  /// The scenario's start poses and tours, and a map origin away from its walls.
   void useScenario(const Scenario &scenario);
   /// Sends the tour (world frame) when the robot is heard, or now if it is already known.
   void setTour(int robot, const QList<ScenarioWaypoint> &tour);
@@ -133,7 +144,7 @@ class TeamRuntime : public QObject {
  private:
   void onReport(const DecodedReport &report);
   void onLaserScan(const LaserScan &scan);
-  void onSnapshot(const slam::SlamSnapshot &snapshot);
+  void onSnapshot(const slam::SlamSnapshot &filterFrame);
   void sendTourNow(int robot);
   void report(const QString &message);
   double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
@@ -146,6 +157,7 @@ class TeamRuntime : public QObject {
   QThread *slamThread_ = nullptr;
   SlamWorker *worker_ = nullptr;  ///< lives on slamThread_, deleted there
   qint64 originMs_ = 0;
+  Eigen::Vector2d mapOrigin_ = Eigen::Vector2d::Zero();
   qint64 sessionId_ = 0;
   QHash<int, Eigen::Vector3d> startPoses_;
   QHash<int, QList<ScenarioWaypoint>> tours_;   ///< not sent yet
