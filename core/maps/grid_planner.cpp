@@ -70,7 +70,125 @@ std::string cellText(GridCell c, bool is3D) {
   return s;
 }
 
+// The unit step (an index offset on the padded grid, rows of px) from cell a towards b on
+// the same row, column or diagonal.
+int32_t lineStep(uint32_t a, uint32_t b, int32_t px) {
+  const int32_t ax = static_cast<int32_t>(a % static_cast<uint32_t>(px)), ay = static_cast<int32_t>(a / static_cast<uint32_t>(px));
+  const int32_t bx = static_cast<int32_t>(b % static_cast<uint32_t>(px)), by = static_cast<int32_t>(b / static_cast<uint32_t>(px));
+  return (bx > ax) - (bx < ax) + ((by > ay) - (by < ay)) * px;
+}
+
 }  // namespace
+
+// Jump point search (Harabor & Grastien 2011), in the variant without corner cutting
+// (a diagonal step needs both orthogonal neighbours free, as in plain A*). Then:
+// - a diagonal step has no forced neighbours: any cell it would prune is reached at
+//   most as cheaply by a path that went straight first;
+// - a straight step along x into c has a forced neighbour on side s when the cell
+//   behind c on that side (c − dx + s) is blocked: the diagonal from the parent to
+//   c + s is then not allowed, so c + s and c + dx + s must be reached through c;
+// - a diagonal jump stops where one of its two straight sub-jumps finds a jump point.
+// Goals are jump points. Successors are the jump points found from a cell along its
+// unpruned directions, with g + the line's length; the padded border stops every jump.
+// Returns the padded index of the goal reached, or −1.
+template <typename Priority>
+int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_t &expanded, Priority priority) {
+  const uint8_t *flags = flags_.data();
+  Node *nodes = nodes_.data();
+  const uint32_t reachedStamp = generation_, closedStamp = generation_ + 1;
+  constexpr double kSqrt2 = 1.41421356237309504880;
+  auto isFree = [flags](uint32_t i) { return (flags[i] & kBlocked) == 0; };
+  auto at = [](uint32_t i, int32_t offset) { return static_cast<uint32_t>(static_cast<int32_t>(i) + offset); };
+  constexpr uint32_t kNone = kNoParent;
+  // Straight jump from c (free) along step; side is the perpendicular unit offset.
+  auto jumpStraight = [&](uint32_t c, int32_t step, int32_t side) -> uint32_t {
+    for (;;) {
+      if (flags[c] & kGoal) return c;
+      const uint32_t back = at(c, -step);
+      if ((isFree(at(c, side)) && !isFree(at(back, side))) || (isFree(at(c, -side)) && !isFree(at(back, -side)))) return c;
+      const uint32_t n = at(c, step);
+      if (!isFree(n)) return kNone;
+      c = n;
+    }
+  };
+  // Diagonal jump from c (free, entered legally) along stepX + stepY.
+  auto jumpDiagonal = [&](uint32_t c, int32_t stepX, int32_t stepY) -> uint32_t {
+    for (;;) {
+      if (flags[c] & kGoal) return c;
+      const uint32_t nx = at(c, stepX), ny = at(c, stepY);
+      const bool freeX = isFree(nx), freeY = isFree(ny);
+      if (freeX && jumpStraight(nx, stepX, stepY > 0 ? px : -px) != kNone) return c;
+      if (freeY && jumpStraight(ny, stepY, stepX) != kNone) return c;
+      const uint32_t n = at(c, stepX + stepY);
+      if (!freeX || !freeY || !isFree(n)) return kNone;
+      c = n;
+    }
+  };
+
+  // plan() has reached the start and pushed it.
+  (void)startIndex;
+  OpenEntry top{};
+  struct Dir {
+    int8_t dx, dy;
+  };
+  std::array<Dir, 8> dirs{};
+  while (popOpen(top)) {
+    const uint32_t cur = top.index;
+    Node &curNode = nodes[cur];
+    if (curNode.stamp == closedStamp) continue;
+    curNode.stamp = closedStamp;
+    ++expanded;
+    if (flags[cur] & kGoal) return cur;
+    std::size_t count = 0;
+    if (curNode.parent == kNoParent) {
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx != 0 || dy != 0) dirs[count++] = {static_cast<int8_t>(dx), static_cast<int8_t>(dy)};
+    } else {
+      const int32_t back = lineStep(cur, curNode.parent, px);  // towards the parent
+      const int32_t bx = ((back % px) + px + 1) % px - 1;       // −1, 0, 1
+      const int dx = -bx, dy = -((back - bx) / px);
+      if (dx != 0 && dy != 0) {
+        dirs[count++] = {static_cast<int8_t>(dx), 0};
+        dirs[count++] = {0, static_cast<int8_t>(dy)};
+        dirs[count++] = {static_cast<int8_t>(dx), static_cast<int8_t>(dy)};
+      } else {
+        dirs[count++] = {static_cast<int8_t>(dx), static_cast<int8_t>(dy)};
+        const int32_t step = dx + dy * px;
+        for (int s = -1; s <= 1; s += 2) {
+          // The perpendicular side s: (0, s) for a step along x, (s, 0) along y.
+          const int sx = dx != 0 ? 0 : s, sy = dx != 0 ? s : 0;
+          if (isFree(at(cur, -step + sx + sy * px))) continue;  // not forced
+          dirs[count++] = {static_cast<int8_t>(sx), static_cast<int8_t>(sy)};
+          dirs[count++] = {static_cast<int8_t>(dx + sx), static_cast<int8_t>(dy + sy)};
+        }
+      }
+    }
+    const double gCur = curNode.g;
+    for (std::size_t k = 0; k < count; ++k) {
+      const int32_t ox = dirs[k].dx, oy = dirs[k].dy * px;
+      const uint32_t first = at(cur, ox + oy);
+      if (!isFree(first)) continue;
+      uint32_t jp = kNone;
+      if (ox != 0 && oy != 0) {
+        if (!isFree(at(cur, ox)) || !isFree(at(cur, oy))) continue;  // no corner cutting
+        jp = jumpDiagonal(first, ox, oy);
+      } else {
+        jp = jumpStraight(first, ox + oy, ox != 0 ? px : 1);
+      }
+      if (jp == kNone) continue;
+      Node &node = nodes[jp];
+      if (node.stamp == closedStamp) continue;
+      const int32_t ddx = std::abs(static_cast<int32_t>(jp % static_cast<uint32_t>(px)) - static_cast<int32_t>(cur % static_cast<uint32_t>(px)));
+      const int32_t ddy = std::abs(static_cast<int32_t>(jp / static_cast<uint32_t>(px)) - static_cast<int32_t>(cur / static_cast<uint32_t>(px)));
+      const double gNext = gCur + (ox != 0 && oy != 0 ? kSqrt2 * ddx : static_cast<double>(ddx + ddy));
+      if (node.stamp == reachedStamp && gNext >= node.g) continue;
+      node = {gNext, cur, reachedStamp};
+      pushOpen({priority(jp, gNext), jp});
+    }
+  }
+  return -1;
+}
 
 GridPlanner::GridPlanner(GridPlannerOptions options) : options_(options) {}
 
@@ -79,6 +197,7 @@ const char *toString(SearchAlgorithm a) {
     case SearchAlgorithm::AStar: return "astar";
     case SearchAlgorithm::Dijkstra: return "dijkstra";
     case SearchAlgorithm::GreedyBestFirst: return "greedy";
+    case SearchAlgorithm::JumpPointSearch: return "jps";
   }
   return "astar";
 }
@@ -144,7 +263,8 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   const uint8_t *flags = flags_.data();
   Node *nodes = nodes_.data();
 
-  const SearchAlgorithm algorithm = options_.algorithm;
+  // Jump point search is for 2D grids only; on 3D grids it is plain A* (same paths).
+  const SearchAlgorithm algorithm = options_.algorithm == SearchAlgorithm::JumpPointSearch && is3D ? SearchAlgorithm::AStar : options_.algorithm;
   const Heuristic heuristic = options_.heuristic;
   const bool crossTie = options_.tieBreak == TieBreak::CrossProduct;
   constexpr double kSqrt2m1 = 0.41421356237309504880, kSqrt3mSqrt2 = 0.31783724519578224;
@@ -191,7 +311,7 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   const double span = static_cast<double>(sx) + sy + sz;
   const double tieScale = static_cast<double>(kTieMax) / (crossTie ? 3.0 * span * span : 2.0 * span);
   auto priority = [algorithm, tieScale](double g, double h, double tie) {
-    const double f = algorithm == SearchAlgorithm::AStar ? g + h : algorithm == SearchAlgorithm::Dijkstra ? g : h;
+    const double f = algorithm == SearchAlgorithm::Dijkstra ? g : algorithm == SearchAlgorithm::GreedyBestFirst ? h : g + h;  // A*, JPS: g + h
     const uint64_t fq = std::min(static_cast<uint64_t>(f * (1 << kFractionBits) + 0.5), kFMax);
     const uint64_t tq = std::min(static_cast<uint64_t>(tie * tieScale + 0.5), kTieMax);
     return (fq << kTieBits) | tq;
@@ -208,7 +328,14 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   std::size_t expanded = 0;
   int64_t reached = -1;
   OpenEntry top{};
-  while (popOpen(top)) {
+  if (algorithm == SearchAlgorithm::JumpPointSearch) {
+    reached = jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
+      const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
+      const double h = estimate(x, y, 0, tie);
+      return priority(g, h, tie);
+    });
+  }
+  while (algorithm != SearchAlgorithm::JumpPointSearch && popOpen(top)) {
     const uint32_t cur = top.index;
     Node &curNode = nodes[cur];
     // A cell may sit in the list several times; its first pop has the best g (consistent h).
@@ -256,7 +383,14 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   GridPlan plan;
   plan.cost = nodes[static_cast<std::size_t>(reached)].g;
   plan.expandedCells = expanded;
-  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = nodes[i].parent) plan.cells.push_back(cellOfPadded(i));
+  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = nodes[i].parent) {
+    plan.cells.push_back(cellOfPadded(i));
+    // JPS parents are jump points on a straight or diagonal line: fill in the cells between.
+    const uint32_t parent = nodes[i].parent;
+    if (algorithm != SearchAlgorithm::JumpPointSearch || parent == kNoParent) continue;
+    const int32_t step = lineStep(i, parent, px);
+    for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent; c = static_cast<uint32_t>(static_cast<int32_t>(c) + step)) plan.cells.push_back(cellOfPadded(c));
+  }
   std::reverse(plan.cells.begin(), plan.cells.end());
   const GridCell goalCell = plan.cells.back();
   plan.goalIndex = static_cast<std::size_t>(std::find(goals.begin(), goals.end(), goalCell) - goals.begin());

@@ -36,7 +36,8 @@
 
 namespace cairn::maps {
 
-enum class SearchAlgorithm { AStar, Dijkstra, GreedyBestFirst };
+/// JumpPointSearch: A* on jump points (2D only; on 3D grids it runs as AStar).
+enum class SearchAlgorithm { AStar, Dijkstra, GreedyBestFirst, JumpPointSearch };
 enum class Heuristic { Manhattan, Chebyshev, Euclidean, Octile };
 enum class TieBreak { LowestH, CrossProduct };
 
@@ -80,6 +81,8 @@ class GridPlanner {
     uint32_t parent;
     uint32_t stamp;
   };
+  template <typename Priority>
+  int64_t jumpPointSearch(uint32_t startIndex, int32_t px, std::size_t &expanded, Priority priority);
   void pushOpen(const OpenEntry &e);
   bool popOpen(OpenEntry &e);
   void clearOpen();

@@ -79,6 +79,47 @@ void checkPath(const PlanningGrid &g, const GridPlan &plan, GridCell start, Grid
   QVERIFY(std::abs(sum - plan.cost) < 1e-9);
 }
 
+// The office floor of tests/bench/bench_planner.cpp (1000 × 1000 cells at 5 cm): three
+// bands of room rows on both sides of corridors, one door per room, carved out of rock.
+PlanningGrid officeGrid() {
+  constexpr int kSize = 1000;
+  PlanningGrid g(kSize, kSize);
+  for (auto &b : g.blockedMask()) b = 1;
+  auto carve = [&](int x0, int y0, int x1, int y1) {  // inclusive, like cv::rectangle FILLED
+    for (int y = std::max(0, y0); y <= std::min(kSize - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(kSize - 1, x1); ++x) g.setBlocked({x, y, 0}, false);
+  };
+  const int rooms = 8, roomW = 115, left = 45, depth = 145, corridor = 40, band = 2 * depth + corridor, half = 2;
+  carve(7, 7, left - half, kSize - 7);
+  carve(left + rooms * roomW + half, 7, kSize - 7, kSize - 7);
+  for (int k = 0; k < 3; ++k) {
+    const int y0 = 5 + k * band;
+    carve(7, y0 + depth + half, kSize - 7, y0 + depth + corridor - half);
+    for (int i = 0; i < rooms; ++i) {
+      const int x0 = left + i * roomW, cx = x0 + roomW / 2;
+      carve(x0 + half, y0 + half, x0 + roomW - half, y0 + depth - half);
+      carve(x0 + half, y0 + depth + corridor + half, x0 + roomW - half, y0 + band - half);
+      carve(cx - 10, y0 + depth - half, cx + 10, y0 + depth + half);
+      carve(cx - 10, y0 + depth + corridor - half, cx + 10, y0 + depth + corridor + half);
+    }
+  }
+  return g;
+}
+
+// Random walls (straight runs) on an otherwise random grid: long jumps and many forced neighbours.
+PlanningGrid wallGrid(int sx, int sy, double density, int walls, std::mt19937 &rng) {
+  PlanningGrid g = randomGrid(sx, sy, 1, density, rng);
+  std::uniform_int_distribution<int> x(0, sx - 1), y(0, sy - 1), len(3, 20), dir(0, 1);
+  for (int w = 0; w < walls; ++w) {
+    const int x0 = x(rng), y0 = y(rng), n = len(rng), horizontal = dir(rng);
+    for (int i = 0; i < n; ++i) {
+      const GridCell c{horizontal ? x0 + i : x0, horizontal ? y0 : y0 + i, 0};
+      if (g.contains(c)) g.setBlocked(c, true);
+    }
+  }
+  return g;
+}
+
 GridPlannerOptions with(SearchAlgorithm a, Heuristic h = Heuristic::Euclidean, TieBreak t = TieBreak::LowestH) {
   GridPlannerOptions o;
   o.algorithm = a;
@@ -133,6 +174,93 @@ class TestGridPlanner : public QObject {
     }
     QVERIFY(solved > 50);
     QVERIFY(unsolvable > 0);
+  }
+
+  void jumpPointSearchMatchesDijkstraOnRandomGrids() {
+    int solved = 0, unsolvable = 0;
+    for (const unsigned seed : {1u, 7u, 42u, 2024u, 31337u}) {
+      std::mt19937 rng(seed);
+      for (int trial = 0; trial < 60; ++trial) {
+        const double density = 0.05 * (trial % 9);  // 0 … 0.4
+        const PlanningGrid grid = trial % 2 ? wallGrid(64, 48, density / 2, 25, rng) : randomGrid(64, 48, 1, density, rng);
+        const GridCell start = randomFreeCell(grid, rng), goal = randomFreeCell(grid, rng);
+        GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra));
+        const auto d = dijkstra.plan(grid, start, {goal});
+        for (Heuristic h : {Heuristic::Octile, Heuristic::Euclidean, Heuristic::Chebyshev}) {
+          for (TieBreak t : {TieBreak::LowestH, TieBreak::CrossProduct}) {
+            GridPlanner jps(with(SearchAlgorithm::JumpPointSearch, h, t));
+            const auto j = jps.plan(grid, start, {goal});
+            if (!d.ok()) {
+              QVERIFY(!j.ok());
+              QVERIFY2(j.error().find("no path") != std::string::npos, j.error().c_str());
+              continue;
+            }
+            QVERIFY2(j.ok(), j.error().c_str());
+            QVERIFY2(std::abs(j->cost - d->cost) < 1e-9,
+                     qPrintable(QString("seed %1 trial %2 %3/%4: jps %5 vs dijkstra %6").arg(seed).arg(trial).arg(toString(h)).arg(toString(t)).arg(j->cost).arg(d->cost)));
+            checkPath(grid, j.value(), start, goal);  // cell by cell, legal steps, cost = sum of steps
+          }
+        }
+        if (d.ok()) ++solved;
+        else ++unsolvable;
+        // Several goals: the cost of the nearest by path, and the goal reported is one at that cost.
+        std::vector<GridCell> goals{goal, randomFreeCell(grid, rng), randomFreeCell(grid, rng)};
+        const auto dm = dijkstra.plan(grid, start, goals);
+        GridPlanner jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
+        const auto jm = jps.plan(grid, start, goals);
+        QCOMPARE(jm.ok(), dm.ok());
+        if (!dm.ok()) continue;
+        QVERIFY(std::abs(jm->cost - dm->cost) < 1e-9);
+        QVERIFY(jm->goalIndex < goals.size());
+        checkPath(grid, jm.value(), start, goals[jm->goalIndex]);
+      }
+    }
+    QVERIFY(solved > 200);
+    QVERIFY(unsolvable > 0);
+  }
+
+  void jumpPointSearchOnTheOfficeGrid() {
+    const PlanningGrid grid = officeGrid();
+    const GridCell start{60, 20, 0}, goal{950, 980, 0};
+    GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra)), astar(with(SearchAlgorithm::AStar, Heuristic::Octile)), jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
+    const auto d = dijkstra.plan(grid, start, {goal});
+    const auto a = astar.plan(grid, start, {goal});
+    const auto j = jps.plan(grid, start, {goal});
+    QVERIFY2(d.ok() && a.ok() && j.ok(), "the office corners are connected");
+    QVERIFY2(std::abs(j->cost - d->cost) < 1e-9, qPrintable(QString("jps %1 vs dijkstra %2").arg(j->cost).arg(d->cost)));
+    checkPath(grid, j.value(), start, goal);
+    // Jump points only: orders of magnitude fewer than A*'s cells.
+    QVERIFY2(j->expandedCells * 100 < a->expandedCells, qPrintable(QString("%1 jump points vs %2 cells").arg(j->expandedCells).arg(a->expandedCells)));
+    // The cost field holds g at the jump points reached (the start and the goal among them).
+    QCOMPARE(j->costField.size(), grid.cellCount());
+    QCOMPARE(j->costField[grid.indexOf(start)], 0.0);
+    QVERIFY(std::abs(j->costField[grid.indexOf(goal)] - j->cost) < 1e-12);
+    // Walled-in goal: reported as A* reports it.
+    PlanningGrid closed = grid;
+    for (int x = 940; x <= 960; ++x) closed.setBlocked({x, 970, 0}, true), closed.setBlocked({x, 990, 0}, true);
+    for (int y = 970; y <= 990; ++y) closed.setBlocked({940, y, 0}, true), closed.setBlocked({960, y, 0}, true);
+    const auto none = jps.plan(closed, start, {goal});
+    QVERIFY(!none.ok());
+    QVERIFY2(none.error().find("no path: no goal can be reached from the start (60, 20)") != std::string::npos, none.error().c_str());
+    // Replanning with the same planner after that failure: no stale state.
+    const auto again = jps.plan(grid, start, {goal});
+    QVERIFY(again.ok());
+    QCOMPARE(again->cells.size(), j->cells.size());
+  }
+
+  void jumpPointSearchOnA3DGridIsAStar() {
+    std::mt19937 rng(9);
+    const PlanningGrid grid = randomGrid(12, 10, 6, 0.2, rng);
+    const GridCell start = randomFreeCell(grid, rng), goal = randomFreeCell(grid, rng);
+    GridPlanner astar(with(SearchAlgorithm::AStar, Heuristic::Octile)), jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
+    const auto a = astar.plan(grid, start, {goal});
+    const auto j = jps.plan(grid, start, {goal});
+    QCOMPARE(j.ok(), a.ok());
+    if (a.ok()) {
+      QCOMPARE(j->cost, a->cost);
+      QCOMPARE(j->expandedCells, a->expandedCells);
+    }
+    QCOMPARE(QString(toString(SearchAlgorithm::JumpPointSearch)), QString("jps"));
   }
 
   void admissibility() {
