@@ -33,6 +33,7 @@ add_library(cairn_console STATIC
   console/console_main.cpp console/console_main.h
   console/console_options.cpp console/console_options.h
   console/main_window.cpp console/main_window.h
+  console/connection_manager_wiring.cpp console/connection_manager_wiring.h
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
   console/waypoint_commands.cpp console/waypoint_commands.h)

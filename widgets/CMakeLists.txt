@@ -8,6 +8,7 @@ add_library(cairn_widgets STATIC
   settings_field_editor.cpp settings_field_editor.h
   module_settings_widget.cpp module_settings_widget.h
   link_status_widget.cpp link_status_widget.h
+  connection_manager_widget.cpp connection_manager_widget.h
   coordinator_settings.cpp coordinator_settings.h
   coordinator_settings_dialog.cpp coordinator_settings_dialog.h
   teleop_widget.cpp teleop_widget.h

@@ -1,11 +1,13 @@
 #include "main_window.h"
 
+#include "connection_manager_wiring.h"
 #include "gamepad_source.h"
 #include "simulated_team.h"
 #include "teleop_controller.h"
 #include "waypoint_commands.h"
 
 #include "protocol/layout_loader.h"
+#include "widgets/connection_manager_widget.h"
 #include "widgets/link_status_widget.h"
 #include "widgets/module_settings_widget.h"
 #include "widgets/packet_log_widget.h"
@@ -72,7 +74,8 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   packets->setSizes({1100, 300});
   packetsPage_ = packets;
   tabs_->addTab(packetsPage_, tr("Packet Debugger"));
-  tabs_->addTab(linkStatus_, tr("Links"));
+  connections_ = new ConnectionManagerWiring(this, linkStatus_);  // the statistics table inside the manager
+  tabs_->addTab(connections_->widget(), tr("Links"));
 
   // The team and the teleop panel stay visible above every tab.
   auto *top = new QSplitter(Qt::Horizontal, this);
@@ -164,7 +167,7 @@ bool MainWindow::showTab(const QString &name) {
                   : name == QLatin1String("waypoints") ? static_cast<QWidget *>(waypoints_)
                   : name == QLatin1String("settings")  ? static_cast<QWidget *>(moduleSettings_)
                   : name == QLatin1String("packets")   ? packetsPage_
-                  : name == QLatin1String("links")     ? static_cast<QWidget *>(linkStatus_)
+                  : name == QLatin1String("links")     ? static_cast<QWidget *>(connections_->widget())
                                                        : nullptr;
   if (!page) return false;
   tabs_->setCurrentWidget(page);
@@ -322,6 +325,17 @@ Link *MainWindow::addLink(const LinkSettings &settings) {
   links_.append(link);
   link->start();
   return link;
+}
+
+bool MainWindow::removeLink(const QString &name) {
+  for (Link *link : links_) {
+    if (link->settings().name != name) continue;
+    links_.removeOne(link);
+    linkStatus_->removeLink(name);
+    delete link;  // stops its worker; the coordinator holds it by QPointer
+    return true;
+  }
+  return false;
 }
 
 void MainWindow::startSimulatedTeam() {

@@ -34,6 +34,7 @@ struct Waypoint;
 
 namespace cairn::console {
 
+class ConnectionManagerWiring;
 class SimulatedTeam;
 class TeleopController;
 
@@ -47,6 +48,8 @@ class MainWindow : public QMainWindow {
   void start();
   /// Opens one more link and hands it to the coordinator.
   Link *addLink(const LinkSettings &settings);
+  /// Closes the link of that name and forgets it; false when there is none.
+  bool removeLink(const QString &name);
 
   Coordinator *coordinator() const { return coordinator_; }
   const QList<Link *> &links() const { return links_; }
@@ -54,6 +57,8 @@ class MainWindow : public QMainWindow {
   widgets::PacketLogWidget *packetLog() const { return packetLog_; }
   widgets::ModuleSettingsWidget *moduleSettings() const { return moduleSettings_; }
   widgets::LinkStatusWidget *linkStatus() const { return linkStatus_; }
+  /// The Links tab: add and remove links, replay controls (connection_manager_wiring.h).
+  ConnectionManagerWiring *connectionManager() const { return connections_; }
   widgets::SensorDataWidget *sensorData() const { return sensorData_; }
   widgets::WaypointListWidget *waypoints() const { return waypoints_; }
   widgets::TeleopWidget *teleopPanel() const { return teleopWidget_; }
@@ -123,6 +128,7 @@ class MainWindow : public QMainWindow {
   widgets::PacketLogWidget *packetLog_ = nullptr;
   widgets::ModuleSettingsWidget *moduleSettings_ = nullptr;
   widgets::LinkStatusWidget *linkStatus_ = nullptr;
+  ConnectionManagerWiring *connections_ = nullptr;
   widgets::SensorDataWidget *sensorData_ = nullptr;
   widgets::WaypointListWidget *waypoints_ = nullptr;
   widgets::TeleopWidget *teleopWidget_ = nullptr;

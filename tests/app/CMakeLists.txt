@@ -42,3 +42,8 @@ endif()
 # by the wizard decoded by a real cairn-robot's reports without restart.
 cairn_add_test(test_robot_wizard SOURCES test_robot_wizard.cpp
   LIBS cairn_robot_wizard LABELS unit gui TIMEOUT 60)
+
+# The Links tab's connection manager: forms, a replay from a recorded SQLite file, pause,
+# seek, remove (offscreen).
+cairn_add_test(test_connection_manager SOURCES test_connection_manager.cpp
+  LIBS cairn_console cairn_recorder LABELS integration gui TIMEOUT 90)
