@@ -1,5 +1,6 @@
 // Planner benchmarks (issue #5): plan time on 1000 × 1000 grids — open, maze, office —
-// for A* with each heuristic, Dijkstra and greedy best-first, corner to corner.
+// for A* with each heuristic, Dijkstra, greedy best-first and jump point search (JPS: the
+// "expanded" counter counts jump points), corner to corner.
 // Target: the office grid with A* well under 50 ms on one core.
 // Each benchmark plans once before timing, as a robot's planner does: it keeps its
 // buffers (16 bytes per cell) between plans, so the first plan's page faults are not
@@ -143,6 +144,8 @@ const Variant kVariants[] = {
     {"dijkstra", SearchAlgorithm::Dijkstra, Heuristic::Euclidean},
     {"greedy_euclidean", SearchAlgorithm::GreedyBestFirst, Heuristic::Euclidean},
     {"greedy_octile", SearchAlgorithm::GreedyBestFirst, Heuristic::Octile},
+    {"jps_octile", SearchAlgorithm::JumpPointSearch, Heuristic::Octile},
+    {"jps_octile_costfield", SearchAlgorithm::JumpPointSearch, Heuristic::Octile, true},
 };
 
 const bool kRegistered = [] {
