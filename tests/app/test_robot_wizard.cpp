@@ -14,6 +14,7 @@
 
 #include <QAbstractButton>
 #include <QComboBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -55,6 +56,16 @@ RobotDefinition atlas() {
   r.linkUri = QStringLiteral("udp:5600");
   r.sensors = {{QStringLiteral("laser"), QStringLiteral("front laser"), {0.1, 0, 0.3, 0, 0, 0}}};
   return r;
+}
+
+// With CAIRN_TEST_SCREENSHOTS=DIR the pages are saved there (docs/screenshot-wizard*.png).
+void saveLook(QWidget &widget, const QString &view) {
+  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
+  if (dir.isEmpty()) return;
+  QDir().mkpath(dir);
+  QTest::qWait(100);
+  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
+  QVERIFY2(widget.grab().save(path), qPrintable(path));
 }
 
 void writeFile(const QString &path, const QByteArray &bytes) {
@@ -194,6 +205,8 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   QVERIFY2(pageProblem(wizard).contains(QStringLiteral("two sensors are named 'front laser'")), qPrintable(pageProblem(wizard)));
   sensors->item(1, 1)->setText(QStringLiteral("sonar left"));
   QCOMPARE(pageProblem(wizard), QString());
+  sensors->setCurrentCell(1, 1);
+  saveLook(wizard, QStringLiteral("wizard-sensors"));
   next(wizard);
 
   // Layout: an invalid field is shown in words and blocks; an edit needs a new name.
@@ -205,6 +218,8 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   QVERIFY2(pageProblem(wizard).contains(QStringLiteral("packet 'Velocity' (command 0x53), field 1 'v', type: unknown type 'f64'")),
            qPrintable(pageProblem(wizard)));
   QVERIFY(!nextEnabled(wizard));
+  fields->setCurrentCell(0, LayoutEditorWidget::TypeCol);
+  saveLook(wizard, QStringLiteral("wizard"));
   fields->item(0, LayoutEditorWidget::TypeCol)->setText(QStringLiteral("i16"));
   fields->item(0, LayoutEditorWidget::CountCol)->setText(QStringLiteral("speeds"));
   QVERIFY2(pageProblem(wizard).contains(QStringLiteral("'speeds' must name an earlier single integer field")), qPrintable(pageProblem(wizard)));
