@@ -19,6 +19,8 @@ add_library(cairn_slam STATIC
   MrclamDataset.cpp MrclamDataset.h
   MrclamRunner.cpp MrclamRunner.h
   OdometryIncrement.cpp OdometryIncrement.h
+  PlaneBoundary.cpp PlaneBoundary.h
+  PlaneExtractor.cpp PlaneExtractor.h
   PlaneModel.cpp PlaneModel.h
   RangeBearingModel.cpp RangeBearingModel.h
   RobotRangeBearingModel.cpp RobotRangeBearingModel.h

@@ -3,6 +3,7 @@
 #include "Angle.h"
 #include "ChiSquare.h"
 #include "LineModel.h"
+#include "PlaneBoundary.h"
 #include "PlaneModel.h"
 #include "RangeBearingModel.h"
 #include "RobotRangeBearingModel.h"
@@ -103,7 +104,7 @@ struct PointTraits {
         return toInverse(RangeBearingModel::inverse(robot, o.z), o.noise);
     }
     static int signature(const Observation &o) { return o.signature; }
-    bool extentCompatible(const LineSegment &, const Eigen::VectorXd &, const Observation &,
+    bool extentCompatible(const EkfSlam::FeatureRecord &, const Eigen::VectorXd &, const Observation &,
                           const Eigen::Vector3d &, double) const
     {
         return true;
@@ -113,6 +114,7 @@ struct PointTraits {
     {
         return {};
     }
+    std::vector<Eigen::Vector3d> globalBoundary(const Observation &, const Eigen::Vector3d &) const { return {}; }
 };
 
 struct LineTraits {
@@ -148,11 +150,12 @@ struct LineTraits {
     {
         return o.segment.transformed(robot).projectedOnto(f(0), f(1));
     }
-    bool extentCompatible(const LineSegment &mapped, const Eigen::VectorXd &f, const Observation &o,
+    bool extentCompatible(const EkfSlam::FeatureRecord &mapped, const Eigen::VectorXd &f, const Observation &o,
                           const Eigen::Vector3d &robot, double tolerance) const
     {
-        return globalSegment(o, robot, f).overlaps(mapped.projectedOnto(f(0), f(1)), tolerance);
+        return globalSegment(o, robot, f).overlaps(mapped.segment.projectedOnto(f(0), f(1)), tolerance);
     }
+    std::vector<Eigen::Vector3d> globalBoundary(const Observation &, const Eigen::Vector3d &) const { return {}; }
 };
 
 struct PlaneTraits {
@@ -160,6 +163,7 @@ struct PlaneTraits {
     static constexpr FeatureKind kind = FeatureKind::Plane;
     static constexpr int dim = 3;
     PlaneModel model;
+    double polarAngle = 0.0; ///< [rad] see EkfSlamOptions::planePolarAngle
 
     static bool valid(const Observation &o) { return o.z.allFinite() && o.noise.allFinite(); }
     // (ρ, n): the unit normal makes θ's seam and the poles harmless.
@@ -174,22 +178,49 @@ struct PlaneTraits {
                                     int fo, const Observation &o) const
     {
         const auto p = model.predict(robot, f.head<3>());
-        return linearised(PlaneModel::residual(o.z, p.z), o.noise, p, ro, fo);
+        LinearisedObservation L = linearised(PlaneModel::residual(o.z, p.z), o.noise, p, ro, fo);
+        // A floor or ceiling (normal within polarAngle of ±z): θ is the azimuth of an almost
+        // vertical normal, i.e. noise; fed to the filter it would make P confident about a
+        // meaningless angle and later sightings would fail the gate. Only ρ and φ are used.
+        if (std::abs(std::cos(o.z(2))) > std::cos(polarAngle) || std::abs(std::cos(p.z(2))) > std::cos(polarAngle)) {
+            const int rows[2] = {0, 2};
+            LinearisedObservation R;
+            R.innovation = Eigen::Vector2d(L.innovation(0), L.innovation(2));
+            R.noise = Eigen::Matrix2d::Zero();
+            for (int a = 0; a < 2; ++a)
+                for (int b = 0; b < 2; ++b)
+                    R.noise(a, b) = L.noise(rows[a], rows[b]);
+            for (int k = 0; k < 2; ++k) {
+                R.blocks[k].offset = L.blocks[k].offset;
+                R.blocks[k].H = Eigen::MatrixXd(2, L.blocks[k].H.cols());
+                R.blocks[k].H.row(0) = L.blocks[k].H.row(0);
+                R.blocks[k].H.row(1) = L.blocks[k].H.row(2);
+            }
+            R.blockCount = 2;
+            return R;
+        }
+        return L;
     }
     InverseResult inverse(const Eigen::Vector3d &robot, const Observation &o) const
     {
         return toInverse(model.inverse(robot, o.z), o.noise);
     }
     static int signature(const Observation &) { return -1; }
-    bool extentCompatible(const LineSegment &, const Eigen::VectorXd &, const Observation &,
-                          const Eigen::Vector3d &, double) const
+    // Same (ρ, θ, φ) but apart in the plane (two tables, two walls of a corridor's ends):
+    // different features, like collinear segments that do not overlap.
+    bool extentCompatible(const EkfSlam::FeatureRecord &mapped, const Eigen::VectorXd &f, const Observation &o,
+                          const Eigen::Vector3d &robot, double tolerance) const
     {
-        return true;
+        return boundariesOverlap(mapped.boundary, globalBoundary(o, robot), f.head<3>(), tolerance);
     }
     static LineSegment globalSegment(const Observation &, const Eigen::Vector3d &,
                                      const Eigen::VectorXd &)
     {
         return {};
+    }
+    std::vector<Eigen::Vector3d> globalBoundary(const Observation &o, const Eigen::Vector3d &robot) const
+    {
+        return transformBoundary(o.boundary, robot, model.sensorHeight());
     }
 };
 
@@ -530,6 +561,8 @@ int EkfSlam::augmentFeature(const RobotRecord &robot, const typename Traits::Obs
     const int id = appendFeatureRecord(Traits::kind, offset, Traits::signature(obs));
     auto &rec = features_[static_cast<size_t>(featureById_[id])];
     rec.segment = Traits::globalSegment(obs, pose, g.feature);
+    if constexpr (Traits::kind == FeatureKind::Plane)
+        rec.boundary = mergedBoundary(traits.globalBoundary(obs, pose), {}, g.feature);
     return id;
 }
 
@@ -588,7 +621,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             auto consider = [&](const FeatureRecord &f) {
                 ++stats_.candidatesConsidered;
                 const Eigen::VectorXd params = state_.mean().segment(f.offset, Traits::dim);
-                if (!traits.extentCompatible(f.segment, params, o, pose, ao.segmentOverlapTolerance))
+                if (!traits.extentCompatible(f, params, o, pose, ao.segmentOverlapTolerance))
                     return false;
                 Candidate c;
                 c.featureId = f.id;
@@ -764,6 +797,10 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
                         f.segment, Traits::globalSegment(obs[matchedObs[k]], pose, params),
                         params(0), params(1));
                 }
+                if constexpr (Traits::kind == FeatureKind::Plane) {
+                    const Eigen::Vector3d params = state_.mean().segment<3>(f.offset);
+                    f.boundary = mergedBoundary(f.boundary, traits.globalBoundary(obs[matchedObs[k]], pose), params);
+                }
             }
         }
     }
@@ -795,6 +832,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
         const Eigen::Vector3d pose = state_.mean().segment<3>(robot->offset);
         const InverseResult g = traits.inverse(pose, obs[i]);
         const LineSegment seg = Traits::globalSegment(obs[i], pose, g.feature);
+        const std::vector<Eigen::Vector3d> boundary = traits.globalBoundary(obs[i], pose);
         double e[4] = {0, 0, 0, 0};
         Traits::embed(g.feature, e);
         int best = -1;
@@ -820,6 +858,9 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
                     continue;
                 d = std::max(std::abs(n.dot(seg.a) - tf.params(0)), std::abs(n.dot(seg.b) - tf.params(0)));
             } else {
+                if (Traits::kind == FeatureKind::Plane &&
+                    !boundariesOverlap(tf.boundary, boundary, g.feature, ao.segmentOverlapTolerance))
+                    continue;
                 double et[4] = {0, 0, 0, 0};
                 Traits::embed(tf.params, et);
                 for (int k = 0; k < 4; ++k)
@@ -838,6 +879,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             tf.observations = 1;
             tf.lastSeen = time;
             tf.segment = seg;
+            tf.boundary = boundary;
             tentatives_.push_back(tf);
             best = static_cast<int>(tentatives_.size() - 1);
         } else {
@@ -848,17 +890,24 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
             tf.params = g.feature;
             if (Traits::kind == FeatureKind::Line)
                 tf.segment = LineSegment::merged(tf.segment, seg, g.feature(0), g.feature(1));
+            if (Traits::kind == FeatureKind::Plane)
+                tf.boundary = mergedBoundary(tf.boundary, boundary, g.feature);
         }
         touchedTentatives.push_back(best);
         ++outcome.tentative;
         if (tentatives_[static_cast<size_t>(best)].observations >= ao.validationObservations &&
             !robotIsSuspect(*robot)) {
             const LineSegment extent = tentatives_[static_cast<size_t>(best)].segment;
+            const std::vector<Eigen::Vector3d> area = tentatives_[static_cast<size_t>(best)].boundary;
             const int id = augmentFeature(*robot, obs[i], traits);
             if (Traits::kind == FeatureKind::Line) {
                 auto &f = features_[static_cast<size_t>(featureById_[id])];
                 const Eigen::VectorXd params = state_.mean().segment(f.offset, Traits::dim);
                 f.segment = LineSegment::merged(f.segment, extent, params(0), params(1));
+            }
+            if (Traits::kind == FeatureKind::Plane) {
+                auto &f = features_[static_cast<size_t>(featureById_[id])];
+                f.boundary = mergedBoundary(f.boundary, area, state_.mean().segment<3>(f.offset));
             }
             tentatives_[static_cast<size_t>(best)].observations = -1; // consumed
             ++outcome.augmented;
@@ -888,7 +937,7 @@ ObservationOutcome EkfSlam::observeLines(int robotId, double time,
 ObservationOutcome EkfSlam::observePlanes(int robotId, double time,
                                           const std::vector<PlaneObservation> &observations)
 {
-    return observeFeatures(robotId, time, observations, PlaneTraits{PlaneModel(options_.planeSensorHeight)});
+    return observeFeatures(robotId, time, observations, PlaneTraits{PlaneModel(options_.planeSensorHeight), options_.planePolarAngle});
 }
 
 ObservationOutcome EkfSlam::observeRobots(int robotId, double time,
@@ -951,6 +1000,20 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time,
     return outcome;
 }
 
+Eigen::MatrixXd EkfSlam::comparedRows(FeatureKind kind, const Eigen::VectorXd &params) const
+{
+    // A floor's θ is the azimuth of a vertical normal: two floors are compared (and fused) by
+    // ρ and φ alone, like their sightings (PlaneTraits::linearise).
+    if (kind == FeatureKind::Plane && std::abs(std::cos(params(2))) > std::cos(options_.planePolarAngle)) {
+        Eigen::MatrixXd sel = Eigen::MatrixXd::Zero(2, 3);
+        sel(0, 0) = 1.0;
+        sel(1, 2) = 1.0;
+        return sel;
+    }
+    const int dim = featureDimension(kind);
+    return Eigen::MatrixXd::Identity(dim, dim);
+}
+
 bool EkfSlam::fuseFeatures(int keepIndex, int dropIndex)
 {
     const FeatureRecord keep = features_[static_cast<size_t>(keepIndex)];
@@ -961,10 +1024,11 @@ bool EkfSlam::fuseFeatures(int keepIndex, int dropIndex)
     Eigen::VectorXd diff = state_.mean().segment(keep.offset, dim) - state_.mean().segment(drop.offset, dim);
     if (keep.kind != FeatureKind::Point)
         diff(1) = normaliseAngle(diff(1));
-    L.innovation = -diff;
-    L.noise = 1e-9 * Eigen::MatrixXd::Identity(dim, dim);
-    L.blocks[0] = {keep.offset, Eigen::MatrixXd::Identity(dim, dim)};
-    L.blocks[1] = {drop.offset, -Eigen::MatrixXd::Identity(dim, dim)};
+    const Eigen::MatrixXd sel = comparedRows(keep.kind, state_.mean().segment(keep.offset, dim));
+    L.innovation = -sel * diff;
+    L.noise = 1e-9 * Eigen::MatrixXd::Identity(sel.rows(), sel.rows());
+    L.blocks[0] = {keep.offset, sel};
+    L.blocks[1] = {drop.offset, -sel};
     L.blockCount = 2;
     const UpdateResult result = state_.update({L}, options_.covarianceForm, angleIndices_);
     noteUpdate(result, {keep.offset, drop.offset});
@@ -980,6 +1044,8 @@ bool EkfSlam::fuseFeatures(int keepIndex, int dropIndex)
         const Eigen::VectorXd params = state_.mean().segment(k.offset, dim);
         k.segment = LineSegment::merged(k.segment, drop.segment, params(0), params(1));
     }
+    if (k.kind == FeatureKind::Plane)
+        k.boundary = mergedBoundary(k.boundary, drop.boundary, state_.mean().segment<3>(k.offset));
     removeFeatureAt(dropIndex);
     ++stats_.duplicatesMerged;
     return true;
@@ -999,16 +1065,22 @@ int EkfSlam::tryMergeAround(int featureIndex)
         Eigen::VectorXd diff = state_.mean().segment(f.offset, dim) - state_.mean().segment(g.offset, dim);
         if (f.kind != FeatureKind::Point)
             diff(1) = normaliseAngle(diff(1));
-        if (diff.norm() > options_.association.lostSearchRadius)
+        if ((comparedRows(f.kind, state_.mean().segment(f.offset, dim)) * diff).norm() >
+            options_.association.lostSearchRadius)
             continue;
         if (f.kind == FeatureKind::Line &&
             !f.segment.overlaps(g.segment, options_.association.segmentOverlapTolerance))
             continue;
+        if (f.kind == FeatureKind::Plane &&
+            !boundariesOverlap(f.boundary, g.boundary, state_.mean().segment<3>(f.offset),
+                               options_.association.segmentOverlapTolerance))
+            continue;
         LinearisedObservation L;
-        L.innovation = -diff;
-        L.noise = Eigen::MatrixXd::Zero(dim, dim);
-        L.blocks[0] = {f.offset, Eigen::MatrixXd::Identity(dim, dim)};
-        L.blocks[1] = {g.offset, -Eigen::MatrixXd::Identity(dim, dim)};
+        const Eigen::MatrixXd sel = comparedRows(f.kind, state_.mean().segment(f.offset, dim));
+        L.innovation = -sel * diff;
+        L.noise = Eigen::MatrixXd::Zero(sel.rows(), sel.rows());
+        L.blocks[0] = {f.offset, sel};
+        L.blocks[1] = {g.offset, -sel};
         L.blockCount = 2;
         const auto &ao = options_.association;
         const bool sameWall = f.kind == FeatureKind::Line && ao.lineDuplicateRho > 0.0 &&
@@ -1073,7 +1145,7 @@ SlamSnapshot EkfSlam::snapshot(double time) const
             s.lines.push_back({f.id, x.segment<2>(f.offset), C, f.segment, f.observations});
             break;
         case FeatureKind::Plane:
-            s.planes.push_back({f.id, x.segment<3>(f.offset), C, f.observations});
+            s.planes.push_back({f.id, x.segment<3>(f.offset), C, f.observations, f.boundary});
             break;
         }
     }

@@ -73,6 +73,7 @@ public:
         int signature = -1;
         int observations = 0;
         LineSegment segment; ///< lines only, global frame
+        std::vector<Eigen::Vector3d> boundary; ///< planes only: convex polygon on the plane, global frame
     };
     struct RobotRecord {
         int id = 0;
@@ -87,6 +88,7 @@ public:
         int observations = 0;
         double lastSeen = 0.0;
         LineSegment segment;
+        std::vector<Eigen::Vector3d> boundary;
     };
 
 private:
@@ -105,6 +107,7 @@ private:
     int appendFeatureRecord(FeatureKind kind, int offset, int signature);
     void removeFeatureAt(int featureIndex);
     bool fuseFeatures(int keepIndex, int dropIndex);
+    Eigen::MatrixXd comparedRows(FeatureKind kind, const Eigen::VectorXd &params) const;
     int tryMergeAround(int featureIndex);
     void rebuildAngleIndices();
     void normaliseFeatureParameters();

@@ -53,6 +53,9 @@ struct EkfSlamOptions {
     RecoveryOptions recovery;
     CovarianceUpdateForm covarianceForm = CovarianceUpdateForm::Cholesky;
     double planeSensorHeight = 0.0;          ///< z_r of the depth sensor [m]
+    /// [rad] planes whose normal is this close to ±z (floors, ceilings) are updated with ρ and
+    /// φ only: their θ (azimuth of the normal) is undefined at the pole.
+    double planePolarAngle = 5.0 * 3.14159265358979323846 / 180.0;
     bool gateKnownIds = true;                ///< known IDs are still checked against the χ² gate
     bool checkConsistency = true;            ///< verify touched blocks after every update
     int reserveState = 0;                    ///< pre-allocate P for this many entries

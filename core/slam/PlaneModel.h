@@ -27,6 +27,7 @@ public:
     };
 
     explicit PlaneModel(double sensorHeight = 0.0) : sensorHeight_(sensorHeight) {}
+    double sensorHeight() const { return sensorHeight_; }
 
     Prediction predict(const Eigen::Vector3d &robot, const Feature &plane) const;
     Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z) const;

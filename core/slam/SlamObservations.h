@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 namespace cairn::slam {
 
 struct PointObservation {
@@ -29,6 +31,9 @@ struct LineObservation {
 struct PlaneObservation {
     Eigen::Vector3d z;      ///< (ρ_L, θ_L, φ_L)
     Eigen::Matrix3d noise;
+    /// Convex polygon of the inliers in the sensor frame (PlaneExtractor's boundary); empty
+    /// = extent unknown, then only the χ² gate decides.
+    std::vector<Eigen::Vector3d> boundary = {};
 };
 
 /// What happened to one batch of observations.

@@ -57,6 +57,9 @@ struct SlamSnapshot {
         Eigen::Vector3d params = Eigen::Vector3d::Zero(); ///< (ρ, θ, φ)
         Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
         int observations = 0;
+        /// Convex polygon on the plane (global frame, counter-clockwise around the normal);
+        /// empty when the plane was added without an extent.
+        std::vector<Eigen::Vector3d> boundary;
     };
     double time = 0.0;
     std::vector<Robot> robots;

@@ -9,6 +9,8 @@ cairn_add_test(test_slam_consistency SOURCES test_slam_consistency.cpp LIBS cair
 cairn_add_test(test_slam_bad_data SOURCES test_slam_bad_data.cpp LIBS cairn_slam)
 cairn_add_test(test_slam_lines SOURCES test_slam_lines.cpp LaserTestHelpers.h LIBS cairn_slam)
 target_include_directories(test_slam_lines PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+cairn_add_test(test_slam_planes SOURCES test_slam_planes.cpp PlaneTestHelpers.h LIBS cairn_slam TIMEOUT 120)
+target_include_directories(test_slam_planes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 cairn_add_test(test_slam_carmen SOURCES test_slam_carmen.cpp LIBS cairn_slam LABELS integration TIMEOUT 120)
 cairn_add_test(test_slam_mrclam SOURCES test_slam_mrclam.cpp LIBS cairn_slam LABELS slow TIMEOUT 600)
 
