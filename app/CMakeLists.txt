@@ -25,6 +25,7 @@ add_library(cairn_cli STATIC
   cli/slam_command.cpp
   cli/store_commands.cpp cli/store_commands.h
   cli/map_commands.cpp cli/map_commands.h
+  cli/run_command.cpp
   cli/sim_command.cpp)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(cairn_cli PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_team_runtime cairn_gamebots Qt6::Core)

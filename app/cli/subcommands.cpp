@@ -14,6 +14,10 @@ const std::vector<Subcommand> &subcommands() {
       {"slam", "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb] [--alone] --report FILE.json",
        "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON",
        &runSlamCommand},
+      {"run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--trajectories]",
+       "run a scenario's simulated team without a window (links, decoder, database, SLAM) and write "
+       "ATE against the ground truth and the line-map error as JSON",
+       &runRunCommand},
       {"import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
        "import a dataset into the team database as one session", &runImportCommand},
       {"export", "DB --table NAME --csv FILE|-", "write one database table as CSV", &runExportCommand},

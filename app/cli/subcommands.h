@@ -22,6 +22,7 @@ QString usage();
 
 int runDecodeCommand(const QStringList &args);
 int runSlamCommand(const QStringList &args);
+int runRunCommand(const QStringList &args);
 int runSimCommand(const QStringList &args);
 
 }  // namespace cairn::cli

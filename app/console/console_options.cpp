@@ -1,6 +1,7 @@
 #include "console_options.h"
 
 #include "links/link.h"
+#include "store/store_settings.h"
 
 namespace cairn::console {
 
@@ -8,13 +9,21 @@ QString consoleOptionsHelp() {
   return QStringLiteral(
       "\nwindow options:\n"
       "  --no-sim              do not start the built-in simulated team\n"
-      "  --sim-robots N        number of simulated robots, ids 1..N (default 3, at most %1)\n"
+      "  --scenario FILE|NAME  the simulated team's scenario (default thesis-office: two robots\n"
+      "                        driving their tours in the office world; see resources/scenarios)\n"
+      "  --sim-robots N        instead of a scenario, N plain robots in cairn-robot's room, ids 1..N\n"
+      "                        (at most %1)\n"
+      "  --db URI              record the session into this database: FILE, sqlite:FILE or\n"
+      "                        postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (default: cairn.db\n"
+      "                        in the application data folder)\n"
+      "  --no-db               do not record\n"
       "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
       "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT, tcp:HOST:PORT or\n"
       "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
       "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
       "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
-      "  --tab NAME            show this tab first: sensors, waypoints, settings, packets or links\n"
+      "  --tab NAME            show this tab first: sensors, waypoints, settings, packets, links,\n"
+      "                        map, 3d or editor\n"
       "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
       "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
       .arg(kMaxSimulatedRobots);
@@ -37,6 +46,8 @@ bool qtOptionTakesValue(const QString &arg) {
 ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
   ConsoleOptionsParse result;
   ConsoleOptions &o = result.options;
+  o.record = true;
+  bool plainRobots = false;  // --sim-robots: no scenario
   auto valueOf = [&](qsizetype &i, const QString &option) -> std::optional<QString> {
     if (i + 1 >= arguments.size()) {
       result.error = QStringLiteral("%1 needs a value").arg(option);
@@ -68,6 +79,21 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       if (!ok || n < 0 || n > kMaxSimulatedRobots)
         result.error = QStringLiteral("--sim-robots: '%1' is not a number from 0 to %2").arg(*v).arg(kMaxSimulatedRobots);
       o.simulatedRobots = n;
+      plainRobots = true;
+    } else if (arg == QLatin1String("--scenario")) {
+      const auto v = value();
+      if (!v) break;
+      if (v->isEmpty()) result.error = QStringLiteral("--scenario needs a file or the name of a shipped scenario");
+      o.scenario = *v;
+    } else if (arg == QLatin1String("--db")) {
+      const auto v = value();
+      if (!v) break;
+      QString why;
+      if (!StoreSettings::fromUri(*v, &why)) result.error = QStringLiteral("--db: ") + why;
+      o.databaseUri = *v;
+      o.record = true;
+    } else if (arg == QLatin1String("--no-db")) {
+      o.record = false;
     } else if (arg == QLatin1String("--link")) {
       const auto v = value();
       if (!v) break;
@@ -88,14 +114,17 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       const auto v = value();
       if (!v) break;
       if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"), QStringLiteral("settings"),
-                       QStringLiteral("links")}.contains(*v))
-        result.error = QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets or links").arg(*v);
+                       QStringLiteral("links"), QStringLiteral("map"), QStringLiteral("3d"), QStringLiteral("editor")}.contains(*v))
+        result.error = QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets, links, map, 3d or editor").arg(*v);
       o.initialTab = *v;
     } else {
       result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);
     }
   }
   if (result.ok() && !o.screenshotPath.isEmpty() && o.quitAfterSeconds <= 0) o.quitAfterSeconds = 5;
+  if (result.ok() && plainRobots && !o.scenario.isEmpty()) result.error = QStringLiteral("give either --scenario or --sim-robots, not both");
+  if (result.ok() && !o.record && !o.databaseUri.isEmpty()) result.error = QStringLiteral("give either --db or --no-db, not both");
+  if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);
   if (o.simulatedRobots == 0) o.simulate = false;
   return result;
 }

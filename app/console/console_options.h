@@ -13,7 +13,19 @@ struct ConsoleOptions {
   QString screenshotPath;         ///< save a picture of the window before quitting
   double quitAfterSeconds = 0;    ///< 0: run until closed
   QString initialTab;             ///< "sensors", "waypoints", "settings", "packets" or "links": the tab shown first
+  // The embedded defaults of the command line (parseConsoleOptions) differ from those of a
+  // default-constructed struct, which the tests use: a window built in code records nothing
+  // and starts plain robots unless asked.
+  /// The simulated team's scenario (file or shipped name); empty: simulatedRobots plain
+  /// robots in cairn-robot's room. The command line's default is kDefaultScenario unless
+  /// --sim-robots is given.
+  QString scenario;
+  QString databaseUri;            ///< --db; empty: the default SQLite file
+  bool record = false;            ///< record the session; the command line's default is true (--no-db: false)
 };
+
+/// The scenario the console starts when nothing else is asked for.
+inline constexpr const char *kDefaultScenario = "thesis-office";
 
 struct ConsoleOptionsParse {
   ConsoleOptions options;

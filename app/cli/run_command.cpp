@@ -1,0 +1,130 @@
+// `cairn run --scenario FILE`: the whole stack without a window (simulated robots → links →
+// decoder → database → SLAM), then the figures against the simulator's ground truth.
+#include "subcommands.h"
+
+#include "console/scenario_run.h"
+
+#include <QFile>
+#include <QJsonDocument>
+#include <QTextStream>
+
+namespace {
+
+QTextStream &err() {
+  static QTextStream s(stderr);
+  return s;
+}
+
+QTextStream &out() {
+  static QTextStream s(stdout);
+  return s;
+}
+
+void printUsage() {
+  err() << "usage: cairn run --scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
+           "                 [--trajectories]\n"
+           "  --scenario       a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
+           "                   one: thesis-office, building-4\n"
+           "  --duration S     seconds of real time to run (default: the scenario's)\n"
+           "  --report FILE    JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
+           "                   dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
+           "                   map.missed_walls, timing, recorder\n"
+           "  --db URI         record into this database (FILE, sqlite:FILE or postgresql://…);\n"
+           "                   default: the console's SQLite file in the user's data folder\n"
+           "  --trajectories   include the SLAM trajectories in the report\n";
+  err().flush();
+}
+
+int fail(const QString &message, int code) {
+  err() << "cairn run: " << message << "\n";
+  err().flush();
+  return code;
+}
+
+}  // namespace
+
+namespace cairn::cli {
+
+int runRunCommand(const QStringList &args) {
+  QString scenarioArg, reportPath, db;
+  double duration = 0;
+  bool trajectories = false;
+  for (qsizetype i = 0; i < args.size(); ++i) {
+    const QString &a = args[i];
+    auto value = [&](QString &target) {
+      if (i + 1 >= args.size()) return false;
+      target = args[++i];
+      return true;
+    };
+    QString v;
+    if (a == "--help" || a == "-h") {
+      printUsage();
+      return 0;
+    } else if (a == "--scenario") {
+      if (!value(scenarioArg)) return fail("--scenario needs a file or a name", 2);
+    } else if (a == "--report") {
+      if (!value(reportPath)) return fail("--report needs a file name", 2);
+    } else if (a == "--db") {
+      if (!value(db)) return fail("--db needs a database (FILE, sqlite:FILE or postgresql://…)", 2);
+    } else if (a == "--duration") {
+      bool ok = false;
+      if (!value(v) || (duration = v.toDouble(&ok), !ok) || duration <= 0 || duration > 24 * 3600)
+        return fail("--duration needs a positive number of seconds, not '" + v + "'", 2);
+    } else if (a == "--trajectories") {
+      trajectories = true;
+    } else {
+      printUsage();
+      return fail("unknown argument '" + a + "'", 2);
+    }
+  }
+  if (scenarioArg.isEmpty()) {
+    printUsage();
+    return fail("--scenario is required", 2);
+  }
+  if (reportPath.isEmpty()) return fail("--report FILE.json is required", 2);
+
+  QString error;
+  const auto scenario = console::loadScenario(console::resolveScenarioPath(scenarioArg), &error);
+  if (!scenario) return fail(error, 1);
+  console::ScenarioRunOptions options;
+  options.scenario = *scenario;
+  options.duration = duration;
+  options.databaseUri = db;
+  options.withTrajectories = trajectories;
+  err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
+        << (duration > 0 ? duration : scenario->duration) << " s…\n";
+  err().flush();
+  const console::ScenarioRunResult r = console::runScenario(options);
+  if (!r.ok) return fail(r.error, 1);
+
+  QFile file(reportPath);
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate)) return fail("cannot write " + reportPath + ": " + file.errorString(), 1);
+  file.write(QJsonDocument(r.json).toJson(QJsonDocument::Indented));
+  file.close();
+
+  for (const auto &[id, f] : r.robots)
+    out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (unaligned %5 m), %6 m driven%7\n")
+                 .arg(id)
+                 .arg(f.ateRmse, 0, 'f', 3)
+                 .arg(f.ateRmseUnaligned, 0, 'f', 3)
+                 .arg(f.deadReckoningAteRmse, 0, 'f', 3)
+                 .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
+                 .arg(f.distance, 0, 'f', 1)
+                 .arg(f.tourSent ? "" : " (its tour was not sent)");
+  const auto &m = r.map;
+  out() << QString("map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
+                   "walls: %7 seen of %8, %9 mapped, %10 missed\n")
+               .arg(m.lines).arg(m.matchedLines).arg(m.spuriousLines)
+               .arg(m.lineRmse, 0, 'f', 3).arg(m.angleRmseDeg, 0, 'f', 2).arg(m.duplicates)
+               .arg(m.wallsSeen).arg(m.walls).arg(m.wallsMapped).arg(m.missedWalls);
+  out() << QString("recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
+               .arg(r.sessionId).arg(r.database).arg(r.rowsWritten)
+               .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())
+               .arg(r.wallSeconds, 0, 'f', 1).arg(r.cpuSeconds, 0, 'f', 1).arg(r.robotCpuSeconds, 0, 'f', 1)
+               .arg(r.updateMicrosMean, 0, 'f', 0).arg(r.problems);
+  if (r.problems) out() << "last problem: " << r.lastProblem << "\n";
+  out().flush();
+  return 0;
+}
+
+}  // namespace cairn::cli
