@@ -177,7 +177,7 @@ void LayoutEditorWidget::showPackets() {
     }
   }
   packets_->resizeColumnsToContents();
-  if (current_ >= 0) packets_->setCurrentCell(current_, 2);
+  if (current_ >= 0) packets_->setCurrentCell(current_, 0);
   filling_ = false;
   showFields();
 }
@@ -199,7 +199,7 @@ bool LayoutEditorWidget::selectPacket(const QString &name) {
     if (table_.packets[i].name == name) {
       current_ = i;
       filling_ = true;
-      packets_->setCurrentCell(i, 2);
+      packets_->setCurrentCell(i, 0);
       filling_ = false;
       showFields();
       return true;
@@ -225,9 +225,9 @@ void LayoutEditorWidget::packetEdited(int row, int column) {
 
 void LayoutEditorWidget::check() {
   result_ = table_.validate();
-  problem_->setText(result_.ok() ? tr("The layout is valid: %1 packets.").arg(result_.layout->packets().size())
-                                 : tr("Invalid layout — %1").arg(result_.error));
-  problem_->setStyleSheet(result_.ok() ? QStringLiteral("color: #207020;") : QStringLiteral("color: #c01010;"));
+  // Only the good news here: the page that holds the editor shows the problem in words.
+  problem_->setText(result_.ok() ? tr("The layout is valid: %1 packets.").arg(result_.layout->packets().size()) : QString());
+  problem_->setStyleSheet(QStringLiteral("color: #207020;"));
   emit changed();
 }
 
