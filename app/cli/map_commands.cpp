@@ -197,13 +197,14 @@ int runPlanPathCommand(const QStringList &args) {
   const char *cmd = "plan-path";
   QCommandLineParser parser;
   parser.setApplicationDescription(
-      "Path on an occupancy grid (SPEC §9), in metres. A* (8 neighbours), Dijkstra or greedy best-first;\n"
+      "Path on an occupancy grid (SPEC §9), in metres. Jump point search or A* (8 neighbours, the same\n"
+      "optimal paths), Dijkstra or greedy best-first;\n"
       "with several goals the nearest by path is taken. Chebyshev and Euclidean are admissible for\n"
       "A*, Manhattan is not (faster, may be longer). Writes the path and its cost as JSON.");
   parser.addPositionalArgument("MAP", "occupancy grid: MAPINFO .xml or map_server .yaml");
   parser.addOption({"from", "start X,Y in metres", "X,Y"});
   parser.addOption({"to", "goal(s) X,Y[;X,Y…] in metres", "X,Y"});
-  parser.addOption({"algorithm", "astar (default), dijkstra or greedy", "NAME", "astar"});
+  parser.addOption({"algorithm", "jps (jump point search, default: A*'s paths, faster), astar, dijkstra or greedy", "NAME", "jps"});
   parser.addOption({"heuristic", "euclidean (default), chebyshev or manhattan", "NAME", "euclidean"});
   parser.addOption({"tie-break", "lowest-h (default) or cross-product", "RULE", "lowest-h"});
   parser.addOption({"robot-radius", "robot radius inflated into the obstacles, metres (default 0)", "M", "0"});
@@ -231,10 +232,11 @@ int runPlanPathCommand(const QStringList &args) {
 
   GridPlannerOptions options;
   const QString algorithm = parser.value("algorithm").toLower(), heuristic = parser.value("heuristic").toLower(), tie = parser.value("tie-break").toLower();
-  if (algorithm == "astar" || algorithm == "a*") options.algorithm = SearchAlgorithm::AStar;
+  if (algorithm == "jps") options.algorithm = SearchAlgorithm::JumpPointSearch;
+  else if (algorithm == "astar" || algorithm == "a*") options.algorithm = SearchAlgorithm::AStar;
   else if (algorithm == "dijkstra") options.algorithm = SearchAlgorithm::Dijkstra;
   else if (algorithm == "greedy") options.algorithm = SearchAlgorithm::GreedyBestFirst;
-  else return usageError(cmd, "--algorithm: expected astar, dijkstra or greedy, got \"" + algorithm + "\"");
+  else return usageError(cmd, "--algorithm: expected jps, astar, dijkstra or greedy, got \"" + algorithm + "\"");
   if (heuristic == "manhattan") options.heuristic = Heuristic::Manhattan;
   else if (heuristic == "chebyshev") options.heuristic = Heuristic::Chebyshev;
   else if (heuristic == "euclidean") options.heuristic = Heuristic::Euclidean;
