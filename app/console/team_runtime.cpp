@@ -11,6 +11,8 @@
 
 #include <QCoreApplication>
 #include <QDateTime>
+#include <QDir>
+#include <QFileInfo>
 #include <QLoggingCategory>
 #include <QThread>
 
@@ -88,6 +90,8 @@ QString TeamRuntime::start() {
     const QString uri = options_.databaseUri.isEmpty() ? StoreSettings::defaultSqlitePath() : options_.databaseUri;
     if (const auto settings = StoreSettings::fromUri(uri, &why)) {
       store_ = *settings;
+      // The user's data folder may not exist yet on a fresh machine.
+      if (store_.engine == StoreEngine::Sqlite) QDir().mkpath(QFileInfo(store_.sqlitePath).absolutePath());
       writer_ = std::make_unique<ReportWriter>(store_);
       connect(writer_.get(), &ReportWriter::writeFailed, this, [this](const QString &m) { report(QStringLiteral("database: ") + m); });
       connect(writer_.get(), &ReportWriter::overloaded, this, [this](quint64, const QString &m) { report(QStringLiteral("database: ") + m); });
