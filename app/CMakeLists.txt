@@ -37,11 +37,14 @@ add_library(cairn_console STATIC
   console/connection_manager_wiring.cpp console/connection_manager_wiring.h
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
-  console/waypoint_commands.cpp console/waypoint_commands.h)
+  console/waypoint_commands.cpp console/waypoint_commands.h
+  console/robot_wizard_wiring.cpp console/robot_wizard_wiring.h)
 target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
   ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(cairn_console PUBLIC cairn_cli cairn_team_runtime cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets
   Qt6::Widgets SDL2::SDL2)
+# Robot → Add/Edit robot (issue 6): the wizard and the team robots in the database.
+target_link_libraries(cairn_console PUBLIC cairn_robot_wizard)
 
 add_executable(cairn main.cpp)
 target_link_libraries(cairn PRIVATE cairn_cli cairn_console)

@@ -24,7 +24,7 @@ if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
     echo "== $(basename "$bench")"
     runner=()
     case "$(basename "$bench")" in
-      bench_view3d) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24") ;;
+      bench_view3d|bench_console_latency) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24") ;;
     esac
     timeout 300 "${runner[@]}" "$bench" --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING' \
       || echo "($(basename "$bench") did not finish cleanly)"

@@ -2,6 +2,7 @@
 
 #include "connection_manager_wiring.h"
 #include "gamepad_source.h"
+#include "robot_wizard_wiring.h"
 #include "simulated_team.h"
 #include "teleop_controller.h"
 #include "waypoint_commands.h"
@@ -100,6 +101,7 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   summary_->setObjectName(QStringLiteral("teamSummary"));
   statusBar()->addWidget(problem_, 1);
   statusBar()->addPermanentWidget(summary_);
+  robotWizard_ = new RobotWizardWiring(this);
   buildMenus();
 
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
@@ -108,6 +110,10 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     onReport(report);
   });
   connect(coordinator_, &Coordinator::ackReceived, this, &MainWindow::onAck);
+  // A robot described in the wizard: the tabs showing it switch to its new layout.
+  connect(coordinator_, &Coordinator::robotLayoutChanged, this, [this](uint8_t robot) {
+    if (robot == robotList_->selectedRobot()) onRobotSelected(robot);
+  });
   connect(coordinator_, &Coordinator::commandSent, this, [this](uint8_t robot, const Packet &packet) {
     packetLog_->addCommand(robot, packet, *coordinator_->layoutOf(robot), nowMs());
   });
@@ -291,6 +297,7 @@ void MainWindow::buildMenus() {
   QMenu *file = menuBar()->addMenu(tr("&File"));
   QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
+  robotWizard_->addMenu(menuBar());
   QMenu *settings = menuBar()->addMenu(tr("&Settings"));
   settings->addAction(tr("&Coordinator settings…"), this, &MainWindow::showCoordinatorSettingsDialog);
   QMenu *help = menuBar()->addMenu(tr("&Help"));
@@ -303,6 +310,7 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::start() {
+  if (const QString why = robotWizard_->loadTeam(); !why.isEmpty()) showProblem(why);
   for (const QString &uri : options_.linkUris) {
     QString why;
     if (const auto settings = LinkSettings::fromUri(uri, &why))

@@ -35,6 +35,7 @@ struct Waypoint;
 namespace cairn::console {
 
 class ConnectionManagerWiring;
+class RobotWizardWiring;
 class SimulatedTeam;
 class TeleopController;
 
@@ -65,6 +66,8 @@ class MainWindow : public QMainWindow {
   TeleopController *teleop() const { return teleop_; }
   QTabWidget *tabs() const { return tabs_; }
   widgets::CommandComposerWidget *commandComposer() const { return composer_; }
+  /// Robot → Add robot… / Edit robot… (the robot wizard) and the stored team robots.
+  RobotWizardWiring *robotWizard() const { return robotWizard_; }
   /// Shows a tab by its --tab name: sensors, waypoints, settings, packets, links.
   bool showTab(const QString &name);
 
@@ -135,6 +138,7 @@ class MainWindow : public QMainWindow {
   TeleopController *teleop_ = nullptr;
   widgets::CommandComposerWidget *composer_ = nullptr;
   QWidget *packetsPage_ = nullptr;  ///< the packet debugger and the command composer
+  RobotWizardWiring *robotWizard_ = nullptr;
   QTabWidget *tabs_ = nullptr;
   QLabel *summary_ = nullptr;
   QLabel *problem_ = nullptr;

@@ -47,3 +47,8 @@ cairn_add_test(test_robot_wizard SOURCES test_robot_wizard.cpp
 # seek, remove (offscreen).
 cairn_add_test(test_connection_manager SOURCES test_connection_manager.cpp
   LIBS cairn_console cairn_recorder LABELS integration gui TIMEOUT 90)
+cairn_add_test(test_robot_wizard_live SOURCES test_robot_wizard_live.cpp
+  LIBS cairn_console LABELS integration gui slow TIMEOUT 90)
+if(TARGET cairn-robot)
+  add_dependencies(test_robot_wizard_live cairn-robot)
+endif()

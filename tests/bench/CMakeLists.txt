@@ -23,3 +23,7 @@ endif()
 add_executable(bench_sim bench_sim.cpp)
 target_link_libraries(bench_sim PRIVATE cairn_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The console window's UI-thread latency with 4 robots streaming over UDP (issue 6); target
+# no event-loop tick later than 50 ms. The window holds an OpenGL view: run under xvfb-run.
+add_executable(bench_console_latency bench_console_latency.cpp)
+target_link_libraries(bench_console_latency PRIVATE cairn_console)
