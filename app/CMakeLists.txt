@@ -38,13 +38,19 @@ add_library(cairn_console STATIC
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
   console/waypoint_commands.cpp console/waypoint_commands.h
-  console/robot_wizard_wiring.cpp console/robot_wizard_wiring.h)
+  console/robot_wizard_wiring.cpp console/robot_wizard_wiring.h
+  console/map_tabs.cpp console/map_tabs.h)
 target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
   ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(cairn_console PUBLIC cairn_cli cairn_team_runtime cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets
   Qt6::Widgets SDL2::SDL2)
 # Robot → Add/Edit robot (issue 6): the wizard and the team robots in the database.
 target_link_libraries(cairn_console PUBLIC cairn_robot_wizard)
+# The map tabs (issues 7, 8): the VTK 3D view and the 2D map widgets; the default world.
+target_link_libraries(cairn_console PUBLIC cairn_view3d cairn_map_widgets)
+target_compile_definitions(cairn_console PRIVATE
+  CAIRN_MAPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/resources/maps"
+  CAIRN_MAPS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cairn/maps")
 
 add_executable(cairn main.cpp)
 target_link_libraries(cairn PRIVATE cairn_cli cairn_console)

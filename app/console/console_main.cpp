@@ -4,6 +4,7 @@
 #include "main_window.h"
 
 #include "cli/subcommands.h"
+#include "vtk_view_widget.h"
 
 #include <QApplication>
 #include <QPixmap>
@@ -29,6 +30,9 @@ int runConsole(int argc, char **argv) {
   }
   const ConsoleOptions options = parsed.options;
 
+  // VTK's OpenGL 3.2 core context for the 3D Map tab: the default format must be set before
+  // the QApplication exists. Harmless where GL is unusable (the tab then says why).
+  QSurfaceFormat::setDefaultFormat(view3d::VtkViewWidget::defaultFormat());
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("cairn"));
   QApplication::setApplicationDisplayName(QStringLiteral("Cairn"));

@@ -2,6 +2,7 @@
 
 #include "connection_manager_wiring.h"
 #include "gamepad_source.h"
+#include "map_tabs.h"
 #include "robot_wizard_wiring.h"
 #include "simulated_team.h"
 #include "teleop_controller.h"
@@ -18,6 +19,7 @@
 #include "widgets/sensor_data_widget.h"
 #include "widgets/teleop_widget.h"
 #include "widgets/waypoint_list_widget.h"
+#include "widgets/maps/grid_editor_widget.h"
 
 #include <QAction>
 #include <QCloseEvent>
@@ -77,6 +79,10 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   tabs_->addTab(packetsPage_, tr("Packet Debugger"));
   connections_ = new ConnectionManagerWiring(this, linkStatus_);  // the statistics table inside the manager
   tabs_->addTab(connections_->widget(), tr("Links"));
+  mapTabs_ = new MapTabs(this);
+  tabs_->addTab(mapTabs_->mapPage(), tr("Map"));
+  tabs_->addTab(mapTabs_->view3dPage(), tr("3D Map"));
+  tabs_->addTab(mapTabs_->editorPage(), tr("Map Editor"));
 
   // The team and the teleop panel stay visible above every tab.
   auto *top = new QSplitter(Qt::Horizontal, this);
@@ -107,7 +113,18 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
     packetLog_->addReport(report);
     sensorData_->addReport(report);
+    mapTabs_->onReport(report);
     onReport(report);
+  });
+  connect(coordinator_, &Coordinator::laserScanReceived, mapTabs_, &MapTabs::onLaserScan);
+  connect(mapTabs_, &MapTabs::robotPicked, this, [this](int robot) { robotList_->selectRobot(robot); });
+  connect(mapTabs_, &MapTabs::problem, this, &MainWindow::showProblem);
+  // The editor's "Send to robot": the path becomes that robot's waypoint list and is sent.
+  connect(mapTabs_, &MapTabs::pathSendRequested, this, [this](int robot, const QList<widgets::Waypoint> &tour) {
+    robotList_->selectRobot(robot);
+    if (waypoints_->robot() != robot) return showProblem(tr("robot %1 is not in the robot list").arg(robot));
+    waypoints_->setWaypoints(tour);
+    sendTour(tour);
   });
   connect(coordinator_, &Coordinator::ackReceived, this, &MainWindow::onAck);
   // A robot described in the wizard: the tabs showing it switch to its new layout.
@@ -174,6 +191,9 @@ bool MainWindow::showTab(const QString &name) {
                   : name == QLatin1String("settings")  ? static_cast<QWidget *>(moduleSettings_)
                   : name == QLatin1String("packets")   ? packetsPage_
                   : name == QLatin1String("links")     ? static_cast<QWidget *>(connections_->widget())
+                  : name == QLatin1String("map")       ? mapTabs_->mapPage()
+                  : name == QLatin1String("3d")        ? mapTabs_->view3dPage()
+                  : name == QLatin1String("editor")    ? mapTabs_->editorPage()
                                                        : nullptr;
   if (!page) return false;
   tabs_->setCurrentWidget(page);
@@ -249,6 +269,7 @@ void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
       return;
     }
   }
+  mapTabs_->setWaypoints(robot, tour);
   pendingTourAcks_ = int(packets.size());
   pendingTourRobot_ = robot;
   pendingTourSize_ = int(tour.size());
@@ -295,6 +316,7 @@ MainWindow::~MainWindow() { shutDown(); }
 
 void MainWindow::buildMenus() {
   QMenu *file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Map editor…"), this, [this] { showTab(QStringLiteral("editor")); });
   QAction *quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
   robotWizard_->addMenu(menuBar());
@@ -404,6 +426,12 @@ void MainWindow::redraw() {
   QList<QPair<int, ProtocolLayoutPtr>> composerRobots;
   for (const RobotInfo &r : robots) composerRobots.append({r.id, r.layout});
   composer_->setRobots(composerRobots);
+  {
+    QList<int> ids;
+    for (const RobotInfo &r : robots) ids << r.id;
+    mapTabs_->editor()->setRobots(ids);
+  }
+  mapTabs_->redraw();
   if (robotList_->selectedRobot() < 0 && robotList_->rowCount() > 0)
     robotList_->selectRobot(robotList_->cellText(0, widgets::RobotListWidget::IdColumn).toInt());
   packetLog_->refresh(now);
@@ -438,7 +466,10 @@ QString MainWindow::summaryText() const {
              .arg(up).arg(links_.size()).arg(packets).arg(decodeErrors).arg(rejected);
 }
 
+void MainWindow::showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot) { mapTabs_->showSlamSnapshot(snapshot); }
+
 void MainWindow::onRobotSelected(int robot) {
+  mapTabs_->setSelectedRobot(robot);
   sensorData_->setRobot(robot, robot >= 0 ? coordinator_->layoutOf(uint8_t(robot)) : nullptr);
   if (robot != waypoints_->robot()) {
     latestNavigation_.reset();

@@ -10,6 +10,8 @@
 #include "links/link.h"
 #include "team/coordinator.h"
 
+#include "SlamSnapshot.h"
+
 #include <QHash>
 #include <QList>
 #include <QMainWindow>
@@ -36,6 +38,7 @@ namespace cairn::console {
 
 class ConnectionManagerWiring;
 class RobotWizardWiring;
+class MapTabs;
 class SimulatedTeam;
 class TeleopController;
 
@@ -68,8 +71,13 @@ class MainWindow : public QMainWindow {
   widgets::CommandComposerWidget *commandComposer() const { return composer_; }
   /// Robot → Add robot… / Edit robot… (the robot wizard) and the stored team robots.
   RobotWizardWiring *robotWizard() const { return robotWizard_; }
-  /// Shows a tab by its --tab name: sensors, waypoints, settings, packets, links.
+  /// Shows a tab by its --tab name: sensors, waypoints, settings, packets, links, map, 3d, editor.
   bool showTab(const QString &name);
+  /// The Map, 3D Map and Map Editor tabs.
+  MapTabs *mapTabs() const { return mapTabs_; }
+  /// A SLAM snapshot for the Map and 3D Map tabs (robot poses with covariance, line and point
+  /// features). The SLAM worker's snapshotReady is connected here (queued, GUI thread).
+  void showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot);
 
   const widgets::CoordinatorSettings &coordinatorSettings() const { return settings_; }
   /// Applies new coordinator settings to teleop, the views and the timer; `save` stores them.
@@ -138,6 +146,7 @@ class MainWindow : public QMainWindow {
   TeleopController *teleop_ = nullptr;
   widgets::CommandComposerWidget *composer_ = nullptr;
   QWidget *packetsPage_ = nullptr;  ///< the packet debugger and the command composer
+  MapTabs *mapTabs_ = nullptr;
   RobotWizardWiring *robotWizard_ = nullptr;
   QTabWidget *tabs_ = nullptr;
   QLabel *summary_ = nullptr;

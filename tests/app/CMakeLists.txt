@@ -30,6 +30,9 @@ cairn_add_test(test_slam_worker
   LIBS cairn_console LABELS integration TIMEOUT 60)
 target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam)
 
+# The Map, 3D Map and Map Editor tabs (offscreen: the 3D view must stay off).
+cairn_add_test(test_map_tabs SOURCES test_map_tabs.cpp LIBS cairn_console LABELS integration gui TIMEOUT 60)
+
 # The team runtime headless: the thesis scenario's real cairn-robot processes → links →
 # recorder (SQLite) → SLAM for 25 s, and the scenario parser on broken files.
 cairn_add_test(test_team_runtime SOURCES test_team_runtime.cpp

@@ -290,6 +290,7 @@ void GridEditorCanvas::mousePressEvent(QMouseEvent *event) {
   const QPointF world = widgetToWorld(event->position());
   if (tool_ == Tool::Pan || (event->modifiers() & Qt::ControlModifier)) {
     panning_ = true;
+    userView_ = true;
     setCursor(Qt::ClosedHandCursor);
     return;
   }
@@ -433,6 +434,16 @@ void GridEditorCanvas::finishStroke() {
   undo_->push(new CellEditCommand(this, std::move(stroke_), tr("Paint")));
   stroke_.clear();
   emit gridChanged();
+}
+
+void GridEditorCanvas::resizeEvent(QResizeEvent *event) {
+  MapCanvas::resizeEvent(event);
+  if (!userView_) fitAll();  // e.g. a document opened before the tab was first shown
+}
+
+void GridEditorCanvas::wheelEvent(QWheelEvent *event) {
+  userView_ = true;
+  MapCanvas::wheelEvent(event);
 }
 
 void GridEditorCanvas::keyPressEvent(QKeyEvent *event) {

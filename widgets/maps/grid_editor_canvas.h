@@ -125,6 +125,8 @@ class GridEditorCanvas : public MapCanvas {
   void mouseReleaseEvent(QMouseEvent *event) override;
   void leaveEvent(QEvent *event) override;
   void keyPressEvent(QKeyEvent *event) override;
+  void resizeEvent(QResizeEvent *event) override;
+  void wheelEvent(QWheelEvent *event) override;
 
  private:
   static maps::CellState stateOfButton(Qt::MouseButton button);
@@ -146,6 +148,7 @@ class GridEditorCanvas : public MapCanvas {
   bool filledRectangles_ = false;
   double planOpacity_ = 0.6;
   bool cellLines_ = true;
+  bool userView_ = false;  ///< the user zoomed or panned: a resize keeps the view, else it refits
 
   // The gesture in progress.
   Qt::MouseButton button_ = Qt::NoButton;

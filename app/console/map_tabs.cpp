@@ -1,0 +1,241 @@
+#include "map_tabs.h"
+
+#include "vtk_view_widget.h"
+#include "widgets/maps/grid_editor_widget.h"
+#include "widgets/maps/team_map_view.h"
+#include "widgets/waypoint_list_widget.h"
+
+#include "maps/map_server_format.h"
+#include "maps/mapinfo_format.h"
+
+#include <QAction>
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QLabel>
+#include <QToolBar>
+#include <QUndoStack>
+#include <QVBoxLayout>
+
+namespace cairn::console {
+
+namespace {
+QColor toQColor(const view3d::Rgb &c) { return QColor::fromRgbF(float(c.r), float(c.g), float(c.b)); }
+
+view3d::FloorGrid floorOf(const maps::OccupancyGrid &grid) {
+  view3d::FloorGrid floor;
+  floor.width = grid.cols();
+  floor.height = grid.rows();
+  floor.cellSize = grid.cellWidth();  // the 3D floor has square cells; MAPINFO grids may not, close enough for a floor
+  floor.originX = grid.origin().x;
+  floor.originY = grid.origin().y;
+  floor.cells.reserve(grid.cellCount());
+  for (const maps::CellState s : grid.cells())
+    floor.cells.push_back(s == maps::CellState::Occupied ? int8_t(100) : s == maps::CellState::Free ? int8_t(0) : int8_t(-1));
+  return floor;
+}
+
+QVBoxLayout *pageLayout(QWidget *page) {
+  auto *layout = new QVBoxLayout(page);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(0);
+  return layout;
+}
+}  // namespace
+
+MapTabs::MapTabs(QWidget *pageParent) : QObject(pageParent) {
+  build3dPage(pageParent);
+  buildMapPage(pageParent);
+  editor_ = new widgets::GridEditorWidget(pageParent);
+  editorPage_ = editor_;
+  connect(editor_, &widgets::GridEditorWidget::sendPathRequested, this, &MapTabs::pathSendRequested);
+  const QString world = defaultWorldPath();
+  QString why;
+  if (!world.isEmpty() && !loadWorld(world, &why)) mapStatus_->setText(why);
+  // The editor starts on the world's floor plan (resources/maps/README.md: office.png at
+  // 2 cm/px, 10 cm cells, free ≥ 90 %, unknown ≥ 40 %), so it shows what the grid came from.
+  const QString plan = QFileInfo(world).dir().filePath(QStringLiteral("office.png"));
+  if (!world.isEmpty() && QFileInfo::exists(plan)) {
+    editor_->setLivePreview(false);
+    editor_->setCmPerPixel(2.0);
+    editor_->setAutomaticOptions(10.0, 90.0, 40.0);
+    editor_->openPlan(plan);  // generates the grid
+    editor_->setLivePreview(true);
+    editor_->undoStack()->clear();  // the starting document is not an edit to undo
+  }
+}
+
+QString MapTabs::defaultWorldPath() {
+  const QStringList candidates{
+#ifdef CAIRN_MAPS_SOURCE_DIR
+      QStringLiteral(CAIRN_MAPS_SOURCE_DIR "/office.xml"),
+#endif
+#ifdef CAIRN_MAPS_INSTALL_DIR
+      QStringLiteral(CAIRN_MAPS_INSTALL_DIR "/office.xml"),
+#endif
+      QCoreApplication::applicationDirPath() + QStringLiteral("/../share/cairn/maps/office.xml")};
+  for (const QString &c : candidates)
+    if (QFileInfo::exists(c)) return QDir::cleanPath(c);
+  return {};
+}
+
+void MapTabs::build3dPage(QWidget *parent) {
+  view3dPage_ = new QWidget(parent);
+  view3dPage_->setObjectName(QStringLiteral("view3dPage"));
+  QVBoxLayout *layout = pageLayout(view3dPage_);
+  if (!view3d::VtkViewWidget::openGlUsable(&view3dProblem_)) {
+    // Never a GL widget here: Qt's offscreen platform (and a display without GL 3.2) crash on one.
+    auto *label = new QLabel(tr("The 3D view is off: %1").arg(view3dProblem_), view3dPage_);
+    label->setObjectName(QStringLiteral("view3dProblem"));
+    label->setAlignment(Qt::AlignCenter);
+    label->setWordWrap(true);
+    layout->addWidget(label);
+    return;
+  }
+  view3dProblem_.clear();
+  auto *bar = new QToolBar(view3dPage_);
+  bar->setObjectName(QStringLiteral("view3dToolbar"));
+  view3d_ = new view3d::VtkViewWidget({}, view3dPage_);
+  view3d_->setObjectName(QStringLiteral("view3d"));
+  bar->addAction(tr("Overview"), view3d_, &view3d::VtkViewWidget::overview)->setToolTip(tr("Show the whole map (R)"));
+  bar->addAction(tr("Top view"), view3d_, &view3d::VtkViewWidget::topView)->setToolTip(tr("Look straight down (T)"));
+  follow_ = bar->addAction(tr("Follow selected robot"));
+  follow_->setCheckable(true);
+  follow_->setToolTip(tr("Keep the robot selected in the robot list at the centre"));
+  connect(follow_, &QAction::toggled, this, [this](bool on) { view3d_->followRobot(on ? selected_ : -1); });
+  connect(view3d_, &view3d::VtkViewWidget::followChanged, this, [this](int robot) {
+    const QSignalBlocker block(follow_);
+    follow_->setChecked(robot >= 0);
+  });
+  bar->addSeparator();
+  bar->addAction(tr("Screenshot…"), this, &MapTabs::exportScreenshot);
+  bar->addAction(tr("Export mesh…"), this, &MapTabs::exportMesh);
+  connect(view3d_, &view3d::VtkViewWidget::robotPicked, this, &MapTabs::robotPicked);
+  layout->addWidget(bar);
+  layout->addWidget(view3d_, 1);
+}
+
+void MapTabs::buildMapPage(QWidget *parent) {
+  mapPage_ = new QWidget(parent);
+  mapPage_->setObjectName(QStringLiteral("mapPage"));
+  QVBoxLayout *layout = pageLayout(mapPage_);
+  auto *bar = new QToolBar(mapPage_);
+  teamMap_ = new widgets::TeamMapView(mapPage_);
+  teamMap_->setRobotColours([](int robot) { return toQColor(view3d::robotColour(robot)); });
+  bar->addAction(tr("Fit map"), teamMap_, &widgets::TeamMapView::fitAll);
+  bar->addAction(tr("Open world map…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(mapPage_, tr("World map"), QFileInfo(worldPath_).absolutePath(),
+                                                      tr("Occupancy grids (*.xml *.yaml)"));
+    QString why;
+    if (!path.isEmpty() && !loadWorld(path, &why)) emit problem(why);
+  });
+  mapStatus_ = new QLabel(mapPage_);
+  mapStatus_->setObjectName(QStringLiteral("mapStatus"));
+  mapStatus_->setContentsMargins(8, 0, 8, 0);
+  bar->addWidget(mapStatus_);
+  connect(teamMap_, &widgets::TeamMapView::robotPicked, this, &MapTabs::robotPicked);
+  layout->addWidget(bar);
+  layout->addWidget(teamMap_, 1);
+}
+
+bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
+  // Scenarios name the simulator's world, often a line map (office_lines.xml); its grid
+  // lies beside it as resources/maps/README.md describes (office.xml).
+  QString path = pathIn;
+  if (path.endsWith(QLatin1String("_lines.xml"))) {
+    const QString grid = path.left(path.size() - int(qstrlen("_lines.xml"))) + QStringLiteral(".xml");
+    if (QFileInfo::exists(grid)) path = grid;
+  }
+  const std::string file = path.toStdString();
+  std::optional<maps::OccupancyGrid> grid;
+  std::string why;
+  if (path.endsWith(QLatin1String(".yaml"), Qt::CaseInsensitive) || path.endsWith(QLatin1String(".yml"), Qt::CaseInsensitive)) {
+    auto r = maps::readMapServerYaml(file);
+    if (r) grid = std::move(r.value().grid);
+    else why = r.error();
+  } else {
+    auto r = maps::readMapInfoFile(file);
+    if (r) grid = std::move(r.value());
+    else why = r.error();
+  }
+  if (!grid) {
+    if (error) *error = QString::fromStdString(why);
+    return false;
+  }
+  world_ = std::move(*grid);
+  worldPath_ = path;
+  teamMap_->setGrid(world_);
+  if (view3d_) view3d_->setFloor(floorOf(world_));
+  mapStatus_->setText(tr("%1 · %2 × %3 cells of %4 cm").arg(QFileInfo(path).fileName()).arg(world_.cols()).arg(world_.rows())
+                          .arg(world_.cellWidth() * 100, 0, 'g', 3));
+  return true;
+}
+
+void MapTabs::onReport(const DecodedReport &report) {
+  if (!report.packetLayout || report.packetLayout->name != "DeadReckoningData" || !report.values.ok()) return;
+  const Eigen::Vector3d pose(report.values.value("x"), report.values.value("y"), report.values.value("theta"));
+  deadReckoning_.insert(report.robot, pose);
+  teamMap_->setRobotPose(report.robot, pose);
+  // Robots SLAM knows are placed by their snapshot pose; the others by their own estimate.
+  if (view3d_ && !slamPose_.contains(report.robot)) view3d_->setRobotPose(report.robot, pose);
+}
+
+std::optional<Eigen::Vector3d> MapTabs::latestPose(int robot) const {
+  if (const auto it = slamPose_.constFind(robot); it != slamPose_.constEnd()) return *it;
+  if (const auto it = deadReckoning_.constFind(robot); it != deadReckoning_.constEnd()) return *it;
+  return std::nullopt;
+}
+
+void MapTabs::onLaserScan(const LaserScan &scan) {
+  const auto pose = latestPose(scan.robot);
+  if (!pose) return;  // no pose yet: the scan cannot be placed
+  teamMap_->setLaserScan(scan, *pose);
+  if (view3d_) view3d_->addLaserScan(scan, *pose);
+}
+
+// Called by H1's SLAM worker wiring (SlamWorker::snapshotReady → MainWindow::showSlamSnapshot).
+void MapTabs::showSlamSnapshot(const slam::SlamSnapshot &snapshot) {
+  slamPose_.clear();
+  for (const auto &robot : snapshot.robots) slamPose_.insert(robot.id, robot.pose);
+  teamMap_->showSnapshot(snapshot);
+  if (view3d_) view3d_->showSnapshot(snapshot);
+}
+
+void MapTabs::setSelectedRobot(int robot) {
+  selected_ = robot;
+  teamMap_->setSelectedRobot(robot);
+  if (view3d_ && follow_ && follow_->isChecked()) view3d_->followRobot(robot);
+}
+
+void MapTabs::setWaypoints(int robot, const QList<widgets::Waypoint> &tour) {
+  QList<QPointF> points;
+  view3d::RobotPath path;
+  for (const widgets::Waypoint &w : tour) {
+    points << QPointF(w.x, w.y);
+    path.waypoints.emplace_back(w.x, w.y);
+  }
+  teamMap_->setWaypoints(robot, points);
+  if (view3d_) view3d_->setPath(robot, path);
+}
+
+void MapTabs::redraw() {
+  if (teamMap_->isVisible()) teamMap_->refresh();
+}
+
+void MapTabs::exportScreenshot() {
+  const QString path = QFileDialog::getSaveFileName(view3dPage_, tr("Save the 3D view"), QStringLiteral("cairn-3d.png"), tr("Images (*.png *.jpg)"));
+  if (path.isEmpty()) return;
+  QString why;
+  if (!view3d_->saveScreenshot(path, &why)) emit problem(tr("3D screenshot not saved: %1").arg(why));
+}
+
+void MapTabs::exportMesh() {
+  const QString path = QFileDialog::getSaveFileName(view3dPage_, tr("Export the map mesh"), QStringLiteral("cairn-map.ply"),
+                                                    tr("Meshes (*.ply *.stl *.obj)"));
+  if (path.isEmpty()) return;
+  QString why;
+  if (!view3d_->exportMesh(path, &why)) emit problem(tr("mesh not exported: %1").arg(why));
+}
+
+}  // namespace cairn::console

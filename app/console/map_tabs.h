@@ -1,0 +1,101 @@
+#pragma once
+// The console's map pages (issues 7 and 8), kept out of MainWindow: the "3D Map" tab (VTK
+// view with a camera toolbar, or a label saying why OpenGL is off), the "Map" tab (2D top
+// view of the world's occupancy grid with the live team) and the "Map Editor" tab (grid
+// editor and path planner). Fed by the window: reports (DeadReckoningData poses), laser
+// scans, SLAM snapshots, waypoint tours; the Map tab repaints on the window's frame timer.
+// Thread affinity: the GUI thread.
+
+#include "team/coordinator.h"
+
+#include "SlamSnapshot.h"
+#include "maps/occupancy_grid.h"
+#include "widgets/waypoint_list_widget.h"  // Waypoint: complete for the signal's metatype
+
+#include <Eigen/Core>
+
+#include <QHash>
+#include <QList>
+#include <QObject>
+#include <QPointF>
+#include <QString>
+
+#include <optional>
+
+class QAction;
+class QLabel;
+class QWidget;
+
+namespace cairn::view3d {
+class VtkViewWidget;
+}
+namespace cairn::widgets {
+class GridEditorWidget;
+class TeamMapView;
+}  // namespace cairn::widgets
+
+namespace cairn::console {
+
+class MapTabs : public QObject {
+  Q_OBJECT
+ public:
+  /// Pages are children of `pageParent`. The GL widget is created only when
+  /// VtkViewWidget::openGlUsable() says so (never on the offscreen platform).
+  explicit MapTabs(QWidget *pageParent);
+
+  QWidget *view3dPage() const { return view3dPage_; }
+  QWidget *mapPage() const { return mapPage_; }
+  QWidget *editorPage() const { return editorPage_; }
+  /// Null when OpenGL is not usable; then view3dProblem() says why.
+  view3d::VtkViewWidget *view3d() const { return view3d_; }
+  QString view3dProblem() const { return view3dProblem_; }
+  widgets::TeamMapView *teamMap() const { return teamMap_; }
+  widgets::GridEditorWidget *editor() const { return editor_; }
+
+  /// The world shown under the team (MAPINFO .xml or map_server .yaml); false + why.
+  bool loadWorld(const QString &path, QString *error = nullptr);
+  const QString &worldPath() const { return worldPath_; }
+  /// resources/maps/office.xml from the source tree or the installed data, or empty.
+  static QString defaultWorldPath();
+
+  void onReport(const DecodedReport &report);
+  void onLaserScan(const LaserScan &scan);
+  void showSlamSnapshot(const slam::SlamSnapshot &snapshot);
+  void setSelectedRobot(int robot);
+  /// A robot's tour as the console sent it, drawn as its waypoints.
+  void setWaypoints(int robot, const QList<widgets::Waypoint> &tour);
+  /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
+  void redraw();
+  /// Where the team is drawn for robot (SLAM estimate if any, else dead reckoning).
+  std::optional<Eigen::Vector3d> latestPose(int robot) const;
+
+ signals:
+  /// A click on a robot in the 3D or 2D map.
+  void robotPicked(int robot);
+  /// The editor's "Send to robot": the path's corner points as a tour for `robot`.
+  void pathSendRequested(int robot, const QList<cairn::widgets::Waypoint> &tour);
+  void problem(const QString &message);
+
+ private:
+  void build3dPage(QWidget *parent);
+  void buildMapPage(QWidget *parent);
+  void exportScreenshot();
+  void exportMesh();
+
+  QWidget *view3dPage_ = nullptr;
+  QWidget *mapPage_ = nullptr;
+  QWidget *editorPage_ = nullptr;
+  view3d::VtkViewWidget *view3d_ = nullptr;
+  QString view3dProblem_;
+  QAction *follow_ = nullptr;
+  widgets::TeamMapView *teamMap_ = nullptr;
+  widgets::GridEditorWidget *editor_ = nullptr;
+  QLabel *mapStatus_ = nullptr;
+  QString worldPath_;
+  maps::OccupancyGrid world_;
+  QHash<int, Eigen::Vector3d> deadReckoning_;
+  QHash<int, Eigen::Vector3d> slamPose_;
+  int selected_ = -1;
+};
+
+}  // namespace cairn::console

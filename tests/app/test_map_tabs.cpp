@@ -1,0 +1,155 @@
+// The console's map tabs (offscreen, so the 3D view must say why it is off and never
+// create a GL widget): the world map loads, dead-reckoning reports and laser scans place
+// the team, a SLAM snapshot overrides the poses, a click on a robot picks it, the editor
+// starts on the world's plan and its "Send to robot" reaches the window's waypoint list.
+#include "console/console_options.h"
+#include "console/main_window.h"
+#include "console/map_tabs.h"
+
+#include "protocol/layout_loader.h"
+#include "widgets/maps/grid_editor_widget.h"
+#include "widgets/maps/team_map_view.h"
+#include "widgets/waypoint_list_widget.h"
+
+#include <QDir>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTabWidget>
+#include <QTest>
+
+#include <cmath>
+
+using namespace cairn;
+using namespace cairn::console;
+
+namespace {
+// CAIRN_TEST_SCREENSHOTS=DIR saves the window as the user sees it (docs/ pictures).
+void saveLook(QWidget &widget, const QString &view) {
+  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
+  if (dir.isEmpty()) return;
+  QDir().mkpath(dir);
+  QTest::qWait(250);
+  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
+  QVERIFY2(widget.grab().save(path), qPrintable(path));
+}
+
+DecodedReport deadReckoning(const ProtocolLayoutPtr &layout, uint8_t robot, double x, double y, double theta) {
+  DecodedReport r;
+  r.robot = robot;
+  r.layout = layout;
+  r.packetLayout = layout->findByName("DeadReckoningData");
+  const EncodedPayload payload = encodePayload(*r.packetLayout, {{"time", {1.0}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}},
+                                                                  {"v", {0}}, {"w", {0}}, {"left_ticks", {0}}, {"right_ticks", {0}}});
+  if (!payload.ok()) qFatal("%s", payload.error.c_str());
+  r.values = decodePayload(*r.packetLayout, payload.bytes);
+  return r;
+}
+}  // namespace
+
+class TestMapTabs : public QObject {
+  Q_OBJECT
+ private slots:
+  void tabNamesParse() {
+    for (const char *name : {"map", "3d", "editor"}) {
+      const ConsoleOptionsParse p = parseConsoleOptions({QStringLiteral("--tab"), QLatin1String(name)});
+      QVERIFY2(p.ok(), qPrintable(p.error));
+    }
+    QVERIFY(!parseConsoleOptions({QStringLiteral("--tab"), QStringLiteral("4d")}).ok());
+  }
+
+  void offscreenSaysWhyThe3dViewIsOff() {
+    QWidget host;
+    MapTabs tabs(&host);
+    QVERIFY(!tabs.view3d());
+    auto *label = tabs.view3dPage()->findChild<QLabel *>(QStringLiteral("view3dProblem"));
+    QVERIFY(label);
+    QVERIFY2(label->text().startsWith(QStringLiteral("The 3D view is off: ")) && label->text().size() > 25, qPrintable(label->text()));
+  }
+
+  void teamIsPlacedOnTheWorld() {
+    QWidget host;
+    host.resize(900, 600);
+    MapTabs tabs(&host);
+    QVERIFY2(!tabs.worldPath().isEmpty(), "resources/maps/office.xml not found");
+    QCOMPARE(tabs.teamMap()->grid().cols(), 200);
+    QCOMPARE(tabs.teamMap()->grid().rows(), 120);
+    tabs.mapPage()->resize(900, 600);
+    tabs.mapPage()->show();
+    QVERIFY(QTest::qWaitForWindowExposed(tabs.mapPage()));
+
+    const ProtocolLayoutPtr layout = builtinRobotLayout();
+    LaserScan scan;
+    scan.robot = 2;
+    scan.angleMin = 0.0;
+    scan.angleStep = 0.1;
+    scan.ranges = {1.0, std::nan(""), 2.0};
+    tabs.onLaserScan(scan);  // no pose yet: nowhere to put it
+    QVERIFY(tabs.teamMap()->scanPoints(2).empty());
+
+    tabs.onReport(deadReckoning(layout, 2, 3.0, 4.0, 0.5));
+    QVERIFY(tabs.latestPose(2).has_value());
+    QVERIFY((*tabs.latestPose(2) - Eigen::Vector3d(3.0, 4.0, 0.5)).norm() < 1e-3);
+    tabs.onLaserScan(scan);
+    const std::vector<QPointF> points = tabs.teamMap()->scanPoints(2);
+    QCOMPARE(points.size(), std::size_t(2));  // the NaN beam is no return
+    QVERIFY(std::abs(points[0].x() - (3.0 + std::cos(0.5))) < 1e-3 && std::abs(points[0].y() - (4.0 + std::sin(0.5))) < 1e-3);
+
+    slam::SlamSnapshot snapshot;
+    slam::SlamSnapshot::Robot robot;
+    robot.id = 2;
+    robot.pose = Eigen::Vector3d(10.0, 6.0, 0.0);
+    robot.covariance = Eigen::Matrix3d::Identity() * 0.04;
+    snapshot.robots.push_back(robot);
+    tabs.showSlamSnapshot(snapshot);
+    QVERIFY((*tabs.latestPose(2) - robot.pose).norm() < 1e-9);
+    QVERIFY((*tabs.teamMap()->drawnPose(2) - robot.pose).norm() < 1e-9);
+
+    const long before = tabs.teamMap()->paints();
+    tabs.redraw();
+    QTRY_VERIFY(tabs.teamMap()->paints() > before);
+    tabs.redraw();  // nothing new: no repaint asked for
+    QVERIFY(!tabs.teamMap()->refresh());
+
+    QSignalSpy picked(&tabs, &MapTabs::robotPicked);
+    const QPointF at = tabs.teamMap()->worldToWidget(QPointF(10.0, 6.0));
+    QTest::mouseClick(tabs.teamMap(), Qt::LeftButton, Qt::NoModifier, at.toPoint());
+    QCOMPARE(picked.size(), 1);
+    QCOMPARE(picked.at(0).at(0).toInt(), 2);
+    QCOMPARE(tabs.teamMap()->selectedRobot(), 2);
+  }
+
+  void editorPathBecomesTheRobotsTour() {
+    ConsoleOptions options;
+    options.simulate = false;
+    MainWindow window(options);
+    window.resize(1400, 900);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    for (const char *name : {"map", "3d", "editor"}) QVERIFY(window.showTab(QLatin1String(name)));
+    QCOMPARE(window.tabs()->currentWidget(), window.mapTabs()->editorPage());
+    widgets::GridEditorWidget *editor = window.mapTabs()->editor();
+    QCOMPARE(editor->grid().cols(), 200);  // generated from office.png at 10 cm
+    QVERIFY(editor->undoStack()->count() == 0);
+    editor->setAlgorithm(maps::SearchAlgorithm::AStar, maps::Heuristic::Euclidean);
+    editor->setRobotRadius(0.2);
+    editor->setStart({1.0, 6.0});  // the office's corridor runs east-west at y 5…7 m
+    editor->addGoal({16.5, 3.0});  // in the south-east lab
+    QVERIFY2(editor->planText().contains(QStringLiteral("expanded")), qPrintable(editor->planText()));
+    saveLook(window, QStringLiteral("editor"));
+    QVERIFY(!editor->pathTour().isEmpty());
+    QSignalSpy sent(window.mapTabs(), &MapTabs::pathSendRequested);
+    editor->setRobots({4});
+    QTest::mouseClick(editor->findChild<QPushButton *>(QStringLiteral("sendPath")), Qt::LeftButton);
+    QCOMPARE(sent.size(), 1);
+    QCOMPARE(sent.at(0).at(0).toInt(), 4);
+    // Robot 4 was never heard from: the window says so instead of sending into the void.
+    QVERIFY(window.waypoints()->robot() != 4);
+    const QString problem = window.findChild<QLabel *>(QStringLiteral("problemLabel"))->text();
+    QVERIFY2(problem.contains(QStringLiteral("robot 4")), qPrintable(problem));
+  }
+};
+
+QTEST_MAIN(TestMapTabs)
+#include "test_map_tabs.moc"
