@@ -77,8 +77,9 @@ class TestMapTabs : public QObject {
     QCOMPARE(tabs.teamMap()->grid().cols(), 200);
     QCOMPARE(tabs.teamMap()->grid().rows(), 120);
     tabs.mapPage()->resize(900, 600);
-    tabs.mapPage()->show();
-    QVERIFY(QTest::qWaitForWindowExposed(tabs.mapPage()));
+    tabs.mapPage()->raise();
+    host.show();  // the pages are its children: the map page is visible once the host is shown
+    QVERIFY(QTest::qWaitForWindowExposed(&host));
 
     const ProtocolLayoutPtr layout = builtinRobotLayout();
     LaserScan scan;
