@@ -2,9 +2,11 @@
 
 #include "connection_manager_wiring.h"
 #include "gamepad_source.h"
-#include "map_tabs.h"
 #include "robot_wizard_wiring.h"
+#include "map_tabs.h"
+#include "scenario.h"
 #include "simulated_team.h"
+#include "team_runtime.h"
 #include "teleop_controller.h"
 #include "waypoint_commands.h"
 
@@ -106,6 +108,9 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   summary_ = new QLabel(this);
   summary_->setObjectName(QStringLiteral("teamSummary"));
   statusBar()->addWidget(problem_, 1);
+  runtimeStatus_ = new QLabel(this);
+  runtimeStatus_->setObjectName(QStringLiteral("runtimeStatus"));
+  statusBar()->addPermanentWidget(runtimeStatus_);
   statusBar()->addPermanentWidget(summary_);
   robotWizard_ = new RobotWizardWiring(this);
   buildMenus();
@@ -332,7 +337,24 @@ void MainWindow::buildMenus() {
 }
 
 void MainWindow::start() {
+  // The wizard's robots live in the database the session is recorded to (--db), if any.
+  if (!options_.databaseUri.isEmpty()) {
+    QString storeWhy;
+    if (const auto store = StoreSettings::fromUri(options_.databaseUri, &storeWhy)) robotWizard_->setStore(*store);
+    else showProblem(storeWhy);
+  }
   if (const QString why = robotWizard_->loadTeam(); !why.isEmpty()) showProblem(why);
+  // The SLAM thread and the recorder first, so they see every link and report from the start.
+  TeamRuntimeOptions runtimeOptions;
+  runtimeOptions.record = options_.record;
+  runtimeOptions.databaseUri = options_.databaseUri;
+  runtime_ = new TeamRuntime(coordinator_, runtimeOptions, this);
+  connect(runtime_, &TeamRuntime::snapshotReady, this, &MainWindow::showSlamSnapshot);
+  connect(runtime_, &TeamRuntime::problem, this, &MainWindow::showProblem);
+  connect(runtime_, &TeamRuntime::tourSent, this, [this](int robot, int waypoints) {
+    statusBar()->showMessage(tr("robot %1 drives its tour of %2 waypoints").arg(robot).arg(waypoints), kStatusMessageMs);
+  });
+  runtime_->start();  // a failure arrives through problem()
   for (const QString &uri : options_.linkUris) {
     QString why;
     if (const auto settings = LinkSettings::fromUri(uri, &why))
@@ -353,6 +375,7 @@ Link *MainWindow::addLink(const LinkSettings &settings) {
   const QString name = link->settings().name;
   connect(link, &Link::frameRejected, this, [this, name](const Rejection &r) { packetLog_->addRejection(name, r, nowMs()); });
   links_.append(link);
+  if (runtime_) runtime_->attachLink(link);
   link->start();
   return link;
 }
@@ -375,7 +398,25 @@ void MainWindow::startSimulatedTeam() {
     statusBar()->showMessage(tr("simulated robot %1 is on %2").arg(id).arg(pty), kStatusMessageMs);
   });
   QString why;
-  if (!team_->start(options_.simulatedRobots, &why)) {
+  std::optional<Scenario> scenario;
+  if (!options_.scenario.isEmpty()) {
+    scenario = loadScenario(resolveScenarioPath(options_.scenario), &why);
+    if (!scenario) {
+      simulationProblem_ = why;
+      showProblem(why);
+      return;
+    }
+    runtime_->useScenario(*scenario);  // start poses for SLAM, tours sent when each robot is heard
+    if (QString mapWhy; !mapTabs_->loadWorld(scenario->worldPath, &mapWhy))
+      showProblem(tr("the map tabs cannot show the scenario's world: %1").arg(mapWhy));
+    for (const ScenarioRobot &r : scenario->robots) {
+      mapTabs_->setOdometryOrigin(r.id, Eigen::Vector3d(r.x, r.y, r.theta));  // its odometry starts at its start pose
+      QList<widgets::Waypoint> tour;
+      for (const ScenarioWaypoint &w : r.tour) tour.append({w.x, w.y, w.theta});
+      mapTabs_->setWaypoints(r.id, tour);
+    }
+  }
+  if (scenario ? !team_->start(*scenario, &why) : !team_->start(options_.simulatedRobots, &why)) {
     simulationProblem_ = why;
     showProblem(why);
     return;
@@ -412,7 +453,11 @@ void MainWindow::shutDown() {
   qDeleteAll(links_);
   links_.clear();
   if (team_) team_->stop();
+  // Then the SLAM thread (its last snapshot) and the recorder (session ended, writer flushed).
+  if (runtime_) runtime_->shutDown();
 }
+
+QString MainWindow::runtimeStatusText() const { return runtime_ ? runtime_->status().summary() : QString(); }
 
 void MainWindow::redraw() {
   const qint64 now = nowMs();
@@ -447,6 +492,7 @@ void MainWindow::redraw() {
     moduleDataDirty_ = false;
   }
   summary_->setText(summaryText());
+  runtimeStatus_->setText(runtimeStatusText());
 }
 
 QString MainWindow::summaryText() const {

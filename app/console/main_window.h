@@ -36,10 +36,11 @@ struct Waypoint;
 
 namespace cairn::console {
 
-class ConnectionManagerWiring;
-class RobotWizardWiring;
 class MapTabs;
+class RobotWizardWiring;
+class ConnectionManagerWiring;
 class SimulatedTeam;
+class TeamRuntime;
 class TeleopController;
 
 class MainWindow : public QMainWindow {
@@ -89,6 +90,10 @@ class MainWindow : public QMainWindow {
   QString summaryText() const;
   /// Why the simulated team is not running, or empty.
   QString simulationProblem() const { return simulationProblem_; }
+  /// The SLAM thread and the session recorder (team_runtime.h); made by start().
+  TeamRuntime *teamRuntime() const { return runtime_; }
+  /// The recorder and SLAM line of the status bar.
+  QString runtimeStatusText() const;
 
  protected:
   void closeEvent(QCloseEvent *event) override;
@@ -122,6 +127,7 @@ class MainWindow : public QMainWindow {
   ConsoleOptions options_;
   Coordinator *coordinator_ = nullptr;
   SimulatedTeam *team_ = nullptr;
+  TeamRuntime *runtime_ = nullptr;
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
@@ -146,11 +152,12 @@ class MainWindow : public QMainWindow {
   TeleopController *teleop_ = nullptr;
   widgets::CommandComposerWidget *composer_ = nullptr;
   QWidget *packetsPage_ = nullptr;  ///< the packet debugger and the command composer
-  MapTabs *mapTabs_ = nullptr;
   RobotWizardWiring *robotWizard_ = nullptr;
+  MapTabs *mapTabs_ = nullptr;
   QTabWidget *tabs_ = nullptr;
   QLabel *summary_ = nullptr;
   QLabel *problem_ = nullptr;
+  QLabel *runtimeStatus_ = nullptr;  ///< session, rows written, SLAM features, problems
   QTimer frameTimer_;
 };
 

@@ -1,5 +1,7 @@
 #include "map_tabs.h"
 
+#include <cmath>
+
 #include "vtk_view_widget.h"
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
@@ -172,18 +174,43 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   return true;
 }
 
+namespace {
+
+// a ⊕ b: pose b, given in the frame of pose a, in a's parent frame.
+Eigen::Vector3d composePoses(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), std::remainder(a.z() + b.z(), 2 * M_PI)};
+}
+
+// a⁻¹ ⊕ b: pose b seen from pose a.
+Eigen::Vector3d relativePose(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(b.z() - a.z(), 2 * M_PI)};
+}
+
+}  // namespace
+
+void MapTabs::setOdometryOrigin(int robot, const Eigen::Vector3d &origin) { odometryOrigin_.insert(robot, origin); }
+
 void MapTabs::onReport(const DecodedReport &report) {
   if (!report.packetLayout || report.packetLayout->name != "DeadReckoningData" || !report.values.ok()) return;
-  const Eigen::Vector3d pose(report.values.value("x"), report.values.value("y"), report.values.value("theta"));
+  const Eigen::Vector3d odometry(report.values.value("x"), report.values.value("y"), report.values.value("theta"));
+  const Eigen::Vector3d pose = composePoses(odometryOrigin_.value(report.robot, Eigen::Vector3d::Zero()), odometry);
   deadReckoning_.insert(report.robot, pose);
-  teamMap_->setRobotPose(report.robot, pose);
-  // Robots SLAM knows are placed by their snapshot pose; the others by their own estimate.
-  if (view3d_ && !slamPose_.contains(report.robot)) view3d_->setRobotPose(report.robot, pose);
+  const Eigen::Vector3d shown = *latestPose(report.robot);
+  teamMap_->setRobotPose(report.robot, shown);
+  if (view3d_) view3d_->setRobotPose(report.robot, shown);
 }
 
 std::optional<Eigen::Vector3d> MapTabs::latestPose(int robot) const {
-  if (const auto it = slamPose_.constFind(robot); it != slamPose_.constEnd()) return *it;
-  if (const auto it = deadReckoning_.constFind(robot); it != deadReckoning_.constEnd()) return *it;
+  const auto dr = deadReckoning_.constFind(robot);
+  if (const auto it = slamPose_.constFind(robot); it != slamPose_.constEnd()) {
+    const auto then = deadReckoningAtSnapshot_.constFind(robot);
+    if (dr == deadReckoning_.constEnd() || then == deadReckoningAtSnapshot_.constEnd()) return *it;
+    return composePoses(*it, relativePose(*then, *dr));
+  }
+  if (dr != deadReckoning_.constEnd()) return *dr;
   return std::nullopt;
 }
 
@@ -197,7 +224,12 @@ void MapTabs::onLaserScan(const LaserScan &scan) {
 // Called by H1's SLAM worker wiring (SlamWorker::snapshotReady → MainWindow::showSlamSnapshot).
 void MapTabs::showSlamSnapshot(const slam::SlamSnapshot &snapshot) {
   slamPose_.clear();
-  for (const auto &robot : snapshot.robots) slamPose_.insert(robot.id, robot.pose);
+  deadReckoningAtSnapshot_.clear();
+  for (const auto &robot : snapshot.robots) {
+    slamPose_.insert(robot.id, robot.pose);
+    if (const auto dr = deadReckoning_.constFind(robot.id); dr != deadReckoning_.constEnd())
+      deadReckoningAtSnapshot_.insert(robot.id, *dr);
+  }
   teamMap_->showSnapshot(snapshot);
   if (view3d_) view3d_->showSnapshot(snapshot);
 }

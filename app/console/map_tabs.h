@@ -66,7 +66,11 @@ class MapTabs : public QObject {
   void setWaypoints(int robot, const QList<widgets::Waypoint> &tour);
   /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
   void redraw();
-  /// Where the team is drawn for robot (SLAM estimate if any, else dead reckoning).
+  /// Where the robot's odometry frame starts in the world (a simulated robot's start pose);
+  /// dead reckoning is drawn as origin ⊕ odometry. Without one it is taken as the world frame.
+  void setOdometryOrigin(int robot, const Eigen::Vector3d &origin);
+  /// Where the team is drawn for robot: the latest SLAM estimate moved on by the dead
+  /// reckoning since that snapshot arrived (snapshots lag the reports), else dead reckoning.
   std::optional<Eigen::Vector3d> latestPose(int robot) const;
 
  signals:
@@ -93,8 +97,10 @@ class MapTabs : public QObject {
   QLabel *mapStatus_ = nullptr;
   QString worldPath_;
   maps::OccupancyGrid world_;
-  QHash<int, Eigen::Vector3d> deadReckoning_;
+  QHash<int, Eigen::Vector3d> odometryOrigin_;
+  QHash<int, Eigen::Vector3d> deadReckoning_;   ///< in the world: origin ⊕ the robot's report
   QHash<int, Eigen::Vector3d> slamPose_;
+  QHash<int, Eigen::Vector3d> deadReckoningAtSnapshot_;  ///< deadReckoning_ when slamPose_ came
   int selected_ = -1;
 };
 

@@ -71,8 +71,8 @@ class TestConnectionManager : public QObject {
   }
 
   void serialUdpAndTcpFormsDescribeTheirLinks() {
-    widgets::LinkStatusWidget status;
-    ConnectionManagerWidget manager(&status);
+    auto *status = new widgets::LinkStatusWidget;  // the manager lays it out and owns it
+    ConnectionManagerWidget manager(status);
     widgets::SerialPortDetails usb;
     usb.name = QStringLiteral("ttyUSB0");
     usb.systemLocation = QStringLiteral("/dev/ttyUSB0");
