@@ -7,6 +7,7 @@ find_package(SDL2 REQUIRED)
 # team's processes): no widgets, so both the window and `cairn run` use it.
 add_library(cairn_team_runtime STATIC
   console/team_runtime.cpp console/team_runtime.h
+  console/waypoint_commands.cpp console/waypoint_commands.h
   console/scenario.cpp console/scenario.h
   console/scenario_run.cpp console/scenario_run.h
   console/simulated_team.cpp console/simulated_team.h
@@ -37,7 +38,6 @@ add_library(cairn_console STATIC
   console/connection_manager_wiring.cpp console/connection_manager_wiring.h
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
-  console/waypoint_commands.cpp console/waypoint_commands.h
   console/robot_wizard_wiring.cpp console/robot_wizard_wiring.h
   console/map_tabs.cpp console/map_tabs.h)
 target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console

@@ -1,6 +1,7 @@
 #include "team/coordinator.h"  // first: it declares the meta-types slam_worker.h uses
 
 #include "team_runtime.h"
+#include "waypoint_commands.h"
 
 #include "Angle.h"
 
@@ -27,7 +28,6 @@ namespace {
 
 constexpr int kModeCommand = 0x54;
 constexpr int kWaypointsCommand = 0x55;
-constexpr int kWaypointsPerPacket = 25;  // 2 + 25 × 10 = 252 payload bytes (docs/protocol.md)
 
 double field(const DecodedPayload &d, std::string_view name) {
   const FieldValue *f = d.find(name);
@@ -196,26 +196,6 @@ void TeamRuntime::setTour(int robot, const QList<ScenarioWaypoint> &tour) {
   if (coordinator_->robot(uint8_t(robot))) sendTourNow(robot);
 }
 
-std::vector<FieldInputs> TeamRuntime::tourPackets(const QList<ScenarioWaypoint> &tour) {
-  std::vector<FieldInputs> packets;
-  qsizetype first = 0;
-  do {
-    const qsizetype n = std::min<qsizetype>(kWaypointsPerPacket, tour.size() - first);
-    FieldInputs in;
-    in["append"] = {first == 0 ? 0.0 : 1.0};
-    in["count"] = {double(n)};
-    auto &xs = in["waypoint.x"], &ys = in["waypoint.y"], &ts = in["waypoint.theta"];
-    for (qsizetype i = first; i < first + n; ++i) {
-      xs.push_back(tour[i].x);
-      ys.push_back(tour[i].y);
-      ts.push_back(tour[i].theta);
-    }
-    packets.push_back(std::move(in));
-    first += n;
-  } while (first < tour.size());
-  return packets;
-}
-
 void TeamRuntime::sendTourNow(int robot) {
   const auto it = tours_.find(robot);
   if (it == tours_.end() || shutDown_) return;
@@ -227,7 +207,7 @@ void TeamRuntime::sendTourNow(int robot) {
   }
   const int count = int(it->size());
   tours_.erase(it);
-  for (const FieldInputs &packet : tourPackets(local)) {
+  for (const FieldInputs &packet : waypointPackets(local)) {
     if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packet); !error.isEmpty()) {
       report(QStringLiteral("robot %1's tour not sent: %2").arg(robot).arg(error));
       return;

@@ -131,9 +131,6 @@ class TeamRuntime : public QObject {
   SessionRecorder *recorder() const { return recorder_.get(); }
   ReportWriter *writer() const { return writer_.get(); }
 
-  /// The Waypoints packets' inputs for a tour already in the robot's frame (25 per packet).
-  static std::vector<FieldInputs> tourPackets(const QList<ScenarioWaypoint> &tour);
-
  signals:
   void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
   /// Something a person may need to act on (database, SLAM, a refused tour).

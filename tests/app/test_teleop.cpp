@@ -8,6 +8,7 @@
 #include "protocol/layout_loader.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/teleop_widget.h"
+#include "widgets/waypoint_list_widget.h"
 
 #define SDL_MAIN_HANDLED
 #include <SDL.h>
@@ -151,7 +152,7 @@ void TestTeleop::longToursSplitIntoAppendingPackets() {
   }
   QCOMPARE(packets[1].at("waypoint.x").front(), 2.5);
   // An empty tour is one packet that clears the robot's list.
-  const auto clear = console::waypointPackets({});
+  const auto clear = console::waypointPackets(QList<widgets::Waypoint>{});
   QCOMPARE(clear.size(), std::size_t(1));
   QVERIFY(encodePayload(*waypoints, clear.front()).ok());
 }
