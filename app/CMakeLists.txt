@@ -29,7 +29,7 @@ add_library(cairn_cli STATIC
   cli/run_command.cpp
   cli/sim_command.cpp)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/core)
-target_link_libraries(cairn_cli PUBLIC cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_team_runtime cairn_gamebots Qt6::Core)
+target_link_libraries(cairn_cli PUBLIC cairn_common cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_team_runtime cairn_gamebots Qt6::Core)
 
 add_library(cairn_console STATIC
   console/console_main.cpp console/console_main.h

@@ -5,6 +5,7 @@
 #include "protocol/layout_loader.h"
 #include "protocol/packet_framer.h"
 #include "protocol/payload_codec.h"
+#include "json_text.h"
 
 #include <QTextStream>
 
@@ -14,26 +15,6 @@
 namespace cairn::cli {
 
 namespace {
-
-void appendJsonString(std::string &out, std::string_view s) {
-  out += '"';
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  out += '"';
-}
 
 void appendJsonNumber(std::string &out, const FieldSpec &spec, double v) {
   const std::string text = formatValue(spec, v);

@@ -30,7 +30,7 @@ add_library(cairn_slam STATIC
   TrajectoryMetrics.cpp TrajectoryMetrics.h
 )
 target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann)
+target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann cairn_common)
 # CARMEN logs come gzipped; without zlib only plain-text logs load (a .gz gets an error message).
 find_package(ZLIB)
 if(ZLIB_FOUND)

@@ -1,5 +1,7 @@
 #include "SlamReport.h"
 
+#include "json_text.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -25,27 +27,6 @@ std::string fixed(double v, int decimals)
     return buf;
 }
 
-std::string quoted(const std::string &s)
-{
-    std::string out = "\"";
-    for (const char c : s) {
-        switch (c) {
-        case '"': out += "\\\""; break;
-        case '\\': out += "\\\\"; break;
-        case '\n': out += "\\n"; break;
-        default:
-            if (static_cast<unsigned char>(c) < 0x20) {
-                char buf[8];
-                std::snprintf(buf, sizeof buf, "\\u%04x", c);
-                out += buf;
-            } else {
-                out += c;
-            }
-        }
-    }
-    return out + "\"";
-}
-
 } // namespace
 
 std::string toJson(const SlamReport &r, bool withTrajectories)
@@ -55,7 +36,7 @@ std::string toJson(const SlamReport &r, bool withTrajectories)
     for (const auto &[id, rr] : r.robots) {
         j += first ? "\n" : ",\n";
         first = false;
-        j += "    " + quoted(std::to_string(id)) + ": {\"ate_rmse\": " + number(rr.ateRmse) +
+        j += "    " + cairn::jsonQuoted(std::to_string(id)) + ": {\"ate_rmse\": " + number(rr.ateRmse) +
              ", \"ate_rmse_unaligned\": " + number(rr.ateRmseUnaligned) + ", \"rpe\": " + number(rr.rpe) +
              ", \"dead_reckoning_ate_rmse\": " + number(rr.deadReckoningAteRmse) +
              ", \"nees_mean\": " + number(rr.neesMean) + ", \"trajectory\": [";
@@ -76,12 +57,12 @@ std::string toJson(const SlamReport &r, bool withTrajectories)
          ", \"duplicates\": " + std::to_string(r.duplicates) + "},\n";
     j += "  \"timing\": {\"wall_s\": " + number(r.wallSeconds) + ", \"update_us_mean\": " +
          number(r.updateMicrosMean) + "},\n";
-    j += "  \"diagnostics\": {\"mode\": " + quoted(r.mode) + ", \"recoveries\": " +
+    j += "  \"diagnostics\": {\"mode\": " + cairn::jsonQuoted(r.mode) + ", \"recoveries\": " +
          std::to_string(r.recoveries) + ", \"consistency_failures\": " +
          std::to_string(r.consistencyFailures) + ", \"rejected\": {";
     first = true;
     for (const auto &[reason, count] : r.rejected) {
-        j += (first ? "" : ", ") + quoted(reason) + ": " + std::to_string(count);
+        j += (first ? "" : ", ") + cairn::jsonQuoted(reason) + ": " + std::to_string(count);
         first = false;
     }
     j += "}";
@@ -89,7 +70,7 @@ std::string toJson(const SlamReport &r, bool withTrajectories)
         j += ", \"counters\": {";
         first = true;
         for (const auto &[name, count] : r.counters) {
-            j += (first ? "" : ", ") + quoted(name) + ": " + std::to_string(count);
+            j += (first ? "" : ", ") + cairn::jsonQuoted(name) + ": " + std::to_string(count);
             first = false;
         }
         j += "}";
