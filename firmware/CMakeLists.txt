@@ -43,6 +43,7 @@ add_library(cairn_firmware_host STATIC
   host/sim_world.c host/sim_world.h
   host/sim_body.c host/sim_body.h
   host/sim_robot.c host/sim_robot.h
+  host/sensor_set.c host/sensor_set.h
   host/eeprom_file.c host/eeprom_file.h)
 target_include_directories(cairn_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
 target_link_libraries(cairn_firmware_host PUBLIC cairn_firmware)

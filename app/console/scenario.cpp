@@ -25,6 +25,13 @@ const ScenarioRobot *Scenario::robot(int id) const {
   return nullptr;
 }
 
+const QStringList &scenarioSensorNames() {
+  static const QStringList names{QStringLiteral("laser"),   QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
+                                 QStringLiteral("bumpers"), QStringLiteral("compass"),    QStringLiteral("imu"),
+                                 QStringLiteral("gps"),     QStringLiteral("battery"),    QStringLiteral("depth")};
+  return names;
+}
+
 namespace {
 
 constexpr int kMaxRobots = 32;
@@ -131,10 +138,11 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
     }
     const QJsonObject r = robots[i].toObject();
     static const QSet<QString> robotFields{QStringLiteral("id"), QStringLiteral("start"), QStringLiteral("seed"),
-                                           QStringLiteral("wheel_error"), QStringLiteral("tour")};
+                                           QStringLiteral("wheel_error"), QStringLiteral("sensors"),
+                                           QStringLiteral("tour")};
     for (auto it = r.begin(); it != r.end(); ++it)
       if (!robotFields.contains(it.key())) {
-        p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, tour)"));
+        p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
         return std::nullopt;
       }
     ScenarioRobot robot;
@@ -176,6 +184,30 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
         return std::nullopt;
       }
       robot.wheelError = e;
+    }
+    if (r.contains(QStringLiteral("sensors"))) {
+      const QString sat = at + QStringLiteral(".sensors");
+      const QJsonValue sv = r.value(QStringLiteral("sensors"));
+      const QString known = scenarioSensorNames().join(QStringLiteral(", "));
+      if (!sv.isArray() || sv.toArray().isEmpty()) {
+        p.fail(sat, QStringLiteral("needs a non-empty list of sensor names (known: %1)").arg(known));
+        return std::nullopt;
+      }
+      const QJsonArray list = sv.toArray();
+      for (qsizetype k = 0; k < list.size(); ++k) {
+        const QString name = list[k].toString();
+        const QString kat = sat + QStringLiteral("[%1]").arg(k);
+        if (!list[k].isString() || !scenarioSensorNames().contains(name)) {
+          p.fail(kat, QStringLiteral("unknown sensor %1 (known: %2)")
+                          .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
+          return std::nullopt;
+        }
+        if (robot.sensors.contains(name)) {
+          p.fail(kat, QStringLiteral("\"%1\" is listed twice").arg(name));
+          return std::nullopt;
+        }
+        robot.sensors.append(name);
+      }
     }
     const QJsonValue tourValue = r.value(QStringLiteral("tour"));
     if (!tourValue.isUndefined() && !tourValue.isArray()) {

@@ -12,11 +12,13 @@
 //     "duration": 120,                           // seconds, optional (default 120)
 //     "robots": [ { "id": 1, "start": [1.0, 6.0, 0.0],   // x, y [m], θ [rad]
 //                   "seed": 11, "wheel_error": 0.002,     // optional
+//                   "sensors": ["laser", "depth"],        // optional: cairn-robot --sensors
 //                   "tour": [[2.45, 6.0], [2.45, 10.0, 1.57], …] } ] }  // [x, y(, θ)]
 // A waypoint without θ faces the next waypoint (the last one keeps the previous heading).
 
 #include <QList>
 #include <QString>
+#include <QStringList>
 
 #include <optional>
 
@@ -32,6 +34,7 @@ struct ScenarioRobot {
   double x = 0.0, y = 0.0, theta = 0.0;  ///< start pose in the world frame
   std::optional<quint64> seed;           ///< cairn-robot --seed (default: its id)
   std::optional<double> wheelError;      ///< cairn-robot --wheel-error
+  QStringList sensors;                   ///< cairn-robot --sensors; empty = its default set
   QList<ScenarioWaypoint> tour;          ///< world frame; θ filled in
 };
 
@@ -46,6 +49,9 @@ struct Scenario {
 
   const ScenarioRobot *robot(int id) const;
 };
+
+/// The sensor names cairn-robot --sensors takes (firmware/host/sensor_set.c), in its order.
+const QStringList &scenarioSensorNames();
 
 /// Parses scenario JSON; relative paths are taken from `baseDir`. Errors read
 /// "SOURCE: FIELD: what is wrong". Files named are checked to exist; waypoints and start

@@ -56,6 +56,7 @@ bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
                            QStringLiteral("%1,%2,%3").arg(r.x, 0, 'g', 10).arg(r.y, 0, 'g', 10).arg(r.theta, 0, 'g', 10)};
     if (r.seed) spec.extraArguments << QStringLiteral("--seed") << QString::number(*r.seed);
     if (r.wheelError) spec.extraArguments << QStringLiteral("--wheel-error") << QString::number(*r.wheelError, 'g', 10);
+    if (!r.sensors.isEmpty()) spec.extraArguments << QStringLiteral("--sensors") << r.sensors.join(QLatin1Char(','));
     if (!truthDirectory_.isEmpty()) {
       spec.truthPath = QDir(truthDirectory_).absoluteFilePath(QStringLiteral("robot-%1.truth").arg(r.id));
       spec.extraArguments << QStringLiteral("--truth") << spec.truthPath;

@@ -126,6 +126,7 @@ int main(int argc, char **argv)
     config.seed = options.seed;
     config.left_wheel_error = options.wheel_error;
     config.right_wheel_error = -options.wheel_error;
+    config.sensors = options.sensors;
     if (options.world_path) {
         world_robot = cr_world_robot_create(options.world_path, options.pose_given ? options.pose : NULL, &config,
                                             (uint8_t)options.id, options.eeprom_path, write_to_link, &link, error,

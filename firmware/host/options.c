@@ -5,6 +5,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sensor_set.h"
+
 void options_usage(FILE *out)
 {
     fputs("Usage: cairn-robot --id N TRANSPORT [options]\n"
@@ -37,6 +39,10 @@ void options_usage(FILE *out)
           "  --truth FILE          with --world: write the true pose (ground truth) ten\n"
           "                        times a second as lines \"WALL_S DEVICE_S X Y THETA\"\n"
           "                        (Unix time and firmware time in seconds, metres, radians)\n"
+          "  --sensors LIST        the sensors the robot carries, comma-separated, from:\n"
+          "                        laser, ultrasonic, infrared, bumpers, compass, imu,\n"
+          "                        gps, battery, depth (default: all but depth; depth\n"
+          "                        needs --world). Left-out sensors' modules are absent.\n"
           "  --help                show this text\n",
           out);
 }
@@ -92,6 +98,7 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
     memset(o, 0, sizeof *o);
     o->baud = 115200;
     o->wheel_error = 0.002;
+    o->sensors = SIM_SENSORS_DEFAULT;
     for (i = 1; i < argc; ++i) {
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
@@ -101,7 +108,7 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
                           strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
                           strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0 ||
                           strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0 ||
-                          strcmp(arg, "--truth") == 0;
+                          strcmp(arg, "--truth") == 0 || strcmp(arg, "--sensors") == 0;
         if (takes_value) {
             if (!next)
                 return fail(error, size, "missing value after", arg);
@@ -177,6 +184,9 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
             if (strlen(next) == 0)
                 return fail(error, size, "--truth needs a file name", NULL);
             o->truth_path = next;
+        } else if (strcmp(arg, "--sensors") == 0) {
+            if (sim_sensor_set_parse(next, &o->sensors, error, size) != 0)
+                return -1;
         } else {
             return fail(error, size, "unknown argument", arg);
         }
@@ -195,6 +205,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         return fail(error, size, "--listen goes with --udp", NULL);
     if (o->truth_path && !o->world_path)
         return fail(error, size, "--truth goes with --world", NULL);
+    if ((o->sensors & SIM_SENSOR_DEPTH) && !o->world_path)
+        return fail(error, size, "the depth camera needs --world (the default room has no floor or wall height)", NULL);
     if (!seed_given)
         o->seed = (uint64_t)o->id;
     if (!o->eeprom_path[0] && default_eeprom_path(o, error, size))

@@ -34,6 +34,7 @@ void sim_config_defaults(sim_config *c)
     c->gps_origin_lat = 45.815;
     c->gps_origin_lon = 15.9819;
     c->battery_capacity_ah = 7.0;
+    c->sensors = SIM_SENSORS_DEFAULT;
 }
 
 /* xorshift64*: small, fast and good enough for sensor noise. */

@@ -6,6 +6,7 @@
 
 #include <stdint.h>
 
+#include "sensor_set.h"
 #include "sim_world.h"
 
 #ifdef __cplusplus
@@ -30,6 +31,7 @@ typedef struct sim_config {
     double gps_sigma;           /* m */
     double gps_origin_lat, gps_origin_lon; /* degrees */
     double battery_capacity_ah;
+    unsigned sensors;           /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
 } sim_config;
 
 void sim_config_defaults(sim_config *config);

@@ -208,6 +208,7 @@ int cr_sim_robot_init(cr_sim_robot *robot, const sim_world *world, const sim_con
     hal->battery = hal_battery;
     hal->gps = hal_gps;
     hal->laser_scan = hal_laser;
+    sim_sensor_set_apply(hal, config->sensors);
     cr_robot_init(&robot->firmware, hal, id);
     return 0;
 }

@@ -232,6 +232,7 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   hal->battery = halBattery;
   hal->gps = halGps;
   hal->laser_scan = halLaser;
+  sim_sensor_set_apply(hal, config->sensors);
   cr_robot_init(&robot->firmware, hal, id);
   return robot.release();
 }

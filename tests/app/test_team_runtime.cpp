@@ -67,6 +67,10 @@ void TestTeamRuntime::shippedScenariosParse() {
   // Opposite ends of the corridor, different tours.
   QVERIFY(std::abs(s->robots[0].x - s->robots[1].x) > 15.0);
   QVERIFY(s->robots[0].tour != s->robots[1].tour);
+  // The demo: one robot with the depth camera, the laser on both.
+  QVERIFY(!s->robots[0].sensors.contains(QStringLiteral("depth")));
+  QVERIFY(s->robots[1].sensors.contains(QStringLiteral("depth")));
+  QVERIFY(s->robots[1].sensors.contains(QStringLiteral("laser")));
 }
 
 void TestTeamRuntime::brokenScenarios_data() {
@@ -97,6 +101,10 @@ void TestTeamRuntime::brokenScenarios_data() {
                                << QStringLiteral("robots[0].wheel_error: needs a number from -0.2 to 0.2");
   QTest::newRow("robot field") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"speed\": 2}]}")
                                << QStringLiteral("robots[0].speed: unknown field");
+  QTest::newRow("sensor unknown") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": [\"laser\", \"lidar\"]}]}")
+                                  << QStringLiteral("robots[0].sensors[1]: unknown sensor \"lidar\" (known: laser, ultrasonic");
+  QTest::newRow("sensors not a list") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": \"laser\"}]}")
+                                      << QStringLiteral("robots[0].sensors: needs a non-empty list of sensor names");
 }
 
 void TestTeamRuntime::brokenScenarios() {
