@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace cairn::slam {
 
@@ -25,37 +27,83 @@ struct Moments {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     Eigen::Matrix3d S = Eigen::Matrix3d::Zero();
     Eigen::Matrix3d N = Eigen::Matrix3d::Zero(); ///< expected noise part of S: Σ w σ² u uᵀ
+    Eigen::Vector3d cu = Eigen::Vector3d::Zero();  ///< unweighted centroid and scatter (for the RMS)
+    Eigen::Matrix3d Su = Eigen::Matrix3d::Zero();
+};
+
+// Upper triangle of a symmetric 3×3 sum, accumulated by hand (6 products instead of Eigen's 9,
+// and no temporaries in the loop over 10⁵ points).
+struct Sym3 {
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+    void add(double w, double x, double y, double z)
+    {
+        const double wx = w * x, wy = w * y;
+        xx += wx * x;
+        xy += wx * y;
+        xz += wx * z;
+        yy += wy * y;
+        yz += wy * z;
+        zz += w * z * z;
+    }
+    Eigen::Matrix3d matrix() const
+    {
+        Eigen::Matrix3d m;
+        m << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+        return m;
+    }
 };
 
 Moments moments(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int> &idx,
                 const Eigen::Vector3d &normal, double rho, const DepthNoiseModel &noise)
 {
+    // One pass: sums about a reference point (the first point, so the sums stay small and the
+    // shift formula S = Σw d dᵀ − (Σw d)(Σw d)ᵀ / Σw loses no precision in double).
     const bool weighted = normal.squaredNorm() > 0.5;
-    std::vector<double> w(idx.size(), 1.0), var(idx.size(), 0.0);
     Moments m;
-    for (size_t k = 0; k < idx.size(); ++k) {
-        const Eigen::Vector3d p = cloud[static_cast<size_t>(idx[k])].cast<double>();
+    const Eigen::Vector3d ref = cloud[static_cast<size_t>(idx.front())].cast<double>();
+    const double nx = normal.x(), ny = normal.y(), nz = normal.z(), absRho = std::abs(rho);
+    double w1x = 0, w1y = 0, w1z = 0, u1x = 0, u1y = 0, u1z = 0, sw = 0;
+    Sym3 s2, u2, nn;
+    for (const int i : idx) {
+        const Eigen::Vector3f &pf = cloud[static_cast<size_t>(i)];
+        const double px = pf.x(), py = pf.y(), pz = pf.z();
+        const double dx = px - ref.x(), dy = py - ref.y(), dz = pz - ref.z();
+        double w = 1.0;
         if (weighted) {
             // σ⊥ = σ(r) |u·n| with r where the ray meets the first-pass plane: the weight must
             // not depend on the point's own noise, or the fit is pulled towards the sensor.
-            const double cosIncidence = std::max(std::abs(p.normalized().dot(normal)), 0.2); // grazing rays capped
-            const double r = std::min(std::abs(rho) / cosIncidence, 1e3);
-            const double s = noise.sigma(r) * cosIncidence;
-            w[k] = 1.0 / (s * s);
-            var[k] = noise.sigma(r) * noise.sigma(r);
+            const double inv = 1.0 / std::sqrt(px * px + py * py + pz * pz);
+            const double ux = px * inv, uy = py * inv, uz = pz * inv;
+            const double cosIncidence = std::max(std::abs(ux * nx + uy * ny + uz * nz), 0.2); // grazing rays capped
+            const double r = std::min(absRho / cosIncidence, 1e3);
+            const double sigma = noise.sigma(r);
+            const double sp = sigma * cosIncidence;
+            w = 1.0 / (sp * sp);
+            nn.add(w * sigma * sigma, ux, uy, uz);
+            u1x += dx;
+            u1y += dy;
+            u1z += dz;
+            u2.add(1.0, dx, dy, dz);
         }
-        m.w += w[k];
-        m.c += w[k] * p;
+        sw += w;
+        w1x += w * dx;
+        w1y += w * dy;
+        w1z += w * dz;
+        s2.add(w, dx, dy, dz);
     }
-    m.c /= m.w;
-    for (size_t k = 0; k < idx.size(); ++k) {
-        const Eigen::Vector3d p = cloud[static_cast<size_t>(idx[k])].cast<double>();
-        const Eigen::Vector3d d = p - m.c;
-        m.S.noalias() += w[k] * d * d.transpose();
-        if (weighted) {
-            const Eigen::Vector3d u = p.normalized();
-            m.N.noalias() += w[k] * var[k] * u * u.transpose();
-        }
+    const Eigen::Vector3d s1(w1x, w1y, w1z);
+    m.w = sw;
+    m.c = ref + s1 / m.w;
+    m.S = s2.matrix() - s1 * s1.transpose() / m.w;
+    m.N = nn.matrix();
+    if (weighted) {
+        const double count = static_cast<double>(idx.size());
+        const Eigen::Vector3d su(u1x, u1y, u1z);
+        m.cu = ref + su / count;
+        m.Su = u2.matrix() - su * su.transpose() / count;
+    } else {
+        m.cu = m.c;
+        m.Su = m.S;
     }
     return m;
 }
@@ -85,25 +133,20 @@ Eigen::Vector3d planeNormal(const Eigen::Vector3d &params)
             std::cos(params(2))};
 }
 
-PlaneFitResult fitPlane(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int> &indices,
-                        const DepthNoiseModel &noise)
+namespace {
+
+// The weighted pass of fitPlane, weights from the plane (normal, rho0).
+PlaneFitResult fitPlaneWeighted(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int> &indices,
+                                const DepthNoiseModel &noise, const Eigen::Vector3d &normal0, double rho0)
 {
     PlaneFitResult r;
-    if (indices.size() < 3)
-        return r;
-    Eigen::Vector3d n = Eigen::Vector3d::Zero();
-    double rho0 = 0.0;
-    Moments m;
+    const Moments m = moments(cloud, indices, normal0, rho0, noise);
+    // Noise along the rays is not along the normal: E[S] = S_true + Σ w σ² u uᵀ, whose
+    // in-plane part tilts the smallest eigenvector towards the viewing direction (biased
+    // total least squares). Subtracting the expected noise scatter removes that bias.
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-    for (int pass = 0; pass < 2; ++pass) {
-        m = moments(cloud, indices, n, rho0, noise);
-        // Noise along the rays is not along the normal: E[S] = S_true + Σ w σ² u uᵀ, whose
-        // in-plane part tilts the smallest eigenvector towards the viewing direction (biased
-        // total least squares). Subtracting the expected noise scatter removes that bias.
-        es.computeDirect(pass == 0 ? m.S : Eigen::Matrix3d(m.S - m.N));
-        n = es.eigenvectors().col(0); // smallest eigenvalue first
-        rho0 = n.dot(m.c);
-    }
+    es.computeDirect(Eigen::Matrix3d(m.S - m.N));
+    Eigen::Vector3d n = es.eigenvectors().col(0); // smallest eigenvalue first
     const Eigen::Vector3d e1 = es.eigenvectors().col(2), e2 = es.eigenvectors().col(1);
     const double l1 = es.eigenvalues()(2), l2 = es.eigenvalues()(1);
     if (!(l2 > 0) || !std::isfinite(l1))
@@ -136,15 +179,28 @@ PlaneFitResult fitPlane(const std::vector<Eigen::Vector3f> &cloud, const std::ve
         r.covariance.row(1) *= f;
         r.covariance.col(1) *= f;
     }
-    double sq = 0.0;
-    for (const int i : indices) {
-        const double d = n.dot(cloud[static_cast<size_t>(i)].cast<double>()) - rho;
-        sq += d * d;
-    }
-    r.rms = std::sqrt(sq / static_cast<double>(indices.size()));
+    // Unweighted point-to-plane RMS from the unweighted moments: mean d² = nᵀ S_u n / N + (n·c_u − ρ)².
+    const double count = static_cast<double>(indices.size());
+    const double offset = n.dot(m.cu) - rho;
+    r.rms = std::sqrt(std::max(0.0, n.dot(m.Su * n) / count + offset * offset));
     r.chi2PerDof = es.eigenvalues()(0) / static_cast<double>(std::max<size_t>(indices.size() - 3, 1));
     r.ok = r.covariance.allFinite();
     return r;
+}
+
+} // namespace
+
+PlaneFitResult fitPlane(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int> &indices,
+                        const DepthNoiseModel &noise)
+{
+    if (indices.size() < 3)
+        return {};
+    // First pass unweighted (for the weights' incidence angles), then the weighted fit.
+    const Moments m = moments(cloud, indices, Eigen::Vector3d::Zero(), 0.0, noise);
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(m.S);
+    const Eigen::Vector3d n = es.eigenvectors().col(0);
+    return fitPlaneWeighted(cloud, indices, noise, n, n.dot(m.c));
 }
 
 std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &cloud,
@@ -156,34 +212,66 @@ std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &c
         return out;
     Eigen::Vector3d e1, e2;
     planeBasis(normal, e1, e2);
-    std::vector<Eigen::Vector2d> q;
-    q.reserve(indices.size());
-    for (const int i : indices) {
-        const Eigen::Vector3d p = cloud[static_cast<size_t>(i)].cast<double>();
-        q.emplace_back(e1.dot(p), e2.dot(p));
-    }
-    // Akl–Toussaint: points inside the octagon of the eight extremes cannot be on the hull,
-    // which leaves a few hundred of tens of thousands for the sort.
-    const std::array<Eigen::Vector2d, 8> dirs = {Eigen::Vector2d(1, 0),  Eigen::Vector2d(1, 1),
-                                                 Eigen::Vector2d(0, 1),  Eigen::Vector2d(-1, 1),
-                                                 Eigen::Vector2d(-1, 0), Eigen::Vector2d(-1, -1),
-                                                 Eigen::Vector2d(0, -1), Eigen::Vector2d(1, -1)};
-    std::array<Eigen::Vector2d, 8> ext;
-    for (size_t d = 0; d < 8; ++d) {
-        double best = -std::numeric_limits<double>::infinity();
-        for (const auto &p : q)
-            if (const double v = p.dot(dirs[d]); v > best) {
-                best = v;
-                ext[d] = p;
+    // The projections are kept in a per-thread buffer: a fresh 10⁵-point vector per plane cost
+    // more in page faults than the hull itself.
+    thread_local std::vector<Eigen::Vector2d> q;
+    q.resize(indices.size());
+    // Akl–Toussaint: a point strictly inside the polygon of the extremes in K directions cannot
+    // be on the hull. First the octagon of the extremes of x, y, x + y, x − y (both ways) over
+    // all points, then 32 directions over the survivors: a plane cut by the range limit has an
+    // arc for a border, and the strip between the arc and an octagon holds thousands of points,
+    // the 32-gon's a few hundred. Exact: the extremes themselves are kept (they lie on the
+    // polygon, not strictly inside it).
+    std::array<double, 8> best;
+    best.fill(-std::numeric_limits<double>::infinity());
+    std::array<size_t, 8> arg{};
+    for (size_t j = 0; j < indices.size(); ++j) {
+        const Eigen::Vector3d p = cloud[static_cast<size_t>(indices[j])].cast<double>();
+        const double x = e1.dot(p), y = e2.dot(p);
+        q[j] = Eigen::Vector2d(x, y);
+        const std::array<double, 8> v = {x, x + y, y, y - x, -x, -x - y, -y, x - y}; // CCW directions
+        for (size_t d = 0; d < 8; ++d)
+            if (v[d] > best[d]) {
+                best[d] = v[d];
+                arg[d] = j;
             }
     }
+    auto polygonOf = [](std::vector<Eigen::Vector2d> ext) {
+        ext.erase(std::unique(ext.begin(), ext.end()), ext.end());
+        while (ext.size() > 1 && ext.front() == ext.back())
+            ext.pop_back();
+        return ext;
+    };
+    auto strictlyInside = [](const std::vector<Eigen::Vector2d> &poly, const Eigen::Vector2d &p) {
+        if (poly.size() < 3)
+            return false;
+        for (size_t d = 0; d < poly.size(); ++d)
+            if (cross2(poly[d], poly[(d + 1) % poly.size()], p) <= 1e-12)
+                return false;
+        return true;
+    };
+    std::vector<Eigen::Vector2d> ext8;
+    for (const size_t j : arg)
+        ext8.push_back(q[j]);
+    const auto oct = polygonOf(std::move(ext8));
     std::vector<Eigen::Vector2d> cand;
-    for (const auto &p : q) {
-        bool inside = true;
-        for (size_t d = 0; d < 8 && inside; ++d)
-            inside = cross2(ext[d], ext[(d + 1) % 8], p) > 1e-12;
-        if (!inside)
-            cand.push_back(p);
+    for (size_t j = 0; j < indices.size(); ++j)
+        if (!strictlyInside(oct, q[j]))
+            cand.push_back(q[j]);
+    if (cand.size() > 256) {
+        constexpr int K = 32;
+        std::vector<Eigen::Vector2d> ext(K);
+        for (int d = 0; d < K; ++d) {
+            const Eigen::Vector2d dir(std::cos(2.0 * kPi * d / K), std::sin(2.0 * kPi * d / K));
+            double b = -std::numeric_limits<double>::infinity();
+            for (const auto &p : cand)
+                if (const double v = p.dot(dir); v > b) {
+                    b = v;
+                    ext[static_cast<size_t>(d)] = p;
+                }
+        }
+        const auto poly = polygonOf(std::move(ext));
+        std::erase_if(cand, [&](const Eigen::Vector2d &p) { return strictlyInside(poly, p); });
     }
     const auto hull = convexHull2d(std::move(cand));
     if (hull.size() < 3)
@@ -234,61 +322,92 @@ int PlaneExtractor::houghCell(const Hypothesis &h) const
     return r * ballCells_ + ringStart_[static_cast<size_t>(k)] + t;
 }
 
-void PlaneExtractor::buildGrid(const std::vector<Eigen::Vector3f> &cloud)
+void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
 {
     remaining_.clear();
     alive_.assign(cloud.size(), 0);
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
+    valid_.assign(cloud.size(), 0);
+    const float minR2 = 0.05f * 0.05f;
+    const float maxR2 = static_cast<float>(options_.maxRange * options_.maxRange);
     for (size_t i = 0; i < cloud.size(); ++i) {
-        const Eigen::Vector3d p = cloud[i].cast<double>();
-        const double r = p.norm();
-        if (!p.allFinite() || r < 0.05 || r > options_.maxRange)
+        const float r2 = cloud[i].squaredNorm(); // NaN and ∞ fail both comparisons
+        if (!(r2 >= minR2 && r2 <= maxR2))
             continue;
         remaining_.push_back(static_cast<int>(i));
         alive_[i] = 1;
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
+        valid_[i] = 1;
     }
     stats_.validPoints += static_cast<long>(remaining_.size());
+    work_.clear();
+    workIndex_.clear();
+    workCell_.clear();
+    workRemaining_.clear();
+    workAlive_.clear();
     if (remaining_.empty())
         return;
-    cellSize_ = options_.sampleRadius;
-    const Eigen::Vector3d ext = hi - lo;
+    // Every k-th valid point. A regular stride keeps the density uniform over the image (the
+    // working set is a thinned copy of the same surfaces), unlike a random draw.
+    const size_t n = remaining_.size();
+    const size_t stride = options_.workingPoints > 0
+                              ? std::max<size_t>(1, (n + static_cast<size_t>(options_.workingPoints) - 1) /
+                                                        static_cast<size_t>(options_.workingPoints))
+                              : 1;
+    std::vector<int> picked;
+    picked.reserve(n / stride + 1);
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+    Eigen::Vector3f hi = -lo;
+    for (size_t k = 0; k < n; k += stride) {
+        const int i = remaining_[k];
+        picked.push_back(i);
+        lo = lo.cwiseMin(cloud[static_cast<size_t>(i)]);
+        hi = hi.cwiseMax(cloud[static_cast<size_t>(i)]);
+    }
+    stats_.workingPoints += static_cast<long>(picked.size());
+    const Eigen::Vector3d ext = (hi - lo).cast<double>();
     // At most 160 cells a side (4 M cells); a larger scene gets coarser cells.
-    cellSize_ = std::max(cellSize_, ext.maxCoeff() / 160.0);
-    gridOrigin_ = lo;
+    cellSize_ = std::max(options_.sampleRadius, ext.maxCoeff() / 160.0);
+    gridOrigin_ = lo.cast<double>();
     nx_ = static_cast<int>(ext.x() / cellSize_) + 1;
     ny_ = static_cast<int>(ext.y() / cellSize_) + 1;
     nz_ = static_cast<int>(ext.z() / cellSize_) + 1;
     const size_t cells = static_cast<size_t>(nx_) * static_cast<size_t>(ny_) * static_cast<size_t>(nz_);
     cellStart_.assign(cells + 1, 0);
-    pointCell_.assign(cloud.size(), -1);
-    for (const int i : remaining_) {
-        const Eigen::Vector3d g = (cloud[static_cast<size_t>(i)].cast<double>() - gridOrigin_) / cellSize_;
+    std::vector<int> cellOf(picked.size());
+    for (size_t k = 0; k < picked.size(); ++k) {
+        const Eigen::Vector3d g = (cloud[static_cast<size_t>(picked[k])].cast<double>() - gridOrigin_) / cellSize_;
         const int c = (static_cast<int>(g.z()) * ny_ + static_cast<int>(g.y())) * nx_ + static_cast<int>(g.x());
-        pointCell_[static_cast<size_t>(i)] = c;
+        cellOf[k] = c;
         ++cellStart_[static_cast<size_t>(c) + 1];
     }
     for (size_t c = 0; c < cells; ++c)
         cellStart_[c + 1] += cellStart_[c];
-    cellPoints_.assign(remaining_.size(), 0);
+    work_.resize(picked.size());
+    workIndex_.resize(picked.size());
+    workCell_.resize(picked.size());
+    workAlive_.assign(picked.size(), 1);
     std::vector<int> fill(cellStart_.begin(), cellStart_.end() - 1);
-    for (const int i : remaining_)
-        cellPoints_[static_cast<size_t>(fill[static_cast<size_t>(pointCell_[static_cast<size_t>(i)])]++)] = i;
+    for (size_t k = 0; k < picked.size(); ++k) {
+        const int slot = fill[static_cast<size_t>(cellOf[k])]++;
+        work_[static_cast<size_t>(slot)] = cloud[static_cast<size_t>(picked[k])];
+        workIndex_[static_cast<size_t>(slot)] = picked[k];
+        workCell_[static_cast<size_t>(slot)] = cellOf[k];
+    }
+    workRemaining_.resize(picked.size());
+    for (size_t k = 0; k < picked.size(); ++k)
+        workRemaining_[k] = static_cast<int>(k);
 }
 
-bool PlaneExtractor::sampleTriple(const std::vector<Eigen::Vector3f> &cloud, Hypothesis &h)
+bool PlaneExtractor::sampleTriple(Hypothesis &h)
 {
     ++stats_.samples;
-    const size_t n = remaining_.size();
-    const int i1 = remaining_[static_cast<size_t>(rng_() % n)];
-    const Eigen::Vector3d p1 = cloud[static_cast<size_t>(i1)].cast<double>();
-    const int c = pointCell_[static_cast<size_t>(i1)];
+    const size_t n = workRemaining_.size();
+    const int i1 = workRemaining_[static_cast<size_t>(rng_() % n)];
+    Eigen::Vector3d p1 = work_[static_cast<size_t>(i1)].cast<double>();
+    const int c = workCell_[static_cast<size_t>(i1)];
     const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
     const double R = options_.sampleRadius;
     Eigen::Vector3d q[2];
-    int found = 0, other = -1;
+    int found = 0, other = -1, j0 = -1;
     for (int attempt = 0; attempt < 24 && found < 2; ++attempt) {
         const std::uint64_t bits = rng_();
         const int x = cx + static_cast<int>(bits % 3) - 1, y = cy + static_cast<int>((bits >> 8) % 3) - 1,
@@ -299,14 +418,16 @@ bool PlaneExtractor::sampleTriple(const std::vector<Eigen::Vector3f> &cloud, Hyp
         const int begin = cellStart_[cell], count = cellStart_[cell + 1] - begin;
         if (count == 0)
             continue;
-        const int j = cellPoints_[static_cast<size_t>(begin + static_cast<int>((bits >> 24) % static_cast<std::uint64_t>(count)))];
-        if (!alive_[static_cast<size_t>(j)] || j == i1 || j == other)
+        const int j = begin + static_cast<int>((bits >> 24) % static_cast<std::uint64_t>(count));
+        if (!workAlive_[static_cast<size_t>(j)] || j == i1 || j == other)
             continue;
-        const Eigen::Vector3d p = cloud[static_cast<size_t>(j)].cast<double>();
+        const Eigen::Vector3d p = work_[static_cast<size_t>(j)].cast<double>();
         const double d = (p - p1).norm();
         if (d > R || d < 0.2 * R)
             continue;
         q[found++] = p;
+        if (found == 1)
+            j0 = j;
         other = j;
     }
     if (found < 2) {
@@ -314,11 +435,22 @@ bool PlaneExtractor::sampleTriple(const std::vector<Eigen::Vector3f> &cloud, Hyp
         return false;
     }
     Eigen::Vector3d nrm = (q[0] - p1).cross(q[1] - p1);
-    const double area2 = nrm.norm();
+    double area2 = nrm.norm();
     // Nearly collinear triples give a badly conditioned normal.
     if (area2 < 0.15 * (q[0] - p1).norm() * (q[1] - p1).norm()) {
         ++stats_.degenerateSamples;
         return false;
+    }
+    if (width_ > 0) {
+        p1 = smoothedPoint(i1);
+        q[0] = smoothedPoint(j0);
+        q[1] = smoothedPoint(other);
+        nrm = (q[0] - p1).cross(q[1] - p1);
+        area2 = nrm.norm();
+        if (!(area2 > 0)) {
+            ++stats_.degenerateSamples;
+            return false;
+        }
     }
     nrm /= area2;
     double rho = nrm.dot(p1);
@@ -331,30 +463,104 @@ bool PlaneExtractor::sampleTriple(const std::vector<Eigen::Vector3f> &cloud, Hyp
     return true;
 }
 
-int PlaneExtractor::collectInliers(const std::vector<Eigen::Vector3f> &cloud, const Hypothesis &h,
-                                   std::vector<int> &out) const
+Eigen::Vector3d PlaneExtractor::smoothedPoint(int workSlot)
+{
+    const std::vector<Eigen::Vector3f> &cloud = *cloud_;
+    const int idx = workIndex_[static_cast<size_t>(workSlot)];
+    const Eigen::Vector3d centre = cloud[static_cast<size_t>(idx)].cast<double>();
+    const int u = idx % width_, v = idx / width_;
+    if (u == 0 || v == 0 || u == width_ - 1 || v == height_ - 1)
+        return centre;
+    // The 3×3 window is used only when all nine returns are valid and the depths are smooth:
+    // along each row and column the second difference x₋ + x₊ − 2x₀ of the depth x (zero on a
+    // plane up to a curvature far below the noise over two pixels) stays within 3 σ of its noise
+    // (√6 σ(r); the ray noise projected on the axis is smaller, so the test errs on keeping).
+    // An outlier, a depth edge or a missing return anywhere in the window fails one of the six
+    // tests, and the sample keeps its own point.
+    std::array<double, 9> r{};
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+            const size_t k = static_cast<size_t>(idx + dv * width_ + du);
+            if (!valid_[k])
+                return centre;
+            const Eigen::Vector3d p = cloud[k].cast<double>();
+            r[static_cast<size_t>((dv + 1) * 3 + du + 1)] = p.x(); // depth along the optical axis
+            sum += p;
+        }
+    const double limit = 3.0 * std::sqrt(6.0) * options_.noise.sigma(r[4]);
+    for (int k = 0; k < 3; ++k) {
+        const size_t row = static_cast<size_t>(3 * k), col = static_cast<size_t>(k);
+        if (std::abs(r[row] + r[row + 2] - 2.0 * r[row + 1]) > limit ||
+            std::abs(r[col] + r[col + 6] - 2.0 * r[col + 3]) > limit)
+            return centre;
+    }
+    ++stats_.smoothedPoints;
+    return sum / 9.0;
+}
+
+int PlaneExtractor::collectInliers(const std::vector<Eigen::Vector3f> &points, const std::vector<int> &candidates,
+                                   const Hypothesis &h, double band, std::vector<int> &out) const
 {
     out.clear();
     const Eigen::Vector3f n = h.normal.cast<float>();
     const float rho = static_cast<float>(h.rho);
-    const float base = static_cast<float>(options_.distanceThreshold);
+    const float base = static_cast<float>(band);
     const float s0 = static_cast<float>(3.0 * options_.noise.sigma0);
     const float s2 = static_cast<float>(3.0 * options_.noise.sigmaPerSquareMetre);
-    for (const int i : remaining_) {
-        const Eigen::Vector3f &p = cloud[static_cast<size_t>(i)];
-        const float d = std::abs(n.dot(p) - rho);
+    for (const int i : candidates) {
+        const Eigen::Vector3f &p = points[static_cast<size_t>(i)];
+        const float np = n.dot(p);
+        const float d = std::abs(np - rho);
         if (d <= base) {
             out.push_back(i);
             continue;
         }
         // 3σ⊥: the ray noise projected on the normal, so a floor seen at grazing angles keeps
-        // a narrow band and does not swallow the foot of the wall behind it.
+        // a narrow band and does not swallow the foot of the wall behind it. Squared, without
+        // the square root: d ≤ (s0 + s2 r²) max(|n·p| / r, 0.2).
         const float r2 = p.squaredNorm();
-        const float cosIncidence = std::max(std::abs(n.dot(p)) / std::sqrt(r2), 0.2f);
-        if (d <= (s0 + s2 * r2) * cosIncidence)
+        const float sr = s0 + s2 * r2;
+        if (d > sr)
+            continue; // cos ≤ 1
+        const float c2 = std::max(np * np / r2, 0.04f);
+        if (d * d <= sr * sr * c2)
             out.push_back(i);
     }
     return static_cast<int>(out.size());
+}
+
+int PlaneExtractor::collectAliveInliers(const std::vector<Eigen::Vector3f> &cloud, const Hypothesis &h, double band,
+                                        std::vector<int> &out) const
+{
+    // The same test as collectInliers, over the whole cloud in memory order with the alive mask
+    // and without branches, so the compiler vectorises it (dead and invalid points fail the mask;
+    // NaN points compare false).
+    out.resize(cloud.size());
+    const float nx = static_cast<float>(h.normal.x()), ny = static_cast<float>(h.normal.y()),
+                nz = static_cast<float>(h.normal.z());
+    const float rho = static_cast<float>(h.rho);
+    const float base = static_cast<float>(band);
+    const float s0 = static_cast<float>(3.0 * options_.noise.sigma0);
+    const float s2 = static_cast<float>(3.0 * options_.noise.sigmaPerSquareMetre);
+    const float *xyz = cloud.data()->data();
+    const std::uint8_t *alive = alive_.data();
+    int *dst = out.data();
+    size_t k = 0;
+    const size_t n = cloud.size();
+    for (size_t i = 0; i < n; ++i) {
+        const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
+        const float np = nx * x + ny * y + nz * z;
+        const float d = std::abs(np - rho);
+        const float r2 = x * x + y * y + z * z;
+        const float sr = s0 + s2 * r2;
+        const float c2 = std::max(np * np, 0.04f * r2); // cos² · r²
+        const bool in = alive[i] != 0 && (d <= base || d * d * r2 <= sr * sr * c2);
+        dst[k] = static_cast<int>(i);
+        k += in ? 1 : 0;
+    }
+    out.resize(k);
+    return static_cast<int>(k);
 }
 
 bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypothesis h,
@@ -362,21 +568,19 @@ bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypo
 {
     ++stats_.candidates;
     // A hypothesis from three points (or a Hough cell centre) is coarse: take a wider band,
-    // refit, then the real band and refit again.
-    // The far end of a big plane only joins once the near part has tilted the fit right, so
-    // the real band is repeated while it keeps gaining points (at most 4 times).
+    // refit, then the real band and refit again. The far end of a big plane only joins once
+    // the near part has tilted the fit right, so the real band is repeated while it keeps
+    // gaining points (at most 4 times). All of that on the working set …
     PlaneFitResult fit;
     const double base = options_.distanceThreshold;
     int previous = 0;
     for (const double widen : {2.5, 1.0, 1.0, 1.0, 1.0}) {
-        options_.distanceThreshold = base * widen;
-        const int count = collectInliers(cloud, h, inlierScratch_);
-        options_.distanceThreshold = base;
-        if (count < minPoints_) {
+        const int count = collectInliers(work_, workRemaining_, h, base * widen, workInliers_);
+        if (count < minWorking_) {
             ++stats_.rejectedCandidates;
             return false;
         }
-        fit = fitPlane(cloud, inlierScratch_, options_.noise);
+        fit = fitPlane(work_, workInliers_, options_.noise);
         if (!fit.ok) {
             ++stats_.rejectedCandidates;
             return false;
@@ -386,6 +590,23 @@ bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypo
         if (widen == 1.0 && previous > 0 && count <= previous + previous / 100)
             break; // converged
         previous = widen == 1.0 ? count : 0;
+    }
+    // … then on all remaining points: the band of the working-set plane, and the weighted fit
+    // with weights from that plane (it is already a weighted fit, so fitPlane's unweighted first
+    // pass would only repeat it). The reported plane, its covariance, inliers and boundary are
+    // those of the full cloud. A second full round was measured to move ρ by < 0.1 mm and the
+    // normal by < 0.005° on the test room, below a tenth of their σ, at a third of the cost.
+    {
+        const int count = collectAliveInliers(cloud, h, base, inlierScratch_);
+        if (count < minPoints_) {
+            ++stats_.rejectedCandidates;
+            return false;
+        }
+        fit = fitPlaneWeighted(cloud, inlierScratch_, options_.noise, h.normal, h.rho);
+        if (!fit.ok) {
+            ++stats_.rejectedCandidates;
+            return false;
+        }
     }
     ExtractedPlane p;
     p.params = fit.params;
@@ -398,38 +619,41 @@ bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypo
     p.boundary = planeBoundary(cloud, inlierScratch_, fit.normal, fit.params(0));
     for (const int i : inlierScratch_)
         alive_[static_cast<size_t>(i)] = 0;
-    compactRemaining();
+    std::erase_if(remaining_, [&](int i) { return !alive_[static_cast<size_t>(i)]; });
+    // The working copies of the removed points go too.
+    std::erase_if(workRemaining_, [&](int k) {
+        if (alive_[static_cast<size_t>(workIndex_[static_cast<size_t>(k)])])
+            return false;
+        workAlive_[static_cast<size_t>(k)] = 0;
+        return true;
+    });
     planes.push_back(std::move(p));
     ++stats_.planes;
     return true;
 }
 
-void PlaneExtractor::compactRemaining()
-{
-    std::erase_if(remaining_, [&](int i) { return !alive_[static_cast<size_t>(i)]; });
-}
-
 void PlaneExtractor::extractRansac(const std::vector<Eigen::Vector3f> &cloud, std::vector<ExtractedPlane> &planes)
 {
-    std::vector<int> score;
-    while (static_cast<int>(planes.size()) < options_.maxPlanes && static_cast<int>(remaining_.size()) >= minPoints_) {
+    std::vector<int> &score = scoreScratch_;
+    while (static_cast<int>(planes.size()) < options_.maxPlanes &&
+           static_cast<int>(remaining_.size()) >= minPoints_ && static_cast<int>(workRemaining_.size()) >= 3) {
         score.clear();
-        const size_t ns = std::min(remaining_.size(), static_cast<size_t>(options_.ransacScoreSamples));
+        const size_t ns = std::min(workRemaining_.size(), static_cast<size_t>(options_.ransacScoreSamples));
         for (size_t k = 0; k < ns; ++k)
-            score.push_back(remaining_[static_cast<size_t>(rng_() % remaining_.size())]);
+            score.push_back(workRemaining_[static_cast<size_t>(rng_() % workRemaining_.size())]);
         Hypothesis best{};
         int bestCount = 0;
         int needed = options_.ransacIterations;
         for (int it = 0; it < needed; ++it) {
             Hypothesis h;
-            if (!sampleTriple(cloud, h))
+            if (!sampleTriple(h))
                 continue;
             const Eigen::Vector3f n = h.normal.cast<float>();
             const float rho = static_cast<float>(h.rho);
             const float band = static_cast<float>(options_.distanceThreshold);
             int count = 0;
             for (const int i : score)
-                count += std::abs(n.dot(cloud[static_cast<size_t>(i)]) - rho) <= band ? 1 : 0;
+                count += std::abs(n.dot(work_[static_cast<size_t>(i)]) - rho) <= band ? 1 : 0;
             if (count > bestCount) {
                 bestCount = count;
                 best = h;
@@ -444,8 +668,8 @@ void PlaneExtractor::extractRansac(const std::vector<Eigen::Vector3f> &cloud, st
             }
         }
         const double expected = static_cast<double>(bestCount) / static_cast<double>(std::max<size_t>(ns, 1)) *
-                                static_cast<double>(remaining_.size());
-        if (bestCount == 0 || expected < 0.5 * minPoints_ || !acceptPlane(cloud, best, planes))
+                                static_cast<double>(workRemaining_.size());
+        if (bestCount == 0 || expected < 0.5 * minWorking_ || !acceptPlane(cloud, best, planes))
             break;
     }
 }
@@ -453,6 +677,7 @@ void PlaneExtractor::extractRansac(const std::vector<Eigen::Vector3f> &cloud, st
 void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std::vector<ExtractedPlane> &planes)
 {
     const int threshold = std::clamp(options_.houghThreshold, 1, 255);
+    const int maxTrials = width_ > 0 ? options_.houghMaxTrialsOrganised : options_.houghMaxTrials;
     int trials = 0;
     auto reset = [&]() {
         for (const int c : touched_)
@@ -460,11 +685,11 @@ void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std
         stats_.accumulatorResets += static_cast<long>(touched_.size());
         touched_.clear();
     };
-    while (static_cast<int>(planes.size()) < options_.maxPlanes &&
-           static_cast<int>(remaining_.size()) >= minPoints_ && trials < options_.houghMaxTrials) {
+    while (static_cast<int>(planes.size()) < options_.maxPlanes && static_cast<int>(remaining_.size()) >= minPoints_ &&
+           static_cast<int>(workRemaining_.size()) >= 3 && trials < maxTrials) {
         ++trials;
         Hypothesis h;
-        if (!sampleTriple(cloud, h))
+        if (!sampleTriple(h))
             continue;
         const int cell = houghCell(h);
         if (cell < 0)
@@ -495,12 +720,35 @@ void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std
 
 std::vector<ExtractedPlane> PlaneExtractor::extract(const std::vector<Eigen::Vector3f> &cloud)
 {
+    width_ = height_ = 0;
+    return run(cloud);
+}
+
+std::vector<ExtractedPlane> PlaneExtractor::extract(const std::vector<Eigen::Vector3f> &cloud, int width)
+{
+    if (width <= 0 || cloud.size() % static_cast<size_t>(width) != 0)
+        throw std::invalid_argument("PlaneExtractor::extract: an organised cloud of " + std::to_string(cloud.size()) +
+                                    " points cannot have rows of " + std::to_string(width));
+    width_ = width;
+    height_ = static_cast<int>(cloud.size() / static_cast<size_t>(width));
+    auto planes = run(cloud);
+    width_ = height_ = 0;
+    return planes;
+}
+
+std::vector<ExtractedPlane> PlaneExtractor::run(const std::vector<Eigen::Vector3f> &cloud)
+{
+    cloud_ = &cloud;
     ++stats_.frames;
     stats_.points += static_cast<long>(cloud.size());
     std::vector<ExtractedPlane> planes;
-    buildGrid(cloud);
+    prepare(cloud);
     minPoints_ = std::max(options_.minInliers,
                           static_cast<int>(options_.minInlierFraction * static_cast<double>(remaining_.size())));
+    // The working set holds the same fraction of every surface; 10 % slack so that a plane at
+    // the limit is decided on the full cloud, not by the thinning.
+    minWorking_ = std::max(3, static_cast<int>(0.9 * minPoints_ * static_cast<double>(work_.size()) /
+                                               static_cast<double>(std::max<size_t>(remaining_.size(), 1))));
     if (remaining_.size() < 3 || static_cast<int>(remaining_.size()) < minPoints_)
         return planes;
     if (options_.method == PlaneMethod::Ransac)

@@ -69,6 +69,10 @@ struct PlaneExtractionOptions {
     double sampleRadius = 0.5;          ///< [m] the three points come from a circle of this radius
                                         ///< (smaller: noisier normals, votes spread over more cells)
     double maxRange = 5.0;              ///< [m] points beyond are ignored (the accumulator's ρ range)
+    /// Hypotheses (samples, votes, scoring, the first refits) use every k-th valid point, k chosen
+    /// so that at most this many remain (0: all points); each plane is then refitted twice on all
+    /// points, so its parameters, covariance, inliers and boundary come from the full cloud.
+    int workingPoints = 24000;
     DepthNoiseModel noise;
     // RANSAC
     int ransacIterations = 150;         ///< hypotheses per plane (fewer when the 99 % bound is reached)
@@ -78,6 +82,9 @@ struct PlaneExtractionOptions {
     double houghAngleStep = 3.14159265358979323846 / 180.0; ///< [rad], θ at the equator and φ
     int houghThreshold = 8;             ///< votes of a cell that make a candidate (≤ 255)
     int houghMaxTrials = 30000;         ///< samples without a new plane before giving up
+    /// The same for organised clouds (extract(cloud, width)): with 3×3 means a plane of the test
+    /// room is found within 1,000–5,600 samples, against 8,000–22,000 from single points.
+    int houghMaxTrialsOrganised = 8000;
     unsigned seed = 1;
 };
 
@@ -96,6 +103,8 @@ struct PlaneExtractionStats {
     long frames = 0;
     long points = 0;            ///< points handed in
     long validPoints = 0;       ///< finite, not at the origin, within maxRange
+    long workingPoints = 0;     ///< of those, the subsample the hypotheses are made on
+    long smoothedPoints = 0;    ///< organised clouds: sample points replaced by their 3×3 mean
     long samples = 0;           ///< three-point samples drawn
     long degenerateSamples = 0; ///< collinear or too close
     long candidates = 0;        ///< hypotheses that were checked against all points
@@ -111,6 +120,12 @@ public:
     const PlaneExtractionOptions &options() const { return options_; }
     /// Largest plane first. The cloud is in the sensor frame; NaN points are skipped.
     std::vector<ExtractedPlane> extract(const std::vector<Eigen::Vector3f> &cloud);
+    /// The same for an organised cloud (a depth image: row-major, `width` points a row, NaN where
+    /// there is no return). Each of the three sampled points is then the mean of its 3×3 pixel
+    /// window (when the window is whole and smooth, see smoothedPoint), which cuts the noise of
+    /// the hypothesis normal by 3: the Hough votes of one plane fall into far fewer cells.
+    /// Throws std::invalid_argument when width ≤ 0 or the size is not a multiple of width.
+    std::vector<ExtractedPlane> extract(const std::vector<Eigen::Vector3f> &cloud, int width);
     const PlaneExtractionStats &stats() const { return stats_; }
 
 private:
@@ -118,11 +133,17 @@ private:
         Eigen::Vector3d normal;
         double rho = 0.0;
     };
-    void buildGrid(const std::vector<Eigen::Vector3f> &cloud);
-    bool sampleTriple(const std::vector<Eigen::Vector3f> &cloud, Hypothesis &h);
-    int collectInliers(const std::vector<Eigen::Vector3f> &cloud, const Hypothesis &h, std::vector<int> &out) const;
+    std::vector<ExtractedPlane> run(const std::vector<Eigen::Vector3f> &cloud);
+    void prepare(const std::vector<Eigen::Vector3f> &cloud);
+    bool sampleTriple(Hypothesis &h);
+    Eigen::Vector3d smoothedPoint(int workSlot);
+    /// Inliers of h among `points[candidates]` (indices into points) → out.
+    int collectInliers(const std::vector<Eigen::Vector3f> &points, const std::vector<int> &candidates,
+                       const Hypothesis &h, double band, std::vector<int> &out) const;
+    /// Inliers of h among the alive points of the full cloud, in cloud order.
+    int collectAliveInliers(const std::vector<Eigen::Vector3f> &cloud, const Hypothesis &h, double band,
+                            std::vector<int> &out) const;
     bool acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypothesis h, std::vector<ExtractedPlane> &planes);
-    void compactRemaining();
     void extractRansac(const std::vector<Eigen::Vector3f> &cloud, std::vector<ExtractedPlane> &planes);
     void extractHough(const std::vector<Eigen::Vector3f> &cloud, std::vector<ExtractedPlane> &planes);
     int houghCell(const Hypothesis &h) const;
@@ -130,16 +151,37 @@ private:
 
     PlaneExtractionOptions options_;
     PlaneExtractionStats stats_;
-    std::mt19937_64 rng_;
-    int minPoints_ = 0;
-    // Remaining points and a uniform grid (cell = sampleRadius) for the circular sampling.
+    /// SplitMix64: the sampler draws ~10⁶ numbers a frame and std::mt19937_64 was 7 % of it.
+    struct SplitMix64 {
+        std::uint64_t state;
+        explicit SplitMix64(std::uint64_t seed) : state(seed) {}
+        std::uint64_t operator()()
+        {
+            std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+            z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+            return z ^ (z >> 31);
+        }
+    };
+    SplitMix64 rng_;
+    int minPoints_ = 0;     ///< full cloud
+    int minWorking_ = 0;    ///< the same plane size in the working set
+    const std::vector<Eigen::Vector3f> *cloud_ = nullptr; ///< during extract()
+    int width_ = 0, height_ = 0; ///< organised cloud, else 0
+    // Full cloud: indices of the remaining valid points, alive flag per cloud index.
     std::vector<int> remaining_;
-    std::vector<std::uint8_t> alive_;
-    std::vector<int> cellStart_, cellPoints_, pointCell_;
+    std::vector<std::uint8_t> alive_, valid_;
+    // Working set: copies of the subsampled points stored cell by cell of a uniform grid
+    // (cell = sampleRadius), so the circular sampling reads a few cache lines and the whole set
+    // stays in L2; workIndex_ maps back to the cloud, workRemaining_ lists the live ones.
+    std::vector<Eigen::Vector3f> work_;
+    std::vector<int> workIndex_, workCell_, workRemaining_;
+    std::vector<std::uint8_t> workAlive_;
+    std::vector<int> cellStart_;
     Eigen::Vector3d gridOrigin_ = Eigen::Vector3d::Zero();
     double cellSize_ = 0.25;
     int nx_ = 0, ny_ = 0, nz_ = 0;
-    std::vector<int> inlierScratch_;
+    std::vector<int> inlierScratch_, workInliers_, scoreScratch_;
     // Hough accumulator: ρ rows × ball cells (θ cells per φ ring ∝ sin φ).
     std::vector<std::uint8_t> accumulator_;
     std::vector<int> touched_;

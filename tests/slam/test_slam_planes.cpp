@@ -7,12 +7,15 @@
 #include "EkfSlam.h"
 #include "PlaneBoundary.h"
 #include "PlaneExtractor.h"
+
+#include <stdexcept>
 #include "PlaneTestHelpers.h"
 
 #include <Eigen/Eigenvalues>
 #include <QtTest>
 
 #include <numbers>
+#include <stdexcept>
 
 using namespace cairn::slam;
 using namespace cairn::slam::test;
@@ -70,18 +73,29 @@ class TestSlamPlanes : public QObject {
 private slots:
     void extractorsFindTheRoom_data()
     {
+        // organised: extract(cloud, width), 3×3 means for the sampled points and the shorter
+        // Hough give-up (houghMaxTrialsOrganised); the 640×480 rows are the benchmark's frame,
+        // where the working set is every 13th point.
         QTest::addColumn<PlaneMethod>("method");
-        QTest::newRow("ransac") << PlaneMethod::Ransac;
-        QTest::newRow("hough") << PlaneMethod::RandomizedHough;
+        QTest::addColumn<bool>("organised");
+        QTest::addColumn<int>("width");
+        QTest::newRow("ransac") << PlaneMethod::Ransac << false << 320;
+        QTest::newRow("hough") << PlaneMethod::RandomizedHough << false << 320;
+        QTest::newRow("ransac organised") << PlaneMethod::Ransac << true << 320;
+        QTest::newRow("hough organised") << PlaneMethod::RandomizedHough << true << 320;
+        QTest::newRow("ransac organised 640") << PlaneMethod::Ransac << true << 640;
+        QTest::newRow("hough organised 640") << PlaneMethod::RandomizedHough << true << 640;
     }
 
     void extractorsFindTheRoom()
     {
         QFETCH(PlaneMethod, method);
+        QFETCH(bool, organised);
+        QFETCH(int, width);
         const auto truth = roomInSensorFrame();
         DepthCamera cam;
-        cam.width = 320;
-        cam.height = 240;
+        cam.width = width;
+        cam.height = width * 3 / 4;
         PlaneExtractionOptions o;
         o.method = method;
         int framesAllFound = 0;
@@ -91,7 +105,10 @@ private slots:
             const auto cloud = depthFrame(cam, truth, o.noise, 0.05, rng, &hit);
             o.seed = seed;
             PlaneExtractor ex(o);
-            const auto planes = ex.extract(cloud);
+            const auto planes = organised ? ex.extract(cloud, cam.width) : ex.extract(cloud);
+            // The smoothing must actually happen on an organised cloud, and only there.
+            QCOMPARE(ex.stats().smoothedPoints > 0, organised);
+            QVERIFY(ex.stats().workingPoints <= o.workingPoints);
             std::vector<int> found(truth.size(), 0);
             for (const auto &p : planes) {
                 const int k = matchTruth(p, truth);
@@ -125,6 +142,42 @@ private slots:
                   ex.stats().candidates);
         }
         QCOMPARE(framesAllFound, 5);
+    }
+
+    void organisedCloudNeedsWholeRows()
+    {
+        PlaneExtractor ex;
+        const std::vector<Eigen::Vector3f> cloud(100, Eigen::Vector3f(1, 0, 0));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, ex.extract(cloud, 7));
+        QVERIFY_THROWS_EXCEPTION(std::invalid_argument, ex.extract(cloud, 0));
+        QVERIFY(ex.extract(cloud, 10).empty()); // 10 rows of 10: fine, but no plane of 400 points
+    }
+
+    void workingSetMatchesFullCloud()
+    {
+        // The working set only makes the hypotheses; the planes are refitted on all points. Its
+        // planes must be those of a run on every point (workingPoints = 0) to well within σ.
+        DepthCamera cam;
+        cam.width = 320;
+        cam.height = 240;
+        std::mt19937_64 rng(11);
+        PlaneExtractionOptions o;
+        o.method = PlaneMethod::Ransac;
+        const auto cloud = depthFrame(cam, roomInSensorFrame(), o.noise, 0.05, rng);
+        PlaneExtractor thinned(o);
+        o.workingPoints = 0;
+        PlaneExtractor full(o);
+        const auto a = thinned.extract(cloud, cam.width), b = full.extract(cloud, cam.width);
+        QVERIFY(thinned.stats().workingPoints <= 24000 && thinned.stats().workingPoints > 10000);
+        QCOMPARE(full.stats().workingPoints, full.stats().validPoints);
+        QCOMPARE(a.size(), b.size());
+        for (size_t k = 0; k < a.size(); ++k) {
+            const double sigmaRho = std::sqrt(b[k].covariance(0, 0));
+            QVERIFY2(std::abs(a[k].params(0) - b[k].params(0)) < std::max(0.3 * sigmaRho, 2e-4),
+                     qPrintable(QString("plane %1: rho %2 vs %3").arg(k).arg(a[k].params(0)).arg(b[k].params(0))));
+            QVERIFY(normalAngle(a[k].normal, b[k].normal) < 0.05 * kDeg);
+            QVERIFY(std::abs(a[k].inliers - b[k].inliers) < 0.01 * b[k].inliers);
+        }
     }
 
     void emptyAndTinyClouds()

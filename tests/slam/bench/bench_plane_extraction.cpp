@@ -14,7 +14,7 @@ using namespace cairn::slam::test;
 
 namespace {
 
-void extraction(benchmark::State &state, PlaneMethod method)
+void extraction(benchmark::State &state, PlaneMethod method, bool organised)
 {
     DepthCamera cam;
     cam.width = static_cast<int>(state.range(0));
@@ -30,7 +30,8 @@ void extraction(benchmark::State &state, PlaneMethod method)
     size_t k = 0;
     long planes = 0;
     for (auto _ : state) {
-        const auto found = ex.extract(frames[k++ % frames.size()]);
+        const auto &frame = frames[k++ % frames.size()];
+        const auto found = organised ? ex.extract(frame, cam.width) : ex.extract(frame);
         planes += static_cast<long>(found.size());
         benchmark::DoNotOptimize(found.data());
     }
@@ -45,7 +46,11 @@ void extraction(benchmark::State &state, PlaneMethod method)
 
 } // namespace
 
-BENCHMARK_CAPTURE(extraction, ransac, PlaneMethod::Ransac)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(extraction, hough, PlaneMethod::RandomizedHough)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+// "organised": extract(cloud, width), the depth image's pixel grid is known (3×3 means for the
+// sampled points); "unorganised": extract(cloud), the same points as a plain cloud.
+BENCHMARK_CAPTURE(extraction, ransac_organised, PlaneMethod::Ransac, true)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extraction, hough_organised, PlaneMethod::RandomizedHough, true)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extraction, ransac_unorganised, PlaneMethod::Ransac, false)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(extraction, hough_unorganised, PlaneMethod::RandomizedHough, false)->Arg(320)->Arg(640)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
