@@ -320,8 +320,9 @@ GpsReading Robot::gps() {
   return GpsReading{time_, lat, lon};
 }
 
-PointCloud Robot::depthCloud() {
-  const DepthCameraOptions &o = options_.sensors.depthCamera;
+PointCloud Robot::depthCloud() { return depthCloud(options_.sensors.depthCamera); }
+
+PointCloud Robot::depthCloud(const DepthCameraOptions &o) {
   Rng &rng = rng_[kDepth];
   PointCloud cloud;
   cloud.time = time_;

@@ -83,6 +83,9 @@ class Robot {
   BatteryReading battery();
   GpsReading gps();
   PointCloud depthCloud();
+  /// A cloud with other camera settings than the robot's (the firmware's depth_camera
+  /// module asks for its own resolution, field of view and range).
+  PointCloud depthCloud(const DepthCameraOptions &camera);
   double batteryVoltage() const;
 
  private:

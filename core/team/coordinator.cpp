@@ -27,6 +27,7 @@ Coordinator::Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions opt
     qRegisterMetaType<DecodedReport>();
     qRegisterMetaType<RequestResult>();
     qRegisterMetaType<LaserScan>();
+    qRegisterMetaType<DepthCloud>();
     qRegisterMetaType<Packet>();
     return true;
   }();
@@ -119,6 +120,8 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   } else if (type == packet_type::kAck) {
     emit ackReceived(src, static_cast<int>(report.values.value("command")), static_cast<int>(report.values.value("module")),
                      static_cast<int>(report.values.value("status")));
+  } else if (report.packetLayout->role == ModuleRole::Data && DepthCloudAssembler::isFragment(report.values)) {
+    for (const auto &cloud : depth_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit depthCloudReceived(cloud);
   } else if (report.packetLayout->role == ModuleRole::Data && report.values.find("fragment_count")) {
     for (const auto &scan : laser_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit laserScanReceived(scan);
   }
@@ -333,6 +336,7 @@ void Coordinator::finish(Request &r, bool ok, const QString &message, DecodedPay
 void Coordinator::onTick() {
   const qint64 now = nowMs();
   for (const auto &scan : laser_.expire(now / 1000.0)) emit laserScanReceived(scan);
+  depth_.expire(now / 1000.0);
   for (qsizetype i = 0; i < requests_.size(); ++i) {
     Request &r = requests_[i];
     if (now < r.deadlineMs) continue;

@@ -4,6 +4,7 @@
 // replies, retries and read-back. No widgets: the console and the tests drive it.
 // Thread affinity: the thread that created it (the links deliver by queued signals).
 
+#include "depth_cloud_assembler.h"
 #include "links/link.h"
 #include "protocol/laser_scan_assembler.h"
 #include "protocol/payload_codec.h"
@@ -79,6 +80,10 @@ class Coordinator : public QObject {
   QString sendCommand(uint8_t robot, const QString &packetName, const FieldInputs &values);
   QString sendVelocity(uint8_t robot, double v, double w);
 
+  const LaserAssemblerStats &laserStats() const { return laser_.stats(); }
+  /// Depth fragments and clouds: complete, dropped for a lost fragment, inconsistent.
+  const DepthAssemblerStats &depthStats() const { return depth_.stats(); }
+
   // Asynchronous module commands; each ends with requestFinished(result).
   quint64 requestModuleSettings(uint8_t robot, uint8_t module);
   quint64 requestModuleData(uint8_t robot, uint8_t module);
@@ -93,6 +98,8 @@ class Coordinator : public QObject {
   void robotLayoutChanged(uint8_t robot);
   void reportReceived(const cairn::DecodedReport &report);
   void laserScanReceived(const cairn::LaserScan &scan);
+  /// A depth cloud with every fragment in (camera frame; docs/protocol.md "Depth clouds").
+  void depthCloudReceived(const cairn::DepthCloud &cloud);
   void ackReceived(uint8_t robot, int command, int module, int status);
   void decodeFailed(uint8_t robot, const cairn::ReceivedPacket &packet, const QString &error);
   void requestFinished(const cairn::RequestResult &result);
@@ -138,6 +145,7 @@ class Coordinator : public QObject {
   quint64 nextRequestId_ = 1;
   QTimer tick_;
   LaserScanAssembler laser_;
+  DepthCloudAssembler depth_;
 };
 
 }  // namespace cairn
@@ -146,3 +154,4 @@ Q_DECLARE_METATYPE(cairn::Packet)
 Q_DECLARE_METATYPE(cairn::DecodedReport)
 Q_DECLARE_METATYPE(cairn::RequestResult)
 Q_DECLARE_METATYPE(cairn::LaserScan)
+Q_DECLARE_METATYPE(cairn::DepthCloud)

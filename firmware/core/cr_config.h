@@ -22,6 +22,14 @@
 #ifndef CR_LASER_MAX_RANGES
 #define CR_LASER_MAX_RANGES 721u
 #endif
+/* Points of one depth cloud (width * height of the down-sampled image): 6 bytes each. */
+#ifndef CR_DEPTH_MAX_POINTS
+#define CR_DEPTH_MAX_POINTS 1200u
+#endif
+/* Depth fragments queued per tick at most, so a cloud never crowds out other reports. */
+#ifndef CR_DEPTH_FRAGMENTS_PER_TICK
+#define CR_DEPTH_FRAGMENTS_PER_TICK 2u
+#endif
 #define CR_MAX_RANGE_SENSORS 16u
 #define CR_MAX_BUMPERS 8u
 

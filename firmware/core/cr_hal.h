@@ -56,6 +56,18 @@ typedef struct cr_laser_request {
     uint16_t max_range_mm;
 } cr_laser_request;
 
+/* One point of a depth cloud in the camera frame: x forward along the optical axis, y
+ * left, z up, origin at the optical centre; millimetres (±32.7 m). */
+typedef struct cr_depth_point {
+    int16_t x_mm, y_mm, z_mm;
+} cr_depth_point;
+
+typedef struct cr_depth_request {
+    uint8_t width, height;        /* points across and down the down-sampled image */
+    uint16_t hfov_cdeg, vfov_cdeg; /* field of view, 0.01 degree */
+    uint16_t max_range_mm;        /* pixels farther away count as no return */
+} cr_depth_request;
+
 typedef struct cr_hal {
     void *user;
 
@@ -87,6 +99,9 @@ typedef struct cr_hal {
     int (*gps)(void *user, cr_gps_sample *sample);
     /* Fills ranges_mm[0..count) (0 = no return). */
     int (*laser_scan)(void *user, const cr_laser_request *request, uint16_t *ranges_mm);
+    /* One down-sampled depth image as points: fills points[0..*count), at most
+     * width * height, leaving out pixels without a return (nothing within max_range). */
+    int (*depth_cloud)(void *user, const cr_depth_request *request, cr_depth_point *points, uint16_t *count);
 } cr_hal;
 
 #ifdef __cplusplus

@@ -53,6 +53,18 @@ static void encode_scalar(uint8_t type, const uint8_t *member, cr_writer *w)
     }
 }
 
+/* Wire bytes of one element of f (a group: the sum of its members). */
+static uint16_t wire_element_size(const cr_field *f)
+{
+    uint16_t size = 0;
+    uint8_t i;
+    if (f->type != CR_T_GROUP)
+        return cr_type_size(f->type);
+    for (i = 0; i < f->group_count; ++i)
+        size = (uint16_t)(size + cr_type_size(f->group[i].type));
+    return size;
+}
+
 static uint16_t element_count(const cr_field *f, const uint8_t *base)
 {
     if (f->count_mode == CR_COUNT_FIELD)
@@ -163,7 +175,7 @@ static cr_decode_status decode_fields(const cr_field *fields, uint8_t count, cr_
             if (n > f->max_count)
                 return CR_DECODE_BAD_PAYLOAD;
         } else if (f->count_mode == CR_COUNT_REST) {
-            uint16_t size = cr_type_size(f->type);
+            uint16_t size = wire_element_size(f);
             uint16_t rest = cr_reader_remaining(r);
             if (size == 0 || rest % size != 0 || rest / size > f->max_count)
                 return CR_DECODE_BAD_PAYLOAD;

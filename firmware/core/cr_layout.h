@@ -28,7 +28,7 @@ typedef enum cr_type {
 typedef enum cr_count_mode {
     CR_COUNT_ONE,   /* a single value */
     CR_COUNT_FIELD, /* an array whose length is an earlier u8 field of the packet */
-    CR_COUNT_REST   /* an array filling the rest of the payload (laser ranges) */
+    CR_COUNT_REST   /* an array filling the rest of the payload (laser ranges, depth points) */
 } cr_count_mode;
 
 typedef struct cr_field {
@@ -100,6 +100,12 @@ cr_decode_status cr_layout_decode(const cr_layout *layout, cr_reader *r, void *d
       .offset = offsetof(st, m), .member_size = CR_ELEMENT_SIZE(st, m), \
       .max_count = CR_ARRAY_LENGTH(st, m), .stride = CR_ELEMENT_SIZE(st, m), \
       .count_offset = offsetof(st, count_member), .group = fields_, .group_count = n }
+/* A group filling the rest of the payload (depth camera points); length_member is a u16. */
+#define CR_GROUP_REST(st, m, nm, length_member, fields_, n) \
+    { .name = nm, .type = CR_T_GROUP, .count_mode = CR_COUNT_REST, \
+      .offset = offsetof(st, m), .member_size = CR_ELEMENT_SIZE(st, m), \
+      .max_count = CR_ARRAY_LENGTH(st, m), .stride = CR_ELEMENT_SIZE(st, m), \
+      .count_offset = offsetof(st, length_member), .group = fields_, .group_count = n }
 #define CR_LAYOUT(nm, fields_) { nm, fields_, (uint8_t)(sizeof(fields_) / sizeof(fields_[0])) }
 
 #ifdef __cplusplus

@@ -41,6 +41,9 @@ typedef struct cr_module_info {
     void (*refresh_data)(struct cr_robot *robot);
     /* Sends the data report itself instead of the generic single packet (laser). */
     void (*send_data)(struct cr_robot *robot);
+    /* Output phase, every tick while fitted and enabled, after the periodic reports: a
+     * report too large for the queue sends its next part (depth camera). NULL = none. */
+    void (*flush)(struct cr_robot *robot);
     /* Rules across fields that a per-field range cannot say; 1 = acceptable. */
     int (*check_settings)(const struct cr_robot *robot, const void *settings);
     /* Runs after the settings changed (update, default, EEPROM load). */

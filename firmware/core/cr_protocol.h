@@ -41,7 +41,8 @@ enum cr_module_id {
     CR_MOD_OBSTACLE_AVOIDANCE,
     CR_MOD_GPS,
     CR_MOD_LASER,
-    CR_MODULE_COUNT = CR_MOD_LASER
+    CR_MOD_DEPTH_CAMERA,
+    CR_MODULE_COUNT = CR_MOD_DEPTH_CAMERA
 };
 
 enum cr_ack_status {

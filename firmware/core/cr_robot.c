@@ -372,12 +372,24 @@ static void periodic_reports(cr_robot *robot)
     }
 }
 
+/* Streamed reports go after the periodic ones, into whatever room those left. */
+static void flush_streams(cr_robot *robot)
+{
+    uint8_t m;
+    for (m = 1; m <= CR_MODULE_COUNT; ++m) {
+        const cr_module_info *info = cr_module_find(m);
+        if (info->flush && cr_robot_module_fitted(robot, m) && robot->general[m].enable)
+            info->flush(robot);
+    }
+}
+
 static void output_phase(cr_robot *robot)
 {
     cr_motor_driver_apply(robot);
     choose_velocity(robot);
     drain_reports(robot); /* make room (command replies) before this tick's reports */
     periodic_reports(robot);
+    flush_streams(robot);
     drain_reports(robot);
 }
 

@@ -17,6 +17,7 @@
 #include "modules/mod_bumpers.h"
 #include "modules/mod_communication.h"
 #include "modules/mod_compass.h"
+#include "modules/mod_depth_camera.h"
 #include "modules/mod_dead_reckoning.h"
 #include "modules/mod_gps.h"
 #include "modules/mod_imu.h"
@@ -92,6 +93,7 @@ typedef struct cr_robot {
     cr_obstacle_avoidance obstacle_avoidance;
     cr_gps gps;
     cr_laser laser;
+    cr_depth_camera depth_camera;
 } cr_robot;
 
 /* Start-up: module init, settings from EEPROM (defaults when blank or corrupt),

@@ -73,4 +73,6 @@ void sim_sensor_set_apply(cr_hal *hal, unsigned mask)
         hal->gps = NULL;
     if (!(mask & SIM_SENSOR_BATTERY))
         hal->battery = NULL;
+    if (!(mask & SIM_SENSOR_DEPTH))
+        hal->depth_cloud = NULL;
 }

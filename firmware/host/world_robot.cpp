@@ -3,6 +3,7 @@
 #include "sim/robot.h"
 #include "sim/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -143,6 +144,28 @@ int halLaser(void *user, const cr_laser_request *request, uint16_t *rangesMm) {
   return 0;
 }
 
+// The simulator's cloud is in the robot frame with z up from the floor; the firmware
+// reports the camera frame (origin at the optical centre, height_m above the floor).
+int halDepth(void *user, const cr_depth_request *request, cr_depth_point *points, uint16_t *count) {
+  Robot &b = *self(user)->body;
+  cairn::sim::DepthCameraOptions o = b.options().sensors.depthCamera;
+  o.width = request->width;
+  o.height = request->height;
+  o.hfovDeg = request->hfov_cdeg * 0.01;
+  o.vfovDeg = request->vfov_cdeg * 0.01;
+  o.maxRange = request->max_range_mm * 1e-3;
+  const cairn::sim::PointCloud cloud = b.depthCloud(o);
+  const std::size_t capacity = std::size_t(request->width) * request->height;
+  std::size_t n = 0;
+  auto mm = [](double m) { return int16_t(std::clamp<long>(std::lround(m * 1000.0), -32767, 32767)); };
+  for (const auto &p : cloud.points) {
+    if (n >= capacity) break;
+    points[n++] = {mm(p.x), mm(p.y), mm(p.z - o.height_m)};
+  }
+  *count = uint16_t(n);
+  return 0;
+}
+
 cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
   cairn::sim::RobotOptions o;
   o.name = "robot-" + std::to_string(id);
@@ -232,6 +255,7 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   hal->battery = halBattery;
   hal->gps = halGps;
   hal->laser_scan = halLaser;
+  hal->depth_cloud = halDepth;
   sim_sensor_set_apply(hal, config->sensors);
   cr_robot_init(&robot->firmware, hal, id);
   return robot.release();

@@ -10,3 +10,5 @@ add_dependencies(test_fw_process cairn-robot)
 # cairn-robot --world (issue 5): the process in resources/maps' office world.
 cairn_add_test(test_fw_world SOURCES test_fw_world.cpp LIBS cairn_firmware Qt6::Network LABELS integration TIMEOUT 60)
 add_dependencies(test_fw_world cairn-robot)
+# Sensor sets (cairn-robot --sensors) and the depth camera's clouds, in process in the office world.
+cairn_add_test(test_fw_sensor_sets SOURCES test_fw_sensor_sets.cpp fake_robot.h LIBS cairn_firmware_world LABELS integration TIMEOUT 60)

@@ -33,6 +33,8 @@ struct FakeHardware {
   cr_battery_sample battery{12.5f, 1.0f};
   cr_gps_sample gps{458150000, 159819000, 12000, 2, 9};
   int laserScans = 0;
+  int depthClouds = 0;
+  uint16_t depthPointsLeftOut = 0;  // pixels without a return at the end of each cloud
 
   cr_hal hal() {
     cr_hal h;
@@ -108,6 +110,16 @@ struct FakeHardware {
     h.laser_scan = [](void *u, const cr_laser_request *rq, uint16_t *ranges) {
       self(u)->laserScans++;
       for (uint16_t i = 0; i < rq->count; ++i) ranges[i] = static_cast<uint16_t>(1000 + i);
+      return 0;
+    };
+    // A wall 2 m ahead filling the image; point i carries its index in y so the tests
+    // can check the order of a reassembled cloud.
+    h.depth_cloud = [](void *u, const cr_depth_request *rq, cr_depth_point *points, uint16_t *count) {
+      auto *s = self(u);
+      s->depthClouds++;
+      const int n = rq->width * rq->height - s->depthPointsLeftOut;
+      for (int i = 0; i < n; ++i) points[i] = {2000, int16_t(i), int16_t(300 - i % rq->height)};
+      *count = uint16_t(n < 0 ? 0 : n);
       return 0;
     };
     return h;

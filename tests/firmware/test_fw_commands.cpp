@@ -57,7 +57,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
     QCOMPARE(int(boot.dst), 0);
-    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x00, 0x01, 0, 0xFE, 0x7F, 20, 1, 0}));
+    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x00, 0x01, 0, 0xFE, 0xFF, 20, 1, 0}));  // modules 1–15
   }
 
   void getModuleSettingsForEveryModule() {
@@ -236,10 +236,11 @@ class TestFwCommands : public QObject {
     QCOMPARE(ackStatus(r.command(update, longer), update), int(CR_ACK_BAD_PAYLOAD));
     QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, {}), CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_BAD_PAYLOAD));
     QCOMPARE(ackStatus(r.command(CR_PT_VELOCITY, {1, 2, 3}), CR_PT_VELOCITY), int(CR_ACK_BAD_PAYLOAD));
-    QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, u8(15)), CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_NO_SUCH_MODULE));
+    QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, u8(CR_MODULE_COUNT + 1)), CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_NO_SUCH_MODULE));
     QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_DATA, u8(200)), CR_PT_GET_MODULE_DATA), int(CR_ACK_NO_SUCH_MODULE));
     QCOMPARE(ackStatus(r.command(0x60, {}), 0x60), int(CR_ACK_UNKNOWN_COMMAND));
-    QCOMPARE(ackStatus(r.command(0x7F, {}), 0x7F), int(CR_ACK_UNKNOWN_COMMAND));
+    const uint8_t afterLastUpdate = CR_PT_UPDATE_SETTINGS_BASE + CR_MODULE_COUNT + 1;
+    QCOMPARE(ackStatus(r.command(afterLastUpdate, {}), afterLastUpdate), int(CR_ACK_UNKNOWN_COMMAND));
   }
 
   void aModuleWithoutHardwareIsAbsent() {
@@ -251,7 +252,7 @@ class TestFwCommands : public QObject {
     cr_robot_init(robot, &hal, 4);
     const auto boot = parseReports(hw.sent).front();
     const int mask = boot.payload[3] | boot.payload[4] << 8;
-    QCOMPARE(mask, 0x7FFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
+    QCOMPARE(mask, 0xFFFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
     hw.sent.clear();
     auto f = commandFrame(4, CR_PT_GET_MODULE_SETTINGS, u8(CR_MOD_GPS));
     cr_robot_receive(robot, f.data(), f.size());
@@ -375,6 +376,60 @@ class TestFwCommands : public QObject {
     QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEAD_RECKONING), 0);
     QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 0);
     QCOMPARE(r.hw.laserScans, scansBefore);  // disabled: not even scanned
+  }
+
+  // Depth clouds: 40 x 30 points streamed as 30 fragments (41 points each, 11 in the
+  // last), in order, one cloud a second, never dropped for a full queue.
+  void depthCloudsAreStreamedInFragments() {
+    FakeRobot r;
+    r.hw.sent.clear();
+    r.tick(170);  // 3.4 s: clouds at 1, 2 and 3 s, the last one out after 15 ticks
+    std::map<int, std::vector<const Report *>> clouds;
+    const auto reports = r.reports();
+    for (const auto &rep : reports)
+      if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA) clouds[rep.payload[0] | rep.payload[1] << 8].push_back(&rep);
+    QCOMPARE(int(clouds.size()), 3);
+    for (const auto &[id, fragments] : clouds) {
+      QCOMPARE(int(fragments.size()), 30);
+      int next = 0;
+      for (int f = 0; f < 30; ++f) {
+        const auto &p = fragments[std::size_t(f)]->payload;
+        QCOMPARE(int(p[2]), f);
+        QCOMPARE(int(p[3]), 30);
+        QCOMPARE(int(p[4] | p[5] << 8), next);
+        const int n = int(p.size() - CR_DEPTH_FRAGMENT_HEADER) / 6;
+        QCOMPARE(int(p.size() - CR_DEPTH_FRAGMENT_HEADER) % 6, 0);
+        QCOMPARE(n, f < 29 ? 41 : 1200 - 29 * 41);
+        for (int k = 0; k < n; ++k) {
+          QCOMPARE(int(int16_t(p[6 + 6 * k] | p[7 + 6 * k] << 8)), 2000);          // x: the wall
+          QCOMPARE(int(int16_t(p[8 + 6 * k] | p[9 + 6 * k] << 8)), next + k);      // y: the point's index
+        }
+        next += n;
+      }
+    }
+    QCOMPARE(r.robot->depth_camera.clouds_sent, uint32_t(3));
+    QCOMPARE(r.robot->tx_dropped, uint32_t(0));
+    // The laser keeps its 5 Hz beside the stream.
+    QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 17 * 3);
+  }
+
+  void depthCloudSettings() {
+    FakeRobot r;
+    auto s = settingsOf(r, CR_MOD_DEPTH_CAMERA);
+    QCOMPARE(s, (std::vector<uint8_t>{1, 50, 1, 50, 40, 30, 0xA8, 0x16, 0x94, 0x11, 0xA0, 0x0F}));
+    s[4] = 41;  // 41 x 30 > CR_DEPTH_MAX_POINTS: each field in range, the product not
+    const uint8_t update = CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEPTH_CAMERA;
+    QCOMPARE(ackStatus(r.command(update, s), update), int(CR_ACK_OUT_OF_RANGE));
+    s[4] = 8;
+    s[5] = 6;
+    QCOMPARE(ackStatus(r.command(update, s), update), int(CR_ACK_OK));
+    // An empty cloud (nothing in range) is still one fragment, with no points.
+    r.hw.depthPointsLeftOut = 48;
+    auto reports = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_DEPTH_CAMERA));
+    const Report *d = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA);
+    QVERIFY(d);
+    QCOMPARE(int(d->payload.size()), int(CR_DEPTH_FRAGMENT_HEADER));
+    QCOMPARE(int(d->payload[3]), 1);
   }
 
   void ultrasonicSensorsArePolledInTurn() {

@@ -57,6 +57,10 @@ void fill(const cr_layout *layout, uint8_t *base, const QJsonObject &values, QSe
         const QJsonArray a = values.value(key).toArray();
         used.insert(key);
         for (int k = 0; k < a.size(); ++k) writeScalar(sub, base + f.offset + k * f.stride + sub.offset, a[k].toDouble());
+        if (f.count_mode == CR_COUNT_REST) {  // the depth camera's points: the length member is a u16
+          const uint16_t n = uint16_t(a.size());
+          std::memcpy(base + f.count_offset, &n, 2);
+        }
       }
     } else if (f.count_mode != CR_COUNT_ONE) {
       const QJsonArray a = values.value(name).toArray();
@@ -84,6 +88,7 @@ QString compare(const cr_layout *layout, const uint8_t *base, const QJsonObject 
       for (int c = 0; c < f.group_count; ++c) {
         const QString key = name + "." + QString::fromLatin1(f.group[c].name);
         const QJsonArray a = values.value(key).toArray();
+        if (f.count_mode == CR_COUNT_REST && (base[f.count_offset] | base[f.count_offset + 1] << 8) != a.size()) return key + " (length)";
         for (int k = 0; k < a.size(); ++k)
           if (!near(readScalar(f.group[c], base + f.offset + k * f.stride + f.group[c].offset), a[k].toDouble())) return key;
       }

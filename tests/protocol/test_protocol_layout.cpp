@@ -12,7 +12,7 @@ class TestProtocolLayout : public QObject {
     auto result = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-robot.json"));
     QVERIFY2(result.ok(), qPrintable(result.error));
     const auto &layout = *result.layout;
-    QCOMPARE(layout.modules().size(), std::size_t{14});
+    QCOMPARE(layout.modules().size(), std::size_t{15});  // 15: depth_camera
     const auto *compass = layout.moduleByName("compass");
     QVERIFY(compass);
     const auto *settings = layout.find(PacketKind::Report, static_cast<uint8_t>(packet_type::kModuleSettingsBase + compass->id));
@@ -28,6 +28,13 @@ class TestProtocolLayout : public QObject {
     QCOMPARE(update->fields.size(), settings->fields.size());
     QVERIFY(layout.findByName("LaserData"));
     QCOMPARE(layout.findByName("LaserData")->type, uint8_t{0x3E});
+    const auto *depth = layout.findByName("DepthCameraData");
+    QVERIFY(depth);
+    QCOMPARE(depth->type, uint8_t{0x3F});
+    QVERIFY(depth->fields.back().isGroup());
+    QCOMPARE(depth->fields.back().elementSize(), std::size_t{6});  // x, y, z i16
+    QVERIFY(layout.findByName("UpdateDepthCameraSettings"));
+    QCOMPARE(layout.findByName("UpdateDepthCameraSettings")->type, uint8_t{0x7F});
     QVERIFY(layout.find(PacketKind::Command, 0x55));
     QCOMPARE(layout.find(PacketKind::Command, 0x55)->name, std::string("Waypoints"));
     QVERIFY(!layout.find(PacketKind::Report, 0x55));

@@ -73,6 +73,55 @@ class TestCoordinator : public QObject {
     QCOMPARE(coordinator_->robots().size(), 2);
   }
 
+  // Depth fragments (docs/protocol.md "Depth clouds"): a whole cloud comes out in order;
+  // a cloud missing a fragment is dropped and counted when the next one starts; a
+  // duplicate is ignored; none of it reaches the laser reassembler.
+  void depthCloudsAreReassembledAndALostFragmentDropsThem() {
+    QSignalSpy clouds(coordinator_.get(), &Coordinator::depthCloudReceived);
+    QSignalSpy scans(coordinator_.get(), &Coordinator::laserScanReceived);
+    auto fragment = [&](int cloudId, int index, int count, int first, int n) {
+      FieldInputs v{{"cloud_id", {double(cloudId)}}, {"fragment", {double(index)}}, {"fragment_count", {double(count)}},
+                    {"first_index", {double(first)}}, {"point.x", {}}, {"point.y", {}}, {"point.z", {}}};
+      for (int k = 0; k < n; ++k) {
+        v["point.x"].push_back(2.0);
+        v["point.y"].push_back((first + k) * 0.001);  // the point's index, in mm
+        v["point.z"].push_back(-0.3 + 0.002 * k);
+      }
+      pty_->write(report(6, "DepthCameraData", v));
+    };
+    fragment(1, 0, 3, 0, 41);
+    fragment(1, 2, 3, 82, 10);  // out of order is fine
+    fragment(1, 2, 3, 82, 10);  // a duplicate
+    fragment(1, 1, 3, 41, 41);
+    QTRY_COMPARE(clouds.count(), 1);
+    const auto cloud = clouds.at(0).at(0).value<DepthCloud>();
+    QCOMPARE(int(cloud.robot), 6);
+    QCOMPARE(int(cloud.cloudId), 1);
+    QCOMPARE(int(cloud.pointCount()), 92);
+    for (std::size_t i = 0; i < cloud.pointCount(); ++i) QCOMPARE(qRound(cloud.xyz[3 * i + 1] * 1000), int(i));
+    QCOMPARE(cloud.xyz[0], 2.0f);
+
+    fragment(2, 0, 3, 0, 41);  // fragment 1 of cloud 2 is lost
+    fragment(2, 2, 3, 82, 10);
+    fragment(3, 0, 2, 0, 41);
+    fragment(3, 1, 2, 41, 5);
+    QTRY_COMPARE(clouds.count(), 2);
+    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().cloudId), 3);
+    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().pointCount()), 46);
+    const DepthAssemblerStats &s = coordinator_->depthStats();
+    QCOMPARE(s.fragments, uint64_t(8));
+    QCOMPARE(s.duplicates, uint64_t(1));
+    QCOMPARE(s.cloudsComplete, uint64_t(2));
+    QCOMPARE(s.cloudsDropped, uint64_t(1));
+    QCOMPARE(s.cloudsInconsistent, uint64_t(0));
+    // A cloud left incomplete is dropped after the timeout, never delivered.
+    fragment(4, 0, 2, 0, 41);
+    QTRY_VERIFY_WITH_TIMEOUT(coordinator_->depthStats().cloudsDropped == 2, 4000);
+    QCOMPARE(clouds.count(), 2);
+    QCOMPARE(scans.count(), 0);
+    QCOMPARE(coordinator_->laserStats().fragments, uint64_t(0));
+  }
+
   void aBootUpFromAKnownRobotIsARestart() {
     QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
     const FieldInputs boot{{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};

@@ -92,6 +92,8 @@ def fill(fields, overrides):
     for i, f in enumerate(fields):
         if f["name"] in overrides:
             values[f["name"]] = overrides[f["name"]]
+        elif "fields" in f and all(f["name"] + "." + c["name"] in overrides for c in f["fields"]):
+            pass  # taken member by member below
         elif "fields" in f or "count" in f:
             raise SystemExit("give array field %s explicitly" % f["name"])
         else:
@@ -139,6 +141,10 @@ DATA = {
     "infrared": {"count": 2, "range": [0.412, 1.5]},
     "laser": {"scan_id": 42, "fragment": 1, "fragment_count": 3, "first_index": 122, "angle_min": -90,
               "angle_step": 0.5, "range": [round(1.0 + 0.011 * k, 3) for k in range(122)]},
+    "depth_camera": {"cloud_id": 7, "fragment": 2, "fragment_count": 30, "first_index": 82,
+                     "point.x": [round(1.5 + 0.01 * k, 3) for k in range(41)],
+                     "point.y": [round(0.6 - 0.03 * k, 3) for k in range(41)],
+                     "point.z": [round(-0.3 + 0.02 * k, 3) for k in range(41)]},
     "dead_reckoning": {"time": 12.34, "x": 1.2345, "y": -0.5, "theta": -3.1415, "v": 0.25, "w": -0.125,
                        "left_ticks": 1234567, "right_ticks": -7654321},
     "compass": {"heading": 359.99, "accepted": 1},
@@ -181,6 +187,8 @@ case("LaserData no ranges", "report", 0x3E, "LaserData", mods["laser"]["data"],
 case("LaserData last fragment", "report", 0x3E, "LaserData", mods["laser"]["data"],
      {"scan_id": 65535, "fragment": 2, "fragment_count": 3, "first_index": 244, "angle_min": -90, "angle_step": 0.5,
       "range": [0 if k % 10 == 0 else round(0.5 + 0.1 * k, 3) for k in range(117)]})
+case("DepthCameraData no points", "report", 0x3F, "DepthCameraData", mods["depth_camera"]["data"],
+     {"cloud_id": 1, "fragment": 0, "fragment_count": 1, "first_index": 0, "point.x": [], "point.y": [], "point.z": []})
 gms = next(p for p in LAYOUT["packets"] if p["name"] == "GetModuleSettings")
 case("GetModuleSettings broadcast all modules", "command", 0x51, "GetModuleSettings", gms["fields"], {"module": 0}, dst=0)
 wp = next(p for p in LAYOUT["packets"] if p["name"] == "Waypoints")
