@@ -142,7 +142,9 @@ int runExportCommand(const QStringList &argsIn) {
 int runDbCommand(const QStringList &args) {
   if (args.contains(QStringLiteral("--help"))) {
     out() << "usage: " << kDbSynopsis << "\n"
-          << "Prints the schema version, the integrity check and the rows per table; exit 1 when something is wrong.\n";
+          << "Prints the schema version, the integrity check and the rows per table; exit 1 when something is wrong.\n"
+          << "DB: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB. SQLite: PRAGMA integrity_check and foreign_key_check;\n"
+          << "PostgreSQL: every foreign key of the schema present and validated, orphan rows, invalid indexes.\n";
     return 0;
   }
   if (args.size() != 2 || args.at(0) != QLatin1String("check"))

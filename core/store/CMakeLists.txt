@@ -18,10 +18,16 @@ add_library(cairn_store STATIC
   replay_reader.cpp replay_reader.h
   store_check.cpp store_check.h
   csv_exporter.cpp csv_exporter.h
+  dataset_import.cpp dataset_import.h
   mrclam_importer.cpp mrclam_importer.h
   carmen_importer.cpp carmen_importer.h)
 target_include_directories(cairn_store PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_store PUBLIC cairn_protocol Qt6::Core Qt6::Sql PRIVATE ZLIB::ZLIB)
+# The layouts the dataset importers encode raw packets by (dataset_import.h).
+qt_add_resources(cairn_store "cairn_store_layouts"
+  PREFIX "/cairn/protocol"
+  BASE ${CMAKE_SOURCE_DIR}/resources/protocol
+  FILES ${CMAKE_SOURCE_DIR}/resources/protocol/mrclam-robot.json ${CMAKE_SOURCE_DIR}/resources/protocol/carmen-robot.json)
 
 # cairn_recorder: maps the coordinator's stream onto the store. A target of its own because
 # it needs cairn_team, and cairn_links (below cairn_team) links cairn_store for replay.

@@ -1,7 +1,5 @@
 #include "carmen_importer.h"
 
-#include "batch_inserter.h"
-#include "catalog.h"
 
 #include <QFileInfo>
 #include <QJsonDocument>
@@ -18,8 +16,6 @@
 namespace cairn {
 
 namespace {
-
-constexpr std::size_t kRowsPerInsert = 20000;
 
 // gzgets over a gzip or plain file; reports a damaged stream with zlib's reason.
 class GzLineReader {
@@ -67,23 +63,11 @@ bool parseNumbers(const QList<QByteArray> &parts, qsizetype from, qsizetype coun
 }  // namespace
 
 ImportSummary CarmenImporter::run(const QString &path, const QString &sessionName) {
-  ImportSummary summary;
-  QSqlDatabase db = connection_.database();
-  if (!db.transaction()) {
-    summary.error = QStringLiteral("cannot begin the import transaction: %1").arg(db.lastError().text());
-    return summary;
-  }
-  summary.error = importAll(path, sessionName, &summary);
-  if (summary.error.isEmpty() && !db.commit()) summary.error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
-  if (!summary.error.isEmpty()) {
-    db.rollback();
-    summary.rows.clear();
-    summary.sessionId = 0;
-  }
-  return summary;
+  return DatasetImport::run(connection_, QStringLiteral("carmen"),
+                            [&](DatasetImport &import) { return importAll(path, sessionName, import); });
 }
 
-QString CarmenImporter::importAll(const QString &path, const QString &sessionName, ImportSummary *summary) {
+QString CarmenImporter::importAll(const QString &path, const QString &sessionName, DatasetImport &import) {
   const QFileInfo info(path);
   if (!info.exists()) return QStringLiteral("%1: no such file").arg(path);
   GzLineReader reader(path);
@@ -92,24 +76,25 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
   for (const char *suffix : {".gz", ".log"})
     if (base.endsWith(QLatin1String(suffix))) base.chop(static_cast<qsizetype>(qstrlen(suffix)));
 
-  Catalog catalog(connection_);
-  const IdResult session =
-      catalog.createSession(sessionName.isEmpty() ? base : sessionName, QStringLiteral("carmen"), 0, {});
-  if (!session.ok()) return session.error;
-  summary->sessionId = session.id;
+  if (QString error = import.beginSession(sessionName.isEmpty() ? base : sessionName, QStringLiteral("carmen")); !error.isEmpty())
+    return error;
+  const qint64 sessionId = import.sessionId();
+  // One robot, radio ID 1 in the raw packets.
   RobotRecord record;
   record.name = QStringLiteral("carmen %1").arg(base);
-  const IdResult robot = catalog.ensureRobot(record);
-  if (!robot.ok()) return robot.error;
-  const IdResult laser = catalog.ensureSensor(robot.id, QStringLiteral("laser"), QStringLiteral("front laser"));
-  if (!laser.ok()) return laser.error;
-  const IdResult odometry = catalog.ensureSensor(robot.id, QStringLiteral("odometry"), QStringLiteral("odometry"));
-  if (!odometry.ok()) return odometry.error;
+  record.networkId = 1;
+  DatasetRobot robot;
+  if (QString error = import.addRobot(record, datasetLayout(QStringLiteral("carmen-robot")),
+                                      {{QStringLiteral("laser"), QStringLiteral("front laser")},
+                                       {QStringLiteral("odometry"), QStringLiteral("odometry")}},
+                                      &robot);
+      !error.isEmpty())
+    return error;
+  const qint64 laserSensor = robot.sensor(QStringLiteral("laser")), odometrySensor = robot.sensor(QStringLiteral("odometry"));
+  ImportSummary *summary = &import.summary();
+  ReportBatch &batch = import.batch();
 
-  BatchInserter inserter(connection_);
-  ReportBatch batch;
   QJsonObject params;
-  double first = std::numeric_limits<double>::infinity(), last = -first;
   QByteArray line;
   qint64 lineNo = 0;
   std::vector<double> numbers;
@@ -132,13 +117,15 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
         return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
       const double t = numbers[static_cast<std::size_t>(n + 6)];
       LaserScanRow scan;
-      scan.stamp = {session.id, robot.id, laser.id, t};
+      scan.stamp = {sessionId, robot.id, laserSensor, t};
       scan.angleMin = -std::numbers::pi / 2;
       scan.angleStep = std::numbers::pi / n;
       scan.ranges.assign(numbers.begin(), numbers.begin() + n);
+      if (QString error = import.logLaserScan(robot, t, scan.angleMin, scan.angleStep, scan.ranges); !error.isEmpty())
+        return QStringLiteral("%1: %2").arg(where(), error);
       batch.laserScans.push_back(std::move(scan));
       PoseRow pose;
-      pose.stamp = {session.id, robot.id, laser.id, t};
+      pose.stamp = {sessionId, robot.id, laserSensor, t};
       pose.x = numbers[static_cast<std::size_t>(n)];
       pose.y = numbers[static_cast<std::size_t>(n + 1)];
       pose.theta = numbers[static_cast<std::size_t>(n + 2)];
@@ -146,49 +133,45 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
       batch.estimatedPoses.push_back(std::move(pose));
       ++summary->rows[QStringLiteral("laser_scans")];
       ++summary->rows[QStringLiteral("estimated_poses")];
-      first = std::min(first, t);
-      last = std::max(last, t);
+      import.span(t);
     } else if (kind == "ODOM") {
       // ODOM x y θ tv rv accel timestamp hostname logger_timestamp
       if (parts.size() != 10) return QStringLiteral("%1: ODOM needs 10 fields, found %2").arg(where()).arg(parts.size());
       if (!parseNumbers(parts, 1, 7, &numbers, &bad))
         return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
       OdometryRow r;
-      r.stamp = {session.id, robot.id, odometry.id, numbers[6]};
+      r.stamp = {sessionId, robot.id, odometrySensor, numbers[6]};
       r.x = numbers[0];
       r.y = numbers[1];
       r.theta = numbers[2];
       r.v = numbers[3];
       r.w = numbers[4];
+      if (QString error = import.logReport(robot, "DeadReckoningData", {{"x", {r.x}}, {"y", {r.y}}, {"theta", {r.theta}}, {"v", {r.v}}, {"w", {r.w}}},
+                                           numbers[6]);
+          !error.isEmpty())
+        return QStringLiteral("%1: %2").arg(where(), error);
       batch.odometry.push_back(r);
       ++summary->rows[QStringLiteral("odometry")];
-      first = std::min(first, numbers[6]);
-      last = std::max(last, numbers[6]);
+      import.span(numbers[6]);
     } else if (kind == "PARAM") {
       if (parts.size() < 3) return QStringLiteral("%1: PARAM needs a name and a value").arg(where());
       params.insert(QString::fromUtf8(parts[1]), QString::fromUtf8(parts[2]));
     } else {
       ++summary->skipped[QString::fromUtf8(kind.left(32))];
     }
-    if (batch.rowCount() >= kRowsPerInsert) {
-      if (QString error = inserter.insert(batch); !error.isEmpty()) return error;
-      batch.clear();
-    }
+    if (QString error = import.flushIfFull(); !error.isEmpty()) return error;
   }
   if (const QString error = reader.error(); !error.isEmpty())
     return QStringLiteral("%1:%2: the file is damaged (%3)").arg(path).arg(lineNo + 1).arg(error);
-  if (QString error = inserter.insert(batch); !error.isEmpty()) return error;
-  inserter.reset();
   {
     QSqlQuery q(connection_.database());
     q.prepare(QStringLiteral("UPDATE sessions SET notes = ? WHERE id = ?"));
     q.addBindValue(QString::fromUtf8(QJsonDocument(QJsonObject{{QStringLiteral("carmen_params"), params},
                                                                {QStringLiteral("imported_from"), info.absoluteFilePath()}})
                                          .toJson(QJsonDocument::Compact)));
-    q.addBindValue(session.id);
+    q.addBindValue(sessionId);
     if (!q.exec()) return q.lastError().text();
   }
-  if (std::isfinite(first)) return catalog.setSessionSpan(session.id, first, last);
   return {};
 }
 

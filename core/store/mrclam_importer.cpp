@@ -1,7 +1,5 @@
 #include "mrclam_importer.h"
 
-#include "batch_inserter.h"
-#include "catalog.h"
 
 #include <QDir>
 #include <QFile>
@@ -11,15 +9,11 @@
 #include <QSqlQuery>
 #include <QVariant>
 
-#include <cmath>
 #include <functional>
-#include <limits>
 
 namespace cairn {
 
 namespace {
-
-constexpr std::size_t kRowsPerInsert = 20000;
 
 // Reads a MRCLAM table: '#' comment lines, then rows of `columns` numbers separated by
 // whitespace. Calls `row` for each; stops with "FILE:LINE: …" at the first bad line.
@@ -51,23 +45,11 @@ QString readTable(const QString &path, int columns, const std::function<QString(
 }  // namespace
 
 ImportSummary MrclamImporter::run(const QString &dir, const QString &sessionName) {
-  ImportSummary summary;
-  QSqlDatabase db = connection_.database();
-  if (!db.transaction()) {
-    summary.error = QStringLiteral("cannot begin the import transaction: %1").arg(db.lastError().text());
-    return summary;
-  }
-  summary.error = importAll(dir, sessionName, &summary);
-  if (summary.error.isEmpty() && !db.commit()) summary.error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
-  if (!summary.error.isEmpty()) {
-    db.rollback();
-    summary.rows.clear();
-    summary.sessionId = 0;
-  }
-  return summary;
+  return DatasetImport::run(connection_, QStringLiteral("mrclam"),
+                            [&](DatasetImport &import) { return importAll(dir, sessionName, import); });
 }
 
-QString MrclamImporter::importAll(const QString &dirPath, const QString &sessionName, ImportSummary *summary) {
+QString MrclamImporter::importAll(const QString &dirPath, const QString &sessionName, DatasetImport &import) {
   const QDir dir(dirPath);
   if (!dir.exists()) return QStringLiteral("%1: no such folder").arg(dirPath);
   for (const char *name : {"Barcodes.dat", "Landmark_Groundtruth.dat", "Robot1_Odometry.dat"})
@@ -76,26 +58,28 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
   int robotCount = 0;
   while (dir.exists(QStringLiteral("Robot%1_Odometry.dat").arg(robotCount + 1))) ++robotCount;
 
-  Catalog catalog(connection_);
   const QString name = sessionName.isEmpty() ? QFileInfo(dir.absolutePath()).fileName() : sessionName;
-  const IdResult session = catalog.createSession(name, QStringLiteral("mrclam"), 0, QStringLiteral("imported from %1").arg(dir.absolutePath()));
-  if (!session.ok()) return session.error;
-  summary->sessionId = session.id;
+  if (QString error = import.beginSession(name, QStringLiteral("mrclam"), QStringLiteral("imported from %1").arg(dir.absolutePath()));
+      !error.isEmpty())
+    return error;
+  const qint64 sessionId = import.sessionId();
 
-  // Robots are subjects 1..robotCount; barcodes name every subject (robots and landmarks).
-  struct RobotIds { qint64 robot = 0, odometry = 0, camera = 0; };
-  QHash<int, RobotIds> robots;
+  // Robots are subjects 1..robotCount, with that radio ID in the raw packets; barcodes
+  // name every subject (robots and landmarks).
+  const ProtocolLayoutPtr layout = datasetLayout(QStringLiteral("mrclam-robot"));
+  QHash<int, DatasetRobot> robots;
   for (int n = 1; n <= robotCount; ++n) {
     RobotRecord record;
     record.name = QStringLiteral("mrclam robot %1").arg(n);
     record.networkId = n;
-    const IdResult robot = catalog.ensureRobot(record);
-    if (!robot.ok()) return robot.error;
-    const IdResult odometry = catalog.ensureSensor(robot.id, QStringLiteral("odometry"), QStringLiteral("odometry"));
-    if (!odometry.ok()) return odometry.error;
-    const IdResult camera = catalog.ensureSensor(robot.id, QStringLiteral("range_bearing"), QStringLiteral("camera"));
-    if (!camera.ok()) return camera.error;
-    robots.insert(n, {robot.id, odometry.id, camera.id});
+    DatasetRobot robot;
+    if (QString error = import.addRobot(record, layout,
+                                        {{QStringLiteral("odometry"), QStringLiteral("odometry")},
+                                         {QStringLiteral("range_bearing"), QStringLiteral("camera")}},
+                                        &robot);
+        !error.isEmpty())
+      return error;
+    robots.insert(n, robot);
   }
 
   QHash<qint64, qint64> subjectOfBarcode;
@@ -104,13 +88,13 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
   QString error = readTable(dir.filePath(QStringLiteral("Barcodes.dat")), 2, [&](const double *v) -> QString {
     const auto subject = static_cast<qint64>(v[0]), barcode = static_cast<qint64>(v[1]);
     subjectOfBarcode.insert(barcode, subject);
-    barcodeInsert.bindValue(0, session.id);
+    barcodeInsert.bindValue(0, sessionId);
     barcodeInsert.bindValue(1, subject);
     barcodeInsert.bindValue(2, barcode);
-    barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].robot)
+    barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].id)
                                                                          : QVariant(QMetaType(QMetaType::LongLong)));
     if (!barcodeInsert.exec()) return barcodeInsert.lastError().text();
-    ++summary->rows[QStringLiteral("barcodes")];
+    import.counted(QStringLiteral("barcodes"));
     return {};
   });
   if (!error.isEmpty()) return error;
@@ -118,54 +102,49 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
   QSqlQuery landmarkInsert(connection_.database());
   landmarkInsert.prepare(QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
   error = readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
-    landmarkInsert.bindValue(0, session.id);
+    landmarkInsert.bindValue(0, sessionId);
     landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
     for (int i = 1; i < 5; ++i) landmarkInsert.bindValue(i + 1, v[i]);
     if (!landmarkInsert.exec()) return landmarkInsert.lastError().text();
-    ++summary->rows[QStringLiteral("reference_landmarks")];
+    import.counted(QStringLiteral("reference_landmarks"));
     return {};
   });
   if (!error.isEmpty()) return error;
 
-  BatchInserter inserter(connection_);
-  ReportBatch batch;
-  double first = std::numeric_limits<double>::infinity(), last = -first;
-  auto flushIfFull = [&]() -> QString {
-    if (batch.rowCount() < kRowsPerInsert) return {};
-    QString e = inserter.insert(batch);
-    batch.clear();
-    return e;
-  };
-  auto span = [&](double t) {
-    first = std::min(first, t);
-    last = std::max(last, t);
-  };
+  ReportBatch &batch = import.batch();
   for (int n = 1; n <= robotCount; ++n) {
-    const RobotIds ids = robots[n];
+    const DatasetRobot &robot = robots[n];
+    const qint64 odometrySensor = robot.sensor(QStringLiteral("odometry")), camera = robot.sensor(QStringLiteral("range_bearing"));
     error = readTable(dir.filePath(QStringLiteral("Robot%1_Odometry.dat").arg(n)), 3, [&](const double *v) -> QString {
       OdometryRow r;
-      r.stamp = {session.id, ids.robot, ids.odometry, v[0]};
+      r.stamp = {sessionId, robot.id, odometrySensor, v[0]};
       r.v = v[1];
       r.w = v[2];
-      span(v[0]);
+      import.span(v[0]);
       batch.odometry.push_back(r);
-      ++summary->rows[QStringLiteral("odometry")];
-      return flushIfFull();
+      import.counted(QStringLiteral("odometry"));
+      if (QString e = import.logReport(robot, "DeadReckoningData", {{"v", {r.v}}, {"w", {r.w}}}, v[0]); !e.isEmpty()) return e;
+      return import.flushIfFull();
     });
     if (!error.isEmpty()) return error;
     const QString measurements = dir.filePath(QStringLiteral("Robot%1_Measurement.dat").arg(n));
     if (QFile::exists(measurements)) {
       error = readTable(measurements, 4, [&](const double *v) -> QString {
         RangeBearingRow r;
-        r.stamp = {session.id, ids.robot, ids.camera, v[0]};
+        r.stamp = {sessionId, robot.id, camera, v[0]};
         r.barcode = static_cast<qint64>(v[1]);
         r.subject = subjectOfBarcode.value(r.barcode, 0);
         r.rangeM = v[2];
         r.bearingRad = v[3];
-        span(v[0]);
+        import.span(v[0]);
         batch.rangeBearing.push_back(r);
-        ++summary->rows[QStringLiteral("range_bearing")];
-        return flushIfFull();
+        import.counted(QStringLiteral("range_bearing"));
+        if (QString e = import.logReport(robot, "RangeBearingData",
+                                         {{"barcode", {double(r.barcode)}}, {"subject", {double(r.subject)}}, {"range", {r.rangeM}}, {"bearing", {r.bearingRad}}},
+                                         v[0]);
+            !e.isEmpty())
+          return e;
+        return import.flushIfFull();
       });
       if (!error.isEmpty()) return error;
     }
@@ -173,22 +152,19 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
     if (QFile::exists(truth)) {
       error = readTable(truth, 4, [&](const double *v) -> QString {
         PoseRow r;
-        r.stamp = {session.id, ids.robot, 0, v[0]};
+        r.stamp = {sessionId, robot.id, 0, v[0]};
         r.x = v[1];
         r.y = v[2];
         r.theta = v[3];
         r.source = QStringLiteral("mrclam_groundtruth");
-        span(v[0]);
+        import.span(v[0]);
         batch.referencePoses.push_back(std::move(r));
-        ++summary->rows[QStringLiteral("reference_poses")];
-        return flushIfFull();
+        import.counted(QStringLiteral("reference_poses"));
+        return import.flushIfFull();
       });
       if (!error.isEmpty()) return error;
     }
   }
-  if (error = inserter.insert(batch); !error.isEmpty()) return error;
-  inserter.reset();
-  if (std::isfinite(first)) return catalog.setSessionSpan(session.id, first, last);
   return {};
 }
 

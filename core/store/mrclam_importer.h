@@ -3,8 +3,11 @@
 // dataset (formats in its file headers) as one session: odometry (v, ω), range-bearing
 // measurements by barcode, robot ground truth as reference poses, landmark ground
 // truth, barcodes. All or nothing: one transaction, rolled back on the first bad line.
+// Odometry and range-bearing reports are also logged as raw packets of the mrclam-robot
+// layout (dataset_import.h), so the session replays.
 // Thread affinity: the thread of its connection.
 
+#include "dataset_import.h"
 #include "import_summary.h"
 #include "store_connection.h"
 
@@ -19,7 +22,7 @@ class MrclamImporter {
   ImportSummary run(const QString &dir, const QString &sessionName = {});
 
  private:
-  QString importAll(const QString &dir, const QString &sessionName, ImportSummary *summary);
+  QString importAll(const QString &dir, const QString &sessionName, DatasetImport &import);
   StoreConnection &connection_;
 };
 

@@ -2,6 +2,8 @@
 
 #include "schema.h"
 
+#include "protocol/layout_loader.h"
+
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QStringList>
@@ -91,6 +93,37 @@ QString ReplayReader::listSessions(const StoreSettings &settings, std::vector<Re
     bool ok = false;
     s.lastS = newestNumericTime(c, s.id, &ok);
     if (!ok) s.lastS = s.firstS;
+  }
+  return {};
+}
+
+QString ReplayReader::robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts) {
+  layouts->clear();
+  if (sessionId == 0) {  // the session a replay of "the newest" plays
+    std::vector<RecordedSession> sessions;
+    if (QString error = listSessions(settings, &sessions); !error.isEmpty()) return error;
+    if (sessions.empty()) return {};
+    sessionId = sessions.back().id;
+  }
+  StoreConnection c(readOnly(settings));
+  if (QString error = opened(c); !error.isEmpty()) return error;
+  // The session's robots are the ones with report rows in it (each table's session index).
+  QStringList inSession;
+  for (const QString &table : Schema::reportTables())
+    inSession << QStringLiteral("SELECT robot_id FROM %1 WHERE session_id = ?").arg(table);
+  QSqlQuery q(c.database());
+  q.setForwardOnly(true);
+  q.prepare(QStringLiteral("SELECT r.network_id, l.layout_json FROM robots r JOIN protocol_layouts l ON l.id = r.layout_id "
+                           "WHERE r.network_id IS NOT NULL AND r.id IN (%1)")
+                .arg(inSession.join(QStringLiteral(" UNION "))));
+  for (qsizetype i = 0; i < inSession.size(); ++i) q.addBindValue(sessionId);
+  if (!q.exec())
+    return QStringLiteral("%1: cannot read the layouts of session %2: %3").arg(settings.describe()).arg(sessionId).arg(q.lastError().text());
+  while (q.next()) {
+    const int id = q.value(0).toInt();
+    const LayoutLoadResult parsed = parseLayout(q.value(1).toString().toUtf8(), QStringLiteral("stored layout of robot %1").arg(id));
+    if (!parsed.ok()) return parsed.error;
+    layouts->insert(id, parsed.layout);
   }
   return {};
 }

@@ -6,7 +6,10 @@
 
 #include "store_connection.h"
 
+#include "protocol/protocol_layout.h"
+
 #include <QByteArray>
+#include <QHash>
 #include <QString>
 #include <QVariant>
 
@@ -43,6 +46,12 @@ class ReplayReader {
 
   /// Every session with at least one incoming raw packet, oldest first. Returns an error.
   static QString listSessions(const StoreSettings &settings, std::vector<RecordedSession> *sessions);
+
+  /// The protocol layout of each robot of the session that has one stored (a dataset
+  /// robot, dataset_import.h), by radio ID: a replay consumer decodes their packets by it
+  /// (Coordinator::setRobotLayout). Robots without one use the consumer's default layout.
+  /// Session 0: the newest with raw packets, as open(0).
+  static QString robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts);
 
   /// Opens the database and finds the session (0: the newest one with raw packets).
   /// Fails with a message naming the problem: no file, not a Cairn database, no such

@@ -3,6 +3,8 @@
 #include "schema.h"
 
 #include <QDateTime>
+#include <QSqlError>
+#include <QSqlQuery>
 
 #include <cmath>
 
@@ -50,11 +52,18 @@ void SessionRecorder::end() {
 }
 
 void SessionRecorder::attachCoordinator(Coordinator *coordinator) {
+  coordinator_ = coordinator;
   connect(coordinator, &Coordinator::reportReceived, this, &SessionRecorder::recordReport);
   connect(coordinator, &Coordinator::laserScanReceived, this, &SessionRecorder::recordLaserScan);
 }
 
 void SessionRecorder::attachLink(Link *link) {
+  // A replay is a recording already: recording it again would store a copy as a new live
+  // session. Its robots' reports are skipped too (fromReplay), unless asked for.
+  if (link->settings().kind == LinkKind::Replay && !options_.recordReplays) {
+    replayLinks_.insert(link->settings().name);
+    return;
+  }
   connect(link, &Link::packetsReceived, this,
           [this, link](const QList<ReceivedPacket> &packets) { recordPackets(link->settings().name, packets); });
 }
@@ -62,6 +71,19 @@ void SessionRecorder::attachLink(Link *link) {
 qint64 SessionRecorder::robotId(uint8_t networkId) {
   if (auto it = robots_.find(networkId); it != robots_.end()) return *it;
   if (!connection_) return 0;
+  // A robot of the team (the wizard's team_robots row) is recorded under its own row, with
+  // its name and class; a robot only heard gets a plain "robot N".
+  {
+    QSqlQuery q(connection_->database());
+    q.prepare(QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"));
+    q.addBindValue(int(networkId));
+    if (!q.exec()) {
+      emit recordingError(QStringLiteral("cannot look robot %1 up in team_robots: %2").arg(networkId).arg(q.lastError().text()));
+    } else if (q.next()) {
+      robots_.insert(networkId, q.value(0).toLongLong());
+      return q.value(0).toLongLong();
+    }
+  }
   RobotRecord record;
   record.name = QStringLiteral("robot %1").arg(networkId);
   record.networkId = networkId;
@@ -114,8 +136,14 @@ void SessionRecorder::recordPackets(const QString &linkName, const QList<Receive
   submit(std::move(batch));
 }
 
+bool SessionRecorder::fromReplay(uint8_t networkId) const {
+  if (replayLinks_.isEmpty() || !coordinator_) return false;
+  const std::optional<RobotInfo> robot = coordinator_->robot(networkId);
+  return robot && replayLinks_.contains(robot->linkName);
+}
+
 void SessionRecorder::recordReport(const DecodedReport &report) {
-  if (!sessionId_ || !report.packetLayout) return;
+  if (!sessionId_ || !report.packetLayout || fromReplay(report.robot)) return;
   const std::string &name = report.packetLayout->name;
   const DecodedPayload &d = report.values;
   const double t = report.receivedAtMs / 1000.0;
@@ -190,6 +218,14 @@ void SessionRecorder::recordReport(const DecodedReport &report) {
     r.stamp = stamp("infrared");
     r.ranges = floats(d, "range");
     batch.infrared.push_back(std::move(r));
+  } else if (name == "RangeBearingData") {  // a dataset robot's camera (mrclam-robot layout)
+    RangeBearingRow r;
+    r.stamp = stamp("range_bearing");
+    r.barcode = static_cast<qint64>(field(d, "barcode"));
+    r.subject = static_cast<qint64>(field(d, "subject"));
+    r.rangeM = field(d, "range");
+    r.bearingRad = field(d, "bearing");
+    batch.rangeBearing.push_back(r);
   } else if (name == "BumpersData") {
     BumperRow b;
     b.stamp = stamp("bumpers");
@@ -205,7 +241,7 @@ void SessionRecorder::recordReport(const DecodedReport &report) {
 }
 
 void SessionRecorder::recordLaserScan(const LaserScan &scan) {
-  if (!sessionId_) return;
+  if (!sessionId_ || fromReplay(scan.robot)) return;
   LaserScanRow row;
   row.stamp = {sessionId_, robotId(scan.robot), sensorId(scan.robot, QStringLiteral("laser")), scan.receivedAt};
   row.angleMin = scan.angleMin;

@@ -3,7 +3,9 @@
 // decoded report mapped by its layout name onto the sensor tables (DeadReckoningData →
 // odometry + encoders, CompassData → compass, …; LaserScan → laser_scans). A packet no
 // table knows is still kept in raw_packets. Rows go to a ReportWriter, never to the disk
-// from here. Thread affinity: the thread that created it (the coordinator's).
+// from here. A robot of the team (team_robots) is recorded under its own robots row;
+// replay links are not recorded again (SessionRecorderOptions::recordReplays).
+// Thread affinity: the thread that created it (the coordinator's).
 
 #include "catalog.h"
 #include "report_writer.h"
@@ -14,6 +16,8 @@
 
 #include <QHash>
 #include <QObject>
+#include <QPointer>
+#include <QSet>
 
 #include <memory>
 
@@ -22,6 +26,9 @@ namespace cairn {
 struct SessionRecorderOptions {
   double speedOfSound = 343.0;  ///< m/s: ultrasonic echo times become ranges (SPEC §3)
   bool recordRawPackets = true;
+  /// Record what replay links deliver as well (a test copying a session); the console
+  /// does not: a replayed session is in the database already.
+  bool recordReplays = false;
 };
 
 struct SessionRecorderStatistics {
@@ -59,6 +66,7 @@ class SessionRecorder : public QObject {
 
  private:
   qint64 robotId(uint8_t networkId);
+  bool fromReplay(uint8_t networkId) const;
   qint64 sensorId(uint8_t networkId, const QString &sensorType);
   void submit(ReportBatch batch);
 
@@ -68,6 +76,8 @@ class SessionRecorder : public QObject {
   std::unique_ptr<StoreConnection> connection_;
   qint64 sessionId_ = 0;
   QHash<uint8_t, qint64> robots_;
+  QPointer<Coordinator> coordinator_;
+  QSet<QString> replayLinks_;  ///< names of attached replay links (not recorded)
   QHash<QString, qint64> sensors_;  ///< "network id/sensor type" → sensor row
   SessionRecorderStatistics stats_;
 };

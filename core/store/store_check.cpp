@@ -2,12 +2,89 @@
 
 #include "schema.h"
 
+#include <QRegularExpression>
+#include <QSet>
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QTextStream>
 #include <QVariant>
 
 namespace cairn {
+
+namespace {
+
+struct ForeignKey {
+  QString table, column, parent, parentColumn;
+};
+
+// The foreign keys the schema up to `version` declares, read from its CREATE TABLE
+// statements: what the database must hold whatever its catalog says (a constraint
+// dropped by hand still counts).
+QList<ForeignKey> declaredForeignKeys(int version) {
+  static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
+  static const QRegularExpression reference(QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
+  QList<ForeignKey> keys;
+  for (const Migration &m : Schema::migrations()) {
+    if (m.version > version) break;
+    for (const QString &statement : m.statements) {
+      const QRegularExpressionMatch table = create.match(statement);
+      if (!table.hasMatch()) continue;
+      for (auto it = reference.globalMatch(statement); it.hasNext();) {
+        const QRegularExpressionMatch r = it.next();
+        keys.append({table.captured(1), r.captured(1), r.captured(2), r.captured(3)});
+      }
+    }
+  }
+  return keys;
+}
+
+// PostgreSQL keeps its files consistent itself; what can still be wrong is what a person
+// or a failed command left: a foreign key dropped or never validated (then orphans), an
+// index left invalid by a failed CREATE INDEX CONCURRENTLY.
+void checkPostgres(StoreConnection &connection, int version, const QStringList &tables, QStringList *problems) {
+  QSqlDatabase db = connection.database();
+  QSet<QString> constrained;  // "table.column>parent" with a validated constraint
+  {
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("SELECT c.conrelid::regclass::text, a.attname, c.confrelid::regclass::text, c.convalidated "
+                               "FROM pg_constraint c JOIN pg_attribute a ON a.attrelid = c.conrelid AND a.attnum = c.conkey[1] "
+                               "WHERE c.contype = 'f' AND c.connamespace = current_schema()::regnamespace"))) {
+      problems->append(QStringLiteral("cannot read the foreign keys: %1").arg(q.lastError().text()));
+    } else {
+      while (q.next()) {
+        const QString key = QStringLiteral("%1.%2>%3").arg(q.value(0).toString(), q.value(1).toString(), q.value(2).toString());
+        if (q.value(3).toBool()) constrained.insert(key);
+        else problems->append(QStringLiteral("foreign key %1 is not validated").arg(key));
+      }
+    }
+  }
+  for (const ForeignKey &fk : declaredForeignKeys(version)) {
+    if (!tables.contains(fk.table) || !tables.contains(fk.parent)) continue;  // reported as a missing table
+    if (!constrained.contains(QStringLiteral("%1.%2>%3").arg(fk.table, fk.column, fk.parent)))
+      problems->append(QStringLiteral("table %1: the foreign key %2 → %3(%4) is missing").arg(fk.table, fk.column, fk.parent, fk.parentColumn));
+    QSqlQuery q(db);
+    if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1 c WHERE c.%2 IS NOT NULL AND NOT EXISTS (SELECT 1 FROM %3 p WHERE p.%4 = c.%2)")
+                    .arg(fk.table, fk.column, fk.parent, fk.parentColumn)) ||
+        !q.next()) {
+      problems->append(QStringLiteral("table %1: cannot check %2 against %3: %4").arg(fk.table, fk.column, fk.parent, q.lastError().text()));
+      continue;
+    }
+    if (const qint64 orphans = q.value(0).toLongLong(); orphans > 0)
+      problems->append(QStringLiteral("table %1: %2 rows refer by %3 to missing rows of %4").arg(fk.table).arg(orphans).arg(fk.column, fk.parent));
+  }
+  QSqlQuery q(db);
+  if (!q.exec(QStringLiteral("SELECT i.indexrelid::regclass::text, i.indrelid::regclass::text FROM pg_index i "
+                             "JOIN pg_class c ON c.oid = i.indexrelid "
+                             "WHERE c.relnamespace = current_schema()::regnamespace AND NOT (i.indisvalid AND i.indisready)"))) {
+    problems->append(QStringLiteral("cannot read the indexes: %1").arg(q.lastError().text()));
+    return;
+  }
+  while (q.next())
+    problems->append(QStringLiteral("index %1 of table %2 is invalid (a failed build): rebuild it with REINDEX")
+                         .arg(q.value(0).toString(), q.value(1).toString()));
+}
+
+}  // namespace
 
 StoreCheckReport StoreCheck::run(StoreConnection &connection) {
   StoreCheckReport report;
@@ -20,6 +97,16 @@ StoreCheckReport StoreCheck::run(StoreConnection &connection) {
     report.error = QStringLiteral("%1 is empty: no Cairn schema in it").arg(connection.settings().describe());
     return report;
   }
+  // Every migration up to the version leaves its row: a gap means schema_version was edited.
+  {
+    QSqlQuery q(connection.database());
+    QSet<int> versions;
+    if (q.exec(QStringLiteral("SELECT version FROM schema_version")))
+      while (q.next()) versions.insert(q.value(0).toInt());
+    for (int v = 1; v <= state.version; ++v)
+      if (!versions.contains(v)) report.problems << QStringLiteral("schema_version has no row for version %1 of %2").arg(v).arg(state.version);
+  }
+  if (connection.engine() == StoreEngine::Postgres) checkPostgres(connection, state.version, state.tables, &report.problems);
   if (connection.engine() == StoreEngine::Sqlite) {
     QSqlQuery q(connection.database());
     if (!q.exec(QStringLiteral("PRAGMA integrity_check"))) {

@@ -1,6 +1,10 @@
 #pragma once
 // `cairn db check`: is this a Cairn database, which schema version, is it intact, how
-// many rows each table holds.
+// many rows each table holds. On both engines: every schema_version row up to the
+// version, every table of the schema, exact row counts. SQLite: PRAGMA integrity_check
+// and foreign_key_check. PostgreSQL (whose storage checks itself): every foreign key the
+// schema declares present and validated, no orphan rows under any of them, no invalid
+// index.
 
 #include "store_connection.h"
 

@@ -25,6 +25,9 @@ cairn_add_test(test_store_import
   LIBS cairn_cli LABELS integration)
 cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)
 
+# Imported datasets (a MRCLAM slice at 20x, a CARMEN log) replay to the same reports; needs the data folder.
+cairn_add_test(test_dataset_replay SOURCES test_dataset_replay.cpp LIBS cairn_recorder cairn_robot_catalog LABELS integration TIMEOUT 180)
+
 # Replay as a link: record a live UDP session, replay it through a coordinator (SQLite and PostgreSQL).
 cairn_add_test(test_replay_link SOURCES test_replay_link.cpp LIBS cairn_store_testing cairn_recorder LABELS integration TIMEOUT 120)
 add_test(NAME test_replay_link_postgres COMMAND test_replay_link)

@@ -88,6 +88,51 @@ class TestStoreSuite : public QObject {
     QCOMPARE(countRows(c, QStringLiteral("schema_version")), static_cast<qint64>(Schema::migrations().size()));
   }
 
+  // `cairn db check` on either engine: a sound database passes with exact row counts; an
+  // orphan report row (its foreign key dropped on PostgreSQL, enforcement off on SQLite)
+  // and a schema_version row deleted by hand are each named.
+  void checkFindsOrphansAndAnEditedSchemaVersion() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    Catalog catalog(c);
+    RobotRecord record;
+    record.name = QStringLiteral("robot 4");
+    record.networkId = 4;
+    const IdResult robot = catalog.ensureRobot(record);
+    const IdResult session = catalog.createSession(QStringLiteral("check"), QStringLiteral("test"), 1.0);
+    QVERIFY(robot.ok() && session.ok());
+    for (int i = 0; i < 3; ++i)
+      QCOMPARE(c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s, v) VALUES (%1, %2, %3, 0.5)")
+                          .arg(session.id).arg(robot.id).arg(i)),
+               QString());
+    StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY2(check.ok(), qPrintable(check.toText()));
+    QCOMPARE(check.schemaVersion, Schema::latestVersion());
+    QCOMPARE(check.rowCounts.size(), Schema::tables().size());
+    for (const auto &[table, rows] : check.rowCounts) {
+      if (table == QLatin1String("odometry")) QCOMPARE(rows, qint64{3});
+      if (table == QLatin1String("robots") || table == QLatin1String("sessions")) QCOMPARE(rows, qint64{1});
+      if (table == QLatin1String("laser_scans")) QCOMPARE(rows, qint64{0});
+    }
+
+    if (db_->isPostgres()) QCOMPARE(c.exec(QStringLiteral("ALTER TABLE odometry DROP CONSTRAINT odometry_robot_id_fkey")), QString());
+    else QCOMPARE(c.exec(QStringLiteral("PRAGMA foreign_keys = OFF")), QString());
+    QCOMPARE(c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 999, 5)").arg(session.id)), QString());
+    QCOMPARE(c.exec(QStringLiteral("DELETE FROM schema_version WHERE version = 2")), QString());
+    check = StoreCheck::run(c);
+    QVERIFY(!check.ok());
+    QVERIFY(!check.intact);
+    const QString problems = check.problems.join(QLatin1Char('\n'));
+    QVERIFY2(problems.contains(QLatin1String("no row for version 2")), qPrintable(problems));
+    if (db_->isPostgres()) {
+      QVERIFY2(problems.contains(QStringLiteral("table odometry: the foreign key robot_id → robots(id) is missing")), qPrintable(problems));
+      QVERIFY2(problems.contains(QLatin1String("table odometry: 1 rows refer by robot_id to missing rows of robots")), qPrintable(problems));
+    } else {
+      QVERIFY2(problems.contains(QLatin1String("table odometry row")) && problems.contains(QLatin1String("robots")), qPrintable(problems));
+    }
+    QVERIFY(check.toText().contains(QLatin1String("PROBLEMS")));
+  }
+
   void migrationsRunInOrderAndKeepTheData() {
     StoreConnection c(db_->settings());
     QCOMPARE(c.open(), QString());
