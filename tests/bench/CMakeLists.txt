@@ -11,6 +11,10 @@ add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
 add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
+# The grid editor's repaint on a 2000 × 2000-cell grid over a 4000 × 4000 px plan (issue 7),
+# offscreen; target under 16 ms per frame.
+add_executable(bench_grid_editor bench_grid_editor.cpp)
+target_link_libraries(bench_grid_editor PRIVATE cairn_map_widgets benchmark::benchmark)
 
 # The live 3D view under load (issue 8): needs OpenGL, run it under xvfb-run.
 if(TARGET cairn_view3d_testing)

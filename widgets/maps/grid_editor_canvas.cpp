@@ -88,7 +88,7 @@ void GridEditorCanvas::setPlan(const cv::Mat &plan) {
   plan_ = plan.clone();
   planImage_ = plan_.empty() ? QImage()
                              : QImage(plan_.data, plan_.cols, plan_.rows, static_cast<qsizetype>(plan_.step), QImage::Format_Grayscale8).copy();
-  update();
+  invalidateLayers();
 }
 
 QRectF GridEditorCanvas::planRect() const {
@@ -139,18 +139,32 @@ void GridEditorCanvas::replayEdit(const maps::GridEdit &edit, bool undo) {
 
 void GridEditorCanvas::rebuildGridImage() {
   gridImage_ = gridImage(state_.grid, kFree, kOccupied, kUnknown);
-  update();
+  invalidateLayers();
 }
 
 void GridEditorCanvas::updateGridImage(const maps::GridEdit &edit) {
   if (gridImage_.width() != state_.grid.cols() || gridImage_.height() != state_.grid.rows()) return rebuildGridImage();
+  if (edit.empty()) return;
   const QRgb f = qPremultiply(kFree.rgba()), o = qPremultiply(kOccupied.rgba()), u = qPremultiply(kUnknown.rgba());
+  int c0 = state_.grid.cols(), c1 = -1, r0 = state_.grid.rows(), r1 = -1;
   for (const maps::CellChange &c : edit) {
     const maps::CellIndex cell = state_.grid.cellOfIndex(c.index);
     const maps::CellState s = state_.grid.cells()[c.index];
     reinterpret_cast<QRgb *>(gridImage_.scanLine(state_.grid.rows() - 1 - cell.row))[cell.col] =
         s == maps::CellState::Free ? f : s == maps::CellState::Occupied ? o : u;
+    c0 = std::min(c0, cell.col), c1 = std::max(c1, cell.col), r0 = std::min(r0, cell.row), r1 = std::max(r1, cell.row);
   }
+  // Only the changed cells' rectangle is redrawn into the layers and repainted.
+  const maps::OccupancyGrid &g = state_.grid;
+  const QPointF a = worldToWidget({g.origin().x + c0 * g.cellWidth(), g.origin().y + r0 * g.cellHeight()});
+  const QPointF b = worldToWidget({g.origin().x + (c1 + 1) * g.cellWidth(), g.origin().y + (r1 + 1) * g.cellHeight()});
+  const QRect changed = QRectF(a, b).normalized().toAlignedRect().adjusted(-2, -2, 2, 2).intersected(rect());
+  layersDirty_ += changed;
+  update(changed);
+}
+
+void GridEditorCanvas::invalidateLayers() {
+  layersStale_ = true;
   update();
 }
 
@@ -166,12 +180,12 @@ void GridEditorCanvas::setTool(Tool tool) {
 
 void GridEditorCanvas::setPlanOpacity(double opacity) {
   planOpacity_ = std::clamp(opacity, 0.0, 1.0);
-  update();
+  invalidateLayers();
 }
 
 void GridEditorCanvas::setCellLinesVisible(bool visible) {
   cellLines_ = visible;
-  update();
+  invalidateLayers();
 }
 
 void GridEditorCanvas::fitAll() {
@@ -208,7 +222,7 @@ void GridEditorCanvas::showPlan(const std::vector<maps::WorldPoint> &path, const
       }
     }
   }
-  update();
+  invalidateLayers();
 }
 
 QPointF GridEditorCanvas::lineToWorld(maps::WorldPoint f) const {
@@ -461,39 +475,83 @@ void GridEditorCanvas::leaveEvent(QEvent *event) {
 
 // --- Drawing ------------------------------------------------------------------------------
 
-void GridEditorCanvas::paintEvent(QPaintEvent *) {
-  QPainter painter(this);
-  painter.fillRect(rect(), QColor(60, 62, 68));
+void GridEditorCanvas::ensureLayers() {
+  const bool sameView = layers_.size() == size() && layersCentre_ == viewCentre() && layersScale_ == pixelsPerMetre();
+  if (sameView && !layersStale_ && layersDirty_.isEmpty()) return;
+  QRect clip = rect();
+  if (sameView && !layersStale_) {
+    clip = layersDirty_.boundingRect();
+  } else if (layers_.size() != size()) {
+    layers_ = QImage(size(), QImage::Format_RGB32);  // opaque: the blit is a copy
+  }
+  layersDirty_ = QRegion();
+  layersStale_ = false;
+  layersCentre_ = viewCentre();
+  layersScale_ = pixelsPerMetre();
+  if (layers_.isNull()) return;
+  QPainter painter(&layers_);
+  painter.setClipRect(clip);
+  paintLayers(painter, clip);
+}
+
+void GridEditorCanvas::paintLayers(QPainter &painter, const QRect &clip) {
+  painter.fillRect(clip, QColor(60, 62, 68));
   const QRectF gridWorld = gridRect(state_.grid);
-  if (!gridWorld.isEmpty()) painter.fillRect(QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized(), Qt::white);
-  drawWorldImage(painter, planImage_, planRect(), planOpacity_);
-  drawWorldImage(painter, gridImage_, gridWorld);
-  drawWorldImage(painter, costImage_, gridWorld);
+  if (!gridWorld.isEmpty()) painter.fillRect(QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().intersected(clip), Qt::white);
+  drawWorldImage(painter, planImage_, planRect(), planOpacity_, clip);
+  drawWorldImage(painter, gridImage_, gridWorld, 1.0, clip);
+  drawWorldImage(painter, costImage_, gridWorld, 1.0, clip);
 
   const maps::OccupancyGrid &g = state_.grid;
   const double s = pixelsPerMetre();
   if (cellLines_ && !g.empty() && g.cellWidth() * s >= kMinCellLinePx && g.cellHeight() * s >= kMinCellLinePx) {
-    // Only the lines in view.
-    const QRectF view = visibleWorld().intersected(gridWorld);
-    const int c0 = std::max(0, int(std::floor((view.left() - g.origin().x) / g.cellWidth())));
-    const int c1 = std::min(g.cols(), int(std::ceil((view.right() - g.origin().x) / g.cellWidth())));
-    const int r0 = std::max(0, int(std::floor((view.top() - g.origin().y) / g.cellHeight())));
-    const int r1 = std::min(g.rows(), int(std::ceil((view.bottom() - g.origin().y) / g.cellHeight())));
-    painter.setPen(QPen(QColor(90, 120, 200, 90), 0));
-    for (int c = c0; c <= c1; ++c) {
-      const double x = g.origin().x + c * g.cellWidth();
-      painter.drawLine(worldToWidget({x, g.origin().y + r0 * g.cellHeight()}), worldToWidget({x, g.origin().y + r1 * g.cellHeight()}));
+    // Straight into the pixels: axis-aligned 1 px lines, blended by hand. QPainter's
+    // cosmetic lines went span by span (130 lines across the view: ~15 ms of CPU).
+    painter.end();
+    const QRect gridPx = QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().toAlignedRect();
+    const QRect area = clip.intersected(gridPx).intersected(layers_.rect());
+    const QRgb colour = qPremultiply(QColor(90, 120, 200, 90).rgba());
+    const uint alpha = qAlpha(colour);
+    auto blend = [&](QRgb &d) {
+      d = qRgba(qRed(colour) + qRed(d) * (255 - alpha) / 255, qGreen(colour) + qGreen(d) * (255 - alpha) / 255,
+                qBlue(colour) + qBlue(d) * (255 - alpha) / 255, alpha + qAlpha(d) * (255 - alpha) / 255);
+    };
+    if (!area.isEmpty()) {
+      const QPointF topLeft = widgetToWorld(area.topLeft()), bottomRight = widgetToWorld(QPointF(area.right() + 1, area.bottom() + 1));
+      const int c0 = std::max(0, int(std::floor((topLeft.x() - g.origin().x) / g.cellWidth())));
+      const int c1 = std::min(g.cols(), int(std::ceil((bottomRight.x() - g.origin().x) / g.cellWidth())));
+      const int r0 = std::max(0, int(std::floor((bottomRight.y() - g.origin().y) / g.cellHeight())));
+      const int r1 = std::min(g.rows(), int(std::ceil((topLeft.y() - g.origin().y) / g.cellHeight())));
+      for (int c = c0; c <= c1; ++c) {
+        const int x = int(std::floor(worldToWidget({g.origin().x + c * g.cellWidth(), 0}).x()));
+        if (x < area.left() || x > area.right()) continue;
+        for (int y = area.top(); y <= area.bottom(); ++y) blend(reinterpret_cast<QRgb *>(layers_.scanLine(y))[x]);
+      }
+      for (int r = r0; r <= r1; ++r) {
+        const int y = int(std::floor(worldToWidget({0, g.origin().y + r * g.cellHeight()}).y()));
+        if (y < area.top() || y > area.bottom()) continue;
+        auto *line = reinterpret_cast<QRgb *>(layers_.scanLine(y));
+        for (int x = area.left(); x <= area.right(); ++x) blend(line[x]);
+      }
     }
-    for (int r = r0; r <= r1; ++r) {
-      const double y = g.origin().y + r * g.cellHeight();
-      painter.drawLine(worldToWidget({g.origin().x + c0 * g.cellWidth(), y}), worldToWidget({g.origin().x + c1 * g.cellWidth(), y}));
-    }
+    painter.begin(&layers_);
+    painter.setClipRect(clip);
   }
   if (!gridWorld.isEmpty()) {
     painter.setPen(QPen(QColor(40, 90, 200), 1.5));
     painter.setBrush(Qt::NoBrush);
     painter.drawRect(QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized());
   }
+}
+
+void GridEditorCanvas::paintEvent(QPaintEvent *event) {
+  // The plan, the grid, the cost field and the cell lines come from layers_, redrawn only
+  // when the view or their content changed (a brush stroke redraws the changed cells'
+  // rectangle); every frame blits the exposed rectangle and draws the overlays on top.
+  ensureLayers();
+  QPainter painter(this);
+  painter.drawImage(event->rect(), layers_, event->rect());
+  const maps::OccupancyGrid &g = state_.grid;
 
   painter.setRenderHint(QPainter::Antialiasing, true);
   // Origin axes: x red, y green, 1 m.

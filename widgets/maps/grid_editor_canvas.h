@@ -22,12 +22,14 @@
 #include <QImage>
 #include <QList>
 #include <QPointF>
+#include <QRegion>
 #include <QString>
 
 #include <algorithm>
 #include <optional>
 #include <vector>
 
+class QPainter;
 class QUndoStack;
 
 namespace cairn::widgets {
@@ -131,6 +133,11 @@ class GridEditorCanvas : public MapCanvas {
  private:
   static maps::CellState stateOfButton(Qt::MouseButton button);
   void rebuildGridImage();
+  /// The layers are redrawn whole on the next paint (new plan, grid, cost field, opacity).
+  void invalidateLayers();
+  /// Brings layers_ up to date with the view: whole after a zoom, pan or resize, else the dirty cells.
+  void ensureLayers();
+  void paintLayers(QPainter &painter, const QRect &clip);
   void updateGridImage(const maps::GridEdit &edit);
   void finishStroke();
 
@@ -140,6 +147,13 @@ class GridEditorCanvas : public MapCanvas {
   GridEditorState state_;
   QImage gridImage_;
   QImage costImage_;
+  // Background, plan, grid, cost field and cell lines as drawn for the view below: a frame
+  // that changes neither (hover, tools, path) is one blit (bench_grid_editor).
+  QImage layers_;
+  QPointF layersCentre_;
+  double layersScale_ = 0;
+  bool layersStale_ = true;
+  QRegion layersDirty_;
   std::vector<maps::WorldPoint> path_;
   std::optional<maps::WorldPoint> start_;
   std::vector<maps::WorldPoint> goals_;

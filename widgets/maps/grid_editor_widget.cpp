@@ -24,6 +24,7 @@
 #include <QScrollArea>
 #include <QSlider>
 #include <QSpinBox>
+#include <QStyle>
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
@@ -210,8 +211,11 @@ QWidget *GridEditorWidget::buildPanel() {
   connect(generateButton, &QPushButton::clicked, this, &GridEditorWidget::generate);
   v->addWidget(autoBox);
 
-  auto *paintBox = new QGroupBox(tr("Paint (left occupied · right free · middle unknown)"), panel);
+  auto *paintBox = new QGroupBox(tr("Paint"), panel);
   auto *bf = new QFormLayout(paintBox);
+  auto *buttons = new QLabel(tr("Left button occupied · right free · middle unknown"), paintBox);
+  buttons->setWordWrap(true);
+  bf->addRow(buttons);
   brush_ = new QSpinBox(paintBox);
   brush_->setRange(0, 50);
   brush_->setSuffix(tr(" cells radius"));
@@ -275,10 +279,17 @@ QWidget *GridEditorWidget::buildPanel() {
   auto *qf = new QFormLayout(pathBox);
   algorithm_ = new QComboBox(pathBox);
   algorithm_->setObjectName(QStringLiteral("algorithm"));
+  // Every algorithm and heuristic of maps::GridPlanner, its defaults first (JPS, octile).
+  // JPS expands jump points only, so its cost field is sparse: A* shows the explored region.
+  algorithm_->addItem(tr("Jump point search"), int(maps::SearchAlgorithm::JumpPointSearch));
   algorithm_->addItem(tr("A*"), int(maps::SearchAlgorithm::AStar));
   algorithm_->addItem(tr("Dijkstra"), int(maps::SearchAlgorithm::Dijkstra));
   algorithm_->addItem(tr("Greedy best-first"), int(maps::SearchAlgorithm::GreedyBestFirst));
+  algorithm_->setItemData(0, tr("A* over jump points: A*'s optimal path, far fewer expansions; the cost field holds the jump points only"),
+                          Qt::ToolTipRole);
   heuristic_ = new QComboBox(pathBox);
+  heuristic_->setObjectName(QStringLiteral("heuristic"));
+  heuristic_->addItem(tr("Octile"), int(maps::Heuristic::Octile));
   heuristic_->addItem(tr("Euclidean"), int(maps::Heuristic::Euclidean));
   heuristic_->addItem(tr("Chebyshev"), int(maps::Heuristic::Chebyshev));
   heuristic_->addItem(tr("Manhattan (not admissible)"), int(maps::Heuristic::Manhattan));
@@ -315,7 +326,11 @@ QWidget *GridEditorWidget::buildPanel() {
   scroll->setWidget(panel);
   scroll->setWidgetResizable(true);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  scroll->setFixedWidth(330);
+  scroll->setObjectName(QStringLiteral("gridEditorPanel"));
+  // As wide as the panel's rows ask for (their size hints, at this font and style) plus the
+  // vertical scroll bar, so no field or button is clipped; taller panels scroll.
+  const int scrollBar = scroll->style()->pixelMetric(QStyle::PM_ScrollBarExtent, nullptr, scroll);
+  scroll->setFixedWidth(panel->sizeHint().width() + scrollBar + 2 * scroll->frameWidth());
   return scroll;
 }
 
@@ -593,11 +608,15 @@ bool GridEditorWidget::planPath() {
   }
   path_ = result->points;
   canvas_->showPlan(path_, result->plan.costField);
-  planLabel_->setText(tr("%1 to goal %2: %3 m · %4 cells expanded · %5 ms")
+  const bool jumpPoints = options.algorithm == maps::SearchAlgorithm::JumpPointSearch;
+  planLabel_->setText(tr("%1 (%2) to goal %3: %4 m · %5 %6 expanded · %7 ms")
                           .arg(QLatin1String(maps::toString(options.algorithm)))
+                          .arg(options.algorithm == maps::SearchAlgorithm::Dijkstra ? tr("no heuristic")
+                                                                                   : QLatin1String(maps::toString(options.heuristic)))
                           .arg(result->plan.goalIndex + 1)
                           .arg(result->lengthMetres, 0, 'f', 2)
                           .arg(result->plan.expandedCells)
+                          .arg(jumpPoints ? tr("jump points") : tr("cells"))
                           .arg(result->plan.planningMs, 0, 'f', 2));
   send_->setEnabled(robot_->count() > 0);
   return true;

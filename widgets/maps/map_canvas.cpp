@@ -91,11 +91,11 @@ QRectF MapCanvas::visibleWorld() const {
   return QRectF(a, b).normalized();
 }
 
-void MapCanvas::drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity) const {
+void MapCanvas::drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity, const QRectF &clip) const {
   if (image.isNull() || world.width() <= 0 || world.height() <= 0 || opacity <= 0) return;
   // Widget rectangle of the whole image, then only its visible part and the matching source.
   const QRectF target(worldToWidget(QPointF(world.left(), world.bottom())), worldToWidget(QPointF(world.right(), world.top())));
-  const QRectF visible = target.normalized().intersected(QRectF(rect()));
+  const QRectF visible = target.normalized().intersected(clip.isEmpty() ? QRectF(rect()) : clip.intersected(QRectF(rect())));
   if (visible.isEmpty()) return;
   const double sx = image.width() / target.width(), sy = image.height() / target.height();
   QRectF source((visible.left() - target.left()) * sx, (visible.top() - target.top()) * sy, visible.width() * sx, visible.height() * sy);

@@ -43,8 +43,9 @@ class MapCanvas : public QWidget {
   void wheelEvent(QWheelEvent *event) override;
   void resizeEvent(QResizeEvent *event) override;
   /// Draws `image` (top row at the rectangle's top, i.e. its highest y) over the world
-  /// rectangle, only its visible part, without smoothing (cells stay crisp).
-  void drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity = 1.0) const;
+  /// rectangle, only its visible part (within `clip` if given), without smoothing (cells stay crisp).
+  void drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity = 1.0,
+                      const QRectF &clip = QRectF()) const;
   /// The world rectangle the widget shows.
   QRectF visibleWorld() const;
 

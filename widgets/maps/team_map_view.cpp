@@ -15,6 +15,18 @@ namespace {
 constexpr double kRobotRadiusM = 0.25;
 constexpr double kEllipseSigma = 2.0;  // as the 3D view
 constexpr int kClickSlopPx = 4;
+
+/// Text readable on the light free cells and the dark walls alike: a light halo (the text's
+/// outline stroked 3 px wide) under the glyphs in `fill`.
+void drawHaloText(QPainter &painter, QPointF baseline, const QString &text, const QColor &fill) {
+  QPainterPath path;
+  path.addText(baseline, painter.font(), text);
+  painter.save();
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  painter.strokePath(path, QPen(QColor(255, 255, 255, 230), 3.0, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  painter.fillPath(path, fill);
+  painter.restore();
+}
 }  // namespace
 
 TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) {
@@ -211,11 +223,13 @@ void TeamMapView::paintEvent(QPaintEvent *) {
     const QPointF tip = centre + QPointF(std::cos(pose->z()), -std::sin(pose->z())) * radius * 1.6;
     painter.setPen(QPen(QColor(20, 20, 20), 2.0));
     painter.drawLine(centre, tip);
-    painter.setPen(QColor(255, 255, 255));
+    // The label in the robot's colour, darkened until it reads on the light grid, with a halo.
     QFont f = painter.font();
     f.setBold(true);
     painter.setFont(f);
-    painter.drawText(QRectF(centre.x() + radius + 2, centre.y() - radius - 14, 80, 16), Qt::AlignLeft, QString::number(id));
+    QColor text = colour;
+    for (int i = 0; i < 8 && text.lightnessF() > 0.35; ++i) text = text.darker(130);
+    drawHaloText(painter, QPointF(centre.x() + radius + 3, centre.y() - radius - 2), QString::number(id), text);
   }
 
   // Scale bar, bottom left.
@@ -223,10 +237,13 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   const double decade = std::pow(10.0, std::floor(std::log10(120.0 / s)));
   const double barMetres = decade * (5 * decade * s <= 120 ? 5 : 2 * decade * s <= 120 ? 2 : 1);
   const double bar = barMetres * s;
-  painter.setPen(QPen(QColor(255, 255, 255), 2));
   const QPointF b0(12, height() - 14);
+  painter.setPen(QPen(QColor(255, 255, 255, 230), 5, Qt::SolidLine, Qt::FlatCap));  // halo, as the labels
   painter.drawLine(b0, b0 + QPointF(bar, 0));
-  painter.drawText(QPointF(b0.x(), b0.y() - 5), barMetres >= 1 ? QStringLiteral("%1 m").arg(barMetres) : QStringLiteral("%1 cm").arg(barMetres * 100));
+  painter.setPen(QPen(QColor(20, 20, 24), 2, Qt::SolidLine, Qt::FlatCap));
+  painter.drawLine(b0, b0 + QPointF(bar, 0));
+  drawHaloText(painter, QPointF(b0.x(), b0.y() - 5),
+               barMetres >= 1 ? QStringLiteral("%1 m").arg(barMetres) : QStringLiteral("%1 cm").arg(barMetres * 100), QColor(20, 20, 24));
 }
 
 void TeamMapView::mousePressEvent(QMouseEvent *event) {
