@@ -3,6 +3,8 @@
 #include "EkfSlam.h"
 #include "OdometryIncrement.h"
 
+#include <Eigen/Geometry>
+
 #include <QMetaType>
 #include <QTimer>
 
@@ -12,11 +14,34 @@
 
 namespace cairn::console {
 
+slam::PlaneExtractionOptions smallCloudPlaneOptions()
+{
+    slam::PlaneExtractionOptions o;
+    o.method = slam::PlaneMethod::Ransac;
+    o.maxPlanes = 4;
+    o.minInliers = 80;
+    o.minInlierFraction = 0.05;
+    o.distanceThreshold = 0.03;
+    o.maxRange = 4.5;
+    o.workingPoints = 0;
+    return o;
+}
+
+namespace {
+SlamWorkerOptions withPlaneSensorHeight(SlamWorkerOptions o)
+{
+    o.filter.planeSensorHeight = o.depthMount.z;
+    return o;
+}
+} // namespace
+
 SlamWorker::SlamWorker(SlamWorkerOptions options, QObject *parent)
-    : QObject(parent), options_(std::move(options)), slam_(std::make_unique<slam::EkfSlam>(options_.filter)),
-      extractor_(options_.lines), throttle_(new QTimer(this))
+    : QObject(parent), options_(withPlaneSensorHeight(std::move(options))),
+      slam_(std::make_unique<slam::EkfSlam>(options_.filter)), extractor_(options_.lines),
+      planeExtractor_(options_.planes), throttle_(new QTimer(this))
 {
     qRegisterMetaType<cairn::LaserScan>();
+    qRegisterMetaType<cairn::DepthCloud>();
     qRegisterMetaType<cairn::slam::SlamSnapshot>();
     clock_.start();
     throttle_->setSingleShot(true);
@@ -83,6 +108,51 @@ void SlamWorker::laserScan(const cairn::LaserScan &scan)
     if (time - lastDuplicateCheck_ > options_.duplicateCheckPeriod) {
         slam_->mergeDuplicates();
         lastDuplicateCheck_ = time;
+    }
+    lastDataTime_ = time;
+    const long failures = slam_->statistics().consistencyFailures;
+    if (failures > reportedConsistencyFailures_) {
+        reportedConsistencyFailures_ = failures;
+        emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
+    }
+    changed();
+}
+
+void SlamWorker::depthCloud(const cairn::DepthCloud &cloud)
+{
+    ++counters_.clouds;
+    const int robot = cloud.robot;
+    if (!slam_->hasRobot(robot)) {
+        ++counters_.cloudsOfUnknownRobots;
+        return;
+    }
+    // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r).
+    const DepthMount &m = options_.depthMount;
+    const Eigen::Matrix3f R = (Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(m.pitch, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(m.roll, Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix()
+                                  .cast<float>();
+    const Eigen::Vector3f t(float(m.x), float(m.y), 0.0f);
+    std::vector<Eigen::Vector3f> points;
+    points.reserve(cloud.pointCount());
+    for (std::size_t i = 0; i < cloud.pointCount(); ++i)
+        points.push_back(R * Eigen::Vector3f(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]) + t);
+    const auto planes = planeExtractor_.extract(points);
+    std::vector<slam::PlaneObservation> obs;
+    obs.reserve(planes.size());
+    const double sr = options_.planeRhoSigmaFloor, sa = options_.planeAngleSigmaFloor;
+    for (const auto &p : planes) {
+        slam::PlaneObservation o;
+        o.z = p.params;
+        o.noise = p.covariance + Eigen::Vector3d(sr * sr, sa * sa, sa * sa).asDiagonal().toDenseMatrix();
+        o.boundary = p.boundary;
+        obs.push_back(std::move(o));
+    }
+    const double time = std::max(cloud.receivedAt, lastDataTime_);
+    if (!obs.empty()) {
+        counters_.planeObservations += long(obs.size());
+        slam_->observePlanes(robot, time, obs);
     }
     lastDataTime_ = time;
     const long failures = slam_->statistics().consistencyFailures;

@@ -12,8 +12,11 @@
 
 #include "protocol/laser_scan_assembler.h"
 
+#include "team/depth_cloud_assembler.h"
+
 #include "EkfSlamOptions.h"
 #include "LaserLineExtractor.h"
+#include "PlaneExtractor.h"
 #include "SlamSnapshot.h"
 
 #include <QElapsedTimer>
@@ -33,6 +36,16 @@ class EkfSlam;
 
 namespace cairn::console {
 
+/// Where the depth camera sits on the robot: metres and radians (roll, pitch, yaw about
+/// x, y, z). The default is the simulator's camera, 0.3 m above the robot's origin.
+struct DepthMount {
+    double x = 0.0, y = 0.0, z = 0.3, roll = 0.0, pitch = 0.0, yaw = 0.0;
+};
+
+/// Plane extraction tuned for the radio-sized clouds of the depth_camera module (40 × 30
+/// points): RANSAC, a few planes of at least 80 points, every point used.
+slam::PlaneExtractionOptions smallCloudPlaneOptions();
+
 struct SlamWorkerOptions {
     slam::EkfSlamOptions filter;             ///< association, gates, motion noise
     slam::LineExtractionOptions lines;       ///< laser line pipeline
@@ -41,6 +54,12 @@ struct SlamWorkerOptions {
     double initialPoseSigma = 0.05;          ///< [m, rad] of a robot that joins
     double maxSnapshotRate = 30.0;           ///< [Hz] snapshots published at most this often
     double duplicateCheckPeriod = 10.0;      ///< [s] of data time between duplicate fusions
+    slam::PlaneExtractionOptions planes = smallCloudPlaneOptions(); ///< depth pipeline
+    /// Camera → robot. The EKF's plane model has one sensor height for every robot, so the
+    /// worker sets filter.planeSensorHeight to depthMount.z; x, y and the angles move the points.
+    DepthMount depthMount;
+    double planeRhoSigmaFloor = 0.03;        ///< [m] added to each extracted plane's σ_ρ
+    double planeAngleSigmaFloor = 0.03;      ///< [rad] added to σ_θ and σ_φ
 };
 
 /// What the worker did, for a status line.
@@ -49,6 +68,9 @@ struct SlamWorkerCounters {
     long odometryBeforeJoin = 0; ///< reports of robots that have not joined (used as reference only)
     long scans = 0;
     long scansOfUnknownRobots = 0;
+    long clouds = 0;
+    long cloudsOfUnknownRobots = 0;
+    long planeObservations = 0;  ///< planes extracted from the clouds and handed to the filter
     long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
     long snapshots = 0;
 };
@@ -70,6 +92,9 @@ public slots:
     void deadReckoning(int robot, double x, double y, double theta, double time);
     /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
     void laserScan(const cairn::LaserScan &scan);
+    /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
+    /// planes extracted (PlaneExtractor), fed to the filter as plane observations.
+    void depthCloud(const cairn::DepthCloud &cloud);
     /// Forgets the map and every robot.
     void reset();
     /// Publishes a snapshot now (e.g. when a view opens).
@@ -87,6 +112,7 @@ private:
     SlamWorkerOptions options_;
     std::unique_ptr<slam::EkfSlam> slam_;
     slam::LaserLineExtractor extractor_;
+    slam::PlaneExtractor planeExtractor_;
     struct RobotTrack {
         Eigen::Vector3d lastReport = Eigen::Vector3d::Zero();
         double lastTime = 0.0;

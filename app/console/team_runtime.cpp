@@ -4,6 +4,7 @@
 #include "waypoint_commands.h"
 
 #include "Angle.h"
+#include "PoseComposition.h"
 
 #include "links/link.h"
 #include "maps/line_map_format.h"
@@ -34,17 +35,9 @@ double field(const DecodedPayload &d, std::string_view name) {
   return f && !f->values.empty() ? f->values.front() : std::nan("");
 }
 
-Eigen::Vector3d compose(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), slam::normaliseAngle(a.z() + b.z())};
-}
-
-/// a⁻¹ ⊕ b: b seen from a.
-Eigen::Vector3d relative(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  return {c * dx + s * dy, -s * dx + c * dy, slam::normaliseAngle(b.z() - a.z())};
-}
+using slam::composePoses;
+using slam::invertPose;
+using slam::relativePose;
 
 }  // namespace
 
@@ -61,6 +54,13 @@ QString TeamRuntimeStatus::summary() const {
   else
     parts << QStringLiteral("SLAM stopped");
   parts << (problems == 1 ? QStringLiteral("1 problem") : QStringLiteral("%1 problems").arg(problems));
+  if (!corrections.empty()) {
+    // How far SLAM moves each robot from where its dead reckoning alone puts it.
+    QStringList c;
+    for (const auto &[id, d] : corrections)
+      c << QStringLiteral("%1: %2 cm %3°").arg(id).arg(d.head<2>().norm() * 100.0, 0, 'f', 0).arg(d.z() * 180.0 / M_PI, 0, 'f', 1);
+    parts << QStringLiteral("correction ") + c.join(QStringLiteral(", "));
+  }
   return parts.join(QStringLiteral(" · "));
 }
 
@@ -125,14 +125,21 @@ QString TeamRuntime::start() {
   worker_ = new SlamWorker(options_.slam);
   worker_->moveToThread(slamThread_);
   connect(slamThread_, &QThread::finished, worker_, &QObject::deleteLater);
-  connect(worker_, &SlamWorker::snapshotReady, this, &TeamRuntime::onSnapshot);
+  // Direct: runs on the SLAM thread as the snapshot is emitted, when fedToSlam_ holds exactly
+  // the dead-reckoning poses the snapshot's robot poses were predicted from.
+  connect(worker_, &SlamWorker::snapshotReady, worker_, [this, fed = fedToSlam_](const slam::SlamSnapshot &s) {
+    QMetaObject::invokeMethod(this, [this, s, d = *fed] { onSnapshot(s, d); }, Qt::QueuedConnection);
+  }, Qt::DirectConnection);
   connect(worker_, &SlamWorker::problem, this, &TeamRuntime::report);
   slamThread_->start();
 
   connect(coordinator_, &Coordinator::reportReceived, this, &TeamRuntime::onReport);
   connect(coordinator_, &Coordinator::laserScanReceived, this, &TeamRuntime::onLaserScan);
+  connect(coordinator_, &Coordinator::depthCloudReceived, this, &TeamRuntime::onDepthCloud);
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) { sendTourNow(robot); });
   connect(coordinator_, &Coordinator::ackReceived, this, [this](uint8_t robot, int command, int, int status) {
+    if (command == kWaypointsCommand)
+      if (const auto t = driving_.find(robot); t != driving_.end() && t->acksPending > 0) --t->acksPending;
     if ((command == kWaypointsCommand || command == kModeCommand) && status != 0)
       report(QStringLiteral("robot %1 refused the %2 command (status %3)")
                  .arg(robot).arg(command == kWaypointsCommand ? QStringLiteral("Waypoints") : QStringLiteral("Mode")).arg(status));
@@ -199,21 +206,20 @@ void TeamRuntime::setTour(int robot, const QList<ScenarioWaypoint> &tour) {
 void TeamRuntime::sendTourNow(int robot) {
   const auto it = tours_.find(robot);
   if (it == tours_.end() || shutDown_) return;
-  const Eigen::Vector3d start = startPoses_.value(robot, Eigen::Vector3d::Zero());
-  QList<ScenarioWaypoint> local;
-  for (const ScenarioWaypoint &w : *it) {
-    const Eigen::Vector3d p = relative(start, Eigen::Vector3d(w.x, w.y, w.theta));
-    local.append({p.x(), p.y(), p.z()});
-  }
-  const int count = int(it->size());
+  Tour tour;
+  tour.waypoints = *it;
   tours_.erase(it);
-  for (const FieldInputs &packet : waypointPackets(local)) {
-    if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packet); !error.isEmpty()) {
-      report(QStringLiteral("robot %1's tour not sent: %2").arg(robot).arg(error));
-      return;
-    }
+  const int count = int(tour.waypoints.size());
+  driving_.insert(robot, tour);  // replaces a tour still being driven
+  const double now = secondsOf(QDateTime::currentMSecsSinceEpoch());
+  const Eigen::Vector3d start = startPoses_.value(robot, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d correction = options_.poseCorrection ? correction_.value(robot, start) : start;
+  if (!uploadWaypoints(robot, correction, now)) {
+    driving_.remove(robot);
+    return;
   }
-  if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Mode"), {{"mode", {2.0}}}); !error.isEmpty()) {
+  if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Mode"), modeInputs(ControlMode::Autonomous));
+      !error.isEmpty()) {
     report(QStringLiteral("robot %1 not switched to autonomous: %2").arg(robot).arg(error));
     return;
   }
@@ -221,8 +227,75 @@ void TeamRuntime::sendTourNow(int robot) {
   emit tourSent(robot, count);
 }
 
+bool TeamRuntime::uploadWaypoints(int robot, const Eigen::Vector3d &correction, double now) {
+  Tour &tour = driving_[robot];
+  tour.first = tour.reached;
+  QList<ScenarioWaypoint> local;
+  for (qsizetype i = tour.first; i < tour.waypoints.size(); ++i) {
+    const ScenarioWaypoint &w = tour.waypoints[i];
+    const Eigen::Vector3d p = relativePose(correction, Eigen::Vector3d(w.x, w.y, w.theta));
+    local.append({p.x(), p.y(), p.z()});
+  }
+  const std::vector<FieldInputs> packets = waypointPackets(local);
+  for (const FieldInputs &packet : packets) {
+    if (const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packet); !error.isEmpty()) {
+      report(QStringLiteral("robot %1's tour not sent: %2").arg(robot).arg(error));
+      return false;
+    }
+  }
+  tour.acksPending = int(packets.size());
+  tour.uploadedCount = int(local.size());
+  tour.sentAt = now;
+  tour.correction = correction;
+  ++tour.uploads;
+  return true;
+}
+
+void TeamRuntime::resendIfCorrectionMoved(int robot, double now) {
+  const auto t = driving_.find(robot);
+  const auto c = correction_.constFind(robot);
+  const auto dr = lastDeadReckoning_.constFind(robot);
+  if (!options_.poseCorrection || t == driving_.end() || c == correction_.constEnd() || dr == lastDeadReckoning_.constEnd()) return;
+  if (t->finished || t->acksPending > 0 || now - t->sentAt < options_.correctionInterval) return;
+  // The change measured where the robot is, not at the odometry frame's origin (far away,
+  // a small turn of C would look like a large shift there).
+  const Eigen::Vector3d d = relativePose(composePoses(t->correction, *dr), composePoses(*c, *dr));
+  if (d.head<2>().norm() < options_.correctionDistance && std::abs(d.z()) < options_.correctionAngle) return;
+  if (uploadWaypoints(robot, *c, now)) {
+    qCDebug(lcRuntime) << "robot" << robot << "correction moved by" << d.head<2>().norm() << "m" << d.z() << "rad: "
+                       << t->waypoints.size() - t->first << "waypoints sent again";
+    emit tourResent(robot, int(t->waypoints.size() - t->first));
+  }
+}
+
+void TeamRuntime::onNavigationReport(const DecodedReport &report) {
+  const auto t = driving_.find(report.robot);
+  if (t == driving_.end() || t->finished) return;
+  const double index = field(report.values, "index"), count = field(report.values, "count");
+  if (!std::isfinite(index) || !std::isfinite(count)) return;
+  const double now = secondsOf(report.receivedAtMs);
+  if (t->acksPending > 0) {
+    // Still the previous list's reports, unless the robot sends no Acks at all.
+    if (now - t->sentAt < 3.0 || int(count) != t->uploadedCount) return;
+    t->acksPending = 0;
+  }
+  if (int(count) != t->uploadedCount) return;  // someone else's list (the waypoint panel): not ours to follow
+  const int reached = std::min(t->first + int(index), int(t->waypoints.size()));
+  for (int k = t->reached; k < reached; ++k) emit waypointReached(report.robot, k, now);
+  t->reached = std::max(t->reached, reached);
+  if (t->reached >= t->waypoints.size()) {
+    t->finished = true;
+    qCInfo(lcRuntime) << "robot" << report.robot << "finished its tour after" << t->uploads << "uploads";
+  }
+}
+
 void TeamRuntime::onReport(const DecodedReport &report) {
-  if (!worker_ || !report.packetLayout || report.packetLayout->name != "DeadReckoningData") return;
+  if (!worker_ || !report.packetLayout) return;
+  if (report.packetLayout->name == "WaypointNavigationData") {
+    onNavigationReport(report);
+    return;
+  }
+  if (report.packetLayout->name != "DeadReckoningData") return;
   const int robot = report.robot;
   const Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
   const double t = secondsOf(report.receivedAtMs);
@@ -230,13 +303,48 @@ void TeamRuntime::onReport(const DecodedReport &report) {
   const Eigen::Vector3d origin = start != startPoses_.constEnd() ? *start : Eigen::Vector3d::Zero();
   if (!joined_.value(robot) && dr.allFinite()) {
     joined_.insert(robot, true);
-    const Eigen::Vector3d pose = compose(origin, dr) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
+    const Eigen::Vector3d pose = composePoses(origin, dr) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
     QMetaObject::invokeMethod(worker_, [w = worker_, robot, pose, t] { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); },
                               Qt::QueuedConnection);
   }
-  if (options_.keepTrajectories && dr.allFinite()) drTrack_[robot].push_back({t, compose(origin, dr), Eigen::Matrix3d::Zero()});
-  QMetaObject::invokeMethod(worker_, [w = worker_, robot, dr, t] { w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t); },
-                            Qt::QueuedConnection);
+  if (dr.allFinite()) lastDeadReckoning_.insert(robot, dr);
+  if (options_.keepTrajectories && dr.allFinite()) drTrack_[robot].push_back({t, composePoses(origin, dr), Eigen::Matrix3d::Zero()});
+  QMetaObject::invokeMethod(worker_, [w = worker_, fed = fedToSlam_, robot, dr, t] {
+    if (dr.allFinite()) (*fed)[robot] = dr;
+    w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t);
+  }, Qt::QueuedConnection);
+}
+
+std::optional<Eigen::Vector3d> TeamRuntime::odometryCorrection(int robot) const {
+  if (const auto c = correction_.constFind(robot); c != correction_.constEnd()) return *c;
+  if (const auto s = startPoses_.constFind(robot); s != startPoses_.constEnd()) return *s;
+  return std::nullopt;
+}
+
+std::optional<Eigen::Vector3d> TeamRuntime::correctedPose(int robot) const {
+  const auto c = odometryCorrection(robot);
+  const auto dr = lastDeadReckoning_.constFind(robot);
+  if (!c || dr == lastDeadReckoning_.constEnd()) return std::nullopt;
+  return composePoses(*c, *dr);
+}
+
+std::optional<Eigen::Vector3d> TeamRuntime::uncorrectedPose(int robot) const {
+  const auto dr = lastDeadReckoning_.constFind(robot);
+  if (dr == lastDeadReckoning_.constEnd()) return std::nullopt;
+  return composePoses(startPoses_.value(robot, Eigen::Vector3d::Zero()), *dr);
+}
+
+TourProgress TeamRuntime::tourProgress(int robot) const {
+  TourProgress p;
+  if (const auto t = driving_.constFind(robot); t != driving_.constEnd()) {
+    p.waypoints = int(t->waypoints.size());
+    p.reached = t->reached;
+    p.uploads = t->uploads;
+    p.finished = t->finished;
+  } else if (const auto w = tours_.constFind(robot); w != tours_.constEnd()) {
+    p.waypoints = int(w->size());
+  }
+  return p;
 }
 
 void TeamRuntime::onLaserScan(const LaserScan &scan) {
@@ -246,7 +354,14 @@ void TeamRuntime::onLaserScan(const LaserScan &scan) {
   QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->laserScan(copy); }, Qt::QueuedConnection);
 }
 
-void TeamRuntime::onSnapshot(const slam::SlamSnapshot &filterFrame) {
+void TeamRuntime::onDepthCloud(const DepthCloud &cloud) {
+  if (!worker_) return;
+  DepthCloud copy = cloud;
+  copy.receivedAt = cloud.receivedAt - originMs_ / 1000.0;
+  QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->depthCloud(copy); }, Qt::QueuedConnection);
+}
+
+void TeamRuntime::onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning) {
   // Into the world frame: translate by the map origin; a line's ρ grows by the origin's
   // projection on its normal, which also couples ρ with α in the covariance.
   slam::SlamSnapshot snapshot = filterFrame;
@@ -270,12 +385,39 @@ void TeamRuntime::onSnapshot(const slam::SlamSnapshot &filterFrame) {
       l.segment.a += o;
       l.segment.b += o;
     }
-    // Planes (depth camera) are not produced by the simulated team; left in the filter's frame.
+    // Planes (depth camera): ρ grows by the origin's projection on the normal
+    // n = (cos θ sin φ, sin θ sin φ, cos φ); the boundary moves with the origin.
+    for (auto &p : snapshot.planes) {
+      const double th = p.params(1), ph = p.params(2);
+      const double along = o.x() * std::cos(th) + o.y() * std::sin(th);
+      double rho = p.params(0) + std::sin(ph) * along;
+      Eigen::Matrix3d J = Eigen::Matrix3d::Identity();
+      J(0, 1) = std::sin(ph) * (-o.x() * std::sin(th) + o.y() * std::cos(th));
+      J(0, 2) = std::cos(ph) * along;
+      double t = th, f = ph;
+      if (rho < 0) {  // keep ρ ≥ 0: the same plane with the opposite normal
+        rho = -rho;
+        t = slam::normaliseAngle(th + M_PI);
+        f = M_PI - ph;
+        J.row(0) *= -1.0;
+        J.row(2) *= -1.0;
+      }
+      p.params = Eigen::Vector3d(rho, t, f);
+      p.covariance = J * p.covariance * J.transpose();
+      for (auto &b : p.boundary) b.head<2>() += o;
+    }
   }
   if (options_.keepTrajectories)
     for (const auto &r : snapshot.robots) {
       auto &track = slamTrack_[r.id];
       if (track.empty() || snapshot.time > track.back().time) track.push_back({snapshot.time, r.pose, r.covariance});
+    }
+  // The map→odometry correction: the SLAM pose ⊖ the dead-reckoning pose it was predicted from.
+  const double now = secondsOf(QDateTime::currentMSecsSinceEpoch());
+  for (const auto &r : snapshot.robots)
+    if (const auto d = fedDeadReckoning.find(r.id); d != fedDeadReckoning.end() && r.pose.allFinite()) {
+      correction_.insert(r.id, composePoses(r.pose, invertPose(d->second)));
+      resendIfCorrectionMoved(r.id, now);
     }
   latest_ = snapshot;
   emit snapshotReady(snapshot);
@@ -337,6 +479,10 @@ TeamRuntimeStatus TeamRuntime::status() const {
   }
   s.problems = problems_;
   s.lastProblem = lastProblem_;
+  for (auto it = correction_.constBegin(); it != correction_.constEnd(); ++it) {
+    const auto a = correctedPose(it.key()), b = uncorrectedPose(it.key());
+    if (a && b) s.corrections[it.key()] = Eigen::Vector3d(a->x() - b->x(), a->y() - b->y(), slam::normaliseAngle(a->z() - b->z()));
+  }
   return s;
 }
 

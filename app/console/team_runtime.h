@@ -15,8 +15,19 @@
 // frame's origin has ρ ≈ 0, where its Hessian normal flips and one wall becomes two
 // features. Snapshots are turned back into the world frame before anyone sees them.
 //
-// Waypoint tours are given in the world frame and sent in the robot's odometry frame
-// (start⁻¹ ⊕ waypoint) with the Mode command "autonomous", as soon as the robot is heard.
+// Waypoint tours are given in the world frame and sent in the robot's odometry frame with
+// the Mode command "autonomous", as soon as the robot is heard. The firmware's waypoint
+// controller steers by dead reckoning, which drifts with every systematic wheel error; so
+// the runtime keeps each robot's map→odometry correction C = S ⊕ D⁻¹ (the odometry frame's
+// pose in the world: SLAM pose S ⊖ the dead-reckoning pose D it was estimated from; the
+// start pose until the first snapshot) and sends the waypoints as C⁻¹ ⊕ waypoint. When C
+// moves the robot's corrected pose by more than correctionDistance / correctionAngle from
+// the C the robot's list was made with, the tour's remaining waypoints are uploaded again
+// (a new Waypoints list replaces the firmware's), at most once per correctionInterval.
+// Which waypoint the robot is on comes from its WaypointNavigationData reports (index
+// into the list last uploaded; reports until that upload's Ack belong to the old list).
+// The D a snapshot was estimated from is the last one handed to the SLAM thread before the
+// snapshot was taken, recorded on that thread, so the pairing is exact.
 //
 // Thread affinity: the Coordinator's thread (the GUI thread in the console). The SLAM
 // worker and the report writer run on threads of their own; snapshotReady carries a copy.
@@ -65,6 +76,18 @@ struct TeamRuntimeOptions {
   QString sessionSource = QStringLiteral("live");
   SlamWorkerOptions slam;
   bool keepTrajectories = false;  ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
+  bool poseCorrection = true;     ///< false: tours stay in the odometry frame of the start pose
+  double correctionDistance = 0.05;            ///< [m] re-send when the correction moves the robot this much …
+  double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
+  double correctionInterval = 1.0;             ///< [s] between two uploads of one robot at least
+};
+
+/// How far a robot is along its tour; a plain copy.
+struct TourProgress {
+  int waypoints = 0;     ///< in the tour (world frame)
+  int reached = 0;       ///< waypoints the robot reported done
+  int uploads = 0;       ///< Waypoints lists sent (the first one included)
+  bool finished = false;
 };
 
 /// A pose with its time (seconds since start()) and covariance, world frame.
@@ -90,6 +113,8 @@ struct TeamRuntimeStatus {
   double slamTime = 0.0;        ///< data time of the last snapshot
   int problems = 0;
   QString lastProblem;
+  /// Per robot: the corrected pose minus the pose dead reckoning alone gives (dx, dy [m], dθ [rad]).
+  std::map<int, Eigen::Vector3d> corrections;
   QString summary() const;      ///< "session 3 · 1 234 rows · SLAM 2 robots, 31 lines · 0 problems"
 };
 
@@ -118,6 +143,15 @@ class TeamRuntime : public QObject {
   /// Stops everything in order; safe to call twice.
   void shutDown();
 
+  /// The map→odometry correction C (the odometry frame's pose in the world) the runtime
+  /// holds for the robot: the start pose before SLAM has seen the robot; none if unknown.
+  std::optional<Eigen::Vector3d> odometryCorrection(int robot) const;
+  /// The robot's last dead-reckoning pose put into the world frame by C, and by the start
+  /// pose only (what the robot would believe without correction).
+  std::optional<Eigen::Vector3d> correctedPose(int robot) const;
+  std::optional<Eigen::Vector3d> uncorrectedPose(int robot) const;
+  TourProgress tourProgress(int robot) const;
+
   TeamRuntimeStatus status() const;
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return latest_; }
   /// Valid after shutDown(): what the worker counted.
@@ -137,12 +171,21 @@ class TeamRuntime : public QObject {
   void problem(const QString &message);
   /// A robot took its tour and the autonomous mode.
   void tourSent(int robot, int waypoints);
+  /// The robot reported waypoint `index` of its tour (world-frame tour numbering) done at `time`.
+  void waypointReached(int robot, int index, double time);
+  /// The remaining waypoints went out again, moved by a changed correction.
+  void tourResent(int robot, int remaining);
 
  private:
   void onReport(const DecodedReport &report);
   void onLaserScan(const LaserScan &scan);
-  void onSnapshot(const slam::SlamSnapshot &filterFrame);
+  void onDepthCloud(const DepthCloud &cloud);
+  void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
+  void onNavigationReport(const DecodedReport &report);
   void sendTourNow(int robot);
+  /// Uploads tour[first…] in the odometry frame of `correction`; false (and a problem) on failure.
+  bool uploadWaypoints(int robot, const Eigen::Vector3d &correction, double now);
+  void resendIfCorrectionMoved(int robot, double now);
   void report(const QString &message);
   double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
 
@@ -158,6 +201,23 @@ class TeamRuntime : public QObject {
   qint64 sessionId_ = 0;
   QHash<int, Eigen::Vector3d> startPoses_;
   QHash<int, QList<ScenarioWaypoint>> tours_;   ///< not sent yet
+  struct Tour {
+    QList<ScenarioWaypoint> waypoints;   ///< world frame
+    int first = 0;                       ///< tour index of the robot's list[0]
+    int reached = 0;                     ///< tour waypoints done
+    int uploads = 0;
+    int acksPending = 0;                 ///< Waypoints packets of the last upload not acknowledged yet
+    int uploadedCount = 0;               ///< length of the list last uploaded
+    double sentAt = -1e9;                ///< [s] of the last upload
+    Eigen::Vector3d correction = Eigen::Vector3d::Zero();  ///< C the last upload was made with
+    bool finished = false;
+  };
+  QHash<int, Tour> driving_;                    ///< tours sent, by robot
+  QHash<int, Eigen::Vector3d> correction_;      ///< C per robot, once SLAM has estimated it
+  QHash<int, Eigen::Vector3d> lastDeadReckoning_;  ///< raw, odometry frame
+  /// The last dead-reckoning pose handed to the SLAM worker per robot: written and read on the
+  /// SLAM thread only (in the call that feeds the worker and in the snapshot's emission).
+  std::shared_ptr<std::map<int, Eigen::Vector3d>> fedToSlam_ = std::make_shared<std::map<int, Eigen::Vector3d>>();
   QHash<int, bool> joined_;
   std::optional<slam::SlamSnapshot> latest_;
   SlamWorkerCounters finalCounters_;

@@ -55,6 +55,7 @@ void SessionRecorder::attachCoordinator(Coordinator *coordinator) {
   coordinator_ = coordinator;
   connect(coordinator, &Coordinator::reportReceived, this, &SessionRecorder::recordReport);
   connect(coordinator, &Coordinator::laserScanReceived, this, &SessionRecorder::recordLaserScan);
+  connect(coordinator, &Coordinator::depthCloudReceived, this, &SessionRecorder::recordDepthCloud);
 }
 
 void SessionRecorder::attachLink(Link *link) {
@@ -252,6 +253,17 @@ void SessionRecorder::recordLaserScan(const LaserScan &scan) {
   ReportBatch batch;
   batch.laserScans.push_back(std::move(row));
   ++stats_.laserScans;
+  submit(std::move(batch));
+}
+
+void SessionRecorder::recordDepthCloud(const DepthCloud &cloud) {
+  if (!sessionId_ || fromReplay(cloud.robot)) return;
+  PointCloudRow row;
+  row.stamp = {sessionId_, robotId(cloud.robot), sensorId(cloud.robot, QStringLiteral("depth_camera")), cloud.receivedAt};
+  row.xyz = cloud.xyz;
+  ReportBatch batch;
+  batch.pointClouds.push_back(std::move(row));
+  ++stats_.pointClouds;
   submit(std::move(batch));
 }
 

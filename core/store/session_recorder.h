@@ -36,6 +36,7 @@ struct SessionRecorderStatistics {
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
   quint64 unmappedReports = 0;  ///< reports kept only as raw packets
   quint64 laserScans = 0;
+  quint64 pointClouds = 0;      ///< depth clouds stored in point_clouds
   quint64 refusedRows = 0;      ///< the writer's queue was full
 };
 
@@ -59,6 +60,8 @@ class SessionRecorder : public QObject {
   void recordPackets(const QString &linkName, const QList<cairn::ReceivedPacket> &packets);
   void recordReport(const cairn::DecodedReport &report);
   void recordLaserScan(const cairn::LaserScan &scan);
+  /// A reassembled depth cloud → point_clouds (camera frame, as sent; sensor depth_camera).
+  void recordDepthCloud(const cairn::DepthCloud &cloud);
 
  signals:
   /// A robot or sensor could not be added, or the writer refused rows.

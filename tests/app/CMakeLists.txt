@@ -32,6 +32,8 @@ target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/sl
 
 # The Map, 3D Map and Map Editor tabs (offscreen: the 3D view must stay off).
 cairn_add_test(test_map_tabs SOURCES test_map_tabs.cpp LIBS cairn_console LABELS integration gui TIMEOUT 60)
+# A recorded session in the 3D tab (chooser, time slider) from a real SQLite file; needs OpenGL: under xvfb-run.
+cairn_add_test(test_session_3d SOURCES test_session_3d.cpp LIBS cairn_console LABELS integration gui GUI TIMEOUT 120)
 
 # The team runtime headless: the thesis scenario's real cairn-robot processes → links →
 # recorder (SQLite) → SLAM for 25 s, and the scenario parser on broken files.
@@ -39,6 +41,14 @@ cairn_add_test(test_team_runtime SOURCES test_team_runtime.cpp
   LIBS cairn_team_runtime Qt6::Sql LABELS integration slow TIMEOUT 90)
 if(TARGET cairn-robot)
   add_dependencies(test_team_runtime cairn-robot)
+endif()
+
+# The depth camera end to end: a real cairn-robot --sensors laser,depth on a pty → the
+# Coordinator's clouds → point_clouds (SQLite) and SLAM planes on a true wall of the office.
+cairn_add_test(test_depth_pipeline SOURCES test_depth_pipeline.cpp
+  LIBS cairn_team_runtime Qt6::Sql LABELS integration slow TIMEOUT 90)
+if(TARGET cairn-robot)
+  add_dependencies(test_depth_pipeline cairn-robot)
 endif()
 
 # The robot wizard (issue 6): the pages against a real SQLite file; then live, a robot added
