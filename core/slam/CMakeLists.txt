@@ -22,6 +22,7 @@ add_library(cairn_slam STATIC
   PlaneBoundary.cpp PlaneBoundary.h
   PlaneExtractor.cpp PlaneExtractor.h
   PlaneModel.cpp PlaneModel.h
+  PriorMap.cpp PriorMap.h
   RangeBearingModel.cpp RangeBearingModel.h
   RobotRangeBearingModel.cpp RobotRangeBearingModel.h
   SlamObservations.h
@@ -40,3 +41,8 @@ endif()
 target_compile_features(cairn_slam PUBLIC cxx_std_20)
 # No -march=native here: Eigen's fixed-size types change alignment with the instruction set,
 # so the library and every user must be built with the same flags (a mismatch crashed).
+
+# Line-map XML as a prior map (issue 7): the one reader of that format is cairn_maps, which
+# cairn_slam itself does not link (no OpenCV or Qt in the filter).
+add_library(cairn_slam_prior STATIC PriorMapFile.cpp PriorMapFile.h)
+target_link_libraries(cairn_slam_prior PUBLIC cairn_slam cairn_maps)
