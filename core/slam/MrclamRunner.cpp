@@ -301,6 +301,8 @@ SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
             report.rejected["runner: " + reason] += count;
         report.recoveries += st.recoveries;
         report.consistencyFailures += st.consistencyFailures;
+        report.counters["duplicates_merged"] += st.duplicatesMerged;
+        report.counters["features_augmented"] += st.featuresAugmented;
     }
     report.landmarkCount = total.count;
     report.landmarkRmse = total.count > 0 ? std::sqrt(total.sumSquared / total.count) : 0.0;

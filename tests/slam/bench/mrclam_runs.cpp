@@ -1,0 +1,99 @@
+// MRCLAM figures of issue #4 in one go: all robots together with known IDs, unknown association
+// (nearest neighbour) and JCBB, one line per mode with every robot's aligned ATE, the landmark
+// count and duplicates. The same core and defaults as `cairn slam --mrclam`; a plain program
+// because its figures are accuracies, not times.
+//   mrclam_runs DIR [-v] [--SETTING=VALUE ...] [known|unknown|jcbb ...]
+//   -v: rejection reasons and counters; settings: new-feature-probability, gate-probability,
+//   range-sigma-unknown, bearing-sigma, tentative-distance, validation (sensitivity studies).
+
+#include "MrclamRunner.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <utility>
+#include <string>
+#include <vector>
+
+using namespace cairn::slam;
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        std::fprintf(stderr, "usage: %s MRCLAM_DIR [known|unknown|jcbb ...]\n", argv[0]);
+        return 2;
+    }
+    const MrclamLoadResult loaded = loadMrclam(argv[1], {1, 2, 3, 4, 5});
+    if (!loaded.dataset) {
+        std::fprintf(stderr, "%s\n", loaded.error.c_str());
+        return 1;
+    }
+    const MrclamDataset &data = *loaded.dataset;
+    std::vector<std::string> modes;
+    bool verbose = false;
+    std::vector<std::pair<std::string, double>> settings;
+    for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "-v")
+            verbose = true;
+        else if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos)
+            settings.emplace_back(a.substr(2, a.find('=') - 2), std::atof(a.c_str() + a.find('=') + 1));
+
+        else
+            modes.emplace_back(argv[i]);
+    }
+    if (modes.empty())
+        modes = {"known", "unknown", "jcbb"};
+    for (const auto &mode : modes) {
+        MrclamOptions o;
+        for (const auto &[name, value] : settings) {
+            if (name == "new-feature-probability")
+                o.filter.association.newFeatureProbability = value;
+            else if (name == "gate-probability")
+                o.filter.association.gateProbability = value;
+            else if (name == "range-sigma-unknown")
+                o.rangeSigmaUnknownAssociation = value;
+            else if (name == "bearing-sigma")
+                o.bearingSigma = value;
+            else if (name == "tentative-distance")
+                o.filter.association.tentativeMatchDistance = value;
+            else if (name == "validation")
+                o.filter.association.validationObservations = static_cast<int>(value);
+            else {
+                std::fprintf(stderr, "unknown setting --%s\n", name.c_str());
+                return 2;
+            }
+        }
+        if (mode == "known")
+            o.association = AssociationMethod::KnownIds;
+        else if (mode == "unknown")
+            o.association = AssociationMethod::NearestNeighbour;
+        else if (mode == "jcbb")
+            o.association = AssociationMethod::Jcbb;
+        else {
+            std::fprintf(stderr, "unknown mode '%s' (known, unknown or jcbb)\n", mode.c_str());
+            return 2;
+        }
+        const SlamReport r = runMrclam(data, o);
+        if (!r.ok) {
+            std::fprintf(stderr, "%s: %s\n", mode.c_str(), r.error.c_str());
+            return 1;
+        }
+        std::printf("%-8s", mode.c_str());
+        double worst = 0.0;
+        for (const auto &[id, rr] : r.robots) {
+            std::printf("  r%d %.3f (nees %.1f)", id, rr.ateRmse, rr.neesMean);
+            worst = std::max(worst, rr.ateRmse);
+        }
+        std::printf("  | max %.3f  points %d  duplicates %d  landmark rmse %.3f  %.1f s\n", worst, r.points,
+                    r.duplicates, r.landmarkRmse, r.wallSeconds);
+        if (verbose) {
+            for (const auto &[reason, count] : r.rejected)
+                std::printf("    rejected %-50s %ld\n", reason.c_str(), count);
+            for (const auto &[name, count] : r.counters)
+                std::printf("    %-58s %ld\n", name.c_str(), count);
+        }
+        std::fflush(stdout);
+    }
+    return 0;
+}
