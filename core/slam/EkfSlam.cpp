@@ -451,6 +451,19 @@ void EkfSlam::noteUpdate(const UpdateResult &result, const std::vector<int> &tou
     }
 }
 
+UpdateResult EkfSlam::applyLinearised(const std::vector<LinearisedObservation> &observations)
+{
+    if (observations.empty())
+        return {true, {}, 0.0, 0.0};
+    std::vector<int> touched;
+    for (const auto &o : observations)
+        for (int b = 0; b < o.blockCount; ++b)
+            touched.push_back(o.blocks[static_cast<size_t>(b)].offset);
+    const UpdateResult result = state_.update(observations, options_.covarianceForm, angleIndices_);
+    noteUpdate(result, touched);
+    return result;
+}
+
 int EkfSlam::appendFeatureRecord(FeatureKind kind, int offset, int signature)
 {
     FeatureRecord rec;
@@ -1096,21 +1109,6 @@ int EkfSlam::tryMergeAround(int featureIndex)
         return 0;
     }
     return 0;
-}
-
-UpdateResult EkfSlam::applyLinearised(const std::vector<LinearisedObservation> &stack)
-{
-    if (stack.empty())
-        return {true, {}, 0.0, 0.0};
-    std::vector<int> touched;
-    for (const auto &L : stack)
-        for (int b = 0; b < L.blockCount; ++b)
-            touched.push_back(L.blocks[static_cast<size_t>(b)].offset);
-    const UpdateResult result = state_.update(stack, options_.covarianceForm, angleIndices_);
-    noteUpdate(result, touched);
-    if (result.ok)
-        stats_.measurementsUsed += static_cast<long>(stack.size());
-    return result;
 }
 
 int EkfSlam::mergeDuplicates()

@@ -55,9 +55,10 @@ public:
                    int signature = -1, const LineSegment &segment = {});
     /// Fuses every pair of features that pass the duplicate test; returns how many were removed.
     int mergeDuplicates();
-    /// One stacked update with measurements linearised by the caller (e.g. PriorMap: lines of a
-    /// fixed plan, H on the robot block only), in one pass over P with the configured form.
-    UpdateResult applyLinearised(const std::vector<LinearisedObservation> &stack);
+    /// Applies measurements linearised outside the filter in one update of the joint state,
+    /// counted in statistics() as the filter's own (PriorMap: walls of a fixed map, kept out
+    /// of the state, so H touches the robot only).
+    UpdateResult applyLinearised(const std::vector<LinearisedObservation> &observations);
 
     int featureCount() const { return static_cast<int>(features_.size()); }
     int featureCount(FeatureKind kind) const;
