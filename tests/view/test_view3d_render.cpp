@@ -63,6 +63,7 @@ private slots:
     void robotModelAppearsAtItsPose();
     void colourByHeightRampsUpTheWall();
     void floorShowsTheGrid();
+    void sensorFramesShowTheMountPoses();
 };
 
 void TestView3dRender::emptySceneRendersTheBackgroundOnly()
@@ -206,6 +207,59 @@ void TestView3dRender::floorShowsTheGrid()
     QVERIFY2(occupied.lightness() < 80, qPrintable(describe(occupied)));
     QVERIFY2(occupiedTop.lightness() < 80, qPrintable(describe(occupiedTop)));
     QVERIFY2(unknown.lightness() > 80 && unknown.lightness() < 150, qPrintable(describe(unknown)));
+}
+
+void TestView3dRender::sensorFramesShowTheMountPoses()
+{
+    Stage stage;
+    TeamSceneBuilder scene(stage.renderer);
+    scene.setLayerVisible(SceneLayer::Robots, false); // the frames alone, nothing behind them
+    // Two sensors above the robot: A straight, B turned by 90° on the robot (yaw).
+    SensorMount a{0, "laser", {0.2, 0.0, 0.8}, {0, 0, 0}};
+    SensorMount b{1, "camera", {-0.2, 0.0, 0.8}, {0, 0, 90.0 * Degree}};
+    scene.setSensorMounts(4, {a, b});
+    const Eigen::Vector3d pose(1.0, 0.0, 90.0 * Degree); // facing +y
+    scene.setRobotPose(4, pose);
+    stage.look({-2.0, -2.5, 2.5}, {1.0, 0.0, 0.8}, {0, 0, 1});
+    const QImage image = renderToImage(stage.window);
+
+    // Independently of the builder: the mount ⊕ the pose, then each axis rotated by both
+    // yaws. Half an axis (0.15 m long) out from the origin is on the axis, away from the
+    // other two.
+    const auto origin = [&](const SensorMount &m) {
+        const double c = std::cos(pose(2)), s = std::sin(pose(2));
+        return Eigen::Vector3d(pose(0) + c * m.position.x() - s * m.position.y(), pose(1) + s * m.position.x() + c * m.position.y(),
+                               m.position.z());
+    };
+    const auto axis = [&](const SensorMount &m, int i) {
+        const double yaw = pose(2) + m.rpy.z();
+        const Eigen::Vector3d dirs[3] = {{std::cos(yaw), std::sin(yaw), 0}, {-std::sin(yaw), std::cos(yaw), 0}, {0, 0, 1}};
+        return Eigen::Vector3d(origin(m) + 0.075 * dirs[i]);
+    };
+    const auto dominant = [](const QColor &c, int channel) {
+        const int v[3] = {c.red(), c.green(), c.blue()};
+        return v[channel] > v[(channel + 1) % 3] + 70 && v[channel] > v[(channel + 2) % 3] + 70;
+    };
+    const char *names[3] = {"x (red)", "y (green)", "z (blue)"};
+    for (const SensorMount *m : {&a, &b})
+        for (int i = 0; i < 3; ++i) {
+            const QColor c = pixelAt(image, project(stage.renderer, axis(*m, i)));
+            QVERIFY2(dominant(c, i), qPrintable(QStringLiteral("%1's %2 axis: %3").arg(QString::fromStdString(m->name), names[i], describe(c))));
+        }
+    // Where B's x axis would be without its yaw (the robot's heading, +y): nothing.
+    const Rgb bg = scene.options().background;
+    const Eigen::Vector3d unturned = origin(b) + Eigen::Vector3d(0, 0.075, 0);
+    const QColor wrong = pixelAt(image, project(stage.renderer, unturned));
+    QVERIFY2(isColour(wrong, bg), qPrintable(describe(wrong)));
+
+    // The toggle hides them all.
+    scene.setLayerVisible(SceneLayer::SensorFrames, false);
+    const QImage hidden = renderToImage(stage.window);
+    for (const SensorMount *m : {&a, &b})
+        for (int i = 0; i < 3; ++i) {
+            const QColor c = pixelAt(hidden, project(stage.renderer, axis(*m, i)));
+            QVERIFY2(isColour(c, bg), qPrintable(QStringLiteral("hidden, %1 %2: %3").arg(QString::fromStdString(m->name), names[i], describe(c))));
+        }
 }
 
 QTEST_GUILESS_MAIN(TestView3dRender)
