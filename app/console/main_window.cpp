@@ -122,6 +122,7 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     onReport(report);
   });
   connect(coordinator_, &Coordinator::laserScanReceived, mapTabs_, &MapTabs::onLaserScan);
+  connect(coordinator_, &Coordinator::depthCloudReceived, mapTabs_, &MapTabs::onDepthCloud);
   connect(mapTabs_, &MapTabs::robotPicked, this, [this](int robot) { robotList_->selectRobot(robot); });
   connect(mapTabs_, &MapTabs::problem, this, &MainWindow::showProblem);
   // The editor's "Send to robot": the path becomes that robot's waypoint list and is sent.

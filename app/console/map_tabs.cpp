@@ -10,6 +10,8 @@
 #include "maps/map_server_format.h"
 #include "maps/mapinfo_format.h"
 
+#include <Eigen/Geometry>
+
 #include <QAction>
 #include <QCoreApplication>
 #include <QDir>
@@ -219,6 +221,25 @@ void MapTabs::onLaserScan(const LaserScan &scan) {
   if (!pose) return;  // no pose yet: the scan cannot be placed
   teamMap_->setLaserScan(scan, *pose);
   if (view3d_) view3d_->addLaserScan(scan, *pose);
+}
+
+void MapTabs::onDepthCloud(const DepthCloud &cloud) {
+  if (!view3d_) return;
+  const auto pose = latestPose(cloud.robot);
+  if (!pose) return;  // no pose yet: the cloud cannot be placed
+  Eigen::Matrix<double, 6, 1> mount;
+  mount << 0.0, 0.0, 0.3, 0.0, 0.0, 0.0;  // the simulator's camera (core/sim DepthCameraOptions)
+  if (const auto m = depthMounts_.constFind(cloud.robot); m != depthMounts_.constEnd()) mount = *m;
+  const Eigen::Isometry3d cameraToWorld =
+      Eigen::Translation3d((*pose)(0), (*pose)(1), 0.0) * Eigen::AngleAxisd((*pose)(2), Eigen::Vector3d::UnitZ()) *
+      Eigen::Translation3d(mount(0), mount(1), mount(2)) * Eigen::AngleAxisd(mount(5), Eigen::Vector3d::UnitZ()) *
+      Eigen::AngleAxisd(mount(4), Eigen::Vector3d::UnitY()) * Eigen::AngleAxisd(mount(3), Eigen::Vector3d::UnitX());
+  const Eigen::Isometry3f T = cameraToWorld.cast<float>();
+  std::vector<Eigen::Vector3f> world;
+  world.reserve(cloud.pointCount());
+  for (std::size_t i = 0; i < cloud.pointCount(); ++i)
+    world.push_back(T * Eigen::Vector3f(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]));
+  view3d_->addPoints(cloud.robot, world);
 }
 
 // Called by H1's SLAM worker wiring (SlamWorker::snapshotReady → MainWindow::showSlamSnapshot).

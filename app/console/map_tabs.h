@@ -60,6 +60,10 @@ class MapTabs : public QObject {
 
   void onReport(const DecodedReport &report);
   void onLaserScan(const LaserScan &scan);
+  /// A depth cloud (camera frame): placed by the robot's latest pose and its depth_camera
+  /// mount (the wizard's, else 0.3 m above the robot's origin, looking ahead) and drawn in
+  /// the 3D view as points in the robot's colour. SLAM planes come with the snapshots.
+  void onDepthCloud(const DepthCloud &cloud);
   void showSlamSnapshot(const slam::SlamSnapshot &snapshot);
   void setSelectedRobot(int robot);
   /// A robot's tour as the console sent it, drawn as its waypoints.
@@ -101,6 +105,7 @@ class MapTabs : public QObject {
   QHash<int, Eigen::Vector3d> deadReckoning_;   ///< in the world: origin ⊕ the robot's report
   QHash<int, Eigen::Vector3d> slamPose_;
   QHash<int, Eigen::Vector3d> deadReckoningAtSnapshot_;  ///< deadReckoning_ when slamPose_ came
+  QHash<int, Eigen::Matrix<double, 6, 1>> depthMounts_;  ///< x, y, z, roll, pitch, yaw of a wizard robot's depth camera
   int selected_ = -1;
 };
 

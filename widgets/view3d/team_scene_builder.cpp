@@ -592,6 +592,28 @@ int TeamSceneBuilder::addLaserScan(const LaserScan &scan, const Eigen::Vector3d 
     return added;
 }
 
+int TeamSceneBuilder::addPoints(int robotId, const std::vector<Eigen::Vector3f> &worldPoints, int sensor)
+{
+    Robot &r = robot(robotId);
+    const auto tag = static_cast<std::uint8_t>(std::clamp(sensor, 0, 255));
+    int drawn = 0;
+    for (const Eigen::Vector3f &p : worldPoints) {
+        if (!p.allFinite()) {
+            ++stats_.droppedReturns;
+            continue;
+        }
+        if (options_.pointVoxel <= 0 || pointVoxels_.insert(voxelKey(p, options_.pointVoxel)).second) {
+            r.points->addPoint(p, tag);
+            ++stats_.pointsDrawn;
+            ++drawn;
+        } else {
+            r.keep(p, tag);
+        }
+    }
+    r.points->commit();
+    return drawn;
+}
+
 // --- Snapshot -----------------------------------------------------------------------------
 
 void TeamSceneBuilder::applySnapshot(const slam::SlamSnapshot &snapshot)

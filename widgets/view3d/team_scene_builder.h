@@ -89,6 +89,10 @@ public:
     /// Appends a scan taken at `poseAtScan` (world x, y, θ of the robot): one point per
     /// return, and wall pieces between neighbouring returns. Returns the points added.
     int addLaserScan(const LaserScan &scan, const Eigen::Vector3d &poseAtScan, int sensor = 0);
+    /// Appends points already in the world frame (a depth cloud placed by its robot's pose
+    /// and mount), in the robot's colour; thinned by the point voxel like scan points.
+    /// Returns the points drawn.
+    int addPoints(int robot, const std::vector<Eigen::Vector3f> &worldPoints, int sensor = 0);
     /// Moves the robots to the snapshot's poses and redraws the features: line features as
     /// walls, planes as squares with their boundaries, points as markers; covariances.
     void applySnapshot(const slam::SlamSnapshot &snapshot);

@@ -224,6 +224,12 @@ void VtkViewWidget::addLaserScan(const LaserScan &scan, const Eigen::Vector3d &p
     markDirty();
 }
 
+void VtkViewWidget::addPoints(int robot, const std::vector<Eigen::Vector3f> &worldPoints, int sensor)
+{
+    scene_->addPoints(robot, worldPoints, sensor);
+    markDirty();
+}
+
 void VtkViewWidget::setRobotPose(int robot, const Eigen::Vector3d &pose)
 {
     scene_->setRobotPose(robot, pose);

@@ -49,6 +49,8 @@ public:
     // --- Data (each marks the view dirty; the frame timer redraws) -------------------------
     void showSnapshot(const slam::SlamSnapshot &snapshot);
     void addLaserScan(const LaserScan &scan, const Eigen::Vector3d &poseAtScan, int sensor = 0);
+    /// World-frame points of a robot (a placed depth cloud); see TeamSceneBuilder::addPoints.
+    void addPoints(int robot, const std::vector<Eigen::Vector3f> &worldPoints, int sensor = 0);
     void setRobotPose(int robot, const Eigen::Vector3d &pose);
     void setFloor(const FloorGrid &grid);
     void setPath(int robot, const RobotPath &path);
