@@ -14,7 +14,9 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpeedOfSound = 343.0;  // m/s, the coordinator's default (SPEC §3)
 constexpr std::size_t kRangesPerFragment = 122;  // (253 − 9 header bytes) / 2
 // Module IDs of resources/protocol/cairn-robot.json.
-constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kBumpers = 8, kBattery = 10, kGps = 13, kLaser = 14;
+constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared = 7, kBumpers = 8, kImu = 9, kBattery = 10, kGps = 13,
+                  kLaser = 14;
+constexpr double kGravity = 9.80665;  // m/s², what a level accelerometer reads on z
 constexpr uint8_t kVelocityCommand = 0x53;
 
 double wrapPi(double a) { return std::remainder(a, 2 * kPi); }
@@ -44,6 +46,11 @@ struct UsarsimLinkWorker::Robot {
   double lastTime = 0, lastX = 0, lastY = 0, lastTheta = 0;
   int64_t leftTicks = 0, rightTicks = 0;
   uint16_t scanId = 0;
+  // INS differencing for the IMU's rates and accelerations.
+  bool haveIns = false, haveInsSpeed = false;
+  double insTime = 0, insX = 0, insY = 0, insRoll = 0, insPitch = 0, insYaw = 0, insSpeed = 0;
+  double odometryW = 0;  ///< the last odometry reading's turn rate
+  bool warnedRfid = false;
 };
 
 UsarsimLinkWorker::UsarsimLinkWorker(LinkSettings settings)
@@ -104,7 +111,7 @@ void UsarsimLinkWorker::connected(Robot *r) {
   r->spawned = true;
   // What the firmware says when it starts: the coordinator learns the robot from it.
   uint32_t mask = 0;
-  for (uint8_t m : {kDeadReckoning, kUltrasonic, kBumpers, kBattery, kGps, kLaser}) mask |= 1u << m;
+  for (uint8_t m : {kDeadReckoning, kUltrasonic, kCompass, kInfrared, kBumpers, kImu, kBattery, kGps, kLaser}) mask |= 1u << m;
   report(r, packet_type::kBootUp,
          {{"firmware_version", {256.0}}, {"robot_class", {0}}, {"module_mask", {double(mask)}}, {"tick_ms", {10}}, {"boot_count", {double(++bootCount_)}}});
   if (++connectedCount_ == static_cast<int>(robots_.size())) setUp();
@@ -165,6 +172,7 @@ void UsarsimLinkWorker::handle(Robot *r, const gamebots::Message &m) {
       w = wrapPi(theta - r->lastTheta) / dt;
     }
     r->haveOdometry = true;
+    r->odometryW = w;
     r->lastTime = time, r->lastX = x, r->lastY = y, r->lastTheta = theta;
     report(r, packet_type::kModuleDataBase + kDeadReckoning,
            {{"time", {time}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}}, {"v", {std::clamp(v, -30.0, 30.0)}}, {"w", {std::clamp(w, -30.0, 30.0)}},
@@ -201,6 +209,56 @@ void UsarsimLinkWorker::handle(Robot *r, const gamebots::Message &m) {
       echoes.push_back(range && *range > 0 ? std::min(2.0 * *range / kSpeedOfSound * 1e6, 65535.0) : 0.0);
     }
     if (!echoes.empty()) report(r, packet_type::kModuleDataBase + kUltrasonic, {{"echo", echoes}});
+  } else if (type == "IR") {
+    // Like the firmware's infrared module: metres, 0 where nothing is within range.
+    std::vector<double> ranges;
+    for (const gamebots::Segment *s : m.all("Name")) {
+      const auto range = parseNumber(s->field("Range").value_or(""));
+      ranges.push_back(range && *range > 0 && *range < settings_.usarsim.infraredMaxRange - 1e-3 ? std::min(*range, 65.0) : 0.0);
+    }
+    if (!ranges.empty() && ranges.size() <= 16)
+      report(r, packet_type::kModuleDataBase + kInfrared, {{"count", {double(ranges.size())}}, {"range", ranges}});
+  } else if (type == "INS") {
+    // INS gives the pose estimate (Location x,y,z; Orientation roll, pitch, yaw, yaw CCW from
+    // +x in [0, 2π)). Its heading is the compass report (clockwise from north, as a compass
+    // reads; no field strength, so the field figures stay 0 and the heading is accepted).
+    // The IMU report: roll and pitch rates by differencing, the yaw rate from the odometry
+    // reading it comes with (INS yaw follows the compass, whose noise differencing would
+    // turn into a large false rate), and the accelerations of the path it traces (a ground
+    // vehicle: gravity on z, tangential and centripetal acceleration in x, y).
+    const auto location = parseNumbers(m.value("Location").value_or(""), 3);
+    const auto orientation = parseNumbers(m.value("Orientation").value_or(""), 3);
+    if (!location || !orientation) {
+      qWarning("usarsim robot %d: INS without usable Location or Orientation", r->spec.id);
+      return;
+    }
+    const double roll = (*orientation)[0], pitch = (*orientation)[1], yaw = (*orientation)[2];
+    double heading = std::fmod(90.0 - yaw * 180.0 / kPi, 360.0);
+    if (heading < 0) heading += 360.0;
+    if (heading >= 359.995) heading = 0.0;  // 36000 cdeg would wrap the u16 field
+    report(r, packet_type::kModuleDataBase + kCompass,
+           {{"heading", {heading}}, {"mx", {0}}, {"my", {0}}, {"mz", {0}}, {"field", {0}}, {"accepted", {1}}});
+    const double x = (*location)[0], y = (*location)[1];
+    if (r->haveIns && time > r->insTime) {
+      const double dt = time - r->insTime;
+      const double gx = wrapPi(roll - r->insRoll) / dt, gy = wrapPi(pitch - r->insPitch) / dt, gz = r->odometryW;
+      const double dx = x - r->insX, dy = y - r->insY;
+      const double speed = std::hypot(dx, dy) / dt * ((dx * std::cos(yaw) + dy * std::sin(yaw)) < 0 ? -1 : 1);
+      const double ax = r->haveInsSpeed ? (speed - r->insSpeed) / dt : 0.0, ay = speed * gz;
+      auto clampRate = [](double v) { return std::clamp(v, -32.0, 32.0); };  // the i16 fields' range
+      report(r, packet_type::kModuleDataBase + kImu,
+             {{"time", {time}}, {"ax", {clampRate(ax)}}, {"ay", {clampRate(ay)}}, {"az", {kGravity}},
+              {"gx", {clampRate(gx)}}, {"gy", {clampRate(gy)}}, {"gz", {clampRate(gz)}}});
+      r->insSpeed = speed;
+      r->haveInsSpeed = true;
+    }
+    r->haveIns = true;
+    r->insTime = time, r->insX = x, r->insY = y, r->insRoll = roll, r->insPitch = pitch, r->insYaw = yaw;
+  } else if (type == "RFIDTag") {
+    // The cairn-robot layout has no landmark (range-bearing) report to carry a tag in.
+    if (!r->warnedRfid)
+      qInfo("usarsim robot %d: RFIDTag readings are not converted: the robot layout has no landmark report", r->spec.id);
+    r->warnedRfid = true;
   } else if (type == "Touch") {
     int bits = 0, count = 0;
     for (const gamebots::Segment *s : m.all("Name")) {

@@ -6,8 +6,10 @@
 // codec and frame builder), so the coordinator cannot tell a USARSim robot from a real one:
 //   SEN Odometry (+ Encoder ticks) → dead_reckoning data, SEN RangeScanner → laser
 //   fragments, SEN Sonar → ultrasonic echo times (343 m/s), SEN Touch → bumpers,
-//   SEN GPS → gps, STA → battery (its remaining seconds as charge), and a BootUp report
-//   per robot when it is spawned.
+//   SEN GPS → gps, SEN IR → infrared (0 = no return), SEN INS → compass (its heading) and
+//   imu (rates and path accelerations by differencing), STA → battery (its remaining
+//   seconds as charge), and a BootUp report per robot when it is spawned. SEN RFIDTag is
+//   not converted: the cairn-robot layout has no landmark report (logged once per robot).
 // Any connection lost (or INIT refused) fails the whole link: it is reported Lost with
 // the reason and reopened with back-off; the server stops a robot whose connection drops.
 

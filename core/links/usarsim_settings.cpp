@@ -53,8 +53,10 @@ std::optional<UsarsimSettings> UsarsimSettings::fromQuery(const QString &query, 
       if (!positive(&s.wheelRadius)) return fail(QStringLiteral("wheelradius '%1' must be a length above 0 in metres").arg(value));
     } else if (key == "maxrange") {
       if (!positive(&s.laserMaxRange)) return fail(QStringLiteral("maxrange '%1' must be a range above 0 in metres").arg(value));
+    } else if (key == "irrange") {
+      if (!positive(&s.infraredMaxRange)) return fail(QStringLiteral("irrange '%1' must be a range above 0 in metres").arg(value));
     } else {
-      return fail(QStringLiteral("unknown option '%1' (robots, class, wheelbase, wheelradius, maxrange)").arg(key));
+      return fail(QStringLiteral("unknown option '%1' (robots, class, wheelbase, wheelradius, maxrange, irrange)").arg(key));
     }
   }
   if (s.robots.isEmpty()) return fail(QStringLiteral("no robots: add ?robots=ID@X,Y,YAW[;ID@X,Y,YAW…]"));
@@ -64,11 +66,12 @@ std::optional<UsarsimSettings> UsarsimSettings::fromQuery(const QString &query, 
 QString UsarsimSettings::query() const {
   QStringList robotsText;
   for (const UsarsimRobot &r : robots) robotsText << QStringLiteral("%1@%2,%3,%4").arg(r.id).arg(r.x).arg(r.y).arg(r.yaw);
-  return QStringLiteral("robots=%1&class=%2&wheelbase=%3&wheelradius=%4&maxrange=%5")
+  return QStringLiteral("robots=%1&class=%2&wheelbase=%3&wheelradius=%4&maxrange=%5&irrange=%6")
       .arg(robotsText.join(';'), robotClass)
       .arg(wheelBase)
       .arg(wheelRadius)
-      .arg(laserMaxRange);
+      .arg(laserMaxRange)
+      .arg(infraredMaxRange);
 }
 
 }  // namespace cairn

@@ -21,9 +21,10 @@ struct UsarsimSettings {
   double wheelBase = 0.35;     ///< metres: v_R,L = v ± ω b/2
   double wheelRadius = 0.05;   ///< metres: DRIVE takes wheel spin in rad/s
   double laserMaxRange = 20.0; ///< a range at or beyond this is "no return" (USARSim reports the maximum)
+  double infraredMaxRange = 1.5; ///< the same for SEN {Type IR} (the built-in server's default ring)
   int velocityTimeoutMs = 1000;  ///< as the firmware: a velocity not refreshed in time stops the robot
 
-  /// Query "robots=1@1,6,0;2@19,6,3.14&class=USARBot.P2AT&wheelbase=0.35&wheelradius=0.05&maxrange=20".
+  /// Query "robots=1@1,6,0;2@19,6,3.14&class=USARBot.P2AT&wheelbase=0.35&wheelradius=0.05&maxrange=20&irrange=1.5".
   static std::optional<UsarsimSettings> fromQuery(const QString &query, QString *error);
   QString query() const;
 };

@@ -1,8 +1,9 @@
 // The USARSim client link against the built-in Gamebots server, both in this process:
 // the link spawns a robot with INIT, its SEN/STA messages reach the coordinator as the
 // firmware's own report packets (BootUp, laser scans, dead reckoning, sonar, bumpers,
-// GPS), a Velocity command becomes DRIVE and moves the robot, stopping the link stops
-// the robot, and a server that goes away is reported as a lost link.
+// GPS, infrared from IR, compass and IMU from INS), a Velocity command becomes DRIVE and
+// moves (and turns) the robot, stopping the link stops the robot, and a server that goes
+// away is reported as a lost link.
 #include <QtTest>
 
 #include <cmath>
@@ -64,8 +65,10 @@ class TestUsarsimLink : public QObject {
   }
 
   void spawnsReportsDrivesAndStops() {
-    auto server = std::make_unique<gamebots::Server>(officeWorld(), gamebots::defaultRobotClasses(),
-                                                     gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
+    std::vector<gamebots::RobotClass> classes = gamebots::defaultRobotClasses();
+    classes[0].robot.sensors.infrared.enabled = true;  // SEN {Type IR} too
+    const int irCount = classes[0].robot.sensors.infrared.count;
+    auto server = std::make_unique<gamebots::Server>(officeWorld(), classes, gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
     QString error;
     QVERIFY2(server->listen(&error), qPrintable(error));
     auto settings = LinkSettings::fromUri(QStringLiteral("usarsim:127.0.0.1:%1?robots=3@3,6,0").arg(server->port()), &error);
@@ -78,7 +81,7 @@ class TestUsarsimLink : public QObject {
     QSignalSpy states(&link, &Link::stateChanged);
     QSignalSpy decodeFailures(&coordinator, &Coordinator::decodeFailed);
     QList<cairn::LaserScan> scans;
-    QList<DecodedReport> odometry, sonar, bumpers, gps;
+    QList<DecodedReport> odometry, sonar, bumpers, gps, infrared, compass, imu;
     connect(&coordinator, &Coordinator::laserScanReceived, this, [&](const cairn::LaserScan &s) { scans.append(s); });
     connect(&coordinator, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
       if (!r.packetLayout) return;
@@ -87,14 +90,18 @@ class TestUsarsimLink : public QObject {
       else if (name == "UltrasonicData") sonar.append(r);
       else if (name == "BumpersData") bumpers.append(r);
       else if (name == "GpsData") gps.append(r);
+      else if (name == "InfraredData") infrared.append(r);
+      else if (name == "CompassData") compass.append(r);
+      else if (name == "ImuData") imu.append(r);
     });
     link.start();
     QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Up, 5000);
     QTRY_COMPARE_WITH_TIMEOUT(discovered.count(), 1, 5000);
     QCOMPARE(discovered.at(0).at(0).value<uint8_t>(), uint8_t(3));
     QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == 256, 3000);  // from the BootUp report
+    // The BootUp report goes out with INIT, before the server has spawned the robot.
+    QTRY_VERIFY_WITH_TIMEOUT(server->robotNamed("Cairn3"), 3000);
     const sim::Robot *robot = server->robotNamed("Cairn3");
-    QVERIFY(robot);
 
     // A laser scan, reassembled from its fragments by the coordinator.
     QTRY_VERIFY_WITH_TIMEOUT(!scans.isEmpty(), 5000);
@@ -112,6 +119,17 @@ class TestUsarsimLink : public QObject {
     QCOMPARE(sonar.last().values.find("echo")->values.size(), std::size_t(8));
     QCOMPARE(bumpers.last().values.value("count"), 2.0);
     QVERIFY(std::abs(gps.last().values.value("lat") - 45.815) < 0.01);
+    // Infrared: one range per sensor of the ring, within its reach or 0 (no return).
+    QTRY_VERIFY_WITH_TIMEOUT(!infrared.isEmpty() && !compass.isEmpty() && !imu.isEmpty(), 5000);
+    QCOMPARE(int(infrared.last().values.value("count")), irCount);
+    const auto &irRanges = infrared.last().values.find("range")->values;
+    QCOMPARE(int(irRanges.size()), irCount);
+    for (double range : irRanges) QVERIFY2(range == 0.0 || (range > 0.05 && range < 1.5), qPrintable(QString::number(range)));
+    // INS: facing +x (east) is a compass heading of 90°; standing still, no turn rate, gravity on z.
+    QVERIFY2(std::abs(compass.last().values.value("heading") - 90.0) < 5.0, qPrintable(QString::number(compass.last().values.value("heading"))));
+    QCOMPARE(compass.last().values.value("accepted"), 1.0);
+    QVERIFY2(std::abs(imu.last().values.value("gz")) < 0.05, qPrintable(QString::number(imu.last().values.value("gz"))));
+    QVERIFY(std::abs(imu.last().values.value("az") - 9.807) < 0.01);
     QCOMPARE(decodeFailures.count(), 0);
 
     // A velocity command drives it (refreshed like the console's teleop does).
@@ -125,6 +143,23 @@ class TestUsarsimLink : public QObject {
     QVERIFY(odometry.last().values.value("v") > 0.2);
     // Not refreshed: after the firmware's 1 s timeout the link sends DRIVE 0 and it stops.
     QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().v) < 0.01, 4000);
+
+    // Turning on the spot counter-clockwise: the IMU's z rate follows, the compass heading falls.
+    imu.clear();
+    for (int i = 0; i < 6; ++i) {
+      QCOMPARE(coordinator.sendVelocity(3, 0.0, 0.4), QString());
+      QTest::qWait(250);
+    }
+    double fastest = 0;
+    for (const DecodedReport &r : imu) fastest = std::max(fastest, r.values.value("gz"));
+    QVERIFY2(fastest > 0.25 && fastest < 0.6, qPrintable(QString::number(fastest)));
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().w) < 0.01, 4000);
+    QTest::qWait(300);
+    const double trueHeading = std::fmod(90.0 - robot->pose().theta * 180.0 / M_PI + 720.0, 360.0);
+    QVERIFY2(std::abs(std::remainder(trueHeading - 90.0, 360.0)) > 20.0, qPrintable(QString::number(trueHeading)));  // it turned
+    QVERIFY2(std::abs(std::remainder(compass.last().values.value("heading") - trueHeading, 360.0)) < 6.0,
+             qPrintable(QString("%1 vs %2").arg(compass.last().values.value("heading")).arg(trueHeading)));
+    QCOMPARE(decodeFailures.count(), 0);
 
     // The link stops while the robot drives: the server stops the robot.
     QCOMPARE(coordinator.sendVelocity(3, 0.4, 0.0), QString());
