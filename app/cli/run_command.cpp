@@ -22,7 +22,7 @@ QTextStream &out() {
 
 void printUsage() {
   err() << "usage: cairn run --scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-           "                 [--trajectories]\n"
+           "                 [--trajectories] [--no-pose-correction]\n"
            "  --scenario       a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
            "                   one: thesis-office, building-4\n"
            "  --duration S     seconds of real time to run (default: the scenario's)\n"
@@ -31,7 +31,11 @@ void printUsage() {
            "                   map.missed_walls, timing, recorder\n"
            "  --db URI         record into this database (FILE, sqlite:FILE or postgresql://…);\n"
            "                   default: the console's SQLite file in the user's data folder\n"
-           "  --trajectories   include the SLAM trajectories in the report\n";
+           "  --trajectories   include the SLAM trajectories in the report\n"
+           "  --no-pose-correction\n"
+           "                   send each tour once in the odometry frame of the start pose and let the\n"
+           "                   robots drive it by dead reckoning alone (default: the waypoints follow\n"
+           "                   the SLAM-corrected pose; for comparison)\n";
   err().flush();
 }
 
@@ -49,6 +53,7 @@ int runRunCommand(const QStringList &args) {
   QString scenarioArg, reportPath, db;
   double duration = 0;
   bool trajectories = false;
+  bool poseCorrection = true;
   for (qsizetype i = 0; i < args.size(); ++i) {
     const QString &a = args[i];
     auto value = [&](QString &target) {
@@ -72,6 +77,8 @@ int runRunCommand(const QStringList &args) {
         return fail("--duration needs a positive number of seconds, not '" + v + "'", 2);
     } else if (a == "--trajectories") {
       trajectories = true;
+    } else if (a == "--no-pose-correction") {
+      poseCorrection = false;
     } else {
       printUsage();
       return fail("unknown argument '" + a + "'", 2);
@@ -91,8 +98,10 @@ int runRunCommand(const QStringList &args) {
   options.duration = duration;
   options.databaseUri = db;
   options.withTrajectories = trajectories;
+  options.poseCorrection = poseCorrection;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
-        << (duration > 0 ? duration : scenario->duration) << " s…\n";
+        << (duration > 0 ? duration : scenario->duration) << " s"
+        << (poseCorrection ? "" : ", without pose correction") << "…\n";
   err().flush();
   const console::ScenarioRunResult r = console::runScenario(options);
   if (!r.ok) return fail(r.error, 1);
@@ -111,6 +120,16 @@ int runRunCommand(const QStringList &args) {
                  .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
                  .arg(f.distance, 0, 'f', 1)
                  .arg(f.tourSent ? "" : " (its tour was not sent)");
+  for (const auto &[id, f] : r.robots)
+    if (f.waypoints > 0)
+      out() << QString("robot %1: tour %2/%3 waypoints%4, true error at arrival mean %5 m, max %6 m, %7 uploads\n")
+                   .arg(id)
+                   .arg(f.waypointsReached)
+                   .arg(f.waypoints)
+                   .arg(f.tourFinished ? " (finished)" : " (not finished)")
+                   .arg(f.waypointErrorMean, 0, 'f', 3)
+                   .arg(f.waypointErrorMax, 0, 'f', 3)
+                   .arg(f.uploads);
   const auto &m = r.map;
   out() << QString("map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
                    "walls: %7 seen of %8, %9 mapped, %10 missed\n")

@@ -243,10 +243,14 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.sessionName = QStringLiteral("run %1 %2").arg(scenario.name, QDateTime::currentDateTime().toString(Qt::ISODate));
   runtimeOptions.sessionSource = QStringLiteral("simulation");
   runtimeOptions.keepTrajectories = true;
+  runtimeOptions.poseCorrection = options.poseCorrection;
   TeamRuntime runtime(&coordinator, runtimeOptions);
   runtime.useScenario(scenario);
   QSet<int> toured;
   QObject::connect(&runtime, &TeamRuntime::tourSent, [&toured](int robot, int) { toured.insert(robot); });
+  std::map<int, std::vector<std::pair<int, double>>> arrivals;  ///< robot → (tour index, time)
+  QObject::connect(&runtime, &TeamRuntime::waypointReached,
+                   [&arrivals](int robot, int index, double time) { arrivals[robot].push_back({index, time}); });
 
   const double cpu0 = processCpuSeconds();
   const double children0 = childrenCpuSeconds();
@@ -288,6 +292,16 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       }
   });
   QTimer::singleShot(int(duration * 1000), &loop, &QEventLoop::quit);
+  QTimer finishedCheck;
+  if (options.stopWhenToursFinished) {
+    QObject::connect(&finishedCheck, &QTimer::timeout, &loop, [&] {
+      for (const ScenarioRobot &r : scenario.robots)
+        if (!r.tour.isEmpty() && !runtime.tourProgress(r.id).finished) return;
+      QTimer::singleShot(1000, &loop, &QEventLoop::quit);  // the last reports and snapshot still come in
+      finishedCheck.stop();
+    });
+    finishedCheck.start(250);
+  }
   loop.exec();
 
   qDeleteAll(links);  // links first, so none reads a terminal whose robot is ending
@@ -338,6 +352,31 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       f.deadReckoningAteUnaligned = e.ateUnaligned;
     }
     f.tourSent = toured.contains(r.id);
+    const TourProgress progress = runtime.tourProgress(r.id);
+    f.waypoints = int(r.tour.size());
+    f.waypointsReached = progress.reached;
+    f.tourFinished = progress.finished;
+    f.uploads = progress.uploads;
+    QJsonArray arrivalsJson;
+    for (const auto &[index, time] : arrivals[r.id]) {
+      if (index < 0 || index >= r.tour.size()) continue;
+      // The true pose when the robot said it was there; the nearest sample across a gap.
+      std::optional<Eigen::Vector3d> p = truthAt(t, time);
+      if (!p && !t.empty())
+        p = std::min_element(t.begin(), t.end(), [time](const TruthSample &a, const TruthSample &b) {
+              return std::abs(a.time - time) < std::abs(b.time - time);
+            })->pose;
+      if (!p) continue;
+      const double e = (p->head<2>() - Eigen::Vector2d(r.tour[index].x, r.tour[index].y)).norm();
+      f.waypointErrors.push_back(e);
+      f.waypointErrorMax = std::max(f.waypointErrorMax, e);
+      f.waypointErrorMean += e;
+      arrivalsJson.append(QJsonObject{{"index", index}, {"time_s", std::round(time * 1000) / 1000}, {"error_m", std::round(e * 1e4) / 1e4}});
+    }
+    if (!f.waypointErrors.empty()) f.waypointErrorMean /= double(f.waypointErrors.size());
+    f.finalGoalDistance = r.tour.isEmpty() || t.empty()
+                              ? std::nan("")
+                              : (t.back().pose.head<2>() - Eigen::Vector2d(r.tour.back().x, r.tour.back().y)).norm();
     if (f.samples == 0) return fail(QStringLiteral("robot %1: no SLAM pose could be matched with its ground truth").arg(r.id));
     result.robots[r.id] = f;
     QJsonObject rj{{"ate_rmse", number(f.ateRmse)},
@@ -348,7 +387,15 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
                    {"nees_mean", number(f.neesMean)},
                    {"distance_m", number(f.distance)},
                    {"samples", f.samples},
-                   {"tour_sent", f.tourSent}};
+                   {"tour_sent", f.tourSent},
+                   {"waypoints", f.waypoints},
+                   {"waypoints_reached", f.waypointsReached},
+                   {"tour_finished", f.tourFinished},
+                   {"waypoint_uploads", f.uploads},
+                   {"waypoint_error_mean", number(f.waypointErrorMean)},
+                   {"waypoint_error_max", number(f.waypointErrorMax)},
+                   {"final_goal_distance_m", number(f.finalGoalDistance)},
+                   {"arrivals", arrivalsJson}};
     rj.insert("trajectory", options.withTrajectories && slamIt != runtime.slamTrajectories().end() ? trajectoryJson(slamIt->second) : QJsonArray());
     robotsJson.insert(QString::number(r.id), rj);
   }
@@ -399,6 +446,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       {"scenario", scenario.name},
       {"scenario_file", scenario.path},
       {"duration_s", duration},
+      {"pose_correction", options.poseCorrection},
       {"robots", robotsJson},
       {"map", mapJson},
       {"features", QJsonObject{{"lines", int(snapshot.lines.size())}, {"points", int(snapshot.points.size())},

@@ -3,7 +3,9 @@
 // simulated robots on pseudo-terminals → serial links → Coordinator → session recorder and
 // SLAM (TeamRuntime) for `duration` seconds of real time, then the evaluation against the
 // simulator's ground truth: per-robot ATE of SLAM and of dead reckoning, and the line map
-// against the world's true walls (distance and angle errors, missed walls, duplicates).
+// against the world's true walls (distance and angle errors, missed walls, duplicates),
+// and per robot how far along its tour it got and how far its true pose was from each
+// waypoint when it reported arriving there.
 // Needs a running QCoreApplication; blocks in a local event loop for the duration.
 
 #include "scenario.h"
@@ -27,6 +29,8 @@ struct ScenarioRunOptions {
   double minWallLength = 0.5;    ///< [m] shorter true walls are not counted as missed
   int minBeamsSeen = 12;         ///< a true wall counts as seen after this many beams of one scan hit it
   double joinTimeout = 15.0;     ///< [s] every robot must be heard within this
+  bool poseCorrection = true;    ///< false: tours driven by dead reckoning alone (for comparison)
+  bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
 };
 
 struct RobotRunFigures {
@@ -39,6 +43,14 @@ struct RobotRunFigures {
   double distance = 0.0;              ///< [m] driven (ground truth)
   int samples = 0;
   bool tourSent = false;
+  int waypoints = 0;                  ///< in the tour
+  int waypointsReached = 0;           ///< the robot reported done
+  bool tourFinished = false;
+  int uploads = 0;                    ///< Waypoints lists sent (1 without re-sends)
+  std::vector<double> waypointErrors; ///< [m] true position − waypoint when the robot reported it, per waypoint reached
+  double waypointErrorMean = 0.0;     ///< [m]
+  double waypointErrorMax = 0.0;      ///< [m]
+  double finalGoalDistance = 0.0;     ///< [m] true end position − the tour's last waypoint (NaN without a tour)
 };
 
 struct MapRunFigures {
