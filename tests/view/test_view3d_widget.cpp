@@ -3,6 +3,7 @@
 // robot with the mouse emits robotPicked, the camera moves, screenshots and meshes export.
 #include "camera_control.h"
 #include "view3d_test_helpers.h"
+#include "vtk_view_host.h"
 #include "vtk_view_widget.h"
 
 #include <vtkCamera.h>
@@ -12,6 +13,8 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QVBoxLayout>
+#include <QWindow>
 
 #include <cmath>
 #include <numbers>
@@ -56,6 +59,7 @@ private slots:
     void cameraTopViewOrbitPanZoomFollow();
     void exportsScreenshotAndMesh();
     void redrawsOnlyWhenSomethingChanged();
+    void hostedViewRendersInItsOwnWindowAndIsGrabbed();
 };
 
 void TestView3dWidget::initTestCase()
@@ -241,6 +245,49 @@ void TestView3dWidget::redrawsOnlyWhenSomethingChanged()
     for (int i = 0; i < 50; ++i) view.addLaserScan(wallScan(1, 3.0 + 0.1 * i), {0, 0, 0});
     QTRY_VERIFY(view.framesRendered() > idle);
     QVERIFY(view.framesRendered() - idle < 10); // 50 scans, a few frames
+}
+
+void TestView3dWidget::hostedViewRendersInItsOwnWindowAndIsGrabbed()
+{
+    // A page as the console has it: a toolbar-like widget above the hosted view.
+    QWidget page;
+    auto *layout = new QVBoxLayout(&page);
+    layout->setContentsMargins(0, 0, 0, 0);
+    auto *above = new QWidget(&page);
+    above->setFixedHeight(60);
+    above->setAutoFillBackground(true);
+    layout->addWidget(above);
+    auto *host = new VtkViewHost({}, &page);
+    layout->addWidget(host, 1);
+    page.resize(480, 420);
+    page.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&page));
+    VtkViewWidget *view = host->view();
+    QTRY_VERIFY(view->isVisible());
+    // The view has a native window of its own, a child of the page's window (the container
+    // hands it to its nearest native ancestor), not a widget composited into the page.
+    QVERIFY(view->windowHandle());
+    QCOMPARE(view->windowHandle()->parent(), page.windowHandle());
+    QVERIFY(view->isWindow());
+    QTRY_COMPARE(view->size(), host->size());
+
+    view->addLaserScan(wallScan(2, 3.0), {0, 0, 0});
+    look(view->renderer(), {-0.5, 0.0, 0.6}, {3.0, 0.0, 0.6});
+    QVERIFY(view->renderNow());
+    const QImage frame = view->screenshot();
+    QVERIFY(!frame.isNull());
+    const qreal ratio = view->devicePixelRatioF();
+    const Eigen::Vector2d d = project(view->renderer(), {3.0, 0.0, 0.6});
+    const QPoint onWall(static_cast<int>(std::lround(d.x() / ratio)), static_cast<int>(std::lround((view->height() * ratio - 1 - d.y()) / ratio)));
+    QVERIFY2(shadeOf(frame.pixelColor(onWall * ratio), robotColour(2)), qPrintable(describe(frame.pixelColor(onWall * ratio))));
+
+    // A grab of the page alone leaves the native view out; grabWithViews paints it in place.
+    const QImage grabbed = VtkViewHost::grabWithViews(&page).toImage();
+    const QPoint inPage = host->mapTo(&page, onWall);
+    const QColor wall = grabbed.pixelColor(inPage * grabbed.devicePixelRatio());
+    QVERIFY2(shadeOf(wall, robotColour(2)), qPrintable(describe(wall)));
+    const QColor top = grabbed.pixelColor(QPoint(10, 10) * grabbed.devicePixelRatio());
+    QVERIFY2(!shadeOf(top, robotColour(2)), qPrintable(describe(top)));
 }
 
 int main(int argc, char **argv)
