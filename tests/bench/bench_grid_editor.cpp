@@ -111,22 +111,25 @@ void BM_RepaintDuringStroke(benchmark::State &state) {
   f.zoom(static_cast<double>(state.range(0)) / 10.0);
   f.canvas.setTool(GridEditorCanvas::Tool::Brush);
   f.canvas.setBrushRadius(2);
-  const QPointF from(100, 100);
+  const QPointF from(300, 100);  // on the grid at every zoom (at full zoom-out it spans x 250…1030)
   auto send = [&](QEvent::Type type, QPointF at, Qt::MouseButton button, Qt::MouseButtons held) {
     QMouseEvent e(type, at, f.canvas.mapToGlobal(at), button, held, Qt::NoModifier);
     QApplication::sendEvent(&f.canvas, &e);
   };
+  const std::size_t occupiedBefore = f.canvas.grid().count(maps::CellState::Occupied);
   send(QEvent::MouseButtonPress, from, Qt::LeftButton, Qt::LeftButton);
   f.render();
   int i = 0;
   QPointF at = from;
   for (auto _ : state) {
     ++i;
-    at = QPointF(100 + (i * 5) % 1080, 100 + (i / 216 * 9) % 600);
+    at = QPointF(300 + (i * 5) % 700, 100 + (i / 140 * 9) % 600);
     send(QEvent::MouseMove, at, Qt::NoButton, Qt::LeftButton);
     f.render();
   }
   send(QEvent::MouseButtonRelease, at, Qt::LeftButton, Qt::NoButton);
+  // The stroke really painted (its cells are in the frames measured above).
+  state.counters["cells_painted"] = static_cast<double>(f.canvas.grid().count(maps::CellState::Occupied) - occupiedBefore);
   f.undo.undo();  // the other benchmarks see the generated grid
 }
 BENCHMARK(BM_RepaintDuringStroke)->Arg(0)->Arg(40)->Unit(benchmark::kMillisecond)->MinTime(1.0);
