@@ -40,19 +40,7 @@ void PacketLogModel::append(PacketLogEntry entry) {
 void PacketLogModel::sync() {
   if (incoming_.empty()) return;
   const std::size_t total = entries_.size() + incoming_.size();
-  const std::size_t drop = std::min(total > capacity_ ? total - capacity_ : 0, entries_.size());
-  if (drop > 0) {
-    const quint64 newFirst = firstSeq_ + drop;
-    std::size_t rows = 0;
-    while (rows < visible_.size() && visible_[rows] < newFirst) ++rows;
-    if (rows > 0) {
-      beginRemoveRows({}, 0, static_cast<int>(rows) - 1);
-      visible_.erase(visible_.begin(), visible_.begin() + static_cast<std::ptrdiff_t>(rows));
-      endRemoveRows();
-    }
-    entries_.erase(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(drop));
-    firstSeq_ = newFirst;
-  }
+  dropOldest(std::min(total > capacity_ ? total - capacity_ : 0, entries_.size()));
   std::vector<quint64> added;
   for (PacketLogEntry &entry : incoming_) {
     const quint64 seq = firstSeq_ + entries_.size();
@@ -65,6 +53,27 @@ void PacketLogModel::sync() {
   beginInsertRows({}, first, first + static_cast<int>(added.size()) - 1);
   visible_.insert(visible_.end(), added.begin(), added.end());
   endInsertRows();
+}
+
+void PacketLogModel::dropOldest(std::size_t drop) {
+  if (drop == 0) return;
+  // One removal of the oldest rows, however many: the view is told once.
+  const quint64 newFirst = firstSeq_ + drop;
+  std::size_t rows = 0;
+  while (rows < visible_.size() && visible_[rows] < newFirst) ++rows;
+  if (rows > 0) {
+    beginRemoveRows({}, 0, static_cast<int>(rows) - 1);
+    visible_.erase(visible_.begin(), visible_.begin() + static_cast<std::ptrdiff_t>(rows));
+    endRemoveRows();
+  }
+  entries_.erase(entries_.begin(), entries_.begin() + static_cast<std::ptrdiff_t>(drop));
+  firstSeq_ = newFirst;
+}
+
+void PacketLogModel::setCapacity(std::size_t capacity) {
+  capacity_ = std::max<std::size_t>(1, capacity);
+  while (incoming_.size() > capacity_) incoming_.pop_front();
+  if (entries_.size() > capacity_) dropOldest(entries_.size() - capacity_);
 }
 
 void PacketLogModel::setFilter(PacketLogFilter filter) {

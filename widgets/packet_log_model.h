@@ -48,6 +48,8 @@ class PacketLogModel : public QAbstractTableModel {
   void clear();
 
   std::size_t capacity() const { return capacity_; }
+  /// How many entries the log keeps (at least 1); the oldest beyond it are dropped now.
+  void setCapacity(std::size_t capacity);
   /// Entries held: at most the capacity once synced; while the view is held (paused),
   /// the shown entries plus at most `capacity` newer ones.
   std::size_t storedCount() const { return entries_.size() + incoming_.size(); }
@@ -63,6 +65,9 @@ class PacketLogModel : public QAbstractTableModel {
   QVariant headerData(int section, Qt::Orientation orientation, int role = Qt::DisplayRole) const override;
 
  private:
+  /// Forgets the oldest `drop` synced entries and their rows.
+  void dropOldest(std::size_t drop);
+
   std::size_t capacity_;
   std::deque<PacketLogEntry> entries_;   ///< synced; entries_[0] has sequence number firstSeq_
   std::deque<PacketLogEntry> incoming_;  ///< appended since the last sync

@@ -17,6 +17,7 @@
 #include <QLineEdit>
 #include <QPushButton>
 #include <QScrollBar>
+#include <QSpinBox>
 #include <QSplitter>
 #include <QTableView>
 #include <QTableWidget>
@@ -56,6 +57,14 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   auto *exportButton = new QPushButton(tr("Export…"), this);
   exportButton->setObjectName(QStringLiteral("packetExport"));
   exportButton->setToolTip(tr("Write the selected rows (all shown rows when none is selected) as CSV or JSON lines"));
+  history_ = new QSpinBox(this);
+  history_->setObjectName(QStringLiteral("packetHistory"));
+  history_->setRange(100, 1000000);
+  history_->setSingleStep(5000);
+  history_->setValue(static_cast<int>(std::min<std::size_t>(model_->capacity(), 1000000)));
+  history_->setSuffix(tr(" packets"));
+  history_->setToolTip(tr("How many packets the log keeps; older ones are dropped (the tree keeps the newest %1 of each type)")
+                           .arg(PacketTreeWidget::kPacketsPerType));
   summary_ = new QLabel(this);
 
   auto *filters = new QHBoxLayout;
@@ -68,6 +77,8 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   filters->addWidget(pause_);
   filters->addWidget(clear);
   filters->addWidget(exportButton);
+  filters->addWidget(new QLabel(tr("Keep"), this));
+  filters->addWidget(history_);
   filters->addWidget(summary_);
 
   view_ = new QTableView(this);
@@ -138,6 +149,7 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   connect(view_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex &current) {
     if (const PacketLogEntry *e = model_->entryAt(current.row())) showDetail(*e);
   });
+  connect(history_, &QSpinBox::valueChanged, this, [this](int n) { model_->setCapacity(std::size_t(n)); });
   connect(pause_, &QCheckBox::toggled, this, [this](bool on) { paused_ = on; });
   connect(clear, &QPushButton::clicked, this, [this] {
     model_->clear();
@@ -286,6 +298,10 @@ void PacketLogWidget::setRobotFilter(int robot) {
 void PacketLogWidget::setPacketNameFilter(const QString &text) { nameFilter_->setText(text); }
 
 void PacketLogWidget::setPaused(bool paused) { pause_->setChecked(paused); }
+
+void PacketLogWidget::setHistoryLimit(int packets) { history_->setValue(packets); }
+
+int PacketLogWidget::historyLimit() const { return history_->value(); }
 
 QList<QPair<QString, quint64>> PacketLogWidget::shownTypeCounts() const {
   QList<QPair<QString, quint64>> rows;

@@ -2,9 +2,10 @@
 // The "Packets" tab, the packet debugger (thesis Fig. 5.10): a live log of every report,
 // command sent, decode failure and rejected frame; a tree robot → packet type → packets
 // with rates; the selected packet's fields beside its raw bytes; filters by robot, type
-// and direction, search, pause, export of a selection (CSV or JSON lines) and a count per
-// packet type. add*() only store; refresh(), called by the owner's redraw timer
-// (~25 Hz), brings the views up to date.
+// and direction, search, pause, export of a selection (CSV or JSON lines), a count per
+// packet type and how many packets the log keeps (a setting in its bar). add*() only
+// store; refresh(), called by the owner's redraw timer (~25 Hz), brings the views up to
+// date in one batch.
 
 #include "packet_debugger_tree.h"
 #include "packet_log_model.h"
@@ -16,6 +17,7 @@ class QComboBox;
 class QLabel;
 class QLineEdit;
 class QPlainTextEdit;
+class QSpinBox;
 class QTableView;
 class QTableWidget;
 
@@ -42,6 +44,9 @@ class PacketLogWidget : public QWidget {
   void setSearchText(const QString &text);
   void setPaused(bool paused);
   bool isPaused() const { return paused_; }
+  /// The "Keep N packets" setting of the bar: the log's capacity (clamped to 100…1 000 000).
+  void setHistoryLimit(int packets);
+  int historyLimit() const;
 
   PacketLogModel *model() const { return model_; }
   PacketTreeWidget *packetTree() const { return tree_; }
@@ -71,6 +76,7 @@ class PacketLogWidget : public QWidget {
   PacketTreeWidget *tree_ = nullptr;
   QPlainTextEdit *detail_ = nullptr;
   QCheckBox *pause_ = nullptr;
+  QSpinBox *history_ = nullptr;
   QLabel *summary_ = nullptr;
   QTableWidget *typeCounts_ = nullptr;
   bool paused_ = false;

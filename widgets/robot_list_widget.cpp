@@ -6,7 +6,10 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <QStringList>
+
 #include <algorithm>
+#include <utility>
 
 namespace cairn::widgets {
 
@@ -26,22 +29,47 @@ QString ageText(qint64 lastSeenMs, qint64 nowMs) {
   if (seconds < 120) return QStringLiteral("%1 s").arg(seconds, 0, 'f', 0);
   return QStringLiteral("%1 min").arg(seconds / 60, 0, 'f', 0);
 }
+// Link quality is the share of frames accepted over this long (and the packet rate).
+constexpr qint64 kQualityWindowMs = 2000;
+// Below this charge the battery cell is drawn in the warning colour.
+constexpr double kLowChargePercent = 20;
+
+QString classText(const RobotInfo &robot) {
+  if (robot.robotClass < 0) return QStringLiteral("—");
+  // The boot-up report's enumeration names the class ("ground", "aerial", …).
+  if (robot.layout)
+    if (const PacketLayout *boot = robot.layout->findByName("BootUp"))
+      if (const FieldSpec *f = boot->field("robot_class"))
+        if (const std::string name = f->enumName(robot.robotClass); !name.empty()) return QString::fromStdString(name);
+  return QString::number(robot.robotClass);
+}
+
 }  // namespace
 
 RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setObjectName(QStringLiteral("robotTable"));
-  table_->setHorizontalHeaderLabels({tr("ID"), tr("Link"), tr("Firmware"), tr("Link state"), tr("Packets"),
-                                     tr("Decode errors"), tr("Last report")});
+  table_->setHorizontalHeaderLabels({tr("ID"), tr("Name"), tr("Class"), tr("Link"), tr("Link state"), tr("Link quality"), tr("Mode"),
+                                     tr("Battery"), tr("Firmware"), tr("Packets"), tr("Decode errors"), tr("Last report")});
+  table_->horizontalHeaderItem(QualityColumn)
+      ->setToolTip(tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(kQualityWindowMs / 1000));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->hide();
-  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  table_->horizontalHeader()->setSectionResizeMode(LinkColumn, QHeaderView::Stretch);
-  table_->horizontalHeader()->setMinimumSectionSize(90);
+  QHeaderView *header = table_->horizontalHeader();
+  header->setSectionResizeMode(QHeaderView::ResizeToContents);
+  header->setSectionResizeMode(LinkColumn, QHeaderView::Stretch);
+  // Cells that change every frame get fixed widths: a column sized to its contents is
+  // measured again on each change, row by row, on the UI thread.
+  const int digit = table_->fontMetrics().horizontalAdvance(QLatin1Char('0'));
+  for (const auto &[column, digits] : {std::pair{QualityColumn, 13}, {BatteryColumn, 13}, {PacketsColumn, 10}, {AgeColumn, 10}}) {
+    header->setSectionResizeMode(column, QHeaderView::Interactive);
+    table_->setColumnWidth(column, digit * digits);
+  }
+  header->setMinimumSectionSize(40);
   table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 8);
-  table_->horizontalHeader()->setHighlightSections(false);
+  header->setHighlightSections(false);
   table_->setAlternatingRowColors(true);
   auto *layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
@@ -54,6 +82,40 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   });
 }
 
+void RobotListWidget::noteReport(const DecodedReport &report) {
+  const PacketLayout *pl = report.packetLayout;
+  if (!pl || pl->role != ModuleRole::Data) return;
+  if (const FieldValue *mode = report.values.find("mode"); mode && mode->spec && !mode->spec->enumNames.empty()) {
+    const std::string name = mode->spec->enumName(static_cast<int64_t>(mode->value()));
+    Telemetry &t = telemetry_[report.robot];
+    t.mode = name.empty() ? QString::number(mode->value()) : QString::fromStdString(name).replace(QLatin1Char('_'), QLatin1Char(' '));
+  }
+  if (pl->name.find("Battery") != std::string::npos || pl->name.find("battery") != std::string::npos) {
+    Telemetry &t = telemetry_[report.robot];
+    if (const FieldValue *charge = report.values.find("charge")) t.chargePercent = charge->value();
+    if (const FieldValue *voltage = report.values.find("voltage")) t.voltage = voltage->value();
+  }
+}
+
+QString RobotListWidget::qualityText(const QString &link, const LinkSummary &summary, qint64 nowMs) {
+  LinkWindow &w = linkWindows_[link];
+  // Until the first frames the window starts at them; a link that restarted counts anew.
+  if (w.atMs == 0 || w.packets + w.rejected == 0 || nowMs - w.atMs >= kQualityWindowMs || summary.packets < w.packets) {
+    const quint64 ok = summary.packets - std::min(w.packets, summary.packets);
+    const quint64 bad = summary.rejected - std::min(w.rejected, summary.rejected);
+    // A window without frames keeps the last share seen: the rate says the link is quiet.
+    if (ok + bad > 0) w.percent = 100.0 * double(ok) / double(ok + bad);
+    if (w.percent < 0)
+      w.text = summary.state == LinkState::Up ? tr("no frames") : QStringLiteral("—");
+    else
+      w.text = QStringLiteral("%1% · %2/s").arg(w.percent, 0, 'f', 0).arg(summary.packetsPerSecond, 0, 'f', 0);
+    w.packets = summary.packets;
+    w.rejected = summary.rejected;
+    w.atMs = nowMs;
+  }
+  return w.text;
+}
+
 int RobotListWidget::rowOf(int robot) const {
   for (int row = 0; row < table_->rowCount(); ++row)
     if (table_->item(row, IdColumn)->data(Qt::UserRole).toInt() == robot) return row;
@@ -64,7 +126,9 @@ void RobotListWidget::setCell(int row, Column column, const QString &text) {
   QTableWidgetItem *item = table_->item(row, column);
   if (!item) {
     item = new QTableWidgetItem;
-    if (column != LinkColumn && column != LinkStateColumn) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    if (column == IdColumn || column == FirmwareColumn || column == PacketsColumn || column == ErrorsColumn || column == AgeColumn ||
+        column == QualityColumn || column == BatteryColumn)
+      item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     table_->setItem(row, column, item);
   }
   if (item->text() != text) item->setText(text);  // unchanged cells cost no repaint
@@ -83,16 +147,34 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
     }
     const auto link = links.constFind(robot.linkName);
     const bool known = link != links.constEnd();
+    setCell(row, NameColumn, robot.name.isEmpty() ? QStringLiteral("—") : robot.name);
+    setCell(row, ClassColumn, classText(robot));
     setCell(row, LinkColumn, known && link->uri != robot.linkName ? QStringLiteral("%1  (%2)").arg(robot.linkName, link->uri)
                                                                   : robot.linkName);
-    setCell(row, FirmwareColumn, firmwareText(robot.firmwareVersion));
-    table_->item(row, FirmwareColumn)->setToolTip(robot.bootCount >= 0 ? tr("boot count %1").arg(robot.bootCount) : QString());
     setCell(row, LinkStateColumn, known ? toString(link->state) : QStringLiteral("—"));
+    setCell(row, QualityColumn, known ? qualityText(robot.linkName, *link, nowMs) : QStringLiteral("—"));
+    const Telemetry t = telemetry_.value(robot.id);
+    setCell(row, ModeColumn, t.mode.isEmpty() ? QStringLiteral("—") : t.mode);
+    QStringList battery;
+    if (t.chargePercent >= 0) battery << QStringLiteral("%1 %").arg(t.chargePercent, 0, 'f', 0);
+    if (t.voltage >= 0) battery << QStringLiteral("%1 V").arg(t.voltage, 0, 'f', 1);
+    setCell(row, BatteryColumn, battery.isEmpty() ? QStringLiteral("—") : battery.join(QStringLiteral(" · ")));
+    const bool low = t.chargePercent >= 0 && t.chargePercent < kLowChargePercent;
+    if (QTableWidgetItem *item = table_->item(row, BatteryColumn); item->data(Qt::UserRole).toBool() != low) {
+      item->setData(Qt::UserRole, low);
+      item->setForeground(low ? QBrush(QColor(0xC0, 0x20, 0x20)) : QBrush());
+    }
+    setCell(row, FirmwareColumn, firmwareText(robot.firmwareVersion));
+    const QString bootTip = robot.bootCount >= 0 ? tr("boot count %1").arg(robot.bootCount) : QString();
+    if (QTableWidgetItem *item = table_->item(row, FirmwareColumn); item->toolTip() != bootTip) item->setToolTip(bootTip);
     setCell(row, PacketsColumn, QString::number(robot.packets));
     setCell(row, ErrorsColumn, QString::number(robot.decodeErrors));
     setCell(row, AgeColumn, ageText(robot.lastSeenMs, nowMs));
     const bool quiet = robot.lastSeenMs > 0 && nowMs - robot.lastSeenMs > kQuietAfterMs;
-    table_->item(row, AgeColumn)->setForeground(quiet ? QBrush(QColor(0xC0, 0x50, 0x00)) : QBrush());
+    if (QTableWidgetItem *item = table_->item(row, AgeColumn); item->data(Qt::UserRole).toBool() != quiet) {
+      item->setData(Qt::UserRole, quiet);
+      item->setForeground(quiet ? QBrush(QColor(0xC0, 0x50, 0x00)) : QBrush());
+    }
   }
 }
 

@@ -1,6 +1,10 @@
 #pragma once
-// The team at a glance: one row per robot the coordinator knows. The owner hands in
-// snapshots (RobotInfo) on its redraw timer; the widget only formats them.
+// The team at a glance: one row per robot the coordinator knows — ID, name, class, link
+// with its state and quality, mode, battery, firmware, packets, decode errors, age of the
+// last report. The owner hands in snapshots (RobotInfo, link summaries) on its redraw
+// timer and every report through noteReport(), which only keeps the newest mode and
+// battery values; the widget formats them, changing only the cells whose text changed.
+// Thread affinity: the GUI thread.
 
 #include "links/link.h"
 #include "team/coordinator.h"
@@ -16,18 +20,38 @@ namespace cairn::widgets {
 class RobotListWidget : public QWidget {
   Q_OBJECT
  public:
-  enum Column { IdColumn, LinkColumn, FirmwareColumn, LinkStateColumn, PacketsColumn, ErrorsColumn, AgeColumn, ColumnCount };
+  enum Column {
+    IdColumn,
+    NameColumn,
+    ClassColumn,
+    LinkColumn,
+    LinkStateColumn,
+    QualityColumn,
+    ModeColumn,
+    BatteryColumn,
+    FirmwareColumn,
+    PacketsColumn,
+    ErrorsColumn,
+    AgeColumn,
+    ColumnCount
+  };
 
   /// What the list shows of the link a robot was last heard on.
   struct LinkSummary {
     LinkState state = LinkState::Closed;
     QString uri;
+    quint64 packets = 0;   ///< frames accepted so far
+    quint64 rejected = 0;  ///< frames rejected so far (bad checksum, length, …)
+    double packetsPerSecond = 0;
   };
 
   explicit RobotListWidget(QWidget *parent = nullptr);
 
   /// Updates the rows in place (selection is kept); `links` is keyed by link name.
   void showRobots(const QList<RobotInfo> &robots, const QHash<QString, LinkSummary> &links, qint64 nowMs);
+  /// Keeps the robot's newest mode (a data report with an enumerated "mode" field) and
+  /// battery (a battery data report's "charge" and "voltage"); shown at the next showRobots.
+  void noteReport(const DecodedReport &report);
   /// The selected robot's ID, or -1.
   int selectedRobot() const;
   void selectRobot(int robot);
@@ -39,11 +63,25 @@ class RobotListWidget : public QWidget {
   void selectedRobotChanged(int robot);
 
  private:
+  struct Telemetry {
+    QString mode;
+    double chargePercent = -1, voltage = -1;
+  };
+  /// A link's counts a while ago, for the quality over the last seconds.
+  struct LinkWindow {
+    quint64 packets = 0, rejected = 0;
+    qint64 atMs = 0;
+    double percent = -1;  ///< share accepted in the last window that had frames; -1: none yet
+    QString text = QStringLiteral("—");
+  };
   int rowOf(int robot) const;
   void setCell(int row, Column column, const QString &text);
+  QString qualityText(const QString &link, const LinkSummary &summary, qint64 nowMs);
 
   QTableWidget *table_ = nullptr;
   int lastSelected_ = -1;
+  QHash<int, Telemetry> telemetry_;
+  QHash<QString, LinkWindow> linkWindows_;
 };
 
 }  // namespace cairn::widgets

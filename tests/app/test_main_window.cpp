@@ -105,6 +105,7 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QCOMPARE(robots->cellText(0, RobotListWidget::LinkStateColumn), QStringLiteral("up"));
   QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::PacketsColumn), QStringLiteral("2"), 2000);
 
+
   // The log holds both directions; the reports alone are the incoming ones.
   window.packetLog()->setDirectionFilter(widgets::PacketLogFilter::Direction::In);
   PacketLogModel *log = window.packetLog()->model();
@@ -139,6 +140,34 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QTRY_COMPARE_WITH_TIMEOUT(window.linkStatus()->rowCount(), 1, 2000);
   QCOMPARE(window.linkStatus()->cellText(0, widgets::LinkStatusWidget::StateColumn), QStringLiteral("up"));
   QVERIFY2(window.summaryText().contains(QStringLiteral("1/1 links up")), qPrintable(window.summaryText()));
+
+  // The team at a glance: name (from the team database or the wizard), class (boot-up),
+  // link quality, mode and battery (the newest reports), age of the last report.
+  QCOMPARE(robots->cellText(0, RobotListWidget::NameColumn), QStringLiteral("—"));
+  QCOMPARE(robots->cellText(0, RobotListWidget::ModeColumn), QStringLiteral("—"));
+  QCOMPARE(robots->cellText(0, RobotListWidget::BatteryColumn), QStringLiteral("—"));
+  window.coordinator()->setRobotName(kRobot, QStringLiteral("scout"));
+  QVERIFY(pty.write(reportFrame(*layout_, "BatteryData", {{"voltage", {12.34}}, {"current", {-0.8}}, {"charge", {76}}})));
+  QVERIFY(pty.write(reportFrame(*layout_, "WaypointNavigationData",
+                                {{"mode", {2}}, {"phase", {2}}, {"index", {1}}, {"count", {3}}, {"distance", {1.5}}})));
+  QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::PacketsColumn), QStringLiteral("5"), 2000);
+  QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::NameColumn), QStringLiteral("scout"), 2000);
+  QCOMPARE(robots->cellText(0, RobotListWidget::ClassColumn), QStringLiteral("ground"));
+  QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::ModeColumn), QStringLiteral("autonomous"), 2000);
+  QCOMPARE(robots->cellText(0, RobotListWidget::BatteryColumn), QStringLiteral("76 % · 12.3 V"));
+  // The link's counts reach the window with its periodic statistics.
+  QTRY_VERIFY2_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::QualityColumn).startsWith(QStringLiteral("100% · ")),
+                            qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 4000);
+  QVERIFY2(robots->cellText(0, RobotListWidget::AgeColumn).endsWith(QStringLiteral(" s")),
+           qPrintable(robots->cellText(0, RobotListWidget::AgeColumn)));
+  // A damaged frame on the link lowers its quality once the window moves on (2 s).
+  std::vector<uint8_t> damaged = reportFrame(*layout_, "CompassData", testing::compassData(10.0));
+  damaged[damaged.size() / 2] ^= 0xFF;  // the checksum fails
+  QVERIFY(pty.write(damaged));
+  QVERIFY(pty.write(reportFrame(*layout_, "CompassData", testing::compassData(11.0))));
+  QTRY_VERIFY2_WITH_TIMEOUT(!robots->cellText(0, RobotListWidget::QualityColumn).startsWith(QStringLiteral("100%")) &&
+                                robots->cellText(0, RobotListWidget::QualityColumn).contains(QStringLiteral("% · ")),
+                            qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 5000);
 }
 
 QTEST_MAIN(TestMainWindow)

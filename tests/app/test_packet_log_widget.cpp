@@ -5,6 +5,7 @@
 
 #include "protocol/layout_loader.h"
 
+#include <QSpinBox>
 #include <QTest>
 
 using namespace cairn;
@@ -17,6 +18,7 @@ class TestPacketLogWidget : public QObject {
   void reportsAndRejectionsAreShownOnRefresh();
   void filtersByRobotAndPacketName();
   void ringBufferKeepsTheNewest();
+  void historySettingBoundsTheLog();
   void pauseHoldsTheView();
   void countsPerPacketType();
 
@@ -107,6 +109,30 @@ void TestPacketLogWidget::ringBufferKeepsTheNewest() {
 
   w.setRobotFilter(2);  // refiltering sees only what the ring still holds
   QCOMPARE(model->rowCount(), 50);
+}
+
+void TestPacketLogWidget::historySettingBoundsTheLog() {
+  PacketLogWidget w(1000);
+  PacketLogModel *model = w.model();
+  auto *keep = w.findChild<QSpinBox *>(QStringLiteral("packetHistory"));
+  QVERIFY(keep);
+  QCOMPARE(keep->value(), 1000);
+  for (int i = 0; i < 250; ++i) w.addReport(testing::makeReport(layout_, 1, "CompassData", testing::compassData(i), t0_ + i));
+  w.refresh(t0_ + 300);
+  QCOMPARE(model->rowCount(), 250);
+  // Fewer kept: the oldest go at once, in one removal.
+  w.setHistoryLimit(120);
+  QCOMPARE(model->capacity(), std::size_t(120));
+  QCOMPARE(model->storedCount(), std::size_t(120));
+  QCOMPARE(model->rowCount(), 120);
+  QCOMPARE(model->entryAt(0)->timeMs, t0_ + 130);
+  // More kept (from the spin box, as the operator does): the log grows to it.
+  keep->setValue(300);
+  QCOMPARE(w.historyLimit(), 300);
+  for (int i = 250; i < 600; ++i) w.addReport(testing::makeReport(layout_, 1, "CompassData", testing::compassData(i), t0_ + i));
+  w.refresh(t0_ + 700);
+  QCOMPARE(model->storedCount(), std::size_t(300));
+  QCOMPARE(model->entryAt(299)->timeMs, t0_ + 599);
 }
 
 void TestPacketLogWidget::pauseHoldsTheView() {

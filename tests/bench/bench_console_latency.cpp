@@ -5,9 +5,12 @@
 // the worst and the 99th percentile are the frames the operator would feel.
 // Target: no tick later than 50 ms. Prints figures; asserts nothing.
 //
-//   bench_console_latency [--seconds S] [--rate N] [--robots R]
+//   bench_console_latency [--seconds S] [--rate N] [--robots R] [--gl-in-window]
 //     S: total measured time (default 20; half on the sensor tab, half on the debugger)
 //     N: reports per second per robot (default 500: a 57600-baud radio carries about 150)
+//     --gl-in-window: also puts a bare QOpenGLWidget in a hidden tab of the window, as the
+//       3D view was before it got a native window of its own (vtk_view_host.h): the whole
+//       window is then OpenGL-composited on every repaint. For before/after comparisons.
 // Run it under xvfb-run (the window holds an OpenGL view); unknown options
 // (e.g. --benchmark_min_time from installer/test-all.sh) are ignored.
 #include "console/main_window.h"
@@ -21,6 +24,7 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QOpenGLWidget>
 #include <QStandardPaths>
 #include <QTabWidget>
 #include <QThread>
@@ -40,12 +44,15 @@ struct Options {
   double seconds = 20;
   int rate = 500;
   int robots = 4;
+  bool glInWindow = false;
 };
 
 Options parse(int argc, char **argv) {
   Options o;
-  for (int i = 1; i + 1 < argc; ++i) {
+  for (int i = 1; i < argc; ++i) {
     const QByteArray a = argv[i];
+    if (a == "--gl-in-window") o.glInWindow = true;
+    if (i + 1 >= argc) break;
     if (a == "--seconds") o.seconds = std::max(2.0, QByteArray(argv[++i]).toDouble());
     else if (a == "--rate") o.rate = std::max(1, QByteArray(argv[++i]).toInt());
     else if (a == "--robots") o.robots = std::clamp(QByteArray(argv[++i]).toInt(), 1, 16);
@@ -196,6 +203,7 @@ int main(int argc, char **argv) {
     options.linkUris << QStringLiteral("udp:%1").arg(ports.last());
   }
   console::MainWindow window(options);
+  if (o.glInWindow) window.tabs()->addTab(new QOpenGLWidget, QStringLiteral("GL"));
   window.resize(1400, 900);
   window.show();
   window.start();
@@ -255,8 +263,8 @@ int main(int argc, char **argv) {
     packets += r.packets;
     errors += r.decodeErrors;
   }
-  std::printf("bench_console_latency: %d robots x %d reports/s over UDP loopback, %.0f s measured (window %dx%d)\n", o.robots, o.rate,
-              o.seconds, window.width(), window.height());
+  std::printf("bench_console_latency: %d robots x %d reports/s over UDP loopback, %.0f s measured (window %dx%d)%s\n", o.robots, o.rate,
+              o.seconds, window.width(), window.height(), o.glInWindow ? ", with a QOpenGLWidget in the window" : "");
   print("sensor tab + 3 plots", figures(sensorsLate));
   print("packet debugger", figures(debuggerLate));
   std::vector<double> all = sensorsLate;
