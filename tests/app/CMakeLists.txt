@@ -65,3 +65,11 @@ cairn_add_test(test_robot_wizard_live SOURCES test_robot_wizard_live.cpp
 if(TARGET cairn-robot)
   add_dependencies(test_robot_wizard_live cairn-robot)
 endif()
+
+# Navigation on the SLAM-corrected pose: a real cairn-robot with a large wheel error through
+# a door with and without the map→odometry correction (issue 5).
+cairn_add_test(test_pose_corrected_tour SOURCES test_pose_corrected_tour.cpp
+  LIBS cairn_team_runtime LABELS integration slow TIMEOUT 240)
+if(TARGET cairn-robot)
+  add_dependencies(test_pose_corrected_tour cairn-robot)
+endif()
