@@ -39,7 +39,9 @@ add_library(cairn_console STATIC
   console/gamepad_source.cpp console/gamepad_source.h
   console/teleop_controller.cpp console/teleop_controller.h
   console/robot_wizard_wiring.cpp console/robot_wizard_wiring.h
-  console/map_tabs.cpp console/map_tabs.h)
+  console/map_tabs.cpp console/map_tabs.h
+  console/session_3d_source.cpp console/session_3d_source.h
+  console/session_3d_panel.cpp console/session_3d_panel.h)
 target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/console
   ${CMAKE_SOURCE_DIR}/core)
 target_link_libraries(cairn_console PUBLIC cairn_cli cairn_team_runtime cairn_protocol cairn_team cairn_slam cairn_store cairn_maps cairn_widgets

@@ -4,6 +4,7 @@
 #include "gamepad_source.h"
 #include "robot_wizard_wiring.h"
 #include "map_tabs.h"
+#include "session_3d_panel.h"
 #include "scenario.h"
 #include "simulated_team.h"
 #include "team_runtime.h"
@@ -11,6 +12,7 @@
 #include "waypoint_commands.h"
 
 #include "protocol/layout_loader.h"
+#include "store/replay_reader.h"
 #include "widgets/connection_manager_widget.h"
 #include "widgets/link_status_widget.h"
 #include "widgets/module_settings_widget.h"
@@ -341,8 +343,14 @@ void MainWindow::start() {
   // The wizard's robots live in the database the session is recorded to (--db), if any.
   if (!options_.databaseUri.isEmpty()) {
     QString storeWhy;
-    if (const auto store = StoreSettings::fromUri(options_.databaseUri, &storeWhy)) robotWizard_->setStore(*store);
-    else showProblem(storeWhy);
+    if (const auto store = StoreSettings::fromUri(options_.databaseUri, &storeWhy)) {
+      robotWizard_->setStore(*store);
+      // … and the 3D tab offers its recorded sessions.
+      if (Session3dPanel *sessions = mapTabs_->session3d())
+        if (const QString why = sessions->setDatabase(*store); !why.isEmpty()) showProblem(why);
+    } else {
+      showProblem(storeWhy);
+    }
   }
   if (const QString why = robotWizard_->loadTeam(); !why.isEmpty()) showProblem(why);
   // The SLAM thread and the recorder first, so they see every link and report from the start.
@@ -373,6 +381,14 @@ void MainWindow::start() {
 Link *MainWindow::addLink(const LinkSettings &settings) {
   auto *link = new Link(settings, this);
   coordinator_->addLink(link);
+  // A replayed dataset session (MRCLAM, CARMEN) is decoded by the layouts its robots were
+  // imported with; robots without a stored layout keep the default one.
+  if (settings.kind == LinkKind::Replay)
+    if (const auto store = StoreSettings::fromUri(settings.replayDatabase)) {
+      QHash<int, ProtocolLayoutPtr> layouts;
+      if (const QString error = ReplayReader::robotLayouts(*store, settings.replaySession, &layouts); !error.isEmpty()) showProblem(error);
+      for (auto it = layouts.cbegin(); it != layouts.cend(); ++it) coordinator_->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
+    }
   const QString name = link->settings().name;
   connect(link, &Link::frameRejected, this, [this, name](const Rejection &r) { packetLog_->addRejection(name, r, nowMs()); });
   links_.append(link);

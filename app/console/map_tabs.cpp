@@ -1,8 +1,11 @@
 #include "map_tabs.h"
+#include "session_3d_panel.h"
 
 #include <cmath>
 
 #include "vtk_view_widget.h"
+#include "vtk_view_host.h"
+#include "store/robot_definition.h"
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"
@@ -100,8 +103,9 @@ void MapTabs::build3dPage(QWidget *parent) {
   view3dProblem_.clear();
   auto *bar = new QToolBar(view3dPage_);
   bar->setObjectName(QStringLiteral("view3dToolbar"));
-  view3d_ = new view3d::VtkViewWidget({}, view3dPage_);
-  view3d_->setObjectName(QStringLiteral("view3d"));
+  // In a native window of its own, so the rest of the console is not GL-composited (vtk_view_host.h).
+  auto *host = new view3d::VtkViewHost({}, view3dPage_);
+  view3d_ = host->view();
   bar->addAction(tr("Overview"), view3d_, &view3d::VtkViewWidget::overview)->setToolTip(tr("Show the whole map (R)"));
   bar->addAction(tr("Top view"), view3d_, &view3d::VtkViewWidget::topView)->setToolTip(tr("Look straight down (T)"));
   follow_ = bar->addAction(tr("Follow selected robot"));
@@ -112,12 +116,61 @@ void MapTabs::build3dPage(QWidget *parent) {
     const QSignalBlocker block(follow_);
     follow_->setChecked(robot >= 0);
   });
+  sensorFrames_ = bar->addAction(tr("Sensor frames"));
+  sensorFrames_->setObjectName(QStringLiteral("view3dSensorFrames"));
+  sensorFrames_->setCheckable(true);
+  sensorFrames_->setChecked(view3d_->scene().layerVisible(view3d::SceneLayer::SensorFrames));
+  sensorFrames_->setToolTip(tr("Show each sensor's mount pose on its robot as x/y/z axes (red, green, blue)"));
+  connect(sensorFrames_, &QAction::toggled, this, [this](bool on) {
+    view3d_->scene().setLayerVisible(view3d::SceneLayer::SensorFrames, on);
+    view3d_->sceneChanged();
+  });
   bar->addSeparator();
   bar->addAction(tr("Screenshot…"), this, &MapTabs::exportScreenshot);
   bar->addAction(tr("Export mesh…"), this, &MapTabs::exportMesh);
   connect(view3d_, &view3d::VtkViewWidget::robotPicked, this, &MapTabs::robotPicked);
   layout->addWidget(bar);
-  layout->addWidget(view3d_, 1);
+  // A recorded session of the team database, in a view of its own in the live view's place.
+  session3d_ = new Session3dPanel(
+      host,
+      [](QWidget *page) {
+        auto *sessionHost = new view3d::VtkViewHost({}, page);
+        return std::pair<QWidget *, view3d::VtkViewWidget *>(sessionHost, sessionHost->view());
+      },
+      view3dPage_);
+  connect(session3d_, &Session3dPanel::problem, this, &MapTabs::problem);
+  layout->addWidget(session3d_);
+  layout->addWidget(host, 1);
+}
+
+void MapTabs::setRobotDefinition(const RobotDefinition &robot) {
+  depthMounts_.remove(robot.networkId);
+  for (const SensorDefinition &s : robot.sensors)
+    if (s.type == QLatin1String("depth_camera") && !depthMounts_.contains(robot.networkId)) {
+      Eigen::Matrix<double, 6, 1> m;
+      m << s.mount.x, s.mount.y, s.mount.z, s.mount.roll, s.mount.pitch, s.mount.yaw;
+      depthMounts_.insert(robot.networkId, m);
+    }
+  if (!view3d_) return;
+  std::vector<view3d::SensorMount> mounts;
+  int next = 1;  // sensor 0 is the first laser: the mount laser scans are placed by
+  bool laser = false;
+  for (const SensorDefinition &s : robot.sensors) {
+    view3d::SensorMount m;
+    m.sensor = !laser && s.type == QLatin1String("laser") ? 0 : next++;
+    laser = laser || m.sensor == 0;
+    m.name = s.name.toStdString();
+    m.position = Eigen::Vector3d(s.mount.x, s.mount.y, s.mount.z);
+    m.rpy = Eigen::Vector3d(s.mount.roll, s.mount.pitch, s.mount.yaw);
+    mounts.push_back(std::move(m));
+  }
+  view3d_->scene().setSensorMounts(robot.networkId, std::move(mounts));
+  if (!robot.modelPath.isEmpty()) {
+    std::string why;
+    if (!view3d_->scene().setRobotModelFile(robot.networkId, robot.modelPath.toStdString(), &why))
+      emit problem(tr("robot %1's 3D model is not shown: %2").arg(robot.networkId).arg(QString::fromStdString(why)));
+  }
+  view3d_->sceneChanged();
 }
 
 void MapTabs::buildMapPage(QWidget *parent) {

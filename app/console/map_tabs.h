@@ -26,6 +26,9 @@ class QAction;
 class QLabel;
 class QWidget;
 
+namespace cairn {
+struct RobotDefinition;
+}
 namespace cairn::view3d {
 class VtkViewWidget;
 }
@@ -35,6 +38,8 @@ class TeamMapView;
 }  // namespace cairn::widgets
 
 namespace cairn::console {
+
+class Session3dPanel;
 
 class MapTabs : public QObject {
   Q_OBJECT
@@ -49,6 +54,8 @@ class MapTabs : public QObject {
   /// Null when OpenGL is not usable; then view3dProblem() says why.
   view3d::VtkViewWidget *view3d() const { return view3d_; }
   QString view3dProblem() const { return view3dProblem_; }
+  /// The 3D tab's recorded-session chooser and time slider; null when OpenGL is not usable.
+  Session3dPanel *session3d() const { return session3d_; }
   widgets::TeamMapView *teamMap() const { return teamMap_; }
   widgets::GridEditorWidget *editor() const { return editor_; }
 
@@ -68,6 +75,9 @@ class MapTabs : public QObject {
   void setSelectedRobot(int robot);
   /// A robot's tour as the console sent it, drawn as its waypoints.
   void setWaypoints(int robot, const QList<widgets::Waypoint> &tour);
+  /// The wizard's description of a robot for the 3D view: its sensors' mount poses (drawn
+  /// as frames; the first laser is the mount its scans are placed by) and its model file.
+  void setRobotDefinition(const RobotDefinition &robot);
   /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
   void redraw();
   /// Where the robot's odometry frame starts in the world (a simulated robot's start pose);
@@ -94,8 +104,10 @@ class MapTabs : public QObject {
   QWidget *mapPage_ = nullptr;
   QWidget *editorPage_ = nullptr;
   view3d::VtkViewWidget *view3d_ = nullptr;
+  Session3dPanel *session3d_ = nullptr;
   QString view3dProblem_;
   QAction *follow_ = nullptr;
+  QAction *sensorFrames_ = nullptr;  ///< the 3D toolbar's sensor-frame toggle
   widgets::TeamMapView *teamMap_ = nullptr;
   widgets::GridEditorWidget *editor_ = nullptr;
   QLabel *mapStatus_ = nullptr;

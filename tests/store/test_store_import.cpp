@@ -79,6 +79,9 @@ class TestStoreImport : public QObject {
     QCOMPARE(count(c, QStringLiteral("barcodes")), 5);
     QCOMPARE(count(c, QStringLiteral("robots")), 2);
     QCOMPARE(s.rows.value(QStringLiteral("odometry")), 6);
+    // Every odometry and range-bearing record is also a raw packet of the mrclam-robot layout, for replay.
+    QCOMPARE(count(c, QStringLiteral("raw_packets")), 6 + 4);
+    QCOMPARE(s.rows.value(QStringLiteral("raw_packets")), 6 + 4);
     std::vector<RangeBearingRow> seen;
     QCOMPARE(ReportQueries(c).rangeBearing({}, &seen), QString());
     QCOMPARE(seen.front().barcode, 41);
@@ -128,6 +131,7 @@ class TestStoreImport : public QObject {
     std::vector<OdometryRow> odometry;
     QCOMPARE(ReportQueries(c).odometry({}, &odometry), QString());
     QCOMPARE(odometry.size(), 2u);
+    QCOMPARE(count(c, QStringLiteral("raw_packets")), 2 + 2);  // two ODOM, one 180-range scan in two fragments
     QCOMPARE(odometry[1].v, 0.2);
     QCOMPARE(odometry[1].w, 0.05);
   }
