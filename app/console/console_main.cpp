@@ -4,6 +4,7 @@
 #include "main_window.h"
 
 #include "cli/subcommands.h"
+#include "vtk_view_host.h"
 #include "vtk_view_widget.h"
 
 #include <QApplication>
@@ -45,7 +46,7 @@ int runConsole(int argc, char **argv) {
   int exitCode = 0;
   if (options.quitAfterSeconds > 0) {
     QTimer::singleShot(static_cast<int>(options.quitAfterSeconds * 1000), &window, [&window, &exitCode, options] {
-      if (!options.screenshotPath.isEmpty() && !window.grab().save(options.screenshotPath)) {
+      if (!options.screenshotPath.isEmpty() && !view3d::VtkViewHost::grabWithViews(&window).save(options.screenshotPath)) {
         QTextStream(stderr) << "cairn: cannot write the screenshot " << options.screenshotPath << "\n";
         exitCode = 1;
       }

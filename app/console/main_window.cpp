@@ -119,6 +119,7 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
 
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
     packetLog_->addReport(report);
+    robotList_->noteReport(report);  // mode and battery columns
     sensorData_->addReport(report);
     mapTabs_->onReport(report);
     onReport(report);
@@ -480,8 +481,10 @@ void MainWindow::redraw() {
   const qint64 now = nowMs();
   QHash<QString, widgets::RobotListWidget::LinkSummary> linkSummaries;
   for (const Link *link : links_) {
-    linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri()});
-    linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), link->statistics());
+    const LinkStatistics &stats = link->statistics();
+    linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri(), stats.framer.packets, stats.framer.rejectedFrames(),
+                                                 stats.packetsInPerSecond});
+    linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), stats);
   }
   const QList<RobotInfo> robots = coordinator_->robots();
   robotList_->showRobots(robots, linkSummaries, now);

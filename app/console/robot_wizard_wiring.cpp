@@ -1,6 +1,7 @@
 #include "robot_wizard_wiring.h"
 
 #include "main_window.h"
+#include "map_tabs.h"
 
 #include "protocol/layout_loader.h"
 #include "store/robot_catalog.h"
@@ -133,6 +134,7 @@ void RobotWizardWiring::makeLive(const RobotDefinition &robot) {
   Coordinator *coordinator = window_->coordinator();
   coordinator->setRobotName(uint8_t(robot.networkId), robot.name);
   if (layout.ok()) coordinator->setRobotLayout(uint8_t(robot.networkId), layout.layout);
+  window_->mapTabs()->setRobotDefinition(robot);  // sensor frames and model in the 3D view
   const QString uri = normalisedUri(robot.linkUri);
   if (uri.isEmpty()) return;
   for (const Link *link : window_->links())

@@ -10,6 +10,7 @@
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"
+#include "vtk_view_host.h"
 
 #include <QDir>
 #include <QLabel>
@@ -33,7 +34,7 @@ void saveLook(QWidget &widget, const QString &view) {
   QDir().mkpath(dir);
   QTest::qWait(250);
   const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
-  QVERIFY2(widget.grab().save(path), qPrintable(path));
+  QVERIFY2(view3d::VtkViewHost::grabWithViews(&widget).save(path), qPrintable(path));  // the 3D view is a native window
 }
 
 DecodedReport deadReckoning(const ProtocolLayoutPtr &layout, uint8_t robot, double x, double y, double theta) {
