@@ -22,7 +22,7 @@ QTextStream &out() {
 
 void printUsage() {
   err() << "usage: cairn run --scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-           "                 [--trajectories] [--no-pose-correction]\n"
+           "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
            "  --scenario       a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
            "                   one: thesis-office, building-4\n"
            "  --duration S     seconds of real time to run (default: the scenario's)\n"
@@ -35,7 +35,10 @@ void printUsage() {
            "  --no-pose-correction\n"
            "                   send each tour once in the odometry frame of the start pose and let the\n"
            "                   robots drive it by dead reckoning alone (default: the waypoints follow\n"
-           "                   the SLAM-corrected pose; for comparison)\n";
+           "                   the SLAM-corrected pose; for comparison)\n"
+           "  --localize-against LINES.xml\n"
+           "                   localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
+           "                   is the fixed map; scan lines correct the poses only, nothing is mapped\n";
   err().flush();
 }
 
@@ -50,7 +53,7 @@ int fail(const QString &message, int code) {
 namespace cairn::cli {
 
 int runRunCommand(const QStringList &args) {
-  QString scenarioArg, reportPath, db;
+  QString scenarioArg, reportPath, db, priorMap;
   double duration = 0;
   bool trajectories = false;
   bool poseCorrection = true;
@@ -77,6 +80,8 @@ int runRunCommand(const QStringList &args) {
         return fail("--duration needs a positive number of seconds, not '" + v + "'", 2);
     } else if (a == "--trajectories") {
       trajectories = true;
+    } else if (a == "--localize-against") {
+      if (!value(priorMap)) return fail("--localize-against needs a line-map XML file", 2);
     } else if (a == "--no-pose-correction") {
       poseCorrection = false;
     } else {
@@ -99,9 +104,11 @@ int runRunCommand(const QStringList &args) {
   options.databaseUri = db;
   options.withTrajectories = trajectories;
   options.poseCorrection = poseCorrection;
+  options.localizeAgainst = priorMap;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s"
-        << (poseCorrection ? "" : ", without pose correction") << "…\n";
+        << (poseCorrection ? "" : ", without pose correction")
+        << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
   const console::ScenarioRunResult r = console::runScenario(options);
   if (!r.ok) return fail(r.error, 1);
@@ -130,6 +137,9 @@ int runRunCommand(const QStringList &args) {
                    .arg(f.waypointErrorMean, 0, 'f', 3)
                    .arg(f.waypointErrorMax, 0, 'f', 3)
                    .arg(f.uploads);
+  if (!priorMap.isEmpty())
+    out() << QString("localization: %1 walls in %2; %3 scan lines paired with a wall, %4 matched none (left out)\n")
+                 .arg(r.priorWalls).arg(priorMap).arg(r.priorMatched).arg(r.priorUnmatched);
   const auto &m = r.map;
   out() << QString("map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
                    "walls: %7 seen of %8, %9 mapped, %10 missed\n")

@@ -17,6 +17,9 @@ QString consoleOptionsHelp() {
       "                        postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (default: cairn.db\n"
       "                        in the application data folder)\n"
       "  --no-db               do not record\n"
+      "  --localize-against LINES.xml\n"
+      "                        localization mode: the line map (SPEC §6 XML) is fixed, scans\n"
+      "                        correct the robots' poses only\n"
       "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
       "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT, tcp:HOST:PORT or\n"
       "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
@@ -92,6 +95,11 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       if (!StoreSettings::fromUri(*v, &why)) result.error = QStringLiteral("--db: ") + why;
       o.databaseUri = *v;
       o.record = true;
+    } else if (arg == QLatin1String("--localize-against")) {
+      const auto v = value();
+      if (!v) break;
+      if (v->isEmpty()) result.error = QStringLiteral("--localize-against needs a line-map XML file");
+      o.localizeAgainst = *v;
     } else if (arg == QLatin1String("--no-db")) {
       o.record = false;
     } else if (arg == QLatin1String("--link")) {

@@ -22,6 +22,7 @@ struct ConsoleOptions {
   QString scenario;
   QString databaseUri;            ///< --db; empty: the default SQLite file
   bool record = false;            ///< record the session; the command line's default is true (--no-db: false)
+  QString localizeAgainst;        ///< a line-map XML: SLAM in localization mode against it (walls fixed)
 };
 
 /// The scenario the console starts when nothing else is asked for.

@@ -11,6 +11,7 @@
 #include "teleop_controller.h"
 #include "waypoint_commands.h"
 
+#include "PriorMapFile.h"
 #include "protocol/layout_loader.h"
 #include "store/replay_reader.h"
 #include "widgets/connection_manager_widget.h"
@@ -425,6 +426,18 @@ void MainWindow::startSimulatedTeam() {
       return;
     }
     runtime_->useScenario(*scenario);  // start poses for SLAM, tours sent when each robot is heard
+  }
+  if (!options_.localizeAgainst.isEmpty()) {
+    std::string priorWhy;
+    if (auto prior = slam::loadPriorMap(options_.localizeAgainst.toStdString(), &priorWhy)) {
+      statusBar()->showMessage(tr("localization mode: %1 walls of %2 fixed").arg(prior->lines().size()).arg(options_.localizeAgainst),
+                               kStatusMessageMs);
+      runtime_->setPriorMap(std::move(*prior));
+    } else {
+      showProblem(tr("--localize-against: %1").arg(QString::fromStdString(priorWhy)));
+    }
+  }
+  if (scenario) {
     if (QString mapWhy; !mapTabs_->loadWorld(scenario->worldPath, &mapWhy))
       showProblem(tr("the map tabs cannot show the scenario's world: %1").arg(mapWhy));
     for (const ScenarioRobot &r : scenario->robots) {

@@ -6,6 +6,7 @@
 #include "team_runtime.h"
 
 #include "Angle.h"
+#include "PriorMapFile.h"
 #include "TrajectoryMetrics.h"
 #include "links/link.h"
 #include "maps/line_map_format.h"
@@ -246,6 +247,13 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.poseCorrection = options.poseCorrection;
   TeamRuntime runtime(&coordinator, runtimeOptions);
   runtime.useScenario(scenario);
+  if (!options.localizeAgainst.isEmpty()) {
+    std::string why;
+    auto prior = slam::loadPriorMap(options.localizeAgainst.toStdString(), &why);
+    if (!prior) return fail(QStringLiteral("--localize-against: %1").arg(QString::fromStdString(why)));
+    result.priorWalls = int(prior->lines().size());
+    runtime.setPriorMap(std::move(*prior));
+  }
   QSet<int> toured;
   QObject::connect(&runtime, &TeamRuntime::tourSent, [&toured](int robot, int) { toured.insert(robot); });
   std::map<int, std::vector<std::pair<int, double>>> arrivals;  ///< robot → (tour index, time)
@@ -322,6 +330,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   result.lastProblem = status.lastProblem;
   result.scans = runtime.slamCounters().scans;
   result.odometryReports = runtime.slamCounters().odometryReports;
+  result.priorMatched = runtime.slamCounters().priorMatched;
+  result.priorUnmatched = runtime.slamCounters().priorUnmatched;
   if (!runtime.latestSnapshot()) return fail(QStringLiteral("SLAM produced no map: no robot reported its dead reckoning"));
   const slam::SlamSnapshot &snapshot = *runtime.latestSnapshot();
   if (snapshot.statistics.observeCalls > 0)
@@ -447,6 +457,12 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       {"scenario_file", scenario.path},
       {"duration_s", duration},
       {"pose_correction", options.poseCorrection},
+      {"mode", options.localizeAgainst.isEmpty() ? QStringLiteral("slam") : QStringLiteral("localization")},
+      {"prior_map", options.localizeAgainst.isEmpty()
+                        ? QJsonValue()
+                        : QJsonValue(QJsonObject{{"file", options.localizeAgainst}, {"walls", result.priorWalls},
+                                                 {"lines_matched", qint64(result.priorMatched)},
+                                                 {"lines_unmatched", qint64(result.priorUnmatched)}})},
       {"robots", robotsJson},
       {"map", mapJson},
       {"features", QJsonObject{{"lines", int(snapshot.lines.size())}, {"points", int(snapshot.points.size())},

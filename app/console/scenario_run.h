@@ -31,6 +31,7 @@ struct ScenarioRunOptions {
   double joinTimeout = 15.0;     ///< [s] every robot must be heard within this
   bool poseCorrection = true;    ///< false: tours driven by dead reckoning alone (for comparison)
   bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
+  QString localizeAgainst;       ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
 };
 
 struct RobotRunFigures {
@@ -82,6 +83,9 @@ struct ScenarioRunResult {
   double updateMicrosMean = 0.0; ///< SLAM: mean thread CPU time of one observation call
   long scans = 0;
   long odometryReports = 0;
+  int priorWalls = 0;            ///< localization mode: walls of the prior map
+  long priorMatched = 0;         ///< … scan lines paired with one of them
+  long priorUnmatched = 0;
   int problems = 0;
   QString lastProblem;
   QJsonObject json;              ///< the report (the shape of `cairn slam --report`)

@@ -103,8 +103,15 @@ void SlamWorker::laserScan(const cairn::LaserScan &scan)
     for (const auto &l : lines)
         obs.push_back(slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor));
     const double time = std::max(scan.receivedAt, lastDataTime_);
-    if (!obs.empty())
+    if (!obs.empty() && options_.priorMap) {
+        const slam::PriorMapOutcome out = options_.priorMap->localize(*slam_, robot, obs);
+        counters_.priorMatched += out.matched;
+        counters_.priorUnmatched += out.unmatched;
+        if (!out.error.empty())
+            emit problem(QString::fromStdString("localization against the prior map: " + out.error));
+    } else if (!obs.empty()) {
         slam_->observeLines(robot, time, obs);
+    }
     if (time - lastDuplicateCheck_ > options_.duplicateCheckPeriod) {
         slam_->mergeDuplicates();
         lastDuplicateCheck_ = time;

@@ -17,6 +17,7 @@
 #include "EkfSlamOptions.h"
 #include "LaserLineExtractor.h"
 #include "PlaneExtractor.h"
+#include "PriorMap.h"
 #include "SlamSnapshot.h"
 
 #include <QElapsedTimer>
@@ -60,6 +61,9 @@ struct SlamWorkerOptions {
     DepthMount depthMount;
     double planeRhoSigmaFloor = 0.03;        ///< [m] added to each extracted plane's σ_ρ
     double planeAngleSigmaFloor = 0.03;      ///< [rad] added to σ_θ and σ_φ
+    /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
+    /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
+    std::shared_ptr<const slam::PriorMap> priorMap;
 };
 
 /// What the worker did, for a status line.
@@ -71,6 +75,8 @@ struct SlamWorkerCounters {
     long clouds = 0;
     long cloudsOfUnknownRobots = 0;
     long planeObservations = 0;  ///< planes extracted from the clouds and handed to the filter
+    long priorMatched = 0;       ///< localization mode: lines paired with a wall of the prior map
+    long priorUnmatched = 0;     ///< … and lines that matched no wall (left out)
     long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
     long snapshots = 0;
 };
@@ -92,6 +98,8 @@ public slots:
     void deadReckoning(int robot, double x, double y, double theta, double time);
     /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
     void laserScan(const cairn::LaserScan &scan);
+    /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
+    void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
     /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
     /// planes extracted (PlaneExtractor), fed to the filter as plane observations.
     void depthCloud(const cairn::DepthCloud &cloud);

@@ -122,6 +122,7 @@ QString TeamRuntime::start() {
 
   slamThread_ = new QThread(this);
   slamThread_->setObjectName(QStringLiteral("cairn-slam"));
+  if (priorMap_) options_.slam.priorMap = std::make_shared<const slam::PriorMap>(priorMap_->translated(-mapOrigin_));
   worker_ = new SlamWorker(options_.slam);
   worker_->moveToThread(slamThread_);
   connect(slamThread_, &QThread::finished, worker_, &QObject::deleteLater);
@@ -178,6 +179,13 @@ Eigen::Vector2d TeamRuntime::originAwayFromWalls(const std::vector<std::pair<Eig
       }
     }
   return best;
+}
+
+void TeamRuntime::setPriorMap(slam::PriorMap walls) {
+  priorMap_ = std::move(walls);
+  if (!worker_) return;  // start() hands it over
+  auto inFilterFrame = std::make_shared<const slam::PriorMap>(priorMap_->translated(-mapOrigin_));
+  QMetaObject::invokeMethod(worker_, [w = worker_, inFilterFrame] { w->setPriorMap(inFilterFrame); }, Qt::QueuedConnection);
 }
 
 void TeamRuntime::useScenario(const Scenario &scenario) {

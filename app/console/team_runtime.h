@@ -134,6 +134,9 @@ class TeamRuntime : public QObject {
   /// Where the filter's frame origin lies in the world frame (see above); call before start().
   void setMapOrigin(double x, double y) { mapOrigin_ = Eigen::Vector2d(x, y); }
   Eigen::Vector2d mapOrigin() const { return mapOrigin_; }
+  /// Localization mode: the team is localized against these walls (world frame) instead of
+  /// mapping. Call after useScenario() (which may move the map origin), before or after start().
+  void setPriorMap(slam::PriorMap walls);
   /// The point of the walls' bounding box farthest from every wall's infinite line.
   static Eigen::Vector2d originAwayFromWalls(const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> &walls);
   /// The scenario's start poses and tours, and a map origin away from its walls.
@@ -198,6 +201,7 @@ class TeamRuntime : public QObject {
   SlamWorker *worker_ = nullptr;  ///< lives on slamThread_, deleted there
   qint64 originMs_ = 0;
   Eigen::Vector2d mapOrigin_ = Eigen::Vector2d::Zero();
+  std::optional<slam::PriorMap> priorMap_;  ///< world frame
   qint64 sessionId_ = 0;
   QHash<int, Eigen::Vector3d> startPoses_;
   QHash<int, QList<ScenarioWaypoint>> tours_;   ///< not sent yet

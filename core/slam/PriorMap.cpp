@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <cmath>
 #include <limits>
 
 namespace cairn::slam {
@@ -14,6 +15,18 @@ PriorMap::PriorMap(std::vector<PriorLine> lines, PriorMapOptions options)
 {
     for (auto &l : lines_)
         l.line = LineModel::normalise(l.line);
+}
+
+PriorMap PriorMap::translated(const Eigen::Vector2d &shift) const
+{
+    std::vector<PriorLine> moved = lines_;
+    for (PriorLine &p : moved) {
+        const Eigen::Vector2d n(std::cos(p.line.y()), std::sin(p.line.y()));
+        p.line = LineModel::normalise(Eigen::Vector2d(p.line.x() + shift.dot(n), p.line.y()));
+        p.segment.a += shift;
+        p.segment.b += shift;
+    }
+    return PriorMap(std::move(moved), options_);
 }
 
 int PriorMap::associate(const Eigen::Vector3d &pose, const Eigen::Matrix3d &poseCovariance,

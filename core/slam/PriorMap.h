@@ -59,6 +59,10 @@ public:
     PriorMapOptions &options() { return options_; }
     bool empty() const { return lines_.empty(); }
 
+    /// The same walls in a frame whose origin lies at −shift of this one (every point moves
+    /// by +shift): ρ grows by shift·n, the extents move along.
+    PriorMap translated(const Eigen::Vector2d &shift) const;
+
     /// Pairs the robot's line observations (robot frame) with the prior lines and corrects
     /// the robot's pose (and, through P, what is correlated with it) in one update.
     PriorMapOutcome localize(EkfSlam &slam, int robotId, const std::vector<LineObservation> &observations) const;

@@ -1,7 +1,5 @@
 #include "PriorMapFile.h"
 
-#include "LineModel.h"
-
 #include "maps/line_map.h"
 #include "maps/line_map_format.h"
 
@@ -14,15 +12,14 @@ PriorMap priorMapFromLineMap(const maps::LineMap &map, bool centreFrame, PriorMa
     std::vector<PriorLine> lines;
     lines.reserve(map.segments().size());
     for (const maps::LineMapSegment &s : map.segments()) {
-        // (ρ, θ) after the shift: the normal keeps its direction, ρ moves by the shift along it.
-        const double rho = s.rho + dx * std::cos(s.theta) + dy * std::sin(s.theta);
         PriorLine p;
-        p.line = LineModel::normalise(Eigen::Vector2d(rho, s.theta));
-        p.segment.a = Eigen::Vector2d(s.start.x + dx, s.start.y + dy);
-        p.segment.b = Eigen::Vector2d(s.end.x + dx, s.end.y + dy);
+        p.line = Eigen::Vector2d(s.rho, s.theta);
+        p.segment.a = Eigen::Vector2d(s.start.x, s.start.y);
+        p.segment.b = Eigen::Vector2d(s.end.x, s.end.y);
         lines.push_back(p);
     }
-    return PriorMap(std::move(lines), options);
+    const PriorMap centred(std::move(lines), options);
+    return centreFrame ? centred : centred.translated(Eigen::Vector2d(dx, dy));
 }
 
 std::optional<PriorMap> loadPriorMap(const std::string &path, std::string *error, bool centreFrame,

@@ -73,3 +73,9 @@ cairn_add_test(test_pose_corrected_tour SOURCES test_pose_corrected_tour.cpp
 if(TARGET cairn-robot)
   add_dependencies(test_pose_corrected_tour cairn-robot)
 endif()
+# Localization mode: a real cairn-robot localized against the office line map (walls fixed).
+cairn_add_test(test_localization_run SOURCES test_localization_run.cpp
+  LIBS cairn_team_runtime LABELS integration slow TIMEOUT 180)
+if(TARGET cairn-robot)
+  add_dependencies(test_localization_run cairn-robot)
+endif()
