@@ -10,6 +10,7 @@
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"
 
+#include "PoseComposition.h"
 #include "maps/map_server_format.h"
 #include "maps/mapinfo_format.h"
 
@@ -229,22 +230,8 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   return true;
 }
 
-namespace {
-
-// a ⊕ b: pose b, given in the frame of pose a, in a's parent frame.
-Eigen::Vector3d composePoses(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), std::remainder(a.z() + b.z(), 2 * M_PI)};
-}
-
-// a⁻¹ ⊕ b: pose b seen from pose a.
-Eigen::Vector3d relativePose(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-  const double c = std::cos(a.z()), s = std::sin(a.z());
-  const double dx = b.x() - a.x(), dy = b.y() - a.y();
-  return {c * dx + s * dy, -s * dx + c * dy, std::remainder(b.z() - a.z(), 2 * M_PI)};
-}
-
-}  // namespace
+using slam::composePoses;
+using slam::relativePose;
 
 void MapTabs::setOdometryOrigin(int robot, const Eigen::Vector3d &origin) { odometryOrigin_.insert(robot, origin); }
 
