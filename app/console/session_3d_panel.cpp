@@ -5,6 +5,7 @@
 #include <QBoxLayout>
 #include <QComboBox>
 #include <QDateTime>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QSlider>
@@ -53,10 +54,12 @@ Session3dPanel::~Session3dPanel() = default;
 
 QString Session3dPanel::setDatabase(const StoreSettings &settings) {
   settings_ = settings;
-  std::vector<ViewableSession> sessions;
-  const QString error = Session3dSource::listSessions(settings, &sessions);
   const QSignalBlocker block(chooser_);
   while (chooser_->count() > 1) chooser_->removeItem(1);
+  // A --db file the console is about to create holds no session yet: nothing to offer, no error.
+  if (settings.engine == StoreEngine::Sqlite && !QFileInfo::exists(settings.sqlitePath)) return {};
+  std::vector<ViewableSession> sessions;
+  const QString error = Session3dSource::listSessions(settings, &sessions);
   for (const ViewableSession &s : sessions)
     chooser_->addItem(tr("#%1 %2 (%3, %4 s)").arg(s.id).arg(s.name, s.source).arg(s.lastS - s.firstS, 0, 'f', 0), s.id);
   return error;

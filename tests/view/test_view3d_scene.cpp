@@ -52,6 +52,7 @@ private slots:
     void ellipseOfABadCovarianceIsEmpty();
     void lineSigmaGrowsAlongTheLine();
     void planeSquareLiesOnThePlane();
+    void planeWithBoundaryIsDrawnAsItsPolygon();
     void scanMakesPointsAndJoinedWalls();
     void missingReturnsAndGapsSplitTheWall();
     void wallSeenAgainIsNotDrawnAgain();
@@ -259,6 +260,33 @@ void TestView3dScene::snapshotRedrawsFeaturesInPlace()
     QCOMPARE(scene.statistics().lineFeatures, 1);
     QCOMPARE(scene.statistics().planeFeatures, 1);
     QCOMPARE(scene.statistics().pointFeatures, 1);
+}
+
+void TestView3dScene::planeWithBoundaryIsDrawnAsItsPolygon()
+{
+    // A plane feature with an observed extent is drawn as that convex polygon (issue 8:
+    // "plane features as polygons with their boundaries"), not as the default square.
+    auto renderer = vtkSmartPointer<vtkRenderer>::New();
+    TeamSceneBuilder scene(renderer);
+    slam::SlamSnapshot snap;
+    slam::SlamSnapshot::Plane plane;
+    plane.params = {3.0, 0.0, std::numbers::pi / 2}; // the wall x = 3
+    plane.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+    plane.boundary = {{3.0, -1.0, 0.0}, {3.0, 1.5, 0.0}, {3.0, 2.0, 1.0}, {3.0, 0.5, 1.8}, {3.0, -1.0, 1.2}};
+    snap.planes.push_back(plane);
+    scene.applySnapshot(snap);
+    auto geometry = scene.accumulatedGeometry();
+    QCOMPARE(geometry->GetNumberOfPolys(), vtkIdType(1));
+    vtkIdType n = 0;
+    const vtkIdType *ids = nullptr;
+    geometry->GetPolys()->InitTraversal();
+    QVERIFY(geometry->GetPolys()->GetNextCell(n, ids));
+    QCOMPARE(n, vtkIdType(plane.boundary.size()));
+    for (vtkIdType i = 0; i < n; ++i) {
+        double p[3];
+        geometry->GetPoint(ids[i], p);
+        QVERIFY((Eigen::Vector3d(p[0], p[1], p[2]) - plane.boundary[static_cast<std::size_t>(i)]).norm() < 1e-6);
+    }
 }
 
 void TestView3dScene::wallHeightScalesTheWallsDrawnAlready()

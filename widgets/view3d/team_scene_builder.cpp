@@ -654,24 +654,36 @@ void TeamSceneBuilder::applySnapshot(const slam::SlamSnapshot &snapshot)
     }
     for (const auto &plane : snapshot.planes) {
         if (!plane.params.allFinite()) continue;
-        const auto square = planeSquare(plane.params, options_.planeExtent, h / 2);
-        vtkIdType poly[4], ring[5];
-        for (int i = 0; i < 4; ++i) {
-            poly[i] = featurePlanes_.add(square[static_cast<std::size_t>(i)]);
-            ring[i] = featureOutlines_.add(square[static_cast<std::size_t>(i)]);
+        // The plane's observed extent (its convex boundary) when the filter has one; a square
+        // of planeExtent around the foot point otherwise.
+        std::vector<Eigen::Vector3d> outline;
+        if (plane.boundary.size() >= 3) {
+            outline = plane.boundary;
+        } else {
+            const auto square = planeSquare(plane.params, options_.planeExtent, h / 2);
+            outline.assign(square.begin(), square.end());
         }
-        ring[4] = ring[0];
-        featurePlanes_.polys->InsertNextCell(4, poly);
-        featureOutlines_.lines->InsertNextCell(5, ring);
+        const auto corners = static_cast<vtkIdType>(outline.size());
+        std::vector<vtkIdType> poly, ring;
+        poly.reserve(outline.size());
+        ring.reserve(outline.size() + 1);
+        for (const Eigen::Vector3d &c : outline) {
+            poly.push_back(featurePlanes_.add(c));
+            ring.push_back(featureOutlines_.add(c));
+        }
+        ring.push_back(ring.front());
+        featurePlanes_.polys->InsertNextCell(corners, poly.data());
+        featureOutlines_.lines->InsertNextCell(corners + 1, ring.data());
         const double sigmaRho = plane.covariance(0, 0) > 0 ? std::sqrt(plane.covariance(0, 0)) : 0.0;
         if (sigmaRho > 0 && std::isfinite(sigmaRho)) {
             const Eigen::Vector3d n = planeNormal(plane.params);
             for (double side : {-1.0, 1.0}) {
-                vtkIdType off[5];
-                for (int i = 0; i < 4; ++i)
-                    off[i] = featureCovariances_.add(square[static_cast<std::size_t>(i)] + side * k * sigmaRho * n);
-                off[4] = off[0];
-                featureCovariances_.lines->InsertNextCell(5, off);
+                std::vector<vtkIdType> off;
+                off.reserve(outline.size() + 1);
+                for (const Eigen::Vector3d &c : outline)
+                    off.push_back(featureCovariances_.add(c + side * k * sigmaRho * n));
+                off.push_back(off.front());
+                featureCovariances_.lines->InsertNextCell(corners + 1, off.data());
             }
         }
     }
