@@ -72,14 +72,19 @@ Moments moments(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int
         if (weighted) {
             // σ⊥ = σ(r) |u·n| with r where the ray meets the first-pass plane: the weight must
             // not depend on the point's own noise, or the fit is pulled towards the sensor.
-            const double inv = 1.0 / std::sqrt(px * px + py * py + pz * pz);
-            const double ux = px * inv, uy = py * inv, uz = pz * inv;
-            const double cosIncidence = std::max(std::abs(ux * nx + uy * ny + uz * nz), 0.2); // grazing rays capped
-            const double r = std::min(absRho / cosIncidence, 1e3);
-            const double sigma = noise.sigma(r);
-            const double sp = sigma * cosIncidence;
-            w = 1.0 / (sp * sp);
-            nn.add(w * sigma * sigma, ux, uy, uz);
+            // In squares, without the square root, and with the two divisions that depend only on
+            // the point first: the chain sqrt → divide → divide → divide per point was the
+            // latency that bounded this loop (a 100,000-point fit per plane).
+            // c² = cos² of the incidence = (p·n)² / |p|², grazing rays capped at 0.2²;
+            // r² = ρ² / c²; w = 1 / (σ(r)² c²); the noise scatter adds w σ² u uᵀ = p pᵀ / (c² |p|²).
+            const double r2p = px * px + py * py + pz * pz;
+            const double pn = px * nx + py * ny + pz * nz;
+            const double invR2p = 1.0 / r2p, invPn2 = 1.0 / (pn * pn);
+            const double invC2 = std::min(r2p * invPn2, 25.0);
+            const double r2 = std::min(absRho * absRho * invC2, 1e6); // r ≤ 1 km
+            const double sigma = noise.sigma0 + noise.sigmaPerSquareMetre * r2;
+            w = invC2 / (sigma * sigma);
+            nn.add(invC2 * invR2p, px, py, pz);
             u1x += dx;
             u1y += dy;
             u1z += dz;
@@ -106,11 +111,6 @@ Moments moments(const std::vector<Eigen::Vector3f> &cloud, const std::vector<int
         m.Su = m.S;
     }
     return m;
-}
-
-double cross2(const Eigen::Vector2d &o, const Eigen::Vector2d &a, const Eigen::Vector2d &b)
-{
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
 } // namespace
@@ -222,38 +222,62 @@ std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &c
     // arc for a border, and the strip between the arc and an octagon holds thousands of points,
     // the 32-gon's a few hundred. Exact: the extremes themselves are kept (they lie on the
     // polygon, not strictly inside it).
-    std::array<double, 8> best;
-    best.fill(-std::numeric_limits<double>::infinity());
-    std::array<size_t, 8> arg{};
+    // The eight extremes as maxima and minima of x, y, x + y, y − x (the first point reaching
+    // each, in scalars the compiler keeps in registers; −x − y = −(x + y) exactly).
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    double hiX = -inf, hiS = -inf, hiY = -inf, hiT = -inf, loX = inf, loS = inf, loY = inf, loT = inf;
+    size_t aHiX = 0, aHiS = 0, aHiY = 0, aHiT = 0, aLoX = 0, aLoS = 0, aLoY = 0, aLoT = 0;
+    const double e1x = e1.x(), e1y = e1.y(), e1z = e1.z(), e2x = e2.x(), e2y = e2.y(), e2z = e2.z();
     for (size_t j = 0; j < indices.size(); ++j) {
-        const Eigen::Vector3d p = cloud[static_cast<size_t>(indices[j])].cast<double>();
-        const double x = e1.dot(p), y = e2.dot(p);
+        const Eigen::Vector3f &pf = cloud[static_cast<size_t>(indices[j])];
+        const double px = pf.x(), py = pf.y(), pz = pf.z();
+        const double x = e1x * px + e1y * py + e1z * pz, y = e2x * px + e2y * py + e2z * pz;
         q[j] = Eigen::Vector2d(x, y);
-        const std::array<double, 8> v = {x, x + y, y, y - x, -x, -x - y, -y, x - y}; // CCW directions
-        for (size_t d = 0; d < 8; ++d)
-            if (v[d] > best[d]) {
-                best[d] = v[d];
-                arg[d] = j;
-            }
+        const double sum = x + y, diff = y - x;
+        if (x > hiX) { hiX = x; aHiX = j; }
+        if (x < loX) { loX = x; aLoX = j; }
+        if (y > hiY) { hiY = y; aHiY = j; }
+        if (y < loY) { loY = y; aLoY = j; }
+        if (sum > hiS) { hiS = sum; aHiS = j; }
+        if (sum < loS) { loS = sum; aLoS = j; }
+        if (diff > hiT) { hiT = diff; aHiT = j; }
+        if (diff < loT) { loT = diff; aLoT = j; }
     }
+    const std::array<size_t, 8> arg = {aHiX, aHiS, aHiY, aHiT, aLoX, aLoS, aLoY, aLoT}; // CCW directions
     auto polygonOf = [](std::vector<Eigen::Vector2d> ext) {
         ext.erase(std::unique(ext.begin(), ext.end()), ext.end());
         while (ext.size() > 1 && ext.front() == ext.back())
             ext.pop_back();
         return ext;
     };
-    auto strictlyInside = [](const std::vector<Eigen::Vector2d> &poly, const Eigen::Vector2d &p) {
+    // The edges of a filter polygon as origin and direction, so the test of a point is four
+    // products an edge (it runs for every inlier: with a modulo and the vertex lookups per edge
+    // it was most of planeBoundary's time). The test is the sign of (a − o) × (p − o).
+    struct Edge {
+        double ox, oy, dx, dy;
+    };
+    auto edgesOf = [](const std::vector<Eigen::Vector2d> &poly) {
+        std::vector<Edge> edges;
         if (poly.size() < 3)
+            return edges; // no area: nothing is strictly inside
+        for (size_t d = 0; d < poly.size(); ++d) {
+            const Eigen::Vector2d &o = poly[d], &a = poly[d + 1 == poly.size() ? 0 : d + 1];
+            edges.push_back({o.x(), o.y(), a.x() - o.x(), a.y() - o.y()});
+        }
+        return edges;
+    };
+    auto strictlyInside = [](const std::vector<Edge> &edges, const Eigen::Vector2d &p) {
+        if (edges.empty())
             return false;
-        for (size_t d = 0; d < poly.size(); ++d)
-            if (cross2(poly[d], poly[(d + 1) % poly.size()], p) <= 1e-12)
+        for (const Edge &e : edges)
+            if (e.dx * (p.y() - e.oy) - e.dy * (p.x() - e.ox) <= 1e-12)
                 return false;
         return true;
     };
     std::vector<Eigen::Vector2d> ext8;
     for (const size_t j : arg)
         ext8.push_back(q[j]);
-    const auto oct = polygonOf(std::move(ext8));
+    const auto oct = edgesOf(polygonOf(std::move(ext8)));
     std::vector<Eigen::Vector2d> cand;
     for (size_t j = 0; j < indices.size(); ++j)
         if (!strictlyInside(oct, q[j]))
@@ -270,7 +294,7 @@ std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &c
                     ext[static_cast<size_t>(d)] = p;
                 }
         }
-        const auto poly = polygonOf(std::move(ext));
+        const auto poly = edgesOf(polygonOf(std::move(ext)));
         std::erase_if(cand, [&](const Eigen::Vector2d &p) { return strictlyInside(poly, p); });
     }
     const auto hull = convexHull2d(std::move(cand));
@@ -391,10 +415,23 @@ void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
         work_[static_cast<size_t>(slot)] = cloud[static_cast<size_t>(picked[k])];
         workIndex_[static_cast<size_t>(slot)] = picked[k];
         workCell_[static_cast<size_t>(slot)] = cellOf[k];
+        cellOf[k] = slot; // from here on: the slot of picked[k]
     }
     workRemaining_.resize(picked.size());
     for (size_t k = 0; k < picked.size(); ++k)
         workRemaining_[k] = static_cast<int>(k);
+    // Hough on an organised cloud draws ~16,000 triples a frame, and each sampled point's 3×3
+    // window was read where it lies in the 3.7 MB cloud (27 scattered cache lines a triple).
+    // So every working point's window is read once here, in image order, and the sampler takes
+    // the stored mean. RANSAC draws a few hundred triples and reads the windows as it goes.
+    smooth_.clear();
+    if (width_ > 0 && options_.method == PlaneMethod::RandomizedHough) {
+        smooth_.resize(picked.size());
+        for (size_t k = 0; k < picked.size(); ++k) {
+            SmoothedPoint &sp = smooth_[static_cast<size_t>(cellOf[k])];
+            sp.smoothed = smoothedPoint(picked[k], sp.point);
+        }
+    }
 }
 
 bool PlaneExtractor::sampleTriple(Hypothesis &h)
@@ -442,9 +479,20 @@ bool PlaneExtractor::sampleTriple(Hypothesis &h)
         return false;
     }
     if (width_ > 0) {
-        p1 = smoothedPoint(i1);
-        q[0] = smoothedPoint(j0);
-        q[1] = smoothedPoint(other);
+        const auto smoothed = [&](int slot) {
+            Eigen::Vector3d p;
+            if (smooth_.empty()) {
+                stats_.smoothedPoints += smoothedPoint(workIndex_[static_cast<size_t>(slot)], p) ? 1 : 0;
+            } else {
+                const SmoothedPoint &sp = smooth_[static_cast<size_t>(slot)];
+                p = sp.point;
+                stats_.smoothedPoints += sp.smoothed ? 1 : 0;
+            }
+            return p;
+        };
+        p1 = smoothed(i1);
+        q[0] = smoothed(j0);
+        q[1] = smoothed(other);
         nrm = (q[0] - p1).cross(q[1] - p1);
         area2 = nrm.norm();
         if (!(area2 > 0)) {
@@ -463,14 +511,14 @@ bool PlaneExtractor::sampleTriple(Hypothesis &h)
     return true;
 }
 
-Eigen::Vector3d PlaneExtractor::smoothedPoint(int workSlot)
+bool PlaneExtractor::smoothedPoint(int idx, Eigen::Vector3d &out) const
 {
     const std::vector<Eigen::Vector3f> &cloud = *cloud_;
-    const int idx = workIndex_[static_cast<size_t>(workSlot)];
     const Eigen::Vector3d centre = cloud[static_cast<size_t>(idx)].cast<double>();
+    out = centre;
     const int u = idx % width_, v = idx / width_;
     if (u == 0 || v == 0 || u == width_ - 1 || v == height_ - 1)
-        return centre;
+        return false;
     // The 3×3 window is used only when all nine returns are valid and the depths are smooth:
     // along each row and column the second difference x₋ + x₊ − 2x₀ of the depth x (zero on a
     // plane up to a curvature far below the noise over two pixels) stays within 3 σ of its noise
@@ -483,7 +531,7 @@ Eigen::Vector3d PlaneExtractor::smoothedPoint(int workSlot)
         for (int du = -1; du <= 1; ++du) {
             const size_t k = static_cast<size_t>(idx + dv * width_ + du);
             if (!valid_[k])
-                return centre;
+                return false;
             const Eigen::Vector3d p = cloud[k].cast<double>();
             r[static_cast<size_t>((dv + 1) * 3 + du + 1)] = p.x(); // depth along the optical axis
             sum += p;
@@ -493,10 +541,10 @@ Eigen::Vector3d PlaneExtractor::smoothedPoint(int workSlot)
         const size_t row = static_cast<size_t>(3 * k), col = static_cast<size_t>(k);
         if (std::abs(r[row] + r[row + 2] - 2.0 * r[row + 1]) > limit ||
             std::abs(r[col] + r[col + 6] - 2.0 * r[col + 3]) > limit)
-            return centre;
+            return false;
     }
-    ++stats_.smoothedPoints;
-    return sum / 9.0;
+    out = sum / 9.0;
+    return true;
 }
 
 int PlaneExtractor::collectInliers(const std::vector<Eigen::Vector3f> &points, const std::vector<int> &candidates,

@@ -136,7 +136,9 @@ private:
     std::vector<ExtractedPlane> run(const std::vector<Eigen::Vector3f> &cloud);
     void prepare(const std::vector<Eigen::Vector3f> &cloud);
     bool sampleTriple(Hypothesis &h);
-    Eigen::Vector3d smoothedPoint(int workSlot);
+    /// The 3×3 mean around cloud index idx when the window is whole and smooth (true), else the
+    /// point itself (false).
+    bool smoothedPoint(int idx, Eigen::Vector3d &out) const;
     /// Inliers of h among `points[candidates]` (indices into points) → out.
     int collectInliers(const std::vector<Eigen::Vector3f> &points, const std::vector<int> &candidates,
                        const Hypothesis &h, double band, std::vector<int> &out) const;
@@ -178,6 +180,12 @@ private:
     std::vector<int> workIndex_, workCell_, workRemaining_;
     std::vector<std::uint8_t> workAlive_;
     std::vector<int> cellStart_;
+    /// Hough on organised clouds: each working slot's smoothedPoint, computed once a frame.
+    struct SmoothedPoint {
+        Eigen::Vector3d point;
+        bool smoothed = false;
+    };
+    std::vector<SmoothedPoint> smooth_;
     Eigen::Vector3d gridOrigin_ = Eigen::Vector3d::Zero();
     double cellSize_ = 0.25;
     int nx_ = 0, ny_ = 0, nz_ = 0;
