@@ -366,7 +366,6 @@ void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
     workIndex_.clear();
     workCell_.clear();
     workRemaining_.clear();
-    workAlive_.clear();
     if (remaining_.empty())
         return;
     // Every k-th valid point. A regular stride keeps the density uniform over the image (the
@@ -408,7 +407,6 @@ void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
     work_.resize(picked.size());
     workIndex_.resize(picked.size());
     workCell_.resize(picked.size());
-    workAlive_.assign(picked.size(), 1);
     std::vector<int> fill(cellStart_.begin(), cellStart_.end() - 1);
     for (size_t k = 0; k < picked.size(); ++k) {
         const int slot = fill[static_cast<size_t>(cellOf[k])]++;
@@ -434,29 +432,111 @@ void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
     }
 }
 
+void PlaneExtractor::compactWorkingSet()
+{
+    // Slots keep their order (cell by cell), so the cells stay contiguous; only live points
+    // remain, and the sampler never draws a removed one.
+    size_t m = 0;
+    for (size_t k = 0; k < work_.size(); ++k) {
+        if (!alive_[static_cast<size_t>(workIndex_[k])])
+            continue;
+        work_[m] = work_[k];
+        workIndex_[m] = workIndex_[k];
+        workCell_[m] = workCell_[k];
+        if (!smooth_.empty())
+            smooth_[m] = smooth_[k];
+        ++m;
+    }
+    work_.resize(m);
+    workIndex_.resize(m);
+    workCell_.resize(m);
+    if (!smooth_.empty())
+        smooth_.resize(m);
+    std::fill(cellStart_.begin(), cellStart_.end(), 0);
+    for (const int c : workCell_)
+        ++cellStart_[static_cast<size_t>(c) + 1];
+    for (size_t c = 0; c + 1 < cellStart_.size(); ++c)
+        cellStart_[c + 1] += cellStart_[c];
+    workRemaining_.resize(m);
+    for (size_t k = 0; k < m; ++k)
+        workRemaining_[k] = static_cast<int>(k);
+}
+
+namespace {
+
+// A uniform integer in [0, n) from 32 random bits by multiply and shift (Lemire): the 64-bit
+// modulo it replaces was a division of ~40 cycles, several per sample.
+inline size_t below(std::uint64_t bits32, size_t n)
+{
+    return static_cast<size_t>(((bits32 & 0xffffffffULL) * static_cast<std::uint64_t>(n)) >> 32);
+}
+
+// The inlier test of a plane, one definition for the working-set refits, the full-cloud pass
+// and RANSAC's scoring: |n·p − ρ| within `base`, or within 3σ⊥, the ray noise projected on the
+// normal (3σ(r) cos incidence, grazing rays capped at cos 0.2), so a floor seen at grazing
+// angles keeps a narrow band and does not swallow the foot of the wall behind it, while a far
+// wall keeps the points its noise spreads. Squared, without a square root or a division:
+// d² r² ≤ (s0 + s2 r²)² max((n·p)², 0.04 r²). Branch-free, so the loops over it vectorise;
+// NaN points compare false.
+struct InlierBand {
+    float nx, ny, nz, rho, base, s0, s2;
+    InlierBand(const Eigen::Vector3d &normal, double planeRho, double band, const DepthNoiseModel &noise)
+        : nx(static_cast<float>(normal.x())), ny(static_cast<float>(normal.y())), nz(static_cast<float>(normal.z())),
+          rho(static_cast<float>(planeRho)), base(static_cast<float>(band)),
+          s0(static_cast<float>(3.0 * noise.sigma0)), s2(static_cast<float>(3.0 * noise.sigmaPerSquareMetre))
+    {
+    }
+    bool contains(float x, float y, float z) const
+    {
+        const float np = nx * x + ny * y + nz * z;
+        const float d = std::abs(np - rho);
+        const float r2 = x * x + y * y + z * z;
+        const float sr = s0 + s2 * r2;
+        const float c2 = std::max(np * np, 0.04f * r2); // cos² · r²
+        return (d <= base) | (d * d * r2 <= sr * sr * c2);
+    }
+    bool contains(const Eigen::Vector3f &p) const { return contains(p.x(), p.y(), p.z()); }
+};
+
+} // namespace
+
 bool PlaneExtractor::sampleTriple(Hypothesis &h)
 {
     ++stats_.samples;
     const size_t n = workRemaining_.size();
-    const int i1 = workRemaining_[static_cast<size_t>(rng_() % n)];
+    const int i1 = workRemaining_[below(rng_() >> 32, n)];
     Eigen::Vector3d p1 = work_[static_cast<size_t>(i1)].cast<double>();
     const int c = workCell_[static_cast<size_t>(i1)];
     const int cx = c % nx_, cy = (c / nx_) % ny_, cz = c / (nx_ * ny_);
     const double R = options_.sampleRadius;
+    // The 3×3×3 cells around p1's cell hold every point within R (cell ≥ R). Cells are stored
+    // x fastest, so each (y, z) row of three cells is one run of slots: the other two points are
+    // drawn uniformly from the points of the (up to) nine runs, never from an empty cell.
+    std::array<int, 9> runBegin{}, runEnd{}; // runEnd: cumulative count up to and with this run
+    int runs = 0, total = 0;
+    const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
+            const size_t row = static_cast<size_t>((z * ny_ + y) * nx_);
+            const int begin = cellStart_[row + static_cast<size_t>(x0)];
+            const int end = cellStart_[row + static_cast<size_t>(x1) + 1];
+            if (end <= begin)
+                continue;
+            total += end - begin;
+            runBegin[static_cast<size_t>(runs)] = begin;
+            runEnd[static_cast<size_t>(runs)] = total;
+            ++runs;
+        }
     Eigen::Vector3d q[2];
     int found = 0, other = -1, j0 = -1;
     for (int attempt = 0; attempt < 24 && found < 2; ++attempt) {
-        const std::uint64_t bits = rng_();
-        const int x = cx + static_cast<int>(bits % 3) - 1, y = cy + static_cast<int>((bits >> 8) % 3) - 1,
-                  z = cz + static_cast<int>((bits >> 16) % 3) - 1;
-        if (x < 0 || y < 0 || z < 0 || x >= nx_ || y >= ny_ || z >= nz_)
-            continue;
-        const size_t cell = static_cast<size_t>((z * ny_ + y) * nx_ + x);
-        const int begin = cellStart_[cell], count = cellStart_[cell + 1] - begin;
-        if (count == 0)
-            continue;
-        const int j = begin + static_cast<int>((bits >> 24) % static_cast<std::uint64_t>(count));
-        if (!workAlive_[static_cast<size_t>(j)] || j == i1 || j == other)
+        const int t = static_cast<int>(below(rng_() >> 32, static_cast<size_t>(total)));
+        int run = 0;
+        while (t >= runEnd[static_cast<size_t>(run)])
+            ++run;
+        const int j = runBegin[static_cast<size_t>(run)] + t -
+                      (run > 0 ? runEnd[static_cast<size_t>(run) - 1] : 0);
+        if (j == i1 || j == other)
             continue;
         const Eigen::Vector3d p = work_[static_cast<size_t>(j)].cast<double>();
         const double d = (p - p1).norm();
@@ -551,30 +631,10 @@ int PlaneExtractor::collectInliers(const std::vector<Eigen::Vector3f> &points, c
                                    const Hypothesis &h, double band, std::vector<int> &out) const
 {
     out.clear();
-    const Eigen::Vector3f n = h.normal.cast<float>();
-    const float rho = static_cast<float>(h.rho);
-    const float base = static_cast<float>(band);
-    const float s0 = static_cast<float>(3.0 * options_.noise.sigma0);
-    const float s2 = static_cast<float>(3.0 * options_.noise.sigmaPerSquareMetre);
-    for (const int i : candidates) {
-        const Eigen::Vector3f &p = points[static_cast<size_t>(i)];
-        const float np = n.dot(p);
-        const float d = std::abs(np - rho);
-        if (d <= base) {
+    const InlierBand in(h.normal, h.rho, band, options_.noise);
+    for (const int i : candidates)
+        if (in.contains(points[static_cast<size_t>(i)]))
             out.push_back(i);
-            continue;
-        }
-        // 3σ⊥: the ray noise projected on the normal, so a floor seen at grazing angles keeps
-        // a narrow band and does not swallow the foot of the wall behind it. Squared, without
-        // the square root: d ≤ (s0 + s2 r²) max(|n·p| / r, 0.2).
-        const float r2 = p.squaredNorm();
-        const float sr = s0 + s2 * r2;
-        if (d > sr)
-            continue; // cos ≤ 1
-        const float c2 = std::max(np * np / r2, 0.04f);
-        if (d * d <= sr * sr * c2)
-            out.push_back(i);
-    }
     return static_cast<int>(out.size());
 }
 
@@ -585,27 +645,16 @@ int PlaneExtractor::collectAliveInliers(const std::vector<Eigen::Vector3f> &clou
     // and without branches, so the compiler vectorises it (dead and invalid points fail the mask;
     // NaN points compare false).
     out.resize(cloud.size());
-    const float nx = static_cast<float>(h.normal.x()), ny = static_cast<float>(h.normal.y()),
-                nz = static_cast<float>(h.normal.z());
-    const float rho = static_cast<float>(h.rho);
-    const float base = static_cast<float>(band);
-    const float s0 = static_cast<float>(3.0 * options_.noise.sigma0);
-    const float s2 = static_cast<float>(3.0 * options_.noise.sigmaPerSquareMetre);
+    const InlierBand in(h.normal, h.rho, band, options_.noise);
     const float *xyz = cloud.data()->data();
     const std::uint8_t *alive = alive_.data();
     int *dst = out.data();
     size_t k = 0;
     const size_t n = cloud.size();
     for (size_t i = 0; i < n; ++i) {
-        const float x = xyz[3 * i], y = xyz[3 * i + 1], z = xyz[3 * i + 2];
-        const float np = nx * x + ny * y + nz * z;
-        const float d = std::abs(np - rho);
-        const float r2 = x * x + y * y + z * z;
-        const float sr = s0 + s2 * r2;
-        const float c2 = std::max(np * np, 0.04f * r2); // cos² · r²
-        const bool in = alive[i] != 0 && (d <= base || d * d * r2 <= sr * sr * c2);
+        const bool inside = (alive[i] != 0) & in.contains(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
         dst[k] = static_cast<int>(i);
-        k += in ? 1 : 0;
+        k += inside ? 1 : 0;
     }
     out.resize(k);
     return static_cast<int>(k);
@@ -668,13 +717,7 @@ bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypo
     for (const int i : inlierScratch_)
         alive_[static_cast<size_t>(i)] = 0;
     std::erase_if(remaining_, [&](int i) { return !alive_[static_cast<size_t>(i)]; });
-    // The working copies of the removed points go too.
-    std::erase_if(workRemaining_, [&](int k) {
-        if (alive_[static_cast<size_t>(workIndex_[static_cast<size_t>(k)])])
-            return false;
-        workAlive_[static_cast<size_t>(k)] = 0;
-        return true;
-    });
+    compactWorkingSet(); // the working copies of the removed points go too
     planes.push_back(std::move(p));
     ++stats_.planes;
     return true;
@@ -696,12 +739,13 @@ void PlaneExtractor::extractRansac(const std::vector<Eigen::Vector3f> &cloud, st
             Hypothesis h;
             if (!sampleTriple(h))
                 continue;
-            const Eigen::Vector3f n = h.normal.cast<float>();
-            const float rho = static_cast<float>(h.rho);
-            const float band = static_cast<float>(options_.distanceThreshold);
+            // Scored with the band the plane will be refitted with: with a plain 2 cm band a far
+            // wall (σ 3–6 cm) counted fewer points than the floor in front of it, the order of
+            // the two planes was chance, and whichever came first took the other's foot.
+            const InlierBand in(h.normal, h.rho, options_.distanceThreshold, options_.noise);
             int count = 0;
             for (const int i : score)
-                count += std::abs(n.dot(work_[static_cast<size_t>(i)]) - rho) <= band ? 1 : 0;
+                count += in.contains(work_[static_cast<size_t>(i)]) ? 1 : 0;
             if (count > bestCount) {
                 bestCount = count;
                 best = h;

@@ -136,6 +136,8 @@ private:
     std::vector<ExtractedPlane> run(const std::vector<Eigen::Vector3f> &cloud);
     void prepare(const std::vector<Eigen::Vector3f> &cloud);
     bool sampleTriple(Hypothesis &h);
+    /// Drops the working slots whose points were taken by a plane (after each accepted plane).
+    void compactWorkingSet();
     /// The 3×3 mean around cloud index idx when the window is whole and smooth (true), else the
     /// point itself (false).
     bool smoothedPoint(int idx, Eigen::Vector3d &out) const;
@@ -175,10 +177,10 @@ private:
     std::vector<std::uint8_t> alive_, valid_;
     // Working set: copies of the subsampled points stored cell by cell of a uniform grid
     // (cell = sampleRadius), so the circular sampling reads a few cache lines and the whole set
-    // stays in L2; workIndex_ maps back to the cloud, workRemaining_ lists the live ones.
+    // stays in L2; workIndex_ maps back to the cloud. Slots of removed points are dropped after
+    // each plane (compactWorkingSet), so workRemaining_ is 0 … size − 1.
     std::vector<Eigen::Vector3f> work_;
     std::vector<int> workIndex_, workCell_, workRemaining_;
-    std::vector<std::uint8_t> workAlive_;
     std::vector<int> cellStart_;
     /// Hough on organised clouds: each working slot's smoothedPoint, computed once a frame.
     struct SmoothedPoint {
