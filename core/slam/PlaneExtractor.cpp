@@ -279,9 +279,24 @@ std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &c
         ext8.push_back(q[j]);
     const auto oct = edgesOf(polygonOf(std::move(ext8)));
     std::vector<Eigen::Vector2d> cand;
-    for (size_t j = 0; j < indices.size(); ++j)
-        if (!strictlyInside(oct, q[j]))
-            cand.push_back(q[j]);
+    if (oct.empty()) {
+        cand.assign(q.begin(), q.begin() + static_cast<std::ptrdiff_t>(indices.size()));
+    } else {
+        // The octagon test for every inlier: eight edges always (a polygon with fewer corners
+        // repeats its first edge, the same test twice), all evaluated and the smallest value
+        // compared once, so there is one well-predicted branch a point instead of eight.
+        std::array<Edge, 8> e8;
+        for (size_t d = 0; d < 8; ++d)
+            e8[d] = oct[d < oct.size() ? d : 0];
+        for (size_t j = 0; j < indices.size(); ++j) {
+            const double px = q[j].x(), py = q[j].y();
+            double m = std::numeric_limits<double>::infinity();
+            for (const Edge &e : e8)
+                m = std::min(m, e.dx * (py - e.oy) - e.dy * (px - e.ox));
+            if (!(m > 1e-12))
+                cand.push_back(q[j]);
+        }
+    }
     if (cand.size() > 256) {
         constexpr int K = 32;
         std::vector<Eigen::Vector2d> ext(K);
@@ -343,7 +358,10 @@ int PlaneExtractor::houghCell(const Hypothesis &h) const
     const int k = std::min(phiBins_ - 1, static_cast<int>(p(2) / kPi * phiBins_));
     const int cells = ringCells_[static_cast<size_t>(k)];
     const int t = std::min(cells - 1, static_cast<int>((p(1) + kPi) / (2.0 * kPi) * cells));
-    return r * ballCells_ + ringStart_[static_cast<size_t>(k)] + t;
+    // Ball cell major, ρ minor: the votes of one plane spread over a few ρ bins of a few dozen
+    // angle cells, and with the ρ bins of an angle cell side by side those share cache lines
+    // (64 bins a line) instead of lying 41,000 cells apart, a cache miss per vote.
+    return (ringStart_[static_cast<size_t>(k)] + t) * rhoBins_ + r;
 }
 
 void PlaneExtractor::prepare(const std::vector<Eigen::Vector3f> &cloud)
@@ -777,13 +795,20 @@ void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std
         stats_.accumulatorResets += static_cast<long>(touched_.size());
         touched_.clear();
     };
+    // A vote is a read of one byte somewhere in 20 MB, nearly always a cache miss. So each
+    // sample's counter is prefetched and the sample votes one round later, after the next
+    // triple has been drawn (which takes about as long as the miss). A sample drawn before a
+    // plane was taken is dropped unvoted: its points may be that plane's.
+    int pending = -1;
     while (static_cast<int>(planes.size()) < options_.maxPlanes && static_cast<int>(remaining_.size()) >= minPoints_ &&
            static_cast<int>(workRemaining_.size()) >= 3 && trials < maxTrials) {
         ++trials;
         Hypothesis h;
-        if (!sampleTriple(h))
-            continue;
-        const int cell = houghCell(h);
+        const int next = sampleTriple(h) ? houghCell(h) : -1;
+        if (next >= 0)
+            __builtin_prefetch(&accumulator_[static_cast<size_t>(next)], 1);
+        const int cell = pending;
+        pending = next;
         if (cell < 0)
             continue;
         std::uint8_t &votes = accumulator_[static_cast<size_t>(cell)];
@@ -792,7 +817,7 @@ void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std
         if (++votes < threshold)
             continue;
         // A maximum above the threshold: the cell's centre is the candidate.
-        const int r = cell / ballCells_, ball = cell % ballCells_;
+        const int r = cell % rhoBins_, ball = cell / rhoBins_;
         const int k = static_cast<int>(std::upper_bound(ringStart_.begin(), ringStart_.end(), ball) - ringStart_.begin()) - 1;
         const int cells = ringCells_[static_cast<size_t>(k)];
         const double phi = (k + 0.5) * kPi / phiBins_;
@@ -803,6 +828,7 @@ void PlaneExtractor::extractHough(const std::vector<Eigen::Vector3f> &cloud, std
         if (acceptPlane(cloud, c, planes)) {
             reset(); // the remaining points vote afresh
             trials = 0;
+            pending = -1;
         } else {
             votes = 0;
         }

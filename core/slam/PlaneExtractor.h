@@ -192,7 +192,7 @@ private:
     double cellSize_ = 0.25;
     int nx_ = 0, ny_ = 0, nz_ = 0;
     std::vector<int> inlierScratch_, workInliers_, scoreScratch_;
-    // Hough accumulator: ρ rows × ball cells (θ cells per φ ring ∝ sin φ).
+    // Hough accumulator: ball cells (θ cells per φ ring ∝ sin φ) × ρ bins, ρ the fastest index.
     std::vector<std::uint8_t> accumulator_;
     std::vector<int> touched_;
     std::vector<int> ringStart_, ringCells_;
