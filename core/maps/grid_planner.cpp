@@ -12,6 +12,12 @@ namespace {
 
 constexpr uint8_t kBlocked = 1;
 constexpr uint8_t kGoal = 2;
+// The search state of a cell lives in its flags (rebuilt for every plan, 1 byte per cell,
+// mostly in cache): a neighbour's test reads no g of a closed or unreached cell — on
+// million-cell grids such reads of a 16-byte node were the hottest cache misses. g and
+// parent are valid where kReached is set; a cell is closed (expanded) where kClosed is set.
+constexpr uint8_t kReached = 4;
+constexpr uint8_t kClosed = 8;
 constexpr uint32_t kNoParent = std::numeric_limits<uint32_t>::max();
 // The open list orders by one 64-bit key: f in 2^-20 cells (about 1e-6) in the upper 40
 // bits, the tie key scaled to 24 bits below it, so a comparison is one integer compare.
@@ -24,6 +30,11 @@ constexpr uint64_t kFMax = (uint64_t(1) << (64 - kTieBits)) - 1;
 // Buckets of 1/16 cell: f-values are sums of 1, √2 and h, so a bucket holds few distinct
 // f and its heap stays small; wider ones let the heap grow to ~40k entries on the office.
 constexpr int kBucketShift = kTieBits + kFractionBits - 4;
+// The buckets are a ring of kRing (16 cells of f), reused round and round, so the few
+// that take pushes stay in cache: a push lands at most max step cost + max |Δh| per step
+// (< 5 cells) above the current bucket. Farther pushes (jump point search's long jumps)
+// wait in far_ until the ring reaches them.
+constexpr std::size_t kRing = 256;
 
 // A step on the padded grid: offsets are plain index differences, the border is blocked.
 struct Move {
@@ -78,7 +89,107 @@ int32_t lineStep(uint32_t a, uint32_t b, int32_t px) {
   return (bx > ax) - (bx < ax) + ((by > ay) - (by < ay)) * px;
 }
 
+// The heuristic's distance for the per-axis |Δ| (cells), chosen at compile time.
+template <Heuristic H>
+double distanceFor(double ax, double ay, double az) {
+  constexpr double kSqrt2m1 = 0.41421356237309504880, kSqrt3mSqrt2 = 0.31783724519578224;
+  if constexpr (H == Heuristic::Manhattan) {
+    return ax + ay + az;
+  } else if constexpr (H == Heuristic::Chebyshev) {
+    return std::max({ax, ay, az});
+  } else if constexpr (H == Heuristic::Octile) {
+    // Sorted |Δ| a ≥ b ≥ c: c √3-steps, b − c √2-steps, a − b straight steps.
+    double a = ax, b = ay, c = az;
+    if (a < b) std::swap(a, b);
+    if (b < c) std::swap(b, c);
+    if (a < b) std::swap(a, b);
+    return a + kSqrt2m1 * b + kSqrt3mSqrt2 * c;
+  } else {
+    return std::sqrt(ax * ax + ay * ay + az * az);
+  }
+}
+// The same in 2D (Δz = 0), without the third axis.
+template <Heuristic H>
+double distanceFor(double ax, double ay) {
+  if constexpr (H == Heuristic::Manhattan) {
+    return ax + ay;
+  } else if constexpr (H == Heuristic::Chebyshev) {
+    return std::max(ax, ay);
+  } else if constexpr (H == Heuristic::Octile) {
+    return std::max(ax, ay) + 0.41421356237309504880 * std::min(ax, ay);
+  } else {
+    return std::sqrt(ax * ax + ay * ay);
+  }
+}
+
 }  // namespace
+
+// The current bucket's heap: 4-ary (half the levels of a binary heap, and the four
+// children share a cache line), a min-heap on the key (f, then tie).
+namespace {
+inline bool before(const auto &a, const auto &b) { return a.key < b.key; }
+
+template <typename Entry>
+void siftUp(std::vector<Entry> &heap, std::size_t i) {
+  const Entry e = heap[i];
+  while (i > 0) {
+    const std::size_t parent = (i - 1) / 4;
+    if (!before(e, heap[parent])) break;
+    heap[i] = heap[parent];
+    i = parent;
+  }
+  heap[i] = e;
+}
+
+template <typename Entry>
+void siftDown(std::vector<Entry> &heap, std::size_t i) {
+  const std::size_t n = heap.size();
+  const Entry e = heap[i];
+  for (;;) {
+    const std::size_t first = 4 * i + 1;
+    if (first >= n) break;
+    std::size_t best = first;
+    if (first + 4 <= n) {
+      // All four children: pick the least without branches.
+      const std::size_t a = before(heap[first + 1], heap[first]) ? first + 1 : first;
+      const std::size_t b = before(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
+      best = before(heap[b], heap[a]) ? b : a;
+    } else {
+      for (std::size_t c = first + 1; c < n; ++c)
+        if (before(heap[c], heap[best])) best = c;
+    }
+    if (!before(heap[best], e)) break;
+    heap[i] = heap[best];
+    i = best;
+  }
+  heap[i] = e;
+}
+}  // namespace
+
+// Inlined: it runs for every cell reached or improved.
+[[gnu::always_inline]] inline void GridPlanner::pushOpen(OpenEntry e) {
+  const std::size_t b = static_cast<std::size_t>(e.key >> kBucketShift);
+  if (b > currentBucket_) {
+    if (b - currentBucket_ < kRing) {
+      // Field by field: push_back(const &) read the entry, just stored in pieces on the
+      // stack, back as one 16-byte load, which stalls on store forwarding.
+      buckets_[b % kRing].emplace_back(e.key, e.index, e.parent);
+      ++bucketed_;
+    } else {
+      far_.emplace_back(e.key, e.index, e.parent);
+      farMin_ = std::min(farMin_, b);
+    }
+    return;
+  }
+  // Into the current bucket (or below it, which an inconsistent heuristic can do). Below
+  // its minimum — A* with the lowest-h rule stepping along a plateau of equal f does this
+  // all the time — the small front heap, all of it served first.
+  const bool hasSorted = sortedNext_ < sorted_.size();
+  const bool belowMinimum = (hasSorted || !heap_.empty()) && (!hasSorted || before(e, sorted_[sortedNext_])) && (heap_.empty() || before(e, heap_.front()));
+  std::vector<OpenEntry> &target = belowMinimum ? front_ : heap_;
+  target.emplace_back(e.key, e.index, e.parent);
+  siftUp(target, target.size() - 1);
+}
 
 // Jump point search (Harabor & Grastien 2011), in the variant without corner cutting
 // (a diagonal step needs both orthogonal neighbours free, as in plain A*). Then:
@@ -93,9 +204,9 @@ int32_t lineStep(uint32_t a, uint32_t b, int32_t px) {
 // Returns the padded index of the goal reached, or −1.
 template <typename Priority>
 int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_t &expanded, Priority priority) {
-  const uint8_t *flags = flags_.data();
-  Node *nodes = nodes_.data();
-  const uint32_t reachedStamp = generation_, closedStamp = generation_ + 1;
+  uint8_t *flags = flags_.data();
+  double *g = g_.data();
+  uint32_t *parents = parent_.data();
   constexpr double kSqrt2 = 1.41421356237309504880;
   auto isFree = [flags](uint32_t i) { return (flags[i] & kBlocked) == 0; };
   auto at = [](uint32_t i, int32_t offset) { return static_cast<uint32_t>(static_cast<int32_t>(i) + offset); };
@@ -134,18 +245,18 @@ int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_
   std::array<Dir, 8> dirs{};
   while (popOpen(top)) {
     const uint32_t cur = top.index;
-    Node &curNode = nodes[cur];
-    if (curNode.stamp == closedStamp) continue;
-    curNode.stamp = closedStamp;
+    if ((flags[cur] & kClosed) || parents[cur] != top.parent) continue;  // superseded
+    flags[cur] |= kClosed;
     ++expanded;
     if (flags[cur] & kGoal) return cur;
     std::size_t count = 0;
-    if (curNode.parent == kNoParent) {
+    const uint32_t curParent = parents[cur];
+    if (curParent == kNoParent) {
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx)
           if (dx != 0 || dy != 0) dirs[count++] = {static_cast<int8_t>(dx), static_cast<int8_t>(dy)};
     } else {
-      const int32_t back = lineStep(cur, curNode.parent, px);  // towards the parent
+      const int32_t back = lineStep(cur, curParent, px);  // towards the parent
       const int32_t bx = ((back % px) + px + 1) % px - 1;       // −1, 0, 1
       const int dx = -bx, dy = -((back - bx) / px);
       if (dx != 0 && dy != 0) {
@@ -164,7 +275,7 @@ int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_
         }
       }
     }
-    const double gCur = curNode.g;
+    const double gCur = g[cur];
     for (std::size_t k = 0; k < count; ++k) {
       const int32_t ox = dirs[k].dx, oy = dirs[k].dy * px;
       const uint32_t first = at(cur, ox + oy);
@@ -177,14 +288,16 @@ int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_
         jp = jumpStraight(first, ox + oy, ox != 0 ? px : 1);
       }
       if (jp == kNone) continue;
-      Node &node = nodes[jp];
-      if (node.stamp == closedStamp) continue;
+      const uint8_t jpFlags = flags[jp];
+      if (jpFlags & kClosed) continue;
       const int32_t ddx = std::abs(static_cast<int32_t>(jp % static_cast<uint32_t>(px)) - static_cast<int32_t>(cur % static_cast<uint32_t>(px)));
       const int32_t ddy = std::abs(static_cast<int32_t>(jp / static_cast<uint32_t>(px)) - static_cast<int32_t>(cur / static_cast<uint32_t>(px)));
       const double gNext = gCur + (ox != 0 && oy != 0 ? kSqrt2 * ddx : static_cast<double>(ddx + ddy));
-      if (node.stamp == reachedStamp && gNext >= node.g) continue;
-      node = {gNext, cur, reachedStamp};
-      pushOpen({priority(jp, gNext), jp});
+      if ((jpFlags & kReached) && gNext >= g[jp]) continue;
+      g[jp] = gNext;
+      parents[jp] = cur;
+      flags[jp] = jpFlags | kReached;
+      pushOpen({priority(jp, gNext), jp, cur});
     }
   }
   return -1;
@@ -247,128 +360,155 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     }
   for (const GridCell &goal : goals) flags_[paddedIndex(goal.x, goal.y, goal.z)] |= kGoal;
 
-  if (nodes_.size() != padded) {
-    nodes_.assign(padded, Node{0.0, kNoParent, 0});
-    generation_ = 1;
-  } else if (generation_ >= std::numeric_limits<uint32_t>::max() - 4) {
-    for (Node &node : nodes_) node.stamp = 0;
-    generation_ = 1;
-  } else {
-    generation_ += 2;
+  // Not cleared between plans: only cells flagged kReached in this plan are read.
+  if (g_.size() != padded) {
+    g_.assign(padded, 0.0);
+    parent_.assign(padded, kNoParent);
   }
-  const uint32_t reachedStamp = generation_, closedStamp = generation_ + 1;
   clearOpen();
 
   const std::vector<Move> moves = movesFor(is3D, px, pxy);
-  const uint8_t *flags = flags_.data();
-  Node *nodes = nodes_.data();
+  uint8_t *flags = flags_.data();
+  double *g = g_.data();
+  uint32_t *parents = parent_.data();
 
   // Jump point search is for 2D grids only; on 3D grids it is plain A* (same paths).
   const SearchAlgorithm algorithm = options_.algorithm == SearchAlgorithm::JumpPointSearch && is3D ? SearchAlgorithm::AStar : options_.algorithm;
-  const Heuristic heuristic = options_.heuristic;
   const bool crossTie = options_.tieBreak == TieBreak::CrossProduct;
-  constexpr double kSqrt2m1 = 0.41421356237309504880, kSqrt3mSqrt2 = 0.31783724519578224;
-  auto distance = [heuristic](double ax, double ay, double az) {
-    switch (heuristic) {
-      case Heuristic::Manhattan: return ax + ay + az;
-      case Heuristic::Chebyshev: return std::max({ax, ay, az});
-      case Heuristic::Octile: {
-        // Sorted |Δ| a ≥ b ≥ c: c √3-steps, b − c √2-steps, a − b straight steps.
-        double a = ax, b = ay, c = az;
-        if (a < b) std::swap(a, b);
-        if (b < c) std::swap(b, c);
-        if (a < b) std::swap(a, b);
-        return a + kSqrt2m1 * b + kSqrt3mSqrt2 * c;
-      }
-      case Heuristic::Euclidean: break;
-    }
-    return std::sqrt(ax * ax + ay * ay + az * az);
-  };
-  // h and the tie key of a cell; Dijkstra ignores h in f but still breaks ties with it.
-  auto estimate = [&](int x, int y, int z, double &tie) {
-    double best = std::numeric_limits<double>::infinity();
-    const GridCell *nearest = &goals.front();
-    for (const GridCell &goal : goals) {
-      const double d = distance(std::abs(x - goal.x), std::abs(y - goal.y), std::abs(z - goal.z));
-      if (d < best) {
-        best = d;
-        nearest = &goal;
-      }
-    }
-    if (crossTie) {
-      const double ux = x - nearest->x, uy = y - nearest->y, uz = z - nearest->z;
-      const double vx = start.x - nearest->x, vy = start.y - nearest->y, vz = start.z - nearest->z;
-      const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
-      tie = std::abs(cz) + std::abs(cx) + std::abs(cy);
-    } else {
-      tie = best;
-    }
-    return best;
-  };
+  // f = wg·g + wh·h: weights 1 and 0 give g + h (A*, JPS), g (Dijkstra) or h (greedy)
+  // bit for bit, without a branch per push.
+  const double wg = algorithm == SearchAlgorithm::GreedyBestFirst ? 0.0 : 1.0;
+  const double wh = algorithm == SearchAlgorithm::Dijkstra ? 0.0 : 1.0;
   // f as an integer: sums of √2 that are equal on paper tie despite rounding, and the
   // tie key then decides. (A cast, not std::round: that is a library call, and f ≥ 0.)
   // The tie key's scale: its largest value (h, or the cross product) maps to kTieMax.
   const double span = static_cast<double>(sx) + sy + sz;
   const double tieScale = static_cast<double>(kTieMax) / (crossTie ? 3.0 * span * span : 2.0 * span);
-  auto priority = [algorithm, tieScale](double g, double h, double tie) {
-    const double f = algorithm == SearchAlgorithm::Dijkstra ? g : algorithm == SearchAlgorithm::GreedyBestFirst ? h : g + h;  // A*, JPS: g + h
+  auto priority = [wg, wh, tieScale](double g, double h, double tie) {
+    const double f = wg * g + wh * h;
     const uint64_t fq = std::min(static_cast<uint64_t>(f * (1 << kFractionBits) + 0.5), kFMax);
     const uint64_t tq = std::min(static_cast<uint64_t>(tie * tieScale + 0.5), kTieMax);
     return (fq << kTieBits) | tq;
   };
 
   const uint32_t startIndex = paddedIndex(start.x, start.y, start.z);
-  nodes[startIndex] = {0.0, kNoParent, reachedStamp};
-  double tie = 0.0;
-  const double h0 = estimate(start.x, start.y, start.z, tie);
-  const OpenEntry first{priority(0.0, h0, tie), startIndex};
-  currentBucket_ = static_cast<std::size_t>(first.key >> kBucketShift);
-  pushOpen(first);
-
+  g[startIndex] = 0.0;
+  parents[startIndex] = kNoParent;
+  flags_[startIndex] |= kReached;
   std::size_t expanded = 0;
-  int64_t reached = -1;
-  OpenEntry top{};
-  if (algorithm == SearchAlgorithm::JumpPointSearch) {
-    reached = jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
-      const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
-      const double h = estimate(x, y, 0, tie);
-      return priority(g, h, tie);
-    });
-  }
-  while (algorithm != SearchAlgorithm::JumpPointSearch && popOpen(top)) {
-    const uint32_t cur = top.index;
-    Node &curNode = nodes[cur];
-    // A cell may sit in the list several times; its first pop has the best g (consistent h).
-    if (curNode.stamp == closedStamp) continue;
-    curNode.stamp = closedStamp;
-    ++expanded;
-    if (flags[cur] & kGoal) {
-      reached = cur;
-      break;
-    }
-    const int cz = is3D ? static_cast<int>(cur / static_cast<uint32_t>(pxy)) : 0;
-    const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
-    const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
-    const double gCur = curNode.g;
-    for (const Move &m : moves) {
-      const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
-      if (flags[next] & kBlocked) continue;
-      Node &node = nodes[next];
-      if (node.stamp == closedStamp) continue;
-      bool cutsCorner = false;
-      for (uint8_t k = 0; k < m.cornerCount; ++k)
-        if (flags[static_cast<int32_t>(cur) + m.corners[k]] & kBlocked) {
-          cutsCorner = true;
-          break;
+
+  // The search, instantiated per heuristic, tie rule and 2D/3D so that h and the tie key
+  // inline into the loop (they were a call through a switch per push) and 2D reads each
+  // neighbour's flags once.
+  auto search = [&]<Heuristic H, bool Cross, bool Flat>() -> int64_t {
+    // h and the tie key of a cell; Dijkstra ignores h in f but still breaks ties with it.
+    auto distanceTo = [](const GridCell &goal, int x, int y, int z) {
+      if constexpr (Flat) {
+        (void)z;
+        return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y));
+      } else {
+        return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y), std::abs(z - goal.z));
+      }
+    };
+    auto estimate = [&](int x, int y, int z, double &tie) {
+      double best = std::numeric_limits<double>::infinity();
+      const GridCell *nearest = &goals.front();
+      for (const GridCell &goal : goals) {
+        const double d = distanceTo(goal, x, y, z);
+        if (d < best) {
+          best = d;
+          nearest = &goal;
         }
-      if (cutsCorner) continue;
-      const double gNext = gCur + m.cost;
-      if (node.stamp == reachedStamp && gNext >= node.g) continue;
-      node = {gNext, cur, reachedStamp};
-      // Grid coordinates (the padding taken off) for the heuristic.
-      const double h = estimate(cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ, tie);
-      pushOpen({priority(gNext, h, tie), next});
+      }
+      if constexpr (Cross) {
+        const double ux = x - nearest->x, uy = y - nearest->y, uz = z - nearest->z;
+        const double vx = start.x - nearest->x, vy = start.y - nearest->y, vz = start.z - nearest->z;
+        const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+        tie = std::abs(cz) + std::abs(cx) + std::abs(cy);
+      } else {
+        tie = best;
+      }
+      return best;
+    };
+    double tie = 0.0;
+    const double h0 = estimate(start.x, start.y, start.z, tie);
+    const OpenEntry first{priority(0.0, h0, tie), startIndex, kNoParent};
+    currentBucket_ = static_cast<std::size_t>(first.key >> kBucketShift);
+    pushOpen(first);
+    if (algorithm == SearchAlgorithm::JumpPointSearch)
+      return jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
+        const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
+        const double h = estimate(x, y, 0, tie);
+        return priority(g, h, tie);
+      });
+    OpenEntry top{};
+    while (popOpen(top)) {
+      const uint32_t cur = top.index;
+      // A cell sits in the list once per parent that improved it; only the entry of its
+      // current parent counts (its first pop has the best g with a consistent h).
+      if ((flags[cur] & kClosed) || parents[cur] != top.parent) continue;
+      flags[cur] |= kClosed;
+      ++expanded;
+      if (flags[cur] & kGoal) return cur;
+      const double gCur = g[cur];
+      // Reach next by a step of cost `step` from cur; x, y, z: next's grid coordinates.
+      auto relax = [&](uint32_t next, double step, int x, int y, int z) {
+        const double gNext = gCur + step;
+        const uint8_t f = flags[next];
+        if ((f & kReached) && gNext >= g[next]) return;
+        g[next] = gNext;
+        parents[next] = cur;
+        flags[next] = f | kReached;
+        const double h = estimate(x, y, z, tie);
+        pushOpen({priority(gNext, h, tie), next, cur});
+      };
+      if constexpr (Flat) {
+        // 2D: the four straight steps, then the diagonals, which need both straight
+        // neighbours on their side free (no corner cutting): one flag load per neighbour.
+        const int cy = static_cast<int>(cur / static_cast<uint32_t>(px)) - pad, cx = static_cast<int>(cur % static_cast<uint32_t>(px)) - pad;
+        const uint32_t e = cur + 1, w = cur - 1, s = cur + static_cast<uint32_t>(px), n = cur - static_cast<uint32_t>(px);
+        const uint8_t fe = flags[e], fw = flags[w], fs = flags[s], fn = flags[n];
+        if ((fe & (kBlocked | kClosed)) == 0) relax(e, 1.0, cx + 1, cy, 0);
+        if ((fw & (kBlocked | kClosed)) == 0) relax(w, 1.0, cx - 1, cy, 0);
+        if ((fs & (kBlocked | kClosed)) == 0) relax(s, 1.0, cx, cy + 1, 0);
+        if ((fn & (kBlocked | kClosed)) == 0) relax(n, 1.0, cx, cy - 1, 0);
+        constexpr double kSqrt2 = 1.41421356237309504880;
+        const bool freeE = (fe & kBlocked) == 0, freeW = (fw & kBlocked) == 0, freeS = (fs & kBlocked) == 0, freeN = (fn & kBlocked) == 0;
+        if (freeE && freeS && (flags[s + 1] & (kBlocked | kClosed)) == 0) relax(s + 1, kSqrt2, cx + 1, cy + 1, 0);
+        if (freeW && freeS && (flags[s - 1] & (kBlocked | kClosed)) == 0) relax(s - 1, kSqrt2, cx - 1, cy + 1, 0);
+        if (freeE && freeN && (flags[n + 1] & (kBlocked | kClosed)) == 0) relax(n + 1, kSqrt2, cx + 1, cy - 1, 0);
+        if (freeW && freeN && (flags[n - 1] & (kBlocked | kClosed)) == 0) relax(n - 1, kSqrt2, cx - 1, cy - 1, 0);
+      } else {
+        const int cz = static_cast<int>(cur / static_cast<uint32_t>(pxy));
+        const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
+        const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
+        for (const Move &m : moves) {
+          const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
+          if (flags[next] & (kBlocked | kClosed)) continue;
+          bool cutsCorner = false;
+          for (uint8_t k = 0; k < m.cornerCount; ++k)
+            if (flags[static_cast<int32_t>(cur) + m.corners[k]] & kBlocked) {
+              cutsCorner = true;
+              break;
+            }
+          if (cutsCorner) continue;
+          // Grid coordinates (the padding taken off) for the heuristic.
+          relax(next, m.cost, cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ);
+        }
+      }
     }
+    return -1;
+  };
+  auto withTie = [&]<Heuristic H>() {
+    if (is3D) return crossTie ? search.template operator()<H, true, false>() : search.template operator()<H, false, false>();
+    return crossTie ? search.template operator()<H, true, true>() : search.template operator()<H, false, true>();
+  };
+  int64_t reached = -1;
+  switch (options_.heuristic) {
+    case Heuristic::Manhattan: reached = withTie.template operator()<Heuristic::Manhattan>(); break;
+    case Heuristic::Chebyshev: reached = withTie.template operator()<Heuristic::Chebyshev>(); break;
+    case Heuristic::Euclidean: reached = withTie.template operator()<Heuristic::Euclidean>(); break;
+    case Heuristic::Octile: reached = withTie.template operator()<Heuristic::Octile>(); break;
   }
   clearOpen();
 
@@ -381,12 +521,12 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     return Result::failure("no path: no goal can be reached from the start " + cellText(start, is3D) + " (" + std::to_string(expanded) + " cells explored)");
 
   GridPlan plan;
-  plan.cost = nodes[static_cast<std::size_t>(reached)].g;
+  plan.cost = g[static_cast<std::size_t>(reached)];
   plan.expandedCells = expanded;
-  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = nodes[i].parent) {
+  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = parents[i]) {
     plan.cells.push_back(cellOfPadded(i));
     // JPS parents are jump points on a straight or diagonal line: fill in the cells between.
-    const uint32_t parent = nodes[i].parent;
+    const uint32_t parent = parents[i];
     if (algorithm != SearchAlgorithm::JumpPointSearch || parent == kNoParent) continue;
     const int32_t step = lineStep(i, parent, px);
     for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent; c = static_cast<uint32_t>(static_cast<int32_t>(c) + step)) plan.cells.push_back(cellOfPadded(c));
@@ -399,108 +539,95 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     double *field = plan.costField.data();
     for (int z = 0; z < sz; ++z)
       for (int y = 0; y < sy; ++y) {
-        const Node *row = nodes + paddedIndex(0, y, z);
+        const uint32_t row = paddedIndex(0, y, z);
         double *out = field + (static_cast<std::size_t>(z) * sy + y) * sx;
         for (int x = 0; x < sx; ++x)
-          if (row[x].stamp >= reachedStamp) out[x] = row[x].g;
+          if (flags[row + x] & kReached) out[x] = g[row + x];
       }
   }
   plan.planningMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
   return plan;
 }
 
-// The current bucket's heap: 4-ary (half the levels of a binary heap, and the four
-// children share a cache line), a min-heap on the key (f, then tie).
-namespace {
-inline bool before(const auto &a, const auto &b) { return a.key < b.key; }
 
-template <typename Entry>
-void siftUp(std::vector<Entry> &heap, std::size_t i) {
-  const Entry e = heap[i];
-  while (i > 0) {
-    const std::size_t parent = (i - 1) / 4;
-    if (!before(e, heap[parent])) break;
-    heap[i] = heap[parent];
-    i = parent;
-  }
-  heap[i] = e;
-}
-
-template <typename Entry>
-void siftDown(std::vector<Entry> &heap, std::size_t i) {
-  const std::size_t n = heap.size();
-  const Entry e = heap[i];
-  for (;;) {
-    const std::size_t first = 4 * i + 1;
-    if (first >= n) break;
-    std::size_t best = first;
-    if (first + 4 <= n) {
-      // All four children: pick the least without branches.
-      const std::size_t a = before(heap[first + 1], heap[first]) ? first + 1 : first;
-      const std::size_t b = before(heap[first + 3], heap[first + 2]) ? first + 3 : first + 2;
-      best = before(heap[b], heap[a]) ? b : a;
+// Moves the far_ entries that the ring now reaches into it.
+void GridPlanner::takeFar() {
+  std::size_t kept = 0;
+  farMin_ = std::numeric_limits<std::size_t>::max();
+  for (const OpenEntry &entry : far_) {
+    const std::size_t b = static_cast<std::size_t>(entry.key >> kBucketShift);
+    if (b - currentBucket_ < kRing) {
+      buckets_[b % kRing].push_back(entry);
+      ++bucketed_;
     } else {
-      for (std::size_t c = first + 1; c < n; ++c)
-        if (before(heap[c], heap[best])) best = c;
+      far_[kept++] = entry;
+      farMin_ = std::min(farMin_, b);
     }
-    if (!before(heap[best], e)) break;
-    heap[i] = heap[best];
-    i = best;
   }
-  heap[i] = e;
-}
-}  // namespace
-
-void GridPlanner::pushOpen(const OpenEntry &e) {
-  const std::size_t b = static_cast<std::size_t>(e.key >> kBucketShift);
-  if (b <= currentBucket_) {
-    // Below the heap's minimum (A* with the lowest-h rule stepping along a plateau of
-    // equal f does this all the time): the small front heap, all of it served first.
-    std::vector<OpenEntry> &target = !heap_.empty() && before(e, heap_.front()) ? front_ : heap_;
-    target.push_back(e);
-    siftUp(target, target.size() - 1);
-    return;
-  }
-  if (b >= buckets_.size()) buckets_.resize(std::max(b + 1, buckets_.size() * 3 / 2));
-  buckets_[b].push_back(e);
-  ++bucketed_;
+  far_.resize(kept);
 }
 
 bool GridPlanner::popOpen(OpenEntry &e) {
-  // Invariants: every front_ entry orders before every heap_ entry; front_ is empty
-  // whenever heap_ is (it only grows while heap_ has a minimum to compare with).
-  std::vector<OpenEntry> *source = &front_;
-  if (front_.empty()) {
-    source = &heap_;
-    if (heap_.empty()) {
-      if (bucketed_ == 0) return false;
-      // Everything left lies in later buckets: take the next non-empty one as the heap.
-      do ++currentBucket_;
-      while (buckets_[currentBucket_].empty());
-      std::vector<OpenEntry> &bucket = buckets_[currentBucket_];
-      bucketed_ -= bucket.size();
-      // Copied, not swapped: every buffer keeps its capacity, so after the first plans
-      // nothing is allocated (swapping moved buffers between buckets and reallocated).
-      heap_.assign(bucket.begin(), bucket.end());
-      bucket.clear();
-      if (heap_.size() > 1)
-        for (std::size_t i = (heap_.size() - 2) / 4 + 1; i-- > 0;) siftDown(heap_, i);
-    }
+  // Invariants: every front_ entry orders before every entry of the current bucket
+  // (sorted_ from sortedNext_ on, and heap_); front_ is empty whenever those are (it
+  // only grows while they have a minimum to compare with).
+  if (!front_.empty()) {
+    e = front_.front();
+    front_.front() = front_.back();
+    front_.pop_back();
+    if (!front_.empty()) siftDown(front_, 0);
+    return true;
   }
-  std::vector<OpenEntry> &h = *source;
-  e = h.front();
-  h.front() = h.back();
-  h.pop_back();
-  if (!h.empty()) siftDown(h, 0);
+  if (sortedNext_ == sorted_.size() && heap_.empty()) {
+    // Everything left lies in later buckets: the next non-empty one becomes the current
+    // bucket, sorted (its entries are only taken off from then on: a sort costs less than
+    // a heap's sift per pop). Copied, not swapped: every buffer keeps its capacity, so
+    // after the first plans nothing is allocated. Copied without the entries already
+    // superseded (their cell closed, or improved since through another parent): with A*
+    // most of a bucket — a cell first reached by a straight step at f + 0.59 is soon
+    // reached diagonally on the plateau of equal f — 40k entries on the office grid.
+    const uint32_t *parents = parent_.data();
+    const uint8_t *flags = flags_.data();
+    sorted_.clear();
+    sortedNext_ = 0;
+    while (sorted_.empty()) {
+      if (bucketed_ == 0) {
+        if (far_.empty()) return false;
+        currentBucket_ = farMin_ - 1;  // nothing in the ring: skip to the first far entry
+      }
+      ++currentBucket_;
+      if (!far_.empty() && farMin_ - currentBucket_ < kRing) takeFar();
+      std::vector<OpenEntry> &bucket = buckets_[currentBucket_ % kRing];
+      if (bucket.empty()) continue;
+      bucketed_ -= bucket.size();
+      for (const OpenEntry &entry : bucket)
+        if ((flags[entry.index] & kClosed) == 0 && parents[entry.index] == entry.parent) sorted_.push_back(entry);
+      bucket.clear();
+    }
+    std::sort(sorted_.begin(), sorted_.end(), [](const OpenEntry &x, const OpenEntry &y) { return x.key < y.key; });
+  }
+  if (heap_.empty() || (sortedNext_ < sorted_.size() && before(sorted_[sortedNext_], heap_.front()))) {
+    e = sorted_[sortedNext_++];
+    return true;
+  }
+  e = heap_.front();
+  heap_.front() = heap_.back();
+  heap_.pop_back();
+  if (!heap_.empty()) siftDown(heap_, 0);
   return true;
 }
 
 void GridPlanner::clearOpen() {
+  sorted_.clear();
+  sortedNext_ = 0;
   heap_.clear();
   front_.clear();
+  if (buckets_.size() != kRing) buckets_.resize(kRing);
   if (bucketed_ > 0)
     for (auto &bucket : buckets_) bucket.clear();
   bucketed_ = 0;
+  far_.clear();
+  farMin_ = std::numeric_limits<std::size_t>::max();
 }
 
 }  // namespace cairn::maps

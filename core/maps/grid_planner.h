@@ -19,14 +19,21 @@
 // may return a longer path. Closed cells are never reopened.
 //
 // Speed (1000 × 1000 grids, tests/bench/bench_planner.cpp): the search runs on a copy
-// of the grid padded with a blocked border, so a neighbour needs no bounds test; per cell
-// one 16-byte node (g, parent, generation stamp), so nothing is cleared between plans;
-// the open list is a bucket queue on f (1/16-cell buckets) whose current bucket is a
-// 4-ary heap, plus a front heap for entries pushed below that heap's minimum (A* with
-// the lowest-h rule walking a plateau of equal f: otherwise a 40k-entry heap on the
-// office grid). The pop order is exactly that of one global heap on (f, tie) — a push
-// below the current bucket goes into the heaps — but the heaps stay small and in cache.
-// Nothing is allocated per expansion once the buffers have grown.
+// of the grid padded with a blocked border, so a neighbour needs no bounds test. The state
+// of a cell (blocked, goal, reached, closed) is one byte of that copy, rebuilt per plan, so
+// nothing else is cleared between plans and a neighbour's test touches g (a separate
+// array) only for cells already reached and still open. The search loop is compiled per
+// heuristic, tie rule and 2D/3D, so h inlines. The open list is a bucket queue on f
+// (1/16-cell buckets, a ring of 256 reused round and round, farther entries held aside)
+// whose current bucket is sorted once it becomes current, plus a heap for later pushes
+// into it and a front heap for pushes below its minimum (A* with the lowest-h rule walking
+// a plateau of equal f). Every entry names the parent that pushed it: an entry whose cell
+// has been closed or reached again through a better parent since is superseded and
+// dropped when its bucket becomes current — with A* most of the entries (on the office
+// grid a cell is typically first reached by a straight step at f + 0.59 and soon after
+// diagonally on the plateau: 550k of 1.2M pushes, a 40k-entry heap when kept). The pop
+// order is exactly that of one global heap on (f, tie). Nothing is allocated per
+// expansion once the buffers have grown.
 //
 // Ties between equal f (f rounded to 2^-20 cells): LowestH prefers the cell nearer the goal
 // (deeper, fewer expansions); CrossProduct prefers cells near the straight start–goal
@@ -50,7 +57,7 @@ enum class TieBreak { LowestH, CrossProduct };
 
 struct GridPlannerOptions {
   /// JPS by default: on 2D grids the same optimal paths as A* at a fraction of the time
-  /// (office grid ~2 ms vs ~140 ms), on 3D grids it is A*. The cost field then only
+  /// (office grid ~2 ms vs ~45 ms), on 3D grids it is A*. The cost field then only
   /// holds g at the jump points: ask for AStar to draw the explored region.
   SearchAlgorithm algorithm = SearchAlgorithm::JumpPointSearch;
   Heuristic heuristic = Heuristic::Octile;
@@ -83,31 +90,33 @@ class GridPlanner {
   struct OpenEntry {
     uint64_t key;    ///< f (upper 40 bits, 2^-20 cells) then the tie key (lower 24 bits)
     uint32_t index;  ///< cell of the padded grid
-  };
-  // One per padded cell: g and parent are valid when stamp ≥ generation_ (reached), the
-  // cell is closed when stamp == generation_ + 1. 16 bytes: one cache line access per neighbour.
-  struct Node {
-    double g;
-    uint32_t parent;
-    uint32_t stamp;
+    uint32_t parent;  ///< the cell that pushed it: superseded once the cell's parent is another
   };
   template <typename Priority>
   int64_t jumpPointSearch(uint32_t startIndex, int32_t px, std::size_t &expanded, Priority priority);
-  void pushOpen(const OpenEntry &e);
+  void pushOpen(OpenEntry e);
+  void takeFar();
   bool popOpen(OpenEntry &e);
   void clearOpen();
 
   GridPlannerOptions options_;
-  std::vector<Node> nodes_;
-  uint32_t generation_ = 1;
-  std::vector<uint8_t> flags_;  ///< padded grid: blocked / goal per cell
-  // Bucket queue: bucket b holds f in [b, b + 1); heap_ holds the current bucket (and
-  // anything pushed below it, which an inconsistent heuristic can do).
+  // Per padded cell: g and parent (valid where flags_ has kReached), kept between plans.
+  std::vector<double> g_;
+  std::vector<uint32_t> parent_;
+  std::vector<uint8_t> flags_;  ///< padded grid: blocked / goal / reached / closed per cell
+  // Bucket queue: bucket b (f in [b, b + 1) sixteenths of a cell) lives in
+  // buckets_[b % 256] while it lies less than 256 buckets above the current one, in far_
+  // otherwise. The current bucket is sorted_ (from sortedNext_ on) and heap_ (pushed into
+  // it since, or below it, which an inconsistent heuristic can do).
   std::vector<std::vector<OpenEntry>> buckets_;
-  std::vector<OpenEntry> heap_;
-  std::vector<OpenEntry> front_;  ///< entries pushed below heap_'s minimum, served first
+  std::vector<OpenEntry> sorted_;  ///< the current bucket, sorted when it became current
+  std::size_t sortedNext_ = 0;     ///< sorted_[sortedNext_] is its least entry not yet taken
+  std::vector<OpenEntry> heap_;    ///< entries pushed into the current bucket since
+  std::vector<OpenEntry> front_;   ///< entries pushed below the current bucket's minimum, served first
   std::size_t currentBucket_ = 0;
   std::size_t bucketed_ = 0;  ///< entries in buckets_ (not in heap_)
+  std::vector<OpenEntry> far_;  ///< entries beyond the ring's reach
+  std::size_t farMin_ = 0;      ///< the least bucket in far_
 };
 
 const char *toString(SearchAlgorithm a);
