@@ -685,11 +685,13 @@ bool PlaneExtractor::acceptPlane(const std::vector<Eigen::Vector3f> &cloud, Hypo
     // A hypothesis from three points (or a Hough cell centre) is coarse: take a wider band,
     // refit, then the real band and refit again. The far end of a big plane only joins once
     // the near part has tilted the fit right, so the real band is repeated while it keeps
-    // gaining points (at most 4 times). All of that on the working set …
+    // gaining points (at most 8 times: with 4, one plain-cloud RANSAC frame in 400 stopped with
+    // the wall's far end outside the band and reported it as a second plane). All of that on
+    // the working set …
     PlaneFitResult fit;
     const double base = options_.distanceThreshold;
     int previous = 0;
-    for (const double widen : {2.5, 1.0, 1.0, 1.0, 1.0}) {
+    for (const double widen : {2.5, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0}) {
         const int count = collectInliers(work_, workRemaining_, h, base * widen, workInliers_);
         if (count < minWorking_) {
             ++stats_.rejectedCandidates;
