@@ -620,6 +620,7 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
     std::vector<bool> near;
     std::vector<bool> unseenSignature;
     std::vector<bool> inconsistent;
+    std::vector<bool> ambiguous;
     for (int attempt = 0; attempt < 2; ++attempt) {
         const Eigen::Vector3d pose = state_.mean().segment<3>(robot->offset);
         candidates.assign(M, {});
@@ -678,6 +679,38 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
         }
         for (auto &c : candidates)
             std::sort(c.begin(), c.end(), [](const auto &a, const auto &b) { return a.d2 < b.d2; });
+        // A sighting that fits two features standing apart about equally well says nothing about
+        // which one it saw: taken anyway, the wrong one turns the robot (MRCLAM: a robot that has
+        // just spun round sees a tube whose bearing fits landmarks 1 m apart, and one wrong pick
+        // turned it by 0.3 rad and lost it). Features close together (a cluster fused into one
+        // feature, a wall in pieces) are no such risk.
+        ambiguous.assign(M, false);
+        if (!known && ao.ambiguityMargin > 0.0) {
+            for (size_t i = 0; i < M; ++i) {
+                const auto &c = candidates[i];
+                if (c.size() < 2)
+                    continue;
+                const auto &best = features_[static_cast<size_t>(featureById_[c.front().featureId])];
+                double eb[4] = {0, 0, 0, 0};
+                Traits::embed(state_.mean().segment(best.offset, Traits::dim), eb);
+                for (size_t k = 1; k < c.size() && c[k].d2 - c.front().d2 < ao.ambiguityMargin; ++k) {
+                    const auto &f = features_[static_cast<size_t>(featureById_[c[k].featureId])];
+                    double e[4] = {0, 0, 0, 0};
+                    Traits::embed(state_.mean().segment(f.offset, Traits::dim), e);
+                    double d2 = 0.0;
+                    for (int j = 0; j < 4; ++j)
+                        d2 += (e[j] - eb[j]) * (e[j] - eb[j]);
+                    if (d2 > ao.ambiguityDistance * ao.ambiguityDistance) {
+                        ambiguous[i] = true;
+                        break;
+                    }
+                }
+                if (ambiguous[i]) {
+                    candidates[i].clear();
+                    near[i] = false; // not lost: it fits too much, not too little
+                }
+            }
+        }
 
         choice.assign(M, -1);
         inconsistent.assign(M, false);
@@ -835,6 +868,11 @@ ObservationOutcome EkfSlam::observeFeatures(int robotId, double time,
         }
         if (inconsistent[i]) {
             ++outcome.rejected; // counted above; it matched something, so it is no new feature
+            continue;
+        }
+        if (ambiguous[i]) {
+            reject("fits features apart equally well");
+            ++outcome.rejected;
             continue;
         }
         if (minD2[i] < newGate) {

@@ -34,6 +34,11 @@ struct AssociationOptions {
     /// Nearest-neighbour pairings of one batch must also pass the joint χ² test; the worst are
     /// dropped until they do (a cheap stand-in for JCBB that catches one wrong wall in a scan).
     bool jointConsistency = true;
+    /// A measurement is not used when a second feature farther than `ambiguityDistance` (in the
+    /// feature index's parameters: metres for points) from its best one is within this much of
+    /// the best χ² distance; 0 = off.
+    double ambiguityMargin = 0.0;
+    double ambiguityDistance = 0.5;
     int jcbbMaxMeasurements = 12;         ///< larger scans fall back to nearest neighbour
 };
 

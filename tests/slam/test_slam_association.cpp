@@ -123,6 +123,37 @@ private slots:
         Q_UNUSED(wrongNN);
     }
 
+    void sightingFittingTwoLandmarksIsNotUsed()
+    {
+        // Robot 1 maps two landmarks 1 m apart; robot 2 joins with a heading known only to
+        // 0.3 rad, so the bearing of either landmark fits both.
+        const std::vector<Eigen::Vector2d> lm = {{3, 0.5}, {3, -0.5}};
+        for (const double margin : {0.0, 6.0}) {
+            EkfSlamOptions opt;
+            opt.association.method = AssociationMethod::NearestNeighbour;
+            opt.association.ambiguityMargin = margin;
+            EkfSlam slam(opt);
+            slam.addRobot(1, {0, 0, 0}, Eigen::Matrix3d::Identity() * 1e-6);
+            std::mt19937 rng(7);
+            for (int k = 0; k < 6; ++k)
+                slam.observePoints(1, k, sight({0, 0, 0}, lm, rng));
+            QCOMPARE(slam.featureCount(FeatureKind::Point), 2);
+            Eigen::Matrix3d P2 = Eigen::Matrix3d::Zero();
+            P2.diagonal() << 1e-4, 1e-4, 0.09;
+            slam.addRobot(2, {0, 0, 0}, P2);
+            const auto out = slam.observePoints(2, 7, sight({0, 0, 0}, {lm[0]}, rng));
+            if (margin == 0.0) {
+                QCOMPARE(out.matched, 1); // nearest neighbour takes one of them
+            } else {
+                QCOMPARE(out.matched, 0);
+                QCOMPARE(out.rejected, 1);
+                QCOMPARE(slam.statistics().rejected.at("fits features apart equally well"), 1L);
+                QCOMPARE(slam.robotCovariance(2)(2, 2), 0.09); // no information taken
+                QCOMPARE(slam.featureCount(FeatureKind::Point), 2);
+            }
+        }
+    }
+
     void lineSegmentsOverlapMergeAndStayDistinct()
     {
         EkfSlamOptions opt;

@@ -71,9 +71,11 @@ private slots:
             QVERIFY2(r.ok, r.error.c_str());
             for (const auto &[id, rr] : r.robots) {
                 qInfo("%s robot %d: ATE %.3f m", method == AssociationMethod::Jcbb ? "JCBB" : "NN", id, rr.ateRmse);
-                // Reached: 5× below dead reckoning and ≤ 0.21 m (the issue asks 0.20; see README).
+                // JCBB reaches the issue's 0.20 m for every robot; nearest neighbour stays within
+                // 0.21 m (robot 5 at 0.202, see core/slam/README.md).
+                const double limit = method == AssociationMethod::Jcbb ? 0.20 : 0.21;
                 QVERIFY(rr.ateRmse * 5 <= rr.deadReckoningAteRmse);
-                QVERIFY2(rr.ateRmse <= 0.21, qPrintable(QString("robot %1 ATE %2").arg(id).arg(rr.ateRmse)));
+                QVERIFY2(rr.ateRmse <= limit, qPrintable(QString("robot %1 ATE %2").arg(id).arg(rr.ateRmse)));
             }
             QVERIFY(r.points <= 15);
         }

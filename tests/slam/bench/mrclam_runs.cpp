@@ -3,10 +3,13 @@
 // count and duplicates. The same core and defaults as `cairn slam --mrclam`; a plain program
 // because its figures are accuracies, not times.
 //   mrclam_runs DIR [-v] [--SETTING=VALUE ...] [known|unknown|jcbb ...]
-//   -v: rejection reasons and counters; settings: new-feature-probability, gate-probability,
-//   range-sigma-unknown, bearing-sigma, tentative-distance, validation (sensitivity studies).
+//   -v: rejection reasons and counters; --report-prefix=P writes P<mode>.json (the cairn slam report); settings: new-feature-probability, gate-probability,
+//   range-sigma-unknown, bearing-sigma, tentative-distance, validation, range-sigma-per-metre,
+//   robot-range-sigma, robot-bearing-sigma, distance-variance, heading-variance,
+//   heading-variance-per-metre, duplicate-probability (sensitivity studies).
 
 #include "MrclamRunner.h"
+#include "SlamReport.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -31,11 +34,14 @@ int main(int argc, char **argv)
     const MrclamDataset &data = *loaded.dataset;
     std::vector<std::string> modes;
     bool verbose = false;
+    std::string reportPrefix; // --report-prefix=P: each mode's JSON report to P<mode>.json
     std::vector<std::pair<std::string, double>> settings;
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "-v")
             verbose = true;
+        else if (a.rfind("--report-prefix=", 0) == 0)
+            reportPrefix = a.substr(16);
         else if (a.rfind("--", 0) == 0 && a.find('=') != std::string::npos)
             settings.emplace_back(a.substr(2, a.find('=') - 2), std::atof(a.c_str() + a.find('=') + 1));
 
@@ -59,6 +65,24 @@ int main(int argc, char **argv)
                 o.filter.association.tentativeMatchDistance = value;
             else if (name == "validation")
                 o.filter.association.validationObservations = static_cast<int>(value);
+            else if (name == "range-sigma-per-metre")
+                o.rangeSigmaPerMetre = value;
+            else if (name == "robot-range-sigma")
+                o.robotRangeSigma = value;
+            else if (name == "robot-bearing-sigma")
+                o.robotBearingSigma = value;
+            else if (name == "distance-variance")
+                o.filter.motion.distanceVariancePerMetre = value;
+            else if (name == "heading-variance")
+                o.filter.motion.headingVariancePerRadian = value;
+            else if (name == "heading-variance-per-metre")
+                o.filter.motion.headingVariancePerMetre = value;
+            else if (name == "ambiguity-margin")
+                o.filter.association.ambiguityMargin = value;
+            else if (name == "ambiguity-distance")
+                o.filter.association.ambiguityDistance = value;
+            else if (name == "duplicate-probability")
+                o.filter.association.duplicateProbability = value;
             else {
                 std::fprintf(stderr, "unknown setting --%s\n", name.c_str());
                 return 2;
@@ -78,6 +102,12 @@ int main(int argc, char **argv)
         if (!r.ok) {
             std::fprintf(stderr, "%s: %s\n", mode.c_str(), r.error.c_str());
             return 1;
+        }
+        if (!reportPrefix.empty()) {
+            if (FILE *f = std::fopen((reportPrefix + mode + ".json").c_str(), "w")) {
+                std::fputs(toJson(r).c_str(), f);
+                std::fclose(f);
+            }
         }
         std::printf("%-8s", mode.c_str());
         double worst = 0.0;
