@@ -9,7 +9,13 @@
 
 #include <QtTest>
 
+#include <QDir>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
 #include <cmath>
+#include <limits>
 
 using namespace cairn::maps;
 
@@ -28,6 +34,19 @@ const World kWorlds[] = {
     {"office", 2.0, 10.0, {2.0, 10.0}, {14.0, 1.2}, 25},
     {"building", 6.0, 20.0, {10.5, 37.0}, {46.5, 2.8}, 50},
 };
+
+double pointToSegment(WorldPoint p, WorldPoint a, WorldPoint b) {
+  const double ax = b.x - a.x, ay = b.y - a.y, l2 = ax * ax + ay * ay;
+  const double t = l2 > 0 ? std::clamp(((p.x - a.x) * ax + (p.y - a.y) * ay) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(p.x - a.x - t * ax, p.y - a.y - t * ay);
+}
+
+// Shortest distance between the segments pq and ab (0 when they cross).
+double segmentToSegment(WorldPoint p, WorldPoint q, WorldPoint a, WorldPoint b) {
+  auto side = [](WorldPoint o, WorldPoint u, WorldPoint v) { return (u.x - o.x) * (v.y - o.y) - (u.y - o.y) * (v.x - o.x); };
+  if (side(a, b, p) * side(a, b, q) < 0 && side(p, q, a) * side(p, q, b) < 0) return 0.0;
+  return std::min({pointToSegment(p, a, b), pointToSegment(q, a, b), pointToSegment(a, p, q), pointToSegment(b, p, q)});
+}
 
 }  // namespace
 
@@ -85,6 +104,47 @@ class TestSampleWorlds : public QObject {
     const auto path = planner.plan(w.from, {w.to});
     QVERIFY2(path.ok(), path.error().c_str());
     QVERIFY(path->lengthMetres > std::hypot(w.to.x - w.from.x, w.to.y - w.from.y));
+  }
+
+  // The waypoint controller drives straight from the start to each waypoint in turn, so
+  // every leg of a shipped scenario's tours must keep the robot's body (radius 0.2 m,
+  // firmware/host/sim_body.c) clear of the true walls; a leg through a wall stops the
+  // robot at it for the rest of the run (building-4's robots 1 and 2 did, tours unfinished).
+  void scenarioToursStayClearOfWalls() {
+    const QDir dir(QStringLiteral(CAIRN_SOURCE_DIR "/resources/scenarios"));
+    const QStringList files = dir.entryList({QStringLiteral("*.json")}, QDir::Files);
+    QVERIFY(files.size() >= 2);
+    for (const QString &file : files) {
+      QFile f(dir.filePath(file));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QJsonObject scenario = QJsonDocument::fromJson(f.readAll()).object();
+      const QString walls = scenario.value(QStringLiteral("walls")).toString(scenario.value(QStringLiteral("world")).toString());
+      const auto lines = readLineMapFile(dir.filePath(walls).toStdString());
+      QVERIFY2(lines.ok(), lines.error().c_str());
+      // The line map's image-centre frame shifted into the world frame of the tours.
+      const double ox = lines->imageWidth() * lines->cmPerPixel() / 200.0, oy = lines->imageHeight() * lines->cmPerPixel() / 200.0;
+      for (const QJsonValue &robotValue : scenario.value(QStringLiteral("robots")).toArray()) {
+        const QJsonObject robot = robotValue.toObject();
+        const QJsonArray start = robot.value(QStringLiteral("start")).toArray();
+        WorldPoint from{start[0].toDouble(), start[1].toDouble()};
+        for (const QJsonValue &waypointValue : robot.value(QStringLiteral("tour")).toArray()) {
+          const QJsonArray waypoint = waypointValue.toArray();
+          const WorldPoint to{waypoint[0].toDouble(), waypoint[1].toDouble()};
+          double clearance = std::numeric_limits<double>::infinity();
+          for (const LineMapSegment &s : lines->segments())
+            clearance = std::min(clearance, segmentToSegment(from, to, {s.start.x + ox, s.start.y + oy}, {s.end.x + ox, s.end.y + oy}));
+          QVERIFY2(clearance > 0.3, qPrintable(QString("%1, robot %2: the leg (%3, %4) → (%5, %6) passes %7 m from a wall")
+                                                   .arg(file)
+                                                   .arg(robot.value(QStringLiteral("id")).toInt())
+                                                   .arg(from.x)
+                                                   .arg(from.y)
+                                                   .arg(to.x)
+                                                   .arg(to.y)
+                                                   .arg(clearance, 0, 'f', 2)));
+          from = to;
+        }
+      }
+    }
   }
 };
 
