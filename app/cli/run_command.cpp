@@ -146,6 +146,11 @@ int runRunCommand(const QStringList &args) {
                .arg(m.lines).arg(m.matchedLines).arg(m.spuriousLines)
                .arg(m.lineRmse, 0, 'f', 3).arg(m.angleRmseDeg, 0, 'f', 2).arg(m.duplicates)
                .arg(m.wallsSeen).arg(m.walls).arg(m.wallsMapped).arg(m.missedWalls);
+  if (const auto &l = r.landmarks; l.landmarks > 0)
+    out() << QString("landmarks: %1 points for %2 tags (%3 seen), %4 mapped, %5 missed, %6 spurious, %7 duplicates; "
+                     "landmark RMSE %8 m, max %9 m\n")
+                 .arg(l.points).arg(l.landmarks).arg(l.seen).arg(l.mapped).arg(l.missed).arg(l.spurious).arg(l.duplicates)
+                 .arg(l.rmse, 0, 'f', 3).arg(l.maxError, 0, 'f', 3);
   out() << QString("recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
                .arg(r.sessionId).arg(r.database).arg(r.rowsWritten)
                .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())

@@ -28,7 +28,8 @@ const ScenarioRobot *Scenario::robot(int id) const {
 const QStringList &scenarioSensorNames() {
   static const QStringList names{QStringLiteral("laser"),   QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
                                  QStringLiteral("bumpers"), QStringLiteral("compass"),    QStringLiteral("imu"),
-                                 QStringLiteral("gps"),     QStringLiteral("battery"),    QStringLiteral("depth")};
+                                 QStringLiteral("gps"),     QStringLiteral("battery"),    QStringLiteral("depth"),
+                                 QStringLiteral("landmarks")};
   return names;
 }
 
@@ -78,10 +79,11 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
   }
   const QJsonObject o = doc.object();
   static const QSet<QString> known{QStringLiteral("name"), QStringLiteral("description"), QStringLiteral("world"),
-                                   QStringLiteral("walls"), QStringLiteral("duration"), QStringLiteral("robots")};
+                                   QStringLiteral("walls"), QStringLiteral("landmarks"), QStringLiteral("duration"),
+                                   QStringLiteral("robots")};
   for (auto it = o.begin(); it != o.end(); ++it)
     if (!known.contains(it.key())) {
-      p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, duration, robots)"));
+      p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
       return std::nullopt;
     }
 
@@ -99,6 +101,15 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
   } else if (s.worldPath.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) {
     QFile world(s.worldPath);
     if (world.open(QIODevice::ReadOnly) && world.read(4096).contains("<LINEMAP")) s.wallsPath = s.worldPath;
+  }
+  if (o.contains(QStringLiteral("landmarks"))) {
+    if (!p.file(o.value(QStringLiteral("landmarks")), QStringLiteral("landmarks"), baseDir, &s.landmarksPath)) return std::nullopt;
+    const auto landmarks = sim::World::loadLandmarks(s.landmarksPath.toStdString());
+    if (!landmarks) {
+      p.fail(QStringLiteral("landmarks"), QString::fromStdString(landmarks.error()));
+      return std::nullopt;
+    }
+    for (const sim::Landmark &l : landmarks.value()) s.landmarks.append({l.id, l.x, l.y});
   }
   if (o.contains(QStringLiteral("duration"))) {
     if (!p.number(o.value(QStringLiteral("duration")), QStringLiteral("duration"), &s.duration)) return std::nullopt;

@@ -9,6 +9,8 @@
 //     "world": "../maps/office_lines.xml",       // any world cairn-robot --world takes
 //     "walls": "../maps/office_lines.xml",       // optional LINEMAP of the true walls;
 //                                                // default: the world when it is a LINEMAP
+//     "landmarks": "../maps/office_landmarks.txt", // optional: tags the range-bearing
+//                                                // sensor sees ("ID X Y" lines, world frame)
 //     "duration": 120,                           // seconds, optional (default 120)
 //     "robots": [ { "id": 1, "start": [1.0, 6.0, 0.0],   // x, y [m], θ [rad]
 //                   "seed": 11, "wheel_error": 0.002,     // optional
@@ -44,6 +46,12 @@ struct Scenario {
   QString description;
   QString worldPath;    ///< absolute
   QString wallsPath;    ///< absolute LINEMAP of the true walls, or empty (no map error then)
+  QString landmarksPath;  ///< absolute landmark file (cairn-robot --landmarks), or empty: none
+  struct Landmark {
+    int id = 0;
+    double x = 0.0, y = 0.0;  ///< world frame, metres
+  };
+  QList<Landmark> landmarks;  ///< read from landmarksPath: the truth of the mapped points
   double duration = 120.0;
   QList<ScenarioRobot> robots;
 

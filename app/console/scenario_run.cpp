@@ -40,6 +40,10 @@ constexpr double kLaserFov = kPi;
 constexpr double kLaserStep = 0.5 * kPi / 180.0;
 constexpr double kLaserRange = 20.0;
 constexpr double kVisibilityPeriod = 0.5;  // [s] of truth between the scans cast to find the walls seen
+// The firmware range_bearing module's default reach (mod_range_bearing.c), and how often a
+// landmark must be in it along a true path to count as seen (the filter's validation count).
+constexpr double kLandmarkRange = 8.0;
+constexpr int kLandmarkSightings = 4;
 
 double processCpuSeconds() {
   timespec t{};
@@ -222,6 +226,70 @@ QJsonArray trajectoryJson(const std::vector<TimedPose> &track) {
     a.append(QJsonArray{std::round(p.time * 1000) / 1000, std::round(p.pose.x() * 1e4) / 1e4, std::round(p.pose.y() * 1e4) / 1e4,
                         std::round(p.pose.z() * 1e4) / 1e4});
   return a;
+}
+
+bool carriesLandmarkReader(const ScenarioRobot &r) { return r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks")); }
+
+LandmarkRunFigures evaluateLandmarks(const slam::SlamSnapshot &snapshot, const Scenario &scenario, const sim::World &world,
+                                     const std::map<int, std::vector<TruthSample>> &truth, const ScenarioRunOptions &o) {
+  LandmarkRunFigures f;
+  f.landmarks = int(scenario.landmarks.size());
+  f.points = int(snapshot.points.size());
+  // Seen: in reach of a reader along the true paths, without a wall in between.
+  for (const Scenario::Landmark &l : scenario.landmarks) {
+    int sightings = 0;
+    for (const ScenarioRobot &r : scenario.robots) {
+      const auto t = truth.find(r.id);
+      if (!carriesLandmarkReader(r) || t == truth.end()) continue;
+      double next = -1e9;
+      for (const TruthSample &s : t->second) {
+        if (s.time < next) continue;
+        next = s.time + kVisibilityPeriod;
+        const double dx = l.x - s.pose.x(), dy = l.y - s.pose.y(), d = std::hypot(dx, dy);
+        if (d > kLandmarkRange) continue;
+        const double wall = world.castRay(s.pose.x(), s.pose.y(), std::atan2(dy, dx), d);
+        if (wall < 0.0 || wall >= d - 0.05) ++sightings;
+      }
+    }
+    if (sightings >= kLandmarkSightings) ++f.seen;
+  }
+  // Pair every map point with a true landmark: by signature, else the nearest one close enough.
+  std::map<int, std::vector<const slam::SlamSnapshot::Point *>> onLandmark;
+  for (const auto &p : snapshot.points) {
+    const Scenario::Landmark *match = nullptr;
+    for (const Scenario::Landmark &l : scenario.landmarks)
+      if (p.signature >= 0 && l.id == p.signature) match = &l;
+    if (!match) {
+      double best = o.landmarkMatchDistance;
+      for (const Scenario::Landmark &l : scenario.landmarks)
+        if (const double d = (p.position - Eigen::Vector2d(l.x, l.y)).norm(); d <= best) {
+          best = d;
+          match = &l;
+        }
+    }
+    if (match)
+      onLandmark[match->id].push_back(&p);
+    else
+      ++f.spurious;
+  }
+  double sum2 = 0.0;
+  for (const Scenario::Landmark &l : scenario.landmarks) {
+    const auto it = onLandmark.find(l.id);
+    if (it == onLandmark.end()) continue;
+    const Eigen::Vector2d truthXy(l.x, l.y);
+    const auto *nearest = *std::min_element(it->second.begin(), it->second.end(), [&](const auto *a, const auto *b) {
+      return (a->position - truthXy).squaredNorm() < (b->position - truthXy).squaredNorm();
+    });
+    const double e = (nearest->position - truthXy).norm();
+    ++f.mapped;
+    f.duplicates += int(it->second.size()) - 1;
+    sum2 += e * e;
+    f.maxError = std::max(f.maxError, e);
+    f.pairs.push_back({l.id, truthXy, nearest->position, nearest->observations});
+  }
+  f.missed = std::max(0, f.seen - f.mapped);
+  f.rmse = f.mapped ? std::sqrt(sum2 / f.mapped) : 0.0;
+  return f;
 }
 
 }  // namespace
@@ -450,6 +518,31 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
     mapJson = QJsonObject{{"lines", result.map.lines}, {"walls_file", QJsonValue()}};
   }
 
+  QJsonObject landmarksJson{{"file", QJsonValue()}, {"points", int(snapshot.points.size())}};
+  if (!scenario.landmarks.isEmpty()) {
+    const auto world = sim::World::load(scenario.worldPath.toStdString());
+    if (!world) return fail(QString::fromStdString(world.error()));
+    result.landmarks = evaluateLandmarks(snapshot, scenario, world.value(), truth, options);
+    const LandmarkRunFigures &l = result.landmarks;
+    auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+    QJsonArray pairs;  // id, true x, y, mapped x, y, error, observations
+    for (const auto &p : l.pairs)
+      pairs.append(QJsonArray{p.id, r4(p.truth.x()), r4(p.truth.y()), r4(p.mapped.x()), r4(p.mapped.y()),
+                              r4((p.mapped - p.truth).norm()), p.observations});
+    landmarksJson = QJsonObject{{"file", scenario.landmarksPath},
+                                {"landmarks", l.landmarks},
+                                {"seen", l.seen},
+                                {"points", l.points},
+                                {"mapped", l.mapped},
+                                {"missed", l.missed},
+                                {"spurious", l.spurious},
+                                {"duplicates", l.duplicates},
+                                {"rmse", number(l.rmse)},
+                                {"max_error_m", number(l.maxError)},
+                                {"match_distance_m", options.landmarkMatchDistance},
+                                {"pairs", pairs}};
+  }
+
   QJsonObject rejected;
   for (const auto &[reason, count] : snapshot.statistics.rejected) rejected.insert(QString::fromStdString(reason), qint64(count));
   result.json = QJsonObject{
@@ -465,6 +558,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
                                                  {"lines_unmatched", qint64(result.priorUnmatched)}})},
       {"robots", robotsJson},
       {"map", mapJson},
+      {"landmarks", landmarksJson},
       {"features", QJsonObject{{"lines", int(snapshot.lines.size())}, {"points", int(snapshot.points.size())},
                                {"planes", int(snapshot.planes.size())}, {"tentative", snapshot.tentativeFeatures},
                                {"duplicates", result.map.duplicates}}},
@@ -474,6 +568,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
       {"recorder", QJsonObject{{"database", result.database}, {"session", result.sessionId}, {"rows_written", qint64(result.rowsWritten)},
                                {"rows_refused", qint64(result.rowsRefused)}}},
       {"diagnostics", QJsonObject{{"scans", qint64(result.scans)}, {"odometry_reports", qint64(result.odometryReports)},
+                                  {"landmark_reports", qint64(runtime.slamCounters().landmarkReports)},
+                                  {"landmark_sightings", qint64(runtime.slamCounters().landmarkSightings)},
                                   {"problems", result.problems}, {"last_problem", result.lastProblem},
                                   {"recoveries", qint64(snapshot.statistics.recoveries)},
                                   {"consistency_failures", qint64(snapshot.statistics.consistencyFailures)},

@@ -11,6 +11,8 @@
 #include "scenario.h"
 
 #include <QJsonObject>
+
+#include <Eigen/Core>
 #include <QString>
 
 #include <map>
@@ -29,6 +31,7 @@ struct ScenarioRunOptions {
   double minWallLength = 0.5;    ///< [m] shorter true walls are not counted as missed
   int minBeamsSeen = 12;         ///< a true wall counts as seen after this many beams of one scan hit it
   double joinTimeout = 15.0;     ///< [s] every robot must be heard within this
+  double landmarkMatchDistance = 0.5;  ///< [m] a map point without a known signature lies on the nearest true landmark this close
   bool poseCorrection = true;    ///< false: tours driven by dead reckoning alone (for comparison)
   bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
   QString localizeAgainst;       ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
@@ -68,11 +71,33 @@ struct MapRunFigures {
   std::vector<std::pair<int, int>> duplicatePairs;  ///< feature ids
 };
 
+/// Point features against the scenario's landmarks (its "landmarks" file). A map point is
+/// paired with the true landmark its signature names, else with the nearest one within
+/// landmarkMatchDistance; the error of a landmark is that of its nearest paired point.
+struct LandmarkRunFigures {
+  int landmarks = 0;   ///< in the scenario's file
+  int seen = 0;        ///< … in reach (the firmware's 8 m, no wall between) of a robot carrying the reader, at 4 or more truth samples 0.5 s apart
+  int points = 0;      ///< point features in the final map
+  int mapped = 0;      ///< true landmarks with a map point
+  int missed = 0;      ///< seen but not mapped
+  int spurious = 0;    ///< map points paired with no true landmark
+  int duplicates = 0;  ///< extra map points on a landmark that already has one
+  double rmse = 0.0;   ///< [m] RMS position error of the mapped landmarks
+  double maxError = 0.0;  ///< [m]
+  struct Pair {
+    int id = 0;  ///< true landmark
+    Eigen::Vector2d truth = Eigen::Vector2d::Zero(), mapped = Eigen::Vector2d::Zero();
+    int observations = 0;
+  };
+  std::vector<Pair> pairs;
+};
+
 struct ScenarioRunResult {
   bool ok = false;
   QString error;
   std::map<int, RobotRunFigures> robots;
   MapRunFigures map;
+  LandmarkRunFigures landmarks;  ///< all zero for a scenario without landmarks
   qint64 sessionId = 0;
   QString database;
   quint64 rowsWritten = 0;

@@ -57,6 +57,9 @@ bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
     if (r.seed) spec.extraArguments << QStringLiteral("--seed") << QString::number(*r.seed);
     if (r.wheelError) spec.extraArguments << QStringLiteral("--wheel-error") << QString::number(*r.wheelError, 'g', 10);
     if (!r.sensors.isEmpty()) spec.extraArguments << QStringLiteral("--sensors") << r.sensors.join(QLatin1Char(','));
+    // The default sensor set carries the landmark reader; a listed set only when it names it.
+    if (!scenario.landmarksPath.isEmpty() && (r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks"))))
+      spec.extraArguments << QStringLiteral("--landmarks") << scenario.landmarksPath;
     if (!truthDirectory_.isEmpty()) {
       spec.truthPath = QDir(truthDirectory_).absoluteFilePath(QStringLiteral("robot-%1.truth").arg(r.id));
       spec.extraArguments << QStringLiteral("--truth") << spec.truthPath;

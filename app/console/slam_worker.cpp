@@ -42,6 +42,7 @@ SlamWorker::SlamWorker(SlamWorkerOptions options, QObject *parent)
 {
     qRegisterMetaType<cairn::LaserScan>();
     qRegisterMetaType<cairn::DepthCloud>();
+    qRegisterMetaType<cairn::RangeBearingSightings>();
     qRegisterMetaType<cairn::slam::SlamSnapshot>();
     clock_.start();
     throttle_->setSingleShot(true);
@@ -162,6 +163,36 @@ void SlamWorker::depthCloud(const cairn::DepthCloud &cloud)
         slam_->observePlanes(robot, time, obs);
     }
     lastDataTime_ = time;
+    const long failures = slam_->statistics().consistencyFailures;
+    if (failures > reportedConsistencyFailures_) {
+        reportedConsistencyFailures_ = failures;
+        emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
+    }
+    changed();
+}
+
+void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings)
+{
+    ++counters_.landmarkReports;
+    const int robot = sightings.robot;
+    if (!slam_->hasRobot(robot)) {
+        ++counters_.landmarksOfUnknownRobots;
+        return;
+    }
+    const double sr = options_.landmarkRangeSigma, sb = options_.landmarkBearingSigma;
+    const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+    std::vector<slam::PointObservation> obs;
+    obs.reserve(sightings.readings.size());
+    for (const auto &r : sightings.readings) {
+        const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
+        obs.push_back({Eigen::Vector2d(r.range, r.bearing), R, signature});
+    }
+    const double time = std::max(sightings.receivedAt, lastDataTime_);
+    lastDataTime_ = time;
+    if (obs.empty())
+        return;
+    counters_.landmarkSightings += long(obs.size());
+    slam_->observePoints(robot, time, obs);
     const long failures = slam_->statistics().consistencyFailures;
     if (failures > reportedConsistencyFailures_) {
         reportedConsistencyFailures_ = failures;

@@ -12,6 +12,7 @@
 
 #include "protocol/laser_scan_assembler.h"
 
+#include "team/coordinator.h"
 #include "team/depth_cloud_assembler.h"
 
 #include "EkfSlamOptions.h"
@@ -61,6 +62,11 @@ struct SlamWorkerOptions {
     DepthMount depthMount;
     double planeRhoSigmaFloor = 0.03;        ///< [m] added to each extracted plane's σ_ρ
     double planeAngleSigmaFloor = 0.03;      ///< [rad] added to σ_θ and σ_φ
+    /// Landmark sightings (range_bearing): the simulator's reader has σ 0.03 m and 1°; the
+    /// filter's pose at a sighting is up to one odometry period (0.1 s) old, which these
+    /// cover for a robot driving or turning at tour speed.
+    double landmarkRangeSigma = 0.05;        ///< [m]
+    double landmarkBearingSigma = 0.035;     ///< [rad]
     /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
     /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
     std::shared_ptr<const slam::PriorMap> priorMap;
@@ -75,6 +81,9 @@ struct SlamWorkerCounters {
     long clouds = 0;
     long cloudsOfUnknownRobots = 0;
     long planeObservations = 0;  ///< planes extracted from the clouds and handed to the filter
+    long landmarkReports = 0;    ///< range-bearing reports (also empty ones)
+    long landmarkSightings = 0;  ///< sightings handed to the filter as point observations
+    long landmarksOfUnknownRobots = 0;
     long priorMatched = 0;       ///< localization mode: lines paired with a wall of the prior map
     long priorUnmatched = 0;     ///< … and lines that matched no wall (left out)
     long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
@@ -103,6 +112,9 @@ public slots:
     /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
     /// planes extracted (PlaneExtractor), fed to the filter as plane observations.
     void depthCloud(const cairn::DepthCloud &cloud);
+    /// A range-bearing report: each sighting becomes a point observation (range, bearing)
+    /// with the landmark σ of the options, signed by its subject (else its barcode).
+    void rangeBearing(const cairn::RangeBearingSightings &sightings);
     /// Forgets the map and every robot.
     void reset();
     /// Publishes a snapshot now (e.g. when a view opens).

@@ -137,6 +137,7 @@ QString TeamRuntime::start() {
   connect(coordinator_, &Coordinator::reportReceived, this, &TeamRuntime::onReport);
   connect(coordinator_, &Coordinator::laserScanReceived, this, &TeamRuntime::onLaserScan);
   connect(coordinator_, &Coordinator::depthCloudReceived, this, &TeamRuntime::onDepthCloud);
+  connect(coordinator_, &Coordinator::rangeBearingReceived, this, &TeamRuntime::onRangeBearing);
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) { sendTourNow(robot); });
   connect(coordinator_, &Coordinator::ackReceived, this, [this](uint8_t robot, int command, int, int status) {
     if (command == kWaypointsCommand)
@@ -367,6 +368,13 @@ void TeamRuntime::onDepthCloud(const DepthCloud &cloud) {
   DepthCloud copy = cloud;
   copy.receivedAt = cloud.receivedAt - originMs_ / 1000.0;
   QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->depthCloud(copy); }, Qt::QueuedConnection);
+}
+
+void TeamRuntime::onRangeBearing(const RangeBearingSightings &sightings) {
+  if (!worker_) return;
+  RangeBearingSightings copy = sightings;
+  copy.receivedAt = sightings.receivedAt - originMs_ / 1000.0;
+  QMetaObject::invokeMethod(worker_, [w = worker_, copy] { w->rangeBearing(copy); }, Qt::QueuedConnection);
 }
 
 void TeamRuntime::onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning) {

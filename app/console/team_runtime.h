@@ -183,6 +183,7 @@ class TeamRuntime : public QObject {
   void onReport(const DecodedReport &report);
   void onLaserScan(const LaserScan &scan);
   void onDepthCloud(const DepthCloud &cloud);
+  void onRangeBearing(const RangeBearingSightings &sightings);
   void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
   void onNavigationReport(const DecodedReport &report);
   void sendTourNow(int robot);

@@ -15,7 +15,7 @@ constexpr double kSpeedOfSound = 343.0;  // m/s, the coordinator's default (SPEC
 constexpr std::size_t kRangesPerFragment = 122;  // (253 − 9 header bytes) / 2
 // Module IDs of resources/protocol/cairn-robot.json.
 constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared = 7, kBumpers = 8, kImu = 9, kBattery = 10, kGps = 13,
-                  kLaser = 14;
+                  kLaser = 14, kRangeBearing = 16;
 constexpr double kGravity = 9.80665;  // m/s², what a level accelerometer reads on z
 constexpr uint8_t kVelocityCommand = 0x53;
 
@@ -111,7 +111,8 @@ void UsarsimLinkWorker::connected(Robot *r) {
   r->spawned = true;
   // What the firmware says when it starts: the coordinator learns the robot from it.
   uint32_t mask = 0;
-  for (uint8_t m : {kDeadReckoning, kUltrasonic, kCompass, kInfrared, kBumpers, kImu, kBattery, kGps, kLaser}) mask |= 1u << m;
+  for (uint8_t m : {kDeadReckoning, kUltrasonic, kCompass, kInfrared, kBumpers, kImu, kBattery, kGps, kLaser, kRangeBearing})
+    mask |= 1u << m;
   report(r, packet_type::kBootUp,
          {{"firmware_version", {256.0}}, {"robot_class", {0}}, {"module_mask", {double(mask)}}, {"tick_ms", {10}}, {"boot_count", {double(++bootCount_)}}});
   if (++connectedCount_ == static_cast<int>(robots_.size())) setUp();
@@ -255,10 +256,29 @@ void UsarsimLinkWorker::handle(Robot *r, const gamebots::Message &m) {
     r->haveIns = true;
     r->insTime = time, r->insX = x, r->insY = y, r->insRoll = roll, r->insPitch = pitch, r->insYaw = yaw;
   } else if (type == "RFIDTag") {
-    // The cairn-robot layout has no landmark (range-bearing) report to carry a tag in.
-    if (!r->warnedRfid)
-      qInfo("usarsim robot %d: RFIDTag readings are not converted: the robot layout has no landmark report", r->spec.id);
-    r->warnedRfid = true;
+    // {ID n} {Location x,y,z} per tag, in the robot frame (the server sends one tag a
+    // message; several pairs in one are taken in order) → a range_bearing report whose
+    // barcode and subject are the tag's ID, as the firmware's RFID reader sends them.
+    const auto ids = m.all("ID");
+    const auto locations = m.all("Location");
+    std::vector<double> barcodes, ranges, bearings;
+    for (std::size_t i = 0; i < ids.size() && i < locations.size(); ++i) {
+      const auto id = parseNumber(ids[i]->value());
+      const auto at = parseNumbers(locations[i]->value(), 3);
+      if (!id || !at || *id != std::floor(*id) || *id < 1 || *id > 65535) {
+        if (!r->warnedRfid)
+          qWarning("usarsim robot %d: RFIDTag with ID \"%s\" and Location \"%s\" ignored: needs a whole-number ID 1-65535 and x,y,z",
+                   r->spec.id, ids[i]->value().c_str(), locations[i]->value().c_str());
+        r->warnedRfid = true;
+        continue;
+      }
+      barcodes.push_back(*id);
+      ranges.push_back(std::min(std::hypot((*at)[0], (*at)[1]), 65.0));  // the u16 mm field's reach
+      bearings.push_back(std::atan2((*at)[1], (*at)[0]));
+    }
+    if (!barcodes.empty())
+      report(r, packet_type::kModuleDataBase + kRangeBearing,
+             {{"count", {double(barcodes.size())}}, {"barcode", barcodes}, {"subject", barcodes}, {"range", ranges}, {"bearing", bearings}});
   } else if (type == "Touch") {
     int bits = 0, count = 0;
     for (const gamebots::Segment *s : m.all("Name")) {

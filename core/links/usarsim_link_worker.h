@@ -8,8 +8,9 @@
 //   fragments, SEN Sonar → ultrasonic echo times (343 m/s), SEN Touch → bumpers,
 //   SEN GPS → gps, SEN IR → infrared (0 = no return), SEN INS → compass (its heading) and
 //   imu (rates and path accelerations by differencing), STA → battery (its remaining
-//   seconds as charge), and a BootUp report per robot when it is spawned. SEN RFIDTag is
-//   not converted: the cairn-robot layout has no landmark report (logged once per robot).
+//   seconds as charge), SEN RFIDTag → range_bearing (tag ID as barcode and subject, range
+//   and bearing from its robot-frame Location), and a BootUp report per robot when it is
+//   spawned.
 // Any connection lost (or INIT refused) fails the whole link: it is reported Lost with
 // the reason and reopened with back-off; the server stops a robot whose connection drops.
 

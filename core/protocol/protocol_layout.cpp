@@ -128,7 +128,7 @@ std::string ProtocolLayout::addPacket(PacketLayout packet) {
 
 std::string ProtocolLayout::addModule(ModuleLayout module) {
   if (module.id < 1 || module.id > packet_type::kMaxModuleId)
-    return "module '" + module.name + "': id " + std::to_string(module.id) + " is outside 1–15";
+    return "module '" + module.name + "': id " + std::to_string(module.id) + " is outside 1–" + std::to_string(packet_type::kMaxModuleId);
   if (this->module(module.id)) return "module id " + std::to_string(module.id) + " is used twice";
   if (moduleByName(module.name)) return "module name '" + module.name + "' is used twice";
   const std::string base = camelCase(module.name);

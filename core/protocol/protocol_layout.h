@@ -62,7 +62,9 @@ constexpr uint8_t kUpdateSettingsBase = 0x70;   ///< command: new settings of mo
 constexpr uint8_t kDefaultModuleSettings = 0x50;
 constexpr uint8_t kGetModuleSettings = 0x51;
 constexpr uint8_t kGetModuleData = 0x52;
-constexpr uint8_t kMaxModuleId = 15;
+/// Settings reports 0x10 + m must stay below the data reports at 0x30, and BootUp's
+/// module_mask (u32) has a bit per module.
+constexpr uint8_t kMaxModuleId = 31;
 }  // namespace packet_type
 
 /// What part a packet plays for a module, if any.

@@ -287,6 +287,10 @@ AccelReading Robot::accelerometer() {
 }
 
 LandmarkReading Robot::landmarks() {
+  return landmarks(options_.sensors.landmarks.maxRange, options_.sensors.landmarks.fovDeg);
+}
+
+LandmarkReading Robot::landmarks(double maxRange, double fovDeg) {
   const LandmarkOptions &o = options_.sensors.landmarks;
   Rng &rng = rng_[kLandmark];
   LandmarkReading r;
@@ -294,9 +298,9 @@ LandmarkReading Robot::landmarks() {
   const Pose2D &p = state_.pose;
   for (const Landmark &l : world_.landmarks()) {
     const double dx = l.x - p.x, dy = l.y - p.y, d = std::hypot(dx, dy);
-    if (d > o.maxRange) continue;
+    if (d > maxRange) continue;
     const double world = std::atan2(dy, dx), bearing = wrapAngle(world - p.theta);
-    if (std::fabs(bearing) > 0.5 * o.fovDeg * kDeg + 1e-12) continue;
+    if (std::fabs(bearing) > 0.5 * fovDeg * kDeg + 1e-12) continue;
     const double wall = world_.castRay(p.x, p.y, world, d);
     if (wall >= 0.0 && wall < d - 0.05) continue;  // behind a wall
     r.seen.push_back({l.id, d + rng.gaussian(o.rangeSigma), wrapAngle(bearing + rng.gaussian(o.bearingSigmaDeg * kDeg))});

@@ -80,6 +80,9 @@ class Robot {
   GyroReading gyro();
   AccelReading accelerometer();
   LandmarkReading landmarks();
+  /// With another reach and field of view than the robot's (the firmware's range_bearing
+  /// module asks for its own); noise from the robot's options.
+  LandmarkReading landmarks(double maxRange, double fovDeg);
   BatteryReading battery();
   GpsReading gps();
   PointCloud depthCloud();

@@ -48,6 +48,34 @@ double pointSegment(double x, double y, const WallSegment &s, double *px, double
 
 }  // namespace
 
+SimResult<std::vector<Landmark>> World::loadLandmarks(const std::string &path) {
+  using Result = SimResult<std::vector<Landmark>>;
+  std::ifstream in(path);
+  if (!in) return Result::failure(path + ": cannot read the landmark file");
+  std::vector<Landmark> landmarks;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream fields(line);
+    std::string first;
+    if (!(fields >> first)) continue;  // blank or comment
+    const std::string at = path + ": line " + std::to_string(number) + ": ";
+    std::istringstream idText(first);
+    long id = 0;
+    double x = 0, y = 0;
+    std::string extra;
+    if (!(idText >> id) || !idText.eof() || !(fields >> x >> y) || (fields >> extra))
+      return Result::failure(at + "expected \"ID X Y\" (a whole number and two coordinates in metres)");
+    if (id < 1 || id > 65535) return Result::failure(at + "landmark ID " + std::to_string(id) + " is outside 1-65535");
+    if (!std::isfinite(x) || !std::isfinite(y)) return Result::failure(at + "coordinates must be finite");
+    for (const Landmark &l : landmarks)
+      if (l.id == id) return Result::failure(at + "landmark " + std::to_string(id) + " is listed twice");
+    landmarks.push_back({int(id), x, y});
+  }
+  if (landmarks.empty()) return Result::failure(path + ": the landmark file lists no landmarks");
+  return landmarks;
+}
+
 SimResult<World> World::load(const std::string &path, const WorldLoadOptions &options) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))

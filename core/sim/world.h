@@ -92,6 +92,10 @@ class World {
 
   const std::vector<Landmark> &landmarks() const { return landmarks_; }
   void addLandmark(const Landmark &l) { landmarks_.push_back(l); }
+  /// A landmark file (resources/maps/*_landmarks.txt): one "ID X Y" a line, the world
+  /// frame in metres, IDs 1–65535 once each (the range_bearing report's barcode is a u16);
+  /// '#' starts a comment. Errors name the file, the line and what is wrong.
+  static SimResult<std::vector<Landmark>> loadLandmarks(const std::string &path);
   const std::vector<MagneticZone> &magneticZones() const { return zones_; }
   void addMagneticZone(const MagneticZone &z) { zones_.push_back(z); }
   /// Heading deflection (degrees) and horizontal field multiplier at (x, y).

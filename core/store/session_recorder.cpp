@@ -2,6 +2,8 @@
 
 #include "schema.h"
 
+#include "protocol/range_bearing_report.h"
+
 #include <QDateTime>
 #include <QSqlError>
 #include <QSqlQuery>
@@ -219,14 +221,21 @@ void SessionRecorder::recordReport(const DecodedReport &report) {
     r.stamp = stamp("infrared");
     r.ranges = floats(d, "range");
     batch.infrared.push_back(std::move(r));
-  } else if (name == "RangeBearingData") {  // a dataset robot's camera (mrclam-robot layout)
-    RangeBearingRow r;
-    r.stamp = stamp("range_bearing");
-    r.barcode = static_cast<qint64>(field(d, "barcode"));
-    r.subject = static_cast<qint64>(field(d, "subject"));
-    r.rangeM = field(d, "range");
-    r.bearingRad = field(d, "bearing");
-    batch.rangeBearing.push_back(r);
+  } else if (name == kRangeBearingPacket) {  // a dataset robot's camera or a robot's landmark reader
+    // One row per sighting: mrclam-robot sends one a packet, cairn-robot a counted list.
+    for (const RangeBearingReading &s : rangeBearingReadings(d)) {
+      RangeBearingRow r;
+      r.stamp = stamp("range_bearing");
+      r.barcode = s.barcode;
+      r.subject = s.subject;
+      r.rangeM = s.range;
+      r.bearingRad = s.bearing;
+      batch.rangeBearing.push_back(r);
+    }
+    if (batch.rangeBearing.empty()) {  // nothing in view: no row, but the report was understood
+      ++stats_.mappedReports;
+      return;
+    }
   } else if (name == "BumpersData") {
     BumperRow b;
     b.stamp = stamp("bumpers");

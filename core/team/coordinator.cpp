@@ -28,6 +28,7 @@ Coordinator::Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions opt
     qRegisterMetaType<RequestResult>();
     qRegisterMetaType<LaserScan>();
     qRegisterMetaType<DepthCloud>();
+    qRegisterMetaType<RangeBearingSightings>();
     qRegisterMetaType<Packet>();
     return true;
   }();
@@ -124,6 +125,15 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
     for (const auto &cloud : depth_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit depthCloudReceived(cloud);
   } else if (report.packetLayout->role == ModuleRole::Data && report.values.find("fragment_count")) {
     for (const auto &scan : laser_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit laserScanReceived(scan);
+  } else if (report.packetLayout->role == ModuleRole::Data && report.packetLayout->name == kRangeBearingPacket) {
+    std::string error;
+    RangeBearingSightings sightings{src, rp.receivedAtMs / 1000.0, rangeBearingReadings(report.values, &error)};
+    if (!error.empty()) {
+      ++info.decodeErrors;
+      emit decodeFailed(src, rp, QString::fromStdString(error));
+      return;
+    }
+    emit rangeBearingReceived(sightings);
   }
   matchReply(report);
   emit reportReceived(report);

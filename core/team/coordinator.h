@@ -9,6 +9,7 @@
 #include "protocol/laser_scan_assembler.h"
 #include "protocol/payload_codec.h"
 #include "protocol/protocol_layout.h"
+#include "protocol/range_bearing_report.h"
 
 #include <QHash>
 #include <QList>
@@ -40,6 +41,13 @@ struct DecodedReport {
   ProtocolLayoutPtr layout;
   const PacketLayout *packetLayout = nullptr;
   DecodedPayload values;
+};
+
+/// The landmarks one RangeBearingData report saw (either layout, range_bearing_report.h).
+struct RangeBearingSightings {
+  uint8_t robot = 0;
+  double receivedAt = 0;  ///< seconds, the report's arrival (the scan it carries is that fresh)
+  std::vector<RangeBearingReading> readings;  ///< empty: nothing in view
 };
 
 /// What a finished request reports.
@@ -100,6 +108,8 @@ class Coordinator : public QObject {
   void laserScanReceived(const cairn::LaserScan &scan);
   /// A depth cloud with every fragment in (camera frame; docs/protocol.md "Depth clouds").
   void depthCloudReceived(const cairn::DepthCloud &cloud);
+  /// A RangeBearingData report as sightings (also an empty one: nothing in view).
+  void rangeBearingReceived(const cairn::RangeBearingSightings &sightings);
   void ackReceived(uint8_t robot, int command, int module, int status);
   void decodeFailed(uint8_t robot, const cairn::ReceivedPacket &packet, const QString &error);
   void requestFinished(const cairn::RequestResult &result);
@@ -155,3 +165,4 @@ Q_DECLARE_METATYPE(cairn::DecodedReport)
 Q_DECLARE_METATYPE(cairn::RequestResult)
 Q_DECLARE_METATYPE(cairn::LaserScan)
 Q_DECLARE_METATYPE(cairn::DepthCloud)
+Q_DECLARE_METATYPE(cairn::RangeBearingSightings)

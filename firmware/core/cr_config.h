@@ -30,6 +30,10 @@
 #ifndef CR_DEPTH_FRAGMENTS_PER_TICK
 #define CR_DEPTH_FRAGMENTS_PER_TICK 2u
 #endif
+/* Landmarks one range-bearing report carries (8 bytes each); more in view are cut. */
+#ifndef CR_MAX_LANDMARKS
+#define CR_MAX_LANDMARKS 24u
+#endif
 #define CR_MAX_RANGE_SENSORS 16u
 #define CR_MAX_BUMPERS 8u
 

@@ -68,6 +68,21 @@ typedef struct cr_depth_request {
     uint16_t max_range_mm;        /* pixels farther away count as no return */
 } cr_depth_request;
 
+/* What the range-bearing landmark sensor (RFID reader, barcode camera) is asked for. */
+typedef struct cr_landmark_request {
+    uint16_t max_range_mm;  /* landmarks farther away are not reported */
+    uint16_t fov_cdeg;      /* field of view centred on straight ahead, 0.01 degree; 36000 = all round */
+    uint8_t capacity;       /* sightings the caller has room for */
+} cr_landmark_request;
+
+/* One landmark in view: the signature read off it and where it is in the robot frame. */
+typedef struct cr_landmark_sighting {
+    uint16_t barcode;      /* tag or barcode read */
+    uint16_t subject;      /* landmark the barcode names, 0 = unknown */
+    uint16_t range_mm;
+    int16_t bearing_mrad;  /* 0 = straight ahead, CCW positive, -pi..pi */
+} cr_landmark_sighting;
+
 typedef struct cr_hal {
     void *user;
 
@@ -102,6 +117,9 @@ typedef struct cr_hal {
     /* One down-sampled depth image as points: fills points[0..*count), at most
      * width * height, leaving out pixels without a return (nothing within max_range). */
     int (*depth_cloud)(void *user, const cr_depth_request *request, cr_depth_point *points, uint16_t *count);
+    /* The landmarks in view now: fills sightings[0..*count), at most request->capacity
+     * (the nearest first when more are in view). */
+    int (*landmarks)(void *user, const cr_landmark_request *request, cr_landmark_sighting *sightings, uint8_t *count);
 } cr_hal;
 
 #ifdef __cplusplus

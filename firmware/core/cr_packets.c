@@ -7,7 +7,7 @@
 static const cr_field boot_up_fields[] = {
     CR_FIELD(P, firmware_version, "firmware_version", CR_T_U16, 0),
     CR_FIELD(P, robot_class, "robot_class", CR_T_U8, 0),
-    CR_FIELD(P, module_mask, "module_mask", CR_T_U16, 0),
+    CR_FIELD(P, module_mask, "module_mask", CR_T_U32, 0),
     CR_FIELD(P, tick_ms, "tick_ms", CR_T_U8, 0),
     CR_FIELD(P, boot_count, "boot_count", CR_T_U16, 0),
 };

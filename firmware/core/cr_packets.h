@@ -13,7 +13,7 @@ extern "C" {
 typedef struct cr_boot_up_payload {
     uint16_t firmware_version;
     uint8_t robot_class;
-    uint16_t module_mask;
+    uint32_t module_mask;
     uint8_t tick_ms;
     uint16_t boot_count;
 } cr_boot_up_payload;

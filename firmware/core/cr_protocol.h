@@ -42,7 +42,8 @@ enum cr_module_id {
     CR_MOD_GPS,
     CR_MOD_LASER,
     CR_MOD_DEPTH_CAMERA,
-    CR_MODULE_COUNT = CR_MOD_DEPTH_CAMERA
+    CR_MOD_RANGE_BEARING,
+    CR_MODULE_COUNT = CR_MOD_RANGE_BEARING
 };
 
 enum cr_ack_status {

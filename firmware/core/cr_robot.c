@@ -26,7 +26,7 @@ float cr_robot_tick_seconds(const cr_robot *robot)
 
 int cr_robot_module_fitted(const cr_robot *robot, uint8_t module)
 {
-    return module >= 1 && module <= CR_MODULE_COUNT && (robot->module_mask & (1u << module)) != 0;
+    return module >= 1 && module <= CR_MODULE_COUNT && (robot->module_mask & ((uint32_t)1u << module)) != 0;
 }
 
 static void *settings_of(cr_robot *robot, const cr_module_info *info)
@@ -119,7 +119,7 @@ void cr_robot_send_data(cr_robot *robot, uint8_t module)
 static void send_boot_up(cr_robot *robot)
 {
     cr_boot_up_payload boot;
-    uint8_t bytes[8];
+    uint8_t bytes[10];
     cr_writer w;
     boot.firmware_version = CR_FIRMWARE_VERSION;
     boot.robot_class = CR_ROBOT_CLASS_GROUND;
@@ -212,7 +212,7 @@ void cr_robot_init(cr_robot *robot, const cr_hal *hal, uint8_t id)
     for (m = 1; m <= CR_MODULE_COUNT; ++m) {
         const cr_module_info *info = cr_module_find(m);
         if (!info->fitted || info->fitted(hal))
-            robot->module_mask = (uint16_t)(robot->module_mask | (1u << m));
+            robot->module_mask |= (uint32_t)1u << m;
         cr_robot_load_defaults(robot, m);
     }
     cr_record_queue_init(&robot->commands, robot->command_storage, CR_COMMAND_QUEUE_BYTES);

@@ -25,6 +25,7 @@
 #include "modules/mod_laser.h"
 #include "modules/mod_motor_driver.h"
 #include "modules/mod_obstacle_avoidance.h"
+#include "modules/mod_range_bearing.h"
 #include "modules/mod_ultrasonic.h"
 #include "modules/mod_velocity_pid.h"
 #include "modules/mod_waypoint_navigation.h"
@@ -44,7 +45,7 @@ typedef struct cr_module_runtime {
 typedef struct cr_robot {
     cr_hal hal;
     uint8_t start_id; /* ID given at start-up; the default robot_id */
-    uint16_t module_mask;
+    uint32_t module_mask; /* bit m set when module m is fitted */
     uint16_t boot_count;
     uint32_t boot_ms;
     uint32_t tick_count;
@@ -94,6 +95,7 @@ typedef struct cr_robot {
     cr_gps gps;
     cr_laser laser;
     cr_depth_camera depth_camera;
+    cr_range_bearing range_bearing;
 } cr_robot;
 
 /* Start-up: module init, settings from EEPROM (defaults when blank or corrupt),

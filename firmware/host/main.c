@@ -128,9 +128,9 @@ int main(int argc, char **argv)
     config.right_wheel_error = -options.wheel_error;
     config.sensors = options.sensors;
     if (options.world_path) {
-        world_robot = cr_world_robot_create(options.world_path, options.pose_given ? options.pose : NULL, &config,
-                                            (uint8_t)options.id, options.eeprom_path, write_to_link, &link, error,
-                                            sizeof error);
+        world_robot = cr_world_robot_create(options.world_path, options.landmarks_path,
+                                            options.pose_given ? options.pose : NULL, &config, (uint8_t)options.id,
+                                            options.eeprom_path, write_to_link, &link, error, sizeof error);
         if (!world_robot) {
             fprintf(stderr, "cairn-robot: %s\n", error);
             transport_close(&link);

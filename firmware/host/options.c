@@ -41,8 +41,11 @@ void options_usage(FILE *out)
           "                        (Unix time and firmware time in seconds, metres, radians)\n"
           "  --sensors LIST        the sensors the robot carries, comma-separated, from:\n"
           "                        laser, ultrasonic, infrared, bumpers, compass, imu,\n"
-          "                        gps, battery, depth (default: all but depth; depth\n"
-          "                        needs --world). Left-out sensors' modules are absent.\n"
+          "                        gps, battery, depth, landmarks (default: all but\n"
+          "                        depth; depth and landmarks need --world). Left-out\n"
+          "                        sensors' modules are absent.\n"
+          "  --landmarks FILE      with --world: landmarks the range-bearing sensor sees,\n"
+          "                        one \"ID X Y\" a line (world frame, metres)\n"
           "  --help                show this text\n",
           out);
 }
@@ -94,6 +97,7 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
     int i;
     int seed_given = 0;
     int baud_given = 0;
+    int sensors_given = 0;
     long value;
     memset(o, 0, sizeof *o);
     o->baud = 115200;
@@ -108,7 +112,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
                           strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
                           strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0 ||
                           strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0 ||
-                          strcmp(arg, "--truth") == 0 || strcmp(arg, "--sensors") == 0;
+                          strcmp(arg, "--truth") == 0 || strcmp(arg, "--sensors") == 0 ||
+                          strcmp(arg, "--landmarks") == 0;
         if (takes_value) {
             if (!next)
                 return fail(error, size, "missing value after", arg);
@@ -187,6 +192,11 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         } else if (strcmp(arg, "--sensors") == 0) {
             if (sim_sensor_set_parse(next, &o->sensors, error, size) != 0)
                 return -1;
+            sensors_given = 1;
+        } else if (strcmp(arg, "--landmarks") == 0) {
+            if (strlen(next) == 0)
+                return fail(error, size, "--landmarks needs a file name", NULL);
+            o->landmarks_path = next;
         } else {
             return fail(error, size, "unknown argument", arg);
         }
@@ -207,6 +217,12 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         return fail(error, size, "--truth goes with --world", NULL);
     if ((o->sensors & SIM_SENSOR_DEPTH) && !o->world_path)
         return fail(error, size, "the depth camera needs --world (the default room has no floor or wall height)", NULL);
+    if (o->landmarks_path && !o->world_path)
+        return fail(error, size, "--landmarks goes with --world", NULL);
+    if (o->landmarks_path && !(o->sensors & SIM_SENSOR_LANDMARKS))
+        return fail(error, size, "--landmarks needs the landmarks sensor in --sensors", NULL);
+    if (sensors_given && (o->sensors & SIM_SENSOR_LANDMARKS) && !o->world_path)
+        return fail(error, size, "the landmark sensor needs --world (the default room has no landmarks)", NULL);
     if (!seed_given)
         o->seed = (uint64_t)o->id;
     if (!o->eeprom_path[0] && default_eeprom_path(o, error, size))

@@ -32,6 +32,7 @@ typedef struct robot_options {
     int pose_given;            /* --pose X,Y,THETA */
     double pose[3];
     const char *truth_path;    /* --truth: ground-truth poses written here (with --world) */
+    const char *landmarks_path; /* --landmarks: "ID X Y" lines (with --world) */
     unsigned sensors;          /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
     int help;
 } robot_options;

@@ -10,11 +10,12 @@ static const struct {
     {"laser", SIM_SENSOR_LASER},     {"ultrasonic", SIM_SENSOR_ULTRASONIC}, {"infrared", SIM_SENSOR_INFRARED},
     {"bumpers", SIM_SENSOR_BUMPERS}, {"compass", SIM_SENSOR_COMPASS},       {"imu", SIM_SENSOR_IMU},
     {"gps", SIM_SENSOR_GPS},         {"battery", SIM_SENSOR_BATTERY},       {"depth", SIM_SENSOR_DEPTH},
+    {"landmarks", SIM_SENSOR_LANDMARKS},
 };
 
 const char *sim_sensor_names(void)
 {
-    return "laser, ultrasonic, infrared, bumpers, compass, imu, gps, battery, depth";
+    return "laser, ultrasonic, infrared, bumpers, compass, imu, gps, battery, depth, landmarks";
 }
 
 int sim_sensor_set_parse(const char *list, unsigned *mask, char *error, size_t error_size)
@@ -75,4 +76,6 @@ void sim_sensor_set_apply(cr_hal *hal, unsigned mask)
         hal->battery = NULL;
     if (!(mask & SIM_SENSOR_DEPTH))
         hal->depth_cloud = NULL;
+    if (!(mask & SIM_SENSOR_LANDMARKS))
+        hal->landmarks = NULL;
 }

@@ -22,20 +22,22 @@ enum sim_sensor {
     SIM_SENSOR_IMU = 1u << 5,
     SIM_SENSOR_GPS = 1u << 6,
     SIM_SENSOR_BATTERY = 1u << 7,
-    SIM_SENSOR_DEPTH = 1u << 8
+    SIM_SENSOR_DEPTH = 1u << 8,
+    SIM_SENSOR_LANDMARKS = 1u << 9 /* range-bearing landmark sensor; a world robot only */
 };
 
-/* What a robot carried before sensor sets existed: everything but the depth camera. */
+/* Everything but the depth camera: what a robot carried before sensor sets existed, and
+ * the landmark reader (in a world without landmarks it reports nothing in view). */
 #define SIM_SENSORS_DEFAULT                                                                          \
     (SIM_SENSOR_LASER | SIM_SENSOR_ULTRASONIC | SIM_SENSOR_INFRARED | SIM_SENSOR_BUMPERS |         \
-     SIM_SENSOR_COMPASS | SIM_SENSOR_IMU | SIM_SENSOR_GPS | SIM_SENSOR_BATTERY)
+     SIM_SENSOR_COMPASS | SIM_SENSOR_IMU | SIM_SENSOR_GPS | SIM_SENSOR_BATTERY | SIM_SENSOR_LANDMARKS)
 
 /* Parses a comma-separated list of names ("laser,depth"). Returns 0 with the set in *mask,
  * or -1 with a one-line reason naming the unknown or repeated entry and the known names. */
 int sim_sensor_set_parse(const char *list, unsigned *mask, char *error, size_t error_size);
 /* Clears the HAL hooks of the sensors not in mask (call before cr_robot_init). */
 void sim_sensor_set_apply(cr_hal *hal, unsigned mask);
-/* "laser, ultrasonic, …, depth": the names --sensors takes, for messages and --help. */
+/* "laser, ultrasonic, …, landmarks": the names --sensors takes, for messages and --help. */
 const char *sim_sensor_names(void);
 
 #ifdef __cplusplus

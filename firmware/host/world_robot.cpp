@@ -166,6 +166,24 @@ int halDepth(void *user, const cr_depth_request *request, cr_depth_point *points
   return 0;
 }
 
+// The simulator's sightings (ID, range, bearing), nearest first when more are in view
+// than the firmware has room for; an RFID tag's ID names its landmark, so subject = barcode.
+int halLandmarks(void *user, const cr_landmark_request *request, cr_landmark_sighting *sightings, uint8_t *count) {
+  Robot &b = *self(user)->body;
+  cairn::sim::LandmarkReading r = b.landmarks(request->max_range_mm * 1e-3, request->fov_cdeg * 0.01);
+  std::sort(r.seen.begin(), r.seen.end(), [](const auto &x, const auto &y) { return x.range < y.range; });
+  std::size_t n = 0;
+  for (const auto &seen : r.seen) {
+    if (n >= request->capacity) break;
+    if (seen.id < 1 || seen.id > 65535 || seen.range < 0.0) continue;
+    const auto id = uint16_t(seen.id);
+    sightings[n++] = {id, id, uint16_t(std::min<long>(std::lround(seen.range * 1000.0), 65535)),
+                      int16_t(std::clamp<long>(std::lround(seen.bearing * 1000.0), -3142, 3142))};
+  }
+  *count = uint8_t(n);
+  return 0;
+}
+
 cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
   cairn::sim::RobotOptions o;
   o.name = "robot-" + std::to_string(id);
@@ -256,20 +274,29 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   hal->gps = halGps;
   hal->laser_scan = halLaser;
   hal->depth_cloud = halDepth;
+  hal->landmarks = halLandmarks;
   sim_sensor_set_apply(hal, config->sensors);
   cr_robot_init(&robot->firmware, hal, id);
   return robot.release();
 }
 
-cr_world_robot *cr_world_robot_create(const char *world_path, const double *pose, const sim_config *config, uint8_t id,
-                                      const char *eeprom_path, cr_sim_write_fn write, void *write_context,
-                                      char *error, size_t error_size) {
+cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
+                                      const sim_config *config, uint8_t id, const char *eeprom_path,
+                                      cr_sim_write_fn write, void *write_context, char *error, size_t error_size) {
   auto loaded = World::load(world_path ? world_path : "");
   if (!loaded) {
     setError(error, error_size, loaded.error());
     return nullptr;
   }
   auto world = std::make_unique<World>(std::move(loaded).value());
+  if (landmarks_path) {
+    const auto landmarks = World::loadLandmarks(landmarks_path);
+    if (!landmarks) {
+      setError(error, error_size, landmarks.error());
+      return nullptr;
+    }
+    for (const auto &l : landmarks.value()) world->addLandmark(l);
+  }
   char reason[400] = "";
   cr_world_robot *robot =
       cr_world_robot_create_in(*world, pose, config, id, eeprom_path, write, write_context, reason, sizeof reason);

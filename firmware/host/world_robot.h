@@ -20,13 +20,14 @@ extern "C" {
 typedef struct cr_world_robot cr_world_robot;
 
 /* Loads world_path (MAPINFO/LINEMAP .xml, map_server .yaml, or a floor plan at 2 cm/px)
+ * and, unless NULL, the landmarks of landmarks_path ("ID X Y" lines, World::loadLandmarks)
  * and starts the firmware in it. pose = {x, y, theta} in the world frame (metres,
  * radians), or NULL for a free spot near the world's centre. config supplies the
  * geometry, errors, noise and seed (its start pose is ignored). NULL on failure, with
  * a one-line reason in error. */
-cr_world_robot *cr_world_robot_create(const char *world_path, const double *pose, const sim_config *config, uint8_t id,
-                                      const char *eeprom_path, cr_sim_write_fn write, void *write_context,
-                                      char *error, size_t error_size);
+cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
+                                      const sim_config *config, uint8_t id, const char *eeprom_path,
+                                      cr_sim_write_fn write, void *write_context, char *error, size_t error_size);
 void cr_world_robot_destroy(cr_world_robot *robot);
 void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t n);
 /* Advances the simulated body by one firmware tick, then runs the firmware tick. */

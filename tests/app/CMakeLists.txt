@@ -51,6 +51,15 @@ if(TARGET cairn-robot)
   add_dependencies(test_depth_pipeline cairn-robot)
 endif()
 
+# The landmark sensor end to end: a real cairn-robot --sensors laser,landmarks on a pty → the
+# Coordinator's sightings against the simulator's truth → range_bearing rows and SLAM points
+# on the true tags; a short scenario run's landmark error (issue 5).
+cairn_add_test(test_landmark_pipeline SOURCES test_landmark_pipeline.cpp
+  LIBS cairn_team_runtime Qt6::Sql LABELS integration slow TIMEOUT 120)
+if(TARGET cairn-robot)
+  add_dependencies(test_landmark_pipeline cairn-robot)
+endif()
+
 # The robot wizard (issue 6): the pages against a real SQLite file; then live, a robot added
 # by the wizard decoded by a real cairn-robot's reports without restart.
 cairn_add_test(test_robot_wizard SOURCES test_robot_wizard.cpp

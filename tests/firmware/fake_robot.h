@@ -35,6 +35,10 @@ struct FakeHardware {
   int laserScans = 0;
   int depthClouds = 0;
   uint16_t depthPointsLeftOut = 0;  // pixels without a return at the end of each cloud
+  // Tags the range-bearing sensor sees: barcode, subject, range mm, bearing mrad.
+  std::vector<cr_landmark_sighting> landmarks{{7, 7, 2345, 1571}, {12, 0, 812, -250}};
+  int landmarkScans = 0;
+  cr_landmark_request lastLandmarkRequest{};
 
   cr_hal hal() {
     cr_hal h;
@@ -120,6 +124,16 @@ struct FakeHardware {
       const int n = rq->width * rq->height - s->depthPointsLeftOut;
       for (int i = 0; i < n; ++i) points[i] = {2000, int16_t(i), int16_t(300 - i % rq->height)};
       *count = uint16_t(n < 0 ? 0 : n);
+      return 0;
+    };
+    h.landmarks = [](void *u, const cr_landmark_request *rq, cr_landmark_sighting *out, uint8_t *count) {
+      auto *s = self(u);
+      s->landmarkScans++;
+      s->lastLandmarkRequest = *rq;
+      uint8_t n = 0;
+      for (const auto &l : s->landmarks)
+        if (n < rq->capacity && l.range_mm <= rq->max_range_mm) out[n++] = l;
+      *count = n;
       return 0;
     };
     return h;

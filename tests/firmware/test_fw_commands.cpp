@@ -57,7 +57,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
     QCOMPARE(int(boot.dst), 0);
-    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x00, 0x01, 0, 0xFE, 0xFF, 20, 1, 0}));  // modules 1–15
+    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x00, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // modules 1–16
   }
 
   void getModuleSettingsForEveryModule() {
@@ -127,6 +127,47 @@ class TestFwCommands : public QObject {
     const Report *c = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMPASS);
     QCOMPARE(int(c->payload[0] | c->payload[1] << 8), 9000);
     QCOMPARE(int(c->payload[10]), 1);  // accepted
+  }
+
+  // The range_bearing module: count, then barcode, subject, range, bearing as counted
+  // arrays; each scan is reported once, a report without a fresh scan is empty.
+  void rangeBearingReportsEachScanOnce() {
+    FakeRobot r;
+    r.tick(12);  // one scan (scan_interval 10) and its periodic report
+    QVERIFY(r.hw.landmarkScans >= 1);
+    QCOMPARE(int(r.hw.lastLandmarkRequest.max_range_mm), 8000);
+    QCOMPARE(int(r.hw.lastLandmarkRequest.fov_cdeg), 36000);
+    QCOMPARE(int(r.hw.lastLandmarkRequest.capacity), int(CR_MAX_LANDMARKS));
+    const auto reports = r.reports();
+    const Report *d = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING);
+    QVERIFY(d);
+    QCOMPARE(d->payload, (std::vector<uint8_t>{2, 7, 0, 12, 0, 7, 0, 0, 0, 0x29, 0x09, 0x2C, 0x03, 0x23, 0x06, 0x06, 0xFF}));
+    // Asked again before the next scan: nothing new, count 0.
+    auto again = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_RANGE_BEARING));
+    const Report *empty = findReport(again, CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING);
+    QVERIFY(empty);
+    QCOMPARE(empty->payload, (std::vector<uint8_t>{0}));
+    // A shorter reach leaves the far tag out.
+    auto s = settingsOf(r, CR_MOD_RANGE_BEARING);
+    s[4] = 0xE8, s[5] = 0x03;  // max_range 1000 mm
+    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING, s), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING), 0);
+    // The update restarted the countdowns a phase apart; the scan's report still goes out
+    // in the scan's own tick.
+    r.hw.sent.clear();
+    const int scans = r.hw.landmarkScans;
+    const Report *one = nullptr;
+    std::vector<Report> near;
+    for (int i = 0; i < 12 && !one; ++i) {
+      r.tick();
+      near = r.reports();
+      for (const Report &rep : near)
+        if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING && rep.payload[0] > 0) one = &rep;
+      if (!one) QCOMPARE(r.hw.landmarkScans, scans);  // no scan went unreported past its tick
+    }
+    QVERIFY(one);
+    QCOMPARE(r.hw.landmarkScans, scans + 1);
+    QCOMPARE(int(one->payload[0]), 1);
+    QCOMPARE(int(one->payload[1]), 12);
   }
 
   void updateThenDefaultForEveryModule() {
@@ -251,8 +292,8 @@ class TestFwCommands : public QObject {
     auto *robot = new cr_robot;
     cr_robot_init(robot, &hal, 4);
     const auto boot = parseReports(hw.sent).front();
-    const int mask = boot.payload[3] | boot.payload[4] << 8;
-    QCOMPARE(mask, 0xFFFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
+    const int mask = boot.payload[3] | boot.payload[4] << 8 | boot.payload[5] << 16 | boot.payload[6] << 24;
+    QCOMPARE(mask, 0x1FFFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
     hw.sent.clear();
     auto f = commandFrame(4, CR_PT_GET_MODULE_SETTINGS, u8(CR_MOD_GPS));
     cr_robot_receive(robot, f.data(), f.size());

@@ -13,7 +13,7 @@
 namespace {
 int bootCount(const std::vector<Report> &reports) {
   const Report *boot = findReport(reports, CR_PT_BOOT_UP);
-  return boot ? boot->payload[6] | boot->payload[7] << 8 : -1;
+  return boot ? boot->payload[8] | boot->payload[9] << 8 : -1;
 }
 
 // The eeprom_corrupt detail among the reports, -1 when there is none.

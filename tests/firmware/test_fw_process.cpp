@@ -108,7 +108,7 @@ struct Robot {
   }
 };
 
-int bootCount(const Frame *boot) { return uint8_t(boot->payload[6]) | uint8_t(boot->payload[7]) << 8; }
+int bootCount(const Frame *boot) { return uint8_t(boot->payload[8]) | uint8_t(boot->payload[9]) << 8; }
 }  // namespace
 
 class TestFwProcess : public QObject {
@@ -151,9 +151,9 @@ class TestFwProcess : public QObject {
     const Frame &boot = reader.frames.front();
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
-    QCOMPARE(boot.payload.size(), 8);
+    QCOMPARE(boot.payload.size(), 10);
     QCOMPARE(bootCount(&boot), 1);
-    QCOMPARE(int(uint8_t(boot.payload[5])), 20);  // tick_ms
+    QCOMPARE(int(uint8_t(boot.payload[7])), 20);  // tick_ms
 
     // A GetModuleSettings for the compass is answered with its settings and an Ack.
     const QByteArray get = command(7, CR_PT_GET_MODULE_SETTINGS, {6});

@@ -1,12 +1,15 @@
 // The USARSim client link against the built-in Gamebots server, both in this process:
 // the link spawns a robot with INIT, its SEN/STA messages reach the coordinator as the
 // firmware's own report packets (BootUp, laser scans, dead reckoning, sonar, bumpers,
-// GPS, infrared from IR, compass and IMU from INS), a Velocity command becomes DRIVE and
+// GPS, infrared from IR, compass and IMU from INS, landmark sightings from RFIDTag checked
+// against the world's tags), a Velocity command becomes DRIVE and
 // moves (and turns) the robot, stopping the link stops the robot, and a server that goes
 // away is reported as a lost link.
 #include <QtTest>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "links/link.h"
 #include "protocol/layout_loader.h"
@@ -16,9 +19,15 @@
 using namespace cairn;
 
 namespace {
+const char *const kOfficeLandmarks = CAIRN_SOURCE_DIR "/resources/maps/office_landmarks.txt";
+
+// The office grid with its RFID tags (the server sends SEN RFIDTag for those in reach).
 sim::World officeWorld() {
   auto loaded = sim::World::load(CAIRN_SOURCE_DIR "/resources/maps/office.xml");
   if (!loaded) qFatal("%s", loaded.error().c_str());
+  const auto tags = sim::World::loadLandmarks(kOfficeLandmarks);
+  if (!tags) qFatal("%s", tags.error().c_str());
+  for (const auto &l : tags.value()) loaded.value().addLandmark(l);
   return std::move(loaded).value();
 }
 }  // namespace
@@ -83,6 +92,8 @@ class TestUsarsimLink : public QObject {
     QList<cairn::LaserScan> scans;
     QList<DecodedReport> odometry, sonar, bumpers, gps, infrared, compass, imu;
     connect(&coordinator, &Coordinator::laserScanReceived, this, [&](const cairn::LaserScan &s) { scans.append(s); });
+    QList<RangeBearingSightings> tags;
+    connect(&coordinator, &Coordinator::rangeBearingReceived, this, [&](const RangeBearingSightings &s) { tags.append(s); });
     connect(&coordinator, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
       if (!r.packetLayout) return;
       const std::string &name = r.packetLayout->name;
@@ -130,6 +141,28 @@ class TestUsarsimLink : public QObject {
     QCOMPARE(compass.last().values.value("accepted"), 1.0);
     QVERIFY2(std::abs(imu.last().values.value("gz")) < 0.05, qPrintable(QString::number(imu.last().values.value("gz"))));
     QVERIFY(std::abs(imu.last().values.value("az") - 9.807) < 0.01);
+    // RFIDTag: range_bearing reports whose tag, range and bearing match the world's tags
+    // as seen from the start pose (3, 6, 0), within the reader's noise (3 cm, 1°).
+    QTRY_VERIFY_WITH_TIMEOUT(tags.size() >= 10, 5000);
+    std::map<int, sim::Landmark> truthTags;
+    for (const auto &l : server->simulator().world().landmarks()) truthTags[l.id] = l;
+    std::set<int> seenIds;
+    for (const RangeBearingSightings &s : tags) {
+      QCOMPARE(int(s.robot), 3);
+      for (const RangeBearingReading &r : s.readings) {
+        QVERIFY2(truthTags.count(r.barcode), qPrintable(QString("unknown tag %1").arg(r.barcode)));
+        QCOMPARE(r.subject, r.barcode);
+        const sim::Landmark &l = truthTags[r.barcode];
+        const double range = std::hypot(l.x - 3.0, l.y - 6.0), bearing = std::atan2(l.y - 6.0, l.x - 3.0);
+        QVERIFY2(range <= 8.0, qPrintable(QString("tag %1 out of reach reported").arg(r.barcode)));
+        QVERIFY2(std::abs(r.range - range) < 0.15, qPrintable(QString("tag %1: %2 vs %3 m").arg(r.barcode).arg(r.range).arg(range)));
+        QVERIFY2(std::abs(std::remainder(r.bearing - bearing, 2 * M_PI)) < 5.0 * M_PI / 180.0,
+                 qPrintable(QString("tag %1: %2 vs %3 rad").arg(r.barcode).arg(r.bearing).arg(bearing)));
+        seenIds.insert(r.barcode);
+      }
+    }
+    QVERIFY2(seenIds.size() >= 3, qPrintable(QString::number(seenIds.size())));
+    QVERIFY2(coordinator.robot(3)->moduleMask & (1u << 16), "the BootUp report does not list range_bearing");
     QCOMPARE(decodeFailures.count(), 0);
 
     // A velocity command drives it (refreshed like the console's teleop does).

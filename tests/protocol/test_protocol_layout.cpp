@@ -12,7 +12,9 @@ class TestProtocolLayout : public QObject {
     auto result = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-robot.json"));
     QVERIFY2(result.ok(), qPrintable(result.error));
     const auto &layout = *result.layout;
-    QCOMPARE(layout.modules().size(), std::size_t{15});  // 15: depth_camera
+    QCOMPARE(layout.modules().size(), std::size_t{16});  // 15: depth_camera, 16: range_bearing
+    QCOMPARE(layout.findByName("RangeBearingData")->type, uint8_t{0x40});
+    QCOMPARE(layout.findByName("UpdateRangeBearingSettings")->type, uint8_t{0x80});
     const auto *compass = layout.moduleByName("compass");
     QVERIFY(compass);
     const auto *settings = layout.find(PacketKind::Report, static_cast<uint8_t>(packet_type::kModuleSettingsBase + compass->id));
@@ -75,7 +77,7 @@ class TestProtocolLayout : public QObject {
                                << "'n' must name an earlier single integer field";
     QTest::newRow("too big") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u32","count":64}]}]})")
                              << "more than the 253";
-    QTest::newRow("module id") << QByteArray(R"({"layout":"x","modules":[{"id":16,"name":"m"}]})") << "modules[0].id";
+    QTest::newRow("module id") << QByteArray(R"({"layout":"x","modules":[{"id":32,"name":"m"}]})") << "modules[0].id";
     QTest::newRow("general twice") << QByteArray(R"({"layout":"x","modules":[{"id":1,"name":"m","settings":[{"name":"enable","type":"u8"}]}]})")
                                    << "'enable' is a general setting";
     QTest::newRow("zero scale") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"v","type":"u8","scale":0}]}]})")

@@ -149,6 +149,8 @@ DATA = {
                        "left_ticks": 1234567, "right_ticks": -7654321},
     "compass": {"heading": 359.99, "accepted": 1},
     "gps": {"lat": 45.815, "lon": 15.9819, "alt": 120.5, "fix": 2, "satellites": 9},
+    "range_bearing": {"count": 3, "barcode": [7, 12, 301], "subject": [7, 12, 0], "range": [2.345, 0.812, 7.95],
+                      "bearing": [1.571, -0.25, -3.141]},
 }
 
 for p in LAYOUT["packets"]:
@@ -157,7 +159,7 @@ for p in LAYOUT["packets"]:
         values = {"append": 0, "count": 2, "waypoint.x": [1.5, -2.25], "waypoint.y": [0.75, 3.0],
                   "waypoint.theta": [1.571, -3.141]}
     elif p["name"] == "BootUp":
-        values = {"firmware_version": 256, "robot_class": 0, "module_mask": 32766, "tick_ms": 20, "boot_count": 7}
+        values = {"firmware_version": 256, "robot_class": 0, "module_mask": 98302, "tick_ms": 20, "boot_count": 7}
     elif p["name"] == "Ack":
         values = {"command": 0x73, "module": 3, "status": 4}
     elif p["name"] == "Error":
@@ -189,6 +191,8 @@ case("LaserData last fragment", "report", 0x3E, "LaserData", mods["laser"]["data
       "range": [0 if k % 10 == 0 else round(0.5 + 0.1 * k, 3) for k in range(117)]})
 case("DepthCameraData no points", "report", 0x3F, "DepthCameraData", mods["depth_camera"]["data"],
      {"cloud_id": 1, "fragment": 0, "fragment_count": 1, "first_index": 0, "point.x": [], "point.y": [], "point.z": []})
+case("RangeBearingData nothing in view", "report", 0x40, "RangeBearingData", mods["range_bearing"]["data"],
+     {"count": 0, "barcode": [], "subject": [], "range": [], "bearing": []})
 gms = next(p for p in LAYOUT["packets"] if p["name"] == "GetModuleSettings")
 case("GetModuleSettings broadcast all modules", "command", 0x51, "GetModuleSettings", gms["fields"], {"module": 0}, dst=0)
 wp = next(p for p in LAYOUT["packets"] if p["name"] == "Waypoints")

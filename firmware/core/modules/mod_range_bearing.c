@@ -1,0 +1,90 @@
+#include "mod_range_bearing.h"
+
+#include <string.h>
+
+#include "../cr_robot.h"
+
+#define S cr_range_bearing_settings
+static const cr_field settings_fields[] = {
+    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 100, 65000),
+    CR_FIELD_RANGE(S, fov_cdeg, "fov", CR_T_U16, -2, 100, 36000),
+};
+#undef S
+#define D cr_range_bearing_data
+static const cr_field data_fields[] = {
+    CR_FIELD(D, count, "count", CR_T_U8, 0),
+    CR_ARRAY_COUNTED(D, barcode, "barcode", CR_T_U16, 0, count),
+    CR_ARRAY_COUNTED(D, subject, "subject", CR_T_U16, 0, count),
+    CR_ARRAY_COUNTED(D, range_mm, "range", CR_T_U16, -3, count),
+    CR_ARRAY_COUNTED(D, bearing_mrad, "bearing", CR_T_I16, -3, count),
+};
+#undef D
+static const cr_layout settings_layout = CR_LAYOUT("range_bearing", settings_fields);
+static const cr_layout data_layout = CR_LAYOUT("range_bearing", data_fields);
+
+/* An RFID reader of 8 m reach all round, as the simulator's landmark sensor. */
+static const cr_range_bearing_settings defaults = {8000u, 36000u};
+
+static void acquire(cr_robot *robot)
+{
+    cr_range_bearing *rb = &robot->range_bearing;
+    cr_landmark_request request;
+    uint8_t count = 0;
+    int status;
+    request.max_range_mm = rb->settings.max_range_mm;
+    request.fov_cdeg = rb->settings.fov_cdeg;
+    request.capacity = (uint8_t)CR_MAX_LANDMARKS;
+    status = robot->hal.landmarks(robot->hal.user, &request, rb->seen, &count);
+    cr_robot_poll_result(robot, CR_MOD_RANGE_BEARING, status, 0);
+    if (status != 0)
+        return;
+    rb->seen_count = count > CR_MAX_LANDMARKS ? (uint8_t)CR_MAX_LANDMARKS : count;
+    rb->fresh = 1;
+    rb->sightings_total += rb->seen_count;
+    /* The periodic report goes out in this tick's output phase, whatever the phase of its
+     * countdown (a settings update restarts the two countdowns a phase apart): the
+     * coordinator stamps sightings on arrival, so a scan must not wait for its report. */
+    robot->runtime[CR_MOD_RANGE_BEARING].report_countdown = 1;
+}
+
+/* Hands out the latest acquisition once; a report without one is empty. */
+static void refresh_data(cr_robot *robot)
+{
+    cr_range_bearing *rb = &robot->range_bearing;
+    uint8_t i, n = rb->fresh ? rb->seen_count : 0;
+    rb->data.count = n;
+    for (i = 0; i < n; ++i) {
+        rb->data.barcode[i] = rb->seen[i].barcode;
+        rb->data.subject[i] = rb->seen[i].subject;
+        rb->data.range_mm[i] = rb->seen[i].range_mm;
+        rb->data.bearing_mrad[i] = rb->seen[i].bearing_mrad;
+    }
+    rb->fresh = 0;
+}
+
+static void settings_changed(cr_robot *robot)
+{
+    robot->range_bearing.seen_count = 0;
+    robot->range_bearing.fresh = 0;
+}
+
+static int fitted(const cr_hal *hal)
+{
+    return hal->landmarks != NULL;
+}
+
+const cr_module_info cr_module_range_bearing = {
+    .id = CR_MOD_RANGE_BEARING,
+    .name = "range_bearing",
+    .settings_layout = &settings_layout,
+    .data_layout = &data_layout,
+    .settings_offset = offsetof(cr_robot, range_bearing.settings),
+    .settings_size = sizeof(cr_range_bearing_settings),
+    .data_offset = offsetof(cr_robot, range_bearing.data),
+    .default_settings = &defaults,
+    .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick, each scan reported */
+    .fitted = fitted,
+    .acquire = acquire,
+    .refresh_data = refresh_data,
+    .settings_changed = settings_changed,
+};
