@@ -584,8 +584,8 @@ bool GridPlanner::popOpen(OpenEntry &e) {
     // a heap's sift per pop). Copied, not swapped: every buffer keeps its capacity, so
     // after the first plans nothing is allocated. Copied without the entries already
     // superseded (their cell closed, or improved since through another parent): with A*
-    // most of a bucket — a cell first reached by a straight step at f + 0.59 is soon
-    // reached diagonally on the plateau of equal f — 40k entries on the office grid.
+    // most of some buckets — a cell first reached by a sideways step at f + 0.59 is soon
+    // reached on the plateau of equal f — one of 40k entries on the office grid.
     const uint32_t *parents = parent_.data();
     const uint8_t *flags = flags_.data();
     sorted_.clear();

@@ -29,9 +29,9 @@
 // into it and a front heap for pushes below its minimum (A* with the lowest-h rule walking
 // a plateau of equal f). Every entry names the parent that pushed it: an entry whose cell
 // has been closed or reached again through a better parent since is superseded and
-// dropped when its bucket becomes current — with A* most of the entries (on the office
-// grid a cell is typically first reached by a straight step at f + 0.59 and soon after
-// diagonally on the plateau: 550k of 1.2M pushes, a 40k-entry heap when kept). The pop
+// dropped when its bucket becomes current — with A* nearly half the entries (on the
+// office grid a cell is typically first reached by a sideways step at f + 0.59 and soon
+// after on the plateau of equal f: 550k of 1.2M pushes, a 40k-entry heap when kept). The pop
 // order is exactly that of one global heap on (f, tie). Nothing is allocated per
 // expansion once the buffers have grown.
 //
