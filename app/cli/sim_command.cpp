@@ -21,9 +21,12 @@ QTextStream &err() {
 }
 
 void printUsage() {
-  err() << "usage: cairn sim --gamebots PORT --world FILE [--robots FILE] [--speed X] [--seed N] [--duration S]\n"
+  err() << "usage: cairn sim --gamebots PORT --world FILE [--landmarks FILE] [--robots FILE] [--speed X] [--seed N]\n"
+           "                 [--duration S]\n"
            "  --gamebots PORT  serve the Gamebots (USARSim) protocol on this TCP port\n"
            "  --world FILE     world: MAPINFO/LINEMAP .xml, map_server .yaml or a floor plan image\n"
+           "  --landmarks FILE RFID tags in the world, one \"ID X Y\" a line (e.g. resources/maps/office_landmarks.txt);\n"
+           "                   robots with an RFID sensor send SEN {Type RFIDTag} for those in reach\n"
            "  --robots FILE    robot classes INIT may spawn (JSON, e.g. resources/sim/gamebots-robots.json);\n"
            "                   default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID\n"
            "  --speed X        simulated seconds per wall second (default 1)\n"
@@ -45,7 +48,7 @@ void requestStop(int) { stopRequested = 1; }
 }  // namespace
 
 int runSimCommand(const QStringList &args) {
-  QString worldPath, robotsPath;
+  QString worldPath, robotsPath, landmarksPath;
   gamebots::ServerOptions options;
   bool havePort = false;
   double duration = 0;
@@ -69,6 +72,8 @@ int runSimCommand(const QStringList &args) {
       havePort = true;
     } else if (a == "--world") {
       if (!value(&worldPath)) return fail("--world needs a file", 2);
+    } else if (a == "--landmarks") {
+      if (!value(&landmarksPath)) return fail("--landmarks needs a file", 2);
     } else if (a == "--robots") {
       if (!value(&robotsPath)) return fail("--robots needs a file", 2);
     } else if (a == "--speed") {
@@ -98,6 +103,11 @@ int runSimCommand(const QStringList &args) {
   }
   auto world = sim::World::load(worldPath.toStdString());
   if (!world) return fail(QString::fromStdString(world.error()), 1);
+  if (!landmarksPath.isEmpty()) {
+    const auto tags = sim::World::loadLandmarks(landmarksPath.toStdString());
+    if (!tags) return fail(QString::fromStdString(tags.error()), 1);
+    for (const sim::Landmark &l : tags.value()) world.value().addLandmark(l);
+  }
   std::vector<gamebots::RobotClass> classes = gamebots::defaultRobotClasses();
   if (!robotsPath.isEmpty()) {
     QString error;

@@ -62,6 +62,30 @@ class TestLandmarkPipeline : public QObject {
     QVERIFY2(QFileInfo(kRobotProgram).isExecutable(), "the firmware host build cairn-robot is missing");
   }
 
+  // The shipped worlds' tags hang on walls: each within 15 cm of a wall of its line map,
+  // none inside one (so the reader's wall check does not hide it), every ID once.
+  void shippedLandmarkFilesHangOnWalls_data() {
+    QTest::addColumn<QString>("world");
+    QTest::addColumn<QString>("tags");
+    QTest::addColumn<int>("count");
+    QTest::newRow("office") << kMaps + "/office_lines.xml" << kMaps + "/office_landmarks.txt" << 20;
+    QTest::newRow("building") << kMaps + "/building_lines.xml" << kMaps + "/building_landmarks.txt" << 32;
+  }
+  void shippedLandmarkFilesHangOnWalls() {
+    QFETCH(QString, world);
+    QFETCH(QString, tags);
+    QFETCH(int, count);
+    const auto w = sim::World::load(world.toStdString());
+    QVERIFY2(w, w ? "" : w.error().c_str());
+    const auto l = sim::World::loadLandmarks(tags.toStdString());
+    QVERIFY2(l, l ? "" : l.error().c_str());
+    QCOMPARE(int(l->size()), count);
+    for (const auto &t : l.value()) {
+      const double d = w->nearestWall(t.x, t.y, 1.0).distance;
+      QVERIFY2(d > 0.02 && d < 0.15, qPrintable(QString("tag %1 at (%2, %3) is %4 m from the nearest wall").arg(t.id).arg(t.x).arg(t.y).arg(d)));
+    }
+  }
+
   void landmarkFileErrorsNameTheLine() {
     QFile f(dir_.filePath(QStringLiteral("bad.txt")));
     QVERIFY(f.open(QIODevice::WriteOnly));
