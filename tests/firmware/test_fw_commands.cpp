@@ -57,7 +57,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
     QCOMPARE(int(boot.dst), 0);
-    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x00, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // modules 1–16
+    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x01, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // 1.1, modules 1–16
   }
 
   void getModuleSettingsForEveryModule() {
