@@ -24,7 +24,7 @@ int16_t i16(const std::vector<uint8_t> &p, std::size_t at) { return int16_t(p[at
 
 struct Run {
   std::vector<uint8_t> sent;
-  uint16_t mask = 0;
+  uint32_t mask = 0;
   std::vector<Report> reports;
 };
 
@@ -67,6 +67,8 @@ class TestFwSensorSets : public QObject {
     QVERIFY2(QByteArray(error).contains("unknown sensor \"lidar\" (known: laser, ultrasonic"), error);
     QCOMPARE(sim_sensor_set_parse("imu,imu", &mask, error, sizeof error), -1);
     QVERIFY2(QByteArray(error).contains("\"imu\" twice"), error);
+    QCOMPARE(sim_sensor_set_parse("landmarks,laser", &mask, error, sizeof error), 0);
+    QCOMPARE(mask, unsigned(SIM_SENSOR_LASER | SIM_SENSOR_LANDMARKS));
     QCOMPARE(sim_sensor_set_parse("laser,", &mask, error, sizeof error), -1);
     QVERIFY2(QByteArray(error).contains("empty entry"), error);
   }
@@ -75,7 +77,7 @@ class TestFwSensorSets : public QObject {
     const Run r = run(world_, SIM_SENSORS_DEFAULT, 3.5);
     QVERIFY(!(r.mask & (1u << CR_MOD_DEPTH_CAMERA)));
     for (uint8_t m : {CR_MOD_LASER, CR_MOD_ULTRASONIC, CR_MOD_INFRARED, CR_MOD_BUMPERS, CR_MOD_COMPASS, CR_MOD_IMU,
-                      CR_MOD_GPS, CR_MOD_BATTERY})
+                      CR_MOD_GPS, CR_MOD_BATTERY, CR_MOD_RANGE_BEARING})
       QVERIFY2(r.mask & (1u << m), qPrintable(QString("module %1").arg(m)));
     QCOMPARE(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA), 0);
     QVERIFY(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER) > 30);
@@ -85,8 +87,10 @@ class TestFwSensorSets : public QObject {
     const Run r = run(world_, SIM_SENSOR_LASER | SIM_SENSOR_DEPTH, 3.5);
     QVERIFY(r.mask & (1u << CR_MOD_DEPTH_CAMERA));
     QVERIFY(r.mask & (1u << CR_MOD_LASER));
-    for (uint8_t m : {CR_MOD_ULTRASONIC, CR_MOD_INFRARED, CR_MOD_BUMPERS, CR_MOD_COMPASS, CR_MOD_IMU, CR_MOD_GPS, CR_MOD_BATTERY})
+    for (uint8_t m : {CR_MOD_ULTRASONIC, CR_MOD_INFRARED, CR_MOD_BUMPERS, CR_MOD_COMPASS, CR_MOD_IMU, CR_MOD_GPS, CR_MOD_BATTERY,
+                      CR_MOD_RANGE_BEARING})
       QVERIFY2(!(r.mask & (1u << m)), qPrintable(QString("module %1 should be absent").arg(m)));
+    QCOMPARE(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING), 0);
     QCOMPARE(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMPASS), 0);
 
     struct Cloud {
