@@ -59,11 +59,7 @@ int runRunCommand(const QStringList &args) {
   bool poseCorrection = true;
   for (qsizetype i = 0; i < args.size(); ++i) {
     const QString &a = args[i];
-    auto value = [&](QString &target) {
-      if (i + 1 >= args.size()) return false;
-      target = args[++i];
-      return true;
-    };
+    auto value = [&](QString &target) { return takeOptionValue(args, i, target); };
     QString v;
     if (a == "--help" || a == "-h") {
       printUsage();

@@ -52,13 +52,9 @@ int runSimCommand(const QStringList &args) {
   gamebots::ServerOptions options;
   bool havePort = false;
   double duration = 0;
-  for (int i = 0; i < args.size(); ++i) {
+  for (qsizetype i = 0; i < args.size(); ++i) {
     const QString &a = args[i];
-    auto value = [&](QString *out) {
-      if (i + 1 >= args.size()) return false;
-      *out = args[++i];
-      return true;
-    };
+    auto value = [&](QString *out) { return takeOptionValue(args, i, *out); };
     QString v;
     bool ok = true;
     if (a == "--help" || a == "-h") {

@@ -109,14 +109,9 @@ int runSlamCommand(const QStringList &args)
     carmen.noise = {0.05, 0.02, 0.01, 0.005};
     QString reportPath;
     bool withTrajectories = true;
-    for (int i = 0; i < args.size(); ++i) {
+    for (qsizetype i = 0; i < args.size(); ++i) {
         const QString &a = args[i];
-        auto value = [&](QString &target) {
-            if (i + 1 >= args.size())
-                return false;
-            target = args[++i];
-            return true;
-        };
+        auto value = [&](QString &target) { return takeOptionValue(args, i, target); };
         QString v;
         if (a == "--help" || a == "-h") {
             printUsage();
