@@ -484,8 +484,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
     if (!lineMap) return fail(QString::fromStdString(lineMap.error()));
     const auto world = sim::World::load(scenario.worldPath.toStdString());
     if (!world) return fail(QString::fromStdString(world.error()));
-    // The line map's image-centre frame shifted into the world frame (as sim::World does).
-    const Eigen::Vector2d shift(lineMap->imageWidth() * lineMap->cmPerPixel() / 200.0, lineMap->imageHeight() * lineMap->cmPerPixel() / 200.0);
+    const Eigen::Vector2d shift(lineMap->cornerFrameOffset().x, lineMap->cornerFrameOffset().y);
     std::vector<Wall> walls;
     for (const auto &s : lineMap->segments())
       walls.push_back({Eigen::Vector2d(s.start.x, s.start.y) + shift, Eigen::Vector2d(s.end.x, s.end.y) + shift});

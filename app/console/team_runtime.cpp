@@ -192,8 +192,7 @@ void TeamRuntime::setPriorMap(slam::PriorMap walls) {
 void TeamRuntime::useScenario(const Scenario &scenario) {
   if (!scenario.wallsPath.isEmpty()) {
     if (const auto map = maps::readLineMapFile(scenario.wallsPath.toStdString())) {
-      // The line map's image-centre frame shifted into the world frame (as sim::World does).
-      const Eigen::Vector2d shift(map->imageWidth() * map->cmPerPixel() / 200.0, map->imageHeight() * map->cmPerPixel() / 200.0);
+      const Eigen::Vector2d shift(map->cornerFrameOffset().x, map->cornerFrameOffset().y);
       std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> walls;
       for (const auto &w : map->segments())
         walls.push_back({Eigen::Vector2d(w.start.x, w.start.y) + shift, Eigen::Vector2d(w.end.x, w.end.y) + shift});

@@ -30,6 +30,12 @@ class LineMap {
   void add(const LineMapSegment &s) { segments_.push_back(s); }
 
   WorldPoint pixelToFrame(PlanPixel p) const;
+  /// The image centre seen from its lower-left corner [m]. The map's frame is centred on the
+  /// image; worlds and scenarios (sim::World) put their origin at the corner: add this to a
+  /// map point to get world coordinates.
+  WorldPoint cornerFrameOffset() const {
+    return {imageWidth_ * cmPerPixel_ / 200.0, imageHeight_ * cmPerPixel_ / 200.0};
+  }
   PlanPixel frameToPixel(WorldPoint p) const;
 
   bool operator==(const LineMap &) const = default;

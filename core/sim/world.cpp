@@ -146,8 +146,7 @@ World World::fromGrid(const maps::OccupancyGrid &grid) {
 }
 
 World World::fromLineMap(const maps::LineMap &map) {
-  const double dx = map.imageWidth() * map.cmPerPixel() / 200.0;
-  const double dy = map.imageHeight() * map.cmPerPixel() / 200.0;
+  const auto [dx, dy] = map.cornerFrameOffset();
   std::vector<WallSegment> walls;
   walls.reserve(map.segments().size());
   for (const auto &s : map.segments())

@@ -7,8 +7,8 @@ namespace cairn::slam {
 
 PriorMap priorMapFromLineMap(const maps::LineMap &map, bool centreFrame, PriorMapOptions options)
 {
-    const double dx = centreFrame ? 0.0 : map.imageWidth() * map.cmPerPixel() / 200.0;
-    const double dy = centreFrame ? 0.0 : map.imageHeight() * map.cmPerPixel() / 200.0;
+    const double dx = centreFrame ? 0.0 : map.cornerFrameOffset().x;
+    const double dy = centreFrame ? 0.0 : map.cornerFrameOffset().y;
     std::vector<PriorLine> lines;
     lines.reserve(map.segments().size());
     for (const maps::LineMapSegment &s : map.segments()) {

@@ -49,8 +49,7 @@ class TestDepthPipeline : public QObject {
     QVERIFY2(QFileInfo::exists(CAIRN_BIN_DIR "/cairn-robot"), "the firmware host build cairn-robot is missing");
     const auto lines = maps::readLineMapFile(kWorld.toStdString());
     QVERIFY2(lines, lines ? "" : lines.error().c_str());
-    // The line map's image-centre frame shifted into the world frame (as sim::World does).
-    const Eigen::Vector2d shift(lines->imageWidth() * lines->cmPerPixel() / 200.0, lines->imageHeight() * lines->cmPerPixel() / 200.0);
+    const Eigen::Vector2d shift(lines->cornerFrameOffset().x, lines->cornerFrameOffset().y);
     for (const auto &s : lines->segments())
       walls_.push_back({Eigen::Vector2d(s.start.x, s.start.y) + shift, Eigen::Vector2d(s.end.x, s.end.y) + shift});
     QVERIFY(walls_.size() > 10);

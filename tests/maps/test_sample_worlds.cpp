@@ -121,8 +121,7 @@ class TestSampleWorlds : public QObject {
       const QString walls = scenario.value(QStringLiteral("walls")).toString(scenario.value(QStringLiteral("world")).toString());
       const auto lines = readLineMapFile(dir.filePath(walls).toStdString());
       QVERIFY2(lines.ok(), lines.error().c_str());
-      // The line map's image-centre frame shifted into the world frame of the tours.
-      const double ox = lines->imageWidth() * lines->cmPerPixel() / 200.0, oy = lines->imageHeight() * lines->cmPerPixel() / 200.0;
+      const auto [ox, oy] = lines->cornerFrameOffset();
       for (const QJsonValue &robotValue : scenario.value(QStringLiteral("robots")).toArray()) {
         const QJsonObject robot = robotValue.toObject();
         const QJsonArray start = robot.value(QStringLiteral("start")).toArray();
