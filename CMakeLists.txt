@@ -19,6 +19,9 @@ option(CAIRN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CAIRN_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(CAIRN_BUILD_TESTS "Build the tests" ON)
 option(CAIRN_BUILD_BENCHMARKS "Build the benchmark executables" ON)
+# OFF: every subcommand, the runtime and the firmware, with no Qt Widgets, OpenGL, VTK or SDL
+# (a server without display libraries); the window, widgets and their tests are left out.
+option(CAIRN_GUI "Build the console window and the widgets" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -47,13 +50,18 @@ include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Qt is needed by the console (core, widgets, app) and the tests; the firmware is plain C.
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Network SerialPort Sql Concurrent Widgets Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Network SerialPort Sql Concurrent Test)
+if(CAIRN_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets)
+endif()
 qt_standard_project_setup()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(firmware)
 add_subdirectory(core)
-add_subdirectory(widgets)
+if(CAIRN_GUI)
+  add_subdirectory(widgets)
+endif()
 add_subdirectory(app)
 if(CAIRN_BUILD_TESTS)
   enable_testing()

@@ -1,7 +1,10 @@
-// Entry point: `cairn` opens the console window; `cairn SUBCOMMAND …` runs a tool
-// without a display (see cli/subcommands.cpp).
+// Entry point: `cairn` opens the console window; `cairn SUBCOMMAND …` runs a tool without a
+// display (see cli/subcommands.cpp). Built with -DCAIRN_GUI=OFF, `cairn` has the
+// subcommands only and links no display library.
 #include "cli/subcommands.h"
+#ifdef CAIRN_WITH_GUI
 #include "console/console_main.h"
+#endif
 
 #include <QCoreApplication>
 #include <QTextStream>
@@ -18,9 +21,16 @@ int main(int argc, char **argv) {
     }
     return command->run(args);
   }
+#ifdef CAIRN_WITH_GUI
   if (argc > 1 && (QByteArray(argv[1]) == "--help" || QByteArray(argv[1]) == "-h")) {
     QTextStream(stdout) << cairn::cli::usage() << cairn::console::windowOptionsHelp();
     return 0;
   }
-  return cairn::console::runConsole(argc, argv);
+  return cairn::console::runConsole(argc, argv, cairn::cli::usage());
+#else
+  const bool help = argc > 1 && (QByteArray(argv[1]) == "--help" || QByteArray(argv[1]) == "-h");
+  QTextStream(help ? stdout : stderr) << cairn::cli::usage()
+                                      << "\nThis cairn was built without the window (CAIRN_GUI=OFF).\n";
+  return help ? 0 : 2;
+#endif
 }

@@ -1,5 +1,7 @@
-# Test programs: one QtTest executable per unit, registered with CTest.
-# Labels: unit, integration, gui, slow. Data the tests read lives in tests/<area>/data.
+# Test programs: one QtTest executable per unit, registered with CTest. The folders mirror
+# the tree (core/<folder>, widgets/…, app/console, app/cli, firmware); support/ holds the
+# fake robot and the team harness the integration tests share. Labels: unit, integration,
+# gui, slow. Data the tests read lives beside them in data/.
 
 set(CAIRN_TEST_RUNTIME_DIR ${CMAKE_BINARY_DIR}/test-runtime)
 file(MAKE_DIRECTORY ${CAIRN_TEST_RUNTIME_DIR})
@@ -18,6 +20,7 @@ function(cairn_add_test NAME)
   cmake_parse_arguments(T "GUI" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${NAME} ${T_SOURCES})
   target_link_libraries(${NAME} PRIVATE Qt6::Test ${T_LIBS})
+  target_include_directories(${NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
   target_compile_definitions(${NAME} PRIVATE
     CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     CAIRN_TESTS_DIR="${CMAKE_SOURCE_DIR}/tests"
@@ -44,16 +47,25 @@ function(cairn_add_test NAME)
     add_test(NAME ${NAME} COMMAND ${NAME})
     set(platform offscreen)
   endif()
+  # A test whose every function skipped (QSKIP: no data set, no cairn-robot) is reported as
+  # skipped, not passed: QtTest's totals then count only initTestCase and cleanupTestCase
+  # as passed, and no failure.
   set_tests_properties(${NAME} PROPERTIES
+    SKIP_REGULAR_EXPRESSION "Totals: [0-2] passed, 0 failed, [1-9][0-9]* skipped"
     LABELS "${T_LABELS}" TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "QT_QPA_PLATFORM=${platform};XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_DATA=${CAIRN_DATA_DIR};SDL_VIDEODRIVER=dummy")
 endfunction()
 
-foreach(area protocol firmware links team cli app slam store sim maps view)
+add_subdirectory(support)
+foreach(area core/protocol core/links core/team core/slam slam core/store store core/sim core/maps core/runtime firmware app/cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
 endforeach()
+if(CAIRN_GUI)
+  add_subdirectory(widgets)
+  add_subdirectory(app/console)
+endif()
 if(CAIRN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

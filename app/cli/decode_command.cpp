@@ -1,11 +1,11 @@
 // `cairn decode`: a sniffer on the radio. Frames a raw byte stream from stdin and prints
 // one JSON object per line per accepted packet and per rejected frame, then a summary.
-#include "subcommands.h"
+#include "cli/subcommands.h"
 
 #include "protocol/layout_loader.h"
 #include "protocol/packet_framer.h"
 #include "protocol/payload_codec.h"
-#include "json_text.h"
+#include "common/json_text.h"
 
 #include <QTextStream>
 

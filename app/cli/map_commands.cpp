@@ -1,5 +1,5 @@
 // The map subcommands: thin wrappers that parse arguments, call cairn_maps and report.
-#include "map_commands.h"
+#include "cli/map_commands.h"
 
 #include "maps/automatic_grid.h"
 #include "maps/grid_image.h"

@@ -1,8 +1,8 @@
 // `cairn run --scenario FILE`: the whole stack without a window (simulated robots → links →
 // decoder → database → SLAM), then the figures against the simulator's ground truth.
-#include "subcommands.h"
+#include "cli/subcommands.h"
 
-#include "console/scenario_run.h"
+#include "runtime/scenario_run.h"
 
 #include <QFile>
 #include <QJsonDocument>
@@ -92,9 +92,9 @@ int runRunCommand(const QStringList &args) {
   if (reportPath.isEmpty()) return fail("--report FILE.json is required", 2);
 
   QString error;
-  const auto scenario = console::loadScenario(console::resolveScenarioPath(scenarioArg), &error);
+  const auto scenario = runtime::loadScenario(runtime::resolveScenarioPath(scenarioArg), &error);
   if (!scenario) return fail(error, 1);
-  console::ScenarioRunOptions options;
+  runtime::ScenarioRunOptions options;
   options.scenario = *scenario;
   options.duration = duration;
   options.databaseUri = db;
@@ -106,7 +106,7 @@ int runRunCommand(const QStringList &args) {
         << (poseCorrection ? "" : ", without pose correction")
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
-  const console::ScenarioRunResult r = console::runScenario(options);
+  const runtime::ScenarioRunResult r = runtime::runScenario(options);
   if (!r.ok) return fail(r.error, 1);
 
   QFile file(reportPath);

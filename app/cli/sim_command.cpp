@@ -1,7 +1,7 @@
 // `cairn sim --gamebots PORT --world FILE [--landmarks FILE] [--robots FILE]`: the built-in simulator served
 // over TCP in USARSim's Gamebots protocol (core/sim/gamebots_server.h), so Cairn's
 // usarsim link — or any USARSim client — can spawn and drive robots without Unreal.
-#include "subcommands.h"
+#include "cli/subcommands.h"
 
 #include "sim/gamebots_server.h"
 

@@ -1,4 +1,4 @@
-#include "subcommands.h"
+#include "cli/subcommands.h"
 
 #include "CarmenRunner.h"
 #include "MrclamRunner.h"

@@ -1,4 +1,4 @@
-#include "store_commands.h"
+#include "cli/store_commands.h"
 
 #include "store/carmen_importer.h"
 #include "store/csv_exporter.h"

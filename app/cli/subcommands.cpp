@@ -1,6 +1,6 @@
-#include "subcommands.h"
-#include "map_commands.h"
-#include "store_commands.h"
+#include "cli/subcommands.h"
+#include "cli/map_commands.h"
+#include "cli/store_commands.h"
 
 #include <QTextStream>
 

@@ -1,6 +1,6 @@
-#include "connection_manager_wiring.h"
+#include "console/connection_manager_wiring.h"
 
-#include "main_window.h"
+#include "console/main_window.h"
 
 #include "widgets/connection_manager_widget.h"
 

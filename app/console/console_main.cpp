@@ -1,9 +1,8 @@
-#include "console_main.h"
+#include "console/console_main.h"
 
-#include "console_options.h"
-#include "main_window.h"
+#include "console/console_options.h"
+#include "console/main_window.h"
 
-#include "cli/subcommands.h"
 #include "vtk_view_host.h"
 #include "vtk_view_widget.h"
 
@@ -16,13 +15,13 @@ namespace cairn::console {
 
 QString windowOptionsHelp() { return consoleOptionsHelp(); }
 
-int runConsole(int argc, char **argv) {
+int runConsole(int argc, char **argv, const QString &commandLineHelp) {
   // Parsed before QApplication exists, so --help and a mistyped option need no display.
   QStringList arguments;
   for (int i = 1; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
   const ConsoleOptionsParse parsed = parseConsoleOptions(arguments);
   if (parsed.helpRequested) {
-    QTextStream(stdout) << cli::usage() << windowOptionsHelp();
+    QTextStream(stdout) << commandLineHelp << windowOptionsHelp();
     return 0;
   }
   if (!parsed.ok()) {

@@ -1,4 +1,4 @@
-#include "console_options.h"
+#include "console/console_options.h"
 
 #include "links/link.h"
 #include "store/store_settings.h"

@@ -1,4 +1,4 @@
-#include "gamepad_source.h"
+#include "console/gamepad_source.h"
 
 #define SDL_MAIN_HANDLED
 #include <SDL.h>

@@ -1,15 +1,15 @@
-#include "main_window.h"
+#include "console/main_window.h"
 
-#include "connection_manager_wiring.h"
-#include "gamepad_source.h"
-#include "robot_wizard_wiring.h"
-#include "map_tabs.h"
-#include "session_3d_panel.h"
-#include "scenario.h"
-#include "simulated_team.h"
-#include "team_runtime.h"
-#include "teleop_controller.h"
-#include "waypoint_commands.h"
+#include "console/connection_manager_wiring.h"
+#include "console/gamepad_source.h"
+#include "console/robot_wizard_wiring.h"
+#include "console/map_tabs.h"
+#include "console/session_3d_panel.h"
+#include "runtime/scenario.h"
+#include "runtime/simulated_team.h"
+#include "runtime/team_runtime.h"
+#include "console/teleop_controller.h"
+#include "runtime/waypoint_commands.h"
 
 #include "PriorMapFile.h"
 #include "protocol/layout_loader.h"
@@ -136,7 +136,6 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     waypoints_->setWaypoints(tour);
     sendTour(tour);
   });
-  connect(coordinator_, &Coordinator::ackReceived, this, &MainWindow::onAck);
   // A robot described in the wizard: the tabs showing it switch to its new layout.
   connect(coordinator_, &Coordinator::robotLayoutChanged, this, [this](uint8_t robot) {
     if (robot == robotList_->selectedRobot()) onRobotSelected(robot);
@@ -267,59 +266,52 @@ void MainWindow::showCoordinatorSettingsDialog() {
   if (dialog.exec() == QDialog::Accepted) applyCoordinatorSettings(dialog.settings());
 }
 
+// Tours and modes go through the runtime's tour controller, the one sender of both: the
+// waypoints are in the world frame (the Map tab's) and follow the robot's corrected pose.
 void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
   const int robot = waypoints_->robot();
-  if (robot < 0) return;
-  const std::vector<FieldInputs> packets = waypointPackets(tour);
-  for (std::size_t i = 0; i < packets.size(); ++i) {
-    const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Waypoints"), packets[i]);
-    if (!error.isEmpty()) {
-      waypoints_->showStatus(tr("tour not sent (packet %1 of %2): %3").arg(i + 1).arg(packets.size()).arg(error), false);
-      pendingTourAcks_ = 0;
-      return;
-    }
+  if (robot < 0 || !runtime_) return;
+  QList<runtime::ScenarioWaypoint> world;
+  for (const widgets::Waypoint &w : tour) world.append({w.x, w.y, w.theta});
+  if (const QString error = runtime_->tours()->sendTour(robot, world); !error.isEmpty()) {
+    waypoints_->showStatus(tr("tour not sent: %1").arg(error), false);
+    return;
   }
   mapTabs_->setWaypoints(robot, tour);
-  pendingTourAcks_ = int(packets.size());
-  pendingTourRobot_ = robot;
-  pendingTourSize_ = int(tour.size());
+  const int packets = int(runtime::waypointPackets(world).size());
   waypoints_->showStatus(tour.isEmpty() ? tr("clearing robot %1's tour…").arg(robot)
                                         : tr("%1 waypoints sent to robot %2 in %3 packet(s); waiting for its Ack…")
-                                              .arg(tour.size()).arg(robot).arg(packets.size()),
+                                              .arg(tour.size()).arg(robot).arg(packets),
                          true);
 }
 
 void MainWindow::sendMode(int mode) {
   const int robot = waypoints_->robot();
-  if (robot < 0) return;
-  const QString error = coordinator_->sendCommand(uint8_t(robot), QStringLiteral("Mode"), modeInputs(static_cast<ControlMode>(mode)));
+  if (robot < 0 || !runtime_) return;
+  const QString error = runtime_->tours()->sendMode(robot, static_cast<runtime::ControlMode>(mode));
   static const QStringList names{tr("manual"), tr("semi-autonomous"), tr("autonomous")};
   const QString name = names.value(mode, QString::number(mode));
   waypoints_->showStatus(error.isEmpty() ? tr("mode %1 sent to robot %2…").arg(name).arg(robot) : tr("mode not sent: %1").arg(error),
                          error.isEmpty());
 }
 
-void MainWindow::onAck(uint8_t robot, int command, int module, int status) {
-  Q_UNUSED(module);
-  const bool tour = command == 0x55, mode = command == 0x54;
-  if ((!tour && !mode) || robot != waypoints_->robot()) return;
-  QString statusName = QString::number(status);
-  if (const PacketLayout *ack = coordinator_->layoutOf(robot)->findByName("Ack"))
-    if (const FieldSpec *f = ack->field("status"))
-      if (const std::string n = f->enumName(status); !n.empty()) statusName = QString::fromStdString(n);
-  if (tour) {
-    if (status != 0) {
-      waypoints_->showStatus(tr("robot %1 refused the tour: %2").arg(robot).arg(statusName), false);
-      pendingTourAcks_ = 0;
-    } else if (pendingTourAcks_ > 0 && pendingTourRobot_ == robot && --pendingTourAcks_ == 0) {
-      waypoints_->showStatus(pendingTourSize_ ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(pendingTourSize_)
-                                              : tr("robot %1's tour is cleared").arg(robot),
-                             true);
-    }
-  } else {
-    waypoints_->showStatus(status == 0 ? tr("robot %1 took the mode").arg(robot) : tr("robot %1 refused the mode: %2").arg(robot).arg(statusName),
-                           status == 0);
-  }
+void MainWindow::connectTourStatus() {
+  runtime::TourController *tours = runtime_->tours();
+  connect(tours, &runtime::TourController::tourHeld, this, [this](int robot, int waypoints) {
+    if (robot != waypoints_->robot()) return;
+    waypoints_->showStatus(waypoints ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(waypoints)
+                                     : tr("robot %1's tour is cleared").arg(robot),
+                           true);
+  });
+  connect(tours, &runtime::TourController::modeTaken, this, [this](int robot) {
+    if (robot == waypoints_->robot()) waypoints_->showStatus(tr("robot %1 took the mode").arg(robot), true);
+  });
+  connect(tours, &runtime::TourController::commandRefused, this, [this](int robot, const QString &command, const QString &status) {
+    if (robot != waypoints_->robot()) return;
+    waypoints_->showStatus(command == QLatin1String("Mode") ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
+                                                            : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
+                           false);
+  });
 }
 
 MainWindow::~MainWindow() { shutDown(); }
@@ -356,15 +348,16 @@ void MainWindow::start() {
   }
   if (const QString why = robotWizard_->loadTeam(); !why.isEmpty()) showProblem(why);
   // The SLAM thread and the recorder first, so they see every link and report from the start.
-  TeamRuntimeOptions runtimeOptions;
+  runtime::TeamRuntimeOptions runtimeOptions;
   runtimeOptions.record = options_.record;
   runtimeOptions.databaseUri = options_.databaseUri;
-  runtime_ = new TeamRuntime(coordinator_, runtimeOptions, this);
-  connect(runtime_, &TeamRuntime::snapshotReady, this, &MainWindow::showSlamSnapshot);
-  connect(runtime_, &TeamRuntime::problem, this, &MainWindow::showProblem);
-  connect(runtime_, &TeamRuntime::tourSent, this, [this](int robot, int waypoints) {
+  runtime_ = new runtime::TeamRuntime(coordinator_, runtimeOptions, this);
+  connect(runtime_, &runtime::TeamRuntime::snapshotReady, this, &MainWindow::showSlamSnapshot);
+  connect(runtime_, &runtime::TeamRuntime::problem, this, &MainWindow::showProblem);
+  connect(runtime_, &runtime::TeamRuntime::tourSent, this, [this](int robot, int waypoints) {
     statusBar()->showMessage(tr("robot %1 drives its tour of %2 waypoints").arg(robot).arg(waypoints), kStatusMessageMs);
   });
+  connectTourStatus();
   runtime_->start();  // a failure arrives through problem()
   for (const QString &uri : options_.linkUris) {
     QString why;
@@ -411,15 +404,15 @@ bool MainWindow::removeLink(const QString &name) {
 }
 
 void MainWindow::startSimulatedTeam() {
-  team_ = new SimulatedTeam(this);
-  connect(team_, &SimulatedTeam::robotFailed, this, [this](int, const QString &message) { showProblem(message); });
-  connect(team_, &SimulatedTeam::robotStarted, this, [this](int id, const QString &pty) {
+  team_ = new runtime::SimulatedTeam(this);
+  connect(team_, &runtime::SimulatedTeam::robotFailed, this, [this](int, const QString &message) { showProblem(message); });
+  connect(team_, &runtime::SimulatedTeam::robotStarted, this, [this](int id, const QString &pty) {
     statusBar()->showMessage(tr("simulated robot %1 is on %2").arg(id).arg(pty), kStatusMessageMs);
   });
   QString why;
-  std::optional<Scenario> scenario;
+  std::optional<runtime::Scenario> scenario;
   if (!options_.scenario.isEmpty()) {
-    scenario = loadScenario(resolveScenarioPath(options_.scenario), &why);
+    scenario = runtime::loadScenario(runtime::resolveScenarioPath(options_.scenario), &why);
     if (!scenario) {
       simulationProblem_ = why;
       showProblem(why);
@@ -440,10 +433,10 @@ void MainWindow::startSimulatedTeam() {
   if (scenario) {
     if (QString mapWhy; !mapTabs_->loadWorld(scenario->worldPath, &mapWhy))
       showProblem(tr("the map tabs cannot show the scenario's world: %1").arg(mapWhy));
-    for (const ScenarioRobot &r : scenario->robots) {
+    for (const runtime::ScenarioRobot &r : scenario->robots) {
       mapTabs_->setOdometryOrigin(r.id, Eigen::Vector3d(r.x, r.y, r.theta));  // its odometry starts at its start pose
       QList<widgets::Waypoint> tour;
-      for (const ScenarioWaypoint &w : r.tour) tour.append({w.x, w.y, w.theta});
+      for (const runtime::ScenarioWaypoint &w : r.tour) tour.append({w.x, w.y, w.theta});
       mapTabs_->setWaypoints(r.id, tour);
     }
   }
@@ -552,7 +545,6 @@ void MainWindow::onRobotSelected(int robot) {
   sensorData_->setRobot(robot, robot >= 0 ? coordinator_->layoutOf(uint8_t(robot)) : nullptr);
   if (robot != waypoints_->robot()) {
     latestNavigation_.reset();
-    pendingTourAcks_ = 0;
     waypoints_->setRobot(robot);
     if (robot >= 0) coordinator_->requestModuleData(uint8_t(robot), kWaypointNavigationModule);  // shows the mode at once
   }

@@ -3,7 +3,7 @@
 // reach the widgets' buffers; one frame timer (~25 Hz) redraws everything.
 // Thread affinity: the GUI thread; links deliver to it by queued signals.
 
-#include "console_options.h"
+#include "console/console_options.h"
 
 #include "widgets/coordinator_settings.h"
 
@@ -34,13 +34,16 @@ class WaypointListWidget;
 struct Waypoint;
 }  // namespace cairn::widgets
 
+namespace cairn::runtime {
+class SimulatedTeam;
+class TeamRuntime;
+}  // namespace cairn::runtime
+
 namespace cairn::console {
 
 class MapTabs;
 class RobotWizardWiring;
 class ConnectionManagerWiring;
-class SimulatedTeam;
-class TeamRuntime;
 class TeleopController;
 
 class MainWindow : public QMainWindow {
@@ -91,7 +94,7 @@ class MainWindow : public QMainWindow {
   /// Why the simulated team is not running, or empty.
   QString simulationProblem() const { return simulationProblem_; }
   /// The SLAM thread and the session recorder (team_runtime.h); made by start().
-  TeamRuntime *teamRuntime() const { return runtime_; }
+  runtime::TeamRuntime *teamRuntime() const { return runtime_; }
   /// The recorder and SLAM line of the status bar.
   QString runtimeStatusText() const;
 
@@ -120,23 +123,21 @@ class MainWindow : public QMainWindow {
   void buildTeleop();
   void sendTour(const QList<widgets::Waypoint> &tour);
   void sendMode(int mode);
-  void onAck(uint8_t robot, int command, int module, int status);
+  /// The Waypoints tab's status line from the tour controller's answers.
+  void connectTourStatus();
   /// The robot after the controlled one in ID order (wrapping), or −1.
   int nextRobot(int after) const;
 
   ConsoleOptions options_;
   Coordinator *coordinator_ = nullptr;
-  SimulatedTeam *team_ = nullptr;
-  TeamRuntime *runtime_ = nullptr;
+  runtime::SimulatedTeam *team_ = nullptr;
+  runtime::TeamRuntime *runtime_ = nullptr;
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
   bool moduleDataDirty_ = false;
   std::optional<DecodedReport> latestNavigation_;  ///< newest WaypointNavigationData of the Waypoints tab's robot
   bool navigationDirty_ = false;
-  int pendingTourAcks_ = 0;      ///< Waypoints packets of the last tour not acknowledged yet
-  int pendingTourRobot_ = -1;
-  int pendingTourSize_ = 0;
   widgets::CoordinatorSettings settings_;
   QString simulationProblem_;
   bool shutDown_ = false;

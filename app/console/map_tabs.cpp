@@ -1,5 +1,5 @@
-#include "map_tabs.h"
-#include "session_3d_panel.h"
+#include "console/map_tabs.h"
+#include "console/session_3d_panel.h"
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
-#include "robot_wizard_wiring.h"
+#include "console/robot_wizard_wiring.h"
 
-#include "main_window.h"
-#include "map_tabs.h"
+#include "console/main_window.h"
+#include "console/map_tabs.h"
 
 #include "protocol/layout_loader.h"
 #include "store/robot_catalog.h"

@@ -1,4 +1,4 @@
-#include "session_3d_panel.h"
+#include "console/session_3d_panel.h"
 
 #include "vtk_view_widget.h"
 

@@ -6,7 +6,7 @@
 // rebuilds it once (slider moves are coalesced, so a drag rebuilds at most once a frame).
 // Thread affinity: the GUI thread. Exists only where OpenGL is usable (MapTabs).
 
-#include "session_3d_source.h"
+#include "console/session_3d_source.h"
 
 #include <QTimer>
 #include <QWidget>

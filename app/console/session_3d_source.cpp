@@ -1,4 +1,4 @@
-#include "session_3d_source.h"
+#include "console/session_3d_source.h"
 
 #include "store/report_queries.h"
 #include "store/schema.h"

@@ -1,4 +1,4 @@
-#include "teleop_controller.h"
+#include "console/teleop_controller.h"
 
 #include "team/coordinator.h"
 

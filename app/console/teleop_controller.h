@@ -7,7 +7,7 @@
 // a switch or a stop, driving needs the dead-man (or the keys) released and pressed again.
 // Thread affinity: the GUI thread (polls SDL and talks to the Coordinator there).
 
-#include "gamepad_source.h"
+#include "console/gamepad_source.h"
 
 #include "widgets/teleop_widget.h"
 

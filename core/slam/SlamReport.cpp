@@ -1,6 +1,6 @@
 #include "SlamReport.h"
 
-#include "json_text.h"
+#include "common/json_text.h"
 
 #include <cmath>
 #include <cstdio>

@@ -13,8 +13,10 @@ add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
 # The grid editor's repaint on a 2000 × 2000-cell grid over a 4000 × 4000 px plan (issue 7),
 # offscreen; target under 16 ms per frame.
-add_executable(bench_grid_editor bench_grid_editor.cpp)
-target_link_libraries(bench_grid_editor PRIVATE cairn_map_widgets benchmark::benchmark)
+if(CAIRN_GUI)
+  add_executable(bench_grid_editor bench_grid_editor.cpp)
+  target_link_libraries(bench_grid_editor PRIVATE cairn_map_widgets benchmark::benchmark)
+endif()
 
 # The live 3D view under load (issue 8): needs OpenGL, run it under xvfb-run.
 if(TARGET cairn_view3d_testing)
@@ -29,5 +31,7 @@ target_link_libraries(bench_sim PRIVATE cairn_sim benchmark::benchmark)
 target_compile_definitions(bench_sim PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # The console window's UI-thread latency with 4 robots streaming over UDP (issue 6); target
 # no event-loop tick later than 50 ms. The window holds an OpenGL view: run under xvfb-run.
-add_executable(bench_console_latency bench_console_latency.cpp)
-target_link_libraries(bench_console_latency PRIVATE cairn_console)
+if(CAIRN_GUI)
+  add_executable(bench_console_latency bench_console_latency.cpp)
+  target_link_libraries(bench_console_latency PRIVATE cairn_console)
+endif()

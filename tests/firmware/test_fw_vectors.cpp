@@ -1,4 +1,4 @@
-// The shared test vectors (tests/protocol/data/vectors.json), seen from the firmware:
+// The shared test vectors (tests/core/protocol/data/vectors.json), seen from the firmware:
 // each case is built from its field values with the firmware's encoder and compared
 // byte for byte, each frame is parsed by the firmware's receiver, every command is
 // accepted by a robot, and the firmware's layout tables agree with the layout file.
@@ -167,7 +167,7 @@ class TestFwVectors : public QObject {
 
  private slots:
   void initTestCase() {
-    vectors_ = loadJson(QStringLiteral(CAIRN_TESTS_DIR "/protocol/data/vectors.json"));
+    vectors_ = loadJson(QStringLiteral(CAIRN_TESTS_DIR "/core/protocol/data/vectors.json"));
     layoutFile_ = loadJson(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-robot.json"));
     QVERIFY(vectors_.value("cases").toArray().size() > 40);
     QVERIFY(vectors_.value("invalid").toArray().size() >= 4);

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes tests/protocol/data/vectors.json: framed packets with their meaning.
+"""Writes tests/core/protocol/data/vectors.json: framed packets with their meaning.
 
 An encoder of its own, written from docs/protocol.md and the layout file, so the
 firmware's C encoder and the console's decoder are both checked against something
@@ -13,7 +13,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]
 LAYOUT = json.loads((ROOT / "resources/protocol/cairn-robot.json").read_text())
-OUT = ROOT / "tests/protocol/data/vectors.json"
+OUT = ROOT / "tests/core/protocol/data/vectors.json"
 
 ROBOT, CONSOLE = 5, 254
 GENERAL = [

@@ -1,0 +1,292 @@
+#include "runtime/scenario.h"
+
+#include "sim/world.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSet>
+
+#include <cmath>
+
+#ifndef CAIRN_SOURCE_RESOURCES
+#define CAIRN_SOURCE_RESOURCES ""
+#endif
+
+namespace cairn::runtime {
+
+const ScenarioRobot *Scenario::robot(int id) const {
+  for (const ScenarioRobot &r : robots)
+    if (r.id == id) return &r;
+  return nullptr;
+}
+
+const QStringList &scenarioSensorNames() {
+  static const QStringList names{QStringLiteral("laser"),   QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
+                                 QStringLiteral("bumpers"), QStringLiteral("compass"),    QStringLiteral("imu"),
+                                 QStringLiteral("gps"),     QStringLiteral("battery"),    QStringLiteral("depth"),
+                                 QStringLiteral("landmarks")};
+  return names;
+}
+
+namespace {
+
+constexpr int kMaxRobots = 32;
+constexpr int kMaxTour = 250;  // the firmware holds at most this many waypoints
+
+struct Parser {
+  QString source;
+  QString *error;
+  bool failed = false;
+
+  bool fail(const QString &field, const QString &what) {
+    if (!failed && error) *error = QStringLiteral("%1: %2: %3").arg(source, field, what);
+    failed = true;
+    return false;
+  }
+  bool number(const QJsonValue &v, const QString &field, double *out) {
+    if (!v.isDouble() || !std::isfinite(v.toDouble())) return fail(field, QStringLiteral("needs a number"));
+    *out = v.toDouble();
+    return true;
+  }
+  bool file(const QJsonValue &v, const QString &field, const QString &baseDir, QString *out) {
+    if (!v.isString() || v.toString().isEmpty()) return fail(field, QStringLiteral("needs a file name"));
+    const QString path = QDir(baseDir).absoluteFilePath(v.toString());
+    if (!QFileInfo(path).isFile()) return fail(field, QStringLiteral("%1 does not exist").arg(QDir::cleanPath(path)));
+    *out = QDir::cleanPath(path);
+    return true;
+  }
+};
+
+}  // namespace
+
+std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName,
+                                      QString *error, double robotRadius) {
+  Parser p{sourceName, error};
+  QJsonParseError jsonError;
+  const QJsonDocument doc = QJsonDocument::fromJson(json, &jsonError);
+  if (jsonError.error != QJsonParseError::NoError) {
+    if (error) *error = QStringLiteral("%1: not valid JSON at offset %2: %3").arg(sourceName).arg(jsonError.offset).arg(jsonError.errorString());
+    return std::nullopt;
+  }
+  if (!doc.isObject()) {
+    if (error) *error = QStringLiteral("%1: the scenario must be a JSON object").arg(sourceName);
+    return std::nullopt;
+  }
+  const QJsonObject o = doc.object();
+  static const QSet<QString> known{QStringLiteral("name"), QStringLiteral("description"), QStringLiteral("world"),
+                                   QStringLiteral("walls"), QStringLiteral("landmarks"), QStringLiteral("duration"),
+                                   QStringLiteral("robots")};
+  for (auto it = o.begin(); it != o.end(); ++it)
+    if (!known.contains(it.key())) {
+      p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
+      return std::nullopt;
+    }
+
+  Scenario s;
+  s.path = sourceName;
+  s.name = o.value(QStringLiteral("name")).toString(QFileInfo(sourceName).baseName());
+  s.description = o.value(QStringLiteral("description")).toString();
+  if (!o.contains(QStringLiteral("world"))) {
+    p.fail(QStringLiteral("world"), QStringLiteral("missing (the world file the robots drive in)"));
+    return std::nullopt;
+  }
+  if (!p.file(o.value(QStringLiteral("world")), QStringLiteral("world"), baseDir, &s.worldPath)) return std::nullopt;
+  if (o.contains(QStringLiteral("walls"))) {
+    if (!p.file(o.value(QStringLiteral("walls")), QStringLiteral("walls"), baseDir, &s.wallsPath)) return std::nullopt;
+  } else if (s.worldPath.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) {
+    QFile world(s.worldPath);
+    if (world.open(QIODevice::ReadOnly) && world.read(4096).contains("<LINEMAP")) s.wallsPath = s.worldPath;
+  }
+  if (o.contains(QStringLiteral("landmarks"))) {
+    if (!p.file(o.value(QStringLiteral("landmarks")), QStringLiteral("landmarks"), baseDir, &s.landmarksPath)) return std::nullopt;
+    const auto landmarks = sim::World::loadLandmarks(s.landmarksPath.toStdString());
+    if (!landmarks) {
+      p.fail(QStringLiteral("landmarks"), QString::fromStdString(landmarks.error()));
+      return std::nullopt;
+    }
+    for (const sim::Landmark &l : landmarks.value()) s.landmarks.append({l.id, l.x, l.y});
+  }
+  if (o.contains(QStringLiteral("duration"))) {
+    if (!p.number(o.value(QStringLiteral("duration")), QStringLiteral("duration"), &s.duration)) return std::nullopt;
+    if (s.duration <= 0) {
+      p.fail(QStringLiteral("duration"), QStringLiteral("must be a positive number of seconds"));
+      return std::nullopt;
+    }
+  }
+
+  const auto world = sim::World::load(s.worldPath.toStdString());
+  if (!world) {
+    p.fail(QStringLiteral("world"), QString::fromStdString(world.error()));
+    return std::nullopt;
+  }
+  auto checkFree = [&](const QString &field, double x, double y) {
+    if (world.value().isFree(x, y, robotRadius)) return true;
+    return p.fail(field, QStringLiteral("(%1, %2) lies within the robot's radius (%3 m) of a wall")
+                             .arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(robotRadius, 0, 'g', 2));
+  };
+
+  const QJsonValue robotsValue = o.value(QStringLiteral("robots"));
+  if (!robotsValue.isArray() || robotsValue.toArray().isEmpty()) {
+    p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
+    return std::nullopt;
+  }
+  const QJsonArray robots = robotsValue.toArray();
+  if (robots.size() > kMaxRobots) {
+    p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
+    return std::nullopt;
+  }
+  QSet<int> ids;
+  for (qsizetype i = 0; i < robots.size(); ++i) {
+    const QString at = QStringLiteral("robots[%1]").arg(i);
+    if (!robots[i].isObject()) {
+      p.fail(at, QStringLiteral("needs an object with id, start and tour"));
+      return std::nullopt;
+    }
+    const QJsonObject r = robots[i].toObject();
+    static const QSet<QString> robotFields{QStringLiteral("id"), QStringLiteral("start"), QStringLiteral("seed"),
+                                           QStringLiteral("wheel_error"), QStringLiteral("sensors"),
+                                           QStringLiteral("tour")};
+    for (auto it = r.begin(); it != r.end(); ++it)
+      if (!robotFields.contains(it.key())) {
+        p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
+        return std::nullopt;
+      }
+    ScenarioRobot robot;
+    double id = 0;
+    if (!p.number(r.value(QStringLiteral("id")), at + QStringLiteral(".id"), &id)) return std::nullopt;
+    if (id != std::floor(id) || id < 1 || id > 255) {
+      p.fail(at + QStringLiteral(".id"), QStringLiteral("needs a whole number from 1 to 255"));
+      return std::nullopt;
+    }
+    robot.id = int(id);
+    if (ids.contains(robot.id)) {
+      p.fail(at + QStringLiteral(".id"), QStringLiteral("robot %1 is listed twice").arg(robot.id));
+      return std::nullopt;
+    }
+    ids.insert(robot.id);
+    const QJsonArray start = r.value(QStringLiteral("start")).toArray();
+    if (!r.value(QStringLiteral("start")).isArray() || start.size() != 3) {
+      p.fail(at + QStringLiteral(".start"), QStringLiteral("needs [x, y, theta] in metres and radians"));
+      return std::nullopt;
+    }
+    if (!p.number(start[0], at + QStringLiteral(".start[0]"), &robot.x) || !p.number(start[1], at + QStringLiteral(".start[1]"), &robot.y) ||
+        !p.number(start[2], at + QStringLiteral(".start[2]"), &robot.theta))
+      return std::nullopt;
+    if (!checkFree(at + QStringLiteral(".start"), robot.x, robot.y)) return std::nullopt;
+    if (r.contains(QStringLiteral("seed"))) {
+      double seed = 0;
+      if (!p.number(r.value(QStringLiteral("seed")), at + QStringLiteral(".seed"), &seed)) return std::nullopt;
+      if (seed < 0 || seed != std::floor(seed) || seed > 9e15) {
+        p.fail(at + QStringLiteral(".seed"), QStringLiteral("needs a non-negative whole number"));
+        return std::nullopt;
+      }
+      robot.seed = quint64(seed);
+    }
+    if (r.contains(QStringLiteral("wheel_error"))) {
+      double e = 0;
+      if (!p.number(r.value(QStringLiteral("wheel_error")), at + QStringLiteral(".wheel_error"), &e)) return std::nullopt;
+      if (e < -0.2 || e > 0.2) {
+        p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
+        return std::nullopt;
+      }
+      robot.wheelError = e;
+    }
+    if (r.contains(QStringLiteral("sensors"))) {
+      const QString sat = at + QStringLiteral(".sensors");
+      const QJsonValue sv = r.value(QStringLiteral("sensors"));
+      const QString known = scenarioSensorNames().join(QStringLiteral(", "));
+      if (!sv.isArray() || sv.toArray().isEmpty()) {
+        p.fail(sat, QStringLiteral("needs a non-empty list of sensor names (known: %1)").arg(known));
+        return std::nullopt;
+      }
+      const QJsonArray list = sv.toArray();
+      for (qsizetype k = 0; k < list.size(); ++k) {
+        const QString name = list[k].toString();
+        const QString kat = sat + QStringLiteral("[%1]").arg(k);
+        if (!list[k].isString() || !scenarioSensorNames().contains(name)) {
+          p.fail(kat, QStringLiteral("unknown sensor %1 (known: %2)")
+                          .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
+          return std::nullopt;
+        }
+        if (robot.sensors.contains(name)) {
+          p.fail(kat, QStringLiteral("\"%1\" is listed twice").arg(name));
+          return std::nullopt;
+        }
+        robot.sensors.append(name);
+      }
+    }
+    const QJsonValue tourValue = r.value(QStringLiteral("tour"));
+    if (!tourValue.isUndefined() && !tourValue.isArray()) {
+      p.fail(at + QStringLiteral(".tour"), QStringLiteral("needs a list of [x, y] or [x, y, theta] waypoints"));
+      return std::nullopt;
+    }
+    const QJsonArray tour = tourValue.toArray();
+    if (tour.size() > kMaxTour) {
+      p.fail(at + QStringLiteral(".tour"), QStringLiteral("at most %1 waypoints").arg(kMaxTour));
+      return std::nullopt;
+    }
+    QList<bool> headingGiven;
+    for (qsizetype k = 0; k < tour.size(); ++k) {
+      const QString wat = at + QStringLiteral(".tour[%1]").arg(k);
+      const QJsonArray w = tour[k].toArray();
+      if (!tour[k].isArray() || (w.size() != 2 && w.size() != 3)) {
+        p.fail(wat, QStringLiteral("needs [x, y] or [x, y, theta]"));
+        return std::nullopt;
+      }
+      ScenarioWaypoint wp;
+      if (!p.number(w[0], wat + QStringLiteral("[0]"), &wp.x) || !p.number(w[1], wat + QStringLiteral("[1]"), &wp.y)) return std::nullopt;
+      if (w.size() == 3 && !p.number(w[2], wat + QStringLiteral("[2]"), &wp.theta)) return std::nullopt;
+      if (!checkFree(wat, wp.x, wp.y)) return std::nullopt;
+      robot.tour.append(wp);
+      headingGiven.append(w.size() == 3);
+    }
+    // Headings not given face the next waypoint, so the robot does not stop to turn twice.
+    for (qsizetype k = 0; k < robot.tour.size(); ++k) {
+      if (headingGiven[k]) continue;
+      const double fromX = k + 1 < robot.tour.size() ? robot.tour[k].x : (k > 0 ? robot.tour[k - 1].x : robot.x);
+      const double fromY = k + 1 < robot.tour.size() ? robot.tour[k].y : (k > 0 ? robot.tour[k - 1].y : robot.y);
+      const double toX = k + 1 < robot.tour.size() ? robot.tour[k + 1].x : robot.tour[k].x;
+      const double toY = k + 1 < robot.tour.size() ? robot.tour[k + 1].y : robot.tour[k].y;
+      robot.tour[k].theta = (toX == fromX && toY == fromY) ? robot.theta : std::atan2(toY - fromY, toX - fromX);
+    }
+    s.robots.append(robot);
+  }
+  return s;
+}
+
+std::optional<Scenario> loadScenario(const QString &path, QString *error, double robotRadius) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) {
+    if (error) *error = QStringLiteral("cannot read the scenario %1: %2").arg(path, file.errorString());
+    return std::nullopt;
+  }
+  const QFileInfo info(path);
+  return parseScenario(file.readAll(), info.absolutePath(), info.absoluteFilePath(), error, robotRadius);
+}
+
+QString scenarioDirectory() {
+  QStringList candidates;
+  if (const QString env = qEnvironmentVariable("CAIRN_SCENARIOS"); !env.isEmpty()) candidates << env;
+  if (QCoreApplication::instance())
+    candidates << QCoreApplication::applicationDirPath() + QStringLiteral("/../share/cairn/scenarios");
+  if (const QString source = QStringLiteral(CAIRN_SOURCE_RESOURCES); !source.isEmpty()) candidates << source + QStringLiteral("/scenarios");
+  for (const QString &c : candidates)
+    if (QFileInfo(c).isDir()) return QDir(c).absolutePath();
+  return {};
+}
+
+QString resolveScenarioPath(const QString &nameOrPath) {
+  if (QFileInfo(nameOrPath).isFile() || nameOrPath.contains(QLatin1Char('/'))) return nameOrPath;
+  const QString dir = scenarioDirectory();
+  if (dir.isEmpty()) return nameOrPath;
+  const QString withJson = nameOrPath.endsWith(QLatin1String(".json")) ? nameOrPath : nameOrPath + QStringLiteral(".json");
+  const QString shipped = dir + QLatin1Char('/') + withJson;
+  return QFileInfo(shipped).isFile() ? shipped : nameOrPath;
+}
+
+}  // namespace cairn::runtime

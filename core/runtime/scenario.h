@@ -1,0 +1,77 @@
+#pragma once
+// A simulated-team scenario (resources/scenarios/*.json): the world the robots drive in,
+// each robot's start pose, noise seed, wheel error and waypoint tour, the true walls the
+// map is judged against, and how long a run lasts. Used by the console's demo team and by
+// `cairn run`. No widgets; pure data plus a parser whose errors name the file and field.
+//
+// Format (paths relative to the scenario file):
+//   { "name": "thesis-office", "description": "…",
+//     "world": "../maps/office_lines.xml",       // any world cairn-robot --world takes
+//     "walls": "../maps/office_lines.xml",       // optional LINEMAP of the true walls;
+//                                                // default: the world when it is a LINEMAP
+//     "landmarks": "../maps/office_landmarks.txt", // optional: tags the range-bearing
+//                                                // sensor sees ("ID X Y" lines, world frame)
+//     "duration": 120,                           // seconds, optional (default 120)
+//     "robots": [ { "id": 1, "start": [1.0, 6.0, 0.0],   // x, y [m], θ [rad]
+//                   "seed": 11, "wheel_error": 0.002,     // optional
+//                   "sensors": ["laser", "depth"],        // optional: cairn-robot --sensors
+//                   "tour": [[2.45, 6.0], [2.45, 10.0, 1.57], …] } ] }  // [x, y(, θ)]
+// A waypoint without θ faces the next waypoint (the last one keeps the previous heading).
+
+#include <QList>
+#include <QString>
+#include <QStringList>
+
+#include <optional>
+
+namespace cairn::runtime {
+
+struct ScenarioWaypoint {
+  double x = 0.0, y = 0.0, theta = 0.0;  ///< world frame: metres, radians
+  bool operator==(const ScenarioWaypoint &) const = default;
+};
+
+struct ScenarioRobot {
+  int id = 0;
+  double x = 0.0, y = 0.0, theta = 0.0;  ///< start pose in the world frame
+  std::optional<quint64> seed;           ///< cairn-robot --seed (default: its id)
+  std::optional<double> wheelError;      ///< cairn-robot --wheel-error
+  QStringList sensors;                   ///< cairn-robot --sensors; empty = its default set
+  QList<ScenarioWaypoint> tour;          ///< world frame; θ filled in
+};
+
+struct Scenario {
+  QString path;         ///< the file it was read from (absolute)
+  QString name;
+  QString description;
+  QString worldPath;    ///< absolute
+  QString wallsPath;    ///< absolute LINEMAP of the true walls, or empty (no map error then)
+  QString landmarksPath;  ///< absolute landmark file (cairn-robot --landmarks), or empty: none
+  struct Landmark {
+    int id = 0;
+    double x = 0.0, y = 0.0;  ///< world frame, metres
+  };
+  QList<Landmark> landmarks;  ///< read from landmarksPath: the truth of the mapped points
+  double duration = 120.0;
+  QList<ScenarioRobot> robots;
+
+  const ScenarioRobot *robot(int id) const;
+};
+
+/// The sensor names cairn-robot --sensors takes (firmware/host/sensor_set.c), in its order.
+const QStringList &scenarioSensorNames();
+
+/// Parses scenario JSON; relative paths are taken from `baseDir`. Errors read
+/// "SOURCE: FIELD: what is wrong". Files named are checked to exist; waypoints and start
+/// poses are checked to lie in free space of the world (robot radius `robotRadius`).
+std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName,
+                                      QString *error, double robotRadius = 0.2);
+std::optional<Scenario> loadScenario(const QString &path, QString *error, double robotRadius = 0.2);
+
+/// Where the shipped scenarios live: $CAIRN_SCENARIOS, else share/cairn/scenarios next to
+/// the executable's prefix, else the source tree's resources/scenarios. Empty when none.
+QString scenarioDirectory();
+/// A scenario given by file name, or by the name of a shipped one ("thesis-office").
+QString resolveScenarioPath(const QString &nameOrPath);
+
+}  // namespace cairn::runtime

@@ -1,0 +1,125 @@
+#include "runtime/slam_feed.h"
+
+#include "PoseComposition.h"
+#include "team/coordinator.h"
+
+#include <QCoreApplication>
+#include <QThread>
+
+#include <cmath>
+
+namespace cairn::runtime {
+
+namespace {
+
+double field(const DecodedPayload &d, std::string_view name) {
+  const FieldValue *f = d.find(name);
+  return f && !f->values.empty() ? f->values.front() : std::nan("");
+}
+
+}  // namespace
+
+SlamFeed::SlamFeed(Coordinator *coordinator, SlamWorkerOptions options, bool keepTrajectories, QObject *parent)
+    : QObject(parent), coordinator_(coordinator), options_(std::move(options)), keepTrajectories_(keepTrajectories) {
+  qRegisterMetaType<cairn::slam::SlamSnapshot>();
+  qRegisterMetaType<cairn::LaserScan>();
+}
+
+SlamFeed::~SlamFeed() { stop(); }
+
+void SlamFeed::start(qint64 originMs) {
+  if (thread_) return;
+  originMs_ = originMs;
+  thread_ = new QThread(this);
+  thread_->setObjectName(QStringLiteral("cairn-slam"));
+  if (priorMap_) options_.priorMap = std::make_shared<const slam::PriorMap>(priorMap_->translated(-mapOrigin_));
+  worker_ = new SlamWorker(options_);
+  worker_->moveToThread(thread_);
+  connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  // Direct: runs on the SLAM thread as the snapshot is emitted, when fedToSlam_ holds exactly
+  // the dead-reckoning poses the snapshot's robot poses were predicted from.
+  connect(worker_, &SlamWorker::snapshotReady, worker_, [this, fed = fedToSlam_](const slam::SlamSnapshot &s) {
+    QMetaObject::invokeMethod(this, [this, s, d = *fed] { onSnapshot(s, d); }, Qt::QueuedConnection);
+  }, Qt::DirectConnection);
+  connect(worker_, &SlamWorker::problem, this, &SlamFeed::problem);
+  thread_->start();
+
+  const double origin = originMs_ / 1000.0;
+  connect(coordinator_, &Coordinator::reportReceived, this, &SlamFeed::onReport);
+  connect(coordinator_, &Coordinator::laserScanReceived, this, [this, origin](const LaserScan &scan) {
+    LaserScan copy = scan;
+    copy.receivedAt = scan.receivedAt - origin;
+    post([copy](SlamWorker *w) { w->laserScan(copy); });
+  });
+  connect(coordinator_, &Coordinator::depthCloudReceived, this, [this, origin](const DepthCloud &cloud) {
+    DepthCloud copy = cloud;
+    copy.receivedAt = cloud.receivedAt - origin;
+    post([copy](SlamWorker *w) { w->depthCloud(copy); });
+  });
+  connect(coordinator_, &Coordinator::rangeBearingReceived, this, [this, origin](const RangeBearingSightings &sightings) {
+    RangeBearingSightings copy = sightings;
+    copy.receivedAt = sightings.receivedAt - origin;
+    post([copy](SlamWorker *w) { w->rangeBearing(copy); });
+  });
+}
+
+void SlamFeed::setPriorMap(slam::PriorMap walls) {
+  priorMap_ = std::move(walls);
+  if (!worker_) return;  // start() hands it over
+  auto inFilterFrame = std::make_shared<const slam::PriorMap>(priorMap_->translated(-mapOrigin_));
+  post([inFilterFrame](SlamWorker *w) { w->setPriorMap(inFilterFrame); });
+}
+
+void SlamFeed::onReport(const DecodedReport &report) {
+  if (!worker_ || !report.packetLayout || report.packetLayout->name != "DeadReckoningData") return;
+  const int robot = report.robot;
+  const Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
+  const double t = secondsOf(report.receivedAtMs);
+  const Eigen::Vector3d origin = startPoses_.value(robot, Eigen::Vector3d::Zero());
+  if (!joined_.value(robot) && dr.allFinite()) {
+    joined_.insert(robot, true);
+    const Eigen::Vector3d pose = slam::composePoses(origin, dr) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
+    post([robot, pose, t](SlamWorker *w) { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); });
+  }
+  if (dr.allFinite()) emit deadReckoningFed(robot, dr);
+  if (keepTrajectories_ && dr.allFinite()) drTrack_[robot].push_back({t, slam::composePoses(origin, dr), Eigen::Matrix3d::Zero()});
+  post([fed = fedToSlam_, robot, dr, t](SlamWorker *w) {
+    if (dr.allFinite()) (*fed)[robot] = dr;
+    w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t);
+  });
+}
+
+void SlamFeed::onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning) {
+  const slam::SlamSnapshot snapshot = toWorldFrame(filterFrame, mapOrigin_);
+  if (keepTrajectories_)
+    for (const auto &r : snapshot.robots) {
+      auto &track = slamTrack_[r.id];
+      if (track.empty() || snapshot.time > track.back().time) track.push_back({snapshot.time, r.pose, r.covariance});
+    }
+  for (const auto &r : snapshot.robots)
+    if (const auto d = fedDeadReckoning.find(r.id); d != fedDeadReckoning.end() && r.pose.allFinite())
+      emit correctionEstimated(r.id, slam::composePoses(r.pose, slam::invertPose(d->second)));
+  latest_ = snapshot;
+  emit snapshotReady(snapshot);
+}
+
+void SlamFeed::stop() {
+  if (!thread_) return;
+  disconnect(coordinator_, nullptr, this, nullptr);
+  if (worker_) {
+    // Everything queued before this runs first; the last snapshot is then delivered below.
+    SlamWorkerCounters counters;
+    QMetaObject::invokeMethod(worker_, [w = worker_, &counters] {
+      w->publishNow();
+      counters = w->counters();
+    }, Qt::BlockingQueuedConnection);
+    finalCounters_ = counters;
+    thread_->quit();
+    thread_->wait();
+    worker_ = nullptr;
+    QCoreApplication::sendPostedEvents(this, QEvent::MetaCall);  // the snapshots still queued for us
+  }
+  thread_ = nullptr;
+}
+
+}  // namespace cairn::runtime

@@ -1,0 +1,115 @@
+#pragma once
+// The feed from the coordinator's decoded reports to the SLAM worker on its own thread, and
+// the worker's snapshots back into the world frame. The mapping of report fields onto SLAM
+// calls lives here only: a DeadReckoningData report (x, y, θ in the robot's own odometry
+// frame) predicts that robot; a reassembled laser scan, depth cloud or range-bearing
+// sighting updates the map. A robot joins SLAM at its first dead-reckoning report, at its
+// start pose (setStartPose) composed with that report (the odometry frame starts at the
+// true start pose on boot), or, without a start pose, at the report's pose. All times given
+// to SLAM are seconds since start() on the coordinator's clock (the time a report was
+// received), so odometry and scans share one clock.
+//
+// For every robot in a snapshot the feed also estimates the map→odometry correction
+// C = S ⊕ D⁻¹ (SLAM pose S ⊖ the dead-reckoning pose D it was predicted from). The D a
+// snapshot was estimated from is the last one handed to the SLAM thread before the snapshot
+// was taken, recorded on that thread, so the pairing is exact.
+//
+// Thread affinity: the coordinator's thread; the worker lives on the SLAM thread and is
+// reached by queued calls only.
+
+#include "runtime/map_frame.h"
+#include "runtime/slam_worker.h"
+
+#include "PriorMap.h"
+#include "SlamSnapshot.h"
+
+#include <QHash>
+#include <QObject>
+
+#include <Eigen/Core>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+class QThread;
+
+namespace cairn {
+class Coordinator;
+struct DecodedReport;
+}  // namespace cairn
+
+namespace cairn::runtime {
+
+/// A pose with its time (seconds since start()) and covariance, world frame.
+struct TimedPose {
+  double time = 0.0;
+  Eigen::Vector3d pose = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+class SlamFeed : public QObject {
+  Q_OBJECT
+ public:
+  SlamFeed(Coordinator *coordinator, SlamWorkerOptions options, bool keepTrajectories, QObject *parent = nullptr);
+  ~SlamFeed() override;  ///< stop()
+
+  /// Starts the SLAM thread and feeds it from now on; times count from `originMs` (epoch).
+  void start(qint64 originMs);
+  /// Everything queued is processed, the last snapshot delivered, the thread stopped.
+  void stop();
+  bool running() const { return worker_ != nullptr; }
+
+  void setStartPose(int robot, const Eigen::Vector3d &pose) { startPoses_.insert(robot, pose); }
+  /// Where the filter's frame origin lies in the world frame (map_frame.h); before start().
+  void setMapOrigin(const Eigen::Vector2d &origin) { mapOrigin_ = origin; }
+  Eigen::Vector2d mapOrigin() const { return mapOrigin_; }
+  /// Localization mode: the team is localized against these walls (world frame).
+  void setPriorMap(slam::PriorMap walls);
+
+  const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return latest_; }
+  /// Valid after stop(): what the worker counted.
+  const SlamWorkerCounters &counters() const { return finalCounters_; }
+  /// With keepTrajectories: SLAM pose estimates per robot (one per snapshot) and the
+  /// dead-reckoning poses put into the world frame by the start pose.
+  const std::map<int, std::vector<TimedPose>> &slamTrajectories() const { return slamTrack_; }
+  const std::map<int, std::vector<TimedPose>> &deadReckoningTrajectories() const { return drTrack_; }
+
+ signals:
+  /// A robot's raw dead-reckoning pose (its odometry frame), as it was fed.
+  void deadReckoningFed(int robot, const Eigen::Vector3d &pose);
+  /// The map→odometry correction C of a robot, from the snapshot about to be published.
+  void correctionEstimated(int robot, const Eigen::Vector3d &correction);
+  void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
+  void problem(const QString &message);
+
+ private:
+  void onReport(const DecodedReport &report);
+  void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
+  double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
+  /// Runs `call(worker)` on the SLAM thread, queued behind what came before.
+  template <typename Call>
+  void post(Call call) {
+    if (worker_) QMetaObject::invokeMethod(worker_, [w = worker_, call] { call(w); }, Qt::QueuedConnection);
+  }
+
+  Coordinator *coordinator_;
+  SlamWorkerOptions options_;
+  bool keepTrajectories_ = false;
+  QThread *thread_ = nullptr;
+  SlamWorker *worker_ = nullptr;  ///< lives on thread_, deleted there
+  qint64 originMs_ = 0;
+  Eigen::Vector2d mapOrigin_ = Eigen::Vector2d::Zero();
+  std::optional<slam::PriorMap> priorMap_;  ///< world frame
+  QHash<int, Eigen::Vector3d> startPoses_;
+  QHash<int, bool> joined_;
+  /// The last dead-reckoning pose handed to the worker per robot: written and read on the
+  /// SLAM thread only (in the call that feeds the worker and in the snapshot's emission).
+  std::shared_ptr<std::map<int, Eigen::Vector3d>> fedToSlam_ = std::make_shared<std::map<int, Eigen::Vector3d>>();
+  std::optional<slam::SlamSnapshot> latest_;
+  SlamWorkerCounters finalCounters_;
+  std::map<int, std::vector<TimedPose>> slamTrack_, drTrack_;
+};
+
+}  // namespace cairn::runtime

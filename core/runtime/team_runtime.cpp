@@ -1,0 +1,134 @@
+#include "runtime/team_runtime.h"
+
+#include "Angle.h"
+#include "team/coordinator.h"
+
+#include <QDateTime>
+#include <QLoggingCategory>
+#include <QStringList>
+
+#include <cmath>
+
+namespace cairn::runtime {
+
+Q_LOGGING_CATEGORY(lcRuntime, "cairn.runtime")
+
+QString TeamRuntimeStatus::summary() const {
+  QStringList parts;
+  if (recording)
+    parts << QStringLiteral("session %1 · %2 rows written").arg(sessionId).arg(rowsWritten) +
+                 (rowsRefused ? QStringLiteral(" (%1 refused)").arg(rowsRefused) : QString());
+  else
+    parts << QStringLiteral("not recording");
+  if (slamRunning)
+    parts << QStringLiteral("SLAM %1 robot%2, %3 lines, %4 tentative")
+                 .arg(slamRobots).arg(slamRobots == 1 ? "" : "s").arg(lineFeatures).arg(tentativeFeatures);
+  else
+    parts << QStringLiteral("SLAM stopped");
+  parts << (problems == 1 ? QStringLiteral("1 problem") : QStringLiteral("%1 problems").arg(problems));
+  if (!corrections.empty()) {
+    // How far SLAM moves each robot from where its dead reckoning alone puts it.
+    QStringList c;
+    for (const auto &[id, d] : corrections)
+      c << QStringLiteral("%1: %2 cm %3°").arg(id).arg(d.head<2>().norm() * 100.0, 0, 'f', 0).arg(d.z() * 180.0 / M_PI, 0, 'f', 1);
+    parts << QStringLiteral("correction ") + c.join(QStringLiteral(", "));
+  }
+  return parts.join(QStringLiteral(" · "));
+}
+
+TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, QObject *parent)
+    : QObject(parent), coordinator_(coordinator), options_(std::move(options)) {
+  slam_ = new SlamFeed(coordinator_, options_.slam, options_.keepTrajectories, this);
+  tours_ = new TourController(coordinator_,
+                              {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle,
+                               options_.correctionInterval},
+                              this);
+  recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource}, this);
+  connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);
+  connect(slam_, &SlamFeed::correctionEstimated, tours_, &TourController::setCorrection);
+  connect(slam_, &SlamFeed::snapshotReady, this, &TeamRuntime::snapshotReady);
+  connect(slam_, &SlamFeed::problem, this, &TeamRuntime::report);
+  connect(tours_, &TourController::problem, this, &TeamRuntime::report);
+  connect(recording_, &RecordingSession::problem, this, &TeamRuntime::report);
+  connect(tours_, &TourController::tourSent, this, &TeamRuntime::tourSent);
+  connect(tours_, &TourController::waypointReached, this, &TeamRuntime::waypointReached);
+  connect(tours_, &TourController::tourResent, this, &TeamRuntime::tourResent);
+}
+
+TeamRuntime::~TeamRuntime() { shutDown(); }
+
+void TeamRuntime::report(const QString &message) {
+  ++problems_;
+  lastProblem_ = message;
+  qCWarning(lcRuntime).noquote() << message;
+  emit problem(message);
+}
+
+QString TeamRuntime::start() {
+  if (started_) return QStringLiteral("the team runtime is already running");
+  started_ = true;
+  originMs_ = QDateTime::currentMSecsSinceEpoch();
+  tours_->setTimeOrigin(originMs_);
+  QString failure;
+  if (options_.record) {
+    failure = recording_->begin(coordinator_);
+    if (!failure.isEmpty()) report(failure);
+  }
+  slam_->start(originMs_);
+  return failure;
+}
+
+void TeamRuntime::attachLink(Link *link) { recording_->attachLink(link); }
+
+void TeamRuntime::setStartPose(int robot, double x, double y, double theta) {
+  slam_->setStartPose(robot, Eigen::Vector3d(x, y, theta));
+  tours_->setStartPose(robot, Eigen::Vector3d(x, y, theta));
+}
+
+void TeamRuntime::useScenario(const Scenario &scenario) {
+  if (!scenario.wallsPath.isEmpty())
+    if (const WallSegments walls = wallsOfLineMapFile(scenario.wallsPath); !walls.empty()) {
+      slam_->setMapOrigin(originAwayFromWalls(walls));
+      qCInfo(lcRuntime) << "SLAM frame origin at" << mapOrigin().x() << mapOrigin().y() << "of the world";
+    }
+  for (const ScenarioRobot &r : scenario.robots) {
+    setStartPose(r.id, r.x, r.y, r.theta);
+    if (!r.tour.isEmpty()) setTour(r.id, r.tour);
+  }
+}
+
+void TeamRuntime::shutDown() {
+  if (shutDown_) return;
+  shutDown_ = true;
+  tours_->stop();
+  slam_->stop();
+  recording_->end();
+}
+
+TeamRuntimeStatus TeamRuntime::status() const {
+  TeamRuntimeStatus s;
+  s.recording = recording_->recording();
+  s.sessionId = recording_->sessionId();
+  s.database = recording_->store().describe();
+  const RecordingCounters rows = recording_->counters();
+  s.rowsWritten = rows.written;
+  s.rowsQueued = rows.queued;
+  s.rowsRefused = rows.refused;
+  s.slamRunning = slam_->running();
+  if (const auto &latest = slam_->latestSnapshot()) {
+    s.slamRobots = int(latest->robots.size());
+    s.lineFeatures = int(latest->lines.size());
+    s.pointFeatures = int(latest->points.size());
+    s.tentativeFeatures = latest->tentativeFeatures;
+    s.slamTime = latest->time;
+  }
+  s.problems = problems_;
+  s.lastProblem = lastProblem_;
+  for (const int robot : tours_->correctedRobots()) {
+    const auto a = correctedPose(robot), b = uncorrectedPose(robot);
+    if (a && b) s.corrections[robot] = Eigen::Vector3d(a->x() - b->x(), a->y() - b->y(), slam::normaliseAngle(a->z() - b->z()));
+  }
+  return s;
+}
+
+}  // namespace cairn::runtime

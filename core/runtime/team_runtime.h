@@ -1,0 +1,147 @@
+#pragma once
+// The team's headless runtime, shared by the console window, `cairn run` and (later) the
+// control center: three parts with one job each, wired to one Coordinator —
+//   SlamFeed          reports → the SLAM thread; snapshots back in the world frame
+//   TourController    the one sender of tours and modes, steering by the corrected pose
+//   RecordingSession  the session recorded to the team database on the writer's thread
+// and the choice of the map origin from a scenario's walls (map_frame.h). Each part's header
+// says how it works.
+//
+// Thread affinity: the Coordinator's thread (the GUI thread in the console). The SLAM
+// worker and the report writer run on threads of their own; snapshotReady carries a copy.
+// shutDown() stops in order: no more commands or feeding, SLAM thread stopped (its last
+// snapshot delivered), session ended, writer flushed.
+
+#include "runtime/recording_session.h"
+#include "runtime/scenario.h"
+#include "runtime/slam_feed.h"
+#include "runtime/tour_controller.h"
+
+#include "SlamSnapshot.h"
+
+#include <QObject>
+#include <QString>
+
+#include <Eigen/Core>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <vector>
+
+namespace cairn {
+class Coordinator;
+class Link;
+class ReportWriter;
+class SessionRecorder;
+}  // namespace cairn
+
+namespace cairn::runtime {
+
+struct TeamRuntimeOptions {
+  QString databaseUri;          ///< StoreSettings::fromUri syntax; empty: the default SQLite file
+  bool record = true;           ///< false: no database at all
+  QString sessionName;          ///< empty: "live <date time>"
+  QString sessionSource = QStringLiteral("live");
+  SlamWorkerOptions slam;
+  bool keepTrajectories = false;  ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
+  bool poseCorrection = true;     ///< false: tours stay in the odometry frame of the start pose
+  double correctionDistance = 0.05;            ///< [m] re-send when the correction moves the robot this much …
+  double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
+  double correctionInterval = 1.0;             ///< [s] between two uploads of one robot at least
+};
+
+/// For a status line; a plain copy.
+struct TeamRuntimeStatus {
+  bool recording = false;
+  qint64 sessionId = 0;
+  QString database;             ///< describe() of the store, no password
+  quint64 rowsWritten = 0;
+  quint64 rowsQueued = 0;
+  quint64 rowsRefused = 0;      ///< by a full writer queue
+  bool slamRunning = false;
+  int slamRobots = 0;
+  int lineFeatures = 0;
+  int pointFeatures = 0;
+  int tentativeFeatures = 0;
+  double slamTime = 0.0;        ///< data time of the last snapshot
+  int problems = 0;
+  QString lastProblem;
+  /// Per robot: the corrected pose minus the pose dead reckoning alone gives (dx, dy [m], dθ [rad]).
+  std::map<int, Eigen::Vector3d> corrections;
+  QString summary() const;      ///< "session 3 · 1 234 rows · SLAM 2 robots, 31 lines · 0 problems"
+};
+
+class TeamRuntime : public QObject {
+  Q_OBJECT
+ public:
+  TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options = {}, QObject *parent = nullptr);
+  ~TeamRuntime() override;  ///< shutDown()
+
+  /// Opens the database and begins the session (when recording), starts the SLAM thread.
+  /// Returns what failed, empty when all is well; SLAM runs even when the database fails.
+  QString start();
+  /// Records this link's raw packets too.
+  void attachLink(Link *link);
+  /// Robot `robot` joins SLAM at this world pose (x, y [m], θ [rad]) at its first report.
+  void setStartPose(int robot, double x, double y, double theta);
+  /// Where the filter's frame origin lies in the world frame (map_frame.h); call before start().
+  void setMapOrigin(double x, double y) { slam_->setMapOrigin(Eigen::Vector2d(x, y)); }
+  Eigen::Vector2d mapOrigin() const { return slam_->mapOrigin(); }
+  /// Localization mode: the team is localized against these walls (world frame) instead of
+  /// mapping. Call after useScenario() (which may move the map origin), before or after start().
+  void setPriorMap(slam::PriorMap walls) { slam_->setPriorMap(std::move(walls)); }
+  /// The scenario's start poses and tours, and a map origin away from its walls.
+  void useScenario(const Scenario &scenario);
+  /// Sends the tour (world frame) with the autonomous mode when the robot is heard, or now.
+  void setTour(int robot, const QList<ScenarioWaypoint> &tour) { tours_->setTour(robot, tour); }
+  /// Stops everything in order; safe to call twice.
+  void shutDown();
+
+  /// The one sender of tours and modes (the Waypoints tab and the map editor use it too).
+  TourController *tours() const { return tours_; }
+  std::optional<Eigen::Vector3d> odometryCorrection(int robot) const { return tours_->odometryCorrection(robot); }
+  std::optional<Eigen::Vector3d> correctedPose(int robot) const { return tours_->correctedPose(robot); }
+  std::optional<Eigen::Vector3d> uncorrectedPose(int robot) const { return tours_->uncorrectedPose(robot); }
+  TourProgress tourProgress(int robot) const { return tours_->tourProgress(robot); }
+
+  TeamRuntimeStatus status() const;
+  const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return slam_->latestSnapshot(); }
+  /// Valid after shutDown(): what the worker counted.
+  const SlamWorkerCounters &slamCounters() const { return slam_->counters(); }
+  /// Epoch seconds of time 0 (start()).
+  double timeOrigin() const { return originMs_ / 1000.0; }
+  /// With keepTrajectories: SLAM pose estimates per robot (one per snapshot) and the
+  /// dead-reckoning poses put into the world frame by the start pose.
+  const std::map<int, std::vector<TimedPose>> &slamTrajectories() const { return slam_->slamTrajectories(); }
+  const std::map<int, std::vector<TimedPose>> &deadReckoningTrajectories() const { return slam_->deadReckoningTrajectories(); }
+  SessionRecorder *recorder() const { return recording_->recorder(); }
+  ReportWriter *writer() const { return recording_->writer(); }
+
+ signals:
+  void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
+  /// Something a person may need to act on (database, SLAM, a refused tour).
+  void problem(const QString &message);
+  /// A robot took its tour and the autonomous mode.
+  void tourSent(int robot, int waypoints);
+  /// The robot reported waypoint `index` of its tour (world-frame numbering) done at `time`.
+  void waypointReached(int robot, int index, double time);
+  /// The remaining waypoints went out again, moved by a changed correction.
+  void tourResent(int robot, int remaining);
+
+ private:
+  void report(const QString &message);
+
+  Coordinator *coordinator_;
+  TeamRuntimeOptions options_;
+  SlamFeed *slam_;
+  TourController *tours_;
+  RecordingSession *recording_;
+  qint64 originMs_ = 0;
+  int problems_ = 0;
+  QString lastProblem_;
+  bool started_ = false;
+  bool shutDown_ = false;
+};
+
+}  // namespace cairn::runtime

@@ -1,0 +1,138 @@
+#pragma once
+// The one sender of waypoint tours and control modes to the team's robots: the console's
+// Waypoints tab and map editor, the scenario tours of the window and of `cairn run`, and
+// later the control center's missions all go through it.
+//
+// Tours are given in the world frame. The firmware's waypoint controller steers by dead
+// reckoning, which drifts with every systematic wheel error; so the controller keeps each
+// robot's map→odometry correction C = S ⊕ D⁻¹ (the odometry frame's pose in the world: SLAM
+// pose S ⊖ the dead-reckoning pose D it was estimated from; the start pose until SLAM has
+// estimated it) and sends the waypoints as C⁻¹ ⊕ waypoint. When C moves the robot's
+// corrected pose by more than correctionDistance / correctionAngle from the C the robot's
+// list was made with, the tour's remaining waypoints are uploaded again (a new Waypoints list
+// replaces the firmware's), at most once per correctionInterval. Which waypoint the robot is
+// on comes from its WaypointNavigationData reports (index into the list last uploaded;
+// reports until that upload's Ack belong to the old list).
+//
+// Commands are found by name in the robot's layout (Waypoints, Mode, Ack): no packet number
+// is written here. Thread affinity: the Coordinator's thread.
+
+#include "runtime/scenario.h"
+#include "runtime/waypoint_commands.h"
+
+#include <QHash>
+#include <QList>
+#include <QObject>
+#include <QString>
+
+#include <Eigen/Core>
+
+#include <optional>
+
+namespace cairn {
+class Coordinator;
+struct DecodedReport;
+}  // namespace cairn
+
+namespace cairn::runtime {
+
+struct TourControllerOptions {
+  bool poseCorrection = true;  ///< false: tours stay in the odometry frame of the start pose
+  double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
+  double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
+  double correctionInterval = 1.0;  ///< [s] between two uploads of one robot at least
+};
+
+/// How far a robot is along its tour; a plain copy.
+struct TourProgress {
+  int waypoints = 0;  ///< in the tour (world frame)
+  int reached = 0;  ///< waypoints the robot reported done
+  int uploads = 0;  ///< Waypoints lists sent (the first one included)
+  bool finished = false;
+};
+
+class TourController : public QObject {
+  Q_OBJECT
+ public:
+  TourController(Coordinator *coordinator, TourControllerOptions options, QObject *parent = nullptr);
+
+  /// Times are seconds since this epoch time [ms] (the runtime's time 0).
+  void setTimeOrigin(qint64 epochMs) { originMs_ = epochMs; }
+  /// The robot's start pose in the world: its correction C until SLAM estimates one.
+  void setStartPose(int robot, const Eigen::Vector3d &pose) { startPoses_.insert(robot, pose); }
+  /// The robot's latest raw dead-reckoning pose (its odometry frame).
+  void setDeadReckoning(int robot, const Eigen::Vector3d &pose) { lastDeadReckoning_.insert(robot, pose); }
+  /// SLAM's correction C for the robot; re-sends the rest of its tour when C moved enough.
+  void setCorrection(int robot, const Eigen::Vector3d &correction);
+
+  /// A scenario tour: sent with the autonomous mode when the robot is heard (at once if it is).
+  void setTour(int robot, const QList<ScenarioWaypoint> &tour);
+  /// The operator's tour (world frame), sent now without changing the mode (an empty tour
+  /// clears the robot's list). Returns what failed, empty when every packet went out.
+  QString sendTour(int robot, const QList<ScenarioWaypoint> &tour);
+  /// Sends the Mode command. Returns what failed, empty when it went out.
+  QString sendMode(int robot, ControlMode mode);
+  /// No more commands from here on (the runtime shuts down).
+  void stop() { stopped_ = true; }
+
+  std::optional<Eigen::Vector3d> odometryCorrection(int robot) const;
+  /// The last dead-reckoning pose put into the world frame by C, and by the start pose only
+  /// (what the robot would believe without correction).
+  std::optional<Eigen::Vector3d> correctedPose(int robot) const;
+  std::optional<Eigen::Vector3d> uncorrectedPose(int robot) const;
+  TourProgress tourProgress(int robot) const;
+  /// Robots SLAM has given a correction.
+  QList<int> correctedRobots() const { return correction_.keys(); }
+
+ signals:
+  /// A scenario tour went out with the autonomous mode.
+  void tourSent(int robot, int waypoints);
+  /// Every Waypoints packet of the last upload was acknowledged: the robot holds the list.
+  void tourHeld(int robot, int waypoints);
+  void modeTaken(int robot);
+  /// The robot answered `command` ("Waypoints", "Mode") with a non-zero status.
+  void commandRefused(int robot, const QString &command, const QString &statusName);
+  /// The robot reported waypoint `index` of its tour (world-frame numbering) done at `time`.
+  void waypointReached(int robot, int index, double time);
+  /// The remaining waypoints went out again, moved by a changed correction.
+  void tourResent(int robot, int remaining);
+  void problem(const QString &message);
+
+ private:
+  struct Tour {
+    QList<ScenarioWaypoint> waypoints;  ///< world frame
+    int first = 0;  ///< tour index of the robot's list[0]
+    int reached = 0;  ///< tour waypoints done
+    int uploads = 0;
+    int acksPending = 0;  ///< Waypoints packets of the last upload not acknowledged yet
+    int uploadedCount = 0;  ///< length of the list last uploaded
+    double sentAt = -1e9;  ///< [s] of the last upload
+    Eigen::Vector3d correction = Eigen::Vector3d::Zero();  ///< C the last upload was made with
+    bool finished = false;
+  };
+
+  void onRobotHeard(int robot);
+  void onAck(int robot, int command, int status);
+  void onNavigationReport(const DecodedReport &report);
+  /// The correction a new upload uses: C, or the start pose alone without pose correction.
+  Eigen::Vector3d uploadCorrection(int robot) const;
+  /// Uploads tour[reached…] in the odometry frame of `correction`; what failed, or empty.
+  QString uploadWaypoints(int robot, const Eigen::Vector3d &correction);
+  void resendIfCorrectionMoved(int robot);
+  /// The name of the robot's command packet numbered `type` ("" when unknown).
+  QString commandName(int robot, int type) const;
+  QString ackStatusName(int robot, int status) const;
+  double now() const;
+
+  Coordinator *coordinator_;
+  TourControllerOptions options_;
+  qint64 originMs_ = 0;
+  bool stopped_ = false;
+  QHash<int, Eigen::Vector3d> startPoses_;
+  QHash<int, QList<ScenarioWaypoint>> waiting_;  ///< scenario tours of robots not heard yet
+  QHash<int, Tour> driving_;  ///< tours sent, by robot
+  QHash<int, Eigen::Vector3d> correction_;  ///< C per robot, once SLAM has estimated it
+  QHash<int, Eigen::Vector3d> lastDeadReckoning_;  ///< raw, odometry frame
+};
+
+}  // namespace cairn::runtime

@@ -1,0 +1,131 @@
+// Links over real transports: a pseudo-terminal, UDP sockets and a TCP server.
+#include "support/fake_robot_pty.h"
+#include "links/link.h"
+
+#include <QNetworkDatagram>
+#include <QSignalSpy>
+#include <QTcpServer>
+#include <QTcpSocket>
+#include <QUdpSocket>
+#include <QtTest>
+
+using namespace cairn;
+
+namespace {
+QByteArray bytesOf(const std::vector<uint8_t> &v) { return QByteArray(reinterpret_cast<const char *>(v.data()), qsizetype(v.size())); }
+std::vector<uint8_t> reportFrom(uint8_t src, uint8_t type = 0x36) {
+  return buildFrame(PacketKind::Report, 254, src, type, std::vector<uint8_t>{1, 2, 3});
+}
+Packet command(uint8_t dst) {
+  Packet p;
+  p.kind = PacketKind::Command;
+  p.dst = dst;
+  p.src = 254;
+  p.type = 0x51;
+  p.setPayload(std::vector<uint8_t>{6});
+  return p;
+}
+quint16 freeUdpPort() {
+  QUdpSocket s;
+  s.bind(QHostAddress::LocalHost, 0);
+  return s.localPort();
+}
+}  // namespace
+
+class TestLink : public QObject {
+  Q_OBJECT
+ private slots:
+  void urisParseAndPrint() {
+    QCOMPARE(LinkSettings::fromUri("serial:/dev/ttyUSB0@115200")->baudRate, 115200);
+    QCOMPARE(LinkSettings::fromUri("udp:5600>10.0.0.7:5601")->port, quint16{5601});
+    QCOMPARE(LinkSettings::fromUri("tcp:localhost:3000")->uri(), QString("tcp:localhost:3000"));
+    QString error;
+    QVERIFY(!LinkSettings::fromUri("udp:99999", &error));
+    QVERIFY(error.contains("not a port"));
+    QVERIFY(!LinkSettings::fromUri("radio:1", &error));
+    QVERIFY(error.contains("unknown link kind"));
+    QVERIFY(!LinkSettings::fromUri("serial:@9600", &error));
+  }
+
+  void serialOverAPseudoTerminal() {
+    cairn::testing::FakeRobotPty pty;
+    QVERIFY(pty.isOpen());
+    Link link(*LinkSettings::fromUri("serial:" + pty.slavePath()));
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    QSignalSpy rejected(&link, &Link::frameRejected);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    auto bad = reportFrom(2);
+    bad.back() ^= 0xFF;
+    pty.write(bad);
+    pty.write(reportFrom(2));
+    QTRY_COMPARE(packets.count(), 1);
+    QCOMPARE(packets.at(0).at(0).value<QList<ReceivedPacket>>().at(0).packet.src, uint8_t{2});
+    QCOMPARE(rejected.count(), 1);
+    QVERIFY(rejected.at(0).at(0).value<Rejection>().reason == RejectReason::BadChecksum);
+    QVERIFY(link.send(command(2)));
+    QTRY_COMPARE(pty.pollCommands(), std::size_t{1});
+    QCOMPARE(pty.commands()[0].dst, uint8_t{2});
+    QSignalSpy stats(&link, &Link::statisticsUpdated);
+    QVERIFY(stats.wait(2000));
+    QCOMPARE(link.statistics().framer.packets, uint64_t{1});
+    QCOMPARE(link.statistics().packetsOut, quint64{1});
+  }
+
+  void aVanishedDeviceIsLostAndRetried() {
+    Link link(*LinkSettings::fromUri("serial:/dev/cairn-no-such-device"));
+    QSignalSpy states(&link, &Link::stateChanged);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Lost);
+    QVERIFY(link.stateReason().contains("cannot open"));
+    QTRY_VERIFY_WITH_TIMEOUT(states.count() >= 4, 3000);  // connecting, lost, connecting, lost…
+  }
+
+  void udpRoutesCommandsToTheRobotThatSentFromThere() {
+    const quint16 port = freeUdpPort();
+    Link link(*LinkSettings::fromUri(QStringLiteral("udp:%1").arg(port)));
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    QUdpSocket robotA, robotB;
+    QVERIFY(robotA.bind(QHostAddress::LocalHost, 0));
+    QVERIFY(robotB.bind(QHostAddress::LocalHost, 0));
+    robotA.writeDatagram(bytesOf(reportFrom(1)), QHostAddress::LocalHost, port);
+    robotB.writeDatagram(bytesOf(reportFrom(2)), QHostAddress::LocalHost, port);
+    QTRY_COMPARE(packets.count(), 2);
+    link.send(command(2));
+    QTRY_VERIFY(robotB.hasPendingDatagrams());
+    QVERIFY(!robotA.hasPendingDatagrams());
+    const QByteArray got = robotB.receiveDatagram().data();
+    QCOMPARE(uint8_t(got[2]), uint8_t{2});
+    link.send(command(0));  // broadcast reaches both
+    QTRY_VERIFY(robotA.hasPendingDatagrams());
+    QTRY_VERIFY(robotB.hasPendingDatagrams());
+  }
+
+  void tcpReconnectsAfterThePeerDrops() {
+    QTcpServer server;
+    QVERIFY(server.listen(QHostAddress::LocalHost));
+    auto settings = *LinkSettings::fromUri(QStringLiteral("tcp:127.0.0.1:%1").arg(server.serverPort()));
+    settings.reconnectMinMs = 50;
+    Link link(settings);
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    link.start();
+    QVERIFY(server.waitForNewConnection(5000));
+    QTcpSocket *peer = server.nextPendingConnection();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    peer->write(bytesOf(reportFrom(4)));
+    QTRY_COMPARE(packets.count(), 1);
+    peer->close();
+    QTRY_VERIFY(link.state() == LinkState::Lost || link.state() == LinkState::Connecting);
+    QTRY_VERIFY_WITH_TIMEOUT(server.hasPendingConnections() || server.waitForNewConnection(100), 5000);
+    QTcpSocket *again = server.nextPendingConnection();
+    QVERIFY(again);
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    again->write(bytesOf(reportFrom(4)));
+    QTRY_COMPARE(packets.count(), 2);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestLink)
+#include "test_link.moc"

@@ -1,0 +1,6 @@
+# Map tests: grid formats against golden files in data/, the plan tools, the planner.
+cairn_add_test(test_grid_formats SOURCES test_grid_formats.cpp test_helpers.h LIBS cairn_maps)
+cairn_add_test(test_automatic_grid SOURCES test_automatic_grid.cpp LIBS cairn_maps)
+cairn_add_test(test_line_extraction SOURCES test_line_extraction.cpp LIBS cairn_maps)
+cairn_add_test(test_grid_planner SOURCES test_grid_planner.cpp LIBS cairn_maps)
+cairn_add_test(test_sample_worlds SOURCES test_sample_worlds.cpp LIBS cairn_maps)

@@ -1,0 +1,26 @@
+# The headless team runtime (core/runtime): real cairn-robot processes on pseudo-terminals →
+# links → coordinator → recorder (SQLite) → SLAM thread, without a window.
+function(cairn_add_runtime_test NAME)
+  cmake_parse_arguments(R "" "TIMEOUT" "LIBS" ${ARGN})
+  cairn_add_test(${NAME} SOURCES ${NAME}.cpp LIBS cairn_runtime Qt6::Sql ${R_LIBS}
+    LABELS integration slow TIMEOUT ${R_TIMEOUT})
+  if(TARGET cairn-robot)
+    add_dependencies(${NAME} cairn-robot)
+  endif()
+endfunction()
+
+# The SLAM worker on its own thread, fed synthetic scans.
+cairn_add_test(test_slam_worker SOURCES test_slam_worker.cpp LIBS cairn_runtime LABELS integration TIMEOUT 60)
+target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam)
+# The thesis scenario's real robots → recorder → SLAM for 25 s, and the scenario parser on broken files.
+cairn_add_runtime_test(test_team_runtime TIMEOUT 90)
+# The depth camera end to end: clouds → point_clouds (SQLite) and SLAM planes on a true wall.
+cairn_add_runtime_test(test_depth_pipeline TIMEOUT 90)
+# The landmark sensor end to end: sightings against the simulator's truth → range_bearing rows
+# and SLAM points on the true tags; a short scenario run's landmark error (issue 5).
+cairn_add_runtime_test(test_landmark_pipeline TIMEOUT 120)
+# Navigation on the SLAM-corrected pose: a large wheel error through a door with and without
+# the map→odometry correction (issue 5).
+cairn_add_runtime_test(test_pose_corrected_tour TIMEOUT 240)
+# Localization mode: a real cairn-robot localized against the office line map (walls fixed).
+cairn_add_runtime_test(test_localization_run TIMEOUT 180)

@@ -1,0 +1,184 @@
+// Coordinator against a scripted robot on a pseudo-terminal: discovery, decoding by
+// layout, decode failures, request retries and time-outs, read-back mismatches.
+#include "support/fake_robot_pty.h"
+#include "protocol/layout_loader.h"
+#include "team/coordinator.h"
+
+#include <QSignalSpy>
+#include <QtTest>
+
+using namespace cairn;
+
+class TestCoordinator : public QObject {
+  Q_OBJECT
+  ProtocolLayoutPtr layout_ = builtinRobotLayout();
+  std::unique_ptr<cairn::testing::FakeRobotPty> pty_;
+  std::unique_ptr<Link> link_;
+  std::unique_ptr<Coordinator> coordinator_;
+
+  std::vector<uint8_t> report(uint8_t src, const char *name, const FieldInputs &values, uint8_t dst = 254) {
+    const auto *pl = layout_->findByName(name);
+    Q_ASSERT(pl);
+    const auto enc = encodePayload(*pl, values);
+    Q_ASSERT_X(enc.ok(), name, enc.error.c_str());
+    return buildFrame(PacketKind::Report, dst, src, pl->type, enc.bytes);
+  }
+  FieldInputs compassSettings(double interval) {
+    return {{"enable", {1}}, {"scan_interval", {5}}, {"auto_report", {1}}, {"report_interval", {interval}},
+            {"field_threshold", {20}}, {"declination", {2.5}}};
+  }
+  RequestResult await(quint64 id) {
+    QSignalSpy spy(coordinator_.get(), &Coordinator::requestFinished);
+    for (int i = 0; i < 100; ++i) {
+      for (const auto &a : spy)
+        if (a.at(0).value<RequestResult>().id == id) return a.at(0).value<RequestResult>();
+      spy.wait(50);
+    }
+    return {};
+  }
+
+ private slots:
+  void init() {
+    pty_ = std::make_unique<cairn::testing::FakeRobotPty>();
+    QVERIFY(pty_->isOpen());
+    CoordinatorOptions o;
+    o.replyTimeoutMs = 150;
+    link_ = std::make_unique<Link>(*LinkSettings::fromUri("serial:" + pty_->slavePath()));
+    coordinator_ = std::make_unique<Coordinator>(layout_, o);
+    coordinator_->addLink(link_.get());
+    link_->start();
+    QTRY_VERIFY(link_->state() == LinkState::Up);
+  }
+  void cleanup() {
+    coordinator_.reset();
+    link_.reset();
+    pty_.reset();
+  }
+
+  void discoversRobotsAndDecodesTheirReports() {
+    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
+    QSignalSpy reports(coordinator_.get(), &Coordinator::reportReceived);
+    pty_->write(report(3, "BootUp", {{"firmware_version", {0x0102}}, {"robot_class", {0}}, {"module_mask", {0x7FFE}}, {"tick_ms", {20}}, {"boot_count", {9}}}));
+    pty_->write(report(4, "CompassData", {{"heading", {90}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {45}}, {"accepted", {1}}}));
+    QTRY_COMPARE(reports.count(), 2);
+    QCOMPARE(discovered.count(), 2);
+    const auto r3 = coordinator_->robot(3);
+    QVERIFY(r3);
+    QCOMPARE(r3->firmwareVersion, 0x0102);
+    QCOMPARE(r3->bootCount, 9);
+    QCOMPARE(coordinator_->robot(4)->bootCount, -1);  // heard, but no boot-up yet
+    const auto compass = reports.at(1).at(0).value<DecodedReport>();
+    QCOMPARE(compass.packetLayout->name, std::string("CompassData"));
+    QCOMPARE(compass.values.value("heading"), 90.0);
+    QCOMPARE(coordinator_->robots().size(), 2);
+  }
+
+  // Depth fragments (docs/protocol.md "Depth clouds"): a whole cloud comes out in order;
+  // a cloud missing a fragment is dropped and counted when the next one starts; a
+  // duplicate is ignored; none of it reaches the laser reassembler.
+  void depthCloudsAreReassembledAndALostFragmentDropsThem() {
+    QSignalSpy clouds(coordinator_.get(), &Coordinator::depthCloudReceived);
+    QSignalSpy scans(coordinator_.get(), &Coordinator::laserScanReceived);
+    auto fragment = [&](int cloudId, int index, int count, int first, int n) {
+      FieldInputs v{{"cloud_id", {double(cloudId)}}, {"fragment", {double(index)}}, {"fragment_count", {double(count)}},
+                    {"first_index", {double(first)}}, {"point.x", {}}, {"point.y", {}}, {"point.z", {}}};
+      for (int k = 0; k < n; ++k) {
+        v["point.x"].push_back(2.0);
+        v["point.y"].push_back((first + k) * 0.001);  // the point's index, in mm
+        v["point.z"].push_back(-0.3 + 0.002 * k);
+      }
+      pty_->write(report(6, "DepthCameraData", v));
+    };
+    fragment(1, 0, 3, 0, 41);
+    fragment(1, 2, 3, 82, 10);  // out of order is fine
+    fragment(1, 2, 3, 82, 10);  // a duplicate
+    fragment(1, 1, 3, 41, 41);
+    QTRY_COMPARE(clouds.count(), 1);
+    const auto cloud = clouds.at(0).at(0).value<DepthCloud>();
+    QCOMPARE(int(cloud.robot), 6);
+    QCOMPARE(int(cloud.cloudId), 1);
+    QCOMPARE(int(cloud.pointCount()), 92);
+    for (std::size_t i = 0; i < cloud.pointCount(); ++i) QCOMPARE(qRound(cloud.xyz[3 * i + 1] * 1000), int(i));
+    QCOMPARE(cloud.xyz[0], 2.0f);
+
+    fragment(2, 0, 3, 0, 41);  // fragment 1 of cloud 2 is lost
+    fragment(2, 2, 3, 82, 10);
+    fragment(3, 0, 2, 0, 41);
+    fragment(3, 1, 2, 41, 5);
+    QTRY_COMPARE(clouds.count(), 2);
+    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().cloudId), 3);
+    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().pointCount()), 46);
+    const DepthAssemblerStats &s = coordinator_->depthStats();
+    QCOMPARE(s.fragments, uint64_t(8));
+    QCOMPARE(s.duplicates, uint64_t(1));
+    QCOMPARE(s.cloudsComplete, uint64_t(2));
+    QCOMPARE(s.cloudsDropped, uint64_t(1));
+    QCOMPARE(s.cloudsInconsistent, uint64_t(0));
+    // A cloud left incomplete is dropped after the timeout, never delivered.
+    fragment(4, 0, 2, 0, 41);
+    QTRY_VERIFY_WITH_TIMEOUT(coordinator_->depthStats().cloudsDropped == 2, 4000);
+    QCOMPARE(clouds.count(), 2);
+    QCOMPARE(scans.count(), 0);
+    QCOMPARE(coordinator_->laserStats().fragments, uint64_t(0));
+  }
+
+  void aBootUpFromAKnownRobotIsARestart() {
+    QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
+    const FieldInputs boot{{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};
+    pty_->write(report(5, "BootUp", boot));
+    QTRY_VERIFY(coordinator_->robot(5).has_value());
+    FieldInputs again = boot;
+    again["boot_count"] = {2};
+    pty_->write(report(5, "BootUp", again));
+    QTRY_COMPARE(rebooted.count(), 1);
+    QCOMPARE(rebooted.at(0).at(1).toInt(), 2);
+  }
+
+  void undecodablePacketsAreReportedNotDropped() {
+    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    pty_->write(buildFrame(PacketKind::Report, 254, 6, 0xEE, std::vector<uint8_t>{1, 2}));
+    pty_->write(buildFrame(PacketKind::Report, 254, 6, layout_->findByName("CompassData")->type, std::vector<uint8_t>{1, 2}));
+    QTRY_COMPARE(failed.count(), 2);
+    QVERIFY(failed.at(0).at(2).toString().contains("not in robot 6's layout"));
+    QVERIFY(failed.at(1).at(2).toString().contains("ends inside field"));
+    QCOMPARE(coordinator_->robot(6)->decodeErrors, quint64{2});
+  }
+
+  void aSilentRobotTimesOutAfterItsAttempts() {
+    pty_->write(report(8, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
+    QTRY_VERIFY(coordinator_->robot(8).has_value());
+    const auto id = coordinator_->requestModuleSettings(8, 6);
+    const auto r = await(id);
+    QVERIFY(!r.ok);
+    QVERIFY2(r.message.contains("did not answer") && r.message.contains("compass"), qPrintable(r.message));
+    int gets = 0;
+    pty_->pollCommands();
+    for (const auto &p : pty_->commands()) gets += p.type == packet_type::kGetModuleSettings && p.dst == 8;
+    QCOMPARE(gets, 3);
+  }
+
+  void anUpdateIsReadBackAndMismatchesListed() {
+    pty_->write(report(9, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
+    QTRY_VERIFY(coordinator_->robot(9).has_value());
+    const auto id = coordinator_->updateModuleSettings(9, 6, compassSettings(10));
+    // The scripted robot acknowledges, then reports it kept interval 50.
+    QTRY_COMPARE(pty_->pollCommands(), std::size_t{1});
+    QCOMPARE(pty_->commands()[0].type, uint8_t{0x76});
+    pty_->write(report(9, "Ack", {{"command", {0x76}}, {"module", {6}}, {"status", {0}}}));
+    QTRY_COMPARE(pty_->pollCommands(), std::size_t{2});  // the read-back request
+    QCOMPARE(pty_->commands()[1].type, packet_type::kGetModuleSettings);
+    pty_->write(report(9, "CompassSettings", compassSettings(50)));
+    const auto r = await(id);
+    QVERIFY(!r.ok);
+    QCOMPARE(r.mismatches.size(), 1);
+    QVERIFY2(r.mismatches[0].contains("report_interval: sent 10, robot holds 50"), qPrintable(r.mismatches[0]));
+  }
+
+  void unknownCommandsAreErrorsNotPackets() {
+    QVERIFY(coordinator_->sendCommand(3, "Teleport", {}).contains("has no command 'Teleport'"));
+    QVERIFY(coordinator_->sendVelocity(3, 99.0, 0).contains("does not fit"));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCoordinator)
+#include "test_coordinator.moc"

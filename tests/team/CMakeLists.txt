@@ -1,6 +1,0 @@
-cairn_add_test(test_coordinator SOURCES test_coordinator.cpp LIBS cairn_team LABELS unit)
-cairn_add_test(test_link SOURCES test_link.cpp LIBS cairn_links LABELS integration)
-if(TARGET cairn-robot)
-  cairn_add_test(test_robot_end_to_end SOURCES test_robot_end_to_end.cpp LIBS cairn_team LABELS integration TIMEOUT 180)
-  add_dependencies(test_robot_end_to_end cairn-robot)
-endif()
