@@ -1,7 +1,7 @@
 #include "subcommands.h"
 
-#include "CarmenRunner.h"
-#include "MrclamRunner.h"
+#include "slam/carmen_runner.h"
+#include "slam/mrclam_runner.h"
 
 #include <QDir>
 #include <QFile>

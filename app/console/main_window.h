@@ -10,7 +10,7 @@
 #include "links/link.h"
 #include "team/coordinator.h"
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 
 #include <QHash>
 #include <QList>

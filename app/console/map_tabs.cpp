@@ -10,7 +10,7 @@
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"
 
-#include "PoseComposition.h"
+#include "slam/pose_composition.h"
 #include "maps/map_server_format.h"
 #include "maps/mapinfo_format.h"
 

@@ -8,7 +8,7 @@
 
 #include "team/coordinator.h"
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 #include "maps/occupancy_grid.h"
 #include "widgets/waypoint_list_widget.h"  // Waypoint: complete for the signal's metatype
 

@@ -5,9 +5,9 @@
 #include "simulated_team.h"
 #include "team_runtime.h"
 
-#include "Angle.h"
-#include "PriorMapFile.h"
-#include "TrajectoryMetrics.h"
+#include "slam/angle.h"
+#include "slam/prior_map_file.h"
+#include "slam/trajectory_metrics.h"
 #include "links/link.h"
 #include "maps/line_map_format.h"
 #include "protocol/layout_loader.h"

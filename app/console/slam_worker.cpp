@@ -1,7 +1,7 @@
 #include "slam_worker.h"
 
-#include "EkfSlam.h"
-#include "OdometryIncrement.h"
+#include "slam/ekf_slam.h"
+#include "slam/odometry_increment.h"
 
 #include <Eigen/Geometry>
 

@@ -15,11 +15,11 @@
 #include "team/coordinator.h"
 #include "team/depth_cloud_assembler.h"
 
-#include "EkfSlamOptions.h"
-#include "LaserLineExtractor.h"
-#include "PlaneExtractor.h"
-#include "PriorMap.h"
-#include "SlamSnapshot.h"
+#include "slam/ekf_slam_options.h"
+#include "slam/laser_line_extractor.h"
+#include "slam/plane_extractor.h"
+#include "slam/prior_map.h"
+#include "slam/slam_snapshot.h"
 
 #include <QElapsedTimer>
 #include <QObject>

@@ -3,8 +3,8 @@
 #include "team_runtime.h"
 #include "waypoint_commands.h"
 
-#include "Angle.h"
-#include "PoseComposition.h"
+#include "slam/angle.h"
+#include "slam/pose_composition.h"
 
 #include "links/link.h"
 #include "maps/line_map_format.h"

@@ -37,7 +37,7 @@
 #include "scenario.h"
 #include "slam_worker.h"
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 #include "protocol/payload_codec.h"
 #include "store/store_settings.h"
 

@@ -2,35 +2,46 @@
 find_package(nanoflann 1.4 REQUIRED CONFIG PATHS /usr/share/nanoflann/cmake)
 
 add_library(cairn_slam STATIC
-  Angle.h
-  CarmenLog.cpp CarmenLog.h
-  CarmenRunner.cpp CarmenRunner.h
-  ChiSquare.cpp ChiSquare.h
-  DifferentialDriveModel.cpp DifferentialDriveModel.h
-  EkfSlam.cpp EkfSlam.h EkfSlamOptions.h
-  EkfState.cpp EkfState.h
-  FeatureIndex.cpp FeatureIndex.h
-  FeatureKind.h
-  LaserLineExtractor.cpp LaserLineExtractor.h
-  LinearisedObservation.h
-  LineFit.cpp LineFit.h
-  LineModel.cpp LineModel.h
-  LineSegment.cpp LineSegment.h
-  MrclamDataset.cpp MrclamDataset.h
-  MrclamRunner.cpp MrclamRunner.h
-  OdometryIncrement.cpp OdometryIncrement.h
-  PlaneBoundary.cpp PlaneBoundary.h
-  PlaneExtractor.cpp PlaneExtractor.h
-  PlaneModel.cpp PlaneModel.h
-  PriorMap.cpp PriorMap.h
-  RangeBearingModel.cpp RangeBearingModel.h
-  RobotRangeBearingModel.cpp RobotRangeBearingModel.h
-  SlamObservations.h
-  SlamReport.cpp SlamReport.h
-  SlamSnapshot.h
-  TrajectoryMetrics.cpp TrajectoryMetrics.h
+  angle.h
+  carmen_log.cpp carmen_log.h
+  carmen_runner.cpp carmen_runner.h
+  chi_square.cpp chi_square.h
+  differential_drive_model.cpp differential_drive_model.h
+  ekf_slam.cpp ekf_slam.h ekf_slam_options.h
+  ekf_state.cpp ekf_state.h
+  feature_index.cpp feature_index.h
+  feature_kind.h
+  internal/ambiguity.cpp internal/ambiguity.h
+  internal/association.h
+  internal/feature_map.cpp internal/feature_map.h
+  internal/feature_record.h
+  internal/feature_traits.h
+  internal/gating.cpp internal/gating.h
+  internal/jcbb_association.cpp internal/jcbb_association.h
+  internal/known_ids_association.h
+  internal/lost_robot_recovery.cpp internal/lost_robot_recovery.h
+  internal/nearest_neighbour_association.cpp internal/nearest_neighbour_association.h
+  laser_line_extractor.cpp laser_line_extractor.h
+  linearised_observation.h
+  line_fit.cpp line_fit.h
+  line_model.cpp line_model.h
+  line_segment.cpp line_segment.h
+  mrclam_dataset.cpp mrclam_dataset.h
+  mrclam_runner.cpp mrclam_runner.h
+  odometry_increment.cpp odometry_increment.h
+  plane_boundary.cpp plane_boundary.h
+  plane_extractor.cpp plane_extractor.h
+  plane_model.cpp plane_model.h
+  prior_map.cpp prior_map.h
+  range_bearing_model.cpp range_bearing_model.h
+  robot_range_bearing_model.cpp robot_range_bearing_model.h
+  slam_observations.h
+  slam_report.cpp slam_report.h
+  slam_snapshot.h
+  trajectory_metrics.cpp trajectory_metrics.h
 )
-target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Users include "slam/ekf_slam.h": the folder is part of every include.
+target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann cairn_common)
 # CARMEN logs come gzipped; without zlib only plain-text logs load (a .gz gets an error message).
 find_package(ZLIB)
@@ -44,5 +55,5 @@ target_compile_features(cairn_slam PUBLIC cxx_std_20)
 
 # Line-map XML as a prior map (issue 7): the one reader of that format is cairn_maps, which
 # cairn_slam itself does not link (no OpenCV or Qt in the filter).
-add_library(cairn_slam_prior STATIC PriorMapFile.cpp PriorMapFile.h)
+add_library(cairn_slam_prior STATIC prior_map_file.cpp prior_map_file.h)
 target_link_libraries(cairn_slam_prior PUBLIC cairn_slam cairn_maps)

@@ -26,9 +26,9 @@ endif()
 
 # The console's SLAM worker on its own thread.
 cairn_add_test(test_slam_worker
-  SOURCES test_slam_worker.cpp ${CMAKE_SOURCE_DIR}/tests/slam/LaserTestHelpers.h
+  SOURCES test_slam_worker.cpp ${CMAKE_SOURCE_DIR}/tests/slam/laser_test_helpers.h
   LIBS cairn_console LABELS integration TIMEOUT 60)
-target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam)
+target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests) # "slam/laser_test_helpers.h"
 
 # The Map, 3D Map and Map Editor tabs (offscreen: the 3D view must stay off).
 cairn_add_test(test_map_tabs SOURCES test_map_tabs.cpp LIBS cairn_console LABELS integration gui TIMEOUT 60)

@@ -5,7 +5,7 @@
 // there with its true position within tolerance of the waypoint; driven by dead
 // reckoning alone (the same robot, seed and tour) it must end up clearly farther from it.
 // Plus the pose-composition helpers the correction is built from.
-#include "PoseComposition.h"
+#include "slam/pose_composition.h"
 #include "scenario.h"
 #include "scenario_run.h"
 

@@ -4,9 +4,9 @@
 
 #include "console/slam_worker.h"
 
-#include "DifferentialDriveModel.h"
-#include "LaserTestHelpers.h"
-#include "OdometryIncrement.h"
+#include "slam/differential_drive_model.h"
+#include "slam/laser_test_helpers.h"
+#include "slam/odometry_increment.h"
 
 #include <QElapsedTimer>
 #include <QSignalSpy>

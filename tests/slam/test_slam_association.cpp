@@ -3,10 +3,10 @@
 // from the origin), duplicate
 // fusion and the recovery of a robot that drifted outside its covariance.
 
-#include "EkfSlam.h"
-#include "LineModel.h"
-#include "RangeBearingModel.h"
-#include "SlamTestHelpers.h"
+#include "slam/ekf_slam.h"
+#include "slam/line_model.h"
+#include "slam/range_bearing_model.h"
+#include "slam/slam_test_helpers.h"
 
 #include <QtTest>
 

@@ -1,9 +1,9 @@
 // Bad data is rejected with a counted reason and never crashes: NaN and negative ranges,
 // timestamps going backwards, unknown robots and barcodes, a missing dataset folder.
 
-#include "EkfSlam.h"
-#include "MrclamDataset.h"
-#include "MrclamRunner.h"
+#include "slam/ekf_slam.h"
+#include "slam/mrclam_dataset.h"
+#include "slam/mrclam_runner.h"
 
 #include <QTemporaryDir>
 #include <QtTest>

@@ -1,8 +1,8 @@
 // CARMEN runner: the odometry-noise syntax, the log loader with its counted skips, the
 // duplicate-line rule, and one run on the Intel corrected log (skipped without the data).
 
-#include "CarmenLog.h"
-#include "CarmenRunner.h"
+#include "slam/carmen_log.h"
+#include "slam/carmen_runner.h"
 
 #include <QTemporaryDir>
 #include <QtTest>

@@ -2,11 +2,11 @@
 // (one robot also sights the other); the run-averaged NEES of the pose must lie inside
 // the two-sided 95 % χ² bounds.
 
-#include "Angle.h"
-#include "ChiSquare.h"
-#include "EkfSlam.h"
-#include "RangeBearingModel.h"
-#include "RobotRangeBearingModel.h"
+#include "slam/angle.h"
+#include "slam/chi_square.h"
+#include "slam/ekf_slam.h"
+#include "slam/range_bearing_model.h"
+#include "slam/robot_range_bearing_model.h"
 
 #include <Eigen/Cholesky>
 #include <QtTest>

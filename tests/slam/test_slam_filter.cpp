@@ -2,10 +2,10 @@
 // rows and columns, the sparse batched update equals the dense Joseph update, P stays
 // symmetric positive definite, augmentation and removal keep the right blocks.
 
-#include "EkfSlam.h"
-#include "EkfState.h"
-#include "RangeBearingModel.h"
-#include "SlamTestHelpers.h"
+#include "slam/ekf_slam.h"
+#include "slam/ekf_state.h"
+#include "slam/range_bearing_model.h"
+#include "slam/slam_test_helpers.h"
 
 #include <QtTest>
 

@@ -4,7 +4,7 @@
 // pinned to 1e-6 m: a refactor of core/slam must leave them bit-identical (same floating-point
 // operation order). Skips when the dataset is absent ($CAIRN_DATA/mrclam6).
 
-#include "MrclamRunner.h"
+#include "slam/mrclam_runner.h"
 
 #include <QDir>
 #include <QtTest>

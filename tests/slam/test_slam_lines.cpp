@@ -1,10 +1,10 @@
 // The laser line pipeline: break rules, the three line algorithms on synthetic rooms,
 // skipped beams with counted reasons, outliers, and the fit covariance against Monte Carlo.
 
-#include "LaserLineExtractor.h"
-#include "LaserTestHelpers.h"
-#include "LineFit.h"
-#include "LineModel.h"
+#include "slam/laser_line_extractor.h"
+#include "slam/laser_test_helpers.h"
+#include "slam/line_fit.h"
+#include "slam/line_model.h"
 
 #include <Eigen/LU>
 #include <QtTest>

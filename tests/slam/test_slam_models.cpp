@@ -1,14 +1,14 @@
 // Analytic Jacobians of every model against numeric ones, the odometry adapters, segments
 // and the χ² quantiles.
 
-#include "ChiSquare.h"
-#include "DifferentialDriveModel.h"
-#include "LineModel.h"
-#include "LineSegment.h"
-#include "PlaneModel.h"
-#include "RangeBearingModel.h"
-#include "RobotRangeBearingModel.h"
-#include "SlamTestHelpers.h"
+#include "slam/chi_square.h"
+#include "slam/differential_drive_model.h"
+#include "slam/line_model.h"
+#include "slam/line_segment.h"
+#include "slam/plane_model.h"
+#include "slam/range_bearing_model.h"
+#include "slam/robot_range_bearing_model.h"
+#include "slam/slam_test_helpers.h"
 
 #include <QtTest>
 

@@ -1,7 +1,7 @@
 // MRCLAM dataset 6 against the targets of issue #4 that this filter reaches (figures in
 // core/slam/README.md). Skips when the dataset is absent.
 
-#include "MrclamRunner.h"
+#include "slam/mrclam_runner.h"
 
 #include <QDir>
 #include <QtTest>

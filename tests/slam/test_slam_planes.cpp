@@ -3,13 +3,13 @@
 // boundary is the inliers' convex hull, and an EKF that maps planes from extracted depth
 // frames converges with one feature per real plane.
 
-#include "DifferentialDriveModel.h"
-#include "EkfSlam.h"
-#include "PlaneBoundary.h"
-#include "PlaneExtractor.h"
+#include "slam/differential_drive_model.h"
+#include "slam/ekf_slam.h"
+#include "slam/plane_boundary.h"
+#include "slam/plane_extractor.h"
 
 #include <stdexcept>
-#include "PlaneTestHelpers.h"
+#include "slam/plane_test_helpers.h"
 
 #include <Eigen/Eigenvalues>
 #include <QtTest>

@@ -5,11 +5,11 @@
 // EKF-SLAM without the prior, and localization against the prior (map fixed, pose estimated).
 // The localized pose must stay within a bound all the way while the map's lines do not move
 // and never enter the filter's state. Also: the frame shift of the file, and broken files.
-#include "EkfSlam.h"
-#include "LaserLineExtractor.h"
-#include "PriorMap.h"
-#include "PriorMapFile.h"
-#include "TrajectoryMetrics.h"
+#include "slam/ekf_slam.h"
+#include "slam/laser_line_extractor.h"
+#include "slam/prior_map.h"
+#include "slam/prior_map_file.h"
+#include "slam/trajectory_metrics.h"
 
 #include "maps/line_map_format.h"
 #include "sim/simulator.h"

@@ -9,7 +9,7 @@
 
 #include "map_canvas.h"
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 #include "maps/occupancy_grid.h"
 #include "protocol/laser_scan_assembler.h"
 

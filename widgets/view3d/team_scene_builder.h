@@ -10,7 +10,7 @@
 #include "scene_types.h"
 
 #include "protocol/laser_scan_assembler.h"
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>

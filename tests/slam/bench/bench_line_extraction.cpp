@@ -7,10 +7,10 @@
 // Association and update times come from the filter's own counters (SlamStatistics), so
 // they time the real code path.
 
-#include "EkfSlam.h"
-#include "LaserLineExtractor.h"
-#include "LaserTestHelpers.h"
-#include "LineModel.h"
+#include "slam/ekf_slam.h"
+#include "slam/laser_line_extractor.h"
+#include "slam/laser_test_helpers.h"
+#include "slam/line_model.h"
 
 #include <benchmark/benchmark.h>
 

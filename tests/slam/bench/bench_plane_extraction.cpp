@@ -1,11 +1,11 @@
 // Depth pipeline benchmark (issue #4 "Must show"): plane extraction from a 640×480 depth
 // frame by RANSAC and by the randomized Hough transform (target 30 ms per frame, all
 // planes), reported as ms per frame and points per second; also 320×240. The frame is the
-// synthetic room of tests/slam/PlaneTestHelpers.h: a tilted front wall, a side wall and the
+// synthetic room of tests/slam/plane_test_helpers.h: a tilted front wall, a side wall and the
 // floor in view, ray noise σ(r) = 3 mm + 2.5 mm/m² r², 5 % outliers.
 
-#include "PlaneExtractor.h"
-#include "PlaneTestHelpers.h"
+#include "slam/plane_extractor.h"
+#include "slam/plane_test_helpers.h"
 
 #include <benchmark/benchmark.h>
 

@@ -4,8 +4,8 @@
 // landmarks are in the map. Variants: batched Cholesky-form update (default), batched
 // Joseph form, and one update per sighting (the peer's faster column works that way).
 
-#include "EkfSlam.h"
-#include "RangeBearingModel.h"
+#include "slam/ekf_slam.h"
+#include "slam/range_bearing_model.h"
 
 #include <benchmark/benchmark.h>
 

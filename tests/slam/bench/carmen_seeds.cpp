@@ -4,7 +4,7 @@
 // accuracies, not times.
 //   carmen_seeds LOG.gz [FIRST_SEED LAST_SEED [ODOMETRY_SPEC]]
 
-#include "CarmenRunner.h"
+#include "slam/carmen_runner.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -8,8 +8,8 @@
 //   robot-range-sigma, robot-bearing-sigma, distance-variance, heading-variance,
 //   heading-variance-per-metre, duplicate-probability (sensitivity studies).
 
-#include "MrclamRunner.h"
-#include "SlamReport.h"
+#include "slam/mrclam_runner.h"
+#include "slam/slam_report.h"
 
 #include <algorithm>
 #include <cstdio>

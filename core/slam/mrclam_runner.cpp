@@ -1,0 +1,319 @@
+#include "slam/mrclam_runner.h"
+
+#include "slam/differential_drive_model.h"
+#include "slam/ekf_slam.h"
+#include "slam/trajectory_metrics.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace cairn::slam {
+
+EkfSlamOptions defaultMrclamFilterOptions()
+{
+    EkfSlamOptions o;
+    o.motion.distanceVariancePerMetre = 0.03;
+    o.motion.headingVariancePerRadian = 0.02;
+    o.motion.headingVariancePerMetre = 0.05;
+    o.motion.headingVariancePerSecond = 1e-5;
+    o.association.gateProbability = 0.99;
+    // Unknown association: a sighting that fits two landmarks 0.5 m apart within 6 in χ² (a
+    // likelihood ratio under 20) is not used (see core/slam/README.md, MRCLAM figures).
+    o.association.ambiguityMargin = 6.0;
+    return o;
+}
+
+namespace {
+
+struct Event {
+    double time;
+    int robot; // index into dataset.robots
+    int kind;  // 0 odometry, 1 measurement
+    size_t index;
+};
+
+struct FilterRun {
+    std::map<int, std::vector<PoseSample>> samples;      // robot ID → filter samples
+    std::map<int, std::vector<PoseSample>> deadReckoning; // robot ID → odometry-only samples
+    SlamSnapshot snapshot;
+    double observeSeconds = 0.0;
+    long observeCalls = 0;
+    std::map<std::string, long> rejected;
+};
+
+FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx, const MrclamOptions &opt,
+                    std::string &error)
+{
+    FilterRun run;
+    EkfSlamOptions fo = opt.filter;
+    fo.association.method = opt.association;
+    EkfSlam slam(fo);
+
+    std::vector<Event> events;
+    for (const size_t r : robotIdx) {
+        const auto &log = d.robots[r];
+        for (size_t i = 0; i < log.odometry.size(); ++i)
+            events.push_back({log.odometry[i].time, static_cast<int>(r), 0, i});
+        for (size_t i = 0; i < log.measurements.size(); ++i)
+            events.push_back({log.measurements[i].time, static_cast<int>(r), 1, i});
+    }
+    std::sort(events.begin(), events.end(), [](const Event &a, const Event &b) {
+        if (a.time != b.time)
+            return a.time < b.time;
+        if (a.robot != b.robot)
+            return a.robot < b.robot;
+        if (a.kind != b.kind)
+            return a.kind < b.kind;
+        return a.index < b.index;
+    });
+    if (events.empty()) {
+        error = "no odometry or measurements in the selected robots";
+        return run;
+    }
+    const double t0 = events.front().time;
+    const double tEnd = opt.endTime > 0 ? t0 + opt.endTime : std::numeric_limits<double>::infinity();
+
+    struct RobotState {
+        int id;
+        double lastTime;
+        double v = 0.0, omega = 0.0;
+        Eigen::Vector3d deadReckoning;
+    };
+    std::map<int, RobotState> robots; // dataset index → state
+    const double s0 = opt.initialPoseSigma;
+    for (const size_t r : robotIdx) {
+        const auto &log = d.robots[r];
+        const auto start = MrclamDataset::interpolate(log.groundTruth, t0, 1.0);
+        if (!start) {
+            error = "no ground truth for robot " + std::to_string(log.robot) + " at the start";
+            return run;
+        }
+        const Eigen::Vector3d pose(start->x, start->y, start->theta);
+        slam.addRobot(log.robot, pose, Eigen::Vector3d(s0 * s0, s0 * s0, s0 * s0).asDiagonal(), t0);
+        robots[static_cast<int>(r)] = {log.robot, t0, 0.0, 0.0, pose};
+    }
+    auto advance = [&](int r, double t) {
+        auto &rs = robots[r];
+        const double dt = t - rs.lastTime;
+        if (dt <= 0.0)
+            return;
+        const auto u = OdometryIncrement::fromVelocity(rs.v, rs.omega, dt);
+        slam.predict(rs.id, u, t);
+        rs.deadReckoning = DifferentialDriveModel::predict(rs.deadReckoning, u);
+        rs.lastTime = t;
+    };
+    double nextSample = t0;
+    auto sampleUpTo = [&](double t) {
+        while (nextSample <= t) {
+            for (const auto &[r, rs] : robots) {
+                const auto gt = MrclamDataset::interpolate(d.robots[static_cast<size_t>(r)].groundTruth, nextSample);
+                if (!gt)
+                    continue;
+                const Eigen::Vector3d truth(gt->x, gt->y, gt->theta);
+                run.samples[rs.id].push_back({nextSample, slam.robotPose(rs.id), truth, slam.robotCovariance(rs.id)});
+                run.deadReckoning[rs.id].push_back({nextSample, rs.deadReckoning, truth, Eigen::Matrix3d::Zero()});
+            }
+            nextSample += opt.trajectoryPeriod;
+        }
+    };
+    auto noise = [](double sr, double sb) {
+        Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
+        R.diagonal() << sr * sr, sb * sb;
+        return R;
+    };
+    std::set<int> inRun;
+    for (const auto &[r, rs] : robots)
+        inRun.insert(rs.id);
+    double lastDuplicateCheck = t0;
+
+    for (size_t e = 0; e < events.size();) {
+        const Event ev = events[e];
+        if (ev.time > tEnd)
+            break;
+        sampleUpTo(ev.time);
+        const auto &log = d.robots[static_cast<size_t>(ev.robot)];
+        if (ev.kind == 0) {
+            advance(ev.robot, ev.time);
+            auto &rs = robots[ev.robot];
+            rs.v = log.odometry[ev.index].v;
+            rs.omega = log.odometry[ev.index].omega;
+            ++e;
+            continue;
+        }
+        // All measurements of this robot at this instant form one batch.
+        std::vector<PointObservation> points;
+        std::vector<RobotObservation> sightings;
+        size_t k = e;
+        for (; k < events.size() && events[k].time == ev.time && events[k].robot == ev.robot &&
+               events[k].kind == 1;
+             ++k) {
+            const auto &m = log.measurements[events[k].index];
+            const Eigen::Vector2d z(m.range, m.bearing);
+            if (m.subject >= 1 && m.subject <= 5) {
+                if (!opt.robotSightings || opt.alone || !inRun.count(m.subject)) {
+                    ++run.rejected["sighting of a robot not in this filter"];
+                    continue;
+                }
+                sightings.push_back({m.subject, z, noise(opt.robotRangeSigma, opt.robotBearingSigma)});
+            } else {
+                const double base = opt.association == AssociationMethod::KnownIds
+                                        ? opt.rangeSigma : opt.rangeSigmaUnknownAssociation;
+                const double sr = base + opt.rangeSigmaPerMetre * m.range;
+                const int signature = opt.association == AssociationMethod::KnownIds ? m.subject : -1;
+                points.push_back({z, noise(sr, opt.bearingSigma), signature});
+            }
+        }
+        e = k;
+        advance(ev.robot, ev.time);
+        const auto started = std::chrono::steady_clock::now();
+        if (!points.empty()) {
+            slam.observePoints(log.robot, ev.time, points);
+            ++run.observeCalls;
+        }
+        if (!sightings.empty()) {
+            for (const auto &s : sightings)
+                for (auto &[r, rs] : robots)
+                    if (rs.id == s.targetRobot)
+                        advance(r, ev.time);
+            slam.observeRobots(log.robot, ev.time, sightings);
+            ++run.observeCalls;
+        }
+        if (opt.association != AssociationMethod::KnownIds &&
+            ev.time - lastDuplicateCheck > opt.duplicateCheckPeriod) {
+            slam.mergeDuplicates();
+            lastDuplicateCheck = ev.time;
+        }
+        run.observeSeconds +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    }
+    if (opt.association != AssociationMethod::KnownIds)
+        slam.mergeDuplicates();
+    run.snapshot = slam.snapshot(events.back().time);
+    if (const auto bad = slam.checkConsistency()) {
+        ++run.snapshot.statistics.consistencyFailures;
+        run.snapshot.statistics.lastError = *bad;
+    }
+    return run;
+}
+
+struct LandmarkScore {
+    double sumSquared = 0.0;
+    int count = 0;
+    int duplicates = 0;
+};
+
+// Known IDs pair a point with its own landmark; otherwise with the nearest true landmark.
+// Every mapped point beyond one per real landmark counts as a duplicate.
+LandmarkScore scoreLandmarks(const MrclamDataset &d, const SlamSnapshot &s)
+{
+    LandmarkScore score;
+    std::set<int> claimed;
+    for (const auto &p : s.points) {
+        int subject = p.signature;
+        if (!d.landmarks.count(subject)) {
+            double best = std::numeric_limits<double>::infinity();
+            for (const auto &[id, pos] : d.landmarks) {
+                const double dist = (pos - p.position).norm();
+                if (dist < best) {
+                    best = dist;
+                    subject = id;
+                }
+            }
+        }
+        if (!d.landmarks.count(subject))
+            continue;
+        score.sumSquared += (d.landmarks.at(subject) - p.position).squaredNorm();
+        ++score.count;
+        if (!claimed.insert(subject).second)
+            ++score.duplicates;
+    }
+    return score;
+}
+
+} // namespace
+
+SlamReport runMrclam(const MrclamOptions &options)
+{
+    const auto loaded = loadMrclam(options.dataDirectory, options.robots);
+    if (!loaded.dataset) {
+        SlamReport r;
+        r.error = loaded.error;
+        return r;
+    }
+    return runMrclam(*loaded.dataset, options);
+}
+
+SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
+{
+    SlamReport report;
+    const auto wallStart = std::chrono::steady_clock::now();
+    const char *assoc = opt.association == AssociationMethod::KnownIds        ? "known"
+                        : opt.association == AssociationMethod::NearestNeighbour ? "unknown-nn"
+                                                                                 : "unknown-jcbb";
+    report.mode = std::string(opt.alone ? "alone" : "together") + ", association " + assoc;
+    std::vector<std::vector<size_t>> groups;
+    if (opt.alone) {
+        for (size_t r = 0; r < d.robots.size(); ++r)
+            groups.push_back({r});
+    } else {
+        std::vector<size_t> all(d.robots.size());
+        for (size_t r = 0; r < all.size(); ++r)
+            all[r] = r;
+        groups.push_back(all);
+    }
+    report.rejected = d.rejected;
+    double observeSeconds = 0.0;
+    long observeCalls = 0;
+    LandmarkScore total;
+    for (const auto &group : groups) {
+        std::string error;
+        FilterRun run = runFilter(d, group, opt, error);
+        if (!error.empty()) {
+            report.error = error;
+            return report;
+        }
+        observeSeconds += run.observeSeconds;
+        observeCalls += run.observeCalls;
+        for (const auto &[id, samples] : run.samples) {
+            const TrajectoryErrors fe = evaluateTrajectory(samples, opt.rpeWindow);
+            const TrajectoryErrors de = evaluateTrajectory(run.deadReckoning[id], opt.rpeWindow);
+            RobotReport rr;
+            rr.ateRmse = fe.ateAligned;
+            rr.ateRmseUnaligned = fe.ateUnaligned;
+            rr.rpe = fe.rpe;
+            rr.deadReckoningAteRmse = de.ateAligned;
+            rr.neesMean = fe.neesMean;
+            for (const auto &s : samples)
+                rr.trajectory.push_back({s.time, s.estimate(0), s.estimate(1), s.estimate(2)});
+            report.robots[id] = std::move(rr);
+        }
+        const LandmarkScore ls = scoreLandmarks(d, run.snapshot);
+        total.sumSquared += ls.sumSquared;
+        total.count += ls.count;
+        total.duplicates += ls.duplicates;
+        report.points += static_cast<int>(run.snapshot.points.size());
+        report.lines += static_cast<int>(run.snapshot.lines.size());
+        report.planes += static_cast<int>(run.snapshot.planes.size());
+        const auto &st = run.snapshot.statistics;
+        for (const auto &[reason, count] : st.rejected)
+            report.rejected["filter: " + reason] += count;
+        for (const auto &[reason, count] : run.rejected)
+            report.rejected["runner: " + reason] += count;
+        report.recoveries += st.recoveries;
+        report.consistencyFailures += st.consistencyFailures;
+        report.counters["duplicates_merged"] += st.duplicatesMerged;
+        report.counters["features_augmented"] += st.featuresAugmented;
+    }
+    report.landmarkCount = total.count;
+    report.landmarkRmse = total.count > 0 ? std::sqrt(total.sumSquared / total.count) : 0.0;
+    report.duplicates = total.duplicates;
+    report.updateMicrosMean = observeCalls > 0 ? 1e6 * observeSeconds / static_cast<double>(observeCalls) : 0.0;
+    report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+    report.ok = true;
+    return report;
+}
+
+} // namespace cairn::slam
