@@ -21,7 +21,7 @@ EkfSlamOptions defaultMrclamFilterOptions()
     o.motion.headingVariancePerSecond = 1e-5;
     o.association.gateProbability = 0.99;
     // Unknown association: a sighting that fits two landmarks 0.5 m apart within 6 in χ² (a
-    // likelihood ratio under 20) is not used (see core/slam/README.md, MRCLAM figures).
+    // likelihood ratio under 20) is not used (see docs/experiments/slam.md, MRCLAM figures).
     o.association.ambiguityMargin = 6.0;
     return o;
 }

@@ -12,7 +12,7 @@
 
 namespace cairn::slam {
 
-/// Filter settings measured on MRCLAM dataset 6 (see core/slam/README.md).
+/// Filter settings measured on MRCLAM dataset 6 (see docs/experiments/slam.md).
 EkfSlamOptions defaultMrclamFilterOptions();
 
 struct MrclamOptions {

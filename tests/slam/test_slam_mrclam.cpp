@@ -1,5 +1,5 @@
 // MRCLAM dataset 6 against the targets of issue #4 that this filter reaches (figures in
-// core/slam/README.md). Skips when the dataset is absent.
+// docs/experiments/slam.md). Skips when the dataset is absent.
 
 #include "slam/mrclam_runner.h"
 
@@ -72,7 +72,7 @@ private slots:
             for (const auto &[id, rr] : r.robots) {
                 qInfo("%s robot %d: ATE %.3f m", method == AssociationMethod::Jcbb ? "JCBB" : "NN", id, rr.ateRmse);
                 // JCBB reaches the issue's 0.20 m for every robot; nearest neighbour stays within
-                // 0.21 m (robot 5 at 0.202, see core/slam/README.md).
+                // 0.21 m (robot 5 at 0.202, see docs/experiments/slam.md).
                 const double limit = method == AssociationMethod::Jcbb ? 0.20 : 0.21;
                 QVERIFY(rr.ateRmse * 5 <= rr.deadReckoningAteRmse);
                 QVERIFY2(rr.ateRmse <= limit, qPrintable(QString("robot %1 ATE %2").arg(id).arg(rr.ateRmse)));
