@@ -117,6 +117,53 @@ SlamReport runCarmen(const CarmenOptions &options)
     return runCarmen(log, options);
 }
 
+namespace {
+
+// The motion noise the filter assumes for the synthesised drift of CarmenOptions::noise.
+EkfSlamOptions carmenFilterOptions(const CarmenOptions &opt)
+{
+    const auto &ns = opt.noise;
+    EkfSlamOptions fo = opt.filter;
+    const double infl = opt.motionNoiseInflation;
+    fo.motion.distanceVariancePerMetre = infl * ns.distanceSigma * ns.distanceSigma +
+                                         opt.biasAllowance * ns.distanceBias * ns.distanceBias;
+    fo.motion.headingVariancePerRadian = infl * ns.headingSigma * ns.headingSigma;
+    fo.motion.headingVariancePerMetre = infl * ns.headingSigma * ns.headingSigma +
+                                        opt.biasAllowance * ns.headingBias * ns.headingBias;
+    return fo;
+}
+
+std::map<std::string, long> extractionCounters(const LineExtractionStats &es, const SlamSnapshot &snap,
+                                               int duplicatesBeforeFinalMerge)
+{
+    return {{"scans", es.scans},
+            {"beams", es.beams},
+            {"beams_valid", es.validBeams},
+            {"beams_not_finite", es.notFinite},
+            {"beams_below_min_range", es.belowMinRange},
+            {"beams_beyond_max_range", es.beyondMaxRange},
+            {"isolated_returns", es.isolatedReturns},
+            {"outlier_points", es.outlierPoints},
+            {"small_pieces", es.smallClusters},
+            {"poor_fits", es.poorFits},
+            {"lines_extracted", es.lines},
+            {"line_measurements_used", snap.statistics.measurementsUsed},
+            {"duplicates_merged", snap.statistics.duplicatesMerged},
+            {"duplicates_before_final_merge", duplicatesBeforeFinalMerge},
+            {"tentative_lines_left", snap.tentativeFeatures}};
+}
+
+std::string carmenMode(const CarmenOptions &opt)
+{
+    return "carmen, line features, nearest neighbour, " + std::string(toString(opt.lines.breakRule)) +
+                  " + " + toString(opt.lines.algorithm) + ", odometry noise " + opt.noise.toString() +
+                  ", seed " + std::to_string(opt.seed) + ", duplicates: overlapping map lines with |drho| < " +
+                  std::to_string(opt.duplicateRho) + " m and |dalpha| < " +
+                  std::to_string(opt.duplicateAlpha * 180.0 / std::numbers::pi) + " deg";
+}
+
+} // namespace
+
 SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
 {
     SlamReport report;
@@ -126,14 +173,7 @@ SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
         return report;
     }
     const auto &ns = opt.noise;
-    EkfSlamOptions fo = opt.filter;
-    const double infl = opt.motionNoiseInflation;
-    fo.motion.distanceVariancePerMetre = infl * ns.distanceSigma * ns.distanceSigma +
-                                         opt.biasAllowance * ns.distanceBias * ns.distanceBias;
-    fo.motion.headingVariancePerRadian = infl * ns.headingSigma * ns.headingSigma;
-    fo.motion.headingVariancePerMetre = infl * ns.headingSigma * ns.headingSigma +
-                                        opt.biasAllowance * ns.headingBias * ns.headingBias;
-    EkfSlam slam(fo);
+    EkfSlam slam(carmenFilterOptions(opt));
     LaserLineExtractor extractor(opt.lines);
 
     std::mt19937_64 rng(opt.seed);
@@ -217,29 +257,10 @@ SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
     report.recoveries = snap.statistics.recoveries;
     report.consistencyFailures = snap.statistics.consistencyFailures;
     report.updateMicrosMean = observeCalls > 0 ? 1e6 * observeSeconds / static_cast<double>(observeCalls) : 0.0;
-    const auto &es = extractor.stats();
-    report.counters = {{"scans", es.scans},
-                       {"beams", es.beams},
-                       {"beams_valid", es.validBeams},
-                       {"beams_not_finite", es.notFinite},
-                       {"beams_below_min_range", es.belowMinRange},
-                       {"beams_beyond_max_range", es.beyondMaxRange},
-                       {"isolated_returns", es.isolatedReturns},
-                       {"outlier_points", es.outlierPoints},
-                       {"small_pieces", es.smallClusters},
-                       {"poor_fits", es.poorFits},
-                       {"lines_extracted", es.lines},
-                       {"line_measurements_used", snap.statistics.measurementsUsed},
-                       {"duplicates_merged", snap.statistics.duplicatesMerged},
-                       {"duplicates_before_final_merge", duplicatesBeforeFinalMerge},
-                       {"tentative_lines_left", snap.tentativeFeatures}};
+    report.counters = extractionCounters(extractor.stats(), snap, duplicatesBeforeFinalMerge);
     for (const auto &[reason, n] : log.skipped)
         report.counters["log: " + reason] = n;
-    report.mode = "carmen, line features, nearest neighbour, " + std::string(toString(opt.lines.breakRule)) +
-                  " + " + toString(opt.lines.algorithm) + ", odometry noise " + ns.toString() +
-                  ", seed " + std::to_string(opt.seed) + ", duplicates: overlapping map lines with |drho| < " +
-                  std::to_string(opt.duplicateRho) + " m and |dalpha| < " +
-                  std::to_string(opt.duplicateAlpha * 180.0 / std::numbers::pi) + " deg";
+    report.mode = carmenMode(opt);
     report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     report.ok = true;
     return report;

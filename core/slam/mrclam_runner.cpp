@@ -44,14 +44,17 @@ struct FilterRun {
     std::map<std::string, long> rejected;
 };
 
-FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx, const MrclamOptions &opt,
-                    std::string &error)
+Eigen::Matrix2d measurementNoise(double sr, double sb)
 {
-    FilterRun run;
-    EkfSlamOptions fo = opt.filter;
-    fo.association.method = opt.association;
-    EkfSlam slam(fo);
+    Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
+    R.diagonal() << sr * sr, sb * sb;
+    return R;
+}
 
+// Odometry and measurements of the selected robots in time order (ties: robot, odometry
+// first, file order).
+std::vector<Event> sortedEvents(const MrclamDataset &d, const std::vector<size_t> &robotIdx)
+{
     std::vector<Event> events;
     for (const size_t r : robotIdx) {
         const auto &log = d.robots[r];
@@ -69,6 +72,58 @@ FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx,
             return a.kind < b.kind;
         return a.index < b.index;
     });
+    return events;
+}
+
+// The measurements of one robot at one instant (events[e] onwards) as one batch; returns the
+// index of the first event after it.
+size_t collectBatch(const std::vector<Event> &events, size_t e, const MrclamRobotLog &log, const MrclamOptions &opt,
+                    const std::set<int> &inRun, std::vector<PointObservation> &points,
+                    std::vector<RobotObservation> &sightings, std::map<std::string, long> &rejected)
+{
+    const Event ev = events[e];
+    size_t k = e;
+    for (; k < events.size() && events[k].time == ev.time && events[k].robot == ev.robot &&
+           events[k].kind == 1;
+         ++k) {
+        const auto &m = log.measurements[events[k].index];
+        const Eigen::Vector2d z(m.range, m.bearing);
+        if (m.subject >= 1 && m.subject <= 5) {
+            if (!opt.robotSightings || opt.alone || !inRun.count(m.subject)) {
+                ++rejected["sighting of a robot not in this filter"];
+                continue;
+            }
+            sightings.push_back({m.subject, z, measurementNoise(opt.robotRangeSigma, opt.robotBearingSigma)});
+        } else {
+            const double base = opt.association == AssociationMethod::KnownIds
+                                    ? opt.rangeSigma : opt.rangeSigmaUnknownAssociation;
+            const double sr = base + opt.rangeSigmaPerMetre * m.range;
+            const int signature = opt.association == AssociationMethod::KnownIds ? m.subject : -1;
+            points.push_back({z, measurementNoise(sr, opt.bearingSigma), signature});
+        }
+    }
+    return k;
+}
+
+SlamSnapshot finalSnapshot(const EkfSlam &slam, double time)
+{
+    SlamSnapshot snapshot = slam.snapshot(time);
+    if (const auto bad = slam.checkConsistency()) {
+        ++snapshot.statistics.consistencyFailures;
+        snapshot.statistics.lastError = *bad;
+    }
+    return snapshot;
+}
+
+FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx, const MrclamOptions &opt,
+                    std::string &error)
+{
+    FilterRun run;
+    EkfSlamOptions fo = opt.filter;
+    fo.association.method = opt.association;
+    EkfSlam slam(fo);
+
+    const std::vector<Event> events = sortedEvents(d, robotIdx);
     if (events.empty()) {
         error = "no odometry or measurements in the selected robots";
         return run;
@@ -119,11 +174,6 @@ FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx,
             nextSample += opt.trajectoryPeriod;
         }
     };
-    auto noise = [](double sr, double sb) {
-        Eigen::Matrix2d R = Eigen::Matrix2d::Zero();
-        R.diagonal() << sr * sr, sb * sb;
-        return R;
-    };
     std::set<int> inRun;
     for (const auto &[r, rs] : robots)
         inRun.insert(rs.id);
@@ -146,27 +196,7 @@ FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx,
         // All measurements of this robot at this instant form one batch.
         std::vector<PointObservation> points;
         std::vector<RobotObservation> sightings;
-        size_t k = e;
-        for (; k < events.size() && events[k].time == ev.time && events[k].robot == ev.robot &&
-               events[k].kind == 1;
-             ++k) {
-            const auto &m = log.measurements[events[k].index];
-            const Eigen::Vector2d z(m.range, m.bearing);
-            if (m.subject >= 1 && m.subject <= 5) {
-                if (!opt.robotSightings || opt.alone || !inRun.count(m.subject)) {
-                    ++run.rejected["sighting of a robot not in this filter"];
-                    continue;
-                }
-                sightings.push_back({m.subject, z, noise(opt.robotRangeSigma, opt.robotBearingSigma)});
-            } else {
-                const double base = opt.association == AssociationMethod::KnownIds
-                                        ? opt.rangeSigma : opt.rangeSigmaUnknownAssociation;
-                const double sr = base + opt.rangeSigmaPerMetre * m.range;
-                const int signature = opt.association == AssociationMethod::KnownIds ? m.subject : -1;
-                points.push_back({z, noise(sr, opt.bearingSigma), signature});
-            }
-        }
-        e = k;
+        e = collectBatch(events, e, log, opt, inRun, points, sightings, run.rejected);
         advance(ev.robot, ev.time);
         const auto started = std::chrono::steady_clock::now();
         if (!points.empty()) {
@@ -191,11 +221,7 @@ FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx,
     }
     if (opt.association != AssociationMethod::KnownIds)
         slam.mergeDuplicates();
-    run.snapshot = slam.snapshot(events.back().time);
-    if (const auto bad = slam.checkConsistency()) {
-        ++run.snapshot.statistics.consistencyFailures;
-        run.snapshot.statistics.lastError = *bad;
-    }
+    run.snapshot = finalSnapshot(slam, events.back().time);
     return run;
 }
 
