@@ -203,6 +203,47 @@ PlaneFitResult fitPlane(const std::vector<Eigen::Vector3f> &cloud, const std::ve
     return fitPlaneWeighted(cloud, indices, noise, n, n.dot(m.c));
 }
 
+namespace {
+
+std::vector<Eigen::Vector2d> polygonOf(std::vector<Eigen::Vector2d> ext)
+{
+    ext.erase(std::unique(ext.begin(), ext.end()), ext.end());
+    while (ext.size() > 1 && ext.front() == ext.back())
+        ext.pop_back();
+    return ext;
+}
+
+// The edges of a filter polygon as origin and direction, so the test of a point is four
+// products an edge (it runs for every inlier: with a modulo and the vertex lookups per edge
+// it was most of planeBoundary's time). The test is the sign of (a − o) × (p − o).
+struct Edge {
+    double ox, oy, dx, dy;
+};
+
+std::vector<Edge> edgesOf(const std::vector<Eigen::Vector2d> &poly)
+{
+    std::vector<Edge> edges;
+    if (poly.size() < 3)
+        return edges; // no area: nothing is strictly inside
+    for (size_t d = 0; d < poly.size(); ++d) {
+        const Eigen::Vector2d &o = poly[d], &a = poly[d + 1 == poly.size() ? 0 : d + 1];
+        edges.push_back({o.x(), o.y(), a.x() - o.x(), a.y() - o.y()});
+    }
+    return edges;
+}
+
+bool strictlyInside(const std::vector<Edge> &edges, const Eigen::Vector2d &p)
+{
+    if (edges.empty())
+        return false;
+    for (const Edge &e : edges)
+        if (e.dx * (p.y() - e.oy) - e.dy * (p.x() - e.ox) <= 1e-12)
+            return false;
+    return true;
+}
+
+} // namespace
+
 std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &cloud,
                                            const std::vector<int> &indices, const Eigen::Vector3d &normal,
                                            double rho)
@@ -244,36 +285,6 @@ std::vector<Eigen::Vector3d> planeBoundary(const std::vector<Eigen::Vector3f> &c
         if (diff < loT) { loT = diff; aLoT = j; }
     }
     const std::array<size_t, 8> arg = {aHiX, aHiS, aHiY, aHiT, aLoX, aLoS, aLoY, aLoT}; // CCW directions
-    auto polygonOf = [](std::vector<Eigen::Vector2d> ext) {
-        ext.erase(std::unique(ext.begin(), ext.end()), ext.end());
-        while (ext.size() > 1 && ext.front() == ext.back())
-            ext.pop_back();
-        return ext;
-    };
-    // The edges of a filter polygon as origin and direction, so the test of a point is four
-    // products an edge (it runs for every inlier: with a modulo and the vertex lookups per edge
-    // it was most of planeBoundary's time). The test is the sign of (a − o) × (p − o).
-    struct Edge {
-        double ox, oy, dx, dy;
-    };
-    auto edgesOf = [](const std::vector<Eigen::Vector2d> &poly) {
-        std::vector<Edge> edges;
-        if (poly.size() < 3)
-            return edges; // no area: nothing is strictly inside
-        for (size_t d = 0; d < poly.size(); ++d) {
-            const Eigen::Vector2d &o = poly[d], &a = poly[d + 1 == poly.size() ? 0 : d + 1];
-            edges.push_back({o.x(), o.y(), a.x() - o.x(), a.y() - o.y()});
-        }
-        return edges;
-    };
-    auto strictlyInside = [](const std::vector<Edge> &edges, const Eigen::Vector2d &p) {
-        if (edges.empty())
-            return false;
-        for (const Edge &e : edges)
-            if (e.dx * (p.y() - e.oy) - e.dy * (p.x() - e.ox) <= 1e-12)
-                return false;
-        return true;
-    };
     std::vector<Eigen::Vector2d> ext8;
     for (const size_t j : arg)
         ext8.push_back(q[j]);
