@@ -1,6 +1,6 @@
 #include "runtime/map_frame.h"
 
-#include "Angle.h"
+#include "slam/angle.h"
 #include "maps/line_map_format.h"
 
 #include <QString>

@@ -4,7 +4,7 @@
 // features. So the origin is put where no wall's line passes (originAwayFromWalls), and
 // every snapshot is turned back into the world frame (toWorldFrame) before anyone sees it.
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 
 #include <QString>
 

@@ -1,6 +1,6 @@
 #include "runtime/slam_feed.h"
 
-#include "PoseComposition.h"
+#include "slam/pose_composition.h"
 #include "team/coordinator.h"
 
 #include <QCoreApplication>

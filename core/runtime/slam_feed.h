@@ -20,8 +20,8 @@
 #include "runtime/map_frame.h"
 #include "runtime/slam_worker.h"
 
-#include "PriorMap.h"
-#include "SlamSnapshot.h"
+#include "slam/prior_map.h"
+#include "slam/slam_snapshot.h"
 
 #include <QHash>
 #include <QObject>

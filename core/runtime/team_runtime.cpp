@@ -1,6 +1,6 @@
 #include "runtime/team_runtime.h"
 
-#include "Angle.h"
+#include "slam/angle.h"
 #include "team/coordinator.h"
 
 #include <QDateTime>

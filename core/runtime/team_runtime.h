@@ -17,7 +17,7 @@
 #include "runtime/slam_feed.h"
 #include "runtime/tour_controller.h"
 
-#include "SlamSnapshot.h"
+#include "slam/slam_snapshot.h"
 
 #include <QObject>
 #include <QString>

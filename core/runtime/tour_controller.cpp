@@ -1,6 +1,6 @@
 #include "runtime/tour_controller.h"
 
-#include "PoseComposition.h"
+#include "slam/pose_composition.h"
 #include "team/coordinator.h"
 
 #include <QDateTime>

@@ -11,7 +11,6 @@ endfunction()
 
 # The SLAM worker on its own thread, fed synthetic scans.
 cairn_add_test(test_slam_worker SOURCES test_slam_worker.cpp LIBS cairn_runtime LABELS integration TIMEOUT 60)
-target_include_directories(test_slam_worker PRIVATE ${CMAKE_SOURCE_DIR}/tests/slam)
 # The thesis scenario's real robots → recorder → SLAM for 25 s, and the scenario parser on broken files.
 cairn_add_runtime_test(test_team_runtime TIMEOUT 90)
 # The depth camera end to end: clouds → point_clouds (SQLite) and SLAM planes on a true wall.
