@@ -1,9 +1,9 @@
 # Cairn robot firmware.
 #   cairn_firmware       portable C99 core and modules (no POSIX, no heap): the MCU part
-#   cairn_firmware_host  host HAL: room physics, simulated sensors, file-backed EEPROM,
-#                        transports; lets the console embed simulated robots in-process
+#   cairn_firmware_host  host parts in C: sensor sets, file-backed EEPROM
 #   cairn_firmware_world C++ glue: the firmware's HAL fed by a core/sim robot in a
-#                        loaded world (cairn-robot --world)
+#                        loaded world (the room resources/maps/room.xml, or --world); lets
+#                        the console embed simulated robots in-process
 #   cairn-robot          the virtual robot executable
 
 set(CAIRN_FIRMWARE_MODULES
@@ -41,9 +41,6 @@ if(CAIRN_LIBM)
 endif()
 
 add_library(cairn_firmware_host STATIC
-  host/sim_world.c host/sim_world.h
-  host/sim_body.c host/sim_body.h
-  host/sim_robot.c host/sim_robot.h
   host/sensor_set.c host/sensor_set.h
   host/eeprom_file.c host/eeprom_file.h)
 target_include_directories(cairn_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
@@ -58,7 +55,10 @@ set_target_properties(cairn_firmware_world PROPERTIES AUTOMOC OFF AUTOUIC OFF AU
 
 add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h)
 target_link_libraries(cairn-robot PRIVATE cairn_firmware_world util)
-target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L
+  # Where the room (room.xml) is found: the source tree, then the installed share/cairn.
+  CAIRN_ROBOT_MAPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/resources/maps"
+  CAIRN_ROBOT_MAPS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cairn/maps")
 # main.c stays C; the world glue brings C++ (and cairn_maps' Qt and OpenCV) in.
 set_target_properties(cairn-robot PROPERTIES ${cairn_c_target_properties} LINKER_LANGUAGE CXX)
 install(TARGETS cairn-robot RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,9 +6,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "options.h"
-#include "sim_robot.h"
 #include "transport.h"
 #include "world_robot.h"
 
@@ -82,16 +82,54 @@ static double seconds_between(const struct timespec *a, const struct timespec *b
     return (double)(b->tv_sec - a->tv_sec) + (double)(b->tv_nsec - a->tv_nsec) * 1e-9;
 }
 
+/* The room cairn-robot drives in without --world, a core/sim world file: the source
+ * tree's resources/maps for a build tree, the installed share/cairn/maps, or
+ * ../share/cairn/maps beside the executable. Returns 0 with the path, or -1 with a
+ * reason naming the places looked at. */
+static int find_room_world(char *path, size_t size, char *error, size_t error_size)
+{
+    static const char room[] = "room.xml";
+    char exe[OPTIONS_PATH_MAX];
+    char beside[OPTIONS_PATH_MAX + 32] = "";
+    const char *candidates[3];
+    ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+    int count = 0;
+    int i;
+#ifdef CAIRN_ROBOT_MAPS_SOURCE_DIR
+    candidates[count++] = CAIRN_ROBOT_MAPS_SOURCE_DIR;
+#endif
+#ifdef CAIRN_ROBOT_MAPS_INSTALL_DIR
+    candidates[count++] = CAIRN_ROBOT_MAPS_INSTALL_DIR;
+#endif
+    if (n > 0) {
+        char *slash;
+        exe[n] = '\0';
+        slash = strrchr(exe, '/');
+        if (slash) {
+            *slash = '\0';
+            snprintf(beside, sizeof beside, "%s/../share/cairn/maps", exe);
+            candidates[count++] = beside;
+        }
+    }
+    for (i = 0; i < count; ++i) {
+        snprintf(path, size, "%s/%s", candidates[i], room);
+        if (access(path, R_OK) == 0)
+            return 0;
+    }
+    snprintf(error, error_size, "the room's world file %s is missing (looked in %s%s%s%s%s); give --world FILE", room,
+             count > 0 ? candidates[0] : "", count > 1 ? ", " : "", count > 1 ? candidates[1] : "",
+             count > 2 ? ", " : "", count > 2 ? candidates[2] : "");
+    return -1;
+}
+
 int main(int argc, char **argv)
 {
     robot_options options;
     char error[512];
     transport link;
-    sim_world world;
     sim_config config;
-    /* Large (several kB): static storage rather than the stack. */
-    static cr_sim_robot robot;
-    cr_world_robot *world_robot = NULL; /* with --world: the simulator's world instead of the room */
+    char room_path[OPTIONS_PATH_MAX + 64];
+    cr_world_robot *robot;
     cr_robot *firmware;
     struct timespec deadline, now;
     uint8_t buffer[512];
@@ -121,42 +159,40 @@ int main(int argc, char **argv)
         fflush(stdout);
     }
 
-    sim_world_init_room(&world);
     sim_config_defaults(&config);
     config.seed = options.seed;
     config.left_wheel_error = options.wheel_error;
     config.right_wheel_error = -options.wheel_error;
     config.sensors = options.sensors;
-    if (options.world_path) {
-        world_robot = cr_world_robot_create(options.world_path, options.landmarks_path,
-                                            options.pose_given ? options.pose : NULL, &config, (uint8_t)options.id,
-                                            options.eeprom_path, write_to_link, &link, error, sizeof error);
-        if (!world_robot) {
+    if (!options.world_path) {
+        if (find_room_world(room_path, sizeof room_path, error, sizeof error) != 0) {
             fprintf(stderr, "cairn-robot: %s\n", error);
             transport_close(&link);
             return 1;
         }
-        firmware = cr_world_robot_firmware(world_robot);
-        if (options.truth_path) {
-            if (make_parent_directories(options.truth_path) != 0 || !(truth = fopen(options.truth_path, "w"))) {
-                fprintf(stderr, "cairn-robot: cannot write the ground truth to %s: %s\n", options.truth_path, strerror(errno));
-                cr_world_robot_destroy(world_robot);
-                transport_close(&link);
-                return 1;
-            }
+        options.world_path = room_path;
+        if (!options.pose_given) {
+            /* The room's centre, facing +x (a world's default is a free spot near its centre). */
+            options.pose_given = 1;
+            options.pose[0] = options.pose[1] = options.pose[2] = 0.0;
         }
-    } else {
-        if (options.pose_given) {
-            config.start_x = options.pose[0];
-            config.start_y = options.pose[1];
-            config.start_theta = options.pose[2];
-        }
-        if (cr_sim_robot_init(&robot, &world, &config, (uint8_t)options.id, options.eeprom_path, write_to_link, &link) != 0) {
-            fprintf(stderr, "cairn-robot: unusable EEPROM path %s\n", options.eeprom_path);
+    }
+    robot = cr_world_robot_create(options.world_path, options.landmarks_path, options.pose_given ? options.pose : NULL,
+                                  &config, (uint8_t)options.id, options.eeprom_path, write_to_link, &link, error,
+                                  sizeof error);
+    if (!robot) {
+        fprintf(stderr, "cairn-robot: %s\n", error);
+        transport_close(&link);
+        return 1;
+    }
+    firmware = cr_world_robot_firmware(robot);
+    if (options.truth_path) {
+        if (make_parent_directories(options.truth_path) != 0 || !(truth = fopen(options.truth_path, "w"))) {
+            fprintf(stderr, "cairn-robot: cannot write the ground truth to %s: %s\n", options.truth_path, strerror(errno));
+            cr_world_robot_destroy(robot);
             transport_close(&link);
             return 1;
         }
-        firmware = &robot.firmware;
     }
     if (firmware->eeprom_status > 0)
         fprintf(stderr, "cairn-robot: %s was corrupt; defaults loaded\n", options.eeprom_path);
@@ -166,23 +202,16 @@ int main(int argc, char **argv)
     while (!stop_requested) {
         size_t n;
         while ((n = transport_read(&link, buffer, sizeof buffer)) > 0) {
-            if (world_robot)
-                cr_world_robot_receive(world_robot, buffer, n);
-            else
-                cr_sim_robot_receive(&robot, buffer, n);
+            cr_world_robot_receive(robot, buffer, n);
         }
         if (truth && device_ms >= next_truth_ms) {
-            write_truth(truth, world_robot, device_ms);
+            write_truth(truth, robot, device_ms);
             next_truth_ms += 100;
         }
-        if (world_robot) {
-            device_ms += cr_world_robot_tick_ms(world_robot);
-            cr_world_robot_step(world_robot);
-        } else {
-            cr_sim_robot_step(&robot);
-        }
+        device_ms += cr_world_robot_tick_ms(robot);
+        cr_world_robot_step(robot);
 
-        add_ms(&deadline, world_robot ? cr_world_robot_tick_ms(world_robot) : cr_sim_robot_tick_ms(&robot));
+        add_ms(&deadline, cr_world_robot_tick_ms(robot));
         clock_gettime(CLOCK_MONOTONIC, &now);
         if (seconds_between(&deadline, &now) > 1.0)
             deadline = now; /* suspended or stalled: resynchronise instead of racing */
@@ -192,6 +221,6 @@ int main(int argc, char **argv)
     transport_close(&link);
     if (truth)
         fclose(truth);
-    cr_world_robot_destroy(world_robot);
+    cr_world_robot_destroy(robot);
     return 0;
 }

@@ -224,6 +224,33 @@ void setError(char *error, size_t size, const std::string &message) {
 
 }  // namespace
 
+void sim_config_defaults(sim_config *c) {
+  *c = sim_config{};
+  c->wheel_diameter = 0.1;
+  c->wheel_base = 0.35;
+  c->gear_ratio = 30.0;
+  c->pulses_per_rev = 500.0;
+  c->left_wheel_error = 0.002;
+  c->right_wheel_error = -0.002;
+  c->wheel_base_error = 0.005;
+  c->top_speed = 1.0;
+  c->motor_time_constant = 0.1;
+  c->radius = 0.2;
+  c->seed = 1;
+  c->ultrasonic_count = 8;
+  c->infrared_count = 4;
+  c->ring_radius = 0.18;
+  c->ultrasonic_sigma = 0.01;
+  c->infrared_sigma = 0.005;
+  c->laser_sigma = 0.01;
+  c->compass_sigma_deg = 0.5;
+  c->gps_sigma = 0.3;
+  c->gps_origin_lat = 45.815;
+  c->gps_origin_lon = 15.9819;
+  c->battery_capacity_ah = 7.0;
+  c->sensors = SIM_SENSORS_DEFAULT;
+}
+
 cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose, const sim_config *config, uint8_t id,
                                          const char *eeprom_path, cr_sim_write_fn write, void *write_context,
                                          char *error, size_t error_size, double slip_sigma) {

@@ -1,8 +1,10 @@
-/* A simulated robot in a world loaded by the Cairn simulator (core/sim): the real
- * firmware (cr_robot) with its HAL fed by a cairn::sim::Robot's body and sensors —
- * occupancy-grid, line-map or floor-plan worlds instead of the fixed 8 m x 6 m room of
- * sim_robot.h. The C interface is what cairn-robot's main.c calls; the implementation
- * is C++ (world_robot.cpp); the firmware itself stays C99. */
+/* A simulated robot in a world of the Cairn simulator (core/sim): the real firmware
+ * (cr_robot) with its HAL fed by a cairn::sim::Robot's body and sensors, in an
+ * occupancy-grid, line-map or floor-plan world — cairn-robot's plain room is one of
+ * them, resources/maps/room.xml. The C interface is what cairn-robot's main.c calls;
+ * the implementation is C++ (world_robot.cpp); the firmware itself stays C99.
+ * Everything lives in the struct, so a program can run many robots; the console can
+ * embed them, passing bytes through its in-memory transport. */
 #ifndef WORLD_ROBOT_H
 #define WORLD_ROBOT_H
 
@@ -10,12 +12,40 @@
 #include <stdint.h>
 
 #include "cr_robot.h"
-#include "sim_body.h"
-#include "sim_robot.h"
+#include "eeprom_file.h"
+#include "sensor_set.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The simulated hardware: geometry, systematic errors, sensor counts and noise. */
+typedef struct sim_config {
+    /* Nominal geometry: must match the firmware's dead-reckoning defaults. */
+    double wheel_diameter, wheel_base, gear_ratio, pulses_per_rev;
+    /* Systematic errors: true diameter = nominal * (1 + error); same for the base. */
+    double left_wheel_error, right_wheel_error, wheel_base_error;
+    double top_speed;           /* wheel surface speed at 100 % duty, m/s */
+    double motor_time_constant; /* s */
+    double radius;              /* body radius for collisions and bumpers, m */
+    uint64_t seed;              /* sensor noise; 0 = the robot ID */
+    int ultrasonic_count, infrared_count;
+    double ring_radius;         /* ultrasonic and infrared sit on this ring, m */
+    double ultrasonic_sigma, infrared_sigma, laser_sigma; /* m */
+    double compass_sigma_deg;
+    double gps_sigma;           /* m */
+    double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */
+    double battery_capacity_ah;
+    unsigned sensors;           /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
+} sim_config;
+
+/* The robot cairn-robot simulates: 0.1 m wheels, 0.35 m base, 30:1, 500 pulses, wheels
+ * 0.2 % larger and smaller than nominal and the base 0.5 % wider, 8 ultrasonic and 4
+ * infrared on a 0.18 m ring, 7 Ah, GPS around Zagreb, SIM_SENSORS_DEFAULT. */
+void sim_config_defaults(sim_config *config);
+
+/* Receives the firmware's outgoing bytes; returns how many it took. */
+typedef size_t (*cr_sim_write_fn)(void *context, const uint8_t *bytes, size_t n);
 
 typedef struct cr_world_robot cr_world_robot;
 
@@ -23,7 +53,7 @@ typedef struct cr_world_robot cr_world_robot;
  * and, unless NULL, the landmarks of landmarks_path ("ID X Y" lines, World::loadLandmarks)
  * and starts the firmware in it. pose = {x, y, theta} in the world frame (metres,
  * radians), or NULL for a free spot near the world's centre. config supplies the
- * geometry, errors, noise and seed (its start pose is ignored). NULL on failure, with
+ * geometry, errors, noise and seed. NULL on failure, with
  * a one-line reason in error. */
 cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
                                       const sim_config *config, uint8_t id, const char *eeprom_path,

@@ -2,8 +2,8 @@
 # (fake_robot.h), the host simulator, and the real cairn-robot process.
 cairn_add_test(test_fw_framer SOURCES test_fw_framer.cpp fake_robot.h LIBS cairn_firmware LABELS unit)
 cairn_add_test(test_fw_commands SOURCES test_fw_commands.cpp fake_robot.h LIBS cairn_firmware LABELS unit)
-cairn_add_test(test_fw_eeprom SOURCES test_fw_eeprom.cpp fake_robot.h LIBS cairn_firmware_host LABELS unit)
-cairn_add_test(test_fw_motion SOURCES test_fw_motion.cpp fake_robot.h LIBS cairn_firmware_host LABELS unit)
+cairn_add_test(test_fw_eeprom SOURCES test_fw_eeprom.cpp fake_robot.h LIBS cairn_firmware_world LABELS unit)
+cairn_add_test(test_fw_motion SOURCES test_fw_motion.cpp fake_robot.h LIBS cairn_firmware_world LABELS unit)
 cairn_add_test(test_fw_vectors SOURCES test_fw_vectors.cpp fake_robot.h LIBS cairn_firmware LABELS unit)
 cairn_add_test(test_fw_process SOURCES test_fw_process.cpp LIBS cairn_firmware Qt6::Network LABELS integration TIMEOUT 60)
 add_dependencies(test_fw_process cairn-robot)

@@ -8,7 +8,8 @@
 #include "cr_eeprom.h"
 #include "eeprom_file.h"
 #include "fake_robot.h"
-#include "sim_robot.h"
+#include "sim/world.h"
+#include "world_robot.h"
 
 namespace {
 int bootCount(const std::vector<Report> &reports) {
@@ -182,16 +183,16 @@ class TestFwEeprom : public QObject {
 
     // A simulated robot on that file: boot_count survives, corruption is reported.
     QFile::remove(QString::fromStdString(path));
-    sim_world world;
-    sim_world_init_room(&world);
+    const auto world = cairn::sim::World::load(CAIRN_SOURCE_DIR "/resources/maps/room.xml").value();
+    const double pose[3] = {0.0, 0.0, 0.0};
     sim_config config;
     sim_config_defaults(&config);
     for (int expected = 1; expected <= 3; ++expected) {
       std::vector<uint8_t> out;
-      auto *robot = new cr_sim_robot;
-      QCOMPARE(cr_sim_robot_init(robot, &world, &config, 5, path.c_str(), sink, &out), 0);
+      cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 5, path.c_str(), sink, &out, nullptr, 0);
+      QVERIFY(robot);
       QCOMPARE(bootCount(parseReports(out)), expected);
-      delete robot;
+      cr_world_robot_destroy(robot);
     }
     {
       std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
@@ -199,11 +200,11 @@ class TestFwEeprom : public QObject {
       f.put(char(0x77));
     }
     std::vector<uint8_t> out;
-    auto *robot = new cr_sim_robot;
-    cr_sim_robot_init(robot, &world, &config, 5, path.c_str(), sink, &out);
+    cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 5, path.c_str(), sink, &out, nullptr, 0);
+    QVERIFY(robot);
     QCOMPARE(corruptDetail(parseReports(out)), int(CR_EEPROM_FAULT_CRC));
     QCOMPARE(bootCount(parseReports(out)), 1);
-    delete robot;
+    cr_world_robot_destroy(robot);
   }
 };
 

@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "fake_robot.h"
-#include "sim_robot.h"
+#include "sim/robot.h"
+#include "sim/world.h"
+#include "world_robot.h"
 
 namespace {
 std::vector<uint8_t> le(int64_t v, int bytes) {
@@ -39,29 +41,32 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 size_t discard(void *, const uint8_t *, size_t n) { return n; }
 
-// A simulated robot in the default room, memory EEPROM.
+// A simulated robot in cairn-robot's room (resources/maps/room.xml) at its centre,
+// memory EEPROM.
 struct Sim {
-  sim_world world;
+  cairn::sim::World world = cairn::sim::World::load(CAIRN_SOURCE_DIR "/resources/maps/room.xml").value();
   sim_config config;
-  cr_sim_robot *robot = new cr_sim_robot;
+  cr_world_robot *robot = nullptr;
   Sim() {
-    sim_world_init_room(&world);
     sim_config_defaults(&config);
-    cr_sim_robot_init(robot, &world, &config, 5, nullptr, discard, nullptr);
+    const double pose[3] = {0.0, 0.0, 0.0};
+    robot = cr_world_robot_create_in(world, pose, &config, 5, nullptr, discard, nullptr, nullptr, 0);
   }
-  ~Sim() { delete robot; }
+  ~Sim() { cr_world_robot_destroy(robot); }
   Sim(const Sim &) = delete;
   Sim &operator=(const Sim &) = delete;
   void send(uint8_t type, const std::vector<uint8_t> &payload) {
     auto f = commandFrame(5, type, payload);
-    cr_sim_robot_receive(robot, f.data(), f.size());
+    cr_world_robot_receive(robot, f.data(), f.size());
   }
   void run(double seconds) {
-    const int steps = int(std::lround(seconds * 1000.0 / cr_sim_robot_tick_ms(robot)));
-    for (int i = 0; i < steps; ++i) cr_sim_robot_step(robot);
+    const int steps = int(std::lround(seconds * 1000.0 / cr_world_robot_tick_ms(robot)));
+    for (int i = 0; i < steps; ++i) cr_world_robot_step(robot);
   }
-  const cr_dead_reckoning &odometry() const { return robot->firmware.dead_reckoning; }
-  const cr_waypoint_navigation &nav() const { return robot->firmware.waypoint_navigation; }
+  const cr_robot &firmware() const { return *cr_world_robot_firmware(robot); }
+  const cairn::sim::RobotState &body() const { return cr_world_robot_body(robot).state(); }
+  const cr_dead_reckoning &odometry() const { return firmware().dead_reckoning; }
+  const cr_waypoint_navigation &nav() const { return firmware().waypoint_navigation; }
 };
 }  // namespace
 
@@ -139,7 +144,7 @@ class TestFwMotion : public QObject {
     QVERIFY(std::fabs(dr.y) < 0.02);
     QVERIFY(std::fabs(dr.theta) < 0.03);
     QVERIFY2(std::fabs(dr.v - 0.3) < 0.02, qPrintable(QString::number(dr.v)));  // steady speed
-    QVERIFY(std::fabs(s.robot->body.x - dr.x) < 0.02);  // the truth agrees, up to the wheel error
+    QVERIFY(std::fabs(s.body().pose.x - dr.x) < 0.02);  // the truth agrees, up to the wheel error
     // No new command: the robot stops within about a second and a half.
     s.run(1.5);
     QVERIFY(std::fabs(s.odometry().v) < 0.01);
@@ -180,7 +185,7 @@ class TestFwMotion : public QObject {
     QVERIFY2(std::hypot(dr.x - last.x, dr.y - last.y) < 0.05, qPrintable(QString("%1 %2").arg(dr.x).arg(dr.y)));
     QVERIFY(std::fabs(wrap(dr.theta - last.theta)) < 0.06);
     // The body is near too; the difference is the odometry drift.
-    QVERIFY(std::hypot(s.robot->body.x - last.x, s.robot->body.y - last.y) < 0.25);
+    QVERIFY(std::hypot(s.body().pose.x - last.x, s.body().pose.y - last.y) < 0.25);
     // Done: the robot stands still.
     s.run(1.0);
     QVERIFY(std::fabs(s.odometry().v) < 0.005);
@@ -215,11 +220,11 @@ class TestFwMotion : public QObject {
     s.send(CR_PT_WAYPOINTS, waypoints(0, {{6.0, 0.0, 0.0}}));  // beyond the wall at x = 4
     s.send(CR_PT_MODE, {CR_MODE_AUTONOMOUS});
     s.run(25.0);
-    const auto &oa = s.robot->firmware.obstacle_avoidance;
+    const auto &oa = s.firmware().obstacle_avoidance;
     QCOMPARE(int(oa.action), int(CR_AVOID_STOP));
-    QVERIFY2(s.robot->body.x < 4.0 - s.config.radius - 0.05, qPrintable(QString::number(s.robot->body.x)));
-    QVERIFY(s.robot->body.x > 3.0);
-    QVERIFY(!s.robot->body.blocked);
+    QVERIFY2(s.body().pose.x < 4.0 - s.config.radius - 0.05, qPrintable(QString::number(s.body().pose.x)));
+    QVERIFY(s.body().pose.x > 3.0);
+    QVERIFY(!s.body().blocked);
     QVERIFY(std::fabs(s.odometry().v) < 0.01);
   }
 };
