@@ -1,6 +1,7 @@
 #include "options.h"
 
 #include <errno.h>
+#include <getopt.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,8 +12,8 @@ void options_usage(FILE *out)
 {
     fputs("Usage: cairn-robot --id N TRANSPORT [options]\n"
           "Runs a virtual Cairn robot: the robot firmware on simulated hardware in an\n"
-          "8 m x 6 m room (or a world of the Cairn simulator), in real time, talking\n"
-          "the Cairn packet protocol.\n"
+          "8 m x 6 m room (the Cairn simulator's world maps/room.xml) or another world of\n"
+          "the simulator, in real time, talking the Cairn packet protocol.\n"
           "\n"
           "Transport (exactly one):\n"
           "  --pty                 create a pseudo-terminal; prints \"PTY /dev/pts/N\"\n"
@@ -46,7 +47,10 @@ void options_usage(FILE *out)
           "                        sensors' modules are absent.\n"
           "  --landmarks FILE      with --world: landmarks the range-bearing sensor sees,\n"
           "                        one \"ID X Y\" a line (world frame, metres)\n"
-          "  --help                show this text\n",
+          "  -h, --help            show this text\n"
+          "\n"
+          "Long options may be abbreviated to a unique prefix and take their value as\n"
+          "--name VALUE or --name=VALUE. Bad usage exits with status 2.\n",
           out);
 }
 
@@ -92,114 +96,183 @@ static int default_eeprom_path(robot_options *o, char *error, size_t size)
     return 0;
 }
 
+enum option_id {
+    OPT_HELP = 'h',
+    OPT_ID = 256,
+    OPT_PTY,
+    OPT_PTY_LINK,
+    OPT_SERIAL,
+    OPT_BAUD,
+    OPT_UDP,
+    OPT_LISTEN,
+    OPT_TCP_LISTEN,
+    OPT_EEPROM,
+    OPT_SEED,
+    OPT_WHEEL_ERROR,
+    OPT_WORLD,
+    OPT_POSE,
+    OPT_TRUTH,
+    OPT_SENSORS,
+    OPT_LANDMARKS
+};
+
+static const struct option long_options[] = {
+    {"help", no_argument, NULL, OPT_HELP},
+    {"id", required_argument, NULL, OPT_ID},
+    {"pty", no_argument, NULL, OPT_PTY},
+    {"pty-link", required_argument, NULL, OPT_PTY_LINK},
+    {"serial", required_argument, NULL, OPT_SERIAL},
+    {"baud", required_argument, NULL, OPT_BAUD},
+    {"udp", required_argument, NULL, OPT_UDP},
+    {"listen", required_argument, NULL, OPT_LISTEN},
+    {"tcp-listen", required_argument, NULL, OPT_TCP_LISTEN},
+    {"eeprom", required_argument, NULL, OPT_EEPROM},
+    {"seed", required_argument, NULL, OPT_SEED},
+    {"wheel-error", required_argument, NULL, OPT_WHEEL_ERROR},
+    {"world", required_argument, NULL, OPT_WORLD},
+    {"pose", required_argument, NULL, OPT_POSE},
+    {"truth", required_argument, NULL, OPT_TRUTH},
+    {"sensors", required_argument, NULL, OPT_SENSORS},
+    {"landmarks", required_argument, NULL, OPT_LANDMARKS},
+    {NULL, 0, NULL, 0}
+};
+
+/* "--name" of the option whose getopt value is val. */
+static const char *option_name(int val, char *buffer, size_t size)
+{
+    const struct option *opt;
+    for (opt = long_options; opt->name; ++opt) {
+        if (opt->val == val) {
+            snprintf(buffer, size, "--%s", opt->name);
+            return buffer;
+        }
+    }
+    snprintf(buffer, size, "-%c", val);
+    return buffer;
+}
+
+/* A file name that must not be empty (--world, --truth, --landmarks). */
+static int take_file_name(const char **out, const char *value, const char *what, char *error, size_t size)
+{
+    if (strlen(value) == 0)
+        return fail(error, size, what, NULL);
+    *out = value;
+    return 0;
+}
+
+/* One option with its value (NULL for flags). */
+static int apply_option(robot_options *o, int id, const char *next, char *error, size_t size)
+{
+    long value;
+    char *end;
+    char tail;
+    switch (id) {
+    case OPT_HELP:
+        o->help = 1;
+        return 0;
+    case OPT_ID:
+        if (parse_long(next, 1, 255, &value))
+            return fail(error, size, "--id needs a number from 1 to 255, not", next);
+        o->id = (int)value;
+        return 0;
+    case OPT_PTY:
+        return set_transport(o, TRANSPORT_PTY, error, size);
+    case OPT_PTY_LINK:
+        o->pty_link = next;
+        return 0;
+    case OPT_SERIAL:
+        o->serial_device = next;
+        return set_transport(o, TRANSPORT_SERIAL, error, size);
+    case OPT_BAUD:
+        if (parse_long(next, 50, 4000000, &value))
+            return fail(error, size, "--baud needs a baud rate, not", next);
+        o->baud = value;
+        o->baud_given = 1;
+        return 0;
+    case OPT_UDP: {
+        const char *colon = strrchr(next, ':');
+        size_t host_length = colon ? (size_t)(colon - next) : 0;
+        if (set_transport(o, TRANSPORT_UDP, error, size))
+            return -1;
+        if (!colon || host_length == 0 || host_length >= sizeof o->udp_host || parse_long(colon + 1, 1, 65535, &value))
+            return fail(error, size, "--udp needs HOST:PORT, not", next);
+        memcpy(o->udp_host, next, host_length);
+        o->udp_host[host_length] = '\0';
+        o->udp_port = (int)value;
+        return 0;
+    }
+    case OPT_LISTEN:
+        if (parse_long(next, 1, 65535, &value))
+            return fail(error, size, "--listen needs a port from 1 to 65535, not", next);
+        o->listen_port = (int)value;
+        return 0;
+    case OPT_TCP_LISTEN:
+        if (set_transport(o, TRANSPORT_TCP, error, size))
+            return -1;
+        if (parse_long(next, 1, 65535, &value))
+            return fail(error, size, "--tcp-listen needs a port from 1 to 65535, not", next);
+        o->tcp_port = (int)value;
+        return 0;
+    case OPT_EEPROM:
+        if (strlen(next) == 0 || strlen(next) >= sizeof o->eeprom_path - 8)
+            return fail(error, size, "--eeprom needs a file name of reasonable length", NULL);
+        strcpy(o->eeprom_path, next);
+        return 0;
+    case OPT_SEED:
+        errno = 0;
+        o->seed = strtoull(next, &end, 10);
+        if (errno || end == next || *end || next[0] == '-')
+            return fail(error, size, "--seed needs a non-negative integer, not", next);
+        o->seed_given = 1;
+        return 0;
+    case OPT_WHEEL_ERROR:
+        o->wheel_error = strtod(next, &end);
+        if (end == next || *end || o->wheel_error < -0.2 || o->wheel_error > 0.2)
+            return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
+        return 0;
+    case OPT_WORLD:
+        return take_file_name(&o->world_path, next, "--world needs a file name", error, size);
+    case OPT_POSE:
+        if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 ||
+            !isfinite(o->pose[0]) || !isfinite(o->pose[1]) || !isfinite(o->pose[2]))
+            return fail(error, size, "--pose needs X,Y,THETA (metres, metres, radians), not", next);
+        o->pose_given = 1;
+        return 0;
+    case OPT_TRUTH:
+        return take_file_name(&o->truth_path, next, "--truth needs a file name", error, size);
+    case OPT_SENSORS:
+        if (sim_sensor_set_parse(next, &o->sensors, error, size) != 0)
+            return -1;
+        o->sensors_given = 1;
+        return 0;
+    case OPT_LANDMARKS:
+        return take_file_name(&o->landmarks_path, next, "--landmarks needs a file name", error, size);
+    default:
+        return fail(error, size, "unknown argument", NULL);
+    }
+}
+
 int options_parse(robot_options *o, int argc, char **argv, char *error, size_t size)
 {
-    int i;
-    int seed_given = 0;
-    int baud_given = 0;
-    int sensors_given = 0;
-    long value;
+    char name[32];
+    int id;
     memset(o, 0, sizeof *o);
     o->baud = 115200;
     o->wheel_error = 0.002;
     o->sensors = SIM_SENSORS_DEFAULT;
-    for (i = 1; i < argc; ++i) {
-        const char *arg = argv[i];
-        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        int takes_value = strcmp(arg, "--id") == 0 || strcmp(arg, "--pty-link") == 0 ||
-                          strcmp(arg, "--serial") == 0 || strcmp(arg, "--baud") == 0 ||
-                          strcmp(arg, "--udp") == 0 || strcmp(arg, "--listen") == 0 ||
-                          strcmp(arg, "--tcp-listen") == 0 || strcmp(arg, "--eeprom") == 0 ||
-                          strcmp(arg, "--seed") == 0 || strcmp(arg, "--wheel-error") == 0 ||
-                          strcmp(arg, "--world") == 0 || strcmp(arg, "--pose") == 0 ||
-                          strcmp(arg, "--truth") == 0 || strcmp(arg, "--sensors") == 0 ||
-                          strcmp(arg, "--landmarks") == 0;
-        if (takes_value) {
-            if (!next)
-                return fail(error, size, "missing value after", arg);
-            ++i;
-        }
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            o->help = 1;
-        } else if (strcmp(arg, "--id") == 0) {
-            if (parse_long(next, 1, 255, &value))
-                return fail(error, size, "--id needs a number from 1 to 255, not", next);
-            o->id = (int)value;
-        } else if (strcmp(arg, "--pty") == 0) {
-            if (set_transport(o, TRANSPORT_PTY, error, size))
-                return -1;
-        } else if (strcmp(arg, "--pty-link") == 0) {
-            o->pty_link = next;
-        } else if (strcmp(arg, "--serial") == 0) {
-            if (set_transport(o, TRANSPORT_SERIAL, error, size))
-                return -1;
-            o->serial_device = next;
-        } else if (strcmp(arg, "--baud") == 0) {
-            if (parse_long(next, 50, 4000000, &value))
-                return fail(error, size, "--baud needs a baud rate, not", next);
-            o->baud = value;
-            baud_given = 1;
-        } else if (strcmp(arg, "--udp") == 0) {
-            const char *colon = strrchr(next, ':');
-            size_t host_length = colon ? (size_t)(colon - next) : 0;
-            if (set_transport(o, TRANSPORT_UDP, error, size))
-                return -1;
-            if (!colon || host_length == 0 || host_length >= sizeof o->udp_host || parse_long(colon + 1, 1, 65535, &value))
-                return fail(error, size, "--udp needs HOST:PORT, not", next);
-            memcpy(o->udp_host, next, host_length);
-            o->udp_host[host_length] = '\0';
-            o->udp_port = (int)value;
-        } else if (strcmp(arg, "--listen") == 0) {
-            if (parse_long(next, 1, 65535, &value))
-                return fail(error, size, "--listen needs a port from 1 to 65535, not", next);
-            o->listen_port = (int)value;
-        } else if (strcmp(arg, "--tcp-listen") == 0) {
-            if (set_transport(o, TRANSPORT_TCP, error, size))
-                return -1;
-            if (parse_long(next, 1, 65535, &value))
-                return fail(error, size, "--tcp-listen needs a port from 1 to 65535, not", next);
-            o->tcp_port = (int)value;
-        } else if (strcmp(arg, "--eeprom") == 0) {
-            if (strlen(next) == 0 || strlen(next) >= sizeof o->eeprom_path - 8)
-                return fail(error, size, "--eeprom needs a file name of reasonable length", NULL);
-            strcpy(o->eeprom_path, next);
-        } else if (strcmp(arg, "--seed") == 0) {
-            char *end;
-            errno = 0;
-            o->seed = strtoull(next, &end, 10);
-            if (errno || end == next || *end || next[0] == '-')
-                return fail(error, size, "--seed needs a non-negative integer, not", next);
-            seed_given = 1;
-        } else if (strcmp(arg, "--wheel-error") == 0) {
-            char *end;
-            o->wheel_error = strtod(next, &end);
-            if (end == next || *end || o->wheel_error < -0.2 || o->wheel_error > 0.2)
-                return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
-        } else if (strcmp(arg, "--world") == 0) {
-            if (strlen(next) == 0)
-                return fail(error, size, "--world needs a file name", NULL);
-            o->world_path = next;
-        } else if (strcmp(arg, "--pose") == 0) {
-            char tail;
-            if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 ||
-                !isfinite(o->pose[0]) || !isfinite(o->pose[1]) || !isfinite(o->pose[2]))
-                return fail(error, size, "--pose needs X,Y,THETA (metres, metres, radians), not", next);
-            o->pose_given = 1;
-        } else if (strcmp(arg, "--truth") == 0) {
-            if (strlen(next) == 0)
-                return fail(error, size, "--truth needs a file name", NULL);
-            o->truth_path = next;
-        } else if (strcmp(arg, "--sensors") == 0) {
-            if (sim_sensor_set_parse(next, &o->sensors, error, size) != 0)
-                return -1;
-            sensors_given = 1;
-        } else if (strcmp(arg, "--landmarks") == 0) {
-            if (strlen(next) == 0)
-                return fail(error, size, "--landmarks needs a file name", NULL);
-            o->landmarks_path = next;
-        } else {
-            return fail(error, size, "unknown argument", arg);
-        }
+    /* "-": arguments that are not options come back as 1, in order; ":": a missing value
+     * comes back as ':' (no message of getopt's own: opterr 0). optind 0 starts afresh. */
+    optind = 0;
+    opterr = 0;
+    while ((id = getopt_long(argc, argv, "-:h", long_options, NULL)) != -1) {
+        if (id == 1)
+            return fail(error, size, "unknown argument", optarg);
+        if (id == ':')
+            return fail(error, size, "missing value after", option_name(optopt, name, sizeof name));
+        if (id == '?')
+            return fail(error, size, "unknown argument", argv[optind - 1]);
+        if (apply_option(o, id, optarg, error, size) != 0)
+            return -1;
     }
     if (o->help)
         return 0;
@@ -209,7 +282,7 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         return fail(error, size, "give one transport: --pty, --serial, --udp or --tcp-listen", NULL);
     if (o->pty_link && o->transport != TRANSPORT_PTY)
         return fail(error, size, "--pty-link goes with --pty", NULL);
-    if (baud_given && o->transport != TRANSPORT_SERIAL)
+    if (o->baud_given && o->transport != TRANSPORT_SERIAL)
         return fail(error, size, "--baud goes with --serial", NULL);
     if (o->listen_port && o->transport != TRANSPORT_UDP)
         return fail(error, size, "--listen goes with --udp", NULL);
@@ -221,9 +294,9 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
         return fail(error, size, "--landmarks goes with --world", NULL);
     if (o->landmarks_path && !(o->sensors & SIM_SENSOR_LANDMARKS))
         return fail(error, size, "--landmarks needs the landmarks sensor in --sensors", NULL);
-    if (sensors_given && (o->sensors & SIM_SENSOR_LANDMARKS) && !o->world_path)
+    if (o->sensors_given && (o->sensors & SIM_SENSOR_LANDMARKS) && !o->world_path)
         return fail(error, size, "the landmark sensor needs --world (the default room has no landmarks)", NULL);
-    if (!seed_given)
+    if (!o->seed_given)
         o->seed = (uint64_t)o->id;
     if (!o->eeprom_path[0] && default_eeprom_path(o, error, size))
         return -1;

@@ -35,6 +35,8 @@ typedef struct robot_options {
     const char *landmarks_path; /* --landmarks: "ID X Y" lines (with --world) */
     unsigned sensors;          /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
     int help;
+    /* Which defaults an option replaced (for the checks across options). */
+    int seed_given, baud_given, sensors_given;
 } robot_options;
 
 /* Returns 0, or -1 with a one-line reason in error. */
