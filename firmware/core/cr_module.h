@@ -50,6 +50,27 @@ typedef struct cr_module_info {
     void (*settings_changed)(struct cr_robot *robot);
 } cr_module_info;
 
+/* What every module file states alike, said once here. In a module file, after its
+ * tables settings_fields and data_fields and its `defaults`:
+ *   CR_MODULE_LAYOUTS(battery);        the layouts "battery" of both tables
+ *   CR_FITTED_WITH(battery)            fitted(): the board has HAL hook hal->battery
+ *   const cr_module_info cr_module_battery = {
+ *       CR_MODULE_COMMON(CR_MOD_BATTERY, battery), ...its hooks and default_general };
+ * where `battery` is the module's member of cr_robot and its name on the wire. */
+#define CR_MODULE_LAYOUTS(member)                                                     \
+    static const cr_layout settings_layout = CR_LAYOUT(#member, settings_fields); \
+    static const cr_layout data_layout = CR_LAYOUT(#member, data_fields)
+#define CR_FITTED_WITH(hook)                 \
+    static int fitted(const cr_hal *hal)     \
+    {                                        \
+        return hal->hook != NULL;            \
+    }
+#define CR_MODULE_COMMON(module_id, member)                                                          \
+    .id = module_id, .name = #member, .settings_layout = &settings_layout, .data_layout = &data_layout, \
+    .settings_offset = offsetof(struct cr_robot, member.settings),                                     \
+    .settings_size = sizeof(((struct cr_robot *)0)->member.settings),                                   \
+    .data_offset = offsetof(struct cr_robot, member.data), .default_settings = &defaults
+
 /* The descriptor of module id (1..CR_MODULE_COUNT), NULL for any other id. */
 const cr_module_info *cr_module_find(uint8_t id);
 

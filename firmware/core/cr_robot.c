@@ -60,7 +60,7 @@ void cr_robot_report_error(cr_robot *robot, uint8_t module, uint8_t code, uint16
     cr_robot_queue_report(robot, robot->communication.settings.report_destination, CR_PT_ERROR, bytes, w.length);
 }
 
-void cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail)
+int cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail)
 {
     cr_module_runtime *rt = &robot->runtime[module];
     uint16_t bit = (uint16_t)(1u << (detail % 16u));
@@ -68,12 +68,13 @@ void cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t 
         rt->failing_mask = (uint16_t)(rt->failing_mask & ~bit);
         if (rt->failing_mask == 0)
             rt->consecutive_failures = 0;
-        return;
+        return 1;
     }
     rt->consecutive_failures++;
     if (!(rt->failing_mask & bit) || rt->consecutive_failures % CR_POLL_FAILURE_REPEAT == 0)
         cr_robot_report_error(robot, module, CR_ERR_POLL_FAILED, detail);
     rt->failing_mask = (uint16_t)(rt->failing_mask | bit);
+    return 0;
 }
 
 void cr_robot_send_layout(cr_robot *robot, uint8_t type, const cr_layout *layout, const void *data_struct)
@@ -255,12 +256,9 @@ void cr_robot_receive(cr_robot *robot, const uint8_t *bytes, size_t n)
 static void read_encoders(cr_robot *robot)
 {
     int32_t left, right, delta_left, delta_right;
-    int status;
     if (!robot->hal.encoders)
         return;
-    status = robot->hal.encoders(robot->hal.user, &left, &right);
-    cr_robot_poll_result(robot, CR_MOD_DEAD_RECKONING, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_DEAD_RECKONING, robot->hal.encoders(robot->hal.user, &left, &right), 0))
         return;
     if (!robot->encoders_primed) {
         robot->encoder_left_last = left;

@@ -116,8 +116,10 @@ int cr_robot_module_fitted(const cr_robot *robot, uint8_t module);
 /* Builds a report frame and queues it; on a full queue counts tx_dropped. Returns 1 when queued. */
 int cr_robot_queue_report(cr_robot *robot, uint8_t dst, uint8_t type, const uint8_t *payload, uint16_t n);
 void cr_robot_report_error(cr_robot *robot, uint8_t module, uint8_t code, uint16_t detail);
-/* Records the result of a sensor poll; failures are reported rate-limited. */
-void cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail);
+/* Records the result of a sensor poll (status 0 = success); failures are reported
+ * rate-limited. Returns 1 when the poll succeeded:
+ *   if (!cr_robot_poll_result(robot, CR_MOD_IMU, robot->hal.imu(robot->hal.user, &s), 0)) return; */
+int cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail);
 void cr_robot_send_settings(cr_robot *robot, uint8_t module);
 void cr_robot_send_data(cr_robot *robot, uint8_t module);
 /* Encodes data_struct with layout as a data report of module (laser fragments). */

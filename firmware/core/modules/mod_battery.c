@@ -16,8 +16,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, charge_percent, "charge", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("battery", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("battery", data_fields);
+CR_MODULE_LAYOUTS(battery);
+CR_FITTED_WITH(battery)
 
 /* A 12 V, 7 Ah lead-acid pack. */
 static const cr_battery_settings defaults = {11000u, 7000u};
@@ -34,9 +34,7 @@ static void acquire(cr_robot *robot)
     cr_battery_sample sample;
     uint32_t now = robot->hal.now_ms(robot->hal.user);
     float low = (float)b->settings.low_voltage_mv * 1e-3f;
-    int status = robot->hal.battery(robot->hal.user, &sample);
-    cr_robot_poll_result(robot, CR_MOD_BATTERY, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_BATTERY, robot->hal.battery(robot->hal.user, &sample), 0))
         return;
     if (!b->has_sample) {
         float span = low * (FULL_OVER_LOW - 1.0f);
@@ -65,20 +63,8 @@ static void refresh_data(cr_robot *robot)
     b->data.charge_percent = cr_round_u8(b->charge_percent);
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->battery != NULL;
-}
-
 const cr_module_info cr_module_battery = {
-    .id = CR_MOD_BATTERY,
-    .name = "battery",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, battery.settings),
-    .settings_size = sizeof(cr_battery_settings),
-    .data_offset = offsetof(cr_robot, battery.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_BATTERY, battery),
     .default_general = {1, 50, 1, 250}, /* sample every second, report every 5 s */
     .fitted = fitted,
     .acquire = acquire,

@@ -14,8 +14,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, pressed, "pressed", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("bumpers", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("bumpers", data_fields);
+CR_MODULE_LAYOUTS(bumpers);
+CR_FITTED_WITH(bumpers)
 
 static const cr_bumpers_settings defaults = {2u, 1u}; /* front and rear */
 
@@ -25,9 +25,7 @@ static void acquire(cr_robot *robot)
     uint8_t pressed = 0;
     uint8_t mask = (uint8_t)((1u << b->settings.sensor_count) - 1u);
     uint8_t new_contacts;
-    int status = robot->hal.bumpers(robot->hal.user, &pressed);
-    cr_robot_poll_result(robot, CR_MOD_BUMPERS, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_BUMPERS, robot->hal.bumpers(robot->hal.user, &pressed), 0))
         return;
     pressed &= mask;
     new_contacts = (uint8_t)(pressed & (uint8_t)~b->pressed);
@@ -50,20 +48,8 @@ static void refresh_data(cr_robot *robot)
     robot->bumpers.data.pressed = robot->bumpers.pressed;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->bumpers != NULL;
-}
-
 const cr_module_info cr_module_bumpers = {
-    .id = CR_MOD_BUMPERS,
-    .name = "bumpers",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, bumpers.settings),
-    .settings_size = sizeof(cr_bumpers_settings),
-    .data_offset = offsetof(cr_robot, bumpers.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_BUMPERS, bumpers),
     .default_general = {1, 1, 0, 10},
     .fitted = fitted,
     .acquire = acquire,

@@ -20,8 +20,7 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, uptime_ms, "uptime", CR_T_U32, -3),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("communication", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("communication", data_fields);
+CR_MODULE_LAYOUTS(communication);
 
 /* robot_id is replaced by the start-up ID when the defaults are loaded. */
 static const cr_communication_settings defaults = {1, 0, 0, 1, 20};
@@ -44,14 +43,7 @@ static void settings_changed(cr_robot *robot)
 }
 
 const cr_module_info cr_module_communication = {
-    .id = CR_MOD_COMMUNICATION,
-    .name = "communication",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, communication.settings),
-    .settings_size = sizeof(cr_communication_settings),
-    .data_offset = offsetof(cr_robot, communication.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_COMMUNICATION, communication),
     .default_general = {1, 1, 0, 50},
     .refresh_data = refresh_data,
     .settings_changed = settings_changed,

@@ -21,8 +21,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, accepted, "accepted", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("compass", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("compass", data_fields);
+CR_MODULE_LAYOUTS(compass);
+CR_FITTED_WITH(compass)
 
 static const cr_compass_settings defaults = {20u, 0};
 
@@ -30,9 +30,7 @@ static void acquire(cr_robot *robot)
 {
     cr_compass *c = &robot->compass;
     cr_compass_sample sample;
-    int status = robot->hal.compass(robot->hal.user, &sample);
-    cr_robot_poll_result(robot, CR_MOD_COMPASS, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_COMPASS, robot->hal.compass(robot->hal.user, &sample), 0))
         return;
     c->sample = sample;
     c->heading_deg = fmodf(sample.heading_deg + (float)c->settings.declination_cdeg * 0.01f, 360.0f);
@@ -61,20 +59,8 @@ static void refresh_data(cr_robot *robot)
     c->data.accepted = c->accepted;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->compass != NULL;
-}
-
 const cr_module_info cr_module_compass = {
-    .id = CR_MOD_COMPASS,
-    .name = "compass",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, compass.settings),
-    .settings_size = sizeof(cr_compass_settings),
-    .data_offset = offsetof(cr_robot, compass.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_COMPASS, compass),
     .default_general = {1, 5, 1, 50}, /* a heading report every second */
     .fitted = fitted,
     .acquire = acquire,

@@ -28,8 +28,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, right_ticks, "right_ticks", CR_T_I32, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("dead_reckoning", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("dead_reckoning", data_fields);
+CR_MODULE_LAYOUTS(dead_reckoning);
+CR_FITTED_WITH(encoders)
 
 /* A small indoor robot: 10 cm wheels, 35 cm base, 30:1 gear, 500-pulse encoders. */
 static const cr_dead_reckoning_settings defaults = {0.1f, 30.0f, 500u, 0.35f, 1.0f, 1.0f, 1.0f};
@@ -87,20 +87,8 @@ static void refresh_data(cr_robot *robot)
     d->right_ticks = dr->right_total;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->encoders != NULL;
-}
-
 const cr_module_info cr_module_dead_reckoning = {
-    .id = CR_MOD_DEAD_RECKONING,
-    .name = "dead_reckoning",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, dead_reckoning.settings),
-    .settings_size = sizeof(cr_dead_reckoning_settings),
-    .data_offset = offsetof(cr_robot, dead_reckoning.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_DEAD_RECKONING, dead_reckoning),
     .default_general = {1, 1, 1, 5}, /* odometry at 10 Hz with a 20 ms tick */
     .fitted = fitted,
     .refresh_data = refresh_data,

@@ -29,8 +29,8 @@ static const cr_field data_fields[] = {
     CR_GROUP_REST(D, point, "point", point_count, point_fields, 3),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("depth_camera", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("depth_camera", data_fields);
+CR_MODULE_LAYOUTS(depth_camera);
+CR_FITTED_WITH(depth_cloud)
 
 /* 40 x 30 points of a 58 x 45 degree camera out to 4 m: 1200 points, 30 fragments,
  * 7.6 kB per cloud, so one cloud a second fits a 115200 baud radio next to the laser. */
@@ -54,7 +54,6 @@ static void acquire(cr_robot *robot)
     cr_depth_camera *c = &robot->depth_camera;
     cr_depth_request request;
     uint16_t count = 0;
-    int status;
     if (streaming(c))
         return;
     request.width = c->settings.width;
@@ -62,9 +61,7 @@ static void acquire(cr_robot *robot)
     request.hfov_cdeg = c->settings.hfov_cdeg;
     request.vfov_cdeg = c->settings.vfov_cdeg;
     request.max_range_mm = c->settings.max_range_mm;
-    status = robot->hal.depth_cloud(robot->hal.user, &request, c->cloud, &count);
-    cr_robot_poll_result(robot, CR_MOD_DEPTH_CAMERA, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_DEPTH_CAMERA, robot->hal.depth_cloud(robot->hal.user, &request, c->cloud, &count), 0))
         return;
     c->cloud_count = count > CR_DEPTH_MAX_POINTS ? (uint16_t)CR_DEPTH_MAX_POINTS : count;
     c->cloud_id++;
@@ -131,20 +128,8 @@ static void settings_changed(cr_robot *robot)
     c->next_fragment = c->fragment_count = 0;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->depth_cloud != NULL;
-}
-
 const cr_module_info cr_module_depth_camera = {
-    .id = CR_MOD_DEPTH_CAMERA,
-    .name = "depth_camera",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, depth_camera.settings),
-    .settings_size = sizeof(cr_depth_camera_settings),
-    .data_offset = offsetof(cr_robot, depth_camera.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_DEPTH_CAMERA, depth_camera),
     .default_general = {1, 50, 1, 50}, /* one cloud a second with a 20 ms tick */
     .fitted = fitted,
     .acquire = acquire,

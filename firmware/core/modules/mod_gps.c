@@ -17,8 +17,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, satellites, "satellites", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("gps", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("gps", data_fields);
+CR_MODULE_LAYOUTS(gps);
+CR_FITTED_WITH(gps)
 
 /* Zagreb, where the thesis robots ran; the host simulator puts its room there too. */
 static const cr_gps_settings defaults = {458150000L, 159819000L};
@@ -26,9 +26,7 @@ static const cr_gps_settings defaults = {458150000L, 159819000L};
 static void acquire(cr_robot *robot)
 {
     cr_gps_sample sample;
-    int status = robot->hal.gps(robot->hal.user, &sample);
-    cr_robot_poll_result(robot, CR_MOD_GPS, status, 0);
-    if (status == 0)
+    if (cr_robot_poll_result(robot, CR_MOD_GPS, robot->hal.gps(robot->hal.user, &sample), 0))
         robot->gps.sample = sample;
 }
 
@@ -42,20 +40,8 @@ static void refresh_data(cr_robot *robot)
     g->data.satellites = g->sample.satellites;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->gps != NULL;
-}
-
 const cr_module_info cr_module_gps = {
-    .id = CR_MOD_GPS,
-    .name = "gps",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, gps.settings),
-    .settings_size = sizeof(cr_gps_settings),
-    .data_offset = offsetof(cr_robot, gps.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_GPS, gps),
     .default_general = {1, 50, 1, 50},
     .fitted = fitted,
     .acquire = acquire,

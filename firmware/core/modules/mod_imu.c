@@ -20,8 +20,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, gz_mrad_s, "gz", CR_T_I16, -3),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("imu", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("imu", data_fields);
+CR_MODULE_LAYOUTS(imu);
+CR_FITTED_WITH(imu)
 
 static const cr_imu_settings defaults = {250u, 2u};
 
@@ -32,9 +32,7 @@ static void acquire(cr_robot *robot)
 {
     cr_imu *imu = &robot->imu;
     cr_imu_sample sample;
-    int status = robot->hal.imu(robot->hal.user, &sample);
-    cr_robot_poll_result(robot, CR_MOD_IMU, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_IMU, robot->hal.imu(robot->hal.user, &sample), 0))
         return;
     imu->sample = sample;
     imu->sample_time_ms = robot->hal.now_ms(robot->hal.user);
@@ -60,20 +58,8 @@ static void refresh_data(cr_robot *robot)
     imu->data.gz_mrad_s = clip(imu->sample.gz, g, 1e3f);
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->imu != NULL;
-}
-
 const cr_module_info cr_module_imu = {
-    .id = CR_MOD_IMU,
-    .name = "imu",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, imu.settings),
-    .settings_size = sizeof(cr_imu_settings),
-    .data_offset = offsetof(cr_robot, imu.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_IMU, imu),
     .default_general = {1, 1, 1, 5},
     .fitted = fitted,
     .acquire = acquire,

@@ -16,8 +16,8 @@ static const cr_field data_fields[] = {
     CR_ARRAY_COUNTED(D, range_mm, "range", CR_T_U16, -3, count),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("infrared", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("infrared", data_fields);
+CR_MODULE_LAYOUTS(infrared);
+CR_FITTED_WITH(infrared_range)
 
 /* Four Sharp-style sensors of 1.5 m reach. */
 static const cr_infrared_settings defaults = {4u, 1500u};
@@ -28,9 +28,7 @@ static void acquire(cr_robot *robot)
     uint8_t i;
     for (i = 0; i < ir->settings.sensor_count; ++i) {
         uint16_t range = 0;
-        int status = robot->hal.infrared_range(robot->hal.user, i, &range);
-        cr_robot_poll_result(robot, CR_MOD_INFRARED, status, i);
-        if (status != 0)
+        if (!cr_robot_poll_result(robot, CR_MOD_INFRARED, robot->hal.infrared_range(robot->hal.user, i, &range), i))
             continue;
         ir->range_mm[i] = range > ir->settings.max_range_mm ? 0 : range;
     }
@@ -48,20 +46,8 @@ static void settings_changed(cr_robot *robot)
     memset(robot->infrared.range_mm, 0, sizeof robot->infrared.range_mm);
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->infrared_range != NULL;
-}
-
 const cr_module_info cr_module_infrared = {
-    .id = CR_MOD_INFRARED,
-    .name = "infrared",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, infrared.settings),
-    .settings_size = sizeof(cr_infrared_settings),
-    .data_offset = offsetof(cr_robot, infrared.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_INFRARED, infrared),
     .default_general = {1, 2, 1, 10},
     .fitted = fitted,
     .acquire = acquire,

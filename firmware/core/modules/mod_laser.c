@@ -22,8 +22,8 @@ static const cr_field data_fields[] = {
     CR_ARRAY_REST(D, range_mm, "range", CR_T_U16, -3, range_count),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("laser", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("laser", data_fields);
+CR_MODULE_LAYOUTS(laser);
+CR_FITTED_WITH(laser_scan)
 
 /* A SICK-style 180 degree scanner at 0.5 degree: 361 ranges, three fragments. */
 static const cr_laser_settings defaults = {18000u, 50u, 20000u};
@@ -37,14 +37,11 @@ static void acquire(cr_robot *robot)
 {
     cr_laser *l = &robot->laser;
     cr_laser_request request;
-    int status;
     request.count = cr_laser_range_count(&l->settings);
     request.angle_step_cdeg = l->settings.resolution_cdeg;
     request.angle_min_cdeg = (int16_t)-(int16_t)(l->settings.fov_cdeg / 2u);
     request.max_range_mm = l->settings.max_range_mm;
-    status = robot->hal.laser_scan(robot->hal.user, &request, l->ranges_mm);
-    cr_robot_poll_result(robot, CR_MOD_LASER, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_LASER, robot->hal.laser_scan(robot->hal.user, &request, l->ranges_mm), 0))
         return;
     l->scan = request;
     l->scan_id++;
@@ -90,20 +87,8 @@ static void settings_changed(cr_robot *robot)
     robot->laser.has_scan = 0; /* the old scan has the old geometry */
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->laser_scan != NULL;
-}
-
 const cr_module_info cr_module_laser = {
-    .id = CR_MOD_LASER,
-    .name = "laser",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, laser.settings),
-    .settings_size = sizeof(cr_laser_settings),
-    .data_offset = offsetof(cr_robot, laser.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_LASER, laser),
     .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick */
     .fitted = fitted,
     .acquire = acquire,

@@ -20,8 +20,8 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, temperature_c, "temperature", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("motor_driver", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("motor_driver", data_fields);
+CR_MODULE_LAYOUTS(motor_driver);
+CR_FITTED_WITH(motor_output)
 
 /* 0x58 is the MD03's factory address (0xB0 as an 8-bit bus address); 10 A limit. */
 static const cr_motor_driver_settings defaults = {0x58u, 0u, 100u, 100u};
@@ -71,20 +71,8 @@ static void refresh_data(cr_robot *robot)
     md->data.temperature_c = md->status.temperature_c;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->motor_output != NULL;
-}
-
 const cr_module_info cr_module_motor_driver = {
-    .id = CR_MOD_MOTOR_DRIVER,
-    .name = "motor_driver",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, motor_driver.settings),
-    .settings_size = sizeof(cr_motor_driver_settings),
-    .data_offset = offsetof(cr_robot, motor_driver.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_MOTOR_DRIVER, motor_driver),
     .default_general = {1, 10, 0, 50},
     .fitted = fitted,
     .acquire = acquire,

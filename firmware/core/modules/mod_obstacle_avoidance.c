@@ -15,8 +15,7 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, action, "action", CR_T_U8, 0),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("obstacle_avoidance", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("obstacle_avoidance", data_fields);
+CR_MODULE_LAYOUTS(obstacle_avoidance);
 
 static const cr_obstacle_avoidance_settings defaults = {250u, 600u};
 
@@ -100,14 +99,7 @@ static void settings_changed(cr_robot *robot)
 }
 
 const cr_module_info cr_module_obstacle_avoidance = {
-    .id = CR_MOD_OBSTACLE_AVOIDANCE,
-    .name = "obstacle_avoidance",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, obstacle_avoidance.settings),
-    .settings_size = sizeof(cr_obstacle_avoidance_settings),
-    .data_offset = offsetof(cr_robot, obstacle_avoidance.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_OBSTACLE_AVOIDANCE, obstacle_avoidance),
     .default_general = {1, 1, 0, 10},
     .acquire = acquire,
     .refresh_data = refresh_data,

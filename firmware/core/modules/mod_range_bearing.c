@@ -19,8 +19,8 @@ static const cr_field data_fields[] = {
     CR_ARRAY_COUNTED(D, bearing_mrad, "bearing", CR_T_I16, -3, count),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("range_bearing", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("range_bearing", data_fields);
+CR_MODULE_LAYOUTS(range_bearing);
+CR_FITTED_WITH(landmarks)
 
 /* An RFID reader of 8 m reach all round, as the simulator's landmark sensor. */
 static const cr_range_bearing_settings defaults = {8000u, 36000u};
@@ -30,13 +30,10 @@ static void acquire(cr_robot *robot)
     cr_range_bearing *rb = &robot->range_bearing;
     cr_landmark_request request;
     uint8_t count = 0;
-    int status;
     request.max_range_mm = rb->settings.max_range_mm;
     request.fov_cdeg = rb->settings.fov_cdeg;
     request.capacity = (uint8_t)CR_MAX_LANDMARKS;
-    status = robot->hal.landmarks(robot->hal.user, &request, rb->seen, &count);
-    cr_robot_poll_result(robot, CR_MOD_RANGE_BEARING, status, 0);
-    if (status != 0)
+    if (!cr_robot_poll_result(robot, CR_MOD_RANGE_BEARING, robot->hal.landmarks(robot->hal.user, &request, rb->seen, &count), 0))
         return;
     rb->seen_count = count > CR_MAX_LANDMARKS ? (uint8_t)CR_MAX_LANDMARKS : count;
     rb->fresh = 1;
@@ -68,20 +65,8 @@ static void settings_changed(cr_robot *robot)
     robot->range_bearing.fresh = 0;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->landmarks != NULL;
-}
-
 const cr_module_info cr_module_range_bearing = {
-    .id = CR_MOD_RANGE_BEARING,
-    .name = "range_bearing",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, range_bearing.settings),
-    .settings_size = sizeof(cr_range_bearing_settings),
-    .data_offset = offsetof(cr_robot, range_bearing.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_RANGE_BEARING, range_bearing),
     .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick, each scan reported */
     .fitted = fitted,
     .acquire = acquire,

@@ -16,8 +16,8 @@ static const cr_field data_fields[] = {
     CR_ARRAY_COUNTED(D, echo_us, "echo", CR_T_U16, 0, count),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("ultrasonic", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("ultrasonic", data_fields);
+CR_MODULE_LAYOUTS(ultrasonic);
+CR_FITTED_WITH(ultrasonic_echo)
 
 /* Eight sensors in a ring; 30 ms is an echo from about 5 m. */
 static const cr_ultrasonic_settings defaults = {8u, 30000u};
@@ -27,15 +27,13 @@ static void acquire(cr_robot *robot)
     cr_ultrasonic *us = &robot->ultrasonic;
     uint8_t index = us->next_sensor;
     uint16_t echo = 0;
-    int status;
     if (us->settings.sensor_count == 0)
         return;
     if (index >= us->settings.sensor_count)
         index = 0;
-    status = robot->hal.ultrasonic_echo(robot->hal.user, index, us->settings.max_echo_us, &echo);
-    if (status == 0)
+    if (cr_robot_poll_result(robot, CR_MOD_ULTRASONIC,
+                             robot->hal.ultrasonic_echo(robot->hal.user, index, us->settings.max_echo_us, &echo), index))
         us->echo_us[index] = echo > us->settings.max_echo_us ? 0 : echo;
-    cr_robot_poll_result(robot, CR_MOD_ULTRASONIC, status, index);
     us->next_sensor = (uint8_t)((index + 1u) % us->settings.sensor_count);
 }
 
@@ -53,20 +51,8 @@ static void settings_changed(cr_robot *robot)
     us->next_sensor = 0;
 }
 
-static int fitted(const cr_hal *hal)
-{
-    return hal->ultrasonic_echo != NULL;
-}
-
 const cr_module_info cr_module_ultrasonic = {
-    .id = CR_MOD_ULTRASONIC,
-    .name = "ultrasonic",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, ultrasonic.settings),
-    .settings_size = sizeof(cr_ultrasonic_settings),
-    .data_offset = offsetof(cr_robot, ultrasonic.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_ULTRASONIC, ultrasonic),
     .default_general = {1, 2, 1, 10},
     .fitted = fitted,
     .acquire = acquire,

@@ -24,8 +24,7 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, measured_right_mm_s, "measured_right", CR_T_I16, -3),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("velocity_pid", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("velocity_pid", data_fields);
+CR_MODULE_LAYOUTS(velocity_pid);
 
 /* Gains in duty percent per m/s of speed error, tuned on the host physics
  * (1 m/s at full duty, 0.1 s motor time constant). */
@@ -127,14 +126,7 @@ static int fitted(const cr_hal *hal)
 }
 
 const cr_module_info cr_module_velocity_pid = {
-    .id = CR_MOD_VELOCITY_PID,
-    .name = "velocity_pid",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, velocity_pid.settings),
-    .settings_size = sizeof(cr_velocity_pid_settings),
-    .data_offset = offsetof(cr_robot, velocity_pid.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_VELOCITY_PID, velocity_pid),
     .default_general = {1, 1, 0, 10},
     .fitted = fitted,
     .refresh_data = refresh_data,

@@ -25,8 +25,7 @@ static const cr_field data_fields[] = {
     CR_FIELD(D, distance_mm, "distance", CR_T_U16, -3),
 };
 #undef D
-static const cr_layout settings_layout = CR_LAYOUT("waypoint_navigation", settings_fields);
-static const cr_layout data_layout = CR_LAYOUT("waypoint_navigation", data_fields);
+CR_MODULE_LAYOUTS(waypoint_navigation);
 
 /* k_alpha > k_rho > 0 keeps the polar controller stable (SPEC §9). */
 static const cr_waypoint_navigation_settings defaults = {0.8f, 2.0f, 1.5f, 50u, 50u, 300u, 1000u};
@@ -134,14 +133,7 @@ static void refresh_data(cr_robot *robot)
 }
 
 const cr_module_info cr_module_waypoint_navigation = {
-    .id = CR_MOD_WAYPOINT_NAVIGATION,
-    .name = "waypoint_navigation",
-    .settings_layout = &settings_layout,
-    .data_layout = &data_layout,
-    .settings_offset = offsetof(cr_robot, waypoint_navigation.settings),
-    .settings_size = sizeof(cr_waypoint_navigation_settings),
-    .data_offset = offsetof(cr_robot, waypoint_navigation.data),
-    .default_settings = &defaults,
+    CR_MODULE_COMMON(CR_MOD_WAYPOINT_NAVIGATION, waypoint_navigation),
     .default_general = {1, 1, 1, 25},
     .refresh_data = refresh_data,
 };
