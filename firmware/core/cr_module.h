@@ -32,7 +32,7 @@ typedef struct cr_module_info {
     uint16_t settings_size;
     uint16_t data_offset;               /* offsetof(cr_robot, <module>.data) */
     const void *default_settings;
-    cr_general_settings default_general;
+    const cr_general_settings *default_general;
     /* 1 when the board has the hardware; NULL = always (virtual modules). */
     int (*fitted)(const cr_hal *hal);
     /* Input phase, every scan_interval ticks while enabled. */
@@ -51,11 +51,11 @@ typedef struct cr_module_info {
 } cr_module_info;
 
 /* What every module file states alike, said once here. In a module file, after its
- * tables settings_fields and data_fields and its `defaults`:
+ * tables settings_fields and data_fields, its `defaults` and `default_general`:
  *   CR_MODULE_LAYOUTS(battery);        the layouts "battery" of both tables
  *   CR_FITTED_WITH(battery)            fitted(): the board has HAL hook hal->battery
  *   const cr_module_info cr_module_battery = {
- *       CR_MODULE_COMMON(CR_MOD_BATTERY, battery), ...its hooks and default_general };
+ *       CR_MODULE_COMMON(CR_MOD_BATTERY, battery), ...its hooks };
  * where `battery` is the module's member of cr_robot and its name on the wire. */
 #define CR_MODULE_LAYOUTS(member)                                                     \
     static const cr_layout settings_layout = CR_LAYOUT(#member, settings_fields); \
@@ -69,7 +69,8 @@ typedef struct cr_module_info {
     .id = module_id, .name = #member, .settings_layout = &settings_layout, .data_layout = &data_layout, \
     .settings_offset = offsetof(struct cr_robot, member.settings),                                     \
     .settings_size = sizeof(((struct cr_robot *)0)->member.settings),                                   \
-    .data_offset = offsetof(struct cr_robot, member.data), .default_settings = &defaults
+    .data_offset = offsetof(struct cr_robot, member.data), .default_settings = &defaults,                \
+    .default_general = &default_general
 
 /* The descriptor of module id (1..CR_MODULE_COUNT), NULL for any other id. */
 const cr_module_info *cr_module_find(uint8_t id);

@@ -163,7 +163,7 @@ void cr_robot_load_defaults(cr_robot *robot, uint8_t module)
     const cr_module_info *info = cr_module_find(module);
     if (!info)
         return;
-    robot->general[module] = info->default_general;
+    robot->general[module] = *info->default_general;
     memcpy(settings_of(robot, info), info->default_settings, info->settings_size);
     if (module == CR_MOD_COMMUNICATION)
         robot->communication.settings.robot_id = robot->start_id;

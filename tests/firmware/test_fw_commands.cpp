@@ -70,10 +70,10 @@ class TestFwCommands : public QObject {
       int size = 4;
       for (int i = 0; i < info->settings_layout->count; ++i) size += cr_type_size(info->settings_layout->fields[i].type);
       QCOMPARE(int(s->payload.size()), size);
-      QCOMPARE(s->payload[0], info->default_general.enable);
-      QCOMPARE(s->payload[1], info->default_general.scan_interval);
-      QCOMPARE(s->payload[2], info->default_general.auto_report);
-      QCOMPARE(s->payload[3], info->default_general.report_interval);
+      QCOMPARE(s->payload[0], info->default_general->enable);
+      QCOMPARE(s->payload[1], info->default_general->scan_interval);
+      QCOMPARE(s->payload[2], info->default_general->auto_report);
+      QCOMPARE(s->payload[3], info->default_general->report_interval);
       QCOMPARE(ackStatus(reports, CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_OK));
     }
     // The specific defaults of the brief: 20 ms tick, auto-ACK on, broadcast destinations.

@@ -21,6 +21,7 @@ CR_FITTED_WITH(battery)
 
 /* A 12 V, 7 Ah lead-acid pack. */
 static const cr_battery_settings defaults = {11000u, 7000u};
+static const cr_general_settings default_general = {1, 50, 1, 250}; /* sample every second, report every 5 s */
 
 /* Low-battery warnings re-arm only after the voltage recovers by this much. */
 #define LOW_VOLTAGE_HYSTERESIS_V 0.2f
@@ -65,7 +66,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_battery = {
     CR_MODULE_COMMON(CR_MOD_BATTERY, battery),
-    .default_general = {1, 50, 1, 250}, /* sample every second, report every 5 s */
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

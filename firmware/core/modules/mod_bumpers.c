@@ -18,6 +18,7 @@ CR_MODULE_LAYOUTS(bumpers);
 CR_FITTED_WITH(bumpers)
 
 static const cr_bumpers_settings defaults = {2u, 1u}; /* front and rear */
+static const cr_general_settings default_general = {1, 1, 0, 10};
 
 static void acquire(cr_robot *robot)
 {
@@ -50,7 +51,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_bumpers = {
     CR_MODULE_COMMON(CR_MOD_BUMPERS, bumpers),
-    .default_general = {1, 1, 0, 10},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -24,6 +24,7 @@ CR_MODULE_LAYOUTS(communication);
 
 /* robot_id is replaced by the start-up ID when the defaults are loaded. */
 static const cr_communication_settings defaults = {1, 0, 0, 1, 20};
+static const cr_general_settings default_general = {1, 1, 0, 50};
 
 static void refresh_data(cr_robot *robot)
 {
@@ -44,7 +45,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_communication = {
     CR_MODULE_COMMON(CR_MOD_COMMUNICATION, communication),
-    .default_general = {1, 1, 0, 50},
     .refresh_data = refresh_data,
     .settings_changed = settings_changed,
 };

@@ -25,6 +25,7 @@ CR_MODULE_LAYOUTS(compass);
 CR_FITTED_WITH(compass)
 
 static const cr_compass_settings defaults = {20u, 0};
+static const cr_general_settings default_general = {1, 5, 1, 50}; /* a heading report every second */
 
 static void acquire(cr_robot *robot)
 {
@@ -61,7 +62,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_compass = {
     CR_MODULE_COMMON(CR_MOD_COMPASS, compass),
-    .default_general = {1, 5, 1, 50}, /* a heading report every second */
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

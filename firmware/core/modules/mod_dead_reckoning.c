@@ -33,6 +33,7 @@ CR_FITTED_WITH(encoders)
 
 /* A small indoor robot: 10 cm wheels, 35 cm base, 30:1 gear, 500-pulse encoders. */
 static const cr_dead_reckoning_settings defaults = {0.1f, 30.0f, 500u, 0.35f, 1.0f, 1.0f, 1.0f};
+static const cr_general_settings default_general = {1, 1, 1, 5}; /* odometry at 10 Hz with a 20 ms tick */
 
 float cr_dead_reckoning_metres_per_count(const cr_dead_reckoning_settings *s)
 {
@@ -89,7 +90,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_dead_reckoning = {
     CR_MODULE_COMMON(CR_MOD_DEAD_RECKONING, dead_reckoning),
-    .default_general = {1, 1, 1, 5}, /* odometry at 10 Hz with a 20 ms tick */
     .fitted = fitted,
     .refresh_data = refresh_data,
 };

@@ -35,6 +35,7 @@ CR_FITTED_WITH(depth_cloud)
 /* 40 x 30 points of a 58 x 45 degree camera out to 4 m: 1200 points, 30 fragments,
  * 7.6 kB per cloud, so one cloud a second fits a 115200 baud radio next to the laser. */
 static const cr_depth_camera_settings defaults = {40u, 30u, 5800u, 4500u, 4000u};
+static const cr_general_settings default_general = {1, 50, 1, 50}; /* one cloud a second with a 20 ms tick */
 
 uint8_t cr_depth_camera_fragment_count(uint16_t n)
 {
@@ -130,7 +131,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_depth_camera = {
     CR_MODULE_COMMON(CR_MOD_DEPTH_CAMERA, depth_camera),
-    .default_general = {1, 50, 1, 50}, /* one cloud a second with a 20 ms tick */
     .fitted = fitted,
     .acquire = acquire,
     .send_data = send_data,

@@ -22,6 +22,7 @@ CR_FITTED_WITH(gps)
 
 /* Zagreb, where the thesis robots ran; the host simulator puts its room there too. */
 static const cr_gps_settings defaults = {458150000L, 159819000L};
+static const cr_general_settings default_general = {1, 50, 1, 50};
 
 static void acquire(cr_robot *robot)
 {
@@ -42,7 +43,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_gps = {
     CR_MODULE_COMMON(CR_MOD_GPS, gps),
-    .default_general = {1, 50, 1, 50},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -24,6 +24,7 @@ CR_MODULE_LAYOUTS(imu);
 CR_FITTED_WITH(imu)
 
 static const cr_imu_settings defaults = {250u, 2u};
+static const cr_general_settings default_general = {1, 1, 1, 5};
 
 #define STANDARD_GRAVITY 9.80665f
 #define DEG_TO_RAD (CR_PI / 180.0f)
@@ -60,7 +61,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_imu = {
     CR_MODULE_COMMON(CR_MOD_IMU, imu),
-    .default_general = {1, 1, 1, 5},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

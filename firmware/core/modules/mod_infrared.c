@@ -21,6 +21,7 @@ CR_FITTED_WITH(infrared_range)
 
 /* Four Sharp-style sensors of 1.5 m reach. */
 static const cr_infrared_settings defaults = {4u, 1500u};
+static const cr_general_settings default_general = {1, 2, 1, 10};
 
 static void acquire(cr_robot *robot)
 {
@@ -48,7 +49,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_infrared = {
     CR_MODULE_COMMON(CR_MOD_INFRARED, infrared),
-    .default_general = {1, 2, 1, 10},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -27,6 +27,7 @@ CR_FITTED_WITH(laser_scan)
 
 /* A SICK-style 180 degree scanner at 0.5 degree: 361 ranges, three fragments. */
 static const cr_laser_settings defaults = {18000u, 50u, 20000u};
+static const cr_general_settings default_general = {1, 10, 1, 10}; /* 5 Hz with a 20 ms tick */
 
 uint16_t cr_laser_range_count(const cr_laser_settings *s)
 {
@@ -89,7 +90,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_laser = {
     CR_MODULE_COMMON(CR_MOD_LASER, laser),
-    .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick */
     .fitted = fitted,
     .acquire = acquire,
     .send_data = send_data,

@@ -25,6 +25,7 @@ CR_FITTED_WITH(motor_output)
 
 /* 0x58 is the MD03's factory address (0xB0 as an 8-bit bus address); 10 A limit. */
 static const cr_motor_driver_settings defaults = {0x58u, 0u, 100u, 100u};
+static const cr_general_settings default_general = {1, 10, 0, 50};
 
 void cr_motor_driver_request(cr_robot *robot, float left_percent, float right_percent)
 {
@@ -73,7 +74,6 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_motor_driver = {
     CR_MODULE_COMMON(CR_MOD_MOTOR_DRIVER, motor_driver),
-    .default_general = {1, 10, 0, 50},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -18,6 +18,7 @@ static const cr_field data_fields[] = {
 CR_MODULE_LAYOUTS(obstacle_avoidance);
 
 static const cr_obstacle_avoidance_settings defaults = {250u, 600u};
+static const cr_general_settings default_general = {1, 1, 0, 10};
 
 /* Sensors within this angle of straight ahead watch the path (ring convention of
  * cr_hal.h: sensor i of n at 360*i/n degrees). */
@@ -100,7 +101,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_obstacle_avoidance = {
     CR_MODULE_COMMON(CR_MOD_OBSTACLE_AVOIDANCE, obstacle_avoidance),
-    .default_general = {1, 1, 0, 10},
     .acquire = acquire,
     .refresh_data = refresh_data,
     .check_settings = check_settings,

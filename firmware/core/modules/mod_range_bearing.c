@@ -24,6 +24,7 @@ CR_FITTED_WITH(landmarks)
 
 /* An RFID reader of 8 m reach all round, as the simulator's landmark sensor. */
 static const cr_range_bearing_settings defaults = {8000u, 36000u};
+static const cr_general_settings default_general = {1, 10, 1, 10}; /* 5 Hz with a 20 ms tick, each scan reported */
 
 static void acquire(cr_robot *robot)
 {
@@ -67,7 +68,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_range_bearing = {
     CR_MODULE_COMMON(CR_MOD_RANGE_BEARING, range_bearing),
-    .default_general = {1, 10, 1, 10}, /* 5 Hz with a 20 ms tick, each scan reported */
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -21,6 +21,7 @@ CR_FITTED_WITH(ultrasonic_echo)
 
 /* Eight sensors in a ring; 30 ms is an echo from about 5 m. */
 static const cr_ultrasonic_settings defaults = {8u, 30000u};
+static const cr_general_settings default_general = {1, 2, 1, 10};
 
 static void acquire(cr_robot *robot)
 {
@@ -53,7 +54,6 @@ static void settings_changed(cr_robot *robot)
 
 const cr_module_info cr_module_ultrasonic = {
     CR_MODULE_COMMON(CR_MOD_ULTRASONIC, ultrasonic),
-    .default_general = {1, 2, 1, 10},
     .fitted = fitted,
     .acquire = acquire,
     .refresh_data = refresh_data,

@@ -29,6 +29,7 @@ CR_MODULE_LAYOUTS(velocity_pid);
 /* Gains in duty percent per m/s of speed error, tuned on the host physics
  * (1 m/s at full duty, 0.1 s motor time constant). */
 static const cr_velocity_pid_settings defaults = {120.0f, 600.0f, 0.0f, 120.0f, 600.0f, 0.0f, 1000u};
+static const cr_general_settings default_general = {1, 1, 0, 10};
 
 void cr_velocity_pid_set_body_velocity(cr_robot *robot, float v, float w)
 {
@@ -127,7 +128,6 @@ static int fitted(const cr_hal *hal)
 
 const cr_module_info cr_module_velocity_pid = {
     CR_MODULE_COMMON(CR_MOD_VELOCITY_PID, velocity_pid),
-    .default_general = {1, 1, 0, 10},
     .fitted = fitted,
     .refresh_data = refresh_data,
     .settings_changed = settings_changed,

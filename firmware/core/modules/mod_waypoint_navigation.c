@@ -29,6 +29,7 @@ CR_MODULE_LAYOUTS(waypoint_navigation);
 
 /* k_alpha > k_rho > 0 keeps the polar controller stable (SPEC §9). */
 static const cr_waypoint_navigation_settings defaults = {0.8f, 2.0f, 1.5f, 50u, 50u, 300u, 1000u};
+static const cr_general_settings default_general = {1, 1, 1, 25};
 
 uint8_t cr_navigation_set_waypoints(cr_robot *robot, uint8_t append, const cr_waypoint *points, uint8_t n)
 {
@@ -134,6 +135,5 @@ static void refresh_data(cr_robot *robot)
 
 const cr_module_info cr_module_waypoint_navigation = {
     CR_MODULE_COMMON(CR_MOD_WAYPOINT_NAVIGATION, waypoint_navigation),
-    .default_general = {1, 1, 1, 25},
     .refresh_data = refresh_data,
 };
