@@ -28,6 +28,27 @@ static void acknowledge(cr_robot *robot, uint8_t command, uint8_t module, uint8_
     cr_robot_queue_report(robot, robot->communication.settings.ack_destination, CR_PT_ACK, bytes, w.length);
 }
 
+/* Decodes a whole command payload with layout into dst; on failure acknowledges it
+ * (bad payload: a wrong length; out of range: a value outside its field's range) and
+ * returns 0. */
+static int decode_command(cr_robot *robot, uint8_t type, uint8_t module, const cr_layout *layout,
+                          const uint8_t *payload, uint8_t n, void *dst)
+{
+    cr_reader r;
+    cr_decode_status status;
+    cr_reader_init(&r, payload, n);
+    status = cr_layout_decode(layout, &r, dst);
+    if (status == CR_DECODE_BAD_PAYLOAD || cr_reader_remaining(&r)) {
+        acknowledge(robot, type, module, CR_ACK_BAD_PAYLOAD);
+        return 0;
+    }
+    if (status != CR_DECODE_OK) {
+        acknowledge(robot, type, module, CR_ACK_OUT_OF_RANGE);
+        return 0;
+    }
+    return 1;
+}
+
 static uint8_t store(cr_robot *robot)
 {
     return cr_eeprom_store(robot) == 0 ? CR_ACK_OK : CR_ACK_STORAGE_FAILED;
@@ -37,13 +58,10 @@ static uint8_t store(cr_robot *robot)
 static void module_command(cr_robot *robot, uint8_t type, const uint8_t *payload, uint8_t n)
 {
     cr_module_command_payload command;
-    cr_reader r;
     uint8_t first, last, m, status = CR_ACK_OK;
-    cr_reader_init(&r, payload, n);
-    if (cr_layout_decode(&cr_get_module_settings_layout, &r, &command) != CR_DECODE_OK || cr_reader_remaining(&r)) {
-        acknowledge(robot, type, 0, CR_ACK_BAD_PAYLOAD);
+    /* No field has a range: any failure is a bad payload. */
+    if (!decode_command(robot, type, 0, &cr_get_module_settings_layout, payload, n, &command))
         return;
-    }
     if (command.module != CR_MOD_ALL && !cr_robot_module_fitted(robot, command.module)) {
         acknowledge(robot, type, command.module, CR_ACK_NO_SUCH_MODULE);
         return;
@@ -103,12 +121,9 @@ static void update_settings(cr_robot *robot, uint8_t type, const uint8_t *payloa
 static void velocity(cr_robot *robot, const uint8_t *payload, uint8_t n)
 {
     cr_velocity_payload command;
-    cr_reader r;
-    cr_reader_init(&r, payload, n);
-    if (cr_layout_decode(&cr_velocity_layout, &r, &command) != CR_DECODE_OK || cr_reader_remaining(&r)) {
-        acknowledge(robot, CR_PT_VELOCITY, CR_MOD_VELOCITY_PID, CR_ACK_BAD_PAYLOAD);
+    /* No field has a range: any failure is a bad payload. */
+    if (!decode_command(robot, CR_PT_VELOCITY, CR_MOD_VELOCITY_PID, &cr_velocity_layout, payload, n, &command))
         return;
-    }
     /* Autonomous mode does not take the joystick; the command is accepted but unused. */
     if (robot->mode != CR_MODE_AUTONOMOUS) {
         robot->command_v = (float)command.v_mm_s * 1e-3f;
@@ -122,18 +137,8 @@ static void velocity(cr_robot *robot, const uint8_t *payload, uint8_t n)
 static void mode(cr_robot *robot, const uint8_t *payload, uint8_t n)
 {
     cr_mode_payload command;
-    cr_reader r;
-    cr_decode_status status;
-    cr_reader_init(&r, payload, n);
-    status = cr_layout_decode(&cr_mode_layout, &r, &command);
-    if (status == CR_DECODE_BAD_PAYLOAD || cr_reader_remaining(&r)) {
-        acknowledge(robot, CR_PT_MODE, CR_MOD_WAYPOINT_NAVIGATION, CR_ACK_BAD_PAYLOAD);
+    if (!decode_command(robot, CR_PT_MODE, CR_MOD_WAYPOINT_NAVIGATION, &cr_mode_layout, payload, n, &command))
         return;
-    }
-    if (status != CR_DECODE_OK) {
-        acknowledge(robot, CR_PT_MODE, CR_MOD_WAYPOINT_NAVIGATION, CR_ACK_OUT_OF_RANGE);
-        return;
-    }
     if (command.mode != robot->mode) {
         robot->mode = command.mode;
         cr_robot_cancel_velocity(robot);
@@ -146,19 +151,9 @@ static void waypoints(cr_robot *robot, const uint8_t *payload, uint8_t n)
 {
     cr_waypoints_payload command;
     cr_waypoint points[CR_WAYPOINTS_PER_PACKET];
-    cr_reader r;
-    cr_decode_status status;
     uint8_t i;
-    cr_reader_init(&r, payload, n);
-    status = cr_layout_decode(&cr_waypoints_layout, &r, &command);
-    if (status == CR_DECODE_BAD_PAYLOAD || cr_reader_remaining(&r)) {
-        acknowledge(robot, CR_PT_WAYPOINTS, CR_MOD_WAYPOINT_NAVIGATION, CR_ACK_BAD_PAYLOAD);
+    if (!decode_command(robot, CR_PT_WAYPOINTS, CR_MOD_WAYPOINT_NAVIGATION, &cr_waypoints_layout, payload, n, &command))
         return;
-    }
-    if (status != CR_DECODE_OK) {
-        acknowledge(robot, CR_PT_WAYPOINTS, CR_MOD_WAYPOINT_NAVIGATION, CR_ACK_OUT_OF_RANGE);
-        return;
-    }
     for (i = 0; i < command.count; ++i) {
         points[i].x = (float)command.waypoint[i].x_mm * 1e-3f;
         points[i].y = (float)command.waypoint[i].y_mm * 1e-3f;
