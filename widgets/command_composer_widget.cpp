@@ -1,6 +1,6 @@
-#include "command_composer_widget.h"
+#include "widgets/command_composer_widget.h"
 
-#include "settings_field_editor.h"
+#include "widgets/settings_field_editor.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>

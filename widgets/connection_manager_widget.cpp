@@ -1,6 +1,6 @@
-#include "connection_manager_widget.h"
+#include "widgets/connection_manager_widget.h"
 
-#include "link_status_widget.h"
+#include "widgets/link_status_widget.h"
 
 #include <QComboBox>
 #include <QDateTime>

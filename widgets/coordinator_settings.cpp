@@ -1,4 +1,4 @@
-#include "coordinator_settings.h"
+#include "widgets/coordinator_settings.h"
 
 #include <QSettings>
 #include <QStringList>

@@ -1,4 +1,4 @@
-#include "coordinator_settings_dialog.h"
+#include "widgets/coordinator_settings_dialog.h"
 
 #include <QComboBox>
 #include <QDialogButtonBox>

@@ -2,7 +2,7 @@
 // Edits the CoordinatorSettings: joystick limits and mapping, view update rate, speed of
 // sound, system tick. Shows values and hands them back; the owner applies and saves.
 
-#include "coordinator_settings.h"
+#include "widgets/coordinator_settings.h"
 
 #include <QDialog>
 

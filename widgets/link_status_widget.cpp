@@ -1,4 +1,4 @@
-#include "link_status_widget.h"
+#include "widgets/link_status_widget.h"
 
 #include <QBrush>
 #include <QColor>

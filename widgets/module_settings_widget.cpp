@@ -1,4 +1,4 @@
-#include "module_settings_widget.h"
+#include "widgets/module_settings_widget.h"
 
 #include <QComboBox>
 #include <QDateTime>

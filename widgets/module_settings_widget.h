@@ -4,7 +4,7 @@
 // GetData. The widget only emits what was asked; the owner talks to the Coordinator and
 // hands back the results.
 
-#include "settings_field_editor.h"
+#include "widgets/settings_field_editor.h"
 #include "team/coordinator.h"
 
 #include <QList>

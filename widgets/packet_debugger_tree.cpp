@@ -1,4 +1,4 @@
-#include "packet_debugger_tree.h"
+#include "widgets/packet_debugger_tree.h"
 
 #include <QDateTime>
 #include <QFont>

@@ -4,7 +4,7 @@
 // link, grouped by reason. add() only stores; refresh() on the owner's timer updates
 // the items (the packets of a type only while it is expanded).
 
-#include "packet_log_model.h"
+#include "widgets/packet_log_model.h"
 
 #include <QMap>
 #include <QWidget>

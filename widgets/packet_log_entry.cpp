@@ -1,4 +1,4 @@
-#include "packet_log_entry.h"
+#include "widgets/packet_log_entry.h"
 
 #include <QStringList>
 

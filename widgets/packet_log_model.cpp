@@ -1,4 +1,4 @@
-#include "packet_log_model.h"
+#include "widgets/packet_log_model.h"
 
 #include <QBrush>
 #include <QColor>

@@ -3,7 +3,7 @@
 // rate but reach the view only in sync(), which the owner calls from its redraw timer;
 // so a burst of packets costs one row insertion, not one per packet.
 
-#include "packet_log_entry.h"
+#include "widgets/packet_log_entry.h"
 
 #include <QAbstractTableModel>
 #include <QMap>

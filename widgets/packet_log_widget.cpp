@@ -1,4 +1,4 @@
-#include "packet_log_widget.h"
+#include "widgets/packet_log_widget.h"
 
 #include <QCheckBox>
 #include <QDateTime>

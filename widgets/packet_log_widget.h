@@ -7,8 +7,8 @@
 // store; refresh(), called by the owner's redraw timer (~25 Hz), brings the views up to
 // date in one batch.
 
-#include "packet_debugger_tree.h"
-#include "packet_log_model.h"
+#include "widgets/packet_debugger_tree.h"
+#include "widgets/packet_log_model.h"
 
 #include <QWidget>
 

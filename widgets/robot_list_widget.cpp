@@ -1,4 +1,4 @@
-#include "robot_list_widget.h"
+#include "widgets/robot_list_widget.h"
 
 #include <QBrush>
 #include <QColor>

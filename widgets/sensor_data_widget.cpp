@@ -1,4 +1,4 @@
-#include "sensor_data_widget.h"
+#include "widgets/sensor_data_widget.h"
 
 #include <QCheckBox>
 #include <QDateTime>

@@ -6,7 +6,7 @@
 // packet); refresh(), on the owner's redraw timer, brings the list and the plot up to date.
 
 #include "team/coordinator.h"
-#include "time_plot_widget.h"
+#include "widgets/time_plot_widget.h"
 
 #include <QHash>
 #include <QSet>

@@ -1,4 +1,4 @@
-#include "settings_field_editor.h"
+#include "widgets/settings_field_editor.h"
 
 #include "protocol/payload_codec.h"
 

@@ -1,4 +1,4 @@
-#include "teleop_widget.h"
+#include "widgets/teleop_widget.h"
 
 #include <QFocusEvent>
 #include <QFont>

@@ -1,4 +1,4 @@
-#include "time_plot_widget.h"
+#include "widgets/time_plot_widget.h"
 
 #include <QMouseEvent>
 #include <QPainter>

@@ -1,4 +1,4 @@
-#include "waypoint_list_widget.h"
+#include "widgets/waypoint_list_widget.h"
 
 #include <QAbstractButton>
 #include <QBrush>

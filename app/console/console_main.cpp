@@ -3,8 +3,8 @@
 #include "console/console_options.h"
 #include "console/main_window.h"
 
-#include "vtk_view_host.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_host.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QApplication>
 #include <QPixmap>

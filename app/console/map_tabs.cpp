@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "vtk_view_widget.h"
-#include "vtk_view_host.h"
+#include "widgets/view3d/vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_host.h"
 #include "store/robot_definition.h"
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"

@@ -1,6 +1,6 @@
 #include "console/session_3d_panel.h"
 
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QBoxLayout>
 #include <QComboBox>

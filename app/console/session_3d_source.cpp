@@ -1,9 +1,11 @@
 #include "console/session_3d_source.h"
 
+#include "common/angle.h"
+
 #include "store/report_queries.h"
 #include "store/schema.h"
 
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QSqlError>
 #include <QSqlQuery>
@@ -30,7 +32,7 @@ Eigen::Vector3d vec(const PoseRow &p) { return {p.x, p.y, p.theta}; }
 
 bool moved(const std::optional<Eigen::Vector3d> &last, const Eigen::Vector3d &pose) {
   if (!last) return true;
-  const double dTheta = std::abs(std::remainder(pose.z() - last->z(), 2 * M_PI));
+  const double dTheta = std::abs(normaliseAngle(pose.z() - last->z()));
   return (pose.head<2>() - last->head<2>()).norm() >= kPoseStepM || dTheta >= kPoseStepRad;
 }
 

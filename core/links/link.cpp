@@ -1,6 +1,6 @@
-#include "link.h"
+#include "links/link.h"
 
-#include "link_worker.h"
+#include "links/link_worker.h"
 
 #include <QThread>
 #include <QUrl>

@@ -4,7 +4,7 @@
 // to the worker only through queued signals and invocations (no shared mutable state).
 
 #include "protocol/packet_framer.h"
-#include "usarsim_settings.h"
+#include "links/usarsim_settings.h"
 
 #include <QByteArray>
 #include <QList>

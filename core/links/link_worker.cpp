@@ -1,10 +1,10 @@
-#include "link_worker.h"
+#include "links/link_worker.h"
 
-#include "replay_link_worker.h"
-#include "usarsim_link_worker.h"
-#include "serial_link_worker.h"
-#include "tcp_link_worker.h"
-#include "udp_link_worker.h"
+#include "links/replay_link_worker.h"
+#include "links/usarsim_link_worker.h"
+#include "links/serial_link_worker.h"
+#include "links/tcp_link_worker.h"
+#include "links/udp_link_worker.h"
 
 #include <QDateTime>
 

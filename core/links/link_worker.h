@@ -2,7 +2,7 @@
 // The part of a link that lives on the link's own thread: opens the transport, frames
 // incoming bytes, reconnects with back-off, counts. Subclasses only move bytes.
 
-#include "link.h"
+#include "links/link.h"
 
 #include <QElapsedTimer>
 #include <QObject>

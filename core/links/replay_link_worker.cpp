@@ -1,4 +1,4 @@
-#include "replay_link_worker.h"
+#include "links/replay_link_worker.h"
 
 #include "store/store_settings.h"
 

@@ -7,7 +7,7 @@
 // A row that is not one whole frame, or has no usable time, is counted and skipped.
 // Commands sent to a replayed robot go nowhere. Thread affinity: the link's thread.
 
-#include "link_worker.h"
+#include "links/link_worker.h"
 
 #include "store/replay_reader.h"
 

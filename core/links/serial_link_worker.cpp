@@ -1,4 +1,4 @@
-#include "serial_link_worker.h"
+#include "links/serial_link_worker.h"
 
 #include <QSerialPort>
 

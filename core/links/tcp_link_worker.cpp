@@ -1,4 +1,4 @@
-#include "tcp_link_worker.h"
+#include "links/tcp_link_worker.h"
 
 #include <QTcpSocket>
 

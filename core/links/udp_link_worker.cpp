@@ -1,4 +1,4 @@
-#include "udp_link_worker.h"
+#include "links/udp_link_worker.h"
 
 #include <QNetworkDatagram>
 #include <QUdpSocket>

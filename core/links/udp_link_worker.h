@@ -1,5 +1,5 @@
 #pragma once
-#include "link_worker.h"
+#include "links/link_worker.h"
 
 #include <QHash>
 #include <QHostAddress>

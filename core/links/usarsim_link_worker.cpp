@@ -1,4 +1,6 @@
-#include "usarsim_link_worker.h"
+#include "links/usarsim_link_worker.h"
+
+#include "common/angle.h"
 
 #include "protocol/layout_loader.h"
 #include "protocol/payload_codec.h"
@@ -6,6 +8,7 @@
 #include <QTcpSocket>
 
 #include <cmath>
+#include <map>
 
 namespace cairn {
 
@@ -19,7 +22,6 @@ constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared =
 constexpr double kGravity = 9.80665;  // m/s², what a level accelerometer reads on z
 constexpr uint8_t kVelocityCommand = 0x53;
 
-double wrapPi(double a) { return std::remainder(a, 2 * kPi); }
 
 // "45,48.9000,N" → signed degrees.
 std::optional<double> degreesFromMinutes(const std::string &text) {
@@ -152,147 +154,195 @@ void UsarsimLinkWorker::handle(Robot *r, const gamebots::Message &m) {
   }
   if (m.type != "SEN") return;
   const std::string type = m.value("Type").value_or("");
-  if (type == "Encoder") {
-    for (const gamebots::Segment *s : m.all("Name")) {
-      const auto tick = parseNumber(s->field("Tick").value_or(""));
-      if (!tick) continue;
-      const std::string name = s->field("Name").value_or("");
-      if (name.find("Left") != std::string::npos) r->leftTicks = static_cast<int64_t>(*tick);
-      else if (name.find("Right") != std::string::npos) r->rightTicks = static_cast<int64_t>(*tick);
-    }
-  } else if (type == "Odometry") {
-    const auto pose = parseNumbers(m.value("Pose").value_or(""), 3);
-    if (!pose) return;
-    const double x = (*pose)[0], y = (*pose)[1], theta = wrapPi((*pose)[2]);
-    double v = 0, w = 0;
-    if (r->haveOdometry && time > r->lastTime) {
-      const double dt = time - r->lastTime;
-      const double dx = x - r->lastX, dy = y - r->lastY;
-      // Signed by the direction of travel against the heading.
-      v = std::hypot(dx, dy) / dt * ((dx * std::cos(theta) + dy * std::sin(theta)) < 0 ? -1 : 1);
-      w = wrapPi(theta - r->lastTheta) / dt;
-    }
-    r->haveOdometry = true;
-    r->odometryW = w;
-    r->lastTime = time, r->lastX = x, r->lastY = y, r->lastTheta = theta;
-    report(r, packet_type::kModuleDataBase + kDeadReckoning,
-           {{"time", {time}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}}, {"v", {std::clamp(v, -30.0, 30.0)}}, {"w", {std::clamp(w, -30.0, 30.0)}},
-            {"left_ticks", {double(r->leftTicks)}}, {"right_ticks", {double(r->rightTicks)}}});
-  } else if (type == "RangeScanner") {
-    const auto ranges = parseNumbers(m.value("Range").value_or(""));
-    const auto resolution = parseNumber(m.value("Resolution").value_or(""));
-    const auto fov = parseNumber(m.value("FOV").value_or(""));
-    if (!ranges || !resolution || !fov || *resolution <= 0) {
-      qWarning("usarsim robot %d: RangeScanner without usable Range, Resolution or FOV", r->spec.id);
-      return;
-    }
-    const double stepDeg = *resolution * 180.0 / kPi, minDeg = -*fov / 2 * 180.0 / kPi;
-    if (stepDeg > 2.55 || ranges->size() > 255 * kRangesPerFragment) {
-      qWarning("usarsim robot %d: scan of %zu beams at %.2f deg does not fit the laser packet", r->spec.id, ranges->size(), stepDeg);
-      return;
-    }
-    const uint16_t id = r->scanId++;
-    const std::size_t fragments = (ranges->size() + kRangesPerFragment - 1) / kRangesPerFragment;
-    for (std::size_t f = 0; f < fragments; ++f) {
-      std::vector<double> part;
-      for (std::size_t i = f * kRangesPerFragment; i < std::min(ranges->size(), (f + 1) * kRangesPerFragment); ++i) {
-        const double range = (*ranges)[i];
-        part.push_back(range >= settings_.usarsim.laserMaxRange - 1e-3 || range <= 0 || range > 65.0 ? 0.0 : range);  // 0 = no return
-      }
-      report(r, packet_type::kModuleDataBase + kLaser,
-             {{"scan_id", {double(id)}}, {"fragment", {double(f)}}, {"fragment_count", {double(fragments)}}, {"first_index", {double(f * kRangesPerFragment)}},
-              {"angle_min", {minDeg}}, {"angle_step", {stepDeg}}, {"range", part}});
-    }
-  } else if (type == "Sonar") {
-    std::vector<double> echoes;
-    for (const gamebots::Segment *s : m.all("Name")) {
-      const auto range = parseNumber(s->field("Range").value_or(""));
-      echoes.push_back(range && *range > 0 ? std::min(2.0 * *range / kSpeedOfSound * 1e6, 65535.0) : 0.0);
-    }
-    if (!echoes.empty()) report(r, packet_type::kModuleDataBase + kUltrasonic, {{"echo", echoes}});
-  } else if (type == "IR") {
-    // Like the firmware's infrared module: metres, 0 where nothing is within range.
-    std::vector<double> ranges;
-    for (const gamebots::Segment *s : m.all("Name")) {
-      const auto range = parseNumber(s->field("Range").value_or(""));
-      ranges.push_back(range && *range > 0 && *range < settings_.usarsim.infraredMaxRange - 1e-3 ? std::min(*range, 65.0) : 0.0);
-    }
-    if (!ranges.empty() && ranges.size() <= 16)
-      report(r, packet_type::kModuleDataBase + kInfrared, {{"count", {double(ranges.size())}}, {"range", ranges}});
-  } else if (type == "INS") {
-    // INS gives the pose estimate (Location x,y,z; Orientation roll, pitch, yaw, yaw CCW from
-    // +x in [0, 2π)). Its heading is the compass report (clockwise from north, as a compass
-    // reads; no field strength, so the field figures stay 0 and the heading is accepted).
-    // The IMU report: roll and pitch rates by differencing, the yaw rate from the odometry
-    // reading it comes with (INS yaw follows the compass, whose noise differencing would
-    // turn into a large false rate), and the accelerations of the path it traces (a ground
-    // vehicle: gravity on z, tangential and centripetal acceleration in x, y).
-    const auto location = parseNumbers(m.value("Location").value_or(""), 3);
-    const auto orientation = parseNumbers(m.value("Orientation").value_or(""), 3);
-    if (!location || !orientation) {
-      qWarning("usarsim robot %d: INS without usable Location or Orientation", r->spec.id);
-      return;
-    }
-    const double roll = (*orientation)[0], pitch = (*orientation)[1], yaw = (*orientation)[2];
-    double heading = std::fmod(90.0 - yaw * 180.0 / kPi, 360.0);
-    if (heading < 0) heading += 360.0;
-    if (heading >= 359.995) heading = 0.0;  // 36000 cdeg would wrap the u16 field
-    report(r, packet_type::kModuleDataBase + kCompass,
-           {{"heading", {heading}}, {"mx", {0}}, {"my", {0}}, {"mz", {0}}, {"field", {0}}, {"accepted", {1}}});
-    const double x = (*location)[0], y = (*location)[1];
-    if (r->haveIns && time > r->insTime) {
-      const double dt = time - r->insTime;
-      const double gx = wrapPi(roll - r->insRoll) / dt, gy = wrapPi(pitch - r->insPitch) / dt, gz = r->odometryW;
-      const double dx = x - r->insX, dy = y - r->insY;
-      const double speed = std::hypot(dx, dy) / dt * ((dx * std::cos(yaw) + dy * std::sin(yaw)) < 0 ? -1 : 1);
-      const double ax = r->haveInsSpeed ? (speed - r->insSpeed) / dt : 0.0, ay = speed * gz;
-      auto clampRate = [](double v) { return std::clamp(v, -32.0, 32.0); };  // the i16 fields' range
-      report(r, packet_type::kModuleDataBase + kImu,
-             {{"time", {time}}, {"ax", {clampRate(ax)}}, {"ay", {clampRate(ay)}}, {"az", {kGravity}},
-              {"gx", {clampRate(gx)}}, {"gy", {clampRate(gy)}}, {"gz", {clampRate(gz)}}});
-      r->insSpeed = speed;
-      r->haveInsSpeed = true;
-    }
-    r->haveIns = true;
-    r->insTime = time, r->insX = x, r->insY = y, r->insRoll = roll, r->insPitch = pitch, r->insYaw = yaw;
-  } else if (type == "RFIDTag") {
-    // {ID n} {Location x,y,z} per tag, in the robot frame (the server sends one tag a
-    // message; several pairs in one are taken in order) → a range_bearing report whose
-    // barcode and subject are the tag's ID, as the firmware's RFID reader sends them.
-    const auto ids = m.all("ID");
-    const auto locations = m.all("Location");
-    std::vector<double> barcodes, ranges, bearings;
-    for (std::size_t i = 0; i < ids.size() && i < locations.size(); ++i) {
-      const auto id = parseNumber(ids[i]->value());
-      const auto at = parseNumbers(locations[i]->value(), 3);
-      if (!id || !at || *id != std::floor(*id) || *id < 1 || *id > 65535) {
-        if (!r->warnedRfid)
-          qWarning("usarsim robot %d: RFIDTag with ID \"%s\" and Location \"%s\" ignored: needs a whole-number ID 1-65535 and x,y,z",
-                   r->spec.id, ids[i]->value().c_str(), locations[i]->value().c_str());
-        r->warnedRfid = true;
-        continue;
-      }
-      barcodes.push_back(*id);
-      ranges.push_back(std::min(std::hypot((*at)[0], (*at)[1]), 65.0));  // the u16 mm field's reach
-      bearings.push_back(std::atan2((*at)[1], (*at)[0]));
-    }
-    if (!barcodes.empty())
-      report(r, packet_type::kModuleDataBase + kRangeBearing,
-             {{"count", {double(barcodes.size())}}, {"barcode", barcodes}, {"subject", barcodes}, {"range", ranges}, {"bearing", bearings}});
-  } else if (type == "Touch") {
-    int bits = 0, count = 0;
-    for (const gamebots::Segment *s : m.all("Name")) {
-      if (gamebots::parseBool(s->field("Touch").value_or("")).value_or(false)) bits |= 1 << count;
-      ++count;
-    }
-    if (count) report(r, packet_type::kModuleDataBase + kBumpers, {{"count", {double(count)}}, {"pressed", {double(bits)}}});
-  } else if (type == "GPS") {
-    const auto lat = degreesFromMinutes(m.value("Latitude").value_or("")), lon = degreesFromMinutes(m.value("Longitude").value_or(""));
-    if (!lat || !lon) return;
-    const double fix = parseNumber(m.value("Fix").value_or("0")).value_or(0) > 0 ? 1 : 0;
-    report(r, packet_type::kModuleDataBase + kGps,
-           {{"lat", {*lat}}, {"lon", {*lon}}, {"alt", {0}}, {"fix", {fix}}, {"satellites", {std::clamp(parseNumber(m.value("Satellites").value_or("0")).value_or(0), 0.0, 255.0)}}});
+  using Handler = void (UsarsimLinkWorker::*)(Robot *, const gamebots::Message &, double);
+  static const std::map<std::string, Handler> handlers{
+      {"Encoder", &UsarsimLinkWorker::onEncoder},
+      {"Odometry", &UsarsimLinkWorker::onOdometry},
+      {"RangeScanner", &UsarsimLinkWorker::onRangeScanner},
+      {"Sonar", &UsarsimLinkWorker::onSonar},
+      {"IR", &UsarsimLinkWorker::onInfrared},
+      {"INS", &UsarsimLinkWorker::onIns},
+      {"RFIDTag", &UsarsimLinkWorker::onRfidTag},
+      {"Touch", &UsarsimLinkWorker::onTouch},
+      {"GPS", &UsarsimLinkWorker::onGps},
+  };
+  if (const auto h = handlers.find(type); h != handlers.end()) (this->*(h->second))(r, m, time);
+}
+
+void UsarsimLinkWorker::onEncoder(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  for (const gamebots::Segment *s : m.all("Name")) {
+    const auto tick = parseNumber(s->field("Tick").value_or(""));
+    if (!tick) continue;
+    const std::string name = s->field("Name").value_or("");
+    if (name.find("Left") != std::string::npos) r->leftTicks = static_cast<int64_t>(*tick);
+    else if (name.find("Right") != std::string::npos) r->rightTicks = static_cast<int64_t>(*tick);
   }
+}
+
+void UsarsimLinkWorker::onOdometry(Robot *r, const gamebots::Message &m, double time) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  const auto pose = parseNumbers(m.value("Pose").value_or(""), 3);
+  if (!pose) return;
+  const double x = (*pose)[0], y = (*pose)[1], theta = normaliseAngle((*pose)[2]);
+  double v = 0, w = 0;
+  if (r->haveOdometry && time > r->lastTime) {
+    const double dt = time - r->lastTime;
+    const double dx = x - r->lastX, dy = y - r->lastY;
+    // Signed by the direction of travel against the heading.
+    v = std::hypot(dx, dy) / dt * ((dx * std::cos(theta) + dy * std::sin(theta)) < 0 ? -1 : 1);
+    w = normaliseAngle(theta - r->lastTheta) / dt;
+  }
+  r->haveOdometry = true;
+  r->odometryW = w;
+  r->lastTime = time, r->lastX = x, r->lastY = y, r->lastTheta = theta;
+  report(r, packet_type::kModuleDataBase + kDeadReckoning,
+         {{"time", {time}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}}, {"v", {std::clamp(v, -30.0, 30.0)}}, {"w", {std::clamp(w, -30.0, 30.0)}},
+          {"left_ticks", {double(r->leftTicks)}}, {"right_ticks", {double(r->rightTicks)}}});
+}
+
+void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  const auto ranges = parseNumbers(m.value("Range").value_or(""));
+  const auto resolution = parseNumber(m.value("Resolution").value_or(""));
+  const auto fov = parseNumber(m.value("FOV").value_or(""));
+  if (!ranges || !resolution || !fov || *resolution <= 0) {
+    qWarning("usarsim robot %d: RangeScanner without usable Range, Resolution or FOV", r->spec.id);
+    return;
+  }
+  const double stepDeg = *resolution * 180.0 / kPi, minDeg = -*fov / 2 * 180.0 / kPi;
+  if (stepDeg > 2.55 || ranges->size() > 255 * kRangesPerFragment) {
+    qWarning("usarsim robot %d: scan of %zu beams at %.2f deg does not fit the laser packet", r->spec.id, ranges->size(), stepDeg);
+    return;
+  }
+  const uint16_t id = r->scanId++;
+  const std::size_t fragments = (ranges->size() + kRangesPerFragment - 1) / kRangesPerFragment;
+  for (std::size_t f = 0; f < fragments; ++f) {
+    std::vector<double> part;
+    for (std::size_t i = f * kRangesPerFragment; i < std::min(ranges->size(), (f + 1) * kRangesPerFragment); ++i) {
+      const double range = (*ranges)[i];
+      part.push_back(range >= settings_.usarsim.laserMaxRange - 1e-3 || range <= 0 || range > 65.0 ? 0.0 : range);  // 0 = no return
+    }
+    report(r, packet_type::kModuleDataBase + kLaser,
+           {{"scan_id", {double(id)}}, {"fragment", {double(f)}}, {"fragment_count", {double(fragments)}}, {"first_index", {double(f * kRangesPerFragment)}},
+            {"angle_min", {minDeg}}, {"angle_step", {stepDeg}}, {"range", part}});
+  }
+}
+
+void UsarsimLinkWorker::onSonar(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  std::vector<double> echoes;
+  for (const gamebots::Segment *s : m.all("Name")) {
+    const auto range = parseNumber(s->field("Range").value_or(""));
+    echoes.push_back(range && *range > 0 ? std::min(2.0 * *range / kSpeedOfSound * 1e6, 65535.0) : 0.0);
+  }
+  if (!echoes.empty()) report(r, packet_type::kModuleDataBase + kUltrasonic, {{"echo", echoes}});
+}
+
+void UsarsimLinkWorker::onInfrared(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  // Like the firmware's infrared module: metres, 0 where nothing is within range.
+  std::vector<double> ranges;
+  for (const gamebots::Segment *s : m.all("Name")) {
+    const auto range = parseNumber(s->field("Range").value_or(""));
+    ranges.push_back(range && *range > 0 && *range < settings_.usarsim.infraredMaxRange - 1e-3 ? std::min(*range, 65.0) : 0.0);
+  }
+  if (!ranges.empty() && ranges.size() <= 16)
+    report(r, packet_type::kModuleDataBase + kInfrared, {{"count", {double(ranges.size())}}, {"range", ranges}});
+}
+
+void UsarsimLinkWorker::onIns(Robot *r, const gamebots::Message &m, double time) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  // INS gives the pose estimate (Location x,y,z; Orientation roll, pitch, yaw, yaw CCW from
+  // +x in [0, 2π)). Its heading is the compass report (clockwise from north, as a compass
+  // reads; no field strength, so the field figures stay 0 and the heading is accepted).
+  // The IMU report: roll and pitch rates by differencing, the yaw rate from the odometry
+  // reading it comes with (INS yaw follows the compass, whose noise differencing would
+  // turn into a large false rate), and the accelerations of the path it traces (a ground
+  // vehicle: gravity on z, tangential and centripetal acceleration in x, y).
+  const auto location = parseNumbers(m.value("Location").value_or(""), 3);
+  const auto orientation = parseNumbers(m.value("Orientation").value_or(""), 3);
+  if (!location || !orientation) {
+    qWarning("usarsim robot %d: INS without usable Location or Orientation", r->spec.id);
+    return;
+  }
+  const double roll = (*orientation)[0], pitch = (*orientation)[1], yaw = (*orientation)[2];
+  double heading = std::fmod(90.0 - yaw * 180.0 / kPi, 360.0);
+  if (heading < 0) heading += 360.0;
+  if (heading >= 359.995) heading = 0.0;  // 36000 cdeg would wrap the u16 field
+  report(r, packet_type::kModuleDataBase + kCompass,
+         {{"heading", {heading}}, {"mx", {0}}, {"my", {0}}, {"mz", {0}}, {"field", {0}}, {"accepted", {1}}});
+  const double x = (*location)[0], y = (*location)[1];
+  if (r->haveIns && time > r->insTime) {
+    const double dt = time - r->insTime;
+    const double gx = normaliseAngle(roll - r->insRoll) / dt, gy = normaliseAngle(pitch - r->insPitch) / dt, gz = r->odometryW;
+    const double dx = x - r->insX, dy = y - r->insY;
+    const double speed = std::hypot(dx, dy) / dt * ((dx * std::cos(yaw) + dy * std::sin(yaw)) < 0 ? -1 : 1);
+    const double ax = r->haveInsSpeed ? (speed - r->insSpeed) / dt : 0.0, ay = speed * gz;
+    auto clampRate = [](double v) { return std::clamp(v, -32.0, 32.0); };  // the i16 fields' range
+    report(r, packet_type::kModuleDataBase + kImu,
+           {{"time", {time}}, {"ax", {clampRate(ax)}}, {"ay", {clampRate(ay)}}, {"az", {kGravity}},
+            {"gx", {clampRate(gx)}}, {"gy", {clampRate(gy)}}, {"gz", {clampRate(gz)}}});
+    r->insSpeed = speed;
+    r->haveInsSpeed = true;
+  }
+  r->haveIns = true;
+  r->insTime = time, r->insX = x, r->insY = y, r->insRoll = roll, r->insPitch = pitch, r->insYaw = yaw;
+}
+
+void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  // {ID n} {Location x,y,z} per tag, in the robot frame (the server sends one tag a
+  // message; several pairs in one are taken in order) → a range_bearing report whose
+  // barcode and subject are the tag's ID, as the firmware's RFID reader sends them.
+  const auto ids = m.all("ID");
+  const auto locations = m.all("Location");
+  std::vector<double> barcodes, ranges, bearings;
+  for (std::size_t i = 0; i < ids.size() && i < locations.size(); ++i) {
+    const auto id = parseNumber(ids[i]->value());
+    const auto at = parseNumbers(locations[i]->value(), 3);
+    if (!id || !at || *id != std::floor(*id) || *id < 1 || *id > 65535) {
+      if (!r->warnedRfid)
+        qWarning("usarsim robot %d: RFIDTag with ID \"%s\" and Location \"%s\" ignored: needs a whole-number ID 1-65535 and x,y,z",
+                 r->spec.id, ids[i]->value().c_str(), locations[i]->value().c_str());
+      r->warnedRfid = true;
+      continue;
+    }
+    barcodes.push_back(*id);
+    ranges.push_back(std::min(std::hypot((*at)[0], (*at)[1]), 65.0));  // the u16 mm field's reach
+    bearings.push_back(std::atan2((*at)[1], (*at)[0]));
+  }
+  if (!barcodes.empty())
+    report(r, packet_type::kModuleDataBase + kRangeBearing,
+           {{"count", {double(barcodes.size())}}, {"barcode", barcodes}, {"subject", barcodes}, {"range", ranges}, {"bearing", bearings}});
+}
+
+void UsarsimLinkWorker::onTouch(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  int bits = 0, count = 0;
+  for (const gamebots::Segment *s : m.all("Name")) {
+    if (gamebots::parseBool(s->field("Touch").value_or("")).value_or(false)) bits |= 1 << count;
+    ++count;
+  }
+  if (count) report(r, packet_type::kModuleDataBase + kBumpers, {{"count", {double(count)}}, {"pressed", {double(bits)}}});
+}
+
+void UsarsimLinkWorker::onGps(Robot *r, const gamebots::Message &m, double) {
+  using gamebots::parseNumber;
+  using gamebots::parseNumbers;
+  const auto lat = degreesFromMinutes(m.value("Latitude").value_or("")), lon = degreesFromMinutes(m.value("Longitude").value_or(""));
+  if (!lat || !lon) return;
+  const double fix = parseNumber(m.value("Fix").value_or("0")).value_or(0) > 0 ? 1 : 0;
+  report(r, packet_type::kModuleDataBase + kGps,
+         {{"lat", {*lat}}, {"lon", {*lon}}, {"alt", {0}}, {"fix", {fix}}, {"satellites", {std::clamp(parseNumber(m.value("Satellites").value_or("0")).value_or(0), 0.0, 255.0)}}});
 }
 
 void UsarsimLinkWorker::report(Robot *r, uint8_t type, const FieldInputs &values) {

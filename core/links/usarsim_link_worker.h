@@ -14,7 +14,7 @@
 // Any connection lost (or INIT refused) fails the whole link: it is reported Lost with
 // the reason and reopened with back-off; the server stops a robot whose connection drops.
 
-#include "link_worker.h"
+#include "links/link_worker.h"
 
 #include "protocol/payload_codec.h"
 #include "protocol/protocol_layout.h"
@@ -45,6 +45,16 @@ class UsarsimLinkWorker final : public LinkWorker {
   void connected(Robot *robot);
   void received(Robot *robot);
   void handle(Robot *robot, const gamebots::Message &message);
+  // One per SEN type: the message's readings → the firmware's report of that sensor.
+  void onEncoder(Robot *robot, const gamebots::Message &message, double time);
+  void onOdometry(Robot *robot, const gamebots::Message &message, double time);
+  void onRangeScanner(Robot *robot, const gamebots::Message &message, double time);
+  void onSonar(Robot *robot, const gamebots::Message &message, double time);
+  void onInfrared(Robot *robot, const gamebots::Message &message, double time);
+  void onIns(Robot *robot, const gamebots::Message &message, double time);
+  void onRfidTag(Robot *robot, const gamebots::Message &message, double time);
+  void onTouch(Robot *robot, const gamebots::Message &message, double time);
+  void onGps(Robot *robot, const gamebots::Message &message, double time);
   void drive(Robot *robot, double v, double w);
   void report(Robot *robot, uint8_t type, const FieldInputs &values);
   void lost(const QString &why);

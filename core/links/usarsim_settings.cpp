@@ -1,4 +1,4 @@
-#include "usarsim_settings.h"
+#include "links/usarsim_settings.h"
 
 #include <QStringList>
 

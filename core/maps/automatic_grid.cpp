@@ -1,6 +1,6 @@
-#include "automatic_grid.h"
+#include "maps/automatic_grid.h"
 
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <algorithm>
 #include <cmath>

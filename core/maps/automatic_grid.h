@@ -5,8 +5,8 @@
 // cell and is judged on the pixels it has. The plan's bottom-left corner sits at the
 // origin, so the grid (y up) shows the plan the right way round.
 
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <opencv2/core.hpp>
 

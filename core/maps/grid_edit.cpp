@@ -1,4 +1,4 @@
-#include "grid_edit.h"
+#include "maps/grid_edit.h"
 
 #include <algorithm>
 #include <cmath>

@@ -5,9 +5,9 @@
 // 2000 × 2000 grid is a few hundred cells, not a copy of four million).
 // Also the corner points of a planned cell path, which become a robot's waypoint list.
 
-#include "line_map.h"
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/line_map.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <cstdint>
 #include <vector>

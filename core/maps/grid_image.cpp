@@ -1,4 +1,4 @@
-#include "grid_image.h"
+#include "maps/grid_image.h"
 
 #include <opencv2/imgcodecs.hpp>
 

@@ -3,8 +3,8 @@
 // ROS map_saver's trinary values: free 254, occupied 0, unknown 205. Used by the
 // map_server writer and the PNG export.
 
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <opencv2/core.hpp>
 

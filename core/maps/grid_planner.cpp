@@ -1,4 +1,4 @@
-#include "grid_planner.h"
+#include "maps/grid_planner.h"
 
 #include <algorithm>
 #include <array>

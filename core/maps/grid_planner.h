@@ -42,8 +42,8 @@
 //
 // Not thread-safe: one planner per thread. It keeps its buffers between plans.
 
-#include "map_result.h"
-#include "planning_grid.h"
+#include "maps/map_result.h"
+#include "maps/planning_grid.h"
 
 #include <string>
 #include <vector>

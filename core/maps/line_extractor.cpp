@@ -1,6 +1,6 @@
-#include "line_extractor.h"
+#include "maps/line_extractor.h"
 
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <opencv2/imgproc.hpp>
 

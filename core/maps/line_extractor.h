@@ -3,9 +3,9 @@
 // high > low) → probabilistic Hough → SegmentMerger (collinear overlapping segments and
 // the two faces of a wall become one segment) → LineMap in the image-centre frame.
 
-#include "line_map.h"
-#include "map_result.h"
-#include "segment_merger.h"
+#include "maps/line_map.h"
+#include "maps/map_result.h"
+#include "maps/segment_merger.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,4 +1,4 @@
-#include "line_map.h"
+#include "maps/line_map.h"
 
 namespace cairn::maps {
 

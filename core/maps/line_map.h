@@ -4,7 +4,7 @@
 // converts plan pixels). The image size and scale are kept so segments can be drawn
 // back over the plan. File format: line_map_format.h.
 
-#include "line_map_segment.h"
+#include "maps/line_map_segment.h"
 
 #include <vector>
 

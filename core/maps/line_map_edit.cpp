@@ -1,4 +1,4 @@
-#include "line_map_edit.h"
+#include "maps/line_map_edit.h"
 
 #include <algorithm>
 #include <array>

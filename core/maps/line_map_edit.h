@@ -4,7 +4,7 @@
 // ρ, θ refitted from its end points, so an edited map is written as consistently as an
 // extracted one (line_map_format.h checks the end points lie on the line).
 
-#include "line_map.h"
+#include "maps/line_map.h"
 
 namespace cairn::maps {
 

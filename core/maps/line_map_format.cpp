@@ -1,6 +1,6 @@
-#include "line_map_format.h"
+#include "maps/line_map_format.h"
 
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <QByteArray>
 #include <QFile>

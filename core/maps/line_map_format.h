@@ -14,8 +14,8 @@
 // (x1, y1) → (x2, y2) in metres, which must lie on the line (within 1 cm). Numbers are
 // written in their shortest exact form, so a write → read → write round trip is identical.
 
-#include "line_map.h"
-#include "map_result.h"
+#include "maps/line_map.h"
+#include "maps/map_result.h"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "line_map_segment.h"
+#include "maps/line_map_segment.h"
 
 #include <cmath>
 #include <numbers>

@@ -3,7 +3,7 @@
 // x·cos θ + y·sin θ = ρ (ρ ≥ 0, θ ∈ (−π, π], as the SLAM core's LineModel) and the
 // visible extent as two end points. Metres, in the line map's frame (see line_map.h).
 
-#include "occupancy_grid.h"
+#include "maps/occupancy_grid.h"
 
 namespace cairn::maps {
 

@@ -1,7 +1,7 @@
-#include "map_server_format.h"
+#include "maps/map_server_format.h"
 
-#include "grid_image.h"
-#include "text_numbers.h"
+#include "maps/grid_image.h"
+#include "maps/text_numbers.h"
 
 #include <opencv2/imgcodecs.hpp>
 

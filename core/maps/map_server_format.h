@@ -8,8 +8,8 @@
 // p = v / 100 and values above 100 unknown. The origin's yaw is kept but not applied,
 // as map_server's consumers mostly do. Writing gives map_saver's trinary 0/254/205.
 
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,6 +1,6 @@
-#include "mapinfo_format.h"
+#include "maps/mapinfo_format.h"
 
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <QByteArray>
 #include <QFile>

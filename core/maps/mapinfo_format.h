@@ -7,8 +7,8 @@
 // cols = ⌈MAPSIZE.w / GRIDSIZE.w⌉ (a partial edge cell counts). Unknown elements are
 // skipped, so files with extra tags from other tools still open.
 
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <string>
 

@@ -1,4 +1,4 @@
-#include "occupancy_grid.h"
+#include "maps/occupancy_grid.h"
 
 #include <algorithm>
 #include <cassert>

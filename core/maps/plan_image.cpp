@@ -1,4 +1,4 @@
-#include "plan_image.h"
+#include "maps/plan_image.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

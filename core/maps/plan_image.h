@@ -4,7 +4,7 @@
 // [u, u+1) × [v, v+1); the scale is centimetres per pixel (SPEC §6: "plan pixels
 // calibrated to cm", so 1 cm per pixel unless told otherwise).
 
-#include "map_result.h"
+#include "maps/map_result.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,4 +1,4 @@
-#include "planning_grid.h"
+#include "maps/planning_grid.h"
 
 #include <opencv2/imgproc.hpp>
 

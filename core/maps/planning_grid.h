@@ -3,8 +3,8 @@
 // (x fastest, then y, then z). Built from an OccupancyGrid with the robot's radius
 // inflated into the obstacles, so the planner can treat the robot as a point.
 
-#include "map_result.h"
-#include "occupancy_grid.h"
+#include "maps/map_result.h"
+#include "maps/occupancy_grid.h"
 
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "segment_merger.h"
+#include "maps/segment_merger.h"
 
 #include <algorithm>
 #include <cmath>

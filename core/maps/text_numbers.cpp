@@ -1,4 +1,4 @@
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <charconv>
 #include <cmath>

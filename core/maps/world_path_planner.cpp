@@ -1,6 +1,6 @@
-#include "world_path_planner.h"
+#include "maps/world_path_planner.h"
 
-#include "text_numbers.h"
+#include "maps/text_numbers.h"
 
 #include <cmath>
 

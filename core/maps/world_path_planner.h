@@ -3,9 +3,9 @@
 // start and goals to cells, runs GridPlanner and hands back the cell centres. This is
 // what the console's path tool and `cairn plan-path` call. Not thread-safe (one per thread).
 
-#include "grid_planner.h"
-#include "occupancy_grid.h"
-#include "planning_grid.h"
+#include "maps/grid_planner.h"
+#include "maps/occupancy_grid.h"
+#include "maps/planning_grid.h"
 
 namespace cairn::maps {
 

@@ -1,4 +1,4 @@
-#include "laser_scan_assembler.h"
+#include "protocol/laser_scan_assembler.h"
 
 #include <cmath>
 #include <numbers>

@@ -2,7 +2,7 @@
 // Reassembles laser scans sent as fragments (docs/protocol.md, "Laser scans").
 // Not thread-safe: owned by the thread that decodes a link's packets.
 
-#include "payload_codec.h"
+#include "protocol/payload_codec.h"
 
 #include <cstdint>
 #include <map>

@@ -1,4 +1,4 @@
-#include "layout_loader.h"
+#include "protocol/layout_loader.h"
 
 #include <QFile>
 #include <QJsonArray>

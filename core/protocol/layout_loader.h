@@ -2,7 +2,7 @@
 // Reads and writes protocol layout files (JSON, format in docs/protocol.md and
 // resources/protocol/cairn-robot.json). Errors name the file, the place and the problem.
 
-#include "protocol_layout.h"
+#include "protocol/protocol_layout.h"
 
 #include <QByteArray>
 #include <QString>

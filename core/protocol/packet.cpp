@@ -1,4 +1,4 @@
-#include "packet.h"
+#include "protocol/packet.h"
 
 #include <algorithm>
 #include <numeric>

@@ -1,4 +1,4 @@
-#include "packet_framer.h"
+#include "protocol/packet_framer.h"
 
 #include <cstring>
 #include <numeric>

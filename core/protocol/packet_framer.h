@@ -2,7 +2,7 @@
 // Streaming frame scanner of SPEC §2 for the console side.
 // Not thread-safe: each link worker owns one framer on its own thread.
 
-#include "packet.h"
+#include "protocol/packet.h"
 
 #include <array>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "payload_codec.h"
+#include "protocol/payload_codec.h"
 
 #include <bit>
 #include <cmath>

@@ -2,7 +2,7 @@
 // Turns payload bytes into named, scaled values by a PacketLayout, and back.
 // Repeated groups come out as one array per child, named "group.child".
 
-#include "protocol_layout.h"
+#include "protocol/protocol_layout.h"
 
 #include <map>
 #include <span>

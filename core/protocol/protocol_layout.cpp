@@ -1,4 +1,4 @@
-#include "protocol_layout.h"
+#include "protocol/protocol_layout.h"
 
 #include <algorithm>
 #include <cctype>

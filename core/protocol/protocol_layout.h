@@ -2,7 +2,7 @@
 // Protocol layouts are data (SPEC §2, Fig. 5.11): per packet type and direction an
 // ordered list of fields. This header is the in-memory form; layout_loader.h reads files.
 
-#include "packet.h"
+#include "protocol/packet.h"
 
 #include <array>
 #include <cstdint>

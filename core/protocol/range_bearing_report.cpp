@@ -1,4 +1,4 @@
-#include "range_bearing_report.h"
+#include "protocol/range_bearing_report.h"
 
 namespace cairn {
 

@@ -5,7 +5,7 @@
 // count and counted arrays of those names (an RFID reader's tags in view). One reader
 // serves both, so the recorder, the coordinator and the SLAM see them alike.
 
-#include "payload_codec.h"
+#include "protocol/payload_codec.h"
 
 #include <string>
 #include <vector>

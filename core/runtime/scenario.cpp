@@ -64,6 +64,153 @@ struct Parser {
 
 }  // namespace
 
+namespace {
+
+/// The top-level fields: names, world, walls, landmarks, duration.
+bool parseScenarioFiles(Parser &p, const QJsonObject &o, const QString &baseDir, Scenario &s) {
+  static const QSet<QString> known{QStringLiteral("name"), QStringLiteral("description"), QStringLiteral("world"),
+                                   QStringLiteral("walls"), QStringLiteral("landmarks"), QStringLiteral("duration"),
+                                   QStringLiteral("robots")};
+  for (auto it = o.begin(); it != o.end(); ++it)
+    if (!known.contains(it.key()))
+      return p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
+  s.name = o.value(QStringLiteral("name")).toString(QFileInfo(s.path).baseName());
+  s.description = o.value(QStringLiteral("description")).toString();
+  if (!o.contains(QStringLiteral("world")))
+    return p.fail(QStringLiteral("world"), QStringLiteral("missing (the world file the robots drive in)"));
+  if (!p.file(o.value(QStringLiteral("world")), QStringLiteral("world"), baseDir, &s.worldPath)) return false;
+  if (o.contains(QStringLiteral("walls"))) {
+    if (!p.file(o.value(QStringLiteral("walls")), QStringLiteral("walls"), baseDir, &s.wallsPath)) return false;
+  } else if (s.worldPath.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) {
+    QFile world(s.worldPath);
+    if (world.open(QIODevice::ReadOnly) && world.read(4096).contains("<LINEMAP")) s.wallsPath = s.worldPath;
+  }
+  if (o.contains(QStringLiteral("landmarks"))) {
+    if (!p.file(o.value(QStringLiteral("landmarks")), QStringLiteral("landmarks"), baseDir, &s.landmarksPath)) return false;
+    const auto landmarks = sim::World::loadLandmarks(s.landmarksPath.toStdString());
+    if (!landmarks) return p.fail(QStringLiteral("landmarks"), QString::fromStdString(landmarks.error()));
+    for (const sim::Landmark &l : landmarks.value()) s.landmarks.append({l.id, l.x, l.y});
+  }
+  if (o.contains(QStringLiteral("duration"))) {
+    if (!p.number(o.value(QStringLiteral("duration")), QStringLiteral("duration"), &s.duration)) return false;
+    if (s.duration <= 0) return p.fail(QStringLiteral("duration"), QStringLiteral("must be a positive number of seconds"));
+  }
+  return true;
+}
+
+/// A robot's id, start pose, seed and wheel error.
+bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<int> &ids, ScenarioRobot &robot) {
+  double id = 0;
+  if (!p.number(r.value(QStringLiteral("id")), at + QStringLiteral(".id"), &id)) return false;
+  if (id != std::floor(id) || id < 1 || id > 255)
+    return p.fail(at + QStringLiteral(".id"), QStringLiteral("needs a whole number from 1 to 255"));
+  robot.id = int(id);
+  if (ids.contains(robot.id)) return p.fail(at + QStringLiteral(".id"), QStringLiteral("robot %1 is listed twice").arg(robot.id));
+  ids.insert(robot.id);
+  const QJsonArray start = r.value(QStringLiteral("start")).toArray();
+  if (!r.value(QStringLiteral("start")).isArray() || start.size() != 3)
+    return p.fail(at + QStringLiteral(".start"), QStringLiteral("needs [x, y, theta] in metres and radians"));
+  if (!p.number(start[0], at + QStringLiteral(".start[0]"), &robot.x) || !p.number(start[1], at + QStringLiteral(".start[1]"), &robot.y) ||
+      !p.number(start[2], at + QStringLiteral(".start[2]"), &robot.theta))
+    return false;
+  if (r.contains(QStringLiteral("seed"))) {
+    double seed = 0;
+    if (!p.number(r.value(QStringLiteral("seed")), at + QStringLiteral(".seed"), &seed)) return false;
+    if (seed < 0 || seed != std::floor(seed) || seed > 9e15)
+      return p.fail(at + QStringLiteral(".seed"), QStringLiteral("needs a non-negative whole number"));
+    robot.seed = quint64(seed);
+  }
+  if (r.contains(QStringLiteral("wheel_error"))) {
+    double e = 0;
+    if (!p.number(r.value(QStringLiteral("wheel_error")), at + QStringLiteral(".wheel_error"), &e)) return false;
+    if (e < -0.2 || e > 0.2) return p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
+    robot.wheelError = e;
+  }
+  return true;
+}
+
+bool parseRobotSensors(Parser &p, const QJsonObject &r, const QString &at, ScenarioRobot &robot) {
+  if (!r.contains(QStringLiteral("sensors"))) return true;
+  const QString sat = at + QStringLiteral(".sensors");
+  const QJsonValue sv = r.value(QStringLiteral("sensors"));
+  const QString known = scenarioSensorNames().join(QStringLiteral(", "));
+  if (!sv.isArray() || sv.toArray().isEmpty())
+    return p.fail(sat, QStringLiteral("needs a non-empty list of sensor names (known: %1)").arg(known));
+  const QJsonArray list = sv.toArray();
+  for (qsizetype k = 0; k < list.size(); ++k) {
+    const QString name = list[k].toString();
+    const QString kat = sat + QStringLiteral("[%1]").arg(k);
+    if (!list[k].isString() || !scenarioSensorNames().contains(name))
+      return p.fail(kat, QStringLiteral("unknown sensor %1 (known: %2)")
+                             .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
+    if (robot.sensors.contains(name)) return p.fail(kat, QStringLiteral("\"%1\" is listed twice").arg(name));
+    robot.sensors.append(name);
+  }
+  return true;
+}
+
+/// Headings not given face the next waypoint, so the robot does not stop to turn twice.
+void faceNextWaypoints(ScenarioRobot &robot, const QList<bool> &headingGiven) {
+  for (qsizetype k = 0; k < robot.tour.size(); ++k) {
+    if (headingGiven[k]) continue;
+    const double fromX = k + 1 < robot.tour.size() ? robot.tour[k].x : (k > 0 ? robot.tour[k - 1].x : robot.x);
+    const double fromY = k + 1 < robot.tour.size() ? robot.tour[k].y : (k > 0 ? robot.tour[k - 1].y : robot.y);
+    const double toX = k + 1 < robot.tour.size() ? robot.tour[k + 1].x : robot.tour[k].x;
+    const double toY = k + 1 < robot.tour.size() ? robot.tour[k + 1].y : robot.tour[k].y;
+    robot.tour[k].theta = (toX == fromX && toY == fromY) ? robot.theta : std::atan2(toY - fromY, toX - fromX);
+  }
+}
+
+template <typename CheckFree>
+bool parseRobotTour(Parser &p, const QJsonObject &r, const QString &at, const CheckFree &checkFree, ScenarioRobot &robot) {
+  const QJsonValue tourValue = r.value(QStringLiteral("tour"));
+  if (!tourValue.isUndefined() && !tourValue.isArray())
+    return p.fail(at + QStringLiteral(".tour"), QStringLiteral("needs a list of [x, y] or [x, y, theta] waypoints"));
+  const QJsonArray tour = tourValue.toArray();
+  if (tour.size() > kMaxTour) return p.fail(at + QStringLiteral(".tour"), QStringLiteral("at most %1 waypoints").arg(kMaxTour));
+  QList<bool> headingGiven;
+  for (qsizetype k = 0; k < tour.size(); ++k) {
+    const QString wat = at + QStringLiteral(".tour[%1]").arg(k);
+    const QJsonArray w = tour[k].toArray();
+    if (!tour[k].isArray() || (w.size() != 2 && w.size() != 3)) return p.fail(wat, QStringLiteral("needs [x, y] or [x, y, theta]"));
+    ScenarioWaypoint wp;
+    if (!p.number(w[0], wat + QStringLiteral("[0]"), &wp.x) || !p.number(w[1], wat + QStringLiteral("[1]"), &wp.y)) return false;
+    if (w.size() == 3 && !p.number(w[2], wat + QStringLiteral("[2]"), &wp.theta)) return false;
+    if (!checkFree(wat, wp.x, wp.y)) return false;
+    robot.tour.append(wp);
+    headingGiven.append(w.size() == 3);
+  }
+  faceNextWaypoints(robot, headingGiven);
+  return true;
+}
+
+template <typename CheckFree>
+bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &checkFree, Scenario &s) {
+  if (!robotsValue.isArray() || robotsValue.toArray().isEmpty())
+    return p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
+  const QJsonArray robots = robotsValue.toArray();
+  if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
+  static const QSet<QString> robotFields{QStringLiteral("id"), QStringLiteral("start"), QStringLiteral("seed"),
+                                         QStringLiteral("wheel_error"), QStringLiteral("sensors"), QStringLiteral("tour")};
+  QSet<int> ids;
+  for (qsizetype i = 0; i < robots.size(); ++i) {
+    const QString at = QStringLiteral("robots[%1]").arg(i);
+    if (!robots[i].isObject()) return p.fail(at, QStringLiteral("needs an object with id, start and tour"));
+    const QJsonObject r = robots[i].toObject();
+    for (auto it = r.begin(); it != r.end(); ++it)
+      if (!robotFields.contains(it.key()))
+        return p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
+    ScenarioRobot robot;
+    if (!parseRobotBasics(p, r, at, ids, robot)) return false;
+    if (!checkFree(at + QStringLiteral(".start"), robot.x, robot.y)) return false;
+    if (!parseRobotSensors(p, r, at, robot) || !parseRobotTour(p, r, at, checkFree, robot)) return false;
+    s.robots.append(robot);
+  }
+  return true;
+}
+
+}  // namespace
+
 std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName,
                                       QString *error, double robotRadius) {
   Parser p{sourceName, error};
@@ -78,47 +225,9 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
     return std::nullopt;
   }
   const QJsonObject o = doc.object();
-  static const QSet<QString> known{QStringLiteral("name"), QStringLiteral("description"), QStringLiteral("world"),
-                                   QStringLiteral("walls"), QStringLiteral("landmarks"), QStringLiteral("duration"),
-                                   QStringLiteral("robots")};
-  for (auto it = o.begin(); it != o.end(); ++it)
-    if (!known.contains(it.key())) {
-      p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
-      return std::nullopt;
-    }
-
   Scenario s;
   s.path = sourceName;
-  s.name = o.value(QStringLiteral("name")).toString(QFileInfo(sourceName).baseName());
-  s.description = o.value(QStringLiteral("description")).toString();
-  if (!o.contains(QStringLiteral("world"))) {
-    p.fail(QStringLiteral("world"), QStringLiteral("missing (the world file the robots drive in)"));
-    return std::nullopt;
-  }
-  if (!p.file(o.value(QStringLiteral("world")), QStringLiteral("world"), baseDir, &s.worldPath)) return std::nullopt;
-  if (o.contains(QStringLiteral("walls"))) {
-    if (!p.file(o.value(QStringLiteral("walls")), QStringLiteral("walls"), baseDir, &s.wallsPath)) return std::nullopt;
-  } else if (s.worldPath.endsWith(QLatin1String(".xml"), Qt::CaseInsensitive)) {
-    QFile world(s.worldPath);
-    if (world.open(QIODevice::ReadOnly) && world.read(4096).contains("<LINEMAP")) s.wallsPath = s.worldPath;
-  }
-  if (o.contains(QStringLiteral("landmarks"))) {
-    if (!p.file(o.value(QStringLiteral("landmarks")), QStringLiteral("landmarks"), baseDir, &s.landmarksPath)) return std::nullopt;
-    const auto landmarks = sim::World::loadLandmarks(s.landmarksPath.toStdString());
-    if (!landmarks) {
-      p.fail(QStringLiteral("landmarks"), QString::fromStdString(landmarks.error()));
-      return std::nullopt;
-    }
-    for (const sim::Landmark &l : landmarks.value()) s.landmarks.append({l.id, l.x, l.y});
-  }
-  if (o.contains(QStringLiteral("duration"))) {
-    if (!p.number(o.value(QStringLiteral("duration")), QStringLiteral("duration"), &s.duration)) return std::nullopt;
-    if (s.duration <= 0) {
-      p.fail(QStringLiteral("duration"), QStringLiteral("must be a positive number of seconds"));
-      return std::nullopt;
-    }
-  }
-
+  if (!parseScenarioFiles(p, o, baseDir, s)) return std::nullopt;
   const auto world = sim::World::load(s.worldPath.toStdString());
   if (!world) {
     p.fail(QStringLiteral("world"), QString::fromStdString(world.error()));
@@ -129,133 +238,7 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
     return p.fail(field, QStringLiteral("(%1, %2) lies within the robot's radius (%3 m) of a wall")
                              .arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(robotRadius, 0, 'g', 2));
   };
-
-  const QJsonValue robotsValue = o.value(QStringLiteral("robots"));
-  if (!robotsValue.isArray() || robotsValue.toArray().isEmpty()) {
-    p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
-    return std::nullopt;
-  }
-  const QJsonArray robots = robotsValue.toArray();
-  if (robots.size() > kMaxRobots) {
-    p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
-    return std::nullopt;
-  }
-  QSet<int> ids;
-  for (qsizetype i = 0; i < robots.size(); ++i) {
-    const QString at = QStringLiteral("robots[%1]").arg(i);
-    if (!robots[i].isObject()) {
-      p.fail(at, QStringLiteral("needs an object with id, start and tour"));
-      return std::nullopt;
-    }
-    const QJsonObject r = robots[i].toObject();
-    static const QSet<QString> robotFields{QStringLiteral("id"), QStringLiteral("start"), QStringLiteral("seed"),
-                                           QStringLiteral("wheel_error"), QStringLiteral("sensors"),
-                                           QStringLiteral("tour")};
-    for (auto it = r.begin(); it != r.end(); ++it)
-      if (!robotFields.contains(it.key())) {
-        p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
-        return std::nullopt;
-      }
-    ScenarioRobot robot;
-    double id = 0;
-    if (!p.number(r.value(QStringLiteral("id")), at + QStringLiteral(".id"), &id)) return std::nullopt;
-    if (id != std::floor(id) || id < 1 || id > 255) {
-      p.fail(at + QStringLiteral(".id"), QStringLiteral("needs a whole number from 1 to 255"));
-      return std::nullopt;
-    }
-    robot.id = int(id);
-    if (ids.contains(robot.id)) {
-      p.fail(at + QStringLiteral(".id"), QStringLiteral("robot %1 is listed twice").arg(robot.id));
-      return std::nullopt;
-    }
-    ids.insert(robot.id);
-    const QJsonArray start = r.value(QStringLiteral("start")).toArray();
-    if (!r.value(QStringLiteral("start")).isArray() || start.size() != 3) {
-      p.fail(at + QStringLiteral(".start"), QStringLiteral("needs [x, y, theta] in metres and radians"));
-      return std::nullopt;
-    }
-    if (!p.number(start[0], at + QStringLiteral(".start[0]"), &robot.x) || !p.number(start[1], at + QStringLiteral(".start[1]"), &robot.y) ||
-        !p.number(start[2], at + QStringLiteral(".start[2]"), &robot.theta))
-      return std::nullopt;
-    if (!checkFree(at + QStringLiteral(".start"), robot.x, robot.y)) return std::nullopt;
-    if (r.contains(QStringLiteral("seed"))) {
-      double seed = 0;
-      if (!p.number(r.value(QStringLiteral("seed")), at + QStringLiteral(".seed"), &seed)) return std::nullopt;
-      if (seed < 0 || seed != std::floor(seed) || seed > 9e15) {
-        p.fail(at + QStringLiteral(".seed"), QStringLiteral("needs a non-negative whole number"));
-        return std::nullopt;
-      }
-      robot.seed = quint64(seed);
-    }
-    if (r.contains(QStringLiteral("wheel_error"))) {
-      double e = 0;
-      if (!p.number(r.value(QStringLiteral("wheel_error")), at + QStringLiteral(".wheel_error"), &e)) return std::nullopt;
-      if (e < -0.2 || e > 0.2) {
-        p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
-        return std::nullopt;
-      }
-      robot.wheelError = e;
-    }
-    if (r.contains(QStringLiteral("sensors"))) {
-      const QString sat = at + QStringLiteral(".sensors");
-      const QJsonValue sv = r.value(QStringLiteral("sensors"));
-      const QString known = scenarioSensorNames().join(QStringLiteral(", "));
-      if (!sv.isArray() || sv.toArray().isEmpty()) {
-        p.fail(sat, QStringLiteral("needs a non-empty list of sensor names (known: %1)").arg(known));
-        return std::nullopt;
-      }
-      const QJsonArray list = sv.toArray();
-      for (qsizetype k = 0; k < list.size(); ++k) {
-        const QString name = list[k].toString();
-        const QString kat = sat + QStringLiteral("[%1]").arg(k);
-        if (!list[k].isString() || !scenarioSensorNames().contains(name)) {
-          p.fail(kat, QStringLiteral("unknown sensor %1 (known: %2)")
-                          .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
-          return std::nullopt;
-        }
-        if (robot.sensors.contains(name)) {
-          p.fail(kat, QStringLiteral("\"%1\" is listed twice").arg(name));
-          return std::nullopt;
-        }
-        robot.sensors.append(name);
-      }
-    }
-    const QJsonValue tourValue = r.value(QStringLiteral("tour"));
-    if (!tourValue.isUndefined() && !tourValue.isArray()) {
-      p.fail(at + QStringLiteral(".tour"), QStringLiteral("needs a list of [x, y] or [x, y, theta] waypoints"));
-      return std::nullopt;
-    }
-    const QJsonArray tour = tourValue.toArray();
-    if (tour.size() > kMaxTour) {
-      p.fail(at + QStringLiteral(".tour"), QStringLiteral("at most %1 waypoints").arg(kMaxTour));
-      return std::nullopt;
-    }
-    QList<bool> headingGiven;
-    for (qsizetype k = 0; k < tour.size(); ++k) {
-      const QString wat = at + QStringLiteral(".tour[%1]").arg(k);
-      const QJsonArray w = tour[k].toArray();
-      if (!tour[k].isArray() || (w.size() != 2 && w.size() != 3)) {
-        p.fail(wat, QStringLiteral("needs [x, y] or [x, y, theta]"));
-        return std::nullopt;
-      }
-      ScenarioWaypoint wp;
-      if (!p.number(w[0], wat + QStringLiteral("[0]"), &wp.x) || !p.number(w[1], wat + QStringLiteral("[1]"), &wp.y)) return std::nullopt;
-      if (w.size() == 3 && !p.number(w[2], wat + QStringLiteral("[2]"), &wp.theta)) return std::nullopt;
-      if (!checkFree(wat, wp.x, wp.y)) return std::nullopt;
-      robot.tour.append(wp);
-      headingGiven.append(w.size() == 3);
-    }
-    // Headings not given face the next waypoint, so the robot does not stop to turn twice.
-    for (qsizetype k = 0; k < robot.tour.size(); ++k) {
-      if (headingGiven[k]) continue;
-      const double fromX = k + 1 < robot.tour.size() ? robot.tour[k].x : (k > 0 ? robot.tour[k - 1].x : robot.x);
-      const double fromY = k + 1 < robot.tour.size() ? robot.tour[k].y : (k > 0 ? robot.tour[k - 1].y : robot.y);
-      const double toX = k + 1 < robot.tour.size() ? robot.tour[k + 1].x : robot.tour[k].x;
-      const double toY = k + 1 < robot.tour.size() ? robot.tour[k + 1].y : robot.tour[k].y;
-      robot.tour[k].theta = (toX == fromX && toY == fromY) ? robot.theta : std::atan2(toY - fromY, toX - fromX);
-    }
-    s.robots.append(robot);
-  }
+  if (!parseRobots(p, o.value(QStringLiteral("robots")), checkFree, s)) return std::nullopt;
   return s;
 }
 

@@ -19,22 +19,7 @@
 
 #include "slam/slam_snapshot.h"
 
-#include <QObject>
-#include <QString>
-
 #include <Eigen/Core>
-
-#include <map>
-#include <memory>
-#include <optional>
-#include <vector>
-
-namespace cairn {
-class Coordinator;
-class Link;
-class ReportWriter;
-class SessionRecorder;
-}  // namespace cairn
 
 namespace cairn::runtime {
 

@@ -9,7 +9,7 @@ add_library(cairn_sim STATIC
   simulator.cpp simulator.h
 )
 target_include_directories(cairn_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_sim PUBLIC cairn_maps)
+target_link_libraries(cairn_sim PUBLIC cairn_maps cairn_common)
 set_target_properties(cairn_sim PROPERTIES POSITION_INDEPENDENT_CODE ON AUTOMOC OFF AUTOUIC OFF AUTORCC OFF)
 
 # The Gamebots (USARSim) text protocol: message parser/formatter, plain C++, shared by

@@ -1,4 +1,4 @@
-#include "gamebots_message.h"
+#include "sim/gamebots_message.h"
 
 #include <cctype>
 #include <charconv>

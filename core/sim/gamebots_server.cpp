@@ -1,6 +1,8 @@
-#include "gamebots_server.h"
+#include "sim/gamebots_server.h"
 
-#include "gamebots_message.h"
+#include "common/angle.h"
+
+#include "sim/gamebots_message.h"
 
 #include <QFile>
 #include <QJsonArray>
@@ -17,11 +19,6 @@ namespace cairn::gamebots {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-double wrapTwoPi(double a) {
-  a = std::fmod(a, 2 * kPi);
-  return a < 0 ? a + 2 * kPi : a;
-}
 
 // Degrees, decimal minutes and a cardinal letter, as App. D's {Latitude int,float,char}.
 std::string degreesMinutes(double deg, char positive, char negative) {
@@ -366,7 +363,7 @@ void Server::publish(Session *s) {
       // Pose is relative to the start point and orientation.
       const double cs = std::cos(s->start.theta), sn = std::sin(s->start.theta);
       const double dx = o->x - s->start.x, dy = o->y - s->start.y;
-      const double relTheta = std::remainder(o->theta - s->start.theta, 2 * kPi);
+      const double relTheta = normaliseAngle(o->theta - s->start.theta);
       Message m = sen(o->time, "Odometry");
       m.add("Name", "Odometry").add("Pose", formatNumbers({cs * dx + sn * dy, -sn * dx + cs * dy, relTheta}, 4));
       send(s, m);
@@ -380,7 +377,7 @@ void Server::publish(Session *s) {
         // The estimate in the world frame: dead reckoning for the place, the compass for the heading.
         const double yaw = s->haveHeading ? s->heading : o->theta;
         Message n = sen(o->time, "INS");
-        n.add("Name", "INS").add("Location", formatNumbers({o->x, o->y, 0.0}, 4)).add("Orientation", formatNumbers({0.0, 0.0, wrapTwoPi(yaw)}, 4));
+        n.add("Name", "INS").add("Location", formatNumbers({o->x, o->y, 0.0}, 4)).add("Orientation", formatNumbers({0.0, 0.0, angleInFullTurn(yaw)}, 4));
         send(s, n);
       }
     } else if (const auto *l = std::get_if<sim::LaserScan>(&reading)) {

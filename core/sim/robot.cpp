@@ -1,5 +1,7 @@
 #include "sim/robot.h"
 
+#include "common/angle.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -11,7 +13,6 @@ constexpr double kGravity = 9.80665;
 constexpr double kEarthRadius = 6371000.0;
 constexpr double kMaxSubstep = 0.02;  // metres: far below any robot radius
 
-double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
 }  // namespace
 
@@ -109,7 +110,7 @@ void Robot::physics(double dt) {
       clearance = next;
       moved += ds / substeps;
     }
-    s.pose.theta = wrapAngle(s.pose.theta + dtheta / substeps);
+    s.pose.theta = normaliseAngle(s.pose.theta + dtheta / substeps);
   }
   if (s.blocked) {
     // Pushing on a wall stalls the drive: the wheels keep only their turning part, so
@@ -138,7 +139,7 @@ void Robot::physics(double dt) {
   const double ods = 0.5 * (dUR + dUL), odth = (dUR - dUL) / b.wheelBase;
   odometry_.x += ods * std::cos(odometry_.theta + odth / 2);
   odometry_.y += ods * std::sin(odometry_.theta + odth / 2);
-  odometry_.theta = wrapAngle(odometry_.theta + odth);
+  odometry_.theta = normaliseAngle(odometry_.theta + odth);
 }
 
 void Robot::publish(SensorReading reading) {
@@ -249,7 +250,7 @@ BumperReading Robot::bumpers() const {
   const double radius = options_.body.radius;
   const WallContact c = world_.nearestWall(state_.pose.x, state_.pose.y, radius + 0.05);
   if (c.distance < radius + options_.sensors.bumpers.contactMargin) {
-    const double relative = wrapAngle(c.direction - state_.pose.theta);
+    const double relative = normaliseAngle(c.direction - state_.pose.theta);
     (std::fabs(relative) < M_PI / 2 ? r.front : r.rear) = true;
   }
   return r;
@@ -299,11 +300,11 @@ LandmarkReading Robot::landmarks(double maxRange, double fovDeg) {
   for (const Landmark &l : world_.landmarks()) {
     const double dx = l.x - p.x, dy = l.y - p.y, d = std::hypot(dx, dy);
     if (d > maxRange) continue;
-    const double world = std::atan2(dy, dx), bearing = wrapAngle(world - p.theta);
+    const double world = std::atan2(dy, dx), bearing = normaliseAngle(world - p.theta);
     if (std::fabs(bearing) > 0.5 * fovDeg * kDeg + 1e-12) continue;
     const double wall = world_.castRay(p.x, p.y, world, d);
     if (wall >= 0.0 && wall < d - 0.05) continue;  // behind a wall
-    r.seen.push_back({l.id, d + rng.gaussian(o.rangeSigma), wrapAngle(bearing + rng.gaussian(o.bearingSigmaDeg * kDeg))});
+    r.seen.push_back({l.id, d + rng.gaussian(o.rangeSigma), normaliseAngle(bearing + rng.gaussian(o.bearingSigmaDeg * kDeg))});
   }
   return r;
 }

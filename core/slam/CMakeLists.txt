@@ -42,7 +42,7 @@ add_library(cairn_slam STATIC
 )
 # Users include "slam/ekf_slam.h": the folder is part of every include.
 target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen PRIVATE nanoflann::nanoflann cairn_common)
+target_link_libraries(cairn_slam PUBLIC Eigen3::Eigen cairn_common PRIVATE nanoflann::nanoflann)
 # CARMEN logs come gzipped; without zlib only plain-text logs load (a .gz gets an error message).
 find_package(ZLIB)
 if(ZLIB_FOUND)

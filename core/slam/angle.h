@@ -1,21 +1,8 @@
 #pragma once
-// Angle helpers shared by every model. SPEC §7: angles are always normalised to (−π, π].
+// The filter's angles are normalised to (−π, π] by the tree's one wrap (common/angle.h).
 
-#include <cmath>
-#include <numbers>
+#include "common/angle.h"
 
 namespace cairn::slam {
-
-/// Wraps an angle into (−π, π].
-inline double normaliseAngle(double a)
-{
-    constexpr double twoPi = 2.0 * std::numbers::pi;
-    a = std::fmod(a, twoPi);
-    if (a <= -std::numbers::pi)
-        a += twoPi;
-    else if (a > std::numbers::pi)
-        a -= twoPi;
-    return a;
-}
-
-} // namespace cairn::slam
+using cairn::normaliseAngle;
+}  // namespace cairn::slam

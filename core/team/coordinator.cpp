@@ -1,4 +1,4 @@
-#include "coordinator.h"
+#include "team/coordinator.h"
 
 #include <QDateTime>
 

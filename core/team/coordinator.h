@@ -4,7 +4,7 @@
 // replies, retries and read-back. No widgets: the console and the tests drive it.
 // Thread affinity: the thread that created it (the links deliver by queued signals).
 
-#include "depth_cloud_assembler.h"
+#include "team/depth_cloud_assembler.h"
 #include "links/link.h"
 #include "protocol/laser_scan_assembler.h"
 #include "protocol/payload_codec.h"

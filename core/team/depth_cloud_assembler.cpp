@@ -1,4 +1,4 @@
-#include "depth_cloud_assembler.h"
+#include "team/depth_cloud_assembler.h"
 
 #include <algorithm>
 

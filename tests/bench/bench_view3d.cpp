@@ -7,9 +7,9 @@
 // Run under Xvfb: xvfb-run -a -s "-screen 0 1600x1000x24" bench_view3d [--minutes M]
 //   [--beams B] [--size WxH] [--fps F] [--chunk points] [--point-size px]
 //   [--point-voxel m (0: draw every point)] [--hide points,walls,floor]
-#include "synthetic_office.h"
-#include "camera_control.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/synthetic_office.h"
+#include "widgets/view3d/camera_control.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QApplication>
 #include <QElapsedTimer>

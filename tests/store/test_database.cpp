@@ -1,4 +1,4 @@
-#include "test_database.h"
+#include "store/test_database.h"
 
 #include "store/store_connection.h"
 

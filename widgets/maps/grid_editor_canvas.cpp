@@ -1,4 +1,4 @@
-#include "grid_editor_canvas.h"
+#include "widgets/maps/grid_editor_canvas.h"
 
 #include "maps/line_map_edit.h"
 

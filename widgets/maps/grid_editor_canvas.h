@@ -11,7 +11,7 @@
 // Pan: Ctrl + drag with any button, or the Pan tool. Wheel: zoom about the cursor.
 // Thread affinity: the GUI thread.
 
-#include "map_canvas.h"
+#include "widgets/maps/map_canvas.h"
 
 #include "maps/grid_edit.h"
 #include "maps/line_map.h"

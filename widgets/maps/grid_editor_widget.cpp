@@ -1,4 +1,4 @@
-#include "grid_editor_widget.h"
+#include "widgets/maps/grid_editor_widget.h"
 
 #include "maps/grid_image.h"
 #include "maps/line_extractor.h"

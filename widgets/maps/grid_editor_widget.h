@@ -10,7 +10,7 @@
 // are theirs. Line maps: extract (Canny + Hough) with a live preview, open, save, and edit
 // the segments by hand (select, move, delete, add, join). Thread affinity: the GUI thread.
 
-#include "grid_editor_canvas.h"
+#include "widgets/maps/grid_editor_canvas.h"
 
 #include "maps/automatic_grid.h"
 #include "maps/grid_planner.h"

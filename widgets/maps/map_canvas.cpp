@@ -1,4 +1,4 @@
-#include "map_canvas.h"
+#include "widgets/maps/map_canvas.h"
 
 #include <QPainter>
 #include <QWheelEvent>

@@ -1,4 +1,4 @@
-#include "team_map_view.h"
+#include "widgets/maps/team_map_view.h"
 
 #include <Eigen/Eigenvalues>
 

@@ -7,7 +7,7 @@
 // Mouse: left drag pans, the wheel zooms, a click on a robot emits robotPicked,
 // a double click fits the map. Thread affinity: the GUI thread.
 
-#include "map_canvas.h"
+#include "widgets/maps/map_canvas.h"
 
 #include "slam/slam_snapshot.h"
 #include "maps/occupancy_grid.h"

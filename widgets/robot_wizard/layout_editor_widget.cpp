@@ -1,4 +1,4 @@
-#include "layout_editor_widget.h"
+#include "widgets/robot_wizard/layout_editor_widget.h"
 
 #include <QHBoxLayout>
 #include <QHeaderView>

@@ -1,7 +1,7 @@
-#include "robot_wizard.h"
+#include "widgets/robot_wizard/robot_wizard.h"
 
-#include "layout_editor_widget.h"
-#include "robot_wizard_pages.h"
+#include "widgets/robot_wizard/layout_editor_widget.h"
+#include "widgets/robot_wizard/robot_wizard_pages.h"
 
 #include "protocol/layout_loader.h"
 

@@ -1,8 +1,8 @@
-#include "robot_wizard_pages.h"
+#include "widgets/robot_wizard/robot_wizard_pages.h"
 
-#include "layout_editor_widget.h"
-#include "robot_wizard.h"
-#include "sensor_mount_preview.h"
+#include "widgets/robot_wizard/layout_editor_widget.h"
+#include "widgets/robot_wizard/robot_wizard.h"
+#include "widgets/robot_wizard/sensor_mount_preview.h"
 
 #include "links/link.h"
 #include "protocol/layout_loader.h"

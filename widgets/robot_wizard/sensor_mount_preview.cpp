@@ -1,4 +1,4 @@
-#include "sensor_mount_preview.h"
+#include "widgets/robot_wizard/sensor_mount_preview.h"
 
 #include <QPainter>
 #include <QPainterPath>

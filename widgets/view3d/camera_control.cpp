@@ -1,4 +1,4 @@
-#include "camera_control.h"
+#include "widgets/view3d/camera_control.h"
 
 #include <vtkCamera.h>
 #include <vtkRenderer.h>

@@ -1,4 +1,4 @@
-#include "chunked_geometry.h"
+#include "widgets/view3d/chunked_geometry.h"
 
 #include <vtkAppendPolyData.h>
 #include <vtkPointData.h>

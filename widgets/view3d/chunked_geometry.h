@@ -6,7 +6,7 @@
 // reallocates and memory grows by whole chunks, linearly with the data.
 // Thread affinity: the thread that renders the renderer (the GUI thread).
 
-#include "scene_types.h"
+#include "widgets/view3d/scene_types.h"
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>

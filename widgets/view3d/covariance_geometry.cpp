@@ -1,4 +1,4 @@
-#include "covariance_geometry.h"
+#include "widgets/view3d/covariance_geometry.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>

@@ -1,4 +1,4 @@
-#include "robot_models.h"
+#include "widgets/view3d/robot_models.h"
 
 #include <vtkCubeSource.h>
 #include <vtkOBJReader.h>

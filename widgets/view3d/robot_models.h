@@ -2,7 +2,7 @@
 // Robot models: OBJ, STL or PLY files in the robot frame (metres, x forward, z up, origin
 // on the ground under the centre of rotation), and the defaults in resources/models/.
 
-#include "scene_types.h"
+#include "widgets/view3d/scene_types.h"
 
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>

@@ -1,7 +1,7 @@
-#include "team_scene_builder.h"
+#include "widgets/view3d/team_scene_builder.h"
 
-#include "covariance_geometry.h"
-#include "robot_models.h"
+#include "widgets/view3d/covariance_geometry.h"
+#include "widgets/view3d/robot_models.h"
 
 #include <vtkAppendPolyData.h>
 #include <vtkCellData.h>

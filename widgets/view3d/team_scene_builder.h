@@ -6,8 +6,8 @@
 // Thread affinity: the thread that renders the renderer (the GUI thread). Feed it copies
 // (LaserScan, SlamSnapshot are values) handed over from the workers.
 
-#include "chunked_geometry.h"
-#include "scene_types.h"
+#include "widgets/view3d/chunked_geometry.h"
+#include "widgets/view3d/scene_types.h"
 
 #include "protocol/laser_scan_assembler.h"
 #include "slam/slam_snapshot.h"

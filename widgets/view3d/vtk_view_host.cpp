@@ -1,4 +1,4 @@
-#include "vtk_view_host.h"
+#include "widgets/view3d/vtk_view_host.h"
 
 #include <QPainter>
 #include <QVBoxLayout>

@@ -10,7 +10,7 @@
 // QWidget::grab() of the page does not contain it: use grabWithViews().
 // Thread affinity: the GUI thread. Create one only where VtkViewWidget::openGlUsable().
 
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QPixmap>
 #include <QWidget>

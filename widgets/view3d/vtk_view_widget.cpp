@@ -1,6 +1,6 @@
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
-#include "camera_control.h"
+#include "widgets/view3d/camera_control.h"
 
 #include <vtkCamera.h>
 #include <vtkCommand.h>

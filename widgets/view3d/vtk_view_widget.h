@@ -9,7 +9,7 @@
 // Thread affinity: the GUI thread. Check openGlUsable() before creating one: Qt's offscreen
 // platform crashes on GL widgets.
 
-#include "team_scene_builder.h"
+#include "widgets/view3d/team_scene_builder.h"
 
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>

@@ -3,8 +3,8 @@
 // (its sessions listed, speed chosen) whose reports reach the window, pause, seek, and
 // removing a link at runtime.
 
-#include "connection_manager_wiring.h"
-#include "main_window.h"
+#include "console/connection_manager_wiring.h"
+#include "console/main_window.h"
 
 #include "links/link.h"
 #include "protocol/layout_loader.h"

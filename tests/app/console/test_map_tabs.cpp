@@ -10,7 +10,7 @@
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"
-#include "vtk_view_host.h"
+#include "widgets/view3d/vtk_view_host.h"
 
 #include <QDir>
 #include <QLabel>

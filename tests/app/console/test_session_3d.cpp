@@ -14,8 +14,8 @@
 #include "store/catalog.h"
 #include "store/report_queries.h"
 #include "store/schema.h"
-#include "vtk_view_host.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/vtk_view_host.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <QApplication>
 #include <QComboBox>

@@ -6,7 +6,7 @@ endif()
 find_package(VTK 9.1 REQUIRED COMPONENTS ${CAIRN_VIEW3D_VTK_MODULES})
 
 add_library(cairn_view3d_testing STATIC synthetic_office.cpp synthetic_office.h view3d_test_helpers.h)
-target_include_directories(cairn_view3d_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(cairn_view3d_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(cairn_view3d_testing PUBLIC cairn_view3d)
 
 cairn_add_test(test_view3d_scene SOURCES test_view3d_scene.cpp LIBS cairn_view3d_testing)

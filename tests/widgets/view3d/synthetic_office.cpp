@@ -1,4 +1,4 @@
-#include "synthetic_office.h"
+#include "widgets/view3d/synthetic_office.h"
 
 #include <algorithm>
 #include <cmath>

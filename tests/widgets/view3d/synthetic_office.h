@@ -3,7 +3,7 @@
 // segments, a ray-cast laser, robots driving loops, and the occupancy grid of the walls.
 
 #include "protocol/laser_scan_assembler.h"
-#include "scene_types.h"
+#include "widgets/view3d/scene_types.h"
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 // Offscreen render tests of the 3D scene (VTK render window, OffScreenRendering on, under
 // Xvfb): pixels are checked where the camera projection puts the geometry.
-#include "team_scene_builder.h"
-#include "view3d_test_helpers.h"
+#include "widgets/view3d/team_scene_builder.h"
+#include "widgets/view3d/view3d_test_helpers.h"
 
 #include <vtkCamera.h>
 #include <vtkPolyDataMapper.h>

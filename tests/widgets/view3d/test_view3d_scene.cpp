@@ -1,9 +1,9 @@
 // The 3D scene without rendering: geometry built from scans and snapshots, chunk growth,
 // export and model files, and the no-GL check (this test runs on Qt's offscreen platform).
-#include "covariance_geometry.h"
-#include "robot_models.h"
-#include "team_scene_builder.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/covariance_geometry.h"
+#include "widgets/view3d/robot_models.h"
+#include "widgets/view3d/team_scene_builder.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <vtkOBJReader.h>
 #include <vtkPLYReader.h>

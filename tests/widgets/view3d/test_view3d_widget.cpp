@@ -1,10 +1,10 @@
 // The Qt6 ↔ VTK bridge under Xvfb (xcb platform): the widget renders the scene into its
 // framebuffer (grabFramebuffer is opaque and shows the wall where projected), picking a
 // robot with the mouse emits robotPicked, the camera moves, screenshots and meshes export.
-#include "camera_control.h"
-#include "view3d_test_helpers.h"
-#include "vtk_view_host.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/camera_control.h"
+#include "widgets/view3d/view3d_test_helpers.h"
+#include "widgets/view3d/vtk_view_host.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <vtkCamera.h>
 #include <vtkPLYReader.h>

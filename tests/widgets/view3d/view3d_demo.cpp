@@ -4,8 +4,8 @@
 // a planned path and the sensor frames. Renders under Xvfb and saves a PNG.
 // Usage: xvfb-run -a -s "-screen 0 1600x1000x24" view3d_demo [out.png [width height]]
 // Exit code 77 (skipped) without a usable OpenGL context.
-#include "synthetic_office.h"
-#include "vtk_view_widget.h"
+#include "widgets/view3d/synthetic_office.h"
+#include "widgets/view3d/vtk_view_widget.h"
 
 #include <vtkCamera.h>
 

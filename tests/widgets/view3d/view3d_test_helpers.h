@@ -1,7 +1,7 @@
 #pragma once
 // Pixel helpers of the 3D view's render tests: read a VTK window, project world points.
 
-#include "scene_types.h"
+#include "widgets/view3d/scene_types.h"
 
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
