@@ -5,7 +5,7 @@
 
 #include "vtk_view_widget.h"
 #include "vtk_view_host.h"
-#include "store/robot_definition.h"
+#include "fleet/robot_definition.h"
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
 #include "widgets/waypoint_list_widget.h"

@@ -4,7 +4,7 @@
 #include "map_tabs.h"
 
 #include "protocol/layout_loader.h"
-#include "store/robot_catalog.h"
+#include "fleet/robot_catalog.h"
 #include "store/schema.h"
 #include "store/store_connection.h"
 #include "widgets/robot_list_widget.h"

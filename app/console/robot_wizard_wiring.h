@@ -7,7 +7,7 @@
 // The database is opened per operation (a few small queries).
 // Thread affinity: the GUI thread.
 
-#include "store/robot_definition.h"
+#include "fleet/robot_definition.h"
 #include "store/store_settings.h"
 
 #include <QObject>

@@ -9,7 +9,7 @@
 #include "links/link.h"
 #include "maps/line_map_format.h"
 #include "store/report_writer.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 
 #include <QCoreApplication>
 #include <QDateTime>

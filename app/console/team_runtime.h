@@ -56,8 +56,6 @@
 
 class QThread;
 
-// Not included: coordinator.h declares the LaserScan meta-type, which must come before any
-// moc code that uses it (slam_worker's), and moc compiles this header after that one.
 namespace cairn {
 class Coordinator;
 class Link;

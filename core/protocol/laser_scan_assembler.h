@@ -4,6 +4,8 @@
 
 #include "payload_codec.h"
 
+#include <QMetaType>
+
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -57,3 +59,5 @@ class LaserScanAssembler {
 };
 
 }  // namespace cairn
+
+Q_DECLARE_METATYPE(cairn::LaserScan)

@@ -59,3 +59,10 @@ std::vector<uint8_t> buildFrame(PacketKind kind, uint8_t dst, uint8_t src, uint8
                                 std::span<const uint8_t> payload);
 
 }  // namespace cairn
+
+// Declared next to the type so any include order works for queued signals and QVariant.
+// Guarded: without Qt (firmware tests, fuzzers built on their own) the header stays plain C++.
+#ifdef QT_CORE_LIB
+#include <QMetaType>
+Q_DECLARE_METATYPE(cairn::Packet)
+#endif

@@ -1,5 +1,6 @@
 # cairn_store: the team database (SPEC §5, issue 3) — schema and migrations, the batched
-# writer thread, queries, dataset importers and CSV export. QtCore + QtSql only.
+# writer thread, queries, dataset importers and CSV export. QtCore + QtSql only, and
+# cairn_protocol (layouts, payload decoding): nothing above it (README.md).
 find_package(ZLIB REQUIRED)
 add_library(cairn_store STATIC
   store_settings.cpp store_settings.h
@@ -29,19 +30,3 @@ qt_add_resources(cairn_store "cairn_store_layouts"
   BASE ${CMAKE_SOURCE_DIR}/resources/protocol
   FILES ${CMAKE_SOURCE_DIR}/resources/protocol/mrclam-robot.json ${CMAKE_SOURCE_DIR}/resources/protocol/carmen-robot.json)
 
-# cairn_recorder: maps the coordinator's stream onto the store. A target of its own because
-# it needs cairn_team, and cairn_links (below cairn_team) links cairn_store for replay.
-add_library(cairn_recorder STATIC session_recorder.cpp session_recorder.h)
-target_include_directories(cairn_recorder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_recorder PUBLIC cairn_store cairn_team Qt6::Core)
-
-# cairn_robot_catalog: the team robots the robot wizard describes (issue 6) — definition and
-# checks, model file probe, layout table, storage. Its own target: the link check needs
-# cairn_links, which sits above cairn_store.
-add_library(cairn_robot_catalog STATIC
-  robot_definition.cpp robot_definition.h
-  model_file_probe.cpp model_file_probe.h
-  layout_table.cpp layout_table.h
-  robot_catalog.cpp robot_catalog.h)
-target_include_directories(cairn_robot_catalog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_robot_catalog PUBLIC cairn_store cairn_links cairn_protocol Qt6::Core Qt6::Sql)

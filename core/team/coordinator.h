@@ -160,9 +160,7 @@ class Coordinator : public QObject {
 
 }  // namespace cairn
 
-Q_DECLARE_METATYPE(cairn::Packet)
+// The types defined here; Packet, LaserScan and DepthCloud are declared next to theirs.
 Q_DECLARE_METATYPE(cairn::DecodedReport)
 Q_DECLARE_METATYPE(cairn::RequestResult)
-Q_DECLARE_METATYPE(cairn::LaserScan)
-Q_DECLARE_METATYPE(cairn::DepthCloud)
 Q_DECLARE_METATYPE(cairn::RangeBearingSightings)

@@ -6,6 +6,8 @@
 
 #include "protocol/payload_codec.h"
 
+#include <QMetaType>
+
 #include <cstdint>
 #include <map>
 #include <vector>
@@ -58,3 +60,5 @@ class DepthCloudAssembler {
 };
 
 }  // namespace cairn
+
+Q_DECLARE_METATYPE(cairn::DepthCloud)

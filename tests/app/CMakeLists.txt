@@ -68,7 +68,7 @@ cairn_add_test(test_robot_wizard SOURCES test_robot_wizard.cpp
 # The Links tab's connection manager: forms, a replay from a recorded SQLite file, pause,
 # seek, remove (offscreen).
 cairn_add_test(test_connection_manager SOURCES test_connection_manager.cpp
-  LIBS cairn_console cairn_recorder LABELS integration gui TIMEOUT 90)
+  LIBS cairn_console cairn_recording LABELS integration gui TIMEOUT 90)
 cairn_add_test(test_robot_wizard_live SOURCES test_robot_wizard_live.cpp
   LIBS cairn_console LABELS integration gui slow TIMEOUT 90)
 if(TARGET cairn-robot)

@@ -10,7 +10,7 @@
 #include "protocol/layout_loader.h"
 #include "protocol/payload_codec.h"
 #include "store/report_writer.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "widgets/connection_manager_widget.h"
 #include "widgets/link_status_widget.h"
 #include "widgets/robot_list_widget.h"

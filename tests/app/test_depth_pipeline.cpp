@@ -9,7 +9,7 @@
 #include "maps/line_map_format.h"
 #include "protocol/layout_loader.h"
 #include "store/report_writer.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "store/store_connection.h"
 #include "team/coordinator.h"
 

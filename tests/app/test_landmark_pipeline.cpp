@@ -15,7 +15,7 @@
 #include "protocol/layout_loader.h"
 #include "sim/world.h"
 #include "store/report_writer.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "store/store_connection.h"
 #include "team/coordinator.h"
 

@@ -3,9 +3,9 @@
 // blocking Next, a broken model refused; Finish stores the robot in a real SQLite file
 // and reading it back gives what the pages held. Also the core parts the pages use: the
 // layout table round trip, the model probe, edits and sensor removal in the catalog.
-#include "store/layout_table.h"
-#include "store/model_file_probe.h"
-#include "store/robot_catalog.h"
+#include "fleet/layout_table.h"
+#include "fleet/model_file_probe.h"
+#include "fleet/robot_catalog.h"
 #include "store/schema.h"
 #include "widgets/robot_wizard/layout_editor_widget.h"
 #include "widgets/robot_wizard/robot_wizard.h"

@@ -7,7 +7,7 @@
 // (docs/screenshot-wizard*.png come from test_robot_wizard).
 #include "console/main_window.h"
 #include "console/robot_wizard_wiring.h"
-#include "store/robot_catalog.h"
+#include "fleet/robot_catalog.h"
 #include "store/schema.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/robot_wizard/layout_editor_widget.h"

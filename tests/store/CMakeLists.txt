@@ -9,7 +9,7 @@ set_tests_properties(store_postgres_stop PROPERTIES FIXTURES_CLEANUP cairn_postg
 add_library(cairn_store_testing STATIC test_database.cpp test_database.h)
 target_link_libraries(cairn_store_testing PUBLIC cairn_store)
 
-cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recorder LABELS integration TIMEOUT 180)
+cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 180)
 add_test(NAME test_store_suite_postgres COMMAND test_store_suite)
 set_tests_properties(test_store_suite_postgres PROPERTIES
   FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 180
@@ -26,10 +26,10 @@ cairn_add_test(test_store_import
 cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)
 
 # Imported datasets (a MRCLAM slice at 20x, a CARMEN log) replay to the same reports; needs the data folder.
-cairn_add_test(test_dataset_replay SOURCES test_dataset_replay.cpp LIBS cairn_recorder cairn_robot_catalog LABELS integration TIMEOUT 180)
+cairn_add_test(test_dataset_replay SOURCES test_dataset_replay.cpp LIBS cairn_recording cairn_fleet LABELS integration TIMEOUT 180)
 
 # Replay as a link: record a live UDP session, replay it through a coordinator (SQLite and PostgreSQL).
-cairn_add_test(test_replay_link SOURCES test_replay_link.cpp LIBS cairn_store_testing cairn_recorder LABELS integration TIMEOUT 120)
+cairn_add_test(test_replay_link SOURCES test_replay_link.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 120)
 add_test(NAME test_replay_link_postgres COMMAND test_replay_link)
 set_tests_properties(test_replay_link_postgres PROPERTIES
   FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 120

@@ -14,9 +14,9 @@
 #include "store/float_blob.h"
 #include "store/replay_reader.h"
 #include "store/report_writer.h"
-#include "store/robot_catalog.h"
+#include "fleet/robot_catalog.h"
 #include "store/schema.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "team/coordinator.h"
 
 #include <QDir>

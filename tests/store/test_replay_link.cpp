@@ -13,7 +13,7 @@
 #include "store/replay_reader.h"
 #include "store/report_writer.h"
 #include "store/schema.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "team/coordinator.h"
 
 #include <QElapsedTimer>

@@ -11,7 +11,7 @@
 #include "store/report_queries.h"
 #include "store/report_writer.h"
 #include "store/schema.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "store/store_check.h"
 
 #include <QSignalSpy>

@@ -1,5 +1,5 @@
 # cairn_robot_wizard: the robot wizard's pages (issue 6). The checks and the storage are
-# in core (cairn_robot_catalog); these widgets only edit a RobotDefinition and show the
+# in core (cairn_fleet); these widgets only edit a RobotDefinition and show the
 # checks' messages.
 add_library(cairn_robot_wizard STATIC
   robot_wizard.cpp robot_wizard.h
@@ -7,4 +7,4 @@ add_library(cairn_robot_wizard STATIC
   layout_editor_widget.cpp layout_editor_widget.h
   sensor_mount_preview.cpp sensor_mount_preview.h)
 target_include_directories(cairn_robot_wizard PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
-target_link_libraries(cairn_robot_wizard PUBLIC cairn_robot_catalog Qt6::Widgets)
+target_link_libraries(cairn_robot_wizard PUBLIC cairn_fleet Qt6::Widgets)

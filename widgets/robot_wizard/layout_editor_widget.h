@@ -4,7 +4,7 @@
 // above. Every edit goes into a LayoutTable and is checked by the layout parser; the
 // message, with the packet and field named, shows under the tables.
 
-#include "store/layout_table.h"
+#include "fleet/layout_table.h"
 
 #include <QWidget>
 

@@ -6,7 +6,7 @@
 // Next/Finish disabled until it is fixed; a failed commit is shown and the wizard stays.
 // Thread affinity: the GUI thread.
 
-#include "store/robot_definition.h"
+#include "fleet/robot_definition.h"
 
 #include <QWizard>
 

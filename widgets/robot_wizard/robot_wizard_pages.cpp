@@ -6,7 +6,7 @@
 
 #include "links/link.h"
 #include "protocol/layout_loader.h"
-#include "store/model_file_probe.h"
+#include "fleet/model_file_probe.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>

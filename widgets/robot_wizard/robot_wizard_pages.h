@@ -2,7 +2,7 @@
 // The pages of the robot wizard. Each loads its part of a RobotDefinition, writes it
 // back, and shows the core check of that part (robot_checks) under its editors.
 
-#include "store/robot_definition.h"
+#include "fleet/robot_definition.h"
 
 #include <QWizardPage>
 

@@ -3,7 +3,7 @@
 // forward to the right, y to the left = up), the wheels of a ground robot, each sensor
 // at its mount position with a ray along its yaw. Only draws what it is handed.
 
-#include "store/robot_definition.h"
+#include "fleet/robot_definition.h"
 
 #include <QWidget>
 

@@ -5,7 +5,7 @@
 // Thread affinity: the thread of its connection.
 
 #include "robot_definition.h"
-#include "store_connection.h"
+#include "store/store_connection.h"
 
 #include <QList>
 

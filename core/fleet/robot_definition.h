@@ -4,7 +4,7 @@
 // and link. The checks here are what the wizard's pages show; every message names the
 // value and says what is wrong. Plain data, no thread affinity.
 
-#include "catalog.h"
+#include "store/catalog.h"
 
 #include <QHash>
 #include <QJsonObject>

@@ -7,11 +7,10 @@
 // replay links are not recorded again (SessionRecorderOptions::recordReplays).
 // Thread affinity: the thread that created it (the coordinator's).
 
-#include "catalog.h"
-#include "report_writer.h"
-#include "store_connection.h"
-
 #include "links/link.h"
+#include "store/catalog.h"
+#include "store/report_writer.h"
+#include "store/store_connection.h"
 #include "team/coordinator.h"
 
 #include <QHash>

@@ -1,6 +1,6 @@
 #include "session_recorder.h"
 
-#include "schema.h"
+#include "store/schema.h"
 
 #include "protocol/range_bearing_report.h"
 
