@@ -1,8 +1,7 @@
 #include "session_recorder.h"
 
 #include "store/schema.h"
-
-#include "protocol/range_bearing_report.h"
+#include "store/sensor_tables.h"
 
 #include <QDateTime>
 #include <QSqlError>
@@ -12,22 +11,6 @@
 
 namespace cairn {
 
-namespace {
-
-std::vector<float> floats(const DecodedPayload &d, std::string_view field) {
-  std::vector<float> out;
-  if (const FieldValue *f = d.find(field))
-    for (double v : f->values) out.push_back(static_cast<float>(v));
-  return out;
-}
-
-double field(const DecodedPayload &d, std::string_view name) {
-  const FieldValue *f = d.find(name);
-  return f && !f->values.empty() ? f->values.front() : kNotMeasured;
-}
-
-
-}  // namespace
 
 SessionRecorder::SessionRecorder(StoreSettings settings, ReportWriter *writer, SessionRecorderOptions options, QObject *parent)
     : QObject(parent), settings_(std::move(settings)), writer_(writer), options_(options) {}
@@ -148,105 +131,29 @@ bool SessionRecorder::fromReplay(uint8_t networkId) const {
 void SessionRecorder::recordReport(const DecodedReport &report) {
   if (!sessionId_ || !report.packetLayout || fromReplay(report.robot)) return;
   const std::string &name = report.packetLayout->name;
-  const DecodedPayload &d = report.values;
-  const double t = report.receivedAtMs / 1000.0;
-  auto stamp = [&](const char *sensorType) {
-    return ReportStamp{sessionId_, robotId(report.robot), sensorId(report.robot, QLatin1String(sensorType)), t};
-  };
-  ReportBatch batch;
-  if (name == "DeadReckoningData") {
-    OdometryRow o;
-    o.stamp = stamp("odometry");
-    o.x = field(d, "x");
-    o.y = field(d, "y");
-    o.theta = field(d, "theta");
-    o.v = field(d, "v");
-    o.w = field(d, "w");
-    o.deviceTimeS = field(d, "time");
-    batch.odometry.push_back(o);
-    if (d.find("left_ticks") && d.find("right_ticks")) {
-      EncoderRow e;
-      e.stamp = stamp("encoders");
-      e.leftTicks = static_cast<qint64>(field(d, "left_ticks"));
-      e.rightTicks = static_cast<qint64>(field(d, "right_ticks"));
-      batch.encoders.push_back(e);
-    }
-  } else if (name == "CompassData") {
-    CompassRow c;
-    c.stamp = stamp("compass");
-    c.headingDeg = field(d, "heading");
-    c.mx = field(d, "mx");
-    c.my = field(d, "my");
-    c.mz = field(d, "mz");
-    c.field = field(d, "field");
-    c.accepted = field(d, "accepted") != 0;
-    batch.compass.push_back(c);
-  } else if (name == "ImuData") {
-    ImuRow i;
-    i.stamp = stamp("imu");
-    i.deviceTimeS = field(d, "time");
-    i.ax = field(d, "ax");
-    i.ay = field(d, "ay");
-    i.az = field(d, "az");
-    i.gx = field(d, "gx");
-    i.gy = field(d, "gy");
-    i.gz = field(d, "gz");
-    batch.imu.push_back(i);
-  } else if (name == "GpsData") {
-    GpsRow g;
-    g.stamp = stamp("gps");
-    g.latitudeDeg = field(d, "lat");
-    g.longitudeDeg = field(d, "lon");
-    g.altitudeM = field(d, "alt");
-    g.fix = static_cast<int>(field(d, "fix"));
-    g.satellites = static_cast<int>(field(d, "satellites"));
-    batch.gps.push_back(g);
-  } else if (name == "BatteryData") {
-    BatteryRow b;
-    b.stamp = stamp("battery");
-    b.voltage = field(d, "voltage");
-    b.current = field(d, "current");
-    b.chargePercent = field(d, "charge");
-    batch.battery.push_back(b);
-  } else if (name == "UltrasonicData") {
-    UltrasonicRow u;
-    u.stamp = stamp("ultrasonic");
-    u.echoUs = floats(d, "echo");
-    u.speedOfSound = options_.speedOfSound;
-    for (float echo : u.echoUs)  // round trip: half the echo time at the speed of sound; 0 means no echo
-      u.ranges.push_back(echo > 0 ? static_cast<float>(echo * 1e-6 * options_.speedOfSound / 2) : std::nanf(""));
-    batch.ultrasonic.push_back(std::move(u));
-  } else if (name == "InfraredData") {
-    InfraredRow r;
-    r.stamp = stamp("infrared");
-    r.ranges = floats(d, "range");
-    batch.infrared.push_back(std::move(r));
-  } else if (name == kRangeBearingPacket) {  // a dataset robot's camera or a robot's landmark reader
-    // One row per sighting: mrclam-robot sends one a packet, cairn-robot a counted list.
-    for (const RangeBearingReading &s : rangeBearingReadings(d)) {
-      RangeBearingRow r;
-      r.stamp = stamp("range_bearing");
-      r.barcode = s.barcode;
-      r.subject = s.subject;
-      r.rangeM = s.range;
-      r.bearingRad = s.bearing;
-      batch.rangeBearing.push_back(r);
-    }
-    if (batch.rangeBearing.empty()) {  // nothing in view: no row, but the report was understood
+  // The tables' descriptions say which report fills which table and how (sensor_tables.h).
+  std::vector<SensorRow> rows = sensor_tables::rowsFromReport(name, report.values, ReportContext{options_.speedOfSound});
+  if (rows.empty()) {
+    const SensorTable *table = sensor_tables::tableOfPacket(name);
+    // Laser and depth fragments arrive whole through recordLaserScan and recordDepthCloud.
+    if (table && table->fill == TableFill::Assembled) return;
+    if (table && table->rowsOf) {  // understood, but nothing in it (no landmark in view): no row
       ++stats_.mappedReports;
       return;
     }
-  } else if (name == "BumpersData") {
-    BumperRow b;
-    b.stamp = stamp("bumpers");
-    b.sensorCount = static_cast<int>(field(d, "count"));
-    b.pressedMask = static_cast<qint64>(field(d, "pressed"));
-    batch.bumpers.push_back(b);
+    // No table takes it (or a table's fields are missing): kept with its decoded fields.
+    rows.push_back(sensor_tables::genericRow(name, report.packet.type, report.values));
+    ++stats_.unmappedReports;
   } else {
-    ++stats_.unmappedReports;  // laser fragments arrive whole through recordLaserScan
-    return;
+    ++stats_.mappedReports;
   }
-  ++stats_.mappedReports;
+  const double t = report.receivedAtMs / 1000.0;
+  for (SensorRow &row : rows) {
+    const qint64 sensor = row.table->sensorType ? sensorId(report.robot, QLatin1String(row.table->sensorType)) : 0;
+    row.stamp = ReportStamp{sessionId_, robotId(report.robot), sensor, t};
+  }
+  ReportBatch batch;
+  batch.sensorRows = std::move(rows);
   submit(std::move(batch));
 }
 

@@ -1,8 +1,9 @@
 #pragma once
 // Records a live session (issue 3): every raw packet of the attached links, and every
-// decoded report mapped by its layout name onto the sensor tables (DeadReckoningData →
-// odometry + encoders, CompassData → compass, …; LaserScan → laser_scans). A packet no
-// table knows is still kept in raw_packets. Rows go to a ReportWriter, never to the disk
+// decoded report mapped by its layout name onto the sensor tables as their descriptions
+// say (store/sensor_tables.h: DeadReckoningData → odometry + encoders, CompassData →
+// compass, …; laser scans and depth clouds as the coordinator reassembles them). A report
+// no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the disk
 // from here. A robot of the team (team_robots) is recorded under its own robots row;
 // replay links are not recorded again (SessionRecorderOptions::recordReplays).
 // Thread affinity: the thread that created it (the coordinator's).
@@ -33,7 +34,7 @@ struct SessionRecorderOptions {
 struct SessionRecorderStatistics {
   quint64 rawPackets = 0;
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
-  quint64 unmappedReports = 0;  ///< reports kept only as raw packets
+  quint64 unmappedReports = 0;  ///< reports no sensor table takes, stored in generic_reports
   quint64 laserScans = 0;
   quint64 pointClouds = 0;      ///< depth clouds stored in point_clouds
   quint64 refusedRows = 0;      ///< the writer's queue was full

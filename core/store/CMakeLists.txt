@@ -7,6 +7,7 @@ add_library(cairn_store STATIC
   store_connection.cpp store_connection.h
   schema.cpp schema.h
   report_rows.h
+  sensor_tables.cpp sensor_tables.h
   report_batch.cpp report_batch.h
   float_blob.cpp float_blob.h
   import_summary.h

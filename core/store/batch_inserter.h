@@ -1,6 +1,6 @@
 #pragma once
 // Writes a ReportBatch in one transaction with prepared statements kept between
-// batches. Used by the writer thread, the importers and the benchmark.
+// batches. The report tables' statements come from their descriptions (sensor_tables.h). Used by the writer thread, the importers and the benchmark.
 // Thread affinity: the thread of its connection.
 
 #include "report_batch.h"
@@ -31,7 +31,7 @@ class BatchInserter {
   void reset();
 
  private:
-  QSqlQuery *statement(const char *table, const char *sql, int rows, QString *error);
+  QSqlQuery *statement(const char *table, const QString &sql, int rows, QString *error);
   QString insertAll(const ReportBatch &batch);
 
   StoreConnection &connection_;

@@ -2,6 +2,7 @@
 
 #include "float_blob.h"
 #include "schema.h"
+#include "sensor_tables.h"
 
 #include <QLocale>
 #include <QSqlError>
@@ -22,10 +23,6 @@ QByteArray csvField(const QString &text) {
   return '"' + quoted.toUtf8() + '"';
 }
 
-bool isFloatArrayColumn(const QString &column) {
-  return column == QLatin1String("ranges") || column == QLatin1String("echo_us") || column == QLatin1String("points") ||
-         column == QLatin1String("covariance");
-}
 
 }  // namespace
 
@@ -38,7 +35,10 @@ QString CsvExporter::exportTable(StoreConnection &connection, const QString &tab
   const QString order = table == QLatin1String("module_settings") ? QStringLiteral("robot_id, module")
                       : table == QLatin1String("schema_version")  ? QStringLiteral("version")
                                                                   : QStringLiteral("id");
-  if (!q.exec(QStringLiteral("SELECT * FROM %1 ORDER BY %2").arg(table, order)))
+  // A report table lists its columns as its description does (sensor_tables.h); the others all of theirs.
+  const SensorTable *described = sensor_tables::find(table);
+  const QString columns = described ? described->selectColumns().join(QStringLiteral(", ")) : QStringLiteral("*");
+  if (!q.exec(QStringLiteral("SELECT %1 FROM %2 ORDER BY %3").arg(columns, table, order)))
     return QStringLiteral("cannot read %1: %2").arg(table, q.lastError().text());
   const QSqlRecord record = q.record();
   QByteArray line;
@@ -52,7 +52,7 @@ QString CsvExporter::exportTable(StoreConnection &connection, const QString &tab
       const QVariant v = q.value(c);
       if (v.isNull()) continue;
       if (v.typeId() == QMetaType::QByteArray) {
-        line += isFloatArrayColumn(record.fieldName(c)) ? floatBlobToText(v.toByteArray()).toUtf8() : v.toByteArray().toHex();
+        line += described && described->isFloatArray(record.fieldName(c)) ? floatBlobToText(v.toByteArray()).toUtf8() : v.toByteArray().toHex();
       } else if (v.typeId() == QMetaType::Double) {
         line += QByteArray::number(v.toDouble(), 'g', QLocale::FloatingPointShortest);
       } else {

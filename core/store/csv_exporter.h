@@ -1,8 +1,9 @@
 #pragma once
 // `cairn export DB --table NAME --csv FILE`: one table as CSV (RFC 4180 quoting), a
-// header of column names, NULL as an empty field. Float32 array blobs (ranges, echo_us,
-// points, covariance) become their values separated by spaces; other blobs (raw frames)
-// become lowercase hex.
+// header of column names, NULL as an empty field. A report table's columns and which of
+// them are float32 array blobs come from its description (sensor_tables.h): arrays become
+// their values separated by spaces; other blobs (raw frames) become lowercase hex.
+// generic_reports exports like any table: fields_json is one (quoted) JSON text field.
 
 #include "store_connection.h"
 

@@ -19,7 +19,7 @@ void moveAppend(std::vector<T> &to, std::vector<T> &from) {
 std::size_t ReportBatch::rowCount() const {
   return rawPackets.size() + odometry.size() + encoders.size() + laserScans.size() + ultrasonic.size() +
          infrared.size() + bumpers.size() + compass.size() + imu.size() + gps.size() + battery.size() +
-         pointClouds.size() + rangeBearing.size() + estimatedPoses.size() + referencePoses.size();
+         pointClouds.size() + rangeBearing.size() + estimatedPoses.size() + referencePoses.size() + sensorRows.size();
 }
 
 void ReportBatch::append(ReportBatch &&o) {
@@ -38,6 +38,7 @@ void ReportBatch::append(ReportBatch &&o) {
   moveAppend(rangeBearing, o.rangeBearing);
   moveAppend(estimatedPoses, o.estimatedPoses);
   moveAppend(referencePoses, o.referencePoses);
+  moveAppend(sensorRows, o.sensorRows);
 }
 
 }  // namespace cairn

@@ -1,7 +1,10 @@
 #pragma once
-// Rows waiting to be written together in one transaction, grouped by table.
+// Rows waiting to be written together in one transaction, grouped by table: the typed
+// rows of report_rows.h (importers, SLAM, tests) and rows of any table by its
+// description (the recorder's, sensor_tables.h).
 
 #include "report_rows.h"
+#include "sensor_tables.h"
 
 #include <cstddef>
 #include <vector>
@@ -24,6 +27,7 @@ struct ReportBatch {
   std::vector<RangeBearingRow> rangeBearing;
   std::vector<PoseRow> estimatedPoses;
   std::vector<PoseRow> referencePoses;
+  std::vector<SensorRow> sensorRows;  ///< any report table, generic_reports included
 
   std::size_t rowCount() const;
   bool empty() const { return rowCount() == 0; }

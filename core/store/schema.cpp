@@ -1,5 +1,7 @@
 #include "schema.h"
 
+#include "sensor_tables.h"
+
 #include <QDateTime>
 #include <QSqlError>
 #include <QSqlQuery>
@@ -11,20 +13,11 @@ namespace cairn {
 
 namespace {
 
-constexpr auto kReportColumns =
-    "id {pk}, "
-    "session_id BIGINT NOT NULL REFERENCES sessions(id), "
-    "robot_id BIGINT NOT NULL REFERENCES robots(id), "
-    "sensor_id BIGINT REFERENCES sensors(id), "
-    "time_s DOUBLE PRECISION NOT NULL";  // seconds since the Unix epoch, console clock or dataset clock
-
-// A report table and the indexes its queries use: the team in a time window, one robot
-// over time, one session over time.
-QStringList reportTable(const QString &name, const QString &columns) {
-  return {QStringLiteral("CREATE TABLE %1 (%2, %3)").arg(name, QLatin1String(kReportColumns), columns),
-          QStringLiteral("CREATE INDEX idx_%1_time ON %1 (time_s)").arg(name),
-          QStringLiteral("CREATE INDEX idx_%1_robot_time ON %1 (robot_id, time_s)").arg(name),
-          QStringLiteral("CREATE INDEX idx_%1_session_time ON %1 (session_id, time_s)").arg(name)};
+// The report tables' statements, from their descriptions (sensor_tables.h).
+QStringList reportTablesOf(int version) {
+  QStringList statements;
+  for (const SensorTable *t : sensor_tables::createdBy(version)) statements << t->createStatements();
+  return statements;
 }
 
 Migration identityTables() {
@@ -60,48 +53,12 @@ Migration identityTables() {
 
 Migration sensorTables() {
   // Arrays are blobs of little-endian float32 (float_blob.h): compact, and identical in both engines.
-  QStringList s;
-  s << reportTable(QStringLiteral("odometry"),
-                   QStringLiteral("x DOUBLE PRECISION, y DOUBLE PRECISION, theta DOUBLE PRECISION, "
-                                  "v DOUBLE PRECISION, w DOUBLE PRECISION, device_time_s DOUBLE PRECISION"))
-    << reportTable(QStringLiteral("encoders"), QStringLiteral("left_ticks BIGINT NOT NULL, right_ticks BIGINT NOT NULL"))
-    << reportTable(QStringLiteral("laser_scans"),
-                   QStringLiteral("angle_min DOUBLE PRECISION NOT NULL, angle_step DOUBLE PRECISION NOT NULL, "
-                                  "range_count BIGINT NOT NULL, ranges {blob} NOT NULL, max_range DOUBLE PRECISION, "
-                                  "complete SMALLINT NOT NULL DEFAULT 1"))
-    << reportTable(QStringLiteral("ultrasonic"),
-                   QStringLiteral("sensor_count BIGINT NOT NULL, echo_us {blob} NOT NULL, ranges {blob} NOT NULL, "
-                                  "speed_of_sound DOUBLE PRECISION NOT NULL"))
-    << reportTable(QStringLiteral("infrared"), QStringLiteral("sensor_count BIGINT NOT NULL, ranges {blob} NOT NULL"))
-    << reportTable(QStringLiteral("bumpers"), QStringLiteral("sensor_count BIGINT NOT NULL, pressed_mask BIGINT NOT NULL"))
-    << reportTable(QStringLiteral("compass"),
-                   QStringLiteral("heading_deg DOUBLE PRECISION NOT NULL, mx DOUBLE PRECISION, my DOUBLE PRECISION, "
-                                  "mz DOUBLE PRECISION, field DOUBLE PRECISION, accepted SMALLINT NOT NULL DEFAULT 1"))
-    << reportTable(QStringLiteral("imu"),
-                   QStringLiteral("device_time_s DOUBLE PRECISION, ax DOUBLE PRECISION NOT NULL, ay DOUBLE PRECISION NOT NULL, "
-                                  "az DOUBLE PRECISION NOT NULL, gx DOUBLE PRECISION NOT NULL, gy DOUBLE PRECISION NOT NULL, "
-                                  "gz DOUBLE PRECISION NOT NULL"))
-    << reportTable(QStringLiteral("gps"),
-                   QStringLiteral("latitude_deg DOUBLE PRECISION NOT NULL, longitude_deg DOUBLE PRECISION NOT NULL, "
-                                  "altitude_m DOUBLE PRECISION, fix SMALLINT NOT NULL, satellites BIGINT NOT NULL"))
-    << reportTable(QStringLiteral("battery"),
-                   QStringLiteral("voltage DOUBLE PRECISION NOT NULL, current DOUBLE PRECISION, charge_percent DOUBLE PRECISION"))
-    << reportTable(QStringLiteral("point_clouds"), QStringLiteral("point_count BIGINT NOT NULL, points {blob} NOT NULL"))
-    << reportTable(QStringLiteral("range_bearing"),
-                   QStringLiteral("barcode BIGINT NOT NULL, subject BIGINT, range_m DOUBLE PRECISION NOT NULL, "
-                                  "bearing_rad DOUBLE PRECISION NOT NULL"));
-  return {2, QStringLiteral("one report table per sensor type"), s};
+  return {2, QStringLiteral("one report table per sensor type"), reportTablesOf(2)};
 }
 
 Migration posesAndMaps() {
-  QStringList s;
-  s << reportTable(QStringLiteral("estimated_poses"),
-                   QStringLiteral("x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, theta DOUBLE PRECISION NOT NULL, "
-                                  "covariance {blob}, source TEXT NOT NULL"))
-    << reportTable(QStringLiteral("reference_poses"),
-                   QStringLiteral("x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, theta DOUBLE PRECISION NOT NULL, "
-                                  "source TEXT NOT NULL"))
-    << QStringLiteral("CREATE TABLE reference_landmarks (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+  QStringList s = reportTablesOf(3);
+  s << QStringLiteral("CREATE TABLE reference_landmarks (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
                       "subject BIGINT NOT NULL, x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, "
                       "x_std DOUBLE PRECISION, y_std DOUBLE PRECISION, UNIQUE (session_id, subject))")
     << QStringLiteral("CREATE TABLE barcodes (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
@@ -124,6 +81,11 @@ Migration teamRobots() {
                           "updated_at_s DOUBLE PRECISION NOT NULL)")}};
 }
 
+// Reports no sensor table takes: packet name and type, decoded fields as JSON (sensor_tables.h).
+Migration genericReports() {
+  return {5, QStringLiteral("generic reports: what no sensor table takes, with its decoded fields"), reportTablesOf(5)};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -135,7 +97,7 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots(), genericReports()};
   return list;
 }
 
@@ -146,17 +108,11 @@ QStringList Schema::tables() {
                    QStringLiteral("sensors"), QStringLiteral("sessions"), QStringLiteral("module_settings"),
                    QStringLiteral("module_settings_history"), QStringLiteral("raw_packets")};
   list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots")
-       << QStringLiteral("team_robots");
+       << QStringLiteral("team_robots") << QLatin1String(sensor_tables::generic().name);
   return list;
 }
 
-QStringList Schema::reportTables() {
-  return {QStringLiteral("odometry"), QStringLiteral("encoders"), QStringLiteral("laser_scans"),
-          QStringLiteral("ultrasonic"), QStringLiteral("infrared"), QStringLiteral("bumpers"),
-          QStringLiteral("compass"), QStringLiteral("imu"), QStringLiteral("gps"),
-          QStringLiteral("battery"), QStringLiteral("point_clouds"), QStringLiteral("range_bearing"),
-          QStringLiteral("estimated_poses"), QStringLiteral("reference_poses")};
-}
+QStringList Schema::reportTables() { return sensor_tables::reportTableNames(); }
 
 QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
   SchemaState found;

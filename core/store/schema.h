@@ -31,7 +31,8 @@ class Schema {
 
   /// Every table of the latest schema, in creation order (parents before children).
   static QStringList tables();
-  /// Tables whose rows are reports: session_id, robot_id, sensor_id, time_s first.
+  /// Tables whose rows are sensor reports: session_id, robot_id, sensor_id, time_s first
+  /// (sensor_tables.h; generic_reports has those columns too but is not listed here).
   static QStringList reportTables();
 
   /// Reads the version. Fails with a message when the database is foreign (tables but
