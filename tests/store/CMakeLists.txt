@@ -34,3 +34,11 @@ add_test(NAME test_replay_link_postgres COMMAND test_replay_link)
 set_tests_properties(test_replay_link_postgres PROPERTIES
   FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 120
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
+
+# Reports no sensor table knows (a made-up module, data/anemometer-robot.json) land in
+# generic_reports through the real recorder and export as CSV (SQLite and PostgreSQL).
+cairn_add_test(test_generic_reports SOURCES test_generic_reports.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 120)
+add_test(NAME test_generic_reports_postgres COMMAND test_generic_reports)
+set_tests_properties(test_generic_reports_postgres PROPERTIES
+  FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 120
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
