@@ -1,7 +1,7 @@
 #include "runtime/recording_session.h"
 
 #include "store/report_writer.h"
-#include "store/session_recorder.h"
+#include "recording/session_recorder.h"
 #include "team/coordinator.h"
 
 #include <QDateTime>

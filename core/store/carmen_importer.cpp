@@ -1,4 +1,4 @@
-#include "carmen_importer.h"
+#include "store/carmen_importer.h"
 
 
 #include <QFileInfo>

@@ -8,9 +8,9 @@
 // (dataset_import.h), so the session replays at the wire's precision (f32 odometry, mm
 // ranges, 0.01° angles, times to the millisecond); the laser pose is not a robot report.
 
-#include "dataset_import.h"
-#include "import_summary.h"
-#include "store_connection.h"
+#include "store/dataset_import.h"
+#include "store/import_summary.h"
+#include "store/store_connection.h"
 
 #include <QString>
 

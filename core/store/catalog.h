@@ -4,7 +4,7 @@
 // Thread affinity: the thread of its connection.
 
 #include "protocol/protocol_layout.h"
-#include "store_connection.h"
+#include "store/store_connection.h"
 
 #include <QJsonObject>
 #include <QString>

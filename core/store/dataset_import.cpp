@@ -1,4 +1,4 @@
-#include "dataset_import.h"
+#include "store/dataset_import.h"
 
 #include "protocol/layout_loader.h"
 #include "protocol/packet.h"

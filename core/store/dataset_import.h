@@ -16,11 +16,11 @@
 // Reference data (ground truth, landmarks, CARMEN's corrected laser pose) is no robot
 // report and gets no packet. Thread affinity: the thread of its connection.
 
-#include "batch_inserter.h"
-#include "catalog.h"
-#include "import_summary.h"
-#include "report_batch.h"
-#include "store_connection.h"
+#include "store/batch_inserter.h"
+#include "store/catalog.h"
+#include "store/import_summary.h"
+#include "store/report_batch.h"
+#include "store/store_connection.h"
 
 #include "protocol/payload_codec.h"
 #include "protocol/protocol_layout.h"

@@ -1,4 +1,4 @@
-#include "float_blob.h"
+#include "store/float_blob.h"
 
 #include <QtEndian>
 

@@ -1,4 +1,4 @@
-#include "mrclam_importer.h"
+#include "store/mrclam_importer.h"
 
 
 #include <QDir>

@@ -7,9 +7,9 @@
 // layout (dataset_import.h), so the session replays.
 // Thread affinity: the thread of its connection.
 
-#include "dataset_import.h"
-#include "import_summary.h"
-#include "store_connection.h"
+#include "store/dataset_import.h"
+#include "store/import_summary.h"
+#include "store/store_connection.h"
 
 #include <QString>
 

@@ -1,6 +1,6 @@
-#include "replay_reader.h"
+#include "store/replay_reader.h"
 
-#include "schema.h"
+#include "store/schema.h"
 
 #include "protocol/layout_loader.h"
 

@@ -4,7 +4,7 @@
 // is never held in memory. Opens the database read-only: a replay never changes it.
 // Thread affinity: the thread that called open() (its connection is that thread's).
 
-#include "store_connection.h"
+#include "store/store_connection.h"
 
 #include "protocol/protocol_layout.h"
 

@@ -1,7 +1,7 @@
-#include "report_queries.h"
+#include "store/report_queries.h"
 
-#include "float_blob.h"
-#include "schema.h"
+#include "store/float_blob.h"
+#include "store/schema.h"
 
 #include <QSqlError>
 #include <QSqlQuery>

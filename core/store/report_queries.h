@@ -3,8 +3,8 @@
 // robot, a time window, the latest pose of every robot. Each uses an index of schema.cpp.
 // Thread affinity: the thread of its connection.
 
-#include "report_rows.h"
-#include "store_connection.h"
+#include "store/report_rows.h"
+#include "store/store_connection.h"
 
 #include <QString>
 

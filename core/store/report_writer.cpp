@@ -1,4 +1,4 @@
-#include "report_writer.h"
+#include "store/report_writer.h"
 
 #include <QDeadlineTimer>
 #include <QLoggingCategory>

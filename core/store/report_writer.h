@@ -5,9 +5,9 @@
 // errors (disk full, a lost server) keep the rows in memory and are retried.
 // Thread affinity: create and destroy on one thread; submit() may be called from any.
 
-#include "report_writer_worker.h"
-#include "store_settings.h"
-#include "writer_queue.h"
+#include "store/report_writer_worker.h"
+#include "store/store_settings.h"
+#include "store/writer_queue.h"
 
 #include <QObject>
 

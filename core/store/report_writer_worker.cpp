@@ -1,6 +1,6 @@
-#include "report_writer_worker.h"
+#include "store/report_writer_worker.h"
 
-#include "schema.h"
+#include "store/schema.h"
 
 #include <QElapsedTimer>
 

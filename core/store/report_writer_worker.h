@@ -4,9 +4,9 @@
 // reconnects and retries with back-off; new rows keep queueing up to the bound.
 // Thread affinity: the writer thread (moved there by ReportWriter).
 
-#include "batch_inserter.h"
-#include "store_connection.h"
-#include "writer_queue.h"
+#include "store/batch_inserter.h"
+#include "store/store_connection.h"
+#include "store/writer_queue.h"
 
 #include <QDeadlineTimer>
 #include <QObject>

@@ -1,6 +1,6 @@
-#include "store_check.h"
+#include "store/store_check.h"
 
-#include "schema.h"
+#include "store/schema.h"
 
 #include <QRegularExpression>
 #include <QSet>

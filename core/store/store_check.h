@@ -6,7 +6,7 @@
 // schema declares present and validated, no orphan rows under any of them, no invalid
 // index.
 
-#include "store_connection.h"
+#include "store/store_connection.h"
 
 #include <QList>
 #include <QPair>

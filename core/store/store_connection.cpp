@@ -1,4 +1,4 @@
-#include "store_connection.h"
+#include "store/store_connection.h"
 
 #include <QAtomicInteger>
 #include <QDir>

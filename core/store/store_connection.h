@@ -3,7 +3,7 @@
 // (SQLite: WAL, foreign keys, busy timeout). Thread affinity: a QSqlDatabase may only be
 // used on the thread that opened it, so each thread opens its own StoreConnection.
 
-#include "store_settings.h"
+#include "store/store_settings.h"
 
 #include <QSqlDatabase>
 #include <QString>

@@ -1,4 +1,4 @@
-#include "store_settings.h"
+#include "store/store_settings.h"
 
 #include <QDir>
 #include <QStandardPaths>

@@ -1,4 +1,4 @@
-#include "writer_queue.h"
+#include "store/writer_queue.h"
 
 #include <QMutexLocker>
 

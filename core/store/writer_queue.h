@@ -2,7 +2,7 @@
 // The bounded hand-over between the threads that produce reports and the writer thread.
 // Thread-safe: every member locks one mutex for a few moves, never around disk I/O.
 
-#include "report_batch.h"
+#include "store/report_batch.h"
 
 #include <QMutex>
 

@@ -23,4 +23,4 @@ cairn_add_console_test(test_map_tabs LABELS integration gui TIMEOUT 60)
 # A recorded session in the 3D tab (chooser, time slider) from a real SQLite file; needs OpenGL.
 cairn_add_console_test(test_session_3d GUI LABELS integration gui TIMEOUT 120)
 # The Links tab's connection manager: forms, a replay from a recorded SQLite file, pause, seek, remove.
-cairn_add_console_test(test_connection_manager LIBS cairn_recorder LABELS integration gui TIMEOUT 90)
+cairn_add_console_test(test_connection_manager LIBS cairn_recording LABELS integration gui TIMEOUT 90)

@@ -1,4 +1,4 @@
-#include "layout_table.h"
+#include "fleet/layout_table.h"
 
 #include <QJsonArray>
 #include <QJsonDocument>

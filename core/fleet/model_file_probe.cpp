@@ -1,4 +1,4 @@
-#include "model_file_probe.h"
+#include "fleet/model_file_probe.h"
 
 #include <QFile>
 #include <QFileInfo>

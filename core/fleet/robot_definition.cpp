@@ -1,7 +1,7 @@
-#include "robot_definition.h"
+#include "fleet/robot_definition.h"
 
 #include "links/link.h"
-#include "model_file_probe.h"
+#include "fleet/model_file_probe.h"
 #include "protocol/layout_loader.h"
 
 #include <cmath>

@@ -4,8 +4,8 @@
 // it a radio ID and a link. Each save is one transaction: all of it or nothing.
 // Thread affinity: the thread of its connection.
 
-#include "robot_definition.h"
-#include "store_connection.h"
+#include "fleet/robot_definition.h"
+#include "store/store_connection.h"
 
 #include <QList>
 

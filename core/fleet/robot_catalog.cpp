@@ -1,4 +1,4 @@
-#include "robot_catalog.h"
+#include "fleet/robot_catalog.h"
 
 #include "protocol/layout_loader.h"
 
