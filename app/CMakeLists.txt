@@ -4,6 +4,7 @@
 
 add_library(cairn_cli STATIC
   cli/subcommands.cpp cli/subcommands.h
+  cli/option_parser.cpp cli/option_parser.h
   cli/decode_command.cpp
   cli/slam_command.cpp
   cli/store_commands.cpp cli/store_commands.h
@@ -11,7 +12,7 @@ add_library(cairn_cli STATIC
   cli/run_command.cpp
   cli/sim_command.cpp)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cairn_cli PUBLIC cairn_common cairn_protocol cairn_team cairn_slam cairn_store cairn_maps
+target_link_libraries(cairn_cli PUBLIC cairn_common cairn_protocol cairn_team cairn_slam cairn_eval cairn_store cairn_maps
   cairn_runtime cairn_gamebots Qt6::Core)
 
 if(CAIRN_GUI)

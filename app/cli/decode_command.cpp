@@ -1,5 +1,6 @@
 // `cairn decode`: a sniffer on the radio. Frames a raw byte stream from stdin and prints
 // one JSON object per line per accepted packet and per rejected frame, then a summary.
+#include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
 #include "protocol/layout_loader.h"
@@ -98,41 +99,25 @@ class JsonLinesSink final : public FrameSink {
 
 int runDecodeCommand(const QStringList &args) {
   QTextStream err(stderr);
-  const char *help =
-      "usage: cairn decode [--id N] [--layout FILE] [--show-garbage]\n"
-      "Reads a raw byte stream on standard input and prints one JSON object per line:\n"
-      "  accepted packets  {\"ok\":true,\"kind\",\"dst\",\"src\",\"type\",\"payload\" (hex),\"fields\"}\n"
-      "  rejected frames   {\"ok\":false,\"reason\",\"offset\",\"length\"}\n"
-      "then {\"summary\":{…}} with the counts.\n"
-      "  --id N          keep only frames for device N and broadcast (default: every destination)\n"
-      "  --layout FILE   protocol layout file (default: the built-in Cairn robot layout)\n"
-      "  --show-garbage  also print runs of bytes skipped between frames\n";
+  OptionParser parser({"decode", "[--id N] [--layout FILE] [--show-garbage]",
+                       "Reads a raw byte stream on standard input and prints one JSON object per line:\n"
+                       "  accepted packets  {\"ok\":true,\"kind\",\"dst\",\"src\",\"type\",\"payload\" (hex),\"fields\"}\n"
+                       "  rejected frames   {\"ok\":false,\"reason\",\"offset\",\"length\"}\n"
+                       "then {\"summary\":{…}} with the counts.",
+                       {{"id", "N", "keep only frames for device N and broadcast (default: every destination)"},
+                        {"layout", "FILE", "protocol layout file (default: the built-in Cairn robot layout)"},
+                        {"show-garbage", nullptr, "also print runs of bytes skipped between frames"}}});
+  if (const auto exit = parser.parse(args)) return *exit;
   FramerOptions options;
-  QString layoutPath;
-  bool showGarbage = false;
-  for (qsizetype i = 0; i < args.size(); ++i) {
-    const QString &a = args[i];
-    if (a == "--help" || a == "-h") {
-      QTextStream(stdout) << help;
-      return 0;
-    } else if (a == "--id" && i + 1 < args.size()) {
-      bool ok = false;
-      const int id = args[++i].toInt(&ok);
-      if (!ok || id < 1 || id > 255) {
-        err << "cairn decode: --id needs a device ID 1–255, got '" << args[i] << "'\n";
-        return 2;
-      }
-      options.filterDestination = true;
-      options.ownId = static_cast<uint8_t>(id);
-    } else if (a == "--layout" && i + 1 < args.size()) {
-      layoutPath = args[++i];
-    } else if (a == "--show-garbage") {
-      showGarbage = true;
-    } else {
-      err << "cairn decode: unknown or incomplete argument '" << a << "'\n" << help;
-      return 2;
-    }
+  if (parser.isSet("id")) {
+    bool ok = false;
+    const int id = parser.value("id").toInt(&ok);
+    if (!ok || id < 1 || id > 255) return parser.usageError("--id needs a device ID 1–255, got '" + parser.value("id") + "'");
+    options.filterDestination = true;
+    options.ownId = static_cast<uint8_t>(id);
   }
+  const QString layoutPath = parser.value("layout");
+  const bool showGarbage = parser.isSet("show-garbage");
   ProtocolLayoutPtr layout = builtinRobotLayout();
   if (!layoutPath.isEmpty()) {
     auto loaded = loadLayoutFile(layoutPath);

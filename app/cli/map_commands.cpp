@@ -1,5 +1,6 @@
 // The map subcommands: thin wrappers that parse arguments, call cairn_maps and report.
 #include "cli/map_commands.h"
+#include "cli/option_parser.h"
 
 #include "maps/automatic_grid.h"
 #include "maps/grid_image.h"
@@ -10,7 +11,6 @@
 #include "maps/plan_image.h"
 #include "maps/world_path_planner.h"
 
-#include <QCommandLineParser>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
@@ -26,7 +26,7 @@ namespace {
 
 using namespace cairn::maps;
 
-constexpr int kOk = 0, kFailed = 1, kBadUsage = 2;
+constexpr int kOk = kExitOk, kFailed = kExitFailed;
 
 QTextStream &err() {
   static QTextStream s(stderr);
@@ -35,12 +35,6 @@ QTextStream &err() {
 QTextStream &out() {
   static QTextStream s(stdout);
   return s;
-}
-
-int usageError(const char *command, const QString &message) {
-  err() << "cairn " << command << ": " << message << "\n(see cairn " << command << " --help)\n";
-  err().flush();
-  return kBadUsage;
 }
 
 int failure(const char *command, const std::string &message) {
@@ -65,60 +59,44 @@ std::optional<WorldPoint> point(const QString &text) {
 
 QString extensionOf(const QString &path) { return path.section('.', -1).toLower(); }
 
-// Parses with Qt's parser; returns a usage error text, or nothing when fine. --help is
-// answered here (help set, exit 0).
-std::optional<QString> parse(QCommandLineParser &parser, const char *command, const QStringList &args, bool &help) {
-  parser.setSingleDashWordOptionMode(QCommandLineParser::ParseAsLongOptions);
-  parser.addHelpOption();
-  if (!parser.parse(QStringList{QStringLiteral("cairn ") + command} + args)) return parser.errorText();
-  help = parser.isSet(QStringLiteral("help"));
-  return std::nullopt;
-}
-
 }  // namespace
 
 int runGridFromPlanCommand(const QStringList &args) {
   const char *cmd = "grid-from-plan";
-  QCommandLineParser parser;
-  parser.setApplicationDescription(
-      "Automatic occupancy grid from a floor plan (SPEC §6): per cell the percentage p of white pixels;\n"
+  OptionParser parser({cmd, "PLAN --cell WxH --free P --unknown P [--cm-per-px S] --out FILE.xml|FILE.yaml|FILE.png",
+                       "Automatic occupancy grid from a floor plan (SPEC §6): per cell the percentage p of white pixels;\n"
       "p >= free: free, unknown <= p < free: unknown, p < unknown: occupied. The output format follows\n"
-      "the extension: .xml MAPINFO, .yaml ROS map_server (+ .pgm beside it), .png image.");
-  parser.addPositionalArgument("PLAN", "floor plan image (PNG, JPEG, BMP, TIFF, PGM)");
-  parser.addOption({"cell", "cell width x height in cm, e.g. 50x50 (or 50)", "WxH"});
-  parser.addOption({"free", "free threshold, percent of white pixels", "P"});
-  parser.addOption({"unknown", "unknown threshold, percent of white pixels", "P"});
-  parser.addOption({"cm-per-px", "plan scale (default 1 cm per pixel)", "S", "1"});
-  parser.addOption({"out", "output file: .xml, .yaml or .png", "FILE"});
-  bool help = false;
-  if (auto e = parse(parser, cmd, args, help)) return usageError(cmd, *e);
-  if (help) {
-    out() << parser.helpText();
-    return kOk;
-  }
-  if (parser.positionalArguments().size() != 1) return usageError(cmd, "expected one PLAN image");
+      "the extension: .xml MAPINFO, .yaml ROS map_server (+ .pgm beside it), .png image.",
+                       {{"cell", "WxH", "cell width x height in cm, e.g. 50x50 (or 50)"},
+                        {"free", "P", "free threshold, percent of white pixels"},
+                        {"unknown", "P", "unknown threshold, percent of white pixels"},
+                        {"cm-per-px", "S", "plan scale (default 1 cm per pixel)", "1"},
+                        {"out", "FILE", "output file: .xml, .yaml or .png"}},
+                       {{"PLAN", "floor plan image (PNG, JPEG, BMP, TIFF, PGM)"}}});
+  if (const auto exit = parser.parse(args)) return *exit;
+  if (parser.positionals().size() != 1) return parser.usageError("expected one PLAN image");
   for (const char *required : {"cell", "free", "unknown", "out"})
-    if (!parser.isSet(required)) return usageError(cmd, QString("--%1 is required").arg(required));
+    if (!parser.isSet(required)) return parser.usageError(QString("--%1 is required").arg(required));
 
   AutomaticGridOptions options;
   const QStringList cell = parser.value("cell").toLower().split('x');
   const auto cw = number(cell.value(0)), ch = cell.size() == 2 ? number(cell[1]) : cw;
-  if (cell.size() > 2 || !cw || !ch || *cw <= 0 || *ch <= 0) return usageError(cmd, "--cell: expected WxH in cm, e.g. 50x50, got \"" + parser.value("cell") + "\"");
+  if (cell.size() > 2 || !cw || !ch || *cw <= 0 || *ch <= 0) return parser.usageError("--cell: expected WxH in cm, e.g. 50x50, got \"" + parser.value("cell") + "\"");
   options.cellWidthCm = *cw;
   options.cellHeightCm = *ch;
   const auto freeP = number(parser.value("free")), unknownP = number(parser.value("unknown")), scale = number(parser.value("cm-per-px"));
-  if (!freeP || *freeP < 0 || *freeP > 100) return usageError(cmd, "--free: expected a percentage 0–100, got \"" + parser.value("free") + "\"");
-  if (!unknownP || *unknownP < 0 || *unknownP > 100) return usageError(cmd, "--unknown: expected a percentage 0–100, got \"" + parser.value("unknown") + "\"");
-  if (*unknownP > *freeP) return usageError(cmd, "--unknown must not be above --free");
-  if (!scale || *scale <= 0) return usageError(cmd, "--cm-per-px: expected a positive number, got \"" + parser.value("cm-per-px") + "\"");
+  if (!freeP || *freeP < 0 || *freeP > 100) return parser.usageError("--free: expected a percentage 0–100, got \"" + parser.value("free") + "\"");
+  if (!unknownP || *unknownP < 0 || *unknownP > 100) return parser.usageError("--unknown: expected a percentage 0–100, got \"" + parser.value("unknown") + "\"");
+  if (*unknownP > *freeP) return parser.usageError("--unknown must not be above --free");
+  if (!scale || *scale <= 0) return parser.usageError("--cm-per-px: expected a positive number, got \"" + parser.value("cm-per-px") + "\"");
   options.freePercent = *freeP;
   options.unknownPercent = *unknownP;
   options.cmPerPixel = *scale;
   const QString outPath = parser.value("out");
   const QString ext = extensionOf(outPath);
-  if (ext != "xml" && ext != "yaml" && ext != "yml" && ext != "png") return usageError(cmd, "--out: the file must end in .xml, .yaml or .png");
+  if (ext != "xml" && ext != "yaml" && ext != "yml" && ext != "png") return parser.usageError("--out: the file must end in .xml, .yaml or .png");
 
-  const auto plan = loadPlanImage(parser.positionalArguments().front().toStdString());
+  const auto plan = loadPlanImage(parser.positionals().front().toStdString());
   if (!plan) return failure(cmd, plan.error());
   const auto grid = automaticGridFromPlan(plan.value(), options);
   if (!grid) return failure(cmd, grid.error());
@@ -135,55 +113,49 @@ int runGridFromPlanCommand(const QStringList &args) {
 
 int runLinesFromPlanCommand(const QStringList &args) {
   const char *cmd = "lines-from-plan";
-  QCommandLineParser parser;
-  parser.setApplicationDescription(
-      "Line map from a floor plan (SPEC §6): Gaussian blur, Canny, probabilistic Hough, then collinear\n"
+  OptionParser parser({cmd, "PLAN [--cm-per-px S] [--canny LOW,HIGH] [--votes N] [--min-length PX] [--max-gap PX] [--keep-faces] --out FILE.xml",
+                       "Line map from a floor plan (SPEC §6): Gaussian blur, Canny, probabilistic Hough, then collinear\n"
       "overlapping segments and the two faces of each wall merged into one line. Written as line-map XML:\n"
-      "(rho, theta) in Hessian normal form and both end points, metres, frame at the image centre, y up.");
-  parser.addPositionalArgument("PLAN", "floor plan image (PNG, JPEG, BMP, TIFF, PGM)");
-  parser.addOption({"cm-per-px", "plan scale (default 1 cm per pixel)", "S", "1"});
-  parser.addOption({"out", "output line-map XML", "FILE"});
-  parser.addOption({"canny", "Canny thresholds low,high (default 50,150)", "LOW,HIGH"});
-  parser.addOption({"votes", "Hough vote threshold (default 30)", "N"});
-  parser.addOption({"min-length", "shortest segment kept, pixels (default 25)", "PX"});
-  parser.addOption({"max-gap", "largest gap bridged along a line, pixels (default 5)", "PX"});
-  parser.addOption({"keep-faces", "keep both faces of a wall instead of its centre line"});
-  bool help = false;
-  if (auto e = parse(parser, cmd, args, help)) return usageError(cmd, *e);
-  if (help) {
-    out() << parser.helpText();
-    return kOk;
-  }
-  if (parser.positionalArguments().size() != 1) return usageError(cmd, "expected one PLAN image");
-  if (!parser.isSet("out")) return usageError(cmd, "--out is required");
-  if (extensionOf(parser.value("out")) != "xml") return usageError(cmd, "--out: the line map is XML; the file must end in .xml");
+      "(rho, theta) in Hessian normal form and both end points, metres, frame at the image centre, y up.",
+                       {{"cm-per-px", "S", "plan scale (default 1 cm per pixel)", "1"},
+                        {"out", "FILE", "output line-map XML"},
+                        {"canny", "LOW,HIGH", "Canny thresholds low,high (default 50,150)"},
+                        {"votes", "N", "Hough vote threshold (default 30)"},
+                        {"min-length", "PX", "shortest segment kept, pixels (default 25)"},
+                        {"max-gap", "PX", "largest gap bridged along a line, pixels (default 5)"},
+                        {"keep-faces", nullptr, "keep both faces of a wall instead of its centre line"}},
+                       {{"PLAN", "floor plan image (PNG, JPEG, BMP, TIFF, PGM)"}}});
+  if (const auto exit = parser.parse(args)) return *exit;
+  if (parser.positionals().size() != 1) return parser.usageError("expected one PLAN image");
+  if (!parser.isSet("out")) return parser.usageError("--out is required");
+  if (extensionOf(parser.value("out")) != "xml") return parser.usageError("--out: the line map is XML; the file must end in .xml");
 
   LineExtractionOptions options;
   const auto scale = number(parser.value("cm-per-px"));
-  if (!scale || *scale <= 0) return usageError(cmd, "--cm-per-px: expected a positive number, got \"" + parser.value("cm-per-px") + "\"");
+  if (!scale || *scale <= 0) return parser.usageError("--cm-per-px: expected a positive number, got \"" + parser.value("cm-per-px") + "\"");
   options.cmPerPixel = *scale;
   if (parser.isSet("canny")) {
     const QStringList t = parser.value("canny").split(',');
     const auto lo = number(t.value(0)), hi = number(t.value(1));
-    if (t.size() != 2 || !lo || !hi || *lo < 0 || *hi <= *lo) return usageError(cmd, "--canny: expected LOW,HIGH with HIGH > LOW, got \"" + parser.value("canny") + "\"");
+    if (t.size() != 2 || !lo || !hi || *lo < 0 || *hi <= *lo) return parser.usageError("--canny: expected LOW,HIGH with HIGH > LOW, got \"" + parser.value("canny") + "\"");
     options.cannyLowThreshold = *lo;
     options.cannyHighThreshold = *hi;
   }
   if (parser.isSet("votes")) {
     bool ok = false;
     options.houghVotes = parser.value("votes").toInt(&ok);
-    if (!ok || options.houghVotes < 1) return usageError(cmd, "--votes: expected a whole number ≥ 1");
+    if (!ok || options.houghVotes < 1) return parser.usageError("--votes: expected a whole number ≥ 1");
   }
   for (auto [name, target] : {std::pair{"min-length", &options.houghMinLengthPx}, std::pair{"max-gap", &options.houghMaxGapPx}}) {
     if (!parser.isSet(name)) continue;
     const auto v = number(parser.value(name));
-    if (!v || *v < 0) return usageError(cmd, QString("--%1: expected a number of pixels ≥ 0").arg(name));
+    if (!v || *v < 0) return parser.usageError(QString("--%1: expected a number of pixels ≥ 0").arg(name));
     *target = *v;
   }
   options.merge.minLengthPx = options.houghMinLengthPx;
   if (parser.isSet("keep-faces")) options.merge.wallFaces = WallFaces::KeepBoth;
 
-  const auto plan = loadPlanImage(parser.positionalArguments().front().toStdString());
+  const auto plan = loadPlanImage(parser.positionals().front().toStdString());
   if (!plan) return failure(cmd, plan.error());
   const auto map = extractLineMap(plan.value(), options);
   if (!map) return failure(cmd, map.error());
@@ -195,40 +167,34 @@ int runLinesFromPlanCommand(const QStringList &args) {
 
 int runPlanPathCommand(const QStringList &args) {
   const char *cmd = "plan-path";
-  QCommandLineParser parser;
-  parser.setApplicationDescription(
-      "Path on an occupancy grid (SPEC §9), in metres. Jump point search or A* (8 neighbours, the same\n"
+  OptionParser parser({cmd, "MAP --from X,Y --to X,Y[;X,Y…] [--algorithm NAME] [--heuristic NAME] [--tie-break RULE] [--robot-radius M] [--unknown-free] --out FILE.json",
+                       "Path on an occupancy grid (SPEC §9), in metres. Jump point search or A* (8 neighbours, the same\n"
       "optimal paths), Dijkstra or greedy best-first;\n"
       "with several goals the nearest by path is taken. Chebyshev and Euclidean are admissible for\n"
-      "A*, Manhattan is not (faster, may be longer). Writes the path and its cost as JSON.");
-  parser.addPositionalArgument("MAP", "occupancy grid: MAPINFO .xml or map_server .yaml");
-  parser.addOption({"from", "start X,Y in metres", "X,Y"});
-  parser.addOption({"to", "goal(s) X,Y[;X,Y…] in metres", "X,Y"});
-  parser.addOption({"algorithm", "jps (jump point search, default: A*'s paths, faster), astar, dijkstra or greedy", "NAME", "jps"});
-  parser.addOption({"heuristic", "euclidean (default), chebyshev or manhattan", "NAME", "euclidean"});
-  parser.addOption({"tie-break", "lowest-h (default) or cross-product", "RULE", "lowest-h"});
-  parser.addOption({"robot-radius", "robot radius inflated into the obstacles, metres (default 0)", "M", "0"});
-  parser.addOption({"unknown-free", "let the path cross unknown cells"});
-  parser.addOption({"out", "output JSON", "FILE"});
-  bool help = false;
-  if (auto e = parse(parser, cmd, args, help)) return usageError(cmd, *e);
-  if (help) {
-    out() << parser.helpText();
-    return kOk;
-  }
-  if (parser.positionalArguments().size() != 1) return usageError(cmd, "expected one MAP file");
+      "A*, Manhattan is not (faster, may be longer). Writes the path and its cost as JSON.",
+                       {{"from", "X,Y", "start X,Y in metres"},
+                        {"to", "X,Y", "goal(s) X,Y[;X,Y…] in metres"},
+                        {"algorithm", "NAME", "jps (jump point search, default: A*'s paths, faster), astar, dijkstra or greedy", "jps"},
+                        {"heuristic", "NAME", "euclidean (default), chebyshev or manhattan", "euclidean"},
+                        {"tie-break", "RULE", "lowest-h (default) or cross-product", "lowest-h"},
+                        {"robot-radius", "M", "robot radius inflated into the obstacles, metres (default 0)", "0"},
+                        {"unknown-free", nullptr, "let the path cross unknown cells"},
+                        {"out", "FILE", "output JSON"}},
+                       {{"MAP", "occupancy grid: MAPINFO .xml or map_server .yaml"}}});
+  if (const auto exit = parser.parse(args)) return *exit;
+  if (parser.positionals().size() != 1) return parser.usageError("expected one MAP file");
   for (const char *required : {"from", "to", "out"})
-    if (!parser.isSet(required)) return usageError(cmd, QString("--%1 is required").arg(required));
+    if (!parser.isSet(required)) return parser.usageError(QString("--%1 is required").arg(required));
 
   const auto start = point(parser.value("from"));
-  if (!start) return usageError(cmd, "--from: expected X,Y in metres, got \"" + parser.value("from") + "\"");
+  if (!start) return parser.usageError("--from: expected X,Y in metres, got \"" + parser.value("from") + "\"");
   std::vector<WorldPoint> goals;
   for (const QString &g : parser.value("to").split(';', Qt::SkipEmptyParts)) {
     const auto p = point(g);
-    if (!p) return usageError(cmd, "--to: expected X,Y[;X,Y…] in metres, got \"" + g + "\"");
+    if (!p) return parser.usageError("--to: expected X,Y[;X,Y…] in metres, got \"" + g + "\"");
     goals.push_back(*p);
   }
-  if (goals.empty()) return usageError(cmd, "--to: no goal given");
+  if (goals.empty()) return parser.usageError("--to: no goal given");
 
   GridPlannerOptions options;
   const QString algorithm = parser.value("algorithm").toLower(), heuristic = parser.value("heuristic").toLower(), tie = parser.value("tie-break").toLower();
@@ -236,24 +202,24 @@ int runPlanPathCommand(const QStringList &args) {
   else if (algorithm == "astar" || algorithm == "a*") options.algorithm = SearchAlgorithm::AStar;
   else if (algorithm == "dijkstra") options.algorithm = SearchAlgorithm::Dijkstra;
   else if (algorithm == "greedy") options.algorithm = SearchAlgorithm::GreedyBestFirst;
-  else return usageError(cmd, "--algorithm: expected jps, astar, dijkstra or greedy, got \"" + algorithm + "\"");
+  else return parser.usageError("--algorithm: expected jps, astar, dijkstra or greedy, got \"" + algorithm + "\"");
   if (heuristic == "manhattan") options.heuristic = Heuristic::Manhattan;
   else if (heuristic == "chebyshev") options.heuristic = Heuristic::Chebyshev;
   else if (heuristic == "euclidean") options.heuristic = Heuristic::Euclidean;
-  else return usageError(cmd, "--heuristic: expected manhattan, chebyshev or euclidean, got \"" + heuristic + "\"");
+  else return parser.usageError("--heuristic: expected manhattan, chebyshev or euclidean, got \"" + heuristic + "\"");
   if (tie == "lowest-h") options.tieBreak = TieBreak::LowestH;
   else if (tie == "cross-product") options.tieBreak = TieBreak::CrossProduct;
-  else return usageError(cmd, "--tie-break: expected lowest-h or cross-product, got \"" + tie + "\"");
+  else return parser.usageError("--tie-break: expected lowest-h or cross-product, got \"" + tie + "\"");
   options.keepCostField = false;
   PlanningGridOptions gridOptions;
   const auto radius = number(parser.value("robot-radius"));
-  if (!radius || *radius < 0) return usageError(cmd, "--robot-radius: expected metres ≥ 0, got \"" + parser.value("robot-radius") + "\"");
+  if (!radius || *radius < 0) return parser.usageError("--robot-radius: expected metres ≥ 0, got \"" + parser.value("robot-radius") + "\"");
   gridOptions.robotRadiusMetres = *radius;
   gridOptions.unknownIsTraversable = parser.isSet("unknown-free");
 
-  const QString mapPath = parser.positionalArguments().front();
+  const QString mapPath = parser.positionals().front();
   const QString ext = extensionOf(mapPath);
-  if (ext != "xml" && ext != "yaml" && ext != "yml") return usageError(cmd, "MAP: expected a MAPINFO .xml or map_server .yaml file");
+  if (ext != "xml" && ext != "yaml" && ext != "yml") return parser.usageError("MAP: expected a MAPINFO .xml or map_server .yaml file");
   std::optional<OccupancyGrid> grid;
   if (ext == "xml") {
     auto r = readMapInfoFile(mapPath.toStdString());

@@ -1,12 +1,14 @@
 // `cairn run --scenario FILE`: the whole stack without a window (simulated robots → links →
 // decoder → database → SLAM), then the figures against the simulator's ground truth.
+#include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
+#include "eval/run_report.h"
 #include "runtime/scenario_run.h"
 
-#include <QFile>
-#include <QJsonDocument>
 #include <QTextStream>
+
+namespace cairn::cli {
 
 namespace {
 
@@ -20,80 +22,50 @@ QTextStream &out() {
   return s;
 }
 
-void printUsage() {
-  err() << "usage: cairn run --scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-           "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
-           "  --scenario       a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
-           "                   one: thesis-office, building-4\n"
-           "  --duration S     seconds of real time to run (default: the scenario's)\n"
-           "  --report FILE    JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
-           "                   dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
-           "                   map.missed_walls, timing, recorder\n"
-           "  --db URI         record into this database (FILE, sqlite:FILE or postgresql://…);\n"
-           "                   default: the console's SQLite file in the user's data folder\n"
-           "  --trajectories   include the SLAM trajectories in the report\n"
-           "  --no-pose-correction\n"
-           "                   send each tour once in the odometry frame of the start pose and let the\n"
-           "                   robots drive it by dead reckoning alone (default: the waypoints follow\n"
-           "                   the SLAM-corrected pose; for comparison)\n"
-           "  --localize-against LINES.xml\n"
-           "                   localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
-           "                   is the fixed map; scan lines correct the poses only, nothing is mapped\n";
-  err().flush();
+const CommandSpec &runSpec() {
+  static const CommandSpec spec{
+      "run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
+             "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]", "",
+      {{"scenario", "FILE|NAME", "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
+                                 "one: thesis-office, building-4"},
+       {"duration", "S", "seconds of real time to run (default: the scenario's)"},
+       {"report", "FILE", "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
+                          "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
+                          "map.missed_walls, timing, recorder"},
+       {"db", "URI", "record into this database (FILE, sqlite:FILE or postgresql://…);\n"
+                     "default: the console's SQLite file in the user's data folder"},
+       {"trajectories", nullptr, "include the SLAM trajectories in the report"},
+       {"no-pose-correction", nullptr, "send each tour once in the odometry frame of the start pose and let the\n"
+                                       "robots drive it by dead reckoning alone (default: the waypoints follow\n"
+                                       "the SLAM-corrected pose; for comparison)"},
+       {"localize-against", "LINES.xml", "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
+                                         "is the fixed map; scan lines correct the poses only, nothing is mapped"}}};
+  return spec;
 }
 
-int fail(const QString &message, int code) {
-  err() << "cairn run: " << message << "\n";
-  err().flush();
-  return code;
-}
+void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap);
 
 }  // namespace
 
-namespace cairn::cli {
-
 int runRunCommand(const QStringList &args) {
-  QString scenarioArg, reportPath, db, priorMap;
+  OptionParser parser(runSpec());
+  if (const auto exit = parser.parse(args)) return *exit;
   double duration = 0;
-  bool trajectories = false;
-  bool poseCorrection = true;
-  for (qsizetype i = 0; i < args.size(); ++i) {
-    const QString &a = args[i];
-    auto value = [&](QString &target) { return takeOptionValue(args, i, target); };
-    QString v;
-    if (a == "--help" || a == "-h") {
-      printUsage();
-      return 0;
-    } else if (a == "--scenario") {
-      if (!value(scenarioArg)) return fail("--scenario needs a file or a name", 2);
-    } else if (a == "--report") {
-      if (!value(reportPath)) return fail("--report needs a file name", 2);
-    } else if (a == "--db") {
-      if (!value(db)) return fail("--db needs a database (FILE, sqlite:FILE or postgresql://…)", 2);
-    } else if (a == "--duration") {
-      bool ok = false;
-      if (!value(v) || (duration = v.toDouble(&ok), !ok) || duration <= 0 || duration > 24 * 3600)
-        return fail("--duration needs a positive number of seconds, not '" + v + "'", 2);
-    } else if (a == "--trajectories") {
-      trajectories = true;
-    } else if (a == "--localize-against") {
-      if (!value(priorMap)) return fail("--localize-against needs a line-map XML file", 2);
-    } else if (a == "--no-pose-correction") {
-      poseCorrection = false;
-    } else {
-      printUsage();
-      return fail("unknown argument '" + a + "'", 2);
-    }
+  if (parser.isSet("duration")) {
+    bool ok = false;
+    const QString v = parser.value("duration");
+    duration = v.toDouble(&ok);
+    if (!ok || duration <= 0 || duration > 24 * 3600)
+      return parser.usageError("--duration needs a positive number of seconds, not '" + v + "'");
   }
-  if (scenarioArg.isEmpty()) {
-    printUsage();
-    return fail("--scenario is required", 2);
-  }
-  if (reportPath.isEmpty()) return fail("--report FILE.json is required", 2);
+  if (const auto exit = parser.require({"scenario", "report"})) return *exit;
+  const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
+  const QString priorMap = parser.value("localize-against");
+  const bool trajectories = parser.isSet("trajectories"), poseCorrection = !parser.isSet("no-pose-correction");
 
   QString error;
   const auto scenario = runtime::loadScenario(runtime::resolveScenarioPath(scenarioArg), &error);
-  if (!scenario) return fail(error, 1);
+  if (!scenario) return parser.failure(error);
   runtime::ScenarioRunOptions options;
   options.scenario = *scenario;
   options.duration = duration;
@@ -107,14 +79,17 @@ int runRunCommand(const QStringList &args) {
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
   const runtime::ScenarioRunResult r = runtime::runScenario(options);
-  if (!r.ok) return fail(r.error, 1);
+  if (!r.ok) return parser.failure(r.error);
 
-  QFile file(reportPath);
-  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate)) return fail("cannot write " + reportPath + ": " + file.errorString(), 1);
-  file.write(QJsonDocument(r.json).toJson(QJsonDocument::Indented));
-  file.close();
+  if (!eval::writeReport(r.report, reportPath, true, &error)) return parser.failure(error);
+  printFigures(r, priorMap);
+  return 0;
+}
 
-  for (const auto &[id, f] : r.robots)
+namespace {
+
+void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) {
+  for (const auto &[id, f] : r.report.robots)
     out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (unaligned %5 m), %6 m driven%7\n")
                  .arg(id)
                  .arg(f.ateRmse, 0, 'f', 3)
@@ -123,7 +98,7 @@ int runRunCommand(const QStringList &args) {
                  .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
                  .arg(f.distance, 0, 'f', 1)
                  .arg(f.tourSent ? "" : " (its tour was not sent)");
-  for (const auto &[id, f] : r.robots)
+  for (const auto &[id, f] : r.report.robots)
     if (f.waypoints > 0)
       out() << QString("robot %1: tour %2/%3 waypoints%4, true error at arrival mean %5 m, max %6 m, %7 uploads\n")
                    .arg(id)
@@ -136,13 +111,13 @@ int runRunCommand(const QStringList &args) {
   if (!priorMap.isEmpty())
     out() << QString("localization: %1 walls in %2; %3 scan lines paired with a wall, %4 matched none (left out)\n")
                  .arg(r.priorWalls).arg(priorMap).arg(r.priorMatched).arg(r.priorUnmatched);
-  const auto &m = r.map;
+  const auto &m = r.report.map;
   out() << QString("map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
                    "walls: %7 seen of %8, %9 mapped, %10 missed\n")
                .arg(m.lines).arg(m.matchedLines).arg(m.spuriousLines)
                .arg(m.lineRmse, 0, 'f', 3).arg(m.angleRmseDeg, 0, 'f', 2).arg(m.duplicates)
                .arg(m.wallsSeen).arg(m.walls).arg(m.wallsMapped).arg(m.missedWalls);
-  if (const auto &l = r.landmarks; l.landmarks > 0)
+  if (const auto &l = r.report.landmarks; l.landmarks > 0)
     out() << QString("landmarks: %1 points for %2 tags (%3 seen), %4 mapped, %5 missed, %6 spurious, %7 duplicates; "
                      "landmark RMSE %8 m, max %9 m\n")
                  .arg(l.points).arg(l.landmarks).arg(l.seen).arg(l.mapped).arg(l.missed).arg(l.spurious).arg(l.duplicates)
@@ -150,11 +125,13 @@ int runRunCommand(const QStringList &args) {
   out() << QString("recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
                .arg(r.sessionId).arg(r.database).arg(r.rowsWritten)
                .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())
-               .arg(r.wallSeconds, 0, 'f', 1).arg(r.cpuSeconds, 0, 'f', 1).arg(r.robotCpuSeconds, 0, 'f', 1)
-               .arg(r.updateMicrosMean, 0, 'f', 0).arg(r.problems);
-  if (r.problems) out() << "last problem: " << r.lastProblem << "\n";
+               .arg(r.report.wallSeconds, 0, 'f', 1).arg(r.report.processTimes->cpuSeconds, 0, 'f', 1)
+               .arg(r.report.processTimes->robotCpuSeconds, 0, 'f', 1)
+               .arg(r.report.updateMicrosMean, 0, 'f', 0).arg(r.report.problems->first);
+  if (r.report.problems->first) out() << "last problem: " << QString::fromStdString(r.report.problems->second) << "\n";
   out().flush();
-  return 0;
 }
+
+}  // namespace
 
 }  // namespace cairn::cli

@@ -1,6 +1,7 @@
 // `cairn sim --gamebots PORT --world FILE [--landmarks FILE] [--robots FILE]`: the built-in simulator served
 // over TCP in USARSim's Gamebots protocol (core/sim/gamebots_server.h), so Cairn's
 // usarsim link — or any USARSim client — can spawn and drive robots without Unreal.
+#include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
 #include "sim/gamebots_server.h"
@@ -10,6 +11,7 @@
 #include <QTimer>
 
 #include <csignal>
+#include <optional>
 
 namespace cairn::cli {
 
@@ -18,21 +20,6 @@ namespace {
 QTextStream &err() {
   static QTextStream s(stderr);
   return s;
-}
-
-void printUsage() {
-  err() << "usage: cairn sim --gamebots PORT --world FILE [--landmarks FILE] [--robots FILE] [--speed X] [--seed N]\n"
-           "                 [--duration S]\n"
-           "  --gamebots PORT  serve the Gamebots (USARSim) protocol on this TCP port\n"
-           "  --world FILE     world: MAPINFO/LINEMAP .xml, map_server .yaml or a floor plan image\n"
-           "  --landmarks FILE RFID tags in the world, one \"ID X Y\" a line (e.g. resources/maps/office_landmarks.txt);\n"
-           "                   robots with an RFID sensor send SEN {Type RFIDTag} for those in reach\n"
-           "  --robots FILE    robot classes INIT may spawn (JSON, e.g. resources/sim/gamebots-robots.json);\n"
-           "                   default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID\n"
-           "  --speed X        simulated seconds per wall second (default 1)\n"
-           "  --seed N         noise seed (default 1)\n"
-           "  --duration S     stop after S wall seconds (default: run until interrupted)\n";
-  err().flush();
 }
 
 int fail(const QString &message, int code) {
@@ -45,58 +32,53 @@ int fail(const QString &message, int code) {
 volatile std::sig_atomic_t stopRequested = 0;
 void requestStop(int) { stopRequested = 1; }
 
+const CommandSpec &simSpec() {
+  static const CommandSpec spec{
+      "sim", "--gamebots PORT --world FILE [--landmarks FILE] [--robots FILE] [--speed X] [--seed N] [--duration S]", "",
+      {{"gamebots", "PORT", "serve the Gamebots (USARSim) protocol on this TCP port"},
+       {"world", "FILE", "world: MAPINFO/LINEMAP .xml, map_server .yaml or a floor plan image"},
+       {"landmarks", "FILE", "RFID tags in the world, one \"ID X Y\" a line (e.g. resources/maps/office_landmarks.txt);\n"
+                             "robots with an RFID sensor send SEN {Type RFIDTag} for those in reach"},
+       {"robots", "FILE", "robot classes INIT may spawn (JSON, e.g. resources/sim/gamebots-robots.json);\n"
+                          "default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID"},
+       {"speed", "X", "simulated seconds per wall second (default 1)"},
+       {"seed", "N", "noise seed (default 1)"},
+       {"duration", "S", "stop after S wall seconds (default: run until interrupted)"}}};
+  return spec;
+}
+
+/// The server options from the parsed arguments; an exit code on bad usage.
+std::optional<int> serverOptions(const OptionParser &parser, gamebots::ServerOptions &options, double &duration) {
+  bool ok = true;
+  if (const QString v = parser.value("gamebots"); parser.isSet("gamebots")) {
+    const uint port = v.toUInt(&ok);
+    if (!ok || port > 65535) return parser.usageError("--gamebots: '" + v + "' is not a TCP port (0-65535)");
+    options.port = static_cast<quint16>(port);
+  }
+  if (const QString v = parser.value("speed"); parser.isSet("speed")) {
+    options.speed = v.toDouble(&ok);
+    if (!ok || !(options.speed > 0) || options.speed > 1000) return parser.usageError("--speed: '" + v + "' must be above 0 and at most 1000");
+  }
+  if (const QString v = parser.value("seed"); parser.isSet("seed")) {
+    options.seed = v.toULongLong(&ok);
+    if (!ok) return parser.usageError("--seed: '" + v + "' is not a whole number");
+  }
+  if (const QString v = parser.value("duration"); parser.isSet("duration")) {
+    duration = v.toDouble(&ok);
+    if (!ok || duration < 0) return parser.usageError("--duration: '" + v + "' is not a number of seconds");
+  }
+  return parser.require({"gamebots", "world"});
+}
+
 }  // namespace
 
 int runSimCommand(const QStringList &args) {
-  QString worldPath, robotsPath, landmarksPath;
+  OptionParser parser(simSpec());
+  if (const auto exit = parser.parse(args)) return *exit;
   gamebots::ServerOptions options;
-  bool havePort = false;
   double duration = 0;
-  for (qsizetype i = 0; i < args.size(); ++i) {
-    const QString &a = args[i];
-    auto value = [&](QString *out) { return takeOptionValue(args, i, *out); };
-    QString v;
-    bool ok = true;
-    if (a == "--help" || a == "-h") {
-      printUsage();
-      return 0;
-    } else if (a == "--gamebots") {
-      if (!value(&v)) return fail("--gamebots needs a port", 2);
-      const uint port = v.toUInt(&ok);
-      if (!ok || port > 65535) return fail("--gamebots: '" + v + "' is not a TCP port (0-65535)", 2);
-      options.port = static_cast<quint16>(port);
-      havePort = true;
-    } else if (a == "--world") {
-      if (!value(&worldPath)) return fail("--world needs a file", 2);
-    } else if (a == "--landmarks") {
-      if (!value(&landmarksPath)) return fail("--landmarks needs a file", 2);
-    } else if (a == "--robots") {
-      if (!value(&robotsPath)) return fail("--robots needs a file", 2);
-    } else if (a == "--speed") {
-      if (!value(&v)) return fail("--speed needs a number", 2);
-      options.speed = v.toDouble(&ok);
-      if (!ok || !(options.speed > 0) || options.speed > 1000) return fail("--speed: '" + v + "' must be above 0 and at most 1000", 2);
-    } else if (a == "--seed") {
-      if (!value(&v)) return fail("--seed needs a number", 2);
-      options.seed = v.toULongLong(&ok);
-      if (!ok) return fail("--seed: '" + v + "' is not a whole number", 2);
-    } else if (a == "--duration") {
-      if (!value(&v)) return fail("--duration needs seconds", 2);
-      duration = v.toDouble(&ok);
-      if (!ok || duration < 0) return fail("--duration: '" + v + "' is not a number of seconds", 2);
-    } else {
-      printUsage();
-      return fail("unknown argument '" + a + "'", 2);
-    }
-  }
-  if (!havePort) {
-    printUsage();
-    return fail("--gamebots PORT is required", 2);
-  }
-  if (worldPath.isEmpty()) {
-    printUsage();
-    return fail("--world FILE is required", 2);
-  }
+  if (const auto exit = serverOptions(parser, options, duration)) return *exit;
+  const QString worldPath = parser.value("world"), robotsPath = parser.value("robots"), landmarksPath = parser.value("landmarks");
   auto world = sim::World::load(worldPath.toStdString());
   if (!world) return fail(QString::fromStdString(world.error()), 1);
   if (!landmarksPath.isEmpty()) {

@@ -1,7 +1,8 @@
+#include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
-#include "slam/carmen_runner.h"
-#include "slam/mrclam_runner.h"
+#include "eval/carmen_runner.h"
+#include "eval/mrclam_runner.h"
 
 #include <QDir>
 #include <QFile>
@@ -22,55 +23,60 @@ QTextStream &out()
     return s;
 }
 
-void printUsage()
+const cairn::cli::CommandSpec &slamSpec()
 {
-    err() << "usage: cairn slam --mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb]\n"
-             "                  [--alone] [--no-trajectories] --report FILE.json\n"
-             "  --mrclam DIR     UTIAS MRCLAM dataset folder (RobotN_Odometry.dat, …)\n"
-             "  --robots LIST    robots to run, default 1,2,3,4,5\n"
-             "  --association    known: landmark IDs from the barcodes; unknown: nearest neighbour;\n"
-             "                   jcbb: joint compatibility (default known)\n"
-             "  --alone          one filter per robot instead of all robots in one filter\n"
-             "  --report FILE    JSON report (ATE, RPE, NEES, trajectories, map statistics)\n"
-             "   or: cairn slam --carmen FILE.log[.gz] [--odometry-noise SPEC] [--seed N]\n"
-             "                  [--break-rule dietmayer|lee|abd] [--lines iepf|tracking|sef]\n"
-             "                  [--max-scans N] [--no-trajectories] --report FILE.json\n"
-             "  --carmen FILE    CARMEN corrected log: its FLASER poses are the ground truth,\n"
-             "                   line features come from its laser scans\n"
-             "  --odometry-noise SPEC  drift added to the true increments, \"s_s,s_t[,k_s,k_t]\":\n"
-             "                   random walk sigma_s [m/sqrt(m)] on distance and sigma_t [rad/sqrt(rad)\n"
-             "                   and rad/sqrt(m)] on heading, systematic scale error k_s and heading\n"
-             "                   drift k_t [rad/m]; default 0.05,0.02,0.01,0.005\n"
-             "  --seed N         seed of the synthesised drift (default 1)\n";
-    err().flush();
+    static const cairn::cli::CommandSpec spec{
+        "slam",
+        "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb]\n"
+        "                  [--alone] [--no-trajectories] --report FILE.json\n"
+        "   or: cairn slam --carmen FILE.log[.gz] [--odometry-noise SPEC] [--seed N]\n"
+        "                  [--break-rule dietmayer|lee|abd] [--lines iepf|tracking|sef]\n"
+        "                  [--max-scans N] [--no-trajectories] --report FILE.json",
+        "",
+        {{"mrclam", "DIR", "UTIAS MRCLAM dataset folder (RobotN_Odometry.dat, …)"},
+         {"robots", "LIST", "robots to run, default 1,2,3,4,5"},
+         {"association", "MODE", "known: landmark IDs from the barcodes; unknown: nearest neighbour;\n"
+                                 "jcbb: joint compatibility (default known)"},
+         {"alone", nullptr, "one filter per robot instead of all robots in one filter"},
+         {"report", "FILE", "JSON report (ATE, RPE, NEES, trajectories, map statistics)"},
+         {"no-trajectories", nullptr, "leave the trajectories out of the report"},
+         {"carmen", "FILE", "CARMEN corrected log: its FLASER poses are the ground truth,\n"
+                            "line features come from its laser scans"},
+         {"odometry-noise", "SPEC", "drift added to the true increments, \"s_s,s_t[,k_s,k_t]\":\n"
+                                    "random walk sigma_s [m/sqrt(m)] on distance and sigma_t [rad/sqrt(rad)\n"
+                                    "and rad/sqrt(m)] on heading, systematic scale error k_s and heading\n"
+                                    "drift k_t [rad/m]; default 0.05,0.02,0.01,0.005"},
+         {"seed", "N", "seed of the synthesised drift (default 1)"},
+         {"break-rule", "RULE", "scan segmentation: dietmayer, lee or abd"},
+         {"lines", "ALGORITHM", "line extraction: iepf, tracking or sef"},
+         {"max-scans", "N", "stop after N scans"}}};
+    return spec;
 }
 
 int fail(const QString &message, int code)
 {
-    err() << "cairn slam: " << message << "\n";
+    err() << "cairn slam: " << message << "\n" << (code == cairn::cli::kExitBadUsage ? "(see cairn slam --help)\n" : "");
     err().flush();
     return code;
 }
 
-int writeReport(const cairn::slam::SlamReport &report, const QString &reportPath, bool withTrajectories)
+int writeReport(const cairn::eval::RunReport &report, const QString &reportPath, bool withTrajectories)
 {
-    QFile file(reportPath);
-    if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate | QIODevice::Text))
-        return fail("cannot write " + reportPath + ": " + file.errorString(), 1);
-    const std::string json = cairn::slam::toJson(report, withTrajectories);
-    file.write(json.data(), static_cast<qint64>(json.size()));
-    file.close();
+    QString error;
+    if (!cairn::eval::writeReport(report, reportPath, withTrajectories, &error))
+        return fail(error, 1);
     return 0;
 }
 
-int runCarmenCommand(const QString &path, cairn::slam::CarmenOptions options, const QString &reportPath,
+int runCarmenCommand(const QString &path, cairn::eval::CarmenOptions options, const QString &reportPath,
                      bool withTrajectories)
 {
     using namespace cairn::slam;
+    using namespace cairn::eval;
     if (!QFileInfo(path).isFile())
         return fail("log " + path + " not found", 1);
     options.logPath = QFileInfo(path).absoluteFilePath().toStdString();
-    const SlamReport report = runCarmen(options);
+    const RunReport report = runCarmen(options);
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
     if (const int rc = writeReport(report, reportPath, withTrajectories))
@@ -86,8 +92,8 @@ int runCarmenCommand(const QString &path, cairn::slam::CarmenOptions options, co
                      .arg(r.neesMean, 0, 'f', 2);
     }
     out() << QString("map: %1 lines, %2 duplicate pairs; %3 s, %4 us per scan\n%5\n")
-                 .arg(report.lines)
-                 .arg(report.duplicates)
+                 .arg(report.features.lines)
+                 .arg(report.features.duplicates)
                  .arg(report.wallSeconds, 0, 'f', 2)
                  .arg(report.updateMicrosMean, 0, 'f', 0)
                  .arg(QString::fromStdString(report.mode));
@@ -102,6 +108,7 @@ namespace cairn::cli {
 int runSlamCommand(const QStringList &args)
 {
     using namespace cairn::slam;
+    using namespace cairn::eval;
     MrclamOptions options;
     QString mrclamDir;
     QString carmenPath;
@@ -109,14 +116,16 @@ int runSlamCommand(const QStringList &args)
     carmen.noise = {0.05, 0.02, 0.01, 0.005};
     QString reportPath;
     bool withTrajectories = true;
-    for (qsizetype i = 0; i < args.size(); ++i) {
-        const QString &a = args[i];
-        auto value = [&](QString &target) { return takeOptionValue(args, i, target); };
+    cli::OptionParser parser(slamSpec());
+    if (const auto exit = parser.parse(args))
+        return *exit;
+    for (const cli::OptionSpec &spec : slamSpec().options) {
+        if (!parser.isSet(spec.name))
+            continue;
+        const QString a = QStringLiteral("--") + spec.name;
+        auto value = [&](QString &target) { target = parser.value(spec.name); return true; };
         QString v;
-        if (a == "--help" || a == "-h") {
-            printUsage();
-            return 0;
-        } else if (a == "--mrclam") {
+        if (a == "--mrclam") {
             if (!value(mrclamDir))
                 return fail("--mrclam needs a folder", 2);
         } else if (a == "--report") {
@@ -202,17 +211,12 @@ int runSlamCommand(const QStringList &args)
                 carmen.lines.algorithm = LineAlgorithm::SuccessiveEdgeFollowing;
             else
                 return fail("unknown line algorithm '" + v + "' (iepf, tracking or sef)", 2);
-        } else {
-            printUsage();
-            return fail("unknown argument '" + a + "'", 2);
         }
     }
     if (!carmenPath.isEmpty() && !mrclamDir.isEmpty())
         return fail("give either --mrclam or --carmen, not both", 2);
-    if (mrclamDir.isEmpty() && carmenPath.isEmpty()) {
-        printUsage();
+    if (mrclamDir.isEmpty() && carmenPath.isEmpty())
         return fail("--mrclam DIR or --carmen FILE is required", 2);
-    }
     if (reportPath.isEmpty())
         return fail("--report FILE.json is required", 2);
     if (!carmenPath.isEmpty())
@@ -221,7 +225,7 @@ int runSlamCommand(const QStringList &args)
         return fail("dataset folder " + mrclamDir + " not found", 1);
 
     options.dataDirectory = QDir(mrclamDir).absolutePath().toStdString();
-    const SlamReport report = runMrclam(options);
+    const RunReport report = runMrclam(options);
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
 
@@ -238,9 +242,9 @@ int runSlamCommand(const QStringList &args)
                      .arg(r.neesMean, 0, 'f', 2);
     }
     out() << QString("map: %1 points (%2 beyond one per landmark), landmark RMSE %3 m; %4; %5 s\n")
-                 .arg(report.points)
-                 .arg(report.duplicates)
-                 .arg(report.landmarkRmse, 0, 'f', 3)
+                 .arg(report.features.points)
+                 .arg(report.features.duplicates)
+                 .arg(report.landmarks.rmse, 0, 'f', 3)
                  .arg(QString::fromStdString(report.mode))
                  .arg(report.wallSeconds, 0, 'f', 2);
     out().flush();

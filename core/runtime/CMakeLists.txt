@@ -15,7 +15,7 @@ add_library(cairn_runtime STATIC
   slam_worker.cpp slam_worker.h)
 target_include_directories(cairn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(cairn_runtime PRIVATE CAIRN_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
-target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_slam_prior cairn_store
+target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_slam_prior cairn_eval cairn_store
   cairn_recorder cairn_sim cairn_maps Qt6::Core)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios ${CMAKE_SOURCE_DIR}/resources/maps
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)

@@ -20,6 +20,7 @@
 #include "runtime/map_frame.h"
 #include "runtime/slam_worker.h"
 
+#include "eval/trajectory_error.h"
 #include "slam/prior_map.h"
 #include "slam/slam_snapshot.h"
 
@@ -43,11 +44,7 @@ struct DecodedReport;
 namespace cairn::runtime {
 
 /// A pose with its time (seconds since start()) and covariance, world frame.
-struct TimedPose {
-  double time = 0.0;
-  Eigen::Vector3d pose = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-};
+using TimedPose = eval::TimedPose;
 
 class SlamFeed : public QObject {
   Q_OBJECT

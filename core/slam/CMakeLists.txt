@@ -4,7 +4,6 @@ find_package(nanoflann 1.4 REQUIRED CONFIG PATHS /usr/share/nanoflann/cmake)
 add_library(cairn_slam STATIC
   angle.h
   carmen_log.cpp carmen_log.h
-  carmen_runner.cpp carmen_runner.h
   chi_square.cpp chi_square.h
   differential_drive_model.cpp differential_drive_model.h
   ekf_slam.cpp ekf_slam.h ekf_slam_options.h
@@ -27,7 +26,6 @@ add_library(cairn_slam STATIC
   line_model.cpp line_model.h
   line_segment.cpp line_segment.h
   mrclam_dataset.cpp mrclam_dataset.h
-  mrclam_runner.cpp mrclam_runner.h
   odometry_increment.cpp odometry_increment.h
   plane_boundary.cpp plane_boundary.h
   plane_extractor.cpp plane_extractor.h
@@ -36,9 +34,7 @@ add_library(cairn_slam STATIC
   range_bearing_model.cpp range_bearing_model.h
   robot_range_bearing_model.cpp robot_range_bearing_model.h
   slam_observations.h
-  slam_report.cpp slam_report.h
   slam_snapshot.h
-  trajectory_metrics.cpp trajectory_metrics.h
 )
 # Users include "slam/ekf_slam.h": the folder is part of every include.
 target_include_directories(cairn_slam PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -258,7 +258,7 @@ class TestLandmarkPipeline : public QObject {
     options.databaseUri = dir_.filePath(QStringLiteral("run.sqlite"));
     const runtime::ScenarioRunResult r = runtime::runScenario(options);
     QVERIFY2(r.ok, qPrintable(r.error));
-    const runtime::LandmarkRunFigures &l = r.landmarks;
+    const eval::LandmarkFigures &l = r.report.landmarks;
     qInfo("landmarks: %d points for %d tags (%d seen), %d mapped, %d missed, %d spurious, %d duplicates, RMSE %.3f m, max %.3f m",
           l.points, l.landmarks, l.seen, l.mapped, l.missed, l.spurious, l.duplicates, l.rmse, l.maxError);
     QCOMPARE(l.landmarks, 20);

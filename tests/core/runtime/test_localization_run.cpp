@@ -71,15 +71,15 @@ class TestLocalizationRun : public QObject {
     options.localizeAgainst = kMaps + QStringLiteral("/office_lines.xml");
     const ScenarioRunResult r = runScenario(options);
     QVERIFY2(r.ok, qPrintable(r.error));
-    const RobotRunFigures &f = r.robots.at(1);
+    const cairn::eval::RobotFigures &f = r.report.robots.at(1);
     qInfo("localized: %d walls, %ld lines paired, %ld unpaired; ATE %.3f m unaligned (dead reckoning %.3f m), "
           "tour %d/%d, %d map lines",
           r.priorWalls, r.priorMatched, r.priorUnmatched, f.ateRmseUnaligned, f.deadReckoningAteUnaligned,
-          f.waypointsReached, f.waypoints, r.map.lines);
+          f.waypointsReached, f.waypoints, r.report.map.lines);
     QCOMPARE(r.json.value(QStringLiteral("mode")).toString(), QStringLiteral("localization"));
     QVERIFY(r.priorWalls > 10);
     QVERIFY2(r.priorMatched > 100, "the scans' lines did not pair with the prior walls");
-    QCOMPARE(r.map.lines, 0);  // the map is fixed: nothing was added to the filter
+    QCOMPARE(r.report.map.lines, 0);  // the map is fixed: nothing was added to the filter
     QVERIFY2(f.ateRmseUnaligned < 0.10, qPrintable(QString::number(f.ateRmseUnaligned)));
     QVERIFY2(f.deadReckoningAteUnaligned > 2.0 * f.ateRmseUnaligned,
              "dead reckoning was as good as the localization: no drift to correct?");

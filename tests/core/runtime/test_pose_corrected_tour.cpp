@@ -72,7 +72,7 @@ class TestPoseCorrectedTour : public QObject {
 
     const ScenarioRunResult with = drive(*scenario, true, dir.filePath(QStringLiteral("with.sqlite")));
     QVERIFY2(with.ok, qPrintable(with.error));
-    const RobotRunFigures &c = with.robots.at(1);
+    const cairn::eval::RobotFigures &c = with.report.robots.at(1);
     qInfo("with correction: %d/%d waypoints, arrival errors %s m, end %.3f m from the goal, %d uploads, ATE %.3f m",
           c.waypointsReached, c.waypoints,
           qPrintable([&] { QStringList l; for (double e : c.waypointErrors) l << QString::number(e, 'f', 3); return l.join(' '); }()),
@@ -84,7 +84,7 @@ class TestPoseCorrectedTour : public QObject {
 
     const ScenarioRunResult without = drive(*scenario, false, dir.filePath(QStringLiteral("without.sqlite")));
     QVERIFY2(without.ok, qPrintable(without.error));
-    const RobotRunFigures &u = without.robots.at(1);
+    const cairn::eval::RobotFigures &u = without.report.robots.at(1);
     qInfo("without correction: %d/%d waypoints, end %.3f m from the goal, %d uploads, dead-reckoning ATE %.3f m",
           u.waypointsReached, u.waypoints, u.finalGoalDistance, u.uploads, u.deadReckoningAteRmse);
     QCOMPARE(u.uploads, 1);

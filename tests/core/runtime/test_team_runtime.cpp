@@ -156,12 +156,12 @@ void TestTeamRuntime::thesisScenarioHeadless() {
   QVERIFY(rowCount(options.databaseUri, QStringLiteral("raw_packets")) > 0);
 
   // SLAM: both robots in the map, which has line features on the true walls.
-  QCOMPARE(int(r.robots.size()), 2);
-  QVERIFY(r.scans > 100);
-  QVERIFY2(r.map.lines >= 5, qPrintable(QString::number(r.map.lines)));
-  QVERIFY(r.map.matchedLines >= r.map.lines / 2);
-  QVERIFY(std::isfinite(r.map.lineRmse) && r.map.lineRmse < 0.15);
-  for (const auto &[id, f] : r.robots) {
+  QCOMPARE(int(r.report.robots.size()), 2);
+  QVERIFY(r.report.totals.at("scans") > 100);
+  QVERIFY2(r.report.map.lines >= 5, qPrintable(QString::number(r.report.map.lines)));
+  QVERIFY(r.report.map.matchedLines >= r.report.map.lines / 2);
+  QVERIFY(std::isfinite(r.report.map.lineRmse) && r.report.map.lineRmse < 0.15);
+  for (const auto &[id, f] : r.report.robots) {
     QVERIFY2(f.tourSent, qPrintable(QStringLiteral("robot %1").arg(id)));
     QVERIFY2(f.distance > 2.0, qPrintable(QStringLiteral("robot %1 drove %2 m").arg(id).arg(f.distance)));  // it drove its tour
     QVERIFY(f.samples > 50);

@@ -3,7 +3,7 @@
 
 #include "slam/ekf_slam.h"
 #include "slam/mrclam_dataset.h"
-#include "slam/mrclam_runner.h"
+#include "eval/mrclam_runner.h"
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -12,6 +12,7 @@
 #include <fstream>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 namespace {
 
@@ -75,7 +76,7 @@ private slots:
 
         MrclamOptions opt;
         opt.robots = {1};
-        const SlamReport report = runMrclam(*r.dataset, opt);
+        const RunReport report = runMrclam(*r.dataset, opt);
         QVERIFY2(report.ok, report.error.c_str());
         QVERIFY(report.rejected.count("Robot1_Measurement.dat: unknown barcode"));
     }
@@ -84,7 +85,7 @@ private slots:
     {
         MrclamOptions opt;
         opt.dataDirectory = "/nonexistent/mrclam";
-        const SlamReport report = runMrclam(opt);
+        const RunReport report = runMrclam(opt);
         QVERIFY(!report.ok);
         QVERIFY(report.error.find("Barcodes.dat") != std::string::npos);
         const auto bad = loadMrclam("/nonexistent", {6});

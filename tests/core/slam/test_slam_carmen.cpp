@@ -2,7 +2,7 @@
 // duplicate-line rule, and one run on the Intel corrected log (skipped without the data).
 
 #include "slam/carmen_log.h"
-#include "slam/carmen_runner.h"
+#include "eval/carmen_runner.h"
 
 #include <QTemporaryDir>
 #include <QtTest>
@@ -11,6 +11,7 @@
 #include <fstream>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 namespace {
 
@@ -110,21 +111,21 @@ private slots:
         o.logPath = path.toStdString();
         o.noise = {0.05, 0.02, 0.01, 0.005};
         o.seed = 1;
-        const SlamReport r = runCarmen(o);
+        const RunReport r = runCarmen(o);
         QVERIFY2(r.ok, r.error.c_str());
-        const RobotReport &rr = r.robots.at(1);
+        const RobotFigures &rr = r.robots.at(1);
         qInfo("Intel, seed 1: ATE %.3f m, dead reckoning %.3f m, %d lines, %d duplicate pairs",
-              rr.ateRmse, rr.deadReckoningAteRmse, r.lines, r.duplicates);
+              rr.ateRmse, rr.deadReckoningAteRmse, r.features.lines, r.features.duplicates);
         // One fixed seed: a regression check, not the statistics (README: other seeds fail).
         QVERIFY(rr.ateRmse * 5 <= rr.deadReckoningAteRmse);
-        QCOMPARE(r.duplicates, 0);
-        QVERIFY(r.lines > 50);
+        QCOMPARE(r.features.duplicates, 0);
+        QVERIFY(r.features.lines > 50);
         QVERIFY(rr.trajectory.size() >= 900); // 910 scans, 4 with a timestamp going backwards
         QCOMPARE(r.consistencyFailures, 0L);
-        const std::string json = toJson(r, false);
+        const QByteArray json = reportText(r, false);
         for (const char *key : {"\"ate_rmse\"", "\"dead_reckoning_ate_rmse\"", "\"lines\"", "\"duplicates\"",
                                 "\"counters\"", "\"beams_beyond_max_range\""})
-            QVERIFY2(json.find(key) != std::string::npos, key);
+            QVERIFY2(json.contains(key), key);
     }
 };
 

@@ -4,7 +4,7 @@
 // pinned to 1e-6 m: a refactor of core/slam must leave them bit-identical (same floating-point
 // operation order). Skips when the dataset is absent ($CAIRN_DATA/mrclam6).
 
-#include "slam/mrclam_runner.h"
+#include "eval/mrclam_runner.h"
 
 #include <QDir>
 #include <QtTest>
@@ -13,6 +13,7 @@
 #include <cmath>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 namespace {
 
@@ -73,13 +74,13 @@ private slots:
         // What `cairn slam --mrclam` does for --association known|unknown|jcbb.
         MrclamOptions options;
         options.association = g.method;
-        const SlamReport r = runMrclam(*data_, options);
+        const RunReport r = runMrclam(*data_, options);
         QVERIFY2(r.ok, r.error.c_str());
         QCOMPARE(r.robots.size(), size_t(5));
         std::printf("golden %-8s", g.name);
         for (const auto &[id, rr] : r.robots)
             std::printf("  r%d %.9f", id, rr.ateRmse);
-        std::printf("  points %d  duplicates %d\n", r.points, r.duplicates);
+        std::printf("  points %d  duplicates %d\n", r.features.points, r.features.duplicates);
         std::fflush(stdout);
         for (const auto &[id, rr] : r.robots) {
             QVERIFY(id >= 1 && id <= 5);
@@ -88,8 +89,8 @@ private slots:
                      qPrintable(QString("%1 robot %2: ATE %3 m, golden %4 m")
                                     .arg(g.name).arg(id).arg(rr.ateRmse, 0, 'f', 9).arg(pinned, 0, 'f', 9)));
         }
-        QCOMPARE(r.points, g.points);
-        QCOMPARE(r.duplicates, g.duplicates);
+        QCOMPARE(r.features.points, g.points);
+        QCOMPARE(r.features.duplicates, g.duplicates);
     }
 };
 

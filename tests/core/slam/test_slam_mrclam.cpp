@@ -1,12 +1,13 @@
 // MRCLAM dataset 6 against the targets of issue #4 that this filter reaches (figures in
 // docs/experiments/slam.md). Skips when the dataset is absent.
 
-#include "slam/mrclam_runner.h"
+#include "eval/mrclam_runner.h"
 
 #include <QDir>
 #include <QtTest>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 class TestSlamMrclam : public QObject {
     Q_OBJECT
@@ -18,7 +19,7 @@ class TestSlamMrclam : public QObject {
         return (env.isEmpty() ? QStringLiteral("/work/shared/data") : QString::fromLocal8Bit(env)) + "/mrclam6";
     }
 
-    SlamReport run(AssociationMethod association, bool alone)
+    RunReport run(AssociationMethod association, bool alone)
     {
         MrclamOptions opt;
         opt.association = association;
@@ -38,7 +39,7 @@ private slots:
 
     void knownAssociationAllRobotsTogether()
     {
-        const SlamReport r = run(AssociationMethod::KnownIds, false);
+        const RunReport r = run(AssociationMethod::KnownIds, false);
         QVERIFY2(r.ok, r.error.c_str());
         QCOMPARE(r.robots.size(), size_t(5));
         for (const auto &[id, rr] : r.robots) {
@@ -48,15 +49,15 @@ private slots:
             QVERIFY(rr.ateRmse * 5 <= rr.deadReckoningAteRmse);
             QVERIFY(rr.neesMean < 6.0);
         }
-        QCOMPARE(r.points, 15);
-        QCOMPARE(r.duplicates, 0);
+        QCOMPARE(r.features.points, 15);
+        QCOMPARE(r.features.duplicates, 0);
         QCOMPARE(r.consistencyFailures, 0L);
     }
 
     void cooperationBeatsEachRobotAlone()
     {
-        const SlamReport together = run(AssociationMethod::KnownIds, false);
-        const SlamReport alone = run(AssociationMethod::KnownIds, true);
+        const RunReport together = run(AssociationMethod::KnownIds, false);
+        const RunReport alone = run(AssociationMethod::KnownIds, true);
         QVERIFY(together.ok && alone.ok);
         for (const auto &[id, rr] : together.robots) {
             qInfo("robot %d: together %.3f m, alone %.3f m", id, rr.ateRmse, alone.robots.at(id).ateRmse);
@@ -67,7 +68,7 @@ private slots:
     void unknownAssociationAllRobotsTogether()
     {
         for (const auto method : {AssociationMethod::NearestNeighbour, AssociationMethod::Jcbb}) {
-            const SlamReport r = run(method, false);
+            const RunReport r = run(method, false);
             QVERIFY2(r.ok, r.error.c_str());
             for (const auto &[id, rr] : r.robots) {
                 qInfo("%s robot %d: ATE %.3f m", method == AssociationMethod::Jcbb ? "JCBB" : "NN", id, rr.ateRmse);
@@ -77,7 +78,7 @@ private slots:
                 QVERIFY(rr.ateRmse * 5 <= rr.deadReckoningAteRmse);
                 QVERIFY2(rr.ateRmse <= limit, qPrintable(QString("robot %1 ATE %2").arg(id).arg(rr.ateRmse)));
             }
-            QVERIFY(r.points <= 15);
+            QVERIFY(r.features.points <= 15);
         }
     }
 };

@@ -9,7 +9,7 @@
 #include "slam/laser_line_extractor.h"
 #include "slam/prior_map.h"
 #include "slam/prior_map_file.h"
-#include "slam/trajectory_metrics.h"
+#include "eval/trajectory_metrics.h"
 
 #include "maps/line_map_format.h"
 #include "sim/simulator.h"
@@ -28,7 +28,7 @@ namespace {
 const std::string kOfficeLines = std::string(CAIRN_SOURCE_DIR) + "/resources/maps/office_lines.xml";
 
 struct RunFigures {
-    slam::TrajectoryErrors deadReckoning, slamOnly, localized;
+    eval::TrajectoryErrors deadReckoning, slamOnly, localized;
     double worstLocalizedError = 0.0;  ///< [m] largest position error of the localized pose
     double finalDeadReckoningError = 0.0;
     int scans = 0, scansWithMatches = 0;
@@ -68,7 +68,7 @@ RunFigures driveTheOffice(const slam::PriorMap &prior) {
     const sim::OdometryReading o0 = robot.odometry();
     Eigen::Vector3d lastOdometry(o0.x, o0.y, o0.theta);
     double lastTime = 0.0;
-    std::vector<slam::PoseSample> dr, so, lo;
+    std::vector<eval::PoseSample> dr, so, lo;
     const double scanPeriod = 0.2;
     double nextScan = scanPeriod;
     while (next < tour.size() && simulator.time() < 400.0) {
@@ -111,9 +111,9 @@ RunFigures driveTheOffice(const slam::PriorMap &prior) {
         fig.worstLocalizedError = std::max(fig.worstLocalizedError, (localizer.robotPose(1).head<2>() - t.head<2>()).norm());
         fig.finalDeadReckoningError = (drPose.head<2>() - t.head<2>()).norm();
     }
-    fig.deadReckoning = slam::evaluateTrajectory(dr, 5.0);
-    fig.slamOnly = slam::evaluateTrajectory(so, 5.0);
-    fig.localized = slam::evaluateTrajectory(lo, 5.0);
+    fig.deadReckoning = eval::evaluateTrajectory(dr, 5.0);
+    fig.slamOnly = eval::evaluateTrajectory(so, 5.0);
+    fig.localized = eval::evaluateTrajectory(lo, 5.0);
     fig.featuresInLocalizer = localizer.featureCount();
     fig.failedUpdates = localizer.statistics().failedUpdates;
     fig.consistencyFailures = localizer.statistics().consistencyFailures;

@@ -4,7 +4,7 @@
 // accuracies, not times.
 //   carmen_seeds LOG.gz [FIRST_SEED LAST_SEED [ODOMETRY_SPEC]]
 
-#include "slam/carmen_runner.h"
+#include "eval/carmen_runner.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -13,6 +13,7 @@
 #include <vector>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 int main(int argc, char **argv)
 {
@@ -42,12 +43,12 @@ int main(int argc, char **argv)
     int passed = 0, duplicates = 0, failures = 0;
     for (unsigned seed = first; seed <= last; ++seed) {
         o.seed = seed;
-        const SlamReport r = runCarmen(log, o);
+        const RunReport r = runCarmen(log, o);
         if (!r.ok) {
             std::fprintf(stderr, "seed %u: %s\n", seed, r.error.c_str());
             return 1;
         }
-        const RobotReport &rr = r.robots.at(1);
+        const RobotFigures &rr = r.robots.at(1);
         const double ratio = rr.deadReckoningAteRmse / std::max(rr.ateRmse, 1e-9);
         const auto counter = [&](const char *name) {
             const auto it = r.counters.find(name);
@@ -55,12 +56,12 @@ int main(int argc, char **argv)
         };
         std::printf("seed %3u  ate %7.3f m  dead reckoning %7.3f m  ratio %6.1f  nees %8.1f  lines %4d  "
                     "duplicates %d (before final merge %ld)  consistency failures %ld  %.2f s\n",
-                    seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, r.lines, r.duplicates,
+                    seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, r.features.lines, r.features.duplicates,
                     counter("duplicates_before_final_merge"), r.consistencyFailures, r.wallSeconds);
         std::fflush(stdout);
         ates.push_back(rr.ateRmse);
         passed += ratio >= 5.0 ? 1 : 0;
-        duplicates += r.duplicates;
+        duplicates += r.features.duplicates;
         failures += r.consistencyFailures > 0 ? 1 : 0;
     }
     std::sort(ates.begin(), ates.end());

@@ -8,10 +8,12 @@
 //   robot-range-sigma, robot-bearing-sigma, distance-variance, heading-variance,
 //   heading-variance-per-metre, duplicate-probability (sensitivity studies).
 
-#include "slam/mrclam_runner.h"
-#include "slam/slam_report.h"
+#include "eval/mrclam_runner.h"
+#include "eval/run_report.h"
 
 #include <algorithm>
+#include <QString>
+
 #include <cstdio>
 #include <cstdlib>
 #include <utility>
@@ -19,6 +21,7 @@
 #include <vector>
 
 using namespace cairn::slam;
+using namespace cairn::eval;
 
 int main(int argc, char **argv)
 {
@@ -98,16 +101,15 @@ int main(int argc, char **argv)
             std::fprintf(stderr, "unknown mode '%s' (known, unknown or jcbb)\n", mode.c_str());
             return 2;
         }
-        const SlamReport r = runMrclam(data, o);
+        const RunReport r = runMrclam(data, o);
         if (!r.ok) {
             std::fprintf(stderr, "%s: %s\n", mode.c_str(), r.error.c_str());
             return 1;
         }
         if (!reportPrefix.empty()) {
-            if (FILE *f = std::fopen((reportPrefix + mode + ".json").c_str(), "w")) {
-                std::fputs(toJson(r).c_str(), f);
-                std::fclose(f);
-            }
+            QString error;
+            if (!writeReport(r, QString::fromStdString(reportPrefix + mode + ".json"), true, &error))
+                std::fprintf(stderr, "%s\n", qPrintable(error));
         }
         std::printf("%-8s", mode.c_str());
         double worst = 0.0;
@@ -115,8 +117,8 @@ int main(int argc, char **argv)
             std::printf("  r%d %.3f (nees %.1f)", id, rr.ateRmse, rr.neesMean);
             worst = std::max(worst, rr.ateRmse);
         }
-        std::printf("  | max %.3f  points %d  duplicates %d  landmark rmse %.3f  %.1f s\n", worst, r.points,
-                    r.duplicates, r.landmarkRmse, r.wallSeconds);
+        std::printf("  | max %.3f  points %d  duplicates %d  landmark rmse %.3f  %.1f s\n", worst, r.features.points,
+                    r.features.duplicates, r.landmarks.rmse, r.wallSeconds);
         if (verbose) {
             for (const auto &[reason, count] : r.rejected)
                 std::printf("    rejected %-50s %ld\n", reason.c_str(), count);

@@ -6,7 +6,7 @@
 
 #include <vector>
 
-namespace cairn::slam {
+namespace cairn::eval {
 
 struct PoseSample {
     double time = 0.0;
@@ -25,4 +25,4 @@ struct TrajectoryErrors {
 
 TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, double rpeWindow);
 
-} // namespace cairn::slam
+} // namespace cairn::eval

@@ -7,14 +7,14 @@
 #include "slam/carmen_log.h"
 #include "slam/ekf_slam_options.h"
 #include "slam/laser_line_extractor.h"
-#include "slam/slam_report.h"
+#include "eval/run_report.h"
 #include "slam/slam_snapshot.h"
 
 #include <optional>
 #include <string>
 #include <vector>
 
-namespace cairn::slam {
+namespace cairn::eval {
 
 /// The drift added to the true increments, text form "σ_s,σ_θ[,k_s,k_θ]":
 /// per sub-step of Δs metres and Δθ radians,
@@ -34,14 +34,14 @@ struct OdometryNoiseSpec {
 };
 
 /// Filter settings for line maps from a laser (see README in this folder).
-EkfSlamOptions defaultCarmenFilterOptions();
-LineExtractionOptions defaultCarmenLineOptions();
+slam::EkfSlamOptions defaultCarmenFilterOptions();
+slam::LineExtractionOptions defaultCarmenLineOptions();
 
 struct CarmenOptions {
     std::string logPath;
     OdometryNoiseSpec noise;
     unsigned seed = 1;
-    LineExtractionOptions lines = defaultCarmenLineOptions();
+    slam::LineExtractionOptions lines = defaultCarmenLineOptions();
     double rhoSigmaFloor = 0.05;      ///< [m] added to every line's fit σ_ρ (walls are not straight)
     double alphaSigmaFloor = 0.03;    ///< [rad] added to σ_α
     double motionNoiseInflation = 2.0;///< filter motion variance = this × the drift's random part …
@@ -52,13 +52,13 @@ struct CarmenOptions {
     double duplicateAlpha = 3.0 * 3.14159265358979323846 / 180.0; ///< … and |Δα| [rad]
     int maxScans = 0;                 ///< stop after this many scans when > 0 (tests)
     double rpeWindow = 1.0;           ///< [s]
-    EkfSlamOptions filter = defaultCarmenFilterOptions();
+    slam::EkfSlamOptions filter = defaultCarmenFilterOptions();
 };
 
 /// Pairs of map lines that overlap as segments with |Δρ| < rho and |Δα| < alpha.
-int countDuplicateLines(const std::vector<SlamSnapshot::Line> &lines, double rho, double alpha);
+int countDuplicateLines(const std::vector<slam::SlamSnapshot::Line> &lines, double rho, double alpha);
 
-SlamReport runCarmen(const CarmenOptions &options);
-SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &options);
+RunReport runCarmen(const CarmenOptions &options);
+RunReport runCarmen(const slam::CarmenLog &log, const CarmenOptions &options);
 
-} // namespace cairn::slam
+} // namespace cairn::eval

@@ -1,8 +1,8 @@
-#include "slam/mrclam_runner.h"
+#include "eval/mrclam_runner.h"
 
 #include "slam/differential_drive_model.h"
 #include "slam/ekf_slam.h"
-#include "slam/trajectory_metrics.h"
+#include "eval/trajectory_metrics.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,7 +10,9 @@
 #include <limits>
 #include <set>
 
-namespace cairn::slam {
+namespace cairn::eval {
+
+using namespace cairn::slam;
 
 EkfSlamOptions defaultMrclamFilterOptions()
 {
@@ -261,20 +263,20 @@ LandmarkScore scoreLandmarks(const MrclamDataset &d, const SlamSnapshot &s)
 
 } // namespace
 
-SlamReport runMrclam(const MrclamOptions &options)
+RunReport runMrclam(const MrclamOptions &options)
 {
     const auto loaded = loadMrclam(options.dataDirectory, options.robots);
     if (!loaded.dataset) {
-        SlamReport r;
+        RunReport r;
         r.error = loaded.error;
         return r;
     }
     return runMrclam(*loaded.dataset, options);
 }
 
-SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
+RunReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
 {
-    SlamReport report;
+    RunReport report;
     const auto wallStart = std::chrono::steady_clock::now();
     const char *assoc = opt.association == AssociationMethod::KnownIds        ? "known"
                         : opt.association == AssociationMethod::NearestNeighbour ? "unknown-nn"
@@ -306,7 +308,7 @@ SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
         for (const auto &[id, samples] : run.samples) {
             const TrajectoryErrors fe = evaluateTrajectory(samples, opt.rpeWindow);
             const TrajectoryErrors de = evaluateTrajectory(run.deadReckoning[id], opt.rpeWindow);
-            RobotReport rr;
+            RobotFigures rr;
             rr.ateRmse = fe.ateAligned;
             rr.ateRmseUnaligned = fe.ateUnaligned;
             rr.rpe = fe.rpe;
@@ -320,9 +322,9 @@ SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
         total.sumSquared += ls.sumSquared;
         total.count += ls.count;
         total.duplicates += ls.duplicates;
-        report.points += static_cast<int>(run.snapshot.points.size());
-        report.lines += static_cast<int>(run.snapshot.lines.size());
-        report.planes += static_cast<int>(run.snapshot.planes.size());
+        report.features.points += static_cast<int>(run.snapshot.points.size());
+        report.features.lines += static_cast<int>(run.snapshot.lines.size());
+        report.features.planes += static_cast<int>(run.snapshot.planes.size());
         const auto &st = run.snapshot.statistics;
         for (const auto &[reason, count] : st.rejected)
             report.rejected["filter: " + reason] += count;
@@ -333,13 +335,13 @@ SlamReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt)
         report.counters["duplicates_merged"] += st.duplicatesMerged;
         report.counters["features_augmented"] += st.featuresAugmented;
     }
-    report.landmarkCount = total.count;
-    report.landmarkRmse = total.count > 0 ? std::sqrt(total.sumSquared / total.count) : 0.0;
-    report.duplicates = total.duplicates;
+    report.landmarks.mapped = total.count;
+    report.landmarks.rmse = total.count > 0 ? std::sqrt(total.sumSquared / total.count) : 0.0;
+    report.features.duplicates = total.duplicates;
     report.updateMicrosMean = observeCalls > 0 ? 1e6 * observeSeconds / static_cast<double>(observeCalls) : 0.0;
     report.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     report.ok = true;
     return report;
 }
 
-} // namespace cairn::slam
+} // namespace cairn::eval

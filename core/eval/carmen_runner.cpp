@@ -1,9 +1,9 @@
-#include "slam/carmen_runner.h"
+#include "eval/carmen_runner.h"
 
 #include "slam/angle.h"
 #include "slam/differential_drive_model.h"
 #include "slam/ekf_slam.h"
-#include "slam/trajectory_metrics.h"
+#include "eval/trajectory_metrics.h"
 
 #include <chrono>
 #include <cmath>
@@ -12,7 +12,9 @@
 #include <random>
 #include <sstream>
 
-namespace cairn::slam {
+namespace cairn::eval {
+
+using namespace cairn::slam;
 
 std::optional<OdometryNoiseSpec> OdometryNoiseSpec::parse(const std::string &text, std::string *error)
 {
@@ -106,11 +108,11 @@ int countDuplicateLines(const std::vector<SlamSnapshot::Line> &lines, double rho
 }
 
 
-SlamReport runCarmen(const CarmenOptions &options)
+RunReport runCarmen(const CarmenOptions &options)
 {
     CarmenLog log;
     if (const auto err = loadCarmenLog(options.logPath, log)) {
-        SlamReport r;
+        RunReport r;
         r.error = *err;
         return r;
     }
@@ -164,9 +166,9 @@ std::string carmenMode(const CarmenOptions &opt)
 
 } // namespace
 
-SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
+RunReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
 {
-    SlamReport report;
+    RunReport report;
     const auto wallStart = std::chrono::steady_clock::now();
     if (log.scans.empty()) {
         report.error = "the log holds no scans";
@@ -239,7 +241,7 @@ SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
     }
     const TrajectoryErrors fe = evaluateTrajectory(samples, opt.rpeWindow);
     const TrajectoryErrors de = evaluateTrajectory(drSamples, opt.rpeWindow);
-    RobotReport rr;
+    RobotFigures rr;
     rr.ateRmse = fe.ateAligned;
     rr.ateRmseUnaligned = fe.ateUnaligned;
     rr.rpe = fe.rpe;
@@ -248,11 +250,11 @@ SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
     for (const auto &s : samples)
         rr.trajectory.push_back({s.time, s.estimate(0), s.estimate(1), s.estimate(2)});
     report.robots[1] = rr;
-    report.lines = static_cast<int>(snap.lines.size());
-    report.planes = static_cast<int>(snap.planes.size());
-    report.points = static_cast<int>(snap.points.size());
-    report.duplicates = countDuplicateLines(snap.lines, opt.duplicateRho, opt.duplicateAlpha);
-    report.landmarkCount = report.lines;
+    report.features.lines = static_cast<int>(snap.lines.size());
+    report.features.planes = static_cast<int>(snap.planes.size());
+    report.features.points = static_cast<int>(snap.points.size());
+    report.features.duplicates = countDuplicateLines(snap.lines, opt.duplicateRho, opt.duplicateAlpha);
+    report.landmarks.mapped = report.features.lines;
     report.rejected = snap.statistics.rejected;
     report.recoveries = snap.statistics.recoveries;
     report.consistencyFailures = snap.statistics.consistencyFailures;
@@ -266,4 +268,4 @@ SlamReport runCarmen(const CarmenLog &log, const CarmenOptions &opt)
     return report;
 }
 
-} // namespace cairn::slam
+} // namespace cairn::eval

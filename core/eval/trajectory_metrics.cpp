@@ -1,4 +1,4 @@
-#include "slam/trajectory_metrics.h"
+#include "eval/trajectory_metrics.h"
 
 #include "slam/angle.h"
 
@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cairn::slam {
+namespace cairn::eval {
+
+using slam::normaliseAngle;
 
 namespace {
 
@@ -79,4 +81,4 @@ TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, doub
     return e;
 }
 
-} // namespace cairn::slam
+} // namespace cairn::eval

@@ -5,20 +5,20 @@
 
 #include "slam/ekf_slam_options.h"
 #include "slam/mrclam_dataset.h"
-#include "slam/slam_report.h"
+#include "eval/run_report.h"
 
 #include <string>
 #include <vector>
 
-namespace cairn::slam {
+namespace cairn::eval {
 
 /// Filter settings measured on MRCLAM dataset 6 (see docs/experiments/slam.md).
-EkfSlamOptions defaultMrclamFilterOptions();
+slam::EkfSlamOptions defaultMrclamFilterOptions();
 
 struct MrclamOptions {
     std::string dataDirectory;                 ///< folder with RobotN_*.dat
     std::vector<int> robots = {1, 2, 3, 4, 5};
-    AssociationMethod association = AssociationMethod::KnownIds;
+    slam::AssociationMethod association = slam::AssociationMethod::KnownIds;
     bool alone = false;                        ///< one filter per robot, no robot sightings
     bool robotSightings = true;                ///< use robot-to-robot measurements
     double rangeSigma = 0.3;                   ///< [m] MRCLAM ranges carry a range-dependent bias
@@ -34,10 +34,10 @@ struct MrclamOptions {
     double rpeWindow = 1.0;                    ///< [s]
     double duplicateCheckPeriod = 10.0;        ///< [s] periodic duplicate fusion (unknown association)
     double endTime = 0.0;                      ///< [s after start] stop early when > 0 (tests)
-    EkfSlamOptions filter = defaultMrclamFilterOptions();
+    slam::EkfSlamOptions filter = defaultMrclamFilterOptions();
 };
 
-SlamReport runMrclam(const MrclamOptions &options);
-SlamReport runMrclam(const MrclamDataset &dataset, const MrclamOptions &options);
+RunReport runMrclam(const MrclamOptions &options);
+RunReport runMrclam(const slam::MrclamDataset &dataset, const MrclamOptions &options);
 
-} // namespace cairn::slam
+} // namespace cairn::eval
