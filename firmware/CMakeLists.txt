@@ -15,7 +15,22 @@ foreach(module ${CAIRN_FIRMWARE_MODULES})
   list(APPEND cairn_firmware_module_sources core/modules/mod_${module}.c core/modules/mod_${module}.h)
 endforeach()
 
+# The payload layout tables of every module and packet, generated from the layout file the
+# console decodes by (firmware/tools/layout_tables.py; the rules are in its docstring).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(cairn_layout_file ${CMAKE_SOURCE_DIR}/resources/protocol/cairn-robot.json)
+set(cairn_layout_generator ${CMAKE_CURRENT_SOURCE_DIR}/tools/layout_tables.py)
+set(cairn_layout_tables_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(cairn_layout_tables ${cairn_layout_tables_dir}/cr_layout_tables.h ${cairn_layout_tables_dir}/cr_layout_tables.c)
+add_custom_command(
+  OUTPUT ${cairn_layout_tables}
+  COMMAND Python3::Interpreter ${cairn_layout_generator} ${cairn_layout_file} ${cairn_layout_tables_dir}
+  DEPENDS ${cairn_layout_file} ${cairn_layout_generator}
+  COMMENT "Generating the firmware layout tables from cairn-robot.json"
+  VERBATIM)
+
 add_library(cairn_firmware STATIC
+  ${cairn_layout_tables}
   core/cr_commands.c core/cr_commands.h
   core/cr_config.h
   core/cr_eeprom.c core/cr_eeprom.h
@@ -31,7 +46,7 @@ add_library(cairn_firmware STATIC
   core/cr_robot.c core/cr_robot.h
   core/cr_wire.c core/cr_wire.h
   ${cairn_firmware_module_sources})
-target_include_directories(cairn_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core)
+target_include_directories(cairn_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${cairn_layout_tables_dir})
 # Plain C: keep Qt's project-wide AUTOMOC/AUTOUIC/AUTORCC away from these targets.
 set(cairn_c_target_properties C_EXTENSIONS OFF AUTOMOC OFF AUTOUIC OFF AUTORCC OFF LINKER_LANGUAGE C)
 set_target_properties(cairn_firmware PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)

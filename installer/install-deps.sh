@@ -6,6 +6,8 @@ set -euo pipefail
 PACKAGES=(
   # toolchain
   build-essential cmake ninja-build ccache pkg-config git clang libclang-rt-14-dev
+  # the firmware's layout tables are generated at build time (firmware/tools/layout_tables.py)
+  python3
   # libraries
   qt6-base-dev qt6-base-dev-tools qt6-serialport-dev libqt6sql6-sqlite libqt6sql6-psql
   libqt6opengl6-dev libgl-dev

@@ -1,7 +1,9 @@
 /* Payload layouts as data: each packet's fields (name, wire type, power-of-ten scale,
  * allowed raw range) with the offset of the C struct member that holds the raw value.
- * One generic codec encodes and validates every packet, and the tables mirror
- * resources/protocol/cairn-robot.json so a test can compare them field by field. */
+ * One generic codec encodes and validates every packet. The tables of the modules and
+ * packets are generated from resources/protocol/cairn-robot.json at build time
+ * (firmware/tools/layout_tables.py writes cr_layout_tables.{h,c} with the macros below);
+ * only the general settings are written by hand (cr_modules.c). */
 #ifndef CR_LAYOUT_H
 #define CR_LAYOUT_H
 
@@ -79,6 +81,12 @@ cr_decode_status cr_layout_decode(const cr_layout *layout, cr_reader *r, void *d
 #define CR_FIELD(st, m, nm, t, exp) \
     { .name = nm, .type = t, .count_mode = CR_COUNT_ONE, .scale_exp10 = exp, \
       .offset = offsetof(st, m), .member_size = CR_MEMBER_SIZE(st, m) }
+/* A member m of the elements of array member `array` of st (the fields of a group): the
+ * offset is within one element. */
+#define CR_ELEMENT_FIELD(st, array, m, nm, t, exp) \
+    { .name = nm, .type = t, .count_mode = CR_COUNT_ONE, .scale_exp10 = exp, \
+      .offset = (uint16_t)(offsetof(st, array[0].m) - offsetof(st, array)), \
+      .member_size = CR_MEMBER_SIZE(st, array[0].m) }
 #define CR_FIELD_RANGE(st, m, nm, t, exp, lo, hi) \
     { .name = nm, .type = t, .count_mode = CR_COUNT_ONE, .has_range = 1, .scale_exp10 = exp, \
       .offset = offsetof(st, m), .member_size = CR_MEMBER_SIZE(st, m), .raw_min = lo, .raw_max = hi }

@@ -7,6 +7,7 @@
 
 #include "cr_hal.h"
 #include "cr_layout.h"
+#include "cr_layout_tables.h" /* generated from the layout file: cr_<module>_{settings,data}_layout */
 
 #ifdef __cplusplus
 extern "C" {
@@ -51,22 +52,21 @@ typedef struct cr_module_info {
 } cr_module_info;
 
 /* What every module file states alike, said once here. In a module file, after its
- * tables settings_fields and data_fields, its `defaults` and `default_general`:
- *   CR_MODULE_LAYOUTS(battery);        the layouts "battery" of both tables
+ * `defaults` and `default_general`:
  *   CR_FITTED_WITH(battery)            fitted(): the board has HAL hook hal->battery
  *   const cr_module_info cr_module_battery = {
  *       CR_MODULE_COMMON(CR_MOD_BATTERY, battery), ...its hooks };
- * where `battery` is the module's member of cr_robot and its name on the wire. */
-#define CR_MODULE_LAYOUTS(member)                                                     \
-    static const cr_layout settings_layout = CR_LAYOUT(#member, settings_fields); \
-    static const cr_layout data_layout = CR_LAYOUT(#member, data_fields)
+ * where `battery` is the module's member of cr_robot and its name on the wire. The
+ * layouts cr_battery_settings_layout and cr_battery_data_layout are generated from
+ * resources/protocol/cairn-robot.json (firmware/tools/layout_tables.py). */
 #define CR_FITTED_WITH(hook)                 \
     static int fitted(const cr_hal *hal)     \
     {                                        \
         return hal->hook != NULL;            \
     }
 #define CR_MODULE_COMMON(module_id, member)                                                          \
-    .id = module_id, .name = #member, .settings_layout = &settings_layout, .data_layout = &data_layout, \
+    .id = module_id, .name = #member, .settings_layout = &cr_##member##_settings_layout,                \
+    .data_layout = &cr_##member##_data_layout,                                                         \
     .settings_offset = offsetof(struct cr_robot, member.settings),                                     \
     .settings_size = sizeof(((struct cr_robot *)0)->member.settings),                                   \
     .data_offset = offsetof(struct cr_robot, member.data), .default_settings = &defaults,                \

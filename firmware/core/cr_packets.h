@@ -5,6 +5,7 @@
 #define CR_PACKETS_H
 
 #include "cr_layout.h"
+#include "cr_layout_tables.h" /* the layouts cr_<packet>_layout, generated from the layout file */
 
 #ifdef __cplusplus
 extern "C" {
@@ -34,6 +35,10 @@ typedef struct cr_error_payload {
 typedef struct cr_module_command_payload {
     uint8_t module;
 } cr_module_command_payload;
+/* The structs as the generated tables name them (cr_<packet>_payload). */
+typedef cr_module_command_payload cr_default_module_settings_payload;
+typedef cr_module_command_payload cr_get_module_settings_payload;
+typedef cr_module_command_payload cr_get_module_data_payload;
 
 typedef struct cr_velocity_payload {
     int16_t v_mm_s;
@@ -57,16 +62,6 @@ typedef struct cr_waypoints_payload {
     uint8_t count;
     cr_waypoint_wire waypoint[CR_WAYPOINTS_PER_PACKET];
 } cr_waypoints_payload;
-
-extern const cr_layout cr_boot_up_layout;
-extern const cr_layout cr_ack_layout;
-extern const cr_layout cr_error_layout;
-extern const cr_layout cr_default_module_settings_layout;
-extern const cr_layout cr_get_module_settings_layout;
-extern const cr_layout cr_get_module_data_layout;
-extern const cr_layout cr_velocity_layout;
-extern const cr_layout cr_mode_layout;
-extern const cr_layout cr_waypoints_layout;
 
 /* The layout of packet `type` in the given direction (header CR_HEADER_REPORT or
  * CR_HEADER_COMMAND) as up to two consecutive parts: module settings packets are the

@@ -3,20 +3,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_battery_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, low_voltage_mv, "low_voltage", CR_T_U16, -3, 0, 60000),
-    CR_FIELD_RANGE(S, capacity_mah, "capacity", CR_T_U16, -3, 0, 60000),
-};
-#undef S
-#define D cr_battery_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, voltage_mv, "voltage", CR_T_U16, -3),
-    CR_FIELD(D, current_ma, "current", CR_T_I16, -3),
-    CR_FIELD(D, charge_percent, "charge", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(battery);
 CR_FITTED_WITH(battery)
 
 /* A 12 V, 7 Ah lead-acid pack. */

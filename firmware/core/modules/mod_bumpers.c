@@ -2,19 +2,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_bumpers_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 8),
-    CR_FIELD_RANGE(S, stop_on_contact, "stop_on_contact", CR_T_U8, 0, 0, 1),
-};
-#undef S
-#define D cr_bumpers_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, count, "count", CR_T_U8, 0),
-    CR_FIELD(D, pressed, "pressed", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(bumpers);
 CR_FITTED_WITH(bumpers)
 
 static const cr_bumpers_settings defaults = {2u, 1u}; /* front and rear */

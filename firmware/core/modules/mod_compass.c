@@ -5,23 +5,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_compass_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, field_threshold_percent, "field_threshold", CR_T_U8, 0, 0, 100),
-    CR_FIELD_RANGE(S, declination_cdeg, "declination", CR_T_I16, -2, -18000, 18000),
-};
-#undef S
-#define D cr_compass_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, heading_cdeg, "heading", CR_T_U16, -2),
-    CR_FIELD(D, mx_tenth_ut, "mx", CR_T_I16, -1),
-    CR_FIELD(D, my_tenth_ut, "my", CR_T_I16, -1),
-    CR_FIELD(D, mz_tenth_ut, "mz", CR_T_I16, -1),
-    CR_FIELD(D, field_tenth_ut, "field", CR_T_U16, -1),
-    CR_FIELD(D, accepted, "accepted", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(compass);
 CR_FITTED_WITH(compass)
 
 static const cr_compass_settings defaults = {20u, 0};

@@ -5,30 +5,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_dead_reckoning_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_F32_RANGE(S, wheel_diameter_m, "wheel_diameter", 0.01f, 2.0f),
-    CR_FIELD_F32_RANGE(S, gear_ratio, "gear_ratio", 0.01f, 1000.0f),
-    CR_FIELD_RANGE(S, pulses_per_rev, "pulses_per_rev", CR_T_U16, 0, 1, 65535),
-    CR_FIELD_F32_RANGE(S, wheel_base_m, "wheel_base", 0.05f, 5.0f),
-    CR_FIELD_F32_RANGE(S, umb_cl, "umb_cl", 0.5f, 1.5f),
-    CR_FIELD_F32_RANGE(S, umb_cr, "umb_cr", 0.5f, 1.5f),
-    CR_FIELD_F32_RANGE(S, umb_eb, "umb_eb", 0.5f, 1.5f),
-};
-#undef S
-#define D cr_dead_reckoning_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, time_ms, "time", CR_T_U32, -3),
-    CR_FIELD(D, x_tenth_mm, "x", CR_T_I32, -4),
-    CR_FIELD(D, y_tenth_mm, "y", CR_T_I32, -4),
-    CR_FIELD(D, theta_tenth_mrad, "theta", CR_T_I16, -4),
-    CR_FIELD(D, v_mm_s, "v", CR_T_I16, -3),
-    CR_FIELD(D, w_mrad_s, "w", CR_T_I16, -3),
-    CR_FIELD(D, left_ticks, "left_ticks", CR_T_I32, 0),
-    CR_FIELD(D, right_ticks, "right_ticks", CR_T_I32, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(dead_reckoning);
 CR_FITTED_WITH(encoders)
 
 /* A small indoor robot: 10 cm wheels, 35 cm base, 30:1 gear, 500-pulse encoders. */

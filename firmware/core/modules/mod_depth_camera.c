@@ -4,32 +4,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_depth_camera_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, width, "width", CR_T_U8, 0, 1, 80),
-    CR_FIELD_RANGE(S, height, "height", CR_T_U8, 0, 1, 60),
-    CR_FIELD_RANGE(S, hfov_cdeg, "hfov", CR_T_U16, -2, 100, 18000),
-    CR_FIELD_RANGE(S, vfov_cdeg, "vfov", CR_T_U16, -2, 100, 12000),
-    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 100, 32000),
-};
-#undef S
-#define P cr_depth_point
-static const cr_field point_fields[] = {
-    CR_FIELD(P, x_mm, "x", CR_T_I16, -3),
-    CR_FIELD(P, y_mm, "y", CR_T_I16, -3),
-    CR_FIELD(P, z_mm, "z", CR_T_I16, -3),
-};
-#undef P
-#define D cr_depth_camera_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, cloud_id, "cloud_id", CR_T_U16, 0),
-    CR_FIELD(D, fragment, "fragment", CR_T_U8, 0),
-    CR_FIELD(D, fragment_count, "fragment_count", CR_T_U8, 0),
-    CR_FIELD(D, first_index, "first_index", CR_T_U16, 0),
-    CR_GROUP_REST(D, point, "point", point_count, point_fields, 3),
-};
-#undef D
-CR_MODULE_LAYOUTS(depth_camera);
 CR_FITTED_WITH(depth_cloud)
 
 /* 40 x 30 points of a 58 x 45 degree camera out to 4 m: 1200 points, 30 fragments,
@@ -91,7 +65,7 @@ static void flush(cr_robot *robot)
         c->data.first_index = first;
         c->data.point_count = n;
         memcpy(c->data.point, c->cloud + first, (size_t)n * sizeof c->cloud[0]);
-        cr_robot_send_layout(robot, (uint8_t)(CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA), &data_layout, &c->data);
+        cr_robot_send_layout(robot, (uint8_t)(CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA), &cr_depth_camera_data_layout, &c->data);
         c->next_fragment++;
         sent++;
         if (!streaming(c))

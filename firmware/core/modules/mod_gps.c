@@ -2,22 +2,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_gps_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, origin_lat_e7, "origin_lat", CR_T_I32, -7, -900000000L, 900000000L),
-    CR_FIELD_RANGE(S, origin_lon_e7, "origin_lon", CR_T_I32, -7, -1800000000L, 1800000000L),
-};
-#undef S
-#define D cr_gps_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, lat_e7, "lat", CR_T_I32, -7),
-    CR_FIELD(D, lon_e7, "lon", CR_T_I32, -7),
-    CR_FIELD(D, alt_cm, "alt", CR_T_I32, -2),
-    CR_FIELD(D, fix, "fix", CR_T_U8, 0),
-    CR_FIELD(D, satellites, "satellites", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(gps);
 CR_FITTED_WITH(gps)
 
 /* Zagreb, where the thesis robots ran; the host simulator puts its room there too. */

@@ -3,24 +3,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_imu_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, gyro_range_dps, "gyro_range", CR_T_U16, 0, 125, 2000),
-    CR_FIELD_RANGE(S, accel_range_g, "accel_range", CR_T_U8, 0, 2, 16),
-};
-#undef S
-#define D cr_imu_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, time_ms, "time", CR_T_U32, -3),
-    CR_FIELD(D, ax_mm_s2, "ax", CR_T_I16, -3),
-    CR_FIELD(D, ay_mm_s2, "ay", CR_T_I16, -3),
-    CR_FIELD(D, az_mm_s2, "az", CR_T_I16, -3),
-    CR_FIELD(D, gx_mrad_s, "gx", CR_T_I16, -3),
-    CR_FIELD(D, gy_mrad_s, "gy", CR_T_I16, -3),
-    CR_FIELD(D, gz_mrad_s, "gz", CR_T_I16, -3),
-};
-#undef D
-CR_MODULE_LAYOUTS(imu);
 CR_FITTED_WITH(imu)
 
 static const cr_imu_settings defaults = {250u, 2u};

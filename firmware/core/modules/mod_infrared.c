@@ -4,19 +4,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_infrared_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 16),
-    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 50, 10000),
-};
-#undef S
-#define D cr_infrared_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, count, "count", CR_T_U8, 0),
-    CR_ARRAY_COUNTED(D, range_mm, "range", CR_T_U16, -3, count),
-};
-#undef D
-CR_MODULE_LAYOUTS(infrared);
 CR_FITTED_WITH(infrared_range)
 
 /* Four Sharp-style sensors of 1.5 m reach. */

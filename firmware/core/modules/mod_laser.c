@@ -4,25 +4,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_laser_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, fov_cdeg, "fov", CR_T_U16, -2, 100, 36000),
-    CR_FIELD_RANGE(S, resolution_cdeg, "resolution", CR_T_U8, -2, 1, 255),
-    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 100, 65000),
-};
-#undef S
-#define D cr_laser_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, scan_id, "scan_id", CR_T_U16, 0),
-    CR_FIELD(D, fragment, "fragment", CR_T_U8, 0),
-    CR_FIELD(D, fragment_count, "fragment_count", CR_T_U8, 0),
-    CR_FIELD(D, first_index, "first_index", CR_T_U16, 0),
-    CR_FIELD(D, angle_min_cdeg, "angle_min", CR_T_I16, -2),
-    CR_FIELD(D, angle_step_cdeg, "angle_step", CR_T_U8, -2),
-    CR_ARRAY_REST(D, range_mm, "range", CR_T_U16, -3, range_count),
-};
-#undef D
-CR_MODULE_LAYOUTS(laser);
 CR_FITTED_WITH(laser_scan)
 
 /* A SICK-style 180 degree scanner at 0.5 degree: 361 ranges, three fragments. */
@@ -73,7 +54,7 @@ static void send_data(cr_robot *robot)
         l->data.angle_step_cdeg = l->scan.angle_step_cdeg;
         l->data.range_count = n;
         memcpy(l->data.range_mm, l->ranges_mm + first, (size_t)n * sizeof l->ranges_mm[0]);
-        cr_robot_send_layout(robot, (uint8_t)(CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), &data_layout, &l->data);
+        cr_robot_send_layout(robot, (uint8_t)(CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), &cr_laser_data_layout, &l->data);
     }
 }
 

@@ -3,24 +3,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_motor_driver_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD(S, i2c_address, "i2c_address", CR_T_U8, 0),
-    CR_FIELD_RANGE(S, acceleration, "acceleration", CR_T_U8, 0, 0, 255),
-    CR_FIELD_RANGE(S, max_duty_percent, "max_duty", CR_T_U8, 0, 0, 100),
-    CR_FIELD_RANGE(S, current_limit_dA, "current_limit", CR_T_U8, -1, 0, 200),
-};
-#undef S
-#define D cr_motor_driver_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, left_duty_percent, "left_duty", CR_T_I8, 0),
-    CR_FIELD(D, right_duty_percent, "right_duty", CR_T_I8, 0),
-    CR_FIELD(D, left_current_dA, "left_current", CR_T_U8, -1),
-    CR_FIELD(D, right_current_dA, "right_current", CR_T_U8, -1),
-    CR_FIELD(D, temperature_c, "temperature", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(motor_driver);
 CR_FITTED_WITH(motor_output)
 
 /* 0x58 is the MD03's factory address (0xB0 as an 8-bit bus address); 10 A limit. */

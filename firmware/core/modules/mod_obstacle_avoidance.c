@@ -3,19 +3,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_obstacle_avoidance_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, stop_distance_mm, "stop_distance", CR_T_U16, -3, 10, 5000),
-    CR_FIELD_RANGE(S, slow_distance_mm, "slow_distance", CR_T_U16, -3, 10, 10000),
-};
-#undef S
-#define D cr_obstacle_avoidance_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, nearest_mm, "nearest", CR_T_U16, -3),
-    CR_FIELD(D, action, "action", CR_T_U8, 0),
-};
-#undef D
-CR_MODULE_LAYOUTS(obstacle_avoidance);
 
 static const cr_obstacle_avoidance_settings defaults = {250u, 600u};
 static const cr_general_settings default_general = {1, 1, 0, 10};

@@ -4,22 +4,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_range_bearing_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, max_range_mm, "max_range", CR_T_U16, -3, 100, 65000),
-    CR_FIELD_RANGE(S, fov_cdeg, "fov", CR_T_U16, -2, 100, 36000),
-};
-#undef S
-#define D cr_range_bearing_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, count, "count", CR_T_U8, 0),
-    CR_ARRAY_COUNTED(D, barcode, "barcode", CR_T_U16, 0, count),
-    CR_ARRAY_COUNTED(D, subject, "subject", CR_T_U16, 0, count),
-    CR_ARRAY_COUNTED(D, range_mm, "range", CR_T_U16, -3, count),
-    CR_ARRAY_COUNTED(D, bearing_mrad, "bearing", CR_T_I16, -3, count),
-};
-#undef D
-CR_MODULE_LAYOUTS(range_bearing);
 CR_FITTED_WITH(landmarks)
 
 /* An RFID reader of 8 m reach all round, as the simulator's landmark sensor. */

@@ -4,19 +4,6 @@
 
 #include "../cr_robot.h"
 
-#define S cr_ultrasonic_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_RANGE(S, sensor_count, "sensor_count", CR_T_U8, 0, 0, 16),
-    CR_FIELD_RANGE(S, max_echo_us, "max_echo", CR_T_U16, 0, 100, 60000),
-};
-#undef S
-#define D cr_ultrasonic_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, count, "count", CR_T_U8, 0),
-    CR_ARRAY_COUNTED(D, echo_us, "echo", CR_T_U16, 0, count),
-};
-#undef D
-CR_MODULE_LAYOUTS(ultrasonic);
 CR_FITTED_WITH(ultrasonic_echo)
 
 /* Eight sensors in a ring; 30 ms is an echo from about 5 m. */

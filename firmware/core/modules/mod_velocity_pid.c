@@ -5,26 +5,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_velocity_pid_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_F32_RANGE(S, kp_left, "kp_left", 0.0f, 1000.0f),
-    CR_FIELD_F32_RANGE(S, ki_left, "ki_left", 0.0f, 1000.0f),
-    CR_FIELD_F32_RANGE(S, kd_left, "kd_left", 0.0f, 1000.0f),
-    CR_FIELD_F32_RANGE(S, kp_right, "kp_right", 0.0f, 1000.0f),
-    CR_FIELD_F32_RANGE(S, ki_right, "ki_right", 0.0f, 1000.0f),
-    CR_FIELD_F32_RANGE(S, kd_right, "kd_right", 0.0f, 1000.0f),
-    CR_FIELD_RANGE(S, max_wheel_speed_mm_s, "max_wheel_speed", CR_T_U16, -3, 10, 10000),
-};
-#undef S
-#define D cr_velocity_pid_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, target_left_mm_s, "target_left", CR_T_I16, -3),
-    CR_FIELD(D, target_right_mm_s, "target_right", CR_T_I16, -3),
-    CR_FIELD(D, measured_left_mm_s, "measured_left", CR_T_I16, -3),
-    CR_FIELD(D, measured_right_mm_s, "measured_right", CR_T_I16, -3),
-};
-#undef D
-CR_MODULE_LAYOUTS(velocity_pid);
 
 /* Gains in duty percent per m/s of speed error, tuned on the host physics
  * (1 m/s at full duty, 0.1 s motor time constant). */

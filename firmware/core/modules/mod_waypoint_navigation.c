@@ -5,27 +5,6 @@
 #include "../cr_math.h"
 #include "../cr_robot.h"
 
-#define S cr_waypoint_navigation_settings
-static const cr_field settings_fields[] = {
-    CR_FIELD_F32_RANGE(S, k_rho, "k_rho", 0.0f, 10.0f),
-    CR_FIELD_F32_RANGE(S, k_alpha, "k_alpha", 0.0f, 20.0f),
-    CR_FIELD_F32_RANGE(S, k_heading, "k_heading", 0.0f, 20.0f),
-    CR_FIELD_RANGE(S, position_tolerance_mm, "position_tolerance", CR_T_U16, -3, 5, 5000),
-    CR_FIELD_RANGE(S, heading_tolerance_mrad, "heading_tolerance", CR_T_U16, -3, 1, 3140),
-    CR_FIELD_RANGE(S, max_v_mm_s, "max_v", CR_T_U16, -3, 10, 10000),
-    CR_FIELD_RANGE(S, max_w_mrad_s, "max_w", CR_T_U16, -3, 10, 20000),
-};
-#undef S
-#define D cr_waypoint_navigation_data
-static const cr_field data_fields[] = {
-    CR_FIELD(D, mode, "mode", CR_T_U8, 0),
-    CR_FIELD(D, phase, "phase", CR_T_U8, 0),
-    CR_FIELD(D, index, "index", CR_T_U8, 0),
-    CR_FIELD(D, count, "count", CR_T_U8, 0),
-    CR_FIELD(D, distance_mm, "distance", CR_T_U16, -3),
-};
-#undef D
-CR_MODULE_LAYOUTS(waypoint_navigation);
 
 /* k_alpha > k_rho > 0 keeps the polar controller stable (SPEC §9). */
 static const cr_waypoint_navigation_settings defaults = {0.8f, 2.0f, 1.5f, 50u, 50u, 300u, 1000u};
