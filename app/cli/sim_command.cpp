@@ -1,10 +1,10 @@
 // `cairn sim --gamebots PORT --world FILE [--landmarks FILE] [--robots FILE]`: the built-in simulator served
-// over TCP in USARSim's Gamebots protocol (core/sim/gamebots_server.h), so Cairn's
+// over TCP in USARSim's Gamebots protocol (core/gamebots/server.h), so Cairn's
 // usarsim link — or any USARSim client — can spawn and drive robots without Unreal.
 #include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
-#include "sim/gamebots_server.h"
+#include "gamebots/server.h"
 
 #include <QCoreApplication>
 #include <QTextStream>

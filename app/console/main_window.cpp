@@ -11,7 +11,7 @@
 #include "console/teleop_controller.h"
 #include "runtime/waypoint_commands.h"
 
-#include "slam/prior_map_file.h"
+#include "runtime/prior_map_file.h"
 #include "protocol/layout_loader.h"
 #include "store/replay_reader.h"
 #include "widgets/connection_manager_widget.h"

@@ -11,4 +11,4 @@ add_library(cairn_links STATIC
   usarsim_settings.cpp usarsim_settings.h
   usarsim_link_worker.cpp usarsim_link_worker.h)
 target_include_directories(cairn_links PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_links PUBLIC cairn_common cairn_protocol cairn_store cairn_gamebots_protocol Qt6::Core Qt6::Network Qt6::SerialPort)
+target_link_libraries(cairn_links PUBLIC cairn_common cairn_protocol cairn_store cairn_gamebots Qt6::Core Qt6::Network Qt6::SerialPort)

@@ -18,7 +18,7 @@
 
 #include "protocol/payload_codec.h"
 #include "protocol/protocol_layout.h"
-#include "sim/gamebots_message.h"
+#include "gamebots/message.h"
 
 #include <QTimer>
 

@@ -8,7 +8,7 @@
 #include "eval/landmark_error.h"
 #include "eval/map_error.h"
 #include "eval/trajectory_error.h"
-#include "slam/prior_map_file.h"
+#include "runtime/prior_map_file.h"
 #include "links/link.h"
 #include "maps/line_map_format.h"
 #include "protocol/layout_loader.h"

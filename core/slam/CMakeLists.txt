@@ -48,8 +48,3 @@ endif()
 target_compile_features(cairn_slam PUBLIC cxx_std_20)
 # No -march=native here: Eigen's fixed-size types change alignment with the instruction set,
 # so the library and every user must be built with the same flags (a mismatch crashed).
-
-# Line-map XML as a prior map (issue 7): the one reader of that format is cairn_maps, which
-# cairn_slam itself does not link (no OpenCV or Qt in the filter).
-add_library(cairn_slam_prior STATIC prior_map_file.cpp prior_map_file.h)
-target_link_libraries(cairn_slam_prior PUBLIC cairn_slam cairn_maps)

@@ -13,7 +13,7 @@
 
 #include "links/link.h"
 #include "protocol/layout_loader.h"
-#include "sim/gamebots_server.h"
+#include "gamebots/server.h"
 #include "team/coordinator.h"
 
 using namespace cairn;

@@ -23,3 +23,5 @@ cairn_add_runtime_test(test_landmark_pipeline TIMEOUT 120)
 cairn_add_runtime_test(test_pose_corrected_tour TIMEOUT 240)
 # Localization mode: a real cairn-robot localized against the office line map (walls fixed).
 cairn_add_runtime_test(test_localization_run TIMEOUT 180)
+# The thesis-office scenario's published figures, 120 s of real time (structure issue's golden run).
+cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)

@@ -8,8 +8,8 @@
 
 #include <cmath>
 
-#include "sim/gamebots_message.h"
-#include "sim/gamebots_server.h"
+#include "gamebots/message.h"
+#include "gamebots/server.h"
 
 using namespace cairn;
 using namespace cairn::gamebots;

@@ -11,7 +11,7 @@ cairn_add_test(test_slam_mrclam SOURCES test_slam_mrclam.cpp LIBS cairn_eval LAB
 # MRCLAM dataset 6 ATE of every robot in the three association modes, pinned to 1e-6 m.
 cairn_add_test(test_slam_golden SOURCES test_slam_golden.cpp LIBS cairn_eval LABELS slow TIMEOUT 600)
 # Localization against the office's line map with the simulator (issue 7).
-cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_slam_prior cairn_eval cairn_sim TIMEOUT 120)
+cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_runtime TIMEOUT 120)
 target_compile_definitions(test_slam_prior_map PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(CAIRN_BUILD_BENCHMARKS)

@@ -8,7 +8,7 @@
 #include "slam/ekf_slam.h"
 #include "slam/laser_line_extractor.h"
 #include "slam/prior_map.h"
-#include "slam/prior_map_file.h"
+#include "runtime/prior_map_file.h"
 #include "eval/trajectory_metrics.h"
 
 #include "maps/line_map_format.h"

@@ -1,4 +1,4 @@
-#include "slam/prior_map_file.h"
+#include "runtime/prior_map_file.h"
 
 #include "maps/line_map.h"
 #include "maps/line_map_format.h"

@@ -1,8 +1,8 @@
-#include "sim/gamebots_server.h"
+#include "gamebots/server.h"
 
 #include "common/angle.h"
 
-#include "sim/gamebots_message.h"
+#include "gamebots/message.h"
 
 #include <QFile>
 #include <QJsonArray>

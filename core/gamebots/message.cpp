@@ -1,4 +1,4 @@
-#include "sim/gamebots_message.h"
+#include "gamebots/message.h"
 
 #include <cctype>
 #include <charconv>

@@ -1,0 +1,75 @@
+// The thesis-office scenario's figures, pinned (structure issue: "the thesis-office
+// scenario's figures, identical before and after"). The run is real time — two cairn-robot
+// processes on pseudo-terminals, links, recorder, SLAM thread — so its figures vary a
+// little from run to run with scheduling; the bounds are those of the README's published
+// run (ATE 0.008 / 0.011 m, 32 lines all on true walls, line RMSE 0.007 m, 0 duplicates,
+// 0 seen walls missed, 20 of 20 tags mapped with RMSE 0.011 m, tours 4/4 and 6/6) widened
+// to what repeated runs on a loaded machine gave, far below what a regression gives (dead
+// reckoning alone: ATE 0.4–1.4 m; a broken association: duplicates and spurious lines).
+#include "runtime/scenario.h"
+#include "runtime/scenario_run.h"
+
+#include <QFileInfo>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include <cmath>
+
+using namespace cairn::runtime;
+
+namespace {
+const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
+const QString kScenarios = QStringLiteral(CAIRN_SOURCE_DIR "/resources/scenarios");
+}  // namespace
+
+class TestScenarioGolden : public QObject {
+  Q_OBJECT
+ private slots:
+  void thesisOffice();
+};
+
+void TestScenarioGolden::thesisOffice() {
+  if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
+  qputenv("CAIRN_ROBOT_BIN", kRobotProgram.toLocal8Bit());
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  QString error;
+  const auto scenario = loadScenario(kScenarios + QStringLiteral("/thesis-office.json"), &error);
+  QVERIFY2(scenario, qPrintable(error));
+  ScenarioRunOptions options;
+  options.scenario = *scenario;
+  options.duration = 120.0;
+  options.databaseUri = dir.filePath(QStringLiteral("golden.sqlite"));
+  const ScenarioRunResult r = runScenario(options);
+  QVERIFY2(r.ok, qPrintable(r.error));
+  const auto &robots = r.report.robots;
+  QCOMPARE(int(robots.size()), 2);
+  for (const auto &[id, f] : robots) {
+    qInfo("robot %d: ATE %.4f m (dead reckoning %.3f m), tour %d/%d, arrival error max %.3f m", id, f.ateRmse,
+          f.deadReckoningAteRmse, f.waypointsReached, f.waypoints, f.waypointErrorMax);
+    QVERIFY2(std::isfinite(f.ateRmse) && f.ateRmse < 0.03, qPrintable(QStringLiteral("robot %1 ATE %2").arg(id).arg(f.ateRmse)));
+    QVERIFY2(f.tourFinished, qPrintable(QStringLiteral("robot %1: %2 of %3 waypoints").arg(id).arg(f.waypointsReached).arg(f.waypoints)));
+    QVERIFY2(f.waypointErrorMax < 0.15, qPrintable(QStringLiteral("robot %1 arrival error %2 m").arg(id).arg(f.waypointErrorMax)));
+  }
+  QCOMPARE(robots.at(1).waypoints, 4);
+  QCOMPARE(robots.at(2).waypoints, 6);
+  const auto &map = r.report.map;
+  qInfo("map: %d lines, %d on true walls, line RMSE %.4f m, %d duplicates, %d of %d seen walls missed", map.lines,
+        map.matchedLines, map.lineRmse, map.duplicates, map.missedWalls, map.wallsSeen);
+  QVERIFY2(map.lines >= 25, qPrintable(QString::number(map.lines)));
+  QCOMPARE(map.spuriousLines, 0);
+  QCOMPARE(map.duplicates, 0);
+  QVERIFY2(map.missedWalls <= 1, qPrintable(QString::number(map.missedWalls)));
+  QVERIFY2(map.lineRmse < 0.02, qPrintable(QString::number(map.lineRmse)));
+  const auto &tags = r.report.landmarks;
+  qInfo("tags: %d of %d seen mapped, RMSE %.4f m, max %.4f m, %d spurious, %d duplicates", tags.mapped, tags.seen,
+        tags.rmse, tags.maxError, tags.spurious, tags.duplicates);
+  QCOMPARE(tags.landmarks, 20);
+  QVERIFY2(tags.mapped >= tags.seen - 1 && tags.seen >= 18, qPrintable(QStringLiteral("%1 of %2").arg(tags.mapped).arg(tags.seen)));
+  QCOMPARE(tags.spurious, 0);
+  QCOMPARE(tags.duplicates, 0);
+  QVERIFY2(tags.rmse < 0.03, qPrintable(QString::number(tags.rmse)));
+}
+
+QTEST_GUILESS_MAIN(TestScenarioGolden)
+#include "test_scenario_golden.moc"
