@@ -49,7 +49,7 @@ const cairn::cli::CommandSpec &slamSpec()
          {"seed", "N", "seed of the synthesised drift (default 1)"},
          {"break-rule", "RULE", "scan segmentation: dietmayer, lee or abd"},
          {"lines", "ALGORITHM", "line extraction: iepf, tracking or sef"},
-         {"max-scans", "N", "stop after N scans"}}};
+         {"max-scans", "N", "stop after N scans"}}, {}};
     return spec;
 }
 
@@ -60,7 +60,7 @@ int fail(const QString &message, int code)
     return code;
 }
 
-int writeReport(const cairn::eval::RunReport &report, const QString &reportPath, bool withTrajectories)
+int writeReportFile(const cairn::eval::RunReport &report, const QString &reportPath, bool withTrajectories)
 {
     QString error;
     if (!cairn::eval::writeReport(report, reportPath, withTrajectories, &error))
@@ -79,7 +79,7 @@ int runCarmenCommand(const QString &path, cairn::eval::CarmenOptions options, co
     const RunReport report = runCarmen(options);
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
-    if (const int rc = writeReport(report, reportPath, withTrajectories))
+    if (const int rc = writeReportFile(report, reportPath, withTrajectories))
         return rc;
     for (const auto &[id, r] : report.robots) {
         out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (%5x), RPE %6 m, NEES %7\n")
@@ -229,7 +229,7 @@ int runSlamCommand(const QStringList &args)
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
 
-    if (const int rc = writeReport(report, reportPath, withTrajectories))
+    if (const int rc = writeReportFile(report, reportPath, withTrajectories))
         return rc;
 
     for (const auto &[id, r] : report.robots) {
