@@ -25,3 +25,5 @@ cairn_add_runtime_test(test_pose_corrected_tour TIMEOUT 240)
 cairn_add_runtime_test(test_localization_run TIMEOUT 180)
 # The thesis-office scenario's published figures, 120 s of real time (structure issue's golden run).
 cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
+# Localization against the office's line map with the simulator (issue 7).
+cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_runtime TIMEOUT 120)

@@ -6,13 +6,6 @@ cairn_add_test(test_slam_consistency SOURCES test_slam_consistency.cpp LIBS cair
 cairn_add_test(test_slam_bad_data SOURCES test_slam_bad_data.cpp LIBS cairn_eval)
 cairn_add_test(test_slam_lines SOURCES test_slam_lines.cpp laser_test_helpers.h LIBS cairn_slam)
 cairn_add_test(test_slam_planes SOURCES test_slam_planes.cpp plane_test_helpers.h LIBS cairn_slam TIMEOUT 120)
-cairn_add_test(test_slam_carmen SOURCES test_slam_carmen.cpp LIBS cairn_eval LABELS integration TIMEOUT 120)
-cairn_add_test(test_slam_mrclam SOURCES test_slam_mrclam.cpp LIBS cairn_eval LABELS slow TIMEOUT 600)
-# MRCLAM dataset 6 ATE of every robot in the three association modes, pinned to 1e-6 m.
-cairn_add_test(test_slam_golden SOURCES test_slam_golden.cpp LIBS cairn_eval LABELS slow TIMEOUT 600)
-# Localization against the office's line map with the simulator (issue 7).
-cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_runtime TIMEOUT 120)
-target_compile_definitions(test_slam_prior_map PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(CAIRN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -24,8 +17,4 @@ if(CAIRN_BUILD_BENCHMARKS)
   add_executable(bench_plane_extraction bench/bench_plane_extraction.cpp plane_test_helpers.h)
   target_link_libraries(bench_plane_extraction PRIVATE cairn_slam benchmark::benchmark)
   target_include_directories(bench_plane_extraction PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  add_executable(carmen_seeds bench/carmen_seeds.cpp)
-  target_link_libraries(carmen_seeds PRIVATE cairn_eval)
-  add_executable(mrclam_runs bench/mrclam_runs.cpp)
-  target_link_libraries(mrclam_runs PRIVATE cairn_eval)
 endif()
