@@ -1,5 +1,7 @@
 #include "cli/store_commands.h"
 
+#include "cli/option_parser.h"
+
 #include "store/carmen_importer.h"
 #include "store/csv_exporter.h"
 #include "store/mrclam_importer.h"
@@ -26,24 +28,6 @@ QTextStream &err() {
   return s;
 }
 
-int usageError(const QString &message, const char *synopsis) {
-  err() << "cairn: " << message << "\nusage: " << synopsis << Qt::endl;
-  return 2;
-}
-
-// Takes "--name VALUE" out of args; nullopt when absent, sets *missing when VALUE is.
-std::optional<QString> takeOption(QStringList &args, const QString &name, bool *missing) {
-  const qsizetype i = args.indexOf(name);
-  if (i < 0) return std::nullopt;
-  if (i + 1 >= args.size()) {
-    *missing = true;
-    return std::nullopt;
-  }
-  const QString value = args.at(i + 1);
-  args.remove(i, 2);
-  return value;
-}
-
 std::optional<StoreSettings> parseDatabase(const QString &uri, bool readOnly) {
   QString error;
   auto settings = StoreSettings::fromUri(uri, &error);
@@ -55,31 +39,49 @@ std::optional<StoreSettings> parseDatabase(const QString &uri, bool readOnly) {
   return settings;
 }
 
-constexpr const char *kImportSynopsis =
-    "cairn import mrclam DIR --db DB [--session NAME]\n       cairn import carmen FILE.log[.gz] --db DB [--session NAME]";
-constexpr const char *kExportSynopsis = "cairn export DB --table NAME --csv FILE|-";
-constexpr const char *kDbSynopsis = "cairn db check DB";
+const CommandSpec &importSpec() {
+  static const CommandSpec spec{
+      "import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
+      "Imports a dataset as one session: MRCLAM (odometry, range-bearing by barcode, ground truth as reference\n"
+      "poses, landmarks, barcodes) or a CARMEN log (FLASER scans and poses, ODOM). All or nothing.",
+      {{"db", "DB", "the team database: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB"},
+       {"session", "NAME", "the session's name (default: the dataset's)"}},
+      {{"FORMAT", "mrclam or carmen"}, {"SOURCE", "the MRCLAM folder or the CARMEN log"}}};
+  return spec;
+}
+
+const CommandSpec &exportSpec() {
+  static const CommandSpec spec{"export", "DB --table NAME --csv FILE|-",
+                                "Writes one table as CSV; float32 arrays as space-separated values, raw frames as hex.",
+                                {{"table", "NAME", "the table (cairn db check DB lists them)"},
+                                 {"csv", "FILE", "where to write; - for standard output"}},
+                                {{"DB", "the team database"}}};
+  return spec;
+}
+
+const CommandSpec &dbSpec() {
+  static const CommandSpec spec{
+      "db", "check DB",
+      "Prints the schema version, the integrity check and the rows per table; exit 1 when something is wrong.\n"
+      "DB: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB. SQLite: PRAGMA integrity_check and foreign_key_check;\n"
+      "PostgreSQL: every foreign key of the schema present and validated, orphan rows, invalid indexes.",
+      {},
+      {{"check", "the check to run (the only one: check)"}, {"DB", "the team database"}}};
+  return spec;
+}
 
 }  // namespace
 
-int runImportCommand(const QStringList &argsIn) {
-  QStringList args = argsIn;
-  if (args.contains(QStringLiteral("--help"))) {
-    out() << "usage: " << kImportSynopsis << "\n"
-          << "Imports a dataset as one session: MRCLAM (odometry, range-bearing by barcode, ground truth as reference\n"
-          << "poses, landmarks, barcodes) or a CARMEN log (FLASER scans and poses, ODOM). All or nothing.\n";
-    return 0;
-  }
-  bool missing = false;
-  const auto db = takeOption(args, QStringLiteral("--db"), &missing);
-  const auto session = takeOption(args, QStringLiteral("--session"), &missing);
-  if (missing) return usageError(QStringLiteral("an option is missing its value"), kImportSynopsis);
-  if (!db) return usageError(QStringLiteral("import needs --db DB"), kImportSynopsis);
-  if (args.size() != 2) return usageError(QStringLiteral("import needs a format and a source"), kImportSynopsis);
-  const QString format = args.at(0), source = args.at(1);
+int runImportCommand(const QStringList &args) {
+  OptionParser parser(importSpec());
+  if (const auto code = parser.parse(args)) return *code;
+  if (!parser.isSet("db")) return parser.usageError(QStringLiteral("import needs --db DB"));
+  if (parser.positionals().size() != 2) return parser.usageError(QStringLiteral("import needs a format and a source"));
+  const QString format = parser.positionals().at(0), source = parser.positionals().at(1);
   if (format != QLatin1String("mrclam") && format != QLatin1String("carmen"))
-    return usageError(QStringLiteral("unknown import format '%1' (mrclam, carmen)").arg(format), kImportSynopsis);
-  const auto settings = parseDatabase(*db, false);
+    return parser.usageError(QStringLiteral("unknown import format '%1' (mrclam, carmen)").arg(format));
+  const std::optional<QString> session = parser.isSet("session") ? std::optional(parser.value("session")) : std::nullopt;
+  const auto settings = parseDatabase(parser.value("db"), false);
   if (!settings) return 2;
   StoreConnection connection(*settings);
   if (QString error = Schema::openAndMigrate(connection); !error.isEmpty()) {
@@ -100,19 +102,13 @@ int runImportCommand(const QStringList &argsIn) {
   return 0;
 }
 
-int runExportCommand(const QStringList &argsIn) {
-  QStringList args = argsIn;
-  if (args.contains(QStringLiteral("--help"))) {
-    out() << "usage: " << kExportSynopsis << "\n"
-          << "Writes one table as CSV; float32 arrays as space-separated values, raw frames as hex.\n";
-    return 0;
-  }
-  bool missing = false;
-  const auto table = takeOption(args, QStringLiteral("--table"), &missing);
-  const auto csv = takeOption(args, QStringLiteral("--csv"), &missing);
-  if (missing || !table || !csv || args.size() != 1)
-    return usageError(QStringLiteral("export needs DB, --table NAME and --csv FILE"), kExportSynopsis);
-  const auto settings = parseDatabase(args.at(0), true);
+int runExportCommand(const QStringList &args) {
+  OptionParser parser(exportSpec());
+  if (const auto code = parser.parse(args)) return *code;
+  if (!parser.isSet("table") || !parser.isSet("csv") || parser.positionals().size() != 1)
+    return parser.usageError(QStringLiteral("export needs DB, --table NAME and --csv FILE"));
+  const std::optional<QString> table = parser.value("table"), csv = parser.value("csv");
+  const auto settings = parseDatabase(parser.positionals().at(0), true);
   if (!settings) return 2;
   StoreConnection connection(*settings);
   if (QString error = connection.open(); !error.isEmpty()) {
@@ -140,16 +136,11 @@ int runExportCommand(const QStringList &argsIn) {
 }
 
 int runDbCommand(const QStringList &args) {
-  if (args.contains(QStringLiteral("--help"))) {
-    out() << "usage: " << kDbSynopsis << "\n"
-          << "Prints the schema version, the integrity check and the rows per table; exit 1 when something is wrong.\n"
-          << "DB: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB. SQLite: PRAGMA integrity_check and foreign_key_check;\n"
-          << "PostgreSQL: every foreign key of the schema present and validated, orphan rows, invalid indexes.\n";
-    return 0;
-  }
-  if (args.size() != 2 || args.at(0) != QLatin1String("check"))
-    return usageError(QStringLiteral("expected 'db check DB'"), kDbSynopsis);
-  const auto settings = parseDatabase(args.at(1), true);
+  OptionParser parser(dbSpec());
+  if (const auto code = parser.parse(args)) return *code;
+  if (parser.positionals().size() != 2 || parser.positionals().at(0) != QLatin1String("check"))
+    return parser.usageError(QStringLiteral("expected 'db check DB'"));
+  const auto settings = parseDatabase(parser.positionals().at(1), true);
   if (!settings) return 2;
   StoreConnection connection(*settings);
   if (QString error = connection.open(); !error.isEmpty()) {

@@ -34,12 +34,6 @@ const std::vector<Subcommand> &subcommands() {
   return table;
 }
 
-bool takeOptionValue(const QStringList &args, qsizetype &i, QString &out) {
-  if (i + 1 >= args.size()) return false;
-  out = args[++i];
-  return true;
-}
-
 const Subcommand *findSubcommand(const QString &name) {
   for (const auto &s : subcommands())
     if (name == QLatin1String(s.name)) return &s;

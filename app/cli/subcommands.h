@@ -19,8 +19,6 @@ const std::vector<Subcommand> &subcommands();
 const Subcommand *findSubcommand(const QString &name);
 /// Text of `cairn --help`.
 QString usage();
-/// The value after option args[i] into `out`, advancing i; false when the option is last.
-bool takeOptionValue(const QStringList &args, qsizetype &i, QString &out);
 
 int runDecodeCommand(const QStringList &args);
 int runSlamCommand(const QStringList &args);
