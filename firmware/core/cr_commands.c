@@ -16,16 +16,12 @@ typedef union settings_scratch {
 static void acknowledge(cr_robot *robot, uint8_t command, uint8_t module, uint8_t status)
 {
     cr_ack_payload ack;
-    uint8_t bytes[3];
-    cr_writer w;
     if (!robot->communication.settings.auto_ack)
         return;
     ack.command = command;
     ack.module = module;
     ack.status = status;
-    cr_writer_init(&w, bytes, sizeof bytes);
-    cr_layout_encode(&cr_ack_layout, &ack, &w);
-    cr_robot_queue_report(robot, robot->communication.settings.ack_destination, CR_PT_ACK, bytes, w.length);
+    cr_robot_send_layout_to(robot, robot->communication.settings.ack_destination, CR_PT_ACK, &cr_ack_layout, &ack);
 }
 
 /* Decodes a whole command payload with layout into dst; on failure acknowledges it

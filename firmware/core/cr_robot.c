@@ -50,14 +50,10 @@ int cr_robot_queue_report(cr_robot *robot, uint8_t dst, uint8_t type, const uint
 void cr_robot_report_error(cr_robot *robot, uint8_t module, uint8_t code, uint16_t detail)
 {
     cr_error_payload error;
-    uint8_t bytes[4];
-    cr_writer w;
     error.module = module;
     error.code = code;
     error.detail = detail;
-    cr_writer_init(&w, bytes, sizeof bytes);
-    cr_layout_encode(&cr_error_layout, &error, &w);
-    cr_robot_queue_report(robot, robot->communication.settings.report_destination, CR_PT_ERROR, bytes, w.length);
+    cr_robot_send_layout(robot, CR_PT_ERROR, &cr_error_layout, &error);
 }
 
 int cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail)
@@ -77,16 +73,21 @@ int cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t d
     return 0;
 }
 
-void cr_robot_send_layout(cr_robot *robot, uint8_t type, const cr_layout *layout, const void *data_struct)
+int cr_robot_send_layout_to(cr_robot *robot, uint8_t dst, uint8_t type, const cr_layout *layout, const void *payload_struct)
 {
     cr_writer w;
     cr_writer_init(&w, robot->payload_scratch, CR_MAX_PAYLOAD);
-    cr_layout_encode(layout, data_struct, &w);
+    cr_layout_encode(layout, payload_struct, &w);
     if (w.overflow) {
         robot->tx_dropped++;
-        return;
+        return 0;
     }
-    cr_robot_queue_report(robot, robot->communication.settings.report_destination, type, robot->payload_scratch, w.length);
+    return cr_robot_queue_report(robot, dst, type, robot->payload_scratch, w.length);
+}
+
+void cr_robot_send_layout(cr_robot *robot, uint8_t type, const cr_layout *layout, const void *payload_struct)
+{
+    cr_robot_send_layout_to(robot, robot->communication.settings.report_destination, type, layout, payload_struct);
 }
 
 void cr_robot_send_settings(cr_robot *robot, uint8_t module)

@@ -122,8 +122,11 @@ void cr_robot_report_error(cr_robot *robot, uint8_t module, uint8_t code, uint16
 int cr_robot_poll_result(cr_robot *robot, uint8_t module, int status, uint16_t detail);
 void cr_robot_send_settings(cr_robot *robot, uint8_t module);
 void cr_robot_send_data(cr_robot *robot, uint8_t module);
-/* Encodes data_struct with layout as a data report of module (laser fragments). */
-void cr_robot_send_layout(cr_robot *robot, uint8_t type, const cr_layout *layout, const void *data_struct);
+/* Encodes payload_struct with layout as a report of type to dst (Acks) and queues it;
+ * counts tx_dropped when it does not fit a payload or the queue. Returns 1 when queued. */
+int cr_robot_send_layout_to(cr_robot *robot, uint8_t dst, uint8_t type, const cr_layout *layout, const void *payload_struct);
+/* The same to report_destination (Errors, data reports, laser fragments). */
+void cr_robot_send_layout(cr_robot *robot, uint8_t type, const cr_layout *layout, const void *payload_struct);
 /* Cancels the current velocity command (bumper contact, mode change). */
 void cr_robot_cancel_velocity(cr_robot *robot);
 /* Module settings as loaded or defaulted: reset timers and run the module's hook. */
