@@ -101,48 +101,35 @@ void cr_layout_encode(const cr_layout *layout, const void *src, cr_writer *w)
     encode_fields(layout->fields, layout->count, (const uint8_t *)src, w);
 }
 
-/* Reads one value into the member and reports whether it lies in the field's range. */
+/* Reads one value into the member and reports whether it lies in the field's range.
+ * A signed member takes the bytes of the unsigned value (fixed-width types are two's
+ * complement); only the range check needs the sign. */
 static int decode_scalar(const cr_field *f, cr_reader *r, uint8_t *member)
 {
     int32_t raw = 0;
     switch (f->type) {
-    case CR_T_U8: {
-        uint8_t v = cr_get_u8(r);
-        *member = v;
-        raw = v;
-        break;
-    }
+    case CR_T_U8:
     case CR_T_I8: {
         uint8_t v = cr_get_u8(r);
         *member = v;
-        raw = (int8_t)v;
+        raw = f->type == CR_T_I8 ? (int32_t)(int8_t)v : (int32_t)v;
         break;
     }
-    case CR_T_U16: {
+    case CR_T_U16:
+    case CR_T_I16: {
         uint16_t v = cr_get_u16(r);
         memcpy(member, &v, sizeof v);
-        raw = (int32_t)v;
+        raw = f->type == CR_T_I16 ? (int32_t)(int16_t)v : (int32_t)v;
         break;
     }
-    case CR_T_I16: {
-        int16_t v = (int16_t)cr_get_u16(r);
-        memcpy(member, &v, sizeof v);
-        raw = v;
-        break;
-    }
-    case CR_T_U32: {
+    case CR_T_U32:
+    case CR_T_I32: {
         uint32_t v = cr_get_u32(r);
         memcpy(member, &v, sizeof v);
         /* No u32 field has a range; compare as signed only when it fits. */
-        if (f->has_range && v > 0x7FFFFFFFul)
+        if (f->type == CR_T_U32 && f->has_range && v > 0x7FFFFFFFul)
             return 0;
         raw = (int32_t)v;
-        break;
-    }
-    case CR_T_I32: {
-        int32_t v = (int32_t)cr_get_u32(r);
-        memcpy(member, &v, sizeof v);
-        raw = v;
         break;
     }
     case CR_T_F32: {
