@@ -56,6 +56,13 @@ typedef struct cr_layout {
     uint8_t count;
 } cr_layout;
 
+/* A packet's layout by frame header (CR_HEADER_REPORT or CR_HEADER_COMMAND) and type. */
+typedef struct cr_packet_entry {
+    uint8_t header;
+    uint8_t type;
+    const cr_layout *layout;
+} cr_packet_entry;
+
 typedef enum cr_decode_status {
     CR_DECODE_OK = 0,
     CR_DECODE_BAD_PAYLOAD,
