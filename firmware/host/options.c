@@ -160,6 +160,16 @@ static int take_file_name(const char **out, const char *value, const char *what,
     return 0;
 }
 
+/* A whole number from lo to hi (--id, --listen, --tcp-listen). */
+static int take_int(int *out, const char *value, long lo, long hi, const char *what, char *error, size_t size)
+{
+    long number;
+    if (parse_long(value, lo, hi, &number))
+        return fail(error, size, what, value);
+    *out = (int)number;
+    return 0;
+}
+
 /* One option with its value (NULL for flags). */
 static int apply_option(robot_options *o, int id, const char *next, char *error, size_t size)
 {
@@ -171,10 +181,7 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
         o->help = 1;
         return 0;
     case OPT_ID:
-        if (parse_long(next, 1, 255, &value))
-            return fail(error, size, "--id needs a number from 1 to 255, not", next);
-        o->id = (int)value;
-        return 0;
+        return take_int(&o->id, next, 1, 255, "--id needs a number from 1 to 255, not", error, size);
     case OPT_PTY:
         return set_transport(o, TRANSPORT_PTY, error, size);
     case OPT_PTY_LINK:
@@ -202,17 +209,11 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
         return 0;
     }
     case OPT_LISTEN:
-        if (parse_long(next, 1, 65535, &value))
-            return fail(error, size, "--listen needs a port from 1 to 65535, not", next);
-        o->listen_port = (int)value;
-        return 0;
+        return take_int(&o->listen_port, next, 1, 65535, "--listen needs a port from 1 to 65535, not", error, size);
     case OPT_TCP_LISTEN:
         if (set_transport(o, TRANSPORT_TCP, error, size))
             return -1;
-        if (parse_long(next, 1, 65535, &value))
-            return fail(error, size, "--tcp-listen needs a port from 1 to 65535, not", next);
-        o->tcp_port = (int)value;
-        return 0;
+        return take_int(&o->tcp_port, next, 1, 65535, "--tcp-listen needs a port from 1 to 65535, not", error, size);
     case OPT_EEPROM:
         if (strlen(next) == 0 || strlen(next) >= sizeof o->eeprom_path - 8)
             return fail(error, size, "--eeprom needs a file name of reasonable length", NULL);

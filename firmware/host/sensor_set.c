@@ -3,19 +3,33 @@
 #include <stdio.h>
 #include <string.h>
 
+/* Every sensor once: its bit, its --sensors name and the HAL hook that fits it. */
+#define SIM_SENSOR_LIST(X)                                      \
+    X(SIM_SENSOR_LASER, "laser", laser_scan)                    \
+    X(SIM_SENSOR_ULTRASONIC, "ultrasonic", ultrasonic_echo)     \
+    X(SIM_SENSOR_INFRARED, "infrared", infrared_range)          \
+    X(SIM_SENSOR_BUMPERS, "bumpers", bumpers)                   \
+    X(SIM_SENSOR_COMPASS, "compass", compass)                   \
+    X(SIM_SENSOR_IMU, "imu", imu)                               \
+    X(SIM_SENSOR_GPS, "gps", gps)                               \
+    X(SIM_SENSOR_BATTERY, "battery", battery)                   \
+    X(SIM_SENSOR_DEPTH, "depth", depth_cloud)                   \
+    X(SIM_SENSOR_LANDMARKS, "landmarks", landmarks)
+
+#define SENSOR_ROW(bit, name, hook) {name, bit},
 static const struct {
     const char *name;
     unsigned bit;
-} sensor_table[] = {
-    {"laser", SIM_SENSOR_LASER},     {"ultrasonic", SIM_SENSOR_ULTRASONIC}, {"infrared", SIM_SENSOR_INFRARED},
-    {"bumpers", SIM_SENSOR_BUMPERS}, {"compass", SIM_SENSOR_COMPASS},       {"imu", SIM_SENSOR_IMU},
-    {"gps", SIM_SENSOR_GPS},         {"battery", SIM_SENSOR_BATTERY},       {"depth", SIM_SENSOR_DEPTH},
-    {"landmarks", SIM_SENSOR_LANDMARKS},
-};
+} sensor_table[] = {SIM_SENSOR_LIST(SENSOR_ROW)};
+#undef SENSOR_ROW
+
+#define SENSOR_NAME(bit, name, hook) ", " name
+static const char sensor_names[] = SIM_SENSOR_LIST(SENSOR_NAME);
+#undef SENSOR_NAME
 
 const char *sim_sensor_names(void)
 {
-    return "laser, ultrasonic, infrared, bumpers, compass, imu, gps, battery, depth, landmarks";
+    return sensor_names + 2; /* without the first ", " */
 }
 
 int sim_sensor_set_parse(const char *list, unsigned *mask, char *error, size_t error_size)
@@ -58,24 +72,9 @@ int sim_sensor_set_parse(const char *list, unsigned *mask, char *error, size_t e
 
 void sim_sensor_set_apply(cr_hal *hal, unsigned mask)
 {
-    if (!(mask & SIM_SENSOR_LASER))
-        hal->laser_scan = NULL;
-    if (!(mask & SIM_SENSOR_ULTRASONIC))
-        hal->ultrasonic_echo = NULL;
-    if (!(mask & SIM_SENSOR_INFRARED))
-        hal->infrared_range = NULL;
-    if (!(mask & SIM_SENSOR_BUMPERS))
-        hal->bumpers = NULL;
-    if (!(mask & SIM_SENSOR_COMPASS))
-        hal->compass = NULL;
-    if (!(mask & SIM_SENSOR_IMU))
-        hal->imu = NULL;
-    if (!(mask & SIM_SENSOR_GPS))
-        hal->gps = NULL;
-    if (!(mask & SIM_SENSOR_BATTERY))
-        hal->battery = NULL;
-    if (!(mask & SIM_SENSOR_DEPTH))
-        hal->depth_cloud = NULL;
-    if (!(mask & SIM_SENSOR_LANDMARKS))
-        hal->landmarks = NULL;
+#define CLEAR_HOOK(bit, name, hook) \
+    if (!(mask & (bit)))            \
+        hal->hook = NULL;
+    SIM_SENSOR_LIST(CLEAR_HOOK)
+#undef CLEAR_HOOK
 }
