@@ -24,8 +24,8 @@ Where the C side needs what the file does not say, a fixed rule decides:
    member, so their struct needs no name here.
 2. Members. A field without a unit is the member of its name. A field with a unit is
    <name>_<suffix>, the suffix naming the raw unit (unit and power-of-ten scale, table
-   SUFFIXES: V at 1e-3 is "mv", m at 1e-4 "tenth_mm", deg at 1e-7 "e7"), unless the
-   name already ends in _<suffix> (tick_ms). A unit and scale missing from SUFFIXES is
+   SUFFIX_TABLE: V at 1e-3 is "mv", m at 1e-4 "tenth_mm", deg at 1e-7 "e7"), unless the
+   name already ends in _<suffix> (tick_ms). A unit and scale missing from SUFFIX_TABLE is
    an error: add the raw unit's suffix there.
 3. Array lengths. A counted array ("count": "<field>") takes its length from that
    field's member; an array or group filling the rest of the payload ("count": "rest")
@@ -42,32 +42,17 @@ import os
 import sys
 from decimal import Decimal
 
-# (unit, power-of-ten scale) -> the suffix of the C member holding the raw value.
-SUFFIXES = {
-    ("%", 0): "percent",
-    ("A", -1): "dA",
-    ("A", -3): "ma",
-    ("Ah", -3): "mah",
-    ("V", -3): "mv",
-    ("deg", -2): "cdeg",
-    ("deg", -7): "e7",
-    ("deg/s", 0): "dps",
-    ("degC", 0): "c",
-    ("g", 0): "g",
-    ("m", 0): "m",
-    ("m", -2): "cm",
-    ("m", -3): "mm",
-    ("m", -4): "tenth_mm",
-    ("m/s", -3): "mm_s",
-    ("m/s^2", -3): "mm_s2",
-    ("ms", 0): "ms",
-    ("rad", -3): "mrad",
-    ("rad", -4): "tenth_mrad",
-    ("rad/s", -3): "mrad_s",
-    ("s", -3): "ms",
-    ("uT", -1): "tenth_ut",
-    ("us", 0): "us",
-}
+# unit, power-of-ten scale -> the suffix of the C member holding the raw value.
+SUFFIX_TABLE = """
+    %      0  percent     A     -1  dA          A     -3  ma        Ah   -3  mah
+    V     -3  mv          deg   -2  cdeg        deg   -7  e7        deg/s 0  dps
+    degC   0  c           g      0  g           m      0  m         m    -2  cm
+    m     -3  mm          m     -4  tenth_mm    m/s   -3  mm_s      m/s^2 -3 mm_s2
+    ms     0  ms          rad   -3  mrad        rad   -4  tenth_mrad
+    rad/s -3  mrad_s      s     -3  ms          uT    -1  tenth_ut  us    0  us
+"""
+_words = SUFFIX_TABLE.split()
+SUFFIXES = {(_words[i], int(_words[i + 1])): _words[i + 2] for i in range(0, len(_words), 3)}
 
 TYPES = {"u8": "CR_T_U8", "i8": "CR_T_I8", "u16": "CR_T_U16", "i16": "CR_T_I16",
          "u32": "CR_T_U32", "i32": "CR_T_I32", "f32": "CR_T_F32"}
@@ -102,7 +87,7 @@ def member(field, where):
         return name
     key = (field["unit"], exponent(field, where))
     if key not in SUFFIXES:
-        raise LayoutError("%s: no C member suffix for unit %r at scale 1e%d: add it to SUFFIXES in %s"
+        raise LayoutError("%s: no C member suffix for unit %r at scale 1e%d: add it to SUFFIX_TABLE in %s"
                           % (where, key[0], key[1], os.path.basename(__file__)))
     suffix = SUFFIXES[key]
     return name if name.endswith("_" + suffix) else name + "_" + suffix
