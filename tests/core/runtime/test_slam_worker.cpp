@@ -5,7 +5,7 @@
 #include "runtime/slam_worker.h"
 
 #include "slam/differential_drive_model.h"
-#include "slam/laser_test_helpers.h"
+#include "core/slam/laser_test_helpers.h"
 #include "slam/odometry_increment.h"
 
 #include <QElapsedTimer>
