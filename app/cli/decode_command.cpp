@@ -106,7 +106,8 @@ int runDecodeCommand(const QStringList &args) {
                        "then {\"summary\":{…}} with the counts.",
                        {{"id", "N", "keep only frames for device N and broadcast (default: every destination)"},
                         {"layout", "FILE", "protocol layout file (default: the built-in Cairn robot layout)"},
-                        {"show-garbage", nullptr, "also print runs of bytes skipped between frames"}}});
+                        {"show-garbage", nullptr, "also print runs of bytes skipped between frames"}},
+                       {}});
   if (const auto exit = parser.parse(args)) return *exit;
   FramerOptions options;
   if (parser.isSet("id")) {

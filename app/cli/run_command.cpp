@@ -39,7 +39,8 @@ const CommandSpec &runSpec() {
                                        "robots drive it by dead reckoning alone (default: the waypoints follow\n"
                                        "the SLAM-corrected pose; for comparison)"},
        {"localize-against", "LINES.xml", "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
-                                         "is the fixed map; scan lines correct the poses only, nothing is mapped"}}};
+                                         "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
+      {}};
   return spec;
 }
 

@@ -43,7 +43,8 @@ const CommandSpec &simSpec() {
                           "default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID"},
        {"speed", "X", "simulated seconds per wall second (default 1)"},
        {"seed", "N", "noise seed (default 1)"},
-       {"duration", "S", "stop after S wall seconds (default: run until interrupted)"}}};
+       {"duration", "S", "stop after S wall seconds (default: run until interrupted)"}},
+      {}};
   return spec;
 }
 

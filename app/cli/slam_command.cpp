@@ -49,7 +49,8 @@ const cairn::cli::CommandSpec &slamSpec()
          {"seed", "N", "seed of the synthesised drift (default 1)"},
          {"break-rule", "RULE", "scan segmentation: dietmayer, lee or abd"},
          {"lines", "ALGORITHM", "line extraction: iepf, tracking or sef"},
-         {"max-scans", "N", "stop after N scans"}}};
+         {"max-scans", "N", "stop after N scans"}},
+        {}};
     return spec;
 }
 
@@ -229,7 +230,7 @@ int runSlamCommand(const QStringList &args)
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
 
-    if (const int rc = writeReport(report, reportPath, withTrajectories))
+    if (const int rc = ::writeReport(report, reportPath, withTrajectories))
         return rc;
 
     for (const auto &[id, r] : report.robots) {
