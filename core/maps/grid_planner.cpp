@@ -326,39 +326,126 @@ const char *toString(Heuristic h) {
 const char *toString(TieBreak t) { return t == TieBreak::LowestH ? "lowest-h" : "cross-product"; }
 bool isAdmissible(Heuristic h) { return h != Heuristic::Manhattan; }
 
-MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, const std::vector<GridCell> &goals) {
-  using Result = MapResult<GridPlan>;
-  const auto began = std::chrono::steady_clock::now();
+namespace {
+
+// Why the request cannot be planned (empty if it can): start and goals on the grid and free.
+std::string requestError(const PlanningGrid &grid, GridCell start, const std::vector<GridCell> &goals) {
   const bool is3D = grid.is3D();
-  if (grid.empty()) return Result::failure("planning: the grid is empty");
-  if (grid.cellCount() >= std::numeric_limits<uint32_t>::max()) return Result::failure("planning: the grid is too large");
-  if (!grid.contains(start)) return Result::failure("start " + cellText(start, is3D) + " lies outside the grid");
-  if (grid.isBlocked(start)) return Result::failure("start " + cellText(start, is3D) + " lies in an obstacle (or within the robot's radius of one)");
-  if (goals.empty()) return Result::failure("planning: no goal given");
+  if (grid.empty()) return "planning: the grid is empty";
+  if (grid.cellCount() >= std::numeric_limits<uint32_t>::max()) return "planning: the grid is too large";
+  if (!grid.contains(start)) return "start " + cellText(start, is3D) + " lies outside the grid";
+  if (grid.isBlocked(start)) return "start " + cellText(start, is3D) + " lies in an obstacle (or within the robot's radius of one)";
+  if (goals.empty()) return "planning: no goal given";
   for (std::size_t i = 0; i < goals.size(); ++i) {
     std::string name("goal ");
     if (goals.size() > 1) name.append(std::to_string(i + 1)).append(" ");
-    if (!grid.contains(goals[i])) return Result::failure(name + cellText(goals[i], is3D) + " lies outside the grid");
-    if (grid.isBlocked(goals[i])) return Result::failure(name + cellText(goals[i], is3D) + " lies in an obstacle (or within the robot's radius of one)");
+    if (!grid.contains(goals[i])) return name + cellText(goals[i], is3D) + " lies outside the grid";
+    if (grid.isBlocked(goals[i])) return name + cellText(goals[i], is3D) + " lies in an obstacle (or within the robot's radius of one)";
   }
+  return {};
+}
 
-  // The padded grid: one blocked cell around the grid (in z too for 3D grids).
+// The open list's key of a cell. f = wg·g + wh·h: weights 1 and 0 give g + h (A*, JPS),
+// g (Dijkstra) or h (greedy) bit for bit, without a branch per push. f as an integer:
+// sums of √2 that are equal on paper tie despite rounding, and the tie key then decides.
+// (A cast, not std::round: that is a library call, and f ≥ 0.)
+struct PriorityKey {
+  double wg, wh;
+  double tieScale;  ///< maps the tie key's largest value (h, or the cross product) to kTieMax
+  uint64_t operator()(double g, double h, double tie) const {
+    const double f = wg * g + wh * h;
+    const uint64_t fq = std::min(static_cast<uint64_t>(f * (1 << kFractionBits) + 0.5), kFMax);
+    const uint64_t tq = std::min(static_cast<uint64_t>(tie * tieScale + 0.5), kTieMax);
+    return (fq << kTieBits) | tq;
+  }
+};
+
+// h of a cell (the least distance to a goal) and its tie key, per heuristic, tie rule and
+// 2D/3D; Dijkstra ignores h in f but still breaks ties with it.
+template <Heuristic H, bool Cross, bool Flat>
+struct Estimate {
+  const std::vector<GridCell> &goals;
+  GridCell start;
+  static double distanceTo(const GridCell &goal, int x, int y, int z) {
+    if constexpr (Flat) {
+      (void)z;
+      return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y));
+    } else {
+      return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y), std::abs(z - goal.z));
+    }
+  }
+  double operator()(int x, int y, int z, double &tie) const {
+    double best = std::numeric_limits<double>::infinity();
+    const GridCell *nearest = &goals.front();
+    for (const GridCell &goal : goals) {
+      const double d = distanceTo(goal, x, y, z);
+      if (d < best) {
+        best = d;
+        nearest = &goal;
+      }
+    }
+    if constexpr (Cross) {
+      const double ux = x - nearest->x, uy = y - nearest->y, uz = z - nearest->z;
+      const double vx = start.x - nearest->x, vy = start.y - nearest->y, vz = start.z - nearest->z;
+      const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+      tie = std::abs(cz) + std::abs(cx) + std::abs(cy);
+    } else {
+      tie = best;
+    }
+    return best;
+  }
+};
+
+}  // namespace
+
+// The padded grid: one blocked cell around the grid (in z too for 3D grids), so a
+// neighbour needs no bounds test.
+struct GridPlanner::PaddedLayout {
+  int sx, sy, sz;
+  int pad, padZ;
+  int32_t px, py, pz;
+  int32_t pxy;
+  std::size_t padded;  ///< cells of the padded grid
+  uint32_t index(int x, int y, int z) const { return static_cast<uint32_t>((z + padZ) * pxy + (y + pad) * px + (x + pad)); }
+  GridCell cellOf(uint32_t i) const {
+    const int z = static_cast<int>(i / static_cast<uint32_t>(pxy));
+    const uint32_t r = i - static_cast<uint32_t>(z) * static_cast<uint32_t>(pxy);
+    return GridCell{static_cast<int>(r % static_cast<uint32_t>(px)) - pad, static_cast<int>(r / static_cast<uint32_t>(px)) - pad, z - padZ};
+  }
+};
+
+// What one search reads, set up by plan(); search() copies it into locals.
+struct GridPlanner::SearchContext {
+  const std::vector<GridCell> &goals;
+  GridCell start;
+  uint32_t startIndex;
+  int32_t px, pxy;
+  int pad, padZ;
+  const std::vector<Move> &moves;  ///< 3D only
+  bool jumpPoints;                 ///< jump point search (2D)
+  PriorityKey priority;
+};
+
+// Lays the grid out padded (flags_: blocked and goal cells) and sizes g_ and parent_;
+// false if the padded grid is too large to index.
+bool GridPlanner::padGrid(const PlanningGrid &grid, const std::vector<GridCell> &goals, PaddedLayout &layout) {
+  const bool is3D = grid.is3D();
   const int sx = grid.sizeX(), sy = grid.sizeY(), sz = grid.sizeZ();
   const int pad = 1, padZ = is3D ? 1 : 0;
   const int32_t px = sx + 2 * pad, py = sy + 2 * pad, pz = sz + 2 * padZ;
   const int32_t pxy = px * py;
   const std::size_t padded = static_cast<std::size_t>(pxy) * static_cast<std::size_t>(pz);
-  if (padded >= std::numeric_limits<int32_t>::max()) return Result::failure("planning: the grid is too large");
-  auto paddedIndex = [&](int x, int y, int z) { return static_cast<uint32_t>((z + padZ) * pxy + (y + pad) * px + (x + pad)); };
+  if (padded >= std::numeric_limits<int32_t>::max()) return false;
+  layout = {sx, sy, sz, pad, padZ, px, py, pz, pxy, padded};
   flags_.assign(padded, kBlocked);
   const std::vector<uint8_t> &mask = grid.blockedMask();
   for (int z = 0; z < sz; ++z)
     for (int y = 0; y < sy; ++y) {
       const uint8_t *src = mask.data() + (static_cast<std::size_t>(z) * sy + y) * sx;
-      uint8_t *dst = flags_.data() + paddedIndex(0, y, z);
+      uint8_t *dst = flags_.data() + layout.index(0, y, z);
       for (int x = 0; x < sx; ++x) dst[x] = src[x] ? kBlocked : 0;
     }
-  for (const GridCell &goal : goals) flags_[paddedIndex(goal.x, goal.y, goal.z)] |= kGoal;
+  for (const GridCell &goal : goals) flags_[layout.index(goal.x, goal.y, goal.z)] |= kGoal;
 
   // Not cleared between plans: only cells flagged kReached in this plan are read.
   if (g_.size() != padded) {
@@ -366,189 +453,180 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
     parent_.assign(padded, kNoParent);
   }
   clearOpen();
+  return true;
+}
 
-  const std::vector<Move> moves = movesFor(is3D, px, pxy);
+// The search, instantiated per heuristic, tie rule and 2D/3D so that h and the tie key
+// inline into the loop (they were a call through a switch per push) and 2D reads each
+// neighbour's flags once. plan() has reached the start (g_, parent_, flags_). Returns the
+// padded index of the goal reached, or −1.
+template <Heuristic H, bool Cross, bool Flat>
+int64_t GridPlanner::search(const SearchContext &c, std::size_t &expanded) {
+  // Locals, not reads through c: the loop's byte stores into flags may alias c.
+  const std::vector<GridCell> &goals = c.goals;
+  const GridCell start = c.start;
+  const uint32_t startIndex = c.startIndex;
+  const int32_t px = c.px, pxy = c.pxy;
+  const int pad = c.pad, padZ = c.padZ;
+  const std::vector<Move> &moves = c.moves;
+  const PriorityKey priority = c.priority;
   uint8_t *flags = flags_.data();
   double *g = g_.data();
   uint32_t *parents = parent_.data();
+  const Estimate<H, Cross, Flat> estimate{goals, start};
+  double tie = 0.0;
+  const double h0 = estimate(start.x, start.y, start.z, tie);
+  const OpenEntry first{priority(0.0, h0, tie), startIndex, kNoParent};
+  currentBucket_ = static_cast<std::size_t>(first.key >> kBucketShift);
+  pushOpen(first);
+  if (c.jumpPoints)
+    return jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
+      const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
+      const double h = estimate(x, y, 0, tie);
+      return priority(g, h, tie);
+    });
+  OpenEntry top{};
+  while (popOpen(top)) {
+    const uint32_t cur = top.index;
+    // A cell sits in the list once per parent that improved it; only the entry of its
+    // current parent counts (its first pop has the best g with a consistent h).
+    if ((flags[cur] & kClosed) || parents[cur] != top.parent) continue;
+    flags[cur] |= kClosed;
+    ++expanded;
+    if (flags[cur] & kGoal) return cur;
+    const double gCur = g[cur];
+    // Reach next by a step of cost `step` from cur; x, y, z: next's grid coordinates.
+    auto relax = [&](uint32_t next, double step, int x, int y, int z) {
+      const double gNext = gCur + step;
+      const uint8_t f = flags[next];
+      if ((f & kReached) && gNext >= g[next]) return;
+      g[next] = gNext;
+      parents[next] = cur;
+      flags[next] = f | kReached;
+      const double h = estimate(x, y, z, tie);
+      pushOpen({priority(gNext, h, tie), next, cur});
+    };
+    if constexpr (Flat) {
+      // 2D: the four straight steps, then the diagonals, which need both straight
+      // neighbours on their side free (no corner cutting): one flag load per neighbour.
+      const int cy = static_cast<int>(cur / static_cast<uint32_t>(px)) - pad, cx = static_cast<int>(cur % static_cast<uint32_t>(px)) - pad;
+      const uint32_t e = cur + 1, w = cur - 1, s = cur + static_cast<uint32_t>(px), n = cur - static_cast<uint32_t>(px);
+      const uint8_t fe = flags[e], fw = flags[w], fs = flags[s], fn = flags[n];
+      if ((fe & (kBlocked | kClosed)) == 0) relax(e, 1.0, cx + 1, cy, 0);
+      if ((fw & (kBlocked | kClosed)) == 0) relax(w, 1.0, cx - 1, cy, 0);
+      if ((fs & (kBlocked | kClosed)) == 0) relax(s, 1.0, cx, cy + 1, 0);
+      if ((fn & (kBlocked | kClosed)) == 0) relax(n, 1.0, cx, cy - 1, 0);
+      constexpr double kSqrt2 = 1.41421356237309504880;
+      const bool freeE = (fe & kBlocked) == 0, freeW = (fw & kBlocked) == 0, freeS = (fs & kBlocked) == 0, freeN = (fn & kBlocked) == 0;
+      if (freeE && freeS && (flags[s + 1] & (kBlocked | kClosed)) == 0) relax(s + 1, kSqrt2, cx + 1, cy + 1, 0);
+      if (freeW && freeS && (flags[s - 1] & (kBlocked | kClosed)) == 0) relax(s - 1, kSqrt2, cx - 1, cy + 1, 0);
+      if (freeE && freeN && (flags[n + 1] & (kBlocked | kClosed)) == 0) relax(n + 1, kSqrt2, cx + 1, cy - 1, 0);
+      if (freeW && freeN && (flags[n - 1] & (kBlocked | kClosed)) == 0) relax(n - 1, kSqrt2, cx - 1, cy - 1, 0);
+    } else {
+      const int cz = static_cast<int>(cur / static_cast<uint32_t>(pxy));
+      const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
+      const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
+      for (const Move &m : moves) {
+        const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
+        if (flags[next] & (kBlocked | kClosed)) continue;
+        bool cutsCorner = false;
+        for (uint8_t k = 0; k < m.cornerCount; ++k)
+          if (flags[static_cast<int32_t>(cur) + m.corners[k]] & kBlocked) {
+            cutsCorner = true;
+            break;
+          }
+        if (cutsCorner) continue;
+        // Grid coordinates (the padding taken off) for the heuristic.
+        relax(next, m.cost, cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ);
+      }
+    }
+  }
+  return -1;
+}
+
+int64_t GridPlanner::runSearch(const SearchContext &c, bool is3D, bool crossTie, std::size_t &expanded) {
+  auto withTie = [&]<Heuristic H>() {
+    if (is3D) return crossTie ? search<H, true, false>(c, expanded) : search<H, false, false>(c, expanded);
+    return crossTie ? search<H, true, true>(c, expanded) : search<H, false, true>(c, expanded);
+  };
+  switch (options_.heuristic) {
+    case Heuristic::Manhattan: return withTie.template operator()<Heuristic::Manhattan>();
+    case Heuristic::Chebyshev: return withTie.template operator()<Heuristic::Chebyshev>();
+    case Heuristic::Euclidean: return withTie.template operator()<Heuristic::Euclidean>();
+    case Heuristic::Octile: return withTie.template operator()<Heuristic::Octile>();
+  }
+  return -1;
+}
+
+// The path from the start to the goal reached, cell by cell.
+void GridPlanner::tracePath(uint32_t reached, bool jumpPoints, const PaddedLayout &layout, GridPlan &plan) const {
+  const uint32_t *parents = parent_.data();
+  for (uint32_t i = reached; i != kNoParent; i = parents[i]) {
+    plan.cells.push_back(layout.cellOf(i));
+    // JPS parents are jump points on a straight or diagonal line: fill in the cells between.
+    const uint32_t parent = parents[i];
+    if (!jumpPoints || parent == kNoParent) continue;
+    const int32_t step = lineStep(i, parent, layout.px);
+    for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent; c = static_cast<uint32_t>(static_cast<int32_t>(c) + step)) plan.cells.push_back(layout.cellOf(c));
+  }
+  std::reverse(plan.cells.begin(), plan.cells.end());
+}
+
+// g of every reached cell, in PlanningGrid order; +inf elsewhere.
+void GridPlanner::fillCostField(const PaddedLayout &layout, std::size_t cellCount, GridPlan &plan) const {
+  const uint8_t *flags = flags_.data();
+  const double *g = g_.data();
+  const int sx = layout.sx, sy = layout.sy, sz = layout.sz;
+  plan.costField.assign(cellCount, std::numeric_limits<double>::infinity());
+  double *field = plan.costField.data();
+  for (int z = 0; z < sz; ++z)
+    for (int y = 0; y < sy; ++y) {
+      const uint32_t row = layout.index(0, y, z);
+      double *out = field + (static_cast<std::size_t>(z) * sy + y) * sx;
+      for (int x = 0; x < sx; ++x)
+        if (flags[row + x] & kReached) out[x] = g[row + x];
+    }
+}
+
+MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, const std::vector<GridCell> &goals) {
+  using Result = MapResult<GridPlan>;
+  const auto began = std::chrono::steady_clock::now();
+  const bool is3D = grid.is3D();
+  if (std::string error = requestError(grid, start, goals); !error.empty()) return Result::failure(std::move(error));
+  PaddedLayout layout{};
+  if (!padGrid(grid, goals, layout)) return Result::failure("planning: the grid is too large");
+  const std::vector<Move> moves = movesFor(is3D, layout.px, layout.pxy);
 
   // Jump point search is for 2D grids only; on 3D grids it is plain A* (same paths).
   const SearchAlgorithm algorithm = options_.algorithm == SearchAlgorithm::JumpPointSearch && is3D ? SearchAlgorithm::AStar : options_.algorithm;
+  const bool jumpPoints = algorithm == SearchAlgorithm::JumpPointSearch;
   const bool crossTie = options_.tieBreak == TieBreak::CrossProduct;
-  // f = wg·g + wh·h: weights 1 and 0 give g + h (A*, JPS), g (Dijkstra) or h (greedy)
-  // bit for bit, without a branch per push.
   const double wg = algorithm == SearchAlgorithm::GreedyBestFirst ? 0.0 : 1.0;
   const double wh = algorithm == SearchAlgorithm::Dijkstra ? 0.0 : 1.0;
-  // f as an integer: sums of √2 that are equal on paper tie despite rounding, and the
-  // tie key then decides. (A cast, not std::round: that is a library call, and f ≥ 0.)
-  // The tie key's scale: its largest value (h, or the cross product) maps to kTieMax.
-  const double span = static_cast<double>(sx) + sy + sz;
+  const double span = static_cast<double>(layout.sx) + layout.sy + layout.sz;
   const double tieScale = static_cast<double>(kTieMax) / (crossTie ? 3.0 * span * span : 2.0 * span);
-  auto priority = [wg, wh, tieScale](double g, double h, double tie) {
-    const double f = wg * g + wh * h;
-    const uint64_t fq = std::min(static_cast<uint64_t>(f * (1 << kFractionBits) + 0.5), kFMax);
-    const uint64_t tq = std::min(static_cast<uint64_t>(tie * tieScale + 0.5), kTieMax);
-    return (fq << kTieBits) | tq;
-  };
+  const SearchContext context{goals, start, layout.index(start.x, start.y, start.z), layout.px, layout.pxy, layout.pad, layout.padZ,
+                              moves, jumpPoints, PriorityKey{wg, wh, tieScale}};
 
-  const uint32_t startIndex = paddedIndex(start.x, start.y, start.z);
-  g[startIndex] = 0.0;
-  parents[startIndex] = kNoParent;
-  flags_[startIndex] |= kReached;
+  g_[context.startIndex] = 0.0;
+  parent_[context.startIndex] = kNoParent;
+  flags_[context.startIndex] |= kReached;
   std::size_t expanded = 0;
-
-  // The search, instantiated per heuristic, tie rule and 2D/3D so that h and the tie key
-  // inline into the loop (they were a call through a switch per push) and 2D reads each
-  // neighbour's flags once.
-  auto search = [&]<Heuristic H, bool Cross, bool Flat>() -> int64_t {
-    // h and the tie key of a cell; Dijkstra ignores h in f but still breaks ties with it.
-    auto distanceTo = [](const GridCell &goal, int x, int y, int z) {
-      if constexpr (Flat) {
-        (void)z;
-        return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y));
-      } else {
-        return distanceFor<H>(std::abs(x - goal.x), std::abs(y - goal.y), std::abs(z - goal.z));
-      }
-    };
-    auto estimate = [&](int x, int y, int z, double &tie) {
-      double best = std::numeric_limits<double>::infinity();
-      const GridCell *nearest = &goals.front();
-      for (const GridCell &goal : goals) {
-        const double d = distanceTo(goal, x, y, z);
-        if (d < best) {
-          best = d;
-          nearest = &goal;
-        }
-      }
-      if constexpr (Cross) {
-        const double ux = x - nearest->x, uy = y - nearest->y, uz = z - nearest->z;
-        const double vx = start.x - nearest->x, vy = start.y - nearest->y, vz = start.z - nearest->z;
-        const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
-        tie = std::abs(cz) + std::abs(cx) + std::abs(cy);
-      } else {
-        tie = best;
-      }
-      return best;
-    };
-    double tie = 0.0;
-    const double h0 = estimate(start.x, start.y, start.z, tie);
-    const OpenEntry first{priority(0.0, h0, tie), startIndex, kNoParent};
-    currentBucket_ = static_cast<std::size_t>(first.key >> kBucketShift);
-    pushOpen(first);
-    if (algorithm == SearchAlgorithm::JumpPointSearch)
-      return jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
-        const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
-        const double h = estimate(x, y, 0, tie);
-        return priority(g, h, tie);
-      });
-    OpenEntry top{};
-    while (popOpen(top)) {
-      const uint32_t cur = top.index;
-      // A cell sits in the list once per parent that improved it; only the entry of its
-      // current parent counts (its first pop has the best g with a consistent h).
-      if ((flags[cur] & kClosed) || parents[cur] != top.parent) continue;
-      flags[cur] |= kClosed;
-      ++expanded;
-      if (flags[cur] & kGoal) return cur;
-      const double gCur = g[cur];
-      // Reach next by a step of cost `step` from cur; x, y, z: next's grid coordinates.
-      auto relax = [&](uint32_t next, double step, int x, int y, int z) {
-        const double gNext = gCur + step;
-        const uint8_t f = flags[next];
-        if ((f & kReached) && gNext >= g[next]) return;
-        g[next] = gNext;
-        parents[next] = cur;
-        flags[next] = f | kReached;
-        const double h = estimate(x, y, z, tie);
-        pushOpen({priority(gNext, h, tie), next, cur});
-      };
-      if constexpr (Flat) {
-        // 2D: the four straight steps, then the diagonals, which need both straight
-        // neighbours on their side free (no corner cutting): one flag load per neighbour.
-        const int cy = static_cast<int>(cur / static_cast<uint32_t>(px)) - pad, cx = static_cast<int>(cur % static_cast<uint32_t>(px)) - pad;
-        const uint32_t e = cur + 1, w = cur - 1, s = cur + static_cast<uint32_t>(px), n = cur - static_cast<uint32_t>(px);
-        const uint8_t fe = flags[e], fw = flags[w], fs = flags[s], fn = flags[n];
-        if ((fe & (kBlocked | kClosed)) == 0) relax(e, 1.0, cx + 1, cy, 0);
-        if ((fw & (kBlocked | kClosed)) == 0) relax(w, 1.0, cx - 1, cy, 0);
-        if ((fs & (kBlocked | kClosed)) == 0) relax(s, 1.0, cx, cy + 1, 0);
-        if ((fn & (kBlocked | kClosed)) == 0) relax(n, 1.0, cx, cy - 1, 0);
-        constexpr double kSqrt2 = 1.41421356237309504880;
-        const bool freeE = (fe & kBlocked) == 0, freeW = (fw & kBlocked) == 0, freeS = (fs & kBlocked) == 0, freeN = (fn & kBlocked) == 0;
-        if (freeE && freeS && (flags[s + 1] & (kBlocked | kClosed)) == 0) relax(s + 1, kSqrt2, cx + 1, cy + 1, 0);
-        if (freeW && freeS && (flags[s - 1] & (kBlocked | kClosed)) == 0) relax(s - 1, kSqrt2, cx - 1, cy + 1, 0);
-        if (freeE && freeN && (flags[n + 1] & (kBlocked | kClosed)) == 0) relax(n + 1, kSqrt2, cx + 1, cy - 1, 0);
-        if (freeW && freeN && (flags[n - 1] & (kBlocked | kClosed)) == 0) relax(n - 1, kSqrt2, cx - 1, cy - 1, 0);
-      } else {
-        const int cz = static_cast<int>(cur / static_cast<uint32_t>(pxy));
-        const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
-        const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
-        for (const Move &m : moves) {
-          const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
-          if (flags[next] & (kBlocked | kClosed)) continue;
-          bool cutsCorner = false;
-          for (uint8_t k = 0; k < m.cornerCount; ++k)
-            if (flags[static_cast<int32_t>(cur) + m.corners[k]] & kBlocked) {
-              cutsCorner = true;
-              break;
-            }
-          if (cutsCorner) continue;
-          // Grid coordinates (the padding taken off) for the heuristic.
-          relax(next, m.cost, cx + m.dx - pad, cy + m.dy - pad, cz + m.dz - padZ);
-        }
-      }
-    }
-    return -1;
-  };
-  auto withTie = [&]<Heuristic H>() {
-    if (is3D) return crossTie ? search.template operator()<H, true, false>() : search.template operator()<H, false, false>();
-    return crossTie ? search.template operator()<H, true, true>() : search.template operator()<H, false, true>();
-  };
-  int64_t reached = -1;
-  switch (options_.heuristic) {
-    case Heuristic::Manhattan: reached = withTie.template operator()<Heuristic::Manhattan>(); break;
-    case Heuristic::Chebyshev: reached = withTie.template operator()<Heuristic::Chebyshev>(); break;
-    case Heuristic::Euclidean: reached = withTie.template operator()<Heuristic::Euclidean>(); break;
-    case Heuristic::Octile: reached = withTie.template operator()<Heuristic::Octile>(); break;
-  }
+  const int64_t reached = runSearch(context, is3D, crossTie, expanded);
   clearOpen();
-
-  auto cellOfPadded = [&](uint32_t i) {
-    const int z = static_cast<int>(i / static_cast<uint32_t>(pxy));
-    const uint32_t r = i - static_cast<uint32_t>(z) * static_cast<uint32_t>(pxy);
-    return GridCell{static_cast<int>(r % static_cast<uint32_t>(px)) - pad, static_cast<int>(r / static_cast<uint32_t>(px)) - pad, z - padZ};
-  };
   if (reached < 0)
     return Result::failure("no path: no goal can be reached from the start " + cellText(start, is3D) + " (" + std::to_string(expanded) + " cells explored)");
 
   GridPlan plan;
-  plan.cost = g[static_cast<std::size_t>(reached)];
+  plan.cost = g_[static_cast<std::size_t>(reached)];
   plan.expandedCells = expanded;
-  for (uint32_t i = static_cast<uint32_t>(reached); i != kNoParent; i = parents[i]) {
-    plan.cells.push_back(cellOfPadded(i));
-    // JPS parents are jump points on a straight or diagonal line: fill in the cells between.
-    const uint32_t parent = parents[i];
-    if (algorithm != SearchAlgorithm::JumpPointSearch || parent == kNoParent) continue;
-    const int32_t step = lineStep(i, parent, px);
-    for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent; c = static_cast<uint32_t>(static_cast<int32_t>(c) + step)) plan.cells.push_back(cellOfPadded(c));
-  }
-  std::reverse(plan.cells.begin(), plan.cells.end());
+  tracePath(static_cast<uint32_t>(reached), jumpPoints, layout, plan);
   const GridCell goalCell = plan.cells.back();
   plan.goalIndex = static_cast<std::size_t>(std::find(goals.begin(), goals.end(), goalCell) - goals.begin());
-  if (options_.keepCostField) {
-    plan.costField.assign(grid.cellCount(), std::numeric_limits<double>::infinity());
-    double *field = plan.costField.data();
-    for (int z = 0; z < sz; ++z)
-      for (int y = 0; y < sy; ++y) {
-        const uint32_t row = paddedIndex(0, y, z);
-        double *out = field + (static_cast<std::size_t>(z) * sy + y) * sx;
-        for (int x = 0; x < sx; ++x)
-          if (flags[row + x] & kReached) out[x] = g[row + x];
-      }
-  }
+  if (options_.keepCostField) fillCostField(layout, grid.cellCount(), plan);
   plan.planningMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
   return plan;
 }
-
 
 // Moves the far_ entries that the ring now reaches into it.
 void GridPlanner::takeFar() {

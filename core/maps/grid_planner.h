@@ -92,6 +92,15 @@ class GridPlanner {
     uint32_t index;  ///< cell of the padded grid
     uint32_t parent;  ///< the cell that pushed it: superseded once the cell's parent is another
   };
+  // plan()'s steps (grid_planner.cpp).
+  struct PaddedLayout;
+  struct SearchContext;
+  bool padGrid(const PlanningGrid &grid, const std::vector<GridCell> &goals, PaddedLayout &layout);
+  int64_t runSearch(const SearchContext &c, bool is3D, bool crossTie, std::size_t &expanded);
+  template <Heuristic H, bool Cross, bool Flat>
+  int64_t search(const SearchContext &c, std::size_t &expanded);
+  void tracePath(uint32_t reached, bool jumpPoints, const PaddedLayout &layout, GridPlan &plan) const;
+  void fillCostField(const PaddedLayout &layout, std::size_t cellCount, GridPlan &plan) const;
   template <typename Priority>
   int64_t jumpPointSearch(uint32_t startIndex, int32_t px, std::size_t &expanded, Priority priority);
   void pushOpen(OpenEntry e);
