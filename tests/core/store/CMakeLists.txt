@@ -8,6 +8,7 @@ set_tests_properties(store_postgres_stop PROPERTIES FIXTURES_CLEANUP cairn_postg
 
 add_library(cairn_store_testing STATIC test_database.cpp test_database.h)
 target_link_libraries(cairn_store_testing PUBLIC cairn_store)
+target_include_directories(cairn_store_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 
 cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 180)
 add_test(NAME test_store_suite_postgres COMMAND test_store_suite)

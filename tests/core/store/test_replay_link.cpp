@@ -4,7 +4,7 @@
 // errors of a missing database or session. Runs on SQLite, and on PostgreSQL with
 // CAIRN_TEST_STORE_ENGINE=postgres (the CTest fixture).
 
-#include "store/test_database.h"
+#include "core/store/test_database.h"
 
 #include "links/link.h"
 #include "links/replay_link_worker.h"

@@ -2,7 +2,7 @@
 // server started by the store_postgres_start fixture (CAIRN_TEST_STORE_ENGINE=postgres).
 // Schema and migrations, refusal of foreign and newer databases, the writer thread
 // (round trip of every table, overload, retry after a failure), queries, catalog, recorder.
-#include "store/test_database.h"
+#include "core/store/test_database.h"
 
 #include "protocol/layout_loader.h"
 #include "store/batch_inserter.h"
