@@ -49,25 +49,20 @@ ImportSummary MrclamImporter::run(const QString &dir, const QString &sessionName
                             [&](DatasetImport &import) { return importAll(dir, sessionName, import); });
 }
 
-QString MrclamImporter::importAll(const QString &dirPath, const QString &sessionName, DatasetImport &import) {
-  const QDir dir(dirPath);
+// The robots are those with a RobotN_Odometry.dat, numbered from 1 without gaps.
+QString MrclamImporter::checkFolder(const QDir &dir, const QString &dirPath, int &robotCount) {
   if (!dir.exists()) return QStringLiteral("%1: no such folder").arg(dirPath);
   for (const char *name : {"Barcodes.dat", "Landmark_Groundtruth.dat", "Robot1_Odometry.dat"})
     if (!dir.exists(QLatin1String(name)))
       return QStringLiteral("%1 is not a MRCLAM dataset folder: %2 is missing").arg(dirPath, QLatin1String(name));
-  int robotCount = 0;
+  robotCount = 0;
   while (dir.exists(QStringLiteral("Robot%1_Odometry.dat").arg(robotCount + 1))) ++robotCount;
+  return {};
+}
 
-  const QString name = sessionName.isEmpty() ? QFileInfo(dir.absolutePath()).fileName() : sessionName;
-  if (QString error = import.beginSession(name, QStringLiteral("mrclam"), QStringLiteral("imported from %1").arg(dir.absolutePath()));
-      !error.isEmpty())
-    return error;
-  const qint64 sessionId = import.sessionId();
-
-  // Robots are subjects 1..robotCount, with that radio ID in the raw packets; barcodes
-  // name every subject (robots and landmarks).
+// Robots are subjects 1..robotCount, with that radio ID in the raw packets.
+QString MrclamImporter::addRobots(int robotCount, DatasetImport &import, QHash<int, DatasetRobot> &robots) {
   const ProtocolLayoutPtr layout = datasetLayout(QStringLiteral("mrclam-robot"));
-  QHash<int, DatasetRobot> robots;
   for (int n = 1; n <= robotCount; ++n) {
     RobotRecord record;
     record.name = QStringLiteral("mrclam robot %1").arg(n);
@@ -81,11 +76,16 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
       return error;
     robots.insert(n, robot);
   }
+  return {};
+}
 
-  QHash<qint64, qint64> subjectOfBarcode;
+// Barcodes name every subject (robots and landmarks); the measurements name barcodes.
+QString MrclamImporter::importBarcodes(const QDir &dir, const QHash<int, DatasetRobot> &robots, DatasetImport &import,
+                                       QHash<qint64, qint64> &subjectOfBarcode) {
+  const qint64 sessionId = import.sessionId();
   QSqlQuery barcodeInsert(connection_.database());
   barcodeInsert.prepare(QStringLiteral("INSERT INTO barcodes (session_id, subject, barcode, robot_id) VALUES (?, ?, ?, ?)"));
-  QString error = readTable(dir.filePath(QStringLiteral("Barcodes.dat")), 2, [&](const double *v) -> QString {
+  return readTable(dir.filePath(QStringLiteral("Barcodes.dat")), 2, [&](const double *v) -> QString {
     const auto subject = static_cast<qint64>(v[0]), barcode = static_cast<qint64>(v[1]);
     subjectOfBarcode.insert(barcode, subject);
     barcodeInsert.bindValue(0, sessionId);
@@ -97,11 +97,13 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
     import.counted(QStringLiteral("barcodes"));
     return {};
   });
-  if (!error.isEmpty()) return error;
+}
 
+QString MrclamImporter::importLandmarks(const QDir &dir, DatasetImport &import) {
+  const qint64 sessionId = import.sessionId();
   QSqlQuery landmarkInsert(connection_.database());
   landmarkInsert.prepare(QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
-  error = readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
+  return readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
     landmarkInsert.bindValue(0, sessionId);
     landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
     for (int i = 1; i < 5; ++i) landmarkInsert.bindValue(i + 1, v[i]);
@@ -109,62 +111,82 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
     import.counted(QStringLiteral("reference_landmarks"));
     return {};
   });
-  if (!error.isEmpty()) return error;
+}
 
+// Robot n's odometry, then its measurements and ground truth where the dataset has them.
+QString MrclamImporter::importRobotLogs(const QDir &dir, int n, const DatasetRobot &robot,
+                                        const QHash<qint64, qint64> &subjectOfBarcode, DatasetImport &import) {
+  const qint64 sessionId = import.sessionId();
   ReportBatch &batch = import.batch();
-  for (int n = 1; n <= robotCount; ++n) {
-    const DatasetRobot &robot = robots[n];
-    const qint64 odometrySensor = robot.sensor(QStringLiteral("odometry")), camera = robot.sensor(QStringLiteral("range_bearing"));
-    error = readTable(dir.filePath(QStringLiteral("Robot%1_Odometry.dat").arg(n)), 3, [&](const double *v) -> QString {
-      OdometryRow r;
-      r.stamp = {sessionId, robot.id, odometrySensor, v[0]};
-      r.v = v[1];
-      r.w = v[2];
+  const qint64 odometrySensor = robot.sensor(QStringLiteral("odometry")), camera = robot.sensor(QStringLiteral("range_bearing"));
+  QString error = readTable(dir.filePath(QStringLiteral("Robot%1_Odometry.dat").arg(n)), 3, [&](const double *v) -> QString {
+    OdometryRow r;
+    r.stamp = {sessionId, robot.id, odometrySensor, v[0]};
+    r.v = v[1];
+    r.w = v[2];
+    import.span(v[0]);
+    batch.odometry.push_back(r);
+    import.counted(QStringLiteral("odometry"));
+    if (QString e = import.logReport(robot, "DeadReckoningData", {{"v", {r.v}}, {"w", {r.w}}}, v[0]); !e.isEmpty()) return e;
+    return import.flushIfFull();
+  });
+  if (!error.isEmpty()) return error;
+  const QString measurements = dir.filePath(QStringLiteral("Robot%1_Measurement.dat").arg(n));
+  if (QFile::exists(measurements)) {
+    error = readTable(measurements, 4, [&](const double *v) -> QString {
+      RangeBearingRow r;
+      r.stamp = {sessionId, robot.id, camera, v[0]};
+      r.barcode = static_cast<qint64>(v[1]);
+      r.subject = subjectOfBarcode.value(r.barcode, 0);
+      r.rangeM = v[2];
+      r.bearingRad = v[3];
       import.span(v[0]);
-      batch.odometry.push_back(r);
-      import.counted(QStringLiteral("odometry"));
-      if (QString e = import.logReport(robot, "DeadReckoningData", {{"v", {r.v}}, {"w", {r.w}}}, v[0]); !e.isEmpty()) return e;
+      batch.rangeBearing.push_back(r);
+      import.counted(QStringLiteral("range_bearing"));
+      if (QString e = import.logReport(robot, "RangeBearingData",
+                                       {{"barcode", {double(r.barcode)}}, {"subject", {double(r.subject)}}, {"range", {r.rangeM}}, {"bearing", {r.bearingRad}}},
+                                       v[0]);
+          !e.isEmpty())
+        return e;
       return import.flushIfFull();
     });
     if (!error.isEmpty()) return error;
-    const QString measurements = dir.filePath(QStringLiteral("Robot%1_Measurement.dat").arg(n));
-    if (QFile::exists(measurements)) {
-      error = readTable(measurements, 4, [&](const double *v) -> QString {
-        RangeBearingRow r;
-        r.stamp = {sessionId, robot.id, camera, v[0]};
-        r.barcode = static_cast<qint64>(v[1]);
-        r.subject = subjectOfBarcode.value(r.barcode, 0);
-        r.rangeM = v[2];
-        r.bearingRad = v[3];
-        import.span(v[0]);
-        batch.rangeBearing.push_back(r);
-        import.counted(QStringLiteral("range_bearing"));
-        if (QString e = import.logReport(robot, "RangeBearingData",
-                                         {{"barcode", {double(r.barcode)}}, {"subject", {double(r.subject)}}, {"range", {r.rangeM}}, {"bearing", {r.bearingRad}}},
-                                         v[0]);
-            !e.isEmpty())
-          return e;
-        return import.flushIfFull();
-      });
-      if (!error.isEmpty()) return error;
-    }
-    const QString truth = dir.filePath(QStringLiteral("Robot%1_Groundtruth.dat").arg(n));
-    if (QFile::exists(truth)) {
-      error = readTable(truth, 4, [&](const double *v) -> QString {
-        PoseRow r;
-        r.stamp = {sessionId, robot.id, 0, v[0]};
-        r.x = v[1];
-        r.y = v[2];
-        r.theta = v[3];
-        r.source = QStringLiteral("mrclam_groundtruth");
-        import.span(v[0]);
-        batch.referencePoses.push_back(std::move(r));
-        import.counted(QStringLiteral("reference_poses"));
-        return import.flushIfFull();
-      });
-      if (!error.isEmpty()) return error;
-    }
   }
+  const QString truth = dir.filePath(QStringLiteral("Robot%1_Groundtruth.dat").arg(n));
+  if (QFile::exists(truth)) {
+    error = readTable(truth, 4, [&](const double *v) -> QString {
+      PoseRow r;
+      r.stamp = {sessionId, robot.id, 0, v[0]};
+      r.x = v[1];
+      r.y = v[2];
+      r.theta = v[3];
+      r.source = QStringLiteral("mrclam_groundtruth");
+      import.span(v[0]);
+      batch.referencePoses.push_back(std::move(r));
+      import.counted(QStringLiteral("reference_poses"));
+      return import.flushIfFull();
+    });
+  }
+  return error;
+}
+
+QString MrclamImporter::importAll(const QString &dirPath, const QString &sessionName, DatasetImport &import) {
+  const QDir dir(dirPath);
+  int robotCount = 0;
+  if (QString error = checkFolder(dir, dirPath, robotCount); !error.isEmpty()) return error;
+
+  const QString name = sessionName.isEmpty() ? QFileInfo(dir.absolutePath()).fileName() : sessionName;
+  if (QString error = import.beginSession(name, QStringLiteral("mrclam"), QStringLiteral("imported from %1").arg(dir.absolutePath()));
+      !error.isEmpty())
+    return error;
+
+  QHash<int, DatasetRobot> robots;
+  if (QString error = addRobots(robotCount, import, robots); !error.isEmpty()) return error;
+  QHash<qint64, qint64> subjectOfBarcode;
+  if (QString error = importBarcodes(dir, robots, import, subjectOfBarcode); !error.isEmpty()) return error;
+  if (QString error = importLandmarks(dir, import); !error.isEmpty()) return error;
+  for (int n = 1; n <= robotCount; ++n)
+    if (QString error = importRobotLogs(dir, n, robots[n], subjectOfBarcode, import); !error.isEmpty()) return error;
   return {};
 }
 

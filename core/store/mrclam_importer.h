@@ -11,6 +11,8 @@
 #include "store/import_summary.h"
 #include "store/store_connection.h"
 
+#include <QDir>
+#include <QHash>
 #include <QString>
 
 namespace cairn {
@@ -23,6 +25,14 @@ class MrclamImporter {
 
  private:
   QString importAll(const QString &dir, const QString &sessionName, DatasetImport &import);
+  // The steps of importAll, in order; each returns an error message or nothing.
+  static QString checkFolder(const QDir &dir, const QString &dirPath, int &robotCount);
+  static QString addRobots(int robotCount, DatasetImport &import, QHash<int, DatasetRobot> &robots);
+  QString importBarcodes(const QDir &dir, const QHash<int, DatasetRobot> &robots, DatasetImport &import,
+                         QHash<qint64, qint64> &subjectOfBarcode);
+  QString importLandmarks(const QDir &dir, DatasetImport &import);
+  static QString importRobotLogs(const QDir &dir, int n, const DatasetRobot &robot,
+                                 const QHash<qint64, qint64> &subjectOfBarcode, DatasetImport &import);
   StoreConnection &connection_;
 };
 
