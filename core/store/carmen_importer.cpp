@@ -60,11 +60,142 @@ bool parseNumbers(const QList<QByteArray> &parts, qsizetype from, qsizetype coun
   return true;
 }
 
+// One line of the log being read, and where its rows go.
+struct LogLine {
+  const QString &path;
+  qint64 lineNo;
+  DatasetImport &import;
+  DatasetRobot &robot;
+  qint64 laserSensor, odometrySensor;
+  std::vector<double> &numbers;  ///< the parsed fields, reused from line to line
+  /// "FILE:LINE", built only for a message.
+  QString where() const { return QStringLiteral("%1:%2").arg(path).arg(lineNo); }
+  QString notANumber(const QList<QByteArray> &parts, qsizetype bad) const {
+    return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
+  }
+};
+
+// FLASER n r1..rn x y θ odom_x odom_y odom_θ timestamp hostname logger_timestamp
+QString importFlaser(const LogLine &line, const QList<QByteArray> &parts) {
+  DatasetImport &import = line.import;
+  DatasetRobot &robot = line.robot;
+  std::vector<double> &numbers = line.numbers;
+  const qint64 sessionId = import.sessionId();
+  qsizetype bad = 0;
+  bool ok = parts.size() >= 2;
+  const int n = ok ? parts[1].toInt(&ok) : 0;
+  if (!ok || n <= 0) return QStringLiteral("%1: FLASER needs a range count, found '%2'").arg(line.where(), QString::fromUtf8(parts.value(1)));
+  if (parts.size() != n + 11)
+    return QStringLiteral("%1: FLASER with %2 ranges needs %3 fields, found %4").arg(line.where()).arg(n).arg(n + 11).arg(parts.size());
+  if (!parseNumbers(parts, 2, n + 7, &numbers, &bad)) return line.notANumber(parts, bad);
+  const double t = numbers[static_cast<std::size_t>(n + 6)];
+  LaserScanRow scan;
+  scan.stamp = {sessionId, robot.id, line.laserSensor, t};
+  scan.angleMin = -std::numbers::pi / 2;
+  scan.angleStep = std::numbers::pi / n;
+  scan.ranges.assign(numbers.begin(), numbers.begin() + n);
+  if (QString error = import.logLaserScan(robot, t, scan.angleMin, scan.angleStep, scan.ranges); !error.isEmpty())
+    return QStringLiteral("%1: %2").arg(line.where(), error);
+  ReportBatch &batch = import.batch();
+  batch.laserScans.push_back(std::move(scan));
+  PoseRow pose;
+  pose.stamp = {sessionId, robot.id, line.laserSensor, t};
+  pose.x = numbers[static_cast<std::size_t>(n)];
+  pose.y = numbers[static_cast<std::size_t>(n + 1)];
+  pose.theta = numbers[static_cast<std::size_t>(n + 2)];
+  pose.source = QStringLiteral("carmen_flaser");
+  batch.estimatedPoses.push_back(std::move(pose));
+  ImportSummary &summary = import.summary();
+  ++summary.rows[QStringLiteral("laser_scans")];
+  ++summary.rows[QStringLiteral("estimated_poses")];
+  import.span(t);
+  return {};
+}
+
+// ODOM x y θ tv rv accel timestamp hostname logger_timestamp
+QString importOdom(const LogLine &line, const QList<QByteArray> &parts) {
+  DatasetImport &import = line.import;
+  std::vector<double> &numbers = line.numbers;
+  qsizetype bad = 0;
+  if (parts.size() != 10) return QStringLiteral("%1: ODOM needs 10 fields, found %2").arg(line.where()).arg(parts.size());
+  if (!parseNumbers(parts, 1, 7, &numbers, &bad)) return line.notANumber(parts, bad);
+  OdometryRow r;
+  r.stamp = {import.sessionId(), line.robot.id, line.odometrySensor, numbers[6]};
+  r.x = numbers[0];
+  r.y = numbers[1];
+  r.theta = numbers[2];
+  r.v = numbers[3];
+  r.w = numbers[4];
+  if (QString error = import.logReport(line.robot, "DeadReckoningData", {{"x", {r.x}}, {"y", {r.y}}, {"theta", {r.theta}}, {"v", {r.v}}, {"w", {r.w}}},
+                                       numbers[6]);
+      !error.isEmpty())
+    return QStringLiteral("%1: %2").arg(line.where(), error);
+  import.batch().odometry.push_back(r);
+  ++import.summary().rows[QStringLiteral("odometry")];
+  import.span(numbers[6]);
+  return {};
+}
+
 }  // namespace
 
 ImportSummary CarmenImporter::run(const QString &path, const QString &sessionName) {
   return DatasetImport::run(connection_, QStringLiteral("carmen"),
                             [&](DatasetImport &import) { return importAll(path, sessionName, import); });
+}
+
+namespace {
+
+// One robot, radio ID 1 in the raw packets, named after the file.
+QString addCarmenRobot(const QString &base, DatasetImport &import, DatasetRobot &robot) {
+  RobotRecord record;
+  record.name = QStringLiteral("carmen %1").arg(base);
+  record.networkId = 1;
+  return import.addRobot(record, datasetLayout(QStringLiteral("carmen-robot")),
+                         {{QStringLiteral("laser"), QStringLiteral("front laser")},
+                          {QStringLiteral("odometry"), QStringLiteral("odometry")}},
+                         &robot);
+}
+
+// Every line in turn: FLASER and ODOM become rows, PARAM goes into params, the rest is
+// counted as skipped. lineNo ends as the number of lines read (for a damaged stream).
+QString importLines(GzLineReader &reader, const QString &path, DatasetRobot &robot, DatasetImport &import, QJsonObject &params,
+                    qint64 &lineNo) {
+  std::vector<double> numbers;
+  LogLine current{path, 0, import, robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")), numbers};
+  QByteArray line;
+  while (reader.next(&line)) {
+    current.lineNo = ++lineNo;
+    const QByteArray text = line.trimmed();
+    if (text.isEmpty() || text.startsWith('#')) continue;
+    const QList<QByteArray> parts = text.simplified().split(' ');
+    const QByteArray &kind = parts.front();
+    if (kind == "FLASER") {
+      if (QString error = importFlaser(current, parts); !error.isEmpty()) return error;
+    } else if (kind == "ODOM") {
+      if (QString error = importOdom(current, parts); !error.isEmpty()) return error;
+    } else if (kind == "PARAM") {
+      if (parts.size() < 3) return QStringLiteral("%1: PARAM needs a name and a value").arg(current.where());
+      params.insert(QString::fromUtf8(parts[1]), QString::fromUtf8(parts[2]));
+    } else {
+      ++import.summary().skipped[QString::fromUtf8(kind.left(32))];
+    }
+    if (QString error = import.flushIfFull(); !error.isEmpty()) return error;
+  }
+  return {};
+}
+
+}  // namespace
+
+// The PARAM lines and the file's path, as the session's notes.
+QString CarmenImporter::saveNotes(qint64 sessionId, const QJsonObject &params, const QFileInfo &info) {
+  QSqlQuery q(connection_.database());
+  q.prepare(QStringLiteral("UPDATE sessions SET notes = ? WHERE id = ?"));
+  q.addBindValue(QString::fromUtf8(QJsonDocument(QJsonObject{{QStringLiteral("carmen_params"), params},
+                                                             {QStringLiteral("imported_from"), info.absoluteFilePath()}})
+                                       .toJson(QJsonDocument::Compact)));
+  q.addBindValue(sessionId);
+  if (!q.exec()) return q.lastError().text();
+  return {};
 }
 
 QString CarmenImporter::importAll(const QString &path, const QString &sessionName, DatasetImport &import) {
@@ -78,101 +209,15 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
 
   if (QString error = import.beginSession(sessionName.isEmpty() ? base : sessionName, QStringLiteral("carmen")); !error.isEmpty())
     return error;
-  const qint64 sessionId = import.sessionId();
-  // One robot, radio ID 1 in the raw packets.
-  RobotRecord record;
-  record.name = QStringLiteral("carmen %1").arg(base);
-  record.networkId = 1;
   DatasetRobot robot;
-  if (QString error = import.addRobot(record, datasetLayout(QStringLiteral("carmen-robot")),
-                                      {{QStringLiteral("laser"), QStringLiteral("front laser")},
-                                       {QStringLiteral("odometry"), QStringLiteral("odometry")}},
-                                      &robot);
-      !error.isEmpty())
-    return error;
-  const qint64 laserSensor = robot.sensor(QStringLiteral("laser")), odometrySensor = robot.sensor(QStringLiteral("odometry"));
-  ImportSummary *summary = &import.summary();
-  ReportBatch &batch = import.batch();
+  if (QString error = addCarmenRobot(base, import, robot); !error.isEmpty()) return error;
 
   QJsonObject params;
-  QByteArray line;
   qint64 lineNo = 0;
-  std::vector<double> numbers;
-  auto where = [&] { return QStringLiteral("%1:%2").arg(path).arg(lineNo); };
-  while (reader.next(&line)) {
-    ++lineNo;
-    const QByteArray text = line.trimmed();
-    if (text.isEmpty() || text.startsWith('#')) continue;
-    const QList<QByteArray> parts = text.simplified().split(' ');
-    const QByteArray &kind = parts.front();
-    qsizetype bad = 0;
-    if (kind == "FLASER") {
-      // FLASER n r1..rn x y θ odom_x odom_y odom_θ timestamp hostname logger_timestamp
-      bool ok = parts.size() >= 2;
-      const int n = ok ? parts[1].toInt(&ok) : 0;
-      if (!ok || n <= 0) return QStringLiteral("%1: FLASER needs a range count, found '%2'").arg(where(), QString::fromUtf8(parts.value(1)));
-      if (parts.size() != n + 11)
-        return QStringLiteral("%1: FLASER with %2 ranges needs %3 fields, found %4").arg(where()).arg(n).arg(n + 11).arg(parts.size());
-      if (!parseNumbers(parts, 2, n + 7, &numbers, &bad))
-        return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
-      const double t = numbers[static_cast<std::size_t>(n + 6)];
-      LaserScanRow scan;
-      scan.stamp = {sessionId, robot.id, laserSensor, t};
-      scan.angleMin = -std::numbers::pi / 2;
-      scan.angleStep = std::numbers::pi / n;
-      scan.ranges.assign(numbers.begin(), numbers.begin() + n);
-      if (QString error = import.logLaserScan(robot, t, scan.angleMin, scan.angleStep, scan.ranges); !error.isEmpty())
-        return QStringLiteral("%1: %2").arg(where(), error);
-      batch.laserScans.push_back(std::move(scan));
-      PoseRow pose;
-      pose.stamp = {sessionId, robot.id, laserSensor, t};
-      pose.x = numbers[static_cast<std::size_t>(n)];
-      pose.y = numbers[static_cast<std::size_t>(n + 1)];
-      pose.theta = numbers[static_cast<std::size_t>(n + 2)];
-      pose.source = QStringLiteral("carmen_flaser");
-      batch.estimatedPoses.push_back(std::move(pose));
-      ++summary->rows[QStringLiteral("laser_scans")];
-      ++summary->rows[QStringLiteral("estimated_poses")];
-      import.span(t);
-    } else if (kind == "ODOM") {
-      // ODOM x y θ tv rv accel timestamp hostname logger_timestamp
-      if (parts.size() != 10) return QStringLiteral("%1: ODOM needs 10 fields, found %2").arg(where()).arg(parts.size());
-      if (!parseNumbers(parts, 1, 7, &numbers, &bad))
-        return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
-      OdometryRow r;
-      r.stamp = {sessionId, robot.id, odometrySensor, numbers[6]};
-      r.x = numbers[0];
-      r.y = numbers[1];
-      r.theta = numbers[2];
-      r.v = numbers[3];
-      r.w = numbers[4];
-      if (QString error = import.logReport(robot, "DeadReckoningData", {{"x", {r.x}}, {"y", {r.y}}, {"theta", {r.theta}}, {"v", {r.v}}, {"w", {r.w}}},
-                                           numbers[6]);
-          !error.isEmpty())
-        return QStringLiteral("%1: %2").arg(where(), error);
-      batch.odometry.push_back(r);
-      ++summary->rows[QStringLiteral("odometry")];
-      import.span(numbers[6]);
-    } else if (kind == "PARAM") {
-      if (parts.size() < 3) return QStringLiteral("%1: PARAM needs a name and a value").arg(where());
-      params.insert(QString::fromUtf8(parts[1]), QString::fromUtf8(parts[2]));
-    } else {
-      ++summary->skipped[QString::fromUtf8(kind.left(32))];
-    }
-    if (QString error = import.flushIfFull(); !error.isEmpty()) return error;
-  }
+  if (QString error = importLines(reader, path, robot, import, params, lineNo); !error.isEmpty()) return error;
   if (const QString error = reader.error(); !error.isEmpty())
     return QStringLiteral("%1:%2: the file is damaged (%3)").arg(path).arg(lineNo + 1).arg(error);
-  {
-    QSqlQuery q(connection_.database());
-    q.prepare(QStringLiteral("UPDATE sessions SET notes = ? WHERE id = ?"));
-    q.addBindValue(QString::fromUtf8(QJsonDocument(QJsonObject{{QStringLiteral("carmen_params"), params},
-                                                               {QStringLiteral("imported_from"), info.absoluteFilePath()}})
-                                         .toJson(QJsonDocument::Compact)));
-    q.addBindValue(sessionId);
-    if (!q.exec()) return q.lastError().text();
-  }
-  return {};
+  return saveNotes(import.sessionId(), params, info);
 }
 
 }  // namespace cairn

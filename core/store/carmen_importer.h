@@ -12,7 +12,10 @@
 #include "store/import_summary.h"
 #include "store/store_connection.h"
 
+#include <QJsonObject>
 #include <QString>
+
+class QFileInfo;
 
 namespace cairn {
 
@@ -23,6 +26,8 @@ class CarmenImporter {
 
  private:
   QString importAll(const QString &path, const QString &sessionName, DatasetImport &import);
+  /// importAll's last step: an error message or nothing.
+  QString saveNotes(qint64 sessionId, const QJsonObject &params, const QFileInfo &info);
   StoreConnection &connection_;
 };
 
