@@ -89,6 +89,134 @@ QString RobotCatalog::fillRoster(TeamRoster *roster) {
   return {};
 }
 
+namespace {
+
+// The steps of saveTeamRobot, inside its transaction: each returns false with *error set
+// (which may be empty: the caller then reports the query's own error, as before).
+
+// The layout: one (name, version) is one layout forever, so stored data stays decodable.
+bool storeLayout(QSqlDatabase &db, const QString &layoutName, int version, const QString &layoutJson, double nowS, qint64 *layoutId,
+                 QString *error) {
+  *layoutId = 0;
+  {
+    QSqlQuery q(db);
+    if (!run(q, QStringLiteral("SELECT id, layout_json FROM protocol_layouts WHERE name = ? AND version = ?"), {layoutName, version}, error))
+      return false;
+    if (q.next()) {
+      const LayoutLoadResult stored = parseLayout(q.value(1).toString().toUtf8());
+      if (!stored.ok() || layoutToJson(*stored.layout) != layoutJson.toUtf8()) {
+        *error = QStringLiteral("a different layout '%1' version %2 is already stored; give the edited layout another "
+                                "version (e.g. %3) or name")
+                     .arg(layoutName).arg(version).arg(version + 1);
+        return false;
+      }
+      *layoutId = q.value(0).toLongLong();
+    }
+  }
+  if (!*layoutId) {
+    QSqlQuery q(db);
+    if (!run(q, QStringLiteral("INSERT INTO protocol_layouts (name, version, layout_json, stored_at_s) VALUES (?, ?, ?, ?) RETURNING id"),
+             {layoutName, version, layoutJson, nowS}, error) || !q.next()) {
+      if (error->isEmpty()) *error = q.lastError().text();
+      return false;
+    }
+    *layoutId = q.value(0).toLongLong();
+  }
+  return true;
+}
+
+// The robot's row: the edited robot's, else one of the same name no team robot holds
+// (e.g. "robot 3" made by the session recorder), else none (*robotId 0: a new one). The
+// radio ID must be free or the robot's own.
+bool findRobotRow(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, int replacing, qint64 *robotId, QString *error) {
+  *robotId = 0;
+  QSqlQuery q(db);
+  if (replacing > 0) {
+    if (!run(q, QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"), {replacing}, error)) return false;
+    if (q.next()) *robotId = q.value(0).toLongLong();
+  }
+  if (!*robotId) {
+    if (!run(q, QStringLiteral("SELECT r.id, t.network_id FROM robots r LEFT JOIN team_robots t ON t.robot_id = r.id WHERE r.name = ?"),
+             {name}, error))
+      return false;
+    if (q.next()) {
+      if (!q.value(1).isNull()) {
+        *error = QStringLiteral("the name is taken by robot %1").arg(q.value(1).toInt());
+        return false;
+      }
+      *robotId = q.value(0).toLongLong();
+    }
+  }
+  if (!run(q, QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"), {robot.networkId}, error)) return false;
+  if (q.next() && q.value(0).toLongLong() != *robotId) {
+    *error = QStringLiteral("ID %1 belongs to another team robot").arg(robot.networkId);
+    return false;
+  }
+  return true;
+}
+
+// Updates the robot's row (or inserts it, setting *robotId) and its team_robots row.
+bool writeRobotRows(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, qint64 layoutId, double nowS, qint64 *robotId,
+                    QString *error) {
+  QSqlQuery q(db);
+  const QVariantList values{robot.networkId, name, robot.robotClass, robot.kinematics,
+                            QString::fromUtf8(QJsonDocument(robot.physical.toJson()).toJson(QJsonDocument::Compact)),
+                            nullable(robot.modelPath), layoutId};
+  if (*robotId) {
+    if (!run(q, QStringLiteral("UPDATE robots SET network_id = ?, name = ?, robot_class = ?, kinematics = ?, parameters_json = ?, "
+                               "model_ref = ?, layout_id = ? WHERE id = ?"),
+             values + QVariantList{*robotId}, error))
+      return false;
+  } else {
+    if (!run(q, QStringLiteral("INSERT INTO robots (network_id, name, robot_class, kinematics, parameters_json, model_ref, layout_id) "
+                               "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id"),
+             values, error) || !q.next()) {
+      if (error->isEmpty()) *error = q.lastError().text();
+      return false;
+    }
+    *robotId = q.value(0).toLongLong();
+  }
+  if (!run(q, QStringLiteral("DELETE FROM team_robots WHERE robot_id = ?"), {*robotId}, error)) return false;
+  return run(q, QStringLiteral("INSERT INTO team_robots (network_id, robot_id, link_uri, updated_at_s) VALUES (?, ?, ?, ?)"),
+             {robot.networkId, *robotId, robot.linkUri.trimmed(), nowS}, error);
+}
+
+// Sensors: kept rows keep their IDs (reports point at them), new ones are added, and
+// removed ones go unless reports were recorded with them.
+bool syncSensors(QSqlDatabase &db, const RobotDefinition &robot, qint64 robotId, QString *error) {
+  QHash<QString, qint64> existing;
+  {
+    QSqlQuery q(db);
+    if (!run(q, QStringLiteral("SELECT id, name FROM sensors WHERE robot_id = ?"), {robotId}, error)) return false;
+    while (q.next()) existing.insert(q.value(1).toString(), q.value(0).toLongLong());
+  }
+  for (const SensorDefinition &s : robot.sensors) {
+    const SensorMount &m = s.mount;
+    QSqlQuery q(db);
+    const QString sensorName = s.name.trimmed();
+    if (const auto it = existing.constFind(sensorName); it != existing.constEnd()) {
+      if (!run(q, QStringLiteral("UPDATE sensors SET sensor_type = ?, x = ?, y = ?, z = ?, roll = ?, pitch = ?, yaw = ? WHERE id = ?"),
+               {s.type, m.x, m.y, m.z, m.roll, m.pitch, m.yaw, *it}, error))
+        return false;
+      existing.remove(sensorName);
+    } else if (!run(q, QStringLiteral("INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) "
+                                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+                    {robotId, s.type, sensorName, m.x, m.y, m.z, m.roll, m.pitch, m.yaw}, error)) {
+      return false;
+    }
+  }
+  for (auto it = existing.constBegin(); it != existing.constEnd(); ++it) {
+    QSqlQuery q(db);
+    if (!run(q, QStringLiteral("DELETE FROM sensors WHERE id = ?"), {it.value()}, error)) {
+      *error = QStringLiteral("sensor '%1' has recorded reports and cannot be removed (%2)").arg(it.key(), *error);
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 IdResult RobotCatalog::saveTeamRobot(const RobotDefinition &robot, int replacing, double nowS) {
   const QString name = robot.name.trimmed();
   const LayoutLoadResult parsed =
@@ -100,105 +228,15 @@ IdResult RobotCatalog::saveTeamRobot(const RobotDefinition &robot, int replacing
   QSqlDatabase db = connection_.database();
   if (!db.transaction()) return {0, db.lastError().text()};
   QString error;
-  qint64 robotId = 0;
+  qint64 layoutId = 0, robotId = 0;
   auto fail = [&](const QString &why) {
     db.rollback();
     return IdResult{0, QStringLiteral("robot '%1' (ID %2) not stored: %3").arg(name).arg(robot.networkId).arg(why)};
   };
-  {
-    // The layout: one (name, version) is one layout forever, so stored data stays decodable.
-    qint64 layoutId = 0;
-    {
-      QSqlQuery q(db);
-      if (!run(q, QStringLiteral("SELECT id, layout_json FROM protocol_layouts WHERE name = ? AND version = ?"),
-               {layoutName, parsed.layout->version}, &error))
-        return fail(error);
-      if (q.next()) {
-        const LayoutLoadResult stored = parseLayout(q.value(1).toString().toUtf8());
-        if (!stored.ok() || layoutToJson(*stored.layout) != layoutJson.toUtf8())
-          return fail(QStringLiteral("a different layout '%1' version %2 is already stored; give the edited layout another "
-                                     "version (e.g. %3) or name")
-                          .arg(layoutName).arg(parsed.layout->version).arg(parsed.layout->version + 1));
-        layoutId = q.value(0).toLongLong();
-      }
-    }
-    if (!layoutId) {
-      QSqlQuery q(db);
-      if (!run(q, QStringLiteral("INSERT INTO protocol_layouts (name, version, layout_json, stored_at_s) VALUES (?, ?, ?, ?) RETURNING id"),
-               {layoutName, parsed.layout->version, layoutJson, nowS}, &error) || !q.next())
-        return fail(error.isEmpty() ? q.lastError().text() : error);
-      layoutId = q.value(0).toLongLong();
-    }
-
-    // The robot's row: the edited robot's, else one of the same name no team robot holds
-    // (e.g. "robot 3" made by the session recorder), else a new one.
-    QSqlQuery q(db);
-    if (replacing > 0) {
-      if (!run(q, QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"), {replacing}, &error)) return fail(error);
-      if (q.next()) robotId = q.value(0).toLongLong();
-    }
-    if (!robotId) {
-      if (!run(q, QStringLiteral("SELECT r.id, t.network_id FROM robots r LEFT JOIN team_robots t ON t.robot_id = r.id WHERE r.name = ?"),
-               {name}, &error))
-        return fail(error);
-      if (q.next()) {
-        if (!q.value(1).isNull()) return fail(QStringLiteral("the name is taken by robot %1").arg(q.value(1).toInt()));
-        robotId = q.value(0).toLongLong();
-      }
-    }
-    if (!run(q, QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"), {robot.networkId}, &error)) return fail(error);
-    if (q.next() && q.value(0).toLongLong() != robotId)
-      return fail(QStringLiteral("ID %1 belongs to another team robot").arg(robot.networkId));
-
-    const QVariantList values{robot.networkId, name, robot.robotClass, robot.kinematics,
-                              QString::fromUtf8(QJsonDocument(robot.physical.toJson()).toJson(QJsonDocument::Compact)),
-                              nullable(robot.modelPath), layoutId};
-    if (robotId) {
-      if (!run(q, QStringLiteral("UPDATE robots SET network_id = ?, name = ?, robot_class = ?, kinematics = ?, parameters_json = ?, "
-                                 "model_ref = ?, layout_id = ? WHERE id = ?"),
-               values + QVariantList{robotId}, &error))
-        return fail(error);
-    } else {
-      if (!run(q, QStringLiteral("INSERT INTO robots (network_id, name, robot_class, kinematics, parameters_json, model_ref, layout_id) "
-                                 "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id"),
-               values, &error) || !q.next())
-        return fail(error.isEmpty() ? q.lastError().text() : error);
-      robotId = q.value(0).toLongLong();
-    }
-    if (!run(q, QStringLiteral("DELETE FROM team_robots WHERE robot_id = ?"), {robotId}, &error)) return fail(error);
-    if (!run(q, QStringLiteral("INSERT INTO team_robots (network_id, robot_id, link_uri, updated_at_s) VALUES (?, ?, ?, ?)"),
-             {robot.networkId, robotId, robot.linkUri.trimmed(), nowS}, &error))
-      return fail(error);
-  }
-
-  // Sensors: kept rows keep their IDs (reports point at them), new ones are added, and
-  // removed ones go unless reports were recorded with them.
-  QHash<QString, qint64> existing;
-  {
-    QSqlQuery q(db);
-    if (!run(q, QStringLiteral("SELECT id, name FROM sensors WHERE robot_id = ?"), {robotId}, &error)) return fail(error);
-    while (q.next()) existing.insert(q.value(1).toString(), q.value(0).toLongLong());
-  }
-  for (const SensorDefinition &s : robot.sensors) {
-    const SensorMount &m = s.mount;
-    QSqlQuery q(db);
-    const QString sensorName = s.name.trimmed();
-    if (const auto it = existing.constFind(sensorName); it != existing.constEnd()) {
-      if (!run(q, QStringLiteral("UPDATE sensors SET sensor_type = ?, x = ?, y = ?, z = ?, roll = ?, pitch = ?, yaw = ? WHERE id = ?"),
-               {s.type, m.x, m.y, m.z, m.roll, m.pitch, m.yaw, *it}, &error))
-        return fail(error);
-      existing.remove(sensorName);
-    } else if (!run(q, QStringLiteral("INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) "
-                                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
-                    {robotId, s.type, sensorName, m.x, m.y, m.z, m.roll, m.pitch, m.yaw}, &error)) {
-      return fail(error);
-    }
-  }
-  for (auto it = existing.constBegin(); it != existing.constEnd(); ++it) {
-    QSqlQuery q(db);
-    if (!run(q, QStringLiteral("DELETE FROM sensors WHERE id = ?"), {it.value()}, &error))
-      return fail(QStringLiteral("sensor '%1' has recorded reports and cannot be removed (%2)").arg(it.key(), error));
-  }
+  if (!storeLayout(db, layoutName, parsed.layout->version, layoutJson, nowS, &layoutId, &error)) return fail(error);
+  if (!findRobotRow(db, robot, name, replacing, &robotId, &error)) return fail(error);
+  if (!writeRobotRows(db, robot, name, layoutId, nowS, &robotId, &error)) return fail(error);
+  if (!syncSensors(db, robot, robotId, &error)) return fail(error);
   if (!db.commit()) return fail(db.lastError().text());
   return {robotId, {}};
 }
