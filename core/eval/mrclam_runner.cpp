@@ -117,114 +117,167 @@ SlamSnapshot finalSnapshot(const EkfSlam &slam, double time)
     return snapshot;
 }
 
-FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx, const MrclamOptions &opt,
-                    std::string &error)
+EkfSlamOptions filterOptionsFor(const MrclamOptions &opt)
 {
-    FilterRun run;
     EkfSlamOptions fo = opt.filter;
     fo.association.method = opt.association;
-    EkfSlam slam(fo);
+    return fo;
+}
 
-    const std::vector<Event> events = sortedEvents(d, robotIdx);
-    if (events.empty()) {
-        error = "no odometry or measurements in the selected robots";
-        return run;
+// One pass of the filter over the selected robots' events: the filter, each robot's state
+// and what the run records. Its steps share this state, so they are members.
+class FilterReplay {
+public:
+    FilterReplay(const MrclamDataset &d, const MrclamOptions &opt) : d_(d), opt_(opt), slam_(filterOptionsFor(opt)) {}
+
+    // Every robot starts at its ground truth at t0; false (error set) where there is none.
+    bool addRobots(const std::vector<size_t> &robotIdx, double t0, std::string &error)
+    {
+        const double s0 = opt_.initialPoseSigma;
+        for (const size_t r : robotIdx) {
+            const auto &log = d_.robots[r];
+            const auto start = MrclamDataset::interpolate(log.groundTruth, t0, 1.0);
+            if (!start) {
+                error = "no ground truth for robot " + std::to_string(log.robot) + " at the start";
+                return false;
+            }
+            const Eigen::Vector3d pose(start->x, start->y, start->theta);
+            slam_.addRobot(log.robot, pose, Eigen::Vector3d(s0 * s0, s0 * s0, s0 * s0).asDiagonal(), t0);
+            robots_[static_cast<int>(r)] = {log.robot, t0, 0.0, 0.0, pose};
+        }
+        for (const auto &[r, rs] : robots_)
+            inRun_.insert(rs.id);
+        nextSample_ = t0;
+        lastDuplicateCheck_ = t0;
+        return true;
     }
-    const double t0 = events.front().time;
-    const double tEnd = opt.endTime > 0 ? t0 + opt.endTime : std::numeric_limits<double>::infinity();
 
+    // Handles events[e] (an odometry command, or a batch of measurements); returns the
+    // index of the next event.
+    size_t handle(const std::vector<Event> &events, size_t e)
+    {
+        const Event ev = events[e];
+        sampleUpTo(ev.time);
+        const auto &log = d_.robots[static_cast<size_t>(ev.robot)];
+        if (ev.kind == 0) {
+            advance(ev.robot, ev.time);
+            auto &rs = robots_[ev.robot];
+            rs.v = log.odometry[ev.index].v;
+            rs.omega = log.odometry[ev.index].omega;
+            return e + 1;
+        }
+        // All measurements of this robot at this instant form one batch.
+        std::vector<PointObservation> points;
+        std::vector<RobotObservation> sightings;
+        const size_t next = collectBatch(events, e, log, opt_, inRun_, points, sightings, run_.rejected);
+        advance(ev.robot, ev.time);
+        observe(log.robot, ev.time, points, sightings);
+        return next;
+    }
+
+    FilterRun finish(double lastTime)
+    {
+        if (opt_.association != AssociationMethod::KnownIds)
+            slam_.mergeDuplicates();
+        run_.snapshot = finalSnapshot(slam_, lastTime);
+        return std::move(run_);
+    }
+
+private:
     struct RobotState {
         int id;
         double lastTime;
         double v = 0.0, omega = 0.0;
         Eigen::Vector3d deadReckoning;
     };
-    std::map<int, RobotState> robots; // dataset index → state
-    const double s0 = opt.initialPoseSigma;
-    for (const size_t r : robotIdx) {
-        const auto &log = d.robots[r];
-        const auto start = MrclamDataset::interpolate(log.groundTruth, t0, 1.0);
-        if (!start) {
-            error = "no ground truth for robot " + std::to_string(log.robot) + " at the start";
-            return run;
-        }
-        const Eigen::Vector3d pose(start->x, start->y, start->theta);
-        slam.addRobot(log.robot, pose, Eigen::Vector3d(s0 * s0, s0 * s0, s0 * s0).asDiagonal(), t0);
-        robots[static_cast<int>(r)] = {log.robot, t0, 0.0, 0.0, pose};
-    }
-    auto advance = [&](int r, double t) {
-        auto &rs = robots[r];
+
+    // Predicts robot r (dataset index) and its dead reckoning forward to t with the
+    // command in force.
+    void advance(int r, double t)
+    {
+        auto &rs = robots_[r];
         const double dt = t - rs.lastTime;
         if (dt <= 0.0)
             return;
         const auto u = OdometryIncrement::fromVelocity(rs.v, rs.omega, dt);
-        slam.predict(rs.id, u, t);
+        slam_.predict(rs.id, u, t);
         rs.deadReckoning = DifferentialDriveModel::predict(rs.deadReckoning, u);
         rs.lastTime = t;
-    };
-    double nextSample = t0;
-    auto sampleUpTo = [&](double t) {
-        while (nextSample <= t) {
-            for (const auto &[r, rs] : robots) {
-                const auto gt = MrclamDataset::interpolate(d.robots[static_cast<size_t>(r)].groundTruth, nextSample);
+    }
+
+    // Records the trajectory samples (filter and dead reckoning against ground truth) due
+    // up to t, every trajectoryPeriod.
+    void sampleUpTo(double t)
+    {
+        while (nextSample_ <= t) {
+            for (const auto &[r, rs] : robots_) {
+                const auto gt = MrclamDataset::interpolate(d_.robots[static_cast<size_t>(r)].groundTruth, nextSample_);
                 if (!gt)
                     continue;
                 const Eigen::Vector3d truth(gt->x, gt->y, gt->theta);
-                run.samples[rs.id].push_back({nextSample, slam.robotPose(rs.id), truth, slam.robotCovariance(rs.id)});
-                run.deadReckoning[rs.id].push_back({nextSample, rs.deadReckoning, truth, Eigen::Matrix3d::Zero()});
+                run_.samples[rs.id].push_back({nextSample_, slam_.robotPose(rs.id), truth, slam_.robotCovariance(rs.id)});
+                run_.deadReckoning[rs.id].push_back({nextSample_, rs.deadReckoning, truth, Eigen::Matrix3d::Zero()});
             }
-            nextSample += opt.trajectoryPeriod;
+            nextSample_ += opt_.trajectoryPeriod;
         }
-    };
-    std::set<int> inRun;
-    for (const auto &[r, rs] : robots)
-        inRun.insert(rs.id);
-    double lastDuplicateCheck = t0;
+    }
 
-    for (size_t e = 0; e < events.size();) {
-        const Event ev = events[e];
-        if (ev.time > tEnd)
-            break;
-        sampleUpTo(ev.time);
-        const auto &log = d.robots[static_cast<size_t>(ev.robot)];
-        if (ev.kind == 0) {
-            advance(ev.robot, ev.time);
-            auto &rs = robots[ev.robot];
-            rs.v = log.odometry[ev.index].v;
-            rs.omega = log.odometry[ev.index].omega;
-            ++e;
-            continue;
-        }
-        // All measurements of this robot at this instant form one batch.
-        std::vector<PointObservation> points;
-        std::vector<RobotObservation> sightings;
-        e = collectBatch(events, e, log, opt, inRun, points, sightings, run.rejected);
-        advance(ev.robot, ev.time);
+    // One batch into the filter (timed): landmark points, then sightings of robots (each
+    // sighted robot predicted to the same instant first), then the periodic duplicate merge.
+    void observe(int robot, double time, const std::vector<PointObservation> &points,
+                 const std::vector<RobotObservation> &sightings)
+    {
         const auto started = std::chrono::steady_clock::now();
         if (!points.empty()) {
-            slam.observePoints(log.robot, ev.time, points);
-            ++run.observeCalls;
+            slam_.observePoints(robot, time, points);
+            ++run_.observeCalls;
         }
         if (!sightings.empty()) {
             for (const auto &s : sightings)
-                for (auto &[r, rs] : robots)
+                for (auto &[r, rs] : robots_)
                     if (rs.id == s.targetRobot)
-                        advance(r, ev.time);
-            slam.observeRobots(log.robot, ev.time, sightings);
-            ++run.observeCalls;
+                        advance(r, time);
+            slam_.observeRobots(robot, time, sightings);
+            ++run_.observeCalls;
         }
-        if (opt.association != AssociationMethod::KnownIds &&
-            ev.time - lastDuplicateCheck > opt.duplicateCheckPeriod) {
-            slam.mergeDuplicates();
-            lastDuplicateCheck = ev.time;
+        if (opt_.association != AssociationMethod::KnownIds &&
+            time - lastDuplicateCheck_ > opt_.duplicateCheckPeriod) {
+            slam_.mergeDuplicates();
+            lastDuplicateCheck_ = time;
         }
-        run.observeSeconds +=
+        run_.observeSeconds +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     }
-    if (opt.association != AssociationMethod::KnownIds)
-        slam.mergeDuplicates();
-    run.snapshot = finalSnapshot(slam, events.back().time);
-    return run;
+
+    const MrclamDataset &d_;
+    const MrclamOptions &opt_;
+    EkfSlam slam_;
+    std::map<int, RobotState> robots_; // dataset index → state
+    std::set<int> inRun_;              // robot IDs in this filter
+    FilterRun run_;
+    double nextSample_ = 0.0;
+    double lastDuplicateCheck_ = 0.0;
+};
+
+FilterRun runFilter(const MrclamDataset &d, const std::vector<size_t> &robotIdx, const MrclamOptions &opt,
+                    std::string &error)
+{
+    const std::vector<Event> events = sortedEvents(d, robotIdx);
+    if (events.empty()) {
+        error = "no odometry or measurements in the selected robots";
+        return {};
+    }
+    const double t0 = events.front().time;
+    const double tEnd = opt.endTime > 0 ? t0 + opt.endTime : std::numeric_limits<double>::infinity();
+    FilterReplay replay(d, opt);
+    if (!replay.addRobots(robotIdx, t0, error))
+        return {};
+    for (size_t e = 0; e < events.size();) {
+        if (events[e].time > tEnd)
+            break;
+        e = replay.handle(events, e);
+    }
+    return replay.finish(events.back().time);
 }
 
 struct LandmarkScore {
