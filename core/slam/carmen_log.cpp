@@ -55,6 +55,68 @@ void carmenBeamGeometry(int beams, double &angleMin, double &angleStep)
     angleStep = beams > 1 ? (beams % 2 == 1 ? std::numbers::pi / (beams - 1) : std::numbers::pi / beams) : 0.0;
 }
 
+namespace {
+
+// A FLASER line: n ranges, then x y θ odom_x odom_y odom_θ timestamp. Lines that cannot
+// be used are counted in log.skipped by reason. The first scan fixes the beam count (and
+// the beam geometry).
+void readFlaser(const std::vector<std::string_view> &items, CarmenLog &log, int &beams)
+{
+    int n = 0;
+    if (items.size() < 2 || !toInt(items[1], n) || n <= 0 || items.size() < static_cast<size_t>(n) + 2 + 7) {
+        ++log.skipped["FLASER line too short or bad beam count"];
+        return;
+    }
+    if (beams >= 0 && n != beams) {
+        ++log.skipped["FLASER beam count differs from the first scan"];
+        return;
+    }
+    CarmenScan s;
+    s.ranges.resize(static_cast<size_t>(n));
+    bool ok = true;
+    for (int i = 0; i < n && ok; ++i)
+        ok = toDouble(items[static_cast<size_t>(2 + i)], s.ranges[static_cast<size_t>(i)]);
+    const size_t p = static_cast<size_t>(2 + n);
+    double v[7];
+    for (int k = 0; k < 7 && ok; ++k)
+        ok = toDouble(items[p + static_cast<size_t>(k)], v[k]);
+    if (!ok || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]) || !std::isfinite(v[6])) {
+        ++log.skipped["FLASER number not readable"];
+        return;
+    }
+    if (!log.scans.empty() && v[6] < log.scans.back().time) {
+        ++log.skipped["FLASER timestamp goes backwards"];
+        return;
+    }
+    s.pose = {v[0], v[1], v[2]};
+    s.odometry = {v[3], v[4], v[5]};
+    s.time = v[6];
+    if (beams < 0) {
+        beams = n;
+        carmenBeamGeometry(n, log.angleMin, log.angleStep);
+    }
+    log.scans.push_back(std::move(s));
+}
+
+// One message (non-empty, not a comment): PARAM into log.params, ODOM and the other
+// messages only counted, FLASER a scan.
+void readMessage(const std::vector<std::string_view> &items, CarmenLog &log, int &beams)
+{
+    const std::string_view type = items[0];
+    if (type == "PARAM") {
+        if (items.size() >= 3)
+            log.params[std::string(items[1])] = std::string(items[2]);
+    } else if (type == "ODOM") {
+        ++log.odometryMessages;
+    } else if (type != "FLASER") {
+        ++log.otherMessages;
+    } else {
+        readFlaser(items, log, beams);
+    }
+}
+
+} // namespace
+
 std::optional<std::string> loadCarmenLog(const std::string &path, CarmenLog &log)
 {
     log = {};
@@ -100,56 +162,7 @@ std::optional<std::string> loadCarmenLog(const std::string &path, CarmenLog &log
         tok.split(line);
         if (tok.items.empty() || tok.items[0].starts_with("#"))
             continue;
-        const std::string_view type = tok.items[0];
-        if (type == "PARAM") {
-            if (tok.items.size() >= 3)
-                log.params[std::string(tok.items[1])] = std::string(tok.items[2]);
-            continue;
-        }
-        if (type == "ODOM") {
-            ++log.odometryMessages;
-            continue;
-        }
-        if (type != "FLASER") {
-            ++log.otherMessages;
-            continue;
-        }
-        int n = 0;
-        if (tok.items.size() < 2 || !toInt(tok.items[1], n) || n <= 0 ||
-            tok.items.size() < static_cast<size_t>(n) + 2 + 7) {
-            ++log.skipped["FLASER line too short or bad beam count"];
-            continue;
-        }
-        if (beams >= 0 && n != beams) {
-            ++log.skipped["FLASER beam count differs from the first scan"];
-            continue;
-        }
-        CarmenScan s;
-        s.ranges.resize(static_cast<size_t>(n));
-        bool ok = true;
-        for (int i = 0; i < n && ok; ++i)
-            ok = toDouble(tok.items[static_cast<size_t>(2 + i)], s.ranges[static_cast<size_t>(i)]);
-        const size_t p = static_cast<size_t>(2 + n);
-        double v[7];
-        for (int k = 0; k < 7 && ok; ++k)
-            ok = toDouble(tok.items[p + static_cast<size_t>(k)], v[k]);
-        if (!ok || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]) ||
-            !std::isfinite(v[6])) {
-            ++log.skipped["FLASER number not readable"];
-            continue;
-        }
-        if (!log.scans.empty() && v[6] < log.scans.back().time) {
-            ++log.skipped["FLASER timestamp goes backwards"];
-            continue;
-        }
-        s.pose = {v[0], v[1], v[2]};
-        s.odometry = {v[3], v[4], v[5]};
-        s.time = v[6];
-        if (beams < 0) {
-            beams = n;
-            carmenBeamGeometry(n, log.angleMin, log.angleStep);
-        }
-        log.scans.push_back(std::move(s));
+        readMessage(tok.items, log, beams);
     }
     const bool readError = gzeof(f) == 0;
     int code = 0;
