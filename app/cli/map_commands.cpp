@@ -28,15 +28,6 @@ using namespace cairn::maps;
 
 constexpr int kOk = kExitOk, kFailed = kExitFailed;
 
-QTextStream &err() {
-  static QTextStream s(stderr);
-  return s;
-}
-QTextStream &out() {
-  static QTextStream s(stdout);
-  return s;
-}
-
 int failure(const char *command, const std::string &message) {
   err() << "cairn " << command << ": " << QString::fromStdString(message) << "\n";
   err().flush();

@@ -6,6 +6,16 @@
 
 namespace cairn::cli {
 
+QTextStream &out() {
+  static QTextStream s(stdout);
+  return s;
+}
+
+QTextStream &err() {
+  static QTextStream s(stderr);
+  return s;
+}
+
 OptionParser::OptionParser(CommandSpec spec) : spec_(std::move(spec)) {}
 
 const OptionSpec *OptionParser::find(const QString &name) const {

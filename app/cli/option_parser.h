@@ -7,6 +7,7 @@
 #include <QHash>
 #include <QString>
 #include <QStringList>
+#include <QTextStream>
 
 #include <optional>
 #include <vector>
@@ -14,6 +15,10 @@
 namespace cairn::cli {
 
 constexpr int kExitOk = 0, kExitFailed = 1, kExitBadUsage = 2;
+
+/// The subcommands' standard output and standard error: one stream each for the process.
+QTextStream &out();
+QTextStream &err();
 
 struct OptionSpec {
   const char *name;                     ///< without the dashes

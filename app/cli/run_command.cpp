@@ -12,16 +12,6 @@ namespace cairn::cli {
 
 namespace {
 
-QTextStream &err() {
-  static QTextStream s(stderr);
-  return s;
-}
-
-QTextStream &out() {
-  static QTextStream s(stdout);
-  return s;
-}
-
 const CommandSpec &runSpec() {
   static const CommandSpec spec{
       "run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"

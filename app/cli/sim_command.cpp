@@ -17,11 +17,6 @@ namespace cairn::cli {
 
 namespace {
 
-QTextStream &err() {
-  static QTextStream s(stderr);
-  return s;
-}
-
 int fail(const QString &message, int code) {
   err() << "cairn sim: " << message << "\n";
   err().flush();

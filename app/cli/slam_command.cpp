@@ -11,17 +11,8 @@
 
 namespace {
 
-QTextStream &err()
-{
-    static QTextStream s(stderr);
-    return s;
-}
-
-QTextStream &out()
-{
-    static QTextStream s(stdout);
-    return s;
-}
+using cairn::cli::err;
+using cairn::cli::out;
 
 const cairn::cli::CommandSpec &slamSpec()
 {

@@ -19,15 +19,6 @@ namespace cairn::cli {
 
 namespace {
 
-QTextStream &out() {
-  static QTextStream s(stdout);
-  return s;
-}
-QTextStream &err() {
-  static QTextStream s(stderr);
-  return s;
-}
-
 std::optional<StoreSettings> parseDatabase(const QString &uri, bool readOnly) {
   QString error;
   auto settings = StoreSettings::fromUri(uri, &error);

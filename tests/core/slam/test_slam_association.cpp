@@ -6,7 +6,7 @@
 #include "slam/ekf_slam.h"
 #include "slam/line_model.h"
 #include "slam/range_bearing_model.h"
-#include "slam/slam_test_helpers.h"
+#include "core/slam/slam_test_helpers.h"
 
 #include <QtTest>
 

@@ -5,7 +5,7 @@
 #include "slam/ekf_slam.h"
 #include "slam/ekf_state.h"
 #include "slam/range_bearing_model.h"
-#include "slam/slam_test_helpers.h"
+#include "core/slam/slam_test_helpers.h"
 
 #include <QtTest>
 

@@ -2,7 +2,7 @@
 // skipped beams with counted reasons, outliers, and the fit covariance against Monte Carlo.
 
 #include "slam/laser_line_extractor.h"
-#include "slam/laser_test_helpers.h"
+#include "core/slam/laser_test_helpers.h"
 #include "slam/line_fit.h"
 #include "slam/line_model.h"
 

@@ -8,7 +8,7 @@
 #include "slam/plane_model.h"
 #include "slam/range_bearing_model.h"
 #include "slam/robot_range_bearing_model.h"
-#include "slam/slam_test_helpers.h"
+#include "core/slam/slam_test_helpers.h"
 
 #include <QtTest>
 

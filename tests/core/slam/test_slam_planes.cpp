@@ -9,7 +9,7 @@
 #include "slam/plane_extractor.h"
 
 #include <stdexcept>
-#include "slam/plane_test_helpers.h"
+#include "core/slam/plane_test_helpers.h"
 
 #include <Eigen/Eigenvalues>
 #include <QtTest>

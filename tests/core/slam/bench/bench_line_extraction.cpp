@@ -9,7 +9,7 @@
 
 #include "slam/ekf_slam.h"
 #include "slam/laser_line_extractor.h"
-#include "slam/laser_test_helpers.h"
+#include "core/slam/laser_test_helpers.h"
 #include "slam/line_model.h"
 
 #include <benchmark/benchmark.h>

@@ -5,7 +5,7 @@
 // floor in view, ray noise σ(r) = 3 mm + 2.5 mm/m² r², 5 % outliers.
 
 #include "slam/plane_extractor.h"
-#include "slam/plane_test_helpers.h"
+#include "core/slam/plane_test_helpers.h"
 
 #include <benchmark/benchmark.h>
 
