@@ -8,21 +8,31 @@
 
 namespace cairn::testing {
 
+/// A report packet from `robot` to the console: `packetName` of `layout` encoded from
+/// `inputs` (fails the run if the layout has no such packet or the inputs do not encode).
+inline Packet reportPacket(const ProtocolLayoutPtr &layout, uint8_t robot, const char *packetName, const FieldInputs &inputs) {
+  const PacketLayout *packetLayout = layout->findByName(packetName);
+  if (!packetLayout) qFatal("no packet %s in the layout", packetName);
+  const EncodedPayload encoded = encodePayload(*packetLayout, inputs);
+  if (!encoded.ok()) qFatal("cannot encode %s: %s", packetName, encoded.error.c_str());
+  Packet packet;
+  packet.kind = PacketKind::Report;
+  packet.dst = frame::kConsoleId;
+  packet.src = robot;
+  packet.type = packetLayout->type;
+  packet.setPayload(encoded.bytes);
+  return packet;
+}
+
+/// reportPacket() decoded again, as the coordinator hands a report out.
 inline DecodedReport makeReport(const ProtocolLayoutPtr &layout, uint8_t robot, const char *packetName,
                                 const FieldInputs &inputs, qint64 receivedAtMs) {
   DecodedReport report;
+  report.packet = reportPacket(layout, robot, packetName, inputs);
   report.packetLayout = layout->findByName(packetName);
-  if (!report.packetLayout) qFatal("no packet %s in the layout", packetName);
-  const EncodedPayload encoded = encodePayload(*report.packetLayout, inputs);
-  if (!encoded.ok()) qFatal("cannot encode %s: %s", packetName, encoded.error.c_str());
   report.robot = robot;
   report.receivedAtMs = receivedAtMs;
   report.layout = layout;
-  report.packet.kind = PacketKind::Report;
-  report.packet.dst = frame::kConsoleId;
-  report.packet.src = robot;
-  report.packet.type = report.packetLayout->type;
-  report.packet.setPayload(encoded.bytes);
   report.values = decodePayload(*report.packetLayout, report.packet.payload());
   return report;
 }

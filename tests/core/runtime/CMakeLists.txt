@@ -2,7 +2,7 @@
 # links → coordinator → recorder (SQLite) → SLAM thread, without a window.
 function(cairn_add_runtime_test NAME)
   cmake_parse_arguments(R "" "TIMEOUT" "LIBS" ${ARGN})
-  cairn_add_test(${NAME} SOURCES ${NAME}.cpp LIBS cairn_runtime Qt6::Sql ${R_LIBS}
+  cairn_add_test(${NAME} SOURCES ${NAME}.cpp LIBS cairn_runtime cairn_test_support Qt6::Sql ${R_LIBS}
     LABELS integration slow TIMEOUT ${R_TIMEOUT})
   if(TARGET cairn-robot)
     add_dependencies(${NAME} cairn-robot)

@@ -3,26 +3,23 @@
 // (clouds reassembled from their fragments) → SessionRecorder (point_clouds rows in
 // SQLite) and SlamWorker (PlaneExtractor, plane observations) → a SLAM snapshot with at
 // least one plane lying on a true wall of the world (its LINEMAP).
+#include "joined_slam_worker.h"
 #include "runtime/slam_worker.h"
 
-#include "links/link.h"
 #include "maps/line_map_format.h"
-#include "protocol/layout_loader.h"
 #include "store/report_writer.h"
 #include "recording/session_recorder.h"
 #include "store/store_connection.h"
+#include "support/team_harness.h"
 #include "team/coordinator.h"
 
 #include <QElapsedTimer>
-#include <QFileInfo>
-#include <QProcess>
 #include <QSignalSpy>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QtTest>
 
 #include <cmath>
-#include <csignal>
 
 using namespace cairn;
 
@@ -40,13 +37,12 @@ struct Wall {
 class TestDepthPipeline : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
-  QProcess robot_;
   std::vector<Wall> walls_;
 
  private slots:
   void initTestCase() {
     QVERIFY(dir_.isValid());
-    QVERIFY2(QFileInfo::exists(CAIRN_BIN_DIR "/cairn-robot"), "the firmware host build cairn-robot is missing");
+    QVERIFY2(testing::robotProgramProblem().isEmpty(), qPrintable(testing::robotProgramProblem()));
     const auto lines = maps::readLineMapFile(kWorld.toStdString());
     QVERIFY2(lines, lines ? "" : lines.error().c_str());
     const Eigen::Vector2d shift(lines->cornerFrameOffset().x, lines->cornerFrameOffset().y);
@@ -56,49 +52,27 @@ class TestDepthPipeline : public QObject {
   }
 
   void cloudsBecomeWallPlanes() {
-    const QString pty = dir_.filePath(QStringLiteral("robot.pty"));
-    robot_.setProgram(QStringLiteral(CAIRN_BIN_DIR "/cairn-robot"));
-    robot_.setArguments({"--id", QString::number(kRobot), "--pty", "--pty-link", pty, "--eeprom", dir_.filePath("r.eeprom"),
-                         "--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
-                         "--sensors", "laser,depth"});
-    robot_.setProcessChannelMode(QProcess::ForwardedErrorChannel);
-    robot_.start();
-    QVERIFY2(robot_.waitForStarted(5000), qPrintable(robot_.errorString()));
+    testing::TeamHarness team({kRobot,
+                               {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
+                                "--sensors", "laser,depth"},
+                               QStringLiteral("depth.db"),
+                               QStringLiteral("depth pipeline")});
+    QCOMPARE(team.start(), QString());
+    Coordinator &coordinator = *team.coordinator();
+    ReportWriter &writer = *team.writer();
+    SessionRecorder &recorder = *team.recorder();
+    const StoreSettings store = team.store();
 
-    auto settings = LinkSettings::fromUri("serial:" + pty + "@115200");
-    QVERIFY(settings);
-    settings->reconnectMinMs = 50;
-    settings->reconnectMaxMs = 200;
-    Link link(*settings);
-    Coordinator coordinator(builtinRobotLayout());
-    coordinator.addLink(&link);
-
-    const StoreSettings store = StoreSettings::sqliteFile(dir_.filePath(QStringLiteral("depth.db")));
-    ReportWriter writer(store);
-    QCOMPARE(writer.start(), QString());
-    SessionRecorder recorder(store, &writer);
-    QCOMPARE(recorder.begin(QStringLiteral("depth pipeline")), QString());
-    recorder.attachCoordinator(&coordinator);
-
-    // The worker on this thread: its slots are called directly, as the runtime's queued
-    // calls would on the SLAM thread.
-    runtime::SlamWorker worker;
-    std::optional<slam::SlamSnapshot> latest;
-    connect(&worker, &runtime::SlamWorker::snapshotReady, this, [&](const slam::SlamSnapshot &s) { latest = s; });
-    QStringList problems;
-    connect(&worker, &runtime::SlamWorker::problem, this, [&](const QString &m) { problems << m; });
-    bool joined = false;
-    connect(&coordinator, &Coordinator::robotDiscovered, this, [&](uint8_t id) {
-      if (id != kRobot || joined) return;
-      joined = true;  // the scenario's start pose: the filter works in the world frame
-      worker.addRobot(kRobot, kX, kY, kTheta, QDateTime::currentMSecsSinceEpoch() / 1000.0);
-    });
+    testing::JoinedSlamWorker joinedWorker(coordinator, kRobot, kX, kY, kTheta);
+    runtime::SlamWorker &worker = joinedWorker.worker;
+    const std::optional<slam::SlamSnapshot> &latest = joinedWorker.latest;
+    const bool &joined = joinedWorker.joined;
     std::vector<DepthCloud> clouds;
     connect(&coordinator, &Coordinator::depthCloudReceived, this, [&](const DepthCloud &c) {
       clouds.push_back(c);
       if (joined) worker.depthCloud(c);
     });
-    link.start();
+    team.startLink();
 
     // The validation gate needs 4 sightings of a plane: a cloud a second, so 6–8 s.
     auto wallPlanes = [&] {
@@ -135,7 +109,7 @@ class TestDepthPipeline : public QObject {
           qulonglong(s.cloudsComplete), qulonglong(s.cloudsDropped), qulonglong(s.cloudsInconsistent), qulonglong(s.fragments),
           worker.counters().clouds, worker.counters().planeObservations, latest ? latest->planes.size() : 0,
           latest ? latest->lines.size() : 0);
-    QVERIFY2(problems.isEmpty(), qPrintable(problems.join("; ")));
+    QVERIFY2(joinedWorker.problems.isEmpty(), qPrintable(joinedWorker.problems.join("; ")));
     QVERIFY(s.cloudsComplete >= 4);
     QCOMPARE(s.cloudsInconsistent, uint64_t(0));
     QVERIFY(!clouds.empty());
@@ -155,9 +129,7 @@ class TestDepthPipeline : public QObject {
       QVERIFY(q.value(0).toLongLong() >= 4);
       QVERIFY(q.value(1).toLongLong() > 600);
     }
-    recorder.end();
-    ::kill(pid_t(robot_.processId()), SIGTERM);
-    QVERIFY(robot_.waitForFinished(5000));
+    QVERIFY(team.stop());
   }
 };
 

@@ -9,29 +9,26 @@
 // landmark error: map points near the true tags, by signature, with their RMSE.
 #include "runtime/scenario.h"
 #include "runtime/scenario_run.h"
+#include "joined_slam_worker.h"
 #include "runtime/slam_worker.h"
 
-#include "links/link.h"
-#include "protocol/layout_loader.h"
 #include "sim/world.h"
 #include "store/report_writer.h"
 #include "recording/session_recorder.h"
 #include "store/store_connection.h"
+#include "support/team_harness.h"
 #include "team/coordinator.h"
 
 #include <QElapsedTimer>
-#include <QFileInfo>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QProcess>
 #include <QSqlQuery>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
 
 #include <cmath>
-#include <csignal>
 #include <map>
 #include <set>
 
@@ -42,7 +39,7 @@ constexpr uint8_t kRobot = 2;
 // Robot 2 of resources/scenarios/thesis-office.json: the east end of the corridor, facing west.
 constexpr double kX = 19.0, kY = 6.0, kTheta = 3.14159265358979;
 constexpr double kReach = 8.0;  // the firmware range_bearing module's default max_range
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
+const QString kRobotProgram = testing::robotProgram();
 const QString kMaps = QStringLiteral(CAIRN_SOURCE_DIR "/resources/maps");
 const QString kWorld = kMaps + QStringLiteral("/office_lines.xml");
 const QString kLandmarks = kMaps + QStringLiteral("/office_landmarks.txt");
@@ -53,13 +50,12 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 class TestLandmarkPipeline : public QObject {
   Q_OBJECT
   QTemporaryDir dir_;
-  QProcess robot_;
 
  private slots:
   void initTestCase() {
     QStandardPaths::setTestModeEnabled(true);
     QVERIFY(dir_.isValid());
-    QVERIFY2(QFileInfo(kRobotProgram).isExecutable(), "the firmware host build cairn-robot is missing");
+    QVERIFY2(testing::robotProgramProblem().isEmpty(), qPrintable(testing::robotProgramProblem()));
   }
 
   // The shipped worlds' tags hang on walls: each within 15 cm of a wall of its line map,
@@ -128,47 +124,26 @@ class TestLandmarkPipeline : public QObject {
     QVERIFY2(visible.size() >= 4, "the pose sees too few tags for a meaningful test");
     QVERIFY2(visible.size() < truth.size(), "no tag is hidden or out of reach: the visibility check is not tested");
 
-    const QString pty = dir_.filePath(QStringLiteral("robot.pty"));
-    robot_.setProgram(kRobotProgram);
-    robot_.setArguments({"--id", QString::number(kRobot), "--pty", "--pty-link", pty, "--eeprom", dir_.filePath("r.eeprom"),
-                         "--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
-                         "--sensors", "laser,landmarks", "--landmarks", kLandmarks});
-    robot_.setProcessChannelMode(QProcess::ForwardedErrorChannel);
-    robot_.start();
-    QVERIFY2(robot_.waitForStarted(5000), qPrintable(robot_.errorString()));
+    testing::TeamHarness team({kRobot,
+                               {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
+                                "--sensors", "laser,landmarks", "--landmarks", kLandmarks},
+                               QStringLiteral("landmarks.db"),
+                               QStringLiteral("landmark pipeline")});
+    QCOMPARE(team.start(), QString());
+    Coordinator &coordinator = *team.coordinator();
+    ReportWriter &writer = *team.writer();
+    const StoreSettings store = team.store();
 
-    auto settings = LinkSettings::fromUri("serial:" + pty + "@115200");
-    QVERIFY(settings);
-    settings->reconnectMinMs = 50;
-    settings->reconnectMaxMs = 200;
-    Link link(*settings);
-    Coordinator coordinator(builtinRobotLayout());
-    coordinator.addLink(&link);
-
-    const StoreSettings store = StoreSettings::sqliteFile(dir_.filePath(QStringLiteral("landmarks.db")));
-    ReportWriter writer(store);
-    QCOMPARE(writer.start(), QString());
-    SessionRecorder recorder(store, &writer);
-    QCOMPARE(recorder.begin(QStringLiteral("landmark pipeline")), QString());
-    recorder.attachCoordinator(&coordinator);
-
-    runtime::SlamWorker worker;  // on this thread: its slots are called directly
-    std::optional<slam::SlamSnapshot> latest;
-    connect(&worker, &runtime::SlamWorker::snapshotReady, this, [&](const slam::SlamSnapshot &s) { latest = s; });
-    QStringList problems;
-    connect(&worker, &runtime::SlamWorker::problem, this, [&](const QString &m) { problems << m; });
-    bool joined = false;
-    connect(&coordinator, &Coordinator::robotDiscovered, this, [&](uint8_t id) {
-      if (id != kRobot || joined) return;
-      joined = true;  // the start pose: the filter works in the world frame
-      worker.addRobot(kRobot, kX, kY, kTheta, QDateTime::currentMSecsSinceEpoch() / 1000.0);
-    });
+    testing::JoinedSlamWorker joinedWorker(coordinator, kRobot, kX, kY, kTheta);
+    runtime::SlamWorker &worker = joinedWorker.worker;
+    const std::optional<slam::SlamSnapshot> &latest = joinedWorker.latest;
+    const bool &joined = joinedWorker.joined;
     std::vector<RangeBearingSightings> reports;
     connect(&coordinator, &Coordinator::rangeBearingReceived, this, [&](const RangeBearingSightings &s) {
       reports.push_back(s);
       if (joined) worker.rangeBearing(s);
     });
-    link.start();
+    team.startLink();
 
     QElapsedTimer t;
     t.start();  // 5 scans a second; the validation gate needs 4 sightings of a tag
@@ -217,7 +192,7 @@ class TestLandmarkPipeline : public QObject {
     // SLAM: a point on every visible tag, signed with its ID, within 10 cm of the truth.
     qInfo("%zu reports, %d with tags, %zu tags visible; worker: %ld sightings; snapshot: %zu points",
           reports.size(), scansWithTags, visible.size(), worker.counters().landmarkSightings, latest ? latest->points.size() : 0);
-    QVERIFY2(problems.isEmpty(), qPrintable(problems.join("; ")));
+    QVERIFY2(joinedWorker.problems.isEmpty(), qPrintable(joinedWorker.problems.join("; ")));
     QVERIFY(latest);
     QCOMPARE(latest->points.size(), visible.size());
     for (const auto &p : latest->points) {
@@ -239,9 +214,7 @@ class TestLandmarkPipeline : public QObject {
       QCOMPARE(q.value(2).toLongLong(), qint64(visible.size()));
       QVERIFY(q.value(3).toDouble() > 0.5);
     }
-    recorder.end();
-    ::kill(pid_t(robot_.processId()), SIGTERM);
-    QVERIFY(robot_.waitForFinished(5000));
+    QVERIFY(team.stop());
   }
 
   // `cairn run` of a scenario with landmarks: both robots read the tags while they drive,
