@@ -16,6 +16,14 @@ void collect(void *ctx, const cr_packet *p) {
   c->payloads.emplace_back(p->payload, p->payload + p->payload_length);
 }
 
+// A command receiver for robot 5 (the firmware's framer) and what it handed on.
+struct Receiver : Collected {
+  cr_framer f;
+  Receiver() { cr_framer_init(&f, CR_HEADER_COMMAND, 5); }
+  void feed(const uint8_t *bytes, size_t n) { cr_framer_feed(&f, bytes, n, collect, static_cast<Collected *>(this)); }
+  void feed(const std::vector<uint8_t> &bytes) { feed(bytes.data(), bytes.size()); }
+};
+
 std::vector<uint8_t> concat(std::initializer_list<std::vector<uint8_t>> parts) {
   std::vector<uint8_t> out;
   for (const auto &p : parts) out.insert(out.end(), p.begin(), p.end());
@@ -40,29 +48,25 @@ class TestFwFramer : public QObject {
     const auto frame = commandFrame(5, 0x53, {0x2C, 0x01, 0xF4, 0xFF});
     const auto stream = concat({frame, frame, frame});
     for (size_t chunk = 1; chunk <= stream.size(); ++chunk) {
-      cr_framer f;
-      cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-      Collected c;
+      Receiver c;
       for (size_t i = 0; i < stream.size(); i += chunk)
-        cr_framer_feed(&f, stream.data() + i, std::min(chunk, stream.size() - i), collect, &c);
+        c.feed(stream.data() + i, std::min(chunk, stream.size() - i));
       QCOMPARE(c.packets.size(), size_t(3));
       QCOMPARE(c.payloads[2], (std::vector<uint8_t>{0x2C, 0x01, 0xF4, 0xFF}));
       QCOMPARE(int(c.packets[0].type), 0x53);
       QCOMPARE(int(c.packets[0].src), 254);
-      QCOMPARE(f.stats.accepted, uint32_t(3));
-      QCOMPARE(f.stats.garbage, uint32_t(0));
+      QCOMPARE(c.f.stats.accepted, uint32_t(3));
+      QCOMPARE(c.f.stats.garbage, uint32_t(0));
     }
   }
 
   void skipsGarbageAndCountsIt() {
     const auto frame = commandFrame(5, 0x51, {3});
     const auto stream = concat({{0x00, 0x11, 0x23, 0x42, 0x2A, 0x2A}, frame});
-    cr_framer f;
-    cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-    Collected c;
-    cr_framer_feed(&f, stream.data(), stream.size(), collect, &c);
+    Receiver c;
+    c.feed(stream);
     QCOMPARE(c.packets.size(), size_t(1));
-    QCOMPARE(f.stats.garbage, uint32_t(6));
+    QCOMPARE(c.f.stats.garbage, uint32_t(6));
   }
 
   void findsAGoodFrameInsideABadChecksumFrame() {
@@ -73,53 +77,45 @@ class TestFwFramer : public QObject {
     stream.insert(stream.end(), good.begin(), good.end());
     while (stream.size() < 25) stream.push_back(0x00);
     stream.push_back(0xEE);  // wrong checksum
-    cr_framer f;
-    cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-    Collected c;
-    for (uint8_t b : stream) cr_framer_feed(&f, &b, 1, collect, &c);
+    Receiver c;
+    for (uint8_t b : stream) c.feed(&b, 1);
     QCOMPARE(c.packets.size(), size_t(1));
     QCOMPARE(int(c.packets[0].type), 0x54);
     QCOMPARE(c.payloads[0], std::vector<uint8_t>{1});
-    QCOMPARE(f.stats.bad_checksum, uint32_t(1));
+    QCOMPARE(c.f.stats.bad_checksum, uint32_t(1));
   }
 
   void rejectsImpossibleSizesAndResumes() {
     const auto good = commandFrame(5, 0x51, {2});
     for (uint8_t size : {uint8_t(0), uint8_t(1)}) {
       const auto stream = concat({{0x23, 0x23, 5, size}, good});
-      cr_framer f;
-      cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-      Collected c;
-      cr_framer_feed(&f, stream.data(), stream.size(), collect, &c);
+      Receiver c;
+      c.feed(stream);
       QCOMPARE(c.packets.size(), size_t(1));
-      QCOMPARE(f.stats.bad_size, uint32_t(1));
+      QCOMPARE(c.f.stats.bad_size, uint32_t(1));
     }
   }
 
   void filtersByDestination() {
     const auto stream = concat({commandFrame(9, 0x51, {1}), commandFrame(5, 0x51, {2}), commandFrame(0, 0x51, {3}),
                                 commandFrame(6, 0x51, {4})});
-    cr_framer f;
-    cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-    Collected c;
-    cr_framer_feed(&f, stream.data(), stream.size(), collect, &c);
+    Receiver c;
+    c.feed(stream);
     QCOMPARE(c.packets.size(), size_t(2));
     QCOMPARE(c.payloads[0], std::vector<uint8_t>{2});
     QCOMPARE(c.payloads[1], std::vector<uint8_t>{3});  // broadcast
-    QCOMPARE(f.stats.wrong_destination, uint32_t(2));
-    QCOMPARE(f.stats.garbage, uint32_t(0));  // a foreign frame is skipped whole
+    QCOMPARE(c.f.stats.wrong_destination, uint32_t(2));
+    QCOMPARE(c.f.stats.garbage, uint32_t(0));  // a foreign frame is skipped whole
   }
 
   void ignoresReportsOnTheCommandChannel() {
     std::vector<uint8_t> report(CR_MAX_FRAME);
     const uint8_t p[] = {1, 2, 3};
     report.resize(cr_frame_build(report.data(), CR_HEADER_REPORT, 5, 7, 0x02, p, 3));
-    cr_framer f;
-    cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-    Collected c;
-    cr_framer_feed(&f, report.data(), report.size(), collect, &c);
+    Receiver c;
+    c.feed(report);
     QCOMPARE(c.packets.size(), size_t(0));
-    QCOMPARE(f.stats.garbage, uint32_t(report.size()));
+    QCOMPARE(c.f.stats.garbage, uint32_t(report.size()));
   }
 
   void largestFrameFits() {
@@ -127,10 +123,8 @@ class TestFwFramer : public QObject {
     for (size_t i = 0; i < payload.size(); ++i) payload[i] = uint8_t(i);
     const auto frame = commandFrame(5, 0x55, payload);
     QCOMPARE(frame.size(), size_t(260));
-    cr_framer f;
-    cr_framer_init(&f, CR_HEADER_COMMAND, 5);
-    Collected c;
-    cr_framer_feed(&f, frame.data(), frame.size(), collect, &c);
+    Receiver c;
+    c.feed(frame);
     QCOMPARE(c.packets.size(), size_t(1));
     QCOMPARE(c.payloads[0], payload);
   }

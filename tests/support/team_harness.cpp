@@ -70,7 +70,8 @@ bool RobotProcess::stop(int timeoutMs) {
   return false;
 }
 
-TeamHarness::TeamHarness(Options options) : options_(std::move(options)), robot_(options_.robot, options_.robotArguments) {}
+TeamHarness::TeamHarness(uint8_t robot, QStringList robotArguments, QString databaseFile, QString sessionName)
+    : databaseFile_(std::move(databaseFile)), sessionName_(std::move(sessionName)), robot_(robot, std::move(robotArguments)) {}
 
 TeamHarness::~TeamHarness() { stop(3000); }
 
@@ -84,12 +85,12 @@ QString TeamHarness::start() {
   link_ = std::make_unique<Link>(*settings);
   coordinator_ = std::make_unique<Coordinator>(builtinRobotLayout());
   coordinator_->addLink(link_.get());
-  if (options_.databaseFile.isEmpty()) return {};
-  store_ = StoreSettings::sqliteFile(filePath(options_.databaseFile));
+  if (databaseFile_.isEmpty()) return {};
+  store_ = StoreSettings::sqliteFile(filePath(databaseFile_));
   writer_ = std::make_unique<ReportWriter>(store_);
   if (const QString e = writer_->start(); !e.isEmpty()) return QStringLiteral("the report writer did not start: %1").arg(e);
   recorder_ = std::make_unique<SessionRecorder>(store_, writer_.get());
-  if (const QString e = recorder_->begin(options_.sessionName); !e.isEmpty()) return QStringLiteral("no session: %1").arg(e);
+  if (const QString e = recorder_->begin(sessionName_); !e.isEmpty()) return QStringLiteral("no session: %1").arg(e);
   recording_ = true;
   recorder_->attachCoordinator(coordinator_.get());
   return {};

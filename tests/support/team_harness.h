@@ -69,13 +69,11 @@ class RobotProcess {
 /// start(), connect to coordinator() (and recordTo()), then startLink().
 class TeamHarness {
  public:
-  struct Options {
-    uint8_t robot = 1;
-    QStringList robotArguments;  ///< after --id, --pty, --pty-link and --eeprom
-    QString databaseFile;        ///< a file name in the temporary folder: record there
-    QString sessionName = QStringLiteral("test");
-  };
-  explicit TeamHarness(Options options);
+  /// Robot `robot` started with `robotArguments` (after --id, --pty, --pty-link and
+  /// --eeprom); with `databaseFile` (a file name in the temporary folder) the reports are
+  /// recorded there as session `sessionName`.
+  explicit TeamHarness(uint8_t robot, QStringList robotArguments = {}, QString databaseFile = {},
+                       QString sessionName = QStringLiteral("test"));
   ~TeamHarness();
   TeamHarness(const TeamHarness &) = delete;
   TeamHarness &operator=(const TeamHarness &) = delete;
@@ -98,7 +96,7 @@ class TeamHarness {
   QString filePath(const QString &name) const { return robot_.filePath(name); }
 
  private:
-  Options options_;
+  QString databaseFile_, sessionName_;
   RobotProcess robot_;
   std::unique_ptr<Link> link_;
   std::unique_ptr<Coordinator> coordinator_;

@@ -27,6 +27,13 @@ std::vector<uint8_t> frameOf(PacketKind kind, uint8_t dst, uint8_t src, uint8_t 
   return buildFrame(kind, dst, src, type, payload);
 }
 
+// Feeds `stream` to `framer` `chunk` bytes at a time, then finishes it.
+void feedInChunks(PacketFramer &framer, const std::vector<uint8_t> &stream, std::size_t chunk, Collected &c) {
+  for (std::size_t pos = 0; pos < stream.size(); pos += chunk)
+    framer.feed(std::span(stream).subspan(pos, std::min(chunk, stream.size() - pos)), c.sink);
+  framer.finish(c.sink);
+}
+
 void append(std::vector<uint8_t> &to, const std::vector<uint8_t> &bytes) { to.insert(to.end(), bytes.begin(), bytes.end()); }
 
 // The obviously correct reference: at each position, take a complete valid frame or move one byte on.
@@ -71,9 +78,7 @@ class TestPacketFramer : public QObject {
     for (std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{64}, stream.size()}) {
       PacketFramer framer;
       Collected c;
-      for (std::size_t pos = 0; pos < stream.size(); pos += chunk)
-        framer.feed(std::span(stream).subspan(pos, std::min(chunk, stream.size() - pos)), c.sink);
-      framer.finish(c.sink);
+      feedInChunks(framer, stream, chunk, c);
       QCOMPARE(c.packets.size(), std::size_t{20});
       for (int i = 0; i < 20; ++i) {
         QCOMPARE(c.packets[static_cast<std::size_t>(i)].src, uint8_t(i + 1));
@@ -109,9 +114,7 @@ class TestPacketFramer : public QObject {
     for (std::size_t chunk : {std::size_t{1}, std::size_t{5}, stream.size()}) {
       PacketFramer framer;
       Collected c;
-      for (std::size_t pos = 0; pos < stream.size(); pos += chunk)
-        framer.feed(std::span(stream).subspan(pos, std::min(chunk, stream.size() - pos)), c.sink);
-      framer.finish(c.sink);
+      feedInChunks(framer, stream, chunk, c);
       QCOMPARE(c.packets.size(), std::size_t{2});
       QCOMPARE(c.packets[0].type, uint8_t{0x32});
       QCOMPARE(c.offsets[0], uint64_t{4});

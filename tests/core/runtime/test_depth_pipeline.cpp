@@ -52,11 +52,10 @@ class TestDepthPipeline : public QObject {
   }
 
   void cloudsBecomeWallPlanes() {
-    testing::TeamHarness team({kRobot,
-                               {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
-                                "--sensors", "laser,depth"},
-                               QStringLiteral("depth.db"),
-                               QStringLiteral("depth pipeline")});
+    testing::TeamHarness team(kRobot,
+                              {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
+                               "--sensors", "laser,depth"},
+                              QStringLiteral("depth.db"), QStringLiteral("depth pipeline"));
     QCOMPARE(team.start(), QString());
     Coordinator &coordinator = *team.coordinator();
     ReportWriter &writer = *team.writer();

@@ -124,11 +124,10 @@ class TestLandmarkPipeline : public QObject {
     QVERIFY2(visible.size() >= 4, "the pose sees too few tags for a meaningful test");
     QVERIFY2(visible.size() < truth.size(), "no tag is hidden or out of reach: the visibility check is not tested");
 
-    testing::TeamHarness team({kRobot,
-                               {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
-                                "--sensors", "laser,landmarks", "--landmarks", kLandmarks},
-                               QStringLiteral("landmarks.db"),
-                               QStringLiteral("landmark pipeline")});
+    testing::TeamHarness team(kRobot,
+                              {"--world", kWorld, "--pose", QStringLiteral("%1,%2,%3").arg(kX).arg(kY).arg(kTheta, 0, 'g', 12),
+                               "--sensors", "laser,landmarks", "--landmarks", kLandmarks},
+                              QStringLiteral("landmarks.db"), QStringLiteral("landmark pipeline"));
     QCOMPARE(team.start(), QString());
     Coordinator &coordinator = *team.coordinator();
     ReportWriter &writer = *team.writer();

@@ -4,11 +4,11 @@
 // (resources/maps/office_lines.xml, the plan's walls). The walls stay fixed — nothing is
 // mapped — the scan lines pair with them, and the pose follows the truth in the world frame
 // (no alignment: a prior map fixes the frame). A broken line-map file is refused by name.
+#include "office_door_scenario.h"
 #include "runtime/scenario.h"
 #include "runtime/scenario_run.h"
 
 #include <QFile>
-#include <QFileInfo>
 #include <QJsonObject>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -17,16 +17,8 @@
 using namespace cairn::runtime;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
-const QString kMaps = QStringLiteral(CAIRN_SOURCE_DIR "/resources/maps");
-
-const QByteArray kScenario = R"({
-  "name": "localize-office",
-  "world": "office_lines.xml",
-  "duration": 60,
-  "robots": [ { "id": 1, "start": [7.0, 6.0, 3.14159265], "seed": 7, "wheel_error": 0.008,
-                "tour": [[2.45, 6.0], [2.45, 9.5]] } ]
-})";
+const QString &kMaps = cairn::testing::kOfficeMaps;
+const QString kName = QStringLiteral("localize-office");
 }  // namespace
 
 class TestLocalizationRun : public QObject {
@@ -43,7 +35,7 @@ class TestLocalizationRun : public QObject {
     f.write("<LINEMAP><LINE rho=\"oops\"");
     f.close();
     QString error;
-    const auto scenario = parseScenario(kScenario, kMaps, QStringLiteral("localize-office"), &error);
+    const auto scenario = cairn::testing::officeDoorScenario(kName, 7, 60, &error);
     QVERIFY2(scenario, qPrintable(error));
     ScenarioRunOptions options;
     options.scenario = *scenario;
@@ -56,10 +48,9 @@ class TestLocalizationRun : public QObject {
   }
 
   void robotIsLocalizedAgainstTheFixedOfficeWalls() {
-    if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-    qputenv("CAIRN_ROBOT_BIN", kRobotProgram.toLocal8Bit());
+    if (const QString problem = cairn::testing::simulateWithRobotProgram(); !problem.isEmpty()) QSKIP(qPrintable(problem));
     QString error;
-    const auto scenario = parseScenario(kScenario, kMaps, QStringLiteral("localize-office"), &error);
+    const auto scenario = cairn::testing::officeDoorScenario(kName, 7, 60, &error);
     QVERIFY2(scenario, qPrintable(error));
     QTemporaryDir dir;
     QVERIFY(dir.isValid());

@@ -6,10 +6,10 @@
 // reckoning alone (the same robot, seed and tour) it must end up clearly farther from it.
 // Plus the pose-composition helpers the correction is built from.
 #include "slam/pose_composition.h"
+#include "office_door_scenario.h"
 #include "runtime/scenario.h"
 #include "runtime/scenario_run.h"
 
-#include <QFileInfo>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -19,17 +19,8 @@
 using namespace cairn::runtime;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
-const QString kMaps = QStringLiteral(CAIRN_SOURCE_DIR "/resources/maps");
-
 // Start in the corridor facing west; the last waypoint is in the room north of the door at x = 2.45.
-const QByteArray kScenario = R"({
-  "name": "door-drift",
-  "world": "office_lines.xml",
-  "duration": 80,
-  "robots": [ { "id": 1, "start": [7.0, 6.0, 3.14159265], "seed": 5, "wheel_error": 0.008,
-                "tour": [[2.45, 6.0], [2.45, 9.5]] } ]
-})";
+const QString kName = QStringLiteral("door-drift");
 constexpr double kTolerance = 0.25;  // [m] the true position at arrival, a robot's radius-ish
 
 ScenarioRunResult drive(const Scenario &scenario, bool correction, const QString &db) {
@@ -62,10 +53,9 @@ class TestPoseCorrectedTour : public QObject {
   }
 
   void correctedTourReachesTheRoomBehindTheDoor() {
-    if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-    qputenv("CAIRN_ROBOT_BIN", kRobotProgram.toLocal8Bit());
+    if (const QString problem = cairn::testing::simulateWithRobotProgram(); !problem.isEmpty()) QSKIP(qPrintable(problem));
     QString error;
-    const auto scenario = parseScenario(kScenario, kMaps, QStringLiteral("door-drift"), &error);
+    const auto scenario = cairn::testing::officeDoorScenario(kName, 5, 80, &error);
     QVERIFY2(scenario, qPrintable(error));
     QTemporaryDir dir;
     QVERIFY(dir.isValid());

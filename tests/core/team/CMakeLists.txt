@@ -1,5 +1,5 @@
 cairn_add_test(test_coordinator SOURCES test_coordinator.cpp LIBS cairn_team cairn_test_support LABELS unit)
 if(TARGET cairn-robot)
-  cairn_add_test(test_robot_end_to_end SOURCES test_robot_end_to_end.cpp LIBS cairn_team LABELS integration TIMEOUT 180)
+  cairn_add_test(test_robot_end_to_end SOURCES test_robot_end_to_end.cpp LIBS cairn_team cairn_test_support LABELS integration TIMEOUT 180)
   add_dependencies(test_robot_end_to_end cairn-robot)
 endif()

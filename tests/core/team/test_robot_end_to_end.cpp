@@ -1,16 +1,13 @@
 // End to end over a real pseudo-terminal: the console core (Link + Coordinator) against
 // the firmware host build `cairn-robot`, as a serial radio would connect them.
 #include "protocol/layout_loader.h"
+#include "support/team_harness.h"
 #include "team/coordinator.h"
 
 #include <QElapsedTimer>
-#include <QFileInfo>
-#include <QProcess>
 #include <QSignalSpy>
-#include <QTemporaryDir>
 #include <QtTest>
 
-#include <csignal>
 
 using namespace cairn;
 
@@ -21,24 +18,14 @@ constexpr int kTimeoutMs = 10000;
 
 class TestRobotEndToEnd : public QObject {
   Q_OBJECT
-  QTemporaryDir dir_;
-  QProcess robot_;
-  std::unique_ptr<Link> link_;
-  std::unique_ptr<Coordinator> coordinator_;
+  testing::TeamHarness team_{kRobot, {"--seed", "1"}};
+  Link *link_ = nullptr;
+  Coordinator *coordinator_ = nullptr;
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
   uint8_t compass_ = 0;
   uint8_t deadReckoning_ = 0;
 
-  QString robotBinary() const { return QStringLiteral(CAIRN_BIN_DIR "/cairn-robot"); }
-  QString ptyLink() const { return dir_.filePath("robot.pty"); }
-
-  void startRobot() {
-    robot_.setProgram(robotBinary());
-    robot_.setArguments({"--id", QString::number(kRobot), "--pty", "--pty-link", ptyLink(), "--eeprom", dir_.filePath("robot.eeprom"), "--seed", "1"});
-    robot_.setProcessChannelMode(QProcess::ForwardedErrorChannel);
-    robot_.start();
-    QVERIFY2(robot_.waitForStarted(5000), qPrintable(robot_.errorString()));
-  }
+  void startRobot() { QCOMPARE(team_.robot().start(), QString()); }
 
   QHash<quint64, RequestResult> results_;  ///< every finished request, collected from the start
 
@@ -52,7 +39,7 @@ class TestRobotEndToEnd : public QObject {
   // Counts a report type over a window of real time.
   int countReports(const char *packetName, int ms) {
     int n = 0;
-    auto c = connect(coordinator_.get(), &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
+    auto c = connect(coordinator_, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
       if (r.robot == kRobot && r.packetLayout->name == packetName) ++n;
     });
     QTest::qWait(ms);
@@ -72,23 +59,18 @@ class TestRobotEndToEnd : public QObject {
 
  private slots:
   void initTestCase() {
-    QVERIFY2(QFileInfo::exists(robotBinary()), qPrintable("the firmware host build is missing: " + robotBinary()));
     compass_ = layout_->moduleByName("compass")->id;
     deadReckoning_ = layout_->moduleByName("dead_reckoning")->id;
-    auto settings = LinkSettings::fromUri("serial:" + ptyLink() + "@115200");
-    QVERIFY(settings);
-    settings->reconnectMinMs = 50;
-    settings->reconnectMaxMs = 200;
-    link_ = std::make_unique<Link>(*settings);
-    coordinator_ = std::make_unique<Coordinator>(layout_);
-    coordinator_->addLink(link_.get());
-    connect(coordinator_.get(), &Coordinator::requestFinished, this, [this](const RequestResult &r) { results_[r.id] = r; });
+    // The robot starts here; the link (50–200 ms reconnects) only when the first test starts it.
+    QCOMPARE(team_.start(), QString());
+    link_ = team_.link();
+    coordinator_ = team_.coordinator();
+    connect(coordinator_, &Coordinator::requestFinished, this, [this](const RequestResult &r) { results_[r.id] = r; });
   }
 
   void discoversTheRobotByItsBootUpReport() {
-    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
-    startRobot();
-    link_->start();  // opens the pty as soon as the robot has made it
+    QSignalSpy discovered(coordinator_, &Coordinator::robotDiscovered);
+    team_.startLink();  // opens the pty as soon as the robot has made it
     QVERIFY(discovered.wait(kTimeoutMs) || discovered.count() > 0);
     QCOMPARE(discovered.at(0).at(0).value<uint8_t>(), kRobot);
     QTRY_VERIFY_WITH_TIMEOUT(coordinator_->robot(kRobot)->bootCount >= 0, kTimeoutMs);
@@ -142,10 +124,9 @@ class TestRobotEndToEnd : public QObject {
   }
 
   void settingsSurviveARestart() {
-    QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
+    QSignalSpy rebooted(coordinator_, &Coordinator::robotRebooted);
     const int bootsBefore = coordinator_->robot(kRobot)->bootCount;
-    robot_.terminate();
-    QVERIFY(robot_.waitForFinished(5000));
+    QVERIFY(team_.robot().stop(5000));
     QVERIFY2(waitLinkState(LinkState::Lost, kTimeoutMs) || link_->state() == LinkState::Connecting,
              qPrintable(toString(link_->state())));
     startRobot();
@@ -165,7 +146,7 @@ class TestRobotEndToEnd : public QObject {
 
   void velocitiesMoveTheOdometry() {
     double x0 = NAN, x1 = NAN;
-    auto c = connect(coordinator_.get(), &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
+    auto c = connect(coordinator_, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
       if (r.robot != kRobot || r.packetLayout->name != "DeadReckoningData") return;
       if (std::isnan(x0)) x0 = r.values.value("x");
       x1 = r.values.value("x");
@@ -184,10 +165,10 @@ class TestRobotEndToEnd : public QObject {
   }
 
   void survivesTheRobotBeingKilled() {
-    QSignalSpy states(link_.get(), &Link::stateChanged);
-    QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
-    robot_.kill();
-    QVERIFY(robot_.waitForFinished(5000));
+    QSignalSpy states(link_, &Link::stateChanged);
+    QSignalSpy rebooted(coordinator_, &Coordinator::robotRebooted);
+    team_.robot().process().kill();
+    QVERIFY(team_.robot().process().waitForFinished(5000));
     QVERIFY(waitLinkState(LinkState::Lost, kTimeoutMs) || link_->state() == LinkState::Connecting);
     QTest::qWait(500);  // the link keeps retrying, nothing crashes
     startRobot();
@@ -200,14 +181,7 @@ class TestRobotEndToEnd : public QObject {
     QVERIFY2(r.ok, qPrintable(r.message));
   }
 
-  void cleanupTestCase() {
-    coordinator_.reset();
-    link_.reset();
-    if (robot_.state() != QProcess::NotRunning) {
-      robot_.terminate();
-      if (!robot_.waitForFinished(3000)) robot_.kill();
-    }
-  }
+  void cleanupTestCase() { team_.stop(3000); }
 };
 
 QTEST_GUILESS_MAIN(TestRobotEndToEnd)
