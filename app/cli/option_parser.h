@@ -32,7 +32,7 @@ struct CommandSpec {
   const char *synopsis;     ///< what follows "cairn NAME" in the usage line
   const char *description;  ///< the text between the usage line and the options (may be empty)
   std::vector<OptionSpec> options;
-  std::vector<PositionalSpec> positionals;  ///< none: positional arguments are bad usage
+  std::vector<PositionalSpec> positionals = {};  ///< none: positional arguments are bad usage
 };
 
 class OptionParser {

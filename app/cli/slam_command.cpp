@@ -229,7 +229,7 @@ int runSlamCommand(const QStringList &args)
     if (!report.ok)
         return fail(QString::fromStdString(report.error), 1);
 
-    if (const int rc = writeReport(report, reportPath, withTrajectories))
+    if (const int rc = ::writeReport(report, reportPath, withTrajectories))
         return rc;
 
     for (const auto &[id, r] : report.robots) {
