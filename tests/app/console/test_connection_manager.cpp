@@ -15,6 +15,8 @@
 #include "widgets/link_status_widget.h"
 #include "widgets/robot_list_widget.h"
 
+#include "support/report_builder.h"
+
 #include <QComboBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -32,16 +34,9 @@ using widgets::ConnectionManagerWidget;
 namespace {
 
 Packet odometryPacket(const ProtocolLayoutPtr &layout, uint8_t robot, int i) {
-  const PacketLayout *pl = layout->findByName("DeadReckoningData");
-  const EncodedPayload enc = encodePayload(*pl, {{"time", {i * 0.05}}, {"x", {i * 0.01}}, {"y", {0.5}}, {"theta", {0.1}},
-                                                  {"v", {0.2}}, {"w", {0}}, {"left_ticks", {double(i)}}, {"right_ticks", {double(i)}}});
-  Packet p;
-  p.kind = PacketKind::Report;
-  p.dst = frame::kConsoleId;
-  p.src = robot;
-  p.type = pl->type;
-  p.setPayload(enc.bytes);
-  return p;
+  return testing::reportPacket(layout, robot, "DeadReckoningData",
+                               {{"time", {i * 0.05}}, {"x", {i * 0.01}}, {"y", {0.5}}, {"theta", {0.1}}, {"v", {0.2}}, {"w", {0}},
+                                {"left_ticks", {double(i)}}, {"right_ticks", {double(i)}}});
 }
 
 }  // namespace

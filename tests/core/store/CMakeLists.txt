@@ -7,7 +7,8 @@ set_tests_properties(store_postgres_start PROPERTIES FIXTURES_SETUP cairn_postgr
 set_tests_properties(store_postgres_stop PROPERTIES FIXTURES_CLEANUP cairn_postgres LABELS integration TIMEOUT 60)
 
 add_library(cairn_store_testing STATIC test_database.cpp test_database.h)
-target_link_libraries(cairn_store_testing PUBLIC cairn_store)
+target_include_directories(cairn_store_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(cairn_store_testing PUBLIC cairn_store Qt6::Sql Qt6::Test)
 
 cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 180)
 add_test(NAME test_store_suite_postgres COMMAND test_store_suite)
@@ -22,8 +23,8 @@ add_dependencies(test_store_crash store_crash_writer)
 
 cairn_add_test(test_store_import
   SOURCES test_store_import.cpp
-  LIBS cairn_cli LABELS integration)
-cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store LABELS slow TIMEOUT 300)
+  LIBS cairn_cli cairn_store_testing LABELS integration)
+cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store_testing LABELS slow TIMEOUT 300)
 
 # Imported datasets (a MRCLAM slice at 20x, a CARMEN log) replay to the same reports; needs the data folder.
 cairn_add_test(test_dataset_replay SOURCES test_dataset_replay.cpp LIBS cairn_recording cairn_fleet LABELS integration TIMEOUT 180)

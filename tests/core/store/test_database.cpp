@@ -1,4 +1,4 @@
-#include "store/test_database.h"
+#include "core/store/test_database.h"
 
 #include "store/store_connection.h"
 
@@ -6,11 +6,27 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
+#include <QSqlQuery>
+#include <QTest>
 
 namespace cairn::test {
 
 namespace {
 QAtomicInteger<int> databaseCounter;
+}
+
+void DatabaseTest::init() {
+  QString skip;
+  db_ = TestDatabase::create(&skip);
+  if (!db_) QSKIP(qPrintable(skip));
+}
+
+void DatabaseTest::cleanup() { db_.reset(); }
+
+qint64 countRows(StoreConnection &c, const QString &table) {
+  QSqlQuery q(c.database());
+  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
+  return q.value(0).toLongLong();
 }
 
 bool postgresRequested() { return qEnvironmentVariable("CAIRN_TEST_STORE_ENGINE") == QLatin1String("postgres"); }

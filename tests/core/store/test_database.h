@@ -4,8 +4,10 @@
 // CAIRN_TEST_PG_DIR/port) and creates a database per test; otherwise an SQLite file in
 // a temporary folder.
 
+#include "store/store_connection.h"
 #include "store/store_settings.h"
 
+#include <QObject>
 #include <QTemporaryDir>
 
 #include <memory>
@@ -32,5 +34,21 @@ class TestDatabase {
 };
 
 bool postgresRequested();
+
+/// The store tests' fixture: a fresh database in `db_` before every test function (the
+/// function is skipped where the engine cannot be used here), dropped after it. A test
+/// class derives from it instead of QObject.
+class DatabaseTest : public QObject {
+  Q_OBJECT
+ protected:
+  std::unique_ptr<TestDatabase> db_;
+
+ private slots:
+  void init();
+  void cleanup();
+};
+
+/// The number of rows in `table`; -1 when the query fails.
+qint64 countRows(StoreConnection &c, const QString &table);
 
 }  // namespace cairn::test

@@ -4,6 +4,7 @@
 // next to its raw packet, and exports as CSV (what `cairn export DB --table
 // generic_reports` writes). Run on SQLite and, with the store_postgres fixture, PostgreSQL.
 #include "core/store/test_database.h"
+#include "support/report_builder.h"
 
 #include "protocol/layout_loader.h"
 #include "recording/session_recorder.h"
@@ -20,47 +21,20 @@
 #include <QtTest>
 
 using namespace cairn;
-using cairn::test::TestDatabase;
+using cairn::test::countRows;
 
 namespace {
 
-qint64 countRows(StoreConnection &c, const QString &table) {
-  QSqlQuery q(c.database());
-  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
-  return q.value(0).toLongLong();
-}
-
 DecodedReport decodedReport(const ProtocolLayoutPtr &layout, const char *packet, const FieldInputs &values, qint64 atMs) {
-  DecodedReport r;
-  r.robot = 7;
-  r.receivedAtMs = atMs;
-  r.layout = layout;
-  r.packetLayout = layout->findByName(packet);
-  if (!r.packetLayout) return r;
-  const auto encoded = encodePayload(*r.packetLayout, values);
-  r.packet.kind = PacketKind::Report;
-  r.packet.dst = 254;
-  r.packet.src = 7;
-  r.packet.type = r.packetLayout->type;
-  r.packet.setPayload(encoded.bytes);
-  r.values = decodePayload(*r.packetLayout, r.packet.payload());
-  return r;
+  return testing::makeReport(layout, 7, packet, values, atMs);
 }
 
 }  // namespace
 
-class TestGenericReports : public QObject {
+class TestGenericReports : public test::DatabaseTest {
   Q_OBJECT
-  std::unique_ptr<TestDatabase> db_;
 
  private slots:
-  void init() {
-    QString skip;
-    db_ = TestDatabase::create(&skip);
-    if (!db_) QSKIP(qPrintable(skip));
-  }
-  void cleanup() { db_.reset(); }
-
   void theDescriptionsCoverEveryReportTable() {
     QCOMPARE(Schema::reportTables(), sensor_tables::reportTableNames());
     QVERIFY(Schema::tables().contains(QStringLiteral("generic_reports")));

@@ -4,7 +4,8 @@
 // errors of a missing database or session. Runs on SQLite, and on PostgreSQL with
 // CAIRN_TEST_STORE_ENGINE=postgres (the CTest fixture).
 
-#include "store/test_database.h"
+#include "core/store/test_database.h"
+#include "support/report_builder.h"
 
 #include "links/link.h"
 #include "links/replay_link_worker.h"
@@ -45,19 +46,7 @@ Seen seen(const DecodedReport &r, qint64 wallMs = 0) {
           r.receivedAtMs, wallMs};
 }
 
-Packet reportPacket(const ProtocolLayoutPtr &layout, uint8_t robot, const char *name, const FieldInputs &values) {
-  const PacketLayout *pl = layout->findByName(name);
-  if (!pl) qFatal("no packet %s", name);
-  const EncodedPayload enc = encodePayload(*pl, values);
-  if (!enc.ok()) qFatal("cannot encode %s: %s", name, enc.error.c_str());
-  Packet p;
-  p.kind = PacketKind::Report;
-  p.dst = frame::kConsoleId;
-  p.src = robot;
-  p.type = pl->type;
-  p.setPayload(enc.bytes);
-  return p;
-}
+using testing::reportPacket;
 
 // The i-th packet of a synthetic session: two robots, odometry and compass.
 Packet syntheticPacket(const ProtocolLayoutPtr &layout, int i) {
@@ -112,9 +101,8 @@ struct Replay {
 
 }  // namespace
 
-class TestReplayLink : public QObject {
+class TestReplayLink : public test::DatabaseTest {
   Q_OBJECT
-  std::unique_ptr<test::TestDatabase> db_;
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
 
   // Records `count` synthetic packets `stepMs` apart as a session; returns its ID.
@@ -136,13 +124,6 @@ class TestReplayLink : public QObject {
   }
 
  private slots:
-  void init() {
-    QString skip;
-    db_ = test::TestDatabase::create(&skip);
-    if (!db_) QSKIP(qPrintable(skip));
-  }
-  void cleanup() { db_.reset(); }
-
   void uriNamesDatabaseSessionAndSpeed() {
     QString error;
     auto s = LinkSettings::fromUri(QStringLiteral("replay:/tmp/run.db#3@4x"), &error);

@@ -3,6 +3,7 @@
 #include "store/carmen_importer.h"
 #include "store/mrclam_importer.h"
 #include "store/schema.h"
+#include "core/store/test_database.h"
 #include "store/store_check.h"
 
 #include <QDir>
@@ -13,6 +14,8 @@
 #include <QtTest>
 
 using namespace cairn;
+
+using cairn::test::countRows;
 
 namespace {
 
@@ -31,12 +34,6 @@ qint64 dataLines(const QString &path) {
     if (!line.isEmpty() && !line.startsWith('#')) ++n;
   }
   return n;
-}
-
-qint64 count(StoreConnection &c, const QString &table) {
-  QSqlQuery q(c.database());
-  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
-  return q.value(0).toLongLong();
 }
 
 }  // namespace
@@ -60,12 +57,12 @@ class TestStoreDatasets : public QObject {
     }
     qInfo("odometry %lld, range-bearing %lld, ground truth %lld", static_cast<long long>(odometry),
           static_cast<long long>(measurements), static_cast<long long>(truth));
-    QCOMPARE(count(c, QStringLiteral("odometry")), odometry);
-    QCOMPARE(count(c, QStringLiteral("range_bearing")), measurements);
-    QCOMPARE(count(c, QStringLiteral("reference_poses")), truth);
-    QCOMPARE(count(c, QStringLiteral("reference_landmarks")), dataLines(dir + QStringLiteral("/Landmark_Groundtruth.dat")));
-    QCOMPARE(count(c, QStringLiteral("barcodes")), dataLines(dir + QStringLiteral("/Barcodes.dat")));
-    QCOMPARE(count(c, QStringLiteral("robots")), 5);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), odometry);
+    QCOMPARE(countRows(c, QStringLiteral("range_bearing")), measurements);
+    QCOMPARE(countRows(c, QStringLiteral("reference_poses")), truth);
+    QCOMPARE(countRows(c, QStringLiteral("reference_landmarks")), dataLines(dir + QStringLiteral("/Landmark_Groundtruth.dat")));
+    QCOMPARE(countRows(c, QStringLiteral("barcodes")), dataLines(dir + QStringLiteral("/Barcodes.dat")));
+    QCOMPARE(countRows(c, QStringLiteral("robots")), 5);
     QSqlQuery unknown(c.database());
     QVERIFY(unknown.exec(QStringLiteral("SELECT COUNT(*) FROM range_bearing WHERE subject IS NULL")) && unknown.next());
     qInfo("range-bearing rows whose barcode names no subject: %lld", unknown.value(0).toLongLong());
@@ -89,9 +86,9 @@ class TestStoreDatasets : public QObject {
       QCOMPARE(Schema::openAndMigrate(c), QString());
       const ImportSummary s = CarmenImporter(c).run(dir + '/' + name);
       QVERIFY2(s.ok(), qPrintable(s.error));
-      QCOMPARE(count(c, QStringLiteral("laser_scans")), flaser);
-      QCOMPARE(count(c, QStringLiteral("estimated_poses")), flaser);
-      QCOMPARE(count(c, QStringLiteral("odometry")), odom);
+      QCOMPARE(countRows(c, QStringLiteral("laser_scans")), flaser);
+      QCOMPARE(countRows(c, QStringLiteral("estimated_poses")), flaser);
+      QCOMPARE(countRows(c, QStringLiteral("odometry")), odom);
     }
   }
 };

@@ -6,6 +6,7 @@
 #include "store/mrclam_importer.h"
 #include "store/report_queries.h"
 #include "store/schema.h"
+#include "core/store/test_database.h"
 
 #include <QDir>
 #include <QFile>
@@ -14,6 +15,8 @@
 #include <QtTest>
 
 using namespace cairn;
+
+using cairn::test::countRows;
 
 namespace {
 
@@ -50,12 +53,6 @@ QByteArray carmenLog() {
   return log;
 }
 
-qint64 count(StoreConnection &c, const QString &table) {
-  QSqlQuery q(c.database());
-  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
-  return q.value(0).toLongLong();
-}
-
 }  // namespace
 
 class TestStoreImport : public QObject {
@@ -72,15 +69,15 @@ class TestStoreImport : public QObject {
     QCOMPARE(Schema::openAndMigrate(c), QString());
     const ImportSummary s = MrclamImporter(c).run(dir);
     QVERIFY2(s.ok(), qPrintable(s.error));
-    QCOMPARE(count(c, QStringLiteral("odometry")), 6);
-    QCOMPARE(count(c, QStringLiteral("range_bearing")), 4);
-    QCOMPARE(count(c, QStringLiteral("reference_poses")), 2);
-    QCOMPARE(count(c, QStringLiteral("reference_landmarks")), 3);
-    QCOMPARE(count(c, QStringLiteral("barcodes")), 5);
-    QCOMPARE(count(c, QStringLiteral("robots")), 2);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 6);
+    QCOMPARE(countRows(c, QStringLiteral("range_bearing")), 4);
+    QCOMPARE(countRows(c, QStringLiteral("reference_poses")), 2);
+    QCOMPARE(countRows(c, QStringLiteral("reference_landmarks")), 3);
+    QCOMPARE(countRows(c, QStringLiteral("barcodes")), 5);
+    QCOMPARE(countRows(c, QStringLiteral("robots")), 2);
     QCOMPARE(s.rows.value(QStringLiteral("odometry")), 6);
     // Every odometry and range-bearing record is also a raw packet of the mrclam-robot layout, for replay.
-    QCOMPARE(count(c, QStringLiteral("raw_packets")), 6 + 4);
+    QCOMPARE(countRows(c, QStringLiteral("raw_packets")), 6 + 4);
     QCOMPARE(s.rows.value(QStringLiteral("raw_packets")), 6 + 4);
     std::vector<RangeBearingRow> seen;
     QCOMPARE(ReportQueries(c).rangeBearing({}, &seen), QString());
@@ -103,8 +100,8 @@ class TestStoreImport : public QObject {
     const ImportSummary s = MrclamImporter(c).run(dir);
     QVERIFY(!s.ok());
     QVERIFY2(s.error.contains(QLatin1String("Robot2_Odometry.dat:4")) && s.error.contains(QLatin1String("'zero'")), qPrintable(s.error));
-    QCOMPARE(count(c, QStringLiteral("sessions")), 0);
-    QCOMPARE(count(c, QStringLiteral("odometry")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
     QVERIFY(MrclamImporter(c).run(tmp_.filePath(QStringLiteral("nowhere"))).error.contains(QLatin1String("no such folder")));
     QVERIFY(MrclamImporter(c).run(tmp_.path()).error.contains(QLatin1String("is not a MRCLAM dataset folder")));
   }
@@ -131,7 +128,7 @@ class TestStoreImport : public QObject {
     std::vector<OdometryRow> odometry;
     QCOMPARE(ReportQueries(c).odometry({}, &odometry), QString());
     QCOMPARE(odometry.size(), 2u);
-    QCOMPARE(count(c, QStringLiteral("raw_packets")), 2 + 2);  // two ODOM, one 180-range scan in two fragments
+    QCOMPARE(countRows(c, QStringLiteral("raw_packets")), 2 + 2);  // two ODOM, one 180-range scan in two fragments
     QCOMPARE(odometry[1].v, 0.2);
     QCOMPARE(odometry[1].w, 0.05);
   }
@@ -143,7 +140,7 @@ class TestStoreImport : public QObject {
     QCOMPARE(Schema::openAndMigrate(c), QString());
     ImportSummary s = CarmenImporter(c).run(path);
     QVERIFY2(s.error.contains(QLatin1String("bad.log:2")) && s.error.contains(QLatin1String("needs 191 fields")), qPrintable(s.error));
-    QCOMPARE(count(c, QStringLiteral("odometry")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
     // A gzip file cut short: zlib reports the damage, with the line it reached.
     const QString gz = tmp_.filePath(QStringLiteral("cut.log.gz"));
     QProcess gzip;
@@ -158,7 +155,7 @@ class TestStoreImport : public QObject {
     writeFile(gz, compressed.left(compressed.size() / 2));
     s = CarmenImporter(c).run(gz);
     QVERIFY2(!s.ok() && s.error.contains(QLatin1String("cut.log.gz:")), qPrintable(s.error));
-    QCOMPARE(count(c, QStringLiteral("laser_scans")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("laser_scans")), 0);
   }
 
   void subcommandsImportExportAndCheck() {

@@ -2,7 +2,7 @@
 // server started by the store_postgres_start fixture (CAIRN_TEST_STORE_ENGINE=postgres).
 // Schema and migrations, refusal of foreign and newer databases, the writer thread
 // (round trip of every table, overload, retry after a failure), queries, catalog, recorder.
-#include "store/test_database.h"
+#include "core/store/test_database.h"
 
 #include "protocol/layout_loader.h"
 #include "store/batch_inserter.h"
@@ -21,7 +21,7 @@
 #include <cmath>
 
 using namespace cairn;
-using cairn::test::TestDatabase;
+using cairn::test::countRows;
 
 namespace {
 
@@ -47,12 +47,6 @@ Team makeTeam(StoreConnection &c) {
   return t;
 }
 
-qint64 countRows(StoreConnection &c, const QString &table) {
-  QSqlQuery q(c.database());
-  if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1").arg(table)) || !q.next()) return -1;
-  return q.value(0).toLongLong();
-}
-
 LaserScanRow scan(qint64 session, qint64 robot, qint64 sensor, double t, int beams = 361) {
   LaserScanRow r;
   r.stamp = {session, robot, sensor, t};
@@ -65,18 +59,10 @@ LaserScanRow scan(qint64 session, qint64 robot, qint64 sensor, double t, int bea
 
 }  // namespace
 
-class TestStoreSuite : public QObject {
+class TestStoreSuite : public test::DatabaseTest {
   Q_OBJECT
-  std::unique_ptr<TestDatabase> db_;
 
  private slots:
-  void init() {
-    QString skip;
-    db_ = TestDatabase::create(&skip);
-    if (!db_) QSKIP(qPrintable(skip));
-  }
-  void cleanup() { db_.reset(); }
-
   void migratesAnEmptyDatabaseToTheLatestVersion() {
     StoreConnection c(db_->settings());
     QCOMPARE(Schema::openAndMigrate(c), QString());

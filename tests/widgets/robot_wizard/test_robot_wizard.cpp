@@ -11,10 +11,10 @@
 #include "widgets/robot_wizard/robot_wizard.h"
 
 #include "protocol/layout_loader.h"
+#include "support/screenshots.h"
 
 #include <QAbstractButton>
 #include <QComboBox>
-#include <QDir>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -59,14 +59,7 @@ RobotDefinition atlas() {
 }
 
 // With CAIRN_TEST_SCREENSHOTS=DIR the pages are saved there (docs/screenshot-wizard*.png).
-void saveLook(QWidget &widget, const QString &view) {
-  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
-  if (dir.isEmpty()) return;
-  QDir().mkpath(dir);
-  QTest::qWait(100);
-  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
-  QVERIFY2(widget.grab().save(path), qPrintable(path));
-}
+void saveLook(QWidget &widget, const QString &view) { cairn::testing::saveLook(widget, view, 100); }
 
 void writeFile(const QString &path, const QByteArray &bytes) {
   QFile f(path);
