@@ -12,8 +12,10 @@
 #include "widgets/sensor_data_widget.h"
 #include "widgets/waypoint_list_widget.h"
 
-#include <QDir>
-#include <QFileInfo>
+#include "console_harness.h"
+#include "support/screenshots.h"
+#include "support/team_harness.h"
+
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTableView>
@@ -26,16 +28,7 @@
 using namespace cairn;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
-
-void saveLook(QWidget &widget, const QString &view) {
-  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
-  if (dir.isEmpty()) return;
-  QDir().mkpath(dir);
-  QTest::qWait(250);
-  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
-  QVERIFY2(widget.grab().save(path), qPrintable(path));
-}
+using testing::saveLook;
 
 struct Navigation {
   int mode = -1, phase = -1, index = -1, count = -1;
@@ -53,18 +46,13 @@ class TestConsoleTabs : public QObject {
 
 void TestConsoleTabs::initTestCase() {
   QStandardPaths::setTestModeEnabled(true);
-  if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-  qputenv("CAIRN_ROBOT_BIN", kRobotProgram.toLocal8Bit());
+  if (const QString problem = testing::simulateWithRobotProgram(); !problem.isEmpty()) QSKIP(qPrintable(problem));
 }
 
 void TestConsoleTabs::tabsAgainstARealRobot() {
-  console::ConsoleOptions options;
-  options.simulatedRobots = 3;
-  console::MainWindow window(options);
+  console::MainWindow window(testing::simulatedTeam(3));
   window.resize(1400, 900);
-  window.show();
-  window.start();
-  QVERIFY2(window.simulationProblem().isEmpty(), qPrintable(window.simulationProblem()));
+  QCOMPARE(testing::showAndStart(window), QString());
   QTRY_COMPARE_WITH_TIMEOUT(window.robotList()->rowCount(), 3, 10000);
   // The window selects the first robot it hears from; which one that is depends on timing.
   window.robotList()->selectRobot(1);

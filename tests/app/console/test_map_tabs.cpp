@@ -12,7 +12,8 @@
 #include "widgets/waypoint_list_widget.h"
 #include "widgets/view3d/vtk_view_host.h"
 
-#include <QDir>
+#include "support/screenshots.h"
+
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -27,15 +28,9 @@ using namespace cairn;
 using namespace cairn::console;
 
 namespace {
-// CAIRN_TEST_SCREENSHOTS=DIR saves the window as the user sees it (docs/ pictures).
-void saveLook(QWidget &widget, const QString &view) {
-  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
-  if (dir.isEmpty()) return;
-  QDir().mkpath(dir);
-  QTest::qWait(250);
-  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
-  QVERIFY2(view3d::VtkViewHost::grabWithViews(&widget).save(path), qPrintable(path));  // the 3D view is a native window
-}
+// CAIRN_TEST_SCREENSHOTS=DIR saves the window as the user sees it (docs/ pictures); the 3D
+// view is a native window, grabbed with the rest by VtkViewHost.
+void saveLook(QWidget &widget, const QString &view) { testing::saveLook(widget, view, 250, view3d::VtkViewHost::grabWithViews); }
 
 DecodedReport deadReckoning(const ProtocolLayoutPtr &layout, uint8_t robot, double x, double y, double theta) {
   DecodedReport r;

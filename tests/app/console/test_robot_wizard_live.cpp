@@ -14,18 +14,17 @@
 #include "widgets/robot_wizard/robot_wizard.h"
 #include "widgets/sensor_data_widget.h"
 
+#include "support/screenshots.h"
+#include "support/team_harness.h"
+
 #include <QAbstractButton>
 #include <QComboBox>
-#include <QDir>
-#include <QFileInfo>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPointer>
-#include <QProcess>
 #include <QSpinBox>
 #include <QStandardPaths>
 #include <QTableWidget>
-#include <QTemporaryDir>
 #include <QTest>
 
 using namespace cairn;
@@ -33,16 +32,9 @@ using widgets::LayoutEditorWidget;
 using widgets::RobotWizard;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
+// The wizard page is saved after a shorter wait than the window's views.
+void saveLook(QWidget &widget, const QString &view) { testing::saveLook(widget, view, 200); }
 
-void saveLook(QWidget &widget, const QString &view) {
-  const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
-  if (dir.isEmpty()) return;
-  QDir().mkpath(dir);
-  QTest::qWait(200);
-  const QString path = dir + QStringLiteral("/screenshot-%1.png").arg(view);
-  QVERIFY2(widget.grab().save(path), qPrintable(path));
-}
 
 QString pageProblem(RobotWizard &wizard) {
   auto *label = wizard.currentPage()->findChild<QLabel *>(QStringLiteral("pageProblem"));
@@ -63,30 +55,22 @@ class TestRobotWizardLive : public QObject {
   void cleanupTestCase();
 
  private:
-  QTemporaryDir dir_;
-  QProcess robot_;
+  testing::RobotProcess robot_{7};
 };
 
 void TestRobotWizardLive::initTestCase() {
   QStandardPaths::setTestModeEnabled(true);
-  if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-  QVERIFY(dir_.isValid());
+  if (const QString problem = testing::robotProgramProblem(); !problem.isEmpty()) QSKIP(qPrintable(problem));
 }
 
 void TestRobotWizardLive::cleanupTestCase() {
-  if (robot_.state() != QProcess::NotRunning) {
-    robot_.terminate();
-    robot_.waitForFinished(3000);
-  }
+  robot_.stop(3000);
 }
 
 void TestRobotWizardLive::addedRobotIsDecodedWithoutRestart() {
-  const QString ptyLink = dir_.filePath(QStringLiteral("robot-7.pty"));
-  robot_.start(kRobotProgram, {QStringLiteral("--id"), QStringLiteral("7"), QStringLiteral("--pty"), QStringLiteral("--pty-link"), ptyLink,
-                               QStringLiteral("--eeprom"), dir_.filePath(QStringLiteral("robot-7.eeprom"))});
-  QVERIFY(robot_.waitForStarted());
-  QTRY_VERIFY_WITH_TIMEOUT(QFileInfo::exists(ptyLink), 5000);
-  const StoreSettings store = StoreSettings::sqliteFile(dir_.filePath(QStringLiteral("team.db")));
+  QCOMPARE(robot_.start(5000), QString());  // and its terminal is there
+  const QString ptyLink = robot_.ptyPath();
+  const StoreSettings store = StoreSettings::sqliteFile(robot_.filePath(QStringLiteral("team.db")));
 
   console::ConsoleOptions options;
   options.simulate = false;

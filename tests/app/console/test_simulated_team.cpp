@@ -5,14 +5,14 @@
 #include "widgets/module_settings_widget.h"
 #include "widgets/robot_list_widget.h"
 
+#include "console_harness.h"
+#include "support/team_harness.h"
+
 #include <QDoubleSpinBox>
-#include <QFileInfo>
-#include <QProcess>
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTabWidget>
-#include <QTemporaryDir>
 #include <QTest>
 
 #include <csignal>
@@ -20,7 +20,7 @@
 using namespace cairn;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
+const QString kRobotProgram = testing::robotProgram();
 constexpr int kCompass = 6;
 
 // With CAIRN_TEST_SCREENSHOTS=DIR the test saves what the window looks like, for review.
@@ -44,8 +44,7 @@ class TestSimulatedTeam : public QObject {
 
 void TestSimulatedTeam::initTestCase() {
   QStandardPaths::setTestModeEnabled(true);  // EEPROM files go to a test folder, not the user's
-  if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-  qputenv("CAIRN_ROBOT_BIN", kRobotProgram.toLocal8Bit());
+  if (const QString problem = testing::simulateWithRobotProgram(); !problem.isEmpty()) QSKIP(qPrintable(problem));
 }
 
 void TestSimulatedTeam::missingProgramIsReportedNotFatal() {
@@ -111,31 +110,20 @@ void TestSimulatedTeam::teamComesUpAndTakesAnUpdate() {
 }
 
 void TestSimulatedTeam::linkComesBackAfterARobotRestart() {
-  QTemporaryDir dir;
-  const QString ptyLink = dir.filePath(QStringLiteral("robot-7.pty"));
-  const QStringList args{QStringLiteral("--id"), QStringLiteral("7"), QStringLiteral("--pty"), QStringLiteral("--pty-link"), ptyLink,
-                         QStringLiteral("--eeprom"), dir.filePath(QStringLiteral("robot-7.eeprom"))};
-  QProcess robot;
-  robot.start(kRobotProgram, args);
-  QVERIFY(robot.waitForStarted());
+  testing::RobotProcess robot(7);
+  QCOMPARE(robot.start(), QString());
 
-  console::ConsoleOptions options;
-  options.simulate = false;
-  options.linkUris = {QStringLiteral("serial:%1@57600").arg(ptyLink)};
-  console::MainWindow window(options);
+  console::MainWindow window(testing::consoleOn(robot));
   window.start();
   QSignalSpy rebooted(window.coordinator(), &Coordinator::robotRebooted);
   QTRY_COMPARE_WITH_TIMEOUT(window.robotList()->rowCount(), 1, 10000);
 
-  robot.terminate();
-  QVERIFY(robot.waitForFinished(3000));
+  QVERIFY(robot.stop(3000));
   QTRY_VERIFY_WITH_TIMEOUT(window.links().first()->state() != LinkState::Up, 5000);
-  robot.start(kRobotProgram, args);
-  QVERIFY(robot.waitForStarted());
+  QCOMPARE(robot.start(), QString());
   QTRY_VERIFY_WITH_TIMEOUT(window.links().first()->state() == LinkState::Up, 10000);
   QTRY_COMPARE_WITH_TIMEOUT(rebooted.count(), 1, 5000);
-  robot.terminate();
-  robot.waitForFinished(3000);
+  robot.stop(3000);
 }
 
 QTEST_MAIN(TestSimulatedTeam)

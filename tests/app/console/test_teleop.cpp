@@ -10,12 +10,13 @@
 #include "widgets/teleop_widget.h"
 #include "widgets/waypoint_list_widget.h"
 
+#include "console_harness.h"
+#include "support/team_harness.h"
+
 #define SDL_MAIN_HANDLED
 #include <SDL.h>
 
 #include <QFileInfo>
-#include <QProcess>
-#include <QTemporaryDir>
 #include <QSignalSpy>
 #include <QStandardPaths>
 #include <QTest>
@@ -25,7 +26,7 @@
 using namespace cairn;
 
 namespace {
-const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
+const QString kRobotProgram = testing::robotProgram();
 constexpr uint8_t kVelocityType = 0x53;
 
 int16_t readI16(const Packet &p, int at) { return int16_t(p.payloadBytes[at] | (p.payloadBytes[at + 1] << 8)); }
@@ -160,12 +161,8 @@ void TestTeleop::longToursSplitIntoAppendingPackets() {
 void TestTeleop::virtualJoystickDrivesARealRobot() {
   if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
   if (!sdl_) QSKIP("SDL's joystick subsystem does not start here");
-  console::ConsoleOptions options;
-  options.simulatedRobots = 1;
-  console::MainWindow window(options);
-  window.show();
-  window.start();
-  QVERIFY2(window.simulationProblem().isEmpty(), qPrintable(window.simulationProblem()));
+  console::MainWindow window(testing::simulatedTeam(1));
+  QCOMPARE(testing::showAndStart(window), QString());
   console::TeleopController *teleop = window.teleop();
   QTRY_COMPARE_WITH_TIMEOUT(teleop->controlledRobot(), 1, 10000);
   QTRY_VERIFY_WITH_TIMEOUT(window.teleopPanel()->robotText().contains(QStringLiteral("robot 1")), 2000);
@@ -236,12 +233,8 @@ void TestTeleop::virtualJoystickDrivesARealRobot() {
 
 void TestTeleop::keyboardDrivesAndSpaceStops() {
   if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-  console::ConsoleOptions options;
-  options.simulatedRobots = 2;
-  console::MainWindow window(options);
-  window.show();
-  window.start();
-  QVERIFY2(window.simulationProblem().isEmpty(), qPrintable(window.simulationProblem()));
+  console::MainWindow window(testing::simulatedTeam(2));
+  QCOMPARE(testing::showAndStart(window), QString());
   console::TeleopController *teleop = window.teleop();
   QTRY_VERIFY_WITH_TIMEOUT(teleop->controlledRobot() > 0, 10000);
   QTRY_COMPARE_WITH_TIMEOUT(window.coordinator()->robots().size(), qsizetype(2), 10000);
@@ -290,17 +283,9 @@ void TestTeleop::keyboardDrivesAndSpaceStops() {
 
 void TestTeleop::lostLinkStopsAndZeroFollowsItsReturn() {
   if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
-  QTemporaryDir dir;
-  const QString ptyLink = dir.filePath(QStringLiteral("robot-9.pty"));
-  const QStringList args{QStringLiteral("--id"), QStringLiteral("9"), QStringLiteral("--pty"), QStringLiteral("--pty-link"), ptyLink,
-                         QStringLiteral("--eeprom"), dir.filePath(QStringLiteral("robot-9.eeprom"))};
-  QProcess robot;
-  robot.start(kRobotProgram, args);
-  QVERIFY(robot.waitForStarted());
-  console::ConsoleOptions options;
-  options.simulate = false;
-  options.linkUris = {QStringLiteral("serial:%1@57600").arg(ptyLink)};
-  console::MainWindow window(options);
+  testing::RobotProcess robot(9);
+  QCOMPARE(robot.start(), QString());
+  console::MainWindow window(testing::consoleOn(robot));
   window.start();
   console::TeleopController *teleop = window.teleop();
   QTRY_COMPARE_WITH_TIMEOUT(teleop->controlledRobot(), 9, 10000);
@@ -310,15 +295,13 @@ void TestTeleop::lostLinkStopsAndZeroFollowsItsReturn() {
   QTRY_VERIFY_WITH_TIMEOUT(teleop->isDriving(), 1000);
 
   // The robot goes away while a key is held: driving stops, the operator is told why.
-  robot.terminate();
-  QVERIFY(robot.waitForFinished(3000));
+  QVERIFY(robot.stop(3000));
   QTRY_VERIFY_WITH_TIMEOUT(!teleop->isDriving(), 4000);
   QVERIFY2(teleop->status().message.contains(QStringLiteral("link")) || teleop->status().message.contains(QStringLiteral("silent")),
            qPrintable(teleop->status().message));
   // It comes back with the key still held: a zero goes out, and no drive until the key is pressed again.
   const qsizetype mark = sent.count();
-  robot.start(kRobotProgram, args);
-  QVERIFY(robot.waitForStarted());
+  QCOMPARE(robot.start(), QString());
   QTRY_VERIFY_WITH_TIMEOUT(countVelocity(sent, mark, 9, true) >= 1, 10000);
   QTest::qWait(300);
   QCOMPARE(countVelocity(sent, mark, 9, false), 0);
@@ -329,8 +312,7 @@ void TestTeleop::lostLinkStopsAndZeroFollowsItsReturn() {
   teleop->setKeyboardInput(0, 0, false);
   QTRY_VERIFY_WITH_TIMEOUT(countVelocity(sent, mark, 9, true) >= 2, 1000);
   window.close();
-  robot.terminate();
-  robot.waitForFinished(3000);
+  robot.stop(3000);
 }
 
 QTEST_MAIN(TestTeleop)
