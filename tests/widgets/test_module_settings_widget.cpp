@@ -25,6 +25,12 @@ DecodedPayload compassSettings(const ProtocolLayout &layout, double declination)
   const EncodedPayload encoded = encodePayload(*settings, inputs);
   return decodePayload(*settings, encoded.bytes);
 }
+// Robot 3's compass page, holding the robot's settings (declination −2.5°).
+void showCompassOfRobot3(ModuleSettingsWidget &w, const ProtocolLayoutPtr &layout) {
+  w.setRobot(3, layout);
+  w.setCurrentModule(kCompass);
+  w.showSettings(kCompass, compassSettings(*layout, -2.5));
+}
 }  // namespace
 
 class TestModuleSettingsWidget : public QObject {
@@ -71,9 +77,7 @@ void TestModuleSettingsWidget::formFollowsTheLayout() {
 
 void TestModuleSettingsWidget::editIsMarkedAndEmitted() {
   ModuleSettingsWidget w;
-  w.setRobot(3, layout_);
-  w.setCurrentModule(kCompass);
-  w.showSettings(kCompass, compassSettings(*layout_, -2.5));
+  showCompassOfRobot3(w, layout_);
 
   widgets::SettingsFieldEditor *editor = w.editor(QStringLiteral("declination"));
   QVERIFY(!editor->label()->font().bold());
@@ -113,9 +117,7 @@ void TestModuleSettingsWidget::editIsMarkedAndEmitted() {
 
 void TestModuleSettingsWidget::mismatchAfterUpdateKeepsTheEdit() {
   ModuleSettingsWidget w;
-  w.setRobot(3, layout_);
-  w.setCurrentModule(kCompass);
-  w.showSettings(kCompass, compassSettings(*layout_, -2.5));
+  showCompassOfRobot3(w, layout_);
   widgets::SettingsFieldEditor *editor = w.editor(QStringLiteral("declination"));
   editor->spinBox()->setValue(99);
 

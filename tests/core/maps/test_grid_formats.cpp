@@ -29,6 +29,14 @@ OccupancyGrid randomGrid(int cols, int rows, double cw, double ch, WorldPoint or
   return g;
 }
 
+// A free grid of 0.1 m cells at the origin with one occupied and one unknown cell.
+OccupancyGrid freeGridWith(int cols, int rows, std::pair<int, int> occupied, std::pair<int, int> unknown) {
+  OccupancyGrid g(cols, rows, 0.1, 0.1, {}, F);
+  g.set(occupied.first, occupied.second, O);
+  g.set(unknown.first, unknown.second, U);
+  return g;
+}
+
 std::string readAll(const std::string &path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
@@ -183,9 +191,7 @@ class TestGridFormats : public QObject {
 
   void mapServerWritesMapSaverValues() {
     QTemporaryDir dir;
-    OccupancyGrid g(3, 2, 0.1, 0.1, {}, F);
-    g.set(0, 0, O);
-    g.set(1, 1, U);
+    const OccupancyGrid g = freeGridWith(3, 2, {0, 0}, {1, 1});
     QVERIFY(writeMapServerYaml(g, tempPath(dir, "m.yaml")).ok());
     const cv::Mat image = cv::imread(tempPath(dir, "m.pgm"), cv::IMREAD_UNCHANGED);
     QCOMPARE(image.type(), CV_8UC1);
@@ -260,9 +266,7 @@ class TestGridFormats : public QObject {
 
   void pngExport() {
     QTemporaryDir dir;
-    OccupancyGrid g(2, 2, 0.1, 0.1, {}, F);
-    g.set(1, 0, O);
-    g.set(0, 1, U);
+    const OccupancyGrid g = freeGridWith(2, 2, {1, 0}, {0, 1});
     QVERIFY(writeGridImage(g, tempPath(dir, "g.png")).ok());
     const cv::Mat image = cv::imread(tempPath(dir, "g.png"), cv::IMREAD_UNCHANGED);
     QCOMPARE(image.rows, 2);

@@ -58,18 +58,14 @@ class TestDepthPipeline : public QObject {
                               QStringLiteral("depth.db"), QStringLiteral("depth pipeline"));
     QCOMPARE(team.start(), QString());
     Coordinator &coordinator = *team.coordinator();
-    ReportWriter &writer = *team.writer();
-    SessionRecorder &recorder = *team.recorder();
-    const StoreSettings store = team.store();
 
     testing::JoinedSlamWorker joinedWorker(coordinator, kRobot, kX, kY, kTheta);
     runtime::SlamWorker &worker = joinedWorker.worker;
     const std::optional<slam::SlamSnapshot> &latest = joinedWorker.latest;
-    const bool &joined = joinedWorker.joined;
     std::vector<DepthCloud> clouds;
     connect(&coordinator, &Coordinator::depthCloudReceived, this, [&](const DepthCloud &c) {
       clouds.push_back(c);
-      if (joined) worker.depthCloud(c);
+      if (joinedWorker.joined) worker.depthCloud(c);
     });
     team.startLink();
 
@@ -117,10 +113,10 @@ class TestDepthPipeline : public QObject {
     QVERIFY2(wallPlanes() >= 1, "no SLAM plane lies on a true wall");
 
     // The recorder stored the clouds in point_clouds, sensor depth_camera.
-    QVERIFY(writer.flush(10000));
-    QVERIFY(recorder.statistics().pointClouds >= 4);
+    QVERIFY(team.writer()->flush(10000));
+    QVERIFY(team.recorder()->statistics().pointClouds >= 4);
     {
-      StoreConnection db(store);
+      StoreConnection db(team.store());
       QVERIFY(db.open().isEmpty());
       QSqlQuery q(db.database());
       QVERIFY(q.exec(QStringLiteral("SELECT COUNT(*), MIN(point_count) FROM point_clouds")));

@@ -130,17 +130,14 @@ class TestLandmarkPipeline : public QObject {
                               QStringLiteral("landmarks.db"), QStringLiteral("landmark pipeline"));
     QCOMPARE(team.start(), QString());
     Coordinator &coordinator = *team.coordinator();
-    ReportWriter &writer = *team.writer();
-    const StoreSettings store = team.store();
 
     testing::JoinedSlamWorker joinedWorker(coordinator, kRobot, kX, kY, kTheta);
     runtime::SlamWorker &worker = joinedWorker.worker;
     const std::optional<slam::SlamSnapshot> &latest = joinedWorker.latest;
-    const bool &joined = joinedWorker.joined;
     std::vector<RangeBearingSightings> reports;
     connect(&coordinator, &Coordinator::rangeBearingReceived, this, [&](const RangeBearingSightings &s) {
       reports.push_back(s);
-      if (joined) worker.rangeBearing(s);
+      if (joinedWorker.joined) worker.rangeBearing(s);
     });
     team.startLink();
 
@@ -201,9 +198,9 @@ class TestLandmarkPipeline : public QObject {
     }
 
     // The recorder stored one range_bearing row per sighting, barcode and subject the tag.
-    QVERIFY(writer.flush(10000));
+    QVERIFY(team.writer()->flush(10000));
     {
-      StoreConnection db(store);
+      StoreConnection db(team.store());
       QVERIFY(db.open().isEmpty());
       QSqlQuery q(db.database());
       QVERIFY(q.exec(QStringLiteral("SELECT COUNT(*), SUM(barcode = subject), COUNT(DISTINCT barcode), MIN(range_m) FROM range_bearing")));

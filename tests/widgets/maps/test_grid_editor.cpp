@@ -59,6 +59,14 @@ int countRow(const maps::OccupancyGrid &g, int row, CellState s) {
   return n;
 }
 
+// A white 400 × 200 px plan with one black wall, written as `name` in `dir`; empty if it
+// could not be written.
+QString writePlanWithWall(const QTemporaryDir &dir, const QString &name, const cv::Rect &wall) {
+  cv::Mat plan(200, 400, CV_8UC1, cv::Scalar(255));
+  cv::rectangle(plan, wall, cv::Scalar(0), cv::FILLED);
+  const QString path = dir.filePath(name);
+  return cv::imwrite(path.toStdString(), plan) ? path : QString();
+}
 }  // namespace
 
 class TestGridEditor : public QObject {
@@ -191,10 +199,8 @@ class TestGridEditor : public QObject {
   void automaticGridWithLivePreview() {
     // A 400 × 200 px plan with a 20 px black wall down the middle.
     QTemporaryDir dir;
-    cv::Mat plan(200, 400, CV_8UC1, cv::Scalar(255));
-    cv::rectangle(plan, cv::Rect(190, 0, 20, 200), cv::Scalar(0), cv::FILLED);
-    const QString path = dir.filePath(QStringLiteral("plan.png"));
-    QVERIFY(cv::imwrite(path.toStdString(), plan));
+    const QString path = writePlanWithWall(dir, QStringLiteral("plan.png"), cv::Rect(190, 0, 20, 200));
+    QVERIFY(!path.isEmpty());
     editor_->setLivePreview(true);
     editor_->setAutomaticOptions(50.0, 90.0, 50.0);
     QVERIFY2(editor_->openPlan(path), qPrintable(editor_->errorText()));
@@ -258,10 +264,8 @@ class TestGridEditor : public QObject {
   void editsTheLineMap() {
     // A plan with one horizontal wall: extraction finds it; then select, delete, undo, add, join.
     QTemporaryDir dir;
-    cv::Mat plan(200, 400, CV_8UC1, cv::Scalar(255));
-    cv::rectangle(plan, cv::Rect(40, 95, 320, 10), cv::Scalar(0), cv::FILLED);
-    const QString planPath = dir.filePath(QStringLiteral("wall.png"));
-    QVERIFY(cv::imwrite(planPath.toStdString(), plan));
+    const QString planPath = writePlanWithWall(dir, QStringLiteral("wall.png"), cv::Rect(40, 95, 320, 10));
+    QVERIFY(!planPath.isEmpty());
     QVERIFY(editor_->openPlan(planPath));
     editor_->canvas()->fitAll();
     QVERIFY2(editor_->extractLines(), qPrintable(editor_->errorText()));
