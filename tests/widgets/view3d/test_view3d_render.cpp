@@ -41,17 +41,6 @@ struct Stage {
     }
 };
 
-/// A wall `distance` ahead of the robot, seen by beams from −20° to 20°, one a degree.
-LaserScan wallScan(uint8_t robot, double distance)
-{
-    LaserScan s;
-    s.robot = robot;
-    s.angleMin = -20.0 * Degree;
-    s.angleStep = 1.0 * Degree;
-    for (int i = 0; i <= 40; ++i) s.ranges.push_back(distance / std::cos(s.angleMin + i * s.angleStep));
-    return s;
-}
-
 } // namespace
 
 class TestView3dRender : public QObject {

@@ -27,16 +27,6 @@ namespace {
 
 constexpr double Degree = std::numbers::pi / 180.0;
 
-LaserScan wallScan(uint8_t robot, double distance)
-{
-    LaserScan s;
-    s.robot = robot;
-    s.angleMin = -20.0 * Degree;
-    s.angleStep = 1.0 * Degree;
-    for (int i = 0; i <= 40; ++i) s.ranges.push_back(distance / std::cos(s.angleMin + i * s.angleStep));
-    return s;
-}
-
 void look(vtkRenderer *renderer, const Eigen::Vector3d &from, const Eigen::Vector3d &at)
 {
     vtkCamera *c = renderer->GetActiveCamera();

@@ -1,6 +1,7 @@
 #pragma once
 // Pixel helpers of the 3D view's render tests: read a VTK window, project world points.
 
+#include "protocol/laser_scan_assembler.h"
 #include "widgets/view3d/scene_types.h"
 
 #include <vtkRenderWindow.h>
@@ -18,6 +19,18 @@
 #include <vector>
 
 namespace cairn::view3d::testing {
+
+/// A wall `distance` ahead of the robot, seen by beams from −20° to 20°, one a degree.
+inline LaserScan wallScan(uint8_t robot, double distance)
+{
+    constexpr double degree = 3.14159265358979323846 / 180.0;
+    LaserScan s;
+    s.robot = robot;
+    s.angleMin = -20.0 * degree;
+    s.angleStep = 1.0 * degree;
+    for (int i = 0; i <= 40; ++i) s.ranges.push_back(distance / std::cos(s.angleMin + i * s.angleStep));
+    return s;
+}
 
 /// Display position (pixels, origin bottom left) of a world point.
 inline Eigen::Vector2d project(vtkRenderer *renderer, const Eigen::Vector3d &p)
