@@ -29,8 +29,7 @@ int main(int argc, char **argv) {
   return cairn::console::runConsole(argc, argv, cairn::cli::usage());
 #else
   const bool help = argc > 1 && (QByteArray(argv[1]) == "--help" || QByteArray(argv[1]) == "-h");
-  QTextStream(help ? stdout : stderr) << cairn::cli::usage()
-                                      << "\nThis cairn was built without the window (CAIRN_GUI=OFF).\n";
+  QTextStream(help ? stdout : stderr) << cairn::cli::usage() << "\nThis cairn was built without the window (CAIRN_GUI=OFF).\n";
   return help ? 0 : 2;
 #endif
 }

@@ -124,10 +124,11 @@ void CommandComposerWidget::rebuildForm() {
     description_->setText(tr("no robot with a layout yet"));
     return;
   }
-  description_->setText(tr("type 0x%1, %2 field(s)%3")
-                            .arg(packet_->type, 2, 16, QLatin1Char('0'))
-                            .arg(packet_->fields.size())
-                            .arg(packet_->description.empty() ? QString() : QStringLiteral(" — ") + QString::fromStdString(packet_->description)));
+  description_->setText(
+      tr("type 0x%1, %2 field(s)%3")
+          .arg(packet_->type, 2, 16, QLatin1Char('0'))
+          .arg(packet_->fields.size())
+          .arg(packet_->description.empty() ? QString() : QStringLiteral(" — ") + QString::fromStdString(packet_->description)));
   // Count fields follow from the arrays they count: the form leaves them out.
   std::set<std::string> counts;
   for (const FieldSpec &f : packet_->fields)
@@ -138,12 +139,14 @@ void CommandComposerWidget::rebuildForm() {
     const QString unit = QString::fromStdString(spec.unit);
     if (!spec.enumNames.empty()) {
       auto *box = new QComboBox(formHost_);
-      for (const auto &[raw, name] : spec.enumNames) box->addItem(QStringLiteral("%1 (%2)").arg(QString::fromStdString(name)).arg(raw), double(raw) * spec.scale);
+      for (const auto &[raw, name] : spec.enumNames)
+        box->addItem(QStringLiteral("%1 (%2)").arg(QString::fromStdString(name)).arg(raw), double(raw) * spec.scale);
       editor = box;
     } else if (key == QLatin1String("module") && !layout->modules().empty()) {
       auto *box = new QComboBox(formHost_);
       box->addItem(tr("0 (every module)"), 0.0);
-      for (const ModuleLayout &m : layout->modules()) box->addItem(QStringLiteral("%1 (%2)").arg(m.id).arg(QString::fromStdString(m.title)), double(m.id));
+      for (const ModuleLayout &m : layout->modules())
+        box->addItem(QStringLiteral("%1 (%2)").arg(m.id).arg(QString::fromStdString(m.title)), double(m.id));
       editor = box;
     } else {
       auto *box = new QDoubleSpinBox(formHost_);
@@ -165,7 +168,8 @@ void CommandComposerWidget::rebuildForm() {
   auto addArray = [&](const QString &key, const FieldSpec &spec) {
     auto *edit = new QLineEdit(formHost_);
     edit->setObjectName(QStringLiteral("composer_%1").arg(key));
-    edit->setPlaceholderText(tr("comma-separated values%1").arg(spec.unit.empty() ? QString() : tr(" in %1").arg(QString::fromStdString(spec.unit))));
+    edit->setPlaceholderText(
+        tr("comma-separated values%1").arg(spec.unit.empty() ? QString() : tr(" in %1").arg(QString::fromStdString(spec.unit))));
     edit->setToolTip(QString::fromStdString(spec.description));
     form_->addRow(key + QStringLiteral(" [%1]").arg(QString::fromUtf8(toString(spec.type).data())), edit);
     inputs_.append({key, &spec, edit, true});
@@ -185,8 +189,10 @@ void CommandComposerWidget::rebuildForm() {
 bool CommandComposerWidget::setFieldText(const QString &field, const QString &text) {
   for (const Input &in : inputs_) {
     if (in.key != field) continue;
-    if (auto *edit = qobject_cast<QLineEdit *>(in.editor)) edit->setText(text);
-    else if (auto *box = qobject_cast<QDoubleSpinBox *>(in.editor)) box->setValue(text.toDouble());
+    if (auto *edit = qobject_cast<QLineEdit *>(in.editor))
+      edit->setText(text);
+    else if (auto *box = qobject_cast<QDoubleSpinBox *>(in.editor))
+      box->setValue(text.toDouble());
     else if (auto *combo = qobject_cast<QComboBox *>(in.editor)) {
       int i = combo->findText(text, Qt::MatchStartsWith);
       if (i < 0) i = combo->findData(text.toDouble());

@@ -44,9 +44,9 @@ class CommandComposerWidget : public QWidget {
 
  private:
   struct Input {
-    QString key;           ///< FieldInputs key ("v", "waypoint.x")
+    QString key;  ///< FieldInputs key ("v", "waypoint.x")
     const FieldSpec *spec;
-    QWidget *editor;       ///< QDoubleSpinBox, QComboBox (enum, module) or QLineEdit (arrays)
+    QWidget *editor;  ///< QDoubleSpinBox, QComboBox (enum, module) or QLineEdit (arrays)
     bool array = false;
   };
   void rebuildCommands();

@@ -42,8 +42,7 @@ QString ConnectionManagerWidget::speedText(double speed) {
   return speed > 0 ? QStringLiteral("%1×").arg(speed) : tr("as fast as possible");
 }
 
-ConnectionManagerWidget::ConnectionManagerWidget(LinkStatusWidget *status, QWidget *parent)
-    : QWidget(parent), status_(status) {
+ConnectionManagerWidget::ConnectionManagerWidget(LinkStatusWidget *status, QWidget *parent) : QWidget(parent), status_(status) {
   kinds_ = new QTabWidget(this);
   kinds_->setObjectName(QStringLiteral("linkKinds"));
   kinds_->insertTab(SerialPage, buildSerialPage(), tr("Serial"));
@@ -108,8 +107,8 @@ QWidget *ConnectionManagerWidget::buildSerialPage() {
   auto *page = new QWidget(this);
   serialTable_ = new QTableWidget(0, SerialColumnCount, page);
   serialTable_->setObjectName(QStringLiteral("serialPorts"));
-  serialTable_->setHorizontalHeaderLabels({tr("Port"), tr("Description"), tr("Manufacturer"), tr("Serial number"),
-                                           tr("VID:PID"), tr("Location")});
+  serialTable_->setHorizontalHeaderLabels(
+      {tr("Port"), tr("Description"), tr("Manufacturer"), tr("Serial number"), tr("VID:PID"), tr("Location")});
   serialTable_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   serialTable_->setSelectionBehavior(QAbstractItemView::SelectRows);
   serialTable_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -302,7 +301,8 @@ void ConnectionManagerWidget::setReplaySessions(const QString &database, const s
   if (replayFile_->text().trimmed() != database) replayFile_->setText(database);
   sessions_->clear();
   for (const RecordedSession &s : sessions) {
-    const QString started = QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(s.startedAtS * 1000)).toString(QStringLiteral("yyyy-MM-dd HH:mm"));
+    const QString started =
+        QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(s.startedAtS * 1000)).toString(QStringLiteral("yyyy-MM-dd HH:mm"));
     sessions_->addItem(tr("%1 — %2 (%3, %4): %5 packets, %6 s")
                            .arg(s.id)
                            .arg(s.name, s.source, started)
@@ -311,9 +311,9 @@ void ConnectionManagerWidget::setReplaySessions(const QString &database, const s
                        s.id);
   }
   if (!sessions.empty()) sessions_->setCurrentIndex(sessions_->count() - 1);  // the newest
-  sessionsNote_->setText(!error.isEmpty()      ? error
-                         : sessions.empty()    ? tr("this database holds no session with raw packets")
-                                               : tr("%n recorded session(s)", nullptr, static_cast<int>(sessions.size())));
+  sessionsNote_->setText(!error.isEmpty()   ? error
+                         : sessions.empty() ? tr("this database holds no session with raw packets")
+                                            : tr("%n recorded session(s)", nullptr, static_cast<int>(sessions.size())));
   sessionsNote_->setStyleSheet(error.isEmpty() ? QString() : QStringLiteral("color: #c01010;"));
 }
 
@@ -379,8 +379,7 @@ void ConnectionManagerWidget::setLinks(const QStringList &names, const QStringLi
   update(openLinks_, names);
   update(replayLinks_, replays);
   remove_->setEnabled(!names.isEmpty());
-  for (auto it = progress_.begin(); it != progress_.end();)
-    it = replays.contains(it.key()) ? std::next(it) : progress_.erase(it);
+  for (auto it = progress_.begin(); it != progress_.end();) it = replays.contains(it.key()) ? std::next(it) : progress_.erase(it);
   showSelectedReplay();
 }
 
@@ -404,7 +403,8 @@ void ConnectionManagerWidget::showSelectedReplay() {
     const int step = p.durationS > 0 ? static_cast<int>(std::lround(p.positionS / p.durationS * kSeekSteps)) : 0;
     if (seek_->value() != step) seek_->setValue(std::clamp(step, 0, kSeekSteps));
   }
-  if (const int i = controlSpeed_->findData(p.speed); i >= 0 && i != controlSpeed_->currentIndex()) controlSpeed_->setCurrentIndex(i);
+  if (const int i = controlSpeed_->findData(p.speed); i >= 0 && i != controlSpeed_->currentIndex())
+    controlSpeed_->setCurrentIndex(i);
   const QString state = p.finished ? tr("end of session") : p.paused ? tr("paused") : tr("playing at %1").arg(speedText(p.speed));
   replayStatus_->setText(tr("session %1 '%2': %3 s of %4 s, %5 packets, %6 corrupt rows skipped — %7")
                              .arg(p.sessionId)

@@ -47,7 +47,15 @@ class ConnectionManagerWidget : public QWidget {
   Q_OBJECT
  public:
   enum KindPage { SerialPage, UdpPage, TcpPage, ReplayPage };
-  enum SerialColumn { PortColumn, DescriptionColumn, ManufacturerColumn, SerialNumberColumn, VidPidColumn, LocationColumn, SerialColumnCount };
+  enum SerialColumn {
+    PortColumn,
+    DescriptionColumn,
+    ManufacturerColumn,
+    SerialNumberColumn,
+    VidPidColumn,
+    LocationColumn,
+    SerialColumnCount
+  };
 
   /// Takes `status` (the statistics table) into its layout.
   explicit ConnectionManagerWidget(LinkStatusWidget *status, QWidget *parent = nullptr);

@@ -63,17 +63,27 @@ CoordinatorSettings CoordinatorSettings::sanitized() const {
 }
 
 const QStringList &gamepadAxisNames() {
-  static const QStringList names{QStringLiteral("leftx"),       QStringLiteral("lefty"),       QStringLiteral("rightx"),
-                                 QStringLiteral("righty"),      QStringLiteral("lefttrigger"), QStringLiteral("righttrigger")};
+  static const QStringList names{QStringLiteral("leftx"),  QStringLiteral("lefty"),       QStringLiteral("rightx"),
+                                 QStringLiteral("righty"), QStringLiteral("lefttrigger"), QStringLiteral("righttrigger")};
   return names;
 }
 
 const QStringList &gamepadButtonNames() {
-  static const QStringList names{QStringLiteral("a"),          QStringLiteral("b"),           QStringLiteral("x"),
-                                 QStringLiteral("y"),          QStringLiteral("back"),        QStringLiteral("guide"),
-                                 QStringLiteral("start"),      QStringLiteral("leftstick"),   QStringLiteral("rightstick"),
-                                 QStringLiteral("leftshoulder"), QStringLiteral("rightshoulder"), QStringLiteral("dpup"),
-                                 QStringLiteral("dpdown"),     QStringLiteral("dpleft"),      QStringLiteral("dpright")};
+  static const QStringList names{QStringLiteral("a"),
+                                 QStringLiteral("b"),
+                                 QStringLiteral("x"),
+                                 QStringLiteral("y"),
+                                 QStringLiteral("back"),
+                                 QStringLiteral("guide"),
+                                 QStringLiteral("start"),
+                                 QStringLiteral("leftstick"),
+                                 QStringLiteral("rightstick"),
+                                 QStringLiteral("leftshoulder"),
+                                 QStringLiteral("rightshoulder"),
+                                 QStringLiteral("dpup"),
+                                 QStringLiteral("dpdown"),
+                                 QStringLiteral("dpleft"),
+                                 QStringLiteral("dpright")};
   return names;
 }
 

@@ -46,8 +46,8 @@ QString LinkStatusWidget::rejectionsText(const FramerStats &stats) {
     const auto reason = static_cast<RejectReason>(i);
     const quint64 n = stats.rejected[i];
     if (n == 0) continue;
-    QString part = QStringLiteral("%1 %2").arg(QString::fromUtf8(toString(reason).data(),
-                                                                 static_cast<qsizetype>(toString(reason).size())))
+    QString part = QStringLiteral("%1 %2")
+                       .arg(QString::fromUtf8(toString(reason).data(), static_cast<qsizetype>(toString(reason).size())))
                        .arg(n);
     if (reason == RejectReason::Garbage) part += QStringLiteral(" (%1 B)").arg(stats.garbageBytes);
     parts << part;
@@ -89,8 +89,9 @@ void LinkStatusWidget::showLink(const LinkSettings &settings, LinkState state, c
   setCell(row, PacketsInColumn, QString::number(stats.framer.packets));
   setCell(row, PacketsOutColumn, QString::number(stats.packetsOut));
   setCell(row, RejectedColumn, rejectionsText(stats.framer));
-  setCell(row, RateColumn, tr("%1 pkt/s, %2/s").arg(stats.packetsInPerSecond, 0, 'f', 1)
-                               .arg(bytesText(static_cast<quint64>(stats.bytesInPerSecond))));
+  setCell(
+      row, RateColumn,
+      tr("%1 pkt/s, %2/s").arg(stats.packetsInPerSecond, 0, 'f', 1).arg(bytesText(static_cast<quint64>(stats.bytesInPerSecond))));
   setCell(row, ReconnectsColumn, QString::number(stats.reconnects));
 }
 

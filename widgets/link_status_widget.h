@@ -14,8 +14,18 @@ class LinkStatusWidget : public QWidget {
   Q_OBJECT
  public:
   enum Column {
-    NameColumn, UriColumn, StateColumn, ReasonColumn, BytesInColumn, BytesOutColumn, PacketsInColumn,
-    PacketsOutColumn, RejectedColumn, RateColumn, ReconnectsColumn, ColumnCount
+    NameColumn,
+    UriColumn,
+    StateColumn,
+    ReasonColumn,
+    BytesInColumn,
+    BytesOutColumn,
+    PacketsInColumn,
+    PacketsOutColumn,
+    RejectedColumn,
+    RateColumn,
+    ReconnectsColumn,
+    ColumnCount
   };
 
   explicit LinkStatusWidget(QWidget *parent = nullptr);

@@ -123,9 +123,7 @@ void ModuleSettingsWidget::setRobot(int robot, ProtocolLayoutPtr layout) {
   rebuildForm();
 }
 
-int ModuleSettingsWidget::currentModule() const {
-  return moduleChooser_->count() ? moduleChooser_->currentData().toInt() : -1;
-}
+int ModuleSettingsWidget::currentModule() const { return moduleChooser_->count() ? moduleChooser_->currentData().toInt() : -1; }
 
 void ModuleSettingsWidget::setCurrentModule(int module) {
   const int index = moduleChooser_->findData(module);
@@ -227,14 +225,16 @@ void ModuleSettingsWidget::showRequestResult(const QString &action, const Reques
 void ModuleSettingsWidget::showData(int module, const DecodedPayload &data, qint64 receivedAtMs) {
   if (module != currentModule()) return;
   lastDataMs_ = receivedAtMs;
-  dataTitle_->setText(tr("received %1").arg(QDateTime::fromMSecsSinceEpoch(receivedAtMs).toString(QStringLiteral("HH:mm:ss.zzz"))));
+  dataTitle_->setText(
+      tr("received %1").arg(QDateTime::fromMSecsSinceEpoch(receivedAtMs).toString(QStringLiteral("HH:mm:ss.zzz"))));
   dataTable_->setRowCount(static_cast<int>(data.fields.size()));
   int row = 0;
   for (const FieldValue &field : data.fields) {
     QString value;
     if (field.repeated) {
       QStringList parts;
-      for (double v : field.values) parts << (field.spec ? QString::fromStdString(formatValue(*field.spec, v)) : QString::number(v));
+      for (double v : field.values)
+        parts << (field.spec ? QString::fromStdString(formatValue(*field.spec, v)) : QString::number(v));
       value = parts.join(QStringLiteral(", "));
     } else {
       value = field.spec ? QString::fromStdString(formatValue(*field.spec, field.value())) : QString::number(field.value());

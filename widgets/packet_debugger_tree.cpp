@@ -39,7 +39,8 @@ PacketTreeWidget::PacketTreeWidget(QWidget *parent) : QWidget(parent) {
     if (g == groups_.constEnd()) return;
     const auto t = g->types.constFind(type);
     const int index = item->data(NameColumn, kEntryRole).toInt();
-    if (t != g->types.constEnd() && index >= 0 && std::size_t(index) < t->recent.size()) emit entrySelected(t->recent[std::size_t(index)]);
+    if (t != g->types.constEnd() && index >= 0 && std::size_t(index) < t->recent.size())
+      emit entrySelected(t->recent[std::size_t(index)]);
   });
 }
 

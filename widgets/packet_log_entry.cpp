@@ -41,9 +41,7 @@ QString formatFields(const DecodedPayload &payload) {
 
 QString frameHex(const Packet &packet) {
   const std::vector<uint8_t> bytes = buildFrame(packet);
-  return QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size()))
-      .toHex(' ')
-      .toUpper();
+  return QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size())).toHex(' ').toUpper();
 }
 
 QString PacketLogEntry::typeKey() const {
@@ -89,8 +87,9 @@ PacketLogEntry PacketLogEntry::fromRejection(const QString &link, const Rejectio
   e.kind = Kind::Rejection;
   e.timeMs = nowMs;
   e.link = link;
-  e.name = QStringLiteral("rejected: %1").arg(QString::fromUtf8(toString(rejection.reason).data(),
-                                                                 static_cast<qsizetype>(toString(rejection.reason).size())));
+  e.name =
+      QStringLiteral("rejected: %1")
+          .arg(QString::fromUtf8(toString(rejection.reason).data(), static_cast<qsizetype>(toString(rejection.reason).size())));
   e.fields = QStringLiteral("%1: %2 bytes at offset %3").arg(link).arg(rejection.length).arg(rejection.offset);
   return e;
 }

@@ -15,9 +15,15 @@ bool PacketLogFilter::matches(const PacketLogEntry &entry) const {
   using Kind = PacketLogEntry::Kind;
   switch (direction) {
     case Direction::Any: break;
-    case Direction::In: if (entry.kind != Kind::Report && entry.kind != Kind::DecodeFailure) return false; break;
-    case Direction::Out: if (entry.kind != Kind::Command) return false; break;
-    case Direction::Rejected: if (entry.kind != Kind::Rejection && entry.kind != Kind::DecodeFailure) return false; break;
+    case Direction::In:
+      if (entry.kind != Kind::Report && entry.kind != Kind::DecodeFailure) return false;
+      break;
+    case Direction::Out:
+      if (entry.kind != Kind::Command) return false;
+      break;
+    case Direction::Rejected:
+      if (entry.kind != Kind::Rejection && entry.kind != Kind::DecodeFailure) return false;
+      break;
   }
   if (!textContains.isEmpty() && !entry.fields.contains(textContains, Qt::CaseInsensitive) &&
       !entry.rawHex.contains(textContains, Qt::CaseInsensitive) && !entry.name.contains(textContains, Qt::CaseInsensitive))
@@ -110,9 +116,7 @@ const PacketLogEntry *PacketLogModel::entryAt(int row) const {
   return &entries_[visible_[static_cast<std::size_t>(row)] - firstSeq_];
 }
 
-int PacketLogModel::rowCount(const QModelIndex &parent) const {
-  return parent.isValid() ? 0 : static_cast<int>(visible_.size());
-}
+int PacketLogModel::rowCount(const QModelIndex &parent) const { return parent.isValid() ? 0 : static_cast<int>(visible_.size()); }
 
 int PacketLogModel::columnCount(const QModelIndex &parent) const { return parent.isValid() ? 0 : ColumnCount; }
 
@@ -121,8 +125,7 @@ QVariant PacketLogModel::data(const QModelIndex &index, int role) const {
   if (!e) return {};
   if (role == Qt::ForegroundRole && e->kind == PacketLogEntry::Kind::Command) return QBrush(QColor(0x10, 0x50, 0xA0));
   if (role == Qt::ForegroundRole && e->kind != PacketLogEntry::Kind::Report) return QBrush(QColor(0xB0, 0x20, 0x20));
-  if (role == Qt::ToolTipRole && index.column() >= FieldsColumn)
-    return index.column() == FieldsColumn ? e->fields : e->rawHex;
+  if (role == Qt::ToolTipRole && index.column() >= FieldsColumn) return index.column() == FieldsColumn ? e->fields : e->rawHex;
   if (role != Qt::DisplayRole) return {};
   switch (index.column()) {
     case TimeColumn: return QDateTime::fromMSecsSinceEpoch(e->timeMs).toString(QStringLiteral("HH:mm:ss.zzz"));

@@ -15,10 +15,10 @@ namespace cairn::widgets {
 
 struct PacketLogFilter {
   enum class Direction { Any, In, Out, Rejected };
-  int robot = -1;         ///< -1: every robot and the rejected frames; else that robot only
-  QString nameContains;   ///< case-insensitive part of the packet name; empty: any
+  int robot = -1;                        ///< -1: every robot and the rejected frames; else that robot only
+  QString nameContains;                  ///< case-insensitive part of the packet name; empty: any
   Direction direction = Direction::Any;  ///< In: reports and decode failures; Rejected: frames and decode failures
-  QString textContains;   ///< case-insensitive part of the fields or raw bytes; empty: any
+  QString textContains;                  ///< case-insensitive part of the fields or raw bytes; empty: any
 
   bool matches(const PacketLogEntry &entry) const;
 };
@@ -72,7 +72,7 @@ class PacketLogModel : public QAbstractTableModel {
   std::deque<PacketLogEntry> entries_;   ///< synced; entries_[0] has sequence number firstSeq_
   std::deque<PacketLogEntry> incoming_;  ///< appended since the last sync
   quint64 firstSeq_ = 0;
-  std::deque<quint64> visible_;          ///< sequence numbers of the rows that pass the filter
+  std::deque<quint64> visible_;  ///< sequence numbers of the rows that pass the filter
   PacketLogFilter filter_;
   QMap<QString, PacketTypeCount> typeCounts_;
   QSet<int> robotsSeen_;

@@ -204,7 +204,9 @@ bool PacketLogWidget::exportRows(const QList<int> &rows, const QString &path, QS
   }
   QTextStream out(&file);
   const bool csv = path.endsWith(QLatin1String(".csv"), Qt::CaseInsensitive);
-  auto quoted = [](QString s) { return QLatin1Char('"') + s.replace(QLatin1Char('"'), QStringLiteral("\"\"")) + QLatin1Char('"'); };
+  auto quoted = [](QString s) {
+    return QLatin1Char('"') + s.replace(QLatin1Char('"'), QStringLiteral("\"\"")) + QLatin1Char('"');
+  };
   if (csv) out << "time,robot,link,direction,type,name,fields,raw\n";
   for (int row : rows) {
     const PacketLogEntry *e = model_->entryAt(row);
@@ -215,9 +217,12 @@ bool PacketLogWidget::exportRows(const QList<int> &rows, const QString &path, QS
           << e->directionText() << ',' << (e->type >= 0 ? QString::number(e->type) : QString()) << ',' << quoted(e->name) << ','
           << quoted(e->fields) << ',' << quoted(e->rawHex) << '\n';
     } else {
-      QJsonObject o{{QStringLiteral("time"), time}, {QStringLiteral("time_ms"), double(e->timeMs)},
-                    {QStringLiteral("direction"), e->directionText()}, {QStringLiteral("name"), e->name},
-                    {QStringLiteral("fields"), e->fields}, {QStringLiteral("raw"), e->rawHex}};
+      QJsonObject o{{QStringLiteral("time"), time},
+                    {QStringLiteral("time_ms"), double(e->timeMs)},
+                    {QStringLiteral("direction"), e->directionText()},
+                    {QStringLiteral("name"), e->name},
+                    {QStringLiteral("fields"), e->fields},
+                    {QStringLiteral("raw"), e->rawHex}};
       if (e->robot >= 0) o.insert(QStringLiteral("robot"), e->robot);
       if (!e->link.isEmpty()) o.insert(QStringLiteral("link"), e->link);
       if (e->type >= 0) o.insert(QStringLiteral("type"), e->type);

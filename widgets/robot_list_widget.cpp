@@ -49,10 +49,12 @@ QString classText(const RobotInfo &robot) {
 RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setObjectName(QStringLiteral("robotTable"));
-  table_->setHorizontalHeaderLabels({tr("ID"), tr("Name"), tr("Class"), tr("Link"), tr("Link state"), tr("Link quality"), tr("Mode"),
-                                     tr("Battery"), tr("Firmware"), tr("Packets"), tr("Decode errors"), tr("Last report")});
+  table_->setHorizontalHeaderLabels({tr("ID"), tr("Name"), tr("Class"), tr("Link"), tr("Link state"), tr("Link quality"),
+                                     tr("Mode"), tr("Battery"), tr("Firmware"), tr("Packets"), tr("Decode errors"),
+                                     tr("Last report")});
   table_->horizontalHeaderItem(QualityColumn)
-      ->setToolTip(tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(kQualityWindowMs / 1000));
+      ->setToolTip(
+          tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(kQualityWindowMs / 1000));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -88,7 +90,8 @@ void RobotListWidget::noteReport(const DecodedReport &report) {
   if (const FieldValue *mode = report.values.find("mode"); mode && mode->spec && !mode->spec->enumNames.empty()) {
     const std::string name = mode->spec->enumName(static_cast<int64_t>(mode->value()));
     Telemetry &t = telemetry_[report.robot];
-    t.mode = name.empty() ? QString::number(mode->value()) : QString::fromStdString(name).replace(QLatin1Char('_'), QLatin1Char(' '));
+    t.mode =
+        name.empty() ? QString::number(mode->value()) : QString::fromStdString(name).replace(QLatin1Char('_'), QLatin1Char(' '));
   }
   if (pl->name.find("Battery") != std::string::npos || pl->name.find("battery") != std::string::npos) {
     Telemetry &t = telemetry_[report.robot];
@@ -126,8 +129,8 @@ void RobotListWidget::setCell(int row, Column column, const QString &text) {
   QTableWidgetItem *item = table_->item(row, column);
   if (!item) {
     item = new QTableWidgetItem;
-    if (column == IdColumn || column == FirmwareColumn || column == PacketsColumn || column == ErrorsColumn || column == AgeColumn ||
-        column == QualityColumn || column == BatteryColumn)
+    if (column == IdColumn || column == FirmwareColumn || column == PacketsColumn || column == ErrorsColumn ||
+        column == AgeColumn || column == QualityColumn || column == BatteryColumn)
       item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     table_->setItem(row, column, item);
   }
@@ -149,8 +152,8 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
     const bool known = link != links.constEnd();
     setCell(row, NameColumn, robot.name.isEmpty() ? QStringLiteral("—") : robot.name);
     setCell(row, ClassColumn, classText(robot));
-    setCell(row, LinkColumn, known && link->uri != robot.linkName ? QStringLiteral("%1  (%2)").arg(robot.linkName, link->uri)
-                                                                  : robot.linkName);
+    setCell(row, LinkColumn,
+            known && link->uri != robot.linkName ? QStringLiteral("%1  (%2)").arg(robot.linkName, link->uri) : robot.linkName);
     setCell(row, LinkStateColumn, known ? toString(link->state) : QStringLiteral("—"));
     setCell(row, QualityColumn, known ? qualityText(robot.linkName, *link, nowMs) : QStringLiteral("—"));
     const Telemetry t = telemetry_.value(robot.id);

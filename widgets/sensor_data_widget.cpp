@@ -98,8 +98,10 @@ SensorDataWidget::SensorDataWidget(QWidget *parent) : QWidget(parent) {
     if (key.isEmpty() || !(item->flags() & Qt::ItemIsUserCheckable)) return;
     const bool on = item->checkState(FieldColumn) == Qt::Checked;
     if (on == plotted_.contains(key)) return;
-    if (on) plotted_.insert(key);
-    else plotted_.remove(key);
+    if (on)
+      plotted_.insert(key);
+    else
+      plotted_.remove(key);
     dirty_ = true;
     updatePlot(pause_->isChecked() ? pausedAtMs_ : QDateTime::currentMSecsSinceEpoch());
   });
@@ -162,7 +164,8 @@ void SensorDataWidget::addReport(const DecodedReport &report) {
   };
   for (const FieldValue &f : report.values.fields) {
     const QString base = packet + QString::fromStdString(f.name);
-    if (!f.repeated) append(base, f.value());
+    if (!f.repeated)
+      append(base, f.value());
     else if (f.values.size() <= std::size_t(kMaxPlottedElements))
       for (std::size_t i = 0; i < f.values.size(); ++i) append(elementKey(base, i), f.values[i]);
   }
@@ -198,7 +201,8 @@ void SensorDataWidget::rebuildTree() {
       const ModuleLayout *m = layout_->module(pl.module);
       auto *top = new QTreeWidgetItem(tree_);
       top->setText(FieldColumn, m ? QString::fromStdString(m->title) : QString::fromStdString(pl.name));
-      top->setToolTip(FieldColumn, QStringLiteral("%1, type 0x%2").arg(QString::fromStdString(pl.name)).arg(pl.type, 2, 16, QLatin1Char('0')));
+      top->setToolTip(FieldColumn,
+                      QStringLiteral("%1, type 0x%2").arg(QString::fromStdString(pl.name)).arg(pl.type, 2, 16, QLatin1Char('0')));
       top->setText(ValueColumn, tr("no report yet"));
       top->setFirstColumnSpanned(false);
       top->setData(FieldColumn, Qt::UserRole + 1, int(pl.type));
@@ -244,17 +248,21 @@ void SensorDataWidget::updateValues(qint64 nowMs) {
             ++valid;
           }
         leaf(top, base, name, unit, false)
-            ->setText(ValueColumn, valid ? tr("%1 values, %2 valid, %3 … %4").arg(f.values.size()).arg(valid).arg(lo, 0, 'f', 3).arg(hi, 0, 'f', 3)
-                                         : tr("%1 values, none valid").arg(f.values.size()));
+            ->setText(
+                ValueColumn,
+                valid ? tr("%1 values, %2 valid, %3 … %4").arg(f.values.size()).arg(valid).arg(lo, 0, 'f', 3).arg(hi, 0, 'f', 3)
+                      : tr("%1 values, none valid").arg(f.values.size()));
         continue;
       }
       const bool echo = isEchoField(f);
       for (std::size_t i = 0; i < f.values.size(); ++i) {
         const double v = f.values[i];
-        leaf(top, elementKey(base, i), QStringLiteral("%1[%2]").arg(name).arg(i), unit, true)->setText(ValueColumn, valueWithEnum(f.spec, v));
+        leaf(top, elementKey(base, i), QStringLiteral("%1[%2]").arg(name).arg(i), unit, true)
+            ->setText(ValueColumn, valueWithEnum(f.spec, v));
         if (echo) {
           const QString text = v > 0 ? QString::number(v * 1e-6 * speedOfSound_ / 2.0, 'f', 3) : tr("no echo");
-          leaf(top, elementKey(packet + kRangeField, i), QStringLiteral("range[%1] (echo × c/2)").arg(i), QStringLiteral("m"), true)
+          leaf(top, elementKey(packet + kRangeField, i), QStringLiteral("range[%1] (echo × c/2)").arg(i), QStringLiteral("m"),
+               true)
               ->setText(ValueColumn, text);
         }
       }
@@ -311,8 +319,10 @@ void SensorDataWidget::setPaused(bool paused) { pause_->setChecked(paused); }
 bool SensorDataWidget::isPaused() const { return pause_->isChecked(); }
 
 void SensorDataWidget::setPlotted(const QString &key, bool plotted) {
-  if (plotted) plotted_.insert(key);
-  else plotted_.remove(key);
+  if (plotted)
+    plotted_.insert(key);
+  else
+    plotted_.remove(key);
   if (QTreeWidgetItem *item = items_.value(key)) {
     rebuilding_ = true;
     item->setCheckState(FieldColumn, plotted ? Qt::Checked : Qt::Unchecked);

@@ -79,7 +79,7 @@ class SensorDataWidget : public QWidget {
   ProtocolLayoutPtr layout_;
   double speedOfSound_ = 343.0;
   QHash<int, RobotData> data_;
-  QHash<QString, QTreeWidgetItem *> items_;   ///< by series key
+  QHash<QString, QTreeWidgetItem *> items_;    ///< by series key
   QHash<uint8_t, QTreeWidgetItem *> packets_;  ///< top-level item per data report type
   QSet<QString> plotted_;
   bool dirty_ = true;

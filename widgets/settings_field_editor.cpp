@@ -49,10 +49,11 @@ SettingsFieldEditor::SettingsFieldEditor(const FieldSpec &spec, QWidget *parent)
 
   QString tip = QString::fromStdString(spec.description);
   tip += (tip.isEmpty() ? QString() : QStringLiteral("\n")) +
-         tr("%1, range %2 … %3").arg(QString::fromUtf8(toString(spec.type).data()),
-                                     QString::fromStdString(formatValue(spec, box_->minimum())),
-                                     QString::fromStdString(formatValue(spec, box_->maximum())));
-  for (const auto &[raw, enumName] : spec.enumNames) tip += QStringLiteral("\n%1 = %2").arg(raw).arg(QString::fromStdString(enumName));
+         tr("%1, range %2 … %3")
+             .arg(QString::fromUtf8(toString(spec.type).data()), QString::fromStdString(formatValue(spec, box_->minimum())),
+                  QString::fromStdString(formatValue(spec, box_->maximum())));
+  for (const auto &[raw, enumName] : spec.enumNames)
+    tip += QStringLiteral("\n%1 = %2").arg(raw).arg(QString::fromStdString(enumName));
   label_->setToolTip(tip);
   box_->setToolTip(tip);
   label_->setBuddy(box_);

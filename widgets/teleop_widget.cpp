@@ -74,7 +74,10 @@ void TeleopWidget::showStatus(const TeleopStatus &s) {
                                    : tr("Joystick: none connected (keyboard works)");
   if (joystick_->text() != js) joystick_->setText(js);
   const QString vel = tr("v %1 m/s (max %2) · ω %3 rad/s (max %4)%5")
-                          .arg(s.v, 0, 'f', 2).arg(s.maxV, 0, 'f', 2).arg(s.w, 0, 'f', 2).arg(s.maxW, 0, 'f', 2)
+                          .arg(s.v, 0, 'f', 2)
+                          .arg(s.maxV, 0, 'f', 2)
+                          .arg(s.w, 0, 'f', 2)
+                          .arg(s.maxW, 0, 'f', 2)
                           .arg(s.driving ? tr(" · %1").arg(s.source) : tr(" · stopped"));
   if (velocity_->text() != vel) velocity_->setText(vel);
   if (message_->text() != s.message) message_->setText(s.message);
@@ -87,11 +90,15 @@ QString TeleopWidget::messageText() const { return message_->text(); }
 
 bool TeleopWidget::isDriveKey(int key) {
   switch (key) {
-    case Qt::Key_Up: case Qt::Key_Down: case Qt::Key_Left: case Qt::Key_Right:
-    case Qt::Key_W: case Qt::Key_A: case Qt::Key_S: case Qt::Key_D:
-      return true;
-    default:
-      return false;
+    case Qt::Key_Up:
+    case Qt::Key_Down:
+    case Qt::Key_Left:
+    case Qt::Key_Right:
+    case Qt::Key_W:
+    case Qt::Key_A:
+    case Qt::Key_S:
+    case Qt::Key_D: return true;
+    default: return false;
   }
 }
 

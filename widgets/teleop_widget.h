@@ -15,16 +15,16 @@ namespace cairn::widgets {
 
 /// A snapshot of the teleop state for the panel.
 struct TeleopStatus {
-  int robot = -1;                 ///< the controlled robot, -1: none
+  int robot = -1;  ///< the controlled robot, -1: none
   bool joystickConnected = false;
   QString joystickName;
-  QString deadmanButton;          ///< name of the button to hold
+  QString deadmanButton;  ///< name of the button to hold
   bool deadmanHeld = false;
-  QString source;                 ///< "joystick", "keyboard" or empty while nothing drives
-  bool driving = false;           ///< velocity commands are going out
-  double v = 0, w = 0;            ///< last velocity sent, m/s and rad/s
+  QString source;        ///< "joystick", "keyboard" or empty while nothing drives
+  bool driving = false;  ///< velocity commands are going out
+  double v = 0, w = 0;   ///< last velocity sent, m/s and rad/s
   double maxV = 0, maxW = 0;
-  QString message;                ///< what the operator should know: why it stopped, what to do
+  QString message;  ///< what the operator should know: why it stopped, what to do
   quint64 commandsSent = 0;
 };
 

@@ -139,8 +139,10 @@ void TimePlotWidget::paintEvent(QPaintEvent *) {
         continue;
       }
       const QPointF px(xPixel(pt.x()), yPixel(pt.y()));
-      if (pen) path.lineTo(px);
-      else path.moveTo(px);
+      if (pen)
+        path.lineTo(px);
+      else
+        path.moveTo(px);
       pen = true;
     }
     p.setPen(QPen(s.color, 1.6));

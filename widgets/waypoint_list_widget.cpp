@@ -88,7 +88,8 @@ WaypointListWidget::WaypointListWidget(QWidget *parent) : QWidget(parent) {
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
-  table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed | QAbstractItemView::AnyKeyPressed);
+  table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed |
+                          QAbstractItemView::AnyKeyPressed);
 
   auto button = [this](const QString &text, const char *name, const QString &tip) {
     auto *b = new QPushButton(text, this);
@@ -242,8 +243,10 @@ int WaypointListWidget::currentRow() const {
 }
 
 void WaypointListWidget::setCurrentRow(int row) {
-  if (row < 0 || row >= table_->rowCount()) table_->clearSelection();
-  else table_->selectRow(row);
+  if (row < 0 || row >= table_->rowCount())
+    table_->clearSelection();
+  else
+    table_->selectRow(row);
 }
 
 void WaypointListWidget::removeCurrent() {
@@ -305,8 +308,9 @@ void WaypointListWidget::showNavigation(const DecodedPayload &nav, qint64 receiv
   const int count = static_cast<int>(nav.value("count", 0));
   mode_->setText(modeName(reportedMode_));
   phase_->setText(phaseName(phase));
-  index_->setText(count == 0 ? tr("no tour") : index >= count ? tr("tour done (%1 waypoints)").arg(count)
-                                                               : tr("%1 of %2").arg(index + 1).arg(count));
+  index_->setText(count == 0       ? tr("no tour")
+                  : index >= count ? tr("tour done (%1 waypoints)").arg(count)
+                                   : tr("%1 of %2").arg(index + 1).arg(count));
   distance_->setText(index < count ? tr("%1 m").arg(nav.value("distance"), 0, 'f', 3) : tr("—"));
   if (QAbstractButton *b = modes_->button(reportedMode_); b && !b->isChecked()) b->setChecked(true);
   highlight(index < count && count == table_->rowCount() ? index : -1);

@@ -70,16 +70,16 @@ class JsonLinesSink final : public FrameSink {
 
   void onRejection(const Rejection &r) override {
     if (r.reason == RejectReason::Garbage && !showGarbage_) return;
-    std::string line = "{\"ok\":false,\"reason\":\"" + std::string(toString(r.reason)) + "\",\"offset\":" +
-                       std::to_string(r.offset) + ",\"length\":" + std::to_string(r.length) + "}\n";
+    std::string line = "{\"ok\":false,\"reason\":\"" + std::string(toString(r.reason)) +
+                       "\",\"offset\":" + std::to_string(r.offset) + ",\"length\":" + std::to_string(r.length) + "}\n";
     std::fwrite(line.data(), 1, line.size(), stdout);
   }
 
   std::string summary(const FramerStats &s) const {
     std::string line = "{\"summary\":{\"bytes\":" + std::to_string(s.bytes) + ",\"packets\":" + std::to_string(s.packets) +
                        ",\"decoded\":" + std::to_string(decoded_) + ",\"decode_errors\":" + std::to_string(decodeErrors_) +
-                       ",\"unknown_type\":" + std::to_string(unknownType_) + ",\"garbage_bytes\":" +
-                       std::to_string(s.garbageBytes) + ",\"rejected\":{";
+                       ",\"unknown_type\":" + std::to_string(unknownType_) +
+                       ",\"garbage_bytes\":" + std::to_string(s.garbageBytes) + ",\"rejected\":{";
     bool first = true;
     for (std::size_t i = 0; i < kRejectReasonCount; ++i) {
       if (!first) line += ',';
@@ -99,14 +99,16 @@ class JsonLinesSink final : public FrameSink {
 
 int runDecodeCommand(const QStringList &args) {
   QTextStream err(stderr);
-  OptionParser parser({"decode", "[--id N] [--layout FILE] [--show-garbage]",
+  OptionParser parser({"decode",
+                       "[--id N] [--layout FILE] [--show-garbage]",
                        "Reads a raw byte stream on standard input and prints one JSON object per line:\n"
                        "  accepted packets  {\"ok\":true,\"kind\",\"dst\",\"src\",\"type\",\"payload\" (hex),\"fields\"}\n"
                        "  rejected frames   {\"ok\":false,\"reason\",\"offset\",\"length\"}\n"
                        "then {\"summary\":{…}} with the counts.",
                        {{"id", "N", "keep only frames for device N and broadcast (default: every destination)"},
                         {"layout", "FILE", "protocol layout file (default: the built-in Cairn robot layout)"},
-                        {"show-garbage", nullptr, "also print runs of bytes skipped between frames"}}, {}});
+                        {"show-garbage", nullptr, "also print runs of bytes skipped between frames"}},
+                       {}});
   if (const auto exit = parser.parse(args)) return *exit;
   FramerOptions options;
   if (parser.isSet("id")) {

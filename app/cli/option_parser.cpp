@@ -87,7 +87,9 @@ QString OptionParser::helpText() const {
   QTextStream out(&text);
   out << "usage: cairn " << spec_.name << " " << spec_.synopsis << "\n";
   if (*spec_.description) out << spec_.description << "\n";
-  auto label = [](const OptionSpec &o) { return QStringLiteral("--%1%2").arg(o.name, o.valueName ? QStringLiteral(" ") + o.valueName : QString()); };
+  auto label = [](const OptionSpec &o) {
+    return QStringLiteral("--%1%2").arg(o.name, o.valueName ? QStringLiteral(" ") + o.valueName : QString());
+  };
   qsizetype width = 10;
   for (const OptionSpec &o : spec_.options) width = std::max(width, label(o).size());
   for (const PositionalSpec &p : spec_.positionals) width = std::max(width, qsizetype(qstrlen(p.name)));
@@ -97,8 +99,7 @@ QString OptionParser::helpText() const {
   if (!spec_.positionals.empty()) out << "arguments:\n";
   for (const PositionalSpec &p : spec_.positionals) row(p.name, p.description);
   out << "options:\n";
-  for (const OptionSpec &o : spec_.options)
-    row(label(o), QString::fromUtf8(o.description));
+  for (const OptionSpec &o : spec_.options) row(label(o), QString::fromUtf8(o.description));
   row("-h, --help", "this text");
   return text;
 }

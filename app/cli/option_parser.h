@@ -21,10 +21,10 @@ QTextStream &out();
 QTextStream &err();
 
 struct OptionSpec {
-  const char *name;                     ///< without the dashes
-  const char *valueName;                ///< nullptr: a flag
-  const char *description;              ///< may span lines ('\n')
-  const char *defaultValue = nullptr;   ///< value() when not given
+  const char *name;                    ///< without the dashes
+  const char *valueName;               ///< nullptr: a flag
+  const char *description;             ///< may span lines ('\n')
+  const char *defaultValue = nullptr;  ///< value() when not given
 };
 
 struct PositionalSpec {

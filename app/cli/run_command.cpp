@@ -13,23 +13,30 @@ namespace cairn::cli {
 namespace {
 
 const CommandSpec &runSpec() {
-  static const CommandSpec spec{
-      "run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-             "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]", "",
-      {{"scenario", "FILE|NAME", "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
-                                 "one: thesis-office, building-4"},
-       {"duration", "S", "seconds of real time to run (default: the scenario's)"},
-       {"report", "FILE", "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
-                          "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
-                          "map.missed_walls, timing, recorder"},
-       {"db", "URI", "record into this database (FILE, sqlite:FILE or postgresql://…);\n"
-                     "default: the console's SQLite file in the user's data folder"},
-       {"trajectories", nullptr, "include the SLAM trajectories in the report"},
-       {"no-pose-correction", nullptr, "send each tour once in the odometry frame of the start pose and let the\n"
-                                       "robots drive it by dead reckoning alone (default: the waypoints follow\n"
-                                       "the SLAM-corrected pose; for comparison)"},
-       {"localize-against", "LINES.xml", "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
-                                         "is the fixed map; scan lines correct the poses only, nothing is mapped"}}, {}};
+  static const CommandSpec spec{"run",
+                                "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
+                                "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]",
+                                "",
+                                {{"scenario", "FILE|NAME",
+                                  "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
+                                  "one: thesis-office, building-4"},
+                                 {"duration", "S", "seconds of real time to run (default: the scenario's)"},
+                                 {"report", "FILE",
+                                  "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
+                                  "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
+                                  "map.missed_walls, timing, recorder"},
+                                 {"db", "URI",
+                                  "record into this database (FILE, sqlite:FILE or postgresql://…);\n"
+                                  "default: the console's SQLite file in the user's data folder"},
+                                 {"trajectories", nullptr, "include the SLAM trajectories in the report"},
+                                 {"no-pose-correction", nullptr,
+                                  "send each tour once in the odometry frame of the start pose and let the\n"
+                                  "robots drive it by dead reckoning alone (default: the waypoints follow\n"
+                                  "the SLAM-corrected pose; for comparison)"},
+                                 {"localize-against", "LINES.xml",
+                                  "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
+                                  "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
+                                {}};
   return spec;
 }
 
@@ -64,8 +71,7 @@ int runRunCommand(const QStringList &args) {
   options.poseCorrection = poseCorrection;
   options.localizeAgainst = priorMap;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
-        << (duration > 0 ? duration : scenario->duration) << " s"
-        << (poseCorrection ? "" : ", without pose correction")
+        << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
   const runtime::ScenarioRunResult r = runtime::runScenario(options);
@@ -100,24 +106,48 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                    .arg(f.uploads);
   if (!priorMap.isEmpty())
     out() << QString("localization: %1 walls in %2; %3 scan lines paired with a wall, %4 matched none (left out)\n")
-                 .arg(r.priorWalls).arg(priorMap).arg(r.priorMatched).arg(r.priorUnmatched);
+                 .arg(r.priorWalls)
+                 .arg(priorMap)
+                 .arg(r.priorMatched)
+                 .arg(r.priorUnmatched);
   const auto &m = r.report.map;
-  out() << QString("map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
-                   "walls: %7 seen of %8, %9 mapped, %10 missed\n")
-               .arg(m.lines).arg(m.matchedLines).arg(m.spuriousLines)
-               .arg(m.lineRmse, 0, 'f', 3).arg(m.angleRmseDeg, 0, 'f', 2).arg(m.duplicates)
-               .arg(m.wallsSeen).arg(m.walls).arg(m.wallsMapped).arg(m.missedWalls);
+  out() << QString(
+               "map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
+               "walls: %7 seen of %8, %9 mapped, %10 missed\n")
+               .arg(m.lines)
+               .arg(m.matchedLines)
+               .arg(m.spuriousLines)
+               .arg(m.lineRmse, 0, 'f', 3)
+               .arg(m.angleRmseDeg, 0, 'f', 2)
+               .arg(m.duplicates)
+               .arg(m.wallsSeen)
+               .arg(m.walls)
+               .arg(m.wallsMapped)
+               .arg(m.missedWalls);
   if (const auto &l = r.report.landmarks; l.landmarks > 0)
-    out() << QString("landmarks: %1 points for %2 tags (%3 seen), %4 mapped, %5 missed, %6 spurious, %7 duplicates; "
-                     "landmark RMSE %8 m, max %9 m\n")
-                 .arg(l.points).arg(l.landmarks).arg(l.seen).arg(l.mapped).arg(l.missed).arg(l.spurious).arg(l.duplicates)
-                 .arg(l.rmse, 0, 'f', 3).arg(l.maxError, 0, 'f', 3);
-  out() << QString("recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
-               .arg(r.sessionId).arg(r.database).arg(r.rowsWritten)
+    out() << QString(
+                 "landmarks: %1 points for %2 tags (%3 seen), %4 mapped, %5 missed, %6 spurious, %7 duplicates; "
+                 "landmark RMSE %8 m, max %9 m\n")
+                 .arg(l.points)
+                 .arg(l.landmarks)
+                 .arg(l.seen)
+                 .arg(l.mapped)
+                 .arg(l.missed)
+                 .arg(l.spurious)
+                 .arg(l.duplicates)
+                 .arg(l.rmse, 0, 'f', 3)
+                 .arg(l.maxError, 0, 'f', 3);
+  out() << QString(
+               "recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
+               .arg(r.sessionId)
+               .arg(r.database)
+               .arg(r.rowsWritten)
                .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())
-               .arg(r.report.wallSeconds, 0, 'f', 1).arg(r.report.processTimes->cpuSeconds, 0, 'f', 1)
+               .arg(r.report.wallSeconds, 0, 'f', 1)
+               .arg(r.report.processTimes->cpuSeconds, 0, 'f', 1)
                .arg(r.report.processTimes->robotCpuSeconds, 0, 'f', 1)
-               .arg(r.report.updateMicrosMean, 0, 'f', 0).arg(r.report.problems->first);
+               .arg(r.report.updateMicrosMean, 0, 'f', 0)
+               .arg(r.report.problems->first);
   if (r.report.problems->first) out() << "last problem: " << QString::fromStdString(r.report.problems->second) << "\n";
   out().flush();
 }

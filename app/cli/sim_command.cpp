@@ -29,16 +29,21 @@ void requestStop(int) { stopRequested = 1; }
 
 const CommandSpec &simSpec() {
   static const CommandSpec spec{
-      "sim", "--gamebots PORT --world FILE [--landmarks FILE] [--robots FILE] [--speed X] [--seed N] [--duration S]", "",
+      "sim",
+      "--gamebots PORT --world FILE [--landmarks FILE] [--robots FILE] [--speed X] [--seed N] [--duration S]",
+      "",
       {{"gamebots", "PORT", "serve the Gamebots (USARSim) protocol on this TCP port"},
        {"world", "FILE", "world: MAPINFO/LINEMAP .xml, map_server .yaml or a floor plan image"},
-       {"landmarks", "FILE", "RFID tags in the world, one \"ID X Y\" a line (e.g. resources/maps/office_landmarks.txt);\n"
-                             "robots with an RFID sensor send SEN {Type RFIDTag} for those in reach"},
-       {"robots", "FILE", "robot classes INIT may spawn (JSON, e.g. resources/sim/gamebots-robots.json);\n"
-                          "default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID"},
+       {"landmarks", "FILE",
+        "RFID tags in the world, one \"ID X Y\" a line (e.g. resources/maps/office_landmarks.txt);\n"
+        "robots with an RFID sensor send SEN {Type RFIDTag} for those in reach"},
+       {"robots", "FILE",
+        "robot classes INIT may spawn (JSON, e.g. resources/sim/gamebots-robots.json);\n"
+        "default: USARBot.P2AT with laser, odometry, encoders, sonar, touch, GPS, RFID"},
        {"speed", "X", "simulated seconds per wall second (default 1)"},
        {"seed", "N", "noise seed (default 1)"},
-       {"duration", "S", "stop after S wall seconds (default: run until interrupted)"}}, {}};
+       {"duration", "S", "stop after S wall seconds (default: run until interrupted)"}},
+      {}};
   return spec;
 }
 
@@ -52,7 +57,8 @@ std::optional<int> serverOptions(const OptionParser &parser, gamebots::ServerOpt
   }
   if (const QString v = parser.value("speed"); parser.isSet("speed")) {
     options.speed = v.toDouble(&ok);
-    if (!ok || !(options.speed > 0) || options.speed > 1000) return parser.usageError("--speed: '" + v + "' must be above 0 and at most 1000");
+    if (!ok || !(options.speed > 0) || options.speed > 1000)
+      return parser.usageError("--speed: '" + v + "' must be above 0 and at most 1000");
   }
   if (const QString v = parser.value("seed"); parser.isSet("seed")) {
     options.seed = v.toULongLong(&ok);

@@ -32,7 +32,8 @@ std::optional<StoreSettings> parseDatabase(const QString &uri, bool readOnly) {
 
 const CommandSpec &importSpec() {
   static const CommandSpec spec{
-      "import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
+      "import",
+      "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
       "Imports a dataset as one session: MRCLAM (odometry, range-bearing by barcode, ground truth as reference\n"
       "poses, landmarks, barcodes) or a CARMEN log (FLASER scans and poses, ODOM). All or nothing.",
       {{"db", "DB", "the team database: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB"},
@@ -42,17 +43,19 @@ const CommandSpec &importSpec() {
 }
 
 const CommandSpec &exportSpec() {
-  static const CommandSpec spec{"export", "DB --table NAME --csv FILE|-",
-                                "Writes one table as CSV; float32 arrays as space-separated values, raw frames as hex.",
-                                {{"table", "NAME", "the table (cairn db check DB lists them)"},
-                                 {"csv", "FILE", "where to write; - for standard output"}},
-                                {{"DB", "the team database"}}};
+  static const CommandSpec spec{
+      "export",
+      "DB --table NAME --csv FILE|-",
+      "Writes one table as CSV; float32 arrays as space-separated values, raw frames as hex.",
+      {{"table", "NAME", "the table (cairn db check DB lists them)"}, {"csv", "FILE", "where to write; - for standard output"}},
+      {{"DB", "the team database"}}};
   return spec;
 }
 
 const CommandSpec &dbSpec() {
   static const CommandSpec spec{
-      "db", "check DB",
+      "db",
+      "check DB",
       "Prints the schema version, the integrity check and the rows per table; exit 1 when something is wrong.\n"
       "DB: FILE, sqlite:FILE or postgresql://USER@HOST:PORT/DB. SQLite: PRAGMA integrity_check and foreign_key_check;\n"
       "PostgreSQL: every foreign key of the schema present and validated, orphan rows, invalid indexes.",
@@ -112,7 +115,8 @@ int runExportCommand(const QStringList &args) {
   }
   QFile file;
   const bool toStdout = *csv == QLatin1String("-");
-  if (toStdout ? !file.open(stdout, QIODevice::WriteOnly) : (file.setFileName(*csv), !file.open(QIODevice::WriteOnly | QIODevice::Truncate))) {
+  if (toStdout ? !file.open(stdout, QIODevice::WriteOnly)
+               : (file.setFileName(*csv), !file.open(QIODevice::WriteOnly | QIODevice::Truncate))) {
     err() << "cairn: cannot write " << *csv << ": " << file.errorString() << Qt::endl;
     return 1;
   }

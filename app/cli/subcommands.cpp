@@ -9,11 +9,9 @@ namespace cairn::cli {
 const std::vector<Subcommand> &subcommands() {
   static const std::vector<Subcommand> table{
       {"decode", "[--id N] [--layout FILE] [--show-garbage]",
-       "read a raw byte stream on stdin and print every accepted and rejected frame as JSON lines",
-       &runDecodeCommand},
+       "read a raw byte stream on stdin and print every accepted and rejected frame as JSON lines", &runDecodeCommand},
       {"slam", "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb] [--alone] --report FILE.json",
-       "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON",
-       &runSlamCommand},
+       "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON", &runSlamCommand},
       {"run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--trajectories]",
        "run a scenario's simulated team without a window (links, decoder, database, SLAM) and write "
        "ATE against the ground truth and the line-map error as JSON",
@@ -25,7 +23,9 @@ const std::vector<Subcommand> &subcommands() {
        "turn a floor-plan image into an occupancy grid (MAPINFO XML or map_server YAML+PGM)", &runGridFromPlanCommand},
       {"lines-from-plan", "PLAN [--cm-per-px S] --out FILE.xml",
        "extract wall line segments from a floor-plan image (Canny + probabilistic Hough)", &runLinesFromPlanCommand},
-      {"plan-path", "MAP --from X,Y --to X,Y[;X,Y…] --algorithm astar|dijkstra|greedy --heuristic manhattan|chebyshev|euclidean --out FILE.json",
+      {"plan-path",
+       "MAP --from X,Y --to X,Y[;X,Y…] --algorithm astar|dijkstra|greedy --heuristic manhattan|chebyshev|euclidean --out "
+       "FILE.json",
        "plan a path on an occupancy grid (metres in, path and cost out)", &runPlanPathCommand},
       {"db", "check DB", "schema version, integrity and rows per table of a team database", &runDbCommand},
       {"sim", "--gamebots PORT --world FILE [--robots FILE] [--speed X] [--seed N] [--duration S]",

@@ -10,8 +10,8 @@ namespace cairn::cli {
 
 struct Subcommand {
   const char *name;
-  const char *synopsis;  ///< arguments, for --help
-  const char *summary;   ///< one line
+  const char *synopsis;                 ///< arguments, for --help
+  const char *summary;                  ///< one line
   int (*run)(const QStringList &args);  ///< args after the subcommand name
 };
 

@@ -12,7 +12,7 @@
 namespace cairn {
 class Link;
 struct LinkSettings;
-}
+}  // namespace cairn
 
 namespace cairn::widgets {
 class ConnectionManagerWidget;

@@ -7,41 +7,46 @@ namespace cairn::console {
 
 QString consoleOptionsHelp() {
   return QStringLiteral(
-      "\nwindow options:\n"
-      "  --no-sim              do not start the built-in simulated team\n"
-      "  --scenario FILE|NAME  the simulated team's scenario (default thesis-office: two robots\n"
-      "                        driving their tours in the office world; see resources/scenarios)\n"
-      "  --sim-robots N        instead of a scenario, N plain robots in cairn-robot's room, ids 1..N\n"
-      "                        (at most %1)\n"
-      "  --db URI              record the session into this database: FILE, sqlite:FILE or\n"
-      "                        postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (default: cairn.db\n"
-      "                        in the application data folder)\n"
-      "  --no-db               do not record\n"
-      "  --localize-against LINES.xml\n"
-      "                        localization mode: the line map (SPEC §6 XML) is fixed, scans\n"
-      "                        correct the robots' poses only\n"
-      "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
-      "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT, tcp:HOST:PORT or\n"
-      "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
-      "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
-      "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
-      "  --tab NAME            show this tab first: sensors, waypoints, settings, packets, links,\n"
-      "                        map, 3d or editor\n"
-      "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
-      "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
+             "\nwindow options:\n"
+             "  --no-sim              do not start the built-in simulated team\n"
+             "  --scenario FILE|NAME  the simulated team's scenario (default thesis-office: two robots\n"
+             "                        driving their tours in the office world; see resources/scenarios)\n"
+             "  --sim-robots N        instead of a scenario, N plain robots in cairn-robot's room, ids 1..N\n"
+             "                        (at most %1)\n"
+             "  --db URI              record the session into this database: FILE, sqlite:FILE or\n"
+             "                        postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (default: cairn.db\n"
+             "                        in the application data folder)\n"
+             "  --no-db               do not record\n"
+             "  --localize-against LINES.xml\n"
+             "                        localization mode: the line map (SPEC §6 XML) is fixed, scans\n"
+             "                        correct the robots' poses only\n"
+             "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
+             "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT, tcp:HOST:PORT or\n"
+             "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
+             "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
+             "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
+             "  --tab NAME            show this tab first: sensors, waypoints, settings, packets, links,\n"
+             "                        map, 3d or editor\n"
+             "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
+             "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
       .arg(kMaxSimulatedRobots);
 }
 
 namespace {
 // QApplication's own options: single dash. They are parsed before the QApplication exists
 // (so --help and mistakes need no display) and left for Qt to take.
-bool isQtOption(const QString &arg) { return arg.startsWith(QLatin1Char('-')) && !arg.startsWith(QLatin1String("--")) && arg != QLatin1String("-h"); }
+bool isQtOption(const QString &arg) {
+  return arg.startsWith(QLatin1Char('-')) && !arg.startsWith(QLatin1String("--")) && arg != QLatin1String("-h");
+}
 bool qtOptionTakesValue(const QString &arg) {
-  static const QStringList withValue{
-      QStringLiteral("-platform"), QStringLiteral("-platformpluginpath"), QStringLiteral("-platformtheme"),
-      QStringLiteral("-plugin"), QStringLiteral("-qmljsdebugger"), QStringLiteral("-style"), QStringLiteral("-stylesheet"),
-      QStringLiteral("-session"), QStringLiteral("-display"), QStringLiteral("-geometry"), QStringLiteral("-title"),
-      QStringLiteral("-name"), QStringLiteral("-qwindowgeometry"), QStringLiteral("-qwindowtitle"), QStringLiteral("-qwindowicon")};
+  static const QStringList withValue{QStringLiteral("-platform"),        QStringLiteral("-platformpluginpath"),
+                                     QStringLiteral("-platformtheme"),   QStringLiteral("-plugin"),
+                                     QStringLiteral("-qmljsdebugger"),   QStringLiteral("-style"),
+                                     QStringLiteral("-stylesheet"),      QStringLiteral("-session"),
+                                     QStringLiteral("-display"),         QStringLiteral("-geometry"),
+                                     QStringLiteral("-title"),           QStringLiteral("-name"),
+                                     QStringLiteral("-qwindowgeometry"), QStringLiteral("-qwindowtitle"),
+                                     QStringLiteral("-qwindowicon")};
   return withValue.contains(arg);
 }
 }  // namespace
@@ -117,21 +122,27 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       if (!v) break;
       bool ok = false;
       o.quitAfterSeconds = v->toDouble(&ok);
-      if (!ok || o.quitAfterSeconds <= 0) result.error = QStringLiteral("--quit-after: '%1' is not a positive number of seconds").arg(*v);
+      if (!ok || o.quitAfterSeconds <= 0)
+        result.error = QStringLiteral("--quit-after: '%1' is not a positive number of seconds").arg(*v);
     } else if (arg == QLatin1String("--tab")) {
       const auto v = value();
       if (!v) break;
-      if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"), QStringLiteral("settings"),
-                       QStringLiteral("links"), QStringLiteral("map"), QStringLiteral("3d"), QStringLiteral("editor")}.contains(*v))
-        result.error = QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets, links, map, 3d or editor").arg(*v);
+      if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"),
+                       QStringLiteral("settings"), QStringLiteral("links"), QStringLiteral("map"), QStringLiteral("3d"),
+                       QStringLiteral("editor")}
+               .contains(*v))
+        result.error =
+            QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets, links, map, 3d or editor").arg(*v);
       o.initialTab = *v;
     } else {
       result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);
     }
   }
   if (result.ok() && !o.screenshotPath.isEmpty() && o.quitAfterSeconds <= 0) o.quitAfterSeconds = 5;
-  if (result.ok() && plainRobots && !o.scenario.isEmpty()) result.error = QStringLiteral("give either --scenario or --sim-robots, not both");
-  if (result.ok() && !o.record && !o.databaseUri.isEmpty()) result.error = QStringLiteral("give either --db or --no-db, not both");
+  if (result.ok() && plainRobots && !o.scenario.isEmpty())
+    result.error = QStringLiteral("give either --scenario or --sim-robots, not both");
+  if (result.ok() && !o.record && !o.databaseUri.isEmpty())
+    result.error = QStringLiteral("give either --db or --no-db, not both");
   if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);
   if (o.simulatedRobots == 0) o.simulate = false;
   return result;

@@ -7,12 +7,12 @@
 namespace cairn::console {
 
 struct ConsoleOptions {
-  bool simulate = true;           ///< start the built-in simulated team
-  int simulatedRobots = 3;        ///< ids 1..N
-  QStringList linkUris;           ///< extra links, LinkSettings::fromUri() syntax
-  QString screenshotPath;         ///< save a picture of the window before quitting
-  double quitAfterSeconds = 0;    ///< 0: run until closed
-  QString initialTab;             ///< "sensors", "waypoints", "settings", "packets" or "links": the tab shown first
+  bool simulate = true;         ///< start the built-in simulated team
+  int simulatedRobots = 3;      ///< ids 1..N
+  QStringList linkUris;         ///< extra links, LinkSettings::fromUri() syntax
+  QString screenshotPath;       ///< save a picture of the window before quitting
+  double quitAfterSeconds = 0;  ///< 0: run until closed
+  QString initialTab;           ///< "sensors", "waypoints", "settings", "packets" or "links": the tab shown first
   // The embedded defaults of the command line (parseConsoleOptions) differ from those of a
   // default-constructed struct, which the tests use: a window built in code records nothing
   // and starts plain robots unless asked.
@@ -20,9 +20,9 @@ struct ConsoleOptions {
   /// robots in cairn-robot's room. The command line's default is kDefaultScenario unless
   /// --sim-robots is given.
   QString scenario;
-  QString databaseUri;            ///< --db; empty: the default SQLite file
-  bool record = false;            ///< record the session; the command line's default is true (--no-db: false)
-  QString localizeAgainst;        ///< a line-map XML: SLAM in localization mode against it (walls fixed)
+  QString databaseUri;      ///< --db; empty: the default SQLite file
+  bool record = false;      ///< record the session; the command line's default is true (--no-db: false)
+  QString localizeAgainst;  ///< a line-map XML: SLAM in localization mode against it (walls fixed)
 };
 
 /// The scenario the console starts when nothing else is asked for.
@@ -30,7 +30,7 @@ inline constexpr const char *kDefaultScenario = "thesis-office";
 
 struct ConsoleOptionsParse {
   ConsoleOptions options;
-  QString error;        ///< for people; empty when the arguments were fine
+  QString error;  ///< for people; empty when the arguments were fine
   bool helpRequested = false;
   bool ok() const { return error.isEmpty(); }
 };

@@ -144,7 +144,9 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     packetLog_->addCommand(robot, packet, *coordinator_->layoutOf(robot), nowMs());
   });
   connect(coordinator_, &Coordinator::decodeFailed, this,
-          [this](uint8_t robot, const ReceivedPacket &packet, const QString &error) { packetLog_->addDecodeFailure(robot, packet, error); });
+          [this](uint8_t robot, const ReceivedPacket &packet, const QString &error) {
+            packetLog_->addDecodeFailure(robot, packet, error);
+          });
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) {
     if (teleop_ && teleop_->controlledRobot() < 0) teleop_->setControlledRobot(robot);
     const auto info = coordinator_->robot(robot);
@@ -154,9 +156,10 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     statusBar()->showMessage(tr("robot %1 restarted (boot %2)").arg(robot).arg(bootCount), kStatusMessageMs);
     if (robot == moduleSettings_->robot()) requestSelectedModuleState();  // what it holds now may differ
   });
-  connect(coordinator_, &Coordinator::linkStateChanged, this, [this](const QString &link, LinkState state, const QString &reason) {
-    if (state == LinkState::Lost) statusBar()->showMessage(tr("link %1 lost: %2").arg(link, reason), kStatusMessageMs);
-  });
+  connect(coordinator_, &Coordinator::linkStateChanged, this,
+          [this](const QString &link, LinkState state, const QString &reason) {
+            if (state == LinkState::Lost) statusBar()->showMessage(tr("link %1 lost: %2").arg(link, reason), kStatusMessageMs);
+          });
   connect(coordinator_, &Coordinator::requestFinished, this, &MainWindow::onRequestFinished);
 
   connect(robotList_, &widgets::RobotListWidget::selectedRobotChanged, this, &MainWindow::onRobotSelected);
@@ -167,11 +170,14 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   connect(moduleSettings_, &widgets::ModuleSettingsWidget::getRequested, this, [this](int module) {
     track(coordinator_->requestModuleSettings(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Get, tr("Get"));
   });
-  connect(moduleSettings_, &widgets::ModuleSettingsWidget::updateRequested, this, [this](int module, const FieldInputs &settings) {
-    track(coordinator_->updateModuleSettings(uint8_t(moduleSettings_->robot()), uint8_t(module), settings), RequestKind::Update, tr("Update"));
-  });
+  connect(moduleSettings_, &widgets::ModuleSettingsWidget::updateRequested, this,
+          [this](int module, const FieldInputs &settings) {
+            track(coordinator_->updateModuleSettings(uint8_t(moduleSettings_->robot()), uint8_t(module), settings),
+                  RequestKind::Update, tr("Update"));
+          });
   connect(moduleSettings_, &widgets::ModuleSettingsWidget::defaultsRequested, this, [this](int module) {
-    track(coordinator_->restoreModuleDefaults(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Default, tr("Default"));
+    track(coordinator_->restoreModuleDefaults(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Default,
+          tr("Default"));
   });
   connect(moduleSettings_, &widgets::ModuleSettingsWidget::dataRequested, this, [this](int module) {
     track(coordinator_->requestModuleData(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Data, tr("GetData"));
@@ -183,7 +189,9 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   connect(composer_, &widgets::CommandComposerWidget::sendRequested, this,
           [this](int robot, const QString &command, const FieldInputs &inputs) {
             const QString error = coordinator_->sendCommand(uint8_t(robot), command, inputs);
-            composer_->showResult(error.isEmpty() ? tr("%1 sent to robot %2 at %3").arg(command).arg(robot)
+            composer_->showResult(error.isEmpty() ? tr("%1 sent to robot %2 at %3")
+                                                        .arg(command)
+                                                        .arg(robot)
                                                         .arg(QDateTime::currentDateTime().toString(QStringLiteral("HH:mm:ss")))
                                                   : error,
                                   error.isEmpty());
@@ -215,9 +223,12 @@ void MainWindow::buildTeleop() {
   teleop_ = new TeleopController(coordinator_, std::move(gamepad), this);
   teleop_->setLinkCheck([this](int robot) { return linkProblem(robot); });
   connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
-  connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_, [this] { teleop_->stop(tr("stopped by the operator")); });
-  connect(teleopWidget_, &widgets::TeleopWidget::nextRobotRequested, teleop_, [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
-  connect(teleop_, &TeleopController::nextRobotRequested, teleop_, [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
+  connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_,
+          [this] { teleop_->stop(tr("stopped by the operator")); });
+  connect(teleopWidget_, &widgets::TeleopWidget::nextRobotRequested, teleop_,
+          [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
+  connect(teleop_, &TeleopController::nextRobotRequested, teleop_,
+          [this] { teleop_->setControlledRobot(nextRobot(teleop_->controlledRobot())); });
   connect(teleopWidget_, &widgets::TeleopWidget::takeSelectedRequested, teleop_, [this] {
     if (robotList_->selectedRobot() >= 0) teleop_->setControlledRobot(robotList_->selectedRobot());
   });
@@ -238,7 +249,8 @@ QString MainWindow::linkProblem(int robot) const {
   if (!info) return tr("robot %1 has not been heard from").arg(robot);
   for (const Link *link : links_) {
     if (link->settings().name != info->linkName) continue;
-    if (link->state() != LinkState::Up) return tr("robot %1's link %2 is %3").arg(robot).arg(info->linkName, toString(link->state()));
+    if (link->state() != LinkState::Up)
+      return tr("robot %1's link %2 is %3").arg(robot).arg(info->linkName, toString(link->state()));
     break;
   }
   const qint64 silent = nowMs() - info->lastSeenMs;
@@ -279,10 +291,11 @@ void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
   }
   mapTabs_->setWaypoints(robot, tour);
   const int packets = int(runtime::waypointPackets(world).size());
-  waypoints_->showStatus(tour.isEmpty() ? tr("clearing robot %1's tour…").arg(robot)
-                                        : tr("%1 waypoints sent to robot %2 in %3 packet(s); waiting for its Ack…")
-                                              .arg(tour.size()).arg(robot).arg(packets),
-                         true);
+  waypoints_->showStatus(
+      tour.isEmpty()
+          ? tr("clearing robot %1's tour…").arg(robot)
+          : tr("%1 waypoints sent to robot %2 in %3 packet(s); waiting for its Ack…").arg(tour.size()).arg(robot).arg(packets),
+      true);
 }
 
 void MainWindow::sendMode(int mode) {
@@ -291,8 +304,9 @@ void MainWindow::sendMode(int mode) {
   const QString error = runtime_->tours()->sendMode(robot, static_cast<runtime::ControlMode>(mode));
   static const QStringList names{tr("manual"), tr("semi-autonomous"), tr("autonomous")};
   const QString name = names.value(mode, QString::number(mode));
-  waypoints_->showStatus(error.isEmpty() ? tr("mode %1 sent to robot %2…").arg(name).arg(robot) : tr("mode not sent: %1").arg(error),
-                         error.isEmpty());
+  waypoints_->showStatus(
+      error.isEmpty() ? tr("mode %1 sent to robot %2…").arg(name).arg(robot) : tr("mode not sent: %1").arg(error),
+      error.isEmpty());
 }
 
 void MainWindow::connectTourStatus() {
@@ -306,12 +320,13 @@ void MainWindow::connectTourStatus() {
   connect(tours, &runtime::TourController::modeTaken, this, [this](int robot) {
     if (robot == waypoints_->robot()) waypoints_->showStatus(tr("robot %1 took the mode").arg(robot), true);
   });
-  connect(tours, &runtime::TourController::commandRefused, this, [this](int robot, const QString &command, const QString &status) {
-    if (robot != waypoints_->robot()) return;
-    waypoints_->showStatus(command == QLatin1String("Mode") ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
-                                                            : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
-                           false);
-  });
+  connect(tours, &runtime::TourController::commandRefused, this,
+          [this](int robot, const QString &command, const QString &status) {
+            if (robot != waypoints_->robot()) return;
+            waypoints_->showStatus(command == QLatin1String("Mode") ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
+                                                                    : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
+                                   false);
+          });
 }
 
 MainWindow::~MainWindow() { shutDown(); }
@@ -381,8 +396,10 @@ Link *MainWindow::addLink(const LinkSettings &settings) {
   if (settings.kind == LinkKind::Replay)
     if (const auto store = StoreSettings::fromUri(settings.replayDatabase)) {
       QHash<int, ProtocolLayoutPtr> layouts;
-      if (const QString error = ReplayReader::robotLayouts(*store, settings.replaySession, &layouts); !error.isEmpty()) showProblem(error);
-      for (auto it = layouts.cbegin(); it != layouts.cend(); ++it) coordinator_->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
+      if (const QString error = ReplayReader::robotLayouts(*store, settings.replaySession, &layouts); !error.isEmpty())
+        showProblem(error);
+      for (auto it = layouts.cbegin(); it != layouts.cend(); ++it)
+        coordinator_->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
     }
   const QString name = link->settings().name;
   connect(link, &Link::frameRejected, this, [this, name](const Rejection &r) { packetLog_->addRejection(name, r, nowMs()); });
@@ -423,8 +440,9 @@ void MainWindow::startSimulatedTeam() {
   if (!options_.localizeAgainst.isEmpty()) {
     std::string priorWhy;
     if (auto prior = slam::loadPriorMap(options_.localizeAgainst.toStdString(), &priorWhy)) {
-      statusBar()->showMessage(tr("localization mode: %1 walls of %2 fixed").arg(prior->lines().size()).arg(options_.localizeAgainst),
-                               kStatusMessageMs);
+      statusBar()->showMessage(
+          tr("localization mode: %1 walls of %2 fixed").arg(prior->lines().size()).arg(options_.localizeAgainst),
+          kStatusMessageMs);
       runtime_->setPriorMap(std::move(*prior));
     } else {
       showProblem(tr("--localize-against: %1").arg(QString::fromStdString(priorWhy)));
@@ -488,8 +506,8 @@ void MainWindow::redraw() {
   QHash<QString, widgets::RobotListWidget::LinkSummary> linkSummaries;
   for (const Link *link : links_) {
     const LinkStatistics &stats = link->statistics();
-    linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri(), stats.framer.packets, stats.framer.rejectedFrames(),
-                                                 stats.packetsInPerSecond});
+    linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri(), stats.framer.packets,
+                                                 stats.framer.rejectedFrames(), stats.packetsInPerSecond});
     linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), stats);
   }
   const QList<RobotInfo> robots = coordinator_->robots();
@@ -514,7 +532,8 @@ void MainWindow::redraw() {
   waypoints_->showAge(now);
   teleopWidget_->showStatus(teleop_->status());
   if (moduleDataDirty_ && latestModuleData_) {
-    moduleSettings_->showData(latestModuleData_->packetLayout->module, latestModuleData_->values, latestModuleData_->receivedAtMs);
+    moduleSettings_->showData(latestModuleData_->packetLayout->module, latestModuleData_->values,
+                              latestModuleData_->receivedAtMs);
     moduleDataDirty_ = false;
   }
   summary_->setText(summaryText());
@@ -535,7 +554,11 @@ QString MainWindow::summaryText() const {
   }
   return (robots.size() == 1 ? tr("1 robot") : tr("%1 robots").arg(robots.size())) +
          tr(" · %1/%2 links up · %3 packets · %4 decode errors · %5 frames rejected")
-             .arg(up).arg(links_.size()).arg(packets).arg(decodeErrors).arg(rejected);
+             .arg(up)
+             .arg(links_.size())
+             .arg(packets)
+             .arg(decodeErrors)
+             .arg(rejected);
 }
 
 void MainWindow::showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot) { mapTabs_->showSlamSnapshot(snapshot); }

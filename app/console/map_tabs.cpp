@@ -210,12 +210,16 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   std::string why;
   if (path.endsWith(QLatin1String(".yaml"), Qt::CaseInsensitive) || path.endsWith(QLatin1String(".yml"), Qt::CaseInsensitive)) {
     auto r = maps::readMapServerYaml(file);
-    if (r) grid = std::move(r.value().grid);
-    else why = r.error();
+    if (r)
+      grid = std::move(r.value().grid);
+    else
+      why = r.error();
   } else {
     auto r = maps::readMapInfoFile(file);
-    if (r) grid = std::move(r.value());
-    else why = r.error();
+    if (r)
+      grid = std::move(r.value());
+    else
+      why = r.error();
   }
   if (!grid) {
     if (error) *error = QString::fromStdString(why);
@@ -225,7 +229,10 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   worldPath_ = path;
   teamMap_->setGrid(world_);
   if (view3d_) view3d_->setFloor(floorOf(world_));
-  mapStatus_->setText(tr("%1 · %2 × %3 cells of %4 cm").arg(QFileInfo(path).fileName()).arg(world_.cols()).arg(world_.rows())
+  mapStatus_->setText(tr("%1 · %2 × %3 cells of %4 cm")
+                          .arg(QFileInfo(path).fileName())
+                          .arg(world_.cols())
+                          .arg(world_.rows())
                           .arg(world_.cellWidth() * 100, 0, 'g', 3));
   return true;
 }
@@ -317,7 +324,8 @@ void MapTabs::redraw() {
 }
 
 void MapTabs::exportScreenshot() {
-  const QString path = QFileDialog::getSaveFileName(view3dPage_, tr("Save the 3D view"), QStringLiteral("cairn-3d.png"), tr("Images (*.png *.jpg)"));
+  const QString path = QFileDialog::getSaveFileName(view3dPage_, tr("Save the 3D view"), QStringLiteral("cairn-3d.png"),
+                                                    tr("Images (*.png *.jpg)"));
   if (path.isEmpty()) return;
   QString why;
   if (!view3d_->saveScreenshot(path, &why)) emit problem(tr("3D screenshot not saved: %1").arg(why));

@@ -114,7 +114,7 @@ class MapTabs : public QObject {
   QString worldPath_;
   maps::OccupancyGrid world_;
   QHash<int, Eigen::Vector3d> odometryOrigin_;
-  QHash<int, Eigen::Vector3d> deadReckoning_;   ///< in the world: origin ⊕ the robot's report
+  QHash<int, Eigen::Vector3d> deadReckoning_;  ///< in the world: origin ⊕ the robot's report
   QHash<int, Eigen::Vector3d> slamPose_;
   QHash<int, Eigen::Vector3d> deadReckoningAtSnapshot_;  ///< deadReckoning_ when slamPose_ came
   QHash<int, Eigen::Matrix<double, 6, 1>> depthMounts_;  ///< x, y, z, roll, pitch, yaw of a wizard robot's depth camera

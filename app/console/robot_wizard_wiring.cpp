@@ -25,7 +25,8 @@ namespace {
 // The folder of a new SQLite file is made first (the data folder may not exist yet).
 template <typename Work>
 QString withStore(const StoreSettings &settings, Work work) {
-  if (settings.engine == StoreEngine::Sqlite && !settings.sqlitePath.isEmpty()) QDir().mkpath(QFileInfo(settings.sqlitePath).absolutePath());
+  if (settings.engine == StoreEngine::Sqlite && !settings.sqlitePath.isEmpty())
+    QDir().mkpath(QFileInfo(settings.sqlitePath).absolutePath());
   StoreConnection connection(settings);
   if (QString error = Schema::openAndMigrate(connection); !error.isEmpty()) return error;
   return work(connection);
@@ -43,14 +44,16 @@ RobotWizardWiring::RobotWizardWiring(MainWindow *window)
 void RobotWizardWiring::addMenu(QMenuBar *bar) {
   QMenu *menu = bar->addMenu(tr("&Robot"));
   menu->addAction(tr("&Add robot…"), this, [this] { openAddWizard(); })->setObjectName(QStringLiteral("actionAddRobot"));
-  menu->addAction(tr("&Edit robot…"), this, [this] {
-        const int robot = window_->robotList()->selectedRobot();
-        if (robot < 0) {
-          QMessageBox::information(window_, tr("Edit robot"), tr("Select a robot in the robot list first."));
-          return;
-        }
-        openEditWizard(robot);
-      })->setObjectName(QStringLiteral("actionEditRobot"));
+  menu->addAction(tr("&Edit robot…"), this,
+                  [this] {
+                    const int robot = window_->robotList()->selectedRobot();
+                    if (robot < 0) {
+                      QMessageBox::information(window_, tr("Edit robot"), tr("Select a robot in the robot list first."));
+                      return;
+                    }
+                    openEditWizard(robot);
+                  })
+      ->setObjectName(QStringLiteral("actionEditRobot"));
 }
 
 TeamRoster RobotWizardWiring::roster(int editing, QString *error) const {
@@ -96,7 +99,8 @@ widgets::RobotWizard *RobotWizardWiring::openEditWizard(int robot) {
   } else {  // heard but never described: start from what the console knows of it
     initial.networkId = robot;
     initial.name = tr("robot %1").arg(robot);
-    if (const ProtocolLayoutPtr layout = window_->coordinator()->layoutOf(uint8_t(robot))) initial.layoutJson = layoutToJson(*layout);
+    if (const ProtocolLayoutPtr layout = window_->coordinator()->layoutOf(uint8_t(robot)))
+      initial.layoutJson = layoutToJson(*layout);
     if (const auto info = window_->coordinator()->robot(uint8_t(robot)))
       for (const Link *link : window_->links())
         if (link->settings().name == info->linkName) initial.linkUri = link->settings().uri();
@@ -120,10 +124,12 @@ widgets::RobotWizard *RobotWizardWiring::openWizard(const RobotDefinition &initi
 
 QString RobotWizardWiring::commit(const RobotDefinition &robot, int replacing) {
   const double now = QDateTime::currentMSecsSinceEpoch() / 1000.0;
-  const QString error = withStore(store_, [&](StoreConnection &c) { return RobotCatalog(c).saveTeamRobot(robot, replacing, now).error; });
+  const QString error =
+      withStore(store_, [&](StoreConnection &c) { return RobotCatalog(c).saveTeamRobot(robot, replacing, now).error; });
   if (!error.isEmpty()) return error;
   makeLive(robot);
-  window_->statusBar()->showMessage(tr("robot %1 '%2' stored in %3").arg(robot.networkId).arg(robot.name, store_.describe()), 5000);
+  window_->statusBar()->showMessage(tr("robot %1 '%2' stored in %3").arg(robot.networkId).arg(robot.name, store_.describe()),
+                                    5000);
   emit robotCommitted(robot.networkId);
   return {};
 }

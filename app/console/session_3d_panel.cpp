@@ -39,7 +39,8 @@ Session3dPanel::Session3dPanel(QWidget *live, ViewFactory makeView, QWidget *par
   row->addWidget(slider_, 1);
   time_ = new QLabel(this);
   time_->setObjectName(QStringLiteral("session3dTime"));
-  time_->setMinimumWidth(time_->fontMetrics().horizontalAdvance(QStringLiteral("0000.0 s / 0000.0 s  0000-00-00 00:00:00  0000 scans")));
+  time_->setMinimumWidth(
+      time_->fontMetrics().horizontalAdvance(QStringLiteral("0000.0 s / 0000.0 s  0000-00-00 00:00:00  0000 scans")));
   row->addWidget(time_);
   coalesce_.setSingleShot(true);
   coalesce_.setInterval(30);
@@ -145,9 +146,9 @@ void Session3dPanel::apply() {
   if (const QString error = source_->showUntil(t, view_); !error.isEmpty()) emit problem(error);
   // A dataset clock (CARMEN: seconds since the log began) has no date to show.
   constexpr double kYear2000S = 946684800;
-  const QString when = t > kYear2000S
-                           ? QDateTime::fromMSecsSinceEpoch(std::llround(t * 1000)).toString(QStringLiteral("yyyy-MM-dd hh:mm:ss  "))
-                           : QString();
+  const QString when =
+      t > kYear2000S ? QDateTime::fromMSecsSinceEpoch(std::llround(t * 1000)).toString(QStringLiteral("yyyy-MM-dd hh:mm:ss  "))
+                     : QString();
   time_->setText(tr("%1 s / %2 s  %3%4 scans")
                      .arg(t - s.firstS, 0, 'f', 1)
                      .arg(s.lastS - s.firstS, 0, 'f', 1)

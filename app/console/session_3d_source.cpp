@@ -19,8 +19,8 @@ namespace cairn::console {
 
 namespace {
 
-constexpr double kPathStepM = 0.10;   // reference path: a waypoint per this many metres
-constexpr double kPoseStepM = 0.01;   // poses closer than this (and kPoseStepRad) to the last fed are skipped
+constexpr double kPathStepM = 0.10;  // reference path: a waypoint per this many metres
+constexpr double kPoseStepM = 0.01;  // poses closer than this (and kPoseStepRad) to the last fed are skipped
 constexpr double kPoseStepRad = 0.01;
 
 StoreSettings readOnly(StoreSettings s) {
@@ -56,7 +56,8 @@ QString Session3dSource::listSessions(const StoreSettings &settings, std::vector
             << QStringLiteral("(SELECT MAX(time_s) FROM %1 t WHERE t.session_id = s.id)").arg(QLatin1String(table));
   QSqlQuery q(c.database());
   q.setForwardOnly(true);
-  if (!q.exec(QStringLiteral("SELECT s.id, s.name, s.source, %1 FROM sessions s ORDER BY s.id").arg(columns.join(QStringLiteral(", ")))))
+  if (!q.exec(QStringLiteral("SELECT s.id, s.name, s.source, %1 FROM sessions s ORDER BY s.id")
+                  .arg(columns.join(QStringLiteral(", ")))))
     return QStringLiteral("%1: cannot list the sessions: %2").arg(settings.describe(), q.lastError().text());
   while (q.next()) {
     ViewableSession s;
@@ -93,11 +94,17 @@ QString Session3dSource::open(qint64 sessionId) {
   if (QString error = connection->open(); !error.isEmpty()) return error;
   QSqlQuery q(connection->database());
   q.setForwardOnly(true);
-  q.prepare(QStringLiteral("SELECT r.id, r.network_id, (SELECT COUNT(*) FROM estimated_poses e WHERE e.session_id = ? AND e.robot_id = r.id) "
-                           "FROM robots r WHERE r.id IN (SELECT robot_id FROM laser_scans WHERE session_id = ? UNION "
-                           "SELECT robot_id FROM estimated_poses WHERE session_id = ? UNION SELECT robot_id FROM reference_poses WHERE session_id = ?)"));
+  q.prepare(QStringLiteral(
+      "SELECT r.id, r.network_id, (SELECT COUNT(*) FROM estimated_poses e WHERE e.session_id = ? AND e.robot_id = r.id) "
+      "FROM robots r WHERE r.id IN (SELECT robot_id FROM laser_scans WHERE session_id = ? UNION "
+      "SELECT robot_id FROM estimated_poses WHERE session_id = ? UNION SELECT robot_id FROM reference_poses WHERE session_id = "
+      "?)"));
   for (int i = 0; i < 4; ++i) q.addBindValue(sessionId);
-  if (!q.exec()) return QStringLiteral("%1: cannot read the robots of session %2: %3").arg(settings_.describe()).arg(sessionId).arg(q.lastError().text());
+  if (!q.exec())
+    return QStringLiteral("%1: cannot read the robots of session %2: %3")
+        .arg(settings_.describe())
+        .arg(sessionId)
+        .arg(q.lastError().text());
   while (q.next()) {
     const qint64 row = q.value(0).toLongLong();
     const int network = q.value(1).isNull() ? 0 : q.value(1).toInt();
@@ -121,8 +128,8 @@ void Session3dSource::restart() {
 }
 
 std::optional<Eigen::Vector3d> Session3dSource::poseAt(const Track &track, double timeS) const {
-  auto latest = [timeS](const std::map<double, Eigen::Vector3d> &window, const std::optional<Eigen::Vector3d> &before)
-      -> std::optional<Eigen::Vector3d> {
+  auto latest = [timeS](const std::map<double, Eigen::Vector3d> &window,
+                        const std::optional<Eigen::Vector3d> &before) -> std::optional<Eigen::Vector3d> {
     auto it = window.upper_bound(timeS);
     if (it != window.begin()) return std::prev(it)->second;
     return before;
@@ -133,10 +140,12 @@ std::optional<Eigen::Vector3d> Session3dSource::poseAt(const Track &track, doubl
 
 QString Session3dSource::showUntil(double timeS, view3d::VtkViewWidget *view) {
   if (!connection_) return QStringLiteral("no session is open");
-  if (needsRebuild(timeS)) return QStringLiteral("time %1 lies before what is shown: restart() with an empty view").arg(timeS, 0, 'f', 3);
+  if (needsRebuild(timeS))
+    return QStringLiteral("time %1 lies before what is shown: restart() with an empty view").arg(timeS, 0, 'f', 3);
   ReportFilter window;
   window.sessionId = session_.id;
-  window.fromS = shown_ ? std::nextafter(shownUntilS_, std::numeric_limits<double>::infinity()) : -std::numeric_limits<double>::infinity();
+  window.fromS =
+      shown_ ? std::nextafter(shownUntilS_, std::numeric_limits<double>::infinity()) : -std::numeric_limits<double>::infinity();
   window.toS = timeS;
   ReportQueries queries(*connection_);
   std::vector<PoseRow> estimated, reference;
@@ -149,7 +158,7 @@ QString Session3dSource::showUntil(double timeS, view3d::VtkViewWidget *view) {
 
   // Poses that barely moved are not drawn, but each robot's last one of the window is.
   std::map<qint64, std::optional<Eigen::Vector3d>> fed;  // the last pose given to the view, per robot
-  std::map<qint64, const PoseRow *> newest;               // the robot's last pose of the window
+  std::map<qint64, const PoseRow *> newest;              // the robot's last pose of the window
   auto feed = [&](qint64 row, const Eigen::Vector3d &pose, const std::vector<float> &covariance, bool always) {
     std::optional<Eigen::Vector3d> &previous = fed[row];
     if (!always && !moved(previous, pose)) return;

@@ -75,7 +75,8 @@ void TeleopController::setKeyboardInput(double forward, double turn, bool held) 
 void TeleopController::stop(const QString &why) {
   const qint64 now = nowMs();
   latched_ = true;
-  if (driving_) beginStop(why, now);
+  if (driving_)
+    beginStop(why, now);
   else {
     if (robot_ >= 0) sendVelocity({}, now);  // stop means stop, even if we think it stands
     stopMessage_ = why;
@@ -117,7 +118,8 @@ void TeleopController::poll() {
   VelocityCommand wanted;
   if (pad.connected && pad.deadman) {
     source = QStringLiteral("joystick");
-    wanted = velocityFor(-applyDeadZone(pad.linearAxis, limits_.deadZone), -applyDeadZone(pad.angularAxis, limits_.deadZone), limits_);
+    wanted =
+        velocityFor(-applyDeadZone(pad.linearAxis, limits_.deadZone), -applyDeadZone(pad.angularAxis, limits_.deadZone), limits_);
   } else if (keyHeld_) {
     source = QStringLiteral("keyboard");
     wanted = velocityFor(keyForward_, keyTurn_, limits_);
@@ -126,8 +128,10 @@ void TeleopController::poll() {
 
   if (wasConnected_ && !pad.connected) {
     latched_ = latched_ || driving_;
-    if (driving_) beginStop(tr("joystick unplugged: robot %1 stopped").arg(robot_), now);
-    else stopMessage_ = tr("joystick unplugged");
+    if (driving_)
+      beginStop(tr("joystick unplugged: robot %1 stopped").arg(robot_), now);
+    else
+      stopMessage_ = tr("joystick unplugged");
   }
   wasConnected_ = pad.connected;
 
@@ -144,9 +148,12 @@ void TeleopController::poll() {
     if (!linkProblem.isEmpty()) {
       latched_ = true;
       zeroOnRecovery_ = robot_;
-      beginStop(tr("link lost: %1; robot %2 stops by its 1 s timeout, zero follows when it is back").arg(linkProblem).arg(robot_), now);
+      beginStop(tr("link lost: %1; robot %2 stops by its 1 s timeout, zero follows when it is back").arg(linkProblem).arg(robot_),
+                now);
     } else if (source.isEmpty()) {
-      beginStop(pad.connected ? tr("dead-man released: robot %1 stopped").arg(robot_) : tr("keys released: robot %1 stopped").arg(robot_), now);
+      beginStop(pad.connected ? tr("dead-man released: robot %1 stopped").arg(robot_)
+                              : tr("keys released: robot %1 stopped").arg(robot_),
+                now);
     } else {
       beginStop(tr("stick released: robot %1 stopped").arg(robot_), now);
     }
@@ -168,12 +175,17 @@ void TeleopController::poll() {
   s.maxV = limits_.maxLinear;
   s.maxW = limits_.maxAngular;
   s.commandsSent = status_.commandsSent;
-  if (!sendError_.isEmpty()) s.message = tr("cannot send: %1").arg(sendError_);
-  else if (!linkProblem.isEmpty()) s.message = linkProblem;
-  else if (!stopMessage_.isEmpty()) s.message = stopMessage_;
-  else if (robot_ < 0) s.message = tr("no robot to drive");
-  else if (!driving_) s.message = pad.connected ? tr("hold %1 and move the stick to drive").arg(mapping_.deadmanButton)
-                                                : tr("use the keyboard on this panel, or plug in a joystick");
+  if (!sendError_.isEmpty())
+    s.message = tr("cannot send: %1").arg(sendError_);
+  else if (!linkProblem.isEmpty())
+    s.message = linkProblem;
+  else if (!stopMessage_.isEmpty())
+    s.message = stopMessage_;
+  else if (robot_ < 0)
+    s.message = tr("no robot to drive");
+  else if (!driving_)
+    s.message = pad.connected ? tr("hold %1 and move the stick to drive").arg(mapping_.deadmanButton)
+                              : tr("use the keyboard on this panel, or plug in a joystick");
   if (latched_ && !source.isEmpty()) s.message += tr(" — release every control, then press again to drive");
   const bool changed = s.robot != status_.robot || s.driving != status_.driving || s.message != status_.message ||
                        s.deadmanHeld != status_.deadmanHeld || s.joystickConnected != status_.joystickConnected ||

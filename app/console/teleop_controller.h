@@ -93,11 +93,11 @@ class TeleopController : public QObject {
   int robot_ = -1;
   double keyForward_ = 0, keyTurn_ = 0;
   bool keyHeld_ = false;
-  bool latched_ = false;         ///< a stop happened: wait until every input is released
+  bool latched_ = false;  ///< a stop happened: wait until every input is released
   bool driving_ = false;
   bool wasConnected_ = false;
   int stopRepeatsLeft_ = 0;
-  int zeroOnRecovery_ = -1;      ///< robot whose link was lost while driving: zero when it is back
+  int zeroOnRecovery_ = -1;  ///< robot whose link was lost while driving: zero when it is back
   VelocityCommand lastSent_;
   qint64 lastSendMs_ = 0;
   QString stopMessage_;

@@ -23,14 +23,14 @@ namespace cairn::eval {
 /// so the random part grows like a random walk (independent of the odometry rate) and
 /// k_s (scale error) and k_θ (heading drift in rad per metre, unequal wheels) are systematic.
 struct OdometryNoiseSpec {
-    double distanceSigma = 0.05;
-    double headingSigma = 0.02;
-    double distanceBias = 0.0;
-    double headingBias = 0.0;
+  double distanceSigma = 0.05;
+  double headingSigma = 0.02;
+  double distanceBias = 0.0;
+  double headingBias = 0.0;
 
-    /// Parses the text form; error text on failure.
-    static std::optional<OdometryNoiseSpec> parse(const std::string &text, std::string *error = nullptr);
-    std::string toString() const;
+  /// Parses the text form; error text on failure.
+  static std::optional<OdometryNoiseSpec> parse(const std::string &text, std::string *error = nullptr);
+  std::string toString() const;
 };
 
 /// Filter settings for line maps from a laser (see README in this folder).
@@ -38,21 +38,21 @@ slam::EkfSlamOptions defaultCarmenFilterOptions();
 slam::LineExtractionOptions defaultCarmenLineOptions();
 
 struct CarmenOptions {
-    std::string logPath;
-    OdometryNoiseSpec noise;
-    unsigned seed = 1;
-    slam::LineExtractionOptions lines = defaultCarmenLineOptions();
-    double rhoSigmaFloor = 0.05;      ///< [m] added to every line's fit σ_ρ (walls are not straight)
-    double alphaSigmaFloor = 0.03;    ///< [rad] added to σ_α
-    double motionNoiseInflation = 2.0;///< filter motion variance = this × the drift's random part …
-    double biasAllowance = 1.0;       ///< … plus this × the variance a systematic part adds over 1 m
-    double initialPoseSigma = 0.01;   ///< [m, rad]
-    double duplicateCheckPeriod = 10.0; ///< [s] periodic fusion of duplicate lines
-    double duplicateRho = 0.1;        ///< [m] |Δρ| of two overlapping map lines counted as duplicates …
-    double duplicateAlpha = 3.0 * 3.14159265358979323846 / 180.0; ///< … and |Δα| [rad]
-    int maxScans = 0;                 ///< stop after this many scans when > 0 (tests)
-    double rpeWindow = 1.0;           ///< [s]
-    slam::EkfSlamOptions filter = defaultCarmenFilterOptions();
+  std::string logPath;
+  OdometryNoiseSpec noise;
+  unsigned seed = 1;
+  slam::LineExtractionOptions lines = defaultCarmenLineOptions();
+  double rhoSigmaFloor = 0.05;         ///< [m] added to every line's fit σ_ρ (walls are not straight)
+  double alphaSigmaFloor = 0.03;       ///< [rad] added to σ_α
+  double motionNoiseInflation = 2.0;   ///< filter motion variance = this × the drift's random part …
+  double biasAllowance = 1.0;          ///< … plus this × the variance a systematic part adds over 1 m
+  double initialPoseSigma = 0.01;      ///< [m, rad]
+  double duplicateCheckPeriod = 10.0;  ///< [s] periodic fusion of duplicate lines
+  double duplicateRho = 0.1;           ///< [m] |Δρ| of two overlapping map lines counted as duplicates …
+  double duplicateAlpha = 3.0 * 3.14159265358979323846 / 180.0;  ///< … and |Δα| [rad]
+  int maxScans = 0;                                              ///< stop after this many scans when > 0 (tests)
+  double rpeWindow = 1.0;                                        ///< [s]
+  slam::EkfSlamOptions filter = defaultCarmenFilterOptions();
 };
 
 /// Pairs of map lines that overlap as segments with |Δρ| < rho and |Δα| < alpha.
@@ -61,4 +61,4 @@ int countDuplicateLines(const std::vector<slam::SlamSnapshot::Line> &lines, doub
 RunReport runCarmen(const CarmenOptions &options);
 RunReport runCarmen(const slam::CarmenLog &log, const CarmenOptions &options);
 
-} // namespace cairn::eval
+}  // namespace cairn::eval

@@ -35,7 +35,8 @@ int landmarksSeen(const std::vector<TrueLandmark> &landmarks, const std::map<int
 }
 
 /// The true landmark a map point lies on: by signature, else the nearest one close enough.
-const TrueLandmark *landmarkOf(const slam::SlamSnapshot::Point &p, const std::vector<TrueLandmark> &landmarks, double matchDistance) {
+const TrueLandmark *landmarkOf(const slam::SlamSnapshot::Point &p, const std::vector<TrueLandmark> &landmarks,
+                               double matchDistance) {
   const TrueLandmark *match = nullptr;
   for (const TrueLandmark &l : landmarks)
     if (p.signature >= 0 && l.id == p.signature) match = &l;

@@ -55,7 +55,8 @@ std::vector<std::vector<Along>> matchLines(const slam::SlamSnapshot &snapshot, c
       continue;
     }
     ++m.matchedLines;
-    const Along &best = *std::min_element(alongOf[i].begin(), alongOf[i].end(), [](const Along &x, const Along &y) { return x.cost < y.cost; });
+    const Along &best =
+        *std::min_element(alongOf[i].begin(), alongOf[i].end(), [](const Along &x, const Along &y) { return x.cost < y.cost; });
     const Wall &wall = walls[best.wall];
     sumD2 += (std::pow(wall.distance(s.a), 2) + std::pow(wall.distance(s.b), 2)) / 2.0;
     sumA2 += std::pow(lineAngle(dir, wall.direction()) * 180.0 / kPi, 2);
@@ -155,7 +156,8 @@ MapFigures evaluateMap(const slam::SlamSnapshot &snapshot, const std::vector<Wal
 
 std::vector<MapLine> mapLines(const slam::SlamSnapshot &snapshot) {
   std::vector<MapLine> lines;
-  for (const auto &l : snapshot.lines) lines.push_back({l.id, l.params(0), l.params(1), l.segment.a, l.segment.b, l.observations});
+  for (const auto &l : snapshot.lines)
+    lines.push_back({l.id, l.params(0), l.params(1), l.segment.a, l.segment.b, l.observations});
   return lines;
 }
 

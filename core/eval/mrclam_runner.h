@@ -16,28 +16,28 @@ namespace cairn::eval {
 slam::EkfSlamOptions defaultMrclamFilterOptions();
 
 struct MrclamOptions {
-    std::string dataDirectory;                 ///< folder with RobotN_*.dat
-    std::vector<int> robots = {1, 2, 3, 4, 5};
-    slam::AssociationMethod association = slam::AssociationMethod::KnownIds;
-    bool alone = false;                        ///< one filter per robot, no robot sightings
-    bool robotSightings = true;                ///< use robot-to-robot measurements
-    double rangeSigma = 0.3;                   ///< [m] MRCLAM ranges carry a range-dependent bias
-    /// With unknown association a tighter gate keeps the 0.18 m landmark clusters apart
-    /// better (measured: 0.3 fuses them and drags robots off).
-    double rangeSigmaUnknownAssociation = 0.15;
-    double rangeSigmaPerMetre = 0.0;           ///< range noise growing with distance
-    double bearingSigma = 0.05;                ///< [rad]
-    double robotRangeSigma = 0.2;              ///< sightings of robots (a wider, moving target)
-    double robotBearingSigma = 0.06;
-    double initialPoseSigma = 0.01;            ///< [m] and [rad] around the ground-truth start
-    double trajectoryPeriod = 0.1;             ///< [s] sampling of the reported trajectory
-    double rpeWindow = 1.0;                    ///< [s]
-    double duplicateCheckPeriod = 10.0;        ///< [s] periodic duplicate fusion (unknown association)
-    double endTime = 0.0;                      ///< [s after start] stop early when > 0 (tests)
-    slam::EkfSlamOptions filter = defaultMrclamFilterOptions();
+  std::string dataDirectory;  ///< folder with RobotN_*.dat
+  std::vector<int> robots = {1, 2, 3, 4, 5};
+  slam::AssociationMethod association = slam::AssociationMethod::KnownIds;
+  bool alone = false;          ///< one filter per robot, no robot sightings
+  bool robotSightings = true;  ///< use robot-to-robot measurements
+  double rangeSigma = 0.3;     ///< [m] MRCLAM ranges carry a range-dependent bias
+  /// With unknown association a tighter gate keeps the 0.18 m landmark clusters apart
+  /// better (measured: 0.3 fuses them and drags robots off).
+  double rangeSigmaUnknownAssociation = 0.15;
+  double rangeSigmaPerMetre = 0.0;  ///< range noise growing with distance
+  double bearingSigma = 0.05;       ///< [rad]
+  double robotRangeSigma = 0.2;     ///< sightings of robots (a wider, moving target)
+  double robotBearingSigma = 0.06;
+  double initialPoseSigma = 0.01;      ///< [m] and [rad] around the ground-truth start
+  double trajectoryPeriod = 0.1;       ///< [s] sampling of the reported trajectory
+  double rpeWindow = 1.0;              ///< [s]
+  double duplicateCheckPeriod = 10.0;  ///< [s] periodic duplicate fusion (unknown association)
+  double endTime = 0.0;                ///< [s after start] stop early when > 0 (tests)
+  slam::EkfSlamOptions filter = defaultMrclamFilterOptions();
 };
 
 RunReport runMrclam(const MrclamOptions &options);
 RunReport runMrclam(const slam::MrclamDataset &dataset, const MrclamOptions &options);
 
-} // namespace cairn::eval
+}  // namespace cairn::eval

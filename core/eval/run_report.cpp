@@ -90,12 +90,18 @@ QJsonObject landmarksJson(const LandmarkFigures &l, ReportSource source) {
   for (const auto &p : l.pairs)
     pairs.append(QJsonArray{p.id, r4(p.truth.x()), r4(p.truth.y()), r4(p.mapped.x()), r4(p.mapped.y()),
                             r4((p.mapped - p.truth).norm()), p.observations});
-  return QJsonObject{{"file", text(l.file)},       {"landmarks", l.landmarks},
-                     {"seen", l.seen},             {"points", l.points},
-                     {"mapped", l.mapped},         {"missed", l.missed},
-                     {"spurious", l.spurious},     {"duplicates", l.duplicates},
-                     {"rmse", number(l.rmse)},     {"max_error_m", number(l.maxError)},
-                     {"match_distance_m", l.matchDistance}, {"pairs", pairs}};
+  return QJsonObject{{"file", text(l.file)},
+                     {"landmarks", l.landmarks},
+                     {"seen", l.seen},
+                     {"points", l.points},
+                     {"mapped", l.mapped},
+                     {"missed", l.missed},
+                     {"spurious", l.spurious},
+                     {"duplicates", l.duplicates},
+                     {"rmse", number(l.rmse)},
+                     {"max_error_m", number(l.maxError)},
+                     {"match_distance_m", l.matchDistance},
+                     {"pairs", pairs}};
 }
 
 QJsonObject featuresJson(const FeatureCounts &f) {

@@ -31,26 +31,26 @@ struct Arrival {
 };
 
 struct RobotFigures {
-  double ateRmse = 0.0;               ///< [m] SE(2)-aligned, SLAM
-  double ateRmseUnaligned = 0.0;      ///< [m] in the map frame
-  double rpe = 0.0;                   ///< [m] translational, over the RPE window
-  double deadReckoningAteRmse = 0.0;  ///< [m] SE(2)-aligned ATE of odometry alone
-  double neesMean = 0.0;              ///< 3-dof pose NEES, 3 when consistent
+  double ateRmse = 0.0;                           ///< [m] SE(2)-aligned, SLAM
+  double ateRmseUnaligned = 0.0;                  ///< [m] in the map frame
+  double rpe = 0.0;                               ///< [m] translational, over the RPE window
+  double deadReckoningAteRmse = 0.0;              ///< [m] SE(2)-aligned ATE of odometry alone
+  double neesMean = 0.0;                          ///< 3-dof pose NEES, 3 when consistent
   std::vector<std::array<double, 4>> trajectory;  ///< (t, x, y, θ)
   // A robot driven through a scenario:
   double deadReckoningAteUnaligned = 0.0;
-  double distance = 0.0;              ///< [m] driven (ground truth)
+  double distance = 0.0;  ///< [m] driven (ground truth)
   int samples = 0;
   bool tourSent = false;
-  int waypoints = 0;                  ///< in the tour
-  int waypointsReached = 0;           ///< the robot reported done
+  int waypoints = 0;         ///< in the tour
+  int waypointsReached = 0;  ///< the robot reported done
   bool tourFinished = false;
-  int uploads = 0;                    ///< Waypoints lists sent (1 without re-sends)
-  std::vector<double> waypointErrors; ///< [m] true position − waypoint when the robot reported it, per waypoint reached
+  int uploads = 0;                     ///< Waypoints lists sent (1 without re-sends)
+  std::vector<double> waypointErrors;  ///< [m] true position − waypoint when the robot reported it, per waypoint reached
   std::vector<Arrival> arrivals;
-  double waypointErrorMean = 0.0;     ///< [m]
-  double waypointErrorMax = 0.0;      ///< [m]
-  double finalGoalDistance = 0.0;     ///< [m] true end position − the tour's last waypoint (NaN without a tour)
+  double waypointErrorMean = 0.0;  ///< [m]
+  double waypointErrorMax = 0.0;   ///< [m]
+  double finalGoalDistance = 0.0;  ///< [m] true end position − the tour's last waypoint (NaN without a tour)
 };
 
 /// A line feature of the final map: id, ρ, α, end points, observations.
@@ -63,19 +63,19 @@ struct MapLine {
 
 /// The line map against the true walls (eval/map_error.h).
 struct MapFigures {
-  std::string wallsFile;    ///< empty: no true walls (only `lines` is written)
-  int lines = 0;            ///< line features in the final map
-  int matchedLines = 0;     ///< lying on a true wall
-  int spuriousLines = 0;    ///< on no true wall
-  int duplicates = 0;       ///< pairs of map lines on the same true wall that overlap along it
-  int walls = 0;            ///< true walls at least minWallLength long
-  int wallsSeen = 0;        ///< … hit by the simulated laser along the true paths
-  int wallsMapped = 0;      ///< … of those, with a map line on them
-  int missedWalls = 0;      ///< seen but not mapped
-  double lineRmse = 0.0;    ///< [m] RMS distance of matched lines' end points from their wall
-  double angleRmseDeg = 0.0;///< [deg] RMS direction error of matched lines
-  double matchDistance = 0.0;  ///< [m] the settings the lines were matched with
-  double matchAngleDeg = 0.0;  ///< [deg]
+  std::string wallsFile;                            ///< empty: no true walls (only `lines` is written)
+  int lines = 0;                                    ///< line features in the final map
+  int matchedLines = 0;                             ///< lying on a true wall
+  int spuriousLines = 0;                            ///< on no true wall
+  int duplicates = 0;                               ///< pairs of map lines on the same true wall that overlap along it
+  int walls = 0;                                    ///< true walls at least minWallLength long
+  int wallsSeen = 0;                                ///< … hit by the simulated laser along the true paths
+  int wallsMapped = 0;                              ///< … of those, with a map line on them
+  int missedWalls = 0;                              ///< seen but not mapped
+  double lineRmse = 0.0;                            ///< [m] RMS distance of matched lines' end points from their wall
+  double angleRmseDeg = 0.0;                        ///< [deg] RMS direction error of matched lines
+  double matchDistance = 0.0;                       ///< [m] the settings the lines were matched with
+  double matchAngleDeg = 0.0;                       ///< [deg]
   std::vector<std::pair<int, int>> duplicatePairs;  ///< feature ids
   std::vector<MapLine> lineFeatures;
 };
@@ -83,16 +83,16 @@ struct MapFigures {
 /// Point features against the true landmarks (eval/landmark_error.h). A dataset run fills
 /// rmse and mapped only (written as landmarks.rmse and landmarks.count).
 struct LandmarkFigures {
-  std::string file;    ///< the scenario's landmark file; empty: none (only `points` is written)
-  int landmarks = 0;   ///< in the file
-  int seen = 0;        ///< … in reach of a robot carrying the reader, at 4 or more truth samples 0.5 s apart
-  int points = 0;      ///< point features in the final map
-  int mapped = 0;      ///< true landmarks with a map point
-  int missed = 0;      ///< seen but not mapped
-  int spurious = 0;    ///< map points paired with no true landmark
-  int duplicates = 0;  ///< extra map points on a landmark that already has one
-  double rmse = 0.0;   ///< [m] RMS position error of the mapped landmarks
-  double maxError = 0.0;  ///< [m]
+  std::string file;            ///< the scenario's landmark file; empty: none (only `points` is written)
+  int landmarks = 0;           ///< in the file
+  int seen = 0;                ///< … in reach of a robot carrying the reader, at 4 or more truth samples 0.5 s apart
+  int points = 0;              ///< point features in the final map
+  int mapped = 0;              ///< true landmarks with a map point
+  int missed = 0;              ///< seen but not mapped
+  int spurious = 0;            ///< map points paired with no true landmark
+  int duplicates = 0;          ///< extra map points on a landmark that already has one
+  double rmse = 0.0;           ///< [m] RMS position error of the mapped landmarks
+  double maxError = 0.0;       ///< [m]
   double matchDistance = 0.0;  ///< [m] the setting the points were paired with
   struct Pair {
     int id = 0;  ///< true landmark
@@ -106,15 +106,15 @@ struct FeatureCounts {
   int lines = 0;
   int planes = 0;
   int points = 0;
-  int duplicates = 0;                ///< mapped features beyond one per real landmark or wall (see README)
-  std::optional<int> tentative;      ///< written when known
+  int duplicates = 0;            ///< mapped features beyond one per real landmark or wall (see README)
+  std::optional<int> tentative;  ///< written when known
 };
 
 /// Process times of a scenario run (under "timing" beside wall_s and update_us_mean).
 struct ProcessTimes {
-  double cpuSeconds = 0.0;           ///< this process (links, decoder, recorder, SLAM threads)
-  double robotCpuSeconds = 0.0;      ///< the cairn-robot processes
-  double observeCpuSeconds = 0.0;    ///< SLAM observation calls
+  double cpuSeconds = 0.0;         ///< this process (links, decoder, recorder, SLAM threads)
+  double robotCpuSeconds = 0.0;    ///< the cairn-robot processes
+  double observeCpuSeconds = 0.0;  ///< SLAM observation calls
 };
 
 struct RunReport {
@@ -123,20 +123,20 @@ struct RunReport {
   std::string error;
   std::map<int, RobotFigures> robots;
   FeatureCounts features;
-  MapFigures map;                    ///< written for a scenario run
+  MapFigures map;  ///< written for a scenario run
   LandmarkFigures landmarks;
   double wallSeconds = 0.0;
-  double updateMicrosMean = 0.0;     ///< mean time of one observation call (association + update)
+  double updateMicrosMean = 0.0;  ///< mean time of one observation call (association + update)
   std::optional<ProcessTimes> processTimes;
   // Extras that help reading the figures; written under "diagnostics".
-  std::string mode;                  ///< the runner's filter mode (written when not empty)
+  std::string mode;  ///< the runner's filter mode (written when not empty)
   std::map<std::string, long> rejected;
   long recoveries = 0;
   long consistencyFailures = 0;
-  std::map<std::string, long> counters; ///< runner-specific counts, under diagnostics.counters (when any)
-  std::map<std::string, long> totals;   ///< counts written beside recoveries (a scenario run: scans, …)
+  std::map<std::string, long> counters;                 ///< runner-specific counts, under diagnostics.counters (when any)
+  std::map<std::string, long> totals;                   ///< counts written beside recoveries (a scenario run: scans, …)
   std::optional<std::pair<int, std::string>> problems;  ///< count and the last one (a scenario run)
-  QJsonObject context;               ///< top-level keys of the run's settings (scenario, mode, recorder, …), as they are
+  QJsonObject context;  ///< top-level keys of the run's settings (scenario, mode, recorder, …), as they are
 };
 
 /// The report as JSON; trajectories are written when `withTrajectories` (else empty arrays).

@@ -20,9 +20,9 @@ std::optional<Eigen::Vector3d> truthAt(const std::vector<TruthSample> &truth, do
 std::optional<Eigen::Vector3d> nearestTruth(const std::vector<TruthSample> &truth, double t) {
   if (const auto p = truthAt(truth, t)) return p;
   if (truth.empty()) return std::nullopt;
-  return std::min_element(truth.begin(), truth.end(), [t](const TruthSample &a, const TruthSample &b) {
-           return std::abs(a.time - t) < std::abs(b.time - t);
-         })->pose;
+  return std::min_element(truth.begin(), truth.end(),
+                          [t](const TruthSample &a, const TruthSample &b) { return std::abs(a.time - t) < std::abs(b.time - t); })
+      ->pose;
 }
 
 TrajectoryErrors errorsOf(const std::vector<TimedPose> &track, const std::vector<TruthSample> &truth) {

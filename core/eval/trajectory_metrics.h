@@ -9,20 +9,20 @@
 namespace cairn::eval {
 
 struct PoseSample {
-    double time = 0.0;
-    Eigen::Vector3d estimate;
-    Eigen::Vector3d truth;
-    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero(); ///< zero when there is none (dead reckoning)
+  double time = 0.0;
+  Eigen::Vector3d estimate;
+  Eigen::Vector3d truth;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< zero when there is none (dead reckoning)
 };
 
 struct TrajectoryErrors {
-    double ateAligned = 0.0;   ///< [m] RMSE after rotation + translation alignment
-    double ateUnaligned = 0.0; ///< [m] RMSE in the map frame
-    double rpe = 0.0;          ///< [m] RMSE of relative translation error over the window
-    double neesMean = 0.0;     ///< mean of eᵀ P⁻¹ e (3 dof: 3 when consistent); 0 without covariances
-    int samples = 0;
+  double ateAligned = 0.0;    ///< [m] RMSE after rotation + translation alignment
+  double ateUnaligned = 0.0;  ///< [m] RMSE in the map frame
+  double rpe = 0.0;           ///< [m] RMSE of relative translation error over the window
+  double neesMean = 0.0;      ///< mean of eᵀ P⁻¹ e (3 dof: 3 when consistent); 0 without covariances
+  int samples = 0;
 };
 
 TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, double rpeWindow);
 
-} // namespace cairn::eval
+}  // namespace cairn::eval

@@ -53,15 +53,18 @@ void addRows(const QJsonArray &fields, const QString &prefix, QList<LayoutFieldR
     row.enumText = enumText(f.value(QLatin1String("enum")).toObject());
     row.description = f.value(QLatin1String("description")).toString();
     rows.append(row);
-    if (f.contains(QLatin1String("fields"))) addRows(f.value(QLatin1String("fields")).toArray(), row.name + QLatin1Char('.'), rows);
+    if (f.contains(QLatin1String("fields")))
+      addRows(f.value(QLatin1String("fields")).toArray(), row.name + QLatin1Char('.'), rows);
   }
 }
 
 QJsonObject fieldObject(const LayoutFieldRow &row, const QString &name) {
   QJsonObject o;
   o[QLatin1String("name")] = name;
-  if (row.type.trimmed() == QLatin1String("group")) o[QLatin1String("fields")] = QJsonArray();
-  else o[QLatin1String("type")] = row.type.trimmed();
+  if (row.type.trimmed() == QLatin1String("group"))
+    o[QLatin1String("fields")] = QJsonArray();
+  else
+    o[QLatin1String("type")] = row.type.trimmed();
   if (!row.scale.trimmed().isEmpty()) o[QLatin1String("scale")] = cellValue(row.scale);
   if (!row.unit.trimmed().isEmpty()) o[QLatin1String("unit")] = row.unit.trimmed();
   if (!row.min.trimmed().isEmpty()) o[QLatin1String("min")] = cellValue(row.min);
@@ -103,7 +106,9 @@ QJsonArray fieldArray(const QList<LayoutFieldRow> &rows) {
   return out;
 }
 
-QString hexType(int type) { return QStringLiteral("0x%1").arg(type, 2, 16, QLatin1Char('0')).toUpper().replace(QLatin1String("0X"), QLatin1String("0x")); }
+QString hexType(int type) {
+  return QStringLiteral("0x%1").arg(type, 2, 16, QLatin1Char('0')).toUpper().replace(QLatin1String("0X"), QLatin1String("0x"));
+}
 
 }  // namespace
 
@@ -131,8 +136,10 @@ std::optional<LayoutTable> LayoutTable::fromJson(const QByteArray &json, QString
     settings.index = int(i);
     settings.name = base + QStringLiteral("Settings");
     settings.direction = QStringLiteral("report+command");
-    settings.typeText = QStringLiteral("%1/%2").arg(hexType(packet_type::kModuleSettingsBase + id), hexType(packet_type::kUpdateSettingsBase + id));
-    settings.description = QStringLiteral("%1 settings after the four general ones (also the Update%2Settings command)").arg(title, base);
+    settings.typeText = QStringLiteral("%1/%2").arg(hexType(packet_type::kModuleSettingsBase + id),
+                                                    hexType(packet_type::kUpdateSettingsBase + id));
+    settings.description =
+        QStringLiteral("%1 settings after the four general ones (also the Update%2Settings command)").arg(title, base);
     addRows(m.value(QLatin1String("settings")).toArray(), {}, settings.fields);
     LayoutPacketEntry data;
     data.source = LayoutPacketEntry::Source::ModuleData;
@@ -194,7 +201,8 @@ QByteArray LayoutTable::toJson() const {
     } else {
       if (e.index < 0 || e.index >= modules.size()) continue;
       QJsonObject m = modules[e.index].toObject();
-      m[e.source == LayoutPacketEntry::Source::ModuleSettings ? QLatin1String("settings") : QLatin1String("data")] = fieldArray(e.fields);
+      m[e.source == LayoutPacketEntry::Source::ModuleSettings ? QLatin1String("settings") : QLatin1String("data")] =
+          fieldArray(e.fields);
       modules[e.index] = m;
     }
   }
@@ -227,12 +235,14 @@ QString LayoutTable::inWords(const QString &message, const QByteArray &json) con
   QJsonArray fields;
   if (m.captured(1) == QLatin1String("packets")) {
     const QJsonObject p = root.value(QLatin1String("packets")).toArray().at(i).toObject();
-    words = QStringLiteral("packet '%1' (%2 %3)").arg(p.value(QLatin1String("name")).toString(), p.value(QLatin1String("direction")).toString(),
-                                                       numberText(p.value(QLatin1String("type"))));
+    words = QStringLiteral("packet '%1' (%2 %3)")
+                .arg(p.value(QLatin1String("name")).toString(), p.value(QLatin1String("direction")).toString(),
+                     numberText(p.value(QLatin1String("type"))));
     fields = p.value(QLatin1String("fields")).toArray();
   } else {
     const QJsonObject mod = root.value(QLatin1String("modules")).toArray().at(i).toObject();
-    words = QStringLiteral("module '%1'").arg(mod.value(QLatin1String("title")).toString(mod.value(QLatin1String("name")).toString()));
+    words = QStringLiteral("module '%1'")
+                .arg(mod.value(QLatin1String("title")).toString(mod.value(QLatin1String("name")).toString()));
     if (!m.captured(3).isEmpty()) {
       words += QLatin1Char(' ') + m.captured(3);
       fields = mod.value(m.captured(3)).toArray();
@@ -244,7 +254,8 @@ QString LayoutTable::inWords(const QString &message, const QByteArray &json) con
     words += QStringLiteral(", field %1 '%2'").arg(j + 1).arg(f.value(QLatin1String("name")).toString());
     if (!m.captured(5).isEmpty()) {
       const int k = m.captured(5).toInt();
-      words += QStringLiteral(" member '%1'").arg(f.value(QLatin1String("fields")).toArray().at(k).toObject().value(QLatin1String("name")).toString());
+      words += QStringLiteral(" member '%1'")
+                   .arg(f.value(QLatin1String("fields")).toArray().at(k).toObject().value(QLatin1String("name")).toString());
     }
   }
   if (!m.captured(6).isEmpty()) words += QStringLiteral(", %1").arg(m.captured(6));

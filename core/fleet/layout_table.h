@@ -25,10 +25,10 @@ struct LayoutFieldRow {
 struct LayoutPacketEntry {
   enum class Source { Packet, ModuleSettings, ModuleData };
   Source source = Source::Packet;
-  int index = 0;       ///< into the layout's modules (module entries) or packets
-  QString name;        ///< packet name; for module entries "<Module>Settings" or "<Module>Data"
-  QString direction;   ///< "report" or "command" (module settings: report, and the Update command)
-  QString typeText;    ///< "0x53"; module settings "0x12 / 0x72"
+  int index = 0;      ///< into the layout's modules (module entries) or packets
+  QString name;       ///< packet name; for module entries "<Module>Settings" or "<Module>Data"
+  QString direction;  ///< "report" or "command" (module settings: report, and the Update command)
+  QString typeText;   ///< "0x53"; module settings "0x12 / 0x72"
   QString description;
   QList<LayoutFieldRow> fields;
   /// "report 0x32 DeadReckoningData", for lists and messages.

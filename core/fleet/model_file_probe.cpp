@@ -32,7 +32,9 @@ ModelProbe probeObj(const QString &path, const QByteArray &data) {
       const QList<QByteArray> parts = line.mid(2).simplified().split(' ');
       bool ok = parts.size() >= 3;
       for (int i = 0; ok && i < 3; ++i) parts[i].toDouble(&ok);
-      if (!ok) return failed(path, QStringLiteral("line %1: a vertex needs three numbers: '%2'").arg(lineNo).arg(QString::fromUtf8(line)));
+      if (!ok)
+        return failed(path,
+                      QStringLiteral("line %1: a vertex needs three numbers: '%2'").arg(lineNo).arg(QString::fromUtf8(line)));
       ++p.vertices;
     } else if (line.startsWith("f ")) {
       const QList<QByteArray> parts = line.mid(2).simplified().split(' ');
@@ -43,7 +45,9 @@ ModelProbe probeObj(const QString &path, const QByteArray &data) {
         // 1-based; negative indices count back from the last vertex read so far.
         if (!ok || index == 0 || index > p.vertices || -index > p.vertices)
           return failed(path, QStringLiteral("line %1: face corner '%2' names no vertex read so far (%3 vertices)")
-                                  .arg(lineNo).arg(QString::fromUtf8(corner)).arg(p.vertices));
+                                  .arg(lineNo)
+                                  .arg(QString::fromUtf8(corner))
+                                  .arg(p.vertices));
       }
       ++p.faces;
     }
@@ -83,7 +87,8 @@ ModelProbe probeStl(const QString &path, const QByteArray &data) {
       ++cornersInFacet;
       ++p.vertices;
     } else if (line.startsWith("endfacet")) {
-      if (cornersInFacet != 3) return failed(path, QStringLiteral("line %1: a facet has %2 vertices, not 3").arg(lineNo).arg(cornersInFacet));
+      if (cornersInFacet != 3)
+        return failed(path, QStringLiteral("line %1: a facet has %2 vertices, not 3").arg(lineNo).arg(cornersInFacet));
       ++p.faces;
     }
   }
@@ -121,7 +126,8 @@ ModelProbe probePly(const QString &path, const QByteArray &data) {
     } else if (w.first() == "element" && w.size() == 3) {
       bool ok = false;
       elements.append({w[1], w[2].toLongLong(&ok), 0, false});
-      if (!ok || elements.last().count < 0) return failed(path, QStringLiteral("header line %1: bad element count '%2'").arg(lineNo).arg(QString::fromUtf8(w[2])));
+      if (!ok || elements.last().count < 0)
+        return failed(path, QStringLiteral("header line %1: bad element count '%2'").arg(lineNo).arg(QString::fromUtf8(w[2])));
     } else if (w.first() == "property") {
       if (elements.isEmpty()) return failed(path, QStringLiteral("header line %1: a property before any element").arg(lineNo));
       if (w.size() >= 2 && w[1] == "list") {
@@ -149,12 +155,15 @@ ModelProbe probePly(const QString &path, const QByteArray &data) {
   if (format == "ascii") {
     const qint64 lines = body.trimmed().isEmpty() ? 0 : body.trimmed().count('\n') + 1;
     if (lines < records)
-      return failed(path, QStringLiteral("the header declares %1 records but the file holds %2 lines: truncated").arg(records).arg(lines));
+      return failed(
+          path, QStringLiteral("the header declares %1 records but the file holds %2 lines: truncated").arg(records).arg(lines));
   } else {
     qint64 least = 0;  // list properties take at least their count byte(s); fixed parts are exact
     for (const Element &e : elements) least += e.count * (e.fixedSize + (e.hasList ? 1 : 0));
     if (body.size() < least)
-      return failed(path, QStringLiteral("the header needs at least %1 bytes of data, the file has %2: truncated").arg(least).arg(body.size()));
+      return failed(
+          path,
+          QStringLiteral("the header needs at least %1 bytes of data, the file has %2: truncated").arg(least).arg(body.size()));
   }
   return p;
 }

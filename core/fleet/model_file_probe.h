@@ -9,10 +9,10 @@
 namespace cairn {
 
 struct ModelProbe {
-  QString format;        ///< "OBJ", "STL (binary)", "STL (ASCII)", "PLY (ascii)", …
+  QString format;  ///< "OBJ", "STL (binary)", "STL (ASCII)", "PLY (ascii)", …
   qint64 vertices = 0;
   qint64 faces = 0;
-  QString error;         ///< empty when the model is usable
+  QString error;  ///< empty when the model is usable
   bool ok() const { return error.isEmpty(); }
   /// "OBJ: 652 vertices, 1200 faces" or the error.
   QString summary() const;

@@ -62,8 +62,8 @@ QList<RobotDefinition> RobotCatalog::teamRobots(QString *error) {
     }
     while (q.next())
       robots[i].sensors.append({q.value(0).toString(), q.value(1).toString(),
-                                SensorMount{q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(), q.value(5).toDouble(),
-                                            q.value(6).toDouble(), q.value(7).toDouble()}});
+                                SensorMount{q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(),
+                                            q.value(5).toDouble(), q.value(6).toDouble(), q.value(7).toDouble()}});
   }
   if (error) error->clear();
   return robots;
@@ -84,7 +84,8 @@ QString RobotCatalog::fillRoster(TeamRoster *roster) {
   if (!run(q, QStringLiteral("SELECT t.network_id, r.name FROM team_robots t JOIN robots r ON r.id = t.robot_id"), {}, &why))
     return QStringLiteral("cannot read the team robots: %1").arg(why);
   while (q.next()) roster->stored.insert(q.value(0).toInt(), q.value(1).toString());
-  if (!run(q, QStringLiteral("SELECT name FROM robots"), {}, &why)) return QStringLiteral("cannot read the robot names: %1").arg(why);
+  if (!run(q, QStringLiteral("SELECT name FROM robots"), {}, &why))
+    return QStringLiteral("cannot read the robot names: %1").arg(why);
   while (q.next()) roster->storedNames.insert(q.value(0).toString());
   return {};
 }
@@ -95,19 +96,23 @@ namespace {
 // (which may be empty: the caller then reports the query's own error, as before).
 
 // The layout: one (name, version) is one layout forever, so stored data stays decodable.
-bool storeLayout(QSqlDatabase &db, const QString &layoutName, int version, const QString &layoutJson, double nowS, qint64 *layoutId,
-                 QString *error) {
+bool storeLayout(QSqlDatabase &db, const QString &layoutName, int version, const QString &layoutJson, double nowS,
+                 qint64 *layoutId, QString *error) {
   *layoutId = 0;
   {
     QSqlQuery q(db);
-    if (!run(q, QStringLiteral("SELECT id, layout_json FROM protocol_layouts WHERE name = ? AND version = ?"), {layoutName, version}, error))
+    if (!run(q, QStringLiteral("SELECT id, layout_json FROM protocol_layouts WHERE name = ? AND version = ?"),
+             {layoutName, version}, error))
       return false;
     if (q.next()) {
       const LayoutLoadResult stored = parseLayout(q.value(1).toString().toUtf8());
       if (!stored.ok() || layoutToJson(*stored.layout) != layoutJson.toUtf8()) {
-        *error = QStringLiteral("a different layout '%1' version %2 is already stored; give the edited layout another "
-                                "version (e.g. %3) or name")
-                     .arg(layoutName).arg(version).arg(version + 1);
+        *error = QStringLiteral(
+                     "a different layout '%1' version %2 is already stored; give the edited layout another "
+                     "version (e.g. %3) or name")
+                     .arg(layoutName)
+                     .arg(version)
+                     .arg(version + 1);
         return false;
       }
       *layoutId = q.value(0).toLongLong();
@@ -115,8 +120,11 @@ bool storeLayout(QSqlDatabase &db, const QString &layoutName, int version, const
   }
   if (!*layoutId) {
     QSqlQuery q(db);
-    if (!run(q, QStringLiteral("INSERT INTO protocol_layouts (name, version, layout_json, stored_at_s) VALUES (?, ?, ?, ?) RETURNING id"),
-             {layoutName, version, layoutJson, nowS}, error) || !q.next()) {
+    if (!run(q,
+             QStringLiteral(
+                 "INSERT INTO protocol_layouts (name, version, layout_json, stored_at_s) VALUES (?, ?, ?, ?) RETURNING id"),
+             {layoutName, version, layoutJson, nowS}, error) ||
+        !q.next()) {
       if (error->isEmpty()) *error = q.lastError().text();
       return false;
     }
@@ -128,7 +136,8 @@ bool storeLayout(QSqlDatabase &db, const QString &layoutName, int version, const
 // The robot's row: the edited robot's, else one of the same name no team robot holds
 // (e.g. "robot 3" made by the session recorder), else none (*robotId 0: a new one). The
 // radio ID must be free or the robot's own.
-bool findRobotRow(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, int replacing, qint64 *robotId, QString *error) {
+bool findRobotRow(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, int replacing, qint64 *robotId,
+                  QString *error) {
   *robotId = 0;
   QSqlQuery q(db);
   if (replacing > 0) {
@@ -136,7 +145,9 @@ bool findRobotRow(QSqlDatabase &db, const RobotDefinition &robot, const QString 
     if (q.next()) *robotId = q.value(0).toLongLong();
   }
   if (!*robotId) {
-    if (!run(q, QStringLiteral("SELECT r.id, t.network_id FROM robots r LEFT JOIN team_robots t ON t.robot_id = r.id WHERE r.name = ?"),
+    if (!run(q,
+             QStringLiteral(
+                 "SELECT r.id, t.network_id FROM robots r LEFT JOIN team_robots t ON t.robot_id = r.id WHERE r.name = ?"),
              {name}, error))
       return false;
     if (q.next()) {
@@ -156,21 +167,29 @@ bool findRobotRow(QSqlDatabase &db, const RobotDefinition &robot, const QString 
 }
 
 // Updates the robot's row (or inserts it, setting *robotId) and its team_robots row.
-bool writeRobotRows(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, qint64 layoutId, double nowS, qint64 *robotId,
-                    QString *error) {
+bool writeRobotRows(QSqlDatabase &db, const RobotDefinition &robot, const QString &name, qint64 layoutId, double nowS,
+                    qint64 *robotId, QString *error) {
   QSqlQuery q(db);
-  const QVariantList values{robot.networkId, name, robot.robotClass, robot.kinematics,
+  const QVariantList values{robot.networkId,
+                            name,
+                            robot.robotClass,
+                            robot.kinematics,
                             QString::fromUtf8(QJsonDocument(robot.physical.toJson()).toJson(QJsonDocument::Compact)),
-                            nullable(robot.modelPath), layoutId};
+                            nullable(robot.modelPath),
+                            layoutId};
   if (*robotId) {
-    if (!run(q, QStringLiteral("UPDATE robots SET network_id = ?, name = ?, robot_class = ?, kinematics = ?, parameters_json = ?, "
-                               "model_ref = ?, layout_id = ? WHERE id = ?"),
+    if (!run(q,
+             QStringLiteral("UPDATE robots SET network_id = ?, name = ?, robot_class = ?, kinematics = ?, parameters_json = ?, "
+                            "model_ref = ?, layout_id = ? WHERE id = ?"),
              values + QVariantList{*robotId}, error))
       return false;
   } else {
-    if (!run(q, QStringLiteral("INSERT INTO robots (network_id, name, robot_class, kinematics, parameters_json, model_ref, layout_id) "
-                               "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id"),
-             values, error) || !q.next()) {
+    if (!run(q,
+             QStringLiteral(
+                 "INSERT INTO robots (network_id, name, robot_class, kinematics, parameters_json, model_ref, layout_id) "
+                 "VALUES (?, ?, ?, ?, ?, ?, ?) RETURNING id"),
+             values, error) ||
+        !q.next()) {
       if (error->isEmpty()) *error = q.lastError().text();
       return false;
     }
@@ -195,12 +214,15 @@ bool syncSensors(QSqlDatabase &db, const RobotDefinition &robot, qint64 robotId,
     QSqlQuery q(db);
     const QString sensorName = s.name.trimmed();
     if (const auto it = existing.constFind(sensorName); it != existing.constEnd()) {
-      if (!run(q, QStringLiteral("UPDATE sensors SET sensor_type = ?, x = ?, y = ?, z = ?, roll = ?, pitch = ?, yaw = ? WHERE id = ?"),
+      if (!run(q,
+               QStringLiteral(
+                   "UPDATE sensors SET sensor_type = ?, x = ?, y = ?, z = ?, roll = ?, pitch = ?, yaw = ? WHERE id = ?"),
                {s.type, m.x, m.y, m.z, m.roll, m.pitch, m.yaw, *it}, error))
         return false;
       existing.remove(sensorName);
-    } else if (!run(q, QStringLiteral("INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) "
-                                      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+    } else if (!run(q,
+                    QStringLiteral("INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) "
+                                   "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
                     {robotId, s.type, sensorName, m.x, m.y, m.z, m.roll, m.pitch, m.yaw}, error)) {
       return false;
     }
@@ -219,8 +241,8 @@ bool syncSensors(QSqlDatabase &db, const RobotDefinition &robot, qint64 robotId,
 
 IdResult RobotCatalog::saveTeamRobot(const RobotDefinition &robot, int replacing, double nowS) {
   const QString name = robot.name.trimmed();
-  const LayoutLoadResult parsed =
-      robot.layoutJson.isEmpty() ? LayoutLoadResult{builtinRobotLayout(), {}} : parseLayout(robot.layoutJson, QStringLiteral("layout"));
+  const LayoutLoadResult parsed = robot.layoutJson.isEmpty() ? LayoutLoadResult{builtinRobotLayout(), {}}
+                                                             : parseLayout(robot.layoutJson, QStringLiteral("layout"));
   if (!parsed.ok()) return {0, QStringLiteral("robot '%1' not stored: %2").arg(name, parsed.error)};
   const QString layoutJson = QString::fromUtf8(layoutToJson(*parsed.layout));
   const QString layoutName = QString::fromStdString(parsed.layout->name);

@@ -10,10 +10,15 @@
 namespace cairn {
 
 QJsonObject PhysicalParameters::toJson() const {
-  return {{QStringLiteral("wheel_diameter_m"), wheelDiameterM}, {QStringLiteral("wheel_base_m"), wheelBaseM},
-          {QStringLiteral("encoder_ticks_per_rev"), encoderTicksPerRev}, {QStringLiteral("max_linear_speed_mps"), maxLinearSpeed},
-          {QStringLiteral("max_angular_speed_radps"), maxAngularSpeed}, {QStringLiteral("mass_kg"), massKg},
-          {QStringLiteral("length_m"), lengthM}, {QStringLiteral("width_m"), widthM}, {QStringLiteral("height_m"), heightM}};
+  return {{QStringLiteral("wheel_diameter_m"), wheelDiameterM},
+          {QStringLiteral("wheel_base_m"), wheelBaseM},
+          {QStringLiteral("encoder_ticks_per_rev"), encoderTicksPerRev},
+          {QStringLiteral("max_linear_speed_mps"), maxLinearSpeed},
+          {QStringLiteral("max_angular_speed_radps"), maxAngularSpeed},
+          {QStringLiteral("mass_kg"), massKg},
+          {QStringLiteral("length_m"), lengthM},
+          {QStringLiteral("width_m"), widthM},
+          {QStringLiteral("height_m"), heightM}};
 }
 
 PhysicalParameters PhysicalParameters::fromJson(const QJsonObject &o) {
@@ -42,13 +47,14 @@ QStringList robotClasses() { return {QStringLiteral("ground"), QStringLiteral("a
 
 QStringList kinematicsOf(const QString &robotClass) {
   if (robotClass == QLatin1String("aerial")) return {QStringLiteral("multirotor"), QStringLiteral("fixed_wing")};
-  return {QStringLiteral("differential"), QStringLiteral("skid_steer"), QStringLiteral("ackermann"), QStringLiteral("omnidirectional")};
+  return {QStringLiteral("differential"), QStringLiteral("skid_steer"), QStringLiteral("ackermann"),
+          QStringLiteral("omnidirectional")};
 }
 
 QStringList sensorTypes() {
-  return {QStringLiteral("odometry"), QStringLiteral("encoders"), QStringLiteral("laser"), QStringLiteral("ultrasonic"),
-          QStringLiteral("infrared"), QStringLiteral("bumpers"), QStringLiteral("compass"), QStringLiteral("imu"),
-          QStringLiteral("gps"), QStringLiteral("battery"), QStringLiteral("depth_camera"), QStringLiteral("camera")};
+  return {QStringLiteral("odometry"), QStringLiteral("encoders"), QStringLiteral("laser"),        QStringLiteral("ultrasonic"),
+          QStringLiteral("infrared"), QStringLiteral("bumpers"),  QStringLiteral("compass"),      QStringLiteral("imu"),
+          QStringLiteral("gps"),      QStringLiteral("battery"),  QStringLiteral("depth_camera"), QStringLiteral("camera")};
 }
 
 QString identity(const RobotDefinition &r, const TeamRoster &team) {
@@ -57,18 +63,24 @@ QString identity(const RobotDefinition &r, const TeamRoster &team) {
   if (r.networkId == frame::kConsoleId) return QStringLiteral("robot ID %1 is the console's own address").arg(r.networkId);
   if (r.networkId != team.editing) {
     if (team.stored.contains(r.networkId))
-      return QStringLiteral("robot ID %1 is already taken by '%2' in the team database").arg(r.networkId).arg(team.stored.value(r.networkId));
+      return QStringLiteral("robot ID %1 is already taken by '%2' in the team database")
+          .arg(r.networkId)
+          .arg(team.stored.value(r.networkId));
     if (team.heard.contains(r.networkId))
-      return QStringLiteral("robot ID %1 is already on the team: the console hears it on %2").arg(r.networkId).arg(team.heard.value(r.networkId));
+      return QStringLiteral("robot ID %1 is already on the team: the console hears it on %2")
+          .arg(r.networkId)
+          .arg(team.heard.value(r.networkId));
   }
   const QString name = r.name.trimmed();
   if (name.isEmpty()) return QStringLiteral("the robot needs a name");
   if (name.size() > 64) return QStringLiteral("the name has %1 characters; at most 64").arg(name.size());
   if (team.storedNames.contains(name) && name != team.editingName)
     return QStringLiteral("the name '%1' is already used by another robot in the database").arg(name);
-  if (!robotClasses().contains(r.robotClass)) return QStringLiteral("'%1' is not a robot class (ground, aerial)").arg(r.robotClass);
+  if (!robotClasses().contains(r.robotClass))
+    return QStringLiteral("'%1' is not a robot class (ground, aerial)").arg(r.robotClass);
   if (!kinematicsOf(r.robotClass).contains(r.kinematics))
-    return QStringLiteral("'%1' kinematics do not fit a %2 robot (%3)").arg(r.kinematics, r.robotClass, kinematicsOf(r.robotClass).join(QStringLiteral(", ")));
+    return QStringLiteral("'%1' kinematics do not fit a %2 robot (%3)")
+        .arg(r.kinematics, r.robotClass, kinematicsOf(r.robotClass).join(QStringLiteral(", ")));
   return {};
 }
 
@@ -87,10 +99,16 @@ QString physical(const RobotDefinition &r) {
                       {"width", p.widthM, 0.01, 20, "m"},
                       {"height", p.heightM, 0.01, 20, "m"}};
   if (wheeled)
-    checks.prepend({"wheel diameter", p.wheelDiameterM, 0.005, 5, "m"}), checks.insert(1, {"wheel base", p.wheelBaseM, 0.01, 20, "m"});
+    checks.prepend({"wheel diameter", p.wheelDiameterM, 0.005, 5, "m"}),
+        checks.insert(1, {"wheel base", p.wheelBaseM, 0.01, 20, "m"});
   for (const Check &c : checks)
     if (!std::isfinite(c.value) || c.value < c.lo || c.value > c.hi)
-      return QStringLiteral("the %1 %2 %3 is outside %4–%5 %3").arg(QLatin1String(c.what)).arg(c.value).arg(QLatin1String(c.unit)).arg(c.lo).arg(c.hi);
+      return QStringLiteral("the %1 %2 %3 is outside %4–%5 %3")
+          .arg(QLatin1String(c.what))
+          .arg(c.value)
+          .arg(QLatin1String(c.unit))
+          .arg(c.lo)
+          .arg(c.hi);
   if (wheeled) {
     if (p.encoderTicksPerRev < 1 || p.encoderTicksPerRev > 1'000'000)
       return QStringLiteral("%1 encoder ticks per revolution is outside 1–1000000").arg(p.encoderTicksPerRev);
@@ -111,9 +129,11 @@ QString sensors(const RobotDefinition &r) {
     if (!sensorTypes().contains(s.type)) return QStringLiteral("sensor '%1': '%2' is not a sensor type").arg(s.name, s.type);
     const SensorMount &m = s.mount;
     for (double v : {m.x, m.y, m.z})
-      if (!std::isfinite(v) || std::abs(v) > 10) return QStringLiteral("sensor '%1' is mounted more than 10 m from the robot's centre").arg(s.name);
+      if (!std::isfinite(v) || std::abs(v) > 10)
+        return QStringLiteral("sensor '%1' is mounted more than 10 m from the robot's centre").arg(s.name);
     for (double a : {m.roll, m.pitch, m.yaw})
-      if (!std::isfinite(a) || std::abs(a) > 2 * std::numbers::pi) return QStringLiteral("sensor '%1': mount angles are in radians, within ±2π").arg(s.name);
+      if (!std::isfinite(a) || std::abs(a) > 2 * std::numbers::pi)
+        return QStringLiteral("sensor '%1': mount angles are in radians, within ±2π").arg(s.name);
   }
   return {};
 }
@@ -130,7 +150,8 @@ QString model(const RobotDefinition &r) {
 }
 
 QString link(const RobotDefinition &r) {
-  if (r.linkUri.trimmed().isEmpty()) return QStringLiteral("the robot needs a link, e.g. serial:/dev/ttyUSB0@57600, udp:5600 or tcp:HOST:PORT");
+  if (r.linkUri.trimmed().isEmpty())
+    return QStringLiteral("the robot needs a link, e.g. serial:/dev/ttyUSB0@57600, udp:5600 or tcp:HOST:PORT");
   QString why;
   if (!LinkSettings::fromUri(r.linkUri.trimmed(), &why)) return why;
   return {};

@@ -51,15 +51,15 @@ struct RobotDefinition {
 
 /// Who is on the team already, so a new robot's ID and name are checked against it.
 struct TeamRoster {
-  QHash<int, QString> heard;        ///< ID → link, robots the coordinator knows
-  QHash<int, QString> stored;       ///< ID → name, team robots in the database
-  QSet<QString> storedNames;        ///< every robot name in the database (team or dataset)
-  int editing = 0;                  ///< the ID of the robot being edited (0: adding)
-  QString editingName;              ///< its stored name, which it may keep
+  QHash<int, QString> heard;   ///< ID → link, robots the coordinator knows
+  QHash<int, QString> stored;  ///< ID → name, team robots in the database
+  QSet<QString> storedNames;   ///< every robot name in the database (team or dataset)
+  int editing = 0;             ///< the ID of the robot being edited (0: adding)
+  QString editingName;         ///< its stored name, which it may keep
 };
 
 namespace robot_checks {
-QStringList robotClasses();          ///< ground, aerial
+QStringList robotClasses();  ///< ground, aerial
 QStringList kinematicsOf(const QString &robotClass);
 QStringList sensorTypes();
 

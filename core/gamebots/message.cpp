@@ -77,7 +77,8 @@ ParseResult parseMessage(std::string_view line) {
   r.message.type.assign(line.substr(typeStart, i - typeStart));
   if (r.message.type.empty()) return fail(typeStart, "expected a message type (INIT, DRIVE, …) before the first '{'");
   for (char c : r.message.type)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return fail(typeStart, "'" + r.message.type + "' is not a message type");
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+      return fail(typeStart, "'" + r.message.type + "' is not a message type");
   for (;;) {
     while (i < line.size() && isSpace(line[i])) ++i;
     if (i == line.size()) break;

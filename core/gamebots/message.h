@@ -36,7 +36,7 @@ struct Message {
   /// Every segment with this key, in order (`{Name F1 Range …} {Name F2 Range …}`).
   std::vector<const Segment *> all(std::string_view key) const;
 
-  Message &add(std::string key, std::string value);  ///< appends `{key value}`
+  Message &add(std::string key, std::string value);   ///< appends `{key value}`
   Message &addWords(std::vector<std::string> words);  ///< appends `{w0 w1 …}`
 };
 

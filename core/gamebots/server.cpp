@@ -78,7 +78,8 @@ std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QSt
     c.robot = baseRobot();
     c.className = o.value("class").toString().toStdString();
     if (c.className.empty()) return fail(where + QStringLiteral(".class: missing (e.g. \"USARBot.P2AT\")"));
-    auto number = [&](const QJsonObject &obj, const char *key, double fallback, double min, double max, const QString &at, bool *ok) {
+    auto number = [&](const QJsonObject &obj, const char *key, double fallback, double min, double max, const QString &at,
+                      bool *ok) {
       const QJsonValue v = obj.value(key);
       if (v.isUndefined()) return fallback;
       if (!v.isDouble() || v.toDouble() < min || v.toDouble() > max) {
@@ -135,7 +136,8 @@ std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QSt
     }
     if (!ok) return std::nullopt;
     for (const RobotClass &other : out)
-      if (other.className == c.className) return fail(where + QStringLiteral(".class: \"%1\" given twice").arg(QString::fromStdString(c.className)));
+      if (other.className == c.className)
+        return fail(where + QStringLiteral(".class: \"%1\" given twice").arg(QString::fromStdString(c.className)));
     out.push_back(std::move(c));
   }
   return out;
@@ -150,12 +152,16 @@ struct Server::Session {
   sim::Pose2D start;
   double nextSta = 0;
   double spawnTime = 0;  ///< world time at INIT: a robot's own clock starts at 0 there
-  double heading = 0;  ///< latest compass heading as a CCW world yaw, for INS
+  double heading = 0;    ///< latest compass heading as a CCW world yaw, for INS
   bool haveHeading = false;
 };
 
 Server::Server(sim::World world, std::vector<RobotClass> classes, ServerOptions options, QObject *parent)
-    : QObject(parent), sim_(std::move(world), sim::SimulatorOptions{0.01, options.seed}), classes_(std::move(classes)), options_(options), timer_(this) {
+    : QObject(parent),
+      sim_(std::move(world), sim::SimulatorOptions{0.01, options.seed}),
+      classes_(std::move(classes)),
+      options_(options),
+      timer_(this) {
   timer_.setInterval(std::max(1, options_.tickMs));
   connect(&timer_, &QTimer::timeout, this, &Server::tick);
 }
@@ -245,12 +251,14 @@ void Server::handleInit(Session *s, const Message &m) {
   }
   const double x = (*xyz)[0], y = (*xyz)[1];
   if (!sim_.world().isFree(x, y, c->robot.body.radius))
-    return reply(s, "INIT", "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) + " lies in or too near a wall for a robot of radius " +
-                                formatNumber(c->robot.body.radius, 2) + " m");
+    return reply(s, "INIT",
+                 "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) +
+                     " lies in or too near a wall for a robot of radius " + formatNumber(c->robot.body.radius, 2) + " m");
   std::string name = m.value("Name").value_or("");
   if (name.empty()) name = "Robot" + std::to_string(spawnedNames_.size() + 1);
   for (const auto &s2 : sessions_)
-    if (s2.get() != s && s2->robot >= 0 && s2->name == name) return reply(s, "INIT", "a robot named '" + name + "' is already driven");
+    if (s2.get() != s && s2->robot >= 0 && s2->name == name)
+      return reply(s, "INIT", "a robot named '" + name + "' is already driven");
   sim::RobotOptions o = c->robot;
   o.name = name;
   o.start = {x, y, yaw};
@@ -266,7 +274,9 @@ void Server::handleInit(Session *s, const Message &m) {
   s->spawnTime = sim_.time();
   log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad)")
           .arg(QString::fromStdString(c->className), QString::fromStdString(name))
-          .arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(yaw, 0, 'f', 3));
+          .arg(x, 0, 'f', 2)
+          .arg(y, 0, 'f', 2)
+          .arg(yaw, 0, 'f', 3));
   emit robotSpawned(QString::fromStdString(name));
 }
 
@@ -296,16 +306,20 @@ void Server::reply(Session *s, const std::string &command, const std::string &te
   // Braces would end the segment early: the client's own text may hold them.
   std::string clean = text;
   for (char &c : clean) {
-    if (c == '{') c = '(';
-    else if (c == '}') c = ')';
-    else if (c == '\r' || c == '\n' || static_cast<unsigned char>(c) < 0x20) c = ' ';
+    if (c == '{')
+      c = '(';
+    else if (c == '}')
+      c = ')';
+    else if (c == '\r' || c == '\n' || static_cast<unsigned char>(c) < 0x20)
+      c = ' ';
   }
   Message err;
   err.type = "ERR";
   if (!command.empty()) err.add("Command", command);
   err.add("Message", clean);
   send(s, err);
-  log(QStringLiteral("gamebots: client %1: %2").arg(s->name.empty() ? QStringLiteral("(no robot)") : QString::fromStdString(s->name), QString::fromStdString(text)),
+  log(QStringLiteral("gamebots: client %1: %2")
+          .arg(s->name.empty() ? QStringLiteral("(no robot)") : QString::fromStdString(s->name), QString::fromStdString(text)),
       true);
 }
 
@@ -377,7 +391,9 @@ void Server::publish(Session *s) {
         // The estimate in the world frame: dead reckoning for the place, the compass for the heading.
         const double yaw = s->haveHeading ? s->heading : o->theta;
         Message n = sen(o->time, "INS");
-        n.add("Name", "INS").add("Location", formatNumbers({o->x, o->y, 0.0}, 4)).add("Orientation", formatNumbers({0.0, 0.0, angleInFullTurn(yaw)}, 4));
+        n.add("Name", "INS")
+            .add("Location", formatNumbers({o->x, o->y, 0.0}, 4))
+            .add("Orientation", formatNumbers({0.0, 0.0, angleInFullTurn(yaw)}, 4));
         send(s, n);
       }
     } else if (const auto *l = std::get_if<sim::LaserScan>(&reading)) {
@@ -390,14 +406,18 @@ void Server::publish(Session *s) {
         ranges.append(formatNumber(l->ranges[i] > 0 ? l->ranges[i] : l->maxRange, 3));
       }
       const double fov = l->ranges.empty() ? 0.0 : l->angleStep * static_cast<double>(l->ranges.size() - 1);
-      m.add("Name", "Scanner1").add("Resolution", formatNumber(l->angleStep, 5)).add("FOV", formatNumber(fov, 5)).add("Range", ranges);
+      m.add("Name", "Scanner1")
+          .add("Resolution", formatNumber(l->angleStep, 5))
+          .add("FOV", formatNumber(fov, 5))
+          .add("Range", ranges);
       send(s, m);
     } else if (const auto *r = std::get_if<sim::RingReading>(&reading)) {
       const bool sonar = r->kind == sim::RingKind::Ultrasonic;
       const auto &ring = sonar ? c.robot.sensors.ultrasonic : c.robot.sensors.infrared;
       Message m = sen(r->time, sonar ? "Sonar" : "IR");
       for (std::size_t i = 0; i < r->ranges.size(); ++i)
-        m.addWords({"Name", std::string(sonar ? "F" : "IR") + std::to_string(i + 1), "Range", formatNumber(r->ranges[i] > 0 ? r->ranges[i] : ring.maxRange, 3)});
+        m.addWords({"Name", std::string(sonar ? "F" : "IR") + std::to_string(i + 1), "Range",
+                    formatNumber(r->ranges[i] > 0 ? r->ranges[i] : ring.maxRange, 3)});
       send(s, m);
     } else if (const auto *b = std::get_if<sim::BumperReading>(&reading)) {
       Message m = sen(b->time, "Touch");
@@ -405,7 +425,9 @@ void Server::publish(Session *s) {
       send(s, m);
     } else if (const auto *g = std::get_if<sim::GpsReading>(&reading)) {
       Message m = sen(g->time, "GPS");
-      m.add("Name", "GPS").add("Latitude", degreesMinutes(g->latDeg, 'N', 'S')).add("Longitude", degreesMinutes(g->lonDeg, 'E', 'W'));
+      m.add("Name", "GPS")
+          .add("Latitude", degreesMinutes(g->latDeg, 'N', 'S'))
+          .add("Longitude", degreesMinutes(g->lonDeg, 'E', 'W'));
       m.add("Fix", "1").add("Satellites", std::to_string(static_cast<int>(options_.gpsSatellites)));
       send(s, m);
     } else if (const auto *k = std::get_if<sim::LandmarkReading>(&reading)) {
@@ -427,15 +449,20 @@ void Server::publish(Session *s) {
     const double seconds = st.stateOfCharge * c.robot.body.batteryCapacityAh * 3600.0 / amps;
     Message m;
     m.type = "STA";
-    m.add("Type", "GroundVehicle").add("Time", formatNumber(sim_.time(), 3)).add("FrontSteer", "0.0000").add("RearSteer", "0.0000");
+    m.add("Type", "GroundVehicle")
+        .add("Time", formatNumber(sim_.time(), 3))
+        .add("FrontSteer", "0.0000")
+        .add("RearSteer", "0.0000");
     m.add("LightToggle", "False").add("LightIntensity", "100").add("Battery", std::to_string(static_cast<long>(seconds)));
     send(s, m);
   }
 }
 
 void Server::log(const QString &line, bool warning) {
-  if (warning) qWarning("%s", qPrintable(line));
-  else qInfo("%s", qPrintable(line));
+  if (warning)
+    qWarning("%s", qPrintable(line));
+  else
+    qInfo("%s", qPrintable(line));
   emit logLine(line);
 }
 

@@ -45,10 +45,10 @@ struct RobotClass {
 
 struct ServerOptions {
   QHostAddress address = QHostAddress::Any;
-  quint16 port = 3000;        ///< 0: any free port (see port())
-  int tickMs = 20;            ///< how often the world is advanced and messages go out
-  double speed = 1.0;         ///< simulated seconds per wall second
-  double staRateHz = 1.0;     ///< STA messages per robot
+  quint16 port = 3000;     ///< 0: any free port (see port())
+  int tickMs = 20;         ///< how often the world is advanced and messages go out
+  double speed = 1.0;      ///< simulated seconds per wall second
+  double staRateHz = 1.0;  ///< STA messages per robot
   uint64_t seed = 1;
   double gpsSatellites = 8;
 };

@@ -42,8 +42,9 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
   s.name = uri;
   const qsizetype colon = uri.indexOf(':');
   if (colon < 0)
-    return fail(QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT], tcp:HOST:PORT or "
-                               "replay:DBFILE[#SESSION][@SPEED]"));
+    return fail(
+        QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT], tcp:HOST:PORT or "
+                       "replay:DBFILE[#SESSION][@SPEED]"));
   const QString scheme = uri.left(colon);
   const QString rest = uri.mid(colon + 1);
   bool ok = true;
@@ -197,19 +198,23 @@ bool Link::send(const Packet &packet) {
 }
 
 void Link::setReplayPaused(bool paused) {
-  QMetaObject::invokeMethod(worker_, [w = worker_, paused] { w->setReplayPaused(paused); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, paused] { w->setReplayPaused(paused); }, Qt::QueuedConnection);
 }
 
 void Link::seekReplay(double positionS) {
-  QMetaObject::invokeMethod(worker_, [w = worker_, positionS] { w->seekReplay(positionS); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, positionS] { w->seekReplay(positionS); }, Qt::QueuedConnection);
 }
 
 void Link::setReplaySpeed(double speed) {
-  QMetaObject::invokeMethod(worker_, [w = worker_, speed] { w->setReplaySpeed(speed); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, speed] { w->setReplaySpeed(speed); }, Qt::QueuedConnection);
 }
 
 void Link::sendRaw(const QByteArray &frameBytes) {
-  QMetaObject::invokeMethod(worker_, [w = worker_, frameBytes] { w->write(frameBytes); }, Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      worker_, [w = worker_, frameBytes] { w->write(frameBytes); }, Qt::QueuedConnection);
 }
 
 }  // namespace cairn

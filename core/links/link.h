@@ -27,19 +27,19 @@ QString toString(LinkKind kind);
 /// Everything a link needs to open; copied into the worker (immutable snapshot).
 struct LinkSettings {
   LinkKind kind = LinkKind::Serial;
-  QString name;                ///< shown to the user; unique per console
-  QString serialPort;          ///< device path or port name, e.g. /dev/ttyUSB0
+  QString name;        ///< shown to the user; unique per console
+  QString serialPort;  ///< device path or port name, e.g. /dev/ttyUSB0
   qint32 baudRate = 57600;
-  QString host = QStringLiteral("127.0.0.1");  ///< UDP peer or TCP server
-  quint16 port = 0;            ///< UDP peer port (0: answer whoever sent last) or TCP port
-  quint16 localPort = 0;       ///< UDP port to listen on
+  QString host = QStringLiteral("127.0.0.1");                    ///< UDP peer or TCP server
+  quint16 port = 0;                                              ///< UDP peer port (0: answer whoever sent last) or TCP port
+  quint16 localPort = 0;                                         ///< UDP port to listen on
   FramerOptions framing{true, false, false, frame::kConsoleId};  ///< the console takes reports
-  int reconnectMinMs = 250;    ///< back-off after a failure doubles up to reconnectMaxMs
+  int reconnectMinMs = 250;                                      ///< back-off after a failure doubles up to reconnectMaxMs
   int reconnectMaxMs = 4000;
   // Replay (replay_link_worker.h): a recorded session's raw packets sent again.
-  QString replayDatabase;      ///< an SQLite file or a postgresql:// URI (StoreSettings::fromUri)
-  qint64 replaySession = 0;    ///< 0: the newest session with raw packets
-  double replaySpeed = 1.0;    ///< 1: real time, N: N times faster, 0: as fast as possible
+  QString replayDatabase;    ///< an SQLite file or a postgresql:// URI (StoreSettings::fromUri)
+  qint64 replaySession = 0;  ///< 0: the newest session with raw packets
+  double replaySpeed = 1.0;  ///< 1: real time, N: N times faster, 0: as fast as possible
   // USARSim (usarsim_link_worker.h): robots spawned on a Gamebots server at host:port.
   UsarsimSettings usarsim;
 
@@ -60,7 +60,7 @@ struct LinkStatistics {
   quint64 bytesIn = 0;
   quint64 bytesOut = 0;
   quint64 packetsOut = 0;
-  FramerStats framer;        ///< packets in, rejections by reason
+  FramerStats framer;  ///< packets in, rejections by reason
   double bytesInPerSecond = 0;
   double packetsInPerSecond = 0;
   int reconnects = 0;
@@ -70,9 +70,9 @@ struct LinkStatistics {
 struct ReplayProgress {
   qint64 sessionId = 0;
   QString sessionName;
-  double positionS = 0;   ///< time of the last packet sent
+  double positionS = 0;  ///< time of the last packet sent
   double durationS = 0;
-  double speed = 1.0;     ///< 0: as fast as possible
+  double speed = 1.0;  ///< 0: as fast as possible
   quint64 packetsSent = 0;
   quint64 corruptRows = 0;  ///< rows skipped: not a whole frame, or no usable time
   bool paused = false;

@@ -23,8 +23,11 @@ class BatchSink final : public FrameSink {
 }  // namespace
 
 LinkWorker::LinkWorker(LinkSettings settings)
-    : settings_(std::move(settings)), framer_(settings_.framing), backoffMs_(settings_.reconnectMinMs),
-      reconnectTimer_(this), statsTimer_(this) {
+    : settings_(std::move(settings)),
+      framer_(settings_.framing),
+      backoffMs_(settings_.reconnectMinMs),
+      reconnectTimer_(this),
+      statsTimer_(this) {
   reconnectTimer_.setSingleShot(true);
   connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
     if (!running_) return;
@@ -111,7 +114,8 @@ void LinkWorker::deliverTimed(const QList<TimedBytes> &chunks) {
   BatchSink sink;
   for (const TimedBytes &c : chunks) {
     sink.now = c.atMs;
-    framer_.feed(std::span(reinterpret_cast<const uint8_t *>(c.bytes.constData()), static_cast<std::size_t>(c.bytes.size())), sink);
+    framer_.feed(std::span(reinterpret_cast<const uint8_t *>(c.bytes.constData()), static_cast<std::size_t>(c.bytes.size())),
+                 sink);
     rateBytes_ += static_cast<quint64>(c.bytes.size());
   }
   ratePackets_ += static_cast<quint64>(sink.batch.size());

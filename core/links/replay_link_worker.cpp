@@ -9,8 +9,8 @@
 namespace cairn {
 
 namespace {
-constexpr int kChunkRows = 512;       // rows per database read
-constexpr int kMaxBatchPackets = 256; // packets per packetsReceived batch
+constexpr int kChunkRows = 512;        // rows per database read
+constexpr int kMaxBatchPackets = 256;  // packets per packetsReceived batch
 // Batches the owner may have queued and not handled yet before the replay waits: at
 // "as fast as possible" this is what keeps a whole session out of the event queue.
 constexpr int kMaxBatchesInFlight = 4;

@@ -39,7 +39,7 @@ class ReplayLinkWorker final : public LinkWorker {
 
  private:
   void pump();
-  bool refill();             ///< false: the database failed (the link is then lost)
+  bool refill();  ///< false: the database failed (the link is then lost)
   double clockPosition() const;
   void schedule(int delayMs);
   void publishProgress(bool force);
@@ -51,10 +51,10 @@ class ReplayLinkWorker final : public LinkWorker {
   bool finished_ = false;
   bool paused_ = false;
   double speed_;
-  double anchorS_ = 0;                ///< session position when clock_ last restarted
+  double anchorS_ = 0;  ///< session position when clock_ last restarted
   QElapsedTimer clock_;
   double lastSentS_ = 0;
-  double resumeAtS_ = -1;             ///< after a lost database: where to go on
+  double resumeAtS_ = -1;  ///< after a lost database: where to go on
   quint64 packetsSent_ = 0;
   quint64 corruptRows_ = 0;
   QTimer timer_;

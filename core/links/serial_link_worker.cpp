@@ -24,8 +24,8 @@ void SerialLinkWorker::openTransport() {
   connect(port_, &QSerialPort::errorOccurred, this, [this](QSerialPort::SerialPortError e) {
     if (e == QSerialPort::NoError || e == QSerialPort::TimeoutError) return;
     const QString why = port_->errorString();
-    QMetaObject::invokeMethod(this, [this, why] { failed(QStringLiteral("%1 lost: %2").arg(settings_.serialPort, why)); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, why] { failed(QStringLiteral("%1 lost: %2").arg(settings_.serialPort, why)); }, Qt::QueuedConnection);
   });
   setUp();
 }

@@ -15,8 +15,9 @@ void TcpLinkWorker::openTransport() {
   });
   connect(socket_, &QTcpSocket::errorOccurred, this, [this](QAbstractSocket::SocketError) {
     const QString why = socket_->errorString();
-    QMetaObject::invokeMethod(this, [this, why] { failed(QStringLiteral("tcp %1:%2: %3").arg(settings_.host).arg(settings_.port).arg(why)); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, why] { failed(QStringLiteral("tcp %1:%2: %3").arg(settings_.host).arg(settings_.port).arg(why)); },
+        Qt::QueuedConnection);
   });
   socket_->connectToHost(settings_.host, settings_.port);
 }

@@ -14,14 +14,13 @@ namespace cairn {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kSpeedOfSound = 343.0;  // m/s, the coordinator's default (SPEC §3)
+constexpr double kSpeedOfSound = 343.0;          // m/s, the coordinator's default (SPEC §3)
 constexpr std::size_t kRangesPerFragment = 122;  // (253 − 9 header bytes) / 2
 // Module IDs of resources/protocol/cairn-robot.json.
-constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared = 7, kBumpers = 8, kImu = 9, kBattery = 10, kGps = 13,
-                  kLaser = 14, kRangeBearing = 16;
+constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared = 7, kBumpers = 8, kImu = 9, kBattery = 10,
+                  kGps = 13, kLaser = 14, kRangeBearing = 16;
 constexpr double kGravity = 9.80665;  // m/s², what a level accelerometer reads on z
 constexpr uint8_t kVelocityCommand = 0x53;
-
 
 // "45,48.9000,N" → signed degrees.
 std::optional<double> degreesFromMinutes(const std::string &text) {
@@ -56,7 +55,9 @@ struct UsarsimLinkWorker::Robot {
 };
 
 UsarsimLinkWorker::UsarsimLinkWorker(LinkSettings settings)
-    : LinkWorker(std::move(settings)), layout_(builtinRobotLayout()), commandFramer_(FramerOptions{false, true, false, frame::kConsoleId}) {}
+    : LinkWorker(std::move(settings)),
+      layout_(builtinRobotLayout()),
+      commandFramer_(FramerOptions{false, true, false, frame::kConsoleId}) {}
 
 UsarsimLinkWorker::~UsarsimLinkWorker() { closeTransport(); }
 
@@ -97,8 +98,9 @@ void UsarsimLinkWorker::closeTransport() {
 
 void UsarsimLinkWorker::lost(const QString &why) {
   // Queued: the socket that reports the error must not be deleted inside its own signal.
-  QMetaObject::invokeMethod(this, [this, why] { failed(QStringLiteral("usarsim %1:%2: %3").arg(settings_.host).arg(settings_.port).arg(why)); },
-                            Qt::QueuedConnection);
+  QMetaObject::invokeMethod(
+      this, [this, why] { failed(QStringLiteral("usarsim %1:%2: %3").arg(settings_.host).arg(settings_.port).arg(why)); },
+      Qt::QueuedConnection);
 }
 
 void UsarsimLinkWorker::connected(Robot *r) {
@@ -116,7 +118,11 @@ void UsarsimLinkWorker::connected(Robot *r) {
   for (uint8_t m : {kDeadReckoning, kUltrasonic, kCompass, kInfrared, kBumpers, kImu, kBattery, kGps, kLaser, kRangeBearing})
     mask |= 1u << m;
   report(r, packet_type::kBootUp,
-         {{"firmware_version", {256.0}}, {"robot_class", {0}}, {"module_mask", {double(mask)}}, {"tick_ms", {10}}, {"boot_count", {double(++bootCount_)}}});
+         {{"firmware_version", {256.0}},
+          {"robot_class", {0}},
+          {"module_mask", {double(mask)}},
+          {"tick_ms", {10}},
+          {"boot_count", {double(++bootCount_)}}});
   if (++connectedCount_ == static_cast<int>(robots_.size())) setUp();
 }
 
@@ -149,7 +155,9 @@ void UsarsimLinkWorker::handle(Robot *r, const gamebots::Message &m) {
   if (m.type == "STA") {
     // Remaining seconds → a charge figure against one hour of running; voltage unknown.
     const auto battery = parseNumber(m.value("Battery").value_or(""));
-    if (battery) report(r, packet_type::kModuleDataBase + kBattery, {{"voltage", {0}}, {"current", {0}}, {"charge", {std::clamp(*battery / 36.0, 0.0, 100.0)}}});
+    if (battery)
+      report(r, packet_type::kModuleDataBase + kBattery,
+             {{"voltage", {0}}, {"current", {0}}, {"charge", {std::clamp(*battery / 36.0, 0.0, 100.0)}}});
     return;
   }
   if (m.type != "SEN") return;
@@ -176,8 +184,10 @@ void UsarsimLinkWorker::onEncoder(Robot *r, const gamebots::Message &m, double) 
     const auto tick = parseNumber(s->field("Tick").value_or(""));
     if (!tick) continue;
     const std::string name = s->field("Name").value_or("");
-    if (name.find("Left") != std::string::npos) r->leftTicks = static_cast<int64_t>(*tick);
-    else if (name.find("Right") != std::string::npos) r->rightTicks = static_cast<int64_t>(*tick);
+    if (name.find("Left") != std::string::npos)
+      r->leftTicks = static_cast<int64_t>(*tick);
+    else if (name.find("Right") != std::string::npos)
+      r->rightTicks = static_cast<int64_t>(*tick);
   }
 }
 
@@ -199,8 +209,14 @@ void UsarsimLinkWorker::onOdometry(Robot *r, const gamebots::Message &m, double 
   r->odometryW = w;
   r->lastTime = time, r->lastX = x, r->lastY = y, r->lastTheta = theta;
   report(r, packet_type::kModuleDataBase + kDeadReckoning,
-         {{"time", {time}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}}, {"v", {std::clamp(v, -30.0, 30.0)}}, {"w", {std::clamp(w, -30.0, 30.0)}},
-          {"left_ticks", {double(r->leftTicks)}}, {"right_ticks", {double(r->rightTicks)}}});
+         {{"time", {time}},
+          {"x", {x}},
+          {"y", {y}},
+          {"theta", {theta}},
+          {"v", {std::clamp(v, -30.0, 30.0)}},
+          {"w", {std::clamp(w, -30.0, 30.0)}},
+          {"left_ticks", {double(r->leftTicks)}},
+          {"right_ticks", {double(r->rightTicks)}}});
 }
 
 void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, double) {
@@ -215,7 +231,8 @@ void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, dou
   }
   const double stepDeg = *resolution * 180.0 / kPi, minDeg = -*fov / 2 * 180.0 / kPi;
   if (stepDeg > 2.55 || ranges->size() > 255 * kRangesPerFragment) {
-    qWarning("usarsim robot %d: scan of %zu beams at %.2f deg does not fit the laser packet", r->spec.id, ranges->size(), stepDeg);
+    qWarning("usarsim robot %d: scan of %zu beams at %.2f deg does not fit the laser packet", r->spec.id, ranges->size(),
+             stepDeg);
     return;
   }
   const uint16_t id = r->scanId++;
@@ -224,11 +241,17 @@ void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, dou
     std::vector<double> part;
     for (std::size_t i = f * kRangesPerFragment; i < std::min(ranges->size(), (f + 1) * kRangesPerFragment); ++i) {
       const double range = (*ranges)[i];
-      part.push_back(range >= settings_.usarsim.laserMaxRange - 1e-3 || range <= 0 || range > 65.0 ? 0.0 : range);  // 0 = no return
+      part.push_back(range >= settings_.usarsim.laserMaxRange - 1e-3 || range <= 0 || range > 65.0 ? 0.0
+                                                                                                   : range);  // 0 = no return
     }
     report(r, packet_type::kModuleDataBase + kLaser,
-           {{"scan_id", {double(id)}}, {"fragment", {double(f)}}, {"fragment_count", {double(fragments)}}, {"first_index", {double(f * kRangesPerFragment)}},
-            {"angle_min", {minDeg}}, {"angle_step", {stepDeg}}, {"range", part}});
+           {{"scan_id", {double(id)}},
+            {"fragment", {double(f)}},
+            {"fragment_count", {double(fragments)}},
+            {"first_index", {double(f * kRangesPerFragment)}},
+            {"angle_min", {minDeg}},
+            {"angle_step", {stepDeg}},
+            {"range", part}});
   }
 }
 
@@ -287,8 +310,13 @@ void UsarsimLinkWorker::onIns(Robot *r, const gamebots::Message &m, double time)
     const double ax = r->haveInsSpeed ? (speed - r->insSpeed) / dt : 0.0, ay = speed * gz;
     auto clampRate = [](double v) { return std::clamp(v, -32.0, 32.0); };  // the i16 fields' range
     report(r, packet_type::kModuleDataBase + kImu,
-           {{"time", {time}}, {"ax", {clampRate(ax)}}, {"ay", {clampRate(ay)}}, {"az", {kGravity}},
-            {"gx", {clampRate(gx)}}, {"gy", {clampRate(gy)}}, {"gz", {clampRate(gz)}}});
+           {{"time", {time}},
+            {"ax", {clampRate(ax)}},
+            {"ay", {clampRate(ay)}},
+            {"az", {kGravity}},
+            {"gx", {clampRate(gx)}},
+            {"gy", {clampRate(gy)}},
+            {"gz", {clampRate(gz)}}});
     r->insSpeed = speed;
     r->haveInsSpeed = true;
   }
@@ -310,8 +338,9 @@ void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double) 
     const auto at = parseNumbers(locations[i]->value(), 3);
     if (!id || !at || *id != std::floor(*id) || *id < 1 || *id > 65535) {
       if (!r->warnedRfid)
-        qWarning("usarsim robot %d: RFIDTag with ID \"%s\" and Location \"%s\" ignored: needs a whole-number ID 1-65535 and x,y,z",
-                 r->spec.id, ids[i]->value().c_str(), locations[i]->value().c_str());
+        qWarning(
+            "usarsim robot %d: RFIDTag with ID \"%s\" and Location \"%s\" ignored: needs a whole-number ID 1-65535 and x,y,z",
+            r->spec.id, ids[i]->value().c_str(), locations[i]->value().c_str());
       r->warnedRfid = true;
       continue;
     }
@@ -321,7 +350,11 @@ void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double) 
   }
   if (!barcodes.empty())
     report(r, packet_type::kModuleDataBase + kRangeBearing,
-           {{"count", {double(barcodes.size())}}, {"barcode", barcodes}, {"subject", barcodes}, {"range", ranges}, {"bearing", bearings}});
+           {{"count", {double(barcodes.size())}},
+            {"barcode", barcodes},
+            {"subject", barcodes},
+            {"range", ranges},
+            {"bearing", bearings}});
 }
 
 void UsarsimLinkWorker::onTouch(Robot *r, const gamebots::Message &m, double) {
@@ -338,11 +371,16 @@ void UsarsimLinkWorker::onTouch(Robot *r, const gamebots::Message &m, double) {
 void UsarsimLinkWorker::onGps(Robot *r, const gamebots::Message &m, double) {
   using gamebots::parseNumber;
   using gamebots::parseNumbers;
-  const auto lat = degreesFromMinutes(m.value("Latitude").value_or("")), lon = degreesFromMinutes(m.value("Longitude").value_or(""));
+  const auto lat = degreesFromMinutes(m.value("Latitude").value_or("")),
+             lon = degreesFromMinutes(m.value("Longitude").value_or(""));
   if (!lat || !lon) return;
   const double fix = parseNumber(m.value("Fix").value_or("0")).value_or(0) > 0 ? 1 : 0;
   report(r, packet_type::kModuleDataBase + kGps,
-         {{"lat", {*lat}}, {"lon", {*lon}}, {"alt", {0}}, {"fix", {fix}}, {"satellites", {std::clamp(parseNumber(m.value("Satellites").value_or("0")).value_or(0), 0.0, 255.0)}}});
+         {{"lat", {*lat}},
+          {"lon", {*lon}},
+          {"alt", {0}},
+          {"fix", {fix}},
+          {"satellites", {std::clamp(parseNumber(m.value("Satellites").value_or("0")).value_or(0), 0.0, 255.0)}}});
 }
 
 void UsarsimLinkWorker::report(Robot *r, uint8_t type, const FieldInputs &values) {
@@ -381,7 +419,8 @@ qint64 UsarsimLinkWorker::writeTransport(const QByteArray &bytes) {
       r->velocityTimeout.start();  // not refreshed in time: the robot stops, as the firmware does
     }
   });
-  commandFramer_.feed(std::span(reinterpret_cast<const uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())), sink);
+  commandFramer_.feed(std::span(reinterpret_cast<const uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+                      sink);
   return bytes.size();
 }
 

@@ -31,7 +31,8 @@ std::optional<UsarsimSettings> UsarsimSettings::fromQuery(const QString &query, 
         robot.id = static_cast<quint8>(id);
         if (at >= 0) {
           const QStringList pose = r.mid(at + 1).split(',');
-          if (pose.size() < 2 || pose.size() > 3) return fail(QStringLiteral("robot %1: pose '%2' must be x,y[,yaw]").arg(id).arg(r.mid(at + 1)));
+          if (pose.size() < 2 || pose.size() > 3)
+            return fail(QStringLiteral("robot %1: pose '%2' must be x,y[,yaw]").arg(id).arg(r.mid(at + 1)));
           double v[3] = {0, 0, 0};
           for (int i = 0; i < pose.size(); ++i) {
             v[i] = pose[i].toDouble(&ok);
@@ -50,11 +51,13 @@ std::optional<UsarsimSettings> UsarsimSettings::fromQuery(const QString &query, 
     } else if (key == "wheelbase") {
       if (!positive(&s.wheelBase)) return fail(QStringLiteral("wheelbase '%1' must be a length above 0 in metres").arg(value));
     } else if (key == "wheelradius") {
-      if (!positive(&s.wheelRadius)) return fail(QStringLiteral("wheelradius '%1' must be a length above 0 in metres").arg(value));
+      if (!positive(&s.wheelRadius))
+        return fail(QStringLiteral("wheelradius '%1' must be a length above 0 in metres").arg(value));
     } else if (key == "maxrange") {
       if (!positive(&s.laserMaxRange)) return fail(QStringLiteral("maxrange '%1' must be a range above 0 in metres").arg(value));
     } else if (key == "irrange") {
-      if (!positive(&s.infraredMaxRange)) return fail(QStringLiteral("irrange '%1' must be a range above 0 in metres").arg(value));
+      if (!positive(&s.infraredMaxRange))
+        return fail(QStringLiteral("irrange '%1' must be a range above 0 in metres").arg(value));
     } else {
       return fail(QStringLiteral("unknown option '%1' (robots, class, wheelbase, wheelradius, maxrange, irrange)").arg(key));
     }

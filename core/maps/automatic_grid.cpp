@@ -12,11 +12,16 @@ MapResult<OccupancyGrid> automaticGridFromPlan(const cv::Mat &plan, const Automa
   using Result = MapResult<OccupancyGrid>;
   if (plan.empty()) return Result::failure("plan: the image is empty");
   if (plan.type() != CV_8UC1) return Result::failure("plan: expected an 8-bit grayscale image");
-  if (!(o.cellWidthCm > 0) || !(o.cellHeightCm > 0)) return Result::failure("cell size: width and height must be positive centimetres");
+  if (!(o.cellWidthCm > 0) || !(o.cellHeightCm > 0))
+    return Result::failure("cell size: width and height must be positive centimetres");
   if (!(o.cmPerPixel > 0)) return Result::failure("cm per pixel: must be positive");
-  if (!(o.freePercent >= 0 && o.freePercent <= 100)) return Result::failure("free threshold: must be 0–100 %, got " + text::formatNumber(o.freePercent));
-  if (!(o.unknownPercent >= 0 && o.unknownPercent <= 100)) return Result::failure("unknown threshold: must be 0–100 %, got " + text::formatNumber(o.unknownPercent));
-  if (o.unknownPercent > o.freePercent) return Result::failure("thresholds: the unknown threshold (" + text::formatNumber(o.unknownPercent) + " %) is above the free threshold (" + text::formatNumber(o.freePercent) + " %)");
+  if (!(o.freePercent >= 0 && o.freePercent <= 100))
+    return Result::failure("free threshold: must be 0–100 %, got " + text::formatNumber(o.freePercent));
+  if (!(o.unknownPercent >= 0 && o.unknownPercent <= 100))
+    return Result::failure("unknown threshold: must be 0–100 %, got " + text::formatNumber(o.unknownPercent));
+  if (o.unknownPercent > o.freePercent)
+    return Result::failure("thresholds: the unknown threshold (" + text::formatNumber(o.unknownPercent) +
+                           " %) is above the free threshold (" + text::formatNumber(o.freePercent) + " %)");
 
   const double widthCm = plan.cols * o.cmPerPixel, heightCm = plan.rows * o.cmPerPixel;
   const int cols = static_cast<int>(std::ceil(widthCm / o.cellWidthCm - 1e-9));

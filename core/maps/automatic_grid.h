@@ -13,13 +13,13 @@
 namespace cairn::maps {
 
 struct AutomaticGridOptions {
-  double cellWidthCm = 50.0;      ///< thesis Table 2.1 example: 50 × 50 cm
+  double cellWidthCm = 50.0;  ///< thesis Table 2.1 example: 50 × 50 cm
   double cellHeightCm = 50.0;
-  double freePercent = 90.0;      ///< p ≥ this → free
-  double unknownPercent = 50.0;   ///< this ≤ p < free → unknown; below → occupied
-  double cmPerPixel = 1.0;        ///< plan scale
-  int whiteThreshold = 128;       ///< gray ≥ this is white (free space)
-  WorldPoint origin;              ///< world position of the plan's bottom-left corner, metres
+  double freePercent = 90.0;     ///< p ≥ this → free
+  double unknownPercent = 50.0;  ///< this ≤ p < free → unknown; below → occupied
+  double cmPerPixel = 1.0;       ///< plan scale
+  int whiteThreshold = 128;      ///< gray ≥ this is white (free space)
+  WorldPoint origin;             ///< world position of the plan's bottom-left corner, metres
 };
 
 /// `plan` is CV_8UC1 (see loadPlanImage). Errors name the bad option.

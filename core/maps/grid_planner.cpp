@@ -65,7 +65,8 @@ std::vector<Move> movesFor(bool is3D, int32_t sx, int32_t sxy) {
           const int subAxes = (sdx != 0) + (sdy != 0) + (sdz != 0);
           if (subAxes == 0 || subAxes == axes) continue;
           const int32_t off = sdx + sdy * sx + sdz * sxy;
-          if (std::find(m.corners.begin(), m.corners.begin() + m.cornerCount, off) == m.corners.begin() + m.cornerCount) m.corners[m.cornerCount++] = off;
+          if (std::find(m.corners.begin(), m.corners.begin() + m.cornerCount, off) == m.corners.begin() + m.cornerCount)
+            m.corners[m.cornerCount++] = off;
         }
         moves.push_back(m);
       }
@@ -84,8 +85,10 @@ std::string cellText(GridCell c, bool is3D) {
 // The unit step (an index offset on the padded grid, rows of px) from cell a towards b on
 // the same row, column or diagonal.
 int32_t lineStep(uint32_t a, uint32_t b, int32_t px) {
-  const int32_t ax = static_cast<int32_t>(a % static_cast<uint32_t>(px)), ay = static_cast<int32_t>(a / static_cast<uint32_t>(px));
-  const int32_t bx = static_cast<int32_t>(b % static_cast<uint32_t>(px)), by = static_cast<int32_t>(b / static_cast<uint32_t>(px));
+  const int32_t ax = static_cast<int32_t>(a % static_cast<uint32_t>(px)),
+                ay = static_cast<int32_t>(a / static_cast<uint32_t>(px));
+  const int32_t bx = static_cast<int32_t>(b % static_cast<uint32_t>(px)),
+                by = static_cast<int32_t>(b / static_cast<uint32_t>(px));
   return (bx > ax) - (bx < ax) + ((by > ay) - (by < ay)) * px;
 }
 
@@ -185,7 +188,8 @@ void siftDown(std::vector<Entry> &heap, std::size_t i) {
   // its minimum — A* with the lowest-h rule stepping along a plateau of equal f does this
   // all the time — the small front heap, all of it served first.
   const bool hasSorted = sortedNext_ < sorted_.size();
-  const bool belowMinimum = (hasSorted || !heap_.empty()) && (!hasSorted || before(e, sorted_[sortedNext_])) && (heap_.empty() || before(e, heap_.front()));
+  const bool belowMinimum = (hasSorted || !heap_.empty()) && (!hasSorted || before(e, sorted_[sortedNext_])) &&
+                            (heap_.empty() || before(e, heap_.front()));
   std::vector<OpenEntry> &target = belowMinimum ? front_ : heap_;
   target.emplace_back(e.key, e.index, e.parent);
   siftUp(target, target.size() - 1);
@@ -256,8 +260,8 @@ int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_
         for (int dx = -1; dx <= 1; ++dx)
           if (dx != 0 || dy != 0) dirs[count++] = {static_cast<int8_t>(dx), static_cast<int8_t>(dy)};
     } else {
-      const int32_t back = lineStep(cur, curParent, px);  // towards the parent
-      const int32_t bx = ((back % px) + px + 1) % px - 1;       // −1, 0, 1
+      const int32_t back = lineStep(cur, curParent, px);   // towards the parent
+      const int32_t bx = ((back % px) + px + 1) % px - 1;  // −1, 0, 1
       const int dx = -bx, dy = -((back - bx) / px);
       if (dx != 0 && dy != 0) {
         dirs[count++] = {static_cast<int8_t>(dx), 0};
@@ -290,8 +294,10 @@ int64_t GridPlanner::jumpPointSearch(uint32_t startIndex, int32_t px, std::size_
       if (jp == kNone) continue;
       const uint8_t jpFlags = flags[jp];
       if (jpFlags & kClosed) continue;
-      const int32_t ddx = std::abs(static_cast<int32_t>(jp % static_cast<uint32_t>(px)) - static_cast<int32_t>(cur % static_cast<uint32_t>(px)));
-      const int32_t ddy = std::abs(static_cast<int32_t>(jp / static_cast<uint32_t>(px)) - static_cast<int32_t>(cur / static_cast<uint32_t>(px)));
+      const int32_t ddx =
+          std::abs(static_cast<int32_t>(jp % static_cast<uint32_t>(px)) - static_cast<int32_t>(cur % static_cast<uint32_t>(px)));
+      const int32_t ddy =
+          std::abs(static_cast<int32_t>(jp / static_cast<uint32_t>(px)) - static_cast<int32_t>(cur / static_cast<uint32_t>(px)));
       const double gNext = gCur + (ox != 0 && oy != 0 ? kSqrt2 * ddx : static_cast<double>(ddx + ddy));
       if ((jpFlags & kReached) && gNext >= g[jp]) continue;
       g[jp] = gNext;
@@ -334,13 +340,15 @@ std::string requestError(const PlanningGrid &grid, GridCell start, const std::ve
   if (grid.empty()) return "planning: the grid is empty";
   if (grid.cellCount() >= std::numeric_limits<uint32_t>::max()) return "planning: the grid is too large";
   if (!grid.contains(start)) return "start " + cellText(start, is3D) + " lies outside the grid";
-  if (grid.isBlocked(start)) return "start " + cellText(start, is3D) + " lies in an obstacle (or within the robot's radius of one)";
+  if (grid.isBlocked(start))
+    return "start " + cellText(start, is3D) + " lies in an obstacle (or within the robot's radius of one)";
   if (goals.empty()) return "planning: no goal given";
   for (std::size_t i = 0; i < goals.size(); ++i) {
     std::string name("goal ");
     if (goals.size() > 1) name.append(std::to_string(i + 1)).append(" ");
     if (!grid.contains(goals[i])) return name + cellText(goals[i], is3D) + " lies outside the grid";
-    if (grid.isBlocked(goals[i])) return name + cellText(goals[i], is3D) + " lies in an obstacle (or within the robot's radius of one)";
+    if (grid.isBlocked(goals[i]))
+      return name + cellText(goals[i], is3D) + " lies in an obstacle (or within the robot's radius of one)";
   }
   return {};
 }
@@ -410,7 +418,8 @@ struct GridPlanner::PaddedLayout {
   GridCell cellOf(uint32_t i) const {
     const int z = static_cast<int>(i / static_cast<uint32_t>(pxy));
     const uint32_t r = i - static_cast<uint32_t>(z) * static_cast<uint32_t>(pxy);
-    return GridCell{static_cast<int>(r % static_cast<uint32_t>(px)) - pad, static_cast<int>(r / static_cast<uint32_t>(px)) - pad, z - padZ};
+    return GridCell{static_cast<int>(r % static_cast<uint32_t>(px)) - pad, static_cast<int>(r / static_cast<uint32_t>(px)) - pad,
+                    z - padZ};
   }
 };
 
@@ -481,7 +490,8 @@ int64_t GridPlanner::search(const SearchContext &c, std::size_t &expanded) {
   pushOpen(first);
   if (c.jumpPoints)
     return jumpPointSearch(startIndex, px, expanded, [&](uint32_t i, double g) {
-      const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad, y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
+      const int x = static_cast<int>(i % static_cast<uint32_t>(px)) - pad,
+                y = static_cast<int>(i / static_cast<uint32_t>(px)) - pad;
       const double h = estimate(x, y, 0, tie);
       return priority(g, h, tie);
     });
@@ -509,7 +519,8 @@ int64_t GridPlanner::search(const SearchContext &c, std::size_t &expanded) {
     if constexpr (Flat) {
       // 2D: the four straight steps, then the diagonals, which need both straight
       // neighbours on their side free (no corner cutting): one flag load per neighbour.
-      const int cy = static_cast<int>(cur / static_cast<uint32_t>(px)) - pad, cx = static_cast<int>(cur % static_cast<uint32_t>(px)) - pad;
+      const int cy = static_cast<int>(cur / static_cast<uint32_t>(px)) - pad,
+                cx = static_cast<int>(cur % static_cast<uint32_t>(px)) - pad;
       const uint32_t e = cur + 1, w = cur - 1, s = cur + static_cast<uint32_t>(px), n = cur - static_cast<uint32_t>(px);
       const uint8_t fe = flags[e], fw = flags[w], fs = flags[s], fn = flags[n];
       if ((fe & (kBlocked | kClosed)) == 0) relax(e, 1.0, cx + 1, cy, 0);
@@ -517,7 +528,8 @@ int64_t GridPlanner::search(const SearchContext &c, std::size_t &expanded) {
       if ((fs & (kBlocked | kClosed)) == 0) relax(s, 1.0, cx, cy + 1, 0);
       if ((fn & (kBlocked | kClosed)) == 0) relax(n, 1.0, cx, cy - 1, 0);
       constexpr double kSqrt2 = 1.41421356237309504880;
-      const bool freeE = (fe & kBlocked) == 0, freeW = (fw & kBlocked) == 0, freeS = (fs & kBlocked) == 0, freeN = (fn & kBlocked) == 0;
+      const bool freeE = (fe & kBlocked) == 0, freeW = (fw & kBlocked) == 0, freeS = (fs & kBlocked) == 0,
+                 freeN = (fn & kBlocked) == 0;
       if (freeE && freeS && (flags[s + 1] & (kBlocked | kClosed)) == 0) relax(s + 1, kSqrt2, cx + 1, cy + 1, 0);
       if (freeW && freeS && (flags[s - 1] & (kBlocked | kClosed)) == 0) relax(s - 1, kSqrt2, cx - 1, cy + 1, 0);
       if (freeE && freeN && (flags[n + 1] & (kBlocked | kClosed)) == 0) relax(n + 1, kSqrt2, cx + 1, cy - 1, 0);
@@ -525,7 +537,8 @@ int64_t GridPlanner::search(const SearchContext &c, std::size_t &expanded) {
     } else {
       const int cz = static_cast<int>(cur / static_cast<uint32_t>(pxy));
       const uint32_t inLayer = cur - static_cast<uint32_t>(cz) * static_cast<uint32_t>(pxy);
-      const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)), cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
+      const int cy = static_cast<int>(inLayer / static_cast<uint32_t>(px)),
+                cx = static_cast<int>(inLayer % static_cast<uint32_t>(px));
       for (const Move &m : moves) {
         const uint32_t next = static_cast<uint32_t>(static_cast<int32_t>(cur) + m.offset);
         if (flags[next] & (kBlocked | kClosed)) continue;
@@ -567,7 +580,9 @@ void GridPlanner::tracePath(uint32_t reached, bool jumpPoints, const PaddedLayou
     const uint32_t parent = parents[i];
     if (!jumpPoints || parent == kNoParent) continue;
     const int32_t step = lineStep(i, parent, layout.px);
-    for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent; c = static_cast<uint32_t>(static_cast<int32_t>(c) + step)) plan.cells.push_back(layout.cellOf(c));
+    for (uint32_t c = static_cast<uint32_t>(static_cast<int32_t>(i) + step); c != parent;
+         c = static_cast<uint32_t>(static_cast<int32_t>(c) + step))
+      plan.cells.push_back(layout.cellOf(c));
   }
   std::reverse(plan.cells.begin(), plan.cells.end());
 }
@@ -598,15 +613,24 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   const std::vector<Move> moves = movesFor(is3D, layout.px, layout.pxy);
 
   // Jump point search is for 2D grids only; on 3D grids it is plain A* (same paths).
-  const SearchAlgorithm algorithm = options_.algorithm == SearchAlgorithm::JumpPointSearch && is3D ? SearchAlgorithm::AStar : options_.algorithm;
+  const SearchAlgorithm algorithm =
+      options_.algorithm == SearchAlgorithm::JumpPointSearch && is3D ? SearchAlgorithm::AStar : options_.algorithm;
   const bool jumpPoints = algorithm == SearchAlgorithm::JumpPointSearch;
   const bool crossTie = options_.tieBreak == TieBreak::CrossProduct;
   const double wg = algorithm == SearchAlgorithm::GreedyBestFirst ? 0.0 : 1.0;
   const double wh = algorithm == SearchAlgorithm::Dijkstra ? 0.0 : 1.0;
   const double span = static_cast<double>(layout.sx) + layout.sy + layout.sz;
   const double tieScale = static_cast<double>(kTieMax) / (crossTie ? 3.0 * span * span : 2.0 * span);
-  const SearchContext context{goals, start, layout.index(start.x, start.y, start.z), layout.px, layout.pxy, layout.pad, layout.padZ,
-                              moves, jumpPoints, PriorityKey{wg, wh, tieScale}};
+  const SearchContext context{goals,
+                              start,
+                              layout.index(start.x, start.y, start.z),
+                              layout.px,
+                              layout.pxy,
+                              layout.pad,
+                              layout.padZ,
+                              moves,
+                              jumpPoints,
+                              PriorityKey{wg, wh, tieScale}};
 
   g_[context.startIndex] = 0.0;
   parent_[context.startIndex] = kNoParent;
@@ -615,7 +639,8 @@ MapResult<GridPlan> GridPlanner::plan(const PlanningGrid &grid, GridCell start, 
   const int64_t reached = runSearch(context, is3D, crossTie, expanded);
   clearOpen();
   if (reached < 0)
-    return Result::failure("no path: no goal can be reached from the start " + cellText(start, is3D) + " (" + std::to_string(expanded) + " cells explored)");
+    return Result::failure("no path: no goal can be reached from the start " + cellText(start, is3D) + " (" +
+                           std::to_string(expanded) + " cells explored)");
 
   GridPlan plan;
   plan.cost = g_[static_cast<std::size_t>(reached)];

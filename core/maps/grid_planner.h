@@ -88,8 +88,8 @@ class GridPlanner {
  private:
   // 16 bytes, so the open list stays cache-friendly on million-cell grids.
   struct OpenEntry {
-    uint64_t key;    ///< f (upper 40 bits, 2^-20 cells) then the tie key (lower 24 bits)
-    uint32_t index;  ///< cell of the padded grid
+    uint64_t key;     ///< f (upper 40 bits, 2^-20 cells) then the tie key (lower 24 bits)
+    uint32_t index;   ///< cell of the padded grid
     uint32_t parent;  ///< the cell that pushed it: superseded once the cell's parent is another
   };
   // plan()'s steps (grid_planner.cpp).
@@ -123,7 +123,7 @@ class GridPlanner {
   std::vector<OpenEntry> heap_;    ///< entries pushed into the current bucket since
   std::vector<OpenEntry> front_;   ///< entries pushed below the current bucket's minimum, served first
   std::size_t currentBucket_ = 0;
-  std::size_t bucketed_ = 0;  ///< entries in buckets_ (not in heap_)
+  std::size_t bucketed_ = 0;    ///< entries in buckets_ (not in heap_)
   std::vector<OpenEntry> far_;  ///< entries beyond the ring's reach
   std::size_t farMin_ = 0;      ///< the least bucket in far_
 };

@@ -12,17 +12,17 @@
 namespace cairn::maps {
 
 struct LineExtractionOptions {
-  double cmPerPixel = 1.0;          ///< plan scale; SPEC §6 calibrates plan pixels to cm
-  int blurKernelPx = 5;             ///< odd; 1 turns the blur off
+  double cmPerPixel = 1.0;  ///< plan scale; SPEC §6 calibrates plan pixels to cm
+  int blurKernelPx = 5;     ///< odd; 1 turns the blur off
   double blurSigmaPx = 1.2;
-  double cannyLowThreshold = 50.0;  ///< T2: weak edges kept next to strong ones
-  double cannyHighThreshold = 150.0;///< T1 > T2: strong edges
+  double cannyLowThreshold = 50.0;    ///< T2: weak edges kept next to strong ones
+  double cannyHighThreshold = 150.0;  ///< T1 > T2: strong edges
   double houghRhoPx = 1.0;
   double houghThetaDeg = 1.0;
   int houghVotes = 30;
   double houghMinLengthPx = 25.0;
   double houghMaxGapPx = 5.0;
-  SegmentMergeOptions merge;        ///< its minLengthPx drops short merged segments
+  SegmentMergeOptions merge;  ///< its minLengthPx drops short merged segments
 };
 
 /// `plan` is CV_8UC1 (see loadPlanImage). Errors name the bad option.

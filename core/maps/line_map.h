@@ -33,9 +33,7 @@ class LineMap {
   /// The image centre seen from its lower-left corner [m]. The map's frame is centred on the
   /// image; worlds and scenarios (sim::World) put their origin at the corner: add this to a
   /// map point to get world coordinates.
-  WorldPoint cornerFrameOffset() const {
-    return {imageWidth_ * cmPerPixel_ / 200.0, imageHeight_ * cmPerPixel_ / 200.0};
-  }
+  WorldPoint cornerFrameOffset() const { return {imageWidth_ * cmPerPixel_ / 200.0, imageHeight_ * cmPerPixel_ / 200.0}; }
   PlanPixel frameToPixel(WorldPoint p) const;
 
   bool operator==(const LineMap &) const = default;

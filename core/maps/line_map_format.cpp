@@ -28,18 +28,23 @@ MapResult<LineMap> parseLineMapXml(const std::string &xml, const std::string &so
   using Result = MapResult<LineMap>;
   QXmlStreamReader reader(QByteArray::fromRawData(xml.data(), static_cast<qsizetype>(xml.size())));
   if (!reader.readNextStartElement())
-    return Result::failure(located(source, reader.lineNumber(), "", reader.hasError() ? reader.errorString().toStdString() : "no root element"));
+    return Result::failure(
+        located(source, reader.lineNumber(), "", reader.hasError() ? reader.errorString().toStdString() : "no root element"));
   if (reader.name() != QLatin1String("LINEMAP"))
-    return Result::failure(located(source, reader.lineNumber(), "", "root element is <" + reader.name().toString().toStdString() + ">, expected <LINEMAP>"));
+    return Result::failure(located(source, reader.lineNumber(), "",
+                                   "root element is <" + reader.name().toString().toStdString() + ">, expected <LINEMAP>"));
   if (const auto version = reader.attributes().value("version"); !version.isEmpty() && version != QLatin1String("1"))
-    return Result::failure(located(source, reader.lineNumber(), "LINEMAP", "version " + version.toString().toStdString() + " is not supported (this reader knows 1)"));
+    return Result::failure(located(source, reader.lineNumber(), "LINEMAP",
+                                   "version " + version.toString().toStdString() + " is not supported (this reader knows 1)"));
 
   // Reads attribute `name` of the current element as a number, or explains why not.
   auto number = [&](const char *element, const char *name, double &out) -> std::optional<std::string> {
     const QStringView text = reader.attributes().value(QLatin1String(name));
     if (text.isNull()) return located(source, reader.lineNumber(), element, std::string("attribute ") + name + " missing");
     const auto v = text::parseNumber(text.toString().toStdString());
-    if (!v) return located(source, reader.lineNumber(), element, std::string("attribute ") + name + " is \"" + text.toString().toStdString() + "\", not a number");
+    if (!v)
+      return located(source, reader.lineNumber(), element,
+                     std::string("attribute ") + name + " is \"" + text.toString().toStdString() + "\", not a number");
     out = *v;
     return std::nullopt;
   };
@@ -53,9 +58,11 @@ MapResult<LineMap> parseLineMapXml(const std::string &xml, const std::string &so
     if (name == "FRAME") {
       if (haveFrame) return Result::failure(located(source, line, name, "appears twice"));
       if (const auto origin = reader.attributes().value("origin"); !origin.isEmpty() && origin != QLatin1String("image-centre"))
-        return Result::failure(located(source, line, name, "origin \"" + origin.toString().toStdString() + "\" is not supported (expected image-centre)"));
+        return Result::failure(located(
+            source, line, name, "origin \"" + origin.toString().toStdString() + "\" is not supported (expected image-centre)"));
       if (const auto units = reader.attributes().value("units"); !units.isEmpty() && units != QLatin1String("m"))
-        return Result::failure(located(source, line, name, "units \"" + units.toString().toStdString() + "\" are not supported (expected m)"));
+        return Result::failure(
+            located(source, line, name, "units \"" + units.toString().toStdString() + "\" are not supported (expected m)"));
       double w = 0, h = 0, scale = 0;
       for (auto [attr, out] : {std::pair{"imageWidth", &w}, std::pair{"imageHeight", &h}, std::pair{"cmPerPixel", &scale}})
         if (auto err = number("FRAME", attr, *out)) return Result::failure(*err);
@@ -75,7 +82,8 @@ MapResult<LineMap> parseLineMapXml(const std::string &xml, const std::string &so
         return Result::failure(located(source, line, name, "theta must lie in (−π, π]"));
       const double off = std::max(std::abs(s.signedDistance(s.start)), std::abs(s.signedDistance(s.end)));
       if (off > kEndPointTolerance)
-        return Result::failure(located(source, line, name, "an end point lies " + text::formatNumber(off) + " m off the line (rho, theta)"));
+        return Result::failure(
+            located(source, line, name, "an end point lies " + text::formatNumber(off) + " m off the line (rho, theta)"));
       segments.push_back(s);
       reader.skipCurrentElement();
     } else {
@@ -90,7 +98,8 @@ MapResult<LineMap> parseLineMapXml(const std::string &xml, const std::string &so
 
 MapResult<LineMap> readLineMapFile(const std::string &path) {
   QFile file(QString::fromStdString(path));
-  if (!file.open(QIODevice::ReadOnly)) return MapResult<LineMap>::failure(path + ": cannot open: " + file.errorString().toStdString());
+  if (!file.open(QIODevice::ReadOnly))
+    return MapResult<LineMap>::failure(path + ": cannot open: " + file.errorString().toStdString());
   return parseLineMapXml(file.readAll().toStdString(), path);
 }
 
@@ -101,7 +110,8 @@ std::string lineMapXml(const LineMap &map) {
          std::to_string(map.imageHeight()) + "\" cmPerPixel=\"" + formatNumber(map.cmPerPixel()) + "\"/>\n";
   for (const LineMapSegment &s : map.segments()) {
     out += "  <LINE rho=\"" + formatNumber(s.rho) + "\" theta=\"" + formatNumber(s.theta) + "\" x1=\"" + formatNumber(s.start.x) +
-           "\" y1=\"" + formatNumber(s.start.y) + "\" x2=\"" + formatNumber(s.end.x) + "\" y2=\"" + formatNumber(s.end.y) + "\"/>\n";
+           "\" y1=\"" + formatNumber(s.start.y) + "\" x2=\"" + formatNumber(s.end.x) + "\" y2=\"" + formatNumber(s.end.y) +
+           "\"/>\n";
   }
   out += "</LINEMAP>\n";
   return out;

@@ -30,8 +30,6 @@ LineMapSegment LineMapSegment::fromEndPoints(WorldPoint a, WorldPoint b) {
 
 double LineMapSegment::length() const { return std::hypot(end.x - start.x, end.y - start.y); }
 
-double LineMapSegment::signedDistance(WorldPoint p) const {
-  return p.x * std::cos(theta) + p.y * std::sin(theta) - rho;
-}
+double LineMapSegment::signedDistance(WorldPoint p) const { return p.x * std::cos(theta) + p.y * std::sin(theta) - rho; }
 
 }  // namespace cairn::maps

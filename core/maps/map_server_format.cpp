@@ -59,7 +59,8 @@ MapResult<std::map<std::string, YamlEntry>> parseFlatYaml(const std::string &yam
     if (body.empty() || body == "---" || body == "...") continue;
     const std::size_t colon = body.find(':');
     if (colon == std::string_view::npos)
-      return MapResult<std::map<std::string, YamlEntry>>::failure(source + ": line " + std::to_string(lineNo) + ": expected \"key: value\", got \"" + std::string(body) + "\"");
+      return MapResult<std::map<std::string, YamlEntry>>::failure(source + ": line " + std::to_string(lineNo) +
+                                                                  ": expected \"key: value\", got \"" + std::string(body) + "\"");
     const std::string key(text::trimmed(body.substr(0, colon)));
     if (entries.count(key))
       return MapResult<std::map<std::string, YamlEntry>>::failure(located(source, lineNo, key, "appears twice"));
@@ -97,7 +98,8 @@ CellState classifyMapServerPixel(double v, const MapServerOptions &o) {
   return CellState::Unknown;
 }
 
-OccupancyGrid classifyMapServerImage(const cv::Mat &image, double resolution, WorldPoint origin, const MapServerOptions &options) {
+OccupancyGrid classifyMapServerImage(const cv::Mat &image, double resolution, WorldPoint origin,
+                                     const MapServerOptions &options) {
   OccupancyGrid grid(image.cols, image.rows, resolution, resolution, origin, CellState::Unknown);
   const int channels = image.channels();
   const int colourChannels = (channels == 4 || channels == 2) ? channels - 1 : channels;
@@ -134,14 +136,16 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
   if (it == entries.end()) return missing("resolution");
   const auto resolution = text::parseNumber(unquoted(it->second.value));
   if (!resolution || *resolution <= 0)
-    return Result::failure(located(source, it->second.line, "resolution", "expected a positive number of metres per pixel, got \"" + it->second.value + "\""));
+    return Result::failure(located(source, it->second.line, "resolution",
+                                   "expected a positive number of metres per pixel, got \"" + it->second.value + "\""));
 
   it = entries.find("origin");
   if (it == entries.end()) return missing("origin");
   std::optional<std::vector<double>> xyz;
   if (const std::string_view v = text::trimmed(it->second.value); v.size() >= 2 && v.front() == '[' && v.back() == ']')
     xyz = text::parseNumberList(v.substr(1, v.size() - 2), ',', 3);
-  if (!xyz) return Result::failure(located(source, it->second.line, "origin", "expected [x, y, yaw], got \"" + it->second.value + "\""));
+  if (!xyz)
+    return Result::failure(located(source, it->second.line, "origin", "expected [x, y, yaw], got \"" + it->second.value + "\""));
   const WorldPoint originXY{(*xyz)[0], (*xyz)[1]};
   options.originYaw = (*xyz)[2];
 
@@ -149,7 +153,8 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
     const auto e = entries.find(key);
     if (e == entries.end()) return std::nullopt;
     const auto t = text::parseNumber(unquoted(e->second.value));
-    if (!t || *t < 0.0 || *t > 1.0) return located(source, e->second.line, key, "expected a number from 0 to 1, got \"" + e->second.value + "\"");
+    if (!t || *t < 0.0 || *t > 1.0)
+      return located(source, e->second.line, key, "expected a number from 0 to 1, got \"" + e->second.value + "\"");
     out = *t;
     return std::nullopt;
   };
@@ -158,16 +163,23 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
 
   if (const auto e = entries.find("negate"); e != entries.end()) {
     const std::string n = unquoted(e->second.value);
-    if (n == "0" || n == "false" || n == "False") options.negate = false;
-    else if (n == "1" || n == "true" || n == "True") options.negate = true;
-    else return Result::failure(located(source, e->second.line, "negate", "expected 0 or 1, got \"" + n + "\""));
+    if (n == "0" || n == "false" || n == "False")
+      options.negate = false;
+    else if (n == "1" || n == "true" || n == "True")
+      options.negate = true;
+    else
+      return Result::failure(located(source, e->second.line, "negate", "expected 0 or 1, got \"" + n + "\""));
   }
   if (const auto e = entries.find("mode"); e != entries.end()) {
     const std::string m = unquoted(e->second.value);
-    if (m == "trinary") options.mode = MapServerMode::Trinary;
-    else if (m == "scale") options.mode = MapServerMode::Scale;
-    else if (m == "raw") options.mode = MapServerMode::Raw;
-    else return Result::failure(located(source, e->second.line, "mode", "expected trinary, scale or raw, got \"" + m + "\""));
+    if (m == "trinary")
+      options.mode = MapServerMode::Trinary;
+    else if (m == "scale")
+      options.mode = MapServerMode::Scale;
+    else if (m == "raw")
+      options.mode = MapServerMode::Raw;
+    else
+      return Result::failure(located(source, e->second.line, "mode", "expected trinary, scale or raw, got \"" + m + "\""));
   }
 
   fs::path imagePath(options.image);
@@ -178,9 +190,7 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
   cv::Mat image;
   try {
     image = cv::imread(imagePath.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception &e) {
-    return Result::failure(imageName + ": " + e.what());
-  }
+  } catch (const cv::Exception &e) { return Result::failure(imageName + ": " + e.what()); }
   if (image.empty()) return Result::failure(imageName + ": not an image OpenCV can read");
   if (image.depth() != CV_8U) return Result::failure(imageName + ": only 8-bit images are supported (map_server's own limit)");
   return MapServerMap{classifyMapServerImage(image, *resolution, originXY, options), options};
@@ -197,14 +207,19 @@ MapResult<MapServerMap> readMapServerYaml(const std::string &yamlPath) {
 MapStatus writeMapServerYaml(const OccupancyGrid &grid, const std::string &yamlPath, MapServerOptions options) {
   if (grid.empty()) return MapStatus::failure(yamlPath + ": the grid is empty");
   if (std::abs(grid.cellWidth() - grid.cellHeight()) > 1e-12)
-    return MapStatus::failure(yamlPath + ": map_server needs square cells, the grid's are " + text::formatNumber(grid.cellWidth()) + " x " + text::formatNumber(grid.cellHeight()) + " m");
+    return MapStatus::failure(yamlPath + ": map_server needs square cells, the grid's are " +
+                              text::formatNumber(grid.cellWidth()) + " x " + text::formatNumber(grid.cellHeight()) + " m");
   GridImageValues values;
-  if (options.negate) values = {static_cast<uint8_t>(255 - values.free), static_cast<uint8_t>(255 - values.occupied), static_cast<uint8_t>(255 - values.unknown)};
+  if (options.negate)
+    values = {static_cast<uint8_t>(255 - values.free), static_cast<uint8_t>(255 - values.occupied),
+              static_cast<uint8_t>(255 - values.unknown)};
   if (options.mode == MapServerMode::Raw) values = {0, 100, 255};
   if (options.negate && options.mode == MapServerMode::Raw) values = {255, 155, 0};
   if (!classifiesAs(values.free, CellState::Free, options) || !classifiesAs(values.occupied, CellState::Occupied, options) ||
       !classifiesAs(values.unknown, CellState::Unknown, options))
-    return MapStatus::failure(yamlPath + ": occupied_thresh " + text::formatNumber(options.occupiedThresh) + " and free_thresh " + text::formatNumber(options.freeThresh) + " would not read the written pixels back as occupied, free and unknown");
+    return MapStatus::failure(yamlPath + ": occupied_thresh " + text::formatNumber(options.occupiedThresh) + " and free_thresh " +
+                              text::formatNumber(options.freeThresh) +
+                              " would not read the written pixels back as occupied, free and unknown");
 
   const fs::path yaml(yamlPath);
   if (options.image.empty()) options.image = yaml.stem().string() + ".pgm";

@@ -21,12 +21,12 @@ enum class MapServerMode { Trinary, Scale, Raw };
 
 /// The YAML's fields other than resolution and origin x, y (those live in the grid).
 struct MapServerOptions {
-  std::string image;              ///< as written in the YAML; the writer defaults it to <yaml stem>.pgm
+  std::string image;  ///< as written in the YAML; the writer defaults it to <yaml stem>.pgm
   MapServerMode mode = MapServerMode::Trinary;
   bool negate = false;
-  double occupiedThresh = 0.65;   ///< the ROS tutorials' values; used when the YAML omits them
+  double occupiedThresh = 0.65;  ///< the ROS tutorials' values; used when the YAML omits them
   double freeThresh = 0.196;
-  double originYaw = 0.0;         ///< radians, kept for the round trip
+  double originYaw = 0.0;  ///< radians, kept for the round trip
 };
 
 struct MapServerMap {
@@ -41,8 +41,7 @@ MapResult<MapServerMap> readMapServerYaml(const std::string &yamlPath);
 MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::string &yamlDir,
                                            const std::string &sourceName = "map.yaml");
 /// map_server's pixel rule applied to an 8-bit image (1, 3 or 4 channels; alpha ignored).
-OccupancyGrid classifyMapServerImage(const cv::Mat &image, double resolution, WorldPoint origin,
-                                     const MapServerOptions &options);
+OccupancyGrid classifyMapServerImage(const cv::Mat &image, double resolution, WorldPoint origin, const MapServerOptions &options);
 CellState classifyMapServerPixel(double channelMean, const MapServerOptions &options);
 
 /// Writes the YAML and the image beside it. Needs square cells; fails if the thresholds

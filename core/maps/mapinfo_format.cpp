@@ -29,8 +29,8 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
   using Result = MapResult<OccupancyGrid>;
   QXmlStreamReader reader(QByteArray::fromRawData(xml.data(), static_cast<qsizetype>(xml.size())));
   if (!reader.readNextStartElement()) {
-    return Result::failure(located(source, reader.lineNumber(), "",
-                                   reader.hasError() ? reader.errorString().toStdString() : "no root element"));
+    return Result::failure(
+        located(source, reader.lineNumber(), "", reader.hasError() ? reader.errorString().toStdString() : "no root element"));
   }
   if (reader.name() != QLatin1String("MAPINFO")) {
     return Result::failure(located(source, reader.lineNumber(), "",
@@ -55,7 +55,8 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
       auto &slot = name == "MAPORIGIN" ? origin : name == "MAPSIZE" ? mapSize : gridSize;
       if (slot) return Result::failure(located(source, line, name, "appears twice"));
       const auto numbers = text::parseNumberList(text, ',', 2);
-      if (!numbers) return Result::failure(located(source, line, name, "expected two numbers \"a,b\" in cm, got \"" + text + "\""));
+      if (!numbers)
+        return Result::failure(located(source, line, name, "expected two numbers \"a,b\" in cm, got \"" + text + "\""));
       slot = Pair{*numbers, line};
     } else if (name == "GRIDDATA") {
       if (haveGridData) return Result::failure(located(source, line, name, "appears twice"));
@@ -77,11 +78,15 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
 
   const double cellW = gridSize->v[0], cellH = gridSize->v[1];
   const double mapW = mapSize->v[0], mapH = mapSize->v[1];
-  if (cellW <= 0 || cellH <= 0) return Result::failure(located(source, gridSize->line, "GRIDSIZE", "cell sizes must be positive"));
+  if (cellW <= 0 || cellH <= 0)
+    return Result::failure(located(source, gridSize->line, "GRIDSIZE", "cell sizes must be positive"));
   if (mapW <= 0 || mapH <= 0) return Result::failure(located(source, mapSize->line, "MAPSIZE", "map sizes must be positive"));
   // 1e-9 keeps a MAPSIZE that is an exact multiple from growing a spurious partial cell.
   const double colsD = std::ceil(mapW / cellW - 1e-9), rowsD = std::ceil(mapH / cellH - 1e-9);
-  if (colsD * rowsD > kMaxCells) return Result::failure(located(source, mapSize->line, "MAPSIZE", "grid of " + text::formatNumber(colsD) + " x " + text::formatNumber(rowsD) + " cells is too large"));
+  if (colsD * rowsD > kMaxCells)
+    return Result::failure(
+        located(source, mapSize->line, "MAPSIZE",
+                "grid of " + text::formatNumber(colsD) + " x " + text::formatNumber(rowsD) + " cells is too large"));
   const int cols = static_cast<int>(colsD), rows = static_cast<int>(rowsD);
 
   OccupancyGrid grid(cols, rows, cellW / kCmPerMetre, cellH / kCmPerMetre, originM, CellState::Unknown);
@@ -107,18 +112,27 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
     const bool lastToken = end >= n;
     if (token.empty() && lastToken && count > 0) break;  // trailing comma or blanks
     CellState state;
-    if (token == "0") state = CellState::Free;
-    else if (token == "1") state = CellState::Occupied;
-    else if (token == "-1") state = CellState::Unknown;
+    if (token == "0")
+      state = CellState::Free;
+    else if (token == "1")
+      state = CellState::Occupied;
+    else if (token == "-1")
+      state = CellState::Unknown;
     else
-      return MapResult<OccupancyGrid>::failure(located(source, tokenLine, "GRIDDATA", "value " + std::to_string(count + 1) + " is \"" + std::string(token) + "\" (allowed: 0 free, 1 occupied, -1 unknown)"));
+      return MapResult<OccupancyGrid>::failure(located(
+          source, tokenLine, "GRIDDATA",
+          "value " + std::to_string(count + 1) + " is \"" + std::string(token) + "\" (allowed: 0 free, 1 occupied, -1 unknown)"));
     if (count >= expected)
-      return Result::failure(located(source, tokenLine, "GRIDDATA", "more than the " + std::to_string(expected) + " values MAPSIZE / GRIDSIZE give (" + std::to_string(cols) + " x " + std::to_string(rows) + " cells)"));
+      return Result::failure(located(source, tokenLine, "GRIDDATA",
+                                     "more than the " + std::to_string(expected) + " values MAPSIZE / GRIDSIZE give (" +
+                                         std::to_string(cols) + " x " + std::to_string(rows) + " cells)"));
     cells[count++] = state;
     pos = end + 1;
   }
   if (count != expected)
-    return Result::failure(located(source, gridDataLine, "GRIDDATA", "has " + std::to_string(count) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) + " x " + std::to_string(rows) + " = " + std::to_string(expected)));
+    return Result::failure(located(source, gridDataLine, "GRIDDATA",
+                                   "has " + std::to_string(count) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) +
+                                       " x " + std::to_string(rows) + " = " + std::to_string(expected)));
   return grid;
 }
 

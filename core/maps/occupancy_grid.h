@@ -49,8 +49,12 @@ class OccupancyGrid {
   void setExtent(double width, double height);
 
   bool contains(CellIndex c) const { return c.col >= 0 && c.row >= 0 && c.col < cols_ && c.row < rows_; }
-  std::size_t indexOf(CellIndex c) const { return static_cast<std::size_t>(c.row) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c.col); }
-  CellIndex cellOfIndex(std::size_t i) const { return {static_cast<int>(i % static_cast<std::size_t>(cols_)), static_cast<int>(i / static_cast<std::size_t>(cols_))}; }
+  std::size_t indexOf(CellIndex c) const {
+    return static_cast<std::size_t>(c.row) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c.col);
+  }
+  CellIndex cellOfIndex(std::size_t i) const {
+    return {static_cast<int>(i % static_cast<std::size_t>(cols_)), static_cast<int>(i / static_cast<std::size_t>(cols_))};
+  }
   /// Precondition: contains(c).
   CellState at(CellIndex c) const { return cells_[indexOf(c)]; }
   CellState at(int col, int row) const { return at(CellIndex{col, row}); }

@@ -10,9 +10,12 @@ namespace cairn::maps {
 cv::Mat toGrayscale8(const cv::Mat &image) {
   if (image.empty()) return {};
   cv::Mat eight;
-  if (image.depth() == CV_8U) eight = image;
-  else if (image.depth() == CV_16U) image.convertTo(eight, CV_8U, 1.0 / 257.0);
-  else return {};
+  if (image.depth() == CV_8U)
+    eight = image;
+  else if (image.depth() == CV_16U)
+    image.convertTo(eight, CV_8U, 1.0 / 257.0);
+  else
+    return {};
   cv::Mat gray;
   switch (eight.channels()) {
     case 1: gray = eight; break;
@@ -29,9 +32,7 @@ MapResult<cv::Mat> loadPlanImage(const std::string &path) {
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception &e) {
-    return MapResult<cv::Mat>::failure(path + ": " + e.what());
-  }
+  } catch (const cv::Exception &e) { return MapResult<cv::Mat>::failure(path + ": " + e.what()); }
   if (image.empty()) return MapResult<cv::Mat>::failure(path + ": not an image OpenCV can read (PNG, JPEG, BMP, TIFF, PGM)");
   cv::Mat gray = toGrayscale8(image);
   if (gray.empty()) return MapResult<cv::Mat>::failure(path + ": unsupported pixel format (need 8- or 16-bit gray, RGB or RGBA)");

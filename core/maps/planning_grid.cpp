@@ -32,18 +32,21 @@ PlanningGrid planningGridFromOccupancy(const OccupancyGrid &grid, const Planning
   const double r = options.robotRadiusMetres;
   if (r > 0) {
     // Kernel: offsets (i, j) whose cell's nearest point lies within r of the centre cell's centre.
-    const int hx = static_cast<int>(std::ceil(r / grid.cellWidth() + 0.5)), hy = static_cast<int>(std::ceil(r / grid.cellHeight() + 0.5));
+    const int hx = static_cast<int>(std::ceil(r / grid.cellWidth() + 0.5)),
+              hy = static_cast<int>(std::ceil(r / grid.cellHeight() + 0.5));
     cv::Mat kernel(2 * hy + 1, 2 * hx + 1, CV_8UC1, cv::Scalar(0));
     for (int j = -hy; j <= hy; ++j) {
       for (int i = -hx; i <= hx; ++i) {
-        const double dx = std::max(std::abs(i) - 0.5, 0.0) * grid.cellWidth(), dy = std::max(std::abs(j) - 0.5, 0.0) * grid.cellHeight();
+        const double dx = std::max(std::abs(i) - 0.5, 0.0) * grid.cellWidth(),
+                     dy = std::max(std::abs(j) - 0.5, 0.0) * grid.cellHeight();
         if (std::hypot(dx, dy) < r) kernel.at<uint8_t>(j + hy, i + hx) = 1;
       }
     }
     cv::dilate(blocked, blocked, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   }
   auto &mask = out.blockedMask();
-  for (int y = 0; y < grid.rows(); ++y) std::copy_n(blocked.ptr<uint8_t>(y), grid.cols(), mask.begin() + static_cast<std::ptrdiff_t>(y) * grid.cols());
+  for (int y = 0; y < grid.rows(); ++y)
+    std::copy_n(blocked.ptr<uint8_t>(y), grid.cols(), mask.begin() + static_cast<std::ptrdiff_t>(y) * grid.cols());
   return out;
 }
 

@@ -33,7 +33,9 @@ class PlanningGrid {
 
   bool contains(GridCell c) const { return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < sizeX_ && c.y < sizeY_ && c.z < sizeZ_; }
   std::size_t indexOf(GridCell c) const {
-    return (static_cast<std::size_t>(c.z) * static_cast<std::size_t>(sizeY_) + static_cast<std::size_t>(c.y)) * static_cast<std::size_t>(sizeX_) + static_cast<std::size_t>(c.x);
+    return (static_cast<std::size_t>(c.z) * static_cast<std::size_t>(sizeY_) + static_cast<std::size_t>(c.y)) *
+               static_cast<std::size_t>(sizeX_) +
+           static_cast<std::size_t>(c.x);
   }
   GridCell cellOfIndex(std::size_t i) const;
   /// Precondition: contains(c).

@@ -90,7 +90,8 @@ bool SegmentMerger::mergeable(const Cluster &a, const Cluster &b) const {
   // Two pieces of one wall already merged from their faces: same centre line, end to end.
   const PixelSegment centreB = b.segment();
   const double ca = a.centreOffset();
-  if (std::abs(a.normal.dot(centreB.a) - ca) <= options_.duplicateDistancePx && std::abs(a.normal.dot(centreB.b) - ca) <= options_.duplicateDistancePx &&
+  if (std::abs(a.normal.dot(centreB.a) - ca) <= options_.duplicateDistancePx &&
+      std::abs(a.normal.dot(centreB.b) - ca) <= options_.duplicateDistancePx &&
       std::abs((a.faceMax - a.faceMin) - (b.faceMax - b.faceMin)) <= options_.duplicateDistancePx)
     return true;
   if (options_.wallFaces == WallFaces::KeepBoth || span > options_.maxWallThicknessPx) return false;

@@ -29,9 +29,9 @@ struct SegmentMergeOptions {
   double duplicateDistancePx = 2.5;
   double maxWallThicknessPx = 24.0;
   double maxGapPx = 6.0;
-  double minLengthPx = 25.0;   ///< merged segments shorter than this are dropped
+  double minLengthPx = 25.0;  ///< merged segments shorter than this are dropped
   WallFaces wallFaces = WallFaces::MergeIntoCentreLine;
-  int whiteThreshold = 128;    ///< plan gray ≥ this is free space (for the dark-between test)
+  int whiteThreshold = 128;  ///< plan gray ≥ this is free space (for the dark-between test)
 };
 
 class SegmentMerger {

@@ -22,18 +22,22 @@ std::optional<std::string> WorldPathPlanner::checkPoint(WorldPoint p, const std:
   const auto cell = grid_.cellAt(p);
   if (!cell) {
     const WorldPoint o = grid_.origin();
-    return name + " " + pointText(p) + " lies outside the map (x " + text::formatNumber(o.x) + " … " + text::formatNumber(o.x + grid_.cols() * grid_.cellWidth()) +
-           ", y " + text::formatNumber(o.y) + " … " + text::formatNumber(o.y + grid_.rows() * grid_.cellHeight()) + " m)";
+    return name + " " + pointText(p) + " lies outside the map (x " + text::formatNumber(o.x) + " … " +
+           text::formatNumber(o.x + grid_.cols() * grid_.cellWidth()) + ", y " + text::formatNumber(o.y) + " … " +
+           text::formatNumber(o.y + grid_.rows() * grid_.cellHeight()) + " m)";
   }
   const CellState s = grid_.at(*cell);
   if (s == CellState::Occupied) return name + " " + pointText(p) + " lies in an occupied cell";
-  if (s == CellState::Unknown && !gridOptions_.unknownIsTraversable) return name + " " + pointText(p) + " lies in an unknown cell";
+  if (s == CellState::Unknown && !gridOptions_.unknownIsTraversable)
+    return name + " " + pointText(p) + " lies in an unknown cell";
   if (planningGrid_.isBlocked({cell->col, cell->row, 0}))
-    return name + " " + pointText(p) + " lies within the robot's radius (" + text::formatNumber(gridOptions_.robotRadiusMetres) + " m) of an obstacle";
+    return name + " " + pointText(p) + " lies within the robot's radius (" + text::formatNumber(gridOptions_.robotRadiusMetres) +
+           " m) of an obstacle";
   return std::nullopt;
 }
 
-MapResult<WorldPath> WorldPathPlanner::plan(WorldPoint start, const std::vector<WorldPoint> &goals, const GridPlannerOptions &options) {
+MapResult<WorldPath> WorldPathPlanner::plan(WorldPoint start, const std::vector<WorldPoint> &goals,
+                                            const GridPlannerOptions &options) {
   using Result = MapResult<WorldPath>;
   if (grid_.empty()) return Result::failure("planning: the map is empty");
   if (goals.empty()) return Result::failure("planning: no goal given");

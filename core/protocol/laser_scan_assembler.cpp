@@ -61,8 +61,8 @@ std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPaylo
     it = pending_.emplace(robot, std::move(p)).first;
   }
   Pending &p = it->second;
-  const bool contradicts = p.fragmentCount != count || std::abs(p.scan.angleMin - angleMin) > 1e-9 ||
-                           std::abs(p.scan.angleStep - angleStep) > 1e-9;
+  const bool contradicts =
+      p.fragmentCount != count || std::abs(p.scan.angleMin - angleMin) > 1e-9 || std::abs(p.scan.angleStep - angleStep) > 1e-9;
   if (contradicts) {
     ++stats_.scansInconsistent;
     pending_.erase(it);

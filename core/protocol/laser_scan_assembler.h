@@ -15,8 +15,8 @@ namespace cairn {
 struct LaserScan {
   uint8_t robot = 0;
   uint16_t scanId = 0;
-  double angleMin = 0;   ///< radians, robot frame
-  double angleStep = 0;  ///< radians
+  double angleMin = 0;         ///< radians, robot frame
+  double angleStep = 0;        ///< radians
   std::vector<double> ranges;  ///< metres; NaN = missing fragment or no return
   bool complete = true;
   double receivedAt = 0;  ///< seconds, clock of the caller, at the first fragment
@@ -48,8 +48,8 @@ class LaserScanAssembler {
   struct Pending {
     LaserScan scan;
     uint8_t fragmentCount = 0;
-    std::vector<bool> received;        ///< per fragment
-    std::vector<bool> rangeFilled;     ///< per range index
+    std::vector<bool> received;     ///< per fragment
+    std::vector<bool> rangeFilled;  ///< per range index
   };
   LaserScan finish(Pending &pending);
 

@@ -64,8 +64,8 @@ int integerIn(const QJsonValue &v, int lo, int hi, const QString &path) {
   return static_cast<int>(d);
 }
 
-FieldSpec parseField(const QJsonValue &value, const QString &path, const std::vector<FieldSpec> &before,
-                     bool lastInList, bool insideGroup) {
+FieldSpec parseField(const QJsonValue &value, const QString &path, const std::vector<FieldSpec> &before, bool lastInList,
+                     bool insideGroup) {
   if (!value.isObject()) throw ParseError{path, QStringLiteral("a field must be an object, found %1").arg(typeName(value))};
   const QJsonObject o = value.toObject();
   FieldSpec f;
@@ -104,7 +104,8 @@ FieldSpec parseField(const QJsonValue &value, const QString &path, const std::ve
       f.count = FieldCount::Fixed;
       f.fixedCount = integerIn(c, 1, 253, path + ".count");
     } else if (c.toString() == "rest") {
-      if (!lastInList || insideGroup) throw ParseError{path + ".count", QStringLiteral("\"rest\" is allowed on the last field only")};
+      if (!lastInList || insideGroup)
+        throw ParseError{path + ".count", QStringLiteral("\"rest\" is allowed on the last field only")};
       f.count = FieldCount::Rest;
     } else if (c.isString()) {
       if (insideGroup) throw ParseError{path + ".count", QStringLiteral("fields inside a group may only have a fixed count")};
@@ -187,7 +188,8 @@ std::shared_ptr<ProtocolLayout> buildLayout(const QJsonObject &root) {
     for (const auto &g : generalModuleSettings())
       for (const auto &f : module.settings)
         if (f.name == g.name)
-          throw ParseError{path + ".settings", QStringLiteral("'%1' is a general setting, listed automatically").arg(QString::fromStdString(f.name))};
+          throw ParseError{path + ".settings",
+                           QStringLiteral("'%1' is a general setting, listed automatically").arg(QString::fromStdString(f.name))};
     module.data = parseFieldList(m.value("data"), path + ".data");
     if (auto err = layout->addModule(std::move(module)); !err.empty()) throw ParseError{path, QString::fromStdString(err)};
   }
@@ -203,9 +205,12 @@ std::shared_ptr<ProtocolLayout> buildLayout(const QJsonObject &root) {
     packet.type = static_cast<uint8_t>(integerIn(p.value("type"), 0, 255, path + ".type"));
     packet.name = requireString(p, "name", path).toStdString();
     const QString direction = requireString(p, "direction", path);
-    if (direction == "report") packet.kind = PacketKind::Report;
-    else if (direction == "command") packet.kind = PacketKind::Command;
-    else throw ParseError{path + ".direction", QStringLiteral("'%1' is neither \"report\" nor \"command\"").arg(direction)};
+    if (direction == "report")
+      packet.kind = PacketKind::Report;
+    else if (direction == "command")
+      packet.kind = PacketKind::Command;
+    else
+      throw ParseError{path + ".direction", QStringLiteral("'%1' is neither \"report\" nor \"command\"").arg(direction)};
     packet.description = p.value("description").toString().toStdString();
     packet.fields = parseFieldList(p.value("fields"), path + ".fields");
     if (auto err = layout->addPacket(std::move(packet)); !err.empty()) throw ParseError{path, QString::fromStdString(err)};
@@ -263,8 +268,7 @@ LayoutLoadResult parseLayout(const QByteArray &json, const QString &sourceName) 
 
 LayoutLoadResult loadLayoutFile(const QString &path) {
   QFile file(path);
-  if (!file.open(QIODevice::ReadOnly))
-    return {nullptr, QStringLiteral("%1: cannot open: %2").arg(path, file.errorString())};
+  if (!file.open(QIODevice::ReadOnly)) return {nullptr, QStringLiteral("%1: cannot open: %2").arg(path, file.errorString())};
   return parseLayout(file.readAll(), path);
 }
 

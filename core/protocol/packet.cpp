@@ -5,9 +5,7 @@
 
 namespace cairn {
 
-std::string_view toString(PacketKind kind) {
-  return kind == PacketKind::Report ? "report" : "command";
-}
+std::string_view toString(PacketKind kind) { return kind == PacketKind::Report ? "report" : "command"; }
 
 bool Packet::setPayload(std::span<const uint8_t> bytes) {
   if (bytes.size() > frame::kMaxPayload) return false;
@@ -41,8 +39,7 @@ std::vector<uint8_t> buildFrame(const Packet &packet) {
   return out;
 }
 
-std::vector<uint8_t> buildFrame(PacketKind kind, uint8_t dst, uint8_t src, uint8_t type,
-                                std::span<const uint8_t> payload) {
+std::vector<uint8_t> buildFrame(PacketKind kind, uint8_t dst, uint8_t src, uint8_t type, std::span<const uint8_t> payload) {
   Packet p;
   p.kind = kind;
   p.dst = dst;

@@ -19,12 +19,12 @@ enum class PacketKind : uint8_t {
 
 namespace frame {
 constexpr uint8_t kBroadcastId = 0;
-constexpr uint8_t kConsoleId = 254;        ///< default ID of the coordinator
+constexpr uint8_t kConsoleId = 254;  ///< default ID of the coordinator
 constexpr std::size_t kHeaderBytes = 2;
 constexpr std::size_t kOverheadBytes = 7;  ///< header(2), dst, size, src, type, checksum
 constexpr std::size_t kMaxPayload = 253;
 constexpr std::size_t kMaxFrame = kMaxPayload + kOverheadBytes;
-constexpr uint8_t kMinSizeField = 2;       ///< src + type with an empty payload
+constexpr uint8_t kMinSizeField = 2;  ///< src + type with an empty payload
 // Byte positions inside a whole frame.
 constexpr std::size_t kDstOffset = 2;
 constexpr std::size_t kSizeOffset = 3;
@@ -55,8 +55,7 @@ uint8_t frameChecksum(std::span<const uint8_t> fromDstToPayloadEnd);
 void appendFrame(std::vector<uint8_t> &out, const Packet &packet);
 std::vector<uint8_t> buildFrame(const Packet &packet);
 /// Convenience builder; returns an empty vector when the payload is over 253 bytes.
-std::vector<uint8_t> buildFrame(PacketKind kind, uint8_t dst, uint8_t src, uint8_t type,
-                                std::span<const uint8_t> payload);
+std::vector<uint8_t> buildFrame(PacketKind kind, uint8_t dst, uint8_t src, uint8_t type, std::span<const uint8_t> payload);
 
 }  // namespace cairn
 

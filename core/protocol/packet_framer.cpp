@@ -19,8 +19,7 @@ std::string_view toString(RejectReason reason) {
 }
 
 uint64_t FramerStats::rejectedFrames() const {
-  return std::accumulate(rejected.begin(), rejected.end(), uint64_t{0}) -
-         rejectedCount(RejectReason::Garbage);
+  return std::accumulate(rejected.begin(), rejected.end(), uint64_t{0}) - rejectedCount(RejectReason::Garbage);
 }
 
 namespace {
@@ -49,8 +48,7 @@ void PacketFramer::closeGarbageRun(uint64_t end, FrameSink &sink) {
   }
 }
 
-std::size_t PacketFramer::scan(const uint8_t *data, std::size_t n, uint64_t base, bool atEnd,
-                               FrameSink &sink) {
+std::size_t PacketFramer::scan(const uint8_t *data, std::size_t n, uint64_t base, bool atEnd, FrameSink &sink) {
   std::size_t pos = 0;
   auto skipAsGarbage = [&](std::size_t to) {
     if (to == pos) return;

@@ -14,8 +14,8 @@
 namespace cairn {
 
 enum class RejectReason : uint8_t {
-  Garbage,           ///< bytes skipped while looking for a header
-  BadSize,           ///< size field below 2 (no room for src and type)
+  Garbage,  ///< bytes skipped while looking for a header
+  BadSize,  ///< size field below 2 (no room for src and type)
   BadChecksum,
   WrongDestination,  ///< a valid frame for another device
   UnexpectedKind,    ///< a valid frame of a direction this receiver does not take
@@ -94,8 +94,12 @@ class CallbackSink final : public FrameSink {
   using RejectFn = std::function<void(const Rejection &)>;
   explicit CallbackSink(PacketFn onPacket, RejectFn onReject = {})
       : onPacket_(std::move(onPacket)), onReject_(std::move(onReject)) {}
-  void onPacket(const Packet &p, uint64_t offset) override { if (onPacket_) onPacket_(p, offset); }
-  void onRejection(const Rejection &r) override { if (onReject_) onReject_(r); }
+  void onPacket(const Packet &p, uint64_t offset) override {
+    if (onPacket_) onPacket_(p, offset);
+  }
+  void onRejection(const Rejection &r) override {
+    if (onReject_) onReject_(r);
+  }
 
  private:
   PacketFn onPacket_;

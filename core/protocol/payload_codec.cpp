@@ -62,8 +62,8 @@ struct Reader {
 };
 
 // Element count of a repeated field, from the values decoded (or given) so far.
-std::optional<std::size_t> repeatCount(const FieldSpec &f, const std::vector<FieldValue> &sofar,
-                                        std::size_t bytesLeft, std::string &error) {
+std::optional<std::size_t> repeatCount(const FieldSpec &f, const std::vector<FieldValue> &sofar, std::size_t bytesLeft,
+                                       std::string &error) {
   switch (f.count) {
     case FieldCount::One: return 1;
     case FieldCount::Fixed: return static_cast<std::size_t>(f.fixedCount);
@@ -119,15 +119,14 @@ DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t
     }
   }
   if (r.left() != 0)
-    out.error = "payload has " + std::to_string(r.left()) + " bytes more than the layout of '" + layout.name +
-                "' describes (" + std::to_string(payload.size()) + " bytes in all)";
+    out.error = "payload has " + std::to_string(r.left()) + " bytes more than the layout of '" + layout.name + "' describes (" +
+                std::to_string(payload.size()) + " bytes in all)";
   return out;
 }
 
 namespace {
 
-bool encodeValue(const FieldSpec &spec, const std::string &label, double value, std::vector<uint8_t> &out,
-                 std::string &error) {
+bool encodeValue(const FieldSpec &spec, const std::string &label, double value, std::vector<uint8_t> &out, std::string &error) {
   if (!std::isfinite(value)) {
     error = "field '" + label + "': value is not a finite number";
     return false;
@@ -177,8 +176,8 @@ EncodedPayload encodePayload(const PacketLayout &layout, const FieldInputs &inpu
     if (f.count == FieldCount::ByField) {
       const auto *given = lookup(inputs, f.countField);
       if (given && !given->empty() && static_cast<std::size_t>(given->front()) != n) {
-        out.error = "field '" + f.countField + "' says " + formatNumber(given->front()) + " but '" + f.name +
-                    "' has " + std::to_string(n) + " elements";
+        out.error = "field '" + f.countField + "' says " + formatNumber(given->front()) + " but '" + f.name + "' has " +
+                    std::to_string(n) + " elements";
         return out;
       }
     }
@@ -235,9 +234,8 @@ std::vector<std::string> rangeViolations(const PacketLayout &layout, const Field
     if (!values) return;
     for (double v : *values) {
       if ((spec.min && v < *spec.min) || (spec.max && v > *spec.max)) {
-        problems.push_back(key + " = " + formatNumber(v) + " is outside " + formatNumber(spec.min.value_or(-INFINITY)) +
-                           " … " + formatNumber(spec.max.value_or(INFINITY)) +
-                           (spec.unit.empty() ? "" : " " + spec.unit));
+        problems.push_back(key + " = " + formatNumber(v) + " is outside " + formatNumber(spec.min.value_or(-INFINITY)) + " … " +
+                           formatNumber(spec.max.value_or(INFINITY)) + (spec.unit.empty() ? "" : " " + spec.unit));
         return;
       }
     }

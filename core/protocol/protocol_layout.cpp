@@ -20,8 +20,7 @@ std::string_view toString(FieldType type) {
 }
 
 std::optional<FieldType> fieldTypeFromString(std::string_view name) {
-  for (auto t : {FieldType::U8, FieldType::I8, FieldType::U16, FieldType::I16, FieldType::U32,
-                 FieldType::I32, FieldType::F32})
+  for (auto t : {FieldType::U8, FieldType::I8, FieldType::U16, FieldType::I16, FieldType::U32, FieldType::I32, FieldType::F32})
     if (toString(t) == name) return t;
   return std::nullopt;
 }
@@ -49,8 +48,7 @@ std::pair<double, double> rawRange(FieldType type) {
     case FieldType::I16: return {-32768, 32767};
     case FieldType::U32: return {0, 4294967295.0};
     case FieldType::I32: return {-2147483648.0, 2147483647.0};
-    case FieldType::F32:
-      return {-std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
+    case FieldType::F32: return {-std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
   }
   return {0, 0};
 }
@@ -128,7 +126,8 @@ std::string ProtocolLayout::addPacket(PacketLayout packet) {
 
 std::string ProtocolLayout::addModule(ModuleLayout module) {
   if (module.id < 1 || module.id > packet_type::kMaxModuleId)
-    return "module '" + module.name + "': id " + std::to_string(module.id) + " is outside 1–" + std::to_string(packet_type::kMaxModuleId);
+    return "module '" + module.name + "': id " + std::to_string(module.id) + " is outside 1–" +
+           std::to_string(packet_type::kMaxModuleId);
   if (this->module(module.id)) return "module id " + std::to_string(module.id) + " is used twice";
   if (moduleByName(module.name)) return "module name '" + module.name + "' is used twice";
   const std::string base = camelCase(module.name);

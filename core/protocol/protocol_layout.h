@@ -34,7 +34,7 @@ enum class FieldCount : uint8_t {
 struct FieldSpec {
   std::string name;
   FieldType type = FieldType::U8;
-  double scale = 1.0;       ///< value = raw * scale
+  double scale = 1.0;  ///< value = raw * scale
   std::string unit;
   std::optional<double> min, max;  ///< accepted range in scaled units (settings)
   std::string description;
@@ -56,9 +56,9 @@ namespace packet_type {
 constexpr uint8_t kBootUp = 0x01;
 constexpr uint8_t kAck = 0x02;
 constexpr uint8_t kError = 0x03;
-constexpr uint8_t kModuleSettingsBase = 0x10;   ///< report: settings of module m at 0x10 + m
-constexpr uint8_t kModuleDataBase = 0x30;       ///< report: data of module m at 0x30 + m
-constexpr uint8_t kUpdateSettingsBase = 0x70;   ///< command: new settings of module m
+constexpr uint8_t kModuleSettingsBase = 0x10;  ///< report: settings of module m at 0x10 + m
+constexpr uint8_t kModuleDataBase = 0x30;      ///< report: data of module m at 0x30 + m
+constexpr uint8_t kUpdateSettingsBase = 0x70;  ///< command: new settings of module m
 constexpr uint8_t kDefaultModuleSettings = 0x50;
 constexpr uint8_t kGetModuleSettings = 0x51;
 constexpr uint8_t kGetModuleData = 0x52;
@@ -84,8 +84,8 @@ struct PacketLayout {
 
 struct ModuleLayout {
   uint8_t id = 0;
-  std::string name;   ///< snake_case, e.g. dead_reckoning
-  std::string title;  ///< for people, e.g. "Dead reckoning"
+  std::string name;                 ///< snake_case, e.g. dead_reckoning
+  std::string title;                ///< for people, e.g. "Dead reckoning"
   std::vector<FieldSpec> settings;  ///< module-specific; the general four come first on the wire
   std::vector<FieldSpec> data;
 };

@@ -11,7 +11,6 @@
 
 namespace cairn {
 
-
 SessionRecorder::SessionRecorder(StoreSettings settings, ReportWriter *writer, SessionRecorderOptions options, QObject *parent)
     : QObject(parent), settings_(std::move(settings)), writer_(writer), options_(options) {}
 

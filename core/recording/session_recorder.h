@@ -3,10 +3,9 @@
 // decoded report mapped by its layout name onto the sensor tables as their descriptions
 // say (store/sensor_tables.h: DeadReckoningData → odometry + encoders, CompassData →
 // compass, …; laser scans and depth clouds as the coordinator reassembles them). A report
-// no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the disk
-// from here. A robot of the team (team_robots) is recorded under its own robots row;
-// replay links are not recorded again (SessionRecorderOptions::recordReplays).
-// Thread affinity: the thread that created it (the coordinator's).
+// no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the
+// disk from here. A robot of the team (team_robots) is recorded under its own robots row; replay links are not recorded again
+// (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the coordinator's).
 
 #include "links/link.h"
 #include "store/catalog.h"
@@ -36,8 +35,8 @@ struct SessionRecorderStatistics {
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
   quint64 unmappedReports = 0;  ///< reports no sensor table takes, stored in generic_reports
   quint64 laserScans = 0;
-  quint64 pointClouds = 0;      ///< depth clouds stored in point_clouds
-  quint64 refusedRows = 0;      ///< the writer's queue was full
+  quint64 pointClouds = 0;  ///< depth clouds stored in point_clouds
+  quint64 refusedRows = 0;  ///< the writer's queue was full
 };
 
 class SessionRecorder : public QObject {
@@ -80,7 +79,7 @@ class SessionRecorder : public QObject {
   qint64 sessionId_ = 0;
   QHash<uint8_t, qint64> robots_;
   QPointer<Coordinator> coordinator_;
-  QSet<QString> replayLinks_;  ///< names of attached replay links (not recorded)
+  QSet<QString> replayLinks_;       ///< names of attached replay links (not recorded)
   QHash<QString, qint64> sensors_;  ///< "network id/sensor type" → sensor row
   SessionRecorderStatistics stats_;
 };

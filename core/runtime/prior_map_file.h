@@ -22,4 +22,4 @@ PriorMap priorMapFromLineMap(const maps::LineMap &map, bool centreFrame = false,
 std::optional<PriorMap> loadPriorMap(const std::string &path, std::string *error, bool centreFrame = false,
                                      PriorMapOptions options = {});
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

@@ -13,8 +13,7 @@ namespace cairn::runtime {
 
 Q_LOGGING_CATEGORY(lcRecording, "cairn.runtime.recording")
 
-RecordingSession::RecordingSession(RecordingOptions options, QObject *parent)
-    : QObject(parent), options_(std::move(options)) {}
+RecordingSession::RecordingSession(RecordingOptions options, QObject *parent) : QObject(parent), options_(std::move(options)) {}
 
 RecordingSession::~RecordingSession() { end(); }
 
@@ -27,7 +26,8 @@ QString RecordingSession::open() {
   // The user's data folder may not exist yet on a fresh machine.
   if (store_.engine == StoreEngine::Sqlite) QDir().mkpath(QFileInfo(store_.sqlitePath).absolutePath());
   writer_ = std::make_unique<ReportWriter>(store_);
-  connect(writer_.get(), &ReportWriter::writeFailed, this, [this](const QString &m) { emit problem(QStringLiteral("database: ") + m); });
+  connect(writer_.get(), &ReportWriter::writeFailed, this,
+          [this](const QString &m) { emit problem(QStringLiteral("database: ") + m); });
   connect(writer_.get(), &ReportWriter::overloaded, this,
           [this](quint64, const QString &m) { emit problem(QStringLiteral("database: ") + m); });
   if (QString error = writer_->start(); !error.isEmpty()) {
@@ -66,7 +66,8 @@ void RecordingSession::end() {
     recorder_->end();
     disconnect(recorder_.get(), nullptr, this, nullptr);
   }
-  if (writer_ && !writer_->flush(10000)) qCWarning(lcRecording) << "the database writer could not write everything before the end";
+  if (writer_ && !writer_->flush(10000))
+    qCWarning(lcRecording) << "the database writer could not write everything before the end";
   recorder_.reset();
   if (writer_) {
     const WriterStatistics w = writer_->statistics();

@@ -29,7 +29,7 @@ struct RecordingOptions {
 /// Rows the writer handled; a plain copy.
 struct RecordingCounters {
   quint64 written = 0;
-  quint64 queued = 0;  ///< waiting or in flight
+  quint64 queued = 0;   ///< waiting or in flight
   quint64 refused = 0;  ///< by a full writer queue
 };
 

@@ -26,9 +26,9 @@ const ScenarioRobot *Scenario::robot(int id) const {
 }
 
 const QStringList &scenarioSensorNames() {
-  static const QStringList names{QStringLiteral("laser"),   QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
-                                 QStringLiteral("bumpers"), QStringLiteral("compass"),    QStringLiteral("imu"),
-                                 QStringLiteral("gps"),     QStringLiteral("battery"),    QStringLiteral("depth"),
+  static const QStringList names{QStringLiteral("laser"),    QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
+                                 QStringLiteral("bumpers"),  QStringLiteral("compass"),    QStringLiteral("imu"),
+                                 QStringLiteral("gps"),      QStringLiteral("battery"),    QStringLiteral("depth"),
                                  QStringLiteral("landmarks")};
   return names;
 }
@@ -68,12 +68,13 @@ namespace {
 
 /// The top-level fields: names, world, walls, landmarks, duration.
 bool parseScenarioFiles(Parser &p, const QJsonObject &o, const QString &baseDir, Scenario &s) {
-  static const QSet<QString> known{QStringLiteral("name"), QStringLiteral("description"), QStringLiteral("world"),
-                                   QStringLiteral("walls"), QStringLiteral("landmarks"), QStringLiteral("duration"),
+  static const QSet<QString> known{QStringLiteral("name"),  QStringLiteral("description"), QStringLiteral("world"),
+                                   QStringLiteral("walls"), QStringLiteral("landmarks"),   QStringLiteral("duration"),
                                    QStringLiteral("robots")};
   for (auto it = o.begin(); it != o.end(); ++it)
     if (!known.contains(it.key()))
-      return p.fail(it.key(), QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
+      return p.fail(it.key(),
+                    QStringLiteral("unknown field (known: name, description, world, walls, landmarks, duration, robots)"));
   s.name = o.value(QStringLiteral("name")).toString(QFileInfo(s.path).baseName());
   s.description = o.value(QStringLiteral("description")).toString();
   if (!o.contains(QStringLiteral("world")))
@@ -110,7 +111,8 @@ bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<i
   const QJsonArray start = r.value(QStringLiteral("start")).toArray();
   if (!r.value(QStringLiteral("start")).isArray() || start.size() != 3)
     return p.fail(at + QStringLiteral(".start"), QStringLiteral("needs [x, y, theta] in metres and radians"));
-  if (!p.number(start[0], at + QStringLiteral(".start[0]"), &robot.x) || !p.number(start[1], at + QStringLiteral(".start[1]"), &robot.y) ||
+  if (!p.number(start[0], at + QStringLiteral(".start[0]"), &robot.x) ||
+      !p.number(start[1], at + QStringLiteral(".start[1]"), &robot.y) ||
       !p.number(start[2], at + QStringLiteral(".start[2]"), &robot.theta))
     return false;
   if (r.contains(QStringLiteral("seed"))) {
@@ -123,7 +125,8 @@ bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<i
   if (r.contains(QStringLiteral("wheel_error"))) {
     double e = 0;
     if (!p.number(r.value(QStringLiteral("wheel_error")), at + QStringLiteral(".wheel_error"), &e)) return false;
-    if (e < -0.2 || e > 0.2) return p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
+    if (e < -0.2 || e > 0.2)
+      return p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
     robot.wheelError = e;
   }
   return true;
@@ -141,8 +144,10 @@ bool parseRobotSensors(Parser &p, const QJsonObject &r, const QString &at, Scena
     const QString name = list[k].toString();
     const QString kat = sat + QStringLiteral("[%1]").arg(k);
     if (!list[k].isString() || !scenarioSensorNames().contains(name))
-      return p.fail(kat, QStringLiteral("unknown sensor %1 (known: %2)")
-                             .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
+      return p.fail(
+          kat,
+          QStringLiteral("unknown sensor %1 (known: %2)")
+              .arg(list[k].isString() ? QLatin1Char('"') + name + QLatin1Char('"') : QStringLiteral("(not a string)"), known));
     if (robot.sensors.contains(name)) return p.fail(kat, QStringLiteral("\"%1\" is listed twice").arg(name));
     robot.sensors.append(name);
   }
@@ -172,7 +177,8 @@ bool parseRobotTour(Parser &p, const QJsonObject &r, const QString &at, const Ch
   for (qsizetype k = 0; k < tour.size(); ++k) {
     const QString wat = at + QStringLiteral(".tour[%1]").arg(k);
     const QJsonArray w = tour[k].toArray();
-    if (!tour[k].isArray() || (w.size() != 2 && w.size() != 3)) return p.fail(wat, QStringLiteral("needs [x, y] or [x, y, theta]"));
+    if (!tour[k].isArray() || (w.size() != 2 && w.size() != 3))
+      return p.fail(wat, QStringLiteral("needs [x, y] or [x, y, theta]"));
     ScenarioWaypoint wp;
     if (!p.number(w[0], wat + QStringLiteral("[0]"), &wp.x) || !p.number(w[1], wat + QStringLiteral("[1]"), &wp.y)) return false;
     if (w.size() == 3 && !p.number(w[2], wat + QStringLiteral("[2]"), &wp.theta)) return false;
@@ -190,7 +196,7 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
     return p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
   const QJsonArray robots = robotsValue.toArray();
   if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
-  static const QSet<QString> robotFields{QStringLiteral("id"), QStringLiteral("start"), QStringLiteral("seed"),
+  static const QSet<QString> robotFields{QStringLiteral("id"),          QStringLiteral("start"),   QStringLiteral("seed"),
                                          QStringLiteral("wheel_error"), QStringLiteral("sensors"), QStringLiteral("tour")};
   QSet<int> ids;
   for (qsizetype i = 0; i < robots.size(); ++i) {
@@ -199,7 +205,8 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
     const QJsonObject r = robots[i].toObject();
     for (auto it = r.begin(); it != r.end(); ++it)
       if (!robotFields.contains(it.key()))
-        return p.fail(at + QLatin1Char('.') + it.key(), QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
+        return p.fail(at + QLatin1Char('.') + it.key(),
+                      QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, tour)"));
     ScenarioRobot robot;
     if (!parseRobotBasics(p, r, at, ids, robot)) return false;
     if (!checkFree(at + QStringLiteral(".start"), robot.x, robot.y)) return false;
@@ -211,13 +218,17 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
 
 }  // namespace
 
-std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName,
-                                      QString *error, double robotRadius) {
+std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName, QString *error,
+                                      double robotRadius) {
   Parser p{sourceName, error};
   QJsonParseError jsonError;
   const QJsonDocument doc = QJsonDocument::fromJson(json, &jsonError);
   if (jsonError.error != QJsonParseError::NoError) {
-    if (error) *error = QStringLiteral("%1: not valid JSON at offset %2: %3").arg(sourceName).arg(jsonError.offset).arg(jsonError.errorString());
+    if (error)
+      *error = QStringLiteral("%1: not valid JSON at offset %2: %3")
+                   .arg(sourceName)
+                   .arg(jsonError.offset)
+                   .arg(jsonError.errorString());
     return std::nullopt;
   }
   if (!doc.isObject()) {
@@ -236,7 +247,9 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
   auto checkFree = [&](const QString &field, double x, double y) {
     if (world.value().isFree(x, y, robotRadius)) return true;
     return p.fail(field, QStringLiteral("(%1, %2) lies within the robot's radius (%3 m) of a wall")
-                             .arg(x, 0, 'f', 2).arg(y, 0, 'f', 2).arg(robotRadius, 0, 'g', 2));
+                             .arg(x, 0, 'f', 2)
+                             .arg(y, 0, 'f', 2)
+                             .arg(robotRadius, 0, 'g', 2));
   };
   if (!parseRobots(p, o.value(QStringLiteral("robots")), checkFree, s)) return std::nullopt;
   return s;
@@ -257,7 +270,8 @@ QString scenarioDirectory() {
   if (const QString env = qEnvironmentVariable("CAIRN_SCENARIOS"); !env.isEmpty()) candidates << env;
   if (QCoreApplication::instance())
     candidates << QCoreApplication::applicationDirPath() + QStringLiteral("/../share/cairn/scenarios");
-  if (const QString source = QStringLiteral(CAIRN_SOURCE_RESOURCES); !source.isEmpty()) candidates << source + QStringLiteral("/scenarios");
+  if (const QString source = QStringLiteral(CAIRN_SOURCE_RESOURCES); !source.isEmpty())
+    candidates << source + QStringLiteral("/scenarios");
   for (const QString &c : candidates)
     if (QFileInfo(c).isDir()) return QDir(c).absolutePath();
   return {};

@@ -41,11 +41,11 @@ struct ScenarioRobot {
 };
 
 struct Scenario {
-  QString path;         ///< the file it was read from (absolute)
+  QString path;  ///< the file it was read from (absolute)
   QString name;
   QString description;
-  QString worldPath;    ///< absolute
-  QString wallsPath;    ///< absolute LINEMAP of the true walls, or empty (no map error then)
+  QString worldPath;      ///< absolute
+  QString wallsPath;      ///< absolute LINEMAP of the true walls, or empty (no map error then)
   QString landmarksPath;  ///< absolute landmark file (cairn-robot --landmarks), or empty: none
   struct Landmark {
     int id = 0;
@@ -64,8 +64,8 @@ const QStringList &scenarioSensorNames();
 /// Parses scenario JSON; relative paths are taken from `baseDir`. Errors read
 /// "SOURCE: FIELD: what is wrong". Files named are checked to exist; waypoints and start
 /// poses are checked to lie in free space of the world (robot radius `robotRadius`).
-std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName,
-                                      QString *error, double robotRadius = 0.2);
+std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName, QString *error,
+                                      double robotRadius = 0.2);
 std::optional<Scenario> loadScenario(const QString &path, QString *error, double robotRadius = 0.2);
 
 /// Where the shipped scenarios live: $CAIRN_SCENARIOS, else share/cairn/scenarios next to

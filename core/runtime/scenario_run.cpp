@@ -67,7 +67,9 @@ std::vector<TruthSample> readTruth(const QString &path, double origin, QString *
   return samples;
 }
 
-bool carriesLandmarkReader(const ScenarioRobot &r) { return r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks")); }
+bool carriesLandmarkReader(const ScenarioRobot &r) {
+  return r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks"));
+}
 
 eval::RayCast rayCastOf(const sim::World &world) {
   return [&world](double x, double y, double angle, double range) { return world.castRay(x, y, angle, range); };
@@ -187,7 +189,8 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
 }
 
 /// The line map against the scenario's true walls; an error's text, or empty.
-QString evaluateWalls(const ScenarioRunOptions &o, const slam::SlamSnapshot &snapshot, const Truth &truth, eval::MapFigures &map) {
+QString evaluateWalls(const ScenarioRunOptions &o, const slam::SlamSnapshot &snapshot, const Truth &truth,
+                      eval::MapFigures &map) {
   const Scenario &scenario = o.scenario;
   if (scenario.wallsPath.isEmpty()) {
     map.lines = int(snapshot.lines.size());
@@ -246,25 +249,28 @@ void snapshotFigures(const slam::SlamSnapshot &snapshot, const TeamRuntime &runt
 /// The run's settings and recorder: the report's top-level keys beside the figures.
 QJsonObject runContext(const ScenarioRunOptions &options, double duration, const ScenarioRunResult &result) {
   const bool localization = !options.localizeAgainst.isEmpty();
-  return QJsonObject{
-      {"scenario", options.scenario.name},
-      {"scenario_file", options.scenario.path},
-      {"duration_s", duration},
-      {"pose_correction", options.poseCorrection},
-      {"mode", localization ? QStringLiteral("localization") : QStringLiteral("slam")},
-      {"prior_map", !localization ? QJsonValue()
-                                  : QJsonValue(QJsonObject{{"file", options.localizeAgainst}, {"walls", result.priorWalls},
-                                                           {"lines_matched", qint64(result.priorMatched)},
-                                                           {"lines_unmatched", qint64(result.priorUnmatched)}})},
-      {"recorder", QJsonObject{{"database", result.database}, {"session", result.sessionId},
-                               {"rows_written", qint64(result.rowsWritten)}, {"rows_refused", qint64(result.rowsRefused)}}}};
+  return QJsonObject{{"scenario", options.scenario.name},
+                     {"scenario_file", options.scenario.path},
+                     {"duration_s", duration},
+                     {"pose_correction", options.poseCorrection},
+                     {"mode", localization ? QStringLiteral("localization") : QStringLiteral("slam")},
+                     {"prior_map", !localization ? QJsonValue()
+                                                 : QJsonValue(QJsonObject{{"file", options.localizeAgainst},
+                                                                          {"walls", result.priorWalls},
+                                                                          {"lines_matched", qint64(result.priorMatched)},
+                                                                          {"lines_unmatched", qint64(result.priorUnmatched)}})},
+                     {"recorder", QJsonObject{{"database", result.database},
+                                              {"session", result.sessionId},
+                                              {"rows_written", qint64(result.rowsWritten)},
+                                              {"rows_refused", qint64(result.rowsRefused)}}}};
 }
 
 /// Every robot's figures against its ground truth (read into `truth`); an error's text, or empty.
 QString evaluateRobots(const ScenarioRunOptions &options, const TeamRuntime &runtime, const SimulatedTeam &team,
                        const QTemporaryDir &truthDir, const TourLog &log, Truth &truth, eval::RunReport &report) {
   for (const ScenarioRobot &r : options.scenario.robots) {
-    const QString path = team.truthPath(r.id).isEmpty() ? truthDir.filePath(QStringLiteral("robot-%1.truth").arg(r.id)) : team.truthPath(r.id);
+    const QString path =
+        team.truthPath(r.id).isEmpty() ? truthDir.filePath(QStringLiteral("robot-%1.truth").arg(r.id)) : team.truthPath(r.id);
     QString error;
     truth[r.id] = readTruth(path, runtime.timeOrigin(), &error);
     if (!error.isEmpty()) return error;
@@ -305,7 +311,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   };
 
   QTemporaryDir truthDir;
-  if (!truthDir.isValid()) return fail(QStringLiteral("cannot make a folder for the ground truth: %1").arg(truthDir.errorString()));
+  if (!truthDir.isValid())
+    return fail(QStringLiteral("cannot make a folder for the ground truth: %1").arg(truthDir.errorString()));
   Coordinator coordinator(builtinRobotLayout());
   TeamRuntimeOptions runtimeOptions;
   runtimeOptions.databaseUri = options.databaseUri;
@@ -324,8 +331,9 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   }
   TourLog log;
   QObject::connect(&runtime, &TeamRuntime::tourSent, [&log](int robot, int) { log.toured.insert(robot); });
-  QObject::connect(&runtime, &TeamRuntime::waypointReached,
-                   [&log](int robot, int index, double time) { log.arrivals[robot].push_back({index, time}); });
+  QObject::connect(&runtime, &TeamRuntime::waypointReached, [&log](int robot, int index, double time) {
+    log.arrivals[robot].push_back({index, time});
+  });
 
   const double cpu0 = processCpuSeconds();
   const double children0 = childrenCpuSeconds();

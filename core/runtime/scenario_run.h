@@ -19,33 +19,33 @@ namespace cairn::runtime {
 
 struct ScenarioRunOptions {
   Scenario scenario;
-  double duration = 0.0;         ///< seconds; ≤ 0: the scenario's
-  QString databaseUri;           ///< empty: the default SQLite file
-  bool withTrajectories = false; ///< put the trajectories into the JSON
-  double matchDistance = 0.25;   ///< [m] a map line lies on a true wall when both its end points are this close …
-  double matchAngleDeg = 10.0;   ///< … and its direction is within this angle
-  double minWallLength = 0.5;    ///< [m] shorter true walls are not counted as missed
-  int minBeamsSeen = 12;         ///< a true wall counts as seen after this many beams of one scan hit it
-  double joinTimeout = 15.0;     ///< [s] every robot must be heard within this
+  double duration = 0.0;               ///< seconds; ≤ 0: the scenario's
+  QString databaseUri;                 ///< empty: the default SQLite file
+  bool withTrajectories = false;       ///< put the trajectories into the JSON
+  double matchDistance = 0.25;         ///< [m] a map line lies on a true wall when both its end points are this close …
+  double matchAngleDeg = 10.0;         ///< … and its direction is within this angle
+  double minWallLength = 0.5;          ///< [m] shorter true walls are not counted as missed
+  int minBeamsSeen = 12;               ///< a true wall counts as seen after this many beams of one scan hit it
+  double joinTimeout = 15.0;           ///< [s] every robot must be heard within this
   double landmarkMatchDistance = 0.5;  ///< [m] a map point without a known signature lies on the nearest true landmark this close
-  bool poseCorrection = true;    ///< false: tours driven by dead reckoning alone (for comparison)
+  bool poseCorrection = true;          ///< false: tours driven by dead reckoning alone (for comparison)
   bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
-  QString localizeAgainst;       ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
+  QString localizeAgainst;             ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
 };
 
 /// The figures of a run (eval/run_report.h, the scenario shape) and where it was recorded.
 struct ScenarioRunResult {
   bool ok = false;
   QString error;
-  eval::RunReport report;        ///< robots, map, landmarks, features, timing, diagnostics
+  eval::RunReport report;  ///< robots, map, landmarks, features, timing, diagnostics
   qint64 sessionId = 0;
   QString database;
   quint64 rowsWritten = 0;
   quint64 rowsRefused = 0;
-  int priorWalls = 0;            ///< localization mode: walls of the prior map
-  long priorMatched = 0;         ///< … scan lines paired with one of them
+  int priorWalls = 0;     ///< localization mode: walls of the prior map
+  long priorMatched = 0;  ///< … scan lines paired with one of them
   long priorUnmatched = 0;
-  QJsonObject json;              ///< the report as written (eval::reportJson)
+  QJsonObject json;  ///< the report as written (eval::reportJson)
 };
 
 ScenarioRunResult runScenario(const ScenarioRunOptions &options);

@@ -32,8 +32,10 @@ QString SimulatedTeam::findRobotProgram(QString *why) {
   const QFileInfo info(path);
   if (info.isFile() && info.isExecutable()) return info.absoluteFilePath();
   if (why)
-    *why = fromEnv.isEmpty() ? QStringLiteral("no simulated robots: %1 not found (build the cairn-robot target or set CAIRN_ROBOT_BIN)").arg(path)
-                             : QStringLiteral("no simulated robots: CAIRN_ROBOT_BIN=%1 is not an executable file").arg(path);
+    *why =
+        fromEnv.isEmpty()
+            ? QStringLiteral("no simulated robots: %1 not found (build the cairn-robot target or set CAIRN_ROBOT_BIN)").arg(path)
+            : QStringLiteral("no simulated robots: CAIRN_ROBOT_BIN=%1 is not an executable file").arg(path);
   return {};
 }
 
@@ -82,7 +84,8 @@ bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
   if (runtimeBase.isEmpty()) runtimeBase = QDir::tempPath();
   runtimeDir_ = std::make_unique<QTemporaryDir>(runtimeBase + QStringLiteral("/cairn-sim-XXXXXX"));
   if (!runtimeDir_->isValid())
-    return fail(QStringLiteral("no simulated robots: cannot make a folder in %1: %2").arg(runtimeBase, runtimeDir_->errorString()));
+    return fail(
+        QStringLiteral("no simulated robots: cannot make a folder in %1: %2").arg(runtimeBase, runtimeDir_->errorString()));
   const QString dataDir = QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + QStringLiteral("/sim");
   if (!QDir().mkpath(dataDir)) return fail(QStringLiteral("no simulated robots: cannot make %1").arg(dataDir));
 
@@ -104,8 +107,13 @@ bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
     // folder), so a scenario is repeatable; the plain team keeps its settings between runs.
     const QString eeprom = spec.extraArguments.isEmpty() ? dataDir + QStringLiteral("/robot-%1.eeprom").arg(id)
                                                          : runtimeDir_->filePath(QStringLiteral("robot-%1.eeprom").arg(id));
-    QStringList arguments{QStringLiteral("--id"), QString::number(id), QStringLiteral("--pty"), QStringLiteral("--pty-link"),
-                          robot.ptyLink, QStringLiteral("--eeprom"), eeprom};
+    QStringList arguments{QStringLiteral("--id"),
+                          QString::number(id),
+                          QStringLiteral("--pty"),
+                          QStringLiteral("--pty-link"),
+                          robot.ptyLink,
+                          QStringLiteral("--eeprom"),
+                          eeprom};
     arguments += spec.extraArguments;
     robot.process->setArguments(arguments);
     QProcess *process = robot.process;
@@ -115,14 +123,18 @@ bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
     connect(process, &QProcess::errorOccurred, this, [this, process](QProcess::ProcessError e) {
       if (e != QProcess::FailedToStart) return;  // crashes arrive through finished()
       if (Robot *r = robotOf(process))
-        emit robotFailed(r->id, QStringLiteral("simulated robot %1: cannot start %2: %3").arg(r->id).arg(program_, process->errorString()));
+        emit robotFailed(
+            r->id, QStringLiteral("simulated robot %1: cannot start %2: %3").arg(r->id).arg(program_, process->errorString()));
     });
     connect(process, &QProcess::finished, this, [this, process](int code, QProcess::ExitStatus status) {
       Robot *r = robotOf(process);
       if (!r || stopping_) return;
       readOutput(*r);
-      const QString how = status == QProcess::CrashExit ? QStringLiteral("crashed") : QStringLiteral("exited with code %1").arg(code);
-      emit robotFailed(r->id, QStringLiteral("simulated robot %1 %2%3").arg(r->id).arg(how)
+      const QString how =
+          status == QProcess::CrashExit ? QStringLiteral("crashed") : QStringLiteral("exited with code %1").arg(code);
+      emit robotFailed(r->id, QStringLiteral("simulated robot %1 %2%3")
+                                  .arg(r->id)
+                                  .arg(how)
                                   .arg(r->lastOutput.isEmpty() ? QString() : QStringLiteral(": ") + r->lastOutput));
     });
     robots_.append(robot);

@@ -38,9 +38,13 @@ void SlamFeed::start(qint64 originMs) {
   connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
   // Direct: runs on the SLAM thread as the snapshot is emitted, when fedToSlam_ holds exactly
   // the dead-reckoning poses the snapshot's robot poses were predicted from.
-  connect(worker_, &SlamWorker::snapshotReady, worker_, [this, fed = fedToSlam_](const slam::SlamSnapshot &s) {
-    QMetaObject::invokeMethod(this, [this, s, d = *fed] { onSnapshot(s, d); }, Qt::QueuedConnection);
-  }, Qt::DirectConnection);
+  connect(
+      worker_, &SlamWorker::snapshotReady, worker_,
+      [this, fed = fedToSlam_](const slam::SlamSnapshot &s) {
+        QMetaObject::invokeMethod(
+            this, [this, s, d = *fed] { onSnapshot(s, d); }, Qt::QueuedConnection);
+      },
+      Qt::DirectConnection);
   connect(worker_, &SlamWorker::problem, this, &SlamFeed::problem);
   thread_->start();
 
@@ -82,7 +86,8 @@ void SlamFeed::onReport(const DecodedReport &report) {
     post([robot, pose, t](SlamWorker *w) { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); });
   }
   if (dr.allFinite()) emit deadReckoningFed(robot, dr);
-  if (keepTrajectories_ && dr.allFinite()) drTrack_[robot].push_back({t, slam::composePoses(origin, dr), Eigen::Matrix3d::Zero()});
+  if (keepTrajectories_ && dr.allFinite())
+    drTrack_[robot].push_back({t, slam::composePoses(origin, dr), Eigen::Matrix3d::Zero()});
   post([fed = fedToSlam_, robot, dr, t](SlamWorker *w) {
     if (dr.allFinite()) (*fed)[robot] = dr;
     w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t);
@@ -109,10 +114,13 @@ void SlamFeed::stop() {
   if (worker_) {
     // Everything queued before this runs first; the last snapshot is then delivered below.
     SlamWorkerCounters counters;
-    QMetaObject::invokeMethod(worker_, [w = worker_, &counters] {
-      w->publishNow();
-      counters = w->counters();
-    }, Qt::BlockingQueuedConnection);
+    QMetaObject::invokeMethod(
+        worker_,
+        [w = worker_, &counters] {
+          w->publishNow();
+          counters = w->counters();
+        },
+        Qt::BlockingQueuedConnection);
     finalCounters_ = counters;
     thread_->quit();
     thread_->wait();

@@ -88,7 +88,9 @@ class SlamFeed : public QObject {
   /// Runs `call(worker)` on the SLAM thread, queued behind what came before.
   template <typename Call>
   void post(Call call) {
-    if (worker_) QMetaObject::invokeMethod(worker_, [w = worker_, call] { call(w); }, Qt::QueuedConnection);
+    if (worker_)
+      QMetaObject::invokeMethod(
+          worker_, [w = worker_, call] { call(w); }, Qt::QueuedConnection);
   }
 
   Coordinator *coordinator_;

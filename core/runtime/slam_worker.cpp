@@ -14,234 +14,219 @@
 
 namespace cairn::runtime {
 
-slam::PlaneExtractionOptions smallCloudPlaneOptions()
-{
-    slam::PlaneExtractionOptions o;
-    o.method = slam::PlaneMethod::Ransac;
-    o.maxPlanes = 4;
-    o.minInliers = 80;
-    o.minInlierFraction = 0.05;
-    o.distanceThreshold = 0.03;
-    o.maxRange = 4.5;
-    o.workingPoints = 0;
-    return o;
+slam::PlaneExtractionOptions smallCloudPlaneOptions() {
+  slam::PlaneExtractionOptions o;
+  o.method = slam::PlaneMethod::Ransac;
+  o.maxPlanes = 4;
+  o.minInliers = 80;
+  o.minInlierFraction = 0.05;
+  o.distanceThreshold = 0.03;
+  o.maxRange = 4.5;
+  o.workingPoints = 0;
+  return o;
 }
 
 namespace {
-SlamWorkerOptions withPlaneSensorHeight(SlamWorkerOptions o)
-{
-    o.filter.planeSensorHeight = o.depthMount.z;
-    return o;
+SlamWorkerOptions withPlaneSensorHeight(SlamWorkerOptions o) {
+  o.filter.planeSensorHeight = o.depthMount.z;
+  return o;
 }
-} // namespace
+}  // namespace
 
 SlamWorker::SlamWorker(SlamWorkerOptions options, QObject *parent)
-    : QObject(parent), options_(withPlaneSensorHeight(std::move(options))),
-      slam_(std::make_unique<slam::EkfSlam>(options_.filter)), extractor_(options_.lines),
-      planeExtractor_(options_.planes), throttle_(new QTimer(this))
-{
-    qRegisterMetaType<cairn::LaserScan>();
-    qRegisterMetaType<cairn::DepthCloud>();
-    qRegisterMetaType<cairn::RangeBearingSightings>();
-    qRegisterMetaType<cairn::slam::SlamSnapshot>();
-    clock_.start();
-    throttle_->setSingleShot(true);
-    connect(throttle_, &QTimer::timeout, this, &SlamWorker::publish);
+    : QObject(parent),
+      options_(withPlaneSensorHeight(std::move(options))),
+      slam_(std::make_unique<slam::EkfSlam>(options_.filter)),
+      extractor_(options_.lines),
+      planeExtractor_(options_.planes),
+      throttle_(new QTimer(this)) {
+  qRegisterMetaType<cairn::LaserScan>();
+  qRegisterMetaType<cairn::DepthCloud>();
+  qRegisterMetaType<cairn::RangeBearingSightings>();
+  qRegisterMetaType<cairn::slam::SlamSnapshot>();
+  clock_.start();
+  throttle_->setSingleShot(true);
+  connect(throttle_, &QTimer::timeout, this, &SlamWorker::publish);
 }
 
 SlamWorker::~SlamWorker() = default;
 
-void SlamWorker::addRobot(int robot, double x, double y, double theta, double time)
-{
-    const double s = options_.initialPoseSigma;
-    const Eigen::Vector3d pose(x, y, theta);
-    if (const auto err = slam_->addRobot(robot, pose, Eigen::Vector3d(s * s, s * s, s * s).asDiagonal(), time)) {
-        emit problem(QString::fromStdString("SLAM: " + *err));
-        return;
-    }
-    lastDataTime_ = std::max(lastDataTime_, time);
+void SlamWorker::addRobot(int robot, double x, double y, double theta, double time) {
+  const double s = options_.initialPoseSigma;
+  const Eigen::Vector3d pose(x, y, theta);
+  if (const auto err = slam_->addRobot(robot, pose, Eigen::Vector3d(s * s, s * s, s * s).asDiagonal(), time)) {
+    emit problem(QString::fromStdString("SLAM: " + *err));
+    return;
+  }
+  lastDataTime_ = std::max(lastDataTime_, time);
+  changed();
+}
+
+void SlamWorker::deadReckoning(int robot, double x, double y, double theta, double time) {
+  ++counters_.odometryReports;
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || !std::isfinite(time)) {
+    emit problem(QString("SLAM: dead-reckoning report of robot %1 is not finite; ignored").arg(robot));
+    return;
+  }
+  RobotTrack &t = tracks_[robot];
+  const Eigen::Vector3d now(x, y, theta);
+  if (t.hasReport && time < t.lastTime) {
+    ++counters_.timeWentBackwards;
+    return;
+  }
+  if (t.hasReport && slam_->hasRobot(robot)) {
+    // The dead-reckoning frame is the robot's own; its increments are frame-free.
+    for (const auto &u : slam::incrementsBetween(t.lastReport, now, time - t.lastTime)) slam_->predict(robot, u, time);
     changed();
+  } else if (!slam_->hasRobot(robot)) {
+    ++counters_.odometryBeforeJoin;
+  }
+  t.lastReport = now;
+  t.lastTime = time;
+  t.hasReport = true;
+  lastDataTime_ = std::max(lastDataTime_, time);
 }
 
-void SlamWorker::deadReckoning(int robot, double x, double y, double theta, double time)
-{
-    ++counters_.odometryReports;
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || !std::isfinite(time)) {
-        emit problem(QString("SLAM: dead-reckoning report of robot %1 is not finite; ignored").arg(robot));
-        return;
-    }
-    RobotTrack &t = tracks_[robot];
-    const Eigen::Vector3d now(x, y, theta);
-    if (t.hasReport && time < t.lastTime) {
-        ++counters_.timeWentBackwards;
-        return;
-    }
-    if (t.hasReport && slam_->hasRobot(robot)) {
-        // The dead-reckoning frame is the robot's own; its increments are frame-free.
-        for (const auto &u : slam::incrementsBetween(t.lastReport, now, time - t.lastTime))
-            slam_->predict(robot, u, time);
-        changed();
-    } else if (!slam_->hasRobot(robot)) {
-        ++counters_.odometryBeforeJoin;
-    }
-    t.lastReport = now;
-    t.lastTime = time;
-    t.hasReport = true;
-    lastDataTime_ = std::max(lastDataTime_, time);
+void SlamWorker::laserScan(const cairn::LaserScan &scan) {
+  ++counters_.scans;
+  const int robot = scan.robot;
+  if (!slam_->hasRobot(robot)) {
+    ++counters_.scansOfUnknownRobots;
+    return;
+  }
+  const auto &lines = extractor_.extract(scan.ranges, scan.angleMin, scan.angleStep);
+  std::vector<slam::LineObservation> obs;
+  obs.reserve(lines.size());
+  for (const auto &l : lines) obs.push_back(slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor));
+  const double time = std::max(scan.receivedAt, lastDataTime_);
+  if (!obs.empty() && options_.priorMap) {
+    const slam::PriorMapOutcome out = options_.priorMap->localize(*slam_, robot, obs);
+    counters_.priorMatched += out.matched;
+    counters_.priorUnmatched += out.unmatched;
+    if (!out.error.empty()) emit problem(QString::fromStdString("localization against the prior map: " + out.error));
+  } else if (!obs.empty()) {
+    slam_->observeLines(robot, time, obs);
+  }
+  if (time - lastDuplicateCheck_ > options_.duplicateCheckPeriod) {
+    slam_->mergeDuplicates();
+    lastDuplicateCheck_ = time;
+  }
+  lastDataTime_ = time;
+  const long failures = slam_->statistics().consistencyFailures;
+  if (failures > reportedConsistencyFailures_) {
+    reportedConsistencyFailures_ = failures;
+    emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
+  }
+  changed();
 }
 
-void SlamWorker::laserScan(const cairn::LaserScan &scan)
-{
-    ++counters_.scans;
-    const int robot = scan.robot;
-    if (!slam_->hasRobot(robot)) {
-        ++counters_.scansOfUnknownRobots;
-        return;
-    }
-    const auto &lines = extractor_.extract(scan.ranges, scan.angleMin, scan.angleStep);
-    std::vector<slam::LineObservation> obs;
-    obs.reserve(lines.size());
-    for (const auto &l : lines)
-        obs.push_back(slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor));
-    const double time = std::max(scan.receivedAt, lastDataTime_);
-    if (!obs.empty() && options_.priorMap) {
-        const slam::PriorMapOutcome out = options_.priorMap->localize(*slam_, robot, obs);
-        counters_.priorMatched += out.matched;
-        counters_.priorUnmatched += out.unmatched;
-        if (!out.error.empty())
-            emit problem(QString::fromStdString("localization against the prior map: " + out.error));
-    } else if (!obs.empty()) {
-        slam_->observeLines(robot, time, obs);
-    }
-    if (time - lastDuplicateCheck_ > options_.duplicateCheckPeriod) {
-        slam_->mergeDuplicates();
-        lastDuplicateCheck_ = time;
-    }
-    lastDataTime_ = time;
-    const long failures = slam_->statistics().consistencyFailures;
-    if (failures > reportedConsistencyFailures_) {
-        reportedConsistencyFailures_ = failures;
-        emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
-    }
-    changed();
+void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
+  ++counters_.clouds;
+  const int robot = cloud.robot;
+  if (!slam_->hasRobot(robot)) {
+    ++counters_.cloudsOfUnknownRobots;
+    return;
+  }
+  // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r).
+  const DepthMount &m = options_.depthMount;
+  const Eigen::Matrix3f R =
+      (Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(m.pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(m.roll, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix()
+          .cast<float>();
+  const Eigen::Vector3f t(float(m.x), float(m.y), 0.0f);
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(cloud.pointCount());
+  for (std::size_t i = 0; i < cloud.pointCount(); ++i)
+    points.push_back(R * Eigen::Vector3f(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]) + t);
+  const auto planes = planeExtractor_.extract(points);
+  std::vector<slam::PlaneObservation> obs;
+  obs.reserve(planes.size());
+  const double sr = options_.planeRhoSigmaFloor, sa = options_.planeAngleSigmaFloor;
+  for (const auto &p : planes) {
+    slam::PlaneObservation o;
+    o.z = p.params;
+    o.noise = p.covariance + Eigen::Vector3d(sr * sr, sa * sa, sa * sa).asDiagonal().toDenseMatrix();
+    o.boundary = p.boundary;
+    obs.push_back(std::move(o));
+  }
+  const double time = std::max(cloud.receivedAt, lastDataTime_);
+  if (!obs.empty()) {
+    counters_.planeObservations += long(obs.size());
+    slam_->observePlanes(robot, time, obs);
+  }
+  lastDataTime_ = time;
+  const long failures = slam_->statistics().consistencyFailures;
+  if (failures > reportedConsistencyFailures_) {
+    reportedConsistencyFailures_ = failures;
+    emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
+  }
+  changed();
 }
 
-void SlamWorker::depthCloud(const cairn::DepthCloud &cloud)
-{
-    ++counters_.clouds;
-    const int robot = cloud.robot;
-    if (!slam_->hasRobot(robot)) {
-        ++counters_.cloudsOfUnknownRobots;
-        return;
-    }
-    // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r).
-    const DepthMount &m = options_.depthMount;
-    const Eigen::Matrix3f R = (Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(m.pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(m.roll, Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix()
-                                  .cast<float>();
-    const Eigen::Vector3f t(float(m.x), float(m.y), 0.0f);
-    std::vector<Eigen::Vector3f> points;
-    points.reserve(cloud.pointCount());
-    for (std::size_t i = 0; i < cloud.pointCount(); ++i)
-        points.push_back(R * Eigen::Vector3f(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]) + t);
-    const auto planes = planeExtractor_.extract(points);
-    std::vector<slam::PlaneObservation> obs;
-    obs.reserve(planes.size());
-    const double sr = options_.planeRhoSigmaFloor, sa = options_.planeAngleSigmaFloor;
-    for (const auto &p : planes) {
-        slam::PlaneObservation o;
-        o.z = p.params;
-        o.noise = p.covariance + Eigen::Vector3d(sr * sr, sa * sa, sa * sa).asDiagonal().toDenseMatrix();
-        o.boundary = p.boundary;
-        obs.push_back(std::move(o));
-    }
-    const double time = std::max(cloud.receivedAt, lastDataTime_);
-    if (!obs.empty()) {
-        counters_.planeObservations += long(obs.size());
-        slam_->observePlanes(robot, time, obs);
-    }
-    lastDataTime_ = time;
-    const long failures = slam_->statistics().consistencyFailures;
-    if (failures > reportedConsistencyFailures_) {
-        reportedConsistencyFailures_ = failures;
-        emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
-    }
-    changed();
+void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
+  ++counters_.landmarkReports;
+  const int robot = sightings.robot;
+  if (!slam_->hasRobot(robot)) {
+    ++counters_.landmarksOfUnknownRobots;
+    return;
+  }
+  const double sr = options_.landmarkRangeSigma, sb = options_.landmarkBearingSigma;
+  const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+  std::vector<slam::PointObservation> obs;
+  obs.reserve(sightings.readings.size());
+  for (const auto &r : sightings.readings) {
+    const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
+    obs.push_back({Eigen::Vector2d(r.range, r.bearing), R, signature});
+  }
+  const double time = std::max(sightings.receivedAt, lastDataTime_);
+  lastDataTime_ = time;
+  if (obs.empty()) return;
+  counters_.landmarkSightings += long(obs.size());
+  slam_->observePoints(robot, time, obs);
+  const long failures = slam_->statistics().consistencyFailures;
+  if (failures > reportedConsistencyFailures_) {
+    reportedConsistencyFailures_ = failures;
+    emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
+  }
+  changed();
 }
 
-void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings)
-{
-    ++counters_.landmarkReports;
-    const int robot = sightings.robot;
-    if (!slam_->hasRobot(robot)) {
-        ++counters_.landmarksOfUnknownRobots;
-        return;
-    }
-    const double sr = options_.landmarkRangeSigma, sb = options_.landmarkBearingSigma;
-    const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
-    std::vector<slam::PointObservation> obs;
-    obs.reserve(sightings.readings.size());
-    for (const auto &r : sightings.readings) {
-        const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
-        obs.push_back({Eigen::Vector2d(r.range, r.bearing), R, signature});
-    }
-    const double time = std::max(sightings.receivedAt, lastDataTime_);
-    lastDataTime_ = time;
-    if (obs.empty())
-        return;
-    counters_.landmarkSightings += long(obs.size());
-    slam_->observePoints(robot, time, obs);
-    const long failures = slam_->statistics().consistencyFailures;
-    if (failures > reportedConsistencyFailures_) {
-        reportedConsistencyFailures_ = failures;
-        emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
-    }
-    changed();
+void SlamWorker::reset() {
+  slam_ = std::make_unique<slam::EkfSlam>(options_.filter);
+  extractor_.resetStats();
+  tracks_.clear();
+  lastDataTime_ = 0.0;
+  lastDuplicateCheck_ = 0.0;
+  reportedConsistencyFailures_ = 0;
+  changed();
 }
 
-void SlamWorker::reset()
-{
-    slam_ = std::make_unique<slam::EkfSlam>(options_.filter);
-    extractor_.resetStats();
-    tracks_.clear();
-    lastDataTime_ = 0.0;
-    lastDuplicateCheck_ = 0.0;
-    reportedConsistencyFailures_ = 0;
-    changed();
-}
-
-void SlamWorker::publishNow()
-{
-    throttle_->stop();
-    publish();
+void SlamWorker::publishNow() {
+  throttle_->stop();
+  publish();
 }
 
 // Coalesces changes: at most one snapshot per 1/maxSnapshotRate, and the last change is
 // always published (the timer fires once the interval has passed).
-void SlamWorker::changed()
-{
-    dirty_ = true;
-    if (throttle_->isActive())
-        return;
-    const qint64 interval = static_cast<qint64>(std::ceil(1000.0 / std::max(options_.maxSnapshotRate, 0.1)));
-    const qint64 now = clock_.elapsed();
-    const qint64 since = lastPublishMs_ < 0 ? interval : now - lastPublishMs_;
-    if (since >= interval)
-        publish();
-    else
-        throttle_->start(static_cast<int>(interval - since));
+void SlamWorker::changed() {
+  dirty_ = true;
+  if (throttle_->isActive()) return;
+  const qint64 interval = static_cast<qint64>(std::ceil(1000.0 / std::max(options_.maxSnapshotRate, 0.1)));
+  const qint64 now = clock_.elapsed();
+  const qint64 since = lastPublishMs_ < 0 ? interval : now - lastPublishMs_;
+  if (since >= interval)
+    publish();
+  else
+    throttle_->start(static_cast<int>(interval - since));
 }
 
-void SlamWorker::publish()
-{
-    if (!dirty_ && lastPublishMs_ >= 0)
-        return;
-    dirty_ = false;
-    lastPublishMs_ = clock_.elapsed();
-    ++counters_.snapshots;
-    emit snapshotReady(slam_->snapshot(lastDataTime_));
+void SlamWorker::publish() {
+  if (!dirty_ && lastPublishMs_ >= 0) return;
+  dirty_ = false;
+  lastPublishMs_ = clock_.elapsed();
+  ++counters_.snapshots;
+  emit snapshotReady(slam_->snapshot(lastDataTime_));
 }
 
-} // namespace cairn::runtime
+}  // namespace cairn::runtime

@@ -41,7 +41,7 @@ namespace cairn::runtime {
 /// Where the depth camera sits on the robot: metres and radians (roll, pitch, yaw about
 /// x, y, z). The default is the simulator's camera, 0.3 m above the robot's origin.
 struct DepthMount {
-    double x = 0.0, y = 0.0, z = 0.3, roll = 0.0, pitch = 0.0, yaw = 0.0;
+  double x = 0.0, y = 0.0, z = 0.3, roll = 0.0, pitch = 0.0, yaw = 0.0;
 };
 
 /// Plane extraction tuned for the radio-sized clouds of the depth_camera module (40 × 30
@@ -49,104 +49,104 @@ struct DepthMount {
 slam::PlaneExtractionOptions smallCloudPlaneOptions();
 
 struct SlamWorkerOptions {
-    slam::EkfSlamOptions filter;             ///< association, gates, motion noise
-    slam::LineExtractionOptions lines;       ///< laser line pipeline
-    double rhoSigmaFloor = 0.05;             ///< [m] added to each fitted line's σ_ρ
-    double alphaSigmaFloor = 0.03;           ///< [rad] added to σ_α
-    double initialPoseSigma = 0.05;          ///< [m, rad] of a robot that joins
-    double maxSnapshotRate = 30.0;           ///< [Hz] snapshots published at most this often
-    double duplicateCheckPeriod = 10.0;      ///< [s] of data time between duplicate fusions
-    slam::PlaneExtractionOptions planes = smallCloudPlaneOptions(); ///< depth pipeline
-    /// Camera → robot. The EKF's plane model has one sensor height for every robot, so the
-    /// worker sets filter.planeSensorHeight to depthMount.z; x, y and the angles move the points.
-    DepthMount depthMount;
-    double planeRhoSigmaFloor = 0.03;        ///< [m] added to each extracted plane's σ_ρ
-    double planeAngleSigmaFloor = 0.03;      ///< [rad] added to σ_θ and σ_φ
-    /// Landmark sightings (range_bearing): the simulator's reader has σ 0.03 m and 1°; the
-    /// filter's pose at a sighting is up to one odometry period (0.1 s) old, which these
-    /// cover for a robot driving or turning at tour speed.
-    double landmarkRangeSigma = 0.05;        ///< [m]
-    double landmarkBearingSigma = 0.035;     ///< [rad]
-    /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
-    /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
-    std::shared_ptr<const slam::PriorMap> priorMap;
+  slam::EkfSlamOptions filter;                                     ///< association, gates, motion noise
+  slam::LineExtractionOptions lines;                               ///< laser line pipeline
+  double rhoSigmaFloor = 0.05;                                     ///< [m] added to each fitted line's σ_ρ
+  double alphaSigmaFloor = 0.03;                                   ///< [rad] added to σ_α
+  double initialPoseSigma = 0.05;                                  ///< [m, rad] of a robot that joins
+  double maxSnapshotRate = 30.0;                                   ///< [Hz] snapshots published at most this often
+  double duplicateCheckPeriod = 10.0;                              ///< [s] of data time between duplicate fusions
+  slam::PlaneExtractionOptions planes = smallCloudPlaneOptions();  ///< depth pipeline
+  /// Camera → robot. The EKF's plane model has one sensor height for every robot, so the
+  /// worker sets filter.planeSensorHeight to depthMount.z; x, y and the angles move the points.
+  DepthMount depthMount;
+  double planeRhoSigmaFloor = 0.03;    ///< [m] added to each extracted plane's σ_ρ
+  double planeAngleSigmaFloor = 0.03;  ///< [rad] added to σ_θ and σ_φ
+  /// Landmark sightings (range_bearing): the simulator's reader has σ 0.03 m and 1°; the
+  /// filter's pose at a sighting is up to one odometry period (0.1 s) old, which these
+  /// cover for a robot driving or turning at tour speed.
+  double landmarkRangeSigma = 0.05;     ///< [m]
+  double landmarkBearingSigma = 0.035;  ///< [rad]
+  /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
+  /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
+  std::shared_ptr<const slam::PriorMap> priorMap;
 };
 
 /// What the worker did, for a status line.
 struct SlamWorkerCounters {
-    long odometryReports = 0;
-    long odometryBeforeJoin = 0; ///< reports of robots that have not joined (used as reference only)
-    long scans = 0;
-    long scansOfUnknownRobots = 0;
-    long clouds = 0;
-    long cloudsOfUnknownRobots = 0;
-    long planeObservations = 0;  ///< planes extracted from the clouds and handed to the filter
-    long landmarkReports = 0;    ///< range-bearing reports (also empty ones)
-    long landmarkSightings = 0;  ///< sightings handed to the filter as point observations
-    long landmarksOfUnknownRobots = 0;
-    long priorMatched = 0;       ///< localization mode: lines paired with a wall of the prior map
-    long priorUnmatched = 0;     ///< … and lines that matched no wall (left out)
-    long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
-    long snapshots = 0;
+  long odometryReports = 0;
+  long odometryBeforeJoin = 0;  ///< reports of robots that have not joined (used as reference only)
+  long scans = 0;
+  long scansOfUnknownRobots = 0;
+  long clouds = 0;
+  long cloudsOfUnknownRobots = 0;
+  long planeObservations = 0;  ///< planes extracted from the clouds and handed to the filter
+  long landmarkReports = 0;    ///< range-bearing reports (also empty ones)
+  long landmarkSightings = 0;  ///< sightings handed to the filter as point observations
+  long landmarksOfUnknownRobots = 0;
+  long priorMatched = 0;       ///< localization mode: lines paired with a wall of the prior map
+  long priorUnmatched = 0;     ///< … and lines that matched no wall (left out)
+  long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
+  long snapshots = 0;
 };
 
 class SlamWorker : public QObject {
-    Q_OBJECT
-public:
-    explicit SlamWorker(SlamWorkerOptions options = {}, QObject *parent = nullptr);
-    ~SlamWorker() override;
+  Q_OBJECT
+ public:
+  explicit SlamWorker(SlamWorkerOptions options = {}, QObject *parent = nullptr);
+  ~SlamWorker() override;
 
-    /// Valid on the worker's thread only (tests call it after the thread has stopped).
-    const SlamWorkerCounters &counters() const { return counters_; }
+  /// Valid on the worker's thread only (tests call it after the thread has stopped).
+  const SlamWorkerCounters &counters() const { return counters_; }
 
-public slots:
-    /// A robot joins the map at a known pose (x, y [m], θ [rad]) with the configured σ.
-    void addRobot(int robot, double x, double y, double theta, double time);
-    /// A DeadReckoningData report: the robot's own pose estimate (x, y, θ) at `time` [s].
-    /// The increment since the previous report of that robot drives the prediction.
-    void deadReckoning(int robot, double x, double y, double theta, double time);
-    /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
-    void laserScan(const cairn::LaserScan &scan);
-    /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
-    void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
-    /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
-    /// planes extracted (PlaneExtractor), fed to the filter as plane observations.
-    void depthCloud(const cairn::DepthCloud &cloud);
-    /// A range-bearing report: each sighting becomes a point observation (range, bearing)
-    /// with the landmark σ of the options, signed by its subject (else its barcode).
-    void rangeBearing(const cairn::RangeBearingSightings &sightings);
-    /// Forgets the map and every robot.
-    void reset();
-    /// Publishes a snapshot now (e.g. when a view opens).
-    void publishNow();
+ public slots:
+  /// A robot joins the map at a known pose (x, y [m], θ [rad]) with the configured σ.
+  void addRobot(int robot, double x, double y, double theta, double time);
+  /// A DeadReckoningData report: the robot's own pose estimate (x, y, θ) at `time` [s].
+  /// The increment since the previous report of that robot drives the prediction.
+  void deadReckoning(int robot, double x, double y, double theta, double time);
+  /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
+  void laserScan(const cairn::LaserScan &scan);
+  /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
+  void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
+  /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
+  /// planes extracted (PlaneExtractor), fed to the filter as plane observations.
+  void depthCloud(const cairn::DepthCloud &cloud);
+  /// A range-bearing report: each sighting becomes a point observation (range, bearing)
+  /// with the landmark σ of the options, signed by its subject (else its barcode).
+  void rangeBearing(const cairn::RangeBearingSightings &sightings);
+  /// Forgets the map and every robot.
+  void reset();
+  /// Publishes a snapshot now (e.g. when a view opens).
+  void publishNow();
 
-signals:
-    void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
-    /// Something a person may need to act on: a failed consistency check, bad input.
-    void problem(const QString &message);
+ signals:
+  void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
+  /// Something a person may need to act on: a failed consistency check, bad input.
+  void problem(const QString &message);
 
-private:
-    void changed();
-    void publish();
+ private:
+  void changed();
+  void publish();
 
-    SlamWorkerOptions options_;
-    std::unique_ptr<slam::EkfSlam> slam_;
-    slam::LaserLineExtractor extractor_;
-    slam::PlaneExtractor planeExtractor_;
-    struct RobotTrack {
-        Eigen::Vector3d lastReport = Eigen::Vector3d::Zero();
-        double lastTime = 0.0;
-        bool hasReport = false;
-    };
-    std::map<int, RobotTrack> tracks_;
-    QTimer *throttle_ = nullptr;   ///< child, so it moves with the worker
-    QElapsedTimer clock_;          ///< monotonic, for the snapshot rate
-    qint64 lastPublishMs_ = -1;
-    double lastDataTime_ = 0.0;
-    double lastDuplicateCheck_ = 0.0;
-    bool dirty_ = false;
-    long reportedConsistencyFailures_ = 0;
-    SlamWorkerCounters counters_;
+  SlamWorkerOptions options_;
+  std::unique_ptr<slam::EkfSlam> slam_;
+  slam::LaserLineExtractor extractor_;
+  slam::PlaneExtractor planeExtractor_;
+  struct RobotTrack {
+    Eigen::Vector3d lastReport = Eigen::Vector3d::Zero();
+    double lastTime = 0.0;
+    bool hasReport = false;
+  };
+  std::map<int, RobotTrack> tracks_;
+  QTimer *throttle_ = nullptr;  ///< child, so it moves with the worker
+  QElapsedTimer clock_;         ///< monotonic, for the snapshot rate
+  qint64 lastPublishMs_ = -1;
+  double lastDataTime_ = 0.0;
+  double lastDuplicateCheck_ = 0.0;
+  bool dirty_ = false;
+  long reportedConsistencyFailures_ = 0;
+  SlamWorkerCounters counters_;
 };
 
-} // namespace cairn::runtime
+}  // namespace cairn::runtime

@@ -22,7 +22,10 @@ QString TeamRuntimeStatus::summary() const {
     parts << QStringLiteral("not recording");
   if (slamRunning)
     parts << QStringLiteral("SLAM %1 robot%2, %3 lines, %4 tentative")
-                 .arg(slamRobots).arg(slamRobots == 1 ? "" : "s").arg(lineFeatures).arg(tentativeFeatures);
+                 .arg(slamRobots)
+                 .arg(slamRobots == 1 ? "" : "s")
+                 .arg(lineFeatures)
+                 .arg(tentativeFeatures);
   else
     parts << QStringLiteral("SLAM stopped");
   parts << (problems == 1 ? QStringLiteral("1 problem") : QStringLiteral("%1 problems").arg(problems));
@@ -30,7 +33,10 @@ QString TeamRuntimeStatus::summary() const {
     // How far SLAM moves each robot from where its dead reckoning alone puts it.
     QStringList c;
     for (const auto &[id, d] : corrections)
-      c << QStringLiteral("%1: %2 cm %3°").arg(id).arg(d.head<2>().norm() * 100.0, 0, 'f', 0).arg(d.z() * 180.0 / M_PI, 0, 'f', 1);
+      c << QStringLiteral("%1: %2 cm %3°")
+               .arg(id)
+               .arg(d.head<2>().norm() * 100.0, 0, 'f', 0)
+               .arg(d.z() * 180.0 / M_PI, 0, 'f', 1);
     parts << QStringLiteral("correction ") + c.join(QStringLiteral(", "));
   }
   return parts.join(QStringLiteral(" · "));
@@ -39,10 +45,9 @@ QString TeamRuntimeStatus::summary() const {
 TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, QObject *parent)
     : QObject(parent), coordinator_(coordinator), options_(std::move(options)) {
   slam_ = new SlamFeed(coordinator_, options_.slam, options_.keepTrajectories, this);
-  tours_ = new TourController(coordinator_,
-                              {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle,
-                               options_.correctionInterval},
-                              this);
+  tours_ = new TourController(
+      coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
+      this);
   recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource}, this);
   connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);
   connect(slam_, &SlamFeed::correctionEstimated, tours_, &TourController::setCorrection);

@@ -24,37 +24,37 @@
 namespace cairn::runtime {
 
 struct TeamRuntimeOptions {
-  QString databaseUri;          ///< StoreSettings::fromUri syntax; empty: the default SQLite file
-  bool record = true;           ///< false: no database at all
-  QString sessionName;          ///< empty: "live <date time>"
+  QString databaseUri;  ///< StoreSettings::fromUri syntax; empty: the default SQLite file
+  bool record = true;   ///< false: no database at all
+  QString sessionName;  ///< empty: "live <date time>"
   QString sessionSource = QStringLiteral("live");
   SlamWorkerOptions slam;
-  bool keepTrajectories = false;  ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
-  bool poseCorrection = true;     ///< false: tours stay in the odometry frame of the start pose
-  double correctionDistance = 0.05;            ///< [m] re-send when the correction moves the robot this much …
+  bool keepTrajectories = false;     ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
+  bool poseCorrection = true;        ///< false: tours stay in the odometry frame of the start pose
+  double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
-  double correctionInterval = 1.0;             ///< [s] between two uploads of one robot at least
+  double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
 };
 
 /// For a status line; a plain copy.
 struct TeamRuntimeStatus {
   bool recording = false;
   qint64 sessionId = 0;
-  QString database;             ///< describe() of the store, no password
+  QString database;  ///< describe() of the store, no password
   quint64 rowsWritten = 0;
   quint64 rowsQueued = 0;
-  quint64 rowsRefused = 0;      ///< by a full writer queue
+  quint64 rowsRefused = 0;  ///< by a full writer queue
   bool slamRunning = false;
   int slamRobots = 0;
   int lineFeatures = 0;
   int pointFeatures = 0;
   int tentativeFeatures = 0;
-  double slamTime = 0.0;        ///< data time of the last snapshot
+  double slamTime = 0.0;  ///< data time of the last snapshot
   int problems = 0;
   QString lastProblem;
   /// Per robot: the corrected pose minus the pose dead reckoning alone gives (dx, dy [m], dθ [rad]).
   std::map<int, Eigen::Vector3d> corrections;
-  QString summary() const;      ///< "session 3 · 1 234 rows · SLAM 2 robots, 31 lines · 0 problems"
+  QString summary() const;  ///< "session 3 · 1 234 rows · SLAM 2 robots, 31 lines · 0 problems"
 };
 
 class TeamRuntime : public QObject {

@@ -37,17 +37,17 @@ struct DecodedReport;
 namespace cairn::runtime {
 
 struct TourControllerOptions {
-  bool poseCorrection = true;  ///< false: tours stay in the odometry frame of the start pose
+  bool poseCorrection = true;        ///< false: tours stay in the odometry frame of the start pose
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
-  double correctionInterval = 1.0;  ///< [s] between two uploads of one robot at least
+  double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
 };
 
 /// How far a robot is along its tour; a plain copy.
 struct TourProgress {
   int waypoints = 0;  ///< in the tour (world frame)
-  int reached = 0;  ///< waypoints the robot reported done
-  int uploads = 0;  ///< Waypoints lists sent (the first one included)
+  int reached = 0;    ///< waypoints the robot reported done
+  int uploads = 0;    ///< Waypoints lists sent (the first one included)
   bool finished = false;
 };
 
@@ -101,12 +101,12 @@ class TourController : public QObject {
  private:
   struct Tour {
     QList<ScenarioWaypoint> waypoints;  ///< world frame
-    int first = 0;  ///< tour index of the robot's list[0]
-    int reached = 0;  ///< tour waypoints done
+    int first = 0;                      ///< tour index of the robot's list[0]
+    int reached = 0;                    ///< tour waypoints done
     int uploads = 0;
-    int acksPending = 0;  ///< Waypoints packets of the last upload not acknowledged yet
-    int uploadedCount = 0;  ///< length of the list last uploaded
-    double sentAt = -1e9;  ///< [s] of the last upload
+    int acksPending = 0;                                   ///< Waypoints packets of the last upload not acknowledged yet
+    int uploadedCount = 0;                                 ///< length of the list last uploaded
+    double sentAt = -1e9;                                  ///< [s] of the last upload
     Eigen::Vector3d correction = Eigen::Vector3d::Zero();  ///< C the last upload was made with
     bool finished = false;
   };
@@ -129,9 +129,9 @@ class TourController : public QObject {
   qint64 originMs_ = 0;
   bool stopped_ = false;
   QHash<int, Eigen::Vector3d> startPoses_;
-  QHash<int, QList<ScenarioWaypoint>> waiting_;  ///< scenario tours of robots not heard yet
-  QHash<int, Tour> driving_;  ///< tours sent, by robot
-  QHash<int, Eigen::Vector3d> correction_;  ///< C per robot, once SLAM has estimated it
+  QHash<int, QList<ScenarioWaypoint>> waiting_;    ///< scenario tours of robots not heard yet
+  QHash<int, Tour> driving_;                       ///< tours sent, by robot
+  QHash<int, Eigen::Vector3d> correction_;         ///< C per robot, once SLAM has estimated it
   QHash<int, Eigen::Vector3d> lastDeadReckoning_;  ///< raw, odometry frame
 };
 

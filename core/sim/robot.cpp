@@ -13,7 +13,6 @@ constexpr double kGravity = 9.80665;
 constexpr double kEarthRadius = 6371000.0;
 constexpr double kMaxSubstep = 0.02;  // metres: far below any robot radius
 
-
 }  // namespace
 
 Robot::Schedule Robot::schedule(bool enabled, double rateHz) {
@@ -276,9 +275,7 @@ CompassReading Robot::compass() {
   return r;
 }
 
-GyroReading Robot::gyro() {
-  return GyroReading{time_, state_.w + gyroBias_ + rng_[kGyro].gaussian(options_.sensors.gyro.sigma)};
-}
+GyroReading Robot::gyro() { return GyroReading{time_, state_.w + gyroBias_ + rng_[kGyro].gaussian(options_.sensors.gyro.sigma)}; }
 
 AccelReading Robot::accelerometer() {
   const double sigma = options_.sensors.accelerometer.sigma;
@@ -287,9 +284,7 @@ AccelReading Robot::accelerometer() {
                       kGravity + rng.gaussian(sigma)};
 }
 
-LandmarkReading Robot::landmarks() {
-  return landmarks(options_.sensors.landmarks.maxRange, options_.sensors.landmarks.fovDeg);
-}
+LandmarkReading Robot::landmarks() { return landmarks(options_.sensors.landmarks.maxRange, options_.sensors.landmarks.fovDeg); }
 
 LandmarkReading Robot::landmarks(double maxRange, double fovDeg) {
   const LandmarkOptions &o = options_.sensors.landmarks;
@@ -312,8 +307,8 @@ LandmarkReading Robot::landmarks(double maxRange, double fovDeg) {
 double Robot::batteryVoltage() const { return 11.2 + 1.6 * state_.stateOfCharge - 0.05 * state_.current; }
 
 BatteryReading Robot::battery() {
-  return BatteryReading{time_, batteryVoltage() + rng_[kBattery].gaussian(options_.sensors.battery.voltageSigma),
-                        state_.current, state_.stateOfCharge};
+  return BatteryReading{time_, batteryVoltage() + rng_[kBattery].gaussian(options_.sensors.battery.voltageSigma), state_.current,
+                        state_.stateOfCharge};
 }
 
 GpsReading Robot::gps() {

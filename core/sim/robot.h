@@ -26,15 +26,15 @@ struct RobotOptions {
 /// The ground truth of one robot.
 struct RobotState {
   Pose2D pose;
-  double v = 0, w = 0;        ///< true body velocity, m/s and rad/s
-  double accel = 0;           ///< longitudinal, m/s²
+  double v = 0, w = 0;                           ///< true body velocity, m/s and rad/s
+  double accel = 0;                              ///< longitudinal, m/s²
   double wheelRateLeft = 0, wheelRateRight = 0;  ///< rad/s
   double targetLeft = 0, targetRight = 0;        ///< commanded wheel surface speeds, m/s
   double encoderLeft = 0, encoderRight = 0;      ///< counts, fractional
   double stateOfCharge = 1.0;
-  double current = 0.0;       ///< A
-  bool blocked = false;       ///< a wall stopped the last step
-  double distance = 0.0;      ///< travelled, metres
+  double current = 0.0;   ///< A
+  bool blocked = false;   ///< a wall stopped the last step
+  double distance = 0.0;  ///< travelled, metres
 };
 
 class Robot {
@@ -42,9 +42,9 @@ class Robot {
   Robot(const World &world, RobotOptions options);
 
   // Commands.
-  void setWheelSpeeds(double leftMps, double rightMps);  ///< wheel surface speeds at the nominal radius
+  void setWheelSpeeds(double leftMps, double rightMps);        ///< wheel surface speeds at the nominal radius
   void setWheelDuty(double leftPercent, double rightPercent);  ///< −100..100, as the MD03 driver
-  void setVelocity(double v, double w);  ///< SPEC §7: v_R = v + ω b/2, v_L = v − ω b/2
+  void setVelocity(double v, double w);                        ///< SPEC §7: v_R = v + ω b/2, v_L = v − ω b/2
 
   /// Advances physics by dt (sub-stepped so a wall can never be crossed), then emits
   /// the readings of every sensor that is due.
@@ -113,8 +113,8 @@ class Robot {
   Pose2D odometry_;
   int64_t odoLeft_ = 0, odoRight_ = 0;
   Rng rng_[kStreams];
-  Schedule odometrySchedule_, laserSchedule_, sonarSchedule_, infraredSchedule_, bumperSchedule_, compassSchedule_,
-      gyroSchedule_, accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_;
+  Schedule odometrySchedule_, laserSchedule_, sonarSchedule_, infraredSchedule_, bumperSchedule_, compassSchedule_, gyroSchedule_,
+      accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_;
   bool scheduled_ = true;
   std::vector<SensorReading> queue_;
   std::function<void(const SensorReading &)> sink_;

@@ -10,11 +10,11 @@ namespace cairn::sim {
 
 /// Differential drive body and wheel odometry (SPEC §7).
 struct BodyOptions {
-  double wheelDiameter = 0.1;      ///< nominal D_n, metres
-  double wheelBase = 0.35;         ///< nominal b_n, metres
-  double gearRatio = 30.0;         ///< n
-  double pulsesPerRev = 500.0;     ///< C_e
-  double leftWheelError = 0.002;   ///< systematic: true diameter = nominal · (1 + error)
+  double wheelDiameter = 0.1;     ///< nominal D_n, metres
+  double wheelBase = 0.35;        ///< nominal b_n, metres
+  double gearRatio = 30.0;        ///< n
+  double pulsesPerRev = 500.0;    ///< C_e
+  double leftWheelError = 0.002;  ///< systematic: true diameter = nominal · (1 + error)
   double rightWheelError = -0.002;
   double wheelBaseError = 0.005;   ///< systematic: true base = nominal · (1 + error)
   double slipSigma = 0.001;        /// random: wheel travel noise, metres per √metre travelled
@@ -36,8 +36,8 @@ struct LaserOptions {
   double resolutionDeg = 0.5;
   double maxRange = 20.0;
   double minRange = 0.02;
-  double sigma = 0.01;    ///< range noise, metres
-  double mountX = 0.0;    ///< ahead of the body centre, metres
+  double sigma = 0.01;  ///< range noise, metres
+  double mountX = 0.0;  ///< ahead of the body centre, metres
 };
 
 /// A ring of range sensors; sensor i of n looks at 2π i / n (0 forward, CCW).
@@ -147,7 +147,7 @@ struct SensorSetOptions {
 
 struct OdometryReading {
   double time = 0;
-  double x = 0, y = 0, theta = 0;  ///< dead reckoning from the encoders, nominal geometry
+  double x = 0, y = 0, theta = 0;         ///< dead reckoning from the encoders, nominal geometry
   int64_t leftTicks = 0, rightTicks = 0;  ///< cumulative encoder counts
 };
 struct LaserScan {
@@ -168,7 +168,7 @@ struct BumperReading {
 };
 struct CompassReading {
   double time = 0;
-  double headingDeg = 0;  ///< clockwise from north (world +y), 0..360
+  double headingDeg = 0;          ///< clockwise from north (world +y), 0..360
   double mx = 0, my = 0, mz = 0;  ///< µT: x east, y north
   double fieldStrength = 0;       ///< |m|, µT
 };
@@ -205,7 +205,7 @@ struct PointCloud {
   std::vector<CloudPoint> points;
 };
 
-using SensorReading = std::variant<OdometryReading, LaserScan, RingReading, BumperReading, CompassReading,
-                                   GyroReading, AccelReading, LandmarkReading, BatteryReading, GpsReading, PointCloud>;
+using SensorReading = std::variant<OdometryReading, LaserScan, RingReading, BumperReading, CompassReading, GyroReading,
+                                   AccelReading, LandmarkReading, BatteryReading, GpsReading, PointCloud>;
 
 }  // namespace cairn::sim

@@ -29,8 +29,8 @@ class Simulator {
   const World &world() const { return *world_; }
   World &world() { return *world_; }
 
-  void step();                 ///< one physics step for every robot
-  void run(double seconds);    ///< whole physics steps covering `seconds`
+  void step();               ///< one physics step for every robot
+  void run(double seconds);  ///< whole physics steps covering `seconds`
   double time() const { return time_; }
   const SimulatorOptions &options() const { return options_; }
 

@@ -78,8 +78,7 @@ SimResult<std::vector<Landmark>> World::loadLandmarks(const std::string &path) {
 
 SimResult<World> World::load(const std::string &path, const WorldLoadOptions &options) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return SimResult<World>::failure(path + ": no such world file");
+  if (!std::filesystem::is_regular_file(path, ec)) return SimResult<World>::failure(path + ": no such world file");
   const std::string ext = lowerExtension(path);
   World world;
   if (ext == ".xml") {
@@ -149,8 +148,7 @@ World World::fromLineMap(const maps::LineMap &map) {
   const auto [dx, dy] = map.cornerFrameOffset();
   std::vector<WallSegment> walls;
   walls.reserve(map.segments().size());
-  for (const auto &s : map.segments())
-    walls.push_back({s.start.x + dx, s.start.y + dy, s.end.x + dx, s.end.y + dy});
+  for (const auto &s : map.segments()) walls.push_back({s.start.x + dx, s.start.y + dy, s.end.x + dx, s.end.y + dy});
   return fromSegments(std::move(walls));
 }
 

@@ -49,7 +49,7 @@ struct MagneticZone {
 
 struct WallContact {
   double distance = std::numeric_limits<double>::infinity();  ///< metres; infinity: nothing near
-  double direction = 0.0;                                      ///< world angle towards the wall
+  double direction = 0.0;                                     ///< world angle towards the wall
 };
 
 /// How a floor plan becomes a grid (core/maps' automatic grid), and how high walls are.

@@ -9,4 +9,4 @@ double normalQuantile(double probability);
 /// x such that P(χ²_dof ≤ x) = probability; e.g. (2, 0.95) → 5.99, (3, 0.95) → 7.81.
 double chiSquareQuantile(int dof, double probability);
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

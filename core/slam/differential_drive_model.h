@@ -10,35 +10,35 @@
 namespace cairn::slam {
 
 struct MotionNoiseOptions {
-    double distanceVariancePerMetre = 0.002;   ///< var(Δs) per metre driven [m²/m]
-    double headingVariancePerRadian = 0.004;   ///< var(Δθ) per radian turned [rad²/rad]
-    double headingVariancePerMetre = 0.002;    ///< var(Δθ) per metre driven [rad²/m]
-    double distanceVariancePerSecond = 0.0;    ///< time floor for var(Δs) [m²/s]
-    double headingVariancePerSecond = 0.0;     ///< time floor for var(Δθ) [rad²/s]
+  double distanceVariancePerMetre = 0.002;  ///< var(Δs) per metre driven [m²/m]
+  double headingVariancePerRadian = 0.004;  ///< var(Δθ) per radian turned [rad²/rad]
+  double headingVariancePerMetre = 0.002;   ///< var(Δθ) per metre driven [rad²/m]
+  double distanceVariancePerSecond = 0.0;   ///< time floor for var(Δs) [m²/s]
+  double headingVariancePerSecond = 0.0;    ///< time floor for var(Δθ) [rad²/s]
 };
 
 class DifferentialDriveModel {
-public:
-    using Pose = Eigen::Vector3d;
+ public:
+  using Pose = Eigen::Vector3d;
 
-    struct Jacobians {
-        Eigen::Matrix3d Fx;                  ///< ∂x'/∂x
-        Eigen::Matrix<double, 3, 2> Fu;      ///< ∂x'/∂(Δs, Δθ)
-    };
+  struct Jacobians {
+    Eigen::Matrix3d Fx;              ///< ∂x'/∂x
+    Eigen::Matrix<double, 3, 2> Fu;  ///< ∂x'/∂(Δs, Δθ)
+  };
 
-    explicit DifferentialDriveModel(MotionNoiseOptions options = {}) : options_(options) {}
+  explicit DifferentialDriveModel(MotionNoiseOptions options = {}) : options_(options) {}
 
-    const MotionNoiseOptions &options() const { return options_; }
+  const MotionNoiseOptions &options() const { return options_; }
 
-    static Pose predict(const Pose &pose, const OdometryIncrement &u);
-    static Jacobians jacobians(const Pose &pose, const OdometryIncrement &u);
-    /// Covariance of (Δs, Δθ) for this increment.
-    Eigen::Matrix2d incrementCovariance(const OdometryIncrement &u) const;
-    /// F_u Q F_uᵀ: the noise the prediction adds to the robot's pose block.
-    Eigen::Matrix3d poseNoise(const Pose &pose, const OdometryIncrement &u) const;
+  static Pose predict(const Pose &pose, const OdometryIncrement &u);
+  static Jacobians jacobians(const Pose &pose, const OdometryIncrement &u);
+  /// Covariance of (Δs, Δθ) for this increment.
+  Eigen::Matrix2d incrementCovariance(const OdometryIncrement &u) const;
+  /// F_u Q F_uᵀ: the noise the prediction adds to the robot's pose block.
+  Eigen::Matrix3d poseNoise(const Pose &pose, const OdometryIncrement &u) const;
 
-private:
-    MotionNoiseOptions options_;
+ private:
+  MotionNoiseOptions options_;
 };
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

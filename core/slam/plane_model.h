@@ -8,33 +8,33 @@
 namespace cairn::slam {
 
 class PlaneModel {
-public:
-    static constexpr int MeasurementDim = 3;
-    static constexpr int FeatureDim = 3;
-    using Measurement = Eigen::Vector3d; ///< (ρ_L, θ_L, φ_L) in the robot frame
-    using Feature = Eigen::Vector3d;     ///< (ρ, θ, φ) in the global frame
+ public:
+  static constexpr int MeasurementDim = 3;
+  static constexpr int FeatureDim = 3;
+  using Measurement = Eigen::Vector3d;  ///< (ρ_L, θ_L, φ_L) in the robot frame
+  using Feature = Eigen::Vector3d;      ///< (ρ, θ, φ) in the global frame
 
-    struct Prediction {
-        Measurement z;
-        Eigen::Matrix3d Hr;
-        Eigen::Matrix3d Hf;
-        bool flipped = false;
-    };
-    struct Inverse {
-        Feature feature;
-        Eigen::Matrix3d Gr;
-        Eigen::Matrix3d Gz;
-    };
+  struct Prediction {
+    Measurement z;
+    Eigen::Matrix3d Hr;
+    Eigen::Matrix3d Hf;
+    bool flipped = false;
+  };
+  struct Inverse {
+    Feature feature;
+    Eigen::Matrix3d Gr;
+    Eigen::Matrix3d Gz;
+  };
 
-    explicit PlaneModel(double sensorHeight = 0.0) : sensorHeight_(sensorHeight) {}
-    double sensorHeight() const { return sensorHeight_; }
+  explicit PlaneModel(double sensorHeight = 0.0) : sensorHeight_(sensorHeight) {}
+  double sensorHeight() const { return sensorHeight_; }
 
-    Prediction predict(const Eigen::Vector3d &robot, const Feature &plane) const;
-    Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z) const;
-    static Measurement residual(const Measurement &z, const Measurement &predicted);
+  Prediction predict(const Eigen::Vector3d &robot, const Feature &plane) const;
+  Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z) const;
+  static Measurement residual(const Measurement &z, const Measurement &predicted);
 
-private:
-    double sensorHeight_;
+ private:
+  double sensorHeight_;
 };
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

@@ -13,25 +13,22 @@
 namespace cairn::slam {
 
 /// a ⊕ b: pose b, given in the frame of pose a, in a's parent frame.
-inline Eigen::Vector3d composePoses(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-{
-    const double c = std::cos(a.z()), s = std::sin(a.z());
-    return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), normaliseAngle(a.z() + b.z())};
+inline Eigen::Vector3d composePoses(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  return {a.x() + c * b.x() - s * b.y(), a.y() + s * b.x() + c * b.y(), normaliseAngle(a.z() + b.z())};
 }
 
 /// a⁻¹: the parent frame's origin seen from pose a.
-inline Eigen::Vector3d invertPose(const Eigen::Vector3d &a)
-{
-    const double c = std::cos(a.z()), s = std::sin(a.z());
-    return {-c * a.x() - s * a.y(), s * a.x() - c * a.y(), normaliseAngle(-a.z())};
+inline Eigen::Vector3d invertPose(const Eigen::Vector3d &a) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  return {-c * a.x() - s * a.y(), s * a.x() - c * a.y(), normaliseAngle(-a.z())};
 }
 
 /// a⁻¹ ⊕ b (b ⊖ a): pose b seen from pose a.
-inline Eigen::Vector3d relativePose(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-{
-    const double c = std::cos(a.z()), s = std::sin(a.z());
-    const double dx = b.x() - a.x(), dy = b.y() - a.y();
-    return {c * dx + s * dy, -s * dx + c * dy, normaliseAngle(b.z() - a.z())};
+inline Eigen::Vector3d relativePose(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+  const double c = std::cos(a.z()), s = std::sin(a.z());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  return {c * dx + s * dy, -s * dx + c * dy, normaliseAngle(b.z() - a.z())};
 }
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

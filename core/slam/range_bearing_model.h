@@ -7,27 +7,27 @@
 namespace cairn::slam {
 
 class RangeBearingModel {
-public:
-    static constexpr int MeasurementDim = 2;
-    static constexpr int FeatureDim = 2;
-    using Measurement = Eigen::Vector2d; ///< (range, bearing)
-    using Feature = Eigen::Vector2d;     ///< (x, y) in the global frame
+ public:
+  static constexpr int MeasurementDim = 2;
+  static constexpr int FeatureDim = 2;
+  using Measurement = Eigen::Vector2d;  ///< (range, bearing)
+  using Feature = Eigen::Vector2d;      ///< (x, y) in the global frame
 
-    struct Prediction {
-        Measurement z;
-        Eigen::Matrix<double, 2, 3> Hr; ///< ∂h/∂robot
-        Eigen::Matrix2d Hf;             ///< ∂h/∂feature
-    };
-    struct Inverse {
-        Feature feature;
-        Eigen::Matrix<double, 2, 3> Gr; ///< ∂g/∂robot
-        Eigen::Matrix2d Gz;             ///< ∂g/∂z
-    };
+  struct Prediction {
+    Measurement z;
+    Eigen::Matrix<double, 2, 3> Hr;  ///< ∂h/∂robot
+    Eigen::Matrix2d Hf;              ///< ∂h/∂feature
+  };
+  struct Inverse {
+    Feature feature;
+    Eigen::Matrix<double, 2, 3> Gr;  ///< ∂g/∂robot
+    Eigen::Matrix2d Gz;              ///< ∂g/∂z
+  };
 
-    static Prediction predict(const Eigen::Vector3d &robot, const Feature &point);
-    static Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z);
-    /// z − ẑ with the bearing normalised.
-    static Measurement residual(const Measurement &z, const Measurement &predicted);
+  static Prediction predict(const Eigen::Vector3d &robot, const Feature &point);
+  static Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z);
+  /// z − ẑ with the bearing normalised.
+  static Measurement residual(const Measurement &z, const Measurement &predicted);
 };
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

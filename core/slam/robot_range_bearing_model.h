@@ -7,18 +7,18 @@
 namespace cairn::slam {
 
 class RobotRangeBearingModel {
-public:
-    static constexpr int MeasurementDim = 2;
-    using Measurement = Eigen::Vector2d; ///< (range, bearing)
+ public:
+  static constexpr int MeasurementDim = 2;
+  using Measurement = Eigen::Vector2d;  ///< (range, bearing)
 
-    struct Prediction {
-        Measurement z;
-        Eigen::Matrix<double, 2, 3> Hobserver; ///< ∂h/∂(observing robot)
-        Eigen::Matrix<double, 2, 3> Htarget;   ///< ∂h/∂(observed robot); θ column is zero
-    };
+  struct Prediction {
+    Measurement z;
+    Eigen::Matrix<double, 2, 3> Hobserver;  ///< ∂h/∂(observing robot)
+    Eigen::Matrix<double, 2, 3> Htarget;    ///< ∂h/∂(observed robot); θ column is zero
+  };
 
-    static Prediction predict(const Eigen::Vector3d &observer, const Eigen::Vector3d &target);
-    static Measurement residual(const Measurement &z, const Measurement &predicted);
+  static Prediction predict(const Eigen::Vector3d &observer, const Eigen::Vector3d &target);
+  static Measurement residual(const Measurement &z, const Measurement &predicted);
 };
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

@@ -11,39 +11,39 @@
 namespace cairn::slam {
 
 struct PointObservation {
-    Eigen::Vector2d z;      ///< (range [m], bearing [rad])
-    Eigen::Matrix2d noise;  ///< R
-    int signature = -1;     ///< landmark ID (barcode) when known, −1 otherwise
+  Eigen::Vector2d z;      ///< (range [m], bearing [rad])
+  Eigen::Matrix2d noise;  ///< R
+  int signature = -1;     ///< landmark ID (barcode) when known, −1 otherwise
 };
 
 struct RobotObservation {
-    int targetRobot = -1;   ///< ID of the robot that was seen
-    Eigen::Vector2d z;      ///< (range, bearing)
-    Eigen::Matrix2d noise;
+  int targetRobot = -1;  ///< ID of the robot that was seen
+  Eigen::Vector2d z;     ///< (range, bearing)
+  Eigen::Matrix2d noise;
 };
 
 struct LineObservation {
-    Eigen::Vector2d z;      ///< (ρ_L, α_L) in the robot frame
-    Eigen::Matrix2d noise;  ///< covariance of the line fit
-    LineSegment segment;    ///< end points in the robot frame
+  Eigen::Vector2d z;      ///< (ρ_L, α_L) in the robot frame
+  Eigen::Matrix2d noise;  ///< covariance of the line fit
+  LineSegment segment;    ///< end points in the robot frame
 };
 
 struct PlaneObservation {
-    Eigen::Vector3d z;      ///< (ρ_L, θ_L, φ_L)
-    Eigen::Matrix3d noise;
-    /// Convex polygon of the inliers in the sensor frame (PlaneExtractor's boundary); empty
-    /// = extent unknown, then only the χ² gate decides.
-    std::vector<Eigen::Vector3d> boundary = {};
+  Eigen::Vector3d z;  ///< (ρ_L, θ_L, φ_L)
+  Eigen::Matrix3d noise;
+  /// Convex polygon of the inliers in the sensor frame (PlaneExtractor's boundary); empty
+  /// = extent unknown, then only the χ² gate decides.
+  std::vector<Eigen::Vector3d> boundary = {};
 };
 
 /// What happened to one batch of observations.
 struct ObservationOutcome {
-    int matched = 0;        ///< used in the update
-    int augmented = 0;      ///< became new map features
-    int tentative = 0;      ///< queued or counted towards the validation gate
-    int rejected = 0;       ///< failed the χ² gate / ambiguous / unknown robot
-    bool updateFailed = false;
-    bool recovered = false; ///< the observing robot's covariance was inflated
+  int matched = 0;    ///< used in the update
+  int augmented = 0;  ///< became new map features
+  int tentative = 0;  ///< queued or counted towards the validation gate
+  int rejected = 0;   ///< failed the χ² gate / ambiguous / unknown robot
+  bool updateFailed = false;
+  bool recovered = false;  ///< the observing robot's covariance was inflated
 };
 
-} // namespace cairn::slam
+}  // namespace cairn::slam

@@ -23,7 +23,9 @@ QVariant flag(bool on) { return qint64{on ? 1 : 0}; }
 
 // The typed rows of report_rows.h as their table's values, in the column order of its
 // description (sensor_tables.cpp); insertAll checks the count.
-QVariantList values(const OdometryRow &r) { return {real(r.x), real(r.y), real(r.theta), real(r.v), real(r.w), real(r.deviceTimeS)}; }
+QVariantList values(const OdometryRow &r) {
+  return {real(r.x), real(r.y), real(r.theta), real(r.v), real(r.w), real(r.deviceTimeS)};
+}
 QVariantList values(const EncoderRow &r) { return {r.leftTicks, r.rightTicks}; }
 QVariantList values(const LaserScanRow &r) {
   return {r.angleMin, r.angleStep, count(r.ranges.size()), blob(r.ranges), real(r.maxRange), flag(r.complete)};
@@ -31,7 +33,9 @@ QVariantList values(const LaserScanRow &r) {
 QVariantList values(const UltrasonicRow &r) { return {count(r.echoUs.size()), blob(r.echoUs), blob(r.ranges), r.speedOfSound}; }
 QVariantList values(const InfraredRow &r) { return {count(r.ranges.size()), blob(r.ranges)}; }
 QVariantList values(const BumperRow &r) { return {r.sensorCount, r.pressedMask}; }
-QVariantList values(const CompassRow &r) { return {real(r.headingDeg), real(r.mx), real(r.my), real(r.mz), real(r.field), flag(r.accepted)}; }
+QVariantList values(const CompassRow &r) {
+  return {real(r.headingDeg), real(r.mx), real(r.my), real(r.mz), real(r.field), flag(r.accepted)};
+}
 QVariantList values(const ImuRow &r) {
   return {real(r.deviceTimeS), real(r.ax), real(r.ay), real(r.az), real(r.gx), real(r.gy), real(r.gz)};
 }
@@ -122,7 +126,10 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
       const ReportStamp &s = stampOf(i);
       const QVariantList v = valuesOf(i);
       if (v.size() != columns - 4) {
-        error = QStringLiteral("%1: a row has %2 values for %3 columns").arg(QLatin1String(table.name)).arg(v.size()).arg(columns - 4);
+        error = QStringLiteral("%1: a row has %2 values for %3 columns")
+                    .arg(QLatin1String(table.name))
+                    .arg(v.size())
+                    .arg(columns - 4);
         return false;
       }
       q.bindValue(base, s.sessionId);
@@ -136,8 +143,9 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
   auto typed = [&](const char *name, const auto &rows, auto valuesOf) -> bool {
     if (rows.empty()) return true;
     const SensorTable *table = sensor_tables::find(QLatin1String(name));
-    return insertRows(*table, rows.size(), [&](std::size_t i) -> const ReportStamp & { return rows[i].stamp; },
-                      [&](std::size_t i) { return valuesOf(rows[i]); });
+    return insertRows(
+        *table, rows.size(), [&](std::size_t i) -> const ReportStamp & { return rows[i].stamp; },
+        [&](std::size_t i) { return valuesOf(rows[i]); });
   };
   auto plain = [](const auto &r) { return values(r); };
 
@@ -167,8 +175,9 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
     for (const SensorRow &r : b.sensorRows)
       if (r.table == &table) rows.push_back(&r);
     if (rows.empty()) continue;
-    ok = insertRows(table, rows.size(), [&](std::size_t i) -> const ReportStamp & { return rows[i]->stamp; },
-                    [&](std::size_t i) { return rows[i]->values; });
+    ok = insertRows(
+        table, rows.size(), [&](std::size_t i) -> const ReportStamp & { return rows[i]->stamp; },
+        [&](std::size_t i) { return rows[i]->values; });
   }
   return ok ? QString() : error;
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Writes a ReportBatch in one transaction with prepared statements kept between
-// batches. The report tables' statements come from their descriptions (sensor_tables.h). Used by the writer thread, the importers and the benchmark.
-// Thread affinity: the thread of its connection.
+// batches. The report tables' statements come from their descriptions (sensor_tables.h). Used by the writer thread, the importers
+// and the benchmark. Thread affinity: the thread of its connection.
 
 #include "store/report_batch.h"
 #include "store/store_connection.h"

@@ -1,6 +1,5 @@
 #include "store/carmen_importer.h"
 
-
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -71,7 +70,10 @@ struct LogLine {
   /// "FILE:LINE", built only for a message.
   QString where() const { return QStringLiteral("%1:%2").arg(path).arg(lineNo); }
   QString notANumber(const QList<QByteArray> &parts, qsizetype bad) const {
-    return QStringLiteral("%1: field %2 '%3' is not a number").arg(where()).arg(bad + 1).arg(QString::fromUtf8(parts[bad].left(40)));
+    return QStringLiteral("%1: field %2 '%3' is not a number")
+        .arg(where())
+        .arg(bad + 1)
+        .arg(QString::fromUtf8(parts[bad].left(40)));
   }
 };
 
@@ -84,9 +86,14 @@ QString importFlaser(const LogLine &line, const QList<QByteArray> &parts) {
   qsizetype bad = 0;
   bool ok = parts.size() >= 2;
   const int n = ok ? parts[1].toInt(&ok) : 0;
-  if (!ok || n <= 0) return QStringLiteral("%1: FLASER needs a range count, found '%2'").arg(line.where(), QString::fromUtf8(parts.value(1)));
+  if (!ok || n <= 0)
+    return QStringLiteral("%1: FLASER needs a range count, found '%2'").arg(line.where(), QString::fromUtf8(parts.value(1)));
   if (parts.size() != n + 11)
-    return QStringLiteral("%1: FLASER with %2 ranges needs %3 fields, found %4").arg(line.where()).arg(n).arg(n + 11).arg(parts.size());
+    return QStringLiteral("%1: FLASER with %2 ranges needs %3 fields, found %4")
+        .arg(line.where())
+        .arg(n)
+        .arg(n + 11)
+        .arg(parts.size());
   if (!parseNumbers(parts, 2, n + 7, &numbers, &bad)) return line.notANumber(parts, bad);
   const double t = numbers[static_cast<std::size_t>(n + 6)];
   LaserScanRow scan;
@@ -126,8 +133,9 @@ QString importOdom(const LogLine &line, const QList<QByteArray> &parts) {
   r.theta = numbers[2];
   r.v = numbers[3];
   r.w = numbers[4];
-  if (QString error = import.logReport(line.robot, "DeadReckoningData", {{"x", {r.x}}, {"y", {r.y}}, {"theta", {r.theta}}, {"v", {r.v}}, {"w", {r.w}}},
-                                       numbers[6]);
+  if (QString error =
+          import.logReport(line.robot, "DeadReckoningData",
+                           {{"x", {r.x}}, {"y", {r.y}}, {"theta", {r.theta}}, {"v", {r.v}}, {"w", {r.w}}}, numbers[6]);
       !error.isEmpty())
     return QStringLiteral("%1: %2").arg(line.where(), error);
   import.batch().odometry.push_back(r);
@@ -150,10 +158,10 @@ QString addCarmenRobot(const QString &base, DatasetImport &import, DatasetRobot 
   RobotRecord record;
   record.name = QStringLiteral("carmen %1").arg(base);
   record.networkId = 1;
-  return import.addRobot(record, datasetLayout(QStringLiteral("carmen-robot")),
-                         {{QStringLiteral("laser"), QStringLiteral("front laser")},
-                          {QStringLiteral("odometry"), QStringLiteral("odometry")}},
-                         &robot);
+  return import.addRobot(
+      record, datasetLayout(QStringLiteral("carmen-robot")),
+      {{QStringLiteral("laser"), QStringLiteral("front laser")}, {QStringLiteral("odometry"), QStringLiteral("odometry")}},
+      &robot);
 }
 
 // Every line in turn: FLASER and ODOM become rows, PARAM goes into params, the rest is
@@ -161,7 +169,8 @@ QString addCarmenRobot(const QString &base, DatasetImport &import, DatasetRobot 
 QString importLines(GzLineReader &reader, const QString &path, DatasetRobot &robot, DatasetImport &import, QJsonObject &params,
                     qint64 &lineNo) {
   std::vector<double> numbers;
-  LogLine current{path, 0, import, robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")), numbers};
+  LogLine current{path,   0, import, robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")),
+                  numbers};
   QByteArray line;
   while (reader.next(&line)) {
     current.lineNo = ++lineNo;

@@ -36,8 +36,8 @@ IdResult Catalog::ensureRobot(const RobotRecord &r) {
   IdResult made = insertReturningId(
       QStringLiteral("INSERT INTO robots (network_id, name, robot_class, kinematics, parameters_json, model_ref) "
                      "VALUES (?, ?, ?, ?, ?, ?)"),
-      {r.networkId > 0 ? QVariant(r.networkId) : QVariant(QMetaType(QMetaType::LongLong)), r.name, r.robotClass,
-       r.kinematics, compactJson(r.parameters), r.modelRef.isEmpty() ? QVariant(QMetaType(QMetaType::QString)) : QVariant(r.modelRef)});
+      {r.networkId > 0 ? QVariant(r.networkId) : QVariant(QMetaType(QMetaType::LongLong)), r.name, r.robotClass, r.kinematics,
+       compactJson(r.parameters), r.modelRef.isEmpty() ? QVariant(QMetaType(QMetaType::QString)) : QVariant(r.modelRef)});
   if (!made.ok()) made.error = QStringLiteral("cannot add robot '%1': %2").arg(r.name, made.error);
   return made;
 }
@@ -46,15 +46,17 @@ IdResult Catalog::ensureSensor(qint64 robotId, const QString &sensorType, const 
   IdResult found = findId(QStringLiteral("SELECT id FROM sensors WHERE robot_id = ? AND name = ?"), {robotId, name});
   if (!found.ok() || found.id) return found;
   IdResult made = insertReturningId(
-      QStringLiteral("INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+      QStringLiteral(
+          "INSERT INTO sensors (robot_id, sensor_type, name, x, y, z, roll, pitch, yaw) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"),
       {robotId, sensorType, name, m.x, m.y, m.z, m.roll, m.pitch, m.yaw});
   if (!made.ok()) made.error = QStringLiteral("cannot add sensor '%1' of robot %2: %3").arg(name).arg(robotId).arg(made.error);
   return made;
 }
 
 IdResult Catalog::createSession(const QString &name, const QString &source, double startedAtS, const QString &notes) {
-  IdResult made = insertReturningId(
-      QStringLiteral("INSERT INTO sessions (name, source, started_at_s, notes) VALUES (?, ?, ?, ?)"), {name, source, startedAtS, notes.isNull() ? QStringLiteral("") : notes});
+  IdResult made =
+      insertReturningId(QStringLiteral("INSERT INTO sessions (name, source, started_at_s, notes) VALUES (?, ?, ?, ?)"),
+                        {name, source, startedAtS, notes.isNull() ? QStringLiteral("") : notes});
   if (!made.ok()) made.error = QStringLiteral("cannot create session '%1': %2").arg(name, made.error);
   return made;
 }
@@ -78,7 +80,8 @@ QString Catalog::setSessionSpan(qint64 sessionId, double startedAtS, double ende
 
 IdResult Catalog::storeLayout(const ProtocolLayout &layout, double storedAtS) {
   const QString name = QString::fromStdString(layout.name);
-  IdResult found = findId(QStringLiteral("SELECT id FROM protocol_layouts WHERE name = ? AND version = ?"), {name, layout.version});
+  IdResult found =
+      findId(QStringLiteral("SELECT id FROM protocol_layouts WHERE name = ? AND version = ?"), {name, layout.version});
   if (!found.ok() || found.id) return found;
   return insertReturningId(
       QStringLiteral("INSERT INTO protocol_layouts (name, version, layout_json, stored_at_s) VALUES (?, ?, ?, ?)"),
@@ -107,15 +110,17 @@ QString Catalog::saveModuleSettings(const ModuleSettingsChange &c) {
   }
   if (error.isEmpty()) {
     QSqlQuery q(db);
-    q.prepare(QStringLiteral("INSERT INTO module_settings (robot_id, module, module_name, settings_json, changed_at_s, changed_by) "
-                             "VALUES (?, ?, ?, ?, ?, ?)"));
+    q.prepare(
+        QStringLiteral("INSERT INTO module_settings (robot_id, module, module_name, settings_json, changed_at_s, changed_by) "
+                       "VALUES (?, ?, ?, ?, ?, ?)"));
     for (const QVariant &v : QVariantList{c.robotId, c.module, c.moduleName, json, c.changedAtS, c.changedBy}) q.addBindValue(v);
     if (!q.exec()) error = q.lastError().text();
   }
   if (error.isEmpty()) {
     QSqlQuery q(db);
-    q.prepare(QStringLiteral("INSERT INTO module_settings_history (robot_id, module, module_name, settings_json, changed_at_s, "
-                             "changed_by, session_id) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+    q.prepare(
+        QStringLiteral("INSERT INTO module_settings_history (robot_id, module, module_name, settings_json, changed_at_s, "
+                       "changed_by, session_id) VALUES (?, ?, ?, ?, ?, ?, ?)"));
     for (const QVariant &v : QVariantList{c.robotId, c.module, c.moduleName, json, c.changedAtS, c.changedBy,
                                           c.sessionId ? QVariant(c.sessionId) : QVariant(QMetaType(QMetaType::LongLong))})
       q.addBindValue(v);

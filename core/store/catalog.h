@@ -21,12 +21,12 @@ struct IdResult {
 };
 
 struct RobotRecord {
-  QString name;              ///< unique, e.g. "robot 3" or "mrclam6 robot 1"
-  int networkId = 0;         ///< radio ID 1–255; 0: none (a dataset robot)
+  QString name;       ///< unique, e.g. "robot 3" or "mrclam6 robot 1"
+  int networkId = 0;  ///< radio ID 1–255; 0: none (a dataset robot)
   QString robotClass = QStringLiteral("ground");
   QString kinematics = QStringLiteral("differential");
-  QJsonObject parameters;    ///< physical parameters: wheel base, mass, size, …
-  QString modelRef;          ///< 3D model file or resource
+  QJsonObject parameters;  ///< physical parameters: wheel base, mass, size, …
+  QString modelRef;        ///< 3D model file or resource
 };
 
 struct SensorMount {

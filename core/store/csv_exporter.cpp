@@ -23,18 +23,18 @@ QByteArray csvField(const QString &text) {
   return '"' + quoted.toUtf8() + '"';
 }
 
-
 }  // namespace
 
 QString CsvExporter::exportTable(StoreConnection &connection, const QString &table, QIODevice &out, qint64 *rows) {
   if (rows) *rows = 0;
   if (!Schema::tables().contains(table))
-    return QStringLiteral("'%1' is not a table of the Cairn schema; tables: %2").arg(table, Schema::tables().join(QStringLiteral(", ")));
+    return QStringLiteral("'%1' is not a table of the Cairn schema; tables: %2")
+        .arg(table, Schema::tables().join(QStringLiteral(", ")));
   QSqlQuery q(connection.database());
   q.setForwardOnly(true);
-  const QString order = table == QLatin1String("module_settings") ? QStringLiteral("robot_id, module")
-                      : table == QLatin1String("schema_version")  ? QStringLiteral("version")
-                                                                  : QStringLiteral("id");
+  const QString order = table == QLatin1String("module_settings")  ? QStringLiteral("robot_id, module")
+                        : table == QLatin1String("schema_version") ? QStringLiteral("version")
+                                                                   : QStringLiteral("id");
   // A report table lists its columns as its description does (sensor_tables.h); the others all of theirs.
   const SensorTable *described = sensor_tables::find(table);
   const QString columns = described ? described->selectColumns().join(QStringLiteral(", ")) : QStringLiteral("*");
@@ -52,7 +52,8 @@ QString CsvExporter::exportTable(StoreConnection &connection, const QString &tab
       const QVariant v = q.value(c);
       if (v.isNull()) continue;
       if (v.typeId() == QMetaType::QByteArray) {
-        line += described && described->isFloatArray(record.fieldName(c)) ? floatBlobToText(v.toByteArray()).toUtf8() : v.toByteArray().toHex();
+        line += described && described->isFloatArray(record.fieldName(c)) ? floatBlobToText(v.toByteArray()).toUtf8()
+                                                                          : v.toByteArray().toHex();
       } else if (v.typeId() == QMetaType::Double) {
         line += QByteArray::number(v.toDouble(), 'g', QLocale::FloatingPointShortest);
       } else {

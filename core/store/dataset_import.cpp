@@ -43,7 +43,8 @@ DatasetImport::DatasetImport(StoreConnection &connection, ImportSummary *summary
       first_(std::numeric_limits<double>::infinity()),
       last_(-std::numeric_limits<double>::infinity()) {}
 
-ImportSummary DatasetImport::run(StoreConnection &connection, const QString &link, const std::function<QString(DatasetImport &)> &body) {
+ImportSummary DatasetImport::run(StoreConnection &connection, const QString &link,
+                                 const std::function<QString(DatasetImport &)> &body) {
   ImportSummary summary;
   QSqlDatabase db = connection.database();
   if (!db.transaction()) {
@@ -104,8 +105,11 @@ void DatasetImport::span(double timeS) {
 
 QString DatasetImport::logPacket(const DatasetRobot &robot, const PacketLayout &layout, const FieldInputs &values, double timeS) {
   const EncodedPayload payload = encodePayload(layout, values);
-  if (!payload.ok()) return QStringLiteral("%1 of robot %2 cannot be encoded: %3")
-                                .arg(QString::fromStdString(layout.name)).arg(robot.networkId).arg(QString::fromStdString(payload.error));
+  if (!payload.ok())
+    return QStringLiteral("%1 of robot %2 cannot be encoded: %3")
+        .arg(QString::fromStdString(layout.name))
+        .arg(robot.networkId)
+        .arg(QString::fromStdString(payload.error));
   const std::vector<uint8_t> frame =
       buildFrame(PacketKind::Report, frame::kConsoleId, static_cast<uint8_t>(robot.networkId), layout.type, payload.bytes);
   RawPacketRow row;
@@ -124,7 +128,8 @@ QString DatasetImport::logPacket(const DatasetRobot &robot, const PacketLayout &
 QString DatasetImport::logReport(const DatasetRobot &robot, std::string_view packet, const FieldInputs &values, double timeS) {
   const PacketLayout *layout = robot.layout->findByName(packet);
   if (!layout || layout->kind != PacketKind::Report)
-    return QStringLiteral("layout '%1' has no report %2").arg(QString::fromStdString(robot.layout->name), QString::fromUtf8(packet.data(), static_cast<qsizetype>(packet.size())));
+    return QStringLiteral("layout '%1' has no report %2")
+        .arg(QString::fromStdString(robot.layout->name), QString::fromUtf8(packet.data(), static_cast<qsizetype>(packet.size())));
   return logPacket(robot, *layout, values, timeS);
 }
 
@@ -143,7 +148,8 @@ QString DatasetImport::logLaserScan(DatasetRobot &robot, double timeS, double an
   const std::size_t perFragment = (frame::kMaxPayload - header) / range->elementSize();
   const double reach = rawRange(range->type).second * range->scale;
   const std::size_t fragments = (ranges.size() + perFragment - 1) / perFragment;
-  if (fragments == 0 || fragments > 255) return QStringLiteral("a scan of %1 ranges does not fit the laser packets").arg(ranges.size());
+  if (fragments == 0 || fragments > 255)
+    return QStringLiteral("a scan of %1 ranges does not fit the laser packets").arg(ranges.size());
   const double scanId = robot.nextScanId++;
   for (std::size_t f = 0; f < fragments; ++f) {
     std::vector<double> part;

@@ -73,7 +73,8 @@ class DatasetImport {
   QString logReport(const DatasetRobot &robot, std::string_view packet, const FieldInputs &values, double timeS);
   /// A scan as the laser data fragments of the robot's layout (ranges in metres; no
   /// return, a NaN or a range beyond the wire's reach goes as 0 = no return).
-  QString logLaserScan(DatasetRobot &robot, double timeS, double angleMinRad, double angleStepRad, const std::vector<float> &ranges);
+  QString logLaserScan(DatasetRobot &robot, double timeS, double angleMinRad, double angleStepRad,
+                       const std::vector<float> &ranges);
   QString flushIfFull();
 
  private:

@@ -10,10 +10,10 @@
 namespace cairn {
 
 struct ImportSummary {
-  QString error;                   ///< the import was rolled back: nothing of it is stored
+  QString error;  ///< the import was rolled back: nothing of it is stored
   qint64 sessionId = 0;
-  QMap<QString, qint64> rows;      ///< table → rows stored
-  QMap<QString, qint64> skipped;   ///< record kind → records not stored (unknown kinds)
+  QMap<QString, qint64> rows;     ///< table → rows stored
+  QMap<QString, qint64> skipped;  ///< record kind → records not stored (unknown kinds)
 
   bool ok() const { return error.isEmpty(); }
   QString toText() const {

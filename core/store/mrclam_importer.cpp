@@ -1,6 +1,5 @@
 #include "store/mrclam_importer.h"
 
-
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -19,7 +18,8 @@ namespace {
 // whitespace. Calls `row` for each; stops with "FILE:LINE: …" at the first bad line.
 QString readTable(const QString &path, int columns, const std::function<QString(const double *)> &row) {
   QFile file(path);
-  if (!file.open(QIODevice::ReadOnly | QIODevice::Text)) return QStringLiteral("%1: cannot open: %2").arg(path, file.errorString());
+  if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
+    return QStringLiteral("%1: cannot open: %2").arg(path, file.errorString());
   double values[8];
   qint64 lineNo = 0;
   while (!file.atEnd()) {
@@ -30,11 +30,16 @@ QString readTable(const QString &path, int columns, const std::function<QString(
     const QList<QByteArray> parts = text.simplified().split(' ');
     if (parts.size() != columns)
       return QStringLiteral("%1:%2: expected %3 numbers, found %4: '%5'")
-          .arg(path).arg(lineNo).arg(columns).arg(parts.size()).arg(QString::fromUtf8(text.left(80)));
+          .arg(path)
+          .arg(lineNo)
+          .arg(columns)
+          .arg(parts.size())
+          .arg(QString::fromUtf8(text.left(80)));
     for (int i = 0; i < columns; ++i) {
       bool ok = false;
       values[i] = parts[i].toDouble(&ok);
-      if (!ok) return QStringLiteral("%1:%2: '%3' is not a number").arg(path).arg(lineNo).arg(QString::fromUtf8(parts[i].left(40)));
+      if (!ok)
+        return QStringLiteral("%1:%2: '%3' is not a number").arg(path).arg(lineNo).arg(QString::fromUtf8(parts[i].left(40)));
     }
     if (QString error = row(values); !error.isEmpty()) return QStringLiteral("%1:%2: %3").arg(path).arg(lineNo).arg(error);
   }
@@ -92,7 +97,7 @@ QString MrclamImporter::importBarcodes(const QDir &dir, const QHash<int, Dataset
     barcodeInsert.bindValue(1, subject);
     barcodeInsert.bindValue(2, barcode);
     barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].id)
-                                                                         : QVariant(QMetaType(QMetaType::LongLong)));
+                                                                          : QVariant(QMetaType(QMetaType::LongLong)));
     if (!barcodeInsert.exec()) return barcodeInsert.lastError().text();
     import.counted(QStringLiteral("barcodes"));
     return {};
@@ -102,7 +107,8 @@ QString MrclamImporter::importBarcodes(const QDir &dir, const QHash<int, Dataset
 QString MrclamImporter::importLandmarks(const QDir &dir, DatasetImport &import) {
   const qint64 sessionId = import.sessionId();
   QSqlQuery landmarkInsert(connection_.database());
-  landmarkInsert.prepare(QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
+  landmarkInsert.prepare(
+      QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
   return readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
     landmarkInsert.bindValue(0, sessionId);
     landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
@@ -144,7 +150,10 @@ QString MrclamImporter::importRobotLogs(const QDir &dir, int n, const DatasetRob
       batch.rangeBearing.push_back(r);
       import.counted(QStringLiteral("range_bearing"));
       if (QString e = import.logReport(robot, "RangeBearingData",
-                                       {{"barcode", {double(r.barcode)}}, {"subject", {double(r.subject)}}, {"range", {r.rangeM}}, {"bearing", {r.bearingRad}}},
+                                       {{"barcode", {double(r.barcode)}},
+                                        {"subject", {double(r.subject)}},
+                                        {"range", {r.rangeM}},
+                                        {"bearing", {r.bearingRad}}},
                                        v[0]);
           !e.isEmpty())
         return e;
@@ -176,7 +185,8 @@ QString MrclamImporter::importAll(const QString &dirPath, const QString &session
   if (QString error = checkFolder(dir, dirPath, robotCount); !error.isEmpty()) return error;
 
   const QString name = sessionName.isEmpty() ? QFileInfo(dir.absolutePath()).fileName() : sessionName;
-  if (QString error = import.beginSession(name, QStringLiteral("mrclam"), QStringLiteral("imported from %1").arg(dir.absolutePath()));
+  if (QString error =
+          import.beginSession(name, QStringLiteral("mrclam"), QStringLiteral("imported from %1").arg(dir.absolutePath()));
       !error.isEmpty())
     return error;
 

@@ -31,8 +31,8 @@ class MrclamImporter {
   QString importBarcodes(const QDir &dir, const QHash<int, DatasetRobot> &robots, DatasetImport &import,
                          QHash<qint64, qint64> &subjectOfBarcode);
   QString importLandmarks(const QDir &dir, DatasetImport &import);
-  static QString importRobotLogs(const QDir &dir, int n, const DatasetRobot &robot,
-                                 const QHash<qint64, qint64> &subjectOfBarcode, DatasetImport &import);
+  static QString importRobotLogs(const QDir &dir, int n, const DatasetRobot &robot, const QHash<qint64, qint64> &subjectOfBarcode,
+                                 DatasetImport &import);
   StoreConnection &connection_;
 };
 

@@ -25,8 +25,7 @@ QString opened(StoreConnection &c) {
   if (QString error = c.open(); !error.isEmpty()) return error;
   SchemaState state;
   if (QString error = Schema::inspect(c, &state); !error.isEmpty()) return error;
-  if (state.version == 0)
-    return QStringLiteral("%1 is not a Cairn database: it holds no tables").arg(c.settings().describe());
+  if (state.version == 0) return QStringLiteral("%1 is not a Cairn database: it holds no tables").arg(c.settings().describe());
   return {};
 }
 
@@ -118,10 +117,14 @@ QString ReplayReader::robotLayouts(const StoreSettings &settings, qint64 session
                 .arg(inSession.join(QStringLiteral(" UNION "))));
   for (qsizetype i = 0; i < inSession.size(); ++i) q.addBindValue(sessionId);
   if (!q.exec())
-    return QStringLiteral("%1: cannot read the layouts of session %2: %3").arg(settings.describe()).arg(sessionId).arg(q.lastError().text());
+    return QStringLiteral("%1: cannot read the layouts of session %2: %3")
+        .arg(settings.describe())
+        .arg(sessionId)
+        .arg(q.lastError().text());
   while (q.next()) {
     const int id = q.value(0).toInt();
-    const LayoutLoadResult parsed = parseLayout(q.value(1).toString().toUtf8(), QStringLiteral("stored layout of robot %1").arg(id));
+    const LayoutLoadResult parsed =
+        parseLayout(q.value(1).toString().toUtf8(), QStringLiteral("stored layout of robot %1").arg(id));
     if (!parsed.ok()) return parsed.error;
     layouts->insert(id, parsed.layout);
   }
@@ -133,7 +136,8 @@ QString ReplayReader::open(qint64 sessionId) {
   std::vector<RecordedSession> sessions;
   if (QString error = listSessions(settings_, &sessions); !error.isEmpty()) return error;
   if (sessionId == 0) {
-    if (sessions.empty()) return QStringLiteral("%1 holds no recorded session with raw packets to replay").arg(settings_.describe());
+    if (sessions.empty())
+      return QStringLiteral("%1 holds no recorded session with raw packets to replay").arg(settings_.describe());
     session_ = sessions.back();
   } else {
     auto it = std::find_if(sessions.begin(), sessions.end(), [&](const RecordedSession &s) { return s.id == sessionId; });
@@ -182,7 +186,8 @@ QString ReplayReader::next(int maxRows, std::vector<RecordedFrame> *rows) {
   if (!connection_) return QStringLiteral("the replay database is not open");
   QSqlQuery q(connection_->database());
   q.setForwardOnly(true);
-  const QString select = QStringLiteral("SELECT id, time_s, frame FROM raw_packets WHERE session_id = ? AND direction = 'in' AND ");
+  const QString select =
+      QStringLiteral("SELECT id, time_s, frame FROM raw_packets WHERE session_id = ? AND direction = 'in' AND ");
   if (fromStart_) {
     q.prepare(select + QStringLiteral("time_s >= ? ORDER BY time_s, id LIMIT ?"));
     q.addBindValue(session_.id);

@@ -22,10 +22,10 @@ namespace cairn {
 struct RecordedSession {
   qint64 id = 0;
   QString name;
-  QString source;            ///< "live", "mrclam", …
-  double startedAtS = 0;     ///< when the session began (seconds since the epoch)
-  qint64 packets = 0;        ///< incoming raw packets, the ones a replay sends
-  double firstS = 0;         ///< time of the first and last of them
+  QString source;         ///< "live", "mrclam", …
+  double startedAtS = 0;  ///< when the session began (seconds since the epoch)
+  qint64 packets = 0;     ///< incoming raw packets, the ones a replay sends
+  double firstS = 0;      ///< time of the first and last of them
   double lastS = 0;
   double durationS() const { return packets > 0 ? lastS - firstS : 0.0; }
 };
@@ -74,8 +74,8 @@ class ReplayReader {
   // time (a damaged row's text time still orders where the database puts it).
   QVariant cursorTime_;
   qint64 cursorId_ = 0;
-  bool fromStart_ = true;   ///< no row read yet since open or seek
-  double seekS_ = 0;        ///< with fromStart_: the first time to read
+  bool fromStart_ = true;  ///< no row read yet since open or seek
+  double seekS_ = 0;       ///< with fromStart_: the first time to read
 };
 
 }  // namespace cairn

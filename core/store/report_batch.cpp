@@ -17,9 +17,9 @@ void moveAppend(std::vector<T> &to, std::vector<T> &from) {
 }  // namespace
 
 std::size_t ReportBatch::rowCount() const {
-  return rawPackets.size() + odometry.size() + encoders.size() + laserScans.size() + ultrasonic.size() +
-         infrared.size() + bumpers.size() + compass.size() + imu.size() + gps.size() + battery.size() +
-         pointClouds.size() + rangeBearing.size() + estimatedPoses.size() + referencePoses.size() + sensorRows.size();
+  return rawPackets.size() + odometry.size() + encoders.size() + laserScans.size() + ultrasonic.size() + infrared.size() +
+         bumpers.size() + compass.size() + imu.size() + gps.size() + battery.size() + pointClouds.size() + rangeBearing.size() +
+         estimatedPoses.size() + referencePoses.size() + sensorRows.size();
 }
 
 void ReportBatch::append(ReportBatch &&o) {

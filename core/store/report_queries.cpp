@@ -66,8 +66,9 @@ QString select(StoreConnection &c, const QString &table, const QString &columns,
 
 QString ReportQueries::laserScans(const ReportFilter &f, std::vector<LaserScanRow> *rows) {
   rows->clear();
-  return select(connection_, QStringLiteral("laser_scans"), QStringLiteral("angle_min, angle_step, range_count, ranges, max_range, complete"),
-                f, [&](const QSqlQuery &q) -> QString {
+  return select(connection_, QStringLiteral("laser_scans"),
+                QStringLiteral("angle_min, angle_step, range_count, ranges, max_range, complete"), f,
+                [&](const QSqlQuery &q) -> QString {
                   LaserScanRow r;
                   r.stamp = stampOf(q);
                   r.angleMin = q.value(4).toDouble();
@@ -119,8 +120,9 @@ QString ReportQueries::poses(const QString &table, const ReportFilter &f, std::v
   const bool estimated = table == QLatin1String("estimated_poses");
   if (!estimated && table != QLatin1String("reference_poses"))
     return QStringLiteral("'%1' is not a pose table (estimated_poses, reference_poses)").arg(table);
-  return select(connection_, table, estimated ? QStringLiteral("x, y, theta, source, covariance") : QStringLiteral("x, y, theta, source"),
-                f, [&](const QSqlQuery &q) -> QString {
+  return select(connection_, table,
+                estimated ? QStringLiteral("x, y, theta, source, covariance") : QStringLiteral("x, y, theta, source"), f,
+                [&](const QSqlQuery &q) -> QString {
                   PoseRow r;
                   r.stamp = stampOf(q);
                   r.x = q.value(4).toDouble();

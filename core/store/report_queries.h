@@ -15,12 +15,12 @@
 namespace cairn {
 
 struct ReportFilter {
-  std::optional<qint64> sessionId;  ///< unset: every session
-  std::optional<qint64> robotId;    ///< unset: the whole team
+  std::optional<qint64> sessionId;                          ///< unset: every session
+  std::optional<qint64> robotId;                            ///< unset: the whole team
   double fromS = -std::numeric_limits<double>::infinity();  ///< inclusive
   double toS = std::numeric_limits<double>::infinity();     ///< inclusive
-  int limit = 0;                    ///< 0: no limit
-  bool newestFirst = false;         ///< order by time descending (with limit: the latest N)
+  int limit = 0;                                            ///< 0: no limit
+  bool newestFirst = false;                                 ///< order by time descending (with limit: the latest N)
 };
 
 class ReportQueries {

@@ -45,8 +45,8 @@ struct LaserScanRow {
 
 struct UltrasonicRow {
   ReportStamp stamp;
-  std::vector<float> echoUs;   ///< round-trip echo times as sent, 0 = no echo
-  std::vector<float> ranges;   ///< metres, from the echo and the speed of sound; NaN = no echo
+  std::vector<float> echoUs;  ///< round-trip echo times as sent, 0 = no echo
+  std::vector<float> ranges;  ///< metres, from the echo and the speed of sound; NaN = no echo
   double speedOfSound = 343.0;
 };
 

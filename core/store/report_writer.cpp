@@ -46,7 +46,8 @@ bool ReportWriter::submit(ReportBatch batch) {
       const auto s = queue_.statistics();
       emit overloaded(s.rejectedRows, QStringLiteral("the database writer is %1 rows behind (its limit); %2 rows were refused "
                                                      "— the disk or server is too slow or failing")
-                                          .arg(s.queuedRows + s.inFlightRows).arg(s.rejectedRows));
+                                          .arg(s.queuedRows + s.inFlightRows)
+                                          .arg(s.rejectedRows));
     }
     return false;
   }

@@ -7,8 +7,12 @@
 namespace cairn {
 
 ReportWriterWorker::ReportWriterWorker(StoreSettings settings, ReportWriterOptions options, WriterQueue *queue)
-    : settings_(std::move(settings)), options_(options), queue_(queue), flushTimer_(this),
-      retryAt_(QDeadlineTimer(0)), retryDelayMs_(options.retryMinMs) {
+    : settings_(std::move(settings)),
+      options_(options),
+      queue_(queue),
+      flushTimer_(this),
+      retryAt_(QDeadlineTimer(0)),
+      retryDelayMs_(options.retryMinMs) {
   flushTimer_.setInterval(options_.flushIntervalMs);
   connect(&flushTimer_, &QTimer::timeout, this, &ReportWriterWorker::writePending);
 }
@@ -64,7 +68,9 @@ bool ReportWriterWorker::attempt() {
     connection_.reset();
     failing_ = true;
     emit writeFailed(QStringLiteral("writing %1 rows to %2 failed: %3; the rows are kept in memory, retrying in %4 ms")
-                         .arg(inFlight_.rowCount()).arg(settings_.describe(), error).arg(retryDelayMs_));
+                         .arg(inFlight_.rowCount())
+                         .arg(settings_.describe(), error)
+                         .arg(retryDelayMs_));
     retryAt_.setRemainingTime(retryDelayMs_);
     retryDelayMs_ = std::min(retryDelayMs_ * 2, options_.retryMaxMs);
     return false;

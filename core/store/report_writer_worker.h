@@ -54,9 +54,9 @@ class ReportWriterWorker : public QObject {
   WriterQueue *queue_;
   std::unique_ptr<StoreConnection> connection_;
   std::unique_ptr<BatchInserter> inserter_;
-  ReportBatch inFlight_;        ///< taken from the queue, not committed yet
+  ReportBatch inFlight_;  ///< taken from the queue, not committed yet
   QTimer flushTimer_;
-  QDeadlineTimer retryAt_;      ///< no attempt before this after a failure
+  QDeadlineTimer retryAt_;  ///< no attempt before this after a failure
   int retryDelayMs_ = 0;
   bool failing_ = false;
 };

@@ -21,7 +21,8 @@ QStringList reportTablesOf(int version) {
 }
 
 Migration identityTables() {
-  return {1, QStringLiteral("robots, sensors, protocol layouts, module settings, sessions, raw packet log"),
+  return {1,
+          QStringLiteral("robots, sensors, protocol layouts, module settings, sessions, raw packet log"),
           {QStringLiteral("CREATE TABLE protocol_layouts (id {pk}, name TEXT NOT NULL, version BIGINT NOT NULL, "
                           "layout_json TEXT NOT NULL, stored_at_s DOUBLE PRECISION NOT NULL, UNIQUE (name, version))"),
            QStringLiteral("CREATE TABLE robots (id {pk}, network_id BIGINT, name TEXT NOT NULL UNIQUE, "
@@ -43,7 +44,8 @@ Migration identityTables() {
                           "module BIGINT NOT NULL, module_name TEXT NOT NULL, settings_json TEXT NOT NULL, "
                           "changed_at_s DOUBLE PRECISION NOT NULL, changed_by TEXT NOT NULL, "
                           "session_id BIGINT REFERENCES sessions(id))"),
-           QStringLiteral("CREATE INDEX idx_module_settings_history_robot ON module_settings_history (robot_id, module, changed_at_s)"),
+           QStringLiteral(
+               "CREATE INDEX idx_module_settings_history_robot ON module_settings_history (robot_id, module, changed_at_s)"),
            // direction: 'in' (report from a robot) or 'out' (command to it); frame: every byte from the header to the checksum.
            QStringLiteral("CREATE TABLE raw_packets (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
                           "link TEXT NOT NULL, time_s DOUBLE PRECISION NOT NULL, direction TEXT NOT NULL, "
@@ -58,16 +60,19 @@ Migration sensorTables() {
 
 Migration posesAndMaps() {
   QStringList s = reportTablesOf(3);
-  s << QStringLiteral("CREATE TABLE reference_landmarks (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
-                      "subject BIGINT NOT NULL, x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, "
-                      "x_std DOUBLE PRECISION, y_std DOUBLE PRECISION, UNIQUE (session_id, subject))")
-    << QStringLiteral("CREATE TABLE barcodes (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
-                      "subject BIGINT NOT NULL, barcode BIGINT NOT NULL, robot_id BIGINT REFERENCES robots(id), "
-                      "UNIQUE (session_id, barcode))")
+  s << QStringLiteral(
+           "CREATE TABLE reference_landmarks (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+           "subject BIGINT NOT NULL, x DOUBLE PRECISION NOT NULL, y DOUBLE PRECISION NOT NULL, "
+           "x_std DOUBLE PRECISION, y_std DOUBLE PRECISION, UNIQUE (session_id, subject))")
+    << QStringLiteral(
+           "CREATE TABLE barcodes (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+           "subject BIGINT NOT NULL, barcode BIGINT NOT NULL, robot_id BIGINT REFERENCES robots(id), "
+           "UNIQUE (session_id, barcode))")
     // features_json: [{"type": "line", "params": [rho, alpha], "covariance": [..], "endpoints": [..]}, …]
-    << QStringLiteral("CREATE TABLE map_snapshots (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
-                      "robot_id BIGINT REFERENCES robots(id), time_s DOUBLE PRECISION NOT NULL, map_kind TEXT NOT NULL, "
-                      "feature_count BIGINT NOT NULL, features_json TEXT NOT NULL)")
+    << QStringLiteral(
+           "CREATE TABLE map_snapshots (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+           "robot_id BIGINT REFERENCES robots(id), time_s DOUBLE PRECISION NOT NULL, map_kind TEXT NOT NULL, "
+           "feature_count BIGINT NOT NULL, features_json TEXT NOT NULL)")
     << QStringLiteral("CREATE INDEX idx_map_snapshots_session_time ON map_snapshots (session_id, time_s)");
   return {3, QStringLiteral("estimated and reference poses, landmarks, barcodes, map snapshots"), s};
 }
@@ -75,7 +80,8 @@ Migration posesAndMaps() {
 // The robots the team is made of (the robot wizard): one row per radio ID, so an ID is
 // unique in the team while dataset robots (MRCLAM, CARMEN) keep theirs in robots.network_id.
 Migration teamRobots() {
-  return {4, QStringLiteral("team robots: radio ID, link and the robot's row"),
+  return {4,
+          QStringLiteral("team robots: radio ID, link and the robot's row"),
           {QStringLiteral("CREATE TABLE team_robots (network_id BIGINT PRIMARY KEY, "
                           "robot_id BIGINT NOT NULL UNIQUE REFERENCES robots(id), link_uri TEXT NOT NULL DEFAULT '', "
                           "updated_at_s DOUBLE PRECISION NOT NULL)")}};
@@ -104,9 +110,14 @@ const std::vector<Migration> &Schema::migrations() {
 int Schema::latestVersion() { return migrations().back().version; }
 
 QStringList Schema::tables() {
-  QStringList list{QStringLiteral("schema_version"), QStringLiteral("protocol_layouts"), QStringLiteral("robots"),
-                   QStringLiteral("sensors"), QStringLiteral("sessions"), QStringLiteral("module_settings"),
-                   QStringLiteral("module_settings_history"), QStringLiteral("raw_packets")};
+  QStringList list{QStringLiteral("schema_version"),
+                   QStringLiteral("protocol_layouts"),
+                   QStringLiteral("robots"),
+                   QStringLiteral("sensors"),
+                   QStringLiteral("sessions"),
+                   QStringLiteral("module_settings"),
+                   QStringLiteral("module_settings_history"),
+                   QStringLiteral("raw_packets")};
   list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots")
        << QStringLiteral("team_robots") << QLatin1String(sensor_tables::generic().name);
   return list;
@@ -121,8 +132,9 @@ QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
   if (state) *state = found;
   if (!found.tables.contains(QLatin1String("schema_version"))) {
     if (!found.tables.isEmpty())
-      return QStringLiteral("%1 is not a Cairn database: it holds tables (%2) but no schema_version; "
-                            "nothing was written — choose another file or database")
+      return QStringLiteral(
+                 "%1 is not a Cairn database: it holds tables (%2) but no schema_version; "
+                 "nothing was written — choose another file or database")
           .arg(where, found.tables.mid(0, 6).join(QStringLiteral(", ")));
     if (state) *state = found;
     return {};
@@ -134,9 +146,12 @@ QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
     found.version = q.value(0).toInt();
   }
   if (found.version > latestVersion())
-    return QStringLiteral("%1 has schema version %2, newer than this Cairn knows (%3); "
-                          "open it with a newer Cairn — nothing was written")
-        .arg(where).arg(found.version).arg(latestVersion());
+    return QStringLiteral(
+               "%1 has schema version %2, newer than this Cairn knows (%3); "
+               "open it with a newer Cairn — nothing was written")
+        .arg(where)
+        .arg(found.version)
+        .arg(latestVersion());
   if (state) *state = found;
   return {};
 }
@@ -150,7 +165,9 @@ QString Schema::migrate(StoreConnection &connection, int targetVersion) {
   auto failed = [&](const Migration &m, const QString &why) {
     db.rollback();
     return QStringLiteral("%1: migration to schema version %2 (%3) failed, nothing of it was kept: %4")
-        .arg(connection.settings().describe()).arg(m.version).arg(m.description, why);
+        .arg(connection.settings().describe())
+        .arg(m.version)
+        .arg(m.description, why);
   };
   if (state.version == 0) {
     if (QString error = connection.exec(QStringLiteral("CREATE TABLE IF NOT EXISTS schema_version (version BIGINT PRIMARY KEY, "

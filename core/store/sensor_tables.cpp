@@ -53,7 +53,8 @@ std::vector<float> floatsOf(const FieldValue &f) {
 QVariant ultrasonicRanges(const DecodedPayload &d, const ReportContext &context) {
   std::vector<float> ranges;
   if (const FieldValue *echo = d.find("echo"))
-    for (double e : echo->values) ranges.push_back(e > 0 ? static_cast<float>(e * 1e-6 * context.speedOfSound / 2) : std::nanf(""));
+    for (double e : echo->values)
+      ranges.push_back(e > 0 ? static_cast<float>(e * 1e-6 * context.speedOfSound / 2) : std::nanf(""));
   return encodeFloatBlob(ranges);
 }
 
@@ -71,17 +72,29 @@ std::vector<QVariantList> rangeBearingRows(const DecodedPayload &d) {
 std::vector<SensorTable> describe() {
   std::vector<SensorTable> t;
   // Migration 2: one report table per sensor type.
-  t.push_back({"odometry", "odometry", 2, TableFill::Report, "DeadReckoningData",
+  t.push_back({"odometry",
+               "odometry",
+               2,
+               TableFill::Report,
+               "DeadReckoningData",
                {col("x", T::Real, kNullable, "m", S::Field, "x"), col("y", T::Real, kNullable, "m", S::Field, "y"),
                 col("theta", T::Real, kNullable, "rad", S::Field, "theta"), col("v", T::Real, kNullable, "m/s", S::Field, "v"),
                 col("w", T::Real, kNullable, "rad/s", S::Field, "w"),
                 col("device_time_s", T::Real, kNullable, "s", S::Field, "time", nullptr, "the robot's own clock")},
                "dead-reckoned pose and velocities"});
-  t.push_back({"encoders", "encoders", 2, TableFill::Report, "DeadReckoningData",
+  t.push_back({"encoders",
+               "encoders",
+               2,
+               TableFill::Report,
+               "DeadReckoningData",
                {col("left_ticks", T::Integer, kNotNull, "", S::Field, "left_ticks"),
                 col("right_ticks", T::Integer, kNotNull, "", S::Field, "right_ticks")},
                "wheel encoder counts, when the dead-reckoning report carries them"});
-  t.push_back({"laser_scans", "laser", 2, TableFill::Assembled, "LaserData",
+  t.push_back({"laser_scans",
+               "laser",
+               2,
+               TableFill::Assembled,
+               "LaserData",
                {col("angle_min", T::Real, kNotNull, "rad", S::None, nullptr, nullptr, "robot frame"),
                 col("angle_step", T::Real, kNotNull, "rad", S::None),
                 col("range_count", T::Integer, kNotNull, "", S::None, nullptr, nullptr, "values in ranges"),
@@ -89,74 +102,126 @@ std::vector<SensorTable> describe() {
                 col("max_range", T::Real, kNullable, "m", S::None),
                 col("complete", T::SmallInt, kNotNull, "", S::None, nullptr, "1", "0: a fragment was lost")},
                "whole scans, reassembled from LaserData fragments by the coordinator"});
-  t.push_back({"ultrasonic", "ultrasonic", 2, TableFill::Report, "UltrasonicData",
+  t.push_back({"ultrasonic",
+               "ultrasonic",
+               2,
+               TableFill::Report,
+               "UltrasonicData",
                {col("sensor_count", T::Integer, kNotNull, "", S::ArrayLength, "echo"),
-                col("echo_us", T::FloatArray, kNotNull, "us", S::FieldArray, "echo", nullptr, "round-trip echo times as sent, 0: no echo"),
+                col("echo_us", T::FloatArray, kNotNull, "us", S::FieldArray, "echo", nullptr,
+                    "round-trip echo times as sent, 0: no echo"),
                 derived("ranges", T::FloatArray, "m", "echo × speed of sound / 2; NaN: no echo", ultrasonicRanges),
                 derived("speed_of_sound", T::Real, "m/s", "the coordinator's setting (SPEC §3)", speedOfSound)},
                "echo times and the ranges the coordinator made of them"});
-  t.push_back({"infrared", "infrared", 2, TableFill::Report, "InfraredData",
+  t.push_back({"infrared",
+               "infrared",
+               2,
+               TableFill::Report,
+               "InfraredData",
                {col("sensor_count", T::Integer, kNotNull, "", S::ArrayLength, "range"),
                 col("ranges", T::FloatArray, kNotNull, "m", S::FieldArray, "range")},
                "infrared ranges"});
-  t.push_back({"bumpers", "bumpers", 2, TableFill::Report, "BumpersData",
+  t.push_back({"bumpers",
+               "bumpers",
+               2,
+               TableFill::Report,
+               "BumpersData",
                {col("sensor_count", T::Integer, kNotNull, "", S::Field, "count"),
                 col("pressed_mask", T::Integer, kNotNull, "", S::Field, "pressed", nullptr, "bit i: bumper i pressed")},
                "bumper states"});
-  t.push_back({"compass", "compass", 2, TableFill::Report, "CompassData",
+  t.push_back({"compass",
+               "compass",
+               2,
+               TableFill::Report,
+               "CompassData",
                {col("heading_deg", T::Real, kNotNull, "deg", S::Field, "heading"),
                 col("mx", T::Real, kNullable, "uT", S::Field, "mx"), col("my", T::Real, kNullable, "uT", S::Field, "my"),
                 col("mz", T::Real, kNullable, "uT", S::Field, "mz"), col("field", T::Real, kNullable, "uT", S::Field, "field"),
-                col("accepted", T::SmallInt, kNotNull, "", S::FieldFlag, "accepted", "1", "the field passed the acceptance threshold (SPEC §8)")},
+                col("accepted", T::SmallInt, kNotNull, "", S::FieldFlag, "accepted", "1",
+                    "the field passed the acceptance threshold (SPEC §8)")},
                "compass heading and magnetic field"});
-  t.push_back({"imu", "imu", 2, TableFill::Report, "ImuData",
+  t.push_back({"imu",
+               "imu",
+               2,
+               TableFill::Report,
+               "ImuData",
                {col("device_time_s", T::Real, kNullable, "s", S::Field, "time"),
                 col("ax", T::Real, kNotNull, "m/s2", S::Field, "ax"), col("ay", T::Real, kNotNull, "m/s2", S::Field, "ay"),
                 col("az", T::Real, kNotNull, "m/s2", S::Field, "az"), col("gx", T::Real, kNotNull, "rad/s", S::Field, "gx"),
                 col("gy", T::Real, kNotNull, "rad/s", S::Field, "gy"), col("gz", T::Real, kNotNull, "rad/s", S::Field, "gz")},
                "accelerations and turn rates"});
-  t.push_back({"gps", "gps", 2, TableFill::Report, "GpsData",
+  t.push_back({"gps",
+               "gps",
+               2,
+               TableFill::Report,
+               "GpsData",
                {col("latitude_deg", T::Real, kNotNull, "deg", S::Field, "lat"),
                 col("longitude_deg", T::Real, kNotNull, "deg", S::Field, "lon"),
                 col("altitude_m", T::Real, kNullable, "m", S::Field, "alt"),
                 col("fix", T::SmallInt, kNotNull, "", S::Field, "fix", nullptr, "0 none, 1 2D, 2 3D"),
                 col("satellites", T::Integer, kNotNull, "", S::Field, "satellites")},
                "GPS fixes"});
-  t.push_back({"battery", "battery", 2, TableFill::Report, "BatteryData",
-               {col("voltage", T::Real, kNotNull, "V", S::Field, "voltage"),
-                col("current", T::Real, kNullable, "A", S::Field, "current"),
-                col("charge_percent", T::Real, kNullable, "%", S::Field, "charge")},
-               "battery state"});
-  t.push_back({"point_clouds", "depth_camera", 2, TableFill::Assembled, "DepthCameraData",
+  t.push_back(
+      {"battery",
+       "battery",
+       2,
+       TableFill::Report,
+       "BatteryData",
+       {col("voltage", T::Real, kNotNull, "V", S::Field, "voltage"), col("current", T::Real, kNullable, "A", S::Field, "current"),
+        col("charge_percent", T::Real, kNullable, "%", S::Field, "charge")},
+       "battery state"});
+  t.push_back({"point_clouds",
+               "depth_camera",
+               2,
+               TableFill::Assembled,
+               "DepthCameraData",
                {col("point_count", T::Integer, kNotNull, "", S::None),
                 col("points", T::FloatArray, kNotNull, "m", S::None, nullptr, nullptr, "x0 y0 z0 x1 y1 z1 …, sensor frame")},
                "depth clouds, reassembled from DepthCameraData fragments by the coordinator"});
-  SensorTable rangeBearing{"range_bearing", "range_bearing", 2, TableFill::Report, kRangeBearingPacket,
-                           {col("barcode", T::Integer, kNotNull, "", S::Field, "barcode"),
-                            col("subject", T::Integer, kNullable, "", S::Field, "subject", nullptr, "NULL: the barcode names no known subject"),
-                            col("range_m", T::Real, kNotNull, "m", S::Field, "range"),
-                            col("bearing_rad", T::Real, kNotNull, "rad", S::Field, "bearing", nullptr, "robot frame, counter-clockwise")},
-                           "landmark sightings, one row per sighting"};
+  SensorTable rangeBearing{
+      "range_bearing",
+      "range_bearing",
+      2,
+      TableFill::Report,
+      kRangeBearingPacket,
+      {col("barcode", T::Integer, kNotNull, "", S::Field, "barcode"),
+       col("subject", T::Integer, kNullable, "", S::Field, "subject", nullptr, "NULL: the barcode names no known subject"),
+       col("range_m", T::Real, kNotNull, "m", S::Field, "range"),
+       col("bearing_rad", T::Real, kNotNull, "rad", S::Field, "bearing", nullptr, "robot frame, counter-clockwise")},
+      "landmark sightings, one row per sighting"};
   rangeBearing.rowsOf = rangeBearingRows;
   t.push_back(rangeBearing);
   // Migration 3: poses (SLAM's estimates, the datasets' ground truth).
-  t.push_back({"estimated_poses", nullptr, 3, TableFill::Computed, nullptr,
+  t.push_back({"estimated_poses",
+               nullptr,
+               3,
+               TableFill::Computed,
+               nullptr,
                {col("x", T::Real, kNotNull, "m", S::None), col("y", T::Real, kNotNull, "m", S::None),
                 col("theta", T::Real, kNotNull, "rad", S::None),
                 col("covariance", T::FloatArray, kNullable, "", S::None, nullptr, nullptr, "3×3 row-major (x, y, θ)"),
                 col("source", T::Text, kNotNull, "", S::None, nullptr, nullptr, "who estimated it: ekf, …")},
                "estimated poses"});
-  t.push_back({"reference_poses", nullptr, 3, TableFill::Computed, nullptr,
+  t.push_back({"reference_poses",
+               nullptr,
+               3,
+               TableFill::Computed,
+               nullptr,
                {col("x", T::Real, kNotNull, "m", S::None), col("y", T::Real, kNotNull, "m", S::None),
                 col("theta", T::Real, kNotNull, "rad", S::None),
                 col("source", T::Text, kNotNull, "", S::None, nullptr, nullptr, "mrclam_groundtruth, carmen_flaser, …")},
                "reference (ground-truth) poses"});
   // Migration 5: what no table above takes.
-  t.push_back({"generic_reports", nullptr, 5, TableFill::Generic, nullptr,
-               {col("packet_name", T::Text, kNotNull, "", S::None, nullptr, nullptr, "the layout's packet name"),
-                col("packet_type", T::Integer, kNotNull, "", S::None),
-                col("fields_json", T::Text, kNotNull, "", S::None, nullptr, nullptr, "{\"field\": value or [values], …}, scaled")},
-               "every report no table above takes, with its decoded fields"});
+  t.push_back(
+      {"generic_reports",
+       nullptr,
+       5,
+       TableFill::Generic,
+       nullptr,
+       {col("packet_name", T::Text, kNotNull, "", S::None, nullptr, nullptr, "the layout's packet name"),
+        col("packet_type", T::Integer, kNotNull, "", S::None),
+        col("fields_json", T::Text, kNotNull, "", S::None, nullptr, nullptr, "{\"field\": value or [values], …}, scaled")},
+       "every report no table above takes, with its decoded fields"});
   return t;
 }
 
@@ -199,9 +264,12 @@ bool columnValue(const SensorColumn &c, const DecodedPayload &d, const ReportCon
       return true;
     case S::Field:
       if (!present) break;
-      if (c.type == T::Real) *out = std::isnan(f->values.front()) ? nullOf(T::Real) : QVariant(f->values.front());
-      else if (c.type == T::Text) *out = QString::number(f->values.front());
-      else *out = static_cast<qint64>(f->values.front());
+      if (c.type == T::Real)
+        *out = std::isnan(f->values.front()) ? nullOf(T::Real) : QVariant(f->values.front());
+      else if (c.type == T::Text)
+        *out = QString::number(f->values.front());
+      else
+        *out = static_cast<qint64>(f->values.front());
       return true;
   }
   // Missing: the column's default, NULL, or (NOT NULL without default) no row at all.
@@ -238,7 +306,8 @@ QStringList SensorTable::createStatements() const {
 }
 
 QString SensorTable::insertSql() const {
-  QStringList names{QStringLiteral("session_id"), QStringLiteral("robot_id"), QStringLiteral("sensor_id"), QStringLiteral("time_s")};
+  QStringList names{QStringLiteral("session_id"), QStringLiteral("robot_id"), QStringLiteral("sensor_id"),
+                    QStringLiteral("time_s")};
   for (const SensorColumn &c : columns) names << QLatin1String(c.name);
   QStringList marks;
   for (qsizetype i = 0; i < names.size(); ++i) marks << QStringLiteral("?");
@@ -334,8 +403,10 @@ QString fieldsJson(const DecodedPayload &payload) {
 }
 
 SensorRow genericRow(std::string_view packetName, int packetType, const DecodedPayload &payload) {
-  return {&generic(), {}, {QString::fromUtf8(packetName.data(), static_cast<qsizetype>(packetName.size())), qint64{packetType},
-                           fieldsJson(payload)}};
+  return {
+      &generic(),
+      {},
+      {QString::fromUtf8(packetName.data(), static_cast<qsizetype>(packetName.size())), qint64{packetType}, fieldsJson(payload)}};
 }
 
 }  // namespace sensor_tables

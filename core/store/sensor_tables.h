@@ -58,8 +58,8 @@ struct SensorColumn {
   const char *defaultSql = nullptr;  ///< SQL DEFAULT, nullptr for none
   const char *unit = "";             ///< SI unit ("m", "rad", "s", "m/s", …), "" for counts and flags
   ColumnSource source = ColumnSource::None;
-  const char *field = nullptr;       ///< the report field (Field, FieldFlag, FieldArray, ArrayLength)
-  const char *note = nullptr;        ///< for people: what a Derived or None column holds
+  const char *field = nullptr;  ///< the report field (Field, FieldFlag, FieldArray, ArrayLength)
+  const char *note = nullptr;   ///< for people: what a Derived or None column holds
   /// Derived columns: the value from the report and the recorder's settings.
   QVariant (*derive)(const DecodedPayload &payload, const ReportContext &context) = nullptr;
 };
@@ -77,7 +77,7 @@ struct SensorTable {
   const char *sensorType;  ///< sensors.sensor_type of the rows the recorder writes, nullptr: no sensor row
   int sinceVersion;        ///< the schema migration that creates it
   TableFill fill;
-  const char *packet;      ///< the decoded report that fills it (Report, Assembled), else nullptr
+  const char *packet;  ///< the decoded report that fills it (Report, Assembled), else nullptr
   std::vector<SensorColumn> columns;
   const char *description;
   /// Tables whose report gives other than one row (range_bearing: one per sighting): the

@@ -22,7 +22,8 @@ struct ForeignKey {
 // dropped by hand still counts).
 QList<ForeignKey> declaredForeignKeys(int version) {
   static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
-  static const QRegularExpression reference(QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
+  static const QRegularExpression reference(
+      QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
   QList<ForeignKey> keys;
   for (const Migration &m : Schema::migrations()) {
     if (m.version > version) break;
@@ -53,24 +54,32 @@ void checkPostgres(StoreConnection &connection, int version, const QStringList &
     } else {
       while (q.next()) {
         const QString key = QStringLiteral("%1.%2>%3").arg(q.value(0).toString(), q.value(1).toString(), q.value(2).toString());
-        if (q.value(3).toBool()) constrained.insert(key);
-        else problems->append(QStringLiteral("foreign key %1 is not validated").arg(key));
+        if (q.value(3).toBool())
+          constrained.insert(key);
+        else
+          problems->append(QStringLiteral("foreign key %1 is not validated").arg(key));
       }
     }
   }
   for (const ForeignKey &fk : declaredForeignKeys(version)) {
     if (!tables.contains(fk.table) || !tables.contains(fk.parent)) continue;  // reported as a missing table
     if (!constrained.contains(QStringLiteral("%1.%2>%3").arg(fk.table, fk.column, fk.parent)))
-      problems->append(QStringLiteral("table %1: the foreign key %2 → %3(%4) is missing").arg(fk.table, fk.column, fk.parent, fk.parentColumn));
+      problems->append(QStringLiteral("table %1: the foreign key %2 → %3(%4) is missing")
+                           .arg(fk.table, fk.column, fk.parent, fk.parentColumn));
     QSqlQuery q(db);
-    if (!q.exec(QStringLiteral("SELECT COUNT(*) FROM %1 c WHERE c.%2 IS NOT NULL AND NOT EXISTS (SELECT 1 FROM %3 p WHERE p.%4 = c.%2)")
+    if (!q.exec(QStringLiteral(
+                    "SELECT COUNT(*) FROM %1 c WHERE c.%2 IS NOT NULL AND NOT EXISTS (SELECT 1 FROM %3 p WHERE p.%4 = c.%2)")
                     .arg(fk.table, fk.column, fk.parent, fk.parentColumn)) ||
         !q.next()) {
-      problems->append(QStringLiteral("table %1: cannot check %2 against %3: %4").arg(fk.table, fk.column, fk.parent, q.lastError().text()));
+      problems->append(
+          QStringLiteral("table %1: cannot check %2 against %3: %4").arg(fk.table, fk.column, fk.parent, q.lastError().text()));
       continue;
     }
     if (const qint64 orphans = q.value(0).toLongLong(); orphans > 0)
-      problems->append(QStringLiteral("table %1: %2 rows refer by %3 to missing rows of %4").arg(fk.table).arg(orphans).arg(fk.column, fk.parent));
+      problems->append(QStringLiteral("table %1: %2 rows refer by %3 to missing rows of %4")
+                           .arg(fk.table)
+                           .arg(orphans)
+                           .arg(fk.column, fk.parent));
   }
   QSqlQuery q(db);
   if (!q.exec(QStringLiteral("SELECT i.indexrelid::regclass::text, i.indrelid::regclass::text FROM pg_index i "
@@ -104,7 +113,8 @@ StoreCheckReport StoreCheck::run(StoreConnection &connection) {
     if (q.exec(QStringLiteral("SELECT version FROM schema_version")))
       while (q.next()) versions.insert(q.value(0).toInt());
     for (int v = 1; v <= state.version; ++v)
-      if (!versions.contains(v)) report.problems << QStringLiteral("schema_version has no row for version %1 of %2").arg(v).arg(state.version);
+      if (!versions.contains(v))
+        report.problems << QStringLiteral("schema_version has no row for version %1 of %2").arg(v).arg(state.version);
   }
   if (connection.engine() == StoreEngine::Postgres) checkPostgres(connection, state.version, state.tables, &report.problems);
   if (connection.engine() == StoreEngine::Sqlite) {

@@ -16,11 +16,11 @@
 namespace cairn {
 
 struct StoreCheckReport {
-  QString error;                 ///< not openable, foreign or newer: nothing else was checked
+  QString error;  ///< not openable, foreign or newer: nothing else was checked
   int schemaVersion = 0;
   int latestVersion = 0;
-  bool intact = false;           ///< integrity and foreign keys check out, every table exists
-  QStringList problems;          ///< what the integrity check found, for people
+  bool intact = false;                      ///< integrity and foreign keys check out, every table exists
+  QStringList problems;                     ///< what the integrity check found, for people
   QList<QPair<QString, qint64>> rowCounts;  ///< schema order
 
   bool ok() const { return error.isEmpty() && intact; }

@@ -18,8 +18,8 @@ enum class SqliteSync { Normal, Full };
 /// Immutable snapshot handed to each connection (the writer opens its own on its thread).
 struct StoreSettings {
   StoreEngine engine = StoreEngine::Sqlite;
-  QString sqlitePath;                              ///< the database file
-  QString host = QStringLiteral("127.0.0.1");      ///< PostgreSQL server
+  QString sqlitePath;                          ///< the database file
+  QString host = QStringLiteral("127.0.0.1");  ///< PostgreSQL server
   int port = 5432;
   QString database = QStringLiteral("cairn");
   QString user = QStringLiteral("postgres");
@@ -27,7 +27,7 @@ struct StoreSettings {
   int busyTimeoutMs = 2000;  ///< SQLite: how long a write waits for another writer's lock
   int connectTimeoutS = 5;   ///< PostgreSQL: connect timeout
   SqliteSync sqliteSync = SqliteSync::Normal;
-  bool readOnly = false;     ///< check and export never create or change a file
+  bool readOnly = false;  ///< check and export never create or change a file
 
   /// "FILE", "sqlite:FILE" or "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE".
   static std::optional<StoreSettings> fromUri(const QString &uri, QString *error = nullptr);

@@ -17,8 +17,8 @@ struct WriterStatistics {
   quint64 rejectedRows = 0;  ///< refused because the queue was full: reported, never silent
   quint64 writtenRows = 0;   ///< committed
   quint64 batchesWritten = 0;
-  quint64 failedAttempts = 0;  ///< transactions that failed and were retried
-  std::size_t queuedRows = 0;  ///< accepted, waiting for the next batch
+  quint64 failedAttempts = 0;    ///< transactions that failed and were retried
+  std::size_t queuedRows = 0;    ///< accepted, waiting for the next batch
   std::size_t inFlightRows = 0;  ///< taken by the writer, not yet committed (kept across retries)
 };
 

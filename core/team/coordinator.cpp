@@ -41,9 +41,8 @@ Coordinator::Coordinator(ProtocolLayoutPtr defaultLayout, CoordinatorOptions opt
 void Coordinator::addLink(Link *link) {
   links_.append(link);
   connect(link, &Link::packetsReceived, this, [this, link](const QList<ReceivedPacket> &p) { onPackets(link, p); });
-  connect(link, &Link::stateChanged, this, [this, link](LinkState s, const QString &reason) {
-    emit linkStateChanged(link->settings().name, s, reason);
-  });
+  connect(link, &Link::stateChanged, this,
+          [this, link](LinkState s, const QString &reason) { emit linkStateChanged(link->settings().name, s, reason); });
 }
 
 void Coordinator::setRobotLayout(uint8_t robot, ProtocolLayoutPtr layout) {
@@ -99,8 +98,11 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   report.packetLayout = info.layout->find(PacketKind::Report, rp.packet.type);
   if (!report.packetLayout) {
     ++info.decodeErrors;
-    emit decodeFailed(src, rp, QStringLiteral("report type 0x%1 is not in robot %2's layout '%3'")
-                                   .arg(rp.packet.type, 2, 16, QChar('0')).arg(src).arg(QString::fromStdString(info.layout->name)));
+    emit decodeFailed(src, rp,
+                      QStringLiteral("report type 0x%1 is not in robot %2's layout '%3'")
+                          .arg(rp.packet.type, 2, 16, QChar('0'))
+                          .arg(src)
+                          .arg(QString::fromStdString(info.layout->name)));
     return;
   }
   report.values = decodePayload(*report.packetLayout, rp.packet.payload());
@@ -152,7 +154,8 @@ void Coordinator::matchReply(const DecodedReport &report) {
         const FieldSpec *spec = pl.field("status");
         const std::string name = spec ? spec->enumName(status) : std::string();
         r.ackOutcome = QStringLiteral("robot %1 refused the %2 settings (%3)")
-                           .arg(report.robot).arg(moduleLabel(*report.layout, r.module))
+                           .arg(report.robot)
+                           .arg(moduleLabel(*report.layout, r.module))
                            .arg(name.empty() ? QString::number(status) : QString::fromStdString(name));
       }
       readBack(r);
@@ -179,18 +182,26 @@ void Coordinator::matchReply(const DecodedReport &report) {
         const bool ok = r.ackOutcome.isEmpty() && mismatches.isEmpty();
         Request done = r;
         requests_.removeAt(i);
-        RequestResult res{done.id, done.robot, done.module, ok,
-                          ok ? QStringLiteral("robot %1 holds the new %2 settings").arg(done.robot).arg(moduleLabel(*report.layout, done.module))
+        RequestResult res{done.id,
+                          done.robot,
+                          done.module,
+                          ok,
+                          ok ? QStringLiteral("robot %1 holds the new %2 settings")
+                                   .arg(done.robot)
+                                   .arg(moduleLabel(*report.layout, done.module))
                              : (done.ackOutcome.isEmpty() ? QStringLiteral("robot %1 holds other %2 settings than were sent")
-                                                                .arg(done.robot).arg(moduleLabel(*report.layout, done.module))
+                                                                .arg(done.robot)
+                                                                .arg(moduleLabel(*report.layout, done.module))
                                                           : done.ackOutcome),
-                          report.values, mismatches};
+                          report.values,
+                          mismatches};
         emit requestFinished(res);
       } else {
         Request done = r;
         requests_.removeAt(i);
         const QString what = done.ackOutcome.isEmpty() ? QStringLiteral("settings of %1 read from robot %2")
-                                                             .arg(moduleLabel(*report.layout, done.module)).arg(done.robot)
+                                                             .arg(moduleLabel(*report.layout, done.module))
+                                                             .arg(done.robot)
                                                        : done.ackOutcome;
         emit requestFinished(RequestResult{done.id, done.robot, done.module, done.ackOutcome.isEmpty(), what, report.values, {}});
       }
@@ -199,18 +210,20 @@ void Coordinator::matchReply(const DecodedReport &report) {
     if (r.step == Step::AwaitData && pl.role == ModuleRole::Data && pl.module == r.module) {
       Request done = r;
       requests_.removeAt(i);
-      emit requestFinished(RequestResult{done.id, done.robot, done.module, true, QStringLiteral("data report received"), report.values, {}});
+      emit requestFinished(
+          RequestResult{done.id, done.robot, done.module, true, QStringLiteral("data report received"), report.values, {}});
       return;
     }
   }
 }
 
-QByteArray Coordinator::encodeCommand(uint8_t robot, const QString &packetName, const FieldInputs &values,
-                                      QString *error) const {
+QByteArray Coordinator::encodeCommand(uint8_t robot, const QString &packetName, const FieldInputs &values, QString *error) const {
   const ProtocolLayoutPtr layout = layoutOf(robot);
   const PacketLayout *pl = layout->findByName(packetName.toStdString());
   if (!pl || pl->kind != PacketKind::Command) {
-    *error = QStringLiteral("robot %1's layout '%2' has no command '%3'").arg(robot).arg(QString::fromStdString(layout->name), packetName);
+    *error = QStringLiteral("robot %1's layout '%2' has no command '%3'")
+                 .arg(robot)
+                 .arg(QString::fromStdString(layout->name), packetName);
     return {};
   }
   const auto encoded = encodePayload(*pl, values);
@@ -278,7 +291,8 @@ quint64 Coordinator::startRequest(Request r, const QString &packetName, const Fi
   if (!r.frame.isEmpty()) r.commandType = static_cast<uint8_t>(r.frame[frame::kTypeOffset]);
   if (r.frame.isEmpty() || !(error = transmit(r.robot, r.frame)).isEmpty()) {
     const RequestResult res{r.id, r.robot, r.module, false, error, {}, {}};
-    QMetaObject::invokeMethod(this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);
     return r.id;
   }
   --r.attemptsLeft;
@@ -312,8 +326,10 @@ quint64 Coordinator::updateModuleSettings(uint8_t robot, uint8_t module, const F
   const ModuleLayout *m = layoutOf(robot)->module(module);
   if (!m) {
     const quint64 id = nextRequestId_++;
-    const RequestResult res{id, robot, module, false, QStringLiteral("robot %1 has no module %2 in its layout").arg(robot).arg(module), {}, {}};
-    QMetaObject::invokeMethod(this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);
+    const RequestResult res{
+        id, robot, module, false, QStringLiteral("robot %1 has no module %2 in its layout").arg(robot).arg(module), {}, {}};
+    QMetaObject::invokeMethod(
+        this, [this, res] { emit requestFinished(res); }, Qt::QueuedConnection);
     return id;
   }
   return startRequest(std::move(r), QStringLiteral("Update%1Settings").arg(QString::fromStdString(camelCase(m->name))), settings);
@@ -360,8 +376,11 @@ void Coordinator::onTick() {
       if (transmit(r.robot, r.frame).isEmpty()) continue;
     }
     const ProtocolLayoutPtr layout = layoutOf(r.robot);
-    finish(r, false, QStringLiteral("robot %1 did not answer for %2 after %3 attempts")
-                         .arg(r.robot).arg(moduleLabel(*layout, r.module)).arg(options_.attempts));
+    finish(r, false,
+           QStringLiteral("robot %1 did not answer for %2 after %3 attempts")
+               .arg(r.robot)
+               .arg(moduleLabel(*layout, r.module))
+               .arg(options_.attempts));
     --i;
   }
 }

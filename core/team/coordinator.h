@@ -46,7 +46,7 @@ struct DecodedReport {
 /// The landmarks one RangeBearingData report saw (either layout, range_bearing_report.h).
 struct RangeBearingSightings {
   uint8_t robot = 0;
-  double receivedAt = 0;  ///< seconds, the report's arrival (the scan it carries is that fresh)
+  double receivedAt = 0;                      ///< seconds, the report's arrival (the scan it carries is that fresh)
   std::vector<RangeBearingReading> readings;  ///< empty: nothing in view
 };
 
@@ -124,13 +124,13 @@ class Coordinator : public QObject {
     uint8_t robot = 0;
     uint8_t module = 0;
     Step step = Step::AwaitSettings;
-    uint8_t commandType = 0;   ///< packet type sent; an Ack names it
-    QByteArray frame;          ///< resent on timeout
+    uint8_t commandType = 0;  ///< packet type sent; an Ack names it
+    QByteArray frame;         ///< resent on timeout
     int attemptsLeft = 0;
     qint64 deadlineMs = 0;
     bool readBackAfterAck = false;
-    FieldInputs sent;          ///< Update: what was asked for
-    QString ackOutcome;        ///< Update/Default: what the Ack said
+    FieldInputs sent;    ///< Update: what was asked for
+    QString ackOutcome;  ///< Update/Default: what the Ack said
   };
 
   void onPackets(Link *link, const QList<ReceivedPacket> &packets);

@@ -9,8 +9,8 @@ constexpr std::size_t kMaxPoints = 65535;  // first_index is a u16
 }  // namespace
 
 bool DepthCloudAssembler::isFragment(const DecodedPayload &p) {
-  return p.find("cloud_id") && p.find("fragment_count") && p.find("first_index") && p.find("point.x") &&
-         p.find("point.y") && p.find("point.z");
+  return p.find("cloud_id") && p.find("fragment_count") && p.find("first_index") && p.find("point.x") && p.find("point.y") &&
+         p.find("point.z");
 }
 
 std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPayload &f, double now) {

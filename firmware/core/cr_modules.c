@@ -32,9 +32,7 @@ static const cr_module_info *const module_table[CR_MODULE_COUNT] = {
     &cr_module_range_bearing,
 };
 
-const cr_module_info *cr_module_find(uint8_t id)
-{
-    if (id < 1 || id > CR_MODULE_COUNT)
-        return NULL;
-    return module_table[id - 1];
+const cr_module_info *cr_module_find(uint8_t id) {
+  if (id < 1 || id > CR_MODULE_COUNT) return NULL;
+  return module_table[id - 1];
 }

@@ -12,28 +12,28 @@ extern "C" {
 #endif
 
 typedef struct cr_boot_up_payload {
-    uint16_t firmware_version;
-    uint8_t robot_class;
-    uint32_t module_mask;
-    uint8_t tick_ms;
-    uint16_t boot_count;
+  uint16_t firmware_version;
+  uint8_t robot_class;
+  uint32_t module_mask;
+  uint8_t tick_ms;
+  uint16_t boot_count;
 } cr_boot_up_payload;
 
 typedef struct cr_ack_payload {
-    uint8_t command;
-    uint8_t module;
-    uint8_t status;
+  uint8_t command;
+  uint8_t module;
+  uint8_t status;
 } cr_ack_payload;
 
 typedef struct cr_error_payload {
-    uint8_t module;
-    uint8_t code;
-    uint16_t detail;
+  uint8_t module;
+  uint8_t code;
+  uint16_t detail;
 } cr_error_payload;
 
 /* DefaultModuleSettings, GetModuleSettings and GetModuleData. */
 typedef struct cr_module_command_payload {
-    uint8_t module;
+  uint8_t module;
 } cr_module_command_payload;
 /* The structs as the generated tables name them (cr_<packet>_payload). */
 typedef cr_module_command_payload cr_default_module_settings_payload;
@@ -41,26 +41,26 @@ typedef cr_module_command_payload cr_get_module_settings_payload;
 typedef cr_module_command_payload cr_get_module_data_payload;
 
 typedef struct cr_velocity_payload {
-    int16_t v_mm_s;
-    int16_t w_mrad_s;
+  int16_t v_mm_s;
+  int16_t w_mrad_s;
 } cr_velocity_payload;
 
 typedef struct cr_mode_payload {
-    uint8_t mode;
+  uint8_t mode;
 } cr_mode_payload;
 
 #define CR_WAYPOINTS_PER_PACKET 25u /* (253 - 2) / 10 */
 
 typedef struct cr_waypoint_wire {
-    int32_t x_mm;
-    int32_t y_mm;
-    int16_t theta_mrad;
+  int32_t x_mm;
+  int32_t y_mm;
+  int16_t theta_mrad;
 } cr_waypoint_wire;
 
 typedef struct cr_waypoints_payload {
-    uint8_t append;
-    uint8_t count;
-    cr_waypoint_wire waypoint[CR_WAYPOINTS_PER_PACKET];
+  uint8_t append;
+  uint8_t count;
+  cr_waypoint_wire waypoint[CR_WAYPOINTS_PER_PACKET];
 } cr_waypoints_payload;
 
 /* The layout of packet `type` in the given direction (header CR_HEADER_REPORT or

@@ -10,11 +10,11 @@ extern "C" {
 #endif
 
 typedef struct cr_record_queue {
-    uint8_t *storage;
-    uint16_t capacity;
-    uint16_t head; /* next byte to read */
-    uint16_t used;
-    uint16_t records;
+  uint8_t *storage;
+  uint16_t capacity;
+  uint16_t head; /* next byte to read */
+  uint16_t used;
+  uint16_t records;
 } cr_record_queue;
 
 void cr_record_queue_init(cr_record_queue *q, uint8_t *storage, uint16_t capacity);

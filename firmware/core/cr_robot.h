@@ -35,67 +35,67 @@ extern "C" {
 #endif
 
 typedef struct cr_module_runtime {
-    uint8_t scan_countdown;
-    uint8_t report_countdown;
-    uint8_t due; /* acquisition due in this tick */
-    uint16_t failing_mask; /* bit (detail % 16) set while that part of the module fails */
-    uint16_t consecutive_failures;
+  uint8_t scan_countdown;
+  uint8_t report_countdown;
+  uint8_t due;           /* acquisition due in this tick */
+  uint16_t failing_mask; /* bit (detail % 16) set while that part of the module fails */
+  uint16_t consecutive_failures;
 } cr_module_runtime;
 
 typedef struct cr_robot {
-    cr_hal hal;
-    uint8_t start_id; /* ID given at start-up; the default robot_id */
-    uint32_t module_mask; /* bit m set when module m is fitted */
-    uint16_t boot_count;
-    uint32_t boot_ms;
-    uint32_t tick_count;
-    uint8_t mode;
-    int eeprom_status; /* result of the load at start-up (see cr_eeprom_load) */
+  cr_hal hal;
+  uint8_t start_id;     /* ID given at start-up; the default robot_id */
+  uint32_t module_mask; /* bit m set when module m is fitted */
+  uint16_t boot_count;
+  uint32_t boot_ms;
+  uint32_t tick_count;
+  uint8_t mode;
+  int eeprom_status; /* result of the load at start-up (see cr_eeprom_load) */
 
-    cr_general_settings general[CR_MODULE_COUNT + 1]; /* index = module ID */
-    cr_module_runtime runtime[CR_MODULE_COUNT + 1];
+  cr_general_settings general[CR_MODULE_COUNT + 1]; /* index = module ID */
+  cr_module_runtime runtime[CR_MODULE_COUNT + 1];
 
-    cr_framer framer;
-    cr_record_queue commands;
-    uint8_t command_storage[CR_COMMAND_QUEUE_BYTES];
-    cr_record_queue reports;
-    uint8_t report_storage[CR_REPORT_QUEUE_BYTES];
-    uint8_t tx_frame[CR_MAX_FRAME]; /* the frame being written out */
-    uint16_t tx_frame_length;
-    uint16_t tx_frame_sent;
-    uint32_t rx_packets;
-    uint32_t rx_command_overflow;
-    uint32_t tx_packets;
-    uint32_t tx_dropped;
-    uint8_t overflow_pending; /* an Error queue_overflow waits for room */
-    uint8_t payload_scratch[CR_MAX_PAYLOAD];
-    uint8_t frame_scratch[CR_MAX_FRAME];
+  cr_framer framer;
+  cr_record_queue commands;
+  uint8_t command_storage[CR_COMMAND_QUEUE_BYTES];
+  cr_record_queue reports;
+  uint8_t report_storage[CR_REPORT_QUEUE_BYTES];
+  uint8_t tx_frame[CR_MAX_FRAME]; /* the frame being written out */
+  uint16_t tx_frame_length;
+  uint16_t tx_frame_sent;
+  uint32_t rx_packets;
+  uint32_t rx_command_overflow;
+  uint32_t tx_packets;
+  uint32_t tx_dropped;
+  uint8_t overflow_pending; /* an Error queue_overflow waits for room */
+  uint8_t payload_scratch[CR_MAX_PAYLOAD];
+  uint8_t frame_scratch[CR_MAX_FRAME];
 
-    int32_t encoder_left_last, encoder_right_last;
-    uint8_t encoders_primed;
+  int32_t encoder_left_last, encoder_right_last;
+  uint8_t encoders_primed;
 
-    /* Latest velocity command and how long ago it arrived. */
-    float command_v, command_w;
-    uint16_t command_age_ticks;
-    uint8_t command_active;
-    float target_v, target_w; /* what the wheels are asked to do */
+  /* Latest velocity command and how long ago it arrived. */
+  float command_v, command_w;
+  uint16_t command_age_ticks;
+  uint8_t command_active;
+  float target_v, target_w; /* what the wheels are asked to do */
 
-    cr_communication communication;
-    cr_dead_reckoning dead_reckoning;
-    cr_motor_driver motor_driver;
-    cr_velocity_pid velocity_pid;
-    cr_ultrasonic ultrasonic;
-    cr_compass compass;
-    cr_infrared infrared;
-    cr_bumpers bumpers;
-    cr_imu imu;
-    cr_battery battery;
-    cr_waypoint_navigation waypoint_navigation;
-    cr_obstacle_avoidance obstacle_avoidance;
-    cr_gps gps;
-    cr_laser laser;
-    cr_depth_camera depth_camera;
-    cr_range_bearing range_bearing;
+  cr_communication communication;
+  cr_dead_reckoning dead_reckoning;
+  cr_motor_driver motor_driver;
+  cr_velocity_pid velocity_pid;
+  cr_ultrasonic ultrasonic;
+  cr_compass compass;
+  cr_infrared infrared;
+  cr_bumpers bumpers;
+  cr_imu imu;
+  cr_battery battery;
+  cr_waypoint_navigation waypoint_navigation;
+  cr_obstacle_avoidance obstacle_avoidance;
+  cr_gps gps;
+  cr_laser laser;
+  cr_depth_camera depth_camera;
+  cr_range_bearing range_bearing;
 } cr_robot;
 
 /* Start-up: module init, settings from EEPROM (defaults when blank or corrupt),

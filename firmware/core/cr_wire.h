@@ -10,17 +10,17 @@ extern "C" {
 #endif
 
 typedef struct cr_writer {
-    uint8_t *buf;
-    uint16_t capacity;
-    uint16_t length;
-    uint8_t overflow;
+  uint8_t *buf;
+  uint16_t capacity;
+  uint16_t length;
+  uint8_t overflow;
 } cr_writer;
 
 typedef struct cr_reader {
-    const uint8_t *buf;
-    uint16_t length;
-    uint16_t position;
-    uint8_t underflow;
+  const uint8_t *buf;
+  uint16_t length;
+  uint16_t position;
+  uint8_t underflow;
 } cr_reader;
 
 void cr_writer_init(cr_writer *w, uint8_t *buf, uint16_t capacity);

@@ -13,8 +13,8 @@ extern "C" {
 #define SIM_EEPROM_PATH_MAX 1024u
 
 typedef struct sim_eeprom {
-    uint8_t image[SIM_EEPROM_BYTES];
-    char path[SIM_EEPROM_PATH_MAX]; /* empty: memory only */
+  uint8_t image[SIM_EEPROM_BYTES];
+  char path[SIM_EEPROM_PATH_MAX]; /* empty: memory only */
 } sim_eeprom;
 
 /* Loads path (missing file = erased EEPROM, all 0xFF); path NULL or "" = memory only.

@@ -5,38 +5,32 @@
 #include <stdint.h>
 #include <stdio.h>
 
-typedef enum transport_kind {
-    TRANSPORT_NONE,
-    TRANSPORT_PTY,
-    TRANSPORT_SERIAL,
-    TRANSPORT_UDP,
-    TRANSPORT_TCP
-} transport_kind;
+typedef enum transport_kind { TRANSPORT_NONE, TRANSPORT_PTY, TRANSPORT_SERIAL, TRANSPORT_UDP, TRANSPORT_TCP } transport_kind;
 
 #define OPTIONS_PATH_MAX 1024
 
 typedef struct robot_options {
-    int id;
-    transport_kind transport;
-    const char *pty_link;      /* --pty-link */
-    const char *serial_device; /* --serial */
-    long baud;
-    char udp_host[256];        /* --udp HOST:PORT */
-    int udp_port;
-    int listen_port;           /* --listen, 0 = any */
-    int tcp_port;              /* --tcp-listen */
-    char eeprom_path[OPTIONS_PATH_MAX];
-    uint64_t seed;
-    double wheel_error;
-    const char *world_path;    /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
-    int pose_given;            /* --pose X,Y,THETA */
-    double pose[3];
-    const char *truth_path;    /* --truth: ground-truth poses written here (with --world) */
-    const char *landmarks_path; /* --landmarks: "ID X Y" lines (with --world) */
-    unsigned sensors;          /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
-    int help;
-    /* Which defaults an option replaced (for the checks across options). */
-    int seed_given, baud_given, sensors_given;
+  int id;
+  transport_kind transport;
+  const char *pty_link;      /* --pty-link */
+  const char *serial_device; /* --serial */
+  long baud;
+  char udp_host[256]; /* --udp HOST:PORT */
+  int udp_port;
+  int listen_port; /* --listen, 0 = any */
+  int tcp_port;    /* --tcp-listen */
+  char eeprom_path[OPTIONS_PATH_MAX];
+  uint64_t seed;
+  double wheel_error;
+  const char *world_path; /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
+  int pose_given;         /* --pose X,Y,THETA */
+  double pose[3];
+  const char *truth_path;     /* --truth: ground-truth poses written here (with --world) */
+  const char *landmarks_path; /* --landmarks: "ID X Y" lines (with --world) */
+  unsigned sensors;           /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
+  int help;
+  /* Which defaults an option replaced (for the checks across options). */
+  int seed_given, baud_given, sensors_given;
 } robot_options;
 
 /* Returns 0, or -1 with a one-line reason in error. */

@@ -11,17 +11,17 @@
 #include "options.h"
 
 typedef struct transport {
-    transport_kind kind;
-    int fd;        /* pty master, serial port, UDP socket, or connected TCP client */
-    int listen_fd; /* TCP */
-    int peer_present;
-    struct sockaddr_storage udp_peer;
-    socklen_t udp_peer_length;
-    char slave_path[256];
-    char link_path[OPTIONS_PATH_MAX];
-    char serial_path[OPTIONS_PATH_MAX];
-    long baud;
-    unsigned reopen_countdown; /* serial: reads until the next reopen attempt */
+  transport_kind kind;
+  int fd;        /* pty master, serial port, UDP socket, or connected TCP client */
+  int listen_fd; /* TCP */
+  int peer_present;
+  struct sockaddr_storage udp_peer;
+  socklen_t udp_peer_length;
+  char slave_path[256];
+  char link_path[OPTIONS_PATH_MAX];
+  char serial_path[OPTIONS_PATH_MAX];
+  long baud;
+  unsigned reopen_countdown; /* serial: reads until the next reopen attempt */
 } transport;
 
 /* Returns 0, or -1 with a reason in error. */

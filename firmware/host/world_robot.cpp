@@ -252,16 +252,16 @@ void sim_config_defaults(sim_config *c) {
 }
 
 cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose, const sim_config *config, uint8_t id,
-                                         const char *eeprom_path, cr_sim_write_fn write, void *write_context,
-                                         char *error, size_t error_size, double slip_sigma) {
+                                         const char *eeprom_path, cr_sim_write_fn write, void *write_context, char *error,
+                                         size_t error_size, double slip_sigma) {
   cairn::sim::RobotOptions options = bodyOptions(*config, id);
   if (slip_sigma >= 0.0) options.body.slipSigma = slip_sigma;
   if (pose) {
     options.start = {pose[0], pose[1], pose[2]};
     if (!world.isFree(pose[0], pose[1], config->radius)) {
       char text[160];
-      std::snprintf(text, sizeof text, "the pose %.3g,%.3g lies within the robot's radius (%.2g m) of a wall", pose[0],
-                    pose[1], config->radius);
+      std::snprintf(text, sizeof text, "the pose %.3g,%.3g lies within the robot's radius (%.2g m) of a wall", pose[0], pose[1],
+                    config->radius);
       setError(error, error_size, text);
       return nullptr;
     }
@@ -308,8 +308,8 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
 }
 
 cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
-                                      const sim_config *config, uint8_t id, const char *eeprom_path,
-                                      cr_sim_write_fn write, void *write_context, char *error, size_t error_size) {
+                                      const sim_config *config, uint8_t id, const char *eeprom_path, cr_sim_write_fn write,
+                                      void *write_context, char *error, size_t error_size) {
   auto loaded = World::load(world_path ? world_path : "");
   if (!loaded) {
     setError(error, error_size, loaded.error());

@@ -21,22 +21,22 @@ extern "C" {
 
 /* The simulated hardware: geometry, systematic errors, sensor counts and noise. */
 typedef struct sim_config {
-    /* Nominal geometry: must match the firmware's dead-reckoning defaults. */
-    double wheel_diameter, wheel_base, gear_ratio, pulses_per_rev;
-    /* Systematic errors: true diameter = nominal * (1 + error); same for the base. */
-    double left_wheel_error, right_wheel_error, wheel_base_error;
-    double top_speed;           /* wheel surface speed at 100 % duty, m/s */
-    double motor_time_constant; /* s */
-    double radius;              /* body radius for collisions and bumpers, m */
-    uint64_t seed;              /* sensor noise; 0 = the robot ID */
-    int ultrasonic_count, infrared_count;
-    double ring_radius;         /* ultrasonic and infrared sit on this ring, m */
-    double ultrasonic_sigma, infrared_sigma, laser_sigma; /* m */
-    double compass_sigma_deg;
-    double gps_sigma;           /* m */
-    double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */
-    double battery_capacity_ah;
-    unsigned sensors;           /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
+  /* Nominal geometry: must match the firmware's dead-reckoning defaults. */
+  double wheel_diameter, wheel_base, gear_ratio, pulses_per_rev;
+  /* Systematic errors: true diameter = nominal * (1 + error); same for the base. */
+  double left_wheel_error, right_wheel_error, wheel_base_error;
+  double top_speed;           /* wheel surface speed at 100 % duty, m/s */
+  double motor_time_constant; /* s */
+  double radius;              /* body radius for collisions and bumpers, m */
+  uint64_t seed;              /* sensor noise; 0 = the robot ID */
+  int ultrasonic_count, infrared_count;
+  double ring_radius;                                   /* ultrasonic and infrared sit on this ring, m */
+  double ultrasonic_sigma, infrared_sigma, laser_sigma; /* m */
+  double compass_sigma_deg;
+  double gps_sigma;                      /* m */
+  double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */
+  double battery_capacity_ah;
+  unsigned sensors; /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
 } sim_config;
 
 /* The robot cairn-robot simulates: 0.1 m wheels, 0.35 m base, 30:1, 500 pulses, wheels
@@ -56,8 +56,8 @@ typedef struct cr_world_robot cr_world_robot;
  * geometry, errors, noise and seed. NULL on failure, with
  * a one-line reason in error. */
 cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
-                                      const sim_config *config, uint8_t id, const char *eeprom_path,
-                                      cr_sim_write_fn write, void *write_context, char *error, size_t error_size);
+                                      const sim_config *config, uint8_t id, const char *eeprom_path, cr_sim_write_fn write,
+                                      void *write_context, char *error, size_t error_size);
 void cr_world_robot_destroy(cr_world_robot *robot);
 void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t n);
 /* Advances the simulated body by one firmware tick, then runs the firmware tick. */
@@ -78,10 +78,9 @@ class World;
 /* In-process use (tests, the console): a robot in an already loaded world, which must
  * outlive it. slip_sigma ≥ 0 replaces the simulator's random wheel-slip noise
  * (metres per √metre; sim_config has no field for it). */
-cr_world_robot *cr_world_robot_create_in(const cairn::sim::World &world, const double *pose, const sim_config *config,
-                                         uint8_t id, const char *eeprom_path, cr_sim_write_fn write,
-                                         void *write_context, char *error, size_t error_size,
-                                         double slip_sigma = -1.0);
+cr_world_robot *cr_world_robot_create_in(const cairn::sim::World &world, const double *pose, const sim_config *config, uint8_t id,
+                                         const char *eeprom_path, cr_sim_write_fn write, void *write_context, char *error,
+                                         size_t error_size, double slip_sigma = -1.0);
 const cairn::sim::Robot &cr_world_robot_body(const cr_world_robot *robot);
 #endif
 #endif

@@ -53,9 +53,12 @@ Options parse(int argc, char **argv) {
     const QByteArray a = argv[i];
     if (a == "--gl-in-window") o.glInWindow = true;
     if (i + 1 >= argc) break;
-    if (a == "--seconds") o.seconds = std::max(2.0, QByteArray(argv[++i]).toDouble());
-    else if (a == "--rate") o.rate = std::max(1, QByteArray(argv[++i]).toInt());
-    else if (a == "--robots") o.robots = std::clamp(QByteArray(argv[++i]).toInt(), 1, 16);
+    if (a == "--seconds")
+      o.seconds = std::max(2.0, QByteArray(argv[++i]).toDouble());
+    else if (a == "--rate")
+      o.rate = std::max(1, QByteArray(argv[++i]).toInt());
+    else if (a == "--robots")
+      o.robots = std::clamp(QByteArray(argv[++i]).toInt(), 1, 16);
   }
   return o;
 }
@@ -184,8 +187,8 @@ Figures figures(std::vector<double> lateMs) {
 }
 
 void print(const char *phase, const Figures &f) {
-  std::printf("%-22s ticks %7zu  lateness p50 %6.2f ms  p99 %6.2f ms  worst %6.1f ms  ticks over 50 ms: %zu\n", phase, f.ticks, f.p50,
-              f.p99, f.worst, f.over50);
+  std::printf("%-22s ticks %7zu  lateness p50 %6.2f ms  p99 %6.2f ms  worst %6.1f ms  ticks over 50 ms: %zu\n", phase, f.ticks,
+              f.p50, f.p99, f.worst, f.over50);
 }
 
 }  // namespace
@@ -217,15 +220,18 @@ int main(int argc, char **argv) {
   // Warm-up: every robot heard, robot 1 selected, three values plotted.
   QElapsedTimer wait;
   wait.start();
-  while (window.robotList()->rowCount() < o.robots && wait.elapsed() < 10000) QApplication::processEvents(QEventLoop::AllEvents, 50);
+  while (window.robotList()->rowCount() < o.robots && wait.elapsed() < 10000)
+    QApplication::processEvents(QEventLoop::AllEvents, 50);
   if (window.robotList()->rowCount() < o.robots) {
-    std::printf("bench_console_latency: only %d of %d robots heard within 10 s; no figures\n", window.robotList()->rowCount(), o.robots);
+    std::printf("bench_console_latency: only %d of %d robots heard within 10 s; no figures\n", window.robotList()->rowCount(),
+                o.robots);
     return 1;
   }
   window.robotList()->selectRobot(1);
   window.showTab(QStringLiteral("sensors"));
   for (int i = 0; i < 20; ++i) QApplication::processEvents(QEventLoop::AllEvents, 50);
-  for (const char *key : {"DeadReckoningData.x", "ImuData.az", "CompassData.heading"}) window.sensorData()->setPlotted(QString::fromLatin1(key), true);
+  for (const char *key : {"DeadReckoningData.x", "ImuData.az", "CompassData.heading"})
+    window.sensorData()->setPlotted(QString::fromLatin1(key), true);
 
   std::vector<double> sensorsLate, debuggerLate;
   std::vector<double> *current = &sensorsLate;
@@ -263,8 +269,8 @@ int main(int argc, char **argv) {
     packets += r.packets;
     errors += r.decodeErrors;
   }
-  std::printf("bench_console_latency: %d robots x %d reports/s over UDP loopback, %.0f s measured (window %dx%d)%s\n", o.robots, o.rate,
-              o.seconds, window.width(), window.height(), o.glInWindow ? ", with a QOpenGLWidget in the window" : "");
+  std::printf("bench_console_latency: %d robots x %d reports/s over UDP loopback, %.0f s measured (window %dx%d)%s\n", o.robots,
+              o.rate, o.seconds, window.width(), window.height(), o.glInWindow ? ", with a QOpenGLWidget in the window" : "");
   print("sensor tab + 3 plots", figures(sensorsLate));
   print("packet debugger", figures(debuggerLate));
   std::vector<double> all = sensorsLate;

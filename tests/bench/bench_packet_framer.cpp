@@ -23,8 +23,10 @@ std::vector<uint8_t> mixedStream(std::size_t bytes, double corruptShare) {
     const std::size_t n = roll < 150 ? static_cast<std::size_t>(byte(rng) % 32) : roll < 230 ? 64 : 253;
     std::vector<uint8_t> payload(n);
     for (auto &b : payload) b = static_cast<uint8_t>(byte(rng));
-    auto f = buildFrame(PacketKind::Report, 254, static_cast<uint8_t>(1 + roll % 5), static_cast<uint8_t>(0x31 + roll % 14), payload);
-    if (std::uniform_real_distribution<double>(0, 1)(rng) < corruptShare) f[2 + static_cast<std::size_t>(byte(rng)) % (f.size() - 2)] ^= 0x5A;
+    auto f =
+        buildFrame(PacketKind::Report, 254, static_cast<uint8_t>(1 + roll % 5), static_cast<uint8_t>(0x31 + roll % 14), payload);
+    if (std::uniform_real_distribution<double>(0, 1)(rng) < corruptShare)
+      f[2 + static_cast<std::size_t>(byte(rng)) % (f.size() - 2)] ^= 0x5A;
     s.insert(s.end(), f.begin(), f.end());
   }
   return s;
@@ -49,7 +51,8 @@ void BM_FramerMixedStream(benchmark::State &state) {
     benchmark::DoNotOptimize(sink.payloadBytes);
   }
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * stream.size()));
-  state.counters["rejected_per_MB"] = benchmark::Counter(static_cast<double>(sink.rejections) / static_cast<double>(state.iterations()) / 8.0);
+  state.counters["rejected_per_MB"] =
+      benchmark::Counter(static_cast<double>(sink.rejections) / static_cast<double>(state.iterations()) / 8.0);
 }
 BENCHMARK(BM_FramerMixedStream)->Arg(64)->Arg(4096)->Arg(65536)->Unit(benchmark::kMillisecond);
 

@@ -48,7 +48,8 @@ const PlanningGrid &mazeGrid() {
       std::vector<std::pair<int, int>> next;
       for (auto [dx, dy] : {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
         const int nx = x + dx, ny = y + dy;
-        if (nx >= 0 && ny >= 0 && nx < nodes && ny < nodes && !seen[static_cast<std::size_t>(ny * nodes + nx)]) next.push_back({nx, ny});
+        if (nx >= 0 && ny >= 0 && nx < nodes && ny < nodes && !seen[static_cast<std::size_t>(ny * nodes + nx)])
+          next.push_back({nx, ny});
       }
       if (next.empty()) {
         stack.pop_back();
@@ -56,7 +57,8 @@ const PlanningGrid &mazeGrid() {
       }
       const auto [nx, ny] = next[std::uniform_int_distribution<std::size_t>(0, next.size() - 1)(rng)];
       seen[static_cast<std::size_t>(ny * nodes + nx)] = 1;
-      open(std::min(x, nx) * pitch + wall, std::min(y, ny) * pitch + wall, std::max(x, nx) * pitch + pitch - 1, std::max(y, ny) * pitch + pitch - 1);
+      open(std::min(x, nx) * pitch + wall, std::min(y, ny) * pitch + wall, std::max(x, nx) * pitch + pitch - 1,
+           std::max(y, ny) * pitch + pitch - 1);
       stack.push_back({nx, ny});
     }
     return fromMask(m);
@@ -72,16 +74,16 @@ const PlanningGrid &officeGrid() {
     cv::Mat m(kSize, kSize, CV_8UC1, cv::Scalar(1));
     auto carve = [&](int x0, int y0, int x1, int y1) { cv::rectangle(m, {x0, y0}, {x1, y1}, cv::Scalar(0), cv::FILLED); };
     const int rooms = 8, roomW = 115, left = 45, depth = 145, corridor = 40, band = 2 * depth + corridor, half = 2;
-    carve(7, 7, left - half, kSize - 7);                              // west corridor
-    carve(left + rooms * roomW + half, 7, kSize - 7, kSize - 7);      // east corridor
+    carve(7, 7, left - half, kSize - 7);                          // west corridor
+    carve(left + rooms * roomW + half, 7, kSize - 7, kSize - 7);  // east corridor
     for (int k = 0; k < 3; ++k) {
       const int y0 = 5 + k * band;
       carve(7, y0 + depth + half, kSize - 7, y0 + depth + corridor - half);  // band corridor
       for (int i = 0; i < rooms; ++i) {
         const int x0 = left + i * roomW, cx = x0 + roomW / 2;
-        carve(x0 + half, y0 + half, x0 + roomW - half, y0 + depth - half);                           // north room
-        carve(x0 + half, y0 + depth + corridor + half, x0 + roomW - half, y0 + band - half);         // south room
-        carve(cx - 10, y0 + depth - half, cx + 10, y0 + depth + half);                               // its door
+        carve(x0 + half, y0 + half, x0 + roomW - half, y0 + depth - half);                    // north room
+        carve(x0 + half, y0 + depth + corridor + half, x0 + roomW - half, y0 + band - half);  // south room
+        carve(cx - 10, y0 + depth - half, cx + 10, y0 + depth + half);                        // its door
         carve(cx - 10, y0 + depth + corridor - half, cx + 10, y0 + depth + corridor + half);
       }
     }
@@ -90,7 +92,8 @@ const PlanningGrid &officeGrid() {
   return g;
 }
 
-void runPlan(benchmark::State &state, const PlanningGrid &grid, GridCell start, GridCell goal, SearchAlgorithm a, Heuristic h, bool costField) {
+void runPlan(benchmark::State &state, const PlanningGrid &grid, GridCell start, GridCell goal, SearchAlgorithm a, Heuristic h,
+             bool costField) {
   GridPlannerOptions o;
   o.algorithm = a;
   o.heuristic = h;
@@ -151,9 +154,9 @@ const Variant kVariants[] = {
 const bool kRegistered = [] {
   for (const Scenario &s : kScenarios)
     for (const Variant &v : kVariants)
-      benchmark::RegisterBenchmark((std::string("BM_Plan1000/") + s.name + "/" + v.name).c_str(),
-                                   [s, v](benchmark::State &st) { runPlan(st, s.grid(), s.start, s.goal, v.algorithm, v.heuristic, v.costField); })
-          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark((std::string("BM_Plan1000/") + s.name + "/" + v.name).c_str(), [s, v](benchmark::State &st) {
+        runPlan(st, s.grid(), s.start, s.goal, v.algorithm, v.heuristic, v.costField);
+      })->Unit(benchmark::kMillisecond);
   return true;
 }();
 

@@ -24,8 +24,7 @@ void BM_FourRobotsAllSensors(benchmark::State &state) {
     sim.run(simulated);
     for (std::size_t i = 0; i < sim.robotCount(); ++i) benchmark::DoNotOptimize(sim.robot(i).takeReadings());
   }
-  state.counters["sim_s_per_wall_s"] =
-      benchmark::Counter(simulated * double(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(simulated * double(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_FourRobotsAllSensors)->Unit(benchmark::kMillisecond);
 }  // namespace

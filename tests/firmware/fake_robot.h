@@ -16,7 +16,7 @@ struct Report {
 
 struct FakeHardware {
   uint32_t nowMs = 1000;
-  std::vector<uint8_t> sent;  // every byte the firmware wrote
+  std::vector<uint8_t> sent;      // every byte the firmware wrote
   size_t writeBudget = SIZE_MAX;  // bytes the link still takes (to provoke overflow)
   std::vector<uint8_t> eeprom = std::vector<uint8_t>(1024, 0xFF);
   bool eepromFails = false;
@@ -147,12 +147,13 @@ inline std::vector<Report> parseReports(const std::vector<uint8_t> &bytes, cr_fr
   cr_framer framer;
   cr_framer_init(&framer, CR_HEADER_REPORT, 0);
   framer.accept_all = 1;
-  cr_framer_feed(&framer, bytes.data(), bytes.size(),
-                 [](void *ctx, const cr_packet *p) {
-                   static_cast<std::vector<Report> *>(ctx)->push_back(
-                       Report{p->dst, p->src, p->type, std::vector<uint8_t>(p->payload, p->payload + p->payload_length)});
-                 },
-                 &out);
+  cr_framer_feed(
+      &framer, bytes.data(), bytes.size(),
+      [](void *ctx, const cr_packet *p) {
+        static_cast<std::vector<Report> *>(ctx)->push_back(
+            Report{p->dst, p->src, p->type, std::vector<uint8_t>(p->payload, p->payload + p->payload_length)});
+      },
+      &out);
   if (stats) *stats = framer.stats;
   return out;
 }

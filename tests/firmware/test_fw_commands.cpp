@@ -89,8 +89,7 @@ class TestFwCommands : public QObject {
   void getAllModulesAtOnce() {
     FakeRobot r;
     auto reports = r.command(CR_PT_GET_MODULE_SETTINGS, u8(CR_MOD_ALL));
-    for (uint8_t m = 1; m <= CR_MODULE_COUNT; ++m)
-      QCOMPARE(countReports(reports, uint8_t(CR_PT_MODULE_SETTINGS_BASE + m)), 1);
+    for (uint8_t m = 1; m <= CR_MODULE_COUNT; ++m) QCOMPARE(countReports(reports, uint8_t(CR_PT_MODULE_SETTINGS_BASE + m)), 1);
   }
 
   void getModuleDataForEveryModule() {
@@ -150,7 +149,9 @@ class TestFwCommands : public QObject {
     // A shorter reach leaves the far tag out.
     auto s = settingsOf(r, CR_MOD_RANGE_BEARING);
     s[4] = 0xE8, s[5] = 0x03;  // max_range 1000 mm
-    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING, s), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING), 0);
+    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING, s),
+                       CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_RANGE_BEARING),
+             0);
     // The update restarted the countdowns a phase apart; the scan's report still goes out
     // in the scan's own tick.
     r.hw.sent.clear();
@@ -175,7 +176,7 @@ class TestFwCommands : public QObject {
     for (uint8_t m = 1; m <= CR_MODULE_COUNT; ++m) {
       const auto defaults = settingsOf(r, m);
       auto changed = defaults;
-      changed[3] = 7;                              // report_interval
+      changed[3] = 7;                                  // report_interval
       changed[1] = uint8_t(defaults[1] == 3 ? 4 : 3);  // scan_interval
       auto reports = r.command(uint8_t(CR_PT_UPDATE_SETTINGS_BASE + m), changed);
       QCOMPARE(ackStatus(reports, uint8_t(CR_PT_UPDATE_SETTINGS_BASE + m)), int(CR_ACK_OK));
@@ -192,7 +193,9 @@ class TestFwCommands : public QObject {
     auto s = settingsOf(r, CR_MOD_DEAD_RECKONING);
     const float diameter = 0.2f;
     std::memcpy(&s[4], &diameter, 4);
-    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING, s), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING), 0);
+    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING, s),
+                       CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING),
+             0);
     QCOMPARE(r.robot->dead_reckoning.settings.wheel_diameter_m, 0.2f);
     // Communication: a new robot ID answers at once; the old one no longer does.
     auto comm = settingsOf(r, CR_MOD_COMMUNICATION);
@@ -258,12 +261,17 @@ class TestFwCommands : public QObject {
     }
     // Rules across fields: stop beyond slow distance; a laser scan too long to hold.
     auto oa = settingsOf(r, CR_MOD_OBSTACLE_AVOIDANCE);
-    oa[4] = 0xE8;  oa[5] = 0x03;  // stop 1.0 m
-    oa[6] = 0xF4;  oa[7] = 0x01;  // slow 0.5 m
-    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_OBSTACLE_AVOIDANCE, oa), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_OBSTACLE_AVOIDANCE), int(CR_ACK_OUT_OF_RANGE));
+    oa[4] = 0xE8;
+    oa[5] = 0x03;  // stop 1.0 m
+    oa[6] = 0xF4;
+    oa[7] = 0x01;  // slow 0.5 m
+    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_OBSTACLE_AVOIDANCE, oa),
+                       CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_OBSTACLE_AVOIDANCE),
+             int(CR_ACK_OUT_OF_RANGE));
     auto laser = settingsOf(r, CR_MOD_LASER);
     laser[6] = 1;  // 0.01 degree over 180 degrees: 18001 ranges
-    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_LASER, laser), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_LASER), int(CR_ACK_OUT_OF_RANGE));
+    QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_LASER, laser), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_LASER),
+             int(CR_ACK_OUT_OF_RANGE));
   }
 
   void malformedCommands() {
@@ -277,7 +285,8 @@ class TestFwCommands : public QObject {
     QCOMPARE(ackStatus(r.command(update, longer), update), int(CR_ACK_BAD_PAYLOAD));
     QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, {}), CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_BAD_PAYLOAD));
     QCOMPARE(ackStatus(r.command(CR_PT_VELOCITY, {1, 2, 3}), CR_PT_VELOCITY), int(CR_ACK_BAD_PAYLOAD));
-    QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, u8(CR_MODULE_COUNT + 1)), CR_PT_GET_MODULE_SETTINGS), int(CR_ACK_NO_SUCH_MODULE));
+    QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_SETTINGS, u8(CR_MODULE_COUNT + 1)), CR_PT_GET_MODULE_SETTINGS),
+             int(CR_ACK_NO_SUCH_MODULE));
     QCOMPARE(ackStatus(r.command(CR_PT_GET_MODULE_DATA, u8(200)), CR_PT_GET_MODULE_DATA), int(CR_ACK_NO_SUCH_MODULE));
     QCOMPARE(ackStatus(r.command(0x60, {}), 0x60), int(CR_ACK_UNKNOWN_COMMAND));
     const uint8_t afterLastUpdate = CR_PT_UPDATE_SETTINGS_BASE + CR_MODULE_COUNT + 1;
@@ -442,8 +451,8 @@ class TestFwCommands : public QObject {
         QCOMPARE(int(p.size() - CR_DEPTH_FRAGMENT_HEADER) % 6, 0);
         QCOMPARE(n, f < 29 ? 41 : 1200 - 29 * 41);
         for (int k = 0; k < n; ++k) {
-          QCOMPARE(int(int16_t(p[6 + 6 * k] | p[7 + 6 * k] << 8)), 2000);          // x: the wall
-          QCOMPARE(int(int16_t(p[8 + 6 * k] | p[9 + 6 * k] << 8)), next + k);      // y: the point's index
+          QCOMPARE(int(int16_t(p[6 + 6 * k] | p[7 + 6 * k] << 8)), 2000);      // x: the wall
+          QCOMPARE(int(int16_t(p[8 + 6 * k] | p[9 + 6 * k] << 8)), next + k);  // y: the point's index
         }
         next += n;
       }

@@ -114,8 +114,13 @@ class TestFwEeprom : public QObject {
         {"flipped body byte", CR_EEPROM_FAULT_CRC, [](std::vector<uint8_t> &e) { e[20] ^= 0x5A; }},
         {"bad magic", CR_EEPROM_FAULT_MAGIC, [](std::vector<uint8_t> &e) { e[0] = 'X'; }},
         {"other layout version", CR_EEPROM_FAULT_VERSION, [](std::vector<uint8_t> &e) { e[4] = 9; }},
-        {"impossible length", CR_EEPROM_FAULT_CRC, [](std::vector<uint8_t> &e) { e[6] = 0xFF; e[7] = 0x7F; }},
-        {"value out of range, CRC fine", CR_EEPROM_FAULT_VALUE, [](std::vector<uint8_t> &e) {
+        {"impossible length", CR_EEPROM_FAULT_CRC,
+         [](std::vector<uint8_t> &e) {
+           e[6] = 0xFF;
+           e[7] = 0x7F;
+         }},
+        {"value out of range, CRC fine", CR_EEPROM_FAULT_VALUE,
+         [](std::vector<uint8_t> &e) {
            e[10] = 7;  // enable of the first module
            fixCrc(e);
          }},
@@ -149,7 +154,7 @@ class TestFwEeprom : public QObject {
     QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_IMU, imu), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_IMU),
              int(CR_ACK_STORAGE_FAILED));
     QCOMPARE(settingsOf(r, CR_MOD_IMU), imu);  // applied in RAM all the same
-    r.restart();  // unreadable EEPROM: defaults, an error, and the robot still runs
+    r.restart();                               // unreadable EEPROM: defaults, an error, and the robot still runs
     QCOMPARE(corruptDetail(r.reports()), int(CR_EEPROM_FAULT_READ));
     r.tick(10);
     QVERIFY(countReports(r.reports(), CR_PT_MODULE_DATA_BASE + CR_MOD_DEAD_RECKONING) > 0);

@@ -49,8 +49,7 @@ class TestFwFramer : public QObject {
     const auto stream = concat({frame, frame, frame});
     for (size_t chunk = 1; chunk <= stream.size(); ++chunk) {
       Receiver c;
-      for (size_t i = 0; i < stream.size(); i += chunk)
-        c.feed(stream.data() + i, std::min(chunk, stream.size() - i));
+      for (size_t i = 0; i < stream.size(); i += chunk) c.feed(stream.data() + i, std::min(chunk, stream.size() - i));
       QCOMPARE(c.packets.size(), size_t(3));
       QCOMPARE(c.payloads[2], (std::vector<uint8_t>{0x2C, 0x01, 0xF4, 0xFF}));
       QCOMPARE(int(c.packets[0].type), 0x53);
@@ -97,8 +96,8 @@ class TestFwFramer : public QObject {
   }
 
   void filtersByDestination() {
-    const auto stream = concat({commandFrame(9, 0x51, {1}), commandFrame(5, 0x51, {2}), commandFrame(0, 0x51, {3}),
-                                commandFrame(6, 0x51, {4})});
+    const auto stream =
+        concat({commandFrame(9, 0x51, {1}), commandFrame(5, 0x51, {2}), commandFrame(0, 0x51, {3}), commandFrame(6, 0x51, {4})});
     Receiver c;
     c.feed(stream);
     QCOMPARE(c.packets.size(), size_t(2));

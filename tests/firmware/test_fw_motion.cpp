@@ -81,7 +81,9 @@ class TestFwMotion : public QObject {
       auto payload = findReport(s, CR_PT_MODULE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING)->payload;
       const float f[3] = {float(cl), float(cr), float(eb)};
       std::memcpy(&payload[18], f, 12);
-      QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING, payload), CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING), 0);
+      QCOMPARE(ackStatus(r.command(CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING, payload),
+                         CR_PT_UPDATE_SETTINGS_BASE + CR_MOD_DEAD_RECKONING),
+               0);
     }
     const double D = 0.1, n = 30, Ce = 500, b = 0.35;
     const double cm = M_PI * D / (n * Ce);  // c_m = pi D / (n C_e)
@@ -144,7 +146,7 @@ class TestFwMotion : public QObject {
     QVERIFY(std::fabs(dr.y) < 0.02);
     QVERIFY(std::fabs(dr.theta) < 0.03);
     QVERIFY2(std::fabs(dr.v - 0.3) < 0.02, qPrintable(QString::number(dr.v)));  // steady speed
-    QVERIFY(std::fabs(s.body().pose.x - dr.x) < 0.02);  // the truth agrees, up to the wheel error
+    QVERIFY(std::fabs(s.body().pose.x - dr.x) < 0.02);                          // the truth agrees, up to the wheel error
     // No new command: the robot stops within about a second and a half.
     s.run(1.5);
     QVERIFY(std::fabs(s.odometry().v) < 0.01);
@@ -177,7 +179,8 @@ class TestFwMotion : public QObject {
       elapsed += 0.1;
       seen[s.nav().phase] = true;
     }
-    QVERIFY2(s.nav().index == goals.size(), qPrintable(QString("stuck at waypoint %1 after %2 s").arg(s.nav().index).arg(elapsed)));
+    QVERIFY2(s.nav().index == goals.size(),
+             qPrintable(QString("stuck at waypoint %1 after %2 s").arg(s.nav().index).arg(elapsed)));
     QVERIFY(seen[CR_NAV_TURN_TO_GOAL] && seen[CR_NAV_DRIVE] && seen[CR_NAV_TURN_TO_HEADING]);
     QCOMPARE(int(s.nav().phase), int(CR_NAV_IDLE));
     const auto &dr = s.odometry();

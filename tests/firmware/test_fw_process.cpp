@@ -32,12 +32,13 @@ struct Reader {
     framer.accept_all = 1;
   }
   void feed(const char *bytes, size_t n) {
-    cr_framer_feed(&framer, reinterpret_cast<const uint8_t *>(bytes), n,
-                   [](void *ctx, const cr_packet *p) {
-                     static_cast<Reader *>(ctx)->frames.push_back(
-                         Frame{p->dst, p->src, p->type, QByteArray(reinterpret_cast<const char *>(p->payload), p->payload_length)});
-                   },
-                   this);
+    cr_framer_feed(
+        &framer, reinterpret_cast<const uint8_t *>(bytes), n,
+        [](void *ctx, const cr_packet *p) {
+          static_cast<Reader *>(ctx)->frames.push_back(
+              Frame{p->dst, p->src, p->type, QByteArray(reinterpret_cast<const char *>(p->payload), p->payload_length)});
+        },
+        this);
   }
   const Frame *find(uint8_t type) const {
     for (const auto &f : frames)
@@ -164,7 +165,8 @@ class TestFwProcess : public QObject {
     QCOMPARE(reader.find(CR_PT_ACK)->payload, QByteArray::fromHex("510600"));
     // Periodic reports flow: odometry at 10 Hz.
     reader.frames.clear();
-    QVERIFY(readUntil(fd, reader, [&] { return reader.find(CR_PT_MODULE_DATA_BASE + 2); }, 1000));
+    QVERIFY(readUntil(
+        fd, reader, [&] { return reader.find(CR_PT_MODULE_DATA_BASE + 2); }, 1000));
 
     // The console goes away; the robot keeps running; a new console finds it again.
     ::close(fd);

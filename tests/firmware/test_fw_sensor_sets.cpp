@@ -76,8 +76,8 @@ class TestFwSensorSets : public QObject {
   void theDefaultSetHasNoDepthCamera() {
     const Run r = run(world_, SIM_SENSORS_DEFAULT, 3.5);
     QVERIFY(!(r.mask & (1u << CR_MOD_DEPTH_CAMERA)));
-    for (uint8_t m : {CR_MOD_LASER, CR_MOD_ULTRASONIC, CR_MOD_INFRARED, CR_MOD_BUMPERS, CR_MOD_COMPASS, CR_MOD_IMU,
-                      CR_MOD_GPS, CR_MOD_BATTERY, CR_MOD_RANGE_BEARING})
+    for (uint8_t m : {CR_MOD_LASER, CR_MOD_ULTRASONIC, CR_MOD_INFRARED, CR_MOD_BUMPERS, CR_MOD_COMPASS, CR_MOD_IMU, CR_MOD_GPS,
+                      CR_MOD_BATTERY, CR_MOD_RANGE_BEARING})
       QVERIFY2(r.mask & (1u << m), qPrintable(QString("module %1").arg(m)));
     QCOMPARE(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA), 0);
     QVERIFY(countReports(r.reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER) > 30);

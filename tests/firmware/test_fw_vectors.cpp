@@ -36,11 +36,31 @@ double readScalar(const cr_field &f, const uint8_t *member) {
   switch (f.type) {
     case CR_T_U8: return member[0] * scaleOf(f);
     case CR_T_I8: return int8_t(member[0]) * scaleOf(f);
-    case CR_T_U16: { uint16_t v; std::memcpy(&v, member, 2); return v * scaleOf(f); }
-    case CR_T_I16: { int16_t v; std::memcpy(&v, member, 2); return v * scaleOf(f); }
-    case CR_T_U32: { uint32_t v; std::memcpy(&v, member, 4); return v * scaleOf(f); }
-    case CR_T_I32: { int32_t v; std::memcpy(&v, member, 4); return v * scaleOf(f); }
-    case CR_T_F32: { float v; std::memcpy(&v, member, 4); return v; }
+    case CR_T_U16: {
+      uint16_t v;
+      std::memcpy(&v, member, 2);
+      return v * scaleOf(f);
+    }
+    case CR_T_I16: {
+      int16_t v;
+      std::memcpy(&v, member, 2);
+      return v * scaleOf(f);
+    }
+    case CR_T_U32: {
+      uint32_t v;
+      std::memcpy(&v, member, 4);
+      return v * scaleOf(f);
+    }
+    case CR_T_I32: {
+      int32_t v;
+      std::memcpy(&v, member, 4);
+      return v * scaleOf(f);
+    }
+    case CR_T_F32: {
+      float v;
+      std::memcpy(&v, member, 4);
+      return v;
+    }
     default: return NAN;
   }
 }
@@ -88,13 +108,15 @@ QString compare(const cr_layout *layout, const uint8_t *base, const QJsonObject 
       for (int c = 0; c < f.group_count; ++c) {
         const QString key = name + "." + QString::fromLatin1(f.group[c].name);
         const QJsonArray a = values.value(key).toArray();
-        if (f.count_mode == CR_COUNT_REST && (base[f.count_offset] | base[f.count_offset + 1] << 8) != a.size()) return key + " (length)";
+        if (f.count_mode == CR_COUNT_REST && (base[f.count_offset] | base[f.count_offset + 1] << 8) != a.size())
+          return key + " (length)";
         for (int k = 0; k < a.size(); ++k)
           if (!near(readScalar(f.group[c], base + f.offset + k * f.stride + f.group[c].offset), a[k].toDouble())) return key;
       }
     } else if (f.count_mode != CR_COUNT_ONE) {
       const QJsonArray a = values.value(name).toArray();
-      const int n = f.count_mode == CR_COUNT_FIELD ? base[f.count_offset] : (base[f.count_offset] | base[f.count_offset + 1] << 8);
+      const int n =
+          f.count_mode == CR_COUNT_FIELD ? base[f.count_offset] : (base[f.count_offset] | base[f.count_offset + 1] << 8);
       if (n != a.size()) return name + " (length)";
       for (int k = 0; k < a.size(); ++k)
         if (!near(readScalar(f, base + f.offset + k * f.stride), a[k].toDouble())) return name;
@@ -141,13 +163,15 @@ QString sameFields(const cr_field *fields, int count, const QJsonArray &json, co
     // The firmware may check more than the file says only where the file's description
     // fixes the values (append: "0 replaces, 1 appends").
     const bool documentedRange = at == "Waypoints.append";
-    if (fileRange != bool(f.has_range) && !(f.has_range && (j.contains("enum") || documentedRange))) return at + ": range present?";
+    if (fileRange != bool(f.has_range) && !(f.has_range && (j.contains("enum") || documentedRange)))
+      return at + ": range present?";
     if (fileRange && f.type == CR_T_F32) {
       if (float(j.value("min").toDouble()) != f.f_min || float(j.value("max").toDouble()) != f.f_max) return at + ": f32 range";
     } else if (fileRange) {
       const int64_t lo = std::llround(std::ceil(j.value("min").toDouble() / scale - 1e-9));
       const int64_t hi = std::llround(std::floor(j.value("max").toDouble() / scale + 1e-9));
-      if (lo != f.raw_min || hi != f.raw_max) return at + QString(": raw range %1..%2, file %3..%4").arg(f.raw_min).arg(f.raw_max).arg(lo).arg(hi);
+      if (lo != f.raw_min || hi != f.raw_max)
+        return at + QString(": raw range %1..%2, file %3..%4").arg(f.raw_min).arg(f.raw_max).arg(lo).arg(hi);
     } else if (f.has_range && documentedRange) {
       if (f.raw_min != 0 || f.raw_max != 1) return at + ": range";
     } else if (f.has_range && j.contains("enum")) {
@@ -185,7 +209,8 @@ class TestFwVectors : public QObject {
       QString err = sameFields(info->settings_layout->fields, info->settings_layout->count, m.value("settings").toArray(),
                                m.value("name").toString() + ".settings");
       QVERIFY2(err.isEmpty(), qPrintable(err));
-      err = sameFields(info->data_layout->fields, info->data_layout->count, m.value("data").toArray(), m.value("name").toString() + ".data");
+      err = sameFields(info->data_layout->fields, info->data_layout->count, m.value("data").toArray(),
+                       m.value("name").toString() + ".data");
       QVERIFY2(err.isEmpty(), qPrintable(err));
     }
     for (const auto &pv : layoutFile_.value("packets").toArray()) {
@@ -210,7 +235,8 @@ class TestFwVectors : public QObject {
       QVERIFY2(count > 0, qPrintable(name + ": the firmware has no layout"));
       // The packet's name, expanded as the layout file's loader does.
       QString expected = QString::fromLatin1(parts[count - 1]->name);
-      if (count == 2) expected = (report ? "" : "Update") + camelCase(expected) + "Settings";
+      if (count == 2)
+        expected = (report ? "" : "Update") + camelCase(expected) + "Settings";
       else if (report && type > CR_PT_MODULE_DATA_BASE && type <= CR_PT_MODULE_DATA_BASE + CR_MODULE_COUNT)
         expected = camelCase(expected) + "Data";
       QCOMPARE(expected, c.value("packet").toString());
@@ -232,7 +258,8 @@ class TestFwVectors : public QObject {
       frame.resize(cr_frame_build(frame.data(), report ? CR_HEADER_REPORT : CR_HEADER_COMMAND, uint8_t(c.value("dst").toInt()),
                                   uint8_t(c.value("src").toInt()), type, payload.data(), w.length));
       const QByteArray hex = QByteArray(reinterpret_cast<const char *>(frame.data()), qsizetype(frame.size())).toHex();
-      QVERIFY2(hex == c.value("hex").toString().toLatin1(), qPrintable(name + "\n  firmware " + hex + "\n  vector   " + c.value("hex").toString()));
+      QVERIFY2(hex == c.value("hex").toString().toLatin1(),
+               qPrintable(name + "\n  firmware " + hex + "\n  vector   " + c.value("hex").toString()));
     }
   }
 
@@ -245,12 +272,13 @@ class TestFwVectors : public QObject {
       cr_framer framer;
       cr_framer_init(&framer, report ? CR_HEADER_REPORT : CR_HEADER_COMMAND, uint8_t(c.value("dst").toInt()));
       std::vector<Report> got;
-      cr_framer_feed(&framer, reinterpret_cast<const uint8_t *>(bytes.constData()), size_t(bytes.size()),
-                     [](void *ctx, const cr_packet *p) {
-                       static_cast<std::vector<Report> *>(ctx)->push_back(
-                           Report{p->dst, p->src, p->type, std::vector<uint8_t>(p->payload, p->payload + p->payload_length)});
-                     },
-                     &got);
+      cr_framer_feed(
+          &framer, reinterpret_cast<const uint8_t *>(bytes.constData()), size_t(bytes.size()),
+          [](void *ctx, const cr_packet *p) {
+            static_cast<std::vector<Report> *>(ctx)->push_back(
+                Report{p->dst, p->src, p->type, std::vector<uint8_t>(p->payload, p->payload + p->payload_length)});
+          },
+          &got);
       QVERIFY2(got.size() == 1, qPrintable(name));
       QCOMPARE(int(got[0].src), c.value("src").toInt());
       QCOMPARE(int(got[0].type), c.value("type").toInt());
@@ -291,13 +319,16 @@ class TestFwVectors : public QObject {
       cr_framer framer;
       cr_framer_init(&framer, header, uint8_t(c.value("receiver").toInt(254)));
       int packets = 0;
-      cr_framer_feed(&framer, reinterpret_cast<const uint8_t *>(bytes.constData()), size_t(bytes.size()),
-                     [](void *ctx, const cr_packet *) { ++*static_cast<int *>(ctx); }, &packets);
+      cr_framer_feed(
+          &framer, reinterpret_cast<const uint8_t *>(bytes.constData()), size_t(bytes.size()),
+          [](void *ctx, const cr_packet *) { ++*static_cast<int *>(ctx); }, &packets);
       QVERIFY2(packets == 0, qPrintable(name));
       const QString reason = c.value("reason").toString();
       const cr_framer_stats &s = framer.stats;
-      const uint32_t counted = reason == "bad_checksum" ? s.bad_checksum : reason == "bad_size" ? s.bad_size
-                             : reason == "wrong_destination" ? s.wrong_destination : 0;
+      const uint32_t counted = reason == "bad_checksum"        ? s.bad_checksum
+                               : reason == "bad_size"          ? s.bad_size
+                               : reason == "wrong_destination" ? s.wrong_destination
+                                                               : 0;
       QVERIFY2(counted == 1, qPrintable(name + ": not counted as " + reason));
     }
   }

@@ -25,7 +25,8 @@ class TestFwWorld : public QObject {
  private slots:
   void bootsInTheOfficeWorld() {
     QProcess p;
-    p.start(robotBinary, {"--id", "9", "--pty", "--world", office, "--pose", "10,6,1.5708", "--eeprom", dir_.filePath("r9.eeprom")});
+    p.start(robotBinary,
+            {"--id", "9", "--pty", "--world", office, "--pose", "10,6,1.5708", "--eeprom", dir_.filePath("r9.eeprom")});
     QVERIFY(p.waitForStarted(5000));
     QVERIFY(p.waitForReadyRead(5000));
     const QString line = QString::fromLocal8Bit(p.readLine()).trimmed();

@@ -25,8 +25,8 @@ inline Packet reportPacket(const ProtocolLayoutPtr &layout, uint8_t robot, const
 }
 
 /// reportPacket() decoded again, as the coordinator hands a report out.
-inline DecodedReport makeReport(const ProtocolLayoutPtr &layout, uint8_t robot, const char *packetName,
-                                const FieldInputs &inputs, qint64 receivedAtMs) {
+inline DecodedReport makeReport(const ProtocolLayoutPtr &layout, uint8_t robot, const char *packetName, const FieldInputs &inputs,
+                                qint64 receivedAtMs) {
   DecodedReport report;
   report.packet = reportPacket(layout, robot, packetName, inputs);
   report.packetLayout = layout->findByName(packetName);
@@ -42,7 +42,10 @@ inline FieldInputs compassData(double heading) {
 }
 
 inline FieldInputs bootUp(int bootCount) {
-  return {{"firmware_version", {0x0102}}, {"robot_class", {0}}, {"module_mask", {0x7FFE}}, {"tick_ms", {20}},
+  return {{"firmware_version", {0x0102}},
+          {"robot_class", {0}},
+          {"module_mask", {0x7FFE}},
+          {"tick_ms", {20}},
           {"boot_count", {double(bootCount)}}};
 }
 

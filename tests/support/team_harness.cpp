@@ -44,8 +44,8 @@ QString RobotProcess::start(int ptyTimeoutMs) {
   if (const QString problem = robotProgramProblem(); !problem.isEmpty()) return problem;
   if (folder_.isEmpty()) return QStringLiteral("no temporary folder for robot %1").arg(id_);
   if (isRunning()) return QStringLiteral("robot %1 is running already").arg(id_);
-  process_.setArguments(QStringList{QStringLiteral("--id"), QString::number(id_), QStringLiteral("--pty"), QStringLiteral("--pty-link"),
-                                    ptyPath_, QStringLiteral("--eeprom"), eepromPath_} +
+  process_.setArguments(QStringList{QStringLiteral("--id"), QString::number(id_), QStringLiteral("--pty"),
+                                    QStringLiteral("--pty-link"), ptyPath_, QStringLiteral("--eeprom"), eepromPath_} +
                         moreArguments_);
   process_.start();
   if (!process_.waitForStarted(5000))
@@ -55,7 +55,8 @@ QString RobotProcess::start(int ptyTimeoutMs) {
   while (!QFileInfo::exists(ptyPath_)) {
     if (process_.state() == QProcess::NotRunning)
       return QStringLiteral("cairn-robot %1 exited at start (code %2)").arg(id_).arg(process_.exitCode());
-    if (deadline.hasExpired()) return QStringLiteral("cairn-robot %1 made no terminal %2 in %3 ms").arg(id_).arg(ptyPath_).arg(ptyTimeoutMs);
+    if (deadline.hasExpired())
+      return QStringLiteral("cairn-robot %1 made no terminal %2 in %3 ms").arg(id_).arg(ptyPath_).arg(ptyTimeoutMs);
     QTest::qWait(20);
   }
   return {};

@@ -45,7 +45,8 @@ DecodedReport report(const ProtocolLayoutPtr &layout, const char *name, const Fi
 }
 
 FieldInputs odometry(double x, double v) {
-  return {{"time", {1}}, {"x", {x}}, {"y", {0}}, {"theta", {0}}, {"v", {v}}, {"w", {0.1}}, {"left_ticks", {0}}, {"right_ticks", {0}}};
+  return {{"time", {1}}, {"x", {x}},   {"y", {0}},          {"theta", {0}},
+          {"v", {v}},    {"w", {0.1}}, {"left_ticks", {0}}, {"right_ticks", {0}}};
 }
 }  // namespace
 
@@ -78,7 +79,8 @@ void TestConsoleWidgets::plotFitsAndZooms() {
   plot.setTimeSpan(10);
   PlotSeries s;
   s.name = QStringLiteral("a");
-  for (int i = 0; i <= 100; ++i) s.points.emplace_back(-20 + i * 0.2, i < 50 ? 100.0 : double(i - 50));  // the old half is off screen
+  for (int i = 0; i <= 100; ++i)
+    s.points.emplace_back(-20 + i * 0.2, i < 50 ? 100.0 : double(i - 50));  // the old half is off screen
   plot.setSeries({s});
   auto [lo, hi] = plot.valueRange();
   QVERIFY2(lo < 0 && lo > -5 && hi > 50 && hi < 56, qPrintable(QStringLiteral("%1 %2").arg(lo).arg(hi)));
@@ -86,8 +88,8 @@ void TestConsoleWidgets::plotFitsAndZooms() {
   const auto [lo2, hi2] = plot.valueRange();
   QVERIFY(std::abs((hi2 - lo2) * 2 - (hi - lo)) < 1e-9);
   QSignalSpy span(&plot, &TimePlotWidget::timeSpanChanged);
-  QWheelEvent wheel(QPointF(100, 100), plot.mapToGlobal(QPointF(100, 100)), QPoint(), QPoint(0, 120), Qt::NoButton, Qt::NoModifier,
-                    Qt::NoScrollPhase, false);
+  QWheelEvent wheel(QPointF(100, 100), plot.mapToGlobal(QPointF(100, 100)), QPoint(), QPoint(0, 120), Qt::NoButton,
+                    Qt::NoModifier, Qt::NoScrollPhase, false);
   QApplication::sendEvent(&plot, &wheel);
   QCOMPARE(span.count(), 1);
   QCOMPARE(plot.timeSpan(), 8.0);
@@ -103,7 +105,8 @@ void TestConsoleWidgets::sensorTabShowsValuesRangesAndPlots() {
   tab.show();
   tab.setRobot(3, layout_);
   const qint64 now = QDateTime::currentMSecsSinceEpoch();
-  for (int i = 0; i < 20; ++i) tab.addReport(report(layout_, "DeadReckoningData", odometry(0.01 * i, 0.2), 3, now - 2000 + i * 100));
+  for (int i = 0; i < 20; ++i)
+    tab.addReport(report(layout_, "DeadReckoningData", odometry(0.01 * i, 0.2), 3, now - 2000 + i * 100));
   tab.addReport(report(layout_, "DeadReckoningData", odometry(9, 9), 4, now));  // another robot: not shown
   // 5831 µs there and back at 343 m/s is 1.000 m; 0 means no echo.
   tab.addReport(report(layout_, "UltrasonicData", {{"count", {2}}, {"echo", {5831, 0}}}, 3, now));
@@ -164,10 +167,11 @@ void TestConsoleWidgets::waypointListEditsAndReorders() {
   QCOMPARE(mode.count(), 1);
   QCOMPARE(mode.first().first().toInt(), 2);
 
-  DecodedPayload nav = decodePayload(*layout_->findByName("WaypointNavigationData"),
-                                     encodePayload(*layout_->findByName("WaypointNavigationData"),
-                                                   {{"mode", {2}}, {"phase", {2}}, {"index", {1}}, {"count", {3}}, {"distance", {0.75}}})
-                                         .bytes);
+  DecodedPayload nav =
+      decodePayload(*layout_->findByName("WaypointNavigationData"),
+                    encodePayload(*layout_->findByName("WaypointNavigationData"),
+                                  {{"mode", {2}}, {"phase", {2}}, {"index", {1}}, {"count", {3}}, {"distance", {0.75}}})
+                        .bytes);
   list.showNavigation(nav, QDateTime::currentMSecsSinceEpoch());
   QCOMPARE(list.navigationText(), QStringLiteral("autonomous, drive, 2 of 3, 0.750 m"));
   QCOMPARE(list.reportedMode(), 2);

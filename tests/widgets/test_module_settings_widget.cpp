@@ -20,8 +20,8 @@ constexpr int kCompass = 6;
 
 DecodedPayload compassSettings(const ProtocolLayout &layout, double declination) {
   const PacketLayout *settings = layout.find(PacketKind::Report, packet_type::kModuleSettingsBase + kCompass);
-  const FieldInputs inputs{{"enable", {1}}, {"scan_interval", {5}}, {"auto_report", {1}}, {"report_interval", {50}},
-                           {"field_threshold", {20}}, {"declination", {declination}}};
+  const FieldInputs inputs{{"enable", {1}},           {"scan_interval", {5}},    {"auto_report", {1}},
+                           {"report_interval", {50}}, {"field_threshold", {20}}, {"declination", {declination}}};
   const EncodedPayload encoded = encodePayload(*settings, inputs);
   return decodePayload(*settings, encoded.bytes);
 }
@@ -148,7 +148,8 @@ void TestModuleSettingsWidget::buttonsAskForTheChosenModule() {
   w.findChild<QPushButton *>(QStringLiteral("getButton"))->click();
   w.findChild<QPushButton *>(QStringLiteral("defaultButton"))->click();
   w.findChild<QPushButton *>(QStringLiteral("getDataButton"))->click();
-  const QList<QPair<QString, int>> expected{{QStringLiteral("get"), 2}, {QStringLiteral("default"), 2}, {QStringLiteral("data"), 2}};
+  const QList<QPair<QString, int>> expected{
+      {QStringLiteral("get"), 2}, {QStringLiteral("default"), 2}, {QStringLiteral("data"), 2}};
   QCOMPARE(asked, expected);
 
   w.setRobot(-1, nullptr);  // no robot: nothing to ask

@@ -55,7 +55,8 @@ void TestPacketLogWidget::reportsAndRejectionsAreShownOnRefresh() {
   QCOMPARE(text(0, PacketLogModel::NameColumn), QStringLiteral("BootUp"));
   QCOMPARE(text(0, PacketLogModel::TypeColumn), QStringLiteral("0x01"));
   QCOMPARE(text(0, PacketLogModel::DirectionColumn), QStringLiteral("in"));
-  QVERIFY2(text(0, PacketLogModel::FieldsColumn).contains(QStringLiteral("boot_count=7")), qPrintable(text(0, PacketLogModel::FieldsColumn)));
+  QVERIFY2(text(0, PacketLogModel::FieldsColumn).contains(QStringLiteral("boot_count=7")),
+           qPrintable(text(0, PacketLogModel::FieldsColumn)));
   QVERIFY(text(0, PacketLogModel::FieldsColumn).contains(QStringLiteral("robot_class=0 (ground)")));
   QVERIFY(text(0, PacketLogModel::RawColumn).startsWith(QStringLiteral("2A 2A FE")));
   QCOMPARE(text(2, PacketLogModel::NameColumn), QStringLiteral("CompassData"));
@@ -99,7 +100,8 @@ void TestPacketLogWidget::ringBufferKeepsTheNewest() {
   for (int i = 0; i < 60; ++i) w.addReport(testing::makeReport(layout_, 1, "CompassData", testing::compassData(i), t0_ + i));
   w.refresh(t0_ + 100);
   QCOMPARE(model->rowCount(), 60);
-  for (int i = 60; i < 250; ++i) w.addReport(testing::makeReport(layout_, 1 + i % 2, "CompassData", testing::compassData(i), t0_ + i));
+  for (int i = 60; i < 250; ++i)
+    w.addReport(testing::makeReport(layout_, 1 + i % 2, "CompassData", testing::compassData(i), t0_ + i));
   w.refresh(t0_ + 300);
   QCOMPARE(model->storedCount(), std::size_t(100));
   QCOMPARE(model->rowCount(), 100);

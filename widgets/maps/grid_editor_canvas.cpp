@@ -16,10 +16,10 @@
 namespace cairn::widgets {
 
 namespace {
-const QColor kFree(255, 255, 255, 60);      // the plan shows through free cells
+const QColor kFree(255, 255, 255, 60);  // the plan shows through free cells
 const QColor kOccupied(20, 20, 24, 215);
 const QColor kUnknown(140, 144, 156, 150);
-constexpr double kMinCellLinePx = 6.0;      // cell outlines only when cells are this big on screen
+constexpr double kMinCellLinePx = 6.0;  // cell outlines only when cells are this big on screen
 
 /// A stroke, a line, a rectangle or a fill: the cells that changed. Already applied when
 /// pushed, so the first redo() does nothing.
@@ -86,8 +86,10 @@ GridEditorCanvas::GridEditorCanvas(QUndoStack *undo, QWidget *parent) : MapCanva
 
 void GridEditorCanvas::setPlan(const cv::Mat &plan) {
   plan_ = plan.clone();
-  planImage_ = plan_.empty() ? QImage()
-                             : QImage(plan_.data, plan_.cols, plan_.rows, static_cast<qsizetype>(plan_.step), QImage::Format_Grayscale8).copy();
+  planImage_ =
+      plan_.empty()
+          ? QImage()
+          : QImage(plan_.data, plan_.cols, plan_.rows, static_cast<qsizetype>(plan_.step), QImage::Format_Grayscale8).copy();
   invalidateLayers();
 }
 
@@ -131,8 +133,10 @@ int GridEditorCanvas::paint(const std::vector<maps::CellIndex> &cells, maps::Cel
 }
 
 void GridEditorCanvas::replayEdit(const maps::GridEdit &edit, bool undo) {
-  if (undo) maps::revertEdit(state_.grid, edit);
-  else maps::applyEdit(state_.grid, edit);
+  if (undo)
+    maps::revertEdit(state_.grid, edit);
+  else
+    maps::applyEdit(state_.grid, edit);
   updateGridImage(edit);
   emit gridChanged();
 }
@@ -150,8 +154,10 @@ void GridEditorCanvas::updateGridImage(const maps::GridEdit &edit) {
   for (const maps::CellChange &c : edit) {
     const maps::CellIndex cell = state_.grid.cellOfIndex(c.index);
     const maps::CellState s = state_.grid.cells()[c.index];
-    reinterpret_cast<QRgb *>(gridImage_.scanLine(state_.grid.rows() - 1 - cell.row))[cell.col] =
-        s == maps::CellState::Free ? f : s == maps::CellState::Occupied ? o : u;
+    reinterpret_cast<QRgb *>(gridImage_.scanLine(state_.grid.rows() - 1 - cell.row))[cell.col] = s == maps::CellState::Free ? f
+                                                                                                 : s == maps::CellState::Occupied
+                                                                                                     ? o
+                                                                                                     : u;
     c0 = std::min(c0, cell.col), c1 = std::max(c1, cell.col), r0 = std::min(r0, cell.row), r1 = std::max(r1, cell.row);
   }
   // Only the changed cells' rectangle is redrawn into the layers and repainted.
@@ -239,7 +245,8 @@ maps::WorldPoint GridEditorCanvas::worldToLine(QPointF w) const {
 void GridEditorCanvas::setSelectedLines(const std::vector<int> &indices) {
   selectedLines_.clear();
   for (int i : indices)
-    if (i >= 0 && i < int(state_.lines.segments().size()) && std::find(selectedLines_.begin(), selectedLines_.end(), i) == selectedLines_.end())
+    if (i >= 0 && i < int(state_.lines.segments().size()) &&
+        std::find(selectedLines_.begin(), selectedLines_.end(), i) == selectedLines_.end())
       selectedLines_.push_back(i);
   update();
 }
@@ -282,7 +289,8 @@ QString GridEditorCanvas::describe(QPointF widgetPosition) const {
     text += tr(" · off the grid");
   if (hasPlan()) {
     const maps::PlanPixel p = planPixelAt(w);
-    if (p.u >= 0 && p.v >= 0 && p.u < plan_.cols && p.v < plan_.rows) text += tr(" · plan px (%1, %2)").arg(int(p.u)).arg(int(p.v));
+    if (p.u >= 0 && p.v >= 0 && p.u < plan_.cols && p.v < plan_.rows)
+      text += tr(" · plan px (%1, %2)").arg(int(p.u)).arg(int(p.v));
   }
   return text;
 }
@@ -343,9 +351,7 @@ void GridEditorCanvas::mousePressEvent(QMouseEvent *event) {
     case Tool::Start:
       if (button_ == Qt::LeftButton) emit startPicked({world.x(), world.y()});
       break;
-    case Tool::Goal:
-      emit goalPicked({world.x(), world.y()}, button_ == Qt::RightButton);
-      break;
+    case Tool::Goal: emit goalPicked({world.x(), world.y()}, button_ == Qt::RightButton); break;
     case Tool::SelectLines: {
       if (button_ != Qt::LeftButton) break;
       const int hit = maps::nearestSegment(state_.lines, worldToLine(world), 8.0 / pixelsPerMetre());
@@ -354,8 +360,10 @@ void GridEditorCanvas::mousePressEvent(QMouseEvent *event) {
       if (hit < 0) {
         if (!add) selectedLines_.clear();
       } else if (add) {
-        if (wasSelected) selectedLines_.erase(std::find(selectedLines_.begin(), selectedLines_.end(), hit));
-        else selectedLines_.push_back(hit);
+        if (wasSelected)
+          selectedLines_.erase(std::find(selectedLines_.begin(), selectedLines_.end(), hit));
+        else
+          selectedLines_.push_back(hit);
       } else if (!wasSelected) {
         selectedLines_ = {hit};
       }
@@ -393,7 +401,8 @@ void GridEditorCanvas::mouseMoveEvent(QMouseEvent *event) {
   if (tool_ == Tool::Brush && anchor_) {
     if (*cell == *anchor_) return;
     // The segment since the last event, so a fast stroke leaves no gaps.
-    maps::GridEdit more = maps::paintCells(state_.grid, maps::lineCells(state_.grid, *anchor_, *cell, brushRadius_), stateOfButton(button_));
+    maps::GridEdit more =
+        maps::paintCells(state_.grid, maps::lineCells(state_.grid, *anchor_, *cell, brushRadius_), stateOfButton(button_));
     updateGridImage(more);
     stroke_.insert(stroke_.end(), more.begin(), more.end());
     anchor_ = cell;
@@ -421,7 +430,8 @@ void GridEditorCanvas::mouseReleaseEvent(QMouseEvent *event) {
         selectedLines_ = {int(s.lines.segments().size()) - 1};
       } else {
         for (int i : selectedLines_)
-          s.lines.segments()[std::size_t(i)] = maps::movedSegment(s.lines.segments()[std::size_t(i)], to.x() - from.x(), to.y() - from.y());
+          s.lines.segments()[std::size_t(i)] =
+              maps::movedSegment(s.lines.segments()[std::size_t(i)], to.x() - from.x(), to.y() - from.y());
         const std::vector<int> keep = selectedLines_;
         changeState(s, tr("Move lines"));
         selectedLines_ = keep;
@@ -497,7 +507,10 @@ void GridEditorCanvas::ensureLayers() {
 void GridEditorCanvas::paintLayers(QPainter &painter, const QRect &clip) {
   painter.fillRect(clip, QColor(60, 62, 68));
   const QRectF gridWorld = gridRect(state_.grid);
-  if (!gridWorld.isEmpty()) painter.fillRect(QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().intersected(clip), Qt::white);
+  if (!gridWorld.isEmpty())
+    painter.fillRect(
+        QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().intersected(clip),
+        Qt::white);
   drawWorldImage(painter, planImage_, planRect(), planOpacity_, clip);
   drawWorldImage(painter, gridImage_, gridWorld, 1.0, clip);
   drawWorldImage(painter, costImage_, gridWorld, 1.0, clip);
@@ -508,7 +521,8 @@ void GridEditorCanvas::paintLayers(QPainter &painter, const QRect &clip) {
     // Straight into the pixels: axis-aligned 1 px lines, blended by hand. QPainter's
     // cosmetic lines went span by span (130 lines across the view: ~15 ms of CPU).
     painter.end();
-    const QRect gridPx = QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().toAlignedRect();
+    const QRect gridPx =
+        QRectF(worldToWidget(gridWorld.bottomLeft()), worldToWidget(gridWorld.topRight())).normalized().toAlignedRect();
     const QRect area = clip.intersected(gridPx).intersected(layers_.rect());
     const QRgb colour = qPremultiply(QColor(90, 120, 200, 90).rgba());
     const uint alpha = qAlpha(colour);
@@ -517,7 +531,8 @@ void GridEditorCanvas::paintLayers(QPainter &painter, const QRect &clip) {
                 qBlue(colour) + qBlue(d) * (255 - alpha) / 255, alpha + qAlpha(d) * (255 - alpha) / 255);
     };
     if (!area.isEmpty()) {
-      const QPointF topLeft = widgetToWorld(area.topLeft()), bottomRight = widgetToWorld(QPointF(area.right() + 1, area.bottom() + 1));
+      const QPointF topLeft = widgetToWorld(area.topLeft()),
+                    bottomRight = widgetToWorld(QPointF(area.right() + 1, area.bottom() + 1));
       const int c0 = std::max(0, int(std::floor((topLeft.x() - g.origin().x) / g.cellWidth())));
       const int c1 = std::min(g.cols(), int(std::ceil((bottomRight.x() - g.origin().x) / g.cellWidth())));
       const int r0 = std::max(0, int(std::floor((bottomRight.y() - g.origin().y) / g.cellHeight())));
@@ -569,12 +584,15 @@ void GridEditorCanvas::paintEvent(QPaintEvent *event) {
   if (anchor_ && current_ && (tool_ == Tool::Line || tool_ == Tool::Rectangle)) {
     painter.setPen(QPen(QColor(255, 140, 0), 2, Qt::DashLine));
     painter.setBrush(Qt::NoBrush);
-    if (tool_ == Tool::Line) painter.drawLine(cellRect(*anchor_).center(), cellRect(*current_).center());
-    else painter.drawRect(cellRect(*anchor_).united(cellRect(*current_)));
+    if (tool_ == Tool::Line)
+      painter.drawLine(cellRect(*anchor_).center(), cellRect(*current_).center());
+    else
+      painter.drawRect(cellRect(*anchor_).united(cellRect(*current_)));
   }
   if (firstScalePoint_) {
     const double sc = state_.cmPerPixel / 100.0;
-    const QPointF a = worldToWidget({state_.planOrigin.x + firstScalePoint_->u * sc, state_.planOrigin.y + (plan_.rows - firstScalePoint_->v) * sc});
+    const QPointF a = worldToWidget(
+        {state_.planOrigin.x + firstScalePoint_->u * sc, state_.planOrigin.y + (plan_.rows - firstScalePoint_->v) * sc});
     painter.setPen(QPen(QColor(255, 0, 200), 2));
     painter.drawEllipse(a, 5, 5);
     painter.drawLine(a, mapFromGlobal(QCursor::pos()));
@@ -585,8 +603,10 @@ void GridEditorCanvas::paintEvent(QPaintEvent *event) {
   for (std::size_t i = 0; i < state_.lines.segments().size(); ++i) {
     const maps::LineMapSegment &seg = state_.lines.segments()[i];
     const bool selected = std::find(selectedLines_.begin(), selectedLines_.end(), int(i)) != selectedLines_.end();
-    const QPointF a = lineToWorld(seg.start) + (selected ? shift : QPointF()), b = lineToWorld(seg.end) + (selected ? shift : QPointF());
-    painter.setPen(QPen(selected ? QColor(255, 140, 0) : QColor(30, 110, 230), selected ? 3.5 : 2.0, Qt::SolidLine, Qt::RoundCap));
+    const QPointF a = lineToWorld(seg.start) + (selected ? shift : QPointF()),
+                  b = lineToWorld(seg.end) + (selected ? shift : QPointF());
+    painter.setPen(
+        QPen(selected ? QColor(255, 140, 0) : QColor(30, 110, 230), selected ? 3.5 : 2.0, Qt::SolidLine, Qt::RoundCap));
     painter.drawLine(worldToWidget(a), worldToWidget(b));
   }
   if (lineDragFrom_ && tool_ == Tool::AddLine) {

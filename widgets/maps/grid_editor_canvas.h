@@ -170,7 +170,7 @@ class GridEditorCanvas : public MapCanvas {
   QPointF lastPosition_;
   std::optional<maps::CellIndex> anchor_;  ///< stroke's last cell, or the line/rectangle start
   std::optional<maps::CellIndex> current_;
-  maps::GridEdit stroke_;                  ///< brush: changes so far, pushed on release
+  maps::GridEdit stroke_;  ///< brush: changes so far, pushed on release
   std::optional<maps::PlanPixel> firstScalePoint_;
   std::vector<int> selectedLines_;
   std::optional<QPointF> lineDragFrom_;  ///< world point where a move or a new line started

@@ -35,9 +35,9 @@
 namespace cairn::widgets {
 
 namespace {
-constexpr int kPreviewMergeId = 1;   // successive automatic generations are one undo step
+constexpr int kPreviewMergeId = 1;  // successive automatic generations are one undo step
 constexpr int kLinePreviewMergeId = 2;
-constexpr int kPreviewDelayMs = 120; // spin box changes settle before the plan is classified
+constexpr int kPreviewDelayMs = 120;  // spin box changes settle before the plan is classified
 
 QDoubleSpinBox *spin(double min, double max, double value, int decimals, const QString &suffix, QWidget *parent) {
   auto *s = new QDoubleSpinBox(parent);
@@ -70,7 +70,8 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
     if (!path.isEmpty()) openPlan(path);
   });
   bar->addAction(tr("Open map…"), this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open an occupancy grid"), QString(), tr("Grids (*.xml *.yaml *.yml)"));
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Open an occupancy grid"), QString(), tr("Grids (*.xml *.yaml *.yml)"));
     if (!path.isEmpty()) openMap(path);
   });
   bar->addAction(tr("Save map…"), this, [this] {
@@ -87,13 +88,17 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
   bar->addAction(redo);
   bar->addSeparator();
   auto *tools = new QActionGroup(this);
-  const QList<QPair<QString, GridEditorCanvas::Tool>> toolList{
-      {tr("Brush"), GridEditorCanvas::Tool::Brush},        {tr("Line"), GridEditorCanvas::Tool::Line},
-      {tr("Rectangle"), GridEditorCanvas::Tool::Rectangle}, {tr("Fill"), GridEditorCanvas::Tool::Fill},
-      {tr("Pan"), GridEditorCanvas::Tool::Pan},            {tr("Scale points"), GridEditorCanvas::Tool::ScalePoints},
-      {tr("Origin"), GridEditorCanvas::Tool::Origin},      {tr("Start"), GridEditorCanvas::Tool::Start},
-      {tr("Goals"), GridEditorCanvas::Tool::Goal},         {tr("Lines"), GridEditorCanvas::Tool::SelectLines},
-      {tr("Add line"), GridEditorCanvas::Tool::AddLine}};
+  const QList<QPair<QString, GridEditorCanvas::Tool>> toolList{{tr("Brush"), GridEditorCanvas::Tool::Brush},
+                                                               {tr("Line"), GridEditorCanvas::Tool::Line},
+                                                               {tr("Rectangle"), GridEditorCanvas::Tool::Rectangle},
+                                                               {tr("Fill"), GridEditorCanvas::Tool::Fill},
+                                                               {tr("Pan"), GridEditorCanvas::Tool::Pan},
+                                                               {tr("Scale points"), GridEditorCanvas::Tool::ScalePoints},
+                                                               {tr("Origin"), GridEditorCanvas::Tool::Origin},
+                                                               {tr("Start"), GridEditorCanvas::Tool::Start},
+                                                               {tr("Goals"), GridEditorCanvas::Tool::Goal},
+                                                               {tr("Lines"), GridEditorCanvas::Tool::SelectLines},
+                                                               {tr("Add line"), GridEditorCanvas::Tool::AddLine}};
   for (const auto &[name, tool] : toolList) {
     QAction *a = bar->addAction(name);
     a->setCheckable(true);
@@ -128,7 +133,8 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
   });
   connect(canvas_, &GridEditorCanvas::scalePointsPicked, this, [this](maps::PlanPixel a, maps::PlanPixel b) {
     bool ok = false;
-    const double metres = QInputDialog::getDouble(this, tr("Scale"), tr("Real distance between the two points (m):"), 1.0, 0.001, 1e6, 3, &ok);
+    const double metres =
+        QInputDialog::getDouble(this, tr("Scale"), tr("Real distance between the two points (m):"), 1.0, 0.001, 1e6, 3, &ok);
     if (ok) setScaleFromPoints(a, b, metres);
   });
   connect(canvas_, &GridEditorCanvas::originPicked, this, &GridEditorWidget::setOriginAt);
@@ -139,7 +145,8 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
     if (goals_.empty()) return;
     std::size_t nearest = 0;
     for (std::size_t i = 1; i < goals_.size(); ++i)
-      if (std::hypot(goals_[i].x - p.x, goals_[i].y - p.y) < std::hypot(goals_[nearest].x - p.x, goals_[nearest].y - p.y)) nearest = i;
+      if (std::hypot(goals_[i].x - p.x, goals_[i].y - p.y) < std::hypot(goals_[nearest].x - p.x, goals_[nearest].y - p.y))
+        nearest = i;
     goals_.erase(goals_.begin() + static_cast<std::ptrdiff_t>(nearest));
     canvas_->setGoals(goals_);
     replanIfReady();
@@ -266,7 +273,8 @@ QWidget *GridEditorWidget::buildPanel() {
     if (!path.isEmpty()) openLines(path);
   });
   connect(saveLinesButton, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save the line map"), QStringLiteral("lines.xml"), tr("Line maps (*.xml)"));
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Save the line map"), QStringLiteral("lines.xml"), tr("Line maps (*.xml)"));
     if (!path.isEmpty()) saveLines(path);
   });
   connect(deleteLines, &QPushButton::clicked, canvas_, &GridEditorCanvas::deleteSelectedLines);
@@ -285,8 +293,9 @@ QWidget *GridEditorWidget::buildPanel() {
   algorithm_->addItem(tr("A*"), int(maps::SearchAlgorithm::AStar));
   algorithm_->addItem(tr("Dijkstra"), int(maps::SearchAlgorithm::Dijkstra));
   algorithm_->addItem(tr("Greedy best-first"), int(maps::SearchAlgorithm::GreedyBestFirst));
-  algorithm_->setItemData(0, tr("A* over jump points: A*'s optimal path, far fewer expansions; the cost field holds the jump points only"),
-                          Qt::ToolTipRole);
+  algorithm_->setItemData(
+      0, tr("A* over jump points: A*'s optimal path, far fewer expansions; the cost field holds the jump points only"),
+      Qt::ToolTipRole);
   heuristic_ = new QComboBox(pathBox);
   heuristic_->setObjectName(QStringLiteral("heuristic"));
   heuristic_->addItem(tr("Octile"), int(maps::Heuristic::Octile));
@@ -387,8 +396,12 @@ bool GridEditorWidget::openMap(const QString &path) {
     livePreview_->setChecked(false);
   }
   canvas_->changeState(s, tr("Open %1").arg(QFileInfo(path).fileName()));
-  showOk(tr("%1: %2 × %3 cells of %4 × %5 cm").arg(QFileInfo(path).fileName()).arg(s.grid.cols()).arg(s.grid.rows())
-             .arg(s.grid.cellWidth() * 100, 0, 'g', 4).arg(s.grid.cellHeight() * 100, 0, 'g', 4));
+  showOk(tr("%1: %2 × %3 cells of %4 × %5 cm")
+             .arg(QFileInfo(path).fileName())
+             .arg(s.grid.cols())
+             .arg(s.grid.rows())
+             .arg(s.grid.cellWidth() * 100, 0, 'g', 4)
+             .arg(s.grid.cellHeight() * 100, 0, 'g', 4));
   canvas_->fitAll();
   return true;
 }
@@ -401,11 +414,15 @@ bool GridEditorWidget::saveMap(const QString &path) {
   }
   const QString suffix = QFileInfo(path).suffix().toLower();
   maps::MapStatus status;
-  if (suffix == QLatin1String("xml")) status = maps::writeMapInfoFile(g, path.toStdString());
-  else if (suffix == QLatin1String("yaml") || suffix == QLatin1String("yml")) status = maps::writeMapServerYaml(g, path.toStdString());
-  else if (suffix == QLatin1String("png") || suffix == QLatin1String("pgm") || suffix == QLatin1String("bmp")) status = maps::writeGridImage(g, path.toStdString());
-  else status = maps::MapStatus::failure(path.toStdString() + ": unknown format '." + suffix.toStdString() +
-                                         "'; use .xml (MAPINFO), .yaml (map_server) or .png");
+  if (suffix == QLatin1String("xml"))
+    status = maps::writeMapInfoFile(g, path.toStdString());
+  else if (suffix == QLatin1String("yaml") || suffix == QLatin1String("yml"))
+    status = maps::writeMapServerYaml(g, path.toStdString());
+  else if (suffix == QLatin1String("png") || suffix == QLatin1String("pgm") || suffix == QLatin1String("bmp"))
+    status = maps::writeGridImage(g, path.toStdString());
+  else
+    status = maps::MapStatus::failure(path.toStdString() + ": unknown format '." + suffix.toStdString() +
+                                      "'; use .xml (MAPINFO), .yaml (map_server) or .png");
   if (!status) {
     showError(QString::fromStdString(status.error));
     return false;
@@ -488,8 +505,11 @@ bool GridEditorWidget::generate() {
   s.grid = std::move(grid.value());
   canvas_->changeState(s, tr("Automatic grid"), kPreviewMergeId);
   showOk(tr("automatic grid: %1 × %2 cells · %3 free · %4 occupied · %5 unknown")
-             .arg(s.grid.cols()).arg(s.grid.rows()).arg(s.grid.count(maps::CellState::Free))
-             .arg(s.grid.count(maps::CellState::Occupied)).arg(s.grid.count(maps::CellState::Unknown)));
+             .arg(s.grid.cols())
+             .arg(s.grid.rows())
+             .arg(s.grid.count(maps::CellState::Free))
+             .arg(s.grid.count(maps::CellState::Occupied))
+             .arg(s.grid.count(maps::CellState::Unknown)));
   return true;
 }
 
@@ -611,8 +631,9 @@ bool GridEditorWidget::planPath() {
   const bool jumpPoints = options.algorithm == maps::SearchAlgorithm::JumpPointSearch;
   planLabel_->setText(tr("%1 (%2) to goal %3: %4 m · %5 %6 expanded · %7 ms")
                           .arg(QLatin1String(maps::toString(options.algorithm)))
-                          .arg(options.algorithm == maps::SearchAlgorithm::Dijkstra ? tr("no heuristic")
-                                                                                   : QLatin1String(maps::toString(options.heuristic)))
+                          .arg(options.algorithm == maps::SearchAlgorithm::Dijkstra
+                                   ? tr("no heuristic")
+                                   : QLatin1String(maps::toString(options.heuristic)))
                           .arg(result->plan.goalIndex + 1)
                           .arg(result->lengthMetres, 0, 'f', 2)
                           .arg(result->plan.expandedCells)

@@ -9,8 +9,8 @@
 namespace cairn::widgets {
 
 namespace {
-constexpr double kMinScale = 0.05;   // pixels per metre: a 20 km site fits
-constexpr double kMaxScale = 4000;   // a 1 cm cell is 40 px
+constexpr double kMinScale = 0.05;  // pixels per metre: a 20 km site fits
+constexpr double kMaxScale = 4000;  // a 1 cm cell is 40 px
 }  // namespace
 
 MapCanvas::MapCanvas(QWidget *parent) : QWidget(parent) {
@@ -91,17 +91,20 @@ QRectF MapCanvas::visibleWorld() const {
   return QRectF(a, b).normalized();
 }
 
-void MapCanvas::drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity, const QRectF &clip) const {
+void MapCanvas::drawWorldImage(QPainter &painter, const QImage &image, const QRectF &world, double opacity,
+                               const QRectF &clip) const {
   if (image.isNull() || world.width() <= 0 || world.height() <= 0 || opacity <= 0) return;
   // Widget rectangle of the whole image, then only its visible part and the matching source.
   const QRectF target(worldToWidget(QPointF(world.left(), world.bottom())), worldToWidget(QPointF(world.right(), world.top())));
   const QRectF visible = target.normalized().intersected(clip.isEmpty() ? QRectF(rect()) : clip.intersected(QRectF(rect())));
   if (visible.isEmpty()) return;
   const double sx = image.width() / target.width(), sy = image.height() / target.height();
-  QRectF source((visible.left() - target.left()) * sx, (visible.top() - target.top()) * sy, visible.width() * sx, visible.height() * sy);
+  QRectF source((visible.left() - target.left()) * sx, (visible.top() - target.top()) * sy, visible.width() * sx,
+                visible.height() * sy);
   // Whole source pixels, and the target grown to match, so cells do not shimmer when panning.
   const QRect whole = source.toAlignedRect().intersected(image.rect());
-  const QRectF wholeTarget(target.left() + whole.left() / sx, target.top() + whole.top() / sy, whole.width() / sx, whole.height() / sy);
+  const QRectF wholeTarget(target.left() + whole.left() / sx, target.top() + whole.top() / sy, whole.width() / sx,
+                           whole.height() / sy);
   painter.save();
   painter.setOpacity(opacity);
   painter.setRenderHint(QPainter::SmoothPixmapTransform, false);

@@ -29,9 +29,7 @@ void drawHaloText(QPainter &painter, QPointF baseline, const QString &text, cons
 }
 }  // namespace
 
-TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) {
-  setObjectName(QStringLiteral("teamMapView"));
-}
+TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) { setObjectName(QStringLiteral("teamMapView")); }
 
 void TeamMapView::setGrid(const maps::OccupancyGrid &grid) {
   grid_ = grid;
@@ -157,7 +155,8 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   linePen.setCapStyle(Qt::RoundCap);
   painter.setPen(linePen);
   for (const auto &line : lines_)
-    painter.drawLine(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())), worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
+    painter.drawLine(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())),
+                     worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
   painter.setPen(QPen(QColor(230, 120, 20), 1.5));
   for (const auto &point : points_) {
     const QPointF p = worldToWidget(QPointF(point.position.x(), point.position.y()));
@@ -190,9 +189,7 @@ void TeamMapView::paintEvent(QPaintEvent *) {
       painter.setBrush(Qt::NoBrush);
       painter.drawPolyline(poly);
       painter.setBrush(colour);
-      for (int i = 0; i < poly.size(); ++i) {
-        painter.drawRect(QRectF(poly[i] - QPointF(4, 4), QSizeF(8, 8)));
-      }
+      for (int i = 0; i < poly.size(); ++i) { painter.drawRect(QRectF(poly[i] - QPointF(4, 4), QSizeF(8, 8))); }
     }
     const auto pose = drawnPose(id);
     if (!pose) continue;
@@ -243,7 +240,8 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   painter.setPen(QPen(QColor(20, 20, 24), 2, Qt::SolidLine, Qt::FlatCap));
   painter.drawLine(b0, b0 + QPointF(bar, 0));
   drawHaloText(painter, QPointF(b0.x(), b0.y() - 5),
-               barMetres >= 1 ? QStringLiteral("%1 m").arg(barMetres) : QStringLiteral("%1 cm").arg(barMetres * 100), QColor(20, 20, 24));
+               barMetres >= 1 ? QStringLiteral("%1 m").arg(barMetres) : QStringLiteral("%1 cm").arg(barMetres * 100),
+               QColor(20, 20, 24));
 }
 
 void TeamMapView::mousePressEvent(QMouseEvent *event) {

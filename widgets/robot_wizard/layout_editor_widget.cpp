@@ -52,8 +52,9 @@ LayoutEditorWidget::LayoutEditorWidget(QWidget *parent) : QWidget(parent) {
   fields_->setHorizontalHeaderLabels({tr("Field"), tr("Type"), tr("Scale"), tr("Unit"), tr("Min"), tr("Max"), tr("Count"),
                                       tr("Enum (value=name; …)"), tr("Description")});
   fields_->horizontalHeader()->setStretchLastSection(true);
-  fields_->setToolTip(tr("Types: u8 i8 u16 i16 u32 i32 f32, or group (its members are the rows named group.member). "
-                         "Count: a number, \"rest\" or the name of an earlier integer field."));
+  fields_->setToolTip(
+      tr("Types: u8 i8 u16 i16 u32 i32 f32, or group (its members are the rows named group.member). "
+         "Count: a number, \"rest\" or the name of an earlier integer field."));
   problem_ = new QLabel(this);
   problem_->setObjectName(QStringLiteral("layoutProblem"));
   problem_->setWordWrap(true);
@@ -132,7 +133,8 @@ LayoutEditorWidget::LayoutEditorWidget(QWidget *parent) : QWidget(parent) {
   });
   connect(addPacket, &QPushButton::clicked, this, [this] {
     bool ok = false;
-    const QString name = QInputDialog::getText(this, tr("Add packet"), tr("Packet name (e.g. LidarSweepData):"), QLineEdit::Normal, {}, &ok);
+    const QString name =
+        QInputDialog::getText(this, tr("Add packet"), tr("Packet name (e.g. LidarSweepData):"), QLineEdit::Normal, {}, &ok);
     if (!ok || name.trimmed().isEmpty()) return;
     current_ = table_.addPacket(name.trimmed(), QStringLiteral("report"), 0xA0);
     showPackets();
@@ -184,7 +186,8 @@ void LayoutEditorWidget::showPackets() {
 
 void LayoutEditorWidget::showFields() {
   filling_ = true;
-  const QList<LayoutFieldRow> rows = current_ >= 0 && current_ < table_.packets.size() ? table_.packets[current_].fields : QList<LayoutFieldRow>{};
+  const QList<LayoutFieldRow> rows =
+      current_ >= 0 && current_ < table_.packets.size() ? table_.packets[current_].fields : QList<LayoutFieldRow>{};
   fields_->setRowCount(int(rows.size()));
   for (int r = 0; r < int(rows.size()); ++r) {
     LayoutFieldRow row = rows[r];
@@ -217,9 +220,12 @@ void LayoutEditorWidget::packetEdited(int row, int column) {
   if (filling_ || row < 0 || row >= table_.packets.size()) return;
   LayoutPacketEntry &e = table_.packets[row];
   const QString text = packets_->item(row, column)->text().trimmed();
-  if (column == 0) e.direction = text;
-  else if (column == 1) e.typeText = text;
-  else e.name = text;
+  if (column == 0)
+    e.direction = text;
+  else if (column == 1)
+    e.typeText = text;
+  else
+    e.name = text;
   check();
 }
 

@@ -14,7 +14,7 @@ RobotWizard::RobotWizard(const RobotDefinition &initial, const TeamRoster &roste
   setWizardStyle(QWizard::ClassicStyle);  // the same look on every platform, and in the screenshots
   setOption(QWizard::NoBackButtonOnStartPage);
   originalLayout_ = initial.layoutJson.isEmpty() ? layoutToJson(*builtinRobotLayout()) : initial.layoutJson;
-  pages_ = {new IdentityPage(this), new PhysicalPage(this), new SensorsPage(this), new LayoutPage(this),
+  pages_ = {new IdentityPage(this), new PhysicalPage(this),         new SensorsPage(this), new LayoutPage(this),
             new ModelPage(this),    new LinkPage(this, knownLinks), new SummaryPage(this)};
   for (int i = 0; i < int(pages_.size()); ++i) setPage(i, pages_[i]);
   // Load everything first, then check: a page's check reads the other pages too.

@@ -78,7 +78,8 @@ QString RobotWizardPage::problemText() const { return problemLabel_->text(); }
 // ---------------------------------------------------------------- identity
 
 IdentityPage::IdentityPage(RobotWizard *wizard)
-    : RobotWizardPage(wizard, QObject::tr("Robot"), QObject::tr("The radio ID must be unique in the team; the name is shown everywhere.")) {
+    : RobotWizardPage(wizard, QObject::tr("Robot"),
+                      QObject::tr("The radio ID must be unique in the team; the name is shown everywhere.")) {
   id_ = new QSpinBox(this);
   id_->setObjectName(QStringLiteral("robotId"));
   id_->setRange(0, 255);
@@ -196,12 +197,14 @@ void PhysicalPage::store(RobotDefinition &r) const {
 // ---------------------------------------------------------------- sensors
 
 SensorsPage::SensorsPage(RobotWizard *wizard)
-    : RobotWizardPage(wizard, QObject::tr("Sensors"),
-                      QObject::tr("Each sensor's mount on the robot: x forward, y left, z up in metres; roll, pitch, yaw in degrees.")) {
+    : RobotWizardPage(
+          wizard, QObject::tr("Sensors"),
+          QObject::tr("Each sensor's mount on the robot: x forward, y left, z up in metres; roll, pitch, yaw in degrees.")) {
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setObjectName(QStringLiteral("sensorTable"));
   table_->setHorizontalHeaderLabels({QObject::tr("Type"), QObject::tr("Name"), QObject::tr("x (m)"), QObject::tr("y (m)"),
-                                     QObject::tr("z (m)"), QObject::tr("roll (°)"), QObject::tr("pitch (°)"), QObject::tr("yaw (°)")});
+                                     QObject::tr("z (m)"), QObject::tr("roll (°)"), QObject::tr("pitch (°)"),
+                                     QObject::tr("yaw (°)")});
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   preview_ = new SensorMountPreview(this);
@@ -246,8 +249,10 @@ void SensorsPage::addSensor(const SensorDefinition &s) {
   QObject::connect(type, &QComboBox::currentTextChanged, this, [this] { updatePreview(); });
   table_->setCellWidget(row, TypeCol, type);
   table_->setItem(row, NameCol, new QTableWidgetItem(s.name));
-  const double values[] = {s.mount.x, s.mount.y, s.mount.z, s.mount.roll / kDegree, s.mount.pitch / kDegree, s.mount.yaw / kDegree};
-  for (int c = XCol; c < ColumnCount; ++c) table_->setItem(row, c, new QTableWidgetItem(QString::number(values[c - XCol], 'g', 10)));
+  const double values[] = {
+      s.mount.x, s.mount.y, s.mount.z, s.mount.roll / kDegree, s.mount.pitch / kDegree, s.mount.yaw / kDegree};
+  for (int c = XCol; c < ColumnCount; ++c)
+    table_->setItem(row, c, new QTableWidgetItem(QString::number(values[c - XCol], 'g', 10)));
   filling_ = false;
   updatePreview();
 }
@@ -264,7 +269,8 @@ void SensorsPage::store(RobotDefinition &r) const {
     if (auto *type = qobject_cast<QComboBox *>(table_->cellWidget(row, TypeCol))) s.type = type->currentText();
     s.name = table_->item(row, NameCol) ? table_->item(row, NameCol)->text().trimmed() : QString();
     double v[6] = {};
-    for (int c = XCol; c < ColumnCount; ++c) v[c - XCol] = table_->item(row, c) ? table_->item(row, c)->text().trimmed().toDouble() : 0;
+    for (int c = XCol; c < ColumnCount; ++c)
+      v[c - XCol] = table_->item(row, c) ? table_->item(row, c)->text().trimmed().toDouble() : 0;
     s.mount = {v[0], v[1], v[2], v[3] * kDegree, v[4] * kDegree, v[5] * kDegree};
     r.sensors.append(s);
   }
@@ -272,8 +278,14 @@ void SensorsPage::store(RobotDefinition &r) const {
 
 // A cell that is not a number would silently become 0 in store(): say so instead.
 QString SensorsPage::parseProblem() const {
-  static const QStringList columns{{}, {}, QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("z"),
-                                   QStringLiteral("roll"), QStringLiteral("pitch"), QStringLiteral("yaw")};
+  static const QStringList columns{{},
+                                   {},
+                                   QStringLiteral("x"),
+                                   QStringLiteral("y"),
+                                   QStringLiteral("z"),
+                                   QStringLiteral("roll"),
+                                   QStringLiteral("pitch"),
+                                   QStringLiteral("yaw")};
   for (int row = 0; row < table_->rowCount(); ++row)
     for (int c = XCol; c < ColumnCount; ++c) {
       const QString text = table_->item(row, c) ? table_->item(row, c)->text().trimmed() : QString();
@@ -281,7 +293,8 @@ QString SensorsPage::parseProblem() const {
       text.toDouble(&ok);
       if (!ok)
         return QObject::tr("sensor %1 ('%2'): %3 '%4' is not a number")
-            .arg(row + 1).arg(table_->item(row, NameCol) ? table_->item(row, NameCol)->text() : QString(), columns[c], text);
+            .arg(row + 1)
+            .arg(table_->item(row, NameCol) ? table_->item(row, NameCol)->text() : QString(), columns[c], text);
     }
   return {};
 }
@@ -299,9 +312,11 @@ void SensorsPage::updatePreview() {
 // ---------------------------------------------------------------- layout
 
 LayoutPage::LayoutPage(RobotWizard *wizard)
-    : RobotWizardPage(wizard, QObject::tr("Protocol layout"),
-                      QObject::tr("The fields of every packet the robot sends and takes, by type and direction. "
-                                  "Starts from the robot's layout (or Cairn's built-in one); an edited layout needs its own name or version.")) {
+    : RobotWizardPage(
+          wizard, QObject::tr("Protocol layout"),
+          QObject::tr(
+              "The fields of every packet the robot sends and takes, by type and direction. "
+              "Starts from the robot's layout (or Cairn's built-in one); an edited layout needs its own name or version.")) {
   editor_ = new LayoutEditorWidget(this);
   auto *load = button(QObject::tr("Load layout file…"), "layoutLoadFile", this);
   auto *reset = button(QObject::tr("Built-in layout"), "layoutBuiltin", this);
@@ -332,9 +347,11 @@ QString LayoutPage::problem() const {
   const LayoutLoadResult original = parseLayout(wizard_->originalLayoutJson());
   if (original.ok() && original.layout->name == result.layout->name && original.layout->version == result.layout->version &&
       layoutToJson(*original.layout) != layoutToJson(*result.layout))
-    return QObject::tr("The layout was edited: give it another name or version than '%1' version %2, "
-                       "so robots and recordings using that one keep it")
-        .arg(QString::fromStdString(result.layout->name)).arg(result.layout->version);
+    return QObject::tr(
+               "The layout was edited: give it another name or version than '%1' version %2, "
+               "so robots and recordings using that one keep it")
+        .arg(QString::fromStdString(result.layout->name))
+        .arg(result.layout->version);
   return {};
 }
 
@@ -372,7 +389,8 @@ ModelPage::ModelPage(RobotWizard *wizard)
     refresh();
   });
   QObject::connect(browse, &QPushButton::clicked, this, [this] {
-    const QString path = QFileDialog::getOpenFileName(this, QObject::tr("3D model"), {}, QObject::tr("Models (*.obj *.stl *.ply)"));
+    const QString path =
+        QFileDialog::getOpenFileName(this, QObject::tr("3D model"), {}, QObject::tr("Models (*.obj *.stl *.ply)"));
     if (!path.isEmpty()) path_->setText(path);
   });
 }
@@ -414,7 +432,8 @@ void LinkPage::store(RobotDefinition &r) const { r.linkUri = uri_->currentText()
 // ---------------------------------------------------------------- summary
 
 SummaryPage::SummaryPage(RobotWizard *wizard)
-    : RobotWizardPage(wizard, QObject::tr("Summary"), QObject::tr("Finish stores the robot in the team database and decodes it from now on.")) {
+    : RobotWizardPage(wizard, QObject::tr("Summary"),
+                      QObject::tr("Finish stores the robot in the team database and decodes it from now on.")) {
   text_ = new QLabel(this);
   text_->setObjectName(QStringLiteral("summaryText"));
   text_->setWordWrap(true);
@@ -432,18 +451,33 @@ void SummaryPage::initializePage() {
   const LayoutLoadResult layout = parseLayout(r.layoutJson);
   QStringList sensors;
   for (const SensorDefinition &s : r.sensors)
-    sensors << QStringLiteral("%1 (%2) at %3, %4, %5 m, yaw %6°").arg(s.name, s.type).arg(s.mount.x).arg(s.mount.y).arg(s.mount.z)
+    sensors << QStringLiteral("%1 (%2) at %3, %4, %5 m, yaw %6°")
+                   .arg(s.name, s.type)
+                   .arg(s.mount.x)
+                   .arg(s.mount.y)
+                   .arg(s.mount.z)
                    .arg(s.mount.yaw / kDegree, 0, 'f', 0);
   const PhysicalParameters &p = r.physical;
   text_->setText(QObject::tr("<b>%1</b> — radio ID %2, %3 robot, %4 kinematics<br>"
                              "%5 × %6 × %7 m, %8 kg; wheels Ø %9 m, base %10 m, %11 ticks/rev; up to %12 m/s, %13 rad/s<br>"
                              "Sensors: %14<br>Layout: %15<br>Model: %16<br>Link: %17")
-                     .arg(r.name.toHtmlEscaped()).arg(r.networkId).arg(r.robotClass, r.kinematics)
-                     .arg(p.lengthM).arg(p.widthM).arg(p.heightM).arg(p.massKg).arg(p.wheelDiameterM).arg(p.wheelBaseM)
-                     .arg(p.encoderTicksPerRev).arg(p.maxLinearSpeed).arg(p.maxAngularSpeed)
+                     .arg(r.name.toHtmlEscaped())
+                     .arg(r.networkId)
+                     .arg(r.robotClass, r.kinematics)
+                     .arg(p.lengthM)
+                     .arg(p.widthM)
+                     .arg(p.heightM)
+                     .arg(p.massKg)
+                     .arg(p.wheelDiameterM)
+                     .arg(p.wheelBaseM)
+                     .arg(p.encoderTicksPerRev)
+                     .arg(p.maxLinearSpeed)
+                     .arg(p.maxAngularSpeed)
                      .arg(sensors.isEmpty() ? QObject::tr("none") : sensors.join(QStringLiteral("; ")).toHtmlEscaped())
-                     .arg(layout.ok() ? QStringLiteral("%1 version %2, %3 packets").arg(QString::fromStdString(layout.layout->name))
-                                            .arg(layout.layout->version).arg(layout.layout->packets().size())
+                     .arg(layout.ok() ? QStringLiteral("%1 version %2, %3 packets")
+                                            .arg(QString::fromStdString(layout.layout->name))
+                                            .arg(layout.layout->version)
+                                            .arg(layout.layout->packets().size())
                                       : layout.error.toHtmlEscaped())
                      .arg(r.modelPath.isEmpty() ? QObject::tr("default") : r.modelPath.toHtmlEscaped())
                      .arg(r.linkUri.toHtmlEscaped()));

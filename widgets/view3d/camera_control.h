@@ -28,4 +28,4 @@ void centreOn(vtkRenderer *renderer, const Eigen::Vector3d &point);
 /// The camera's elevation in degrees (90 = straight down).
 double elevation(vtkRenderer *renderer);
 
-} // namespace cairn::view3d::camera
+}  // namespace cairn::view3d::camera

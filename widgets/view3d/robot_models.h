@@ -28,4 +28,4 @@ std::string findDefaultModel(RobotModelKind kind, const std::vector<std::string>
 /// A plain box of the robot's size, drawn when no model file can be read.
 vtkSmartPointer<vtkPolyData> fallbackRobotModel(RobotModelKind kind);
 
-} // namespace cairn::view3d
+}  // namespace cairn::view3d

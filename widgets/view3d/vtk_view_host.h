@@ -18,22 +18,22 @@
 namespace cairn::view3d {
 
 class VtkViewHost : public QWidget {
-    Q_OBJECT
-public:
-    explicit VtkViewHost(SceneOptions options = {}, QWidget *parent = nullptr);
-    /// Deletes the view before the window container, which would otherwise delete the
-    /// view's window from under it.
-    ~VtkViewHost() override;
+  Q_OBJECT
+ public:
+  explicit VtkViewHost(SceneOptions options = {}, QWidget *parent = nullptr);
+  /// Deletes the view before the window container, which would otherwise delete the
+  /// view's window from under it.
+  ~VtkViewHost() override;
 
-    VtkViewWidget *view() const { return view_; }
+  VtkViewWidget *view() const { return view_; }
 
-    /// widget->grab() with every shown hosted 3D view inside it painted in place (a grab
-    /// of the widgets alone leaves native child windows out).
-    static QPixmap grabWithViews(QWidget *widget);
+  /// widget->grab() with every shown hosted 3D view inside it painted in place (a grab
+  /// of the widgets alone leaves native child windows out).
+  static QPixmap grabWithViews(QWidget *widget);
 
-private:
-    VtkViewWidget *view_ = nullptr;
-    QWidget *container_ = nullptr;
+ private:
+  VtkViewWidget *view_ = nullptr;
+  QWidget *container_ = nullptr;
 };
 
-} // namespace cairn::view3d
+}  // namespace cairn::view3d

@@ -18,4 +18,4 @@ namespace cairn::slam::internal {
 /// little). Candidates must be sorted best first.
 void dropAmbiguous(FeatureMap &map, const AssociationOptions &options, ScanAssociation &a);
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

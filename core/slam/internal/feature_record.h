@@ -12,30 +12,30 @@
 namespace cairn::slam::internal {
 
 struct FeatureRecord {
-    int id = 0;
-    FeatureKind kind = FeatureKind::Point;
-    int offset = 0;
-    int signature = -1;
-    int observations = 0;
-    LineSegment segment; ///< lines only, global frame
-    std::vector<Eigen::Vector3d> boundary; ///< planes only: convex polygon on the plane, global frame
+  int id = 0;
+  FeatureKind kind = FeatureKind::Point;
+  int offset = 0;
+  int signature = -1;
+  int observations = 0;
+  LineSegment segment;                    ///< lines only, global frame
+  std::vector<Eigen::Vector3d> boundary;  ///< planes only: convex polygon on the plane, global frame
 };
 
 struct RobotRecord {
-    int id = 0;
-    int offset = 0;
-    int rejectedInARow = 0;
-    double lastAccepted = 0.0;
-    double firstRejected = 0.0;
+  int id = 0;
+  int offset = 0;
+  int rejectedInARow = 0;
+  double lastAccepted = 0.0;
+  double firstRejected = 0.0;
 };
 
 struct TentativeFeature {
-    FeatureKind kind = FeatureKind::Point;
-    Eigen::VectorXd params;
-    int observations = 0;
-    double lastSeen = 0.0;
-    LineSegment segment;
-    std::vector<Eigen::Vector3d> boundary;
+  FeatureKind kind = FeatureKind::Point;
+  Eigen::VectorXd params;
+  int observations = 0;
+  double lastSeen = 0.0;
+  LineSegment segment;
+  std::vector<Eigen::Vector3d> boundary;
 };
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

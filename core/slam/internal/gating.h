@@ -20,4 +20,4 @@ double mahalanobis2(const EkfState &state, const LinearisedObservation &obs);
 /// Joint squared Mahalanobis distance of a stack of measurements.
 double jointMahalanobis2(const EkfState &state, const std::vector<LinearisedObservation> &stack);
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

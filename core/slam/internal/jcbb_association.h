@@ -14,4 +14,4 @@ namespace cairn::slam::internal {
 std::vector<int> chooseJointlyCompatible(const EkfState &state, const std::vector<std::vector<Candidate>> &candidates,
                                          double probability);
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

@@ -14,18 +14,17 @@ namespace cairn::slam::internal {
 
 template <class Traits>
 void searchKnownIds(const SearchContext &ctx, FeatureMap &map, const Traits &traits,
-                    const std::vector<typename Traits::Observation> &obs, const Eigen::Vector3d &pose,
-                    int robotOffset, ScanAssociation &a)
-{
-    for (size_t i = 0; i < obs.size(); ++i) {
-        const FeatureRecord *f = map.bySignature(Traits::signature(obs[i]));
-        if (!f) {
-            a.unseenSignature[i] = true;
-            continue;
-        }
-        a.near[i] = true;
-        considerFeature(ctx, traits, *f, obs[i], pose, robotOffset, i, a);
+                    const std::vector<typename Traits::Observation> &obs, const Eigen::Vector3d &pose, int robotOffset,
+                    ScanAssociation &a) {
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const FeatureRecord *f = map.bySignature(Traits::signature(obs[i]));
+    if (!f) {
+      a.unseenSignature[i] = true;
+      continue;
     }
+    a.near[i] = true;
+    considerFeature(ctx, traits, *f, obs[i], pose, robotOffset, i, a);
+  }
 }
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

@@ -17,8 +17,7 @@ int nearRejections(const ScanAssociation &a);
 /// Counts a scan with no match towards "lost"; true when the robot is lost (enough
 /// rejections over at least minSecondsLost) and this is the scan's first attempt, i.e. its
 /// pose should be widened and the scan associated again.
-bool countTowardsLost(RobotRecord &robot, const ScanAssociation &a, double time, int attempt,
-                      const RecoveryOptions &options);
+bool countTowardsLost(RobotRecord &robot, const ScanAssociation &a, double time, int attempt, const RecoveryOptions &options);
 
 /// Adds the recovery noise to the robot's pose block and restarts its count.
 void widenPose(EkfState &state, RobotRecord &robot, const RecoveryOptions &options);
@@ -26,4 +25,4 @@ void widenPose(EkfState &state, RobotRecord &robot, const RecoveryOptions &optio
 /// A robot half way to lost: its new features wait.
 bool robotIsSuspect(const RobotRecord &robot, const RecoveryOptions &options);
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

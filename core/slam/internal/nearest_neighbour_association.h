@@ -19,33 +19,28 @@ namespace cairn::slam::internal {
 /// A failed match with a feature within lostSearchRadius marks the measurement `near`.
 template <class Traits>
 void searchFeatureIndex(const SearchContext &ctx, FeatureMap &map, const Traits &traits,
-                        const std::vector<typename Traits::Observation> &obs, const Eigen::Vector3d &pose,
-                        int robotOffset, double newGate, ScanAssociation &a)
-{
-    const auto &ao = ctx.options;
-    const FeatureIndex &index = map.index(Traits::kind);
-    for (size_t i = 0; i < obs.size(); ++i) {
-        const auto &o = obs[i];
-        const InverseResult g = traits.inverse(pose, o);
-        const Eigen::MatrixXd C = g.Gr * ctx.state.covarianceBlock(robotOffset, 3, robotOffset, 3) *
-                                      g.Gr.transpose() + g.GzRGzT;
-        double q[4] = {0, 0, 0, 0};
-        Traits::embed(g.feature, q);
-        const double radius =
-            std::max(std::sqrt(newGate * (C.trace() + map.maxFeatureVariance(Traits::kind))),
-                     ao.lostSearchRadius) + map.shiftSinceBuild(Traits::kind);
-        for (const int fid : index.within(q, radius)) {
-            const auto &f = map.byId(fid);
-            double e[4] = {0, 0, 0, 0};
-            map.embed(f, e);
-            double dist2 = 0.0;
-            for (int k = 0; k < index.dimension(); ++k)
-                dist2 += (e[k] - q[k]) * (e[k] - q[k]);
-            const bool close = dist2 < ao.lostSearchRadius * ao.lostSearchRadius;
-            if (considerFeature(ctx, traits, f, o, pose, robotOffset, i, a) && close)
-                a.near[i] = true;
-        }
+                        const std::vector<typename Traits::Observation> &obs, const Eigen::Vector3d &pose, int robotOffset,
+                        double newGate, ScanAssociation &a) {
+  const auto &ao = ctx.options;
+  const FeatureIndex &index = map.index(Traits::kind);
+  for (size_t i = 0; i < obs.size(); ++i) {
+    const auto &o = obs[i];
+    const InverseResult g = traits.inverse(pose, o);
+    const Eigen::MatrixXd C = g.Gr * ctx.state.covarianceBlock(robotOffset, 3, robotOffset, 3) * g.Gr.transpose() + g.GzRGzT;
+    double q[4] = {0, 0, 0, 0};
+    Traits::embed(g.feature, q);
+    const double radius = std::max(std::sqrt(newGate * (C.trace() + map.maxFeatureVariance(Traits::kind))), ao.lostSearchRadius) +
+                          map.shiftSinceBuild(Traits::kind);
+    for (const int fid : index.within(q, radius)) {
+      const auto &f = map.byId(fid);
+      double e[4] = {0, 0, 0, 0};
+      map.embed(f, e);
+      double dist2 = 0.0;
+      for (int k = 0; k < index.dimension(); ++k) dist2 += (e[k] - q[k]) * (e[k] - q[k]);
+      const bool close = dist2 < ao.lostSearchRadius * ao.lostSearchRadius;
+      if (considerFeature(ctx, traits, f, o, pose, robotOffset, i, a) && close) a.near[i] = true;
     }
+  }
 }
 
 /// Greedy nearest neighbour: best pairs first, one measurement per feature. Returns the choice
@@ -56,7 +51,6 @@ std::vector<int> chooseNearestNeighbours(const std::vector<std::vector<Candidate
 /// is (one wall taken for its neighbour). While the joint distance of the chosen set fails the
 /// χ² test, drops the pairing whose removal lowers it most (marked `inconsistent`, counted as a
 /// rejection in `stats`).
-void dropJointlyInconsistent(const EkfState &state, double gateProbability, ScanAssociation &a,
-                             SlamStatistics &stats);
+void dropJointlyInconsistent(const EkfState &state, double gateProbability, ScanAssociation &a, SlamStatistics &stats);
 
-} // namespace cairn::slam::internal
+}  // namespace cairn::slam::internal

@@ -16,33 +16,33 @@ extern "C" {
 #define CR_DEPTH_POINTS_PER_FRAGMENT 41u /* (253 - 6) / 6 */
 
 typedef struct cr_depth_camera_settings {
-    uint8_t width;  /* points across the down-sampled image */
-    uint8_t height; /* points down it */
-    uint16_t hfov_cdeg;
-    uint16_t vfov_cdeg;
-    uint16_t max_range_mm;
+  uint8_t width;  /* points across the down-sampled image */
+  uint8_t height; /* points down it */
+  uint16_t hfov_cdeg;
+  uint16_t vfov_cdeg;
+  uint16_t max_range_mm;
 } cr_depth_camera_settings;
 
 /* One fragment, the payload of a DepthCameraData report. */
 typedef struct cr_depth_camera_data {
-    uint16_t cloud_id;
-    uint8_t fragment;
-    uint8_t fragment_count;
-    uint16_t first_index;
-    uint16_t point_count; /* not on the wire: the points fill the rest of the payload */
-    cr_depth_point point[CR_DEPTH_POINTS_PER_FRAGMENT];
+  uint16_t cloud_id;
+  uint8_t fragment;
+  uint8_t fragment_count;
+  uint16_t first_index;
+  uint16_t point_count; /* not on the wire: the points fill the rest of the payload */
+  cr_depth_point point[CR_DEPTH_POINTS_PER_FRAGMENT];
 } cr_depth_camera_data;
 
 typedef struct cr_depth_camera {
-    cr_depth_camera_settings settings;
-    cr_depth_camera_data data;
-    cr_depth_point cloud[CR_DEPTH_MAX_POINTS];
-    uint16_t cloud_count; /* points in cloud (pixels without a return are left out) */
-    uint16_t cloud_id;
-    uint8_t has_cloud;
-    uint8_t next_fragment;  /* of the cloud being streamed */
-    uint8_t fragment_count; /* of the cloud being streamed; next_fragment == it: idle */
-    uint32_t clouds_sent;   /* completely queued, for the tests and the host's statistics */
+  cr_depth_camera_settings settings;
+  cr_depth_camera_data data;
+  cr_depth_point cloud[CR_DEPTH_MAX_POINTS];
+  uint16_t cloud_count; /* points in cloud (pixels without a return are left out) */
+  uint16_t cloud_id;
+  uint8_t has_cloud;
+  uint8_t next_fragment;  /* of the cloud being streamed */
+  uint8_t fragment_count; /* of the cloud being streamed; next_fragment == it: idle */
+  uint32_t clouds_sent;   /* completely queued, for the tests and the host's statistics */
 } cr_depth_camera;
 
 extern const cr_module_info cr_module_depth_camera;

@@ -10,22 +10,22 @@ extern "C" {
 #endif
 
 typedef struct cr_gps_settings {
-    int32_t origin_lat_e7;
-    int32_t origin_lon_e7;
+  int32_t origin_lat_e7;
+  int32_t origin_lon_e7;
 } cr_gps_settings;
 
 typedef struct cr_gps_data {
-    int32_t lat_e7;
-    int32_t lon_e7;
-    int32_t alt_cm;
-    uint8_t fix;
-    uint8_t satellites;
+  int32_t lat_e7;
+  int32_t lon_e7;
+  int32_t alt_cm;
+  uint8_t fix;
+  uint8_t satellites;
 } cr_gps_data;
 
 typedef struct cr_gps {
-    cr_gps_settings settings;
-    cr_gps_data data;
-    cr_gps_sample sample;
+  cr_gps_settings settings;
+  cr_gps_data data;
+  cr_gps_sample sample;
 } cr_gps;
 
 extern const cr_module_info cr_module_gps;

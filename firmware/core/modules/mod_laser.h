@@ -13,30 +13,30 @@ extern "C" {
 #define CR_LASER_RANGES_PER_FRAGMENT 122u /* (253 - 9) / 2 */
 
 typedef struct cr_laser_settings {
-    uint16_t fov_cdeg;
-    uint8_t resolution_cdeg;
-    uint16_t max_range_mm;
+  uint16_t fov_cdeg;
+  uint8_t resolution_cdeg;
+  uint16_t max_range_mm;
 } cr_laser_settings;
 
 /* One fragment, the payload of a LaserData report. */
 typedef struct cr_laser_data {
-    uint16_t scan_id;
-    uint8_t fragment;
-    uint8_t fragment_count;
-    uint16_t first_index;
-    int16_t angle_min_cdeg;
-    uint8_t angle_step_cdeg;
-    uint16_t range_count; /* not on the wire: the ranges fill the rest of the payload */
-    uint16_t range_mm[CR_LASER_RANGES_PER_FRAGMENT];
+  uint16_t scan_id;
+  uint8_t fragment;
+  uint8_t fragment_count;
+  uint16_t first_index;
+  int16_t angle_min_cdeg;
+  uint8_t angle_step_cdeg;
+  uint16_t range_count; /* not on the wire: the ranges fill the rest of the payload */
+  uint16_t range_mm[CR_LASER_RANGES_PER_FRAGMENT];
 } cr_laser_data;
 
 typedef struct cr_laser {
-    cr_laser_settings settings;
-    cr_laser_data data;
-    uint16_t ranges_mm[CR_LASER_MAX_RANGES];
-    cr_laser_request scan; /* geometry of the scan in ranges_mm */
-    uint16_t scan_id;
-    uint8_t has_scan;
+  cr_laser_settings settings;
+  cr_laser_data data;
+  uint16_t ranges_mm[CR_LASER_MAX_RANGES];
+  cr_laser_request scan; /* geometry of the scan in ranges_mm */
+  uint16_t scan_id;
+  uint8_t has_scan;
 } cr_laser;
 
 extern const cr_module_info cr_module_laser;

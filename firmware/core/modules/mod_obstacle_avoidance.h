@@ -10,22 +10,22 @@ extern "C" {
 #endif
 
 typedef struct cr_obstacle_avoidance_settings {
-    uint16_t stop_distance_mm;
-    uint16_t slow_distance_mm;
+  uint16_t stop_distance_mm;
+  uint16_t slow_distance_mm;
 } cr_obstacle_avoidance_settings;
 
 typedef struct cr_obstacle_avoidance_data {
-    uint16_t nearest_mm; /* 65535 = nothing seen */
-    uint8_t action;
+  uint16_t nearest_mm; /* 65535 = nothing seen */
+  uint8_t action;
 } cr_obstacle_avoidance_data;
 
 enum cr_avoid_action { CR_AVOID_CLEAR = 0, CR_AVOID_SLOW = 1, CR_AVOID_STOP = 2 };
 
 typedef struct cr_obstacle_avoidance {
-    cr_obstacle_avoidance_settings settings;
-    cr_obstacle_avoidance_data data;
-    float nearest_m; /* negative = nothing seen */
-    uint8_t action;
+  cr_obstacle_avoidance_settings settings;
+  cr_obstacle_avoidance_data data;
+  float nearest_m; /* negative = nothing seen */
+  uint8_t action;
 } cr_obstacle_avoidance;
 
 extern const cr_module_info cr_module_obstacle_avoidance;

@@ -16,25 +16,25 @@ extern "C" {
 #endif
 
 typedef struct cr_range_bearing_settings {
-    uint16_t max_range_mm;
-    uint16_t fov_cdeg;
+  uint16_t max_range_mm;
+  uint16_t fov_cdeg;
 } cr_range_bearing_settings;
 
 typedef struct cr_range_bearing_data {
-    uint8_t count;
-    uint16_t barcode[CR_MAX_LANDMARKS];
-    uint16_t subject[CR_MAX_LANDMARKS];
-    uint16_t range_mm[CR_MAX_LANDMARKS];
-    int16_t bearing_mrad[CR_MAX_LANDMARKS];
+  uint8_t count;
+  uint16_t barcode[CR_MAX_LANDMARKS];
+  uint16_t subject[CR_MAX_LANDMARKS];
+  uint16_t range_mm[CR_MAX_LANDMARKS];
+  int16_t bearing_mrad[CR_MAX_LANDMARKS];
 } cr_range_bearing_data;
 
 typedef struct cr_range_bearing {
-    cr_range_bearing_settings settings;
-    cr_range_bearing_data data;
-    cr_landmark_sighting seen[CR_MAX_LANDMARKS];
-    uint8_t seen_count;
-    uint8_t fresh;            /* an acquisition not reported yet */
-    uint32_t sightings_total; /* for the tests and the host's statistics */
+  cr_range_bearing_settings settings;
+  cr_range_bearing_data data;
+  cr_landmark_sighting seen[CR_MAX_LANDMARKS];
+  uint8_t seen_count;
+  uint8_t fresh;            /* an acquisition not reported yet */
+  uint32_t sightings_total; /* for the tests and the host's statistics */
 } cr_range_bearing;
 
 extern const cr_module_info cr_module_range_bearing;

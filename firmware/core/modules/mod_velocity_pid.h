@@ -9,31 +9,31 @@ extern "C" {
 #endif
 
 typedef struct cr_velocity_pid_settings {
-    float kp_left, ki_left, kd_left;
-    float kp_right, ki_right, kd_right;
-    uint16_t max_wheel_speed_mm_s;
+  float kp_left, ki_left, kd_left;
+  float kp_right, ki_right, kd_right;
+  uint16_t max_wheel_speed_mm_s;
 } cr_velocity_pid_settings;
 
 typedef struct cr_velocity_pid_data {
-    int16_t target_left_mm_s;
-    int16_t target_right_mm_s;
-    int16_t measured_left_mm_s;
-    int16_t measured_right_mm_s;
+  int16_t target_left_mm_s;
+  int16_t target_right_mm_s;
+  int16_t measured_left_mm_s;
+  int16_t measured_right_mm_s;
 } cr_velocity_pid_data;
 
 typedef struct cr_wheel_controller {
-    float target;   /* m/s */
-    float measured; /* m/s */
-    float integral;
-    float previous_error;
+  float target;   /* m/s */
+  float measured; /* m/s */
+  float integral;
+  float previous_error;
 } cr_wheel_controller;
 
 typedef struct cr_velocity_pid {
-    cr_velocity_pid_settings settings;
-    cr_velocity_pid_data data;
-    cr_wheel_controller left, right;
-    int32_t left_pending, right_pending; /* encoder counts since the last run */
-    uint16_t ticks_pending;
+  cr_velocity_pid_settings settings;
+  cr_velocity_pid_data data;
+  cr_wheel_controller left, right;
+  int32_t left_pending, right_pending; /* encoder counts since the last run */
+  uint16_t ticks_pending;
 } cr_velocity_pid;
 
 extern const cr_module_info cr_module_velocity_pid;

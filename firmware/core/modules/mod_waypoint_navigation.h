@@ -11,35 +11,35 @@ extern "C" {
 #endif
 
 typedef struct cr_waypoint_navigation_settings {
-    float k_rho, k_alpha, k_heading;
-    uint16_t position_tolerance_mm;
-    uint16_t heading_tolerance_mrad;
-    uint16_t max_v_mm_s;
-    uint16_t max_w_mrad_s;
+  float k_rho, k_alpha, k_heading;
+  uint16_t position_tolerance_mm;
+  uint16_t heading_tolerance_mrad;
+  uint16_t max_v_mm_s;
+  uint16_t max_w_mrad_s;
 } cr_waypoint_navigation_settings;
 
 typedef struct cr_waypoint_navigation_data {
-    uint8_t mode;
-    uint8_t phase;
-    uint8_t index;
-    uint8_t count;
-    uint16_t distance_mm;
+  uint8_t mode;
+  uint8_t phase;
+  uint8_t index;
+  uint8_t count;
+  uint16_t distance_mm;
 } cr_waypoint_navigation_data;
 
 enum cr_nav_phase { CR_NAV_IDLE = 0, CR_NAV_TURN_TO_GOAL = 1, CR_NAV_DRIVE = 2, CR_NAV_TURN_TO_HEADING = 3 };
 
 typedef struct cr_waypoint {
-    float x, y, theta; /* m, m, rad */
+  float x, y, theta; /* m, m, rad */
 } cr_waypoint;
 
 typedef struct cr_waypoint_navigation {
-    cr_waypoint_navigation_settings settings;
-    cr_waypoint_navigation_data data;
-    cr_waypoint list[CR_MAX_WAYPOINTS];
-    uint8_t count;
-    uint8_t index; /* the waypoint being approached; == count when done */
-    uint8_t phase;
-    float distance; /* to the current waypoint, m */
+  cr_waypoint_navigation_settings settings;
+  cr_waypoint_navigation_data data;
+  cr_waypoint list[CR_MAX_WAYPOINTS];
+  uint8_t count;
+  uint8_t index; /* the waypoint being approached; == count when done */
+  uint8_t phase;
+  float distance; /* to the current waypoint, m */
 } cr_waypoint_navigation;
 
 extern const cr_module_info cr_module_waypoint_navigation;

@@ -47,8 +47,10 @@ class TestCliDecode : public QObject {
  private slots:
   void initTestCase() {
     stream_ = QByteArray("\x01\x02\x03", 3);
-    stream_ += frameBytes(PacketKind::Report, 0, 3, "CompassData", {{"heading", {123.45}}, {"mx", {1}}, {"my", {-2}}, {"mz", {3}}, {"field", {48.5}}, {"accepted", {1}}});
-    QByteArray broken = frameBytes(PacketKind::Report, 0, 3, "BatteryData", {{"voltage", {12.5}}, {"current", {-0.25}}, {"charge", {80}}});
+    stream_ += frameBytes(PacketKind::Report, 0, 3, "CompassData",
+                          {{"heading", {123.45}}, {"mx", {1}}, {"my", {-2}}, {"mz", {3}}, {"field", {48.5}}, {"accepted", {1}}});
+    QByteArray broken =
+        frameBytes(PacketKind::Report, 0, 3, "BatteryData", {{"voltage", {12.5}}, {"current", {-0.25}}, {"charge", {80}}});
     broken[broken.size() - 1] = char(broken[broken.size() - 1] + 1);
     stream_ += broken;
     stream_ += frameBytes(PacketKind::Command, 5, 254, "Velocity", {{"v", {0.25}}, {"w", {-0.5}}});
@@ -105,7 +107,9 @@ class TestCliDecode : public QObject {
     QVERIFY(r.stdErr.contains("unknown or incomplete argument '--frobnicate'"));
     QTemporaryFile layout;
     QVERIFY(layout.open());
-    layout.write("{\"layout\": \"x\", \"packets\": [ {\"type\": 1, \"name\": \"A\", \"direction\": \"report\", \"fields\": [{\"name\": \"v\", \"type\": \"u9\"}]}]}");
+    layout.write(
+        "{\"layout\": \"x\", \"packets\": [ {\"type\": 1, \"name\": \"A\", \"direction\": \"report\", \"fields\": [{\"name\": "
+        "\"v\", \"type\": \"u9\"}]}]}");
     layout.close();
     r = runCairn({"decode", "--layout", layout.fileName()});
     QCOMPARE(r.exitCode, 1);

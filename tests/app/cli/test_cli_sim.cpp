@@ -78,7 +78,8 @@ class TestCliSim : public QObject {
     socket.write("DRIVE {Left 2} {Right 2}\r\n");
     QByteArray in;
     t.restart();
-    while (t.elapsed() < 8000 && !(in.contains("STA {Type GroundVehicle}") && in.contains("{Type Odometry}") && in.contains("{Type Sonar}")))
+    while (t.elapsed() < 8000 &&
+           !(in.contains("STA {Type GroundVehicle}") && in.contains("{Type Odometry}") && in.contains("{Type Sonar}")))
       if (socket.waitForReadyRead(200)) in += socket.readAll();
     QVERIFY2(in.contains("STA {Type GroundVehicle}"), in.left(400).constData());
     QVERIFY(in.contains("{Type Odometry}"));

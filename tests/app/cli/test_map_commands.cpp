@@ -49,8 +49,11 @@ class TestMapCommands : public QObject {
 
   void gridFromPlanWritesEveryFormat() {
     QCOMPARE(cli::runGridFromPlanCommand(words(plan_ + " --cell 20x20 --free 90 --unknown 40 --out " + path("room.xml"))), 0);
-    QCOMPARE(cli::runGridFromPlanCommand(words(plan_ + " --cell 20 --free 90 --unknown 40 --cm-per-px 1 --out " + path("room.yaml"))), 0);
-    QCOMPARE(cli::runGridFromPlanCommand(words(plan_ + " --cell 20x10 --free 90 --unknown 40 --out " + path("room-grid.png"))), 0);
+    QCOMPARE(
+        cli::runGridFromPlanCommand(words(plan_ + " --cell 20 --free 90 --unknown 40 --cm-per-px 1 --out " + path("room.yaml"))),
+        0);
+    QCOMPARE(cli::runGridFromPlanCommand(words(plan_ + " --cell 20x10 --free 90 --unknown 40 --out " + path("room-grid.png"))),
+             0);
     AutomaticGridOptions o;
     o.cellWidthCm = o.cellHeightCm = 20;
     o.freePercent = 90;
@@ -93,7 +96,9 @@ class TestMapCommands : public QObject {
     QVERIFY2(map.ok(), map.error().c_str());
     QVERIFY(map->segments().size() >= 4);
     QCOMPARE(map->imageWidth(), 400);
-    QCOMPARE(cli::runLinesFromPlanCommand(words(plan_ + " --keep-faces --canny 40,120 --votes 20 --min-length 30 --max-gap 4 --out " + path("faces.xml"))), 0);
+    QCOMPARE(cli::runLinesFromPlanCommand(
+                 words(plan_ + " --keep-faces --canny 40,120 --votes 20 --min-length 30 --max-gap 4 --out " + path("faces.xml"))),
+             0);
     QCOMPARE(cli::runLinesFromPlanCommand(words(plan_ + " --out " + path("lines.json"))), 2);
     QCOMPARE(cli::runLinesFromPlanCommand(words(plan_ + " --canny 150,50 --out " + path("l.xml"))), 2);
     QCOMPARE(cli::runLinesFromPlanCommand(words(plan_)), 2);
@@ -103,7 +108,11 @@ class TestMapCommands : public QObject {
   void planPath() {
     QCOMPARE(cli::runGridFromPlanCommand(words(plan_ + " --cell 10x10 --free 90 --unknown 40 --out " + path("fine.xml"))), 0);
     // From the left room to the right one, through the door below the inner wall.
-    QCOMPARE(cli::runPlanPathCommand(words(path("fine.xml") + " --from 0.5,2.5 --to 3.5,2.5 --algorithm astar --heuristic euclidean --robot-radius 0.1 --out " + path("p.json"))), 0);
+    QCOMPARE(
+        cli::runPlanPathCommand(words(
+            path("fine.xml") + " --from 0.5,2.5 --to 3.5,2.5 --algorithm astar --heuristic euclidean --robot-radius 0.1 --out " +
+            path("p.json"))),
+        0);
     QFile f(path("p.json"));
     QVERIFY(f.open(QIODevice::ReadOnly));
     const QJsonObject doc = QJsonDocument::fromJson(f.readAll()).object();
@@ -114,11 +123,16 @@ class TestMapCommands : public QObject {
     QVERIFY(doc["expanded_cells"].toDouble() > 0);
     QCOMPARE(doc["algorithm"].toString(), QString("astar"));
     // Several goals: the nearer one (in the same room) wins.
-    QCOMPARE(cli::runPlanPathCommand(words(path("fine.xml") + " --from 0.5,2.5 --to 3.5,2.5;1.5,0.5 --algorithm dijkstra --out " + path("q.json"))), 0);
+    QCOMPARE(cli::runPlanPathCommand(
+                 words(path("fine.xml") + " --from 0.5,2.5 --to 3.5,2.5;1.5,0.5 --algorithm dijkstra --out " + path("q.json"))),
+             0);
     QFile g(path("q.json"));
     QVERIFY(g.open(QIODevice::ReadOnly));
     QCOMPARE(QJsonDocument::fromJson(g.readAll()).object()["goal_index"].toInt(), 1);
-    QCOMPARE(cli::runPlanPathCommand(words(path("room.yaml") + " --from 0.5,2.5 --to 3.5,2.5 --algorithm greedy --heuristic manhattan --out " + path("r.json"))), 0);
+    QCOMPARE(
+        cli::runPlanPathCommand(words(
+            path("room.yaml") + " --from 0.5,2.5 --to 3.5,2.5 --algorithm greedy --heuristic manhattan --out " + path("r.json"))),
+        0);
   }
 
   void planPathErrors_data() {
@@ -138,7 +152,10 @@ class TestMapCommands : public QObject {
   void planPathErrors() {
     QFETCH(QString, args);
     QFETCH(int, exitCode);
-    args.replace("NOMAP", path("none.xml")).replace("MAP", path("fine.xml")).replace("PLAN", plan_).replace("OUT", path("e.json"));
+    args.replace("NOMAP", path("none.xml"))
+        .replace("MAP", path("fine.xml"))
+        .replace("PLAN", plan_)
+        .replace("OUT", path("e.json"));
     QCOMPARE(cli::runPlanPathCommand(words(args)), exitCode);
   }
 };

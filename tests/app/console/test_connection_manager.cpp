@@ -35,8 +35,14 @@ namespace {
 
 Packet odometryPacket(const ProtocolLayoutPtr &layout, uint8_t robot, int i) {
   return testing::reportPacket(layout, robot, "DeadReckoningData",
-                               {{"time", {i * 0.05}}, {"x", {i * 0.01}}, {"y", {0.5}}, {"theta", {0.1}}, {"v", {0.2}}, {"w", {0}},
-                                {"left_ticks", {double(i)}}, {"right_ticks", {double(i)}}});
+                               {{"time", {i * 0.05}},
+                                {"x", {i * 0.01}},
+                                {"y", {0.5}},
+                                {"theta", {0.1}},
+                                {"v", {0.2}},
+                                {"w", {0}},
+                                {"left_ticks", {double(i)}},
+                                {"right_ticks", {double(i)}}});
 }
 
 }  // namespace
@@ -59,7 +65,8 @@ class TestConnectionManager : public QObject {
     SessionRecorder recorder(store, &writer);
     QCOMPARE(recorder.begin(QStringLiteral("two robots")), QString());
     for (int i = 0; i < packets_; ++i)
-      recorder.recordPackets(QStringLiteral("radio"), {ReceivedPacket{odometryPacket(layout_, i % 2 ? 7 : 6, i), 1700000000000 + i * 50}});
+      recorder.recordPackets(QStringLiteral("radio"),
+                             {ReceivedPacket{odometryPacket(layout_, i % 2 ? 7 : 6, i), 1700000000000 + i * 50}});
     QVERIFY(writer.flush(10000));
     recorder.end();
     if (!dir_.autoRemove()) qInfo("recorded session kept in %s", qPrintable(db_));

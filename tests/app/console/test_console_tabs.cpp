@@ -158,7 +158,8 @@ void TestConsoleTabs::tabsAgainstARealRobot() {
   QTreeWidget *tree = log->packetTree()->tree();
   for (int g = 0; g < tree->topLevelItemCount(); ++g)
     for (int c = 0; c < tree->topLevelItem(g)->childCount(); ++c)
-      if (tree->topLevelItem(g)->child(c)->text(0) == QStringLiteral("in DeadReckoningData") && g == 0) tree->topLevelItem(g)->child(c)->setExpanded(true);
+      if (tree->topLevelItem(g)->child(c)->text(0) == QStringLiteral("in DeadReckoningData") && g == 0)
+        tree->topLevelItem(g)->child(c)->setExpanded(true);
   QTest::qWait(1100);
   log->view()->selectRow(log->model()->rowCount() - 1);
   saveLook(window, QStringLiteral("packets"));

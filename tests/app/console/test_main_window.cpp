@@ -74,7 +74,8 @@ void TestMainWindow::optionsParse() {
   QVERIFY(!parseConsoleOptions({QStringLiteral("--frobnicate")}).ok());
   QVERIFY(parseConsoleOptions({QStringLiteral("--help")}).helpRequested);
   // Qt's own options are left to QApplication.
-  parsed = parseConsoleOptions({QStringLiteral("-platform"), QStringLiteral("offscreen"), QStringLiteral("-reverse"), QStringLiteral("--no-sim")});
+  parsed = parseConsoleOptions(
+      {QStringLiteral("-platform"), QStringLiteral("offscreen"), QStringLiteral("-reverse"), QStringLiteral("--no-sim")});
   QVERIFY2(parsed.ok(), qPrintable(parsed.error));
   QVERIFY(!parsed.options.simulate);
   QVERIFY(console::consoleOptionsHelp().contains(QStringLiteral("--sim-robots")));
@@ -105,7 +106,6 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QCOMPARE(robots->cellText(0, RobotListWidget::LinkStateColumn), QStringLiteral("up"));
   QTRY_COMPARE_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::PacketsColumn), QStringLiteral("2"), 2000);
 
-
   // The log holds both directions; the reports alone are the incoming ones.
   window.packetLog()->setDirectionFilter(widgets::PacketLogFilter::Direction::In);
   PacketLogModel *log = window.packetLog()->model();
@@ -124,8 +124,12 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QVERIFY(get.has_value());
   QCOMPARE(get->dst, kRobot);
   QVERIFY(pty.write(reportFrame(*layout_, "CompassSettings",
-                                {{"enable", {1}}, {"scan_interval", {5}}, {"auto_report", {1}}, {"report_interval", {50}},
-                                 {"field_threshold", {20}}, {"declination", {-2.5}}})));
+                                {{"enable", {1}},
+                                 {"scan_interval", {5}},
+                                 {"auto_report", {1}},
+                                 {"report_interval", {50}},
+                                 {"field_threshold", {20}},
+                                 {"declination", {-2.5}}})));
   QTRY_COMPARE_WITH_TIMEOUT(settings->editor(QStringLiteral("declination"))->spinBox()->value(), -2.5, 3000);
   QVERIFY(settings->statusText().contains(QStringLiteral("read from robot 5")));
   // The commands the console sent are in the log too.
@@ -133,7 +137,8 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QTRY_VERIFY_WITH_TIMEOUT(log->rowCount() >= 1, 2000);
   bool getSettings = false;
   for (int row = 0; row < log->rowCount(); ++row)
-    getSettings = getSettings || (log->entryAt(row)->name == QStringLiteral("GetModuleSettings") && log->entryAt(row)->robot == int(kRobot));
+    getSettings = getSettings ||
+                  (log->entryAt(row)->name == QStringLiteral("GetModuleSettings") && log->entryAt(row)->robot == int(kRobot));
   QVERIFY(getSettings);
 
   // Links tab and status bar follow on the frame timer.

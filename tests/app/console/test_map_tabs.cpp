@@ -37,8 +37,14 @@ DecodedReport deadReckoning(const ProtocolLayoutPtr &layout, uint8_t robot, doub
   r.robot = robot;
   r.layout = layout;
   r.packetLayout = layout->findByName("DeadReckoningData");
-  const EncodedPayload payload = encodePayload(*r.packetLayout, {{"time", {1.0}}, {"x", {x}}, {"y", {y}}, {"theta", {theta}},
-                                                                  {"v", {0}}, {"w", {0}}, {"left_ticks", {0}}, {"right_ticks", {0}}});
+  const EncodedPayload payload = encodePayload(*r.packetLayout, {{"time", {1.0}},
+                                                                 {"x", {x}},
+                                                                 {"y", {y}},
+                                                                 {"theta", {theta}},
+                                                                 {"v", {0}},
+                                                                 {"w", {0}},
+                                                                 {"left_ticks", {0}},
+                                                                 {"right_ticks", {0}}});
   if (!payload.ok()) qFatal("%s", payload.error.c_str());
   r.values = decodePayload(*r.packetLayout, payload.bytes);
   return r;
@@ -62,7 +68,8 @@ class TestMapTabs : public QObject {
     QVERIFY(!tabs.view3d());
     auto *label = tabs.view3dPage()->findChild<QLabel *>(QStringLiteral("view3dProblem"));
     QVERIFY(label);
-    QVERIFY2(label->text().startsWith(QStringLiteral("The 3D view is off: ")) && label->text().size() > 25, qPrintable(label->text()));
+    QVERIFY2(label->text().startsWith(QStringLiteral("The 3D view is off: ")) && label->text().size() > 25,
+             qPrintable(label->text()));
   }
 
   void teamIsPlacedOnTheWorld() {

@@ -35,7 +35,6 @@ namespace {
 // The wizard page is saved after a shorter wait than the window's views.
 void saveLook(QWidget &widget, const QString &view) { testing::saveLook(widget, view, 200); }
 
-
 QString pageProblem(RobotWizard &wizard) {
   auto *label = wizard.currentPage()->findChild<QLabel *>(QStringLiteral("pageProblem"));
   return label ? label->text() : QString();
@@ -43,7 +42,8 @@ QString pageProblem(RobotWizard &wizard) {
 void next(RobotWizard &wizard) {
   const int before = wizard.currentId();
   wizard.button(QWizard::NextButton)->click();
-  QVERIFY2(wizard.currentId() == before + 1, qPrintable(QStringLiteral("stuck on page %1: %2").arg(before).arg(pageProblem(wizard))));
+  QVERIFY2(wizard.currentId() == before + 1,
+           qPrintable(QStringLiteral("stuck on page %1: %2").arg(before).arg(pageProblem(wizard))));
 }
 }  // namespace
 
@@ -63,9 +63,7 @@ void TestRobotWizardLive::initTestCase() {
   if (const QString problem = testing::robotProgramProblem(); !problem.isEmpty()) QSKIP(qPrintable(problem));
 }
 
-void TestRobotWizardLive::cleanupTestCase() {
-  robot_.stop(3000);
-}
+void TestRobotWizardLive::cleanupTestCase() { robot_.stop(3000); }
 
 void TestRobotWizardLive::addedRobotIsDecodedWithoutRestart() {
   QCOMPARE(robot_.start(5000), QString());  // and its terminal is there
@@ -126,7 +124,8 @@ void TestRobotWizardLive::addedRobotIsDecodedWithoutRestart() {
   // The same ID again: refused, heard and stored.
   RobotWizard *again = window.robotWizard()->openAddWizard();
   again->findChild<QSpinBox *>(QStringLiteral("robotId"))->setValue(7);
-  QVERIFY2(pageProblem(*again).contains(QStringLiteral("robot ID 7 is already taken by 'Scout'")), qPrintable(pageProblem(*again)));
+  QVERIFY2(pageProblem(*again).contains(QStringLiteral("robot ID 7 is already taken by 'Scout'")),
+           qPrintable(pageProblem(*again)));
   QVERIFY(!again->button(QWizard::NextButton)->isEnabled());
   again->close();
 

@@ -172,7 +172,10 @@ class TestSession3d : public QObject {
     for (int y = 0; y < image.height(); y += 2)
       for (int x = 0; x < image.width(); x += 2) {
         const QColor p = image.pixelColor(x, y);
-        if (std::abs(p.red() - background.red()) + std::abs(p.green() - background.green()) + std::abs(p.blue() - background.blue()) > 60) ++drawn;
+        if (std::abs(p.red() - background.red()) + std::abs(p.green() - background.green()) +
+                std::abs(p.blue() - background.blue()) >
+            60)
+          ++drawn;
       }
     QVERIFY2(drawn > 200, qPrintable(QString::number(drawn)));
 
@@ -186,7 +189,8 @@ class TestSession3d : public QObject {
   void screenshotOfACarmenSession() {
     const QString dir = qEnvironmentVariable("CAIRN_TEST_SCREENSHOTS");
     if (dir.isEmpty()) QSKIP("set CAIRN_TEST_SCREENSHOTS=DIR for the docs picture");
-    const QString data = qEnvironmentVariable("CAIRN_DATA").isEmpty() ? QStringLiteral("/work/shared/data") : qEnvironmentVariable("CAIRN_DATA");
+    const QString data =
+        qEnvironmentVariable("CAIRN_DATA").isEmpty() ? QStringLiteral("/work/shared/data") : qEnvironmentVariable("CAIRN_DATA");
     const QString log = data + QStringLiteral("/carmen/intel-corrected.log.gz");
     if (!QFile::exists(log)) QSKIP(qPrintable(QStringLiteral("dataset not found at %1, skipped").arg(log)));
     const StoreSettings settings = StoreSettings::sqliteFile(tmp_.filePath(QStringLiteral("intel.db")));

@@ -96,8 +96,13 @@ void TestSimulatedTeam::teamComesUpAndTakesAnUpdate() {
   // An out-of-range value is refused by the robot; the edit stays marked.
   RequestResult refused;
   QSignalSpy finished(window->coordinator(), &Coordinator::requestFinished);
-  window->coordinator()->updateModuleSettings(1, kCompass, {{"enable", {1}}, {"scan_interval", {5}}, {"auto_report", {1}},
-                                                            {"report_interval", {50}}, {"field_threshold", {250}}, {"declination", {0}}});
+  window->coordinator()->updateModuleSettings(1, kCompass,
+                                              {{"enable", {1}},
+                                               {"scan_interval", {5}},
+                                               {"auto_report", {1}},
+                                               {"report_interval", {50}},
+                                               {"field_threshold", {250}},
+                                               {"declination", {0}}});
   QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, 5000);
   QVERIFY(!finished.first().first().value<RequestResult>().ok);
   QTest::qWait(100);

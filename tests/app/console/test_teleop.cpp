@@ -48,7 +48,8 @@ int countVelocity(const QSignalSpy &spy, qsizetype from, uint8_t robot, bool zer
 class VirtualPad {
  public:
   bool attach() {
-    const int index = SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX, SDL_CONTROLLER_BUTTON_MAX, 0);
+    const int index =
+        SDL_JoystickAttachVirtual(SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX, SDL_CONTROLLER_BUTTON_MAX, 0);
     if (index < 0) return false;
     joystick_ = SDL_JoystickOpen(index);
     controller_ = SDL_GameControllerOpen(index);
@@ -297,8 +298,9 @@ void TestTeleop::lostLinkStopsAndZeroFollowsItsReturn() {
   // The robot goes away while a key is held: driving stops, the operator is told why.
   QVERIFY(robot.stop(3000));
   QTRY_VERIFY_WITH_TIMEOUT(!teleop->isDriving(), 4000);
-  QVERIFY2(teleop->status().message.contains(QStringLiteral("link")) || teleop->status().message.contains(QStringLiteral("silent")),
-           qPrintable(teleop->status().message));
+  QVERIFY2(
+      teleop->status().message.contains(QStringLiteral("link")) || teleop->status().message.contains(QStringLiteral("silent")),
+      qPrintable(teleop->status().message));
   // It comes back with the key still held: a zero goes out, and no drive until the key is pressed again.
   const qsizetype mark = sent.count();
   QCOMPARE(robot.start(), QString());

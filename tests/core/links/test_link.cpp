@@ -12,7 +12,9 @@
 using namespace cairn;
 
 namespace {
-QByteArray bytesOf(const std::vector<uint8_t> &v) { return QByteArray(reinterpret_cast<const char *>(v.data()), qsizetype(v.size())); }
+QByteArray bytesOf(const std::vector<uint8_t> &v) {
+  return QByteArray(reinterpret_cast<const char *>(v.data()), qsizetype(v.size()));
+}
 std::vector<uint8_t> reportFrom(uint8_t src, uint8_t type = 0x36) {
   return buildFrame(PacketKind::Report, 254, src, type, std::vector<uint8_t>{1, 2, 3});
 }

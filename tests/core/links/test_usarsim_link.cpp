@@ -42,7 +42,8 @@ class TestUsarsimLink : public QObject {
 
   void uriNamesTheProblem() {
     QString error;
-    const auto s = LinkSettings::fromUri("usarsim:localhost:3000?robots=1@1,6,0;2@19,6,3.14&class=USARBot.P2DX&wheelbase=0.33", &error);
+    const auto s =
+        LinkSettings::fromUri("usarsim:localhost:3000?robots=1@1,6,0;2@19,6,3.14&class=USARBot.P2DX&wheelbase=0.33", &error);
     QVERIFY2(s, qPrintable(error));
     QVERIFY(s->kind == LinkKind::Usarsim);
     QCOMPARE(s->port, quint16(3000));
@@ -77,7 +78,8 @@ class TestUsarsimLink : public QObject {
     std::vector<gamebots::RobotClass> classes = gamebots::defaultRobotClasses();
     classes[0].robot.sensors.infrared.enabled = true;  // SEN {Type IR} too
     const int irCount = classes[0].robot.sensors.infrared.count;
-    auto server = std::make_unique<gamebots::Server>(officeWorld(), classes, gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
+    auto server = std::make_unique<gamebots::Server>(officeWorld(), classes,
+                                                     gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
     QString error;
     QVERIFY2(server->listen(&error), qPrintable(error));
     auto settings = LinkSettings::fromUri(QStringLiteral("usarsim:127.0.0.1:%1?robots=3@3,6,0").arg(server->port()), &error);
@@ -97,19 +99,27 @@ class TestUsarsimLink : public QObject {
     connect(&coordinator, &Coordinator::reportReceived, this, [&](const DecodedReport &r) {
       if (!r.packetLayout) return;
       const std::string &name = r.packetLayout->name;
-      if (name == "DeadReckoningData") odometry.append(r);
-      else if (name == "UltrasonicData") sonar.append(r);
-      else if (name == "BumpersData") bumpers.append(r);
-      else if (name == "GpsData") gps.append(r);
-      else if (name == "InfraredData") infrared.append(r);
-      else if (name == "CompassData") compass.append(r);
-      else if (name == "ImuData") imu.append(r);
+      if (name == "DeadReckoningData")
+        odometry.append(r);
+      else if (name == "UltrasonicData")
+        sonar.append(r);
+      else if (name == "BumpersData")
+        bumpers.append(r);
+      else if (name == "GpsData")
+        gps.append(r);
+      else if (name == "InfraredData")
+        infrared.append(r);
+      else if (name == "CompassData")
+        compass.append(r);
+      else if (name == "ImuData")
+        imu.append(r);
     });
     link.start();
     QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Up, 5000);
     QTRY_COMPARE_WITH_TIMEOUT(discovered.count(), 1, 5000);
     QCOMPARE(discovered.at(0).at(0).value<uint8_t>(), uint8_t(3));
-    QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == 256, 3000);  // from the BootUp report
+    QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == 256,
+                             3000);  // from the BootUp report
     // The BootUp report goes out with INIT, before the server has spawned the robot.
     QTRY_VERIFY_WITH_TIMEOUT(server->robotNamed("Cairn3"), 3000);
     const sim::Robot *robot = server->robotNamed("Cairn3");
@@ -123,7 +133,8 @@ class TestUsarsimLink : public QObject {
     QVERIFY(std::abs(scan.angleMin + M_PI / 2) < 1e-3);
     QVERIFY(std::abs(scan.angleStep - 0.5 * M_PI / 180) < 1e-4);
     const double trueLeft = server->simulator().world().castRay(3.0, 6.0, M_PI / 2, 20);
-    QVERIFY2(std::abs(scan.ranges.back() - trueLeft) < 0.06, qPrintable(QString("%1 vs %2").arg(scan.ranges.back()).arg(trueLeft)));
+    QVERIFY2(std::abs(scan.ranges.back() - trueLeft) < 0.06,
+             qPrintable(QString("%1 vs %2").arg(scan.ranges.back()).arg(trueLeft)));
     // Dead reckoning, sonar, bumpers and GPS, decoded by the robot layout.
     QTRY_VERIFY_WITH_TIMEOUT(!odometry.isEmpty() && !sonar.isEmpty() && !bumpers.isEmpty() && !gps.isEmpty(), 5000);
     QVERIFY(std::abs(odometry.last().values.value("x")) < 0.02);
@@ -137,7 +148,8 @@ class TestUsarsimLink : public QObject {
     QCOMPARE(int(irRanges.size()), irCount);
     for (double range : irRanges) QVERIFY2(range == 0.0 || (range > 0.05 && range < 1.5), qPrintable(QString::number(range)));
     // INS: facing +x (east) is a compass heading of 90°; standing still, no turn rate, gravity on z.
-    QVERIFY2(std::abs(compass.last().values.value("heading") - 90.0) < 5.0, qPrintable(QString::number(compass.last().values.value("heading"))));
+    QVERIFY2(std::abs(compass.last().values.value("heading") - 90.0) < 5.0,
+             qPrintable(QString::number(compass.last().values.value("heading"))));
     QCOMPARE(compass.last().values.value("accepted"), 1.0);
     QVERIFY2(std::abs(imu.last().values.value("gz")) < 0.05, qPrintable(QString::number(imu.last().values.value("gz"))));
     QVERIFY(std::abs(imu.last().values.value("az") - 9.807) < 0.01);
@@ -155,7 +167,8 @@ class TestUsarsimLink : public QObject {
         const sim::Landmark &l = truthTags[r.barcode];
         const double range = std::hypot(l.x - 3.0, l.y - 6.0), bearing = std::atan2(l.y - 6.0, l.x - 3.0);
         QVERIFY2(range <= 8.0, qPrintable(QString("tag %1 out of reach reported").arg(r.barcode)));
-        QVERIFY2(std::abs(r.range - range) < 0.15, qPrintable(QString("tag %1: %2 vs %3 m").arg(r.barcode).arg(r.range).arg(range)));
+        QVERIFY2(std::abs(r.range - range) < 0.15,
+                 qPrintable(QString("tag %1: %2 vs %3 m").arg(r.barcode).arg(r.range).arg(range)));
         QVERIFY2(std::abs(std::remainder(r.bearing - bearing, 2 * M_PI)) < 5.0 * M_PI / 180.0,
                  qPrintable(QString("tag %1: %2 vs %3 rad").arg(r.barcode).arg(r.bearing).arg(bearing)));
         seenIds.insert(r.barcode);
@@ -214,7 +227,8 @@ class TestUsarsimLink : public QObject {
   }
 
   void aRefusedInitIsALostLinkWithTheServersReason() {
-    gamebots::Server server(officeWorld(), gamebots::defaultRobotClasses(), gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 1.0, 1.0, 2});
+    gamebots::Server server(officeWorld(), gamebots::defaultRobotClasses(),
+                            gamebots::ServerOptions{QHostAddress::LocalHost, 0, 10, 1.0, 1.0, 2});
     QString error;
     QVERIFY(server.listen(&error));
     // A start pose inside the corridor's north wall.
@@ -224,7 +238,8 @@ class TestUsarsimLink : public QObject {
     Link link(*settings);
     link.start();
     QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Lost, 5000);
-    QVERIFY2(link.stateReason().contains("robot 4 not spawned") && link.stateReason().contains("wall"), qPrintable(link.stateReason()));
+    QVERIFY2(link.stateReason().contains("robot 4 not spawned") && link.stateReason().contains("wall"),
+             qPrintable(link.stateReason()));
     link.stop();
   }
 };

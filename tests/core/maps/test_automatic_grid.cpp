@@ -72,7 +72,11 @@ class TestAutomaticGrid : public QObject {
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c)
         if (g.at(c, r) != expected[static_cast<std::size_t>(r * cols + c)])
-          QFAIL(qPrintable(QString("cell (%1, %2): got %3, expected %4").arg(c).arg(r).arg(int(g.at(c, r))).arg(int(expected[static_cast<std::size_t>(r * cols + c)]))));
+          QFAIL(qPrintable(QString("cell (%1, %2): got %3, expected %4")
+                               .arg(c)
+                               .arg(r)
+                               .arg(int(g.at(c, r)))
+                               .arg(int(expected[static_cast<std::size_t>(r * cols + c)]))));
   }
 
   void rectangularCellsAndOrientation() {
@@ -97,7 +101,8 @@ class TestAutomaticGrid : public QObject {
     const cv::Mat plan(10, 10, CV_8UC1, cv::Scalar(255));
     AutomaticGridOptions o;
     o.unknownPercent = 95.0;
-    QVERIFY(automaticGridFromPlan(plan, o).error().find("unknown threshold (95 %) is above the free threshold") != std::string::npos);
+    QVERIFY(automaticGridFromPlan(plan, o).error().find("unknown threshold (95 %) is above the free threshold") !=
+            std::string::npos);
     o = {};
     o.cellWidthCm = 0.0;
     QVERIFY(!automaticGridFromPlan(plan, o).ok());

@@ -112,18 +112,30 @@ class TestGridFormats : public QObject {
     QTest::addColumn<QString>("xml");
     QTest::addColumn<QString>("expected");
     const QString head = "<MAPINFO>\n<MAPORIGIN>0,0</MAPORIGIN>\n<MAPSIZE>100,50</MAPSIZE>\n<GRIDSIZE>50,50</GRIDSIZE>\n";
-    QTest::newRow("not xml") << "hello" << "line 1";
-    QTest::newRow("wrong root") << "<MAP/>" << "expected <MAPINFO>";
-    QTest::newRow("unclosed") << head + "<GRIDDATA>0,0" << "line 5";
-    QTest::newRow("bad size") << "<MAPINFO>\n<MAPSIZE>100;50</MAPSIZE></MAPINFO>" << "line 2: MAPSIZE: expected two numbers";
-    QTest::newRow("zero grid") << "<MAPINFO><MAPSIZE>100,50</MAPSIZE><GRIDSIZE>0,50</GRIDSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>" << "GRIDSIZE: cell sizes must be positive";
-    QTest::newRow("missing grid size") << "<MAPINFO><MAPSIZE>100,50</MAPSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>" << "GRIDSIZE: missing";
-    QTest::newRow("missing data") << head + "</MAPINFO>" << "GRIDDATA: missing";
-    QTest::newRow("too few") << head + "<GRIDDATA>0</GRIDDATA></MAPINFO>" << "line 5: GRIDDATA: has 1 values, MAPSIZE / GRIDSIZE give 2 x 1 = 2";
-    QTest::newRow("too many") << head + "<GRIDDATA>0,1,\n-1</GRIDDATA></MAPINFO>" << "line 6: GRIDDATA: more than the 2 values";
-    QTest::newRow("bad value") << head + "<GRIDDATA>0,\n2</GRIDDATA></MAPINFO>" << "line 6: GRIDDATA: value 2 is \"2\"";
-    QTest::newRow("duplicate") << "<MAPINFO><GRIDSIZE>5,5</GRIDSIZE>\n<GRIDSIZE>5,5</GRIDSIZE></MAPINFO>" << "line 2: GRIDSIZE: appears twice";
-    QTest::newRow("huge") << "<MAPINFO><MAPSIZE>1e12,1e12</MAPSIZE><GRIDSIZE>1,1</GRIDSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>" << "too large";
+    QTest::newRow("not xml") << "hello"
+                             << "line 1";
+    QTest::newRow("wrong root") << "<MAP/>"
+                                << "expected <MAPINFO>";
+    QTest::newRow("unclosed") << head + "<GRIDDATA>0,0"
+                              << "line 5";
+    QTest::newRow("bad size") << "<MAPINFO>\n<MAPSIZE>100;50</MAPSIZE></MAPINFO>"
+                              << "line 2: MAPSIZE: expected two numbers";
+    QTest::newRow("zero grid") << "<MAPINFO><MAPSIZE>100,50</MAPSIZE><GRIDSIZE>0,50</GRIDSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>"
+                               << "GRIDSIZE: cell sizes must be positive";
+    QTest::newRow("missing grid size") << "<MAPINFO><MAPSIZE>100,50</MAPSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>"
+                                       << "GRIDSIZE: missing";
+    QTest::newRow("missing data") << head + "</MAPINFO>"
+                                  << "GRIDDATA: missing";
+    QTest::newRow("too few") << head + "<GRIDDATA>0</GRIDDATA></MAPINFO>"
+                             << "line 5: GRIDDATA: has 1 values, MAPSIZE / GRIDSIZE give 2 x 1 = 2";
+    QTest::newRow("too many") << head + "<GRIDDATA>0,1,\n-1</GRIDDATA></MAPINFO>"
+                              << "line 6: GRIDDATA: more than the 2 values";
+    QTest::newRow("bad value") << head + "<GRIDDATA>0,\n2</GRIDDATA></MAPINFO>"
+                               << "line 6: GRIDDATA: value 2 is \"2\"";
+    QTest::newRow("duplicate") << "<MAPINFO><GRIDSIZE>5,5</GRIDSIZE>\n<GRIDSIZE>5,5</GRIDSIZE></MAPINFO>"
+                               << "line 2: GRIDSIZE: appears twice";
+    QTest::newRow("huge") << "<MAPINFO><MAPSIZE>1e12,1e12</MAPSIZE><GRIDSIZE>1,1</GRIDSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>"
+                          << "too large";
   }
   void mapInfoBrokenFilesNameTheProblem() {
     QFETCH(QString, xml);
@@ -135,8 +147,9 @@ class TestGridFormats : public QObject {
   }
 
   void mapInfoToleratesBlanksAndExtraElements() {
-    const auto r = parseMapInfoXml("<?xml version=\"1.0\"?>\n<MAPINFO><COMMENT>from another tool</COMMENT>"
-                                   "<MAPSIZE> 100 , 50 </MAPSIZE><GRIDSIZE>50,50</GRIDSIZE><GRIDDATA>\n 0,\n 1,\n</GRIDDATA></MAPINFO>");
+    const auto r = parseMapInfoXml(
+        "<?xml version=\"1.0\"?>\n<MAPINFO><COMMENT>from another tool</COMMENT>"
+        "<MAPSIZE> 100 , 50 </MAPSIZE><GRIDSIZE>50,50</GRIDSIZE><GRIDDATA>\n 0,\n 1,\n</GRIDDATA></MAPINFO>");
     QVERIFY2(r.ok(), r.error().c_str());
     expectCells(r.value(), {{F, O}});
   }
@@ -220,15 +233,22 @@ class TestGridFormats : public QObject {
     const QString origin = "origin: [0, 0, 0]\n";
     QTest::newRow("no image") << "resolution: 0.05\n" + origin << "image: missing";
     QTest::newRow("no resolution") << "image: golden.pgm\n" + origin << "resolution: missing";
-    QTest::newRow("bad resolution") << "image: trinary_golden.pgm\nresolution: fast\n" + origin << "line 2: resolution: expected a positive number";
-    QTest::newRow("bad origin") << "image: trinary_golden.pgm\nresolution: 0.05\norigin: [0, 0]\n" << "line 3: origin: expected [x, y, yaw]";
-    QTest::newRow("bad negate") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "negate: maybe\n" << "line 4: negate: expected 0 or 1";
-    QTest::newRow("bad thresh") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "occupied_thresh: 1.5\n" << "line 4: occupied_thresh";
-    QTest::newRow("bad mode") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "mode: fancy\n" << "line 4: mode: expected trinary, scale or raw";
+    QTest::newRow("bad resolution") << "image: trinary_golden.pgm\nresolution: fast\n" + origin
+                                    << "line 2: resolution: expected a positive number";
+    QTest::newRow("bad origin") << "image: trinary_golden.pgm\nresolution: 0.05\norigin: [0, 0]\n"
+                                << "line 3: origin: expected [x, y, yaw]";
+    QTest::newRow("bad negate") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "negate: maybe\n"
+                                << "line 4: negate: expected 0 or 1";
+    QTest::newRow("bad thresh") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "occupied_thresh: 1.5\n"
+                                << "line 4: occupied_thresh";
+    QTest::newRow("bad mode") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "mode: fancy\n"
+                              << "line 4: mode: expected trinary, scale or raw";
     QTest::newRow("no file") << "image: nothing.pgm\nresolution: 0.05\n" + origin << "image \"nothing.pgm\": no such file";
     QTest::newRow("not an image") << "image: trinary_golden.yaml\nresolution: 0.05\n" + origin << "not an image";
-    QTest::newRow("garbage line") << "image: a.pgm\nthis is not yaml\n" << "line 2: expected \"key: value\"";
-    QTest::newRow("duplicate") << "image: a.pgm\nimage: b.pgm\n" << "line 2: image: appears twice";
+    QTest::newRow("garbage line") << "image: a.pgm\nthis is not yaml\n"
+                                  << "line 2: expected \"key: value\"";
+    QTest::newRow("duplicate") << "image: a.pgm\nimage: b.pgm\n"
+                               << "line 2: image: appears twice";
   }
   void mapServerBrokenFilesNameTheField() {
     QFETCH(QString, yaml);
@@ -258,8 +278,8 @@ class TestGridFormats : public QObject {
 
   void mapServerColourImagesUseTheChannelMean() {
     cv::Mat bgr(1, 2, CV_8UC3);
-    bgr.at<cv::Vec3b>(0, 0) = {0, 0, 30};        // mean 10 → occupied
-    bgr.at<cv::Vec3b>(0, 1) = {255, 250, 254};   // mean 253 → free
+    bgr.at<cv::Vec3b>(0, 0) = {0, 0, 30};       // mean 10 → occupied
+    bgr.at<cv::Vec3b>(0, 1) = {255, 250, 254};  // mean 253 → free
     const OccupancyGrid g = classifyMapServerImage(bgr, 0.1, {}, MapServerOptions{});
     expectCells(g, {{O, F}});
   }

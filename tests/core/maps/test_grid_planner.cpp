@@ -157,13 +157,17 @@ class TestGridPlanner : public QObject {
           GridPlanner astar(with(SearchAlgorithm::AStar, h, t));
           const auto a = astar.plan(grid, start, {goal});
           QVERIFY2(a.ok(), a.error().c_str());
-          QVERIFY2(std::abs(a->cost - d->cost) < 1e-9, qPrintable(QString("trial %1 %2/%3: %4 vs %5").arg(trial).arg(toString(h)).arg(toString(t)).arg(a->cost).arg(d->cost)));
+          QVERIFY2(
+              std::abs(a->cost - d->cost) < 1e-9,
+              qPrintable(
+                  QString("trial %1 %2/%3: %4 vs %5").arg(trial).arg(toString(h)).arg(toString(t)).arg(a->cost).arg(d->cost)));
           QVERIFY(a->expandedCells <= d->expandedCells);
           checkPath(grid, a.value(), start, goal);
         }
       }
       // Inadmissible or greedy: a valid path, never shorter than the optimum.
-      for (const auto &o : {with(SearchAlgorithm::AStar, Heuristic::Manhattan), with(SearchAlgorithm::GreedyBestFirst, Heuristic::Euclidean)}) {
+      for (const auto &o :
+           {with(SearchAlgorithm::AStar, Heuristic::Manhattan), with(SearchAlgorithm::GreedyBestFirst, Heuristic::Euclidean)}) {
         GridPlanner p(o);
         const auto r = p.plan(grid, start, {goal});
         QVERIFY2(r.ok(), r.error().c_str());
@@ -196,13 +200,20 @@ class TestGridPlanner : public QObject {
               continue;
             }
             QVERIFY2(j.ok(), j.error().c_str());
-            QVERIFY2(std::abs(j->cost - d->cost) < 1e-9,
-                     qPrintable(QString("seed %1 trial %2 %3/%4: jps %5 vs dijkstra %6").arg(seed).arg(trial).arg(toString(h)).arg(toString(t)).arg(j->cost).arg(d->cost)));
+            QVERIFY2(std::abs(j->cost - d->cost) < 1e-9, qPrintable(QString("seed %1 trial %2 %3/%4: jps %5 vs dijkstra %6")
+                                                                        .arg(seed)
+                                                                        .arg(trial)
+                                                                        .arg(toString(h))
+                                                                        .arg(toString(t))
+                                                                        .arg(j->cost)
+                                                                        .arg(d->cost)));
             checkPath(grid, j.value(), start, goal);  // cell by cell, legal steps, cost = sum of steps
           }
         }
-        if (d.ok()) ++solved;
-        else ++unsolvable;
+        if (d.ok())
+          ++solved;
+        else
+          ++unsolvable;
         // Several goals: the cost of the nearest by path, and the goal reported is one at that cost.
         std::vector<GridCell> goals{goal, randomFreeCell(grid, rng), randomFreeCell(grid, rng)};
         const auto dm = dijkstra.plan(grid, start, goals);
@@ -222,7 +233,8 @@ class TestGridPlanner : public QObject {
   void jumpPointSearchOnTheOfficeGrid() {
     const PlanningGrid grid = officeGrid();
     const GridCell start{60, 20, 0}, goal{950, 980, 0};
-    GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra)), astar(with(SearchAlgorithm::AStar, Heuristic::Octile)), jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
+    GridPlanner dijkstra(with(SearchAlgorithm::Dijkstra)), astar(with(SearchAlgorithm::AStar, Heuristic::Octile)),
+        jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
     const auto d = dijkstra.plan(grid, start, {goal});
     const auto a = astar.plan(grid, start, {goal});
     const auto j = jps.plan(grid, start, {goal});
@@ -230,7 +242,8 @@ class TestGridPlanner : public QObject {
     QVERIFY2(std::abs(j->cost - d->cost) < 1e-9, qPrintable(QString("jps %1 vs dijkstra %2").arg(j->cost).arg(d->cost)));
     checkPath(grid, j.value(), start, goal);
     // Jump points only: orders of magnitude fewer than A*'s cells.
-    QVERIFY2(j->expandedCells * 100 < a->expandedCells, qPrintable(QString("%1 jump points vs %2 cells").arg(j->expandedCells).arg(a->expandedCells)));
+    QVERIFY2(j->expandedCells * 100 < a->expandedCells,
+             qPrintable(QString("%1 jump points vs %2 cells").arg(j->expandedCells).arg(a->expandedCells)));
     // The cost field holds g at the jump points reached (the start and the goal among them).
     QCOMPARE(j->costField.size(), grid.cellCount());
     QCOMPARE(j->costField[grid.indexOf(start)], 0.0);
@@ -241,7 +254,8 @@ class TestGridPlanner : public QObject {
     for (int y = 970; y <= 990; ++y) closed.setBlocked({940, y, 0}, true), closed.setBlocked({960, y, 0}, true);
     const auto none = jps.plan(closed, start, {goal});
     QVERIFY(!none.ok());
-    QVERIFY2(none.error().find("no path: no goal can be reached from the start (60, 20)") != std::string::npos, none.error().c_str());
+    QVERIFY2(none.error().find("no path: no goal can be reached from the start (60, 20)") != std::string::npos,
+             none.error().c_str());
     // Replanning with the same planner after that failure: no stale state.
     const auto again = jps.plan(grid, start, {goal});
     QVERIFY(again.ok());
@@ -252,7 +266,8 @@ class TestGridPlanner : public QObject {
     std::mt19937 rng(9);
     const PlanningGrid grid = randomGrid(12, 10, 6, 0.2, rng);
     const GridCell start = randomFreeCell(grid, rng), goal = randomFreeCell(grid, rng);
-    GridPlanner astar(with(SearchAlgorithm::AStar, Heuristic::Octile)), jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
+    GridPlanner astar(with(SearchAlgorithm::AStar, Heuristic::Octile)),
+        jps(with(SearchAlgorithm::JumpPointSearch, Heuristic::Octile));
     const auto a = astar.plan(grid, start, {goal});
     const auto j = jps.plan(grid, start, {goal});
     QCOMPARE(j.ok(), a.ok());
@@ -278,7 +293,8 @@ class TestGridPlanner : public QObject {
     for (int x = 25; x <= 55; ++x) grid.setBlocked({x, 40, 0}, true);
     const GridCell start{20, 30, 0};
     const std::vector<GridCell> goals{{30, 30, 0}, {5, 55, 0}, {50, 5, 0}};
-    for (const auto &o : {with(SearchAlgorithm::AStar, Heuristic::Euclidean), with(SearchAlgorithm::AStar, Heuristic::Chebyshev), with(SearchAlgorithm::Dijkstra)}) {
+    for (const auto &o : {with(SearchAlgorithm::AStar, Heuristic::Euclidean), with(SearchAlgorithm::AStar, Heuristic::Chebyshev),
+                          with(SearchAlgorithm::Dijkstra)}) {
       GridPlanner planner(o);
       double best = std::numeric_limits<double>::infinity();
       std::size_t bestIndex = 0;
@@ -340,8 +356,8 @@ class TestGridPlanner : public QObject {
           QVERIFY(worstDeviation(c.value()) <= 1.5);
           QVERIFY(worstDeviation(c.value()) < worstDeviation(l.value()));
         }
-        qInfo("%s/%s: deviation from the line %.2f (lowest h) vs %.2f (cross product) cells; expanded %zu vs %zu", toString(a), toString(h),
-              worstDeviation(l.value()), worstDeviation(c.value()), l->expandedCells, c->expandedCells);
+        qInfo("%s/%s: deviation from the line %.2f (lowest h) vs %.2f (cross product) cells; expanded %zu vs %zu", toString(a),
+              toString(h), worstDeviation(l.value()), worstDeviation(c.value()), l->expandedCells, c->expandedCells);
       }
     }
   }
@@ -351,7 +367,8 @@ class TestGridPlanner : public QObject {
     // to the goal; Euclidean and Chebyshev underestimate and expand more.
     for (const GridCell goal : {GridCell{37, 11, 0}, GridCell{3, 29, 0}, GridCell{20, 20, 0}}) {
       PlanningGrid grid(40, 30);
-      GridPlanner octile(with(SearchAlgorithm::AStar, Heuristic::Octile)), chebyshev(with(SearchAlgorithm::AStar, Heuristic::Chebyshev));
+      GridPlanner octile(with(SearchAlgorithm::AStar, Heuristic::Octile)),
+          chebyshev(with(SearchAlgorithm::AStar, Heuristic::Chebyshev));
       const auto o = octile.plan(grid, {1, 1, 0}, {goal}), e = chebyshev.plan(grid, {1, 1, 0}, {goal});
       QVERIFY(o.ok() && e.ok());
       const double dx = std::abs(goal.x - 1), dy = std::abs(goal.y - 1);
@@ -398,7 +415,8 @@ class TestGridPlanner : public QObject {
     for (int i = 0; i < 10; ++i) grid.setBlocked({i, 8, 0}, true);  // row 9 is cut off
     GridPlanner p;
     QVERIFY(p.plan(grid, {5, 5, 0}, {{1, 1, 0}}).error().find("start (5, 5) lies in an obstacle") != std::string::npos);
-    QVERIFY(p.plan(grid, {1, 1, 0}, {{2, 2, 0}, {5, 5, 0}}).error().find("goal 2 (5, 5) lies in an obstacle") != std::string::npos);
+    QVERIFY(p.plan(grid, {1, 1, 0}, {{2, 2, 0}, {5, 5, 0}}).error().find("goal 2 (5, 5) lies in an obstacle") !=
+            std::string::npos);
     QVERIFY(p.plan(grid, {1, 1, 0}, {{12, 2, 0}}).error().find("outside the grid") != std::string::npos);
     QVERIFY(p.plan(grid, {1, 1, 0}, {}).error().find("no goal") != std::string::npos);
     QVERIFY(p.plan(grid, {1, 1, 0}, {{3, 9, 0}}).error().find("no path") != std::string::npos);
@@ -450,8 +468,10 @@ class TestGridPlanner : public QObject {
     PlanningGridOptions o;
     o.robotRadiusMetres = 0.2;
     WorldPathPlanner planner(map, o);
-    QVERIFY(planner.plan({1.05, 1.05}, {{0.5, 0.5}}).error().find("start (1.05, 1.05) m lies in an occupied cell") != std::string::npos);
-    QVERIFY(planner.plan({0.5, 0.5}, {{1.2, 1.05}}).error().find("goal (1.2, 1.05) m lies within the robot's radius (0.2 m)") != std::string::npos);
+    QVERIFY(planner.plan({1.05, 1.05}, {{0.5, 0.5}}).error().find("start (1.05, 1.05) m lies in an occupied cell") !=
+            std::string::npos);
+    QVERIFY(planner.plan({0.5, 0.5}, {{1.2, 1.05}}).error().find("goal (1.2, 1.05) m lies within the robot's radius (0.2 m)") !=
+            std::string::npos);
     QVERIFY(planner.plan({0.5, 0.5}, {{0.35, 0.35}}).error().find("unknown cell") != std::string::npos);
     QVERIFY(planner.plan({0.5, 0.5}, {{5, 0.5}}).error().find("outside the map") != std::string::npos);
   }

@@ -10,6 +10,8 @@ namespace cairn::maps::testing {
 
 inline std::string dataPath(const char *name) { return std::string(CAIRN_TESTS_DIR) + "/core/maps/data/" + name; }
 
-inline std::string tempPath(const QTemporaryDir &dir, const char *name) { return dir.filePath(QString::fromUtf8(name)).toStdString(); }
+inline std::string tempPath(const QTemporaryDir &dir, const char *name) {
+  return dir.filePath(QString::fromUtf8(name)).toStdString();
+}
 
 }  // namespace cairn::maps::testing

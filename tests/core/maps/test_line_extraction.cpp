@@ -39,10 +39,10 @@ void drawWall(cv::Mat &plan, const Wall &w) {
 
 const std::vector<Wall> &knownWalls() {
   static const std::vector<Wall> walls{
-      {{60, 60}, {740, 60}},   {{740, 60}, {740, 540}}, {{740, 540}, {60, 540}}, {{60, 540}, {60, 60}},  // outer walls
-      {{400, 60}, {400, 300}},                                                                             // T junction at the top
-      {{60, 300}, {250, 300}}, {{330, 300}, {400, 300}},                                                   // wall with a door gap
-      {{480, 380}, {680, 480}},                                                                            // free-standing diagonal
+      {{60, 60}, {740, 60}},    {{740, 60}, {740, 540}},  {{740, 540}, {60, 540}}, {{60, 540}, {60, 60}},  // outer walls
+      {{400, 60}, {400, 300}},                             // T junction at the top
+      {{60, 300}, {250, 300}},  {{330, 300}, {400, 300}},  // wall with a door gap
+      {{480, 380}, {680, 480}},                            // free-standing diagonal
   };
   return walls;
 }
@@ -118,7 +118,15 @@ class TestLineExtraction : public QObject {
         worstOffset = std::max(worstOffset, m->maxOffsetPx);
         worstAngle = std::max(worstAngle, m->angleDeg);
         const QString what = QString("wall %1 as (%2,%3)-(%4,%5): offset %6 px, angle %7°, ends %8 / %9 px")
-                                 .arg(i).arg(a.x).arg(a.y).arg(b.x).arg(b.y).arg(m->maxOffsetPx).arg(m->angleDeg).arg(m->startErrPx).arg(m->endErrPx);
+                                 .arg(i)
+                                 .arg(a.x)
+                                 .arg(a.y)
+                                 .arg(b.x)
+                                 .arg(b.y)
+                                 .arg(m->maxOffsetPx)
+                                 .arg(m->angleDeg)
+                                 .arg(m->startErrPx)
+                                 .arg(m->endErrPx);
         QVERIFY2(m->maxOffsetPx <= 2.0, qPrintable(what));
         QVERIFY2(m->angleDeg <= 1.0, qPrintable(what));
         // Corners: the outer face runs on to the outer corner, half a wall past the centre line.
@@ -154,7 +162,8 @@ class TestLineExtraction : public QObject {
       if (std::abs(s.a.y - s.b.y) < 1.0) faces.push_back(0.5 * (s.a.y + s.b.y));
     std::sort(faces.begin(), faces.end());
     QCOMPARE(faces.size(), std::size_t(2));
-    QVERIFY2(std::abs(faces[0] - 96.0) <= 1.0 && std::abs(faces[1] - 104.0) <= 1.0, qPrintable(QString("%1 %2").arg(faces[0]).arg(faces[1])));
+    QVERIFY2(std::abs(faces[0] - 96.0) <= 1.0 && std::abs(faces[1] - 104.0) <= 1.0,
+             qPrintable(QString("%1 %2").arg(faces[0]).arg(faces[1])));
     options.merge.wallFaces = WallFaces::MergeIntoCentreLine;
     stages = extractLineStages(plan, options);
     QVERIFY(stages.ok());
@@ -203,15 +212,24 @@ class TestLineExtraction : public QObject {
     QTest::addColumn<QString>("xml");
     QTest::addColumn<QString>("expected");
     const QString frame = "<LINEMAP>\n<FRAME imageWidth=\"10\" imageHeight=\"10\" cmPerPixel=\"1\"/>\n";
-    QTest::newRow("wrong root") << "<MAPINFO/>" << "expected <LINEMAP>";
-    QTest::newRow("no frame") << "<LINEMAP></LINEMAP>" << "FRAME: missing";
-    QTest::newRow("bad scale") << "<LINEMAP><FRAME imageWidth=\"10\" imageHeight=\"10\" cmPerPixel=\"0\"/></LINEMAP>" << "cmPerPixel must be positive";
-    QTest::newRow("missing attr") << frame + "<LINE rho=\"1\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1\"/></LINEMAP>" << "line 3: LINE: attribute y2 missing";
-    QTest::newRow("not a number") << frame + "<LINE rho=\"one\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1\" y2=\"1\"/></LINEMAP>" << "line 3: LINE: attribute rho is \"one\"";
-    QTest::newRow("negative rho") << frame + "<LINE rho=\"-1\" theta=\"0\" x1=\"-1\" y1=\"0\" x2=\"-1\" y2=\"1\"/></LINEMAP>" << "rho must be";
-    QTest::newRow("off the line") << frame + "<LINE rho=\"1\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1.5\" y2=\"1\"/></LINEMAP>" << "line 3: LINE: an end point lies 0.5 m off";
-    QTest::newRow("unclosed") << frame + "<LINE" << "line 3";
-    QTest::newRow("version") << "<LINEMAP version=\"7\"/>" << "version 7 is not supported";
+    QTest::newRow("wrong root") << "<MAPINFO/>"
+                                << "expected <LINEMAP>";
+    QTest::newRow("no frame") << "<LINEMAP></LINEMAP>"
+                              << "FRAME: missing";
+    QTest::newRow("bad scale") << "<LINEMAP><FRAME imageWidth=\"10\" imageHeight=\"10\" cmPerPixel=\"0\"/></LINEMAP>"
+                               << "cmPerPixel must be positive";
+    QTest::newRow("missing attr") << frame + "<LINE rho=\"1\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1\"/></LINEMAP>"
+                                  << "line 3: LINE: attribute y2 missing";
+    QTest::newRow("not a number") << frame + "<LINE rho=\"one\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1\" y2=\"1\"/></LINEMAP>"
+                                  << "line 3: LINE: attribute rho is \"one\"";
+    QTest::newRow("negative rho") << frame + "<LINE rho=\"-1\" theta=\"0\" x1=\"-1\" y1=\"0\" x2=\"-1\" y2=\"1\"/></LINEMAP>"
+                                  << "rho must be";
+    QTest::newRow("off the line") << frame + "<LINE rho=\"1\" theta=\"0\" x1=\"1\" y1=\"0\" x2=\"1.5\" y2=\"1\"/></LINEMAP>"
+                                  << "line 3: LINE: an end point lies 0.5 m off";
+    QTest::newRow("unclosed") << frame + "<LINE"
+                              << "line 3";
+    QTest::newRow("version") << "<LINEMAP version=\"7\"/>"
+                             << "version 7 is not supported";
   }
   void lineMapBrokenFilesNameTheProblem() {
     QFETCH(QString, xml);

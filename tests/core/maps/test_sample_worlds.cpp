@@ -75,7 +75,8 @@ class TestSampleWorlds : public QObject {
     QVERIFY(xml->sameAs(automaticGridFromPlan(plan.value(), o).value()));
     const auto yaml = readMapServerYaml(resource(base + ".yaml"));
     QVERIFY2(yaml.ok(), yaml.error().c_str());
-    QVERIFY(yaml->grid.sameAs(xml.value(), 1e-9) || (yaml->grid.cells() == xml->cells() && std::abs(yaml->grid.cellWidth() - xml->cellWidth()) < 1e-12));
+    QVERIFY(yaml->grid.sameAs(xml.value(), 1e-9) ||
+            (yaml->grid.cells() == xml->cells() && std::abs(yaml->grid.cellWidth() - xml->cellWidth()) < 1e-12));
 
     const auto lines = readLineMapFile(resource(base + "_lines.xml"));
     QVERIFY2(lines.ok(), lines.error().c_str());
@@ -94,7 +95,8 @@ class TestSampleWorlds : public QObject {
         auto along = [&](WorldPoint p) { return p.x * dx + p.y * dy; };
         const double a0 = std::min(along(s[i].start), along(s[i].end)), a1 = std::max(along(s[i].start), along(s[i].end));
         const double b0 = std::min(along(s[j].start), along(s[j].end)), b1 = std::max(along(s[j].start), along(s[j].end));
-        QVERIFY2(std::min(a1, b1) - std::max(a0, b0) < 0, qPrintable(QString("%1: segments %2 and %3 duplicate each other").arg(w.name).arg(i).arg(j)));
+        QVERIFY2(std::min(a1, b1) - std::max(a0, b0) < 0,
+                 qPrintable(QString("%1: segments %2 and %3 duplicate each other").arg(w.name).arg(i).arg(j)));
       }
     }
 
@@ -131,7 +133,8 @@ class TestSampleWorlds : public QObject {
           const WorldPoint to{waypoint[0].toDouble(), waypoint[1].toDouble()};
           double clearance = std::numeric_limits<double>::infinity();
           for (const LineMapSegment &s : lines->segments())
-            clearance = std::min(clearance, segmentToSegment(from, to, {s.start.x + ox, s.start.y + oy}, {s.end.x + ox, s.end.y + oy}));
+            clearance =
+                std::min(clearance, segmentToSegment(from, to, {s.start.x + ox, s.start.y + oy}, {s.end.x + ox, s.end.y + oy}));
           QVERIFY2(clearance > 0.3, qPrintable(QString("%1, robot %2: the leg (%3, %4) → (%5, %6) passes %7 m from a wall")
                                                    .arg(file)
                                                    .arg(robot.value(QStringLiteral("id")).toInt())

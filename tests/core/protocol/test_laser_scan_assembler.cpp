@@ -18,8 +18,12 @@ std::vector<DecodedPayload> fragmentsOf(uint16_t scanId, const std::vector<doubl
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t first = k * per;
     const std::size_t n = std::min(per, ranges.size() - first);
-    FieldInputs in{{"scan_id", {double(scanId)}}, {"fragment", {double(k)}}, {"fragment_count", {double(count)}},
-                   {"first_index", {double(first)}}, {"angle_min", {angleMinDeg}}, {"angle_step", {stepDeg}},
+    FieldInputs in{{"scan_id", {double(scanId)}},
+                   {"fragment", {double(k)}},
+                   {"fragment_count", {double(count)}},
+                   {"first_index", {double(first)}},
+                   {"angle_min", {angleMinDeg}},
+                   {"angle_step", {stepDeg}},
                    {"range", std::vector<double>(ranges.begin() + long(first), ranges.begin() + long(first + n))}};
     auto enc = encodePayload(*layout, in);
     Q_ASSERT(enc.ok());

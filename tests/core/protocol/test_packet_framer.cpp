@@ -19,7 +19,8 @@ struct Collected {
                     },
                     [this](const Rejection &r) { rejections.push_back(r); }};
   std::size_t count(RejectReason r) const {
-    return static_cast<std::size_t>(std::count_if(rejections.begin(), rejections.end(), [r](const Rejection &x) { return x.reason == r; }));
+    return static_cast<std::size_t>(
+        std::count_if(rejections.begin(), rejections.end(), [r](const Rejection &x) { return x.reason == r; }));
   }
 };
 
@@ -49,7 +50,8 @@ std::vector<std::pair<uint64_t, std::vector<uint8_t>>> referenceScan(const std::
         unsigned sum = 0;
         for (std::size_t i = pos + 2; i < pos + len - 1; ++i) sum += s[i];
         if (static_cast<uint8_t>(sum) == s[pos + len - 1]) {
-          found.emplace_back(pos, std::vector<uint8_t>(s.begin() + static_cast<long>(pos), s.begin() + static_cast<long>(pos + len)));
+          found.emplace_back(pos,
+                             std::vector<uint8_t>(s.begin() + static_cast<long>(pos), s.begin() + static_cast<long>(pos + len)));
           pos += len;
           continue;
         }
@@ -74,7 +76,9 @@ class TestPacketFramer : public QObject {
 
   void acceptsPacketsInAnyChunking() {
     std::vector<uint8_t> stream;
-    for (int i = 0; i < 20; ++i) append(stream, frameOf(PacketKind::Report, 0, static_cast<uint8_t>(i + 1), 0x36, std::vector<uint8_t>(static_cast<std::size_t>(i * 12), static_cast<uint8_t>(i))));
+    for (int i = 0; i < 20; ++i)
+      append(stream, frameOf(PacketKind::Report, 0, static_cast<uint8_t>(i + 1), 0x36,
+                             std::vector<uint8_t>(static_cast<std::size_t>(i * 12), static_cast<uint8_t>(i))));
     for (std::size_t chunk : {std::size_t{1}, std::size_t{2}, std::size_t{3}, std::size_t{7}, std::size_t{64}, stream.size()}) {
       PacketFramer framer;
       Collected c;
@@ -195,7 +199,8 @@ class TestPacketFramer : public QObject {
       auto f = frameOf(byte(rng) < 128 ? PacketKind::Report : PacketKind::Command, static_cast<uint8_t>(byte(rng)),
                        static_cast<uint8_t>(byte(rng)), static_cast<uint8_t>(byte(rng)), payload);
       if (byte(rng) < 26) {  // ~10 % corrupted: one byte after the header changed
-        const std::size_t at = 2 + static_cast<std::size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(f.size()) - 3)(rng));
+        const std::size_t at =
+            2 + static_cast<std::size_t>(std::uniform_int_distribution<int>(0, static_cast<int>(f.size()) - 3)(rng));
         f[at] = static_cast<uint8_t>(f[at] + 1 + byte(rng) % 255);
         ++corrupted;
       } else {
@@ -210,7 +215,8 @@ class TestPacketFramer : public QObject {
     CallbackSink sink([&](const Packet &p, uint64_t off) { got.emplace_back(off, buildFrame(p)); });
     std::size_t pos = 0;
     while (pos < stream.size()) {
-      const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(std::uniform_int_distribution<int>(1, 4096)(rng)), stream.size() - pos);
+      const std::size_t n =
+          std::min<std::size_t>(static_cast<std::size_t>(std::uniform_int_distribution<int>(1, 4096)(rng)), stream.size() - pos);
       framer.feed(std::span(stream).subspan(pos, n), sink);
       pos += n;
     }

@@ -15,8 +15,8 @@ class TestPayloadCodec : public QObject {
     const auto *p = layout_->findByName("DeadReckoningData");
     QVERIFY(p);
     // time 1.5 s, x 1.2345 m, y -0.5 m, theta -1 rad, v 0.25, w -0.1, ticks 1000 / -7
-    const std::vector<uint8_t> bytes{0xDC, 0x05, 0, 0,  0x39, 0x30, 0, 0,  0x78, 0xEC, 0xFF, 0xFF, 0xF0, 0xD8,
-                                     0xFA, 0x00, 0x9C, 0xFF, 0xE8, 0x03, 0, 0,  0xF9, 0xFF, 0xFF, 0xFF};
+    const std::vector<uint8_t> bytes{0xDC, 0x05, 0,    0,    0x39, 0x30, 0,    0, 0x78, 0xEC, 0xFF, 0xFF, 0xF0,
+                                     0xD8, 0xFA, 0x00, 0x9C, 0xFF, 0xE8, 0x03, 0, 0,    0xF9, 0xFF, 0xFF, 0xFF};
     const auto d = decodePayload(*p, bytes);
     QVERIFY2(d.ok(), d.error.c_str());
     QCOMPARE(d.value("time"), 1.5);
@@ -99,8 +99,8 @@ class TestPayloadCodec : public QObject {
 
   void rangeViolationsUseTheLayoutLimits() {
     const auto *p = layout_->findByName("UpdateCompassSettings");
-    FieldInputs in{{"enable", {1}}, {"scan_interval", {0}}, {"auto_report", {1}}, {"report_interval", {50}},
-                   {"field_threshold", {120}}, {"declination", {2.5}}};
+    FieldInputs in{{"enable", {1}},           {"scan_interval", {0}},     {"auto_report", {1}},
+                   {"report_interval", {50}}, {"field_threshold", {120}}, {"declination", {2.5}}};
     const auto problems = rangeViolations(*p, in);
     QCOMPARE(problems.size(), std::size_t{2});
     QVERIFY(QString::fromStdString(problems[0]).startsWith("scan_interval = 0"));

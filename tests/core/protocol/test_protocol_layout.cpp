@@ -63,25 +63,38 @@ class TestProtocolLayout : public QObject {
     QTest::newRow("syntax") << QByteArray("{\n  \"layout\": \"x\",\n  \"packets\": [ }\n") << "line 3";
     QTest::newRow("not object") << QByteArray("[1,2]") << "top level must be a JSON object";
     QTest::newRow("no name") << QByteArray(R"({"packets":[]})") << "layout: needs a non-empty string";
-    QTest::newRow("unknown type") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"v","type":"u64"}]}]})")
-                                  << "packets[0].fields[0].type: unknown type 'u64'";
+    QTest::newRow("unknown type")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"v","type":"u64"}]}]})")
+        << "packets[0].fields[0].type: unknown type 'u64'";
     QTest::newRow("bad direction") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"up"}]})")
                                    << "packets[0].direction";
     QTest::newRow("type range") << QByteArray(R"({"layout":"x","packets":[{"type":300,"name":"A","direction":"report"}]})")
                                 << "packets[0].type: needs a whole number in 0…255";
-    QTest::newRow("duplicate type") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report"},{"type":1,"name":"B","direction":"report"}]})")
-                                    << "report type 1 is used twice";
-    QTest::newRow("rest not last") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u16","count":"rest"},{"name":"z","type":"u8"}]}]})")
-                                   << "\"rest\" is allowed on the last field only";
-    QTest::newRow("count ref") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u16","count":"n"}]}]})")
-                               << "'n' must name an earlier single integer field";
-    QTest::newRow("too big") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u32","count":64}]}]})")
-                             << "more than the 253";
+    QTest::newRow("duplicate type")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report"},{"type":1,"name":"B","direction":"report"}]})")
+        << "report type 1 is used twice";
+    QTest::newRow("rest not last")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u16","count":"rest"},{"name":"z","type":"u8"}]}]})")
+        << "\"rest\" is allowed on the last field only";
+    QTest::newRow("count ref")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u16","count":"n"}]}]})")
+        << "'n' must name an earlier single integer field";
+    QTest::newRow("too big")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"r","type":"u32","count":64}]}]})")
+        << "more than the 253";
     QTest::newRow("module id") << QByteArray(R"({"layout":"x","modules":[{"id":32,"name":"m"}]})") << "modules[0].id";
-    QTest::newRow("general twice") << QByteArray(R"({"layout":"x","modules":[{"id":1,"name":"m","settings":[{"name":"enable","type":"u8"}]}]})")
-                                   << "'enable' is a general setting";
-    QTest::newRow("zero scale") << QByteArray(R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"v","type":"u8","scale":0}]}]})")
-                                << "scale must not be zero";
+    QTest::newRow("general twice")
+        << QByteArray(R"({"layout":"x","modules":[{"id":1,"name":"m","settings":[{"name":"enable","type":"u8"}]}]})")
+        << "'enable' is a general setting";
+    QTest::newRow("zero scale")
+        << QByteArray(
+               R"({"layout":"x","packets":[{"type":1,"name":"A","direction":"report","fields":[{"name":"v","type":"u8","scale":0}]}]})")
+        << "scale must not be zero";
   }
   void brokenFilesSayWhatAndWhere() {
     QFETCH(QByteArray, json);

@@ -71,8 +71,9 @@ class TestProtocolVectors : public QObject {
           expected.push_back(it.value().toDouble());
         QVERIFY2(v->values.size() == expected.size(), qPrintable(name + "." + it.key()));
         for (std::size_t i = 0; i < expected.size(); ++i)
-          QVERIFY2(std::abs(v->values[i] - expected[i]) <= 1e-6 * std::max(1.0, std::abs(expected[i])),
-                   qPrintable(QStringLiteral("%1.%2[%3]: %4 != %5").arg(name, it.key()).arg(i).arg(v->values[i]).arg(expected[i])));
+          QVERIFY2(
+              std::abs(v->values[i] - expected[i]) <= 1e-6 * std::max(1.0, std::abs(expected[i])),
+              qPrintable(QStringLiteral("%1.%2[%3]: %4 != %5").arg(name, it.key()).arg(i).arg(v->values[i]).arg(expected[i])));
         inputs[it.key().toStdString()] = expected;
       }
       // and the console's encoder builds the same payload from the meaning

@@ -99,11 +99,12 @@ class TestDepthPipeline : public QObject {
     while (t.elapsed() < 25000 && wallPlanes() == 0) QTest::qWait(100);
 
     const DepthAssemblerStats &s = coordinator.depthStats();
-    qInfo("clouds: %llu complete, %llu dropped, %llu inconsistent, %llu fragments; worker: %ld clouds, %ld plane observations; "
-          "snapshot: %zu planes, %zu lines",
-          qulonglong(s.cloudsComplete), qulonglong(s.cloudsDropped), qulonglong(s.cloudsInconsistent), qulonglong(s.fragments),
-          worker.counters().clouds, worker.counters().planeObservations, latest ? latest->planes.size() : 0,
-          latest ? latest->lines.size() : 0);
+    qInfo(
+        "clouds: %llu complete, %llu dropped, %llu inconsistent, %llu fragments; worker: %ld clouds, %ld plane observations; "
+        "snapshot: %zu planes, %zu lines",
+        qulonglong(s.cloudsComplete), qulonglong(s.cloudsDropped), qulonglong(s.cloudsInconsistent), qulonglong(s.fragments),
+        worker.counters().clouds, worker.counters().planeObservations, latest ? latest->planes.size() : 0,
+        latest ? latest->lines.size() : 0);
     QVERIFY2(joinedWorker.problems.isEmpty(), qPrintable(joinedWorker.problems.join("; ")));
     QVERIFY(s.cloudsComplete >= 4);
     QCOMPARE(s.cloudsInconsistent, uint64_t(0));

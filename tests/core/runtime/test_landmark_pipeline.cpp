@@ -78,7 +78,8 @@ class TestLandmarkPipeline : public QObject {
     QCOMPARE(int(l->size()), count);
     for (const auto &t : l.value()) {
       const double d = w->nearestWall(t.x, t.y, 1.0).distance;
-      QVERIFY2(d > 0.02 && d < 0.15, qPrintable(QString("tag %1 at (%2, %3) is %4 m from the nearest wall").arg(t.id).arg(t.x).arg(t.y).arg(d)));
+      QVERIFY2(d > 0.02 && d < 0.15,
+               qPrintable(QString("tag %1 at (%2, %3) is %4 m from the nearest wall").arg(t.id).arg(t.x).arg(t.y).arg(d)));
     }
   }
 
@@ -98,10 +99,11 @@ class TestLandmarkPipeline : public QObject {
     QVERIFY(!shortLine);
     QVERIFY2(shortLine.error().find("line 1") != std::string::npos, shortLine.error().c_str());
     // A scenario naming a broken landmark file is refused by field and file.
-    const QByteArray scenario = QJsonDocument(QJsonObject{{"world", "office_lines.xml"},
-                                                          {"landmarks", f.fileName()},
-                                                          {"robots", QJsonArray{QJsonObject{{"id", 1}, {"start", QJsonArray{1.0, 6.0, 0.0}}}}}})
-                                    .toJson();
+    const QByteArray scenario =
+        QJsonDocument(QJsonObject{{"world", "office_lines.xml"},
+                                  {"landmarks", f.fileName()},
+                                  {"robots", QJsonArray{QJsonObject{{"id", 1}, {"start", QJsonArray{1.0, 6.0, 0.0}}}}}})
+            .toJson();
     QString error;
     QVERIFY(!runtime::parseScenario(scenario, kMaps, QStringLiteral("s.json"), &error));
     QVERIFY2(error.contains(QStringLiteral("landmarks")) && error.contains(QStringLiteral("line 1")), qPrintable(error));
@@ -160,14 +162,16 @@ class TestLandmarkPipeline : public QObject {
       ++scansWithTags;
       std::set<int> ids;
       for (const auto &s : r.readings) {
-        QVERIFY2(visible.count(s.barcode), qPrintable(QString("tag %1 was reported but is hidden or out of reach").arg(s.barcode)));
+        QVERIFY2(visible.count(s.barcode),
+                 qPrintable(QString("tag %1 was reported but is hidden or out of reach").arg(s.barcode)));
         QCOMPARE(s.subject, s.barcode);
         ids.insert(s.barcode);
         const Eigen::Vector2d d = truth[s.barcode] - Eigen::Vector2d(kX, kY);
         const double range = d.norm(), bearing = wrap(std::atan2(d.y(), d.x()) - kTheta);
         rangeErrors[s.barcode].push_back(s.range - range);
         bearingErrors[s.barcode].push_back(wrap(s.bearing - bearing));
-        QVERIFY2(std::abs(s.range - range) < 0.12, qPrintable(QString("tag %1: range %2, true %3").arg(s.barcode).arg(s.range).arg(range)));
+        QVERIFY2(std::abs(s.range - range) < 0.12,
+                 qPrintable(QString("tag %1: range %2, true %3").arg(s.barcode).arg(s.range).arg(range)));
         QVERIFY2(std::abs(wrap(s.bearing - bearing)) < 4.0 * M_PI / 180.0,
                  qPrintable(QString("tag %1: bearing %2, true %3").arg(s.barcode).arg(s.bearing).arg(bearing)));
       }
@@ -182,12 +186,13 @@ class TestLandmarkPipeline : public QObject {
       mr /= double(e.size());
       mb /= double(e.size());
       QVERIFY2(std::abs(mr) < 0.015 && std::abs(mb) < 0.6 * M_PI / 180.0,
-               qPrintable(QString("tag %1: mean range error %2 m, bearing %3 rad over %4 scans").arg(id).arg(mr).arg(mb).arg(e.size())));
+               qPrintable(
+                   QString("tag %1: mean range error %2 m, bearing %3 rad over %4 scans").arg(id).arg(mr).arg(mb).arg(e.size())));
     }
 
     // SLAM: a point on every visible tag, signed with its ID, within 10 cm of the truth.
-    qInfo("%zu reports, %d with tags, %zu tags visible; worker: %ld sightings; snapshot: %zu points",
-          reports.size(), scansWithTags, visible.size(), worker.counters().landmarkSightings, latest ? latest->points.size() : 0);
+    qInfo("%zu reports, %d with tags, %zu tags visible; worker: %ld sightings; snapshot: %zu points", reports.size(),
+          scansWithTags, visible.size(), worker.counters().landmarkSightings, latest ? latest->points.size() : 0);
     QVERIFY2(joinedWorker.problems.isEmpty(), qPrintable(joinedWorker.problems.join("; ")));
     QVERIFY(latest);
     QCOMPARE(latest->points.size(), visible.size());
@@ -203,7 +208,8 @@ class TestLandmarkPipeline : public QObject {
       StoreConnection db(team.store());
       QVERIFY(db.open().isEmpty());
       QSqlQuery q(db.database());
-      QVERIFY(q.exec(QStringLiteral("SELECT COUNT(*), SUM(barcode = subject), COUNT(DISTINCT barcode), MIN(range_m) FROM range_bearing")));
+      QVERIFY(q.exec(
+          QStringLiteral("SELECT COUNT(*), SUM(barcode = subject), COUNT(DISTINCT barcode), MIN(range_m) FROM range_bearing")));
       QVERIFY(q.next());
       QVERIFY(q.value(0).toLongLong() >= qint64(visible.size()) * 20);
       QCOMPARE(q.value(1).toLongLong(), q.value(0).toLongLong());

@@ -63,10 +63,11 @@ class TestLocalizationRun : public QObject {
     const ScenarioRunResult r = runScenario(options);
     QVERIFY2(r.ok, qPrintable(r.error));
     const cairn::eval::RobotFigures &f = r.report.robots.at(1);
-    qInfo("localized: %d walls, %ld lines paired, %ld unpaired; ATE %.3f m unaligned (dead reckoning %.3f m), "
-          "tour %d/%d, %d map lines",
-          r.priorWalls, r.priorMatched, r.priorUnmatched, f.ateRmseUnaligned, f.deadReckoningAteUnaligned,
-          f.waypointsReached, f.waypoints, r.report.map.lines);
+    qInfo(
+        "localized: %d walls, %ld lines paired, %ld unpaired; ATE %.3f m unaligned (dead reckoning %.3f m), "
+        "tour %d/%d, %d map lines",
+        r.priorWalls, r.priorMatched, r.priorUnmatched, f.ateRmseUnaligned, f.deadReckoningAteUnaligned, f.waypointsReached,
+        f.waypoints, r.report.map.lines);
     QCOMPARE(r.json.value(QStringLiteral("mode")).toString(), QStringLiteral("localization"));
     QVERIFY(r.priorWalls > 10);
     QVERIFY2(r.priorMatched > 100, "the scans' lines did not pair with the prior walls");

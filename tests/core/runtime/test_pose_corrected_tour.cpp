@@ -43,7 +43,7 @@ class TestPoseCorrectedTour : public QObject {
     using namespace cairn::slam;
     const Eigen::Vector3d a(1.0, 2.0, 0.5), b(-0.3, 0.7, 2.9);
     const Eigen::Vector3d ab = composePoses(a, b);
-    QVERIFY((relativePose(a, ab) - b).cwiseAbs().maxCoeff() < 1e-12);  // a⁻¹ ⊕ (a ⊕ b) = b
+    QVERIFY((relativePose(a, ab) - b).cwiseAbs().maxCoeff() < 1e-12);       // a⁻¹ ⊕ (a ⊕ b) = b
     QVERIFY(composePoses(a, invertPose(a)).cwiseAbs().maxCoeff() < 1e-12);  // a ⊕ a⁻¹ = 0
     QVERIFY((composePoses(invertPose(a), ab) - b).cwiseAbs().maxCoeff() < 1e-12);
     QVERIFY(std::abs(ab.z() - normaliseAngle(3.4)) < 1e-12);  // angles wrapped
@@ -64,8 +64,11 @@ class TestPoseCorrectedTour : public QObject {
     QVERIFY2(with.ok, qPrintable(with.error));
     const cairn::eval::RobotFigures &c = with.report.robots.at(1);
     qInfo("with correction: %d/%d waypoints, arrival errors %s m, end %.3f m from the goal, %d uploads, ATE %.3f m",
-          c.waypointsReached, c.waypoints,
-          qPrintable([&] { QStringList l; for (double e : c.waypointErrors) l << QString::number(e, 'f', 3); return l.join(' '); }()),
+          c.waypointsReached, c.waypoints, qPrintable([&] {
+            QStringList l;
+            for (double e : c.waypointErrors) l << QString::number(e, 'f', 3);
+            return l.join(' ');
+          }()),
           c.finalGoalDistance, c.uploads, c.ateRmse);
     QVERIFY2(c.tourFinished, "with correction the robot did not finish its tour");
     QCOMPARE(int(c.waypointErrors.size()), 2);

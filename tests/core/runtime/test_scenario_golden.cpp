@@ -48,8 +48,10 @@ void TestScenarioGolden::thesisOffice() {
     qInfo("robot %d: ATE %.4f m (dead reckoning %.3f m), tour %d/%d, arrival error max %.3f m", id, f.ateRmse,
           f.deadReckoningAteRmse, f.waypointsReached, f.waypoints, f.waypointErrorMax);
     QVERIFY2(std::isfinite(f.ateRmse) && f.ateRmse < 0.03, qPrintable(QStringLiteral("robot %1 ATE %2").arg(id).arg(f.ateRmse)));
-    QVERIFY2(f.tourFinished, qPrintable(QStringLiteral("robot %1: %2 of %3 waypoints").arg(id).arg(f.waypointsReached).arg(f.waypoints)));
-    QVERIFY2(f.waypointErrorMax < 0.15, qPrintable(QStringLiteral("robot %1 arrival error %2 m").arg(id).arg(f.waypointErrorMax)));
+    QVERIFY2(f.tourFinished,
+             qPrintable(QStringLiteral("robot %1: %2 of %3 waypoints").arg(id).arg(f.waypointsReached).arg(f.waypoints)));
+    QVERIFY2(f.waypointErrorMax < 0.15,
+             qPrintable(QStringLiteral("robot %1 arrival error %2 m").arg(id).arg(f.waypointErrorMax)));
   }
   QCOMPARE(robots.at(1).waypoints, 4);
   QCOMPARE(robots.at(2).waypoints, 6);
@@ -62,10 +64,11 @@ void TestScenarioGolden::thesisOffice() {
   QVERIFY2(map.missedWalls <= 1, qPrintable(QString::number(map.missedWalls)));
   QVERIFY2(map.lineRmse < 0.02, qPrintable(QString::number(map.lineRmse)));
   const auto &tags = r.report.landmarks;
-  qInfo("tags: %d of %d seen mapped, RMSE %.4f m, max %.4f m, %d spurious, %d duplicates", tags.mapped, tags.seen,
-        tags.rmse, tags.maxError, tags.spurious, tags.duplicates);
+  qInfo("tags: %d of %d seen mapped, RMSE %.4f m, max %.4f m, %d spurious, %d duplicates", tags.mapped, tags.seen, tags.rmse,
+        tags.maxError, tags.spurious, tags.duplicates);
   QCOMPARE(tags.landmarks, 20);
-  QVERIFY2(tags.mapped >= tags.seen - 1 && tags.seen >= 18, qPrintable(QStringLiteral("%1 of %2").arg(tags.mapped).arg(tags.seen)));
+  QVERIFY2(tags.mapped >= tags.seen - 1 && tags.seen >= 18,
+           qPrintable(QStringLiteral("%1 of %2").arg(tags.mapped).arg(tags.seen)));
   QCOMPARE(tags.spurious, 0);
   QCOMPARE(tags.duplicates, 0);
   QVERIFY2(tags.rmse < 0.03, qPrintable(QString::number(tags.rmse)));

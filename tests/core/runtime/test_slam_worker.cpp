@@ -23,117 +23,113 @@ namespace {
 
 // Re-emits snapshots on the test thread, so QSignalSpy records them there.
 class SnapshotSink : public QObject {
-    Q_OBJECT
-public:
-    void take(const cairn::slam::SlamSnapshot &s) { emit received(s); }
-signals:
-    void received(const cairn::slam::SlamSnapshot &snapshot);
+  Q_OBJECT
+ public:
+  void take(const cairn::slam::SlamSnapshot &s) { emit received(s); }
+ signals:
+  void received(const cairn::slam::SlamSnapshot &snapshot);
 };
 
-std::vector<slam::LineSegment> room()
-{
-    return {wall(-5, -4, 5, -4), wall(5, -4, 5, 4), wall(5, 4, -5, 4), wall(-5, 4, -5, -4),
-            wall(1, 1, 2, 1), wall(2, 1, 2, 2)};
+std::vector<slam::LineSegment> room() {
+  return {wall(-5, -4, 5, -4), wall(5, -4, 5, 4), wall(5, 4, -5, 4), wall(-5, 4, -5, -4), wall(1, 1, 2, 1), wall(2, 1, 2, 2)};
 }
 
 // Truth: a circle of radius 1.5 m around the room's centre, one turn in `period` seconds.
-Eigen::Vector3d truthAt(double t, double period)
-{
-    const double a = 2 * M_PI * t / period;
-    return {1.5 * std::cos(a) - 1.5, 1.5 * std::sin(a), slam::normaliseAngle(a + M_PI / 2)};
+Eigen::Vector3d truthAt(double t, double period) {
+  const double a = 2 * M_PI * t / period;
+  return {1.5 * std::cos(a) - 1.5, 1.5 * std::sin(a), slam::normaliseAngle(a + M_PI / 2)};
 }
 
-} // namespace
+}  // namespace
 
 class TestSlamWorker : public QObject {
-    Q_OBJECT
-private slots:
-    void mapsRoomOnItsThreadWithCappedSnapshots()
-    {
-        runtime::SlamWorkerOptions opt;
-        opt.maxSnapshotRate = 30.0;
-        opt.initialPoseSigma = 0.01;
-        opt.filter.motion.distanceVariancePerMetre = 0.01;
-        opt.filter.motion.headingVariancePerMetre = 0.01;
-        opt.filter.motion.headingVariancePerRadian = 0.01;
-        auto *worker = new runtime::SlamWorker(opt);
-        QThread thread;
-        worker->moveToThread(&thread);
-        connect(&thread, &QThread::finished, worker, &QObject::deleteLater);
-        SnapshotSink sink;
-        connect(worker, &runtime::SlamWorker::snapshotReady, &sink, &SnapshotSink::take, Qt::QueuedConnection);
-        QSignalSpy spy(&sink, &SnapshotSink::received);
-        QStringList problems;
-        connect(worker, &runtime::SlamWorker::problem, this, [&](const QString &m) { problems << m; });
-        thread.start();
+  Q_OBJECT
+ private slots:
+  void mapsRoomOnItsThreadWithCappedSnapshots() {
+    runtime::SlamWorkerOptions opt;
+    opt.maxSnapshotRate = 30.0;
+    opt.initialPoseSigma = 0.01;
+    opt.filter.motion.distanceVariancePerMetre = 0.01;
+    opt.filter.motion.headingVariancePerMetre = 0.01;
+    opt.filter.motion.headingVariancePerRadian = 0.01;
+    auto *worker = new runtime::SlamWorker(opt);
+    QThread thread;
+    worker->moveToThread(&thread);
+    connect(&thread, &QThread::finished, worker, &QObject::deleteLater);
+    SnapshotSink sink;
+    connect(worker, &runtime::SlamWorker::snapshotReady, &sink, &SnapshotSink::take, Qt::QueuedConnection);
+    QSignalSpy spy(&sink, &SnapshotSink::received);
+    QStringList problems;
+    connect(worker, &runtime::SlamWorker::problem, this, [&](const QString &m) { problems << m; });
+    thread.start();
 
-        std::mt19937 rng(5);
-        const double period = 20.0;
-        // Dead reckoning with a heading drift of 0.02 rad/m: the map has to hold the robot.
-        Eigen::Vector3d dr = truthAt(0, period);
-        Eigen::Vector3d prevTruth = dr;
-        // A report before the robot joins is only a reference.
-        QMetaObject::invokeMethod(worker, "deadReckoning", Qt::QueuedConnection, Q_ARG(int, 1),
-                                  Q_ARG(double, dr(0)), Q_ARG(double, dr(1)), Q_ARG(double, dr(2)), Q_ARG(double, 0.0));
-        QMetaObject::invokeMethod(worker, "addRobot", Qt::QueuedConnection, Q_ARG(int, 1),
-                                  Q_ARG(double, dr(0)), Q_ARG(double, dr(1)), Q_ARG(double, dr(2)), Q_ARG(double, 0.0));
-        cairn::LaserScan unknown;
-        unknown.robot = 9;
-        unknown.ranges = {1.0, 1.0};
-        QMetaObject::invokeMethod(worker, "laserScan", Qt::QueuedConnection, Q_ARG(cairn::LaserScan, unknown));
+    std::mt19937 rng(5);
+    const double period = 20.0;
+    // Dead reckoning with a heading drift of 0.02 rad/m: the map has to hold the robot.
+    Eigen::Vector3d dr = truthAt(0, period);
+    Eigen::Vector3d prevTruth = dr;
+    // A report before the robot joins is only a reference.
+    QMetaObject::invokeMethod(worker, "deadReckoning", Qt::QueuedConnection, Q_ARG(int, 1), Q_ARG(double, dr(0)),
+                              Q_ARG(double, dr(1)), Q_ARG(double, dr(2)), Q_ARG(double, 0.0));
+    QMetaObject::invokeMethod(worker, "addRobot", Qt::QueuedConnection, Q_ARG(int, 1), Q_ARG(double, dr(0)), Q_ARG(double, dr(1)),
+                              Q_ARG(double, dr(2)), Q_ARG(double, 0.0));
+    cairn::LaserScan unknown;
+    unknown.robot = 9;
+    unknown.ranges = {1.0, 1.0};
+    QMetaObject::invokeMethod(worker, "laserScan", Qt::QueuedConnection, Q_ARG(cairn::LaserScan, unknown));
 
-        QElapsedTimer clock;
-        clock.start();
-        const int steps = 1000; // 20 s of data at 50 Hz odometry, 10 Hz laser, fed over ≈ 1 s
-        for (int k = 1; k <= steps; ++k) {
-            const double t = 0.02 * k;
-            const Eigen::Vector3d truth = truthAt(t, period);
-            const auto incs = slam::incrementsBetween(prevTruth, truth);
-            for (const auto &u : incs) {
-                slam::OdometryIncrement n = u;
-                n.heading += 0.02 * std::abs(u.distance);
-                dr = slam::DifferentialDriveModel::predict(dr, n);
-            }
-            prevTruth = truth;
-            QMetaObject::invokeMethod(worker, "deadReckoning", Qt::QueuedConnection, Q_ARG(int, 1),
-                                      Q_ARG(double, dr(0)), Q_ARG(double, dr(1)), Q_ARG(double, dr(2)), Q_ARG(double, t));
-            if (k % 5 == 0) {
-                const auto s = makeScan(room(), truth, 0.01, rng);
-                cairn::LaserScan scan;
-                scan.robot = 1;
-                scan.angleMin = s.angleMin;
-                scan.angleStep = s.angleStep;
-                scan.ranges = s.ranges;
-                scan.receivedAt = t;
-                QMetaObject::invokeMethod(worker, "laserScan", Qt::QueuedConnection, Q_ARG(cairn::LaserScan, scan));
-            }
-            QThread::usleep(1000);
-        }
-        // Queued calls run in order: this returns once everything above has been processed.
-        QMetaObject::invokeMethod(worker, "publishNow", Qt::BlockingQueuedConnection);
-        const double elapsed = clock.elapsed() / 1000.0;
-        QTRY_VERIFY(!spy.isEmpty());
-        QTest::qWait(50);
-        const int snapshots = static_cast<int>(spy.size());
-        qInfo("%d snapshots in %.2f s of feeding (%.1f Hz; cap 30 Hz)", snapshots, elapsed, snapshots / elapsed);
-        QVERIFY(snapshots >= 5);
-        QVERIFY2(snapshots <= 30.0 * elapsed + 3, qPrintable(QString::number(snapshots)));
-
-        const auto last = spy.last().at(0).value<cairn::slam::SlamSnapshot>();
-        QCOMPARE(static_cast<int>(last.robots.size()), 1);
-        const Eigen::Vector3d truth = truthAt(0.02 * steps, period);
-        const double posError = (last.robots[0].pose.head<2>() - truth.head<2>()).norm();
-        const double drError = (dr.head<2>() - truth.head<2>()).norm();
-        qInfo("position error %.3f m (dead reckoning %.3f m), %zu lines", posError, drError, last.lines.size());
-        QVERIFY(posError < 0.15);
-        QVERIFY(drError > 3 * posError);
-        QVERIFY(last.lines.size() >= 4);
-        QVERIFY(problems.isEmpty());
-
-        thread.quit();
-        QVERIFY(thread.wait(5000));
-        // The worker is deleted on its thread's finish; nothing left to check on it.
+    QElapsedTimer clock;
+    clock.start();
+    const int steps = 1000;  // 20 s of data at 50 Hz odometry, 10 Hz laser, fed over ≈ 1 s
+    for (int k = 1; k <= steps; ++k) {
+      const double t = 0.02 * k;
+      const Eigen::Vector3d truth = truthAt(t, period);
+      const auto incs = slam::incrementsBetween(prevTruth, truth);
+      for (const auto &u : incs) {
+        slam::OdometryIncrement n = u;
+        n.heading += 0.02 * std::abs(u.distance);
+        dr = slam::DifferentialDriveModel::predict(dr, n);
+      }
+      prevTruth = truth;
+      QMetaObject::invokeMethod(worker, "deadReckoning", Qt::QueuedConnection, Q_ARG(int, 1), Q_ARG(double, dr(0)),
+                                Q_ARG(double, dr(1)), Q_ARG(double, dr(2)), Q_ARG(double, t));
+      if (k % 5 == 0) {
+        const auto s = makeScan(room(), truth, 0.01, rng);
+        cairn::LaserScan scan;
+        scan.robot = 1;
+        scan.angleMin = s.angleMin;
+        scan.angleStep = s.angleStep;
+        scan.ranges = s.ranges;
+        scan.receivedAt = t;
+        QMetaObject::invokeMethod(worker, "laserScan", Qt::QueuedConnection, Q_ARG(cairn::LaserScan, scan));
+      }
+      QThread::usleep(1000);
     }
+    // Queued calls run in order: this returns once everything above has been processed.
+    QMetaObject::invokeMethod(worker, "publishNow", Qt::BlockingQueuedConnection);
+    const double elapsed = clock.elapsed() / 1000.0;
+    QTRY_VERIFY(!spy.isEmpty());
+    QTest::qWait(50);
+    const int snapshots = static_cast<int>(spy.size());
+    qInfo("%d snapshots in %.2f s of feeding (%.1f Hz; cap 30 Hz)", snapshots, elapsed, snapshots / elapsed);
+    QVERIFY(snapshots >= 5);
+    QVERIFY2(snapshots <= 30.0 * elapsed + 3, qPrintable(QString::number(snapshots)));
+
+    const auto last = spy.last().at(0).value<cairn::slam::SlamSnapshot>();
+    QCOMPARE(static_cast<int>(last.robots.size()), 1);
+    const Eigen::Vector3d truth = truthAt(0.02 * steps, period);
+    const double posError = (last.robots[0].pose.head<2>() - truth.head<2>()).norm();
+    const double drError = (dr.head<2>() - truth.head<2>()).norm();
+    qInfo("position error %.3f m (dead reckoning %.3f m), %zu lines", posError, drError, last.lines.size());
+    QVERIFY(posError < 0.15);
+    QVERIFY(drError > 3 * posError);
+    QVERIFY(last.lines.size() >= 4);
+    QVERIFY(problems.isEmpty());
+
+    thread.quit();
+    QVERIFY(thread.wait(5000));
+    // The worker is deleted on its thread's finish; nothing left to check on it.
+  }
 };
 
 QTEST_GUILESS_MAIN(TestSlamWorker)

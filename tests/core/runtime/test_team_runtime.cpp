@@ -83,10 +83,12 @@ void TestTeamRuntime::brokenScenarios_data() {
   QTest::newRow("world missing") << QByteArray("{\"world\": \"nowhere.xml\", \"robots\": []}") << QStringLiteral("world: ");
   QTest::newRow("unknown field") << QByteArray("{" + world + ", \"robot\": []}") << QStringLiteral("robot: unknown field");
   QTest::newRow("no robots") << QByteArray("{" + world + ", \"robots\": []}") << QStringLiteral("robots: needs a non-empty list");
-  QTest::newRow("bad duration") << QByteArray("{" + world + ", \"duration\": -3, \"robots\": []}") << QStringLiteral("duration: must be a positive");
+  QTest::newRow("bad duration") << QByteArray("{" + world + ", \"duration\": -3, \"robots\": []}")
+                                << QStringLiteral("duration: must be a positive");
   QTest::newRow("id text") << QByteArray("{" + world + ", \"robots\": [{\"id\": \"one\", \"start\": [1, 6, 0]}]}")
                            << QStringLiteral("robots[0].id: needs a number");
-  QTest::newRow("id twice") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0]}, {\"id\": 1, \"start\": [2, 6, 0]}]}")
+  QTest::newRow("id twice") << QByteArray("{" + world +
+                                          ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0]}, {\"id\": 1, \"start\": [2, 6, 0]}]}")
                             << QStringLiteral("robots[1].id: robot 1 is listed twice");
   QTest::newRow("start short") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6]}]}")
                                << QStringLiteral("robots[0].start: needs [x, y, theta]");
@@ -95,15 +97,19 @@ void TestTeamRuntime::brokenScenarios_data() {
   QTest::newRow("waypoint in a wall")
       << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"tour\": [[2.45, 6.0], [3.5, 7.0]]}]}")
       << QStringLiteral("robots[0].tour[1]: (3.50, 7.00) lies within the robot's radius");
-  QTest::newRow("waypoint text") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"tour\": [[2.45, \"x\"]]}]}")
+  QTest::newRow("waypoint text") << QByteArray("{" + world +
+                                               ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"tour\": [[2.45, \"x\"]]}]}")
                                  << QStringLiteral("robots[0].tour[0][1]: needs a number");
-  QTest::newRow("wheel error") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"wheel_error\": 0.5}]}")
+  QTest::newRow("wheel error") << QByteArray("{" + world +
+                                             ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"wheel_error\": 0.5}]}")
                                << QStringLiteral("robots[0].wheel_error: needs a number from -0.2 to 0.2");
   QTest::newRow("robot field") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"speed\": 2}]}")
                                << QStringLiteral("robots[0].speed: unknown field");
-  QTest::newRow("sensor unknown") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": [\"laser\", \"lidar\"]}]}")
-                                  << QStringLiteral("robots[0].sensors[1]: unknown sensor \"lidar\" (known: laser, ultrasonic");
-  QTest::newRow("sensors not a list") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": \"laser\"}]}")
+  QTest::newRow("sensor unknown")
+      << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": [\"laser\", \"lidar\"]}]}")
+      << QStringLiteral("robots[0].sensors[1]: unknown sensor \"lidar\" (known: laser, ultrasonic");
+  QTest::newRow("sensors not a list") << QByteArray("{" + world +
+                                                    ", \"robots\": [{\"id\": 1, \"start\": [1, 6, 0], \"sensors\": \"laser\"}]}")
                                       << QStringLiteral("robots[0].sensors: needs a non-empty list of sensor names");
 }
 
@@ -119,14 +125,15 @@ void TestTeamRuntime::brokenScenarios() {
 
 void TestTeamRuntime::headingsFaceTheNextWaypoint() {
   QString error;
-  const auto s = parseScenario("{\"world\": \"office_lines.xml\", \"robots\": [{\"id\": 3, \"start\": [1, 6, 0], "
-                               "\"tour\": [[2.45, 6.0], [2.45, 9.5, 0.5], [7.0, 6.0]]}]}",
-                               kMaps, QStringLiteral("ok.json"), &error);
+  const auto s = parseScenario(
+      "{\"world\": \"office_lines.xml\", \"robots\": [{\"id\": 3, \"start\": [1, 6, 0], "
+      "\"tour\": [[2.45, 6.0], [2.45, 9.5, 0.5], [7.0, 6.0]]}]}",
+      kMaps, QStringLiteral("ok.json"), &error);
   QVERIFY2(s, qPrintable(error));
   const auto &tour = s->robots[0].tour;
   QCOMPARE(tour.size(), 3);
-  QVERIFY(std::abs(tour[0].theta - M_PI / 2) < 1e-9);  // faces (2.45, 9.5)
-  QCOMPARE(tour[1].theta, 0.5);                        // given
+  QVERIFY(std::abs(tour[0].theta - M_PI / 2) < 1e-9);                           // faces (2.45, 9.5)
+  QCOMPARE(tour[1].theta, 0.5);                                                 // given
   QVERIFY(std::abs(tour[2].theta - std::atan2(6.0 - 9.5, 7.0 - 2.45)) < 1e-9);  // keeps the last leg's heading
   QCOMPARE(s->duration, 120.0);
   QVERIFY(s->wallsPath.endsWith(QStringLiteral("office_lines.xml")));  // a LINEMAP world is its own truth
@@ -151,7 +158,7 @@ void TestTeamRuntime::thesisScenarioHeadless() {
   QVERIFY(r.sessionId > 0);
   QVERIFY(r.rowsWritten > 0);
   QCOMPARE(r.rowsRefused, 0u);
-  QVERIFY(rowCount(options.databaseUri, QStringLiteral("odometry")) > 2 * 10 * 15);  // 10 Hz each
+  QVERIFY(rowCount(options.databaseUri, QStringLiteral("odometry")) > 2 * 10 * 15);    // 10 Hz each
   QVERIFY(rowCount(options.databaseUri, QStringLiteral("laser_scans")) > 2 * 5 * 15);  // 5 Hz each
   QVERIFY(rowCount(options.databaseUri, QStringLiteral("raw_packets")) > 0);
 

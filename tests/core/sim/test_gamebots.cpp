@@ -168,7 +168,8 @@ class TestGamebots : public QObject {
     const Message *sta = c.waitFor("STA");
     QVERIFY(sta);
     QCOMPARE(sta->value("Type").value(), std::string("GroundVehicle"));
-    for (const char *key : {"Time", "FrontSteer", "RearSteer", "LightIntensity", "Battery"}) QVERIFY2(parseNumber(sta->value(key).value_or("")), key);
+    for (const char *key : {"Time", "FrontSteer", "RearSteer", "LightIntensity", "Battery"})
+      QVERIFY2(parseNumber(sta->value(key).value_or("")), key);
     QVERIFY(parseBool(sta->value("LightToggle").value_or("")).has_value());
     QVERIFY(parseNumber(sta->value("Battery").value()).value() > 60);
 
@@ -176,7 +177,8 @@ class TestGamebots : public QObject {
     const Message *scan = c.waitFor("SEN", "RangeScanner");
     QVERIFY(scan);
     QVERIFY(scan->value("Name").has_value());
-    const double resolution = parseNumber(scan->value("Resolution").value()).value(), fov = parseNumber(scan->value("FOV").value()).value();
+    const double resolution = parseNumber(scan->value("Resolution").value()).value(),
+                 fov = parseNumber(scan->value("FOV").value()).value();
     QVERIFY(std::abs(resolution - 0.5 * M_PI / 180) < 1e-4);
     QVERIFY(std::abs(fov - M_PI) < 1e-3);
     const auto ranges = parseNumbers(scan->value("Range").value());

@@ -57,8 +57,8 @@ struct OfficeRobot {
     char error[256];
     // Little random slip: the firmware navigates on odometry alone, and the test judges
     // the controller and the physics, not how far pure dead reckoning drifts.
-    robot = cr_world_robot_create_in(world, pose, &config, 5, nullptr, keepOutput ? capture : discard, keepOutput ? &sent : nullptr, error,
-                                     sizeof error, 0.0002);
+    robot = cr_world_robot_create_in(world, pose, &config, 5, nullptr, keepOutput ? capture : discard,
+                                     keepOutput ? &sent : nullptr, error, sizeof error, 0.0002);
     if (!robot) qFatal("%s", error);
   }
   ~OfficeRobot() { cr_world_robot_destroy(robot); }
@@ -81,10 +81,10 @@ class TestSimFirmware : public QObject {
     OfficeRobot s(start);
     // World frame; the firmware's odometry starts at (0, 0, 0) at the start pose.
     const std::vector<Goal> tour = {
-        {7.45, 6.0, M_PI / 2},  {7.45, 8.5, -M_PI / 2},  // north through a door, into a room
-        {7.45, 6.0, 0.0},       {11.95, 6.0, -M_PI / 2},  // back, along the corridor
-        {11.95, 3.6, M_PI / 2}, {11.95, 6.0, 0.0},       // into the lab and out
-        {16.95, 6.0, -M_PI / 2}, {16.95, 3.8, M_PI / 2},  // the south-east room
+        {7.45, 6.0, M_PI / 2},   {7.45, 8.5, -M_PI / 2},   // north through a door, into a room
+        {7.45, 6.0, 0.0},        {11.95, 6.0, -M_PI / 2},  // back, along the corridor
+        {11.95, 3.6, M_PI / 2},  {11.95, 6.0, 0.0},        // into the lab and out
+        {16.95, 6.0, -M_PI / 2}, {16.95, 3.8, M_PI / 2},   // the south-east room
     };
     std::vector<Goal> odometryGoals;
     for (const auto &g : tour) odometryGoals.push_back({g.x - start[0], g.y - start[1], g.theta});
@@ -98,7 +98,8 @@ class TestSimFirmware : public QObject {
       elapsed += cr_world_robot_tick_ms(s.robot) * 1e-3;
       const bool contact = s.body().state().blocked || s.body().bumpers().front || s.body().bumpers().rear;
       if (contact && !touched)
-        qInfo("first wall contact at %.1f s at (%.3f, %.3f, %.3f)", elapsed, s.body().pose().x, s.body().pose().y, s.body().pose().theta);
+        qInfo("first wall contact at %.1f s at (%.3f, %.3f, %.3f)", elapsed, s.body().pose().x, s.body().pose().y,
+              s.body().pose().theta);
       touched = touched || contact;
       // Judge each waypoint when the firmware moves on from it (after its final turn).
       while (reached < s.nav().index && reached < tour.size()) {
@@ -106,10 +107,14 @@ class TestSimFirmware : public QObject {
         const double miss = std::hypot(p.x - tour[reached].x, p.y - tour[reached].y);
         worst = std::max(worst, miss);
         const auto &dr = cr_world_robot_firmware(s.robot)->dead_reckoning;
-        qInfo("waypoint %zu at %.1f s: body (%.3f, %.3f, %.3f) odometry (%.3f, %.3f, %.3f) miss %.3f", reached, elapsed, p.x, p.y, p.theta,
-              dr.x + start[0], dr.y + start[1], double(dr.theta), miss);
+        qInfo("waypoint %zu at %.1f s: body (%.3f, %.3f, %.3f) odometry (%.3f, %.3f, %.3f) miss %.3f", reached, elapsed, p.x, p.y,
+              p.theta, dr.x + start[0], dr.y + start[1], double(dr.theta), miss);
         QVERIFY2(miss < 0.3, qPrintable(QString("waypoint %1 (%2, %3): the robot is at (%4, %5)")
-                                            .arg(reached).arg(tour[reached].x).arg(tour[reached].y).arg(p.x).arg(p.y)));
+                                            .arg(reached)
+                                            .arg(tour[reached].x)
+                                            .arg(tour[reached].y)
+                                            .arg(p.x)
+                                            .arg(p.y)));
         ++reached;
       }
     }
@@ -162,8 +167,8 @@ class TestSimFirmware : public QObject {
       elapsed += cr_world_robot_tick_ms(s.robot) * 1e-3;
       maxY = std::max(maxY, s.body().pose().y);
     }
-    qInfo("after %.0f s: body at y %.3f (wall face at %.3f), waypoint %d of %d, bumpers %d", elapsed, s.body().pose().y, 6.0 + face,
-          int(s.nav().index), int(s.nav().count), int(cr_world_robot_firmware(s.robot)->bumpers.pressed));
+    qInfo("after %.0f s: body at y %.3f (wall face at %.3f), waypoint %d of %d, bumpers %d", elapsed, s.body().pose().y,
+          6.0 + face, int(s.nav().index), int(s.nav().count), int(cr_world_robot_firmware(s.robot)->bumpers.pressed));
     // Never through: the body (0.2 m radius) ends at or before the wall, not at the waypoint.
     QVERIFY2(maxY <= 6.0 + face - 0.2 + 1e-9, qPrintable(QString::number(maxY)));
     QVERIFY2(std::abs(s.body().state().v) < 1e-3, qPrintable(QString("still moving at %1 m/s").arg(s.body().state().v)));

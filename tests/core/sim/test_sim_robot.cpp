@@ -11,9 +11,7 @@ using namespace cairn::sim;
 
 namespace {
 
-World boxSegments() {
-  return World::fromSegments({{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}});
-}
+World boxSegments() { return World::fromSegments({{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}}); }
 
 World boxGrid() {
   cairn::maps::OccupancyGrid g(100, 80, 0.1, 0.1, {0, 0}, cairn::maps::CellState::Free);
@@ -39,17 +37,26 @@ struct Digest {
         [this](const auto &x) {
           using T = std::decay_t<decltype(x)>;
           v.push_back(x.time);
-          if constexpr (std::is_same_v<T, OdometryReading>) v.insert(v.end(), {x.x, x.y, x.theta, double(x.leftTicks)});
-          else if constexpr (std::is_same_v<T, LaserScan>) v.insert(v.end(), x.ranges.begin(), x.ranges.end());
-          else if constexpr (std::is_same_v<T, RingReading>) v.insert(v.end(), x.ranges.begin(), x.ranges.end());
-          else if constexpr (std::is_same_v<T, BumperReading>) v.push_back(x.front + 2 * x.rear);
-          else if constexpr (std::is_same_v<T, CompassReading>) v.insert(v.end(), {x.headingDeg, x.mx, x.my, x.mz});
-          else if constexpr (std::is_same_v<T, GyroReading>) v.push_back(x.wz);
-          else if constexpr (std::is_same_v<T, AccelReading>) v.insert(v.end(), {x.ax, x.ay, x.az});
+          if constexpr (std::is_same_v<T, OdometryReading>)
+            v.insert(v.end(), {x.x, x.y, x.theta, double(x.leftTicks)});
+          else if constexpr (std::is_same_v<T, LaserScan>)
+            v.insert(v.end(), x.ranges.begin(), x.ranges.end());
+          else if constexpr (std::is_same_v<T, RingReading>)
+            v.insert(v.end(), x.ranges.begin(), x.ranges.end());
+          else if constexpr (std::is_same_v<T, BumperReading>)
+            v.push_back(x.front + 2 * x.rear);
+          else if constexpr (std::is_same_v<T, CompassReading>)
+            v.insert(v.end(), {x.headingDeg, x.mx, x.my, x.mz});
+          else if constexpr (std::is_same_v<T, GyroReading>)
+            v.push_back(x.wz);
+          else if constexpr (std::is_same_v<T, AccelReading>)
+            v.insert(v.end(), {x.ax, x.ay, x.az});
           else if constexpr (std::is_same_v<T, LandmarkReading>) {
             for (const auto &s : x.seen) v.insert(v.end(), {double(s.id), s.range, s.bearing});
-          } else if constexpr (std::is_same_v<T, BatteryReading>) v.insert(v.end(), {x.voltage, x.current});
-          else if constexpr (std::is_same_v<T, GpsReading>) v.insert(v.end(), {x.latDeg, x.lonDeg});
+          } else if constexpr (std::is_same_v<T, BatteryReading>)
+            v.insert(v.end(), {x.voltage, x.current});
+          else if constexpr (std::is_same_v<T, GpsReading>)
+            v.insert(v.end(), {x.latDeg, x.lonDeg});
           else if constexpr (std::is_same_v<T, PointCloud>) {
             for (const auto &p : x.points) v.insert(v.end(), {double(p.x), double(p.y), double(p.z)});
           }
@@ -103,9 +110,9 @@ class TestSimRobot : public QObject {
     }
     const double n = double(scan.ranges.size()), sigma = std::sqrt(sum2 / n - (sum / n) * (sum / n));
     QVERIFY2(sigma > 0.007 && sigma < 0.013, qPrintable(QString::number(sigma)));  // σ = 1 cm
-    QVERIFY(std::fabs(scan.ranges[180] - 5.0) < 0.05);   // ahead: east wall
-    QVERIFY(std::fabs(scan.ranges[0] - 1.0) < 0.05);     // right: the partition at y = 3
-    QVERIFY(std::fabs(scan.ranges[360] - 4.0) < 0.05);   // left: north wall
+    QVERIFY(std::fabs(scan.ranges[180] - 5.0) < 0.05);                             // ahead: east wall
+    QVERIFY(std::fabs(scan.ranges[0] - 1.0) < 0.05);                               // right: the partition at y = 3
+    QVERIFY(std::fabs(scan.ranges[360] - 4.0) < 0.05);                             // left: north wall
   }
 
   void wallStopsTheRobot() {
@@ -172,7 +179,7 @@ class TestSimRobot : public QObject {
 
   void landmarksAndDepthCamera() {
     World w = boxSegments();
-    w.addLandmark({1, 5, 1});  // below the partition
+    w.addLandmark({1, 5, 1});      // below the partition
     w.addLandmark({2, 9.5, 7.5});  // beyond range
     w.addLandmark({3, 2, 4});
     RobotOptions o = allSensors({5, 5, 0});

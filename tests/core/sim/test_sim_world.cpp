@@ -24,13 +24,9 @@ World boxGrid() {
   return World::fromGrid(g);
 }
 
-World boxSegments() {
-  return World::fromSegments({{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}});
-}
+World boxSegments() { return World::fromSegments({{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}}); }
 
-void write(const QString &path, const char *text) {
-  std::ofstream(path.toStdString()) << text;
-}
+void write(const QString &path, const char *text) { std::ofstream(path.toStdString()) << text; }
 }  // namespace
 
 class TestSimWorld : public QObject {
@@ -46,7 +42,7 @@ class TestSimWorld : public QObject {
     QVERIFY(std::fabs(w.castRay(5, 4, -M_PI / 2, 20) - 3.9) < 1e-9);
     // Diagonal: first face crossed is the north one at y = 7.9 (3.9 up, 3.9 right).
     QVERIFY(std::fabs(w.castRay(5, 4, M_PI / 4, 20) - 3.9 * std::sqrt(2.0)) < 1e-9);
-    QCOMPARE(w.castRay(5, 4, 0, 3.0), -1.0);  // out of range
+    QCOMPARE(w.castRay(5, 4, 0, 3.0), -1.0);   // out of range
     QCOMPARE(w.castRay(0.05, 4, 0, 20), 0.0);  // starts inside a wall
     const WallContact c = w.nearestWall(0.35, 4, 0.5);
     QVERIFY(std::fabs(c.distance - 0.25) < 1e-9);
@@ -67,7 +63,8 @@ class TestSimWorld : public QObject {
     for (int i = 0; i < 720; ++i) {
       const double a = i * M_PI / 360.0, x = 2.3, y = 5.7;
       double best = -1;
-      for (const auto &[ax, ay, bx, by] : std::vector<std::array<double, 4>>{{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}}) {
+      for (const auto &[ax, ay, bx, by] :
+           std::vector<std::array<double, 4>>{{0, 0, 10, 0}, {10, 0, 10, 8}, {10, 8, 0, 8}, {0, 8, 0, 0}, {4, 3, 6, 3}}) {
         const double dx = std::cos(a), dy = std::sin(a), ex = bx - ax, ey = by - ay, den = dx * ey - dy * ex;
         if (std::fabs(den) < 1e-12) continue;
         const double t = ((ax - x) * ey - (ay - y) * ex) / den, u = ((ax - x) * dy - (ay - y) * dx) / den;
@@ -126,10 +123,12 @@ class TestSimWorld : public QObject {
     QVERIFY(!junk.ok());
     QVERIFY2(junk.error().find("neither a MAPINFO grid nor a LINEMAP") != std::string::npos, junk.error().c_str());
 
-    write(dir.filePath("bad.xml"), "<MAPINFO><MAPORIGIN>0,0</MAPORIGIN><MAPSIZE>100,100</MAPSIZE><GRIDSIZE>x</GRIDSIZE></MAPINFO>");
+    write(dir.filePath("bad.xml"),
+          "<MAPINFO><MAPORIGIN>0,0</MAPORIGIN><MAPSIZE>100,100</MAPSIZE><GRIDSIZE>x</GRIDSIZE></MAPINFO>");
     auto bad = World::load(dir.filePath("bad.xml").toStdString());
     QVERIFY(!bad.ok());
-    QVERIFY2(bad.error().find("bad.xml") != std::string::npos && bad.error().find("GRIDSIZE") != std::string::npos, bad.error().c_str());
+    QVERIFY2(bad.error().find("bad.xml") != std::string::npos && bad.error().find("GRIDSIZE") != std::string::npos,
+             bad.error().c_str());
 
     write(dir.filePath("bad.yaml"), "image: missing.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n");
     auto yaml = World::load(dir.filePath("bad.yaml").toStdString());
@@ -146,7 +145,9 @@ class TestSimWorld : public QObject {
     QVERIFY(!txt.ok());
     QVERIFY2(txt.error().find("unknown world format") != std::string::npos, txt.error().c_str());
 
-    write(dir.filePath("empty.xml"), "<MAPINFO><MAPORIGIN>0,0</MAPORIGIN><MAPSIZE>20,20</MAPSIZE><GRIDSIZE>10,10</GRIDSIZE><GRIDDATA>0,0,0,0</GRIDDATA></MAPINFO>");
+    write(dir.filePath("empty.xml"),
+          "<MAPINFO><MAPORIGIN>0,0</MAPORIGIN><MAPSIZE>20,20</MAPSIZE><GRIDSIZE>10,10</GRIDSIZE><GRIDDATA>0,0,0,0</GRIDDATA></"
+          "MAPINFO>");
     auto empty = World::load(dir.filePath("empty.xml").toStdString());
     QVERIFY(!empty.ok());
     QVERIFY2(empty.error().find("no walls") != std::string::npos, empty.error().c_str());

@@ -50,7 +50,8 @@ std::unique_ptr<TestDatabase> TestDatabase::create(QString *skipReason) {
   }
   QFile portFile(QDir(dir).filePath(QStringLiteral("port")));
   if (!portFile.open(QIODevice::ReadOnly)) {
-    *skipReason = QStringLiteral("no PostgreSQL server: %1 is missing (did the store_postgres_start fixture run?)").arg(portFile.fileName());
+    *skipReason = QStringLiteral("no PostgreSQL server: %1 is missing (did the store_postgres_start fixture run?)")
+                      .arg(portFile.fileName());
     return nullptr;
   }
   db->admin_.engine = StoreEngine::Postgres;

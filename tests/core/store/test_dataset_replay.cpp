@@ -71,10 +71,11 @@ QList<Row> sessionRows(StoreConnection &c, const QString &table, const QStringLi
   QSqlQuery q(c.database());
   q.setForwardOnly(true);
   const QString cols = QStringLiteral("t.") + columns.join(QStringLiteral(", t."));
-  if (!q.exec(QStringLiteral("SELECT r.network_id, t.time_s, %1 FROM %2 t JOIN robots r ON r.id = t.robot_id WHERE t.session_id = %3 "
-                             "ORDER BY r.network_id, t.time_s, %1")
-                  .arg(cols, table)
-                  .arg(sessionId)))
+  if (!q.exec(
+          QStringLiteral("SELECT r.network_id, t.time_s, %1 FROM %2 t JOIN robots r ON r.id = t.robot_id WHERE t.session_id = %3 "
+                         "ORDER BY r.network_id, t.time_s, %1")
+              .arg(cols, table)
+              .arg(sessionId)))
     qFatal("%s", qPrintable(q.lastQuery()));
   while (q.next()) {
     Row row;
@@ -113,7 +114,8 @@ struct ReplayCopy {
     if (error = ReplayReader::robotLayouts(StoreSettings::sqliteFile(db), sessionId, &layouts); !error.isEmpty()) return;
     layoutCount = layouts.size();
     coordinator = std::make_unique<Coordinator>(builtinRobotLayout());
-    for (auto it = layouts.cbegin(); it != layouts.cend(); ++it) coordinator->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
+    for (auto it = layouts.cbegin(); it != layouts.cend(); ++it)
+      coordinator->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
     SessionRecorderOptions copying;
     copying.recordReplays = true;
     copy = std::make_unique<SessionRecorder>(StoreSettings::sqliteFile(db), &writer, copying);
@@ -189,7 +191,8 @@ class TestDatasetReplay : public QObject {
       imported = s.sessionId;
       QVERIFY(s.rows.value(QStringLiteral("odometry")) > 5 * 1000);
       QVERIFY(s.rows.value(QStringLiteral("range_bearing")) > 50);
-      QCOMPARE(s.rows.value(QStringLiteral("raw_packets")), s.rows.value(QStringLiteral("odometry")) + s.rows.value(QStringLiteral("range_bearing")));
+      QCOMPARE(s.rows.value(QStringLiteral("raw_packets")),
+               s.rows.value(QStringLiteral("odometry")) + s.rows.value(QStringLiteral("range_bearing")));
       QCOMPARE(count(c, QStringLiteral("raw_packets"), imported), s.rows.value(QStringLiteral("raw_packets")));
       // Robot 2 is also a team robot (the wizard's row): the copy is recorded under it.
       RobotDefinition scout;
@@ -232,19 +235,22 @@ class TestDatasetReplay : public QObject {
     QCOMPARE(count(c, QStringLiteral("raw_packets"), console), qint64{0});
     // Same times (to the millisecond the dataset has) and values (its three decimals are
     // exact at the layout's 0.001 scale; only raw × scale rounding of a double differs).
-    const QStringList odometry{QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("theta"), QStringLiteral("v"),
-                               QStringLiteral("w"), QStringLiteral("device_time_s")};
+    const QStringList odometry{QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("theta"),
+                               QStringLiteral("v"), QStringLiteral("w"), QStringLiteral("device_time_s")};
     const QList<Row> odoA = sessionRows(c, QStringLiteral("odometry"), odometry, imported);
     QVERIFY(!odoA.isEmpty());
     QCOMPARE(compareRows(odoA, sessionRows(c, QStringLiteral("odometry"), odometry, copied), 1e-6, 1e-12), QString());
-    const QStringList rb{QStringLiteral("barcode"), QStringLiteral("subject"), QStringLiteral("range_m"), QStringLiteral("bearing_rad")};
-    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("range_bearing"), rb, imported), sessionRows(c, QStringLiteral("range_bearing"), rb, copied),
-                         1e-6, 1e-12),
+    const QStringList rb{QStringLiteral("barcode"), QStringLiteral("subject"), QStringLiteral("range_m"),
+                         QStringLiteral("bearing_rad")};
+    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("range_bearing"), rb, imported),
+                         sessionRows(c, QStringLiteral("range_bearing"), rb, copied), 1e-6, 1e-12),
              QString());
     // The team robot's own row, name and class; the others as heard.
     QSqlQuery q(c.database());
-    QVERIFY(q.exec(QStringLiteral("SELECT DISTINCT o.robot_id, r.name, r.robot_class FROM odometry o JOIN robots r ON r.id = o.robot_id "
-                                  "WHERE o.session_id = %1 AND r.network_id = 2").arg(copied)));
+    QVERIFY(q.exec(
+        QStringLiteral("SELECT DISTINCT o.robot_id, r.name, r.robot_class FROM odometry o JOIN robots r ON r.id = o.robot_id "
+                       "WHERE o.session_id = %1 AND r.network_id = 2")
+            .arg(copied)));
     QVERIFY(q.next());
     QCOMPARE(q.value(0).toLongLong(), scoutRow);
     QCOMPARE(q.value(1).toString(), QStringLiteral("Scout"));
@@ -265,7 +271,8 @@ class TestDatasetReplay : public QObject {
       QVERIFY2(s.ok(), qPrintable(s.error));
       imported = s.sessionId;
       // 180 ranges: two fragments per scan.
-      QCOMPARE(s.rows.value(QStringLiteral("raw_packets")), s.rows.value(QStringLiteral("odometry")) + 2 * s.rows.value(QStringLiteral("laser_scans")));
+      QCOMPARE(s.rows.value(QStringLiteral("raw_packets")),
+               s.rows.value(QStringLiteral("odometry")) + 2 * s.rows.value(QStringLiteral("laser_scans")));
     }
     ReplayCopy replay(db, imported, QStringLiteral("max"));
     QVERIFY2(replay.error.isEmpty(), qPrintable(replay.error));
@@ -275,19 +282,22 @@ class TestDatasetReplay : public QObject {
     const qint64 copied = replay.copy->sessionId();
     StoreConnection c(StoreSettings::sqliteFile(db));
     QCOMPARE(c.open(), QString());
-    const QStringList odometry{QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("theta"), QStringLiteral("v"), QStringLiteral("w")};
+    const QStringList odometry{QStringLiteral("x"), QStringLiteral("y"), QStringLiteral("theta"), QStringLiteral("v"),
+                               QStringLiteral("w")};
     // f32 on the wire (7 digits), the replay's millisecond clock.
-    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("odometry"), odometry, imported), sessionRows(c, QStringLiteral("odometry"), odometry, copied),
-                         0.5e-3 + 1e-9, 1e-6),
+    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("odometry"), odometry, imported),
+                         sessionRows(c, QStringLiteral("odometry"), odometry, copied), 0.5e-3 + 1e-9, 1e-6),
              QString());
     const QStringList scan{QStringLiteral("angle_min"), QStringLiteral("range_count"), QStringLiteral("complete")};
-    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("laser_scans"), scan, imported), sessionRows(c, QStringLiteral("laser_scans"), scan, copied),
-                         0.5e-3 + 1e-9, 1e-9),
+    QCOMPARE(compareRows(sessionRows(c, QStringLiteral("laser_scans"), scan, imported),
+                         sessionRows(c, QStringLiteral("laser_scans"), scan, copied), 0.5e-3 + 1e-9, 1e-9),
              QString());
     // Ranges to the millimetre, the 50 m "no return" of the log as no return.
     QSqlQuery a(c.database()), b(c.database());
-    QVERIFY(a.exec(QStringLiteral("SELECT ranges, angle_step FROM laser_scans WHERE session_id = %1 ORDER BY time_s").arg(imported)));
-    QVERIFY(b.exec(QStringLiteral("SELECT ranges, angle_step FROM laser_scans WHERE session_id = %1 ORDER BY time_s").arg(copied)));
+    QVERIFY(
+        a.exec(QStringLiteral("SELECT ranges, angle_step FROM laser_scans WHERE session_id = %1 ORDER BY time_s").arg(imported)));
+    QVERIFY(
+        b.exec(QStringLiteral("SELECT ranges, angle_step FROM laser_scans WHERE session_id = %1 ORDER BY time_s").arg(copied)));
     int scans = 0;
     while (a.next()) {
       QVERIFY(b.next());
@@ -297,8 +307,10 @@ class TestDatasetReplay : public QObject {
       QVERIFY(decodeFloatBlob(b.value(0).toByteArray(), &rb));
       QCOMPARE(ra.size(), rb.size());
       for (std::size_t i = 0; i < ra.size(); ++i)
-        if (std::isfinite(rb[i])) QVERIFY2(std::abs(ra[i] - rb[i]) <= 0.0005f, qPrintable(QStringLiteral("scan %1 beam %2").arg(scans).arg(i)));
-        else QVERIFY(!(ra[i] > 0 && ra[i] <= 65.535f));
+        if (std::isfinite(rb[i]))
+          QVERIFY2(std::abs(ra[i] - rb[i]) <= 0.0005f, qPrintable(QStringLiteral("scan %1 beam %2").arg(scans).arg(i)));
+        else
+          QVERIFY(!(ra[i] > 0 && ra[i] <= 65.535f));
       ++scans;
     }
     QVERIFY(scans > 400);

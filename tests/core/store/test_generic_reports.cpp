@@ -59,7 +59,8 @@ class TestGenericReports : public test::DatabaseTest {
     QVERIFY2(wind.values.ok(), wind.values.error.c_str());
     const DecodedReport odo = decodedReport(loaded.layout, "DeadReckoningData", {{"v", {0.25}}, {"w", {-0.125}}}, 1700000001500);
     QVERIFY(odo.packetLayout);
-    recorder.recordPackets(QStringLiteral("udp:5600"), {ReceivedPacket{wind.packet, wind.receivedAtMs}, ReceivedPacket{odo.packet, odo.receivedAtMs}});
+    recorder.recordPackets(QStringLiteral("udp:5600"),
+                           {ReceivedPacket{wind.packet, wind.receivedAtMs}, ReceivedPacket{odo.packet, odo.receivedAtMs}});
     recorder.recordReport(wind);
     recorder.recordReport(odo);
     QVERIFY(writer.flush());
@@ -74,8 +75,9 @@ class TestGenericReports : public test::DatabaseTest {
 
     {
       QSqlQuery q(c.database());
-      QVERIFY(q.exec(QStringLiteral("SELECT g.session_id, r.network_id, g.sensor_id, g.time_s, g.packet_name, g.packet_type, g.fields_json "
-                                    "FROM generic_reports g JOIN robots r ON r.id = g.robot_id")));
+      QVERIFY(q.exec(
+          QStringLiteral("SELECT g.session_id, r.network_id, g.sensor_id, g.time_s, g.packet_name, g.packet_type, g.fields_json "
+                         "FROM generic_reports g JOIN robots r ON r.id = g.robot_id")));
       QVERIFY(q.next());
       QCOMPARE(q.value(0).toLongLong(), recorder.sessionId());
       QCOMPARE(q.value(1).toInt(), 7);

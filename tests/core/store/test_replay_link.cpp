@@ -41,9 +41,10 @@ struct Seen {
 };
 
 Seen seen(const DecodedReport &r, qint64 wallMs = 0) {
-  return {r.robot, r.packet.type,
-          QByteArray(reinterpret_cast<const char *>(r.packet.payload().data()), static_cast<qsizetype>(r.packet.payload().size())),
-          r.receivedAtMs, wallMs};
+  return {
+      r.robot, r.packet.type,
+      QByteArray(reinterpret_cast<const char *>(r.packet.payload().data()), static_cast<qsizetype>(r.packet.payload().size())),
+      r.receivedAtMs, wallMs};
 }
 
 using testing::reportPacket;
@@ -52,11 +53,18 @@ using testing::reportPacket;
 Packet syntheticPacket(const ProtocolLayoutPtr &layout, int i) {
   const uint8_t robot = i % 2 ? 5 : 3;
   if (i % 3 == 2)
-    return reportPacket(layout, robot, "CompassData",
-                        {{"heading", {double(i % 360)}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {50}}, {"accepted", {1}}});
+    return reportPacket(
+        layout, robot, "CompassData",
+        {{"heading", {double(i % 360)}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {50}}, {"accepted", {1}}});
   return reportPacket(layout, robot, "DeadReckoningData",
-                      {{"time", {i * 0.02}}, {"x", {i * 0.01}}, {"y", {-0.5}}, {"theta", {0.1}}, {"v", {0.2}}, {"w", {-0.1}},
-                       {"left_ticks", {double(i * 10)}}, {"right_ticks", {double(-i)}}});
+                      {{"time", {i * 0.02}},
+                       {"x", {i * 0.01}},
+                       {"y", {-0.5}},
+                       {"theta", {0.1}},
+                       {"v", {0.2}},
+                       {"w", {-0.1}},
+                       {"left_ticks", {double(i * 10)}},
+                       {"right_ticks", {double(-i)}}});
 }
 
 QString replayDatabaseUri(const StoreSettings &s) {
@@ -191,7 +199,8 @@ class TestReplayLink : public test::DatabaseTest {
       QUdpSocket robot;
       for (int i = 0; i < count; ++i) {
         const std::vector<uint8_t> f = buildFrame(syntheticPacket(layout_, i));
-        robot.writeDatagram(reinterpret_cast<const char *>(f.data()), static_cast<qint64>(f.size()), QHostAddress::LocalHost, port);
+        robot.writeDatagram(reinterpret_cast<const char *>(f.data()), static_cast<qint64>(f.size()), QHostAddress::LocalHost,
+                            port);
         if (i % 20 == 19) QTest::qWait(15);  // spread over time, and let no datagram be dropped
       }
       QTRY_COMPARE_WITH_TIMEOUT(live.size(), count, 10000);
@@ -234,7 +243,9 @@ class TestReplayLink : public test::DatabaseTest {
     for (const Seen &s : replay.reports) {
       const double dueMs = (s.receivedAtMs - t0) / speed;
       QVERIFY2(s.wallMs >= dueMs - 2, qPrintable(QStringLiteral("packet of %1 ms arrived at %2 ms, due at %3 ms")
-                                                     .arg(s.receivedAtMs - t0).arg(s.wallMs).arg(dueMs)));
+                                                     .arg(s.receivedAtMs - t0)
+                                                     .arg(s.wallMs)
+                                                     .arg(dueMs)));
     }
     const qint64 spanMs = (count - 1) * stepMs;
     const qint64 took = replay.reports.back().wallMs;
@@ -300,10 +311,10 @@ class TestReplayLink : public test::DatabaseTest {
       };
       QByteArray flipped = all[5].second;
       flipped[flipped.size() - 1] = static_cast<char>(flipped[flipped.size() - 1] ^ 0x01);
-      update(5, flipped);                               // bad checksum
-      update(17, all[17].second.left(4));               // truncated
-      update(30, all[30].second + all[31].second);      // two frames in one row
-      update(44, QByteArray("not a frame at all"));    // garbage
+      update(5, flipped);                            // bad checksum
+      update(17, all[17].second.left(4));            // truncated
+      update(30, all[30].second + all[31].second);   // two frames in one row
+      update(44, QByteArray("not a frame at all"));  // garbage
       if (!db_->isPostgres()) {
         // SQLite keeps whatever it is given: a row whose time is text.
         QSqlQuery u(c.database());
@@ -343,8 +354,10 @@ class TestReplayLink : public test::DatabaseTest {
     {
       Replay replay(QStringLiteral("replay:%1#%2").arg(replayDatabaseUri(db_->settings())).arg(id + 40));
       QTRY_VERIFY(!replay.lostReason.isEmpty());
-      QVERIFY2(replay.lostReason.contains(QStringLiteral("session %1 does not exist").arg(id + 40)), qPrintable(replay.lostReason));
-      QVERIFY2(replay.lostReason.contains(QStringLiteral("sessions with raw packets: %1").arg(id)), qPrintable(replay.lostReason));
+      QVERIFY2(replay.lostReason.contains(QStringLiteral("session %1 does not exist").arg(id + 40)),
+               qPrintable(replay.lostReason));
+      QVERIFY2(replay.lostReason.contains(QStringLiteral("sessions with raw packets: %1").arg(id)),
+               qPrintable(replay.lostReason));
     }
     if (!db_->isPostgres()) {
       const QString junk = db_->folder() + QStringLiteral("/junk.db");

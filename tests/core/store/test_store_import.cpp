@@ -32,10 +32,12 @@ void writeFile(const QString &path, const QByteArray &text) {
 void writeMrclam(const QString &dir) {
   QDir().mkpath(dir);
   writeFile(dir + "/Barcodes.dat", QByteArray(kHeader) + "  1 \t 5\n  2 \t 14\n  3 \t 41\n  4 \t 32\n  5 \t 23\n");
-  writeFile(dir + "/Landmark_Groundtruth.dat", QByteArray(kHeader) + "3 1.0 2.0 0.001 0.002\n4 -1.5 0.5 0.001 0.001\n5 0 0 0 0\n");
+  writeFile(dir + "/Landmark_Groundtruth.dat",
+            QByteArray(kHeader) + "3 1.0 2.0 0.001 0.002\n4 -1.5 0.5 0.001 0.001\n5 0 0 0 0\n");
   for (int n = 1; n <= 2; ++n) {
-    writeFile(dir + QStringLiteral("/Robot%1_Odometry.dat").arg(n),
-              QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t 0.1 \t 0\n1248444187.2 \t 0.2 \t 0.1\n");
+    writeFile(
+        dir + QStringLiteral("/Robot%1_Odometry.dat").arg(n),
+        QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t 0.1 \t 0\n1248444187.2 \t 0.2 \t 0.1\n");
     writeFile(dir + QStringLiteral("/Robot%1_Measurement.dat").arg(n),
               QByteArray(kHeader) + "1248444189.599 \t 41 \t 3.787 \t -0.257\n1248444189.6 \t 99 \t 1.0 \t 0.5\n");
     writeFile(dir + QStringLiteral("/Robot%1_Groundtruth.dat").arg(n),
@@ -94,12 +96,14 @@ class TestStoreImport : public QObject {
   void mrclamBadLineIsNamedAndNothingIsStored() {
     const QString dir = tmp_.filePath(QStringLiteral("mrclam-bad"));
     writeMrclam(dir);
-    writeFile(dir + "/Robot2_Odometry.dat", QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t zero \t 0\n");
+    writeFile(dir + "/Robot2_Odometry.dat",
+              QByteArray(kHeader) + "1248444187.156 \t 0.086 \t -0.398\n1248444187.186 \t zero \t 0\n");
     StoreConnection c(freshDb(QStringLiteral("mbad.db")));
     QCOMPARE(Schema::openAndMigrate(c), QString());
     const ImportSummary s = MrclamImporter(c).run(dir);
     QVERIFY(!s.ok());
-    QVERIFY2(s.error.contains(QLatin1String("Robot2_Odometry.dat:4")) && s.error.contains(QLatin1String("'zero'")), qPrintable(s.error));
+    QVERIFY2(s.error.contains(QLatin1String("Robot2_Odometry.dat:4")) && s.error.contains(QLatin1String("'zero'")),
+             qPrintable(s.error));
     QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
     QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
     QVERIFY(MrclamImporter(c).run(tmp_.filePath(QStringLiteral("nowhere"))).error.contains(QLatin1String("no such folder")));
@@ -139,7 +143,8 @@ class TestStoreImport : public QObject {
     StoreConnection c(freshDb(QStringLiteral("cbad.db")));
     QCOMPARE(Schema::openAndMigrate(c), QString());
     ImportSummary s = CarmenImporter(c).run(path);
-    QVERIFY2(s.error.contains(QLatin1String("bad.log:2")) && s.error.contains(QLatin1String("needs 191 fields")), qPrintable(s.error));
+    QVERIFY2(s.error.contains(QLatin1String("bad.log:2")) && s.error.contains(QLatin1String("needs 191 fields")),
+             qPrintable(s.error));
     QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
     // A gzip file cut short: zlib reports the damage, with the line it reached.
     const QString gz = tmp_.filePath(QStringLiteral("cut.log.gz"));
@@ -164,7 +169,9 @@ class TestStoreImport : public QObject {
     const QString db = tmp_.filePath(QStringLiteral("cli.db"));
     QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), db}), 0);
     QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir}), 2);  // no --db
-    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), tmp_.filePath(QStringLiteral("missing")), QStringLiteral("--db"), db}), 1);
+    QCOMPARE(
+        cli::runImportCommand({QStringLiteral("mrclam"), tmp_.filePath(QStringLiteral("missing")), QStringLiteral("--db"), db}),
+        1);
     QCOMPARE(cli::runDbCommand({QStringLiteral("check"), db}), 0);
     const QString csv = tmp_.filePath(QStringLiteral("odometry.csv"));
     QCOMPARE(cli::runExportCommand({db, QStringLiteral("--table"), QStringLiteral("odometry"), QStringLiteral("--csv"), csv}), 0);
@@ -174,7 +181,8 @@ class TestStoreImport : public QObject {
     QCOMPARE(lines.size(), 7);
     QCOMPARE(lines[0], QByteArray("id,session_id,robot_id,sensor_id,time_s,x,y,theta,v,w,device_time_s"));
     QVERIFY2(lines[1].endsWith(",1248444187.156,,,,0.086,-0.398,"), lines[1].constData());
-    QCOMPARE(cli::runExportCommand({db, QStringLiteral("--table"), QStringLiteral("customers"), QStringLiteral("--csv"), csv}), 1);
+    QCOMPARE(cli::runExportCommand({db, QStringLiteral("--table"), QStringLiteral("customers"), QStringLiteral("--csv"), csv}),
+             1);
 
     // A file that is not a database, a foreign database, a newer schema: refused, untouched.
     const QString junk = tmp_.filePath(QStringLiteral("junk.db"));
@@ -190,7 +198,9 @@ class TestStoreImport : public QObject {
       QCOMPARE(c.exec(QStringLiteral("INSERT INTO schema_version VALUES (42, 'future', 0)")), QString());
     }
     QCOMPARE(cli::runDbCommand({QStringLiteral("check"), tmp_.filePath(QStringLiteral("newer.db"))}), 1);
-    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp_.filePath(QStringLiteral("newer.db"))}), 1);
+    QCOMPARE(
+        cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp_.filePath(QStringLiteral("newer.db"))}),
+        1);
   }
 };
 

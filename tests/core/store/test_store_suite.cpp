@@ -89,7 +89,9 @@ class TestStoreSuite : public test::DatabaseTest {
     QVERIFY(robot.ok() && session.ok());
     for (int i = 0; i < 3; ++i)
       QCOMPARE(c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s, v) VALUES (%1, %2, %3, 0.5)")
-                          .arg(session.id).arg(robot.id).arg(i)),
+                          .arg(session.id)
+                          .arg(robot.id)
+                          .arg(i)),
                QString());
     StoreCheckReport check = StoreCheck::run(c);
     QVERIFY2(check.ok(), qPrintable(check.toText()));
@@ -101,9 +103,12 @@ class TestStoreSuite : public test::DatabaseTest {
       if (table == QLatin1String("laser_scans")) QCOMPARE(rows, qint64{0});
     }
 
-    if (db_->isPostgres()) QCOMPARE(c.exec(QStringLiteral("ALTER TABLE odometry DROP CONSTRAINT odometry_robot_id_fkey")), QString());
-    else QCOMPARE(c.exec(QStringLiteral("PRAGMA foreign_keys = OFF")), QString());
-    QCOMPARE(c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 999, 5)").arg(session.id)), QString());
+    if (db_->isPostgres())
+      QCOMPARE(c.exec(QStringLiteral("ALTER TABLE odometry DROP CONSTRAINT odometry_robot_id_fkey")), QString());
+    else
+      QCOMPARE(c.exec(QStringLiteral("PRAGMA foreign_keys = OFF")), QString());
+    QCOMPARE(c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 999, 5)").arg(session.id)),
+             QString());
     QCOMPARE(c.exec(QStringLiteral("DELETE FROM schema_version WHERE version = 2")), QString());
     check = StoreCheck::run(c);
     QVERIFY(!check.ok());
@@ -111,10 +116,13 @@ class TestStoreSuite : public test::DatabaseTest {
     const QString problems = check.problems.join(QLatin1Char('\n'));
     QVERIFY2(problems.contains(QLatin1String("no row for version 2")), qPrintable(problems));
     if (db_->isPostgres()) {
-      QVERIFY2(problems.contains(QStringLiteral("table odometry: the foreign key robot_id → robots(id) is missing")), qPrintable(problems));
-      QVERIFY2(problems.contains(QLatin1String("table odometry: 1 rows refer by robot_id to missing rows of robots")), qPrintable(problems));
+      QVERIFY2(problems.contains(QStringLiteral("table odometry: the foreign key robot_id → robots(id) is missing")),
+               qPrintable(problems));
+      QVERIFY2(problems.contains(QLatin1String("table odometry: 1 rows refer by robot_id to missing rows of robots")),
+               qPrintable(problems));
     } else {
-      QVERIFY2(problems.contains(QLatin1String("table odometry row")) && problems.contains(QLatin1String("robots")), qPrintable(problems));
+      QVERIFY2(problems.contains(QLatin1String("table odometry row")) && problems.contains(QLatin1String("robots")),
+               qPrintable(problems));
     }
     QVERIFY(check.toText().contains(QLatin1String("PROBLEMS")));
   }
@@ -138,7 +146,8 @@ class TestStoreSuite : public test::DatabaseTest {
   void refusesANewerSchemaWithoutWriting() {
     StoreConnection c(db_->settings());
     QCOMPARE(Schema::openAndMigrate(c), QString());
-    QCOMPARE(c.exec(QStringLiteral("INSERT INTO schema_version (version, description, applied_at_s) VALUES (99, 'from the future', 0)")),
+    QCOMPARE(c.exec(QStringLiteral(
+                 "INSERT INTO schema_version (version, description, applied_at_s) VALUES (99, 'from the future', 0)")),
              QString());
     const QString error = Schema::migrate(c);
     QVERIFY2(error.contains(QLatin1String("newer than this Cairn")) && error.contains(QLatin1String("99")), qPrintable(error));
@@ -157,7 +166,8 @@ class TestStoreSuite : public test::DatabaseTest {
     QCOMPARE(c.open(), QString());
     QCOMPARE(c.exec(QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")), QString());
     const QString error = Schema::migrate(c);
-    QVERIFY2(error.contains(QLatin1String("not a Cairn database")) && error.contains(QLatin1String("customers")), qPrintable(error));
+    QVERIFY2(error.contains(QLatin1String("not a Cairn database")) && error.contains(QLatin1String("customers")),
+             qPrintable(error));
     SchemaState state;
     Schema::inspect(c, &state);
     QCOMPARE(state.tables, QStringList{QStringLiteral("customers")});
@@ -300,8 +310,13 @@ class TestStoreSuite : public test::DatabaseTest {
     QCOMPARE(Schema::openAndMigrate(c), QString());
     const Team t = makeTeam(c);
     Catalog catalog(c);
-    ModuleSettingsChange change{t.robot1, 6, QStringLiteral("compass"), QJsonObject{{QStringLiteral("declination"), 2.5}},
-                                QStringLiteral("operator"), 1000.5, t.session};
+    ModuleSettingsChange change{t.robot1,
+                                6,
+                                QStringLiteral("compass"),
+                                QJsonObject{{QStringLiteral("declination"), 2.5}},
+                                QStringLiteral("operator"),
+                                1000.5,
+                                t.session};
     QCOMPARE(catalog.saveModuleSettings(change), QString());
     change.settings = QJsonObject{{QStringLiteral("declination"), -1.25}};
     change.changedBy = QStringLiteral("console");
@@ -373,7 +388,8 @@ class TestStoreSuite : public test::DatabaseTest {
     QSignalSpy recovered(&writer, &ReportWriter::recovered);
     auto rows = [&](int from, int n) {
       ReportBatch b;
-      for (int i = from; i < from + n; ++i) b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 0, 0, 0, 0, 0, kNotMeasured});
+      for (int i = from; i < from + n; ++i)
+        b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 0, 0, 0, 0, 0, kNotMeasured});
       return b;
     };
     QVERIFY(writer.submit(rows(0, 10)));
@@ -386,7 +402,8 @@ class TestStoreSuite : public test::DatabaseTest {
                QString());
       QVERIFY(writer.submit(rows(10, 10)));
       QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
-      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")),
+               qPrintable(failed.first().at(0).toString()));
     } else {
       // Another connection holds the write lock: the writer's transaction times out.
       StoreConnection blocker(db_->settings());
@@ -395,7 +412,8 @@ class TestStoreSuite : public test::DatabaseTest {
       QVERIFY(writer.submit(rows(10, 10)));
       QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
       QVERIFY(writer.submit(rows(20, 10)));  // still accepted while failing
-      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+      QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")),
+               qPrintable(failed.first().at(0).toString()));
       QCOMPARE(blocker.exec(QStringLiteral("ROLLBACK")), QString());
     }
     QVERIFY(writer.flush(10000));
@@ -432,13 +450,20 @@ class TestStoreSuite : public test::DatabaseTest {
       return r;
     };
     const DecodedReport odo = report("DeadReckoningData",
-                                     {{"time", {12.5}}, {"x", {1.25}}, {"y", {-0.5}}, {"theta", {0.7854}}, {"v", {0.2}},
-                                      {"w", {-0.1}}, {"left_ticks", {1000}}, {"right_ticks", {-20}}},
+                                     {{"time", {12.5}},
+                                      {"x", {1.25}},
+                                      {"y", {-0.5}},
+                                      {"theta", {0.7854}},
+                                      {"v", {0.2}},
+                                      {"w", {-0.1}},
+                                      {"left_ticks", {1000}},
+                                      {"right_ticks", {-20}}},
                                      1700000000123);
     recorder.recordPackets(QStringLiteral("serial:/dev/pts/9"), {ReceivedPacket{odo.packet, odo.receivedAtMs}});
     recorder.recordReport(odo);
     recorder.recordReport(report("UltrasonicData", {{"count", {2}}, {"echo", {5831, 0}}}, 1700000000200));
-    recorder.recordReport(report("CompassData", {{"heading", {90.5}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {50}}, {"accepted", {1}}},
+    recorder.recordReport(report("CompassData",
+                                 {{"heading", {90.5}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {50}}, {"accepted", {1}}},
                                  1700000000300));
     recorder.recordReport(report("Ack", {{"command", {0x51}}, {"module", {6}}, {"status", {0}}}, 1700000000400));
     LaserScan s;
@@ -467,7 +492,8 @@ class TestStoreSuite : public test::DatabaseTest {
     QVERIFY(std::abs(ranges[0] - 1.0f) < 1e-3);  // 5831 µs round trip at 343 m/s
     QVERIFY(std::isnan(ranges[1]));
     QSqlQuery names(c.database());
-    QVERIFY(names.exec(QStringLiteral("SELECT r.name, s.sensor_type FROM sensors s JOIN robots r ON r.id = s.robot_id ORDER BY s.id")));
+    QVERIFY(names.exec(
+        QStringLiteral("SELECT r.name, s.sensor_type FROM sensors s JOIN robots r ON r.id = s.robot_id ORDER BY s.id")));
     QVERIFY(names.next());
     QCOMPARE(names.value(0).toString(), QStringLiteral("robot 3"));
     QCOMPARE(names.value(1).toString(), QStringLiteral("odometry"));

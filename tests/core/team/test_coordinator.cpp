@@ -24,7 +24,7 @@ class TestCoordinator : public QObject {
     return buildFrame(PacketKind::Report, dst, src, pl->type, enc.bytes);
   }
   FieldInputs compassSettings(double interval) {
-    return {{"enable", {1}}, {"scan_interval", {5}}, {"auto_report", {1}}, {"report_interval", {interval}},
+    return {{"enable", {1}},           {"scan_interval", {5}}, {"auto_report", {1}}, {"report_interval", {interval}},
             {"field_threshold", {20}}, {"declination", {2.5}}};
   }
   RequestResult await(quint64 id) {
@@ -58,8 +58,14 @@ class TestCoordinator : public QObject {
   void discoversRobotsAndDecodesTheirReports() {
     QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
     QSignalSpy reports(coordinator_.get(), &Coordinator::reportReceived);
-    pty_->write(report(3, "BootUp", {{"firmware_version", {0x0102}}, {"robot_class", {0}}, {"module_mask", {0x7FFE}}, {"tick_ms", {20}}, {"boot_count", {9}}}));
-    pty_->write(report(4, "CompassData", {{"heading", {90}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {45}}, {"accepted", {1}}}));
+    pty_->write(report(3, "BootUp",
+                       {{"firmware_version", {0x0102}},
+                        {"robot_class", {0}},
+                        {"module_mask", {0x7FFE}},
+                        {"tick_ms", {20}},
+                        {"boot_count", {9}}}));
+    pty_->write(
+        report(4, "CompassData", {{"heading", {90}}, {"mx", {1}}, {"my", {2}}, {"mz", {3}}, {"field", {45}}, {"accepted", {1}}}));
     QTRY_COMPARE(reports.count(), 2);
     QCOMPARE(discovered.count(), 2);
     const auto r3 = coordinator_->robot(3);
@@ -80,8 +86,13 @@ class TestCoordinator : public QObject {
     QSignalSpy clouds(coordinator_.get(), &Coordinator::depthCloudReceived);
     QSignalSpy scans(coordinator_.get(), &Coordinator::laserScanReceived);
     auto fragment = [&](int cloudId, int index, int count, int first, int n) {
-      FieldInputs v{{"cloud_id", {double(cloudId)}}, {"fragment", {double(index)}}, {"fragment_count", {double(count)}},
-                    {"first_index", {double(first)}}, {"point.x", {}}, {"point.y", {}}, {"point.z", {}}};
+      FieldInputs v{{"cloud_id", {double(cloudId)}},
+                    {"fragment", {double(index)}},
+                    {"fragment_count", {double(count)}},
+                    {"first_index", {double(first)}},
+                    {"point.x", {}},
+                    {"point.y", {}},
+                    {"point.z", {}}};
       for (int k = 0; k < n; ++k) {
         v["point.x"].push_back(2.0);
         v["point.y"].push_back((first + k) * 0.001);  // the point's index, in mm
@@ -124,7 +135,8 @@ class TestCoordinator : public QObject {
 
   void aBootUpFromAKnownRobotIsARestart() {
     QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
-    const FieldInputs boot{{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};
+    const FieldInputs boot{
+        {"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};
     pty_->write(report(5, "BootUp", boot));
     QTRY_VERIFY(coordinator_->robot(5).has_value());
     FieldInputs again = boot;

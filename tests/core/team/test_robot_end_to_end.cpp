@@ -8,7 +8,6 @@
 #include <QSignalSpy>
 #include <QtTest>
 
-
 using namespace cairn;
 
 namespace {
@@ -33,7 +32,8 @@ class TestRobotEndToEnd : public QObject {
     QElapsedTimer t;
     t.start();
     while (t.elapsed() < kTimeoutMs && !results_.contains(id)) QTest::qWait(10);
-    return results_.value(id, RequestResult{id, 0, 0, false, QStringLiteral("test timed out waiting for request %1").arg(id), {}, {}});
+    return results_.value(
+        id, RequestResult{id, 0, 0, false, QStringLiteral("test timed out waiting for request %1").arg(id), {}, {}});
   }
 
   // Counts a report type over a window of real time.

@@ -178,7 +178,9 @@ class TestGridEditor : public QObject {
     const QString xml = dir.filePath(QStringLiteral("broken.xml"));
     QFile f(xml);
     QVERIFY(f.open(QIODevice::WriteOnly));
-    f.write("<MAPINFO>\n<MAPORIGIN>0,0</MAPORIGIN>\n<MAPSIZE>100,100</MAPSIZE>\n<GRIDSIZE>fifty</GRIDSIZE>\n<GRIDDATA>0</GRIDDATA>\n</MAPINFO>\n");
+    f.write(
+        "<MAPINFO>\n<MAPORIGIN>0,0</MAPORIGIN>\n<MAPSIZE>100,100</MAPSIZE>\n<GRIDSIZE>fifty</GRIDSIZE>\n<GRIDDATA>0</"
+        "GRIDDATA>\n</MAPINFO>\n");
     f.close();
     const maps::OccupancyGrid before = editor_->grid();
     QVERIFY(!editor_->openMap(xml));
@@ -276,7 +278,8 @@ class TestGridEditor : public QObject {
 
     // Click on the wall with the Lines tool: selected; Delete removes it; undo brings it back.
     canvas->setTool(GridEditorCanvas::Tool::SelectLines);
-    const QPointF mid = canvas->worldToWidget(canvas->lineToWorld({(wall.start.x + wall.end.x) / 2, (wall.start.y + wall.end.y) / 2}));
+    const QPointF mid =
+        canvas->worldToWidget(canvas->lineToWorld({(wall.start.x + wall.end.x) / 2, (wall.start.y + wall.end.y) / 2}));
     mouse(canvas, QEvent::MouseButtonPress, Qt::LeftButton, mid, Qt::LeftButton);
     mouse(canvas, QEvent::MouseButtonRelease, Qt::LeftButton, mid, Qt::NoButton);
     QCOMPARE(canvas->selectedLines(), std::vector<int>{0});

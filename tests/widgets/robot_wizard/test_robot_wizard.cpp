@@ -40,7 +40,8 @@ bool nextEnabled(RobotWizard &wizard) { return wizard.button(QWizard::NextButton
 void next(RobotWizard &wizard) {
   const int before = wizard.currentId();
   wizard.button(QWizard::NextButton)->click();
-  QVERIFY2(wizard.currentId() == before + 1, qPrintable(QStringLiteral("stuck on page %1: %2").arg(before).arg(pageProblem(wizard))));
+  QVERIFY2(wizard.currentId() == before + 1,
+           qPrintable(QStringLiteral("stuck on page %1: %2").arg(before).arg(pageProblem(wizard))));
 }
 template <typename T>
 T *child(RobotWizard &wizard, const char *name) {
@@ -95,7 +96,8 @@ void TestRobotWizard::layoutTableRoundTrip() {
   QVERIFY2(back.ok(), qPrintable(back.error));
   QCOMPARE(layoutToJson(*back.layout), builtin);
   // The Waypoints group shows as rows "waypoint.x" and comes back as a group.
-  const auto waypoints = std::find_if(table->packets.begin(), table->packets.end(), [](const auto &e) { return e.name == "Waypoints"; });
+  const auto waypoints =
+      std::find_if(table->packets.begin(), table->packets.end(), [](const auto &e) { return e.name == "Waypoints"; });
   QVERIFY(waypoints != table->packets.end());
   QVERIFY(std::any_of(waypoints->fields.begin(), waypoints->fields.end(), [](const auto &f) { return f.name == "waypoint.x"; }));
   // A bad cell: the parser's message, with the packet and the field named.
@@ -122,7 +124,8 @@ void TestRobotWizard::modelProbe() {
   QVERIFY(probeModelFile(dir_.filePath(QStringLiteral("cut.stl"))).error.contains(QStringLiteral("neither ASCII STL")));
   writeFile(dir_.filePath(QStringLiteral("bad.obj")), "v 0 0 0\nv 1 0 0\nf 1 2 7\n");
   QVERIFY(probeModelFile(dir_.filePath(QStringLiteral("bad.obj"))).error.contains(QStringLiteral("line 3")));
-  writeFile(dir_.filePath(QStringLiteral("short.ply")), "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n0\n1\n");
+  writeFile(dir_.filePath(QStringLiteral("short.ply")),
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n0\n1\n");
   QVERIFY(probeModelFile(dir_.filePath(QStringLiteral("short.ply"))).error.contains(QStringLiteral("truncated")));
   QVERIFY(probeModelFile(dir_.filePath(QStringLiteral("robot.3ds"))).error.contains(QStringLiteral("cannot open")));
 }
@@ -152,7 +155,8 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   auto *id = child<QSpinBox>(wizard, "robotId");
   auto *name = child<QLineEdit>(wizard, "robotName");
   name->setText(QStringLiteral("Scout"));
-  QVERIFY2(pageProblem(wizard).contains(QStringLiteral("robot ID 5 is already taken by 'Atlas'")), qPrintable(pageProblem(wizard)));
+  QVERIFY2(pageProblem(wizard).contains(QStringLiteral("robot ID 5 is already taken by 'Atlas'")),
+           qPrintable(pageProblem(wizard)));
   QVERIFY(!nextEnabled(wizard));
   id->setValue(3);
   QVERIFY2(pageProblem(wizard).contains(QStringLiteral("hears it on sim robot 3")), qPrintable(pageProblem(wizard)));
@@ -208,14 +212,16 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   QTableWidget *fields = layout->fieldTable();
   QCOMPARE(fields->item(0, LayoutEditorWidget::NameCol)->text(), QStringLiteral("v"));
   fields->item(0, LayoutEditorWidget::TypeCol)->setText(QStringLiteral("f64"));
-  QVERIFY2(pageProblem(wizard).contains(QStringLiteral("packet 'Velocity' (command 0x53), field 1 'v', type: unknown type 'f64'")),
-           qPrintable(pageProblem(wizard)));
+  QVERIFY2(
+      pageProblem(wizard).contains(QStringLiteral("packet 'Velocity' (command 0x53), field 1 'v', type: unknown type 'f64'")),
+      qPrintable(pageProblem(wizard)));
   QVERIFY(!nextEnabled(wizard));
   fields->setCurrentCell(0, LayoutEditorWidget::TypeCol);
   saveLook(wizard, QStringLiteral("wizard"));
   fields->item(0, LayoutEditorWidget::TypeCol)->setText(QStringLiteral("i16"));
   fields->item(0, LayoutEditorWidget::CountCol)->setText(QStringLiteral("speeds"));
-  QVERIFY2(pageProblem(wizard).contains(QStringLiteral("'speeds' must name an earlier single integer field")), qPrintable(pageProblem(wizard)));
+  QVERIFY2(pageProblem(wizard).contains(QStringLiteral("'speeds' must name an earlier single integer field")),
+           qPrintable(pageProblem(wizard)));
   fields->item(0, LayoutEditorWidget::CountCol)->setText(QString());
   QVERIFY(layout->selectPacket(QStringLiteral("DeadReckoningData")));
   QCOMPARE(fields->item(1, LayoutEditorWidget::NameCol)->text(), QStringLiteral("x"));
@@ -228,7 +234,8 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   next(wizard);
 
   // Model: a broken file is refused, the shipped one is counted.
-  writeFile(dir_.filePath(QStringLiteral("broken.ply")), "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nend_header\n1\n");
+  writeFile(dir_.filePath(QStringLiteral("broken.ply")),
+            "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nend_header\n1\n");
   auto *model = child<QLineEdit>(wizard, "modelPath");
   model->setText(dir_.filePath(QStringLiteral("broken.ply")));
   QVERIFY2(pageProblem(wizard).contains(QStringLiteral("truncated")), qPrintable(pageProblem(wizard)));
@@ -304,7 +311,8 @@ void TestRobotWizard::catalogEditKeepsSensorsAndRefusesAChangedLayout() {
   r.layoutJson = table->toJson();
   r.name = QStringLiteral("Renamed");
   const IdResult refused = catalog.saveTeamRobot(r, 6, 3.0);
-  QVERIFY2(refused.error.contains(QStringLiteral("a different layout 'cairn-robot' version 1 is already stored")), qPrintable(refused.error));
+  QVERIFY2(refused.error.contains(QStringLiteral("a different layout 'cairn-robot' version 1 is already stored")),
+           qPrintable(refused.error));
   QCOMPARE(catalog.teamRobot(6)->name, QStringLiteral("Atlas"));
   // A removed sensor goes.
   r = *catalog.teamRobot(6);

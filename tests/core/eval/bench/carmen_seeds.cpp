@@ -15,58 +15,59 @@
 using namespace cairn::slam;
 using namespace cairn::eval;
 
-int main(int argc, char **argv)
-{
-    if (argc < 2) {
-        std::fprintf(stderr, "usage: %s LOG.gz [FIRST_SEED LAST_SEED [ODOMETRY_SPEC]]\n", argv[0]);
-        return 2;
+int main(int argc, char **argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s LOG.gz [FIRST_SEED LAST_SEED [ODOMETRY_SPEC]]\n", argv[0]);
+    return 2;
+  }
+  CarmenLog log;
+  if (const auto err = loadCarmenLog(argv[1], log)) {
+    std::fprintf(stderr, "%s\n", err->c_str());
+    return 1;
+  }
+  const unsigned first = argc > 2 ? static_cast<unsigned>(std::atoi(argv[2])) : 1;
+  const unsigned last = argc > 3 ? static_cast<unsigned>(std::atoi(argv[3])) : 10;
+  CarmenOptions o;
+  o.noise = {0.05, 0.02, 0.01, 0.005};  // the default of `cairn slam --carmen`
+  if (argc > 4) {
+    std::string why;
+    const auto spec = OdometryNoiseSpec::parse(argv[4], &why);
+    if (!spec) {
+      std::fprintf(stderr, "%s\n", why.c_str());
+      return 2;
     }
-    CarmenLog log;
-    if (const auto err = loadCarmenLog(argv[1], log)) {
-        std::fprintf(stderr, "%s\n", err->c_str());
-        return 1;
+    o.noise = *spec;
+  }
+  std::vector<double> ates;
+  int passed = 0, duplicates = 0, failures = 0;
+  for (unsigned seed = first; seed <= last; ++seed) {
+    o.seed = seed;
+    const RunReport r = runCarmen(log, o);
+    if (!r.ok) {
+      std::fprintf(stderr, "seed %u: %s\n", seed, r.error.c_str());
+      return 1;
     }
-    const unsigned first = argc > 2 ? static_cast<unsigned>(std::atoi(argv[2])) : 1;
-    const unsigned last = argc > 3 ? static_cast<unsigned>(std::atoi(argv[3])) : 10;
-    CarmenOptions o;
-    o.noise = {0.05, 0.02, 0.01, 0.005}; // the default of `cairn slam --carmen`
-    if (argc > 4) {
-        std::string why;
-        const auto spec = OdometryNoiseSpec::parse(argv[4], &why);
-        if (!spec) {
-            std::fprintf(stderr, "%s\n", why.c_str());
-            return 2;
-        }
-        o.noise = *spec;
-    }
-    std::vector<double> ates;
-    int passed = 0, duplicates = 0, failures = 0;
-    for (unsigned seed = first; seed <= last; ++seed) {
-        o.seed = seed;
-        const RunReport r = runCarmen(log, o);
-        if (!r.ok) {
-            std::fprintf(stderr, "seed %u: %s\n", seed, r.error.c_str());
-            return 1;
-        }
-        const RobotFigures &rr = r.robots.at(1);
-        const double ratio = rr.deadReckoningAteRmse / std::max(rr.ateRmse, 1e-9);
-        const auto counter = [&](const char *name) {
-            const auto it = r.counters.find(name);
-            return it == r.counters.end() ? 0L : it->second;
-        };
-        std::printf("seed %3u  ate %7.3f m  dead reckoning %7.3f m  ratio %6.1f  nees %8.1f  lines %4d  "
-                    "duplicates %d (before final merge %ld)  consistency failures %ld  %.2f s\n",
-                    seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, r.features.lines, r.features.duplicates,
-                    counter("duplicates_before_final_merge"), r.consistencyFailures, r.wallSeconds);
-        std::fflush(stdout);
-        ates.push_back(rr.ateRmse);
-        passed += ratio >= 5.0 ? 1 : 0;
-        duplicates += r.features.duplicates;
-        failures += r.consistencyFailures > 0 ? 1 : 0;
-    }
-    std::sort(ates.begin(), ates.end());
-    std::printf("seeds %u-%u: ATE median %.3f m, max %.3f m, >= 5x below dead reckoning %d of %zu, "
-                "duplicates %d, runs with a failed consistency check %d\n",
-                first, last, ates[ates.size() / 2], ates.back(), passed, ates.size(), duplicates, failures);
-    return 0;
+    const RobotFigures &rr = r.robots.at(1);
+    const double ratio = rr.deadReckoningAteRmse / std::max(rr.ateRmse, 1e-9);
+    const auto counter = [&](const char *name) {
+      const auto it = r.counters.find(name);
+      return it == r.counters.end() ? 0L : it->second;
+    };
+    std::printf(
+        "seed %3u  ate %7.3f m  dead reckoning %7.3f m  ratio %6.1f  nees %8.1f  lines %4d  "
+        "duplicates %d (before final merge %ld)  consistency failures %ld  %.2f s\n",
+        seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, r.features.lines, r.features.duplicates,
+        counter("duplicates_before_final_merge"), r.consistencyFailures, r.wallSeconds);
+    std::fflush(stdout);
+    ates.push_back(rr.ateRmse);
+    passed += ratio >= 5.0 ? 1 : 0;
+    duplicates += r.features.duplicates;
+    failures += r.consistencyFailures > 0 ? 1 : 0;
+  }
+  std::sort(ates.begin(), ates.end());
+  std::printf(
+      "seeds %u-%u: ATE median %.3f m, max %.3f m, >= 5x below dead reckoning %d of %zu, "
+      "duplicates %d, runs with a failed consistency check %d\n",
+      first, last, ates[ates.size() / 2], ates.back(), passed, ates.size(), duplicates, failures);
+  return 0;
 }
