@@ -25,6 +25,53 @@ std::string located(const std::string &source, long long line, const std::string
 
 }  // namespace
 
+// GRIDDATA into the grid's cells; the error ("" when every cell was read).
+std::string readGridData(OccupancyGrid &grid, const std::string &gridData, long long gridDataLine, const std::string &source,
+                         int cols, int rows) {
+  // GRIDDATA: comma-separated -1/0/1, blanks and line breaks allowed, one trailing comma tolerated.
+  const std::size_t expected = grid.cellCount();
+  std::size_t count = 0;
+  long long line = gridDataLine;
+  std::size_t pos = 0;
+  const std::size_t n = gridData.size();
+  auto &cells = grid.cells();
+  while (pos < n) {
+    std::size_t end = pos;
+    while (end < n && gridData[end] != ',') ++end;
+    const std::string_view token = text::trimmed(std::string_view(gridData).substr(pos, end - pos));
+    const std::size_t tokenStart = token.empty() ? end : static_cast<std::size_t>(token.data() - gridData.data());
+    for (std::size_t i = pos; i < tokenStart; ++i)
+      if (gridData[i] == '\n') ++line;
+    const long long tokenLine = line;
+    for (std::size_t i = tokenStart; i < end; ++i)
+      if (gridData[i] == '\n') ++line;
+    const bool lastToken = end >= n;
+    if (token.empty() && lastToken && count > 0) break;  // trailing comma or blanks
+    CellState state;
+    if (token == "0")
+      state = CellState::Free;
+    else if (token == "1")
+      state = CellState::Occupied;
+    else if (token == "-1")
+      state = CellState::Unknown;
+    else
+      return located(
+          source, tokenLine, "GRIDDATA",
+          "value " + std::to_string(count + 1) + " is \"" + std::string(token) + "\" (allowed: 0 free, 1 occupied, -1 unknown)");
+    if (count >= expected)
+      return located(source, tokenLine, "GRIDDATA",
+                     "more than the " + std::to_string(expected) + " values MAPSIZE / GRIDSIZE give (" + std::to_string(cols) +
+                         " x " + std::to_string(rows) + " cells)");
+    cells[count++] = state;
+    pos = end + 1;
+  }
+  if (count != expected)
+    return located(source, gridDataLine, "GRIDDATA",
+                   "has " + std::to_string(count) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) + " x " +
+                       std::to_string(rows) + " = " + std::to_string(expected));
+  return {};
+}
+
 MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::string &source) {
   using Result = MapResult<OccupancyGrid>;
   QXmlStreamReader reader(QByteArray::fromRawData(xml.data(), static_cast<qsizetype>(xml.size())));
@@ -92,47 +139,8 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
   OccupancyGrid grid(cols, rows, cellW / kCmPerMetre, cellH / kCmPerMetre, originM, CellState::Unknown);
   grid.setExtent(mapW / kCmPerMetre, mapH / kCmPerMetre);
 
-  // GRIDDATA: comma-separated -1/0/1, blanks and line breaks allowed, one trailing comma tolerated.
-  const std::size_t expected = grid.cellCount();
-  std::size_t count = 0;
-  long long line = gridDataLine;
-  std::size_t pos = 0;
-  const std::size_t n = gridData.size();
-  auto &cells = grid.cells();
-  while (pos < n) {
-    std::size_t end = pos;
-    while (end < n && gridData[end] != ',') ++end;
-    const std::string_view token = text::trimmed(std::string_view(gridData).substr(pos, end - pos));
-    const std::size_t tokenStart = token.empty() ? end : static_cast<std::size_t>(token.data() - gridData.data());
-    for (std::size_t i = pos; i < tokenStart; ++i)
-      if (gridData[i] == '\n') ++line;
-    const long long tokenLine = line;
-    for (std::size_t i = tokenStart; i < end; ++i)
-      if (gridData[i] == '\n') ++line;
-    const bool lastToken = end >= n;
-    if (token.empty() && lastToken && count > 0) break;  // trailing comma or blanks
-    CellState state;
-    if (token == "0")
-      state = CellState::Free;
-    else if (token == "1")
-      state = CellState::Occupied;
-    else if (token == "-1")
-      state = CellState::Unknown;
-    else
-      return MapResult<OccupancyGrid>::failure(located(
-          source, tokenLine, "GRIDDATA",
-          "value " + std::to_string(count + 1) + " is \"" + std::string(token) + "\" (allowed: 0 free, 1 occupied, -1 unknown)"));
-    if (count >= expected)
-      return Result::failure(located(source, tokenLine, "GRIDDATA",
-                                     "more than the " + std::to_string(expected) + " values MAPSIZE / GRIDSIZE give (" +
-                                         std::to_string(cols) + " x " + std::to_string(rows) + " cells)"));
-    cells[count++] = state;
-    pos = end + 1;
-  }
-  if (count != expected)
-    return Result::failure(located(source, gridDataLine, "GRIDDATA",
-                                   "has " + std::to_string(count) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) +
-                                       " x " + std::to_string(rows) + " = " + std::to_string(expected)));
+  if (std::string error = readGridData(grid, gridData, gridDataLine, source, cols, rows); !error.empty())
+    return Result::failure(error);
   return grid;
 }
 

@@ -69,9 +69,8 @@ std::vector<QVariantList> rangeBearingRows(const DecodedPayload &d) {
   return rows;
 }
 
-std::vector<SensorTable> describe() {
-  std::vector<SensorTable> t;
-  // Migration 2: one report table per sensor type.
+// Migration 2, motion: dead reckoning and wheel encoders.
+void addMotionTables(std::vector<SensorTable> &t) {
   t.push_back({"odometry",
                "odometry",
                2,
@@ -90,6 +89,10 @@ std::vector<SensorTable> describe() {
                {col("left_ticks", T::Integer, kNotNull, "", S::Field, "left_ticks"),
                 col("right_ticks", T::Integer, kNotNull, "", S::Field, "right_ticks")},
                "wheel encoder counts, when the dead-reckoning report carries them"});
+}
+
+// Migration 2, ranges: laser, ultrasonic, infrared, bumpers.
+void addRangeTables(std::vector<SensorTable> &t) {
   t.push_back({"laser_scans",
                "laser",
                2,
@@ -129,6 +132,10 @@ std::vector<SensorTable> describe() {
                {col("sensor_count", T::Integer, kNotNull, "", S::Field, "count"),
                 col("pressed_mask", T::Integer, kNotNull, "", S::Field, "pressed", nullptr, "bit i: bumper i pressed")},
                "bumper states"});
+}
+
+// Migration 2, heading, inertial, position and power: compass, IMU, GPS, battery.
+void addHeadingAndStateTables(std::vector<SensorTable> &t) {
   t.push_back({"compass",
                "compass",
                2,
@@ -170,6 +177,10 @@ std::vector<SensorTable> describe() {
        {col("voltage", T::Real, kNotNull, "V", S::Field, "voltage"), col("current", T::Real, kNullable, "A", S::Field, "current"),
         col("charge_percent", T::Real, kNullable, "%", S::Field, "charge")},
        "battery state"});
+}
+
+// Migration 2, depth clouds and landmark sightings.
+void addCloudAndLandmarkTables(std::vector<SensorTable> &t) {
   t.push_back({"point_clouds",
                "depth_camera",
                2,
@@ -191,6 +202,10 @@ std::vector<SensorTable> describe() {
       "landmark sightings, one row per sighting"};
   rangeBearing.rowsOf = rangeBearingRows;
   t.push_back(rangeBearing);
+}
+
+// Migrations 3 and 5: poses (SLAM's estimates, the datasets' ground truth) and what no table takes.
+void addPoseAndGenericTables(std::vector<SensorTable> &t) {
   // Migration 3: poses (SLAM's estimates, the datasets' ground truth).
   t.push_back({"estimated_poses",
                nullptr,
@@ -222,6 +237,16 @@ std::vector<SensorTable> describe() {
         col("packet_type", T::Integer, kNotNull, "", S::None),
         col("fields_json", T::Text, kNotNull, "", S::None, nullptr, nullptr, "{\"field\": value or [values], …}, scaled")},
        "every report no table above takes, with its decoded fields"});
+}
+
+std::vector<SensorTable> describe() {
+  std::vector<SensorTable> t;
+  // Migration 2: one report table per sensor type.
+  addMotionTables(t);
+  addRangeTables(t);
+  addHeadingAndStateTables(t);
+  addCloudAndLandmarkTables(t);
+  addPoseAndGenericTables(t);
   return t;
 }
 
