@@ -13,6 +13,21 @@ else()
 endif()
 find_program(XVFB_RUN xvfb-run)
 
+# cairn_next_display_server(VAR): a server number no other GUI test starts its xvfb-run -a
+# search at. Two xvfb-run started at the same moment (ctest --parallel) with the same start
+# would race for one display, and one test then loses its X server halfway (seen once:
+# "bad X server connection").
+function(cairn_next_display_server VAR)
+  get_property(gui_tests GLOBAL PROPERTY CAIRN_GUI_TEST_COUNT)
+  if(NOT gui_tests)
+    set(gui_tests 0)
+  endif()
+  math(EXPR server "100 + 4 * ${gui_tests}")
+  math(EXPR gui_tests "${gui_tests} + 1")
+  set_property(GLOBAL PROPERTY CAIRN_GUI_TEST_COUNT ${gui_tests})
+  set(${VAR} ${server} PARENT_SCOPE)
+endfunction()
+
 # cairn_add_test(NAME SOURCES a.cpp... [LIBS ...] [LABELS ...] [TIMEOUT s] [GUI])
 #   GUI: the test needs OpenGL, so it runs under xvfb-run with the xcb platform;
 #   every other test runs with Qt's offscreen platform.
@@ -32,16 +47,11 @@ function(cairn_add_test NAME)
     set(T_LABELS unit)
   endif()
   if(T_GUI AND XVFB_RUN)
-    # Each GUI test starts its display search at a server number of its own: two xvfb-run -a
-    # started at the same moment (ctest --parallel) would otherwise race for the same display.
-    get_property(gui_tests GLOBAL PROPERTY CAIRN_GUI_TEST_COUNT)
-    if(NOT gui_tests)
-      set(gui_tests 0)
-    endif()
-    math(EXPR server "100 + 4 * ${gui_tests}")
-    math(EXPR gui_tests "${gui_tests} + 1")
-    set_property(GLOBAL PROPERTY CAIRN_GUI_TEST_COUNT ${gui_tests})
+    cairn_next_display_server(server)
     add_test(NAME ${NAME} COMMAND ${XVFB_RUN} -a -n ${server} -s "-screen 0 1280x800x24" $<TARGET_FILE:${NAME}>)
+    # Alone: with other OpenGL tests beside it, a test's own Xvfb was seen to refuse a new
+    # connection halfway (VTK: "bad X server connection"), one run in three at --parallel 4.
+    set_tests_properties(${NAME} PROPERTIES RUN_SERIAL TRUE)
     set(platform xcb)
   else()
     add_test(NAME ${NAME} COMMAND ${NAME})

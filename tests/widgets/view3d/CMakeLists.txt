@@ -19,8 +19,9 @@ add_executable(view3d_demo view3d_demo.cpp)
 target_link_libraries(view3d_demo PRIVATE cairn_view3d_testing)
 vtk_module_autoinit(TARGETS view3d_demo MODULES ${VTK_LIBRARIES})
 if(XVFB_RUN)
+  cairn_next_display_server(server)
   add_test(NAME view3d_demo_renders
-    COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:view3d_demo> ${CMAKE_CURRENT_BINARY_DIR}/screenshot-3d.png)
-  set_tests_properties(view3d_demo_renders PROPERTIES LABELS gui TIMEOUT 120
+    COMMAND ${XVFB_RUN} -a -n ${server} -s "-screen 0 1600x1000x24" $<TARGET_FILE:view3d_demo> ${CMAKE_CURRENT_BINARY_DIR}/screenshot-3d.png)
+  set_tests_properties(view3d_demo_renders PROPERTIES LABELS gui TIMEOUT 120 RUN_SERIAL TRUE
     ENVIRONMENT "QT_QPA_PLATFORM=xcb;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR}")
 endif()
