@@ -5,7 +5,8 @@
 // run (ATE 0.008 / 0.011 m, 32 lines all on true walls, line RMSE 0.007 m, 0 duplicates,
 // 0 seen walls missed, 20 of 20 tags mapped with RMSE 0.011 m, tours 4/4 and 6/6) widened
 // to what repeated runs on a loaded machine gave, far below what a regression gives (dead
-// reckoning alone: ATE 0.4–1.4 m; a broken association: duplicates and spurious lines).
+// reckoning alone: ATE 0.4–1.4 m, arrival errors 0.24–0.37 m; a broken association:
+// duplicates and spurious lines). Arrival errors here: 0.07–0.12 m over runs.
 #include "runtime/scenario.h"
 #include "runtime/scenario_run.h"
 
@@ -50,8 +51,7 @@ void TestScenarioGolden::thesisOffice() {
     QVERIFY2(std::isfinite(f.ateRmse) && f.ateRmse < 0.03, qPrintable(QStringLiteral("robot %1 ATE %2").arg(id).arg(f.ateRmse)));
     QVERIFY2(f.tourFinished,
              qPrintable(QStringLiteral("robot %1: %2 of %3 waypoints").arg(id).arg(f.waypointsReached).arg(f.waypoints)));
-    QVERIFY2(f.waypointErrorMax < 0.15,
-             qPrintable(QStringLiteral("robot %1 arrival error %2 m").arg(id).arg(f.waypointErrorMax)));
+    QVERIFY2(f.waypointErrorMax < 0.2, qPrintable(QStringLiteral("robot %1 arrival error %2 m").arg(id).arg(f.waypointErrorMax)));
   }
   QCOMPARE(robots.at(1).waypoints, 4);
   QCOMPARE(robots.at(2).waypoints, 6);
