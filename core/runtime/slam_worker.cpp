@@ -112,12 +112,7 @@ void SlamWorker::laserScan(const cairn::LaserScan &scan) {
     lastDuplicateCheck_ = time;
   }
   lastDataTime_ = time;
-  const long failures = slam_->statistics().consistencyFailures;
-  if (failures > reportedConsistencyFailures_) {
-    reportedConsistencyFailures_ = failures;
-    emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
-  }
-  changed();
+  observed();
 }
 
 void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
@@ -156,12 +151,7 @@ void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
     slam_->observePlanes(robot, time, obs);
   }
   lastDataTime_ = time;
-  const long failures = slam_->statistics().consistencyFailures;
-  if (failures > reportedConsistencyFailures_) {
-    reportedConsistencyFailures_ = failures;
-    emit problem(QString::fromStdString("SLAM consistency check failed: " + slam_->statistics().lastError));
-  }
-  changed();
+  observed();
 }
 
 void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
@@ -184,6 +174,10 @@ void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
   if (obs.empty()) return;
   counters_.landmarkSightings += long(obs.size());
   slam_->observePoints(robot, time, obs);
+  observed();
+}
+
+void SlamWorker::observed() {
   const long failures = slam_->statistics().consistencyFailures;
   if (failures > reportedConsistencyFailures_) {
     reportedConsistencyFailures_ = failures;

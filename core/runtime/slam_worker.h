@@ -126,6 +126,8 @@ class SlamWorker : public QObject {
   void problem(const QString &message);
 
  private:
+  /// After an observation call: a new consistency failure becomes a problem, a snapshot is due.
+  void observed();
   void changed();
   void publish();
 
