@@ -102,6 +102,11 @@ void RobotListWidget::noteReport(const DecodedReport &report) {
 
 QString RobotListWidget::qualityText(const QString &link, const LinkSummary &summary, qint64 nowMs) {
   LinkWindow &w = linkWindows_[link];
+  // A link that is not up carries nothing, whatever share its last frames had.
+  if (summary.state != LinkState::Up) {
+    w = LinkWindow{};
+    return tr("none (link %1)").arg(toString(summary.state));
+  }
   // Until the first frames the window starts at them; a link that restarted counts anew.
   if (w.atMs == 0 || w.packets + w.rejected == 0 || nowMs - w.atMs >= kQualityWindowMs || summary.packets < w.packets) {
     const quint64 ok = summary.packets - std::min(w.packets, summary.packets);
@@ -172,8 +177,8 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
     if (QTableWidgetItem *item = table_->item(row, FirmwareColumn); item->toolTip() != bootTip) item->setToolTip(bootTip);
     setCell(row, PacketsColumn, QString::number(robot.packets));
     setCell(row, ErrorsColumn, QString::number(robot.decodeErrors));
-    setCell(row, AgeColumn, ageText(robot.lastSeenMs, nowMs));
-    const bool quiet = robot.lastSeenMs > 0 && nowMs - robot.lastSeenMs > kQuietAfterMs;
+    setCell(row, AgeColumn, ageText(robot.lastHeardMs, nowMs));
+    const bool quiet = robot.lastHeardMs > 0 && nowMs - robot.lastHeardMs > kQuietAfterMs;
     if (QTableWidgetItem *item = table_->item(row, AgeColumn); item->data(Qt::UserRole).toBool() != quiet) {
       item->setData(Qt::UserRole, quiet);
       item->setForeground(quiet ? QBrush(QColor(0xC0, 0x50, 0x00)) : QBrush());

@@ -45,6 +45,9 @@ Q_LOGGING_CATEGORY(lcConsole, "cairn.console")
 
 namespace {
 constexpr int kStatusMessageMs = 5000;
+// A restart makes the console read the shown module again, at most this often per robot:
+// boot-ups are cheap to spoof, and each read is up to three queries to the sender.
+constexpr qint64 kRebootQueryIntervalMs = 5000;
 constexpr qint64 kSilentRobotMs = 2500;  // odometry comes at 10 Hz: this long without a report means trouble
 constexpr uint8_t kWaypointNavigationModule = 11;
 qint64 nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
@@ -154,7 +157,11 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   });
   connect(coordinator_, &Coordinator::robotRebooted, this, [this](uint8_t robot, int bootCount) {
     statusBar()->showMessage(tr("robot %1 restarted (boot %2)").arg(robot).arg(bootCount), kStatusMessageMs);
-    if (robot == moduleSettings_->robot()) requestSelectedModuleState();  // what it holds now may differ
+    if (robot != moduleSettings_->robot()) return;
+    const qint64 now = nowMs();
+    if (now - lastRebootQueryMs_.value(robot, 0) < kRebootQueryIntervalMs) return;
+    lastRebootQueryMs_.insert(robot, now);
+    requestSelectedModuleState();  // what it holds now may differ
   });
   connect(coordinator_, &Coordinator::linkStateChanged, this,
           [this](const QString &link, LinkState state, const QString &reason) {
@@ -253,7 +260,7 @@ QString MainWindow::linkProblem(int robot) const {
       return tr("robot %1's link %2 is %3").arg(robot).arg(info->linkName, toString(link->state()));
     break;
   }
-  const qint64 silent = nowMs() - info->lastSeenMs;
+  const qint64 silent = nowMs() - info->lastHeardMs;
   if (silent > kSilentRobotMs) return tr("robot %1 silent for %2 s").arg(robot).arg(silent / 1000.0, 0, 'f', 1);
   return {};
 }

@@ -2,6 +2,7 @@
 
 #include "links/link_worker.h"
 
+#include <QHostAddress>
 #include <QThread>
 #include <QUrl>
 
@@ -28,6 +29,55 @@ QString toString(LinkKind kind) {
   return {};
 }
 
+namespace {
+// "robots=1,2,5-7&from=10.0.0.7,10.0.0.8" into the settings' acceptance lists.
+bool parseAcceptance(const QString &query, bool addresses, LinkSettings *s, QString *why) {
+  for (const QString &item : query.split('&', Qt::SkipEmptyParts)) {
+    const qsizetype eq = item.indexOf('=');
+    const QString key = item.left(eq), value = eq < 0 ? QString() : item.mid(eq + 1);
+    if (key == QLatin1String("robots")) {
+      for (const QString &range : value.split(',', Qt::SkipEmptyParts)) {
+        const QStringList ends = range.split('-');
+        bool okA = false, okB = false;
+        const uint a = ends.front().toUInt(&okA), b = ends.size() == 2 ? ends.back().toUInt(&okB) : a;
+        if (!okA || (ends.size() == 2 && !okB) || ends.size() > 2 || a < 1 || b > 253 || a > b) {
+          *why = QStringLiteral("'%1' is not a robot ID or range of IDs (1–253)").arg(range);
+          return false;
+        }
+        for (uint id = a; id <= b; ++id) s->acceptedRobots.append(static_cast<uint8_t>(id));
+      }
+      if (s->acceptedRobots.isEmpty()) {
+        *why = QStringLiteral("robots= names no robot");
+        return false;
+      }
+    } else if (key == QLatin1String("from") && addresses) {
+      for (const QString &address : value.split(',', Qt::SkipEmptyParts)) {
+        if (QHostAddress(address).isNull()) {
+          *why = QStringLiteral("'%1' is not an IP address").arg(address);
+          return false;
+        }
+        s->acceptedAddresses.append(address);
+      }
+    } else {
+      *why = QStringLiteral("unknown option '%1' (robots=…%2)").arg(key, addresses ? QStringLiteral(", from=…") : QString());
+      return false;
+    }
+  }
+  return true;
+}
+
+QString acceptanceQuery(const LinkSettings &s) {
+  QStringList parts;
+  if (!s.acceptedRobots.isEmpty()) {
+    QStringList ids;
+    for (uint8_t id : s.acceptedRobots) ids << QString::number(id);
+    parts << QStringLiteral("robots=") + ids.join(',');
+  }
+  if (!s.acceptedAddresses.isEmpty()) parts << QStringLiteral("from=") + s.acceptedAddresses.join(',');
+  return parts.isEmpty() ? QString() : QStringLiteral("?") + parts.join('&');
+}
+}  // namespace
+
 std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *error) {
   auto fail = [&](const QString &why) -> std::optional<LinkSettings> {
     if (error) *error = QStringLiteral("link '%1': %2").arg(uri, why);
@@ -46,8 +96,15 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
         QStringLiteral("expected serial:DEVICE[@BAUD], udp:LOCALPORT[>HOST:PORT], tcp:HOST:PORT or "
                        "replay:DBFILE[#SESSION][@SPEED]"));
   const QString scheme = uri.left(colon);
-  const QString rest = uri.mid(colon + 1);
+  QString rest = uri.mid(colon + 1);
   bool ok = true;
+  if (scheme == "serial" || scheme == "udp" || scheme == "tcp") {
+    if (const qsizetype question = rest.indexOf('?'); question >= 0) {
+      QString why;
+      if (!parseAcceptance(rest.mid(question + 1), scheme == "udp", &s, &why)) return fail(why);
+      rest = rest.left(question);
+    }
+  }
   if (scheme == "serial") {
     s.kind = LinkKind::Serial;
     const qsizetype at = rest.lastIndexOf('@');
@@ -129,10 +186,12 @@ std::optional<LinkSettings> LinkSettings::fromUri(const QString &uri, QString *e
 
 QString LinkSettings::uri() const {
   switch (kind) {
-    case LinkKind::Serial: return QStringLiteral("serial:%1@%2").arg(serialPort).arg(baudRate);
+    case LinkKind::Serial: return QStringLiteral("serial:%1@%2").arg(serialPort).arg(baudRate) + acceptanceQuery(*this);
     case LinkKind::Udp:
-      return port ? QStringLiteral("udp:%1>%2:%3").arg(localPort).arg(host).arg(port) : QStringLiteral("udp:%1").arg(localPort);
-    case LinkKind::TcpClient: return QStringLiteral("tcp:%1:%2").arg(host).arg(port);
+      return (port ? QStringLiteral("udp:%1>%2:%3").arg(localPort).arg(host).arg(port)
+                   : QStringLiteral("udp:%1").arg(localPort)) +
+             acceptanceQuery(*this);
+    case LinkKind::TcpClient: return QStringLiteral("tcp:%1:%2").arg(host).arg(port) + acceptanceQuery(*this);
     case LinkKind::Usarsim: return QStringLiteral("usarsim:%1:%2?%3").arg(host).arg(port).arg(usarsim.query());
     case LinkKind::Replay: {
       QString u = QStringLiteral("replay:") + replayDatabase;

@@ -11,6 +11,7 @@
 #include <QMetaType>
 #include <QObject>
 #include <QString>
+#include <QStringList>
 
 #include <memory>
 #include <optional>
@@ -36,6 +37,15 @@ struct LinkSettings {
   FramerOptions framing{true, false, false, frame::kConsoleId};  ///< the console takes reports
   int reconnectMinMs = 250;                                      ///< back-off after a failure doubles up to reconnectMaxMs
   int reconnectMaxMs = 4000;
+  /// A byte stream quiet this long inside a frame abandons it and rescans after its
+  /// header: a sender writes a frame's bytes back to back (USB-serial latency timers hold
+  /// them ≤ 16 ms), so a longer gap means a stray header, whose claimed size would
+  /// otherwise swallow the next commands. 40 ms keeps a Stop after one under 100 ms.
+  int frameGapMs = 40;
+  /// Serial, UDP and TCP: only these robot IDs are taken (empty: any); frames from others
+  /// are counted and dropped. UDP also: only datagrams from these addresses (empty: any).
+  QList<uint8_t> acceptedRobots;
+  QStringList acceptedAddresses;
   // Replay (replay_link_worker.h): a recorded session's raw packets sent again.
   QString replayDatabase;    ///< an SQLite file or a postgresql:// URI (StoreSettings::fromUri)
   qint64 replaySession = 0;  ///< 0: the newest session with raw packets
@@ -44,6 +54,7 @@ struct LinkSettings {
   UsarsimSettings usarsim;
 
   /// "serial:/dev/ttyUSB0@57600", "udp:5600", "udp:5600>10.0.0.7:5601", "tcp:host:port",
+  /// each with an optional "?robots=1,2,5-7" (and for UDP "&from=10.0.0.7,10.0.0.8"),
   /// "replay:DBFILE[#SESSION][@SPEED]" (SPEED: 1, 4x, 0.5, max),
   /// "usarsim:HOST:PORT?robots=ID@X,Y,YAW[;…][&class=…&wheelbase=…&wheelradius=…&maxrange=…]".
   static std::optional<LinkSettings> fromUri(const QString &uri, QString *error = nullptr);
@@ -60,7 +71,8 @@ struct LinkStatistics {
   quint64 bytesIn = 0;
   quint64 bytesOut = 0;
   quint64 packetsOut = 0;
-  FramerStats framer;  ///< packets in, rejections by reason
+  FramerStats framer;          ///< packets in, rejections by reason
+  quint64 refusedPackets = 0;  ///< from a robot ID or an address the link does not accept
   double bytesInPerSecond = 0;
   double packetsInPerSecond = 0;
   int reconnects = 0;

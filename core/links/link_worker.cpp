@@ -27,13 +27,17 @@ LinkWorker::LinkWorker(LinkSettings settings)
       framer_(settings_.framing),
       backoffMs_(settings_.reconnectMinMs),
       reconnectTimer_(this),
-      statsTimer_(this) {
+      statsTimer_(this),
+      frameGapTimer_(this) {
   reconnectTimer_.setSingleShot(true);
   connect(&reconnectTimer_, &QTimer::timeout, this, [this] {
     if (!running_) return;
     setState(LinkState::Connecting, QStringLiteral("opening %1").arg(settings_.uri()));
     openTransport();
   });
+  frameGapTimer_.setSingleShot(true);
+  frameGapTimer_.setTimerType(Qt::PreciseTimer);
+  connect(&frameGapTimer_, &QTimer::timeout, this, &LinkWorker::resynchronise);
   statsTimer_.setInterval(1000);
   connect(&statsTimer_, &QTimer::timeout, this, &LinkWorker::publishStatistics);
 }
@@ -92,12 +96,8 @@ void LinkWorker::failed(const QString &reason) {
   backoffMs_ = std::min(backoffMs_ * 2, settings_.reconnectMaxMs);
 }
 
-QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n) {
-  QList<uint8_t> sources;
-  if (n <= 0) return sources;
-  BatchSink sink;
-  framer_.feed(std::span(reinterpret_cast<const uint8_t *>(data), static_cast<std::size_t>(n)), sink);
-  rateBytes_ += static_cast<quint64>(n);
+template <class Sink>
+QList<uint8_t> LinkWorker::publish(const Sink &sink) {
   ratePackets_ += static_cast<quint64>(sink.batch.size());
   if (!sink.batch.isEmpty()) {
     batchesInFlight_.fetch_add(1, std::memory_order_relaxed);
@@ -105,9 +105,34 @@ QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n) {
   }
   for (const auto &r : sink.rejections)
     if (r.reason != RejectReason::Garbage) emit frameRejected(r);
+  QList<uint8_t> sources;
   for (const auto &rp : sink.batch)
     if (!sources.contains(rp.packet.src)) sources.append(rp.packet.src);
   return sources;
+}
+
+QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n, Boundary boundary) {
+  if (n <= 0) return {};
+  BatchSink sink;
+  framer_.feed(std::span(reinterpret_cast<const uint8_t *>(data), static_cast<std::size_t>(n)), sink);
+  if (boundary == Boundary::Datagram) framer_.finish(sink);
+  rateBytes_ += static_cast<quint64>(n);
+  if (!settings_.acceptedRobots.isEmpty())
+    stats_.refusedPackets += static_cast<quint64>(
+        sink.batch.removeIf([this](const ReceivedPacket &rp) { return !settings_.acceptedRobots.contains(rp.packet.src); }));
+  // Restarted by every read: only a gap inside a frame abandons it.
+  if (framer_.bufferedBytes() > 0)
+    frameGapTimer_.start(settings_.frameGapMs);
+  else
+    frameGapTimer_.stop();
+  return publish(sink);
+}
+
+void LinkWorker::resynchronise() {
+  if (framer_.bufferedBytes() == 0) return;
+  BatchSink sink;
+  framer_.finish(sink);
+  publish(sink);
 }
 
 void LinkWorker::deliverTimed(const QList<TimedBytes> &chunks) {
@@ -118,13 +143,7 @@ void LinkWorker::deliverTimed(const QList<TimedBytes> &chunks) {
                  sink);
     rateBytes_ += static_cast<quint64>(c.bytes.size());
   }
-  ratePackets_ += static_cast<quint64>(sink.batch.size());
-  if (!sink.batch.isEmpty()) {
-    batchesInFlight_.fetch_add(1, std::memory_order_relaxed);
-    emit packetsReceived(sink.batch);
-  }
-  for (const auto &r : sink.rejections)
-    if (r.reason != RejectReason::Garbage) emit frameRejected(r);
+  publish(sink);
 }
 
 void LinkWorker::ended(const QString &reason) {

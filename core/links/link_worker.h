@@ -44,9 +44,16 @@ class LinkWorker : public QObject {
   virtual qint64 writeTransport(const QByteArray &bytes) = 0;
 
   void setUp();
+  /// Received bytes the link does not accept (a datagram from an address it does not
+  /// expect): counted as refused packets, never framed.
+  void refuseDatagram() { ++stats_.refusedPackets; }
   void failed(const QString &reason);  ///< lost or could not open: close, retry later
+  /// Where the bytes handed to deliver() end: a stream goes on (a frame may continue in
+  /// the next read); a datagram is whole (frames never span datagrams: a frame still
+  /// open at its end is rejected as truncated and the bytes after its header rescanned).
+  enum class Boundary { Stream, Datagram };
   /// Frames and forwards received bytes; returns the sources of the packets found.
-  QList<uint8_t> deliver(const char *data, qint64 n);
+  QList<uint8_t> deliver(const char *data, qint64 n, Boundary boundary = Boundary::Stream);
   /// Frames bytes that arrived at known times (a replay): one batch, each packet with its time.
   struct TimedBytes {
     QByteArray bytes;
@@ -63,6 +70,11 @@ class LinkWorker : public QObject {
 
  private:
   void setState(LinkState state, const QString &reason);
+  /// Emits what one feed found (packets as one batch, rejections); returns the sources.
+  template <class Sink>
+  QList<uint8_t> publish(const Sink &sink);
+  /// The stream stayed quiet inside a frame for frameGapMs: give up on it.
+  void resynchronise();
   void publishStatistics();
 
   PacketFramer framer_;
@@ -72,6 +84,7 @@ class LinkWorker : public QObject {
   int backoffMs_;
   QTimer reconnectTimer_;
   QTimer statsTimer_;
+  QTimer frameGapTimer_;
   QElapsedTimer rateClock_;
   quint64 rateBytes_ = 0;
   quint64 ratePackets_ = 0;

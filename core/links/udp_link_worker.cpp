@@ -22,11 +22,25 @@ void UdpLinkWorker::openTransport() {
       const QNetworkDatagram d = socket_->receiveDatagram();
       const QByteArray data = d.data();
       const Endpoint from{d.senderAddress(), static_cast<quint16>(d.senderPort())};
-      for (uint8_t src : deliver(data.constData(), data.size())) robotEndpoints_[src] = from;
+      if (!accepts(from.address)) {
+        refuseDatagram();
+        continue;
+      }
+      for (uint8_t src : deliver(data.constData(), data.size(), Boundary::Datagram)) robotEndpoints_[src] = from;
       if (!endpoints_.contains(from)) endpoints_.append(from);
     }
   });
   setUp();
+}
+
+bool UdpLinkWorker::accepts(const QHostAddress &sender) const {
+  if (settings_.acceptedAddresses.isEmpty()) return true;
+  // An IPv4 sender may come as an IPv4-mapped IPv6 address on a dual-stack socket.
+  bool mapped = false;
+  const QHostAddress v4(sender.toIPv4Address(&mapped));
+  for (const QString &a : settings_.acceptedAddresses)
+    if (QHostAddress(a).isEqual(sender) || (mapped && QHostAddress(a).isEqual(v4))) return true;
+  return false;
 }
 
 void UdpLinkWorker::closeTransport() {

@@ -23,6 +23,8 @@ class UdpLinkWorker final : public LinkWorker {
   qint64 writeTransport(const QByteArray &bytes) override;
 
  private:
+  bool accepts(const QHostAddress &sender) const;  ///< settings' acceptedAddresses, if any
+
   QUdpSocket *socket_ = nullptr;
   struct Endpoint {
     QHostAddress address;

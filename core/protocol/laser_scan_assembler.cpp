@@ -23,7 +23,7 @@ LaserScan LaserScanAssembler::finish(Pending &p) {
   return scan;
 }
 
-std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPayload &f, double now) {
+std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPayload &f, double stampS, double arrivalS) {
   std::vector<LaserScan> done;
   ++stats_.fragments;
   const FieldValue *rangeField = f.find("range");
@@ -55,7 +55,8 @@ std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPaylo
     p.scan.scanId = scanId;
     p.scan.angleMin = angleMin;
     p.scan.angleStep = angleStep;
-    p.scan.receivedAt = now;
+    p.scan.receivedAt = stampS;
+    p.arrivalS = arrivalS;
     p.fragmentCount = static_cast<uint8_t>(count);
     p.received.assign(count, false);
     it = pending_.emplace(robot, std::move(p)).first;
@@ -95,10 +96,10 @@ std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPaylo
   return done;
 }
 
-std::vector<LaserScan> LaserScanAssembler::expire(double now) {
+std::vector<LaserScan> LaserScanAssembler::expire(double arrivalS) {
   std::vector<LaserScan> done;
   for (auto it = pending_.begin(); it != pending_.end();) {
-    if (now - it->second.scan.receivedAt > timeout_) {
+    if (arrivalS - it->second.arrivalS > timeout_) {
       done.push_back(finish(it->second));
       it = pending_.erase(it);
     } else {

@@ -38,15 +38,19 @@ class LaserScanAssembler {
   /// Adds one decoded fragment (fields scan_id, fragment, fragment_count, first_index,
   /// angle_min, angle_step, range). Returns the scans finished by it: the scan it
   /// completes, and an older scan of the same robot it forces out as partial.
-  std::vector<LaserScan> add(uint8_t robot, const DecodedPayload &fragment, double now);
-  /// Scans older than the timeout, delivered as partial.
-  std::vector<LaserScan> expire(double now);
+  /// `stampS` is the report's time (the scan's receivedAt: a replay's is the dataset's);
+  /// `arrivalS` the caller's wall clock, which alone the timeout is measured on.
+  std::vector<LaserScan> add(uint8_t robot, const DecodedPayload &fragment, double stampS, double arrivalS);
+  /// Scans that waited longer than the timeout since their first fragment arrived
+  /// (`arrivalS` on the clock add() was given), delivered as partial.
+  std::vector<LaserScan> expire(double arrivalS);
 
   const LaserAssemblerStats &stats() const { return stats_; }
 
  private:
   struct Pending {
     LaserScan scan;
+    double arrivalS = 0;  ///< wall clock at the first fragment
     uint8_t fragmentCount = 0;
     std::vector<bool> received;     ///< per fragment
     std::vector<bool> rangeFilled;  ///< per range index

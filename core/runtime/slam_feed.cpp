@@ -1,5 +1,7 @@
 #include "runtime/slam_feed.h"
 
+#include "slam/differential_drive_model.h"
+#include "slam/odometry_increment.h"
 #include "slam/pose_composition.h"
 #include "team/coordinator.h"
 
@@ -77,8 +79,10 @@ void SlamFeed::setPriorMap(slam::PriorMap walls) {
 void SlamFeed::onReport(const DecodedReport &report) {
   if (!worker_ || !report.packetLayout || report.packetLayout->name != "DeadReckoningData") return;
   const int robot = report.robot;
-  const Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
   const double t = secondsOf(report.receivedAtMs);
+  Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
+  if (!report.values.find("x") && report.values.find("v") && report.values.find("w"))
+    dr = integrateVelocity(robot, field(report.values, "v"), field(report.values, "w"), t);
   const Eigen::Vector3d origin = startPoses_.value(robot, Eigen::Vector3d::Zero());
   if (!joined_.value(robot) && dr.allFinite()) {
     joined_.insert(robot, true);
@@ -92,6 +96,18 @@ void SlamFeed::onReport(const DecodedReport &report) {
     if (dr.allFinite()) (*fed)[robot] = dr;
     w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t);
   });
+}
+
+Eigen::Vector3d SlamFeed::integrateVelocity(int robot, double v, double w, double t) {
+  const bool known = velocityDr_.contains(robot);
+  VelocityDeadReckoning &s = velocityDr_[robot];
+  if (!std::isfinite(v) || !std::isfinite(w)) return s.pose;  // a bad report moves nothing
+  if (known && t > s.lastS)
+    s.pose = slam::DifferentialDriveModel::predict(s.pose, slam::OdometryIncrement::fromVelocity(s.v, s.w, t - s.lastS));
+  if (!known || t > s.lastS) s.lastS = t;
+  s.v = v;
+  s.w = w;
+  return s.pose;
 }
 
 void SlamFeed::onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning) {

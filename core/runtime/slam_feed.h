@@ -103,6 +103,14 @@ class SlamFeed : public QObject {
   std::optional<slam::PriorMap> priorMap_;  ///< world frame
   QHash<int, Eigen::Vector3d> startPoses_;
   QHash<int, bool> joined_;
+  /// Dead reckoning integrated from velocity-only reports (an imported MRCLAM session has
+  /// v and w, no pose): the command in force until the next report, as the dataset means.
+  struct VelocityDeadReckoning {
+    double lastS = 0, v = 0, w = 0;
+    Eigen::Vector3d pose = Eigen::Vector3d::Zero();
+  };
+  QHash<int, VelocityDeadReckoning> velocityDr_;
+  Eigen::Vector3d integrateVelocity(int robot, double v, double w, double t);
   /// The last dead-reckoning pose handed to the worker per robot: written and read on the
   /// SLAM thread only (in the call that feeds the worker and in the snapshot's emission).
   std::shared_ptr<std::map<int, Eigen::Vector3d>> fedToSlam_ = std::make_shared<std::map<int, Eigen::Vector3d>>();

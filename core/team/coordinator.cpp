@@ -75,40 +75,56 @@ void Coordinator::onPackets(Link *link, const QList<ReceivedPacket> &packets) {
     if (rp.packet.kind == PacketKind::Report) handleReport(link, rp);
 }
 
+QString Coordinator::decode(const ReceivedPacket &rp, DecodedReport &report) const {
+  const uint8_t src = rp.packet.src;
+  report.robot = src;
+  report.receivedAtMs = rp.receivedAtMs;
+  report.packet = rp.packet;
+  report.layout = robots_.contains(src) ? robots_.value(src).layout : layoutOf(src);
+  report.packetLayout = report.layout->find(PacketKind::Report, rp.packet.type);
+  if (!report.packetLayout)
+    return QStringLiteral("report type 0x%1 is not in robot %2's layout '%3'")
+        .arg(rp.packet.type, 2, 16, QChar('0'))
+        .arg(src)
+        .arg(QString::fromStdString(report.layout->name));
+  report.values = decodePayload(*report.packetLayout, rp.packet.payload());
+  if (!report.values.ok()) return QString::fromStdString(report.values.error);
+  return {};
+}
+
+quint64 Coordinator::refusedReports(const QString &linkName) const { return refused_.value(linkName); }
+
 void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   const uint8_t src = rp.packet.src;
   const bool known = robots_.contains(src);
+  const QString linkName = link ? link->settings().name : QString();
+  DecodedReport report;
+  QString problem = decode(rp, report);
+  // Robots are admitted, not assumed: a first report that is not a well-formed report of
+  // the layout, or that claims an ID no robot can have, makes no robot. It is counted
+  // against the link (noise or a spoofer there), not against a robot it would invent.
+  if (!known && (src == options_.consoleId || src == frame::kBroadcastId))
+    problem = QStringLiteral("source ID %1 is %2: no robot has it").arg(src).arg(src ? "the console's" : "broadcast");
+  if (!known && !problem.isEmpty()) {
+    ++refused_[linkName];
+    emit decodeFailed(src, rp, problem + QStringLiteral(" (not admitted as a robot)"));
+    return;
+  }
   RobotInfo &info = robots_[src];
   if (!known) {
     info.id = src;
     info.name = names_.value(src);
-    info.layout = layoutOf(src);
+    info.layout = report.layout;
   }
-  info.linkName = link ? link->settings().name : QString();
+  info.linkName = linkName;
   info.lastSeenMs = rp.receivedAtMs;
+  info.lastHeardMs = nowMs();
   ++info.packets;
   robotLinks_[src] = link;
   if (!known) emit robotDiscovered(src);
-
-  DecodedReport report;
-  report.robot = src;
-  report.receivedAtMs = rp.receivedAtMs;
-  report.packet = rp.packet;
-  report.layout = info.layout;
-  report.packetLayout = info.layout->find(PacketKind::Report, rp.packet.type);
-  if (!report.packetLayout) {
+  if (!problem.isEmpty()) {
     ++info.decodeErrors;
-    emit decodeFailed(src, rp,
-                      QStringLiteral("report type 0x%1 is not in robot %2's layout '%3'")
-                          .arg(rp.packet.type, 2, 16, QChar('0'))
-                          .arg(src)
-                          .arg(QString::fromStdString(info.layout->name)));
-    return;
-  }
-  report.values = decodePayload(*report.packetLayout, rp.packet.payload());
-  if (!report.values.ok()) {
-    ++info.decodeErrors;
-    emit decodeFailed(src, rp, QString::fromStdString(report.values.error));
+    emit decodeFailed(src, rp, problem);
     return;
   }
 
@@ -118,15 +134,20 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
     info.firmwareVersion = static_cast<int>(report.values.value("firmware_version", -1));
     info.robotClass = static_cast<int>(report.values.value("robot_class", -1));
     info.moduleMask = static_cast<quint32>(report.values.value("module_mask", 0));
+    // A boot-up from a robot we knew restarted it, unless it is the same boot heard again
+    // (a repeated frame must not make the console query the sender again).
+    const bool restarted = known && bootCount != info.bootCount;
     info.bootCount = bootCount;
-    if (known) emit robotRebooted(src, bootCount);  // a boot-up report from a robot we knew: it restarted
+    if (restarted) emit robotRebooted(src, bootCount);
   } else if (type == packet_type::kAck) {
     emit ackReceived(src, static_cast<int>(report.values.value("command")), static_cast<int>(report.values.value("module")),
                      static_cast<int>(report.values.value("status")));
   } else if (report.packetLayout->role == ModuleRole::Data && DepthCloudAssembler::isFragment(report.values)) {
-    for (const auto &cloud : depth_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit depthCloudReceived(cloud);
+    for (const auto &cloud : depth_.add(src, report.values, rp.receivedAtMs / 1000.0, info.lastHeardMs / 1000.0))
+      emit depthCloudReceived(cloud);
   } else if (report.packetLayout->role == ModuleRole::Data && report.values.find("fragment_count")) {
-    for (const auto &scan : laser_.add(src, report.values, rp.receivedAtMs / 1000.0)) emit laserScanReceived(scan);
+    for (const auto &scan : laser_.add(src, report.values, rp.receivedAtMs / 1000.0, info.lastHeardMs / 1000.0))
+      emit laserScanReceived(scan);
   } else if (report.packetLayout->role == ModuleRole::Data && report.packetLayout->name == kRangeBearingPacket) {
     std::string error;
     RangeBearingSightings sightings{src, rp.receivedAtMs / 1000.0, rangeBearingReadings(report.values, &error)};

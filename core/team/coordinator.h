@@ -28,7 +28,8 @@ struct RobotInfo {
   int robotClass = -1;
   quint32 moduleMask = 0;
   int bootCount = -1;
-  qint64 lastSeenMs = 0;
+  qint64 lastSeenMs = 0;   ///< the last report's time (a replay's is the dataset's clock)
+  qint64 lastHeardMs = 0;  ///< wall clock when it arrived: what "silent" is measured on
   quint64 packets = 0;
   quint64 decodeErrors = 0;
 };
@@ -88,6 +89,10 @@ class Coordinator : public QObject {
   QString sendCommand(uint8_t robot, const QString &packetName, const FieldInputs &values);
   QString sendVelocity(uint8_t robot, double v, double w);
 
+  /// Reports refused on a link before any robot was admitted for their source: not a
+  /// well-formed report of the layout, or a source ID no robot can have.
+  quint64 refusedReports(const QString &linkName) const;
+
   const LaserAssemblerStats &laserStats() const { return laser_.stats(); }
   /// Depth fragments and clouds: complete, dropped for a lost fragment, inconsistent.
   const DepthAssemblerStats &depthStats() const { return depth_.stats(); }
@@ -135,6 +140,8 @@ class Coordinator : public QObject {
 
   void onPackets(Link *link, const QList<ReceivedPacket> &packets);
   void handleReport(Link *link, const ReceivedPacket &rp);
+  /// Decodes by the robot's layout; returns why it cannot, empty when it did.
+  QString decode(const ReceivedPacket &rp, DecodedReport &report) const;
   void onTick();
   quint64 startRequest(Request request, const QString &packetName, const FieldInputs &values);
   QString transmit(uint8_t robot, const QByteArray &frame);
@@ -151,6 +158,7 @@ class Coordinator : public QObject {
   QHash<uint8_t, ProtocolLayoutPtr> layouts_;
   QHash<uint8_t, QString> names_;
   QHash<uint8_t, QPointer<Link>> robotLinks_;  ///< where each robot was last heard
+  QHash<QString, quint64> refused_;            ///< per link name: see refusedReports()
   QList<Request> requests_;
   quint64 nextRequestId_ = 1;
   QTimer tick_;

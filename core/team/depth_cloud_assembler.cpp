@@ -13,7 +13,7 @@ bool DepthCloudAssembler::isFragment(const DecodedPayload &p) {
          p.find("point.z");
 }
 
-std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPayload &f, double now) {
+std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPayload &f, double stampS, double arrivalS) {
   std::vector<DepthCloud> done;
   ++stats_.fragments;
   const FieldValue *xs = f.find("point.x");
@@ -43,7 +43,8 @@ std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPay
     Pending p;
     p.cloud.robot = robot;
     p.cloud.cloudId = cloudId;
-    p.cloud.receivedAt = now;
+    p.cloud.receivedAt = stampS;
+    p.arrivalS = arrivalS;
     p.fragmentCount = static_cast<uint8_t>(count);
     p.received.assign(count, false);
     it = pending_.emplace(robot, std::move(p)).first;
@@ -87,9 +88,9 @@ std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPay
   return done;
 }
 
-void DepthCloudAssembler::expire(double now) {
+void DepthCloudAssembler::expire(double arrivalS) {
   for (auto it = pending_.begin(); it != pending_.end();) {
-    if (now - it->second.cloud.receivedAt > timeout_) {
+    if (arrivalS - it->second.arrivalS > timeout_) {
       ++stats_.cloudsDropped;
       it = pending_.erase(it);
     } else {

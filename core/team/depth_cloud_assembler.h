@@ -40,15 +40,19 @@ class DepthCloudAssembler {
   static bool isFragment(const DecodedPayload &payload);
 
   /// Adds one decoded fragment. Returns the cloud it completes, if any (at most one).
-  std::vector<DepthCloud> add(uint8_t robot, const DecodedPayload &fragment, double now);
-  /// Drops clouds older than the timeout (counted as cloudsDropped).
-  void expire(double now);
+  /// `stampS` is the report's time (the cloud's receivedAt); `arrivalS` the caller's wall
+  /// clock, which alone the timeout is measured on (a replay's stamps are the dataset's).
+  std::vector<DepthCloud> add(uint8_t robot, const DecodedPayload &fragment, double stampS, double arrivalS);
+  /// Drops clouds that waited longer than the timeout since their first fragment arrived
+  /// (counted as cloudsDropped).
+  void expire(double arrivalS);
 
   const DepthAssemblerStats &stats() const { return stats_; }
 
  private:
   struct Pending {
     DepthCloud cloud;
+    double arrivalS = 0;  ///< wall clock at the first fragment
     uint8_t fragmentCount = 0;
     std::vector<bool> received;  ///< per fragment
     std::vector<bool> filled;    ///< per point index

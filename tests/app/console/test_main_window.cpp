@@ -173,6 +173,10 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   QTRY_VERIFY2_WITH_TIMEOUT(!robots->cellText(0, RobotListWidget::QualityColumn).startsWith(QStringLiteral("100%")) &&
                                 robots->cellText(0, RobotListWidget::QualityColumn).contains(QStringLiteral("% · ")),
                             qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 5000);
+  // A lost link carries nothing: its quality is not the last share it had (issue 20).
+  pty.closeMaster();
+  QTRY_VERIFY2_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::QualityColumn).startsWith(QStringLiteral("none (link ")),
+                            qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 5000);
 }
 
 QTEST_MAIN(TestMainWindow)

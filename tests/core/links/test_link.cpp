@@ -2,6 +2,7 @@
 #include "support/fake_robot_pty.h"
 #include "links/link.h"
 
+#include <QElapsedTimer>
 #include <QNetworkDatagram>
 #include <QSignalSpy>
 #include <QTcpServer>
@@ -47,6 +48,47 @@ class TestLink : public QObject {
     QVERIFY(!LinkSettings::fromUri("radio:1", &error));
     QVERIFY(error.contains("unknown link kind"));
     QVERIFY(!LinkSettings::fromUri("serial:@9600", &error));
+    const auto limited = LinkSettings::fromUri("udp:5600?robots=1,5-7&from=10.0.0.7");
+    QVERIFY(limited);
+    QCOMPARE(limited->acceptedRobots, (QList<uint8_t>{1, 5, 6, 7}));
+    QCOMPARE(limited->acceptedAddresses, QStringList{"10.0.0.7"});
+    QCOMPARE(limited->uri(), QString("udp:5600?robots=1,5,6,7&from=10.0.0.7"));
+    QCOMPARE(LinkSettings::fromUri("serial:/dev/ttyS0?robots=3")->serialPort, QString("/dev/ttyS0"));
+    QVERIFY(!LinkSettings::fromUri("udp:5600?robots=0", &error));
+    QVERIFY(!LinkSettings::fromUri("udp:5600?robots=254", &error));
+    QVERIFY(!LinkSettings::fromUri("udp:5600?from=nowhere", &error));
+    QVERIFY(error.contains("not an IP address"));
+    QVERIFY(!LinkSettings::fromUri("serial:/dev/ttyS0?from=10.0.0.7", &error));  // addresses are UDP's
+  }
+
+  // Issue 20, item 11: a link restricted to the robots (and addresses) it expects drops
+  // and counts the rest before anything is decoded.
+  void aLinkTakesOnlyTheRobotsAndAddressesItExpects() {
+    const quint16 port = freeUdpPort();
+    Link link(*LinkSettings::fromUri(QStringLiteral("udp:%1?robots=3&from=127.0.0.1").arg(port)));
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    QUdpSocket robot;
+    QVERIFY(robot.bind(QHostAddress::LocalHost, 0));
+    robot.writeDatagram(bytesOf(reportFrom(4)), QHostAddress::LocalHost, port);  // not an expected robot
+    robot.writeDatagram(bytesOf(reportFrom(3)), QHostAddress::LocalHost, port);
+    QTRY_COMPARE(packets.count(), 1);
+    QCOMPARE(packets.at(0).at(0).value<QList<ReceivedPacket>>().size(), 1);
+    QCOMPARE(packets.at(0).at(0).value<QList<ReceivedPacket>>().at(0).packet.src, uint8_t{3});
+    QSignalSpy stats(&link, &Link::statisticsUpdated);
+    QVERIFY(stats.wait(2000));
+    QCOMPARE(link.statistics().refusedPackets, quint64{1});
+
+    const quint16 port2 = freeUdpPort();
+    Link elsewhere(*LinkSettings::fromUri(QStringLiteral("udp:%1?from=10.9.8.7").arg(port2)));
+    QSignalSpy nothing(&elsewhere, &Link::packetsReceived);
+    elsewhere.start();
+    QTRY_VERIFY(elsewhere.state() == LinkState::Up);
+    robot.writeDatagram(bytesOf(reportFrom(3)), QHostAddress::LocalHost, port2);
+    QSignalSpy stats2(&elsewhere, &Link::statisticsUpdated);
+    QTRY_VERIFY(elsewhere.statistics().refusedPackets == 1);
+    QCOMPARE(nothing.count(), 0);
   }
 
   void serialOverAPseudoTerminal() {
@@ -72,6 +114,55 @@ class TestLink : public QObject {
     QVERIFY(stats.wait(2000));
     QCOMPARE(link.statistics().framer.packets, uint64_t{1});
     QCOMPARE(link.statistics().packetsOut, quint64{1});
+  }
+
+  // Issue 20, item 1: a stray header claiming 255 bytes swallowed every frame after it
+  // until 260 bytes had come (seconds on a quiet link). The gap timeout gives it up and
+  // the report behind it arrives; the latency is printed, not asserted.
+  void aStrayHeaderOnAQuietStreamIsGivenUp() {
+    cairn::testing::FakeRobotPty pty;
+    QVERIFY(pty.isOpen());
+    Link link(*LinkSettings::fromUri("serial:" + pty.slavePath()));
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    QSignalSpy rejected(&link, &Link::frameRejected);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    QElapsedTimer clock;
+    clock.start();
+    pty.write({0x2a, 0x2a, 0xfe, 0xff});
+    pty.write(reportFrom(3));
+    QTRY_COMPARE_WITH_TIMEOUT(packets.count(), 1, 2000);
+    qInfo("report behind a stray header delivered after %lld ms (gap timeout %d ms)", clock.elapsed(),
+          link.settings().frameGapMs);
+    QCOMPARE(packets.at(0).at(0).value<QList<ReceivedPacket>>().at(0).packet.src, uint8_t{3});
+    QCOMPARE(rejected.count(), 1);
+    QVERIFY(rejected.at(0).at(0).value<Rejection>().reason == RejectReason::Truncated);
+    pty.write(reportFrom(3));  // framing goes on as before
+    QTRY_COMPARE(packets.count(), 2);
+  }
+
+  // A datagram ends every frame in it: a stray header in one datagram does not swallow
+  // the frames of the next ones.
+  void aStrayHeaderEndsWithItsDatagram() {
+    const quint16 port = freeUdpPort();
+    Link link(*LinkSettings::fromUri(QStringLiteral("udp:%1").arg(port)));
+    QSignalSpy packets(&link, &Link::packetsReceived);
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    QUdpSocket robot;
+    QVERIFY(robot.bind(QHostAddress::LocalHost, 0));
+    robot.writeDatagram(QByteArray::fromHex("2a2afeff"), QHostAddress::LocalHost, port);
+    robot.writeDatagram(bytesOf(reportFrom(9)), QHostAddress::LocalHost, port);
+    QTRY_COMPARE_WITH_TIMEOUT(packets.count(), 1, 2000);
+    QCOMPARE(packets.at(0).at(0).value<QList<ReceivedPacket>>().at(0).packet.src, uint8_t{9});
+    // A frame that starts in one datagram and ends in the next is not joined.
+    const QByteArray frame = bytesOf(reportFrom(9));
+    robot.writeDatagram(frame.left(5), QHostAddress::LocalHost, port);
+    robot.writeDatagram(frame.mid(5), QHostAddress::LocalHost, port);
+    robot.writeDatagram(frame, QHostAddress::LocalHost, port);
+    QTRY_COMPARE(packets.count(), 2);
+    QTest::qWait(100);
+    QCOMPARE(packets.count(), 2);
   }
 
   void aVanishedDeviceIsLostAndRetried() {

@@ -47,9 +47,9 @@ class TestLaserScanAssembler : public QObject {
     auto frags = fragmentsOf(7, sampleRanges(361));
     QCOMPARE(frags.size(), std::size_t{3});
     LaserScanAssembler a;
-    QVERIFY(a.add(3, frags[0], 0.0).empty());
-    QVERIFY(a.add(3, frags[2], 0.01).empty());  // out of order is fine
-    auto done = a.add(3, frags[1], 0.02);
+    QVERIFY(a.add(3, frags[0], 0.0, 0.0).empty());
+    QVERIFY(a.add(3, frags[2], 0.01, 0.01).empty());  // out of order is fine
+    auto done = a.add(3, frags[1], 0.02, 0.02);
     QCOMPARE(done.size(), std::size_t{1});
     const auto &scan = done[0];
     QVERIFY(scan.complete);
@@ -66,9 +66,9 @@ class TestLaserScanAssembler : public QObject {
     LaserScanAssembler a;
     auto first = fragmentsOf(1, sampleRanges(361));
     auto second = fragmentsOf(2, sampleRanges(361));
-    a.add(1, first[0], 0);
-    a.add(1, first[2], 0);  // fragment 1 lost
-    auto done = a.add(1, second[0], 0.2);
+    a.add(1, first[0], 0, 0);
+    a.add(1, first[2], 0, 0);  // fragment 1 lost
+    auto done = a.add(1, second[0], 0.2, 0.2);
     QCOMPARE(done.size(), std::size_t{1});
     QVERIFY(!done[0].complete);
     QCOMPARE(done[0].scanId, uint16_t{1});
@@ -82,8 +82,8 @@ class TestLaserScanAssembler : public QObject {
   void aLostLastFragmentExpires() {
     LaserScanAssembler a(1.0);
     auto frags = fragmentsOf(5, sampleRanges(361));
-    a.add(2, frags[0], 10.0);
-    a.add(2, frags[1], 10.0);
+    a.add(2, frags[0], 10.0, 10.0);
+    a.add(2, frags[1], 10.0, 10.0);
     QVERIFY(a.expire(10.5).empty());
     auto done = a.expire(11.5);
     QCOMPARE(done.size(), std::size_t{1});
@@ -91,24 +91,39 @@ class TestLaserScanAssembler : public QObject {
     QCOMPARE(done[0].ranges.size(), std::size_t{244});  // the length is unknown without the last fragment
   }
 
+  // A replay stamps its reports with the dataset's clock (years before the wall clock the
+  // coordinator ticks on): the timeout runs on arrival, never on the difference of the two.
+  void theTimeoutRunsOnArrivalNotOnTheReportStamp() {
+    LaserScanAssembler a(1.0);
+    auto frags = fragmentsOf(6, sampleRanges(361));
+    const double datasetS = 1.07e9, wallS = 1.8e9;
+    a.add(4, frags[0], datasetS, wallS);
+    QVERIFY(a.expire(wallS + 0.5).empty());
+    a.add(4, frags[1], datasetS + 0.01, wallS + 0.6);
+    auto done = a.add(4, frags[2], datasetS + 0.02, wallS + 0.7);
+    QCOMPARE(done.size(), std::size_t{1});
+    QVERIFY(done[0].complete);
+    QCOMPARE(done[0].receivedAt, datasetS);  // the scan keeps the report's time
+  }
+
   void robotsDoNotMix() {
     LaserScanAssembler a;
     auto frags = fragmentsOf(9, sampleRanges(200));
-    a.add(1, frags[0], 0);
-    a.add(2, frags[0], 0);
-    QCOMPARE(a.add(1, frags[1], 0).size(), std::size_t{1});
-    QCOMPARE(a.add(2, frags[1], 0).size(), std::size_t{1});
+    a.add(1, frags[0], 0, 0);
+    a.add(2, frags[0], 0, 0);
+    QCOMPARE(a.add(1, frags[1], 0, 0).size(), std::size_t{1});
+    QCOMPARE(a.add(2, frags[1], 0, 0).size(), std::size_t{1});
     QCOMPARE(a.stats().scansPartial, uint64_t{0});
   }
 
   void duplicatesAndContradictionsAreCounted() {
     LaserScanAssembler a;
     auto frags = fragmentsOf(4, sampleRanges(361));
-    a.add(1, frags[0], 0);
-    QVERIFY(a.add(1, frags[0], 0).empty());
+    a.add(1, frags[0], 0, 0);
+    QVERIFY(a.add(1, frags[0], 0, 0).empty());
     QCOMPARE(a.stats().duplicates, uint64_t{1});
     auto other = fragmentsOf(4, sampleRanges(361), -45.0);  // same scan id, other angles
-    QVERIFY(a.add(1, other[1], 0).empty());
+    QVERIFY(a.add(1, other[1], 0, 0).empty());
     QCOMPARE(a.stats().scansInconsistent, uint64_t{1});
     QVERIFY(a.expire(100).empty());  // the contradictory scan was dropped
   }
@@ -117,7 +132,7 @@ class TestLaserScanAssembler : public QObject {
     std::vector<double> r = sampleRanges(10);
     r[3] = 0;
     LaserScanAssembler a;
-    auto done = a.add(1, fragmentsOf(1, r)[0], 0);
+    auto done = a.add(1, fragmentsOf(1, r)[0], 0, 0);
     QCOMPARE(done.size(), std::size_t{1});
     QVERIFY(std::isnan(done[0].ranges[3]));
     QVERIFY(done[0].complete);

@@ -11,6 +11,8 @@ endfunction()
 
 # The SLAM worker on its own thread, fed synthetic scans.
 cairn_add_test(test_slam_worker SOURCES test_slam_worker.cpp LIBS cairn_runtime LABELS integration TIMEOUT 60)
+# The SLAM feed on a replayed MRCLAM import: velocity-only odometry on the dataset's clock (issue 20).
+cairn_add_test(test_slam_feed SOURCES test_slam_feed.cpp LIBS cairn_runtime cairn_store cairn_fleet LABELS integration TIMEOUT 120)
 # The thesis scenario's real robots → recorder → SLAM for 25 s, and the scenario parser on broken files.
 cairn_add_runtime_test(test_team_runtime TIMEOUT 90)
 # The depth camera end to end: clouds → point_clouds (SQLite) and SLAM planes on a true wall.

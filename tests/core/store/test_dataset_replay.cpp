@@ -6,6 +6,7 @@
 // options does not record a replay link again. A CARMEN log replays to the same scans
 // and odometry at the wire's precision. Skipped when the data folder is absent.
 
+#include "support/dataset_files.h"
 #include "links/link.h"
 #include "protocol/layout_loader.h"
 #include "store/carmen_importer.h"
@@ -32,36 +33,9 @@ using namespace cairn;
 
 namespace {
 
-QString dataDir() {
-  const QString env = qEnvironmentVariable("CAIRN_DATA");
-  return env.isEmpty() ? QStringLiteral("/work/shared/data") : env;
-}
-
-// Copies the MRCLAM files of `from` into `to`, keeping only the rows before `endS`.
-bool sliceMrclam(const QString &from, const QString &to, double endS) {
-  for (const QFileInfo &info : QDir(from).entryInfoList({QStringLiteral("*.dat")}, QDir::Files)) {
-    QFile in(info.filePath()), out(to + QLatin1Char('/') + info.fileName());
-    if (!in.open(QIODevice::ReadOnly) || !out.open(QIODevice::WriteOnly)) return false;
-    const bool timed = info.fileName().startsWith(QLatin1String("Robot"));
-    while (!in.atEnd()) {
-      const QByteArray line = in.readLine();
-      const QByteArray text = line.trimmed();
-      if (timed && !text.isEmpty() && !text.startsWith('#') && text.split('\t').front().trimmed().toDouble() >= endS) break;
-      out.write(line);
-    }
-  }
-  return true;
-}
-
-double firstTime(const QString &path) {
-  QFile f(path);
-  if (!f.open(QIODevice::ReadOnly)) return 0;
-  while (!f.atEnd()) {
-    const QByteArray text = f.readLine().trimmed();
-    if (!text.isEmpty() && !text.startsWith('#')) return text.simplified().split(' ').front().toDouble();
-  }
-  return 0;
-}
+using cairn::testing::firstDatasetTime;
+using cairn::testing::sliceMrclam;
+QString dataDir() { return cairn::testing::datasetDir(); }
 
 // Every row of `table` in one session as (network ID, values…), in a fixed order, with
 // NULL as NaN so two sessions compare column by column.
@@ -176,7 +150,7 @@ class TestDatasetReplay : public QObject {
     if (!QDir(source).exists()) QSKIP(qPrintable(QStringLiteral("dataset not found at %1, skipped").arg(source)));
     QTemporaryDir tmp;
     QVERIFY(QDir().mkpath(tmp.filePath(QStringLiteral("slice"))));
-    const double t0 = firstTime(source + QStringLiteral("/Robot1_Odometry.dat"));
+    const double t0 = firstDatasetTime(source + QStringLiteral("/Robot1_Odometry.dat"));
     QVERIFY(t0 > 0);
     QVERIFY(sliceMrclam(source, tmp.filePath(QStringLiteral("slice")), t0 + 40.0));
     const QString db = tmp.filePath(QStringLiteral("team.db"));

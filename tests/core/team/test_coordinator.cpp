@@ -144,16 +144,44 @@ class TestCoordinator : public QObject {
     pty_->write(report(5, "BootUp", again));
     QTRY_COMPARE(rebooted.count(), 1);
     QCOMPARE(rebooted.at(0).at(1).toInt(), 2);
+    // The same boot heard again is no restart: the console must not query the sender anew.
+    pty_->write(report(5, "BootUp", again));
+    pty_->write(report(5, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
+    QTRY_COMPARE(coordinator_->robot(5)->packets, quint64{4});
+    QCOMPARE(rebooted.count(), 1);
   }
 
   void undecodablePacketsAreReportedNotDropped() {
     QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    pty_->write(report(6, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
+    QTRY_VERIFY(coordinator_->robot(6).has_value());
     pty_->write(buildFrame(PacketKind::Report, 254, 6, 0xEE, std::vector<uint8_t>{1, 2}));
     pty_->write(buildFrame(PacketKind::Report, 254, 6, layout_->findByName("CompassData")->type, std::vector<uint8_t>{1, 2}));
     QTRY_COMPARE(failed.count(), 2);
     QVERIFY(failed.at(0).at(2).toString().contains("not in robot 6's layout"));
     QVERIFY(failed.at(1).at(2).toString().contains("ends inside field"));
     QCOMPARE(coordinator_->robot(6)->decodeErrors, quint64{2});
+  }
+
+  // Issue 20, item 11: frames that pass the 8-bit checksum by chance, or a spoofer's, made
+  // phantom robots (one with the console's own ID). A robot is admitted by a well-formed
+  // report of its layout; what comes before is counted against the link.
+  void noiseAdmitsNoRobot() {
+    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    const QString linkName = link_->settings().name;
+    const quint64 before = coordinator_->refusedReports(linkName);
+    pty_->write(buildFrame(PacketKind::Report, 254, 40, 0xEE, std::vector<uint8_t>{1, 2}));  // unknown type
+    pty_->write(buildFrame(PacketKind::Report, 254, 41, layout_->findByName("CompassData")->type,
+                           std::vector<uint8_t>{1, 2}));                                    // known type, malformed
+    pty_->write(report(254, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));  // the console's own ID
+    pty_->write(report(0, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));    // broadcast
+    QTRY_COMPARE(failed.count(), 4);
+    QCOMPARE(coordinator_->refusedReports(linkName), before + 4);
+    for (uint8_t id : {uint8_t{40}, uint8_t{41}, uint8_t{254}, uint8_t{0}}) QVERIFY(!coordinator_->robot(id).has_value());
+    QVERIFY(failed.at(2).at(2).toString().contains("no robot has it"));
+    pty_->write(report(40, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));  // a real report admits it
+    QTRY_VERIFY(coordinator_->robot(40).has_value());
+    QCOMPARE(coordinator_->robot(40)->decodeErrors, quint64{0});
   }
 
   void aSilentRobotTimesOutAfterItsAttempts() {
