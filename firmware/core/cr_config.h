@@ -37,6 +37,16 @@
 #define CR_MAX_RANGE_SENSORS 16u
 #define CR_MAX_BUMPERS 8u
 
+/* Inter-byte gap after which the receiver abandons an incomplete frame. A frame's bytes
+ * arrive back to back (about 1 ms a byte at 9600 baud); a USB-serial adapter's latency
+ * timer holds bytes for at most 16 ms, and the robot notices the gap in its tick (20 ms
+ * by default), so a gap inside a frame measures below 16 + 20 = 36 ms. With 40 ms a Stop
+ * sent after a stray header is taken at most 40 + 20 = 60 ms after its last byte: within
+ * the 100 ms a Stop may take. */
+#ifndef CR_FRAMER_GAP_MS
+#define CR_FRAMER_GAP_MS 40u
+#endif
+
 /* A velocity command holds this long; then the robot stops (manual) or navigation
  * takes over again (semi-autonomous). */
 #define CR_VELOCITY_TIMEOUT_MS 1000u

@@ -2,6 +2,8 @@
 
 #include <string.h>
 
+#include "cr_config.h"
+
 uint8_t cr_checksum(const uint8_t *bytes, uint16_t n) {
   uint8_t sum = 0;
   uint16_t i;
@@ -89,4 +91,23 @@ void cr_framer_feed(cr_framer *f, const uint8_t *bytes, size_t n, cr_packet_hand
     f->buf[f->length++] = bytes[i];
     while (parse_step(f, handler, context)) {}
   }
+}
+
+void cr_framer_resync(cr_framer *f, cr_packet_handler handler, void *context) {
+  while (f->length > 0) {
+    f->stats.truncated++;
+    drop_front(f, 1);
+    while (parse_step(f, handler, context)) {}
+  }
+}
+
+void cr_framer_idle(cr_framer *f, uint32_t now_ms, cr_packet_handler handler, void *context) {
+  /* Unsigned difference: the millisecond clock may wrap. */
+  if (f->length > 0 && (uint32_t)(now_ms - f->last_byte_ms) >= CR_FRAMER_GAP_MS) cr_framer_resync(f, handler, context);
+}
+
+void cr_framer_feed_at(cr_framer *f, uint32_t now_ms, const uint8_t *bytes, size_t n, cr_packet_handler handler, void *context) {
+  cr_framer_idle(f, now_ms, handler, context);
+  if (n > 0) f->last_byte_ms = now_ms;
+  cr_framer_feed(f, bytes, n, handler, context);
 }

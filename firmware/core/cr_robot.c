@@ -204,8 +204,10 @@ void cr_robot_init(cr_robot *robot, const cr_hal *hal, uint8_t id) {
 }
 
 void cr_robot_receive(cr_robot *robot, const uint8_t *bytes, size_t n) {
-  cr_framer_feed(&robot->framer, bytes, n, on_command_frame, robot);
+  cr_framer_feed_at(&robot->framer, robot->hal.now_ms(robot->hal.user), bytes, n, on_command_frame, robot);
 }
+
+void cr_robot_receive_end(cr_robot *robot) { cr_framer_resync(&robot->framer, on_command_frame, robot); }
 
 /* ---- the control loop ---- */
 
@@ -333,6 +335,8 @@ static void output_phase(cr_robot *robot) {
 
 void cr_robot_tick(cr_robot *robot) {
   robot->tick_count++;
+  /* Before the processing phase, so a command freed from behind a stray header is handled now. */
+  cr_framer_idle(&robot->framer, robot->hal.now_ms(robot->hal.user), on_command_frame, robot);
   input_phase(robot);
   processing_phase(robot);
   output_phase(robot);

@@ -104,6 +104,9 @@ void cr_robot_init(cr_robot *robot, const cr_hal *hal, uint8_t id);
 /* Incoming bytes from the link, in any chunking. Accepted commands are queued for the
  * next tick's processing phase. */
 void cr_robot_receive(cr_robot *robot, const uint8_t *bytes, size_t n);
+/* The bytes received so far were one whole message (a UDP datagram): an incomplete
+ * frame in the receiver is abandoned at once, complete frames inside it kept. */
+void cr_robot_receive_end(cr_robot *robot);
 /* One system tick: input, processing and output phase. */
 void cr_robot_tick(cr_robot *robot);
 

@@ -187,7 +187,11 @@ int main(int argc, char **argv) {
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   while (!stop_requested) {
     size_t n;
-    while ((n = transport_read(&link, buffer, sizeof buffer)) > 0) { cr_world_robot_receive(robot, buffer, n); }
+    while ((n = transport_read(&link, buffer, sizeof buffer)) > 0) {
+      cr_world_robot_receive(robot, buffer, n);
+      /* A datagram holds whole frames: what it leaves incomplete will never be completed. */
+      if (link.kind == TRANSPORT_UDP) cr_robot_receive_end(firmware);
+    }
     if (truth && device_ms >= next_truth_ms) {
       write_truth(truth, robot, device_ms);
       next_truth_ms += 100;

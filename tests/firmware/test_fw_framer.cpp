@@ -22,7 +22,17 @@ struct Receiver : Collected {
   Receiver() { cr_framer_init(&f, CR_HEADER_COMMAND, 5); }
   void feed(const uint8_t *bytes, size_t n) { cr_framer_feed(&f, bytes, n, collect, static_cast<Collected *>(this)); }
   void feed(const std::vector<uint8_t> &bytes) { feed(bytes.data(), bytes.size()); }
+  // A live link: bytes stamped with their arrival time.
+  void feedAt(uint32_t ms, const std::vector<uint8_t> &bytes) {
+    cr_framer_feed_at(&f, ms, bytes.data(), bytes.size(), collect, static_cast<Collected *>(this));
+  }
+  void idle(uint32_t ms) { cr_framer_idle(&f, ms, collect, static_cast<Collected *>(this)); }
+  void resync() { cr_framer_resync(&f, collect, static_cast<Collected *>(this)); }
 };
+
+// A header whose size byte claims the largest frame: without a gap timeout it swallows
+// the next 259 bytes.
+const std::vector<uint8_t> strayHeader = {0x23, 0x23, 5, 0xFF};
 
 std::vector<uint8_t> concat(std::initializer_list<std::vector<uint8_t>> parts) {
   std::vector<uint8_t> out;
@@ -126,6 +136,106 @@ class TestFwFramer : public QObject {
     c.feed(frame);
     QCOMPARE(c.packets.size(), size_t(1));
     QCOMPARE(c.payloads[0], payload);
+  }
+
+  void strayHeaderIsAbandonedAfterTheGap() {
+    const auto stop = commandFrame(5, CR_PT_VELOCITY, {0, 0, 0, 0});
+    Receiver c;
+    c.feedAt(1000, strayHeader);
+    c.feedAt(1005, stop);  // within the gap: still taken as the stray frame's body
+    QCOMPARE(c.packets.size(), size_t(0));
+    c.idle(1005 + CR_FRAMER_GAP_MS - 1);
+    QCOMPARE(c.packets.size(), size_t(0));  // a frame may still be on its way
+    c.idle(1005 + CR_FRAMER_GAP_MS);
+    QCOMPARE(c.packets.size(), size_t(1));
+    QCOMPARE(int(c.packets[0].type), int(CR_PT_VELOCITY));
+    QCOMPARE(c.f.stats.truncated, uint32_t(1));
+    QCOMPARE(c.f.length, uint16_t(0));
+    // The link works normally afterwards.
+    c.feedAt(2000, stop);
+    QCOMPARE(c.packets.size(), size_t(2));
+  }
+
+  void completeFramesInsideAStalePartialAreKept() {
+    // Two good frames after the stray header, the last cut short: both whole ones survive.
+    const auto a = commandFrame(5, 0x51, {1});
+    const auto b = commandFrame(0, 0x51, {2});
+    const auto cut = commandFrame(5, 0x51, {3});
+    const auto stream = concat({strayHeader, a, {0x00, 0x23}, b, std::vector<uint8_t>(cut.begin(), cut.end() - 2)});
+    Receiver c;
+    c.feedAt(0, stream);
+    QCOMPARE(c.packets.size(), size_t(0));
+    c.idle(CR_FRAMER_GAP_MS);
+    QCOMPARE(c.packets.size(), size_t(2));
+    QCOMPARE(c.payloads[0], std::vector<uint8_t>{1});
+    QCOMPARE(c.payloads[1], std::vector<uint8_t>{2});
+    QCOMPARE(c.f.stats.truncated, uint32_t(2));  // the stray header and the cut frame
+    QCOMPARE(c.f.length, uint16_t(0));
+  }
+
+  void bytesAfterTheGapStartAfresh() {
+    // No idle call in between: the next bytes after a gap abandon the stale partial first.
+    const auto good = commandFrame(5, 0x51, {4});
+    Receiver c;
+    c.feedAt(0, strayHeader);
+    c.feedAt(CR_FRAMER_GAP_MS + 5, good);
+    QCOMPARE(c.packets.size(), size_t(1));
+    QCOMPARE(c.payloads[0], std::vector<uint8_t>{4});
+    QCOMPARE(c.f.stats.truncated, uint32_t(1));
+    // The clock wraps: a gap across the wrap is still a gap.
+    Receiver w;
+    w.feedAt(0xFFFFFFF0u, strayHeader);
+    w.idle(0xFFFFFFF0u + CR_FRAMER_GAP_MS);
+    QCOMPARE(w.f.stats.truncated, uint32_t(1));
+  }
+
+  void chunkedFramesWithShortGapsStillArrive() {
+    // Byte by byte with gaps just under the limit, and the largest frame at 1 ms a byte
+    // (260 ms in all, far longer than the gap): nothing is cut.
+    const auto frame = commandFrame(5, 0x53, {0x2C, 0x01, 0xF4, 0xFF});
+    Receiver c;
+    uint32_t t = 100;
+    for (int round = 0; round < 2; ++round)
+      for (uint8_t b : frame) {
+        c.feedAt(t, {b});
+        t += CR_FRAMER_GAP_MS - 1;
+        c.idle(t);
+      }
+    std::vector<uint8_t> payload(CR_MAX_PAYLOAD, 0x23);  // header bytes inside the payload
+    for (uint8_t b : commandFrame(5, 0x55, payload)) {
+      c.feedAt(t++, {b});
+      c.idle(t);
+    }
+    QCOMPARE(c.packets.size(), size_t(3));
+    QCOMPARE(c.payloads[2], payload);
+    QCOMPARE(c.f.stats.truncated, uint32_t(0));
+  }
+
+  void aDatagramEndAbandonsItsIncompleteFrame() {
+    const auto good = commandFrame(5, 0x51, {5});
+    Receiver c;
+    c.feedAt(0, concat({good, strayHeader}));
+    c.resync();  // the datagram ends
+    QCOMPARE(c.packets.size(), size_t(1));
+    QCOMPARE(c.f.stats.truncated, uint32_t(1));
+    c.feedAt(1, good);  // the next datagram, at once: not swallowed by the stray header
+    QCOMPARE(c.packets.size(), size_t(2));
+  }
+
+  void robotTakesAStopAfterAStrayHeaderWithinTwoTicks() {
+    FakeRobot r;
+    r.hw.sent.clear();
+    cr_robot_receive(r.robot, strayHeader.data(), strayHeader.size());
+    const auto stop = commandFrame(5, CR_PT_VELOCITY, {0, 0, 0, 0});
+    cr_robot_receive(r.robot, stop.data(), stop.size());
+    // 20 ms ticks, a 40 ms gap: the Stop is handled in the second tick (40 ms).
+    r.tick(2);
+    QCOMPARE(ackStatus(r.reports(), CR_PT_VELOCITY), int(CR_ACK_OK));
+    QCOMPARE(r.robot->framer.stats.truncated, uint32_t(1));
+    auto reports = r.command(CR_PT_GET_MODULE_DATA, {CR_MOD_COMMUNICATION});
+    const Report *data = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMMUNICATION);
+    QVERIFY(data);
+    QCOMPARE(data->payload[2] | data->payload[3] << 8, 1);  // rx_rejected counts the cut frame
   }
 
   void robotCountsRejectionsInItsData() {

@@ -7,6 +7,7 @@
 #include <QtTest>
 
 #include <chrono>
+#include <functional>
 #include <csignal>
 #include <fcntl.h>
 #include <poll.h>
@@ -204,6 +205,51 @@ class TestFwProcess : public QObject {
     QCOMPARE(third.find(CR_PT_MODULE_SETTINGS_BASE + 9)->payload, QByteArray::fromHex("01010109f40104"));
     ::close(fd);
     QVERIFY(second.stop());
+  }
+
+  // Issue 20: a stray header with a large size byte used to make the robot deaf until
+  // 259 more bytes arrived; the framer's gap timeout frees the command behind it.
+  void answersACommandSoonAfterAStrayHeader() {
+    Robot robot;
+    QVERIFY(robot.start({"--id", "7", "--pty", "--eeprom", dir_.filePath("robot-7-stray.eeprom")}));
+    const int fd = openSlave(robot.pty);
+    QVERIFY(fd >= 0);
+    Reader reader;
+    QVERIFY(readUntil(fd, reader, [&] { return reader.find(CR_PT_BOOT_UP); }));
+    const QByteArray stray = QByteArray::fromHex("232307ff");
+    struct Case {
+      const char *name;
+      QByteArray frame;
+      std::function<bool(const Reader &)> answered;
+    };
+    const auto ackOf = [](uint8_t type) {
+      return [type](const Reader &r) {
+        for (const auto &f : r.frames)
+          if (f.type == CR_PT_ACK && f.payload.size() == 3 && uint8_t(f.payload[0]) == type) return true;
+        return false;
+      };
+    };
+    const Case cases[] = {
+        {"GetModuleSettings", QByteArray::fromHex("23230703fe51015a"),
+         [](const Reader &r) { return r.find(CR_PT_MODULE_SETTINGS_BASE + 1) != nullptr; }},
+        {"Stop (Velocity 0, 0)", command(7, CR_PT_VELOCITY, {0, 0, 0, 0}), ackOf(CR_PT_VELOCITY)},
+    };
+    for (const Case &c : cases) {
+      QTest::qWait(100);  // a quiet link: nothing else would complete the stray frame
+      QCOMPARE(::write(fd, stray.constData(), size_t(stray.size())), ssize_t(stray.size()));
+      QTest::qWait(5);
+      reader.frames.clear();
+      const auto sent = std::chrono::steady_clock::now();
+      QCOMPARE(::write(fd, c.frame.constData(), size_t(c.frame.size())), ssize_t(c.frame.size()));
+      const bool answered = readUntil(
+          fd, reader, [&] { return c.answered(reader); }, 2000);
+      const auto ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
+      QVERIFY2(answered, c.name);
+      // Printed, not asserted: timing on a shared machine; the gap is 40 ms plus a tick.
+      qInfo("%s after a stray header answered in %.1f ms", c.name, ms);
+    }
+    ::close(fd);
+    QVERIFY(robot.stop());
   }
 
   void acceptsConsolesOverTcpOneAfterAnother() {

@@ -11,7 +11,7 @@ static void refresh_data(cr_robot *robot) {
   const cr_framer_stats *rx = &robot->framer.stats;
   d->rx_packets = (uint16_t)robot->rx_packets;
   /* Frames for other robots are not errors on a shared radio: not counted here. */
-  d->rx_rejected = (uint16_t)(rx->bad_checksum + rx->bad_size + robot->rx_command_overflow);
+  d->rx_rejected = (uint16_t)(rx->bad_checksum + rx->bad_size + rx->truncated + robot->rx_command_overflow);
   d->tx_packets = (uint16_t)robot->tx_packets;
   d->tx_dropped = (uint16_t)robot->tx_dropped;
   d->uptime_ms = robot->hal.now_ms(robot->hal.user) - robot->boot_ms;
