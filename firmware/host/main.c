@@ -45,6 +45,18 @@ static int make_parent_directories(const char *path) {
   return 0;
 }
 
+/* What cr_eeprom_load found wrong (cr_eeprom_fault). */
+static const char *eeprom_fault_text(int fault) {
+  switch (fault) {
+    case CR_EEPROM_FAULT_MAGIC: return "bad magic";
+    case CR_EEPROM_FAULT_VERSION: return "another layout version";
+    case CR_EEPROM_FAULT_CRC: return "bad length or CRC";
+    case CR_EEPROM_FAULT_VALUE: return "a value out of range";
+    case CR_EEPROM_FAULT_READ: return "read failed";
+    default: return "unknown fault";
+  }
+}
+
 static size_t write_to_link(void *context, const uint8_t *bytes, size_t n) {
   return transport_write((transport *)context, bytes, n);
 }
@@ -134,8 +146,14 @@ int main(int argc, char **argv) {
     return 0;
   }
   install_signals();
-  if (make_parent_directories(options.eeprom_path) != 0) {
+  /* Only the default place is ours to create; a given path is used as it is. */
+  if (!options.eeprom_given && make_parent_directories(options.eeprom_path) != 0) {
     fprintf(stderr, "cairn-robot: cannot create the directory of %s: %s\n", options.eeprom_path, strerror(errno));
+    return 1;
+  }
+  /* Checked before the link opens, so a refused file ends the robot before any console sees it. */
+  if (sim_eeprom_check(options.eeprom_path, error, sizeof error) != 0) {
+    fprintf(stderr, "cairn-robot: %s\n", error);
     return 1;
   }
   if (transport_open(&link, &options, error, sizeof error) != 0) {
@@ -181,7 +199,10 @@ int main(int argc, char **argv) {
       return 1;
     }
   }
-  if (firmware->eeprom_status > 0) fprintf(stderr, "cairn-robot: %s was corrupt; defaults loaded\n", options.eeprom_path);
+  if (firmware->eeprom_status > 0)
+    fprintf(stderr, "cairn-robot: %s was corrupt (%s); kept a copy as %s; defaults loaded and written\n", options.eeprom_path,
+            eeprom_fault_text(firmware->eeprom_status),
+            cr_world_robot_eeprom_copy(robot) ? cr_world_robot_eeprom_copy(robot) : "(none)");
 
   /* Absolute deadlines: a slow tick delays the next one, but no drift accumulates. */
   clock_gettime(CLOCK_MONOTONIC, &deadline);

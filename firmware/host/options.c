@@ -28,7 +28,8 @@ void options_usage(FILE *out) {
       "  --id N                robot ID, 1-255 (required)\n"
       "  --eeprom FILE         settings storage (default:\n"
       "                        $XDG_DATA_HOME/cairn/robot-N.eeprom or\n"
-      "                        ~/.local/share/cairn/robot-N.eeprom)\n"
+      "                        ~/.local/share/cairn/robot-N.eeprom); an existing\n"
+      "                        FILE must be an EEPROM image, its directory must exist\n"
       "  --seed S              seed of the sensor noise (default: the ID)\n"
       "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
       "                        (default 0.002)\n"
@@ -192,6 +193,7 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
       if (strlen(next) == 0 || strlen(next) >= sizeof o->eeprom_path - 8)
         return fail(error, size, "--eeprom needs a file name of reasonable length", NULL);
       strcpy(o->eeprom_path, next);
+      o->eeprom_given = 1;
       return 0;
     case OPT_SEED:
       errno = 0;

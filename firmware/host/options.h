@@ -30,7 +30,7 @@ typedef struct robot_options {
   unsigned sensors;           /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
   int help;
   /* Which defaults an option replaced (for the checks across options). */
-  int seed_given, baud_given, sensors_given;
+  int seed_given, baud_given, sensors_given, eeprom_given;
 } robot_options;
 
 /* Returns 0, or -1 with a one-line reason in error. */

@@ -24,6 +24,7 @@ struct cr_world_robot {
   std::unique_ptr<Robot> body;
   cr_robot firmware;
   sim_eeprom eeprom;
+  char eepromCopy[SIM_EEPROM_PATH_MAX + 16] = "";  // the corrupt image's copy, when one was made
   cr_hal hal;
   cr_sim_write_fn write = nullptr;
   void *writeContext = nullptr;
@@ -274,8 +275,9 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
     options.start = *free;
   }
   auto robot = std::make_unique<cr_world_robot>();
-  if (sim_eeprom_open(&robot->eeprom, eeprom_path) != 0) {
-    setError(error, error_size, std::string("unusable EEPROM path ") + (eeprom_path ? eeprom_path : "(memory)"));
+  char reason[SIM_EEPROM_PATH_MAX + 200] = "";
+  if (sim_eeprom_open(&robot->eeprom, eeprom_path, reason, sizeof reason) != 0) {
+    setError(error, error_size, reason);
     return nullptr;
   }
   robot->body = std::make_unique<Robot>(world, std::move(options));
@@ -303,7 +305,19 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   hal->depth_cloud = halDepth;
   hal->landmarks = halLandmarks;
   sim_sensor_set_apply(hal, config->sensors);
+  // Start-up rewrites the image (boot_count, defaults for a corrupt one): held in memory
+  // until a corrupt image has been copied, so no settings are lost without a trace.
+  robot->eeprom.hold = 1;
   cr_robot_init(&robot->firmware, hal, id);
+  if (robot->firmware.eeprom_status > 0 && robot->eeprom.path[0] &&
+      sim_eeprom_keep_copy(&robot->eeprom, robot->eepromCopy, sizeof robot->eepromCopy) != 0) {
+    setError(error, error_size, std::string(robot->eepromCopy) + "; the corrupt image is left as it is");
+    return nullptr;
+  }
+  if (sim_eeprom_release(&robot->eeprom, reason, sizeof reason) != 0) {
+    setError(error, error_size, reason);
+    return nullptr;
+  }
   return robot.release();
 }
 
@@ -351,6 +365,8 @@ void cr_world_robot_step(cr_world_robot *robot) {
 uint8_t cr_world_robot_tick_ms(const cr_world_robot *robot) { return cr_robot_tick_ms(&robot->firmware); }
 
 cr_robot *cr_world_robot_firmware(cr_world_robot *robot) { return &robot->firmware; }
+
+const char *cr_world_robot_eeprom_copy(const cr_world_robot *robot) { return robot->eepromCopy[0] ? robot->eepromCopy : nullptr; }
 
 void cr_world_robot_pose(const cr_world_robot *robot, double *x, double *y, double *theta) {
   const auto &p = robot->body->pose();

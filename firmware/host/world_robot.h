@@ -53,8 +53,9 @@ typedef struct cr_world_robot cr_world_robot;
  * and, unless NULL, the landmarks of landmarks_path ("ID X Y" lines, World::loadLandmarks)
  * and starts the firmware in it. pose = {x, y, theta} in the world frame (metres,
  * radians), or NULL for a free spot near the world's centre. config supplies the
- * geometry, errors, noise and seed. NULL on failure, with
- * a one-line reason in error. */
+ * geometry, errors, noise and seed. eeprom_path follows sim_eeprom_open: an existing
+ * file that is not an EEPROM image is refused untouched. NULL on failure, with a
+ * one-line reason in error. */
 cr_world_robot *cr_world_robot_create(const char *world_path, const char *landmarks_path, const double *pose,
                                       const sim_config *config, uint8_t id, const char *eeprom_path, cr_sim_write_fn write,
                                       void *write_context, char *error, size_t error_size);
@@ -64,6 +65,9 @@ void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t 
 void cr_world_robot_step(cr_world_robot *robot);
 uint8_t cr_world_robot_tick_ms(const cr_world_robot *robot);
 cr_robot *cr_world_robot_firmware(cr_world_robot *robot);
+/* Where the corrupt EEPROM image found at start-up was copied before the firmware
+ * replaced it with defaults (sim_eeprom_keep_copy), or NULL when there was none. */
+const char *cr_world_robot_eeprom_copy(const cr_world_robot *robot);
 /* The true pose (ground truth). */
 void cr_world_robot_pose(const cr_world_robot *robot, double *x, double *y, double *theta);
 

@@ -44,6 +44,33 @@ size_t sink(void *ctx, const uint8_t *b, size_t n) {
   out->insert(out->end(), b, b + n);
   return n;
 }
+
+QByteArray readAll(const QString &path) {
+  QFile f(path);
+  return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray("(unreadable)");
+}
+
+void writeAll(const QString &path, const QByteArray &bytes) {
+  QFile f(path);
+  QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+  QCOMPARE(f.write(bytes), bytes.size());
+}
+
+// Starts and destroys a simulated robot on the EEPROM file path; false with the reason.
+bool startRobot(const QString &path, QString *reason = nullptr, std::vector<uint8_t> *reports = nullptr) {
+  static const auto world = cairn::sim::World::load(CAIRN_SOURCE_DIR "/resources/maps/room.xml").value();
+  const double pose[3] = {0.0, 0.0, 0.0};
+  sim_config config;
+  sim_config_defaults(&config);
+  std::vector<uint8_t> out;
+  char error[1600] = "";
+  cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 5, path.toLocal8Bit().constData(), sink,
+                                                   reports ? reports : &out, error, sizeof error);
+  if (reason) *reason = QString::fromLocal8Bit(error);
+  if (!robot) return false;
+  cr_world_robot_destroy(robot);
+  return true;
+}
 }  // namespace
 
 class TestFwEeprom : public QObject {
@@ -171,16 +198,19 @@ class TestFwEeprom : public QObject {
     QTemporaryDir dir;
     const std::string path = (dir.path() + "/robot-5.eeprom").toStdString();
     auto *e = new sim_eeprom;
-    QCOMPARE(sim_eeprom_open(e, path.c_str()), 0);
+    char error[1200] = "";
+    QCOMPARE(sim_eeprom_open(e, path.c_str(), error, sizeof error), 0);
     uint8_t b[4] = {0};
     QCOMPARE(sim_eeprom_read(e, 0, b, 4), 0);
     QCOMPARE(int(b[0]), 0xFF);  // missing file reads as erased
+    const uint8_t magic[] = {'C', 'R', 'N', 'E'};
+    QCOMPARE(sim_eeprom_write(e, 0, magic, 4), 0);
     const uint8_t data[] = {1, 2, 3};
     QCOMPARE(sim_eeprom_write(e, 10, data, 3), 0);
     QVERIFY(QFile::exists(QString::fromStdString(path)));
     QVERIFY(!QFile::exists(QString::fromStdString(path + ".tmp")));
     QCOMPARE(QFileInfo(QString::fromStdString(path)).size(), qint64(SIM_EEPROM_BYTES));
-    QCOMPARE(sim_eeprom_open(e, path.c_str()), 0);
+    QCOMPARE(sim_eeprom_open(e, path.c_str(), error, sizeof error), 0);
     QCOMPARE(sim_eeprom_read(e, 10, b, 3), 0);
     QCOMPARE(int(b[2]), 3);
     QVERIFY(sim_eeprom_write(e, 1022, data, 3) != 0);  // past the end
@@ -204,12 +234,107 @@ class TestFwEeprom : public QObject {
       f.seekp(30);
       f.put(char(0x77));
     }
+    const QByteArray corrupt = readAll(QString::fromStdString(path));
     std::vector<uint8_t> out;
     cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 5, path.c_str(), sink, &out, nullptr, 0);
     QVERIFY(robot);
     QCOMPARE(corruptDetail(parseReports(out)), int(CR_EEPROM_FAULT_CRC));
     QCOMPARE(bootCount(parseReports(out)), 1);
+    // The corrupt image is kept as a copy before the defaults replace it.
+    const QString copy = QString::fromStdString(path + ".corrupt");
+    QVERIFY(cr_world_robot_eeprom_copy(robot));
+    QCOMPARE(QString::fromUtf8(cr_world_robot_eeprom_copy(robot)), copy);
+    QCOMPARE(readAll(copy), corrupt);
+    QVERIFY(readAll(QString::fromStdString(path)) != corrupt);
     cr_world_robot_destroy(robot);
+  }
+
+  void corruptImagesAreCopiedWithoutReplacingEarlierCopies() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("robot-5.eeprom");
+    QVERIFY(startRobot(path));  // a fresh image
+    QByteArray first = readAll(path);
+    first[20] = char(first[20] ^ 0x55);
+    writeAll(path, first);
+    QVERIFY(startRobot(path));
+    QByteArray second = readAll(path);
+    QVERIFY(second != first);  // defaults written
+    second[40] = char(second[40] ^ 0x55);
+    writeAll(path, second);
+    QVERIFY(startRobot(path));
+    QCOMPARE(readAll(path + ".corrupt"), first);
+    QCOMPARE(readAll(path + ".corrupt.2"), second);
+    // An image of another layout version is judged by the firmware, and copied too.
+    QByteArray other = readAll(path);
+    other[4] = char(CR_EEPROM_LAYOUT_VERSION + 1);
+    writeAll(path, other);
+    QVERIFY(startRobot(path));
+    QCOMPARE(readAll(path + ".corrupt.3"), other);
+  }
+
+  // Issue 20: --eeprom pointed at a database replaced it with a 1 KB image.
+  void refusesAFileThatIsNoImageAndLeavesItUntouched() {
+    QTemporaryDir dir;
+    QByteArray database("SQLite format 3", 16);
+    database.resize(4400 * 1024);
+    for (qsizetype i = 16; i < database.size(); ++i) database[i] = char((i * 131) >> 3);
+    QByteArray text(int(SIM_EEPROM_BYTES), 'x');  // the right size, no magic
+    QByteArray shortImage("CRNE", 4);             // the magic, not the size
+    shortImage.resize(100);
+    const struct {
+      const char *name;
+      QByteArray content;
+    } cases[] = {{"database.db", database}, {"notes.txt", text}, {"short.eeprom", shortImage}, {"empty.eeprom", QByteArray()}};
+    for (const auto &c : cases) {
+      const QString path = dir.filePath(QString::fromLatin1(c.name));
+      writeAll(path, c.content);
+      char error[1200] = "";
+      auto *e = new sim_eeprom;
+      QCOMPARE(sim_eeprom_open(e, path.toLocal8Bit().constData(), error, sizeof error), -1);
+      delete e;
+      QVERIFY2(QByteArray(error).contains(path.toLocal8Bit()), error);
+      QVERIFY2(QByteArray(error).contains("not a Cairn EEPROM image"), error);
+      QString reason;
+      QVERIFY(!startRobot(path, &reason));
+      QVERIFY2(reason.contains("not a Cairn EEPROM image"), qPrintable(reason));
+      QVERIFY2(readAll(path) == c.content, c.name);  // byte-identical
+      QVERIFY(!QFile::exists(path + ".tmp"));
+      QVERIFY(!QFile::exists(path + ".corrupt"));
+    }
+    // A directory is no image either.
+    QString reason;
+    QVERIFY(!startRobot(dir.path(), &reason));
+    QVERIFY2(reason.contains("is a directory"), qPrintable(reason));
+  }
+
+  void aMissingDirectoryIsNotCreated() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("no/such/robot-5.eeprom");
+    QString reason;
+    QVERIFY(!startRobot(path, &reason));
+    QVERIFY2(reason.contains("directory " + dir.filePath("no/such") + " does not exist"), qPrintable(reason));
+    QVERIFY(!QFileInfo::exists(dir.filePath("no")));
+  }
+
+  void aValidImageRoundTrips() {
+    QTemporaryDir dir;
+    const QString path = dir.filePath("robot-5.eeprom");
+    QVERIFY(startRobot(path));
+    const QByteArray image = readAll(path);
+    QCOMPARE(image.size(), qsizetype(SIM_EEPROM_BYTES));
+    QVERIFY(image.startsWith("CRNE"));
+    // Loaded and written back: only boot_count (bytes 8, 9) and the CRC change.
+    std::vector<uint8_t> out;
+    QVERIFY(startRobot(path, nullptr, &out));
+    QCOMPARE(bootCount(parseReports(out)), 2);
+    QCOMPARE(corruptDetail(parseReports(out)), -1);
+    const QByteArray again = readAll(path);
+    QCOMPARE(again.size(), image.size());
+    const int total = 8 + (uint8_t(image[6]) | uint8_t(image[7]) << 8);
+    for (int i = 0; i < image.size(); ++i)
+      if (i != 8 && i != 9 && i != total - 2 && i != total - 1) QVERIFY2(again[i] == image[i], qPrintable(QString::number(i)));
+    QVERIFY(!QFile::exists(path + ".tmp"));
+    QVERIFY(!QFile::exists(path + ".corrupt"));
   }
 };
 

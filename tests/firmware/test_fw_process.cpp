@@ -252,6 +252,63 @@ class TestFwProcess : public QObject {
     QVERIFY(robot.stop());
   }
 
+  // Issue 20: --eeprom pointed at a 4.4 MB database replaced it with a 1 KB image and
+  // created missing directories on the way.
+  void refusesAnEepromFileThatIsNoImage() {
+    const QString database = dir_.filePath("cairn.db");
+    QByteArray content("SQLite format 3", 16);
+    content.resize(4400 * 1024);
+    for (qsizetype i = 16; i < content.size(); ++i) content[i] = char((i * 131) >> 3);
+    {
+      QFile f(database);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      QCOMPARE(f.write(content), content.size());
+    }
+    const QString missing = dir_.filePath("nowhere/robot-3.eeprom");
+    for (const QString &path : {database, missing}) {
+      QProcess p;
+      p.start(robotBinary, {"--id", "3", "--pty", "--eeprom", path});
+      QVERIFY(p.waitForFinished(5000));
+      QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+      QVERIFY(p.exitCode() != 0);
+      const QByteArray message = p.readAllStandardError();
+      QVERIFY2(message.contains(path == database ? database.toLocal8Bit() : dir_.filePath("nowhere").toLocal8Bit()),
+               message.constData());
+      QVERIFY2(message.contains(path == database ? "not a Cairn EEPROM image" : "does not exist"), message.constData());
+      QVERIFY(!p.readAllStandardOutput().contains("PTY"));  // refused before the link opened
+    }
+    QFile f(database);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QVERIFY(f.readAll() == content);  // byte-identical
+    QVERIFY(!QFileInfo::exists(dir_.filePath("nowhere")));
+    QVERIFY(!QFile::exists(database + ".tmp"));
+  }
+
+  void keepsACopyOfACorruptEeprom() {
+    const QString eeprom = dir_.filePath("robot-4.eeprom");
+    {
+      Robot robot;
+      QVERIFY(robot.start({"--id", "4", "--pty", "--eeprom", eeprom}));
+      QVERIFY(robot.stop());
+    }
+    QFile f(eeprom);
+    QVERIFY(f.open(QIODevice::ReadWrite));
+    QByteArray image = f.readAll();
+    QCOMPARE(image.size(), 1024);
+    image[30] = char(image[30] ^ 0x5A);
+    f.seek(0);
+    f.write(image);
+    f.close();
+    Robot robot;
+    QVERIFY(robot.start({"--id", "4", "--pty", "--eeprom", eeprom}));
+    QVERIFY(robot.stop());
+    const QByteArray message = robot.process.readAllStandardError();
+    QVERIFY2(message.contains("was corrupt") && message.contains((eeprom + ".corrupt").toLocal8Bit()), message.constData());
+    QFile copy(eeprom + ".corrupt");
+    QVERIFY(copy.open(QIODevice::ReadOnly));
+    QVERIFY(copy.readAll() == image);
+  }
+
   void acceptsConsolesOverTcpOneAfterAnother() {
     const int port = 20000 + int(QCoreApplication::applicationPid() % 20000);
     Robot robot;
