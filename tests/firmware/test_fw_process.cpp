@@ -2,7 +2,9 @@
 // a console that closes and reopens the link, restart with the EEPROM kept), its TCP
 // transport, its command line, and a clean exit on SIGTERM.
 #include <QProcess>
+#include <QNetworkDatagram>
 #include <QTcpSocket>
+#include <QUdpSocket>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -307,6 +309,39 @@ class TestFwProcess : public QObject {
     QFile copy(eeprom + ".corrupt");
     QVERIFY(copy.open(QIODevice::ReadOnly));
     QVERIFY(copy.readAll() == image);
+  }
+
+  // Frames never span UDP datagrams: a frame split over two is dropped at the first's
+  // end (it would otherwise be joined, and a stray header would hold back the next one).
+  void framesNeverSpanUdpDatagrams() {
+    QUdpSocket console;
+    QVERIFY(console.bind(QHostAddress::LocalHost, 0));
+    const int robotPort = 20000 + int((QCoreApplication::applicationPid() + 7919) % 20000);
+    Robot robot;
+    QVERIFY(robot.start({"--id", "6", "--udp", "127.0.0.1:" + QString::number(console.localPort()), "--listen",
+                         QString::number(robotPort), "--eeprom", dir_.filePath("robot-6.eeprom")}));
+    Reader reader;
+    const auto readFor = [&](int ms, const std::function<bool()> &done) {
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+      while (!done() && std::chrono::steady_clock::now() < end)
+        if (console.waitForReadyRead(50))
+          while (console.hasPendingDatagrams()) {
+            const QByteArray d = console.receiveDatagram().data();
+            reader.feed(d.constData(), size_t(d.size()));
+          }
+      return done();
+    };
+    QVERIFY(readFor(3000, [&] { return reader.find(CR_PT_BOOT_UP) != nullptr; }));
+    const auto answered = [&] { return reader.find(CR_PT_MODULE_SETTINGS_BASE + 1) != nullptr; };
+    const QByteArray get = command(6, CR_PT_GET_MODULE_SETTINGS, {1});
+    console.writeDatagram(get.left(get.size() - 1), QHostAddress::LocalHost, quint16(robotPort));
+    console.writeDatagram(get.right(1), QHostAddress::LocalHost, quint16(robotPort));
+    QVERIFY(!readFor(500, answered));
+    // A stray header alone in a datagram does not delay the next datagram's frame.
+    console.writeDatagram(QByteArray::fromHex("232306ff"), QHostAddress::LocalHost, quint16(robotPort));
+    console.writeDatagram(get, QHostAddress::LocalHost, quint16(robotPort));
+    QVERIFY(readFor(2000, answered));
+    QVERIFY(robot.stop());
   }
 
   void acceptsConsolesOverTcpOneAfterAnother() {
