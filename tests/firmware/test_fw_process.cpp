@@ -2,11 +2,14 @@
 // a console that closes and reopens the link, restart with the EEPROM kept), its TCP
 // transport, its command line, and a clean exit on SIGTERM.
 #include <QProcess>
+#include <QNetworkDatagram>
 #include <QTcpSocket>
+#include <QUdpSocket>
 #include <QTemporaryDir>
 #include <QtTest>
 
 #include <chrono>
+#include <functional>
 #include <csignal>
 #include <fcntl.h>
 #include <poll.h>
@@ -204,6 +207,141 @@ class TestFwProcess : public QObject {
     QCOMPARE(third.find(CR_PT_MODULE_SETTINGS_BASE + 9)->payload, QByteArray::fromHex("01010109f40104"));
     ::close(fd);
     QVERIFY(second.stop());
+  }
+
+  // Issue 20: a stray header with a large size byte used to make the robot deaf until
+  // 259 more bytes arrived; the framer's gap timeout frees the command behind it.
+  void answersACommandSoonAfterAStrayHeader() {
+    Robot robot;
+    QVERIFY(robot.start({"--id", "7", "--pty", "--eeprom", dir_.filePath("robot-7-stray.eeprom")}));
+    const int fd = openSlave(robot.pty);
+    QVERIFY(fd >= 0);
+    Reader reader;
+    QVERIFY(readUntil(fd, reader, [&] { return reader.find(CR_PT_BOOT_UP); }));
+    const QByteArray stray = QByteArray::fromHex("232307ff");
+    struct Case {
+      const char *name;
+      QByteArray frame;
+      std::function<bool(const Reader &)> answered;
+    };
+    const auto ackOf = [](uint8_t type) {
+      return [type](const Reader &r) {
+        for (const auto &f : r.frames)
+          if (f.type == CR_PT_ACK && f.payload.size() == 3 && uint8_t(f.payload[0]) == type) return true;
+        return false;
+      };
+    };
+    const Case cases[] = {
+        {"GetModuleSettings", QByteArray::fromHex("23230703fe51015a"),
+         [](const Reader &r) { return r.find(CR_PT_MODULE_SETTINGS_BASE + 1) != nullptr; }},
+        {"Stop (Velocity 0, 0)", command(7, CR_PT_VELOCITY, {0, 0, 0, 0}), ackOf(CR_PT_VELOCITY)},
+    };
+    for (const Case &c : cases) {
+      QTest::qWait(100);  // a quiet link: nothing else would complete the stray frame
+      QCOMPARE(::write(fd, stray.constData(), size_t(stray.size())), ssize_t(stray.size()));
+      QTest::qWait(5);
+      reader.frames.clear();
+      const auto sent = std::chrono::steady_clock::now();
+      QCOMPARE(::write(fd, c.frame.constData(), size_t(c.frame.size())), ssize_t(c.frame.size()));
+      const bool answered = readUntil(
+          fd, reader, [&] { return c.answered(reader); }, 2000);
+      const auto ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
+      QVERIFY2(answered, c.name);
+      // Printed, not asserted: timing on a shared machine; the gap is 40 ms plus a tick.
+      qInfo("%s after a stray header answered in %.1f ms", c.name, ms);
+    }
+    ::close(fd);
+    QVERIFY(robot.stop());
+  }
+
+  // Issue 20: --eeprom pointed at a 4.4 MB database replaced it with a 1 KB image and
+  // created missing directories on the way.
+  void refusesAnEepromFileThatIsNoImage() {
+    const QString database = dir_.filePath("cairn.db");
+    QByteArray content("SQLite format 3", 16);
+    content.resize(4400 * 1024);
+    for (qsizetype i = 16; i < content.size(); ++i) content[i] = char((i * 131) >> 3);
+    {
+      QFile f(database);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      QCOMPARE(f.write(content), content.size());
+    }
+    const QString missing = dir_.filePath("nowhere/robot-3.eeprom");
+    for (const QString &path : {database, missing}) {
+      QProcess p;
+      p.start(robotBinary, {"--id", "3", "--pty", "--eeprom", path});
+      QVERIFY(p.waitForFinished(5000));
+      QCOMPARE(p.exitStatus(), QProcess::NormalExit);
+      QVERIFY(p.exitCode() != 0);
+      const QByteArray message = p.readAllStandardError();
+      QVERIFY2(message.contains(path == database ? database.toLocal8Bit() : dir_.filePath("nowhere").toLocal8Bit()),
+               message.constData());
+      QVERIFY2(message.contains(path == database ? "not a Cairn EEPROM image" : "does not exist"), message.constData());
+      QVERIFY(!p.readAllStandardOutput().contains("PTY"));  // refused before the link opened
+    }
+    QFile f(database);
+    QVERIFY(f.open(QIODevice::ReadOnly));
+    QVERIFY(f.readAll() == content);  // byte-identical
+    QVERIFY(!QFileInfo::exists(dir_.filePath("nowhere")));
+    QVERIFY(!QFile::exists(database + ".tmp"));
+  }
+
+  void keepsACopyOfACorruptEeprom() {
+    const QString eeprom = dir_.filePath("robot-4.eeprom");
+    {
+      Robot robot;
+      QVERIFY(robot.start({"--id", "4", "--pty", "--eeprom", eeprom}));
+      QVERIFY(robot.stop());
+    }
+    QFile f(eeprom);
+    QVERIFY(f.open(QIODevice::ReadWrite));
+    QByteArray image = f.readAll();
+    QCOMPARE(image.size(), 1024);
+    image[30] = char(image[30] ^ 0x5A);
+    f.seek(0);
+    f.write(image);
+    f.close();
+    Robot robot;
+    QVERIFY(robot.start({"--id", "4", "--pty", "--eeprom", eeprom}));
+    QVERIFY(robot.stop());
+    const QByteArray message = robot.process.readAllStandardError();
+    QVERIFY2(message.contains("was corrupt") && message.contains((eeprom + ".corrupt").toLocal8Bit()), message.constData());
+    QFile copy(eeprom + ".corrupt");
+    QVERIFY(copy.open(QIODevice::ReadOnly));
+    QVERIFY(copy.readAll() == image);
+  }
+
+  // Frames never span UDP datagrams: a frame split over two is dropped at the first's
+  // end (it would otherwise be joined, and a stray header would hold back the next one).
+  void framesNeverSpanUdpDatagrams() {
+    QUdpSocket console;
+    QVERIFY(console.bind(QHostAddress::LocalHost, 0));
+    const int robotPort = 20000 + int((QCoreApplication::applicationPid() + 7919) % 20000);
+    Robot robot;
+    QVERIFY(robot.start({"--id", "6", "--udp", "127.0.0.1:" + QString::number(console.localPort()), "--listen",
+                         QString::number(robotPort), "--eeprom", dir_.filePath("robot-6.eeprom")}));
+    Reader reader;
+    const auto readFor = [&](int ms, const std::function<bool()> &done) {
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+      while (!done() && std::chrono::steady_clock::now() < end)
+        if (console.waitForReadyRead(50))
+          while (console.hasPendingDatagrams()) {
+            const QByteArray d = console.receiveDatagram().data();
+            reader.feed(d.constData(), size_t(d.size()));
+          }
+      return done();
+    };
+    QVERIFY(readFor(3000, [&] { return reader.find(CR_PT_BOOT_UP) != nullptr; }));
+    const auto answered = [&] { return reader.find(CR_PT_MODULE_SETTINGS_BASE + 1) != nullptr; };
+    const QByteArray get = command(6, CR_PT_GET_MODULE_SETTINGS, {1});
+    console.writeDatagram(get.left(get.size() - 1), QHostAddress::LocalHost, quint16(robotPort));
+    console.writeDatagram(get.right(1), QHostAddress::LocalHost, quint16(robotPort));
+    QVERIFY(!readFor(500, answered));
+    // A stray header alone in a datagram does not delay the next datagram's frame.
+    console.writeDatagram(QByteArray::fromHex("232306ff"), QHostAddress::LocalHost, quint16(robotPort));
+    console.writeDatagram(get, QHostAddress::LocalHost, quint16(robotPort));
+    QVERIFY(readFor(2000, answered));
+    QVERIFY(robot.stop());
   }
 
   void acceptsConsolesOverTcpOneAfterAnother() {
