@@ -23,10 +23,21 @@ MapResult<OccupancyGrid> automaticGridFromPlan(const cv::Mat &plan, const Automa
     return Result::failure("thresholds: the unknown threshold (" + text::formatNumber(o.unknownPercent) +
                            " %) is above the free threshold (" + text::formatNumber(o.freePercent) + " %)");
 
+  if (!std::isfinite(o.cellWidthCm) || !std::isfinite(o.cellHeightCm) || !std::isfinite(o.cmPerPixel))
+    return Result::failure("cell size and cm per pixel: must be finite numbers");
+
+  // Counted in double before any int conversion: an absurd cell size or scale must give an
+  // error, not 0 columns (an out-of-bounds write below) or an int overflow.
   const double widthCm = plan.cols * o.cmPerPixel, heightCm = plan.rows * o.cmPerPixel;
-  const int cols = static_cast<int>(std::ceil(widthCm / o.cellWidthCm - 1e-9));
-  const int rows = static_cast<int>(std::ceil(heightCm / o.cellHeightCm - 1e-9));
-  if (static_cast<double>(cols) * rows > 4.0e8) return Result::failure("cell size: the grid would have too many cells");
+  const double colsD = std::ceil(widthCm / o.cellWidthCm - 1e-9), rowsD = std::ceil(heightCm / o.cellHeightCm - 1e-9);
+  if (!(colsD >= 1) || !(rowsD >= 1))
+    return Result::failure("cell size: a " + text::formatNumber(o.cellWidthCm) + " x " + text::formatNumber(o.cellHeightCm) +
+                           " cm cell on a " + text::formatNumber(widthCm) + " x " + text::formatNumber(heightCm) +
+                           " cm plan gives no whole cell (check --cell and --cm-per-px)");
+  if (colsD * rowsD > kMaxAutomaticGridCells)
+    return Result::failure("cell size: the grid would have " + text::formatNumber(colsD) + " x " + text::formatNumber(rowsD) +
+                           " cells, more than " + text::formatNumber(kMaxAutomaticGridCells) + " (check --cell and --cm-per-px)");
+  const int cols = static_cast<int>(colsD), rows = static_cast<int>(rowsD);
 
   // Each pixel goes to the cell holding its centre; the column map is computed once.
   std::vector<int> cellCol(static_cast<std::size_t>(plan.cols));

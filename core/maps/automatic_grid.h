@@ -22,7 +22,11 @@ struct AutomaticGridOptions {
   WorldPoint origin;             ///< world position of the plan's bottom-left corner, metres
 };
 
-/// `plan` is CV_8UC1 (see loadPlanImage). Errors name the bad option.
+/// Largest grid automaticGridFromPlan builds (one byte a cell: 400 MB), as the MAPINFO reader.
+inline constexpr double kMaxAutomaticGridCells = 4.0e8;
+
+/// `plan` is CV_8UC1 (see loadPlanImage). Errors name the bad option; a cell size or scale
+/// that gives fewer than 1 × 1 or more than kMaxAutomaticGridCells cells is refused.
 MapResult<OccupancyGrid> automaticGridFromPlan(const cv::Mat &plan, const AutomaticGridOptions &options = {});
 
 }  // namespace cairn::maps

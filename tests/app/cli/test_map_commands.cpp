@@ -80,6 +80,10 @@ class TestMapCommands : public QObject {
     QTest::newRow("bad extension") << "PLAN --cell 20 --free 90 --unknown 40 --out x.txt" << 2;
     QTest::newRow("unknown option") << "PLAN --cell 20 --free 90 --unknown 40 --out x.xml --colour" << 2;
     QTest::newRow("two plans") << "PLAN PLAN --cell 20 --free 90 --unknown 40 --out x.xml" << 2;
+    // Issue 20: these crashed (0 columns, out-of-bounds write); now refused, no file written.
+    QTest::newRow("cell far larger than the plan") << "PLAN --cell 1e12 --free 90 --unknown 40 --out x.xml" << 1;
+    QTest::newRow("scale far too small") << "PLAN --cell 20 --free 90 --unknown 40 --cm-per-px 1e-11 --out x.xml" << 1;
+    QTest::newRow("too many cells") << "PLAN --cell 1e-6 --free 90 --unknown 40 --out x.xml" << 1;
     QTest::newRow("missing plan file") << "nothing.png --cell 20 --free 90 --unknown 40 --out x.xml" << 1;
     QTest::newRow("help") << "--help" << 0;
   }
@@ -87,7 +91,9 @@ class TestMapCommands : public QObject {
     QFETCH(QString, args);
     QFETCH(int, exitCode);
     args.replace("PLAN", plan_).replace("x.xml", path("x.xml")).replace("nothing.png", path("nothing.png"));
+    QFile::remove(path("x.xml"));
     QCOMPARE(cli::runGridFromPlanCommand(words(args)), exitCode);
+    if (exitCode != 0) QVERIFY(!QFile::exists(path("x.xml")));
   }
 
   void linesFromPlan() {

@@ -4,6 +4,8 @@
 
 #include <QtTest>
 
+#include <limits>
+
 using namespace cairn::maps;
 
 namespace {
@@ -111,6 +113,41 @@ class TestAutomaticGrid : public QObject {
     QVERIFY(!automaticGridFromPlan(plan, o).ok());
     QVERIFY(!automaticGridFromPlan(cv::Mat(), {}).ok());
     QVERIFY(!automaticGridFromPlan(cv::Mat(5, 5, CV_8UC3), {}).ok());
+  }
+
+  // Issue 20: a cell a trillion times the plan (or a scale as small) gave 0 columns and an
+  // out-of-bounds write; a tiny cell overflowed int. Each is an error naming the cell size.
+  void absurdCellSizeOrScaleIsAnError_data() {
+    QTest::addColumn<double>("cellCm");
+    QTest::addColumn<double>("cmPerPixel");
+    QTest::newRow("huge cell") << 1e12 << 1.0;
+    QTest::newRow("tiny scale") << 50.0 << 1e-11;
+    QTest::newRow("tiny cell") << 1e-12 << 1.0;
+    QTest::newRow("huge scale") << 50.0 << 1e300;
+    QTest::newRow("infinite cell") << std::numeric_limits<double>::infinity() << 1.0;
+  }
+  void absurdCellSizeOrScaleIsAnError() {
+    QFETCH(double, cellCm);
+    QFETCH(double, cmPerPixel);
+    const cv::Mat plan(40, 60, CV_8UC1, cv::Scalar(255));
+    AutomaticGridOptions o;
+    o.cellWidthCm = o.cellHeightCm = cellCm;
+    o.cmPerPixel = cmPerPixel;
+    const auto g = automaticGridFromPlan(plan, o);
+    QVERIFY(!g.ok());
+    QVERIFY2(g.error().find("cell size") != std::string::npos, g.error().c_str());
+  }
+
+  void cellLargerThanPlanIsOneCell() {
+    // A partial cell counts: a 10 m cell on a 60 × 40 cm plan is one free cell, not zero.
+    const cv::Mat plan(40, 60, CV_8UC1, cv::Scalar(255));
+    AutomaticGridOptions o;
+    o.cellWidthCm = o.cellHeightCm = 1000.0;
+    const auto g = automaticGridFromPlan(plan, o);
+    QVERIFY2(g.ok(), g.error().c_str());
+    QCOMPARE(g->cols(), 1);
+    QCOMPARE(g->rows(), 1);
+    QCOMPARE(g->at(0, 0), F);
   }
 };
 
