@@ -1,5 +1,6 @@
 #include "store/carmen_importer.h"
 
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -210,6 +211,12 @@ QString CarmenImporter::saveNotes(qint64 sessionId, const QJsonObject &params, c
 QString CarmenImporter::importAll(const QString &path, const QString &sessionName, DatasetImport &import) {
   const QFileInfo info(path);
   if (!info.exists()) return QStringLiteral("%1: no such file").arg(path);
+  // zlib reads a file without the gzip magic as plain text: a .gz that is not gzip is damaged.
+  if (path.endsWith(QLatin1String(".gz"), Qt::CaseInsensitive)) {
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) return QStringLiteral("%1: cannot open").arg(path);
+    if (!file.read(2).startsWith("\x1f\x8b")) return QStringLiteral("%1: named .gz but not a gzip file").arg(path);
+  }
   GzLineReader reader(path);
   if (!reader.isOpen()) return QStringLiteral("%1: cannot open").arg(path);
   QString base = info.fileName();
@@ -226,6 +233,16 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
   if (QString error = importLines(reader, path, robot, import, params, lineNo); !error.isEmpty()) return error;
   if (const QString error = reader.error(); !error.isEmpty())
     return QStringLiteral("%1:%2: the file is damaged (%3)").arg(path).arg(lineNo + 1).arg(error);
+  // Anything parses as "lines of unknown kinds": without one ODOM or FLASER it is no log to store.
+  if (import.summary().rows.isEmpty()) {
+    QStringList kinds;
+    for (auto it = import.summary().skipped.cbegin(); it != import.summary().skipped.cend() && kinds.size() < 3; ++it)
+      kinds << QStringLiteral("'%1'").arg(it.key());
+    return QStringLiteral("%1: not a CARMEN log: no ODOM or FLASER line in %2 lines%3")
+        .arg(path)
+        .arg(lineNo)
+        .arg(kinds.isEmpty() ? QString() : QStringLiteral(" (first words seen: %1)").arg(kinds.join(QStringLiteral(", "))));
+  }
   return saveNotes(import.sessionId(), params, info);
 }
 

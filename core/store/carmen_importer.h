@@ -3,7 +3,8 @@
 // plain and gzip files alike). FLASER → laser_scans (angle_min −π/2, angle_step π/n,
 // the CARMEN front-laser convention) and its laser pose → estimated_poses (source
 // carmen_flaser); ODOM → odometry (x, y, θ, tv, rv); PARAM → the session's notes as JSON.
-// Other messages are counted as skipped. All or nothing, like MrclamImporter. ODOM and
+// Other messages are counted as skipped; a file without one ODOM or FLASER line (not a
+// CARMEN log) or a .gz that is not gzip is refused. All or nothing, like MrclamImporter. ODOM and
 // the FLASER ranges are also logged as raw packets of the carmen-robot layout
 // (dataset_import.h), so the session replays at the wire's precision (f32 odometry, mm
 // ranges, 0.01° angles, times to the millisecond); the laser pose is not a robot report.

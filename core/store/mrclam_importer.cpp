@@ -4,10 +4,12 @@
 #include <QFile>
 #include <QFileInfo>
 #include <QHash>
+#include <QRegularExpression>
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QVariant>
 
+#include <algorithm>
 #include <functional>
 
 namespace cairn {
@@ -54,14 +56,31 @@ ImportSummary MrclamImporter::run(const QString &dir, const QString &sessionName
                             [&](DatasetImport &import) { return importAll(dir, sessionName, import); });
 }
 
-// The robots are those with a RobotN_Odometry.dat, numbered from 1 without gaps.
+// The robots are 1..N, N the highest number any RobotN_*.dat names; each must have all
+// three of its files. A missing one is an error naming it rather than a robot (and every
+// robot after it) silently left out.
 QString MrclamImporter::checkFolder(const QDir &dir, const QString &dirPath, int &robotCount) {
   if (!dir.exists()) return QStringLiteral("%1: no such folder").arg(dirPath);
-  for (const char *name : {"Barcodes.dat", "Landmark_Groundtruth.dat", "Robot1_Odometry.dat"})
+  for (const char *name : {"Barcodes.dat", "Landmark_Groundtruth.dat"})
     if (!dir.exists(QLatin1String(name)))
       return QStringLiteral("%1 is not a MRCLAM dataset folder: %2 is missing").arg(dirPath, QLatin1String(name));
+  static const QRegularExpression robotFile(QStringLiteral("^Robot([0-9]+)_(Odometry|Measurement|Groundtruth)\\.dat$"));
   robotCount = 0;
-  while (dir.exists(QStringLiteral("Robot%1_Odometry.dat").arg(robotCount + 1))) ++robotCount;
+  for (const QString &file : dir.entryList(QDir::Files)) {
+    const QRegularExpressionMatch m = robotFile.match(file);
+    if (m.hasMatch()) robotCount = std::max(robotCount, std::min(m.captured(1).toInt(), 1000));
+  }
+  if (robotCount == 0) return QStringLiteral("%1 is not a MRCLAM dataset folder: Robot1_Odometry.dat is missing").arg(dirPath);
+  for (int n = 1; n <= robotCount; ++n)
+    for (const char *kind : {"Odometry", "Measurement", "Groundtruth"}) {
+      const QString name = QStringLiteral("Robot%1_%2.dat").arg(n).arg(QLatin1String(kind));
+      if (!dir.exists(name))
+        return QStringLiteral(
+                   "%1: %2 is missing (the folder has files of robots 1 to %3; each needs its Odometry, "
+                   "Measurement and Groundtruth)")
+            .arg(dirPath, name)
+            .arg(robotCount);
+    }
   return {};
 }
 
@@ -119,7 +138,7 @@ QString MrclamImporter::importLandmarks(const QDir &dir, DatasetImport &import) 
   });
 }
 
-// Robot n's odometry, then its measurements and ground truth where the dataset has them.
+// Robot n's odometry, measurements and ground truth (checkFolder saw all three).
 QString MrclamImporter::importRobotLogs(const QDir &dir, int n, const DatasetRobot &robot,
                                         const QHash<qint64, qint64> &subjectOfBarcode, DatasetImport &import) {
   const qint64 sessionId = import.sessionId();
@@ -138,44 +157,40 @@ QString MrclamImporter::importRobotLogs(const QDir &dir, int n, const DatasetRob
   });
   if (!error.isEmpty()) return error;
   const QString measurements = dir.filePath(QStringLiteral("Robot%1_Measurement.dat").arg(n));
-  if (QFile::exists(measurements)) {
-    error = readTable(measurements, 4, [&](const double *v) -> QString {
-      RangeBearingRow r;
-      r.stamp = {sessionId, robot.id, camera, v[0]};
-      r.barcode = static_cast<qint64>(v[1]);
-      r.subject = subjectOfBarcode.value(r.barcode, 0);
-      r.rangeM = v[2];
-      r.bearingRad = v[3];
-      import.span(v[0]);
-      batch.rangeBearing.push_back(r);
-      import.counted(QStringLiteral("range_bearing"));
-      if (QString e = import.logReport(robot, "RangeBearingData",
-                                       {{"barcode", {double(r.barcode)}},
-                                        {"subject", {double(r.subject)}},
-                                        {"range", {r.rangeM}},
-                                        {"bearing", {r.bearingRad}}},
-                                       v[0]);
-          !e.isEmpty())
-        return e;
-      return import.flushIfFull();
-    });
-    if (!error.isEmpty()) return error;
-  }
+  error = readTable(measurements, 4, [&](const double *v) -> QString {
+    RangeBearingRow r;
+    r.stamp = {sessionId, robot.id, camera, v[0]};
+    r.barcode = static_cast<qint64>(v[1]);
+    r.subject = subjectOfBarcode.value(r.barcode, 0);
+    r.rangeM = v[2];
+    r.bearingRad = v[3];
+    import.span(v[0]);
+    batch.rangeBearing.push_back(r);
+    import.counted(QStringLiteral("range_bearing"));
+    if (QString e = import.logReport(robot, "RangeBearingData",
+                                     {{"barcode", {double(r.barcode)}},
+                                      {"subject", {double(r.subject)}},
+                                      {"range", {r.rangeM}},
+                                      {"bearing", {r.bearingRad}}},
+                                     v[0]);
+        !e.isEmpty())
+      return e;
+    return import.flushIfFull();
+  });
+  if (!error.isEmpty()) return error;
   const QString truth = dir.filePath(QStringLiteral("Robot%1_Groundtruth.dat").arg(n));
-  if (QFile::exists(truth)) {
-    error = readTable(truth, 4, [&](const double *v) -> QString {
-      PoseRow r;
-      r.stamp = {sessionId, robot.id, 0, v[0]};
-      r.x = v[1];
-      r.y = v[2];
-      r.theta = v[3];
-      r.source = QStringLiteral("mrclam_groundtruth");
-      import.span(v[0]);
-      batch.referencePoses.push_back(std::move(r));
-      import.counted(QStringLiteral("reference_poses"));
-      return import.flushIfFull();
-    });
-  }
+  error = readTable(truth, 4, [&](const double *v) -> QString {
+    PoseRow r;
+    r.stamp = {sessionId, robot.id, 0, v[0]};
+    r.x = v[1];
+    r.y = v[2];
+    r.theta = v[3];
+    r.source = QStringLiteral("mrclam_groundtruth");
+    import.span(v[0]);
+    batch.referencePoses.push_back(std::move(r));
+    import.counted(QStringLiteral("reference_poses"));
+    return import.flushIfFull();
+  });
   return error;
 }
 

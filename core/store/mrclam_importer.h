@@ -2,7 +2,8 @@
 // `cairn import mrclam DIR`: the UTIAS Multi-Robot Cooperative Localization and Mapping
 // dataset (formats in its file headers) as one session: odometry (v, ω), range-bearing
 // measurements by barcode, robot ground truth as reference poses, landmark ground
-// truth, barcodes. All or nothing: one transaction, rolled back on the first bad line.
+// truth, barcodes. All or nothing: one transaction, rolled back on the first bad line or
+// missing file (robots 1..N, N the highest RobotN_*.dat, each with its three files).
 // Odometry and range-bearing reports are also logged as raw packets of the mrclam-robot
 // layout (dataset_import.h), so the session replays.
 // Thread affinity: the thread of its connection.

@@ -110,6 +110,44 @@ class TestStoreImport : public QObject {
     QVERIFY(MrclamImporter(c).run(tmp_.path()).error.contains(QLatin1String("is not a MRCLAM dataset folder")));
   }
 
+  // Issue 20: with Robot4_Odometry.dat missing robots 1-3 were imported and robot 5, complete
+  // on disk, was left out without a word. Now the missing file is named and nothing is stored.
+  void mrclamMissingRobotFileIsNamedAndNothingIsStored_data() {
+    QTest::addColumn<QString>("removed");
+    QTest::newRow("odometry of a middle robot") << QStringLiteral("Robot2_Odometry.dat");
+    QTest::newRow("measurements of a middle robot") << QStringLiteral("Robot2_Measurement.dat");
+    QTest::newRow("ground truth of the last robot") << QStringLiteral("Robot3_Groundtruth.dat");
+    QTest::newRow("odometry of the first robot") << QStringLiteral("Robot1_Odometry.dat");
+  }
+  void mrclamMissingRobotFileIsNamedAndNothingIsStored() {
+    QFETCH(QString, removed);
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam-gap"));
+    writeMrclam(dir);
+    for (const char *kind : {"Odometry", "Measurement", "Groundtruth"})  // a third robot, complete
+      QVERIFY(QFile::copy(dir + QStringLiteral("/Robot2_%1.dat").arg(QLatin1String(kind)),
+                          dir + QStringLiteral("/Robot3_%1.dat").arg(QLatin1String(kind))));
+    {
+      StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("all.db"))));
+      QCOMPARE(Schema::openAndMigrate(c), QString());
+      const ImportSummary s = MrclamImporter(c).run(dir);
+      QVERIFY2(s.ok(), qPrintable(s.error));
+      QCOMPARE(countRows(c, QStringLiteral("robots")), 3);
+    }
+    QVERIFY(QFile::remove(dir + QLatin1Char('/') + removed));
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("gap.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(removed + QLatin1String(" is missing")), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
+    QCOMPARE(
+        cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp.filePath(QStringLiteral("gap.db"))}),
+        1);
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+  }
+
   void carmenImportStoresScansPosesAndOdometry() {
     const QString path = tmp_.filePath(QStringLiteral("small.log"));
     writeFile(path, carmenLog());
@@ -161,6 +199,44 @@ class TestStoreImport : public QObject {
     s = CarmenImporter(c).run(gz);
     QVERIFY2(!s.ok() && s.error.contains(QLatin1String("cut.log.gz:")), qPrintable(s.error));
     QCOMPARE(countRows(c, QStringLiteral("laser_scans")), 0);
+  }
+
+  // Issue 20: /etc/passwd, an empty file or random bytes named .gz were imported as an empty
+  // session with exit 0. Each is refused, the file named, nothing stored.
+  void carmenNotALogIsRefused_data() {
+    QTest::addColumn<QString>("name");
+    QTest::addColumn<QByteArray>("content");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("passwd") << QStringLiteral("passwd") << QByteArray("root:x:0:0:root:/root:/bin/bash\nbin:x:1:1::/:/bin/sh\n")
+                            << QStringLiteral("not a CARMEN log");
+    QTest::newRow("empty") << QStringLiteral("empty.log") << QByteArray() << QStringLiteral("not a CARMEN log");
+    QTest::newRow("only comments and params")
+        << QStringLiteral("params.log") << QByteArray("# CARMEN Logfile\nPARAM a 1 nohost 0\nNEFF 3\n")
+        << QStringLiteral("not a CARMEN log");
+    QByteArray noise;
+    for (int i = 0; i < 4096; ++i) noise += char((i * 7919 + 13) % 251);
+    QTest::newRow("random bytes named .gz") << QStringLiteral("noise.log.gz") << noise << QStringLiteral("not a gzip file");
+    QTest::newRow("random bytes") << QStringLiteral("noise.log") << noise << QStringLiteral("not a CARMEN log");
+  }
+  void carmenNotALogIsRefused() {
+    QFETCH(QString, name);
+    QFETCH(QByteArray, content);
+    QFETCH(QString, message);
+    QTemporaryDir tmp;
+    const QString path = tmp.filePath(name), db = tmp.filePath(QStringLiteral("c.db"));
+    writeFile(path, content);
+    {
+      StoreConnection c(StoreSettings::sqliteFile(db));
+      QCOMPARE(Schema::openAndMigrate(c), QString());
+      const ImportSummary s = CarmenImporter(c).run(path);
+      QVERIFY(!s.ok());
+      QVERIFY2(s.error.contains(path) && s.error.contains(message), qPrintable(s.error));
+      QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    }
+    QCOMPARE(cli::runImportCommand({QStringLiteral("carmen"), path, QStringLiteral("--db"), db}), 1);
+    StoreConnection c(StoreSettings::sqliteFile(db));
+    QCOMPARE(c.open(), QString());
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
   }
 
   void subcommandsImportExportAndCheck() {
