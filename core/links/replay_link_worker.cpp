@@ -14,6 +14,9 @@ constexpr int kMaxBatchPackets = 256;  // packets per packetsReceived batch
 // Batches the owner may have queued and not handled yet before the replay waits: at
 // "as fast as possible" this is what keeps a whole session out of the event queue.
 constexpr int kMaxBatchesInFlight = 4;
+// A silence longer than this (session time) is skipped rather than waited out: a stray row
+// years before the rest must not stall the replay.
+constexpr double kMaxSilenceS = 60.0;
 }  // namespace
 
 ReplayLinkWorker::ReplayLinkWorker(LinkSettings settings)
@@ -140,6 +143,12 @@ void ReplayLinkWorker::pump() {
     return;
   }
   const RecordedFrame &next = buffer_.front();
+  if (next.timeOk && next.timeS - first - lastSentS_ > kMaxSilenceS) {
+    anchorS_ = next.timeS - first;  // on to the next packet now, the clock from there
+    clock_.restart();
+    schedule(0);
+    return;
+  }
   const double dueS = next.timeOk ? next.timeS - first - clockPosition() : 0.0;
   schedule(static_cast<int>(std::ceil(dueS / speed_ * 1000.0)));
 }

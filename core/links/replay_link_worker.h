@@ -4,7 +4,8 @@
 // through the link's framer with the original spacing divided by the speed (0: as fast
 // as the owner takes them). Each packet keeps the time it was recorded at, so the
 // coordinator decodes the same reports with the same times as in the live session.
-// A row that is not one whole frame, or has no usable time, is counted and skipped.
+// A row that is not one whole frame, or has no usable time (not a number, beyond ±1e10 s),
+// is counted and skipped; a silence of more than a minute of session time is skipped.
 // Commands sent to a replayed robot go nowhere. Thread affinity: the link's thread.
 
 #include "links/link_worker.h"

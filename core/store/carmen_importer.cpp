@@ -68,6 +68,9 @@ struct LogLine {
   DatasetRobot &robot;
   qint64 laserSensor, odometrySensor;
   std::vector<double> &numbers;  ///< the parsed fields, reused from line to line
+  // FLASER times must be in order. ODOM times need only be plausible: the "corrected" logs
+  // (Intel, ACES, …) carry ODOM records stamped 0 or out of order among the scans.
+  TimeOrder &laserTimes, &odometryTimes;
   /// "FILE:LINE", built only for a message.
   QString where() const { return QStringLiteral("%1:%2").arg(path).arg(lineNo); }
   QString notANumber(const QList<QByteArray> &parts, qsizetype bad) const {
@@ -97,6 +100,7 @@ QString importFlaser(const LogLine &line, const QList<QByteArray> &parts) {
         .arg(parts.size());
   if (!parseNumbers(parts, 2, n + 7, &numbers, &bad)) return line.notANumber(parts, bad);
   const double t = numbers[static_cast<std::size_t>(n + 6)];
+  if (QString error = line.laserTimes.check(t); !error.isEmpty()) return QStringLiteral("%1: %2").arg(line.where(), error);
   LaserScanRow scan;
   scan.stamp = {sessionId, robot.id, line.laserSensor, t};
   scan.angleMin = -std::numbers::pi / 2;
@@ -127,6 +131,8 @@ QString importOdom(const LogLine &line, const QList<QByteArray> &parts) {
   qsizetype bad = 0;
   if (parts.size() != 10) return QStringLiteral("%1: ODOM needs 10 fields, found %2").arg(line.where()).arg(parts.size());
   if (!parseNumbers(parts, 1, 7, &numbers, &bad)) return line.notANumber(parts, bad);
+  if (QString error = line.odometryTimes.check(numbers[6]); !error.isEmpty())
+    return QStringLiteral("%1: %2").arg(line.where(), error);
   OdometryRow r;
   r.stamp = {import.sessionId(), line.robot.id, line.odometrySensor, numbers[6]};
   r.x = numbers[0];
@@ -170,8 +176,10 @@ QString addCarmenRobot(const QString &base, DatasetImport &import, DatasetRobot 
 QString importLines(GzLineReader &reader, const QString &path, DatasetRobot &robot, DatasetImport &import, QJsonObject &params,
                     qint64 &lineNo) {
   std::vector<double> numbers;
-  LogLine current{path,   0, import, robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")),
-                  numbers};
+  TimeOrder laserTimes, odometryTimes(false);
+  LogLine current{
+      path,    0,          import,       robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")),
+      numbers, laserTimes, odometryTimes};
   QByteArray line;
   while (reader.next(&line)) {
     current.lineNo = ++lineNo;

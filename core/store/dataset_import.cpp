@@ -19,6 +19,27 @@ constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 }  // namespace
 
+QString TimeOrder::check(double timeS) {
+  if (!std::isfinite(timeS)) return QStringLiteral("time %1 is not a finite number").arg(timeS);
+  if (std::abs(timeS) >= kMaxPlausibleTimeS)
+    return QStringLiteral("time %1 s is not a plausible time (beyond %2 s)").arg(timeS).arg(kMaxPlausibleTimeS);
+  if (ordered_ && any_) {
+    if (timeS < last_ - kOutOfOrderToleranceS)
+      return QStringLiteral("time %1 is %2 s before the previous line's %3 (out of order)")
+          .arg(timeS, 0, 'f', 3)
+          .arg(last_ - timeS, 0, 'f', 3)
+          .arg(last_, 0, 'f', 3);
+    if (timeS > last_ + kMaxGapS)
+      return QStringLiteral("time %1 is %2 s after the previous line's %3 (more than a day: one of the two is wrong)")
+          .arg(timeS, 0, 'f', 3)
+          .arg(timeS - last_, 0, 'f', 3)
+          .arg(last_, 0, 'f', 3);
+  }
+  if (!any_ || timeS > last_) last_ = timeS;
+  any_ = true;
+  return {};
+}
+
 ProtocolLayoutPtr datasetLayout(const QString &name) {
   // Loaded once each; the shipped files are checked by test_dataset_replay.
   static QMutex mutex;

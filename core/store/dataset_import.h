@@ -49,6 +49,27 @@ struct DatasetRobot {
   qint64 sensor(const QString &type) const { return sensors.value(type); }
 };
 
+/// The times of one stream of records (a MRCLAM file, CARMEN's FLASER lines), checked line
+/// by line: a time that is not finite or not plausible (|t| ≥ kMaxPlausibleTimeS, after
+/// the year 2286) is a bad line; with `ordered`, so is one more than kOutOfOrderToleranceS
+/// before the previous, or more than kMaxGapS after it (one stray line such as "1.0"
+/// among 2009 times would otherwise make a session of 39 years that replays as a stall).
+class TimeOrder {
+ public:
+  static constexpr double kMaxPlausibleTimeS = 1e10;
+  static constexpr double kOutOfOrderToleranceS = 2.0;
+  static constexpr double kMaxGapS = 86400.0;
+
+  explicit TimeOrder(bool ordered = true) : ordered_(ordered) {}
+  /// An error message without the line's location (the caller adds FILE:LINE), or nothing.
+  QString check(double timeS);
+
+ private:
+  bool ordered_;
+  bool any_ = false;
+  double last_ = 0;
+};
+
 class DatasetImport {
  public:
   /// Runs `body` and then finish() in one transaction; on the first error everything is

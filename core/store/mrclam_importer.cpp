@@ -18,7 +18,9 @@ namespace {
 
 // Reads a MRCLAM table: '#' comment lines, then rows of `columns` numbers separated by
 // whitespace. Calls `row` for each; stops with "FILE:LINE: …" at the first bad line.
-QString readTable(const QString &path, int columns, const std::function<QString(const double *)> &row) {
+// `timed`: the first column is a time, checked by TimeOrder (finite, plausible, in order).
+QString readTable(const QString &path, int columns, const std::function<QString(const double *)> &row, bool timed = true) {
+  TimeOrder times;
   QFile file(path);
   if (!file.open(QIODevice::ReadOnly | QIODevice::Text))
     return QStringLiteral("%1: cannot open: %2").arg(path, file.errorString());
@@ -43,6 +45,9 @@ QString readTable(const QString &path, int columns, const std::function<QString(
       if (!ok)
         return QStringLiteral("%1:%2: '%3' is not a number").arg(path).arg(lineNo).arg(QString::fromUtf8(parts[i].left(40)));
     }
+    if (timed)
+      if (QString error = times.check(values[0]); !error.isEmpty())
+        return QStringLiteral("%1:%2: %3").arg(path).arg(lineNo).arg(error);
     if (QString error = row(values); !error.isEmpty()) return QStringLiteral("%1:%2: %3").arg(path).arg(lineNo).arg(error);
   }
   if (file.error() != QFileDevice::NoError) return QStringLiteral("%1: read error: %2").arg(path, file.errorString());
@@ -109,18 +114,21 @@ QString MrclamImporter::importBarcodes(const QDir &dir, const QHash<int, Dataset
   const qint64 sessionId = import.sessionId();
   QSqlQuery barcodeInsert(connection_.database());
   barcodeInsert.prepare(QStringLiteral("INSERT INTO barcodes (session_id, subject, barcode, robot_id) VALUES (?, ?, ?, ?)"));
-  return readTable(dir.filePath(QStringLiteral("Barcodes.dat")), 2, [&](const double *v) -> QString {
-    const auto subject = static_cast<qint64>(v[0]), barcode = static_cast<qint64>(v[1]);
-    subjectOfBarcode.insert(barcode, subject);
-    barcodeInsert.bindValue(0, sessionId);
-    barcodeInsert.bindValue(1, subject);
-    barcodeInsert.bindValue(2, barcode);
-    barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].id)
-                                                                          : QVariant(QMetaType(QMetaType::LongLong)));
-    if (!barcodeInsert.exec()) return barcodeInsert.lastError().text();
-    import.counted(QStringLiteral("barcodes"));
-    return {};
-  });
+  return readTable(
+      dir.filePath(QStringLiteral("Barcodes.dat")), 2,
+      [&](const double *v) -> QString {
+        const auto subject = static_cast<qint64>(v[0]), barcode = static_cast<qint64>(v[1]);
+        subjectOfBarcode.insert(barcode, subject);
+        barcodeInsert.bindValue(0, sessionId);
+        barcodeInsert.bindValue(1, subject);
+        barcodeInsert.bindValue(2, barcode);
+        barcodeInsert.bindValue(3, robots.contains(static_cast<int>(subject)) ? QVariant(robots[static_cast<int>(subject)].id)
+                                                                              : QVariant(QMetaType(QMetaType::LongLong)));
+        if (!barcodeInsert.exec()) return barcodeInsert.lastError().text();
+        import.counted(QStringLiteral("barcodes"));
+        return {};
+      },
+      false);
 }
 
 QString MrclamImporter::importLandmarks(const QDir &dir, DatasetImport &import) {
@@ -128,14 +136,17 @@ QString MrclamImporter::importLandmarks(const QDir &dir, DatasetImport &import) 
   QSqlQuery landmarkInsert(connection_.database());
   landmarkInsert.prepare(
       QStringLiteral("INSERT INTO reference_landmarks (session_id, subject, x, y, x_std, y_std) VALUES (?, ?, ?, ?, ?, ?)"));
-  return readTable(dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5, [&](const double *v) -> QString {
-    landmarkInsert.bindValue(0, sessionId);
-    landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
-    for (int i = 1; i < 5; ++i) landmarkInsert.bindValue(i + 1, v[i]);
-    if (!landmarkInsert.exec()) return landmarkInsert.lastError().text();
-    import.counted(QStringLiteral("reference_landmarks"));
-    return {};
-  });
+  return readTable(
+      dir.filePath(QStringLiteral("Landmark_Groundtruth.dat")), 5,
+      [&](const double *v) -> QString {
+        landmarkInsert.bindValue(0, sessionId);
+        landmarkInsert.bindValue(1, static_cast<qint64>(v[0]));
+        for (int i = 1; i < 5; ++i) landmarkInsert.bindValue(i + 1, v[i]);
+        if (!landmarkInsert.exec()) return landmarkInsert.lastError().text();
+        import.counted(QStringLiteral("reference_landmarks"));
+        return {};
+      },
+      false);
 }
 
 // Robot n's odometry, measurements and ground truth (checkFolder saw all three).

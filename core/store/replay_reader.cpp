@@ -66,9 +66,15 @@ QString ReplayReader::listSessions(const StoreSettings &settings, std::vector<Re
   const QString error = [&]() -> QString {
     QSqlQuery q(c.database());
     q.setForwardOnly(true);
-    if (!q.exec(QStringLiteral("SELECT s.id, s.name, s.source, s.started_at_s, COUNT(r.id), MIN(r.time_s), MAX(r.time_s) "
+    // The span counts plausible times only: one row at ±1e300 must not make the session
+    // (and the replay's progress) 1e300 s long. The comparisons also leave out text times.
+    const QString plausible = QStringLiteral("CASE WHEN r.time_s > %1 AND r.time_s < %2 THEN r.time_s END")
+                                  .arg(-kMaxPlausibleReplayTimeS, 0, 'g', 17)
+                                  .arg(kMaxPlausibleReplayTimeS, 0, 'g', 17);
+    if (!q.exec(QStringLiteral("SELECT s.id, s.name, s.source, s.started_at_s, COUNT(r.id), MIN(%1), MAX(%1) "
                                "FROM sessions s JOIN raw_packets r ON r.session_id = s.id AND r.direction = 'in' "
-                               "GROUP BY s.id, s.name, s.source, s.started_at_s ORDER BY s.id")))
+                               "GROUP BY s.id, s.name, s.source, s.started_at_s ORDER BY s.id")
+                    .arg(plausible)))
       return QStringLiteral("%1: cannot list the recorded sessions: %2").arg(settings.describe(), q.lastError().text());
     while (q.next()) {
       RecordedSession s;
@@ -191,7 +197,9 @@ QString ReplayReader::next(int maxRows, std::vector<RecordedFrame> *rows) {
   if (fromStart_) {
     q.prepare(select + QStringLiteral("time_s >= ? ORDER BY time_s, id LIMIT ?"));
     q.addBindValue(session_.id);
-    q.addBindValue(seekS_);
+    // From the session's start: also the rows before its first plausible time (-1e300),
+    // so they are read and counted as damaged rather than silently left out.
+    q.addBindValue(seekS_ <= session_.firstS ? -std::numeric_limits<double>::max() / 2 : seekS_);
   } else {
     q.prepare(select + QStringLiteral("(time_s > ? OR (time_s = ? AND id > ?)) ORDER BY time_s, id LIMIT ?"));
     q.addBindValue(session_.id);
@@ -211,6 +219,7 @@ QString ReplayReader::next(int maxRows, std::vector<RecordedFrame> *rows) {
     f.id = q.value(0).toLongLong();
     const QVariant time = q.value(1);
     f.timeS = number(time, &f.timeOk);
+    if (f.timeOk && !(std::abs(f.timeS) < kMaxPlausibleReplayTimeS)) f.timeOk = false;  // ±1e300, inf
     f.frame = q.value(2).toByteArray();
     cursorTime_ = time;
     cursorId_ = f.id;

@@ -25,12 +25,17 @@ struct RecordedSession {
   QString source;         ///< "live", "mrclam", …
   double startedAtS = 0;  ///< when the session began (seconds since the epoch)
   qint64 packets = 0;     ///< incoming raw packets, the ones a replay sends
-  double firstS = 0;      ///< time of the first and last of them
+  double firstS = 0;      ///< time of the first and last of them with a plausible time
   double lastS = 0;
   double durationS() const { return packets > 0 ? lastS - firstS : 0.0; }
 };
 
-/// One stored frame. `timeOk` false: the row's time is not a number (a damaged row).
+/// A raw packet time beyond ± this (the year 2286) is a damaged row: the replay skips it
+/// and the session's span leaves it out.
+inline constexpr double kMaxPlausibleReplayTimeS = 1e10;
+
+/// One stored frame. `timeOk` false: the row's time is not a number or not plausible
+/// (|t| ≥ kMaxPlausibleReplayTimeS): a damaged row.
 struct RecordedFrame {
   qint64 id = 0;
   double timeS = 0;

@@ -341,6 +341,44 @@ class TestReplayLink : public test::DatabaseTest {
     }
   }
 
+  // Issue 20: a row stamped 1.0 among 2023 times stalled a 4x replay after one packet, and
+  // rows at ±1e300 made the session 1e300 s long. Absurd times are damaged rows now, and a
+  // silence of years is skipped.
+  void absurdAndStrayTimesNeitherStallNorStretchTheReplay() {
+    const int count = 60;
+    const qint64 id = recordSynthetic(count, 10);
+    QVERIFY(id);
+    {
+      StoreConnection c(db_->settings());
+      QCOMPARE(c.open(), QString());
+      QSqlQuery rows(c.database());
+      QVERIFY(rows.exec(QStringLiteral("SELECT id FROM raw_packets ORDER BY time_s, id")));
+      QList<qint64> all;
+      while (rows.next()) all.append(rows.value(0).toLongLong());
+      QCOMPARE(all.size(), count);
+      auto setTime = [&](int index, double t) {
+        QSqlQuery u(c.database());
+        u.prepare(QStringLiteral("UPDATE raw_packets SET time_s = ? WHERE id = ?"));
+        u.addBindValue(t);
+        u.addBindValue(all[index]);
+        QVERIFY2(u.exec(), qPrintable(u.lastError().text()));
+      };
+      setTime(10, 1e300);
+      setTime(20, -1e300);
+      setTime(30, 1.0);  // 1970, a stray row: played first, then on to the others at once
+    }
+    std::vector<RecordedSession> sessions;
+    QCOMPARE(ReplayReader::listSessions(db_->settings(), &sessions), QString());
+    QCOMPARE(sessions.size(), std::size_t{1});
+    QVERIFY2(sessions[0].lastS < 2e9 && sessions[0].firstS == 1.0, qPrintable(QString::number(sessions[0].lastS)));
+    Replay replay(QStringLiteral("replay:%1#%2@4x").arg(replayDatabaseUri(db_->settings())).arg(id));
+    QVERIFY2(replay.link, qPrintable(replay.error));
+    QTRY_VERIFY_WITH_TIMEOUT(replay.ended, 10000);
+    QCOMPARE(replay.link->replayProgress().corruptRows, quint64(2));
+    QCOMPARE(replay.reports.size(), count - 2);
+    QVERIFY2(replay.endWallMs < 5000, qPrintable(QString::number(replay.endWallMs)));
+  }
+
   void missingDatabaseOrSessionLosesTheLinkWithTheReason() {
     {
       Replay replay(QStringLiteral("replay:%1/nothing-here.db").arg(QDir::tempPath()));

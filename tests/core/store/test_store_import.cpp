@@ -148,6 +148,62 @@ class TestStoreImport : public QObject {
     QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
   }
 
+  // Issue 20: one odometry line stamped 1.0 made a session from 1970 to 2009 whose replay
+  // stalled. Times that are not finite, absurd or far out of order are bad lines now.
+  void mrclamBadTimeIsNamedAndNothingIsStored_data() {
+    QTest::addColumn<QByteArray>("odometry");
+    QTest::addColumn<QString>("message");
+    const QByteArray ok = "1248444187.156 \t 0.086 \t -0.398\n";
+    QTest::newRow("out of order") << ok + "1.0 \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time 1.000 is");
+    QTest::newRow("first line far before the rest")
+        << QByteArray("1.0 \t 0.1 \t 0\n") + ok << QStringLiteral("Robot2_Odometry.dat:4: time 1248444187.156 is");
+    QTest::newRow("nan") << ok + "nan \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time nan is not a finite");
+    QTest::newRow("inf") << ok + "inf \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time inf is not a finite");
+    QTest::newRow("1e300") << ok + "1e300 \t 0.1 \t 0\n"
+                           << QStringLiteral("Robot2_Odometry.dat:4: time 1e+300 s is not a plausible");
+    QTest::newRow("-1e300") << "-1e300 \t 0.1 \t 0\n" + ok
+                            << QStringLiteral("Robot2_Odometry.dat:3: time -1e+300 s is not a plausible");
+  }
+  void mrclamBadTimeIsNamedAndNothingIsStored() {
+    QFETCH(QByteArray, odometry);
+    QFETCH(QString, message);
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam-time"));
+    writeMrclam(dir);
+    writeFile(dir + "/Robot2_Odometry.dat", QByteArray(kHeader) + odometry);
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("t.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(message), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("raw_packets")), 0);
+  }
+
+  void carmenBadTimeIsNamedAndNothingIsStored() {
+    QTemporaryDir tmp;
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("t.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QByteArray ranges;
+    for (int i = 0; i < 180; ++i) ranges += "1.5 ";
+    auto flaser = [&](const char *t) { return "FLASER 180 " + ranges + "0.6 -0.03 -0.35 0.6 -0.03 -0.35 " + t + " pippo 5\n"; };
+    // A scan far before the previous one: named; ODOM stamped 0 among the scans (as in the
+    // shared "corrected" logs) is accepted, an ODOM stamped 1e300 is not.
+    const QString scans = tmp.filePath(QStringLiteral("scans.log"));
+    writeFile(scans, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\n" + flaser("1001") + flaser("10"));
+    ImportSummary s = CarmenImporter(c).run(scans);
+    QVERIFY2(!s.ok() && s.error.contains(QLatin1String("scans.log:4: time 10.000 is 991.000 s before")), qPrintable(s.error));
+    const QString odom = tmp.filePath(QStringLiteral("odom.log"));
+    writeFile(odom, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\nODOM 0 0 0 0 0 0 1e300 pippo 0\n");
+    s = CarmenImporter(c).run(odom);
+    QVERIFY2(!s.ok() && s.error.contains(QLatin1String("odom.log:3: time 1e+300 s is not a plausible")), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    writeFile(odom, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\n" + flaser("1001"));
+    s = CarmenImporter(c).run(odom);
+    QVERIFY2(s.ok(), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 1);
+  }
+
   void carmenImportStoresScansPosesAndOdometry() {
     const QString path = tmp_.filePath(QStringLiteral("small.log"));
     writeFile(path, carmenLog());
