@@ -3,6 +3,7 @@
 #include "store/sensor_tables.h"
 
 #include <QDateTime>
+#include <QRegularExpression>
 #include <QSqlError>
 #include <QSqlQuery>
 #include <QVariant>
@@ -125,6 +126,19 @@ QStringList Schema::tables() {
 
 QStringList Schema::reportTables() { return sensor_tables::reportTableNames(); }
 
+QStringList Schema::tablesOf(int version) {
+  static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
+  QStringList list;
+  if (version <= 0) return list;
+  list << QStringLiteral("schema_version");
+  for (const Migration &m : migrations()) {
+    if (m.version > version) break;
+    for (const QString &statement : m.statements)
+      if (const QRegularExpressionMatch table = create.match(statement); table.hasMatch()) list << table.captured(1);
+  }
+  return list;
+}
+
 QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
   SchemaState found;
   found.tables = existingTables(connection);
@@ -152,6 +166,20 @@ QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
         .arg(where)
         .arg(found.version)
         .arg(latestVersion());
+  // A schema_version table alone does not make a Cairn database: one whose version's first
+  // tables (robots, sessions, …) are all missing is someone else's.
+  if (found.version > 0) {
+    QStringList missing;
+    for (const QString &table : tablesOf(1))
+      if (!found.tables.contains(table)) missing << table;
+    if (missing.size() == tablesOf(1).size() - 1)
+      return QStringLiteral(
+                 "%1 is not a Cairn database: it has a schema_version table (version %2) but none of the "
+                 "schema's tables (%3); nothing was written — choose another file or database")
+          .arg(where)
+          .arg(found.version)
+          .arg(missing.join(QStringLiteral(", ")));
+  }
   if (state) *state = found;
   return {};
 }

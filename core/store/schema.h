@@ -34,9 +34,13 @@ class Schema {
   /// Tables whose rows are sensor reports: session_id, robot_id, sensor_id, time_s first
   /// (sensor_tables.h; generic_reports has those columns too but is not listed here).
   static QStringList reportTables();
+  /// The tables a database at schema `version` has (schema_version and every table its
+  /// migrations up to `version` create); none for 0.
+  static QStringList tablesOf(int version);
 
   /// Reads the version. Fails with a message when the database is foreign (tables but
-  /// no schema_version) or newer than latestVersion().
+  /// no schema_version, or a schema_version but none of the schema's tables) or newer
+  /// than latestVersion().
   static QString inspect(StoreConnection &connection, SchemaState *state);
   /// Brings the database to `targetVersion` (default: the latest). Writes nothing when
   /// inspect() fails.

@@ -131,8 +131,9 @@ StoreCheckReport StoreCheck::run(StoreConnection &connection) {
         report.problems << QStringLiteral("table %1 row %2 refers to a missing row of %3")
                                .arg(fk.value(0).toString(), fk.value(1).toString(), fk.value(2).toString());
   }
-  // A table of this version's schema that is missing means someone edited the database by hand.
-  const QStringList expected = state.version == report.latestVersion ? Schema::tables() : QStringList{};
+  // A table of this version's schema that is missing means someone edited the database by
+  // hand, or it is not Cairn's: a schema_version table alone is not "integrity ok".
+  const QStringList expected = Schema::tablesOf(state.version);
   for (const QString &table : Schema::tables()) {
     if (!state.tables.contains(table)) {
       if (expected.contains(table)) report.problems << QStringLiteral("table %1 is missing").arg(table);

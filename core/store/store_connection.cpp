@@ -5,6 +5,7 @@
 #include <QFileInfo>
 #include <QSqlError>
 #include <QSqlQuery>
+#include <QStringList>
 
 namespace cairn {
 
@@ -30,6 +31,7 @@ QString StoreConnection::open() {
     if (settings_.readOnly && !file.exists()) return QStringLiteral("%1: no such database file").arg(settings_.sqlitePath);
     if (!file.exists() && !file.absoluteDir().exists())
       return QStringLiteral("%1: the folder %2 does not exist").arg(settings_.sqlitePath, file.absolutePath());
+    bool mayWriteJournalMode = false;
     // Scoped so that no handle to the connection is left when close() removes it.
     const QString error = [&]() -> QString {
       QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), name_);
@@ -40,9 +42,18 @@ QString StoreConnection::open() {
       if (!db.open()) return QStringLiteral("%1: cannot open: %2").arg(settings_.sqlitePath, errorText(db.lastError()));
       // SQLite opens lazily: the first read of the header tells a database from another file.
       QSqlQuery probe(db);
-      if (!probe.exec(QStringLiteral("SELECT count(*) FROM sqlite_master")))
+      if (!probe.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite\\_%' "
+                                     "ESCAPE '\\'")))
         return QStringLiteral("%1 is not an SQLite database or is damaged (%2); nothing was written")
             .arg(settings_.sqlitePath, errorText(probe.lastError()));
+      QStringList tables;
+      while (probe.next()) tables << probe.value(0).toString().toLower();
+      // Only a new file, or one with Cairn's first tables, may be switched to WAL: the
+      // journal mode is written into the file, and a foreign database refused later
+      // (Schema::inspect: "nothing was written") must stay byte for byte as it was.
+      mayWriteJournalMode = tables.isEmpty() || tables == QStringList{QStringLiteral("schema_version")} ||
+                            (tables.contains(QStringLiteral("schema_version")) && tables.contains(QStringLiteral("robots")) &&
+                             tables.contains(QStringLiteral("sessions")) && tables.contains(QStringLiteral("raw_packets")));
       return {};
     }();
     if (!error.isEmpty()) {
@@ -51,10 +62,12 @@ QString StoreConnection::open() {
     }
     if (!settings_.readOnly) {
       // WAL: readers never block the writer, and a killed process loses no committed batch.
-      for (const QString &pragma : {QStringLiteral("PRAGMA journal_mode=WAL"),
-                                    settings_.sqliteSync == SqliteSync::Full ? QStringLiteral("PRAGMA synchronous=FULL")
-                                                                             : QStringLiteral("PRAGMA synchronous=NORMAL"),
-                                    QStringLiteral("PRAGMA foreign_keys=ON")}) {
+      // synchronous and foreign_keys hold for this connection only and write nothing.
+      QStringList pragmas{settings_.sqliteSync == SqliteSync::Full ? QStringLiteral("PRAGMA synchronous=FULL")
+                                                                   : QStringLiteral("PRAGMA synchronous=NORMAL"),
+                          QStringLiteral("PRAGMA foreign_keys=ON")};
+      if (mayWriteJournalMode) pragmas.prepend(QStringLiteral("PRAGMA journal_mode=WAL"));
+      for (const QString &pragma : pragmas) {
         if (const QString failed = exec(pragma); !failed.isEmpty()) {
           close();
           return QStringLiteral("%1: %2").arg(settings_.sqlitePath, failed);

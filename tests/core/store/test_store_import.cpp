@@ -6,10 +6,12 @@
 #include "store/mrclam_importer.h"
 #include "store/report_queries.h"
 #include "store/schema.h"
+#include "store/store_check.h"
 #include "core/store/test_database.h"
 
 #include <QDir>
 #include <QFile>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -293,6 +295,64 @@ class TestStoreImport : public QObject {
     StoreConnection c(StoreSettings::sqliteFile(db));
     QCOMPARE(c.open(), QString());
     QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+  }
+
+  // Issue 20: "not a Cairn database … nothing was written", yet the foreign file had been
+  // switched to WAL for good. And `db check` called a foreign file with a schema_version
+  // table "integrity ok". Both foreign files stay byte for byte as they were.
+  void foreignDatabaseIsRefusedAndLeftUntouched_data() {
+    QTest::addColumn<QStringList>("tables");
+    QTest::newRow("customers") << QStringList{QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")};
+    QTest::newRow("its own schema_version") << QStringList{
+        QStringLiteral("CREATE TABLE schema_version (version INTEGER, note TEXT)"),
+        QStringLiteral("INSERT INTO schema_version VALUES (3, 'theirs')"),
+        QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")};
+  }
+  void foreignDatabaseIsRefusedAndLeftUntouched() {
+    QFETCH(QStringList, tables);
+    QTemporaryDir tmp;
+    const QString path = tmp.filePath(QStringLiteral("foreign.db"));
+    {
+      QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("foreign"));
+      db.setDatabaseName(path);
+      QVERIFY(db.open());
+      QSqlQuery q(db);
+      for (const QString &sql : tables) QVERIFY2(q.exec(sql), qPrintable(q.lastError().text()));
+      QVERIFY(q.exec(QStringLiteral("INSERT INTO customers VALUES (1, 'Ada')")));
+      q.finish();
+      db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("foreign"));
+    auto bytes = [&] {
+      QFile f(path);
+      return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+    };
+    const QByteArray before = bytes();
+    QVERIFY(!before.isEmpty());
+    const QString dir = tmp.filePath(QStringLiteral("mrclam"));
+    writeMrclam(dir);
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), path}), 1);
+    {
+      StoreConnection c(StoreSettings::sqliteFile(path));
+      const QString error = Schema::openAndMigrate(c);
+      QVERIFY2(error.contains(QLatin1String("not a Cairn database")), qPrintable(error));
+      const StoreCheckReport check = StoreCheck::run(c);
+      QVERIFY(!check.ok());
+    }
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), path}), 1);
+    QVERIFY(bytes() == before);
+    QVERIFY(!QFile::exists(path + QLatin1String("-wal")));
+  }
+
+  void dbCheckNamesMissingSchemaTables() {
+    QTemporaryDir tmp;
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("edited.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QCOMPARE(c.exec(QStringLiteral("DROP TABLE team_robots")), QString());
+    QCOMPARE(c.exec(QStringLiteral("DELETE FROM schema_version WHERE version = 5")), QString());  // an older version, edited
+    const StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY(!check.ok());
+    QVERIFY2(check.problems.contains(QStringLiteral("table team_robots is missing")), qPrintable(check.toText()));
   }
 
   void subcommandsImportExportAndCheck() {
