@@ -79,6 +79,14 @@ int runRunCommand(const QStringList &args) {
 
   if (!eval::writeReport(r.report, reportPath, true, &error)) return parser.failure(error);
   printFigures(r, priorMap);
+  // The figures stand, but the recording is incomplete: not a success for a script.
+  if (r.rowsRefused || r.rowsLost) {
+    err() << "cairn run: the recording of session " << r.sessionId << " in " << r.database << " is incomplete: " << r.rowsRefused
+          << " rows refused (the writer's queue was full), " << r.rowsLost
+          << " rows lost (could not be written: disk full or database gone); see recorder in " << reportPath << "\n";
+    err().flush();
+    return 1;
+  }
   return 0;
 }
 
@@ -137,17 +145,19 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                  .arg(l.duplicates)
                  .arg(l.rmse, 0, 'f', 3)
                  .arg(l.maxError, 0, 'f', 3);
-  out() << QString(
-               "recorded: session %1 in %2, %3 rows%4; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
-               .arg(r.sessionId)
-               .arg(r.database)
-               .arg(r.rowsWritten)
-               .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())
-               .arg(r.report.wallSeconds, 0, 'f', 1)
-               .arg(r.report.processTimes->cpuSeconds, 0, 'f', 1)
-               .arg(r.report.processTimes->robotCpuSeconds, 0, 'f', 1)
-               .arg(r.report.updateMicrosMean, 0, 'f', 0)
-               .arg(r.report.problems->first);
+  out()
+      << QString(
+             "recorded: session %1 in %2, %3 rows%4%10; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")
+             .arg(r.sessionId)
+             .arg(r.database)
+             .arg(r.rowsWritten)
+             .arg(r.rowsRefused ? QString(" (%1 refused)").arg(r.rowsRefused) : QString())
+             .arg(r.report.wallSeconds, 0, 'f', 1)
+             .arg(r.report.processTimes->cpuSeconds, 0, 'f', 1)
+             .arg(r.report.processTimes->robotCpuSeconds, 0, 'f', 1)
+             .arg(r.report.updateMicrosMean, 0, 'f', 0)
+             .arg(r.report.problems->first)
+             .arg(r.rowsLost ? QString(" (%1 lost)").arg(r.rowsLost) : QString());
   if (r.report.problems->first) out() << "last problem: " << QString::fromStdString(r.report.problems->second) << "\n";
   out().flush();
 }

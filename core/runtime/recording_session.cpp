@@ -70,18 +70,20 @@ void RecordingSession::end() {
     qCWarning(lcRecording) << "the database writer could not write everything before the end";
   recorder_.reset();
   if (writer_) {
-    const WriterStatistics w = writer_->statistics();
-    final_.written = w.writtenRows;
-    final_.refused = w.rejectedRows;
+    const WriterStatistics w = writer_->stop();  // writes what is left and stops its thread
+    final_ = {w.writtenRows, 0, w.rejectedRows, w.lostRows};
+    if (w.lostRows)
+      emit problem(
+          QStringLiteral("database: %1 rows could not be written to %2 and are lost").arg(w.lostRows).arg(store_.describe()));
   }
-  writer_.reset();  // writes what is left and stops its thread
+  writer_.reset();
   recording_ = false;
 }
 
 RecordingCounters RecordingSession::counters() const {
   if (!writer_) return final_;
   const WriterStatistics w = writer_->statistics();
-  return {w.writtenRows, w.queuedRows + w.inFlightRows, w.rejectedRows};
+  return {w.writtenRows, w.queuedRows + w.inFlightRows, w.rejectedRows, w.lostRows};
 }
 
 }  // namespace cairn::runtime

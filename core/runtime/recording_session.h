@@ -31,6 +31,7 @@ struct RecordingCounters {
   quint64 written = 0;
   quint64 queued = 0;   ///< waiting or in flight
   quint64 refused = 0;  ///< by a full writer queue
+  quint64 lost = 0;     ///< accepted, but could not be written before the writer stopped (disk full, server gone)
 };
 
 class RecordingSession : public QObject {
@@ -45,6 +46,7 @@ class RecordingSession : public QObject {
   /// Records this link's raw packets too.
   void attachLink(Link *link);
   /// Ends the session and writes what is queued (waits up to 10 s); safe to call twice.
+  /// Rows that could not be written count as lost in counters() and are a problem().
   void end();
 
   bool recording() const { return recording_; }

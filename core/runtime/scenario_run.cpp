@@ -262,7 +262,8 @@ QJsonObject runContext(const ScenarioRunOptions &options, double duration, const
                      {"recorder", QJsonObject{{"database", result.database},
                                               {"session", result.sessionId},
                                               {"rows_written", qint64(result.rowsWritten)},
-                                              {"rows_refused", qint64(result.rowsRefused)}}}};
+                                              {"rows_refused", qint64(result.rowsRefused)},
+                                              {"rows_lost", qint64(result.rowsLost)}}}};
 }
 
 /// Every robot's figures against its ground truth (read into `truth`); an error's text, or empty.
@@ -288,6 +289,7 @@ QString collectRuntime(const TeamRuntime &runtime, ScenarioRunResult &result) {
   result.database = status.database;
   result.rowsWritten = status.rowsWritten;
   result.rowsRefused = status.rowsRefused;
+  result.rowsLost = status.rowsLost;
   result.report.problems = std::make_pair(status.problems, status.lastProblem.toStdString());
   result.priorMatched = runtime.slamCounters().priorMatched;
   result.priorUnmatched = runtime.slamCounters().priorUnmatched;

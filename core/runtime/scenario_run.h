@@ -41,9 +41,10 @@ struct ScenarioRunResult {
   qint64 sessionId = 0;
   QString database;
   quint64 rowsWritten = 0;
-  quint64 rowsRefused = 0;
-  int priorWalls = 0;     ///< localization mode: walls of the prior map
-  long priorMatched = 0;  ///< … scan lines paired with one of them
+  quint64 rowsRefused = 0;  ///< by the writer's full queue
+  quint64 rowsLost = 0;     ///< accepted but never written (disk full, server gone)
+  int priorWalls = 0;       ///< localization mode: walls of the prior map
+  long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;
   QJsonObject json;  ///< the report as written (eval::reportJson)
 };

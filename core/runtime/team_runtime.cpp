@@ -17,7 +17,8 @@ QString TeamRuntimeStatus::summary() const {
   QStringList parts;
   if (recording)
     parts << QStringLiteral("session %1 · %2 rows written").arg(sessionId).arg(rowsWritten) +
-                 (rowsRefused ? QStringLiteral(" (%1 refused)").arg(rowsRefused) : QString());
+                 (rowsRefused ? QStringLiteral(" (%1 refused)").arg(rowsRefused) : QString()) +
+                 (rowsLost ? QStringLiteral(" (%1 lost)").arg(rowsLost) : QString());
   else
     parts << QStringLiteral("not recording");
   if (slamRunning)
@@ -119,6 +120,7 @@ TeamRuntimeStatus TeamRuntime::status() const {
   s.rowsWritten = rows.written;
   s.rowsQueued = rows.queued;
   s.rowsRefused = rows.refused;
+  s.rowsLost = rows.lost;
   s.slamRunning = slam_->running();
   if (const auto &latest = slam_->latestSnapshot()) {
     s.slamRobots = int(latest->robots.size());

@@ -44,6 +44,7 @@ struct TeamRuntimeStatus {
   quint64 rowsWritten = 0;
   quint64 rowsQueued = 0;
   quint64 rowsRefused = 0;  ///< by a full writer queue
+  quint64 rowsLost = 0;     ///< accepted but never written (disk full, server gone): see RecordingCounters
   bool slamRunning = false;
   int slamRobots = 0;
   int lineFeatures = 0;

@@ -24,12 +24,16 @@ ReportWriter::ReportWriter(StoreSettings settings, ReportWriterOptions options, 
   thread_->start();
 }
 
-ReportWriter::~ReportWriter() {
+ReportWriter::~ReportWriter() { stop(); }
+
+WriterStatistics ReportWriter::stop() {
+  if (stopped_.exchange(true)) return queue_.statistics();
   quint64 left = 0;
   QMetaObject::invokeMethod(worker_, &ReportWriterWorker::close, Qt::BlockingQueuedConnection, &left);
   thread_->quit();
   thread_->wait();
   if (left) qCWarning(lcStore) << "report writer stopped with" << left << "rows not written to" << settings_.describe();
+  return queue_.statistics();
 }
 
 QString ReportWriter::start() {
@@ -41,6 +45,10 @@ QString ReportWriter::start() {
 bool ReportWriter::submit(ReportBatch batch) {
   std::size_t queued = 0;
   const std::size_t rows = batch.rowCount();
+  if (stopped_) {  // nobody would write them: refused, and counted as such
+    queue_.refuse(rows);
+    return false;
+  }
   if (!queue_.push(std::move(batch), &queued)) {
     if (!overloadReported_.exchange(true)) {
       const auto s = queue_.statistics();
@@ -58,6 +66,7 @@ bool ReportWriter::submit(ReportBatch batch) {
 }
 
 bool ReportWriter::flush(int timeoutMs) {
+  if (stopped_) return queue_.idle();
   QDeadlineTimer deadline(timeoutMs);
   for (;;) {
     bool idle = false;

@@ -2,7 +2,8 @@
 // Writes reports on a thread of its own in batched transactions, so the links and the UI
 // never wait on the disk (issue 3). The queue is bounded: when it is full, submit()
 // refuses the rows, counts them and emits overloaded() — never a silent loss. Write
-// errors (disk full, a lost server) keep the rows in memory and are retried.
+// errors (disk full, a lost server) keep the rows in memory and are retried; rows still
+// unwritten when the writer stops are counted as lost (statistics().lostRows).
 // Thread affinity: create and destroy on one thread; submit() may be called from any.
 
 #include "store/report_writer_worker.h"
@@ -21,8 +22,7 @@ class ReportWriter : public QObject {
   Q_OBJECT
  public:
   explicit ReportWriter(StoreSettings settings, ReportWriterOptions options = {}, QObject *parent = nullptr);
-  /// Writes what is left (one last attempt), then stops the thread. Rows that still
-  /// could not be written are counted in statistics() and logged with a warning.
+  /// stop().
   ~ReportWriter() override;
 
   /// Opens the database on the writer thread and migrates it; returns the error, empty
@@ -33,6 +33,11 @@ class ReportWriter : public QObject {
   /// Writes everything queued, ignoring the back-off; waits up to timeoutMs for it to be
   /// committed. Returns true when nothing is left unwritten.
   bool flush(int timeoutMs = 5000);
+
+  /// Writes what is left (one last attempt), then stops the thread; safe to call twice.
+  /// Rows that still could not be written are counted as lostRows and logged with a
+  /// warning. Returns the final statistics. submit() refuses rows afterwards.
+  WriterStatistics stop();
 
   WriterStatistics statistics() const { return queue_.statistics(); }
   const ReportWriterOptions &options() const { return options_; }
@@ -51,6 +56,7 @@ class ReportWriter : public QObject {
   QThread *thread_ = nullptr;
   ReportWriterWorker *worker_ = nullptr;
   std::atomic<bool> earlyFlushRequested_{false};
+  std::atomic<bool> stopped_{false};
   std::atomic<bool> overloadReported_{false};  ///< one signal per overload episode, not per refused batch
 };
 

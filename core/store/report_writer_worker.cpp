@@ -90,10 +90,10 @@ bool ReportWriterWorker::attempt() {
 quint64 ReportWriterWorker::close() {
   flushTimer_.stop();
   attempt();
-  const WriterStatistics s = queue_->statistics();
+  inFlight_.clear();
   inserter_.reset();
   connection_.reset();
-  return s.queuedRows + s.inFlightRows;
+  return queue_->abandon();  // counted as lost in the statistics, not only logged
 }
 
 }  // namespace cairn

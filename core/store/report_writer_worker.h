@@ -37,7 +37,8 @@ class ReportWriterWorker : public QObject {
   void writePending();
   /// Writes now, back-off or not; true when nothing is left unwritten.
   bool writeNow();
-  /// A last attempt, then closes. Returns the rows that could not be written.
+  /// A last attempt, then closes. Returns the rows that could not be written (counted as
+  /// lostRows in the queue's statistics).
   quint64 close();
 
  signals:

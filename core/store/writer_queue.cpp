@@ -40,6 +40,20 @@ void WriterQueue::failedAttempt() {
   ++stats_.failedAttempts;
 }
 
+void WriterQueue::refuse(std::size_t rows) {
+  QMutexLocker lock(&mutex_);
+  stats_.rejectedRows += rows;
+}
+
+std::size_t WriterQueue::abandon() {
+  QMutexLocker lock(&mutex_);
+  const std::size_t rows = stats_.queuedRows + stats_.inFlightRows;
+  stats_.lostRows += rows;
+  stats_.queuedRows = stats_.inFlightRows = 0;
+  queued_.clear();
+  return rows;
+}
+
 WriterStatistics WriterQueue::statistics() const {
   QMutexLocker lock(&mutex_);
   return stats_;

@@ -16,6 +16,7 @@ struct WriterStatistics {
   quint64 acceptedRows = 0;  ///< taken into the queue
   quint64 rejectedRows = 0;  ///< refused because the queue was full: reported, never silent
   quint64 writtenRows = 0;   ///< committed
+  quint64 lostRows = 0;      ///< accepted but still unwritten when the writer stopped (disk full, server gone)
   quint64 batchesWritten = 0;
   quint64 failedAttempts = 0;    ///< transactions that failed and were retried
   std::size_t queuedRows = 0;    ///< accepted, waiting for the next batch
@@ -34,6 +35,10 @@ class WriterQueue {
   /// The writer committed `rows` of its in-flight rows.
   void committed(std::size_t rows);
   void failedAttempt();
+  /// Counts `rows` refused outside push() (the writer has stopped).
+  void refuse(std::size_t rows);
+  /// The writer stopped: every queued and in-flight row is lost. Returns how many.
+  std::size_t abandon();
 
   WriterStatistics statistics() const;
   bool idle() const;  ///< nothing queued and nothing in flight

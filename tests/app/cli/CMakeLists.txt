@@ -5,3 +5,9 @@ add_dependencies(test_cli_decode cairn)
 # `cairn sim --gamebots`: argument and world errors, then a client spawning a robot over TCP.
 cairn_add_test(test_cli_sim SOURCES test_cli_sim.cpp LIBS Qt6::Network LABELS integration TIMEOUT 90)
 add_dependencies(test_cli_sim cairn)
+# `cairn run --db` into a database whose report inserts fail (a stand-in for a full disk): exit 1, rows_lost in the report.
+cairn_add_test(test_cli_run_loss SOURCES test_cli_run_loss.cpp LIBS cairn_store LABELS integration slow TIMEOUT 120)
+add_dependencies(test_cli_run_loss cairn)
+if(TARGET cairn-robot)
+  add_dependencies(test_cli_run_loss cairn-robot)
+endif()

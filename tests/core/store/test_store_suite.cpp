@@ -426,6 +426,41 @@ class TestStoreSuite : public test::DatabaseTest {
     QVERIFY(writer.statistics().failedAttempts >= 1);
   }
 
+  // Issue 20: a run into a full disk lost 2,421 rows and reported rows_refused 0. Rows the
+  // writer could not write before it stopped are counted as lost now.
+  void rowsUnwrittenAtTheStopAreCountedAsLost() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    // Every odometry insert fails from now on, as on a full disk.
+    QCOMPARE(
+        c.exec(db_->isPostgres() ? QStringLiteral("ALTER TABLE odometry ADD CONSTRAINT disk_full CHECK (time_s < 0) NOT VALID")
+                                 : QStringLiteral("CREATE TRIGGER disk_full BEFORE INSERT ON odometry "
+                                                  "BEGIN SELECT RAISE(ABORT, 'database or disk is full'); END")),
+        QString());
+    ReportWriterOptions o;
+    o.flushIntervalMs = 20;
+    o.retryMinMs = 20;
+    o.retryMaxMs = 50;
+    ReportWriter writer(db_->settings(), o);
+    QCOMPARE(writer.start(), QString());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    ReportBatch b;
+    for (int i = 0; i < 25; ++i) b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 0, 0, 0, 0, 0, kNotMeasured});
+    QVERIFY(writer.submit(std::move(b)));
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
+    QVERIFY(!writer.flush(200));
+    const WriterStatistics s = writer.stop();
+    QCOMPARE(s.writtenRows, quint64(0));
+    QCOMPARE(s.lostRows, quint64(25));
+    QCOMPARE(s.queuedRows + s.inFlightRows, std::size_t{0});
+    ReportBatch late;
+    late.odometry.push_back({{t.session, t.robot1, 0, 99.0}, 0, 0, 0, 0, 0, kNotMeasured});
+    QVERIFY(!writer.submit(std::move(late)));  // after the stop: refused and counted, not queued for nobody
+    QCOMPARE(writer.statistics().rejectedRows, quint64(1));
+    QCOMPARE(writer.stop().lostRows, quint64(25));
+  }
+
   void recorderMapsReportsByLayoutNameOntoSensorTables() {
     StoreConnection c(db_->settings());
     QCOMPARE(Schema::openAndMigrate(c), QString());
