@@ -160,6 +160,15 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
   };
   if (auto err = threshold("occupied_thresh", options.occupiedThresh)) return Result::failure(*err);
   if (auto err = threshold("free_thresh", options.freeThresh)) return Result::failure(*err);
+  // Inverted thresholds would make a pixel both free (p < free) and occupied (p > occupied).
+  if (options.freeThresh > options.occupiedThresh) {
+    const auto e = entries.find("free_thresh");
+    return Result::failure(
+        located(source, e != entries.end() ? e->second.line : entries.find("occupied_thresh")->second.line, "free_thresh",
+                "free_thresh " + text::formatNumber(options.freeThresh) + " is above occupied_thresh " +
+                    text::formatNumber(options.occupiedThresh) +
+                    ": a pixel would be both free and occupied (free_thresh must not exceed occupied_thresh)"));
+  }
 
   if (const auto e = entries.find("negate"); e != entries.end()) {
     const std::string n = unquoted(e->second.value);

@@ -241,6 +241,10 @@ class TestGridFormats : public QObject {
                                 << "line 4: negate: expected 0 or 1";
     QTest::newRow("bad thresh") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "occupied_thresh: 1.5\n"
                                 << "line 4: occupied_thresh";
+    // Issue 20 (minor): inverted thresholds were accepted.
+    QTest::newRow("inverted thresholds") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin +
+                                                "occupied_thresh: 0.3\nfree_thresh: 0.7\n"
+                                         << "line 5: free_thresh: free_thresh 0.7 is above occupied_thresh 0.3";
     QTest::newRow("bad mode") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "mode: fancy\n"
                               << "line 4: mode: expected trinary, scale or raw";
     QTest::newRow("no file") << "image: nothing.pgm\nresolution: 0.05\n" + origin << "image \"nothing.pgm\": no such file";
