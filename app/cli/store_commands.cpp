@@ -91,6 +91,7 @@ int runImportCommand(const QStringList &args) {
     err() << "cairn: import failed, nothing was stored: " << summary.error << Qt::endl;
     return 1;
   }
+  for (const QString &warning : summary.warnings) err() << "cairn: warning: " << warning << Qt::endl;
   out() << "imported " << source << " into " << settings->describe() << " in " << clock.elapsed() / 1000.0 << " s\n"
         << summary.toText() << Qt::flush;
   return 0;

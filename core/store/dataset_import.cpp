@@ -5,6 +5,7 @@
 
 #include <QMutex>
 #include <QSqlError>
+#include <QSqlQuery>
 
 #include <cmath>
 #include <limits>
@@ -83,13 +84,28 @@ ImportSummary DatasetImport::run(StoreConnection &connection, const QString &lin
     db.rollback();
     summary.rows.clear();
     summary.skipped.clear();
+    summary.warnings.clear();
+    summary.sessionName.clear();
     summary.sessionId = 0;
   }
   return summary;
 }
 
 QString DatasetImport::beginSession(const QString &name, const QString &source, const QString &notes) {
-  const IdResult session = catalog_.createSession(name, source, 0, notes);
+  // A second import of the same dataset gets a name of its own, so the two can be told apart.
+  QString unique = name;
+  for (int n = 2;; ++n) {
+    QSqlQuery q(connection_.database());
+    q.prepare(QStringLiteral("SELECT 1 FROM sessions WHERE name = ?"));
+    q.addBindValue(unique);
+    if (!q.exec()) return QStringLiteral("cannot read the sessions: %1").arg(q.lastError().text());
+    if (!q.next()) break;
+    unique = QStringLiteral("%1 (%2)").arg(name).arg(n);
+  }
+  if (unique != name)
+    summary_->warnings << QStringLiteral("the database already has a session named '%1'; this import is '%2'").arg(name, unique);
+  summary_->sessionName = unique;
+  const IdResult session = catalog_.createSession(unique, source, 0, notes);
   if (!session.ok()) return session.error;
   sessionId_ = session.id;
   summary_->sessionId = session.id;

@@ -5,6 +5,7 @@
 #include <QMap>
 #include <QPair>
 #include <QString>
+#include <QStringList>
 #include <QTextStream>
 
 namespace cairn {
@@ -14,6 +15,8 @@ struct ImportSummary {
   qint64 sessionId = 0;
   QMap<QString, qint64> rows;     ///< table → rows stored
   QMap<QString, qint64> skipped;  ///< record kind → records not stored (unknown kinds)
+  QString sessionName;            ///< as stored: "NAME (2)" when NAME was taken
+  QStringList warnings;           ///< stored anyway, but worth saying (a renamed session)
 
   bool ok() const { return error.isEmpty(); }
   QString toText() const {
@@ -23,7 +26,8 @@ struct ImportSummary {
       out << "error: " << error << "\n";
       return text;
     }
-    out << "session " << sessionId << "\n";
+    for (const QString &w : warnings) out << "warning: " << w << "\n";
+    out << "session " << sessionId << (sessionName.isEmpty() ? QString() : QStringLiteral(" '%1'").arg(sessionName)) << "\n";
     for (auto it = rows.cbegin(); it != rows.cend(); ++it) out << "  " << it.key().leftJustified(20) << " " << it.value() << "\n";
     for (auto it = skipped.cbegin(); it != skipped.cend(); ++it) out << "  skipped " << it.key() << ": " << it.value() << "\n";
     return text;

@@ -95,6 +95,30 @@ class TestStoreImport : public QObject {
     QCOMPARE(span.value(2).toString(), QStringLiteral("mrclam"));
   }
 
+  // Issue 20 (minor): a second import of a dataset made a second session of the same name.
+  void reimportGetsADistinctSessionName() {
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam6"));
+    writeMrclam(dir);
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("twice.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary first = MrclamImporter(c).run(dir);
+    QVERIFY2(first.ok(), qPrintable(first.error));
+    QVERIFY(first.warnings.isEmpty());
+    QCOMPARE(first.sessionName, QStringLiteral("mrclam6"));
+    const ImportSummary second = MrclamImporter(c).run(dir);
+    QVERIFY2(second.ok(), qPrintable(second.error));
+    QCOMPARE(second.sessionName, QStringLiteral("mrclam6 (2)"));
+    QCOMPARE(second.warnings.size(), 1);
+    QVERIFY2(second.warnings.front().contains(QLatin1String("already has a session named 'mrclam6'")),
+             qPrintable(second.warnings.front()));
+    QSqlQuery q(c.database());
+    QVERIFY(q.exec(QStringLiteral("SELECT name FROM sessions ORDER BY id")));
+    QStringList names;
+    while (q.next()) names << q.value(0).toString();
+    QCOMPARE(names, (QStringList{QStringLiteral("mrclam6"), QStringLiteral("mrclam6 (2)")}));
+  }
+
   void mrclamBadLineIsNamedAndNothingIsStored() {
     const QString dir = tmp_.filePath(QStringLiteral("mrclam-bad"));
     writeMrclam(dir);
