@@ -1,5 +1,6 @@
 #include "store/carmen_importer.h"
 
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -67,6 +68,9 @@ struct LogLine {
   DatasetRobot &robot;
   qint64 laserSensor, odometrySensor;
   std::vector<double> &numbers;  ///< the parsed fields, reused from line to line
+  // FLASER times must be in order. ODOM times need only be plausible: the "corrected" logs
+  // (Intel, ACES, …) carry ODOM records stamped 0 or out of order among the scans.
+  TimeOrder &laserTimes, &odometryTimes;
   /// "FILE:LINE", built only for a message.
   QString where() const { return QStringLiteral("%1:%2").arg(path).arg(lineNo); }
   QString notANumber(const QList<QByteArray> &parts, qsizetype bad) const {
@@ -96,6 +100,7 @@ QString importFlaser(const LogLine &line, const QList<QByteArray> &parts) {
         .arg(parts.size());
   if (!parseNumbers(parts, 2, n + 7, &numbers, &bad)) return line.notANumber(parts, bad);
   const double t = numbers[static_cast<std::size_t>(n + 6)];
+  if (QString error = line.laserTimes.check(t); !error.isEmpty()) return QStringLiteral("%1: %2").arg(line.where(), error);
   LaserScanRow scan;
   scan.stamp = {sessionId, robot.id, line.laserSensor, t};
   scan.angleMin = -std::numbers::pi / 2;
@@ -126,6 +131,8 @@ QString importOdom(const LogLine &line, const QList<QByteArray> &parts) {
   qsizetype bad = 0;
   if (parts.size() != 10) return QStringLiteral("%1: ODOM needs 10 fields, found %2").arg(line.where()).arg(parts.size());
   if (!parseNumbers(parts, 1, 7, &numbers, &bad)) return line.notANumber(parts, bad);
+  if (QString error = line.odometryTimes.check(numbers[6]); !error.isEmpty())
+    return QStringLiteral("%1: %2").arg(line.where(), error);
   OdometryRow r;
   r.stamp = {import.sessionId(), line.robot.id, line.odometrySensor, numbers[6]};
   r.x = numbers[0];
@@ -169,8 +176,10 @@ QString addCarmenRobot(const QString &base, DatasetImport &import, DatasetRobot 
 QString importLines(GzLineReader &reader, const QString &path, DatasetRobot &robot, DatasetImport &import, QJsonObject &params,
                     qint64 &lineNo) {
   std::vector<double> numbers;
-  LogLine current{path,   0, import, robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")),
-                  numbers};
+  TimeOrder laserTimes, odometryTimes(false);
+  LogLine current{
+      path,    0,          import,       robot, robot.sensor(QStringLiteral("laser")), robot.sensor(QStringLiteral("odometry")),
+      numbers, laserTimes, odometryTimes};
   QByteArray line;
   while (reader.next(&line)) {
     current.lineNo = ++lineNo;
@@ -210,6 +219,12 @@ QString CarmenImporter::saveNotes(qint64 sessionId, const QJsonObject &params, c
 QString CarmenImporter::importAll(const QString &path, const QString &sessionName, DatasetImport &import) {
   const QFileInfo info(path);
   if (!info.exists()) return QStringLiteral("%1: no such file").arg(path);
+  // zlib reads a file without the gzip magic as plain text: a .gz that is not gzip is damaged.
+  if (path.endsWith(QLatin1String(".gz"), Qt::CaseInsensitive)) {
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly)) return QStringLiteral("%1: cannot open").arg(path);
+    if (!file.read(2).startsWith("\x1f\x8b")) return QStringLiteral("%1: named .gz but not a gzip file").arg(path);
+  }
   GzLineReader reader(path);
   if (!reader.isOpen()) return QStringLiteral("%1: cannot open").arg(path);
   QString base = info.fileName();
@@ -226,6 +241,16 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
   if (QString error = importLines(reader, path, robot, import, params, lineNo); !error.isEmpty()) return error;
   if (const QString error = reader.error(); !error.isEmpty())
     return QStringLiteral("%1:%2: the file is damaged (%3)").arg(path).arg(lineNo + 1).arg(error);
+  // Anything parses as "lines of unknown kinds": without one ODOM or FLASER it is no log to store.
+  if (import.summary().rows.isEmpty()) {
+    QStringList kinds;
+    for (auto it = import.summary().skipped.cbegin(); it != import.summary().skipped.cend() && kinds.size() < 3; ++it)
+      kinds << QStringLiteral("'%1'").arg(it.key());
+    return QStringLiteral("%1: not a CARMEN log: no ODOM or FLASER line in %2 lines%3")
+        .arg(path)
+        .arg(lineNo)
+        .arg(kinds.isEmpty() ? QString() : QStringLiteral(" (first words seen: %1)").arg(kinds.join(QStringLiteral(", "))));
+  }
   return saveNotes(import.sessionId(), params, info);
 }
 

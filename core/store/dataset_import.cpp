@@ -5,6 +5,7 @@
 
 #include <QMutex>
 #include <QSqlError>
+#include <QSqlQuery>
 
 #include <cmath>
 #include <limits>
@@ -18,6 +19,27 @@ constexpr std::size_t kRowsPerInsert = 20000;
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 }  // namespace
+
+QString TimeOrder::check(double timeS) {
+  if (!std::isfinite(timeS)) return QStringLiteral("time %1 is not a finite number").arg(timeS);
+  if (std::abs(timeS) >= kMaxPlausibleTimeS)
+    return QStringLiteral("time %1 s is not a plausible time (beyond %2 s)").arg(timeS).arg(kMaxPlausibleTimeS);
+  if (ordered_ && any_) {
+    if (timeS < last_ - kOutOfOrderToleranceS)
+      return QStringLiteral("time %1 is %2 s before the previous line's %3 (out of order)")
+          .arg(timeS, 0, 'f', 3)
+          .arg(last_ - timeS, 0, 'f', 3)
+          .arg(last_, 0, 'f', 3);
+    if (timeS > last_ + kMaxGapS)
+      return QStringLiteral("time %1 is %2 s after the previous line's %3 (more than a day: one of the two is wrong)")
+          .arg(timeS, 0, 'f', 3)
+          .arg(timeS - last_, 0, 'f', 3)
+          .arg(last_, 0, 'f', 3);
+  }
+  if (!any_ || timeS > last_) last_ = timeS;
+  any_ = true;
+  return {};
+}
 
 ProtocolLayoutPtr datasetLayout(const QString &name) {
   // Loaded once each; the shipped files are checked by test_dataset_replay.
@@ -62,13 +84,28 @@ ImportSummary DatasetImport::run(StoreConnection &connection, const QString &lin
     db.rollback();
     summary.rows.clear();
     summary.skipped.clear();
+    summary.warnings.clear();
+    summary.sessionName.clear();
     summary.sessionId = 0;
   }
   return summary;
 }
 
 QString DatasetImport::beginSession(const QString &name, const QString &source, const QString &notes) {
-  const IdResult session = catalog_.createSession(name, source, 0, notes);
+  // A second import of the same dataset gets a name of its own, so the two can be told apart.
+  QString unique = name;
+  for (int n = 2;; ++n) {
+    QSqlQuery q(connection_.database());
+    q.prepare(QStringLiteral("SELECT 1 FROM sessions WHERE name = ?"));
+    q.addBindValue(unique);
+    if (!q.exec()) return QStringLiteral("cannot read the sessions: %1").arg(q.lastError().text());
+    if (!q.next()) break;
+    unique = QStringLiteral("%1 (%2)").arg(name).arg(n);
+  }
+  if (unique != name)
+    summary_->warnings << QStringLiteral("the database already has a session named '%1'; this import is '%2'").arg(name, unique);
+  summary_->sessionName = unique;
+  const IdResult session = catalog_.createSession(unique, source, 0, notes);
   if (!session.ok()) return session.error;
   sessionId_ = session.id;
   summary_->sessionId = session.id;

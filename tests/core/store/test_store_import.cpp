@@ -6,10 +6,12 @@
 #include "store/mrclam_importer.h"
 #include "store/report_queries.h"
 #include "store/schema.h"
+#include "store/store_check.h"
 #include "core/store/test_database.h"
 
 #include <QDir>
 #include <QFile>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -93,6 +95,30 @@ class TestStoreImport : public QObject {
     QCOMPARE(span.value(2).toString(), QStringLiteral("mrclam"));
   }
 
+  // Issue 20 (minor): a second import of a dataset made a second session of the same name.
+  void reimportGetsADistinctSessionName() {
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam6"));
+    writeMrclam(dir);
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("twice.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary first = MrclamImporter(c).run(dir);
+    QVERIFY2(first.ok(), qPrintable(first.error));
+    QVERIFY(first.warnings.isEmpty());
+    QCOMPARE(first.sessionName, QStringLiteral("mrclam6"));
+    const ImportSummary second = MrclamImporter(c).run(dir);
+    QVERIFY2(second.ok(), qPrintable(second.error));
+    QCOMPARE(second.sessionName, QStringLiteral("mrclam6 (2)"));
+    QCOMPARE(second.warnings.size(), 1);
+    QVERIFY2(second.warnings.front().contains(QLatin1String("already has a session named 'mrclam6'")),
+             qPrintable(second.warnings.front()));
+    QSqlQuery q(c.database());
+    QVERIFY(q.exec(QStringLiteral("SELECT name FROM sessions ORDER BY id")));
+    QStringList names;
+    while (q.next()) names << q.value(0).toString();
+    QCOMPARE(names, (QStringList{QStringLiteral("mrclam6"), QStringLiteral("mrclam6 (2)")}));
+  }
+
   void mrclamBadLineIsNamedAndNothingIsStored() {
     const QString dir = tmp_.filePath(QStringLiteral("mrclam-bad"));
     writeMrclam(dir);
@@ -108,6 +134,100 @@ class TestStoreImport : public QObject {
     QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
     QVERIFY(MrclamImporter(c).run(tmp_.filePath(QStringLiteral("nowhere"))).error.contains(QLatin1String("no such folder")));
     QVERIFY(MrclamImporter(c).run(tmp_.path()).error.contains(QLatin1String("is not a MRCLAM dataset folder")));
+  }
+
+  // Issue 20: with Robot4_Odometry.dat missing robots 1-3 were imported and robot 5, complete
+  // on disk, was left out without a word. Now the missing file is named and nothing is stored.
+  void mrclamMissingRobotFileIsNamedAndNothingIsStored_data() {
+    QTest::addColumn<QString>("removed");
+    QTest::newRow("odometry of a middle robot") << QStringLiteral("Robot2_Odometry.dat");
+    QTest::newRow("measurements of a middle robot") << QStringLiteral("Robot2_Measurement.dat");
+    QTest::newRow("ground truth of the last robot") << QStringLiteral("Robot3_Groundtruth.dat");
+    QTest::newRow("odometry of the first robot") << QStringLiteral("Robot1_Odometry.dat");
+  }
+  void mrclamMissingRobotFileIsNamedAndNothingIsStored() {
+    QFETCH(QString, removed);
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam-gap"));
+    writeMrclam(dir);
+    for (const char *kind : {"Odometry", "Measurement", "Groundtruth"})  // a third robot, complete
+      QVERIFY(QFile::copy(dir + QStringLiteral("/Robot2_%1.dat").arg(QLatin1String(kind)),
+                          dir + QStringLiteral("/Robot3_%1.dat").arg(QLatin1String(kind))));
+    {
+      StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("all.db"))));
+      QCOMPARE(Schema::openAndMigrate(c), QString());
+      const ImportSummary s = MrclamImporter(c).run(dir);
+      QVERIFY2(s.ok(), qPrintable(s.error));
+      QCOMPARE(countRows(c, QStringLiteral("robots")), 3);
+    }
+    QVERIFY(QFile::remove(dir + QLatin1Char('/') + removed));
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("gap.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(removed + QLatin1String(" is missing")), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 0);
+    QCOMPARE(
+        cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp.filePath(QStringLiteral("gap.db"))}),
+        1);
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+  }
+
+  // Issue 20: one odometry line stamped 1.0 made a session from 1970 to 2009 whose replay
+  // stalled. Times that are not finite, absurd or far out of order are bad lines now.
+  void mrclamBadTimeIsNamedAndNothingIsStored_data() {
+    QTest::addColumn<QByteArray>("odometry");
+    QTest::addColumn<QString>("message");
+    const QByteArray ok = "1248444187.156 \t 0.086 \t -0.398\n";
+    QTest::newRow("out of order") << ok + "1.0 \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time 1.000 is");
+    QTest::newRow("first line far before the rest")
+        << QByteArray("1.0 \t 0.1 \t 0\n") + ok << QStringLiteral("Robot2_Odometry.dat:4: time 1248444187.156 is");
+    QTest::newRow("nan") << ok + "nan \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time nan is not a finite");
+    QTest::newRow("inf") << ok + "inf \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time inf is not a finite");
+    QTest::newRow("1e300") << ok + "1e300 \t 0.1 \t 0\n"
+                           << QStringLiteral("Robot2_Odometry.dat:4: time 1e+300 s is not a plausible");
+    QTest::newRow("-1e300") << "-1e300 \t 0.1 \t 0\n" + ok
+                            << QStringLiteral("Robot2_Odometry.dat:3: time -1e+300 s is not a plausible");
+  }
+  void mrclamBadTimeIsNamedAndNothingIsStored() {
+    QFETCH(QByteArray, odometry);
+    QFETCH(QString, message);
+    QTemporaryDir tmp;
+    const QString dir = tmp.filePath(QStringLiteral("mrclam-time"));
+    writeMrclam(dir);
+    writeFile(dir + "/Robot2_Odometry.dat", QByteArray(kHeader) + odometry);
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("t.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const ImportSummary s = MrclamImporter(c).run(dir);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(message), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("raw_packets")), 0);
+  }
+
+  void carmenBadTimeIsNamedAndNothingIsStored() {
+    QTemporaryDir tmp;
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("t.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QByteArray ranges;
+    for (int i = 0; i < 180; ++i) ranges += "1.5 ";
+    auto flaser = [&](const char *t) { return "FLASER 180 " + ranges + "0.6 -0.03 -0.35 0.6 -0.03 -0.35 " + t + " pippo 5\n"; };
+    // A scan far before the previous one: named; ODOM stamped 0 among the scans (as in the
+    // shared "corrected" logs) is accepted, an ODOM stamped 1e300 is not.
+    const QString scans = tmp.filePath(QStringLiteral("scans.log"));
+    writeFile(scans, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\n" + flaser("1001") + flaser("10"));
+    ImportSummary s = CarmenImporter(c).run(scans);
+    QVERIFY2(!s.ok() && s.error.contains(QLatin1String("scans.log:4: time 10.000 is 991.000 s before")), qPrintable(s.error));
+    const QString odom = tmp.filePath(QStringLiteral("odom.log"));
+    writeFile(odom, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\nODOM 0 0 0 0 0 0 1e300 pippo 0\n");
+    s = CarmenImporter(c).run(odom);
+    QVERIFY2(!s.ok() && s.error.contains(QLatin1String("odom.log:3: time 1e+300 s is not a plausible")), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    writeFile(odom, flaser("1000.5") + "ODOM 0 0 0 0 0 0 0 pippo 0\n" + flaser("1001"));
+    s = CarmenImporter(c).run(odom);
+    QVERIFY2(s.ok(), qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 1);
   }
 
   void carmenImportStoresScansPosesAndOdometry() {
@@ -161,6 +281,102 @@ class TestStoreImport : public QObject {
     s = CarmenImporter(c).run(gz);
     QVERIFY2(!s.ok() && s.error.contains(QLatin1String("cut.log.gz:")), qPrintable(s.error));
     QCOMPARE(countRows(c, QStringLiteral("laser_scans")), 0);
+  }
+
+  // Issue 20: /etc/passwd, an empty file or random bytes named .gz were imported as an empty
+  // session with exit 0. Each is refused, the file named, nothing stored.
+  void carmenNotALogIsRefused_data() {
+    QTest::addColumn<QString>("name");
+    QTest::addColumn<QByteArray>("content");
+    QTest::addColumn<QString>("message");
+    QTest::newRow("passwd") << QStringLiteral("passwd") << QByteArray("root:x:0:0:root:/root:/bin/bash\nbin:x:1:1::/:/bin/sh\n")
+                            << QStringLiteral("not a CARMEN log");
+    QTest::newRow("empty") << QStringLiteral("empty.log") << QByteArray() << QStringLiteral("not a CARMEN log");
+    QTest::newRow("only comments and params")
+        << QStringLiteral("params.log") << QByteArray("# CARMEN Logfile\nPARAM a 1 nohost 0\nNEFF 3\n")
+        << QStringLiteral("not a CARMEN log");
+    QByteArray noise;
+    for (int i = 0; i < 4096; ++i) noise += char((i * 7919 + 13) % 251);
+    QTest::newRow("random bytes named .gz") << QStringLiteral("noise.log.gz") << noise << QStringLiteral("not a gzip file");
+    QTest::newRow("random bytes") << QStringLiteral("noise.log") << noise << QStringLiteral("not a CARMEN log");
+  }
+  void carmenNotALogIsRefused() {
+    QFETCH(QString, name);
+    QFETCH(QByteArray, content);
+    QFETCH(QString, message);
+    QTemporaryDir tmp;
+    const QString path = tmp.filePath(name), db = tmp.filePath(QStringLiteral("c.db"));
+    writeFile(path, content);
+    {
+      StoreConnection c(StoreSettings::sqliteFile(db));
+      QCOMPARE(Schema::openAndMigrate(c), QString());
+      const ImportSummary s = CarmenImporter(c).run(path);
+      QVERIFY(!s.ok());
+      QVERIFY2(s.error.contains(path) && s.error.contains(message), qPrintable(s.error));
+      QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    }
+    QCOMPARE(cli::runImportCommand({QStringLiteral("carmen"), path, QStringLiteral("--db"), db}), 1);
+    StoreConnection c(StoreSettings::sqliteFile(db));
+    QCOMPARE(c.open(), QString());
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+  }
+
+  // Issue 20: "not a Cairn database … nothing was written", yet the foreign file had been
+  // switched to WAL for good. And `db check` called a foreign file with a schema_version
+  // table "integrity ok". Both foreign files stay byte for byte as they were.
+  void foreignDatabaseIsRefusedAndLeftUntouched_data() {
+    QTest::addColumn<QStringList>("tables");
+    QTest::newRow("customers") << QStringList{QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")};
+    QTest::newRow("its own schema_version") << QStringList{
+        QStringLiteral("CREATE TABLE schema_version (version INTEGER, note TEXT)"),
+        QStringLiteral("INSERT INTO schema_version VALUES (3, 'theirs')"),
+        QStringLiteral("CREATE TABLE customers (id INTEGER, name TEXT)")};
+  }
+  void foreignDatabaseIsRefusedAndLeftUntouched() {
+    QFETCH(QStringList, tables);
+    QTemporaryDir tmp;
+    const QString path = tmp.filePath(QStringLiteral("foreign.db"));
+    {
+      QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("foreign"));
+      db.setDatabaseName(path);
+      QVERIFY(db.open());
+      QSqlQuery q(db);
+      for (const QString &sql : tables) QVERIFY2(q.exec(sql), qPrintable(q.lastError().text()));
+      QVERIFY(q.exec(QStringLiteral("INSERT INTO customers VALUES (1, 'Ada')")));
+      q.finish();
+      db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("foreign"));
+    auto bytes = [&] {
+      QFile f(path);
+      return f.open(QIODevice::ReadOnly) ? f.readAll() : QByteArray();
+    };
+    const QByteArray before = bytes();
+    QVERIFY(!before.isEmpty());
+    const QString dir = tmp.filePath(QStringLiteral("mrclam"));
+    writeMrclam(dir);
+    QCOMPARE(cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), path}), 1);
+    {
+      StoreConnection c(StoreSettings::sqliteFile(path));
+      const QString error = Schema::openAndMigrate(c);
+      QVERIFY2(error.contains(QLatin1String("not a Cairn database")), qPrintable(error));
+      const StoreCheckReport check = StoreCheck::run(c);
+      QVERIFY(!check.ok());
+    }
+    QCOMPARE(cli::runDbCommand({QStringLiteral("check"), path}), 1);
+    QVERIFY(bytes() == before);
+    QVERIFY(!QFile::exists(path + QLatin1String("-wal")));
+  }
+
+  void dbCheckNamesMissingSchemaTables() {
+    QTemporaryDir tmp;
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("edited.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QCOMPARE(c.exec(QStringLiteral("DROP TABLE team_robots")), QString());
+    QCOMPARE(c.exec(QStringLiteral("DELETE FROM schema_version WHERE version = 5")), QString());  // an older version, edited
+    const StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY(!check.ok());
+    QVERIFY2(check.problems.contains(QStringLiteral("table team_robots is missing")), qPrintable(check.toText()));
   }
 
   void subcommandsImportExportAndCheck() {
