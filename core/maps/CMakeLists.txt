@@ -7,6 +7,7 @@ add_library(cairn_maps STATIC
   map_result.h
   text_numbers.cpp text_numbers.h
   occupancy_grid.cpp occupancy_grid.h
+  online_grid.cpp online_grid.h
   mapinfo_format.cpp mapinfo_format.h
   map_server_format.cpp map_server_format.h
   grid_image.cpp grid_image.h

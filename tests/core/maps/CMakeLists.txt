@@ -4,3 +4,5 @@ cairn_add_test(test_automatic_grid SOURCES test_automatic_grid.cpp LIBS cairn_ma
 cairn_add_test(test_line_extraction SOURCES test_line_extraction.cpp LIBS cairn_maps)
 cairn_add_test(test_grid_planner SOURCES test_grid_planner.cpp LIBS cairn_maps)
 cairn_add_test(test_sample_worlds SOURCES test_sample_worlds.cpp LIBS cairn_maps)
+# The online log-odds grid (issue 15); the simulator's sensors for one agreement test.
+cairn_add_test(test_online_grid SOURCES test_online_grid.cpp LIBS cairn_maps cairn_sim)
