@@ -88,20 +88,22 @@ void traverse(int cols, int rows, double u0, double v0, double du, double dv, do
   double tMaxR = dv > 0 ? t0 + (r + 1 - v) / dv : dv < 0 ? t0 + (r - v) / dv : inf;
   const double dC = du != 0 ? 1.0 / std::abs(du) : inf, dR = dv != 0 ? 1.0 / std::abs(dv) : inf;
   double t = t0;
+  std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+  const std::ptrdiff_t cellStepR = stepR * static_cast<std::ptrdiff_t>(cols);
   const int maxSteps = cols + rows + 4;
-  for (int steps = 0; t < t1 && steps < maxSteps; ++steps) {
-    const double next = std::min({tMaxC, tMaxR, t1});
-    if (next > t) visit(static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c), t, next);
+  for (int steps = 0; steps < maxSteps; ++steps) {
+    const double next = std::min(std::min(tMaxC, tMaxR), t1);
+    if (next > t) visit(cell, t, next);
     t = next;
     if (t >= t1) break;
-    if (tMaxC <= tMaxR) {
-      c += stepC;
-      tMaxC += dC;
-    } else {
-      r += stepR;
-      tMaxR += dR;
-    }
-    if (c < 0 || c >= cols || r < 0 || r >= rows) break;
+    // Branch-free choice of the axis: on a slanted beam it alternates unpredictably.
+    const bool alongC = tMaxC <= tMaxR;
+    c += alongC ? stepC : 0;
+    r += alongC ? 0 : stepR;
+    cell += alongC ? static_cast<std::ptrdiff_t>(stepC) : cellStepR;
+    tMaxC += alongC ? dC : 0.0;
+    tMaxR += alongC ? 0.0 : dR;
+    if (static_cast<unsigned>(c) >= static_cast<unsigned>(cols) || static_cast<unsigned>(r) >= static_cast<unsigned>(rows)) break;
   }
 }
 
@@ -145,8 +147,7 @@ OnlineGrid::OnlineGrid(int cols, int rows, double resolution, WorldPoint origin)
   assert(std::isfinite(resolution) && resolution > 0.0);
   if (cols_ == 0 || rows_ == 0) cols_ = rows_ = 0;
   const std::size_t n = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_);
-  evidence_.assign(n, 0);
-  mark_.assign(n, 0);
+  cells_.assign(n, Cell{});
 }
 
 OnlineGrid OnlineGrid::covering(WorldPoint min, WorldPoint max, double resolution) {
@@ -168,7 +169,7 @@ WorldPoint OnlineGrid::cellCentre(CellIndex c) const {
   return {origin_.x + (c.col + 0.5) * resolution_, origin_.y + (c.row + 0.5) * resolution_};
 }
 
-double OnlineGrid::logOdds(CellIndex c) const { return std::clamp(evidence_[index(c)] / kScale, -clamp_, clamp_); }
+double OnlineGrid::logOdds(CellIndex c) const { return std::clamp(cells_[index(c)].evidence / kScale, -clamp_, clamp_); }
 
 double OnlineGrid::probability(CellIndex c) const { return 1.0 - 1.0 / (1.0 + std::exp(logOdds(c))); }
 
@@ -234,7 +235,7 @@ bool OnlineGrid::apply(const KeptScan &k, int sign, std::size_t *ignored) {
   if (!validPose(k.pose) || !validMount(k.sensor.mount) || !validModel(m) || !finite(k.scan.angleMin) ||
       !finite(k.scan.angleStep))
     return false;
-  if (evidence_.empty()) return true;
+  if (cells_.empty()) return true;
   const double c = std::cos(k.pose.theta), s = std::sin(k.pose.theta);
   const double sx = k.pose.x + c * k.sensor.mount.x - s * k.sensor.mount.y;
   const double sy = k.pose.y + s * k.sensor.mount.x + c * k.sensor.mount.y;
@@ -267,6 +268,19 @@ bool OnlineGrid::apply(const KeptScan &k, int sign, std::size_t *ignored) {
   }
   commit(sign);
   return true;
+}
+
+inline void OnlineGrid::touch(std::size_t cell, int32_t value) {
+  if (value == 0) return;
+  int32_t &t = cells_[cell].scan;
+  if (t == 0) {
+    touched_.push_back(static_cast<uint32_t>(cell));
+    t = value;
+    return;
+  }
+  // The strongest occupied evidence wins (one echo from a cell outweighs beams passing
+  // it), else the strongest free evidence.
+  if (value > 0 ? value > t : (t < 0 && value < t)) t = value;
 }
 
 // Evidence for a stretch [a, b] of a beam whose echo s ~ N(range, sigma²), cut at ±2σ:
@@ -351,12 +365,14 @@ void OnlineGrid::castCone(double u, double v, double angle, double range, const 
   // The echo came from somewhere on the arc: each cell holds res / arc length of it.
   const double arcShare = std::min(1.0, res / (2.0 * h * std::max(range, res)));
   const int apexC = static_cast<int>(std::floor(u)), apexR = static_cast<int>(std::floor(v));
+  const double ca = std::cos(angle), sa = std::sin(angle), cosH2 = std::cos(h) * std::cos(h);
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
       const double dx = c + 0.5 - u, dy = r + 0.5 - v;
-      const bool apexCell = c == apexC && r == apexR;  // the cone is narrower than a cell there
-      if (!apexCell && std::abs(wrap(std::atan2(dy, dx) - angle)) > h) continue;
-      const double d = std::hypot(dx, dy) * res;  // metres from the apex to the cell centre
+      const double along = dx * ca + dy * sa, d2 = dx * dx + dy * dy;
+      const bool apexCell = c == apexC && r == apexR;                          // the cone is narrower than a cell there
+      if (!apexCell && (along < 0.0 || along * along < d2 * cosH2)) continue;  // off-axis by more than h
+      const double d = std::sqrt(d2) * res;                                    // metres from the apex to the cell centre
       const std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c);
       if (!hit) {
         if (d <= range) touch(cell, freeValue);
@@ -369,24 +385,11 @@ void OnlineGrid::castCone(double u, double v, double angle, double range, const 
   }
 }
 
-void OnlineGrid::touch(std::size_t cell, int32_t value) {
-  if (value == 0) return;
-  uint32_t &mark = mark_[cell];
-  if (mark == 0) {
-    touched_.push_back({static_cast<uint32_t>(cell), value});
-    mark = static_cast<uint32_t>(touched_.size());
-    return;
-  }
-  // The strongest occupied evidence wins (one echo from a cell outweighs beams passing
-  // it), else the strongest free evidence.
-  int32_t &t = touched_[mark - 1].value;
-  if (value > 0 ? value > t : (t < 0 && value < t)) t = value;
-}
-
 void OnlineGrid::commit(int sign) {
-  for (const Touch &t : touched_) {
-    evidence_[t.cell] = saturatingAdd(evidence_[t.cell], int64_t(sign) * t.value);
-    mark_[t.cell] = 0;
+  for (const uint32_t i : touched_) {
+    Cell &c = cells_[i];
+    c.evidence = saturatingAdd(c.evidence, int64_t(sign) * c.scan);
+    c.scan = 0;
   }
   touched_.clear();
 }
@@ -401,8 +404,8 @@ OccupancyGrid OnlineGrid::toOccupancyGrid(double freeThreshold, double occupiedT
   const int64_t freeLimit = limit(freeThreshold), occupiedLimit = limit(occupiedThreshold);
   const int64_t cap = static_cast<int64_t>(std::llround(clamp_ * kScale));
   auto &cells = g.cells();
-  for (std::size_t i = 0; i < evidence_.size(); ++i) {
-    const int64_t e = std::clamp<int64_t>(evidence_[i], -cap, cap);
+  for (std::size_t i = 0; i < cells_.size(); ++i) {
+    const int64_t e = std::clamp<int64_t>(cells_[i].evidence, -cap, cap);
     if (e < 0 && e <= freeLimit)
       cells[i] = CellState::Free;
     else if (e > 0 && e >= occupiedLimit)

@@ -141,7 +141,7 @@ class OnlineGrid {
   int rows() const { return rows_; }
   double resolution() const { return resolution_; }
   WorldPoint origin() const { return origin_; }
-  std::size_t cellCount() const { return evidence_.size(); }
+  std::size_t cellCount() const { return cells_.size(); }
   bool contains(CellIndex c) const { return c.col >= 0 && c.row >= 0 && c.col < cols_ && c.row < rows_; }
   std::optional<CellIndex> cellAt(WorldPoint p) const;
   WorldPoint cellCentre(CellIndex c) const;
@@ -152,7 +152,7 @@ class OnlineGrid {
   double logOdds(CellIndex c) const;
   double probability(CellIndex c) const;
   /// The unclamped sum, in 1/1000 log-odds; 0 is the prior (never seen, or evidence cancelled).
-  int32_t evidence(CellIndex c) const { return evidence_[index(c)]; }
+  int32_t evidence(CellIndex c) const { return cells_[index(c)].evidence; }
 
   /// Inserts and keeps one scan taken at `pose` (the robot's, before the mount). Returns
   /// the kept scan's index, or nothing when the pose, sensor or scan is unusable
@@ -177,9 +177,9 @@ class OnlineGrid {
   std::vector<FrontierRegion> frontiers(std::size_t minCells, double freeThreshold = 0.35, double occupiedThreshold = 0.65) const;
 
  private:
-  struct Touch {
-    uint32_t cell;
-    int32_t value;
+  struct Cell {
+    int32_t evidence = 0;  ///< the kept scans' sum, 1/1000 log-odds
+    int32_t scan = 0;      ///< the update of the scan being applied; 0 = not touched by it
   };
   std::size_t index(CellIndex c) const {
     return static_cast<std::size_t>(c.row) * static_cast<std::size_t>(cols_) + static_cast<std::size_t>(c.col);
@@ -198,9 +198,8 @@ class OnlineGrid {
   double resolution_ = 0.05;
   WorldPoint origin_;
   double clamp_ = kDefaultClamp;
-  std::vector<int32_t> evidence_;
-  std::vector<uint32_t> mark_;  ///< 1 + index into touched_ for cells touched by the scan being applied
-  std::vector<Touch> touched_;
+  std::vector<Cell> cells_;
+  std::vector<uint32_t> touched_;  ///< cells touched by the scan being applied
   struct Stretch {
     std::size_t cell;
     double a, b;  ///< metres along the beam

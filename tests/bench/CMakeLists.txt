@@ -11,6 +11,9 @@ add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
 add_executable(bench_planner bench_planner.cpp)
 target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
+# The online occupancy grid (issue 15): per laser scan, ring and re-inserted scan; target ≤ 1 ms per scan.
+add_executable(bench_online_grid bench_online_grid.cpp)
+target_link_libraries(bench_online_grid PRIVATE cairn_maps benchmark::benchmark)
 # The grid editor's repaint on a 2000 × 2000-cell grid over a 4000 × 4000 px plan (issue 7),
 # offscreen; target under 16 ms per frame.
 if(CAIRN_GUI)
