@@ -1,7 +1,9 @@
 // OnlineGrid (issue 15): scans cast in a synthetic room with known walls give known
 // cells; ring sensors, mounts, re-insertion after a pose correction, hostile numbers,
 // frontiers, and the simulator's own laser and ring in a grid world.
+#include "maps/mapinfo_format.h"
 #include "maps/online_grid.h"
+#include "maps/planning_grid.h"
 #include "sim/robot.h"
 #include "sim/world.h"
 
@@ -379,6 +381,27 @@ class TestOnlineGrid : public QObject {
     for (const CellIndex &c : f.cells) QVERIFY(grid.cellCentre(c).x > 5.2 && grid.cellCentre(c).x < 5.55);
     QVERIFY(std::find(f.cells.begin(), f.cells.end(), f.nearestCell) != f.cells.end());
     QVERIFY(grid.frontiers(1000).empty());
+  }
+
+  // The read-out is the ordinary grid: it saves as MAPINFO and feeds the planner.
+  void readOutSavesAndPlans() {
+    const Room room;
+    OnlineGrid grid(100, 100, kRes);
+    QVERIFY(grid.insertScan(1, 0.0, {2.5, 2.5, 0.0}, laser(), roomScan(room, {2.5, 2.5, 0.0}, 20.0)));
+    const OccupancyGrid g = grid.toOccupancyGrid();
+    const auto back = parseMapInfoXml(mapInfoXml(g));
+    QVERIFY2(back.ok(), back.error().c_str());
+    QVERIFY(back->sameAs(g, 1e-6));
+    const PlanningGrid plan = planningGridFromOccupancy(g, {0.2, false});
+    QCOMPARE(plan.sizeX(), 100);
+    QVERIFY(!plan.isBlocked({50, 50, 0}));
+    QVERIFY(plan.isBlocked({room.col0(), 50, 0}));
+    QVERIFY(plan.isBlocked({5, 5, 0}));  // unknown
+    // Forgotten scans keep their evidence but can no longer move.
+    const std::vector<int32_t> before = evidenceOf(grid);
+    grid.forgetScansBefore(1, 1.0);
+    QCOMPARE(grid.reinsert(1, {{0.0, {2.6, 2.5, 0.0}}}).checked, std::size_t(0));
+    QVERIFY(evidenceOf(grid) == before);
   }
 
   void compareGridsNeedsAlignedGrids() {
