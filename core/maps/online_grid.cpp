@@ -107,6 +107,46 @@ void traverse(int cols, int rows, double u0, double v0, double du, double dv, do
   }
 }
 
+// The cells alone (no stretches) of the same segment, for the free part of a beam: the
+// count of cells is known from the clipped end points, so the loop carries no distances.
+template <class Visit>
+void traverseCells(int cols, int rows, double u0, double v0, double du, double dv, double length, Visit &&visit) {
+  double t0 = 0.0, t1 = length;
+  auto clip = [&](double p, double d, double hi) {
+    if (d == 0.0) return p >= 0.0 && p < hi;
+    double a = -p / d, b = (hi - p) / d;
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+    return t0 < t1;
+  };
+  if (!(length > 0.0) || !clip(u0, du, cols) || !clip(v0, dv, rows)) return;
+  const double u = u0 + du * t0, v = v0 + dv * t0;
+  int c = std::clamp(static_cast<int>(std::floor(u)), 0, cols - 1);
+  int r = std::clamp(static_cast<int>(std::floor(v)), 0, rows - 1);
+  const int cEnd = std::clamp(static_cast<int>(std::floor(u0 + du * t1)), 0, cols - 1);
+  const int rEnd = std::clamp(static_cast<int>(std::floor(v0 + dv * t1)), 0, rows - 1);
+  const int stepC = du > 0 ? 1 : -1, stepR = dv > 0 ? 1 : -1;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double tMaxC = du > 0 ? t0 + (c + 1 - u) / du : du < 0 ? t0 + (c - u) / du : inf;
+  double tMaxR = dv > 0 ? t0 + (r + 1 - v) / dv : dv < 0 ? t0 + (r - v) / dv : inf;
+  const double dC = du != 0 ? 1.0 / std::abs(du) : inf, dR = dv != 0 ? 1.0 / std::abs(dv) : inf;
+  std::size_t cell = static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+  const std::ptrdiff_t cellStepR = stepR * static_cast<std::ptrdiff_t>(cols);
+  const int n = std::abs(cEnd - c) + std::abs(rEnd - r);  // ≤ cols + rows
+  for (int i = 0;; ++i) {
+    visit(cell);
+    if (i == n) break;
+    const bool alongC = tMaxC <= tMaxR;
+    c += alongC ? stepC : 0;
+    r += alongC ? 0 : stepR;
+    cell += alongC ? static_cast<std::ptrdiff_t>(stepC) : cellStepR;
+    tMaxC += alongC ? dC : 0.0;
+    tMaxR += alongC ? 0.0 : dR;
+    if (static_cast<unsigned>(c) >= static_cast<unsigned>(cols) || static_cast<unsigned>(r) >= static_cast<unsigned>(rows)) break;
+  }
+}
+
 }  // namespace
 
 RangeSensorModel laserModel(double maxRange, double sigma, double minRange) {
@@ -270,7 +310,7 @@ bool OnlineGrid::apply(const KeptScan &k, int sign, std::size_t *ignored) {
   return true;
 }
 
-inline void OnlineGrid::touch(std::size_t cell, int32_t value) {
+[[gnu::always_inline]] inline void OnlineGrid::touch(std::size_t cell, int32_t value) {
   if (value == 0) return;
   int32_t &t = cells_[cell].scan;
   if (t == 0) {
@@ -308,7 +348,7 @@ int32_t OnlineGrid::hitEvidence(double a, double b, double range, double sigma, 
 void OnlineGrid::castRay(double u, double v, double ca, double sa, double range, const RangeSensorModel &m, bool hit) {
   const int32_t freeValue = toFixed(logit(m.freeProbability));
   if (!hit) {
-    traverse(cols_, rows_, u, v, ca, sa, range / resolution_, [&](std::size_t cell, double, double) { touch(cell, freeValue); });
+    traverseCells(cols_, rows_, u, v, ca, sa, range / resolution_, [&](std::size_t cell) { touch(cell, freeValue); });
     return;
   }
   const double sigma = std::max(m.sigma, 1e-4);
@@ -316,14 +356,16 @@ void OnlineGrid::castRay(double u, double v, double ca, double sa, double range,
   // Cells in the echo's ±2σ window are collected first: only the one most likely to hold
   // the echo gets the hit; those before it are partly passed, those behind it hidden. So a
   // noisy echo a little past a wall does not also mark the cell behind it, scan after scan.
+  // The free part up to r − 2σ, then the window after it (the cell on the border gets
+  // both: the window's partial evidence does not undo the full free update).
+  const double freeEnd = range - 2.0 * sigma;
+  traverseCells(cols_, rows_, u, v, ca, sa, freeEnd / res, [&](std::size_t cell) { touch(cell, freeValue); });
   window_.clear();
-  traverse(cols_, rows_, u, v, ca, sa, (range + 2.0 * sigma) / res, [&](std::size_t cell, double t0, double t1) {
-    const double a = t0 * res, b = t1 * res;
-    if (b <= range - 2.0 * sigma)
-      touch(cell, freeValue);
-    else
-      window_.push_back({cell, a, b});
-  });
+  const double start = std::max(freeEnd, 0.0);
+  traverse(cols_, rows_, u + ca * start / res, v + sa * start / res, ca, sa, (range + 2.0 * sigma - start) / res,
+           [&](std::size_t cell, double t0, double t1) {
+             window_.push_back({cell, start + t0 * res, start + t1 * res});
+           });
   if (window_.empty()) return;
   const double k = 1.0 / (sigma * std::numbers::sqrt2);
   std::size_t best = 0;
