@@ -4,8 +4,10 @@
 // Fixed square cells over a given extent (rays are clipped to it). Each cell holds the
 // exact sum of the evidence of the scans kept so far, in fixed point (1/1000 log-odds),
 // so removing a scan (re-insertion at a corrected pose) subtracts exactly what it added,
-// in any order. Reads clamp to ±clampLogOdds; the sum itself is not clamped (a clamped
-// store cannot be undone), so the clamp bounds the reported belief, not the memory.
+// in any order (float sums would not: rounding depends on the order). Reads clamp to
+// ±clampLogOdds; the sum itself is not clamped (a clamped store cannot be undone), so the
+// clamp bounds the reported belief, not the memory: a cell seen free by N scans needs
+// about N contrary scans to turn. Sums saturate only at ±2.1·10⁶ log-odds.
 // One scan is one observation per cell: a cell crossed by several beams of a scan gets
 // one update (an occupied one wins), so the 361 beams of a laser near the robot do not
 // count as 361 observations. Not thread-safe: one owner (the team's mapping thread).
