@@ -400,13 +400,13 @@ void OnlineGrid::castCone(double u, double v, double angle, double range, const 
     const double axis = k * 0.5 * std::numbers::pi;
     if (std::abs(wrap(axis - angle)) <= h) extend(axis);
   }
-  const int c0 = static_cast<int>(std::max(0.0, std::floor(uMin)));
-  const int c1 = static_cast<int>(std::min<double>(cols_ - 1, std::floor(uMax)));
-  const int r0 = static_cast<int>(std::max(0.0, std::floor(vMin)));
-  const int r1 = static_cast<int>(std::min<double>(rows_ - 1, std::floor(vMax)));
+  // Clamped as doubles first: the box may lie far off the grid (a tiny resolution).
+  auto clampedCell = [](double x, int n) { return static_cast<int>(std::clamp(std::floor(x), -1.0, double(n))); };
+  const int c0 = std::max(0, clampedCell(uMin, cols_)), c1 = std::min(cols_ - 1, clampedCell(uMax, cols_));
+  const int r0 = std::max(0, clampedCell(vMin, rows_)), r1 = std::min(rows_ - 1, clampedCell(vMax, rows_));
   // The echo came from somewhere on the arc: each cell holds res / arc length of it.
   const double arcShare = std::min(1.0, res / (2.0 * h * std::max(range, res)));
-  const int apexC = static_cast<int>(std::floor(u)), apexR = static_cast<int>(std::floor(v));
+  const int apexC = clampedCell(u, cols_), apexR = clampedCell(v, rows_);
   const double ca = std::cos(angle), sa = std::sin(angle), cosH2 = std::cos(h) * std::cos(h);
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {

@@ -347,6 +347,13 @@ class TestOnlineGrid : public QObject {
       QVERIFY(tiny.insertScan(1, 0.0, {0.075, 0.075, a}, laser(), RangeScan{0, 0, {nan}}));
     QVERIFY(tiny.insertScan(1, 0.0, {0.0, 0.0, std::numbers::pi / 4}, laser(), RangeScan{0, 0, {0.1f}}));
     QVERIFY(tiny.toOccupancyGrid().count(CellState::Unknown) == 0);
+    // Absurd cell sizes: a 3 m cone over nanometre or megametre cells stays bounded by the grid.
+    for (const double res : {1e-9, 1e6}) {
+      OnlineGrid odd(50, 50, res);
+      QVERIFY(odd.insertScan(1, 0.0, {0.0, 0.0, 0.3}, {{}, ultrasonicModel()}, RangeScan{0, 0.7, {1.0f, 0.0f, 2.0f}}));
+      QVERIFY(odd.insertScan(1, 0.0, {0.0, 0.0, 0.3}, laser(), RangeScan{0, 0.7, {1.0f, 0.0f, 2.0f}}));
+      QVERIFY(odd.toOccupancyGrid().count(CellState::Unknown) < odd.cellCount());
+    }
     // Reinsertion with an unusable corrected pose does nothing.
     const std::vector<int32_t> before = evidenceOf(tiny);
     QVERIFY(!tiny.reinsertScan(0, {dnan, 0, 0}));
