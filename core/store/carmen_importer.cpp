@@ -249,7 +249,8 @@ QString CarmenImporter::importAll(const QString &path, const QString &sessionNam
     return QStringLiteral("%1: not a CARMEN log: no ODOM or FLASER line in %2 lines%3")
         .arg(path)
         .arg(lineNo)
-        .arg(kinds.isEmpty() ? QString() : QStringLiteral(" (first words seen: %1)").arg(kinds.join(QStringLiteral(", "))));
+        .arg(kinds.isEmpty() ? QString()
+                             : QStringLiteral(" (its lines start with words such as %1)").arg(kinds.join(QStringLiteral(", "))));
   }
   return saveNotes(import.sessionId(), params, info);
 }
