@@ -4,6 +4,8 @@
 #include "cli/subcommands.h"
 
 #include "eval/run_report.h"
+#include "maps/map_server_format.h"
+#include "maps/mapinfo_format.h"
 #include "runtime/scenario_run.h"
 
 #include <QTextStream>
@@ -15,7 +17,8 @@ namespace {
 const CommandSpec &runSpec() {
   static const CommandSpec spec{"run",
                                 "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-                                "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]",
+                                "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
+                                "                 [--grid-out FILE.xml|FILE.yaml]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -33,6 +36,9 @@ const CommandSpec &runSpec() {
                                   "send each tour once in the odometry frame of the start pose and let the\n"
                                   "robots drive it by dead reckoning alone (default: the waypoints follow\n"
                                   "the SLAM-corrected pose; for comparison)"},
+                                 {"grid-out", "FILE",
+                                  "save the team's online occupancy grid at the end: MAPINFO XML (.xml) or\n"
+                                  "map_server YAML + PGM (.yaml)"},
                                  {"localize-against", "LINES.xml",
                                   "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
                                   "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
@@ -58,6 +64,9 @@ int runRunCommand(const QStringList &args) {
   if (const auto exit = parser.require({"scenario", "report"})) return *exit;
   const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
   const QString priorMap = parser.value("localize-against");
+  const QString gridOut = parser.value("grid-out");
+  if (!gridOut.isEmpty() && !gridOut.endsWith(".xml") && !gridOut.endsWith(".yaml"))
+    return parser.usageError("--grid-out needs a .xml (MAPINFO) or .yaml (map_server) file, not '" + gridOut + "'");
   const bool trajectories = parser.isSet("trajectories"), poseCorrection = !parser.isSet("no-pose-correction");
 
   QString error;
@@ -78,6 +87,11 @@ int runRunCommand(const QStringList &args) {
   if (!r.ok) return parser.failure(r.error);
 
   if (!eval::writeReport(r.report, reportPath, true, &error)) return parser.failure(error);
+  if (!gridOut.isEmpty()) {
+    const maps::MapStatus saved = gridOut.endsWith(".xml") ? maps::writeMapInfoFile(r.grid, gridOut.toStdString())
+                                                           : maps::writeMapServerYaml(r.grid, gridOut.toStdString());
+    if (!saved) return parser.failure("--grid-out: " + QString::fromStdString(saved.error));
+  }
   printFigures(r, priorMap);
   // The figures stand, but the recording is incomplete: not a success for a script.
   if (r.rowsRefused || r.rowsLost) {
@@ -145,6 +159,15 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                  .arg(l.duplicates)
                  .arg(l.rmse, 0, 'f', 3)
                  .arg(l.maxError, 0, 'f', 3);
+  if (const auto &g = r.report.grid)
+    out() << QString("grid: %1 %2 cm cells seen of %3 (%4 %), %5 % agreeing with the true grid, walls found %6 %; %7 scans\n")
+                 .arg(g->seen)
+                 .arg(g->resolution * 100.0, 0, 'f', 0)
+                 .arg(g->referenceCells)
+                 .arg(100.0 * g->seenShare(), 0, 'f', 1)
+                 .arg(100.0 * g->agreement(), 0, 'f', 1)
+                 .arg(100.0 * g->wallsFound(), 0, 'f', 1)
+                 .arg(g->scans);
   out()
       << QString(
              "recorded: session %1 in %2, %3 rows%4%10; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")

@@ -527,6 +527,11 @@ void MainWindow::redraw() {
     for (const RobotInfo &r : robots) ids << r.id;
     mapTabs_->editor()->setRobots(ids);
   }
+  // The online grid at 1 Hz: reading it out is a pass over every cell.
+  if (runtime_ && now - onlineGridAtMs_ >= 1000 && runtime_->grid()->grid().stats().scansInserted > 0) {
+    onlineGridAtMs_ = now;
+    mapTabs_->setOnlineGrid(runtime_->grid()->occupancy());
+  }
   mapTabs_->redraw();
   if (robotList_->selectedRobot() < 0 && robotList_->rowCount() > 0)
     robotList_->selectRobot(robotList_->cellText(0, widgets::RobotListWidget::IdColumn).toInt());

@@ -134,7 +134,8 @@ class MainWindow : public QMainWindow {
   runtime::TeamRuntime *runtime_ = nullptr;
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
-  QHash<int, qint64> lastRebootQueryMs_;           ///< per robot: when a restart last made us read it
+  QHash<int, qint64> lastRebootQueryMs_;
+  qint64 onlineGridAtMs_ = 0;  ///< when the Map tab last got the online grid           ///< per robot: when a restart last made us read it
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
   bool moduleDataDirty_ = false;
   std::optional<DecodedReport> latestNavigation_;  ///< newest WaypointNavigationData of the Waypoints tab's robot

@@ -188,6 +188,28 @@ void MapTabs::buildMapPage(QWidget *parent) {
     QString why;
     if (!path.isEmpty() && !loadWorld(path, &why)) emit problem(why);
   });
+  QAction *online = bar->addAction(tr("Online grid"));
+  online->setCheckable(true);
+  online->setChecked(true);
+  online->setToolTip(tr("Show the occupancy grid the team builds from its range sensors"));
+  connect(online, &QAction::toggled, teamMap_, &widgets::TeamMapView::setOnlineGridShown);
+  bar->addAction(tr("Save online grid…"), this, [this] {
+    if (teamMap_->onlineGrid().empty()) {
+      emit problem(tr("no online grid yet: the robots' range sensors have not reported"));
+      return;
+    }
+    const QString path = QFileDialog::getSaveFileName(mapPage_, tr("Save the online grid"), QStringLiteral("online-grid.xml"),
+                                                      tr("MAPINFO XML (*.xml);;map_server YAML + PGM (*.yaml)"));
+    if (path.isEmpty()) return;
+    const maps::MapStatus saved = path.endsWith(QLatin1String(".yaml"), Qt::CaseInsensitive)
+                                      ? maps::writeMapServerYaml(teamMap_->onlineGrid(), path.toStdString())
+                                      : maps::writeMapInfoFile(teamMap_->onlineGrid(), path.toStdString());
+    if (!saved) emit problem(tr("the online grid was not saved: %1").arg(QString::fromStdString(saved.error)));
+  });
+  onlineGridStatus_ = new QLabel(mapPage_);
+  onlineGridStatus_->setObjectName(QStringLiteral("onlineGridStatus"));
+  onlineGridStatus_->setContentsMargins(8, 0, 8, 0);
+  bar->addWidget(onlineGridStatus_);
   mapStatus_ = new QLabel(mapPage_);
   mapStatus_->setObjectName(QStringLiteral("mapStatus"));
   mapStatus_->setContentsMargins(8, 0, 8, 0);
@@ -317,6 +339,14 @@ void MapTabs::setWaypoints(int robot, const QList<widgets::Waypoint> &tour) {
   }
   teamMap_->setWaypoints(robot, points);
   if (view3d_) view3d_->setPath(robot, path);
+}
+
+void MapTabs::setOnlineGrid(const maps::OccupancyGrid &grid) {
+  teamMap_->setOnlineGrid(grid);
+  const std::size_t known = grid.count(maps::CellState::Free) + grid.count(maps::CellState::Occupied);
+  onlineGridStatus_->setText(tr("online grid: %1 m² seen, %2 cells occupied")
+                                 .arg(double(known) * grid.cellWidth() * grid.cellHeight(), 0, 'f', 0)
+                                 .arg(grid.count(maps::CellState::Occupied)));
 }
 
 void MapTabs::redraw() {

@@ -78,6 +78,9 @@ class MapTabs : public QObject {
   /// The wizard's description of a robot for the 3D view: its sensors' mount poses (drawn
   /// as frames; the first laser is the mount its scans are placed by) and its model file.
   void setRobotDefinition(const RobotDefinition &robot);
+  /// The team's online occupancy grid (the runtime's TeamGrid read out), drawn over the
+  /// world; "Save online grid…" writes the latest as MAPINFO XML or map_server YAML.
+  void setOnlineGrid(const maps::OccupancyGrid &grid);
   /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
   void redraw();
   /// Where the robot's odometry frame starts in the world (a simulated robot's start pose);
@@ -111,6 +114,7 @@ class MapTabs : public QObject {
   widgets::TeamMapView *teamMap_ = nullptr;
   widgets::GridEditorWidget *editor_ = nullptr;
   QLabel *mapStatus_ = nullptr;
+  QLabel *onlineGridStatus_ = nullptr;
   QString worldPath_;
   maps::OccupancyGrid world_;
   QHash<int, Eigen::Vector3d> odometryOrigin_;

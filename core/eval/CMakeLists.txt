@@ -8,10 +8,11 @@ add_library(cairn_eval STATIC
   trajectory_error.cpp trajectory_error.h
   map_error.cpp map_error.h
   landmark_error.cpp landmark_error.h
+  grid_truth.cpp grid_truth.h
   run_report.cpp run_report.h
   mrclam_runner.cpp mrclam_runner.h
   carmen_runner.cpp carmen_runner.h)
 # Users include "eval/run_report.h": the folder is part of every include.
 target_include_directories(cairn_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_eval PUBLIC cairn_slam Eigen3::Eigen Qt6::Core)
+target_link_libraries(cairn_eval PUBLIC cairn_slam cairn_maps Eigen3::Eigen Qt6::Core)
 target_compile_features(cairn_eval PUBLIC cxx_std_20)

@@ -146,6 +146,15 @@ QJsonObject reportJson(const RunReport &r, bool withTrajectories) {
   j.insert("timing", timingJson(r));
   j.insert("diagnostics", diagnosticsJson(r));
   if (r.source == ReportSource::Scenario) j.insert("map", mapJson(r.map));
+  if (const auto &g = r.grid)
+    j.insert("grid", QJsonObject{{"resolution", g->resolution},
+                                 {"reference_cells", qint64(g->referenceCells)},
+                                 {"seen", qint64(g->seen)},
+                                 {"agreeing", qint64(g->agreeing)},
+                                 {"seen_share", g->seenShare()},
+                                 {"agreement", g->agreement()},
+                                 {"walls_found", g->wallsFound()},
+                                 {"scans", qint64(g->scans)}});
   return j;
 }
 

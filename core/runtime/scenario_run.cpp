@@ -5,6 +5,7 @@
 #include "runtime/simulated_team.h"
 #include "runtime/team_runtime.h"
 
+#include "eval/grid_truth.h"
 #include "eval/landmark_error.h"
 #include "eval/map_error.h"
 #include "eval/trajectory_error.h"
@@ -210,6 +211,30 @@ QString evaluateWalls(const ScenarioRunOptions &o, const slam::SlamSnapshot &sna
   return {};
 }
 
+/// The online grid against the world's true grid at the same cells; an error's text, or empty.
+QString evaluateGrid(const ScenarioRunOptions &o, const TeamRuntime &runtime, std::optional<eval::GridFigures> &figures) {
+  const WallSegments walls = wallsOfLineMapFile(o.scenario.wallsPath);
+  if (walls.empty()) return {};  // no true walls: nothing to judge against
+  const TeamGrid &grid = *runtime.grid();
+  std::vector<Eigen::Vector2d> starts;
+  for (const ScenarioRobot &r : o.scenario.robots) starts.emplace_back(r.x, r.y);
+  const TeamGridOptions &g = grid.options();
+  const maps::OccupancyGrid truth = eval::trueGridOfWalls(walls, starts, g.resolution, g.min, g.max);
+  const auto agreement = maps::compareGrids(grid.occupancy(), truth);
+  if (!agreement) return QStringLiteral("grid: %1").arg(QString::fromStdString(agreement.error()));
+  eval::GridFigures f;
+  f.resolution = g.resolution;
+  f.referenceCells = agreement->referenceCells;
+  f.seen = agreement->seen;
+  f.agreeing = agreement->agreeing;
+  f.referenceOccupied = agreement->referenceOccupied;
+  f.occupiedFound = agreement->occupiedFound;
+  const TeamGridCounters &c = grid.counters();
+  f.scans = c.laserScans + c.ultrasonicReports + c.infraredReports;
+  figures = f;
+  return {};
+}
+
 /// The point features against the scenario's landmarks; an error's text, or empty.
 QString evaluateScenarioLandmarks(const ScenarioRunOptions &o, const slam::SlamSnapshot &snapshot, const Truth &truth,
                                   eval::LandmarkFigures &figures) {
@@ -357,6 +382,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   if (const QString error = evaluateWalls(options, snapshot, truth, result.report.map); !error.isEmpty()) return fail(error);
   if (const QString error = evaluateScenarioLandmarks(options, snapshot, truth, result.report.landmarks); !error.isEmpty())
     return fail(error);
+  if (const QString error = evaluateGrid(options, runtime, result.report.grid); !error.isEmpty()) return fail(error);
+  result.grid = runtime.grid()->occupancy();
   result.report.features.duplicates = result.report.map.duplicates;
   result.report.context = runContext(options, duration, result);
   result.report.ok = result.ok = true;

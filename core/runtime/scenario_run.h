@@ -9,6 +9,7 @@
 // Needs a running QCoreApplication; blocks in a local event loop for the duration.
 
 #include "eval/run_report.h"
+#include "maps/occupancy_grid.h"
 #include "runtime/scenario.h"
 
 #include <QJsonObject>
@@ -47,6 +48,7 @@ struct ScenarioRunResult {
   long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;
   QJsonObject json;  ///< the report as written (eval::reportJson)
+  maps::OccupancyGrid grid;  ///< the team's online occupancy grid at the end (free / occupied / unknown)
 };
 
 ScenarioRunResult runScenario(const ScenarioRunOptions &options);

@@ -1,5 +1,6 @@
 #include "runtime/team_runtime.h"
 
+#include "eval/grid_truth.h"
 #include "slam/angle.h"
 #include "team/coordinator.h"
 
@@ -12,6 +13,10 @@
 namespace cairn::runtime {
 
 Q_LOGGING_CATEGORY(lcRuntime, "cairn.runtime")
+
+namespace {
+constexpr double kGridMarginM = 1.0;  // the grid reaches this far past the outermost walls
+}  // namespace
 
 QString TeamRuntimeStatus::summary() const {
   QStringList parts;
@@ -50,6 +55,14 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
       coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
       this);
   recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource}, this);
+  // The corrected pose once SLAM has one, dead reckoning from the start pose before.
+  grid_ = new TeamGrid(
+      coordinator_,
+      [tours = tours_](int robot) {
+        const auto corrected = tours->correctedPose(robot);
+        return corrected ? corrected : tours->uncorrectedPose(robot);
+      },
+      options_.grid, this);
   connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);
   connect(slam_, &SlamFeed::correctionEstimated, tours_, &TourController::setCorrection);
   connect(slam_, &SlamFeed::snapshotReady, this, &TeamRuntime::snapshotReady);
@@ -75,6 +88,7 @@ QString TeamRuntime::start() {
   started_ = true;
   originMs_ = QDateTime::currentMSecsSinceEpoch();
   tours_->setTimeOrigin(originMs_);
+  grid_->setTimeOrigin(originMs_ / 1000.0);
   QString failure;
   if (options_.record) {
     failure = recording_->begin(coordinator_);
@@ -96,6 +110,8 @@ void TeamRuntime::useScenario(const Scenario &scenario) {
     if (const WallSegments walls = wallsOfLineMapFile(scenario.wallsPath); !walls.empty()) {
       slam_->setMapOrigin(originAwayFromWalls(walls));
       qCInfo(lcRuntime) << "SLAM frame origin at" << mapOrigin().x() << mapOrigin().y() << "of the world";
+      const auto [min, max] = eval::boundsOfWalls(walls, kGridMarginM);
+      grid_->setExtent(min, max);
     }
   for (const ScenarioRobot &r : scenario.robots) {
     setStartPose(r.id, r.x, r.y, r.theta);

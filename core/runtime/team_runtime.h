@@ -15,6 +15,7 @@
 #include "runtime/recording_session.h"
 #include "runtime/scenario.h"
 #include "runtime/slam_feed.h"
+#include "runtime/team_grid.h"
 #include "runtime/tour_controller.h"
 
 #include "slam/slam_snapshot.h"
@@ -34,6 +35,7 @@ struct TeamRuntimeOptions {
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
   double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
+  TeamGridOptions grid;  ///< the online occupancy grid's cells and extent (a scenario sets the extent)
 };
 
 /// For a status line; a plain copy.
@@ -101,6 +103,8 @@ class TeamRuntime : public QObject {
   /// dead-reckoning poses put into the world frame by the start pose.
   const std::map<int, std::vector<TimedPose>> &slamTrajectories() const { return slam_->slamTrajectories(); }
   const std::map<int, std::vector<TimedPose>> &deadReckoningTrajectories() const { return slam_->deadReckoningTrajectories(); }
+  /// The team's online occupancy grid, fed by every range sensor at the corrected poses.
+  TeamGrid *grid() const { return grid_; }
   SessionRecorder *recorder() const { return recording_->recorder(); }
   ReportWriter *writer() const { return recording_->writer(); }
 
@@ -123,6 +127,7 @@ class TeamRuntime : public QObject {
   SlamFeed *slam_;
   TourController *tours_;
   RecordingSession *recording_;
+  TeamGrid *grid_;
   qint64 originMs_ = 0;
   int problems_ = 0;
   QString lastProblem_;

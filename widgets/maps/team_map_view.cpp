@@ -38,6 +38,17 @@ void TeamMapView::setGrid(const maps::OccupancyGrid &grid) {
   markDirty();
 }
 
+void TeamMapView::setOnlineGrid(const maps::OccupancyGrid &grid) {
+  onlineGrid_ = grid;
+  onlineGridImage_ = gridImage(onlineGrid_, QColor(150, 215, 160, 150), QColor(20, 40, 140, 235), QColor(0, 0, 0, 0));
+  markDirty();
+}
+
+void TeamMapView::setOnlineGridShown(bool shown) {
+  onlineGridShown_ = shown;
+  markDirty();
+}
+
 void TeamMapView::setRobotColours(std::function<QColor(int)> colourOf) {
   colourOf_ = std::move(colourOf);
   markDirty();
@@ -147,6 +158,7 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   QPainter painter(this);
   painter.fillRect(rect(), QColor(30, 32, 36));
   drawWorldImage(painter, gridImage_, gridRect(grid_));
+  if (onlineGridShown_ && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
   painter.setRenderHint(QPainter::Antialiasing, true);
   const double s = pixelsPerMetre();
 

@@ -33,6 +33,12 @@ class TeamMapView : public MapCanvas {
 
   void setGrid(const maps::OccupancyGrid &grid);
   const maps::OccupancyGrid &grid() const { return grid_; }
+  /// The team's online occupancy grid (runtime/team_grid.h), drawn over the world's grid:
+  /// occupied dark blue, free pale green, unknown left clear (the floor plan shows through).
+  void setOnlineGrid(const maps::OccupancyGrid &grid);
+  void setOnlineGridShown(bool shown);
+  bool onlineGridShown() const { return onlineGridShown_; }
+  const maps::OccupancyGrid &onlineGrid() const { return onlineGrid_; }
   /// Robot colours (the 3D view's palette, so a robot looks the same in both).
   void setRobotColours(std::function<QColor(int)> colourOf);
 
@@ -71,6 +77,9 @@ class TeamMapView : public MapCanvas {
   void wheelEvent(QWheelEvent *event) override;
 
  private:
+  maps::OccupancyGrid onlineGrid_;
+  QImage onlineGridImage_;
+  bool onlineGridShown_ = true;
   struct RobotView {
     std::optional<Eigen::Vector3d> deadReckoning;
     std::optional<Eigen::Vector3d> slamPose;

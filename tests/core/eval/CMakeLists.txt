@@ -1,5 +1,7 @@
 # Tests of core/eval: the dataset runners end to end on the shared datasets (CAIRN_DATA;
 # skipped, and reported as skipped, without them).
+# The true grid of a wall world that online grids are judged against.
+cairn_add_test(test_grid_truth SOURCES test_grid_truth.cpp LIBS cairn_eval LABELS unit)
 cairn_add_test(test_slam_carmen SOURCES test_slam_carmen.cpp LIBS cairn_eval LABELS integration TIMEOUT 120)
 cairn_add_test(test_slam_mrclam SOURCES test_slam_mrclam.cpp LIBS cairn_eval LABELS slow TIMEOUT 600)
 # MRCLAM dataset 6 ATE of every robot in the three association modes, pinned to 1e-6 m.

@@ -1,0 +1,98 @@
+#include "runtime/team_grid.h"
+
+#include "team/coordinator.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace cairn::runtime {
+
+namespace {
+
+// The simulator's rings (core/sim/sensors.h RingOptions): sensor i of n looks at 2π i / n.
+maps::RangeScan ringScan(const FieldValue &values, double scale) {
+  maps::RangeScan s;
+  const std::size_t n = values.values.size();
+  s.angleMin = 0.0;
+  s.angleStep = n ? 2.0 * std::numbers::pi / double(n) : 0.0;
+  s.ranges.reserve(n);
+  for (double v : values.values) s.ranges.push_back(v > 0 ? static_cast<float>(v * scale) : std::nanf(""));
+  return s;
+}
+
+maps::RangeSensorModel modelOf(RangeSensorKind kind) {
+  switch (kind) {
+    case RangeSensorKind::Laser: return maps::laserModel();
+    case RangeSensorKind::Ultrasonic: return maps::ultrasonicModel();
+    case RangeSensorKind::Infrared: return maps::infraredModel();
+  }
+  return maps::laserModel();
+}
+
+}  // namespace
+
+TeamGrid::TeamGrid(Coordinator *coordinator, PoseSource poseOf, TeamGridOptions options, QObject *parent)
+    : QObject(parent),
+      coordinator_(coordinator),
+      poseOf_(std::move(poseOf)),
+      options_(options),
+      grid_(maps::OnlineGrid::covering(options_.min, options_.max, options_.resolution)) {
+  connect(coordinator_, &Coordinator::laserScanReceived, this, &TeamGrid::onLaserScan);
+  connect(coordinator_, &Coordinator::reportReceived, this, &TeamGrid::onReport);
+}
+
+void TeamGrid::setExtent(maps::WorldPoint min, maps::WorldPoint max) {
+  options_.min = min;
+  options_.max = max;
+  grid_ = maps::OnlineGrid::covering(min, max, options_.resolution);
+}
+
+void TeamGrid::setMount(int robot, RangeSensorKind kind, const maps::SensorMount &mount) {
+  mounts_[robot].insert(int(kind), mount);
+}
+
+void TeamGrid::onLaserScan(const LaserScan &scan) {
+  maps::RangeScan s;
+  s.angleMin = scan.angleMin;
+  s.angleStep = scan.angleStep;
+  s.ranges.reserve(scan.ranges.size());
+  for (double r : scan.ranges) s.ranges.push_back(static_cast<float>(r));  // NaN stays NaN: no return
+  ++counters_.laserScans;
+  insert(scan.robot, scan.receivedAt - originS_, RangeSensorKind::Laser, s);
+}
+
+void TeamGrid::onReport(const DecodedReport &report) {
+  if (!report.packetLayout) return;
+  const std::string &name = report.packetLayout->name;
+  const double time = report.receivedAtMs / 1000.0 - originS_;
+  if (name == "UltrasonicData") {
+    if (const FieldValue *echo = report.values.find("echo")) {
+      ++counters_.ultrasonicReports;
+      // Round trip: half the echo time (µs) at the speed of sound.
+      insert(report.robot, time, RangeSensorKind::Ultrasonic, ringScan(*echo, 1e-6 * options_.speedOfSound / 2.0));
+    }
+  } else if (name == "InfraredData") {
+    if (const FieldValue *range = report.values.find("range")) {
+      ++counters_.infraredReports;
+      insert(report.robot, time, RangeSensorKind::Infrared, ringScan(*range, 1.0));
+    }
+  }
+}
+
+void TeamGrid::insert(int robot, double time, RangeSensorKind kind, const maps::RangeScan &scan) {
+  const std::optional<Eigen::Vector3d> pose = poseOf_ ? poseOf_(robot) : std::nullopt;
+  if (!pose) {
+    ++counters_.withoutPose;
+    return;
+  }
+  maps::RangeSensor sensor{mounts_.value(robot).value(int(kind)), modelOf(kind)};
+  if (grid_.insertScan(robot, time, maps::RobotPose{pose->x(), pose->y(), pose->z()}, sensor, scan)) emit updated();
+}
+
+maps::OccupancyGrid TeamGrid::occupancy() const { return grid_.toOccupancyGrid(options_.freeThreshold, options_.occupiedThreshold); }
+
+std::vector<maps::FrontierRegion> TeamGrid::frontiers(std::size_t minCells) const {
+  return grid_.frontiers(minCells, options_.freeThreshold, options_.occupiedThreshold);
+}
+
+}  // namespace cairn::runtime
