@@ -45,9 +45,10 @@ Robot::Robot(const World &world, RobotOptions options) : world_(world), options_
 }
 
 void Robot::setWheelSpeeds(double leftMps, double rightMps) {
+  // A non-finite command stops the wheel: NaN passes std::clamp and would poison the pose.
   const double top = options_.body.topSpeed;
-  state_.targetLeft = std::clamp(leftMps, -top, top);
-  state_.targetRight = std::clamp(rightMps, -top, top);
+  state_.targetLeft = std::isfinite(leftMps) ? std::clamp(leftMps, -top, top) : 0.0;
+  state_.targetRight = std::isfinite(rightMps) ? std::clamp(rightMps, -top, top) : 0.0;
 }
 
 void Robot::setWheelDuty(double leftPercent, double rightPercent) {

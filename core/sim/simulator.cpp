@@ -10,9 +10,20 @@ Simulator::Simulator(World world, SimulatorOptions options)
 }
 
 Robot &Simulator::addRobot(RobotOptions options) {
-  if (options.seed == 0) options.seed = Rng::derive(options_.seed, robots_.size() + 1);
+  // Counted over every robot ever added, so one added after a removal gets fresh streams.
+  ++added_;
+  if (options.seed == 0) options.seed = Rng::derive(options_.seed, added_);
   robots_.push_back(std::make_unique<Robot>(*world_, std::move(options)));
   return *robots_.back();
+}
+
+bool Simulator::removeRobot(const Robot *robot) {
+  for (auto it = robots_.begin(); it != robots_.end(); ++it)
+    if (it->get() == robot) {
+      robots_.erase(it);
+      return true;
+    }
+  return false;
 }
 
 void Simulator::step() {

@@ -23,6 +23,9 @@ class Simulator {
 
   /// Adds a robot; options.seed 0 means "derive it from the simulator's seed".
   Robot &addRobot(RobotOptions options);
+  /// Takes a robot out of the world (its reference dies); later robots move down one index.
+  /// False when it is not this simulator's.
+  bool removeRobot(const Robot *robot);
   std::size_t robotCount() const { return robots_.size(); }
   Robot &robot(std::size_t i) { return *robots_[i]; }
   const Robot &robot(std::size_t i) const { return *robots_[i]; }
@@ -40,6 +43,7 @@ class Simulator {
   std::vector<std::unique_ptr<Robot>> robots_;
   double time_ = 0.0;
   uint64_t steps_ = 0;
+  uint64_t added_ = 0;
 };
 
 }  // namespace cairn::sim

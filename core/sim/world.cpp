@@ -35,6 +35,15 @@ double raySegment(double x, double y, double dx, double dy, const WallSegment &s
   return t;
 }
 
+// floor(v) as an index clamped to [lo, hi]; NaN gives lo. Clamped in double first, so a
+// coordinate far off the map never overflows int.
+int clampedIndex(double v, int lo, int hi) {
+  if (!(v > lo)) return lo;
+  if (v >= hi) return hi;
+  return int(std::floor(v));
+}
+int bucketIndex(double v, int count) { return clampedIndex(v, 0, count - 1); }
+
 // Distance from p to segment s, and the closest point.
 double pointSegment(double x, double y, const WallSegment &s, double *px, double *py) {
   const double ex = s.bx - s.ax, ey = s.by - s.ay;
@@ -198,25 +207,43 @@ double World::castRay(double x, double y, double angle, double maxRange) const {
   return isGrid_ ? castGrid(x, y, angle, maxRange) : castSegments(x, y, angle, maxRange);
 }
 
-// Amanatides–Woo voxel walk: visits every cell the ray crosses, in order.
+// Amanatides–Woo voxel walk: visits every cell the ray crosses, in order. The ray is
+// clipped to the grid's box first, so a start far outside (a client may send any number)
+// neither overflows a cell index nor walks empty space cell by cell; inside, a straight
+// ray crosses at most cols + rows cells, which bounds the loop for any input.
 double World::castGrid(double x, double y, double angle, double maxRange) const {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(angle) || !(maxRange >= 0.0)) return -1.0;
+  if (cols_ <= 0 || rows_ <= 0) return -1.0;
   const double dx = std::cos(angle), dy = std::sin(angle);
-  int col = int(std::floor((x - originX_) / cellW_));
-  int row = int(std::floor((y - originY_) / cellH_));
-  if (solid(col, row)) return 0.0;
+  double tEnter = 0.0, tExit = maxRange;
+  auto clip = [&](double p, double d, double lo, double hi) {
+    if (std::fabs(d) <= 1e-15) return p >= lo && p <= hi;  // parallel to this slab: inside it or never
+    double t0 = (lo - p) / d, t1 = (hi - p) / d;
+    if (t0 > t1) std::swap(t0, t1);
+    tEnter = std::max(tEnter, t0);
+    tExit = std::min(tExit, t1);
+    return true;
+  };
+  if (!clip(x, dx, minX_, maxX_) || !clip(y, dy, minY_, maxY_) || tEnter > tExit) return -1.0;
+  const double px = x + tEnter * dx, py = y + tEnter * dy;
+  // The entry point lies on the box (up to rounding): clamp to its cells before converting.
+  int col = int(std::clamp(std::floor((px - originX_) / cellW_), 0.0, double(cols_ - 1)));
+  int row = int(std::clamp(std::floor((py - originY_) / cellH_), 0.0, double(rows_ - 1)));
+  if (solid(col, row)) return tEnter;
   const int stepC = dx > 0 ? 1 : -1, stepR = dy > 0 ? 1 : -1;
   double tMaxX = kInf, tMaxY = kInf, tDeltaX = kInf, tDeltaY = kInf;
   if (std::fabs(dx) > 1e-15) {
     const double edge = originX_ + (dx > 0 ? col + 1 : col) * cellW_;
-    tMaxX = (edge - x) / dx;
+    tMaxX = tEnter + std::max(0.0, (edge - px) / dx);
     tDeltaX = cellW_ / std::fabs(dx);
   }
   if (std::fabs(dy) > 1e-15) {
     const double edge = originY_ + (dy > 0 ? row + 1 : row) * cellH_;
-    tMaxY = (edge - y) / dy;
+    tMaxY = tEnter + std::max(0.0, (edge - py) / dy);
     tDeltaY = cellH_ / std::fabs(dy);
   }
-  for (;;) {
+  const int64_t maxSteps = int64_t(cols_) + int64_t(rows_) + 2;
+  for (int64_t i = 0; i < maxSteps; ++i) {
     double t;
     if (tMaxX < tMaxY) {
       t = tMaxX;
@@ -228,13 +255,14 @@ double World::castGrid(double x, double y, double angle, double maxRange) const 
       tMaxY += tDeltaY;
     }
     if (t > maxRange) return -1.0;
-    if ((col < 0 && stepC < 0) || (col >= cols_ && stepC > 0) || (row < 0 && stepR < 0) || (row >= rows_ && stepR > 0))
-      return -1.0;  // left the grid for good: nothing out there
+    if (col < 0 || col >= cols_ || row < 0 || row >= rows_) return -1.0;  // left the grid: nothing out there
     if (solid(col, row)) return t;
   }
+  return -1.0;
 }
 
 double World::castSegments(double x, double y, double angle, double maxRange) const {
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(angle) || !(maxRange >= 0.0)) return -1.0;
   const double dx = std::cos(angle), dy = std::sin(angle);
   double best = kInf;
   if (x < minX_ || y < minY_ || x >= maxX_ || y >= maxY_) {  // outside the buckets: test every wall
@@ -242,9 +270,9 @@ double World::castSegments(double x, double y, double angle, double maxRange) co
       const double t = raySegment(x, y, dx, dy, s);
       if (t >= 0.0 && t < best) best = t;
     }
-    return best <= maxRange ? best : -1.0;
+    return best < kInf && best <= maxRange ? best : -1.0;  // an infinite range finds no hit as infinity
   }
-  int col = int((x - minX_) / bucketSize_), row = int((y - minY_) / bucketSize_);
+  int col = bucketIndex((x - minX_) / bucketSize_, bucketCols_), row = bucketIndex((y - minY_) / bucketSize_, bucketRows_);
   const int stepC = dx > 0 ? 1 : -1, stepR = dy > 0 ? 1 : -1;
   double tMaxX = kInf, tMaxY = kInf, tDeltaX = kInf, tDeltaY = kInf;
   if (std::fabs(dx) > 1e-15) {
@@ -255,7 +283,9 @@ double World::castSegments(double x, double y, double angle, double maxRange) co
     tMaxY = (minY_ + (dy > 0 ? row + 1 : row) * bucketSize_ - y) / dy;
     tDeltaY = bucketSize_ / std::fabs(dy);
   }
-  for (;;) {
+  // The walk crosses at most cols + rows buckets; the bound holds whatever the input.
+  const int64_t maxSteps = int64_t(bucketCols_) + int64_t(bucketRows_) + 2;
+  for (int64_t step = 0; step < maxSteps; ++step) {
     for (uint32_t i : buckets_[std::size_t(row) * std::size_t(bucketCols_) + std::size_t(col)]) {
       const double t = raySegment(x, y, dx, dy, walls_[i]);
       if (t >= 0.0 && t < best) best = t;
@@ -272,16 +302,23 @@ double World::castSegments(double x, double y, double angle, double maxRange) co
     }
     if (col < 0 || row < 0 || col >= bucketCols_ || row >= bucketRows_) break;
   }
-  return best <= maxRange ? best : -1.0;
+  return best < kInf && best <= maxRange ? best : -1.0;  // an infinite range finds no hit as infinity
 }
 
 WallContact World::nearestWall(double x, double y, double searchRadius) const {
   WallContact best;
+  // A point nowhere is as good as inside a wall: nothing may stand or spawn there.
+  if (!std::isfinite(x) || !std::isfinite(y)) return {0.0, 0.0};
+  if (!(searchRadius >= 0.0)) searchRadius = 0.0;
   if (isGrid_) {
-    const int c0 = int(std::floor((x - searchRadius - originX_) / cellW_));
-    const int c1 = int(std::floor((x + searchRadius - originX_) / cellW_));
-    const int r0 = int(std::floor((y - searchRadius - originY_) / cellH_));
-    const int r1 = int(std::floor((y + searchRadius - originY_) / cellH_));
+    // Off the grid counts as wall, so a point off it touches one (its own cell).
+    if (x < minX_ || x >= maxX_ || y < minY_ || y >= maxY_) return {0.0, 0.0};
+    // From a point on the grid the nearest off-grid space lies in the ring of cells just
+    // outside it, so clamping to that ring is exact and bounds the loop.
+    const int c0 = clampedIndex((x - searchRadius - originX_) / cellW_, -1, cols_);
+    const int c1 = clampedIndex((x + searchRadius - originX_) / cellW_, -1, cols_);
+    const int r0 = clampedIndex((y - searchRadius - originY_) / cellH_, -1, rows_);
+    const int r1 = clampedIndex((y + searchRadius - originY_) / cellH_, -1, rows_);
     for (int r = r0; r <= r1; ++r) {
       for (int c = c0; c <= c1; ++c) {
         const bool offGrid = c < 0 || r < 0 || c >= cols_ || r >= rows_;
@@ -299,10 +336,10 @@ WallContact World::nearestWall(double x, double y, double searchRadius) const {
     return best;
   }
   if (walls_.empty()) return best;
-  const int c0 = std::clamp(int((x - searchRadius - minX_) / bucketSize_), 0, bucketCols_ - 1);
-  const int c1 = std::clamp(int((x + searchRadius - minX_) / bucketSize_), 0, bucketCols_ - 1);
-  const int r0 = std::clamp(int((y - searchRadius - minY_) / bucketSize_), 0, bucketRows_ - 1);
-  const int r1 = std::clamp(int((y + searchRadius - minY_) / bucketSize_), 0, bucketRows_ - 1);
+  const int c0 = bucketIndex((x - searchRadius - minX_) / bucketSize_, bucketCols_);
+  const int c1 = bucketIndex((x + searchRadius - minX_) / bucketSize_, bucketCols_);
+  const int r0 = bucketIndex((y - searchRadius - minY_) / bucketSize_, bucketRows_);
+  const int r1 = bucketIndex((y + searchRadius - minY_) / bucketSize_, bucketRows_);
   for (int r = r0; r <= r1; ++r) {
     for (int c = c0; c <= c1; ++c) {
       for (uint32_t i : buckets_[std::size_t(r) * std::size_t(bucketCols_) + std::size_t(c)]) {

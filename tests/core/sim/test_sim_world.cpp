@@ -3,8 +3,11 @@
 #include <QTemporaryDir>
 #include <QtTest>
 
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <vector>
 
 #include "maps/occupancy_grid.h"
 #include "sim/world.h"
@@ -49,6 +52,46 @@ class TestSimWorld : public QObject {
     QVERIFY(std::fabs(std::fabs(c.direction) - M_PI) < 1e-9);
     QVERIFY(w.isFree(5, 4, 0.3));
     QVERIFY(!w.isFree(0.3, 4, 0.3));
+  }
+
+  void raysAndContactsFromAnywhereEndAtOnce() {
+    // Issue 20: a Gamebots client's INIT at x = 1e9 overflowed the cell index and the walk ran
+    // for billions of cells. Any start now is clipped to the grid or misses it.
+    const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+    const World g = boxGrid();
+    QVERIFY(std::fabs(g.castRay(-3, 4, 0, 20) - 3.0) < 1e-9);  // enters at x = 0, a wall cell
+    QCOMPARE(g.castRay(1e9, 4, 0, inf), -1.0);                 // pointing away from the grid
+    QCOMPARE(g.castRay(-1e9, 4, M_PI, inf), -1.0);
+    QCOMPARE(g.castRay(1e9, 4, M_PI, 20), -1.0);                           // towards it, out of range
+    QVERIFY(std::fabs(g.castRay(1e9, 4, M_PI, inf) - (1e9 - 10)) < 1e-3);  // the east wall's outer face
+    QCOMPARE(g.castRay(1e9, 1e9, M_PI, inf), -1.0);                        // misses the grid
+    QCOMPARE(g.castRay(-1e300, 4, 0, inf), 1e300);                         // the west wall, however far
+    QCOMPARE(g.castRay(-1e300, 4, 0, 1e12), -1.0);
+    QVERIFY(std::fabs(g.castRay(5, 4, 0, inf) - 4.9) < 1e-9);
+    for (const auto &[x, y, a, r] : std::vector<std::array<double, 4>>{{nan, 4, 0, 20},
+                                                                       {5, nan, 0, 20},
+                                                                       {5, 4, nan, 20},
+                                                                       {5, 4, 0, nan},
+                                                                       {inf, 4, M_PI, 20},
+                                                                       {-inf, 4, 0, inf},
+                                                                       {5, 4, inf, 20}})
+      QCOMPARE(g.castRay(x, y, a, r), -1.0);
+    // Off the grid counts as wall, so nothing stands (or spawns) far away or nowhere.
+    QVERIFY(!g.isFree(1e9, 6, 0.2));
+    QVERIFY(!g.isFree(-1e300, 6, 0.2));
+    QVERIFY(!g.isFree(nan, 6, 0.2));
+    QVERIFY(!g.isFree(5, inf, 0.2));
+    QVERIFY(std::fabs(g.nearestWall(5, 4, inf).distance - 3.9) < 1e-9);  // a search of the whole grid, no more
+    QVERIFY(!g.isFree(5, 4, nan));                                       // no radius: never free
+
+    const World s = boxSegments();
+    QVERIFY(std::fabs(s.castRay(1e9, 4, M_PI, inf) - (1e9 - 10)) < 1e-3);
+    QCOMPARE(s.castRay(1e9, 4, 0, inf), -1.0);
+    for (const auto &[x, y, a, r] : std::vector<std::array<double, 4>>{
+             {nan, 4, 0, 20}, {5, nan, 0, 20}, {5, 4, nan, 20}, {5, 4, 0, nan}, {inf, 4, M_PI, 20}})
+      QCOMPARE(s.castRay(x, y, a, r), -1.0);
+    QVERIFY(!s.isFree(nan, 4, 0.2));
+    QVERIFY(std::fabs(s.nearestWall(5, 4, inf).distance - 1.0) < 1e-9);  // the partition at y = 3
   }
 
   void segmentRaysHitTheWalls() {
