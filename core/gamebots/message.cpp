@@ -130,7 +130,8 @@ std::optional<double> parseNumber(std::string_view text) {
   if (text.empty()) return std::nullopt;
   double v = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v)) return std::nullopt;
+  if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v) || std::fabs(v) > kMaxNumber)
+    return std::nullopt;
   return v;
 }
 

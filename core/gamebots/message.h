@@ -51,9 +51,14 @@ ParseResult parseMessage(std::string_view line);
 /// `TYPE {k v} …` followed by \r\n.
 std::string formatMessage(const Message &message);
 
+/// No Gamebots quantity (metres, radians, seconds, encoder ticks) comes near it, and below
+/// it every whole number is exact in a double and fits an int64.
+constexpr double kMaxNumber = 1e12;
+
 /// "1.0,2.0,3.0" (or with spaces) → numbers; nullopt when one is not a number or the count
 /// differs from `expected` (0: any count ≥ 1).
 std::optional<std::vector<double>> parseNumbers(std::string_view text, std::size_t expected = 0);
+/// A finite number no larger than kMaxNumber in size; nullopt otherwise (nan, inf, 1e300).
 std::optional<double> parseNumber(std::string_view text);
 /// True/False, case-insensitive (USARSim: values are case-insensitive); also 1/0.
 std::optional<bool> parseBool(std::string_view text);

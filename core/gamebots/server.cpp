@@ -13,12 +13,26 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 
 namespace cairn::gamebots {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// Seconds of a client's sensor messages its output queue holds: enough to ride out a
+// stalled reader (a GC pause, a busy event loop), short enough that what it reads next is
+// still news for a robot moving at walking pace.
+constexpr double kOutputSeconds = 5.0;
+// What the server hands the socket at a time: the socket's buffer cannot drop old lines.
+constexpr qint64 kSocketChunk = 16 * 1024;
+// The kernel's send buffer per client (Linux doubles it). Left to autotuning it grows to
+// megabytes for a client that does not read, lines older than the cap and beyond it;
+// 64 KiB still carries several seconds of a robot's messages on a slow link.
+constexpr int kKernelSendBuffer = 64 * 1024;
+// parseNumber's rule, for the error replies.
+const std::string kNumberRule = " (finite, at most 1e12 in size)";
 
 // Degrees, decimal minutes and a cardinal letter, as App. D's {Latitude int,float,char}.
 std::string degreesMinutes(double deg, char positive, char negative) {
@@ -144,9 +158,13 @@ std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QSt
 }
 
 struct Server::Session {
+  struct Pending {
+    std::string text;  ///< one formatted line
+    bool sensor;       ///< STA / SEN: may be dropped for a newer one
+  };
   QTcpSocket *socket = nullptr;
   LineSplitter lines;
-  int robot = -1;  ///< simulator index, −1 before INIT
+  sim::Robot *robot = nullptr;  ///< null before INIT
   const RobotClass *robotClass = nullptr;
   std::string name;
   sim::Pose2D start;
@@ -154,6 +172,11 @@ struct Server::Session {
   double spawnTime = 0;  ///< world time at INIT: a robot's own clock starts at 0 there
   double heading = 0;    ///< latest compass heading as a CCW world yaw, for INS
   bool haveHeading = false;
+  std::deque<Pending> out;  ///< lines not yet handed to the socket
+  std::size_t outBytes = 0;
+  std::size_t capBytes = Server::kMinOutputCap;
+  uint64_t dropped = 0;
+  bool closing = false;  ///< being disconnected: nothing more is queued
 };
 
 Server::Server(sim::World world, std::vector<RobotClass> classes, ServerOptions options, QObject *parent)
@@ -188,9 +211,41 @@ bool Server::listen(QString *error) {
 quint16 Server::port() const { return server_ ? server_->serverPort() : 0; }
 
 const sim::Robot *Server::robotNamed(const std::string &name) const {
-  for (std::size_t i = 0; i < spawnedNames_.size(); ++i)
-    if (spawnedNames_[i] == name) return &sim_.robot(i);
+  for (const auto &s : sessions_)
+    if (s->robot && s->name == name) return s->robot;
   return nullptr;
+}
+
+std::vector<ClientStats> Server::clientStats() const {
+  std::vector<ClientStats> out;
+  for (const auto &s : sessions_) {
+    ClientStats c;
+    c.robotName = s->name;
+    c.queuedBytes = s->outBytes + static_cast<std::size_t>(std::max<qint64>(0, s->socket->bytesToWrite()));
+    c.capBytes = s->capBytes;
+    c.droppedMessages = s->dropped;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+// Bytes per simulated second: each sensor's rate times the length of its SEN line
+// (measured on the default P2AT's lines and rounded up), STA included.
+std::size_t Server::outputCapFor(const RobotClass &c) const {
+  if (options_.outputCapBytes) return options_.outputCapBytes;
+  const auto &set = c.robot.sensors;
+  auto rate = [](bool on, double hz) { return on ? std::max(0.0, hz) : 0.0; };
+  double perSecond = rate(true, options_.staRateHz) * 160;
+  if (set.laser.enabled && set.laser.resolutionDeg > 0)
+    perSecond += rate(true, set.laser.rateHz) * (120 + 7 * (set.laser.fovDeg / set.laser.resolutionDeg + 1));
+  perSecond += rate(set.odometry.enabled, set.odometry.rateHz) * (90 + (c.encoder ? 90 : 0) + (c.ins ? 120 : 0));
+  perSecond += rate(set.ultrasonic.enabled, set.ultrasonic.rateHz) * (40 + 30 * set.ultrasonic.count);
+  perSecond += rate(set.infrared.enabled, set.infrared.rateHz) * (40 + 30 * set.infrared.count);
+  perSecond += rate(set.bumpers.enabled, set.bumpers.rateHz) * 90;
+  perSecond += rate(set.gps.enabled, set.gps.rateHz) * 130;
+  perSecond += rate(set.landmarks.enabled, set.landmarks.rateHz) * 100 * static_cast<double>(sim_.world().landmarks().size());
+  const double bytes = kOutputSeconds * perSecond * std::max(0.0, options_.speed);
+  return std::max(kMinOutputCap, static_cast<std::size_t>(std::min(bytes, 1e9)));
 }
 
 void Server::accept() {
@@ -198,9 +253,11 @@ void Server::accept() {
     auto session = std::make_unique<Session>();
     session->socket = socket;
     socket->setSocketOption(QAbstractSocket::LowDelayOption, 1);
+    socket->setSocketOption(QAbstractSocket::SendBufferSizeSocketOption, kKernelSendBuffer);
     Session *s = session.get();
     sessions_.push_back(std::move(session));
     connect(socket, &QTcpSocket::readyRead, this, [this, s] { received(s); });
+    connect(socket, &QTcpSocket::bytesWritten, this, [this, s] { flush(s); });
     connect(socket, &QTcpSocket::disconnected, this, [this, s] { drop(s); });
     log(QStringLiteral("gamebots: client %1:%2 connected").arg(socket->peerAddress().toString()).arg(socket->peerPort()));
   }
@@ -228,7 +285,7 @@ void Server::handle(Session *s, const Message &m) {
 }
 
 void Server::handleInit(Session *s, const Message &m) {
-  if (s->robot >= 0) return reply(s, "INIT", "this connection already drives robot '" + s->name + "' (one robot per connection)");
+  if (s->robot) return reply(s, "INIT", "this connection already drives robot '" + s->name + "' (one robot per connection)");
   const auto className = m.value("ClassName");
   if (!className || className->empty()) return reply(s, "INIT", "{ClassName …} missing");
   const RobotClass *c = nullptr;
@@ -242,31 +299,36 @@ void Server::handleInit(Session *s, const Message &m) {
   const auto location = m.value("Location");
   if (!location) return reply(s, "INIT", "{Location x,y,z} missing");
   const auto xyz = parseNumbers(*location, 3);
-  if (!xyz) return reply(s, "INIT", "{Location " + *location + "}: expected three numbers x,y,z in metres");
+  if (!xyz) return reply(s, "INIT", "{Location " + *location + "}: expected three numbers x,y,z in metres" + kNumberRule);
   double yaw = 0.0;
   if (const auto rotation = m.value("Rotation")) {
     const auto rpy = parseNumbers(*rotation, 3);
-    if (!rpy) return reply(s, "INIT", "{Rotation " + *rotation + "}: expected three numbers r,p,y in radians");
+    if (!rpy) return reply(s, "INIT", "{Rotation " + *rotation + "}: expected three numbers r,p,y in radians" + kNumberRule);
     yaw = (*rpy)[2];
   }
   const double x = (*xyz)[0], y = (*xyz)[1];
-  if (!sim_.world().isFree(x, y, c->robot.body.radius))
+  const sim::World &world = sim_.world();
+  if (x < world.minX() || x > world.maxX() || y < world.minY() || y > world.maxY())
+    return reply(s, "INIT",
+                 "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) + " lies outside the world (x " +
+                     formatNumber(world.minX(), 2) + " to " + formatNumber(world.maxX(), 2) + ", y " +
+                     formatNumber(world.minY(), 2) + " to " + formatNumber(world.maxY(), 2) + " m)");
+  if (!world.isFree(x, y, c->robot.body.radius))
     return reply(s, "INIT",
                  "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) +
                      " lies in or too near a wall for a robot of radius " + formatNumber(c->robot.body.radius, 2) + " m");
   std::string name = m.value("Name").value_or("");
-  if (name.empty()) name = "Robot" + std::to_string(spawnedNames_.size() + 1);
+  if (name.empty()) name = "Robot" + std::to_string(spawned_ + 1);
   for (const auto &s2 : sessions_)
-    if (s2.get() != s && s2->robot >= 0 && s2->name == name)
-      return reply(s, "INIT", "a robot named '" + name + "' is already driven");
+    if (s2.get() != s && s2->robot && s2->name == name) return reply(s, "INIT", "a robot named '" + name + "' is already driven");
   sim::RobotOptions o = c->robot;
   o.name = name;
   o.start = {x, y, yaw};
   o.seed = 0;  // derived from the simulator's seed and the robot's index
   sim::Robot &robot = sim_.addRobot(o);
-  s->robot = static_cast<int>(sim_.robotCount() - 1);
-  spawnedNames_.resize(sim_.robotCount());
-  spawnedNames_[static_cast<std::size_t>(s->robot)] = name;
+  ++spawned_;
+  s->robot = &robot;
+  s->capBytes = outputCapFor(*c);
   s->robotClass = c;
   s->name = name;
   s->start = robot.pose();
@@ -281,11 +343,11 @@ void Server::handleInit(Session *s, const Message &m) {
 }
 
 void Server::handleDrive(Session *s, const Message &m) {
-  if (s->robot < 0) return reply(s, "DRIVE", "no robot yet: send INIT first");
+  if (!s->robot) return reply(s, "DRIVE", "no robot yet: send INIT first");
   const auto left = m.value("Left"), right = m.value("Right");
   if (!left || !right) return reply(s, "DRIVE", "{Left f} and {Right f} are both needed");
   const auto l = parseNumber(*left), r = parseNumber(*right);
-  if (!l || !r) return reply(s, "DRIVE", "{Left " + *left + "} {Right " + *right + "}: not numbers");
+  if (!l || !r) return reply(s, "DRIVE", "{Left " + *left + "} {Right " + *right + "}: not numbers" + kNumberRule);
   bool normalized = false;
   if (const auto n = m.value("Normalized")) {
     const auto b = parseBool(*n);
@@ -299,7 +361,7 @@ void Server::handleDrive(Session *s, const Message &m) {
     const double v = normalized ? std::clamp(value, -100.0, 100.0) / 100.0 * body.topSpeed : value * wheelRadius;
     return std::clamp(v, -body.topSpeed, body.topSpeed);
   };
-  sim_.robot(static_cast<std::size_t>(s->robot)).setWheelSpeeds(surface(*l), surface(*r));
+  s->robot->setWheelSpeeds(surface(*l), surface(*r));
 }
 
 void Server::reply(Session *s, const std::string &command, const std::string &text) {
@@ -325,15 +387,17 @@ void Server::reply(Session *s, const std::string &command, const std::string &te
 
 void Server::drop(Session *s) {
   const QString name = QString::fromStdString(s->name);
-  if (s->robot >= 0) {
-    sim::Robot &robot = sim_.robot(static_cast<std::size_t>(s->robot));
-    robot.setWheelSpeeds(0, 0);  // a dropped connection must not leave a robot driving
-    robot.setScheduledReadings(false);
-    robot.takeReadings();
-    log(QStringLiteral("gamebots: connection of '%1' dropped: robot stopped").arg(name), true);
+  if (s->robot) {
+    // Out of the world, not parked: a client that reconnects spawns afresh, and robots of
+    // clients long gone would pile up (and cost a physics step each) for ever.
+    sim_.removeRobot(s->robot);
+    s->robot = nullptr;
+    log(QStringLiteral("gamebots: connection of '%1' dropped: robot removed (%2 robots left)").arg(name).arg(sim_.robotCount()),
+        true);
   } else {
     log(QStringLiteral("gamebots: a client without a robot disconnected"));
   }
+  s->socket->disconnect(this);  // no late readyRead / bytesWritten for a session erased below
   s->socket->deleteLater();
   for (auto it = sessions_.begin(); it != sessions_.end(); ++it)
     if (it->get() == s) {
@@ -350,18 +414,63 @@ void Server::tick() {
   while (sim_.time() + 0.5 * sim_.options().physicsStep < std::min(target, limit)) sim_.step();
   if (target > limit) wallOffset_ -= target - limit;
   for (auto &s : sessions_)
-    if (s->robot >= 0) publish(s.get());
-  // Robots whose client left are parked; their (off) schedules queue nothing.
+    if (s->robot) publish(s.get());
 }
 
 void Server::send(Session *s, const Message &m) {
-  if (!s->socket || s->socket->state() != QAbstractSocket::ConnectedState) return;
-  const std::string text = formatMessage(m);
-  s->socket->write(text.data(), static_cast<qint64>(text.size()));
+  if (!s->socket || s->closing || s->socket->state() != QAbstractSocket::ConnectedState) return;
+  std::string text = formatMessage(m);
+  s->outBytes += text.size();
+  s->out.push_back({std::move(text), m.type == "SEN" || m.type == "STA"});
+  trim(s);
+  flush(s);
+}
+
+// Over the cap the oldest sensor lines go: a client that falls behind wants the newest
+// readings, and one that reads again later gets whole lines and a live robot. Only when
+// the lines left are ERR replies (a client sending bad commands and reading nothing) is
+// the client disconnected: those cannot be dropped without hiding an error from it.
+void Server::trim(Session *s) {
+  const auto held = [s] { return s->outBytes + static_cast<std::size_t>(std::max<qint64>(0, s->socket->bytesToWrite())); };
+  const uint64_t before = s->dropped;
+  for (auto it = s->out.begin(); held() > s->capBytes && it != s->out.end();) {
+    if (!it->sensor) {
+      ++it;
+      continue;
+    }
+    s->outBytes -= it->text.size();
+    it = s->out.erase(it);
+    ++s->dropped;
+  }
+  if (before == 0 && s->dropped > 0)
+    log(QStringLiteral("gamebots: client '%1' does not read: dropping its oldest sensor messages (output cap %2 bytes)")
+            .arg(QString::fromStdString(s->name))
+            .arg(s->capBytes),
+        true);
+  if (held() > s->capBytes) {
+    s->closing = true;
+    log(QStringLiteral("gamebots: client '%1' does not read its error replies (over %2 bytes): disconnecting it")
+            .arg(QString::fromStdString(s->name))
+            .arg(s->capBytes),
+        true);
+    // Later, from the event loop: the caller may be walking the sessions.
+    QTimer::singleShot(0, s->socket, [socket = s->socket] { socket->abort(); });
+  }
+}
+
+void Server::flush(Session *s) {
+  while (!s->out.empty()) {
+    const std::string &text = s->out.front().text;
+    const qint64 buffered = s->socket->bytesToWrite();
+    if (buffered > 0 && buffered + static_cast<qint64>(text.size()) > kSocketChunk) break;
+    s->socket->write(text.data(), static_cast<qint64>(text.size()));
+    s->outBytes -= text.size();
+    s->out.pop_front();
+  }
 }
 
 void Server::publish(Session *s) {
-  sim::Robot &robot = sim_.robot(static_cast<std::size_t>(s->robot));
+  sim::Robot &robot = *s->robot;
   const RobotClass &c = *s->robotClass;
   // Times are the world's (seconds since the server started), as UT's are.
   auto sen = [s](double robotTime, const char *type) {

@@ -9,8 +9,11 @@
 // as the robot's sensors fire. The world stepped in real time (or faster).
 //
 // Bad input never stops the server: a malformed or unknown command gets an
-// `ERR {Command …} {Message …}` line back and a log line; the connection stays. A
-// dropped connection stops its robot at once (it stays in the world, parked).
+// `ERR {Command …} {Message …}` line back and a log line; the connection stays. Numbers
+// must be finite (parseNumber) and an INIT Location inside the world and clear of walls.
+// A client that does not read cannot grow the server's memory: its output is capped
+// (ClientStats) and the oldest sensor messages give way. A dropped connection takes its
+// robot out of the world.
 // Thread affinity: the thread that created it (its sockets and timer live there).
 
 #include "sim/simulator.h"
@@ -51,6 +54,17 @@ struct ServerOptions {
   double staRateHz = 1.0;  ///< STA messages per robot
   uint64_t seed = 1;
   double gpsSatellites = 8;
+  /// Bound on a client's unsent output; 0: derived from its robot class, a few seconds
+  /// of its sensor messages (Server::outputCapFor).
+  std::size_t outputCapBytes = 0;
+};
+
+/// One client's output queue, for monitoring and tests.
+struct ClientStats {
+  std::string robotName;         ///< empty before INIT
+  std::size_t queuedBytes = 0;   ///< not yet taken by the kernel: the server's queue and the socket's buffer
+  std::size_t capBytes = 0;      ///< queuedBytes stays at or below this
+  uint64_t droppedMessages = 0;  ///< sensor messages dropped unsent because the client did not read
 };
 
 /// The classes a server offers when no --robots file is given: USARBot.P2AT with a
@@ -71,8 +85,13 @@ class Server : public QObject {
   quint16 port() const;
   int clientCount() const { return static_cast<int>(sessions_.size()); }
   sim::Simulator &simulator() { return sim_; }
-  /// The robot spawned as `name`, or null.
+  /// The robot a connected client spawned as `name`, or null.
   const sim::Robot *robotNamed(const std::string &name) const;
+  /// One entry per connected client, in the order they connected.
+  std::vector<ClientStats> clientStats() const;
+  /// The output cap for a client driving a robot of class `c` (see ServerOptions).
+  std::size_t outputCapFor(const RobotClass &c) const;
+  static constexpr std::size_t kMinOutputCap = 64 * 1024;
 
  signals:
   void robotSpawned(const QString &name);
@@ -91,6 +110,8 @@ class Server : public QObject {
   void tick();
   void publish(Session *session);
   void send(Session *session, const Message &message);
+  void trim(Session *session);
+  void flush(Session *session);
   void log(const QString &line, bool warning = false);
 
   sim::Simulator sim_;
@@ -98,7 +119,7 @@ class Server : public QObject {
   ServerOptions options_;
   QTcpServer *server_ = nullptr;
   std::vector<std::unique_ptr<Session>> sessions_;
-  std::vector<std::string> spawnedNames_;  ///< per simulator robot index
+  std::size_t spawned_ = 0;  ///< robots ever spawned, for default names
   QTimer timer_;
   QElapsedTimer wall_;
   double wallOffset_ = 0.0;

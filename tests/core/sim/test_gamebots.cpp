@@ -1,10 +1,17 @@
 // The Gamebots protocol (SPEC §10, thesis App. D): the message parser and formatter, and
 // the built-in server driven by a raw TCP client as USARSim's would be — INIT spawns a
 // robot, DRIVE moves it, STA and SEN arrive field by field, bad input gets an ERR line
-// and leaves the connection up, a dropped connection stops the robot.
+// and leaves the connection up, hostile numbers neither hang nor stop the server, a client
+// that never reads stays under its output cap, a dropped connection removes its robot.
 #include <QtTest>
 
 #include <QTcpSocket>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <cmath>
 
@@ -278,28 +285,163 @@ class TestGamebots : public QObject {
     QCOMPARE(server.clientCount(), 1);
   }
 
-  void aDroppedConnectionStopsTheRobot() {
+  void hostileNumbersGetAnErrorAndTheServerServesOn() {
+    // Issue 20: INIT at x = 1e9 spawned a robot whose laser walked billions of grid cells; the
+    // server never answered again. Now such numbers get an ERR and the server serves on.
+    Server server(officeWorld(), defaultRobotClasses(), ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 9});
+    QString error;
+    QVERIFY(server.listen(&error));
+    Client c;
+    QVERIFY(c.connectTo(server.port()));
+    struct Case {
+      const char *line, *expect;
+    } cases[] = {
+        {"INIT {ClassName USARBot.P2AT} {Location 1e9,6,0}\r\n", "outside the world (x 0.00 to 20.00, y 0.00 to 12.00 m)"},
+        {"INIT {ClassName USARBot.P2AT} {Location -3,6,0}\r\n", "outside the world"},
+        {"INIT {ClassName USARBot.P2AT} {Location 3,-0.5,0}\r\n", "outside the world"},
+        {"INIT {ClassName USARBot.P2AT} {Location 3,1e300,0}\r\n", "finite, at most 1e12"},
+        {"INIT {ClassName USARBot.P2AT} {Location nan,6,0}\r\n", "expected three numbers"},
+        {"INIT {ClassName USARBot.P2AT} {Location inf,6,0}\r\n", "expected three numbers"},
+        {"INIT {ClassName USARBot.P2AT} {Location 3,6,0} {Rotation 0,0,1e13}\r\n", "finite, at most 1e12"},
+    };
+    for (const Case &k : cases) {
+      c.send(k.line);
+      const Message *err = c.waitFor("ERR", {}, 10000);
+      QVERIFY2(err, k.line);
+      QCOMPARE(err->value("Command").value_or(""), std::string("INIT"));
+      const std::string text = err->value("Message").value_or("");
+      QVERIFY2(text.find(k.expect) != std::string::npos, (std::string(k.line) + " → " + text).c_str());
+    }
+    QCOMPARE(server.simulator().robotCount(), std::size_t(0));
+    // The same connection spawns normally, and its robot's sensors report.
+    c.send("INIT {ClassName USARBot.P2AT} {Name Good} {Location 3,6,0}\r\n");
+    QVERIFY(c.waitFor("SEN", "RangeScanner", 10000));
+    // DRIVE: beyond the bound an ERR; within it clamped to the motors' top speed.
+    c.send("DRIVE {Left 1e300} {Right 1}\r\n");
+    const Message *err = c.waitFor("ERR", {}, 10000);
+    QVERIFY(err && err->value("Message")->find("finite, at most 1e12") != std::string::npos);
+    c.send("DRIVE {Left 1e12} {Right 1e12}\r\n");
+    c.pump(500);
+    const sim::Robot *robot = server.robotNamed("Good");
+    QVERIFY(robot);
+    const double top = defaultRobotClasses()[0].robot.body.topSpeed;
+    // The commands are clamped; the body may run a little faster on its (erring) wheels.
+    QCOMPARE(robot->state().targetLeft, top);
+    QVERIFY2(robot->state().v <= 1.1 * top, qPrintable(QString::number(robot->state().v)));
+    QVERIFY(std::isfinite(robot->pose().x) && std::isfinite(robot->pose().y));
+    // A new connection is served too.
+    Client d;
+    QVERIFY(d.connectTo(server.port()));
+    d.send("INIT {ClassName USARBot.P2AT} {Name Other} {Location 3,5.5,0}\r\n");
+    QVERIFY(d.waitFor("STA", {}, 10000));
+    QCOMPARE(server.simulator().robotCount(), std::size_t(2));
+  }
+
+  void aClientThatDoesNotReadStaysUnderItsCap() {
+    // Issue 20: ten clients that never read grew the server from 90 to 269 MB in a minute.
+    // A small cap (the derived one is checked below) so it fills in a few seconds.
+    const double speed = 4.0;
+    ServerOptions options{QHostAddress::LocalHost, 0, 10, speed, 1.0, 11};
+    options.outputCapBytes = 128 * 1024;
+    Server server(officeWorld(), defaultRobotClasses(), options);
+    QString error;
+    QVERIFY(server.listen(&error));
+    // A raw socket with a small receive buffer, so the kernel holds little and the rest
+    // waits in the server.
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    QVERIFY(fd >= 0);
+    const int small = 4096;
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(server.port());
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    QCOMPARE(::connect(fd, reinterpret_cast<const sockaddr *>(&addr), sizeof addr), 0);
+    const std::string init = "INIT {ClassName USARBot.P2AT} {Name Mute} {Location 3,6,0}\r\n";
+    QCOMPARE(::write(fd, init.data(), init.size()), ssize_t(init.size()));
+    // A client that reads, beside it, is served all along.
+    Client reader;
+    QVERIFY(reader.connectTo(server.port()));
+    reader.send("INIT {ClassName USARBot.P2AT} {Name Reader} {Location 3,5.5,0}\r\n");
+    QVERIFY(reader.waitFor("STA", {}, 10000));
+    const std::size_t firstLine = reader.raw.size();
+    auto mute = [&] {
+      for (const ClientStats &c : server.clientStats())
+        if (c.robotName == "Mute") return c;
+      return ClientStats{};
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(!mute().robotName.empty(), 10000);
+    const std::size_t cap = mute().capBytes;
+    QCOMPARE(cap, options.outputCapBytes);
+    QElapsedTimer t;
+    t.start();
+    std::size_t most = 0;
+    // Until it has dropped for a while, the queued bytes checked after every tick.
+    while (t.elapsed() < 40000 && mute().droppedMessages < 100) {
+      reader.pump(20);
+      most = std::max(most, mute().queuedBytes);
+      QVERIFY2(mute().queuedBytes <= cap, qPrintable(QString("%1 > cap %2").arg(mute().queuedBytes).arg(cap)));
+    }
+    QVERIFY2(mute().droppedMessages >= 100, qPrintable(QString::number(mute().droppedMessages)));
+    QVERIFY2(most > cap / 2, qPrintable(QString("%1 of %2").arg(most).arg(cap)));  // the cap, not the kernel, held it
+    QCOMPARE(server.clientStats().size(), std::size_t(2));
+    // The derived cap is a few seconds (kOutputSeconds = 5) of the reader's lines.
+    std::size_t bytes = 0;
+    for (std::size_t i = firstLine; i < reader.raw.size(); ++i) bytes += reader.raw[i].size() + 2;
+    ServerOptions derivedOptions = options;
+    derivedOptions.outputCapBytes = 0;
+    const Server derived(officeWorld(), defaultRobotClasses(), derivedOptions);
+    const double capSeconds = double(derived.outputCapFor(defaultRobotClasses()[0])) / (double(bytes) / (t.elapsed() * 1e-3));
+    QVERIFY2(capSeconds > 3 && capSeconds < 10, qPrintable(QString("derived cap = %1 s of sensor messages").arg(capSeconds)));
+    // What the mute client reads when it does: whole lines (old ones dropped, none cut).
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) | O_NONBLOCK);
+    LineSplitter lines;
+    std::size_t good = 0;
+    for (t.restart(); t.elapsed() < 1000;) {
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+      char buf[65536];
+      const ssize_t n = ::read(fd, buf, sizeof buf);
+      if (n <= 0) continue;
+      for (const std::string &line : lines.feed(std::string_view(buf, std::size_t(n)))) {
+        QVERIFY2(parseMessage(line).ok(), line.c_str());
+        ++good;
+      }
+    }
+    QVERIFY(good > 50);
+    ::close(fd);
+    QTRY_COMPARE_WITH_TIMEOUT(server.clientCount(), 1, 5000);
+  }
+
+  void aDroppedConnectionTakesItsRobotOutOfTheWorld() {
     Server server(officeWorld(), defaultRobotClasses(), ServerOptions{QHostAddress::LocalHost, 0, 10, 2.0, 1.0, 5});
     QString error;
     QVERIFY(server.listen(&error));
     QSignalSpy dropped(&server, &Server::clientDropped);
-    auto c = std::make_unique<Client>();
-    QVERIFY(c->connectTo(server.port()));
-    c->send("INIT {ClassName USARBot.P2AT} {Name Runner} {Location 3,6,0}\r\n");
-    QVERIFY(c->waitFor("STA"));
-    c->send("DRIVE {Left 8} {Right 8}\r\n");
-    c->pump(400);
-    const sim::Robot *robot = server.robotNamed("Runner");
-    QVERIFY(robot && robot->state().v > 0.2);
-    c->socket.abort();
-    c.reset();
-    QTRY_COMPARE_WITH_TIMEOUT(dropped.count(), 1, 3000);
-    QCOMPARE(dropped.at(0).at(0).toString(), QString("Runner"));
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().v) < 0.01, 3000);  // the motors' lag, then still
-    const double x = robot->pose().x;
-    QTest::qWait(300);
-    QVERIFY(std::abs(robot->pose().x - x) < 0.005);  // what is left of the lag: millimetres
-    QCOMPARE(server.clientCount(), 0);
+    Client stayer;
+    QVERIFY(stayer.connectTo(server.port()));
+    stayer.send("INIT {ClassName USARBot.P2AT} {Name Stayer} {Location 3,5.5,0}\r\n");
+    QVERIFY(stayer.waitFor("STA"));
+    // Issue 20: each reconnect left one more robot behind. Three rounds, one robot each.
+    for (int round = 1; round <= 3; ++round) {
+      auto c = std::make_unique<Client>();
+      QVERIFY(c->connectTo(server.port()));
+      c->send("INIT {ClassName USARBot.P2AT} {Name Runner} {Location 3,6,0}\r\n");
+      QVERIFY(c->waitFor("STA"));
+      c->send("DRIVE {Left 8} {Right 8}\r\n");
+      c->pump(200);
+      QCOMPARE(server.simulator().robotCount(), std::size_t(2));
+      QVERIFY(server.robotNamed("Runner"));
+      c->socket.abort();
+      c.reset();
+      QTRY_COMPARE_WITH_TIMEOUT(dropped.count(), round, 3000);
+      QCOMPARE(dropped.at(round - 1).at(0).toString(), QString("Runner"));
+      QCOMPARE(server.simulator().robotCount(), std::size_t(1));
+      QVERIFY(!server.robotNamed("Runner"));
+      QCOMPARE(server.clientCount(), 1);
+    }
+    // The one left is the stayer's, and it is still served.
+    QCOMPARE(server.simulator().robot(0).options().name, std::string("Stayer"));
+    QVERIFY(stayer.waitFor("SEN", "Odometry"));
   }
 };
 
