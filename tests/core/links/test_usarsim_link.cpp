@@ -207,12 +207,13 @@ class TestUsarsimLink : public QObject {
              qPrintable(QString("%1 vs %2").arg(compass.last().values.value("heading")).arg(trueHeading)));
     QCOMPARE(decodeFailures.count(), 0);
 
-    // The link stops while the robot drives: the server stops the robot.
+    // The link stops while the robot drives: the server takes the robot out of the world.
     QCOMPARE(coordinator.sendVelocity(3, 0.4, 0.0), QString());
     QTRY_VERIFY_WITH_TIMEOUT(robot->state().v > 0.2, 2000);
     link.stop();
     QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Closed, 2000);
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(robot->state().v) < 0.01, 3000);
+    QTRY_COMPARE_WITH_TIMEOUT(server->simulator().robotCount(), std::size_t(0), 3000);
+    QVERIFY(!server->robotNamed("Cairn3"));
 
     // Started again: a new robot is spawned. Then the server goes away: a lost link, with why.
     link.start();
