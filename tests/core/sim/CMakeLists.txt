@@ -5,5 +5,6 @@ cairn_add_test(test_sim_robot SOURCES test_sim_robot.cpp LIBS cairn_sim)
 cairn_add_test(test_sim_firmware SOURCES test_sim_firmware.cpp ${CMAKE_SOURCE_DIR}/tests/firmware/fake_robot.h
   LIBS cairn_firmware_world LABELS integration TIMEOUT 120)
 target_include_directories(test_sim_firmware PRIVATE ${CMAKE_SOURCE_DIR}/tests/firmware)
-# The Gamebots (USARSim) protocol and the built-in server over a real TCP socket.
-cairn_add_test(test_gamebots SOURCES test_gamebots.cpp LIBS cairn_gamebots Qt6::Network LABELS integration TIMEOUT 60)
+# The Gamebots (USARSim) protocol and the built-in server over a real TCP socket; the
+# parser's fuzz entry replays its seed corpus.
+cairn_add_test(test_gamebots SOURCES test_gamebots.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/gamebots_message_fuzz.cpp LIBS cairn_gamebots Qt6::Network LABELS integration TIMEOUT 60)

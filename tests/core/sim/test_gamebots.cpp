@@ -15,6 +15,7 @@
 
 #include <cmath>
 
+#include "fuzz/gamebots_message_fuzz.h"
 #include "gamebots/message.h"
 #include "gamebots/server.h"
 
@@ -134,6 +135,22 @@ class TestGamebots : public QObject {
     QCOMPARE(lines.size(), std::size_t(1));
     QCOMPARE(lines[0], std::string("STA {Time 1}"));
     QCOMPARE(s.overlongLines(), std::size_t(1));
+  }
+
+  void fuzzEntryTakesTheSeedCorpus() {
+    // The fuzz target's properties (tests/fuzz) on its seeds, in every build: a broken one aborts.
+    const QDir dir(CAIRN_TESTS_DIR "/fuzz/corpus/gamebots_message");
+    const QStringList seeds = dir.entryList(QDir::Files);
+    QVERIFY2(seeds.size() >= 5, qPrintable(dir.path()));
+    for (const QString &name : seeds) {
+      QFile f(dir.filePath(name));
+      QVERIFY(f.open(QIODevice::ReadOnly));
+      const QByteArray bytes = f.readAll();
+      QVERIFY2(parseMessage(bytes.left(bytes.indexOf('\n')).toStdString()).ok() || name.contains("malformed"), qPrintable(name));
+      // Every prefix too: other chunk sizes, lines cut short.
+      for (qsizetype n = 0; n <= bytes.size(); ++n)
+        QCOMPARE(cairnFuzzGamebotsMessage(reinterpret_cast<const uint8_t *>(bytes.constData()), std::size_t(n)), 0);
+    }
   }
 
   void robotClassesFileErrorsNameTheField() {
