@@ -334,11 +334,13 @@ void Server::handleInit(Session *s, const Message &m) {
   s->start = robot.pose();
   s->nextSta = sim_.time();
   s->spawnTime = sim_.time();
-  log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad)")
+  // The cap in the log: what bounds the process's memory for a client that stops reading.
+  log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad), output cap %6 bytes")
           .arg(QString::fromStdString(c->className), QString::fromStdString(name))
           .arg(x, 0, 'f', 2)
           .arg(y, 0, 'f', 2)
-          .arg(yaw, 0, 'f', 3));
+          .arg(yaw, 0, 'f', 3)
+          .arg(s->capBytes));
   emit robotSpawned(QString::fromStdString(name));
 }
 
