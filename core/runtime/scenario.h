@@ -22,6 +22,8 @@
 #include <QString>
 #include <QStringList>
 
+#include <Eigen/Core>
+
 #include <optional>
 
 namespace cairn::runtime {
@@ -37,6 +39,9 @@ struct ScenarioRobot {
   std::optional<quint64> seed;           ///< cairn-robot --seed (default: its id)
   std::optional<double> wheelError;      ///< cairn-robot --wheel-error
   QStringList sensors;                   ///< cairn-robot --sensors; empty = its default set
+  /// Where the laser sits on the robot: x ahead, y left [m], yaw [rad] (JSON "laser_mount":
+  /// [x, y, yaw in degrees]); the simulator scans from there and SLAM and the grid know it.
+  std::optional<Eigen::Vector3d> laserMount;
   QList<ScenarioWaypoint> tour;          ///< world frame; θ filled in
 };
 

@@ -48,6 +48,7 @@ void SlamFeed::start(qint64 originMs) {
       },
       Qt::DirectConnection);
   connect(worker_, &SlamWorker::problem, this, &SlamFeed::problem);
+  for (auto it = laserMounts_.cbegin(); it != laserMounts_.cend(); ++it) worker_->setLaserMount(it.key(), it.value());
   thread_->start();
 
   const double origin = originMs_ / 1000.0;
@@ -67,6 +68,11 @@ void SlamFeed::start(qint64 originMs) {
     copy.receivedAt = sightings.receivedAt - origin;
     post([copy](SlamWorker *w) { w->rangeBearing(copy); });
   });
+}
+
+void SlamFeed::setLaserMount(int robot, const Eigen::Vector3d &mount) {
+  laserMounts_.insert(robot, mount);
+  post([robot, mount](SlamWorker *w) { w->setLaserMount(robot, mount); });
 }
 
 void SlamFeed::setPriorMap(slam::PriorMap walls) {

@@ -64,6 +64,8 @@ class SlamFeed : public QObject {
   Eigen::Vector2d mapOrigin() const { return mapOrigin_; }
   /// Localization mode: the team is localized against these walls (world frame).
   void setPriorMap(slam::PriorMap walls);
+  /// Where the robot carries its laser (x, y [m], yaw [rad]); before or after start().
+  void setLaserMount(int robot, const Eigen::Vector3d &mount);
 
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return latest_; }
   /// Valid after stop(): what the worker counted.
@@ -103,6 +105,7 @@ class SlamFeed : public QObject {
   std::optional<slam::PriorMap> priorMap_;  ///< world frame
   QHash<int, Eigen::Vector3d> startPoses_;
   QHash<int, bool> joined_;
+  QHash<int, Eigen::Vector3d> laserMounts_;  ///< handed to the worker at start() and on change
   /// Dead reckoning integrated from velocity-only reports (an imported MRCLAM session has
   /// v and w, no pose): the command in force until the next report, as the dataset means.
   struct VelocityDeadReckoning {

@@ -97,7 +97,12 @@ void SlamWorker::laserScan(const cairn::LaserScan &scan) {
   const auto &lines = extractor_.extract(scan.ranges, scan.angleMin, scan.angleStep);
   std::vector<slam::LineObservation> obs;
   obs.reserve(lines.size());
-  for (const auto &l : lines) obs.push_back(slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor));
+  const auto mount = laserMounts_.find(robot);
+  const bool mounted = mount != laserMounts_.end() && !mount->second.isZero();
+  for (const auto &l : lines) {
+    const slam::LineObservation o = slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor);
+    obs.push_back(mounted ? slam::lineInRobotFrame(o, mount->second) : o);
+  }
   const double time = std::max(scan.receivedAt, lastDataTime_);
   if (!obs.empty() && options_.priorMap) {
     const slam::PriorMapOutcome out = options_.priorMap->localize(*slam_, robot, obs);

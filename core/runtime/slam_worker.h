@@ -105,8 +105,11 @@ class SlamWorker : public QObject {
   /// A DeadReckoningData report: the robot's own pose estimate (x, y, θ) at `time` [s].
   /// The increment since the previous report of that robot drives the prediction.
   void deadReckoning(int robot, double x, double y, double theta, double time);
-  /// A reassembled laser scan (robot frame, beams at angleMin + i·angleStep).
+  /// A reassembled laser scan (scanner frame, beams at angleMin + i·angleStep): its lines
+  /// are put into the robot frame by the robot's laser mount.
   void laserScan(const cairn::LaserScan &scan);
+  /// Where robot `robot` carries its laser (x, y [m], yaw [rad]); the centre until set.
+  void setLaserMount(int robot, const Eigen::Vector3d &mount) { laserMounts_[robot] = mount; }
   /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
   void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
   /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,
@@ -141,6 +144,7 @@ class SlamWorker : public QObject {
     bool hasReport = false;
   };
   std::map<int, RobotTrack> tracks_;
+  std::map<int, Eigen::Vector3d> laserMounts_;
   QTimer *throttle_ = nullptr;  ///< child, so it moves with the worker
   QElapsedTimer clock_;         ///< monotonic, for the snapshot rate
   qint64 lastPublishMs_ = -1;

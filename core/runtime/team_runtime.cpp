@@ -100,6 +100,11 @@ QString TeamRuntime::start() {
 
 void TeamRuntime::attachLink(Link *link) { recording_->attachLink(link); }
 
+void TeamRuntime::setLaserMount(int robot, const Eigen::Vector3d &mount) {
+  slam_->setLaserMount(robot, mount);
+  grid_->setMount(robot, RangeSensorKind::Laser, maps::SensorMount{mount.x(), mount.y(), mount.z()});
+}
+
 void TeamRuntime::setStartPose(int robot, double x, double y, double theta) {
   slam_->setStartPose(robot, Eigen::Vector3d(x, y, theta));
   tours_->setStartPose(robot, Eigen::Vector3d(x, y, theta));
@@ -115,6 +120,7 @@ void TeamRuntime::useScenario(const Scenario &scenario) {
     }
   for (const ScenarioRobot &r : scenario.robots) {
     setStartPose(r.id, r.x, r.y, r.theta);
+    if (r.laserMount) setLaserMount(r.id, *r.laserMount);
     if (!r.tour.isEmpty()) setTour(r.id, r.tour);
   }
 }

@@ -71,6 +71,9 @@ class TeamRuntime : public QObject {
   QString start();
   /// Records this link's raw packets too.
   void attachLink(Link *link);
+  /// Where robot `robot` carries its laser (x, y [m], yaw [rad] in the robot frame): its
+  /// scans reach SLAM and the online grid from there. The centre until set.
+  void setLaserMount(int robot, const Eigen::Vector3d &mount);
   /// Robot `robot` joins SLAM at this world pose (x, y [m], θ [rad]) at its first report.
   void setStartPose(int robot, double x, double y, double theta);
   /// Where the filter's frame origin lies in the world frame (map_frame.h); call before start().

@@ -188,8 +188,9 @@ OdometryReading Robot::odometry() const {
 double Robot::laserRange(double bearing, double maxRange) {
   const LaserOptions &o = options_.sensors.laser;
   const Pose2D &p = state_.pose;
-  const double sx = p.x + o.mountX * std::cos(p.theta), sy = p.y + o.mountX * std::sin(p.theta);
-  double r = world_.castRay(sx, sy, p.theta + bearing, maxRange);
+  const double c = std::cos(p.theta), s = std::sin(p.theta);
+  const double sx = p.x + o.mountX * c - o.mountY * s, sy = p.y + o.mountX * s + o.mountY * c;
+  double r = world_.castRay(sx, sy, p.theta + o.mountYaw + bearing, maxRange);
   if (r < 0.0) return -1.0;
   r += rng_[kLaser].gaussian(o.sigma);
   return (r < o.minRange || r > maxRange) ? -1.0 : r;

@@ -1,7 +1,12 @@
 #include "slam/laser_line_extractor.h"
 
+#include "slam/angle.h"
+
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace cairn::slam {
 
@@ -315,6 +320,28 @@ void LaserLineExtractor::emitLine(int begin, int end) {
   line.dof = fit.dof;
   line.rms = fit.rms;
   lines_.push_back(line);
+}
+
+LineObservation lineInRobotFrame(const LineObservation &s, const Eigen::Vector3d &mount) {
+  const double yaw = mount.z();
+  double alpha = s.z(1) + yaw;
+  const double c = std::cos(alpha), sn = std::sin(alpha);
+  double rho = s.z(0) + mount.x() * c + mount.y() * sn;
+  Eigen::Matrix2d J;  // ∂(ρ_r, α_r) / ∂(ρ_s, α_s)
+  J << 1.0, -mount.x() * sn + mount.y() * c, 0.0, 1.0;
+  if (rho < 0.0) {  // the robot's origin lies on the other side: the normal turns round
+    rho = -rho;
+    alpha += std::numbers::pi;
+    J.row(0) *= -1.0;
+  }
+  LineObservation r;
+  r.z = Eigen::Vector2d(rho, normaliseAngle(alpha));
+  r.noise = J * s.noise * J.transpose();
+  const Eigen::Rotation2Dd R(yaw);
+  const Eigen::Vector2d t(mount.x(), mount.y());
+  r.segment.a = R * s.segment.a + t;
+  r.segment.b = R * s.segment.b + t;
+  return r;
 }
 
 LineObservation toLineObservation(const ExtractedLine &line, double rhoSigmaFloor, double alphaSigmaFloor) {

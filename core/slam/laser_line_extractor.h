@@ -126,5 +126,9 @@ class LaserLineExtractor {
 /// The filter's input for one extracted line: its fit covariance widened by a floor that
 /// stands for what the fit cannot see (walls that are not straight, a sensor not quite level).
 LineObservation toLineObservation(const ExtractedLine &line, double rhoSigmaFloor = 0.0, double alphaSigmaFloor = 0.0);
+/// A line seen by a scanner mounted at `mount` (x, y [m], yaw [rad] in the robot frame) in
+/// the robot frame: α_r = α_s + yaw, ρ_r = ρ_s + (x, y)·n(α_r) (normal flipped when ρ_r < 0),
+/// its covariance through that Jacobian, the segment moved alike. Exact: lines move rigidly.
+LineObservation lineInRobotFrame(const LineObservation &sensorFrame, const Eigen::Vector3d &mount);
 
 }  // namespace cairn::slam

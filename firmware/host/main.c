@@ -169,6 +169,9 @@ int main(int argc, char **argv) {
   config.seed = options.seed;
   config.left_wheel_error = options.wheel_error;
   config.right_wheel_error = -options.wheel_error;
+  config.laser_mount_x = options.laser_mount[0];
+  config.laser_mount_y = options.laser_mount[1];
+  config.laser_mount_yaw = options.laser_mount[2] * 3.14159265358979323846 / 180.0;
   config.sensors = options.sensors;
   if (!options.world_path) {
     if (find_room_world(room_path, sizeof room_path, error, sizeof error) != 0) {

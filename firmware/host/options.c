@@ -32,6 +32,8 @@ void options_usage(FILE *out) {
       "                        FILE must be an EEPROM image, its directory must exist\n"
       "  --seed S              seed of the sensor noise (default: the ID)\n"
       "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
+      "  --laser-mount X,Y,YAW where the laser sits: metres ahead and left of the axle\n"
+      "                        centre, degrees from the heading (default 0,0,0)\n"
       "                        (default 0.002)\n"
       "  --world FILE          drive in this world instead of the room: an occupancy\n"
       "                        grid (MAPINFO .xml, map_server .yaml), a line map\n"
@@ -108,7 +110,8 @@ enum option_id {
   OPT_POSE,
   OPT_TRUTH,
   OPT_SENSORS,
-  OPT_LANDMARKS
+  OPT_LANDMARKS,
+  OPT_LASER_MOUNT
 };
 
 static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HELP},
@@ -128,6 +131,7 @@ static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HEL
                                              {"truth", required_argument, NULL, OPT_TRUTH},
                                              {"sensors", required_argument, NULL, OPT_SENSORS},
                                              {"landmarks", required_argument, NULL, OPT_LANDMARKS},
+                                             {"laser-mount", required_argument, NULL, OPT_LASER_MOUNT},
                                              {NULL, 0, NULL, 0}};
 
 /* "--name" of the option whose getopt value is val. */
@@ -208,6 +212,12 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
         return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
       return 0;
     case OPT_WORLD: return take_file_name(&o->world_path, next, "--world needs a file name", error, size);
+    case OPT_LASER_MOUNT:
+      if (sscanf(next, "%lf,%lf,%lf%c", &o->laser_mount[0], &o->laser_mount[1], &o->laser_mount[2], &tail) != 3 ||
+          !(fabs(o->laser_mount[0]) <= 1.0) || !(fabs(o->laser_mount[1]) <= 1.0) || !(fabs(o->laser_mount[2]) <= 180.0))
+        return fail(error, size, "--laser-mount needs X,Y,YAW (|x|, |y| <= 1 m ahead and left of the axle, |yaw| <= 180 deg), not",
+                    next);
+      return 0;
     case OPT_POSE:
       if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 || !isfinite(o->pose[0]) ||
           !isfinite(o->pose[1]) || !isfinite(o->pose[2]))

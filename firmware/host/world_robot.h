@@ -32,6 +32,7 @@ typedef struct sim_config {
   int ultrasonic_count, infrared_count;
   double ring_radius;                                   /* ultrasonic and infrared sit on this ring, m */
   double ultrasonic_sigma, infrared_sigma, laser_sigma; /* m */
+  double laser_mount_x, laser_mount_y, laser_mount_yaw; /* m, m, rad: the laser on the robot */
   double compass_sigma_deg;
   double gps_sigma;                      /* m */
   double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */

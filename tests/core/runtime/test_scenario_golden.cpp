@@ -72,6 +72,16 @@ void TestScenarioGolden::thesisOffice() {
   QCOMPARE(tags.spurious, 0);
   QCOMPARE(tags.duplicates, 0);
   QVERIFY2(tags.rmse < 0.03, qPrintable(QString::number(tags.rmse)));
+  // The online grid against the world's true grid at its 5 cm cells (issue 15: ≥ 97 % of
+  // the seen cells agree; runs gave 97.4 % of 77 % seen — the bound leaves room for the
+  // cells on either side of a wall lying on a cell boundary).
+  QVERIFY(r.report.grid.has_value());
+  const auto &grid = *r.report.grid;
+  qInfo("grid: %.1f %% of %zu cells seen, %.1f %% agreeing, walls found %.1f %%", 100 * grid.seenShare(), grid.referenceCells,
+        100 * grid.agreement(), 100 * grid.wallsFound());
+  QVERIFY2(grid.seenShare() > 0.6, qPrintable(QString::number(grid.seenShare())));
+  QVERIFY2(grid.agreement() > 0.95, qPrintable(QString::number(grid.agreement())));
+  QVERIFY(r.grid.count(cairn::maps::CellState::Occupied) > 0);  // the grid --grid-out saves is the judged one
 }
 
 QTEST_GUILESS_MAIN(TestScenarioGolden)

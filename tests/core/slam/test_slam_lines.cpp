@@ -6,6 +6,7 @@
 #include "slam/line_fit.h"
 #include "slam/line_model.h"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <QtTest>
 
@@ -202,6 +203,44 @@ class TestSlamLines : public QObject {
     QCOMPARE(o.z, l.params);
     QVERIFY(std::abs(o.noise(0, 0) - (1e-6 + 9e-4)) < 1e-12);
     QVERIFY(std::abs(o.noise(1, 1) - (1e-6 + 4e-4)) < 1e-12);
+  }
+
+  // A scanner 0.20 m ahead, 0.10 m left and turned 5°: the walls it extracts, put into the
+  // robot frame, are the walls the robot's origin sees (issue 15: mounts in the filter).
+  void mountedScannerLinesComeBackInTheRobotFrame() {
+    const Eigen::Vector3d mount(0.20, 0.10, 5.0 * M_PI / 180.0);
+    const Eigen::Vector2d t = mount.head<2>();
+    struct Wall {
+      double rho, alpha;  // robot frame
+    };
+    // A far wall, one behind the scanner's origin line, and one the robot's origin and the
+    // scanner lie on opposite sides of (ρ_s and ρ_r of opposite normals).
+    for (const Wall w : {Wall{2.0, 0.3}, Wall{1.5, 2.8}, Wall{0.05, 0.3}}) {
+      const Eigen::Vector2d n(std::cos(w.alpha), std::sin(w.alpha));
+      double rhoS = w.rho - t.dot(n), alphaS = w.alpha - mount.z();
+      if (rhoS < 0) rhoS = -rhoS, alphaS += M_PI;
+      LineObservation s;
+      s.z = Eigen::Vector2d(rhoS, cairn::normaliseAngle(alphaS));
+      s.noise << 4e-4, 1e-5, 1e-5, 1e-4;
+      s.segment.a = Eigen::Vector2d(1, 0);
+      s.segment.b = Eigen::Vector2d(1, 1);
+      const LineObservation r = lineInRobotFrame(s, mount);
+      QVERIFY2(std::abs(r.z(0) - w.rho) < 1e-12, qPrintable(QString::number(r.z(0))));
+      QVERIFY(std::abs(cairn::normaliseAngle(r.z(1) - w.alpha)) < 1e-12);
+      // The covariance through the Jacobian, checked by central differences.
+      Eigen::Matrix2d J;
+      for (int k = 0; k < 2; ++k) {
+        LineObservation plus = s, minus = s;
+        plus.z(k) += 1e-7;
+        minus.z(k) -= 1e-7;
+        const Eigen::Vector2d a = lineInRobotFrame(plus, mount).z, b = lineInRobotFrame(minus, mount).z;
+        J.col(k) = Eigen::Vector2d(a(0) - b(0), cairn::normaliseAngle(a(1) - b(1))) / 2e-7;
+      }
+      QVERIFY(((J * s.noise * J.transpose()) - r.noise).cwiseAbs().maxCoeff() < 1e-10);
+      // End points move rigidly: (1, 0) in the scanner frame.
+      const Eigen::Vector2d a = Eigen::Rotation2Dd(mount.z()) * Eigen::Vector2d(1, 0) + t;
+      QVERIFY((r.segment.a - a).norm() < 1e-12);
+    }
   }
 
   void fitCovarianceMatchesMonteCarlo_data() {
