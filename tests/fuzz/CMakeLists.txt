@@ -1,10 +1,22 @@
-# libFuzzer targets, built with -DCAIRN_FUZZ=ON and clang (docs/fuzzing.md).
+# libFuzzer targets, built with -DCAIRN_FUZZ=ON and clang (docs/fuzzing.md). Each target's
+# properties live in a *_fuzz.cpp beside it, which a regular test also compiles to replay
+# the seeds in corpus/<target> on every build.
 if(CAIRN_FUZZ)
-  add_executable(fuzz_framer_decoder fuzz_framer_decoder.cpp)
-  target_link_options(fuzz_framer_decoder PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_framer_decoder PRIVATE cairn_protocol)
-  add_executable(fuzz_gamebots_message fuzz_gamebots_message.cpp gamebots_message_fuzz.cpp)
-  target_link_options(fuzz_gamebots_message PRIVATE -fsanitize=fuzzer)
-  target_include_directories(fuzz_gamebots_message PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-  target_link_libraries(fuzz_gamebots_message PRIVATE cairn_gamebots)
+  function(cairn_add_fuzzer NAME)
+    cmake_parse_arguments(F "" "" "SOURCES;LIBS" ${ARGN})
+    add_executable(${NAME} ${NAME}.cpp ${F_SOURCES})
+    target_link_options(${NAME} PRIVATE -fsanitize=fuzzer)
+    target_include_directories(${NAME} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+    target_compile_definitions(${NAME} PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    target_link_libraries(${NAME} PRIVATE ${F_LIBS})
+  endfunction()
+  cairn_add_fuzzer(fuzz_framer_decoder LIBS cairn_protocol)
+  cairn_add_fuzzer(fuzz_gamebots_message SOURCES gamebots_message_fuzz.cpp LIBS cairn_gamebots)
+  cairn_add_fuzzer(fuzz_layout_loader SOURCES layout_loader_fuzz.cpp LIBS cairn_protocol)
+  cairn_add_fuzzer(fuzz_mapinfo SOURCES map_formats_fuzz.cpp LIBS cairn_maps)
+  cairn_add_fuzzer(fuzz_map_server SOURCES map_formats_fuzz.cpp LIBS cairn_maps)
+  # scenario.cpp alone, not all of cairn_runtime (SLAM, team, store): it needs only the simulator's worlds.
+  cairn_add_fuzzer(fuzz_scenario SOURCES scenario_fuzz.cpp ${CMAKE_SOURCE_DIR}/core/runtime/scenario.cpp LIBS cairn_sim)
+  cairn_add_fuzzer(fuzz_mrclam_import SOURCES dataset_import_fuzz.cpp LIBS cairn_store)
+  cairn_add_fuzzer(fuzz_carmen_import SOURCES dataset_import_fuzz.cpp LIBS cairn_store)
 endif()

@@ -5,6 +5,8 @@
 #include "maps/mapinfo_format.h"
 #include "maps/occupancy_grid.h"
 #include "core/maps/test_helpers.h"
+#include "fuzz/corpus_replay.h"
+#include "fuzz/map_formats_fuzz.h"
 
 #include <QtTest>
 
@@ -298,6 +300,12 @@ class TestGridFormats : public QObject {
     QCOMPARE(image.at<uint8_t>(0, 0), uint8_t(205));
     QCOMPARE(image.at<uint8_t>(1, 0), uint8_t(254));
     QVERIFY(!writeGridImage(g, tempPath(dir, "g.nosuchcodec")).ok());
+  }
+
+  void fuzzEntriesTakeTheSeedCorpora() {
+    // fuzz_mapinfo's and fuzz_map_server's properties (tests/fuzz) on their seeds: a broken one aborts.
+    QVERIFY(cairn::test::replayFuzzCorpus("mapinfo", cairnFuzzMapInfo, 1024) >= 3);
+    QVERIFY(cairn::test::replayFuzzCorpus("map_server", cairnFuzzMapServer, 1024) >= 4);
   }
 };
 

@@ -1,5 +1,7 @@
 // Layout files: the shipped layout, module expansion, and clear errors for broken files.
 #include "protocol/layout_loader.h"
+#include "fuzz/corpus_replay.h"
+#include "fuzz/layout_loader_fuzz.h"
 
 #include <QtTest>
 
@@ -109,6 +111,11 @@ class TestProtocolLayout : public QObject {
     auto result = loadLayoutFile("/nonexistent/layout.json");
     QVERIFY(!result.ok());
     QVERIFY(result.error.contains("cannot open"));
+  }
+
+  void fuzzEntryTakesTheSeedCorpus() {
+    // fuzz_layout_loader's properties (tests/fuzz) on its seeds, in every build: a broken one aborts.
+    QVERIFY(cairn::test::replayFuzzCorpus("layout_loader", cairnFuzzLayoutLoader, 2048) >= 4);
   }
 };
 

@@ -22,7 +22,7 @@ cairn_add_test(test_store_crash SOURCES test_store_crash.cpp LIBS cairn_store LA
 add_dependencies(test_store_crash store_crash_writer)
 
 cairn_add_test(test_store_import
-  SOURCES test_store_import.cpp
+  SOURCES test_store_import.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/dataset_import_fuzz.cpp
   LIBS cairn_cli cairn_store_testing LABELS integration)
 cairn_add_test(test_store_datasets SOURCES test_store_datasets.cpp LIBS cairn_store_testing LABELS slow TIMEOUT 300)
 

@@ -8,6 +8,8 @@
 #include "store/schema.h"
 #include "store/store_check.h"
 #include "core/store/test_database.h"
+#include "fuzz/corpus_replay.h"
+#include "fuzz/dataset_import_fuzz.h"
 
 #include <QDir>
 #include <QFile>
@@ -417,6 +419,12 @@ class TestStoreImport : public QObject {
     QCOMPARE(
         cli::runImportCommand({QStringLiteral("mrclam"), dir, QStringLiteral("--db"), tmp_.filePath(QStringLiteral("newer.db"))}),
         1);
+  }
+
+  void fuzzEntriesTakeTheSeedCorpora() {
+    // fuzz_mrclam_import's and fuzz_carmen_import's properties (tests/fuzz) on their seeds: a broken one aborts.
+    QVERIFY(cairn::test::replayFuzzCorpus("mrclam_import", cairnFuzzMrclamImport) >= 3);
+    QVERIFY(cairn::test::replayFuzzCorpus("carmen_import", cairnFuzzCarmenImport) >= 3);
   }
 };
 

@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<MAPINFO>
+  <TOOL>other</TOOL>
+  <MAPORIGIN>-120.5,30</MAPORIGIN>
+  <MAPSIZE>100,75</MAPSIZE>
+  <GRIDSIZE>25,25</GRIDSIZE>
+  <GRIDDATA>
+    0,0,1,-1,
+    1,1,0,0,
+    -1,-1,0,1,
+  </GRIDDATA>
+</MAPINFO>

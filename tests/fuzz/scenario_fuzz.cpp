@@ -1,0 +1,72 @@
+// Arbitrary bytes as a scenario file through loadScenario. A scenario that loads must hold
+// what the format promises: an existing world, a positive duration, 1–32 robots with
+// distinct ids in 1–255, finite poses and headings, at most 250 waypoints, known sensors.
+// A refusal names the file.
+#include "fuzz/scenario_fuzz.h"
+
+#include "runtime/scenario.h"
+
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QSet>
+#include <QTemporaryDir>
+
+#include <cmath>
+#include <cstdlib>
+
+using namespace cairn::runtime;
+
+namespace {
+
+void check(bool ok) {
+  if (!ok) std::abort();
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// SCRATCH/scenarios/ for the input, SCRATCH/maps → resources/maps; made once per process.
+const QString &scenarioPath() {
+  static QTemporaryDir dir;
+  static const QString path = [] {
+    check(dir.isValid() && QDir(dir.path()).mkdir(QStringLiteral("scenarios")));
+    check(QFile::link(QStringLiteral(CAIRN_SOURCE_DIR "/resources/maps"), dir.filePath(QStringLiteral("maps"))));
+    return dir.filePath(QStringLiteral("scenarios/fuzz.json"));
+  }();
+  return path;
+}
+
+}  // namespace
+
+int cairnFuzzScenario(const uint8_t *data, size_t size) {
+  const QString &path = scenarioPath();
+  {
+    QFile f(path);
+    check(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    check(f.write(reinterpret_cast<const char *>(data), static_cast<qint64>(size)) == static_cast<qint64>(size));
+  }
+  QString error;
+  const std::optional<Scenario> s = loadScenario(path, &error);
+  if (!s) {
+    check(error.startsWith(QFileInfo(path).absoluteFilePath() + QStringLiteral(": ")));
+    return 0;
+  }
+  check(error.isEmpty());
+  check(QFileInfo(s->worldPath).isAbsolute() && QFileInfo(s->worldPath).isFile());
+  check(s->wallsPath.isEmpty() || QFileInfo(s->wallsPath).isFile());
+  check(finite(s->duration) && s->duration > 0);
+  check(!s->robots.isEmpty() && s->robots.size() <= 32);
+  QSet<int> ids;
+  for (const ScenarioRobot &r : s->robots) {
+    check(r.id >= 1 && r.id <= 255 && !ids.contains(r.id));
+    ids.insert(r.id);
+    check(s->robot(r.id) == &r);
+    check(finite(r.x) && finite(r.y) && finite(r.theta));
+    check(!r.wheelError || (finite(*r.wheelError) && std::abs(*r.wheelError) <= 0.2));
+    check(r.tour.size() <= 250);
+    for (const ScenarioWaypoint &w : r.tour) check(finite(w.x) && finite(w.y) && finite(w.theta));
+    for (const QString &sensor : r.sensors) check(scenarioSensorNames().contains(sensor) && r.sensors.count(sensor) == 1);
+  }
+  for (const Scenario::Landmark &l : s->landmarks) check(finite(l.x) && finite(l.y));
+  return 0;
+}
