@@ -169,17 +169,24 @@ void siftDown(std::vector<Entry> &heap, std::size_t i) {
 }
 }  // namespace
 
+// Field by field: push_back(const &) read the entry, just stored in pieces on the stack,
+// back as one 16-byte load, which stalls on store forwarding. Compilers without C++20's
+// parenthesised aggregate init (clang 14, the fuzz build) take the braced temporary.
+#if defined(__cpp_aggregate_paren_init)
+#define CAIRN_PUSH_OPEN(vec, e) (vec).emplace_back((e).key, (e).index, (e).parent)
+#else
+#define CAIRN_PUSH_OPEN(vec, e) (vec).push_back(OpenEntry{(e).key, (e).index, (e).parent})
+#endif
+
 // Inlined: it runs for every cell reached or improved.
 [[gnu::always_inline]] inline void GridPlanner::pushOpen(OpenEntry e) {
   const std::size_t b = static_cast<std::size_t>(e.key >> kBucketShift);
   if (b > currentBucket_) {
     if (b - currentBucket_ < kRing) {
-      // Field by field: push_back(const &) read the entry, just stored in pieces on the
-      // stack, back as one 16-byte load, which stalls on store forwarding.
-      buckets_[b % kRing].emplace_back(e.key, e.index, e.parent);
+      CAIRN_PUSH_OPEN(buckets_[b % kRing], e);
       ++bucketed_;
     } else {
-      far_.emplace_back(e.key, e.index, e.parent);
+      CAIRN_PUSH_OPEN(far_, e);
       farMin_ = std::min(farMin_, b);
     }
     return;
@@ -191,9 +198,10 @@ void siftDown(std::vector<Entry> &heap, std::size_t i) {
   const bool belowMinimum = (hasSorted || !heap_.empty()) && (!hasSorted || before(e, sorted_[sortedNext_])) &&
                             (heap_.empty() || before(e, heap_.front()));
   std::vector<OpenEntry> &target = belowMinimum ? front_ : heap_;
-  target.emplace_back(e.key, e.index, e.parent);
+  CAIRN_PUSH_OPEN(target, e);
   siftUp(target, target.size() - 1);
 }
+#undef CAIRN_PUSH_OPEN
 
 // Jump point search (Harabor & Grastien 2011), in the variant without corner cutting
 // (a diagonal step needs both orthogonal neighbours free, as in plain A*). Then:

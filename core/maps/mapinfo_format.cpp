@@ -6,6 +6,7 @@
 #include <QFile>
 #include <QXmlStreamReader>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -128,8 +129,10 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
   if (cellW <= 0 || cellH <= 0)
     return Result::failure(located(source, gridSize->line, "GRIDSIZE", "cell sizes must be positive"));
   if (mapW <= 0 || mapH <= 0) return Result::failure(located(source, mapSize->line, "MAPSIZE", "map sizes must be positive"));
-  // 1e-9 keeps a MAPSIZE that is an exact multiple from growing a spurious partial cell.
-  const double colsD = std::ceil(mapW / cellW - 1e-9), rowsD = std::ceil(mapH / cellH - 1e-9);
+  // 1e-9 keeps a MAPSIZE that is an exact multiple from growing a spurious partial cell;
+  // a positive size below 1e-9 cells is still one (partial) cell, not zero rows, whose
+  // product with an infinite column count was NaN and slipped past the size check.
+  const double colsD = std::max(1.0, std::ceil(mapW / cellW - 1e-9)), rowsD = std::max(1.0, std::ceil(mapH / cellH - 1e-9));
   if (colsD * rowsD > kMaxCells)
     return Result::failure(
         located(source, mapSize->line, "MAPSIZE",

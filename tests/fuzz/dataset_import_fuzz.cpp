@@ -13,7 +13,6 @@
 #include <QTemporaryDir>
 
 #include <cstdlib>
-#include <memory>
 #include <string_view>
 
 using namespace cairn;
@@ -38,13 +37,14 @@ void writeFile(const QString &path, std::string_view bytes) {
 }
 
 // In memory: a file's fsyncs would make each input cost milliseconds. Started afresh every
-// 500 stored sessions, so the database does not grow with the run.
+// 500 stored sessions, so the database does not grow with the run. Never destroyed at exit:
+// Qt Sql's own statics may be gone by then.
 StoreConnection &database() {
-  static std::unique_ptr<StoreConnection> connection;
+  static StoreConnection *connection = nullptr;
   static int sessions = 0;
   if (!connection || ++sessions > 500) {
-    connection.reset();
-    connection = std::make_unique<StoreConnection>(StoreSettings::sqliteFile(QStringLiteral(":memory:")));
+    delete connection;
+    connection = new StoreConnection(StoreSettings::sqliteFile(QStringLiteral(":memory:")));
     check(Schema::openAndMigrate(*connection).isEmpty());
     sessions = 0;
   }

@@ -19,12 +19,16 @@ void check(bool ok) {
   if (!ok) std::abort();
 }
 
-// Zeros for every field the encoder needs; repeated fields and groups left empty.
+// Zeros for every field the encoder needs; fields and groups repeated by a count field or
+// to the rest of the payload left empty.
 FieldInputs zeroInputs(const PacketLayout &packet) {
   FieldInputs inputs;
   for (const FieldSpec &f : packet.fields) {
     if (f.isGroup()) {
-      const std::size_t n = f.count == FieldCount::Fixed ? static_cast<std::size_t>(f.fixedCount) : 0;
+      // A group without a count is there once.
+      const std::size_t n = f.count == FieldCount::One     ? 1
+                            : f.count == FieldCount::Fixed ? static_cast<std::size_t>(f.fixedCount)
+                                                           : 0;
       for (const FieldSpec &c : f.children)
         inputs[f.name + "." + c.name] =
             std::vector<double>(n * (c.count == FieldCount::Fixed ? static_cast<std::size_t>(c.fixedCount) : 1), 0.0);

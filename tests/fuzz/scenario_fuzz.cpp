@@ -23,7 +23,7 @@ void check(bool ok) {
   if (!ok) std::abort();
 }
 
-bool finite(double v) { return std::isfinite(v); }
+bool isFiniteNumber(double v) { return std::isfinite(v); }
 
 // SCRATCH/scenarios/ for the input, SCRATCH/maps → resources/maps; made once per process.
 const QString &scenarioPath() {
@@ -54,19 +54,19 @@ int cairnFuzzScenario(const uint8_t *data, size_t size) {
   check(error.isEmpty());
   check(QFileInfo(s->worldPath).isAbsolute() && QFileInfo(s->worldPath).isFile());
   check(s->wallsPath.isEmpty() || QFileInfo(s->wallsPath).isFile());
-  check(finite(s->duration) && s->duration > 0);
+  check(isFiniteNumber(s->duration) && s->duration > 0);
   check(!s->robots.isEmpty() && s->robots.size() <= 32);
   QSet<int> ids;
   for (const ScenarioRobot &r : s->robots) {
     check(r.id >= 1 && r.id <= 255 && !ids.contains(r.id));
     ids.insert(r.id);
     check(s->robot(r.id) == &r);
-    check(finite(r.x) && finite(r.y) && finite(r.theta));
-    check(!r.wheelError || (finite(*r.wheelError) && std::abs(*r.wheelError) <= 0.2));
+    check(isFiniteNumber(r.x) && isFiniteNumber(r.y) && isFiniteNumber(r.theta));
+    check(!r.wheelError || (isFiniteNumber(*r.wheelError) && std::abs(*r.wheelError) <= 0.2));
     check(r.tour.size() <= 250);
-    for (const ScenarioWaypoint &w : r.tour) check(finite(w.x) && finite(w.y) && finite(w.theta));
+    for (const ScenarioWaypoint &w : r.tour) check(isFiniteNumber(w.x) && isFiniteNumber(w.y) && isFiniteNumber(w.theta));
     for (const QString &sensor : r.sensors) check(scenarioSensorNames().contains(sensor) && r.sensors.count(sensor) == 1);
   }
-  for (const Scenario::Landmark &l : s->landmarks) check(finite(l.x) && finite(l.y));
+  for (const Scenario::Landmark &l : s->landmarks) check(isFiniteNumber(l.x) && isFiniteNumber(l.y));
   return 0;
 }

@@ -306,6 +306,16 @@ class TestGridFormats : public QObject {
     // fuzz_mapinfo's and fuzz_map_server's properties (tests/fuzz) on their seeds: a broken one aborts.
     QVERIFY(cairn::test::replayFuzzCorpus("mapinfo", cairnFuzzMapInfo, 1024) >= 3);
     QVERIFY(cairn::test::replayFuzzCorpus("map_server", cairnFuzzMapServer, 1024) >= 4);
+    // fuzz_mapinfo's finding: a height below 1e-9 cells made zero rows, and with an infinite
+    // column count the size check saw NaN and let an int cast of infinity through.
+    const auto tiny =
+        parseMapInfoXml("<MAPINFO><MAPSIZE>100,1e-12</MAPSIZE><GRIDSIZE>50,50</GRIDSIZE><GRIDDATA>0,1</GRIDDATA></MAPINFO>");
+    QVERIFY2(tiny.ok(), tiny.error().c_str());
+    QCOMPARE(tiny->rows(), 1);
+    const auto huge =
+        parseMapInfoXml("<MAPINFO><MAPSIZE>1e300,1e-12</MAPSIZE><GRIDSIZE>1e-300,1</GRIDSIZE><GRIDDATA></GRIDDATA></MAPINFO>");
+    QVERIFY(!huge.ok());
+    QVERIFY2(huge.error().find("too large") != std::string::npos, huge.error().c_str());
   }
 };
 
