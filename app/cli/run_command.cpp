@@ -18,7 +18,7 @@ const CommandSpec &runSpec() {
   static const CommandSpec spec{"run",
                                 "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
                                 "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
-                                "                 [--grid-out FILE.xml|FILE.yaml]",
+                                "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -39,6 +39,12 @@ const CommandSpec &runSpec() {
                                  {"grid-out", "FILE",
                                   "save the team's online occupancy grid at the end: MAPINFO XML (.xml) or\n"
                                   "map_server YAML + PGM (.yaml)"},
+                                 {"estimate-rate", "HZ",
+                                  "record every robot's SLAM pose and covariance into estimated_poses this\n"
+                                  "often (of data time; default 10, 0: not at all)"},
+                                 {"map-interval", "S",
+                                  "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
+                                  "every S seconds (default 10, 0: only at the end)"},
                                  {"localize-against", "LINES.xml",
                                   "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
                                   "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
@@ -61,6 +67,15 @@ int runRunCommand(const QStringList &args) {
     if (!ok || duration <= 0 || duration > 24 * 3600)
       return parser.usageError("--duration needs a positive number of seconds, not '" + v + "'");
   }
+  double estimateRate = 10.0, mapInterval = 10.0;
+  for (auto [name, target] : {std::pair{"estimate-rate", &estimateRate}, std::pair{"map-interval", &mapInterval}}) {
+    if (!parser.isSet(name)) continue;
+    bool ok = false;
+    const QString v = parser.value(name);
+    *target = v.toDouble(&ok);
+    if (!ok || *target < 0 || *target > 1e6)
+      return parser.usageError(QStringLiteral("--%1 needs a number of 0 or more, not '%2'").arg(QLatin1String(name), v));
+  }
   if (const auto exit = parser.require({"scenario", "report"})) return *exit;
   const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
   const QString priorMap = parser.value("localize-against");
@@ -79,6 +94,8 @@ int runRunCommand(const QStringList &args) {
   options.withTrajectories = trajectories;
   options.poseCorrection = poseCorrection;
   options.localizeAgainst = priorMap;
+  options.estimateRateHz = estimateRate;
+  options.mapSnapshotInterval = mapInterval;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";

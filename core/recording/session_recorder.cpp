@@ -182,4 +182,26 @@ void SessionRecorder::recordDepthCloud(const DepthCloud &cloud) {
   submit(std::move(batch));
 }
 
+void SessionRecorder::recordEstimatedPoses(const std::vector<EstimatedPose> &poses, const QString &source) {
+  if (!sessionId_) return;
+  ReportBatch batch;
+  for (const EstimatedPose &p : poses) {
+    if (!recordsRobot(p.robot)) continue;
+    const qint64 robot = robotId(static_cast<uint8_t>(p.robot));
+    if (!robot) continue;
+    batch.estimatedPoses.push_back({{sessionId_, robot, 0, p.timeS}, p.x, p.y, p.theta, p.covariance, source});
+  }
+  stats_.estimatedPoses += batch.estimatedPoses.size();
+  submit(std::move(batch));
+}
+
+void SessionRecorder::recordMapSnapshots(std::vector<MapSnapshotRow> rows) {
+  if (!sessionId_) return;
+  for (MapSnapshotRow &r : rows) r.sessionId = sessionId_;
+  stats_.mapSnapshots += rows.size();
+  ReportBatch batch;
+  batch.mapSnapshots = std::move(rows);
+  submit(std::move(batch));
+}
+
 }  // namespace cairn

@@ -4,7 +4,8 @@
 // say (store/sensor_tables.h: DeadReckoningData → odometry + encoders, CompassData →
 // compass, …; laser scans and depth clouds as the coordinator reassembles them). A report
 // no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the
-// disk from here. A robot of the team (team_robots) is recorded under its own robots row; replay links are not recorded again
+// disk from here. SLAM's estimates come in through recordEstimatedPoses and recordMapSnapshots
+// (the runtime decimates them, runtime/slam_recording.h). A robot of the team (team_robots) is recorded under its own robots row; replay links are not recorded again
 // (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the coordinator's).
 
 #include "links/link.h"
@@ -30,13 +31,23 @@ struct SessionRecorderOptions {
   bool recordReplays = false;
 };
 
+/// One robot's pose as an estimator (SLAM) gave it, for estimated_poses.
+struct EstimatedPose {
+  int robot = 0;   ///< network ID
+  double timeS = 0;  ///< seconds since the Unix epoch
+  double x = 0, y = 0, theta = 0;
+  std::vector<float> covariance;  ///< 3×3 row-major (x, y, θ), empty when unknown
+};
+
 struct SessionRecorderStatistics {
   quint64 rawPackets = 0;
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
   quint64 unmappedReports = 0;  ///< reports no sensor table takes, stored in generic_reports
   quint64 laserScans = 0;
   quint64 pointClouds = 0;  ///< depth clouds stored in point_clouds
-  quint64 refusedRows = 0;  ///< the writer's queue was full
+  quint64 estimatedPoses = 0;  ///< rows for estimated_poses
+  quint64 mapSnapshots = 0;    ///< rows for map_snapshots
+  quint64 refusedRows = 0;     ///< the writer's queue was full
 };
 
 class SessionRecorder : public QObject {
@@ -54,6 +65,8 @@ class SessionRecorder : public QObject {
   void attachCoordinator(Coordinator *coordinator);
   void attachLink(Link *link);
   const SessionRecorderStatistics &statistics() const { return stats_; }
+  /// False for a robot of a replay link (its session is in the database already).
+  bool recordsRobot(int networkId) const { return sessionId_ && !fromReplay(static_cast<uint8_t>(networkId)); }
 
  public slots:
   void recordPackets(const QString &linkName, const QList<cairn::ReceivedPacket> &packets);
@@ -61,6 +74,10 @@ class SessionRecorder : public QObject {
   void recordLaserScan(const cairn::LaserScan &scan);
   /// A reassembled depth cloud → point_clouds (camera frame, as sent; sensor depth_camera).
   void recordDepthCloud(const cairn::DepthCloud &cloud);
+  /// An estimator's poses → estimated_poses, one batch (robots of replay links left out).
+  void recordEstimatedPoses(const std::vector<cairn::EstimatedPose> &poses, const QString &source = QStringLiteral("ekf"));
+  /// Rows for map_snapshots, one batch; the session is filled in here.
+  void recordMapSnapshots(std::vector<cairn::MapSnapshotRow> rows);
 
  signals:
   /// A robot or sensor could not be added, or the writer refused rows.

@@ -6,6 +6,8 @@ add_library(cairn_runtime STATIC
   team_runtime.cpp team_runtime.h
   slam_feed.cpp slam_feed.h
   team_grid.cpp team_grid.h
+  slam_recording.cpp slam_recording.h
+  map_snapshot_format.cpp map_snapshot_format.h
   map_frame.cpp map_frame.h
   tour_controller.cpp tour_controller.h
   recording_session.cpp recording_session.h

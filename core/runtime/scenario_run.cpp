@@ -288,7 +288,11 @@ QJsonObject runContext(const ScenarioRunOptions &options, double duration, const
                                               {"session", result.sessionId},
                                               {"rows_written", qint64(result.rowsWritten)},
                                               {"rows_refused", qint64(result.rowsRefused)},
-                                              {"rows_lost", qint64(result.rowsLost)}}}};
+                                              {"rows_lost", qint64(result.rowsLost)},
+                                              {"estimated_poses", qint64(result.estimatedPoses)},
+                                              {"map_snapshots", qint64(result.mapSnapshots)},
+                                              {"estimate_rate_hz", options.estimateRateHz},
+                                              {"map_interval_s", options.mapSnapshotInterval}}}};
 }
 
 /// Every robot's figures against its ground truth (read into `truth`); an error's text, or empty.
@@ -315,6 +319,8 @@ QString collectRuntime(const TeamRuntime &runtime, ScenarioRunResult &result) {
   result.rowsWritten = status.rowsWritten;
   result.rowsRefused = status.rowsRefused;
   result.rowsLost = status.rowsLost;
+  result.estimatedPoses = runtime.slamRecordingCounters().poses;
+  result.mapSnapshots = runtime.slamRecordingCounters().mapSnapshots;
   result.report.problems = std::make_pair(status.problems, status.lastProblem.toStdString());
   result.priorMatched = runtime.slamCounters().priorMatched;
   result.priorUnmatched = runtime.slamCounters().priorUnmatched;
@@ -347,6 +353,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.sessionSource = QStringLiteral("simulation");
   runtimeOptions.keepTrajectories = true;
   runtimeOptions.poseCorrection = options.poseCorrection;
+  runtimeOptions.estimateRateHz = options.estimateRateHz;
+  runtimeOptions.mapSnapshotInterval = options.mapSnapshotInterval;
   TeamRuntime runtime(&coordinator, runtimeOptions);
   runtime.useScenario(scenario);
   if (!options.localizeAgainst.isEmpty()) {

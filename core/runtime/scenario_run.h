@@ -32,6 +32,8 @@ struct ScenarioRunOptions {
   bool poseCorrection = true;          ///< false: tours driven by dead reckoning alone (for comparison)
   bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
   QString localizeAgainst;             ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
+  double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none
+  double mapSnapshotInterval = 10.0;   ///< [s] between recorded map snapshots; 0: only the final one
 };
 
 /// The figures of a run (eval/run_report.h, the scenario shape) and where it was recorded.
@@ -44,6 +46,8 @@ struct ScenarioRunResult {
   quint64 rowsWritten = 0;
   quint64 rowsRefused = 0;  ///< by the writer's full queue
   quint64 rowsLost = 0;     ///< accepted but never written (disk full, server gone)
+  long estimatedPoses = 0;  ///< SLAM poses handed to the recorder (estimated_poses)
+  long mapSnapshots = 0;    ///< map snapshots handed to it (map_snapshots; the final one included)
   int priorWalls = 0;       ///< localization mode: walls of the prior map
   long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;

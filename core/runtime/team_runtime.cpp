@@ -65,6 +65,11 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
       options_.grid, this);
   connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);
   connect(slam_, &SlamFeed::correctionEstimated, tours_, &TourController::setCorrection);
+  slamRecording_ = std::make_unique<SlamRecording>(
+      SlamRecordingOptions{options_.estimateRateHz, options_.mapSnapshotInterval, true},
+      [grid = grid_] { return grid->occupancy(); });
+  // Recorded before the views see it, so what is drawn has been handed to the writer.
+  connect(slam_, &SlamFeed::snapshotReady, this, [this](const slam::SlamSnapshot &s) { slamRecording_->onSnapshot(s); });
   connect(slam_, &SlamFeed::snapshotReady, this, &TeamRuntime::snapshotReady);
   connect(slam_, &SlamFeed::problem, this, &TeamRuntime::report);
   connect(tours_, &TourController::problem, this, &TeamRuntime::report);
@@ -93,6 +98,7 @@ QString TeamRuntime::start() {
   if (options_.record) {
     failure = recording_->begin(coordinator_);
     if (!failure.isEmpty()) report(failure);
+    else slamRecording_->begin(recording_->recorder(), originMs_ / 1000.0);
   }
   slam_->start(originMs_);
   return failure;
@@ -123,7 +129,8 @@ void TeamRuntime::shutDown() {
   if (shutDown_) return;
   shutDown_ = true;
   tours_->stop();
-  slam_->stop();
+  slam_->stop();  // delivers the last snapshot
+  slamRecording_->finish(slam_->latestSnapshot());
   recording_->end();
 }
 

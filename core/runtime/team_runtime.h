@@ -4,6 +4,7 @@
 //   SlamFeed          reports → the SLAM thread; snapshots back in the world frame
 //   TourController    the one sender of tours and modes, steering by the corrected pose
 //   RecordingSession  the session recorded to the team database on the writer's thread
+//   SlamRecording     SLAM's poses (decimated) and map snapshots into that session
 // and the choice of the map origin from a scenario's walls (map_frame.h). Each part's header
 // says how it works.
 //
@@ -15,12 +16,15 @@
 #include "runtime/recording_session.h"
 #include "runtime/scenario.h"
 #include "runtime/slam_feed.h"
+#include "runtime/slam_recording.h"
 #include "runtime/team_grid.h"
 #include "runtime/tour_controller.h"
 
 #include "slam/slam_snapshot.h"
 
 #include <Eigen/Core>
+
+#include <memory>
 
 namespace cairn::runtime {
 
@@ -36,6 +40,8 @@ struct TeamRuntimeOptions {
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
   double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
   TeamGridOptions grid;  ///< the online occupancy grid's cells and extent (a scenario sets the extent)
+  double estimateRateHz = 10.0;       ///< [Hz] SLAM poses per robot into estimated_poses; 0: none
+  double mapSnapshotInterval = 10.0;  ///< [s] between map snapshots (map_snapshots); 0: only the final one
 };
 
 /// For a status line; a plain copy.
@@ -106,6 +112,8 @@ class TeamRuntime : public QObject {
   /// The team's online occupancy grid, fed by every range sensor at the corrected poses.
   TeamGrid *grid() const { return grid_; }
   SessionRecorder *recorder() const { return recording_->recorder(); }
+  /// What of SLAM's estimates went to the recorder.
+  const SlamRecordingCounters &slamRecordingCounters() const { return slamRecording_->counters(); }
   ReportWriter *writer() const { return recording_->writer(); }
 
  signals:
@@ -128,6 +136,7 @@ class TeamRuntime : public QObject {
   TourController *tours_;
   RecordingSession *recording_;
   TeamGrid *grid_;
+  std::unique_ptr<SlamRecording> slamRecording_;
   qint64 originMs_ = 0;
   int problems_ = 0;
   QString lastProblem_;

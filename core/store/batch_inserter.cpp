@@ -65,6 +65,10 @@ QString multiRowSql(const QString &one, int rows) {
 // is a round trip) and saves per-statement work on SQLite too.
 constexpr int kRowsPerStatement = 64;
 
+constexpr auto kMapSnapshotInsert =
+    "INSERT INTO map_snapshots (session_id, robot_id, time_s, map_kind, feature_count, features_json, cells) "
+    "VALUES (?, ?, ?, ?, ?, ?, ?)";
+
 constexpr auto kRawPacketInsert =
     "INSERT INTO raw_packets (session_id, link, time_s, direction, robot_network_id, packet_type, frame) "
     "VALUES (?, ?, ?, ?, ?, ?, ?)";
@@ -168,6 +172,18 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
             typed("point_clouds", b.pointClouds, plain) && typed("range_bearing", b.rangeBearing, plain) &&
             typed("estimated_poses", b.estimatedPoses, [](const PoseRow &r) { return values(r, true); }) &&
             typed("reference_poses", b.referencePoses, [](const PoseRow &r) { return values(r, false); });
+  ok = ok && insert("map_snapshots", QLatin1String(kMapSnapshotInsert), 7, b.mapSnapshots.size(),
+                    [&](QSqlQuery &q, std::size_t i, int base) {
+                      const MapSnapshotRow &r = b.mapSnapshots[i];
+                      q.bindValue(base + 0, r.sessionId);
+                      q.bindValue(base + 1, idOrNull(r.robotId));
+                      q.bindValue(base + 2, r.timeS);
+                      q.bindValue(base + 3, r.kind);
+                      q.bindValue(base + 4, r.featureCount);
+                      q.bindValue(base + 5, r.featuresJson);
+                      q.bindValue(base + 6, r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
+                      return true;
+                    });
   // Rows by description, table by table in the order they came (ids follow arrival).
   for (const SensorTable &table : sensor_tables::all()) {
     if (!ok) break;

@@ -28,6 +28,7 @@ struct ReportBatch {
   std::vector<PoseRow> estimatedPoses;
   std::vector<PoseRow> referencePoses;
   std::vector<SensorRow> sensorRows;  ///< any report table, generic_reports included
+  std::vector<MapSnapshotRow> mapSnapshots;
 
   std::size_t rowCount() const;
   bool empty() const { return rowCount() == 0; }

@@ -107,6 +107,19 @@ struct PoseRow {
   QString source;                 ///< who produced it: "ekf", "mrclam_groundtruth", "carmen_flaser"
 };
 
+/// One row of map_snapshots: the team's map (robot 0, stored as NULL) or one robot's at a
+/// time. The contents of features_json and cells depend on map_kind; the format of the
+/// kinds the runtime records is defined in runtime/map_snapshot_format.h (README.md).
+struct MapSnapshotRow {
+  qint64 sessionId = 0;
+  qint64 robotId = 0;  ///< 0: the team's map (NULL)
+  double timeS = 0;    ///< seconds since the Unix epoch
+  QString kind;        ///< map_kind: "features", "occupancy_grid", …
+  qint64 featureCount = 0;
+  QString featuresJson;
+  QByteArray cells;  ///< empty: NULL (a kind without cells)
+};
+
 /// The raw packet log: every frame as it crossed a link.
 struct RawPacketRow {
   qint64 sessionId = 0;

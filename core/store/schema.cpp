@@ -93,6 +93,15 @@ Migration genericReports() {
   return {5, QStringLiteral("generic reports: what no sensor table takes, with its decoded fields"), reportTablesOf(5)};
 }
 
+// The online occupancy grid beside the SLAM features (issue 15): its cells, compressed
+// (runtime/map_snapshot_format.h), in a row of map_kind 'occupancy_grid' whose
+// features_json holds the geometry. NULL for kinds without cells.
+Migration mapSnapshotCells() {
+  return {6,
+          QStringLiteral("map snapshots: cells of an occupancy grid"),
+          {QStringLiteral("ALTER TABLE map_snapshots ADD COLUMN cells {blob}")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -104,7 +113,8 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots(), genericReports()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots(), genericReports(),
+                                                mapSnapshotCells()};
   return list;
 }
 

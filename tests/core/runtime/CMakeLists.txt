@@ -15,6 +15,9 @@ cairn_add_test(test_slam_worker SOURCES test_slam_worker.cpp LIBS cairn_runtime 
 cairn_add_test(test_slam_feed SOURCES test_slam_feed.cpp LIBS cairn_runtime cairn_store cairn_fleet LABELS integration TIMEOUT 120)
 # The thesis scenario's real robots → recorder → SLAM for 25 s, and the scenario parser on broken files.
 cairn_add_runtime_test(test_team_runtime TIMEOUT 90)
+# SLAM's estimates recorded live: decimated poses into estimated_poses, map snapshots (features
+# and the online grid) into map_snapshots, and their CSV export (issue 15); SQLite.
+cairn_add_runtime_test(test_estimate_recording TIMEOUT 120)
 # The depth camera end to end: clouds → point_clouds (SQLite) and SLAM planes on a true wall.
 cairn_add_runtime_test(test_depth_pipeline TIMEOUT 90)
 # The landmark sensor end to end: sightings against the simulator's truth → range_bearing rows
