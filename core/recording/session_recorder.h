@@ -5,8 +5,9 @@
 // compass, …; laser scans and depth clouds as the coordinator reassembles them). A report
 // no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the
 // disk from here. SLAM's estimates come in through recordEstimatedPoses and recordMapSnapshots
-// (the runtime decimates them, runtime/slam_recording.h). A robot of the team (team_robots) is recorded under its own robots row; replay links are not recorded again
-// (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the coordinator's).
+// (the runtime decimates them, runtime/slam_recording.h). A robot of the team (team_robots) is recorded under its own robots row;
+// replay links are not recorded again (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the
+// coordinator's).
 
 #include "links/link.h"
 #include "store/catalog.h"
@@ -33,7 +34,7 @@ struct SessionRecorderOptions {
 
 /// One robot's pose as an estimator (SLAM) gave it, for estimated_poses.
 struct EstimatedPose {
-  int robot = 0;   ///< network ID
+  int robot = 0;     ///< network ID
   double timeS = 0;  ///< seconds since the Unix epoch
   double x = 0, y = 0, theta = 0;
   std::vector<float> covariance;  ///< 3×3 row-major (x, y, θ), empty when unknown
@@ -44,7 +45,7 @@ struct SessionRecorderStatistics {
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
   quint64 unmappedReports = 0;  ///< reports no sensor table takes, stored in generic_reports
   quint64 laserScans = 0;
-  quint64 pointClouds = 0;  ///< depth clouds stored in point_clouds
+  quint64 pointClouds = 0;     ///< depth clouds stored in point_clouds
   quint64 estimatedPoses = 0;  ///< rows for estimated_poses
   quint64 mapSnapshots = 0;    ///< rows for map_snapshots
   quint64 refusedRows = 0;     ///< the writer's queue was full

@@ -51,7 +51,7 @@ struct ScenarioRunResult {
   int priorWalls = 0;       ///< localization mode: walls of the prior map
   long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;
-  QJsonObject json;  ///< the report as written (eval::reportJson)
+  QJsonObject json;          ///< the report as written (eval::reportJson)
   maps::OccupancyGrid grid;  ///< the team's online occupancy grid at the end (free / occupied / unknown)
 };
 

@@ -65,9 +65,9 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
       options_.grid, this);
   connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);
   connect(slam_, &SlamFeed::correctionEstimated, tours_, &TourController::setCorrection);
-  slamRecording_ = std::make_unique<SlamRecording>(
-      SlamRecordingOptions{options_.estimateRateHz, options_.mapSnapshotInterval, true},
-      [grid = grid_] { return grid->occupancy(); });
+  slamRecording_ =
+      std::make_unique<SlamRecording>(SlamRecordingOptions{options_.estimateRateHz, options_.mapSnapshotInterval, true},
+                                      [grid = grid_] { return grid->occupancy(); });
   // Recorded before the views see it, so what is drawn has been handed to the writer.
   connect(slam_, &SlamFeed::snapshotReady, this, [this](const slam::SlamSnapshot &s) { slamRecording_->onSnapshot(s); });
   connect(slam_, &SlamFeed::snapshotReady, this, &TeamRuntime::snapshotReady);
@@ -97,8 +97,10 @@ QString TeamRuntime::start() {
   QString failure;
   if (options_.record) {
     failure = recording_->begin(coordinator_);
-    if (!failure.isEmpty()) report(failure);
-    else slamRecording_->begin(recording_->recorder(), originMs_ / 1000.0);
+    if (!failure.isEmpty())
+      report(failure);
+    else
+      slamRecording_->begin(recording_->recorder(), originMs_ / 1000.0);
   }
   slam_->start(originMs_);
   return failure;

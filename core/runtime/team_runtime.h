@@ -39,7 +39,7 @@ struct TeamRuntimeOptions {
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
   double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
-  TeamGridOptions grid;  ///< the online occupancy grid's cells and extent (a scenario sets the extent)
+  TeamGridOptions grid;               ///< the online occupancy grid's cells and extent (a scenario sets the extent)
   double estimateRateHz = 10.0;       ///< [Hz] SLAM poses per robot into estimated_poses; 0: none
   double mapSnapshotInterval = 10.0;  ///< [s] between map snapshots (map_snapshots); 0: only the final one
 };

@@ -113,8 +113,8 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(), posesAndMaps(), teamRobots(), genericReports(),
-                                                mapSnapshotCells()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(),   posesAndMaps(),
+                                           teamRobots(),     genericReports(), mapSnapshotCells()};
   return list;
 }
 

@@ -210,8 +210,9 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
   QSqlQuery q(c.database());
   // Poses by network ID: the recorder names each robot's row by it.
   std::map<int, std::vector<RecordedPose>> poses;
-  QVERIFY(q.exec(QStringLiteral("SELECT r.network_id, e.time_s, e.x, e.y, e.theta, e.covariance, e.source, e.session_id "
-                                "FROM estimated_poses e JOIN robots r ON r.id = e.robot_id ORDER BY e.id")));
+  QVERIFY(
+      q.exec(QStringLiteral("SELECT r.network_id, e.time_s, e.x, e.y, e.theta, e.covariance, e.source, e.session_id "
+                            "FROM estimated_poses e JOIN robots r ON r.id = e.robot_id ORDER BY e.id")));
   qint64 rows = 0;
   while (q.next()) {
     ++rows;
@@ -239,24 +240,30 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
       for (float v : p.covariance) QVERIFY(std::isfinite(v));
       QVERIFY2(p.covariance[0] > 0 && p.covariance[4] > 0 && p.covariance[8] > 0, qPrintable(who));
       QCOMPARE(p.covariance[1], p.covariance[3]);
-      if (i) QVERIFY(p.time > track[i - 1].time);
+      if (i)
+        QVERIFY2(
+            p.time > track[i - 1].time,
+            qPrintable(
+                who +
+                QStringLiteral(": pose %1 at %2 s after %3 s").arg(i).arg(p.time, 0, 'f', 6).arg(track[i - 1].time, 0, 'f', 6)));
     }
   }
 
-  std::vector<RecordedMap> maps;
-  QVERIFY(q.exec(QStringLiteral("SELECT id, time_s, map_kind, feature_count, features_json, cells, robot_id, session_id "
-                                "FROM map_snapshots ORDER BY id")));
+  std::vector<RecordedMap> recordedMaps;
+  QVERIFY(
+      q.exec(QStringLiteral("SELECT id, time_s, map_kind, feature_count, features_json, cells, robot_id, session_id "
+                            "FROM map_snapshots ORDER BY id")));
   while (q.next()) {
-    maps.push_back({q.value(0).toLongLong(), q.value(1).toDouble(), q.value(2).toString(), q.value(3).toLongLong(),
-                    q.value(4).toString(), q.value(5).toByteArray()});
+    recordedMaps.push_back({q.value(0).toLongLong(), q.value(1).toDouble(), q.value(2).toString(), q.value(3).toLongLong(),
+                            q.value(4).toString(), q.value(5).toByteArray()});
     QVERIFY(q.value(6).isNull());  // the team's map
     QCOMPARE(q.value(7).toLongLong(), r.sessionId);
   }
   // Every 3 s of a 12 s run (the first after the robots joined) and the final one: features and grid each.
-  QCOMPARE(qint64(maps.size()), 2 * qint64(r.mapSnapshots));
+  QCOMPARE(qint64(recordedMaps.size()), 2 * qint64(r.mapSnapshots));
   QVERIFY2(r.mapSnapshots >= 3, qPrintable(QString::number(r.mapSnapshots)));
   const RecordedMap *lastFeatures = nullptr, *lastGrid = nullptr;
-  for (const RecordedMap &m : maps) (m.kind == QLatin1String("features") ? lastFeatures : lastGrid) = &m;
+  for (const RecordedMap &m : recordedMaps) (m.kind == QLatin1String("features") ? lastFeatures : lastGrid) = &m;
   QVERIFY(lastFeatures && lastGrid);
   QCOMPARE(lastGrid->kind, QStringLiteral("occupancy_grid"));
   QCOMPARE(lastFeatures->time, lastGrid->time);
@@ -297,17 +304,17 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
   const QList<QStringList> mapsCsv = exported(c, QStringLiteral("map_snapshots"));
   QCOMPARE(mapsCsv.value(0).join(QLatin1Char(',')),
            QStringLiteral("id,session_id,robot_id,time_s,map_kind,feature_count,features_json,cells"));
-  QCOMPARE(mapsCsv.size(), qsizetype(maps.size() + 1));
-  for (std::size_t i = 0; i < maps.size(); ++i) {
+  QCOMPARE(mapsCsv.size(), qsizetype(recordedMaps.size() + 1));
+  for (std::size_t i = 0; i < recordedMaps.size(); ++i) {
     const QStringList &f = mapsCsv[qsizetype(i + 1)];
     QCOMPARE(f.size(), 8);
-    QCOMPARE(f[0].toLongLong(), maps[i].id);
-    QCOMPARE(f[3].toDouble(), maps[i].time);
-    QCOMPARE(f[4], maps[i].kind);
-    QCOMPARE(f[6], maps[i].json);
-    QCOMPARE(QByteArray::fromHex(f[7].toLatin1()), maps[i].cells);
+    QCOMPARE(f[0].toLongLong(), recordedMaps[i].id);
+    QCOMPARE(f[3].toDouble(), recordedMaps[i].time);
+    QCOMPARE(f[4], recordedMaps[i].kind);
+    QCOMPARE(f[6], recordedMaps[i].json);
+    QCOMPARE(QByteArray::fromHex(f[7].toLatin1()), recordedMaps[i].cells);
   }
-  const QStringList &finalGrid = mapsCsv[qsizetype(lastGrid - maps.data() + 1)];
+  const QStringList &finalGrid = mapsCsv[qsizetype(lastGrid - recordedMaps.data() + 1)];
   const auto exportedGrid = map_snapshot::gridOf(finalGrid[6], QByteArray::fromHex(finalGrid[7].toLatin1()), &error);
   QVERIFY2(exportedGrid, qPrintable(error));
   QVERIFY(*exportedGrid == r.grid);

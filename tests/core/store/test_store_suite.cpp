@@ -222,6 +222,11 @@ class TestStoreSuite : public test::DatabaseTest {
     raw.packetType = 0x32;
     raw.frame = QByteArray::fromHex("2a2afe0401320037");
     b.rawPackets.push_back(raw);
+    // A grid's compressed cells (bytes 0x00 and 0xff included) and a features row without any.
+    const QByteArray cells = QByteArray::fromHex("00ff01ff0000ff7f80");
+    b.mapSnapshots.push_back(
+        {t.session, 0, 1015.25, QStringLiteral("occupancy_grid"), 3, QStringLiteral("{\"cols\": 3}"), cells});
+    b.mapSnapshots.push_back({t.session, t.robot2, 1015.25, QStringLiteral("features"), 0, QStringLiteral("[]"), {}});
     const auto submitted = static_cast<qint64>(b.rowCount());
     {
       ReportWriter writer(db_->settings());
@@ -261,6 +266,22 @@ class TestStoreSuite : public test::DatabaseTest {
     QVERIFY(frame.exec(QStringLiteral("SELECT frame, direction FROM raw_packets")) && frame.next());
     QCOMPARE(frame.value(0).toByteArray(), raw.frame);
     QCOMPARE(frame.value(1).toString(), QStringLiteral("in"));
+    QSqlQuery map(c.database());
+    QVERIFY(
+        map.exec(QStringLiteral("SELECT session_id, robot_id, time_s, map_kind, feature_count, features_json, cells "
+                                "FROM map_snapshots ORDER BY id")));
+    QVERIFY(map.next());
+    QCOMPARE(map.value(0).toLongLong(), t.session);
+    QVERIFY(map.value(1).isNull());  // the team's map
+    QCOMPARE(map.value(2).toDouble(), 1015.25);
+    QCOMPARE(map.value(3).toString(), QStringLiteral("occupancy_grid"));
+    QCOMPARE(map.value(4).toLongLong(), 3);
+    QCOMPARE(map.value(5).toString(), QStringLiteral("{\"cols\": 3}"));
+    QCOMPARE(map.value(6).toByteArray(), cells);
+    QVERIFY(map.next());
+    QCOMPARE(map.value(1).toLongLong(), t.robot2);
+    QVERIFY(map.value(6).isNull());
+    QVERIFY(!map.next());
   }
 
   void queriesBySensorTypeRobotTimeAndLatestPose() {
