@@ -29,6 +29,7 @@ const QString kRobotProgram = QStringLiteral(CAIRN_BIN_DIR "/cairn-robot");
 const QString kScenarios = QStringLiteral(CAIRN_SOURCE_DIR "/resources/scenarios");
 
 struct RecordedPose {
+  qint64 id = 0;
   double time = 0, x = 0, y = 0, theta = 0;
   std::vector<float> covariance;
 };
@@ -211,12 +212,13 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
   // Poses by network ID: the recorder names each robot's row by it.
   std::map<int, std::vector<RecordedPose>> poses;
   QVERIFY(
-      q.exec(QStringLiteral("SELECT r.network_id, e.time_s, e.x, e.y, e.theta, e.covariance, e.source, e.session_id "
+      q.exec(QStringLiteral("SELECT r.network_id, e.time_s, e.x, e.y, e.theta, e.covariance, e.source, e.session_id, e.id "
                             "FROM estimated_poses e JOIN robots r ON r.id = e.robot_id ORDER BY e.id")));
   qint64 rows = 0;
   while (q.next()) {
     ++rows;
-    RecordedPose p{q.value(1).toDouble(), q.value(2).toDouble(), q.value(3).toDouble(), q.value(4).toDouble(), {}};
+    RecordedPose p{q.value(8).toLongLong(), q.value(1).toDouble(), q.value(2).toDouble(),
+                   q.value(3).toDouble(),   q.value(4).toDouble(), {}};
     QVERIFY(decodeFloatBlob(q.value(5).toByteArray(), &p.covariance));
     QCOMPARE(q.value(6).toString(), QStringLiteral("ekf"));
     QCOMPARE(q.value(7).toLongLong(), r.sessionId);
@@ -241,11 +243,10 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
       QVERIFY2(p.covariance[0] > 0 && p.covariance[4] > 0 && p.covariance[8] > 0, qPrintable(who));
       QCOMPARE(p.covariance[1], p.covariance[3]);
       if (i)
-        QVERIFY2(
-            p.time > track[i - 1].time,
-            qPrintable(
-                who +
-                QStringLiteral(": pose %1 at %2 s after %3 s").arg(i).arg(p.time, 0, 'f', 6).arg(track[i - 1].time, 0, 'f', 6)));
+        QVERIFY2(p.time > track[i - 1].time, qPrintable(who + QStringLiteral(": pose %1 (row %4) at %2 s after %3 s (row %5)")
+                                                                  .arg(i)
+                                                                  .arg(p.time, 0, 'f', 6)
+                                                                  .arg(track[i - 1].time, 0, 'f', 6)));
     }
   }
 
