@@ -105,13 +105,13 @@ struct LandmarkFigures {
 /// The online occupancy grid against the world's true grid (eval/grid_truth.h), at the
 /// same cells; written under "grid" when a run built one.
 struct GridFigures {
-  double resolution = 0.0;           ///< metres per cell
-  std::size_t referenceCells = 0;    ///< known in the true grid (inside the building)
-  std::size_t seen = 0;              ///< … of those known in the online grid
-  std::size_t agreeing = 0;          ///< … of those seen, the same state
-  std::size_t referenceOccupied = 0; ///< wall cells in the true grid
-  std::size_t occupiedFound = 0;     ///< … of those occupied in the online grid
-  long scans = 0;                    ///< range scans and ring reports inserted
+  double resolution = 0.0;            ///< metres per cell
+  std::size_t referenceCells = 0;     ///< known in the true grid (inside the building)
+  std::size_t seen = 0;               ///< … of those known in the online grid
+  std::size_t agreeing = 0;           ///< … of those seen, the same state
+  std::size_t referenceOccupied = 0;  ///< wall cells in the true grid
+  std::size_t occupiedFound = 0;      ///< … of those occupied in the online grid
+  long scans = 0;                     ///< range scans and ring reports inserted
   double seenShare() const { return referenceCells ? double(seen) / double(referenceCells) : 0.0; }
   double agreement() const { return seen ? double(agreeing) / double(seen) : 0.0; }
   double wallsFound() const { return referenceOccupied ? double(occupiedFound) / double(referenceOccupied) : 0.0; }

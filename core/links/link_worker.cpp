@@ -130,6 +130,9 @@ QList<uint8_t> LinkWorker::deliver(const char *data, qint64 n, Boundary boundary
 
 void LinkWorker::resynchronise() {
   if (framer_.bufferedBytes() == 0) return;
+  const uint64_t before = framer_.stats().bytes;
+  drainTransport();
+  if (framer_.stats().bytes != before) return;  // more came: deliver() restarted the gap timer if it is still needed
   BatchSink sink;
   framer_.finish(sink);
   publish(sink);

@@ -42,6 +42,9 @@ class LinkWorker : public QObject {
   virtual void closeTransport() = 0;
   /// Writes bytes; returns the count written or -1.
   virtual qint64 writeTransport(const QByteArray &bytes) = 0;
+  /// Reads and delivers whatever the transport holds now, without waiting: called before
+  /// a frame is given up for a gap, since a late thread is not a quiet link.
+  virtual void drainTransport() {}
 
   void setUp();
   /// Received bytes the link does not accept (a datagram from an address it does not

@@ -40,4 +40,11 @@ void SerialLinkWorker::closeTransport() {
 
 qint64 SerialLinkWorker::writeTransport(const QByteArray &bytes) { return port_ ? port_->write(bytes) : -1; }
 
+void SerialLinkWorker::drainTransport() {
+  if (!port_) return;
+  port_->waitForReadyRead(0);  // pulls what the kernel holds into the device's buffer
+  const QByteArray bytes = port_->readAll();
+  deliver(bytes.constData(), bytes.size());
+}
+
 }  // namespace cairn

@@ -15,6 +15,7 @@ class SerialLinkWorker final : public LinkWorker {
   void openTransport() override;
   void closeTransport() override;
   qint64 writeTransport(const QByteArray &bytes) override;
+  void drainTransport() override;
 
  private:
   QSerialPort *port_ = nullptr;

@@ -32,4 +32,11 @@ void TcpLinkWorker::closeTransport() {
 
 qint64 TcpLinkWorker::writeTransport(const QByteArray &bytes) { return socket_ ? socket_->write(bytes) : -1; }
 
+void TcpLinkWorker::drainTransport() {
+  if (!socket_) return;
+  socket_->waitForReadyRead(0);  // pulls what the kernel holds into the device's buffer
+  const QByteArray bytes = socket_->readAll();
+  deliver(bytes.constData(), bytes.size());
+}
+
 }  // namespace cairn

@@ -15,6 +15,7 @@ class TcpLinkWorker final : public LinkWorker {
   void openTransport() override;
   void closeTransport() override;
   qint64 writeTransport(const QByteArray &bytes) override;
+  void drainTransport() override;
 
  private:
   QTcpSocket *socket_ = nullptr;

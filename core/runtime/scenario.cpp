@@ -209,7 +209,7 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
     return p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
   const QJsonArray robots = robotsValue.toArray();
   if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
-  static const QSet<QString> robotFields{QStringLiteral("id"),      QStringLiteral("start"), QStringLiteral("seed"),
+  static const QSet<QString> robotFields{QStringLiteral("id"),          QStringLiteral("start"),   QStringLiteral("seed"),
                                          QStringLiteral("wheel_error"), QStringLiteral("sensors"), QStringLiteral("tour"),
                                          QStringLiteral("laser_mount")};
   QSet<int> ids;

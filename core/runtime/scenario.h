@@ -42,7 +42,7 @@ struct ScenarioRobot {
   /// Where the laser sits on the robot: x ahead, y left [m], yaw [rad] (JSON "laser_mount":
   /// [x, y, yaw in degrees]); the simulator scans from there and SLAM and the grid know it.
   std::optional<Eigen::Vector3d> laserMount;
-  QList<ScenarioWaypoint> tour;          ///< world frame; θ filled in
+  QList<ScenarioWaypoint> tour;  ///< world frame; θ filled in
 };
 
 struct Scenario {

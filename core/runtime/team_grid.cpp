@@ -89,7 +89,9 @@ void TeamGrid::insert(int robot, double time, RangeSensorKind kind, const maps::
   if (grid_.insertScan(robot, time, maps::RobotPose{pose->x(), pose->y(), pose->z()}, sensor, scan)) emit updated();
 }
 
-maps::OccupancyGrid TeamGrid::occupancy() const { return grid_.toOccupancyGrid(options_.freeThreshold, options_.occupiedThreshold); }
+maps::OccupancyGrid TeamGrid::occupancy() const {
+  return grid_.toOccupancyGrid(options_.freeThreshold, options_.occupiedThreshold);
+}
 
 std::vector<maps::FrontierRegion> TeamGrid::frontiers(std::size_t minCells) const {
   return grid_.frontiers(minCells, options_.freeThreshold, options_.occupiedThreshold);

@@ -33,8 +33,8 @@ struct TeamGridOptions {
   double resolution = 0.05;  ///< metres per cell
   maps::WorldPoint min{-25.0, -25.0};
   maps::WorldPoint max{25.0, 25.0};
-  double speedOfSound = 343.0;  ///< m/s: ultrasonic echo times become ranges (SPEC §3)
-  double freeThreshold = 0.35;  ///< read-out: p(occupied) at or below is free …
+  double speedOfSound = 343.0;      ///< m/s: ultrasonic echo times become ranges (SPEC §3)
+  double freeThreshold = 0.35;      ///< read-out: p(occupied) at or below is free …
   double occupiedThreshold = 0.65;  ///< … at or above is occupied, between is unknown
 };
 

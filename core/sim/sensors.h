@@ -36,7 +36,7 @@ struct LaserOptions {
   double resolutionDeg = 0.5;
   double maxRange = 20.0;
   double minRange = 0.02;
-  double sigma = 0.01;  ///< range noise, metres
+  double sigma = 0.01;    ///< range noise, metres
   double mountX = 0.0;    ///< ahead of the body centre, metres
   double mountY = 0.0;    ///< left of it, metres
   double mountYaw = 0.0;  ///< the scanner's 0° against the robot's heading, radians

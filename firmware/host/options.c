@@ -215,8 +215,8 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
     case OPT_LASER_MOUNT:
       if (sscanf(next, "%lf,%lf,%lf%c", &o->laser_mount[0], &o->laser_mount[1], &o->laser_mount[2], &tail) != 3 ||
           !(fabs(o->laser_mount[0]) <= 1.0) || !(fabs(o->laser_mount[1]) <= 1.0) || !(fabs(o->laser_mount[2]) <= 180.0))
-        return fail(error, size, "--laser-mount needs X,Y,YAW (|x|, |y| <= 1 m ahead and left of the axle, |yaw| <= 180 deg), not",
-                    next);
+        return fail(error, size,
+                    "--laser-mount needs X,Y,YAW (|x|, |y| <= 1 m ahead and left of the axle, |yaw| <= 180 deg), not", next);
       return 0;
     case OPT_POSE:
       if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 || !isfinite(o->pose[0]) ||

@@ -22,7 +22,7 @@ typedef struct robot_options {
   char eeprom_path[OPTIONS_PATH_MAX];
   uint64_t seed;
   double wheel_error;
-  double laser_mount[3]; /* --laser-mount: x, y (m), yaw (deg) of the laser on the robot */
+  double laser_mount[3];  /* --laser-mount: x, y (m), yaw (deg) of the laser on the robot */
   const char *world_path; /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
   int pose_given;         /* --pose X,Y,THETA */
   double pose[3];

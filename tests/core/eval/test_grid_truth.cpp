@@ -12,9 +12,8 @@ namespace {
 // closed room 8–10 × 0–2 beside them.
 eval::WallList rooms() {
   using V = Eigen::Vector2d;
-  return {{V(0, 0), V(6, 0)},     {V(6, 0), V(6, 2)},     {V(6, 2), V(0, 2)},  {V(0, 2), V(0, 0)},
-          {V(4, 0), V(4, 0.8)},   {V(4, 1.2), V(4, 2)},   {V(8, 0), V(10, 0)}, {V(10, 0), V(10, 2)},
-          {V(10, 2), V(8, 2)},    {V(8, 2), V(8, 0)}};
+  return {{V(0, 0), V(6, 0)},   {V(6, 0), V(6, 2)},  {V(6, 2), V(0, 2)},   {V(0, 2), V(0, 0)},  {V(4, 0), V(4, 0.8)},
+          {V(4, 1.2), V(4, 2)}, {V(8, 0), V(10, 0)}, {V(10, 0), V(10, 2)}, {V(10, 2), V(8, 2)}, {V(8, 2), V(8, 0)}};
 }
 }  // namespace
 
@@ -44,8 +43,7 @@ class TestGridTruth : public QObject {
 
   void aStartOnAWallOrOffTheGridFillsNothing() {
     const auto [min, max] = eval::boundsOfWalls(rooms(), 0.5);
-    const maps::OccupancyGrid g =
-        eval::trueGridOfWalls(rooms(), {Eigen::Vector2d(0, 1), Eigen::Vector2d(50, 50)}, 0.1, min, max);
+    const maps::OccupancyGrid g = eval::trueGridOfWalls(rooms(), {Eigen::Vector2d(0, 1), Eigen::Vector2d(50, 50)}, 0.1, min, max);
     QCOMPARE(g.count(CellState::Free), std::size_t{0});
     QVERIFY(g.count(CellState::Occupied) > 0);
   }
