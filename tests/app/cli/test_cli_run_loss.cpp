@@ -26,9 +26,16 @@ class TestCliRunLoss : public QObject {
     {
       StoreConnection c(StoreSettings::sqliteFile(db));
       QCOMPARE(Schema::openAndMigrate(c), QString());
-      QCOMPARE(c.exec(QStringLiteral("CREATE TRIGGER disk_full BEFORE INSERT ON odometry "
-                                     "BEGIN SELECT RAISE(ABORT, 'database or disk is full'); END")),
-               QString());
+      // The disk fills once the session has begun: every row the run records fails (its
+      // reports, raw packets, and the estimates and map snapshots of SLAM).
+      QStringList tables = Schema::reportTables();
+      tables << QStringLiteral("raw_packets") << QStringLiteral("estimated_poses") << QStringLiteral("map_snapshots");
+      tables.removeDuplicates();
+      for (const QString &table : tables)
+        QCOMPARE(c.exec(QStringLiteral("CREATE TRIGGER disk_full_%1 BEFORE INSERT ON %1 "
+                                       "BEGIN SELECT RAISE(ABORT, 'database or disk is full'); END")
+                            .arg(table)),
+                 QString());
     }
     QProcess p;
     p.start(kCairn,
