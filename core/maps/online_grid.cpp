@@ -63,13 +63,9 @@ bool validMount(const SensorMount &s) {
 
 bool validPose(const RobotPose &p) { return finite(p.x) && finite(p.y) && finite(p.theta); }
 
-// Visits the cells that the segment from (u0, v0) along the unit direction (du, dv) for
-// `length` (all in cells) crosses inside a cols × rows grid, with the stretch [t0, t1]
-// of the segment inside each. Clipped first (Liang–Barsky), then a DDA (Amanatides–Woo)
-// whose steps are bounded by the clipped segment's cell count.
-template <class Visit>
-void traverse(int cols, int rows, double u0, double v0, double du, double dv, double length, Visit &&visit) {
-  double t0 = 0.0, t1 = length;
+// Clips the segment (u0, v0) + t·(du, dv), t in [t0, t1], to the cols × rows grid
+// (Liang–Barsky); false when nothing of it lies inside.
+inline bool clipToGrid(int cols, int rows, double u0, double v0, double du, double dv, double &t0, double &t1) {
   auto clip = [&](double p, double d, double hi) {
     if (d == 0.0) return p >= 0.0 && p < hi;
     double a = -p / d, b = (hi - p) / d;
@@ -78,7 +74,17 @@ void traverse(int cols, int rows, double u0, double v0, double du, double dv, do
     t1 = std::min(t1, b);
     return t0 < t1;
   };
-  if (!(length > 0.0) || !clip(u0, du, cols) || !clip(v0, dv, rows)) return;
+  return t1 > 0.0 && clip(u0, du, cols) && clip(v0, dv, rows);
+}
+
+// Visits the cells that the segment from (u0, v0) along the unit direction (du, dv) for
+// `length` (all in cells) crosses inside a cols × rows grid, with the stretch [t0, t1]
+// of the segment inside each. Clipped first (Liang–Barsky), then a DDA (Amanatides–Woo)
+// whose steps are bounded by the clipped segment's cell count.
+template <class Visit>
+void traverse(int cols, int rows, double u0, double v0, double du, double dv, double length, Visit &&visit) {
+  double t0 = 0.0, t1 = length;
+  if (!clipToGrid(cols, rows, u0, v0, du, dv, t0, t1)) return;
   const double u = u0 + du * t0, v = v0 + dv * t0;
   int c = std::clamp(static_cast<int>(std::floor(u)), 0, cols - 1);
   int r = std::clamp(static_cast<int>(std::floor(v)), 0, rows - 1);
@@ -112,15 +118,7 @@ void traverse(int cols, int rows, double u0, double v0, double du, double dv, do
 template <class Visit>
 void traverseCells(int cols, int rows, double u0, double v0, double du, double dv, double length, Visit &&visit) {
   double t0 = 0.0, t1 = length;
-  auto clip = [&](double p, double d, double hi) {
-    if (d == 0.0) return p >= 0.0 && p < hi;
-    double a = -p / d, b = (hi - p) / d;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    return t0 < t1;
-  };
-  if (!(length > 0.0) || !clip(u0, du, cols) || !clip(v0, dv, rows)) return;
+  if (!clipToGrid(cols, rows, u0, v0, du, dv, t0, t1)) return;
   const double u = u0 + du * t0, v = v0 + dv * t0;
   int c = std::clamp(static_cast<int>(std::floor(u)), 0, cols - 1);
   int r = std::clamp(static_cast<int>(std::floor(v)), 0, rows - 1);
