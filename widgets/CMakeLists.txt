@@ -16,7 +16,8 @@ add_library(cairn_widgets STATIC
   time_plot_widget.cpp time_plot_widget.h
   sensor_data_widget.cpp sensor_data_widget.h
   packet_debugger_tree.cpp packet_debugger_tree.h
-  command_composer_widget.cpp command_composer_widget.h)
+  command_composer_widget.cpp command_composer_widget.h
+  confirm_guard.cpp confirm_guard.h)
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)
 add_subdirectory(view3d)

@@ -1,6 +1,9 @@
 #include "widgets/command_composer_widget.h"
 
+#include "widgets/confirm_guard.h"
 #include "widgets/settings_field_editor.h"
+
+#include "protocol/command_hazard.h"
 
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -49,15 +52,37 @@ CommandComposerWidget::CommandComposerWidget(QWidget *parent) : QWidget(parent) 
   layout->addWidget(result_);
 
   connect(robotChooser_, &QComboBox::currentIndexChanged, this, [this] { rebuildCommands(); });
-  connect(commandChooser_, &QComboBox::currentIndexChanged, this, [this] { rebuildForm(); });
+  connect(commandChooser_, &QComboBox::currentIndexChanged, this, [this] {
+    confirm_->reset();
+    rebuildForm();
+    if (packet_) emit commandChosen(robot(), commandName());
+  });
+  confirm_ = new ConfirmGuard(send_, this);
   connect(send_, &QPushButton::clicked, this, [this] {
     QString error;
     const auto values = inputs(&error);
     if (!values) {
+      confirm_->reset();
       showResult(error, false);
       return;
     }
-    emit sendRequested(robot(), commandName(), *values);
+    const ProtocolLayoutPtr layout = currentLayout();
+    const auto hazard = packet_ ? commandHazard(*packet_, *values, layout.get()) : std::nullopt;
+    const QString words = hazard ? QString::fromStdString(*hazard) : QString();
+    // The armed action is the whole command: a changed field or robot asks again.
+    QString action = QStringLiteral("%1/%2").arg(robot()).arg(commandName());
+    for (const auto &[key, v] : *values)
+      for (double x : v) action += QStringLiteral("/%1=%2").arg(QString::fromStdString(key)).arg(x);
+    if (!confirm_->pass(action, words)) {
+      showResult(tr("%1 to robot %2 %3. Click Send again within %4 s to confirm.")
+                     .arg(commandName())
+                     .arg(robot())
+                     .arg(words)
+                     .arg(ConfirmGuard::kConfirmWindowMs / 1000),
+                 false);
+      return;
+    }
+    emit sendRequested(robot(), commandName(), *values, words);
   });
   rebuildForm();
 }
@@ -106,6 +131,9 @@ void CommandComposerWidget::rebuildCommands() {
   const QString keep = commandChooser_->currentText();
   const QSignalBlocker block(commandChooser_);
   commandChooser_->clear();
+  // No command until one is chosen: a form opened on the first packet of the layout
+  // (UpdateCommunicationSettings, all zero) was one click from switching a robot off.
+  commandChooser_->addItem(tr("Choose a command…"), -1);
   if (const ProtocolLayoutPtr layout = currentLayout())
     for (const PacketLayout &p : layout->packets())
       if (p.kind == PacketKind::Command) commandChooser_->addItem(QString::fromStdString(p.name), int(p.type));
@@ -118,10 +146,12 @@ void CommandComposerWidget::rebuildForm() {
   while (form_->rowCount() > 0) form_->removeRow(0);
   inputs_.clear();
   const ProtocolLayoutPtr layout = currentLayout();
-  packet_ = layout ? layout->findByName(commandChooser_->currentText().toStdString()) : nullptr;
+  packet_ = layout && commandChooser_->currentIndex() > 0
+                ? layout->findByName(commandChooser_->currentText().toStdString())
+                : nullptr;
   send_->setEnabled(packet_ != nullptr);
   if (!packet_) {
-    description_->setText(tr("no robot with a layout yet"));
+    description_->setText(layout ? tr("choose the command to send") : tr("no robot with a layout yet"));
     return;
   }
   description_->setText(
@@ -183,6 +213,21 @@ void CommandComposerWidget::rebuildForm() {
       addArray(name, f);
     else
       addScalar(name, f);
+  }
+}
+
+void CommandComposerWidget::fillFrom(const FieldInputs &values) {
+  for (const Input &in : inputs_) {
+    const auto it = values.find(in.key.toStdString());
+    if (it == values.end()) continue;
+    QStringList parts;
+    for (double x : it->second) parts << QString::number(x, 'g', 10);
+    if (auto *combo = qobject_cast<QComboBox *>(in.editor)) {
+      if (!it->second.empty())
+        if (const int i = combo->findData(it->second.front()); i >= 0) combo->setCurrentIndex(i);
+    } else {
+      setFieldText(in.key, parts.join(QStringLiteral(", ")));
+    }
   }
 }
 

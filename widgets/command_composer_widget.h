@@ -1,8 +1,10 @@
 #pragma once
 // Compose and send any command packet of a robot's layout: pick the robot and the
 // command; the form is built from the layout's fields (units, ranges, enum names,
-// module names; arrays and groups as comma-separated values). Emits what to send; the
-// owner sends it and hands back the outcome.
+// module names; arrays and groups as comma-separated values). No command is chosen until
+// the operator picks one, and a command protocol/command_hazard.h calls hazardous (comms
+// off, factory defaults, manual mode) goes out only on a second click. Emits what to send;
+// the owner sends it and hands back the outcome.
 
 #include "protocol/payload_codec.h"
 #include "protocol/protocol_layout.h"
@@ -19,6 +21,8 @@ class QLabel;
 class QPushButton;
 
 namespace cairn::widgets {
+
+class ConfirmGuard;
 
 class CommandComposerWidget : public QWidget {
   Q_OBJECT
@@ -38,9 +42,15 @@ class CommandComposerWidget : public QWidget {
   std::optional<FieldInputs> inputs(QString *error) const;
   void showResult(const QString &text, bool ok);
   QString resultText() const;
+  /// The form's values, as the robot holds them (a settings read-back) or as last sent;
+  /// fields the values do not name keep theirs.
+  void fillFrom(const FieldInputs &values);
 
  signals:
-  void sendRequested(int robot, const QString &command, const cairn::FieldInputs &inputs);
+  /// `hazard` is what the operator confirmed (empty for a routine command).
+  void sendRequested(int robot, const QString &command, const cairn::FieldInputs &inputs, const QString &hazard);
+  /// A command was chosen: the owner may fill the form with the robot's values (fillFrom).
+  void commandChosen(int robot, const QString &command);
 
  private:
   struct Input {
@@ -63,6 +73,7 @@ class CommandComposerWidget : public QWidget {
   QLabel *description_ = nullptr;
   QPushButton *send_ = nullptr;
   QLabel *result_ = nullptr;
+  ConfirmGuard *confirm_ = nullptr;
 };
 
 }  // namespace cairn::widgets

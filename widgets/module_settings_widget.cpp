@@ -1,5 +1,9 @@
 #include "widgets/module_settings_widget.h"
 
+#include "widgets/confirm_guard.h"
+
+#include "protocol/command_hazard.h"
+
 #include <QComboBox>
 #include <QDateTime>
 #include <QDoubleSpinBox>
@@ -99,8 +103,36 @@ ModuleSettingsWidget::ModuleSettingsWidget(QWidget *parent) : QWidget(parent) {
     emit moduleChanged(currentModule());
   });
   connect(get_, &QPushButton::clicked, this, [this] { emit getRequested(currentModule()); });
-  connect(update_, &QPushButton::clicked, this, [this] { emit updateRequested(currentModule(), currentInputs()); });
-  connect(defaults_, &QPushButton::clicked, this, [this] { emit defaultsRequested(currentModule()); });
+  confirmUpdate_ = new ConfirmGuard(update_, this);
+  confirmDefaults_ = new ConfirmGuard(defaults_, this);
+  connect(update_, &QPushButton::clicked, this, [this] {
+    const FieldInputs inputs = currentInputs();
+    const auto hazard = settingsLayout_ ? commandHazard(*settingsLayout_, inputs, layout_.get()) : std::nullopt;
+    const QString words = hazard ? QString::fromStdString(*hazard) : QString();
+    if (!confirmUpdate_->pass(QStringLiteral("update %1/%2").arg(robot_).arg(currentModule()), words)) {
+      showStatus(tr("This Update %1. Click Update again within %2 s to send it.")
+                     .arg(words)
+                     .arg(ConfirmGuard::kConfirmWindowMs / 1000),
+                 false);
+      return;
+    }
+    emit updateRequested(currentModule(), inputs);
+  });
+  connect(defaults_, &QPushButton::clicked, this, [this] {
+    const PacketLayout *defaults = layout_ ? layout_->findByName("DefaultModuleSettings") : nullptr;
+    const FieldInputs inputs{{"module", {double(currentModule())}}};
+    const auto hazard = defaults ? commandHazard(*defaults, inputs, layout_.get()) : std::nullopt;
+    const QString words = hazard ? QString::fromStdString(*hazard) : QString();
+    if (!confirmDefaults_->pass(QStringLiteral("defaults %1/%2").arg(robot_).arg(currentModule()), words)) {
+      showStatus(tr("Default %1 on robot %2. Click Default again within %3 s to do it.")
+                     .arg(words)
+                     .arg(robot_)
+                     .arg(ConfirmGuard::kConfirmWindowMs / 1000),
+                 false);
+      return;
+    }
+    emit defaultsRequested(currentModule());
+  });
   connect(getData_, &QPushButton::clicked, this, [this] { emit dataRequested(currentModule()); });
   setRobot(-1, nullptr);
 }
@@ -131,6 +163,8 @@ void ModuleSettingsWidget::setCurrentModule(int module) {
 }
 
 void ModuleSettingsWidget::rebuildForm() {
+  for (ConfirmGuard *guard : {confirmUpdate_, confirmDefaults_})
+    if (guard) guard->reset();  // a confirmation is for the module it was asked on
   qDeleteAll(editors_);  // the editor deletes nothing itself; its label and box go with the rows
   editors_.clear();
   while (form_->rowCount() > 0) form_->removeRow(0);
@@ -185,7 +219,8 @@ void ModuleSettingsWidget::updateButtons() {
   getData_->setEnabled(haveModule);
   // Update sends every field: only once the robot's values are known, so nothing goes out by guess.
   update_->setEnabled(haveModule && settingsLayout_ && settingsKnown_);
-  update_->setText(editedFields().isEmpty() ? tr("Update") : tr("Update (%1 edited)").arg(editedFields().size()));
+  if (!confirmUpdate_->armed())
+    update_->setText(editedFields().isEmpty() ? tr("Update") : tr("Update (%1 edited)").arg(editedFields().size()));
 }
 
 void ModuleSettingsWidget::showSettings(int module, const DecodedPayload &settings) {

@@ -1,8 +1,9 @@
 #pragma once
 // The "Module Settings" tab: choose a module of the selected robot, see and edit its
 // settings in a form built from the robot's layout, and ask for Get / Update / Default /
-// GetData. The widget only emits what was asked; the owner talks to the Coordinator and
-// hands back the results.
+// GetData. Default, and an Update that switches the module off, go out only on a second
+// click (protocol/command_hazard.h says why). The widget only emits what was asked; the
+// owner talks to the Coordinator and hands back the results.
 
 #include "widgets/settings_field_editor.h"
 #include "team/coordinator.h"
@@ -17,6 +18,8 @@ class QPushButton;
 class QTableWidget;
 
 namespace cairn::widgets {
+
+class ConfirmGuard;
 
 class ModuleSettingsWidget : public QWidget {
   Q_OBJECT
@@ -74,6 +77,8 @@ class ModuleSettingsWidget : public QWidget {
   QPushButton *update_ = nullptr;
   QPushButton *defaults_ = nullptr;
   QPushButton *getData_ = nullptr;
+  ConfirmGuard *confirmUpdate_ = nullptr;  ///< an Update that switches the module off asks first
+  ConfirmGuard *confirmDefaults_ = nullptr;
   QLabel *status_ = nullptr;
   QLabel *mismatches_ = nullptr;
   QLabel *dataTitle_ = nullptr;

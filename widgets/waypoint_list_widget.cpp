@@ -1,5 +1,7 @@
 #include "widgets/waypoint_list_widget.h"
 
+#include "widgets/confirm_guard.h"
+
 #include <QAbstractButton>
 #include <QBrush>
 #include <QButtonGroup>
@@ -83,7 +85,9 @@ WaypointListWidget::WaypointListWidget(QWidget *parent) : QWidget(parent) {
 
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setObjectName(QStringLiteral("waypointTable"));
-  table_->setHorizontalHeaderLabels({tr("x (m)"), tr("y (m)"), tr("θ (°)")});
+  // The map frame: the Map tab's (x right, y up, metres from the world map's origin).
+  table_->setHorizontalHeaderLabels({tr("x (m, map)"), tr("y (m, map)"), tr("θ (°, map)")});
+  table_->setToolTip(tr("Waypoints in the map frame, as the Map tab shows it; click on the Map tab to place them"));
   table_->setItemDelegate(new WaypointDelegate(table_));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -173,20 +177,49 @@ WaypointListWidget::WaypointListWidget(QWidget *parent) : QWidget(parent) {
     setRow(at, w);
     setCurrentRow(at);
     updateButtons();
+    emitDraft();
   });
   connect(remove_, &QPushButton::clicked, this, &WaypointListWidget::removeCurrent);
   connect(up_, &QPushButton::clicked, this, [this] { moveCurrent(-1); });
   connect(down_, &QPushButton::clicked, this, [this] { moveCurrent(+1); });
   connect(clear_, &QPushButton::clicked, this, &WaypointListWidget::clear);
   connect(send_, &QPushButton::clicked, this, [this] { emit sendRequested(waypoints()); });
-  connect(modes_, &QButtonGroup::idClicked, this, [this](int m) { emit modeRequested(m); });
+  confirmManual_ = new ConfirmGuard(modes_->button(0), this);
+  connect(modes_, &QButtonGroup::idClicked, this, [this](int m) {
+    if (m != 0) confirmManual_->reset();
+    const QString hazard = m == 0 && tourRunning()
+                               ? tr("Manual cancels the tour robot %1 is driving (waypoint %2 of %3)")
+                                     .arg(robot_)
+                                     .arg(reportedIndex_ + 1)
+                                     .arg(reportedCount_)
+                               : QString();
+    if (!confirmManual_->pass(QStringLiteral("manual %1").arg(robot_), hazard)) {
+      // Not switched: the buttons show the robot's mode again.
+      if (QAbstractButton *b = modes_->button(reportedMode_)) b->setChecked(true);
+      showStatus(tr("%1. Click Manual again within %2 s to switch.").arg(hazard).arg(ConfirmGuard::kConfirmWindowMs / 1000),
+                 false);
+      return;
+    }
+    emit modeRequested(m);
+  });
   connect(table_, &QTableWidget::itemSelectionChanged, this, &WaypointListWidget::updateButtons);
+  connect(table_, &QTableWidget::itemChanged, this, [this] {
+    if (!filling_) emitDraft();
+  });
   setRobot(-1);
 }
 
 void WaypointListWidget::setRobot(int robot) {
   if (robot != robot_) {
+    confirmManual_->reset();
+    if (robot_ >= 0) drafts_.insert(robot_, waypoints());
+    robot_ = robot;
+    setWaypoints(drafts_.take(robot));  // robot −1 has none: the table empties
+    const StatusLine line = statuses_.value(robot);
+    showStatus(line.text, line.ok);
     reportedMode_ = -1;
+    reportedPhase_ = -1;
+    reportedIndex_ = reportedCount_ = 0;
     navigationAtMs_ = 0;
     for (QLabel *l : {mode_, phase_, index_, distance_}) l->setText(tr("—"));
     age_->setText(tr("no report yet"));
@@ -204,6 +237,8 @@ void WaypointListWidget::setRobot(int robot) {
 
 void WaypointListWidget::setRow(int row, const Waypoint &w) {
   const double values[ColumnCount] = {w.x, w.y, w.theta * kDegPerRad};
+  const bool wasFilling = filling_;
+  filling_ = true;
   for (int c = 0; c < ColumnCount; ++c) {
     auto *item = table_->item(row, c);
     if (!item) {
@@ -213,6 +248,19 @@ void WaypointListWidget::setRow(int row, const Waypoint &w) {
     }
     item->setData(Qt::EditRole, c == ThetaColumn ? std::round(values[c] * 10.0) / 10.0 : std::round(values[c] * 1000.0) / 1000.0);
   }
+  filling_ = wasFilling;
+}
+
+QList<Waypoint> WaypointListWidget::draftOf(int robot) const {
+  return robot == robot_ ? waypoints() : drafts_.value(robot);
+}
+
+void WaypointListWidget::emitDraft() {
+  if (robot_ >= 0) emit draftChanged(robot_, waypoints());
+}
+
+bool WaypointListWidget::tourRunning() const {
+  return reportedMode_ != 0 && reportedCount_ > 0 && reportedIndex_ < reportedCount_ && reportedPhase_ > 0;
 }
 
 QList<Waypoint> WaypointListWidget::waypoints() const {
@@ -225,9 +273,13 @@ QList<Waypoint> WaypointListWidget::waypoints() const {
 }
 
 void WaypointListWidget::setWaypoints(const QList<Waypoint> &tour) {
+  filling_ = true;
   table_->setRowCount(0);
   for (const Waypoint &w : tour) addWaypoint(w);
+  filling_ = false;
+  highlight(-1);
   updateButtons();
+  emitDraft();
 }
 
 void WaypointListWidget::addWaypoint(const Waypoint &w) {
@@ -235,6 +287,7 @@ void WaypointListWidget::addWaypoint(const Waypoint &w) {
   table_->insertRow(row);
   setRow(row, w);
   updateButtons();
+  if (!filling_) emitDraft();
 }
 
 int WaypointListWidget::currentRow() const {
@@ -257,6 +310,7 @@ void WaypointListWidget::removeCurrent() {
   if (last >= 0) setCurrentRow(row < last ? row : last);
   highlight(-1);
   updateButtons();
+  emitDraft();
 }
 
 void WaypointListWidget::moveCurrent(int delta) {
@@ -269,12 +323,14 @@ void WaypointListWidget::moveCurrent(int delta) {
   setRow(to, tour[to]);
   setCurrentRow(to);
   highlight(-1);
+  emitDraft();
 }
 
 void WaypointListWidget::clear() {
   table_->setRowCount(0);
   highlight(-1);
   updateButtons();
+  emitDraft();
 }
 
 void WaypointListWidget::updateButtons() {
@@ -300,19 +356,25 @@ void WaypointListWidget::highlight(int index) {
   highlighted_ = index;
 }
 
-void WaypointListWidget::showNavigation(const DecodedPayload &nav, qint64 receivedAtMs) {
+void WaypointListWidget::showNavigation(const DecodedPayload &nav, qint64 receivedAtMs, int listStart, int tourLength) {
   navigationAtMs_ = receivedAtMs;
   reportedMode_ = static_cast<int>(nav.value("mode", -1));
-  const int phase = static_cast<int>(nav.value("phase", -1));
-  const int index = static_cast<int>(nav.value("index", 0));
-  const int count = static_cast<int>(nav.value("count", 0));
+  reportedPhase_ = static_cast<int>(nav.value("phase", -1));
+  // The robot counts in the list it holds; the operator counts along the whole tour.
+  const int listIndex = static_cast<int>(nav.value("index", 0));
+  const int listCount = static_cast<int>(nav.value("count", 0));
+  const int start = tourLength >= 0 ? listStart : 0;
+  reportedIndex_ = listIndex + start;
+  reportedCount_ = tourLength >= 0 && listCount > 0 ? std::max(tourLength, listCount + start) : listCount;
+  const int index = reportedIndex_, count = reportedCount_;
   mode_->setText(modeName(reportedMode_));
-  phase_->setText(phaseName(phase));
+  phase_->setText(phaseName(reportedPhase_));
   index_->setText(count == 0       ? tr("no tour")
                   : index >= count ? tr("tour done (%1 waypoints)").arg(count)
                                    : tr("%1 of %2").arg(index + 1).arg(count));
   distance_->setText(index < count ? tr("%1 m").arg(nav.value("distance"), 0, 'f', 3) : tr("—"));
-  if (QAbstractButton *b = modes_->button(reportedMode_); b && !b->isChecked()) b->setChecked(true);
+  if (!confirmManual_->armed())
+    if (QAbstractButton *b = modes_->button(reportedMode_); b && !b->isChecked()) b->setChecked(true);
   highlight(index < count && count == table_->rowCount() ? index : -1);
 }
 
@@ -321,7 +383,15 @@ void WaypointListWidget::showAge(qint64 nowMs) {
   age_->setText(tr("%1 s ago").arg((nowMs - navigationAtMs_) / 1000.0, 0, 'f', 1));
 }
 
+void WaypointListWidget::showRobotStatus(int robot, const QString &text, bool ok) {
+  if (robot == robot_)
+    showStatus(text, ok);
+  else
+    statuses_.insert(robot, {text, ok});
+}
+
 void WaypointListWidget::showStatus(const QString &text, bool ok) {
+  statuses_.insert(robot_, {text, ok});
   status_->setText(text);
   status_->setStyleSheet(ok ? QString() : QStringLiteral("color: #c01010;"));
 }

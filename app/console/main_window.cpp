@@ -10,6 +10,7 @@
 #include "runtime/team_runtime.h"
 #include "console/teleop_controller.h"
 #include "runtime/waypoint_commands.h"
+#include "maps/world_path_planner.h"
 
 #include "runtime/prior_map_file.h"
 #include "protocol/layout_loader.h"
@@ -50,6 +51,9 @@ constexpr int kStatusMessageMs = 5000;
 constexpr qint64 kRebootQueryIntervalMs = 5000;
 constexpr qint64 kSilentRobotMs = 2500;  // odometry comes at 10 Hz: this long without a report means trouble
 constexpr uint8_t kWaypointNavigationModule = 11;
+// Clearance a tour keeps from walls: half a Pioneer's width; robot definitions carry no
+// footprint yet.
+constexpr double kTourClearanceM = 0.2;
 qint64 nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
 
 QSettings settingsStore() {
@@ -139,6 +143,30 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     waypoints_->setWaypoints(tour);
     sendTour(tour);
   });
+  // The Map tab's tour tool edits the selected robot's draft; each change is checked first.
+  connect(mapTabs_, &MapTabs::draftWaypointPlaced, this, [this](int robot, QPointF at) {
+    if (robot != waypoints_->robot()) return;
+    QList<widgets::Waypoint> draft = waypoints_->waypoints();
+    const QPointF from = draft.isEmpty() ? robotPosition(robot).value_or(at) : QPointF(draft.last().x, draft.last().y);
+    // Facing along the leg it ends, so the robot does not turn on the spot on arrival.
+    const double heading = at == from ? 0.0 : std::atan2(at.y() - from.y(), at.x() - from.x());
+    draft.append({at.x(), at.y(), heading});
+    editDraft(robot, draft, tr("waypoint %1 placed at (%2, %3) m").arg(draft.size()).arg(at.x(), 0, 'f', 2).arg(at.y(), 0, 'f', 2));
+  });
+  connect(mapTabs_, &MapTabs::draftWaypointMoved, this, [this](int robot, int index, QPointF at) {
+    QList<widgets::Waypoint> draft = waypoints_->waypoints();
+    if (robot != waypoints_->robot() || index < 0 || index >= draft.size()) return;
+    draft[index].x = at.x();
+    draft[index].y = at.y();
+    editDraft(robot, draft, tr("waypoint %1 moved to (%2, %3) m").arg(index + 1).arg(at.x(), 0, 'f', 2).arg(at.y(), 0, 'f', 2));
+  });
+  connect(mapTabs_, &MapTabs::draftWaypointDeleted, this, [this](int robot, int index) {
+    QList<widgets::Waypoint> draft = waypoints_->waypoints();
+    if (robot != waypoints_->robot() || index < 0 || index >= draft.size()) return;
+    draft.removeAt(index);
+    editDraft(robot, draft, tr("waypoint %1 deleted").arg(index + 1));
+  });
+  connect(waypoints_, &widgets::WaypointListWidget::draftChanged, mapTabs_, &MapTabs::setDraft);
   // A robot described in the wizard: the tabs showing it switch to its new layout.
   connect(coordinator_, &Coordinator::robotLayoutChanged, this, [this](uint8_t robot) {
     if (robot == robotList_->selectedRobot()) onRobotSelected(robot);
@@ -193,9 +221,17 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   connect(waypoints_, &widgets::WaypointListWidget::sendRequested, this, &MainWindow::sendTour);
   connect(waypoints_, &widgets::WaypointListWidget::modeRequested, this, &MainWindow::sendMode);
 
+  connect(composer_, &widgets::CommandComposerWidget::commandChosen, this, [this](int robot, const QString &command) {
+    // An Update…Settings form starts from what the robot holds, not from zeros.
+    const ProtocolLayoutPtr layout = coordinator_->layoutOf(uint8_t(robot));
+    const PacketLayout *packet = layout ? layout->findByName(command.toStdString()) : nullptr;
+    if (packet && packet->role == ModuleRole::UpdateSettings)
+      track(coordinator_->requestModuleSettings(uint8_t(robot), packet->module), RequestKind::ComposerFill, tr("Get"), false);
+  });
   connect(composer_, &widgets::CommandComposerWidget::sendRequested, this,
-          [this](int robot, const QString &command, const FieldInputs &inputs) {
+          [this](int robot, const QString &command, const FieldInputs &inputs, const QString &hazard) {
             const QString error = coordinator_->sendCommand(uint8_t(robot), command, inputs);
+            if (!hazard.isEmpty()) recordConfirmedCommand(robot, command, hazard, error);
             composer_->showResult(error.isEmpty() ? tr("%1 sent to robot %2 at %3")
                                                         .arg(command)
                                                         .arg(robot)
@@ -287,9 +323,61 @@ void MainWindow::showCoordinatorSettingsDialog() {
 
 // Tours and modes go through the runtime's tour controller, the one sender of both: the
 // waypoints are in the world frame (the Map tab's) and follow the robot's corrected pose.
+void MainWindow::recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error) {
+  // The packet itself is in the session's raw packets ('out'); this says who confirmed what.
+  const QString who = qEnvironmentVariable("USER", QStringLiteral("operator"));
+  qCInfo(lcConsole).noquote() << QStringLiteral("%1 confirmed %2 to robot %3 (%4)%5")
+                                     .arg(who, command)
+                                     .arg(robot)
+                                     .arg(hazard, error.isEmpty() ? QString() : QStringLiteral(": not sent, ") + error);
+  statusBar()->showMessage(tr("%1 confirmed %2 to robot %3").arg(who, command).arg(robot), kStatusMessageMs);
+}
+
+std::optional<QPointF> MainWindow::robotPosition(int robot) const {
+  const auto pose = mapTabs_->latestPose(robot);
+  if (!pose) return std::nullopt;
+  return QPointF(pose->x(), pose->y());
+}
+
+QString MainWindow::tourProblem(int robot, const QList<widgets::Waypoint> &tour) const {
+  // No map of the team's world: nothing to check against (a backdrop is not the robots' world).
+  if (!mapTabs_->worldIsTeams() || mapTabs_->world().empty() || tour.isEmpty()) return {};
+  maps::PlanningGridOptions clearance;
+  clearance.robotRadiusMetres = kTourClearanceM;
+  maps::WorldPathPlanner planner(mapTabs_->world(), clearance);
+  std::vector<maps::WorldPoint> points;
+  for (const widgets::Waypoint &w : tour) points.push_back({w.x, w.y});
+  std::optional<maps::WorldPoint> start;
+  if (const auto at = robotPosition(robot)) start = maps::WorldPoint{at->x(), at->y()};
+  const auto problem = planner.checkTour(start, points);
+  return problem ? QString::fromStdString(problem->reason) : QString();
+}
+
+void MainWindow::editDraft(int robot, const QList<widgets::Waypoint> &draft, const QString &what) {
+  if (const QString problem = tourProblem(robot, draft); !problem.isEmpty()) {
+    mapTabs_->showTourMessage(tr("Not placed: %1.").arg(problem), false);
+    waypoints_->showStatus(tr("not placed: %1").arg(problem), false);
+    return;
+  }
+  waypoints_->setWaypoints(draft);
+  mapTabs_->showTourMessage(tr("Robot %1's draft: %2; %3 waypoint(s), not sent yet (Waypoints tab → Send).%4")
+                                .arg(robot)
+                                .arg(what)
+                                .arg(draft.size())
+                                .arg(mapTabs_->worldIsTeams() ? QString()
+                                                              : tr(" Not checked: the map shown is the built-in office, "
+                                                                   "not the team's world (Open world map… to check tours).")),
+                            true);
+}
+
 void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
   const int robot = waypoints_->robot();
   if (robot < 0 || !runtime_) return;
+  // Typed numbers are checked as clicked ones are: no tour that leaves the map or hits a wall.
+  if (const QString problem = tourProblem(robot, tour); !problem.isEmpty()) {
+    waypoints_->showStatus(tr("tour not sent: %1").arg(problem), false);
+    return;
+  }
   QList<runtime::ScenarioWaypoint> world;
   for (const widgets::Waypoint &w : tour) world.append({w.x, w.y, w.theta});
   if (const QString error = runtime_->tours()->sendTour(robot, world); !error.isEmpty()) {
@@ -319,20 +407,21 @@ void MainWindow::sendMode(int mode) {
 void MainWindow::connectTourStatus() {
   runtime::TourController *tours = runtime_->tours();
   connect(tours, &runtime::TourController::tourHeld, this, [this](int robot, int waypoints) {
-    if (robot != waypoints_->robot()) return;
-    waypoints_->showStatus(waypoints ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(waypoints)
-                                     : tr("robot %1's tour is cleared").arg(robot),
+    waypoints_->showRobotStatus(robot,
+                                waypoints ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(waypoints)
+                                          : tr("robot %1's tour is cleared").arg(robot),
                            true);
   });
   connect(tours, &runtime::TourController::modeTaken, this, [this](int robot) {
-    if (robot == waypoints_->robot()) waypoints_->showStatus(tr("robot %1 took the mode").arg(robot), true);
+    waypoints_->showRobotStatus(robot, tr("robot %1 took the mode").arg(robot), true);
   });
   connect(tours, &runtime::TourController::commandRefused, this,
           [this](int robot, const QString &command, const QString &status) {
-            if (robot != waypoints_->robot()) return;
-            waypoints_->showStatus(command == QLatin1String("Mode") ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
-                                                                    : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
-                                   false);
+            waypoints_->showRobotStatus(robot,
+                                        command == QLatin1String("Mode")
+                                            ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
+                                            : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
+                                        false);
           });
 }
 
@@ -538,7 +627,11 @@ void MainWindow::redraw() {
   packetLog_->refresh(now);
   sensorData_->refresh(now);
   if (navigationDirty_ && latestNavigation_) {
-    waypoints_->showNavigation(latestNavigation_->values, latestNavigation_->receivedAtMs);
+    // Numbered along the whole tour: after a correction the robot holds only its rest.
+    const runtime::TourProgress progress = runtime_->tours()->tourProgress(waypoints_->robot());
+    mapTabs_->setWaypointsReached(waypoints_->robot(), progress.reached);
+    waypoints_->showNavigation(latestNavigation_->values, latestNavigation_->receivedAtMs, progress.listStart,
+                               progress.waypoints > 0 ? progress.waypoints : -1);
     navigationDirty_ = false;
   }
   waypoints_->showAge(now);
@@ -623,6 +716,10 @@ void MainWindow::onRequestFinished(const RequestResult &result) {
   if (it == pending_.constEnd()) return;
   const PendingRequest request = *it;
   pending_.erase(it);
+  if (request.kind == RequestKind::ComposerFill) {
+    if (result.ok && result.robot == composer_->robot()) composer_->fillFrom(toInputs(result.settings));
+    return;
+  }
   if (result.robot != moduleSettings_->robot()) return;  // the user moved on to another robot
   switch (request.kind) {
     case RequestKind::Data:
@@ -633,6 +730,7 @@ void MainWindow::onRequestFinished(const RequestResult &result) {
       if (result.ok) moduleSettings_->showSettings(result.module, result.settings);  // the robot's values replace the form
       break;
     case RequestKind::Update: break;  // showRequestResult keeps the edits the robot did not take
+    case RequestKind::ComposerFill: break;  // handled above
   }
   if (request.announce || !result.ok) moduleSettings_->showRequestResult(request.action, result);
 }

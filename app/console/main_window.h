@@ -102,7 +102,7 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent *event) override;
 
  private:
-  enum class RequestKind { Get, Update, Default, Data };
+  enum class RequestKind { Get, Update, Default, Data, ComposerFill };
   struct PendingRequest {
     RequestKind kind = RequestKind::Get;
     QString action;        ///< "Get", "Update", … for the result line
@@ -122,6 +122,14 @@ class MainWindow : public QMainWindow {
   void showProblem(const QString &message);
   void buildTeleop();
   void sendTour(const QList<widgets::Waypoint> &tour);
+  /// Why `tour` cannot be driven by `robot` on the world map (maps::WorldPathPlanner::checkTour),
+  /// or empty (also when no world map is loaded).
+  QString tourProblem(int robot, const QList<widgets::Waypoint> &tour) const;
+  /// A checked edit of the shown robot's draft from the Map tab; a refused one says why.
+  void editDraft(int robot, const QList<widgets::Waypoint> &draft, const QString &what);
+  std::optional<QPointF> robotPosition(int robot) const;
+  /// A confirmed hazardous command (protocol/command_hazard.h): logged with the operator.
+  void recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error);
   void sendMode(int mode);
   /// The Waypoints tab's status line from the tour controller's answers.
   void connectTourStatus();

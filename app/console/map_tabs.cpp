@@ -61,6 +61,7 @@ MapTabs::MapTabs(QWidget *pageParent) : QObject(pageParent) {
   const QString world = defaultWorldPath();
   QString why;
   if (!world.isEmpty() && !loadWorld(world, &why)) mapStatus_->setText(why);
+  worldIsTeams_ = false;  // the built-in office until a scenario or the operator names the world
   // The editor starts on the world's floor plan (resources/maps/README.md: office.png at
   // 2 cm/px, 10 cm cells, free ≥ 90 %, unknown ≥ 40 %), so it shows what the grid came from.
   const QString plan = QFileInfo(world).dir().filePath(QStringLiteral("office.png"));
@@ -215,9 +216,61 @@ void MapTabs::buildMapPage(QWidget *parent) {
   mapStatus_->setContentsMargins(8, 0, 8, 0);
   bar->addWidget(mapStatus_);
   connect(teamMap_, &widgets::TeamMapView::robotPicked, this, &MapTabs::robotPicked);
+  // The tour tool: RViz's goal tool and QGroundControl's plan view, for the selected robot.
+  tourTool_ = bar->addAction(tr("Place tour"));
+  tourTool_->setObjectName(QStringLiteral("mapTourTool"));
+  tourTool_->setCheckable(true);
+  tourTool_->setToolTip(tr("Click on the map to add a waypoint to the selected robot's tour; drag one to move it, "
+                           "right-click to delete it. Send it from the Waypoints tab."));
+  connect(tourTool_, &QAction::toggled, this, [this](bool on) {
+    teamMap_->setTourEditing(on);
+    showTourMessage(on ? tourHint(selected_)
+                       : QString(),
+                    true);
+  });
+  connect(teamMap_, &widgets::TeamMapView::draftWaypointPlaced, this, &MapTabs::draftWaypointPlaced);
+  connect(teamMap_, &widgets::TeamMapView::draftWaypointMoved, this, &MapTabs::draftWaypointMoved);
+  connect(teamMap_, &widgets::TeamMapView::draftWaypointDeleted, this, &MapTabs::draftWaypointDeleted);
+  tourLine_ = new QLabel(mapPage_);
+  tourLine_->setObjectName(QStringLiteral("mapTourMessage"));
+  tourLine_->setWordWrap(true);
+  tourLine_->setContentsMargins(8, 2, 8, 2);
+  tourLine_->hide();
+  cursorLine_ = new QLabel(mapPage_);
+  cursorLine_->setObjectName(QStringLiteral("mapCursor"));
+  cursorLine_->setContentsMargins(8, 0, 8, 0);
+  cursorLine_->setMinimumWidth(cursorLine_->fontMetrics().horizontalAdvance(QStringLiteral("map x -000.00 m, y -000.00 m")));
+  connect(teamMap_, &widgets::TeamMapView::cursorMoved, this, [this](QPointF p) {
+    cursorLine_->setText(tr("map x %1 m, y %2 m").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2));
+  });
+  bar->addWidget(cursorLine_);
   layout->addWidget(bar);
+  layout->addWidget(tourLine_);
   layout->addWidget(teamMap_, 1);
 }
+
+QString MapTabs::tourHint(int robot) {
+  if (robot < 0) return tr("Tour tool: select a robot (in the list or on the map) to place its tour.");
+  return tr("Tour tool: click adds a waypoint for robot %1 in the map frame (x right, y up, metres); "
+            "drag moves one, right-click deletes one; Send on the Waypoints tab.")
+      .arg(robot);
+}
+
+void MapTabs::showTourMessage(const QString &text, bool ok) {
+  tourLine_->setText(text);
+  tourLine_->setStyleSheet(ok ? QString() : QStringLiteral("color: #c01010;"));
+  tourLine_->setVisible(!text.isEmpty());
+}
+
+QString MapTabs::tourMessage() const { return tourLine_->text(); }
+
+void MapTabs::setDraft(int robot, const QList<widgets::Waypoint> &draft) {
+  QList<QPointF> points;
+  for (const widgets::Waypoint &w : draft) points << QPointF(w.x, w.y);
+  teamMap_->setDraft(robot, points);
+}
+
+void MapTabs::setWaypointsReached(int robot, int reached) { teamMap_->setWaypointsReached(robot, reached); }
 
 bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   // Scenarios name the simulator's world, often a line map (office_lines.xml); its grid
@@ -249,6 +302,7 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   }
   world_ = std::move(*grid);
   worldPath_ = path;
+  worldIsTeams_ = true;
   teamMap_->setGrid(world_);
   if (view3d_) view3d_->setFloor(floorOf(world_));
   mapStatus_->setText(tr("%1 · %2 × %3 cells of %4 cm")
@@ -325,6 +379,9 @@ void MapTabs::showSlamSnapshot(const slam::SlamSnapshot &snapshot) {
 }
 
 void MapTabs::setSelectedRobot(int robot) {
+  if (robot != selected_ && tourTool_ && tourTool_->isChecked())
+    showTourMessage(tourHint(robot),
+                    true);
   selected_ = robot;
   teamMap_->setSelectedRobot(robot);
   if (view3d_ && follow_ && follow_->isChecked()) view3d_->followRobot(robot);

@@ -75,6 +75,18 @@ class MapTabs : public QObject {
   void setSelectedRobot(int robot);
   /// A robot's tour as the console sent it, drawn as its waypoints.
   void setWaypoints(int robot, const QList<widgets::Waypoint> &tour);
+  /// A robot's draft tour (the Waypoints tab's, not sent yet), drawn dashed on the Map tab.
+  void setDraft(int robot, const QList<widgets::Waypoint> &draft);
+  /// How many of the robot's tour waypoints it reached (greyed on the Map tab).
+  void setWaypointsReached(int robot, int reached);
+  /// The world the team is drawn on (empty before one is loaded).
+  const maps::OccupancyGrid &world() const { return world_; }
+  /// Whether the world is the team's own (a scenario's, or one the operator opened), so
+  /// tours are checked on it; the built-in office shown before either is only a backdrop.
+  bool worldIsTeams() const { return worldIsTeams_; }
+  /// The Map tab's line under the toolbar: why a placed waypoint was refused, or a hint.
+  void showTourMessage(const QString &text, bool ok);
+  QString tourMessage() const;
   /// The wizard's description of a robot for the 3D view: its sensors' mount poses (drawn
   /// as frames; the first laser is the mount its scans are placed by) and its model file.
   void setRobotDefinition(const RobotDefinition &robot);
@@ -95,6 +107,11 @@ class MapTabs : public QObject {
   void robotPicked(int robot);
   /// The editor's "Send to robot": the path's corner points as a tour for `robot`.
   void pathSendRequested(int robot, const QList<cairn::widgets::Waypoint> &tour);
+  /// The Map tab's tour tool (map frame, metres): place, move or delete a draft waypoint of
+  /// the selected robot. The window checks it and hands the draft back with setDraft.
+  void draftWaypointPlaced(int robot, QPointF world);
+  void draftWaypointMoved(int robot, int index, QPointF world);
+  void draftWaypointDeleted(int robot, int index);
   void problem(const QString &message);
 
  private:
@@ -102,6 +119,7 @@ class MapTabs : public QObject {
   void buildMapPage(QWidget *parent);
   void exportScreenshot();
   void exportMesh();
+  static QString tourHint(int robot);
 
   QWidget *view3dPage_ = nullptr;
   QWidget *mapPage_ = nullptr;
@@ -115,8 +133,12 @@ class MapTabs : public QObject {
   widgets::GridEditorWidget *editor_ = nullptr;
   QLabel *mapStatus_ = nullptr;
   QLabel *onlineGridStatus_ = nullptr;
+  QAction *tourTool_ = nullptr;
+  QLabel *tourLine_ = nullptr;    ///< the tour tool's hint, or why a waypoint was refused
+  QLabel *cursorLine_ = nullptr;  ///< the mouse position in the map frame
   QString worldPath_;
   maps::OccupancyGrid world_;
+  bool worldIsTeams_ = false;
   QHash<int, Eigen::Vector3d> odometryOrigin_;
   QHash<int, Eigen::Vector3d> deadReckoning_;  ///< in the world: origin ⊕ the robot's report
   QHash<int, Eigen::Vector3d> slamPose_;

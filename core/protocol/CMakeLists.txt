@@ -7,7 +7,8 @@ add_library(cairn_protocol STATIC
   payload_codec.cpp payload_codec.h
   layout_loader.cpp layout_loader.h
   laser_scan_assembler.cpp laser_scan_assembler.h
-  range_bearing_report.cpp range_bearing_report.h)
+  range_bearing_report.cpp range_bearing_report.h
+  command_hazard.cpp command_hazard.h)
 target_include_directories(cairn_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_protocol PUBLIC Qt6::Core)
 set_target_properties(cairn_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -212,6 +212,7 @@ TourProgress TourController::tourProgress(int robot) const {
     p.waypoints = int(t->waypoints.size());
     p.reached = t->reached;
     p.uploads = t->uploads;
+    p.listStart = t->first;
     p.finished = t->finished;
   } else if (const auto w = waiting_.constFind(robot); w != waiting_.constEnd()) {
     p.waypoints = int(w->size());

@@ -48,6 +48,7 @@ struct TourProgress {
   int waypoints = 0;  ///< in the tour (world frame)
   int reached = 0;    ///< waypoints the robot reported done
   int uploads = 0;    ///< Waypoints lists sent (the first one included)
+  int listStart = 0;  ///< tour index of the robot's list[0] (a re-sent rest starts later)
   bool finished = false;
 };
 

@@ -15,6 +15,7 @@
 #include <QDateTime>
 #include <QDoubleSpinBox>
 #include <QFile>
+#include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -57,12 +58,18 @@ class TestConsoleWidgets : public QObject {
   void plotFitsAndZooms();
   void sensorTabShowsValuesRangesAndPlots();
   void waypointListEditsAndReorders();
+  void eachRobotKeepsItsOwnTourDraft();
+  void progressIsNumberedAlongTheWholeTour();
+  void manualDuringATourAsksOnce();
   void teleopPanelKeys();
   void coordinatorSettingsRoundTrip();
   void packetDebuggerShowsBothDirectionsAndExports();
   void composerBuildsInputsFromTheLayout();
+  void composerAsksBeforeSwitchingCommunicationOff();
 
  private:
+  /// A WaypointNavigationData report's values.
+  DecodedPayload navigation(int mode, int phase, int index, int count) const;
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
 };
 
@@ -179,6 +186,71 @@ void TestConsoleWidgets::waypointListEditsAndReorders() {
   QVERIFY(list.waypoints().isEmpty());
 }
 
+DecodedPayload TestConsoleWidgets::navigation(int mode, int phase, int index, int count) const {
+  const PacketLayout &p = *layout_->findByName("WaypointNavigationData");
+  return decodePayload(p, encodePayload(p, {{"mode", {double(mode)}},
+                                            {"phase", {double(phase)}},
+                                            {"index", {double(index)}},
+                                            {"count", {double(count)}},
+                                            {"distance", {0.5}}})
+                              .bytes);
+}
+
+void TestConsoleWidgets::eachRobotKeepsItsOwnTourDraft() {
+  WaypointListWidget list;
+  QSignalSpy send(&list, &WaypointListWidget::sendRequested);
+  QSignalSpy drafts(&list, &WaypointListWidget::draftChanged);
+  list.setRobot(2);
+  list.setWaypoints({{1, 0, 0}, {2, 0, 0}});
+  list.showStatus(QStringLiteral("robot 2 took the mode"), true);
+  list.setRobot(1);  // robot 1 shows its own (empty) draft, not robot 2's
+  QVERIFY(list.waypoints().isEmpty());
+  QVERIFY2(!list.statusText().contains(QStringLiteral("robot 2")), qPrintable(list.statusText()));
+  QCOMPARE(drafts.last().at(0).toInt(), 1);
+  QTest::mouseClick(list.findChild<QWidget *>(QStringLiteral("waypointSend")), Qt::LeftButton);
+  QCOMPARE(send.count(), 1);
+  QVERIFY(send.first().first().value<QList<Waypoint>>().isEmpty());  // robot 1 is sent nothing of robot 2's
+  list.addWaypoint({5, 5, 0});
+  list.showRobotStatus(2, QStringLiteral("robot 2 holds the tour of 2 waypoints"), true);  // arrives for robot 2
+  QVERIFY(!list.statusText().contains(QStringLiteral("robot 2")));
+  list.setRobot(2);
+  QCOMPARE(list.waypoints().size(), qsizetype(2));
+  QCOMPARE(list.waypoints()[1].x, 2.0);
+  QCOMPARE(list.statusText(), QStringLiteral("robot 2 holds the tour of 2 waypoints"));
+  QCOMPARE(list.draftOf(1).size(), qsizetype(1));
+  QCOMPARE(list.draftOf(1).first().x, 5.0);
+}
+
+void TestConsoleWidgets::progressIsNumberedAlongTheWholeTour() {
+  WaypointListWidget list;
+  list.setRobot(3);
+  list.setWaypoints({{1, 0, 0}, {2, 0, 0}});
+  // After a correction the robot holds only the rest (1 waypoint) of the tour of 2.
+  list.showNavigation(navigation(2, 2, 0, 1), QDateTime::currentMSecsSinceEpoch(), 1, 2);
+  QCOMPARE(list.navigationText(), QStringLiteral("autonomous, drive, 2 of 2, 0.500 m"));
+  list.showNavigation(navigation(2, 0, 1, 1), QDateTime::currentMSecsSinceEpoch(), 1, 2);
+  QVERIFY2(list.navigationText().contains(QStringLiteral("tour done (2 waypoints)")), qPrintable(list.navigationText()));
+}
+
+void TestConsoleWidgets::manualDuringATourAsksOnce() {
+  WaypointListWidget list;
+  list.setRobot(3);
+  QSignalSpy mode(&list, &WaypointListWidget::modeRequested);
+  auto *manual = list.findChild<QPushButton *>(QStringLiteral("mode0"));
+  list.showNavigation(navigation(1, 2, 0, 2), QDateTime::currentMSecsSinceEpoch());  // driving waypoint 1 of 2
+  manual->click();
+  QCOMPARE(mode.count(), 0);
+  QVERIFY2(list.statusText().contains(QStringLiteral("cancels the tour")), qPrintable(list.statusText()));
+  QVERIFY(list.findChild<QPushButton *>(QStringLiteral("mode1"))->isChecked());  // still shows the robot's mode
+  manual->click();
+  QCOMPARE(mode.count(), 1);
+  QCOMPARE(mode.first().first().toInt(), 0);
+  // No tour running: Manual is one click.
+  list.showNavigation(navigation(1, 0, 2, 2), QDateTime::currentMSecsSinceEpoch());
+  manual->click();
+  QCOMPARE(mode.count(), 2);
+}
+
 void TestConsoleWidgets::teleopPanelKeys() {
   TeleopWidget panel;
   panel.show();
@@ -286,6 +358,8 @@ void TestConsoleWidgets::composerBuildsInputsFromTheLayout() {
   CommandComposerWidget composer;
   composer.setRobots({{4, layout_}});
   QCOMPARE(composer.robot(), 4);
+  QCOMPARE(composer.commandName(), QString());  // nothing chosen yet: nothing to send
+  QVERIFY(!composer.findChild<QPushButton *>(QStringLiteral("composerSend"))->isEnabled());
   QVERIFY(composer.selectCommand(QStringLiteral("Velocity")));
   QVERIFY(composer.setFieldText(QStringLiteral("v"), QStringLiteral("0.25")));
   QString error;
@@ -315,6 +389,32 @@ void TestConsoleWidgets::composerBuildsInputsFromTheLayout() {
   QCOMPARE(send.count(), 1);
   QCOMPARE(send.first().at(1).toString(), QStringLiteral("GetModuleData"));
   QCOMPARE(send.first().at(2).value<FieldInputs>().at("module").front(), 2.0);
+  QCOMPARE(send.first().at(3).toString(), QString());  // routine: no hazard confirmed
+}
+
+void TestConsoleWidgets::composerAsksBeforeSwitchingCommunicationOff() {
+  CommandComposerWidget composer;
+  composer.setRobots({{4, layout_}});
+  QSignalSpy chosen(&composer, &CommandComposerWidget::commandChosen);
+  QVERIFY(composer.selectCommand(QStringLiteral("UpdateCommunicationSettings")));
+  QCOMPARE(chosen.count(), 1);  // the window fills the form with the robot's values on this
+  composer.fillFrom({{"enable", {1}}, {"tick_ms", {20}}, {"report_interval", {5}}, {"scan_interval", {1}}, {"robot_id", {4}}});
+  QString error;
+  QCOMPARE(composer.inputs(&error)->at("tick_ms").front(), 20.0);
+  auto *sendButton = composer.findChild<QPushButton *>(QStringLiteral("composerSend"));
+  QSignalSpy send(&composer, &CommandComposerWidget::sendRequested);
+  QVERIFY(composer.setFieldText(QStringLiteral("enable"), QStringLiteral("0")));
+  sendButton->click();
+  QCOMPARE(send.count(), 0);  // one click does not switch a robot's communication off
+  QVERIFY2(composer.resultText().contains(QStringLiteral("communication off")), qPrintable(composer.resultText()));
+  // A changed field is another command: the first click does not count for it.
+  QVERIFY(composer.setFieldText(QStringLiteral("tick_ms"), QStringLiteral("25")));
+  sendButton->click();
+  QCOMPARE(send.count(), 0);
+  sendButton->click();
+  QCOMPARE(send.count(), 1);
+  QVERIFY(send.first().at(3).toString().contains(QStringLiteral("communication off")));
+  QCOMPARE(send.first().at(2).value<FieldInputs>().at("enable").front(), 0.0);
 }
 
 QTEST_MAIN(TestConsoleWidgets)

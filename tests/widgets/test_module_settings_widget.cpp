@@ -40,6 +40,7 @@ class TestModuleSettingsWidget : public QObject {
   void editIsMarkedAndEmitted();
   void mismatchAfterUpdateKeepsTheEdit();
   void buttonsAskForTheChosenModule();
+  void defaultAndSwitchingOffAskOnce();
   void dataReportIsShown();
 
  private:
@@ -145,8 +146,13 @@ void TestModuleSettingsWidget::buttonsAskForTheChosenModule() {
   connect(&w, &ModuleSettingsWidget::getRequested, this, [&](int m) { asked.append({QStringLiteral("get"), m}); });
   connect(&w, &ModuleSettingsWidget::defaultsRequested, this, [&](int m) { asked.append({QStringLiteral("default"), m}); });
   connect(&w, &ModuleSettingsWidget::dataRequested, this, [&](int m) { asked.append({QStringLiteral("data"), m}); });
+  auto *defaults = w.findChild<QPushButton *>(QStringLiteral("defaultButton"));
   w.findChild<QPushButton *>(QStringLiteral("getButton"))->click();
-  w.findChild<QPushButton *>(QStringLiteral("defaultButton"))->click();
+  defaults->click();  // arms: the robot's settings would be overwritten
+  QCOMPARE(asked.size(), 1);
+  QVERIFY2(w.statusText().contains(QStringLiteral("Dead reckoning")), qPrintable(w.statusText()));
+  QVERIFY2(w.statusText().contains(QStringLiteral("again")), qPrintable(w.statusText()));
+  defaults->click();  // the second click confirms
   w.findChild<QPushButton *>(QStringLiteral("getDataButton"))->click();
   const QList<QPair<QString, int>> expected{
       {QStringLiteral("get"), 2}, {QStringLiteral("default"), 2}, {QStringLiteral("data"), 2}};
@@ -154,6 +160,49 @@ void TestModuleSettingsWidget::buttonsAskForTheChosenModule() {
 
   w.setRobot(-1, nullptr);  // no robot: nothing to ask
   QVERIFY(!w.findChild<QPushButton *>(QStringLiteral("getButton"))->isEnabled());
+}
+
+void TestModuleSettingsWidget::defaultAndSwitchingOffAskOnce() {
+  ModuleSettingsWidget w;
+  w.setRobot(1, layout_);
+  w.setCurrentModule(2);
+  int defaults = 0;
+  connect(&w, &ModuleSettingsWidget::defaultsRequested, this, [&] { ++defaults; });
+  auto *button = w.findChild<QPushButton *>(QStringLiteral("defaultButton"));
+  button->click();
+  QCOMPARE(defaults, 0);
+  QCOMPARE(button->text(), QStringLiteral("Click again to confirm"));
+  w.setCurrentModule(kCompass);  // another module: the first click does not count for it
+  QCOMPARE(button->text(), QStringLiteral("Default"));
+  button->click();
+  QCOMPARE(defaults, 0);
+  button->click();
+  QCOMPARE(defaults, 1);
+
+  // Update with the communication module's "enable" off cuts the robot off: it asks too.
+  w.setCurrentModule(1);
+  const FieldInputs comms{{"enable", {1}},   {"scan_interval", {1}},      {"auto_report", {1}},
+                          {"report_interval", {5}}, {"robot_id", {1}}, {"report_destination", {254}},
+                          {"ack_destination", {254}}, {"auto_ack", {1}}, {"tick_ms", {20}}};
+  const DecodedReport held = testing::makeReport(layout_, 1, "CommunicationSettings", comms, 0);
+  QVERIFY2(held.values.ok(), held.values.error.c_str());
+  w.showSettings(1, held.values);
+  QList<FieldInputs> updates;
+  connect(&w, &ModuleSettingsWidget::updateRequested, this, [&](int, const FieldInputs &in) { updates.append(in); });
+  QVERIFY(w.editor(QStringLiteral("enable")));
+  w.editor(QStringLiteral("enable"))->spinBox()->setValue(0);
+  auto *update = w.findChild<QPushButton *>(QStringLiteral("updateButton"));
+  QVERIFY(update->isEnabled());
+  update->click();
+  QVERIFY(updates.isEmpty());
+  QVERIFY2(w.statusText().contains(QStringLiteral("communication off")), qPrintable(w.statusText()));
+  update->click();
+  QCOMPARE(updates.size(), 1);
+  QCOMPARE(updates.first().at("enable").front(), 0.0);
+  // Switching it on again is routine: one click.
+  w.editor(QStringLiteral("enable"))->spinBox()->setValue(1);
+  update->click();
+  QCOMPARE(updates.size(), 2);
 }
 
 void TestModuleSettingsWidget::dataReportIsShown() {

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace cairn::widgets {
 
@@ -94,6 +95,47 @@ void TeamMapView::showSnapshot(const slam::SlamSnapshot &snapshot) {
 void TeamMapView::setWaypoints(int robot, const QList<QPointF> &waypoints) {
   robots_[robot].waypoints = waypoints;
   markDirty();
+}
+
+void TeamMapView::setWaypointsReached(int robot, int reached) {
+  RobotView &r = robots_[robot];
+  if (r.reached == reached) return;
+  r.reached = reached;
+  markDirty();
+}
+
+void TeamMapView::setDraft(int robot, const QList<QPointF> &draft) {
+  robots_[robot].draft = draft;
+  markDirty();
+}
+
+QList<QPointF> TeamMapView::draft(int robot) const {
+  const auto it = robots_.find(robot);
+  return it == robots_.end() ? QList<QPointF>{} : it->second.draft;
+}
+
+void TeamMapView::setTourEditing(bool on) {
+  tourEditing_ = on;
+  movingWaypoint_ = -1;
+  setMouseTracking(true);  // the coordinates readout follows the mouse either way
+  setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
+  markDirty();
+}
+
+int TeamMapView::draftWaypointAt(QPointF position) const {
+  const auto it = robots_.find(selected_);
+  if (it == robots_.end()) return -1;
+  int best = -1;
+  double bestDistance = 9.0;  // px: the mark's size and a little
+  for (int i = 0; i < it->second.draft.size(); ++i) {
+    const QPointF d = worldToWidget(it->second.draft[i]) - position;
+    const double distance = std::hypot(d.x(), d.y());
+    if (distance <= bestDistance) {
+      bestDistance = distance;
+      best = i;
+    }
+  }
+  return best;
 }
 
 void TeamMapView::setPath(int robot, const QList<QPointF> &path) {
@@ -194,15 +236,8 @@ void TeamMapView::paintEvent(QPaintEvent *) {
       for (const QPointF &w : r.path) poly << worldToWidget(w);
       painter.drawPolyline(poly);
     }
-    if (!r.waypoints.isEmpty()) {
-      painter.setPen(QPen(colour.darker(150), 1.5));
-      QPolygonF poly;
-      for (const QPointF &w : r.waypoints) poly << worldToWidget(w);
-      painter.setBrush(Qt::NoBrush);
-      painter.drawPolyline(poly);
-      painter.setBrush(colour);
-      for (int i = 0; i < poly.size(); ++i) { painter.drawRect(QRectF(poly[i] - QPointF(4, 4), QSizeF(8, 8))); }
-    }
+    drawTour(painter, r, colour, false);
+    drawTour(painter, r, colour, true);
     const auto pose = drawnPose(id);
     if (!pose) continue;
     const QPointF centre = worldToWidget(QPointF(pose->x(), pose->y()));
@@ -256,29 +291,80 @@ void TeamMapView::paintEvent(QPaintEvent *) {
                QColor(20, 20, 24));
 }
 
+void TeamMapView::drawTour(QPainter &painter, const RobotView &r, const QColor &colour, bool draft) const {
+  const QList<QPointF> &tour = draft ? r.draft : r.waypoints;
+  if (tour.isEmpty()) return;
+  QPolygonF poly;
+  for (int i = 0; i < tour.size(); ++i)
+    poly << worldToWidget(draft && i == movingWaypoint_ && &r == &robots_.at(selected_) ? movingTo_ : tour[i]);
+  painter.save();
+  QPen line(draft ? colour : colour.darker(130), draft ? 1.8 : 2.2, draft ? Qt::DashLine : Qt::SolidLine);
+  painter.setPen(line);
+  painter.setBrush(Qt::NoBrush);
+  // A draft starts where the robot is drawn, so its first leg shows too.
+  QPolygonF legs = poly;
+  if (draft)
+    if (const auto pose = r.slamPose ? r.slamPose : r.deadReckoning) legs.prepend(worldToWidget(QPointF(pose->x(), pose->y())));
+  painter.drawPolyline(legs);
+  QFont f = painter.font();
+  f.setPointSizeF(std::max(7.0, f.pointSizeF() - 1));
+  f.setBold(true);
+  painter.setFont(f);
+  QColor text = colour;
+  for (int i = 0; i < 8 && text.lightnessF() > 0.35; ++i) text = text.darker(130);
+  for (int i = 0; i < poly.size(); ++i) {
+    const bool reached = !draft && i < r.reached;
+    const QColor mark = reached ? QColor(150, 150, 150) : colour;
+    painter.setPen(QPen(mark.darker(170), 1.5));
+    painter.setBrush(draft ? QBrush(QColor(255, 255, 255, 220)) : QBrush(mark));
+    if (draft)
+      painter.drawEllipse(poly[i], 6.0, 6.0);
+    else
+      painter.drawRect(QRectF(poly[i] - QPointF(5, 5), QSizeF(10, 10)));
+    drawHaloText(painter, poly[i] + QPointF(7, -7), QString::number(i + 1), reached ? QColor(110, 110, 110) : text);
+  }
+  painter.restore();
+}
+
 void TeamMapView::mousePressEvent(QMouseEvent *event) {
   pressAt_ = lastAt_ = event->position();
   dragging_ = false;
+  movingWaypoint_ = tourEditing_ && event->button() == Qt::LeftButton ? draftWaypointAt(event->position()) : -1;
+  if (movingWaypoint_ >= 0) movingTo_ = robots_[selected_].draft[movingWaypoint_];
 }
 
 void TeamMapView::mouseMoveEvent(QMouseEvent *event) {
+  emit cursorMoved(widgetToWorld(event->position()));
   if (!(event->buttons() & (Qt::LeftButton | Qt::MiddleButton | Qt::RightButton))) return;
   if (!dragging_ && (event->position() - pressAt_).manhattanLength() > kClickSlopPx) dragging_ = true;
-  if (dragging_) {
-    fitted_ = true;
-    panPixels(event->position() - lastAt_);
-    lastAt_ = event->position();
+  if (!dragging_) return;
+  if (movingWaypoint_ >= 0) {  // the mark follows; the owner decides on release
+    movingTo_ = widgetToWorld(event->position());
+    update();
+    return;
   }
+  fitted_ = true;
+  panPixels(event->position() - lastAt_);
+  lastAt_ = event->position();
 }
 
 void TeamMapView::mouseReleaseEvent(QMouseEvent *event) {
-  if (!dragging_ && event->button() == Qt::LeftButton) {
-    const int robot = robotAt(event->position());
+  const QPointF at = event->position();
+  if (movingWaypoint_ >= 0) {
+    const int index = std::exchange(movingWaypoint_, -1);
+    if (dragging_) emit draftWaypointMoved(selected_, index, widgetToWorld(at));
+    update();
+  } else if (!dragging_ && event->button() == Qt::LeftButton) {
+    const int robot = robotAt(at);
     if (robot >= 0) {
       setSelectedRobot(robot);
       refresh();
       emit robotPicked(robot);
+    } else if (tourEditing_ && selected_ >= 0) {
+      emit draftWaypointPlaced(selected_, widgetToWorld(at));
     }
+  } else if (!dragging_ && event->button() == Qt::RightButton && tourEditing_) {
+    if (const int index = draftWaypointAt(at); index >= 0) emit draftWaypointDeleted(selected_, index);
   }
   dragging_ = false;
 }

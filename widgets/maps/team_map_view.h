@@ -5,7 +5,12 @@
 // paths. Setters only store; refresh() (the window's frame timer) repaints when something
 // changed, so a burst of packets costs one repaint.
 // Mouse: left drag pans, the wheel zooms, a click on a robot emits robotPicked,
-// a double click fits the map. Thread affinity: the GUI thread.
+// a double click fits the map. With tour editing on (setTourEditing), a click elsewhere
+// places a waypoint of the selected robot's draft, dragging one of its waypoints moves it
+// and a right click deletes it: the view only emits these, the owner checks and keeps the
+// draft and hands it back with setDraft. Each robot's sent tour is drawn solid in its colour
+// with the waypoints it has reached greyed; a draft dashed, with hollow numbered marks.
+// Thread affinity: the GUI thread.
 
 #include "widgets/maps/map_canvas.h"
 
@@ -48,7 +53,17 @@ class TeamMapView : public MapCanvas {
   void setLaserScan(const LaserScan &scan, const Eigen::Vector3d &poseAtScan);
   /// SLAM poses (with covariance) take precedence over dead reckoning for the robots in it.
   void showSnapshot(const slam::SlamSnapshot &snapshot);
+  /// The tour the robot was sent (world frame) and how many of its waypoints it reached.
   void setWaypoints(int robot, const QList<QPointF> &waypoints);
+  void setWaypointsReached(int robot, int reached);
+  /// The tour being drafted for the robot, not sent yet (empty: none).
+  void setDraft(int robot, const QList<QPointF> &draft);
+  QList<QPointF> draft(int robot) const;
+  /// Clicks place, move and delete the selected robot's draft waypoints.
+  void setTourEditing(bool on);
+  bool tourEditing() const { return tourEditing_; }
+  /// The selected robot's draft waypoint drawn at a widget position, or −1.
+  int draftWaypointAt(QPointF widgetPosition) const;
   void setPath(int robot, const QList<QPointF> &path);
   void setSelectedRobot(int robot);
   int selectedRobot() const { return selected_; }
@@ -67,6 +82,12 @@ class TeamMapView : public MapCanvas {
 
  signals:
   void robotPicked(int robot);
+  /// Tour editing: a click at `world` (metres, map frame) for the selected robot's draft.
+  void draftWaypointPlaced(int robot, QPointF world);
+  void draftWaypointMoved(int robot, int index, QPointF world);
+  void draftWaypointDeleted(int robot, int index);
+  /// Where the mouse is over the map (metres, map frame), for the coordinates readout.
+  void cursorMoved(QPointF world);
 
  protected:
   void paintEvent(QPaintEvent *event) override;
@@ -86,8 +107,11 @@ class TeamMapView : public MapCanvas {
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
     std::vector<QPointF> scan;  ///< world points of the latest scan
     QList<QPointF> waypoints;
+    int reached = 0;
+    QList<QPointF> draft;
     QList<QPointF> path;
   };
+  void drawTour(QPainter &painter, const RobotView &r, const QColor &colour, bool draft) const;
   QColor colourOf(int robot) const;
   void markDirty() { dirty_ = true; }
 
@@ -103,6 +127,9 @@ class TeamMapView : public MapCanvas {
   long paints_ = 0;
   QPointF pressAt_, lastAt_;
   bool dragging_ = false;
+  bool tourEditing_ = false;
+  int movingWaypoint_ = -1;  ///< draft waypoint being dragged
+  QPointF movingTo_;         ///< its position while dragged (world)
 };
 
 }  // namespace cairn::widgets

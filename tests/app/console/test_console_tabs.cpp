@@ -111,8 +111,15 @@ void TestConsoleTabs::tabsAgainstARealRobot() {
   saveLook(window, QStringLiteral("waypoints"));
   QTRY_VERIFY_WITH_TIMEOUT(nav.index >= 2, 20000);
 
-  // Back to manual; the teleop panel and the other views.
+  // Back to manual: the tour is still running, so the first click only asks; the teleop
+  // panel and the other views.
+  // (The robot may have finished its last waypoint meanwhile: then one click is enough.)
   QTest::mouseClick(waypoints->findChild<QWidget *>(QStringLiteral("mode0")), Qt::LeftButton);
+  if (waypoints->statusText().contains(QStringLiteral("cancels the tour"))) {
+    QTest::qWait(300);
+    QCOMPARE(nav.mode, 2);
+    QTest::mouseClick(waypoints->findChild<QWidget *>(QStringLiteral("mode0")), Qt::LeftButton);
+  }
   QTRY_COMPARE_WITH_TIMEOUT(nav.mode, 0, 3000);
 
   window.tabs()->setCurrentWidget(sensors);

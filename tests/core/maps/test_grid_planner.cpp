@@ -475,6 +475,41 @@ class TestGridPlanner : public QObject {
     QVERIFY(planner.plan({0.5, 0.5}, {{0.35, 0.35}}).error().find("unknown cell") != std::string::npos);
     QVERIFY(planner.plan({0.5, 0.5}, {{5, 0.5}}).error().find("outside the map") != std::string::npos);
   }
+
+  void tourCheckNamesTheFirstWaypointThatCannotBeDriven() {
+    // Two rooms split by a closed wall at x = 5 m: the right room cannot be reached.
+    OccupancyGrid map(100, 40, 0.1, 0.1, {0, 0}, CellState::Free);
+    for (int r = 0; r < 40; ++r) map.set(50, r, CellState::Occupied);
+    PlanningGridOptions o;
+    o.robotRadiusMetres = 0.2;
+    WorldPathPlanner planner(map, o);
+    QVERIFY(!planner.checkTour(WorldPoint{1, 2}, {{2, 2}, {3, 1}, {4, 3}}));
+    const auto off = planner.checkTour(WorldPoint{1, 2}, {{2, 2}, {12, 2}});
+    QVERIFY(off);
+    QCOMPARE(off->waypoint, std::size_t(1));
+    QVERIFY2(off->reason.find("waypoint 2 (12, 2) m lies outside the map") != std::string::npos, off->reason.c_str());
+    const auto wall = planner.checkTour(WorldPoint{1, 2}, {{5.02, 2}});
+    QVERIFY(wall);
+    QVERIFY2(wall->reason.find("occupied") != std::string::npos, wall->reason.c_str());
+    const auto beyond = planner.checkTour(WorldPoint{1, 2}, {{2, 2}, {7, 2}});
+    QVERIFY(beyond);
+    QCOMPARE(beyond->waypoint, std::size_t(1));
+    QVERIFY2(beyond->reason.find("cannot be reached from waypoint 1") != std::string::npos, beyond->reason.c_str());
+    // A door in a second map: the far room is reachable, but not in a straight line through the wall.
+    OccupancyGrid door(100, 40, 0.1, 0.1, {0, 0}, CellState::Free);
+    for (int r = 0; r < 40; ++r)
+      if (r < 30 || r >= 38) door.set(50, r, CellState::Occupied);
+    WorldPathPlanner doorPlanner(door, o);
+    const auto straight = doorPlanner.checkTour(WorldPoint{1, 1}, {{8, 1}});
+    QVERIFY(straight);
+    QVERIFY2(straight->reason.find("straight leg from the robot") != std::string::npos, straight->reason.c_str());
+    QVERIFY(!doorPlanner.checkTour(WorldPoint{1, 1}, {{4, 3.4}, {6, 3.4}, {8, 1}}));  // through the doorway
+    // Without a usable start (unknown, or the robot against the wall) the first leg is not
+    // planned, but the point itself still is checked.
+    QVERIFY(!planner.checkTour(std::nullopt, {{7, 2}}));
+    QVERIFY(!planner.checkTour(WorldPoint{4.95, 2}, {{7, 2}}));
+    QVERIFY(planner.checkTour(WorldPoint{4.95, 2}, {{7, 2}, {2, 2}}));
+  }
 };
 
 QTEST_GUILESS_MAIN(TestGridPlanner)

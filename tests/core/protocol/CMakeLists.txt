@@ -4,3 +4,4 @@ cairn_add_test(test_protocol_layout SOURCES test_protocol_layout.cpp ${CMAKE_SOU
 cairn_add_test(test_payload_codec SOURCES test_payload_codec.cpp LIBS cairn_protocol)
 cairn_add_test(test_laser_scan_assembler SOURCES test_laser_scan_assembler.cpp LIBS cairn_protocol)
 cairn_add_test(test_protocol_vectors SOURCES test_protocol_vectors.cpp LIBS cairn_protocol)
+cairn_add_test(test_command_hazard SOURCES test_command_hazard.cpp LIBS cairn_protocol)
