@@ -22,7 +22,9 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QLabel>
+#include <QMenu>
 #include <QToolBar>
+#include <QToolButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
 
@@ -189,11 +191,22 @@ void MapTabs::buildMapPage(QWidget *parent) {
     QString why;
     if (!path.isEmpty() && !loadWorld(path, &why)) emit problem(why);
   });
-  QAction *online = bar->addAction(tr("Online grid"));
-  online->setCheckable(true);
-  online->setChecked(true);
-  online->setToolTip(tr("Show the occupancy grid the team builds from its range sensors"));
-  connect(online, &QAction::toggled, teamMap_, &widgets::TeamMapView::setOnlineGridShown);
+  // The layer panel: every drawn layer on its own, the legend naming the ones shown.
+  auto *layers = new QToolButton(bar);
+  layers->setObjectName(QStringLiteral("mapLayers"));
+  layers->setText(tr("Layers"));
+  layers->setToolTip(tr("Show or hide what the map draws; the legend names the layers shown"));
+  layers->setPopupMode(QToolButton::InstantPopup);
+  auto *layerMenu = new QMenu(layers);
+  for (widgets::MapLayer layer : widgets::kMapLayers) {
+    QAction *a = layerMenu->addAction(widgets::TeamMapView::layerName(layer));
+    a->setObjectName(QStringLiteral("mapLayer%1").arg(int(layer)));
+    a->setCheckable(true);
+    a->setChecked(teamMap_->layerVisible(layer));
+    connect(a, &QAction::toggled, teamMap_, [this, layer](bool on) { teamMap_->setLayerVisible(layer, on); });
+  }
+  layers->setMenu(layerMenu);
+  bar->addWidget(layers);
   bar->addAction(tr("Save online grid…"), this, [this] {
     if (teamMap_->onlineGrid().empty()) {
       emit problem(tr("no online grid yet: the robots' range sensors have not reported"));

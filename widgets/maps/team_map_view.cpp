@@ -16,6 +16,10 @@ namespace {
 constexpr double kRobotRadiusM = 0.25;
 constexpr double kEllipseSigma = 2.0;  // as the 3D view
 constexpr int kClickSlopPx = 4;
+// The colours the view draws with, shared by the layers and their legend symbols.
+const QColor kWorldFree(250, 250, 247), kWorldWall(40, 40, 46), kWorldUnknown(196, 198, 204);
+const QColor kGridFree(150, 215, 160, 150), kGridOccupied(20, 40, 140, 235);
+const QColor kFeature(230, 120, 20);
 
 /// Text readable on the light free cells and the dark walls alike: a light halo (the text's
 /// outline stroked 3 px wide) under the glyphs in `fill`.
@@ -34,20 +38,150 @@ TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) { setObjectName(QS
 
 void TeamMapView::setGrid(const maps::OccupancyGrid &grid) {
   grid_ = grid;
-  gridImage_ = gridImage(grid_, QColor(250, 250, 247), QColor(40, 40, 46), QColor(196, 198, 204));
+  gridImage_ = gridImage(grid_, kWorldFree, kWorldWall, kWorldUnknown);
   fitted_ = false;
   markDirty();
 }
 
 void TeamMapView::setOnlineGrid(const maps::OccupancyGrid &grid) {
   onlineGrid_ = grid;
-  onlineGridImage_ = gridImage(onlineGrid_, QColor(150, 215, 160, 150), QColor(20, 40, 140, 235), QColor(0, 0, 0, 0));
+  onlineGridImage_ = gridImage(onlineGrid_, kGridFree, kGridOccupied, QColor(0, 0, 0, 0));
   markDirty();
 }
 
-void TeamMapView::setOnlineGridShown(bool shown) {
-  onlineGridShown_ = shown;
+void TeamMapView::setLayerVisible(MapLayer layer, bool visible) {
+  if (visible == layerVisible(layer)) return;
+  if (visible)
+    hidden_.remove(layer);
+  else
+    hidden_.insert(layer);
   markDirty();
+}
+
+QString TeamMapView::layerName(MapLayer layer) {
+  switch (layer) {
+    case MapLayer::WorldMap: return tr("World map");
+    case MapLayer::OnlineGrid: return tr("Online grid");
+    case MapLayer::Scans: return tr("Laser scans");
+    case MapLayer::Lines: return tr("SLAM walls (lines)");
+    case MapLayer::Points: return tr("SLAM landmarks (points)");
+    case MapLayer::Ellipses: return tr("Pose uncertainty");
+    case MapLayer::Tours: return tr("Tours");
+    case MapLayer::Legend: return tr("Legend");
+  }
+  return {};
+}
+
+namespace {
+// The legend's symbols: each draws itself in a 22 × 12 px box.
+enum class Symbol { Robot, ScanDots, Wall, Landmark, Ellipse, SentTour, DraftTour, GridOccupied, GridFree, WorldWall, WorldFree, WorldUnknown };
+struct LegendRow {
+  Symbol symbol;
+  MapLayer layer;
+  const char *text;
+};
+constexpr LegendRow kLegend[] = {
+    {Symbol::Robot, MapLayer::Legend, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "robot: its ID, heading tick; white ring = selected")},
+    {Symbol::ScanDots, MapLayer::Scans, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "latest laser scan, robot's colour")},
+    {Symbol::Wall, MapLayer::Lines, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "SLAM wall (line feature)")},
+    {Symbol::Landmark, MapLayer::Points, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "SLAM landmark (point feature)")},
+    {Symbol::Ellipse, MapLayer::Ellipses, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "SLAM pose uncertainty (2σ)")},
+    {Symbol::SentTour, MapLayer::Tours, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "tour sent (grey = reached)")},
+    {Symbol::DraftTour, MapLayer::Tours, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "tour draft, not sent")},
+    {Symbol::GridOccupied, MapLayer::OnlineGrid, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "online grid: seen occupied")},
+    {Symbol::GridFree, MapLayer::OnlineGrid, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "online grid: seen free")},
+    {Symbol::WorldWall, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: wall")},
+    {Symbol::WorldFree, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: free")},
+    {Symbol::WorldUnknown, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: unknown")},
+};
+}  // namespace
+
+QStringList TeamMapView::legendEntries() const {
+  QStringList rows;
+  for (const LegendRow &row : kLegend)
+    if (layerVisible(row.layer)) rows << tr(row.text);
+  return rows;
+}
+
+void TeamMapView::drawLegend(QPainter &painter) const {
+  QList<const LegendRow *> rows;
+  for (const LegendRow &row : kLegend)
+    if (layerVisible(row.layer)) rows << &row;
+  if (rows.isEmpty()) return;
+  painter.save();
+  QFont f = painter.font();
+  f.setPointSizeF(std::max(7.0, f.pointSizeF() - 1));
+  f.setBold(false);  // the robot labels before it are bold
+  painter.setFont(f);
+  const QFontMetrics fm(f);
+  const int rowHeight = std::max(16, fm.height() + 2);
+  int textWidth = 0;
+  for (const LegendRow *row : rows) textWidth = std::max(textWidth, fm.horizontalAdvance(tr(row->text)));
+  const QRectF box(width() - textWidth - 50.0, 8.0, textWidth + 42.0, rows.size() * rowHeight + 8.0);
+  painter.setPen(QPen(QColor(0, 0, 0, 90), 1));
+  painter.setBrush(QColor(255, 255, 255, 225));
+  painter.drawRoundedRect(box, 4, 4);
+  const QColor sample = colourOf(selected_ >= 0 ? selected_ : 1);
+  for (int i = 0; i < rows.size(); ++i) {
+    const QRectF icon(box.left() + 6, box.top() + 4 + i * rowHeight + (rowHeight - 12) / 2.0, 22, 12);
+    const QPointF c = icon.center();
+    painter.setPen(Qt::NoPen);
+    painter.setBrush(Qt::NoBrush);
+    switch (rows[i]->symbol) {
+      case Symbol::Robot:
+        painter.setPen(QPen(QColor(255, 255, 255), 2));
+        painter.setBrush(sample);
+        painter.drawEllipse(c, 5.5, 5.5);
+        painter.setPen(QPen(QColor(20, 20, 20), 1.5));
+        painter.drawLine(c, c + QPointF(9, 0));
+        break;
+      case Symbol::ScanDots:
+        painter.setBrush(sample);
+        for (int k = 0; k < 4; ++k) painter.drawEllipse(QPointF(icon.left() + 3 + 5 * k, c.y() + (k % 2 ? 2 : -2)), 1.6, 1.6);
+        break;
+      case Symbol::Wall: painter.setPen(QPen(kFeature, 3, Qt::SolidLine, Qt::RoundCap)); painter.drawLine(icon.left() + 2, c.y(), icon.right() - 2, c.y()); break;
+      case Symbol::Landmark:
+        painter.setPen(QPen(kFeature, 1.5));
+        painter.drawLine(c + QPointF(-4, -4), c + QPointF(4, 4));
+        painter.drawLine(c + QPointF(-4, 4), c + QPointF(4, -4));
+        break;
+      case Symbol::Ellipse: {
+        QColor fill = sample;
+        fill.setAlpha(50);
+        painter.setBrush(fill);
+        painter.setPen(QPen(sample, 1.2));
+        painter.drawEllipse(c, 10, 5);
+        break;
+      }
+      case Symbol::SentTour:
+        painter.setPen(QPen(sample.darker(130), 2));
+        painter.drawLine(icon.left(), c.y(), icon.right(), c.y());
+        painter.setBrush(QColor(150, 150, 150));
+        painter.drawRect(QRectF(icon.left(), c.y() - 4, 8, 8));
+        painter.setBrush(sample);
+        painter.drawRect(QRectF(icon.right() - 8, c.y() - 4, 8, 8));
+        break;
+      case Symbol::DraftTour:
+        painter.setPen(QPen(sample, 1.5, Qt::DashLine));
+        painter.drawLine(icon.left(), c.y(), icon.right(), c.y());
+        painter.setPen(QPen(sample.darker(170), 1.5));
+        painter.setBrush(QColor(255, 255, 255));
+        painter.drawEllipse(QPointF(icon.right() - 4, c.y()), 4.5, 4.5);
+        break;
+      case Symbol::GridOccupied: painter.fillRect(icon, kGridOccupied); break;
+      case Symbol::GridFree: painter.fillRect(icon, kGridFree); break;
+      case Symbol::WorldWall: painter.fillRect(icon, kWorldWall); break;
+      case Symbol::WorldFree:
+        painter.setPen(QPen(QColor(0, 0, 0, 60), 1));
+        painter.setBrush(kWorldFree);
+        painter.drawRect(icon);
+        break;
+      case Symbol::WorldUnknown: painter.fillRect(icon, kWorldUnknown); break;
+    }
+    painter.setPen(QColor(20, 20, 24));
+    painter.drawText(QPointF(icon.right() + 8, icon.top() + 6 + fm.ascent() / 2.0 - 1), tr(rows[i]->text));
+  }
+  painter.restore();
 }
 
 void TeamMapView::setRobotColours(std::function<QColor(int)> colourOf) {
@@ -199,24 +333,26 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   ++paints_;
   QPainter painter(this);
   painter.fillRect(rect(), QColor(30, 32, 36));
-  drawWorldImage(painter, gridImage_, gridRect(grid_));
-  if (onlineGridShown_ && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
+  if (layerVisible(MapLayer::WorldMap)) drawWorldImage(painter, gridImage_, gridRect(grid_));
+  if (layerVisible(MapLayer::OnlineGrid) && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
   painter.setRenderHint(QPainter::Antialiasing, true);
   const double s = pixelsPerMetre();
 
   // SLAM features: walls as thick lines, points as small crosses.
-  QPen linePen(QColor(230, 120, 20), std::max(2.0, 0.06 * s));
+  QPen linePen(kFeature, std::max(2.0, 0.06 * s));
   linePen.setCapStyle(Qt::RoundCap);
   painter.setPen(linePen);
-  for (const auto &line : lines_)
-    painter.drawLine(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())),
-                     worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
-  painter.setPen(QPen(QColor(230, 120, 20), 1.5));
-  for (const auto &point : points_) {
-    const QPointF p = worldToWidget(QPointF(point.position.x(), point.position.y()));
-    painter.drawLine(p + QPointF(-4, -4), p + QPointF(4, 4));
-    painter.drawLine(p + QPointF(-4, 4), p + QPointF(4, -4));
-  }
+  if (layerVisible(MapLayer::Lines))
+    for (const auto &line : lines_)
+      painter.drawLine(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())),
+                       worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
+  painter.setPen(QPen(kFeature, 1.5));
+  if (layerVisible(MapLayer::Points))
+    for (const auto &point : points_) {
+      const QPointF p = worldToWidget(QPointF(point.position.x(), point.position.y()));
+      painter.drawLine(p + QPointF(-4, -4), p + QPointF(4, 4));
+      painter.drawLine(p + QPointF(-4, 4), p + QPointF(4, -4));
+    }
 
   for (const auto &[id, r] : robots_) {
     const QColor colour = colourOf(id);
@@ -226,7 +362,8 @@ void TeamMapView::paintEvent(QPaintEvent *) {
     scanColour.setAlpha(200);
     painter.setBrush(scanColour);
     const double dot = std::clamp(0.04 * s, 1.5, 4.0);
-    for (const QPointF &w : r.scan) painter.drawEllipse(worldToWidget(w), dot, dot);
+    if (layerVisible(MapLayer::Scans))
+      for (const QPointF &w : r.scan) painter.drawEllipse(worldToWidget(w), dot, dot);
     // Planned path and waypoints.
     if (r.path.size() > 1) {
       QPen pathPen(colour, 2.0, Qt::DashLine);
@@ -236,13 +373,15 @@ void TeamMapView::paintEvent(QPaintEvent *) {
       for (const QPointF &w : r.path) poly << worldToWidget(w);
       painter.drawPolyline(poly);
     }
-    drawTour(painter, r, colour, false);
-    drawTour(painter, r, colour, true);
+    if (layerVisible(MapLayer::Tours)) {
+      drawTour(painter, r, colour, false);
+      drawTour(painter, r, colour, true);
+    }
     const auto pose = drawnPose(id);
     if (!pose) continue;
     const QPointF centre = worldToWidget(QPointF(pose->x(), pose->y()));
     // Covariance ellipse of (x, y) at kEllipseSigma standard deviations.
-    if (r.slamPose) {
+    if (r.slamPose && layerVisible(MapLayer::Ellipses)) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(r.covariance.topLeftCorner<2, 2>());
       if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() >= 0) {
         const double a = kEllipseSigma * std::sqrt(eig.eigenvalues()(1)) * s;
@@ -289,6 +428,7 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   drawHaloText(painter, QPointF(b0.x(), b0.y() - 5),
                barMetres >= 1 ? QStringLiteral("%1 m").arg(barMetres) : QStringLiteral("%1 cm").arg(barMetres * 100),
                QColor(20, 20, 24));
+  if (layerVisible(MapLayer::Legend)) drawLegend(painter);
 }
 
 void TeamMapView::drawTour(QPainter &painter, const RobotView &r, const QColor &colour, bool draft) const {

@@ -23,6 +23,8 @@
 #include <QColor>
 #include <QList>
 #include <QPointF>
+#include <QSet>
+#include <QStringList>
 
 #include <functional>
 #include <map>
@@ -30,6 +32,12 @@
 #include <vector>
 
 namespace cairn::widgets {
+
+/// What the Map tab draws, each shown or hidden on its own (the layer panel), and named in
+/// the legend while shown.
+enum class MapLayer { WorldMap, OnlineGrid, Scans, Lines, Points, Ellipses, Tours, Legend };
+inline constexpr MapLayer kMapLayers[] = {MapLayer::WorldMap, MapLayer::OnlineGrid, MapLayer::Scans, MapLayer::Lines,
+                                          MapLayer::Points,   MapLayer::Ellipses,   MapLayer::Tours, MapLayer::Legend};
 
 class TeamMapView : public MapCanvas {
   Q_OBJECT
@@ -41,8 +49,14 @@ class TeamMapView : public MapCanvas {
   /// The team's online occupancy grid (runtime/team_grid.h), drawn over the world's grid:
   /// occupied dark blue, free pale green, unknown left clear (the floor plan shows through).
   void setOnlineGrid(const maps::OccupancyGrid &grid);
-  void setOnlineGridShown(bool shown);
-  bool onlineGridShown() const { return onlineGridShown_; }
+  void setOnlineGridShown(bool shown) { setLayerVisible(MapLayer::OnlineGrid, shown); }
+  bool onlineGridShown() const { return layerVisible(MapLayer::OnlineGrid); }
+  void setLayerVisible(MapLayer layer, bool visible);
+  bool layerVisible(MapLayer layer) const { return !hidden_.contains(layer); }
+  /// The layer's name in the layer panel ("Laser scans", …).
+  static QString layerName(MapLayer layer);
+  /// The legend's rows as drawn now: one per shown layer's symbol ("SLAM wall (line feature)", …).
+  QStringList legendEntries() const;
   const maps::OccupancyGrid &onlineGrid() const { return onlineGrid_; }
   /// Robot colours (the 3D view's palette, so a robot looks the same in both).
   void setRobotColours(std::function<QColor(int)> colourOf);
@@ -100,7 +114,7 @@ class TeamMapView : public MapCanvas {
  private:
   maps::OccupancyGrid onlineGrid_;
   QImage onlineGridImage_;
-  bool onlineGridShown_ = true;
+  QSet<MapLayer> hidden_;
   struct RobotView {
     std::optional<Eigen::Vector3d> deadReckoning;
     std::optional<Eigen::Vector3d> slamPose;
@@ -112,6 +126,7 @@ class TeamMapView : public MapCanvas {
     QList<QPointF> path;
   };
   void drawTour(QPainter &painter, const RobotView &r, const QColor &colour, bool draft) const;
+  void drawLegend(QPainter &painter) const;
   QColor colourOf(int robot) const;
   void markDirty() { dirty_ = true; }
 

@@ -170,7 +170,15 @@ void TestTourTool::toursArePlacedCheckedAndKeptPerRobot() {
   click(map, {12.5, 5.6});
   QCOMPARE(waypoints->waypoints().size(), qsizetype(3));
   QVERIFY(window.showTab(QStringLiteral("map")));
+  // The legend names what is drawn; a hidden layer leaves it.
+  QVERIFY(map->legendEntries().contains(QStringLiteral("tour draft, not sent")));
+  QVERIFY(map->legendEntries().contains(QStringLiteral("SLAM wall (line feature)")));
   testing::saveLook(window, QStringLiteral("map-tours"));
+  QAction *lines = window.findChild<QAction *>(QStringLiteral("mapLayer%1").arg(int(widgets::MapLayer::Lines)));
+  QVERIFY(lines);
+  lines->setChecked(false);
+  QVERIFY(!map->layerVisible(widgets::MapLayer::Lines));
+  QVERIFY(!map->legendEntries().contains(QStringLiteral("SLAM wall (line feature)")));
 }
 
 QTEST_MAIN(TestTourTool)
