@@ -17,7 +17,8 @@ add_library(cairn_widgets STATIC
   sensor_data_widget.cpp sensor_data_widget.h
   packet_debugger_tree.cpp packet_debugger_tree.h
   command_composer_widget.cpp command_composer_widget.h
-  confirm_guard.cpp confirm_guard.h)
+  confirm_guard.cpp confirm_guard.h
+  fleet_settings_widget.cpp fleet_settings_widget.h)
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)
 add_subdirectory(view3d)

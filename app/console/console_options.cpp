@@ -25,8 +25,8 @@ QString consoleOptionsHelp() {
              "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
              "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
-             "  --tab NAME            show this tab first: sensors, waypoints, settings, packets, links,\n"
-             "                        map, 3d or editor\n"
+             "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
+             "                        links, map, 3d or editor\n"
              "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
              "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
       .arg(kMaxSimulatedRobots);
@@ -128,11 +128,11 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       const auto v = value();
       if (!v) break;
       if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"),
-                       QStringLiteral("settings"), QStringLiteral("links"), QStringLiteral("map"), QStringLiteral("3d"),
-                       QStringLiteral("editor")}
+                       QStringLiteral("settings"), QStringLiteral("fleet"), QStringLiteral("links"), QStringLiteral("map"),
+                       QStringLiteral("3d"), QStringLiteral("editor")}
                .contains(*v))
         result.error =
-            QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, packets, links, map, 3d or editor").arg(*v);
+            QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, fleet, packets, links, map, 3d or editor").arg(*v);
       o.initialTab = *v;
     } else {
       result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);

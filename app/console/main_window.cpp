@@ -21,6 +21,7 @@
 #include "widgets/packet_log_widget.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/command_composer_widget.h"
+#include "widgets/fleet_settings_widget.h"
 #include "widgets/coordinator_settings_dialog.h"
 #include "widgets/sensor_data_widget.h"
 #include "widgets/teleop_widget.h"
@@ -80,6 +81,8 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   tabs_->addTab(sensorData_, tr("Robot Sensor Data"));
   tabs_->addTab(waypoints_, tr("Waypoints"));
   tabs_->addTab(moduleSettings_, tr("Module Settings"));
+  fleet_ = new widgets::FleetSettingsWidget(this);
+  tabs_->addTab(fleet_, tr("Fleet Settings"));
   composer_ = new widgets::CommandComposerWidget(this);
   auto *packets = new QSplitter(Qt::Horizontal, this);
   packets->addWidget(packetLog_);
@@ -218,6 +221,17 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     track(coordinator_->requestModuleData(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Data, tr("GetData"));
   });
 
+  // Fleet Settings: every robot asked on its own; the answers come back by request ID.
+  connect(fleet_, &widgets::FleetSettingsWidget::readRequested, this, [this](int module, const QList<int> &robots) {
+    for (int robot : robots)
+      track(coordinator_->requestModuleSettings(uint8_t(robot), uint8_t(module)), RequestKind::FleetRead, tr("Get"), false);
+  });
+  connect(fleet_, &widgets::FleetSettingsWidget::pushRequested, this,
+          [this](int module, const QList<int> &robots, const FieldInputs &values) {
+            for (int robot : robots)
+              track(coordinator_->updateModuleSettings(uint8_t(robot), uint8_t(module), values), RequestKind::FleetPush,
+                    tr("Update"), false);
+          });
   connect(waypoints_, &widgets::WaypointListWidget::sendRequested, this, &MainWindow::sendTour);
   connect(waypoints_, &widgets::WaypointListWidget::modeRequested, this, &MainWindow::sendMode);
 
@@ -249,6 +263,7 @@ bool MainWindow::showTab(const QString &name) {
   QWidget *page = name == QLatin1String("sensors")     ? static_cast<QWidget *>(sensorData_)
                   : name == QLatin1String("waypoints") ? static_cast<QWidget *>(waypoints_)
                   : name == QLatin1String("settings")  ? static_cast<QWidget *>(moduleSettings_)
+                  : name == QLatin1String("fleet")     ? static_cast<QWidget *>(fleet_)
                   : name == QLatin1String("packets")   ? packetsPage_
                   : name == QLatin1String("links")     ? static_cast<QWidget *>(connections_->widget())
                   : name == QLatin1String("map")       ? mapTabs_->mapPage()
@@ -611,6 +626,7 @@ void MainWindow::redraw() {
   QList<QPair<int, ProtocolLayoutPtr>> composerRobots;
   for (const RobotInfo &r : robots) composerRobots.append({r.id, r.layout});
   composer_->setRobots(composerRobots);
+  fleet_->setRobots(composerRobots);
   {
     QList<int> ids;
     for (const RobotInfo &r : robots) ids << r.id;
@@ -720,6 +736,16 @@ void MainWindow::onRequestFinished(const RequestResult &result) {
     if (result.ok && result.robot == composer_->robot()) composer_->fillFrom(toInputs(result.settings));
     return;
   }
+  if (request.kind == RequestKind::FleetRead || request.kind == RequestKind::FleetPush) {
+    if (result.ok) fleet_->showSettings(result.robot, result.module, result.settings);  // the robot's own read-back
+    const bool taken = result.ok && result.mismatches.isEmpty();
+    const QString answer = !result.ok ? tr("no: %1").arg(result.message)
+                           : request.kind == RequestKind::FleetRead ? tr("read")
+                           : taken ? tr("taken (read back as sent)")
+                                   : tr("holds otherwise: %1").arg(result.mismatches.join(QStringLiteral("; ")));
+    fleet_->showOutcome(result.robot, result.module, taken, answer);
+    return;
+  }
   if (result.robot != moduleSettings_->robot()) return;  // the user moved on to another robot
   switch (request.kind) {
     case RequestKind::Data:
@@ -730,7 +756,9 @@ void MainWindow::onRequestFinished(const RequestResult &result) {
       if (result.ok) moduleSettings_->showSettings(result.module, result.settings);  // the robot's values replace the form
       break;
     case RequestKind::Update: break;  // showRequestResult keeps the edits the robot did not take
-    case RequestKind::ComposerFill: break;  // handled above
+    case RequestKind::ComposerFill:
+    case RequestKind::FleetRead:
+    case RequestKind::FleetPush: break;  // handled above
   }
   if (request.announce || !result.ok) moduleSettings_->showRequestResult(request.action, result);
 }

@@ -28,6 +28,7 @@ class ModuleSettingsWidget;
 class PacketLogWidget;
 class RobotListWidget;
 class CommandComposerWidget;
+class FleetSettingsWidget;
 class SensorDataWidget;
 class TeleopWidget;
 class WaypointListWidget;
@@ -73,9 +74,11 @@ class MainWindow : public QMainWindow {
   TeleopController *teleop() const { return teleop_; }
   QTabWidget *tabs() const { return tabs_; }
   widgets::CommandComposerWidget *commandComposer() const { return composer_; }
+  /// The Fleet Settings tab: one module's settings across the team, pushed to many robots.
+  widgets::FleetSettingsWidget *fleetSettings() const { return fleet_; }
   /// Robot → Add robot… / Edit robot… (the robot wizard) and the stored team robots.
   RobotWizardWiring *robotWizard() const { return robotWizard_; }
-  /// Shows a tab by its --tab name: sensors, waypoints, settings, packets, links, map, 3d, editor.
+  /// Shows a tab by its --tab name: sensors, waypoints, settings, fleet, packets, links, map, 3d, editor.
   bool showTab(const QString &name);
   /// The Map, 3D Map and Map Editor tabs.
   MapTabs *mapTabs() const { return mapTabs_; }
@@ -102,7 +105,7 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent *event) override;
 
  private:
-  enum class RequestKind { Get, Update, Default, Data, ComposerFill };
+  enum class RequestKind { Get, Update, Default, Data, ComposerFill, FleetRead, FleetPush };
   struct PendingRequest {
     RequestKind kind = RequestKind::Get;
     QString action;        ///< "Get", "Update", … for the result line
@@ -162,6 +165,7 @@ class MainWindow : public QMainWindow {
   widgets::TeleopWidget *teleopWidget_ = nullptr;
   TeleopController *teleop_ = nullptr;
   widgets::CommandComposerWidget *composer_ = nullptr;
+  widgets::FleetSettingsWidget *fleet_ = nullptr;
   QWidget *packetsPage_ = nullptr;  ///< the packet debugger and the command composer
   RobotWizardWiring *robotWizard_ = nullptr;
   MapTabs *mapTabs_ = nullptr;

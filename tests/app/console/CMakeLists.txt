@@ -22,6 +22,8 @@ cairn_add_console_test(test_robot_wizard_live ROBOT LABELS integration gui slow 
 cairn_add_console_test(test_map_tabs LABELS integration gui TIMEOUT 60)
 # Tours per robot placed on the Map tab, checked against the world map, on a real serial link.
 cairn_add_console_test(test_tour_tool LABELS integration gui TIMEOUT 60)
+# One module across three real robots: compared, pushed, confirmed by each read-back.
+cairn_add_console_test(test_fleet_settings ROBOT LABELS integration gui slow TIMEOUT 90)
 # A recorded session in the 3D tab (chooser, time slider) from a real SQLite file; needs OpenGL.
 cairn_add_console_test(test_session_3d GUI LABELS integration gui TIMEOUT 120)
 # The Links tab's connection manager: forms, a replay from a recorded SQLite file, pause, seek, remove.
