@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 namespace cairn::widgets {
@@ -278,7 +279,6 @@ void SensorDataWidget::updatePlot(qint64 nowMs) {
   const double from = now - plot_->timeSpan() * 1.05;
   QStringList keys = plotted_.values();
   keys.sort();
-  int colour = 0;
   for (const QString &key : keys) {
     // A range is its echo time converted; "UltrasonicData.range[2]" reads "UltrasonicData.echo[2]".
     QString source = key;
@@ -290,16 +290,27 @@ void SensorDataWidget::updatePlot(qint64 nowMs) {
     }
     PlotSeries s;
     s.name = key;
-    s.color = TimePlotWidget::colorFor(colour++);
+    // A series keeps its colour while others come and go.
+    if (!colourOf_.contains(key)) colourOf_.insert(key, int(colourOf_.size()));
+    s.color = TimePlotWidget::colorFor(colourOf_.value(key));
     if (const QTreeWidgetItem *item = items_.value(key)) s.unit = item->text(UnitColumn);
+    // Angles are unwrapped, so a heading through 360 → 0 is a line and not a cliff.
+    const double period = s.unit == QLatin1String("deg") ? 360.0 : s.unit == QLatin1String("rad") ? 2.0 * std::numbers::pi : 0.0;
+    if (period > 0) s.name += tr(" (unwrapped)");
     const auto it = d.series.constFind(source);
     if (it != d.series.constEnd()) {
       const std::deque<Sample> &samples = *it;
       auto first = std::lower_bound(samples.begin(), samples.end(), from, [](const Sample &a, double t) { return a.t < t; });
       s.points.reserve(static_cast<std::size_t>(samples.end() - first));
+      double turns = 0.0, previous = std::numeric_limits<double>::quiet_NaN();
       for (auto p = first; p != samples.end(); ++p) {
         double v = p->v;
         if (range) v = v > 0 ? v * 1e-6 * speedOfSound_ / 2.0 : std::numeric_limits<double>::quiet_NaN();
+        if (period > 0 && std::isfinite(v)) {
+          if (std::isfinite(previous)) turns -= std::round((v - previous) / period);
+          previous = v;
+          v += turns * period;
+        }
         s.points.emplace_back(p->t - now, v);
       }
     }

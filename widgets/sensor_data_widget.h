@@ -82,6 +82,7 @@ class SensorDataWidget : public QWidget {
   QHash<QString, QTreeWidgetItem *> items_;    ///< by series key
   QHash<uint8_t, QTreeWidgetItem *> packets_;  ///< top-level item per data report type
   QSet<QString> plotted_;
+  QHash<QString, int> colourOf_;  ///< key → palette index, kept while other series come and go
   bool dirty_ = true;
   qint64 pausedAtMs_ = 0;  ///< the plot's right edge while paused
   bool rebuilding_ = false;

@@ -65,29 +65,51 @@ void TimePlotWidget::resetZoom() {
   update();
 }
 
+QPair<double, double> TimePlotWidget::valueRange(const QString &unit) const {
+  if (panes_.empty()) return {0.0, 1.0};
+  for (const Pane &pane : panes_)
+    if (pane.unit == unit) return {pane.yMin, pane.yMax};
+  return {panes_.front().yMin, panes_.front().yMax};
+}
+
+QStringList TimePlotWidget::paneUnits() const {
+  QStringList units;
+  for (const Pane &pane : panes_) units << pane.unit;
+  return units;
+}
+
 void TimePlotWidget::fitValues() {
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const PlotSeries &s : series_)
-    for (const QPointF &p : s.points)
-      if (p.x() >= -span_ && std::isfinite(p.y())) {
-        lo = std::min(lo, p.y());
-        hi = std::max(hi, p.y());
-      }
-  if (!std::isfinite(lo)) {
-    lo = 0;
-    hi = 1;
+  // One pane per unit, in the order the units first appear.
+  panes_.clear();
+  for (int i = 0; i < series_.size(); ++i) {
+    auto pane = std::find_if(panes_.begin(), panes_.end(), [&](const Pane &p) { return p.unit == series_[i].unit; });
+    if (pane == panes_.end()) pane = panes_.insert(panes_.end(), Pane{series_[i].unit, {}, 0, 1});
+    pane->series << i;
   }
-  if (hi - lo < 1e-9) {  // a flat line: give it room around its value
-    const double pad = std::max(std::abs(lo) * 0.1, 0.05);
-    lo -= pad;
-    hi += pad;
+  for (Pane &pane : panes_) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int i : pane.series)
+      for (const QPointF &p : series_[i].points)
+        if (p.x() >= -span_ && std::isfinite(p.y())) {
+          lo = std::min(lo, p.y());
+          hi = std::max(hi, p.y());
+        }
+    if (!std::isfinite(lo)) {
+      lo = 0;
+      hi = 1;
+    }
+    if (hi - lo < 1e-9) {  // a flat line: give it room around its value
+      const double pad = std::max(std::abs(lo) * 0.1, 0.05);
+      lo -= pad;
+      hi += pad;
+    }
+    const double margin = (hi - lo) * 0.06;
+    lo -= margin;
+    hi += margin;
+    const double mid = (lo + hi) / 2, half = (hi - lo) / 2 / valueZoom_;
+    pane.yMin = mid - half;
+    pane.yMax = mid + half;
   }
-  const double margin = (hi - lo) * 0.06;
-  lo -= margin;
-  hi += margin;
-  const double mid = (lo + hi) / 2, half = (hi - lo) / 2 / valueZoom_;
-  yMin_ = mid - half;
-  yMax_ = mid + half;
 }
 
 void TimePlotWidget::paintEvent(QPaintEvent *) {
@@ -96,16 +118,33 @@ void TimePlotWidget::paintEvent(QPaintEvent *) {
   const QFontMetrics fm = fontMetrics();
   const int left = fm.horizontalAdvance(QStringLiteral("-00000.00")) + 8;
   const int bottom = fm.height() + 8;
-  const QRectF plot(left, 6, std::max(10, width() - left - 10), std::max(10, height() - bottom - 6));
+  const QRectF all(left, 6, std::max(10, width() - left - 10), std::max(10, height() - bottom - 6));
+  if (panes_.empty()) {
+    p.setPen(QPen(palette().text().color(), 1));
+    p.drawRect(all);
+    p.setPen(palette().mid().color());
+    p.drawText(all, Qt::AlignCenter, tr("tick values in the list to plot them"));
+    return;
+  }
+  const double gap = 8;
+  const double paneHeight = (all.height() - gap * double(panes_.size() - 1)) / double(panes_.size());
+  for (std::size_t i = 0; i < panes_.size(); ++i) {
+    const QRectF plot(all.left(), all.top() + double(i) * (paneHeight + gap), all.width(), std::max(10.0, paneHeight));
+    paintPane(p, panes_[i], plot, i + 1 == panes_.size());
+  }
+}
 
+void TimePlotWidget::paintPane(QPainter &p, const Pane &pane, const QRectF &plot, bool timeLabels) const {
+  const QFontMetrics fm = fontMetrics();
+  const int left = int(plot.left());
+  const double yMin = pane.yMin, yMax = pane.yMax;
   // Grid and labels.
   const QColor gridColor = palette().mid().color();
-  p.setPen(QPen(gridColor, 0, Qt::DotLine));
-  const double yStep = niceStep(yMax_ - yMin_, std::max(2, int(plot.height() / (fm.height() * 2.5))));
+  const double yStep = niceStep(yMax - yMin, std::max(2, int(plot.height() / (fm.height() * 2.5))));
   const int yDecimals = std::max(0, int(-std::floor(std::log10(yStep))));
-  auto yPixel = [&](double v) { return plot.bottom() - (v - yMin_) / (yMax_ - yMin_) * plot.height(); };
+  auto yPixel = [&](double v) { return plot.bottom() - (v - yMin) / (yMax - yMin) * plot.height(); };
   auto xPixel = [&](double t) { return plot.right() + t / span_ * plot.width(); };
-  for (double v = std::ceil(yMin_ / yStep) * yStep; v <= yMax_ + 1e-12; v += yStep) {
+  for (double v = std::ceil(yMin / yStep) * yStep; v <= yMax + 1e-12; v += yStep) {
     const double y = yPixel(v);
     p.setPen(QPen(gridColor, 0, Qt::DotLine));
     p.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
@@ -119,6 +158,7 @@ void TimePlotWidget::paintEvent(QPaintEvent *) {
     const double x = xPixel(t);
     p.setPen(QPen(gridColor, 0, Qt::DotLine));
     p.drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
+    if (!timeLabels) continue;
     p.setPen(palette().text().color());
     const QString label = t == 0 ? tr("now") : tr("%1 s").arg(t, 0, 'g', 4);
     p.drawText(QRectF(x - 40, plot.bottom() + 2, 80, fm.height() + 4), Qt::AlignHCenter | Qt::AlignTop, label);
@@ -126,11 +166,12 @@ void TimePlotWidget::paintEvent(QPaintEvent *) {
   p.setPen(QPen(palette().text().color(), 1));
   p.drawRect(plot);
 
-  // Series, clipped to the plot.
+  // Series, clipped to the pane.
   p.save();
   p.setClipRect(plot.adjusted(1, 1, -1, -1));
   p.setRenderHint(QPainter::Antialiasing, true);
-  for (const PlotSeries &s : series_) {
+  for (int i : pane.series) {
+    const PlotSeries &s = series_[i];
     QPainterPath path;
     bool pen = false;
     for (const QPointF &pt : s.points) {
@@ -150,25 +191,33 @@ void TimePlotWidget::paintEvent(QPaintEvent *) {
   }
   p.restore();
 
-  // Legend with the newest value of each series.
+  // The pane's unit in its top right corner, the legend with the newest values top left.
+  const QString unit = pane.unit.isEmpty() ? tr("(no unit)") : pane.unit;
+  const QRect unitBox(int(plot.right()) - fm.horizontalAdvance(unit) - 10, int(plot.top()) + 3, fm.horizontalAdvance(unit) + 6,
+                      fm.height());
+  QColor back = palette().base().color();
+  back.setAlpha(210);
+  p.fillRect(unitBox, back);
+  QFont bold = p.font();
+  bold.setBold(true);
+  p.save();
+  p.setFont(bold);
+  p.setPen(palette().text().color());
+  p.drawText(unitBox, Qt::AlignCenter, unit);
+  p.restore();
   int y = int(plot.top()) + 4;
-  for (const PlotSeries &s : series_) {
+  for (int i : pane.series) {
+    const PlotSeries &s = series_[i];
     QString text = s.name;
     if (!s.points.empty() && std::isfinite(s.points.back().y()))
       text += QStringLiteral(" = %1").arg(s.points.back().y(), 0, 'g', 5);
     if (!s.unit.isEmpty()) text += QLatin1Char(' ') + s.unit;
     const QRect box(int(plot.left()) + 6, y, fm.horizontalAdvance(text) + 22, fm.height() + 2);
-    QColor back = palette().base().color();
-    back.setAlpha(210);
     p.fillRect(box, back);
     p.fillRect(QRect(box.left() + 3, box.center().y() - 1, 12, 3), s.color);
     p.setPen(palette().text().color());
     p.drawText(box.adjusted(18, 0, 0, 0), Qt::AlignVCenter | Qt::AlignLeft, text);
     y += fm.height() + 3;
-  }
-  if (series_.isEmpty()) {
-    p.setPen(palette().mid().color());
-    p.drawText(plot, Qt::AlignCenter, tr("tick values in the list to plot them"));
   }
 }
 

@@ -1,13 +1,16 @@
 #pragma once
-// A small live plot drawn with QPainter: several series over the last N seconds, grid,
-// legend with the newest values. The owner hands in copies of the visible points on its
-// redraw timer; the widget never sees packets. Wheel zooms time, Ctrl+wheel zooms the
-// value axis, double-click resets the zoom.
+// A small live plot drawn with QPainter: several series over the last N seconds, one pane
+// per unit stacked over a shared time axis (degrees never flatten metres per second), each
+// pane with its own value axis labelled with its unit, a grid, and a legend with the
+// newest values. The owner hands in copies of the visible points on its redraw timer; the
+// widget never sees packets. Wheel zooms time, Ctrl+wheel zooms the value axes,
+// double-click resets the zoom.
 
 #include <QColor>
 #include <QList>
 #include <QPointF>
 #include <QString>
+#include <QStringList>
 #include <QWidget>
 
 #include <vector>
@@ -35,8 +38,11 @@ class TimePlotWidget : public QWidget {
   void setValueZoom(double zoom);
   double valueZoom() const { return valueZoom_; }
   void resetZoom();
-  /// The value range drawn last (after fitting and zoom).
-  QPair<double, double> valueRange() const { return {yMin_, yMax_}; }
+  /// The value range drawn last (after fitting and zoom) of the pane of `unit` (the first
+  /// pane when no pane has that unit).
+  QPair<double, double> valueRange(const QString &unit = QString()) const;
+  /// The panes' units, top to bottom (one per distinct unit of the series).
+  QStringList paneUnits() const;
 
   QSize sizeHint() const override { return {480, 260}; }
   QSize minimumSizeHint() const override { return {200, 120}; }
@@ -56,11 +62,18 @@ class TimePlotWidget : public QWidget {
  private:
   void fitValues();
 
+  struct Pane {
+    QString unit;
+    QList<int> series;  ///< indices into series_
+    double yMin = 0, yMax = 1;
+  };
+  void paintPane(QPainter &p, const Pane &pane, const QRectF &plot, bool timeLabels) const;
+
   QList<PlotSeries> series_;
+  std::vector<Pane> panes_;
   double span_ = 30;
   double defaultSpan_ = 30;
   double valueZoom_ = 1;
-  double yMin_ = 0, yMax_ = 1;
 };
 
 }  // namespace cairn::widgets

@@ -57,6 +57,7 @@ class TestConsoleWidgets : public QObject {
   void niceSteps();
   void plotFitsAndZooms();
   void sensorTabShowsValuesRangesAndPlots();
+  void plotsGiveEachUnitItsPaneUnwrapAnglesAndKeepColours();
   void waypointListEditsAndReorders();
   void eachRobotKeepsItsOwnTourDraft();
   void progressIsNumberedAlongTheWholeTour();
@@ -146,6 +147,48 @@ void TestConsoleWidgets::sensorTabShowsValuesRangesAndPlots() {
   tab.setPaused(false);
   tab.refresh(now + 100);
   QCOMPARE(tab.plot()->series().first().points.size(), std::size_t(21));
+}
+
+void TestConsoleWidgets::plotsGiveEachUnitItsPaneUnwrapAnglesAndKeepColours() {
+  SensorDataWidget tab;
+  tab.resize(1000, 500);
+  tab.show();
+  tab.setRobot(3, layout_);
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  // A compass heading turning through north: 350, 355, 0, 5, 10 degrees.
+  const double headings[] = {350, 355, 0, 5, 10};
+  for (int i = 0; i < 5; ++i) {
+    FieldInputs compass{{"heading", {headings[i]}}, {"mx", {1}},    {"my", {0}},
+                        {"mz", {0}},                {"field", {45}}, {"accepted", {1}}};
+    tab.addReport(report(layout_, "CompassData", compass, 3, now - 500 + i * 100));
+    tab.addReport(report(layout_, "DeadReckoningData", odometry(0.01 * i, 0.2), 3, now - 500 + i * 100));
+  }
+  tab.setPlotted(QStringLiteral("CompassData.heading"), true);
+  tab.refresh(now);
+  TimePlotWidget *plot = tab.plot();
+  // v (m/s), w (rad/s) and heading (deg): three units, three panes, none flattening another.
+  QCOMPARE(plot->paneUnits().size(), qsizetype(3));
+  QVERIFY(plot->paneUnits().contains(QStringLiteral("deg")));
+  const auto [lo, hi] = plot->valueRange(QStringLiteral("deg"));
+  QVERIFY2(hi - lo < 40, qPrintable(QStringLiteral("%1 … %2").arg(lo).arg(hi)));  // 350 … 370, not 0 … 355
+  PlotSeries heading;
+  for (const PlotSeries &s : plot->series())
+    if (s.name.startsWith(QStringLiteral("CompassData.heading"))) heading = s;
+  QCOMPARE(heading.points.size(), std::size_t(5));
+  QCOMPARE(heading.points.back().y(), 370.0);
+  QVERIFY(heading.name.contains(QStringLiteral("unwrapped")));
+  // Colours stay with their series when another is added or removed.
+  QHash<QString, QColor> before;
+  for (const PlotSeries &s : plot->series()) before.insert(s.name, s.color);
+  tab.setPlotted(QStringLiteral("DeadReckoningData.x"), true);
+  tab.refresh(now);
+  for (const PlotSeries &s : plot->series())
+    if (before.contains(s.name)) QCOMPARE(s.color, before.value(s.name));
+  tab.setPlotted(QStringLiteral("DeadReckoningData.v"), false);
+  tab.refresh(now);
+  for (const PlotSeries &s : plot->series())
+    if (before.contains(s.name)) QCOMPARE(s.color, before.value(s.name));
+  QVERIFY(!plot->grab().isNull());
 }
 
 void TestConsoleWidgets::waypointListEditsAndReorders() {
