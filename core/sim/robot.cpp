@@ -42,6 +42,7 @@ Robot::Robot(const World &world, RobotOptions options) : world_(world), options_
   batterySchedule_ = schedule(s.battery.enabled, s.battery.rateHz);
   gpsSchedule_ = schedule(s.gps.enabled, s.gps.rateHz);
   depthSchedule_ = schedule(s.depthCamera.enabled, s.depthCamera.rateHz);
+  visionSchedule_ = schedule(s.visionHeading.enabled, s.visionHeading.rateHz);
 }
 
 void Robot::setWheelSpeeds(double leftMps, double rightMps) {
@@ -89,6 +90,18 @@ void Robot::physics(double dt) {
   Rng &rng = rng_[kBody];
   dl += rng.gaussian(b.slipSigma * std::sqrt(std::fabs(dl)));
   dr += rng.gaussian(b.slipSigma * std::sqrt(std::fabs(dr)));
+  if (b.slipEventRate > 0.0) {  // off by default: no draw, the streams stay as they were
+    Rng &slip = rng_[kSlip];
+    const double travel = 0.5 * (std::fabs(dl) + std::fabs(dr));
+    if (slipRemaining_ <= 0.0 && slip.uniform() < b.slipEventRate * travel) {
+      slipRemaining_ = b.slipEventLength;
+      slipLeft_ = slip.uniform() < 0.5;
+    }
+    if (slipRemaining_ > 0.0) {
+      (slipLeft_ ? dl : dr) *= 1.0 - b.slipEventLoss;
+      slipRemaining_ -= travel;
+    }
+  }
   const double ds = 0.5 * (dl + dr), dtheta = (dr - dl) / base;
 
   const int substeps = std::max(1, int(std::ceil(std::fabs(ds) / kMaxSubstep)));
@@ -176,6 +189,25 @@ void Robot::publishDue() {
   if (due(batterySchedule_)) publish(battery());
   if (due(gpsSchedule_)) publish(gps());
   if (due(depthSchedule_)) publish(depthCloud());
+  if (due(visionSchedule_)) takeVisionFrame();
+  // Late headings are delivered in the order they were taken, once their latency has passed.
+  while (!visionInFlight_.empty() && visionInFlight_.front().arrival <= t) {
+    publish(visionInFlight_.front());
+    visionInFlight_.erase(visionInFlight_.begin());
+  }
+}
+
+void Robot::takeVisionFrame() {
+  const VisionHeadingOptions &o = options_.sensors.visionHeading;
+  Rng &rng = rng_[kVision];
+  if (rng.uniform() < o.dropout) return;
+  const double bound = std::fabs(o.boundDeg) * kDeg;
+  const double error = std::clamp(rng.gaussian(o.sigmaDeg * kDeg), -bound, bound);
+  VisionHeadingReading r;
+  r.time = time_;
+  r.arrival = time_ + std::max(0.0, o.latency);
+  r.theta = normaliseAngle(state_.pose.theta + error);
+  visionInFlight_.push_back(r);
 }
 
 int64_t Robot::leftTicks() const { return int64_t(std::floor(state_.encoderLeft)); }
@@ -277,12 +309,19 @@ CompassReading Robot::compass() {
   return r;
 }
 
-GyroReading Robot::gyro() { return GyroReading{time_, state_.w + gyroBias_ + rng_[kGyro].gaussian(options_.sensors.gyro.sigma)}; }
+GyroReading Robot::gyro() {
+  const GyroOptions &o = options_.sensors.gyro;
+  const double rate = o.scaleError != 0.0 ? (1.0 + o.scaleError) * state_.w : state_.w;
+  return GyroReading{time_, rate + gyroBias_ + rng_[kGyro].gaussian(o.sigma)};
+}
 
 AccelReading Robot::accelerometer() {
-  const double sigma = options_.sensors.accelerometer.sigma;
+  const AccelerometerOptions &o = options_.sensors.accelerometer;
+  const double sigma = o.sigma;
   Rng &rng = rng_[kAccel];
-  return AccelReading{time_, state_.accel + rng.gaussian(sigma), state_.v * state_.w + rng.gaussian(sigma),
+  double ax = state_.accel;
+  if (o.scaleError != 0.0 || o.bias != 0.0) ax = (1.0 + o.scaleError) * ax + o.bias;
+  return AccelReading{time_, ax + rng.gaussian(sigma), state_.v * state_.w + rng.gaussian(sigma),
                       kGravity + rng.gaussian(sigma)};
 }
 

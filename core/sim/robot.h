@@ -89,6 +89,8 @@ class Robot {
   /// A cloud with other camera settings than the robot's (the firmware's depth_camera
   /// module asks for its own resolution, field of view and range).
   PointCloud depthCloud(const DepthCameraOptions &camera);
+  /// Ground truth of the gyro's current bias (rad/s), for estimators' tests.
+  double gyroBias() const { return gyroBias_; }
   double batteryVoltage() const;
 
  private:
@@ -96,10 +98,11 @@ class Robot {
     double period = 0;  ///< s; 0 = off
     double next = 0;
   };
-  enum Stream { kBody, kLaser, kSonar, kInfrared, kCompass, kGyro, kAccel, kLandmark, kBattery, kGps, kDepth, kStreams };
+  enum Stream { kBody, kLaser, kSonar, kInfrared, kCompass, kGyro, kAccel, kLandmark, kBattery, kGps, kDepth, kSlip, kVision, kStreams };
 
   void physics(double dt);
   void publishDue();
+  void takeVisionFrame();
   void publish(SensorReading reading);
   double ringRange(const RingOptions &o, Rng &rng, int index);
   static Schedule schedule(bool enabled, double rateHz);
@@ -114,7 +117,10 @@ class Robot {
   int64_t odoLeft_ = 0, odoRight_ = 0;
   Rng rng_[kStreams];
   Schedule odometrySchedule_, laserSchedule_, sonarSchedule_, infraredSchedule_, bumperSchedule_, compassSchedule_, gyroSchedule_,
-      accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_;
+      accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_, visionSchedule_;
+  std::vector<VisionHeadingReading> visionInFlight_;  ///< taken, not yet delivered
+  double slipRemaining_ = 0.0;                        ///< metres left of the current slip event
+  bool slipLeft_ = true;                              ///< which wheel slips
   bool scheduled_ = true;
   std::vector<SensorReading> queue_;
   std::function<void(const SensorReading &)> sink_;

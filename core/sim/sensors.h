@@ -18,6 +18,11 @@ struct BodyOptions {
   double rightWheelError = -0.002;
   double wheelBaseError = 0.005;   ///< systematic: true base = nominal · (1 + error)
   double slipSigma = 0.001;        /// random: wheel travel noise, metres per √metre travelled
+  // Slip events (off by default): now and then one wheel loses part of its ground travel
+  // for a stretch while its encoder keeps counting, as on a dusty or wet patch.
+  double slipEventRate = 0.0;    ///< events per metre travelled; 0 = none
+  double slipEventLength = 0.2;  ///< metres of travel an event lasts
+  double slipEventLoss = 0.3;    ///< fraction of the slipping wheel's ground travel lost
   double topSpeed = 1.0;           ///< wheel surface speed at 100 % duty, m/s
   double motorTimeConstant = 0.1;  ///< first-order wheel lag, s
   double radius = 0.2;             ///< collision disc, metres
@@ -88,12 +93,27 @@ struct GyroOptions {
   double sigma = 0.002;            ///< white noise, rad/s
   double bias = 0.001;             ///< initial bias, rad/s
   double biasRandomWalk = 0.0005;  ///< drift, rad/s per √s
+  double scaleError = 0.0;         ///< reading = (1 + scaleError) · true rate + bias + noise
 };
 
 struct AccelerometerOptions {
   bool enabled = true;
   double rateHz = 50.0;
   double sigma = 0.02;  ///< m/s²
+  double bias = 0.0;        ///< added to ax (longitudinal), m/s²
+  double scaleError = 0.0;  ///< ax = (1 + scaleError) · true acceleration + bias + noise
+};
+
+/// An absolute heading from vision (stereo odometry against a mapped scene, a visual
+/// compass): slower than the gyro, late by `latency`, its error bounded rather than
+/// drifting, and now and then no result at all. Off by default.
+struct VisionHeadingOptions {
+  bool enabled = false;
+  double rateHz = 5.0;
+  double latency = 0.2;       ///< s from acquisition to delivery
+  double sigmaDeg = 0.3;      ///< Gaussian error ...
+  double boundDeg = 1.0;      ///< ... clipped to ± this (the error is bounded)
+  double dropout = 0.05;      ///< probability a frame yields no heading
 };
 
 struct LandmarkOptions {
@@ -143,6 +163,7 @@ struct SensorSetOptions {
   BatteryOptions battery;
   GpsOptions gps;
   DepthCameraOptions depthCamera;
+  VisionHeadingOptions visionHeading;
 };
 
 // ---- readings -------------------------------------------------------------------------
@@ -198,6 +219,12 @@ struct GpsReading {
   double time = 0;
   double latDeg = 0, lonDeg = 0;
 };
+/// Delivered at `arrival`; `time` is when the frame was taken.
+struct VisionHeadingReading {
+  double time = 0;
+  double arrival = 0;
+  double theta = 0;  ///< radians, CCW from world +x, in (−π, π]
+};
 struct CloudPoint {
   float x, y, z;
   bool floor;  ///< hit the floor (else a wall)
@@ -208,6 +235,6 @@ struct PointCloud {
 };
 
 using SensorReading = std::variant<OdometryReading, LaserScan, RingReading, BumperReading, CompassReading, GyroReading,
-                                   AccelReading, LandmarkReading, BatteryReading, GpsReading, PointCloud>;
+                                   AccelReading, LandmarkReading, BatteryReading, GpsReading, PointCloud, VisionHeadingReading>;
 
 }  // namespace cairn::sim

@@ -8,3 +8,6 @@ target_include_directories(test_sim_firmware PRIVATE ${CMAKE_SOURCE_DIR}/tests/f
 # The Gamebots (USARSim) protocol and the built-in server over a real TCP socket; the
 # parser's fuzz entry replays its seed corpus.
 cairn_add_test(test_gamebots SOURCES test_gamebots.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/gamebots_message_fuzz.cpp LIBS cairn_gamebots Qt6::Network LABELS integration TIMEOUT 60)
+# The sensor errors pose fusion needs (issue 16): gyro scale, accelerometer bias and scale,
+# slip events, the late vision heading; all off by default.
+cairn_add_test(test_sim_inertial SOURCES test_sim_inertial.cpp LIBS cairn_sim)
