@@ -1,0 +1,162 @@
+#include "fusion/pose_fusion_filter.h"
+
+#include "common/angle.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cairn::fusion {
+
+PoseFusionFilter::PoseFusionFilter(PoseFusionOptions options, double x, double y, double theta, double time)
+    : options_(options), time_(time) {
+  x_.setZero();
+  x_[kX] = x;
+  x_[kY] = y;
+  x_[kWheelHeading] = theta;
+  x_[kGyroHeading] = theta;
+  const PoseFusionOptions &o = options_;
+  State sigma;
+  sigma << o.positionSigma, o.positionSigma, o.headingSigma, o.headingSigma, o.wheelScaleSigma, o.wheelScaleSigma, o.wheelBaseSigma,
+      o.gyroScaleSigma, o.gyroBiasSigma, o.accelVelocitySigma, o.accelScaleSigma, o.accelBiasSigma, o.compassBiasSigma;
+  P_ = sigma.cwiseAbs2().asDiagonal();
+  // Both headings start from the same known start heading: their errors are one error.
+  P_(kWheelHeading, kGyroHeading) = P_(kGyroHeading, kWheelHeading) = o.headingSigma * o.headingSigma;
+}
+
+void PoseFusionFilter::update(double innovation, const RowJacobian &H, double variance) {
+  const Eigen::Matrix<double, kStateSize, 1> PHt = P_ * H.transpose();
+  const double S = (H * PHt)(0, 0) + variance;
+  if (!(S > 0.0)) return;
+  const State K = PHt / S;
+  const State delta = K * innovation;
+  // Joseph form: stays symmetric and positive through thousands of tight agreements.
+  const Jacobian IKH = Jacobian::Identity() - K * H;
+  P_ = IKH * P_ * IKH.transpose() + K * variance * K.transpose();
+  P_ = 0.5 * (P_ + P_.transpose());
+  // Feedback: the estimated errors go into the dead reckoning; the error state is zero again.
+  x_ += delta;
+  lastCorrection_ = delta;
+}
+
+void PoseFusionFilter::predictAndAgree(const MotionInput &input) {
+  MotionInput u = input;
+  if (!options_.useAccelerometer) u.hasAccel = false;
+  const PoseFusionOptions &o = options_;
+  ProcessNoise n;
+  n.leftTravel = o.slipSigma * std::sqrt(std::fabs(u.leftTravel));
+  n.rightTravel = o.slipSigma * std::sqrt(std::fabs(u.rightTravel));
+  n.gyroRate = o.gyroSigma;
+  n.accel = o.accelSigma;
+  n.gyroBiasStep = o.gyroBiasRandomWalk * std::sqrt(u.dt);
+  n.scaleStep = o.scaleRandomWalk * std::sqrt(u.dt);
+  const Jacobian F = propagateJacobian(x_, u, o.wheelBase);
+  const Covariance Q = processCovariance(x_, u, o.wheelBase, n);
+  x_ = propagate(x_, u, o.wheelBase);
+  P_ = F * P_ * F.transpose() + Q;
+  time_ = u.time;
+  ++counters_.steps;
+
+  if (o.useWheelHeading) update(-headingAgreement(x_), headingAgreementJacobian(), o.headingAgreementSigma * o.headingAgreementSigma);
+  if (u.hasAccel && u.dt > 0.0) {
+    // The wheels' mean speed over the step carries their slip; the accelerometer's
+    // mid-step speed its reading noise and the sample-and-hold of a changing acceleration.
+    const double slip = o.slipSigma * o.slipSigma * (std::fabs(u.leftTravel) + std::fabs(u.rightTravel)) / (4.0 * u.dt * u.dt);
+    const double a = (u.accel - x_[kAccelBias]) / (1.0 + x_[kAccelScale]);
+    const double hold = 0.5 * a * u.dt;
+    const double noise = 0.5 * o.accelSigma * u.dt;
+    update(-speedAgreement(x_, u), speedAgreementJacobian(x_, u), slip + hold * hold + noise * noise);
+  }
+}
+
+void PoseFusionFilter::applyAbsolute(const Absolute &a) {
+  if (a.kind == AbsoluteKind::Compass) {
+    update(normaliseAngle(a.value - compassHeading(x_)), compassHeadingJacobian(), options_.compassSigma * options_.compassSigma);
+  } else {
+    update(normaliseAngle(a.value - absoluteHeading(x_, a.gyroRate, a.lead)), absoluteHeadingJacobian(x_, a.gyroRate, a.lead),
+           options_.visionSigma * options_.visionSigma);
+  }
+}
+
+void PoseFusionFilter::step(const MotionInput &u) {
+  history_.push_back(Record{u, x_, P_, {}});
+  predictAndAgree(u);
+  trimHistory();
+}
+
+void PoseFusionFilter::trimHistory() {
+  while (history_.size() > 1 && history_.front().input.time < time_ - options_.historySeconds) history_.pop_front();
+}
+
+CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double fieldStrength) {
+  if (referenceField_ <= 0.0) referenceField_ = fieldStrength;
+  // Near iron or motors the field strength changes and the heading is not to be trusted.
+  if (std::fabs(fieldStrength - referenceField_) > options_.fieldThresholdPercent * 0.01 * referenceField_) {
+    ++counters_.compassDisturbed;
+    return CompassVerdict::FieldDisturbed;
+  }
+  const double innovation = normaliseAngle(heading - compassHeading(x_));
+  if (options_.compassGateSigmas > 0.0) {
+    const RowJacobian H = compassHeadingJacobian();
+    const double S = (H * P_ * H.transpose())(0, 0) + options_.compassSigma * options_.compassSigma;
+    if (innovation * innovation > options_.compassGateSigmas * options_.compassGateSigmas * S) {
+      ++counters_.compassInnovation;
+      return CompassVerdict::Innovation;
+    }
+  }
+  const Absolute a{AbsoluteKind::Compass, time, heading, 0.0, 0.0};
+  applyAbsolute(a);
+  if (!history_.empty()) history_.back().absolutes.push_back(a);
+  ++counters_.compassAccepted;
+  return CompassVerdict::Accepted;
+}
+
+DelayedVerdict PoseFusionFilter::addAbsoluteHeading(double time, double heading) {
+  const double halfStep = history_.empty() ? 1e-9 : 0.5 * history_.back().input.dt + 1e-9;
+  if (time > time_ + halfStep) {
+    ++counters_.visionInFuture;
+    return DelayedVerdict::InFuture;
+  }
+  if (options_.delay == DelayHandling::OnArrival || history_.empty() || time >= time_ - halfStep) {
+    // Current (or treated as current): no replay.
+    const double rate = history_.empty() ? 0.0 : history_.back().input.gyroRate;
+    const double lead = options_.delay == DelayHandling::OnArrival ? 0.0 : time - time_;
+    const Absolute a{AbsoluteKind::Vision, time, heading, lead, rate};
+    applyAbsolute(a);
+    if (!history_.empty()) history_.back().absolutes.push_back(a);
+    ++counters_.visionApplied;
+    return DelayedVerdict::Applied;
+  }
+  // The step whose end lies nearest the measurement; the oldest step's start is the limit.
+  const Record &oldest = history_.front();
+  if (time < oldest.input.time - oldest.input.dt - 1e-9) {
+    ++counters_.visionTooOld;
+    return DelayedVerdict::TooOld;
+  }
+  std::size_t k = 0;
+  double best = std::fabs(history_[0].input.time - time);
+  for (std::size_t i = 1; i < history_.size(); ++i) {
+    const double d = std::fabs(history_[i].input.time - time);
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  Record &at = history_[k];
+  at.absolutes.push_back(Absolute{AbsoluteKind::Vision, time, heading, time - at.input.time, at.input.gyroRate});
+  // Back to the state before step k, then every step again with what it had.
+  x_ = at.before;
+  P_ = at.beforeP;
+  for (std::size_t i = k; i < history_.size(); ++i) {
+    Record &r = history_[i];
+    r.before = x_;
+    r.beforeP = P_;
+    predictAndAgree(r.input);
+    --counters_.steps;  // a replay is not a new step
+    ++counters_.replayedSteps;
+    for (const Absolute &a : r.absolutes) applyAbsolute(a);
+  }
+  ++counters_.visionApplied;
+  return DelayedVerdict::Applied;
+}
+
+}  // namespace cairn::fusion

@@ -1,0 +1,99 @@
+#pragma once
+// PoseFusionFilter: the indirect feedback Kalman filter of SPEC §8 / App. A. Wheel
+// encoders, gyro and accelerometer drive the dead reckoning (error_models.h); the filter
+// estimates the errors of the pose and of the sensors from the wheels' and the gyro's
+// agreement on the heading, the wheels' and the accelerometer's agreement on the speed,
+// the compass (only while the field strength stays near its start value) and late
+// absolute headings (vision). After each update the estimated errors are fed back into
+// the dead reckoning and reset to zero.
+//
+// Late measurements: every step's input and the state before it are kept for
+// `historySeconds`; a heading taken at time t is applied to the state at t and the steps
+// after it are run again (with every measurement they had). Older than the history: refused.
+// Not thread-safe: one owner.
+#include "fusion/error_models.h"
+#include "fusion/fusion_state.h"
+#include "fusion/pose_fusion_options.h"
+
+#include <cstdint>
+#include <deque>
+#include <vector>
+
+namespace cairn::fusion {
+
+enum class CompassVerdict {
+  Accepted,
+  FieldDisturbed,  ///< |B| left the threshold around its start value
+  Innovation,      ///< further from the estimate than compassGateSigmas allows
+};
+
+enum class DelayedVerdict {
+  Applied,
+  TooOld,    ///< taken before the oldest step the history holds
+  InFuture,  ///< taken after the filter's current time
+};
+
+struct FusionCounters {
+  uint64_t steps = 0;
+  uint64_t compassAccepted = 0, compassDisturbed = 0, compassInnovation = 0;
+  uint64_t visionApplied = 0, visionTooOld = 0, visionInFuture = 0;
+  uint64_t replayedSteps = 0;  ///< steps run again for late measurements
+};
+
+class PoseFusionFilter {
+ public:
+  PoseFusionFilter(PoseFusionOptions options, double x, double y, double theta, double time);
+
+  /// One dead-reckoning step with its increments (u.time is the step's end).
+  void step(const MotionInput &u);
+  /// A compass heading (radians, CCW from world +x like θ) with the magnetometer's
+  /// field strength; the first call sets the reference field.
+  CompassVerdict addCompass(double time, double heading, double fieldStrength);
+  /// An absolute heading taken at `time` (vision); late ones per options().delay.
+  DelayedVerdict addAbsoluteHeading(double time, double heading);
+
+  const State &state() const { return x_; }
+  const Covariance &covariance() const { return P_; }
+  double time() const { return time_; }
+  double x() const { return x_[kX]; }
+  double y() const { return x_[kY]; }
+  double heading() const { return x_[kGyroHeading]; }  ///< unwrapped
+  /// The error state: always zero between calls, the estimate having been fed back.
+  State errorState() const { return State::Zero(); }
+  /// The error estimate the last update fed back.
+  const State &lastCorrection() const { return lastCorrection_; }
+  const FusionCounters &counters() const { return counters_; }
+  const PoseFusionOptions &options() const { return options_; }
+  std::size_t historySize() const { return history_.size(); }
+  /// The reference field strength (µT), or 0 before the first compass reading.
+  double referenceField() const { return referenceField_; }
+
+ private:
+  enum class AbsoluteKind : uint8_t { Compass, Vision };
+  struct Absolute {
+    AbsoluteKind kind;
+    double time, value, lead, gyroRate;
+  };
+  struct Record {
+    MotionInput input;
+    State before;
+    Covariance beforeP;
+    std::vector<Absolute> absolutes;  ///< applied after this step, in order
+  };
+
+  void predictAndAgree(const MotionInput &u);
+  void applyAbsolute(const Absolute &a);
+  void update(double innovation, const RowJacobian &H, double variance);
+  void trimHistory();
+
+  PoseFusionOptions options_;
+  State x_;
+  Covariance P_;
+  double time_ = 0.0;
+  State lastCorrection_ = State::Zero();
+  double referenceField_ = 0.0;
+  std::deque<Record> history_;
+  FusionCounters counters_;
+};
+
+}  // namespace cairn::fusion

@@ -1,0 +1,51 @@
+#pragma once
+// Settings of the pose-fusion filter (SPEC §8): one struct, defaults in class. The
+// defaults are the built-in simulator's sensor models (core/sim/sensors.h); a robot with
+// other sensors sets its own. Units: metres, radians, seconds.
+#include <cmath>
+
+namespace cairn::fusion {
+
+/// When a late absolute heading (vision) is applied.
+enum class DelayHandling {
+  AtMeasurementTime,  ///< at the time it was taken: back in the history, then re-propagated
+  OnArrival,          ///< as if it were current (the delay ignored), for comparison
+};
+
+struct PoseFusionOptions {
+  double wheelBase = 0.35;  ///< nominal wheel distance b, metres
+
+  // Uncertainty at the start (standard deviations).
+  double positionSigma = 0.0;                       ///< metres
+  double headingSigma = 0.1 * M_PI / 180.0;         ///< radians
+  double wheelScaleSigma = 0.003;                   ///< k_L, k_R
+  double wheelBaseSigma = 0.01;                     ///< k_b
+  double gyroScaleSigma = 0.01;                     ///< k_g
+  double gyroBiasSigma = 0.003;                     ///< b_g, rad/s
+  double accelVelocitySigma = 0.01;                 ///< v_a, m/s (the robot starts at rest)
+  double accelScaleSigma = 0.02;                    ///< k_a
+  double accelBiasSigma = 0.05;                     ///< b_a, m/s²
+  double compassBiasSigma = 2.0 * M_PI / 180.0;     ///< b_c, radians
+
+  // Process noise.
+  double slipSigma = 0.001;             ///< wheel travel noise, metres per √metre
+  double gyroSigma = 0.002;             ///< gyro reading noise, rad/s
+  double gyroBiasRandomWalk = 0.0005;   ///< rad/s per √s
+  double accelSigma = 0.02;             ///< accelerometer reading noise, m/s²
+  double scaleRandomWalk = 1e-6;        ///< scale factors' drift per √s (keeps them adaptable)
+
+  // Measurements.
+  bool useWheelHeading = true;              ///< wheels and gyro must agree on the heading
+  bool useAccelerometer = true;             ///< wheels and accelerometer must agree on the speed
+  double headingAgreementSigma = 1e-5;      ///< radians; the agreement is exact, this keeps S > 0
+  double compassSigma = 0.5 * M_PI / 180.0; ///< radians
+  double fieldThresholdPercent = 20.0;      ///< firmware field_threshold: |B| within this % of its start value
+  double compassGateSigmas = 4.0;           ///< innovation gate for the compass; 0 = none
+  double visionSigma = 0.3 * M_PI / 180.0;  ///< absolute (vision) heading, radians
+
+  // Late measurements.
+  DelayHandling delay = DelayHandling::AtMeasurementTime;
+  double historySeconds = 1.0;  ///< how far back a late measurement may be; older ones are refused
+};
+
+}  // namespace cairn::fusion

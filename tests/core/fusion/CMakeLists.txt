@@ -1,0 +1,4 @@
+# Tests of the pose-fusion filter (core/fusion): the App. A models against numeric
+# Jacobians, and the filter's gate, feedback and late-measurement history.
+cairn_add_test(test_fusion_models SOURCES test_fusion_models.cpp LIBS cairn_fusion)
+cairn_add_test(test_pose_fusion_filter SOURCES test_pose_fusion_filter.cpp LIBS cairn_fusion)

@@ -1,0 +1,208 @@
+// PoseFusionFilter: the compass gate, the feedback of the estimated errors, the sensor
+// errors found from the sensors' agreement, and the history that applies late headings
+// at their own time.
+#include "fusion/pose_fusion_filter.h"
+
+#include <QtTest>
+
+#include <cmath>
+
+using namespace cairn::fusion;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kDt = 0.02;
+
+/// A noise-free robot with known sensor errors driving a fixed pattern of arcs.
+struct Truth {
+  double x = 0, y = 0, theta = 0, t = 0;
+  double leftError = 0.004, rightError = -0.003, gyroBias = 0.003, gyroScale = 0.01;
+  MotionInput next(int k) {
+    const double v = 0.3, w = 0.4 * std::sin(0.05 * k);
+    const double dl = (v - 0.5 * w * 0.35) * kDt, dr = (v + 0.5 * w * 0.35) * kDt;
+    x += 0.5 * (dl + dr) * std::cos(theta + 0.5 * w * kDt);
+    y += 0.5 * (dl + dr) * std::sin(theta + 0.5 * w * kDt);
+    theta += w * kDt;
+    t += kDt;
+    MotionInput u;
+    u.time = t;
+    u.dt = kDt;
+    u.leftTravel = dl / (1 + leftError);
+    u.rightTravel = dr / (1 + rightError);
+    u.gyroRate = (1 + gyroScale) * w + gyroBias;
+    u.accel = 0.0;
+    return u;
+  }
+};
+
+double maxDifference(const State &a, const State &b) { return (a - b).cwiseAbs().maxCoeff(); }
+
+}  // namespace
+
+class TestPoseFusionFilter : public QObject {
+  Q_OBJECT
+ private slots:
+  void compassAcceptedOnlyWhileTheFieldStaysNearItsStart() {
+    PoseFusionOptions o;
+    o.fieldThresholdPercent = 5.0;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    QCOMPARE(f.addCompass(0, 0.0, 47.0), CompassVerdict::Accepted);
+    QCOMPARE(f.referenceField(), 47.0);
+    const State before = f.state();
+    QCOMPARE(f.addCompass(0, 5 * kDeg, 47.0 * 1.06), CompassVerdict::FieldDisturbed);
+    QCOMPARE(f.addCompass(0, 5 * kDeg, 47.0 * 0.94), CompassVerdict::FieldDisturbed);
+    QCOMPARE(maxDifference(f.state(), before), 0.0);  // a refused reading changes nothing
+    QCOMPARE(f.addCompass(0, 0.2 * kDeg, 47.0 * 1.04), CompassVerdict::Accepted);
+    QVERIFY(f.state()[kGyroHeading] > 0.0);
+    // Within the field threshold but 30° off a heading known to 0.1°: the innovation gate.
+    QCOMPARE(f.addCompass(0, 30 * kDeg, 47.0), CompassVerdict::Innovation);
+    QCOMPARE(f.counters().compassAccepted, uint64_t(2));
+    QCOMPARE(f.counters().compassDisturbed, uint64_t(2));
+    QCOMPARE(f.counters().compassInnovation, uint64_t(1));
+  }
+
+  void estimatedErrorsAreFedBackAndReset() {
+    PoseFusionOptions o;
+    o.useAccelerometer = false;
+    o.useWheelHeading = false;  // the step below is then the dead reckoning alone
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    MotionInput still;
+    still.dt = kDt;
+    still.gyroRate = 0.004;  // a gyro bias seen at standstill
+    for (int k = 0; k < 10; ++k) {
+      still.time = (k + 1) * kDt;
+      f.step(still);
+    }
+    const State before = f.state();
+    f.addCompass(f.time(), 0.5 * kDeg, 47.0);
+    // The correction went into the state; the error state is zero again.
+    QVERIFY(f.lastCorrection().norm() > 0.0);
+    QVERIFY(maxDifference(f.state(), State(before + f.lastCorrection())) < 1e-15);
+    QCOMPARE(f.errorState().norm(), 0.0);
+    // The next step's dead reckoning uses the corrected gyro: a reading equal to the
+    // estimated bias turns nothing.
+    MotionInput u = still;
+    u.time = f.time() + kDt;
+    u.gyroRate = f.state()[kGyroBias];
+    const double heading = f.state()[kGyroHeading];
+    f.step(u);
+    QVERIFY(std::fabs(f.state()[kGyroHeading] - heading) < 1e-9);
+  }
+
+  void gyroBiasFoundAtStandstillFromTheWheels() {
+    // Wheels still, the gyro reads its bias: the heading agreement gives the bias away.
+    PoseFusionOptions o;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    MotionInput still;
+    still.dt = kDt;
+    still.gyroRate = 0.004;
+    for (int k = 0; k < 250; ++k) {
+      still.time = (k + 1) * kDt;
+      f.step(still);
+    }
+    QVERIFY2(std::fabs(f.state()[kGyroBias] - 0.004) < 2e-4, qPrintable(QString::number(f.state()[kGyroBias])));
+    QVERIFY(std::fabs(f.heading()) < 0.1 * kDeg);
+  }
+
+  void wheelDifferenceFoundFromGyroAndCompass() {
+    // Left and right wheel errors of opposite sign curve the wheel heading; with the
+    // compass holding the heading, the filter learns k_R − k_L.
+    PoseFusionOptions o;
+    o.useAccelerometer = false;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    Truth truth;
+    truth.gyroScale = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      f.step(truth.next(k));
+      if (k % 5 == 0) f.addCompass(truth.t, truth.theta, 47.0);
+    }
+    const double est = f.state()[kRightScale] - f.state()[kLeftScale];
+    const double real = truth.rightError - truth.leftError;
+    QVERIFY2(std::fabs(est - real) < 1e-3, qPrintable(QStringLiteral("k_R − k_L %1, truth %2").arg(est).arg(real)));
+    QVERIFY2(std::fabs(f.state()[kGyroBias] - truth.gyroBias) < 3e-4, qPrintable(QString::number(f.state()[kGyroBias])));
+    QVERIFY(std::hypot(f.x() - truth.x, f.y() - truth.y) < 0.05);
+  }
+
+  void lateHeadingAtItsTimeEqualsTheSameHeadingOnTime() {
+    PoseFusionOptions o;
+    o.useAccelerometer = false;
+    PoseFusionFilter onTime(o, 0, 0, 0, 0), late(o, 0, 0, 0, 0);
+    Truth truth;
+    const int taken = 200, delivered = 215;  // 0.3 s late
+    double takenTime = 0, takenHeading = 0;
+    for (int k = 0; k < 260; ++k) {
+      const MotionInput u = truth.next(k);
+      onTime.step(u);
+      late.step(u);
+      if (k % 5 == 0) {  // compass readings inside the replayed stretch too
+        onTime.addCompass(u.time, truth.theta + 0.2 * kDeg, 47.0);
+        late.addCompass(u.time, truth.theta + 0.2 * kDeg, 47.0);
+      }
+      if (k == taken) {
+        takenTime = u.time;
+        takenHeading = truth.theta - 0.4 * kDeg;
+        QCOMPARE(onTime.addAbsoluteHeading(takenTime, takenHeading), DelayedVerdict::Applied);
+      }
+      if (k == delivered) QCOMPARE(late.addAbsoluteHeading(takenTime, takenHeading), DelayedVerdict::Applied);
+      if (k > taken && k < delivered) QVERIFY(maxDifference(onTime.state(), late.state()) > 0.0);
+    }
+    QVERIFY2(maxDifference(onTime.state(), late.state()) < 1e-9, qPrintable(QString::number(maxDifference(onTime.state(), late.state()))));
+    QVERIFY((onTime.covariance() - late.covariance()).cwiseAbs().maxCoeff() < 1e-12);
+    QCOMPARE(late.counters().replayedSteps, uint64_t(delivered - taken + 1));
+    QCOMPARE(late.counters().steps, onTime.counters().steps);
+  }
+
+  void lateHeadingOnArrivalIsWorseThanAtItsTime() {
+    // Turning at 0.4 rad/s, a heading 0.3 s late is 7° stale: applied as current it pulls
+    // the estimate off, applied at its time it does not.
+    PoseFusionOptions o;
+    o.useAccelerometer = false;
+    o.useWheelHeading = false;
+    PoseFusionOptions arrival = o;
+    arrival.delay = DelayHandling::OnArrival;
+    PoseFusionFilter atTime(o, 0, 0, 0, 0), onArrival(arrival, 0, 0, 0, 0);
+    Truth truth;
+    std::vector<std::pair<double, double>> taken;  // (time, heading)
+    double errAtTime = 0, errOnArrival = 0;
+    for (int k = 0; k < 1500; ++k) {
+      const MotionInput u = [&] {
+        MotionInput m = truth.next(k);
+        return m;
+      }();
+      atTime.step(u);
+      onArrival.step(u);
+      if (k % 10 == 0) taken.emplace_back(u.time, truth.theta);
+      while (!taken.empty() && taken.front().first <= u.time - 0.3 + 1e-9) {
+        atTime.addAbsoluteHeading(taken.front().first, taken.front().second);
+        onArrival.addAbsoluteHeading(taken.front().first, taken.front().second);
+        taken.erase(taken.begin());
+      }
+      if (k > 500) {
+        errAtTime += std::pow(atTime.heading() - truth.theta, 2);
+        errOnArrival += std::pow(onArrival.heading() - truth.theta, 2);
+      }
+    }
+    QVERIFY2(errAtTime < 0.1 * errOnArrival, qPrintable(QStringLiteral("%1 vs %2").arg(errAtTime).arg(errOnArrival)));
+    QCOMPARE(onArrival.counters().replayedSteps, uint64_t(0));
+  }
+
+  void headingOlderThanTheHistoryIsRefused() {
+    PoseFusionOptions o;
+    o.historySeconds = 0.2;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    Truth truth;
+    for (int k = 0; k < 100; ++k) f.step(truth.next(k));
+    QVERIFY(f.historySize() <= std::size_t(0.2 / kDt) + 2);
+    const State before = f.state();
+    QCOMPARE(f.addAbsoluteHeading(f.time() - 0.5, 0.0), DelayedVerdict::TooOld);
+    QCOMPARE(f.addAbsoluteHeading(f.time() + 0.5, 0.0), DelayedVerdict::InFuture);
+    QCOMPARE(maxDifference(f.state(), before), 0.0);
+    QCOMPARE(f.counters().visionTooOld, uint64_t(1));
+    QCOMPARE(f.counters().visionInFuture, uint64_t(1));
+    QCOMPARE(f.addAbsoluteHeading(f.time() - 0.1, truth.theta), DelayedVerdict::Applied);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestPoseFusionFilter)
+#include "test_pose_fusion_filter.moc"
