@@ -46,10 +46,14 @@ void PoseFusionFilter::predictAndAgree(const MotionInput &input) {
   n.leftTravel = o.slipSigma * std::sqrt(std::fabs(u.leftTravel));
   n.rightTravel = o.slipSigma * std::sqrt(std::fabs(u.rightTravel));
   n.gyroRate = o.gyroSigma;
-  n.accel = o.accelSigma;
+  const double speed = u.dt > 0.0 ? 0.5 * std::fabs(u.leftTravel + u.rightTravel) / u.dt : 0.0;
+  n.accel = std::sqrt(o.accelSigma * o.accelSigma + o.accelVibration * o.accelVibration * speed);
   n.gyroBiasStep = o.gyroBiasRandomWalk * std::sqrt(u.dt);
   n.scaleStep = o.scaleRandomWalk * std::sqrt(u.dt);
-  const Jacobian F = propagateJacobian(x_, u, o.wheelBase);
+  MotionInput linearisation = u;
+  linearisation.gyroRate = regressor_.gyroRate;
+  linearisation.accel = regressor_.accel;
+  const Jacobian F = propagateJacobian(x_, linearisation, o.wheelBase);
   const Covariance Q = processCovariance(x_, u, o.wheelBase, n);
   x_ = propagate(x_, u, o.wheelBase);
   P_ = F * P_ * F.transpose() + Q;
@@ -63,9 +67,12 @@ void PoseFusionFilter::predictAndAgree(const MotionInput &input) {
     const double slip = o.slipSigma * o.slipSigma * (std::fabs(u.leftTravel) + std::fabs(u.rightTravel)) / (4.0 * u.dt * u.dt);
     const double a = (u.accel - x_[kAccelBias]) / (1.0 + x_[kAccelScale]);
     const double hold = 0.5 * a * u.dt;
-    const double noise = 0.5 * o.accelSigma * u.dt;
-    update(-speedAgreement(x_, u), speedAgreementJacobian(x_, u), slip + hold * hold + noise * noise);
+    const double noise = 0.5 * n.accel * u.dt;
+    update(-speedAgreement(x_, u), speedAgreementJacobian(x_, linearisation), slip + hold * hold + noise * noise);
   }
+  constexpr double kSmoothing = 0.2;  // about five steps
+  regressor_.gyroRate += kSmoothing * (u.gyroRate - regressor_.gyroRate);
+  regressor_.accel += kSmoothing * (u.accel - regressor_.accel);
 }
 
 void PoseFusionFilter::applyAbsolute(const Absolute &a) {
@@ -78,7 +85,7 @@ void PoseFusionFilter::applyAbsolute(const Absolute &a) {
 }
 
 void PoseFusionFilter::step(const MotionInput &u) {
-  history_.push_back(Record{u, x_, P_, {}});
+  history_.push_back(Record{u, x_, P_, regressor_, {}});
   predictAndAgree(u);
   trimHistory();
 }
@@ -146,10 +153,12 @@ DelayedVerdict PoseFusionFilter::addAbsoluteHeading(double time, double heading)
   // Back to the state before step k, then every step again with what it had.
   x_ = at.before;
   P_ = at.beforeP;
+  regressor_ = at.regressor;
   for (std::size_t i = k; i < history_.size(); ++i) {
     Record &r = history_[i];
     r.before = x_;
     r.beforeP = P_;
+    r.regressor = regressor_;
     predictAndAgree(r.input);
     --counters_.steps;  // a replay is not a new step
     ++counters_.replayedSteps;

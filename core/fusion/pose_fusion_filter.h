@@ -74,10 +74,17 @@ class PoseFusionFilter {
     AbsoluteKind kind;
     double time, value, lead, gyroRate;
   };
+  /// The rates the scale factors' Jacobians are taken at: the past readings, smoothed.
+  /// The step's own reading would correlate its noise with the innovation and pull k_g
+  /// and k_a away from the truth (errors in variables).
+  struct Regressor {
+    double gyroRate = 0.0, accel = 0.0;
+  };
   struct Record {
     MotionInput input;
     State before;
     Covariance beforeP;
+    Regressor regressor;
     std::vector<Absolute> absolutes;  ///< applied after this step, in order
   };
 
@@ -92,6 +99,7 @@ class PoseFusionFilter {
   double time_ = 0.0;
   State lastCorrection_ = State::Zero();
   double referenceField_ = 0.0;
+  Regressor regressor_;
   std::deque<Record> history_;
   FusionCounters counters_;
 };

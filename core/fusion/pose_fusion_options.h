@@ -31,7 +31,12 @@ struct PoseFusionOptions {
   double slipSigma = 0.001;             ///< wheel travel noise, metres per √metre
   double gyroSigma = 0.002;             ///< gyro reading noise, rad/s
   double gyroBiasRandomWalk = 0.0005;   ///< rad/s per √s
-  double accelSigma = 0.02;             ///< accelerometer reading noise, m/s²
+  double accelSigma = 0.02;             ///< accelerometer reading noise at rest, m/s²
+  /// Reading noise that grows with speed (vibration, the wheels' slip jitter), m/s² per
+  /// √(m/s): variance accelSigma² + accelVibration² |v|. The built-in simulator's
+  /// accelerometer differentiates the slipping body speed of each 10 ms physics step:
+  /// slipSigma / 0.01^1.5 = 1.0.
+  double accelVibration = 1.0;
   double scaleRandomWalk = 1e-6;        ///< scale factors' drift per √s (keeps them adaptable)
 
   // Measurements.
