@@ -43,10 +43,11 @@ void PoseFusionFilter::predictAndAgree(const MotionInput &input) {
   if (!options_.useAccelerometer) u.hasAccel = false;
   const PoseFusionOptions &o = options_;
   ProcessNoise n;
+  // The wheels' mean speed: what makes the body shake and slip.
+  const double speed = u.dt > 0.0 ? 0.5 * (std::fabs(u.leftTravel) + std::fabs(u.rightTravel)) / u.dt : 0.0;
   n.leftTravel = o.slipSigma * std::sqrt(std::fabs(u.leftTravel));
   n.rightTravel = o.slipSigma * std::sqrt(std::fabs(u.rightTravel));
-  n.gyroRate = o.gyroSigma;
-  const double speed = u.dt > 0.0 ? 0.5 * std::fabs(u.leftTravel + u.rightTravel) / u.dt : 0.0;
+  n.gyroRate = std::sqrt(o.gyroSigma * o.gyroSigma + o.gyroVibration * o.gyroVibration * speed);
   n.accel = std::sqrt(o.accelSigma * o.accelSigma + o.accelVibration * o.accelVibration * speed);
   n.gyroBiasStep = o.gyroBiasRandomWalk * std::sqrt(u.dt);
   n.scaleStep = o.scaleRandomWalk * std::sqrt(u.dt);

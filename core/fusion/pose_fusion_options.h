@@ -29,11 +29,16 @@ struct PoseFusionOptions {
 
   // Process noise.
   double slipSigma = 0.001;             ///< wheel travel noise, metres per √metre
-  double gyroSigma = 0.002;             ///< gyro reading noise, rad/s
+  double gyroSigma = 0.002;             ///< gyro reading noise at rest, rad/s
+  /// Rate noise that grows with the wheels' speed (the body's vibration and slip jitter that
+  /// a sampled rate sensor reads), rad/s per √(m/s): variance gyroSigma² + gyroVibration² s,
+  /// s the mean wheel speed (|u_L| + |u_R|)/(2 dt). The built-in simulator's gyro samples the
+  /// heading rate of one 10 ms physics step, slip jitter included: slipSigma / (b √0.01).
+  double gyroVibration = 0.001 / (0.35 * 0.1);
   double gyroBiasRandomWalk = 0.0005;   ///< rad/s per √s
   double accelSigma = 0.02;             ///< accelerometer reading noise at rest, m/s²
   /// Reading noise that grows with speed (vibration, the wheels' slip jitter), m/s² per
-  /// √(m/s): variance accelSigma² + accelVibration² |v|. The built-in simulator's
+  /// √(m/s): variance accelSigma² + accelVibration² s (s as above). The built-in simulator's
   /// accelerometer differentiates the slipping body speed of each 10 ms physics step:
   /// slipSigma / 0.01^1.5 = 1.0.
   double accelVibration = 1.0;
@@ -45,7 +50,9 @@ struct PoseFusionOptions {
   double headingAgreementSigma = 1e-5;      ///< radians; the agreement is exact, this keeps S > 0
   double compassSigma = 0.5 * M_PI / 180.0; ///< radians
   double fieldThresholdPercent = 20.0;      ///< firmware field_threshold: |B| within this % of its start value
-  double compassGateSigmas = 4.0;           ///< innovation gate for the compass; 0 = none
+  /// Innovation gate for the compass (0 = none): 3σ refuses 0.3 % of good readings and
+  /// some of the deflected ones near iron that the field threshold lets through.
+  double compassGateSigmas = 3.0;
   double visionSigma = 0.3 * M_PI / 180.0;  ///< absolute (vision) heading, radians
 
   // Late measurements.

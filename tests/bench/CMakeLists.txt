@@ -14,6 +14,10 @@ target_link_libraries(bench_planner PRIVATE cairn_maps benchmark::benchmark)
 # The online occupancy grid (issue 15): per laser scan, ring and re-inserted scan; target ≤ 1 ms per scan.
 add_executable(bench_online_grid bench_online_grid.cpp)
 target_link_libraries(bench_online_grid PRIVATE cairn_maps benchmark::benchmark)
+# Pose fusion (issue 16): the thesis's straight run and gyro + stereo run over 20 seeds,
+# NEES, then the filter's cost per step and per late heading.
+add_executable(bench_pose_fusion bench_pose_fusion.cpp)
+target_link_libraries(bench_pose_fusion PRIVATE cairn_fusion cairn_sim cairn_slam benchmark::benchmark)
 # The grid editor's repaint on a 2000 × 2000-cell grid over a 4000 × 4000 px plan (issue 7),
 # offscreen; target under 16 ms per frame.
 if(CAIRN_GUI)
