@@ -85,10 +85,17 @@ void PoseFusionFilter::applyAbsolute(const Absolute &a) {
   }
 }
 
-void PoseFusionFilter::step(const MotionInput &u) {
+bool PoseFusionFilter::step(const MotionInput &u) {
+  const bool finite = std::isfinite(u.time) && std::isfinite(u.dt) && std::isfinite(u.leftTravel) && std::isfinite(u.rightTravel) &&
+                      std::isfinite(u.gyroRate) && (!u.hasAccel || std::isfinite(u.accel));
+  if (!finite || !(u.dt > 0.0)) {
+    ++counters_.invalidInputs;
+    return false;
+  }
   history_.push_back(Record{u, x_, P_, regressor_, {}});
   predictAndAgree(u);
   trimHistory();
+  return true;
 }
 
 void PoseFusionFilter::trimHistory() {
@@ -96,6 +103,10 @@ void PoseFusionFilter::trimHistory() {
 }
 
 CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double fieldStrength) {
+  if (!std::isfinite(time) || !std::isfinite(heading) || !std::isfinite(fieldStrength) || !(fieldStrength > 0.0)) {
+    ++counters_.invalidInputs;
+    return CompassVerdict::Invalid;
+  }
   if (referenceField_ <= 0.0) referenceField_ = fieldStrength;
   // Near iron or motors the field strength changes and the heading is not to be trusted.
   if (std::fabs(fieldStrength - referenceField_) > options_.fieldThresholdPercent * 0.01 * referenceField_) {
@@ -119,6 +130,10 @@ CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double 
 }
 
 DelayedVerdict PoseFusionFilter::addAbsoluteHeading(double time, double heading) {
+  if (!std::isfinite(time) || !std::isfinite(heading)) {
+    ++counters_.invalidInputs;
+    return DelayedVerdict::Invalid;
+  }
   const double halfStep = history_.empty() ? 1e-9 : 0.5 * history_.back().input.dt + 1e-9;
   if (time > time_ + halfStep) {
     ++counters_.visionInFuture;

@@ -25,16 +25,19 @@ enum class CompassVerdict {
   Accepted,
   FieldDisturbed,  ///< |B| left the threshold around its start value
   Innovation,      ///< further from the estimate than compassGateSigmas allows
+  Invalid,         ///< a non-finite heading or field strength
 };
 
 enum class DelayedVerdict {
   Applied,
   TooOld,    ///< taken before the oldest step the history holds
   InFuture,  ///< taken after the filter's current time
+  Invalid,   ///< a non-finite time or heading
 };
 
 struct FusionCounters {
   uint64_t steps = 0;
+  uint64_t invalidInputs = 0;  ///< steps and readings refused for non-finite numbers or dt ≤ 0
   uint64_t compassAccepted = 0, compassDisturbed = 0, compassInnovation = 0;
   uint64_t visionApplied = 0, visionTooOld = 0, visionInFuture = 0;
   uint64_t replayedSteps = 0;  ///< steps run again for late measurements
@@ -44,8 +47,9 @@ class PoseFusionFilter {
  public:
   PoseFusionFilter(PoseFusionOptions options, double x, double y, double theta, double time);
 
-  /// One dead-reckoning step with its increments (u.time is the step's end).
-  void step(const MotionInput &u);
+  /// One dead-reckoning step with its increments (u.time is the step's end). False (and
+  /// nothing changed) for a non-finite number or dt ≤ 0.
+  bool step(const MotionInput &u);
   /// A compass heading (radians, CCW from world +x like θ) with the magnetometer's
   /// field strength; the first call sets the reference field.
   CompassVerdict addCompass(double time, double heading, double fieldStrength);

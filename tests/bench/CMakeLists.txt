@@ -18,6 +18,7 @@ target_link_libraries(bench_online_grid PRIVATE cairn_maps benchmark::benchmark)
 # NEES, then the filter's cost per step and per late heading.
 add_executable(bench_pose_fusion bench_pose_fusion.cpp)
 target_link_libraries(bench_pose_fusion PRIVATE cairn_fusion cairn_sim cairn_slam benchmark::benchmark)
+target_include_directories(bench_pose_fusion PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 # The grid editor's repaint on a 2000 × 2000-cell grid over a 4000 × 4000 px plan (issue 7),
 # offscreen; target under 16 ms per frame.
 if(CAIRN_GUI)

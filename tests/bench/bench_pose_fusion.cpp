@@ -8,13 +8,15 @@
 //      and how often the estimated scale factors and gyro bias end within 2σ of the truth.
 // The filter's settings come from the simulator's noise models (SimModel below), never from
 // a seed's outcome. Seeds 1–10 were the development seeds; the figures printed are seeds
-// 11–30 (--tuning-seeds prints 1–10 instead; --no-figures runs only the timings).
+// 11–30 (--tuning-seeds prints 1–10 instead; --no-figures runs only the timings,
+// --figures-only only the figures).
 // Diagnostics: --no-zones (no magnetic interference), --no-slip-events, --per-seed (the
 // straight run's end state per seed).
 #include "common/angle.h"
 #include "fusion/pose_fusion_filter.h"
 #include "sim/simulator.h"
 #include "slam/chi_square.h"
+#include "core/fusion/sim_fusion_feed.h"
 
 #include <Eigen/Cholesky>
 #include <benchmark/benchmark.h>
@@ -180,9 +182,8 @@ RunResult run(const SimModel &m, uint64_t seed, sim::World world, sim::Pose2D st
   sim::Robot &robot = simulator.addRobot(robotOptions(m, out.truth, seed, start, vision, compass));
   std::vector<fusion::PoseFusionFilter> filters;
   for (const auto &o : variants) filters.emplace_back(o, start.x, start.y, start.theta, 0.0);
-  const double metresPerTick = M_PI * m.body.wheelDiameter / (m.body.gearRatio * m.body.pulsesPerRev);
-  int64_t lastL = 0, lastR = 0;
-  double lastTime = 0, gx = start.x, gy = start.y, gth = start.theta;
+  fusion::testing::SimFusionFeed feed(m.body);
+  double gx = start.x, gy = start.y, gth = start.theta;
   double trueTheta = start.theta, lastTrue = start.theta, wheelTheta = start.theta, lastWheel = start.theta;
   std::size_t phase = 0;
   double phaseEnd = script.empty() ? 0 : script[0].seconds;
@@ -198,44 +199,22 @@ RunResult run(const SimModel &m, uint64_t seed, sim::World world, sim::Pose2D st
     simulator.step();
     trueTheta += normaliseAngle(robot.pose().theta - lastTrue);
     lastTrue = robot.pose().theta;
-    const sim::OdometryReading *odo = nullptr;
-    const sim::GyroReading *gyro = nullptr;
-    const sim::AccelReading *acc = nullptr;
-    const sim::CompassReading *comp = nullptr;
-    std::vector<sim::VisionHeadingReading> seen;
-    const std::vector<sim::SensorReading> readings = robot.takeReadings();
-    for (const auto &r : readings) {
-      if (auto *p = std::get_if<sim::OdometryReading>(&r)) odo = p;
-      if (auto *p = std::get_if<sim::GyroReading>(&r)) gyro = p;
-      if (auto *p = std::get_if<sim::AccelReading>(&r)) acc = p;
-      if (auto *p = std::get_if<sim::CompassReading>(&r)) comp = p;
-      if (auto *p = std::get_if<sim::VisionHeadingReading>(&r)) seen.push_back(*p);
-    }
-    if (odo && gyro && acc) {
-      fusion::MotionInput u;
-      u.time = gyro->time;
-      u.dt = gyro->time - lastTime;
-      u.leftTravel = double(odo->leftTicks - lastL) * metresPerTick;
-      u.rightTravel = double(odo->rightTicks - lastR) * metresPerTick;
-      u.gyroRate = gyro->wz;
-      u.accel = acc->ax;
-      lastL = odo->leftTicks;
-      lastR = odo->rightTicks;
-      lastTime = gyro->time;
+    const fusion::testing::FeedStep in = feed.take(robot.takeReadings());
+    if (in.motion) {
+      const fusion::MotionInput &u = *in.motion;
+      const sim::OdometryReading &odo = *in.odometry;
       const double ds = 0.5 * (u.leftTravel + u.rightTravel);
       gx += ds * std::cos(gth + 0.5 * u.gyroRate * u.dt);
       gy += ds * std::sin(gth + 0.5 * u.gyroRate * u.dt);
       gth += u.gyroRate * u.dt;
-      wheelTheta += normaliseAngle(odo->theta - lastWheel);
-      lastWheel = odo->theta;
+      wheelTheta += normaliseAngle(odo.theta - lastWheel);
+      lastWheel = odo.theta;
       for (auto &f : filters) f.step(u);
-      if (comp) {
-        const double heading = normaliseAngle((90.0 - comp->headingDeg) * kDeg);
-        for (auto &f : filters) f.addCompass(comp->time, heading, comp->fieldStrength);
-      }
-      for (const auto &v : seen)
+      if (in.compass)
+        for (auto &f : filters) f.addCompass(in.compass->time, in.compass->heading, in.compass->fieldStrength);
+      for (const auto &v : in.vision)
         for (auto &f : filters) f.addAbsoluteHeading(v.time, v.theta);
-      Sample s{u.time, robot.pose().x, robot.pose().y, trueTheta, odo->x, odo->y, wheelTheta, gx, gy, gth, {}, {}};
+      Sample s{u.time, robot.pose().x, robot.pose().y, trueTheta, odo.x, odo.y, wheelTheta, gx, gy, gth, {}, {}};
       for (auto &f : filters) {
         s.est.push_back(f.state());
         s.cov.push_back(f.covariance());
@@ -533,12 +512,14 @@ BENCHMARK(BM_TenStepsAndALateHeading);
 }  // namespace
 
 int main(int argc, char **argv) {
-  bool figuresOn = true;
+  bool figuresOn = true, timingsOn = true;
   uint64_t first = 11, last = 30;
   std::vector<char *> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-figures"))
       figuresOn = false;
+    else if (!std::strcmp(argv[i], "--figures-only"))
+      timingsOn = false;
     else if (!std::strcmp(argv[i], "--tuning-seeds"))
       first = 1, last = 10;
     else if (!std::strcmp(argv[i], "--no-slip-events"))
@@ -551,6 +532,7 @@ int main(int argc, char **argv) {
       rest.push_back(argv[i]);
   }
   if (figuresOn) figures(first, last);
+  if (!timingsOn) return 0;
   int n = int(rest.size());
   benchmark::Initialize(&n, rest.data());
   benchmark::RunSpecifiedBenchmarks();

@@ -6,6 +6,7 @@
 #include <QtTest>
 
 #include <cmath>
+#include <limits>
 
 using namespace cairn::fusion;
 
@@ -185,6 +186,28 @@ class TestPoseFusionFilter : public QObject {
     }
     QVERIFY2(errAtTime < 0.1 * errOnArrival, qPrintable(QStringLiteral("%1 vs %2").arg(errAtTime).arg(errOnArrival)));
     QCOMPARE(onArrival.counters().replayedSteps, uint64_t(0));
+  }
+
+  void nonFiniteInputIsRefusedAndChangesNothing() {
+    PoseFusionFilter f(PoseFusionOptions{}, 0, 0, 0, 0);
+    Truth truth;
+    for (int k = 0; k < 20; ++k) QVERIFY(f.step(truth.next(k)));
+    const State before = f.state();
+    const Covariance beforeP = f.covariance();
+    MotionInput bad = truth.next(20);
+    bad.gyroRate = std::nan("");
+    QVERIFY(!f.step(bad));
+    bad = truth.next(21);
+    bad.dt = 0.0;
+    QVERIFY(!f.step(bad));
+    QCOMPARE(f.addCompass(f.time(), std::numeric_limits<double>::infinity(), 47.0), CompassVerdict::Invalid);
+    QCOMPARE(f.addCompass(f.time(), 0.0, std::nan("")), CompassVerdict::Invalid);
+    QCOMPARE(f.addAbsoluteHeading(std::nan(""), 0.0), DelayedVerdict::Invalid);
+    QCOMPARE(f.counters().invalidInputs, uint64_t(5));
+    QCOMPARE(f.referenceField(), 0.0);  // a bad reading sets no reference
+    QCOMPARE(maxDifference(f.state(), before), 0.0);
+    QCOMPARE((f.covariance() - beforeP).cwiseAbs().maxCoeff(), 0.0);
+    QVERIFY(f.state().allFinite());
   }
 
   void headingOlderThanTheHistoryIsRefused() {
