@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cairn::fusion {
 
@@ -95,6 +96,7 @@ bool PoseFusionFilter::step(const MotionInput &u) {
   history_.push_back(Record{u, x_, P_, regressor_, {}});
   predictAndAgree(u);
   trimHistory();
+  confirmCompass();
   return true;
 }
 
@@ -108,25 +110,97 @@ CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double 
     return CompassVerdict::Invalid;
   }
   if (referenceField_ <= 0.0) referenceField_ = fieldStrength;
+  const double hold = options_.compassConfirmSeconds;
   // Near iron or motors the field strength changes and the heading is not to be trusted.
   if (std::fabs(fieldStrength - referenceField_) > options_.fieldThresholdPercent * 0.01 * referenceField_) {
     ++counters_.compassDisturbed;
+    lastDisturbed_ = time;
+    // Held readings taken shortly before: already near the disturbance.
+    while (!heldCompass_.empty() && heldCompass_.back().time >= time - hold) {
+      heldCompass_.pop_back();
+      ++counters_.compassNearDisturbance;
+    }
     return CompassVerdict::FieldDisturbed;
   }
-  const double innovation = normaliseAngle(heading - compassHeading(x_));
-  if (options_.compassGateSigmas > 0.0) {
-    const RowJacobian H = compassHeadingJacobian();
-    const double S = (H * P_ * H.transpose())(0, 0) + options_.compassSigma * options_.compassSigma;
-    if (innovation * innovation > options_.compassGateSigmas * options_.compassGateSigmas * S) {
-      ++counters_.compassInnovation;
-      return CompassVerdict::Innovation;
+  if (hold > 0.0) {
+    if (time - lastDisturbed_ < hold) {
+      ++counters_.compassNearDisturbance;
+      return CompassVerdict::NearDisturbance;
     }
+    heldCompass_.push_back(Absolute{AbsoluteKind::Compass, time, heading, 0.0, 0.0});
+    confirmCompass();
+    return CompassVerdict::Held;
+  }
+  if (!passesCompassGate(heading)) {
+    ++counters_.compassInnovation;
+    return CompassVerdict::Innovation;
   }
   const Absolute a{AbsoluteKind::Compass, time, heading, 0.0, 0.0};
   applyAbsolute(a);
   if (!history_.empty()) history_.back().absolutes.push_back(a);
   ++counters_.compassAccepted;
   return CompassVerdict::Accepted;
+}
+
+bool PoseFusionFilter::passesCompassGate(double heading) const {
+  if (options_.compassGateSigmas <= 0.0) return true;
+  const double innovation = normaliseAngle(heading - compassHeading(x_));
+  const RowJacobian H = compassHeadingJacobian();
+  const double S = (H * P_ * H.transpose())(0, 0) + options_.compassSigma * options_.compassSigma;
+  return innovation * innovation <= options_.compassGateSigmas * options_.compassGateSigmas * S;
+}
+
+bool PoseFusionFilter::insertAt(Absolute a, bool compassGate) {
+  // The step whose end lies nearest the measurement.
+  std::size_t k = 0;
+  double best = std::fabs(history_[0].input.time - a.time);
+  for (std::size_t i = 1; i < history_.size(); ++i) {
+    const double d = std::fabs(history_[i].input.time - a.time);
+    if (d < best) {
+      best = d;
+      k = i;
+    }
+  }
+  Record &at = history_[k];
+  a.lead = a.kind == AbsoluteKind::Vision ? a.time - at.input.time : 0.0;
+  a.gyroRate = at.input.gyroRate;
+  // Back to the state before step k, then every step again with what it had.
+  x_ = at.before;
+  P_ = at.beforeP;
+  regressor_ = at.regressor;
+  bool applied = false;
+  for (std::size_t i = k; i < history_.size(); ++i) {
+    Record &r = history_[i];
+    r.before = x_;
+    r.beforeP = P_;
+    r.regressor = regressor_;
+    predictAndAgree(r.input);
+    --counters_.steps;  // a replay is not a new step
+    ++counters_.replayedSteps;
+    for (const Absolute &old : r.absolutes) applyAbsolute(old);
+    if (i == k && (!compassGate || passesCompassGate(a.value))) {
+      applyAbsolute(a);
+      r.absolutes.push_back(a);
+      applied = true;
+    }
+  }
+  return applied;
+}
+
+void PoseFusionFilter::confirmCompass() {
+  const double hold = options_.compassConfirmSeconds;
+  while (!heldCompass_.empty() && heldCompass_.front().time <= time_ - hold + 1e-9) {
+    const Absolute a = heldCompass_.front();
+    heldCompass_.pop_front();
+    if (history_.empty() || a.time < history_.front().input.time - history_.front().input.dt - 1e-9) {
+      ++counters_.compassTooOld;
+      continue;
+    }
+    if (insertAt(a, true))
+      ++counters_.compassAccepted;
+    else
+      ++counters_.compassInnovation;
+  }
 }
 
 DelayedVerdict PoseFusionFilter::addAbsoluteHeading(double time, double heading) {
@@ -155,31 +229,7 @@ DelayedVerdict PoseFusionFilter::addAbsoluteHeading(double time, double heading)
     ++counters_.visionTooOld;
     return DelayedVerdict::TooOld;
   }
-  std::size_t k = 0;
-  double best = std::fabs(history_[0].input.time - time);
-  for (std::size_t i = 1; i < history_.size(); ++i) {
-    const double d = std::fabs(history_[i].input.time - time);
-    if (d < best) {
-      best = d;
-      k = i;
-    }
-  }
-  Record &at = history_[k];
-  at.absolutes.push_back(Absolute{AbsoluteKind::Vision, time, heading, time - at.input.time, at.input.gyroRate});
-  // Back to the state before step k, then every step again with what it had.
-  x_ = at.before;
-  P_ = at.beforeP;
-  regressor_ = at.regressor;
-  for (std::size_t i = k; i < history_.size(); ++i) {
-    Record &r = history_[i];
-    r.before = x_;
-    r.beforeP = P_;
-    r.regressor = regressor_;
-    predictAndAgree(r.input);
-    --counters_.steps;  // a replay is not a new step
-    ++counters_.replayedSteps;
-    for (const Absolute &a : r.absolutes) applyAbsolute(a);
-  }
+  insertAt(Absolute{AbsoluteKind::Vision, time, heading, 0.0, 0.0}, false);
   ++counters_.visionApplied;
   return DelayedVerdict::Applied;
 }

@@ -17,6 +17,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <vector>
 
 namespace cairn::fusion {
@@ -26,6 +27,8 @@ enum class CompassVerdict {
   FieldDisturbed,  ///< |B| left the threshold around its start value
   Innovation,      ///< further from the estimate than compassGateSigmas allows
   Invalid,         ///< a non-finite heading or field strength
+  Held,            ///< waiting compassConfirmSeconds for the field to stay calm around it
+  NearDisturbance, ///< within compassConfirmSeconds after a disturbed reading
 };
 
 enum class DelayedVerdict {
@@ -39,6 +42,8 @@ struct FusionCounters {
   uint64_t steps = 0;
   uint64_t invalidInputs = 0;  ///< steps and readings refused for non-finite numbers or dt ≤ 0
   uint64_t compassAccepted = 0, compassDisturbed = 0, compassInnovation = 0;
+  uint64_t compassNearDisturbance = 0;  ///< refused or dropped for a disturbed reading within compassConfirmSeconds
+  uint64_t compassTooOld = 0;           ///< held longer than the history reaches
   uint64_t visionApplied = 0, visionTooOld = 0, visionInFuture = 0;
   uint64_t replayedSteps = 0;  ///< steps run again for late measurements
 };
@@ -51,7 +56,9 @@ class PoseFusionFilter {
   /// nothing changed) for a non-finite number or dt ≤ 0.
   bool step(const MotionInput &u);
   /// A compass heading (radians, CCW from world +x like θ) with the magnetometer's
-  /// field strength; the first call sets the reference field.
+  /// field strength; the first call sets the reference field. With compassConfirmSeconds
+  /// > 0 an accepted reading is held that long and applied at its own time only if no
+  /// reading within that time before or after it left the field threshold.
   CompassVerdict addCompass(double time, double heading, double fieldStrength);
   /// An absolute heading taken at `time` (vision); late ones per options().delay.
   DelayedVerdict addAbsoluteHeading(double time, double heading);
@@ -96,6 +103,11 @@ class PoseFusionFilter {
   void applyAbsolute(const Absolute &a);
   void update(double innovation, const RowJacobian &H, double variance);
   void trimHistory();
+  bool passesCompassGate(double heading) const;
+  /// Applies `a` at its time (back in the history, then the later steps again); with
+  /// compassGate, only if it passes the compass gate there. Returns whether it was applied.
+  bool insertAt(Absolute a, bool compassGate);
+  void confirmCompass();
 
   PoseFusionOptions options_;
   State x_;
@@ -105,6 +117,8 @@ class PoseFusionFilter {
   double referenceField_ = 0.0;
   Regressor regressor_;
   std::deque<Record> history_;
+  std::deque<Absolute> heldCompass_;
+  double lastDisturbed_ = -std::numeric_limits<double>::infinity();
   FusionCounters counters_;
 };
 

@@ -53,6 +53,11 @@ struct PoseFusionOptions {
   /// Innovation gate for the compass (0 = none): 3σ refuses 0.3 % of good readings and
   /// some of the deflected ones near iron that the field threshold lets through.
   double compassGateSigmas = 3.0;
+  /// 0: the thesis's rule (each reading judged alone). > 0: a reading counts only when no
+  /// reading within this many seconds before or after it left the threshold — at the rim
+  /// of a disturbance the field barely changes while the heading is already deflected. The
+  /// reading is held that long and applied at its time (must be < historySeconds).
+  double compassConfirmSeconds = 0.0;
   double visionSigma = 0.3 * M_PI / 180.0;  ///< absolute (vision) heading, radians
 
   // Late measurements.

@@ -96,10 +96,14 @@ fusion::PoseFusionOptions filterOptions(const SimModel &m) {
   o.accelVibration = m.body.slipSigma / std::pow(kPhysicsStep, 1.5);
   o.compassSigma = m.compass.sigmaDeg * kDeg;
   // Field strength |B| = √(h² + v²) read with σ per axis: accept within 3σ of the start.
+  // (3 √2 σ, the difference of two noisy readings, was tried on seeds 1–10: it lets more
+  // deflected readings through at the zones' rims, heading NEES 5.0 against 2.0.)
   const double field = std::hypot(m.compass.horizontalFieldUt, m.compass.verticalFieldUt);
   o.fieldThresholdPercent = 100.0 * 3.0 * m.compass.fieldSigmaUt / field;
   o.visionSigma = m.vision.sigmaDeg * kDeg;
   o.historySeconds = 1.0;
+  // Chosen on seeds 1–10 (0.3, 0.5, 0.8 s tried): at 28 cm/s a zone's rim of about 20 cm.
+  o.compassConfirmSeconds = 0.8;
   return o;
 }
 
@@ -346,8 +350,9 @@ void figures(uint64_t firstSeed, uint64_t lastSeed) {
   std::printf("Pose fusion (issue 16): seeds %llu–%llu (%s); filter settings from the simulator's noise models\n",
               (unsigned long long)firstSeed, (unsigned long long)lastSeed,
               firstSeed == 1 ? "the development seeds" : "report seeds; 1–10 were used for development");
-  std::printf("  compass field threshold %.2f %% of the start value (3σ of the magnetometer's field noise)%s%s\n\n",
-              fused.fieldThresholdPercent, gNoZones ? "; DIAGNOSTIC: no magnetic zones" : "",
+  std::printf("  compass field threshold %.2f %% of the start value (3σ of the magnetometer's field noise), confirmed over ±%.1f s, "
+              "innovation gate %.0fσ%s%s\n\n",
+              fused.fieldThresholdPercent, fused.compassConfirmSeconds, fused.compassGateSigmas, gNoZones ? "; DIAGNOSTIC: no magnetic zones" : "",
               gNoSlipEvents ? "; DIAGNOSTIC: no slip events" : "");
 
   // (a) The straight run.
@@ -358,7 +363,7 @@ void figures(uint64_t firstSeed, uint64_t lastSeed) {
     std::vector<double> across[4], along[4];
     Nees nees;
     Within2Sigma within;
-    uint64_t accepted = 0, disturbed = 0, gated = 0;
+    uint64_t accepted = 0, disturbed = 0, near = 0, gated = 0;
     for (uint64_t seed = firstSeed; seed <= lastSeed; ++seed) {
       const RunResult r = run(m, seed, corridor(seed), {0.0, 0.6, 0.0}, script, {fused, noCompass}, false, true);
       const Sample &e = r.samples.back();
@@ -387,6 +392,7 @@ void figures(uint64_t firstSeed, uint64_t lastSeed) {
       accepted += r.counters[0].compassAccepted;
       disturbed += r.counters[0].compassDisturbed;
       gated += r.counters[0].compassInnovation;
+      near += r.counters[0].compassNearDisturbance;
     }
     std::printf("(a) straight run, 700 cm along a wall at 28 cm/s past 3 ferromagnetic zones, %d seeds\n", seeds);
     std::printf("    end error of the estimate against the truth (thesis: 4 cm across, 15 cm along; goal ≤ 2 / ≤ 5 cm, median)\n");
@@ -396,8 +402,8 @@ void figures(uint64_t firstSeed, uint64_t lastSeed) {
       printRow("across", spread(across[k]), 100, "cm");
       printRow("along", spread(along[k]), 100, "cm");
     }
-    std::printf("  compass readings: %llu accepted, %llu refused for the field, %llu refused by the innovation gate\n\n",
-                (unsigned long long)accepted, (unsigned long long)disturbed, (unsigned long long)gated);
+    std::printf("  compass readings: %llu accepted, %llu refused for the field, %llu near a refused one, %llu refused by the innovation gate\n\n",
+                (unsigned long long)accepted, (unsigned long long)disturbed, (unsigned long long)near, (unsigned long long)gated);
     std::printf("(c) consistency, straight run (fused)\n");
     nees.print("straight run");
     within.print("straight run");
@@ -485,8 +491,11 @@ void BM_FilterStep(benchmark::State &state) {
 }
 BENCHMARK(BM_FilterStep);
 
+// A compass reading applied at once (no confirmation hold).
 void BM_CompassUpdate(benchmark::State &state) {
-  fusion::PoseFusionFilter f(filterOptions(simModel()), 0, 0, 0, 0);
+  fusion::PoseFusionOptions o = filterOptions(simModel());
+  o.compassConfirmSeconds = 0.0;
+  fusion::PoseFusionFilter f(o, 0, 0, 0, 0);
   f.step(input(0));
   for (auto _ : state) {
     f.addCompass(f.time(), f.heading(), 47.0);

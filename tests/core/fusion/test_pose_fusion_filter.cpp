@@ -63,6 +63,64 @@ class TestPoseFusionFilter : public QObject {
     QCOMPARE(f.counters().compassInnovation, uint64_t(1));
   }
 
+  void heldCompassAppliedAtItsTimeEqualsTheThesisRule() {
+    // No disturbance: holding a reading 0.3 s and applying it at its time gives what
+    // applying it at once gives.
+    PoseFusionOptions now;
+    now.useAccelerometer = false;
+    PoseFusionOptions held = now;
+    held.compassConfirmSeconds = 0.3;
+    PoseFusionFilter a(now, 0, 0, 0, 0), b(held, 0, 0, 0, 0);
+    Truth truth;
+    for (int k = 0; k < 200; ++k) {
+      const MotionInput u = truth.next(k);
+      a.step(u);
+      b.step(u);
+      if (k % 5 == 0) {
+        QCOMPARE(a.addCompass(u.time, truth.theta + 0.3 * kDeg, 47.0), CompassVerdict::Accepted);
+        QCOMPARE(b.addCompass(u.time, truth.theta + 0.3 * kDeg, 47.0), CompassVerdict::Held);
+      }
+    }
+    for (int k = 200; k < 220; ++k) {  // no readings: the last held ones come due
+      const MotionInput u = truth.next(k);
+      a.step(u);
+      b.step(u);
+    }
+    QCOMPARE(b.counters().compassAccepted, a.counters().compassAccepted);
+    QVERIFY2(maxDifference(a.state(), b.state()) < 1e-9, qPrintable(QString::number(maxDifference(a.state(), b.state()))));
+  }
+
+  void heldCompassDroppedNearADisturbance() {
+    PoseFusionOptions o;
+    o.fieldThresholdPercent = 5.0;
+    o.compassConfirmSeconds = 0.3;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    Truth truth;
+    double t = 0;
+    auto advance = [&](int steps) {
+      for (int i = 0; i < steps; ++i) {
+        const MotionInput u = truth.next(int(t / kDt));
+        f.step(u);
+        t = u.time;
+      }
+    };
+    advance(5);
+    QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::Held);  // reference field
+    advance(20);                                                         // 0.4 s: confirmed
+    QCOMPARE(f.counters().compassAccepted, uint64_t(1));
+    QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::Held);
+    advance(5);                                                                     // 0.1 s later ...
+    QCOMPARE(f.addCompass(t, truth.theta, 47.0 * 1.1), CompassVerdict::FieldDisturbed);  // ... iron
+    advance(5);
+    QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::NearDisturbance);  // 0.1 s after it
+    advance(40);
+    QCOMPARE(f.counters().compassAccepted, uint64_t(1));  // the held one was dropped
+    QCOMPARE(f.counters().compassNearDisturbance, uint64_t(2));
+    QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::Held);  // calm again
+    advance(20);
+    QCOMPARE(f.counters().compassAccepted, uint64_t(2));
+  }
+
   void estimatedErrorsAreFedBackAndReset() {
     PoseFusionOptions o;
     o.useAccelerometer = false;
