@@ -40,6 +40,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QVBoxLayout>
 
 namespace cairn::console {
 
@@ -106,8 +107,20 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   top->setStretchFactor(0, 3);
   top->setStretchFactor(1, 1);
   top->setSizes({1000, 400});
+  // Alerts the operator must see without looking for them, under the robot list.
+  alertBanner_ = new QLabel(this);
+  alertBanner_->setObjectName(QStringLiteral("alertBanner"));
+  alertBanner_->setWordWrap(true);
+  alertBanner_->setStyleSheet(QStringLiteral("background: #fde2c8; color: #7a2600; padding: 4px; font-weight: bold;"));
+  alertBanner_->hide();
+  auto *topWithAlerts = new QWidget(this);
+  auto *topColumn = new QVBoxLayout(topWithAlerts);
+  topColumn->setContentsMargins(0, 0, 0, 0);
+  topColumn->setSpacing(2);
+  topColumn->addWidget(top, 1);
+  topColumn->addWidget(alertBanner_);
   auto *splitter = new QSplitter(Qt::Vertical, this);
-  splitter->addWidget(top);
+  splitter->addWidget(topWithAlerts);
   splitter->addWidget(tabs_);
   splitter->setStretchFactor(0, 1);
   splitter->setStretchFactor(1, 4);
@@ -280,6 +293,13 @@ void MainWindow::buildTeleop() {
   if (!gamepad->available()) statusBar()->showMessage(gamepad->error(), kStatusMessageMs);
   teleop_ = new TeleopController(coordinator_, std::move(gamepad), this);
   teleop_->setLinkCheck([this](int robot) { return linkProblem(robot); });
+  // A tour this console gave the robot, not finished: driving it by hand interrupts it.
+  teleop_->setTakeoverCheck([this](int robot) {
+    if (!runtime_) return QString();
+    const runtime::TourProgress tour = runtime_->tours()->tourProgress(robot);
+    if (tour.waypoints == 0 || tour.finished || tour.reached >= tour.waypoints) return QString();
+    return tr("robot %1 is driving its tour (waypoint %2 of %3); the stick overrides it").arg(robot).arg(tour.reached + 1).arg(tour.waypoints);
+  });
   connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
   connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_,
           [this] { teleop_->stop(tr("stopped by the operator")); });
@@ -610,6 +630,24 @@ void MainWindow::shutDown() {
   if (runtime_) runtime_->shutDown();
 }
 
+void MainWindow::updateAlerts(qint64 nowMs, const QList<RobotInfo> &robots) {
+  const double t = nowMs / 1000.0;
+  for (const RobotInfo &r : robots) {
+    const auto pose = mapTabs_->latestPose(r.id);
+    if (!pose) continue;
+    const runtime::TourProgress tour = runtime_ ? runtime_->tours()->tourProgress(r.id) : runtime::TourProgress{};
+    alerts_.robotPose(r.id, t, *pose, tour.waypoints > 0 && !tour.finished && tour.reached < tour.waypoints);
+  }
+  for (const Link *link : links_)
+    alerts_.linkFrames(link->settings().name.toStdString(), t, link->statistics().framer.packets, link->state() == LinkState::Up);
+  QStringList lines;
+  for (const runtime::TeamAlert &a : alerts_.evaluate(t)) lines << QString::fromStdString(a.text);
+  alertBanner_->setText(lines.join(QLatin1Char('\n')));
+  alertBanner_->setVisible(!lines.isEmpty());
+}
+
+QString MainWindow::alertText() const { return alertBanner_->text(); }
+
 QString MainWindow::runtimeStatusText() const { return runtime_ ? runtime_->status().summary() : QString(); }
 
 void MainWindow::redraw() {
@@ -636,6 +674,10 @@ void MainWindow::redraw() {
   if (runtime_ && now - onlineGridAtMs_ >= 1000 && runtime_->grid()->grid().stats().scansInserted > 0) {
     onlineGridAtMs_ = now;
     mapTabs_->setOnlineGrid(runtime_->grid()->occupancy());
+  }
+  if (now - alertsAtMs_ >= 1000) {
+    alertsAtMs_ = now;
+    updateAlerts(now, robots);
   }
   mapTabs_->redraw();
   if (robotList_->selectedRobot() < 0 && robotList_->rowCount() > 0)

@@ -5,6 +5,7 @@
 
 #include "console/console_options.h"
 
+#include "runtime/team_alerts.h"
 #include "widgets/coordinator_settings.h"
 
 #include "links/link.h"
@@ -100,6 +101,8 @@ class MainWindow : public QMainWindow {
   runtime::TeamRuntime *teamRuntime() const { return runtime_; }
   /// The recorder and SLAM line of the status bar.
   QString runtimeStatusText() const;
+  /// The alert banner's text under the robot list (empty: no alert holds).
+  QString alertText() const;
 
  protected:
   void closeEvent(QCloseEvent *event) override;
@@ -116,6 +119,8 @@ class MainWindow : public QMainWindow {
   void startSimulatedTeam();
   void shutDown();
   void redraw();
+  /// The alert banner from the team's poses, tours and links (1 Hz).
+  void updateAlerts(qint64 nowMs, const QList<RobotInfo> &robots);
   void onRobotSelected(int robot);
   void onReport(const DecodedReport &report);
   void onRequestFinished(const RequestResult &result);
@@ -146,7 +151,10 @@ class MainWindow : public QMainWindow {
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
   QHash<int, qint64> lastRebootQueryMs_;
-  qint64 onlineGridAtMs_ = 0;  ///< when the Map tab last got the online grid           ///< per robot: when a restart last made us read it
+  qint64 onlineGridAtMs_ = 0;
+  runtime::TeamAlerts alerts_;  ///< stuck robots, robots blocking each other, silent links
+  qint64 alertsAtMs_ = 0;
+  QLabel *alertBanner_ = nullptr;  ///< when the Map tab last got the online grid           ///< per robot: when a restart last made us read it
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
   bool moduleDataDirty_ = false;
   std::optional<DecodedReport> latestNavigation_;  ///< newest WaypointNavigationData of the Waypoints tab's robot

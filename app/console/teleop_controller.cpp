@@ -59,6 +59,7 @@ void TeleopController::setControlledRobot(int robot) {
     for (; stopRepeatsLeft_ > 0; --stopRepeatsLeft_) coordinator_->sendVelocity(uint8_t(robot_), 0, 0);
   }
   robot_ = robot;
+  takeoverAsked_ = takeoverConfirmed_ = -1;  // a takeover is confirmed for one robot
   latched_ = true;  // the new robot does not start moving with whatever is held now
   zeroOnRecovery_ = -1;
   stopMessage_ = robot >= 0 ? tr("now driving robot %1").arg(robot) : tr("no robot to drive");
@@ -135,7 +136,22 @@ void TeleopController::poll() {
   }
   wasConnected_ = pad.connected;
 
-  const bool wantsMotion = robot_ >= 0 && !source.isEmpty() && !latched_ && linkProblem.isEmpty() && !wanted.isZero();
+  bool wantsMotion = robot_ >= 0 && !source.isEmpty() && !latched_ && linkProblem.isEmpty() && !wanted.isZero();
+  // Taking over a robot that drives a tour: the first press only warns; a second press
+  // within the window takes it.
+  if (wantsMotion && !driving_ && takeoverConfirmed_ != robot_ && takeoverCheck_) {
+    if (const QString interrupts = takeoverCheck_(robot_); !interrupts.isEmpty()) {
+      if (takeoverAsked_ == robot_ && now - takeoverAskedMs_ <= kTakeoverConfirmMs) {
+        takeoverConfirmed_ = robot_;
+      } else {
+        takeoverAsked_ = robot_;
+        takeoverAskedMs_ = now;
+        latched_ = true;  // the same press does not drive
+        wantsMotion = false;
+        stopMessage_ = tr("%1: release and press again within %2 s to take it over").arg(interrupts).arg(kTakeoverConfirmMs / 1000);
+      }
+    }
+  }
   if (wantsMotion) {
     const bool changed = std::abs(wanted.v - lastSent_.v) > 1e-3 || std::abs(wanted.w - lastSent_.w) > 1e-3;
     if (!driving_ || now - lastSendMs_ >= kResendIntervalMs || (changed && now - lastSendMs_ >= kPollIntervalMs * 2)) {

@@ -59,6 +59,11 @@ class TeleopController : public QObject {
   void setMapping(const GamepadMapping &mapping);
   /// Tells whether a robot can be reached: empty when it can, else why not.
   void setLinkCheck(std::function<QString(int robot)> check) { linkCheck_ = std::move(check); }
+  /// What taking a robot over would interrupt (a tour it drives), or empty. A robot with
+  /// something to interrupt is driven only after the input is released and pressed again
+  /// within kTakeoverConfirmMs of the warning; then until another robot is chosen.
+  void setTakeoverCheck(std::function<QString(int robot)> check) { takeoverCheck_ = std::move(check); }
+  static constexpr int kTakeoverConfirmMs = 5000;
 
   /// Stops the robot driven now (when driving) and takes `robot`; −1 releases control.
   void setControlledRobot(int robot);
@@ -89,6 +94,10 @@ class TeleopController : public QObject {
   TeleopLimits limits_;
   GamepadMapping mapping_;
   std::function<QString(int)> linkCheck_;
+  std::function<QString(int)> takeoverCheck_;
+  int takeoverAsked_ = -1;  ///< robot warned about, awaiting a second press
+  qint64 takeoverAskedMs_ = 0;
+  int takeoverConfirmed_ = -1;  ///< robot the operator took over knowingly
   QTimer timer_;
   int robot_ = -1;
   double keyForward_ = 0, keyTurn_ = 0;

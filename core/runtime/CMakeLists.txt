@@ -5,6 +5,7 @@
 add_library(cairn_runtime STATIC
   team_runtime.cpp team_runtime.h
   slam_feed.cpp slam_feed.h
+  team_alerts.cpp team_alerts.h
   team_grid.cpp team_grid.h
   slam_recording.cpp slam_recording.h
   map_snapshot_format.cpp map_snapshot_format.h

@@ -27,7 +27,7 @@ QString TeamRuntimeStatus::summary() const {
   else
     parts << QStringLiteral("not recording");
   if (slamRunning)
-    parts << QStringLiteral("SLAM %1 robot%2, %3 lines, %4 tentative")
+    parts << QStringLiteral("map of %1 robot%2: %3 walls, %4 awaiting a second sighting")
                  .arg(slamRobots)
                  .arg(slamRobots == 1 ? "" : "s")
                  .arg(lineFeatures)
@@ -39,11 +39,11 @@ QString TeamRuntimeStatus::summary() const {
     // How far SLAM moves each robot from where its dead reckoning alone puts it.
     QStringList c;
     for (const auto &[id, d] : corrections)
-      c << QStringLiteral("%1: %2 cm %3°")
+      c << QStringLiteral("robot %1 by %2 cm, %3°")
                .arg(id)
                .arg(d.head<2>().norm() * 100.0, 0, 'f', 0)
                .arg(d.z() * 180.0 / M_PI, 0, 'f', 1);
-    parts << QStringLiteral("correction ") + c.join(QStringLiteral(", "));
+    parts << QStringLiteral("the map moves ") + c.join(QStringLiteral("; ")) + QStringLiteral(" from odometry");
   }
   return parts.join(QStringLiteral(" · "));
 }

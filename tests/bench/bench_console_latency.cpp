@@ -6,7 +6,8 @@
 // Target: no tick later than 50 ms. Prints figures; asserts nothing.
 //
 //   bench_console_latency [--seconds S] [--rate N] [--robots R] [--gl-in-window]
-//     S: total measured time (default 20; half on the sensor tab, half on the debugger)
+//     S: total measured time (default 20; a third each on the sensor tab, the debugger and
+//        the Map tab with every robot's tour, a draft and the legend drawn)
 //     N: reports per second per robot (default 500: a 57600-baud radio carries about 150)
 //     --gl-in-window: also puts a bare QOpenGLWidget in a hidden tab of the window, as the
 //       3D view was before it got a native window of its own (vtk_view_host.h): the whole
@@ -14,9 +15,11 @@
 // Run it under xvfb-run (the window holds an OpenGL view); unknown options
 // (e.g. --benchmark_min_time from installer/test-all.sh) are ignored.
 #include "console/main_window.h"
+#include "console/map_tabs.h"
 #include "widgets/packet_log_widget.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/sensor_data_widget.h"
+#include "widgets/waypoint_list_widget.h"
 
 #include "protocol/layout_loader.h"
 #include "protocol/packet_framer.h"
@@ -233,7 +236,16 @@ int main(int argc, char **argv) {
   for (const char *key : {"DeadReckoningData.x", "ImuData.az", "CompassData.heading"})
     window.sensorData()->setPlotted(QString::fromLatin1(key), true);
 
-  std::vector<double> sensorsLate, debuggerLate;
+  // Every robot's tour on the Map tab (drawn with the legend and every layer on), and a
+  // draft for robot 1, for the map phase.
+  for (int r = 1; r <= o.robots; ++r) {
+    QList<widgets::Waypoint> tour;
+    for (int i = 0; i < 6; ++i) tour.append({2.0 + 2.0 * i, 5.5 + 0.2 * r, 0.0});
+    window.mapTabs()->setWaypoints(r, tour);
+  }
+  window.waypoints()->setWaypoints({{3.0, 6.0, 0.0}, {6.0, 6.0, 0.0}, {9.0, 6.0, 0.0}});
+
+  std::vector<double> sensorsLate, debuggerLate, mapLate;
   std::vector<double> *current = &sensorsLate;
   QElapsedTimer clock;
   qint64 last = -1;
@@ -250,13 +262,18 @@ int main(int argc, char **argv) {
     for (const RobotInfo &r : window.coordinator()->robots()) n += r.packets;
     return n;
   }();
-  const int halfMs = int(o.seconds * 500);
-  QTimer::singleShot(halfMs, &window, [&] {
+  const int thirdMs = int(o.seconds * 1000 / 3);
+  QTimer::singleShot(thirdMs, &window, [&] {
     window.showTab(QStringLiteral("packets"));
     current = &debuggerLate;
     last = -1;  // the tab switch itself belongs to neither phase
   });
-  QTimer::singleShot(2 * halfMs, &app, [&] {
+  QTimer::singleShot(2 * thirdMs, &window, [&] {
+    window.showTab(QStringLiteral("map"));
+    current = &mapLate;
+    last = -1;
+  });
+  QTimer::singleShot(3 * thirdMs, &app, [&] {
     probe.stop();
     app.quit();
   });
@@ -273,8 +290,10 @@ int main(int argc, char **argv) {
               o.rate, o.seconds, window.width(), window.height(), o.glInWindow ? ", with a QOpenGLWidget in the window" : "");
   print("sensor tab + 3 plots", figures(sensorsLate));
   print("packet debugger", figures(debuggerLate));
+  print("map + tours + legend", figures(mapLate));
   std::vector<double> all = sensorsLate;
   all.insert(all.end(), debuggerLate.begin(), debuggerLate.end());
+  all.insert(all.end(), mapLate.begin(), mapLate.end());
   const Figures total = figures(all);
   print("whole run", total);
   std::printf("reports decoded during the run: %llu (%.0f/s), decode errors %llu, sent %llu, report types skipped %d\n",

@@ -4,6 +4,8 @@
 // too. Skipped when the firmware's host build is not in the build tree.
 #include "console/main_window.h"
 #include "console/teleop_controller.h"
+#include "runtime/team_runtime.h"
+#include "runtime/tour_controller.h"
 #include "runtime/waypoint_commands.h"
 #include "protocol/layout_loader.h"
 #include "widgets/robot_list_widget.h"
@@ -104,6 +106,7 @@ class TestTeleop : public QObject {
   void longToursSplitIntoAppendingPackets();
   void virtualJoystickDrivesARealRobot();
   void keyboardDrivesAndSpaceStops();
+  void takingOverATourAsksFirst();
   void lostLinkStopsAndZeroFollowsItsReturn();
 
  private:
@@ -279,6 +282,37 @@ void TestTeleop::keyboardDrivesAndSpaceStops() {
   QCOMPARE(countVelocity(sent, mark, 1, false), 0);
   QVERIFY(panel->robotText().contains(QStringLiteral("robot 1")));
   QTest::keyRelease(panel, Qt::Key_S);
+  window.close();
+}
+
+void TestTeleop::takingOverATourAsksFirst() {
+  if (!QFileInfo(kRobotProgram).isExecutable()) QSKIP("cairn-robot is not built (ninja cairn-robot)");
+  console::MainWindow window(testing::simulatedTeam(2));
+  QCOMPARE(testing::showAndStart(window), QString());
+  console::TeleopController *teleop = window.teleop();
+  QTRY_COMPARE_WITH_TIMEOUT(window.coordinator()->robots().size(), qsizetype(2), 10000);
+  QTRY_VERIFY_WITH_TIMEOUT(window.linkProblem(2).isEmpty(), 5000);
+  // Robot 2 drives a tour the console gave it.
+  QCOMPARE(window.teamRuntime()->tours()->sendTour(2, {{30.0, 0.0, 0.0}, {31.0, 0.0, 0.0}}), QString());
+  teleop->setControlledRobot(2);
+  widgets::TeleopWidget *panel = window.teleopPanel();
+  panel->setFocus();
+  QSignalSpy sent(window.coordinator(), &Coordinator::commandSent);
+  QTest::keyPress(panel, Qt::Key_Up);
+  QTest::qWait(300);
+  QVERIFY(!teleop->isDriving());  // the first press only warns
+  QCOMPARE(countVelocity(sent, 0, 2, false), 0);
+  QVERIFY2(teleop->status().message.contains(QStringLiteral("driving its tour")), qPrintable(teleop->status().message));
+  QTest::keyRelease(panel, Qt::Key_Up);
+  QTest::keyPress(panel, Qt::Key_Up);  // the second press takes it over
+  QTRY_VERIFY_WITH_TIMEOUT(teleop->isDriving(), 1000);
+  QTRY_VERIFY_WITH_TIMEOUT(countVelocity(sent, 0, 2, false) >= 1, 1000);
+  QTest::keyRelease(panel, Qt::Key_Up);
+  QTRY_VERIFY_WITH_TIMEOUT(!teleop->isDriving(), 1000);
+  // Confirmed once for this robot: the next press drives at once.
+  QTest::keyPress(panel, Qt::Key_Up);
+  QTRY_VERIFY_WITH_TIMEOUT(teleop->isDriving(), 1000);
+  QTest::keyRelease(panel, Qt::Key_Up);
   window.close();
 }
 

@@ -36,3 +36,4 @@ cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
 cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_runtime TIMEOUT 120)
 # A recording into a "full disk" (a failing trigger): the rows it could not write are counted as lost (issue 20).
 cairn_add_test(test_recording_loss SOURCES test_recording_loss.cpp LIBS cairn_runtime Qt6::Sql LABELS integration TIMEOUT 60)
+cairn_add_test(test_team_alerts SOURCES test_team_alerts.cpp LIBS cairn_runtime)
