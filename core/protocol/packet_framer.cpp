@@ -1,5 +1,6 @@
 #include "protocol/packet_framer.h"
 
+#include <algorithm>
 #include <cstring>
 #include <numeric>
 
@@ -36,6 +37,9 @@ inline std::size_t nextHeaderCandidate(const uint8_t *data, std::size_t pos, std
 
 void PacketFramer::reject(RejectReason reason, uint64_t offset, uint32_t length, FrameSink &sink) {
   ++stats_.rejected[static_cast<std::size_t>(reason)];
+  // The bytes of a rejected frame are rescanned after its header, but they are counted
+  // with the frame: the scan does not count them again as garbage.
+  if (reason != RejectReason::Garbage) rejectedEnd_ = std::max(rejectedEnd_, offset + length);
   sink.onRejection(Rejection{reason, offset, length});
 }
 
@@ -54,7 +58,7 @@ std::size_t PacketFramer::scan(const uint8_t *data, std::size_t n, uint64_t base
     if (to == pos) return;
     if (!inGarbage_) {
       inGarbage_ = true;
-      garbageStart_ = base + pos;
+      garbageStart_ = std::max(base + pos, rejectedEnd_);  // a run inside a rejected frame counts from its end
     }
     pos = to;
   };

@@ -41,7 +41,7 @@ struct FramerOptions {
 struct FramerStats {
   uint64_t bytes = 0;
   uint64_t packets = 0;
-  uint64_t garbageBytes = 0;
+  uint64_t garbageBytes = 0;  ///< skipped outside any rejected frame (a byte counts once)
   std::array<uint64_t, kRejectReasonCount> rejected{};  ///< events per reason
   uint64_t rejectedCount(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
   /// Frames rejected, not counting garbage runs.
@@ -83,6 +83,7 @@ class PacketFramer {
   std::vector<uint8_t> pending_;  ///< unconsumed tail: at most one frame's worth
   uint64_t pendingOffset_ = 0;    ///< stream offset of pending_[0]
   uint64_t garbageStart_ = 0;
+  uint64_t rejectedEnd_ = 0;  ///< stream offset where the last rejected frame's bytes end
   bool inGarbage_ = false;
   Packet scratch_;
 };

@@ -78,6 +78,23 @@ class TestCliDecode : public QObject {
     QCOMPARE(summary["rejected"].toObject()["bad_checksum"].toInt(), 1);
   }
 
+  // Issue 20: a frame cut off at the end of the input was counted as truncated and again
+  // as garbage.
+  void aFrameCutOffAtTheEndIsCountedOnceAsTruncated() {
+    QByteArray cut = frameBytes(PacketKind::Report, 254, 9, "BootUp",
+                                {{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}});
+    cut.chop(4);
+    const Run r = runCairn({"decode", "--show-garbage"}, cut);
+    QCOMPARE(r.exitCode, 0);
+    QCOMPARE(r.lines.size(), 2);
+    QCOMPARE(r.lines[0]["reason"].toString(), QString("truncated"));
+    QCOMPARE(r.lines[0]["length"].toInt(), int(cut.size()));
+    const QJsonObject summary = r.lines[1]["summary"].toObject();
+    QCOMPARE(summary["rejected"].toObject()["truncated"].toInt(), 1);
+    QCOMPARE(summary["rejected"].toObject()["garbage"].toInt(), 0);
+    QCOMPARE(summary["garbage_bytes"].toInt(), 0);
+  }
+
   void idFiltersLikeARobotWould() {
     const Run r = runCairn({"decode", "--id", "5"}, stream_);
     QCOMPARE(r.exitCode, 0);

@@ -185,6 +185,38 @@ class TestPacketFramer : public QObject {
     QCOMPARE(c.count(RejectReason::Truncated), std::size_t{1});
   }
 
+  // Issue 20: a frame cut off by the end of the stream was counted twice, as truncated and
+  // (its bytes, rescanned after the header) as garbage; a bad-checksum frame likewise. A
+  // byte is counted once: in its rejected frame, or in a garbage run outside any.
+  void aRejectedFrameIsNotGarbageToo() {
+    for (std::size_t chunk : {std::size_t{1}, std::size_t{3}, std::size_t{64}}) {
+      auto cut = frameOf(PacketKind::Report, 254, 9, 0x01, {1, 1, 0, 0, 0xFF, 0xFF, 0, 0, 20, 0});
+      cut.resize(8);  // header, dst, size, src, type and two payload bytes: the rest never came
+      PacketFramer framer;
+      Collected c;
+      feedInChunks(framer, cut, chunk, c);
+      QCOMPARE(c.rejections.size(), std::size_t{1});
+      QCOMPARE(c.count(RejectReason::Truncated), std::size_t{1});
+      QCOMPARE(c.rejections[0].length, uint32_t{8});
+      QCOMPARE(framer.stats().rejectedCount(RejectReason::Garbage), uint64_t{0});
+      QCOMPARE(framer.stats().garbageBytes, uint64_t{0});
+
+      // A bad checksum, then noise: the noise alone is garbage.
+      auto bad = frameOf(PacketKind::Report, 254, 9, 0x36, {1, 2, 3});
+      bad.back() = static_cast<uint8_t>(bad.back() + 1);
+      std::vector<uint8_t> stream = bad;
+      append(stream, {0x00, 0x11, 0x12});
+      append(stream, frameOf(PacketKind::Report, 254, 9, 0x36, {4, 5, 6}));
+      PacketFramer framer2;
+      Collected c2;
+      feedInChunks(framer2, stream, chunk, c2);
+      QCOMPARE(c2.packets.size(), std::size_t{1});
+      QCOMPARE(c2.count(RejectReason::BadChecksum), std::size_t{1});
+      QCOMPARE(c2.count(RejectReason::Garbage), std::size_t{1});
+      QCOMPARE(framer2.stats().garbageBytes, uint64_t{3});
+    }
+  }
+
   void aMillionBytesOfNoiseWithPacketsEmbedded() {
     std::mt19937 rng(20261214);
     std::uniform_int_distribution<int> byte(0, 255);
