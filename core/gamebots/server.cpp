@@ -308,7 +308,7 @@ void Server::handleInit(Session *s, const Message &m) {
   }
   const double x = (*xyz)[0], y = (*xyz)[1];
   const sim::World &world = sim_.world();
-  if (x < world.minX() || x > world.maxX() || y < world.minY() || y > world.maxY())
+  if (!world.contains(x, y))
     return reply(s, "INIT",
                  "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) + " lies outside the world (x " +
                      formatNumber(world.minX(), 2) + " to " + formatNumber(world.maxX(), 2) + ", y " +

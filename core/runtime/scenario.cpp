@@ -195,7 +195,7 @@ bool parseRobotTour(Parser &p, const QJsonObject &r, const QString &at, const Ch
     ScenarioWaypoint wp;
     if (!p.number(w[0], wat + QStringLiteral("[0]"), &wp.x) || !p.number(w[1], wat + QStringLiteral("[1]"), &wp.y)) return false;
     if (w.size() == 3 && !p.number(w[2], wat + QStringLiteral("[2]"), &wp.theta)) return false;
-    if (!checkFree(wat, wp.x, wp.y)) return false;
+    if (!checkFree(wat, robot.id, wp.x, wp.y)) return false;
     robot.tour.append(wp);
     headingGiven.append(w.size() == 3);
   }
@@ -223,7 +223,7 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
                       QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, laser_mount, tour)"));
     ScenarioRobot robot;
     if (!parseRobotBasics(p, r, at, ids, robot)) return false;
-    if (!checkFree(at + QStringLiteral(".start"), robot.x, robot.y)) return false;
+    if (!checkFree(at + QStringLiteral(".start"), robot.id, robot.x, robot.y)) return false;
     if (!parseRobotSensors(p, r, at, robot) || !parseRobotTour(p, r, at, checkFree, robot)) return false;
     s.robots.append(robot);
   }
@@ -258,12 +258,19 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
     p.fail(QStringLiteral("world"), QString::fromStdString(world.error()));
     return std::nullopt;
   }
-  auto checkFree = [&](const QString &field, double x, double y) {
-    if (world.value().isFree(x, y, robotRadius)) return true;
-    return p.fail(field, QStringLiteral("(%1, %2) lies within the robot's radius (%3 m) of a wall")
-                             .arg(x, 0, 'f', 2)
-                             .arg(y, 0, 'f', 2)
-                             .arg(robotRadius, 0, 'g', 2));
+  // A line world has no walls off its extent, so free space there is no place to start.
+  auto checkFree = [&](const QString &field, int robot, double x, double y) {
+    const sim::World &w = world.value();
+    const QString at = QStringLiteral("robot %1 at (%2, %3)").arg(robot).arg(x, 0, 'f', 2).arg(y, 0, 'f', 2);
+    if (!w.contains(x, y))
+      return p.fail(field, QStringLiteral("%1 lies outside the world (x %2 to %3, y %4 to %5 m)")
+                               .arg(at)
+                               .arg(w.minX(), 0, 'f', 2)
+                               .arg(w.maxX(), 0, 'f', 2)
+                               .arg(w.minY(), 0, 'f', 2)
+                               .arg(w.maxY(), 0, 'f', 2));
+    if (w.isFree(x, y, robotRadius)) return true;
+    return p.fail(field, QStringLiteral("%1 lies within the robot's radius (%2 m) of a wall").arg(at).arg(robotRadius, 0, 'g', 2));
   };
   if (!parseRobots(p, o.value(QStringLiteral("robots")), checkFree, s)) return std::nullopt;
   return s;

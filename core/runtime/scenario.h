@@ -68,7 +68,9 @@ const QStringList &scenarioSensorNames();
 
 /// Parses scenario JSON; relative paths are taken from `baseDir`. Errors read
 /// "SOURCE: FIELD: what is wrong". Files named are checked to exist; waypoints and start
-/// poses are checked to lie in free space of the world (robot radius `robotRadius`).
+/// poses are checked to lie inside the world (World::contains: a line world has no walls
+/// off its extent) and in its free space (robot radius `robotRadius`); the message names
+/// the robot and the position.
 std::optional<Scenario> parseScenario(const QByteArray &json, const QString &baseDir, const QString &sourceName, QString *error,
                                       double robotRadius = 0.2);
 std::optional<Scenario> loadScenario(const QString &path, QString *error, double robotRadius = 0.2);

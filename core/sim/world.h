@@ -76,6 +76,9 @@ class World {
   double castRay(double x, double y, double angle, double maxRange) const;
   /// The nearest wall within searchRadius (off-grid space counts as wall on grid worlds).
   WallContact nearestWall(double x, double y, double searchRadius) const;
+  /// (x, y) lies within the world's extent (a line world's: its walls' box and a 1 m
+  /// margin). Off it a line world has no walls at all, so isFree() alone says yes there.
+  bool contains(double x, double y) const { return x >= minX_ && x <= maxX_ && y >= minY_ && y <= maxY_; }
   /// A disc of this radius at (x, y) touches no wall.
   bool isFree(double x, double y, double radius) const { return nearestWall(x, y, radius).distance >= radius; }
   /// A free pose near the world's centre for a robot of this radius (spiral search).
