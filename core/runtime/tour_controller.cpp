@@ -29,6 +29,13 @@ TourController::TourController(Coordinator *coordinator, TourControllerOptions o
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) { onRobotHeard(robot); });
   connect(coordinator_, &Coordinator::ackReceived, this,
           [this](uint8_t robot, int command, int, int status) { onAck(robot, command, status); });
+  connect(coordinator_, &Coordinator::robotRebooted, this, [this](uint8_t robot, int bootCount) {
+    lastDeadReckoning_.remove(robot);  // the restarted robot counts from a new origin
+    interrupt(robot, QStringLiteral("restarted (boot %1)").arg(bootCount));
+  });
+  connect(coordinator_, &Coordinator::robotSilent, this, [this](uint8_t robot, qint64 silentMs) {
+    interrupt(robot, QStringLiteral("fell silent (nothing heard for %1 s)").arg(silentMs / 1000.0, 0, 'f', 1));
+  });
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
     if (report.packetLayout && report.packetLayout->name == "WaypointNavigationData") onNavigationReport(report);
   });
@@ -60,6 +67,27 @@ void TourController::setCorrection(int robot, const Eigen::Vector3d &correction)
 void TourController::setTour(int robot, const QList<ScenarioWaypoint> &tour) {
   waiting_.insert(robot, tour);
   if (coordinator_->robot(uint8_t(robot))) onRobotHeard(robot);
+}
+
+void TourController::interrupt(int robot, const QString &what) {
+  const auto t = driving_.find(robot);
+  if (t == driving_.end() || t->finished || t->interrupted) return;
+  t->interrupted = true;
+  t->acksPending = 0;
+  const QString reason = QStringLiteral("robot %1 %2 at waypoint %3 of %4: its tour is stopped, not sent again")
+                             .arg(robot)
+                             .arg(what)
+                             .arg(t->reached)
+                             .arg(t->waypoints.size());
+  qCWarning(lcTours).noquote() << reason;
+  emit tourInterrupted(robot, t->reached, reason);
+  emit problem(reason);
+  if (stopped_) return;
+  // The robot may still hear us: manual mode first, so that the zero velocity holds.
+  if (const QString error = sendMode(robot, ControlMode::Manual); !error.isEmpty())
+    emit problem(QStringLiteral("robot %1 not switched to manual: %2").arg(robot).arg(error));
+  if (const QString error = coordinator_->sendVelocity(uint8_t(robot), 0.0, 0.0); !error.isEmpty())
+    emit problem(QStringLiteral("robot %1 not stopped: %2").arg(robot).arg(error));
 }
 
 void TourController::onRobotHeard(int robot) {
@@ -133,7 +161,7 @@ void TourController::resendIfCorrectionMoved(int robot) {
       dr == lastDeadReckoning_.constEnd())
     return;
   const double time = now();
-  if (t->finished || t->acksPending > 0 || time - t->sentAt < options_.correctionInterval) return;
+  if (t->finished || t->interrupted || t->acksPending > 0 || time - t->sentAt < options_.correctionInterval) return;
   // The change measured where the robot is, not at the odometry frame's origin (far away,
   // a small turn of C would look like a large shift there).
   const Eigen::Vector3d d = slam::relativePose(slam::composePoses(t->correction, *dr), slam::composePoses(*c, *dr));
@@ -168,7 +196,7 @@ void TourController::onAck(int robot, int command, int status) {
 
 void TourController::onNavigationReport(const DecodedReport &report) {
   const auto t = driving_.find(report.robot);
-  if (t == driving_.end() || t->finished) return;
+  if (t == driving_.end() || t->finished || t->interrupted) return;
   const double index = field(report.values, "index"), count = field(report.values, "count");
   if (!std::isfinite(index) || !std::isfinite(count)) return;
   const double time = (report.receivedAtMs - originMs_) / 1000.0;
@@ -213,6 +241,7 @@ TourProgress TourController::tourProgress(int robot) const {
     p.reached = t->reached;
     p.uploads = t->uploads;
     p.finished = t->finished;
+    p.interrupted = t->interrupted;
   } else if (const auto w = waiting_.constFind(robot); w != waiting_.constEnd()) {
     p.waypoints = int(w->size());
   }

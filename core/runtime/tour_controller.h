@@ -14,6 +14,15 @@
 // on comes from its WaypointNavigationData reports (index into the list last uploaded;
 // reports until that upload's Ack belong to the old list).
 //
+// A robot that restarts (a BootUp with a new boot count) or falls silent (the Coordinator's
+// robotSilent) while it drives a tour has the tour interrupted: tourInterrupted with the
+// waypoint it had reached, and the robot is told to stop (Mode manual, then Velocity 0).
+// Nothing of the tour is sent again by itself: a restarted robot has lost its waypoint list
+// and started its dead reckoning anew, so the rest of the tour in the old odometry frame
+// would send it to the wrong places; a silent one may be stalled, or beyond its radio.
+// Reports after the interruption do not move the tour on; a new tour (sendTour, setTour)
+// replaces it. The firmware itself boots into manual mode with an empty list.
+//
 // Commands are found by name in the robot's layout (Waypoints, Mode, Ack): no packet number
 // is written here. Thread affinity: the Coordinator's thread.
 
@@ -49,6 +58,7 @@ struct TourProgress {
   int reached = 0;    ///< waypoints the robot reported done
   int uploads = 0;    ///< Waypoints lists sent (the first one included)
   bool finished = false;
+  bool interrupted = false;  ///< stopped by a restart or a silence of the robot (tourInterrupted); not re-sent
 };
 
 class TourController : public QObject {
@@ -96,6 +106,9 @@ class TourController : public QObject {
   void waypointReached(int robot, int index, double time);
   /// The remaining waypoints went out again, moved by a changed correction.
   void tourResent(int robot, int remaining);
+  /// The robot restarted or fell silent while driving: the tour is stopped after `reached`
+  /// waypoints and the robot told to stop; `reason` says what happened, for people.
+  void tourInterrupted(int robot, int reached, const QString &reason);
   void problem(const QString &message);
 
  private:
@@ -109,9 +122,12 @@ class TourController : public QObject {
     double sentAt = -1e9;                                  ///< [s] of the last upload
     Eigen::Vector3d correction = Eigen::Vector3d::Zero();  ///< C the last upload was made with
     bool finished = false;
+    bool interrupted = false;
   };
 
   void onRobotHeard(int robot);
+  /// Stops the tour being driven (not a finished one) and the robot; `what` ends up in the reason.
+  void interrupt(int robot, const QString &what);
   void onAck(int robot, int command, int status);
   void onNavigationReport(const DecodedReport &report);
   /// The correction a new upload uses: C, or the start pose alone without pose correction.

@@ -3,6 +3,7 @@
 #include <QDateTime>
 
 #include <cmath>
+#include <utility>
 
 namespace cairn {
 
@@ -120,8 +121,10 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   info.lastSeenMs = rp.receivedAtMs;
   info.lastHeardMs = nowMs();
   ++info.packets;
+  const bool wasSilent = std::exchange(info.silent, false);
   robotLinks_[src] = link;
   if (!known) emit robotDiscovered(src);
+  if (wasSilent) emit robotHeardAgain(src);
   if (!problem.isEmpty()) {
     ++info.decodeErrors;
     emit decodeFailed(src, rp, problem);
@@ -382,6 +385,19 @@ void Coordinator::finish(Request &r, bool ok, const QString &message, DecodedPay
 
 void Coordinator::onTick() {
   const qint64 now = nowMs();
+  // A tick long overdue means this thread was busy: reports may be waiting in its queue,
+  // so silence is not judged on this one.
+  const bool onTime = lastTickMs_ == 0 || now - lastTickMs_ < std::max(250, options_.silentAfterMs / 2);
+  lastTickMs_ = now;
+  if (options_.silentAfterMs > 0 && onTime) {
+    QList<QPair<uint8_t, qint64>> fellSilent;
+    for (RobotInfo &info : robots_)
+      if (!info.silent && info.lastHeardMs > 0 && now - info.lastHeardMs >= options_.silentAfterMs) {
+        info.silent = true;
+        fellSilent.append({info.id, now - info.lastHeardMs});
+      }
+    for (const auto &[robot, silentMs] : fellSilent) emit robotSilent(robot, silentMs);
+  }
   for (const auto &scan : laser_.expire(now / 1000.0)) emit laserScanReceived(scan);
   depth_.expire(now / 1000.0);
   for (qsizetype i = 0; i < requests_.size(); ++i) {

@@ -30,6 +30,7 @@ struct RobotInfo {
   int bootCount = -1;
   qint64 lastSeenMs = 0;   ///< the last report's time (a replay's is the dataset's clock)
   qint64 lastHeardMs = 0;  ///< wall clock when it arrived: what "silent" is measured on
+  bool silent = false;     ///< nothing heard for CoordinatorOptions::silentAfterMs (robotSilent); its next report clears it
   quint64 packets = 0;
   quint64 decodeErrors = 0;
 };
@@ -66,6 +67,9 @@ struct CoordinatorOptions {
   uint8_t consoleId = frame::kConsoleId;
   int replyTimeoutMs = 400;  ///< per attempt
   int attempts = 3;
+  /// A robot heard nothing from this long [ms, arrival clock] is silent: robotSilent once,
+  /// robotHeardAgain with its next report. 0: never.
+  int silentAfterMs = 3000;
 };
 
 class Coordinator : public QObject {
@@ -107,6 +111,11 @@ class Coordinator : public QObject {
  signals:
   void robotDiscovered(uint8_t robot);
   void robotRebooted(uint8_t robot, int bootCount);
+  /// Nothing heard from the robot for `silentMs` (≥ CoordinatorOptions::silentAfterMs): a
+  /// stalled robot or a dead radio, whatever the link's state says.
+  void robotSilent(uint8_t robot, qint64 silentMs);
+  /// A silent robot was heard again.
+  void robotHeardAgain(uint8_t robot);
   /// setRobotLayout() changed what the robot is decoded by: views holding its layout refresh.
   void robotLayoutChanged(uint8_t robot);
   void reportReceived(const cairn::DecodedReport &report);
@@ -162,6 +171,7 @@ class Coordinator : public QObject {
   QList<Request> requests_;
   quint64 nextRequestId_ = 1;
   QTimer tick_;
+  qint64 lastTickMs_ = 0;  ///< when onTick last ran
   LaserScanAssembler laser_;
   DepthCloudAssembler depth_;
 };

@@ -1,0 +1,163 @@
+// TourController against a scripted robot on a pseudo-terminal (issue 20's fault
+// injection, in the spirit of QGroundControl's MockLink): a robot that restarts in the
+// middle of its tour, and one that stops talking. The documented safe thing in both
+// cases is the same: the tour is reported interrupted at the waypoint the robot had
+// reached, nothing of it is sent again, and the robot is told to stop (Mode manual,
+// Velocity 0). A restarted robot has lost its waypoint list and its dead-reckoning
+// frame, so the rest of the tour in the old frame would send it to the wrong places.
+#include "support/fake_robot_pty.h"
+#include "support/report_builder.h"
+#include "protocol/layout_loader.h"
+#include "runtime/tour_controller.h"
+#include "team/coordinator.h"
+
+#include <QSignalSpy>
+#include <QtTest>
+
+using namespace cairn;
+using namespace cairn::runtime;
+using cairn::testing::bootUp;
+using cairn::testing::reportPacket;
+
+class TestTourController : public QObject {
+  Q_OBJECT
+  ProtocolLayoutPtr layout_ = builtinRobotLayout();
+  std::unique_ptr<cairn::testing::FakeRobotPty> pty_;
+  std::unique_ptr<Link> link_;
+  std::unique_ptr<Coordinator> coordinator_;
+  std::unique_ptr<TourController> tours_;
+  static constexpr uint8_t kRobot = 7;
+
+  void send(const char *name, const FieldInputs &values) { QVERIFY(pty_->write(buildFrame(reportPacket(layout_, kRobot, name, values)))); }
+  void navigation(int index, int count) {
+    send("WaypointNavigationData", {{"mode", {2}}, {"phase", {2}}, {"index", {double(index)}}, {"count", {double(count)}}, {"distance", {1}}});
+  }
+  /// Commands of `type` the robot got so far.
+  QList<Packet> commands(uint8_t type) {
+    pty_->pollCommands();
+    QList<Packet> found;
+    for (const Packet &p : pty_->commands())
+      if (p.type == type) found.append(p);
+    return found;
+  }
+  uint8_t typeOf(const char *name) const { return layout_->findByName(name)->type; }
+  /// Robot 7 heard, its tour of three waypoints sent, acknowledged and driven to waypoint 1.
+  void driveToTheFirstWaypoint() {
+    send("BootUp", bootUp(1));
+    QTRY_VERIFY(coordinator_->robot(kRobot).has_value());
+    tours_->setTour(kRobot, {{1, 0, 0}, {2, 0, 0}, {2, 1, 1.57}});
+    QTRY_COMPARE(commands(typeOf("Waypoints")).size(), 1);
+    QTRY_COMPARE(commands(typeOf("Mode")).size(), 1);
+    send("Ack", {{"command", {double(typeOf("Waypoints"))}}, {"module", {0}}, {"status", {0}}});
+    navigation(1, 3);
+    QTRY_COMPARE(tours_->tourProgress(kRobot).reached, 1);
+    QVERIFY(!tours_->tourProgress(kRobot).interrupted);
+  }
+  /// The robot was told to stop: the last Mode command is manual and a Velocity 0 went out.
+  void checkToldToStop(int modesBefore) {
+    QTRY_COMPARE(commands(typeOf("Mode")).size(), modesBefore + 1);
+    const Packet mode = commands(typeOf("Mode")).back();
+    QCOMPARE(int(mode.payload()[0]), int(ControlMode::Manual));
+    QTRY_COMPARE(commands(typeOf("Velocity")).size(), 1);
+    const auto v = decodePayload(*layout_->findByName("Velocity"), commands(typeOf("Velocity")).back().payload());
+    QCOMPARE(v.value("v"), 0.0);
+    QCOMPARE(v.value("w"), 0.0);
+  }
+
+ private slots:
+  void init() {
+    pty_ = std::make_unique<cairn::testing::FakeRobotPty>();
+    QVERIFY2(pty_->isOpen(), qPrintable(pty_->error()));
+    link_ = std::make_unique<Link>(*LinkSettings::fromUri("serial:" + pty_->slavePath()));
+    CoordinatorOptions o;
+    o.silentAfterMs = 600;
+    coordinator_ = std::make_unique<Coordinator>(layout_, o);
+    coordinator_->addLink(link_.get());
+    TourControllerOptions t;
+    t.poseCorrection = false;
+    tours_ = std::make_unique<TourController>(coordinator_.get(), t);
+    link_->start();
+    QTRY_VERIFY(link_->state() == LinkState::Up);
+  }
+  void cleanup() {
+    tours_.reset();
+    coordinator_.reset();
+    link_.reset();
+    pty_.reset();
+  }
+
+  // A BootUp with a new boot count in the middle of the tour: interrupted at waypoint 1 of
+  // 3, not re-sent (the robot's list and odometry frame are gone), the robot stopped; the
+  // new boot's navigation reports (an empty list) do not move the tour on.
+  void aRobotThatRestartsMidTourIsStoppedNotSentTheRestInItsOldFrame() {
+    QSignalSpy interrupted(tours_.get(), &TourController::tourInterrupted);
+    QSignalSpy resent(tours_.get(), &TourController::tourResent);
+    driveToTheFirstWaypoint();
+    const int modes = int(commands(typeOf("Mode")).size());
+    send("BootUp", bootUp(2));
+    QTRY_COMPARE(interrupted.count(), 1);
+    QCOMPARE(interrupted.at(0).at(0).toInt(), int(kRobot));
+    const QString why = interrupted.at(0).at(2).toString();
+    QVERIFY2(why.contains(QLatin1String("restarted")) && why.contains(QLatin1String("boot 2")) &&
+                 why.contains(QLatin1String("waypoint 1 of 3")),
+             qPrintable(why));
+    checkToldToStop(modes);
+    navigation(0, 0);
+    send("BootUp", bootUp(2));  // the same boot heard again: nothing more
+    QTest::qWait(200);
+    const TourProgress p = tours_->tourProgress(kRobot);
+    QVERIFY(p.interrupted);
+    QVERIFY(!p.finished);
+    QCOMPARE(p.reached, 1);
+    QCOMPARE(p.uploads, 1);
+    QCOMPARE(commands(typeOf("Waypoints")).size(), 1);
+    QCOMPARE(resent.count(), 0);
+    QCOMPARE(interrupted.count(), 1);
+    // The operator's new tour is driven as usual.
+    QCOMPARE(tours_->sendTour(kRobot, {{3, 0, 0}}), QString());
+    QVERIFY(!tours_->tourProgress(kRobot).interrupted);
+    QTRY_COMPARE(commands(typeOf("Waypoints")).size(), 2);
+  }
+
+  // A robot that stops talking mid-tour is shown silent by the coordinator, and its tour
+  // is interrupted and the robot told to stop (the link may still carry commands one way).
+  // Heard again, it is no longer silent, but its tour stays interrupted.
+  void aRobotThatFallsSilentMidTourIsStoppedAndMarked() {
+    QSignalSpy silent(coordinator_.get(), &Coordinator::robotSilent);
+    QSignalSpy heard(coordinator_.get(), &Coordinator::robotHeardAgain);
+    QSignalSpy interrupted(tours_.get(), &TourController::tourInterrupted);
+    driveToTheFirstWaypoint();
+    const int modes = int(commands(typeOf("Mode")).size());
+    QElapsedTimer quiet;
+    quiet.start();
+    QTRY_COMPARE_WITH_TIMEOUT(silent.count(), 1, 3000);
+    QVERIFY2(quiet.elapsed() >= 500, qPrintable(QString::number(quiet.elapsed())));
+    QVERIFY(coordinator_->robot(kRobot)->silent);
+    QTRY_COMPARE(interrupted.count(), 1);
+    QVERIFY2(interrupted.at(0).at(2).toString().contains(QLatin1String("silent")),
+             qPrintable(interrupted.at(0).at(2).toString()));
+    checkToldToStop(modes);
+    navigation(2, 3);
+    QTRY_COMPARE(heard.count(), 1);
+    QVERIFY(!coordinator_->robot(kRobot)->silent);
+    QVERIFY(tours_->tourProgress(kRobot).interrupted);
+    QCOMPARE(tours_->tourProgress(kRobot).reached, 1);  // reports after the stop do not count
+    QCOMPARE(commands(typeOf("Waypoints")).size(), 1);
+  }
+
+  // A finished tour is not interrupted by a later restart or silence.
+  void aFinishedTourIsLeftAlone() {
+    QSignalSpy interrupted(tours_.get(), &TourController::tourInterrupted);
+    driveToTheFirstWaypoint();
+    navigation(3, 3);
+    QTRY_VERIFY(tours_->tourProgress(kRobot).finished);
+    send("BootUp", bootUp(2));
+    QTRY_VERIFY(coordinator_->robot(kRobot)->bootCount == 2);
+    QTest::qWait(900);  // silent by now, too
+    QCOMPARE(interrupted.count(), 0);
+    QCOMPARE(commands(typeOf("Velocity")).size(), 0);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestTourController)
+#include "test_tour_controller.moc"
