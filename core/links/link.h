@@ -73,8 +73,16 @@ struct LinkStatistics {
   quint64 packetsOut = 0;
   FramerStats framer;          ///< packets in, rejections by reason
   quint64 refusedPackets = 0;  ///< from a robot ID or an address the link does not accept
+  /// Accepted, but dropped because the owner had not handled the batches before them yet
+  /// (a flood faster than the coordinator's thread): the queue to the owner is bounded.
+  quint64 droppedPackets = 0;
   double bytesInPerSecond = 0;
   double packetsInPerSecond = 0;
+  /// Link quality: the share of frames accepted over the last kQualityWindowMs, 0–1. A
+  /// window in which nothing was heard has none (0), as has a link that is not up; -1
+  /// while the link is up and has heard nothing yet.
+  double quality = -1;
+  static constexpr int kQualityWindowMs = 2000;
   int reconnects = 0;
 };
 

@@ -11,6 +11,12 @@
 namespace cairn {
 
 namespace {
+// Batches a live link may have handed to its owner and not seen handled yet; past it a
+// read's packets are dropped and counted (LinkStatistics::droppedPackets). At one batch a
+// read this is seconds of a busy link, so only a flood or a stuck owner reaches it.
+constexpr int kMaxLiveBatchesInFlight = 1024;
+constexpr int kStatisticsIntervalMs = 1000;
+
 // Collects one read's packets so the owner gets one queued signal per read, not per packet.
 class BatchSink final : public FrameSink {
  public:
@@ -38,7 +44,7 @@ LinkWorker::LinkWorker(LinkSettings settings)
   frameGapTimer_.setSingleShot(true);
   frameGapTimer_.setTimerType(Qt::PreciseTimer);
   connect(&frameGapTimer_, &QTimer::timeout, this, &LinkWorker::resynchronise);
-  statsTimer_.setInterval(1000);
+  statsTimer_.setInterval(kStatisticsIntervalMs);
   connect(&statsTimer_, &QTimer::timeout, this, &LinkWorker::publishStatistics);
 }
 
@@ -58,6 +64,7 @@ void LinkWorker::start() {
   running_ = true;
   backoffMs_ = settings_.reconnectMinMs;
   rateClock_.start();
+  qualityHistory_ = {{framer_.stats().packets, framer_.stats().rejectedFrames()}};  // the window starts here
   statsTimer_.start();
   setState(LinkState::Connecting, QStringLiteral("opening %1").arg(settings_.uri()));
   openTransport();
@@ -99,7 +106,9 @@ void LinkWorker::failed(const QString &reason) {
 template <class Sink>
 QList<uint8_t> LinkWorker::publish(const Sink &sink) {
   ratePackets_ += static_cast<quint64>(sink.batch.size());
-  if (!sink.batch.isEmpty()) {
+  if (!sink.batch.isEmpty() && settings_.kind != LinkKind::Replay && batchesInFlight() >= kMaxLiveBatchesInFlight) {
+    stats_.droppedPackets += static_cast<quint64>(sink.batch.size());  // a replay waits instead (replay_link_worker)
+  } else if (!sink.batch.isEmpty()) {
     batchesInFlight_.fetch_add(1, std::memory_order_relaxed);
     emit packetsReceived(sink.batch);
   }
@@ -168,6 +177,18 @@ void LinkWorker::publishStatistics() {
   stats_.bytesInPerSecond = static_cast<double>(rateBytes_) / seconds;
   stats_.packetsInPerSecond = static_cast<double>(ratePackets_) / seconds;
   rateBytes_ = ratePackets_ = 0;
+  // Quality over the window: accepted / (accepted + rejected) among the frames of the last
+  // ticks; none heard in it is no quality at all, not the share the last frames had.
+  const QPair<quint64, quint64> count{stats_.framer.packets, stats_.framer.rejectedFrames()};
+  qualityHistory_.append(count);
+  while (qualityHistory_.size() > LinkStatistics::kQualityWindowMs / kStatisticsIntervalMs + 1) qualityHistory_.removeFirst();
+  const quint64 ok = count.first - qualityHistory_.first().first, bad = count.second - qualityHistory_.first().second;
+  if (state_ != LinkState::Up)
+    stats_.quality = 0;
+  else if (ok + bad > 0)
+    stats_.quality = double(ok) / double(ok + bad);
+  else
+    stats_.quality = count.first + count.second > 0 ? 0.0 : -1.0;
   emit statisticsUpdated(stats_);
 }
 

@@ -91,6 +91,9 @@ class LinkWorker : public QObject {
   QElapsedTimer rateClock_;
   quint64 rateBytes_ = 0;
   quint64 ratePackets_ = 0;
+  /// (frames accepted, frames rejected) at the last statistics ticks, oldest first: the
+  /// quality window.
+  QList<QPair<quint64, quint64>> qualityHistory_;
   std::atomic<int> batchesInFlight_{0};
 };
 

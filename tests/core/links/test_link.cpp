@@ -7,6 +7,8 @@
 #include <QSignalSpy>
 #include <QTcpServer>
 #include <QTcpSocket>
+#include <QThread>
+#include <QTimer>
 #include <QUdpSocket>
 #include <QtTest>
 
@@ -163,6 +165,65 @@ class TestLink : public QObject {
     QTRY_COMPARE(packets.count(), 2);
     QTest::qWait(100);
     QCOMPARE(packets.count(), 2);
+  }
+
+  // Issue 20: a link whose robot stopped talking still showed 100 % quality, the share of
+  // the last frames it had. Quality is the share accepted over the last window, and a
+  // window in which nothing was heard has none: it falls to 0, and comes back with frames.
+  void qualityFallsWhenNothingIsHeard() {
+    cairn::testing::FakeRobotPty pty;
+    QVERIFY(pty.isOpen());
+    Link link(*LinkSettings::fromUri("serial:" + pty.slavePath()));
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    QTRY_VERIFY_WITH_TIMEOUT(link.statistics().quality < 0, 2000);  // up, nothing heard yet: unknown
+    QTimer talk;
+    auto bad = reportFrom(4);
+    bad.back() ^= 0xFF;
+    int sent = 0;
+    connect(&talk, &QTimer::timeout, [&] { pty.write(++sent % 4 ? reportFrom(4) : bad); });  // one frame in four damaged
+    talk.start(50);
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(link.statistics().quality - 0.75) < 0.1, 5000);
+    talk.stop();
+    QElapsedTimer quiet;
+    quiet.start();
+    QTRY_COMPARE_WITH_TIMEOUT(link.statistics().quality, 0.0, 5000);
+    qInfo("quality 0 after %lld ms of silence", quiet.elapsed());
+    QVERIFY(link.state() == LinkState::Up);  // the port is still open: only the quality tells
+    talk.start(50);
+    QTRY_VERIFY_WITH_TIMEOUT(link.statistics().quality > 0.5, 5000);
+    talk.stop();
+    link.stop();
+    QTRY_COMPARE_WITH_TIMEOUT(link.statistics().quality, 0.0, 2000);
+  }
+
+  // A robot that floods the link while the owner's thread is busy: the batches waiting for
+  // the owner are bounded, and what did not fit is counted, not queued without end.
+  void aFloodWhileTheOwnerIsBusyIsBoundedAndCounted() {
+    cairn::testing::FakeRobotPty pty;
+    QVERIFY(pty.isOpen());
+    Link link(*LinkSettings::fromUri("serial:" + pty.slavePath()));
+    quint64 delivered = 0;
+    connect(&link, &Link::packetsReceived, [&](const QList<ReceivedPacket> &p) { delivered += quint64(p.size()); });
+    link.start();
+    QTRY_VERIFY(link.state() == LinkState::Up);
+    // The owner does not run its event loop while the robot sends 30,000 frames in small
+    // writes (one read, one batch each, on the link's thread).
+    const int frames = 30000;
+    for (int i = 0; i < frames; ++i) {
+      pty.write(reportFrom(5));
+      if (i % 4 == 3) QThread::usleep(100);
+    }
+    QThread::msleep(500);
+    QTRY_VERIFY_WITH_TIMEOUT(link.statistics().framer.packets == quint64(frames), 10000);
+    const LinkStatistics s = link.statistics();
+    qInfo("%llu packets delivered, %llu dropped while the owner was busy", delivered, s.droppedPackets);
+    QVERIFY(s.droppedPackets > 0);
+    QCOMPARE(delivered + s.droppedPackets, quint64(frames));
+    // The owner caught up: the link delivers again.
+    const quint64 before = delivered;
+    pty.write(reportFrom(5));
+    QTRY_COMPARE(delivered, before + 1);
   }
 
   void aVanishedDeviceIsLostAndRetried() {
