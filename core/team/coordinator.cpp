@@ -89,7 +89,12 @@ QString Coordinator::decode(const ReceivedPacket &rp, DecodedReport &report) con
         .arg(src)
         .arg(QString::fromStdString(report.layout->name));
   report.values = decodePayload(*report.packetLayout, rp.packet.payload());
-  if (!report.values.ok()) return QString::fromStdString(report.values.error);
+  if (!report.values.ok())  // a robot of another layout version, most often: name the one tried
+    return QStringLiteral("robot %1's %2 report does not decode by layout '%3' version %4: %5")
+        .arg(src)
+        .arg(QString::fromStdString(report.packetLayout->name), QString::fromStdString(report.layout->name))
+        .arg(report.layout->version)
+        .arg(QString::fromStdString(report.values.error));
   return {};
 }
 
@@ -108,7 +113,9 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
     problem = QStringLiteral("source ID %1 is %2: no robot has it").arg(src).arg(src ? "the console's" : "broadcast");
   if (!known && !problem.isEmpty()) {
     ++refused_[linkName];
-    emit decodeFailed(src, rp, problem + QStringLiteral(" (not admitted as a robot)"));
+    emit decodeFailed(src, rp,
+                      problem + QStringLiteral(" (not admitted as a robot; a robot of another layout is admitted once its "
+                                               "layout is given for its ID)"));
     return;
   }
   RobotInfo &info = robots_[src];

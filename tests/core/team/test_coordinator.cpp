@@ -4,6 +4,9 @@
 #include "protocol/layout_loader.h"
 #include "team/coordinator.h"
 
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QSignalSpy>
 #include <QtTest>
 
@@ -182,6 +185,64 @@ class TestCoordinator : public QObject {
     pty_->write(report(40, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));  // a real report admits it
     QTRY_VERIFY(coordinator_->robot(40).has_value());
     QCOMPARE(coordinator_->robot(40)->decodeErrors, quint64{0});
+  }
+
+  // Issue 20, fault injection: a robot that speaks an older version of the layout. Before
+  // module ids went up to 31, BootUp's module_mask was a u16: the old robot's BootUp is two
+  // bytes short. Not known, it admits no robot and is counted against the link with a
+  // message that names the packet, the layout and its version; its layout given, the same
+  // bytes decode and the robot is admitted.
+  void aRobotOfAnOlderLayoutIsCountedNotInventedAndDecodedOnceItsLayoutIsKnown() {
+    QJsonObject root = QJsonDocument::fromJson(layoutToJson(*layout_)).object();
+    root["layout"] = QStringLiteral("cairn-robot-2025");
+    root["version"] = 0;
+    QJsonArray packets = root["packets"].toArray();
+    for (qsizetype i = 0; i < packets.size(); ++i) {
+      QJsonObject p = packets[i].toObject();
+      if (p["name"].toString() != QLatin1String("BootUp")) continue;
+      QJsonArray fields = p["fields"].toArray();
+      for (qsizetype k = 0; k < fields.size(); ++k)
+        if (QJsonObject f = fields[k].toObject(); f["name"].toString() == QLatin1String("module_mask")) {
+          f["type"] = QStringLiteral("u16");
+          fields[k] = f;
+        }
+      p["fields"] = fields;
+      packets[i] = p;
+    }
+    root["packets"] = packets;
+    const LayoutLoadResult old = parseLayout(QJsonDocument(root).toJson(), QStringLiteral("old layout"));
+    QVERIFY2(old.ok(), qPrintable(old.error));
+    const PacketLayout *oldBoot = old.layout->findByName("BootUp");
+    const auto encoded = encodePayload(*oldBoot, {{"firmware_version", {0x0009}}, {"robot_class", {0}}, {"module_mask", {0x0FFE}},
+                                                  {"tick_ms", {20}}, {"boot_count", {3}}});
+    QVERIFY2(encoded.ok(), encoded.error.c_str());
+    QCOMPARE(encoded.bytes.size(), std::size_t{8});
+    const auto frame = buildFrame(PacketKind::Report, 254, 12, oldBoot->type, encoded.bytes);
+
+    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
+    const QString linkName = link_->settings().name;
+    const quint64 before = coordinator_->refusedReports(linkName);
+    pty_->write(frame);
+    QTRY_COMPARE(failed.count(), 1);
+    const QString message = failed.at(0).at(2).toString();
+    qInfo("%s", qPrintable(message));
+    QVERIFY2(message.contains(QLatin1String("BootUp")) && message.contains(QLatin1String("layout 'cairn-robot' version 1")) &&
+                 message.contains(QLatin1String("8 bytes")) && message.contains(QLatin1String("not admitted")),
+             qPrintable(message));
+    QCOMPARE(coordinator_->refusedReports(linkName), before + 1);
+    QVERIFY(!coordinator_->robot(12).has_value());
+    QCOMPARE(discovered.count(), 0);
+
+    coordinator_->setRobotLayout(12, old.layout);
+    pty_->write(frame);
+    QTRY_VERIFY(coordinator_->robot(12).has_value());
+    const RobotInfo r = *coordinator_->robot(12);
+    QCOMPARE(r.bootCount, 3);
+    QCOMPARE(r.moduleMask, quint32{0x0FFE});
+    QCOMPARE(r.decodeErrors, quint64{0});
+    QCOMPARE(QString::fromStdString(r.layout->name), QStringLiteral("cairn-robot-2025"));
+    QCOMPARE(coordinator_->refusedReports(linkName), before + 1);
   }
 
   void aSilentRobotTimesOutAfterItsAttempts() {
