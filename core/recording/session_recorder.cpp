@@ -30,9 +30,28 @@ QString SessionRecorder::begin(const QString &sessionName, const QString &source
   return {};
 }
 
-void SessionRecorder::end() {
-  if (!connection_ || !sessionId_) return;
-  Catalog(*connection_).endSession(sessionId_, QDateTime::currentMSecsSinceEpoch() / 1000.0);
+QString SessionRecorder::withCatalog(const std::function<QString(StoreConnection &)> &call) {
+  if (!connection_) return QStringLiteral("the recorder has no database connection");
+  QString error = call(*connection_);
+  if (error.isEmpty()) return {};
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  if (now - lastReopenMs_ < 1000) return error;
+  lastReopenMs_ = now;
+  auto reopened = std::make_unique<StoreConnection>(settings_);
+  if (const QString openError = reopened->open(); !openError.isEmpty()) return error;
+  connection_ = std::move(reopened);
+  return call(*connection_);
+}
+
+QString SessionRecorder::end() {
+  if (!connection_ || !sessionId_) return {};
+  const double endedAt = QDateTime::currentMSecsSinceEpoch() / 1000.0;
+  lastReopenMs_ = 0;  // the last call of the session may reopen at once
+  const QString error =
+      withCatalog([&](StoreConnection &c) { return Catalog(c).endSession(sessionId_, endedAt); });
+  if (!error.isEmpty())
+    emit recordingError(QStringLiteral("the end of session %1 was not recorded: %2").arg(sessionId_).arg(error));
+  return error;
 }
 
 void SessionRecorder::attachCoordinator(Coordinator *coordinator) {
@@ -58,21 +77,31 @@ qint64 SessionRecorder::robotId(uint8_t networkId) {
   if (!connection_) return 0;
   // A robot of the team (the wizard's team_robots row) is recorded under its own row, with
   // its name and class; a robot only heard gets a plain "robot N".
-  {
-    QSqlQuery q(connection_->database());
-    q.prepare(QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"));
-    q.addBindValue(int(networkId));
-    if (!q.exec()) {
-      emit recordingError(QStringLiteral("cannot look robot %1 up in team_robots: %2").arg(networkId).arg(q.lastError().text()));
-    } else if (q.next()) {
-      robots_.insert(networkId, q.value(0).toLongLong());
-      return q.value(0).toLongLong();
-    }
+  qint64 teamRobot = 0;
+  if (const QString error = withCatalog([&](StoreConnection &c) {
+        QSqlQuery q(c.database());
+        q.prepare(QStringLiteral("SELECT robot_id FROM team_robots WHERE network_id = ?"));
+        q.addBindValue(int(networkId));
+        if (!q.exec()) return q.lastError().text();
+        if (q.next()) teamRobot = q.value(0).toLongLong();
+        return QString();
+      });
+      !error.isEmpty()) {
+    emit recordingError(QStringLiteral("cannot look robot %1 up in team_robots: %2").arg(networkId).arg(error));
+    return 0;  // the database is not there: no robot row of the wrong kind either
+  }
+  if (teamRobot) {
+    robots_.insert(networkId, teamRobot);
+    return teamRobot;
   }
   RobotRecord record;
   record.name = QStringLiteral("robot %1").arg(networkId);
   record.networkId = networkId;
-  const IdResult robot = Catalog(*connection_).ensureRobot(record);
+  IdResult robot;
+  withCatalog([&](StoreConnection &c) {
+    robot = Catalog(c).ensureRobot(record);
+    return robot.error;
+  });
   if (!robot.ok()) {
     emit recordingError(robot.error);
     return 0;
@@ -86,7 +115,11 @@ qint64 SessionRecorder::sensorId(uint8_t networkId, const QString &sensorType) {
   if (auto it = sensors_.find(key); it != sensors_.end()) return *it;
   const qint64 robot = robotId(networkId);
   if (!robot) return 0;
-  const IdResult sensor = Catalog(*connection_).ensureSensor(robot, sensorType, sensorType);
+  IdResult sensor;
+  withCatalog([&](StoreConnection &c) {
+    sensor = Catalog(c).ensureSensor(robot, sensorType, sensorType);
+    return sensor.error;
+  });
   if (!sensor.ok()) {
     emit recordingError(sensor.error);
     return 0;
@@ -147,9 +180,14 @@ void SessionRecorder::recordReport(const DecodedReport &report) {
     ++stats_.mappedReports;
   }
   const double t = report.receivedAtMs / 1000.0;
+  const qint64 robot = robotId(report.robot);
+  if (!robot) {
+    stats_.unrecordedRows += rows.size();
+    return;
+  }
   for (SensorRow &row : rows) {
     const qint64 sensor = row.table->sensorType ? sensorId(report.robot, QLatin1String(row.table->sensorType)) : 0;
-    row.stamp = ReportStamp{sessionId_, robotId(report.robot), sensor, t};
+    row.stamp = ReportStamp{sessionId_, robot, sensor, t};
   }
   ReportBatch batch;
   batch.sensorRows = std::move(rows);
@@ -158,8 +196,13 @@ void SessionRecorder::recordReport(const DecodedReport &report) {
 
 void SessionRecorder::recordLaserScan(const LaserScan &scan) {
   if (!sessionId_ || fromReplay(scan.robot)) return;
+  const qint64 robot = robotId(scan.robot);
+  if (!robot) {
+    ++stats_.unrecordedRows;
+    return;
+  }
   LaserScanRow row;
-  row.stamp = {sessionId_, robotId(scan.robot), sensorId(scan.robot, QStringLiteral("laser")), scan.receivedAt};
+  row.stamp = {sessionId_, robot, sensorId(scan.robot, QStringLiteral("laser")), scan.receivedAt};
   row.angleMin = scan.angleMin;
   row.angleStep = scan.angleStep;
   row.complete = scan.complete;
@@ -173,8 +216,13 @@ void SessionRecorder::recordLaserScan(const LaserScan &scan) {
 
 void SessionRecorder::recordDepthCloud(const DepthCloud &cloud) {
   if (!sessionId_ || fromReplay(cloud.robot)) return;
+  const qint64 robot = robotId(cloud.robot);
+  if (!robot) {
+    ++stats_.unrecordedRows;
+    return;
+  }
   PointCloudRow row;
-  row.stamp = {sessionId_, robotId(cloud.robot), sensorId(cloud.robot, QStringLiteral("depth_camera")), cloud.receivedAt};
+  row.stamp = {sessionId_, robot, sensorId(cloud.robot, QStringLiteral("depth_camera")), cloud.receivedAt};
   row.xyz = cloud.xyz;
   ReportBatch batch;
   batch.pointClouds.push_back(std::move(row));
@@ -188,7 +236,10 @@ void SessionRecorder::recordEstimatedPoses(const std::vector<EstimatedPose> &pos
   for (const EstimatedPose &p : poses) {
     if (!recordsRobot(p.robot)) continue;
     const qint64 robot = robotId(static_cast<uint8_t>(p.robot));
-    if (!robot) continue;
+    if (!robot) {
+      ++stats_.unrecordedRows;
+      continue;
+    }
     batch.estimatedPoses.push_back({{sessionId_, robot, 0, p.timeS}, p.x, p.y, p.theta, p.covariance, source});
   }
   stats_.estimatedPoses += batch.estimatedPoses.size();

@@ -7,7 +7,9 @@
 // disk from here. SLAM's estimates come in through recordEstimatedPoses and recordMapSnapshots
 // (the runtime decimates them, runtime/slam_recording.h). A robot of the team (team_robots) is recorded under its own robots row;
 // replay links are not recorded again (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the
-// coordinator's).
+// coordinator's). The catalog connection (robots, sensors, the session's end) is reopened
+// when a call on it fails, so a database server that went away and came back is used again;
+// a report whose robot cannot be added is counted (unrecordedRows), not written robot-less.
 
 #include "links/link.h"
 #include "store/catalog.h"
@@ -20,6 +22,7 @@
 #include <QPointer>
 #include <QSet>
 
+#include <functional>
 #include <memory>
 
 namespace cairn {
@@ -49,6 +52,9 @@ struct SessionRecorderStatistics {
   quint64 estimatedPoses = 0;  ///< rows for estimated_poses
   quint64 mapSnapshots = 0;    ///< rows for map_snapshots
   quint64 refusedRows = 0;     ///< the writer's queue was full
+  /// Not handed to the writer: the robot could not be added to the catalog (the database
+  /// unreachable when it was first heard). Counted, never a row that no robot owns.
+  quint64 unrecordedRows = 0;
 };
 
 class SessionRecorder : public QObject {
@@ -59,8 +65,9 @@ class SessionRecorder : public QObject {
 
   /// Opens the catalog connection and creates the session. Returns an error message.
   QString begin(const QString &sessionName, const QString &source = QStringLiteral("live"));
-  /// Marks the session ended; the writer keeps writing what it holds.
-  void end();
+  /// Marks the session ended; the writer keeps writing what it holds. Returns what failed
+  /// (also emitted as recordingError), empty when the end is recorded.
+  QString end();
   qint64 sessionId() const { return sessionId_; }
 
   void attachCoordinator(Coordinator *coordinator);
@@ -89,6 +96,10 @@ class SessionRecorder : public QObject {
   bool fromReplay(uint8_t networkId) const;
   qint64 sensorId(uint8_t networkId, const QString &sensorType);
   void submit(ReportBatch batch);
+  /// Runs a catalog call; when it fails, reopens the connection (a server that went away
+  /// and came back drops it for good) and tries once more, at most once a second.
+  QString withCatalog(const std::function<QString(StoreConnection &)> &call);
+  qint64 lastReopenMs_ = 0;
 
   const StoreSettings settings_;
   ReportWriter *writer_;

@@ -62,19 +62,21 @@ void RecordingSession::attachLink(Link *link) {
 }
 
 void RecordingSession::end() {
+  quint64 unrecorded = 0;  // reports of a robot the catalog could not take (database away)
   if (recorder_) {
     recorder_->end();
     disconnect(recorder_.get(), nullptr, this, nullptr);
+    unrecorded = recorder_->statistics().unrecordedRows;
   }
   if (writer_ && !writer_->flush(10000))
     qCWarning(lcRecording) << "the database writer could not write everything before the end";
   recorder_.reset();
   if (writer_) {
     const WriterStatistics w = writer_->stop();  // writes what is left and stops its thread
-    final_ = {w.writtenRows, 0, w.rejectedRows, w.lostRows};
-    if (w.lostRows)
+    final_ = {w.writtenRows, 0, w.rejectedRows, w.lostRows + unrecorded};
+    if (final_.lost)
       emit problem(
-          QStringLiteral("database: %1 rows could not be written to %2 and are lost").arg(w.lostRows).arg(store_.describe()));
+          QStringLiteral("database: %1 rows could not be written to %2 and are lost").arg(final_.lost).arg(store_.describe()));
   }
   writer_.reset();
   recording_ = false;
@@ -83,7 +85,8 @@ void RecordingSession::end() {
 RecordingCounters RecordingSession::counters() const {
   if (!writer_) return final_;
   const WriterStatistics w = writer_->statistics();
-  return {w.writtenRows, w.queuedRows + w.inFlightRows, w.rejectedRows, w.lostRows};
+  const quint64 unrecorded = recorder_ ? recorder_->statistics().unrecordedRows : 0;
+  return {w.writtenRows, w.queuedRows + w.inFlightRows, w.rejectedRows, w.lostRows + unrecorded};
 }
 
 }  // namespace cairn::runtime

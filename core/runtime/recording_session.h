@@ -31,7 +31,8 @@ struct RecordingCounters {
   quint64 written = 0;
   quint64 queued = 0;   ///< waiting or in flight
   quint64 refused = 0;  ///< by a full writer queue
-  quint64 lost = 0;     ///< accepted, but could not be written before the writer stopped (disk full, server gone)
+  quint64 lost = 0;     ///< accepted, but could not be written before the writer stopped (disk full, server gone), or
+                        ///< of a robot the catalog could not take (SessionRecorderStatistics::unrecordedRows)
 };
 
 class RecordingSession : public QObject {

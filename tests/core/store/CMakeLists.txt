@@ -43,3 +43,9 @@ add_test(NAME test_generic_reports_postgres COMMAND test_generic_reports)
 set_tests_properties(test_generic_reports_postgres PROPERTIES
   FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 120
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
+
+# A PostgreSQL server that goes away mid-recording and comes back (issue 20): a server of
+# its own from postgres_fixture.sh (start, halt, resume, stop), so the shared fixture's
+# server stays up for the tests beside it; skipped where no server can run.
+cairn_add_test(test_store_server_outage SOURCES test_store_server_outage.cpp
+  LIBS cairn_store_testing cairn_recording cairn_test_support LABELS integration TIMEOUT 120)

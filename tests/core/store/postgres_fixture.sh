@@ -2,6 +2,8 @@
 # CTest fixture: a throwaway PostgreSQL 15 server on loopback for the store tests.
 #   postgres_fixture.sh start DIR   initdb into DIR/data, start on a spare port, write DIR/port
 #   postgres_fixture.sh stop DIR    stop it and remove DIR/data
+#   postgres_fixture.sh halt DIR    stop it, keeping DIR/data and DIR/port (a server gone away)
+#   postgres_fixture.sh resume DIR  start the halted server again on its port (and back)
 # When the machine cannot run one (not root, no binaries), start writes the reason to
 # DIR/skip_reason and succeeds, so the PostgreSQL tests skip with that reason.
 set -u
@@ -46,13 +48,25 @@ start)
   cat "$data/log.txt" 2>/dev/null
   exit 1
   ;;
+halt)
+  stop_server
+  echo "PostgreSQL halted"
+  ;;
+resume)
+  port=$(cat "$dir/port")
+  if ! runuser -u postgres -- "$PGBIN/pg_ctl" -D "$data" -l "$data/log.txt" -w -t 30 \
+       -o "-p $port -k $data -c listen_addresses=127.0.0.1 -c fsync=off" start >/dev/null 2>&1; then
+    echo "PostgreSQL did not start again on $port, see $data/log.txt"; exit 1
+  fi
+  echo "PostgreSQL resumed on 127.0.0.1:$port"
+  ;;
 stop)
   stop_server
   rm -rf "$data" "$dir/port"
   echo "PostgreSQL stopped"
   ;;
 *)
-  echo "usage: $0 start|stop DIR" >&2
+  echo "usage: $0 start|stop|halt|resume DIR" >&2
   exit 2
   ;;
 esac

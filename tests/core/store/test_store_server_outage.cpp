@@ -1,0 +1,195 @@
+// A PostgreSQL server that goes away in the middle of a recording and comes back (issue 20's
+// fault injection). The test runs a server of its own with the store tests' fixture script
+// (postgres_fixture.sh start/halt/resume/stop): halting the shared fixture's server would
+// break the tests running beside it. A live session records compass reports at 100 Hz
+// through the real SessionRecorder and ReportWriter while the server is halted and resumed:
+// every row the writer acknowledged is in the database afterwards, the rows queued during
+// the outage are written after it, a robot first heard during the outage is counted as not
+// recorded, and rows that never found the server again are counted as lost at the stop.
+#include "support/report_builder.h"
+#include "protocol/layout_loader.h"
+#include "recording/session_recorder.h"
+#include "store/report_writer.h"
+#include "store/schema.h"
+#include "store/store_connection.h"
+
+#include <QDateTime>
+#include <QDir>
+#include <QFile>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QtTest>
+
+using namespace cairn;
+
+namespace {
+const QString kFixture = QStringLiteral(CAIRN_SOURCE_DIR "/tests/core/store/postgres_fixture.sh");
+
+qint64 scalar(StoreConnection &c, const QString &sql) {
+  QSqlQuery q(c.database());
+  if (!q.exec(sql) || !q.next()) return -1;
+  return q.value(0).toLongLong();
+}
+}  // namespace
+
+class TestStoreServerOutage : public QObject {
+  Q_OBJECT
+  QTemporaryDir dir_;
+  StoreSettings admin_, settings_;
+  ProtocolLayoutPtr layout_ = builtinRobotLayout();
+  int databases_ = 0;
+
+  QString fixture(const QString &command) {
+    QProcess p;
+    p.start(QStringLiteral("sh"), {kFixture, command, dir_.path()});
+    if (!p.waitForFinished(60000)) return QStringLiteral("%1 did not finish").arg(command);
+    if (p.exitCode() != 0)
+      return QStringLiteral("%1 failed: %2%3").arg(command, QString::fromUtf8(p.readAllStandardOutput()),
+                                                   QString::fromUtf8(p.readAllStandardError()));
+    return {};
+  }
+  /// A fresh, migrated database on the test's server.
+  QString freshDatabase() {
+    settings_ = admin_;
+    settings_.database = QStringLiteral("cairn_outage_%1").arg(++databases_);
+    StoreConnection admin(admin_);
+    if (QString error = admin.open(); !error.isEmpty()) return error;
+    if (QString error = admin.exec(QStringLiteral("CREATE DATABASE %1").arg(settings_.database)); !error.isEmpty()) return error;
+    StoreConnection c(settings_);
+    return Schema::openAndMigrate(c);
+  }
+  ReportWriterOptions writerOptions() const {
+    ReportWriterOptions o;
+    o.flushIntervalMs = 50;
+    o.retryMinMs = 50;
+    o.retryMaxMs = 300;
+    return o;
+  }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY(dir_.isValid());
+    QCOMPARE(fixture(QStringLiteral("start")), QString());
+    if (QFile reason(QDir(dir_.path()).filePath(QStringLiteral("skip_reason"))); reason.open(QIODevice::ReadOnly))
+      QSKIP(qPrintable(QStringLiteral("PostgreSQL not available: %1").arg(QString::fromUtf8(reason.readAll()).trimmed())));
+    QFile port(QDir(dir_.path()).filePath(QStringLiteral("port")));
+    QVERIFY(port.open(QIODevice::ReadOnly));
+    admin_.engine = StoreEngine::Postgres;
+    admin_.port = QString::fromUtf8(port.readAll()).trimmed().toInt();
+    admin_.database = QStringLiteral("postgres");
+  }
+  void cleanupTestCase() { fixture(QStringLiteral("stop")); }
+
+  void aServerThatComesBackGetsEveryRowAcknowledgedAndQueued() {
+    QCOMPARE(freshDatabase(), QString());
+    ReportWriter writer(settings_, writerOptions());
+    QCOMPARE(writer.start(), QString());
+    SessionRecorder recorder(settings_, &writer);
+    QCOMPARE(recorder.begin(QStringLiteral("outage")), QString());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QSignalSpy recovered(&writer, &ReportWriter::recovered);
+    QSignalSpy recordingErrors(&recorder, &SessionRecorder::recordingError);
+
+    // Robot 3 reports its compass at 100 Hz; each report's time is unique (t0 + n ms).
+    const qint64 t0 = QDateTime::currentMSecsSinceEpoch();
+    int sent = 0;
+    uint8_t robot = 3;
+    QTimer feed;
+    connect(&feed, &QTimer::timeout, [&] {
+      recorder.recordReport(testing::makeReport(layout_, robot, "CompassData", testing::compassData(sent % 360), t0 + sent));
+      ++sent;
+    });
+    feed.start(10);
+    QTRY_VERIFY_WITH_TIMEOUT(writer.statistics().writtenRows >= 50, 5000);
+
+    QCOMPARE(fixture(QStringLiteral("halt")), QString());
+    const quint64 acknowledgedBefore = writer.statistics().writtenRows;
+    const int sentBefore = sent;
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 10000);
+    QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+    QTest::qWait(1000);  // a second of reports queues up while the server is away
+    // A robot first heard now cannot be put into the catalog: counted, not written robot-less.
+    robot = 4;
+    QTest::qWait(100);
+    robot = 3;
+    const quint64 unrecorded = recorder.statistics().unrecordedRows;
+    QVERIFY(unrecorded >= 1);
+    QVERIFY(recordingErrors.count() >= 1);
+    const WriterStatistics during = writer.statistics();
+    QVERIFY(during.queuedRows + during.inFlightRows > 0);
+    QCOMPARE(during.writtenRows, acknowledgedBefore);
+
+    QCOMPARE(fixture(QStringLiteral("resume")), QString());
+    QTRY_VERIFY_WITH_TIMEOUT(recovered.count() >= 1, 15000);
+    // A robot first heard after the server came back is recorded: the catalog reconnects.
+    QTest::qWait(1100);
+    robot = 5;
+    QTest::qWait(200);
+    feed.stop();
+    QVERIFY(writer.flush(10000));
+    QCOMPARE(recorder.end(), QString());
+    const WriterStatistics s = writer.stop();
+    qInfo("%d reports (%d before the halt), %llu rows written, %llu not recorded (robot 4), %llu failed attempts", sent,
+          sentBefore, s.writtenRows, unrecorded, s.failedAttempts);
+
+    QCOMPARE(s.lostRows, quint64(0));
+    QCOMPARE(s.rejectedRows, quint64(0));
+    QCOMPARE(s.writtenRows, s.acceptedRows);
+    QCOMPARE(s.acceptedRows + recorder.statistics().unrecordedRows, quint64(sent));
+    StoreConnection check(settings_);
+    QCOMPARE(check.open(), QString());
+    // Every row written is there, once: the acknowledged ones from before the outage, the
+    // ones queued during it, and robot 5's from after it.
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass")), qint64(s.writtenRows));
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(DISTINCT time_s) FROM compass")), qint64(s.writtenRows));
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass WHERE time_s < %1").arg((t0 + sentBefore) / 1000.0, 0, 'f', 3)),
+             qint64(sentBefore));
+    QVERIFY(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass c JOIN robots r ON r.id = c.robot_id WHERE r.network_id = 5")) > 0);
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM robots WHERE network_id = 4")), qint64(0));
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM sessions WHERE ended_at_s IS NOT NULL")), qint64(1));
+  }
+
+  // The server does not come back before the recording stops: what the writer still held
+  // is counted as lost; what it had acknowledged is in the database when the server is back.
+  void rowsThatNeverFoundTheServerAgainAreCountedAsLost() {
+    QCOMPARE(freshDatabase(), QString());
+    ReportWriter writer(settings_, writerOptions());
+    QCOMPARE(writer.start(), QString());
+    SessionRecorder recorder(settings_, &writer);
+    QCOMPARE(recorder.begin(QStringLiteral("outage for good")), QString());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QSignalSpy recordingErrors(&recorder, &SessionRecorder::recordingError);
+    const qint64 t0 = QDateTime::currentMSecsSinceEpoch();
+    int sent = 0;
+    QTimer feed;
+    connect(&feed, &QTimer::timeout, [&] {
+      recorder.recordReport(testing::makeReport(layout_, 3, "CompassData", testing::compassData(sent % 360), t0 + sent));
+      ++sent;
+    });
+    feed.start(10);
+    QTRY_VERIFY_WITH_TIMEOUT(writer.statistics().writtenRows >= 50, 5000);
+    QCOMPARE(fixture(QStringLiteral("halt")), QString());
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 10000);
+    QTest::qWait(500);
+    feed.stop();
+    QVERIFY(!writer.flush(300));
+    QVERIFY(!recorder.end().isEmpty());  // the session's end could not be recorded, and says so
+    QVERIFY(recordingErrors.count() >= 1);
+    const WriterStatistics s = writer.stop();
+    QVERIFY(s.lostRows > 0);
+    QCOMPARE(s.writtenRows + s.lostRows, s.acceptedRows);
+    QCOMPARE(s.acceptedRows, quint64(sent));
+    QCOMPARE(s.queuedRows + s.inFlightRows, std::size_t{0});
+
+    QCOMPARE(fixture(QStringLiteral("resume")), QString());
+    StoreConnection check(settings_);
+    QTRY_COMPARE_WITH_TIMEOUT(check.open(), QString(), 10000);
+    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass")), qint64(s.writtenRows));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestStoreServerOutage)
+#include "test_store_server_outage.moc"
