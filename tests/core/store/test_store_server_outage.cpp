@@ -61,13 +61,37 @@ class TestStoreServerOutage : public QObject {
     StoreConnection c(settings_);
     return Schema::openAndMigrate(c);
   }
-  ReportWriterOptions writerOptions() const {
-    ReportWriterOptions o;
-    o.flushIntervalMs = 50;
-    o.retryMinMs = 50;
-    o.retryMaxMs = 300;
-    return o;
-  }
+  /// A live session on the test's database: a writer retrying fast, the recorder, and a
+  /// robot reporting its compass at 100 Hz, each report's time unique (t0 + n ms).
+  struct Recording {
+    static ReportWriterOptions writerOptions() {
+      ReportWriterOptions o;
+      o.flushIntervalMs = 50;
+      o.retryMinMs = 50;
+      o.retryMaxMs = 300;
+      return o;
+    }
+    Recording(const StoreSettings &settings, const ProtocolLayoutPtr &layout)
+        : writer(settings, writerOptions()), recorder(settings, &writer) {
+      QObject::connect(&feed, &QTimer::timeout, [this, layout] {
+        recorder.recordReport(testing::makeReport(layout, robot, "CompassData", testing::compassData(sent % 360), t0 + sent));
+        ++sent;
+      });
+    }
+    /// Starts writer, session and reports; empty, or what failed.
+    QString start() {
+      if (QString error = writer.start(); !error.isEmpty()) return error;
+      if (QString error = recorder.begin(QStringLiteral("outage")); !error.isEmpty()) return error;
+      feed.start(10);
+      return {};
+    }
+    ReportWriter writer;
+    SessionRecorder recorder;
+    QTimer feed;
+    const qint64 t0 = QDateTime::currentMSecsSinceEpoch();
+    int sent = 0;
+    uint8_t robot = 3;
+  };
 
  private slots:
   void initTestCase() {
@@ -85,24 +109,15 @@ class TestStoreServerOutage : public QObject {
 
   void aServerThatComesBackGetsEveryRowAcknowledgedAndQueued() {
     QCOMPARE(freshDatabase(), QString());
-    ReportWriter writer(settings_, writerOptions());
-    QCOMPARE(writer.start(), QString());
-    SessionRecorder recorder(settings_, &writer);
-    QCOMPARE(recorder.begin(QStringLiteral("outage")), QString());
+    Recording live(settings_, layout_);
+    ReportWriter &writer = live.writer;
+    SessionRecorder &recorder = live.recorder;
     QSignalSpy failed(&writer, &ReportWriter::writeFailed);
     QSignalSpy recovered(&writer, &ReportWriter::recovered);
     QSignalSpy recordingErrors(&recorder, &SessionRecorder::recordingError);
-
-    // Robot 3 reports its compass at 100 Hz; each report's time is unique (t0 + n ms).
-    const qint64 t0 = QDateTime::currentMSecsSinceEpoch();
-    int sent = 0;
-    uint8_t robot = 3;
-    QTimer feed;
-    connect(&feed, &QTimer::timeout, [&] {
-      recorder.recordReport(testing::makeReport(layout_, robot, "CompassData", testing::compassData(sent % 360), t0 + sent));
-      ++sent;
-    });
-    feed.start(10);
+    QCOMPARE(live.start(), QString());
+    const int &sent = live.sent;
+    const qint64 t0 = live.t0;
     QTRY_VERIFY_WITH_TIMEOUT(writer.statistics().writtenRows >= 50, 5000);
 
     QCOMPARE(fixture(QStringLiteral("halt")), QString());
@@ -112,9 +127,9 @@ class TestStoreServerOutage : public QObject {
     QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
     QTest::qWait(1000);  // a second of reports queues up while the server is away
     // A robot first heard now cannot be put into the catalog: counted, not written robot-less.
-    robot = 4;
+    live.robot = 4;
     QTest::qWait(100);
-    robot = 3;
+    live.robot = 3;
     const quint64 unrecorded = recorder.statistics().unrecordedRows;
     QVERIFY(unrecorded >= 1);
     QVERIFY(recordingErrors.count() >= 1);
@@ -126,9 +141,9 @@ class TestStoreServerOutage : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(recovered.count() >= 1, 15000);
     // A robot first heard after the server came back is recorded: the catalog reconnects.
     QTest::qWait(1100);
-    robot = 5;
+    live.robot = 5;
     QTest::qWait(200);
-    feed.stop();
+    live.feed.stop();
     QVERIFY(writer.flush(10000));
     QCOMPARE(recorder.end(), QString());
     const WriterStatistics s = writer.stop();
@@ -156,32 +171,23 @@ class TestStoreServerOutage : public QObject {
   // is counted as lost; what it had acknowledged is in the database when the server is back.
   void rowsThatNeverFoundTheServerAgainAreCountedAsLost() {
     QCOMPARE(freshDatabase(), QString());
-    ReportWriter writer(settings_, writerOptions());
-    QCOMPARE(writer.start(), QString());
-    SessionRecorder recorder(settings_, &writer);
-    QCOMPARE(recorder.begin(QStringLiteral("outage for good")), QString());
+    Recording live(settings_, layout_);
+    ReportWriter &writer = live.writer;
     QSignalSpy failed(&writer, &ReportWriter::writeFailed);
-    QSignalSpy recordingErrors(&recorder, &SessionRecorder::recordingError);
-    const qint64 t0 = QDateTime::currentMSecsSinceEpoch();
-    int sent = 0;
-    QTimer feed;
-    connect(&feed, &QTimer::timeout, [&] {
-      recorder.recordReport(testing::makeReport(layout_, 3, "CompassData", testing::compassData(sent % 360), t0 + sent));
-      ++sent;
-    });
-    feed.start(10);
+    QSignalSpy recordingErrors(&live.recorder, &SessionRecorder::recordingError);
+    QCOMPARE(live.start(), QString());
     QTRY_VERIFY_WITH_TIMEOUT(writer.statistics().writtenRows >= 50, 5000);
     QCOMPARE(fixture(QStringLiteral("halt")), QString());
     QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 10000);
     QTest::qWait(500);
-    feed.stop();
+    live.feed.stop();
     QVERIFY(!writer.flush(300));
-    QVERIFY(!recorder.end().isEmpty());  // the session's end could not be recorded, and says so
+    QVERIFY(!live.recorder.end().isEmpty());  // the session's end could not be recorded, and says so
     QVERIFY(recordingErrors.count() >= 1);
     const WriterStatistics s = writer.stop();
     QVERIFY(s.lostRows > 0);
     QCOMPARE(s.writtenRows + s.lostRows, s.acceptedRows);
-    QCOMPARE(s.acceptedRows, quint64(sent));
+    QCOMPARE(s.acceptedRows, quint64(live.sent));
     QCOMPARE(s.queuedRows + s.inFlightRows, std::size_t{0});
 
     QCOMPARE(fixture(QStringLiteral("resume")), QString());
