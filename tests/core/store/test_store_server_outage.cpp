@@ -41,8 +41,11 @@ class TestStoreServerOutage : public QObject {
   StoreSettings admin_, settings_;
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
   int databases_ = 0;
+  bool halted_ = false;
 
   QString fixture(const QString &command) {
+    if (command == QLatin1String("halt")) halted_ = true;
+    if (command == QLatin1String("resume")) halted_ = false;
     QProcess p;
     p.start(QStringLiteral("sh"), {kFixture, command, dir_.path()});
     if (!p.waitForFinished(60000)) return QStringLiteral("%1 did not finish").arg(command);
@@ -104,6 +107,9 @@ class TestStoreServerOutage : public QObject {
     admin_.engine = StoreEngine::Postgres;
     admin_.port = QString::fromUtf8(port.readAll()).trimmed().toInt();
     admin_.database = QStringLiteral("postgres");
+  }
+  void cleanup() {  // a test that failed while the server was away leaves it running for the next
+    if (halted_) QCOMPARE(fixture(QStringLiteral("resume")), QString());
   }
   void cleanupTestCase() { fixture(QStringLiteral("stop")); }
 
