@@ -36,6 +36,10 @@ cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
 cairn_add_test(test_slam_prior_map SOURCES test_slam_prior_map.cpp LIBS cairn_runtime TIMEOUT 120)
 # A recording into a "full disk" (a failing trigger): the rows it could not write are counted as lost (issue 20).
 cairn_add_test(test_recording_loss SOURCES test_recording_loss.cpp LIBS cairn_runtime Qt6::Sql LABELS integration TIMEOUT 60)
-# Tours against a scripted robot on a pseudo-terminal: a robot that restarts mid-tour or
-# falls silent has its tour interrupted and is told to stop, nothing re-sent (issue 20).
-cairn_add_test(test_tour_controller SOURCES test_tour_controller.cpp LIBS cairn_runtime cairn_test_support LABELS unit)
+# Tours against a scripted robot on a pseudo-terminal and the real cairn-robot: a robot that
+# restarts mid-tour or falls silent has its tour interrupted and is told to stop, nothing
+# re-sent (issue 20).
+cairn_add_test(test_tour_controller SOURCES test_tour_controller.cpp LIBS cairn_runtime cairn_test_support LABELS integration TIMEOUT 60)
+if(TARGET cairn-robot)
+  add_dependencies(test_tour_controller cairn-robot)
+endif()

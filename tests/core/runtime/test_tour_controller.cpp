@@ -5,8 +5,11 @@
 // reached, nothing of it is sent again, and the robot is told to stop (Mode manual,
 // Velocity 0). A restarted robot has lost its waypoint list and its dead-reckoning
 // frame, so the rest of the tour in the old frame would send it to the wrong places.
+// The restart is played by the scripted robot, and by the real firmware (cairn-robot
+// stopped and started again on its EEPROM, so its boot count goes up).
 #include "support/fake_robot_pty.h"
 #include "support/report_builder.h"
+#include "support/team_harness.h"
 #include "protocol/layout_loader.h"
 #include "runtime/tour_controller.h"
 #include "team/coordinator.h"
@@ -143,6 +146,56 @@ class TestTourController : public QObject {
     QVERIFY(tours_->tourProgress(kRobot).interrupted);
     QCOMPARE(tours_->tourProgress(kRobot).reached, 1);  // reports after the stop do not count
     QCOMPARE(commands(typeOf("Waypoints")).size(), 1);
+  }
+
+  // The real firmware: cairn-robot holds the tour (its waypoint module reports 3 waypoints
+  // in autonomous mode), is stopped and started again mid-tour, and boots with boot count
+  // + 1, in manual mode with an empty list. The controller interrupts the tour and sends
+  // none of it again; the robot, asked afterwards, holds no tour and drives nowhere.
+  void theRealFirmwareRestartedMidTourIsLeftStopped() {
+    if (const QString problem = testing::robotProgramProblem(); !problem.isEmpty()) QSKIP(qPrintable(problem));
+    testing::TeamHarness team(9, {"--seed", "3"});
+    QCOMPARE(team.start(), QString());
+    TourControllerOptions t;
+    t.poseCorrection = false;
+    TourController tours(team.coordinator(), t);
+    QSignalSpy interrupted(&tours, &TourController::tourInterrupted);
+    int waypointUploads = 0;
+    connect(team.coordinator(), &Coordinator::commandSent, this, [&](uint8_t, const Packet &p) {
+      waypointUploads += p.type == typeOf("Waypoints");
+    });
+    QHash<quint64, RequestResult> results;
+    connect(team.coordinator(), &Coordinator::requestFinished, this, [&](const RequestResult &r) { results.insert(r.id, r); });
+    auto navigationData = [&]() -> DecodedPayload {
+      const quint64 id = team.coordinator()->requestModuleData(9, uint8_t(layout_->moduleByName("waypoint_navigation")->id));
+      if (!QTest::qWaitFor([&] { return results.contains(id); }, 5000) || !results.value(id).ok) return {};
+      return results.value(id).settings;
+    };
+    team.startLink();
+    QTRY_VERIFY_WITH_TIMEOUT(team.coordinator()->robot(9) && team.coordinator()->robot(9)->bootCount >= 0, 10000);
+    const int boot = team.coordinator()->robot(9)->bootCount;
+    tours.setTour(9, {{4, 0, 0}, {4, 4, 1.57}, {0, 4, 3.14}});  // metres away: still driving when it restarts
+    QTRY_VERIFY_WITH_TIMEOUT(tours.tourProgress(9).uploads == 1, 5000);
+    const DecodedPayload before = navigationData();
+    QCOMPARE(before.value("count", -1), 3.0);
+    QCOMPARE(before.value("mode", -1), double(ControlMode::Autonomous));
+
+    QVERIFY(team.robot().stop(5000));
+    QCOMPARE(team.robot().start(), QString());
+    QTRY_VERIFY_WITH_TIMEOUT(team.coordinator()->robot(9)->bootCount == boot + 1, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(interrupted.count(), 1, 5000);
+    const QString why = interrupted.at(0).at(2).toString();
+    // Quiet for longer than silentAfterMs on a loaded machine, the robot may be stopped for
+    // its silence first; either way the tour is interrupted once.
+    QVERIFY2(why.contains(QLatin1String("restarted")) || why.contains(QLatin1String("fell silent")), qPrintable(why));
+    const DecodedPayload after = navigationData();
+    QCOMPARE(after.value("count", -1), 0.0);
+    QCOMPARE(after.value("mode", -1), double(ControlMode::Manual));
+    QTest::qWait(300);
+    QCOMPARE(waypointUploads, 1);
+    QVERIFY(tours.tourProgress(9).interrupted);
+    QCOMPARE(interrupted.count(), 1);
+    QVERIFY(team.stop(3000));
   }
 
   // A finished tour is not interrupted by a later restart or silence.
