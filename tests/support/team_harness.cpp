@@ -22,6 +22,22 @@ QString simulateWithRobotProgram() {
   return robotProgramProblem();
 }
 
+QString ScriptedTeam::start(ProtocolLayoutPtr layout, CoordinatorOptions options) {
+  if (!pty.isOpen()) return pty.error();
+  link = std::make_unique<Link>(*LinkSettings::fromUri(QStringLiteral("serial:") + pty.slavePath()));
+  coordinator = std::make_unique<Coordinator>(std::move(layout), options);
+  coordinator->addLink(link.get());
+  link->start();
+  if (!QTest::qWaitFor([this] { return link->state() == LinkState::Up; }, 5000))
+    return QStringLiteral("the link to %1 is %2, not up").arg(pty.slavePath(), toString(link->state()));
+  return {};
+}
+
+ScriptedTeam::~ScriptedTeam() {
+  coordinator.reset();
+  link.reset();
+}
+
 RobotProcess::RobotProcess(uint8_t id, QStringList moreArguments, const QString &folder)
     : id_(id), moreArguments_(std::move(moreArguments)), folder_(folder) {
   if (folder_.isEmpty()) {

@@ -5,6 +5,7 @@
 // an SQLite ReportWriter and SessionRecorder). Like QGroundControl's MockLink, but with
 // the firmware's real host build behind the link.
 
+#include "support/fake_robot_pty.h"
 #include "links/link.h"
 #include "store/store_settings.h"
 #include "team/coordinator.h"
@@ -63,6 +64,17 @@ class RobotProcess {
   std::unique_ptr<QTemporaryDir> ownDir_;
   QString folder_, ptyPath_, eepromPath_;
   QProcess process_;
+};
+
+/// The scripted robot's side of a headless test: a FakeRobotPty, a serial Link to it and a
+/// Coordinator on that link. Construct, check start(), write reports into `pty`.
+struct ScriptedTeam {
+  FakeRobotPty pty;
+  std::unique_ptr<Link> link;
+  std::unique_ptr<Coordinator> coordinator;
+  /// Builds the link and coordinator and waits for the link to be up; empty, or what failed.
+  QString start(ProtocolLayoutPtr layout, CoordinatorOptions options = {});
+  ~ScriptedTeam();  ///< the coordinator first, then the link, then the terminal
 };
 
 /// A robot process and the console side of a headless end-to-end test. Construct, check

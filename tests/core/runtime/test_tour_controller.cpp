@@ -7,7 +7,6 @@
 // frame, so the rest of the tour in the old frame would send it to the wrong places.
 // The restart is played by the scripted robot, and by the real firmware (cairn-robot
 // stopped and started again on its EEPROM, so its boot count goes up).
-#include "support/fake_robot_pty.h"
 #include "support/report_builder.h"
 #include "support/team_harness.h"
 #include "protocol/layout_loader.h"
@@ -25,9 +24,9 @@ using cairn::testing::reportPacket;
 class TestTourController : public QObject {
   Q_OBJECT
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
-  std::unique_ptr<cairn::testing::FakeRobotPty> pty_;
-  std::unique_ptr<Link> link_;
-  std::unique_ptr<Coordinator> coordinator_;
+  std::unique_ptr<cairn::testing::ScriptedTeam> team_;
+  cairn::testing::FakeRobotPty *pty_ = nullptr;
+  Coordinator *coordinator_ = nullptr;
   std::unique_ptr<TourController> tours_;
   static constexpr uint8_t kRobot = 7;
 
@@ -69,24 +68,19 @@ class TestTourController : public QObject {
 
  private slots:
   void init() {
-    pty_ = std::make_unique<cairn::testing::FakeRobotPty>();
-    QVERIFY2(pty_->isOpen(), qPrintable(pty_->error()));
-    link_ = std::make_unique<Link>(*LinkSettings::fromUri("serial:" + pty_->slavePath()));
     CoordinatorOptions o;
     o.silentAfterMs = 600;
-    coordinator_ = std::make_unique<Coordinator>(layout_, o);
-    coordinator_->addLink(link_.get());
+    team_ = std::make_unique<cairn::testing::ScriptedTeam>();
+    QCOMPARE(team_->start(layout_, o), QString());
+    pty_ = &team_->pty;
+    coordinator_ = team_->coordinator.get();
     TourControllerOptions t;
     t.poseCorrection = false;
-    tours_ = std::make_unique<TourController>(coordinator_.get(), t);
-    link_->start();
-    QTRY_VERIFY(link_->state() == LinkState::Up);
+    tours_ = std::make_unique<TourController>(coordinator_, t);
   }
   void cleanup() {
     tours_.reset();
-    coordinator_.reset();
-    link_.reset();
-    pty_.reset();
+    team_.reset();
   }
 
   // A BootUp with a new boot count in the middle of the tour: interrupted at waypoint 1 of
@@ -126,8 +120,8 @@ class TestTourController : public QObject {
   // is interrupted and the robot told to stop (the link may still carry commands one way).
   // Heard again, it is no longer silent, but its tour stays interrupted.
   void aRobotThatFallsSilentMidTourIsStoppedAndMarked() {
-    QSignalSpy silent(coordinator_.get(), &Coordinator::robotSilent);
-    QSignalSpy heard(coordinator_.get(), &Coordinator::robotHeardAgain);
+    QSignalSpy silent(coordinator_, &Coordinator::robotSilent);
+    QSignalSpy heard(coordinator_, &Coordinator::robotHeardAgain);
     QSignalSpy interrupted(tours_.get(), &TourController::tourInterrupted);
     driveToTheFirstWaypoint();
     const int modes = int(commands(typeOf("Mode")).size());

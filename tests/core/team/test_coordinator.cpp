@@ -1,6 +1,6 @@
 // Coordinator against a scripted robot on a pseudo-terminal: discovery, decoding by
 // layout, decode failures, request retries and time-outs, read-back mismatches.
-#include "support/fake_robot_pty.h"
+#include "support/team_harness.h"
 #include "protocol/layout_loader.h"
 #include "team/coordinator.h"
 
@@ -15,9 +15,10 @@ using namespace cairn;
 class TestCoordinator : public QObject {
   Q_OBJECT
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
-  std::unique_ptr<cairn::testing::FakeRobotPty> pty_;
-  std::unique_ptr<Link> link_;
-  std::unique_ptr<Coordinator> coordinator_;
+  std::unique_ptr<cairn::testing::ScriptedTeam> team_;
+  cairn::testing::FakeRobotPty *pty_ = nullptr;
+  Link *link_ = nullptr;
+  Coordinator *coordinator_ = nullptr;
 
   std::vector<uint8_t> report(uint8_t src, const char *name, const FieldInputs &values, uint8_t dst = 254) {
     const auto *pl = layout_->findByName(name);
@@ -31,7 +32,7 @@ class TestCoordinator : public QObject {
             {"field_threshold", {20}}, {"declination", {2.5}}};
   }
   RequestResult await(quint64 id) {
-    QSignalSpy spy(coordinator_.get(), &Coordinator::requestFinished);
+    QSignalSpy spy(coordinator_, &Coordinator::requestFinished);
     for (int i = 0; i < 100; ++i) {
       for (const auto &a : spy)
         if (a.at(0).value<RequestResult>().id == id) return a.at(0).value<RequestResult>();
@@ -42,25 +43,19 @@ class TestCoordinator : public QObject {
 
  private slots:
   void init() {
-    pty_ = std::make_unique<cairn::testing::FakeRobotPty>();
-    QVERIFY(pty_->isOpen());
     CoordinatorOptions o;
     o.replyTimeoutMs = 150;
-    link_ = std::make_unique<Link>(*LinkSettings::fromUri("serial:" + pty_->slavePath()));
-    coordinator_ = std::make_unique<Coordinator>(layout_, o);
-    coordinator_->addLink(link_.get());
-    link_->start();
-    QTRY_VERIFY(link_->state() == LinkState::Up);
+    team_ = std::make_unique<cairn::testing::ScriptedTeam>();
+    QCOMPARE(team_->start(layout_, o), QString());
+    pty_ = &team_->pty;
+    link_ = team_->link.get();
+    coordinator_ = team_->coordinator.get();
   }
-  void cleanup() {
-    coordinator_.reset();
-    link_.reset();
-    pty_.reset();
-  }
+  void cleanup() { team_.reset(); }
 
   void discoversRobotsAndDecodesTheirReports() {
-    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
-    QSignalSpy reports(coordinator_.get(), &Coordinator::reportReceived);
+    QSignalSpy discovered(coordinator_, &Coordinator::robotDiscovered);
+    QSignalSpy reports(coordinator_, &Coordinator::reportReceived);
     pty_->write(report(3, "BootUp",
                        {{"firmware_version", {0x0102}},
                         {"robot_class", {0}},
@@ -86,8 +81,8 @@ class TestCoordinator : public QObject {
   // a cloud missing a fragment is dropped and counted when the next one starts; a
   // duplicate is ignored; none of it reaches the laser reassembler.
   void depthCloudsAreReassembledAndALostFragmentDropsThem() {
-    QSignalSpy clouds(coordinator_.get(), &Coordinator::depthCloudReceived);
-    QSignalSpy scans(coordinator_.get(), &Coordinator::laserScanReceived);
+    QSignalSpy clouds(coordinator_, &Coordinator::depthCloudReceived);
+    QSignalSpy scans(coordinator_, &Coordinator::laserScanReceived);
     auto fragment = [&](int cloudId, int index, int count, int first, int n) {
       FieldInputs v{{"cloud_id", {double(cloudId)}},
                     {"fragment", {double(index)}},
@@ -137,7 +132,7 @@ class TestCoordinator : public QObject {
   }
 
   void aBootUpFromAKnownRobotIsARestart() {
-    QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
+    QSignalSpy rebooted(coordinator_, &Coordinator::robotRebooted);
     const FieldInputs boot{
         {"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};
     pty_->write(report(5, "BootUp", boot));
@@ -155,7 +150,7 @@ class TestCoordinator : public QObject {
   }
 
   void undecodablePacketsAreReportedNotDropped() {
-    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
     pty_->write(report(6, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
     QTRY_VERIFY(coordinator_->robot(6).has_value());
     pty_->write(buildFrame(PacketKind::Report, 254, 6, 0xEE, std::vector<uint8_t>{1, 2}));
@@ -170,7 +165,7 @@ class TestCoordinator : public QObject {
   // phantom robots (one with the console's own ID). A robot is admitted by a well-formed
   // report of its layout; what comes before is counted against the link.
   void noiseAdmitsNoRobot() {
-    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
     const QString linkName = link_->settings().name;
     const quint64 before = coordinator_->refusedReports(linkName);
     pty_->write(buildFrame(PacketKind::Report, 254, 40, 0xEE, std::vector<uint8_t>{1, 2}));  // unknown type
@@ -219,8 +214,8 @@ class TestCoordinator : public QObject {
     QCOMPARE(encoded.bytes.size(), std::size_t{8});
     const auto frame = buildFrame(PacketKind::Report, 254, 12, oldBoot->type, encoded.bytes);
 
-    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
-    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
+    QSignalSpy discovered(coordinator_, &Coordinator::robotDiscovered);
     const QString linkName = link_->settings().name;
     const quint64 before = coordinator_->refusedReports(linkName);
     pty_->write(frame);
