@@ -41,7 +41,7 @@ struct FramerOptions {
 struct FramerStats {
   uint64_t bytes = 0;
   uint64_t packets = 0;
-  uint64_t garbageBytes = 0;  ///< skipped outside any rejected frame (a byte counts once)
+  uint64_t garbageBytes = 0;                            ///< skipped outside any rejected frame (a byte counts once)
   std::array<uint64_t, kRejectReasonCount> rejected{};  ///< events per reason
   uint64_t rejectedCount(RejectReason r) const { return rejected[static_cast<std::size_t>(r)]; }
   /// Frames rejected, not counting garbage runs.

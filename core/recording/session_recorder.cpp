@@ -47,8 +47,7 @@ QString SessionRecorder::end() {
   if (!connection_ || !sessionId_) return {};
   const double endedAt = QDateTime::currentMSecsSinceEpoch() / 1000.0;
   lastReopenMs_ = 0;  // the last call of the session may reopen at once
-  const QString error =
-      withCatalog([&](StoreConnection &c) { return Catalog(c).endSession(sessionId_, endedAt); });
+  const QString error = withCatalog([&](StoreConnection &c) { return Catalog(c).endSession(sessionId_, endedAt); });
   if (!error.isEmpty())
     emit recordingError(QStringLiteral("the end of session %1 was not recorded: %2").arg(sessionId_).arg(error));
   return error;

@@ -270,7 +270,8 @@ std::optional<Scenario> parseScenario(const QByteArray &json, const QString &bas
                                .arg(w.minY(), 0, 'f', 2)
                                .arg(w.maxY(), 0, 'f', 2));
     if (w.isFree(x, y, robotRadius)) return true;
-    return p.fail(field, QStringLiteral("%1 lies within the robot's radius (%2 m) of a wall").arg(at).arg(robotRadius, 0, 'g', 2));
+    return p.fail(field,
+                  QStringLiteral("%1 lies within the robot's radius (%2 m) of a wall").arg(at).arg(robotRadius, 0, 'g', 2));
   };
   if (!parseRobots(p, o.value(QStringLiteral("robots")), checkFree, s)) return std::nullopt;
   return s;

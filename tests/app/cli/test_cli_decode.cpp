@@ -81,8 +81,9 @@ class TestCliDecode : public QObject {
   // Issue 20: a frame cut off at the end of the input was counted as truncated and again
   // as garbage.
   void aFrameCutOffAtTheEndIsCountedOnceAsTruncated() {
-    QByteArray cut = frameBytes(PacketKind::Report, 254, 9, "BootUp",
-                                {{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}});
+    QByteArray cut = frameBytes(
+        PacketKind::Report, 254, 9, "BootUp",
+        {{"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}});
     cut.chop(4);
     const Run r = runCairn({"decode", "--show-garbage"}, cut);
     QCOMPARE(r.exitCode, 0);

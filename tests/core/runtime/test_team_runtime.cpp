@@ -95,9 +95,9 @@ void TestTeamRuntime::brokenScenarios_data() {
   QTest::newRow("start in a wall") << QByteArray("{" + world + ", \"robots\": [{\"id\": 1, \"start\": [5.0, 9.0, 0]}]}")
                                    << QStringLiteral("robots[0].start: robot 1 at (5.00, 9.00) lies within the robot's radius");
   // Issue 20: a line world has no walls off its extent, so a start far outside was "free".
-  QTest::newRow("start outside the world")
-      << QByteArray("{" + world + ", \"robots\": [{\"id\": 4, \"start\": [500, -3, 0]}]}")
-      << QStringLiteral("robots[0].start: robot 4 at (500.00, -3.00) lies outside the world (x ");
+  QTest::newRow("start outside the world") << QByteArray("{" + world + ", \"robots\": [{\"id\": 4, \"start\": [500, -3, 0]}]}")
+                                           << QStringLiteral(
+                                                  "robots[0].start: robot 4 at (500.00, -3.00) lies outside the world (x ");
   QTest::newRow("waypoint outside the world")
       << QByteArray("{" + world + ", \"robots\": [{\"id\": 2, \"start\": [1, 6, 0], \"tour\": [[2.45, 6.0], [1e6, 6.0]]}]}")
       << QStringLiteral("robots[0].tour[1]: robot 2 at (1000000.00, 6.00) lies outside the world (x ");

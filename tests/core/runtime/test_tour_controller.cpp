@@ -30,9 +30,12 @@ class TestTourController : public QObject {
   std::unique_ptr<TourController> tours_;
   static constexpr uint8_t kRobot = 7;
 
-  void send(const char *name, const FieldInputs &values) { QVERIFY(pty_->write(buildFrame(reportPacket(layout_, kRobot, name, values)))); }
+  void send(const char *name, const FieldInputs &values) {
+    QVERIFY(pty_->write(buildFrame(reportPacket(layout_, kRobot, name, values))));
+  }
   void navigation(int index, int count) {
-    send("WaypointNavigationData", {{"mode", {2}}, {"phase", {2}}, {"index", {double(index)}}, {"count", {double(count)}}, {"distance", {1}}});
+    send("WaypointNavigationData",
+         {{"mode", {2}}, {"phase", {2}}, {"index", {double(index)}}, {"count", {double(count)}}, {"distance", {1}}});
   }
   /// Commands of `type` the robot got so far.
   QList<Packet> commands(uint8_t type) {
@@ -155,9 +158,8 @@ class TestTourController : public QObject {
     TourController tours(team.coordinator(), t);
     QSignalSpy interrupted(&tours, &TourController::tourInterrupted);
     int waypointUploads = 0;
-    connect(team.coordinator(), &Coordinator::commandSent, this, [&](uint8_t, const Packet &p) {
-      waypointUploads += p.type == typeOf("Waypoints");
-    });
+    connect(team.coordinator(), &Coordinator::commandSent, this,
+            [&](uint8_t, const Packet &p) { waypointUploads += p.type == typeOf("Waypoints"); });
     QHash<quint64, RequestResult> results;
     connect(team.coordinator(), &Coordinator::requestFinished, this, [&](const RequestResult &r) { results.insert(r.id, r); });
     auto navigationData = [&]() -> DecodedPayload {

@@ -50,8 +50,8 @@ class TestStoreServerOutage : public QObject {
     p.start(QStringLiteral("sh"), {kFixture, command, dir_.path()});
     if (!p.waitForFinished(60000)) return QStringLiteral("%1 did not finish").arg(command);
     if (p.exitCode() != 0)
-      return QStringLiteral("%1 failed: %2%3").arg(command, QString::fromUtf8(p.readAllStandardOutput()),
-                                                   QString::fromUtf8(p.readAllStandardError()));
+      return QStringLiteral("%1 failed: %2%3")
+          .arg(command, QString::fromUtf8(p.readAllStandardOutput()), QString::fromUtf8(p.readAllStandardError()));
     return {};
   }
   /// A fresh, migrated database on the test's server.
@@ -130,7 +130,8 @@ class TestStoreServerOutage : public QObject {
     const quint64 acknowledgedBefore = writer.statistics().writtenRows;
     const int sentBefore = sent;
     QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 10000);
-    QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")), qPrintable(failed.first().at(0).toString()));
+    QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")),
+             qPrintable(failed.first().at(0).toString()));
     QTest::qWait(1000);  // a second of reports queues up while the server is away
     // A robot first heard now cannot be put into the catalog: counted, not written robot-less.
     live.robot = 4;
@@ -166,9 +167,11 @@ class TestStoreServerOutage : public QObject {
     // ones queued during it, and robot 5's from after it.
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass")), qint64(s.writtenRows));
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(DISTINCT time_s) FROM compass")), qint64(s.writtenRows));
-    QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass WHERE time_s < %1").arg((t0 + sentBefore) / 1000.0, 0, 'f', 3)),
+    QCOMPARE(scalar(check,
+                    QStringLiteral("SELECT COUNT(*) FROM compass WHERE time_s < %1").arg((t0 + sentBefore) / 1000.0, 0, 'f', 3)),
              qint64(sentBefore));
-    QVERIFY(scalar(check, QStringLiteral("SELECT COUNT(*) FROM compass c JOIN robots r ON r.id = c.robot_id WHERE r.network_id = 5")) > 0);
+    QVERIFY(scalar(check, QStringLiteral(
+                              "SELECT COUNT(*) FROM compass c JOIN robots r ON r.id = c.robot_id WHERE r.network_id = 5")) > 0);
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM robots WHERE network_id = 4")), qint64(0));
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM sessions WHERE ended_at_s IS NOT NULL")), qint64(1));
   }

@@ -208,8 +208,11 @@ class TestCoordinator : public QObject {
     const LayoutLoadResult old = parseLayout(QJsonDocument(root).toJson(), QStringLiteral("old layout"));
     QVERIFY2(old.ok(), qPrintable(old.error));
     const PacketLayout *oldBoot = old.layout->findByName("BootUp");
-    const auto encoded = encodePayload(*oldBoot, {{"firmware_version", {0x0009}}, {"robot_class", {0}}, {"module_mask", {0x0FFE}},
-                                                  {"tick_ms", {20}}, {"boot_count", {3}}});
+    const auto encoded = encodePayload(*oldBoot, {{"firmware_version", {0x0009}},
+                                                  {"robot_class", {0}},
+                                                  {"module_mask", {0x0FFE}},
+                                                  {"tick_ms", {20}},
+                                                  {"boot_count", {3}}});
     QVERIFY2(encoded.ok(), encoded.error.c_str());
     QCOMPARE(encoded.bytes.size(), std::size_t{8});
     const auto frame = buildFrame(PacketKind::Report, 254, 12, oldBoot->type, encoded.bytes);
