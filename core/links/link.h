@@ -42,6 +42,10 @@ struct LinkSettings {
   /// them ≤ 16 ms), so a longer gap means a stray header, whose claimed size would
   /// otherwise swallow the next commands. 40 ms keeps a Stop after one under 100 ms.
   int frameGapMs = 40;
+  /// A live link hands its owner at most this many batches (one a read) not yet handled;
+  /// past it a read's packets are dropped and counted (LinkStatistics::droppedPackets). At
+  /// one batch a read this is seconds of a busy link: only a flood or a stuck owner gets there.
+  int maxBatchesInFlight = 1024;
   /// Serial, UDP and TCP: only these robot IDs are taken (empty: any); frames from others
   /// are counted and dropped. UDP also: only datagrams from these addresses (empty: any).
   QList<uint8_t> acceptedRobots;

@@ -11,10 +11,6 @@
 namespace cairn {
 
 namespace {
-// Batches a live link may have handed to its owner and not seen handled yet; past it a
-// read's packets are dropped and counted (LinkStatistics::droppedPackets). At one batch a
-// read this is seconds of a busy link, so only a flood or a stuck owner reaches it.
-constexpr int kMaxLiveBatchesInFlight = 1024;
 constexpr int kStatisticsIntervalMs = 1000;
 
 // Collects one read's packets so the owner gets one queued signal per read, not per packet.
@@ -106,7 +102,7 @@ void LinkWorker::failed(const QString &reason) {
 template <class Sink>
 QList<uint8_t> LinkWorker::publish(const Sink &sink) {
   ratePackets_ += static_cast<quint64>(sink.batch.size());
-  if (!sink.batch.isEmpty() && settings_.kind != LinkKind::Replay && batchesInFlight() >= kMaxLiveBatchesInFlight) {
+  if (!sink.batch.isEmpty() && settings_.kind != LinkKind::Replay && batchesInFlight() >= settings_.maxBatchesInFlight) {
     stats_.droppedPackets += static_cast<quint64>(sink.batch.size());  // a replay waits instead (replay_link_worker)
   } else if (!sink.batch.isEmpty()) {
     batchesInFlight_.fetch_add(1, std::memory_order_relaxed);

@@ -202,13 +202,15 @@ class TestLink : public QObject {
   void aFloodWhileTheOwnerIsBusyIsBoundedAndCounted() {
     cairn::testing::FakeRobotPty pty;
     QVERIFY(pty.isOpen());
-    Link link(*LinkSettings::fromUri("serial:" + pty.slavePath()));
+    LinkSettings settings = *LinkSettings::fromUri("serial:" + pty.slavePath());
+    settings.maxBatchesInFlight = 8;  // a pty read takes at most its buffer (4 KiB): 240 KB are dozens of reads
+    Link link(settings);
     quint64 delivered = 0;
     connect(&link, &Link::packetsReceived, [&](const QList<ReceivedPacket> &p) { delivered += quint64(p.size()); });
     link.start();
     QTRY_VERIFY(link.state() == LinkState::Up);
-    // The owner does not run its event loop while the robot sends 30,000 frames in small
-    // writes (one read, one batch each, on the link's thread).
+    // The owner does not run its event loop while the robot sends 30,000 frames (one batch
+    // a read on the link's thread).
     const int frames = 30000;
     for (int i = 0; i < frames; ++i) {
       pty.write(reportFrom(5));
