@@ -42,6 +42,10 @@ struct LinkSettings {
   /// them ≤ 16 ms), so a longer gap means a stray header, whose claimed size would
   /// otherwise swallow the next commands. 40 ms keeps a Stop after one under 100 ms.
   int frameGapMs = 40;
+  /// A live link hands its owner at most this many batches (one a read) not yet handled;
+  /// past it a read's packets are dropped and counted (LinkStatistics::droppedPackets). At
+  /// one batch a read this is seconds of a busy link: only a flood or a stuck owner gets there.
+  int maxBatchesInFlight = 1024;
   /// Serial, UDP and TCP: only these robot IDs are taken (empty: any); frames from others
   /// are counted and dropped. UDP also: only datagrams from these addresses (empty: any).
   QList<uint8_t> acceptedRobots;
@@ -73,8 +77,16 @@ struct LinkStatistics {
   quint64 packetsOut = 0;
   FramerStats framer;          ///< packets in, rejections by reason
   quint64 refusedPackets = 0;  ///< from a robot ID or an address the link does not accept
+  /// Accepted, but dropped because the owner had not handled the batches before them yet
+  /// (a flood faster than the coordinator's thread): the queue to the owner is bounded.
+  quint64 droppedPackets = 0;
   double bytesInPerSecond = 0;
   double packetsInPerSecond = 0;
+  /// Link quality: the share of frames accepted over the last kQualityWindowMs, 0–1. A
+  /// window in which nothing was heard has none (0), as has a link that is not up; -1
+  /// while the link is up and has heard nothing yet.
+  double quality = -1;
+  static constexpr int kQualityWindowMs = 2000;
   int reconnects = 0;
 };
 

@@ -1,9 +1,12 @@
 // Coordinator against a scripted robot on a pseudo-terminal: discovery, decoding by
 // layout, decode failures, request retries and time-outs, read-back mismatches.
-#include "support/fake_robot_pty.h"
+#include "support/team_harness.h"
 #include "protocol/layout_loader.h"
 #include "team/coordinator.h"
 
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QSignalSpy>
 #include <QtTest>
 
@@ -12,9 +15,10 @@ using namespace cairn;
 class TestCoordinator : public QObject {
   Q_OBJECT
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
-  std::unique_ptr<cairn::testing::FakeRobotPty> pty_;
-  std::unique_ptr<Link> link_;
-  std::unique_ptr<Coordinator> coordinator_;
+  std::unique_ptr<cairn::testing::ScriptedTeam> team_;
+  cairn::testing::FakeRobotPty *pty_ = nullptr;
+  Link *link_ = nullptr;
+  Coordinator *coordinator_ = nullptr;
 
   std::vector<uint8_t> report(uint8_t src, const char *name, const FieldInputs &values, uint8_t dst = 254) {
     const auto *pl = layout_->findByName(name);
@@ -28,7 +32,7 @@ class TestCoordinator : public QObject {
             {"field_threshold", {20}}, {"declination", {2.5}}};
   }
   RequestResult await(quint64 id) {
-    QSignalSpy spy(coordinator_.get(), &Coordinator::requestFinished);
+    QSignalSpy spy(coordinator_, &Coordinator::requestFinished);
     for (int i = 0; i < 100; ++i) {
       for (const auto &a : spy)
         if (a.at(0).value<RequestResult>().id == id) return a.at(0).value<RequestResult>();
@@ -39,25 +43,19 @@ class TestCoordinator : public QObject {
 
  private slots:
   void init() {
-    pty_ = std::make_unique<cairn::testing::FakeRobotPty>();
-    QVERIFY(pty_->isOpen());
     CoordinatorOptions o;
     o.replyTimeoutMs = 150;
-    link_ = std::make_unique<Link>(*LinkSettings::fromUri("serial:" + pty_->slavePath()));
-    coordinator_ = std::make_unique<Coordinator>(layout_, o);
-    coordinator_->addLink(link_.get());
-    link_->start();
-    QTRY_VERIFY(link_->state() == LinkState::Up);
+    team_ = std::make_unique<cairn::testing::ScriptedTeam>();
+    QCOMPARE(team_->start(layout_, o), QString());
+    pty_ = &team_->pty;
+    link_ = team_->link.get();
+    coordinator_ = team_->coordinator.get();
   }
-  void cleanup() {
-    coordinator_.reset();
-    link_.reset();
-    pty_.reset();
-  }
+  void cleanup() { team_.reset(); }
 
   void discoversRobotsAndDecodesTheirReports() {
-    QSignalSpy discovered(coordinator_.get(), &Coordinator::robotDiscovered);
-    QSignalSpy reports(coordinator_.get(), &Coordinator::reportReceived);
+    QSignalSpy discovered(coordinator_, &Coordinator::robotDiscovered);
+    QSignalSpy reports(coordinator_, &Coordinator::reportReceived);
     pty_->write(report(3, "BootUp",
                        {{"firmware_version", {0x0102}},
                         {"robot_class", {0}},
@@ -83,8 +81,8 @@ class TestCoordinator : public QObject {
   // a cloud missing a fragment is dropped and counted when the next one starts; a
   // duplicate is ignored; none of it reaches the laser reassembler.
   void depthCloudsAreReassembledAndALostFragmentDropsThem() {
-    QSignalSpy clouds(coordinator_.get(), &Coordinator::depthCloudReceived);
-    QSignalSpy scans(coordinator_.get(), &Coordinator::laserScanReceived);
+    QSignalSpy clouds(coordinator_, &Coordinator::depthCloudReceived);
+    QSignalSpy scans(coordinator_, &Coordinator::laserScanReceived);
     auto fragment = [&](int cloudId, int index, int count, int first, int n) {
       FieldInputs v{{"cloud_id", {double(cloudId)}},
                     {"fragment", {double(index)}},
@@ -134,7 +132,7 @@ class TestCoordinator : public QObject {
   }
 
   void aBootUpFromAKnownRobotIsARestart() {
-    QSignalSpy rebooted(coordinator_.get(), &Coordinator::robotRebooted);
+    QSignalSpy rebooted(coordinator_, &Coordinator::robotRebooted);
     const FieldInputs boot{
         {"firmware_version", {1}}, {"robot_class", {0}}, {"module_mask", {2}}, {"tick_ms", {20}}, {"boot_count", {1}}};
     pty_->write(report(5, "BootUp", boot));
@@ -152,7 +150,7 @@ class TestCoordinator : public QObject {
   }
 
   void undecodablePacketsAreReportedNotDropped() {
-    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
     pty_->write(report(6, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));
     QTRY_VERIFY(coordinator_->robot(6).has_value());
     pty_->write(buildFrame(PacketKind::Report, 254, 6, 0xEE, std::vector<uint8_t>{1, 2}));
@@ -167,7 +165,7 @@ class TestCoordinator : public QObject {
   // phantom robots (one with the console's own ID). A robot is admitted by a well-formed
   // report of its layout; what comes before is counted against the link.
   void noiseAdmitsNoRobot() {
-    QSignalSpy failed(coordinator_.get(), &Coordinator::decodeFailed);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
     const QString linkName = link_->settings().name;
     const quint64 before = coordinator_->refusedReports(linkName);
     pty_->write(buildFrame(PacketKind::Report, 254, 40, 0xEE, std::vector<uint8_t>{1, 2}));  // unknown type
@@ -182,6 +180,67 @@ class TestCoordinator : public QObject {
     pty_->write(report(40, "Ack", {{"command", {0}}, {"module", {0}}, {"status", {0}}}));  // a real report admits it
     QTRY_VERIFY(coordinator_->robot(40).has_value());
     QCOMPARE(coordinator_->robot(40)->decodeErrors, quint64{0});
+  }
+
+  // Issue 20, fault injection: a robot that speaks an older version of the layout. Before
+  // module ids went up to 31, BootUp's module_mask was a u16: the old robot's BootUp is two
+  // bytes short. Not known, it admits no robot and is counted against the link with a
+  // message that names the packet, the layout and its version; its layout given, the same
+  // bytes decode and the robot is admitted.
+  void aRobotOfAnOlderLayoutIsCountedNotInventedAndDecodedOnceItsLayoutIsKnown() {
+    QJsonObject root = QJsonDocument::fromJson(layoutToJson(*layout_)).object();
+    root["layout"] = QStringLiteral("cairn-robot-2025");
+    root["version"] = 0;
+    QJsonArray packets = root["packets"].toArray();
+    for (qsizetype i = 0; i < packets.size(); ++i) {
+      QJsonObject p = packets[i].toObject();
+      if (p["name"].toString() != QLatin1String("BootUp")) continue;
+      QJsonArray fields = p["fields"].toArray();
+      for (qsizetype k = 0; k < fields.size(); ++k)
+        if (QJsonObject f = fields[k].toObject(); f["name"].toString() == QLatin1String("module_mask")) {
+          f["type"] = QStringLiteral("u16");
+          fields[k] = f;
+        }
+      p["fields"] = fields;
+      packets[i] = p;
+    }
+    root["packets"] = packets;
+    const LayoutLoadResult old = parseLayout(QJsonDocument(root).toJson(), QStringLiteral("old layout"));
+    QVERIFY2(old.ok(), qPrintable(old.error));
+    const PacketLayout *oldBoot = old.layout->findByName("BootUp");
+    const auto encoded = encodePayload(*oldBoot, {{"firmware_version", {0x0009}},
+                                                  {"robot_class", {0}},
+                                                  {"module_mask", {0x0FFE}},
+                                                  {"tick_ms", {20}},
+                                                  {"boot_count", {3}}});
+    QVERIFY2(encoded.ok(), encoded.error.c_str());
+    QCOMPARE(encoded.bytes.size(), std::size_t{8});
+    const auto frame = buildFrame(PacketKind::Report, 254, 12, oldBoot->type, encoded.bytes);
+
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
+    QSignalSpy discovered(coordinator_, &Coordinator::robotDiscovered);
+    const QString linkName = link_->settings().name;
+    const quint64 before = coordinator_->refusedReports(linkName);
+    pty_->write(frame);
+    QTRY_COMPARE(failed.count(), 1);
+    const QString message = failed.at(0).at(2).toString();
+    qInfo("%s", qPrintable(message));
+    QVERIFY2(message.contains(QLatin1String("BootUp")) && message.contains(QLatin1String("layout 'cairn-robot' version 1")) &&
+                 message.contains(QLatin1String("8 bytes")) && message.contains(QLatin1String("not admitted")),
+             qPrintable(message));
+    QCOMPARE(coordinator_->refusedReports(linkName), before + 1);
+    QVERIFY(!coordinator_->robot(12).has_value());
+    QCOMPARE(discovered.count(), 0);
+
+    coordinator_->setRobotLayout(12, old.layout);
+    pty_->write(frame);
+    QTRY_VERIFY(coordinator_->robot(12).has_value());
+    const RobotInfo r = *coordinator_->robot(12);
+    QCOMPARE(r.bootCount, 3);
+    QCOMPARE(r.moduleMask, quint32{0x0FFE});
+    QCOMPARE(r.decodeErrors, quint64{0});
+    QCOMPARE(QString::fromStdString(r.layout->name), QStringLiteral("cairn-robot-2025"));
+    QCOMPARE(coordinator_->refusedReports(linkName), before + 1);
   }
 
   void aSilentRobotTimesOutAfterItsAttempts() {
