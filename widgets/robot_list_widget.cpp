@@ -29,8 +29,6 @@ QString ageText(qint64 lastSeenMs, qint64 nowMs) {
   if (seconds < 120) return QStringLiteral("%1 s").arg(seconds, 0, 'f', 0);
   return QStringLiteral("%1 min").arg(seconds / 60, 0, 'f', 0);
 }
-// Link quality is the share of frames accepted over this long (and the packet rate).
-constexpr qint64 kQualityWindowMs = 2000;
 // Below this charge the battery cell is drawn in the warning colour.
 constexpr double kLowChargePercent = 20;
 
@@ -54,7 +52,7 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
                                      tr("Last report")});
   table_->horizontalHeaderItem(QualityColumn)
       ->setToolTip(
-          tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(kQualityWindowMs / 1000));
+          tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(LinkStatistics::kQualityWindowMs / 1000));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -100,28 +98,13 @@ void RobotListWidget::noteReport(const DecodedReport &report) {
   }
 }
 
-QString RobotListWidget::qualityText(const QString &link, const LinkSummary &summary, qint64 nowMs) {
-  LinkWindow &w = linkWindows_[link];
-  // A link that is not up carries nothing, whatever share its last frames had.
-  if (summary.state != LinkState::Up) {
-    w = LinkWindow{};
-    return tr("none (link %1)").arg(toString(summary.state));
-  }
-  // Until the first frames the window starts at them; a link that restarted counts anew.
-  if (w.atMs == 0 || w.packets + w.rejected == 0 || nowMs - w.atMs >= kQualityWindowMs || summary.packets < w.packets) {
-    const quint64 ok = summary.packets - std::min(w.packets, summary.packets);
-    const quint64 bad = summary.rejected - std::min(w.rejected, summary.rejected);
-    // A window without frames keeps the last share seen: the rate says the link is quiet.
-    if (ok + bad > 0) w.percent = 100.0 * double(ok) / double(ok + bad);
-    if (w.percent < 0)
-      w.text = summary.state == LinkState::Up ? tr("no frames") : QStringLiteral("—");
-    else
-      w.text = QStringLiteral("%1% · %2/s").arg(w.percent, 0, 'f', 0).arg(summary.packetsPerSecond, 0, 'f', 0);
-    w.packets = summary.packets;
-    w.rejected = summary.rejected;
-    w.atMs = nowMs;
-  }
-  return w.text;
+QString RobotListWidget::qualityText(const LinkSummary &summary) {
+  // The link worker measures it (links/link.h); a link that is not up carries nothing.
+  if (summary.state != LinkState::Up) return tr("none (link %1)").arg(toString(summary.state));
+  if (summary.quality < 0) return tr("no frames yet");
+  if (summary.quality == 0 && summary.packetsPerSecond == 0)
+    return tr("silent %1 s").arg(LinkStatistics::kQualityWindowMs / 1000);
+  return QStringLiteral("%1% · %2/s").arg(100.0 * summary.quality, 0, 'f', 0).arg(summary.packetsPerSecond, 0, 'f', 0);
 }
 
 int RobotListWidget::rowOf(int robot) const {
@@ -160,7 +143,7 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
     setCell(row, LinkColumn,
             known && link->uri != robot.linkName ? QStringLiteral("%1  (%2)").arg(robot.linkName, link->uri) : robot.linkName);
     setCell(row, LinkStateColumn, known ? toString(link->state) : QStringLiteral("—"));
-    setCell(row, QualityColumn, known ? qualityText(robot.linkName, *link, nowMs) : QStringLiteral("—"));
+    setCell(row, QualityColumn, known ? qualityText(*link) : QStringLiteral("—"));
     const Telemetry t = telemetry_.value(robot.id);
     setCell(row, ModeColumn, t.mode.isEmpty() ? QStringLiteral("—") : t.mode);
     QStringList battery;

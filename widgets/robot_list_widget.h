@@ -43,6 +43,7 @@ class RobotListWidget : public QWidget {
     quint64 packets = 0;   ///< frames accepted so far
     quint64 rejected = 0;  ///< frames rejected so far (bad checksum, length, …)
     double packetsPerSecond = 0;
+    double quality = -1;  ///< LinkStatistics::quality: share accepted over its window, −1 nothing heard yet
   };
 
   explicit RobotListWidget(QWidget *parent = nullptr);
@@ -67,21 +68,13 @@ class RobotListWidget : public QWidget {
     QString mode;
     double chargePercent = -1, voltage = -1;
   };
-  /// A link's counts a while ago, for the quality over the last seconds.
-  struct LinkWindow {
-    quint64 packets = 0, rejected = 0;
-    qint64 atMs = 0;
-    double percent = -1;  ///< share accepted in the last window that had frames; -1: none yet
-    QString text = QStringLiteral("—");
-  };
   int rowOf(int robot) const;
   void setCell(int row, Column column, const QString &text);
-  QString qualityText(const QString &link, const LinkSummary &summary, qint64 nowMs);
+  static QString qualityText(const LinkSummary &summary);
 
   QTableWidget *table_ = nullptr;
   int lastSelected_ = -1;
   QHash<int, Telemetry> telemetry_;
-  QHash<QString, LinkWindow> linkWindows_;
 };
 
 }  // namespace cairn::widgets

@@ -656,7 +656,7 @@ void MainWindow::redraw() {
   for (const Link *link : links_) {
     const LinkStatistics &stats = link->statistics();
     linkSummaries.insert(link->settings().name, {link->state(), link->settings().uri(), stats.framer.packets,
-                                                 stats.framer.rejectedFrames(), stats.packetsInPerSecond});
+                                                 stats.framer.rejectedFrames(), stats.packetsInPerSecond, stats.quality});
     linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), stats);
   }
   const QList<RobotInfo> robots = coordinator_->robots();
