@@ -34,18 +34,64 @@ void drawHaloText(QPainter &painter, QPointF baseline, const QString &text, cons
 }
 }  // namespace
 
-TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) { setObjectName(QStringLiteral("teamMapView")); }
+TeamMapView::TeamMapView(QWidget *parent) : MapCanvas(parent) {
+  setObjectName(QStringLiteral("teamMapView"));
+  connect(this, &MapCanvas::viewChanged, this, [this] { backgroundStale_ = true; });
+}
+
+const QPixmap &TeamMapView::background() {
+  const qreal dpr = devicePixelRatioF();
+  if (!backgroundStale_ && background_.size() == size() * dpr) return background_;
+  background_ = QPixmap(size() * dpr);
+  background_.setDevicePixelRatio(dpr);
+  background_.fill(QColor(30, 32, 36));
+  QPainter painter(&background_);
+  if (layerVisible(MapLayer::WorldMap)) drawWorldImage(painter, gridImage_, gridRect(grid_));
+  if (layerVisible(MapLayer::OnlineGrid) && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
+  backgroundStale_ = false;
+  return background_;
+}
+
+bool TeamMapView::inView(QPointF p, double margin) const {
+  return p.x() >= -margin && p.y() >= -margin && p.x() <= width() + margin && p.y() <= height() + margin;
+}
+
+bool TeamMapView::clipToView(QLineF &line) const {
+  // Liang–Barsky against the widget grown by a margin (round caps and pen width stay whole).
+  const double margin = 20.0, x0 = -margin, y0 = -margin, x1 = width() + margin, y1 = height() + margin;
+  const double dx = line.dx(), dy = line.dy();
+  double t0 = 0.0, t1 = 1.0;
+  const double p[4] = {-dx, dx, -dy, dy};
+  const double q[4] = {line.x1() - x0, x1 - line.x1(), line.y1() - y0, y1 - line.y1()};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  const QPointF a = line.p1();
+  line = QLineF(a + QPointF(dx, dy) * t0, a + QPointF(dx, dy) * t1);
+  return true;
+}
 
 void TeamMapView::setGrid(const maps::OccupancyGrid &grid) {
   grid_ = grid;
   gridImage_ = gridImage(grid_, kWorldFree, kWorldWall, kWorldUnknown);
   fitted_ = false;
+  backgroundStale_ = true;
   markDirty();
 }
 
 void TeamMapView::setOnlineGrid(const maps::OccupancyGrid &grid) {
   onlineGrid_ = grid;
   onlineGridImage_ = gridImage(onlineGrid_, kGridFree, kGridOccupied, QColor(0, 0, 0, 0));
+  backgroundStale_ = true;
   markDirty();
 }
 
@@ -55,6 +101,7 @@ void TeamMapView::setLayerVisible(MapLayer layer, bool visible) {
     hidden_.remove(layer);
   else
     hidden_.insert(layer);
+  backgroundStale_ = true;
   markDirty();
 }
 
@@ -332,9 +379,7 @@ int TeamMapView::robotAt(QPointF position) const {
 void TeamMapView::paintEvent(QPaintEvent *) {
   ++paints_;
   QPainter painter(this);
-  painter.fillRect(rect(), QColor(30, 32, 36));
-  if (layerVisible(MapLayer::WorldMap)) drawWorldImage(painter, gridImage_, gridRect(grid_));
-  if (layerVisible(MapLayer::OnlineGrid) && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
+  painter.drawPixmap(0, 0, background());
   painter.setRenderHint(QPainter::Antialiasing, true);
   const double s = pixelsPerMetre();
 
@@ -343,13 +388,16 @@ void TeamMapView::paintEvent(QPaintEvent *) {
   linePen.setCapStyle(Qt::RoundCap);
   painter.setPen(linePen);
   if (layerVisible(MapLayer::Lines))
-    for (const auto &line : lines_)
-      painter.drawLine(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())),
-                       worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
+    for (const auto &line : lines_) {
+      QLineF shown(worldToWidget(QPointF(line.segment.a.x(), line.segment.a.y())),
+                   worldToWidget(QPointF(line.segment.b.x(), line.segment.b.y())));
+      if (clipToView(shown)) painter.drawLine(shown);
+    }
   painter.setPen(QPen(kFeature, 1.5));
   if (layerVisible(MapLayer::Points))
     for (const auto &point : points_) {
       const QPointF p = worldToWidget(QPointF(point.position.x(), point.position.y()));
+      if (!inView(p)) continue;
       painter.drawLine(p + QPointF(-4, -4), p + QPointF(4, 4));
       painter.drawLine(p + QPointF(-4, 4), p + QPointF(4, -4));
     }
@@ -363,15 +411,15 @@ void TeamMapView::paintEvent(QPaintEvent *) {
     painter.setBrush(scanColour);
     const double dot = std::clamp(0.04 * s, 1.5, 4.0);
     if (layerVisible(MapLayer::Scans))
-      for (const QPointF &w : r.scan) painter.drawEllipse(worldToWidget(w), dot, dot);
+      for (const QPointF &w : r.scan)
+        if (const QPointF p = worldToWidget(w); inView(p)) painter.drawEllipse(p, dot, dot);
     // Planned path and waypoints.
     if (r.path.size() > 1) {
       QPen pathPen(colour, 2.0, Qt::DashLine);
       painter.setPen(pathPen);
       painter.setBrush(Qt::NoBrush);
-      QPolygonF poly;
-      for (const QPointF &w : r.path) poly << worldToWidget(w);
-      painter.drawPolyline(poly);
+      for (int i = 1; i < r.path.size(); ++i)
+        if (QLineF leg(worldToWidget(r.path[i - 1]), worldToWidget(r.path[i])); clipToView(leg)) painter.drawLine(leg);
     }
     if (layerVisible(MapLayer::Tours)) {
       drawTour(painter, r, colour, false);
@@ -383,9 +431,12 @@ void TeamMapView::paintEvent(QPaintEvent *) {
     // Covariance ellipse of (x, y) at kEllipseSigma standard deviations.
     if (r.slamPose && layerVisible(MapLayer::Ellipses)) {
       Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(r.covariance.topLeftCorner<2, 2>());
-      if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() >= 0) {
-        const double a = kEllipseSigma * std::sqrt(eig.eigenvalues()(1)) * s;
-        const double b = kEllipseSigma * std::sqrt(eig.eigenvalues()(0)) * s;
+      const double a = eig.info() == Eigen::Success ? kEllipseSigma * std::sqrt(std::max(0.0, eig.eigenvalues()(1))) * s : 0.0;
+      const double b = eig.info() == Eigen::Success ? kEllipseSigma * std::sqrt(std::max(0.0, eig.eigenvalues()(0))) * s : 0.0;
+      // An ellipse larger than the view says nothing it can show (and costs a huge stroke).
+      const double diagonal = std::hypot(width(), height());
+      if (eig.info() == Eigen::Success && eig.eigenvalues().minCoeff() >= 0 && std::isfinite(a) && a < 2.0 * diagonal &&
+          inView(centre, a)) {
         const Eigen::Vector2d major = eig.eigenvectors().col(1);
         painter.save();
         painter.translate(centre);
@@ -400,6 +451,7 @@ void TeamMapView::paintEvent(QPaintEvent *) {
     }
     // The robot: a disc with a heading tick, larger than life when zoomed out.
     const double radius = std::max(7.0, kRobotRadiusM * s);
+    if (!inView(centre, 2.0 * radius + 40.0)) continue;
     painter.setPen(QPen(id == selected_ ? QColor(255, 255, 255) : colour.darker(180), id == selected_ ? 3.0 : 1.5));
     painter.setBrush(colour);
     painter.drawEllipse(centre, radius, radius);
@@ -445,7 +497,8 @@ void TeamMapView::drawTour(QPainter &painter, const RobotView &r, const QColor &
   QPolygonF legs = poly;
   if (draft)
     if (const auto pose = r.slamPose ? r.slamPose : r.deadReckoning) legs.prepend(worldToWidget(QPointF(pose->x(), pose->y())));
-  painter.drawPolyline(legs);
+  for (int i = 1; i < legs.size(); ++i)
+    if (QLineF leg(legs[i - 1], legs[i]); clipToView(leg)) painter.drawLine(leg);
   QFont f = painter.font();
   f.setPointSizeF(std::max(7.0, f.pointSizeF() - 1));
   f.setBold(true);
@@ -453,6 +506,7 @@ void TeamMapView::drawTour(QPainter &painter, const RobotView &r, const QColor &
   QColor text = colour;
   for (int i = 0; i < 8 && text.lightnessF() > 0.35; ++i) text = text.darker(130);
   for (int i = 0; i < poly.size(); ++i) {
+    if (!inView(poly[i])) continue;
     const bool reached = !draft && i < r.reached;
     const QColor mark = reached ? QColor(150, 150, 150) : colour;
     painter.setPen(QPen(mark.darker(170), 1.5));

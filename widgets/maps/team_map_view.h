@@ -22,6 +22,8 @@
 
 #include <QColor>
 #include <QList>
+#include <QLineF>
+#include <QPixmap>
 #include <QPointF>
 #include <QSet>
 #include <QStringList>
@@ -129,9 +131,18 @@ class TeamMapView : public MapCanvas {
   void drawLegend(QPainter &painter) const;
   QColor colourOf(int robot) const;
   void markDirty() { dirty_ = true; }
+  /// The world map and the online grid drawn at the current view, kept until either or the
+  /// view changes: a paint then blits one pixmap instead of scaling two images.
+  const QPixmap &background();
+  /// `line` cut to the widget's rectangle grown by a margin; false when none of it is inside
+  /// (a feature kilometres away must not cost a kilometre of antialiased stroke).
+  bool clipToView(QLineF &line) const;
+  bool inView(QPointF widgetPoint, double margin = 20.0) const;
 
   maps::OccupancyGrid grid_;
   QImage gridImage_;
+  QPixmap background_;
+  bool backgroundStale_ = true;
   std::function<QColor(int)> colourOf_;
   std::map<int, RobotView> robots_;
   std::vector<slam::SlamSnapshot::Line> lines_;
