@@ -68,6 +68,11 @@ PacketLogEntry PacketLogEntry::fromReport(const DecodedReport &report) {
   e.name = report.packetLayout ? QString::fromStdString(report.packetLayout->name) : QString();
   e.fields = formatFields(report.values);
   e.rawHex = frameHex(report.packet);
+  if (report.packetLayout && report.values.ok()) {
+    e.layout = report.layout;
+    e.packetLayout = report.packetLayout;
+    e.payload = QByteArray(reinterpret_cast<const char *>(report.packet.payload().data()), qsizetype(report.packet.payload().size()));
+  }
   return e;
 }
 
@@ -94,16 +99,21 @@ PacketLogEntry PacketLogEntry::fromRejection(const QString &link, const Rejectio
   return e;
 }
 
-PacketLogEntry PacketLogEntry::fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs) {
+PacketLogEntry PacketLogEntry::fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayoutPtr &layout, qint64 nowMs) {
   PacketLogEntry e;
   e.kind = Kind::Command;
   e.timeMs = nowMs;
   e.robot = robot;
   e.type = packet.type;
-  if (const PacketLayout *pl = layout.find(PacketKind::Command, packet.type)) {
+  if (const PacketLayout *pl = layout ? layout->find(PacketKind::Command, packet.type) : nullptr) {
     e.name = QString::fromStdString(pl->name);
     const DecodedPayload values = decodePayload(*pl, packet.payload());
     e.fields = values.ok() ? formatFields(values) : QString::fromStdString(values.error);
+    if (values.ok()) {
+      e.layout = layout;
+      e.packetLayout = pl;
+      e.payload = QByteArray(reinterpret_cast<const char *>(packet.payload().data()), qsizetype(packet.payload().size()));
+    }
   } else {
     e.fields = QStringLiteral("command type 0x%1 is not in the layout").arg(packet.type, 2, 16, QLatin1Char('0'));
   }

@@ -4,6 +4,7 @@
 #include "links/link.h"
 #include "team/coordinator.h"
 
+#include <QByteArray>
 #include <QString>
 
 namespace cairn::widgets {
@@ -19,6 +20,11 @@ struct PacketLogEntry {
   QString name;       ///< layout name, or "rejected: <reason>"
   QString fields;     ///< "name=value unit, …", the decode error, or the rejection's place
   QString rawHex;     ///< the whole frame as hex bytes
+  /// For exports with every value as a number: the payload and the layout that decodes it
+  /// (shared, so it outlives a layout the wizard replaced meanwhile); null when undecodable.
+  QByteArray payload;
+  ProtocolLayoutPtr layout;
+  const PacketLayout *packetLayout = nullptr;
 
   /// The key the per-type counts use: the name, or the type number when the layout has none.
   QString typeKey() const;
@@ -28,7 +34,7 @@ struct PacketLogEntry {
   static PacketLogEntry fromDecodeFailure(uint8_t robot, const ReceivedPacket &packet, const QString &error);
   static PacketLogEntry fromRejection(const QString &link, const Rejection &rejection, qint64 nowMs);
   /// A command the console sent, decoded by the robot's layout; `robot` is its destination.
-  static PacketLogEntry fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs);
+  static PacketLogEntry fromCommand(uint8_t robot, const Packet &packet, const ProtocolLayoutPtr &layout, qint64 nowMs);
 
   bool isOutgoing() const { return kind == Kind::Command; }
 };

@@ -4,6 +4,7 @@
 #include <QDateTime>
 #include <QFile>
 #include <QFileDialog>
+#include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QPlainTextEdit>
@@ -52,7 +53,15 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   search_->setObjectName(QStringLiteral("packetSearch"));
   search_->setPlaceholderText(tr("search fields and bytes…"));
   search_->setClearButtonEnabled(true);
+  nameFilter_->setMinimumWidth(nameFilter_->fontMetrics().horizontalAdvance(nameFilter_->placeholderText()) + 40);
+  search_->setMinimumWidth(search_->fontMetrics().horizontalAdvance(search_->placeholderText()) + 40);
   pause_ = new QCheckBox(tr("Pause"), this);
+  follow_ = new QCheckBox(tr("Follow newest"), this);
+  follow_->setObjectName(QStringLiteral("packetFollow"));
+  follow_->setChecked(true);
+  follow_->setToolTip(tr("Keep the newest packet in view; selecting a row stops following so it stays put"));
+  exportStatus_ = new QLabel(this);
+  exportStatus_->setObjectName(QStringLiteral("packetExportStatus"));
   auto *clear = new QPushButton(tr("Clear"), this);
   auto *exportButton = new QPushButton(tr("Export…"), this);
   exportButton->setObjectName(QStringLiteral("packetExport"));
@@ -75,11 +84,13 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   filters->addWidget(directionChooser_);
   filters->addWidget(search_, 1);
   filters->addWidget(pause_);
+  filters->addWidget(follow_);
   filters->addWidget(clear);
   filters->addWidget(exportButton);
   filters->addWidget(new QLabel(tr("Keep"), this));
   filters->addWidget(history_);
   filters->addWidget(summary_);
+  filters->addWidget(exportStatus_);
 
   view_ = new QTableView(this);
   view_->setObjectName(QStringLiteral("packetLogView"));
@@ -149,6 +160,11 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   connect(view_->selectionModel(), &QItemSelectionModel::currentRowChanged, this, [this](const QModelIndex &current) {
     if (const PacketLogEntry *e = model_->entryAt(current.row())) showDetail(*e);
   });
+  // A row clicked is a row to read: the live table no longer scrolls it away.
+  connect(view_, &QAbstractItemView::pressed, this, [this] { follow_->setChecked(false); });
+  connect(follow_, &QCheckBox::toggled, this, [this](bool on) {
+    if (on) view_->scrollToBottom();
+  });
   connect(history_, &QSpinBox::valueChanged, this, [this](int n) { model_->setCapacity(std::size_t(n)); });
   connect(pause_, &QCheckBox::toggled, this, [this](bool on) { paused_ = on; });
   connect(clear, &QPushButton::clicked, this, [this] {
@@ -177,7 +193,7 @@ void PacketLogWidget::addRejection(const QString &link, const Rejection &rejecti
   model_->append(std::move(e));
 }
 
-void PacketLogWidget::addCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs) {
+void PacketLogWidget::addCommand(uint8_t robot, const Packet &packet, const ProtocolLayoutPtr &layout, qint64 nowMs) {
   PacketLogEntry e = PacketLogEntry::fromCommand(robot, packet, layout, nowMs);
   tree_->add(e);
   model_->append(std::move(e));
@@ -221,8 +237,30 @@ bool PacketLogWidget::exportRows(const QList<int> &rows, const QString &path, QS
                     {QStringLiteral("time_ms"), double(e->timeMs)},
                     {QStringLiteral("direction"), e->directionText()},
                     {QStringLiteral("name"), e->name},
-                    {QStringLiteral("fields"), e->fields},
                     {QStringLiteral("raw"), e->rawHex}};
+      // Fields as numbers (arrays as arrays) with their units; the text where nothing decodes.
+      const DecodedPayload decoded =
+          e->packetLayout ? decodePayload(*e->packetLayout, {reinterpret_cast<const uint8_t *>(e->payload.constData()),
+                                                             static_cast<std::size_t>(e->payload.size())})
+                          : DecodedPayload{{}, "undecoded"};
+      if (decoded.ok()) {
+        QJsonObject fields, units;
+        for (const FieldValue &f : decoded.fields) {
+          const QString name = QString::fromStdString(f.name);
+          if (f.repeated) {
+            QJsonArray values;
+            for (double v : f.values) values.append(v);
+            fields.insert(name, values);
+          } else {
+            fields.insert(name, f.value());
+          }
+          if (f.spec && !f.spec->unit.empty()) units.insert(name, QString::fromStdString(f.spec->unit));
+        }
+        o.insert(QStringLiteral("fields"), fields);
+        if (!units.isEmpty()) o.insert(QStringLiteral("units"), units);
+      } else {
+        o.insert(QStringLiteral("detail"), e->fields);
+      }
       if (e->robot >= 0) o.insert(QStringLiteral("robot"), e->robot);
       if (!e->link.isEmpty()) o.insert(QStringLiteral("link"), e->link);
       if (e->type >= 0) o.insert(QStringLiteral("type"), e->type);
@@ -245,7 +283,9 @@ void PacketLogWidget::exportSelection() {
                                                     tr("JSON lines (*.jsonl);;CSV (*.csv)"));
   if (path.isEmpty()) return;
   QString error;
-  summary_->setText(exportRows(rows, path, &error) ? tr("%1 rows written to %2").arg(rows.size()).arg(path) : error);
+  const bool written = exportRows(rows, path, &error);
+  exportStatus_->setText(written ? tr("%1 rows written to %2").arg(rows.size()).arg(path) : error);
+  exportStatus_->setStyleSheet(written ? QString() : QStringLiteral("color: #c01010;"));
 }
 
 void PacketLogWidget::showDetail(const PacketLogEntry &e) {
@@ -275,10 +315,8 @@ QString PacketLogWidget::detailText() const { return detail_->toPlainText(); }
 
 void PacketLogWidget::refresh(qint64 nowMs) {
   if (!paused_) {
-    QScrollBar *bar = view_->verticalScrollBar();
-    const bool following = bar->value() >= bar->maximum() - 2;  // at the bottom: keep following new rows
     model_->sync();
-    if (following) view_->scrollToBottom();
+    if (follow_->isChecked()) view_->scrollToBottom();
   }
   refreshRobotChooser();
   if (!paused_) tree_->refresh(nowMs);

@@ -32,7 +32,7 @@ class PacketLogWidget : public QWidget {
   void addDecodeFailure(uint8_t robot, const ReceivedPacket &packet, const QString &error);
   void addRejection(const QString &link, const Rejection &rejection, qint64 nowMs);
   /// A command the console sent (Coordinator::commandSent), decoded by the robot's layout.
-  void addCommand(uint8_t robot, const Packet &packet, const ProtocolLayout &layout, qint64 nowMs);
+  void addCommand(uint8_t robot, const Packet &packet, const ProtocolLayoutPtr &layout, qint64 nowMs);
 
   /// Syncs the view (unless paused), the robot chooser and, once a second, the rates.
   void refresh(qint64 nowMs);
@@ -76,6 +76,8 @@ class PacketLogWidget : public QWidget {
   PacketTreeWidget *tree_ = nullptr;
   QPlainTextEdit *detail_ = nullptr;
   QCheckBox *pause_ = nullptr;
+  QCheckBox *follow_ = nullptr;      ///< keep the newest row in view; a row the operator selects stops it
+  QLabel *exportStatus_ = nullptr;  ///< what the last export did (the summary is rewritten every frame)
   QSpinBox *history_ = nullptr;
   QLabel *summary_ = nullptr;
   QTableWidget *typeCounts_ = nullptr;

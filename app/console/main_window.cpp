@@ -188,7 +188,7 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     if (robot == robotList_->selectedRobot()) onRobotSelected(robot);
   });
   connect(coordinator_, &Coordinator::commandSent, this, [this](uint8_t robot, const Packet &packet) {
-    packetLog_->addCommand(robot, packet, *coordinator_->layoutOf(robot), nowMs());
+    packetLog_->addCommand(robot, packet, coordinator_->layoutOf(robot), nowMs());
   });
   connect(coordinator_, &Coordinator::decodeFailed, this,
           [this](uint8_t robot, const ReceivedPacket &packet, const QString &error) {

@@ -14,7 +14,11 @@
 #include <QApplication>
 #include <QDateTime>
 #include <QDoubleSpinBox>
+#include <QCheckBox>
 #include <QFile>
+#include <QTableView>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
@@ -355,7 +359,7 @@ void TestConsoleWidgets::packetDebuggerShowsBothDirectionsAndExports() {
   velocity.type = 0x53;
   const auto bytes = encodePayload(*layout_->findByName("Velocity"), {{"v", {0.25}}, {"w", {-0.5}}});
   velocity.setPayload(bytes.bytes);
-  log.addCommand(1, velocity, *layout_, t + 50);
+  log.addCommand(1, velocity, layout_, t + 50);
   log.addRejection(QStringLiteral("sim robot 1"), Rejection{RejectReason::BadChecksum, 10, 9}, t + 60);
   log.refresh(t + 500);
   PacketTreeWidget *tree = log.packetTree();
@@ -393,8 +397,36 @@ void TestConsoleWidgets::packetDebuggerShowsBothDirectionsAndExports() {
   QVERIFY(json.open(QIODevice::ReadOnly));
   const QByteArray line = json.readAll().trimmed();
   QVERIFY2(line.contains("\"direction\":\"rejected\"") && line.contains("\"link\":\"sim robot 1\""), line.constData());
+  // Decoded packets come out with their fields as numbers and their units, not as one string.
+  QVERIFY(log.exportRows({0, 4}, dir.filePath(QStringLiteral("b.jsonl")), &error));
+  QFile structured(dir.filePath(QStringLiteral("b.jsonl")));
+  QVERIFY(structured.open(QIODevice::ReadOnly));
+  const QList<QByteArray> rows = structured.readAll().trimmed().split('\n');
+  QCOMPARE(rows.size(), qsizetype(2));
+  const QJsonObject odometryRow = QJsonDocument::fromJson(rows[0]).object();
+  QVERIFY(odometryRow.value(QStringLiteral("fields")).isObject());
+  QCOMPARE(odometryRow.value(QStringLiteral("fields")).toObject().value(QStringLiteral("v")).toDouble(), 0.2);
+  QCOMPARE(odometryRow.value(QStringLiteral("units")).toObject().value(QStringLiteral("x")).toString(), QStringLiteral("m"));
+  const QJsonObject velocityRow = QJsonDocument::fromJson(rows[1]).object();
+  QCOMPARE(velocityRow.value(QStringLiteral("name")).toString(), QStringLiteral("Velocity"));
+  QCOMPARE(velocityRow.value(QStringLiteral("fields")).toObject().value(QStringLiteral("w")).toDouble(), -0.5);
   QVERIFY(!log.exportRows({0}, dir.filePath(QStringLiteral("no/such/dir/x.csv")), &error));
   QVERIFY(error.contains(QStringLiteral("cannot write")));
+
+  // Following the newest row stops when the operator picks one, so it is not scrolled away.
+  log.resize(900, 500);
+  log.show();
+  auto *follow = log.findChild<QCheckBox *>(QStringLiteral("packetFollow"));
+  auto *table = log.findChild<QTableView *>();
+  QVERIFY(follow && table && follow->isChecked());
+  QTest::mouseClick(table->viewport(), Qt::LeftButton, Qt::NoModifier, table->visualRect(log.model()->index(0, 0)).center());
+  QVERIFY(!follow->isChecked());
+  for (int i = 0; i < 60; ++i) log.addReport(report(layout_, "DeadReckoningData", odometry(0.01 * i, 0.2), 1, t + 1000 + i));
+  log.refresh(t + 2000);
+  QVERIFY(table->rowAt(table->viewport()->height() / 2) < 30);  // still near the top: not followed
+  follow->setChecked(true);
+  log.refresh(t + 2100);
+  QVERIFY(table->rowAt(5) > 30);  // back at the newest
 }
 
 void TestConsoleWidgets::composerBuildsInputsFromTheLayout() {
