@@ -162,6 +162,11 @@ void ModuleSettingsWidget::setCurrentModule(int module) {
   if (index >= 0) moduleChooser_->setCurrentIndex(index);
 }
 
+void ModuleSettingsWidget::setSystemTickMs(int ms) {
+  tickSeconds_ = ms / 1000.0;
+  for (SettingsFieldEditor *e : editors_) e->setTickSeconds(tickSeconds_);
+}
+
 void ModuleSettingsWidget::rebuildForm() {
   for (ConfirmGuard *guard : {confirmUpdate_, confirmDefaults_})
     if (guard) guard->reset();  // a confirmation is for the module it was asked on
@@ -196,7 +201,8 @@ void ModuleSettingsWidget::rebuildForm() {
       auto *editor = new SettingsFieldEditor(spec, formHost_);
       connect(editor, &SettingsFieldEditor::editedChanged, this, &ModuleSettingsWidget::updateButtons);
       auto *row = new QHBoxLayout;
-      row->addWidget(editor->spinBox());
+      editor->setTickSeconds(tickSeconds_);
+      row->addWidget(editor->input());
       if (!spec.description.empty()) {
         auto *description = new QLabel(QString::fromStdString(spec.description), formHost_);
         description->setStyleSheet(QStringLiteral("color: palette(mid);"));

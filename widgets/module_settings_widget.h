@@ -42,6 +42,8 @@ class ModuleSettingsWidget : public QWidget {
   void showBusy(const QString &what);
   QString statusText() const;
 
+  /// The robots' system tick: intervals in ticks are shown in seconds beside.
+  void setSystemTickMs(int ms);
   QStringList editedFields() const;
   /// Every field of the form by name: what Update would send.
   FieldInputs currentInputs() const;
@@ -66,7 +68,8 @@ class ModuleSettingsWidget : public QWidget {
   ProtocolLayoutPtr layout_;
   const PacketLayout *settingsLayout_ = nullptr;  ///< points into layout_
   QList<SettingsFieldEditor *> editors_;
-  bool settingsKnown_ = false;  ///< the robot's values arrived for the shown module
+  bool settingsKnown_ = false;
+  double tickSeconds_ = 0.02;  ///< the robot's values arrived for the shown module
   qint64 lastDataMs_ = 0;
 
   QComboBox *moduleChooser_ = nullptr;

@@ -2,6 +2,8 @@
 
 #include "protocol/payload_codec.h"
 
+#include <QCheckBox>
+#include <QHBoxLayout>
 #include <QDoubleSpinBox>
 #include <QFont>
 #include <QLabel>
@@ -62,6 +64,62 @@ SettingsFieldEditor::SettingsFieldEditor(const FieldSpec &spec, QWidget *parent)
     touched_ = true;
     updateMark();
   });
+
+  input_ = box_;
+  if (isOnOff(spec)) {
+    // The spin box stays the one value holder (and what tests and the form read); the
+    // operator sees a check box.
+    // Both in one host, so the form's row deletes the hidden spin box with the check box.
+    auto *host = new QWidget(parent);
+    auto *row = new QHBoxLayout(host);
+    row->setContentsMargins(0, 0, 0, 0);
+    check_ = new QCheckBox(tr("on"), host);
+    check_->setObjectName(QStringLiteral("check_%1").arg(fieldName));
+    check_->setToolTip(tip);
+    check_->setChecked(box_->value() != 0.0);
+    box_->setParent(host);
+    box_->hide();
+    row->addWidget(check_);
+    input_ = host;
+    label_->setBuddy(check_);
+    connect(check_, &QCheckBox::toggled, box_, [this](bool on) { box_->setValue(on ? 1.0 : 0.0); });
+    connect(box_, &QDoubleSpinBox::valueChanged, check_, [this](double v) {
+      const QSignalBlocker block(check_);
+      check_->setChecked(v != 0.0);
+    });
+  } else if (isTickInterval(spec)) {
+    box_->setSuffix(tr(" ticks"));
+    seconds_ = new QLabel(parent);
+    seconds_->setObjectName(QStringLiteral("seconds_%1").arg(fieldName));
+    seconds_->setMinimumWidth(seconds_->fontMetrics().horizontalAdvance(QStringLiteral("= 00.000 s")));
+    auto *host = new QWidget(parent);
+    auto *row = new QHBoxLayout(host);
+    row->setContentsMargins(0, 0, 0, 0);
+    box_->setParent(host);
+    seconds_->setParent(host);
+    row->addWidget(box_);
+    row->addWidget(seconds_);
+    input_ = host;
+    connect(box_, &QDoubleSpinBox::valueChanged, seconds_, [this] { seconds_->setText(secondsText()); });
+    seconds_->setText(secondsText());
+  }
+}
+
+bool SettingsFieldEditor::isOnOff(const FieldSpec &spec) {
+  return isInteger(spec.type) && spec.scale == 1.0 && spec.min == 0.0 && spec.max == 1.0 && spec.enumNames.empty();
+}
+
+bool SettingsFieldEditor::isTickInterval(const FieldSpec &spec) {
+  return spec.unit.empty() && spec.description.find("ticks") != std::string::npos;
+}
+
+void SettingsFieldEditor::setTickSeconds(double seconds) {
+  tickSeconds_ = seconds;
+  if (seconds_) seconds_->setText(secondsText());
+}
+
+QString SettingsFieldEditor::secondsText() const {
+  return seconds_ ? tr("= %1 s").arg(box_->value() * tickSeconds_, 0, 'g', 4) : QString();
 }
 
 QString SettingsFieldEditor::name() const { return QString::fromStdString(spec_.name); }
@@ -76,7 +134,17 @@ void SettingsFieldEditor::setRobotValue(double value) {
   robotValue_ = box_->value();
   touched_ = false;
   mismatch_ = false;
+  showValue();
   updateMark();
+}
+
+void SettingsFieldEditor::showValue() {
+  // The spin box's signals were blocked: the check box and the seconds follow by hand.
+  if (check_) {
+    const QSignalBlocker block(check_);
+    check_->setChecked(box_->value() != 0.0);
+  }
+  if (seconds_) seconds_->setText(secondsText());
 }
 
 void SettingsFieldEditor::setRobotValueKeepingEdit(double value) {
@@ -91,6 +159,7 @@ void SettingsFieldEditor::setRobotValueKeepingEdit(double value) {
     robotValue_ = box_->value();
     box_->setValue(shown);
   }
+  showValue();
   updateMark();
 }
 

@@ -341,6 +341,7 @@ void MainWindow::applyCoordinatorSettings(const widgets::CoordinatorSettings &in
   teleop_->setLimits({settings_.maxLinearVelocity, settings_.maxAngularVelocity, settings_.deadZone});
   teleop_->setMapping({settings_.linearAxis, settings_.angularAxis, settings_.deadmanButton, settings_.switchRobotButton});
   sensorData_->setSpeedOfSound(settings_.speedOfSound);
+  moduleSettings_->setSystemTickMs(settings_.systemTickMs);
   sensorData_->setTimeSpan(settings_.plotSeconds);
   frameTimer_.setInterval(1000 / settings_.viewUpdateHz);
   if (save) {

@@ -5,6 +5,7 @@
 
 #include "protocol/layout_loader.h"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -41,6 +42,7 @@ class TestModuleSettingsWidget : public QObject {
   void mismatchAfterUpdateKeepsTheEdit();
   void buttonsAskForTheChosenModule();
   void defaultAndSwitchingOffAskOnce();
+  void onOffIsACheckBoxAndTicksShowSeconds();
   void dataReportIsShown();
 
  private:
@@ -203,6 +205,30 @@ void TestModuleSettingsWidget::defaultAndSwitchingOffAskOnce() {
   w.editor(QStringLiteral("enable"))->spinBox()->setValue(1);
   update->click();
   QCOMPARE(updates.size(), 2);
+}
+
+void TestModuleSettingsWidget::onOffIsACheckBoxAndTicksShowSeconds() {
+  ModuleSettingsWidget w;
+  w.setSystemTickMs(20);
+  w.setRobot(1, layout_);
+  w.setCurrentModule(kCompass);
+  widgets::SettingsFieldEditor *enable = w.editor(QStringLiteral("enable"));
+  QVERIFY(enable && enable->checkBox());
+  QVERIFY(enable->spinBox()->isHidden());
+  enable->setRobotValue(1);  // the robot's value arrives (the spin box's signals blocked) …
+  QVERIFY(enable->checkBox()->isChecked());  // … and the box shows it
+  w.editor(QStringLiteral("report_interval"))->setRobotValue(25);
+  QCOMPARE(w.editor(QStringLiteral("report_interval"))->secondsText(), QStringLiteral("= 0.5 s"));
+  enable->checkBox()->setChecked(false);
+  QCOMPARE(enable->spinBox()->value(), 0.0);
+  QVERIFY(enable->isEdited() || enable->robotValue() == std::nullopt);
+  widgets::SettingsFieldEditor *interval = w.editor(QStringLiteral("report_interval"));
+  QVERIFY(interval && !interval->checkBox());
+  interval->spinBox()->setValue(50);
+  QCOMPARE(interval->secondsText(), QStringLiteral("= 1 s"));  // 50 ticks of 20 ms
+  w.setSystemTickMs(10);
+  QCOMPARE(interval->secondsText(), QStringLiteral("= 0.5 s"));
+  QVERIFY(!w.editor(QStringLiteral("declination"))->checkBox());  // a value with a unit stays a number
 }
 
 void TestModuleSettingsWidget::dataReportIsShown() {
