@@ -5,6 +5,11 @@
 
 #include "protocol/layout_loader.h"
 
+#include <QFontMetrics>
+#include <QLabel>
+
+#include <algorithm>
+
 namespace cairn::widgets {
 
 RobotWizard::RobotWizard(const RobotDefinition &initial, const TeamRoster &roster, const QStringList &knownLinks, QWidget *parent)
@@ -20,7 +25,36 @@ RobotWizard::RobotWizard(const RobotDefinition &initial, const TeamRoster &roste
   // Load everything first, then check: a page's check reads the other pages too.
   for (RobotWizardPage *page : pages_) page->load(initial_);
   for (RobotWizardPage *page : pages_) page->refresh();
-  resize(980, 640);
+  // The steps down the side, the current one marked: seven pages are a long way without.
+  steps_ = new QLabel(this);
+  steps_->setObjectName(QStringLiteral("wizardSteps"));
+  steps_->setTextFormat(Qt::RichText);
+  steps_->setAlignment(Qt::AlignTop | Qt::AlignLeft);
+  steps_->setContentsMargins(8, 8, 12, 8);
+  int widest = 0;
+  QFont bold = steps_->font();
+  bold.setBold(true);
+  for (const RobotWizardPage *page : pages_)
+    widest = std::max(widest, QFontMetrics(bold).horizontalAdvance(QStringLiteral("▶ 7. ") + page->title()));
+  steps_->setMinimumWidth(widest + 32);
+  setSideWidget(steps_);
+  connect(this, &QWizard::currentIdChanged, this, &RobotWizard::showSteps);
+  showSteps(startId());
+  resize(1100, 660);
+}
+
+QString RobotWizard::stepText() const { return steps_->text(); }
+
+void RobotWizard::showSteps(int current) {
+  QString html = tr("<p><b>Step %1 of %2</b></p>").arg(current + 1).arg(pages_.size());
+  for (int i = 0; i < int(pages_.size()); ++i) {
+    const QString title = pages_[i]->title().isEmpty() ? tr("Step %1").arg(i + 1) : pages_[i]->title();
+    html += i == current ? QStringLiteral("<p style=\"color:#0a58ca\"><b>&#9654; %1. %2</b></p>").arg(i + 1).arg(title.toHtmlEscaped())
+                         : QStringLiteral("<p style=\"color:%3\">&nbsp;&nbsp;&nbsp;%1. %2</p>")
+                               .arg(i + 1)
+                               .arg(title.toHtmlEscaped(), i < current ? QStringLiteral("#444") : QStringLiteral("#888"));
+  }
+  steps_->setText(html);
 }
 
 RobotDefinition RobotWizard::definition() const {

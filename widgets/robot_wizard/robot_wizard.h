@@ -12,6 +12,8 @@
 
 #include <functional>
 
+class QLabel;
+
 namespace cairn::widgets {
 
 class LayoutEditorWidget;
@@ -38,6 +40,8 @@ class RobotWizard : public QWizard {
   const QByteArray &originalLayoutJson() const { return originalLayout_; }
   /// The message the page shows (empty: the page is complete).
   QString problem(PageId page) const;
+  /// The step list beside the pages ("Step 3 of 7", every title, the current one marked).
+  QString stepText() const;
   LayoutEditorWidget *layoutEditor() const;
 
   void accept() override;
@@ -46,11 +50,13 @@ class RobotWizard : public QWizard {
   void robotCommitted(const cairn::RobotDefinition &robot);
 
  private:
+  void showSteps(int current);
   RobotDefinition initial_;
   TeamRoster roster_;
   QByteArray originalLayout_;
   Commit commit_;
   QList<RobotWizardPage *> pages_;
+  QLabel *steps_ = nullptr;
 };
 
 }  // namespace cairn::widgets

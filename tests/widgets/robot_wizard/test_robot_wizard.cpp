@@ -168,7 +168,10 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
   child<QComboBox>(wizard, "robotClass")->setCurrentText(QStringLiteral("ground"));
   child<QComboBox>(wizard, "kinematics")->setCurrentText(QStringLiteral("skid_steer"));
   QCOMPARE(pageProblem(wizard), QString());
+  QVERIFY2(wizard.stepText().contains(QStringLiteral("Step 1 of 7")), qPrintable(wizard.stepText()));
   next(wizard);
+  // The step list beside the pages follows.
+  QVERIFY2(wizard.stepText().contains(QStringLiteral("Step 2 of 7")), qPrintable(wizard.stepText()));
 
   // Physical parameters.
   child<QDoubleSpinBox>(wizard, "wheelDiameter")->setValue(0.125);
