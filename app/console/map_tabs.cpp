@@ -110,7 +110,8 @@ void MapTabs::build3dPage(QWidget *parent) {
   // In a native window of its own, so the rest of the console is not GL-composited (vtk_view_host.h).
   auto *host = new view3d::VtkViewHost({}, view3dPage_);
   view3d_ = host->view();
-  bar->addAction(tr("Overview"), view3d_, &view3d::VtkViewWidget::overview)->setToolTip(tr("Show the whole map (R)"));
+  bar->addAction(tr("Reset view"), view3d_, &view3d::VtkViewWidget::overview)
+      ->setToolTip(tr("Back to the starting view: the whole map from above at an angle (R)"));
   bar->addAction(tr("Top view"), view3d_, &view3d::VtkViewWidget::topView)->setToolTip(tr("Look straight down (T)"));
   follow_ = bar->addAction(tr("Follow selected robot"));
   follow_->setCheckable(true);

@@ -302,6 +302,11 @@ int VtkViewWidget::robotAt(const QPoint &position) const {
   return scene_->robotAt(d.x(), d.y(), 20.0 * devicePixelRatioF());
 }
 
+// A drag across a 1200 px view turns it a full circle; 200 px (a flick) turns it 60°, so a
+// small correction of the view stays small.
+constexpr double kOrbitDegreesPerPixel = 0.3;
+constexpr double kTiltDegreesPerPixel = 0.25;
+
 void VtkViewWidget::mousePressEvent(QMouseEvent *event) {
   dragButton_ = event->button();
   pressPosition_ = lastPosition_ = event->position().toPoint();
@@ -317,7 +322,7 @@ void VtkViewWidget::mouseMoveEvent(QMouseEvent *event) {
   if ((p - pressPosition_).manhattanLength() > 3) dragged_ = true;
   if (!dragged_) return;
   if (dragButton_ == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier))
-    orbit(-0.4 * delta.x(), 0.3 * delta.y());
+    orbit(-kOrbitDegreesPerPixel * delta.x(), kTiltDegreesPerPixel * delta.y());
   else
     pan(delta.x(), delta.y());
   event->accept();
