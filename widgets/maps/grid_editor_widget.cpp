@@ -1,5 +1,7 @@
 #include "widgets/maps/grid_editor_widget.h"
 
+#include "widgets/confirm_guard.h"
+
 #include "maps/grid_image.h"
 #include "maps/line_extractor.h"
 #include "maps/line_map_format.h"
@@ -26,6 +28,9 @@
 #include <QSpinBox>
 #include <QStyle>
 #include <QTimer>
+#include <QTime>
+#include <QAbstractSpinBox>
+#include <QEvent>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -80,13 +85,29 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
     if (!path.isEmpty()) saveMap(path);
   });
   bar->addSeparator();
-  QAction *undo = undo_->createUndoAction(this, tr("Undo"));
+  // Fixed labels (what would be undone is the tooltip), so the buttons after them stay put.
+  QAction *undo = bar->addAction(tr("Undo"), undo_, &QUndoStack::undo);
+  undo->setObjectName(QStringLiteral("gridUndo"));
   undo->setShortcut(QKeySequence::Undo);
-  QAction *redo = undo_->createRedoAction(this, tr("Redo"));
+  undo->setEnabled(false);
+  QAction *redo = bar->addAction(tr("Redo"), undo_, &QUndoStack::redo);
+  redo->setObjectName(QStringLiteral("gridRedo"));
   redo->setShortcut(QKeySequence::Redo);
-  bar->addAction(undo);
-  bar->addAction(redo);
-  bar->addSeparator();
+  redo->setEnabled(false);
+  connect(undo_, &QUndoStack::canUndoChanged, undo, &QAction::setEnabled);
+  connect(undo_, &QUndoStack::canRedoChanged, redo, &QAction::setEnabled);
+  connect(undo_, &QUndoStack::undoTextChanged, undo, [undo](const QString &t) { undo->setToolTip(tr("Undo %1").arg(t)); });
+  connect(undo_, &QUndoStack::redoTextChanged, redo, [redo](const QString &t) { redo->setToolTip(tr("Redo %1").arg(t)); });
+  // Saved or not, at a glance.
+  saved_ = new QLabel(this);
+  saved_->setObjectName(QStringLiteral("gridSavedState"));
+  saved_->setContentsMargins(8, 0, 8, 0);
+  bar->addWidget(saved_);
+  connect(undo_, &QUndoStack::cleanChanged, this, &GridEditorWidget::showSavedState);
+  connect(undo_, &QUndoStack::indexChanged, this, &GridEditorWidget::showSavedState);
+  // The tools on a row of their own: with the files they overflowed a 1400 px window.
+  auto *toolBar = new QToolBar(this);
+  toolBar->setObjectName(QStringLiteral("gridEditorTools"));
   auto *tools = new QActionGroup(this);
   const QList<QPair<QString, GridEditorCanvas::Tool>> toolList{{tr("Brush"), GridEditorCanvas::Tool::Brush},
                                                                {tr("Line"), GridEditorCanvas::Tool::Line},
@@ -100,7 +121,7 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
                                                                {tr("Lines"), GridEditorCanvas::Tool::SelectLines},
                                                                {tr("Add line"), GridEditorCanvas::Tool::AddLine}};
   for (const auto &[name, tool] : toolList) {
-    QAction *a = bar->addAction(name);
+    QAction *a = toolBar->addAction(name);
     a->setCheckable(true);
     a->setChecked(tool == GridEditorCanvas::Tool::Brush);
     a->setObjectName(QStringLiteral("tool") + QString(name).remove(QLatin1Char(' ')));
@@ -108,8 +129,8 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
     const GridEditorCanvas::Tool t = tool;
     connect(a, &QAction::triggered, canvas_, [this, t] { canvas_->setTool(t); });
   }
-  bar->addSeparator();
-  bar->addAction(tr("Fit"), canvas_, &GridEditorCanvas::fitAll);
+  toolBar->addSeparator();
+  toolBar->addAction(tr("Fit"), canvas_, &GridEditorCanvas::fitAll);
 
   status_ = new QLabel(this);
   status_->setObjectName(QStringLiteral("gridEditorStatus"));
@@ -120,6 +141,7 @@ GridEditorWidget::GridEditorWidget(QWidget *parent) : QWidget(parent) {
   centre->setContentsMargins(0, 0, 0, 0);
   centre->setSpacing(0);
   centre->addWidget(bar);
+  centre->addWidget(toolBar);
   centre->addWidget(canvas_, 1);
   centre->addWidget(status_);
   auto *layout = new QHBoxLayout(this);
@@ -215,7 +237,18 @@ QWidget *GridEditorWidget::buildPanel() {
   for (QDoubleSpinBox *s : {cellCm_, freePercent_, unknownPercent_})
     connect(s, &QDoubleSpinBox::valueChanged, this, &GridEditorWidget::schedulePreview);
   connect(whiteThreshold_, &QSpinBox::valueChanged, this, &GridEditorWidget::schedulePreview);
-  connect(generateButton, &QPushButton::clicked, this, &GridEditorWidget::generate);
+  confirmGenerate_ = new ConfirmGuard(generateButton, this);
+  connect(generateButton, &QPushButton::clicked, this, [this] {
+    // Hand edits since the last automatic grid would be replaced: ask once.
+    const bool handEdits = undo_->index() != generatedAtIndex_ && generatedAtIndex_ >= 0;
+    const QString hazard = handEdits ? tr("Generate replaces the hand edits made since the last automatic grid (Undo brings them back)")
+                                     : QString();
+    if (!confirmGenerate_->pass(QStringLiteral("generate"), hazard)) {
+      showError(tr("%1. Click Generate again to go on.").arg(hazard));
+      return;
+    }
+    generate();
+  });
   v->addWidget(autoBox);
 
   auto *paintBox = new QGroupBox(tr("Paint"), panel);
@@ -331,6 +364,15 @@ QWidget *GridEditorWidget::buildPanel() {
   v->addWidget(pathBox);
   v->addStretch(1);
 
+  // The wheel scrolls the panel; it changes a spin box or a list only once that has been clicked.
+  for (QAbstractSpinBox *box : panel->findChildren<QAbstractSpinBox *>()) {
+    box->setFocusPolicy(Qt::StrongFocus);
+    box->installEventFilter(this);
+  }
+  for (QComboBox *box : panel->findChildren<QComboBox *>()) {
+    box->setFocusPolicy(Qt::StrongFocus);
+    box->installEventFilter(this);
+  }
   auto *scroll = new QScrollArea(this);
   scroll->setWidget(panel);
   scroll->setWidgetResizable(true);
@@ -427,9 +469,26 @@ bool GridEditorWidget::saveMap(const QString &path) {
     showError(QString::fromStdString(status.error));
     return false;
   }
-  showOk(tr("saved %1").arg(QFileInfo(path).fileName()));
+  savedAs_ = QFileInfo(path).fileName();
+  undo_->setClean();
+  showSavedState();
+  showOk(tr("saved %1 at %2").arg(savedAs_, QTime::currentTime().toString(QStringLiteral("HH:mm:ss"))));
   return true;
 }
+
+void GridEditorWidget::showSavedState() {
+  if (undo_->isClean() && !savedAs_.isEmpty()) {
+    saved_->setText(tr("saved as %1").arg(savedAs_));
+    saved_->setStyleSheet(QString());
+  } else if (undo_->count() > 0 && !undo_->isClean()) {
+    saved_->setText(tr("● unsaved changes"));
+    saved_->setStyleSheet(QStringLiteral("color: #b05000;"));
+  } else {
+    saved_->clear();
+  }
+}
+
+QString GridEditorWidget::savedStateText() const { return saved_->text(); }
 
 void GridEditorWidget::newGrid(int cols, int rows, double cellCm) {
   GridEditorState s = canvas_->state();
@@ -504,6 +563,7 @@ bool GridEditorWidget::generate() {
   GridEditorState s = canvas_->state();
   s.grid = std::move(grid.value());
   canvas_->changeState(s, tr("Automatic grid"), kPreviewMergeId);
+  generatedAtIndex_ = undo_->index();
   showOk(tr("automatic grid: %1 × %2 cells · %3 free · %4 occupied · %5 unknown")
              .arg(s.grid.cols())
              .arg(s.grid.rows())
@@ -662,6 +722,15 @@ QList<Waypoint> GridEditorWidget::pathTour() const {
   for (std::size_t i = 1; i < corners.size(); ++i)
     tour.append({corners[i].x, corners[i].y, std::atan2(corners[i].y - corners[i - 1].y, corners[i].x - corners[i - 1].x)});
   return tour;
+}
+
+bool GridEditorWidget::eventFilter(QObject *watched, QEvent *event) {
+  if (event->type() == QEvent::Wheel)
+    if (auto *w = qobject_cast<QWidget *>(watched); w && !w->hasFocus()) {
+      event->ignore();  // to the scroll area
+      return true;
+    }
+  return QWidget::eventFilter(watched, event);
 }
 
 }  // namespace cairn::widgets

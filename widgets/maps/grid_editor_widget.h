@@ -32,6 +32,8 @@ class QUndoStack;
 
 namespace cairn::widgets {
 
+class ConfirmGuard;
+
 class GridEditorWidget : public QWidget {
   Q_OBJECT
  public:
@@ -85,11 +87,17 @@ class GridEditorWidget : public QWidget {
   void setRobots(const QList<int> &robots);
   /// The tour "Send to robot" emits: the path's corners after the start, heading along each leg.
   QList<Waypoint> pathTour() const;
+  /// "saved as FILE" when nothing changed since the last save, "● unsaved changes" after an edit.
+  QString savedStateText() const;
 
  signals:
   void sendPathRequested(int robot, const QList<cairn::widgets::Waypoint> &tour);
 
+ protected:
+  bool eventFilter(QObject *watched, QEvent *event) override;
+
  private:
+  void showSavedState();
   QWidget *buildPanel();
   void showError(const QString &message);
   void showOk(const QString &message);
@@ -100,6 +108,10 @@ class GridEditorWidget : public QWidget {
   QUndoStack *undo_ = nullptr;
   GridEditorCanvas *canvas_ = nullptr;
   QLabel *status_ = nullptr;
+  QLabel *saved_ = nullptr;           ///< "saved as …" / "● unsaved changes"
+  QString savedAs_;
+  ConfirmGuard *confirmGenerate_ = nullptr;
+  int generatedAtIndex_ = -1;         ///< undo index right after the last automatic grid
   QLabel *message_ = nullptr;
   QDoubleSpinBox *cmPerPixel_ = nullptr, *originX_ = nullptr, *originY_ = nullptr;
   QDoubleSpinBox *cellCm_ = nullptr, *freePercent_ = nullptr, *unknownPercent_ = nullptr;

@@ -227,6 +227,34 @@ class TestGridEditor : public QObject {
     QVERIFY2(editor_->errorText().contains(QStringLiteral("same pixel")), qPrintable(editor_->errorText()));
   }
 
+  void generateAsksBeforeReplacingHandEditsAndSaveShowsItsState() {
+    QTemporaryDir dir;
+    const QString path = writePlanWithWall(dir, QStringLiteral("plan.png"), cv::Rect(190, 0, 20, 200));
+    editor_->setLivePreview(false);
+    editor_->setAutomaticOptions(50.0, 90.0, 60.0);
+    QVERIFY2(editor_->openPlan(path), qPrintable(editor_->errorText()));
+    QVERIFY(editor_->setScaleFromPoints({0, 0}, {100, 0}, 2.5));
+    auto *generate = editor_->findChild<QPushButton *>(QStringLiteral("generate"));
+    generate->click();  // nothing drawn by hand yet: one click
+    QCOMPARE(editor_->grid().cols(), 20);
+    QCOMPARE(editor_->grid().at(2, 3), CellState::Free);
+    Driver d(*editor_);
+    d.click(Qt::LeftButton, {2, 3});  // a hand edit
+    QCOMPARE(editor_->grid().at(2, 3), CellState::Occupied);
+    generate->click();  // would wipe it: asks
+    QCOMPARE(editor_->grid().at(2, 3), CellState::Occupied);
+    QVERIFY2(editor_->errorText().contains(QStringLiteral("hand edits")), qPrintable(editor_->errorText()));
+    generate->click();
+    QCOMPARE(editor_->grid().at(2, 3), CellState::Free);
+    // Saved state: unsaved after an edit, "saved as" after Save, unsaved again after another edit.
+    d.click(Qt::LeftButton, {3, 3});
+    QVERIFY2(editor_->savedStateText().contains(QStringLiteral("unsaved")), qPrintable(editor_->savedStateText()));
+    QVERIFY(editor_->saveMap(dir.filePath(QStringLiteral("m.xml"))));
+    QCOMPARE(editor_->savedStateText(), QStringLiteral("saved as m.xml"));
+    d.click(Qt::LeftButton, {4, 3});
+    QVERIFY(editor_->savedStateText().contains(QStringLiteral("unsaved")));
+  }
+
   void plansAPathAndSendsIt() {
     // Free room with a wall across the middle that leaves a gap at the top.
     editor_->canvas()->setTool(GridEditorCanvas::Tool::Fill);
