@@ -297,7 +297,7 @@ void MainWindow::buildTeleop() {
   teleop_->setTakeoverCheck([this](int robot) {
     if (!runtime_) return QString();
     const runtime::TourProgress tour = runtime_->tours()->tourProgress(robot);
-    if (tour.waypoints == 0 || tour.finished || tour.reached >= tour.waypoints) return QString();
+    if (!tour.running()) return QString();
     return tr("robot %1 is driving its tour (waypoint %2 of %3); the stick overrides it").arg(robot).arg(tour.reached + 1).arg(tour.waypoints);
   });
   connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
@@ -637,7 +637,7 @@ void MainWindow::updateAlerts(qint64 nowMs, const QList<RobotInfo> &robots) {
     const auto pose = mapTabs_->latestPose(r.id);
     if (!pose) continue;
     const runtime::TourProgress tour = runtime_ ? runtime_->tours()->tourProgress(r.id) : runtime::TourProgress{};
-    alerts_.robotPose(r.id, t, *pose, tour.waypoints > 0 && !tour.finished && tour.reached < tour.waypoints);
+    alerts_.robotPose(r.id, t, *pose, tour.running());
   }
   for (const Link *link : links_)
     alerts_.linkFrames(link->settings().name.toStdString(), t, link->statistics().framer.packets, link->state() == LinkState::Up);

@@ -60,6 +60,8 @@ struct TourProgress {
   int listStart = 0;  ///< tour index of the robot's list[0] (a re-sent rest starts later)
   bool finished = false;
   bool interrupted = false;  ///< stopped by a restart or a silence of the robot (tourInterrupted); not re-sent
+  /// Sent, not finished, not interrupted: the robot is meant to be driving it.
+  bool running() const { return waypoints > 0 && !finished && !interrupted && reached < waypoints; }
 };
 
 class TourController : public QObject {
