@@ -18,7 +18,8 @@ const CommandSpec &runSpec() {
   static const CommandSpec spec{"run",
                                 "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
                                 "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
-                                "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]",
+                                "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
+                                "                 [--motion wheels|fused]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -45,6 +46,10 @@ const CommandSpec &runSpec() {
                                  {"map-interval", "S",
                                   "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
                                   "every S seconds (default 10, 0: only at the end)"},
+                                 {"motion", "wheels|fused",
+                                  "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
+                                  "gyro and compass through the pose-fusion filter for every robot that has\n"
+                                  "an IMU (the others stay on wheels); the report's \"motion\" says which"},
                                  {"localize-against", "LINES.xml",
                                   "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
                                   "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
@@ -76,6 +81,13 @@ int runRunCommand(const QStringList &args) {
     if (!ok || *target < 0 || *target > 1e6)
       return parser.usageError(QStringLiteral("--%1 needs a number of 0 or more, not '%2'").arg(QLatin1String(name), v));
   }
+  runtime::MotionSource motion = runtime::MotionSource::Wheels;
+  if (parser.isSet("motion")) {
+    const QString v = parser.value("motion");
+    const auto m = runtime::motionSourceFromName(v.toUtf8().constData());
+    if (!m) return parser.usageError("--motion needs wheels or fused, not '" + v + "'");
+    motion = *m;
+  }
   if (const auto exit = parser.require({"scenario", "report"})) return *exit;
   const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
   const QString priorMap = parser.value("localize-against");
@@ -96,8 +108,10 @@ int runRunCommand(const QStringList &args) {
   options.localizeAgainst = priorMap;
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
+  options.motion = motion;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
+        << (motion == runtime::MotionSource::Fused ? ", fused motion input" : "")
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
   const runtime::ScenarioRunResult r = runtime::runScenario(options);
@@ -125,14 +139,15 @@ namespace {
 
 void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) {
   for (const auto &[id, f] : r.report.robots)
-    out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (unaligned %5 m), %6 m driven%7\n")
+    out() << QString("robot %1: ATE %2 m (unaligned %3 m), %8 %4 m (unaligned %5 m), %6 m driven%7\n")
                  .arg(id)
                  .arg(f.ateRmse, 0, 'f', 3)
                  .arg(f.ateRmseUnaligned, 0, 'f', 3)
                  .arg(f.deadReckoningAteRmse, 0, 'f', 3)
                  .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
                  .arg(f.distance, 0, 'f', 1)
-                 .arg(f.tourSent ? "" : " (its tour was not sent)");
+                 .arg(f.tourSent ? "" : " (its tour was not sent)")
+                 .arg(f.motion == "fused" ? "fused dead reckoning" : "dead reckoning");
   for (const auto &[id, f] : r.report.robots)
     if (f.waypoints > 0)
       out() << QString("robot %1: tour %2/%3 waypoints%4, true error at arrival mean %5 m, max %6 m, %7 uploads\n")

@@ -57,6 +57,8 @@ QJsonObject robotJson(const RobotFigures &f, ReportSource source, bool withTraje
                            {"final_goal_distance_m", number(f.finalGoalDistance)},
                            {"arrivals", arrivals}};
   for (auto it = driven.begin(); it != driven.end(); ++it) o.insert(it.key(), it.value());
+  if (!f.motion.empty()) o.insert("motion", text(f.motion));
+  if (!f.motionCounters.empty()) o.insert("motion_counters", countsJson(f.motionCounters));
   return o;
 }
 
@@ -140,6 +142,7 @@ QJsonObject reportJson(const RunReport &r, bool withTrajectories) {
   QJsonObject robots;
   for (const auto &[id, f] : r.robots) robots.insert(QString::number(id), robotJson(f, r.source, withTrajectories));
   QJsonObject j = r.context;
+  if (!r.motion.empty()) j.insert("motion", text(r.motion));
   j.insert("robots", robots);
   j.insert("landmarks", landmarksJson(r.landmarks, r.source));
   j.insert("features", featuresJson(r.features));

@@ -51,6 +51,10 @@ struct RobotFigures {
   double waypointErrorMean = 0.0;  ///< [m]
   double waypointErrorMax = 0.0;   ///< [m]
   double finalGoalDistance = 0.0;  ///< [m] true end position − the tour's last waypoint (NaN without a tour)
+  /// SLAM's motion input for this robot ("wheels", "fused"; written when not empty):
+  /// dead_reckoning_ate_rmse is the ATE of that input.
+  std::string motion;
+  std::map<std::string, long> motionCounters;  ///< the pose-fusion adapter's counts (fused), under motion_counters
 };
 
 /// A line feature of the final map: id, ρ, α, end points, observations.
@@ -146,6 +150,7 @@ struct RunReport {
   std::optional<ProcessTimes> processTimes;
   // Extras that help reading the figures; written under "diagnostics".
   std::string mode;  ///< the runner's filter mode (written when not empty)
+  std::string motion;  ///< the motion input asked for ("wheels", "fused"), top-level "motion" (when not empty)
   std::map<std::string, long> rejected;
   long recoveries = 0;
   long consistencyFailures = 0;

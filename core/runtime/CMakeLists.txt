@@ -5,6 +5,7 @@
 add_library(cairn_runtime STATIC
   team_runtime.cpp team_runtime.h
   slam_feed.cpp slam_feed.h
+  pose_fusion_feed.cpp pose_fusion_feed.h
   team_alerts.cpp team_alerts.h
   team_grid.cpp team_grid.h
   slam_recording.cpp slam_recording.h
@@ -21,6 +22,6 @@ add_library(cairn_runtime STATIC
 target_include_directories(cairn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(cairn_runtime PRIVATE CAIRN_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_eval cairn_store
-  cairn_recording cairn_sim cairn_maps Qt6::Core)
+  cairn_recording cairn_sim cairn_fusion cairn_maps Qt6::Core)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios ${CMAKE_SOURCE_DIR}/resources/maps
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)

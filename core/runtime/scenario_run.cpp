@@ -186,6 +186,15 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
     f.deadReckoningAteUnaligned = e.ateUnaligned;
   }
   tourFigures(r, t, runtime, log, f);
+  f.motion = runtime.fusedRobot(r.id) ? "fused" : "wheels";
+  if (const PoseFusionFeed *fusion = runtime.poseFusion(); fusion && fusion->filter(r.id)) {
+    const PoseFusionFeedCounters c = fusion->counters(r.id);
+    f.motionCounters = {{"fusion_steps", c.steps},
+                        {"compass_applied", c.compassApplied},
+                        {"compass_refused", c.compassRefused},
+                        {"imu_reports", c.imuReports},
+                        {"out_of_order", c.outOfOrder}};
+  }
   return f;
 }
 
@@ -355,6 +364,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.poseCorrection = options.poseCorrection;
   runtimeOptions.estimateRateHz = options.estimateRateHz;
   runtimeOptions.mapSnapshotInterval = options.mapSnapshotInterval;
+  runtimeOptions.motion = options.motion;
   TeamRuntime runtime(&coordinator, runtimeOptions);
   runtime.useScenario(scenario);
   if (!options.localizeAgainst.isEmpty()) {
@@ -393,6 +403,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   if (const QString error = evaluateGrid(options, runtime, result.report.grid); !error.isEmpty()) return fail(error);
   result.grid = runtime.grid()->occupancy();
   result.report.features.duplicates = result.report.map.duplicates;
+  result.report.motion = motionSourceName(options.motion);
   result.report.context = runContext(options, duration, result);
   result.report.ok = result.ok = true;
   result.json = eval::reportJson(result.report);

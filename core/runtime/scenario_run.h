@@ -10,6 +10,7 @@
 
 #include "eval/run_report.h"
 #include "maps/occupancy_grid.h"
+#include "runtime/pose_fusion_feed.h"
 #include "runtime/scenario.h"
 
 #include <QJsonObject>
@@ -34,6 +35,7 @@ struct ScenarioRunOptions {
   QString localizeAgainst;             ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
   double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none
   double mapSnapshotInterval = 10.0;   ///< [s] between recorded map snapshots; 0: only the final one
+  MotionSource motion = MotionSource::Wheels;  ///< SLAM's motion input (TeamRuntimeOptions::motion)
 };
 
 /// The figures of a run (eval/run_report.h, the scenario shape) and where it was recorded.

@@ -29,9 +29,18 @@ SlamFeed::SlamFeed(Coordinator *coordinator, SlamWorkerOptions options, bool kee
 
 SlamFeed::~SlamFeed() { stop(); }
 
+void SlamFeed::setStartPose(int robot, const Eigen::Vector3d &pose) {
+  startPoses_.insert(robot, pose);
+  if (fusion_) fusion_->setStartHeading(robot, pose.z());
+}
+
 void SlamFeed::start(qint64 originMs) {
   if (thread_) return;
   originMs_ = originMs;
+  if (motion_ == MotionSource::Fused && !fusion_) {
+    fusion_ = std::make_unique<PoseFusionFeed>();
+    for (auto it = startPoses_.cbegin(); it != startPoses_.cend(); ++it) fusion_->setStartHeading(it.key(), it.value().z());
+  }
   thread_ = new QThread(this);
   thread_->setObjectName(QStringLiteral("cairn-slam"));
   if (priorMap_) options_.priorMap = std::make_shared<const slam::PriorMap>(priorMap_->translated(-mapOrigin_));
@@ -83,24 +92,32 @@ void SlamFeed::setPriorMap(slam::PriorMap walls) {
 }
 
 void SlamFeed::onReport(const DecodedReport &report) {
-  if (!worker_ || !report.packetLayout || report.packetLayout->name != "DeadReckoningData") return;
+  if (!worker_ || !report.packetLayout) return;
+  if (fusion_)
+    for (const FusedMotion &m : fusion_->onReport(report)) feedMotion(m.robot, m.fused, m.wheels, secondsOf(m.receivedAtMs));
+  if (report.packetLayout->name != "DeadReckoningData") return;
   const int robot = report.robot;
   const double t = secondsOf(report.receivedAtMs);
   Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
   if (!report.values.find("x") && report.values.find("v") && report.values.find("w"))
     dr = integrateVelocity(robot, field(report.values, "v"), field(report.values, "w"), t);
+  if (dr.allFinite()) emit deadReckoningFed(robot, dr);  // the robot's own odometry frame: what it steers by
+  if (fusion_ && fusion_->fuses(robot)) return;             // its motion input comes from the filter (above)
+  feedMotion(robot, dr, dr, t);
+}
+
+void SlamFeed::feedMotion(int robot, const Eigen::Vector3d &motion, const Eigen::Vector3d &wheels, double t) {
   const Eigen::Vector3d origin = startPoses_.value(robot, Eigen::Vector3d::Zero());
-  if (!joined_.value(robot) && dr.allFinite()) {
+  if (!joined_.value(robot) && motion.allFinite()) {
     joined_.insert(robot, true);
-    const Eigen::Vector3d pose = slam::composePoses(origin, dr) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
+    const Eigen::Vector3d pose = slam::composePoses(origin, motion) - Eigen::Vector3d(mapOrigin_.x(), mapOrigin_.y(), 0.0);
     post([robot, pose, t](SlamWorker *w) { w->addRobot(robot, pose.x(), pose.y(), pose.z(), t); });
   }
-  if (dr.allFinite()) emit deadReckoningFed(robot, dr);
-  if (keepTrajectories_ && dr.allFinite())
-    drTrack_[robot].push_back({t, slam::composePoses(origin, dr), Eigen::Matrix3d::Zero()});
-  post([fed = fedToSlam_, robot, dr, t](SlamWorker *w) {
-    if (dr.allFinite()) (*fed)[robot] = dr;
-    w->deadReckoning(robot, dr.x(), dr.y(), dr.z(), t);
+  if (keepTrajectories_ && motion.allFinite())
+    drTrack_[robot].push_back({t, slam::composePoses(origin, motion), Eigen::Matrix3d::Zero()});
+  post([fed = fedToSlam_, robot, motion, wheels, t](SlamWorker *w) {
+    if (motion.allFinite() && wheels.allFinite()) (*fed)[robot] = wheels;
+    w->deadReckoning(robot, motion.x(), motion.y(), motion.z(), t);
   });
 }
 

@@ -9,6 +9,14 @@
 // to SLAM are seconds since start() on the coordinator's clock (the time a report was
 // received), so odometry and scans share one clock.
 //
+// Motion input (setMotionSource, before start()): Wheels feeds each DeadReckoningData
+// report's own x, y, θ; Fused feeds, for a robot that sends ImuData, the pose-fusion
+// filter's pose for that report instead (pose_fusion_feed.h: wheels + gyro + compass, in
+// the odometry frame, starting at the wheel pose), at the report's arrival time. The
+// deadReckoningFed signal and the map→odometry correction keep using the wheel pose: the
+// robot steers by its own wheel odometry, so the correction must map into that frame
+// (C = S ⊕ W⁻¹ with W the wheel pose of the report whose fused pose S was predicted from).
+//
 // For every robot in a snapshot the feed also estimates the map→odometry correction
 // C = S ⊕ D⁻¹ (SLAM pose S ⊖ the dead-reckoning pose D it was predicted from). The D a
 // snapshot was estimated from is the last one handed to the SLAM thread before the snapshot
@@ -18,6 +26,7 @@
 // reached by queued calls only.
 
 #include "runtime/map_frame.h"
+#include "runtime/pose_fusion_feed.h"
 #include "runtime/slam_worker.h"
 
 #include "eval/trajectory_error.h"
@@ -58,7 +67,14 @@ class SlamFeed : public QObject {
   void stop();
   bool running() const { return worker_ != nullptr; }
 
-  void setStartPose(int robot, const Eigen::Vector3d &pose) { startPoses_.insert(robot, pose); }
+  void setStartPose(int robot, const Eigen::Vector3d &pose);
+  /// Wheels (the default) or Fused; before start().
+  void setMotionSource(MotionSource source) { motion_ = source; }
+  MotionSource motionSource() const { return motion_; }
+  /// Fused: whether the robot's motion input went through the filter (it sent ImuData).
+  bool fusedRobot(int robot) const { return fusion_ && fusion_->fuses(robot); }
+  /// Fused: the adapter (its filters and counters), or null with Wheels.
+  const PoseFusionFeed *poseFusion() const { return fusion_.get(); }
   /// Where the filter's frame origin lies in the world frame (map_frame.h); before start().
   void setMapOrigin(const Eigen::Vector2d &origin) { mapOrigin_ = origin; }
   Eigen::Vector2d mapOrigin() const { return mapOrigin_; }
@@ -85,6 +101,9 @@ class SlamFeed : public QObject {
 
  private:
   void onReport(const DecodedReport &report);
+  /// Hands one motion pose (odometry frame) to SLAM; `wheels` is the robot's own wheel pose
+  /// of the same report (for the correction), equal to `motion` with Wheels.
+  void feedMotion(int robot, const Eigen::Vector3d &motion, const Eigen::Vector3d &wheels, double t);
   void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
   double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
   /// Runs `call(worker)` on the SLAM thread, queued behind what came before.
@@ -104,6 +123,8 @@ class SlamFeed : public QObject {
   Eigen::Vector2d mapOrigin_ = Eigen::Vector2d::Zero();
   std::optional<slam::PriorMap> priorMap_;  ///< world frame
   QHash<int, Eigen::Vector3d> startPoses_;
+  MotionSource motion_ = MotionSource::Wheels;
+  std::unique_ptr<PoseFusionFeed> fusion_;  ///< with Fused, made at start()
   QHash<int, bool> joined_;
   QHash<int, Eigen::Vector3d> laserMounts_;  ///< handed to the worker at start() and on change
   /// Dead reckoning integrated from velocity-only reports (an imported MRCLAM session has
@@ -114,8 +135,9 @@ class SlamFeed : public QObject {
   };
   QHash<int, VelocityDeadReckoning> velocityDr_;
   Eigen::Vector3d integrateVelocity(int robot, double v, double w, double t);
-  /// The last dead-reckoning pose handed to the worker per robot: written and read on the
-  /// SLAM thread only (in the call that feeds the worker and in the snapshot's emission).
+  /// The wheel pose of the last motion input handed to the worker per robot: written and
+  /// read on the SLAM thread only (in the call that feeds the worker and in the snapshot's
+  /// emission).
   std::shared_ptr<std::map<int, Eigen::Vector3d>> fedToSlam_ = std::make_shared<std::map<int, Eigen::Vector3d>>();
   std::optional<slam::SlamSnapshot> latest_;
   SlamWorkerCounters finalCounters_;

@@ -51,6 +51,7 @@ QString TeamRuntimeStatus::summary() const {
 TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, QObject *parent)
     : QObject(parent), coordinator_(coordinator), options_(std::move(options)) {
   slam_ = new SlamFeed(coordinator_, options_.slam, options_.keepTrajectories, this);
+  slam_->setMotionSource(options_.motion);
   tours_ = new TourController(
       coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
       this);

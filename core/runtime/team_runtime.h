@@ -34,6 +34,9 @@ struct TeamRuntimeOptions {
   QString sessionName;  ///< empty: "live <date time>"
   QString sessionSource = QStringLiteral("live");
   SlamWorkerOptions slam;
+  /// SLAM's motion input per robot: its wheel dead reckoning, or wheels + gyro + compass
+  /// fused (pose_fusion_feed.h) for a robot that sends ImuData (the others stay on wheels).
+  MotionSource motion = MotionSource::Wheels;
   bool keepTrajectories = false;     ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
   bool poseCorrection = true;        ///< false: tours stay in the odometry frame of the start pose
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
@@ -112,6 +115,11 @@ class TeamRuntime : public QObject {
   /// dead-reckoning poses put into the world frame by the start pose.
   const std::map<int, std::vector<TimedPose>> &slamTrajectories() const { return slam_->slamTrajectories(); }
   const std::map<int, std::vector<TimedPose>> &deadReckoningTrajectories() const { return slam_->deadReckoningTrajectories(); }
+  MotionSource motionSource() const { return slam_->motionSource(); }
+  /// Whether the robot's motion input went through the pose-fusion filter (Fused and ImuData seen).
+  bool fusedRobot(int robot) const { return slam_->fusedRobot(robot); }
+  /// With Fused: the adapter with every robot's filter; null with Wheels.
+  const PoseFusionFeed *poseFusion() const { return slam_->poseFusion(); }
   /// The team's online occupancy grid, fed by every range sensor at the corrected poses.
   TeamGrid *grid() const { return grid_; }
   SessionRecorder *recorder() const { return recording_->recorder(); }
