@@ -30,6 +30,9 @@ cairn_add_runtime_test(test_landmark_pipeline TIMEOUT 120)
 cairn_add_runtime_test(test_pose_corrected_tour TIMEOUT 240)
 # Localization mode: a real cairn-robot localized against the office line map (walls fixed).
 cairn_add_runtime_test(test_localization_run TIMEOUT 180)
+# SLAM's motion input (issue 16's wiring): a short fused run of the thesis-office scenario fuses
+# the robot with an IMU, leaves the one without on its wheels, and reports which; the default is wheels.
+cairn_add_runtime_test(test_fused_motion TIMEOUT 120)
 # The thesis-office scenario's published figures, 120 s of real time (structure issue's golden run).
 cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
 # Localization against the office's line map with the simulator (issue 7).
