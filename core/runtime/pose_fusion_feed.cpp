@@ -143,14 +143,22 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
     // Clockwise from north → counter-clockwise from world +x (east), then the odometry frame.
     const double world = (90.0 - headingDeg) * kDeg;
     const double odometry = normaliseAngle(world - *r.startHeading);
-    // CompassData carries no time: it goes out in the tick of the last report before it.
-    const double t = std::min(r.lastDeviceTime, r.filter->time());
-    if (r.filter->addCompass(t, odometry, fieldUt) == fusion::CompassVerdict::Accepted)
-      ++r.counters.compassApplied;
+    // CompassData carries no time: it goes out in the tick of the last report before it
+    // (DeadReckoningData of the same tick), and is applied after the step that ends there.
+    const Compass reading{r.lastDeviceTime, odometry, fieldUt};
+    if (reading.time <= r.filter->time())
+      applyCompass(r, reading);
     else
-      ++r.counters.compassRefused;
+      r.compass.push_back(reading);
   }
   return out;
+}
+
+void PoseFusionFeed::applyCompass(Robot &r, const Compass &c) {
+  if (r.filter->addCompass(std::min(c.time, r.filter->time()), c.heading, c.field) == fusion::CompassVerdict::Accepted)
+    ++r.counters.compassApplied;
+  else
+    ++r.counters.compassRefused;
 }
 
 void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
@@ -173,6 +181,10 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
     r.lastTime = p.time;
     r.lastLeft = p.left;
     r.lastRight = p.right;
+    while (!r.compass.empty() && r.compass.front().time <= p.time) {
+      applyCompass(r, r.compass.front());
+      r.compass.pop_front();
+    }
     const fusion::PoseFusionFilter &f = *r.filter;
     out.push_back({id, p.time, p.receivedAtMs, Eigen::Vector3d(f.x(), f.y(), normaliseAngle(f.heading())), p.wheels});
   }

@@ -100,10 +100,14 @@ class PoseFusionFeed {
     int32_t left, right;
     Eigen::Vector3d wheels;
   };
+  struct Compass {
+    double time, heading, field;  ///< heading in the odometry frame
+  };
   struct Robot {
     std::optional<double> startHeading;
     std::deque<Sample> imu;  ///< the last second or so
     std::deque<Pending> pending;
+    std::deque<Compass> compass;  ///< waiting for the step at their time
     std::unique_ptr<fusion::PoseFusionFilter> filter;
     double lastTime = 0.0;
     int32_t lastLeft = 0, lastRight = 0;
@@ -111,6 +115,7 @@ class PoseFusionFeed {
     PoseFusionFeedCounters counters;
   };
   void drain(int robot, Robot &r, std::vector<FusedMotion> &out);
+  void applyCompass(Robot &r, const Compass &c);
   /// Mean of `value` over [t0, t1] (piecewise linear through the samples; held past the ends).
   static double meanOver(const std::deque<Sample> &samples, double t0, double t1, double Sample::*value);
 
