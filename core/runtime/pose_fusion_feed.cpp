@@ -155,10 +155,14 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
 }
 
 void PoseFusionFeed::applyCompass(Robot &r, const Compass &c) {
-  if (r.filter->addCompass(std::min(c.time, r.filter->time()), c.heading, c.field) == fusion::CompassVerdict::Accepted)
+  const fusion::CompassVerdict v = r.filter->addCompass(std::min(c.time, r.filter->time()), c.heading, c.field);
+  if (v == fusion::CompassVerdict::Accepted) {
     ++r.counters.compassApplied;
-  else
-    ++r.counters.compassRefused;
+    return;
+  }
+  ++r.counters.compassRefused;
+  if (v == fusion::CompassVerdict::FieldDisturbed) ++r.counters.compassFieldRefused;
+  if (v == fusion::CompassVerdict::Innovation) ++r.counters.compassGateRefused;
 }
 
 void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {

@@ -67,7 +67,9 @@ struct FusedMotion {
 struct PoseFusionFeedCounters {
   long steps = 0;               ///< filter steps
   long compassApplied = 0;      ///< readings handed to the filter and accepted by it
-  long compassRefused = 0;      ///< by the firmware's flag, the filter's field rule or its gate
+  long compassRefused = 0;      ///< by the firmware's flag, the filter's field rule or its gate (all three)
+  long compassFieldRefused = 0; ///< … of those by the filter's field rule (|B| off its start value)
+  long compassGateRefused = 0;  ///< … of those by the filter's innovation gate
   long imuReports = 0;
   long outOfOrder = 0;          ///< reports older than the last one of their kind, dropped
 };

@@ -192,6 +192,8 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
     f.motionCounters = {{"fusion_steps", c.steps},
                         {"compass_applied", c.compassApplied},
                         {"compass_refused", c.compassRefused},
+                        {"compass_refused_field", c.compassFieldRefused},
+                        {"compass_refused_gate", c.compassGateRefused},
                         {"imu_reports", c.imuReports},
                         {"out_of_order", c.outOfOrder}};
   }
