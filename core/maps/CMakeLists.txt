@@ -26,5 +26,5 @@ add_library(cairn_maps STATIC
 )
 target_include_directories(cairn_maps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(cairn_maps SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(cairn_maps PUBLIC ${OpenCV_LIBS} PRIVATE Qt6::Core)
+target_link_libraries(cairn_maps PUBLIC ${OpenCV_LIBS} PRIVATE cairn_common Qt6::Core)
 set_target_properties(cairn_maps PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,5 +1,7 @@
 #include "maps/online_grid.h"
 
+#include "common/segment_clip.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -63,18 +65,10 @@ bool validMount(const SensorMount &s) {
 
 bool validPose(const RobotPose &p) { return finite(p.x) && finite(p.y) && finite(p.theta); }
 
-// Clips the segment (u0, v0) + t·(du, dv), t in [t0, t1], to the cols × rows grid
-// (Liang–Barsky); false when nothing of it lies inside.
+// Clips the segment (u0, v0) + t·(du, dv), t in [t0, t1], to the cols × rows grid; false
+// when nothing of it lies inside.
 inline bool clipToGrid(int cols, int rows, double u0, double v0, double du, double dv, double &t0, double &t1) {
-  auto clip = [&](double p, double d, double hi) {
-    if (d == 0.0) return p >= 0.0 && p < hi;
-    double a = -p / d, b = (hi - p) / d;
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-    return t0 < t1;
-  };
-  return t1 > 0.0 && clip(u0, du, cols) && clip(v0, dv, rows);
+  return clipSegmentToBox(u0, v0, du, dv, 0.0, 0.0, cols, rows, t0, t1);
 }
 
 // Visits the cells that the segment from (u0, v0) along the unit direction (du, dv) for

@@ -1,5 +1,7 @@
 #include "widgets/maps/team_map_view.h"
 
+#include "common/segment_clip.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <QMouseEvent>
@@ -57,26 +59,13 @@ bool TeamMapView::inView(QPointF p, double margin) const {
 }
 
 bool TeamMapView::clipToView(QLineF &line) const {
-  // Liang–Barsky against the widget grown by a margin (round caps and pen width stay whole).
-  const double margin = 20.0, x0 = -margin, y0 = -margin, x1 = width() + margin, y1 = height() + margin;
-  const double dx = line.dx(), dy = line.dy();
+  // Against the widget grown by a margin, so round caps and pen width stay whole.
+  constexpr double margin = 20.0;
   double t0 = 0.0, t1 = 1.0;
-  const double p[4] = {-dx, dx, -dy, dy};
-  const double q[4] = {line.x1() - x0, x1 - line.x1(), line.y1() - y0, y1 - line.y1()};
-  for (int i = 0; i < 4; ++i) {
-    if (p[i] == 0.0) {
-      if (q[i] < 0.0) return false;
-      continue;
-    }
-    const double t = q[i] / p[i];
-    if (p[i] < 0.0)
-      t0 = std::max(t0, t);
-    else
-      t1 = std::min(t1, t);
-    if (t0 > t1) return false;
-  }
-  const QPointF a = line.p1();
-  line = QLineF(a + QPointF(dx, dy) * t0, a + QPointF(dx, dy) * t1);
+  if (!clipSegmentToBox(line.x1(), line.y1(), line.dx(), line.dy(), -margin, -margin, width() + margin, height() + margin, t0,
+                        t1))
+    return false;
+  line = QLineF(line.pointAt(t0), line.pointAt(t1));
   return true;
 }
 
