@@ -12,6 +12,8 @@ PACKAGES=(
   qt6-base-dev qt6-base-dev-tools qt6-serialport-dev libqt6sql6-sqlite libqt6sql6-psql
   libqt6opengl6-dev libgl-dev
   libvtk9-dev libeigen3-dev libopencv-dev libsdl2-dev libnanoflann-dev libbenchmark-dev
+  # the control center's datagram authentication (core/center)
+  libsodium-dev
   # headless GUI tests, screenshots, the database server used by the tests
   xvfb xauth xfonts-base imagemagick postgresql
   # packaging (.deb through CPack)
