@@ -3,12 +3,21 @@
 #include "cli/option_parser.h"
 #include "cli/subcommands.h"
 
+#include "center/coordinator_uplink.h"
+#include "center/deployment_run.h"
 #include "eval/run_report.h"
 #include "maps/map_server_format.h"
 #include "maps/mapinfo_format.h"
 #include "runtime/scenario_run.h"
 
+#include <QHostAddress>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QSaveFile>
 #include <QTextStream>
+
+#include <memory>
+#include <optional>
 
 namespace cairn::cli {
 
@@ -19,7 +28,10 @@ const CommandSpec &runSpec() {
                                 "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
                                 "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
                                 "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-                                "                 [--motion wheels|fused]",
+                                "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
+                                "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
+                                "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--relay-seed N]\n"
+                                "                 [--restart-center-at S] [--restart-coordinator N@S]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -52,12 +64,35 @@ const CommandSpec &runSpec() {
                                   "an IMU (the others stay on wheels); the report's \"motion\" says which"},
                                  {"localize-against", "LINES.xml",
                                   "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
-                                  "is the fixed map; scan lines correct the poses only, nothing is mapped"}},
+                                  "is the fixed map; scan lines correct the poses only, nothing is mapped"},
+                                 {"center", "udp:HOST:PORT",
+                                  "report to a control center (`cairn center`) as coordinator --coordinator, with\n"
+                                  "the deployment's --key: robots' poses and the local map in the frame of the\n"
+                                  "first robot's start pose; the center's tours and stops are carried out"},
+                                 {"coordinator", "N", "this team's coordinator ID in the deployment (1-249)"},
+                                 {"key", "FILE", "the deployment's shared secret (`cairn key FILE`)"},
+                                 {"deployment", "FILE|NAME",
+                                  "run a whole deployment instead (resources/deployments: building-3,\n"
+                                  "building-3-unknown): the center and every coordinator as separate processes\n"
+                                  "of this machine; the report holds the global map against the true walls,\n"
+                                  "each recovered coordinator frame against the truth, the link's figures"},
+                                 {"work-dir", "DIR", "with --deployment: keep the parts' reports, logs and databases here"},
+                                 {"loss", "P", "with --deployment: a relay between coordinators and center drops this share"},
+                                 {"duplicate", "P", "… sends this share twice"},
+                                 {"reorder", "P", "… holds this share back and sends it later"},
+                                 {"corrupt", "P", "… flips a byte in this share"},
+                                 {"relay-seed", "N", "the relay's random seed (default 1)"},
+                                 {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
+                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"}},
                                 {}};
   return spec;
 }
 
 void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap);
+int runDeploymentCommand(const OptionParser &parser, double duration);
+/// The uplink to a control center that --center asks for: nothing when not asked, an exit
+/// code on bad usage.
+std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario, runtime::ScenarioRunOptions &options);
 
 }  // namespace
 
@@ -88,6 +123,7 @@ int runRunCommand(const QStringList &args) {
     if (!m) return parser.usageError("--motion needs wheels or fused, not '" + v + "'");
     motion = *m;
   }
+  if (parser.isSet("deployment")) return runDeploymentCommand(parser, duration);
   if (const auto exit = parser.require({"scenario", "report"})) return *exit;
   const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
   const QString priorMap = parser.value("localize-against");
@@ -109,6 +145,7 @@ int runRunCommand(const QStringList &args) {
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
   options.motion = motion;
+  if (const auto exit = centerUplink(parser, *scenario, options)) return *exit;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
         << (motion == runtime::MotionSource::Fused ? ", fused motion input" : "")
@@ -136,6 +173,125 @@ int runRunCommand(const QStringList &args) {
 }
 
 namespace {
+
+std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario, runtime::ScenarioRunOptions &options) {
+  if (!parser.isSet("center")) {
+    if (parser.isSet("coordinator") || parser.isSet("key")) return parser.usageError("--coordinator and --key go with --center");
+    return std::nullopt;
+  }
+  if (const auto exit = parser.require({"coordinator", "key"})) return *exit;
+  const QString uri = parser.value("center");
+  const QStringList hostPort = uri.startsWith("udp:") ? uri.mid(4).split(':') : QStringList();
+  bool portOk = false;
+  const uint port = hostPort.size() == 2 ? hostPort[1].toUInt(&portOk) : 0;
+  const QHostAddress host(hostPort.value(0) == "localhost" ? QStringLiteral("127.0.0.1") : hostPort.value(0));
+  if (!portOk || port == 0 || port > 65535 || host.isNull())
+    return parser.usageError("--center needs udp:HOST:PORT with a numeric host address, not '" + uri + "'");
+  bool idOk = false;
+  const int id = parser.value("coordinator").toInt(&idOk);
+  if (!idOk || id < 1 || id > center::kMaxCoordinatorId)
+    return parser.usageError(QStringLiteral("--coordinator needs an ID 1-%1").arg(center::kMaxCoordinatorId));
+  const center::KeyLoadResult key = center::loadKeyFile(parser.value("key"));
+  if (!key.ok()) return parser.failure(key.error);
+  center::CoordinatorUplinkOptions uplink;
+  uplink.coordinatorId = id;
+  uplink.center = {host, quint16(port)};
+  uplink.key = *key.key;
+  const auto &first = scenario.robots.front();
+  uplink.frame = Eigen::Vector3d(first.x, first.y, first.theta);
+  options.attach = [uplink](runtime::TeamRuntime &runtime) -> std::unique_ptr<QObject> {
+    auto link = std::make_unique<center::CoordinatorUplink>(runtime, uplink);
+    if (const QString error = link->start(); !error.isEmpty()) err() << "cairn run: --center: " << error << "\n";
+    return link;
+  };
+  return std::nullopt;
+}
+
+/// A rate option 0 … 1, or an exit code.
+std::optional<int> rate(const OptionParser &parser, const char *name, double *out) {
+  if (!parser.isSet(name)) return std::nullopt;
+  bool ok = false;
+  *out = parser.value(name).toDouble(&ok);
+  if (!ok || *out < 0 || *out > 1)
+    return parser.usageError(QStringLiteral("--%1 needs a share 0-1, not '%2'").arg(QLatin1String(name), parser.value(name)));
+  return std::nullopt;
+}
+
+int runDeploymentCommand(const OptionParser &parser, double duration) {
+  if (const auto exit = parser.require({"report"})) return *exit;
+  if (parser.isSet("scenario") || parser.isSet("center")) return parser.usageError("--deployment runs its own scenarios and center");
+  QString error;
+  const auto deployment = center::loadDeployment(center::resolveDeploymentPath(parser.value("deployment")), &error);
+  if (!deployment) return parser.failure(error);
+  center::DeploymentRunOptions options;
+  options.deployment = *deployment;
+  options.duration = duration;
+  options.workDirectory = parser.value("work-dir");
+  for (auto [name, target] : {std::pair{"loss", &options.relay.loss}, std::pair{"duplicate", &options.relay.duplicate},
+                              std::pair{"reorder", &options.relay.reorder}, std::pair{"corrupt", &options.relay.corrupt}})
+    if (const auto exit = rate(parser, name, target)) return *exit;
+  if (parser.isSet("relay-seed")) {
+    bool ok = false;
+    options.relay.seed = parser.value("relay-seed").toULongLong(&ok);
+    if (!ok) return parser.usageError("--relay-seed needs a whole number");
+  }
+  if (parser.isSet("restart-center-at")) {
+    bool ok = false;
+    options.restartCenterAt = parser.value("restart-center-at").toDouble(&ok);
+    if (!ok || !(options.restartCenterAt > 0)) return parser.usageError("--restart-center-at needs seconds above 0");
+  }
+  if (parser.isSet("restart-coordinator")) {
+    const QStringList parts = parser.value("restart-coordinator").split('@');
+    bool idOk = false, atOk = false;
+    options.restartCoordinator = parts.value(0).toInt(&idOk);
+    options.restartCoordinatorAt = parts.value(1).toDouble(&atOk);
+    if (parts.size() != 2 || !idOk || !atOk || !deployment->coordinator(options.restartCoordinator) ||
+        !(options.restartCoordinatorAt > 0))
+      return parser.usageError("--restart-coordinator needs N@S: a coordinator of the deployment and seconds above 0");
+  }
+  err() << "cairn run: deployment " << deployment->name << ": " << deployment->coordinators.size() << " coordinators, frames "
+        << (deployment->framesKnown ? "known" : "unknown") << (options.relay.any() ? ", through a faulty relay" : "") << "…\n";
+  err().flush();
+  const center::DeploymentRunResult r = center::runDeployment(options);
+  if (!r.ok) return parser.failure(r.error);
+  QSaveFile f(parser.value("report"));
+  if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(r.report).toJson()) < 0 || !f.commit())
+    return parser.failure(QStringLiteral("cannot write %1: %2").arg(parser.value("report"), f.errorString()));
+  const QJsonObject g = r.report.value("global_map").toObject();
+  for (const QJsonValue v : r.report.value("coordinators").toArray()) {
+    const QJsonObject c = v.toObject();
+    out() << QString("coordinator %1: %2%3, %4 B/s to the center%5\n")
+                 .arg(c.value("id").toInt())
+                 .arg(c.value("placement").toString())
+                 .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
+                                                           .arg(c.value("transform_error_m").toDouble(), 0, 'f', 3)
+                                                           .arg(c.value("transform_error_deg").toDouble(), 0, 'f', 2)
+                                                     : QString())
+                 .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
+                 .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
+  }
+  const QJsonObject d = r.report.value("center").toObject().value("datagrams").toObject();
+  out() << QString("global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
+                   "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
+               .arg(g.value("lines").toInt())
+               .arg(g.value("matched_lines").toInt())
+               .arg(g.value("spurious_lines").toInt())
+               .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
+               .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
+               .arg(g.value("duplicates").toInt())
+               .arg(g.value("walls_seen").toInt())
+               .arg(g.value("walls_mapped").toInt())
+               .arg(g.value("missed_walls").toInt());
+  out() << QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
+               .arg(d.value("accepted").toInt())
+               .arg(d.value("bad_tag").toInt())
+               .arg(d.value("replayed").toInt())
+               .arg(d.value("stale_session").toInt())
+               .arg(d.value("unknown_sender").toInt())
+               .arg(d.value("too_short").toInt());
+  out().flush();
+  return 0;
+}
 
 void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) {
   for (const auto &[id, f] : r.report.robots)

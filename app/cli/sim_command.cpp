@@ -2,6 +2,7 @@
 // over TCP in USARSim's Gamebots protocol (core/gamebots/server.h), so Cairn's
 // usarsim link — or any USARSim client — can spawn and drive robots without Unreal.
 #include "cli/option_parser.h"
+#include "cli/stop_signals.h"
 #include "cli/subcommands.h"
 
 #include "gamebots/server.h"
@@ -10,7 +11,6 @@
 #include <QTextStream>
 #include <QTimer>
 
-#include <csignal>
 #include <optional>
 
 namespace cairn::cli {
@@ -22,10 +22,6 @@ int fail(const QString &message, int code) {
   err().flush();
   return code;
 }
-
-// Only a flag in the handler (nothing else is async-signal-safe); a timer polls it.
-volatile std::sig_atomic_t stopRequested = 0;
-void requestStop(int) { stopRequested = 1; }
 
 const CommandSpec &simSpec() {
   static const CommandSpec spec{
@@ -97,13 +93,7 @@ int runSimCommand(const QStringList &args) {
   gamebots::Server server(std::move(world).value(), std::move(classes), options);
   QString error;
   if (!server.listen(&error)) return fail(error, 1);
-  std::signal(SIGINT, requestStop);
-  std::signal(SIGTERM, requestStop);
-  QTimer stopPoll;
-  QObject::connect(&stopPoll, &QTimer::timeout, qApp, [] {
-    if (stopRequested) QCoreApplication::quit();
-  });
-  stopPoll.start(200);
+  quitOnStopSignals();
   if (duration > 0) QTimer::singleShot(static_cast<int>(duration * 1000), qApp, &QCoreApplication::quit);
   QCoreApplication::exec();
   return 0;

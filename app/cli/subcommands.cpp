@@ -12,10 +12,16 @@ const std::vector<Subcommand> &subcommands() {
        "read a raw byte stream on stdin and print every accepted and rejected frame as JSON lines", &runDecodeCommand},
       {"slam", "--mrclam DIR [--robots 1,2,3] [--association known|unknown|jcbb] [--alone] --report FILE.json",
        "run the cooperative EKF-SLAM core offline on a dataset and write accuracy and timing as JSON", &runSlamCommand},
-      {"run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--trajectories]",
+      {"run", "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--center udp:HOST:PORT] | --deployment FILE|NAME …",
        "run a scenario's simulated team without a window (links, decoder, database, SLAM) and write "
-       "ATE against the ground truth and the line-map error as JSON",
+       "ATE against the ground truth and the line-map error as JSON; or a whole deployment (center and "
+       "coordinators as separate processes) and the global map's figures",
        &runRunCommand},
+      {"center", "--deployment FILE|NAME [--key FILE] [--port PORT] [--duration S] [--report FILE.json]",
+       "the control center without a window: takes a deployment's coordinators in over authenticated UDP "
+       "and fuses their local maps into one global map",
+       &runCenterCommand},
+      {"key", "FILE", "make a new shared secret for a deployment (mode 0600)", &runKeyCommand},
       {"import", "mrclam DIR --db DB [--session NAME] | carmen FILE.log[.gz] --db DB [--session NAME]",
        "import a dataset into the team database as one session", &runImportCommand},
       {"export", "DB --table NAME --csv FILE|-", "write one database table as CSV", &runExportCommand},

@@ -24,5 +24,7 @@ int runDecodeCommand(const QStringList &args);
 int runSlamCommand(const QStringList &args);
 int runRunCommand(const QStringList &args);
 int runSimCommand(const QStringList &args);
+int runCenterCommand(const QStringList &args);
+int runKeyCommand(const QStringList &args);
 
 }  // namespace cairn::cli

@@ -145,6 +145,7 @@ MapFigures evaluateMap(const slam::SlamSnapshot &snapshot, const std::vector<Wal
     ++m.walls;
     if (!seen[w]) continue;
     ++m.wallsSeen;
+    m.seenWalls.push_back(int(w));
     if (mapped[w])
       ++m.wallsMapped;
     else

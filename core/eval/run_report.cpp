@@ -68,7 +68,10 @@ QJsonObject mapJson(const MapFigures &m) {
   for (const auto &[a, b] : m.duplicatePairs) pairs.append(QJsonArray{a, b});
   for (const MapLine &l : m.lineFeatures)
     features.append(QJsonArray{l.id, r4(l.rho), r4(l.alpha), r4(l.a.x()), r4(l.a.y()), r4(l.b.x()), r4(l.b.y()), l.observations});
+  QJsonArray seenWalls;
+  for (const int w : m.seenWalls) seenWalls.append(w);
   return QJsonObject{{"walls_file", text(m.wallsFile)},
+                     {"seen_walls", seenWalls},
                      {"duplicate_pairs", pairs},
                      {"line_features", features},
                      {"lines", m.lines},

@@ -76,6 +76,7 @@ struct MapFigures {
   int wallsSeen = 0;                                ///< … hit by the simulated laser along the true paths
   int wallsMapped = 0;                              ///< … of those, with a map line on them
   int missedWalls = 0;                              ///< seen but not mapped
+  std::vector<int> seenWalls;                       ///< indices (walls file order) of the walls counted in wallsSeen
   double lineRmse = 0.0;                            ///< [m] RMS distance of matched lines' end points from their wall
   double angleRmseDeg = 0.0;                        ///< [deg] RMS direction error of matched lines
   double matchDistance = 0.0;                       ///< [m] the settings the lines were matched with

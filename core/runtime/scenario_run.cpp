@@ -387,9 +387,11 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   QElapsedTimer wall;
   wall.start();
   if (const QString error = runtime.start(); !error.isEmpty()) return fail(error);
+  std::unique_ptr<QObject> attached = options.attach ? options.attach(runtime) : nullptr;
   SimulatedTeam team;
   team.setTruthDirectory(truthDir.path());
   const QString failure = driveTeam(options, duration, coordinator, runtime, team);
+  attached.reset();
   result.report.wallSeconds = wall.elapsed() / 1000.0;
   result.report.processTimes = eval::ProcessTimes{processCpuSeconds() - cpu0, childrenCpuSeconds() - children0, 0.0};
   if (!failure.isEmpty()) return fail(failure);

@@ -14,10 +14,16 @@
 #include "runtime/scenario.h"
 
 #include <QJsonObject>
+#include <QObject>
 
 #include <QString>
 
+#include <functional>
+#include <memory>
+
 namespace cairn::runtime {
+
+class TeamRuntime;
 
 struct ScenarioRunOptions {
   Scenario scenario;
@@ -36,6 +42,9 @@ struct ScenarioRunOptions {
   double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none
   double mapSnapshotInterval = 10.0;   ///< [s] between recorded map snapshots; 0: only the final one
   MotionSource motion = MotionSource::Wheels;  ///< SLAM's motion input (TeamRuntimeOptions::motion)
+  /// Called once the runtime has started, before the robots: what else the run drives the
+  /// team with (the uplink to a control center). What it returns lives until the run ends.
+  std::function<std::unique_ptr<QObject>(TeamRuntime &runtime)> attach;
 };
 
 /// The figures of a run (eval/run_report.h, the scenario shape) and where it was recorded.

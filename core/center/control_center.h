@@ -1,0 +1,120 @@
+#pragma once
+// The control center (SPEC §10, thesis §5.1, Fig. 5.2): takes every coordinator of the
+// deployment in over authenticated UDP, holds its robots' poses and its local map (versioned
+// deltas, map_transfer.h), fuses the local maps into the global map (core/globalmap), and
+// sends tours and stops to a robot through its coordinator, in that coordinator's frame.
+// Headless (`cairn center`); the console's center window draws what it holds.
+// Lives on one thread (the caller's, with an event loop).
+
+#include "center/deployment.h"
+#include "center/map_transfer.h"
+#include "center/message_socket.h"
+#include "globalmap/global_map.h"
+
+#include <QElapsedTimer>
+#include <QJsonObject>
+#include <QObject>
+#include <QTimer>
+
+#include <map>
+#include <optional>
+#include <vector>
+
+namespace cairn::center {
+
+struct ControlCenterOptions {
+  Deployment deployment;
+  DeploymentKey key;
+  quint16 port = 0;              ///< 0: the deployment's
+  double updateInterval = 1.0;   ///< [s] between global-map updates (only when a local map changed)
+  double silentAfter = 5.0;      ///< [s] a coordinator not heard this long is shown silent
+  double commandResend = 1.0;    ///< [s] a command not acknowledged is sent again this often …
+  int commandTries = 10;         ///< … this many times
+};
+
+/// What the center knows of one coordinator of the deployment.
+struct CoordinatorState {
+  int id = 0;
+  bool joined = false;     ///< said hello (this center start)
+  Peer peer;               ///< where its datagrams come from
+  uint32_t epoch = 0;      ///< its boot epoch
+  int restarts = 0;        ///< hellos with a newer epoch after the first
+  double lastHeard = -1;   ///< [s] center time, −1: never
+  std::vector<Hello::Robot> robots;
+  std::map<int, RobotPose> poses;  ///< its frame
+  double posesTime = 0.0;
+  LocalMapReceiver receiver;
+  int mapVersionsFused = 0;   ///< local-map versions handed to the global map
+  uint64_t bytesReceived = 0; ///< authentic datagrams from it
+  uint64_t messages = 0;
+};
+
+struct CenterCommand {
+  uint32_t id = 0;
+  int coordinator = 0;
+  CenterMessage message;
+  int tries = 0;
+  double lastSent = -1e9;
+  std::optional<CommandStatus> status;  ///< from its CommandAck
+};
+
+class ControlCenter : public QObject {
+  Q_OBJECT
+ public:
+  explicit ControlCenter(ControlCenterOptions options, QObject *parent = nullptr);
+
+  /// Listens and starts the update timer. Empty on success, else why not.
+  QString start();
+  /// [s] since start().
+  double now() const { return clock_.elapsed() / 1000.0; }
+
+  const globalmap::GlobalMap &globalMap() const { return global_; }
+  const std::map<int, CoordinatorState> &coordinators() const { return coordinators_; }
+  const std::map<uint32_t, CenterCommand> &commands() const { return commands_; }
+  const ControlCenterOptions &options() const { return options_; }
+  const DatagramCounters &datagramCounters() const { return socket_->datagramCounters(); }
+  const SocketCounters &socketCounters() const { return socket_->counters(); }
+  quint16 port() const { return socket_->localPort(); }
+  uint64_t sessionNonce() const { return nonce_; }
+  /// The coordinator a robot belongs to (by its hello or its poses), 0: none.
+  int coordinatorOf(int robot) const;
+  /// CPU seconds of each global-map update so far.
+  const std::vector<double> &updateSeconds() const { return updateSeconds_; }
+
+  /// A tour in the global frame for `robot`, sent through its coordinator in that
+  /// coordinator's frame (so the coordinator must be placed). Empty on success, else why not.
+  QString sendTour(int robot, const std::vector<Eigen::Vector3d> &globalWaypoints);
+  /// Stops `robot` (0: every robot of every coordinator).
+  QString stop(int robot);
+  /// Updates the global map now.
+  void updateGlobalMap();
+
+  /// The figures for `cairn center --report` (docs/center.md).
+  QJsonObject report() const;
+
+ signals:
+  void globalMapUpdated();
+  void coordinatorChanged(int coordinator);
+
+ private:
+  void onMessage(const ReceivedMessage &m);
+  void onHello(CoordinatorState &c, const Hello &hello, const ReceivedMessage &m);
+  void tick();
+  QString queueCommand(int coordinator, CenterMessage message, uint32_t id);
+  void sendTo(CoordinatorState &c, const CenterMessage &message);
+
+  ControlCenterOptions options_;
+  MessageSocket *socket_;
+  uint64_t nonce_;
+  globalmap::GlobalMap global_;
+  std::map<int, CoordinatorState> coordinators_;
+  std::map<uint32_t, CenterCommand> commands_;
+  uint32_t nextCommand_ = 1;
+  bool mapChanged_ = false;
+  double lastUpdate_ = -1e9;
+  std::vector<double> updateSeconds_;
+  QTimer timer_;
+  QElapsedTimer clock_;
+};
+
+}  // namespace cairn::center

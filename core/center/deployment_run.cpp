@@ -1,0 +1,298 @@
+#include "center/deployment_run.h"
+
+#include "center/secure_datagram.h"
+#include "eval/map_error.h"
+#include "maps/line_map_format.h"
+#include "runtime/map_snapshot_format.h"
+#include "slam/angle.h"
+#include "slam/pose_composition.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QEventLoop>
+#include <QFile>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QProcess>
+#include <QSet>
+#include <QTemporaryDir>
+#include <QTimer>
+
+#include <cmath>
+#include <map>
+#include <memory>
+
+namespace cairn::center {
+
+namespace {
+
+/// One part of the deployment: its command line, its process and its log.
+struct Part {
+  QString name;  ///< "center", "relay", "coordinator 2"
+  QStringList arguments;
+  QString logPath;
+  std::unique_ptr<QProcess> process;
+  int starts = 0;
+  bool mustFinish = true;  ///< the relay is stopped by us, the others end by themselves
+};
+
+QJsonObject readJson(const QString &path, QString *error) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) {
+    *error = QStringLiteral("cannot read %1: %2").arg(path, f.errorString());
+    return {};
+  }
+  QJsonParseError e;
+  const QJsonDocument doc = QJsonDocument::fromJson(f.readAll(), &e);
+  if (!doc.isObject()) *error = QStringLiteral("%1 is not a JSON report: %2").arg(path, e.errorString());
+  return doc.object();
+}
+
+QString lastLines(const QString &path, int lines) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  const QStringList all = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+  return all.mid(std::max<qsizetype>(0, all.size() - lines)).join(QLatin1Char('\n'));
+}
+
+std::vector<eval::Wall> trueWalls(const QString &wallsPath, QString *error) {
+  std::vector<eval::Wall> walls;
+  const auto lineMap = maps::readLineMapFile(wallsPath.toStdString());
+  if (!lineMap) {
+    *error = QString::fromStdString(lineMap.error());
+    return walls;
+  }
+  const Eigen::Vector2d shift(lineMap->cornerFrameOffset().x, lineMap->cornerFrameOffset().y);
+  for (const auto &s : lineMap->segments())
+    walls.push_back({Eigen::Vector2d(s.start.x, s.start.y) + shift, Eigen::Vector2d(s.end.x, s.end.y) + shift});
+  return walls;
+}
+
+/// The center's global map (map_snapshot "features" JSON, in the global frame) moved into the
+/// world by the global frame's true pose.
+std::optional<slam::SlamSnapshot> globalMapInWorld(const QJsonObject &centerReport, const Eigen::Vector3d &globalFrame,
+                                                   QString *error) {
+  const QString features = QString::fromUtf8(QJsonDocument(centerReport.value("global_map").toArray()).toJson());
+  auto map = runtime::map_snapshot::featuresOf(features, error);
+  if (!map) return std::nullopt;
+  const double c = std::cos(globalFrame.z()), s = std::sin(globalFrame.z());
+  auto toWorld = [&](const Eigen::Vector2d &p) {
+    return Eigen::Vector2d(globalFrame.x() + c * p.x() - s * p.y(), globalFrame.y() + s * p.x() + c * p.y());
+  };
+  for (auto &l : map->lines) {
+    l.segment.a = toWorld(l.segment.a);
+    l.segment.b = toWorld(l.segment.b);
+    const double alpha = slam::normaliseAngle(l.params(1) + globalFrame.z());
+    const double rho = l.params(0) + globalFrame.x() * std::cos(alpha) + globalFrame.y() * std::sin(alpha);
+    l.params = Eigen::Vector2d(rho, alpha);
+  }
+  for (auto &p : map->points) p.position = toWorld(p.position);
+  return map;
+}
+
+}  // namespace
+
+DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
+  DeploymentRunResult result;
+  const Deployment &d = options.deployment;
+  auto fail = [&result](const QString &why) {
+    result.ok = false;
+    result.error = why;
+    return result;
+  };
+  const double duration = options.duration > 0 ? options.duration : d.duration;
+  const QString executable = options.executable.isEmpty() ? QCoreApplication::applicationFilePath() : options.executable;
+  QTemporaryDir temporary;
+  QString work = options.workDirectory;
+  if (work.isEmpty()) {
+    if (!temporary.isValid()) return fail(QStringLiteral("cannot make a work folder: %1").arg(temporary.errorString()));
+    work = temporary.path();
+  } else if (!QDir().mkpath(work)) {
+    return fail(QStringLiteral("cannot make the work folder %1").arg(work));
+  }
+  const QDir dir(work);
+
+  QString keyPath = d.keyPath;
+  if (keyPath.isEmpty()) {
+    keyPath = dir.absoluteFilePath(QStringLiteral("deployment.key"));
+    if (!QFileInfo::exists(keyPath))
+      if (const QString why = generateKeyFile(keyPath); !why.isEmpty()) return fail(why);
+  }
+
+  // The coordinators talk to the center directly, or to the relay in front of it.
+  const quint16 centerPort = d.centerPort;
+  const quint16 coordinatorsTo = options.relay.any() ? quint16(centerPort + 1) : centerPort;
+  std::vector<Part> parts;
+  auto logOf = [&dir](const QString &stem) { return dir.absoluteFilePath(stem + QStringLiteral(".log")); };
+  const QString centerReport = dir.absoluteFilePath(QStringLiteral("center.json"));
+  // The center outlives the coordinators by a few seconds, to take their last maps.
+  const double centerSeconds = duration + 20.0;
+  {
+    Part center{QStringLiteral("center"),
+                {QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
+                 QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport},
+                logOf(QStringLiteral("center"))};
+    if (!options.databaseUri.isEmpty()) center.arguments << QStringLiteral("--db") << options.databaseUri;
+    parts.push_back(std::move(center));
+  }
+  if (options.relay.any()) {
+    const RelayFaults &f = options.relay;
+    parts.push_back({QStringLiteral("relay"),
+                     {QStringLiteral("relay"), QStringLiteral("--listen"), QString::number(coordinatorsTo), QStringLiteral("--to"),
+                      QStringLiteral("127.0.0.1:%1").arg(centerPort), QStringLiteral("--loss"), QString::number(f.loss),
+                      QStringLiteral("--duplicate"), QString::number(f.duplicate), QStringLiteral("--reorder"),
+                      QString::number(f.reorder), QStringLiteral("--corrupt"), QString::number(f.corrupt), QStringLiteral("--seed"),
+                      QString::number(f.seed)},
+                     logOf(QStringLiteral("relay"))});
+    parts.back().mustFinish = false;
+  }
+  for (const auto &c : d.coordinators) {
+    const QString stem = QStringLiteral("coordinator-%1").arg(c.id);
+    Part part{QStringLiteral("coordinator %1").arg(c.id),
+              {QStringLiteral("run"), QStringLiteral("--scenario"), c.scenarioPath, QStringLiteral("--duration"),
+               QString::number(duration), QStringLiteral("--report"), dir.absoluteFilePath(stem + QStringLiteral(".json")),
+               QStringLiteral("--center"), QStringLiteral("udp:127.0.0.1:%1").arg(coordinatorsTo), QStringLiteral("--coordinator"),
+               QString::number(c.id), QStringLiteral("--key"), keyPath, QStringLiteral("--db"),
+               options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri},
+              logOf(stem)};
+    parts.push_back(std::move(part));
+  }
+
+  QEventLoop loop;
+  QString failure;
+  auto start = [&](Part &p) {
+    p.process = std::make_unique<QProcess>();
+    p.process->setProcessChannelMode(QProcess::MergedChannels);
+    p.process->setStandardOutputFile(p.logPath, p.starts == 0 ? QIODevice::Truncate : QIODevice::Append);
+    ++p.starts;
+    p.process->start(executable, p.arguments);
+    if (!p.process->waitForStarted(10000))
+      failure = QStringLiteral("%1 did not start: %2").arg(p.name, p.process->errorString());
+  };
+  auto running = [&parts] {
+    int n = 0;
+    for (const Part &p : parts)
+      if (p.mustFinish && p.process && p.process->state() != QProcess::NotRunning) ++n;
+    return n;
+  };
+  for (Part &p : parts) {
+    start(p);
+    if (!failure.isEmpty()) return fail(failure);
+  }
+  auto partNamed = [&parts](const QString &name) -> Part * {
+    for (Part &p : parts)
+      if (p.name == name) return &p;
+    return nullptr;
+  };
+  // A killed part is started again with the same command line, as an operator restarts it.
+  auto restartLater = [&](const QString &name, double at) {
+    QTimer::singleShot(int(at * 1000), &loop, [&, name] {
+      Part *p = partNamed(name);
+      if (!p || !p->process) return;
+      p->process->kill();
+      p->process->waitForFinished(5000);
+      QTimer::singleShot(2000, &loop, [&, name] {
+        if (Part *again = partNamed(name)) start(*again);
+      });
+    });
+  };
+  if (options.restartCenterAt > 0) restartLater(QStringLiteral("center"), options.restartCenterAt);
+  if (options.restartCoordinator > 0)
+    restartLater(QStringLiteral("coordinator %1").arg(options.restartCoordinator), options.restartCoordinatorAt);
+
+  QTimer poll;
+  poll.setInterval(200);
+  QObject::connect(&poll, &QTimer::timeout, &loop, [&] {
+    if (running() == 0 || !failure.isEmpty()) loop.quit();
+  });
+  poll.start();
+  // Generous: every part ends by itself; this only catches a hung one.
+  QTimer::singleShot(int((centerSeconds + duration + 120.0) * 1000), &loop, [&] {
+    failure = QStringLiteral("the deployment did not end within its time");
+    loop.quit();
+  });
+  loop.exec();
+  for (Part &p : parts)
+    if (p.process && p.process->state() != QProcess::NotRunning) {
+      p.process->terminate();
+      if (!p.process->waitForFinished(5000)) p.process->kill();
+      p.process->waitForFinished(2000);
+    }
+  if (!failure.isEmpty()) return fail(failure);
+  for (const Part &p : parts)
+    if (p.mustFinish && (p.process->exitStatus() != QProcess::NormalExit || p.process->exitCode() != 0))
+      return fail(QStringLiteral("%1 failed (exit %2); the end of its log %3:\n%4")
+                      .arg(p.name)
+                      .arg(p.process->exitCode())
+                      .arg(p.logPath, lastLines(p.logPath, 8)));
+
+  // The figures.
+  QString error;
+  const QJsonObject center = readJson(centerReport, &error);
+  if (!error.isEmpty()) return fail(error);
+  std::vector<eval::Wall> walls = trueWalls(d.wallsPath(), &error);
+  if (!error.isEmpty()) return fail(error);
+  std::vector<bool> seen(walls.size(), false);
+  QJsonArray coordinatorReports;
+  for (const auto &c : d.coordinators) {
+    const QJsonObject r = readJson(dir.absoluteFilePath(QStringLiteral("coordinator-%1.json").arg(c.id)), &error);
+    if (!error.isEmpty()) return fail(error);
+    for (const QJsonValue w : r.value("map").toObject().value("seen_walls").toArray())
+      if (w.toInt() >= 0 && std::size_t(w.toInt()) < seen.size()) seen[std::size_t(w.toInt())] = true;
+    QJsonObject summary{{"id", c.id}, {"scenario", c.scenarioPath}, {"robots", r.value("robots")},
+                        {"local_map", r.value("map").toObject().value("line_rmse")}};
+    coordinatorReports.append(summary);
+  }
+  // The global frame: the deployment's world with known frames, else the reference coordinator's.
+  const int reference = center.value("reference").toInt();
+  Eigen::Vector3d globalFrame = Eigen::Vector3d::Zero();
+  if (!d.framesKnown) {
+    const DeploymentCoordinator *ref = d.coordinator(reference);
+    if (!ref) return fail(QStringLiteral("the center names no reference coordinator in %1").arg(centerReport));
+    globalFrame = ref->frame;
+  }
+  const auto global = globalMapInWorld(center, globalFrame, &error);
+  if (!global) return fail(QStringLiteral("%1: global_map: %2").arg(centerReport, error));
+  const eval::MapFigures figures = eval::evaluateMap(*global, walls, seen, {});
+
+  QJsonArray frames;
+  for (const QJsonValue v : center.value("coordinators").toArray()) {
+    QJsonObject o = v.toObject();
+    const DeploymentCoordinator *c = d.coordinator(o.value("id").toInt());
+    const QJsonArray t = o.value("transform").toArray();
+    if (c && t.size() == 3) {
+      const Eigen::Vector3d truth = slam::relativePose(globalFrame, c->frame);
+      const Eigen::Vector3d found(t[0].toDouble(), t[1].toDouble(), t[2].toDouble());
+      o.insert("transform_error_m", (found.head<2>() - truth.head<2>()).norm());
+      o.insert("transform_error_deg", std::abs(slam::normaliseAngle(found.z() - truth.z())) * 180.0 / M_PI);
+    }
+    frames.append(o);
+  }
+  result.report = QJsonObject{
+      {"deployment", d.name},
+      {"frames", d.framesKnown ? "known" : "unknown"},
+      {"duration", duration},
+      {"relay", QJsonObject{{"loss", options.relay.loss},
+                            {"duplicate", options.relay.duplicate},
+                            {"reorder", options.relay.reorder},
+                            {"corrupt", options.relay.corrupt}}},
+      {"global_map", QJsonObject{{"lines", figures.lines},
+                                 {"matched_lines", figures.matchedLines},
+                                 {"spurious_lines", figures.spuriousLines},
+                                 {"line_rmse", figures.lineRmse},
+                                 {"angle_rmse_deg", figures.angleRmseDeg},
+                                 {"duplicates", figures.duplicates},
+                                 {"walls_seen", figures.wallsSeen},
+                                 {"walls_mapped", figures.wallsMapped},
+                                 {"missed_walls", figures.missedWalls},
+                                 {"seen_share_mapped", figures.wallsSeen > 0 ? double(figures.wallsMapped) / figures.wallsSeen : 0.0}}},
+      {"center", center},
+      {"coordinators", frames},
+      {"coordinator_runs", coordinatorReports},
+      {"work_directory", options.workDirectory.isEmpty() ? QJsonValue() : QJsonValue(work)}};
+  result.ok = true;
+  return result;
+}
+
+}  // namespace cairn::center

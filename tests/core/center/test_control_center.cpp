@@ -1,0 +1,273 @@
+// The control center against coordinators played by the test on real UDP sockets of this
+// machine: joining, local maps in unknown frames fused into one global map, forged and
+// replayed datagrams, a coordinator that starts again, and tours sent in a coordinator's
+// frame with a lost acknowledgement. The local maps are real: the final SLAM maps (world
+// frame) of `cairn run --scenario building-west|building-south|building-east`, in data/.
+#include "center/control_center.h"
+#include "center/map_transfer.h"
+#include "center/message_socket.h"
+#include "globalmap/map_transform.h"
+#include "runtime/map_snapshot_format.h"
+#include "slam/pose_composition.h"
+
+#include <QElapsedTimer>
+#include <QFile>
+#include <QNetworkDatagram>
+#include <QTest>
+#include <QUdpSocket>
+
+#include <functional>
+#include <memory>
+
+using namespace cairn;
+using namespace cairn::center;
+
+namespace {
+
+const Eigen::Vector3d kWestFrame(7.2, 10.0, 1.57079633), kSouthFrame(10.0, 7.2, 0.0), kEastFrame(51.0, 20.0, 3.14159265);
+
+slam::SlamSnapshot localMap(const QString &name, const Eigen::Vector3d &frame) {
+  QFile f(QStringLiteral(CAIRN_TESTS_DIR "/core/center/data/local-map-%1.json").arg(name));
+  if (!f.open(QIODevice::ReadOnly)) qFatal("cannot read %s", qPrintable(f.fileName()));
+  QString error;
+  const auto world = runtime::map_snapshot::featuresOf(QString::fromUtf8(f.readAll()), &error);
+  if (!world) qFatal("%s: %s", qPrintable(f.fileName()), qPrintable(error));
+  return globalmap::transformSnapshot(*world, slam::invertPose(frame));
+}
+
+bool waitFor(const std::function<bool()> &done, int ms = 8000) {
+  QElapsedTimer t;
+  t.start();
+  while (!done() && t.elapsed() < ms) QTest::qWait(20);
+  return done();
+}
+
+DeploymentKey testKey(uint8_t seed) {
+  DeploymentKey k;
+  for (std::size_t i = 0; i < k.bytes.size(); ++i) k.bytes[i] = uint8_t(seed + 7 * i);
+  return k;
+}
+
+/// A coordinator as the center sees one: hello, poses, its local map through the real
+/// map transfer, and answers to commands — without a team behind it.
+struct FakeCoordinator {
+  int id;
+  uint32_t epoch;
+  Peer center;
+  std::unique_ptr<MessageSocket> socket;
+  LocalMapSender sender;
+  uint64_t session = 0;
+  std::vector<CenterMessage> received;
+  bool ackCommands = true;
+
+  FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key) : id(id_), epoch(epoch_) {
+    center = {QHostAddress::LocalHost, centerPort};
+    DatagramOpener::Options o;
+    o.senders = {kCenterId};
+    o.session = epoch;
+    socket = std::make_unique<MessageSocket>(key, uint8_t(id), epoch, o);
+    socket->setHandler([this](const ReceivedMessage &m) {
+      received.push_back(m.message);
+      if (const auto *ack = std::get_if<HelloAck>(&m.message)) {
+        if (ack->coordinatorEpoch == epoch) session = ack->sessionNonce;
+      } else if (const auto *mapAck = std::get_if<MapAck>(&m.message)) {
+        sender.onAck(*mapAck);
+      } else if (std::holds_alternative<RequestFullMap>(m.message)) {
+        sender.onFullMapRequested();
+      } else if (const auto *w = std::get_if<Waypoints>(&m.message); w && ackCommands) {
+        send(CommandAck{w->commandId, CommandStatus::Accepted});
+      }
+    });
+    if (!socket->bind(0).isEmpty()) qFatal("cannot bind");
+  }
+  void send(const CenterMessage &m) {
+    QVERIFY(socket->send(m, kCenterId, center, session).isEmpty());
+    socket->flush();
+  }
+  void hello(const std::vector<int> &robots) {
+    Hello h;
+    h.coordinatorId = uint8_t(id);
+    h.bootEpoch = epoch;
+    for (int r : robots) h.robots.push_back({uint8_t(r), RobotClass::Ground});
+    send(h);
+  }
+  bool join(const std::vector<int> &robots) {
+    hello(robots);
+    return waitFor([this] { return session != 0; });
+  }
+  void sendPose(int robot, const Eigen::Vector3d &pose) {
+    RobotPoses p;
+    p.robots.push_back({uint8_t(robot), pose, {1e-4f, 0, 0, 1e-4f, 0, 1e-5f}});
+    send(p);
+  }
+  /// Sends the map and keeps resending until the center holds it.
+  bool sendMap(const slam::SlamSnapshot &map) {
+    sender.setMap(map);
+    QElapsedTimer t;
+    t.start();
+    while (!sender.idle() && t.elapsed() < 8000) {
+      for (const auto &f : sender.packetsToSend(t.elapsed() / 1000.0))
+        if (!socket->send(f, kCenterId, center, session).isEmpty()) return false;
+      socket->flush();
+      QTest::qWait(20);
+    }
+    return sender.idle();
+  }
+  template <class T>
+  int count() const {
+    int n = 0;
+    for (const auto &m : received) n += std::holds_alternative<T>(m);
+    return n;
+  }
+};
+
+Deployment twoCoordinators(bool framesKnown) {
+  Deployment d;
+  d.name = QStringLiteral("test");
+  d.centerPort = 0;  // any free port
+  d.framesKnown = framesKnown;
+  d.coordinators = {{1, {}, {}, kWestFrame}, {2, {}, {}, kSouthFrame}, {3, {}, {}, kEastFrame}};
+  return d;
+}
+
+std::unique_ptr<ControlCenter> startCenter(bool framesKnown) {
+  ControlCenterOptions o;
+  o.deployment = twoCoordinators(framesKnown);
+  o.key = testKey(1);
+  o.updateInterval = 0.1;
+  auto c = std::make_unique<ControlCenter>(o);
+  if (!c->start().isEmpty()) qFatal("center did not start");
+  return c;
+}
+
+}  // namespace
+
+class TestControlCenter : public QObject {
+  Q_OBJECT
+ private slots:
+  void fusesMapsOfUnknownFrames();
+  void knownFramesNeedNoOverlap();
+  void refusesForgedReplayedAndStrangers();
+  void restartedCoordinatorReplacesItsMap();
+  void toursGoInTheCoordinatorsFrameAndAreResent();
+};
+
+void TestControlCenter::fusesMapsOfUnknownFrames() {
+  auto center = startCenter(false);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1)), south(2, 1000, center->port(), testKey(1));
+  QVERIFY(west.join({1, 2}));
+  QVERIFY(south.join({3, 4}));
+  QVERIFY(west.sendMap(localMap("west", kWestFrame)));
+  QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().coordinators().size() == 2; }));
+  center->updateGlobalMap();
+  const auto &g = center->globalMap();
+  QCOMPARE(g.referenceCoordinator(), 1);
+  const globalmap::Placement p = g.placement(2);
+  const Eigen::Vector3d truth = slam::relativePose(kWestFrame, kSouthFrame);
+  if (!p.placed()) QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
+  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05, qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
+  QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) < 0.5 * M_PI / 180);
+  // Fewer lines than the two maps together: the walls both saw are one feature.
+  const std::size_t both = center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
+  QVERIFY(g.fused().lines.size() < both);
+  const QJsonObject report = center->report();
+  QCOMPARE(report.value("reference").toInt(), 1);
+  QVERIFY(report.value("global_map").toArray().size() > 0);
+}
+
+void TestControlCenter::knownFramesNeedNoOverlap() {
+  auto center = startCenter(true);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1)), east(3, 1000, center->port(), testKey(1));
+  QVERIFY(west.join({1, 2}));
+  QVERIFY(east.join({5, 6}));
+  QVERIFY(east.sendMap(localMap("east", kEastFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().placement(3).placed(); }));
+  const auto p = center->globalMap().placement(3);
+  QCOMPARE(globalmap::placementName(p.kind), globalmap::placementName(globalmap::PlacementKind::Known));
+  QVERIFY((p.pose - kEastFrame).norm() < 1e-9);
+}
+
+void TestControlCenter::refusesForgedReplayedAndStrangers() {
+  auto center = startCenter(false);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1));
+  QVERIFY(west.join({1}));
+  west.sendPose(1, {1, 2, 0.3});
+  QVERIFY(waitFor([&] { return center->coordinators().at(1).poses.count(1) == 1; }));
+
+  // Forged: the right ID, the wrong key. A stranger: the right key, an ID not in the deployment.
+  FakeCoordinator forger(1, 2000, center->port(), testKey(99)), stranger(7, 1000, center->port(), testKey(1));
+  forger.session = west.session;
+  forger.sendPose(1, {40, 40, 0});
+  stranger.hello({9});
+  // Replayed: the same sealed datagram twice (an attacker's recording of a real one).
+  DatagramSealer sealer(testKey(1), 1, 1000);
+  // Its counter starts below the real coordinator's, so even the first copy is old news
+  // unless it is newer: use a counter far ahead by sealing many.
+  for (int i = 0; i < 100; ++i) sealer.seal({}, kCenterId, west.session);
+  RobotPoses moved;
+  moved.robots.push_back({1, Eigen::Vector3d(5, 5, 0), {}});
+  const std::vector<uint8_t> frame = buildFrame(encodeMessage(moved, 1, kCenterId).packet);
+  const std::vector<uint8_t> datagram = sealer.seal(frame, kCenterId, west.session);
+  QUdpSocket raw;
+  for (int i = 0; i < 3; ++i)
+    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost, center->port());
+  QVERIFY(waitFor([&] {
+    const auto &d = center->datagramCounters();
+    return d.badTag >= 1 && d.unknownSender >= 1 && d.replayed >= 2;
+  }));
+  const auto &pose = center->coordinators().at(1).poses.at(1).pose;
+  QVERIFY((pose - Eigen::Vector3d(5, 5, 0)).norm() < 1e-3);  // the one fresh copy was taken
+  QCOMPARE(center->coordinatorOf(9), 0);  // nothing of the stranger's
+}
+
+void TestControlCenter::restartedCoordinatorReplacesItsMap() {
+  auto center = startCenter(false);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1));
+  QVERIFY(west.join({1, 2}));
+  const slam::SlamSnapshot map = localMap("west", kWestFrame);
+  QVERIFY(west.sendMap(map));
+  QVERIFY(waitFor([&] { return center->globalMap().fused().lines.size() == map.lines.size(); }));
+  {
+    // The same coordinator, started again: a newer epoch, its map from the start.
+    FakeCoordinator again(1, 1001, center->port(), testKey(1));
+    QVERIFY(again.join({1, 2}));
+    QCOMPARE(center->coordinators().at(1).restarts, 1);
+    QCOMPARE(int(center->coordinators().at(1).receiver.version()), 0);
+    QVERIFY(again.sendMap(map));
+    QVERIFY(waitFor([&] { return center->coordinators().at(1).receiver.version() > 0; }));
+    center->updateGlobalMap();
+    QCOMPARE(center->globalMap().fused().lines.size(), map.lines.size());  // replaced, not doubled
+  }
+  // The old start's datagrams are refused now.
+  const auto before = center->datagramCounters().replayed + center->datagramCounters().staleSession;
+  west.sendPose(1, {3, 3, 0});
+  QVERIFY(waitFor([&] { return center->datagramCounters().replayed + center->datagramCounters().staleSession > before; }));
+}
+
+void TestControlCenter::toursGoInTheCoordinatorsFrameAndAreResent() {
+  auto center = startCenter(true);
+  FakeCoordinator south(2, 1000, center->port(), testKey(1));
+  QVERIFY(south.join({3, 4}));
+  south.sendPose(3, {0, 0, 0});
+  QVERIFY(waitFor([&] { return center->coordinatorOf(3) == 2; }));
+  QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().placement(2).placed(); }));
+  QVERIFY(!center->sendTour(99, {{1, 1, 0}}).isEmpty());  // no such robot: says so
+  south.ackCommands = false;  // the first copy's ack is "lost"
+  const Eigen::Vector3d goal(20.0, 7.2, 0.0);  // the global frame = the world with known frames
+  QVERIFY2(center->sendTour(3, {goal}).isEmpty(), "tour refused");
+  QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 1; }));
+  south.ackCommands = true;
+  QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 2; }, 4000));  // resent
+  QVERIFY(waitFor([&] { return center->commands().begin()->second.status.has_value(); }));
+  const Waypoints *w = nullptr;
+  for (const auto &m : south.received)
+    if (const auto *x = std::get_if<Waypoints>(&m)) w = x;
+  QVERIFY(w);
+  const Eigen::Vector3d expected = slam::relativePose(kSouthFrame, goal);
+  QVERIFY((w->waypoints.front().head<2>() - expected.head<2>()).norm() < 0.002);
+}
+
+QTEST_GUILESS_MAIN(TestControlCenter)
+#include "test_control_center.moc"
