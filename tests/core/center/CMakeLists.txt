@@ -1,0 +1,6 @@
+# The center link: messages by the layout, authenticated datagrams, map transfer through a
+# lossy channel, and the fault relay on real loopback sockets.
+cairn_add_test(test_center_messages SOURCES test_center_messages.cpp LIBS cairn_center_link)
+cairn_add_test(test_secure_datagram SOURCES test_secure_datagram.cpp LIBS cairn_center_link)
+cairn_add_test(test_map_transfer SOURCES test_map_transfer.cpp LIBS cairn_center_link)
+cairn_add_test(test_fault_relay SOURCES test_fault_relay.cpp LIBS cairn_center_link LABELS integration)
