@@ -1,0 +1,361 @@
+#include "globalmap/global_map.h"
+
+#include "globalmap/map_transform.h"
+#include "slam/angle.h"
+#include "slam/chi_square.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+namespace cairn::globalmap {
+
+namespace {
+
+double threadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+std::string format(const char *fmt, auto... args) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+/// Information-weighted mean of two estimates of one quantity, `b` already in a's
+/// representation.
+template <int N>
+void fuseEstimates(Eigen::Matrix<double, N, 1> &a, Eigen::Matrix<double, N, N> &Ca, const Eigen::Matrix<double, N, 1> &b,
+                   const Eigen::Matrix<double, N, N> &Cb) {
+  const Eigen::Matrix<double, N, N> Ia = Ca.inverse(), Ib = Cb.inverse();
+  Eigen::Matrix<double, N, N> C = (Ia + Ib).inverse();
+  a = C * (Ia * a + Ib * b);
+  Ca = 0.5 * (C + C.transpose());
+}
+
+}  // namespace
+
+const char *placementName(PlacementKind kind) {
+  switch (kind) {
+    case PlacementKind::Unplaced: return "unplaced";
+    case PlacementKind::Reference: return "reference";
+    case PlacementKind::Known: return "known";
+    case PlacementKind::Aligned: return "aligned";
+    case PlacementKind::Manual: return "manual";
+  }
+  return "?";
+}
+
+slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>> &maps, double mergeProbability,
+                            double overlapTolerance, long *mergedLines, long *mergedPoints) {
+  const double gate = slam::chiSquareQuantile(2, mergeProbability);
+  slam::SlamSnapshot out;
+  std::vector<std::set<int>> lineSources, pointSources;
+  long nl = 0, np = 0;
+  for (const auto &[source, map] : maps) {
+    out.time = std::max(out.time, map.time);
+    out.robots.insert(out.robots.end(), map.robots.begin(), map.robots.end());
+    out.planes.insert(out.planes.end(), map.planes.begin(), map.planes.end());
+    out.tentativeFeatures += map.tentativeFeatures;
+    for (const auto &l : map.lines) {
+      // The closest line of another source that is collinear within the gate and overlaps:
+      // lines of the same source were already kept apart by its own SLAM.
+      int best = -1;
+      double bestD2 = gate;
+      LineResidual bestRes;
+      for (int k = 0; k < int(out.lines.size()); ++k) {
+        if (lineSources[k].count(source)) continue;
+        const auto &f = out.lines[k];
+        const auto res = lineResidual(l.params, f.params);
+        const Eigen::Matrix2d S = res.sign * l.covariance * res.sign + f.covariance;
+        const double d2 = res.r.dot(S.inverse() * res.r);
+        if (d2 < bestD2 && overlapAlong(f.segment, l.segment) >= -overlapTolerance) {
+          best = k;
+          bestD2 = d2;
+          bestRes = res;
+        }
+      }
+      if (best < 0) {
+        out.lines.push_back(l);
+        out.lines.back().id = int(out.lines.size()) - 1;
+        lineSources.push_back({source});
+        continue;
+      }
+      auto &f = out.lines[best];
+      const Eigen::Vector2d asF = f.params + bestRes.r;
+      fuseEstimates<2>(f.params, f.covariance, asF, bestRes.sign * l.covariance * bestRes.sign);
+      f.params(1) = slam::normaliseAngle(f.params(1));
+      f.segment = slam::LineSegment::merged(f.segment, l.segment, f.params(0), f.params(1));
+      f.observations += l.observations;
+      lineSources[best].insert(source);
+      ++nl;
+    }
+    for (const auto &p : map.points) {
+      int best = -1;
+      double bestD2 = gate;
+      for (int k = 0; k < int(out.points.size()); ++k) {
+        if (pointSources[k].count(source)) continue;
+        const auto &f = out.points[k];
+        if (p.signature >= 0 && f.signature >= 0) {
+          if (p.signature == f.signature) {
+            best = k;
+            break;
+          }
+          continue;
+        }
+        const Eigen::Vector2d r = p.position - f.position;
+        const double d2 = r.dot((p.covariance + f.covariance).inverse() * r);
+        if (d2 < bestD2) {
+          best = k;
+          bestD2 = d2;
+        }
+      }
+      if (best < 0) {
+        out.points.push_back(p);
+        out.points.back().id = int(out.points.size()) - 1;
+        pointSources.push_back({source});
+        continue;
+      }
+      auto &f = out.points[best];
+      fuseEstimates<2>(f.position, f.covariance, p.position, p.covariance);
+      f.observations += p.observations;
+      if (f.signature < 0) f.signature = p.signature;
+      pointSources[best].insert(source);
+      ++np;
+    }
+  }
+  for (int k = 0; k < int(out.planes.size()); ++k) out.planes[k].id = k;
+  if (mergedLines) *mergedLines = nl;
+  if (mergedPoints) *mergedPoints = np;
+  return out;
+}
+
+GlobalMap::GlobalMap(GlobalMapOptions options) : options_(std::move(options)) {}
+
+bool GlobalMap::setLocalMap(int coordinator, const slam::SlamSnapshot &map, int version) {
+  auto it = locals_.find(coordinator);
+  if (it != locals_.end() && version <= it->second.version) {
+    ++ignoredVersions_;
+    return false;
+  }
+  SanitiseCounts removed;
+  Local &l = locals_[coordinator];
+  l.map = sanitise(map, &removed);
+  l.version = version;
+  rejectedFeatures_ += removed.total();
+  return true;
+}
+
+void GlobalMap::setKnownFrame(int coordinator, const Eigen::Vector3d &pose, const Eigen::Matrix3d &covariance) {
+  known_[coordinator] = {pose, covariance};
+  fusedDirty_ = true;
+}
+
+Alignment GlobalMap::anchorByHand(int a, int b, const FeaturePair &first, const FeaturePair &second) {
+  Alignment r;
+  const auto ia = locals_.find(a), ib = locals_.find(b);
+  if (ia == locals_.end() || ib == locals_.end() || a == b) {
+    r.status = AlignmentStatus::InvalidInput;
+    r.reason = "anchor needs the local maps of two different coordinators";
+    return r;
+  }
+  r = alignByPairs(ia->second.map, ib->second.map, first, second);
+  if (r.aligned()) {
+    anchors_[b] = {a, r.transform, r.covariance};
+    // The hand anchor replaces whatever placed b before.
+    placements_.erase(b);
+    lastTry_.erase(b);
+    fusedDirty_ = true;
+  }
+  pairs_[{a, b}] = {a, b, ia->second.version, ib->second.version, r};
+  return r;
+}
+
+int GlobalMap::referenceCoordinator() const {
+  for (const auto &[c, k] : known_)
+    if (locals_.count(c)) return c;
+  return locals_.empty() ? -1 : locals_.begin()->first;
+}
+
+std::vector<int> GlobalMap::coordinators() const {
+  std::vector<int> out;
+  for (const auto &[c, l] : locals_) out.push_back(c);
+  return out;
+}
+
+std::vector<int> GlobalMap::unplaced() const {
+  std::vector<int> out;
+  for (const auto &[c, l] : locals_)
+    if (!placement(c).placed()) out.push_back(c);
+  return out;
+}
+
+Placement GlobalMap::placement(int coordinator) const {
+  const auto it = placements_.find(coordinator);
+  if (it != placements_.end()) return it->second;
+  Placement p;
+  p.reason = locals_.count(coordinator) ? "not aligned yet" : "no local map";
+  return p;
+}
+
+const slam::SlamSnapshot *GlobalMap::localMap(int coordinator) const {
+  const auto it = locals_.find(coordinator);
+  return it == locals_.end() ? nullptr : &it->second.map;
+}
+
+GlobalMap::Versions GlobalMap::placedVersions(int self) const {
+  Versions v;
+  for (const auto &[c, p] : placements_)
+    if (p.placed() && c != self) v[c] = locals_.at(c).version;
+  v[self] = locals_.at(self).version;
+  return v;
+}
+
+slam::SlamSnapshot GlobalMap::placedUnion(int exclude) const {
+  std::vector<std::pair<int, slam::SlamSnapshot>> maps;
+  for (const auto &[c, p] : placements_)
+    if (p.placed() && c != exclude) maps.emplace_back(c, transformSnapshot(locals_.at(c).map, p.pose, p.covariance));
+  return fuseMaps(maps, options_.mergeProbability, options_.alignment.overlapTolerance);
+}
+
+bool GlobalMap::tryPlace(int c) {
+  const Versions v = placedVersions(c);
+  if (lastTry_.count(c) && lastTry_[c] == v) return false;
+  lastTry_[c] = v;
+  const Local &mine = locals_.at(c);
+  Placement placed;
+  int bestScore = -1;
+  int placedCount = 0;
+  // Pairwise first (each pair's state is what the operator reads), then the union of the
+  // placed maps: three maps overlapping a little may each overlap the union enough.
+  for (const auto &[p, pl] : placements_) {
+    if (!pl.placed() || p == c) continue;
+    ++placedCount;
+    const Local &theirs = locals_.at(p);
+    const Alignment a = alignMaps(theirs.map, mine.map, options_.alignment);
+    ++alignmentsTried_;
+    pairs_[{p, c}] = {p, c, theirs.version, mine.version, a};
+    if (!a.aligned() || a.best.score() <= bestScore) continue;
+    bestScore = a.best.score();
+    placed.kind = PlacementKind::Aligned;
+    composeUncertain(pl.pose, pl.covariance, a.transform, a.covariance, placed.pose, placed.covariance);
+    placed.via = p;
+    placed.reason = format("aligned against coordinator %d: %s", p, a.reason.c_str());
+  }
+  if (bestScore < 0 && placedCount > 1) {
+    const Alignment a = alignMaps(placedUnion(c), mine.map, options_.alignment);
+    ++alignmentsTried_;
+    pairs_[{-1, c}] = {-1, c, -1, mine.version, a};
+    if (a.aligned()) {
+      placed.kind = PlacementKind::Aligned;
+      placed.pose = a.transform;
+      placed.covariance = a.covariance;
+      placed.via = -1;
+      placed.reason = "aligned against the global map: " + a.reason;
+    }
+  }
+  if (!placed.placed()) return false;
+  placements_[c] = placed;
+  lastRefit_[c] = placedVersions(c);
+  return true;
+}
+
+void GlobalMap::refit(int c) {
+  const Versions v = placedVersions(c);
+  if (lastRefit_.count(c) && lastRefit_[c] == v) return;
+  lastRefit_[c] = v;
+  Placement &pl = placements_[c];
+  const Alignment a = refineAlignment(placedUnion(c), locals_.at(c).map, pl.pose, pl.covariance, options_.alignment);
+  ++alignmentsTried_;
+  pairs_[{-1, c}] = {-1, c, -1, locals_.at(c).version, a};
+  if (!a.aligned()) {
+    pl.reason = "refit refused (" + a.reason + "); kept the earlier placement";
+    return;
+  }
+  Eigen::Vector3d d = a.transform - pl.pose;
+  d.z() = slam::normaliseAngle(d.z());
+  const Eigen::Matrix3d S = a.covariance + pl.covariance;
+  const double d2 = d.dot(S.ldlt().solve(d));
+  if (!(d2 <= slam::chiSquareQuantile(3, options_.contradictionProbability))) {
+    ++pl.contradictions;
+    pl.reason = format("contradiction: the refit moves it %.2f m and %.1f° (χ² %.0f); kept the earlier placement",
+                       d.head<2>().norm(), std::abs(d.z()) * 180.0 / M_PI, d2);
+    return;
+  }
+  pl.pose = a.transform;
+  pl.covariance = a.covariance;
+  pl.reason = a.reason;
+  fusedDirty_ = true;
+}
+
+void GlobalMap::update() {
+  const double start = threadSeconds();
+  ++updateCount_;
+  const int ref = referenceCoordinator();
+  if (ref >= 0) {
+    // Frames that do not need the maps: the reference and every known frame.
+    for (const auto &[c, l] : locals_) {
+      auto k = known_.find(c);
+      if (k != known_.end()) {
+        Placement &p = placements_[c];
+        p.kind = PlacementKind::Known;
+        p.pose = k->second.first;
+        p.covariance = k->second.second;
+        p.reason = "known frame from the deployment";
+      } else if (c == ref) {
+        Placement &p = placements_[c];
+        p.kind = PlacementKind::Reference;
+        p.pose.setZero();
+        p.covariance.setZero();
+        p.reason = "the global frame";
+      }
+    }
+    // Until nothing moves: a coordinator placed now may let another one be placed.
+    for (bool changed = true; changed;) {
+      changed = false;
+      for (const auto &[b, anchor] : anchors_) {
+        const Placement pa = placement(anchor.a);
+        if (!pa.placed() || !locals_.count(b) || placement(b).kind == PlacementKind::Manual) continue;
+        Placement p;
+        p.kind = PlacementKind::Manual;
+        composeUncertain(pa.pose, pa.covariance, anchor.pose, anchor.covariance, p.pose, p.covariance);
+        p.via = anchor.a;
+        p.reason = format("anchored by hand to coordinator %d", anchor.a);
+        placements_[b] = p;
+        changed = true;
+      }
+      for (const auto &[c, l] : locals_)
+        if (!placement(c).placed() && tryPlace(c)) changed = true;
+    }
+    for (const auto &[c, p] : placements_)
+      if (p.kind == PlacementKind::Aligned) refit(c);
+  }
+  const Versions now = [&] {
+    Versions v;
+    for (const auto &[c, l] : locals_) v[c] = l.version;
+    return v;
+  }();
+  if (fusedDirty_ || now != fusedVersions_) rebuildFused();
+  fusedVersions_ = now;
+  lastUpdateSeconds_ = threadSeconds() - start;
+  totalUpdateSeconds_ += lastUpdateSeconds_;
+}
+
+void GlobalMap::rebuildFused() {
+  std::vector<std::pair<int, slam::SlamSnapshot>> maps;
+  for (const auto &[c, p] : placements_)
+    if (p.placed() && locals_.count(c)) maps.emplace_back(c, transformSnapshot(locals_.at(c).map, p.pose, p.covariance));
+  long nl = 0, np = 0;
+  fused_ = fuseMaps(maps, options_.mergeProbability, options_.alignment.overlapTolerance, &nl, &np);
+  mergedLines_ = nl;
+  mergedPoints_ = np;
+  fusedDirty_ = false;
+}
+
+}  // namespace cairn::globalmap
