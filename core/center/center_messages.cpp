@@ -424,8 +424,14 @@ PacketKind messageKind(const CenterMessage &message) { return packetLayout(messa
 
 EncodeResult encodeMessage(const CenterMessage &message, uint8_t src, uint8_t dst) {
   EncodeResult out;
-  const Encoder e = std::visit([](const auto &m) { return encodeFields(m); }, message);
+  Encoder e = std::visit([](const auto &m) { return encodeFields(m); }, message);
   const PacketLayout &layout = packetLayout(messageName(message));
+  // An empty repeated field has no values pushed; give it its empty column so its count is 0.
+  for (const FieldSpec &f : layout.fields) {
+    if (!f.isRepeated()) continue;
+    if (!f.isGroup()) e.in.try_emplace(f.name);
+    for (const FieldSpec &c : f.children) e.in.try_emplace(f.name + "." + c.name);
+  }
   if (!e.error.empty()) {
     out.error = layout.name + ": " + e.error;
     return out;

@@ -44,6 +44,19 @@ class TestProtocolLayout : public QObject {
     QVERIFY(!layout.find(PacketKind::Report, 0x55));
   }
 
+  void centerLayoutLoadsAndRoundTrips() {
+    // The coordinator <-> center packets (core/center) are a layout like any robot's.
+    auto file = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-center.json"));
+    QVERIFY2(file.ok(), qPrintable(file.error));
+    QCOMPARE(file.layout->findByName("LocalMapFragment")->type, uint8_t{0xC2});
+    QVERIFY(file.layout->find(PacketKind::Command, 0xC1));
+    QCOMPARE(file.layout->find(PacketKind::Command, 0xC1)->name, std::string("MapAck"));
+    QVERIFY(file.layout->findByName("RequestPoses")->fields.empty());
+    auto again = parseLayout(layoutToJson(*file.layout), "center roundtrip");
+    QVERIFY2(again.ok(), qPrintable(again.error));
+    QCOMPARE(layoutToJson(*again.layout), layoutToJson(*file.layout));
+  }
+
   void builtinLayoutMatchesTheResourceFile() {
     auto file = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-robot.json"));
     QVERIFY(file.ok());
