@@ -15,3 +15,17 @@ qt_add_resources(cairn_center_link "cairn_center_link"
   PREFIX "/cairn/center"
   BASE ${CMAKE_SOURCE_DIR}/resources/protocol
   FILES ${CMAKE_SOURCE_DIR}/resources/protocol/cairn-center.json)
+
+# cairn_center: the control center's runtime (ControlCenter), a coordinator's uplink to it
+# (CoordinatorUplink, on the team runtime), the datagram plumbing both share, and the
+# deployments (`cairn run --deployment`, `cairn center`).
+add_library(cairn_center STATIC
+  message_socket.cpp message_socket.h
+  control_center.cpp control_center.h
+  coordinator_uplink.cpp coordinator_uplink.h
+  deployment.cpp deployment.h
+  deployment_run.cpp deployment_run.h)
+target_include_directories(cairn_center PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(cairn_center PUBLIC cairn_center_link cairn_globalmap cairn_runtime cairn_eval cairn_maps
+  Qt6::Core Qt6::Network)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/deployments DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)

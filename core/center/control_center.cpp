@@ -135,7 +135,7 @@ void ControlCenter::onHello(CoordinatorState &c, const Hello &hello, const Recei
 }
 
 QString ControlCenter::queueCommand(int coordinator, CenterMessage message, uint32_t id) {
-  commands_[id] = CenterCommand{id, coordinator, std::move(message)};
+  commands_[id] = CenterCommand{id, coordinator, std::move(message), 0, -1e9, std::nullopt};
   tick();
   return {};
 }

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <utility>
 
 namespace cairn::center {
 
@@ -29,6 +30,8 @@ namespace {
 
 /// One part of the deployment: its command line, its process and its log.
 struct Part {
+  Part(QString name_, QStringList arguments_, QString logPath_)
+      : name(std::move(name_)), arguments(std::move(arguments_)), logPath(std::move(logPath_)) {}
   QString name;  ///< "center", "relay", "coordinator 2"
   QStringList arguments;
   QString logPath;
@@ -129,33 +132,34 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   // The center outlives the coordinators by a few seconds, to take their last maps.
   const double centerSeconds = duration + 20.0;
   {
-    Part center{QStringLiteral("center"),
-                {QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
+    Part center(QStringLiteral("center"),
+                QStringList{QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
                  QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport},
-                logOf(QStringLiteral("center"))};
+                logOf(QStringLiteral("center")));
     if (!options.databaseUri.isEmpty()) center.arguments << QStringLiteral("--db") << options.databaseUri;
     parts.push_back(std::move(center));
   }
   if (options.relay.any()) {
     const RelayFaults &f = options.relay;
-    parts.push_back({QStringLiteral("relay"),
+    parts.emplace_back(QStringLiteral("relay"),
+                       QStringList
                      {QStringLiteral("relay"), QStringLiteral("--listen"), QString::number(coordinatorsTo), QStringLiteral("--to"),
                       QStringLiteral("127.0.0.1:%1").arg(centerPort), QStringLiteral("--loss"), QString::number(f.loss),
                       QStringLiteral("--duplicate"), QString::number(f.duplicate), QStringLiteral("--reorder"),
                       QString::number(f.reorder), QStringLiteral("--corrupt"), QString::number(f.corrupt), QStringLiteral("--seed"),
                       QString::number(f.seed)},
-                     logOf(QStringLiteral("relay"))});
+                       logOf(QStringLiteral("relay")));
     parts.back().mustFinish = false;
   }
   for (const auto &c : d.coordinators) {
     const QString stem = QStringLiteral("coordinator-%1").arg(c.id);
-    Part part{QStringLiteral("coordinator %1").arg(c.id),
-              {QStringLiteral("run"), QStringLiteral("--scenario"), c.scenarioPath, QStringLiteral("--duration"),
+    Part part(QStringLiteral("coordinator %1").arg(c.id),
+              QStringList{QStringLiteral("run"), QStringLiteral("--scenario"), c.scenarioPath, QStringLiteral("--duration"),
                QString::number(duration), QStringLiteral("--report"), dir.absoluteFilePath(stem + QStringLiteral(".json")),
                QStringLiteral("--center"), QStringLiteral("udp:127.0.0.1:%1").arg(coordinatorsTo), QStringLiteral("--coordinator"),
                QString::number(c.id), QStringLiteral("--key"), keyPath, QStringLiteral("--db"),
                options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri},
-              logOf(stem)};
+              logOf(stem));
     parts.push_back(std::move(part));
   }
 

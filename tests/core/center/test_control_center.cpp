@@ -12,6 +12,7 @@
 
 #include <QElapsedTimer>
 #include <QFile>
+#include <QJsonArray>
 #include <QNetworkDatagram>
 #include <QTest>
 #include <QUdpSocket>
@@ -165,7 +166,10 @@ void TestControlCenter::fusesMapsOfUnknownFrames() {
   QCOMPARE(g.referenceCoordinator(), 1);
   const globalmap::Placement p = g.placement(2);
   const Eigen::Vector3d truth = slam::relativePose(kWestFrame, kSouthFrame);
-  if (!p.placed()) QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
+  if (!p.placed()) {
+    for (const auto &[k, s] : g.pairStates()) qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status) << QString::fromStdString(s.alignment.reason);
+    QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
+  }
   QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05, qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) < 0.5 * M_PI / 180);
   // Fewer lines than the two maps together: the walls both saw are one feature.
