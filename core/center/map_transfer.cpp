@@ -197,6 +197,9 @@ bool LocalMapSender::setMap(const Snapshot &map) {
   newest_ = wireQuantized(map, &problems);
   counters_.featuresRefused += problems.size();
   if (!problems.empty()) lastError_ = problems.back();
+  // One version in flight: replacing it with every new map could starve a lossy link of
+  // any complete version. The next one is made from the newest map when this one is held.
+  if (current_) return false;
   return makeVersion();
 }
 
@@ -235,8 +238,10 @@ bool LocalMapSender::makeVersion() {
 std::vector<LocalMapFragment> LocalMapSender::packetsToSend(double now) {
   std::vector<LocalMapFragment> due;
   if (!current_) return due;
+  // All held yet not applied: the center dropped the reassembly (timeout, restart); resend all.
+  const bool allHeld = std::all_of(current_->fragments.begin(), current_->fragments.end(), [](const Outgoing &o) { return o.held; });
   for (Outgoing &o : current_->fragments) {
-    if (o.held) continue;
+    if (o.held && !allHeld) continue;
     if (o.sends > 0) {
       const double wait = std::min(options_.resendTimeout * std::pow(2.0, o.sends - 1), options_.maxResendTimeout);
       if (now - o.lastSent < wait) continue;
@@ -285,9 +290,13 @@ void LocalMapSender::onAck(const MapAck &ack) {
     return;
   }
   if (!current_ || ack.version != current_->version) return;
-  for (std::size_t i = 0; i < ack.held.size(); ++i) {
-    const std::size_t index = ack.firstFragment + i;
-    if (ack.held[i] && index < current_->fragments.size()) current_->fragments[index].held = true;
+  // The bitmap is the center's whole state of this version: a fragment it no longer holds
+  // (its reassembly timed out and began again) is unmarked and resent.
+  for (std::size_t i = 0; i < current_->fragments.size(); ++i) {
+    if (i < ack.firstFragment)
+      current_->fragments[i].held = true;
+    else if (i - ack.firstFragment < ack.held.size())
+      current_->fragments[i].held = ack.held[i - ack.firstFragment];
   }
 }
 

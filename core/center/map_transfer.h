@@ -40,7 +40,7 @@ struct SenderCounters {
   uint64_t acks = 0;
   uint64_t staleAcks = 0;         ///< acks of an older state than known (reordered)
   uint64_t fullRequests = 0;
-  uint64_t superseded = 0;        ///< versions given up because a newer one replaced them before the ack
+  uint64_t superseded = 0;        ///< versions in flight given up: the center asked for a full map or moved past their base
   uint64_t featuresRefused = 0;   ///< features the wire cannot carry (see wireQuantized)
 };
 
@@ -50,7 +50,8 @@ class LocalMapSender {
   explicit LocalMapSender(MapTransferOptions options = {}, uint32_t firstVersion = 1);
 
   /// The newest local map. Makes a new version when it differs from what the center holds
-  /// beyond the tolerances (or a full map was asked for); returns whether it did.
+  /// beyond the tolerances (or a full map was asked for); returns whether it did. While a
+  /// version is in flight the map is kept and the next version made when that one is held.
   bool setMap(const slam::SlamSnapshot &map);
   /// Fragments to send now: new ones, and those of the current version not acknowledged
   /// within their resend timeout (doubling per resend).
