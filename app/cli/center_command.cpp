@@ -5,10 +5,12 @@
 #include "cli/stop_signals.h"
 #include "cli/subcommands.h"
 
+#include "center/center_recording.h"
 #include "center/control_center.h"
 #include "center/deployment.h"
 
 #include <QCoreApplication>
+#include <QDateTime>
 #include <QFile>
 #include <QJsonDocument>
 #include <QSaveFile>
@@ -21,7 +23,8 @@ namespace {
 const CommandSpec &centerSpec() {
   static const CommandSpec spec{
       "center",
-      "--deployment FILE|NAME [--key FILE] [--port PORT] [--duration S] [--report FILE.json]",
+      "--deployment FILE|NAME [--key FILE] [--port PORT] [--duration S] [--report FILE.json] [--db URI]\n"
+      "                 [--map-interval S]",
       "",
       {{"deployment", "FILE|NAME",
         "the deployment (resources/deployments/*.json, or the name of a shipped one:\n"
@@ -31,6 +34,10 @@ const CommandSpec &centerSpec() {
         "default: the deployment's center.key"},
        {"port", "PORT", "UDP port to listen on (default: the deployment's center.port)"},
        {"duration", "S", "stop after S seconds (default: run until interrupted)"},
+       {"db", "URI",
+        "the central database (FILE, sqlite:FILE or postgresql://…): the center's session with the\n"
+        "global map, the coordinators' placements and the missions in map_snapshots (default: none)"},
+       {"map-interval", "S", "record the global map every S seconds (default 10; 0: only at the end)"},
        {"report", "FILE",
         "JSON at the end: every coordinator (joined, restarts, map version, placement, transform,\n"
         "reason), every pair of maps tried, the global map, datagrams refused by reason, update CPU time"}},
@@ -75,6 +82,12 @@ int runCenterCommand(const QStringList &args) {
     duration = parser.value("duration").toDouble(&ok);
     if (!ok || !(duration > 0)) return parser.usageError("--duration needs a positive number of seconds");
   }
+  double mapInterval = 10.0;
+  if (parser.isSet("map-interval")) {
+    bool ok = false;
+    mapInterval = parser.value("map-interval").toDouble(&ok);
+    if (!ok || mapInterval < 0) return parser.usageError("--map-interval needs a number of seconds, 0 or more");
+  }
   const QString reportPath = parser.value("report");
 
   center::ControlCenter center(options);
@@ -82,10 +95,23 @@ int runCenterCommand(const QStringList &args) {
   err() << "cairn center: " << deployment->name << ": " << deployment->coordinators.size() << " coordinators, frames "
         << (deployment->framesKnown ? "known" : "unknown") << ", UDP port " << center.port() << "\n";
   err().flush();
+  center::CenterRecording recording;
+  QTimer recordTimer;
+  auto epochNow = [] { return QDateTime::currentMSecsSinceEpoch() / 1000.0; };
+  if (parser.isSet("db")) {
+    if (QString why = recording.begin(parser.value("db"), "center " + deployment->name); !why.isEmpty())
+      return parser.failure(why);
+    if (mapInterval > 0) {
+      QObject::connect(&recordTimer, &QTimer::timeout, [&] { recording.record(center, epochNow()); });
+      recordTimer.start(int(mapInterval * 1000));
+    }
+  }
   quitOnStopSignals();
   if (duration > 0) QTimer::singleShot(int(duration * 1000), qApp, &QCoreApplication::quit);
   QCoreApplication::exec();
   center.updateGlobalMap();
+  recording.record(center, epochNow());
+  recording.end();
 
   const QJsonObject report = center.report();
   for (const auto &[id, c] : center.coordinators()) {

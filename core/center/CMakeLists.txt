@@ -24,7 +24,8 @@ add_library(cairn_center STATIC
   control_center.cpp control_center.h
   coordinator_uplink.cpp coordinator_uplink.h
   deployment.cpp deployment.h
-  deployment_run.cpp deployment_run.h)
+  deployment_run.cpp deployment_run.h
+  center_recording.cpp center_recording.h)
 target_include_directories(cairn_center PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_center PUBLIC cairn_center_link cairn_globalmap cairn_runtime cairn_eval cairn_maps
   Qt6::Core Qt6::Network)

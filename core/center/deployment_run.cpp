@@ -136,7 +136,8 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
                 QStringList{QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
                  QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport},
                 logOf(QStringLiteral("center")));
-    if (!options.databaseUri.isEmpty()) center.arguments << QStringLiteral("--db") << options.databaseUri;
+    center.arguments << QStringLiteral("--db")
+                     << (options.databaseUri.isEmpty() ? dir.absoluteFilePath(QStringLiteral("center.db")) : options.databaseUri);
     parts.push_back(std::move(center));
   }
   if (options.relay.any()) {
