@@ -10,10 +10,11 @@ add_library(cairn_cli STATIC
   cli/store_commands.cpp cli/store_commands.h
   cli/map_commands.cpp cli/map_commands.h
   cli/run_command.cpp
-  cli/sim_command.cpp)
+  cli/sim_command.cpp
+  cli/relay_command.cpp)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cairn_cli PUBLIC cairn_common cairn_protocol cairn_team cairn_slam cairn_eval cairn_store cairn_maps
-  cairn_runtime cairn_gamebots Qt6::Core)
+  cairn_runtime cairn_gamebots cairn_center_link Qt6::Core)
 
 if(CAIRN_GUI)
   # SDL2's game-controller API reads joysticks and gamepads for teleop.

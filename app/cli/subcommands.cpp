@@ -30,6 +30,8 @@ const std::vector<Subcommand> &subcommands() {
       {"db", "check DB", "schema version, integrity and rows per table of a team database", &runDbCommand},
       {"sim", "--gamebots PORT --world FILE [--robots FILE] [--speed X] [--seed N] [--duration S]",
        "serve the built-in simulator over TCP in USARSim's Gamebots protocol (INIT, DRIVE, STA, SEN)", &runSimCommand},
+      {"relay", "--listen PORT --to HOST:PORT [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--seed N] [--duration S]",
+       "relay UDP datagrams (coordinators <-> center) with seeded loss, duplication, reordering and corruption", &runRelayCommand},
   };
   return table;
 }

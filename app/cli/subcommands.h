@@ -24,5 +24,6 @@ int runDecodeCommand(const QStringList &args);
 int runSlamCommand(const QStringList &args);
 int runRunCommand(const QStringList &args);
 int runSimCommand(const QStringList &args);
+int runRelayCommand(const QStringList &args);
 
 }  // namespace cairn::cli
