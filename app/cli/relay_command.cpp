@@ -76,7 +76,8 @@ std::optional<int> relayOptions(const OptionParser &parser, center::FaultRelayOp
 QJsonObject countsJson(const center::FaultCounters &c) {
   return {{"received", static_cast<qint64>(c.received)},   {"lost", static_cast<qint64>(c.lost)},
           {"duplicated", static_cast<qint64>(c.duplicated)}, {"reordered", static_cast<qint64>(c.reordered)},
-          {"corrupted", static_cast<qint64>(c.corrupted)},   {"sent", static_cast<qint64>(c.sent)}};
+          {"corrupted", static_cast<qint64>(c.corrupted)},   {"sent", static_cast<qint64>(c.sent)},
+          {"write_failed", static_cast<qint64>(c.writeFailed)}};
 }
 
 }  // namespace

@@ -56,9 +56,8 @@ void FaultRelay::onClientDatagrams() {
       slot->address = from;
       slot->port = fromPort;
       // Bound at once so the target's replies reach it even before it has written.
-      slot->socket.bind(QHostAddress(options_.listenAddress.protocol() == QAbstractSocket::IPv6Protocol ? QHostAddress::AnyIPv6
-                                                                                                          : QHostAddress::AnyIPv4),
-                        0);
+      const bool v6 = options_.target.protocol() == QAbstractSocket::IPv6Protocol;
+      slot->socket.bind(QHostAddress(v6 ? QHostAddress::AnyIPv6 : QHostAddress::AnyIPv4), 0);
       Client *client = slot.get();
       connect(&client->socket, &QUdpSocket::readyRead, this, [this, client] { onTargetDatagrams(client); });
     }
@@ -108,8 +107,10 @@ void FaultRelay::relay(QUdpSocket *socket, QByteArray bytes, const QHostAddress 
 
 void FaultRelay::write(const Held &datagram, FaultCounters &counters) {
   for (int i = 0; i < datagram.copies; ++i) {
-    datagram.socket->writeDatagram(datagram.bytes, datagram.to, datagram.port);
-    ++counters.sent;
+    if (datagram.socket->writeDatagram(datagram.bytes, datagram.to, datagram.port) == datagram.bytes.size())
+      ++counters.sent;
+    else
+      ++counters.writeFailed;  // e.g. the target's port closed (ICMP unreachable): not a fault of the relay's making
   }
 }
 

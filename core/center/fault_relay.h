@@ -48,7 +48,8 @@ struct FaultCounters {
   uint64_t duplicated = 0;
   uint64_t reordered = 0;
   uint64_t corrupted = 0;
-  uint64_t sent = 0;  ///< datagrams written, duplicates counted twice
+  uint64_t sent = 0;         ///< datagrams written, duplicates counted twice
+  uint64_t writeFailed = 0;  ///< writes the socket refused (not counted in sent)
 };
 
 class FaultRelay final : public QObject {

@@ -37,7 +37,7 @@ struct KeyLoadResult {
 };
 
 /// Reads a key file: 64 hex digits (surrounding white space allowed). Refuses a file that
-/// is missing, not 32 bytes of hex, or readable by others than its owner's group (o+r).
+/// is missing, not 32 bytes of hex, or readable by every user (mode o+r).
 KeyLoadResult loadKeyFile(const QString &path);
 /// Writes a fresh random key (libsodium randombytes_buf) with mode 0600; never overwrites.
 /// Returns an empty string on success, else why it failed.

@@ -8,6 +8,8 @@
 
 #include <QtTest>
 
+#include <random>
+
 using namespace cairn;
 using namespace cairn::center;
 
@@ -237,6 +239,25 @@ class TestCenterMessages : public QObject {
     QVERIFY(QString::fromStdString(encodeMessage(f, 1, kCenterId).error).contains("253"));
     Waypoints w{1, 1, {{1e7, 0, 0}}};
     QVERIFY(QString::fromStdString(encodeMessage(w, kCenterId, 1).error).contains("waypoint.x"));
+  }
+
+  void randomPayloadsDecodeOrSayWhy() {
+    // Whatever arrives in a checksummed frame: a message, or an error; never a read past the payload.
+    std::mt19937 rng(5);
+    int decoded = 0;
+    for (const auto &layout : builtinCenterLayout()->packets())
+      for (int i = 0; i < 3000; ++i) {
+        Packet p;
+        p.kind = layout.kind;
+        p.type = layout.type;
+        p.payloadSize = static_cast<uint8_t>(std::uniform_int_distribution<int>(0, frame::kMaxPayload)(rng));
+        for (uint8_t k = 0; k < p.payloadSize; ++k) p.payloadBytes[k] = static_cast<uint8_t>(rng());
+        if (i % 2) p.payloadBytes[std::uniform_int_distribution<int>(0, 12)(rng)] = static_cast<uint8_t>(rng() % 4);  // small counts
+        const DecodeResult d = decodeMessage(p);
+        QVERIFY(d.ok() != !d.error.empty());
+        decoded += d.ok();
+      }
+    QVERIFY(decoded > 0);
   }
 
   void theDebuggersGenericDecoderNamesTheFields() {

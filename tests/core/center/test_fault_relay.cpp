@@ -98,6 +98,7 @@ class TestFaultRelay : public QObject {
 
     for (const FaultCounters *c : {&relay.toTarget(), &relay.toClients()}) {
       const uint64_t kept = c->received - c->lost;
+      QCOMPARE(c->writeFailed, uint64_t{0});
       QCOMPARE(c->sent, kept + c->duplicated);  // every datagram kept goes out, a duplicate twice
       expectRate("loss", c->lost, c->received, o.rates.loss);
       expectRate("duplicate", c->duplicated, kept, o.rates.duplicate);
