@@ -12,7 +12,8 @@ add_library(cairn_cli STATIC
   cli/run_command.cpp
   cli/center_command.cpp
   cli/stop_signals.cpp cli/stop_signals.h
-  cli/sim_command.cpp)
+  cli/sim_command.cpp
+  cli/relay_command.cpp)
 target_include_directories(cairn_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cairn_cli PUBLIC cairn_common cairn_protocol cairn_team cairn_slam cairn_eval cairn_store cairn_maps
   cairn_runtime cairn_gamebots cairn_center Qt6::Core)
