@@ -2,6 +2,7 @@
 // [--corrupt P] [--seed N] [--duration S]`: a UDP relay between coordinators and the center
 // that injects faults (core/center/fault_relay.h); prints its counts as JSON when it stops.
 #include "cli/option_parser.h"
+#include "cli/stop_signals.h"
 #include "cli/subcommands.h"
 
 #include "center/fault_relay.h"
@@ -12,16 +13,12 @@
 #include <QJsonObject>
 #include <QTimer>
 
-#include <csignal>
 #include <optional>
 
 namespace cairn::cli {
 
 namespace {
 
-// Only a flag in the handler (nothing else is async-signal-safe); a timer polls it.
-volatile std::sig_atomic_t relayStopRequested = 0;
-void requestRelayStop(int) { relayStopRequested = 1; }
 
 const CommandSpec &relaySpec() {
   static const CommandSpec spec{
@@ -93,13 +90,7 @@ int runRelayCommand(const QStringList &args) {
   if (!relay.start(&error)) return parser.failure(error);
   err() << "cairn relay: " << options.listenPort << " -> " << options.target.toString() << ":" << options.targetPort << "\n";
   err().flush();
-  std::signal(SIGINT, requestRelayStop);
-  std::signal(SIGTERM, requestRelayStop);
-  QTimer stopPoll;
-  QObject::connect(&stopPoll, &QTimer::timeout, qApp, [] {
-    if (relayStopRequested) QCoreApplication::quit();
-  });
-  stopPoll.start(200);
+  quitOnStopSignals();
   if (duration > 0) QTimer::singleShot(static_cast<int>(duration * 1000), qApp, &QCoreApplication::quit);
   QCoreApplication::exec();
   const QJsonObject report{{"to_target", countsJson(relay.toTarget())}, {"to_clients", countsJson(relay.toClients())}};

@@ -31,7 +31,7 @@ const CommandSpec &runSpec() {
                                 "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
                                 "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
                                 "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--relay-seed N]\n"
-                                "                 [--restart-center-at S] [--restart-coordinator N@S]",
+                                "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -83,7 +83,11 @@ const CommandSpec &runSpec() {
                                  {"corrupt", "P", "… flips a byte in this share"},
                                  {"relay-seed", "N", "the relay's random seed (default 1)"},
                                  {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
-                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"}},
+                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"},
+                                 {"attack", nullptr,
+                                  "with --deployment: send the center forged datagrams (a guessed key) and\n"
+                                  "ones from a coordinator not in the deployment, every second"},
+                                 {"center-port", "PORT", "with --deployment: the center's UDP port instead of the deployment's"}},
                                 {}};
   return spec;
 }
@@ -249,6 +253,13 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
         !(options.restartCoordinatorAt > 0))
       return parser.usageError("--restart-coordinator needs N@S: a coordinator of the deployment and seconds above 0");
   }
+  options.attack = parser.isSet("attack");
+  if (parser.isSet("center-port")) {
+    bool ok = false;
+    const uint port = parser.value("center-port").toUInt(&ok);
+    if (!ok || port == 0 || port > 65534) return parser.usageError("--center-port needs a UDP port 1-65534");
+    options.centerPort = quint16(port);
+  }
   err() << "cairn run: deployment " << deployment->name << ": " << deployment->coordinators.size() << " coordinators, frames "
         << (deployment->framesKnown ? "known" : "unknown") << (options.relay.any() ? ", through a faulty relay" : "") << "…\n";
   err().flush();
@@ -282,6 +293,11 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
                .arg(g.value("walls_seen").toInt())
                .arg(g.value("walls_mapped").toInt())
                .arg(g.value("missed_walls").toInt());
+  if (const QJsonObject a = r.report.value("attack").toObject(); options.attack)
+    out() << QString("attack: %1 forged and %2 stranger datagrams sent; %3 of their walls in the global map\n")
+                 .arg(a.value("forged_sent").toInt())
+                 .arg(a.value("strangers_sent").toInt())
+                 .arg(a.value("far_lines_in_global_map").toInt());
   out() << QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
                .arg(d.value("accepted").toInt())
                .arg(d.value("bad_tag").toInt())

@@ -18,6 +18,7 @@
 #include <QSet>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QUdpSocket>
 
 #include <cmath>
 #include <map>
@@ -58,6 +59,51 @@ QString lastLines(const QString &path, int lines) {
   const QStringList all = QString::fromUtf8(f.readAll()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
   return all.mid(std::max<qsizetype>(0, all.size() - lines)).join(QLatin1Char('\n'));
 }
+
+/// What an attacker on the building's network sends the center: sealed with a guessed key as
+/// a member, and sealed with the key by a member the deployment does not list. Either way
+/// the payload is a map of walls far outside any building, so one accepted shows in the map.
+class Attacker {
+ public:
+  Attacker(const DeploymentKey &key, quint16 centerPort) : realKey_(key), port_(centerPort) {
+    for (std::size_t i = 0; i < guessed_.bytes.size(); ++i) guessed_.bytes[i] = uint8_t(0xA5 ^ (31 * i));
+  }
+  void strike() {
+    send(guessed_, 1, 1000 + sent_);  // a forged coordinator 1
+    send(realKey_, 200, 1000 + sent_);  // a member not in the deployment
+    ++sent_;
+  }
+  int sent() const { return sent_; }
+
+ private:
+  void send(const DeploymentKey &key, uint8_t id, uint32_t epoch) {
+    DatagramSealer sealer(key, id, epoch);
+    Hello hello;
+    hello.coordinatorId = id;
+    hello.bootEpoch = epoch;
+    LocalMapFragment fragment;
+    fragment.version = 1;
+    slam::SlamSnapshot::Line wall;
+    wall.id = 1;
+    wall.params = Eigen::Vector2d(500.0, 0.0);
+    wall.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+    wall.segment = {Eigen::Vector2d(500.0, -5.0), Eigen::Vector2d(500.0, 5.0)};
+    fragment.lines.push_back(wall);
+    std::vector<uint8_t> frames;
+    for (const CenterMessage &m : {CenterMessage(hello), CenterMessage(fragment)}) {
+      const EncodeResult e = encodeMessage(m, id, kCenterId);
+      if (e.ok()) appendFrame(frames, e.packet);
+    }
+    const std::vector<uint8_t> datagram = sealer.seal(frames, kCenterId, 0);
+    socket_.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost,
+                          port_);
+  }
+
+  DeploymentKey realKey_, guessed_;
+  quint16 port_;
+  QUdpSocket socket_;
+  int sent_ = 0;
+};
 
 std::vector<eval::Wall> trueWalls(const QString &wallsPath, QString *error) {
   std::vector<eval::Wall> walls;
@@ -124,7 +170,7 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   }
 
   // The coordinators talk to the center directly, or to the relay in front of it.
-  const quint16 centerPort = d.centerPort;
+  const quint16 centerPort = options.centerPort ? options.centerPort : d.centerPort;
   const quint16 coordinatorsTo = options.relay.any() ? quint16(centerPort + 1) : centerPort;
   std::vector<Part> parts;
   auto logOf = [&dir](const QString &stem) { return dir.absoluteFilePath(stem + QStringLiteral(".log")); };
@@ -134,7 +180,8 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   {
     Part center(QStringLiteral("center"),
                 QStringList{QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
-                 QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport},
+                 QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport,
+                 QStringLiteral("--port"), QString::number(centerPort)},
                 logOf(QStringLiteral("center")));
     center.arguments << QStringLiteral("--db")
                      << (options.databaseUri.isEmpty() ? dir.absoluteFilePath(QStringLiteral("center.db")) : options.databaseUri);
@@ -203,6 +250,15 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
     });
   };
   if (options.restartCenterAt > 0) restartLater(QStringLiteral("center"), options.restartCenterAt);
+  std::unique_ptr<Attacker> attacker;
+  QTimer attacks;
+  if (options.attack) {
+    const KeyLoadResult key = loadKeyFile(keyPath);
+    if (!key.ok()) return fail(key.error);
+    attacker = std::make_unique<Attacker>(*key.key, centerPort);
+    QObject::connect(&attacks, &QTimer::timeout, &loop, [&] { attacker->strike(); });
+    attacks.start(1000);
+  }
   if (options.restartCoordinator > 0)
     restartLater(QStringLiteral("coordinator %1").arg(options.restartCoordinator), options.restartCoordinatorAt);
 
@@ -234,6 +290,9 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
 
   // The figures.
   QString error;
+  QJsonObject relayCounts;  // the relay prints its counts as its last line when stopped
+  if (options.relay.any())
+    relayCounts = QJsonDocument::fromJson(lastLines(dir.absoluteFilePath(QStringLiteral("relay.log")), 1).toUtf8()).object();
   const QJsonObject center = readJson(centerReport, &error);
   if (!error.isEmpty()) return fail(error);
   std::vector<eval::Wall> walls = trueWalls(d.wallsPath(), &error);
@@ -260,6 +319,9 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   const auto global = globalMapInWorld(center, globalFrame, &error);
   if (!global) return fail(QStringLiteral("%1: global_map: %2").arg(centerReport, error));
   const eval::MapFigures figures = eval::evaluateMap(*global, walls, seen, {});
+  // The attacker's walls lie 500 m out; no building of a deployment reaches that far.
+  int farLines = 0;
+  for (const auto &l : global->lines) farLines += l.segment.a.norm() > 400.0 || l.segment.b.norm() > 400.0;
 
   QJsonArray frames;
   for (const QJsonValue v : center.value("coordinators").toArray()) {
@@ -281,7 +343,8 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
       {"relay", QJsonObject{{"loss", options.relay.loss},
                             {"duplicate", options.relay.duplicate},
                             {"reorder", options.relay.reorder},
-                            {"corrupt", options.relay.corrupt}}},
+                            {"corrupt", options.relay.corrupt},
+                            {"counts", relayCounts}}},
       {"global_map", QJsonObject{{"lines", figures.lines},
                                  {"matched_lines", figures.matchedLines},
                                  {"spurious_lines", figures.spuriousLines},
@@ -295,6 +358,9 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
       {"center", center},
       {"coordinators", frames},
       {"coordinator_runs", coordinatorReports},
+      {"attack", QJsonObject{{"forged_sent", attacker ? attacker->sent() : 0},
+                             {"strangers_sent", attacker ? attacker->sent() : 0},
+                             {"far_lines_in_global_map", farLines}}},
       {"work_directory", options.workDirectory.isEmpty() ? QJsonValue() : QJsonValue(work)}};
   result.ok = true;
   return result;

@@ -35,6 +35,11 @@ struct DeploymentRunOptions {
   /// Kill this coordinator at restartCoordinatorAt and start it again (0: none).
   int restartCoordinator = 0;
   double restartCoordinatorAt = 0.0;
+  /// Attack the center while it runs: every second a datagram sealed with a guessed key that
+  /// claims to be coordinator 1 and carries walls 500 m away, and a hello and such a map from
+  /// a coordinator the deployment does not list, sealed with the right key.
+  bool attack = false;
+  quint16 centerPort = 0;  ///< 0: the deployment's (two runs side by side need two ports)
 };
 
 struct DeploymentRunResult {
