@@ -268,43 +268,7 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
   QSaveFile f(parser.value("report"));
   if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(r.report).toJson()) < 0 || !f.commit())
     return parser.failure(QStringLiteral("cannot write %1: %2").arg(parser.value("report"), f.errorString()));
-  const QJsonObject g = r.report.value("global_map").toObject();
-  for (const QJsonValue v : r.report.value("coordinators").toArray()) {
-    const QJsonObject c = v.toObject();
-    out() << QString("coordinator %1: %2%3, %4 B/s to the center%5\n")
-                 .arg(c.value("id").toInt())
-                 .arg(c.value("placement").toString())
-                 .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
-                                                           .arg(c.value("transform_error_m").toDouble(), 0, 'f', 3)
-                                                           .arg(c.value("transform_error_deg").toDouble(), 0, 'f', 2)
-                                                     : QString())
-                 .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
-                 .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
-  }
-  const QJsonObject d = r.report.value("center").toObject().value("datagrams").toObject();
-  out() << QString("global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
-                   "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
-               .arg(g.value("lines").toInt())
-               .arg(g.value("matched_lines").toInt())
-               .arg(g.value("spurious_lines").toInt())
-               .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
-               .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
-               .arg(g.value("duplicates").toInt())
-               .arg(g.value("walls_seen").toInt())
-               .arg(g.value("walls_mapped").toInt())
-               .arg(g.value("missed_walls").toInt());
-  if (const QJsonObject a = r.report.value("attack").toObject(); options.attack)
-    out() << QString("attack: %1 forged and %2 stranger datagrams sent; %3 of their walls in the global map\n")
-                 .arg(a.value("forged_sent").toInt())
-                 .arg(a.value("strangers_sent").toInt())
-                 .arg(a.value("far_lines_in_global_map").toInt());
-  out() << QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
-               .arg(d.value("accepted").toInt())
-               .arg(d.value("bad_tag").toInt())
-               .arg(d.value("replayed").toInt())
-               .arg(d.value("stale_session").toInt())
-               .arg(d.value("unknown_sender").toInt())
-               .arg(d.value("too_short").toInt());
+  out() << center::deploymentSummary(r.report);
   out().flush();
   return 0;
 }

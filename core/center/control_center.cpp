@@ -86,10 +86,7 @@ void ControlCenter::onMessage(const ReceivedMessage &m) {
   // Before the hello (or from a datagram sealed before it knew this center's session) only a
   // hello is taken: anything else could be a recording replayed at a restarted center.
   if (m.presession || !c.joined || m.trailer.epoch != c.epoch) return;
-  c.lastHeard = now();
-  c.peer = m.from;
-  ++c.messages;
-  c.bytesReceived += m.datagramBytes;
+  heard(c, m);
   if (const auto *poses = std::get_if<RobotPoses>(&m.message)) {
     for (const RobotPose &p : poses->robots) c.poses[p.id] = p;
     c.posesTime = poses->mapTime;
@@ -109,6 +106,14 @@ void ControlCenter::onMessage(const ReceivedMessage &m) {
   emit coordinatorChanged(c.id);
 }
 
+void ControlCenter::heard(CoordinatorState &c, const ReceivedMessage &m) {
+  c.lastHeard = now();
+  if (c.firstHeard < 0) c.firstHeard = c.lastHeard;
+  c.peer = m.from;
+  ++c.messages;
+  c.bytesReceived += m.datagramBytes;
+}
+
 void ControlCenter::onHello(CoordinatorState &c, const Hello &hello, const ReceivedMessage &m) {
   if (hello.coordinatorId != c.id || m.trailer.epoch != hello.bootEpoch) return;  // not its own hello
   if (hello.bootEpoch < c.epoch) return;  // an old start of it: the replay window let it through only across our restart
@@ -125,8 +130,7 @@ void ControlCenter::onHello(CoordinatorState &c, const Hello &hello, const Recei
   }
   c.joined = true;
   c.robots = hello.robots;
-  c.peer = m.from;
-  c.lastHeard = now();
+  heard(c, m);
   sendTo(c, HelloAck{c.epoch, nonce_});
   // A center that starts again holds nothing: ask for the whole map straight away.
   if (c.receiver.version() == 0) sendTo(c, RequestFullMap{FullMapReason::CenterRestart});
@@ -210,7 +214,7 @@ QJsonObject ControlCenter::report() const {
                   {"full_map_requests", qint64(rc.fullRequests)},
                   {"messages", qint64(c.messages)},
                   {"bytes_received", qint64(c.bytesReceived)},
-                  {"bytes_per_second", double(c.bytesReceived) / t},
+                  {"bytes_per_second", c.lastHeard > c.firstHeard ? double(c.bytesReceived) / (c.lastHeard - c.firstHeard) : 0.0},
                   {"placement", globalmap::placementName(p.kind)},
                   {"reason", QString::fromStdString(p.reason)}};
     if (p.placed()) {

@@ -40,6 +40,7 @@ struct CoordinatorState {
   uint32_t epoch = 0;      ///< its boot epoch
   int restarts = 0;        ///< hellos with a newer epoch after the first
   double lastHeard = -1;   ///< [s] center time, −1: never
+  double firstHeard = -1;  ///< [s] center time of its first datagram (this start of the center)
   std::vector<Hello::Robot> robots;
   std::map<int, RobotPose> poses;  ///< its frame
   double posesTime = 0.0;
@@ -99,6 +100,8 @@ class ControlCenter : public QObject {
  private:
   void onMessage(const ReceivedMessage &m);
   void onHello(CoordinatorState &c, const Hello &hello, const ReceivedMessage &m);
+  /// Its link state after an accepted message: when, from where, how much.
+  void heard(CoordinatorState &c, const ReceivedMessage &m);
   void tick();
   QString queueCommand(int coordinator, CenterMessage message, uint32_t id);
   void sendTo(CoordinatorState &c, const CenterMessage &message);

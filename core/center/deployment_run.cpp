@@ -142,6 +142,54 @@ std::optional<slam::SlamSnapshot> globalMapInWorld(const QJsonObject &centerRepo
 
 }  // namespace
 
+QString deploymentSummary(const QJsonObject &report) {
+  QString text;
+  const QJsonObject g = report.value("global_map").toObject();
+  for (const QJsonValue v : report.value("coordinators").toArray()) {
+    const QJsonObject c = v.toObject();
+    text += QString("coordinator %1: %2%3, %4 B/s to the center%5\n")
+                 .arg(c.value("id").toInt())
+                 .arg(c.value("placement").toString())
+                 .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
+                                                           .arg(c.value("transform_error_m").toDouble(), 0, 'f', 3)
+                                                           .arg(c.value("transform_error_deg").toDouble(), 0, 'f', 2)
+                                                     : QString())
+                 .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
+                 .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
+  }
+  const QJsonObject d = report.value("center").toObject().value("datagrams").toObject();
+  text += QString("global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
+                   "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
+               .arg(g.value("lines").toInt())
+               .arg(g.value("matched_lines").toInt())
+               .arg(g.value("spurious_lines").toInt())
+               .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
+               .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
+               .arg(g.value("duplicates").toInt())
+               .arg(g.value("walls_seen").toInt())
+               .arg(g.value("walls_mapped").toInt())
+               .arg(g.value("missed_walls").toInt());
+  if (const QJsonObject a = report.value("attack").toObject(); a.value("forged_sent").toInt() > 0)
+    text += QString("attack: %1 forged and %2 stranger datagrams sent; %3 of their walls in the global map\n")
+                 .arg(a.value("forged_sent").toInt())
+                 .arg(a.value("strangers_sent").toInt())
+                 .arg(a.value("far_lines_in_global_map").toInt());
+  text += QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
+               .arg(d.value("accepted").toInt())
+               .arg(d.value("bad_tag").toInt())
+               .arg(d.value("replayed").toInt())
+               .arg(d.value("stale_session").toInt())
+               .arg(d.value("unknown_sender").toInt())
+               .arg(d.value("too_short").toInt());
+  const QJsonObject u = report.value("center").toObject().value("updates").toObject();
+  text += QString("center: %1 global-map updates, CPU per update median %2 ms, p95 %3 ms, max %4 ms\n")
+              .arg(u.value("count").toInt())
+              .arg(u.value("cpu_median_ms").toDouble(), 0, 'f', 3)
+              .arg(u.value("cpu_p95_ms").toDouble(), 0, 'f', 3)
+              .arg(u.value("cpu_max_ms").toDouble(), 0, 'f', 3);
+  return text;
+}
+
 DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   DeploymentRunResult result;
   const Deployment &d = options.deployment;

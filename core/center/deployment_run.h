@@ -49,5 +49,7 @@ struct DeploymentRunResult {
 };
 
 DeploymentRunResult runDeployment(const DeploymentRunOptions &options);
+/// The report's figures as lines for people (what `cairn run --deployment` prints).
+QString deploymentSummary(const QJsonObject &report);
 
 }  // namespace cairn::center

@@ -43,3 +43,9 @@ if(CAIRN_GUI)
   add_executable(bench_console_latency bench_console_latency.cpp)
   target_link_libraries(bench_console_latency PRIVATE cairn_console)
 endif()
+# The control center (issue 17): the shipped deployment four ways side by side (known and
+# unknown frames, a faulty relay with an attacker, restarts), as separate processes.
+add_executable(bench_center bench_center.cpp)
+target_link_libraries(bench_center PRIVATE cairn_center)
+target_compile_definitions(bench_center PRIVATE CAIRN_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(bench_center cairn cairn-robot)
