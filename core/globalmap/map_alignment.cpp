@@ -3,6 +3,7 @@
 #include "globalmap/map_transform.h"
 #include "slam/angle.h"
 #include "slam/chi_square.h"
+#include "slam/pose_composition.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -61,10 +62,52 @@ Eigen::Matrix3d propagate(const F &f, const Vector8d &p, const Matrix8d &C) {
   return J * C * J.transpose();
 }
 
+using Polygon = std::vector<Eigen::Vector2d>;
+
+double cross(const Eigen::Vector2d &o, const Eigen::Vector2d &a, const Eigen::Vector2d &b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+/// Convex hull of the map's wall end points, counter-clockwise (Andrew's monotone chain):
+/// the area the map's robots explored, as far as its walls tell.
+Polygon wallHull(const slam::SlamSnapshot &m) {
+  std::vector<Eigen::Vector2d> pts;
+  for (const auto &l : m.lines) {
+    pts.push_back(l.segment.a);
+    pts.push_back(l.segment.b);
+  }
+  std::sort(pts.begin(), pts.end(), [](const auto &a, const auto &b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  if (pts.size() < 3) return {};
+  Polygon h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+/// Inside the hull by at least `margin`.
+bool insideBy(const Polygon &h, const Eigen::Vector2d &p, double margin) {
+  if (h.size() < 3) return false;
+  for (size_t i = 0; i < h.size(); ++i) {
+    const Eigen::Vector2d &a = h[i], &b = h[(i + 1) % h.size()];
+    const double len = (b - a).norm();
+    if (len <= 0.0) continue;
+    if (cross(a, b, p) / len < margin) return false;
+  }
+  return true;
+}
+
 class Aligner {
  public:
   Aligner(const slam::SlamSnapshot &ref, const slam::SlamSnapshot &other, const AlignmentOptions &o)
-      : ref_(ref), other_(other), o_(o) {
+      : ref_(ref), other_(other), o_(o), refHull_(wallHull(ref)), otherHull_(wallHull(other)) {
     gate_ = slam::chiSquareQuantile(2, o.gateProbability);
     distinct_ = slam::chiSquareQuantile(3, o.distinctProbability);
   }
@@ -73,7 +116,7 @@ class Aligner {
   void verify(const Eigen::Vector3d &T, const Eigen::Matrix3d &Tcov, Support &s, std::vector<LineMatch> *lines,
               std::vector<PointMatch> *points) const {
     s = {};
-    std::vector<char> refUsed(ref_.lines.size(), 0);
+    std::vector<char> refUsed(ref_.lines.size(), 0), otherUsed(other_.lines.size(), 0);
     const double c = std::cos(T.z()), sn = std::sin(T.z());
     for (int i = 0; i < int(other_.lines.size()); ++i) {
       const auto &ol = other_.lines[i];
@@ -96,11 +139,26 @@ class Aligner {
         if (ov < -o_.overlapTolerance) continue;
         best = {k, i, std::max(0.0, ov), d2};
       }
-      if (best.referenceIndex < 0) continue;
+      if (best.referenceIndex < 0) {
+        // A wall wholly inside the reference's explored area with nothing there: evidence against T.
+        if (ol.segment.length() >= o_.minGeneratorLength && insideBy(refHull_, seg.a, o_.overlapTolerance) &&
+            insideBy(refHull_, seg.b, o_.overlapTolerance))
+          ++s.conflicts;
+        continue;
+      }
       s.overlapLength += best.overlap;
       if (!refUsed[best.referenceIndex]) ++s.walls;
       refUsed[best.referenceIndex] = 1;
+      otherUsed[i] = 1;
       if (lines) lines->push_back(best);
+    }
+    // And the reference's unmatched walls inside the other's explored area (in its frame).
+    const Eigen::Vector3d inv = slam::invertPose(T);
+    for (int k = 0; k < int(ref_.lines.size()); ++k) {
+      const auto &rl = ref_.lines[k];
+      if (refUsed[k] || rl.segment.length() < o_.minGeneratorLength) continue;
+      const slam::LineSegment back = rl.segment.transformed(inv);
+      if (insideBy(otherHull_, back.a, o_.overlapTolerance) && insideBy(otherHull_, back.b, o_.overlapTolerance)) ++s.conflicts;
     }
     std::vector<char> refPointUsed(ref_.points.size(), 0);
     for (int i = 0; i < int(other_.points.size()); ++i) {
@@ -169,13 +227,23 @@ class Aligner {
   /// pulls in far walls the hypothesis' own uncertainty left just outside the gate.
   bool polish(Hypothesis &h, std::vector<LineMatch> &lines, std::vector<PointMatch> &points) const {
     bool ok = false;
+    const Hypothesis start = h;
     for (int round = 0; round < 3; ++round) {
       lines.clear();
       points.clear();
       verify(h.T, h.cov, h.support, &lines, &points);
       Eigen::Vector3d T = h.T;
       Eigen::Matrix3d cov;
-      if (!refine(T, cov, lines, points)) return ok;
+      // Walls along one direction leave the position along them free: no refinement (the
+      // least squares would slide along them on the last digits of the angles).
+      if (points.empty() && directionSpread(lines) < o_.minDirectionSpreadDeg * kDeg) break;
+      if (!refine(T, cov, lines, points)) break;
+      // A refinement that leaves the hypothesis' own uncertainty region went to another
+      // solution: it is that solution's hypothesis' job to be verified.
+      Hypothesis moved = start;
+      moved.T = T;
+      moved.cov.setZero();
+      if (distinct(moved, start)) break;
       h.T = T;
       h.cov = cov;
       ok = true;
@@ -184,6 +252,16 @@ class Aligner {
     points.clear();
     verify(h.T, h.cov, h.support, &lines, &points);
     return ok;
+  }
+
+  /// Largest angle between any two matched walls' directions, modulo π.
+  double directionSpread(const std::vector<LineMatch> &lines) const {
+    double spread = 0.0;
+    for (size_t i = 0; i < lines.size(); ++i)
+      for (size_t j = i + 1; j < lines.size(); ++j)
+        spread = std::max(spread, undirectedDifference(ref_.lines[lines[i].referenceIndex].params(1),
+                                                       ref_.lines[lines[j].referenceIndex].params(1)));
+    return spread;
   }
 
   bool distinct(const Hypothesis &a, const Hypothesis &b) const {
@@ -205,9 +283,11 @@ class Aligner {
     std::unordered_set<long long> seen;
     auto keep = [&](Hypothesis h) {
       ++generated;
-      // Hypotheses that coincide to 5 cm and 0.25° would verify to the same support.
-      const long long kx = std::llround(h.T.x() / 0.05), ky = std::llround(h.T.y() / 0.05),
-                      kt = std::llround(normaliseAngle(h.T.z()) / (0.25 * kDeg));
+      // Hypotheses closer than minDistinct to one already kept are the same solution (the
+      // kept one's polishing finds the refined pose): one verification per cell.
+      const double cellT = o_.minDistinctTranslation, cellH = o_.minDistinctHeadingDeg * kDeg;
+      const long long kx = std::llround(h.T.x() / cellT), ky = std::llround(h.T.y() / cellT),
+                      kt = std::llround(normaliseAngle(h.T.z()) / cellH);
       const long long key = (kx * 1000003LL + ky) * 1000003LL + kt;
       if (!seen.insert(key).second) return;
       out.push_back(std::move(h));
@@ -333,19 +413,10 @@ class Aligner {
   const slam::SlamSnapshot &ref_;
   const slam::SlamSnapshot &other_;
   const AlignmentOptions &o_;
+  Polygon refHull_, otherHull_;
   double gate_ = 0.0;
   double distinct_ = 0.0;
 };
-
-/// Largest angle between any two matched walls' directions, modulo π.
-double directionSpread(const slam::SlamSnapshot &ref, const std::vector<LineMatch> &lines) {
-  double spread = 0.0;
-  for (size_t i = 0; i < lines.size(); ++i)
-    for (size_t j = i + 1; j < lines.size(); ++j)
-      spread = std::max(spread, undirectedDifference(ref.lines[lines[i].referenceIndex].params(1),
-                                                     ref.lines[lines[j].referenceIndex].params(1)));
-  return spread;
-}
 
 bool allParallel(const slam::SlamSnapshot &m, double minAngle) {
   for (size_t i = 0; i < m.lines.size(); ++i)
@@ -360,13 +431,13 @@ std::string supportWords(const Support &s) {
 }
 
 void fillResult(Alignment &a, const Hypothesis &h, std::vector<LineMatch> lines, std::vector<PointMatch> points,
-                const slam::SlamSnapshot &ref) {
+                const Aligner &aligner) {
   a.transform = h.T;
   a.covariance = h.cov;
   a.best = h.support;
   a.lines = std::move(lines);
   a.points = std::move(points);
-  a.directionSpreadDeg = directionSpread(ref, a.lines) / kDeg;
+  a.directionSpreadDeg = aligner.directionSpread(a.lines) / kDeg;
 }
 
 /// The acceptance rules shared by the search and the refit of a known estimate.
@@ -380,6 +451,12 @@ bool acceptSupport(Alignment &a, const AlignmentOptions &o) {
   if (a.directionSpreadDeg < o.minDirectionSpreadDeg && a.best.points == 0) {
     a.status = AlignmentStatus::Ambiguous;
     a.reason = "walls all parallel: position along them unknown";
+    return false;
+  }
+  if (a.best.conflicts > o.maxConflictShare * a.best.score()) {
+    a.status = AlignmentStatus::Ambiguous;
+    a.reason = format("best placement contradicts the maps: %d walls land where the other map saw none (%s matched)",
+                      a.best.conflicts, supportWords(a.best).c_str());
     return false;
   }
   if (a.best.overlapLength < o.minOverlapLength && a.best.points < 2) {
@@ -429,11 +506,11 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   for (auto &h : hyps) aligner.verify(h.T, h.cov, h.support, nullptr, nullptr);
   result.verified = int(hyps.size());
   std::sort(hyps.begin(), hyps.end(), [](const Hypothesis &a, const Hypothesis &b) {
-    if (a.support.score() != b.support.score()) return a.support.score() > b.support.score();
+    if (a.support.net() != b.support.net()) return a.support.net() > b.support.net();
     return a.support.overlapLength > b.support.overlapLength;
   });
   const double minAngle = options.generatorMinAngleDeg * kDeg;
-  if (hyps.empty() || hyps.front().support.score() == 0) {
+  if (hyps.empty() || hyps.front().support.net() <= 0) {
     if (allParallel(reference, minAngle) || allParallel(other, minAngle)) {
       result.status = AlignmentStatus::Ambiguous;
       result.reason = "walls all parallel: position along them unknown";
@@ -444,46 +521,43 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
     return result;
   }
 
-  // The best few by raw support are polished; the winner is the best after polishing (a
-  // hypothesis from two noisy walls can verify low and still be the right one).
-  const int polishCount = std::min<int>(int(hyps.size()), 5);
+  // Polish the best hypothesis of each of the few best-supported distinct solutions (the
+  // raw list repeats each solution many times), then compare polished with polished: a raw
+  // hypothesis verifies with its own wide uncertainty and would out-count a refined one.
   std::vector<Hypothesis> polished;
   std::vector<std::vector<LineMatch>> polishedLines;
   std::vector<std::vector<PointMatch>> polishedPoints;
-  for (int i = 0; i < polishCount; ++i) {
-    Hypothesis h = hyps[i];
+  for (const auto &raw : hyps) {
+    if (int(polished.size()) >= options.polishedSolutions) break;
+    if (raw.support.net() <= 0) break;
+    if (std::any_of(polished.begin(), polished.end(), [&](const Hypothesis &p) { return !aligner.distinct(raw, p); })) continue;
+    Hypothesis h = raw;
     std::vector<LineMatch> lm;
     std::vector<PointMatch> pm;
     if (!aligner.polish(h, lm, pm)) {
       lm.clear();
       pm.clear();
-      h = hyps[i];
+      h = raw;
       aligner.verify(h.T, h.cov, h.support, &lm, &pm);
     }
     polished.push_back(h);
     polishedLines.push_back(std::move(lm));
     polishedPoints.push_back(std::move(pm));
   }
+  const auto better = [](const Hypothesis &a, const Hypothesis &b) {
+    return a.support.net() > b.support.net() ||
+           (a.support.net() == b.support.net() && a.support.overlapLength > b.support.overlapLength);
+  };
   int bestIdx = 0;
-  for (int i = 1; i < polishCount; ++i)
-    if (polished[i].support.score() > polished[bestIdx].support.score() ||
-        (polished[i].support.score() == polished[bestIdx].support.score() &&
-         polished[i].support.overlapLength > polished[bestIdx].support.overlapLength))
-      bestIdx = i;
+  for (int i = 1; i < int(polished.size()); ++i)
+    if (better(polished[i], polished[bestIdx])) bestIdx = i;
   const Hypothesis best = polished[bestIdx];
-  fillResult(result, best, polishedLines[bestIdx], polishedPoints[bestIdx], reference);
+  fillResult(result, best, polishedLines[bestIdx], polishedPoints[bestIdx], aligner);
 
-  // Second: the best-supported hypothesis distinct from the winner, polished ones first.
+  // Second: the best polished solution still distinct from the winner after polishing.
   const Hypothesis *second = nullptr;
-  for (int i = 0; i < polishCount; ++i)
-    if (i != bestIdx && aligner.distinct(polished[i], best) &&
-        (!second || polished[i].support.score() > second->support.score()))
-      second = &polished[i];
-  for (const auto &h : hyps)
-    if ((!second || h.support.score() > second->support.score()) && aligner.distinct(h, best)) {
-      second = &h;
-      break;  // sorted: the first distinct one is the best remaining
-    }
+  for (int i = 0; i < int(polished.size()); ++i)
+    if (i != bestIdx && aligner.distinct(polished[i], best) && (!second || better(polished[i], *second))) second = &polished[i];
   if (second) {
     result.second = second->support;
     result.secondTransform = second->T;
@@ -492,12 +566,12 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   }
 
   if (!acceptSupport(result, options)) return result;
-  if (second && second->support.score() >= options.ambiguityRatio * best.support.score()) {
+  if (second && second->support.net() >= options.ambiguityRatio * best.support.net()) {
     result.status = AlignmentStatus::Ambiguous;
     const std::string apart = result.secondHeadingDeg >= options.minDistinctHeadingDeg
                                   ? format("%.1f m and %.0f° apart", result.secondDistance, result.secondHeadingDeg)
                                   : format("%.1f m apart", result.secondDistance);
-    result.reason = format("two hypotheses %s (%d vs %d %s)", apart.c_str(), best.support.score(), second->support.score(),
+    result.reason = format("two hypotheses %s (%d vs %d %s)", apart.c_str(), best.support.net(), second->support.net(),
                            best.support.points ? "features" : "walls");
     return result;
   }
@@ -507,8 +581,8 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
     return result;
   }
   result.status = AlignmentStatus::Aligned;
-  result.reason = format("aligned on %s, %.1f m of overlap; next best %d", supportWords(best.support).c_str(),
-                         best.support.overlapLength, second ? second->support.score() : 0);
+  result.reason = format("aligned on %s, %.1f m of overlap, %d in conflict; next best %d", supportWords(best.support).c_str(),
+                         best.support.overlapLength, best.support.conflicts, second ? second->support.net() : 0);
   return result;
 }
 
@@ -525,7 +599,7 @@ Alignment refineAlignment(const slam::SlamSnapshot &referenceIn, const slam::Sla
   std::vector<PointMatch> pm;
   result.hypotheses = result.verified = 1;
   const bool ok = aligner.polish(h, lm, pm);
-  fillResult(result, h, std::move(lm), std::move(pm), reference);
+  fillResult(result, h, std::move(lm), std::move(pm), aligner);
   if (!acceptSupport(result, options)) return result;
   if (!ok) {
     result.status = AlignmentStatus::Ambiguous;

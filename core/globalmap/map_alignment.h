@@ -42,6 +42,11 @@ struct AlignmentOptions {
   /// wrong placement of a repeated pattern can come close; 0.75 allows a quarter of the best
   /// one's support to be partial views before two hypotheses count as comparable.
   double ambiguityRatio = 0.75;
+  /// Conflicting walls (Support::conflicts) allowed per matched feature: each map misses
+  /// walls the other saw (occlusion, a robot that turned away, the SLAM's own misses; the
+  /// test maps drop 10 % of walls each), so a right placement has some; a wrong one that
+  /// slides a repeated pattern over the map has many.
+  double maxConflictShare = 0.34;
   /// Segments whose extents, once on the same line, come within this distance of each other
   /// overlap (the SLAM's segmentOverlapTolerance: a wall seen to its end by one map and
   /// stopping short in the other).
@@ -55,6 +60,9 @@ struct AlignmentOptions {
   /// Two generating lines must be at least this far from parallel: their intersection fixes
   /// the translation with an error growing as 1/sin(angle).
   double generatorMinAngleDeg = 20.0;
+  /// The best-supported distinct solutions that are refined and compared: the true one and
+  /// the likeliest impostors (a mirrored wing, a room shifted by one period) rank first.
+  int polishedSolutions = 12;
   int refineIterations = 10;
 };
 
@@ -80,7 +88,14 @@ struct Support {
   int walls = 0;               ///< distinct reference lines matched
   int points = 0;              ///< distinct reference points matched
   double overlapLength = 0.0;  ///< [m] summed overlap of the matched lines
+  /// Walls of either map (at least minGeneratorLength long) that land wholly inside the
+  /// other map's explored area (the convex hull of its walls) and match nothing there.
+  int conflicts = 0;
   int score() const { return walls + points; }
+  /// What hypotheses are ranked and compared by: a wrong placement can match as many walls
+  /// as the right one in a building of repeated lines, but it puts walls where the other map
+  /// saw none.
+  int net() const { return walls + points - conflicts; }
 };
 
 struct Alignment {

@@ -38,10 +38,13 @@ struct Region {
   Region grown(double share) const { return {x0, y0, x0 + share * (x1 - x0), y1}; }
 };
 
-/// The three areas of the building (x from −30 to 30 m, y from −20 to 20 m), each overlapping
-/// its neighbour by 6 m: three coordinators × two robots, each team in its own wing.
+/// Three areas of the building (x from −30 to 30 m, y from −20 to 20 m): the west wing, the
+/// south-east and the north-east, each overlapping its neighbours by 6 m — three coordinators
+/// × two robots. The building is nearly symmetric under a half turn; areas whose overlap's
+/// half-turn image lies inside the other area are truly ambiguous (alignMaps says so), so the
+/// areas are cut not to be.
 inline std::vector<Region> buildingRegions() {
-  return {{-30.5, -20.5, -3.0, 20.5}, {-9.0, -20.5, 9.0, 20.5}, {3.0, -20.5, 30.5, 20.5}};
+  return {{-30.5, -20.5, -2.0, 20.5}, {-8.0, -20.5, 30.5, 2.0}, {-8.0, -4.0, 30.5, 20.5}};
 }
 
 struct NoiseModel {
