@@ -39,12 +39,12 @@ struct Region {
 };
 
 /// Three areas of the building (x from −30 to 30 m, y from −20 to 20 m): the west wing, the
-/// south-east and the north-east, each overlapping its neighbours by 6 m — three coordinators
-/// × two robots. The building is nearly symmetric under a half turn; areas whose overlap's
-/// half-turn image lies inside the other area are truly ambiguous (alignMaps says so), so the
-/// areas are cut not to be.
+/// south-east and the north-east, each overlapping its neighbours by 5.5–8.5 m — three
+/// coordinators × two robots. The building is nearly symmetric under a half turn and full of
+/// collinear walls, so some pairs are truly ambiguous for some noise draws (alignMaps says so,
+/// and the global map then aligns against the union).
 inline std::vector<Region> buildingRegions() {
-  return {{-30.5, -20.5, -2.0, 20.5}, {-8.0, -20.5, 30.5, 2.0}, {-8.0, -4.0, 30.5, 20.5}};
+  return {{-30.5, -20.5, 0.5, 20.5}, {-8.0, -20.5, 30.5, 2.5}, {-8.0, -3.0, 30.5, 20.5}};
 }
 
 struct NoiseModel {
