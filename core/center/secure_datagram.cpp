@@ -5,6 +5,7 @@
 
 #include <sodium.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sys/stat.h>
 
@@ -108,6 +109,37 @@ uint64_t newSessionNonce() {
   uint64_t nonce = 0;
   while (nonce == 0) randombytes_buf(&nonce, sizeof nonce);
   return nonce;
+}
+
+BootEpochResult nextBootEpoch(const QString &stateFile, int64_t nowSeconds) {
+  BootEpochResult out;
+  uint64_t previous = 0;
+  QFile file(stateFile);
+  if (file.exists()) {
+    if (!file.open(QIODevice::ReadOnly)) {
+      out.error = stateFile + QStringLiteral(": cannot read the boot epoch: ") + file.errorString();
+      return out;
+    }
+    bool ok = false;
+    previous = file.readAll().trimmed().toULongLong(&ok);
+    if (!ok) {
+      out.error = stateFile + QStringLiteral(": does not hold a boot epoch (a whole number)");
+      return out;
+    }
+    file.close();
+  }
+  const uint64_t epoch = std::max<uint64_t>(previous + 1, static_cast<uint64_t>(std::max<int64_t>(nowSeconds, 1)));
+  if (epoch > UINT32_MAX) {
+    out.error = stateFile + QStringLiteral(": the boot epoch would pass 2^32-1");
+    return out;
+  }
+  // Written before it is used: a crash right after start still moves the next one on.
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate) || file.write(QByteArray::number(epoch) + "\n") < 0 || !file.flush()) {
+    out.error = stateFile + QStringLiteral(": cannot record the boot epoch: ") + file.errorString();
+    return out;
+  }
+  out.epoch = static_cast<uint32_t>(epoch);
+  return out;
 }
 
 DatagramSealer::DatagramSealer(const DeploymentKey &key, uint8_t ownId, uint32_t bootEpoch)

@@ -153,4 +153,14 @@ class DatagramOpener {
 /// A fresh random 64-bit session nonce, never 0.
 uint64_t newSessionNonce();
 
+struct BootEpochResult {
+  uint32_t epoch = 0;  ///< 0 on failure
+  QString error;
+  bool ok() const { return epoch != 0; }
+};
+/// The boot epoch of a process starting now: the wall clock's seconds, but always above
+/// the epoch recorded in `stateFile` by the previous start (so a clock stepping back cannot
+/// make a restart look older); records the new one there.
+BootEpochResult nextBootEpoch(const QString &stateFile, int64_t nowSeconds);
+
 }  // namespace cairn::center

@@ -215,6 +215,21 @@ class TestSecureDatagram : public QObject {
     QVERIFY(opener.open(stranger.seal(framesOf(Hello{99, 1, 1, {}}, 99, kCenterId), kCenterId, 0)).accepted());
   }
 
+  void bootEpochsGrowEvenWhenTheClockStepsBack() {
+    QTemporaryDir dir;
+    const QString state = dir.filePath("epoch");
+    const BootEpochResult first = nextBootEpoch(state, 1000);
+    QVERIFY2(first.ok(), qPrintable(first.error));
+    QCOMPARE(first.epoch, 1000u);
+    QCOMPARE(nextBootEpoch(state, 1000).epoch, 1001u);  // restarted within the same second
+    QCOMPARE(nextBootEpoch(state, 500).epoch, 1002u);   // the clock stepped back
+    QCOMPARE(nextBootEpoch(state, 5000).epoch, 5000u);
+    writeFile(state, "garbage", 0600);
+    const BootEpochResult bad = nextBootEpoch(state, 6000);
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error.contains("does not hold a boot epoch"), qPrintable(bad.error));
+  }
+
   void keyFilesAreCheckedAndGenerated() {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
