@@ -7,6 +7,7 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(cairn_center_link STATIC
   center_messages.cpp center_messages.h
   secure_datagram.cpp secure_datagram.h
+  center_channel.cpp center_channel.h
   map_transfer.cpp map_transfer.h
   fault_relay.cpp fault_relay.h)
 target_include_directories(cairn_center_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -238,9 +238,10 @@ OpenedDatagram DatagramOpener::open(std::span<const uint8_t> datagram) {
   if (!window.wouldAccept(opened.trailer.epoch, opened.trailer.counter)) return refuse(DatagramVerdict::Replayed, opened);
   opened.presession = opened.trailer.peerSession == 0;
   const bool sessionOk = opened.trailer.peerSession == options_.session || (opened.presession && options_.acceptPresession);
-  // The window records only datagrams taken, so a stale one does not move a sender's epoch on.
-  if (!sessionOk) return refuse(DatagramVerdict::StaleSession, opened);
+  // A stale datagram is still the sender's own (the tag holds): recording it lets a restarted
+  // center's window catch up with the live sender sooner, shrinking what old hellos can replay.
   window.accept(opened.trailer.epoch, opened.trailer.counter);
+  if (!sessionOk) return refuse(DatagramVerdict::StaleSession, opened);
   opened.verdict = DatagramVerdict::Accepted;
   opened.frames = datagram.first(trailerAt);
   ++counters_.accepted;

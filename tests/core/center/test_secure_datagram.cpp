@@ -185,8 +185,9 @@ class TestSecureDatagram : public QObject {
     QVERIFY(hello.presession);
     // … and talks on with the new nonce.
     QVERIFY(restarted.open(coordinator.seal(framesOf(RequestPoses{}, 1, 2), kCenterId, kNonce + 1)).accepted());
-    QCOMPARE_VERDICT(restarted.open(captured).verdict, DatagramVerdict::StaleSession);
-    QCOMPARE(restarted.counters().staleSession, 3ull);
+    // Stale datagrams move the window too (they are authentic): the same one again is a replay.
+    QCOMPARE_VERDICT(restarted.open(captured).verdict, DatagramVerdict::Replayed);
+    QCOMPARE(restarted.counters().staleSession, 2ull);
   }
 
   void coordinatorRefusesCenterDatagramsOfItsPreviousLife() {
