@@ -331,6 +331,16 @@ ReceiverReply LocalMapReceiver::accept(const LocalMapFragment &f, double now) {
     reply.ack = ackFor(0);
     return reply;
   }
+  if (!pending_.contains(f.version) && pending_.size() >= std::max<std::size_t>(options_.maxPendingVersions, 1)) {
+    // Bounded memory whatever a peer sends: the oldest incomplete version goes, or this
+    // fragment if its version is older still.
+    ++counters_.reassemblyTimeouts;
+    if (f.version < pending_.begin()->first) {
+      reply.ack = ackFor(0);
+      return reply;
+    }
+    pending_.erase(pending_.begin());
+  }
   auto [it, fresh] = pending_.try_emplace(f.version);
   Reassembly &r = it->second;
   if (fresh) {

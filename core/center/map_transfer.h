@@ -24,6 +24,7 @@ struct MapTransferOptions {
   double maxResendTimeout = 4.0;     ///< [s] the backoff doubles up to this
   double reassemblyTimeout = 10.0;   ///< [s] center: a version not complete by then is dropped
   double fullRequestInterval = 1.0;  ///< [s] center: at most one full-map request per interval
+  std::size_t maxPendingVersions = 4;  ///< center: versions in reassembly at once; the oldest beyond is dropped
 };
 
 /// The map as the wire carries it: every value rounded to the layout's scale and covariances
@@ -101,7 +102,7 @@ struct ReceiverCounters {
   uint64_t duplicates = 0;          ///< a fragment already held
   uint64_t stale = 0;               ///< of a version held or superseded, or a delta against an older base
   uint64_t inconsistent = 0;        ///< disagrees with the other fragments of its version
-  uint64_t reassemblyTimeouts = 0;  ///< versions dropped incomplete
+  uint64_t reassemblyTimeouts = 0;  ///< versions dropped incomplete (timed out, or too many in reassembly)
   uint64_t fullRequests = 0;        ///< full maps asked for
   uint64_t versionsApplied = 0;
 };

@@ -393,6 +393,28 @@ class TestMapTransfer : public QObject {
     QCOMPARE(receiver.version(), 1u);
   }
 
+  void reassemblyIsBounded() {
+    MapTransferOptions o;
+    o.maxPendingVersions = 2;
+    LocalMapReceiver receiver(o);
+    LocalMapFragment f;
+    f.fragmentCount = 3;
+    for (uint32_t v = 1; v <= 5; ++v) {
+      f.version = v;
+      receiver.accept(f, 0);
+    }
+    QCOMPARE(receiver.counters().reassemblyTimeouts, 3ull);  // versions 1-3 made room for 4 and 5
+    f.version = 2;  // older than both: not stored
+    receiver.accept(f, 0);
+    QCOMPARE(receiver.counters().reassemblyTimeouts, 4ull);
+    f.version = 5;
+    f.fragment = 1;
+    receiver.accept(f, 0);
+    f.fragment = 2;
+    receiver.accept(f, 0);
+    QCOMPARE(receiver.version(), 5u);
+  }
+
   void aRestartedSenderNumbersPastWhatTheCenterHolds() {
     LocalMapReceiver receiver;
     {
