@@ -185,8 +185,9 @@ class TestSecureDatagram : public QObject {
     QVERIFY(hello.presession);
     // … and talks on with the new nonce.
     QVERIFY(restarted.open(coordinator.seal(framesOf(RequestPoses{}, 1, 2), kCenterId, kNonce + 1)).accepted());
-    QCOMPARE_VERDICT(restarted.open(captured).verdict, DatagramVerdict::StaleSession);
-    QCOMPARE(restarted.counters().staleSession, 3ull);
+    // Stale datagrams move the window too (they are authentic): the same one again is a replay.
+    QCOMPARE_VERDICT(restarted.open(captured).verdict, DatagramVerdict::Replayed);
+    QCOMPARE(restarted.counters().staleSession, 2ull);
   }
 
   void coordinatorRefusesCenterDatagramsOfItsPreviousLife() {
@@ -213,6 +214,21 @@ class TestSecureDatagram : public QObject {
     QCOMPARE(opener.counters().misdirected, 1ull);
     opener.addSender(99);
     QVERIFY(opener.open(stranger.seal(framesOf(Hello{99, 1, 1, {}}, 99, kCenterId), kCenterId, 0)).accepted());
+  }
+
+  void bootEpochsGrowEvenWhenTheClockStepsBack() {
+    QTemporaryDir dir;
+    const QString state = dir.filePath("epoch");
+    const BootEpochResult first = nextBootEpoch(state, 1000);
+    QVERIFY2(first.ok(), qPrintable(first.error));
+    QCOMPARE(first.epoch, 1000u);
+    QCOMPARE(nextBootEpoch(state, 1000).epoch, 1001u);  // restarted within the same second
+    QCOMPARE(nextBootEpoch(state, 500).epoch, 1002u);   // the clock stepped back
+    QCOMPARE(nextBootEpoch(state, 5000).epoch, 5000u);
+    writeFile(state, "garbage", 0600);
+    const BootEpochResult bad = nextBootEpoch(state, 6000);
+    QVERIFY(!bad.ok());
+    QVERIFY2(bad.error.contains("does not hold a boot epoch"), qPrintable(bad.error));
   }
 
   void keyFilesAreCheckedAndGenerated() {
