@@ -125,7 +125,9 @@ int runCenterCommand(const QStringList &args) {
                  .arg(p.reason.empty() ? QString() : QStringLiteral(": ") + QString::fromStdString(p.reason));
   }
   const auto &d = center.datagramCounters();
-  out() << QString("global map: %1 lines; datagrams %2 accepted, refused: %3 bad tag, %4 replayed, %5 stale session, %6 unknown sender, %7 too short\n")
+  out() << QString(
+               "global map: %1 lines; datagrams %2 accepted, refused: %3 bad tag, %4 replayed, %5 stale session, %6 unknown "
+               "sender, %7 too short\n")
                .arg(center.globalMap().fused().lines.size())
                .arg(d.accepted)
                .arg(d.badTag)
@@ -144,7 +146,8 @@ int runKeyCommand(const QStringList &args) {
   if (const auto exit = parser.parse(args)) return *exit;
   if (parser.positionals().size() != 1) return parser.usageError("needs one FILE");
   if (const QString error = center::generateKeyFile(parser.positionals().front()); !error.isEmpty()) return parser.failure(error);
-  out() << "cairn key: a new deployment key in " << parser.positionals().front() << " (mode 0600); copy it to the center and every coordinator\n";
+  out() << "cairn key: a new deployment key in " << parser.positionals().front()
+        << " (mode 0600); copy it to the center and every coordinator\n";
   out().flush();
   return 0;
 }

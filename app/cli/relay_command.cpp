@@ -19,11 +19,11 @@ namespace cairn::cli {
 
 namespace {
 
-
 const CommandSpec &relaySpec() {
   static const CommandSpec spec{
       "relay",
-      "--listen PORT --to HOST:PORT [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--seed N] [--duration S]",
+      "--listen PORT --to HOST:PORT [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--seed N]\n"
+      "                 [--duration S]",
       "Forwards every UDP datagram sent to PORT on to HOST:PORT and the replies back to their sender,\n"
       "losing, duplicating, reordering (holding back) and corrupting (one byte flipped) them at the\n"
       "given rates. Counts per direction are printed as JSON on exit (Ctrl-C or --duration).",
@@ -33,6 +33,7 @@ const CommandSpec &relaySpec() {
        {"duplicate", "P", "share of the kept ones sent twice (default 0)", "0"},
        {"reorder", "P", "share of the kept ones held back behind the next one (default 0)", "0"},
        {"corrupt", "P", "share of the kept ones with one byte flipped (default 0)", "0"},
+       {"replay", "P", "share of the kept ones recorded and sent again 3 s later, as an attacker would (default 0)", "0"},
        {"seed", "N", "fault seed (default 1)", "1"},
        {"duration", "S", "stop after S seconds (default: run until interrupted)"}},
       {}};
@@ -49,14 +50,14 @@ std::optional<int> relayOptions(const OptionParser &parser, center::FaultRelayOp
   const QString to = parser.value("to");
   const qsizetype colon = to.lastIndexOf(':');
   const uint targetPort = colon > 0 ? to.mid(colon + 1).toUInt(&ok) : 0;
-  if (colon <= 0 || !ok || targetPort == 0 || targetPort > 65535)
-    return parser.usageError("--to: '" + to + "' is not HOST:PORT");
+  if (colon <= 0 || !ok || targetPort == 0 || targetPort > 65535) return parser.usageError("--to: '" + to + "' is not HOST:PORT");
   const QHostInfo host = QHostInfo::fromName(to.left(colon));
   if (host.addresses().isEmpty()) return parser.failure("--to: cannot resolve '" + to.left(colon) + "': " + host.errorString());
   o.target = host.addresses().front();
   o.targetPort = static_cast<quint16>(targetPort);
-  for (auto [name, rate] : {std::pair{"loss", &o.rates.loss}, std::pair{"duplicate", &o.rates.duplicate},
-                            std::pair{"reorder", &o.rates.reorder}, std::pair{"corrupt", &o.rates.corrupt}}) {
+  for (auto [name, rate] :
+       {std::pair{"loss", &o.rates.loss}, std::pair{"duplicate", &o.rates.duplicate}, std::pair{"reorder", &o.rates.reorder},
+        std::pair{"corrupt", &o.rates.corrupt}, std::pair{"replay", &o.rates.replay}}) {
     *rate = parser.value(name).toDouble(&ok);
     if (!ok || *rate < 0 || *rate > 1)
       return parser.usageError(QStringLiteral("--%1: '%2' is not a share between 0 and 1").arg(name, parser.value(name)));
@@ -65,15 +66,20 @@ std::optional<int> relayOptions(const OptionParser &parser, center::FaultRelayOp
   if (!ok) return parser.usageError("--seed: '" + parser.value("seed") + "' is not a whole number");
   if (parser.isSet("duration")) {
     duration = parser.value("duration").toDouble(&ok);
-    if (!ok || duration <= 0) return parser.usageError("--duration: '" + parser.value("duration") + "' is not a number of seconds");
+    if (!ok || duration <= 0)
+      return parser.usageError("--duration: '" + parser.value("duration") + "' is not a number of seconds");
   }
   return std::nullopt;
 }
 
 QJsonObject countsJson(const center::FaultCounters &c) {
-  return {{"received", static_cast<qint64>(c.received)},   {"lost", static_cast<qint64>(c.lost)},
-          {"duplicated", static_cast<qint64>(c.duplicated)}, {"reordered", static_cast<qint64>(c.reordered)},
-          {"corrupted", static_cast<qint64>(c.corrupted)},   {"sent", static_cast<qint64>(c.sent)},
+  return {{"received", static_cast<qint64>(c.received)},
+          {"lost", static_cast<qint64>(c.lost)},
+          {"duplicated", static_cast<qint64>(c.duplicated)},
+          {"reordered", static_cast<qint64>(c.reordered)},
+          {"corrupted", static_cast<qint64>(c.corrupted)},
+          {"replayed", static_cast<qint64>(c.replayed)},
+          {"sent", static_cast<qint64>(c.sent)},
           {"write_failed", static_cast<qint64>(c.writeFailed)}};
 }
 

@@ -24,71 +24,73 @@ namespace cairn::cli {
 namespace {
 
 const CommandSpec &runSpec() {
-  static const CommandSpec spec{"run",
-                                "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
-                                "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
-                                "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-                                "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
-                                "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
-                                "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--relay-seed N]\n"
-                                "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
-                                "",
-                                {{"scenario", "FILE|NAME",
-                                  "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
-                                  "one: thesis-office, building-4"},
-                                 {"duration", "S", "seconds of real time to run (default: the scenario's)"},
-                                 {"report", "FILE",
-                                  "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
-                                  "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
-                                  "map.missed_walls, timing, recorder"},
-                                 {"db", "URI",
-                                  "record into this database (FILE, sqlite:FILE or postgresql://…);\n"
-                                  "default: the console's SQLite file in the user's data folder"},
-                                 {"trajectories", nullptr, "include the SLAM trajectories in the report"},
-                                 {"no-pose-correction", nullptr,
-                                  "send each tour once in the odometry frame of the start pose and let the\n"
-                                  "robots drive it by dead reckoning alone (default: the waypoints follow\n"
-                                  "the SLAM-corrected pose; for comparison)"},
-                                 {"grid-out", "FILE",
-                                  "save the team's online occupancy grid at the end: MAPINFO XML (.xml) or\n"
-                                  "map_server YAML + PGM (.yaml)"},
-                                 {"estimate-rate", "HZ",
-                                  "record every robot's SLAM pose and covariance into estimated_poses this\n"
-                                  "often (of data time; default 10, 0: not at all)"},
-                                 {"map-interval", "S",
-                                  "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
-                                  "every S seconds (default 10, 0: only at the end)"},
-                                 {"motion", "wheels|fused",
-                                  "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
-                                  "gyro and compass through the pose-fusion filter for every robot that has\n"
-                                  "an IMU (the others stay on wheels); the report's \"motion\" says which"},
-                                 {"localize-against", "LINES.xml",
-                                  "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
-                                  "is the fixed map; scan lines correct the poses only, nothing is mapped"},
-                                 {"center", "udp:HOST:PORT",
-                                  "report to a control center (`cairn center`) as coordinator --coordinator, with\n"
-                                  "the deployment's --key: robots' poses and the local map in the frame of the\n"
-                                  "first robot's start pose; the center's tours and stops are carried out"},
-                                 {"coordinator", "N", "this team's coordinator ID in the deployment (1-249)"},
-                                 {"key", "FILE", "the deployment's shared secret (`cairn key FILE`)"},
-                                 {"deployment", "FILE|NAME",
-                                  "run a whole deployment instead (resources/deployments: building-3,\n"
-                                  "building-3-unknown): the center and every coordinator as separate processes\n"
-                                  "of this machine; the report holds the global map against the true walls,\n"
-                                  "each recovered coordinator frame against the truth, the link's figures"},
-                                 {"work-dir", "DIR", "with --deployment: keep the parts' reports, logs and databases here"},
-                                 {"loss", "P", "with --deployment: a relay between coordinators and center drops this share"},
-                                 {"duplicate", "P", "… sends this share twice"},
-                                 {"reorder", "P", "… holds this share back and sends it later"},
-                                 {"corrupt", "P", "… flips a byte in this share"},
-                                 {"relay-seed", "N", "the relay's random seed (default 1)"},
-                                 {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
-                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"},
-                                 {"attack", nullptr,
-                                  "with --deployment: send the center forged datagrams (a guessed key) and\n"
-                                  "ones from a coordinator not in the deployment, every second"},
-                                 {"center-port", "PORT", "with --deployment: the center's UDP port instead of the deployment's"}},
-                                {}};
+  static const CommandSpec spec{
+      "run",
+      "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
+      "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
+      "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
+      "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
+      "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
+      "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
+      "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
+      "",
+      {{"scenario", "FILE|NAME",
+        "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
+        "one: thesis-office, building-4"},
+       {"duration", "S", "seconds of real time to run (default: the scenario's)"},
+       {"report", "FILE",
+        "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
+        "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
+        "map.missed_walls, timing, recorder"},
+       {"db", "URI",
+        "record into this database (FILE, sqlite:FILE or postgresql://…);\n"
+        "default: the console's SQLite file in the user's data folder"},
+       {"trajectories", nullptr, "include the SLAM trajectories in the report"},
+       {"no-pose-correction", nullptr,
+        "send each tour once in the odometry frame of the start pose and let the\n"
+        "robots drive it by dead reckoning alone (default: the waypoints follow\n"
+        "the SLAM-corrected pose; for comparison)"},
+       {"grid-out", "FILE",
+        "save the team's online occupancy grid at the end: MAPINFO XML (.xml) or\n"
+        "map_server YAML + PGM (.yaml)"},
+       {"estimate-rate", "HZ",
+        "record every robot's SLAM pose and covariance into estimated_poses this\n"
+        "often (of data time; default 10, 0: not at all)"},
+       {"map-interval", "S",
+        "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
+        "every S seconds (default 10, 0: only at the end)"},
+       {"motion", "wheels|fused",
+        "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
+        "gyro and compass through the pose-fusion filter for every robot that has\n"
+        "an IMU (the others stay on wheels); the report's \"motion\" says which"},
+       {"localize-against", "LINES.xml",
+        "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
+        "is the fixed map; scan lines correct the poses only, nothing is mapped"},
+       {"center", "udp:HOST:PORT",
+        "report to a control center (`cairn center`) as coordinator --coordinator, with\n"
+        "the deployment's --key: robots' poses and the local map in the frame of the\n"
+        "first robot's start pose; the center's tours and stops are carried out"},
+       {"coordinator", "N", "this team's coordinator ID in the deployment (1-249)"},
+       {"key", "FILE", "the deployment's shared secret (`cairn key FILE`)"},
+       {"deployment", "FILE|NAME",
+        "run a whole deployment instead (resources/deployments: building-3,\n"
+        "building-3-unknown): the center and every coordinator as separate processes\n"
+        "of this machine; the report holds the global map against the true walls,\n"
+        "each recovered coordinator frame against the truth, the link's figures"},
+       {"work-dir", "DIR", "with --deployment: keep the parts' reports, logs and databases here"},
+       {"loss", "P", "with --deployment: a relay between coordinators and center drops this share"},
+       {"duplicate", "P", "… sends this share twice"},
+       {"reorder", "P", "… holds this share back and sends it later"},
+       {"corrupt", "P", "… flips a byte in this share"},
+       {"replay", "P", "… records this share and sends it again 3 s later (replays)"},
+       {"relay-seed", "N", "the relay's random seed (default 1)"},
+       {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
+       {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"},
+       {"attack", nullptr,
+        "with --deployment: send the center forged datagrams (a guessed key) and\n"
+        "ones from a coordinator not in the deployment, every second"},
+       {"center-port", "PORT", "with --deployment: the center's UDP port instead of the deployment's"}},
+      {}};
   return spec;
 }
 
@@ -96,7 +98,8 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap);
 int runDeploymentCommand(const OptionParser &parser, double duration);
 /// The uplink to a control center that --center asks for: nothing when not asked, an exit
 /// code on bad usage.
-std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario, runtime::ScenarioRunOptions &options);
+std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario,
+                                runtime::ScenarioRunOptions &options);
 
 }  // namespace
 
@@ -178,7 +181,8 @@ int runRunCommand(const QStringList &args) {
 
 namespace {
 
-std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario, runtime::ScenarioRunOptions &options) {
+std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scenario &scenario,
+                                runtime::ScenarioRunOptions &options) {
   if (!parser.isSet("center")) {
     if (parser.isSet("coordinator") || parser.isSet("key")) return parser.usageError("--coordinator and --key go with --center");
     return std::nullopt;
@@ -223,7 +227,8 @@ std::optional<int> rate(const OptionParser &parser, const char *name, double *ou
 
 int runDeploymentCommand(const OptionParser &parser, double duration) {
   if (const auto exit = parser.require({"report"})) return *exit;
-  if (parser.isSet("scenario") || parser.isSet("center")) return parser.usageError("--deployment runs its own scenarios and center");
+  if (parser.isSet("scenario") || parser.isSet("center"))
+    return parser.usageError("--deployment runs its own scenarios and center");
   QString error;
   const auto deployment = center::loadDeployment(center::resolveDeploymentPath(parser.value("deployment")), &error);
   if (!deployment) return parser.failure(error);
@@ -232,7 +237,8 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
   options.duration = duration;
   options.workDirectory = parser.value("work-dir");
   for (auto [name, target] : {std::pair{"loss", &options.relay.loss}, std::pair{"duplicate", &options.relay.duplicate},
-                              std::pair{"reorder", &options.relay.reorder}, std::pair{"corrupt", &options.relay.corrupt}})
+                              std::pair{"reorder", &options.relay.reorder}, std::pair{"corrupt", &options.relay.corrupt},
+                              std::pair{"replay", &options.relay.replay}})
     if (const auto exit = rate(parser, name, target)) return *exit;
   if (parser.isSet("relay-seed")) {
     bool ok = false;

@@ -9,8 +9,8 @@ CenterChannel::CenterChannel(ChannelOptions options)
       sealer_(options_.key, options_.ownId, options_.bootEpoch),
       opener_(options_.key, {options_.ownId, options_.peers, options_.session, options_.acceptPresession}) {}
 
-std::vector<std::vector<uint8_t>> CenterChannel::pack(std::span<const CenterMessage> messages, uint8_t receiver, uint64_t peerSession,
-                                                      std::string *error) {
+std::vector<std::vector<uint8_t>> CenterChannel::pack(std::span<const CenterMessage> messages, uint8_t receiver,
+                                                      uint64_t peerSession, std::string *error) {
   std::vector<std::vector<uint8_t>> bodies(1);
   const std::size_t room = options_.maxDatagramBytes - kTrailerBytes;
   for (const CenterMessage &m : messages) {
@@ -63,8 +63,7 @@ ReceivedDatagram CenterChannel::unpack(std::span<const uint8_t> datagram) {
   framer.feed(r.opened.frames, sink);
   framer.finish(sink);
   const FramerStats &s = framer.stats();
-  const uint64_t wrongWay =
-      s.rejectedCount(RejectReason::WrongDestination) + s.rejectedCount(RejectReason::UnexpectedKind);
+  const uint64_t wrongWay = s.rejectedCount(RejectReason::WrongDestination) + s.rejectedCount(RejectReason::UnexpectedKind);
   counters_.wrongAddress += wrongWay;
   counters_.framesRejected += s.rejectedFrames() - wrongWay + (s.garbageBytes > 0 ? 1 : 0);
   return r;

@@ -17,11 +17,11 @@ namespace cairn::center {
 
 struct ChannelOptions {
   DeploymentKey key;
-  uint8_t ownId = 0;                 ///< kCenterId, or the coordinator's ID
-  uint32_t bootEpoch = 1;            ///< this end's (nextBootEpoch())
-  std::set<uint8_t> peers;           ///< who may send here: the coordinators, or {kCenterId}
-  uint64_t session = 0;              ///< this end's session: the center's nonce, a coordinator's boot epoch
-  bool acceptPresession = false;     ///< true at the center: hellos come before a session
+  uint8_t ownId = 0;              ///< kCenterId, or the coordinator's ID
+  uint32_t bootEpoch = 1;         ///< this end's (nextBootEpoch())
+  std::set<uint8_t> peers;        ///< who may send here: the coordinators, or {kCenterId}
+  uint64_t session = 0;           ///< this end's session: the center's nonce, a coordinator's boot epoch
+  bool acceptPresession = false;  ///< true at the center: hellos come before a session
   std::size_t maxDatagramBytes = kMaxDatagramBytes;
 };
 
@@ -35,9 +35,9 @@ struct ChannelCounters {
 };
 
 struct ReceivedDatagram {
-  OpenedDatagram opened;               ///< verdict and trailer (frames point into the caller's buffer)
+  OpenedDatagram opened;                ///< verdict and trailer (frames point into the caller's buffer)
   std::vector<CenterMessage> messages;  ///< empty unless accepted
-  std::string lastError;               ///< why the last frame or message in it was dropped
+  std::string lastError;                ///< why the last frame or message in it was dropped
 };
 
 class CenterChannel {

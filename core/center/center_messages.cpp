@@ -24,8 +24,8 @@ namespace {
 
 // Packet names in the order of CenterMessage's alternatives.
 constexpr std::array<std::string_view, std::variant_size_v<CenterMessage>> kPacketNames{
-    "Hello", "HelloAck", "RobotPoses", "LocalMapFragment", "MapAck", "RequestPoses", "RequestFullMap", "Waypoints", "Explore", "Stop",
-    "CommandAck"};
+    "Hello",     "HelloAck", "RobotPoses", "LocalMapFragment", "MapAck", "RequestPoses", "RequestFullMap",
+    "Waypoints", "Explore",  "Stop",       "CommandAck"};
 
 const PacketLayout &packetLayout(std::string_view name) {
   const PacketLayout *p = builtinCenterLayout()->findByName(name);
@@ -262,7 +262,8 @@ struct Fields {
   int enumValue(std::string_view name, std::size_t i, int count) const {
     const int v = static_cast<int>(at(name, i));
     if (v < 0 || v >= count) {
-      if (error.empty()) error = std::string(name) + " " + std::to_string(v) + " is not one of the " + std::to_string(count) + " values";
+      if (error.empty())
+        error = std::string(name) + " " + std::to_string(v) + " is not one of the " + std::to_string(count) + " values";
       return 0;
     }
     return v;
@@ -272,7 +273,8 @@ struct Fields {
 CenterMessage decodeHello(const Fields &f) {
   Hello m;
   const double id = f.one("coordinator_id");
-  if ((id < 1 || id > kMaxCoordinatorId) && f.error.empty()) f.error = "coordinator_id " + std::to_string(static_cast<int>(id)) + " is not in 1 … 249";
+  if ((id < 1 || id > kMaxCoordinatorId) && f.error.empty())
+    f.error = "coordinator_id " + std::to_string(static_cast<int>(id)) + " is not in 1 … 249";
   m.coordinatorId = static_cast<uint8_t>(id);
   m.protocolVersion = static_cast<uint8_t>(f.one("protocol_version"));
   m.bootEpoch = static_cast<uint32_t>(f.one("boot_epoch"));
@@ -312,7 +314,8 @@ CenterMessage decodeFragment(const Fields &f) {
   if (f.error.empty() && m.fragment >= m.fragmentCount)
     f.error = "fragment " + std::to_string(m.fragment) + " of " + std::to_string(m.fragmentCount) + " is out of range";
   if (f.error.empty() && (m.version == 0 || m.baseVersion >= m.version))
-    f.error = "map_version " + std::to_string(m.version) + " must be above 0 and above base_version " + std::to_string(m.baseVersion);
+    f.error =
+        "map_version " + std::to_string(m.version) + " must be above 0 and above base_version " + std::to_string(m.baseVersion);
   for (std::size_t i = 0, n = f.col("line.id").size(); i < n; ++i) {
     slam::SlamSnapshot::Line l;
     l.id = f.id("line.id", i);
@@ -384,7 +387,9 @@ CenterMessage decodeExplore(const Fields &f) {
   return m;
 }
 
-CenterMessage decodeStop(const Fields &f) { return Stop{static_cast<uint32_t>(f.one("command_id")), static_cast<uint8_t>(f.one("robot"))}; }
+CenterMessage decodeStop(const Fields &f) {
+  return Stop{static_cast<uint32_t>(f.one("command_id")), static_cast<uint8_t>(f.one("robot"))};
+}
 
 CenterMessage decodeCommandAck(const Fields &f) {
   return CommandAck{static_cast<uint32_t>(f.one("command_id")), static_cast<CommandStatus>(f.enumValue("status", 0, 5))};

@@ -19,9 +19,9 @@
 
 namespace cairn::center {
 
-constexpr uint8_t kCenterId = 250;           ///< the center's frame ID
-constexpr uint8_t kMaxCoordinatorId = 249;   ///< coordinators are 1 … 249
-constexpr uint8_t kProtocolVersion = 1;      ///< Hello.protocolVersion of this build
+constexpr uint8_t kCenterId = 250;            ///< the center's frame ID
+constexpr uint8_t kMaxCoordinatorId = 249;    ///< coordinators are 1 … 249
+constexpr uint8_t kProtocolVersion = 1;       ///< Hello.protocolVersion of this build
 constexpr std::size_t kMaxPlaneCorners = 12;  ///< a plane's boundary on the wire is at most this many corners
 constexpr std::size_t kMaxPosesPerPacket = 7;
 constexpr std::size_t kMaxWaypointsPerPacket = 24;
@@ -56,7 +56,7 @@ struct RobotPose {
 };
 
 struct RobotPoses {
-  double mapTime = 0.0;  ///< [s]
+  double mapTime = 0.0;           ///< [s]
   std::vector<RobotPose> robots;  ///< at most kMaxPosesPerPacket
 };
 

@@ -88,7 +88,8 @@ void CenterRecording::record(const ControlCenter &center, double time) {
   for (const auto &[id, c] : center.commands())
     missions.append(QJsonObject{{"command", qint64(id)},
                                 {"coordinator", c.coordinator},
-                                {"message", [&] {
+                                {"message",
+                                 [&] {
                                    const std::string_view name = messageName(c.message);
                                    return QString::fromLatin1(name.data(), qsizetype(name.size()));
                                  }()},

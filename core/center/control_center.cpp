@@ -37,15 +37,18 @@ double quantile(std::vector<double> v, double q) {
 
 ControlCenter::ControlCenter(ControlCenterOptions options, QObject *parent)
     : QObject(parent), options_(std::move(options)), nonce_(newSessionNonce()) {
-  DatagramOpener::Options opener;
+  ChannelOptions channel;
+  channel.key = options_.key;
+  channel.ownId = kCenterId;
+  channel.bootEpoch = currentBootEpoch();
   for (const auto &c : options_.deployment.coordinators) {
-    opener.senders.insert(uint8_t(c.id));
+    channel.peers.insert(uint8_t(c.id));
     coordinators_[c.id].id = c.id;
     if (options_.deployment.framesKnown) global_.setKnownFrame(c.id, c.frame, Eigen::Matrix3d::Zero());
   }
-  opener.session = nonce_;
-  opener.acceptPresession = true;
-  socket_ = new MessageSocket(options_.key, kCenterId, currentBootEpoch(), opener, this);
+  channel.session = nonce_;
+  channel.acceptPresession = true;
+  socket_ = new MessageSocket(channel, this);
   socket_->setHandler([this](const ReceivedMessage &m) { onMessage(m); });
   timer_.setInterval(kTickMs);
   connect(&timer_, &QTimer::timeout, this, &ControlCenter::tick);
@@ -153,7 +156,9 @@ QString ControlCenter::sendTour(int robot, const std::vector<Eigen::Vector3d> &g
         .arg(c)
         .arg(QString::fromStdString(placement.reason));
   if (globalWaypoints.empty() || globalWaypoints.size() > kMaxWaypointsPerPacket)
-    return QStringLiteral("a tour from the center holds 1 to %1 waypoints, not %2").arg(kMaxWaypointsPerPacket).arg(globalWaypoints.size());
+    return QStringLiteral("a tour from the center holds 1 to %1 waypoints, not %2")
+        .arg(kMaxWaypointsPerPacket)
+        .arg(globalWaypoints.size());
   Waypoints w;
   w.commandId = nextCommand_++;
   w.robot = uint8_t(robot);
@@ -233,34 +238,36 @@ QJsonObject ControlCenter::report() const {
                              {"reason", QString::fromStdString(s.alignment.reason)}});
   const DatagramCounters &d = socket_->datagramCounters();
   const SocketCounters &s = socket_->counters();
+  const ChannelCounters &ch = socket_->channelCounters();
   const MapSnapshotRow features = runtime::map_snapshot::featuresRow(global_.fused());
   const QJsonArray globalMap = QJsonDocument::fromJson(features.featuresJson.toUtf8()).array();
-  return QJsonObject{
-      {"deployment", options_.deployment.name},
-      {"frames", options_.deployment.framesKnown ? "known" : "unknown"},
-      {"seconds", t},
-      {"reference", global_.referenceCoordinator()},
-      {"coordinators", coordinators},
-      {"pairs", pairs},
-      {"global_map", globalMap},
-      {"global_lines", int(global_.fused().lines.size())},
-      {"datagrams", QJsonObject{{"received", qint64(s.datagramsReceived)},
-                                {"accepted", qint64(d.accepted)},
-                                {"too_short", qint64(d.tooShort)},
-                                {"bad_tag", qint64(d.badTag)},
-                                {"unknown_sender", qint64(d.unknownSender)},
-                                {"misdirected", qint64(d.misdirected)},
-                                {"replayed", qint64(d.replayed)},
-                                {"stale_session", qint64(d.staleSession)},
-                                {"frames_rejected", qint64(s.framesRejected)},
-                                {"decode_errors", qint64(s.decodeErrors)},
-                                {"bytes_received", qint64(s.bytesReceived)},
-                                {"bytes_per_second_received", double(s.bytesReceived) / t},
-                                {"bytes_sent", qint64(s.bytesSent)}}},
-      {"updates", QJsonObject{{"count", int(updateSeconds_.size())},
-                              {"cpu_median_ms", 1e3 * quantile(updateSeconds_, 0.5)},
-                              {"cpu_p95_ms", 1e3 * quantile(updateSeconds_, 0.95)},
-                              {"cpu_max_ms", 1e3 * quantile(updateSeconds_, 1.0)}}}};
+  return QJsonObject{{"deployment", options_.deployment.name},
+                     {"frames", options_.deployment.framesKnown ? "known" : "unknown"},
+                     {"seconds", t},
+                     {"reference", global_.referenceCoordinator()},
+                     {"coordinators", coordinators},
+                     {"pairs", pairs},
+                     {"global_map", globalMap},
+                     {"global_lines", int(global_.fused().lines.size())},
+                     {"datagrams", QJsonObject{{"received", qint64(s.datagramsReceived)},
+                                               {"accepted", qint64(d.accepted)},
+                                               {"too_short", qint64(d.tooShort)},
+                                               {"bad_tag", qint64(d.badTag)},
+                                               {"unknown_sender", qint64(d.unknownSender)},
+                                               {"misdirected", qint64(d.misdirected)},
+                                               {"replayed", qint64(d.replayed)},
+                                               {"stale_session", qint64(d.staleSession)},
+                                               {"frames_rejected", qint64(ch.framesRejected)},
+                                               {"undecodable", qint64(ch.undecodable)},
+                                               {"wrong_address", qint64(ch.wrongAddress)},
+                                               {"presession_refused", qint64(ch.presessionRefused)},
+                                               {"bytes_received", qint64(s.bytesReceived)},
+                                               {"bytes_per_second_received", double(s.bytesReceived) / t},
+                                               {"bytes_sent", qint64(s.bytesSent)}}},
+                     {"updates", QJsonObject{{"count", int(updateSeconds_.size())},
+                                             {"cpu_median_ms", 1e3 * quantile(updateSeconds_, 0.5)},
+                                             {"cpu_p95_ms", 1e3 * quantile(updateSeconds_, 0.95)},
+                                             {"cpu_max_ms", 1e3 * quantile(updateSeconds_, 1.0)}}}};
 }
 
 }  // namespace cairn::center

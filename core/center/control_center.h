@@ -25,11 +25,11 @@ namespace cairn::center {
 struct ControlCenterOptions {
   Deployment deployment;
   DeploymentKey key;
-  quint16 port = 0;              ///< 0: the deployment's
-  double updateInterval = 1.0;   ///< [s] between global-map updates (only when a local map changed)
-  double silentAfter = 5.0;      ///< [s] a coordinator not heard this long is shown silent
-  double commandResend = 1.0;    ///< [s] a command not acknowledged is sent again this often …
-  int commandTries = 10;         ///< … this many times
+  quint16 port = 0;             ///< 0: the deployment's
+  double updateInterval = 1.0;  ///< [s] between global-map updates (only when a local map changed)
+  double silentAfter = 5.0;     ///< [s] a coordinator not heard this long is shown silent
+  double commandResend = 1.0;   ///< [s] a command not acknowledged is sent again this often …
+  int commandTries = 10;        ///< … this many times
 };
 
 /// What the center knows of one coordinator of the deployment.
@@ -45,8 +45,8 @@ struct CoordinatorState {
   std::map<int, RobotPose> poses;  ///< its frame
   double posesTime = 0.0;
   LocalMapReceiver receiver;
-  int mapVersionsFused = 0;   ///< local-map versions handed to the global map
-  uint64_t bytesReceived = 0; ///< authentic datagrams from it
+  int mapVersionsFused = 0;    ///< local-map versions handed to the global map
+  uint64_t bytesReceived = 0;  ///< authentic datagrams from it
   uint64_t messages = 0;
 };
 

@@ -23,11 +23,13 @@ std::array<float, 6> upperTriangle(const Eigen::Matrix3d &c) {
 
 CoordinatorUplink::CoordinatorUplink(runtime::TeamRuntime &runtime, CoordinatorUplinkOptions options, QObject *parent)
     : QObject(parent), runtime_(runtime), options_(std::move(options)) {
-  DatagramOpener::Options opener;
-  opener.senders = {kCenterId};
-  const uint32_t epoch = currentBootEpoch();
-  opener.session = epoch;  // the center seals with our epoch: its datagrams of an older start of ours are refused
-  socket_ = new MessageSocket(options_.key, uint8_t(options_.coordinatorId), epoch, opener, this);
+  ChannelOptions channel;
+  channel.key = options_.key;
+  channel.ownId = uint8_t(options_.coordinatorId);
+  channel.bootEpoch = currentBootEpoch();
+  channel.peers = {kCenterId};
+  channel.session = channel.bootEpoch;  // the center seals with our epoch: its datagrams to an older start of ours are refused
+  socket_ = new MessageSocket(channel, this);
   socket_->setHandler([this](const ReceivedMessage &m) { onMessage(m); });
   connect(&runtime_, &runtime::TeamRuntime::snapshotReady, this, &CoordinatorUplink::onSnapshot);
   timer_.setInterval(kTickMs);

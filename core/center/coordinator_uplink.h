@@ -28,18 +28,18 @@ struct CoordinatorUplinkOptions {
   /// The coordinator's frame (its first robot's start pose) in the team runtime's frame:
   /// what it sends is expressed in it, what it is sent is taken from it.
   Eigen::Vector3d frame = Eigen::Vector3d::Zero();
-  double poseInterval = 0.5;   ///< [s] between pose reports
-  double mapInterval = 1.0;    ///< [s] between local-map versions (when the map changed)
-  double helloInterval = 1.0;  ///< [s] between hellos until the center answers
+  double poseInterval = 0.5;       ///< [s] between pose reports
+  double mapInterval = 1.0;        ///< [s] between local-map versions (when the map changed)
+  double helloInterval = 1.0;      ///< [s] between hellos until the center answers
   double centerSilentAfter = 5.0;  ///< [s] no datagram from the center this long: greet it again
 };
 
 struct UplinkCounters {
   uint64_t hellos = 0;
-  uint64_t sessions = 0;         ///< hello acknowledgements with a new center session
+  uint64_t sessions = 0;  ///< hello acknowledgements with a new center session
   uint64_t posesSent = 0;
-  uint64_t commandsTaken = 0;    ///< tours and stops carried out
-  uint64_t commandsRepeated = 0; ///< a command already carried out, sent again (its ack was lost)
+  uint64_t commandsTaken = 0;     ///< tours and stops carried out
+  uint64_t commandsRepeated = 0;  ///< a command already carried out, sent again (its ack was lost)
   uint64_t commandsRefused = 0;
 };
 

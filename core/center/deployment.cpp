@@ -95,9 +95,9 @@ std::optional<Deployment> parseDeployment(const QByteArray &json, const QString 
       robotIds.insert(r.id);
     }
     if (!d.coordinators.isEmpty() && coordinator.scenario.worldPath != d.coordinators.front().scenario.worldPath)
-      return fail(at + QStringLiteral(".scenario"), QStringLiteral("its world %1 is not the first coordinator's %2")
-                                                        .arg(coordinator.scenario.worldPath,
-                                                             d.coordinators.front().scenario.worldPath));
+      return fail(at + QStringLiteral(".scenario"),
+                  QStringLiteral("its world %1 is not the first coordinator's %2")
+                      .arg(coordinator.scenario.worldPath, d.coordinators.front().scenario.worldPath));
     const auto &first = coordinator.scenario.robots.front();
     coordinator.frame = Eigen::Vector3d(first.x, first.y, first.theta);
     d.duration = std::max(d.duration, coordinator.scenario.duration);

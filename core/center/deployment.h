@@ -32,8 +32,8 @@
 namespace cairn::center {
 
 struct DeploymentCoordinator {
-  int id = 0;               ///< 1 … kMaxCoordinatorId (center_messages.h), unique in the deployment
-  QString scenarioPath;     ///< absolute
+  int id = 0;            ///< 1 … kMaxCoordinatorId (center_messages.h), unique in the deployment
+  QString scenarioPath;  ///< absolute
   runtime::Scenario scenario;
   Eigen::Vector3d frame = Eigen::Vector3d::Zero();  ///< its first robot's start pose, world frame
 };

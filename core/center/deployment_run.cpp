@@ -69,7 +69,7 @@ class Attacker {
     for (std::size_t i = 0; i < guessed_.bytes.size(); ++i) guessed_.bytes[i] = uint8_t(0xA5 ^ (31 * i));
   }
   void strike() {
-    send(guessed_, 1, 1000 + sent_);  // a forged coordinator 1
+    send(guessed_, 1, 1000 + sent_);    // a forged coordinator 1
     send(realKey_, 200, 1000 + sent_);  // a member not in the deployment
     ++sent_;
   }
@@ -148,39 +148,42 @@ QString deploymentSummary(const QJsonObject &report) {
   for (const QJsonValue v : report.value("coordinators").toArray()) {
     const QJsonObject c = v.toObject();
     text += QString("coordinator %1: %2%3, %4 B/s to the center%5\n")
-                 .arg(c.value("id").toInt())
-                 .arg(c.value("placement").toString())
-                 .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
+                .arg(c.value("id").toInt())
+                .arg(c.value("placement").toString())
+                .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
                                                            .arg(c.value("transform_error_m").toDouble(), 0, 'f', 3)
                                                            .arg(c.value("transform_error_deg").toDouble(), 0, 'f', 2)
                                                      : QString())
-                 .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
-                 .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
+                .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
+                .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
   }
   const QJsonObject d = report.value("center").toObject().value("datagrams").toObject();
-  text += QString("global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
-                   "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
-               .arg(g.value("lines").toInt())
-               .arg(g.value("matched_lines").toInt())
-               .arg(g.value("spurious_lines").toInt())
-               .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
-               .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
-               .arg(g.value("duplicates").toInt())
-               .arg(g.value("walls_seen").toInt())
-               .arg(g.value("walls_mapped").toInt())
-               .arg(g.value("missed_walls").toInt());
+  text += QString(
+              "global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
+              "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
+              .arg(g.value("lines").toInt())
+              .arg(g.value("matched_lines").toInt())
+              .arg(g.value("spurious_lines").toInt())
+              .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
+              .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
+              .arg(g.value("duplicates").toInt())
+              .arg(g.value("walls_seen").toInt())
+              .arg(g.value("walls_mapped").toInt())
+              .arg(g.value("missed_walls").toInt());
   if (const QJsonObject a = report.value("attack").toObject(); a.value("forged_sent").toInt() > 0)
     text += QString("attack: %1 forged and %2 stranger datagrams sent; %3 of their walls in the global map\n")
-                 .arg(a.value("forged_sent").toInt())
-                 .arg(a.value("strangers_sent").toInt())
-                 .arg(a.value("far_lines_in_global_map").toInt());
-  text += QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
-               .arg(d.value("accepted").toInt())
-               .arg(d.value("bad_tag").toInt())
-               .arg(d.value("replayed").toInt())
-               .arg(d.value("stale_session").toInt())
-               .arg(d.value("unknown_sender").toInt())
-               .arg(d.value("too_short").toInt());
+                .arg(a.value("forged_sent").toInt())
+                .arg(a.value("strangers_sent").toInt())
+                .arg(a.value("far_lines_in_global_map").toInt());
+  text +=
+      QString(
+          "center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
+          .arg(d.value("accepted").toInt())
+          .arg(d.value("bad_tag").toInt())
+          .arg(d.value("replayed").toInt())
+          .arg(d.value("stale_session").toInt())
+          .arg(d.value("unknown_sender").toInt())
+          .arg(d.value("too_short").toInt());
   const QJsonObject u = report.value("center").toObject().value("updates").toObject();
   text += QString("center: %1 global-map updates, CPU per update median %2 ms, p95 %3 ms, max %4 ms\n")
               .arg(u.value("count").toInt())
@@ -228,8 +231,8 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   {
     Part center(QStringLiteral("center"),
                 QStringList{QStringLiteral("center"), QStringLiteral("--deployment"), d.path, QStringLiteral("--key"), keyPath,
-                 QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"), centerReport,
-                 QStringLiteral("--port"), QString::number(centerPort)},
+                            QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"),
+                            centerReport, QStringLiteral("--port"), QString::number(centerPort)},
                 logOf(QStringLiteral("center")));
     center.arguments << QStringLiteral("--db")
                      << (options.databaseUri.isEmpty() ? dir.absoluteFilePath(QStringLiteral("center.db")) : options.databaseUri);
@@ -237,25 +240,27 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
   }
   if (options.relay.any()) {
     const RelayFaults &f = options.relay;
-    parts.emplace_back(QStringLiteral("relay"),
-                       QStringList
-                     {QStringLiteral("relay"), QStringLiteral("--listen"), QString::number(coordinatorsTo), QStringLiteral("--to"),
-                      QStringLiteral("127.0.0.1:%1").arg(centerPort), QStringLiteral("--loss"), QString::number(f.loss),
-                      QStringLiteral("--duplicate"), QString::number(f.duplicate), QStringLiteral("--reorder"),
-                      QString::number(f.reorder), QStringLiteral("--corrupt"), QString::number(f.corrupt), QStringLiteral("--seed"),
-                      QString::number(f.seed)},
-                       logOf(QStringLiteral("relay")));
+    parts.emplace_back(
+        QStringLiteral("relay"),
+        QStringList{QStringLiteral("relay"), QStringLiteral("--listen"), QString::number(coordinatorsTo), QStringLiteral("--to"),
+                    QStringLiteral("127.0.0.1:%1").arg(centerPort), QStringLiteral("--loss"), QString::number(f.loss),
+                    QStringLiteral("--duplicate"), QString::number(f.duplicate), QStringLiteral("--reorder"),
+                    QString::number(f.reorder), QStringLiteral("--corrupt"), QString::number(f.corrupt),
+                    QStringLiteral("--replay"), QString::number(f.replay), QStringLiteral("--seed"), QString::number(f.seed)},
+        logOf(QStringLiteral("relay")));
     parts.back().mustFinish = false;
   }
   for (const auto &c : d.coordinators) {
     const QString stem = QStringLiteral("coordinator-%1").arg(c.id);
-    Part part(QStringLiteral("coordinator %1").arg(c.id),
-              QStringList{QStringLiteral("run"), QStringLiteral("--scenario"), c.scenarioPath, QStringLiteral("--duration"),
-               QString::number(duration), QStringLiteral("--report"), dir.absoluteFilePath(stem + QStringLiteral(".json")),
-               QStringLiteral("--center"), QStringLiteral("udp:127.0.0.1:%1").arg(coordinatorsTo), QStringLiteral("--coordinator"),
-               QString::number(c.id), QStringLiteral("--key"), keyPath, QStringLiteral("--db"),
-               options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri},
-              logOf(stem));
+    Part part(
+        QStringLiteral("coordinator %1").arg(c.id),
+        QStringList{QStringLiteral("run"), QStringLiteral("--scenario"), c.scenarioPath, QStringLiteral("--duration"),
+                    QString::number(duration), QStringLiteral("--report"), dir.absoluteFilePath(stem + QStringLiteral(".json")),
+                    QStringLiteral("--center"), QStringLiteral("udp:127.0.0.1:%1").arg(coordinatorsTo),
+                    QStringLiteral("--coordinator"), QString::number(c.id), QStringLiteral("--key"), keyPath,
+                    QStringLiteral("--db"),
+                    options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri},
+        logOf(stem));
     parts.push_back(std::move(part));
   }
 
@@ -267,8 +272,7 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
     p.process->setStandardOutputFile(p.logPath, p.starts == 0 ? QIODevice::Truncate : QIODevice::Append);
     ++p.starts;
     p.process->start(executable, p.arguments);
-    if (!p.process->waitForStarted(10000))
-      failure = QStringLiteral("%1 did not start: %2").arg(p.name, p.process->errorString());
+    if (!p.process->waitForStarted(10000)) failure = QStringLiteral("%1 did not start: %2").arg(p.name, p.process->errorString());
   };
   auto running = [&parts] {
     int n = 0;
@@ -352,7 +356,9 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
     if (!error.isEmpty()) return fail(error);
     for (const QJsonValue w : r.value("map").toObject().value("seen_walls").toArray())
       if (w.toInt() >= 0 && std::size_t(w.toInt()) < seen.size()) seen[std::size_t(w.toInt())] = true;
-    QJsonObject summary{{"id", c.id}, {"scenario", c.scenarioPath}, {"robots", r.value("robots")},
+    QJsonObject summary{{"id", c.id},
+                        {"scenario", c.scenarioPath},
+                        {"robots", r.value("robots")},
                         {"local_map", r.value("map").toObject().value("line_rmse")}};
     coordinatorReports.append(summary);
   }
@@ -392,17 +398,19 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
                             {"duplicate", options.relay.duplicate},
                             {"reorder", options.relay.reorder},
                             {"corrupt", options.relay.corrupt},
+                            {"replay", options.relay.replay},
                             {"counts", relayCounts}}},
-      {"global_map", QJsonObject{{"lines", figures.lines},
-                                 {"matched_lines", figures.matchedLines},
-                                 {"spurious_lines", figures.spuriousLines},
-                                 {"line_rmse", figures.lineRmse},
-                                 {"angle_rmse_deg", figures.angleRmseDeg},
-                                 {"duplicates", figures.duplicates},
-                                 {"walls_seen", figures.wallsSeen},
-                                 {"walls_mapped", figures.wallsMapped},
-                                 {"missed_walls", figures.missedWalls},
-                                 {"seen_share_mapped", figures.wallsSeen > 0 ? double(figures.wallsMapped) / figures.wallsSeen : 0.0}}},
+      {"global_map",
+       QJsonObject{{"lines", figures.lines},
+                   {"matched_lines", figures.matchedLines},
+                   {"spurious_lines", figures.spuriousLines},
+                   {"line_rmse", figures.lineRmse},
+                   {"angle_rmse_deg", figures.angleRmseDeg},
+                   {"duplicates", figures.duplicates},
+                   {"walls_seen", figures.wallsSeen},
+                   {"walls_mapped", figures.wallsMapped},
+                   {"missed_walls", figures.missedWalls},
+                   {"seen_share_mapped", figures.wallsSeen > 0 ? double(figures.wallsMapped) / figures.wallsSeen : 0.0}}},
       {"center", center},
       {"coordinators", frames},
       {"coordinator_runs", coordinatorReports},

@@ -19,16 +19,17 @@ namespace cairn::center {
 /// The relay's rates (each 0 … 1) and seed; all 0: no relay.
 struct RelayFaults {
   double loss = 0.0, duplicate = 0.0, reorder = 0.0, corrupt = 0.0;
+  double replay = 0.0;  ///< share recorded and sent again 3 s later (an attacker's replays)
   quint64 seed = 1;
-  bool any() const { return loss > 0 || duplicate > 0 || reorder > 0 || corrupt > 0; }
+  bool any() const { return loss > 0 || duplicate > 0 || reorder > 0 || corrupt > 0 || replay > 0; }
 };
 
 struct DeploymentRunOptions {
   Deployment deployment;
-  double duration = 0.0;    ///< seconds; ≤ 0: the deployment's
-  QString executable;       ///< the `cairn` to start; empty: this process's own executable
-  QString workDirectory;    ///< keys, the parts' reports and logs; empty: a temporary folder
-  QString databaseUri;      ///< the central database every part writes to; empty: one SQLite file each in workDirectory
+  double duration = 0.0;  ///< seconds; ≤ 0: the deployment's
+  QString executable;     ///< the `cairn` to start; empty: this process's own executable
+  QString workDirectory;  ///< keys, the parts' reports and logs; empty: a temporary folder
+  QString databaseUri;    ///< the central database every part writes to; empty: one SQLite file each in workDirectory
   RelayFaults relay;
   /// Kill the center this many seconds into the run and start it again (≤ 0: never).
   double restartCenterAt = 0.0;

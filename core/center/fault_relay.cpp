@@ -91,6 +91,10 @@ void FaultRelay::relay(QUdpSocket *socket, QByteArray bytes, const QHostAddress 
     ++counters.corrupted;
   }
   Held datagram{socket, std::move(bytes), to, port, 1};
+  if (draw(options_.rates.replay)) {
+    ++counters.replayed;
+    QTimer::singleShot(options_.replayDelayMs, this, [this, copy = datagram, &counters] { write(copy, counters); });
+  }
   if (draw(options_.rates.duplicate)) {
     datagram.copies = 2;
     ++counters.duplicated;

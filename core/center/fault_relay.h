@@ -28,6 +28,7 @@ struct FaultRates {
   double duplicate = 0.0;  ///< of those kept, share sent twice
   double reorder = 0.0;    ///< of those kept, share held back and sent after the next one
   double corrupt = 0.0;    ///< of those kept, share with one byte flipped
+  double replay = 0.0;     ///< of those kept, share recorded and sent again replayDelayMs later (a replay attack)
 };
 
 struct FaultRelayOptions {
@@ -37,7 +38,8 @@ struct FaultRelayOptions {
   quint16 targetPort = 0;
   FaultRates rates;
   uint64_t seed = 1;
-  int holdMs = 50;  ///< a held datagram goes out at the latest this long after it came
+  int holdMs = 50;           ///< a held datagram goes out at the latest this long after it came
+  int replayDelayMs = 3000;  ///< a recorded datagram is replayed this long after it passed
 };
 
 /// Counts of one direction. Every datagram received is lost or forwarded (once, or twice
@@ -48,6 +50,7 @@ struct FaultCounters {
   uint64_t duplicated = 0;
   uint64_t reordered = 0;
   uint64_t corrupted = 0;
+  uint64_t replayed = 0;     ///< copies sent again later (each also counted in sent when written)
   uint64_t sent = 0;         ///< datagrams written, duplicates counted twice
   uint64_t writeFailed = 0;  ///< writes the socket refused (not counted in sent)
 };

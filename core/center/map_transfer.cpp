@@ -239,7 +239,8 @@ std::vector<LocalMapFragment> LocalMapSender::packetsToSend(double now) {
   std::vector<LocalMapFragment> due;
   if (!current_) return due;
   // All held yet not applied: the center dropped the reassembly (timeout, restart); resend all.
-  const bool allHeld = std::all_of(current_->fragments.begin(), current_->fragments.end(), [](const Outgoing &o) { return o.held; });
+  const bool allHeld =
+      std::all_of(current_->fragments.begin(), current_->fragments.end(), [](const Outgoing &o) { return o.held; });
   for (Outgoing &o : current_->fragments) {
     if (o.held && !allHeld) continue;
     if (o.sends > 0) {

@@ -19,11 +19,11 @@ namespace cairn::center {
 struct MapTransferOptions {
   double positionTolerance = 0.005;  ///< [m] a line's ρ or end points, a point, a plane's ρ or corners moving less is not resent
   double angleTolerance = 0.002;     ///< [rad] α, θ, φ
-  double covarianceTolerance = 0.1;  ///< relative change of a covariance entry (of the largest diagonal entry)
-  double resendTimeout = 0.5;        ///< [s] first resend of an unacknowledged fragment
-  double maxResendTimeout = 4.0;     ///< [s] the backoff doubles up to this
-  double reassemblyTimeout = 10.0;   ///< [s] center: a version not complete by then is dropped
-  double fullRequestInterval = 1.0;  ///< [s] center: at most one full-map request per interval
+  double covarianceTolerance = 0.1;    ///< relative change of a covariance entry (of the largest diagonal entry)
+  double resendTimeout = 0.5;          ///< [s] first resend of an unacknowledged fragment
+  double maxResendTimeout = 4.0;       ///< [s] the backoff doubles up to this
+  double reassemblyTimeout = 10.0;     ///< [s] center: a version not complete by then is dropped
+  double fullRequestInterval = 1.0;    ///< [s] center: at most one full-map request per interval
   std::size_t maxPendingVersions = 4;  ///< center: versions in reassembly at once; the oldest beyond is dropped
 };
 
@@ -34,15 +34,15 @@ struct MapTransferOptions {
 slam::SlamSnapshot wireQuantized(const slam::SlamSnapshot &map, std::vector<std::string> *problems = nullptr);
 
 struct SenderCounters {
-  uint64_t versions = 0;          ///< versions made
-  uint64_t fullVersions = 0;      ///< of them full maps
-  uint64_t fragmentsSent = 0;     ///< first sends
+  uint64_t versions = 0;       ///< versions made
+  uint64_t fullVersions = 0;   ///< of them full maps
+  uint64_t fragmentsSent = 0;  ///< first sends
   uint64_t fragmentsResent = 0;
   uint64_t acks = 0;
-  uint64_t staleAcks = 0;         ///< acks of an older state than known (reordered)
+  uint64_t staleAcks = 0;  ///< acks of an older state than known (reordered)
   uint64_t fullRequests = 0;
-  uint64_t superseded = 0;        ///< versions in flight given up: the center asked for a full map or moved past their base
-  uint64_t featuresRefused = 0;   ///< features the wire cannot carry (see wireQuantized)
+  uint64_t superseded = 0;       ///< versions in flight given up: the center asked for a full map or moved past their base
+  uint64_t featuresRefused = 0;  ///< features the wire cannot carry (see wireQuantized)
 };
 
 /// Coordinator side.

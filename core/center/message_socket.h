@@ -1,12 +1,10 @@
 #pragma once
-// The one way the center and its coordinators put messages on the wire and take them off:
-// messages → frames (center layout) → batched into datagrams → sealed (secure_datagram.h)
-// → UDP; and back: opened, split into frames, decoded. Both sides use it, so the framing,
-// batching and counting exist once. Lives on one thread (the caller's); no locking.
+// The UDP socket of one end of the center link: messages queued per peer and sent as few
+// sealed datagrams as fit (center_channel.h packs and unpacks; this only adds the socket,
+// the peers and the queue). Both the center and a coordinator use it. Lives on one thread
+// (the caller's); no locking.
 
-#include "center/center_messages.h"
-#include "center/secure_datagram.h"
-#include "protocol/packet_framer.h"
+#include "center/center_channel.h"
 
 #include <QHostAddress>
 #include <QObject>
@@ -40,13 +38,9 @@ struct ReceivedMessage {
 struct SocketCounters {
   uint64_t datagramsSent = 0;
   uint64_t bytesSent = 0;
-  uint64_t sendErrors = 0;        ///< the operating system refused a datagram (no route, buffer full)
+  uint64_t sendErrors = 0;  ///< the operating system refused a datagram (no route, buffer full)
   uint64_t datagramsReceived = 0;
-  uint64_t bytesReceived = 0;     ///< every datagram, refused ones included
-  uint64_t framesRejected = 0;    ///< inside authentic datagrams: bad checksum, bad size, garbage
-  uint64_t decodeErrors = 0;      ///< frames whose payload is no message of the layout
-  uint64_t messagesReceived = 0;
-  uint64_t messagesSent = 0;
+  uint64_t bytesReceived = 0;  ///< every datagram, refused ones included
   std::string lastError;
 };
 
@@ -55,8 +49,8 @@ class MessageSocket : public QObject {
  public:
   using Handler = std::function<void(const ReceivedMessage &)>;
 
-  MessageSocket(const DeploymentKey &key, uint8_t ownId, uint32_t bootEpoch, DatagramOpener::Options openerOptions,
-                QObject *parent = nullptr);
+  /// `channel.maxDatagramBytes` bounds what is sent; the rest as CenterChannel takes it.
+  explicit MessageSocket(ChannelOptions channel, QObject *parent = nullptr);
   ~MessageSocket() override;
 
   /// Listens on `port` (0: any free port). Empty on success, else why not.
@@ -64,31 +58,29 @@ class MessageSocket : public QObject {
   quint16 localPort() const;
   void setHandler(Handler handler) { handler_ = std::move(handler); }
 
-  /// Queues the message for `receiver` at `to`; it goes out with the next flush(), or at once
-  /// when the datagram being filled for that peer would overflow. Empty on success.
+  /// Queues the message for `receiver` at `to`; it goes out with the next flush(). Empty on
+  /// success.
   QString send(const CenterMessage &message, uint8_t receiver, const Peer &to, uint64_t peerSession);
   /// Seals and sends every queued datagram.
   void flush();
 
-  DatagramOpener &opener() { return opener_; }
-  const DatagramCounters &datagramCounters() const { return opener_.counters(); }
+  const DatagramCounters &datagramCounters() const { return channel_.datagramCounters(); }
+  const ChannelCounters &channelCounters() const { return channel_.counters(); }
   const SocketCounters &counters() const { return counters_; }
-  uint32_t bootEpoch() const { return sealer_.epoch(); }
+  uint32_t bootEpoch() const { return bootEpoch_; }
 
  private:
   struct Outgoing {
     uint8_t receiver = 0;
     Peer to;
     uint64_t peerSession = 0;
-    std::vector<uint8_t> frames;
+    std::vector<CenterMessage> messages;
   };
   void readPending();
-  void sendDatagram(Outgoing &out);
 
-  DatagramSealer sealer_;
-  DatagramOpener opener_;
+  CenterChannel channel_;
+  uint32_t bootEpoch_;
   QUdpSocket *socket_;
-  uint8_t ownId_;
   Handler handler_;
   std::vector<Outgoing> queued_;
   SocketCounters counters_;

@@ -64,7 +64,8 @@ KeyLoadResult loadKeyFile(const QString &path) {
   }
   const QByteArray text = file.read(4096).trimmed();
   if (text.size() != static_cast<qsizetype>(2 * kKeyBytes)) {
-    out.error = path + QStringLiteral(": a key is %1 hex digits, the file holds %2 characters").arg(2 * kKeyBytes).arg(text.size());
+    out.error =
+        path + QStringLiteral(": a key is %1 hex digits, the file holds %2 characters").arg(2 * kKeyBytes).arg(text.size());
     return out;
   }
   DeploymentKey key;
@@ -94,7 +95,8 @@ QString generateKeyFile(const QString &path) {
   randombytes_buf(key.bytes.data(), key.bytes.size());
   QFile file(path);
   // Permissions before the secret goes in, so it is never readable by others.
-  if (!file.open(QIODevice::WriteOnly | QIODevice::NewOnly)) return path + QStringLiteral(": cannot create: ") + file.errorString();
+  if (!file.open(QIODevice::WriteOnly | QIODevice::NewOnly))
+    return path + QStringLiteral(": cannot create: ") + file.errorString();
   if (!file.setPermissions(QFileDevice::ReadOwner | QFileDevice::WriteOwner))
     return path + QStringLiteral(": cannot restrict permissions: ") + file.errorString();
   const std::string hex = keyToHex(key) + "\n";
@@ -134,7 +136,8 @@ BootEpochResult nextBootEpoch(const QString &stateFile, int64_t nowSeconds) {
     return out;
   }
   // Written before it is used: a crash right after start still moves the next one on.
-  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate) || file.write(QByteArray::number(epoch) + "\n") < 0 || !file.flush()) {
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Truncate) || file.write(QByteArray::number(epoch) + "\n") < 0 ||
+      !file.flush()) {
     out.error = stateFile + QStringLiteral(": cannot record the boot epoch: ") + file.errorString();
     return out;
   }
@@ -199,7 +202,9 @@ bool ReplayWindow::accept(uint32_t epoch, uint64_t counter) {
   return true;
 }
 
-DatagramOpener::DatagramOpener(const DeploymentKey &key, Options options) : key_(key), options_(std::move(options)) { ensureSodium(); }
+DatagramOpener::DatagramOpener(const DeploymentKey &key, Options options) : key_(key), options_(std::move(options)) {
+  ensureSodium();
+}
 
 OpenedDatagram DatagramOpener::refuse(DatagramVerdict verdict, OpenedDatagram opened) {
   opened.verdict = verdict;

@@ -49,9 +49,9 @@ std::string keyToHex(const DeploymentKey &key);
 struct DatagramTrailer {
   uint8_t receiver = 0;
   uint8_t sender = 0;
-  uint32_t epoch = 0;         ///< sender's boot epoch, ≥ 1, grows with every start of the sender
-  uint64_t counter = 0;       ///< per (sender, epoch), strictly increasing
-  uint64_t peerSession = 0;   ///< the receiver's session as the sender knows it; 0 = none yet (hello)
+  uint32_t epoch = 0;        ///< sender's boot epoch, ≥ 1, grows with every start of the sender
+  uint64_t counter = 0;      ///< per (sender, epoch), strictly increasing
+  uint64_t peerSession = 0;  ///< the receiver's session as the sender knows it; 0 = none yet (hello)
 };
 
 /// Seals outgoing datagrams of one sender. The counter starts at 0 for every epoch.
@@ -86,9 +86,9 @@ std::string_view toString(DatagramVerdict verdict);
 
 struct OpenedDatagram {
   DatagramVerdict verdict = DatagramVerdict::TooShort;
-  DatagramTrailer trailer;        ///< filled once the tag verified
+  DatagramTrailer trailer;          ///< filled once the tag verified
   std::span<const uint8_t> frames;  ///< into the opened buffer; empty unless accepted
-  bool presession = false;        ///< accepted with peer session 0: only a hello may be taken from it
+  bool presession = false;          ///< accepted with peer session 0: only a hello may be taken from it
   bool accepted() const { return verdict == DatagramVerdict::Accepted; }
 };
 

@@ -5,7 +5,8 @@
 //   known       building-3: frames given by the deployment;
 //   unknown     building-3-unknown: the center finds every coordinator's frame;
 //   faults      building-3 through a relay losing, duplicating and reordering 20 % of the
-//               datagrams each and corrupting 1 %, with an attacker sending forged datagrams
+//               datagrams each, corrupting 1 % and replaying 5 % three seconds later, with an
+//               attacker sending forged datagrams
 //               and datagrams of a coordinator not in the deployment every second;
 //   restarts    building-3 with the center killed and started again at 1/3 of the run and
 //               coordinator 2 at 1/2.
@@ -48,7 +49,7 @@ int main(int argc, char **argv) {
   runs[1] = {"unknown", "building-3-unknown", {}, {}};
   runs[2] = {"faults", "building-3", {}, {}};
   runs[3] = {"restarts", "building-3", {}, {}};
-  runs[2].options.relay = {0.2, 0.2, 0.2, 0.01, 7};
+  runs[2].options.relay = {0.2, 0.2, 0.2, 0.01, 0.05, 7};
   runs[2].options.attack = true;
   runs[3].options.restartCenterAt = duration / 3.0;
   runs[3].options.restartCoordinator = 2;

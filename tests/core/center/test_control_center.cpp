@@ -63,10 +63,13 @@ struct FakeCoordinator {
 
   FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key) : id(id_), epoch(epoch_) {
     center = {QHostAddress::LocalHost, centerPort};
-    DatagramOpener::Options o;
-    o.senders = {kCenterId};
+    ChannelOptions o;
+    o.key = key;
+    o.ownId = uint8_t(id);
+    o.bootEpoch = epoch;
+    o.peers = {kCenterId};
     o.session = epoch;
-    socket = std::make_unique<MessageSocket>(key, uint8_t(id), epoch, o);
+    socket = std::make_unique<MessageSocket>(o);
     socket->setHandler([this](const ReceivedMessage &m) {
       received.push_back(m.message);
       if (const auto *ack = std::get_if<HelloAck>(&m.message)) {
@@ -167,13 +170,17 @@ void TestControlCenter::fusesMapsOfUnknownFrames() {
   const globalmap::Placement p = g.placement(2);
   const Eigen::Vector3d truth = slam::relativePose(kWestFrame, kSouthFrame);
   if (!p.placed()) {
-    for (const auto &[k, s] : g.pairStates()) qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status) << QString::fromStdString(s.alignment.reason);
+    for (const auto &[k, s] : g.pairStates())
+      qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status)
+              << QString::fromStdString(s.alignment.reason);
     QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
   }
-  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05, qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
+  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05,
+           qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) < 0.5 * M_PI / 180);
   // Fewer lines than the two maps together: the walls both saw are one feature.
-  const std::size_t both = center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
+  const std::size_t both =
+      center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
   QVERIFY(g.fused().lines.size() < both);
   const QJsonObject report = center->report();
   QCOMPARE(report.value("reference").toInt(), 1);
@@ -215,14 +222,15 @@ void TestControlCenter::refusesForgedReplayedAndStrangers() {
   const std::vector<uint8_t> datagram = sealer.seal(frame, kCenterId, west.session);
   QUdpSocket raw;
   for (int i = 0; i < 3; ++i)
-    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost, center->port());
+    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost,
+                      center->port());
   QVERIFY(waitFor([&] {
     const auto &d = center->datagramCounters();
     return d.badTag >= 1 && d.unknownSender >= 1 && d.replayed >= 2;
   }));
   const auto &pose = center->coordinators().at(1).poses.at(1).pose;
   QVERIFY((pose - Eigen::Vector3d(5, 5, 0)).norm() < 1e-3);  // the one fresh copy was taken
-  QCOMPARE(center->coordinatorOf(9), 0);  // nothing of the stranger's
+  QCOMPARE(center->coordinatorOf(9), 0);                     // nothing of the stranger's
 }
 
 void TestControlCenter::restartedCoordinatorReplacesItsMap() {
@@ -258,8 +266,8 @@ void TestControlCenter::toursGoInTheCoordinatorsFrameAndAreResent() {
   QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
   QVERIFY(waitFor([&] { return center->globalMap().placement(2).placed(); }));
   QVERIFY(!center->sendTour(99, {{1, 1, 0}}).isEmpty());  // no such robot: says so
-  south.ackCommands = false;  // the first copy's ack is "lost"
-  const Eigen::Vector3d goal(20.0, 7.2, 0.0);  // the global frame = the world with known frames
+  south.ackCommands = false;                              // the first copy's ack is "lost"
+  const Eigen::Vector3d goal(20.0, 7.2, 0.0);             // the global frame = the world with known frames
   QVERIFY2(center->sendTour(3, {goal}).isEmpty(), "tour refused");
   QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 1; }));
   south.ackCommands = true;
