@@ -1,10 +1,13 @@
 #include "store/batch_inserter.h"
 
 #include "store/float_blob.h"
+#include "store/postgres_copy.h"
+#include "store/schema.h"
 
 #include <QSqlError>
 #include <QVariant>
 
+#include <algorithm>
 #include <cmath>
 
 namespace cairn {
@@ -61,23 +64,70 @@ QString multiRowSql(const QString &one, int rows) {
   return out;
 }
 
-// Rows per statement: one round trip for many rows matters on PostgreSQL (each EXECUTE
-// is a round trip) and saves per-statement work on SQLite too.
-constexpr int kRowsPerStatement = 64;
+// "INSERT INTO t (a, b) VALUES …" → "a, b", the column list COPY takes.
+QString columnList(const QString &insertSql) {
+  const qsizetype open = insertSql.indexOf(QLatin1Char('(')) + 1;
+  return insertSql.mid(open, insertSql.indexOf(QLatin1Char(')'), open) - open);
+}
+
+CopyType copyType(ColumnType type) {
+  switch (type) {
+    case ColumnType::Real: return CopyType::Float8;
+    case ColumnType::Integer: return CopyType::Int8;
+    case ColumnType::SmallInt: return CopyType::Int2;
+    case ColumnType::Text: return CopyType::Text;
+    case ColumnType::FloatArray: return CopyType::Bytea;
+  }
+  return CopyType::Text;
+}
 
 constexpr auto kMapSnapshotInsert =
     "INSERT INTO map_snapshots (session_id, robot_id, time_s, map_kind, feature_count, features_json, cells) "
     "VALUES (?, ?, ?, ?, ?, ?, ?)";
+const std::vector<CopyType> kMapSnapshotTypes{CopyType::Int8, CopyType::Int8, CopyType::Float8, CopyType::Text,
+                                              CopyType::Int8, CopyType::Text, CopyType::Bytea};
 
 constexpr auto kRawPacketInsert =
     "INSERT INTO raw_packets (session_id, link, time_s, direction, robot_network_id, packet_type, frame) "
     "VALUES (?, ?, ?, ?, ?, ?, ?)";
+const std::vector<CopyType> kRawPacketTypes{CopyType::Int8, CopyType::Text, CopyType::Float8, CopyType::Text,
+                                            CopyType::Int8, CopyType::Int8, CopyType::Bytea};
 
 }  // namespace
 
 BatchInserter::~BatchInserter() { reset(); }
 
-void BatchInserter::reset() { statements_.clear(); }
+void BatchInserter::reset() {
+  statements_.clear();
+  skipTriggers_.reset();
+}
+
+std::vector<BatchInserter::ReferencedKeys> BatchInserter::referencedKeys(const char *table, const QString &columns) {
+  const QStringList names = columns.split(QStringLiteral(", "));
+  std::vector<ReferencedKeys> keys;
+  for (const ForeignKey &fk : Schema::foreignKeys())
+    if (fk.table == QLatin1String(table))
+      if (const qsizetype at = names.indexOf(fk.column); at >= 0) keys.push_back({&fk, static_cast<int>(at), {}});
+  return keys;
+}
+
+QString BatchInserter::checkReferences(const char *table, ReferencedKeys &keys,
+                                       std::set<std::pair<QString, qint64>> *verified) {
+  std::sort(keys.ids.begin(), keys.ids.end());
+  keys.ids.erase(std::unique(keys.ids.begin(), keys.ids.end()), keys.ids.end());
+  std::erase_if(keys.ids, [&](qint64 id) { return verified->count({keys.key->parent, id}) > 0; });
+  std::vector<qint64> missing;
+  if (QString e = lockReferenced(connection_.database(), keys.key->parent, keys.key->parentColumn, keys.ids, &missing);
+      !e.isEmpty())
+    return QStringLiteral("%1: cannot check %2 against %3: %4").arg(QLatin1String(table), keys.key->column, keys.key->parent, e);
+  if (!missing.empty())
+    return QStringLiteral("%1: %2 %3 refers to no row of %4 (foreign key %1.%2 → %4(%5)); no row was written")
+        .arg(QLatin1String(table), keys.key->column)
+        .arg(missing.front())
+        .arg(keys.key->parent, keys.key->parentColumn);
+  for (qint64 id : keys.ids) verified->insert({keys.key->parent, id});
+  return {};
+}
 
 QSqlQuery *BatchInserter::statement(const char *table, const QString &sql, int rows, QString *error) {
   const auto key = std::make_pair(table, rows);
@@ -107,15 +157,51 @@ QString BatchInserter::write(const ReportBatch &batch) {
 
 QString BatchInserter::insertAll(const ReportBatch &b) {
   QString error;
-  // Inserts up to kRowsPerStatement rows per statement; `bind` binds one row's columns
-  // from a base position, and `columns` is how many it binds.
-  auto insert = [&](const char *table, const QString &sql, int columns, std::size_t rowCount, auto bind) -> bool {
+  const bool copy = canCopy(connection_.database());
+  if (copy && !skipTriggers_) skipTriggers_ = maySkipTriggers(connection_.database());
+  const bool skipTriggers = copy && *skipTriggers_;
+  std::set<std::pair<QString, qint64>> verified;  // (parent table, id) checked in this batch
+  QVariantList row;
+  // One table's rows: `fill` puts row i's values, in the order of `sql`'s columns, into
+  // `row`. PostgreSQL: one binary COPY. Otherwise multi-row INSERTs of up to
+  // kRowsPerStatement rows, then one of the remainder.
+  auto insert = [&](const char *table, const QString &sql, const std::vector<CopyType> &types, std::size_t rowCount,
+                    auto fill) -> bool {
+    if (rowCount == 0) return true;
+    const int columns = static_cast<int>(types.size());
+    auto next = [&](std::size_t i) -> bool {
+      row.clear();
+      if (!fill(i)) return false;
+      if (row.size() == columns) return true;
+      error = QStringLiteral("%1: a row has %2 values for %3 columns").arg(QLatin1String(table)).arg(row.size()).arg(columns);
+      return false;
+    };
+    if (copy) {
+      // Without the per-row foreign-key triggers, each key the rows refer to is checked
+      // and locked once for the batch instead (lockReferenced), as the trigger would.
+      const QString names = columnList(sql);
+      std::vector<ReferencedKeys> keys = skipTriggers ? referencedKeys(table, names) : std::vector<ReferencedKeys>{};
+      CopyEncoder rows(types);
+      for (std::size_t i = 0; i < rowCount; ++i) {
+        if (!next(i)) return false;
+        rows.addRow(row);
+        for (ReferencedKeys &k : keys)
+          if (const QVariant &v = row[k.column]; !v.isNull() && (k.ids.empty() || k.ids.back() != v.toLongLong()))
+            k.ids.push_back(v.toLongLong());
+      }
+      for (ReferencedKeys &k : keys)
+        if (error = checkReferences(table, k, &verified); !error.isEmpty()) return false;
+      error = copyIn(connection_.database(), QLatin1String(table), names, rows.finish(), skipTriggers);
+      return error.isEmpty();
+    }
     for (std::size_t first = 0; first < rowCount; first += kRowsPerStatement) {
       const int n = static_cast<int>(std::min<std::size_t>(kRowsPerStatement, rowCount - first));
       QSqlQuery *q = statement(table, sql, n, &error);
       if (!q) return false;
-      for (int k = 0; k < n; ++k)
-        if (!bind(*q, first + static_cast<std::size_t>(k), k * columns)) return false;
+      for (int k = 0; k < n; ++k) {
+        if (!next(first + static_cast<std::size_t>(k))) return false;
+        for (int c = 0; c < columns; ++c) q->bindValue(k * columns + c, row[c]);
+      }
       if (!q->exec()) {
         error = QStringLiteral("%1: insert failed: %2").arg(QLatin1String(table), q->lastError().text());
         return false;
@@ -125,22 +211,11 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
   };
   // A report table's rows, by its description: the stamp, then one value per column.
   auto insertRows = [&](const SensorTable &table, std::size_t rowCount, auto stampOf, auto valuesOf) -> bool {
-    const int columns = 4 + static_cast<int>(table.columns.size());
-    return insert(table.name, table.insertSql(), columns, rowCount, [&](QSqlQuery &q, std::size_t i, int base) {
+    std::vector<CopyType> types{CopyType::Int8, CopyType::Int8, CopyType::Int8, CopyType::Float8};
+    for (const SensorColumn &c : table.columns) types.push_back(copyType(c.type));
+    return insert(table.name, table.insertSql(), types, rowCount, [&](std::size_t i) {
       const ReportStamp &s = stampOf(i);
-      const QVariantList v = valuesOf(i);
-      if (v.size() != columns - 4) {
-        error = QStringLiteral("%1: a row has %2 values for %3 columns")
-                    .arg(QLatin1String(table.name))
-                    .arg(v.size())
-                    .arg(columns - 4);
-        return false;
-      }
-      q.bindValue(base, s.sessionId);
-      q.bindValue(base + 1, s.robotId);
-      q.bindValue(base + 2, idOrNull(s.sensorId));
-      q.bindValue(base + 3, s.timeS);
-      for (int c = 0; c < v.size(); ++c) q.bindValue(base + 4 + c, v[c]);
+      row << s.sessionId << s.robotId << idOrNull(s.sensorId) << s.timeS << valuesOf(i);
       return true;
     });
   };
@@ -153,18 +228,12 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
   };
   auto plain = [](const auto &r) { return values(r); };
 
-  bool ok = insert("raw_packets", QLatin1String(kRawPacketInsert), 7, b.rawPackets.size(),
-                   [&](QSqlQuery &q, std::size_t i, int base) {
-                     const RawPacketRow &r = b.rawPackets[i];
-                     q.bindValue(base + 0, r.sessionId);
-                     q.bindValue(base + 1, r.link);
-                     q.bindValue(base + 2, r.timeS);
-                     q.bindValue(base + 3, r.outgoing ? QStringLiteral("out") : QStringLiteral("in"));
-                     q.bindValue(base + 4, r.robotNetworkId);
-                     q.bindValue(base + 5, r.packetType);
-                     q.bindValue(base + 6, r.frame);
-                     return true;
-                   }) &&
+  bool ok = insert("raw_packets", QLatin1String(kRawPacketInsert), kRawPacketTypes, b.rawPackets.size(), [&](std::size_t i) {
+              const RawPacketRow &r = b.rawPackets[i];
+              row << r.sessionId << r.link << r.timeS << (r.outgoing ? QStringLiteral("out") : QStringLiteral("in"))
+                  << r.robotNetworkId << r.packetType << r.frame;
+              return true;
+            }) &&
             typed("odometry", b.odometry, plain) && typed("encoders", b.encoders, plain) &&
             typed("laser_scans", b.laserScans, plain) && typed("ultrasonic", b.ultrasonic, plain) &&
             typed("infrared", b.infrared, plain) && typed("bumpers", b.bumpers, plain) && typed("compass", b.compass, plain) &&
@@ -172,16 +241,11 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
             typed("point_clouds", b.pointClouds, plain) && typed("range_bearing", b.rangeBearing, plain) &&
             typed("estimated_poses", b.estimatedPoses, [](const PoseRow &r) { return values(r, true); }) &&
             typed("reference_poses", b.referencePoses, [](const PoseRow &r) { return values(r, false); });
-  ok = ok && insert("map_snapshots", QLatin1String(kMapSnapshotInsert), 7, b.mapSnapshots.size(),
-                    [&](QSqlQuery &q, std::size_t i, int base) {
+  ok = ok && insert("map_snapshots", QLatin1String(kMapSnapshotInsert), kMapSnapshotTypes, b.mapSnapshots.size(),
+                    [&](std::size_t i) {
                       const MapSnapshotRow &r = b.mapSnapshots[i];
-                      q.bindValue(base + 0, r.sessionId);
-                      q.bindValue(base + 1, idOrNull(r.robotId));
-                      q.bindValue(base + 2, r.timeS);
-                      q.bindValue(base + 3, r.kind);
-                      q.bindValue(base + 4, r.featureCount);
-                      q.bindValue(base + 5, r.featuresJson);
-                      q.bindValue(base + 6, r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
+                      row << r.sessionId << idOrNull(r.robotId) << r.timeS << r.kind << r.featureCount << r.featuresJson
+                          << (r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
                       return true;
                     });
   // Rows by description, table by table in the order they came (ids follow arrival).

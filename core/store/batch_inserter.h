@@ -1,9 +1,12 @@
 #pragma once
-// Writes a ReportBatch in one transaction with prepared statements kept between
-// batches. The report tables' statements come from their descriptions (sensor_tables.h). Used by the writer thread, the importers
-// and the benchmark. Thread affinity: the thread of its connection.
+// Writes a ReportBatch in one transaction. On PostgreSQL each table's rows go in one
+// binary COPY (postgres_copy.h); on SQLite in multi-row INSERTs of kRowsPerStatement rows
+// (and one of the remainder), prepared once and kept between batches. The report tables'
+// columns come from their descriptions (sensor_tables.h). Used by the writer thread, the
+// importers and the benchmark. Thread affinity: the thread of its connection.
 
 #include "store/report_batch.h"
+#include "store/schema.h"
 #include "store/store_connection.h"
 
 #include <QSqlQuery>
@@ -11,12 +14,19 @@
 
 #include <map>
 #include <memory>
+#include <optional>
+#include <set>
 #include <utility>
+#include <vector>
 
 namespace cairn {
 
 class BatchInserter {
  public:
+  /// Rows per INSERT statement (SQLite): one statement for many rows saves SQLite's
+  /// per-statement work; 64 rows of the widest table stay far below its 32766 parameters.
+  static constexpr int kRowsPerStatement = 64;
+
   explicit BatchInserter(StoreConnection &connection) : connection_(connection) {}
   ~BatchInserter();
   BatchInserter(const BatchInserter &) = delete;
@@ -33,10 +43,21 @@ class BatchInserter {
  private:
   QSqlQuery *statement(const char *table, const QString &sql, int rows, QString *error);
   QString insertAll(const ReportBatch &batch);
+  /// The values of one foreign-key column in a batch's rows of one table (COPY path).
+  struct ReferencedKeys {
+    const ForeignKey *key;
+    int column;  ///< its index among the inserted columns
+    std::vector<qint64> ids;
+  };
+  static std::vector<ReferencedKeys> referencedKeys(const char *table, const QString &columns);
+  /// Checks and locks the parent rows `keys` refers to, skipping those already in `verified`.
+  QString checkReferences(const char *table, ReferencedKeys &keys, std::set<std::pair<QString, qint64>> *verified);
 
   StoreConnection &connection_;
   /// Prepared once per (table, rows per statement).
   std::map<std::pair<const char *, int>, std::unique_ptr<QSqlQuery>> statements_;
+  /// PostgreSQL: whether the connection may turn the foreign-key triggers off (asked once).
+  std::optional<bool> skipTriggers_;
 };
 
 }  // namespace cairn

@@ -9,6 +9,8 @@
 #include <QVariant>
 
 #include <algorithm>
+#include <map>
+#include <mutex>
 
 namespace cairn {
 
@@ -147,6 +149,31 @@ QStringList Schema::tablesOf(int version) {
       if (const QRegularExpressionMatch table = create.match(statement); table.hasMatch()) list << table.captured(1);
   }
   return list;
+}
+
+const std::vector<ForeignKey> &Schema::foreignKeys(int version) {
+  static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
+  static const QRegularExpression reference(
+      QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
+  // Parsed once per version: the inserter asks for every batch.
+  static std::map<int, std::vector<ForeignKey>> cache;
+  static std::mutex guard;
+  if (version < 0) version = latestVersion();
+  const std::lock_guard lock(guard);
+  auto [it, made] = cache.try_emplace(version);
+  if (!made) return it->second;
+  for (const Migration &m : migrations()) {
+    if (m.version > version) break;
+    for (const QString &statement : m.statements) {
+      const QRegularExpressionMatch table = create.match(statement);
+      if (!table.hasMatch()) continue;
+      for (auto r = reference.globalMatch(statement); r.hasNext();) {
+        const QRegularExpressionMatch k = r.next();
+        it->second.push_back({table.captured(1), k.captured(1), k.captured(2), k.captured(3)});
+      }
+    }
+  }
+  return it->second;
 }
 
 QString Schema::inspect(StoreConnection &connection, SchemaState *state) {

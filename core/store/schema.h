@@ -19,6 +19,11 @@ struct Migration {
   QStringList statements;  ///< SQL with {pk}/{blob} placeholders (StoreConnection::dialect)
 };
 
+/// A foreign key as the schema declares it: table.column references parent(parentColumn).
+struct ForeignKey {
+  QString table, column, parent, parentColumn;
+};
+
 struct SchemaState {
   int version = 0;     ///< 0: an empty database, nothing created yet
   QStringList tables;  ///< every table found, sorted
@@ -37,6 +42,9 @@ class Schema {
   /// The tables a database at schema `version` has (schema_version and every table its
   /// migrations up to `version` create); none for 0.
   static QStringList tablesOf(int version);
+  /// The foreign keys the schema up to `version` declares (default: the latest), read from
+  /// its CREATE TABLE statements: what a database must hold whatever its catalog says.
+  static const std::vector<ForeignKey> &foreignKeys(int version = -1);
 
   /// Reads the version. Fails with a message when the database is foreign (tables but
   /// no schema_version, or a schema_version but none of the schema's tables) or newer

@@ -2,7 +2,6 @@
 
 #include "store/schema.h"
 
-#include <QRegularExpression>
 #include <QSet>
 #include <QSqlError>
 #include <QSqlQuery>
@@ -12,32 +11,6 @@
 namespace cairn {
 
 namespace {
-
-struct ForeignKey {
-  QString table, column, parent, parentColumn;
-};
-
-// The foreign keys the schema up to `version` declares, read from its CREATE TABLE
-// statements: what the database must hold whatever its catalog says (a constraint
-// dropped by hand still counts).
-QList<ForeignKey> declaredForeignKeys(int version) {
-  static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
-  static const QRegularExpression reference(
-      QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
-  QList<ForeignKey> keys;
-  for (const Migration &m : Schema::migrations()) {
-    if (m.version > version) break;
-    for (const QString &statement : m.statements) {
-      const QRegularExpressionMatch table = create.match(statement);
-      if (!table.hasMatch()) continue;
-      for (auto it = reference.globalMatch(statement); it.hasNext();) {
-        const QRegularExpressionMatch r = it.next();
-        keys.append({table.captured(1), r.captured(1), r.captured(2), r.captured(3)});
-      }
-    }
-  }
-  return keys;
-}
 
 // PostgreSQL keeps its files consistent itself; what can still be wrong is what a person
 // or a failed command left: a foreign key dropped or never validated (then orphans), an
@@ -61,7 +34,7 @@ void checkPostgres(StoreConnection &connection, int version, const QStringList &
       }
     }
   }
-  for (const ForeignKey &fk : declaredForeignKeys(version)) {
+  for (const ForeignKey &fk : Schema::foreignKeys(version)) {
     if (!tables.contains(fk.table) || !tables.contains(fk.parent)) continue;  // reported as a missing table
     if (!constrained.contains(QStringLiteral("%1.%2>%3").arg(fk.table, fk.column, fk.parent)))
       problems->append(QStringLiteral("table %1: the foreign key %2 → %3(%4) is missing")
