@@ -16,6 +16,8 @@ PACKAGES=(
   libsodium-dev
   # headless GUI tests, screenshots, the database server used by the tests
   xvfb xauth xfonts-base imagemagick postgresql
+  # libpq itself: the PostgreSQL ingest by binary COPY (core/store/postgres_copy.h)
+  libpq-dev
   # packaging (.deb through CPack)
   dpkg-dev file
 )

@@ -104,6 +104,15 @@ Migration mapSnapshotCells() {
           {QStringLiteral("ALTER TABLE map_snapshots ADD COLUMN cells {blob}")}};
 }
 
+// Several coordinators share one central database (issue 17): each session says which
+// one wrote it (StoreSettings::coordinator); '' for sessions recorded before.
+Migration sessionCoordinator() {
+  return {7,
+          QStringLiteral("sessions: the coordinator that wrote them"),
+          {QStringLiteral("ALTER TABLE sessions ADD COLUMN coordinator TEXT NOT NULL DEFAULT ''"),
+           QStringLiteral("CREATE INDEX idx_sessions_coordinator ON sessions (coordinator)")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -116,7 +125,8 @@ QStringList existingTables(StoreConnection &connection) {
 
 const std::vector<Migration> &Schema::migrations() {
   static const std::vector<Migration> list{identityTables(), sensorTables(),   posesAndMaps(),
-                                           teamRobots(),     genericReports(), mapSnapshotCells()};
+                                           teamRobots(),     genericReports(), mapSnapshotCells(),
+                                           sessionCoordinator()};
   return list;
 }
 
@@ -223,6 +233,22 @@ QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
 
 QString Schema::migrate(StoreConnection &connection, int targetVersion) {
   if (targetVersion < 0) targetVersion = latestVersion();
+  // Coordinators starting at once against one server would otherwise both see the old
+  // version and run the same migration twice (the second fails): on PostgreSQL they take
+  // turns on an advisory lock, and each reads the version only once it holds it. The
+  // lock goes with the connection if the process dies.
+  constexpr qint64 kMigrationLock = 4341920617;  // any number of our own
+  const bool pg = connection.engine() == StoreEngine::Postgres;
+  auto lock = [&](const char *call) { return connection.exec(QStringLiteral("SELECT %1(%2)").arg(QLatin1String(call)).arg(kMigrationLock)); };
+  if (pg)
+    if (QString error = lock("pg_advisory_lock"); !error.isEmpty())
+      return QStringLiteral("%1: cannot take the migration lock: %2").arg(connection.settings().describe(), error);
+  const QString error = migrateLocked(connection, targetVersion);
+  if (pg) lock("pg_advisory_unlock");
+  return error;
+}
+
+QString Schema::migrateLocked(StoreConnection &connection, int targetVersion) {
   SchemaState state;
   if (QString error = inspect(connection, &state); !error.isEmpty()) return error;
   if (state.version >= targetVersion) return {};

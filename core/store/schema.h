@@ -55,6 +55,9 @@ class Schema {
   static QString migrate(StoreConnection &connection, int targetVersion = -1);
   /// Opens the connection and migrates: what every writer of the database calls first.
   static QString openAndMigrate(StoreConnection &connection);
+
+ private:
+  static QString migrateLocked(StoreConnection &connection, int targetVersion);
 };
 
 }  // namespace cairn

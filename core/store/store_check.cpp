@@ -119,6 +119,12 @@ StoreCheckReport StoreCheck::run(StoreConnection &connection) {
     }
     report.rowCounts.append({table, q.value(0).toLongLong()});
   }
+  if (state.version >= 7) {
+    QSqlQuery q(connection.database());
+    if (!q.exec(QStringLiteral("SELECT coordinator, COUNT(*) FROM sessions GROUP BY coordinator ORDER BY coordinator")))
+      report.problems << QStringLiteral("sessions cannot be read by coordinator: %1").arg(q.lastError().text());
+    while (q.next()) report.sessionsByCoordinator.append({q.value(0).toString(), q.value(1).toLongLong()});
+  }
   report.intact = report.problems.isEmpty();
   return report;
 }
@@ -135,6 +141,9 @@ QString StoreCheckReport::toText() const {
   for (const QString &p : problems) out << "  " << p << "\n";
   out << "rows:\n";
   for (const auto &[table, rows] : rowCounts) out << "  " << table.leftJustified(24) << " " << rows << "\n";
+  if (!sessionsByCoordinator.isEmpty()) out << "sessions by coordinator:\n";
+  for (const auto &[who, sessions] : sessionsByCoordinator)
+    out << "  " << (who.isEmpty() ? QStringLiteral("(none)") : who).leftJustified(24) << " " << sessions << "\n";
   return text;
 }
 

@@ -22,6 +22,8 @@ struct StoreCheckReport {
   bool intact = false;                      ///< integrity and foreign keys check out, every table exists
   QStringList problems;                     ///< what the integrity check found, for people
   QList<QPair<QString, qint64>> rowCounts;  ///< schema order
+  /// Sessions by the coordinator that wrote them (schema 7 on; '' for sessions before it).
+  QList<QPair<QString, qint64>> sessionsByCoordinator;
 
   bool ok() const { return error.isEmpty() && intact; }
   QString toText() const;

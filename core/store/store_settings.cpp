@@ -3,6 +3,7 @@
 #include <QDir>
 #include <QStandardPaths>
 #include <QUrl>
+#include <QUrlQuery>
 
 namespace cairn {
 
@@ -34,6 +35,11 @@ std::optional<StoreSettings> StoreSettings::fromUri(const QString &uri, QString 
     if (s.database.isEmpty()) return fail(QStringLiteral("no database name after the host"));
     if (!url.userName().isEmpty()) s.user = url.userName();
     s.password = url.password();
+    const QUrlQuery query(url);
+    for (const auto &[key, value] : query.queryItems(QUrl::FullyDecoded)) {
+      if (key != QLatin1String("coordinator")) return fail(QStringLiteral("unknown parameter '%1' (known: coordinator)").arg(key));
+      s.coordinator = value;
+    }
     return s;
   }
   QString path = uri;

@@ -28,8 +28,11 @@ struct StoreSettings {
   int connectTimeoutS = 5;   ///< PostgreSQL: connect timeout
   SqliteSync sqliteSync = SqliteSync::Normal;
   bool readOnly = false;  ///< check and export never create or change a file
+  /// Who writes: every session this connection creates is tagged with it (sessions.coordinator,
+  /// migration 7), so rows of several coordinators in one central database tell who wrote them.
+  QString coordinator;
 
-  /// "FILE", "sqlite:FILE" or "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE".
+  /// "FILE", "sqlite:FILE" or "postgresql://USER[:PASSWORD]@HOST[:PORT]/DATABASE[?coordinator=NAME]".
   static std::optional<StoreSettings> fromUri(const QString &uri, QString *error = nullptr);
   static StoreSettings sqliteFile(const QString &path);
   /// The default database file: <user data location>/cairn.db.

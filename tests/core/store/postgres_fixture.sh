@@ -4,41 +4,34 @@
 #   postgres_fixture.sh stop DIR    stop it and remove DIR/data
 #   postgres_fixture.sh halt DIR    stop it, keeping DIR/data and DIR/port (a server gone away)
 #   postgres_fixture.sh resume DIR  start the halted server again on its port (and back)
-# When the machine cannot run one (not root, no binaries), start writes the reason to
-# DIR/skip_reason and succeeds, so the PostgreSQL tests skip with that reason.
+# The cluster is run as the deployment's is (installer/postgres-cluster.sh), with fsync
+# off: nothing of it outlives the tests. When the machine cannot run one (not root, no
+# binaries), start writes the reason to DIR/skip_reason and succeeds, so the PostgreSQL
+# tests skip with that reason.
 set -u
 cmd=$1
 dir=$2
-PGBIN=${PGBIN:-/usr/lib/postgresql/15/bin}
+. "$(cd "$(dirname "$0")/../../../installer" && pwd)/postgres-cluster.sh"
 data=$dir/data
-
-stop_server() {
-  if [ -f "$data/postmaster.pid" ]; then
-    runuser -u postgres -- "$PGBIN/pg_ctl" -D "$data" -w -t 30 -m fast stop >/dev/null 2>&1 || true
-  fi
-}
+options="-c fsync=off"
 
 case "$cmd" in
 start)
   mkdir -p "$dir"
   rm -f "$dir/port" "$dir/skip_reason"
   if [ "$(id -u)" != 0 ]; then echo "PostgreSQL tests need root to run a server as the postgres user" >"$dir/skip_reason"; exit 0; fi
-  if [ ! -x "$PGBIN/initdb" ]; then echo "no PostgreSQL binaries at $PGBIN" >"$dir/skip_reason"; exit 0; fi
-  if ! id postgres >/dev/null 2>&1; then echo "no postgres user on this machine" >"$dir/skip_reason"; exit 0; fi
-  stop_server
+  why=$(pg_unavailable)
+  if [ -n "$why" ]; then echo "$why" >"$dir/skip_reason"; exit 0; fi
+  pg_stop "$data"
   rm -rf "$data"
-  mkdir -p "$data"
-  chown postgres "$dir" "$data"
-  if ! runuser -u postgres -- "$PGBIN/initdb" -D "$data" -A trust -U postgres -E UTF8 --locale=C.UTF-8 >"$dir/initdb.log" 2>&1; then
+  if ! pg_init "$data" "$dir/initdb.log"; then
     echo "initdb failed, see $dir/initdb.log" >"$dir/skip_reason"; cat "$dir/initdb.log"; exit 1
   fi
   tries=0
   while [ $tries -lt 8 ]; do
-    port=$(( 20000 + $(od -An -N2 -tu2 /dev/urandom | tr -d ' ') % 30000 ))
+    port=$(pg_spare_port)
     tries=$((tries + 1))
-    if ss -ltnH 2>/dev/null | grep -q ":$port "; then continue; fi
-    if runuser -u postgres -- "$PGBIN/pg_ctl" -D "$data" -l "$data/log.txt" -w -t 30 \
-         -o "-p $port -k $data -c listen_addresses=127.0.0.1 -c fsync=off" start >/dev/null 2>&1; then
+    if pg_start "$data" "$port" $options; then
       echo "$port" >"$dir/port"
       echo "PostgreSQL started on 127.0.0.1:$port ($data)"
       exit 0
@@ -49,19 +42,18 @@ start)
   exit 1
   ;;
 halt)
-  stop_server
+  pg_stop "$data"
   echo "PostgreSQL halted"
   ;;
 resume)
   port=$(cat "$dir/port")
-  if ! runuser -u postgres -- "$PGBIN/pg_ctl" -D "$data" -l "$data/log.txt" -w -t 30 \
-       -o "-p $port -k $data -c listen_addresses=127.0.0.1 -c fsync=off" start >/dev/null 2>&1; then
+  if ! pg_start "$data" "$port" $options; then
     echo "PostgreSQL did not start again on $port, see $data/log.txt"; exit 1
   fi
   echo "PostgreSQL resumed on 127.0.0.1:$port"
   ;;
 stop)
-  stop_server
+  pg_stop "$data"
   rm -rf "$data" "$dir/port"
   echo "PostgreSQL stopped"
   ;;
