@@ -4,9 +4,11 @@ find_package(benchmark REQUIRED)
 add_executable(bench_packet_framer bench_packet_framer.cpp)
 target_link_libraries(bench_packet_framer PRIVATE cairn_protocol benchmark::benchmark)
 
-# Team database ingest and query (issue 3); CAIRN_BENCH_PG_URL adds PostgreSQL.
+# Team database ingest and query (issues 3, 17): SQLite, and PostgreSQL on a server it
+# starts itself with the tests' fixture (or CAIRN_BENCH_PG_URL's), three coordinators at once.
 add_executable(bench_store bench_store.cpp)
-target_link_libraries(bench_store PRIVATE cairn_store benchmark::benchmark)
+target_link_libraries(bench_store PRIVATE cairn_store_testing benchmark::benchmark)
+target_compile_definitions(bench_store PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_executable(bench_maps bench_maps.cpp)
 target_link_libraries(bench_maps PRIVATE cairn_maps benchmark::benchmark)
 add_executable(bench_planner bench_planner.cpp)

@@ -6,13 +6,22 @@ add_test(NAME store_postgres_stop COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/postgre
 set_tests_properties(store_postgres_start PROPERTIES FIXTURES_SETUP cairn_postgres LABELS integration TIMEOUT 60)
 set_tests_properties(store_postgres_stop PROPERTIES FIXTURES_CLEANUP cairn_postgres LABELS integration TIMEOUT 60)
 
-add_library(cairn_store_testing STATIC test_database.cpp test_database.h)
+add_library(cairn_store_testing STATIC test_database.cpp test_database.h coordinator_team.cpp coordinator_team.h)
 target_include_directories(cairn_store_testing PUBLIC ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(cairn_store_testing PUBLIC cairn_store Qt6::Sql Qt6::Test)
 
 cairn_add_test(test_store_suite SOURCES test_store_suite.cpp LIBS cairn_store_testing cairn_recording LABELS integration TIMEOUT 180)
 add_test(NAME test_store_suite_postgres COMMAND test_store_suite)
 set_tests_properties(test_store_suite_postgres PROPERTIES
+  FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 180
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
+
+# Several coordinators in one central database (issue 17): sessions tagged with their
+# coordinator, three writing at once, batch sizes around the statement limits, a bad row
+# in the middle of a batch (SQLite and PostgreSQL).
+cairn_add_test(test_store_coordinators SOURCES test_store_coordinators.cpp LIBS cairn_store_testing LABELS integration TIMEOUT 180)
+add_test(NAME test_store_coordinators_postgres COMMAND test_store_coordinators)
+set_tests_properties(test_store_coordinators_postgres PROPERTIES
   FIXTURES_REQUIRED cairn_postgres LABELS integration TIMEOUT 180
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen;XDG_RUNTIME_DIR=${CAIRN_TEST_RUNTIME_DIR};CAIRN_TEST_STORE_ENGINE=postgres;CAIRN_TEST_PG_DIR=${CAIRN_TEST_PG_DIR}")
 
