@@ -4,13 +4,14 @@
 // at once lose no row and `cairn db check` stays clean; batches of every size around the
 // statement limits arrive whole (multi-row INSERT on SQLite, binary COPY on PostgreSQL);
 // a row breaking a constraint in the middle of a batch fails the batch, named, and the
-// writer counts its rows as lost instead of dropping them.
+// writer counts its rows as lost instead of dropping them; an import stays one transaction.
 #include "core/store/coordinator_team.h"
 #include "core/store/test_database.h"
 
 #include "store/batch_inserter.h"
 #include "store/catalog.h"
 #include "store/csv_exporter.h"
+#include "store/dataset_import.h"
 #include "store/report_writer.h"
 #include "store/schema.h"
 #include "store/store_check.h"
@@ -207,6 +208,47 @@ class TestStoreCoordinators : public test::DatabaseTest {
     QCOMPARE(s.lostRows, 300u);
     QCOMPARE(s.writtenRows, 0u);
     QCOMPARE(countRows(c, QStringLiteral("odometry")), 300);
+  }
+
+  // An import is one transaction around the inserter's batches and the catalog's writes:
+  // its rows and its session's span are kept together. The foreign-key checks the COPY
+  // did without are back on right after it: a bad row the import writes itself later in
+  // the same transaction is refused by the database, and nothing of the import is kept.
+  void anImportKeepsItsTransactionAndItsChecks() {
+    CoordinatorTeam team;
+    QCOMPARE(test::makeCoordinatorTeam(db_->settings(), QStringLiteral("importer"), 2, &team), QString());
+    StoreConnection c(team.settings);
+    QCOMPARE(c.open(), QString());
+    auto rows = [&](DatasetImport &imp, int n) {
+      ReportBatch b = test::teamOdometry(team, n, 100);
+      for (OdometryRow &r : b.odometry) r.stamp.sessionId = imp.sessionId();
+      imp.batch().append(std::move(b));
+      imp.span(100);
+      imp.span(100 + n * 0.01);
+    };
+    const ImportSummary kept = DatasetImport::run(c, QStringLiteral("test"), [&](DatasetImport &imp) {
+      if (QString e = imp.beginSession(QStringLiteral("imported"), QStringLiteral("test")); !e.isEmpty()) return e;
+      rows(imp, 3000);
+      return QString();
+    });
+    QVERIFY2(kept.ok(), qPrintable(kept.error));
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 3000);
+    QSqlQuery span(c.database());
+    QVERIFY(span.exec(QStringLiteral("SELECT ended_at_s, coordinator FROM sessions WHERE name = 'imported'")) && span.next());
+    QCOMPARE(span.value(0).toDouble(), 130.0);
+    QCOMPARE(span.value(1).toString(), QStringLiteral("importer"));
+    const ImportSummary refused = DatasetImport::run(c, QStringLiteral("test"), [&](DatasetImport &imp) {
+      if (QString e = imp.beginSession(QStringLiteral("broken"), QStringLiteral("test")); !e.isEmpty()) return e;
+      rows(imp, 20000);  // enough for the import to write them now (dataset_import.cpp)
+      if (QString e = imp.flushIfFull(); !e.isEmpty()) return e;
+      if (countRows(c, QStringLiteral("odometry")) != 23000) return QStringLiteral("the rows were not written yet");
+      return c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 987654, 1)")
+                        .arg(imp.sessionId()));
+    });
+    QVERIFY(!refused.ok());
+    QVERIFY2(refused.error.contains(QLatin1String("foreign key"), Qt::CaseInsensitive), qPrintable(refused.error));
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 3000);
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 2);  // the team's and the kept import's
   }
 };
 
