@@ -111,8 +111,7 @@ std::vector<BatchInserter::ReferencedKeys> BatchInserter::referencedKeys(const c
   return keys;
 }
 
-QString BatchInserter::checkReferences(const char *table, ReferencedKeys &keys,
-                                       std::set<std::pair<QString, qint64>> *verified) {
+QString BatchInserter::checkReferences(const char *table, ReferencedKeys &keys, std::set<std::pair<QString, qint64>> *verified) {
   std::sort(keys.ids.begin(), keys.ids.end());
   keys.ids.erase(std::unique(keys.ids.begin(), keys.ids.end()), keys.ids.end());
   std::erase_if(keys.ids, [&](qint64 id) { return verified->count({keys.key->parent, id}) > 0; });
@@ -228,12 +227,13 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
   };
   auto plain = [](const auto &r) { return values(r); };
 
-  bool ok = insert("raw_packets", QLatin1String(kRawPacketInsert), kRawPacketTypes, b.rawPackets.size(), [&](std::size_t i) {
-              const RawPacketRow &r = b.rawPackets[i];
-              row << r.sessionId << r.link << r.timeS << (r.outgoing ? QStringLiteral("out") : QStringLiteral("in"))
-                  << r.robotNetworkId << r.packetType << r.frame;
-              return true;
-            }) &&
+  bool ok = insert("raw_packets", QLatin1String(kRawPacketInsert), kRawPacketTypes, b.rawPackets.size(),
+                   [&](std::size_t i) {
+                     const RawPacketRow &r = b.rawPackets[i];
+                     row << r.sessionId << r.link << r.timeS << (r.outgoing ? QStringLiteral("out") : QStringLiteral("in"))
+                         << r.robotNetworkId << r.packetType << r.frame;
+                     return true;
+                   }) &&
             typed("odometry", b.odometry, plain) && typed("encoders", b.encoders, plain) &&
             typed("laser_scans", b.laserScans, plain) && typed("ultrasonic", b.ultrasonic, plain) &&
             typed("infrared", b.infrared, plain) && typed("bumpers", b.bumpers, plain) && typed("compass", b.compass, plain) &&
@@ -241,13 +241,13 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
             typed("point_clouds", b.pointClouds, plain) && typed("range_bearing", b.rangeBearing, plain) &&
             typed("estimated_poses", b.estimatedPoses, [](const PoseRow &r) { return values(r, true); }) &&
             typed("reference_poses", b.referencePoses, [](const PoseRow &r) { return values(r, false); });
-  ok = ok && insert("map_snapshots", QLatin1String(kMapSnapshotInsert), kMapSnapshotTypes, b.mapSnapshots.size(),
-                    [&](std::size_t i) {
-                      const MapSnapshotRow &r = b.mapSnapshots[i];
-                      row << r.sessionId << idOrNull(r.robotId) << r.timeS << r.kind << r.featureCount << r.featuresJson
-                          << (r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
-                      return true;
-                    });
+  ok = ok &&
+       insert("map_snapshots", QLatin1String(kMapSnapshotInsert), kMapSnapshotTypes, b.mapSnapshots.size(), [&](std::size_t i) {
+         const MapSnapshotRow &r = b.mapSnapshots[i];
+         row << r.sessionId << idOrNull(r.robotId) << r.timeS << r.kind << r.featureCount << r.featuresJson
+             << (r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
+         return true;
+       });
   // Rows by description, table by table in the order they came (ids follow arrival).
   for (const SensorTable &table : sensor_tables::all()) {
     if (!ok) break;

@@ -54,10 +54,10 @@ IdResult Catalog::ensureSensor(qint64 robotId, const QString &sensorType, const 
 }
 
 IdResult Catalog::createSession(const QString &name, const QString &source, double startedAtS, const QString &notes) {
-  IdResult made =
-      insertReturningId(QStringLiteral("INSERT INTO sessions (name, source, started_at_s, notes, coordinator) VALUES (?, ?, ?, ?, ?)"),
-                        {name, source, startedAtS, notes.isNull() ? QStringLiteral("") : notes,
-                         connection_.settings().coordinator.isNull() ? QStringLiteral("") : connection_.settings().coordinator});
+  IdResult made = insertReturningId(
+      QStringLiteral("INSERT INTO sessions (name, source, started_at_s, notes, coordinator) VALUES (?, ?, ?, ?, ?)"),
+      {name, source, startedAtS, notes.isNull() ? QStringLiteral("") : notes,
+       connection_.settings().coordinator.isNull() ? QStringLiteral("") : connection_.settings().coordinator});
   if (!made.ok()) made.error = QStringLiteral("cannot create session '%1': %2").arg(name, made.error);
   return made;
 }

@@ -124,9 +124,8 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(),   posesAndMaps(),
-                                           teamRobots(),     genericReports(), mapSnapshotCells(),
-                                           sessionCoordinator()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),      teamRobots(),
+                                           genericReports(), mapSnapshotCells(), sessionCoordinator()};
   return list;
 }
 
@@ -239,7 +238,9 @@ QString Schema::migrate(StoreConnection &connection, int targetVersion) {
   // lock goes with the connection if the process dies.
   constexpr qint64 kMigrationLock = 4341920617;  // any number of our own
   const bool pg = connection.engine() == StoreEngine::Postgres;
-  auto lock = [&](const char *call) { return connection.exec(QStringLiteral("SELECT %1(%2)").arg(QLatin1String(call)).arg(kMigrationLock)); };
+  auto lock = [&](const char *call) {
+    return connection.exec(QStringLiteral("SELECT %1(%2)").arg(QLatin1String(call)).arg(kMigrationLock));
+  };
   if (pg)
     if (QString error = lock("pg_advisory_lock"); !error.isEmpty())
       return QStringLiteral("%1: cannot take the migration lock: %2").arg(connection.settings().describe(), error);

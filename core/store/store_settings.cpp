@@ -37,7 +37,8 @@ std::optional<StoreSettings> StoreSettings::fromUri(const QString &uri, QString 
     s.password = url.password();
     const QUrlQuery query(url);
     for (const auto &[key, value] : query.queryItems(QUrl::FullyDecoded)) {
-      if (key != QLatin1String("coordinator")) return fail(QStringLiteral("unknown parameter '%1' (known: coordinator)").arg(key));
+      if (key != QLatin1String("coordinator"))
+        return fail(QStringLiteral("unknown parameter '%1' (known: coordinator)").arg(key));
       s.coordinator = value;
     }
     return s;

@@ -48,7 +48,8 @@ class TestStoreCoordinators : public test::DatabaseTest {
       StoreConnection old(db_->settings());
       QCOMPARE(old.open(), QString());
       QCOMPARE(Schema::migrate(old, 6), QString());
-      QCOMPARE(old.exec(QStringLiteral("INSERT INTO sessions (name, source, started_at_s) VALUES ('old', 'live', 1)")), QString());
+      QCOMPARE(old.exec(QStringLiteral("INSERT INTO sessions (name, source, started_at_s) VALUES ('old', 'live', 1)")),
+               QString());
     }
     StoreSettings tagged = db_->settings();
     tagged.coordinator = QStringLiteral("north");
@@ -242,8 +243,8 @@ class TestStoreCoordinators : public test::DatabaseTest {
       rows(imp, 20000);  // enough for the import to write them now (dataset_import.cpp)
       if (QString e = imp.flushIfFull(); !e.isEmpty()) return e;
       if (countRows(c, QStringLiteral("odometry")) != 23000) return QStringLiteral("the rows were not written yet");
-      return c.exec(QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 987654, 1)")
-                        .arg(imp.sessionId()));
+      return c.exec(
+          QStringLiteral("INSERT INTO odometry (session_id, robot_id, time_s) VALUES (%1, 987654, 1)").arg(imp.sessionId()));
     });
     QVERIFY(!refused.ok());
     QVERIFY2(refused.error.contains(QLatin1String("foreign key"), Qt::CaseInsensitive), qPrintable(refused.error));
