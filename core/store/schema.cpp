@@ -9,6 +9,8 @@
 #include <QVariant>
 
 #include <algorithm>
+#include <map>
+#include <mutex>
 
 namespace cairn {
 
@@ -102,6 +104,15 @@ Migration mapSnapshotCells() {
           {QStringLiteral("ALTER TABLE map_snapshots ADD COLUMN cells {blob}")}};
 }
 
+// Several coordinators share one central database (issue 17): each session says which
+// one wrote it (StoreSettings::coordinator); '' for sessions recorded before.
+Migration sessionCoordinator() {
+  return {7,
+          QStringLiteral("sessions: the coordinator that wrote them"),
+          {QStringLiteral("ALTER TABLE sessions ADD COLUMN coordinator TEXT NOT NULL DEFAULT ''"),
+           QStringLiteral("CREATE INDEX idx_sessions_coordinator ON sessions (coordinator)")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -113,8 +124,8 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(),   posesAndMaps(),
-                                           teamRobots(),     genericReports(), mapSnapshotCells()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),      teamRobots(),
+                                           genericReports(), mapSnapshotCells(), sessionCoordinator()};
   return list;
 }
 
@@ -147,6 +158,31 @@ QStringList Schema::tablesOf(int version) {
       if (const QRegularExpressionMatch table = create.match(statement); table.hasMatch()) list << table.captured(1);
   }
   return list;
+}
+
+const std::vector<ForeignKey> &Schema::foreignKeys(int version) {
+  static const QRegularExpression create(QStringLiteral("^CREATE TABLE (\\w+) \\("));
+  static const QRegularExpression reference(
+      QStringLiteral("(\\w+) BIGINT(?: NOT NULL)?(?: UNIQUE)? REFERENCES (\\w+)\\((\\w+)\\)"));
+  // Parsed once per version: the inserter asks for every batch.
+  static std::map<int, std::vector<ForeignKey>> cache;
+  static std::mutex guard;
+  if (version < 0) version = latestVersion();
+  const std::lock_guard lock(guard);
+  auto [it, made] = cache.try_emplace(version);
+  if (!made) return it->second;
+  for (const Migration &m : migrations()) {
+    if (m.version > version) break;
+    for (const QString &statement : m.statements) {
+      const QRegularExpressionMatch table = create.match(statement);
+      if (!table.hasMatch()) continue;
+      for (auto r = reference.globalMatch(statement); r.hasNext();) {
+        const QRegularExpressionMatch k = r.next();
+        it->second.push_back({table.captured(1), k.captured(1), k.captured(2), k.captured(3)});
+      }
+    }
+  }
+  return it->second;
 }
 
 QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
@@ -196,6 +232,24 @@ QString Schema::inspect(StoreConnection &connection, SchemaState *state) {
 
 QString Schema::migrate(StoreConnection &connection, int targetVersion) {
   if (targetVersion < 0) targetVersion = latestVersion();
+  // Coordinators starting at once against one server would otherwise both see the old
+  // version and run the same migration twice (the second fails): on PostgreSQL they take
+  // turns on an advisory lock, and each reads the version only once it holds it. The
+  // lock goes with the connection if the process dies.
+  constexpr qint64 kMigrationLock = 4341920617;  // any number of our own
+  const bool pg = connection.engine() == StoreEngine::Postgres;
+  auto lock = [&](const char *call) {
+    return connection.exec(QStringLiteral("SELECT %1(%2)").arg(QLatin1String(call)).arg(kMigrationLock));
+  };
+  if (pg)
+    if (QString error = lock("pg_advisory_lock"); !error.isEmpty())
+      return QStringLiteral("%1: cannot take the migration lock: %2").arg(connection.settings().describe(), error);
+  const QString error = migrateLocked(connection, targetVersion);
+  if (pg) lock("pg_advisory_unlock");
+  return error;
+}
+
+QString Schema::migrateLocked(StoreConnection &connection, int targetVersion) {
   SchemaState state;
   if (QString error = inspect(connection, &state); !error.isEmpty()) return error;
   if (state.version >= targetVersion) return {};
