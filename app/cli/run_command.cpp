@@ -203,6 +203,7 @@ std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scena
   if (!key.ok()) return parser.failure(key.error);
   center::CoordinatorUplinkOptions uplink;
   uplink.coordinatorId = id;
+  options.coordinator = QStringLiteral("coordinator %1").arg(id);
   uplink.center = {host, quint16(port)};
   uplink.key = *key.key;
   const auto &first = scenario.robots.front();
@@ -236,6 +237,7 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
   options.deployment = *deployment;
   options.duration = duration;
   options.workDirectory = parser.value("work-dir");
+  options.databaseUri = parser.value("db");
   for (auto [name, target] : {std::pair{"loss", &options.relay.loss}, std::pair{"duplicate", &options.relay.duplicate},
                               std::pair{"reorder", &options.relay.reorder}, std::pair{"corrupt", &options.relay.corrupt},
                               std::pair{"replay", &options.relay.replay}})

@@ -52,6 +52,7 @@ QString CenterRecording::begin(const QString &databaseUri, const QString &sessio
   options.databaseUri = databaseUri;
   options.sessionName = sessionName;
   options.sessionSource = QStringLiteral("center");
+  options.coordinator = QStringLiteral("center");
   session_ = std::make_unique<runtime::RecordingSession>(options);
   return session_->begin(coordinator_.get());
 }

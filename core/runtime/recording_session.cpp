@@ -23,6 +23,7 @@ QString RecordingSession::open() {
   const auto settings = StoreSettings::fromUri(uri, &why);
   if (!settings) return why;
   store_ = *settings;
+  if (store_.coordinator.isEmpty()) store_.coordinator = options_.coordinator;
   // The user's data folder may not exist yet on a fresh machine.
   if (store_.engine == StoreEngine::Sqlite) QDir().mkpath(QFileInfo(store_.sqlitePath).absolutePath());
   writer_ = std::make_unique<ReportWriter>(store_);

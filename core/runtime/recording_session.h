@@ -24,6 +24,7 @@ struct RecordingOptions {
   QString databaseUri;  ///< StoreSettings::fromUri syntax; empty: the default SQLite file
   QString sessionName;  ///< empty: "live <date time>"
   QString sessionSource = QStringLiteral("live");
+  QString coordinator;  ///< who writes (sessions.coordinator), unless the URI names one; empty: untagged
 };
 
 /// Rows the writer handled; a plain copy.

@@ -360,6 +360,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   Coordinator coordinator(builtinRobotLayout());
   TeamRuntimeOptions runtimeOptions;
   runtimeOptions.databaseUri = options.databaseUri;
+  runtimeOptions.coordinator = options.coordinator;
   runtimeOptions.sessionName = QStringLiteral("run %1 %2").arg(scenario.name, QDateTime::currentDateTime().toString(Qt::ISODate));
   runtimeOptions.sessionSource = QStringLiteral("simulation");
   runtimeOptions.keepTrajectories = true;

@@ -29,6 +29,7 @@ struct ScenarioRunOptions {
   Scenario scenario;
   double duration = 0.0;               ///< seconds; ≤ 0: the scenario's
   QString databaseUri;                 ///< empty: the default SQLite file
+  QString coordinator;                 ///< who writes the session (TeamRuntimeOptions::coordinator)
   bool withTrajectories = false;       ///< put the trajectories into the JSON
   double matchDistance = 0.25;         ///< [m] a map line lies on a true wall when both its end points are this close …
   double matchAngleDeg = 10.0;         ///< … and its direction is within this angle

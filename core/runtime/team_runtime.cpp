@@ -55,7 +55,7 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
   tours_ = new TourController(
       coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
       this);
-  recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource}, this);
+  recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource, options_.coordinator}, this);
   // The corrected pose once SLAM has one, dead reckoning from the start pose before.
   grid_ = new TeamGrid(
       coordinator_,

@@ -33,6 +33,7 @@ struct TeamRuntimeOptions {
   bool record = true;   ///< false: no database at all
   QString sessionName;  ///< empty: "live <date time>"
   QString sessionSource = QStringLiteral("live");
+  QString coordinator;  ///< RecordingOptions::coordinator: who wrote the session
   SlamWorkerOptions slam;
   /// SLAM's motion input per robot: its wheel dead reckoning, or wheels + gyro + compass
   /// fused (pose_fusion_feed.h) for a robot that sends ImuData (the others stay on wheels).

@@ -32,7 +32,7 @@ class TestRecordingLoss : public QObject {
                QString());
     }
     Coordinator coordinator(builtinRobotLayout());
-    RecordingSession recording({db, QStringLiteral("full disk"), QStringLiteral("test")});
+    RecordingSession recording({db, QStringLiteral("full disk"), QStringLiteral("test"), {}});
     QSignalSpy problems(&recording, &RecordingSession::problem);
     QCOMPARE(recording.begin(&coordinator), QString());
     ReportBatch b;
