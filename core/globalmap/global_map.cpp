@@ -260,7 +260,18 @@ bool GlobalMap::tryPlace(int c) {
       placed.reason = "aligned against the global map: " + a.reason;
     }
   }
-  if (!placed.placed()) return false;
+  if (!placed.placed()) {
+    // The operator reads why: every pair tried, in words.
+    std::string why;
+    for (const auto &[key, st] : pairs_)
+      if (key.second == c && st.otherVersion == mine.version)
+        why += (why.empty() ? "" : "; ") + (key.first < 0 ? std::string("global map") : format("coordinator %d", key.first)) + ": " +
+               st.alignment.reason;
+    Placement &p = placements_[c];
+    p.kind = PlacementKind::Unplaced;
+    p.reason = why.empty() ? "no placed map to align against" : why;
+    return false;
+  }
   placements_[c] = placed;
   lastRefit_[c] = placedVersions(c);
   return true;

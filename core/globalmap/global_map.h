@@ -20,9 +20,10 @@ namespace cairn::globalmap {
 
 struct GlobalMapOptions {
   AlignmentOptions alignment;
-  /// χ² quantile (2 dof) of the test that two coordinators' lines or points are one feature
-  /// (the SLAM's duplicateProbability).
-  double mergeProbability = 0.95;
+  /// χ² quantile (2 dof) of the test that two coordinators' lines or points are one feature.
+  /// Higher than the SLAM's 0.95: only features whose extents already overlap are tested,
+  /// and at 0.95 one true pair in twenty would stay a duplicate wall.
+  double mergeProbability = 0.999;
   /// χ² quantile (3 dof) beyond which a refit that moves a placed coordinator is reported as
   /// a contradiction instead of applied.
   double contradictionProbability = 0.999;

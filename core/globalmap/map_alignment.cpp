@@ -566,7 +566,10 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   }
 
   if (!acceptSupport(result, options)) return result;
-  if (second && second->support.net() >= options.ambiguityRatio * best.support.net()) {
+  // Comparable: within the ratio, or closer than the counts' own noise (the difference of
+  // two counts of chance coincidences has a standard deviation of about √(a + b)).
+  const auto comparable = [&](int a, int b) { return b >= options.ambiguityRatio * a || a - b < std::sqrt(double(a + b)); };
+  if (second && comparable(best.support.net(), second->support.net())) {
     result.status = AlignmentStatus::Ambiguous;
     const std::string apart = result.secondHeadingDeg >= options.minDistinctHeadingDeg
                                   ? format("%.1f m and %.0f° apart", result.secondDistance, result.secondHeadingDeg)

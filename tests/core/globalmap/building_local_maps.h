@@ -6,6 +6,7 @@
 
 #include "common/segment_clip.h"
 #include "eval/map_error.h"
+#include "globalmap/map_alignment.h"
 #include "globalmap/map_transform.h"
 #include "maps/line_map_format.h"
 #include "slam/angle.h"
@@ -48,11 +49,11 @@ inline std::vector<Region> buildingRegions() {
 }
 
 struct NoiseModel {
-  double perpendicularSigma = 0.015;  ///< [m] a wall's offset at its middle
+  double perpendicularSigma = 0.01;  ///< [m] a wall's offset at its middle
   /// [m] the error at a wall's ends from its direction: the direction of a long wall seen
   /// along its length is known far better than that of a short one, so σ_α = this / (L/2),
   /// bounded to [minAngleSigmaDeg, maxAngleSigmaDeg].
-  double endSigma = 0.02;
+  double endSigma = 0.015;
   double minAngleSigmaDeg = 0.05;
   double maxAngleSigmaDeg = 0.5;
   double endJitter = 0.05;  ///< [m] how far each end point may stop short or run on
@@ -158,6 +159,25 @@ inline eval::MapFigures evaluateInWorld(const slam::SlamSnapshot &map, const Eig
 /// T, the pose of `other`'s frame in `reference`'s, from both world poses.
 inline Eigen::Vector3d trueTransform(const Eigen::Vector3d &reference, const Eigen::Vector3d &other) {
   return slam::relativePose(reference, other);
+}
+
+/// Two non-parallel wall pairs an operator could pick: long walls of `other` that lie on a
+/// wall of `reference` under the true T.
+inline std::vector<FeaturePair> pickedByTruth(const slam::SlamSnapshot &reference, const slam::SlamSnapshot &other,
+                                              const Eigen::Vector3d &T) {
+  std::vector<FeaturePair> picked;
+  for (int j = 0; j < int(other.lines.size()) && picked.size() < 2; ++j) {
+    if (other.lines[j].segment.length() < 3.0) continue;
+    const auto moved = moveLine(T, other.lines[j].params);
+    for (int i = 0; i < int(reference.lines.size()); ++i)
+      if (lineResidual(moved.params, reference.lines[i].params).r.norm() < 0.05 &&
+          overlapAlong(reference.lines[i].segment, other.lines[j].segment.transformed(T)) > 1.0 &&
+          (picked.empty() || std::abs(std::sin(other.lines[j].params(1) - other.lines[picked[0].otherIndex].params(1))) > 0.7)) {
+        picked.push_back({FeaturePair::Kind::Line, i, j});
+        break;
+      }
+  }
+  return picked;
 }
 
 }  // namespace cairn::globalmap::testing

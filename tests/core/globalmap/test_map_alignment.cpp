@@ -198,18 +198,7 @@ class TestMapAlignment : public QObject {
     const Eigen::Vector3d f0 = randomFrame(regions[0], rng), f1 = randomFrame(regions[1], rng);
     const auto m0 = makeLocalMap(walls_, regions[0], f0, rng), m1 = makeLocalMap(walls_, regions[1], f1, rng);
     const Eigen::Vector3d T = trueTransform(f0, f1);
-    std::vector<FeaturePair> picked;
-    for (int j = 0; j < int(m1.lines.size()) && picked.size() < 2; ++j) {
-      if (m1.lines[j].segment.length() < 3.0) continue;
-      const auto moved = moveLine(T, m1.lines[j].params);
-      for (int i = 0; i < int(m0.lines.size()); ++i)
-        if (lineResidual(moved.params, m0.lines[i].params).r.norm() < 0.05 &&
-            overlapAlong(m0.lines[i].segment, m1.lines[j].segment.transformed(T)) > 1.0 &&
-            (picked.empty() || std::abs(std::sin(m1.lines[j].params(1) - m1.lines[picked[0].otherIndex].params(1))) > 0.7)) {
-          picked.push_back({FeaturePair::Kind::Line, i, j});
-          break;
-        }
-    }
+    const std::vector<FeaturePair> picked = pickedByTruth(m0, m1, T);
     QCOMPARE(int(picked.size()), 2);
     const Alignment r = alignByPairs(m0, m1, picked[0], picked[1]);
     const Errors e = errorsOf(r, T);
