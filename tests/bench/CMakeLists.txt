@@ -43,3 +43,11 @@ if(CAIRN_GUI)
   add_executable(bench_console_latency bench_console_latency.cpp)
   target_link_libraries(bench_console_latency PRIVATE cairn_console)
 endif()
+# Global map fusion (issue 17): three coordinators' maps of the building world over seeds
+# 11–40: transform errors, aligned/ambiguous/refused shares, fused-map RMSE and duplicates,
+# CPU per GlobalMap::update(). Prints figures only (no Google Benchmark loops: one update is
+# hundreds of ms).
+add_executable(bench_map_alignment bench_map_alignment.cpp)
+target_link_libraries(bench_map_alignment PRIVATE cairn_globalmap cairn_maps cairn_eval)
+target_include_directories(bench_map_alignment PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_map_alignment PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
