@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <limits>
 
 namespace cairn::globalmap {
 
@@ -37,6 +38,32 @@ void fuseEstimates(Eigen::Matrix<double, N, 1> &a, Eigen::Matrix<double, N, N> &
   Eigen::Matrix<double, N, N> C = (Ia + Ib).inverse();
   a = C * (Ia * a + Ib * b);
   Ca = 0.5 * (C + C.transpose());
+}
+
+constexpr double kFar = std::numeric_limits<double>::infinity();
+
+/// The fused feature from another source than `source` with the smallest squared distance
+/// below `gate`, or −1.
+template <typename F, typename Distance2>
+int closest(const std::vector<F> &fused, const std::vector<std::set<int>> &sources, int source, double gate, const Distance2 &d2) {
+  int best = -1;
+  double bestD2 = gate;
+  for (int k = 0; k < int(fused.size()); ++k) {
+    if (sources[k].count(source)) continue;
+    const double d = d2(fused[k]);
+    if (d < bestD2) {
+      best = k;
+      bestD2 = d;
+    }
+  }
+  return best;
+}
+
+template <typename F>
+void append(std::vector<F> &fused, std::vector<std::set<int>> &sources, const F &feature, int source) {
+  fused.push_back(feature);
+  fused.back().id = int(fused.size()) - 1;
+  sources.push_back({source});
 }
 
 }  // namespace
@@ -66,30 +93,18 @@ slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>
     for (const auto &l : map.lines) {
       // The closest line of another source that is collinear within the gate and overlaps:
       // lines of the same source were already kept apart by its own SLAM.
-      int best = -1;
-      double bestD2 = gate;
-      LineResidual bestRes;
-      for (int k = 0; k < int(out.lines.size()); ++k) {
-        if (lineSources[k].count(source)) continue;
-        const auto &f = out.lines[k];
+      const int best = closest(out.lines, lineSources, source, gate, [&](const slam::SlamSnapshot::Line &f) {
         const auto res = lineResidual(l.params, f.params);
-        const Eigen::Matrix2d S = res.sign * l.covariance * res.sign + f.covariance;
-        const double d2 = res.r.dot(S.inverse() * res.r);
-        if (d2 < bestD2 && overlapAlong(f.segment, l.segment) >= -overlapTolerance) {
-          best = k;
-          bestD2 = d2;
-          bestRes = res;
-        }
-      }
+        if (overlapAlong(f.segment, l.segment) < -overlapTolerance) return kFar;
+        return res.r.dot((res.sign * l.covariance * res.sign + f.covariance).inverse() * res.r);
+      });
       if (best < 0) {
-        out.lines.push_back(l);
-        out.lines.back().id = int(out.lines.size()) - 1;
-        lineSources.push_back({source});
+        append(out.lines, lineSources, l, source);
         continue;
       }
       auto &f = out.lines[best];
-      const Eigen::Vector2d asF = f.params + bestRes.r;
-      fuseEstimates<2>(f.params, f.covariance, asF, bestRes.sign * l.covariance * bestRes.sign);
+      const auto res = lineResidual(l.params, f.params);
+      fuseEstimates<2>(f.params, f.covariance, Eigen::Vector2d(f.params + res.r), res.sign * l.covariance * res.sign);
       f.params(1) = slam::normaliseAngle(f.params(1));
       f.segment = slam::LineSegment::merged(f.segment, l.segment, f.params(0), f.params(1));
       f.observations += l.observations;
@@ -97,29 +112,14 @@ slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>
       ++nl;
     }
     for (const auto &p : map.points) {
-      int best = -1;
-      double bestD2 = gate;
-      for (int k = 0; k < int(out.points.size()); ++k) {
-        if (pointSources[k].count(source)) continue;
-        const auto &f = out.points[k];
-        if (p.signature >= 0 && f.signature >= 0) {
-          if (p.signature == f.signature) {
-            best = k;
-            break;
-          }
-          continue;
-        }
+      // Equal known signatures are the same landmark whatever the distance; different ones never.
+      const int best = closest(out.points, pointSources, source, gate, [&](const slam::SlamSnapshot::Point &f) {
+        if (p.signature >= 0 && f.signature >= 0) return p.signature == f.signature ? -1.0 : kFar;
         const Eigen::Vector2d r = p.position - f.position;
-        const double d2 = r.dot((p.covariance + f.covariance).inverse() * r);
-        if (d2 < bestD2) {
-          best = k;
-          bestD2 = d2;
-        }
-      }
+        return r.dot((p.covariance + f.covariance).inverse() * r);
+      });
       if (best < 0) {
-        out.points.push_back(p);
-        out.points.back().id = int(out.points.size()) - 1;
-        pointSources.push_back({source});
+        append(out.points, pointSources, p, source);
         continue;
       }
       auto &f = out.points[best];

@@ -525,6 +525,7 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   // raw list repeats each solution many times), then compare polished with polished: a raw
   // hypothesis verifies with its own wide uncertainty and would out-count a refined one.
   std::vector<Hypothesis> polished;
+  std::vector<char> refined;
   std::vector<std::vector<LineMatch>> polishedLines;
   std::vector<std::vector<PointMatch>> polishedPoints;
   for (const auto &raw : hyps) {
@@ -534,12 +535,7 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
     Hypothesis h = raw;
     std::vector<LineMatch> lm;
     std::vector<PointMatch> pm;
-    if (!aligner.polish(h, lm, pm)) {
-      lm.clear();
-      pm.clear();
-      h = raw;
-      aligner.verify(h.T, h.cov, h.support, &lm, &pm);
-    }
+    refined.push_back(aligner.polish(h, lm, pm));
     polished.push_back(h);
     polishedLines.push_back(std::move(lm));
     polishedPoints.push_back(std::move(pm));
@@ -548,16 +544,27 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
     return a.support.net() > b.support.net() ||
            (a.support.net() == b.support.net() && a.support.overlapLength > b.support.overlapLength);
   };
+  // Only a refined solution can win (its covariance is the least-squares one); an
+  // unrefined one still counts as a rival.
   int bestIdx = 0;
   for (int i = 1; i < int(polished.size()); ++i)
-    if (better(polished[i], polished[bestIdx])) bestIdx = i;
+    if ((refined[i] && !refined[bestIdx]) || (refined[i] == refined[bestIdx] && better(polished[i], polished[bestIdx]))) bestIdx = i;
   const Hypothesis best = polished[bestIdx];
   fillResult(result, best, polishedLines[bestIdx], polishedPoints[bestIdx], aligner);
 
   // Second: the best polished solution still distinct from the winner after polishing.
   const Hypothesis *second = nullptr;
+  // Two refined solutions resting mostly on the same wall pairs are one solution refined
+  // twice (their covariances are too small to say so): not rivals.
+  const auto sharedPairs = [&](int i) {
+    int shared = 0;
+    for (const auto &a : polishedLines[i])
+      for (const auto &b : polishedLines[bestIdx]) shared += a.referenceIndex == b.referenceIndex && a.otherIndex == b.otherIndex;
+    return 2 * shared >= int(std::min(polishedLines[i].size(), polishedLines[bestIdx].size())) && shared > 0;
+  };
   for (int i = 0; i < int(polished.size()); ++i)
-    if (i != bestIdx && aligner.distinct(polished[i], best) && (!second || better(polished[i], *second))) second = &polished[i];
+    if (i != bestIdx && aligner.distinct(polished[i], best) && !sharedPairs(i) && (!second || better(polished[i], *second)))
+      second = &polished[i];
   if (second) {
     result.second = second->support;
     result.secondTransform = second->T;
@@ -566,9 +573,9 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   }
 
   if (!acceptSupport(result, options)) return result;
-  // Comparable: within the ratio, or closer than the counts' own noise (the difference of
-  // two counts of chance coincidences has a standard deviation of about √(a + b)).
-  const auto comparable = [&](int a, int b) { return b >= options.ambiguityRatio * a || a - b < std::sqrt(double(a + b)); };
+  // Comparable: within the ratio, or fewer than minSupportMargin features behind (on small
+  // overlaps the ratio alone lets one or two chance matches decide).
+  const auto comparable = [&](int a, int b) { return b >= options.ambiguityRatio * a || a - b < options.minSupportMargin; };
   if (second && comparable(best.support.net(), second->support.net())) {
     result.status = AlignmentStatus::Ambiguous;
     const std::string apart = result.secondHeadingDeg >= options.minDistinctHeadingDeg
@@ -578,7 +585,7 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
                            best.support.points ? "features" : "walls");
     return result;
   }
-  if (best.cov.isZero() || !best.cov.allFinite()) {
+  if (!refined[bestIdx] || best.cov.isZero() || !best.cov.allFinite()) {
     result.status = AlignmentStatus::Ambiguous;
     result.reason = "the matched walls do not fix the position";
     return result;

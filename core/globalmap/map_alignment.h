@@ -42,6 +42,9 @@ struct AlignmentOptions {
   /// wrong placement of a repeated pattern can come close; 0.75 allows a quarter of the best
   /// one's support to be partial views before two hypotheses count as comparable.
   double ambiguityRatio = 0.75;
+  /// … or is fewer than this many features behind: a wall missed by one map or matched by
+  /// chance in the other moves a count by one, so a lead of one or two decides nothing.
+  int minSupportMargin = 3;
   /// Conflicting walls (Support::conflicts) allowed per matched feature: each map misses
   /// walls the other saw (occlusion, a robot that turned away, the SLAM's own misses; the
   /// test maps drop 10 % of walls each), so a right placement has some; a wrong one that

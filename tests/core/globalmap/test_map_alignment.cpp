@@ -218,10 +218,12 @@ class TestMapAlignment : public QObject {
     const Eigen::Vector3d f0 = randomFrame(regions[0], rng), f1 = randomFrame(regions[1], rng);
     const auto m0 = makeLocalMap(walls_, regions[0], f0, rng);
     auto m1 = makeLocalMap(walls_, regions[1], f1, rng);
-    // A few broken features among good ones: dropped, the rest still aligns.
-    m1.lines[0].params(0) = std::nan("");
-    m1.lines[1].segment.b = m1.lines[1].segment.a;
-    m1.lines[2].covariance(1, 1) = std::numeric_limits<double>::infinity();
+    // A few broken features among good ones (the three spurious clutter lines, last in the
+    // map): dropped, the rest still aligns.
+    const size_t n = m1.lines.size();
+    m1.lines[n - 1].params(0) = std::nan("");
+    m1.lines[n - 2].segment.b = m1.lines[n - 2].segment.a;
+    m1.lines[n - 3].covariance(1, 1) = std::numeric_limits<double>::infinity();
     const Alignment r = alignMaps(m0, m1);
     QVERIFY2(r.aligned(), r.reason.c_str());
     // Only broken features: a clear status and reason.
