@@ -2,5 +2,6 @@
 # alignment of local maps cut from the building world's true walls (any heading, ambiguous
 # and refused cases with their reasons), and the incremental global map against the walls.
 cairn_add_test(test_map_transform SOURCES test_map_transform.cpp LIBS cairn_globalmap)
-cairn_add_test(test_map_alignment SOURCES test_map_alignment.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval)
-cairn_add_test(test_global_map SOURCES test_global_map.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval)
+# About 45 s on one core (30 building pairs at ~1 s each): a timeout with room for a loaded machine.
+cairn_add_test(test_map_alignment SOURCES test_map_alignment.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval TIMEOUT 400)
+cairn_add_test(test_global_map SOURCES test_global_map.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval TIMEOUT 300)
