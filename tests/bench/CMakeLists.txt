@@ -51,3 +51,11 @@ add_executable(bench_center bench_center.cpp)
 target_link_libraries(bench_center PRIVATE cairn_center)
 target_compile_definitions(bench_center PRIVATE CAIRN_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(bench_center cairn cairn-robot)
+# Global map fusion (issue 17): three coordinators' maps of the building world over seeds
+# 11–40: transform errors, aligned/ambiguous/refused shares, fused-map RMSE and duplicates,
+# CPU per GlobalMap::update(). Prints figures only (no Google Benchmark loops: one update is
+# hundreds of ms).
+add_executable(bench_map_alignment bench_map_alignment.cpp)
+target_link_libraries(bench_map_alignment PRIVATE cairn_globalmap cairn_maps cairn_eval)
+target_include_directories(bench_map_alignment PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_map_alignment PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

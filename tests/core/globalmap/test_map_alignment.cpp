@@ -198,18 +198,7 @@ class TestMapAlignment : public QObject {
     const Eigen::Vector3d f0 = randomFrame(regions[0], rng), f1 = randomFrame(regions[1], rng);
     const auto m0 = makeLocalMap(walls_, regions[0], f0, rng), m1 = makeLocalMap(walls_, regions[1], f1, rng);
     const Eigen::Vector3d T = trueTransform(f0, f1);
-    std::vector<FeaturePair> picked;
-    for (int j = 0; j < int(m1.lines.size()) && picked.size() < 2; ++j) {
-      if (m1.lines[j].segment.length() < 3.0) continue;
-      const auto moved = moveLine(T, m1.lines[j].params);
-      for (int i = 0; i < int(m0.lines.size()); ++i)
-        if (lineResidual(moved.params, m0.lines[i].params).r.norm() < 0.05 &&
-            overlapAlong(m0.lines[i].segment, m1.lines[j].segment.transformed(T)) > 1.0 &&
-            (picked.empty() || std::abs(std::sin(m1.lines[j].params(1) - m1.lines[picked[0].otherIndex].params(1))) > 0.7)) {
-          picked.push_back({FeaturePair::Kind::Line, i, j});
-          break;
-        }
-    }
+    const std::vector<FeaturePair> picked = pickedByTruth(m0, m1, T);
     QCOMPARE(int(picked.size()), 2);
     const Alignment r = alignByPairs(m0, m1, picked[0], picked[1]);
     const Errors e = errorsOf(r, T);
@@ -229,10 +218,12 @@ class TestMapAlignment : public QObject {
     const Eigen::Vector3d f0 = randomFrame(regions[0], rng), f1 = randomFrame(regions[1], rng);
     const auto m0 = makeLocalMap(walls_, regions[0], f0, rng);
     auto m1 = makeLocalMap(walls_, regions[1], f1, rng);
-    // A few broken features among good ones: dropped, the rest still aligns.
-    m1.lines[0].params(0) = std::nan("");
-    m1.lines[1].segment.b = m1.lines[1].segment.a;
-    m1.lines[2].covariance(1, 1) = std::numeric_limits<double>::infinity();
+    // A few broken features among good ones (the three spurious clutter lines, last in the
+    // map): dropped, the rest still aligns.
+    const size_t n = m1.lines.size();
+    m1.lines[n - 1].params(0) = std::nan("");
+    m1.lines[n - 2].segment.b = m1.lines[n - 2].segment.a;
+    m1.lines[n - 3].covariance(1, 1) = std::numeric_limits<double>::infinity();
     const Alignment r = alignMaps(m0, m1);
     QVERIFY2(r.aligned(), r.reason.c_str());
     // Only broken features: a clear status and reason.
