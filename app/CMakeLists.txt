@@ -24,6 +24,7 @@ if(CAIRN_GUI)
     console/console_main.cpp console/console_main.h
     console/console_options.cpp console/console_options.h
     console/main_window.cpp console/main_window.h
+    console/center_window.cpp console/center_window.h
     console/connection_manager_wiring.cpp console/connection_manager_wiring.h
     console/gamepad_source.cpp console/gamepad_source.h
     console/teleop_controller.cpp console/teleop_controller.h
@@ -33,7 +34,7 @@ if(CAIRN_GUI)
     console/session_3d_panel.cpp console/session_3d_panel.h)
   target_include_directories(cairn_console PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(cairn_console PUBLIC cairn_runtime cairn_protocol cairn_team cairn_slam cairn_store cairn_maps
-    cairn_widgets cairn_robot_wizard cairn_view3d cairn_map_widgets Qt6::Widgets SDL2::SDL2)
+    cairn_widgets cairn_robot_wizard cairn_view3d cairn_map_widgets cairn_center cairn_center_widgets Qt6::Widgets SDL2::SDL2)
   target_compile_definitions(cairn_console PRIVATE
     CAIRN_MAPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/resources/maps"
     CAIRN_MAPS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cairn/maps")

@@ -1,5 +1,6 @@
 #include "console/console_main.h"
 
+#include "console/center_window.h"
 #include "console/console_options.h"
 #include "console/main_window.h"
 
@@ -10,6 +11,9 @@
 #include <QPixmap>
 #include <QTextStream>
 #include <QTimer>
+
+#include <memory>
+#include <optional>
 
 namespace cairn::console {
 
@@ -29,6 +33,17 @@ int runConsole(int argc, char **argv, const QString &commandLineHelp) {
     return 2;
   }
   const ConsoleOptions options = parsed.options;
+  // The center's deployment and key are read before the window too: a wrong one is a
+  // command-line error, not a window that cannot work.
+  std::optional<center::ControlCenterOptions> centerOptions;
+  if (options.isCenter()) {
+    QString error;
+    centerOptions = centerOptionsFor(options, &error);
+    if (!centerOptions) {
+      QTextStream(stderr) << "cairn: --center: " << error << "\n";
+      return 2;
+    }
+  }
 
   // VTK's OpenGL 3.2 core context for the 3D Map tab: the default format must be set before
   // the QApplication exists. Harmless where GL is unusable (the tab then says why).
@@ -37,10 +52,24 @@ int runConsole(int argc, char **argv, const QString &commandLineHelp) {
   QApplication::setApplicationName(QStringLiteral("cairn"));
   QApplication::setApplicationDisplayName(QStringLiteral("Cairn"));
 
-  MainWindow window(options);
-  window.resize(1400, 900);
-  window.show();
-  window.start();
+  std::unique_ptr<QMainWindow> shown;
+  if (centerOptions) {
+    auto center = std::make_unique<CenterWindow>(*centerOptions);
+    center->resize(1400, 900);
+    center->show();
+    if (const QString error = center->start(); !error.isEmpty()) {
+      QTextStream(stderr) << "cairn: --center: " << error << "\n";
+      return 1;
+    }
+    shown = std::move(center);
+  } else {
+    auto console = std::make_unique<MainWindow>(options);
+    console->resize(1400, 900);
+    console->show();
+    console->start();
+    shown = std::move(console);
+  }
+  QMainWindow &window = *shown;
 
   int exitCode = 0;
   if (options.quitAfterSeconds > 0) {

@@ -23,6 +23,11 @@ QString consoleOptionsHelp() {
              "  --link URI            also open this link; repeatable. URI is serial:/dev/ttyUSB0@57600,\n"
              "                        udp:LOCALPORT, udp:LOCALPORT>HOST:PORT, tcp:HOST:PORT or\n"
              "                        replay:DBFILE[#SESSION][@SPEED] (a recorded session; SPEED 4x, max)\n"
+             "  --center FILE|NAME    open the control-center window for this deployment instead\n"
+             "                        (resources/deployments, e.g. building-3 or building-3-unknown): the global\n"
+             "                        map, every coordinator and its robots, map fusion per pair, tours and stops\n"
+             "  --key FILE            with --center: the deployment's shared secret (default: its center.key)\n"
+             "  --port PORT           with --center: the UDP port to listen on (default: the deployment's)\n"
              "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
              "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
@@ -113,6 +118,23 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       QString why;
       if (!LinkSettings::fromUri(*v, &why)) result.error = why;
       o.linkUris << *v;
+    } else if (arg == QLatin1String("--center")) {
+      const auto v = value();
+      if (!v) break;
+      if (v->isEmpty()) result.error = QStringLiteral("--center needs a deployment file or the name of a shipped one");
+      o.centerDeployment = *v;
+    } else if (arg == QLatin1String("--key")) {
+      const auto v = value();
+      if (!v) break;
+      if (v->isEmpty()) result.error = QStringLiteral("--key needs a key file");
+      o.centerKey = *v;
+    } else if (arg == QLatin1String("--port")) {
+      const auto v = value();
+      if (!v) break;
+      bool ok = false;
+      const uint port = v->toUInt(&ok);
+      if (!ok || port == 0 || port > 65535) result.error = QStringLiteral("--port: '%1' is not a UDP port").arg(*v);
+      o.centerPort = quint16(port);
     } else if (arg == QLatin1String("--screenshot")) {
       const auto v = value();
       if (!v) break;
@@ -143,6 +165,8 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
     result.error = QStringLiteral("give either --scenario or --sim-robots, not both");
   if (result.ok() && !o.record && !o.databaseUri.isEmpty())
     result.error = QStringLiteral("give either --db or --no-db, not both");
+  if (result.ok() && !o.isCenter() && (!o.centerKey.isEmpty() || o.centerPort != 0))
+    result.error = QStringLiteral("--key and --port belong to --center");
   if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);
   if (o.simulatedRobots == 0) o.simulate = false;
   return result;

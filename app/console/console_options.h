@@ -23,6 +23,12 @@ struct ConsoleOptions {
   QString databaseUri;      ///< --db; empty: the default SQLite file
   bool record = false;      ///< record the session; the command line's default is true (--no-db: false)
   QString localizeAgainst;  ///< a line-map XML: SLAM in localization mode against it (walls fixed)
+  /// --center: a deployment (file or shipped name); the window is then the control center
+  /// (center_window.h) instead of the coordinator's, with --key and --port for it.
+  QString centerDeployment;
+  QString centerKey;      ///< --key; empty: the deployment's
+  quint16 centerPort = 0;  ///< --port; 0: the deployment's
+  bool isCenter() const { return !centerDeployment.isEmpty(); }
 };
 
 /// The scenario the console starts when nothing else is asked for.

@@ -28,3 +28,5 @@ cairn_add_console_test(test_fleet_settings ROBOT LABELS integration gui slow TIM
 cairn_add_console_test(test_session_3d GUI LABELS integration gui TIMEOUT 120)
 # The Links tab's connection manager: forms, a replay from a recorded SQLite file, pause, seek, remove.
 cairn_add_console_test(test_connection_manager LIBS cairn_recording LABELS integration gui TIMEOUT 90)
+# The control-center window against coordinators played by the test over loopback UDP.
+cairn_add_console_test(test_center_window LABELS integration gui TIMEOUT 60)

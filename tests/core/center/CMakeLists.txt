@@ -6,4 +6,4 @@ cairn_add_test(test_map_transfer SOURCES test_map_transfer.cpp LIBS cairn_center
 cairn_add_test(test_fault_relay SOURCES test_fault_relay.cpp LIBS cairn_center_link LABELS integration)
 # The control center against coordinators played by the test over loopback UDP, with real
 # local maps (data/: the final SLAM maps of the three building scenarios).
-cairn_add_test(test_control_center SOURCES test_control_center.cpp LIBS cairn_center LABELS integration)
+cairn_add_test(test_control_center SOURCES test_control_center.cpp LIBS cairn_center cairn_test_support LABELS integration)

@@ -4,123 +4,28 @@
 // frame with a lost acknowledgement. The local maps are real: the final SLAM maps (world
 // frame) of `cairn run --scenario building-west|building-south|building-east`, in data/.
 #include "center/control_center.h"
-#include "center/map_transfer.h"
-#include "center/message_socket.h"
-#include "globalmap/map_transform.h"
-#include "runtime/map_snapshot_format.h"
+#include "center/secure_datagram.h"
 #include "slam/pose_composition.h"
+#include "support/fake_coordinator.h"
 
-#include <QElapsedTimer>
-#include <QFile>
 #include <QJsonArray>
-#include <QNetworkDatagram>
 #include <QTest>
 #include <QUdpSocket>
 
-#include <functional>
 #include <memory>
 
 using namespace cairn;
 using namespace cairn::center;
+using cairn::testing::FakeCoordinator;
+using cairn::testing::kEastFrame;
+using cairn::testing::kSouthFrame;
+using cairn::testing::kWestFrame;
+using cairn::testing::testKey;
+using cairn::testing::waitFor;
 
 namespace {
 
-const Eigen::Vector3d kWestFrame(7.2, 10.0, 1.57079633), kSouthFrame(10.0, 7.2, 0.0), kEastFrame(51.0, 20.0, 3.14159265);
-
-slam::SlamSnapshot localMap(const QString &name, const Eigen::Vector3d &frame) {
-  QFile f(QStringLiteral(CAIRN_TESTS_DIR "/core/center/data/local-map-%1.json").arg(name));
-  if (!f.open(QIODevice::ReadOnly)) qFatal("cannot read %s", qPrintable(f.fileName()));
-  QString error;
-  const auto world = runtime::map_snapshot::featuresOf(QString::fromUtf8(f.readAll()), &error);
-  if (!world) qFatal("%s: %s", qPrintable(f.fileName()), qPrintable(error));
-  return globalmap::transformSnapshot(*world, slam::invertPose(frame));
-}
-
-bool waitFor(const std::function<bool()> &done, int ms = 8000) {
-  QElapsedTimer t;
-  t.start();
-  while (!done() && t.elapsed() < ms) QTest::qWait(20);
-  return done();
-}
-
-DeploymentKey testKey(uint8_t seed) {
-  DeploymentKey k;
-  for (std::size_t i = 0; i < k.bytes.size(); ++i) k.bytes[i] = uint8_t(seed + 7 * i);
-  return k;
-}
-
-/// A coordinator as the center sees one: hello, poses, its local map through the real
-/// map transfer, and answers to commands — without a team behind it.
-struct FakeCoordinator {
-  int id;
-  uint32_t epoch;
-  Peer center;
-  std::unique_ptr<MessageSocket> socket;
-  LocalMapSender sender;
-  uint64_t session = 0;
-  std::vector<CenterMessage> received;
-  bool ackCommands = true;
-
-  FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key) : id(id_), epoch(epoch_) {
-    center = {QHostAddress::LocalHost, centerPort};
-    DatagramOpener::Options o;
-    o.senders = {kCenterId};
-    o.session = epoch;
-    socket = std::make_unique<MessageSocket>(key, uint8_t(id), epoch, o);
-    socket->setHandler([this](const ReceivedMessage &m) {
-      received.push_back(m.message);
-      if (const auto *ack = std::get_if<HelloAck>(&m.message)) {
-        if (ack->coordinatorEpoch == epoch) session = ack->sessionNonce;
-      } else if (const auto *mapAck = std::get_if<MapAck>(&m.message)) {
-        sender.onAck(*mapAck);
-      } else if (std::holds_alternative<RequestFullMap>(m.message)) {
-        sender.onFullMapRequested();
-      } else if (const auto *w = std::get_if<Waypoints>(&m.message); w && ackCommands) {
-        send(CommandAck{w->commandId, CommandStatus::Accepted});
-      }
-    });
-    if (!socket->bind(0).isEmpty()) qFatal("cannot bind");
-  }
-  void send(const CenterMessage &m) {
-    QVERIFY(socket->send(m, kCenterId, center, session).isEmpty());
-    socket->flush();
-  }
-  void hello(const std::vector<int> &robots) {
-    Hello h;
-    h.coordinatorId = uint8_t(id);
-    h.bootEpoch = epoch;
-    for (int r : robots) h.robots.push_back({uint8_t(r), RobotClass::Ground});
-    send(h);
-  }
-  bool join(const std::vector<int> &robots) {
-    hello(robots);
-    return waitFor([this] { return session != 0; });
-  }
-  void sendPose(int robot, const Eigen::Vector3d &pose) {
-    RobotPoses p;
-    p.robots.push_back({uint8_t(robot), pose, {1e-4f, 0, 0, 1e-4f, 0, 1e-5f}});
-    send(p);
-  }
-  /// Sends the map and keeps resending until the center holds it.
-  bool sendMap(const slam::SlamSnapshot &map) {
-    sender.setMap(map);
-    QElapsedTimer t;
-    t.start();
-    while (!sender.idle() && t.elapsed() < 8000) {
-      for (const auto &f : sender.packetsToSend(t.elapsed() / 1000.0))
-        if (!socket->send(f, kCenterId, center, session).isEmpty()) return false;
-      socket->flush();
-      QTest::qWait(20);
-    }
-    return sender.idle();
-  }
-  template <class T>
-  int count() const {
-    int n = 0;
-    for (const auto &m : received) n += std::holds_alternative<T>(m);
-    return n;
-  }
-};
+slam::SlamSnapshot localMap(const QString &name, const Eigen::Vector3d &frame) { return testing::buildingLocalMap(name, frame); }
 
 Deployment twoCoordinators(bool framesKnown) {
   Deployment d;
