@@ -23,6 +23,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <set>
 #include <utility>
 
 namespace cairn::console {
@@ -302,7 +303,7 @@ void CenterWindow::stop(int robot) {
   if (const QString error = center_->stop(robot); !error.isEmpty()) return say(tr("Stop not sent: %1.").arg(error), true);
   if (robot == 0) {
     for (const auto &[id, c] : center_->coordinators())
-      for (const auto &r : c.robots) globalView_->setWaypoints(r.id, {});
+      for (const auto &[r, pose] : c.poses) globalView_->setWaypoints(r, {});
     say(tr("Stop sent to every robot of every coordinator that has joined."), false);
   } else {
     globalView_->setWaypoints(robot, {});
@@ -350,9 +351,14 @@ void CenterWindow::refreshTables() {
       row.transform = QStringLiteral("%1 ± %2 m, %3°").arg(poseText(p.pose)).arg(sigma.head<2>().maxCoeff(), 0, 'f', 3).arg(sigma.z() * 180.0 / M_PI, 0, 'f', 2);
     }
     row.reason = QString::fromStdString(p.reason);
-    for (const auto &r : c.robots) {
-      widgets::CoordinatorRow::Robot robot{r.id, {}};
-      const auto pose = c.poses.find(r.id);
+    // Its robots as its hello named them, and any it reports poses of (a robot that booted
+    // after the hello).
+    std::set<int> robots;
+    for (const auto &r : c.robots) robots.insert(r.id);
+    for (const auto &[r, pose] : c.poses) robots.insert(r);
+    for (const int r : robots) {
+      widgets::CoordinatorRow::Robot robot{r, {}};
+      const auto pose = c.poses.find(r);
       if (pose == c.poses.end()) robot.pose = tr("no pose yet");
       else if (const auto g = globalPose(id, pose->second)) robot.pose = poseText(g->pose);
       else robot.pose = tr("%1 in its own frame").arg(poseText(pose->second.pose));

@@ -30,6 +30,8 @@ CoordinatorTableWidget::CoordinatorTableWidget(QWidget *parent) : QTreeWidget(pa
   setUniformRowHeights(true);
   setSelectionMode(QAbstractItemView::SingleSelection);
   header()->setStretchLastSection(true);
+  // Numbers and states are short: size them to their text so the reason gets the room.
+  for (int c = 0; c < Reason; ++c) header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
   connect(this, &QTreeWidget::itemSelectionChanged, this, [this] {
     if (const int robot = selectedRobot(); robot >= 0) emit robotSelected(robot);
   });

@@ -11,6 +11,8 @@ StatusTable::StatusTable(const QStringList &headers, QWidget *parent) : QTableWi
   verticalHeader()->setVisible(false);
   verticalHeader()->setDefaultSectionSize(fontMetrics().height() + 6);
   horizontalHeader()->setStretchLastSection(true);
+  // The last column (a reason, a status) takes the room; the others fit their text.
+  for (int c = 0; c + 1 < columnCount(); ++c) horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
   setWordWrap(false);
 }
 
