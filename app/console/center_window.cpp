@@ -15,6 +15,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QMouseEvent>
 #include <QPushButton>
 #include <QSplitter>
 #include <QStatusBar>
@@ -22,7 +23,9 @@
 #include <QTimer>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <utility>
 
@@ -55,18 +58,45 @@ Eigen::Matrix3d poseCovariance(const center::RobotPose &p) {
   return m;
 }
 
-/// The operator's first press or wheel on a view ends the automatic fitting.
+/// A view's mouse as the window needs it beside the view's own handling: the first press or
+/// wheel ends the automatic fitting (`autoFit`, may be null); a left click that did not drag
+/// goes to `clicked`.
 class InteractionWatch : public QObject {
  public:
-  InteractionWatch(QObject *parent, bool *flag) : QObject(parent), flag_(flag) {}
+  InteractionWatch(QObject *parent, bool *autoFit, std::function<void(QPointF)> clicked)
+      : QObject(parent), autoFit_(autoFit), clicked_(std::move(clicked)) {}
   bool eventFilter(QObject *watched, QEvent *event) override {
-    if (event->type() == QEvent::Wheel || event->type() == QEvent::MouseButtonPress) *flag_ = false;
+    if (autoFit_ && (event->type() == QEvent::Wheel || event->type() == QEvent::MouseButtonPress)) *autoFit_ = false;
+    if (auto *mouse = dynamic_cast<QMouseEvent *>(event); mouse && mouse->button() == Qt::LeftButton) {
+      if (event->type() == QEvent::MouseButtonPress) pressAt_ = mouse->position();
+      else if (event->type() == QEvent::MouseButtonRelease && (mouse->position() - pressAt_).manhattanLength() < 4)
+        clicked_(mouse->position());
+    }
     return QObject::eventFilter(watched, event);
   }
 
  private:
-  bool *flag_;
+  bool *autoFit_;
+  std::function<void(QPointF)> clicked_;
+  QPointF pressAt_;
 };
+
+/// The line of `map` nearest to `world` within `tolerance` metres, or −1.
+int nearestLine(const slam::SlamSnapshot &map, const Eigen::Vector2d &world, double tolerance, double *distance = nullptr) {
+  int best = -1;
+  double bestDistance = tolerance;
+  for (std::size_t i = 0; i < map.lines.size(); ++i) {
+    const slam::LineSegment &s = map.lines[i].segment;
+    const double u = std::clamp(s.projectionParameter(world), 0.0, 1.0);
+    const double d = (s.a + u * (s.b - s.a) - world).norm();
+    if (d <= bestDistance) {
+      bestDistance = d;
+      best = int(i);
+    }
+  }
+  if (distance) *distance = bestDistance;
+  return best;
+}
 
 /// The rectangle around every line and robot of a snapshot (empty when it has none).
 QRectF boundsOf(const slam::SlamSnapshot &s) {
@@ -149,9 +179,29 @@ void CenterWindow::buildLayout() {
   connect(localChoice_, &QComboBox::currentIndexChanged, this, [this] {
     shownLocalVersion_ = -1;
     refreshLocalView(true);
+    anchor_->setChecked(false);
+    anchorStep();
   });
-  auto *watch = new InteractionWatch(this, &autoFit_);
-  globalView_->installEventFilter(watch);
+  globalView_->installEventFilter(new InteractionWatch(this, &autoFit_, [this](QPointF at) {
+    if (anchor_->isChecked()) anchorPick(true, at);
+  }));
+  localView_->installEventFilter(new InteractionWatch(this, nullptr, [this](QPointF at) {
+    if (anchor_->isChecked()) anchorPick(false, at);
+  }));
+  auto *anchorBar = new QHBoxLayout;
+  anchor_ = new QPushButton(tr("Anchor by hand"), localPage);
+  anchor_->setCheckable(true);
+  anchor_->setToolTip(tr("Place the coordinator shown here by two walls it shares with a placed coordinator's map"));
+  anchorNote_ = new QLabel(localPage);
+  anchorNote_->setWordWrap(true);
+  anchorBar->addWidget(anchor_);
+  anchorBar->addWidget(anchorNote_, 1);
+  localLayout->addLayout(anchorBar);
+  connect(anchor_, &QPushButton::toggled, this, [this](bool on) {
+    anchorPicks_.clear();
+    if (on) editTour_->setChecked(false);  // a click on the global map is a wall now, not a waypoint
+    anchorStep();
+  });
 
   // Right: coordinators, map pairs, missions.
   auto *side = new QSplitter(Qt::Vertical, split);
@@ -190,15 +240,19 @@ void CenterWindow::buildLayout() {
   side->setStretchFactor(0, 3);
   side->setStretchFactor(1, 2);
   side->setStretchFactor(2, 3);
-  split->setStretchFactor(0, 3);
-  split->setStretchFactor(1, 2);
+  split->setStretchFactor(0, 1);
+  split->setStretchFactor(1, 1);
+  split->setSizes({620, 780});  // the tables' reasons need the room more than the map
   setCentralWidget(split);
   datagrams_ = new QLabel(this);
   statusBar()->addPermanentWidget(datagrams_);
 
   connect(coordinators_, &widgets::CoordinatorTableWidget::robotSelected, this, &CenterWindow::selectRobot);
   connect(globalView_, &widgets::TeamMapView::robotPicked, this, &CenterWindow::selectRobot);
-  connect(editTour_, &QPushButton::toggled, globalView_, &widgets::TeamMapView::setTourEditing);
+  connect(editTour_, &QPushButton::toggled, this, [this](bool on) {
+    globalView_->setTourEditing(on);
+    if (on) anchor_->setChecked(false);
+  });
   connect(globalView_, &widgets::TeamMapView::draftWaypointPlaced, this, [this](int robot, QPointF world) {
     setDraft(robot, drafts_[robot] << world);
   });
@@ -228,6 +282,7 @@ void CenterWindow::buildLayout() {
     stop(0);
   });
   selectRobot(-1);
+  anchorStep();
 }
 
 QString CenterWindow::start() {
@@ -244,6 +299,68 @@ QString CenterWindow::start() {
 }
 
 QString CenterWindow::missionMessage() const { return message_->text(); }
+QString CenterWindow::anchorMessage() const { return anchorNote_->text(); }
+
+void CenterWindow::anchorStep() {
+  const int b = localChoice_->currentData().toInt();
+  if (!anchor_->isChecked()) {
+    anchorNote_->setText(tr("Place coordinator %1 by hand: two walls it shares with a placed map.").arg(b));
+    return;
+  }
+  static const char *steps[] = {
+      QT_TR_NOOP("1/4: click a wall of coordinator %1 here, in its own frame."),
+      QT_TR_NOOP("2/4: click the same wall on the global map."),
+      QT_TR_NOOP("3/4: click a second wall of coordinator %1 here, not parallel to the first."),
+      QT_TR_NOOP("4/4: click that wall on the global map.")};
+  const QString step = tr(steps[anchorPicks_.size()]);
+  anchorNote_->setText(step.contains(QLatin1String("%1")) ? step.arg(b) : step);
+}
+
+void CenterWindow::anchorPick(bool global, QPointF widgetPosition) {
+  const int b = localChoice_->currentData().toInt();
+  const bool wantGlobal = anchorPicks_.size() % 2 == 1;
+  if (global != wantGlobal) return;  // a click on the other view: the step says which
+  widgets::TeamMapView *view = global ? globalView_ : localView_;
+  const QPointF w = view->widgetToWorld(widgetPosition);
+  const Eigen::Vector2d world(w.x(), w.y());
+  const double tolerance = 8.0 / view->pixelsPerMetre();  // 8 px, as a robot is picked
+  const auto &map = center_->globalMap();
+  AnchorPick pick;
+  if (!global) {
+    if (const slam::SlamSnapshot *local = map.localMap(b)) pick = {b, nearestLine(*local, world, tolerance)};
+  } else {
+    // The wall of a placed coordinator's own map nearest the click (the fused line drawn
+    // there merges several; the anchor needs one map's line).
+    double best = tolerance;
+    const int a = anchorPicks_.size() > 1 ? anchorPicks_[1].coordinator : -1;  // the second pair is of the same map
+    for (const int c : map.coordinators()) {
+      const globalmap::Placement p = map.placement(c);
+      if (c == b || !p.placed() || (a >= 0 && c != a)) continue;
+      double d = 0;
+      const int line = nearestLine(globalmap::transformSnapshot(*map.localMap(c), p.pose), world, best, &d);
+      if (line >= 0) {
+        best = d;
+        pick = {c, line};
+      }
+    }
+  }
+  if (pick.line < 0) {
+    anchorNote_->setText(tr("No wall there: click on a drawn wall (%1).").arg(anchorPicks_.size() + 1));
+    return;
+  }
+  anchorPicks_ << pick;
+  if (anchorPicks_.size() < 4) return anchorStep();
+  const int a = anchorPicks_[1].coordinator;
+  using globalmap::FeaturePair;
+  const globalmap::Alignment r = center_->anchorByHand(a, b, {FeaturePair::Kind::Line, anchorPicks_[1].line, anchorPicks_[0].line},
+                                                      {FeaturePair::Kind::Line, anchorPicks_[3].line, anchorPicks_[2].line});
+  anchorPicks_.clear();
+  anchor_->setChecked(false);
+  anchorNote_->setText(r.aligned() ? tr("Coordinator %1 anchored to coordinator %2 by hand.").arg(b).arg(a)
+                                   : tr("Not anchored: %1.").arg(QString::fromStdString(r.reason)));
+  mapDirty_ = true;
+  refresh();
+}
 QString CenterWindow::datagramText() const { return datagrams_->text(); }
 
 void CenterWindow::say(const QString &message, bool error) {

@@ -60,6 +60,12 @@ class CenterWindow : public QMainWindow {
   QPushButton *sendTourButton() const { return sendTour_; }
   QPushButton *stopRobotButton() const { return stopRobot_; }
   QPushButton *stopAllButton() const { return stopAll_; }
+  QPushButton *anchorButton() const { return anchor_; }
+  /// The anchor tool's instruction or result.
+  QString anchorMessage() const;
+  /// Anchor tool: a click at a widget position of the own-frame view (`global` false) or of
+  /// the global map; the tool takes it as the next wall of its four (what a mouse click does).
+  void anchorPick(bool global, QPointF widgetPosition);
   /// The mission tools' last message (what was sent, or why not).
   QString missionMessage() const;
   QString datagramText() const;
@@ -79,6 +85,7 @@ class CenterWindow : public QMainWindow {
   void sendTour();
   void stop(int robot);
   void say(const QString &message, bool error);
+  void anchorStep();
   QColor coordinatorColour(int coordinator) const;
   QColor robotColour(int robot) const;
   /// The robot's pose and covariance in the global frame; empty while its coordinator is unplaced.
@@ -107,6 +114,15 @@ class CenterWindow : public QMainWindow {
   QPushButton *stopAll_ = nullptr;
   widgets::ConfirmGuard *stopRobotGuard_ = nullptr;
   widgets::ConfirmGuard *stopAllGuard_ = nullptr;
+  QPushButton *anchor_ = nullptr;
+  QLabel *anchorNote_ = nullptr;
+  /// The walls picked so far, in order: the unplaced map's (own frame), then the placed
+  /// map's (global view), twice.
+  struct AnchorPick {
+    int coordinator = -1;
+    int line = -1;
+  };
+  QList<AnchorPick> anchorPicks_;
   QTimer *frame_ = nullptr;
   int selected_ = -1;
   std::map<int, QList<QPointF>> drafts_;

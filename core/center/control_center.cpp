@@ -175,6 +175,13 @@ void ControlCenter::updateGlobalMap() {
   emit globalMapUpdated();
 }
 
+globalmap::Alignment ControlCenter::anchorByHand(int a, int b, const globalmap::FeaturePair &first,
+                                                const globalmap::FeaturePair &second) {
+  globalmap::Alignment r = global_.anchorByHand(a, b, first, second);
+  if (r.aligned()) updateGlobalMap();
+  return r;
+}
+
 void ControlCenter::tick() {
   const double t = now();
   for (auto &[id, c] : coordinators_) c.receiver.expire(t);

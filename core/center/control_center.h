@@ -88,6 +88,9 @@ class ControlCenter : public QObject {
   QString stop(int robot);
   /// Updates the global map now.
   void updateGlobalMap();
+  /// The operator's anchor of b's local map to a's by two picked feature pairs
+  /// (GlobalMap::anchorByHand); when taken, the global map is updated at once.
+  globalmap::Alignment anchorByHand(int a, int b, const globalmap::FeaturePair &first, const globalmap::FeaturePair &second);
 
   /// The figures for `cairn center --report` (docs/center.md).
   QJsonObject report() const;

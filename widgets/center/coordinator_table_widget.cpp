@@ -25,13 +25,13 @@ QIcon swatch(const QColor &colour) {
 CoordinatorTableWidget::CoordinatorTableWidget(QWidget *parent) : QTreeWidget(parent) {
   setColumnCount(ColumnCount);
   setHeaderLabels({tr("Coordinator"), tr("Link"), tr("Restarts"), tr("Map v."), tr("Lines"), tr("B/s"), tr("Placement"),
-                   tr("Transform ± σ"), tr("Reason")});
+                   tr("Reason"), tr("Transform ± σ")});
   setRootIsDecorated(true);
   setUniformRowHeights(true);
   setSelectionMode(QAbstractItemView::SingleSelection);
   header()->setStretchLastSection(true);
   // Numbers and states are short: size them to their text so the reason gets the room.
-  for (int c = 0; c < Reason; ++c) header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+  for (int c = 0; c < Transform; ++c) header()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
   connect(this, &QTreeWidget::itemSelectionChanged, this, [this] {
     if (const int robot = selectedRobot(); robot >= 0) emit robotSelected(robot);
   });

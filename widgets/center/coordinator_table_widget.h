@@ -1,7 +1,7 @@
 #pragma once
 // Every coordinator of the deployment, one row each, with its robots as child rows: link
 // state (joined / silent N s / never heard), restarts, local-map version and lines, bytes/s,
-// placement kind, transform ± σ and the placement's reason; a robot row shows its global
+// placement kind, the placement's reason and transform ± σ; a robot row shows its global
 // pose. Selecting a robot row emits robotSelected (the mission tools act on it). Rows are
 // refilled in place, so the selection survives a refresh. Thread affinity: the GUI thread.
 
@@ -35,7 +35,8 @@ struct CoordinatorRow {
 class CoordinatorTableWidget : public QTreeWidget {
   Q_OBJECT
  public:
-  enum Column { Name, Link, Restarts, MapVersion, Lines, BytesPerSecond, Placement, Transform, Reason, ColumnCount };
+  // The reason before the transform: it is what the operator acts on.
+  enum Column { Name, Link, Restarts, MapVersion, Lines, BytesPerSecond, Placement, Reason, Transform, ColumnCount };
 
   explicit CoordinatorTableWidget(QWidget *parent = nullptr);
   void showCoordinators(const QList<CoordinatorRow> &rows);

@@ -1,7 +1,8 @@
 // The control-center window with a real ControlCenter and coordinators played by the test
 // over loopback UDP (support/fake_coordinator.h), with the building's real local maps: the
 // coordinator table shows link, placement and reason; a tour clicked on the global map
-// reaches the coordinator as Waypoints in its own frame; Stop needs a second click.
+// reaches the coordinator as Waypoints in its own frame; Stop needs a second click; two
+// walls picked on the two maps anchor an unplaced coordinator by hand.
 #include "console/center_window.h"
 
 #include "slam/pose_composition.h"
@@ -11,7 +12,11 @@
 #include "widgets/center/map_pair_table_widget.h"
 #include "widgets/maps/team_map_view.h"
 
+#include "globalmap/map_transform.h"
+
+#include <QComboBox>
 #include <QPushButton>
+#include <QTabWidget>
 #include <QTest>
 
 #include <algorithm>
@@ -67,6 +72,7 @@ class TestCenterWindow : public QObject {
   void tablesShowLinkPlacementAndReason();
   void tourClickedOnTheMapReachesTheCoordinatorInItsFrame();
   void stopNeedsASecondClick();
+  void anchorByHandPlacesAnUnplacedMap();
 };
 
 void TestCenterWindow::tablesShowLinkPlacementAndReason() {
@@ -183,6 +189,59 @@ void TestCenterWindow::stopNeedsASecondClick() {
   w->stopAllButton()->click();
   QVERIFY(waitFor([&] { return south->count<center::Stop>() == 2; }));
   QCOMPARE(int(south->last<center::Stop>()->robot), 0);
+}
+
+void TestCenterWindow::anchorByHandPlacesAnUnplacedMap() {
+  auto w = shownWindow(false);
+  FakeCoordinator west(1, 1000, w->center().port(), testKey(1)), other(3, 1000, w->center().port(), testKey(1));
+  QVERIFY(west.join({1}));
+  QVERIFY(other.join({5}));
+  const slam::SlamSnapshot westMap = buildingLocalMap(QStringLiteral("west"), kWestFrame);
+  // Coordinator 3 saw four of west's walls, in a frame of its own: too few to align, so it
+  // stays unplaced until the operator anchors it.
+  std::vector<slam::SlamSnapshot::Line> byLength = westMap.lines;
+  std::sort(byLength.begin(), byLength.end(), [](const auto &l, const auto &m) { return l.segment.length() > m.segment.length(); });
+  const auto first = byLength.front();
+  const auto second = *std::find_if(byLength.begin(), byLength.end(), [&](const auto &l) {
+    return std::abs(std::sin(l.params.y() - first.params.y())) > std::sin(60.0 * M_PI / 180.0);
+  });
+  slam::SlamSnapshot seen;
+  seen.lines = {first, second};
+  for (const auto &l : byLength)
+    if (seen.lines.size() < 4 && l.id != first.id && l.id != second.id) seen.lines.push_back(l);
+  const Eigen::Vector3d frame(3.0, -2.0, 0.7);  // coordinator 3's frame in west's (= the global frame)
+  QVERIFY(west.sendMap(westMap));
+  QVERIFY(other.sendMap(globalmap::transformSnapshot(seen, slam::invertPose(frame))));
+  QVERIFY(waitFor([&] { return w->center().globalMap().coordinators().size() == 2; }));
+  w->center().updateGlobalMap();
+  QVERIFY(!w->center().globalMap().placement(3).placed());
+
+  // Show coordinator 3 in its own frame and pick: its wall, the same wall on the global map, twice.
+  auto *choice = w->findChild<QComboBox *>();
+  choice->setCurrentIndex(choice->findData(3));
+  w->findChild<QTabWidget *>()->setCurrentIndex(1);
+  w->refresh();
+  QTest::qWait(50);
+  w->anchorButton()->click();
+  QVERIFY(w->anchorMessage().startsWith(QLatin1String("1/4")));
+  auto middle = [](const slam::SlamSnapshot::Line &l) -> Eigen::Vector2d { return 0.5 * (l.segment.a + l.segment.b); };
+  auto inFrame = [&](const Eigen::Vector2d &p) -> Eigen::Vector2d { return slam::relativePose(frame, Eigen::Vector3d(p.x(), p.y(), 0)).head<2>(); };
+  for (const auto &line : {first, second}) {
+    const Eigen::Vector2d own = inFrame(middle(line)), global = middle(line);
+    clickAt(w->localView(), {own.x(), own.y()});
+    QVERIFY2(w->anchorMessage().contains(QLatin1String("global map")), qPrintable(w->anchorMessage()));
+    w->findChild<QTabWidget *>()->setCurrentIndex(0);
+    QTest::qWait(50);
+    clickAt(w->globalView(), {global.x(), global.y()});
+    w->findChild<QTabWidget *>()->setCurrentIndex(1);
+    QTest::qWait(50);
+  }
+  QVERIFY2(w->anchorMessage().contains(QLatin1String("anchored")), qPrintable(w->anchorMessage()));
+  const globalmap::Placement p = w->center().globalMap().placement(3);
+  QCOMPARE(QString::fromLatin1(globalmap::placementName(p.kind)), QStringLiteral("manual"));
+  QVERIFY2((p.pose.head<2>() - frame.head<2>()).norm() < 0.05, qPrintable(QStringLiteral("off by %1 m").arg((p.pose.head<2>() - frame.head<2>()).norm())));
+  QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - frame.z())) < 0.5 * M_PI / 180.0);
+  QCOMPARE(w->coordinatorTable()->text(3, Column::Placement), QStringLiteral("manual"));
 }
 
 QTEST_MAIN(TestCenterWindow)
