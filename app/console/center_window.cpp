@@ -209,9 +209,9 @@ void CenterWindow::buildLayout() {
   auto *coordLayout = new QVBoxLayout(coordBox);
   coordinators_ = new widgets::CoordinatorTableWidget(coordBox);
   coordLayout->addWidget(coordinators_);
-  auto *pairBox = new QGroupBox(tr("Fusion of local maps (per pair)"), side);
-  auto *pairLayout = new QVBoxLayout(pairBox);
-  pairs_ = new widgets::MapPairTableWidget(pairBox);
+  pairBox_ = new QGroupBox(side);
+  auto *pairLayout = new QVBoxLayout(pairBox_);
+  pairs_ = new widgets::MapPairTableWidget(pairBox_);
   pairLayout->addWidget(pairs_);
 
   auto *missionBox = new QGroupBox(tr("Missions"), side);
@@ -499,6 +499,10 @@ void CenterWindow::refreshTables() {
     pairs << row;
   }
   pairs_->showPairs(pairs);
+  // An empty table must not look like a fault: with every frame known nothing is aligned.
+  pairBox_->setTitle(!pairs.isEmpty()                             ? tr("Fusion of local maps (per pair)")
+                     : center_->options().deployment.framesKnown ? tr("Fusion of local maps: none needed, every frame is known")
+                                                                 : tr("Fusion of local maps: nothing tried yet"));
 
   QList<widgets::CommandRow> commands;
   for (const auto &[id, c] : center_->commands()) {

@@ -22,6 +22,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QGroupBox;
 class QLabel;
 class QPushButton;
 class QTabWidget;
@@ -103,6 +104,7 @@ class CenterWindow : public QMainWindow {
   QTabWidget *mapTabs_ = nullptr;
   widgets::CoordinatorTableWidget *coordinators_ = nullptr;
   widgets::MapPairTableWidget *pairs_ = nullptr;
+  QGroupBox *pairBox_ = nullptr;
   widgets::CommandTableWidget *commands_ = nullptr;
   QLabel *robotLabel_ = nullptr;
   QLabel *message_ = nullptr;
