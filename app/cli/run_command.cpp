@@ -31,7 +31,7 @@ const CommandSpec &runSpec() {
                                 "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
                                 "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
                                 "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--relay-seed N]\n"
-                                "                 [--restart-center-at S] [--restart-coordinator N@S]",
+                                "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
                                 "",
                                 {{"scenario", "FILE|NAME",
                                   "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -83,7 +83,11 @@ const CommandSpec &runSpec() {
                                  {"corrupt", "P", "… flips a byte in this share"},
                                  {"relay-seed", "N", "the relay's random seed (default 1)"},
                                  {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
-                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"}},
+                                 {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"},
+                                 {"attack", nullptr,
+                                  "with --deployment: send the center forged datagrams (a guessed key) and\n"
+                                  "ones from a coordinator not in the deployment, every second"},
+                                 {"center-port", "PORT", "with --deployment: the center's UDP port instead of the deployment's"}},
                                 {}};
   return spec;
 }
@@ -249,6 +253,13 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
         !(options.restartCoordinatorAt > 0))
       return parser.usageError("--restart-coordinator needs N@S: a coordinator of the deployment and seconds above 0");
   }
+  options.attack = parser.isSet("attack");
+  if (parser.isSet("center-port")) {
+    bool ok = false;
+    const uint port = parser.value("center-port").toUInt(&ok);
+    if (!ok || port == 0 || port > 65534) return parser.usageError("--center-port needs a UDP port 1-65534");
+    options.centerPort = quint16(port);
+  }
   err() << "cairn run: deployment " << deployment->name << ": " << deployment->coordinators.size() << " coordinators, frames "
         << (deployment->framesKnown ? "known" : "unknown") << (options.relay.any() ? ", through a faulty relay" : "") << "…\n";
   err().flush();
@@ -257,38 +268,7 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
   QSaveFile f(parser.value("report"));
   if (!f.open(QIODevice::WriteOnly) || f.write(QJsonDocument(r.report).toJson()) < 0 || !f.commit())
     return parser.failure(QStringLiteral("cannot write %1: %2").arg(parser.value("report"), f.errorString()));
-  const QJsonObject g = r.report.value("global_map").toObject();
-  for (const QJsonValue v : r.report.value("coordinators").toArray()) {
-    const QJsonObject c = v.toObject();
-    out() << QString("coordinator %1: %2%3, %4 B/s to the center%5\n")
-                 .arg(c.value("id").toInt())
-                 .arg(c.value("placement").toString())
-                 .arg(c.contains("transform_error_m") ? QString(", frame error %1 m %2°")
-                                                           .arg(c.value("transform_error_m").toDouble(), 0, 'f', 3)
-                                                           .arg(c.value("transform_error_deg").toDouble(), 0, 'f', 2)
-                                                     : QString())
-                 .arg(c.value("bytes_per_second").toDouble(), 0, 'f', 0)
-                 .arg(c.value("reason").toString().isEmpty() ? QString() : " (" + c.value("reason").toString() + ")");
-  }
-  const QJsonObject d = r.report.value("center").toObject().value("datagrams").toObject();
-  out() << QString("global map: %1 lines (%2 on true walls, %3 on none), line RMSE %4 m, angle RMSE %5°, %6 duplicate pairs; "
-                   "walls: %7 seen by a robot, %8 mapped, %9 missed\n")
-               .arg(g.value("lines").toInt())
-               .arg(g.value("matched_lines").toInt())
-               .arg(g.value("spurious_lines").toInt())
-               .arg(g.value("line_rmse").toDouble(), 0, 'f', 3)
-               .arg(g.value("angle_rmse_deg").toDouble(), 0, 'f', 2)
-               .arg(g.value("duplicates").toInt())
-               .arg(g.value("walls_seen").toInt())
-               .arg(g.value("walls_mapped").toInt())
-               .arg(g.value("missed_walls").toInt());
-  out() << QString("center: %1 datagrams accepted; refused %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short\n")
-               .arg(d.value("accepted").toInt())
-               .arg(d.value("bad_tag").toInt())
-               .arg(d.value("replayed").toInt())
-               .arg(d.value("stale_session").toInt())
-               .arg(d.value("unknown_sender").toInt())
-               .arg(d.value("too_short").toInt());
+  out() << center::deploymentSummary(r.report);
   out().flush();
   return 0;
 }

@@ -26,5 +26,6 @@ int runRunCommand(const QStringList &args);
 int runSimCommand(const QStringList &args);
 int runCenterCommand(const QStringList &args);
 int runKeyCommand(const QStringList &args);
+int runRelayCommand(const QStringList &args);
 
 }  // namespace cairn::cli

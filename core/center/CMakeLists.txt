@@ -7,6 +7,7 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 add_library(cairn_center_link STATIC
   center_messages.cpp center_messages.h
   secure_datagram.cpp secure_datagram.h
+  center_channel.cpp center_channel.h
   map_transfer.cpp map_transfer.h
   fault_relay.cpp fault_relay.h)
 target_include_directories(cairn_center_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -24,7 +25,8 @@ add_library(cairn_center STATIC
   control_center.cpp control_center.h
   coordinator_uplink.cpp coordinator_uplink.h
   deployment.cpp deployment.h
-  deployment_run.cpp deployment_run.h)
+  deployment_run.cpp deployment_run.h
+  center_recording.cpp center_recording.h)
 target_include_directories(cairn_center PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_center PUBLIC cairn_center_link cairn_globalmap cairn_runtime cairn_eval cairn_maps
   Qt6::Core Qt6::Network)

@@ -37,7 +37,7 @@ struct KeyLoadResult {
 };
 
 /// Reads a key file: 64 hex digits (surrounding white space allowed). Refuses a file that
-/// is missing, not 32 bytes of hex, or readable by others than its owner's group (o+r).
+/// is missing, not 32 bytes of hex, or readable by every user (mode o+r).
 KeyLoadResult loadKeyFile(const QString &path);
 /// Writes a fresh random key (libsodium randombytes_buf) with mode 0600; never overwrites.
 /// Returns an empty string on success, else why it failed.
@@ -152,5 +152,15 @@ class DatagramOpener {
 
 /// A fresh random 64-bit session nonce, never 0.
 uint64_t newSessionNonce();
+
+struct BootEpochResult {
+  uint32_t epoch = 0;  ///< 0 on failure
+  QString error;
+  bool ok() const { return epoch != 0; }
+};
+/// The boot epoch of a process starting now: the wall clock's seconds, but always above
+/// the epoch recorded in `stateFile` by the previous start (so a clock stepping back cannot
+/// make a restart look older); records the new one there.
+BootEpochResult nextBootEpoch(const QString &stateFile, int64_t nowSeconds);
 
 }  // namespace cairn::center
