@@ -4,126 +4,28 @@
 // frame with a lost acknowledgement. The local maps are real: the final SLAM maps (world
 // frame) of `cairn run --scenario building-west|building-south|building-east`, in data/.
 #include "center/control_center.h"
-#include "center/map_transfer.h"
-#include "center/message_socket.h"
-#include "globalmap/map_transform.h"
-#include "runtime/map_snapshot_format.h"
+#include "center/secure_datagram.h"
 #include "slam/pose_composition.h"
+#include "support/fake_coordinator.h"
 
-#include <QElapsedTimer>
-#include <QFile>
 #include <QJsonArray>
-#include <QNetworkDatagram>
 #include <QTest>
 #include <QUdpSocket>
 
-#include <functional>
 #include <memory>
 
 using namespace cairn;
 using namespace cairn::center;
+using cairn::testing::FakeCoordinator;
+using cairn::testing::kEastFrame;
+using cairn::testing::kSouthFrame;
+using cairn::testing::kWestFrame;
+using cairn::testing::testKey;
+using cairn::testing::waitFor;
 
 namespace {
 
-const Eigen::Vector3d kWestFrame(7.2, 10.0, 1.57079633), kSouthFrame(10.0, 7.2, 0.0), kEastFrame(51.0, 20.0, 3.14159265);
-
-slam::SlamSnapshot localMap(const QString &name, const Eigen::Vector3d &frame) {
-  QFile f(QStringLiteral(CAIRN_TESTS_DIR "/core/center/data/local-map-%1.json").arg(name));
-  if (!f.open(QIODevice::ReadOnly)) qFatal("cannot read %s", qPrintable(f.fileName()));
-  QString error;
-  const auto world = runtime::map_snapshot::featuresOf(QString::fromUtf8(f.readAll()), &error);
-  if (!world) qFatal("%s: %s", qPrintable(f.fileName()), qPrintable(error));
-  return globalmap::transformSnapshot(*world, slam::invertPose(frame));
-}
-
-bool waitFor(const std::function<bool()> &done, int ms = 8000) {
-  QElapsedTimer t;
-  t.start();
-  while (!done() && t.elapsed() < ms) QTest::qWait(20);
-  return done();
-}
-
-DeploymentKey testKey(uint8_t seed) {
-  DeploymentKey k;
-  for (std::size_t i = 0; i < k.bytes.size(); ++i) k.bytes[i] = uint8_t(seed + 7 * i);
-  return k;
-}
-
-/// A coordinator as the center sees one: hello, poses, its local map through the real
-/// map transfer, and answers to commands — without a team behind it.
-struct FakeCoordinator {
-  int id;
-  uint32_t epoch;
-  Peer center;
-  std::unique_ptr<MessageSocket> socket;
-  LocalMapSender sender;
-  uint64_t session = 0;
-  std::vector<CenterMessage> received;
-  bool ackCommands = true;
-
-  FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key) : id(id_), epoch(epoch_) {
-    center = {QHostAddress::LocalHost, centerPort};
-    ChannelOptions o;
-    o.key = key;
-    o.ownId = uint8_t(id);
-    o.bootEpoch = epoch;
-    o.peers = {kCenterId};
-    o.session = epoch;
-    socket = std::make_unique<MessageSocket>(o);
-    socket->setHandler([this](const ReceivedMessage &m) {
-      received.push_back(m.message);
-      if (const auto *ack = std::get_if<HelloAck>(&m.message)) {
-        if (ack->coordinatorEpoch == epoch) session = ack->sessionNonce;
-      } else if (const auto *mapAck = std::get_if<MapAck>(&m.message)) {
-        sender.onAck(*mapAck);
-      } else if (std::holds_alternative<RequestFullMap>(m.message)) {
-        sender.onFullMapRequested();
-      } else if (const auto *w = std::get_if<Waypoints>(&m.message); w && ackCommands) {
-        send(CommandAck{w->commandId, CommandStatus::Accepted});
-      }
-    });
-    if (!socket->bind(0).isEmpty()) qFatal("cannot bind");
-  }
-  void send(const CenterMessage &m) {
-    QVERIFY(socket->send(m, kCenterId, center, session).isEmpty());
-    socket->flush();
-  }
-  void hello(const std::vector<int> &robots) {
-    Hello h;
-    h.coordinatorId = uint8_t(id);
-    h.bootEpoch = epoch;
-    for (int r : robots) h.robots.push_back({uint8_t(r), RobotClass::Ground});
-    send(h);
-  }
-  bool join(const std::vector<int> &robots) {
-    hello(robots);
-    return waitFor([this] { return session != 0; });
-  }
-  void sendPose(int robot, const Eigen::Vector3d &pose) {
-    RobotPoses p;
-    p.robots.push_back({uint8_t(robot), pose, {1e-4f, 0, 0, 1e-4f, 0, 1e-5f}});
-    send(p);
-  }
-  /// Sends the map and keeps resending until the center holds it.
-  bool sendMap(const slam::SlamSnapshot &map) {
-    sender.setMap(map);
-    QElapsedTimer t;
-    t.start();
-    while (!sender.idle() && t.elapsed() < 8000) {
-      for (const auto &f : sender.packetsToSend(t.elapsed() / 1000.0))
-        if (!socket->send(f, kCenterId, center, session).isEmpty()) return false;
-      socket->flush();
-      QTest::qWait(20);
-    }
-    return sender.idle();
-  }
-  template <class T>
-  int count() const {
-    int n = 0;
-    for (const auto &m : received) n += std::holds_alternative<T>(m);
-    return n;
-  }
-};
+slam::SlamSnapshot localMap(const QString &name, const Eigen::Vector3d &frame) { return testing::buildingLocalMap(name, frame); }
 
 Deployment twoCoordinators(bool framesKnown) {
   Deployment d;
@@ -170,17 +72,13 @@ void TestControlCenter::fusesMapsOfUnknownFrames() {
   const globalmap::Placement p = g.placement(2);
   const Eigen::Vector3d truth = slam::relativePose(kWestFrame, kSouthFrame);
   if (!p.placed()) {
-    for (const auto &[k, s] : g.pairStates())
-      qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status)
-              << QString::fromStdString(s.alignment.reason);
+    for (const auto &[k, s] : g.pairStates()) qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status) << QString::fromStdString(s.alignment.reason);
     QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
   }
-  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05,
-           qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
+  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05, qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) < 0.5 * M_PI / 180);
   // Fewer lines than the two maps together: the walls both saw are one feature.
-  const std::size_t both =
-      center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
+  const std::size_t both = center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
   QVERIFY(g.fused().lines.size() < both);
   const QJsonObject report = center->report();
   QCOMPARE(report.value("reference").toInt(), 1);
@@ -222,15 +120,14 @@ void TestControlCenter::refusesForgedReplayedAndStrangers() {
   const std::vector<uint8_t> datagram = sealer.seal(frame, kCenterId, west.session);
   QUdpSocket raw;
   for (int i = 0; i < 3; ++i)
-    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost,
-                      center->port());
+    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost, center->port());
   QVERIFY(waitFor([&] {
     const auto &d = center->datagramCounters();
     return d.badTag >= 1 && d.unknownSender >= 1 && d.replayed >= 2;
   }));
   const auto &pose = center->coordinators().at(1).poses.at(1).pose;
   QVERIFY((pose - Eigen::Vector3d(5, 5, 0)).norm() < 1e-3);  // the one fresh copy was taken
-  QCOMPARE(center->coordinatorOf(9), 0);                     // nothing of the stranger's
+  QCOMPARE(center->coordinatorOf(9), 0);  // nothing of the stranger's
 }
 
 void TestControlCenter::restartedCoordinatorReplacesItsMap() {
@@ -266,8 +163,8 @@ void TestControlCenter::toursGoInTheCoordinatorsFrameAndAreResent() {
   QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
   QVERIFY(waitFor([&] { return center->globalMap().placement(2).placed(); }));
   QVERIFY(!center->sendTour(99, {{1, 1, 0}}).isEmpty());  // no such robot: says so
-  south.ackCommands = false;                              // the first copy's ack is "lost"
-  const Eigen::Vector3d goal(20.0, 7.2, 0.0);             // the global frame = the world with known frames
+  south.ackCommands = false;  // the first copy's ack is "lost"
+  const Eigen::Vector3d goal(20.0, 7.2, 0.0);  // the global frame = the world with known frames
   QVERIFY2(center->sendTour(3, {goal}).isEmpty(), "tour refused");
   QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 1; }));
   south.ackCommands = true;
