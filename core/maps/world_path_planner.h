@@ -39,10 +39,11 @@ class WorldPathPlanner {
   /// the robot's pose is known and is itself a free place; a robot that touched a wall is
   /// still sent on).
   std::optional<TourProblem> checkTour(std::optional<WorldPoint> start, const std::vector<WorldPoint> &tour);
+  /// The first point of the straight segment a → b on a blocked cell (or off the map), if
+  /// any: what a path is simplified against to become straight legs.
+  std::optional<WorldPoint> firstBlockedOnLeg(WorldPoint a, WorldPoint b) const;
 
  private:
-  /// The first point of the straight segment a → b on a blocked cell, if any.
-  std::optional<WorldPoint> firstBlockedOnLeg(WorldPoint a, WorldPoint b) const;
 
   const OccupancyGrid &grid_;
   PlanningGridOptions gridOptions_;
