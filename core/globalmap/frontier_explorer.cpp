@@ -137,7 +137,7 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
   if (input.empty()) return Result::failure("explore: the grid is empty");
   if (robots.empty()) return Result::failure("explore: no robot given");
   if (!(o.robotRadius > 0.0) || !(o.goalReachedDistance >= 0.0) || !(o.switchMargin >= 0.0) || !(o.gainRadius >= 0.0) ||
-      !(o.informationWeight >= 0.0) || !(o.spreadRadius >= 0.0))
+      !(o.informationWeight >= 0.0))
     return Result::failure("explore: the robot radius must be positive and the other distances and weights not negative");
   if (!(area.min.x < area.max.x && area.min.y < area.max.y))
     return Result::failure("explore: the area " + pointText(area.min) + " … " + pointText(area.max) + " is empty");
@@ -291,8 +291,8 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
     sold[fi] = true;
     if (o.method != AssignmentMethod::Market) return;
     for (std::size_t k = 0; k < nf; ++k)
-      if (out.frontiers[k].target && o.spreadRadius > 0.0)
-        utility[k] *= std::min(1.0, distance(*out.frontiers[k].target, *out.frontiers[fi].target) / o.spreadRadius);
+      if (out.frontiers[k].target && o.gainRadius > 0.0)
+        utility[k] *= std::min(1.0, distance(*out.frontiers[k].target, *out.frontiers[fi].target) / (2.0 * o.gainRadius));
   };
   for (bool shared : {false, true}) {
     // First one frontier per robot; once they are all sold, the robots left share them.

@@ -22,8 +22,10 @@
 //     robot while frontiers last (robots beyond that share the best remaining):
 //     NearestFrontier bids the path length; Market (Burgard et al. 2005's coordinated
 //     exploration as a sequential auction) bids path length − informationWeight · gain,
-//     the gain (unknown area near the target) discounted for frontiers near goals already
-//     sold, so robots spread out instead of following one another.
+//     the gain (unknown area within gainRadius of the target) of a frontier d from a goal
+//     already sold keeps d / (2 · gainRadius) of itself (up to all): the two discs overlap
+//     less as d grows and not at all from 2 · gainRadius on. So robots spread out instead
+//     of following one another.
 //  5. Hysteresis: a robot's current goal, while it is still at a frontier, reachable and
 //     not reached, bids switchMargin metres lower. Frontiers move as the map grows; without
 //     the margin two nearly equal frontiers swap at every re-plan and the robot dithers
@@ -62,9 +64,6 @@ struct ExplorerOptions {
   /// sees of it on arrival (a room's depth, not the laser's full range).
   double gainRadius = 2.0;
   double informationWeight = 0.5;
-  /// Market: a frontier within spreadRadius of a goal already sold keeps only
-  /// d / spreadRadius of its gain (linear), so a second robot goes elsewhere.
-  double spreadRadius = 6.0;
   maps::GridPlannerOptions planner;  ///< jump point search, as the console's planner
 };
 

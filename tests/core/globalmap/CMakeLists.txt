@@ -4,3 +4,7 @@
 cairn_add_test(test_map_transform SOURCES test_map_transform.cpp LIBS cairn_globalmap)
 cairn_add_test(test_map_alignment SOURCES test_map_alignment.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval)
 cairn_add_test(test_global_map SOURCES test_global_map.cpp building_local_maps.h LIBS cairn_globalmap cairn_maps cairn_eval)
+# The frontier explorer on hand-made grids, and a short exploration of the office world in
+# the simulator (explore_sim, which bench_explore shares).
+cairn_add_test(test_frontier_explorer SOURCES test_frontier_explorer.cpp explore_sim.cpp explore_sim.h
+  LIBS cairn_globalmap cairn_maps cairn_eval cairn_sim Qt6::Core TIMEOUT 300)
