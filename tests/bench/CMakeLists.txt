@@ -43,3 +43,9 @@ if(CAIRN_GUI)
   add_executable(bench_console_latency bench_console_latency.cpp)
   target_link_libraries(bench_console_latency PRIVATE cairn_console)
 endif()
+# Frontier exploration of the building (issue 17): three coordinators' six robots against
+# one coordinator's two, nearest-frontier and market assignment, over seeds 11….
+add_executable(bench_explore bench_explore.cpp ${CMAKE_SOURCE_DIR}/tests/core/globalmap/explore_sim.cpp)
+target_link_libraries(bench_explore PRIVATE cairn_globalmap cairn_maps cairn_eval cairn_sim Qt6::Core)
+target_include_directories(bench_explore PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_explore PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
