@@ -80,6 +80,19 @@ std::vector<CellIndex> discOffsets(const OccupancyGrid &grid, double radius) {
   return out;
 }
 
+/// No occupied cell on the straight line a → b (samples at half a cell): a target must see
+/// its frontier, not stand behind the wall the frontier lies against.
+bool inSight(const OccupancyGrid &grid, WorldPoint a, WorldPoint b) {
+  const double step = 0.5 * std::min(grid.cellWidth(), grid.cellHeight());
+  const int samples = static_cast<int>(std::ceil(distance(a, b) / step));
+  for (int k = 1; k < samples; ++k) {
+    const double t = double(k) / samples;
+    const auto c = grid.cellAt({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)});
+    if (!c || grid.at(*c) == CellState::Occupied) return false;
+  }
+  return true;
+}
+
 bool freeForPlanner(const maps::PlanningGrid &pg, CellIndex c) {
   return c.col >= 0 && c.row >= 0 && c.col < pg.sizeX() && c.row < pg.sizeY() && !pg.isBlocked({c.col, c.row, 0});
 }
@@ -189,7 +202,7 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
         const CellIndex n{c.col + d.col, c.row + d.row};
         if (!freeForPlanner(pg, n)) continue;
         uint32_t &mark = candidate[grid.indexOf(n)];
-        if (mark == stamp) continue;
+        if (mark == stamp || !inSight(grid, grid.cellCentre(c), grid.cellCentre(n))) continue;
         mark = stamp;
         const double dist = distance(grid.cellCentre(n), middle);
         if (dist < best) {
@@ -236,7 +249,9 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
         goals.push_back(*out.frontiers[fi].target);
         goalFrontier.push_back(fi);
       }
-    while (!goals.empty()) {
+    std::size_t priced = 0;
+    while (!goals.empty() && priced < robots.size() + o.extraCandidates) {
+      ++priced;
       auto path = planner.plan(*rc.start, goals, o.planner);
       if (!path) break;  // the remaining targets are unreachable from this robot
       const std::size_t g = path->plan.goalIndex;
@@ -266,6 +281,7 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
           rc.goalNote = "its goal " + pointText(*r.goal) + " became unreachable: " + path.error();
           rc.keptFrontier.reset();
         } else {
+          out.frontiers[*rc.keptFrontier].reachable = true;
           rc.keptCost = path->lengthMetres;
           rc.keptPath = std::move(path->points);
         }
@@ -328,6 +344,7 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
       const std::size_t fi = *won[ri];
       a.frontier = fi;
       a.kept = rc.keptFrontier == fi;
+      a.lookAt = out.frontiers[fi].centre;
       std::vector<WorldPoint> path = a.kept ? std::move(rc.keptPath) : std::move(rc.path[fi]);
       a.goal = a.kept ? *r.goal : *out.frontiers[fi].target;
       a.pathMetres = a.kept ? rc.keptCost : rc.cost[fi];
@@ -342,6 +359,7 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
         a.goal.reset();
         a.tour.clear();
         a.frontier.reset();
+        a.lookAt.reset();
       } else {
         char buf[160];
         std::snprintf(buf, sizeof buf, "%s frontier %zu (%zu cells, %.1f m² unknown) at %.1f m of path", a.kept ? "keeps" : "to",

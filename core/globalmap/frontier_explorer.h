@@ -12,12 +12,17 @@
 //     (maps::findFrontiers); a cluster narrower than the robot (fewer cells than its
 //     diameter) cannot be driven through and is dropped. Each cluster's target is the free
 //     cell with clearance (not within the robot's radius of an occupied or unknown cell)
-//     nearest the cluster's middle cell, within reach of the cluster.
+//     nearest the cluster's middle cell, within reach of the cluster and in straight sight
+//     of it (not behind the wall a frontier lies against).
 //  3. Path costs: maps::WorldPathPlanner (jump point search, obstacles inflated by the
 //     robot's radius), one multi-goal search per robot and target reached — the nearest
 //     target pops first, is removed, the search runs again — so a robot's costs to all
-//     targets take as many searches as it can reach, and one final failing search proves
-//     the rest unreachable.
+//     targets it needs take one search each, and one final failing search proves the rest
+//     unreachable. A robot needs its costs to its nearest (robots + extraCandidates)
+//     frontiers only: with one frontier per robot the others can take at most robots − 1
+//     of them, and the market's gain (at most informationWeight · π · gainRadius²) lets a
+//     frontier a little farther win, which the extra ones cover. Farther frontiers are
+//     left unpriced for that robot (the searches are most of plan()'s time).
 //  4. Assignment, greedily by lowest bid over all (robot, frontier) pairs, one frontier per
 //     robot while frontiers last (robots beyond that share the best remaining):
 //     NearestFrontier bids the path length; Market (Burgard et al. 2005's coordinated
@@ -64,6 +69,8 @@ struct ExplorerOptions {
   /// sees of it on arrival (a room's depth, not the laser's full range).
   double gainRadius = 2.0;
   double informationWeight = 0.5;
+  /// Frontiers priced per robot beyond the number of robots (see 3. above).
+  std::size_t extraCandidates = 3;
   maps::GridPlannerOptions planner;  ///< jump point search, as the console's planner
 };
 
@@ -92,6 +99,8 @@ struct RobotAssignment {
   std::optional<maps::WorldPoint> goal;   ///< none: nothing to do (see reason)
   std::vector<maps::WorldPoint> tour;     ///< straight legs from the robot's position, ending at goal
   std::optional<std::size_t> frontier;    ///< index into ExplorationPlan::frontiers
+  /// The frontier's middle: a robot with a forward-looking sensor turns to it on arrival.
+  std::optional<maps::WorldPoint> lookAt;
   double pathMetres = 0.0;                ///< along the planned path
   bool kept = false;                      ///< the robot's previous goal was kept
   std::string reason;                     ///< why this goal (or none)

@@ -3,7 +3,8 @@
 // coordinators' six robots (resources/scenarios/building-west|south|east.json, robots 1–6)
 // against one coordinator's two (building-west: robots 1 and 2), each with nearest-frontier
 // and market-based assignment, over several seeds. Both teams are judged against the same
-// reachable free area (flood-filled from all six starts). Prints, per configuration, the
+// reachable free area (what a robot's body reaches from all six starts and covers; the
+// true grid's point flood, which leaks through joints of the line map, at the end too). Prints, per configuration, the
 // time to 50 / 90 / 95 % of the reachable free area, the share at the end, the distance
 // driven per robot, the ratio of the time to 95 % (one team / three teams, same seed and
 // method) and the share against time; median and range over the seeds. Figures, no
@@ -64,7 +65,7 @@ int main(int argc, char **argv) {
   uint64_t first = 11;
   int seeds = 5;
   double maxTime = 1200.0;
-  bool perSeed = false;
+  bool perSeed = false, trace = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--tuning-seeds"))
       first = 1;
@@ -74,8 +75,10 @@ int main(int argc, char **argv) {
       maxTime = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--per-seed"))
       perSeed = true;
+    else if (!std::strcmp(argv[i], "--trace"))
+      trace = true;
     else {
-      std::fprintf(stderr, "usage: %s [--seeds N] [--tuning-seeds] [--max-time S] [--per-seed]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--seeds N] [--tuning-seeds] [--max-time S] [--per-seed] [--trace]\n", argv[0]);
       return 2;
     }
   }
@@ -93,8 +96,8 @@ int main(int argc, char **argv) {
   std::printf("Exploration of the building (resources/maps/building_lines.xml), seeds %llu-%llu, %.0f s at most per run\n",
               static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + uint64_t(seeds) - 1), maxTime);
   std::printf("  team grid %.2f m cells from true-pose laser scans; re-plan every %.0f s (sooner when a robot waits); %.2f m/s;\n"
-              "  robot radius %.2f m, hysteresis %.1f m, market gain radius %.1f m, weight %.2f m per m²\n",
-              defaults.resolution, defaults.replanPeriod, defaults.speed, defaults.explorer.robotRadius,
+              "  planning radius the body's 0.2 m + a cell's diagonal, hysteresis %.1f m, market gain radius %.1f m, weight %.2f m per m²\n",
+              defaults.resolution, defaults.replanPeriod, defaults.speed,
               defaults.explorer.switchMargin, defaults.explorer.gainRadius, defaults.explorer.informationWeight);
 
   // results[method][config][seed]
@@ -109,6 +112,7 @@ int main(int argc, char **argv) {
         o.explorer.method = methods[m];
         o.maxTime = maxTime;
         o.seed = first + uint64_t(s);
+        o.trace = trace;
         auto r = explore_sim::run(o);
         if (!r) {
           std::fprintf(stderr, "%s, %s, seed %llu: %s\n", configs[c].name, globalmap::assignmentName(methods[m]),
@@ -116,7 +120,7 @@ int main(int argc, char **argv) {
           return 1;
         }
         if (perSeed)
-          std::printf("  [%s, %s, seed %llu] 95 %% at %.0f s, end %.1f %% at %.0f s (%s), %zu plans %.0f ms mean %.0f max, %.1f s wall\n",
+          std::fprintf(stderr, "  [%s, %s, seed %llu] 95 %% at %.0f s, end %.1f %% at %.0f s (%s), %zu plans %.0f ms mean %.0f max, %.1f s wall\n",
                       configs[c].name, globalmap::assignmentName(methods[m]), static_cast<unsigned long long>(o.seed),
                       r->timeTo(0.95), 100 * r->finalShare(), r->endTime, r->done ? r->doneReason.c_str() : "not done",
                       r->plans, r->planMsMean, r->planMsMax, r->wallSeconds);
@@ -127,18 +131,20 @@ int main(int argc, char **argv) {
     std::printf("\n%s assignment\n", globalmap::assignmentName(methods[m]));
     for (std::size_t c = 0; c < configs.size(); ++c) {
       const auto &runs = results[int(m)][int(c)];
-      std::printf("  %s (reachable free area %.0f m²)\n", configs[c].name,
-                  double(runs.front().reachableCells) * defaults.resolution * defaults.resolution);
+      const double cellArea = defaults.resolution * defaults.resolution;
+      std::printf("  %s (reachable free area %.0f m²; the true grid's point flood %.0f m²)\n", configs[c].name,
+                  double(runs.front().reachableCells) * cellArea, double(runs.front().pointReachableCells) * cellArea);
       for (double level : {0.5, 0.9, 0.95}) {
         std::vector<double> t;
         for (const auto &r : runs) t.push_back(r.timeTo(level));
         const std::string name = "time to " + std::to_string(int(level * 100 + 0.5)) + " %";
         printRange(name.c_str(), rangeOf(t), runs.size(), "s");
       }
-      std::vector<double> share, end, done, plan, planMax, wall;
+      std::vector<double> share, pointShare, end, done, plan, planMax, wall;
       std::map<int, std::vector<double>> driven;
       for (const auto &r : runs) {
         share.push_back(r.finalShare());
+        pointShare.push_back(r.finalPointShare);
         end.push_back(r.endTime);
         done.push_back(r.done ? 1.0 : 0.0);
         plan.push_back(r.planMsMean);
@@ -147,6 +153,7 @@ int main(int argc, char **argv) {
         for (const auto &[id, d] : r.distance) driven[id].push_back(d);
       }
       printRange("share at the end", rangeOf(share), runs.size(), "%", 100.0);
+      printRange("point-flood share at end", rangeOf(pointShare), runs.size(), "%", 100.0);
       printRange("end of the run", rangeOf(end), runs.size(), "s");
       std::printf("    %-26s %zu of %zu runs (%s)\n", "explorer said done", std::size_t(std::count(done.begin(), done.end(), 1.0)),
                   runs.size(), runs.front().done ? runs.front().doneReason.c_str() : "first run: not done");

@@ -4,6 +4,7 @@
 #include "maps/line_map.h"
 #include "maps/line_map_format.h"
 #include "maps/online_grid.h"
+#include "maps/planning_grid.h"
 #include "sim/simulator.h"
 
 #include <QFile>
@@ -13,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <optional>
 
@@ -30,13 +32,64 @@ struct Driver {
   std::vector<WorldPoint> tour;
   std::size_t next = 0;
   std::optional<WorldPoint> goal;
-  double blockedFor = 0.0;  ///< s the body has been stopped by a wall
-  bool idle() const { return next >= tour.size(); }
+  std::optional<WorldPoint> lookAt;  ///< the frontier: faced on arrival (the laser sees ahead only)
+  bool facing = false;                ///< arrived and turned to lookAt
+  // Progress watch: a robot with legs to drive that has neither moved nor turned for
+  // kStuckAfter is stuck (against a wall the grid does not show yet); it backs off.
+  double watchSince = 0.0;
+  sim::Pose2D watchPose;
+  bool stuck = false;
+  double reverseUntil = -1.0;
+  bool idle() const { return next >= tour.size() && (facing || !lookAt); }
 };
 
 constexpr double kWaypointReached = 0.15;  ///< m: close enough to turn to the next leg
 constexpr double kTurnFirst = 0.35;        ///< rad: a larger heading error turns on the spot
-constexpr double kStuckAfter = 2.0;        ///< s stopped by a wall before asking for a new plan
+constexpr double kStuckAfter = 3.0;        ///< s without progress before backing off and asking for a new plan
+constexpr double kReverse = 1.0;           ///< s of backing off at a fifth of the speed
+
+/// The true free cells a robot of `radius` can stand on, reached from the starts (8-connected
+/// over the true grid inflated by the radius), and the free cells its body covers there.
+/// The true grid's own flood is a point's: it leaks through joints of the line map narrower
+/// than any robot (into corner rooms and round the outside of the building).
+std::vector<std::size_t> bodyReachable(const maps::OccupancyGrid &truth, const std::vector<Eigen::Vector2d> &starts, double radius) {
+  const maps::PlanningGrid pg = maps::planningGridFromOccupancy(truth, {radius, false});
+  std::vector<uint8_t> reached(truth.cellCount(), 0);
+  std::vector<maps::CellIndex> stack;
+  for (const Eigen::Vector2d &s : starts)
+    if (const auto c = truth.cellAt({s.x(), s.y()}); c && !pg.isBlocked({c->col, c->row, 0}) && !reached[truth.indexOf(*c)]) {
+      reached[truth.indexOf(*c)] = 1;
+      stack.push_back(*c);
+    }
+  while (!stack.empty()) {
+    const maps::CellIndex c = stack.back();
+    stack.pop_back();
+    for (int dr = -1; dr <= 1; ++dr)
+      for (int dc = -1; dc <= 1; ++dc) {
+        const maps::CellIndex n{c.col + dc, c.row + dr};
+        if (!truth.contains(n) || pg.isBlocked({n.col, n.row, 0}) || reached[truth.indexOf(n)]) continue;
+        reached[truth.indexOf(n)] = 1;
+        stack.push_back(n);
+      }
+  }
+  const int h = static_cast<int>(std::ceil(radius / truth.cellWidth()));
+  std::vector<uint8_t> covered(truth.cellCount(), 0);
+  for (std::size_t i = 0; i < reached.size(); ++i) {
+    if (!reached[i]) continue;
+    const maps::CellIndex c = truth.cellOfIndex(i);
+    for (int dr = -h; dr <= h; ++dr)
+      for (int dc = -h; dc <= h; ++dc) {
+        const maps::CellIndex n{c.col + dc, c.row + dr};
+        if (truth.contains(n) && std::hypot(dc * truth.cellWidth(), dr * truth.cellHeight()) <= radius &&
+            truth.at(n) == maps::CellState::Free)
+          covered[truth.indexOf(n)] = 1;
+      }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < covered.size(); ++i)
+    if (covered[i]) out.push_back(i);
+  return out;
+}
 
 }  // namespace
 
@@ -79,10 +132,12 @@ maps::MapResult<Result> run(const Options &o) {
   const maps::OccupancyGrid truth = eval::trueGridOfWalls(walls, starts, o.resolution, min, max);
   maps::OnlineGrid team = maps::OnlineGrid::covering(min, max, o.resolution);
   if (team.cols() != truth.cols() || team.rows() != truth.rows()) return R::failure("explore_sim: team and true grids differ in size");
-  std::vector<std::size_t> reachable;
-  for (std::size_t i = 0; i < truth.cellCount(); ++i)
-    if (truth.cells()[i] == maps::CellState::Free) reachable.push_back(i);
+  const double bodyRadius = sim::RobotOptions{}.body.radius;
+  const std::vector<std::size_t> reachable = bodyReachable(truth, starts, bodyRadius);
   if (reachable.empty()) return R::failure("explore_sim: no reachable free cell (a start inside a wall?)");
+  std::vector<std::size_t> pointReachable;
+  for (std::size_t i = 0; i < truth.cellCount(); ++i)
+    if (truth.cells()[i] == maps::CellState::Free) pointReachable.push_back(i);
 
   sim::SimulatorOptions so;
   so.seed = o.seed;
@@ -111,7 +166,12 @@ maps::MapResult<Result> run(const Options &o) {
     });
   }
 
-  globalmap::FrontierExplorer explorer(o.explorer);
+  globalmap::ExplorerOptions eo = o.explorer;
+  // The body's radius plus a margin: a robot's centre lies anywhere in its cell (up to half
+  // a diagonal from the centre the planner checked) and the controller steers, it does not
+  // follow the line exactly.
+  if (o.inflateBody) eo.robotRadius = robots.front()->options().body.radius + std::hypot(o.resolution, o.resolution);
+  globalmap::FrontierExplorer explorer(eo);
   const globalmap::AreaBox area{min, max};
   std::vector<Driver> drivers(robots.size());
   Result result;
@@ -123,7 +183,6 @@ maps::MapResult<Result> run(const Options &o) {
     for (std::size_t i : reachable) known += seen.cells()[i] != maps::CellState::Unknown ? 1 : 0;
     result.share.emplace_back(simulator.time(), double(known) / double(reachable.size()));
   };
-  const double dt = simulator.options().physicsStep;
   while (simulator.time() < o.maxTime) {
     const double now = simulator.time();
     if (now >= nextSample - 1e-9) {
@@ -131,13 +190,13 @@ maps::MapResult<Result> run(const Options &o) {
       nextSample += o.sampleStep;
     }
     // Re-plan on the period, and sooner (not more than once a second) when a robot waits.
-    const bool waiting = std::any_of(drivers.begin(), drivers.end(), [&](const Driver &d) { return d.idle() || d.blockedFor > kStuckAfter; });
+    const bool waiting = std::any_of(drivers.begin(), drivers.end(), [&](const Driver &d) { return (d.goal && d.idle()) || d.stuck; });
     if (now >= nextPlan - 1e-9 || (waiting && now >= nextPlan - o.replanPeriod + 1.0)) {
       std::vector<globalmap::ExplorerRobot> in;
       for (std::size_t i = 0; i < robots.size(); ++i) {
         const sim::Pose2D &p = robots[i]->pose();
         // A stuck robot gives up its goal: the same plan would drive it into the same wall.
-        in.push_back({o.robots[i].id, {p.x, p.y}, drivers[i].blockedFor > kStuckAfter ? std::nullopt : drivers[i].goal});
+        in.push_back({o.robots[i].id, {p.x, p.y}, drivers[i].stuck ? std::nullopt : drivers[i].goal});
       }
       const auto t0 = std::chrono::steady_clock::now();
       auto plan = explorer.plan(team.toOccupancyGrid(), area, in);
@@ -146,6 +205,12 @@ maps::MapResult<Result> run(const Options &o) {
       planMsSum += ms;
       result.planMsMax = std::max(result.planMsMax, ms);
       if (!plan) return R::failure("explore_sim: at " + std::to_string(now) + " s: " + plan.error());
+      if (o.trace) {
+        std::fprintf(stderr, "t %.0f s: %zu frontiers\n", now, plan->frontiers.size());
+        for (std::size_t i = 0; i < robots.size(); ++i)
+          std::fprintf(stderr, "  robot %d at (%.2f, %.2f)%s: %s\n", o.robots[i].id, robots[i]->pose().x, robots[i]->pose().y,
+                       drivers[i].stuck ? " stuck" : "", plan->robots[i].reason.c_str());
+      }
       if (plan->done) {
         result.done = true;
         result.doneReason = plan->doneReason;
@@ -154,11 +219,15 @@ maps::MapResult<Result> run(const Options &o) {
       for (std::size_t i = 0; i < robots.size(); ++i) {
         const globalmap::RobotAssignment &a = plan->robots[i];
         Driver &d = drivers[i];
-        if (a.goal && a.kept && d.goal && !d.idle()) continue;  // same goal: keep driving the legs already begun
+        if (a.goal && a.kept && d.goal && !d.idle() && !d.stuck) continue;  // same goal: keep driving the legs begun
         d.goal = a.goal;
         d.tour = a.tour;
+        d.lookAt = a.lookAt;
         d.next = 0;
-        d.blockedFor = 0.0;
+        d.facing = false;
+        d.stuck = false;
+        d.watchSince = now;
+        d.watchPose = robots[i]->pose();
       }
       nextPlan = now + o.replanPeriod;
     }
@@ -166,20 +235,40 @@ maps::MapResult<Result> run(const Options &o) {
       Driver &d = drivers[i];
       sim::Robot &r = *robots[i];
       while (!d.idle() && std::hypot(d.tour[d.next].x - r.pose().x, d.tour[d.next].y - r.pose().y) < kWaypointReached) ++d.next;
-      if (d.idle()) {
+      if (now < d.reverseUntil) {
+        r.setVelocity(-0.2 * o.speed, 0.0);
+        continue;
+      }
+      if (d.idle() || d.stuck) {
         r.setVelocity(0.0, 0.0);
         continue;
       }
-      const WorldPoint w = d.tour[d.next];
+      const bool arrived = d.next >= d.tour.size();
+      const WorldPoint w = arrived ? *d.lookAt : d.tour[d.next];
       const double err = wrap(std::atan2(w.y - r.pose().y, w.x - r.pose().x) - r.pose().theta);
       const double turn = std::clamp(2.0 * err, -o.turnRate, o.turnRate);
-      r.setVelocity(std::abs(err) > kTurnFirst ? 0.0 : o.speed * std::cos(err), turn);
-      d.blockedFor = r.state().blocked ? d.blockedFor + dt : 0.0;
+      if (arrived && std::abs(err) < 0.1) d.facing = true;
+      r.setVelocity(arrived || std::abs(err) > kTurnFirst ? 0.0 : o.speed * std::cos(err), turn);
+      const sim::Pose2D &p = r.pose();
+      if (std::hypot(p.x - d.watchPose.x, p.y - d.watchPose.y) > 0.1 || std::abs(wrap(p.theta - d.watchPose.theta)) > 0.2) {
+        d.watchSince = now;
+        d.watchPose = p;
+      } else if (now - d.watchSince > kStuckAfter) {
+        d.stuck = true;
+        d.reverseUntil = now + kReverse;
+      }
     }
     simulator.step();
   }
   sample();
   result.endTime = simulator.time();
+  {
+    const maps::OccupancyGrid seen = team.toOccupancyGrid();
+    std::size_t known = 0;
+    for (std::size_t i : pointReachable) known += seen.cells()[i] != maps::CellState::Unknown ? 1 : 0;
+    result.pointReachableCells = pointReachable.size();
+    result.finalPointShare = pointReachable.empty() ? 0.0 : double(known) / double(pointReachable.size());
+  }
   for (std::size_t i = 0; i < robots.size(); ++i) result.distance.emplace_back(o.robots[i].id, robots[i]->state().distance);
   result.planMsMean = result.plans ? planMsSum / double(result.plans) : 0.0;
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallClock).count();
