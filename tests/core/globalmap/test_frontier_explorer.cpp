@@ -140,6 +140,25 @@ class TestFrontierExplorer : public QObject {
     QVERIFY(inA.ok() && inA->done && inA->frontiers.empty());
   }
 
+  void targetIsNotBehindTheWallItsFrontierLiesAgainst() {
+    // A corridor (rows 1…12) under a 1-cell wall (row 13); beyond it one known row (14)
+    // of a room, unknown above. The frontier (row 14) is 0.4 m from clear corridor cells,
+    // but those lie behind the wall: no target, so nothing is assigned.
+    OccupancyGrid g(50, 30, kCell, kCell);
+    rect(g, 0, 0, 49, 0, CellState::Occupied);
+    rect(g, 0, 1, 49, 12, CellState::Free);
+    rect(g, 0, 13, 49, 13, CellState::Occupied);
+    rect(g, 0, 14, 49, 14, CellState::Free);
+    FrontierExplorer ex;
+    const auto plan = ex.plan(g, whole(g), {{1, at(25, 6), std::nullopt}});
+    QVERIFY2(plan.ok(), plan.error().c_str());
+    QCOMPARE(plan->frontiers.size(), std::size_t(1));
+    QVERIFY(!plan->frontiers[0].target);
+    QVERIFY(!plan->robots[0].goal);
+    QVERIFY(plan->done);
+    QVERIFY2(plan->doneReason.find("1 with no clear cell") != std::string::npos, plan->doneReason.c_str());
+  }
+
   void twoRobotsTakeTwoFrontiers_data() {
     QTest::addColumn<int>("method");
     QTest::newRow("nearest-frontier") << int(AssignmentMethod::NearestFrontier);
