@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -236,7 +237,11 @@ maps::MapResult<ExplorationPlan> FrontierExplorer::plan(const OccupancyGrid &inp
     // A robot near a wall stands on a cell the inflation blocked: start from the nearest clear cell.
     if (const auto problem = planner.checkPoint(r.position, "robot " + std::to_string(r.id))) {
       if (const auto c = nearestFreeCell(pg, grid, *grid.cellAt(r.position), snap)) rc.start = grid.cellCentre(*c);
-      else rc.startProblem = *problem + ", with no free cell within " + std::to_string(o.robotRadius + 2.0 * cellMin) + " m";
+      else {
+        char within[48];
+        std::snprintf(within, sizeof within, ", with no free cell within %.2f m", o.robotRadius + 2.0 * cellMin);
+        rc.startProblem = *problem + within;
+      }
     } else {
       rc.start = r.position;
     }

@@ -56,6 +56,7 @@ void printRange(const char *name, const Range &r, std::size_t runs, const char *
 
 struct Config {
   const char *name;
+  const char *column;  ///< the share table's heading
   std::vector<explore_sim::RobotStart> robots;
 };
 
@@ -89,7 +90,8 @@ int main(int argc, char **argv) {
     std::fprintf(stderr, "%s\n", (!all ? all.error() : west.error()).c_str());
     return 1;
   }
-  const std::vector<Config> configs{{"three coordinators, robots 1-6", all.value()}, {"one coordinator, robots 1-2", west.value()}};
+  const std::vector<Config> configs{{"three coordinators, robots 1-6", "3 coord.", all.value()},
+                                    {"one coordinator, robots 1-2", "1 coord.", west.value()}};
   const std::vector<globalmap::AssignmentMethod> methods{globalmap::AssignmentMethod::NearestFrontier,
                                                          globalmap::AssignmentMethod::Market};
   const explore_sim::Options defaults;
@@ -173,7 +175,7 @@ int main(int argc, char **argv) {
     printRange("ratio t95 one / three", rangeOf(ratio), std::size_t(seeds), "");
     // The share against time, median over the seeds, every 60 s.
     std::printf("  share of the reachable free area seen against time (median over seeds)\n    t/s  ");
-    for (const auto &cfg : configs) std::printf(" %12.12s", cfg.name);
+    for (const auto &cfg : configs) std::printf(" %12s", cfg.column);
     std::printf("\n");
     for (double t = 0.0; t <= maxTime + 1e-9; t += 60.0) {
       std::printf("    %4.0f ", t);
