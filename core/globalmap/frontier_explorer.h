@@ -91,7 +91,7 @@ struct Frontier {
   maps::WorldPoint centre;             ///< mean of the cells' centres
   std::optional<maps::WorldPoint> target;  ///< free cell with clearance next to it; none when there is none
   double gain = 0.0;                   ///< unknown area near the target, m²
-  bool reachable = false;              ///< some robot has a path to the target
+  bool reachable = false;              ///< a robot that priced it has a path to the target
 };
 
 struct RobotAssignment {
