@@ -35,9 +35,9 @@
 //     not reached, bids switchMargin metres lower. Frontiers move as the map grows; without
 //     the margin two nearly equal frontiers swap at every re-plan and the robot dithers
 //     between them.
-//  6. Tours: the path simplified to the fewest straight legs that stay clear of obstacles
-//     by the robot's radius (the firmware drives straight legs), checked by
-//     WorldPathPlanner::checkTour.
+//  6. Tours: the path simplified to straight legs that stay clear of obstacles by the
+//     robot's radius (the firmware drives straight legs), each leg as long as the straight
+//     sight along the path goes, checked by WorldPathPlanner::checkTour on the grid of 1.
 // Plain C++20; not thread-safe (one explorer per thread).
 
 #include "maps/grid_planner.h"
@@ -130,8 +130,8 @@ class FrontierExplorer {
   ExplorerOptions options_;
 };
 
-/// The planned path (cell centres) as the fewest straight legs clear of the planner's
-/// blocked cells: greedily the farthest point of the path still in straight sight. The
+/// The planned path (cell centres) as straight legs clear of the planner's blocked cells:
+/// each leg ends at the last point of the path before straight sight is lost. The
 /// first point (the start) is left out; the last is kept.
 std::vector<maps::WorldPoint> straightLegs(const std::vector<maps::WorldPoint> &path,
                                            const maps::WorldPathPlanner &planner);
