@@ -59,3 +59,9 @@ add_executable(bench_map_alignment bench_map_alignment.cpp)
 target_link_libraries(bench_map_alignment PRIVATE cairn_globalmap cairn_maps cairn_eval)
 target_include_directories(bench_map_alignment PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(bench_map_alignment PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# Frontier exploration of the building (issue 17): three coordinators' six robots against
+# one coordinator's two, nearest-frontier and market assignment, over seeds 11….
+add_executable(bench_explore bench_explore.cpp ${CMAKE_SOURCE_DIR}/tests/core/globalmap/explore_sim.cpp)
+target_link_libraries(bench_explore PRIVATE cairn_globalmap cairn_maps cairn_eval cairn_sim Qt6::Core)
+target_include_directories(bench_explore PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_explore PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
