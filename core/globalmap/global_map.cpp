@@ -45,7 +45,8 @@ constexpr double kFar = std::numeric_limits<double>::infinity();
 /// The fused feature from another source than `source` with the smallest squared distance
 /// below `gate`, or −1.
 template <typename F, typename Distance2>
-int closest(const std::vector<F> &fused, const std::vector<std::set<int>> &sources, int source, double gate, const Distance2 &d2) {
+int closest(const std::vector<F> &fused, const std::vector<std::set<int>> &sources, int source, double gate,
+            const Distance2 &d2) {
   int best = -1;
   double bestD2 = gate;
   for (int k = 0; k < int(fused.size()); ++k) {
@@ -265,8 +266,8 @@ bool GlobalMap::tryPlace(int c) {
     std::string why;
     for (const auto &[key, st] : pairs_)
       if (key.second == c && st.otherVersion == mine.version)
-        why += (why.empty() ? "" : "; ") + (key.first < 0 ? std::string("global map") : format("coordinator %d", key.first)) + ": " +
-               st.alignment.reason;
+        why += (why.empty() ? "" : "; ") + (key.first < 0 ? std::string("global map") : format("coordinator %d", key.first)) +
+               ": " + st.alignment.reason;
     Placement &p = placements_[c];
     p.kind = PlacementKind::Unplaced;
     p.reason = why.empty() ? "no placed map to align against" : why;
@@ -309,6 +310,19 @@ void GlobalMap::update() {
   const double start = threadSeconds();
   ++updateCount_;
   const int ref = referenceCoordinator();
+  if (ref != lastReference_) {
+    // The global frame moved to another coordinator (a lower id's map arrived): every frame
+    // found against the old one is in the wrong frame now, so all are found again.
+    for (auto it = placements_.begin(); it != placements_.end();)
+      it = it->second.kind == PlacementKind::Reference || it->second.kind == PlacementKind::Aligned ||
+                   it->second.kind == PlacementKind::Manual
+               ? placements_.erase(it)
+               : std::next(it);
+    lastTry_.clear();
+    lastRefit_.clear();
+    fusedDirty_ = true;
+    lastReference_ = ref;
+  }
   if (ref >= 0) {
     // Frames that do not need the maps: the reference and every known frame.
     for (const auto &[c, l] : locals_) {

@@ -36,7 +36,7 @@ struct Placement {
   PlacementKind kind = PlacementKind::Unplaced;
   Eigen::Vector3d pose = Eigen::Vector3d::Zero();  ///< the coordinator's frame in the global frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-  int via = -1;           ///< aligned against this coordinator; −1: the union of the placed maps
+  int via = -1;            ///< aligned against this coordinator; −1: the union of the placed maps
   int contradictions = 0;  ///< refits that disagreed with the kept placement
   std::string reason;
   bool placed() const { return kind != PlacementKind::Unplaced; }
@@ -118,6 +118,7 @@ class GlobalMap {
   std::map<int, Versions> lastTry_;
   std::map<int, Versions> lastRefit_;
   Versions fusedVersions_;
+  int lastReference_ = -1;  ///< the reference of the last update()
   slam::SlamSnapshot fused_;
   bool fusedDirty_ = true;
   long updateCount_ = 0;

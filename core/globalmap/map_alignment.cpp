@@ -70,13 +70,21 @@ double cross(const Eigen::Vector2d &o, const Eigen::Vector2d &a, const Eigen::Ve
 
 /// Convex hull of the map's wall end points, counter-clockwise (Andrew's monotone chain):
 /// the area the map's robots explored, as far as its walls tell.
+Polygon convexHull(std::vector<Eigen::Vector2d> pts);
+
 Polygon wallHull(const slam::SlamSnapshot &m) {
   std::vector<Eigen::Vector2d> pts;
   for (const auto &l : m.lines) {
     pts.push_back(l.segment.a);
     pts.push_back(l.segment.b);
   }
-  std::sort(pts.begin(), pts.end(), [](const auto &a, const auto &b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  return convexHull(std::move(pts));
+}
+
+/// Andrew's monotone chain, counter-clockwise; empty below three points.
+Polygon convexHull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](const auto &a, const auto &b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   if (pts.size() < 3) return {};
   Polygon h(2 * pts.size());
   size_t k = 0;
@@ -117,14 +125,18 @@ class Aligner {
               std::vector<PointMatch> *points) const {
     s = {};
     std::vector<char> refUsed(ref_.lines.size(), 0), otherUsed(other_.lines.size(), 0);
+    std::vector<Eigen::Vector2d> common;         // end points of matched walls (reference frame)
+    std::vector<slam::LineSegment> conflicting;  // conflicting walls (reference frame)
     const double c = std::cos(T.z()), sn = std::sin(T.z());
     for (int i = 0; i < int(other_.lines.size()); ++i) {
       const auto &ol = other_.lines[i];
       const auto m = moveLine(T, ol.params);
       const Eigen::Matrix2d Cm = movedCovariance<2>(m, ol.covariance, Tcov);
       slam::LineSegment seg;
-      seg.a = Eigen::Vector2d(c * ol.segment.a.x() - sn * ol.segment.a.y(), sn * ol.segment.a.x() + c * ol.segment.a.y()) + T.head<2>();
-      seg.b = Eigen::Vector2d(c * ol.segment.b.x() - sn * ol.segment.b.y(), sn * ol.segment.b.x() + c * ol.segment.b.y()) + T.head<2>();
+      seg.a = Eigen::Vector2d(c * ol.segment.a.x() - sn * ol.segment.a.y(), sn * ol.segment.a.x() + c * ol.segment.a.y()) +
+              T.head<2>();
+      seg.b = Eigen::Vector2d(c * ol.segment.b.x() - sn * ol.segment.b.y(), sn * ol.segment.b.x() + c * ol.segment.b.y()) +
+              T.head<2>();
       LineMatch best;
       best.mahalanobis2 = gate_;
       for (int k = 0; k < int(ref_.lines.size()); ++k) {
@@ -142,10 +154,14 @@ class Aligner {
       if (best.referenceIndex < 0) {
         // A wall wholly inside the reference's explored area with nothing there: evidence against T.
         if (ol.segment.length() >= o_.minGeneratorLength && insideBy(refHull_, seg.a, o_.overlapTolerance) &&
-            insideBy(refHull_, seg.b, o_.overlapTolerance))
+            insideBy(refHull_, seg.b, o_.overlapTolerance)) {
           ++s.conflicts;
+          conflicting.push_back(seg);
+        }
         continue;
       }
+      for (const auto &p : {seg.a, seg.b, ref_.lines[best.referenceIndex].segment.a, ref_.lines[best.referenceIndex].segment.b})
+        common.push_back(p);
       s.overlapLength += best.overlap;
       if (!refUsed[best.referenceIndex]) ++s.walls;
       refUsed[best.referenceIndex] = 1;
@@ -158,8 +174,14 @@ class Aligner {
       const auto &rl = ref_.lines[k];
       if (refUsed[k] || rl.segment.length() < o_.minGeneratorLength) continue;
       const slam::LineSegment back = rl.segment.transformed(inv);
-      if (insideBy(otherHull_, back.a, o_.overlapTolerance) && insideBy(otherHull_, back.b, o_.overlapTolerance)) ++s.conflicts;
+      if (insideBy(otherHull_, back.a, o_.overlapTolerance) && insideBy(otherHull_, back.b, o_.overlapTolerance)) {
+        ++s.conflicts;
+        conflicting.push_back(rl.segment);
+      }
     }
+    const Polygon commonHull = convexHull(std::move(common));
+    for (const auto &seg : conflicting)
+      s.commonConflicts += insideBy(commonHull, seg.a, o_.overlapTolerance) && insideBy(commonHull, seg.b, o_.overlapTolerance);
     std::vector<char> refPointUsed(ref_.points.size(), 0);
     for (int i = 0; i < int(other_.points.size()); ++i) {
       const auto &op = other_.points[i];
@@ -167,14 +189,23 @@ class Aligner {
       const Eigen::Matrix2d Cm = movedCovariance<2>(m, op.covariance, Tcov);
       PointMatch best;
       best.mahalanobis2 = gate_;
+      bool sameTagElsewhere = false, otherTagHere = false;
       for (int k = 0; k < int(ref_.points.size()); ++k) {
         const auto &rp = ref_.points[k];
-        if (rp.signature >= 0 && op.signature >= 0 && rp.signature != op.signature) continue;
         const Eigen::Vector2d r = m.params - rp.position;
         const double d2 = r.dot((Cm + rp.covariance).inverse() * r);
+        const bool bothTagged = rp.signature >= 0 && op.signature >= 0;
+        if (bothTagged && rp.signature != op.signature) {
+          otherTagHere = otherTagHere || d2 < gate_;
+          continue;
+        }
+        if (bothTagged && !(d2 < gate_)) sameTagElsewhere = true;
         if (d2 < best.mahalanobis2) best = {k, i, d2};
       }
-      if (best.referenceIndex < 0) continue;
+      if (best.referenceIndex < 0) {
+        s.tagConflicts += sameTagElsewhere || otherTagHere;
+        continue;
+      }
       if (!refPointUsed[best.referenceIndex]) ++s.points;
       refPointUsed[best.referenceIndex] = 1;
       if (points) points->push_back(best);
@@ -364,7 +395,12 @@ class Aligner {
     C.block<2, 2>(2, 2) = o2.covariance;
     C.block<2, 2>(4, 4) = r1.covariance;
     C.block<2, 2>(6, 6) = r2.covariance;
-    h.cov = propagate([&](const Vector8d &q) { bool k; return solve(q, k); }, p, C);
+    h.cov = propagate(
+        [&](const Vector8d &q) {
+          bool k;
+          return solve(q, k);
+        },
+        p, C);
     return h;
   }
 
@@ -393,7 +429,8 @@ class Aligner {
           for (int d = 0; d < std::min<int>(rp.size(), limit); ++d) {
             if (c == d || !pairOk(op[a], rp[c]) || !pairOk(op[b], rp[d])) continue;
             const double dO = (op[b].position - op[a].position).norm(), dR = (rp[d].position - rp[c].position).norm();
-            const double var = op[a].covariance.trace() + op[b].covariance.trace() + rp[c].covariance.trace() + rp[d].covariance.trace();
+            const double var =
+                op[a].covariance.trace() + op[b].covariance.trace() + rp[c].covariance.trace() + rp[d].covariance.trace();
             // The pair must be long against its own noise, else the heading is undetermined.
             if (dO * dO < 100.0 * var || std::abs(dO - dR) > 3.0 * std::sqrt(var)) continue;
             Vector8d p;
@@ -453,10 +490,10 @@ bool acceptSupport(Alignment &a, const AlignmentOptions &o) {
     a.reason = "walls all parallel: position along them unknown";
     return false;
   }
-  if (a.best.conflicts > o.maxConflictShare * a.best.score()) {
+  if (a.best.commonConflicts > o.maxConflictShare * a.best.score()) {
     a.status = AlignmentStatus::Ambiguous;
     a.reason = format("best placement contradicts the maps: %d walls land where the other map saw none (%s matched)",
-                      a.best.conflicts, supportWords(a.best).c_str());
+                      a.best.commonConflicts, supportWords(a.best).c_str());
     return false;
   }
   if (a.best.overlapLength < o.minOverlapLength && a.best.points < 2) {
@@ -493,7 +530,8 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   SanitiseCounts removedRef, removedOther;
   const slam::SlamSnapshot reference = sanitise(referenceIn, &removedRef);
   const slam::SlamSnapshot other = sanitise(otherIn, &removedOther);
-  for (const auto &[name, m, removed] : {std::tuple{"reference", &reference, &removedRef}, std::tuple{"other", &other, &removedOther}}) {
+  for (const auto &[name, m, removed] :
+       {std::tuple{"reference", &reference, &removedRef}, std::tuple{"other", &other, &removedOther}}) {
     const std::string why = emptyReason(name, *m, *removed);
     if (why.empty()) continue;
     result.status = removed->total() > 0 ? AlignmentStatus::InvalidInput : AlignmentStatus::NotEnoughOverlap;
@@ -548,7 +586,8 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
   // unrefined one still counts as a rival.
   int bestIdx = 0;
   for (int i = 1; i < int(polished.size()); ++i)
-    if ((refined[i] && !refined[bestIdx]) || (refined[i] == refined[bestIdx] && better(polished[i], polished[bestIdx]))) bestIdx = i;
+    if ((refined[i] && !refined[bestIdx]) || (refined[i] == refined[bestIdx] && better(polished[i], polished[bestIdx])))
+      bestIdx = i;
   const Hypothesis best = polished[bestIdx];
   fillResult(result, best, polishedLines[bestIdx], polishedPoints[bestIdx], aligner);
 
@@ -635,8 +674,10 @@ Alignment alignByPairs(const slam::SlamSnapshot &reference, const slam::SlamSnap
       result.reason = "picked feature not in the map";
       return result;
     }
-    if (isLine) lines.push_back({p->referenceIndex, p->otherIndex, 0.0, 0.0});
-    else points.push_back({p->referenceIndex, p->otherIndex, 0.0});
+    if (isLine)
+      lines.push_back({p->referenceIndex, p->otherIndex, 0.0, 0.0});
+    else
+      points.push_back({p->referenceIndex, p->otherIndex, 0.0});
   }
   // A sub-problem of two features: the aligner's refinement on just these pairs, started
   // from the rotation of the first pair (lines) or of the point pair.
@@ -670,7 +711,8 @@ Alignment alignByPairs(const slam::SlamSnapshot &reference, const slam::SlamSnap
   if (!lines.empty()) {
     theta0 = normaliseAngle(ref.lines[0].params(1) - oth.lines[0].params(1));
   } else {
-    const Eigen::Vector2d dO = oth.points[1].position - oth.points[0].position, dR = ref.points[1].position - ref.points[0].position;
+    const Eigen::Vector2d dO = oth.points[1].position - oth.points[0].position,
+                          dR = ref.points[1].position - ref.points[0].position;
     theta0 = std::atan2(dR.y(), dR.x()) - std::atan2(dO.y(), dO.x());
   }
   // Two infinite lines fit θ and θ + π equally well (the normals just turn round): try both
@@ -686,10 +728,12 @@ Alignment alignByPairs(const slam::SlamSnapshot &reference, const slam::SlamSnap
     if (!aligner.refine(T, cov, lines, points)) continue;
     double cost = 0.0, overlap = 0.0;
     for (const auto &l : lines) {
-      cost += lineResidual(moveLine(T, oth.lines[l.otherIndex].params).params, ref.lines[l.referenceIndex].params).r.squaredNorm();
+      cost +=
+          lineResidual(moveLine(T, oth.lines[l.otherIndex].params).params, ref.lines[l.referenceIndex].params).r.squaredNorm();
       overlap += overlapAlong(ref.lines[l.referenceIndex].segment, oth.lines[l.otherIndex].segment.transformed(T));
     }
-    for (const auto &p : points) cost += (movePoint(T, oth.points[p.otherIndex].position).params - ref.points[p.referenceIndex].position).squaredNorm();
+    for (const auto &p : points)
+      cost += (movePoint(T, oth.points[p.otherIndex].position).params - ref.points[p.referenceIndex].position).squaredNorm();
     if (overlap > bestOverlap || (overlap == bestOverlap && cost < bestCost)) {
       bestOverlap = overlap;
       bestCost = cost;

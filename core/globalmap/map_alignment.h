@@ -94,11 +94,20 @@ struct Support {
   /// Walls of either map (at least minGeneratorLength long) that land wholly inside the
   /// other map's explored area (the convex hull of its walls) and match nothing there.
   int conflicts = 0;
+  /// Landmarks with a known ID (signature) that T puts at two places: the ID seen by both
+  /// maps but out of the gate, or two different IDs in one place. Tags are unique, so a
+  /// hypothesis with one is wrong, however many walls it matches.
+  int tagConflicts = 0;
+  /// The conflicts inside the area both maps cover (the hull of the matched walls): what the
+  /// acceptance test reads. A map's own hull overstates what its robots explored along
+  /// L-shaped corridors, so real local maps conflict there even at the right placement; the
+  /// whole count still ranks the hypotheses.
+  int commonConflicts = 0;
   int score() const { return walls + points; }
   /// What hypotheses are ranked and compared by: a wrong placement can match as many walls
   /// as the right one in a building of repeated lines, but it puts walls where the other map
-  /// saw none.
-  int net() const { return walls + points - conflicts; }
+  /// saw none, and tags where they are not.
+  int net() const { return tagConflicts > 0 ? -1 : walls + points - conflicts; }
 };
 
 struct Alignment {
@@ -108,26 +117,24 @@ struct Alignment {
   std::vector<LineMatch> lines;
   std::vector<PointMatch> points;
   Support best;
-  Support second;                     ///< the best hypothesis distinct from `best` (empty when none)
+  Support second;  ///< the best hypothesis distinct from `best` (empty when none)
   Eigen::Vector3d secondTransform = Eigen::Vector3d::Zero();
-  double secondDistance = 0.0;        ///< [m] translation between best and second
-  double secondHeadingDeg = 0.0;      ///< [deg] heading between them
-  int hypotheses = 0;                 ///< generated (before verification)
-  int verified = 0;                   ///< distinct ones verified
-  double directionSpreadDeg = 0.0;    ///< largest angle between the matched walls' directions
-  std::string reason;                 ///< plain words for the operator
+  double secondDistance = 0.0;      ///< [m] translation between best and second
+  double secondHeadingDeg = 0.0;    ///< [deg] heading between them
+  int hypotheses = 0;               ///< generated (before verification)
+  int verified = 0;                 ///< distinct ones verified
+  double directionSpreadDeg = 0.0;  ///< largest angle between the matched walls' directions
+  std::string reason;               ///< plain words for the operator
   bool aligned() const { return status == AlignmentStatus::Aligned; }
 };
 
 /// T (other's frame in the reference frame) from the maps' common features.
-Alignment alignMaps(const slam::SlamSnapshot &reference, const slam::SlamSnapshot &other,
-                    const AlignmentOptions &options = {});
+Alignment alignMaps(const slam::SlamSnapshot &reference, const slam::SlamSnapshot &other, const AlignmentOptions &options = {});
 
 /// Verify and refine a known estimate only (a coordinator already placed whose map grew):
 /// no search, the same acceptance rules except the second-hypothesis test.
-Alignment refineAlignment(const slam::SlamSnapshot &reference, const slam::SlamSnapshot &other,
-                          const Eigen::Vector3d &initial, const Eigen::Matrix3d &initialCov,
-                          const AlignmentOptions &options = {});
+Alignment refineAlignment(const slam::SlamSnapshot &reference, const slam::SlamSnapshot &other, const Eigen::Vector3d &initial,
+                          const Eigen::Matrix3d &initialCov, const AlignmentOptions &options = {});
 
 /// A picked pair of features: a line or a point of each map (indices into lines or points).
 struct FeaturePair {

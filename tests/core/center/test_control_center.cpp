@@ -4,6 +4,7 @@
 // frame with a lost acknowledgement. The local maps are real: the final SLAM maps (world
 // frame) of `cairn run --scenario building-west|building-south|building-east`, in data/.
 #include "center/control_center.h"
+#include "globalmap/map_alignment.h"
 #include "center/secure_datagram.h"
 #include "slam/pose_composition.h"
 #include "support/fake_coordinator.h"
@@ -52,6 +53,7 @@ class TestControlCenter : public QObject {
   Q_OBJECT
  private slots:
   void fusesMapsOfUnknownFrames();
+  void laterLowerIdBecomesTheOnlyReference();
   void knownFramesNeedNoOverlap();
   void refusesForgedReplayedAndStrangers();
   void restartedCoordinatorReplacesItsMap();
@@ -72,17 +74,47 @@ void TestControlCenter::fusesMapsOfUnknownFrames() {
   const globalmap::Placement p = g.placement(2);
   const Eigen::Vector3d truth = slam::relativePose(kWestFrame, kSouthFrame);
   if (!p.placed()) {
-    for (const auto &[k, s] : g.pairStates()) qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status) << QString::fromStdString(s.alignment.reason);
+    for (const auto &[k, s] : g.pairStates())
+      qInfo() << s.reference << s.other << globalmap::statusName(s.alignment.status) << QString::fromStdString(s.alignment.reason)
+              << s.alignment.transform.x() << s.alignment.transform.y() << s.alignment.transform.z() << "truth" << truth.x()
+              << truth.y() << truth.z();
+    const auto r =
+        globalmap::refineAlignment(center->coordinators().at(1).receiver.map(), center->coordinators().at(2).receiver.map(),
+                                   truth, Eigen::Matrix3d::Identity() * 1e-4);
+    qInfo() << "at the truth:" << globalmap::statusName(r.status) << QString::fromStdString(r.reason) << r.best.walls
+            << r.best.conflicts;
     QFAIL(qPrintable("south not placed: " + QString::fromStdString(p.reason)));
   }
-  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05, qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
+  QVERIFY2((p.pose.head<2>() - truth.head<2>()).norm() < 0.05,
+           qPrintable(QString("off by %1 m").arg((p.pose.head<2>() - truth.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) < 0.5 * M_PI / 180);
   // Fewer lines than the two maps together: the walls both saw are one feature.
-  const std::size_t both = center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
+  const std::size_t both =
+      center->coordinators().at(1).receiver.map().lines.size() + center->coordinators().at(2).receiver.map().lines.size();
   QVERIFY(g.fused().lines.size() < both);
   const QJsonObject report = center->report();
   QCOMPARE(report.value("reference").toInt(), 1);
   QVERIFY(report.value("global_map").toArray().size() > 0);
+}
+
+void TestControlCenter::laterLowerIdBecomesTheOnlyReference() {
+  // Coordinator 2's map arrives first and is the global frame for a while; once 1's arrives
+  // the frame is 1's, and 2 must be placed again in it, never left a second "reference".
+  auto center = startCenter(false);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1)), south(2, 1000, center->port(), testKey(1));
+  QVERIFY(south.join({3, 4}));
+  QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().coordinators().size() == 1; }));
+  center->updateGlobalMap();
+  QCOMPARE(center->globalMap().referenceCoordinator(), 2);
+  QVERIFY(west.join({1, 2}));
+  QVERIFY(west.sendMap(localMap("west", kWestFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().coordinators().size() == 2; }));
+  center->updateGlobalMap();
+  QCOMPARE(center->globalMap().referenceCoordinator(), 1);
+  const globalmap::Placement p = center->globalMap().placement(2);
+  QVERIFY(p.kind != globalmap::PlacementKind::Reference);
+  if (p.placed()) QVERIFY((p.pose.head<2>() - slam::relativePose(kWestFrame, kSouthFrame).head<2>()).norm() < 0.05);
 }
 
 void TestControlCenter::knownFramesNeedNoOverlap() {
@@ -120,14 +152,15 @@ void TestControlCenter::refusesForgedReplayedAndStrangers() {
   const std::vector<uint8_t> datagram = sealer.seal(frame, kCenterId, west.session);
   QUdpSocket raw;
   for (int i = 0; i < 3; ++i)
-    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost, center->port());
+    raw.writeDatagram(reinterpret_cast<const char *>(datagram.data()), qint64(datagram.size()), QHostAddress::LocalHost,
+                      center->port());
   QVERIFY(waitFor([&] {
     const auto &d = center->datagramCounters();
     return d.badTag >= 1 && d.unknownSender >= 1 && d.replayed >= 2;
   }));
   const auto &pose = center->coordinators().at(1).poses.at(1).pose;
   QVERIFY((pose - Eigen::Vector3d(5, 5, 0)).norm() < 1e-3);  // the one fresh copy was taken
-  QCOMPARE(center->coordinatorOf(9), 0);  // nothing of the stranger's
+  QCOMPARE(center->coordinatorOf(9), 0);                     // nothing of the stranger's
 }
 
 void TestControlCenter::restartedCoordinatorReplacesItsMap() {
@@ -163,8 +196,8 @@ void TestControlCenter::toursGoInTheCoordinatorsFrameAndAreResent() {
   QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
   QVERIFY(waitFor([&] { return center->globalMap().placement(2).placed(); }));
   QVERIFY(!center->sendTour(99, {{1, 1, 0}}).isEmpty());  // no such robot: says so
-  south.ackCommands = false;  // the first copy's ack is "lost"
-  const Eigen::Vector3d goal(20.0, 7.2, 0.0);  // the global frame = the world with known frames
+  south.ackCommands = false;                              // the first copy's ack is "lost"
+  const Eigen::Vector3d goal(20.0, 7.2, 0.0);             // the global frame = the world with known frames
   QVERIFY2(center->sendTour(3, {goal}).isEmpty(), "tour refused");
   QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 1; }));
   south.ackCommands = true;
