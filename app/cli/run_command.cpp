@@ -188,26 +188,13 @@ std::optional<int> centerUplink(const OptionParser &parser, const runtime::Scena
     return std::nullopt;
   }
   if (const auto exit = parser.require({"coordinator", "key"})) return *exit;
-  const QString uri = parser.value("center");
-  const QStringList hostPort = uri.startsWith("udp:") ? uri.mid(4).split(':') : QStringList();
-  bool portOk = false;
-  const uint port = hostPort.size() == 2 ? hostPort[1].toUInt(&portOk) : 0;
-  const QHostAddress host(hostPort.value(0) == "localhost" ? QStringLiteral("127.0.0.1") : hostPort.value(0));
-  if (!portOk || port == 0 || port > 65535 || host.isNull())
-    return parser.usageError("--center needs udp:HOST:PORT with a numeric host address, not '" + uri + "'");
   bool idOk = false;
   const int id = parser.value("coordinator").toInt(&idOk);
-  if (!idOk || id < 1 || id > center::kMaxCoordinatorId)
-    return parser.usageError(QStringLiteral("--coordinator needs an ID 1-%1").arg(center::kMaxCoordinatorId));
-  const center::KeyLoadResult key = center::loadKeyFile(parser.value("key"));
-  if (!key.ok()) return parser.failure(key.error);
-  center::CoordinatorUplinkOptions uplink;
-  uplink.coordinatorId = id;
+  QString error;
+  const auto uplinkOrNot = center::uplinkOptions(parser.value("center"), idOk ? id : 0, parser.value("key"), &scenario, &error);
+  if (!uplinkOrNot) return parser.usageError(error);
+  const center::CoordinatorUplinkOptions uplink = *uplinkOrNot;
   options.coordinator = QStringLiteral("coordinator %1").arg(id);
-  uplink.center = {host, quint16(port)};
-  uplink.key = *key.key;
-  const auto &first = scenario.robots.front();
-  uplink.frame = Eigen::Vector3d(first.x, first.y, first.theta);
   options.attach = [uplink](runtime::TeamRuntime &runtime) -> std::unique_ptr<QObject> {
     auto link = std::make_unique<center::CoordinatorUplink>(runtime, uplink);
     if (const QString error = link->start(); !error.isEmpty()) err() << "cairn run: --center: " << error << "\n";

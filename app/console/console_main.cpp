@@ -1,8 +1,10 @@
 #include "console/console_main.h"
 
+#include "center/coordinator_uplink.h"
 #include "console/center_window.h"
 #include "console/console_options.h"
 #include "console/main_window.h"
+#include "runtime/scenario.h"
 
 #include "widgets/view3d/vtk_view_host.h"
 #include "widgets/view3d/vtk_view_widget.h"
@@ -67,6 +69,20 @@ int runConsole(int argc, char **argv, const QString &commandLineHelp) {
     console->resize(1400, 900);
     console->show();
     console->start();
+    if (!options.reportTo.isEmpty()) {
+      // The coordinator's frame is its first robot's start pose, as for `cairn run --center`.
+      std::optional<runtime::Scenario> scenario;
+      if (!options.scenario.isEmpty()) scenario = runtime::loadScenario(runtime::resolveScenarioPath(options.scenario), nullptr);
+      QString error;
+      const auto uplink = center::uplinkOptions(options.reportTo, options.coordinatorId, options.centerKey,
+                                                scenario ? &*scenario : nullptr, &error);
+      if (!uplink || !console->teamRuntime()) {
+        QTextStream(stderr) << "cairn: --center: " << (uplink ? QStringLiteral("no team runtime to report from") : error) << "\n";
+        return 2;
+      }
+      auto *link = new center::CoordinatorUplink(*console->teamRuntime(), *uplink, console.get());
+      if (const QString why = link->start(); !why.isEmpty()) QTextStream(stderr) << "cairn: --center: " << why << "\n";
+    }
     shown = std::move(console);
   }
   QMainWindow &window = *shown;

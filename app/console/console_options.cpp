@@ -26,6 +26,9 @@ QString consoleOptionsHelp() {
              "  --center FILE|NAME    open the control-center window for this deployment instead\n"
              "                        (resources/deployments, e.g. building-3 or building-3-unknown): the global\n"
              "                        map, every coordinator and its robots, map fusion per pair, tours and stops\n"
+             "  --center udp:HOST:PORT --coordinator N\n"
+             "                        report to a control center as coordinator N: the robots' poses and the\n"
+             "                        local map go to it, its tours and stops are carried out (needs --key)\n"
              "  --key FILE            with --center: the deployment's shared secret (default: its center.key)\n"
              "  --port PORT           with --center: the UDP port to listen on (default: the deployment's)\n"
              "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
@@ -122,7 +125,15 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       const auto v = value();
       if (!v) break;
       if (v->isEmpty()) result.error = QStringLiteral("--center needs a deployment file or the name of a shipped one");
-      o.centerDeployment = *v;
+      // udp:HOST:PORT: this console reports to a center; anything else names a deployment.
+      (v->startsWith(QLatin1String("udp:")) ? o.reportTo : o.centerDeployment) = *v;
+    } else if (arg == QLatin1String("--coordinator")) {
+      const auto v = value();
+      if (!v) break;
+      bool ok = false;
+      o.coordinatorId = v->toInt(&ok);
+      if (!ok || o.coordinatorId < 1 || o.coordinatorId > 249)
+        result.error = QStringLiteral("--coordinator: '%1' is not a coordinator ID 1-249").arg(*v);
     } else if (arg == QLatin1String("--key")) {
       const auto v = value();
       if (!v) break;
@@ -165,7 +176,11 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
     result.error = QStringLiteral("give either --scenario or --sim-robots, not both");
   if (result.ok() && !o.record && !o.databaseUri.isEmpty())
     result.error = QStringLiteral("give either --db or --no-db, not both");
-  if (result.ok() && !o.isCenter() && (!o.centerKey.isEmpty() || o.centerPort != 0))
+  if (result.ok() && !o.reportTo.isEmpty() && (o.coordinatorId == 0 || o.centerKey.isEmpty()))
+    result.error = QStringLiteral("--center udp:HOST:PORT needs --coordinator N and --key FILE");
+  if (result.ok() && o.reportTo.isEmpty() && o.coordinatorId != 0)
+    result.error = QStringLiteral("--coordinator belongs to --center udp:HOST:PORT");
+  if (result.ok() && !o.isCenter() && o.reportTo.isEmpty() && (!o.centerKey.isEmpty() || o.centerPort != 0))
     result.error = QStringLiteral("--key and --port belong to --center");
   if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);
   if (o.simulatedRobots == 0) o.simulate = false;

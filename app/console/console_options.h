@@ -26,9 +26,13 @@ struct ConsoleOptions {
   /// --center: a deployment (file or shipped name); the window is then the control center
   /// (center_window.h) instead of the coordinator's, with --key and --port for it.
   QString centerDeployment;
-  QString centerKey;      ///< --key; empty: the deployment's
+  QString centerKey;       ///< --key; empty: the deployment's
   quint16 centerPort = 0;  ///< --port; 0: the deployment's
   bool isCenter() const { return !centerDeployment.isEmpty(); }
+  /// --center udp:HOST:PORT --coordinator N --key FILE: this console reports to a control
+  /// center as coordinator N (center/coordinator_uplink.h).
+  QString reportTo;
+  int coordinatorId = 0;
 };
 
 /// The scenario the console starts when nothing else is asked for.

@@ -21,6 +21,34 @@ std::array<float, 6> upperTriangle(const Eigen::Matrix3d &c) {
 
 }  // namespace
 
+std::optional<CoordinatorUplinkOptions> uplinkOptions(const QString &centerUri, int coordinatorId, const QString &keyPath,
+                                                      const runtime::Scenario *scenario, QString *error) {
+  auto fail = [error](const QString &why) {
+    if (error) *error = why;
+    return std::nullopt;
+  };
+  const QStringList hostPort =
+      centerUri.startsWith(QLatin1String("udp:")) ? centerUri.mid(4).split(QLatin1Char(':')) : QStringList();
+  bool portOk = false;
+  const uint port = hostPort.size() == 2 ? hostPort[1].toUInt(&portOk) : 0;
+  const QHostAddress host(hostPort.value(0) == QLatin1String("localhost") ? QStringLiteral("127.0.0.1") : hostPort.value(0));
+  if (!portOk || port == 0 || port > 65535 || host.isNull())
+    return fail(QStringLiteral("the center needs udp:HOST:PORT with a numeric host address, not '%1'").arg(centerUri));
+  if (coordinatorId < 1 || coordinatorId > kMaxCoordinatorId)
+    return fail(QStringLiteral("a coordinator ID is 1-%1, not %2").arg(kMaxCoordinatorId).arg(coordinatorId));
+  const KeyLoadResult key = loadKeyFile(keyPath);
+  if (!key.ok()) return fail(key.error);
+  CoordinatorUplinkOptions o;
+  o.coordinatorId = coordinatorId;
+  o.center = {host, quint16(port)};
+  o.key = *key.key;
+  if (scenario && !scenario->robots.isEmpty()) {
+    const auto &first = scenario->robots.front();
+    o.frame = Eigen::Vector3d(first.x, first.y, first.theta);
+  }
+  return o;
+}
+
 CoordinatorUplink::CoordinatorUplink(runtime::TeamRuntime &runtime, CoordinatorUplinkOptions options, QObject *parent)
     : QObject(parent), runtime_(runtime), options_(std::move(options)) {
   ChannelOptions channel;

@@ -43,6 +43,13 @@ struct UplinkCounters {
   uint64_t commandsRefused = 0;
 };
 
+/// The options from a command line: `centerUri` "udp:HOST:PORT" (a numeric address or
+/// localhost), the coordinator ID (1–249), the key file, and the frame — the first robot's
+/// start pose of `scenario`, or the runtime's own frame without one. Nothing, with the
+/// reason, when any of it is wrong.
+std::optional<CoordinatorUplinkOptions> uplinkOptions(const QString &centerUri, int coordinatorId, const QString &keyPath,
+                                                      const runtime::Scenario *scenario, QString *error);
+
 class CoordinatorUplink : public QObject {
   Q_OBJECT
  public:

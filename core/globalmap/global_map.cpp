@@ -286,8 +286,24 @@ void GlobalMap::refit(int c) {
   const Alignment a = refineAlignment(placedUnion(c), locals_.at(c).map, pl.pose, pl.covariance, options_.alignment);
   ++alignmentsTried_;
   pairs_[{-1, c}] = {-1, c, -1, locals_.at(c).version, a};
+  // A placement the grown maps no longer bear out was wrong (a repeated part of the building
+  // matched while the maps were small): it is dropped and searched for again, rather than
+  // kept fused in the wrong place. The operator's hand anchors stay.
+  auto unplace = [&](const std::string &why) {
+    if (pl.kind != PlacementKind::Aligned) {
+      pl.reason = why + "; kept the placement made by hand";
+      return;
+    }
+    ++pl.contradictions;
+    Placement dropped;
+    dropped.contradictions = pl.contradictions;
+    dropped.reason = why + "; the placement was dropped and is searched for again";
+    pl = dropped;
+    lastTry_.erase(c);
+    fusedDirty_ = true;
+  };
   if (!a.aligned()) {
-    pl.reason = "refit refused (" + a.reason + "); kept the earlier placement";
+    unplace("refit refused (" + a.reason + ")");
     return;
   }
   Eigen::Vector3d d = a.transform - pl.pose;
@@ -295,9 +311,8 @@ void GlobalMap::refit(int c) {
   const Eigen::Matrix3d S = a.covariance + pl.covariance;
   const double d2 = d.dot(S.ldlt().solve(d));
   if (!(d2 <= slam::chiSquareQuantile(3, options_.contradictionProbability))) {
-    ++pl.contradictions;
-    pl.reason = format("contradiction: the refit moves it %.2f m and %.1f° (χ² %.0f); kept the earlier placement",
-                       d.head<2>().norm(), std::abs(d.z()) * 180.0 / M_PI, d2);
+    unplace(format("contradiction: the refit moves it %.2f m and %.1f° (χ² %.0f)", d.head<2>().norm(),
+                   std::abs(d.z()) * 180.0 / M_PI, d2));
     return;
   }
   pl.pose = a.transform;
