@@ -206,7 +206,10 @@ class Aligner {
         s.tagConflicts += sameTagElsewhere || otherTagHere;
         continue;
       }
-      if (!refPointUsed[best.referenceIndex]) ++s.points;
+      if (!refPointUsed[best.referenceIndex]) {
+        ++s.points;
+        s.tags += op.signature >= 0 && ref_.points[best.referenceIndex].signature >= 0;
+      }
       refPointUsed[best.referenceIndex] = 1;
       if (points) points->push_back(best);
     }
@@ -477,11 +480,21 @@ void fillResult(Alignment &a, const Hypothesis &h, std::vector<LineMatch> lines,
   a.directionSpreadDeg = aligner.directionSpread(a.lines) / kDeg;
 }
 
+bool hasTags(const slam::SlamSnapshot &m) {
+  return std::any_of(m.points.begin(), m.points.end(), [](const auto &p) { return p.signature >= 0; });
+}
+
 /// The acceptance rules shared by the search and the refit of a known estimate.
 bool acceptSupport(Alignment &a, const AlignmentOptions &o) {
   if (a.best.score() < o.minWalls) {
     a.status = AlignmentStatus::NotEnoughOverlap;
     a.reason = format("overlap %s, need %d", supportWords(a.best).c_str(), o.minWalls);
+    return false;
+  }
+  if (a.bothTagged && a.best.tags < o.minCommonTags) {
+    a.status = AlignmentStatus::NotEnoughOverlap;
+    a.reason = format("the maps share %d tag%s, need %d (walls alone repeat in a building; %s matched)", a.best.tags,
+                      a.best.tags == 1 ? "" : "s", o.minCommonTags, supportWords(a.best).c_str());
     return false;
   }
   // One matched point fixes the position along parallel walls; two fix everything.
@@ -611,6 +624,7 @@ Alignment alignMaps(const slam::SlamSnapshot &referenceIn, const slam::SlamSnaps
     result.secondHeadingDeg = std::abs(normaliseAngle(second->T.z() - best.T.z())) / kDeg;
   }
 
+  result.bothTagged = hasTags(reference) && hasTags(other);
   if (!acceptSupport(result, options)) return result;
   // Comparable: within the ratio, or fewer than minSupportMargin features behind (on small
   // overlaps the ratio alone lets one or two chance matches decide).
@@ -649,6 +663,7 @@ Alignment refineAlignment(const slam::SlamSnapshot &referenceIn, const slam::Sla
   result.hypotheses = result.verified = 1;
   const bool ok = aligner.polish(h, lm, pm);
   fillResult(result, h, std::move(lm), std::move(pm), aligner);
+  result.bothTagged = hasTags(reference) && hasTags(other);
   if (!acceptSupport(result, options)) return result;
   if (!ok) {
     result.status = AlignmentStatus::Ambiguous;

@@ -42,6 +42,11 @@ struct AlignmentOptions {
   /// wrong placement of a repeated pattern can come close; 0.75 allows a quarter of the best
   /// one's support to be partial views before two hypotheses count as comparable.
   double ambiguityRatio = 0.75;
+  /// When both maps hold landmarks with known IDs (RFID tags: unique by construction), a
+  /// placement needs this many of them matched: walls repeat in a building (the shipped one
+  /// is nearly symmetric under a half turn, and a live run placed two coordinators there
+  /// 180° wrong on 14–18 walls), a tag's ID does not. Two, so one misread ID is not enough.
+  int minCommonTags = 2;
   /// … or is fewer than this many features behind: a wall missed by one map or matched by
   /// chance in the other moves a count by one, so a lead of one or two decides nothing.
   int minSupportMargin = 3;
@@ -103,6 +108,7 @@ struct Support {
   /// L-shaped corridors, so real local maps conflict there even at the right placement; the
   /// whole count still ranks the hypotheses.
   int commonConflicts = 0;
+  int tags = 0;  ///< of `points`, landmarks matched by their known ID (signature) on both sides
   int score() const { return walls + points; }
   /// What hypotheses are ranked and compared by: a wrong placement can match as many walls
   /// as the right one in a building of repeated lines, but it puts walls where the other map
@@ -124,6 +130,7 @@ struct Alignment {
   int hypotheses = 0;               ///< generated (before verification)
   int verified = 0;                 ///< distinct ones verified
   double directionSpreadDeg = 0.0;  ///< largest angle between the matched walls' directions
+  bool bothTagged = false;          ///< both maps hold landmarks with known IDs (minCommonTags applies)
   std::string reason;               ///< plain words for the operator
   bool aligned() const { return status == AlignmentStatus::Aligned; }
 };
