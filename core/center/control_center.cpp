@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 
 namespace cairn::center {
 
@@ -18,12 +17,6 @@ namespace {
 Q_LOGGING_CATEGORY(lcCenter, "cairn.center")
 
 constexpr int kTickMs = 100;
-
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + double(t.tv_nsec) * 1e-9;
-}
 
 QJsonArray poseJson(const Eigen::Vector3d &p) { return {p.x(), p.y(), p.z()}; }
 
@@ -176,9 +169,8 @@ QString ControlCenter::stop(int robot) {
 }
 
 void ControlCenter::updateGlobalMap() {
-  const double t0 = threadCpuSeconds();
   global_.update();
-  updateSeconds_.push_back(threadCpuSeconds() - t0);
+  updateSeconds_.push_back(global_.lastUpdateSeconds());
   mapChanged_ = false;
   lastUpdate_ = now();
   emit globalMapUpdated();

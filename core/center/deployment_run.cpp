@@ -2,7 +2,8 @@
 
 #include "center/secure_datagram.h"
 #include "eval/map_error.h"
-#include "maps/line_map_format.h"
+#include "globalmap/map_transform.h"
+#include "runtime/map_frame.h"
 #include "runtime/map_snapshot_format.h"
 #include "slam/angle.h"
 #include "slam/pose_composition.h"
@@ -105,16 +106,11 @@ class Attacker {
   int sent_ = 0;
 };
 
+/// The true walls (world frame) as the map error takes them.
 std::vector<eval::Wall> trueWalls(const QString &wallsPath, QString *error) {
   std::vector<eval::Wall> walls;
-  const auto lineMap = maps::readLineMapFile(wallsPath.toStdString());
-  if (!lineMap) {
-    *error = QString::fromStdString(lineMap.error());
-    return walls;
-  }
-  const Eigen::Vector2d shift(lineMap->cornerFrameOffset().x, lineMap->cornerFrameOffset().y);
-  for (const auto &s : lineMap->segments())
-    walls.push_back({Eigen::Vector2d(s.start.x, s.start.y) + shift, Eigen::Vector2d(s.end.x, s.end.y) + shift});
+  for (const auto &[a, b] : runtime::wallsOfLineMapFile(wallsPath)) walls.push_back({a, b});
+  if (walls.empty()) *error = QStringLiteral("cannot read the true walls %1").arg(wallsPath);
   return walls;
 }
 
@@ -125,19 +121,7 @@ std::optional<slam::SlamSnapshot> globalMapInWorld(const QJsonObject &centerRepo
   const QString features = QString::fromUtf8(QJsonDocument(centerReport.value("global_map").toArray()).toJson());
   auto map = runtime::map_snapshot::featuresOf(features, error);
   if (!map) return std::nullopt;
-  const double c = std::cos(globalFrame.z()), s = std::sin(globalFrame.z());
-  auto toWorld = [&](const Eigen::Vector2d &p) {
-    return Eigen::Vector2d(globalFrame.x() + c * p.x() - s * p.y(), globalFrame.y() + s * p.x() + c * p.y());
-  };
-  for (auto &l : map->lines) {
-    l.segment.a = toWorld(l.segment.a);
-    l.segment.b = toWorld(l.segment.b);
-    const double alpha = slam::normaliseAngle(l.params(1) + globalFrame.z());
-    const double rho = l.params(0) + globalFrame.x() * std::cos(alpha) + globalFrame.y() * std::sin(alpha);
-    l.params = Eigen::Vector2d(rho, alpha);
-  }
-  for (auto &p : map->points) p.position = toWorld(p.position);
-  return map;
+  return globalmap::transformSnapshot(*map, globalFrame);
 }
 
 }  // namespace
