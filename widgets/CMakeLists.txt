@@ -5,6 +5,7 @@ add_library(cairn_widgets STATIC
   packet_log_entry.cpp packet_log_entry.h
   packet_log_model.cpp packet_log_model.h
   packet_log_widget.cpp packet_log_widget.h
+  packet_detail_widget.cpp packet_detail_widget.h
   settings_field_editor.cpp settings_field_editor.h
   module_settings_widget.cpp module_settings_widget.h
   link_status_widget.cpp link_status_widget.h

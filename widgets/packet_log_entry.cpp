@@ -19,23 +19,26 @@ QString valueText(const FieldSpec *spec, double value) {
 }
 }  // namespace
 
+QString fieldValueText(const FieldValue &field) {
+  QString text;
+  if (field.repeated) {
+    QStringList values;
+    for (std::size_t i = 0; i < field.values.size() && i < kShownArrayValues; ++i)
+      values << valueText(field.spec, field.values[i]);
+    if (field.values.size() > kShownArrayValues) values << QStringLiteral("… %1 values").arg(field.values.size());
+    text = QLatin1Char('[') + values.join(QStringLiteral(", ")) + QLatin1Char(']');
+  } else {
+    text = valueText(field.spec, field.value());
+  }
+  if (field.spec && !field.spec->unit.empty()) text += QLatin1Char(' ') + QString::fromStdString(field.spec->unit);
+  return text;
+}
+
 QString formatFields(const DecodedPayload &payload) {
   QStringList parts;
   parts.reserve(static_cast<qsizetype>(payload.fields.size()));
-  for (const FieldValue &field : payload.fields) {
-    QString text = QString::fromStdString(field.name) + QLatin1Char('=');
-    if (field.repeated) {
-      QStringList values;
-      for (std::size_t i = 0; i < field.values.size() && i < kShownArrayValues; ++i)
-        values << valueText(field.spec, field.values[i]);
-      if (field.values.size() > kShownArrayValues) values << QStringLiteral("… %1 values").arg(field.values.size());
-      text += QLatin1Char('[') + values.join(QStringLiteral(", ")) + QLatin1Char(']');
-    } else {
-      text += valueText(field.spec, field.value());
-    }
-    if (field.spec && !field.spec->unit.empty()) text += QLatin1Char(' ') + QString::fromStdString(field.spec->unit);
-    parts << text;
-  }
+  for (const FieldValue &field : payload.fields)
+    parts << QString::fromStdString(field.name) + QLatin1Char('=') + fieldValueText(field);
   return parts.join(QStringLiteral(", "));
 }
 
@@ -71,7 +74,8 @@ PacketLogEntry PacketLogEntry::fromReport(const DecodedReport &report) {
   if (report.packetLayout && report.values.ok()) {
     e.layout = report.layout;
     e.packetLayout = report.packetLayout;
-    e.payload = QByteArray(reinterpret_cast<const char *>(report.packet.payload().data()), qsizetype(report.packet.payload().size()));
+    e.payload =
+        QByteArray(reinterpret_cast<const char *>(report.packet.payload().data()), qsizetype(report.packet.payload().size()));
   }
   return e;
 }

@@ -39,6 +39,8 @@ struct PacketLogEntry {
   bool isOutgoing() const { return kind == Kind::Command; }
 };
 
+/// "123.45 deg", "[1, 2, … 122 values] m": one field's value with its unit; long arrays are cut.
+QString fieldValueText(const FieldValue &field);
 /// "heading=123.45 deg, accepted=1"; long arrays are cut after a few values.
 QString formatFields(const DecodedPayload &payload);
 /// "2A 2A 00 0A …" of the frame the packet came in.

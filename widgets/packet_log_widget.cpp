@@ -1,5 +1,7 @@
 #include "widgets/packet_log_widget.h"
 
+#include "widgets/packet_detail_widget.h"
+
 #include <QCheckBox>
 #include <QDateTime>
 #include <QFile>
@@ -7,7 +9,6 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
-#include <QPlainTextEdit>
 #include <QTextStream>
 #include <QComboBox>
 #include <QHBoxLayout>
@@ -123,11 +124,8 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   typeCounts_->setColumnWidth(2, digit * 7);
 
   tree_ = new PacketTreeWidget(this);
-  detail_ = new QPlainTextEdit(this);
+  detail_ = new PacketDetailWidget(this);
   detail_->setObjectName(QStringLiteral("packetDetail"));
-  detail_->setReadOnly(true);
-  detail_->setPlaceholderText(tr("choose a packet in the table or the tree"));
-  detail_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
 
   auto *left = new QSplitter(Qt::Vertical, this);
   left->addWidget(tree_);
@@ -139,7 +137,7 @@ PacketLogWidget::PacketLogWidget(std::size_t capacity, QWidget *parent) : QWidge
   middle->addWidget(detail_);
   middle->setStretchFactor(0, 4);
   middle->setStretchFactor(1, 1);
-  middle->setSizes({500, 130});
+  middle->setSizes({420, 210});
   auto *splitter = new QSplitter(Qt::Horizontal, this);
   splitter->addWidget(left);
   splitter->addWidget(middle);
@@ -288,30 +286,9 @@ void PacketLogWidget::exportSelection() {
   exportStatus_->setStyleSheet(written ? QString() : QStringLiteral("color: #c01010;"));
 }
 
-void PacketLogWidget::showDetail(const PacketLogEntry &e) {
-  QString text = QStringLiteral("%1  %2  %3  %4\n")
-                     .arg(QDateTime::fromMSecsSinceEpoch(e.timeMs).toString(QStringLiteral("HH:mm:ss.zzz")), e.directionText(),
-                          e.robot >= 0 ? tr("robot %1").arg(e.robot) : e.link, e.name);
-  if (e.type >= 0) text += tr("type 0x%1\n").arg(e.type, 2, 16, QLatin1Char('0'));
-  // One field a line: split at the top-level commas only (arrays keep theirs).
-  int depth = 0;
-  QString line;
-  for (QChar c : e.fields) {
-    if (c == QLatin1Char('[')) ++depth;
-    if (c == QLatin1Char(']')) --depth;
-    if (c == QLatin1Char(',') && depth == 0) {
-      text += QStringLiteral("  ") + line.trimmed() + QLatin1Char('\n');
-      line.clear();
-      continue;
-    }
-    line += c;
-  }
-  if (!line.trimmed().isEmpty()) text += QStringLiteral("  ") + line.trimmed() + QLatin1Char('\n');
-  if (!e.rawHex.isEmpty()) text += tr("raw: %1").arg(e.rawHex);
-  detail_->setPlainText(text);
-}
+void PacketLogWidget::showDetail(const PacketLogEntry &e) { detail_->showEntry(e); }
 
-QString PacketLogWidget::detailText() const { return detail_->toPlainText(); }
+QString PacketLogWidget::detailText() const { return detail_->text(); }
 
 void PacketLogWidget::refresh(qint64 nowMs) {
   if (!paused_) {

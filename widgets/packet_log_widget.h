@@ -16,12 +16,13 @@ class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
-class QPlainTextEdit;
 class QSpinBox;
 class QTableView;
 class QTableWidget;
 
 namespace cairn::widgets {
+
+class PacketDetailWidget;
 
 class PacketLogWidget : public QWidget {
   Q_OBJECT
@@ -57,6 +58,7 @@ class PacketLogWidget : public QWidget {
   bool exportRows(const QList<int> &rows, const QString &path, QString *error) const;
   /// The detail pane: the chosen packet's fields, one a line, and its raw bytes.
   QString detailText() const;
+  PacketDetailWidget *detail() const { return detail_; }
   /// Rows of the per-type count table, for tests: name, count.
   QList<QPair<QString, quint64>> shownTypeCounts() const;
 
@@ -74,9 +76,9 @@ class PacketLogWidget : public QWidget {
   QComboBox *directionChooser_ = nullptr;
   QLineEdit *search_ = nullptr;
   PacketTreeWidget *tree_ = nullptr;
-  QPlainTextEdit *detail_ = nullptr;
+  PacketDetailWidget *detail_ = nullptr;
   QCheckBox *pause_ = nullptr;
-  QCheckBox *follow_ = nullptr;      ///< keep the newest row in view; a row the operator selects stops it
+  QCheckBox *follow_ = nullptr;     ///< keep the newest row in view; a row the operator selects stops it
   QLabel *exportStatus_ = nullptr;  ///< what the last export did (the summary is rewritten every frame)
   QSpinBox *history_ = nullptr;
   QLabel *summary_ = nullptr;

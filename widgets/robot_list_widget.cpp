@@ -3,6 +3,7 @@
 #include <QBrush>
 #include <QColor>
 #include <QHeaderView>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -16,6 +17,8 @@ namespace cairn::widgets {
 namespace {
 // A report older than this means the robot went quiet: its age is drawn in a warning colour.
 constexpr qint64 kQuietAfterMs = 3000;
+// On the ID cell: the row is a configured robot that has not been heard.
+constexpr int SilentConfiguredRole = Qt::UserRole + 1;
 
 QString firmwareText(int version) {
   if (version < 0) return QStringLiteral("—");
@@ -51,8 +54,8 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
                                      tr("Mode"), tr("Battery"), tr("Firmware"), tr("Packets"), tr("Decode errors"),
                                      tr("Last report")});
   table_->horizontalHeaderItem(QualityColumn)
-      ->setToolTip(
-          tr("Share of the link's frames accepted over the last %1 s, and its packets per second").arg(LinkStatistics::kQualityWindowMs / 1000));
+      ->setToolTip(tr("Share of the link's frames accepted over the last %1 s, and its packets per second")
+                       .arg(LinkStatistics::kQualityWindowMs / 1000));
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -63,17 +66,24 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   // Cells that change every frame get fixed widths: a column sized to its contents is
   // measured again on each change, row by row, on the UI thread.
   const int digit = table_->fontMetrics().horizontalAdvance(QLatin1Char('0'));
-  for (const auto &[column, digits] : {std::pair{QualityColumn, 13}, {BatteryColumn, 13}, {PacketsColumn, 10}, {AgeColumn, 10}}) {
+  for (const auto &[column, digits] :
+       {std::pair{QualityColumn, 13}, {ModeColumn, 0}, {BatteryColumn, 13}, {PacketsColumn, 10}, {AgeColumn, 10}}) {
     header->setSectionResizeMode(column, QHeaderView::Interactive);
     table_->setColumnWidth(column, digit * digits);
   }
+  // The mode column is as wide as "semi autonomous", the longest mode name, so it does not
+  // jump as the mode text changes.
+  table_->setColumnWidth(ModeColumn, table_->fontMetrics().horizontalAdvance(QStringLiteral("semi autonomous")) + 3 * digit);
   header->setMinimumSectionSize(40);
   table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 8);
   header->setHighlightSections(false);
   table_->setAlternatingRowColors(true);
+  table_->setVerticalScrollMode(QAbstractItemView::ScrollPerPixel);
+  setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Maximum);
   auto *layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(table_);
+  fitHeight();
   connect(table_, &QTableWidget::itemSelectionChanged, this, [this] {
     const int robot = selectedRobot();
     if (robot == lastSelected_) return;
@@ -125,16 +135,76 @@ void RobotListWidget::setCell(int row, Column column, const QString &text) {
   if (item->text() != text) item->setText(text);  // unchanged cells cost no repaint
 }
 
+int RobotListWidget::insertRowFor(int robot) {
+  // Rows stay sorted by ID so the list does not jump when a robot appears.
+  int row = 0;
+  while (row < table_->rowCount() && table_->item(row, IdColumn)->data(Qt::UserRole).toInt() < robot) ++row;
+  table_->insertRow(row);
+  setCell(row, IdColumn, QString::number(robot));
+  table_->item(row, IdColumn)->setData(Qt::UserRole, robot);
+  fitHeight();
+  return row;
+}
+
+void RobotListWidget::setConfiguredRobot(int robot, const QString &name, const QString &linkUri) {
+  configured_.insert(robot, {name, linkUri});
+}
+
+bool RobotListWidget::rowIsSilentConfigured(int row) const {
+  const QTableWidgetItem *item = table_->item(row, IdColumn);
+  return item && item->data(SilentConfiguredRole).toBool();
+}
+
+void RobotListWidget::showConfigured(const QSet<int> &heard) {
+  const QBrush grey(palette().color(QPalette::Disabled, QPalette::Text));
+  for (auto it = configured_.cbegin(); it != configured_.cend(); ++it) {
+    if (heard.contains(it.key())) continue;
+    int row = rowOf(it.key());
+    if (row < 0) row = insertRowFor(it.key());
+    setCell(row, NameColumn, it->name.isEmpty() ? QStringLiteral("—") : it->name);
+    setCell(row, LinkColumn, it->linkUri.isEmpty() ? tr("no link set") : it->linkUri);
+    setCell(row, LinkStateColumn, tr("not heard yet"));
+    for (Column c :
+         {ClassColumn, QualityColumn, ModeColumn, BatteryColumn, FirmwareColumn, PacketsColumn, ErrorsColumn, AgeColumn})
+      setCell(row, c, QStringLiteral("—"));
+    if (table_->item(row, IdColumn)->data(SilentConfiguredRole).toBool()) continue;
+    table_->item(row, IdColumn)->setData(SilentConfiguredRole, true);
+    const QString tip = tr("robot %1 is in the team database but has sent nothing yet").arg(it.key());
+    for (int c = 0; c < ColumnCount; ++c)
+      if (QTableWidgetItem *item = table_->item(row, c)) {
+        item->setForeground(grey);
+        item->setToolTip(tip);
+      }
+  }
+}
+
+void RobotListWidget::fitHeight() {
+  const int rows = std::clamp(table_->rowCount(), 1, kMaxRowsShown);
+  const int height = table_->horizontalHeader()->sizeHint().height() + rows * table_->verticalHeader()->defaultSectionSize() +
+                     2 * table_->frameWidth() + table_->horizontalScrollBar()->sizeHint().height();
+  if (table_->maximumHeight() == height) return;
+  table_->setMaximumHeight(height);
+  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() + table_->verticalHeader()->defaultSectionSize() +
+                           2 * table_->frameWidth());
+  updateGeometry();
+}
+
+QSize RobotListWidget::sizeHint() const { return {QWidget::sizeHint().width(), table_->maximumHeight()}; }
+
 void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QString, LinkSummary> &links, qint64 nowMs) {
+  QSet<int> heard;
   for (const RobotInfo &robot : robots) {
+    heard.insert(robot.id);
     int row = rowOf(robot.id);
-    if (row < 0) {
-      // Rows stay sorted by ID so the list does not jump when a robot appears.
-      row = 0;
-      while (row < table_->rowCount() && table_->item(row, IdColumn)->data(Qt::UserRole).toInt() < robot.id) ++row;
-      table_->insertRow(row);
-      setCell(row, IdColumn, QString::number(robot.id));
-      table_->item(row, IdColumn)->setData(Qt::UserRole, int(robot.id));
+    if (row < 0) row = insertRowFor(robot.id);
+    if (QTableWidgetItem *id = table_->item(row, IdColumn); id->data(SilentConfiguredRole).toBool()) {
+      // Heard at last: the row is a live robot's from now on.
+      id->setData(SilentConfiguredRole, false);
+      for (int c = 0; c < ColumnCount; ++c)
+        if (QTableWidgetItem *item = table_->item(row, c)) {
+          item->setForeground(QBrush());
+          item->setToolTip(QString());
+        }
     }
     const auto link = links.constFind(robot.linkName);
     const bool known = link != links.constEnd();
@@ -167,6 +237,7 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
       item->setForeground(quiet ? QBrush(QColor(0xC0, 0x50, 0x00)) : QBrush());
     }
   }
+  showConfigured(heard);
 }
 
 int RobotListWidget::selectedRobot() const {

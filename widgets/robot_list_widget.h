@@ -11,6 +11,7 @@
 
 #include <QHash>
 #include <QList>
+#include <QSet>
 #include <QWidget>
 
 class QTableWidget;
@@ -48,6 +49,15 @@ class RobotListWidget : public QWidget {
 
   explicit RobotListWidget(QWidget *parent = nullptr);
 
+  /// A team robot from the database (the wizard's): listed, greyed, until it is heard.
+  void setConfiguredRobot(int robot, const QString &name, const QString &linkUri);
+  /// Whether the row's robot is configured but has not been heard (drawn greyed).
+  bool rowIsSilentConfigured(int row) const;
+  /// Header and every row, up to kMaxRowsShown (more rows scroll): the list takes no more
+  /// height than its robots need, so the tabs below get the rest.
+  QSize sizeHint() const override;
+  static constexpr int kMaxRowsShown = 8;
+
   /// Updates the rows in place (selection is kept); `links` is keyed by link name.
   void showRobots(const QList<RobotInfo> &robots, const QHash<QString, LinkSummary> &links, qint64 nowMs);
   /// Keeps the robot's newest mode (a data report with an enumerated "mode" field) and
@@ -68,13 +78,21 @@ class RobotListWidget : public QWidget {
     QString mode;
     double chargePercent = -1, voltage = -1;
   };
+  struct Configured {
+    QString name;
+    QString linkUri;
+  };
   int rowOf(int robot) const;
+  int insertRowFor(int robot);
+  void showConfigured(const QSet<int> &heard);
+  void fitHeight();
   void setCell(int row, Column column, const QString &text);
   static QString qualityText(const LinkSummary &summary);
 
   QTableWidget *table_ = nullptr;
   int lastSelected_ = -1;
   QHash<int, Telemetry> telemetry_;
+  QHash<int, Configured> configured_;
 };
 
 }  // namespace cairn::widgets

@@ -2,9 +2,11 @@
 #include "console/session_3d_panel.h"
 
 #include <cmath>
+#include <functional>
 
 #include "widgets/view3d/vtk_view_widget.h"
 #include "widgets/view3d/vtk_view_host.h"
+#include "widgets/view3d/scene_legend_widget.h"
 #include "fleet/robot_definition.h"
 #include "widgets/maps/grid_editor_widget.h"
 #include "widgets/maps/team_map_view.h"
@@ -21,8 +23,10 @@
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMenu>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QUndoStack>
@@ -31,6 +35,27 @@
 namespace cairn::console {
 
 namespace {
+/// A toolbar's "Layers" button and the menu it opens.
+QMenu *addLayerMenu(QToolBar *bar, const QString &objectName, const QString &toolTip) {
+  auto *button = new QToolButton(bar);
+  button->setObjectName(objectName);
+  button->setText(QObject::tr("Layers"));
+  button->setToolTip(toolTip);
+  button->setPopupMode(QToolButton::InstantPopup);
+  auto *menu = new QMenu(button);
+  button->setMenu(menu);
+  bar->addWidget(button);
+  return menu;
+}
+
+/// One layer's check item in that menu.
+void addLayerAction(QMenu *menu, const QString &name, const QString &objectName, bool shown, std::function<void(bool)> toggled) {
+  QAction *a = menu->addAction(name);
+  a->setObjectName(objectName);
+  a->setCheckable(true);
+  a->setChecked(shown);
+  QObject::connect(a, &QAction::toggled, menu, std::move(toggled));
+}
 QColor toQColor(const view3d::Rgb &c) { return QColor::fromRgbF(float(c.r), float(c.g), float(c.b)); }
 
 view3d::FloorGrid floorOf(const maps::OccupancyGrid &grid) {
@@ -121,15 +146,19 @@ void MapTabs::build3dPage(QWidget *parent) {
     const QSignalBlocker block(follow_);
     follow_->setChecked(robot >= 0);
   });
-  sensorFrames_ = bar->addAction(tr("Sensor frames"));
-  sensorFrames_->setObjectName(QStringLiteral("view3dSensorFrames"));
-  sensorFrames_->setCheckable(true);
-  sensorFrames_->setChecked(view3d_->scene().layerVisible(view3d::SceneLayer::SensorFrames));
-  sensorFrames_->setToolTip(tr("Show each sensor's mount pose on its robot as x/y/z axes (red, green, blue)"));
-  connect(sensorFrames_, &QAction::toggled, this, [this](bool on) {
-    view3d_->scene().setLayerVisible(view3d::SceneLayer::SensorFrames, on);
-    view3d_->sceneChanged();
-  });
+  // The layer panel, as on the 2D Map: every layer on its own; the legend names what is drawn.
+  QMenu *layerMenu = addLayerMenu(bar, QStringLiteral("view3dLayers"),
+                                  tr("Show or hide what the 3D view draws; the legend beside it names the layers shown"));
+  for (view3d::SceneLayer layer : view3d::kSceneLayers)
+    addLayerAction(layerMenu, QString::fromStdString(view3d::sceneLayerName(layer)),
+                   QStringLiteral("view3dLayer%1").arg(int(layer)), view3d_->scene().layerVisible(layer), [this, layer](bool on) {
+                     for (view3d::VtkViewWidget *view : {view3d_, session3d_ ? session3d_->sessionView() : nullptr})
+                       if (view) {
+                         view->scene().setLayerVisible(layer, on);
+                         view->sceneChanged();
+                       }
+                     refreshLegend3d();
+                   });
   bar->addSeparator();
   bar->addAction(tr("Screenshot…"), this, &MapTabs::exportScreenshot);
   bar->addAction(tr("Export mesh…"), this, &MapTabs::exportMesh);
@@ -145,7 +174,25 @@ void MapTabs::build3dPage(QWidget *parent) {
       view3dPage_);
   connect(session3d_, &Session3dPanel::problem, this, &MapTabs::problem);
   layout->addWidget(session3d_);
-  layout->addWidget(host, 1);
+  legend3d_ = new view3d::SceneLegendWidget(view3dPage_);
+  auto *viewAndLegend = new QHBoxLayout;
+  viewAndLegend->setContentsMargins(0, 0, 0, 0);
+  viewAndLegend->addWidget(host, 1);
+  viewAndLegend->addWidget(legend3d_);
+  layout->addLayout(viewAndLegend, 1);
+  // The legend follows the scene: robots appear, features and the floor arrive.
+  auto *legendTimer = new QTimer(legend3d_);
+  connect(legendTimer, &QTimer::timeout, this, &MapTabs::refreshLegend3d);
+  legendTimer->start(1000);
+  refreshLegend3d();
+}
+
+void MapTabs::refreshLegend3d() {
+  if (!view3d_ || !legend3d_) return;
+  // The legend of the view shown: a recorded session's in the live view's place.
+  const bool session =
+      session3d_ && session3d_->sessionView() && session3d_->sessionWidget() && session3d_->sessionWidget()->isVisible();
+  legend3d_->showEntries((session ? session3d_->sessionView() : view3d_)->scene().legend());
 }
 
 void MapTabs::setRobotDefinition(const RobotDefinition &robot) {
@@ -193,21 +240,11 @@ void MapTabs::buildMapPage(QWidget *parent) {
     if (!path.isEmpty() && !loadWorld(path, &why)) emit problem(why);
   });
   // The layer panel: every drawn layer on its own, the legend naming the ones shown.
-  auto *layers = new QToolButton(bar);
-  layers->setObjectName(QStringLiteral("mapLayers"));
-  layers->setText(tr("Layers"));
-  layers->setToolTip(tr("Show or hide what the map draws; the legend names the layers shown"));
-  layers->setPopupMode(QToolButton::InstantPopup);
-  auto *layerMenu = new QMenu(layers);
-  for (widgets::MapLayer layer : widgets::kMapLayers) {
-    QAction *a = layerMenu->addAction(widgets::TeamMapView::layerName(layer));
-    a->setObjectName(QStringLiteral("mapLayer%1").arg(int(layer)));
-    a->setCheckable(true);
-    a->setChecked(teamMap_->layerVisible(layer));
-    connect(a, &QAction::toggled, teamMap_, [this, layer](bool on) { teamMap_->setLayerVisible(layer, on); });
-  }
-  layers->setMenu(layerMenu);
-  bar->addWidget(layers);
+  QMenu *layerMenu =
+      addLayerMenu(bar, QStringLiteral("mapLayers"), tr("Show or hide what the map draws; the legend names the layers shown"));
+  for (widgets::MapLayer layer : widgets::kMapLayers)
+    addLayerAction(layerMenu, widgets::TeamMapView::layerName(layer), QStringLiteral("mapLayer%1").arg(int(layer)),
+                   teamMap_->layerVisible(layer), [this, layer](bool on) { teamMap_->setLayerVisible(layer, on); });
   bar->addAction(tr("Save online grid…"), this, [this] {
     if (teamMap_->onlineGrid().empty()) {
       emit problem(tr("no online grid yet: the robots' range sensors have not reported"));
@@ -234,13 +271,12 @@ void MapTabs::buildMapPage(QWidget *parent) {
   tourTool_ = bar->addAction(tr("Place tour"));
   tourTool_->setObjectName(QStringLiteral("mapTourTool"));
   tourTool_->setCheckable(true);
-  tourTool_->setToolTip(tr("Click on the map to add a waypoint to the selected robot's tour; drag one to move it, "
-                           "right-click to delete it. Send it from the Waypoints tab."));
+  tourTool_->setToolTip(
+      tr("Click on the map to add a waypoint to the selected robot's tour; drag one to move it, "
+         "right-click to delete it. Send it from the Waypoints tab."));
   connect(tourTool_, &QAction::toggled, this, [this](bool on) {
     teamMap_->setTourEditing(on);
-    showTourMessage(on ? tourHint(selected_)
-                       : QString(),
-                    true);
+    showTourMessage(on ? tourHint(selected_) : QString(), true);
   });
   connect(teamMap_, &widgets::TeamMapView::draftWaypointPlaced, this, &MapTabs::draftWaypointPlaced);
   connect(teamMap_, &widgets::TeamMapView::draftWaypointMoved, this, &MapTabs::draftWaypointMoved);
@@ -254,9 +290,8 @@ void MapTabs::buildMapPage(QWidget *parent) {
   cursorLine_->setObjectName(QStringLiteral("mapCursor"));
   cursorLine_->setContentsMargins(8, 0, 8, 0);
   cursorLine_->setMinimumWidth(cursorLine_->fontMetrics().horizontalAdvance(QStringLiteral("map x -000.00 m, y -000.00 m")));
-  connect(teamMap_, &widgets::TeamMapView::cursorMoved, this, [this](QPointF p) {
-    cursorLine_->setText(tr("map x %1 m, y %2 m").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2));
-  });
+  connect(teamMap_, &widgets::TeamMapView::cursorMoved, this,
+          [this](QPointF p) { cursorLine_->setText(tr("map x %1 m, y %2 m").arg(p.x(), 0, 'f', 2).arg(p.y(), 0, 'f', 2)); });
   bar->addWidget(cursorLine_);
   layout->addWidget(bar);
   layout->addWidget(tourLine_);
@@ -393,9 +428,7 @@ void MapTabs::showSlamSnapshot(const slam::SlamSnapshot &snapshot) {
 }
 
 void MapTabs::setSelectedRobot(int robot) {
-  if (robot != selected_ && tourTool_ && tourTool_->isChecked())
-    showTourMessage(tourHint(robot),
-                    true);
+  if (robot != selected_ && tourTool_ && tourTool_->isChecked()) showTourMessage(tourHint(robot), true);
   selected_ = robot;
   teamMap_->setSelectedRobot(robot);
   if (view3d_ && follow_ && follow_->isChecked()) view3d_->followRobot(robot);

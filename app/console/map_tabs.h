@@ -30,8 +30,9 @@ namespace cairn {
 struct RobotDefinition;
 }
 namespace cairn::view3d {
+class SceneLegendWidget;
 class VtkViewWidget;
-}
+}  // namespace cairn::view3d
 namespace cairn::widgets {
 class GridEditorWidget;
 class TeamMapView;
@@ -54,6 +55,8 @@ class MapTabs : public QObject {
   /// Null when OpenGL is not usable; then view3dProblem() says why.
   view3d::VtkViewWidget *view3d() const { return view3d_; }
   QString view3dProblem() const { return view3dProblem_; }
+  /// The legend beside the 3D view; null when OpenGL is not usable.
+  view3d::SceneLegendWidget *legend3d() const { return legend3d_; }
   /// The 3D tab's recorded-session chooser and time slider; null when OpenGL is not usable.
   Session3dPanel *session3d() const { return session3d_; }
   widgets::TeamMapView *teamMap() const { return teamMap_; }
@@ -116,6 +119,7 @@ class MapTabs : public QObject {
 
  private:
   void build3dPage(QWidget *parent);
+  void refreshLegend3d();
   void buildMapPage(QWidget *parent);
   void exportScreenshot();
   void exportMesh();
@@ -128,7 +132,7 @@ class MapTabs : public QObject {
   Session3dPanel *session3d_ = nullptr;
   QString view3dProblem_;
   QAction *follow_ = nullptr;
-  QAction *sensorFrames_ = nullptr;  ///< the 3D toolbar's sensor-frame toggle
+  view3d::SceneLegendWidget *legend3d_ = nullptr;  ///< beside the 3D view
   widgets::TeamMapView *teamMap_ = nullptr;
   widgets::GridEditorWidget *editor_ = nullptr;
   QLabel *mapStatus_ = nullptr;

@@ -17,7 +17,17 @@ namespace cairn::console {
 
 namespace {
 constexpr int kSliderSteps = 1000;
+
+/// The box layout under `layout` that holds `widget` directly (the page may nest one, as
+/// the live view sits beside its legend).
+QBoxLayout *boxHolding(QLayout *layout, QWidget *widget) {
+  if (!layout) return nullptr;
+  if (layout->indexOf(widget) >= 0) return qobject_cast<QBoxLayout *>(layout);
+  for (int i = 0; i < layout->count(); ++i)
+    if (QBoxLayout *inner = boxHolding(layout->itemAt(i)->layout(), widget)) return inner;
+  return nullptr;
 }
+}  // namespace
 
 Session3dPanel::Session3dPanel(QWidget *live, ViewFactory makeView, QWidget *parent)
     : QWidget(parent), live_(live), makeView_(std::move(makeView)) {
@@ -123,7 +133,7 @@ void Session3dPanel::replaceView() {
   view_ = view;
   viewWidget_->setObjectName(QStringLiteral("session3dView"));
   // In the live view's place in its page layout.
-  if (auto *box = qobject_cast<QBoxLayout *>(live_->parentWidget()->layout())) {
+  if (QBoxLayout *box = boxHolding(live_->parentWidget()->layout(), old ? old : live_)) {
     const int at = box->indexOf(old ? old : live_);
     box->insertWidget(at >= 0 ? at + 1 : box->count(), viewWidget_, 1);
   }

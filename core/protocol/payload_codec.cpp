@@ -87,7 +87,7 @@ std::optional<std::size_t> repeatCount(const FieldSpec &f, const std::vector<Fie
 
 }  // namespace
 
-DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t> payload) {
+DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t> payload, std::vector<FieldBytes> *bytes) {
   DecodedPayload out;
   Reader r{payload};
   for (const auto &f : layout.fields) {
@@ -102,6 +102,7 @@ DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t
     if (!f.isGroup()) {
       FieldValue v{f.name, &f, {}, f.isRepeated()};
       v.values.reserve(*n);
+      if (bytes && *n > 0) bytes->push_back({out.fields.size(), r.pos, r.pos + need});
       for (std::size_t i = 0; i < *n; ++i, r.pos += wireSize(f.type))
         v.values.push_back(readRaw(f.type, r.bytes.data() + r.pos) * f.scale);
       out.fields.push_back(std::move(v));
@@ -113,6 +114,7 @@ DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t
       for (std::size_t ci = 0; ci < f.children.size(); ++ci) {
         const auto &c = f.children[ci];
         const std::size_t reps = c.count == FieldCount::Fixed ? static_cast<std::size_t>(c.fixedCount) : 1;
+        if (bytes) bytes->push_back({first + ci, r.pos, r.pos + reps * wireSize(c.type)});
         for (std::size_t k = 0; k < reps; ++k, r.pos += wireSize(c.type))
           out.fields[first + ci].values.push_back(readRaw(c.type, r.bytes.data() + r.pos) * c.scale);
       }

@@ -29,7 +29,19 @@ struct DecodedPayload {
   double value(std::string_view name, double fallback = 0.0) const;
 };
 
-DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t> payload);
+/// Where a decoded field's bytes lie in the payload: [begin, end) for fields[field]. A
+/// plain field is one run; a group's child has one run per element, interleaved with its
+/// siblings'.
+struct FieldBytes {
+  std::size_t field = 0;
+  std::size_t begin = 0;
+  std::size_t end = 0;
+};
+
+/// With `bytes`, also says where each field's bytes are (the packet debugger highlights
+/// them); the runs of the fields decoded before an error are kept.
+DecodedPayload decodePayload(const PacketLayout &layout, std::span<const uint8_t> payload,
+                             std::vector<FieldBytes> *bytes = nullptr);
 
 /// Field values by name; a single value is a one-element vector. A count field may be
 /// left out: it is taken from the length of the arrays it counts.

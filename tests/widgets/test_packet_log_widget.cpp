@@ -1,14 +1,19 @@
 // The packet log stores at any rate, shows on refresh(), filters by robot and packet
 // name, keeps at most its capacity, pauses and counts per packet type.
 #include "support/report_builder.h"
+#include "widgets/packet_detail_widget.h"
 #include "widgets/packet_log_widget.h"
 
 #include "protocol/layout_loader.h"
 
+#include <QPlainTextEdit>
 #include <QSpinBox>
+#include <QTextCursor>
+#include <QTreeWidget>
 #include <QTest>
 
 using namespace cairn;
+using cairn::widgets::PacketDetailWidget;
 using cairn::widgets::PacketLogModel;
 using cairn::widgets::PacketLogWidget;
 
@@ -21,6 +26,7 @@ class TestPacketLogWidget : public QObject {
   void historySettingBoundsTheLog();
   void pauseHoldsTheView();
   void countsPerPacketType();
+  void detailHighlightsTheBytesOfTheChosenField();
 
  private:
   void feedMixedTraffic(PacketLogWidget &w);
@@ -167,6 +173,41 @@ void TestPacketLogWidget::countsPerPacketType() {
   QCOMPARE(byName.value(QStringLiteral("rejected: bad_checksum")), quint64(1));
   QCOMPARE(byName.value(QStringLiteral("type 0x6f")), quint64(1));
   QCOMPARE(w.model()->typeCounts().value(QStringLiteral("CompassData")).perSecond, 6.0);
+}
+
+// BootUp: firmware_version u16, robot_class u8, module_mask u32, tick_ms u8, boot_count u16
+// after the six bytes of header, dst, size, src and type (resources/protocol/cairn-robot.json).
+void TestPacketLogWidget::detailHighlightsTheBytesOfTheChosenField() {
+  PacketLogWidget w;
+  w.resize(1200, 700);
+  const DecodedReport boot = testing::makeReport(layout_, 3, "BootUp", testing::bootUp(7), t0_);
+  w.addReport(boot);
+  w.refresh(t0_ + 10);
+  PacketDetailWidget *detail = w.detail();
+  detail->showEntry(widgets::PacketLogEntry::fromReport(boot));
+  QVERIFY(detail->text().contains(QStringLiteral("boot_count = 7")));
+  QVERIFY(detail->text().contains(QStringLiteral("raw: ")));
+
+  QVERIFY(detail->selectField(QStringLiteral("boot_count")));
+  QCOMPARE(detail->highlightedBytes(), (QList<QPair<int, int>>{{14, 16}}));
+  QVERIFY(detail->selectField(QStringLiteral("module_mask")));
+  QCOMPARE(detail->highlightedBytes(), (QList<QPair<int, int>>{{9, 13}}));
+  QVERIFY(detail->selectField(QStringLiteral("src")));
+  QCOMPARE(detail->highlightedBytes(), (QList<QPair<int, int>>{{4, 5}}));
+  QVERIFY(detail->selectField(QStringLiteral("checksum")));
+  QCOMPARE(detail->highlightedBytes(), (QList<QPair<int, int>>{{16, 17}}));
+  // The highlighted text is the byte itself: the source ID 03.
+  QVERIFY(detail->selectField(QStringLiteral("src")));
+  const QList<QTextEdit::ExtraSelection> marks = detail->bytesView()->extraSelections();
+  QCOMPARE(marks.size(), 1);
+  QCOMPARE(marks.front().cursor.selectedText(), QStringLiteral("03"));
+
+  // A click on a byte picks its field: byte 11 is inside module_mask.
+  QTextCursor c(detail->bytesView()->document());
+  c.setPosition(6 + 3 * 11 + 1);  // inside byte 11
+  detail->bytesView()->setTextCursor(c);
+  QCOMPARE(detail->fieldTable()->currentItem()->text(PacketDetailWidget::FieldColumn), QStringLiteral("module_mask"));
+  QCOMPARE(detail->highlightedBytes(), (QList<QPair<int, int>>{{9, 13}}));
 }
 
 QTEST_MAIN(TestPacketLogWidget)

@@ -16,9 +16,11 @@
 namespace cairn::widgets {
 
 namespace {
-const QColor kFree(255, 255, 255, 60);  // the plan shows through free cells
+// Free is tinted green and unknown blue-grey: over a plan's black wall line a white free
+// tint looked grey, the colour of unknown. The plan still shows through both.
+const QColor kFree(110, 215, 130, 70);
 const QColor kOccupied(20, 20, 24, 215);
-const QColor kUnknown(140, 144, 156, 150);
+const QColor kUnknown(120, 130, 175, 165);
 constexpr double kMinCellLinePx = 6.0;  // cell outlines only when cells are this big on screen
 
 /// A stroke, a line, a rectangle or a fill: the cells that changed. Already applied when
@@ -178,7 +180,7 @@ void GridEditorCanvas::invalidateLayers() {
 
 void GridEditorCanvas::setTool(Tool tool) {
   tool_ = tool;
-  firstScalePoint_.reset();
+  scaleMarks_.clear();
   anchor_.reset();
   setCursor(tool == Tool::Pan ? Qt::OpenHandCursor : Qt::CrossCursor);
   update();
@@ -335,14 +337,15 @@ void GridEditorCanvas::mousePressEvent(QMouseEvent *event) {
       break;
     case Tool::ScalePoints:
       if (!hasPlan() || button_ != Qt::LeftButton) break;
-      if (!firstScalePoint_) {
-        firstScalePoint_ = planPixelAt(world);
+      // Both points stay marked once picked (while the distance is asked and after), until
+      // the next first point or another tool.
+      if (scaleMarks_.size() != 1) {
+        scaleMarks_ = {planPixelAt(world)};
         update();
       } else {
-        const maps::PlanPixel a = *firstScalePoint_;
-        firstScalePoint_.reset();
+        scaleMarks_.push_back(planPixelAt(world));
         update();
-        emit scalePointsPicked(a, planPixelAt(world));
+        emit scalePointsPicked(scaleMarks_[0], scaleMarks_[1]);
       }
       break;
     case Tool::Origin:
@@ -386,7 +389,7 @@ void GridEditorCanvas::mouseMoveEvent(QMouseEvent *event) {
     return;
   }
   if (button_ == Qt::NoButton) {
-    if (firstScalePoint_) update();  // the rubber band follows
+    if (scaleMarks_.size() == 1) update();  // the rubber band follows
     lastPosition_ = event->position();
     return;
   }
@@ -589,13 +592,25 @@ void GridEditorCanvas::paintEvent(QPaintEvent *event) {
     else
       painter.drawRect(cellRect(*anchor_).united(cellRect(*current_)));
   }
-  if (firstScalePoint_) {
+  if (!scaleMarks_.empty()) {
     const double sc = state_.cmPerPixel / 100.0;
-    const QPointF a = worldToWidget(
-        {state_.planOrigin.x + firstScalePoint_->u * sc, state_.planOrigin.y + (plan_.rows - firstScalePoint_->v) * sc});
+    std::vector<QPointF> marks;
+    for (const maps::PlanPixel &p : scaleMarks_)
+      marks.push_back(worldToWidget({state_.planOrigin.x + p.u * sc, state_.planOrigin.y + (plan_.rows - p.v) * sc}));
     painter.setPen(QPen(QColor(255, 0, 200), 2));
-    painter.drawEllipse(a, 5, 5);
-    painter.drawLine(a, mapFromGlobal(QCursor::pos()));
+    painter.setBrush(Qt::NoBrush);
+    painter.drawLine(marks.front(), marks.size() == 2 ? marks.back() : QPointF(mapFromGlobal(QCursor::pos())));
+    for (std::size_t i = 0; i < marks.size(); ++i) {
+      // A ringed cross, so the exact pixel shows, and its number.
+      const QPointF &m = marks[i];
+      painter.setPen(QPen(QColor(255, 255, 255), 4));
+      painter.drawEllipse(m, 7, 7);
+      painter.setPen(QPen(QColor(255, 0, 200), 2));
+      painter.drawEllipse(m, 7, 7);
+      painter.drawLine(m - QPointF(11, 0), m + QPointF(11, 0));
+      painter.drawLine(m - QPointF(0, 11), m + QPointF(0, 11));
+      painter.drawText(m + QPointF(10, -10), QString::number(i + 1));
+    }
   }
 
   // Line map: segments in blue, the selection in orange, a move or a new line as it is dragged.

@@ -76,6 +76,8 @@ class GridEditorCanvas : public MapCanvas {
   // --- Tools ------------------------------------------------------------------------------
   void setTool(Tool tool);
   Tool tool() const { return tool_; }
+  /// The scale tool's points as marked on the plan: none, the first, or both.
+  const std::vector<maps::PlanPixel> &scaleMarks() const { return scaleMarks_; }
   void setBrushRadius(int cells) { brushRadius_ = std::max(0, cells); }
   int brushRadius() const { return brushRadius_; }
   void setFilledRectangles(bool filled) { filledRectangles_ = filled; }
@@ -170,8 +172,8 @@ class GridEditorCanvas : public MapCanvas {
   QPointF lastPosition_;
   std::optional<maps::CellIndex> anchor_;  ///< stroke's last cell, or the line/rectangle start
   std::optional<maps::CellIndex> current_;
-  maps::GridEdit stroke_;  ///< brush: changes so far, pushed on release
-  std::optional<maps::PlanPixel> firstScalePoint_;
+  maps::GridEdit stroke_;                    ///< brush: changes so far, pushed on release
+  std::vector<maps::PlanPixel> scaleMarks_;  ///< the scale tool's points picked so far (0–2)
   std::vector<int> selectedLines_;
   std::optional<QPointF> lineDragFrom_;  ///< world point where a move or a new line started
   QPointF lineDragTo_;

@@ -18,7 +18,8 @@ add_library(cairn_view3d STATIC
   robot_models.cpp robot_models.h
   team_scene_builder.cpp team_scene_builder.h
   vtk_view_widget.cpp vtk_view_widget.h
-  vtk_view_host.cpp vtk_view_host.h)
+  vtk_view_host.cpp vtk_view_host.h
+  scene_legend_widget.cpp scene_legend_widget.h)
 target_include_directories(cairn_view3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(cairn_view3d
   PUBLIC cairn_slam cairn_protocol Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets ${VTK_LIBRARIES})

@@ -6,6 +6,8 @@
 #include <vtkAppendPolyData.h>
 #include <vtkCellData.h>
 #include <vtkCellPicker.h>
+#include <vtkConeSource.h>
+#include <vtkLineSource.h>
 #include <vtkOBJWriter.h>
 #include <vtkPLYWriter.h>
 #include <vtkPointData.h>
@@ -32,6 +34,11 @@ constexpr double PathZ = 0.04;
 constexpr double FloorZ = -0.005;
 constexpr double FrameLength = 0.15;
 constexpr double HeadingWedgeLength = 0.6;
+// The robot's pin: a downward cone above the default wall height, on a stem down to the
+// robot: seen over the walls from any angle, small beside a room.
+constexpr double MarkerTipZ = 1.5;
+constexpr double MarkerConeHeight = 0.5;
+constexpr double MarkerConeRadius = 0.25;
 
 const Rgb PlaneColour{0.55, 0.72, 0.92};
 const Rgb CovarianceColour{0.96, 0.80, 0.22};
@@ -39,6 +46,8 @@ const Rgb PointFeatureColour{0.96, 0.96, 0.96};
 const Rgb FloorFree{0.86, 0.86, 0.83};
 const Rgb FloorOccupied{0.20, 0.20, 0.23};
 const Rgb FloorUnknown{0.42, 0.44, 0.48};
+// A sensor frame's x, y and z axes.
+const unsigned char SensorAxisColour[3][3] = {{230, 40, 40}, {40, 210, 40}, {50, 90, 240}};
 
 unsigned char byte(double v) { return static_cast<unsigned char>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); }
 
@@ -176,6 +185,7 @@ struct TeamSceneBuilder::Robot {
   vtkSmartPointer<vtkTransform> transform;
   vtkSmartPointer<vtkPolyDataMapper> modelMapper;
   vtkSmartPointer<vtkActor> model;
+  vtkSmartPointer<vtkActor> marker;
   vtkSmartPointer<vtkPolyData> frames;
   vtkSmartPointer<vtkActor> framesActor;
   Overlay covariance;
@@ -240,6 +250,7 @@ TeamSceneBuilder::TeamSceneBuilder(vtkRenderer *renderer, SceneOptions options)
 TeamSceneBuilder::~TeamSceneBuilder() {
   for (auto &[id, r] : robots_) {
     renderer_->RemoveActor(r->model);
+    renderer_->RemoveActor(r->marker);
     renderer_->RemoveActor(r->framesActor);
     renderer_->RemoveActor(r->covariance.actor);
     renderer_->RemoveActor(r->path.actor);
@@ -270,6 +281,30 @@ TeamSceneBuilder::Robot &TeamSceneBuilder::robot(int id) {
   r->model->GetProperty()->SetSpecularPower(20);
   r->model->SetVisibility(false);  // until it has a pose
   renderer_->AddActor(r->model);
+
+  auto cone = vtkSmartPointer<vtkConeSource>::New();
+  cone->SetDirection(0, 0, -1);
+  cone->SetHeight(MarkerConeHeight);
+  cone->SetRadius(MarkerConeRadius);
+  cone->SetResolution(16);
+  cone->SetCenter(0, 0, MarkerTipZ + MarkerConeHeight / 2);
+  auto stem = vtkSmartPointer<vtkLineSource>::New();
+  stem->SetPoint1(0, 0, 0.45);
+  stem->SetPoint2(0, 0, MarkerTipZ);
+  auto pin = vtkSmartPointer<vtkAppendPolyData>::New();
+  pin->AddInputConnection(cone->GetOutputPort());
+  pin->AddInputConnection(stem->GetOutputPort());
+  auto markerMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  markerMapper->SetInputConnection(pin->GetOutputPort());
+  markerMapper->ScalarVisibilityOff();
+  r->marker = vtkSmartPointer<vtkActor>::New();
+  r->marker->SetMapper(markerMapper);
+  r->marker->SetUserTransform(r->transform);
+  r->marker->GetProperty()->SetColor(r->colour.r, r->colour.g, r->colour.b);
+  r->marker->GetProperty()->SetLineWidth(2.0f);
+  unlit(r->marker);
+  r->marker->SetVisibility(false);
+  renderer_->AddActor(r->marker);
 
   r->frames = vtkSmartPointer<vtkPolyData>::New();
   auto framesMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -369,7 +404,6 @@ void TeamSceneBuilder::setSensorMounts(int id, std::vector<SensorMount> mounts) 
   auto lines = vtkSmartPointer<vtkCellArray>::New();
   auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
   colours->SetNumberOfComponents(3);
-  const unsigned char axisColour[3][3] = {{230, 40, 40}, {40, 210, 40}, {50, 90, 240}};
   for (const auto &mount : r.mounts) {
     const Eigen::Matrix3d rot = rotationRpy(mount.rpy);
     const vtkIdType o = points->InsertNextPoint(mount.position.data());
@@ -377,7 +411,7 @@ void TeamSceneBuilder::setSensorMounts(int id, std::vector<SensorMount> mounts) 
       const Eigen::Vector3d tip = mount.position + FrameLength * rot.col(axis);
       const vtkIdType ids[2] = {o, points->InsertNextPoint(tip.data())};
       lines->InsertNextCell(2, ids);
-      colours->InsertNextTypedTuple(axisColour[axis]);
+      colours->InsertNextTypedTuple(SensorAxisColour[axis]);
     }
   }
   r.frames->SetPoints(points);
@@ -394,6 +428,7 @@ void TeamSceneBuilder::setRobotPose(int id, const Eigen::Vector3d &pose) {
   r.transform->RotateZ(pose(2) * 180.0 / std::numbers::pi);
   r.transform->Translate(pose(0), pose(1), 0.0);
   r.model->SetVisibility(layerVisible(SceneLayer::Robots));
+  r.marker->SetVisibility(layerVisible(SceneLayer::Robots));
   r.framesActor->SetVisibility(layerVisible(SceneLayer::SensorFrames) && !r.mounts.empty());
 
   const Eigen::Vector3f here(static_cast<float>(pose(0)), static_cast<float>(pose(1)), static_cast<float>(TrajectoryZ));
@@ -461,6 +496,7 @@ void TeamSceneBuilder::setRobotColour(int id, const Rgb &colour) {
   Robot &r = robot(id);
   r.colour = colour;
   r.model->GetProperty()->SetColor(colour.r, colour.g, colour.b);
+  r.marker->GetProperty()->SetColor(colour.r, colour.g, colour.b);
   r.covariance.actor->GetProperty()->SetColor(colour.r, colour.g, colour.b);
   r.path.actor->GetProperty()->SetColor(colour.r, colour.g, colour.b);
   r.trajectory->setColouring(colour, nullptr, nullptr);
@@ -766,7 +802,10 @@ void TeamSceneBuilder::setLayerVisible(SceneLayer layer, bool on) {
       case SceneLayer::Trajectories: r->trajectory->setVisible(on); break;
       case SceneLayer::Covariances: r->covariance.actor->SetVisibility(on); break;
       case SceneLayer::Paths: r->path.actor->SetVisibility(on); break;
-      case SceneLayer::Robots: r->model->SetVisibility(on && r->pose.has_value()); break;
+      case SceneLayer::Robots:
+        r->model->SetVisibility(on && r->pose.has_value());
+        r->marker->SetVisibility(on && r->pose.has_value());
+        break;
       case SceneLayer::SensorFrames: r->framesActor->SetVisibility(on && r->pose.has_value() && !r->mounts.empty()); break;
       default: break;
     }
@@ -837,6 +876,102 @@ std::optional<std::array<double, 6>> TeamSceneBuilder::bounds() const {
 vtkActor *TeamSceneBuilder::robotActor(int id) const {
   auto it = robots_.find(id);
   return it == robots_.end() ? nullptr : it->second->model.Get();
+}
+
+vtkActor *TeamSceneBuilder::robotMarker(int id) const {
+  auto it = robots_.find(id);
+  return it == robots_.end() ? nullptr : it->second->marker.Get();
+}
+
+std::string sceneLayerName(SceneLayer layer) {
+  switch (layer) {
+    case SceneLayer::Robots: return "Robots";
+    case SceneLayer::ScanPoints: return "Laser returns (points)";
+    case SceneLayer::ScanWalls: return "Laser returns (walls)";
+    case SceneLayer::Features: return "SLAM features";
+    case SceneLayer::Covariances: return "Uncertainty ellipses";
+    case SceneLayer::Trajectories: return "Trajectories";
+    case SceneLayer::Paths: return "Planned paths";
+    case SceneLayer::Floor: return "Floor (occupancy grid)";
+    case SceneLayer::SensorFrames: return "Sensor frames";
+  }
+  return "?";
+}
+
+std::vector<LegendEntry> TeamSceneBuilder::legend() const {
+  std::vector<LegendEntry> out;
+  const auto shown = [this](SceneLayer l) { return layerVisible(l); };
+  bool anyPose = false, anyCovariance = false, anyPath = false, anyMounts = false;
+  for (const auto &[id, r] : robots_) {
+    anyPose = anyPose || r->pose.has_value();
+    anyCovariance = anyCovariance || (r->pose && r->poseCovariance);
+    anyPath = anyPath || r->path.points->GetNumberOfPoints() > 0;
+    anyMounts = anyMounts || !r->mounts.empty();
+  }
+  const bool scans = stats_.scans > 0 || stats_.scanPoints > 0;
+  const bool scansShown = scans && (shown(SceneLayer::ScanPoints) || shown(SceneLayer::ScanWalls));
+  const bool byRobot = colourMode_ == ColourMode::ByRobot;
+  // One row per robot: its body and pin, and with the scans coloured by robot its returns too.
+  for (const auto &[id, r] : robots_) {
+    if (!(r->pose && shown(SceneLayer::Robots)) && !(byRobot && scansShown)) continue;
+    out.push_back({"robot " + std::to_string(id) + (byRobot && scansShown ? " and its laser returns" : ""), r->colour,
+                   LegendSymbol::Patch, SceneLayer::Robots});
+  }
+  for (const auto &[id, r] : robots_)
+    if (shown(SceneLayer::Trajectories) && r->trajectory->chunkCount() > 0) {
+      out.push_back({"trajectory (robot's colour)", r->colour, LegendSymbol::Line, SceneLayer::Trajectories});
+      break;
+    }
+  if (scansShown && colourMode_ == ColourMode::ByHeight) {
+    out.push_back({"laser return low (" + std::to_string(int(std::lround(options_.heightRange(0) * 100))) + " cm)",
+                   {0.0, 0.0, 1.0},
+                   LegendSymbol::Patch,
+                   SceneLayer::ScanPoints});
+    out.push_back({"laser return high (" + std::to_string(int(std::lround(options_.heightRange(1) * 100))) + " cm)",
+                   {1.0, 0.0, 0.0},
+                   LegendSymbol::Patch,
+                   SceneLayer::ScanPoints});
+  }
+  if (scansShown && colourMode_ == ColourMode::BySensor) {
+    std::map<int, std::string> sensors{{0, "first laser"}};
+    for (const auto &[id, r] : robots_)
+      for (const SensorMount &m : r->mounts) sensors.try_emplace(m.sensor, m.name);
+    for (const auto &[sensor, name] : sensors)
+      out.push_back({"sensor " + std::to_string(sensor) + (name.empty() ? "" : " (" + name + ")"), sensorColour(sensor),
+                     LegendSymbol::Patch, SceneLayer::ScanPoints});
+  }
+  if (shown(SceneLayer::Features)) {
+    if (stats_.lineFeatures > 0)
+      out.push_back({"SLAM wall (line feature)", options_.featureColour, LegendSymbol::Patch, SceneLayer::Features});
+    if (stats_.planeFeatures > 0) out.push_back({"plane feature", PlaneColour, LegendSymbol::Patch, SceneLayer::Features});
+    if (stats_.pointFeatures > 0)
+      out.push_back({"landmark (point feature)", PointFeatureColour, LegendSymbol::Patch, SceneLayer::Features});
+  }
+  if (shown(SceneLayer::Covariances)) {
+    const std::string sigma = std::to_string(int(std::lround(options_.ellipseSigma)));
+    if (stats_.pointFeatures > 0)
+      out.push_back({"landmark uncertainty (" + sigma + "σ)", CovarianceColour, LegendSymbol::Line, SceneLayer::Covariances});
+    if (anyCovariance)
+      out.push_back({"robot uncertainty (" + sigma + "σ, robot's colour)", robots_.begin()->second->colour, LegendSymbol::Line,
+                     SceneLayer::Covariances});
+  }
+  if (shown(SceneLayer::Paths) && anyPath)
+    out.push_back({"planned path (robot's colour)", robots_.begin()->second->colour, LegendSymbol::Line, SceneLayer::Paths});
+  if (shown(SceneLayer::Floor) && floorActor_ && floorActor_->GetVisibility()) {
+    out.push_back({"floor: free", FloorFree, LegendSymbol::Patch, SceneLayer::Floor});
+    out.push_back({"floor: occupied", FloorOccupied, LegendSymbol::Patch, SceneLayer::Floor});
+    out.push_back({"floor: unknown", FloorUnknown, LegendSymbol::Patch, SceneLayer::Floor});
+  }
+  if (shown(SceneLayer::SensorFrames) && anyMounts && anyPose) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const unsigned char *c = SensorAxisColour[axis];
+      out.push_back({std::string("sensor frame ") + "xyz" [axis],
+                     { c[0] / 255.0, c[1] / 255.0, c[2] / 255.0 },
+                     LegendSymbol::Line,
+                     SceneLayer::SensorFrames});
+    }
+  }
+  return out;
 }
 
 vtkSmartPointer<vtkPolyData> TeamSceneBuilder::accumulatedGeometry() const {

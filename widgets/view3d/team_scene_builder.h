@@ -50,6 +50,26 @@ enum class SceneLayer {
   SensorFrames,
 };
 
+/// Every layer, in the order the Layers menu lists them.
+inline constexpr SceneLayer kSceneLayers[] = {SceneLayer::Robots,   SceneLayer::ScanPoints,  SceneLayer::ScanWalls,
+                                              SceneLayer::Features, SceneLayer::Covariances, SceneLayer::Trajectories,
+                                              SceneLayer::Paths,    SceneLayer::Floor,       SceneLayer::SensorFrames};
+/// "Laser returns", "SLAM features", …: the layer's name for people.
+std::string sceneLayerName(SceneLayer layer);
+
+enum class LegendSymbol { Patch, Line };
+/// One row of the legend: what a colour means in the scene as drawn now.
+struct LegendEntry {
+  std::string label;
+  Rgb colour;
+  LegendSymbol symbol = LegendSymbol::Patch;
+  SceneLayer layer = SceneLayer::Robots;
+  bool operator==(const LegendEntry &o) const {
+    return label == o.label && colour.r == o.colour.r && colour.g == o.colour.g && colour.b == o.colour.b && symbol == o.symbol &&
+           layer == o.layer;
+  }
+};
+
 struct SceneStatistics {
   long scans = 0;                 ///< laser scans added
   long scanPoints = 0;            ///< returns kept as points (drawn or not)
@@ -133,6 +153,12 @@ class TeamSceneBuilder {
   bool exportMesh(const std::string &path, std::string *error = nullptr) const;
   /// The actor of a robot's model (tests and picking).
   vtkActor *robotActor(int robot) const;
+  /// The robot's marker: a pin in its colour above the walls, so it is found among the
+  /// point clouds from any angle (part of the Robots layer).
+  vtkActor *robotMarker(int robot) const;
+  /// What each colour means in the scene as drawn now: the robots, the scans' colouring,
+  /// the features, ellipses, paths and floor present, of the layers shown.
+  std::vector<LegendEntry> legend() const;
 
  private:
   struct Robot;

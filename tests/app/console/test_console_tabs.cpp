@@ -7,6 +7,7 @@
 #include "widgets/command_composer_widget.h"
 #include "widgets/coordinator_settings_dialog.h"
 #include "widgets/module_settings_widget.h"
+#include "widgets/packet_detail_widget.h"
 #include "widgets/packet_log_widget.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/sensor_data_widget.h"
@@ -160,6 +161,10 @@ void TestConsoleTabs::tabsAgainstARealRobot() {
   log->view()->selectRow(log->model()->rowCount() - 1);  // the newest command, decoded beside its bytes
   QVERIFY2(log->detailText().contains(QStringLiteral(" out ")) && log->detailText().contains(QStringLiteral("raw: 23 23")),
            qPrintable(log->detailText()));
+  // Its field beside its byte: the module number is the payload's first byte, frame byte 6.
+  QVERIFY2(log->detail()->selectField(QStringLiteral("module")), qPrintable(log->detailText()));
+  QCOMPARE(log->detail()->highlightedBytes(), (QList<QPair<int, int>>{{6, 7}}));
+  QVERIFY2(log->detailText().contains(QStringLiteral("module = 6")), qPrintable(log->detailText()));
   // Both directions, one type opened in the tree, for the picture.
   log->setDirectionFilter(widgets::PacketLogFilter::Direction::Any);
   QTreeWidget *tree = log->packetTree()->tree();
@@ -168,7 +173,16 @@ void TestConsoleTabs::tabsAgainstARealRobot() {
       if (tree->topLevelItem(g)->child(c)->text(0) == QStringLiteral("in DeadReckoningData") && g == 0)
         tree->topLevelItem(g)->child(c)->setExpanded(true);
   QTest::qWait(1100);
-  log->view()->selectRow(log->model()->rowCount() - 1);
+  // The newest dead-reckoning report, its x picked and its four bytes highlighted beside it.
+  for (int row = log->model()->rowCount() - 1; row >= 0; --row)
+    if (log->model()->data(log->model()->index(row, widgets::PacketLogModel::NameColumn)).toString() ==
+        QStringLiteral("DeadReckoningData")) {
+      log->view()->selectRow(row);
+      break;
+    }
+  QVERIFY2(log->detail()->selectField(QStringLiteral("x")), qPrintable(log->detailText()));
+  QCOMPARE(log->detail()->highlightedBytes().size(), qsizetype(1));
+  QCOMPARE(log->detail()->highlightedBytes().front().second - log->detail()->highlightedBytes().front().first, 4);
   saveLook(window, QStringLiteral("packets"));
   log->setDirectionFilter(widgets::PacketLogFilter::Direction::Any);
   // A value that does not parse is shown, nothing is sent.

@@ -110,8 +110,10 @@ void TestRobotWizardLive::addedRobotIsDecodedWithoutRestart() {
 
   // Live: the link is opened, the robot shows up and is decoded by its new layout.
   QCOMPARE(window.links().size(), 1);
+  // Listed at once, greyed, as a team robot not heard yet; live once it is heard.
   QTRY_COMPARE_WITH_TIMEOUT(window.robotList()->rowCount(), 1, 10000);
   QCOMPARE(window.robotList()->cellText(0, widgets::RobotListWidget::IdColumn), QStringLiteral("7"));
+  QTRY_VERIFY_WITH_TIMEOUT(!window.robotList()->rowIsSilentConfigured(0), 10000);
   const auto info = window.coordinator()->robot(7);
   QVERIFY(info);
   QCOMPARE(info->layout->name, std::string("scout"));

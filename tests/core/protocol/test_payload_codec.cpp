@@ -77,6 +77,47 @@ class TestPayloadCodec : public QObject {
     QCOMPARE(dec.find("waypoint.x")->values, (std::vector<double>{1.0, -2.5}));
   }
 
+  // The packet debugger highlights a field's bytes from these runs: every payload byte in
+  // exactly one run, plain fields contiguous, a group's children one run per element.
+  void fieldBytesCoverThePayloadOnce() {
+    for (const auto &p : layout_->packets()) {
+      FieldInputs in;
+      for (const auto &f : p.fields) {
+        if (f.isGroup())
+          for (const auto &c : f.children) in[f.name + "." + c.name] = std::vector<double>(2 * std::size_t(c.fixedCount), 0.0);
+        else if (f.count == FieldCount::ByField || f.count == FieldCount::Rest)
+          in[f.name] = {0, 0, 0};
+        else if (f.count == FieldCount::Fixed)
+          in[f.name] = std::vector<double>(std::size_t(f.fixedCount), 0.0);
+        else if (!p.fields.empty())
+          in[f.name] = {0};
+      }
+      const auto enc = encodePayload(p, in);
+      if (!enc.ok()) continue;  // a layout whose counts these inputs do not satisfy
+      std::vector<FieldBytes> where;
+      const auto dec = decodePayload(p, enc.bytes, &where);
+      QVERIFY2(dec.ok(), dec.error.c_str());
+      std::vector<int> owners(enc.bytes.size(), 0);
+      for (const FieldBytes &b : where) {
+        QVERIFY2(b.field < dec.fields.size() && b.begin < b.end && b.end <= enc.bytes.size(), p.name.c_str());
+        for (std::size_t i = b.begin; i < b.end; ++i) ++owners[i];
+      }
+      for (std::size_t i = 0; i < owners.size(); ++i) QVERIFY2(owners[i] == 1, (p.name + " byte " + std::to_string(i)).c_str());
+    }
+    const auto *w = layout_->findByName("Waypoints");
+    FieldInputs in{{"append", {0}}, {"waypoint.x", {1.0, -2.5}}, {"waypoint.y", {0.25, 3.0}}, {"waypoint.theta", {0, 1.571}}};
+    std::vector<FieldBytes> where;
+    const auto enc = encodePayload(*w, in);
+    const auto dec = decodePayload(*w, enc.bytes, &where);
+    QVERIFY(dec.ok());
+    std::vector<std::pair<std::size_t, std::size_t>> xRuns;
+    const std::size_t x = std::size_t(dec.find("waypoint.x") - dec.fields.data());
+    for (const FieldBytes &b : where)
+      if (b.field == x) xRuns.emplace_back(b.begin, b.end);
+    QCOMPARE(xRuns.size(), std::size_t{2});                      // one run per waypoint …
+    QCOMPARE(xRuns[1].first - xRuns[0].first, std::size_t{10});  // … a whole waypoint apart
+  }
+
   void shortAndLongPayloadsAreErrors() {
     const auto *p = layout_->findByName("Velocity");
     QVERIFY(!decodePayload(*p, std::vector<uint8_t>{1, 2, 3}).ok());

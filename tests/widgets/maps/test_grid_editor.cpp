@@ -17,6 +17,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <QTest>
 #include <QUndoStack>
 
@@ -225,6 +226,54 @@ class TestGridEditor : public QObject {
     // The scale is an undo step too.
     QVERIFY(!editor_->setScaleFromPoints({5, 5}, {5, 5}, 1.0));
     QVERIFY2(editor_->errorText().contains(QStringLiteral("same pixel")), qPrintable(editor_->errorText()));
+  }
+
+  // Issue 21: the scale's two clicked points stay marked (while the distance is asked and
+  // after), and free over a wall is told from unknown by colour, not only by shade.
+  void scalePointsStayMarkedAndFreeIsNotUnknown() {
+    QTemporaryDir dir;
+    const QString path = writePlanWithWall(dir, QStringLiteral("plan.png"), cv::Rect(180, 0, 40, 200));
+    QVERIFY(!path.isEmpty());
+    QVERIFY2(editor_->openPlan(path), qPrintable(editor_->errorText()));
+    QVERIFY(editor_->setScaleFromPoints({0, 0}, {100, 0}, 2.5));  // 10 m × 5 m, the wall x 4.5…5.5 m
+    QTRY_COMPARE(editor_->grid().cols(), 20);
+    GridEditorCanvas *canvas = editor_->canvas();
+    canvas->fitAll();
+    canvas->setTool(GridEditorCanvas::Tool::ScalePoints);
+    const QPointF a = canvas->worldToWidget(QPointF(1.0, 2.5)), b = canvas->worldToWidget(QPointF(3.0, 2.5));
+    mouse(canvas, QEvent::MouseButtonPress, Qt::LeftButton, a, Qt::LeftButton);
+    mouse(canvas, QEvent::MouseButtonRelease, Qt::LeftButton, a, Qt::NoButton);
+    QCOMPARE(canvas->scaleMarks().size(), std::size_t(1));
+    std::size_t marksWhileAsked = 0;
+    QColor drawnWhileAsked;
+    QTimer::singleShot(200, [&] {
+      marksWhileAsked = canvas->scaleMarks().size();
+      drawnWhileAsked = canvas->grab().toImage().pixelColor(b.toPoint());
+      if (QWidget *dialog = QApplication::activeModalWidget()) dialog->close();  // cancelled: the scale stays
+    });
+    mouse(canvas, QEvent::MouseButtonPress, Qt::LeftButton, b, Qt::LeftButton);
+    mouse(canvas, QEvent::MouseButtonRelease, Qt::LeftButton, b, Qt::NoButton);
+    QCOMPARE(marksWhileAsked, std::size_t(2));
+    // The cross over the second point in the marks' magenta.
+    QVERIFY2(drawnWhileAsked.red() > 200 && drawnWhileAsked.green() < 80 && drawnWhileAsked.blue() > 150,
+             qPrintable(drawnWhileAsked.name()));
+    QCOMPARE(canvas->scaleMarks().size(), std::size_t(2));
+    QCOMPARE(canvas->cmPerPixel(), 2.5);
+    canvas->setTool(GridEditorCanvas::Tool::Brush);
+    QVERIFY(canvas->scaleMarks().empty());
+
+    // Cells 9 and 10 lie on the black wall: one free, one unknown.
+    Driver d(*editor_);
+    d.click(Qt::RightButton, {9, 4});
+    d.click(Qt::MiddleButton, {10, 4});
+    QCOMPARE(editor_->grid().at(9, 4), CellState::Free);
+    QCOMPARE(editor_->grid().at(10, 4), CellState::Unknown);
+    const QImage shot = canvas->grab().toImage();
+    const QColor free = shot.pixelColor(d.at({9, 4}).toPoint()), unknown = shot.pixelColor(d.at({10, 4}).toPoint());
+    const auto hueOf = [](const QColor &c) { return c.hsvHueF(); };
+    // Different hues (green against blue-grey), not two greys.
+    QVERIFY2(free.hsvSaturationF() > 0.15 && unknown.hsvSaturationF() > 0.15 && std::abs(hueOf(free) - hueOf(unknown)) > 0.2,
+             qPrintable(free.name() + QLatin1Char(' ') + unknown.name()));
   }
 
   void generateAsksBeforeReplacingHandEditsAndSaveShowsItsState() {

@@ -43,6 +43,26 @@ double maxZ(vtkPolyData *data) {
 
 }  // namespace
 
+namespace {
+/// A wall feature x = 2 m, from y = −1 to 1 m.
+slam::SlamSnapshot::Line wallAtTwoMetres() {
+  slam::SlamSnapshot::Line line;
+  line.params = {2.0, 0.0};
+  line.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+  line.segment.a = {2.0, -1.0};
+  line.segment.b = {2.0, 1.0};
+  return line;
+}
+
+/// A point feature with 0.2 m standard deviation on each axis.
+slam::SlamSnapshot::Point landmarkAt(double x, double y) {
+  slam::SlamSnapshot::Point point;
+  point.position = {x, y};
+  point.covariance = Eigen::Matrix2d::Identity() * 0.04;
+  return point;
+}
+}  // namespace
+
 class TestView3dScene : public QObject {
   Q_OBJECT
  private slots:
@@ -57,6 +77,7 @@ class TestView3dScene : public QObject {
   void sensorMountPlacesTheScan();
   void chunksGrowLinearlyAndSeal();
   void snapshotRedrawsFeaturesInPlace();
+  void legendNamesWhatIsDrawnAndRobotsHaveMarkers();
   void wallHeightScalesTheWallsDrawnAlready();
   void exportsPlyStlObj();
   void exportRefusesUnknownFormatsAndEmptyScenes();
@@ -220,20 +241,12 @@ void TestView3dScene::snapshotRedrawsFeaturesInPlace() {
   r.pose = {1.0, 2.0, 0.5};
   r.covariance = Eigen::Matrix3d::Identity() * 0.01;
   snap.robots.push_back(r);
-  slam::SlamSnapshot::Line line;
-  line.params = {2.0, 0.0};
-  line.covariance = Eigen::Matrix2d::Identity() * 1e-4;
-  line.segment.a = {2.0, -1.0};
-  line.segment.b = {2.0, 1.0};
-  snap.lines.push_back(line);
+  snap.lines.push_back(wallAtTwoMetres());
   slam::SlamSnapshot::Plane plane;
   plane.params = {3.0, std::numbers::pi / 2, std::numbers::pi / 2};
   plane.covariance = Eigen::Matrix3d::Identity() * 1e-4;
   snap.planes.push_back(plane);
-  slam::SlamSnapshot::Point point;
-  point.position = {-1.0, 0.5};
-  point.covariance = Eigen::Matrix2d::Identity() * 0.04;
-  snap.points.push_back(point);
+  snap.points.push_back(landmarkAt(-1.0, 0.5));
 
   scene.applySnapshot(snap);
   QVERIFY(scene.robotPose(2).has_value());
@@ -248,6 +261,54 @@ void TestView3dScene::snapshotRedrawsFeaturesInPlace() {
   QCOMPARE(scene.statistics().lineFeatures, 1);
   QCOMPARE(scene.statistics().planeFeatures, 1);
   QCOMPARE(scene.statistics().pointFeatures, 1);
+}
+
+// Issue 21: a legend for the 3D view that follows the layers and the scene, and a marker
+// per robot so it is found among the point clouds.
+void TestView3dScene::legendNamesWhatIsDrawnAndRobotsHaveMarkers() {
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  TeamSceneBuilder scene(renderer);
+  QVERIFY(scene.legend().empty());
+  const auto labels = [&scene] {
+    QStringList out;
+    for (const LegendEntry &e : scene.legend()) out << QString::fromStdString(e.label);
+    return out;
+  };
+  scene.setRobotPose(3, {0.5, 0.0, 0.0});
+  QVERIFY(scene.robotMarker(3));
+  QVERIFY(scene.robotMarker(3)->GetVisibility());
+  QCOMPARE(labels(), QStringList{QStringLiteral("robot 3")});
+  const Rgb swatch = scene.legend()[0].colour, colour = robotColour(3);
+  QVERIFY(swatch.r == colour.r && swatch.g == colour.g && swatch.b == colour.b);
+  // The marker stands above the walls (default 1.2 m), centred on the robot.
+  double b[6];
+  scene.robotMarker(3)->GetBounds(b);
+  QVERIFY2(b[5] > 1.2 && std::abs((b[0] + b[1]) / 2 - 0.5) < 1e-6, qPrintable(QString::number(b[5])));
+
+  scene.addLaserScan(wallScan(3, 2.0), {0.5, 0.0, 0.0});
+  QVERIFY2(labels().contains(QStringLiteral("robot 3 and its laser returns")), qPrintable(labels().join(QLatin1Char('|'))));
+  scene.setRobotPose(3, {1.5, 0.0, 0.0});
+  QVERIFY(labels().contains(QStringLiteral("trajectory (robot's colour)")));
+  slam::SlamSnapshot snap;
+  snap.lines.push_back(wallAtTwoMetres());
+  snap.points.push_back(landmarkAt(-1.0, 0.5));
+  scene.applySnapshot(snap);
+  QVERIFY(labels().contains(QStringLiteral("SLAM wall (line feature)")));
+  QVERIFY(labels().contains(QStringLiteral("landmark (point feature)")));
+  QVERIFY(labels().contains(QStringLiteral("landmark uncertainty (2σ)")));
+  QVERIFY(!labels().contains(QStringLiteral("plane feature")));  // none in the map
+
+  // A hidden layer leaves the legend; the scans' colouring changes their rows.
+  scene.setLayerVisible(SceneLayer::Features, false);
+  QVERIFY(!labels().contains(QStringLiteral("SLAM wall (line feature)")));
+  scene.setColourMode(ColourMode::ByHeight);
+  QVERIFY2(labels().contains(QStringLiteral("laser return high (120 cm)")), qPrintable(labels().join(QLatin1Char('|'))));
+  QVERIFY(labels().contains(QStringLiteral("robot 3")));
+  scene.setLayerVisible(SceneLayer::Robots, false);
+  QVERIFY(!scene.robotMarker(3)->GetVisibility());
+  QVERIFY(!labels().contains(QStringLiteral("robot 3")));
+  // Every layer has a name for the Layers menu.
+  for (SceneLayer layer : kSceneLayers) QVERIFY(sceneLayerName(layer) != "?");
 }
 
 void TestView3dScene::planeWithBoundaryIsDrawnAsItsPolygon() {
