@@ -302,6 +302,9 @@ TeamSceneBuilder::Robot &TeamSceneBuilder::robot(int id) {
   r->marker->SetUserTransform(r->transform);
   r->marker->GetProperty()->SetColor(r->colour.r, r->colour.g, r->colour.b);
   r->marker->GetProperty()->SetLineWidth(2.0f);
+  // White edges: the pin stands out against its own robot's cloud, drawn in the same colour.
+  r->marker->GetProperty()->EdgeVisibilityOn();
+  r->marker->GetProperty()->SetEdgeColor(1.0, 1.0, 1.0);
   unlit(r->marker);
   r->marker->SetVisibility(false);
   renderer_->AddActor(r->marker);
