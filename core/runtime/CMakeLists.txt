@@ -12,6 +12,7 @@ add_library(cairn_runtime STATIC
   map_snapshot_format.cpp map_snapshot_format.h
   map_frame.cpp map_frame.h
   tour_controller.cpp tour_controller.h
+  coordinator_navigation.cpp coordinator_navigation.h
   recording_session.cpp recording_session.h
   waypoint_commands.cpp waypoint_commands.h
   scenario.cpp scenario.h
@@ -22,6 +23,7 @@ add_library(cairn_runtime STATIC
 target_include_directories(cairn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(cairn_runtime PRIVATE CAIRN_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
 target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_eval cairn_store
-  cairn_recording cairn_sim cairn_fusion cairn_maps Qt6::Core)
+  cairn_recording cairn_sim cairn_fusion cairn_maps Qt6::Core
+  cairn_firmware)  # the firmware's waypoint controller, run for robots without one (coordinator_navigation)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/scenarios ${CMAKE_SOURCE_DIR}/resources/maps
   DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)

@@ -25,7 +25,9 @@ const QString kMode = QStringLiteral("Mode");
 }  // namespace
 
 TourController::TourController(Coordinator *coordinator, TourControllerOptions options, QObject *parent)
-    : QObject(parent), coordinator_(coordinator), options_(options) {
+    : QObject(parent), coordinator_(coordinator), options_(options), navigation_(coordinator) {
+  connect(&navigation_, &CoordinatorNavigation::progress, this,
+          [this](int robot, int index, int count, double atMs) { onNavigationProgress(robot, index, count, qint64(atMs)); });
   connect(coordinator_, &Coordinator::robotDiscovered, this, [this](uint8_t robot) { onRobotHeard(robot); });
   connect(coordinator_, &Coordinator::ackReceived, this,
           [this](uint8_t robot, int command, int, int status) { onAck(robot, command, status); });
@@ -124,6 +126,11 @@ QString TourController::sendTour(int robot, const QList<ScenarioWaypoint> &tour)
 
 QString TourController::sendMode(int robot, ControlMode mode) {
   if (stopped_) return QStringLiteral("the team runtime has stopped");
+  if (navigation_.serves(robot)) {
+    navigation_.setMode(robot, mode);
+    emit modeTaken(robot);
+    return {};
+  }
   return coordinator_->sendCommand(uint8_t(robot), kMode, modeInputs(mode));
 }
 
@@ -140,6 +147,17 @@ QString TourController::uploadWaypoints(int robot, const Eigen::Vector3d &correc
     const ScenarioWaypoint &w = tour.waypoints[i];
     const Eigen::Vector3d p = slam::relativePose(correction, Eigen::Vector3d(w.x, w.y, w.theta));
     local.append({p.x(), p.y(), p.z()});
+  }
+  if (navigation_.serves(robot)) {
+    // The stand-in holds the list at once: no packets, no Acks to wait for.
+    if (const QString refused = navigation_.setWaypoints(robot, local, false); !refused.isEmpty()) return refused;
+    tour.acksPending = 0;
+    tour.uploadedCount = int(local.size());
+    tour.sentAt = now();
+    tour.correction = correction;
+    ++tour.uploads;
+    emit tourHeld(robot, tour.uploadedCount);
+    return {};
   }
   const std::vector<FieldInputs> packets = waypointPackets(local);
   for (std::size_t i = 0; i < packets.size(); ++i)
@@ -195,23 +213,27 @@ void TourController::onAck(int robot, int command, int status) {
 }
 
 void TourController::onNavigationReport(const DecodedReport &report) {
-  const auto t = driving_.find(report.robot);
-  if (t == driving_.end() || t->finished || t->interrupted) return;
   const double index = field(report.values, "index"), count = field(report.values, "count");
   if (!std::isfinite(index) || !std::isfinite(count)) return;
-  const double time = (report.receivedAtMs - originMs_) / 1000.0;
+  onNavigationProgress(report.robot, int(index), int(count), report.receivedAtMs);
+}
+
+void TourController::onNavigationProgress(int robot, int index, int count, qint64 receivedAtMs) {
+  const auto t = driving_.find(robot);
+  if (t == driving_.end() || t->finished || t->interrupted) return;
+  const double time = (receivedAtMs - originMs_) / 1000.0;
   if (t->acksPending > 0) {
     // Still the previous list's reports, unless the robot sends no Acks at all.
-    if (time - t->sentAt < 3.0 || int(count) != t->uploadedCount) return;
+    if (time - t->sentAt < 3.0 || count != t->uploadedCount) return;
     t->acksPending = 0;
   }
-  if (int(count) != t->uploadedCount) return;  // another console's list: not ours to follow
-  const int reached = std::min(t->first + int(index), int(t->waypoints.size()));
-  for (int k = t->reached; k < reached; ++k) emit waypointReached(report.robot, k, time);
+  if (count != t->uploadedCount) return;  // another console's list: not ours to follow
+  const int reached = std::min(t->first + index, int(t->waypoints.size()));
+  for (int k = t->reached; k < reached; ++k) emit waypointReached(robot, k, time);
   t->reached = std::max(t->reached, reached);
   if (t->reached >= t->waypoints.size()) {
     t->finished = true;
-    qCInfo(lcTours) << "robot" << report.robot << "finished its tour after" << t->uploads << "uploads";
+    qCInfo(lcTours) << "robot" << robot << "finished its tour after" << t->uploads << "uploads";
   }
 }
 

@@ -23,9 +23,14 @@
 // Reports after the interruption do not move the tour on; a new tour (sendTour, setTour)
 // replaces it. The firmware itself boots into manual mode with an empty list.
 //
+// A robot without a waypoint module of its own (CoordinatorNavigation::serves) is given its
+// list and mode by the coordinator's stand-in for that module instead of packets; it holds
+// them at once (no Acks to wait for) and reports its progress as the module would.
+//
 // Commands are found by name in the robot's layout (Waypoints, Mode, Ack): no packet number
 // is written here. Thread affinity: the Coordinator's thread.
 
+#include "runtime/coordinator_navigation.h"
 #include "runtime/scenario.h"
 #include "runtime/waypoint_commands.h"
 
@@ -96,6 +101,8 @@ class TourController : public QObject {
   TourProgress tourProgress(int robot) const;
   /// Robots SLAM has given a correction.
   QList<int> correctedRobots() const { return correction_.keys(); }
+  /// The coordinator's waypoint module for robots without one.
+  const CoordinatorNavigation &coordinatorNavigation() const { return navigation_; }
 
  signals:
   /// A scenario tour went out with the autonomous mode.
@@ -133,6 +140,8 @@ class TourController : public QObject {
   void interrupt(int robot, const QString &what);
   void onAck(int robot, int command, int status);
   void onNavigationReport(const DecodedReport &report);
+  /// The robot's list index and length at `receivedAtMs`, from its module or the stand-in.
+  void onNavigationProgress(int robot, int index, int count, qint64 receivedAtMs);
   /// The correction a new upload uses: C, or the start pose alone without pose correction.
   Eigen::Vector3d uploadCorrection(int robot) const;
   /// Uploads tour[reached…] in the odometry frame of `correction`; what failed, or empty.
@@ -152,6 +161,7 @@ class TourController : public QObject {
   QHash<int, Tour> driving_;                       ///< tours sent, by robot
   QHash<int, Eigen::Vector3d> correction_;         ///< C per robot, once SLAM has estimated it
   QHash<int, Eigen::Vector3d> lastDeadReckoning_;  ///< raw, odometry frame
+  CoordinatorNavigation navigation_;
 };
 
 }  // namespace cairn::runtime

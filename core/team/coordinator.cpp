@@ -130,15 +130,15 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
   ++info.packets;
   const bool wasSilent = std::exchange(info.silent, false);
   robotLinks_[src] = link;
-  if (!known) emit robotDiscovered(src);
-  if (wasSilent) emit robotHeardAgain(src);
-  if (!problem.isEmpty()) {
+  if (!problem.isEmpty()) {  // a robot known already: an unknown one with a problem was refused above
+    if (wasSilent) emit robotHeardAgain(src);
     ++info.decodeErrors;
     emit decodeFailed(src, rp, problem);
     return;
   }
 
   const uint8_t type = rp.packet.type;
+  bool restarted = false;
   if (type == packet_type::kBootUp) {
     const int bootCount = static_cast<int>(report.values.value("boot_count", -1));
     info.firmwareVersion = static_cast<int>(report.values.value("firmware_version", -1));
@@ -146,9 +146,14 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
     info.moduleMask = static_cast<quint32>(report.values.value("module_mask", 0));
     // A boot-up from a robot we knew restarted it, unless it is the same boot heard again
     // (a repeated frame must not make the console query the sender again).
-    const bool restarted = known && bootCount != info.bootCount;
+    restarted = known && bootCount != info.bootCount;
     info.bootCount = bootCount;
-    if (restarted) emit robotRebooted(src, bootCount);
+  }
+  // Announced after its boot-up is read, so whoever listens knows what the robot carries.
+  if (!known) emit robotDiscovered(src);
+  if (wasSilent) emit robotHeardAgain(src);
+  if (type == packet_type::kBootUp) {
+    if (restarted) emit robotRebooted(src, info.bootCount);
   } else if (type == packet_type::kAck) {
     emit ackReceived(src, static_cast<int>(report.values.value("command")), static_cast<int>(report.values.value("module")),
                      static_cast<int>(report.values.value("status")));

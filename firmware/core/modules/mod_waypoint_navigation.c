@@ -24,10 +24,10 @@ uint8_t cr_navigation_set_waypoints(cr_robot *robot, uint8_t append, const cr_wa
   return CR_ACK_OK;
 }
 
-int cr_navigation_step(cr_robot *robot, float *v, float *w) {
-  cr_waypoint_navigation *nav = &robot->waypoint_navigation;
-  const cr_waypoint_navigation_settings *s = &nav->settings;
-  const cr_dead_reckoning *pose = &robot->dead_reckoning;
+const cr_waypoint_navigation_settings *cr_waypoint_navigation_defaults(void) { return &defaults; }
+
+int cr_waypoint_control(const cr_waypoint_navigation_settings *s, const cr_waypoint *list, uint8_t count, uint8_t *index,
+                        uint8_t *phase, float x, float y, float theta, float *v, float *w, float *distance) {
   float position_tolerance = (float)s->position_tolerance_mm * 1e-3f;
   float heading_tolerance = (float)s->heading_tolerance_mrad * 1e-3f;
   float max_v = (float)s->max_v_mm_s * 1e-3f;
@@ -36,54 +36,54 @@ int cr_navigation_step(cr_robot *robot, float *v, float *w) {
 
   *v = 0.0f;
   *w = 0.0f;
-  if (!robot->general[CR_MOD_WAYPOINT_NAVIGATION].enable || robot->mode == CR_MODE_MANUAL || nav->index >= nav->count) {
-    nav->phase = CR_NAV_IDLE;
-    nav->distance = 0.0f;
+  if (*index >= count) {
+    *phase = CR_NAV_IDLE;
+    *distance = 0.0f;
     return 0;
   }
-  if (nav->phase == CR_NAV_IDLE) nav->phase = CR_NAV_TURN_TO_GOAL;
+  if (*phase == CR_NAV_IDLE) *phase = CR_NAV_TURN_TO_GOAL;
 
   /* A phase may finish at once (already facing the goal, already there); the
    * bounded loop moves on within the same tick. */
   for (transitions = 0; transitions < 8; ++transitions) {
-    const cr_waypoint *goal = &nav->list[nav->index];
-    float dx = goal->x - pose->x;
-    float dy = goal->y - pose->y;
+    const cr_waypoint *goal = &list[*index];
+    float dx = goal->x - x;
+    float dy = goal->y - y;
     float rho = sqrtf(dx * dx + dy * dy);
-    float bearing_error = cr_wrap_angle(atan2f(dy, dx) - pose->theta);
-    nav->distance = rho;
-    if (nav->phase == CR_NAV_TURN_TO_GOAL) {
+    float bearing_error = cr_wrap_angle(atan2f(dy, dx) - theta);
+    *distance = rho;
+    if (*phase == CR_NAV_TURN_TO_GOAL) {
       if (rho < position_tolerance) {
-        nav->phase = CR_NAV_TURN_TO_HEADING;
+        *phase = CR_NAV_TURN_TO_HEADING;
         continue;
       }
       if (fabsf(bearing_error) < heading_tolerance) {
-        nav->phase = CR_NAV_DRIVE;
+        *phase = CR_NAV_DRIVE;
         continue;
       }
       *w = s->k_heading * bearing_error;
-    } else if (nav->phase == CR_NAV_DRIVE) {
+    } else if (*phase == CR_NAV_DRIVE) {
       if (rho < position_tolerance) {
-        nav->phase = CR_NAV_TURN_TO_HEADING;
+        *phase = CR_NAV_TURN_TO_HEADING;
         continue;
       }
       if (fabsf(bearing_error) > 0.5f * CR_PI) {
         /* Overshot or pushed aside: face the goal again rather than drive away. */
-        nav->phase = CR_NAV_TURN_TO_GOAL;
+        *phase = CR_NAV_TURN_TO_GOAL;
         continue;
       }
       *v = s->k_rho * rho;
       *w = s->k_alpha * bearing_error;
     } else {
-      float heading_error = cr_wrap_angle(goal->theta - pose->theta);
+      float heading_error = cr_wrap_angle(goal->theta - theta);
       if (fabsf(heading_error) < heading_tolerance) {
-        nav->index++;
-        if (nav->index >= nav->count) {
-          nav->phase = CR_NAV_IDLE;
-          nav->distance = 0.0f;
+        (*index)++;
+        if (*index >= count) {
+          *phase = CR_NAV_IDLE;
+          *distance = 0.0f;
           return 0;
         }
-        nav->phase = CR_NAV_TURN_TO_GOAL;
+        *phase = CR_NAV_TURN_TO_GOAL;
         continue;
       }
       *w = s->k_heading * heading_error;
@@ -93,6 +93,20 @@ int cr_navigation_step(cr_robot *robot, float *v, float *w) {
   *v = cr_clampf(*v, 0.0f, max_v);
   *w = cr_clampf(*w, -max_w, max_w);
   return 1;
+}
+
+int cr_navigation_step(cr_robot *robot, float *v, float *w) {
+  cr_waypoint_navigation *nav = &robot->waypoint_navigation;
+  const cr_dead_reckoning *pose = &robot->dead_reckoning;
+  if (!robot->general[CR_MOD_WAYPOINT_NAVIGATION].enable || robot->mode == CR_MODE_MANUAL) {
+    *v = 0.0f;
+    *w = 0.0f;
+    nav->phase = CR_NAV_IDLE;
+    nav->distance = 0.0f;
+    return 0;
+  }
+  return cr_waypoint_control(&nav->settings, nav->list, nav->count, &nav->index, &nav->phase, pose->x, pose->y, pose->theta, v,
+                             w, &nav->distance);
 }
 
 static void refresh_data(cr_robot *robot) {

@@ -50,6 +50,16 @@ uint8_t cr_navigation_set_waypoints(struct cr_robot *robot, uint8_t append, cons
  * zero velocity) when there is nothing to do. */
 int cr_navigation_step(struct cr_robot *robot, float *v, float *w);
 
+/* The three-phase controller itself, on a pose (x, y, theta) in the frame of the list:
+ * moves *index on past the waypoints reached and *phase through the phases, and gives the
+ * velocity; returns 0 (and zero velocity) once the list is done. cr_navigation_step runs
+ * it on the firmware's dead reckoning; a coordinator runs it for a robot that has no
+ * waypoint module of its own (core/runtime/coordinator_navigation). */
+int cr_waypoint_control(const cr_waypoint_navigation_settings *settings, const cr_waypoint *list, uint8_t count, uint8_t *index,
+                        uint8_t *phase, float x, float y, float theta, float *v, float *w, float *distance);
+/* The module's default settings (gains, tolerances, speed limits). */
+const cr_waypoint_navigation_settings *cr_waypoint_navigation_defaults(void);
+
 #ifdef __cplusplus
 }
 #endif

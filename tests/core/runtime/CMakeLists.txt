@@ -25,6 +25,10 @@ cairn_add_runtime_test(test_depth_pipeline TIMEOUT 90)
 # The landmark sensor end to end: sightings against the simulator's truth → range_bearing rows
 # and SLAM points on the true tags; a short scenario run's landmark error (issue 5).
 cairn_add_runtime_test(test_landmark_pipeline TIMEOUT 120)
+# Tours for robots without a waypoint module: a usarsim robot against the built-in Gamebots
+# server steered by the coordinator with the firmware's controller (issue 18).
+cairn_add_test(test_coordinator_navigation SOURCES test_coordinator_navigation.cpp LIBS cairn_runtime cairn_links cairn_gamebots
+  LABELS integration TIMEOUT 120)
 # Navigation on the SLAM-corrected pose: a large wheel error through a door with and without
 # the map→odometry correction (issue 5).
 cairn_add_runtime_test(test_pose_corrected_tour TIMEOUT 240)

@@ -50,6 +50,8 @@ class TestTourController : public QObject {
   void driveToTheFirstWaypoint() {
     send("BootUp", bootUp(1));
     QTRY_VERIFY(coordinator_->robot(kRobot).has_value());
+    // Its boot-up names the waypoint module: the tour goes to the robot, not to the coordinator's stand-in.
+    QVERIFY(!tours_->coordinatorNavigation().serves(kRobot));
     tours_->setTour(kRobot, {{1, 0, 0}, {2, 0, 0}, {2, 1, 1.57}});
     QTRY_COMPARE(commands(typeOf("Waypoints")).size(), 1);
     QTRY_COMPARE(commands(typeOf("Mode")).size(), 1);
