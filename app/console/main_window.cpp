@@ -14,6 +14,7 @@
 
 #include "runtime/prior_map_file.h"
 #include "protocol/layout_loader.h"
+#include "recording/session_recorder.h"
 #include "store/replay_reader.h"
 #include "widgets/connection_manager_widget.h"
 #include "widgets/link_status_widget.h"
@@ -167,7 +168,8 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     // Facing along the leg it ends, so the robot does not turn on the spot on arrival.
     const double heading = at == from ? 0.0 : std::atan2(at.y() - from.y(), at.x() - from.x());
     draft.append({at.x(), at.y(), heading});
-    editDraft(robot, draft, tr("waypoint %1 placed at (%2, %3) m").arg(draft.size()).arg(at.x(), 0, 'f', 2).arg(at.y(), 0, 'f', 2));
+    editDraft(robot, draft,
+              tr("waypoint %1 placed at (%2, %3) m").arg(draft.size()).arg(at.x(), 0, 'f', 2).arg(at.y(), 0, 'f', 2));
   });
   connect(mapTabs_, &MapTabs::draftWaypointMoved, this, [this](int robot, int index, QPointF at) {
     QList<widgets::Waypoint> draft = waypoints_->waypoints();
@@ -298,7 +300,10 @@ void MainWindow::buildTeleop() {
     if (!runtime_) return QString();
     const runtime::TourProgress tour = runtime_->tours()->tourProgress(robot);
     if (!tour.running()) return QString();
-    return tr("robot %1 is driving its tour (waypoint %2 of %3); the stick overrides it").arg(robot).arg(tour.reached + 1).arg(tour.waypoints);
+    return tr("robot %1 is driving its tour (waypoint %2 of %3); the stick overrides it")
+        .arg(robot)
+        .arg(tour.reached + 1)
+        .arg(tour.waypoints);
   });
   connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
   connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_,
@@ -357,15 +362,16 @@ void MainWindow::showCoordinatorSettingsDialog() {
   if (dialog.exec() == QDialog::Accepted) applyCoordinatorSettings(dialog.settings());
 }
 
-// Tours and modes go through the runtime's tour controller, the one sender of both: the
-// waypoints are in the world frame (the Map tab's) and follow the robot's corrected pose.
 void MainWindow::recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error) {
-  // The packet itself is in the session's raw packets ('out'); this says who confirmed what.
+  // The packet itself is in the session's raw packets ('out'); this row says who confirmed what.
   const QString who = qEnvironmentVariable("USER", QStringLiteral("operator"));
+  const QString outcome = error.isEmpty() ? QStringLiteral("sent") : error;
   qCInfo(lcConsole).noquote() << QStringLiteral("%1 confirmed %2 to robot %3 (%4)%5")
                                      .arg(who, command)
                                      .arg(robot)
                                      .arg(hazard, error.isEmpty() ? QString() : QStringLiteral(": not sent, ") + error);
+  // Not recorded without a session, or for a robot of a replay link (its session is recorded already).
+  if (runtime_) runtime_->recordOperatorAction({robot, nowMs() / 1000.0, who, command, hazard, outcome});
   statusBar()->showMessage(tr("%1 confirmed %2 to robot %3").arg(who, command).arg(robot), kStatusMessageMs);
 }
 
@@ -406,6 +412,8 @@ void MainWindow::editDraft(int robot, const QList<widgets::Waypoint> &draft, con
                             true);
 }
 
+// Tours and modes go through the runtime's tour controller, the one sender of both: the
+// waypoints are in the world frame (the Map tab's) and follow the robot's corrected pose.
 void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
   const int robot = waypoints_->robot();
   if (robot < 0 || !runtime_) return;
@@ -446,19 +454,17 @@ void MainWindow::connectTourStatus() {
     waypoints_->showRobotStatus(robot,
                                 waypoints ? tr("robot %1 holds the tour of %2 waypoints").arg(robot).arg(waypoints)
                                           : tr("robot %1's tour is cleared").arg(robot),
-                           true);
+                                true);
   });
-  connect(tours, &runtime::TourController::modeTaken, this, [this](int robot) {
-    waypoints_->showRobotStatus(robot, tr("robot %1 took the mode").arg(robot), true);
-  });
-  connect(tours, &runtime::TourController::commandRefused, this,
-          [this](int robot, const QString &command, const QString &status) {
-            waypoints_->showRobotStatus(robot,
-                                        command == QLatin1String("Mode")
-                                            ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
-                                            : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
-                                        false);
-          });
+  connect(tours, &runtime::TourController::modeTaken, this,
+          [this](int robot) { waypoints_->showRobotStatus(robot, tr("robot %1 took the mode").arg(robot), true); });
+  connect(
+      tours, &runtime::TourController::commandRefused, this, [this](int robot, const QString &command, const QString &status) {
+        waypoints_->showRobotStatus(robot,
+                                    command == QLatin1String("Mode") ? tr("robot %1 refused the mode: %2").arg(robot).arg(status)
+                                                                     : tr("robot %1 refused the tour: %2").arg(robot).arg(status),
+                                    false);
+      });
 }
 
 MainWindow::~MainWindow() { shutDown(); }
@@ -634,6 +640,9 @@ void MainWindow::shutDown() {
 void MainWindow::updateAlerts(qint64 nowMs, const QList<RobotInfo> &robots) {
   const double t = nowMs / 1000.0;
   for (const RobotInfo &r : robots) {
+    // SLAM's correction, as the status bar words it ("the map moves robot 1 by 13 cm …").
+    if (const auto correction = runtime_ ? runtime_->mapCorrection(r.id) : std::nullopt)
+      alerts_.robotCorrection(r.id, t, *correction);
     const auto pose = mapTabs_->latestPose(r.id);
     if (!pose) continue;
     const runtime::TourProgress tour = runtime_ ? runtime_->tours()->tourProgress(r.id) : runtime::TourProgress{};
@@ -782,9 +791,9 @@ void MainWindow::onRequestFinished(const RequestResult &result) {
   if (request.kind == RequestKind::FleetRead || request.kind == RequestKind::FleetPush) {
     if (result.ok) fleet_->showSettings(result.robot, result.module, result.settings);  // the robot's own read-back
     const bool taken = result.ok && result.mismatches.isEmpty();
-    const QString answer = !result.ok ? tr("no: %1").arg(result.message)
+    const QString answer = !result.ok                               ? tr("no: %1").arg(result.message)
                            : request.kind == RequestKind::FleetRead ? tr("read")
-                           : taken ? tr("taken (read back as sent)")
+                           : taken                                  ? tr("taken (read back as sent)")
                                    : tr("holds otherwise: %1").arg(result.mismatches.join(QStringLiteral("; ")));
     fleet_->showOutcome(result.robot, result.module, taken, answer);
     return;

@@ -136,7 +136,8 @@ class MainWindow : public QMainWindow {
   /// A checked edit of the shown robot's draft from the Map tab; a refused one says why.
   void editDraft(int robot, const QList<widgets::Waypoint> &draft, const QString &what);
   std::optional<QPointF> robotPosition(int robot) const;
-  /// A confirmed hazardous command (protocol/command_hazard.h): logged with the operator.
+  /// A confirmed hazardous command (protocol/command_hazard.h): logged, and recorded in the
+  /// session's operator_actions with the operator ($USER) and the outcome.
   void recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error);
   void sendMode(int mode);
   /// The Waypoints tab's status line from the tour controller's answers.
@@ -150,11 +151,11 @@ class MainWindow : public QMainWindow {
   runtime::TeamRuntime *runtime_ = nullptr;
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
-  QHash<int, qint64> lastRebootQueryMs_;
-  qint64 onlineGridAtMs_ = 0;
-  runtime::TeamAlerts alerts_;  ///< stuck robots, robots blocking each other, silent links
+  QHash<int, qint64> lastRebootQueryMs_;  ///< per robot: when a restart last made us read it
+  qint64 onlineGridAtMs_ = 0;             ///< when the Map tab last got the online grid
+  runtime::TeamAlerts alerts_;            ///< stuck and blocked robots, corrections that stay large, silent links
   qint64 alertsAtMs_ = 0;
-  QLabel *alertBanner_ = nullptr;  ///< when the Map tab last got the online grid           ///< per robot: when a restart last made us read it
+  QLabel *alertBanner_ = nullptr;                  ///< the alerts that hold now, in plain words
   std::optional<DecodedReport> latestModuleData_;  ///< newest data report of the shown module, drawn by the timer
   bool moduleDataDirty_ = false;
   std::optional<DecodedReport> latestNavigation_;  ///< newest WaypointNavigationData of the Waypoints tab's robot

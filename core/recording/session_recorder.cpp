@@ -127,10 +127,12 @@ qint64 SessionRecorder::sensorId(uint8_t networkId, const QString &sensorType) {
   return sensor.id;
 }
 
-void SessionRecorder::submit(ReportBatch batch) {
+bool SessionRecorder::submit(ReportBatch batch) {
   const std::size_t rows = batch.rowCount();
-  if (!rows) return;
-  if (!writer_->submit(std::move(batch))) stats_.refusedRows += rows;
+  if (!rows) return true;
+  if (writer_->submit(std::move(batch))) return true;
+  stats_.refusedRows += rows;
+  return false;
 }
 
 void SessionRecorder::recordPackets(const QString &linkName, const QList<ReceivedPacket> &packets) {
@@ -252,6 +254,21 @@ void SessionRecorder::recordMapSnapshots(std::vector<MapSnapshotRow> rows) {
   ReportBatch batch;
   batch.mapSnapshots = std::move(rows);
   submit(std::move(batch));
+}
+
+bool SessionRecorder::recordOperatorAction(const OperatorAction &action) {
+  if (!recordsRobot(action.robot)) return false;
+  const qint64 robot = robotId(static_cast<uint8_t>(action.robot));
+  if (!robot) {
+    ++stats_.unrecordedRows;
+    return false;
+  }
+  ReportBatch batch;
+  batch.operatorActions.push_back(
+      {sessionId_, robot, action.timeS, action.operatorName, action.command, action.hazard, action.outcome});
+  if (!submit(std::move(batch))) return false;
+  ++stats_.operatorActions;
+  return true;
 }
 
 }  // namespace cairn

@@ -43,15 +43,26 @@ struct EstimatedPose {
   std::vector<float> covariance;  ///< 3×3 row-major (x, y, θ), empty when unknown
 };
 
+/// A hazardous command an operator confirmed, for operator_actions (issue 21).
+struct OperatorAction {
+  int robot = 0;     ///< network ID
+  double timeS = 0;  ///< seconds since the Unix epoch
+  QString operatorName;
+  QString command;
+  QString hazard;
+  QString outcome;  ///< "sent", or why it was not sent
+};
+
 struct SessionRecorderStatistics {
   quint64 rawPackets = 0;
   quint64 mappedReports = 0;    ///< reports stored in a sensor table
   quint64 unmappedReports = 0;  ///< reports no sensor table takes, stored in generic_reports
   quint64 laserScans = 0;
-  quint64 pointClouds = 0;     ///< depth clouds stored in point_clouds
-  quint64 estimatedPoses = 0;  ///< rows for estimated_poses
-  quint64 mapSnapshots = 0;    ///< rows for map_snapshots
-  quint64 refusedRows = 0;     ///< the writer's queue was full
+  quint64 pointClouds = 0;      ///< depth clouds stored in point_clouds
+  quint64 estimatedPoses = 0;   ///< rows for estimated_poses
+  quint64 mapSnapshots = 0;     ///< rows for map_snapshots
+  quint64 operatorActions = 0;  ///< rows for operator_actions
+  quint64 refusedRows = 0;      ///< the writer's queue was full
   /// Not handed to the writer: the robot could not be added to the catalog (the database
   /// unreachable when it was first heard). Counted, never a row that no robot owns.
   quint64 unrecordedRows = 0;
@@ -86,6 +97,10 @@ class SessionRecorder : public QObject {
   void recordEstimatedPoses(const std::vector<cairn::EstimatedPose> &poses, const QString &source = QStringLiteral("ekf"));
   /// Rows for map_snapshots, one batch; the session is filled in here.
   void recordMapSnapshots(std::vector<cairn::MapSnapshotRow> rows);
+  /// A confirmed hazardous command → operator_actions, through the writer like every row.
+  /// False when it is not recorded: no session, a robot of a replay link, a robot the
+  /// catalog cannot take (counted in unrecordedRows) or a full queue (refusedRows).
+  bool recordOperatorAction(const cairn::OperatorAction &action);
 
  signals:
   /// A robot or sensor could not be added, or the writer refused rows.
@@ -95,7 +110,8 @@ class SessionRecorder : public QObject {
   qint64 robotId(uint8_t networkId);
   bool fromReplay(uint8_t networkId) const;
   qint64 sensorId(uint8_t networkId, const QString &sensorType);
-  void submit(ReportBatch batch);
+  /// False when the writer refused the batch (counted in refusedRows).
+  bool submit(ReportBatch batch);
   /// Runs a catalog call; when it fails, reopens the connection (a server that went away
   /// and came back drops it for good) and tries once more, at most once a second.
   QString withCatalog(const std::function<QString(StoreConnection &)> &call);

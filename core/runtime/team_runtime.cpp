@@ -1,6 +1,7 @@
 #include "runtime/team_runtime.h"
 
 #include "eval/grid_truth.h"
+#include "recording/session_recorder.h"
 #include "slam/angle.h"
 #include "team/coordinator.h"
 
@@ -55,7 +56,8 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
   tours_ = new TourController(
       coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
       this);
-  recording_ = new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource, options_.coordinator}, this);
+  recording_ =
+      new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource, options_.coordinator}, this);
   // The corrected pose once SLAM has one, dead reckoning from the start pose before.
   grid_ = new TeamGrid(
       coordinator_,
@@ -163,11 +165,20 @@ TeamRuntimeStatus TeamRuntime::status() const {
   }
   s.problems = problems_;
   s.lastProblem = lastProblem_;
-  for (const int robot : tours_->correctedRobots()) {
-    const auto a = correctedPose(robot), b = uncorrectedPose(robot);
-    if (a && b) s.corrections[robot] = Eigen::Vector3d(a->x() - b->x(), a->y() - b->y(), slam::normaliseAngle(a->z() - b->z()));
-  }
+  for (const int robot : tours_->correctedRobots())
+    if (const auto c = mapCorrection(robot)) s.corrections[robot] = *c;
   return s;
+}
+
+std::optional<Eigen::Vector3d> TeamRuntime::mapCorrection(int robot) const {
+  const auto a = correctedPose(robot), b = uncorrectedPose(robot);
+  if (!a || !b) return std::nullopt;
+  return Eigen::Vector3d(a->x() - b->x(), a->y() - b->y(), slam::normaliseAngle(a->z() - b->z()));
+}
+
+bool TeamRuntime::recordOperatorAction(const OperatorAction &action) {
+  SessionRecorder *recorder = recording_->recorder();
+  return recorder && recorder->recordOperatorAction(action);
 }
 
 }  // namespace cairn::runtime

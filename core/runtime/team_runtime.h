@@ -26,6 +26,10 @@
 
 #include <memory>
 
+namespace cairn {
+struct OperatorAction;  // recording/session_recorder.h
+}  // namespace cairn
+
 namespace cairn::runtime {
 
 struct TeamRuntimeOptions {
@@ -105,6 +109,9 @@ class TeamRuntime : public QObject {
   std::optional<Eigen::Vector3d> correctedPose(int robot) const { return tours_->correctedPose(robot); }
   std::optional<Eigen::Vector3d> uncorrectedPose(int robot) const { return tours_->uncorrectedPose(robot); }
   TourProgress tourProgress(int robot) const { return tours_->tourProgress(robot); }
+  /// How far SLAM moves the robot from where its dead reckoning alone puts it: the corrected
+  /// pose minus the uncorrected one (dx, dy [m], dθ [rad]); none before SLAM's first correction.
+  std::optional<Eigen::Vector3d> mapCorrection(int robot) const;
 
   TeamRuntimeStatus status() const;
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return slam_->latestSnapshot(); }
@@ -124,6 +131,9 @@ class TeamRuntime : public QObject {
   /// The team's online occupancy grid, fed by every range sensor at the corrected poses.
   TeamGrid *grid() const { return grid_; }
   SessionRecorder *recorder() const { return recording_->recorder(); }
+  /// A confirmed hazardous command into the session (operator_actions), through the writer.
+  /// False when not recording, or when the recorder does not take it (a replayed robot, …).
+  bool recordOperatorAction(const OperatorAction &action);
   /// What of SLAM's estimates went to the recorder.
   const SlamRecordingCounters &slamRecordingCounters() const { return slamRecording_->counters(); }
   ReportWriter *writer() const { return recording_->writer(); }

@@ -23,6 +23,8 @@ QVariant idOrNull(qint64 id) { return id == 0 ? kNullInt : QVariant(id); }
 QVariant blob(const std::vector<float> &values) { return encodeFloatBlob(values); }
 QVariant count(std::size_t n) { return static_cast<qint64>(n); }
 QVariant flag(bool on) { return qint64{on ? 1 : 0}; }
+// A NOT NULL text column: a null QString would be bound as NULL.
+QVariant text(const QString &s) { return s.isNull() ? QVariant(QStringLiteral("")) : QVariant(s); }
 
 // The typed rows of report_rows.h as their table's values, in the column order of its
 // description (sensor_tables.cpp); insertAll checks the count.
@@ -92,6 +94,12 @@ constexpr auto kRawPacketInsert =
     "VALUES (?, ?, ?, ?, ?, ?, ?)";
 const std::vector<CopyType> kRawPacketTypes{CopyType::Int8, CopyType::Text, CopyType::Float8, CopyType::Text,
                                             CopyType::Int8, CopyType::Int8, CopyType::Bytea};
+
+constexpr auto kOperatorActionInsert =
+    "INSERT INTO operator_actions (session_id, robot_id, time_s, operator, command, hazard, outcome) "
+    "VALUES (?, ?, ?, ?, ?, ?, ?)";
+const std::vector<CopyType> kOperatorActionTypes{CopyType::Int8, CopyType::Int8, CopyType::Float8, CopyType::Text,
+                                                 CopyType::Text, CopyType::Text, CopyType::Text};
 
 }  // namespace
 
@@ -248,6 +256,13 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
              << (r.cells.isEmpty() ? QVariant(QMetaType(QMetaType::QByteArray)) : QVariant(r.cells));
          return true;
        });
+  ok = ok && insert("operator_actions", QLatin1String(kOperatorActionInsert), kOperatorActionTypes, b.operatorActions.size(),
+                    [&](std::size_t i) {
+                      const OperatorActionRow &r = b.operatorActions[i];
+                      row << r.sessionId << r.robotId << r.timeS << text(r.operatorName) << text(r.command) << text(r.hazard)
+                          << text(r.outcome);
+                      return true;
+                    });
   // Rows by description, table by table in the order they came (ids follow arrival).
   for (const SensorTable &table : sensor_tables::all()) {
     if (!ok) break;

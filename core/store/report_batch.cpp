@@ -19,7 +19,7 @@ void moveAppend(std::vector<T> &to, std::vector<T> &from) {
 std::size_t ReportBatch::rowCount() const {
   return rawPackets.size() + odometry.size() + encoders.size() + laserScans.size() + ultrasonic.size() + infrared.size() +
          bumpers.size() + compass.size() + imu.size() + gps.size() + battery.size() + pointClouds.size() + rangeBearing.size() +
-         estimatedPoses.size() + referencePoses.size() + sensorRows.size() + mapSnapshots.size();
+         estimatedPoses.size() + referencePoses.size() + sensorRows.size() + mapSnapshots.size() + operatorActions.size();
 }
 
 void ReportBatch::append(ReportBatch &&o) {
@@ -40,6 +40,7 @@ void ReportBatch::append(ReportBatch &&o) {
   moveAppend(referencePoses, o.referencePoses);
   moveAppend(sensorRows, o.sensorRows);
   moveAppend(mapSnapshots, o.mapSnapshots);
+  moveAppend(operatorActions, o.operatorActions);
 }
 
 }  // namespace cairn

@@ -29,6 +29,7 @@ struct ReportBatch {
   std::vector<PoseRow> referencePoses;
   std::vector<SensorRow> sensorRows;  ///< any report table, generic_reports included
   std::vector<MapSnapshotRow> mapSnapshots;
+  std::vector<OperatorActionRow> operatorActions;
 
   std::size_t rowCount() const;
   bool empty() const { return rowCount() == 0; }

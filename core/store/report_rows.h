@@ -120,6 +120,17 @@ struct MapSnapshotRow {
   QByteArray cells;  ///< empty: NULL (a kind without cells)
 };
 
+/// One row of operator_actions: a hazardous command an operator confirmed (issue 21).
+struct OperatorActionRow {
+  qint64 sessionId = 0;
+  qint64 robotId = 0;  ///< the robots row of the robot it was for
+  double timeS = 0;    ///< seconds since the Unix epoch
+  QString operatorName;
+  QString command;  ///< the packet's name ("UpdateCommunicationSettings", "Mode", …)
+  QString hazard;   ///< what the console warned of, in its words
+  QString outcome;  ///< "sent", or why it was not sent
+};
+
 /// The raw packet log: every frame as it crossed a link.
 struct RawPacketRow {
   qint64 sessionId = 0;

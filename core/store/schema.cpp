@@ -113,6 +113,18 @@ Migration sessionCoordinator() {
            QStringLiteral("CREATE INDEX idx_sessions_coordinator ON sessions (coordinator)")}};
 }
 
+// Guarded commands an operator confirmed (issue 21): who sent what to which robot, the
+// hazard the console named, and the outcome ("sent", or why it was not sent). The packet
+// itself is in raw_packets; this row is what says a person chose it.
+Migration operatorActions() {
+  return {8,
+          QStringLiteral("operator actions: confirmed hazardous commands and who sent them"),
+          {QStringLiteral("CREATE TABLE operator_actions (id {pk}, session_id BIGINT NOT NULL REFERENCES sessions(id), "
+                          "robot_id BIGINT NOT NULL REFERENCES robots(id), time_s DOUBLE PRECISION NOT NULL, "
+                          "operator TEXT NOT NULL, command TEXT NOT NULL, hazard TEXT NOT NULL, outcome TEXT NOT NULL)"),
+           QStringLiteral("CREATE INDEX idx_operator_actions_session_time ON operator_actions (session_id, time_s)")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -124,8 +136,8 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),      teamRobots(),
-                                           genericReports(), mapSnapshotCells(), sessionCoordinator()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),       teamRobots(),
+                                           genericReports(), mapSnapshotCells(), sessionCoordinator(), operatorActions()};
   return list;
 }
 
@@ -141,7 +153,7 @@ QStringList Schema::tables() {
                    QStringLiteral("module_settings_history"),
                    QStringLiteral("raw_packets")};
   list << reportTables() << QStringLiteral("reference_landmarks") << QStringLiteral("barcodes") << QStringLiteral("map_snapshots")
-       << QStringLiteral("team_robots") << QLatin1String(sensor_tables::generic().name);
+       << QStringLiteral("team_robots") << QLatin1String(sensor_tables::generic().name) << QStringLiteral("operator_actions");
   return list;
 }
 

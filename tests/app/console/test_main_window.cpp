@@ -1,5 +1,6 @@
 // Smoke test of the whole window without the simulated team: a real serial Link on a
-// pseudo-terminal, a robot that boots and reports, and a settings round trip.
+// pseudo-terminal, a robot that boots and reports, and a settings round trip; a confirmed
+// hazardous command recorded in the session's SQLite file with who sent it.
 #include "support/fake_robot_pty.h"
 #include "support/report_builder.h"
 
@@ -11,9 +12,14 @@
 #include "widgets/packet_log_widget.h"
 #include "widgets/robot_list_widget.h"
 #include "widgets/link_status_widget.h"
+#include "widgets/command_composer_widget.h"
+#include "store/store_connection.h"
 
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QPushButton>
+#include <QSqlQuery>
+#include <QTemporaryDir>
 #include <QTest>
 
 using namespace cairn;
@@ -53,6 +59,7 @@ class TestMainWindow : public QObject {
  private slots:
   void optionsParse();
   void robotOnAPtyAppearsInTheWindow();
+  void aConfirmedCommandIsRecordedWithItsOperator();
 
  private:
   ProtocolLayoutPtr layout_ = builtinRobotLayout();
@@ -177,6 +184,53 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
   pty.closeMaster();
   QTRY_VERIFY2_WITH_TIMEOUT(robots->cellText(0, RobotListWidget::QualityColumn).startsWith(QStringLiteral("none (link ")),
                             qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 5000);
+}
+
+// The composer's comms-off command, confirmed by the second click, lands in the session's
+// operator_actions (through the runtime's recorder and writer) with the operator and "sent".
+void TestMainWindow::aConfirmedCommandIsRecordedWithItsOperator() {
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  const QString db = dir.filePath(QStringLiteral("console.db"));
+  testing::FakeRobotPty pty;
+  QVERIFY2(pty.isOpen(), qPrintable(pty.error()));
+  {
+    console::ConsoleOptions options;
+    options.simulate = false;
+    options.record = true;
+    options.databaseUri = db;
+    options.linkUris = {QStringLiteral("serial:%1@57600").arg(pty.slavePath())};
+    console::MainWindow window(options);
+    window.show();
+    window.start();
+    QTRY_VERIFY_WITH_TIMEOUT(window.links().first()->state() == LinkState::Up, 5000);
+    QVERIFY(pty.write(reportFrame(*layout_, "BootUp", testing::bootUp(4))));
+    widgets::CommandComposerWidget *composer = window.commandComposer();
+    QTRY_VERIFY_WITH_TIMEOUT(composer->selectRobot(kRobot), 5000);
+    QVERIFY(composer->selectCommand(QStringLiteral("UpdateCommunicationSettings")));
+    composer->fillFrom({{"enable", {1}}, {"tick_ms", {20}}, {"report_interval", {5}}, {"scan_interval", {1}}, {"robot_id", {5}}});
+    QVERIFY(composer->setFieldText(QStringLiteral("enable"), QStringLiteral("0")));
+    auto *send = composer->findChild<QPushButton *>(QStringLiteral("composerSend"));
+    send->click();
+    QVERIFY2(composer->resultText().contains(QStringLiteral("communication off")), qPrintable(composer->resultText()));
+    send->click();
+    QVERIFY2(composer->resultText().contains(QStringLiteral("sent to robot 5")), qPrintable(composer->resultText()));
+    window.close();  // ends the session: the writer writes what it holds
+  }
+  StoreConnection c(StoreSettings::sqliteFile(db));
+  QCOMPARE(c.open(), QString());
+  QSqlQuery q(c.database());
+  QVERIFY(
+      q.exec(QStringLiteral("SELECT r.network_id, a.operator, a.command, a.hazard, a.outcome, a.session_id "
+                            "FROM operator_actions a JOIN robots r ON r.id = a.robot_id")));
+  QVERIFY2(q.next(), "no row in operator_actions");
+  QCOMPARE(q.value(0).toInt(), int(kRobot));
+  QCOMPARE(q.value(1).toString(), qEnvironmentVariable("USER", QStringLiteral("operator")));
+  QCOMPARE(q.value(2).toString(), QStringLiteral("UpdateCommunicationSettings"));
+  QVERIFY2(q.value(3).toString().contains(QStringLiteral("communication off")), qPrintable(q.value(3).toString()));
+  QCOMPARE(q.value(4).toString(), QStringLiteral("sent"));
+  QVERIFY(q.value(5).toLongLong() > 0);
+  QVERIFY(!q.next());
 }
 
 QTEST_MAIN(TestMainWindow)

@@ -1,5 +1,7 @@
-// Team alerts: a robot on a tour that stands still, two that block each other, a link that
-// hears nothing — and none for a robot that drives, one without a tour, or a busy link.
+// Team alerts: a robot on a tour that stands still, two that block each other, one stuck
+// beside a robot that does not move (on a tour or not), a correction that stays large, a
+// link that hears nothing — and none for a robot that drives, one without a tour, a robot
+// that is passing by, a correction that is brief or small, or a busy link.
 #include "runtime/team_alerts.h"
 
 #include <QtTest>
@@ -17,8 +19,8 @@ class TestTeamAlerts : public QObject {
  private slots:
   void aRobotThatStandsOnItsTourIsReported() {
     TeamAlerts alerts;
-    drive(alerts, 1, 0, 10, 0, 0.3);    // drives
-    drive(alerts, 1, 11, 40, 3.0, 0.0);  // then stands
+    drive(alerts, 1, 0, 10, 0, 0.3);       // drives
+    drive(alerts, 1, 11, 40, 3.0, 0.0);    // then stands
     QVERIFY(alerts.evaluate(12).empty());  // standing for 9 s only
     const auto now = alerts.evaluate(40);
     QCOMPARE(now.size(), std::size_t(1));
@@ -38,7 +40,8 @@ class TestTeamAlerts : public QObject {
 
   void jitterBelowTheThresholdStillCountsAsStuck() {
     TeamAlerts alerts;
-    for (double t = 0; t <= 30; t += 0.5) alerts.robotPose(3, t, Eigen::Vector3d(2 + 0.02 * std::sin(t), 0.01 * std::cos(t), 0), true);
+    for (double t = 0; t <= 30; t += 0.5)
+      alerts.robotPose(3, t, Eigen::Vector3d(2 + 0.02 * std::sin(t), 0.01 * std::cos(t), 0), true);
     QCOMPARE(alerts.evaluate(30).size(), std::size_t(1));
   }
 
@@ -56,12 +59,81 @@ class TestTeamAlerts : public QObject {
     QCOMPARE(now[1].robots, std::vector<int>{3});
   }
 
+  // A robot on its tour stuck in a corridor behind a robot parked there by hand (no tour):
+  // blocked by it, said so — not "no progress".
+  void aStuckRobotBesideAParkedOneIsBlocked() {
+    TeamAlerts alerts;
+    drive(alerts, 2, 0, 30, 5.0, 0.0, 6.0);
+    for (double t = 0; t <= 30; t += 1) alerts.robotPose(3, t, Eigen::Vector3d(5.6, 6.0, 0), false);
+    const auto now = alerts.evaluate(30);
+    QCOMPARE(now.size(), std::size_t(1));
+    QCOMPARE(now[0].kind, TeamAlert::Kind::Blocking);
+    QCOMPARE(now[0].robots, (std::vector<int>{2, 3}));
+    QCOMPARE(now[0].text, std::string("robot 2 is stuck 0.60 m from robot 3, which is not moving: neither has moved for 15 s"));
+  }
+
+  // The other robot counts only once it has stood for the whole window: one that stopped
+  // beside a stuck robot a moment ago, or drives past it, does not block it.
+  void aRobotThatJustStoppedOrPassesDoesNotBlock() {
+    TeamAlerts alerts;
+    drive(alerts, 1, 0, 30, 5.0, 0.0, 6.0);  // stuck on its tour
+    for (double t = 0; t <= 30; t += 1) alerts.robotPose(4, t, Eigen::Vector3d(t < 25 ? t * 0.2 : 5.4, 6.0, 0), false);
+    drive(alerts, 5, 20, 30, 4.5, 0.1, 6.3);  // on a tour, passing by slowly
+    const auto now = alerts.evaluate(30);
+    QCOMPARE(now.size(), std::size_t(1));
+    QCOMPARE(now[0].kind, TeamAlert::Kind::NoProgress);
+    QCOMPARE(now[0].robots, std::vector<int>{1});
+    // Robot 4 stays: once it has stood for 15 s it blocks robot 1.
+    drive(alerts, 1, 31, 40, 5.0, 0.0, 6.0);
+    for (double t = 31; t <= 40; t += 1) alerts.robotPose(4, t, Eigen::Vector3d(5.4, 6.0, 0), false);
+    drive(alerts, 5, 31, 40, 5.5, 0.3, 6.3);
+    const auto later = alerts.evaluate(40);
+    QCOMPARE(later.size(), std::size_t(1));
+    QCOMPARE(later[0].kind, TeamAlert::Kind::Blocking);
+    QCOMPARE(later[0].robots, (std::vector<int>{1, 4}));
+  }
+
+  // A stuck robot on a tour next to a standing robot that is stuck on its own tour too: the
+  // pair is told once, as before.
+  void aStuckPairIsToldOnceEvenBesideAParkedRobot() {
+    TeamAlerts alerts;
+    drive(alerts, 1, 0, 30, 5.0, 0.0, 6.0);
+    drive(alerts, 2, 0, 30, 5.7, 0.0, 6.0);
+    for (double t = 0; t <= 30; t += 1) alerts.robotPose(3, t, Eigen::Vector3d(20, 20, 0), false);  // parked far away
+    const auto now = alerts.evaluate(30);
+    QCOMPARE(now.size(), std::size_t(1));
+    QCOMPARE(now[0].robots, (std::vector<int>{1, 2}));
+    QVERIFY2(QString::fromStdString(now[0].text).contains("block each other"), now[0].text.c_str());
+  }
+
+  // SLAM moving a robot 2.5 m from its odometry for 20 s is told, in plain words; a jump it
+  // takes back within seconds, or the drift a tour accumulates, is not.
+  void aCorrectionThatStaysLargeIsReported() {
+    TeamAlerts alerts;
+    for (double t = 0; t <= 60; t += 1) alerts.robotCorrection(1, t, Eigen::Vector3d(0.01 * t, -0.005 * t, 0.002 * t));
+    for (double t = 0; t <= 5; t += 1) alerts.robotCorrection(2, t, Eigen::Vector3d(3.0, 0, 0));   // a jump …
+    for (double t = 6; t <= 60; t += 1) alerts.robotCorrection(2, t, Eigen::Vector3d(0.2, 0, 0));  // … taken back
+    for (double t = 30; t <= 60; t += 1) alerts.robotCorrection(3, t, Eigen::Vector3d(2.4, -1.0, -0.0715));
+    QVERIFY(alerts.evaluate(49).empty());  // robot 3's for 19 s only
+    const auto now = alerts.evaluate(60);
+    QCOMPARE(now.size(), std::size_t(1));
+    QCOMPARE(now[0].kind, TeamAlert::Kind::LargeCorrection);
+    QCOMPARE(now[0].robots, std::vector<int>{3});
+    QCOMPARE(now[0].text, std::string("the map has moved robot 3 by 2.60 m, -4.1° from its odometry for 30 s: a wheel may "
+                                      "slip, or SLAM may have placed it wrongly; check it against the map"));
+    // A large turn alone counts too; back under both thresholds clears it.
+    for (double t = 61; t <= 90; t += 1) alerts.robotCorrection(3, t, Eigen::Vector3d(0.1, 0, 0.9));
+    QCOMPARE(alerts.evaluate(90).size(), std::size_t(1));
+    alerts.robotCorrection(3, 91, Eigen::Vector3d(0.1, 0, 0.1));
+    QVERIFY(alerts.evaluate(120).empty());
+  }
+
   void aLinkThatHearsNothingIsReported() {
     TeamAlerts alerts;
     alerts.linkFrames("udp:5600", 0, 0, true);
     alerts.linkFrames("serial:/dev/ttyUSB0", 0, 0, true);
     for (double t = 1; t <= 10; t += 1) {
-      alerts.linkFrames("udp:5600", t, 0, true);                                  // nothing ever
+      alerts.linkFrames("udp:5600", t, 0, true);                                                   // nothing ever
       alerts.linkFrames("serial:/dev/ttyUSB0", t, static_cast<unsigned long long>(t * 10), true);  // busy
     }
     const auto now = alerts.evaluate(10);

@@ -7,6 +7,7 @@
 #include "protocol/layout_loader.h"
 #include "store/batch_inserter.h"
 #include "store/catalog.h"
+#include "store/csv_exporter.h"
 #include "store/float_blob.h"
 #include "store/report_queries.h"
 #include "store/report_writer.h"
@@ -14,6 +15,7 @@
 #include "recording/session_recorder.h"
 #include "store/store_check.h"
 
+#include <QBuffer>
 #include <QSignalSpy>
 #include <QSqlQuery>
 #include <QtTest>
@@ -141,6 +143,90 @@ class TestStoreSuite : public test::DatabaseTest {
     QCOMPARE(state.version, Schema::latestVersion());
     QCOMPARE(countRows(c, QStringLiteral("robots")), 1);
     QVERIFY(state.tables.contains(QStringLiteral("odometry")));
+  }
+
+  // A database of schema 7 (before operator actions) with a session in it: migration 8 adds
+  // operator_actions with its keys, keeps the session, and the table takes rows.
+  void migrationAddsOperatorActionsToAnOlderDatabase() {
+    QVERIFY(!Schema::tablesOf(7).contains(QStringLiteral("operator_actions")));
+    QVERIFY(Schema::tablesOf(8).contains(QStringLiteral("operator_actions")));
+    {
+      StoreConnection old(db_->settings());
+      QCOMPARE(old.open(), QString());
+      QCOMPARE(Schema::migrate(old, 7), QString());
+      QVERIFY(Catalog(old).createSession(QStringLiteral("before"), QStringLiteral("live"), 1).ok());
+      SchemaState state;
+      QCOMPARE(Schema::inspect(old, &state), QString());
+      QVERIFY(!state.tables.contains(QStringLiteral("operator_actions")));
+    }
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    SchemaState state;
+    QCOMPARE(Schema::inspect(c, &state), QString());
+    QCOMPARE(state.version, Schema::latestVersion());
+    QVERIFY(state.tables.contains(QStringLiteral("operator_actions")));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 1);
+    QCOMPARE(countRows(c, QStringLiteral("operator_actions")), 0);
+    QStringList keys;
+    for (const ForeignKey &k : Schema::foreignKeys())
+      if (k.table == QLatin1String("operator_actions")) keys << k.column + QStringLiteral("→") + k.parent;
+    QCOMPARE(keys, (QStringList{QStringLiteral("session_id→sessions"), QStringLiteral("robot_id→robots")}));
+    const StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY2(check.ok(), qPrintable(check.toText()));
+  }
+
+  // A confirmed command goes through the recorder and the writer into operator_actions:
+  // who, what, for which robot (its robots row), the hazard and the outcome; it counts in
+  // `cairn db check` and exports as CSV. Nothing is recorded before the session begins.
+  void recorderWritesOperatorActions() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    ReportWriter writer(db_->settings());
+    QCOMPARE(writer.start(), QString());
+    SessionRecorder recorder(db_->settings(), &writer);
+    const OperatorAction sent{3,
+                              1700000000.25,
+                              QStringLiteral("ada"),
+                              QStringLiteral("UpdateCommunicationSettings"),
+                              QStringLiteral("switches robot 3's communication off"),
+                              QStringLiteral("sent")};
+    QVERIFY(!recorder.recordOperatorAction(sent));  // no session yet
+    QCOMPARE(recorder.begin(QStringLiteral("actions")), QString());
+    QVERIFY(recorder.recordOperatorAction(sent));
+    QVERIFY(recorder.recordOperatorAction({4, 1700000001.5, QStringLiteral("ada"), QStringLiteral("Mode"),
+                                           QStringLiteral("cancels robot 4's tour"),
+                                           QStringLiteral("robot 4's link udp:5600 is down")}));
+    QVERIFY(writer.flush());
+    QCOMPARE(recorder.statistics().operatorActions, 2u);
+    QSqlQuery q(c.database());
+    QVERIFY(
+        q.exec(QStringLiteral("SELECT a.session_id, r.network_id, a.time_s, a.operator, a.command, a.hazard, a.outcome "
+                              "FROM operator_actions a JOIN robots r ON r.id = a.robot_id ORDER BY a.id")));
+    QVERIFY(q.next());
+    QCOMPARE(q.value(0).toLongLong(), recorder.sessionId());
+    QCOMPARE(q.value(1).toInt(), 3);
+    QCOMPARE(q.value(2).toDouble(), 1700000000.25);
+    QCOMPARE(q.value(3).toString(), QStringLiteral("ada"));
+    QCOMPARE(q.value(4).toString(), QStringLiteral("UpdateCommunicationSettings"));
+    QCOMPARE(q.value(5).toString(), QStringLiteral("switches robot 3's communication off"));
+    QCOMPARE(q.value(6).toString(), QStringLiteral("sent"));
+    QVERIFY(q.next());
+    QCOMPARE(q.value(1).toInt(), 4);
+    QCOMPARE(q.value(4).toString(), QStringLiteral("Mode"));
+    QCOMPARE(q.value(6).toString(), QStringLiteral("robot 4's link udp:5600 is down"));
+    QVERIFY(!q.next());
+    const StoreCheckReport check = StoreCheck::run(c);
+    QVERIFY2(check.ok(), qPrintable(check.toText()));
+    QVERIFY(check.rowCounts.contains({QStringLiteral("operator_actions"), 2}));
+    QBuffer csv;
+    QVERIFY(csv.open(QIODevice::WriteOnly));
+    qint64 rows = 0;
+    QCOMPARE(CsvExporter::exportTable(c, QStringLiteral("operator_actions"), csv, &rows), QString());
+    QCOMPARE(rows, 2);
+    const QList<QByteArray> lines = csv.data().split('\n');
+    QCOMPARE(lines[0].trimmed(), QByteArray("id,session_id,robot_id,time_s,operator,command,hazard,outcome"));
+    QVERIFY2(lines[1].contains("UpdateCommunicationSettings") && lines[1].contains("sent"), lines[1].constData());
+    recorder.end();
   }
 
   void refusesANewerSchemaWithoutWriting() {
