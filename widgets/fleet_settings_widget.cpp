@@ -129,7 +129,7 @@ FleetSettingsWidget::FleetSettingsWidget(QWidget *parent) : QWidget(parent) {
     for (int r : robots) outcome_.insert(r, tr("pushed, awaiting read-back…"));
     markDifferences();
     showStatus(tr("pushing module %1 to %2 robot(s)…").arg(currentModule()).arg(robots.size()), true);
-    emit pushRequested(currentModule(), robots, *values);
+    emit pushRequested(currentModule(), robots, *values, words);
   });
   rebuildModules();
 }
@@ -235,7 +235,8 @@ void FleetSettingsWidget::rebuildTable() {
   for (int row = 0; row < fields; ++row) {
     const FieldSpec &spec = update_->fields[std::size_t(row)];
     const QString name = QString::fromStdString(spec.name);
-    auto *field = new QTableWidgetItem(spec.unit.empty() ? name : QStringLiteral("%1 (%2)").arg(name, QString::fromStdString(spec.unit)));
+    auto *field =
+        new QTableWidgetItem(spec.unit.empty() ? name : QStringLiteral("%1 (%2)").arg(name, QString::fromStdString(spec.unit)));
     field->setData(Qt::UserRole, name);
     field->setFlags(Qt::ItemIsEnabled);
     field->setToolTip(QString::fromStdString(spec.description));

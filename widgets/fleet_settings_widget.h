@@ -58,8 +58,9 @@ class FleetSettingsWidget : public QWidget {
 
  signals:
   void readRequested(int module, const QList<int> &robots);
-  /// `values`: every field of the module's Update command.
-  void pushRequested(int module, const QList<int> &robots, const cairn::FieldInputs &values);
+  /// `values`: every field of the module's Update command; `hazard`: what the operator
+  /// confirmed by the second click (command_hazard.h), empty for a routine push.
+  void pushRequested(int module, const QList<int> &robots, const cairn::FieldInputs &values, const QString &hazard);
 
  private:
   void rebuildModules();
@@ -73,7 +74,7 @@ class FleetSettingsWidget : public QWidget {
 
   QList<QPair<int, ProtocolLayoutPtr>> robots_;
   QHash<int, bool> checked_;
-  QList<int> shownRobots_;  ///< the robot columns, in order
+  QList<int> shownRobots_;                       ///< the robot columns, in order
   QHash<int, QHash<QString, double>> readBack_;  ///< robot → field → value (shown module)
   QHash<int, QString> outcome_;
   const PacketLayout *update_ = nullptr;  ///< the shown module's Update command (in the first checked robot's layout)

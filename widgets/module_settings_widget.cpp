@@ -110,13 +110,12 @@ ModuleSettingsWidget::ModuleSettingsWidget(QWidget *parent) : QWidget(parent) {
     const auto hazard = settingsLayout_ ? commandHazard(*settingsLayout_, inputs, layout_.get()) : std::nullopt;
     const QString words = hazard ? QString::fromStdString(*hazard) : QString();
     if (!confirmUpdate_->pass(QStringLiteral("update %1/%2").arg(robot_).arg(currentModule()), words)) {
-      showStatus(tr("This Update %1. Click Update again within %2 s to send it.")
-                     .arg(words)
-                     .arg(ConfirmGuard::kConfirmWindowMs / 1000),
-                 false);
+      showStatus(
+          tr("This Update %1. Click Update again within %2 s to send it.").arg(words).arg(ConfirmGuard::kConfirmWindowMs / 1000),
+          false);
       return;
     }
-    emit updateRequested(currentModule(), inputs);
+    emit updateRequested(currentModule(), inputs, words);
   });
   connect(defaults_, &QPushButton::clicked, this, [this] {
     const PacketLayout *defaults = layout_ ? layout_->findByName("DefaultModuleSettings") : nullptr;
@@ -131,7 +130,7 @@ ModuleSettingsWidget::ModuleSettingsWidget(QWidget *parent) : QWidget(parent) {
                  false);
       return;
     }
-    emit defaultsRequested(currentModule());
+    emit defaultsRequested(currentModule(), words);
   });
   connect(getData_, &QPushButton::clicked, this, [this] { emit dataRequested(currentModule()); });
   setRobot(-1, nullptr);
@@ -170,7 +169,7 @@ void ModuleSettingsWidget::setSystemTickMs(int ms) {
 void ModuleSettingsWidget::rebuildForm() {
   for (ConfirmGuard *guard : {confirmUpdate_, confirmDefaults_})
     if (guard) guard->reset();  // a confirmation is for the module it was asked on
-  qDeleteAll(editors_);  // the editor deletes nothing itself; its label and box go with the rows
+  qDeleteAll(editors_);         // the editor deletes nothing itself; its label and box go with the rows
   editors_.clear();
   while (form_->rowCount() > 0) form_->removeRow(0);
   settingsKnown_ = false;

@@ -55,8 +55,9 @@ class ModuleSettingsWidget : public QWidget {
  signals:
   void moduleChanged(int module);
   void getRequested(int module);
-  void updateRequested(int module, const cairn::FieldInputs &settings);
-  void defaultsRequested(int module);
+  /// `hazard`: what the operator confirmed by the second click (command_hazard.h), empty for a routine Update.
+  void updateRequested(int module, const cairn::FieldInputs &settings, const QString &hazard);
+  void defaultsRequested(int module, const QString &hazard);
   void dataRequested(int module);
 
  private:

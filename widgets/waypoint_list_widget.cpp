@@ -187,12 +187,11 @@ WaypointListWidget::WaypointListWidget(QWidget *parent) : QWidget(parent) {
   confirmManual_ = new ConfirmGuard(modes_->button(0), this);
   connect(modes_, &QButtonGroup::idClicked, this, [this](int m) {
     if (m != 0) confirmManual_->reset();
-    const QString hazard = m == 0 && tourRunning()
-                               ? tr("Manual cancels the tour robot %1 is driving (waypoint %2 of %3)")
-                                     .arg(robot_)
-                                     .arg(reportedIndex_ + 1)
-                                     .arg(reportedCount_)
-                               : QString();
+    const QString hazard = m == 0 && tourRunning() ? tr("Manual cancels the tour robot %1 is driving (waypoint %2 of %3)")
+                                                         .arg(robot_)
+                                                         .arg(reportedIndex_ + 1)
+                                                         .arg(reportedCount_)
+                                                   : QString();
     if (!confirmManual_->pass(QStringLiteral("manual %1").arg(robot_), hazard)) {
       // Not switched: the buttons show the robot's mode again.
       if (QAbstractButton *b = modes_->button(reportedMode_)) b->setChecked(true);
@@ -200,7 +199,7 @@ WaypointListWidget::WaypointListWidget(QWidget *parent) : QWidget(parent) {
                  false);
       return;
     }
-    emit modeRequested(m);
+    emit modeRequested(m, hazard);
   });
   connect(table_, &QTableWidget::itemSelectionChanged, this, &WaypointListWidget::updateButtons);
   connect(table_, &QTableWidget::itemChanged, this, [this] {
@@ -251,9 +250,7 @@ void WaypointListWidget::setRow(int row, const Waypoint &w) {
   filling_ = wasFilling;
 }
 
-QList<Waypoint> WaypointListWidget::draftOf(int robot) const {
-  return robot == robot_ ? waypoints() : drafts_.value(robot);
-}
+QList<Waypoint> WaypointListWidget::draftOf(int robot) const { return robot == robot_ ? waypoints() : drafts_.value(robot); }
 
 void WaypointListWidget::emitDraft() {
   if (robot_ >= 0) emit draftChanged(robot_, waypoints());

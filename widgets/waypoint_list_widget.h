@@ -66,7 +66,8 @@ class WaypointListWidget : public QWidget {
 
  signals:
   void sendRequested(const QList<cairn::widgets::Waypoint> &tour);
-  void modeRequested(int mode);
+  /// `hazard`: what the operator confirmed (Manual cancelling a running tour), else empty.
+  void modeRequested(int mode, const QString &hazard);
   /// The shown robot's draft changed (an edit, a map click, a robot switch).
   void draftChanged(int robot, const QList<cairn::widgets::Waypoint> &draft);
 

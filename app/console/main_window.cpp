@@ -224,13 +224,16 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
     track(coordinator_->requestModuleSettings(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Get, tr("Get"));
   });
   connect(moduleSettings_, &widgets::ModuleSettingsWidget::updateRequested, this,
-          [this](int module, const FieldInputs &settings) {
-            track(coordinator_->updateModuleSettings(uint8_t(moduleSettings_->robot()), uint8_t(module), settings),
-                  RequestKind::Update, tr("Update"));
+          [this](int module, const FieldInputs &settings, const QString &hazard) {
+            const int robot = moduleSettings_->robot();
+            track(coordinator_->updateModuleSettings(uint8_t(robot), uint8_t(module), settings), RequestKind::Update,
+                  tr("Update"));
+            if (!hazard.isEmpty()) recordConfirmedCommand(robot, updateCommandName(robot, module), hazard, QString());
           });
-  connect(moduleSettings_, &widgets::ModuleSettingsWidget::defaultsRequested, this, [this](int module) {
-    track(coordinator_->restoreModuleDefaults(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Default,
-          tr("Default"));
+  connect(moduleSettings_, &widgets::ModuleSettingsWidget::defaultsRequested, this, [this](int module, const QString &hazard) {
+    const int robot = moduleSettings_->robot();
+    track(coordinator_->restoreModuleDefaults(uint8_t(robot), uint8_t(module)), RequestKind::Default, tr("Default"));
+    if (!hazard.isEmpty()) recordConfirmedCommand(robot, QStringLiteral("DefaultModuleSettings"), hazard, QString());
   });
   connect(moduleSettings_, &widgets::ModuleSettingsWidget::dataRequested, this, [this](int module) {
     track(coordinator_->requestModuleData(uint8_t(moduleSettings_->robot()), uint8_t(module)), RequestKind::Data, tr("GetData"));
@@ -242,10 +245,12 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
       track(coordinator_->requestModuleSettings(uint8_t(robot), uint8_t(module)), RequestKind::FleetRead, tr("Get"), false);
   });
   connect(fleet_, &widgets::FleetSettingsWidget::pushRequested, this,
-          [this](int module, const QList<int> &robots, const FieldInputs &values) {
-            for (int robot : robots)
+          [this](int module, const QList<int> &robots, const FieldInputs &values, const QString &hazard) {
+            for (int robot : robots) {
               track(coordinator_->updateModuleSettings(uint8_t(robot), uint8_t(module), values), RequestKind::FleetPush,
                     tr("Update"), false);
+              if (!hazard.isEmpty()) recordConfirmedCommand(robot, updateCommandName(robot, module), hazard, QString());
+            }
           });
   connect(waypoints_, &widgets::WaypointListWidget::sendRequested, this, &MainWindow::sendTour);
   connect(waypoints_, &widgets::WaypointListWidget::modeRequested, this, &MainWindow::sendMode);
@@ -305,6 +310,10 @@ void MainWindow::buildTeleop() {
         .arg(tour.reached + 1)
         .arg(tour.waypoints);
   });
+  // Driving starts in the same step; a failed send shows on the teleop panel.
+  connect(teleop_, &TeleopController::takeoverConfirmed, this, [this](int robot, const QString &interrupts) {
+    recordConfirmedCommand(robot, QStringLiteral("Velocity"), interrupts, QString());
+  });
   connect(teleopWidget_, &widgets::TeleopWidget::keyboardInputChanged, teleop_, &TeleopController::setKeyboardInput);
   connect(teleopWidget_, &widgets::TeleopWidget::stopRequested, teleop_,
           [this] { teleop_->stop(tr("stopped by the operator")); });
@@ -360,6 +369,13 @@ void MainWindow::applyCoordinatorSettings(const widgets::CoordinatorSettings &in
 void MainWindow::showCoordinatorSettingsDialog() {
   widgets::CoordinatorSettingsDialog dialog(settings_, this);
   if (dialog.exec() == QDialog::Accepted) applyCoordinatorSettings(dialog.settings());
+}
+
+QString MainWindow::updateCommandName(int robot, int module) const {
+  if (const ProtocolLayoutPtr layout = coordinator_->layoutOf(uint8_t(robot)))
+    for (const PacketLayout &p : layout->packets())
+      if (p.role == ModuleRole::UpdateSettings && p.module == module) return QString::fromStdString(p.name);
+  return QStringLiteral("UpdateModuleSettings %1").arg(module);
 }
 
 void MainWindow::recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error) {
@@ -437,10 +453,11 @@ void MainWindow::sendTour(const QList<widgets::Waypoint> &tour) {
       true);
 }
 
-void MainWindow::sendMode(int mode) {
+void MainWindow::sendMode(int mode, const QString &hazard) {
   const int robot = waypoints_->robot();
   if (robot < 0 || !runtime_) return;
   const QString error = runtime_->tours()->sendMode(robot, static_cast<runtime::ControlMode>(mode));
+  if (!hazard.isEmpty()) recordConfirmedCommand(robot, QStringLiteral("Mode"), hazard, error);
   static const QStringList names{tr("manual"), tr("semi-autonomous"), tr("autonomous")};
   const QString name = names.value(mode, QString::number(mode));
   waypoints_->showStatus(

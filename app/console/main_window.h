@@ -139,7 +139,9 @@ class MainWindow : public QMainWindow {
   /// A confirmed hazardous command (protocol/command_hazard.h): logged, and recorded in the
   /// session's operator_actions with the operator ($USER) and the outcome.
   void recordConfirmedCommand(int robot, const QString &command, const QString &hazard, const QString &error);
-  void sendMode(int mode);
+  void sendMode(int mode, const QString &hazard);
+  /// The name of the robot's Update…Settings packet of `module` ("UpdateCompassSettings").
+  QString updateCommandName(int robot, int module) const;
   /// The Waypoints tab's status line from the tour controller's answers.
   void connectTourStatus();
   /// The robot after the controlled one in ID order (wrapping), or −1.

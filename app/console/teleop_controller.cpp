@@ -60,7 +60,7 @@ void TeleopController::setControlledRobot(int robot) {
   }
   robot_ = robot;
   takeoverAsked_ = takeoverConfirmed_ = -1;  // a takeover is confirmed for one robot
-  latched_ = true;  // the new robot does not start moving with whatever is held now
+  latched_ = true;                           // the new robot does not start moving with whatever is held now
   zeroOnRecovery_ = -1;
   stopMessage_ = robot >= 0 ? tr("now driving robot %1").arg(robot) : tr("no robot to drive");
   poll();
@@ -143,12 +143,14 @@ void TeleopController::poll() {
     if (const QString interrupts = takeoverCheck_(robot_); !interrupts.isEmpty()) {
       if (takeoverAsked_ == robot_ && now - takeoverAskedMs_ <= kTakeoverConfirmMs) {
         takeoverConfirmed_ = robot_;
+        emit takeoverConfirmed(robot_, interrupts);
       } else {
         takeoverAsked_ = robot_;
         takeoverAskedMs_ = now;
         latched_ = true;  // the same press does not drive
         wantsMotion = false;
-        stopMessage_ = tr("%1: release and press again within %2 s to take it over").arg(interrupts).arg(kTakeoverConfirmMs / 1000);
+        stopMessage_ =
+            tr("%1: release and press again within %2 s to take it over").arg(interrupts).arg(kTakeoverConfirmMs / 1000);
       }
     }
   }

@@ -84,6 +84,8 @@ class TeleopController : public QObject {
   /// The joystick's next-robot button was pressed.
   void nextRobotRequested();
   void statusChanged();
+  /// The operator pressed again and takes `robot` over from its tour (`interrupts` says what).
+  void takeoverConfirmed(int robot, const QString &interrupts);
 
  private:
   void sendVelocity(const VelocityCommand &command, qint64 now);

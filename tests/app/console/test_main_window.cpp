@@ -186,8 +186,9 @@ void TestMainWindow::robotOnAPtyAppearsInTheWindow() {
                             qPrintable(robots->cellText(0, RobotListWidget::QualityColumn)), 5000);
 }
 
-// The composer's comms-off command, confirmed by the second click, lands in the session's
-// operator_actions (through the runtime's recorder and writer) with the operator and "sent".
+// The composer's comms-off command and a Default, each confirmed by the second click, land in
+// the session's operator_actions (through the runtime's recorder and writer) with the
+// operator and "sent".
 void TestMainWindow::aConfirmedCommandIsRecordedWithItsOperator() {
   QTemporaryDir dir;
   QVERIFY(dir.isValid());
@@ -215,6 +216,12 @@ void TestMainWindow::aConfirmedCommandIsRecordedWithItsOperator() {
     QVERIFY2(composer->resultText().contains(QStringLiteral("communication off")), qPrintable(composer->resultText()));
     send->click();
     QVERIFY2(composer->resultText().contains(QStringLiteral("sent to robot 5")), qPrintable(composer->resultText()));
+    // Default in Module Settings, confirmed the same way, is recorded too.
+    QTRY_COMPARE_WITH_TIMEOUT(window.moduleSettings()->robot(), int(kRobot), 2000);
+    window.moduleSettings()->setCurrentModule(6);  // compass
+    auto *defaults = window.moduleSettings()->findChild<QPushButton *>(QStringLiteral("defaultButton"));
+    defaults->click();
+    defaults->click();
     window.close();  // ends the session: the writer writes what it holds
   }
   StoreConnection c(StoreSettings::sqliteFile(db));
@@ -230,6 +237,9 @@ void TestMainWindow::aConfirmedCommandIsRecordedWithItsOperator() {
   QVERIFY2(q.value(3).toString().contains(QStringLiteral("communication off")), qPrintable(q.value(3).toString()));
   QCOMPARE(q.value(4).toString(), QStringLiteral("sent"));
   QVERIFY(q.value(5).toLongLong() > 0);
+  QVERIFY2(q.next(), "no row for Default");
+  QCOMPARE(q.value(2).toString(), QStringLiteral("DefaultModuleSettings"));
+  QVERIFY2(!q.value(3).toString().isEmpty(), "Default without its hazard");
   QVERIFY(!q.next());
 }
 
