@@ -6,11 +6,11 @@
 // no table takes is kept in generic_reports with its decoded fields (and in raw_packets). Rows go to a ReportWriter, never to the
 // disk from here. SLAM's estimates come in through recordEstimatedPoses and recordMapSnapshots
 // (the runtime decimates them, runtime/slam_recording.h), the operator's confirmed hazardous
-// commands through recordOperatorAction (operator_actions). A robot of the team (team_robots) is recorded under its own robots row;
-// replay links are not recorded again (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it (the
-// coordinator's). The catalog connection (robots, sensors, the session's end) is reopened
-// when a call on it fails, so a database server that went away and came back is used again;
-// a report whose robot cannot be added is counted (unrecordedRows), not written robot-less.
+// commands through recordOperatorAction (operator_actions). A robot of the team (team_robots) is recorded under its own robots
+// row; replay links are not recorded again (SessionRecorderOptions::recordReplays). Thread affinity: the thread that created it
+// (the coordinator's). The catalog connection (robots, sensors, the session's end) is reopened when a call on it fails, so a
+// database server that went away and came back is used again; a report whose robot cannot be added is counted (unrecordedRows),
+// not written robot-less.
 
 #include "links/link.h"
 #include "store/catalog.h"

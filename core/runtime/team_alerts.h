@@ -27,12 +27,13 @@ struct TeamAlertOptions {
   /// of the diameter, 0.5 % of the base; 0.2–0.4 % in building-4) drift 0.5–0.9 m (ATE) and
   /// about 20° over a two-minute, 28 m tour (README's building-4 row, docs/fusion.md): 2 m or
   /// 45° is over twice that, so it says a wheel slips or SLAM placed the robot wrongly. Drift
-  /// grows with distance, so a mission much longer than that reaches it too, rightly: the
-  /// dead reckoning is then worth no more than the map's word.
+  /// grows with distance, so a mission far longer than that reaches it too: the operator is
+  /// then told that the wheels alone no longer place the robot.
   double correctionDistance = 2.0;                                 ///< [m]
   double correctionAngle = 45.0 * 3.14159265358979323846 / 180.0;  ///< [rad]
   /// [s] a jump SLAM takes back (a wall re-associated after a blind stretch) lasts a few
-  /// snapshots; one that holds for 20 re-send intervals of the tour controller is the pose.
+  /// snapshots; one that holds for 20 s (20 of the tour controller's re-send intervals) is
+  /// where SLAM keeps the robot.
   double correctionSeconds = 20.0;
 };
 

@@ -1,8 +1,9 @@
 // Replay as a link (issue 3): a session recorded from a live UDP link into a real
 // database is replayed through a second coordinator, which must decode the same reports
 // in the same order with the same times; speed, pause and seek, damaged rows, and the
-// errors of a missing database or session. Runs on SQLite, and on PostgreSQL with
-// CAIRN_TEST_STORE_ENGINE=postgres (the CTest fixture).
+// errors of a missing database or session; no operator action recorded for a replayed
+// robot. Runs on SQLite, and on PostgreSQL with CAIRN_TEST_STORE_ENGINE=postgres (the
+// CTest fixture).
 
 #include "core/store/test_database.h"
 #include "support/report_builder.h"
@@ -224,6 +225,23 @@ class TestReplayLink : public test::DatabaseTest {
     QCOMPARE(replay.link->replayProgress().packetsSent, quint64(count));
     QCOMPARE(replay.link->replayProgress().corruptRows, 0u);
     QCOMPARE(replay.coordinator->robots().size(), 2);
+    // A console watching the replay records no operator action for its robots either: their
+    // session is in the database already.
+    ReportWriter writer(db_->settings());
+    QCOMPARE(writer.start(), QString());
+    SessionRecorder watcher(db_->settings(), &writer);
+    QCOMPARE(watcher.begin(QStringLiteral("watching the replay")), QString());
+    watcher.attachLink(replay.link.get());
+    watcher.attachCoordinator(replay.coordinator.get());
+    const int replayed = replay.coordinator->robots().first().id;
+    QVERIFY(!watcher.recordsRobot(replayed));
+    QVERIFY(!watcher.recordOperatorAction({replayed, 1700000000.0, QStringLiteral("ada"), QStringLiteral("Mode"),
+                                           QStringLiteral("cancels the tour"), QStringLiteral("sent")}));
+    QVERIFY(writer.flush());
+    StoreConnection c(db_->settings());
+    QCOMPARE(c.open(), QString());
+    QCOMPARE(test::countRows(c, QStringLiteral("operator_actions")), 0);
+    watcher.end();
   }
 
   // At N×, a packet recorded t after the first cannot arrive before t/N; and the whole
