@@ -711,6 +711,21 @@ void MainWindow::redraw() {
     robotList_->selectRobot(robotList_->cellText(0, widgets::RobotListWidget::IdColumn).toInt());
   packetLog_->refresh(now);
   sensorData_->refresh(now);
+  if (runtime_ && runtime_->tours()->coordinatorNavigation().serves(waypoints_->robot())) {
+    // A robot without a waypoint module: the coordinator's stand-in says what the module would.
+    const runtime::CoordinatorNavigationState s = runtime_->tours()->coordinatorNavigation().state(waypoints_->robot());
+    DecodedReport stand;
+    stand.robot = uint8_t(waypoints_->robot());
+    stand.receivedAtMs = now;
+    for (const auto &[name, value] : {std::pair{"mode", double(int(s.mode))},
+                                      {"phase", double(s.phase)},
+                                      {"index", double(s.index)},
+                                      {"count", double(s.count)},
+                                      {"distance", s.distance}})
+      stand.values.fields.push_back({name, nullptr, {value}, false});
+    latestNavigation_ = stand;
+    navigationDirty_ = true;
+  }
   if (navigationDirty_ && latestNavigation_) {
     // Numbered along the whole tour: after a correction the robot holds only its rest.
     const runtime::TourProgress progress = runtime_->tours()->tourProgress(waypoints_->robot());
