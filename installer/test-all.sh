@@ -33,10 +33,14 @@ if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
     [ -x "$bench" ] || continue
     echo "== $(basename "$bench")"
     runner=()
+    args=(--benchmark_min_time=0.2)
     case "$(basename "$bench")" in
       bench_view3d|bench_console_latency) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24") ;;
+      # Not a Google Benchmark: its own options; one seed fits the time given here (its
+      # README figures come from `bench_explore` with its default five seeds).
+      bench_explore) args=(--seeds 1) ;;
     esac
-    timeout 300 "${runner[@]}" "$bench" --benchmark_min_time=0.2 2>&1 | grep -v '^\*\*\*WARNING' \
+    timeout 300 "${runner[@]}" "$bench" "${args[@]}" 2>&1 | grep -v '^\*\*\*WARNING' \
       || echo "($(basename "$bench") did not finish cleanly)"
   done
 fi

@@ -21,6 +21,20 @@ CoordinatorNavigation::CoordinatorNavigation(Coordinator *coordinator, QObject *
   connect(coordinator_, &Coordinator::reportReceived, this, &CoordinatorNavigation::onReport);
   // A restarted robot has lost what it was given, as the firmware would have.
   connect(coordinator_, &Coordinator::robotRebooted, this, [this](uint8_t robot, int) { robots_.remove(robot); });
+  connect(coordinator_, &Coordinator::commandSent, this, [this](uint8_t robot, const Packet &packet) {
+    const auto it = robots_.find(robot);
+    if (sending_ || it == robots_.end()) return;
+    const ProtocolLayoutPtr layout = coordinator_->layoutOf(robot);
+    const PacketLayout *velocity = layout ? layout->findByName("Velocity") : nullptr;
+    if (velocity && packet.type == velocity->type) it->othersVelocityMs = QDateTime::currentMSecsSinceEpoch();
+  });
+}
+
+QString CoordinatorNavigation::sendVelocity(int robot, double v, double w) {
+  sending_ = true;
+  const QString error = coordinator_->sendVelocity(uint8_t(robot), v, w);
+  sending_ = false;
+  return error;
 }
 
 bool CoordinatorNavigation::serves(int robot) const {
@@ -61,7 +75,7 @@ CoordinatorNavigationState CoordinatorNavigation::state(int robot) const { retur
 void CoordinatorNavigation::stop(int robot, Robot &r) {
   if (r.stopped) return;
   r.stopped = true;
-  if (const QString error = coordinator_->sendVelocity(uint8_t(robot), 0.0, 0.0); !error.isEmpty())
+  if (const QString error = sendVelocity(robot, 0.0, 0.0); !error.isEmpty())
     qCWarning(lcCoordinatorNavigation).noquote() << QStringLiteral("robot %1 not stopped: %2").arg(robot).arg(error);
 }
 
@@ -71,6 +85,12 @@ void CoordinatorNavigation::onReport(const DecodedReport &report) {
   if (it == robots_.end()) return;
   Robot &r = *it;
   if (r.state.mode == ControlMode::Manual || r.list.isEmpty()) return;  // teleop drives, or nothing to do
+  // Semi-autonomous: the operator's fresh velocity wins, as on the firmware.
+  if (r.state.mode == ControlMode::SemiAutonomous &&
+      QDateTime::currentMSecsSinceEpoch() - r.othersVelocityMs < kVelocityFreshMs) {
+    r.stopped = false;  // the operator's velocity is what it drives by now
+    return;
+  }
   const double x = report.values.value("x", std::nan("")), y = report.values.value("y", std::nan("")),
                theta = report.values.value("theta", std::nan(""));
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta)) return;
@@ -88,7 +108,7 @@ void CoordinatorNavigation::onReport(const DecodedReport &report) {
   if (driving) {
     r.stopped = false;
     ++r.state.velocityCommands;
-    if (const QString error = coordinator_->sendVelocity(report.robot, v, w); !error.isEmpty())
+    if (const QString error = sendVelocity(report.robot, v, w); !error.isEmpty())
       qCWarning(lcCoordinatorNavigation).noquote() << QStringLiteral("robot %1 not steered: %2").arg(report.robot).arg(error);
   } else {
     stop(report.robot, r);

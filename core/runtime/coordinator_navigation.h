@@ -9,8 +9,10 @@
 // Velocity command, so tours, modes and teleop behave the same over every link. Progress is
 // reported as the module's WaypointNavigationData would report it.
 //
-// In manual mode nothing is sent (teleop drives); switching to manual, and the end of the
-// list, send one zero velocity. Thread affinity: the Coordinator's thread.
+// The modes as the firmware has them: in manual mode nothing is sent (teleop drives); in
+// semi-autonomous mode a Velocity command from anyone else (teleop) holds the controller
+// off while it is fresh (the firmware's 1 s velocity timeout); switching to manual, and the
+// end of the list, send one zero velocity. Thread affinity: the Coordinator's thread.
 
 #include "runtime/scenario.h"
 #include "runtime/waypoint_commands.h"
@@ -62,13 +64,18 @@ class CoordinatorNavigation : public QObject {
   struct Robot {
     QList<ScenarioWaypoint> list;
     CoordinatorNavigationState state;
-    bool stopped = true;  ///< the last velocity sent was zero
+    bool stopped = true;          ///< the last velocity sent was zero
+    qint64 othersVelocityMs = 0;  ///< when someone else (teleop) last sent it a Velocity command
   };
+  /// The firmware's velocity timeout: a command this old is no longer fresh.
+  static constexpr qint64 kVelocityFreshMs = 1000;
   void onReport(const DecodedReport &report);
   void stop(int robot, Robot &r);
+  QString sendVelocity(int robot, double v, double w);
 
   Coordinator *coordinator_;
   QHash<int, Robot> robots_;
+  bool sending_ = false;  ///< inside our own sendVelocity: not someone else's command
 };
 
 }  // namespace cairn::runtime

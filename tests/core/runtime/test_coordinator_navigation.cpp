@@ -2,7 +2,8 @@
 // the built-in Gamebots server — its boot-up names no waypoint module — is steered by the
 // coordinator with the firmware's own three-phase controller. A tour through the tour
 // controller is driven to its end (the arrival error against the server's true pose is
-// printed), manual mode stops it, and a list longer than the module holds is refused. (A
+// printed), manual mode stops it, the operator's velocity holds it off in semi-autonomous
+// mode, and a list longer than the module holds is refused. (A
 // robot that has the module is left to it: test_tour_controller.)
 #include <QtTest>
 
@@ -108,6 +109,20 @@ class TestCoordinatorNavigation : public QObject {
     QVERIFY2((team.truePosition() - stopped).norm() < 0.01, "the robot kept driving in manual mode");
     QCOMPARE(tours.coordinatorNavigation().state(3).velocityCommands, commands);
     QVERIFY(!tours.tourProgress(3).finished);
+
+    // Semi-autonomous: the operator's fresh velocity holds the controller off, as on the
+    // firmware; once it is older than the velocity timeout the tour goes on.
+    QCOMPARE(tours.sendMode(3, ControlMode::SemiAutonomous), QString());
+    QTRY_VERIFY_WITH_TIMEOUT(tours.coordinatorNavigation().state(3).velocityCommands > commands, 3000);
+    QTimer teleop;
+    connect(&teleop, &QTimer::timeout, this, [&] { team.coordinator.sendVelocity(3, 0.0, 0.0); });
+    teleop.start(100);
+    QTest::qWait(300);
+    const long heldAt = tours.coordinatorNavigation().state(3).velocityCommands;
+    QTest::qWait(800);
+    QCOMPARE(tours.coordinatorNavigation().state(3).velocityCommands, heldAt);
+    teleop.stop();
+    QTRY_VERIFY_WITH_TIMEOUT(tours.coordinatorNavigation().state(3).velocityCommands > heldAt, 3000);
 
     // A list longer than the module's is refused whole, with the reason.
     QList<ScenarioWaypoint> tooMany;
