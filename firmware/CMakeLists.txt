@@ -44,6 +44,7 @@ add_library(cairn_firmware STATIC
   core/cr_protocol.h
   core/cr_record_queue.c core/cr_record_queue.h
   core/cr_robot.c core/cr_robot.h
+  core/cr_tracking.c core/cr_tracking.h
   core/cr_wire.c core/cr_wire.h
   ${cairn_firmware_module_sources})
 target_include_directories(cairn_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${cairn_layout_tables_dir})

@@ -11,8 +11,12 @@ add_library(cairn_eval STATIC
   grid_truth.cpp grid_truth.h
   run_report.cpp run_report.h
   mrclam_runner.cpp mrclam_runner.h
-  carmen_runner.cpp carmen_runner.h)
+  carmen_runner.cpp carmen_runner.h
+  aerial_tracking.cpp aerial_tracking.h)
 # Users include "eval/run_report.h": the folder is part of every include.
 target_include_directories(cairn_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_eval PUBLIC cairn_slam cairn_maps Eigen3::Eigen Qt6::Core)
+# The aerial–ground experiment (aerial_tracking) runs the simulator, the inertial odometry and
+# the firmware's own controllers (the robots' waypoint and tracking control).
+target_link_libraries(cairn_eval PRIVATE cairn_sim cairn_fusion cairn_firmware)
 target_compile_features(cairn_eval PUBLIC cxx_std_20)

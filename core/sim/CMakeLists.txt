@@ -6,6 +6,7 @@ add_library(cairn_sim STATIC
   world.cpp world.h
   sensors.h
   robot.cpp robot.h
+  aerial_robot.cpp aerial_robot.h
   simulator.cpp simulator.h
 )
 target_include_directories(cairn_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

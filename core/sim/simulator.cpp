@@ -20,7 +20,24 @@ Robot &Simulator::addRobot(RobotOptions options) {
 bool Simulator::removeRobot(const Robot *robot) {
   for (auto it = robots_.begin(); it != robots_.end(); ++it)
     if (it->get() == robot) {
+      for (auto &a : aerials_) a->unwatch(robot);  // no camera may look at a destroyed robot
       robots_.erase(it);
+      return true;
+    }
+  return false;
+}
+
+AerialRobot &Simulator::addAerialRobot(AerialRobotOptions options) {
+  ++added_;
+  if (options.seed == 0) options.seed = Rng::derive(options_.seed, added_);
+  aerials_.push_back(std::make_unique<AerialRobot>(std::move(options)));
+  return *aerials_.back();
+}
+
+bool Simulator::removeAerialRobot(const AerialRobot *robot) {
+  for (auto it = aerials_.begin(); it != aerials_.end(); ++it)
+    if (it->get() == robot) {
+      aerials_.erase(it);
       return true;
     }
   return false;
@@ -28,6 +45,7 @@ bool Simulator::removeRobot(const Robot *robot) {
 
 void Simulator::step() {
   for (auto &r : robots_) r->step(options_.physicsStep);
+  for (auto &a : aerials_) a->step(options_.physicsStep);
   ++steps_;
   time_ = double(steps_) * options_.physicsStep;  // no accumulated rounding
 }

@@ -3,6 +3,7 @@ find_package(nanoflann 1.4 REQUIRED CONFIG PATHS /usr/share/nanoflann/cmake)
 
 add_library(cairn_slam STATIC
   angle.h
+  body_motion_model.cpp body_motion_model.h
   carmen_log.cpp carmen_log.h
   chi_square.cpp chi_square.h
   differential_drive_model.cpp differential_drive_model.h
@@ -33,6 +34,7 @@ add_library(cairn_slam STATIC
   prior_map.cpp prior_map.h
   range_bearing_model.cpp range_bearing_model.h
   robot_range_bearing_model.cpp robot_range_bearing_model.h
+  robot_relative_pose_model.cpp robot_relative_pose_model.h
   slam_observations.h
   slam_snapshot.h
 )

@@ -12,6 +12,7 @@
 #include "slam/plane_boundary.h"
 #include "slam/plane_model.h"
 #include "slam/robot_range_bearing_model.h"
+#include "slam/robot_relative_pose_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -85,6 +86,23 @@ std::optional<std::string> EkfSlam::predict(int robotId, const OdometryIncrement
   const Eigen::Matrix3d Q = motion_.poseNoise(pose, u);
   state_.transformBlock(r->offset, J.Fx, Q);
   state_.mean().segment<3>(r->offset) = DifferentialDriveModel::predict(pose, u);
+  ++stats_.predictions;
+  return std::nullopt;
+}
+
+std::optional<std::string> EkfSlam::predictBody(int robotId, const BodyMotionIncrement &u, double) {
+  auto *r = findRobot(robotId);
+  if (!r) {
+    reject("odometry of an unknown robot");
+    return "unknown robot " + std::to_string(robotId);
+  }
+  if (!u.delta.allFinite() || !u.covariance.allFinite() || !std::isfinite(u.duration)) {
+    reject("odometry not finite");
+    return "body motion increment is not finite";
+  }
+  const Eigen::Vector3d pose = state_.mean().segment<3>(r->offset);
+  state_.transformBlock(r->offset, BodyMotionModel::jacobians(pose, u).Fx, BodyMotionModel::poseNoise(pose, u));
+  state_.mean().segment<3>(r->offset) = BodyMotionModel::predict(pose, u);
   ++stats_.predictions;
   return std::nullopt;
 }
@@ -427,7 +445,6 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
     outcome.rejected = static_cast<int>(observations.size());
     return outcome;
   }
-  const double gate = chiSquareQuantile(2, options_.association.gateProbability);
   const Eigen::Vector3d pose = state_.mean().segment<3>(observer->offset);
   std::vector<LinearisedObservation> stack;
   std::vector<int> touched = {observer->offset};
@@ -438,19 +455,37 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
       ++outcome.rejected;
       continue;
     }
-    if (!o.z.allFinite() || !o.noise.allFinite() || o.z(0) < 0.0) {
+    const bool relative = o.kind == RobotObservation::Kind::RelativePosition;
+    if (!o.z.allFinite() || !o.noise.allFinite() || (!relative && o.z(0) < 0.0) ||
+        (relative && o.hasHeading && (!std::isfinite(o.heading) || !(o.headingVariance > 0.0)))) {
       reject("measurement not finite or negative range");
       ++outcome.rejected;
       continue;
     }
-    const auto p = RobotRangeBearingModel::predict(pose, state_.mean().segment<3>(target->offset));
+    const Eigen::Vector3d targetPose = state_.mean().segment<3>(target->offset);
     LinearisedObservation L;
-    L.innovation = RobotRangeBearingModel::residual(o.z, p.z);
-    L.noise = o.noise;
-    L.blocks[0] = {observer->offset, p.Hobserver};
-    L.blocks[1] = {target->offset, p.Htarget};
+    if (relative) {
+      // Rows (x, y) and, with a heading marker, the heading difference.
+      const auto p = RobotRelativePoseModel::predict(pose, targetPose);
+      const int m = o.hasHeading ? 3 : 2;
+      Eigen::Vector3d z(o.z(0), o.z(1), o.heading);
+      Eigen::Vector3d nu = z - p.z;
+      nu(2) = normaliseAngle(nu(2));
+      L.innovation = nu.head(m);
+      L.noise = Eigen::MatrixXd::Zero(m, m);
+      L.noise.topLeftCorner<2, 2>() = o.noise;
+      if (o.hasHeading) L.noise(2, 2) = o.headingVariance;
+      L.blocks[0] = {observer->offset, p.Hobserver.topRows(m)};
+      L.blocks[1] = {target->offset, p.Htarget.topRows(m)};
+    } else {
+      const auto p = RobotRangeBearingModel::predict(pose, targetPose);
+      L.innovation = RobotRangeBearingModel::residual(o.z, p.z);
+      L.noise = o.noise;
+      L.blocks[0] = {observer->offset, p.Hobserver};
+      L.blocks[1] = {target->offset, p.Htarget};
+    }
     L.blockCount = 2;
-    if (mahalanobis2(state_, L) >= gate) {
+    if (mahalanobis2(state_, L) >= chiSquareQuantile(L.dimension(), options_.association.gateProbability)) {
       reject("robot sighting outside the gate");
       ++outcome.rejected;
       continue;

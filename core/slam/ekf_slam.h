@@ -7,6 +7,7 @@
 // internal/feature_traits.h.
 // Not thread-safe: one thread owns a filter; others read snapshot() copies.
 
+#include "slam/body_motion_model.h"
 #include "slam/ekf_slam_options.h"
 #include "slam/ekf_state.h"
 #include "slam/feature_kind.h"
@@ -41,6 +42,8 @@ class EkfSlam {
 
   /// Prediction of one robot (O(n)); error text for an unknown robot or a non-finite input.
   std::optional<std::string> predict(int robotId, const OdometryIncrement &u, double time = 0.0);
+  /// Prediction of a robot that moves sideways too (body_motion_model.h); same errors.
+  std::optional<std::string> predictBody(int robotId, const BodyMotionIncrement &u, double time = 0.0);
 
   ObservationOutcome observePoints(int robotId, double time, const std::vector<PointObservation> &observations);
   ObservationOutcome observeRobots(int robotId, double time, const std::vector<RobotObservation> &observations);

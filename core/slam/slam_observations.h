@@ -16,10 +16,20 @@ struct PointObservation {
   int signature = -1;     ///< landmark ID (barcode) when known, −1 otherwise
 };
 
+/// One robot seeing another. RangeBearing: z = (range, bearing), as MRCLAM's robots see
+/// each other's markers. RelativePosition: z = (x, y) of the target in the observer's frame,
+/// as a downward camera sees a ground robot (issue 18) — well defined right above the
+/// target, where a bearing is not; with hasHeading also the target's heading minus the
+/// observer's (a heading marker), of variance headingVariance.
 struct RobotObservation {
+  enum class Kind { RangeBearing, RelativePosition };
   int targetRobot = -1;  ///< ID of the robot that was seen
-  Eigen::Vector2d z;     ///< (range, bearing)
+  Eigen::Vector2d z;
   Eigen::Matrix2d noise;
+  Kind kind = Kind::RangeBearing;
+  bool hasHeading = false;
+  double heading = 0.0;  ///< rad
+  double headingVariance = 0.0;
 };
 
 struct LineObservation {

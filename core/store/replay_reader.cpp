@@ -102,14 +102,42 @@ QString ReplayReader::listSessions(const StoreSettings &settings, std::vector<Re
   return {};
 }
 
+namespace {
+
+/// Session 0 → the session a replay of "the newest" plays (0 when there is none).
+QString resolvedSession(const StoreSettings &settings, qint64 *sessionId) {
+  if (*sessionId != 0) return {};
+  std::vector<RecordedSession> sessions;
+  if (QString error = ReplayReader::listSessions(settings, &sessions); !error.isEmpty()) return error;
+  *sessionId = sessions.empty() ? 0 : sessions.back().id;
+  return {};
+}
+
+}  // namespace
+
+QString ReplayReader::robotSubjects(const StoreSettings &settings, qint64 sessionId, QHash<int, int> *subjects) {
+  subjects->clear();
+  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
+  StoreConnection c(readOnly(settings));
+  if (QString error = opened(c); !error.isEmpty()) return error;
+  QSqlQuery q(c.database());
+  q.setForwardOnly(true);
+  q.prepare(
+      QStringLiteral("SELECT DISTINCT b.subject, r.network_id FROM barcodes b JOIN robots r ON r.id = b.robot_id "
+                     "WHERE b.session_id = ? AND r.network_id IS NOT NULL"));
+  q.addBindValue(sessionId);
+  if (!q.exec())
+    return QStringLiteral("%1: cannot read the robot barcodes of session %2: %3")
+        .arg(settings.describe())
+        .arg(sessionId)
+        .arg(q.lastError().text());
+  while (q.next()) subjects->insert(q.value(0).toInt(), q.value(1).toInt());
+  return {};
+}
+
 QString ReplayReader::robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts) {
   layouts->clear();
-  if (sessionId == 0) {  // the session a replay of "the newest" plays
-    std::vector<RecordedSession> sessions;
-    if (QString error = listSessions(settings, &sessions); !error.isEmpty()) return error;
-    if (sessions.empty()) return {};
-    sessionId = sessions.back().id;
-  }
+  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
   StoreConnection c(readOnly(settings));
   if (QString error = opened(c); !error.isEmpty()) return error;
   // The session's robots are the ones with report rows in it (each table's session index).

@@ -57,6 +57,11 @@ class ReplayReader {
   /// (Coordinator::setRobotLayout). Robots without one use the consumer's default layout.
   /// Session 0: the newest with raw packets, as open(0).
   static QString robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts);
+  /// The session's subjects that are robots of it (a dataset's barcode table: MRCLAM's
+  /// robots carry barcodes like its landmarks), subject → radio ID: a replay consumer
+  /// turns range-bearing sightings of them into robot-to-robot observations. Session 0: the
+  /// newest with raw packets.
+  static QString robotSubjects(const StoreSettings &settings, qint64 sessionId, QHash<int, int> *subjects);
 
   /// Opens the database and finds the session (0: the newest one with raw packets).
   /// Fails with a message naming the problem: no file, not a Cairn database, no such

@@ -65,3 +65,9 @@ add_executable(bench_explore bench_explore.cpp ${CMAKE_SOURCE_DIR}/tests/core/gl
 target_link_libraries(bench_explore PRIVATE cairn_globalmap cairn_maps cairn_eval cairn_sim Qt6::Core)
 target_include_directories(bench_explore PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(bench_explore PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The aerial–ground experiment (issue 18, thesis Figs. 5.19–5.20): a quad-rotor tracking a
+# ground robot in the office over seeds 11–30. Prints figures only.
+add_executable(bench_aerial_tracking bench_aerial_tracking.cpp)
+target_link_libraries(bench_aerial_tracking PRIVATE cairn_eval)
+target_include_directories(bench_aerial_tracking PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_definitions(bench_aerial_tracking PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

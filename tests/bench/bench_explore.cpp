@@ -12,6 +12,7 @@
 // Seeds 1–10 are for tuning (--tuning-seeds); the figures are seeds 11… (--seeds N, 5 by
 // default). --max-time S (default 1200) bounds each run; --per-seed prints every run.
 #include "core/globalmap/explore_sim.h"
+#include "support/seed_spread.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -25,24 +26,8 @@ namespace {
 
 using namespace cairn;
 
-struct Range {
-  double median = 0, min = 0, max = 0;
-  std::size_t n = 0;  ///< values that exist (a run that never got there has none)
-};
-
-/// Median and range of the non-negative values (negative: "never reached").
-Range rangeOf(std::vector<double> v) {
-  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return x < 0.0; }), v.end());
-  Range r;
-  r.n = v.size();
-  if (v.empty()) return r;
-  std::sort(v.begin(), v.end());
-  const std::size_t h = v.size() / 2;
-  r.median = v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
-  r.min = v.front();
-  r.max = v.back();
-  return r;
-}
+using Range = cairn::testing::SeedSpread;
+using cairn::testing::spreadOf;
 
 void printRange(const char *name, const Range &r, std::size_t runs, const char *unit, double scale = 1.0) {
   if (r.n == 0) {
@@ -84,7 +69,8 @@ int main(int argc, char **argv) {
     }
   }
   const std::string dir = CAIRN_SOURCE_DIR "/resources/scenarios/";
-  const auto all = explore_sim::scenarioStarts({dir + "building-west.json", dir + "building-south.json", dir + "building-east.json"});
+  const auto all =
+      explore_sim::scenarioStarts({dir + "building-west.json", dir + "building-south.json", dir + "building-east.json"});
   const auto west = explore_sim::scenarioStarts({dir + "building-west.json"});
   if (!all || !west) {
     std::fprintf(stderr, "%s\n", (!all ? all.error() : west.error()).c_str());
@@ -97,10 +83,12 @@ int main(int argc, char **argv) {
   const explore_sim::Options defaults;
   std::printf("Exploration of the building (resources/maps/building_lines.xml), seeds %llu-%llu, %.0f s at most per run\n",
               static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + uint64_t(seeds) - 1), maxTime);
-  std::printf("  team grid %.2f m cells from true-pose laser scans; re-plan every %.0f s (sooner when a robot waits); %.2f m/s;\n"
-              "  planning radius the body's 0.2 m + a cell's diagonal, hysteresis %.1f m, market gain radius %.1f m, weight %.2f m per m²\n",
-              defaults.resolution, defaults.replanPeriod, defaults.speed,
-              defaults.explorer.switchMargin, defaults.explorer.gainRadius, defaults.explorer.informationWeight);
+  std::printf(
+      "  team grid %.2f m cells from true-pose laser scans; re-plan every %.0f s (sooner when a robot waits); %.2f m/s;\n"
+      "  planning radius the body's 0.2 m + a cell's diagonal, hysteresis %.1f m, market gain radius %.1f m, weight %.2f m per "
+      "m²\n",
+      defaults.resolution, defaults.replanPeriod, defaults.speed, defaults.explorer.switchMargin, defaults.explorer.gainRadius,
+      defaults.explorer.informationWeight);
 
   // results[method][config][seed]
   std::map<int, std::map<int, std::vector<explore_sim::Result>>> results;
@@ -122,10 +110,12 @@ int main(int argc, char **argv) {
           return 1;
         }
         if (perSeed)
-          std::fprintf(stderr, "  [%s, %s, seed %llu] 95 %% at %.0f s, end %.1f %% at %.0f s (%s), %zu plans %.0f ms mean %.0f max, %.1f s wall\n",
-                      configs[c].name, globalmap::assignmentName(methods[m]), static_cast<unsigned long long>(o.seed),
-                      r->timeTo(0.95), 100 * r->finalShare(), r->endTime, r->done ? r->doneReason.c_str() : "not done",
-                      r->plans, r->planMsMean, r->planMsMax, r->wallSeconds);
+          std::fprintf(
+              stderr,
+              "  [%s, %s, seed %llu] 95 %% at %.0f s, end %.1f %% at %.0f s (%s), %zu plans %.0f ms mean %.0f max, %.1f s wall\n",
+              configs[c].name, globalmap::assignmentName(methods[m]), static_cast<unsigned long long>(o.seed), r->timeTo(0.95),
+              100 * r->finalShare(), r->endTime, r->done ? r->doneReason.c_str() : "not done", r->plans, r->planMsMean,
+              r->planMsMax, r->wallSeconds);
         results[int(m)][int(c)].push_back(std::move(r).value());
       }
 
@@ -140,7 +130,7 @@ int main(int argc, char **argv) {
         std::vector<double> t;
         for (const auto &r : runs) t.push_back(r.timeTo(level));
         const std::string name = "time to " + std::to_string(int(level * 100 + 0.5)) + " %";
-        printRange(name.c_str(), rangeOf(t), runs.size(), "s");
+        printRange(name.c_str(), spreadOf(t), runs.size(), "s");
       }
       std::vector<double> share, pointShare, end, done, plan, planMax, wall;
       std::map<int, std::vector<double>> driven;
@@ -154,25 +144,26 @@ int main(int argc, char **argv) {
         wall.push_back(r.wallSeconds);
         for (const auto &[id, d] : r.distance) driven[id].push_back(d);
       }
-      printRange("share at the end", rangeOf(share), runs.size(), "%", 100.0);
-      printRange("point-flood share at end", rangeOf(pointShare), runs.size(), "%", 100.0);
-      printRange("end of the run", rangeOf(end), runs.size(), "s");
-      std::printf("    %-26s %zu of %zu runs (%s)\n", "explorer said done", std::size_t(std::count(done.begin(), done.end(), 1.0)),
-                  runs.size(), runs.front().done ? runs.front().doneReason.c_str() : "first run: not done");
+      printRange("share at the end", spreadOf(share), runs.size(), "%", 100.0);
+      printRange("point-flood share at end", spreadOf(pointShare), runs.size(), "%", 100.0);
+      printRange("end of the run", spreadOf(end), runs.size(), "s");
+      std::printf("    %-26s %zu of %zu runs (%s)\n", "explorer said done",
+                  std::size_t(std::count(done.begin(), done.end(), 1.0)), runs.size(),
+                  runs.front().done ? runs.front().doneReason.c_str() : "first run: not done");
       for (const auto &[id, d] : driven) {
         const std::string name = "driven by robot " + std::to_string(id);
-        printRange(name.c_str(), rangeOf(d), runs.size(), "m");
+        printRange(name.c_str(), spreadOf(d), runs.size(), "m");
       }
-      printRange("plan() mean", rangeOf(plan), runs.size(), "ms");
-      printRange("plan() max", rangeOf(planMax), runs.size(), "ms");
-      printRange("wall time of the run", rangeOf(wall), runs.size(), "s");
+      printRange("plan() mean", spreadOf(plan), runs.size(), "ms");
+      printRange("plan() max", spreadOf(planMax), runs.size(), "ms");
+      printRange("wall time of the run", spreadOf(wall), runs.size(), "s");
     }
     std::vector<double> ratio;
     for (int s = 0; s < seeds; ++s) {
       const double three = results[int(m)][0][std::size_t(s)].timeTo(0.95), one = results[int(m)][1][std::size_t(s)].timeTo(0.95);
       ratio.push_back(three > 0.0 && one > 0.0 ? one / three : -1.0);
     }
-    printRange("ratio t95 one / three", rangeOf(ratio), std::size_t(seeds), "");
+    printRange("ratio t95 one / three", spreadOf(ratio), std::size_t(seeds), "");
     // The share against time, median over the seeds, every 60 s.
     std::printf("  share of the reachable free area seen against time (median over seeds)\n    t/s  ");
     for (const auto &cfg : configs) std::printf(" %12s", cfg.column);
@@ -187,7 +178,7 @@ int main(int argc, char **argv) {
             if (ts <= t + 1e-9) v = sh;
           at.push_back(v);
         }
-        std::printf(" %11.1f%%", 100.0 * rangeOf(at).median);
+        std::printf(" %11.1f%%", 100.0 * spreadOf(at).median);
       }
       std::printf("\n");
     }

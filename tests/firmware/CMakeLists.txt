@@ -12,3 +12,5 @@ cairn_add_test(test_fw_world SOURCES test_fw_world.cpp LIBS cairn_firmware Qt6::
 add_dependencies(test_fw_world cairn-robot)
 # Sensor sets (cairn-robot --sensors) and the depth camera's clouds, in process in the office world.
 cairn_add_test(test_fw_sensor_sets SOURCES test_fw_sensor_sets.cpp fake_robot.h LIBS cairn_firmware_world LABELS integration TIMEOUT 60)
+# The aerial robot's tracking controller (issue 18).
+cairn_add_test(test_fw_tracking SOURCES test_fw_tracking.cpp LIBS cairn_firmware LABELS unit)

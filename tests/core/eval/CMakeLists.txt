@@ -14,3 +14,6 @@ if(CAIRN_BUILD_BENCHMARKS)
   add_executable(mrclam_runs bench/mrclam_runs.cpp)
   target_link_libraries(mrclam_runs PRIVATE cairn_eval)
 endif()
+# The aerial–ground experiment (issue 18) on one seed of the office.
+cairn_add_test(test_aerial_tracking SOURCES test_aerial_tracking.cpp LIBS cairn_eval LABELS integration TIMEOUT 120)
+target_compile_definitions(test_aerial_tracking PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

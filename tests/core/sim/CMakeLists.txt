@@ -11,3 +11,5 @@ cairn_add_test(test_gamebots SOURCES test_gamebots.cpp ${CMAKE_SOURCE_DIR}/tests
 # The sensor errors pose fusion needs (issue 16): gyro scale, accelerometer bias and scale,
 # slip events, the late vision heading; all off by default.
 cairn_add_test(test_sim_inertial SOURCES test_sim_inertial.cpp LIBS cairn_sim)
+# The quad-rotor (issue 18): flight, the drag the IMU feels, the downward camera's tracker.
+cairn_add_test(test_aerial_robot SOURCES test_aerial_robot.cpp LIBS cairn_sim)

@@ -9,6 +9,8 @@
 
 #include <QtTest>
 
+#include <numbers>
+
 using namespace cairn::slam;
 using namespace cairn::slam::test;
 
@@ -210,6 +212,68 @@ class TestSlamFilter : public QObject {
     const int o = slam.robotOffset(7);
     QCOMPARE(slam.state().covarianceBlock(0, 3, o, 3).norm(), 0.0);
     QVERIFY(std::abs(slam.robotPose(7)(0) - 5.0) < 1e-15);
+  }
+
+  void relativeSightingsLocaliseARobotFromAnother() {
+    // Robot 1 (the ground robot) is known well; robot 2 (the quad-rotor) only roughly. Its
+    // camera sees robot 1 right below and a little ahead, with the heading marker.
+    std::mt19937 rng(21);
+    std::normal_distribution<double> g(0.0, 1.0);
+    EkfSlam slam;
+    const Eigen::Vector3d ground(2.0, 1.0, 0.3), quadTruth(1.9, 1.05, 0.1);
+    slam.addRobot(1, ground, Eigen::Matrix3d::Identity() * 1e-6);
+    slam.addRobot(2, Eigen::Vector3d(2.3, 0.8, 0.25), Eigen::Vector3d(0.25, 0.25, 0.04).asDiagonal());
+    const double c = std::cos(quadTruth(2)), s = std::sin(quadTruth(2));
+    const Eigen::Vector2d rel(c * (ground(0) - quadTruth(0)) + s * (ground(1) - quadTruth(1)),
+                              -s * (ground(0) - quadTruth(0)) + c * (ground(1) - quadTruth(1)));
+    const double sigma = 0.02, headingSigma = 0.05;
+    int used = 0;
+    for (int k = 0; k < 40; ++k) {
+      RobotObservation o;
+      o.targetRobot = 1;
+      o.kind = RobotObservation::Kind::RelativePosition;
+      o.z = rel + sigma * Eigen::Vector2d(g(rng), g(rng));
+      o.noise = Eigen::Matrix2d::Identity() * sigma * sigma;
+      o.hasHeading = true;
+      o.heading = ground(2) - quadTruth(2) + headingSigma * g(rng);
+      o.headingVariance = headingSigma * headingSigma;
+      used += slam.observeRobots(2, 0, {o}).matched;
+    }
+    // The 95 % gate drops about one in twenty, a few more while the first updates settle.
+    QVERIFY2(used >= 34, qPrintable(QString::number(used)));
+    const Eigen::Vector3d e = slam.robotPose(2) - quadTruth;
+    QVERIFY2(e.head<2>().norm() < 0.02 && std::abs(e(2)) < 0.03,
+             qPrintable(QString("error %1 %2 %3").arg(e(0)).arg(e(1)).arg(e(2))));
+    QVERIFY(slam.robotCovariance(2)(0, 0) < 1e-3);
+    QVERIFY(!slam.checkConsistency());
+    // A sighting 3 m off what both poses predict is gated out; a heading without a
+    // variance is refused.
+    RobotObservation far;
+    far.targetRobot = 1;
+    far.kind = RobotObservation::Kind::RelativePosition;
+    far.z = rel + Eigen::Vector2d(3.0, 0.0);
+    far.noise = Eigen::Matrix2d::Identity() * sigma * sigma;
+    QCOMPARE(slam.observeRobots(2, 0, {far}).rejected, 1);
+    RobotObservation noVariance = far;
+    noVariance.z = rel;
+    noVariance.hasHeading = true;
+    QCOMPARE(slam.observeRobots(2, 0, {noVariance}).rejected, 1);
+  }
+
+  void bodyMotionPredictsSidewaysAndGrowsTheCovariance() {
+    EkfSlam slam;
+    slam.addRobot(2, Eigen::Vector3d(0, 0, std::numbers::pi / 2), Eigen::Matrix3d::Identity() * 1e-4);
+    BodyMotionIncrement u;
+    u.delta = Eigen::Vector3d(0.0, 0.5, 0.1);  // half a metre to its left: world −x
+    u.covariance = Eigen::Vector3d(1e-3, 4e-3, 1e-4).asDiagonal();
+    QVERIFY(!slam.predictBody(2, u));
+    QVERIFY((slam.robotPose(2) - Eigen::Vector3d(-0.5, 0.0, std::numbers::pi / 2 + 0.1)).norm() < 1e-9);
+    // Facing +y, the body's lateral variance is the world's x variance.
+    QVERIFY(std::abs(slam.robotCovariance(2)(0, 0) - (1e-4 + 4e-3)) < 1e-9);
+    QVERIFY(slam.predictBody(7, u).has_value());
+    BodyMotionIncrement bad = u;
+    bad.delta(0) = std::nan("");
+    QVERIFY(slam.predictBody(2, bad).has_value());
   }
 };
 

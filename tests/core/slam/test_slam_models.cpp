@@ -1,6 +1,7 @@
 // Analytic Jacobians of every model against numeric ones, the odometry adapters, segments
 // and the χ² quantiles.
 
+#include "slam/body_motion_model.h"
 #include "slam/chi_square.h"
 #include "slam/differential_drive_model.h"
 #include "slam/line_model.h"
@@ -8,6 +9,7 @@
 #include "slam/plane_model.h"
 #include "slam/range_bearing_model.h"
 #include "slam/robot_range_bearing_model.h"
+#include "slam/robot_relative_pose_model.h"
 #include "core/slam/slam_test_helpers.h"
 
 #include <QtTest>
@@ -130,6 +132,52 @@ class TestSlamModels : public QObject {
       QVERIFY(close(p.Hobserver, J.leftCols(3)));
       QVERIFY(close(p.Htarget, J.rightCols(3)));
     }
+  }
+
+  void robotRelativePoseJacobians() {
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> u(-4, 4);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Vector3d a(u(rng), u(rng), u(rng) * 0.7), b(u(rng), u(rng), u(rng) * 0.7);
+      const auto p = RobotRelativePoseModel::predict(a, b);
+      auto h = [&](const Eigen::VectorXd &x) -> Eigen::VectorXd {
+        return RobotRelativePoseModel::predict(x.head<3>(), x.tail<3>()).z;
+      };
+      const Eigen::MatrixXd J = numericJacobian(h, cat(a, b), {2});
+      QVERIFY(close(p.Hobserver, J.leftCols(3)));
+      QVERIFY(close(p.Htarget, J.rightCols(3)));
+    }
+    // Right above the target, where a bearing is undefined, the model is still smooth.
+    const auto above = RobotRelativePoseModel::predict(Eigen::Vector3d(1, 2, 0.3), Eigen::Vector3d(1, 2, 0.5));
+    QVERIFY(above.z.head<2>().norm() < 1e-12);
+    QVERIFY(std::abs(above.z(2) - 0.2) < 1e-12);
+    QVERIFY(above.Hobserver.allFinite());
+  }
+
+  void bodyMotionJacobians() {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(-2, 2);
+    for (int k = 0; k < 50; ++k) {
+      const Eigen::Vector3d pose(u(rng), u(rng), u(rng) * 1.5);
+      BodyMotionIncrement inc;
+      inc.delta = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 0.2 * u(rng));
+      inc.covariance = Eigen::Vector3d(1e-4, 2e-4, 1e-5).asDiagonal();
+      const auto J = BodyMotionModel::jacobians(pose, inc);
+      auto fx = [&](const Eigen::VectorXd &x) -> Eigen::VectorXd { return BodyMotionModel::predict(x, inc); };
+      auto fu = [&](const Eigen::VectorXd &v) -> Eigen::VectorXd {
+        BodyMotionIncrement w = inc;
+        w.delta = v;
+        return BodyMotionModel::predict(pose, w);
+      };
+      QVERIFY(close(J.Fx, numericJacobian(fx, pose, {2})));
+      QVERIFY(close(J.Fu, numericJacobian(fu, inc.delta, {2})));
+      QVERIFY(close(BodyMotionModel::poseNoise(pose, inc), J.Fu * inc.covariance * J.Fu.transpose()));
+    }
+    // A sideways step of a robot facing +y moves it along −x.
+    BodyMotionIncrement side;
+    side.delta = Eigen::Vector3d(0, 1, 0);
+    const Eigen::Vector3d moved = BodyMotionModel::predict(Eigen::Vector3d(0, 0, std::numbers::pi / 2), side);
+    QVERIFY((moved.head<2>() - Eigen::Vector2d(-1, 0)).norm() < 1e-12);
   }
 
   void lineJacobiansBothBranches() {
