@@ -555,6 +555,11 @@ Link *MainWindow::addLink(const LinkSettings &settings) {
         showProblem(error);
       for (auto it = layouts.cbegin(); it != layouts.cend(); ++it)
         coordinator_->setRobotLayout(static_cast<uint8_t>(it.key()), it.value());
+      // Its robots' markers (MRCLAM's barcodes on robots) are robot sightings, not landmarks.
+      QHash<int, int> subjects;
+      if (const QString error = ReplayReader::robotSubjects(*store, settings.replaySession, &subjects); !error.isEmpty())
+        showProblem(error);
+      if (runtime_ && !subjects.isEmpty()) runtime_->setRobotSubjects(subjects);
     }
   const QString name = link->settings().name;
   connect(link, &Link::frameRejected, this, [this, name](const Rejection &r) { packetLog_->addRejection(name, r, nowMs()); });

@@ -27,6 +27,12 @@ EkfSlamOptions defaultMrclamFilterOptions() {
   return o;
 }
 
+EkfSlamOptions mrclamFilterOptions(const MrclamOptions &opt) {
+  EkfSlamOptions fo = opt.filter;
+  fo.association.method = opt.association;
+  return fo;
+}
+
 namespace {
 
 struct Event {
@@ -104,17 +110,11 @@ SlamSnapshot finalSnapshot(const EkfSlam &slam, double time) {
   return snapshot;
 }
 
-EkfSlamOptions filterOptionsFor(const MrclamOptions &opt) {
-  EkfSlamOptions fo = opt.filter;
-  fo.association.method = opt.association;
-  return fo;
-}
-
 // One pass of the filter over the selected robots' events: the filter, each robot's state
 // and what the run records. Its steps share this state, so they are members.
 class FilterReplay {
  public:
-  FilterReplay(const MrclamDataset &d, const MrclamOptions &opt) : d_(d), opt_(opt), slam_(filterOptionsFor(opt)) {}
+  FilterReplay(const MrclamDataset &d, const MrclamOptions &opt) : d_(d), opt_(opt), slam_(mrclamFilterOptions(opt)) {}
 
   // Every robot starts at its ground truth at t0; false (error set) where there is none.
   bool addRobots(const std::vector<size_t> &robotIdx, double t0, std::string &error) {

@@ -14,6 +14,9 @@ namespace cairn::eval {
 
 /// Filter settings measured on MRCLAM dataset 6 (see docs/experiments/slam.md).
 slam::EkfSlamOptions defaultMrclamFilterOptions();
+struct MrclamOptions;
+/// The filter settings a run of these options uses (its filter with its association).
+slam::EkfSlamOptions mrclamFilterOptions(const MrclamOptions &options);
 
 struct MrclamOptions {
   std::string dataDirectory;  ///< folder with RobotN_*.dat

@@ -79,6 +79,13 @@ void SlamFeed::start(qint64 originMs) {
   });
 }
 
+void SlamFeed::setRobotSubjects(const QHash<int, int> &subjects) {
+  std::map<int, int> map;
+  for (auto it = subjects.cbegin(); it != subjects.cend(); ++it) map[it.key()] = it.value();
+  options_.robotSubjects = map;  // a worker started later begins with them
+  post([map](SlamWorker *w) { w->setRobotSubjects(map); });
+}
+
 void SlamFeed::setLaserMount(int robot, const Eigen::Vector3d &mount) {
   laserMounts_.insert(robot, mount);
   post([robot, mount](SlamWorker *w) { w->setLaserMount(robot, mount); });
@@ -102,7 +109,7 @@ void SlamFeed::onReport(const DecodedReport &report) {
   if (!report.values.find("x") && report.values.find("v") && report.values.find("w"))
     dr = integrateVelocity(robot, field(report.values, "v"), field(report.values, "w"), t);
   if (dr.allFinite()) emit deadReckoningFed(robot, dr);  // the robot's own odometry frame: what it steers by
-  if (fusion_ && fusion_->fuses(robot)) return;             // its motion input comes from the filter (above)
+  if (fusion_ && fusion_->fuses(robot)) return;          // its motion input comes from the filter (above)
   feedMotion(robot, dr, dr, t);
 }
 

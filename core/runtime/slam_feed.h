@@ -82,6 +82,9 @@ class SlamFeed : public QObject {
   void setPriorMap(slam::PriorMap walls);
   /// Where the robot carries its laser (x, y [m], yaw [rad]); before or after start().
   void setLaserMount(int robot, const Eigen::Vector3d &mount);
+  /// Subjects of range-bearing sightings that are robots of the team (subject → robot ID,
+  /// ReplayReader::robotSubjects for a replayed dataset): observed as robots, not landmarks.
+  void setRobotSubjects(const QHash<int, int> &subjects);
 
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return latest_; }
   /// Valid after stop(): what the worker counted.

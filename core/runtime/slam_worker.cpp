@@ -168,17 +168,31 @@ void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
   }
   const double sr = options_.landmarkRangeSigma, sb = options_.landmarkBearingSigma;
   const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
+  const double rr = options_.robotRangeSigma, rb = options_.robotBearingSigma;
+  const Eigen::Matrix2d robotR = Eigen::Vector2d(rr * rr, rb * rb).asDiagonal();
   std::vector<slam::PointObservation> obs;
+  std::vector<slam::RobotObservation> robots;
   obs.reserve(sightings.readings.size());
   for (const auto &r : sightings.readings) {
+    if (const auto seen = options_.robotSubjects.find(r.subject); r.subject > 0 && seen != options_.robotSubjects.end()) {
+      if (seen->second != robot) robots.push_back({seen->second, Eigen::Vector2d(r.range, r.bearing), robotR});
+      continue;  // a robot is never a landmark (and never sees itself)
+    }
     const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
     obs.push_back({Eigen::Vector2d(r.range, r.bearing), R, signature});
   }
   const double time = std::max(sightings.receivedAt, lastDataTime_);
   lastDataTime_ = time;
-  if (obs.empty()) return;
-  counters_.landmarkSightings += long(obs.size());
-  slam_->observePoints(robot, time, obs);
+  if (obs.empty() && robots.empty()) return;
+  if (!obs.empty()) {
+    counters_.landmarkSightings += long(obs.size());
+    slam_->observePoints(robot, time, obs);
+  }
+  if (!robots.empty()) {
+    counters_.robotSightings += long(robots.size());
+    const slam::ObservationOutcome out = slam_->observeRobots(robot, time, robots);
+    counters_.robotSightingsRejected += long(robots.size()) - out.matched;
+  }
   observed();
 }
 

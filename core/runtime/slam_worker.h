@@ -67,6 +67,12 @@ struct SlamWorkerOptions {
   /// cover for a robot driving or turning at tour speed.
   double landmarkRangeSigma = 0.05;     ///< [m]
   double landmarkBearingSigma = 0.035;  ///< [rad]
+  /// Range-bearing sightings whose subject is a robot of the team (subject → robot ID, a
+  /// dataset's barcode table: MRCLAM's robots carry markers like its landmarks) are
+  /// robot-to-robot observations, not landmarks; a robot is a wider target than a tag.
+  std::map<int, int> robotSubjects;
+  double robotRangeSigma = 0.2;     ///< [m]
+  double robotBearingSigma = 0.06;  ///< [rad]
   /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
   /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
   std::shared_ptr<const slam::PriorMap> priorMap;
@@ -84,9 +90,11 @@ struct SlamWorkerCounters {
   long landmarkReports = 0;    ///< range-bearing reports (also empty ones)
   long landmarkSightings = 0;  ///< sightings handed to the filter as point observations
   long landmarksOfUnknownRobots = 0;
-  long priorMatched = 0;       ///< localization mode: lines paired with a wall of the prior map
-  long priorUnmatched = 0;     ///< … and lines that matched no wall (left out)
-  long timeWentBackwards = 0;  ///< reports older than the robot's last one, dropped
+  long robotSightings = 0;          ///< sightings of team robots handed to the filter as robot observations
+  long robotSightingsRejected = 0;  ///< … of those, refused by the filter (gate, robot not joined yet)
+  long priorMatched = 0;            ///< localization mode: lines paired with a wall of the prior map
+  long priorUnmatched = 0;          ///< … and lines that matched no wall (left out)
+  long timeWentBackwards = 0;       ///< reports older than the robot's last one, dropped
   long snapshots = 0;
 };
 
@@ -110,6 +118,7 @@ class SlamWorker : public QObject {
   void laserScan(const cairn::LaserScan &scan);
   /// Where robot `robot` carries its laser (x, y [m], yaw [rad]); the centre until set.
   void setLaserMount(int robot, const Eigen::Vector3d &mount) { laserMounts_[robot] = mount; }
+  void setRobotSubjects(std::map<int, int> subjects) { options_.robotSubjects = std::move(subjects); }
   /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
   void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
   /// A reassembled depth cloud (camera frame): into the robot frame by the depth mount,

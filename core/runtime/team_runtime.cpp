@@ -111,6 +111,8 @@ QString TeamRuntime::start() {
 
 void TeamRuntime::attachLink(Link *link) { recording_->attachLink(link); }
 
+void TeamRuntime::setRobotSubjects(const QHash<int, int> &subjects) { slam_->setRobotSubjects(subjects); }
+
 void TeamRuntime::setLaserMount(int robot, const Eigen::Vector3d &mount) {
   slam_->setLaserMount(robot, mount);
   grid_->setMount(robot, RangeSensorKind::Laser, maps::SensorMount{mount.x(), mount.y(), mount.z()});

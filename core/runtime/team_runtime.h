@@ -85,6 +85,8 @@ class TeamRuntime : public QObject {
   QString start();
   /// Records this link's raw packets too.
   void attachLink(Link *link);
+  /// Range-bearing subjects that are robots of the team (SlamFeed::setRobotSubjects).
+  void setRobotSubjects(const QHash<int, int> &subjects);
   /// Where robot `robot` carries its laser (x, y [m], yaw [rad] in the robot frame): its
   /// scans reach SLAM and the online grid from there. The centre until set.
   void setLaserMount(int robot, const Eigen::Vector3d &mount);

@@ -71,3 +71,8 @@ add_executable(bench_aerial_tracking bench_aerial_tracking.cpp)
 target_link_libraries(bench_aerial_tracking PRIVATE cairn_eval)
 target_include_directories(bench_aerial_tracking PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_definitions(bench_aerial_tracking PRIVATE CAIRN_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# MRCLAM dataset 6 through the live path (issue 18): import, replay at full speed into the
+# coordinator and the SLAM feed with robot sightings on, against the offline runner.
+add_executable(bench_mrclam_live bench_mrclam_live.cpp)
+target_link_libraries(bench_mrclam_live PRIVATE cairn_runtime cairn_eval cairn_store Qt6::Core)
+target_include_directories(bench_mrclam_live PRIVATE ${CMAKE_SOURCE_DIR}/tests)

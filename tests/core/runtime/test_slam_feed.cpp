@@ -3,13 +3,15 @@
 // years before the wall clock. Replayed through a real replay link into a coordinator,
 // it must feed SLAM: every robot joins, its dead reckoning integrates v and w (the command
 // in force until the next report) and moves as the dataset's ground truth does, no
-// report is refused as not finite. Skipped when the data folder is absent.
+// report is refused as not finite; the robots' sightings of each other (issue 18) reach
+// the filter as robot observations, not as landmarks. Skipped when the data folder is absent.
 #include "support/dataset_files.h"
 
 #include "fleet/robot_catalog.h"
 #include "links/link.h"
 #include "protocol/layout_loader.h"
 #include "runtime/slam_feed.h"
+#include "slam/mrclam_dataset.h"
 #include "store/mrclam_importer.h"
 #include "store/replay_reader.h"
 #include "store/schema.h"
@@ -80,6 +82,18 @@ class TestSlamFeed : public QObject {
     Coordinator coordinator(builtinRobotLayout());
     for (auto it = layouts.cbegin(); it != layouts.cend(); ++it) coordinator.setRobotLayout(uint8_t(it.key()), it.value());
     runtime::SlamFeed feed(&coordinator, runtime::SlamWorkerOptions{}, true);
+    // The robots' own barcodes (subjects 1–5) are robot sightings, not landmarks.
+    QHash<int, int> subjects;
+    QCOMPARE(ReplayReader::robotSubjects(StoreSettings::sqliteFile(db), session, &subjects), QString());
+    QCOMPARE(subjects.size(), 5);
+    for (int robot = 1; robot <= 5; ++robot) QCOMPARE(subjects.value(robot), robot);
+    feed.setRobotSubjects(subjects);
+    // Started where the ground truth has them, the robots' sightings of each other fit.
+    const auto truth = slam::loadMrclam(slice.toStdString(), {1, 2, 3, 4, 5});
+    QVERIFY2(truth.dataset, truth.error.c_str());
+    for (const auto &log : truth.dataset->robots)
+      if (const auto p = slam::MrclamDataset::interpolate(log.groundTruth, log.odometry.front().time))
+        feed.setStartPose(log.robot, Eigen::Vector3d(p->x, p->y, p->theta));
     QStringList notFinite;
     connect(&feed, &runtime::SlamFeed::problem, this, [&](const QString &m) {
       if (m.contains(QLatin1String("not finite"))) notFinite << m;
@@ -103,6 +117,11 @@ class TestSlamFeed : public QObject {
     QVERIFY(feed.counters().odometryReports > 5 * 1000);
     QVERIFY(feed.latestSnapshot());
     QCOMPARE(feed.latestSnapshot()->robots.size(), std::size_t{5});
+    QVERIFY(feed.counters().robotSightings > 0);
+    qInfo("robot sightings %ld, refused %ld", feed.counters().robotSightings, feed.counters().robotSightingsRejected);
+    QVERIFY(feed.counters().robotSightingsRejected < feed.counters().robotSightings / 4);
+    for (const auto &point : feed.latestSnapshot()->points) QVERIFY2(point.signature > 5, "a robot mapped as a landmark");
+    QVERIFY(!feed.latestSnapshot()->points.empty());
     // Integrated v, w travel as far as the robots did (the dataset's odometry is biased,
     // not wrong: within 25 % of the truth's path over 40 s).
     for (int robot = 1; robot <= 5; ++robot) {
