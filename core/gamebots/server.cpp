@@ -41,6 +41,15 @@ std::string degreesMinutes(double deg, char positive, char negative) {
   return std::to_string(whole) + "," + formatNumber((a - whole) * 60.0, 4) + "," + (deg >= 0 ? positive : negative);
 }
 
+/// `SEN {Time t} {Type type}`, t in the world's seconds (as UT's are).
+Message sensorMessage(double worldTime, const char *type) {
+  Message m;
+  m.type = "SEN";
+  m.add("Time", formatNumber(worldTime, 3));
+  m.add("Type", type);
+  return m;
+}
+
 sim::RobotOptions baseRobot() {
   sim::RobotOptions o;
   auto &s = o.sensors;
@@ -59,7 +68,11 @@ std::vector<RobotClass> defaultRobotClasses() {
   RobotClass p2at;
   p2at.className = "USARBot.P2AT";
   p2at.robot = baseRobot();
-  return {p2at};
+  RobotClass air;
+  air.className = "USARBot.AirRobot";
+  air.aerial = true;
+  air.ins = air.encoder = false;
+  return {p2at, air};
 }
 
 // The --robots file:
@@ -72,6 +85,8 @@ std::vector<RobotClass> defaultRobotClasses() {
 //                                "gps": { "rate": 1 }, "rfid": { "rate": 5, "range": 8 },
 //                                "ins": true, "encoder": true } } ] }
 // A sensor left out of "sensors" is off; without "sensors" the class has the default set.
+// { "class": "USARBot.AirRobot", "aerial": true } is a quad-rotor with the simulator's
+// IMU, altimeter and downward camera (sim/aerial_robot.h); its other keys are not read.
 std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QString *error) {
   auto fail = [&](const QString &why) -> std::optional<std::vector<RobotClass>> {
     if (error) *error = QStringLiteral("%1: %2").arg(path, why);
@@ -92,6 +107,15 @@ std::optional<std::vector<RobotClass>> loadRobotClasses(const QString &path, QSt
     c.robot = baseRobot();
     c.className = o.value("class").toString().toStdString();
     if (c.className.empty()) return fail(where + QStringLiteral(".class: missing (e.g. \"USARBot.P2AT\")"));
+    if (o.value("aerial").toBool()) {  // a quad-rotor with the simulator's sensors (sim/aerial_robot.h)
+      c.aerial = true;
+      c.ins = c.encoder = false;
+      for (const RobotClass &other : out)
+        if (other.className == c.className)
+          return fail(where + QStringLiteral(".class: \"%1\" given twice").arg(QString::fromStdString(c.className)));
+      out.push_back(std::move(c));
+      continue;
+    }
     auto number = [&](const QJsonObject &obj, const char *key, double fallback, double min, double max, const QString &at,
                       bool *ok) {
       const QJsonValue v = obj.value(key);
@@ -164,7 +188,9 @@ struct Server::Session {
   };
   QTcpSocket *socket = nullptr;
   LineSplitter lines;
-  sim::Robot *robot = nullptr;  ///< null before INIT
+  sim::Robot *robot = nullptr;         ///< null before INIT (and for a quad-rotor)
+  sim::AerialRobot *aerial = nullptr;  ///< a quad-rotor's body, null otherwise
+  int cameraId = 0;                    ///< how the quad-rotors' cameras know a ground robot
   const RobotClass *robotClass = nullptr;
   std::string name;
   sim::Pose2D start;
@@ -216,6 +242,19 @@ const sim::Robot *Server::robotNamed(const std::string &name) const {
   return nullptr;
 }
 
+const sim::AerialRobot *Server::aerialRobotNamed(const std::string &name) const {
+  for (const auto &s : sessions_)
+    if (s->aerial && s->name == name) return s->aerial;
+  return nullptr;
+}
+
+std::vector<sim::WatchedRobot> Server::groundRobots() const {
+  std::vector<sim::WatchedRobot> out;
+  for (const auto &s : sessions_)
+    if (s->robot) out.push_back({s->cameraId, s->robot, true});
+  return out;
+}
+
 std::vector<ClientStats> Server::clientStats() const {
   std::vector<ClientStats> out;
   for (const auto &s : sessions_) {
@@ -233,6 +272,12 @@ std::vector<ClientStats> Server::clientStats() const {
 // (measured on the default P2AT's lines and rounded up), STA included.
 std::size_t Server::outputCapFor(const RobotClass &c) const {
   if (options_.outputCapBytes) return options_.outputCapBytes;
+  if (c.aerial) {  // IMU, altimeter, tracker (a few robots in view), STA
+    const sim::AerialRobotOptions &a = c.aerialRobot;
+    const double perSecond = a.imu.rateHz * 130 + a.altimeter.rateHz * 80 + a.camera.rateHz * 400 + options_.staRateHz * 120;
+    return std::max(kMinOutputCap,
+                    static_cast<std::size_t>(std::min(kOutputSeconds * perSecond * std::max(0.0, options_.speed), 1e9)));
+  }
   const auto &set = c.robot.sensors;
   auto rate = [](bool on, double hz) { return on ? std::max(0.0, hz) : 0.0; };
   double perSecond = rate(true, options_.staRateHz) * 160;
@@ -285,7 +330,8 @@ void Server::handle(Session *s, const Message &m) {
 }
 
 void Server::handleInit(Session *s, const Message &m) {
-  if (s->robot) return reply(s, "INIT", "this connection already drives robot '" + s->name + "' (one robot per connection)");
+  if (s->robot || s->aerial)
+    return reply(s, "INIT", "this connection already drives robot '" + s->name + "' (one robot per connection)");
   const auto className = m.value("ClassName");
   if (!className || className->empty()) return reply(s, "INIT", "{ClassName …} missing");
   const RobotClass *c = nullptr;
@@ -313,14 +359,16 @@ void Server::handleInit(Session *s, const Message &m) {
                  "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) + " lies outside the world (x " +
                      formatNumber(world.minX(), 2) + " to " + formatNumber(world.maxX(), 2) + ", y " +
                      formatNumber(world.minY(), 2) + " to " + formatNumber(world.maxY(), 2) + " m)");
-  if (!world.isFree(x, y, c->robot.body.radius))
+  if (!c->aerial && !world.isFree(x, y, c->robot.body.radius))
     return reply(s, "INIT",
                  "Location " + formatNumber(x, 3) + "," + formatNumber(y, 3) +
                      " lies in or too near a wall for a robot of radius " + formatNumber(c->robot.body.radius, 2) + " m");
   std::string name = m.value("Name").value_or("");
   if (name.empty()) name = "Robot" + std::to_string(spawned_ + 1);
   for (const auto &s2 : sessions_)
-    if (s2.get() != s && s2->robot && s2->name == name) return reply(s, "INIT", "a robot named '" + name + "' is already driven");
+    if (s2.get() != s && (s2->robot || s2->aerial) && s2->name == name)
+      return reply(s, "INIT", "a robot named '" + name + "' is already driven");
+  if (c->aerial) return spawnAerial(s, *c, name, x, y, yaw);
   sim::RobotOptions o = c->robot;
   o.name = name;
   o.start = {x, y, yaw};
@@ -334,6 +382,9 @@ void Server::handleInit(Session *s, const Message &m) {
   s->start = robot.pose();
   s->nextSta = sim_.time();
   s->spawnTime = sim_.time();
+  s->cameraId = static_cast<int>(spawned_);
+  for (auto &other : sessions_)  // the quad-rotors' cameras see the newcomer too
+    if (other->aerial) other->aerial->setWatchedRobots(groundRobots());
   // The cap in the log: what bounds the process's memory for a client that stops reading.
   log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad), output cap %6 bytes")
           .arg(QString::fromStdString(c->className), QString::fromStdString(name))
@@ -344,7 +395,66 @@ void Server::handleInit(Session *s, const Message &m) {
   emit robotSpawned(QString::fromStdString(name));
 }
 
+void Server::spawnAerial(Session *s, const RobotClass &c, const std::string &name, double x, double y, double yaw) {
+  sim::AerialRobotOptions o = c.aerialRobot;
+  o.name = name;
+  o.start = {x, y, yaw};  // on the floor: a quad-rotor takes off when told to climb
+  o.seed = 0;
+  sim::AerialRobot &quad = sim_.addAerialRobot(o);
+  ++spawned_;
+  quad.setWatchedRobots(groundRobots());
+  s->aerial = &quad;
+  s->capBytes = outputCapFor(c);
+  s->robotClass = &c;
+  s->name = name;
+  s->start = quad.pose();
+  s->nextSta = sim_.time();
+  s->spawnTime = sim_.time();
+  log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad), output cap %6 bytes")
+          .arg(QString::fromStdString(c.className), QString::fromStdString(name))
+          .arg(x, 0, 'f', 2)
+          .arg(y, 0, 'f', 2)
+          .arg(yaw, 0, 'f', 3)
+          .arg(s->capBytes));
+  emit robotSpawned(QString::fromStdString(name));
+}
+
+void Server::handleAerialDrive(Session *s, const Message &m) {
+  if (m.value("Left") || m.value("Right"))
+    return reply(
+        s, "DRIVE",
+        "'" + s->name + "' is an aerial robot: DRIVE {AltitudeVelocity} {LinearVelocity} {LateralVelocity} {RotationalVelocity}");
+  const char *keys[4] = {"AltitudeVelocity", "LinearVelocity", "LateralVelocity", "RotationalVelocity"};
+  double values[4] = {0, 0, 0, 0};
+  bool any = false;
+  for (int k = 0; k < 4; ++k)
+    if (const auto text = m.value(keys[k])) {
+      const auto v = parseNumber(*text);
+      if (!v) return reply(s, "DRIVE", std::string("{") + keys[k] + " " + *text + "}: not a number" + kNumberRule);
+      values[k] = *v;
+      any = true;
+    }
+  if (!any)
+    return reply(
+        s, "DRIVE",
+        "an aerial DRIVE needs at least one of {AltitudeVelocity} {LinearVelocity} {LateralVelocity} {RotationalVelocity}");
+  bool normalized = false;
+  if (const auto n = m.value("Normalized")) {
+    const auto b = parseBool(*n);
+    if (!b) return reply(s, "DRIVE", "{Normalized " + *n + "}: expected True or False");
+    normalized = *b;
+  }
+  const sim::QuadrotorOptions &body = s->aerial->options().body;
+  // Normalized: −100..100 of each limit; absolute: m/s and rad/s. The body clamps to its limits.
+  auto scaled = [normalized](double value, double limit) {
+    return normalized ? std::clamp(value, -100.0, 100.0) / 100.0 * limit : value;
+  };
+  s->aerial->setCommand({scaled(values[1], body.maxSpeed), scaled(values[2], body.maxSpeed), scaled(values[0], body.maxClimbRate),
+                         scaled(values[3], body.maxYawRate)});
+}
+
 void Server::handleDrive(Session *s, const Message &m) {
+  if (s->aerial) return handleAerialDrive(s, m);
   if (!s->robot) return reply(s, "DRIVE", "no robot yet: send INIT first");
   const auto left = m.value("Left"), right = m.value("Right");
   if (!left || !right) return reply(s, "DRIVE", "{Left f} and {Right f} are both needed");
@@ -396,6 +506,10 @@ void Server::drop(Session *s) {
     s->robot = nullptr;
     log(QStringLiteral("gamebots: connection of '%1' dropped: robot removed (%2 robots left)").arg(name).arg(sim_.robotCount()),
         true);
+  } else if (s->aerial) {
+    sim_.removeAerialRobot(s->aerial);
+    s->aerial = nullptr;
+    log(QStringLiteral("gamebots: connection of '%1' dropped: quad-rotor removed").arg(name), true);
   } else {
     log(QStringLiteral("gamebots: a client without a robot disconnected"));
   }
@@ -415,8 +529,10 @@ void Server::tick() {
   const double limit = sim_.time() + 1.0;
   while (sim_.time() + 0.5 * sim_.options().physicsStep < std::min(target, limit)) sim_.step();
   if (target > limit) wallOffset_ -= target - limit;
-  for (auto &s : sessions_)
+  for (auto &s : sessions_) {
     if (s->robot) publish(s.get());
+    if (s->aerial) publishAerial(s.get());
+  }
 }
 
 void Server::send(Session *s, const Message &m) {
@@ -475,13 +591,7 @@ void Server::publish(Session *s) {
   sim::Robot &robot = *s->robot;
   const RobotClass &c = *s->robotClass;
   // Times are the world's (seconds since the server started), as UT's are.
-  auto sen = [s](double robotTime, const char *type) {
-    Message m;
-    m.type = "SEN";
-    m.add("Time", formatNumber(s->spawnTime + robotTime, 3));
-    m.add("Type", type);
-    return m;
-  };
+  auto sen = [s](double robotTime, const char *type) { return sensorMessage(s->spawnTime + robotTime, type); };
   for (const sim::SensorReading &reading : robot.takeReadings()) {
     if (const auto *o = std::get_if<sim::OdometryReading>(&reading)) {
       // The simulator's dead reckoning runs in the world frame from the start pose; App. D's
@@ -565,6 +675,54 @@ void Server::publish(Session *s) {
         .add("FrontSteer", "0.0000")
         .add("RearSteer", "0.0000");
     m.add("LightToggle", "False").add("LightIntensity", "100").add("Battery", std::to_string(static_cast<long>(seconds)));
+    send(s, m);
+  }
+}
+
+void Server::publishAerial(Session *s) {
+  sim::AerialRobot &quad = *s->aerial;
+  auto sen = [s](double robotTime, const char *type) { return sensorMessage(s->spawnTime + robotTime, type); };
+  auto nameOf = [this](int cameraId) -> std::string {
+    for (const auto &other : sessions_)
+      if (other->robot && other->cameraId == cameraId) return other->name;
+    return {};
+  };
+  for (const sim::AerialReading &reading : quad.takeReadings()) {
+    if (const auto *imu = std::get_if<sim::AerialImuReading>(&reading)) {
+      Message m = sen(imu->time, "IMU");
+      m.add("Name", "IMU")
+          .add("Acceleration", formatNumbers({imu->ax, imu->ay, imu->az}, 4))
+          .add("AngularVelocity", formatNumbers({imu->wx, imu->wy, imu->wz}, 5));
+      send(s, m);
+    } else if (const auto *alt = std::get_if<sim::AltitudeReading>(&reading)) {
+      Message m = sen(alt->time, "Altimeter");
+      m.add("Name", "Altimeter").add("Altitude", formatNumber(alt->altitude, 3));
+      send(s, m);
+    } else if (const auto *frame = std::get_if<sim::TrackerReading>(&reading)) {
+      Message m = sen(frame->time, "Tracker");
+      m.add("Name", "Camera").add("Altitude", formatNumber(frame->altitude, 3));
+      for (const sim::TrackedRobot &t : frame->seen) {
+        const std::string robot = nameOf(t.id);
+        if (robot.empty()) continue;  // gone since the frame
+        std::vector<std::string> words = {
+            "Robot", robot, "Position", formatNumbers({t.x, t.y}, 3), "Covariance", formatNumbers({t.varX, t.covXY, t.varY}, 6)};
+        if (t.hasHeading) words.insert(words.end(), {"Heading", formatNumbers({t.heading, t.headingSigma}, 4)});
+        m.addWords(words);
+      }
+      send(s, m);
+    }
+  }
+  if (sim_.time() + 1e-9 >= s->nextSta) {
+    s->nextSta = sim_.time() + 1.0 / std::max(0.01, options_.staRateHz);
+    const auto &st = quad.state();
+    const double amps = std::max(0.5, std::abs(st.current));
+    const double seconds = st.stateOfCharge * quad.options().body.batteryCapacityAh * 3600.0 / amps;
+    Message m;
+    m.type = "STA";
+    m.add("Type", "AerialVehicle")
+        .add("Time", formatNumber(sim_.time(), 3))
+        .add("Altitude", formatNumber(st.altitude, 3))
+        .add("Battery", std::to_string(static_cast<long>(seconds)));
     send(s, m);
   }
 }

@@ -7,6 +7,13 @@
 // sets its wheel spin (rad/s, or −100..100 of top speed), and the server sends STA and
 // SEN messages (RangeScanner, Odometry, Sonar, IR, INS, GPS, Encoder, Touch, RFIDTag)
 // as the robot's sensors fire. The world stepped in real time (or faster).
+// An aerial class (issue 18: USARBot.AirRobot, a quad-rotor of sim/aerial_robot.h) takes
+// USARSim's aerial DRIVE {AltitudeVelocity}{LinearVelocity}{LateralVelocity}
+// {RotationalVelocity}[{Normalized}] (m/s and rad/s, or −100..100 of its limits) and sends
+// SEN {Type IMU} (specific force and angular rate, body frame), {Type Altimeter} and
+// {Type Tracker} (each camera frame: the altitude and, per ground robot found, a segment
+// {Robot NAME Position x,y Covariance xx,xy,yy [Heading h,σ]} in the body frame), and
+// STA {Type AerialVehicle}. Its camera sees every ground robot of the server.
 //
 // Bad input never stops the server: a malformed or unknown command gets an
 // `ERR {Command …} {Message …}` line back and a log line; the connection stays. Numbers
@@ -44,6 +51,8 @@ struct RobotClass {
   sim::RobotOptions robot;
   bool ins = true;      ///< SEN {Type INS} with each odometry reading
   bool encoder = true;  ///< SEN {Type Encoder} with each odometry reading
+  bool aerial = false;  ///< a quad-rotor: `aerialRobot` instead of `robot`
+  sim::AerialRobotOptions aerialRobot;
 };
 
 struct ServerOptions {
@@ -68,7 +77,8 @@ struct ClientStats {
 };
 
 /// The classes a server offers when no --robots file is given: USARBot.P2AT with a
-/// laser, odometry and encoders, sonar ring, bumpers, RFID (landmark) reader and GPS.
+/// laser, odometry and encoders, sonar ring, bumpers, RFID (landmark) reader and GPS, and
+/// the quad-rotor USARBot.AirRobot with its IMU, altimeter and downward camera.
 std::vector<RobotClass> defaultRobotClasses();
 
 /// Reads a --robots file (JSON, see docs in gamebots_server.cpp and
@@ -87,6 +97,8 @@ class Server : public QObject {
   sim::Simulator &simulator() { return sim_; }
   /// The robot a connected client spawned as `name`, or null.
   const sim::Robot *robotNamed(const std::string &name) const;
+  /// The quad-rotor a connected client spawned as `name`, or null.
+  const sim::AerialRobot *aerialRobotNamed(const std::string &name) const;
   /// One entry per connected client, in the order they connected.
   std::vector<ClientStats> clientStats() const;
   /// The output cap for a client driving a robot of class `c` (see ServerOptions).
@@ -105,6 +117,11 @@ class Server : public QObject {
   void handle(Session *session, const Message &message);
   void handleInit(Session *session, const Message &message);
   void handleDrive(Session *session, const Message &message);
+  void handleAerialDrive(Session *session, const Message &message);
+  void spawnAerial(Session *session, const RobotClass &c, const std::string &name, double x, double y, double yaw);
+  void publishAerial(Session *session);
+  /// Every ground robot's camera ID and body, for the quad-rotors' cameras.
+  std::vector<sim::WatchedRobot> groundRobots() const;
   void reply(Session *session, const std::string &command, const std::string &text);
   void drop(Session *session);
   void tick();
@@ -119,7 +136,7 @@ class Server : public QObject {
   ServerOptions options_;
   QTcpServer *server_ = nullptr;
   std::vector<std::unique_ptr<Session>> sessions_;
-  std::size_t spawned_ = 0;  ///< robots ever spawned, for default names
+  std::size_t spawned_ = 0;  ///< robots ever spawned, for default names and the cameras' IDs
   QTimer timer_;
   QElapsedTimer wall_;
   double wallOffset_ = 0.0;

@@ -460,6 +460,68 @@ class TestGamebots : public QObject {
     QCOMPARE(server.simulator().robot(0).options().name, std::string("Stayer"));
     QVERIFY(stayer.waitFor("SEN", "Odometry"));
   }
+
+  void anAirRobotFliesAndItsCameraFindsTheGroundRobot() {
+    Server server(officeWorld(), defaultRobotClasses(), ServerOptions{QHostAddress::LocalHost, 0, 10, 4.0, 1.0, 9});
+    QString error;
+    QVERIFY2(server.listen(&error), qPrintable(error));
+    Client ground, air;
+    QVERIFY(ground.connectTo(server.port()));
+    ground.send("INIT {ClassName USARBot.P2AT} {Name Pioneer} {Location 3,6,0}\r\n");
+    QVERIFY(ground.waitFor("STA"));
+    QVERIFY(air.connectTo(server.port()));
+    air.send("INIT {ClassName USARBot.AirRobot} {Name Quad} {Location 2.5,6,0}\r\n");
+    const Message *sta = air.waitFor("STA");
+    QVERIFY(sta);
+    QCOMPARE(sta->value("Type").value(), std::string("AerialVehicle"));
+    QVERIFY(server.aerialRobotNamed("Quad"));
+    QCOMPARE(server.simulator().aerialRobotCount(), std::size_t(1));
+
+    // A wheel DRIVE is refused; the aerial DRIVE climbs and slides toward the ground robot.
+    air.send("DRIVE {Left 1} {Right 1}\r\n");
+    const Message *err = air.waitFor("ERR");
+    QVERIFY(err);
+    QVERIFY(err->value("Message").value().find("aerial") != std::string::npos);
+    air.send("DRIVE {AltitudeVelocity 1.0} {LinearVelocity 0.25} {LateralVelocity 0} {RotationalVelocity 0}\r\n");
+    QTRY_VERIFY_WITH_TIMEOUT((air.pump(20), server.aerialRobotNamed("Quad")->state().altitude > 2.0), 5000);
+    air.send("DRIVE {AltitudeVelocity 0} {LinearVelocity 0} {LateralVelocity 0} {RotationalVelocity 0}\r\n");
+
+    // SEN {Type IMU} {Acceleration ax,ay,az} {AngularVelocity wx,wy,wz}; SEN {Type Altimeter} {Altitude}
+    const Message *imu = air.waitFor("SEN", "IMU");
+    QVERIFY(imu);
+    QVERIFY(parseNumbers(imu->value("Acceleration").value_or(""), 3));
+    QVERIFY(parseNumbers(imu->value("AngularVelocity").value_or(""), 3));
+    const Message *altimeter = air.waitFor("SEN", "Altimeter");
+    QVERIFY(altimeter);
+    QVERIFY(parseNumber(altimeter->value("Altitude").value_or("")).value_or(0) > 1.5);
+    // SEN {Type Tracker} {Altitude} {Robot Pioneer Position x,y Covariance xx,xy,yy Heading h,σ}
+    const Message *frame = nullptr;
+    for (int k = 0; k < 50 && !frame; ++k) {
+      const Message *f = air.waitFor("SEN", "Tracker");
+      if (f && f->find("Robot")) frame = f;
+    }
+    QVERIFY(frame);
+    const Segment *seen = frame->find("Robot");
+    QCOMPARE(seen->value().substr(0, 7), std::string("Pioneer"));
+    const auto position = parseNumbers(seen->field("Position").value_or(""), 2);
+    QVERIFY(position);
+    const sim::AerialRobot *quad = server.aerialRobotNamed("Quad");
+    const sim::Robot *pioneer = server.robotNamed("Pioneer");
+    const double c = std::cos(quad->pose().theta), sn = std::sin(quad->pose().theta);
+    const double dx = pioneer->pose().x - quad->pose().x, dy = pioneer->pose().y - quad->pose().y;
+    QVERIFY2(std::hypot((*position)[0] - (c * dx + sn * dy), (*position)[1] - (-sn * dx + c * dy)) < 0.3,
+             qPrintable(QString("seen at %1, %2").arg((*position)[0]).arg((*position)[1])));
+    QVERIFY(parseNumbers(seen->field("Covariance").value_or(""), 3));
+    QVERIFY(parseNumbers(seen->field("Heading").value_or(""), 2));
+
+    // The ground robot leaves: the camera forgets it, and the quad-rotor flies on.
+    ground.socket.abort();
+    QTRY_COMPARE_WITH_TIMEOUT(server.simulator().robotCount(), std::size_t(0), 3000);
+    QVERIFY(server.aerialRobotNamed("Quad")->watchedRobots().empty());
+    QVERIFY(air.waitFor("SEN", "Tracker"));
+    air.socket.abort();
+    QTRY_COMPARE_WITH_TIMEOUT(server.simulator().aerialRobotCount(), std::size_t(0), 3000);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestGamebots)
