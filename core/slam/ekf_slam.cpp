@@ -448,6 +448,7 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
   const Eigen::Vector3d pose = state_.mean().segment<3>(observer->offset);
   std::vector<LinearisedObservation> stack;
   std::vector<int> touched = {observer->offset};
+  std::vector<int> targets;
   for (const auto &o : observations) {
     const RobotRecord *target = findRobot(o.targetRobot);
     if (!target || target == observer) {
@@ -492,6 +493,7 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
     }
     stack.push_back(std::move(L));
     touched.push_back(target->offset);
+    targets.push_back(o.targetRobot);
   }
   const double tAssociated = threadSeconds();
   stats_.associationSeconds += tAssociated - tStart;
@@ -501,12 +503,13 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
     if (result.ok) {
       outcome.matched = static_cast<int>(stack.size());
       stats_.measurementsUsed += outcome.matched;
+      std::erase_if(recentSightings_, [time](const auto &s) { return s.time < time - kRecentSightingSeconds || s.time > time; });
+      for (const int target : targets) recentSightings_.push_back({robotId, target, time});
     } else {
       outcome.updateFailed = true;
       outcome.rejected += static_cast<int>(stack.size());
     }
   }
-  (void)time;
   return outcome;
 }
 
@@ -535,6 +538,8 @@ SlamSnapshot EkfSlam::snapshot(double time) const {
       case FeatureKind::Plane: s.planes.push_back({f.id, x.segment<3>(f.offset), C, f.observations, f.boundary}); break;
     }
   }
+  for (const auto &sighting : recentSightings_)
+    if (sighting.time >= time - kRecentSightingSeconds && sighting.time <= time) s.robotSightings.push_back(sighting);
   s.tentativeFeatures = map_.tentativeCount();
   s.statistics = stats_;
   return s;

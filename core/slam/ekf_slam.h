@@ -67,6 +67,8 @@ class EkfSlam {
   const EkfState &state() const { return state_; }
   const SlamStatistics &statistics() const { return stats_; }
   SlamSnapshot snapshot(double time = 0.0) const;
+  /// How far back a snapshot lists the robot sightings used (SlamSnapshot::robotSightings).
+  static constexpr double kRecentSightingSeconds = 1.0;
   /// Full check of the covariance (diagonal positive, mean finite); O(n). Error text on failure.
   std::optional<std::string> checkConsistency() const;
 
@@ -125,6 +127,7 @@ class EkfSlam {
   EkfState state_;
   std::vector<RobotRecord> robots_;
   SlamStatistics stats_;
+  std::vector<SlamSnapshot::RobotSighting> recentSightings_;     ///< used ones, the last kRecentSightingSeconds
   internal::FeatureMap map_{state_, robots_, stats_, options_};  ///< features, KD indices, tentatives
 };
 

@@ -61,8 +61,17 @@ struct SlamSnapshot {
     /// empty when the plane was added without an extent.
     std::vector<Eigen::Vector3d> boundary;
   };
+  /// A robot-to-robot observation the filter used (issue 18): who saw whom, and when.
+  struct RobotSighting {
+    int observer = 0;
+    int target = 0;
+    double time = 0.0;
+  };
   double time = 0.0;
   std::vector<Robot> robots;
+  /// The sightings used within EkfSlam::kRecentSightingSeconds before `time` (the 3D view
+  /// draws each as a line between the two robots).
+  std::vector<RobotSighting> robotSightings;
   std::vector<Point> points;
   std::vector<Line> lines;
   std::vector<Plane> planes;

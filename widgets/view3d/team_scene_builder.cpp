@@ -23,6 +23,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <set>
 
 namespace cairn::view3d {
 
@@ -43,6 +44,8 @@ constexpr double MarkerConeRadius = 0.25;
 const Rgb PlaneColour{0.55, 0.72, 0.92};
 const Rgb CovarianceColour{0.96, 0.80, 0.22};
 const Rgb PointFeatureColour{0.96, 0.96, 0.96};
+const Rgb SightingColour{0.30, 0.95, 0.95};
+constexpr double SightingZ = 1.0;  ///< between the robots' stems, above most walls' tops
 const Rgb FloorFree{0.86, 0.86, 0.83};
 const Rgb FloorOccupied{0.20, 0.20, 0.23};
 const Rgb FloorUnknown{0.42, 0.44, 0.48};
@@ -245,6 +248,7 @@ TeamSceneBuilder::TeamSceneBuilder(vtkRenderer *renderer, SceneOptions options)
   featurePoints_.actor->GetProperty()->SetPointSize(8.0f);
   featurePoints_.actor->GetProperty()->RenderPointsAsSpheresOn();
   featureCovariances_ = makeOverlay(CovarianceColour, 1.5, false);
+  sightings_ = makeOverlay(SightingColour, 2.5, false);
 }
 
 TeamSceneBuilder::~TeamSceneBuilder() {
@@ -255,7 +259,7 @@ TeamSceneBuilder::~TeamSceneBuilder() {
     renderer_->RemoveActor(r->covariance.actor);
     renderer_->RemoveActor(r->path.actor);
   }
-  for (Overlay *o : {&featureWalls_, &featurePlanes_, &featureOutlines_, &featurePoints_, &featureCovariances_})
+  for (Overlay *o : {&featureWalls_, &featurePlanes_, &featureOutlines_, &featurePoints_, &featureCovariances_, &sightings_})
     renderer_->RemoveActor(o->actor);
   if (floorActor_) renderer_->RemoveActor(floorActor_);
 }
@@ -690,6 +694,18 @@ void TeamSceneBuilder::applySnapshot(const slam::SlamSnapshot &snapshot) {
     featureCovariances_.lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
   }
   for (Overlay *o : {&featureWalls_, &featurePlanes_, &featureOutlines_, &featurePoints_, &featureCovariances_}) o->commit();
+  // Each sighting once (a robot sees another many times a second), observer to target.
+  sightings_.reset();
+  std::set<std::pair<int, int>> drawn;
+  for (const auto &s : snapshot.robotSightings) {
+    const auto a = robotPose(s.observer), b = robotPose(s.target);
+    if (!a || !b || !drawn.insert({s.observer, s.target}).second) continue;
+    const vtkIdType line[2] = {sightings_.add({(*a)(0), (*a)(1), SightingZ}), sightings_.add({(*b)(0), (*b)(1), SightingZ})};
+    sightings_.lines->InsertNextCell(2, line);
+  }
+  sightings_.commit();
+  sightings_.actor->SetVisibility(layerVisible(SceneLayer::Sightings));
+  stats_.sightingsDrawn = static_cast<int>(drawn.size());
   stats_.lineFeatures = static_cast<int>(snapshot.lines.size());
   stats_.planeFeatures = static_cast<int>(snapshot.planes.size());
   stats_.pointFeatures = static_cast<int>(snapshot.points.size());
@@ -817,6 +833,7 @@ void TeamSceneBuilder::setLayerVisible(SceneLayer layer, bool on) {
     for (Overlay *o : {&featureWalls_, &featurePlanes_, &featureOutlines_, &featurePoints_}) o->actor->SetVisibility(on);
   }
   if (layer == SceneLayer::Covariances) featureCovariances_.actor->SetVisibility(on);
+  if (layer == SceneLayer::Sightings) sightings_.actor->SetVisibility(on);
   if (layer == SceneLayer::Floor && floorActor_) floorActor_->SetVisibility(on);
 }
 
@@ -897,6 +914,7 @@ std::string sceneLayerName(SceneLayer layer) {
     case SceneLayer::Paths: return "Planned paths";
     case SceneLayer::Floor: return "Floor (occupancy grid)";
     case SceneLayer::SensorFrames: return "Sensor frames";
+    case SceneLayer::Sightings: return "Robot sightings";
   }
   return "?";
 }
@@ -950,6 +968,8 @@ std::vector<LegendEntry> TeamSceneBuilder::legend() const {
     if (stats_.pointFeatures > 0)
       out.push_back({"landmark (point feature)", PointFeatureColour, LegendSymbol::Patch, SceneLayer::Features});
   }
+  if (shown(SceneLayer::Sightings) && stats_.sightingsDrawn > 0)
+    out.push_back({"robot sighting (observer to the robot it saw)", SightingColour, LegendSymbol::Line, SceneLayer::Sightings});
   if (shown(SceneLayer::Covariances)) {
     const std::string sigma = std::to_string(int(std::lround(options_.ellipseSigma)));
     if (stats_.pointFeatures > 0)

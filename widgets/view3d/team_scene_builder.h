@@ -48,12 +48,13 @@ enum class SceneLayer {
   Paths,
   Robots,
   SensorFrames,
+  Sightings,
 };
 
 /// Every layer, in the order the Layers menu lists them.
-inline constexpr SceneLayer kSceneLayers[] = {SceneLayer::Robots,   SceneLayer::ScanPoints,  SceneLayer::ScanWalls,
-                                              SceneLayer::Features, SceneLayer::Covariances, SceneLayer::Trajectories,
-                                              SceneLayer::Paths,    SceneLayer::Floor,       SceneLayer::SensorFrames};
+inline constexpr SceneLayer kSceneLayers[] = {
+    SceneLayer::Robots,       SceneLayer::ScanPoints, SceneLayer::ScanWalls, SceneLayer::Features, SceneLayer::Covariances,
+    SceneLayer::Trajectories, SceneLayer::Sightings,  SceneLayer::Paths,     SceneLayer::Floor,    SceneLayer::SensorFrames};
 /// "Laser returns", "SLAM features", …: the layer's name for people.
 std::string sceneLayerName(SceneLayer layer);
 
@@ -82,6 +83,7 @@ struct SceneStatistics {
   int lineFeatures = 0;
   int planeFeatures = 0;
   int pointFeatures = 0;
+  int sightingsDrawn = 0;  ///< robot-to-robot observations drawn from the last snapshot
 };
 
 class TeamSceneBuilder {
@@ -122,7 +124,8 @@ class TeamSceneBuilder {
   /// Returns the points drawn.
   int addPoints(int robot, const std::vector<Eigen::Vector3f> &worldPoints, int sensor = 0);
   /// Moves the robots to the snapshot's poses and redraws the features: line features as
-  /// walls, planes as squares with their boundaries, points as markers; covariances.
+  /// walls, planes as squares with their boundaries, points as markers; covariances; the
+  /// robot-to-robot sightings it lists as lines from the observer to the robot it saw.
   void applySnapshot(const slam::SlamSnapshot &snapshot);
   /// The occupancy grid as the floor (replaces the previous one).
   void setFloor(const FloorGrid &grid);
@@ -200,7 +203,7 @@ class TeamSceneBuilder {
   vtkSmartPointer<vtkLookupTable> heightLut_;
   vtkSmartPointer<vtkLookupTable> sensorLut_;
 
-  Overlay featureWalls_, featurePlanes_, featureOutlines_, featurePoints_, featureCovariances_;
+  Overlay featureWalls_, featurePlanes_, featureOutlines_, featurePoints_, featureCovariances_, sightings_;
   vtkSmartPointer<vtkImageData> floorImage_;
   vtkSmartPointer<vtkTexture> floorTexture_;
   vtkSmartPointer<vtkPlaneSource> floorPlane_;

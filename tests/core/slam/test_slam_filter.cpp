@@ -246,6 +246,12 @@ class TestSlamFilter : public QObject {
              qPrintable(QString("error %1 %2 %3").arg(e(0)).arg(e(1)).arg(e(2))));
     QVERIFY(slam.robotCovariance(2)(0, 0) < 1e-3);
     QVERIFY(!slam.checkConsistency());
+    // The snapshot lists the sightings used in the last second before its time.
+    const auto recent = slam.snapshot(0.5).robotSightings;
+    QVERIFY(!recent.empty());
+    QCOMPARE(recent.front().observer, 2);
+    QCOMPARE(recent.front().target, 1);
+    QVERIFY(slam.snapshot(5.0).robotSightings.empty());
     // A sighting 3 m off what both poses predict is gated out; a heading without a
     // variance is refused.
     RobotObservation far;

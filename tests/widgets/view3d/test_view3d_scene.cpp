@@ -78,6 +78,7 @@ class TestView3dScene : public QObject {
   void chunksGrowLinearlyAndSeal();
   void snapshotRedrawsFeaturesInPlace();
   void legendNamesWhatIsDrawnAndRobotsHaveMarkers();
+  void robotSightingsAreLinesBetweenTheRobots();
   void wallHeightScalesTheWallsDrawnAlready();
   void exportsPlyStlObj();
   void exportRefusesUnknownFormatsAndEmptyScenes();
@@ -265,6 +266,31 @@ void TestView3dScene::snapshotRedrawsFeaturesInPlace() {
 
 // Issue 21: a legend for the 3D view that follows the layers and the scene, and a marker
 // per robot so it is found among the point clouds.
+void TestView3dScene::robotSightingsAreLinesBetweenTheRobots() {
+  auto renderer = vtkSmartPointer<vtkRenderer>::New();
+  TeamSceneBuilder scene(renderer);
+  slam::SlamSnapshot snap;
+  snap.robots.push_back({1, Eigen::Vector3d(0, 0, 0), Eigen::Matrix3d::Identity() * 1e-3});
+  snap.robots.push_back({2, Eigen::Vector3d(3, 1, 0), Eigen::Matrix3d::Identity() * 1e-3});
+  // Robot 2 saw robot 1 three times, robot 1 saw robot 2 once, and a robot not in the map saw 1.
+  for (int k = 0; k < 3; ++k) snap.robotSightings.push_back({2, 1, 0.1 * k});
+  snap.robotSightings.push_back({1, 2, 0.2});
+  snap.robotSightings.push_back({9, 1, 0.2});
+  scene.applySnapshot(snap);
+  QCOMPARE(scene.statistics().sightingsDrawn, 2);
+  QStringList labels;
+  for (const LegendEntry &e : scene.legend()) labels << QString::fromStdString(e.label);
+  QVERIFY(labels.contains(QStringLiteral("robot sighting (observer to the robot it saw)")));
+  scene.setLayerVisible(SceneLayer::Sightings, false);
+  labels.clear();
+  for (const LegendEntry &e : scene.legend()) labels << QString::fromStdString(e.label);
+  QVERIFY(!labels.contains(QStringLiteral("robot sighting (observer to the robot it saw)")));
+  // The next snapshot without sightings clears them.
+  snap.robotSightings.clear();
+  scene.applySnapshot(snap);
+  QCOMPARE(scene.statistics().sightingsDrawn, 0);
+}
+
 void TestView3dScene::legendNamesWhatIsDrawnAndRobotsHaveMarkers() {
   auto renderer = vtkSmartPointer<vtkRenderer>::New();
   TeamSceneBuilder scene(renderer);
