@@ -560,6 +560,13 @@ Link *MainWindow::addLink(const LinkSettings &settings) {
       if (const QString error = ReplayReader::robotSubjects(*store, settings.replaySession, &subjects); !error.isEmpty())
         showProblem(error);
       if (runtime_ && !subjects.isEmpty()) runtime_->setRobotSubjects(subjects);
+      // … and its robots start in SLAM where its ground truth has them.
+      QHash<int, std::array<double, 3>> starts;
+      if (const QString error = ReplayReader::startPoses(*store, settings.replaySession, &starts); !error.isEmpty())
+        showProblem(error);
+      if (runtime_)
+        for (auto it = starts.cbegin(); it != starts.cend(); ++it)
+          runtime_->setStartPose(it.key(), it.value()[0], it.value()[1], it.value()[2]);
     }
   const QString name = link->settings().name;
   connect(link, &Link::frameRejected, this, [this, name](const Rejection &r) { packetLog_->addRejection(name, r, nowMs()); });

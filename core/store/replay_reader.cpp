@@ -135,6 +135,26 @@ QString ReplayReader::robotSubjects(const StoreSettings &settings, qint64 sessio
   return {};
 }
 
+QString ReplayReader::startPoses(const StoreSettings &settings, qint64 sessionId, QHash<int, std::array<double, 3>> *poses) {
+  poses->clear();
+  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
+  StoreConnection c(readOnly(settings));
+  if (QString error = opened(c); !error.isEmpty()) return error;
+  QSqlQuery q(c.database());
+  q.setForwardOnly(true);
+  q.prepare(QStringLiteral("SELECT r.network_id, p.x, p.y, p.theta FROM reference_poses p JOIN robots r ON r.id = p.robot_id "
+                           "WHERE p.session_id = ? AND r.network_id IS NOT NULL AND p.time_s = (SELECT MIN(q.time_s) FROM "
+                           "reference_poses q WHERE q.session_id = p.session_id AND q.robot_id = p.robot_id)"));
+  q.addBindValue(sessionId);
+  if (!q.exec())
+    return QStringLiteral("%1: cannot read the reference poses of session %2: %3")
+        .arg(settings.describe())
+        .arg(sessionId)
+        .arg(q.lastError().text());
+  while (q.next()) poses->insert(q.value(0).toInt(), {q.value(1).toDouble(), q.value(2).toDouble(), q.value(3).toDouble()});
+  return {};
+}
+
 QString ReplayReader::robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts) {
   layouts->clear();
   if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;

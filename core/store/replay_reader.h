@@ -13,6 +13,7 @@
 #include <QString>
 #include <QVariant>
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -62,6 +63,10 @@ class ReplayReader {
   /// turns range-bearing sightings of them into robot-to-robot observations. Session 0: the
   /// newest with raw packets.
   static QString robotSubjects(const StoreSettings &settings, qint64 sessionId, QHash<int, int> *subjects);
+  /// Each robot's first reference pose of the session (a dataset's ground truth), radio ID →
+  /// (x, y, θ): where a replay consumer starts the robot in SLAM, so a dataset is mapped in
+  /// its own frame and its robots' sightings of each other fit. Empty without reference poses.
+  static QString startPoses(const StoreSettings &settings, qint64 sessionId, QHash<int, std::array<double, 3>> *poses);
 
   /// Opens the database and finds the session (0: the newest one with raw packets).
   /// Fails with a message naming the problem: no file, not a Cairn database, no such

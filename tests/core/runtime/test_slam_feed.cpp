@@ -88,12 +88,19 @@ class TestSlamFeed : public QObject {
     QCOMPARE(subjects.size(), 5);
     for (int robot = 1; robot <= 5; ++robot) QCOMPARE(subjects.value(robot), robot);
     feed.setRobotSubjects(subjects);
-    // Started where the ground truth has them, the robots' sightings of each other fit.
+    // Started where the ground truth has them (the session's first reference poses), the
+    // robots' sightings of each other fit.
+    QHash<int, std::array<double, 3>> starts;
+    QCOMPARE(ReplayReader::startPoses(StoreSettings::sqliteFile(db), session, &starts), QString());
+    QCOMPARE(starts.size(), 5);
     const auto truth = slam::loadMrclam(slice.toStdString(), {1, 2, 3, 4, 5});
     QVERIFY2(truth.dataset, truth.error.c_str());
-    for (const auto &log : truth.dataset->robots)
-      if (const auto p = slam::MrclamDataset::interpolate(log.groundTruth, log.odometry.front().time))
-        feed.setStartPose(log.robot, Eigen::Vector3d(p->x, p->y, p->theta));
+    for (const auto &log : truth.dataset->robots) {
+      const auto &first = log.groundTruth.front();
+      QVERIFY(std::abs(starts.value(log.robot)[0] - first.x) < 1e-9 && std::abs(starts.value(log.robot)[2] - first.theta) < 1e-9);
+    }
+    for (auto it = starts.cbegin(); it != starts.cend(); ++it)
+      feed.setStartPose(it.key(), Eigen::Vector3d(it.value()[0], it.value()[1], it.value()[2]));
     QStringList notFinite;
     connect(&feed, &runtime::SlamFeed::problem, this, [&](const QString &m) {
       if (m.contains(QLatin1String("not finite"))) notFinite << m;
