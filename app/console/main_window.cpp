@@ -43,6 +43,8 @@
 #include <QTabWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
+
 namespace cairn::console {
 
 Q_LOGGING_CATEGORY(lcConsole, "cairn.console")
@@ -521,6 +523,16 @@ void MainWindow::start() {
   runtime::TeamRuntimeOptions runtimeOptions;
   runtimeOptions.record = options_.record;
   runtimeOptions.databaseUri = options_.databaseUri;
+  // A replayed MRCLAM session is mapped with the dataset's noise models, not the simulator's.
+  for (const QString &uri : options_.linkUris)
+    if (const auto settings = LinkSettings::fromUri(uri); settings && settings->kind == LinkKind::Replay)
+      if (const auto store = StoreSettings::fromUri(settings->replayDatabase)) {
+        QHash<int, ProtocolLayoutPtr> layouts;
+        ReplayReader::robotLayouts(*store, settings->replaySession, &layouts);  // its errors are shown by addLink()
+        if (std::any_of(layouts.cbegin(), layouts.cend(),
+                        [](const ProtocolLayoutPtr &l) { return l && l->name == "mrclam-robot"; }))
+          runtimeOptions.slam = runtime::mrclamWorkerOptions();
+      }
   runtime_ = new runtime::TeamRuntime(coordinator_, runtimeOptions, this);
   connect(runtime_, &runtime::TeamRuntime::snapshotReady, this, &MainWindow::showSlamSnapshot);
   connect(runtime_, &runtime::TeamRuntime::problem, this, &MainWindow::showProblem);

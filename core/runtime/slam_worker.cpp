@@ -1,5 +1,7 @@
 #include "runtime/slam_worker.h"
 
+#include "eval/mrclam_runner.h"
+
 #include "slam/ekf_slam.h"
 #include "slam/odometry_increment.h"
 
@@ -13,6 +15,18 @@
 #include <vector>
 
 namespace cairn::runtime {
+
+SlamWorkerOptions mrclamWorkerOptions() {
+  const eval::MrclamOptions offline;
+  SlamWorkerOptions options;
+  options.filter = eval::mrclamFilterOptions(offline);
+  options.landmarkRangeSigma = offline.rangeSigma;
+  options.landmarkBearingSigma = offline.bearingSigma;
+  options.robotRangeSigma = offline.robotRangeSigma;
+  options.robotBearingSigma = offline.robotBearingSigma;
+  options.initialPoseSigma = offline.initialPoseSigma;
+  return options;
+}
 
 slam::PlaneExtractionOptions smallCloudPlaneOptions() {
   slam::PlaneExtractionOptions o;

@@ -78,6 +78,11 @@ struct SlamWorkerOptions {
   std::shared_ptr<const slam::PriorMap> priorMap;
 };
 
+/// The worker's settings for a replayed MRCLAM session: the offline runner's noise models
+/// (eval::MrclamOptions — ranges of 0.3 m, robots as wider targets, its motion noise and
+/// gate), so the live path maps the dataset as the runner does (bench_mrclam_live).
+SlamWorkerOptions mrclamWorkerOptions();
+
 /// What the worker did, for a status line.
 struct SlamWorkerCounters {
   long odometryReports = 0;

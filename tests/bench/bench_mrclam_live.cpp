@@ -159,15 +159,8 @@ int main(int argc, char **argv) {
   double start = 0;
   for (const auto &log : data.robots)
     if (!log.odometry.empty() && (start == 0 || log.odometry.front().time < start)) start = log.odometry.front().time;
-  const eval::MrclamOptions offline;
   // The offline runner's noise settings, so the runs differ by their path alone.
-  runtime::SlamWorkerOptions options;
-  options.filter = eval::mrclamFilterOptions(offline);
-  options.landmarkRangeSigma = offline.rangeSigma;
-  options.landmarkBearingSigma = offline.bearingSigma;
-  options.robotRangeSigma = offline.robotRangeSigma;
-  options.robotBearingSigma = offline.robotBearingSigma;
-  options.initialPoseSigma = offline.initialPoseSigma;
+  const runtime::SlamWorkerOptions options = runtime::mrclamWorkerOptions();
   const QString uri = QStringLiteral("replay:%1#%2@max").arg(db).arg(session);
   LiveRun withSightings, withoutSightings;
   if (const QString e = replayLive(uri, layouts, robotSubjects, options, data, start, &withSightings); !e.isEmpty())
@@ -176,7 +169,7 @@ int main(int argc, char **argv) {
     return std::fprintf(stderr, "%s\n", qPrintable(e)), 1;
 
   // The offline runner on the same data.
-  eval::MrclamOptions o = offline;
+  eval::MrclamOptions o;
   o.dataDirectory = dataDir.toStdString();
   clock.restart();
   const eval::RunReport report = eval::runMrclam(data, o);
