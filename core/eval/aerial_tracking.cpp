@@ -22,8 +22,6 @@ constexpr int kGround = 1;
 constexpr int kAerial = 2;
 constexpr double kCalibrationSeconds = 2.0;  ///< on the ground before take-off: the IMU's biases
 constexpr double kFlyingAltitude = 0.1;      ///< [m] the inertial odometry counts samples above it as flight
-// The live SLAM worker's line noise floors (runtime/slam_worker.h): the same pipeline.
-constexpr double kRhoSigmaFloor = 0.05, kAlphaSigmaFloor = 0.03;
 
 sim::RobotOptions groundRobot(const AerialTrackingOptions &o) {
   sim::RobotOptions r;
@@ -166,7 +164,7 @@ AerialTrackingFigures runAerialTracking(const AerialTrackingOptions &o) {
         ranges.assign(scan->ranges.begin(), scan->ranges.end());  // 0 = no return, as the extractor reads it
         std::vector<slam::LineObservation> lines;
         for (const auto &l : extractor.extract(ranges, scan->angleMin, scan->angleStep))
-          lines.push_back(slam::toLineObservation(l, kRhoSigmaFloor, kAlphaSigmaFloor));
+          lines.push_back(slam::toLineObservation(l, slam::kLineRhoSigmaFloor, slam::kLineAlphaSigmaFloor));
         if (!lines.empty()) {
           team.observeLines(kGround, t, lines);
           alone.observeLines(kGround, t, lines);

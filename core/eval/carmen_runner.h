@@ -42,13 +42,13 @@ struct CarmenOptions {
   OdometryNoiseSpec noise;
   unsigned seed = 1;
   slam::LineExtractionOptions lines = defaultCarmenLineOptions();
-  double rhoSigmaFloor = 0.05;         ///< [m] added to every line's fit σ_ρ (walls are not straight)
-  double alphaSigmaFloor = 0.03;       ///< [rad] added to σ_α
-  double motionNoiseInflation = 2.0;   ///< filter motion variance = this × the drift's random part …
-  double biasAllowance = 1.0;          ///< … plus this × the variance a systematic part adds over 1 m
-  double initialPoseSigma = 0.01;      ///< [m, rad]
-  double duplicateCheckPeriod = 10.0;  ///< [s] periodic fusion of duplicate lines
-  double duplicateRho = 0.1;           ///< [m] |Δρ| of two overlapping map lines counted as duplicates …
+  double rhoSigmaFloor = slam::kLineRhoSigmaFloor;      ///< [m] added to every line's fit σ_ρ (walls are not straight)
+  double alphaSigmaFloor = slam::kLineAlphaSigmaFloor;  ///< [rad] added to σ_α
+  double motionNoiseInflation = 2.0;                    ///< filter motion variance = this × the drift's random part …
+  double biasAllowance = 1.0;                           ///< … plus this × the variance a systematic part adds over 1 m
+  double initialPoseSigma = 0.01;                       ///< [m, rad]
+  double duplicateCheckPeriod = 10.0;                   ///< [s] periodic fusion of duplicate lines
+  double duplicateRho = 0.1;                            ///< [m] |Δρ| of two overlapping map lines counted as duplicates …
   double duplicateAlpha = 3.0 * 3.14159265358979323846 / 180.0;  ///< … and |Δα| [rad]
   int maxScans = 0;                                              ///< stop after this many scans when > 0 (tests)
   double rpeWindow = 1.0;                                        ///< [s]

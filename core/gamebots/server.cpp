@@ -374,23 +374,27 @@ void Server::handleInit(Session *s, const Message &m) {
   o.start = {x, y, yaw};
   o.seed = 0;  // derived from the simulator's seed and the robot's index
   sim::Robot &robot = sim_.addRobot(o);
-  ++spawned_;
   s->robot = &robot;
-  s->capBytes = outputCapFor(*c);
-  s->robotClass = c;
-  s->name = name;
-  s->start = robot.pose();
-  s->nextSta = sim_.time();
-  s->spawnTime = sim_.time();
+  spawned(s, *c, name, robot.pose());
   s->cameraId = static_cast<int>(spawned_);
   for (auto &other : sessions_)  // the quad-rotors' cameras see the newcomer too
     if (other->aerial) other->aerial->setWatchedRobots(groundRobots());
+}
+
+void Server::spawned(Session *s, const RobotClass &c, const std::string &name, const sim::Pose2D &start) {
+  ++spawned_;
+  s->capBytes = outputCapFor(c);
+  s->robotClass = &c;
+  s->name = name;
+  s->start = start;
+  s->nextSta = sim_.time();
+  s->spawnTime = sim_.time();
   // The cap in the log: what bounds the process's memory for a client that stops reading.
   log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad), output cap %6 bytes")
-          .arg(QString::fromStdString(c->className), QString::fromStdString(name))
-          .arg(x, 0, 'f', 2)
-          .arg(y, 0, 'f', 2)
-          .arg(yaw, 0, 'f', 3)
+          .arg(QString::fromStdString(c.className), QString::fromStdString(name))
+          .arg(start.x, 0, 'f', 2)
+          .arg(start.y, 0, 'f', 2)
+          .arg(start.theta, 0, 'f', 3)
           .arg(s->capBytes));
   emit robotSpawned(QString::fromStdString(name));
 }
@@ -401,22 +405,9 @@ void Server::spawnAerial(Session *s, const RobotClass &c, const std::string &nam
   o.start = {x, y, yaw};  // on the floor: a quad-rotor takes off when told to climb
   o.seed = 0;
   sim::AerialRobot &quad = sim_.addAerialRobot(o);
-  ++spawned_;
   quad.setWatchedRobots(groundRobots());
   s->aerial = &quad;
-  s->capBytes = outputCapFor(c);
-  s->robotClass = &c;
-  s->name = name;
-  s->start = quad.pose();
-  s->nextSta = sim_.time();
-  s->spawnTime = sim_.time();
-  log(QStringLiteral("gamebots: spawned %1 '%2' at (%3, %4, %5 rad), output cap %6 bytes")
-          .arg(QString::fromStdString(c.className), QString::fromStdString(name))
-          .arg(x, 0, 'f', 2)
-          .arg(y, 0, 'f', 2)
-          .arg(yaw, 0, 'f', 3)
-          .arg(s->capBytes));
-  emit robotSpawned(QString::fromStdString(name));
+  spawned(s, c, name, quad.pose());
 }
 
 void Server::handleAerialDrive(Session *s, const Message &m) {

@@ -120,6 +120,8 @@ class Server : public QObject {
   void handleAerialDrive(Session *session, const Message &message);
   void spawnAerial(Session *session, const RobotClass &c, const std::string &name, double x, double y, double yaw);
   void publishAerial(Session *session);
+  /// A robot was spawned for the session: its bookkeeping, the log line, robotSpawned.
+  void spawned(Session *session, const RobotClass &c, const std::string &name, const sim::Pose2D &start);
   /// Every ground robot's camera ID and body, for the quad-rotors' cameras.
   std::vector<sim::WatchedRobot> groundRobots() const;
   void reply(Session *session, const std::string &command, const std::string &text);

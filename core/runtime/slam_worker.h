@@ -51,8 +51,8 @@ slam::PlaneExtractionOptions smallCloudPlaneOptions();
 struct SlamWorkerOptions {
   slam::EkfSlamOptions filter;                                     ///< association, gates, motion noise
   slam::LineExtractionOptions lines;                               ///< laser line pipeline
-  double rhoSigmaFloor = 0.05;                                     ///< [m] added to each fitted line's σ_ρ
-  double alphaSigmaFloor = 0.03;                                   ///< [rad] added to σ_α
+  double rhoSigmaFloor = slam::kLineRhoSigmaFloor;                 ///< [m] added to each fitted line's σ_ρ
+  double alphaSigmaFloor = slam::kLineAlphaSigmaFloor;             ///< [rad] added to σ_α
   double initialPoseSigma = 0.05;                                  ///< [m, rad] of a robot that joins
   double maxSnapshotRate = 30.0;                                   ///< [Hz] snapshots published at most this often
   double duplicateCheckPeriod = 10.0;                              ///< [s] of data time between duplicate fusions

@@ -3,6 +3,7 @@
 # sensor sets, seeded noise. Plain C++20; cairn_maps loads the world files. No Qt here.
 add_library(cairn_sim STATIC
   random.h
+  sensor_schedule.h
   world.cpp world.h
   sensors.h
   robot.cpp robot.h

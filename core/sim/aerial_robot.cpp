@@ -23,11 +23,10 @@ AerialRobot::AerialRobot(AerialRobotOptions options) : options_(std::move(option
   gyroBias_ = options_.imu.gyroBias;
   accelBiasX_ = options_.imu.accelBiasX;
   accelBiasY_ = options_.imu.accelBiasY;
-  auto schedule = [](double rateHz) { return rateHz > 0.0 ? Schedule{1.0 / rateHz, 1.0 / rateHz} : Schedule{}; };
-  imuSchedule_ = schedule(options_.imu.rateHz);
-  altimeterSchedule_ = schedule(options_.altimeter.rateHz);
-  cameraSchedule_ = schedule(options_.camera.rateHz);
-  batterySchedule_ = schedule(options_.battery.enabled ? options_.battery.rateHz : 0.0);
+  imuSchedule_ = SensorSchedule::every(true, options_.imu.rateHz);
+  altimeterSchedule_ = SensorSchedule::every(true, options_.altimeter.rateHz);
+  cameraSchedule_ = SensorSchedule::every(true, options_.camera.rateHz);
+  batterySchedule_ = SensorSchedule::every(options_.battery.enabled, options_.battery.rateHz);
 }
 
 void AerialRobot::teleport(const Pose2D &pose, double altitude) {
@@ -113,12 +112,7 @@ void AerialRobot::step(double dt) {
   accelBiasY_ += bias.gaussian(options_.imu.accelBiasRandomWalk * walk);
   time_ += dt;
 
-  auto due = [this](Schedule &schedule) {
-    if (schedule.period <= 0.0 || time_ + 1e-9 < schedule.next) return false;
-    schedule.next += schedule.period;
-    if (schedule.next <= time_) schedule.next = time_ + schedule.period;  // never a burst after a long step
-    return true;
-  };
+  auto due = [this](SensorSchedule &s) { return s.due(time_); };
   if (due(imuSchedule_)) publish(imu());
   if (due(altimeterSchedule_)) publish(altimeter());
   if (due(cameraSchedule_)) publish(tracker());
@@ -187,10 +181,14 @@ TrackerReading AerialRobot::tracker() {
   footprint(trueAltitude, &halfX, &halfY);
   // The tracker scales image coordinates by the measured altitude: its error moves every
   // position radially, so the covariance carries that correlation.
+  // The position error per axis of a robot at body (x, y) seen from `altitude`: the
+  // angular error, grown toward the image edge.
+  auto pixelNoise = [&](double x, double y, double altitude) {
+    const double nx = x / halfX, ny = y / halfY;
+    return o.pixelSigma * altitude * (1.0 + o.edgeGrowth * std::min(1.0, 0.5 * (nx * nx + ny * ny)));
+  };
   auto covariance = [&](TrackedRobot &t) {
-    const double nx = t.x / halfX, ny = t.y / halfY;
-    const double edge = std::min(1.0, 0.5 * (nx * nx + ny * ny));
-    const double sigma = o.pixelSigma * r.altitude * (1.0 + o.edgeGrowth * edge);
+    const double sigma = pixelNoise(t.x, t.y, r.altitude);
     const double kx = t.x / r.altitude, ky = t.y / r.altitude;
     const double va = altitudeSigma * altitudeSigma;
     t.varX = sigma * sigma + kx * kx * va;
@@ -214,9 +212,8 @@ TrackerReading AerialRobot::tracker() {
     t.x = bx * scale;
     t.y = by * scale;
     covariance(t);
-    // Angular noise at the edge is larger: draw with the model's own sigma.
-    const double nx = bx / halfX, ny = by / halfY;
-    const double sigma = o.pixelSigma * trueAltitude * (1.0 + o.edgeGrowth * std::min(1.0, 0.5 * (nx * nx + ny * ny)));
+    // The true error: the same model at the true place and altitude.
+    const double sigma = pixelNoise(bx, by, trueAltitude);
     t.x += rng.gaussian(sigma);
     t.y += rng.gaussian(sigma);
     if (w.marker) {

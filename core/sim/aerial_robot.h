@@ -17,6 +17,7 @@
 // (setWatchedRobots) must outlive it or be unwatched first.
 #include "sim/random.h"
 #include "sim/robot.h"
+#include "sim/sensor_schedule.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
 
@@ -183,10 +184,6 @@ class AerialRobot {
   bool inView(double worldX, double worldY) const;
 
  private:
-  struct Schedule {
-    double period = 0;
-    double next = 0;
-  };
   enum Stream { kImu, kAltimeter, kCamera, kBattery, kBias, kStreams };
 
   void physics(double dt);
@@ -203,7 +200,7 @@ class AerialRobot {
   double accelX_ = 0.0, accelY_ = 0.0, accelZ_ = 0.0;  ///< last true world-frame acceleration
   double tiltRateX_ = 0.0, tiltRateY_ = 0.0;
   Rng rng_[kStreams];
-  Schedule imuSchedule_, altimeterSchedule_, cameraSchedule_, batterySchedule_;
+  SensorSchedule imuSchedule_, altimeterSchedule_, cameraSchedule_, batterySchedule_;
   std::vector<AerialReading> queue_;
   TrackerCounters counters_;
 };

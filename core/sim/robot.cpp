@@ -15,34 +15,25 @@ constexpr double kMaxSubstep = 0.02;  // metres: far below any robot radius
 
 }  // namespace
 
-Robot::Schedule Robot::schedule(bool enabled, double rateHz) {
-  Schedule s;
-  if (enabled && rateHz > 0.0) {
-    s.period = 1.0 / rateHz;
-    s.next = s.period;
-  }
-  return s;
-}
-
 Robot::Robot(const World &world, RobotOptions options) : world_(world), options_(std::move(options)) {
   state_.pose = options_.start;
   odometry_ = options_.start;
   for (int i = 0; i < kStreams; ++i) rng_[i].reseed(Rng::derive(options_.seed, uint64_t(i) + 1));
   const auto &s = options_.sensors;
   gyroBias_ = s.gyro.bias;
-  odometrySchedule_ = schedule(s.odometry.enabled, s.odometry.rateHz);
-  laserSchedule_ = schedule(s.laser.enabled, s.laser.rateHz);
-  sonarSchedule_ = schedule(s.ultrasonic.enabled, s.ultrasonic.rateHz);
-  infraredSchedule_ = schedule(s.infrared.enabled, s.infrared.rateHz);
-  bumperSchedule_ = schedule(s.bumpers.enabled, s.bumpers.rateHz);
-  compassSchedule_ = schedule(s.compass.enabled, s.compass.rateHz);
-  gyroSchedule_ = schedule(s.gyro.enabled, s.gyro.rateHz);
-  accelSchedule_ = schedule(s.accelerometer.enabled, s.accelerometer.rateHz);
-  landmarkSchedule_ = schedule(s.landmarks.enabled, s.landmarks.rateHz);
-  batterySchedule_ = schedule(s.battery.enabled, s.battery.rateHz);
-  gpsSchedule_ = schedule(s.gps.enabled, s.gps.rateHz);
-  depthSchedule_ = schedule(s.depthCamera.enabled, s.depthCamera.rateHz);
-  visionSchedule_ = schedule(s.visionHeading.enabled, s.visionHeading.rateHz);
+  odometrySchedule_ = SensorSchedule::every(s.odometry.enabled, s.odometry.rateHz);
+  laserSchedule_ = SensorSchedule::every(s.laser.enabled, s.laser.rateHz);
+  sonarSchedule_ = SensorSchedule::every(s.ultrasonic.enabled, s.ultrasonic.rateHz);
+  infraredSchedule_ = SensorSchedule::every(s.infrared.enabled, s.infrared.rateHz);
+  bumperSchedule_ = SensorSchedule::every(s.bumpers.enabled, s.bumpers.rateHz);
+  compassSchedule_ = SensorSchedule::every(s.compass.enabled, s.compass.rateHz);
+  gyroSchedule_ = SensorSchedule::every(s.gyro.enabled, s.gyro.rateHz);
+  accelSchedule_ = SensorSchedule::every(s.accelerometer.enabled, s.accelerometer.rateHz);
+  landmarkSchedule_ = SensorSchedule::every(s.landmarks.enabled, s.landmarks.rateHz);
+  batterySchedule_ = SensorSchedule::every(s.battery.enabled, s.battery.rateHz);
+  gpsSchedule_ = SensorSchedule::every(s.gps.enabled, s.gps.rateHz);
+  depthSchedule_ = SensorSchedule::every(s.depthCamera.enabled, s.depthCamera.rateHz);
+  visionSchedule_ = SensorSchedule::every(s.visionHeading.enabled, s.visionHeading.rateHz);
 }
 
 void Robot::setWheelSpeeds(double leftMps, double rightMps) {
@@ -171,12 +162,8 @@ std::vector<SensorReading> Robot::takeReadings() {
 }
 
 void Robot::publishDue() {
-  const double t = time_ + 1e-9;
-  auto due = [t](Schedule &s) {
-    if (s.period <= 0.0 || t < s.next) return false;
-    while (s.next <= t) s.next += s.period;
-    return true;
-  };
+  const double t = time_ + 1e-9;  // the schedules' slack, for the late vision headings too
+  auto due = [this](SensorSchedule &s) { return s.due(time_); };
   if (due(odometrySchedule_)) publish(odometry());
   if (due(laserSchedule_)) publish(laserScan());
   if (due(sonarSchedule_)) publish(ring(RingKind::Ultrasonic));
@@ -321,8 +308,7 @@ AccelReading Robot::accelerometer() {
   Rng &rng = rng_[kAccel];
   double ax = state_.accel;
   if (o.scaleError != 0.0 || o.bias != 0.0) ax = (1.0 + o.scaleError) * ax + o.bias;
-  return AccelReading{time_, ax + rng.gaussian(sigma), state_.v * state_.w + rng.gaussian(sigma),
-                      kGravity + rng.gaussian(sigma)};
+  return AccelReading{time_, ax + rng.gaussian(sigma), state_.v * state_.w + rng.gaussian(sigma), kGravity + rng.gaussian(sigma)};
 }
 
 LandmarkReading Robot::landmarks() { return landmarks(options_.sensors.landmarks.maxRange, options_.sensors.landmarks.fovDeg); }

@@ -6,6 +6,7 @@
 // firmware HAL does) never changes what another one reports.
 // Not thread-safe; keeps a reference to the World, which must outlive it.
 #include "sim/random.h"
+#include "sim/sensor_schedule.h"
 #include "sim/sensors.h"
 #include "sim/world.h"
 
@@ -94,18 +95,28 @@ class Robot {
   double batteryVoltage() const;
 
  private:
-  struct Schedule {
-    double period = 0;  ///< s; 0 = off
-    double next = 0;
+  enum Stream {
+    kBody,
+    kLaser,
+    kSonar,
+    kInfrared,
+    kCompass,
+    kGyro,
+    kAccel,
+    kLandmark,
+    kBattery,
+    kGps,
+    kDepth,
+    kSlip,
+    kVision,
+    kStreams
   };
-  enum Stream { kBody, kLaser, kSonar, kInfrared, kCompass, kGyro, kAccel, kLandmark, kBattery, kGps, kDepth, kSlip, kVision, kStreams };
 
   void physics(double dt);
   void publishDue();
   void takeVisionFrame();
   void publish(SensorReading reading);
   double ringRange(const RingOptions &o, Rng &rng, int index);
-  static Schedule schedule(bool enabled, double rateHz);
 
   const World &world_;
   RobotOptions options_;
@@ -116,8 +127,8 @@ class Robot {
   Pose2D odometry_;
   int64_t odoLeft_ = 0, odoRight_ = 0;
   Rng rng_[kStreams];
-  Schedule odometrySchedule_, laserSchedule_, sonarSchedule_, infraredSchedule_, bumperSchedule_, compassSchedule_, gyroSchedule_,
-      accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_, visionSchedule_;
+  SensorSchedule odometrySchedule_, laserSchedule_, sonarSchedule_, infraredSchedule_, bumperSchedule_, compassSchedule_,
+      gyroSchedule_, accelSchedule_, landmarkSchedule_, batterySchedule_, gpsSchedule_, depthSchedule_, visionSchedule_;
   std::vector<VisionHeadingReading> visionInFlight_;  ///< taken, not yet delivered
   double slipRemaining_ = 0.0;                        ///< metres left of the current slip event
   bool slipLeft_ = true;                              ///< which wheel slips

@@ -446,6 +446,9 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
     return outcome;
   }
   const Eigen::Vector3d pose = state_.mean().segment<3>(observer->offset);
+  // χ² gates of the 2- and 3-row measurements (position, or position and heading).
+  const double gates[2] = {chiSquareQuantile(2, options_.association.gateProbability),
+                           chiSquareQuantile(3, options_.association.gateProbability)};
   std::vector<LinearisedObservation> stack;
   std::vector<int> touched = {observer->offset};
   std::vector<int> targets;
@@ -486,7 +489,7 @@ ObservationOutcome EkfSlam::observeRobots(int robotId, double time, const std::v
       L.blocks[1] = {target->offset, p.Htarget};
     }
     L.blockCount = 2;
-    if (mahalanobis2(state_, L) >= chiSquareQuantile(L.dimension(), options_.association.gateProbability)) {
+    if (mahalanobis2(state_, L) >= gates[L.dimension() - 2]) {
       reject("robot sighting outside the gate");
       ++outcome.rejected;
       continue;

@@ -123,6 +123,11 @@ class LaserLineExtractor {
   double trigMin_ = 0.0, trigStep_ = 0.0;
 };
 
+/// The floors the live SLAM worker and the runners add to a laser line's fit σ (walls
+/// that are not straight, a sensor not quite level).
+inline constexpr double kLineRhoSigmaFloor = 0.05;    ///< [m]
+inline constexpr double kLineAlphaSigmaFloor = 0.03;  ///< [rad]
+
 /// The filter's input for one extracted line: its fit covariance widened by a floor that
 /// stands for what the fit cannot see (walls that are not straight, a sensor not quite level).
 LineObservation toLineObservation(const ExtractedLine &line, double rhoSigmaFloor = 0.0, double alphaSigmaFloor = 0.0);

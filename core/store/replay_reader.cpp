@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace cairn {
@@ -104,12 +105,30 @@ QString ReplayReader::listSessions(const StoreSettings &settings, std::vector<Re
 
 namespace {
 
-/// Session 0 → the session a replay of "the newest" plays (0 when there is none).
-QString resolvedSession(const StoreSettings &settings, qint64 *sessionId) {
-  if (*sessionId != 0) return {};
-  std::vector<RecordedSession> sessions;
-  if (QString error = ReplayReader::listSessions(settings, &sessions); !error.isEmpty()) return error;
-  *sessionId = sessions.empty() ? 0 : sessions.back().id;
+/// One read-only query about a session (0: the newest with raw packets; none: nothing is
+/// read). `sql` takes the session ID `binds` times; `row` takes each result and may fail.
+/// Errors name the database, the session and what was being read.
+QString querySession(const StoreSettings &settings, qint64 sessionId, const QString &what, const QString &sql, int binds,
+                     const std::function<QString(const QSqlQuery &)> &row) {
+  if (sessionId == 0) {
+    std::vector<RecordedSession> sessions;
+    if (QString error = ReplayReader::listSessions(settings, &sessions); !error.isEmpty()) return error;
+    if (sessions.empty()) return {};
+    sessionId = sessions.back().id;
+  }
+  StoreConnection c(readOnly(settings));
+  if (QString error = opened(c); !error.isEmpty()) return error;
+  QSqlQuery q(c.database());
+  q.setForwardOnly(true);
+  q.prepare(sql);
+  for (int i = 0; i < binds; ++i) q.addBindValue(sessionId);
+  if (!q.exec())
+    return QStringLiteral("%1: cannot read the %2 of session %3: %4")
+        .arg(settings.describe(), what)
+        .arg(sessionId)
+        .arg(q.lastError().text());
+  while (q.next())
+    if (QString error = row(q); !error.isEmpty()) return error;
   return {};
 }
 
@@ -117,72 +136,46 @@ QString resolvedSession(const StoreSettings &settings, qint64 *sessionId) {
 
 QString ReplayReader::robotSubjects(const StoreSettings &settings, qint64 sessionId, QHash<int, int> *subjects) {
   subjects->clear();
-  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
-  StoreConnection c(readOnly(settings));
-  if (QString error = opened(c); !error.isEmpty()) return error;
-  QSqlQuery q(c.database());
-  q.setForwardOnly(true);
-  q.prepare(
-      QStringLiteral("SELECT DISTINCT b.subject, r.network_id FROM barcodes b JOIN robots r ON r.id = b.robot_id "
-                     "WHERE b.session_id = ? AND r.network_id IS NOT NULL"));
-  q.addBindValue(sessionId);
-  if (!q.exec())
-    return QStringLiteral("%1: cannot read the robot barcodes of session %2: %3")
-        .arg(settings.describe())
-        .arg(sessionId)
-        .arg(q.lastError().text());
-  while (q.next()) subjects->insert(q.value(0).toInt(), q.value(1).toInt());
-  return {};
+  return querySession(settings, sessionId, QStringLiteral("robot barcodes"),
+                      QStringLiteral("SELECT DISTINCT b.subject, r.network_id FROM barcodes b JOIN robots r ON r.id = b.robot_id "
+                                     "WHERE b.session_id = ? AND r.network_id IS NOT NULL"),
+                      1, [subjects](const QSqlQuery &q) {
+                        subjects->insert(q.value(0).toInt(), q.value(1).toInt());
+                        return QString();
+                      });
 }
 
 QString ReplayReader::startPoses(const StoreSettings &settings, qint64 sessionId, QHash<int, std::array<double, 3>> *poses) {
   poses->clear();
-  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
-  StoreConnection c(readOnly(settings));
-  if (QString error = opened(c); !error.isEmpty()) return error;
-  QSqlQuery q(c.database());
-  q.setForwardOnly(true);
-  q.prepare(QStringLiteral("SELECT r.network_id, p.x, p.y, p.theta FROM reference_poses p JOIN robots r ON r.id = p.robot_id "
-                           "WHERE p.session_id = ? AND r.network_id IS NOT NULL AND p.time_s = (SELECT MIN(q.time_s) FROM "
-                           "reference_poses q WHERE q.session_id = p.session_id AND q.robot_id = p.robot_id)"));
-  q.addBindValue(sessionId);
-  if (!q.exec())
-    return QStringLiteral("%1: cannot read the reference poses of session %2: %3")
-        .arg(settings.describe())
-        .arg(sessionId)
-        .arg(q.lastError().text());
-  while (q.next()) poses->insert(q.value(0).toInt(), {q.value(1).toDouble(), q.value(2).toDouble(), q.value(3).toDouble()});
-  return {};
+  return querySession(
+      settings, sessionId, QStringLiteral("reference poses"),
+      QStringLiteral("SELECT r.network_id, p.x, p.y, p.theta FROM reference_poses p JOIN robots r ON r.id = p.robot_id "
+                     "WHERE p.session_id = ? AND r.network_id IS NOT NULL AND p.time_s = (SELECT MIN(q.time_s) FROM "
+                     "reference_poses q WHERE q.session_id = p.session_id AND q.robot_id = p.robot_id)"),
+      1, [poses](const QSqlQuery &q) {
+        poses->insert(q.value(0).toInt(), {q.value(1).toDouble(), q.value(2).toDouble(), q.value(3).toDouble()});
+        return QString();
+      });
 }
 
 QString ReplayReader::robotLayouts(const StoreSettings &settings, qint64 sessionId, QHash<int, ProtocolLayoutPtr> *layouts) {
   layouts->clear();
-  if (QString error = resolvedSession(settings, &sessionId); !error.isEmpty() || sessionId == 0) return error;
-  StoreConnection c(readOnly(settings));
-  if (QString error = opened(c); !error.isEmpty()) return error;
   // The session's robots are the ones with report rows in it (each table's session index).
   QStringList inSession;
   for (const QString &table : Schema::reportTables())
     inSession << QStringLiteral("SELECT robot_id FROM %1 WHERE session_id = ?").arg(table);
-  QSqlQuery q(c.database());
-  q.setForwardOnly(true);
-  q.prepare(QStringLiteral("SELECT r.network_id, l.layout_json FROM robots r JOIN protocol_layouts l ON l.id = r.layout_id "
-                           "WHERE r.network_id IS NOT NULL AND r.id IN (%1)")
-                .arg(inSession.join(QStringLiteral(" UNION "))));
-  for (qsizetype i = 0; i < inSession.size(); ++i) q.addBindValue(sessionId);
-  if (!q.exec())
-    return QStringLiteral("%1: cannot read the layouts of session %2: %3")
-        .arg(settings.describe())
-        .arg(sessionId)
-        .arg(q.lastError().text());
-  while (q.next()) {
-    const int id = q.value(0).toInt();
-    const LayoutLoadResult parsed =
-        parseLayout(q.value(1).toString().toUtf8(), QStringLiteral("stored layout of robot %1").arg(id));
-    if (!parsed.ok()) return parsed.error;
-    layouts->insert(id, parsed.layout);
-  }
-  return {};
+  return querySession(settings, sessionId, QStringLiteral("layouts"),
+                      QStringLiteral("SELECT r.network_id, l.layout_json FROM robots r JOIN protocol_layouts l ON l.id = "
+                                     "r.layout_id WHERE r.network_id IS NOT NULL AND r.id IN (%1)")
+                          .arg(inSession.join(QStringLiteral(" UNION "))),
+                      int(inSession.size()), [layouts](const QSqlQuery &q) {
+                        const int id = q.value(0).toInt();
+                        const LayoutLoadResult parsed =
+                            parseLayout(q.value(1).toString().toUtf8(), QStringLiteral("stored layout of robot %1").arg(id));
+                        if (!parsed.ok()) return parsed.error;
+                        layouts->insert(id, parsed.layout);
+                        return QString();
+                      });
 }
 
 QString ReplayReader::open(qint64 sessionId) {

@@ -8,7 +8,6 @@
 // offline runner (MrclamOptions), known landmark IDs, and start at the ground-truth pose.
 // --data DIR (default $CAIRN_DATA/mrclam6), --end S (the first S seconds only). Exits 0
 // with a note when the dataset is absent. Figures, no assertions.
-#include "common/angle.h"
 #include "eval/mrclam_runner.h"
 #include "eval/trajectory_error.h"
 #include "protocol/layout_loader.h"
@@ -29,7 +28,6 @@
 #include <QTemporaryDir>
 #include <QTimer>
 
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -79,21 +77,16 @@ QString replayLive(const QString &uri, const QHash<int, ProtocolLayoutPtr> &layo
   return {};
 }
 
-/// The offline trajectory (t, x, y, θ; dataset time) at the times of a live track, linearly
-/// between its samples, so both are judged at the same instants.
+/// The offline trajectory (t, x, y, θ; dataset time) at the times of a live track (eval::truthAt
+/// interpolates), so both are judged at the same instants.
 std::vector<eval::TimedPose> atTimesOf(const std::vector<std::array<double, 4>> &offline,
                                        const std::vector<eval::TimedPose> &live, double start) {
+  std::vector<eval::TruthSample> samples;
+  samples.reserve(offline.size());
+  for (const auto &s : offline) samples.push_back({s[0] - start, Eigen::Vector3d(s[1], s[2], s[3])});
   std::vector<eval::TimedPose> out;
-  for (const eval::TimedPose &p : live) {
-    const double t = p.time + start;
-    const auto after = std::lower_bound(offline.begin(), offline.end(), t,
-                                        [](const std::array<double, 4> &s, double time) { return s[0] < time; });
-    if (after == offline.begin() || after == offline.end()) continue;
-    const auto &a = *(after - 1), &b = *after;
-    const double f = b[0] > a[0] ? (t - a[0]) / (b[0] - a[0]) : 0.0;
-    const double theta = a[3] + f * normaliseAngle(b[3] - a[3]);
-    out.push_back({p.time, Eigen::Vector3d(a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), theta), Eigen::Matrix3d::Zero()});
-  }
+  for (const eval::TimedPose &p : live)
+    if (const auto pose = eval::truthAt(samples, p.time)) out.push_back({p.time, *pose, Eigen::Matrix3d::Zero()});
   return out;
 }
 
