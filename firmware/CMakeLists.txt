@@ -4,6 +4,7 @@
 #   cairn_firmware_world C++ glue: the firmware's HAL fed by a core/sim robot in a
 #                        loaded world (the room resources/maps/room.xml, or --world); lets
 #                        the console embed simulated robots in-process
+#   cairn_sim_clock      the clock file shared by a faster-than-real-time run (C)
 #   cairn-robot          the virtual robot executable
 
 set(CAIRN_FIRMWARE_MODULES
@@ -65,12 +66,19 @@ target_link_libraries(cairn_firmware_host PUBLIC cairn_firmware)
 target_compile_definitions(cairn_firmware_host PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(cairn_firmware_host PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)
 
+# The clock file a faster-than-real-time run shares between the console and its robots
+# (host/sim_clock.h); C, so the robot and the console's runtime (core/runtime) use one layout.
+add_library(cairn_sim_clock STATIC host/sim_clock.c host/sim_clock.h)
+target_include_directories(cairn_sim_clock PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host)
+target_compile_definitions(cairn_sim_clock PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L)
+set_target_properties(cairn_sim_clock PROPERTIES ${cairn_c_target_properties} POSITION_INDEPENDENT_CODE ON)
+
 add_library(cairn_firmware_world STATIC host/world_robot.cpp host/world_robot.h)
 target_link_libraries(cairn_firmware_world PUBLIC cairn_firmware_host cairn_sim)
 set_target_properties(cairn_firmware_world PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF POSITION_INDEPENDENT_CODE ON)
 
 add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h)
-target_link_libraries(cairn-robot PRIVATE cairn_firmware_world util)
+target_link_libraries(cairn-robot PRIVATE cairn_firmware_world cairn_sim_clock util)
 target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L
   # Where the room (room.xml) is found: the source tree, then the installed share/cairn.
   CAIRN_ROBOT_MAPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/resources/maps"

@@ -39,6 +39,9 @@ if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
       # Not a Google Benchmark: its own options; one seed fits the time given here (its
       # README figures come from `bench_explore` with its default five seeds).
       bench_explore) args=(--seeds 1) ;;
+      # One seed each way (real time takes the scenario's 120 s); the README's figures are
+      # its default ten seeds.
+      bench_run_speed) args=(--seeds 1) ;;
     esac
     timeout 300 "${runner[@]}" "$bench" "${args[@]}" 2>&1 | grep -v '^\*\*\*WARNING' \
       || echo "($(basename "$bench") did not finish cleanly)"

@@ -26,7 +26,7 @@ namespace {
 const CommandSpec &runSpec() {
   static const CommandSpec spec{
       "run",
-      "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI]\n"
+      "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--speed X|max]\n"
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
       "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
@@ -37,7 +37,14 @@ const CommandSpec &runSpec() {
       {{"scenario", "FILE|NAME",
         "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
         "one: thesis-office, building-4"},
-       {"duration", "S", "seconds of real time to run (default: the scenario's)"},
+       {"duration", "S",
+        "seconds to run (default: the scenario's): of real time, or with\n"
+        "--speed of simulated time"},
+       {"speed", "X|max",
+        "run the robots and the console on one simulated clock, X simulated seconds\n"
+        "per wall second, or as fast as the machine allows (max): every robot tick\n"
+        "runs and the console keeps up, so the figures match real-time runs in\n"
+        "distribution; the report's \"clock\" says how fast it went"},
        {"report", "FILE",
         "JSON: robots.<id>.ate_rmse (SLAM against the ground truth, SE(2)-aligned),\n"
         "dead_reckoning_ate_rmse, map.line_rmse, map.angle_rmse_deg, map.duplicates,\n"
@@ -130,6 +137,16 @@ int runRunCommand(const QStringList &args) {
     if (!m) return parser.usageError("--motion needs wheels or fused, not '" + v + "'");
     motion = *m;
   }
+  std::optional<double> speed;
+  if (parser.isSet("speed")) {
+    const QString v = parser.value("speed");
+    bool ok = v == "max";
+    speed = ok ? 0.0 : v.toDouble(&ok);
+    if (!ok || !(*speed >= 0) || *speed > 1e4 || (*speed == 0 && v != "max"))
+      return parser.usageError("--speed needs a positive factor or max, not '" + v + "'");
+    if (parser.isSet("center") || parser.isSet("deployment"))
+      return parser.usageError("--speed goes without --center and --deployment: those parts run on wall time");
+  }
   if (parser.isSet("deployment")) return runDeploymentCommand(parser, duration);
   if (const auto exit = parser.require({"scenario", "report"})) return *exit;
   const QString scenarioArg = parser.value("scenario"), reportPath = parser.value("report"), db = parser.value("db");
@@ -152,10 +169,14 @@ int runRunCommand(const QStringList &args) {
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
   options.motion = motion;
+  options.speed = speed;
   if (const auto exit = centerUplink(parser, *scenario, options)) return *exit;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
         << (motion == runtime::MotionSource::Fused ? ", fused motion input" : "")
+        << (!speed       ? QString()
+            : *speed > 0 ? QStringLiteral(", at %1x on a stepped clock").arg(*speed)
+                         : QStringLiteral(", as fast as possible"))
         << (priorMap.isEmpty() ? QString() : ", localized against " + priorMap) << "…\n";
   err().flush();
   const runtime::ScenarioRunResult r = runtime::runScenario(options);
@@ -289,6 +310,13 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                    .arg(f.waypointErrorMean, 0, 'f', 3)
                    .arg(f.waypointErrorMax, 0, 'f', 3)
                    .arg(f.uploads);
+  if (const auto &c = r.clock)
+    out() << QString("clock: %1 s simulated in %2 s of wall time (%3x), %4 advances, %5 held back for SLAM\n")
+                 .arg(c->simulatedSeconds, 0, 'f', 1)
+                 .arg(c->wallSeconds, 0, 'f', 1)
+                 .arg(c->wallSeconds > 0 ? c->simulatedSeconds / c->wallSeconds : 0.0, 0, 'f', 1)
+                 .arg(c->advances)
+                 .arg(c->slamWaits);
   if (!priorMap.isEmpty())
     out() << QString("localization: %1 walls in %2; %3 scan lines paired with a wall, %4 matched none (left out)\n")
                  .arg(r.priorWalls)

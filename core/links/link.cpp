@@ -248,6 +248,7 @@ Link::~Link() {
 
 void Link::start() { QMetaObject::invokeMethod(worker_, &LinkWorker::start, Qt::QueuedConnection); }
 void Link::stop() { QMetaObject::invokeMethod(worker_, &LinkWorker::stop, Qt::QueuedConnection); }
+void Link::drainNow() { QMetaObject::invokeMethod(worker_, &LinkWorker::drainNow, Qt::BlockingQueuedConnection); }
 
 bool Link::send(const Packet &packet) {
   if (packet.payloadSize > frame::kMaxPayload) return false;

@@ -119,6 +119,9 @@ class Link : public QObject {
 
   void start();  ///< opens, and keeps reopening with back-off after a failure
   void stop();
+  /// Returns once the link's thread has read and stamped what its transport holds now
+  /// (LinkWorker::drainNow); the packets follow as usual, queued.
+  void drainNow();
   /// Queues a frame for sending; returns false (and sends nothing) when it does not fit.
   bool send(const Packet &packet);
   void sendRaw(const QByteArray &frameBytes);

@@ -1,12 +1,11 @@
 #include "links/link_worker.h"
 
+#include "common/run_clock.h"
 #include "links/replay_link_worker.h"
 #include "links/usarsim_link_worker.h"
 #include "links/serial_link_worker.h"
 #include "links/tcp_link_worker.h"
 #include "links/udp_link_worker.h"
-
-#include <QDateTime>
 
 namespace cairn {
 
@@ -20,7 +19,7 @@ class BatchSink final : public FrameSink {
   void onRejection(const Rejection &r) override { rejections.append(r); }
   QList<ReceivedPacket> batch;
   QList<Rejection> rejections;
-  qint64 now = QDateTime::currentMSecsSinceEpoch();
+  qint64 now = runClockMs();
 };
 }  // namespace
 

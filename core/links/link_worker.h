@@ -24,6 +24,9 @@ class LinkWorker : public QObject {
   void start();
   void stop();
   void write(const QByteArray &bytes);
+  /// Reads and delivers what the transport holds now (a stepped clock's fence: every byte a
+  /// robot wrote before the clock moves on is stamped with the time it was written in).
+  void drainNow() { drainTransport(); }
   // Replay controls (ReplayLinkWorker); a live link has nothing to pause or seek.
   virtual void setReplayPaused(bool) {}
   virtual void seekReplay(double) {}

@@ -1,6 +1,11 @@
 #include "links/serial_link_worker.h"
 
+#include <QCoreApplication>
 #include <QSerialPort>
+
+#ifdef Q_OS_UNIX
+#include <sys/ioctl.h>
+#endif
 
 namespace cairn {
 
@@ -42,7 +47,20 @@ qint64 SerialLinkWorker::writeTransport(const QByteArray &bytes) { return port_ 
 
 void SerialLinkWorker::drainTransport() {
   if (!port_) return;
+#ifdef Q_OS_UNIX
+  // The port's own read notifier takes what the kernel holds (its readyRead delivers it):
+  // reading the descriptor here instead would leave the notifier a read that finds nothing,
+  // which QSerialPort reports as a device error, and waitForReadyRead(0) does the same on
+  // a pseudo-terminal with nothing to read.
+  for (int round = 0; port_ && round < 64; ++round) {
+    int queued = 0;
+    if (::ioctl(int(port_->handle()), FIONREAD, &queued) != 0 || queued <= 0) break;
+    QCoreApplication::processEvents(QEventLoop::ExcludeUserInputEvents);
+  }
+#else
   port_->waitForReadyRead(0);  // pulls what the kernel holds into the device's buffer
+#endif
+  if (!port_) return;  // the events handled above may have closed it
   const QByteArray bytes = port_->readAll();
   deliver(bytes.constData(), bytes.size());
 }

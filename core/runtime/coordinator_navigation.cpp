@@ -1,10 +1,10 @@
 #include "runtime/coordinator_navigation.h"
 
+#include "common/run_clock.h"
 #include "team/coordinator.h"
 
 #include "modules/mod_waypoint_navigation.h"
 
-#include <QDateTime>
 #include <QLoggingCategory>
 
 #include <cmath>
@@ -26,7 +26,7 @@ CoordinatorNavigation::CoordinatorNavigation(Coordinator *coordinator, QObject *
     if (sending_ || it == robots_.end()) return;
     const ProtocolLayoutPtr layout = coordinator_->layoutOf(robot);
     const PacketLayout *velocity = layout ? layout->findByName("Velocity") : nullptr;
-    if (velocity && packet.type == velocity->type) it->othersVelocityMs = QDateTime::currentMSecsSinceEpoch();
+    if (velocity && packet.type == velocity->type) it->othersVelocityMs = runClockMs();
   });
 }
 
@@ -57,7 +57,7 @@ QString CoordinatorNavigation::setWaypoints(int robot, const QList<ScenarioWaypo
   }
   r.list.append(list);
   r.state.count = int(r.list.size());
-  emit progress(robot, r.state.index, r.state.count, double(QDateTime::currentMSecsSinceEpoch()));
+  emit progress(robot, r.state.index, r.state.count, double(runClockMs()));
   return {};
 }
 
@@ -86,8 +86,7 @@ void CoordinatorNavigation::onReport(const DecodedReport &report) {
   Robot &r = *it;
   if (r.state.mode == ControlMode::Manual || r.list.isEmpty()) return;  // teleop drives, or nothing to do
   // Semi-autonomous: the operator's fresh velocity wins, as on the firmware.
-  if (r.state.mode == ControlMode::SemiAutonomous &&
-      QDateTime::currentMSecsSinceEpoch() - r.othersVelocityMs < kVelocityFreshMs) {
+  if (r.state.mode == ControlMode::SemiAutonomous && runClockMs() - r.othersVelocityMs < kVelocityFreshMs) {
     r.stopped = false;  // the operator's velocity is what it drives by now
     return;
   }

@@ -3,8 +3,10 @@
 #include "runtime/scenario_run.h"
 
 #include "runtime/simulated_team.h"
+#include "runtime/stepped_clock.h"
 #include "runtime/team_runtime.h"
 
+#include "common/run_clock.h"
 #include "eval/grid_truth.h"
 #include "eval/landmark_error.h"
 #include "eval/map_error.h"
@@ -82,9 +84,10 @@ struct TourLog {
   std::map<int, std::vector<std::pair<int, double>>> arrivals;  ///< robot → (tour index, time)
 };
 
-/// The simulated team on serial links for `duration` seconds; a failure's text, or empty.
+/// The simulated team on serial links for `duration` seconds of the run clock (real or
+/// stepped); a failure's text, or empty.
 QString driveTeam(const ScenarioRunOptions &options, double duration, Coordinator &coordinator, TeamRuntime &runtime,
-                  SimulatedTeam &team) {
+                  SimulatedTeam &team, SteppedClock *clock) {
   const Scenario &scenario = options.scenario;
   QEventLoop loop;
   QString failure;
@@ -93,9 +96,22 @@ QString driveTeam(const ScenarioRunOptions &options, double duration, Coordinato
     loop.quit();
   });
   QString error;
+  if (clock) team.setClockFile(clock->path());
   if (!team.start(scenario, &error)) return error;
   QObject linkOwner;
   QList<Link *> links;
+  // A stepped clock starts once every link is open, so no robot's first seconds go unheard.
+  bool clockStarted = false;
+  auto startClockWhenConnected = [&] {
+    if (!clock || clockStarted) return;
+    for (const Link *l : links)
+      if (l->state() != LinkState::Up) return;
+    clock->setBeforeAdvance([&links] {
+      for (Link *l : links) l->drainNow();
+    });
+    clock->start(int(links.size()));
+    clockStarted = true;
+  };
   for (int id : team.robotIds()) {
     LinkSettings s;
     s.kind = LinkKind::Serial;
@@ -107,6 +123,10 @@ QString driveTeam(const ScenarioRunOptions &options, double duration, Coordinato
     coordinator.addLink(link);
     runtime.attachLink(link);
     links << link;
+    QObject::connect(link, &Link::stateChanged, &loop, startClockWhenConnected);
+    QObject::connect(link, &Link::stateChanged, &loop, [link](LinkState state, const QString &reason) {
+      if (state == LinkState::Lost) qWarning("%s lost: %s", qPrintable(link->settings().name), qPrintable(reason));
+    });
     link->start();
   }
   QTimer::singleShot(int(options.joinTimeout * 1000), &loop, [&] {
@@ -117,22 +137,26 @@ QString driveTeam(const ScenarioRunOptions &options, double duration, Coordinato
         return;
       }
   });
-  QTimer::singleShot(int(duration * 1000), &loop, &QEventLoop::quit);
-  QTimer finishedCheck;
-  if (options.stopWhenToursFinished) {
-    QObject::connect(&finishedCheck, &QTimer::timeout, &loop, [&] {
+  // The run's time, real or stepped: runClockMs() is what every report was stamped with.
+  auto runSeconds = [&runtime] { return double(runClockMs()) / 1000.0 - runtime.timeOrigin(); };
+  double endAt = duration;
+  QTimer clockCheck;
+  QObject::connect(&clockCheck, &QTimer::timeout, &loop, [&] {
+    if (options.stopWhenToursFinished && endAt >= duration) {
+      bool finished = true;
       for (const ScenarioRobot &r : scenario.robots)
-        if (!r.tour.isEmpty() && !runtime.tourProgress(r.id).finished) return;
-      QTimer::singleShot(1000, &loop, &QEventLoop::quit);  // the last reports and snapshot still come in
-      finishedCheck.stop();
-    });
-    finishedCheck.start(250);
-  }
+        if (!r.tour.isEmpty() && !runtime.tourProgress(r.id).finished) finished = false;
+      if (finished) endAt = std::min(duration, runSeconds() + 1.0);  // the last reports and snapshot still come in
+    }
+    if (runSeconds() >= endAt) loop.quit();
+  });
+  clockCheck.start(20);
   loop.exec();
 
   qDeleteAll(links);  // links first, so none reads a terminal whose robot is ending
   links.clear();
   team.stop();
+  if (clock) clock->stop();
   runtime.shutDown();
   return failure;
 }
@@ -285,7 +309,18 @@ void snapshotFigures(const slam::SlamSnapshot &snapshot, const TeamRuntime &runt
 /// The run's settings and recorder: the report's top-level keys beside the figures.
 QJsonObject runContext(const ScenarioRunOptions &options, double duration, const ScenarioRunResult &result) {
   const bool localization = !options.localizeAgainst.isEmpty();
+  QJsonValue clock = QStringLiteral("real time");
+  if (options.speed && result.clock) {
+    const SteppedClockFigures &c = *result.clock;
+    clock = QJsonObject{{"speed", *options.speed > 0 ? QJsonValue(*options.speed) : QJsonValue(QStringLiteral("max"))},
+                        {"simulated_s", c.simulatedSeconds},
+                        {"wall_s", c.wallSeconds},
+                        {"achieved_speed", c.wallSeconds > 0 ? c.simulatedSeconds / c.wallSeconds : 0.0},
+                        {"advances", qint64(c.advances)},
+                        {"slam_waits", qint64(c.slamWaits)}};
+  }
   return QJsonObject{{"scenario", options.scenario.name},
+                     {"clock", clock},
                      {"scenario_file", options.scenario.path},
                      {"duration_s", duration},
                      {"pose_correction", options.poseCorrection},
@@ -383,6 +418,13 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
     log.arrivals[robot].push_back({index, time});
   });
 
+  std::unique_ptr<SteppedClock> clock;
+  if (options.speed) {
+    if (*options.speed < 0) return fail(QStringLiteral("a run's speed must be positive, or 0 for as fast as possible"));
+    clock = std::make_unique<SteppedClock>(SteppedClockOptions{*options.speed}, &runtime, runtime.slamBacklog());
+    QString error;
+    if (!clock->create(truthDir.filePath(QStringLiteral("run.clock")), &error)) return fail(error);
+  }
   const double cpu0 = processCpuSeconds();
   const double children0 = childrenCpuSeconds();
   QElapsedTimer wall;
@@ -391,7 +433,8 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   std::unique_ptr<QObject> attached = options.attach ? options.attach(runtime) : nullptr;
   SimulatedTeam team;
   team.setTruthDirectory(truthDir.path());
-  const QString failure = driveTeam(options, duration, coordinator, runtime, team);
+  const QString failure = driveTeam(options, duration, coordinator, runtime, team, clock.get());
+  if (clock) result.clock = clock->figures();
   attached.reset();
   result.report.wallSeconds = wall.elapsed() / 1000.0;
   result.report.processTimes = eval::ProcessTimes{processCpuSeconds() - cpu0, childrenCpuSeconds() - children0, 0.0};

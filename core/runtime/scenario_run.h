@@ -1,7 +1,8 @@
 #pragma once
 // A scenario run without a window (`cairn run`, the end-to-end test): the scenario's
 // simulated robots on pseudo-terminals → serial links → Coordinator → session recorder and
-// SLAM (TeamRuntime) for `duration` seconds of real time, then the evaluation against the
+// SLAM (TeamRuntime) for `duration` seconds of real time (or of a stepped clock's time, at
+// any speed), then the evaluation against the
 // simulator's ground truth: per-robot ATE of SLAM and of dead reckoning, and the line map
 // against the world's true walls (distance and angle errors, missed walls, duplicates),
 // and per robot how far along its tour it got and how far its true pose was from each
@@ -12,6 +13,7 @@
 #include "maps/occupancy_grid.h"
 #include "runtime/pose_fusion_feed.h"
 #include "runtime/scenario.h"
+#include "runtime/stepped_clock.h"
 
 #include <QJsonObject>
 #include <QObject>
@@ -20,6 +22,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
 namespace cairn::runtime {
 
@@ -43,6 +46,10 @@ struct ScenarioRunOptions {
   double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none
   double mapSnapshotInterval = 10.0;   ///< [s] between recorded map snapshots; 0: only the final one
   MotionSource motion = MotionSource::Wheels;  ///< SLAM's motion input (TeamRuntimeOptions::motion)
+  /// None: real time, each robot on its own clock. A value: the robots and the console on one
+  /// stepped clock (SteppedClock) at that many simulated seconds per wall second, 0 = as fast
+  /// as the machine allows; `duration` is then simulated time.
+  std::optional<double> speed;
   /// Called once the runtime has started, before the robots: what else the run drives the
   /// team with (the uplink to a control center). What it returns lives until the run ends.
   std::function<std::unique_ptr<QObject>(TeamRuntime &runtime)> attach;
@@ -63,8 +70,9 @@ struct ScenarioRunResult {
   int priorWalls = 0;       ///< localization mode: walls of the prior map
   long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;
-  QJsonObject json;          ///< the report as written (eval::reportJson)
-  maps::OccupancyGrid grid;  ///< the team's online occupancy grid at the end (free / occupied / unknown)
+  std::optional<SteppedClockFigures> clock;  ///< with a speed: how the stepped clock ran
+  QJsonObject json;                          ///< the report as written (eval::reportJson)
+  maps::OccupancyGrid grid;                  ///< the team's online occupancy grid at the end (free / occupied / unknown)
 };
 
 ScenarioRunResult runScenario(const ScenarioRunOptions &options);

@@ -96,7 +96,8 @@ bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
   if (!QDir().mkpath(dataDir)) return fail(QStringLiteral("no simulated robots: cannot make %1").arg(dataDir));
 
   stopping_ = false;
-  for (const Spec &spec : specs) {
+  for (int index = 0; index < specs.size(); ++index) {
+    const Spec &spec = specs[index];
     const int id = spec.id;
     Robot robot;
     robot.id = id;
@@ -121,6 +122,8 @@ bool SimulatedTeam::startRobots(const QList<Spec> &specs, QString *error) {
                           QStringLiteral("--eeprom"),
                           eeprom};
     arguments += spec.extraArguments;
+    // On a stepped clock robot k takes slot k of its file (SteppedClock::start waits for all).
+    if (!clockPath_.isEmpty()) arguments << QStringLiteral("--clock") << QStringLiteral("%1:%2").arg(clockPath_).arg(index);
     robot.process->setArguments(arguments);
     QProcess *process = robot.process;
     connect(process, &QProcess::readyRead, this, [this, process] {

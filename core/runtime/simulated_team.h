@@ -37,6 +37,9 @@ class SimulatedTeam : public QObject {
   bool start(const Scenario &scenario, QString *error);
   /// Where robots started after this call write their ground truth; empty: nowhere.
   void setTruthDirectory(const QString &directory) { truthDirectory_ = directory; }
+  /// Robots started after this call run on this clock file (SteppedClock), the k-th started
+  /// in slot k; empty: real time.
+  void setClockFile(const QString &path) { clockPath_ = path; }
   /// Robot `id`'s ground-truth file (lines "WALL_S DEVICE_S X Y THETA"), or empty.
   QString truthPath(int id) const;
   /// SIGTERM to every robot, then SIGKILL to those still running after `graceMs`.
@@ -74,6 +77,7 @@ class SimulatedTeam : public QObject {
 
   QString program_;
   QString truthDirectory_;
+  QString clockPath_;
   std::unique_ptr<QTemporaryDir> runtimeDir_;
   QList<Robot> robots_;
   bool stopping_ = false;

@@ -38,6 +38,7 @@
 
 #include <Eigen/Core>
 
+#include <atomic>
 #include <map>
 #include <memory>
 #include <optional>
@@ -89,6 +90,9 @@ class SlamFeed : public QObject {
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return latest_; }
   /// Valid after stop(): what the worker counted.
   const SlamWorkerCounters &counters() const { return finalCounters_; }
+  /// How many calls wait for the SLAM thread; readable from any thread (a stepped clock
+  /// holds simulated time back while it is long, so the filter keeps up at any speed).
+  std::shared_ptr<const std::atomic<int>> backlog() const { return backlog_; }
   /// With keepTrajectories: SLAM pose estimates per robot (one per snapshot) and the
   /// dead-reckoning poses put into the world frame by the start pose.
   const std::map<int, std::vector<TimedPose>> &slamTrajectories() const { return slamTrack_; }
@@ -112,9 +116,15 @@ class SlamFeed : public QObject {
   /// Runs `call(worker)` on the SLAM thread, queued behind what came before.
   template <typename Call>
   void post(Call call) {
-    if (worker_)
-      QMetaObject::invokeMethod(
-          worker_, [w = worker_, call] { call(w); }, Qt::QueuedConnection);
+    if (!worker_) return;
+    backlog_->fetch_add(1, std::memory_order_relaxed);
+    QMetaObject::invokeMethod(
+        worker_,
+        [w = worker_, call, backlog = backlog_] {
+          call(w);
+          backlog->fetch_sub(1, std::memory_order_relaxed);
+        },
+        Qt::QueuedConnection);
   }
 
   Coordinator *coordinator_;
@@ -142,6 +152,8 @@ class SlamFeed : public QObject {
   /// read on the SLAM thread only (in the call that feeds the worker and in the snapshot's
   /// emission).
   std::shared_ptr<std::map<int, Eigen::Vector3d>> fedToSlam_ = std::make_shared<std::map<int, Eigen::Vector3d>>();
+  /// Calls posted to the SLAM thread and not yet run (a stepped clock waits on it).
+  std::shared_ptr<std::atomic<int>> backlog_ = std::make_shared<std::atomic<int>>(0);
   std::optional<slam::SlamSnapshot> latest_;
   SlamWorkerCounters finalCounters_;
   std::map<int, std::vector<TimedPose>> slamTrack_, drTrack_;

@@ -1,5 +1,6 @@
 #include "runtime/slam_worker.h"
 
+#include "common/run_clock.h"
 #include "eval/mrclam_runner.h"
 
 #include "slam/ekf_slam.h"
@@ -224,6 +225,7 @@ void SlamWorker::reset() {
   extractor_.resetStats();
   tracks_.clear();
   lastDataTime_ = 0.0;
+  lastPublishDataTime_ = 0.0;
   lastDuplicateCheck_ = 0.0;
   reportedConsistencyFailures_ = 0;
   changed();
@@ -236,8 +238,16 @@ void SlamWorker::publishNow() {
 
 // Coalesces changes: at most one snapshot per 1/maxSnapshotRate, and the last change is
 // always published (the timer fires once the interval has passed).
+// On a simulated clock (a faster-than-real-time run) the interval is counted in data time,
+// so the robots get as many corrected poses per simulated second at any speed; a change
+// left over is published by the next one or by publishNow.
 void SlamWorker::changed() {
   dirty_ = true;
+  if (runClockSimulated()) {
+    const double interval = 1.0 / std::max(options_.maxSnapshotRate, 0.1);
+    if (lastPublishMs_ < 0 || lastDataTime_ - lastPublishDataTime_ >= interval) publish();
+    return;
+  }
   if (throttle_->isActive()) return;
   const qint64 interval = static_cast<qint64>(std::ceil(1000.0 / std::max(options_.maxSnapshotRate, 0.1)));
   const qint64 now = clock_.elapsed();
@@ -252,6 +262,7 @@ void SlamWorker::publish() {
   if (!dirty_ && lastPublishMs_ >= 0) return;
   dirty_ = false;
   lastPublishMs_ = clock_.elapsed();
+  lastPublishDataTime_ = lastDataTime_;
   ++counters_.snapshots;
   emit snapshotReady(slam_->snapshot(lastDataTime_));
 }

@@ -162,6 +162,7 @@ class SlamWorker : public QObject {
   QTimer *throttle_ = nullptr;  ///< child, so it moves with the worker
   QElapsedTimer clock_;         ///< monotonic, for the snapshot rate
   qint64 lastPublishMs_ = -1;
+  double lastPublishDataTime_ = 0.0;  ///< data time of the last snapshot (the rate on a simulated clock)
   double lastDataTime_ = 0.0;
   double lastDuplicateCheck_ = 0.0;
   bool dirty_ = false;

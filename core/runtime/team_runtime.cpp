@@ -1,11 +1,11 @@
 #include "runtime/team_runtime.h"
 
+#include "common/run_clock.h"
 #include "eval/grid_truth.h"
 #include "recording/session_recorder.h"
 #include "slam/angle.h"
 #include "team/coordinator.h"
 
-#include <QDateTime>
 #include <QLoggingCategory>
 #include <QStringList>
 
@@ -94,7 +94,7 @@ void TeamRuntime::report(const QString &message) {
 QString TeamRuntime::start() {
   if (started_) return QStringLiteral("the team runtime is already running");
   started_ = true;
-  originMs_ = QDateTime::currentMSecsSinceEpoch();
+  originMs_ = runClockMs();
   tours_->setTimeOrigin(originMs_);
   grid_->setTimeOrigin(originMs_ / 1000.0);
   QString failure;

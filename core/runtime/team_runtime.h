@@ -119,6 +119,8 @@ class TeamRuntime : public QObject {
   const std::optional<slam::SlamSnapshot> &latestSnapshot() const { return slam_->latestSnapshot(); }
   /// Valid after shutDown(): what the worker counted.
   const SlamWorkerCounters &slamCounters() const { return slam_->counters(); }
+  /// Calls queued for the SLAM thread (SlamFeed::backlog).
+  std::shared_ptr<const std::atomic<int>> slamBacklog() const { return slam_->backlog(); }
   /// Epoch seconds of time 0 (start()).
   double timeOrigin() const { return originMs_ / 1000.0; }
   /// With keepTrajectories: SLAM pose estimates per robot (one per snapshot) and the

@@ -1,9 +1,9 @@
 #include "runtime/tour_controller.h"
 
+#include "common/run_clock.h"
 #include "slam/pose_composition.h"
 #include "team/coordinator.h"
 
-#include <QDateTime>
 #include <QLoggingCategory>
 
 #include <cmath>
@@ -43,7 +43,7 @@ TourController::TourController(Coordinator *coordinator, TourControllerOptions o
   });
 }
 
-double TourController::now() const { return (QDateTime::currentMSecsSinceEpoch() - originMs_) / 1000.0; }
+double TourController::now() const { return (runClockMs() - originMs_) / 1000.0; }
 
 QString TourController::commandName(int robot, int type) const {
   const ProtocolLayoutPtr layout = coordinator_->layoutOf(uint8_t(robot));

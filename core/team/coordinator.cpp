@@ -1,6 +1,6 @@
 #include "team/coordinator.h"
 
-#include <QDateTime>
+#include "common/run_clock.h"
 
 #include <cmath>
 #include <utility>
@@ -8,7 +8,7 @@
 namespace cairn {
 
 namespace {
-qint64 nowMs() { return QDateTime::currentMSecsSinceEpoch(); }
+qint64 nowMs() { return runClockMs(); }
 
 QString moduleLabel(const ProtocolLayout &layout, uint8_t module) {
   const ModuleLayout *m = layout.module(module);

@@ -1,4 +1,4 @@
-/* cairn-robot: the Cairn firmware on simulated hardware, in real time. */
+/* cairn-robot: the Cairn firmware on simulated hardware, in real time or on a shared simulated clock. */
 #include <errno.h>
 #include <signal.h>
 #include <stdio.h>
@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "options.h"
+#include "sim_clock.h"
 #include "transport.h"
 #include "world_robot.h"
 
@@ -70,14 +71,19 @@ static void add_ms(struct timespec *t, long ms) {
 }
 
 /* One ground-truth line: Unix time, firmware time, the true pose. The Unix time lets a
- * console match the poses with what it received; the firmware time orders them. */
-static void write_truth(FILE *file, const cr_world_robot *robot, unsigned long device_ms) {
+ * console match the poses with what it received; the firmware time orders them. On a
+ * shared clock the Unix time is the clock's (its origin plus the simulated time). */
+static void write_truth(FILE *file, const cr_world_robot *robot, unsigned long device_ms, const sim_clock *clock) {
   struct timespec wall;
-  double x, y, theta;
-  clock_gettime(CLOCK_REALTIME, &wall);
+  double x, y, theta, unix_s;
+  if (clock->shared) {
+    unix_s = (double)sim_clock_origin_unix_ms(clock) * 1e-3 + (double)sim_clock_now_ns(clock) * 1e-9;
+  } else {
+    clock_gettime(CLOCK_REALTIME, &wall);
+    unix_s = (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9;
+  }
   cr_world_robot_pose(robot, &x, &y, &theta);
-  fprintf(file, "%.3f %.3f %.4f %.4f %.5f\n", (double)wall.tv_sec + (double)wall.tv_nsec * 1e-9, (double)device_ms * 1e-3, x, y,
-          theta);
+  fprintf(file, "%.3f %.3f %.4f %.4f %.5f\n", unix_s, (double)device_ms * 1e-3, x, y, theta);
   fflush(file);
 }
 
@@ -136,6 +142,8 @@ int main(int argc, char **argv) {
   FILE *truth = NULL;          /* --truth */
   unsigned long device_ms = 0; /* firmware time, for the truth lines */
   unsigned long next_truth_ms = 0;
+  sim_clock clock = {NULL, -1}; /* --clock */
+  int64_t tick_at_ns = 0;       /* on the clock: the simulated time of the next tick */
 
   if (options_parse(&options, argc, argv, error, sizeof error) != 0) {
     fprintf(stderr, "cairn-robot: %s\nTry 'cairn-robot --help'.\n", error);
@@ -207,27 +215,50 @@ int main(int argc, char **argv) {
             eeprom_fault_text(firmware->eeprom_status),
             cr_world_robot_eeprom_copy(robot) ? cr_world_robot_eeprom_copy(robot) : "(none)");
 
-  /* Absolute deadlines: a slow tick delays the next one, but no drift accumulates. */
+  if (options.clock_path[0]) {
+    if (sim_clock_attach(&clock, options.clock_path, options.clock_slot, options.id, error, sizeof error) != 0) {
+      fprintf(stderr, "cairn-robot: %s\n", error);
+      if (truth) fclose(truth);
+      cr_world_robot_destroy(robot);
+      transport_close(&link);
+      return 1;
+    }
+    tick_at_ns = sim_clock_now_ns(&clock);
+  }
+
+  /* Absolute deadlines: a slow tick delays the next one, but no drift accumulates. On a
+   * clock the deadline is simulated time: the tick waits for the clock to reach it. */
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   while (!stop_requested) {
     size_t n;
+    if (clock.shared) {
+      const int reached = sim_clock_wait_until(&clock, tick_at_ns, 200);
+      if (reached < 0) break;     /* the run is over */
+      if (reached == 0) continue; /* look at stop_requested again */
+    }
     while ((n = transport_read(&link, buffer, sizeof buffer)) > 0) {
       cr_world_robot_receive(robot, buffer, n);
       /* A datagram holds whole frames: what it leaves incomplete will never be completed. */
       if (link.kind == TRANSPORT_UDP) cr_robot_receive_end(firmware);
     }
     if (truth && device_ms >= next_truth_ms) {
-      write_truth(truth, robot, device_ms);
+      write_truth(truth, robot, device_ms, &clock);
       next_truth_ms += 100;
     }
     device_ms += cr_world_robot_tick_ms(robot);
     cr_world_robot_step(robot);
 
+    if (clock.shared) {
+      tick_at_ns += (int64_t)cr_world_robot_tick_ms(robot) * 1000000;
+      sim_clock_report(&clock, tick_at_ns);
+      continue;
+    }
     add_ms(&deadline, cr_world_robot_tick_ms(robot));
     clock_gettime(CLOCK_MONOTONIC, &now);
     if (seconds_between(&deadline, &now) > 1.0) deadline = now; /* suspended or stalled: resynchronise instead of racing */
     while (!stop_requested && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, NULL) == EINTR) {}
   }
+  sim_clock_close(&clock);
   transport_close(&link);
   if (truth) fclose(truth);
   cr_world_robot_destroy(robot);

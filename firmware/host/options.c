@@ -7,13 +7,15 @@
 #include <string.h>
 
 #include "sensor_set.h"
+#include "sim_clock.h"
 
 void options_usage(FILE *out) {
   fputs(
       "Usage: cairn-robot --id N TRANSPORT [options]\n"
       "Runs a virtual Cairn robot: the robot firmware on simulated hardware in an\n"
       "8 m x 6 m room (the Cairn simulator's world maps/room.xml) or another world of\n"
-      "the simulator, in real time, talking the Cairn packet protocol.\n"
+      "the simulator, in real time (or on a shared --clock), talking the Cairn packet\n"
+      "protocol.\n"
       "\n"
       "Transport (exactly one):\n"
       "  --pty                 create a pseudo-terminal; prints \"PTY /dev/pts/N\"\n"
@@ -32,9 +34,9 @@ void options_usage(FILE *out) {
       "                        FILE must be an EEPROM image, its directory must exist\n"
       "  --seed S              seed of the sensor noise (default: the ID)\n"
       "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
+      "                        (default 0.002)\n"
       "  --laser-mount X,Y,YAW where the laser sits: metres ahead and left of the axle\n"
       "                        centre, degrees from the heading (default 0,0,0)\n"
-      "                        (default 0.002)\n"
       "  --world FILE          drive in this world instead of the room: an occupancy\n"
       "                        grid (MAPINFO .xml, map_server .yaml), a line map\n"
       "                        (LINEMAP .xml) or a floor plan image at 2 cm/px\n"
@@ -50,6 +52,10 @@ void options_usage(FILE *out) {
       "                        sensors' modules are absent.\n"
       "  --landmarks FILE      with --world: landmarks the range-bearing sensor sees,\n"
       "                        one \"ID X Y\" a line (world frame, metres)\n"
+      "  --clock FILE:SLOT     run on the simulated time of a clock file (made by\n"
+      "                        `cairn run --speed`) instead of real time: wait for it\n"
+      "                        before each tick and report each tick in slot SLOT;\n"
+      "                        the truth lines are stamped with the clock's time\n"
       "  -h, --help            show this text\n"
       "\n"
       "Long options may be abbreviated to a unique prefix and take their value as\n"
@@ -111,7 +117,8 @@ enum option_id {
   OPT_TRUTH,
   OPT_SENSORS,
   OPT_LANDMARKS,
-  OPT_LASER_MOUNT
+  OPT_LASER_MOUNT,
+  OPT_CLOCK
 };
 
 static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HELP},
@@ -132,6 +139,7 @@ static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HEL
                                              {"sensors", required_argument, NULL, OPT_SENSORS},
                                              {"landmarks", required_argument, NULL, OPT_LANDMARKS},
                                              {"laser-mount", required_argument, NULL, OPT_LASER_MOUNT},
+                                             {"clock", required_argument, NULL, OPT_CLOCK},
                                              {NULL, 0, NULL, 0}};
 
 /* "--name" of the option whose getopt value is val. */
@@ -230,6 +238,20 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
       o->sensors_given = 1;
       return 0;
     case OPT_LANDMARKS: return take_file_name(&o->landmarks_path, next, "--landmarks needs a file name", error, size);
+    case OPT_CLOCK: {
+      const char *colon = strrchr(next, ':');
+      long slot;
+      if (!colon || colon == next || (size_t)(colon - next) >= sizeof o->clock_path)
+        return fail(error, size, "--clock needs FILE:SLOT, not", next);
+      errno = 0;
+      slot = strtol(colon + 1, &end, 10);
+      if (errno || end == colon + 1 || *end || slot < 0 || slot >= SIM_CLOCK_SLOTS)
+        return fail(error, size, "--clock needs a slot from 0 to 63 after the colon, not", next);
+      memcpy(o->clock_path, next, (size_t)(colon - next));
+      o->clock_path[colon - next] = '\0';
+      o->clock_slot = (int)slot;
+      return 0;
+    }
     default: return fail(error, size, "unknown argument", NULL);
   }
 }

@@ -76,3 +76,9 @@ target_compile_definitions(bench_aerial_tracking PRIVATE CAIRN_SOURCE_DIR="${CMA
 add_executable(bench_mrclam_live bench_mrclam_live.cpp)
 target_link_libraries(bench_mrclam_live PRIVATE cairn_runtime cairn_eval cairn_store Qt6::Core)
 target_include_directories(bench_mrclam_live PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+# `cairn run --speed` (issue 19): a scenario over seeds in real time and on the stepped clock,
+# wall time and figures side by side. Prints figures only.
+add_executable(bench_run_speed bench_run_speed.cpp)
+target_link_libraries(bench_run_speed PRIVATE cairn_runtime)
+target_include_directories(bench_run_speed PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+add_dependencies(bench_run_speed cairn-robot)

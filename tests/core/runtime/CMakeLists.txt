@@ -52,3 +52,6 @@ cairn_add_test(test_tour_controller SOURCES test_tour_controller.cpp LIBS cairn_
 if(TARGET cairn-robot)
   add_dependencies(test_tour_controller cairn-robot)
 endif()
+# Faster-than-real-time runs (issue 19): the clock file, the console's stepped clock, a real
+# cairn-robot ticking on it, and the door scenario as fast as possible.
+cairn_add_runtime_test(test_stepped_clock TIMEOUT 180)

@@ -1,15 +1,18 @@
 // Seed sweep of the CARMEN runner (issue #4): one line per seed with the aligned ATE, the
 // dead-reckoning ATE, their ratio, NEES and the duplicate count, then a summary. The same
 // core and defaults as `cairn slam --carmen`; a plain program because its figures are
-// accuracies, not times.
+// accuracies, not times. The seeds run in parallel on every core (CAIRN_JOBS=N for fewer);
+// the lines come out in seed order.
 //   carmen_seeds LOG.gz [FIRST_SEED LAST_SEED [ODOMETRY_SPEC]]
 
 #include "eval/carmen_runner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 using namespace cairn::slam;
@@ -38,11 +41,31 @@ int main(int argc, char **argv) {
     }
     o.noise = *spec;
   }
+  if (last < first) {
+    std::fprintf(stderr, "the last seed %u comes before the first %u\n", last, first);
+    return 2;
+  }
+  // runCarmen reads the log and writes only its own report: one worker per core, each taking
+  // the next seed not yet run.
+  std::vector<RunReport> reports(last - first + 1);
+  std::atomic<unsigned> next{0};
+  const char *jobsVariable = std::getenv("CAIRN_JOBS");
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned jobs = std::clamp(jobsVariable ? unsigned(std::atoi(jobsVariable)) : cores, 1u, unsigned(reports.size()));
+  std::vector<std::thread> workers;
+  for (unsigned j = 0; j < jobs; ++j)
+    workers.emplace_back([&] {
+      for (unsigned i = next++; i < reports.size(); i = next++) {
+        CarmenOptions mine = o;
+        mine.seed = first + i;
+        reports[i] = runCarmen(log, mine);
+      }
+    });
+  for (std::thread &w : workers) w.join();
   std::vector<double> ates;
   int passed = 0, duplicates = 0, failures = 0;
   for (unsigned seed = first; seed <= last; ++seed) {
-    o.seed = seed;
-    const RunReport r = runCarmen(log, o);
+    const RunReport &r = reports[seed - first];
     if (!r.ok) {
       std::fprintf(stderr, "seed %u: %s\n", seed, r.error.c_str());
       return 1;
