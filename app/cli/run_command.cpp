@@ -291,7 +291,9 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
 
 void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) {
   for (const auto &[id, f] : r.report.robots)
-    out() << QString("robot %1: ATE %2 m (unaligned %3 m), %8 %4 m (unaligned %5 m), %6 m driven%7\n")
+    out() << QString(
+                 "robot %1: ATE %2 m (unaligned %3 m), %8 %4 m (unaligned %5 m), %6 m driven%7; NEES %9 (%10 % above its 95 % "
+                 "bound)\n")
                  .arg(id)
                  .arg(f.ateRmse, 0, 'f', 3)
                  .arg(f.ateRmseUnaligned, 0, 'f', 3)
@@ -299,7 +301,9 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                  .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
                  .arg(f.distance, 0, 'f', 1)
                  .arg(f.tourSent ? "" : " (its tour was not sent)")
-                 .arg(f.motion == "fused" ? "fused dead reckoning" : "dead reckoning");
+                 .arg(f.motion == "fused" ? "fused dead reckoning" : "dead reckoning")
+                 .arg(f.neesMean, 0, 'f', 2)
+                 .arg(100.0 * f.neesShareAbove, 0, 'f', 1);
   for (const auto &[id, f] : r.report.robots)
     if (f.waypoints > 0)
       out() << QString("robot %1: tour %2/%3 waypoints%4, true error at arrival mean %5 m, max %6 m, %7 uploads\n")

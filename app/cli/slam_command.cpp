@@ -67,14 +67,18 @@ int runCarmenCommand(const QString &path, cairn::eval::CarmenOptions options, co
   if (!report.ok) return fail(QString::fromStdString(report.error), 1);
   if (const int rc = writeReportFile(report, reportPath, withTrajectories)) return rc;
   for (const auto &[id, r] : report.robots) {
-    out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (%5x), RPE %6 m, NEES %7\n")
+    out() << QString(
+                 "robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m (%5x), RPE %6 m, NEES %7 (%8 % above, %9 % below its "
+                 "95 % bounds)\n")
                  .arg(id)
                  .arg(r.ateRmse, 0, 'f', 3)
                  .arg(r.ateRmseUnaligned, 0, 'f', 3)
                  .arg(r.deadReckoningAteRmse, 0, 'f', 3)
                  .arg(r.ateRmse > 0 ? r.deadReckoningAteRmse / r.ateRmse : 0.0, 0, 'f', 1)
                  .arg(r.rpe, 0, 'f', 3)
-                 .arg(r.neesMean, 0, 'f', 2);
+                 .arg(r.neesMean, 0, 'f', 2)
+                 .arg(100.0 * r.neesShareAbove, 0, 'f', 1)
+                 .arg(100.0 * r.neesShareBelow, 0, 'f', 1);
   }
   out() << QString("map: %1 lines, %2 duplicate pairs; %3 s, %4 us per scan\n%5\n")
                .arg(report.features.lines)
@@ -195,13 +199,17 @@ int runSlamCommand(const QStringList &args) {
   if (const int rc = writeReportFile(report, reportPath, withTrajectories)) return rc;
 
   for (const auto &[id, r] : report.robots) {
-    out() << QString("robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m, RPE %5 m, NEES %6\n")
+    out() << QString(
+                 "robot %1: ATE %2 m (unaligned %3 m), dead reckoning %4 m, RPE %5 m, NEES %6 (%7 % above, %8 % below its 95 % "
+                 "bounds)\n")
                  .arg(id)
                  .arg(r.ateRmse, 0, 'f', 3)
                  .arg(r.ateRmseUnaligned, 0, 'f', 3)
                  .arg(r.deadReckoningAteRmse, 0, 'f', 3)
                  .arg(r.rpe, 0, 'f', 3)
-                 .arg(r.neesMean, 0, 'f', 2);
+                 .arg(r.neesMean, 0, 'f', 2)
+                 .arg(100.0 * r.neesShareAbove, 0, 'f', 1)
+                 .arg(100.0 * r.neesShareBelow, 0, 'f', 1);
   }
   out() << QString("map: %1 points (%2 beyond one per landmark), landmark RMSE %3 m; %4; %5 s\n")
                .arg(report.features.points)

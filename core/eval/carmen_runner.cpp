@@ -219,10 +219,7 @@ RunReport runCarmen(const CarmenLog &log, const CarmenOptions &opt) {
   const TrajectoryErrors fe = evaluateTrajectory(samples, opt.rpeWindow);
   const TrajectoryErrors de = evaluateTrajectory(drSamples, opt.rpeWindow);
   RobotFigures rr;
-  rr.ateRmse = fe.ateAligned;
-  rr.ateRmseUnaligned = fe.ateUnaligned;
-  rr.rpe = fe.rpe;
-  rr.neesMean = fe.neesMean;
+  setSlamErrors(rr, fe);
   rr.deadReckoningAteRmse = de.ateAligned;
   for (const auto &s : samples) rr.trajectory.push_back({s.time, s.estimate(0), s.estimate(1), s.estimate(2)});
   report.robots[1] = rr;

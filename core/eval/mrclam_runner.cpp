@@ -324,11 +324,8 @@ RunReport runMrclam(const MrclamDataset &d, const MrclamOptions &opt) {
       const TrajectoryErrors fe = evaluateTrajectory(samples, opt.rpeWindow);
       const TrajectoryErrors de = evaluateTrajectory(run.deadReckoning[id], opt.rpeWindow);
       RobotFigures rr;
-      rr.ateRmse = fe.ateAligned;
-      rr.ateRmseUnaligned = fe.ateUnaligned;
-      rr.rpe = fe.rpe;
+      setSlamErrors(rr, fe);
       rr.deadReckoningAteRmse = de.ateAligned;
-      rr.neesMean = fe.neesMean;
       for (const auto &s : samples) rr.trajectory.push_back({s.time, s.estimate(0), s.estimate(1), s.estimate(2)});
       report.robots[id] = std::move(rr);
     }

@@ -39,6 +39,9 @@ QJsonObject robotJson(const RobotFigures &f, ReportSource source, bool withTraje
                 {"rpe", number(f.rpe)},
                 {"dead_reckoning_ate_rmse", number(f.deadReckoningAteRmse)},
                 {"nees_mean", number(f.neesMean)},
+                {"nees_share_above_bound", number(f.neesShareAbove)},
+                {"nees_share_below_bound", number(f.neesShareBelow)},
+                {"nees_bounds_95", QJsonArray{r4(neesBounds95().low), r4(neesBounds95().high)}},
                 {"trajectory", trajectoryJson(f, withTrajectories)}};
   if (source == ReportSource::Dataset) return o;
   QJsonArray arrivals;
@@ -140,6 +143,16 @@ QJsonObject diagnosticsJson(const RunReport &r) {
 }
 
 }  // namespace
+
+void setSlamErrors(RobotFigures &figures, const TrajectoryErrors &slam) {
+  figures.ateRmse = slam.ateAligned;
+  figures.ateRmseUnaligned = slam.ateUnaligned;
+  figures.rpe = slam.rpe;
+  figures.neesMean = slam.neesMean;
+  figures.neesShareAbove = slam.neesShareAbove;
+  figures.neesShareBelow = slam.neesShareBelow;
+  figures.samples = slam.samples;
+}
 
 QJsonObject reportJson(const RunReport &r, bool withTrajectories) {
   QJsonObject robots;

@@ -4,6 +4,8 @@
 // shape (the same sections, plus the map against the true walls, the landmarks against the
 // scenario's file and each robot's tour). The keys are those of issue #4 and README.md.
 
+#include "eval/trajectory_metrics.h"
+
 #include <Eigen/Core>
 #include <QJsonObject>
 
@@ -36,6 +38,8 @@ struct RobotFigures {
   double rpe = 0.0;                               ///< [m] translational, over the RPE window
   double deadReckoningAteRmse = 0.0;              ///< [m] SE(2)-aligned ATE of odometry alone
   double neesMean = 0.0;                          ///< 3-dof pose NEES, 3 when consistent
+  double neesShareAbove = 0.0;                    ///< share of samples above χ²₃'s 97.5 % (0.025 when consistent)
+  double neesShareBelow = 0.0;                    ///< … below its 2.5 %
   std::vector<std::array<double, 4>> trajectory;  ///< (t, x, y, θ)
   // A robot driven through a scenario:
   double deadReckoningAteUnaligned = 0.0;
@@ -150,7 +154,7 @@ struct RunReport {
   double updateMicrosMean = 0.0;  ///< mean time of one observation call (association + update)
   std::optional<ProcessTimes> processTimes;
   // Extras that help reading the figures; written under "diagnostics".
-  std::string mode;  ///< the runner's filter mode (written when not empty)
+  std::string mode;    ///< the runner's filter mode (written when not empty)
   std::string motion;  ///< the motion input asked for ("wheels", "fused"), top-level "motion" (when not empty)
   std::map<std::string, long> rejected;
   long recoveries = 0;
@@ -162,6 +166,10 @@ struct RunReport {
 };
 
 /// The report as JSON; trajectories are written when `withTrajectories` (else empty arrays).
+/// A SLAM trajectory's errors into a robot's figures: ATE aligned and not, RPE, NEES and
+/// its shares outside the 95 % bounds, samples.
+void setSlamErrors(RobotFigures &figures, const TrajectoryErrors &slam);
+
 QJsonObject reportJson(const RunReport &report, bool withTrajectories = true);
 /// Indented JSON text of reportJson.
 QByteArray reportText(const RunReport &report, bool withTrajectories = true);

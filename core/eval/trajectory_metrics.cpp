@@ -22,6 +22,32 @@ Eigen::Vector3d between(const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
 
 }  // namespace
 
+namespace {
+
+/// P(χ²₃ ≤ x), exact: erf(√(x/2)) − √(2x/π)·e^(−x/2).
+double chiSquare3Cdf(double x) {
+  if (x <= 0) return 0.0;
+  return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / M_PI) * std::exp(-x / 2.0);
+}
+
+/// Its inverse by bisection: the gates' Wilson–Hilferty approximation (slam/chi_square.h) is
+/// 16 % off in the lower tail at 3 dof, where this test needs it.
+double chiSquare3Quantile(double p) {
+  double lo = 0.0, hi = 100.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (chiSquare3Cdf(mid) < p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+NeesBounds neesBounds95() {
+  static const NeesBounds bounds{chiSquare3Quantile(0.025), chiSquare3Quantile(0.975)};
+  return bounds;
+}
+
 TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, double rpeWindow) {
   TrajectoryErrors e;
   const size_t n = samples.size();
@@ -45,7 +71,8 @@ TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, doub
   const Eigen::Matrix2d R = Eigen::Rotation2Dd(phi).toRotationMatrix();
   const Eigen::Vector2d t = mg - R * me;
   double aligned = 0, unaligned = 0, nees = 0;
-  int neesCount = 0;
+  int neesCount = 0, above = 0, below = 0;
+  const NeesBounds bounds = neesBounds95();
   for (const auto &s : samples) {
     aligned += (R * s.estimate.head<2>() + t - s.truth.head<2>()).squaredNorm();
     unaligned += (s.estimate.head<2>() - s.truth.head<2>()).squaredNorm();
@@ -53,13 +80,18 @@ TrajectoryErrors evaluateTrajectory(const std::vector<PoseSample> &samples, doub
       Eigen::Vector3d d = s.estimate - s.truth;
       d(2) = normaliseAngle(d(2));
       const Eigen::LDLT<Eigen::Matrix3d> ldlt(s.covariance);
-      nees += d.dot(ldlt.solve(d));
+      const double v = d.dot(ldlt.solve(d));
+      nees += v;
       ++neesCount;
+      above += v > bounds.high ? 1 : 0;
+      below += v < bounds.low ? 1 : 0;
     }
   }
   e.ateAligned = std::sqrt(aligned / static_cast<double>(n));
   e.ateUnaligned = std::sqrt(unaligned / static_cast<double>(n));
   e.neesMean = neesCount > 0 ? nees / neesCount : 0.0;
+  e.neesShareAbove = neesCount > 0 ? double(above) / neesCount : 0.0;
+  e.neesShareBelow = neesCount > 0 ? double(below) / neesCount : 0.0;
 
   double rpe = 0;
   int rpeCount = 0;

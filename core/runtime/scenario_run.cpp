@@ -196,11 +196,7 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
   const auto drIt = runtime.deadReckoningTrajectories().find(r.id);
   if (slamIt != runtime.slamTrajectories().end()) {
     const eval::TrajectoryErrors e = eval::errorsOf(slamIt->second, t);
-    f.ateRmse = e.ateAligned;
-    f.ateRmseUnaligned = e.ateUnaligned;
-    f.rpe = e.rpe;
-    f.neesMean = e.neesMean;
-    f.samples = e.samples;
+    eval::setSlamErrors(f, e);
     if (withTrajectories)
       for (const TimedPose &p : slamIt->second) f.trajectory.push_back({p.time, p.pose.x(), p.pose.y(), p.pose.z()});
   }

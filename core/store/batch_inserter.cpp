@@ -14,6 +14,18 @@ namespace cairn {
 
 namespace {
 
+/// A driver's error code that means the database refused the values, not the write:
+/// PostgreSQL's SQLSTATE classes 22 (data exception) and 23 (integrity constraint
+/// violation); SQLite's CONSTRAINT (19, also the code of a trigger's RAISE), MISMATCH (20)
+/// and RANGE (25), primary or extended. FULL, IOERR, BUSY, a lost connection: not refusals.
+bool refusesValues(const QString &nativeCode) {
+  if (nativeCode.size() == 5)  // a SQLSTATE (SQLite's codes have at most four digits)
+    return nativeCode.startsWith(QLatin1String("22")) || nativeCode.startsWith(QLatin1String("23"));
+  bool ok = false;
+  const int primary = nativeCode.toInt(&ok) & 0xff;  // a SQLite result code, primary or extended
+  return ok && (primary == 19 || primary == 20 || primary == 25);
+}
+
 const QVariant kNullDouble{QMetaType(QMetaType::Double)};
 const QVariant kNullInt{QMetaType(QMetaType::LongLong)};
 
@@ -127,11 +139,13 @@ QString BatchInserter::checkReferences(const char *table, ReferencedKeys &keys, 
   if (QString e = lockReferenced(connection_.database(), keys.key->parent, keys.key->parentColumn, keys.ids, &missing);
       !e.isEmpty())
     return QStringLiteral("%1: cannot check %2 against %3: %4").arg(QLatin1String(table), keys.key->column, keys.key->parent, e);
-  if (!missing.empty())
+  if (!missing.empty()) {
+    refusedValues_ = true;  // the rows name a parent that is not there: they can never be written
     return QStringLiteral("%1: %2 %3 refers to no row of %4 (foreign key %1.%2 → %4(%5)); no row was written")
         .arg(QLatin1String(table), keys.key->column)
         .arg(missing.front())
         .arg(keys.key->parent, keys.key->parentColumn);
+  }
   for (qint64 id : keys.ids) verified->insert({keys.key->parent, id});
   return {};
 }
@@ -150,11 +164,15 @@ QSqlQuery *BatchInserter::statement(const char *table, const QString &sql, int r
 }
 
 QString BatchInserter::write(const ReportBatch &batch) {
+  refusedValues_ = false;
   if (batch.empty()) return {};
   QSqlDatabase db = connection_.database();
   if (!db.transaction()) return QStringLiteral("cannot begin a transaction: %1").arg(db.lastError().text());
   QString error = insertAll(batch);
-  if (error.isEmpty() && !db.commit()) error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
+  if (error.isEmpty() && !db.commit()) {
+    error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
+    refusedValues_ = refusesValues(db.lastError().nativeErrorCode());  // a deferred constraint
+  }
   if (!error.isEmpty()) {
     db.rollback();
     return error;
@@ -163,6 +181,7 @@ QString BatchInserter::write(const ReportBatch &batch) {
 }
 
 QString BatchInserter::insertAll(const ReportBatch &b) {
+  refusedValues_ = false;
   QString error;
   const bool copy = canCopy(connection_.database());
   if (copy && !skipTriggers_) skipTriggers_ = maySkipTriggers(connection_.database());
@@ -198,7 +217,9 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
       }
       for (ReferencedKeys &k : keys)
         if (error = checkReferences(table, k, &verified); !error.isEmpty()) return false;
-      error = copyIn(connection_.database(), QLatin1String(table), names, rows.finish(), skipTriggers);
+      QString sqlState;
+      error = copyIn(connection_.database(), QLatin1String(table), names, rows.finish(), skipTriggers, &sqlState);
+      refusedValues_ = !error.isEmpty() && refusesValues(sqlState);
       return error.isEmpty();
     }
     for (std::size_t first = 0; first < rowCount; first += kRowsPerStatement) {
@@ -211,6 +232,7 @@ QString BatchInserter::insertAll(const ReportBatch &b) {
       }
       if (!q->exec()) {
         error = QStringLiteral("%1: insert failed: %2").arg(QLatin1String(table), q->lastError().text());
+        refusedValues_ = refusesValues(q->lastError().nativeErrorCode());
         return false;
       }
     }

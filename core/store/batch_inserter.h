@@ -35,6 +35,10 @@ class BatchInserter {
   /// Writes every row or none: on an error the transaction is rolled back and the message
   /// names the table. The batch is untouched either way, so the caller can retry it.
   QString write(const ReportBatch &batch);
+  /// Whether the last write() or insert() failed because the database refused values of the
+  /// rows (a constraint, a value its column cannot hold) rather than could not write them
+  /// (disk full, connection lost): the same rows will never be written, however often tried.
+  bool lastErrorRefusedValues() const { return refusedValues_; }
   /// Inserts inside a transaction the caller runs (an import that is all or nothing).
   QString insert(const ReportBatch &batch) { return insertAll(batch); }
   /// Drops the prepared statements; call before the connection closes or reopens.
@@ -58,6 +62,7 @@ class BatchInserter {
   std::map<std::pair<const char *, int>, std::unique_ptr<QSqlQuery>> statements_;
   /// PostgreSQL: whether the connection may turn the foreign-key triggers off (asked once).
   std::optional<bool> skipTriggers_;
+  bool refusedValues_ = false;
 };
 
 }  // namespace cairn

@@ -45,12 +45,15 @@ QString messageOf(PGconn *conn, PGresult *result) {
   return message.isEmpty() ? QStringLiteral("the server gave no reason") : message;
 }
 
-// Reads every result of the command; the first error wins.
-QString drainResults(PGconn *conn) {
+// Reads every result of the command; the first error wins (its SQLSTATE into `sqlState`).
+QString drainResults(PGconn *conn, QString *sqlState = nullptr) {
   QString error;
   while (PGresult *result = PQgetResult(conn)) {
     const ExecStatusType status = PQresultStatus(result);
-    if (error.isEmpty() && status != PGRES_COMMAND_OK && status != PGRES_COPY_IN) error = messageOf(conn, result);
+    if (error.isEmpty() && status != PGRES_COMMAND_OK && status != PGRES_COPY_IN) {
+      error = messageOf(conn, result);
+      if (sqlState) *sqlState = QString::fromLatin1(PQresultErrorField(result, PG_DIAG_SQLSTATE));
+    }
     PQclear(result);
     // A connection that died keeps answering COPY_IN on some libpq versions: stop on it.
     if (PQstatus(conn) == CONNECTION_BAD) {
@@ -164,7 +167,7 @@ QString execCommand(PGconn *conn, const char *sql) {
   return error;
 }
 
-QString copyRows(PGconn *conn, const QString &table, const QString &columns, const QByteArray &data) {
+QString copyRows(PGconn *conn, const QString &table, const QString &columns, const QByteArray &data, QString *sqlState) {
   const QByteArray sql = QStringLiteral("COPY %1 (%2) FROM STDIN (FORMAT binary)").arg(table, columns).toUtf8();
   PGresult *start = PQexec(conn, sql.constData());
   if (PQresultStatus(start) != PGRES_COPY_IN) {
@@ -190,13 +193,13 @@ QString copyRows(PGconn *conn, const QString &table, const QString &columns, con
     drainResults(conn);
     return why;
   }
-  if (const QString why = drainResults(conn); !why.isEmpty()) return why;
+  if (const QString why = drainResults(conn, sqlState); !why.isEmpty()) return why;
   return {};
 }
 }  // namespace
 
-QString copyIn(const QSqlDatabase &db, const QString &table, const QString &columns, const QByteArray &data,
-               bool withoutTriggers) {
+QString copyIn(const QSqlDatabase &db, const QString &table, const QString &columns, const QByteArray &data, bool withoutTriggers,
+               QString *sqlState) {
   PGconn *conn = handleOf(db);
   if (!conn) return QStringLiteral("%1: no PostgreSQL connection to copy into").arg(table);
   auto failed = [&](const QString &why) { return QStringLiteral("%1: copy failed: %2").arg(table, why); };
@@ -204,7 +207,7 @@ QString copyIn(const QSqlDatabase &db, const QString &table, const QString &colu
   // else the caller runs in it goes unchecked.
   if (withoutTriggers)
     if (QString why = execCommand(conn, "SET LOCAL session_replication_role = replica"); !why.isEmpty()) return failed(why);
-  const QString copied = copyRows(conn, table, columns, data);
+  const QString copied = copyRows(conn, table, columns, data, sqlState);
   if (withoutTriggers && copied.isEmpty())
     if (QString why = execCommand(conn, "SET LOCAL session_replication_role TO DEFAULT"); !why.isEmpty()) return failed(why);
   return copied.isEmpty() ? QString() : failed(copied);

@@ -50,8 +50,9 @@ QString lockReferenced(const QSqlDatabase &db, const QString &parent, const QStr
 /// `db`'s connection. `withoutTriggers`: the foreign-key triggers are off for this copy
 /// only (the caller has run lockReferenced for every key); back on afterwards. Returns the
 /// server's message on an error (a constraint violated, the connection lost): then the
-/// transaction is aborted and nothing of it is kept.
-QString copyIn(const QSqlDatabase &db, const QString &table, const QString &columns, const QByteArray &data,
-               bool withoutTriggers);
+/// transaction is aborted and nothing of it is kept; `sqlState`, when given, gets the
+/// error's SQLSTATE (empty when the server sent none, e.g. the connection was lost).
+QString copyIn(const QSqlDatabase &db, const QString &table, const QString &columns, const QByteArray &data, bool withoutTriggers,
+               QString *sqlState = nullptr);
 
 }  // namespace cairn

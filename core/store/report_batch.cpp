@@ -1,5 +1,6 @@
 #include "store/report_batch.h"
 
+#include <algorithm>
 #include <iterator>
 
 namespace cairn {
@@ -17,30 +18,34 @@ void moveAppend(std::vector<T> &to, std::vector<T> &from) {
 }  // namespace
 
 std::size_t ReportBatch::rowCount() const {
-  return rawPackets.size() + odometry.size() + encoders.size() + laserScans.size() + ultrasonic.size() + infrared.size() +
-         bumpers.size() + compass.size() + imu.size() + gps.size() + battery.size() + pointClouds.size() + rangeBearing.size() +
-         estimatedPoses.size() + referencePoses.size() + sensorRows.size() + mapSnapshots.size() + operatorActions.size();
+  std::size_t n = 0;
+  forEachTable(*this, *this, [&n](const auto &rows, const auto &) { n += rows.size(); });
+  return n;
 }
 
 void ReportBatch::append(ReportBatch &&o) {
-  moveAppend(rawPackets, o.rawPackets);
-  moveAppend(odometry, o.odometry);
-  moveAppend(encoders, o.encoders);
-  moveAppend(laserScans, o.laserScans);
-  moveAppend(ultrasonic, o.ultrasonic);
-  moveAppend(infrared, o.infrared);
-  moveAppend(bumpers, o.bumpers);
-  moveAppend(compass, o.compass);
-  moveAppend(imu, o.imu);
-  moveAppend(gps, o.gps);
-  moveAppend(battery, o.battery);
-  moveAppend(pointClouds, o.pointClouds);
-  moveAppend(rangeBearing, o.rangeBearing);
-  moveAppend(estimatedPoses, o.estimatedPoses);
-  moveAppend(referencePoses, o.referencePoses);
-  moveAppend(sensorRows, o.sensorRows);
-  moveAppend(mapSnapshots, o.mapSnapshots);
-  moveAppend(operatorActions, o.operatorActions);
+  forEachTable(*this, o, [](auto &to, auto &from) { moveAppend(to, from); });
+}
+
+ReportBatch ReportBatch::takeBack(std::size_t rows) {
+  // How many rows each table gives, from the last table backwards.
+  ReportBatch back;
+  std::vector<std::size_t> sizes;
+  forEachTable(*this, back, [&sizes](const auto &from, const auto &) { sizes.push_back(from.size()); });
+  std::vector<std::size_t> quota(sizes.size(), 0);
+  std::size_t left = rows;
+  for (std::size_t i = sizes.size(); i-- > 0 && left > 0;) {
+    quota[i] = std::min(left, sizes[i]);
+    left -= quota[i];
+  }
+  std::size_t index = 0;
+  forEachTable(*this, back, [&quota, &index](auto &from, auto &to) {
+    const auto k = static_cast<std::ptrdiff_t>(quota[index++]);
+    if (k == 0) return;
+    to.assign(std::make_move_iterator(from.end() - k), std::make_move_iterator(from.end()));
+    from.erase(from.end() - k, from.end());
+  });
+  return back;
 }
 
 }  // namespace cairn

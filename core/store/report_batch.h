@@ -35,7 +35,35 @@ struct ReportBatch {
   bool empty() const { return rowCount() == 0; }
   /// Moves every row of `other` to the end of this batch; `other` is left empty.
   void append(ReportBatch &&other);
+  /// Moves the last `rows` rows (of the tables in member order, the last table first) into
+  /// a batch of their own: a writer halves a batch with this to find the rows a database
+  /// refuses.
+  ReportBatch takeBack(std::size_t rows);
   void clear() { *this = ReportBatch{}; }
+
+  /// Calls `f(a.table, b.table)` for every table's rows of two batches (const or not), in member order: the
+  /// one list of the tables (rowCount, append and takeBack use it).
+  template <typename A, typename B, typename F>
+  static void forEachTable(A &a, B &b, F &&f) {
+    f(a.rawPackets, b.rawPackets);
+    f(a.odometry, b.odometry);
+    f(a.encoders, b.encoders);
+    f(a.laserScans, b.laserScans);
+    f(a.ultrasonic, b.ultrasonic);
+    f(a.infrared, b.infrared);
+    f(a.bumpers, b.bumpers);
+    f(a.compass, b.compass);
+    f(a.imu, b.imu);
+    f(a.gps, b.gps);
+    f(a.battery, b.battery);
+    f(a.pointClouds, b.pointClouds);
+    f(a.rangeBearing, b.rangeBearing);
+    f(a.estimatedPoses, b.estimatedPoses);
+    f(a.referencePoses, b.referencePoses);
+    f(a.sensorRows, b.sensorRows);
+    f(a.mapSnapshots, b.mapSnapshots);
+    f(a.operatorActions, b.operatorActions);
+  }
 };
 
 }  // namespace cairn

@@ -61,6 +61,20 @@ bool ReportWriterWorker::attempt() {
   QString error;
   if (!inserter_) error = reconnect();
   if (error.isEmpty()) error = inserter_->write(inFlight_);
+  std::size_t rows = inFlight_.rowCount();
+  if (!error.isEmpty() && inserter_ && inserter_->lastErrorRefusedValues()) {
+    // Retrying rows the database refuses would hold every later row back for ever: find
+    // them, drop them (counted as lost), write the others.
+    const WrittenAround around = writeAroundRefusedRows();
+    error = around.error;
+    rows = around.written;
+    if (around.refused > 0) {
+      queue_->refusedByDatabase(around.refused);
+      emit writeFailed(QStringLiteral("%1 rows were refused by %2 and are dropped (counted as lost): %3")
+                           .arg(around.refused)
+                           .arg(settings_.describe(), around.firstRefusal));
+    }
+  }
   if (!error.isEmpty()) {
     queue_->failedAttempt();
     // Reopen before the next try: a lost PostgreSQL connection does not come back by itself.
@@ -75,7 +89,6 @@ bool ReportWriterWorker::attempt() {
     retryDelayMs_ = std::min(retryDelayMs_ * 2, options_.retryMaxMs);
     return false;
   }
-  const std::size_t rows = inFlight_.rowCount();
   inFlight_.clear();
   queue_->committed(rows);
   retryDelayMs_ = options_.retryMinMs;
@@ -85,6 +98,41 @@ bool ReportWriterWorker::attempt() {
   }
   emit batchWritten(rows, static_cast<double>(clock.nsecsElapsed()) / 1e6);
   return true;
+}
+
+ReportWriterWorker::WrittenAround ReportWriterWorker::writeAroundRefusedRows() {
+  // Halves a refused batch until the refused rows stand alone: k refused rows among n cost
+  // about 2k·log₂(n) transactions. A failure that is not a refusal (the disk, the server)
+  // stops the search: what is not written yet goes back to inFlight_ for the retry.
+  WrittenAround result;
+  std::vector<ReportBatch> pending;
+  pending.push_back(std::move(inFlight_));
+  inFlight_.clear();
+  while (!pending.empty()) {
+    ReportBatch batch = std::move(pending.back());
+    pending.pop_back();
+    if (!result.error.isEmpty()) {
+      inFlight_.append(std::move(batch));
+      continue;
+    }
+    const QString error = inserter_->write(batch);
+    if (error.isEmpty()) {
+      result.written += batch.rowCount();
+    } else if (!inserter_->lastErrorRefusedValues()) {
+      result.error = error;
+      inFlight_.append(std::move(batch));
+    } else if (batch.rowCount() == 1) {
+      ++result.refused;
+      if (result.firstRefusal.isEmpty()) result.firstRefusal = error;
+    } else {
+      ReportBatch back = batch.takeBack(batch.rowCount() / 2);
+      pending.push_back(std::move(back));  // the front half first: rows keep their order
+      pending.push_back(std::move(batch));
+    }
+  }
+  if (!result.error.isEmpty() && result.written > 0) queue_->committed(result.written);  // those are on disk
+  if (!result.error.isEmpty()) result.written = 0;
+  return result;
 }
 
 quint64 ReportWriterWorker::close() {

@@ -48,6 +48,15 @@ class ReportWriterWorker : public QObject {
 
  private:
   bool attempt();
+  /// After a write the database refused for the rows' values: writes the rows it takes
+  /// (in smaller transactions) and leaves out the ones it refuses.
+  struct WrittenAround {
+    std::size_t written = 0;  ///< committed (0 when `error` is set: then counted already)
+    std::size_t refused = 0;  ///< dropped
+    QString firstRefusal;     ///< the database's reason for the first one
+    QString error;            ///< a failure that is no refusal: the unwritten rows are back in inFlight_
+  };
+  WrittenAround writeAroundRefusedRows();
   QString reconnect();
 
   const StoreSettings settings_;

@@ -35,6 +35,13 @@ void WriterQueue::committed(std::size_t rows) {
   ++stats_.batchesWritten;
 }
 
+void WriterQueue::refusedByDatabase(std::size_t rows) {
+  QMutexLocker lock(&mutex_);
+  stats_.inFlightRows -= std::min(rows, stats_.inFlightRows);
+  stats_.lostRows += rows;
+  stats_.refusedByDatabaseRows += rows;
+}
+
 void WriterQueue::failedAttempt() {
   QMutexLocker lock(&mutex_);
   ++stats_.failedAttempts;

@@ -16,7 +16,9 @@ struct WriterStatistics {
   quint64 acceptedRows = 0;  ///< taken into the queue
   quint64 rejectedRows = 0;  ///< refused because the queue was full: reported, never silent
   quint64 writtenRows = 0;   ///< committed
-  quint64 lostRows = 0;      ///< accepted but still unwritten when the writer stopped (disk full, server gone)
+  quint64 lostRows =
+      0;  ///< accepted but never written: unwritten when the writer stopped (disk full, server gone), or refused by the database
+  quint64 refusedByDatabaseRows = 0;  ///< of lostRows: rows the database itself refused (a constraint, a value it cannot hold)
   quint64 batchesWritten = 0;
   quint64 failedAttempts = 0;    ///< transactions that failed and were retried
   std::size_t queuedRows = 0;    ///< accepted, waiting for the next batch
@@ -35,6 +37,9 @@ class WriterQueue {
   /// The writer committed `rows` of its in-flight rows.
   void committed(std::size_t rows);
   void failedAttempt();
+  /// The database refused `rows` of the in-flight rows for their values: they can never be
+  /// written and are dropped, counted as lost (and as refused by the database).
+  void refusedByDatabase(std::size_t rows);
   /// Counts `rows` refused outside push() (the writer has stopped).
   void refuse(std::size_t rows);
   /// The writer stopped: every queued and in-flight row is lost. Returns how many.

@@ -1,5 +1,7 @@
 # Tests of core/eval: the dataset runners end to end on the shared datasets (CAIRN_DATA;
 # skipped, and reported as skipped, without them).
+# ATE alignment and the NEES consistency test (95 % bounds, shares outside them; issue 19).
+cairn_add_test(test_trajectory_metrics SOURCES test_trajectory_metrics.cpp LIBS cairn_eval LABELS unit)
 # The true grid of a wall world that online grids are judged against.
 cairn_add_test(test_grid_truth SOURCES test_grid_truth.cpp LIBS cairn_eval LABELS unit)
 cairn_add_test(test_slam_carmen SOURCES test_slam_carmen.cpp LIBS cairn_eval LABELS integration TIMEOUT 120)

@@ -173,7 +173,9 @@ class TestStoreCoordinators : public test::DatabaseTest {
 
   // A row in the middle of a batch that refers to no robot, or misses a NOT NULL value:
   // the write fails naming the table, none of the batch is kept, the next batch goes in;
-  // through the writer the rows are kept, retried and counted as lost at the stop.
+  // through the writer the refused row alone is dropped (counted as lost, the database's
+  // reason in writeFailed) and the 299 others are written — retrying it would hold every
+  // later row back for ever (issue 20).
   void aBadRowInTheMiddleFailsTheWholeBatch() {
     CoordinatorTeam team;
     QCOMPARE(test::makeCoordinatorTeam(db_->settings(), QStringLiteral("strict"), 2, &team), QString());
@@ -201,14 +203,18 @@ class TestStoreCoordinators : public test::DatabaseTest {
     ReportWriter writer(team.settings, o);
     QCOMPARE(writer.start(), QString());
     QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QVERIFY(inserter.lastErrorRefusedValues() == false);  // the last write went in
     QVERIFY(writer.submit(std::move(orphan)));
-    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 2, 5000);  // kept and retried
-    QVERIFY2(failed.first().at(0).toString().contains(QLatin1String("kept in memory")),
-             qPrintable(failed.first().at(0).toString()));
+    QVERIFY(writer.flush(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1, 5000);
+    QVERIFY2(failed.last().at(0).toString().contains(QLatin1String("1 rows were refused")) &&
+                 failed.last().at(0).toString().contains(QLatin1String("foreign key"), Qt::CaseInsensitive),
+             qPrintable(failed.last().at(0).toString()));
     const WriterStatistics s = writer.stop();
-    QCOMPARE(s.lostRows, 300u);
-    QCOMPARE(s.writtenRows, 0u);
-    QCOMPARE(countRows(c, QStringLiteral("odometry")), 300);
+    QCOMPARE(s.lostRows, 1u);
+    QCOMPARE(s.refusedByDatabaseRows, 1u);
+    QCOMPARE(s.writtenRows, 299u);
+    QCOMPARE(countRows(c, QStringLiteral("odometry")), 300 + 299);
   }
 
   // An import is one transaction around the inserter's batches and the catalog's writes:

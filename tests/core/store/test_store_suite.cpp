@@ -533,18 +533,57 @@ class TestStoreSuite : public test::DatabaseTest {
     QVERIFY(writer.statistics().failedAttempts >= 1);
   }
 
+  // Issue 20: a row the database refuses for its values held every later row back, retried
+  // for ever. Now the refused rows alone are dropped (lost, refused by the database) and the
+  // others written — SQLite (a trigger's RAISE) and PostgreSQL (a CHECK constraint on COPY).
+  void rowsTheDatabaseRefusesAreDroppedAndTheOthersWritten() {
+    StoreConnection c(db_->settings());
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    const Team t = makeTeam(c);
+    const QString refusal = db_->isPostgres()
+                                ? QStringLiteral("ALTER TABLE odometry ADD CONSTRAINT x_in_building CHECK (x < 100)")
+                                : QStringLiteral(
+                                      "CREATE TRIGGER x_in_building BEFORE INSERT ON odometry WHEN NEW.x >= 100 "
+                                      "BEGIN SELECT RAISE(ABORT, 'x_in_building'); END");
+    QCOMPARE(c.exec(refusal), QString());
+    ReportWriterOptions o;
+    o.flushIntervalMs = 20;
+    ReportWriter writer(db_->settings(), o);
+    QCOMPARE(writer.start(), QString());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    const QList<int> refused{0, 17, 18, 63};
+    ReportBatch b;
+    for (int i = 0; i < 64; ++i)
+      b.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, refused.contains(i) ? 500.0 : 0.5 * i, 0, 0, 0, 0, kNotMeasured});
+    for (int i = 0; i < 3; ++i) b.compass.push_back({{t.session, t.robot1, 0, 1.0 * i}, 1.0 * i, 0, 0, 0});
+    QVERIFY(writer.submit(std::move(b)));
+    QVERIFY(writer.flush(10000));
+    ReportBatch later;
+    for (int i = 64; i < 70; ++i) later.odometry.push_back({{t.session, t.robot1, 0, 1.0 * i}, 1.0, 0, 0, 0, 0, kNotMeasured});
+    QVERIFY(writer.submit(std::move(later)));
+    QVERIFY(writer.flush(10000));  // not held back behind the refused rows
+    const WriterStatistics w = writer.statistics();
+    QCOMPARE(w.refusedByDatabaseRows, quint64(refused.size()));
+    QCOMPARE(w.lostRows, quint64(refused.size()));
+    QCOMPARE(w.writtenRows, quint64(64 - refused.size() + 3 + 6));
+    QTRY_VERIFY(!failed.isEmpty());  // queued from the writer's thread
+    QVERIFY2(failed.last().at(0).toString().contains(QLatin1String("x_in_building")), qPrintable(failed.last().at(0).toString()));
+    StoreConnection check(db_->settings());
+    QCOMPARE(check.open(), QString());
+    QCOMPARE(countRows(check, QStringLiteral("odometry")), qint64(64 - refused.size() + 6));
+    QCOMPARE(countRows(check, QStringLiteral("compass")), qint64(3));
+  }
+
   // Issue 20: a run into a full disk lost 2,421 rows and reported rows_refused 0. Rows the
   // writer could not write before it stopped are counted as lost now.
   void rowsUnwrittenAtTheStopAreCountedAsLost() {
     StoreConnection c(db_->settings());
     QCOMPARE(Schema::openAndMigrate(c), QString());
     const Team t = makeTeam(c);
-    // Every odometry insert fails from now on, as on a full disk.
-    QCOMPARE(
-        c.exec(db_->isPostgres() ? QStringLiteral("ALTER TABLE odometry ADD CONSTRAINT disk_full CHECK (time_s < 0) NOT VALID")
-                                 : QStringLiteral("CREATE TRIGGER disk_full BEFORE INSERT ON odometry "
-                                                  "BEGIN SELECT RAISE(ABORT, 'database or disk is full'); END")),
-        QString());
+    // Every odometry insert fails from now on, and not for the rows' values (those are
+    // dropped, rowsTheDatabaseRefuses… above): the table is gone, which is as lasting as a
+    // full disk and, like it, retried until the stop.
+    QCOMPARE(c.exec(QStringLiteral("ALTER TABLE odometry RENAME TO odometry_away")), QString());
     ReportWriterOptions o;
     o.flushIntervalMs = 20;
     o.retryMinMs = 20;

@@ -77,10 +77,10 @@ int main(int argc, char **argv) {
       return it == r.counters.end() ? 0L : it->second;
     };
     std::printf(
-        "seed %3u  ate %7.3f m  dead reckoning %7.3f m  ratio %6.1f  nees %8.1f  lines %4d  "
+        "seed %3u  ate %7.3f m  dead reckoning %7.3f m  ratio %6.1f  nees %8.1f (%4.1f %% above bound)  lines %4d  "
         "duplicates %d (before final merge %ld)  consistency failures %ld  %.2f s\n",
-        seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, r.features.lines, r.features.duplicates,
-        counter("duplicates_before_final_merge"), r.consistencyFailures, r.wallSeconds);
+        seed, rr.ateRmse, rr.deadReckoningAteRmse, ratio, rr.neesMean, 100.0 * rr.neesShareAbove, r.features.lines,
+        r.features.duplicates, counter("duplicates_before_final_merge"), r.consistencyFailures, r.wallSeconds);
     std::fflush(stdout);
     ates.push_back(rr.ateRmse);
     passed += ratio >= 5.0 ? 1 : 0;
