@@ -19,6 +19,7 @@ std::atomic<const sim_clock *> installedClock{nullptr};
 
 std::int64_t installedClockMs() {
   const sim_clock *c = installedClock.load(std::memory_order_acquire);
+  if (!c) return wallClockMs();  // uninstalled between the source's load and this call
   return sim_clock_origin_unix_ms(c) + sim_clock_now_ns(c) / 1000000;
 }
 
