@@ -1,7 +1,8 @@
 // Issue 20: `cairn run --db` into a full disk printed "retrying", lost the rows, exited 0
-// and reported rows_refused 0. The built binary against a database whose report inserts all
-// fail (a trigger standing in for the full disk): exit 1, the loss on stderr and in the
-// report's recorder.rows_lost.
+// and reported rows_refused 0. The built binary against a database whose report inserts
+// fail (a trigger on every table the run's reports go to): exit 1, the loss on stderr and
+// in the report's recorder.rows_lost. A trigger's RAISE is a refusal of the rows, so the
+// writer drops exactly those and still writes the few rows of tables without one.
 #include "store/schema.h"
 #include "store/store_connection.h"
 
@@ -51,7 +52,10 @@ class TestCliRunLoss : public QObject {
     QVERIFY(f.open(QIODevice::ReadOnly));
     const QJsonObject recorder = QJsonDocument::fromJson(f.readAll()).object().value(QStringLiteral("recorder")).toObject();
     QVERIFY2(recorder.value(QStringLiteral("rows_lost")).toInteger() > 0, qPrintable(QJsonDocument(recorder).toJson()));
-    QCOMPARE(recorder.value(QStringLiteral("rows_written")).toInteger(), 0);
+    // Nearly every row goes to a table with a trigger: far more lost than written.
+    QVERIFY2(
+        recorder.value(QStringLiteral("rows_lost")).toInteger() > 10 * recorder.value(QStringLiteral("rows_written")).toInteger(),
+        qPrintable(QJsonDocument(recorder).toJson()));
   }
 };
 
