@@ -35,7 +35,7 @@ if [ "${CAIRN_SKIP_BENCHMARKS:-0}" != 1 ]; then
     runner=()
     args=(--benchmark_min_time=0.2)
     case "$(basename "$bench")" in
-      bench_view3d|bench_console_latency) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24") ;;
+      bench_view3d|bench_console_latency) command -v xvfb-run >/dev/null && runner=(xvfb-run -a -s "-screen 0 1280x800x24 -noreset") ;;
       # Not a Google Benchmark: its own options; one seed fits the time given here (its
       # README figures come from `bench_explore` with its default five seeds).
       bench_explore) args=(--seeds 1) ;;

@@ -48,9 +48,11 @@ function(cairn_add_test NAME)
   endif()
   if(T_GUI AND XVFB_RUN)
     cairn_next_display_server(server)
-    add_test(NAME ${NAME} COMMAND ${XVFB_RUN} -a -n ${server} -s "-screen 0 1280x800x24" $<TARGET_FILE:${NAME}>)
-    # Alone: with other OpenGL tests beside it, a test's own Xvfb was seen to refuse a new
-    # connection halfway (VTK: "bad X server connection"), one run in three at --parallel 4.
+    # -noreset: by default Xvfb resets when its last client disconnects, and a connection
+    # made during the reset fails (VTK: "bad X server connection"). A test that closes its
+    # render window before opening the next hit that whenever the machine was busy.
+    add_test(NAME ${NAME} COMMAND ${XVFB_RUN} -a -n ${server} -s "-screen 0 1280x800x24 -noreset" $<TARGET_FILE:${NAME}>)
+    # Alone: the OpenGL tests render in software and are timed by their own frames.
     set_tests_properties(${NAME} PROPERTIES RUN_SERIAL TRUE)
     set(platform xcb)
   else()

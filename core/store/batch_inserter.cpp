@@ -4,6 +4,7 @@
 #include "store/postgres_copy.h"
 #include "store/schema.h"
 
+#include <QDateTime>
 #include <QSqlError>
 #include <QVariant>
 
@@ -113,9 +114,27 @@ constexpr auto kOperatorActionInsert =
 const std::vector<CopyType> kOperatorActionTypes{CopyType::Int8, CopyType::Int8, CopyType::Float8, CopyType::Text,
                                                  CopyType::Text, CopyType::Text, CopyType::Text};
 
+// Prepared once by statement() for one row (multiRowSql leaves a one-row statement as it is).
+constexpr auto kWriterCommitUpsert =
+    "INSERT INTO writer_commits (writer, batch, row_count, committed_at_s) "
+    "VALUES (?, ?, ?, ?) ON CONFLICT (writer) DO UPDATE SET batch = excluded.batch, row_count = excluded.row_count, "
+    "committed_at_s = excluded.committed_at_s";
+
 }  // namespace
 
 BatchInserter::~BatchInserter() { reset(); }
+
+qint64 BatchInserter::committedBatch(const QString &writer, QString *error) {
+  QSqlQuery q(connection_.database());
+  q.prepare(QStringLiteral("SELECT batch FROM writer_commits WHERE writer = ?"));
+  q.bindValue(0, writer);
+  if (!q.exec()) {
+    *error = QStringLiteral("cannot read the commit ledger: %1").arg(q.lastError().text());
+    return 0;
+  }
+  error->clear();
+  return q.next() ? q.value(0).toLongLong() : 0;
+}
 
 void BatchInserter::reset() {
   statements_.clear();
@@ -163,15 +182,27 @@ QSqlQuery *BatchInserter::statement(const char *table, const QString &sql, int r
   return statements_.emplace(key, std::move(q)).first->second.get();
 }
 
-QString BatchInserter::write(const ReportBatch &batch) {
+QString BatchInserter::write(const ReportBatch &batch, const CommitMark *mark) {
   refusedValues_ = false;
+  errorAtCommit_ = false;
   if (batch.empty()) return {};
   QSqlDatabase db = connection_.database();
   if (!db.transaction()) return QStringLiteral("cannot begin a transaction: %1").arg(db.lastError().text());
   QString error = insertAll(batch);
+  if (error.isEmpty() && mark) {
+    QSqlQuery *q = statement("writer_commits", QLatin1String(kWriterCommitUpsert), 1, &error);
+    if (q) {
+      q->bindValue(0, mark->writer);
+      q->bindValue(1, mark->batch);
+      q->bindValue(2, static_cast<qint64>(batch.rowCount()));
+      q->bindValue(3, static_cast<double>(QDateTime::currentMSecsSinceEpoch()) / 1000.0);
+      if (!q->exec()) error = QStringLiteral("writer_commits: cannot mark the batch: %1").arg(q->lastError().text());
+    }
+  }
   if (error.isEmpty() && !db.commit()) {
     error = QStringLiteral("commit failed: %1").arg(db.lastError().text());
     refusedValues_ = refusesValues(db.lastError().nativeErrorCode());  // a deferred constraint
+    errorAtCommit_ = !refusedValues_;
   }
   if (!error.isEmpty()) {
     db.rollback();

@@ -32,9 +32,23 @@ class BatchInserter {
   BatchInserter(const BatchInserter &) = delete;
   BatchInserter &operator=(const BatchInserter &) = delete;
 
+  /// A report writer's number for one transaction, written with its rows into the commit
+  /// ledger (writer_commits), so the outcome of a COMMIT whose reply was lost can be read.
+  struct CommitMark {
+    QString writer;    ///< unique per writer instance
+    qint64 batch = 0;  ///< increases with every transaction of that writer
+  };
+
   /// Writes every row or none: on an error the transaction is rolled back and the message
-  /// names the table. The batch is untouched either way, so the caller can retry it.
-  QString write(const ReportBatch &batch);
+  /// names the table. The batch is untouched either way, so the caller can retry it. With
+  /// a mark, the ledger row of mark->writer is set to mark->batch in the same transaction.
+  QString write(const ReportBatch &batch, const CommitMark *mark = nullptr);
+  /// Whether the last write() failed at its COMMIT: the server may have committed and the
+  /// reply been lost, so the rows may be in the database. committedBatch() tells.
+  bool lastErrorAtCommit() const { return errorAtCommit_; }
+  /// The last batch number `writer` committed by the ledger, 0 for none; an empty *error
+  /// on success.
+  qint64 committedBatch(const QString &writer, QString *error);
   /// Whether the last write() or insert() failed because the database refused values of the
   /// rows (a constraint, a value its column cannot hold) rather than could not write them
   /// (disk full, connection lost): the same rows will never be written, however often tried.
@@ -62,6 +76,7 @@ class BatchInserter {
   std::map<std::pair<const char *, int>, std::unique_ptr<QSqlQuery>> statements_;
   /// PostgreSQL: whether the connection may turn the foreign-key triggers off (asked once).
   std::optional<bool> skipTriggers_;
+  bool errorAtCommit_ = false;
   bool refusedValues_ = false;
 };
 

@@ -3,6 +3,7 @@
 #include "store/schema.h"
 
 #include <QElapsedTimer>
+#include <QUuid>
 
 namespace cairn {
 
@@ -10,6 +11,7 @@ ReportWriterWorker::ReportWriterWorker(StoreSettings settings, ReportWriterOptio
     : settings_(std::move(settings)),
       options_(options),
       queue_(queue),
+      writerName_(QUuid::createUuid().toString(QUuid::WithoutBraces)),
       flushTimer_(this),
       retryAt_(QDeadlineTimer(0)),
       retryDelayMs_(options.retryMinMs) {
@@ -54,13 +56,19 @@ bool ReportWriterWorker::writeNow() {
 }
 
 bool ReportWriterWorker::attempt() {
-  inFlight_.append(queue_->take());  // after a failure, new rows join the kept ones in one transaction
-  if (inFlight_.empty()) return true;
   QElapsedTimer clock;
   clock.start();
   QString error;
-  if (!inserter_) error = reconnect();
-  if (error.isEmpty()) error = inserter_->write(inFlight_);
+  if (unconfirmed_) {  // first learn whether the transaction whose reply was lost committed
+    if (!inserter_) error = reconnect();
+    if (error.isEmpty()) error = resolveUnconfirmed();
+  }
+  if (error.isEmpty()) {
+    inFlight_.append(queue_->take());  // after a failure, new rows join the kept ones in one transaction
+    if (inFlight_.empty()) return true;
+    if (!inserter_) error = reconnect();
+    if (error.isEmpty()) error = writeMarked(inFlight_);
+  }
   std::size_t rows = inFlight_.rowCount();
   if (!error.isEmpty() && inserter_ && inserter_->lastErrorRefusedValues()) {
     // Retrying rows the database refuses would hold every later row back for ever: find
@@ -81,10 +89,14 @@ bool ReportWriterWorker::attempt() {
     inserter_.reset();
     connection_.reset();
     failing_ = true;
-    emit writeFailed(QStringLiteral("writing %1 rows to %2 failed: %3; the rows are kept in memory, retrying in %4 ms")
-                         .arg(inFlight_.rowCount())
+    const std::size_t kept = inFlight_.rowCount() + (unconfirmed_ ? unconfirmed_->rows.rowCount() : 0);
+    emit writeFailed(QStringLiteral("writing %1 rows to %2 failed: %3; the rows are kept in memory, retrying in %4 ms%5")
+                         .arg(kept)
                          .arg(settings_.describe(), error)
-                         .arg(retryDelayMs_));
+                         .arg(retryDelayMs_)
+                         .arg(unconfirmed_ ? QStringLiteral(" (whether the last commit reached the database is read from "
+                                                            "its commit ledger first, so no row is written twice)")
+                                           : QString()));
     retryAt_.setRemainingTime(retryDelayMs_);
     retryDelayMs_ = std::min(retryDelayMs_ * 2, options_.retryMaxMs);
     return false;
@@ -115,7 +127,7 @@ ReportWriterWorker::WrittenAround ReportWriterWorker::writeAroundRefusedRows() {
       inFlight_.append(std::move(batch));
       continue;
     }
-    const QString error = inserter_->write(batch);
+    const QString error = writeMarked(batch);
     if (error.isEmpty()) {
       result.written += batch.rowCount();
     } else if (!inserter_->lastErrorRefusedValues()) {
@@ -135,10 +147,38 @@ ReportWriterWorker::WrittenAround ReportWriterWorker::writeAroundRefusedRows() {
   return result;
 }
 
+QString ReportWriterWorker::writeMarked(ReportBatch &batch) {
+  const BatchInserter::CommitMark mark{writerName_, ++lastMark_};
+  const QString error = inserter_->write(batch, &mark);
+  if (!error.isEmpty() && inserter_->lastErrorAtCommit()) {
+    unconfirmed_ = Unconfirmed{mark.batch, std::move(batch)};
+    batch.clear();
+  }
+  return error;
+}
+
+QString ReportWriterWorker::resolveUnconfirmed() {
+  QString error;
+  const qint64 committed = inserter_->committedBatch(writerName_, &error);
+  if (!error.isEmpty()) return error;
+  const std::size_t rows = unconfirmed_->rows.rowCount();
+  if (committed >= unconfirmed_->mark) {  // marks only grow: the lost reply was a commit
+    queue_->committed(rows, true);
+    emit batchWritten(rows, 0.0);
+  } else {  // rolled back: its rows go first, in the order they came
+    ReportBatch again = std::move(unconfirmed_->rows);
+    again.append(std::move(inFlight_));
+    inFlight_ = std::move(again);
+  }
+  unconfirmed_.reset();
+  return {};
+}
+
 quint64 ReportWriterWorker::close() {
   flushTimer_.stop();
   attempt();
   inFlight_.clear();
+  unconfirmed_.reset();  // still unknown: counted as lost with the rest, though it may be written
   inserter_.reset();
   connection_.reset();
   return queue_->abandon();  // counted as lost in the statistics, not only logged

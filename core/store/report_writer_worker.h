@@ -1,7 +1,9 @@
 #pragma once
 // The writer thread's side of ReportWriter: every flush interval it takes what is queued
 // and commits it in one transaction. A failed transaction keeps its rows in memory,
-// reconnects and retries with back-off; new rows keep queueing up to the bound.
+// reconnects and retries with back-off; new rows keep queueing up to the bound. Every
+// transaction also marks its number in the commit ledger (writer_commits): a COMMIT whose
+// reply was lost is looked up there after reconnecting, so its rows are never written twice.
 // Thread affinity: the writer thread (moved there by ReportWriter).
 
 #include "store/batch_inserter.h"
@@ -13,6 +15,7 @@
 #include <QTimer>
 
 #include <memory>
+#include <optional>
 
 namespace cairn {
 
@@ -58,13 +61,26 @@ class ReportWriterWorker : public QObject {
   };
   WrittenAround writeAroundRefusedRows();
   QString reconnect();
+  /// One transaction with the next ledger mark. A failure at its COMMIT moves `batch` into
+  /// unconfirmed_ (the caller must not retry it): it may be committed.
+  QString writeMarked(ReportBatch &batch);
+  /// Reads the ledger for unconfirmed_: counts its rows as committed, or puts them back in
+  /// front of inFlight_ to be written. Empty, or why the ledger could not be read.
+  QString resolveUnconfirmed();
 
   const StoreSettings settings_;
   const ReportWriterOptions options_;
   WriterQueue *queue_;
   std::unique_ptr<StoreConnection> connection_;
   std::unique_ptr<BatchInserter> inserter_;
-  ReportBatch inFlight_;  ///< taken from the queue, not committed yet
+  ReportBatch inFlight_;      ///< taken from the queue, not committed yet
+  const QString writerName_;  ///< this writer's row in the commit ledger
+  qint64 lastMark_ = 0;       ///< the last ledger mark used
+  struct Unconfirmed {
+    qint64 mark = 0;
+    ReportBatch rows;
+  };
+  std::optional<Unconfirmed> unconfirmed_;  ///< the transaction whose COMMIT reply was lost
   QTimer flushTimer_;
   QDeadlineTimer retryAt_;  ///< no attempt before this after a failure
   int retryDelayMs_ = 0;

@@ -125,6 +125,17 @@ Migration operatorActions() {
            QStringLiteral("CREATE INDEX idx_operator_actions_session_time ON operator_actions (session_id, time_s)")}};
 }
 
+// The report writer's commit ledger (issue 20): each of its transactions also sets its
+// writer's row to the transaction's batch number. When a COMMIT's reply is lost (the
+// connection drops after the server committed), the writer reads its row after
+// reconnecting: the batch is either there, or not written at all, never written twice.
+Migration writerCommits() {
+  return {9,
+          QStringLiteral("writer commits: the last batch each report writer committed"),
+          {QStringLiteral("CREATE TABLE writer_commits (writer TEXT PRIMARY KEY, batch BIGINT NOT NULL, "
+                          "row_count BIGINT NOT NULL, committed_at_s DOUBLE PRECISION NOT NULL)")}};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -136,8 +147,9 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),       teamRobots(),
-                                           genericReports(), mapSnapshotCells(), sessionCoordinator(), operatorActions()};
+  static const std::vector<Migration> list{identityTables(),     sensorTables(),    posesAndMaps(),
+                                           teamRobots(),         genericReports(),  mapSnapshotCells(),
+                                           sessionCoordinator(), operatorActions(), writerCommits()};
   return list;
 }
 

@@ -28,11 +28,12 @@ ReportBatch WriterQueue::take() {
   return out;
 }
 
-void WriterQueue::committed(std::size_t rows) {
+void WriterQueue::committed(std::size_t rows, bool confirmedByLedger) {
   QMutexLocker lock(&mutex_);
   stats_.inFlightRows -= std::min(rows, stats_.inFlightRows);
   stats_.writtenRows += rows;
   ++stats_.batchesWritten;
+  if (confirmedByLedger) ++stats_.commitsConfirmedByLedger;
 }
 
 void WriterQueue::refusedByDatabase(std::size_t rows) {

@@ -20,7 +20,10 @@ struct WriterStatistics {
       0;  ///< accepted but never written: unwritten when the writer stopped (disk full, server gone), or refused by the database
   quint64 refusedByDatabaseRows = 0;  ///< of lostRows: rows the database itself refused (a constraint, a value it cannot hold)
   quint64 batchesWritten = 0;
-  quint64 failedAttempts = 0;    ///< transactions that failed and were retried
+  quint64 failedAttempts = 0;  ///< transactions that failed and were retried
+  /// Of batchesWritten: transactions whose COMMIT reply was lost but which the commit ledger
+  /// showed committed, so their rows were not written a second time.
+  quint64 commitsConfirmedByLedger = 0;
   std::size_t queuedRows = 0;    ///< accepted, waiting for the next batch
   std::size_t inFlightRows = 0;  ///< taken by the writer, not yet committed (kept across retries)
 };
@@ -34,8 +37,9 @@ class WriterQueue {
   bool push(ReportBatch &&batch, std::size_t *queuedAfter = nullptr);
   /// Everything queued, for the writer; the rows count as in flight until finished().
   ReportBatch take();
-  /// The writer committed `rows` of its in-flight rows.
-  void committed(std::size_t rows);
+  /// The writer committed `rows` of its in-flight rows; `confirmedByLedger`: learnt from the
+  /// commit ledger after the COMMIT's reply was lost.
+  void committed(std::size_t rows, bool confirmedByLedger = false);
   void failedAttempt();
   /// The database refused `rows` of the in-flight rows for their values: they can never be
   /// written and are dropped, counted as lost (and as refused by the database).

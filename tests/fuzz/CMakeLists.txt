@@ -16,7 +16,7 @@ if(CAIRN_FUZZ)
   cairn_add_fuzzer(fuzz_mapinfo SOURCES map_formats_fuzz.cpp LIBS cairn_maps Qt6::Core)
   cairn_add_fuzzer(fuzz_map_server SOURCES map_formats_fuzz.cpp LIBS cairn_maps Qt6::Core)
   # scenario.cpp alone, not all of cairn_runtime (SLAM, team, store): it needs only the simulator's worlds.
-  cairn_add_fuzzer(fuzz_scenario SOURCES scenario_fuzz.cpp ${CMAKE_SOURCE_DIR}/core/runtime/scenario.cpp LIBS cairn_sim Qt6::Core)
+  cairn_add_fuzzer(fuzz_scenario SOURCES scenario_fuzz.cpp ${CMAKE_SOURCE_DIR}/core/runtime/scenario.cpp LIBS cairn_sim Qt6::Core Eigen3::Eigen)
   cairn_add_fuzzer(fuzz_mrclam_import SOURCES dataset_import_fuzz.cpp LIBS cairn_store)
   cairn_add_fuzzer(fuzz_carmen_import SOURCES dataset_import_fuzz.cpp LIBS cairn_store)
 endif()

@@ -4,7 +4,9 @@
 #   tests/fuzz/run-fuzzers.sh [SECONDS]
 # Environment: CAIRN_FUZZ_BUILD (build folder, default build-fuzz), CAIRN_FUZZ_JOBS
 # (ninja -j, default 2), CAIRN_FUZZ_TARGETS (names without fuzz_, default all),
-# CAIRN_FUZZ_OUT (logs, corpora, crash inputs; default a new folder under /tmp).
+# CAIRN_FUZZ_OUT (logs, corpora, crash inputs; default a new folder under /tmp),
+# CAIRN_FUZZ_RUNS (stop a target after this many runs, e.g. 10000000, or at SECONDS),
+# CAIRN_FUZZ_LANES (targets run at once, default 1; each is one process on one core).
 set -euo pipefail
 seconds="${1:-600}"
 top="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -33,14 +35,16 @@ ninja -C "$build" -j "$jobs" "${targets[@]/#/fuzz_}"
 export QT_QPA_PLATFORM=offscreen
 # UBSan findings are crashes, not log lines.
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:abort_on_error=1:print_stacktrace=1}"
-rows=()
-for t in "${targets[@]}"; do
-  corpus="$out/corpus-$t"
+lanes="${CAIRN_FUZZ_LANES:-1}"
+# One target: its row of the table goes to $out/row-$t.
+fuzz_one() {
+  local t=$1 corpus="$out/corpus-$t" start rc took runs crashes
   mkdir -p "$corpus" "$out/artifacts-$t"
   if [ -d "$top/tests/fuzz/corpus/$t" ]; then cp "$top/tests/fuzz/corpus/$t"/* "$corpus"/; fi
-  args=(-max_total_time="$seconds" -timeout=25 -print_final_stats=1 -artifact_prefix="$out/artifacts-$t/")
+  local args=(-max_total_time="$seconds" -timeout=25 -print_final_stats=1 -artifact_prefix="$out/artifacts-$t/")
   [ "$(max_len "$t")" != 0 ] && args+=(-max_len="$(max_len "$t")")
-  echo "== fuzz_$t: $seconds s (log: $out/fuzz_$t.log)"
+  [ -n "${CAIRN_FUZZ_RUNS:-}" ] && args+=(-runs="$CAIRN_FUZZ_RUNS")
+  echo "== fuzz_$t: $seconds s${CAIRN_FUZZ_RUNS:+ or $CAIRN_FUZZ_RUNS runs} (log: $out/fuzz_$t.log)"
   start=$(date +%s)
   set +e
   "$build/bin/fuzz_$t" "${args[@]}" "$corpus" >"$out/fuzz_$t.log" 2>&1
@@ -49,10 +53,17 @@ for t in "${targets[@]}"; do
   took=$(( $(date +%s) - start ))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/fuzz_$t.log" | tail -1)
   crashes=$(find "$out/artifacts-$t" -type f | wc -l)
-  rows+=("$(printf '%-18s %12s %8s %8s %s' "$t" "${runs:-?}" "$took" "$crashes" "$([ "$rc" = 0 ] || echo "exit $rc")")")
+  printf '%-18s %12s %8s %8s %s\n' "$t" "${runs:-?}" "$took" "$crashes" "$([ "$rc" = 0 ] || echo "exit $rc")" >"$out/row-$t"
+}
+running=0
+for t in "${targets[@]}"; do
+  if [ "$running" -ge "$lanes" ]; then wait -n || true; running=$((running - 1)); fi
+  fuzz_one "$t" &
+  running=$((running + 1))
 done
+wait
 
 echo
 printf '%-18s %12s %8s %8s\n' target runs seconds crashes
-for r in "${rows[@]}"; do echo "$r"; done
+for t in "${targets[@]}"; do cat "$out/row-$t" 2>/dev/null || echo "$t: no result"; done
 echo "(crash inputs and logs in $out; libFuzzer stops a target at its first crash)"

@@ -6,6 +6,8 @@
 // every row the writer acknowledged is in the database afterwards, the rows queued during
 // the outage are written after it, a robot first heard during the outage is counted as not
 // recorded, and rows that never found the server again are counted as lost at the stop.
+// A proxy between the writer and the server loses a COMMIT's reply (the server committed)
+// or the COMMIT itself (it did not): either way every row is in the database exactly once.
 #include "support/report_builder.h"
 #include "protocol/layout_loader.h"
 #include "recording/session_recorder.h"
@@ -23,9 +25,146 @@
 #include <QTimer>
 #include <QtTest>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <string_view>
+#include <thread>
+#include <vector>
+
 using namespace cairn;
 
 namespace {
+/// A TCP proxy on loopback to a PostgreSQL server that, once armed, loses the next COMMIT
+/// of a client: its reply (forwarded, the server commits, the reply is discarded) or the
+/// request itself (never forwarded, the server rolls back); then it closes that client's
+/// connection, as a network that fails at that moment would.
+class CommitLosingProxy {
+ public:
+  enum class Lose { Nothing, Reply, Request };
+  explicit CommitLosingProxy(int serverPort) : serverPort_(serverPort) {
+    listen_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a = loopback(0);
+    socklen_t len = sizeof a;
+    if (::bind(listen_, reinterpret_cast<sockaddr *>(&a), sizeof a) == 0 && ::listen(listen_, 8) == 0 &&
+        ::getsockname(listen_, reinterpret_cast<sockaddr *>(&a), &len) == 0)
+      port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~CommitLosingProxy() {
+    stop_ = true;
+    thread_.join();
+    for (const Pair &p : pairs_) closePair(p);
+    ::close(listen_);
+  }
+  int port() const { return port_; }
+  void loseNextCommit(Lose what) { lose_ = what; }
+  int commitsLost() const { return lost_; }
+
+ private:
+  struct Pair {
+    int client, server;
+  };
+  static sockaddr_in loopback(int port) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    return a;
+  }
+  static bool writeAll(int fd, const char *data, std::size_t size) {
+    while (size > 0) {
+      const ssize_t n = ::send(fd, data, size, MSG_NOSIGNAL);
+      if (n <= 0) return false;
+      data += n;
+      size -= static_cast<std::size_t>(n);
+    }
+    return true;
+  }
+  static void closePair(const Pair &p) {
+    ::close(p.client);
+    ::close(p.server);
+  }
+  // The simple-query message libpq sends for QSqlDatabase::commit(): 'Q', length 11, "COMMIT".
+  static constexpr std::string_view kCommit{
+      "Q\0\0\0\x0b"
+      "COMMIT\0",
+      12};
+
+  /// Client bytes for the server; false when the pair is to be closed.
+  bool fromClient(const Pair &p, std::string_view bytes) {
+    const std::size_t at = bytes.find(kCommit);
+    const Lose lose = lose_;
+    if (lose == Lose::Nothing || at == std::string_view::npos) return writeAll(p.server, bytes.data(), bytes.size());
+    if (lose == Lose::Request) {
+      writeAll(p.server, bytes.data(), at);  // what came before the COMMIT
+    } else {
+      writeAll(p.server, bytes.data(), bytes.size());
+      pollfd reply{p.server, POLLIN, 0};  // the server's answer is the sign that it committed
+      char sink[4096];
+      if (::poll(&reply, 1, 5000) > 0) (void)::recv(p.server, sink, sizeof sink, 0);
+    }
+    lose_ = Lose::Nothing;
+    ++lost_;
+    return false;
+  }
+
+  void run() {
+    char buffer[65536];
+    while (!stop_) {
+      std::vector<pollfd> fds{{listen_, POLLIN, 0}};
+      for (const Pair &p : pairs_) {
+        fds.push_back({p.client, POLLIN, 0});
+        fds.push_back({p.server, POLLIN, 0});
+      }
+      if (::poll(fds.data(), fds.size(), 50) <= 0) continue;
+      std::vector<Pair> kept;
+      if (fds[0].revents & POLLIN) {
+        const int client = ::accept(listen_, nullptr, nullptr);
+        const int server = ::socket(AF_INET, SOCK_STREAM, 0);
+        const sockaddr_in a = loopback(serverPort_);
+        if (client >= 0 && ::connect(server, reinterpret_cast<const sockaddr *>(&a), sizeof a) == 0) {
+          kept.push_back({client, server});
+        } else {
+          if (client >= 0) ::close(client);
+          ::close(server);
+        }
+      }
+      for (std::size_t i = 0; i + 1 < fds.size(); i += 2) {
+        const Pair p = pairs_[i / 2];
+        bool open = true;
+        if (fds[i + 1].revents & (POLLIN | POLLHUP | POLLERR)) {
+          const ssize_t n = ::recv(p.client, buffer, sizeof buffer, 0);
+          open = n > 0 && fromClient(p, std::string_view(buffer, static_cast<std::size_t>(n)));
+        }
+        if (open && (fds[i + 2].revents & (POLLIN | POLLHUP | POLLERR))) {
+          const ssize_t n = ::recv(p.server, buffer, sizeof buffer, 0);
+          open = n > 0 && writeAll(p.client, buffer, static_cast<std::size_t>(n));
+        }
+        if (open)
+          kept.push_back(p);
+        else
+          closePair(p);
+      }
+      pairs_ = std::move(kept);
+    }
+  }
+
+  const int serverPort_;
+  int listen_ = -1;
+  int port_ = 0;
+  std::vector<Pair> pairs_;  // the proxy thread's only
+  std::atomic<Lose> lose_{Lose::Nothing};
+  std::atomic<int> lost_{0};
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
 const QString kFixture = QStringLiteral(CAIRN_SOURCE_DIR "/tests/core/store/postgres_fixture.sh");
 
 qint64 scalar(StoreConnection &c, const QString &sql) {
@@ -174,6 +313,59 @@ class TestStoreServerOutage : public QObject {
                               "SELECT COUNT(*) FROM compass c JOIN robots r ON r.id = c.robot_id WHERE r.network_id = 5")) > 0);
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM robots WHERE network_id = 4")), qint64(0));
     QCOMPARE(scalar(check, QStringLiteral("SELECT COUNT(*) FROM sessions WHERE ended_at_s IS NOT NULL")), qint64(1));
+  }
+
+  // A COMMIT's reply lost after the server committed, then a COMMIT lost before it did: the
+  // writer reads its commit ledger after reconnecting, so the first batch is not written
+  // again and the second is.
+  void aLostCommitOrItsLostReplyWritesEveryRowOnce() {
+    QCOMPARE(freshDatabase(), QString());
+    StoreConnection direct(settings_);
+    QCOMPARE(direct.open(), QString());
+    QSqlQuery q(direct.database());
+    QVERIFY(q.exec(QStringLiteral("INSERT INTO sessions (name, source, started_at_s) VALUES ('lost reply', 'test', 0) "
+                                  "RETURNING id")) &&
+            q.next());
+    const qint64 session = q.value(0).toLongLong();
+    CommitLosingProxy proxy(settings_.port);
+    QVERIFY(proxy.port() > 0);
+    StoreSettings viaProxy = settings_;
+    viaProxy.port = proxy.port();
+    ReportWriter writer(viaProxy, Recording::writerOptions());
+    QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QCOMPARE(writer.start(), QString());
+    int next = 0;
+    auto submit = [&](int rows) {
+      ReportBatch b;
+      for (int i = 0; i < rows; ++i, ++next)
+        b.rawPackets.push_back({session, QStringLiteral("proxy"), next * 0.01, false, 3, 9, QByteArray(8, '\x23')});
+      return writer.submit(std::move(b));
+    };
+    QVERIFY(submit(100));
+    QVERIFY(writer.flush(5000));
+
+    proxy.loseNextCommit(CommitLosingProxy::Lose::Reply);
+    QVERIFY(submit(100));
+    QTRY_COMPARE_WITH_TIMEOUT(proxy.commitsLost(), 1, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(writer.statistics().writtenRows, quint64(200), 10000);
+    QVERIFY(writer.flush(5000));
+    QCOMPARE(scalar(direct, QStringLiteral("SELECT COUNT(*) FROM raw_packets")), qint64(200));
+    QCOMPARE(writer.statistics().commitsConfirmedByLedger, quint64(1));
+    QVERIFY(failed.count() >= 1);
+    QVERIFY2(failed.last().at(0).toString().contains(QLatin1String("commit ledger")), qPrintable(failed.last().at(0).toString()));
+
+    proxy.loseNextCommit(CommitLosingProxy::Lose::Request);
+    QVERIFY(submit(100));
+    QTRY_COMPARE_WITH_TIMEOUT(proxy.commitsLost(), 2, 5000);
+    QTRY_COMPARE_WITH_TIMEOUT(writer.statistics().writtenRows, quint64(300), 10000);
+    QVERIFY(writer.flush(5000));
+    const WriterStatistics s = writer.stop();
+    QCOMPARE(s.commitsConfirmedByLedger, quint64(1));  // the second was rolled back and written again
+    QCOMPARE(s.lostRows, quint64(0));
+    QVERIFY(s.failedAttempts >= 2);
+    QCOMPARE(scalar(direct, QStringLiteral("SELECT COUNT(*) FROM raw_packets")), qint64(300));
+    QCOMPARE(scalar(direct, QStringLiteral("SELECT COUNT(DISTINCT time_s) FROM raw_packets")), qint64(300));
+    QCOMPARE(scalar(direct, QStringLiteral("SELECT COUNT(*) FROM writer_commits")), qint64(1));
   }
 
   // The server does not come back before the recording stops: what the writer still held
