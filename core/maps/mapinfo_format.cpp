@@ -138,6 +138,17 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
         located(source, mapSize->line, "MAPSIZE",
                 "grid of " + text::formatNumber(colsD) + " x " + text::formatNumber(rowsD) + " cells is too large"));
   const int cols = static_cast<int>(colsD), rows = static_cast<int>(rowsD);
+  // Before the grid is allocated: a short file must not make the reader allocate and fill
+  // hundreds of MB for cells its GRIDDATA cannot hold. The values are counted as
+  // readGridData counts them: comma-separated, one trailing comma or blank tolerated.
+  const std::size_t cells = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
+  const std::size_t commas = static_cast<std::size_t>(std::count(gridData.begin(), gridData.end(), ','));
+  const bool trailingBlank = text::trimmed(std::string_view(gridData).substr(gridData.rfind(',') + 1)).empty();
+  const std::size_t values = commas + 1 - (commas > 0 && trailingBlank ? 1 : 0);
+  if (cells > values)
+    return Result::failure(located(source, gridDataLine, "GRIDDATA",
+                                   "has " + std::to_string(values) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) +
+                                       " x " + std::to_string(rows) + " = " + std::to_string(cells)));
 
   OccupancyGrid grid(cols, rows, cellW / kCmPerMetre, cellH / kCmPerMetre, originM, CellState::Unknown);
   grid.setExtent(mapW / kCmPerMetre, mapH / kCmPerMetre);

@@ -10,6 +10,13 @@
 
 #include <QtTest>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <new>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <fstream>
@@ -138,6 +145,11 @@ class TestGridFormats : public QObject {
                                << "line 2: GRIDSIZE: appears twice";
     QTest::newRow("huge") << "<MAPINFO><MAPSIZE>1e12,1e12</MAPSIZE><GRIDSIZE>1,1</GRIDSIZE><GRIDDATA>0</GRIDDATA></MAPINFO>"
                           << "too large";
+    // Found by fuzz_mapinfo: 104 bytes made the reader fill 125 M cells before it counted
+    // the four values (28 s under ASan). Refused before the grid is allocated.
+    QTest::newRow("grid larger than its data")
+        << "<MAPINFO><MAPSIZE>697,900120</MAPSIZE><GRIDSIZE>1,5</GRIDSIZE><GRIDDATA>0,1,1,0</GRIDDATA></MAPINFO>"
+        << "line 1: GRIDDATA: has 4 values, MAPSIZE / GRIDSIZE give 697 x 180024 = 125476728";
   }
   void mapInfoBrokenFilesNameTheProblem() {
     QFETCH(QString, xml);
@@ -148,6 +160,33 @@ class TestGridFormats : public QObject {
     QVERIFY2(r.error().find(expected.toStdString()) != std::string::npos, r.error().c_str());
   }
 
+  // A short file cannot make the reader allocate for cells its data cannot hold: the
+  // 104-byte file fuzz_mapinfo found (a grid of 125 M cells, 4 values) is read in a child
+  // process whose address space may grow by 64 MB only.
+  void mapInfoAllocatesNoMoreThanItsDataHolds() {
+    const std::string xml =
+        "<MAPINFO><MAPSIZE>697,900120</MAPSIZE><GRIDSIZE>1,5</GRIDSIZE><GRIDDATA>0,1,1,0</GRIDDATA></MAPINFO>";
+    const pid_t child = fork();
+    QVERIFY(child >= 0);
+    if (child == 0) {
+      long pages = 0;
+      if (FILE *f = std::fopen("/proc/self/statm", "r")) {
+        if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+        std::fclose(f);
+      }
+      const rlim_t limit = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE)) + (64u << 20);
+      const rlimit r{limit, limit};
+      if (pages == 0 || setrlimit(RLIMIT_AS, &r) != 0) _exit(3);
+      try {
+        const auto result = parseMapInfoXml(xml, "short.xml");
+        _exit(!result.ok() && result.error().find("has 4 values") != std::string::npos ? 0 : 1);
+      } catch (const std::bad_alloc &) { _exit(2); }
+    }
+    int status = 0;
+    QCOMPARE(waitpid(child, &status, 0), child);
+    QVERIFY(WIFEXITED(status));
+    QCOMPARE(WEXITSTATUS(status), 0);  // 2: the reader ran out of the 64 MB
+  }
   void mapInfoToleratesBlanksAndExtraElements() {
     const auto r = parseMapInfoXml(
         "<?xml version=\"1.0\"?>\n<MAPINFO><COMMENT>from another tool</COMMENT>"
