@@ -29,5 +29,5 @@ add_library(cairn_center STATIC
   center_recording.cpp center_recording.h)
 target_include_directories(cairn_center PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_center PUBLIC cairn_center_link cairn_globalmap cairn_runtime cairn_eval cairn_maps
-  Qt6::Core Qt6::Network)
+  Qt6::Core Qt6::Network PRIVATE Qt6::Concurrent)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/resources/deployments DESTINATION ${CMAKE_INSTALL_DATADIR}/cairn)

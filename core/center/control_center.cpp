@@ -4,6 +4,7 @@
 #include "slam/pose_composition.h"
 
 #include <QJsonArray>
+#include <QtConcurrent/QtConcurrentRun>
 #include <QJsonDocument>
 #include <QLoggingCategory>
 
@@ -45,6 +46,12 @@ ControlCenter::ControlCenter(ControlCenterOptions options, QObject *parent)
   socket_->setHandler([this](const ReceivedMessage &m) { onMessage(m); });
   timer_.setInterval(kTickMs);
   connect(&timer_, &QTimer::timeout, this, &ControlCenter::tick);
+  connect(&updateWatcher_, &QFutureWatcher<globalmap::GlobalMap>::finished, this, &ControlCenter::takeUpdate);
+}
+
+ControlCenter::~ControlCenter() {
+  // Only while one is in flight: Qt's empty and taken futures never say they are finished.
+  if (updateInFlight_) updateWatcher_.waitForFinished();
 }
 
 QString ControlCenter::start() {
@@ -92,7 +99,9 @@ void ControlCenter::onMessage(const ReceivedMessage &m) {
     sendTo(c, reply.ack);
     if (reply.fullMap) sendTo(c, *reply.fullMap);
     if (c.receiver.version() != before) {
-      global_.setLocalMap(c.id, c.receiver.map(), ++c.mapVersionsFused);
+      changeInputs([id = c.id, map = c.receiver.map(), version = ++c.mapVersionsFused](globalmap::GlobalMap &g) {
+        g.setLocalMap(id, map, version);
+      });
       mapChanged_ = true;
     }
   } else if (const auto *ack = std::get_if<CommandAck>(&m.message)) {
@@ -168,23 +177,63 @@ QString ControlCenter::stop(int robot) {
   return {};
 }
 
+void ControlCenter::changeInputs(std::function<void(globalmap::GlobalMap &)> change) {
+  change(global_);
+  if (updating()) changesSinceCopy_.push_back(std::move(change));
+}
+
 void ControlCenter::updateGlobalMap() {
+  if (updating()) {
+    updateWatcher_.waitForFinished();
+    takeUpdate();  // its finished() signal, still queued, then finds nothing to take
+  }
   global_.update();
-  updateSeconds_.push_back(global_.lastUpdateSeconds());
   mapChanged_ = false;
+  finishUpdate();
+}
+
+void ControlCenter::startGlobalMapUpdate() {
+  if (updating()) return;
+  changesSinceCopy_.clear();
+  mapChanged_ = false;
+  updateInFlight_ = true;
+  updateWatcher_.setFuture(QtConcurrent::run([copy = global_]() mutable {
+    copy.update();
+    return copy;
+  }));
+}
+
+void ControlCenter::takeUpdate() {
+  if (!updateInFlight_) return;  // taken already by updateGlobalMap()
+  updateInFlight_ = false;
+  globalmap::GlobalMap updated = updateWatcher_.future().takeResult();
+  // What arrived while the worker ran is in global_ but not in its copy: apply it again.
+  for (const auto &change : changesSinceCopy_) change(updated);
+  if (!changesSinceCopy_.empty()) mapChanged_ = true;
+  changesSinceCopy_.clear();
+  global_ = std::move(updated);
+  finishUpdate();
+}
+
+void ControlCenter::finishUpdate() {
+  updateSeconds_.push_back(global_.lastUpdateSeconds());
   lastUpdate_ = now();
   emit globalMapUpdated();
 }
 
 globalmap::Alignment ControlCenter::anchorByHand(int a, int b, const globalmap::FeaturePair &first,
-                                                const globalmap::FeaturePair &second) {
-  globalmap::Alignment r = global_.anchorByHand(a, b, first, second);
-  if (r.aligned()) updateGlobalMap();
+                                                 const globalmap::FeaturePair &second) {
+  const globalmap::Alignment r = global_.anchorByHand(a, b, first, second);
+  if (updating())
+    changesSinceCopy_.push_back([a, b, first, second](globalmap::GlobalMap &g) { g.anchorByHand(a, b, first, second); });
+  if (r.aligned()) startGlobalMapUpdate();  // when one is running, its end starts the next
   return r;
 }
 
 void ControlCenter::tick() {
   const double t = now();
+  if (lastTick_ >= 0) longestTickGap_ = std::max(longestTickGap_, t - lastTick_);
+  lastTick_ = t;
   for (auto &[id, c] : coordinators_) c.receiver.expire(t);
   for (auto &[id, cmd] : commands_) {
     if (cmd.status || cmd.tries >= options_.commandTries || t - cmd.lastSent < options_.commandResend) continue;
@@ -194,7 +243,7 @@ void ControlCenter::tick() {
     cmd.lastSent = t;
     sendTo(c->second, cmd.message);
   }
-  if (mapChanged_ && t - lastUpdate_ >= options_.updateInterval) updateGlobalMap();
+  if (mapChanged_ && !updating() && t - lastUpdate_ >= options_.updateInterval) startGlobalMapUpdate();
   socket_->flush();
 }
 
@@ -266,7 +315,8 @@ QJsonObject ControlCenter::report() const {
                      {"updates", QJsonObject{{"count", int(updateSeconds_.size())},
                                              {"cpu_median_ms", 1e3 * quantile(updateSeconds_, 0.5)},
                                              {"cpu_p95_ms", 1e3 * quantile(updateSeconds_, 0.95)},
-                                             {"cpu_max_ms", 1e3 * quantile(updateSeconds_, 1.0)}}}};
+                                             {"cpu_max_ms", 1e3 * quantile(updateSeconds_, 1.0)},
+                                             {"longest_tick_gap_ms", 1e3 * longestTickGap_}}}};
 }
 
 }  // namespace cairn::center

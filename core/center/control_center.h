@@ -4,7 +4,9 @@
 // deltas, map_transfer.h), fuses the local maps into the global map (core/globalmap), and
 // sends tours and stops to a robot through its coordinator, in that coordinator's frame.
 // Headless (`cairn center`); the console's center window draws what it holds.
-// Lives on one thread (the caller's, with an event loop).
+// Lives on one thread (the caller's, with an event loop). The periodic global-map update
+// runs on a worker thread on a copy of the global map: aligning unknown frames costs up to
+// seconds, during which the center must keep taking datagrams and answering them.
 
 #include "center/deployment.h"
 #include "center/map_transfer.h"
@@ -12,10 +14,12 @@
 #include "globalmap/global_map.h"
 
 #include <QElapsedTimer>
+#include <QFutureWatcher>
 #include <QJsonObject>
 #include <QObject>
 #include <QTimer>
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <vector>
@@ -63,6 +67,8 @@ class ControlCenter : public QObject {
   Q_OBJECT
  public:
   explicit ControlCenter(ControlCenterOptions options, QObject *parent = nullptr);
+  /// Waits for a running update.
+  ~ControlCenter() override;
 
   /// Listens and starts the update timer. Empty on success, else why not.
   QString start();
@@ -87,8 +93,12 @@ class ControlCenter : public QObject {
   QString sendTour(int robot, const std::vector<Eigen::Vector3d> &globalWaypoints);
   /// Stops `robot` (0: every robot of every coordinator).
   QString stop(int robot);
-  /// Updates the global map now.
+  /// Updates the global map now, on this thread (after the update a worker may be running).
   void updateGlobalMap();
+  /// Starts an update on a worker thread unless one is running; globalMapUpdated() follows.
+  void startGlobalMapUpdate();
+  /// Whether a worker is updating the global map.
+  bool updating() const { return updateInFlight_; }
   /// The operator's anchor of b's local map to a's by two picked feature pairs
   /// (GlobalMap::anchorByHand); when taken, the global map is updated at once.
   globalmap::Alignment anchorByHand(int a, int b, const globalmap::FeaturePair &first, const globalmap::FeaturePair &second);
@@ -108,17 +118,31 @@ class ControlCenter : public QObject {
   void tick();
   QString queueCommand(int coordinator, CenterMessage message, uint32_t id);
   void sendTo(CoordinatorState &c, const CenterMessage &message);
+  /// Applies a change of the inputs (a local map, a frame, an anchor) to the global map, and
+  /// keeps it for the copy a worker is updating, to be applied to its result as well.
+  void changeInputs(std::function<void(globalmap::GlobalMap &)> change);
+  /// A worker's updated copy becomes the global map, with the changes made meanwhile.
+  void takeUpdate();
+  void finishUpdate();
 
   ControlCenterOptions options_;
   MessageSocket *socket_;
   uint64_t nonce_;
   globalmap::GlobalMap global_;
+  QFutureWatcher<globalmap::GlobalMap> updateWatcher_;
+  /// From the worker's start until its result is taken (not only while it runs: a change
+  /// between its end and takeUpdate() must be kept too).
+  bool updateInFlight_ = false;
+  /// Input changes since the running worker took its copy.
+  std::vector<std::function<void(globalmap::GlobalMap &)>> changesSinceCopy_;
   std::map<int, CoordinatorState> coordinators_;
   std::map<uint32_t, CenterCommand> commands_;
   uint32_t nextCommand_ = 1;
   bool mapChanged_ = false;
   double lastUpdate_ = -1e9;
   std::vector<double> updateSeconds_;
+  double lastTick_ = -1.0;
+  double longestTickGap_ = 0.0;  ///< [s] the longest time between two ticks: how long the thread was held
   QTimer timer_;
   QElapsedTimer clock_;
 };

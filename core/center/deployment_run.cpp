@@ -169,11 +169,14 @@ QString deploymentSummary(const QJsonObject &report) {
           .arg(d.value("unknown_sender").toInt())
           .arg(d.value("too_short").toInt());
   const QJsonObject u = report.value("center").toObject().value("updates").toObject();
-  text += QString("center: %1 global-map updates, CPU per update median %2 ms, p95 %3 ms, max %4 ms\n")
+  text += QString(
+              "center: %1 global-map updates (on a worker thread), CPU per update median %2 ms, p95 %3 ms, max %4 ms; "
+              "its event loop held at most %5 ms\n")
               .arg(u.value("count").toInt())
               .arg(u.value("cpu_median_ms").toDouble(), 0, 'f', 3)
               .arg(u.value("cpu_p95_ms").toDouble(), 0, 'f', 3)
-              .arg(u.value("cpu_max_ms").toDouble(), 0, 'f', 3);
+              .arg(u.value("cpu_max_ms").toDouble(), 0, 'f', 3)
+              .arg(u.value("longest_tick_gap_ms").toDouble(), 0, 'f', 1);
   return text;
 }
 

@@ -108,7 +108,8 @@ void TestCenterWindow::tablesShowLinkPlacementAndReason() {
   QCOMPARE(table->text(3, Column::Placement), QStringLiteral("unplaced"));
   QVERIFY(!table->text(3, Column::Reason).isEmpty());
   QVERIFY(table->robotItem(5));
-  QVERIFY2(table->robotItem(5)->text(Column::Transform).contains(QStringLiteral("own frame")), "an unplaced robot has no global pose");
+  QVERIFY2(table->robotItem(5)->text(Column::Transform).contains(QStringLiteral("own frame")),
+           "an unplaced robot has no global pose");
 
   // One pair row per alignment tried, its reason in words.
   const auto *pairs = w->pairTable();
@@ -159,7 +160,8 @@ void TestCenterWindow::tourClickedOnTheMapReachesTheCoordinatorInItsFrame() {
   QCOMPARE(int(sent->waypoints.size()), 2);
   for (int i = 0; i < 2; ++i) {
     const Eigen::Vector3d expected = slam::relativePose(kSouthFrame, Eigen::Vector3d(draft[i].x(), draft[i].y(), 0.0));
-    QVERIFY2((sent->waypoints[std::size_t(i)].head<2>() - expected.head<2>()).norm() < 0.002, "waypoint not in the coordinator's frame");
+    QVERIFY2((sent->waypoints[std::size_t(i)].head<2>() - expected.head<2>()).norm() < 0.002,
+             "waypoint not in the coordinator's frame");
   }
   QVERIFY(w->draft().isEmpty());  // sent: the draft becomes the robot's tour
   QVERIFY(waitFor([&] {
@@ -200,7 +202,8 @@ void TestCenterWindow::anchorByHandPlacesAnUnplacedMap() {
   // Coordinator 3 saw four of west's walls, in a frame of its own: too few to align, so it
   // stays unplaced until the operator anchors it.
   std::vector<slam::SlamSnapshot::Line> byLength = westMap.lines;
-  std::sort(byLength.begin(), byLength.end(), [](const auto &l, const auto &m) { return l.segment.length() > m.segment.length(); });
+  std::sort(byLength.begin(), byLength.end(),
+            [](const auto &l, const auto &m) { return l.segment.length() > m.segment.length(); });
   const auto first = byLength.front();
   const auto second = *std::find_if(byLength.begin(), byLength.end(), [&](const auto &l) {
     return std::abs(std::sin(l.params.y() - first.params.y())) > std::sin(60.0 * M_PI / 180.0);
@@ -225,7 +228,9 @@ void TestCenterWindow::anchorByHandPlacesAnUnplacedMap() {
   w->anchorButton()->click();
   QVERIFY(w->anchorMessage().startsWith(QLatin1String("1/4")));
   auto middle = [](const slam::SlamSnapshot::Line &l) -> Eigen::Vector2d { return 0.5 * (l.segment.a + l.segment.b); };
-  auto inFrame = [&](const Eigen::Vector2d &p) -> Eigen::Vector2d { return slam::relativePose(frame, Eigen::Vector3d(p.x(), p.y(), 0)).head<2>(); };
+  auto inFrame = [&](const Eigen::Vector2d &p) -> Eigen::Vector2d {
+    return slam::relativePose(frame, Eigen::Vector3d(p.x(), p.y(), 0)).head<2>();
+  };
   for (const auto &line : {first, second}) {
     const Eigen::Vector2d own = inFrame(middle(line)), global = middle(line);
     clickAt(w->localView(), {own.x(), own.y()});
@@ -237,11 +242,14 @@ void TestCenterWindow::anchorByHandPlacesAnUnplacedMap() {
     QTest::qWait(50);
   }
   QVERIFY2(w->anchorMessage().contains(QLatin1String("anchored")), qPrintable(w->anchorMessage()));
+  // The anchor is taken at once; the global map's update runs on the center's worker.
+  QTRY_VERIFY_WITH_TIMEOUT(!w->center().updating() && w->center().globalMap().placement(3).placed(), 10000);
   const globalmap::Placement p = w->center().globalMap().placement(3);
   QCOMPARE(QString::fromLatin1(globalmap::placementName(p.kind)), QStringLiteral("manual"));
-  QVERIFY2((p.pose.head<2>() - frame.head<2>()).norm() < 0.05, qPrintable(QStringLiteral("off by %1 m").arg((p.pose.head<2>() - frame.head<2>()).norm())));
+  QVERIFY2((p.pose.head<2>() - frame.head<2>()).norm() < 0.05,
+           qPrintable(QStringLiteral("off by %1 m").arg((p.pose.head<2>() - frame.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - frame.z())) < 0.5 * M_PI / 180.0);
-  QCOMPARE(w->coordinatorTable()->text(3, Column::Placement), QStringLiteral("manual"));
+  QTRY_COMPARE_WITH_TIMEOUT(w->coordinatorTable()->text(3, Column::Placement), QStringLiteral("manual"), 5000);
 }
 
 QTEST_MAIN(TestCenterWindow)

@@ -10,6 +10,7 @@
 #include "support/fake_coordinator.h"
 
 #include <QJsonArray>
+#include <QSignalSpy>
 #include <QTest>
 #include <QUdpSocket>
 
@@ -58,6 +59,7 @@ class TestControlCenter : public QObject {
   void refusesForgedReplayedAndStrangers();
   void restartedCoordinatorReplacesItsMap();
   void toursGoInTheCoordinatorsFrameAndAreResent();
+  void anUpdateOnAWorkerKeepsWhatArrivesMeanwhile();
 };
 
 void TestControlCenter::fusesMapsOfUnknownFrames() {
@@ -95,6 +97,38 @@ void TestControlCenter::fusesMapsOfUnknownFrames() {
   const QJsonObject report = center->report();
   QCOMPARE(report.value("reference").toInt(), 1);
   QVERIFY(report.value("global_map").toArray().size() > 0);
+}
+
+// The periodic update runs on a worker on a copy of the global map: the center keeps taking
+// datagrams meanwhile, and a local map that arrives while it runs is not lost when the
+// worker's copy becomes the global map.
+void TestControlCenter::anUpdateOnAWorkerKeepsWhatArrivesMeanwhile() {
+  auto center = startCenter(false);
+  FakeCoordinator west(1, 1000, center->port(), testKey(1)), south(2, 1000, center->port(), testKey(1)),
+      east(3, 1000, center->port(), testKey(1));
+  QVERIFY(west.join({1, 2}));
+  QVERIFY(south.join({3, 4}));
+  QVERIFY(east.join({5, 6}));
+  QVERIFY(west.sendMap(localMap("west", kWestFrame)));
+  QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().coordinators().size() == 2; }));
+  QSignalSpy updated(center.get(), &ControlCenter::globalMapUpdated);
+  center->startGlobalMapUpdate();
+  QVERIFY(center->updating());
+  QVERIFY(east.sendMap(localMap("east", kEastFrame)));  // acknowledged by the center's thread
+  QVERIFY(waitFor([&] { return center->globalMap().coordinators().size() == 3; }));
+  qInfo("east's map arrived %s the worker's result was taken", center->updating() ? "before" : "after");
+  QVERIFY(waitFor([&] { return !center->updating() && updated.count() >= 1; }));
+  QCOMPARE(center->globalMap().coordinators().size(), std::size_t(3));  // the worker's copy had two
+  QVERIFY(center->globalMap().placement(2).placed());
+  // The next periodic update tries east's map too.
+  auto triedEast = [&] {
+    for (const auto &[key, state] : center->globalMap().pairStates())
+      if (state.other == 3) return true;
+    return false;
+  };
+  QVERIFY(waitFor([&] { return triedEast() && !center->updating(); }, 20000));
+  QVERIFY(updated.count() >= 2);
 }
 
 void TestControlCenter::laterLowerIdBecomesTheOnlyReference() {
