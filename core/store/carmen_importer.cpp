@@ -52,7 +52,7 @@ bool parseNumbers(const QList<QByteArray> &parts, qsizetype from, qsizetype coun
   for (qsizetype i = 0; i < count; ++i) {
     bool ok = false;
     (*out)[static_cast<std::size_t>(i)] = parts[from + i].toDouble(&ok);
-    if (!ok) {
+    if (!ok || !std::isfinite((*out)[static_cast<std::size_t>(i)])) {  // "nan" and "inf" parse too
       *bad = from + i;
       return false;
     }
@@ -74,7 +74,7 @@ struct LogLine {
   /// "FILE:LINE", built only for a message.
   QString where() const { return QStringLiteral("%1:%2").arg(path).arg(lineNo); }
   QString notANumber(const QList<QByteArray> &parts, qsizetype bad) const {
-    return QStringLiteral("%1: field %2 '%3' is not a number")
+    return QStringLiteral("%1: field %2 '%3' is not a finite number")
         .arg(where())
         .arg(bad + 1)
         .arg(QString::fromUtf8(parts[bad].left(40)));

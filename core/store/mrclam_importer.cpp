@@ -10,6 +10,7 @@
 #include <QVariant>
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 
 namespace cairn {
@@ -42,8 +43,11 @@ QString readTable(const QString &path, int columns, const std::function<QString(
     for (int i = 0; i < columns; ++i) {
       bool ok = false;
       values[i] = parts[i].toDouble(&ok);
-      if (!ok)
-        return QStringLiteral("%1:%2: '%3' is not a number").arg(path).arg(lineNo).arg(QString::fromUtf8(parts[i].left(40)));
+      if (!ok || !std::isfinite(values[i]))  // "nan" and "inf" parse, and reach no column
+        return QStringLiteral("%1:%2: '%3' is not a finite number")
+            .arg(path)
+            .arg(lineNo)
+            .arg(QString::fromUtf8(parts[i].left(40)));
     }
     if (timed)
       if (QString error = times.check(values[0]); !error.isEmpty())

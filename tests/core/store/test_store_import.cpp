@@ -185,8 +185,11 @@ class TestStoreImport : public QObject {
     QTest::newRow("out of order") << ok + "1.0 \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time 1.000 is");
     QTest::newRow("first line far before the rest")
         << QByteArray("1.0 \t 0.1 \t 0\n") + ok << QStringLiteral("Robot2_Odometry.dat:4: time 1248444187.156 is");
-    QTest::newRow("nan") << ok + "nan \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time nan is not a finite");
-    QTest::newRow("inf") << ok + "inf \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: time inf is not a finite");
+    QTest::newRow("nan") << ok + "nan \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: 'nan' is not a finite number");
+    QTest::newRow("inf") << ok + "inf \t 0.1 \t 0\n" << QStringLiteral("Robot2_Odometry.dat:4: 'inf' is not a finite number");
+    // "nan" and "inf" parse as numbers: a velocity of nan reached the database's NOT NULL.
+    QTest::newRow("nan velocity") << ok + "1248444187.186 \t nan \t 0\n"
+                                  << QStringLiteral("Robot2_Odometry.dat:4: 'nan' is not a finite number");
     QTest::newRow("1e300") << ok + "1e300 \t 0.1 \t 0\n"
                            << QStringLiteral("Robot2_Odometry.dat:4: time 1e+300 s is not a plausible");
     QTest::newRow("-1e300") << "-1e300 \t 0.1 \t 0\n" + ok
@@ -230,6 +233,44 @@ class TestStoreImport : public QObject {
     s = CarmenImporter(c).run(odom);
     QVERIFY2(s.ok(), qPrintable(s.error));
     QCOMPARE(countRows(c, QStringLiteral("odometry")), 1);
+  }
+
+  // "nan" and "inf" parse as numbers: a FLASER pose of nan failed at the database's NOT NULL
+  // without naming the line, and a range of inf was stored as "no return".
+  void carmenNonFiniteFieldIsNamedAndNothingIsStored_data() {
+    QTest::addColumn<int>("field");
+    QTest::addColumn<QByteArray>("value");
+    QTest::newRow("range nan") << 8 << QByteArray("nan");
+    QTest::newRow("range inf") << 3 << QByteArray("inf");
+    QTest::newRow("pose x nan") << 183 << QByteArray("nan");
+    QTest::newRow("odometry y -inf") << 187 << QByteArray("-inf");
+  }
+  void carmenNonFiniteFieldIsNamedAndNothingIsStored() {
+    QFETCH(int, field);
+    QFETCH(QByteArray, value);
+    QTemporaryDir tmp;
+    StoreConnection c(StoreSettings::sqliteFile(tmp.filePath(QStringLiteral("t.db"))));
+    QCOMPARE(Schema::openAndMigrate(c), QString());
+    QList<QByteArray> words{"FLASER", "180"};
+    for (int i = 0; i < 180; ++i) words << "1.5";
+    words << "0.6"
+          << "-0.03"
+          << "-0.35"
+          << "0.6"
+          << "-0.03"
+          << "-0.35"
+          << "1000.5"
+          << "pippo"
+          << "5";
+    words[field - 1] = value;  // fields counted from 1, as the message counts them
+    const QString path = tmp.filePath(QStringLiteral("nonfinite.log"));
+    writeFile(path, "ODOM 0 0 0 0 0 0 1000 pippo 0\n" + words.join(' ') + "\n");
+    const ImportSummary s = CarmenImporter(c).run(path);
+    QVERIFY(!s.ok());
+    QVERIFY2(s.error.contains(QStringLiteral("nonfinite.log:2: field %1 '%2' is not a finite number").arg(field).arg(value)),
+             qPrintable(s.error));
+    QCOMPARE(countRows(c, QStringLiteral("sessions")), 0);
+    QCOMPARE(countRows(c, QStringLiteral("laser_scans")), 0);
   }
 
   void carmenImportStoresScansPosesAndOdometry() {
