@@ -724,7 +724,7 @@ void MainWindow::redraw() {
   // The online grid at 1 Hz: reading it out is a pass over every cell.
   if (runtime_ && now - onlineGridAtMs_ >= 1000 && runtime_->grid()->grid().stats().scansInserted > 0) {
     onlineGridAtMs_ = now;
-    mapTabs_->setOnlineGrid(runtime_->grid()->occupancy());
+    mapTabs_->setOnlineGrid(runtime_->grid()->occupancy(), runtime_->grid()->frontiers());
   }
   if (now - alertsAtMs_ >= 1000) {
     alertsAtMs_ = now;

@@ -445,12 +445,14 @@ void MapTabs::setWaypoints(int robot, const QList<widgets::Waypoint> &tour) {
   if (view3d_) view3d_->setPath(robot, path);
 }
 
-void MapTabs::setOnlineGrid(const maps::OccupancyGrid &grid) {
+void MapTabs::setOnlineGrid(const maps::OccupancyGrid &grid, const std::vector<maps::FrontierRegion> &frontiers) {
   teamMap_->setOnlineGrid(grid);
+  teamMap_->setFrontiers(frontiers);
   const std::size_t known = grid.count(maps::CellState::Free) + grid.count(maps::CellState::Occupied);
-  onlineGridStatus_->setText(tr("online grid: %1 m² seen, %2 cells occupied")
+  onlineGridStatus_->setText(tr("online grid: %1 m² seen, %2 cells occupied, %3 frontiers")
                                  .arg(double(known) * grid.cellWidth() * grid.cellHeight(), 0, 'f', 0)
-                                 .arg(grid.count(maps::CellState::Occupied)));
+                                 .arg(grid.count(maps::CellState::Occupied))
+                                 .arg(frontiers.size()));
 }
 
 void MapTabs::redraw() {

@@ -10,6 +10,7 @@
 
 #include "slam/slam_snapshot.h"
 #include "maps/occupancy_grid.h"
+#include "maps/online_grid.h"
 #include "widgets/waypoint_list_widget.h"  // Waypoint: complete for the signal's metatype
 
 #include <Eigen/Core>
@@ -94,8 +95,9 @@ class MapTabs : public QObject {
   /// as frames; the first laser is the mount its scans are placed by) and its model file.
   void setRobotDefinition(const RobotDefinition &robot);
   /// The team's online occupancy grid (the runtime's TeamGrid read out), drawn over the
-  /// world; "Save online grid…" writes the latest as MAPINFO XML or map_server YAML.
-  void setOnlineGrid(const maps::OccupancyGrid &grid);
+  /// world, with its frontiers (cells of that grid); "Save online grid…" writes the latest
+  /// as MAPINFO XML or map_server YAML.
+  void setOnlineGrid(const maps::OccupancyGrid &grid, const std::vector<maps::FrontierRegion> &frontiers = {});
   /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
   void redraw();
   /// Where the robot's odometry frame starts in the world (a simulated robot's start pose);

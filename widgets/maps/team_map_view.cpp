@@ -21,6 +21,7 @@ constexpr int kClickSlopPx = 4;
 // The colours the view draws with, shared by the layers and their legend symbols.
 const QColor kWorldFree(250, 250, 247), kWorldWall(40, 40, 46), kWorldUnknown(196, 198, 204);
 const QColor kGridFree(150, 215, 160, 150), kGridOccupied(20, 40, 140, 235);
+const QColor kFrontier(225, 30, 200, 235);  // magenta: apart from the orange walls and the grid's blue and green
 const QColor kFeature(230, 120, 20);
 
 /// Text readable on the light free cells and the dark walls alike: a light halo (the text's
@@ -49,7 +50,10 @@ const QPixmap &TeamMapView::background() {
   background_.fill(QColor(30, 32, 36));
   QPainter painter(&background_);
   if (layerVisible(MapLayer::WorldMap)) drawWorldImage(painter, gridImage_, gridRect(grid_));
-  if (layerVisible(MapLayer::OnlineGrid) && !onlineGrid_.empty()) drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
+  if (layerVisible(MapLayer::OnlineGrid) && !onlineGrid_.empty())
+    drawWorldImage(painter, onlineGridImage_, gridRect(onlineGrid_));
+  if (layerVisible(MapLayer::Frontiers) && !frontierImage_.isNull() && !onlineGrid_.empty())
+    drawWorldImage(painter, frontierImage_, gridRect(onlineGrid_));
   backgroundStale_ = false;
   return background_;
 }
@@ -80,6 +84,31 @@ void TeamMapView::setGrid(const maps::OccupancyGrid &grid) {
 void TeamMapView::setOnlineGrid(const maps::OccupancyGrid &grid) {
   onlineGrid_ = grid;
   onlineGridImage_ = gridImage(onlineGrid_, kGridFree, kGridOccupied, QColor(0, 0, 0, 0));
+  if (frontierImage_.size() != onlineGridImage_.size()) {  // the frontiers were of another grid
+    frontierImage_ = QImage();
+    frontierGoals_.clear();
+  }
+  backgroundStale_ = true;
+  markDirty();
+}
+
+void TeamMapView::setFrontiers(const std::vector<maps::FrontierRegion> &frontiers) {
+  frontierGoals_.clear();
+  frontierImage_ = QImage();
+  if (onlineGrid_.empty()) return;
+  frontierImage_ = QImage(onlineGrid_.cols(), onlineGrid_.rows(), QImage::Format_ARGB32_Premultiplied);
+  frontierImage_.fill(Qt::transparent);
+  const QRgb colour = qPremultiply(kFrontier.rgba());
+  const int rows = onlineGrid_.rows();
+  auto paint = [&](maps::CellIndex c) {
+    if (c.col >= 0 && c.row >= 0 && c.col < onlineGrid_.cols() && c.row < rows)
+      reinterpret_cast<QRgb *>(frontierImage_.scanLine(rows - 1 - c.row))[c.col] = colour;  // as gridImage: row 0 at the bottom
+  };
+  for (const maps::FrontierRegion &region : frontiers) {
+    for (const maps::CellIndex &c : region.cells) paint(c);
+    const maps::WorldPoint goal = onlineGrid_.cellCentre(region.nearestCell);
+    frontierGoals_.emplace_back(goal.x, goal.y);
+  }
   backgroundStale_ = true;
   markDirty();
 }
@@ -98,6 +127,7 @@ QString TeamMapView::layerName(MapLayer layer) {
   switch (layer) {
     case MapLayer::WorldMap: return tr("World map");
     case MapLayer::OnlineGrid: return tr("Online grid");
+    case MapLayer::Frontiers: return tr("Frontiers");
     case MapLayer::Scans: return tr("Laser scans");
     case MapLayer::Lines: return tr("SLAM walls (lines)");
     case MapLayer::Points: return tr("SLAM landmarks (points)");
@@ -110,14 +140,29 @@ QString TeamMapView::layerName(MapLayer layer) {
 
 namespace {
 // The legend's symbols: each draws itself in a 22 × 12 px box.
-enum class Symbol { Robot, ScanDots, Wall, Landmark, Ellipse, SentTour, DraftTour, GridOccupied, GridFree, WorldWall, WorldFree, WorldUnknown };
+enum class Symbol {
+  Robot,
+  ScanDots,
+  Wall,
+  Landmark,
+  Ellipse,
+  SentTour,
+  DraftTour,
+  GridOccupied,
+  GridFree,
+  Frontier,
+  WorldWall,
+  WorldFree,
+  WorldUnknown
+};
 struct LegendRow {
   Symbol symbol;
   MapLayer layer;
   const char *text;
 };
 constexpr LegendRow kLegend[] = {
-    {Symbol::Robot, MapLayer::Legend, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "robot: its ID, heading tick; white ring = selected")},
+    {Symbol::Robot, MapLayer::Legend,
+     QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "robot: its ID, heading tick; white ring = selected")},
     {Symbol::ScanDots, MapLayer::Scans, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "latest laser scan, robot's colour")},
     {Symbol::Wall, MapLayer::Lines, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "SLAM wall (line feature)")},
     {Symbol::Landmark, MapLayer::Points, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "SLAM landmark (point feature)")},
@@ -126,6 +171,8 @@ constexpr LegendRow kLegend[] = {
     {Symbol::DraftTour, MapLayer::Tours, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "tour draft, not sent")},
     {Symbol::GridOccupied, MapLayer::OnlineGrid, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "online grid: seen occupied")},
     {Symbol::GridFree, MapLayer::OnlineGrid, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "online grid: seen free")},
+    {Symbol::Frontier, MapLayer::Frontiers,
+     QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "frontier: seen free beside unseen; ring = its goal")},
     {Symbol::WorldWall, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: wall")},
     {Symbol::WorldFree, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: free")},
     {Symbol::WorldUnknown, MapLayer::WorldMap, QT_TRANSLATE_NOOP("cairn::widgets::TeamMapView", "world map: unknown")},
@@ -175,7 +222,10 @@ void TeamMapView::drawLegend(QPainter &painter) const {
         painter.setBrush(sample);
         for (int k = 0; k < 4; ++k) painter.drawEllipse(QPointF(icon.left() + 3 + 5 * k, c.y() + (k % 2 ? 2 : -2)), 1.6, 1.6);
         break;
-      case Symbol::Wall: painter.setPen(QPen(kFeature, 3, Qt::SolidLine, Qt::RoundCap)); painter.drawLine(icon.left() + 2, c.y(), icon.right() - 2, c.y()); break;
+      case Symbol::Wall:
+        painter.setPen(QPen(kFeature, 3, Qt::SolidLine, Qt::RoundCap));
+        painter.drawLine(icon.left() + 2, c.y(), icon.right() - 2, c.y());
+        break;
       case Symbol::Landmark:
         painter.setPen(QPen(kFeature, 1.5));
         painter.drawLine(c + QPointF(-4, -4), c + QPointF(4, 4));
@@ -206,6 +256,11 @@ void TeamMapView::drawLegend(QPainter &painter) const {
         break;
       case Symbol::GridOccupied: painter.fillRect(icon, kGridOccupied); break;
       case Symbol::GridFree: painter.fillRect(icon, kGridFree); break;
+      case Symbol::Frontier:
+        painter.fillRect(QRectF(icon.left(), c.y() - 2, 12, 4), kFrontier);
+        painter.setPen(QPen(kFrontier.darker(150), 1.5));
+        painter.drawEllipse(QPointF(icon.right() - 4, c.y()), 4, 4);
+        break;
       case Symbol::WorldWall: painter.fillRect(icon, kWorldWall); break;
       case Symbol::WorldFree:
         painter.setPen(QPen(QColor(0, 0, 0, 60), 1));
@@ -390,6 +445,14 @@ void TeamMapView::paintEvent(QPaintEvent *) {
       painter.drawLine(p + QPointF(-4, -4), p + QPointF(4, 4));
       painter.drawLine(p + QPointF(-4, 4), p + QPointF(4, -4));
     }
+
+  if (layerVisible(MapLayer::Frontiers)) {  // the cells are in the background; the goals here
+    painter.setPen(QPen(kFrontier.darker(150), 2.0));
+    painter.setBrush(Qt::NoBrush);
+    const double ring = std::max(5.0, 0.15 * s);
+    for (const QPointF &goal : frontierGoals_)
+      if (const QPointF p = worldToWidget(goal); inView(p, ring)) painter.drawEllipse(p, ring, ring);
+  }
 
   for (const auto &[id, r] : robots_) {
     const QColor colour = colourOf(id);

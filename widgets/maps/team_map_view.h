@@ -16,6 +16,7 @@
 
 #include "slam/slam_snapshot.h"
 #include "maps/occupancy_grid.h"
+#include "maps/online_grid.h"
 #include "protocol/laser_scan_assembler.h"
 
 #include <Eigen/Core>
@@ -37,9 +38,10 @@ namespace cairn::widgets {
 
 /// What the Map tab draws, each shown or hidden on its own (the layer panel), and named in
 /// the legend while shown.
-enum class MapLayer { WorldMap, OnlineGrid, Scans, Lines, Points, Ellipses, Tours, Legend };
-inline constexpr MapLayer kMapLayers[] = {MapLayer::WorldMap, MapLayer::OnlineGrid, MapLayer::Scans, MapLayer::Lines,
-                                          MapLayer::Points,   MapLayer::Ellipses,   MapLayer::Tours, MapLayer::Legend};
+enum class MapLayer { WorldMap, OnlineGrid, Frontiers, Scans, Lines, Points, Ellipses, Tours, Legend };
+inline constexpr MapLayer kMapLayers[] = {MapLayer::WorldMap, MapLayer::OnlineGrid, MapLayer::Frontiers,
+                                          MapLayer::Scans,    MapLayer::Lines,      MapLayer::Points,
+                                          MapLayer::Ellipses, MapLayer::Tours,      MapLayer::Legend};
 
 class TeamMapView : public MapCanvas {
   Q_OBJECT
@@ -52,6 +54,11 @@ class TeamMapView : public MapCanvas {
   /// occupied dark blue, free pale green, unknown left clear (the floor plan shows through).
   void setOnlineGrid(const maps::OccupancyGrid &grid);
   void setOnlineGridShown(bool shown) { setLayerVisible(MapLayer::OnlineGrid, shown); }
+  /// The online grid's frontiers (cells of the grid given to setOnlineGrid last): where seen
+  /// free space meets the unseen, the goals of exploration. Each region's cells are drawn
+  /// magenta, its goal cell (FrontierRegion::nearestCell) ringed.
+  void setFrontiers(const std::vector<maps::FrontierRegion> &frontiers);
+  std::size_t frontierCount() const { return frontierGoals_.size(); }
   bool onlineGridShown() const { return layerVisible(MapLayer::OnlineGrid); }
   void setLayerVisible(MapLayer layer, bool visible);
   bool layerVisible(MapLayer layer) const { return !hidden_.contains(layer); }
@@ -116,6 +123,8 @@ class TeamMapView : public MapCanvas {
  private:
   maps::OccupancyGrid onlineGrid_;
   QImage onlineGridImage_;
+  QImage frontierImage_;                ///< one pixel per online-grid cell, clear but on frontiers
+  std::vector<QPointF> frontierGoals_;  ///< world points
   QSet<MapLayer> hidden_;
   struct RobotView {
     std::optional<Eigen::Vector3d> deadReckoning;
