@@ -1,7 +1,12 @@
 // The thesis-office scenario's figures, pinned (structure issue: "the thesis-office
-// scenario's figures, identical before and after"). The run is real time — two cairn-robot
-// processes on pseudo-terminals, links, recorder, SLAM thread — so its figures vary a
-// little from run to run with scheduling; the bounds are those of the README's published
+// scenario's figures, identical before and after"). Two cairn-robot processes on
+// pseudo-terminals, links, recorder, SLAM thread, all on the stepped clock (`cairn run
+// --speed max`): the robots and the console advance together, so the figures do not depend
+// on how busy the machine is. In real time they did: a clean-clone CI run beside other
+// builds gave 2 duplicate pairs, where runs on a quiet machine give 0 or 1. The stepped
+// runs still vary a little (the SLAM thread's calls may batch differently, within its
+// backlog bound); ten of them gave ATE 0.008–0.012 m, line RMSE 0.004–0.006 m, 0–1
+// duplicate pairs. The bounds are those of the README's published
 // run (ATE 0.008 / 0.011 m, 32 lines all on true walls, line RMSE 0.007 m, 0 duplicates,
 // 0 seen walls missed, 20 of 20 tags mapped with RMSE 0.011 m, tours 4/4 and 6/6) widened
 // to what repeated runs on a loaded machine gave, far below what a regression gives (dead
@@ -39,7 +44,8 @@ void TestScenarioGolden::thesisOffice() {
   QVERIFY2(scenario, qPrintable(error));
   ScenarioRunOptions options;
   options.scenario = *scenario;
-  options.duration = 120.0;
+  options.duration = 120.0;  // simulated seconds
+  options.speed = 0.0;       // as fast as the machine allows
   options.databaseUri = dir.filePath(QStringLiteral("golden.sqlite"));
   const ScenarioRunResult r = runScenario(options);
   QVERIFY2(r.ok, qPrintable(r.error));
@@ -59,9 +65,8 @@ void TestScenarioGolden::thesisOffice() {
   qInfo("map: %d lines, %d on true walls, line RMSE %.4f m, %d duplicates, %d of %d seen walls missed", map.lines,
         map.matchedLines, map.lineRmse, map.duplicates, map.missedWalls, map.wallsSeen);
   QVERIFY2(map.lines >= 25, qPrintable(QString::number(map.lines)));
-  // 120 s of real time on live processes is not replayed bit for bit (the SLAM core is
-  // chaotic: scans meet odometry at slightly different times): runs give 0 or 1 extra line
-  // (a spurious one or a duplicate pair) in a map of 32–34; two would be a regression.
+  // Live processes are not replayed bit for bit (the SLAM core is chaotic): runs give 0 or
+  // 1 extra line (a spurious one or a duplicate pair) in a map of 32–35; two would be a regression.
   QVERIFY2(map.spuriousLines <= 1, qPrintable(QString::number(map.spuriousLines)));
   QVERIFY2(map.duplicates <= 1, qPrintable(QString::number(map.duplicates)));
   QVERIFY2(map.spuriousLines + map.duplicates <= 1,
