@@ -65,7 +65,10 @@ bool ReportWriterWorker::attempt() {
   }
   if (error.isEmpty()) {
     inFlight_.append(queue_->take());  // after a failure, new rows join the kept ones in one transaction
-    if (inFlight_.empty()) return true;
+    if (inFlight_.empty()) {
+      if (failing_) recover();  // the ledger said the last commit reached the database
+      return true;
+    }
     if (!inserter_) error = reconnect();
     if (error.isEmpty()) error = writeMarked(inFlight_);
   }
@@ -103,11 +106,7 @@ bool ReportWriterWorker::attempt() {
   }
   inFlight_.clear();
   queue_->committed(rows);
-  retryDelayMs_ = options_.retryMinMs;
-  if (failing_) {
-    failing_ = false;
-    emit recovered();
-  }
+  if (failing_) recover();
   emit batchWritten(rows, static_cast<double>(clock.nsecsElapsed()) / 1e6);
   return true;
 }
@@ -145,6 +144,12 @@ ReportWriterWorker::WrittenAround ReportWriterWorker::writeAroundRefusedRows() {
   if (!result.error.isEmpty() && result.written > 0) queue_->committed(result.written);  // those are on disk
   if (!result.error.isEmpty()) result.written = 0;
   return result;
+}
+
+void ReportWriterWorker::recover() {
+  retryDelayMs_ = options_.retryMinMs;
+  failing_ = false;
+  emit recovered();
 }
 
 QString ReportWriterWorker::writeMarked(ReportBatch &batch) {

@@ -67,6 +67,8 @@ class ReportWriterWorker : public QObject {
   /// Reads the ledger for unconfirmed_: counts its rows as committed, or puts them back in
   /// front of inFlight_ to be written. Empty, or why the ledger could not be read.
   QString resolveUnconfirmed();
+  /// After failures, a write went through: back-off reset, recovered() emitted.
+  void recover();
 
   const StoreSettings settings_;
   const ReportWriterOptions options_;

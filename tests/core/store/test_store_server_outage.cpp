@@ -333,6 +333,7 @@ class TestStoreServerOutage : public QObject {
     viaProxy.port = proxy.port();
     ReportWriter writer(viaProxy, Recording::writerOptions());
     QSignalSpy failed(&writer, &ReportWriter::writeFailed);
+    QSignalSpy recovered(&writer, &ReportWriter::recovered);
     QCOMPARE(writer.start(), QString());
     int next = 0;
     auto submit = [&](int rows) {
@@ -351,6 +352,7 @@ class TestStoreServerOutage : public QObject {
     QVERIFY(writer.flush(5000));
     QCOMPARE(scalar(direct, QStringLiteral("SELECT COUNT(*) FROM raw_packets")), qint64(200));
     QCOMPARE(writer.statistics().commitsConfirmedByLedger, quint64(1));
+    QTRY_COMPARE_WITH_TIMEOUT(recovered.count(), 1, 5000);  // with nothing else to write, too
     QVERIFY(failed.count() >= 1);
     QVERIFY2(failed.last().at(0).toString().contains(QLatin1String("commit ledger")), qPrintable(failed.last().at(0).toString()));
 
