@@ -159,10 +159,17 @@ class TestSteppedClock : public QObject {
     QVERIFY(file.open(QIODevice::ReadOnly));
     const QList<QByteArray> lines = file.readAll().trimmed().split('\n');
     // Ten lines per simulated second, stamped with the clock's time, device time alongside.
-    QVERIFY2(lines.size() >= 29 && lines.size() <= 32, qPrintable(QString::number(lines.size())));
-    const QList<QByteArray> last = lines.back().split(' ');
-    const double stamped = last[0].toDouble() - origin, device = last[1].toDouble();
-    QVERIFY2(std::abs(stamped - device) < 0.05, qPrintable(QStringLiteral("%1 vs %2").arg(stamped).arg(device)));
+    // Counted over the first 3 s of device time: at full speed the clock runs on between
+    // seeing 3 s and stop() by however long this thread waited (a busy machine: seconds).
+    int firstThreeSeconds = 0;
+    for (const QByteArray &line : lines) {
+      const QList<QByteArray> fields = line.split(' ');
+      QVERIFY(fields.size() >= 2);
+      const double stamped = fields[0].toDouble() - origin, device = fields[1].toDouble();
+      QVERIFY2(std::abs(stamped - device) < 0.05, qPrintable(QStringLiteral("%1 vs %2").arg(stamped).arg(device)));
+      if (device <= 3.0) ++firstThreeSeconds;
+    }
+    QVERIFY2(firstThreeSeconds >= 29 && firstThreeSeconds <= 31, qPrintable(QString::number(firstThreeSeconds)));
   }
 
   void badClockArgumentIsUsageError() {
