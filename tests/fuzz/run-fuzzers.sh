@@ -52,7 +52,8 @@ fuzz_one() {
   set -e
   took=$(( $(date +%s) - start ))
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$out/fuzz_$t.log" | tail -1)
-  crashes=$(find "$out/artifacts-$t" -type f | wc -l)
+  # crash-, leak-, timeout- and oom- inputs; libFuzzer's slow-unit- notes are none of these.
+  crashes=$(find "$out/artifacts-$t" -type f ! -name 'slow-unit-*' | wc -l)
   printf '%-18s %12s %8s %8s %s\n' "$t" "${runs:-?}" "$took" "$crashes" "$([ "$rc" = 0 ] || echo "exit $rc")" >"$out/row-$t"
 }
 running=0
