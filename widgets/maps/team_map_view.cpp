@@ -101,7 +101,7 @@ void TeamMapView::setFrontiers(const std::vector<maps::FrontierRegion> &frontier
   const QRgb colour = qPremultiply(kFrontier.rgba());
   const int rows = onlineGrid_.rows();
   auto paint = [&](maps::CellIndex c) {
-    if (c.col >= 0 && c.row >= 0 && c.col < onlineGrid_.cols() && c.row < rows)
+    if (onlineGrid_.contains(c))
       reinterpret_cast<QRgb *>(frontierImage_.scanLine(rows - 1 - c.row))[c.col] = colour;  // as gridImage: row 0 at the bottom
   };
   for (const maps::FrontierRegion &region : frontiers) {
