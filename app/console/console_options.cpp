@@ -35,6 +35,9 @@ QString consoleOptionsHelp() {
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
              "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
              "                        links, map, 3d or editor\n"
+             "  --view-session ID[@FRACTION]\n"
+             "                        the 3D tab shows recorded session ID of the --db database (its estimated\n"
+             "                        trajectories, scans and map) up to FRACTION of its length (0-1, default 1)\n"
              "\nThe simulated robots are `cairn-robot` programs found next to `cairn` or at\n"
              "$CAIRN_ROBOT_BIN; their EEPROM files live in the application data folder under sim/.\n")
       .arg(kMaxSimulatedRobots);
@@ -167,6 +170,15 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
         result.error =
             QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, fleet, packets, links, map, 3d or editor").arg(*v);
       o.initialTab = *v;
+    } else if (arg == QLatin1String("--view-session")) {
+      const auto v = value();
+      if (!v) break;
+      const QStringList parts = v->split(QLatin1Char('@'));
+      bool idOk = false, atOk = true;
+      o.viewSession = parts[0].toLongLong(&idOk);
+      if (parts.size() == 2) o.viewSessionAt = parts[1].toDouble(&atOk);
+      if (!idOk || o.viewSession < 1 || parts.size() > 2 || !atOk || !(o.viewSessionAt >= 0 && o.viewSessionAt <= 1))
+        result.error = QStringLiteral("--view-session: '%1' is not a session ID with an optional @FRACTION from 0 to 1").arg(*v);
     } else {
       result.error = QStringLiteral("unknown option '%1'").arg(arguments[i]);
     }
@@ -180,6 +192,8 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
     result.error = QStringLiteral("--center udp:HOST:PORT needs --coordinator N and --key FILE");
   if (result.ok() && o.reportTo.isEmpty() && o.coordinatorId != 0)
     result.error = QStringLiteral("--coordinator belongs to --center udp:HOST:PORT");
+  if (result.ok() && o.viewSession > 0 && o.databaseUri.isEmpty())
+    result.error = QStringLiteral("--view-session needs --db: the database that holds the session");
   if (result.ok() && !o.isCenter() && o.reportTo.isEmpty() && (!o.centerKey.isEmpty() || o.centerPort != 0))
     result.error = QStringLiteral("--key and --port belong to --center");
   if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);

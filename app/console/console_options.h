@@ -13,6 +13,8 @@ struct ConsoleOptions {
   QString screenshotPath;       ///< save a picture of the window before quitting
   double quitAfterSeconds = 0;  ///< 0: run until closed
   QString initialTab;           ///< "sensors", "waypoints", "settings", "packets" or "links": the tab shown first
+  qint64 viewSession = 0;       ///< --view-session: the 3D tab shows this recorded session of --db (0: live)
+  double viewSessionAt = 1.0;   ///< … up to this fraction of its length
   // The embedded defaults of the command line (parseConsoleOptions) differ from those of a
   // default-constructed struct, which the tests use: a window built in code records nothing
   // and starts plain robots unless asked.

@@ -512,8 +512,17 @@ void MainWindow::start() {
     if (const auto store = StoreSettings::fromUri(options_.databaseUri, &storeWhy)) {
       robotWizard_->setStore(*store);
       // … and the 3D tab offers its recorded sessions.
-      if (Session3dPanel *sessions = mapTabs_->session3d())
+      if (Session3dPanel *sessions = mapTabs_->session3d()) {
         if (const QString why = sessions->setDatabase(*store); !why.isEmpty()) showProblem(why);
+        if (options_.viewSession > 0) {
+          if (const QString why = sessions->showSession(options_.viewSession); !why.isEmpty())
+            showProblem(why);
+          else
+            sessions->setPosition(options_.viewSessionAt);
+        }
+      } else if (options_.viewSession > 0) {
+        showProblem(tr("--view-session: the 3D tab needs OpenGL, which this display does not offer"));
+      }
     } else {
       showProblem(storeWhy);
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "widgets/view3d/floor_grid.h"
 #include "widgets/view3d/vtk_view_widget.h"
 #include "widgets/view3d/vtk_view_host.h"
 #include "widgets/view3d/scene_legend_widget.h"
@@ -57,19 +58,6 @@ void addLayerAction(QMenu *menu, const QString &name, const QString &objectName,
   QObject::connect(a, &QAction::toggled, menu, std::move(toggled));
 }
 QColor toQColor(const view3d::Rgb &c) { return QColor::fromRgbF(float(c.r), float(c.g), float(c.b)); }
-
-view3d::FloorGrid floorOf(const maps::OccupancyGrid &grid) {
-  view3d::FloorGrid floor;
-  floor.width = grid.cols();
-  floor.height = grid.rows();
-  floor.cellSize = grid.cellWidth();  // the 3D floor has square cells; MAPINFO grids may not, close enough for a floor
-  floor.originX = grid.origin().x;
-  floor.originY = grid.origin().y;
-  floor.cells.reserve(grid.cellCount());
-  for (const maps::CellState s : grid.cells())
-    floor.cells.push_back(s == maps::CellState::Occupied ? int8_t(100) : s == maps::CellState::Free ? int8_t(0) : int8_t(-1));
-  return floor;
-}
 
 QVBoxLayout *pageLayout(QWidget *page) {
   auto *layout = new QVBoxLayout(page);
@@ -353,7 +341,7 @@ bool MapTabs::loadWorld(const QString &pathIn, QString *error) {
   worldPath_ = path;
   worldIsTeams_ = true;
   teamMap_->setGrid(world_);
-  if (view3d_) view3d_->setFloor(floorOf(world_));
+  if (view3d_) view3d_->setFloor(view3d::floorFromGrid(world_));
   mapStatus_->setText(tr("%1 · %2 × %3 cells of %4 cm")
                           .arg(QFileInfo(path).fileName())
                           .arg(world_.cols())

@@ -159,11 +159,16 @@ void Session3dPanel::apply() {
   const QString when =
       t > kYear2000S ? QDateTime::fromMSecsSinceEpoch(std::llround(t * 1000)).toString(QStringLiteral("yyyy-MM-dd hh:mm:ss  "))
                      : QString();
-  time_->setText(tr("%1 s / %2 s  %3%4 scans")
+  const QString map =
+      source_->featuresShownAtS() > 0
+          ? tr(", map of %1 s (%2 lines)").arg(source_->featuresShownAtS() - s.firstS, 0, 'f', 1).arg(source_->linesShown())
+          : QString();
+  time_->setText(tr("%1 s / %2 s  %3%4 scans%5")
                      .arg(t - s.firstS, 0, 'f', 1)
                      .arg(s.lastS - s.firstS, 0, 'f', 1)
                      .arg(when)
-                     .arg(source_->scansShown()));
+                     .arg(source_->scansShown())
+                     .arg(map));
 }
 
 }  // namespace cairn::console

@@ -1,10 +1,12 @@
 #include "console/session_3d_source.h"
 
 #include "common/angle.h"
+#include "runtime/map_snapshot_format.h"
 
 #include "store/report_queries.h"
 #include "store/schema.h"
 
+#include "widgets/view3d/floor_grid.h"
 #include "widgets/view3d/vtk_view_widget.h"
 
 #include <QSqlError>
@@ -120,6 +122,8 @@ void Session3dSource::restart() {
   shown_ = false;
   shownUntilS_ = 0;
   scansShown_ = posesShown_ = 0;
+  featuresShown_ = gridShown_ = {};
+  linesShown_ = 0;
   for (auto &[row, track] : tracks_) {
     const bool estimated = track.hasEstimated;
     track = Track{};
@@ -221,8 +225,48 @@ QString Session3dSource::showUntil(double timeS, view3d::VtkViewWidget *view) {
     track.estimated.clear();
     track.reference.clear();
   }
+  const QString mapError = showMapUntil(timeS, view);
   view->sceneChanged();
-  return {};
+  return mapError;
+}
+
+QString Session3dSource::showMapUntil(double timeS, view3d::VtkViewWidget *view) {
+  ReportQueries queries(*connection_);
+  QStringList errors;
+  auto newest = [&](const char *kind, ShownSnapshot *shown, MapSnapshotRow *row) {
+    qint64 id = 0;
+    if (QString error = queries.latestMapSnapshotId(session_.id, QLatin1String(kind), timeS, &id); !error.isEmpty()) {
+      errors << error;
+      return false;
+    }
+    if (id == 0 || id == shown->id) return false;
+    if (QString error = queries.mapSnapshot(id, row); !error.isEmpty()) {
+      errors << error;
+      return false;
+    }
+    // Taken as shown even when it does not decode: its error is given once, not at every
+    // move of the slider, and the map shown stays the last good one.
+    *shown = {id, row->timeS};
+    return true;
+  };
+  MapSnapshotRow row;
+  if (newest(runtime::map_snapshot::kFeaturesKind, &featuresShown_, &row)) {
+    QString error;
+    if (std::optional<slam::SlamSnapshot> map = runtime::map_snapshot::featuresOf(row.featuresJson, &error)) {
+      view->showSnapshot(*map);  // replaces the features shown; its robots list is empty
+      linesShown_ = static_cast<int>(map->lines.size());
+    } else {
+      errors << QStringLiteral("map snapshot %1 of session %2: %3").arg(featuresShown_.id).arg(session_.id).arg(error);
+    }
+  }
+  if (newest(runtime::map_snapshot::kGridKind, &gridShown_, &row)) {
+    QString error;
+    if (std::optional<maps::OccupancyGrid> grid = runtime::map_snapshot::gridOf(row.featuresJson, row.cells, &error))
+      view->setFloor(view3d::floorFromGrid(*grid));
+    else
+      errors << QStringLiteral("grid snapshot %1 of session %2: %3").arg(gridShown_.id).arg(session_.id).arg(error);
+  }
+  return errors.join(QStringLiteral("; "));
 }
 
 }  // namespace cairn::console

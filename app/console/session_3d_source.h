@@ -8,6 +8,9 @@
 // Scans are placed at their robot's latest estimated pose at or before the scan, else at
 // its latest reference pose. A robot with estimated poses shows its reference (ground
 // truth) trajectory as its path; one with reference poses only is driven by them.
+// The team's map is the newest map snapshot (issue 15: SLAM lines, planes and points, and
+// the online occupancy grid as the floor) at or before the time shown, so a recorded live
+// session shows its map as it grew.
 // Thread affinity: the GUI thread (its connection is that thread's).
 
 #include "store/report_rows.h"
@@ -61,6 +64,11 @@ class Session3dSource {
   double shownUntilS() const { return shownUntilS_; }
   qint64 scansShown() const { return scansShown_; }
   qint64 posesShown() const { return posesShown_; }
+  /// The time of the map snapshot shown (features, and the grid), 0 when none is.
+  double featuresShownAtS() const { return featuresShown_.timeS; }
+  double gridShownAtS() const { return gridShown_.timeS; }
+  /// Lines of the features snapshot shown.
+  int linesShown() const { return linesShown_; }
   /// The view's robot ID of a robots row: its radio ID, or the row ID when it has none.
   int viewRobot(qint64 robotRow) const { return viewRobot_.value(robotRow, static_cast<int>(robotRow)); }
 
@@ -72,6 +80,13 @@ class Session3dSource {
     std::vector<Eigen::Vector2d> referencePath;
   };
   std::optional<Eigen::Vector3d> poseAt(const Track &track, double timeS) const;
+  /// Shows the newest map snapshots at or before timeS when they are not the ones shown.
+  QString showMapUntil(double timeS, view3d::VtkViewWidget *view);
+
+  struct ShownSnapshot {
+    qint64 id = 0;
+    double timeS = 0;
+  };
 
   const StoreSettings settings_;
   std::unique_ptr<StoreConnection> connection_;
@@ -81,6 +96,8 @@ class Session3dSource {
   bool shown_ = false;
   double shownUntilS_ = 0;
   qint64 scansShown_ = 0, posesShown_ = 0;
+  ShownSnapshot featuresShown_, gridShown_;
+  int linesShown_ = 0;
 };
 
 }  // namespace cairn::console

@@ -169,4 +169,39 @@ QString ReportQueries::count(const QString &table, const ReportFilter &f, qint64
   return {};
 }
 
+QString ReportQueries::latestMapSnapshotId(qint64 sessionId, const QString &kind, double timeS, qint64 *id) {
+  *id = 0;
+  QSqlQuery q(connection_.database());
+  q.setForwardOnly(true);
+  // idx_map_snapshots_session_time serves the session and the time bound.
+  q.prepare(
+      QStringLiteral("SELECT id FROM map_snapshots WHERE session_id = ? AND time_s <= ? AND map_kind = ? AND "
+                     "robot_id IS NULL ORDER BY time_s DESC, id DESC LIMIT 1"));
+  q.addBindValue(sessionId);
+  q.addBindValue(timeS);
+  q.addBindValue(kind);
+  if (!q.exec()) return QStringLiteral("map_snapshots: %1").arg(q.lastError().text());
+  if (q.next()) *id = q.value(0).toLongLong();
+  return {};
+}
+
+QString ReportQueries::mapSnapshot(qint64 id, MapSnapshotRow *row) {
+  QSqlQuery q(connection_.database());
+  q.setForwardOnly(true);
+  q.prepare(
+      QStringLiteral("SELECT session_id, robot_id, time_s, map_kind, feature_count, features_json, cells "
+                     "FROM map_snapshots WHERE id = ?"));
+  q.addBindValue(id);
+  if (!q.exec()) return QStringLiteral("map_snapshots: %1").arg(q.lastError().text());
+  if (!q.next()) return QStringLiteral("map_snapshots: no row %1").arg(id);
+  row->sessionId = q.value(0).toLongLong();
+  row->robotId = q.value(1).isNull() ? 0 : q.value(1).toLongLong();
+  row->timeS = q.value(2).toDouble();
+  row->kind = q.value(3).toString();
+  row->featureCount = q.value(4).toLongLong();
+  row->featuresJson = q.value(5).toString();
+  row->cells = q.value(6).isNull() ? QByteArray() : q.value(6).toByteArray();
+  return {};
+}
+
 }  // namespace cairn

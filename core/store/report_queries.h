@@ -38,6 +38,11 @@ class ReportQueries {
   QString latestPoses(const QString &table, std::optional<qint64> sessionId, std::vector<PoseRow> *rows);
   /// Rows of any report table that match the filter.
   QString count(const QString &table, const ReportFilter &filter, qint64 *rows);
+  /// The id of the team's (robot_id NULL) newest map snapshot of `kind` in the session at
+  /// or before `timeS`; 0 when there is none. Reads no blob, so it is cheap to ask often.
+  QString latestMapSnapshotId(qint64 sessionId, const QString &kind, double timeS, qint64 *id);
+  /// One map_snapshots row, blob and all.
+  QString mapSnapshot(qint64 id, MapSnapshotRow *row);
 
  private:
   StoreConnection &connection_;

@@ -12,6 +12,7 @@ set(CAIRN_VIEW3D_VTK_MODULES ${CAIRN_VIEW3D_VTK_MODULES} CACHE INTERNAL "VTK mod
 
 add_library(cairn_view3d STATIC
   scene_types.h
+  floor_grid.cpp floor_grid.h
   chunked_geometry.cpp chunked_geometry.h
   covariance_geometry.cpp covariance_geometry.h
   camera_control.cpp camera_control.h
@@ -22,7 +23,7 @@ add_library(cairn_view3d STATIC
   scene_legend_widget.cpp scene_legend_widget.h)
 target_include_directories(cairn_view3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 target_link_libraries(cairn_view3d
-  PUBLIC cairn_slam cairn_protocol Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets ${VTK_LIBRARIES})
+  PUBLIC cairn_slam cairn_maps cairn_protocol Qt6::Widgets Qt6::OpenGL Qt6::OpenGLWidgets ${VTK_LIBRARIES})
 target_compile_definitions(cairn_view3d PRIVATE
   CAIRN_MODELS_SOURCE_DIR="${CMAKE_SOURCE_DIR}/resources/models"
   CAIRN_MODELS_INSTALL_DIR="${CMAKE_INSTALL_FULL_DATADIR}/cairn/models")

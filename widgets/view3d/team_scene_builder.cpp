@@ -717,8 +717,11 @@ void TeamSceneBuilder::setFloor(const FloorGrid &grid) {
   if (grid.width <= 0 || grid.height <= 0 || grid.cellSize <= 0 ||
       grid.cells.size() != static_cast<std::size_t>(grid.width) * static_cast<std::size_t>(grid.height)) {
     if (floorActor_) floorActor_->SetVisibility(false);
+    stats_.floorCells = stats_.floorOccupied = 0;
     return;
   }
+  stats_.floorCells = static_cast<long>(grid.cells.size());
+  stats_.floorOccupied = static_cast<long>(std::count_if(grid.cells.begin(), grid.cells.end(), [](int8_t c) { return c >= 50; }));
   if (!floorActor_) {
     floorImage_ = vtkSmartPointer<vtkImageData>::New();
     floorTexture_ = vtkSmartPointer<vtkTexture>::New();

@@ -84,6 +84,8 @@ struct SceneStatistics {
   int planeFeatures = 0;
   int pointFeatures = 0;
   int sightingsDrawn = 0;  ///< robot-to-robot observations drawn from the last snapshot
+  long floorCells = 0;     ///< cells of the floor grid shown (0: none)
+  long floorOccupied = 0;  ///< of which occupied
 };
 
 class TeamSceneBuilder {

@@ -62,6 +62,24 @@ class TestMapTabs : public QObject {
     QVERIFY(!parseConsoleOptions({QStringLiteral("--tab"), QStringLiteral("4d")}).ok());
   }
 
+  void viewSessionParses() {
+    const QString db = QStringLiteral("--db=x.db");
+    ConsoleOptionsParse p = parseConsoleOptions({db, QStringLiteral("--view-session"), QStringLiteral("3@0.25")});
+    QVERIFY2(p.ok(), qPrintable(p.error));
+    QCOMPARE(p.options.viewSession, qint64{3});
+    QCOMPARE(p.options.viewSessionAt, 0.25);
+    p = parseConsoleOptions({db, QStringLiteral("--view-session=12")});
+    QVERIFY2(p.ok(), qPrintable(p.error));
+    QCOMPARE(p.options.viewSession, qint64{12});
+    QCOMPARE(p.options.viewSessionAt, 1.0);
+    for (const char *bad : {"0", "x", "3@1.5", "3@-0.1", "3@nan", "3@0.5@1"}) {
+      p = parseConsoleOptions({db, QStringLiteral("--view-session"), QLatin1String(bad)});
+      QVERIFY2(p.error.contains(QLatin1String("--view-session")), bad);
+    }
+    p = parseConsoleOptions({QStringLiteral("--view-session"), QStringLiteral("3")});
+    QVERIFY2(p.error.contains(QLatin1String("needs --db")), qPrintable(p.error));
+  }
+
   void offscreenSaysWhyThe3dViewIsOff() {
     QWidget host;
     MapTabs tabs(&host);

@@ -3,11 +3,15 @@
 // the tab's chooser; the slider shows it up to its time — forward appends to the same view,
 // backward rebuilds once into a new one — with the scans, the robot's pose and the time
 // label as the database holds them up to that time; "Live team" brings the live view back.
+// Its recorded map (issue 15: map_snapshots of features and of the online grid) follows the
+// slider: the newest snapshot at or before the time shown, a broken one reported once while
+// the last good map stays.
 // CAIRN_TEST_SCREENSHOTS=DIR with the CARMEN data saves screenshot-3d-session.png.
 
 #include "console/map_tabs.h"
 #include "console/session_3d_panel.h"
 #include "console/session_3d_source.h"
+#include "runtime/map_snapshot_format.h"
 
 #include "store/batch_inserter.h"
 #include "store/carmen_importer.h"
@@ -78,6 +82,49 @@ QString writeSession(const StoreSettings &settings, qint64 *sessionId) {
   return BatchInserter(c).write(batch);
 }
 
+// A team map of `walls` lines along y = 2 (one per metre of x), recorded at kT0 + atS.
+MapSnapshotRow featuresAt(qint64 session, double atS, int walls) {
+  slam::SlamSnapshot map;
+  for (int i = 0; i < walls; ++i) {
+    slam::SlamSnapshot::Line line;
+    line.id = i + 1;
+    line.params = {2.0, M_PI / 2};
+    line.covariance = Eigen::Matrix2d::Identity() * 1e-4;
+    line.segment.a = {double(i), 2.0};
+    line.segment.b = {i + 0.9, 2.0};
+    map.lines.push_back(line);
+  }
+  MapSnapshotRow row = runtime::map_snapshot::featuresRow(map);
+  row.sessionId = session;
+  row.timeS = kT0 + atS;
+  return row;
+}
+
+// The online grid at kT0 + atS: 6 × 3 m at 0.1 m, the wall row occupied up to x = seenM.
+MapSnapshotRow gridAt(qint64 session, double atS, double seenM) {
+  maps::OccupancyGrid grid(60, 30, 0.1, 0.1, {-1.0, -0.5});
+  for (int c = 0; c < 60 && (c + 0.5) * 0.1 - 1.0 < seenM; ++c) {
+    grid.set(c, 25, maps::CellState::Occupied);
+    for (int r = 0; r < 25; ++r) grid.set(c, r, maps::CellState::Free);
+  }
+  MapSnapshotRow row = runtime::map_snapshot::gridRow(grid);
+  row.sessionId = session;
+  row.timeS = kT0 + atS;
+  return row;
+}
+
+// A window holding a MapTabs' 3D page, shown.
+struct View3dWindow {
+  QWidget window, otherPages;
+  MapTabs tabs{&otherPages};
+  View3dWindow() {
+    window.resize(900, 600);
+    auto *box = new QVBoxLayout(&window);
+    box->addWidget(tabs.view3dPage());
+    window.show();
+  }
+};
+
 }  // namespace
 
 class TestSession3d : public QObject {
@@ -104,14 +151,9 @@ class TestSession3d : public QObject {
     QCOMPARE(sessions[0].firstS, kT0);
     QCOMPARE(sessions[0].lastS, kT0 + 40);
 
-    QWidget window, otherPages;
-    window.resize(900, 600);
-    MapTabs tabs(&otherPages);
-    auto *box = new QVBoxLayout(&window);
-    box->addWidget(tabs.view3dPage());
-    window.show();
-    QVERIFY(QTest::qWaitForWindowExposed(&window));
-    Session3dPanel *panel = tabs.session3d();
+    View3dWindow shown;
+    QVERIFY(QTest::qWaitForWindowExposed(&shown.window));
+    Session3dPanel *panel = shown.tabs.session3d();
     QVERIFY(panel);
     QCOMPARE(panel->setDatabase(settings), QString());
     QCOMPARE(panel->chooser()->count(), 2);
@@ -184,6 +226,64 @@ class TestSession3d : public QObject {
     QVERIFY(!panel->sessionView());
     QTRY_VERIFY(panel->liveWidget()->isVisible());
     QVERIFY(!panel->slider()->isEnabled());
+  }
+
+  void recordedMapFollowsTheSlider() {
+    const StoreSettings settings = StoreSettings::sqliteFile(tmp_.filePath(QStringLiteral("mapped.db")));
+    qint64 id = 0;
+    QCOMPARE(writeSession(settings, &id), QString());
+    {
+      StoreConnection c(settings);
+      QCOMPARE(c.open(), QString());
+      ReportBatch maps;
+      maps.mapSnapshots = {featuresAt(id, 10, 1), gridAt(id, 10, 1.0), featuresAt(id, 20, 2), gridAt(id, 20, 2.0),
+                           featuresAt(id, 40, 4)};
+      MapSnapshotRow broken = featuresAt(id, 30, 3);
+      broken.featuresJson = QStringLiteral("[{\"type\": \"line\", \"params\": [1]}]");
+      maps.mapSnapshots.push_back(broken);
+      QCOMPARE(BatchInserter(c).write(maps), QString());
+    }
+    View3dWindow shown;
+    QVERIFY(QTest::qWaitForWindowExposed(&shown.window));
+    Session3dPanel *panel = shown.tabs.session3d();
+    QCOMPARE(panel->setDatabase(settings), QString());
+    QStringList problems;
+    connect(panel, &Session3dPanel::problem, this, [&](const QString &p) { problems << p; });
+    QCOMPARE(panel->showSession(id), QString());
+    view3d::VtkViewWidget *view = panel->sessionView();
+    QCOMPARE(view->scene().statistics().lineFeatures, 0);  // before the first snapshot
+    QCOMPARE(view->scene().statistics().floorCells, 0L);
+
+    panel->setPosition(0.25);  // 10 s: the first map and grid
+    QCOMPARE(view->scene().statistics().lineFeatures, 1);
+    QCOMPARE(view->scene().statistics().floorCells, 1800L);
+    QCOMPARE(view->scene().statistics().floorOccupied, 20L);
+    QVERIFY2(panel->timeLabel()->text().contains(QLatin1String("map of 10.0 s (1 lines)")),
+             qPrintable(panel->timeLabel()->text()));
+    panel->setPosition(0.6);  // 24 s: the 20 s map
+    QCOMPARE(view->scene().statistics().lineFeatures, 2);
+    QCOMPARE(view->scene().statistics().floorOccupied, 30L);
+    QVERIFY(problems.isEmpty());
+
+    // 30 s holds a broken row: said once, the 20 s map stays.
+    panel->setPosition(0.8);
+    QCOMPARE(problems.size(), 1);
+    QVERIFY2(problems[0].contains(QLatin1String("map snapshot")) && problems[0].contains(QLatin1String("feature 0")),
+             qPrintable(problems[0]));
+    QCOMPARE(view->scene().statistics().lineFeatures, 2);
+    panel->setPosition(0.85);
+    QCOMPARE(problems.size(), 1);
+
+    panel->setPosition(1.0);  // the final map
+    QCOMPARE(view->scene().statistics().lineFeatures, 4);
+    QCOMPARE(panel->source()->featuresShownAtS(), kT0 + 40);
+    QCOMPARE(panel->source()->gridShownAtS(), kT0 + 20);
+
+    // Backwards: the rebuilt view gets the map of its time, not the newest.
+    panel->setPosition(0.3);
+    QVERIFY(panel->sessionView() != view);
+    QCOMPARE(panel->sessionView()->scene().statistics().lineFeatures, 1);
+    QCOMPARE(panel->sessionView()->scene().statistics().floorOccupied, 20L);
   }
 
   void screenshotOfACarmenSession() {
