@@ -26,16 +26,17 @@ std::string located(const std::string &source, long long line, const std::string
 
 }  // namespace
 
-// GRIDDATA into the grid's cells; the error ("" when every cell was read).
-std::string readGridData(OccupancyGrid &grid, const std::string &gridData, long long gridDataLine, const std::string &source,
-                         int cols, int rows) {
-  // GRIDDATA: comma-separated -1/0/1, blanks and line breaks allowed, one trailing comma tolerated.
-  const std::size_t expected = grid.cellCount();
-  std::size_t count = 0;
+// GRIDDATA's values in file order: comma-separated -1/0/1, blanks and line breaks
+// allowed, one trailing comma tolerated. The error ("" when every value was read); more
+// than cols x rows values is one. `values` grows with the data read, never with what
+// MAPSIZE asks for, so a short file cannot make the reader allocate a large grid.
+std::string readGridData(const std::string &gridData, long long gridDataLine, const std::string &source, int cols, int rows,
+                         std::vector<CellState> *values) {
+  const std::size_t limit = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
+  values->clear();
   long long line = gridDataLine;
   std::size_t pos = 0;
   const std::size_t n = gridData.size();
-  auto &cells = grid.cells();
   while (pos < n) {
     std::size_t end = pos;
     while (end < n && gridData[end] != ',') ++end;
@@ -47,7 +48,7 @@ std::string readGridData(OccupancyGrid &grid, const std::string &gridData, long 
     for (std::size_t i = tokenStart; i < end; ++i)
       if (gridData[i] == '\n') ++line;
     const bool lastToken = end >= n;
-    if (token.empty() && lastToken && count > 0) break;  // trailing comma or blanks
+    if (token.empty() && lastToken && !values->empty()) break;  // trailing comma or blanks
     CellState state;
     if (token == "0")
       state = CellState::Free;
@@ -56,20 +57,16 @@ std::string readGridData(OccupancyGrid &grid, const std::string &gridData, long 
     else if (token == "-1")
       state = CellState::Unknown;
     else
-      return located(
-          source, tokenLine, "GRIDDATA",
-          "value " + std::to_string(count + 1) + " is \"" + std::string(token) + "\" (allowed: 0 free, 1 occupied, -1 unknown)");
-    if (count >= expected)
       return located(source, tokenLine, "GRIDDATA",
-                     "more than the " + std::to_string(expected) + " values MAPSIZE / GRIDSIZE give (" + std::to_string(cols) +
+                     "value " + std::to_string(values->size() + 1) + " is \"" + std::string(token) +
+                         "\" (allowed: 0 free, 1 occupied, -1 unknown)");
+    if (values->size() >= limit)
+      return located(source, tokenLine, "GRIDDATA",
+                     "more than the " + std::to_string(limit) + " values MAPSIZE / GRIDSIZE give (" + std::to_string(cols) +
                          " x " + std::to_string(rows) + " cells)");
-    cells[count++] = state;
+    values->push_back(state);
     pos = end + 1;
   }
-  if (count != expected)
-    return located(source, gridDataLine, "GRIDDATA",
-                   "has " + std::to_string(count) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) + " x " +
-                       std::to_string(rows) + " = " + std::to_string(expected));
   return {};
 }
 
@@ -138,23 +135,18 @@ MapResult<OccupancyGrid> parseMapInfoXml(const std::string &xml, const std::stri
         located(source, mapSize->line, "MAPSIZE",
                 "grid of " + text::formatNumber(colsD) + " x " + text::formatNumber(rowsD) + " cells is too large"));
   const int cols = static_cast<int>(colsD), rows = static_cast<int>(rowsD);
-  // Before the grid is allocated: a short file must not make the reader allocate and fill
-  // hundreds of MB for cells its GRIDDATA cannot hold. The values are counted as
-  // readGridData counts them: comma-separated, one trailing comma or blank tolerated.
+  std::vector<CellState> values;
+  if (std::string error = readGridData(gridData, gridDataLine, source, cols, rows, &values); !error.empty())
+    return Result::failure(error);
   const std::size_t cells = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
-  const std::size_t commas = static_cast<std::size_t>(std::count(gridData.begin(), gridData.end(), ','));
-  const bool trailingBlank = text::trimmed(std::string_view(gridData).substr(gridData.rfind(',') + 1)).empty();
-  const std::size_t values = commas + 1 - (commas > 0 && trailingBlank ? 1 : 0);
-  if (cells > values)
+  if (values.size() != cells)
     return Result::failure(located(source, gridDataLine, "GRIDDATA",
-                                   "has " + std::to_string(values) + " values, MAPSIZE / GRIDSIZE give " + std::to_string(cols) +
-                                       " x " + std::to_string(rows) + " = " + std::to_string(cells)));
+                                   "has " + std::to_string(values.size()) + " values, MAPSIZE / GRIDSIZE give " +
+                                       std::to_string(cols) + " x " + std::to_string(rows) + " = " + std::to_string(cells)));
 
   OccupancyGrid grid(cols, rows, cellW / kCmPerMetre, cellH / kCmPerMetre, originM, CellState::Unknown);
   grid.setExtent(mapW / kCmPerMetre, mapH / kCmPerMetre);
-
-  if (std::string error = readGridData(grid, gridData, gridDataLine, source, cols, rows); !error.empty())
-    return Result::failure(error);
+  grid.cells() = std::move(values);
   return grid;
 }
 
