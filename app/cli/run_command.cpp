@@ -29,7 +29,8 @@ const CommandSpec &runSpec() {
       "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--speed X|max]\n"
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-      "                 [--motion wheels|fused] [--center udp:HOST:PORT --coordinator N --key FILE]\n"
+      "                 [--motion wheels|fused] [--seed-offset N] [--no-grid-reinsert] [--center udp:HOST:PORT --coordinator N "
+      "--key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
       "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
       "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
@@ -70,6 +71,12 @@ const CommandSpec &runSpec() {
         "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
         "gyro and compass through the pose-fusion filter for every robot that has\n"
         "an IMU (the others stay on wheels); the report's \"motion\" says which"},
+       {"no-grid-reinsert", nullptr,
+        "keep the online grid's scans where they were put when SLAM's correction\n"
+        "jumps (default: move the scans since the last jump; for comparison)"},
+       {"seed-offset", "N",
+        "add N to every robot's noise seed (the scenario's, else its id): the same\n"
+        "scenario with other sensor noise and wheel slip, for spreads over seeds"},
        {"localize-against", "LINES.xml",
         "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
         "is the fixed map; scan lines correct the poses only, nothing is mapped"},
@@ -161,10 +168,18 @@ int runRunCommand(const QStringList &args) {
   if (!scenario) return parser.failure(error);
   runtime::ScenarioRunOptions options;
   options.scenario = *scenario;
+  if (parser.isSet("seed-offset")) {
+    bool ok = false;
+    const QString v = parser.value("seed-offset");
+    const quint64 offset = v.toULongLong(&ok);
+    if (!ok || offset > (quint64(1) << 40)) return parser.usageError("--seed-offset needs a whole number ≥ 0, not '" + v + "'");
+    for (runtime::ScenarioRobot &robot : options.scenario.robots) robot.seed = robot.seed.value_or(quint64(robot.id)) + offset;
+  }
   options.duration = duration;
   options.databaseUri = db;
   options.withTrajectories = trajectories;
   options.poseCorrection = poseCorrection;
+  options.gridReinsert = !parser.isSet("no-grid-reinsert");
   options.localizeAgainst = priorMap;
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
@@ -355,14 +370,18 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                  .arg(l.rmse, 0, 'f', 3)
                  .arg(l.maxError, 0, 'f', 3);
   if (const auto &g = r.report.grid)
-    out() << QString("grid: %1 %2 cm cells seen of %3 (%4 %), %5 % agreeing with the true grid, walls found %6 %; %7 scans\n")
+    out() << QString(
+                 "grid: %1 %2 cm cells seen of %3 (%4 %), %5 % agreeing with the true grid, walls found %6 %; %7 scans, "
+                 "%8 re-inserted after %9 jumps of the correction\n")
                  .arg(g->seen)
                  .arg(g->resolution * 100.0, 0, 'f', 0)
                  .arg(g->referenceCells)
                  .arg(100.0 * g->seenShare(), 0, 'f', 1)
                  .arg(100.0 * g->agreement(), 0, 'f', 1)
                  .arg(100.0 * g->wallsFound(), 0, 'f', 1)
-                 .arg(g->scans);
+                 .arg(g->scans)
+                 .arg(g->scansReinserted)
+                 .arg(g->jumps);
   out()
       << QString(
              "recorded: session %1 in %2, %3 rows%4%10; %5 s wall, %6 s CPU (robots %7 s), %8 us per SLAM update; %9 problems\n")

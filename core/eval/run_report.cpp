@@ -173,7 +173,9 @@ QJsonObject reportJson(const RunReport &r, bool withTrajectories) {
                                  {"seen_share", g->seenShare()},
                                  {"agreement", g->agreement()},
                                  {"walls_found", g->wallsFound()},
-                                 {"scans", qint64(g->scans)}});
+                                 {"scans", qint64(g->scans)},
+                                 {"jumps", qint64(g->jumps)},
+                                 {"scans_reinserted", qint64(g->scansReinserted)}});
   return j;
 }
 

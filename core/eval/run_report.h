@@ -121,6 +121,8 @@ struct GridFigures {
   std::size_t referenceOccupied = 0;  ///< wall cells in the true grid
   std::size_t occupiedFound = 0;      ///< … of those occupied in the online grid
   long scans = 0;                     ///< range scans and ring reports inserted
+  long jumps = 0;                     ///< corrections that moved a robot beyond the re-insertion tolerances
+  long scansReinserted = 0;           ///< scans moved and inserted again after those
   double seenShare() const { return referenceCells ? double(seen) / double(referenceCells) : 0.0; }
   double agreement() const { return seen ? double(agreeing) / double(seen) : 0.0; }
   double wallsFound() const { return referenceOccupied ? double(occupiedFound) / double(referenceOccupied) : 0.0; }

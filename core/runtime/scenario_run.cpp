@@ -262,6 +262,8 @@ QString evaluateGrid(const ScenarioRunOptions &o, const TeamRuntime &runtime, st
   f.occupiedFound = agreement->occupiedFound;
   const TeamGridCounters &c = grid.counters();
   f.scans = c.laserScans + c.ultrasonicReports + c.infraredReports;
+  f.jumps = c.jumps;
+  f.scansReinserted = c.scansReinserted;
   figures = f;
   return {};
 }
@@ -396,6 +398,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.sessionSource = QStringLiteral("simulation");
   runtimeOptions.keepTrajectories = true;
   runtimeOptions.poseCorrection = options.poseCorrection;
+  runtimeOptions.grid.reinsertOnJump = options.gridReinsert;
   runtimeOptions.estimateRateHz = options.estimateRateHz;
   runtimeOptions.mapSnapshotInterval = options.mapSnapshotInterval;
   runtimeOptions.motion = options.motion;

@@ -1,7 +1,10 @@
 #include "runtime/team_grid.h"
 
+#include "common/angle.h"
+#include "slam/pose_composition.h"
 #include "team/coordinator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -80,13 +83,56 @@ void TeamGrid::onReport(const DecodedReport &report) {
 }
 
 void TeamGrid::insert(int robot, double time, RangeSensorKind kind, const maps::RangeScan &scan) {
-  const std::optional<Eigen::Vector3d> pose = poseOf_ ? poseOf_(robot) : std::nullopt;
+  const std::optional<GridPose> pose = poseOf_ ? poseOf_(robot) : std::nullopt;
   if (!pose) {
     ++counters_.withoutPose;
     return;
   }
+  Track &track = tracks_[robot];
+  if (track.last) {
+    track.distance += (pose->odometry.head<2>() - track.last->odometry.head<2>()).norm();
+    // Where the previous correction would put the robot now, against where the new one does.
+    const Eigen::Vector3d before = slam::composePoses(track.last->correction, pose->odometry);
+    const Eigen::Vector3d after = slam::composePoses(pose->correction, pose->odometry);
+    if (options_.reinsertOnJump && ((after - before).head<2>().norm() > options_.jump.translationTolerance ||
+                                    std::abs(normaliseAngle(after.z() - before.z())) > options_.jump.rotationTolerance))
+      followJump(robot, track, slam::composePoses(pose->correction, slam::invertPose(track.last->correction)));
+  }
+  track.last = pose;
+  const Eigen::Vector3d world = slam::composePoses(pose->correction, pose->odometry);
   maps::RangeSensor sensor{mounts_.value(robot).value(int(kind)), modelOf(kind)};
-  if (grid_.insertScan(robot, time, maps::RobotPose{pose->x(), pose->y(), pose->z()}, sensor, scan)) emit updated();
+  if (!grid_.insertScan(robot, time, maps::RobotPose{world.x(), world.y(), world.z()}, sensor, scan)) return;
+  if (options_.reinsertOnJump) {
+    track.sinceJump.push_back({time, track.distance, world});
+    // Older scans are never moved: drop them from the front (amortised, a block at a time).
+    const auto old = std::find_if(track.sinceJump.begin(), track.sinceJump.end(),
+                                  [&](const Placement &p) { return p.time >= time - options_.reinsertWindowS; });
+    if (old - track.sinceJump.begin() > 64) track.sinceJump.erase(track.sinceJump.begin(), old);
+  }
+  emit updated();
+}
+
+void TeamGrid::followJump(int robot, Track &track, const Eigen::Vector3d &jump) {
+  ++counters_.jumps;
+  // The window: the scans since the last jump, within reinsertWindowS of the newest.
+  std::vector<Placement> &kept = track.sinceJump;
+  if (kept.empty()) return;
+  const double newest = kept.back().time;
+  const auto first =
+      std::find_if(kept.begin(), kept.end(), [&](const Placement &p) { return p.time >= newest - options_.reinsertWindowS; });
+  const double d0 = first->distance, span = track.distance - d0;
+  const double t0 = first->time, duration = newest - t0;
+  std::vector<maps::TimedPose> corrected;
+  corrected.reserve(std::size_t(kept.end() - first));
+  for (auto p = first; p != kept.end(); ++p) {
+    // Its share: by distance driven, by time when the robot turned on the spot.
+    const double share = span > 1e-3 ? (p->distance - d0) / span : duration > 0 ? (p->time - t0) / duration : 1.0;
+    p->world = slam::composePoses(share * jump, p->world);
+    p->world.z() = normaliseAngle(p->world.z());
+    corrected.push_back({p->time, maps::RobotPose{p->world.x(), p->world.y(), p->world.z()}});
+  }
+  counters_.scansReinserted += long(grid_.reinsert(robot, std::move(corrected), options_.jump).moved);
+  kept.clear();  // the next jump spreads from here
 }
 
 maps::OccupancyGrid TeamGrid::occupancy() const {

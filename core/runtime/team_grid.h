@@ -8,6 +8,15 @@
 // the start. Read out as an OccupancyGrid (free / occupied / unknown) for the Map tab, the
 // planner, the MAPINFO and map_server writers and the run's agreement figures.
 //
+// Re-insertion: when a robot's correction jumps between two of its scans by more than the
+// tolerances (SLAM closed a loop or re-found an old wall), the robot's scans since its
+// previous jump are moved and inserted again, each by a share of the jump that grows
+// linearly with the distance the robot drove since then — odometry drift grows with the
+// distance driven, so that is how the error the jump removes built up. The newest scan
+// moves by the whole jump, the one just after the previous jump not at all. So the grid
+// follows the corrected trajectory instead of keeping the walls where the drifted poses
+// put them (smearing).
+//
 // Thread affinity: the Coordinator's; insertion is well under a millisecond per scan
 // (bench_online_grid), so it runs where the scans arrive.
 
@@ -36,6 +45,9 @@ struct TeamGridOptions {
   double speedOfSound = 343.0;      ///< m/s: ultrasonic echo times become ranges (SPEC §3)
   double freeThreshold = 0.35;      ///< read-out: p(occupied) at or below is free …
   double occupiedThreshold = 0.65;  ///< … at or above is occupied, between is unknown
+  bool reinsertOnJump = true;       ///< move past scans when the correction jumps (above)
+  maps::ReinsertOptions jump;       ///< what counts as a jump of the robot's pose; scans moved less stay
+  double reinsertWindowS = 30.0;    ///< scans older than this are never moved (bounds a jump's cost)
 };
 
 struct TeamGridCounters {
@@ -43,6 +55,15 @@ struct TeamGridCounters {
   long ultrasonicReports = 0;
   long infraredReports = 0;
   long withoutPose = 0;  ///< reports of a robot whose pose is not known yet: left out
+  long jumps = 0;        ///< corrections that moved a robot beyond the tolerances
+  long scansReinserted = 0;
+};
+
+/// Where a robot is: its dead reckoning in its odometry frame, and the map→odometry
+/// correction that puts it into the world (world pose = correction ∘ odometry).
+struct GridPose {
+  Eigen::Vector3d odometry = Eigen::Vector3d::Zero();
+  Eigen::Vector3d correction = Eigen::Vector3d::Zero();
 };
 
 enum class RangeSensorKind { Laser, Ultrasonic, Infrared };
@@ -50,8 +71,8 @@ enum class RangeSensorKind { Laser, Ultrasonic, Infrared };
 class TeamGrid : public QObject {
   Q_OBJECT
  public:
-  /// `poseOf(robot)` gives the robot's world pose now (x, y, θ), or nothing.
-  using PoseSource = std::function<std::optional<Eigen::Vector3d>(int robot)>;
+  /// `poseOf(robot)` gives where the robot is now, or nothing.
+  using PoseSource = std::function<std::optional<GridPose>(int robot)>;
   TeamGrid(Coordinator *coordinator, PoseSource poseOf, TeamGridOptions options = {}, QObject *parent = nullptr);
 
   /// Where the robot carries a sensor kind (robot frame); the centre until set.
@@ -76,11 +97,27 @@ class TeamGrid : public QObject {
   void onReport(const DecodedReport &report);
   void insert(int robot, double time, RangeSensorKind kind, const maps::RangeScan &scan);
 
+  /// A scan of the robot kept since its last jump: when, how far it had driven, where it
+  /// was put.
+  struct Placement {
+    double time = 0.0;
+    double distance = 0.0;
+    Eigen::Vector3d world = Eigen::Vector3d::Zero();
+  };
+  struct Track {
+    std::optional<GridPose> last;  ///< at the robot's previous scan
+    double distance = 0.0;         ///< driven, by its dead reckoning
+    std::vector<Placement> sinceJump;
+  };
+  /// Moves the track's scans since its last jump by their shares of `jump` (world frame).
+  void followJump(int robot, Track &track, const Eigen::Vector3d &jump);
+
   Coordinator *coordinator_;
   PoseSource poseOf_;
   TeamGridOptions options_;
   maps::OnlineGrid grid_;
   QHash<int, QHash<int, maps::SensorMount>> mounts_;  ///< robot → kind → mount
+  QHash<int, Track> tracks_;
   double originS_ = 0.0;
   TeamGridCounters counters_;
 };

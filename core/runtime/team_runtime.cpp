@@ -58,12 +58,14 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
       this);
   recording_ =
       new RecordingSession({options_.databaseUri, options_.sessionName, options_.sessionSource, options_.coordinator}, this);
-  // The corrected pose once SLAM has one, dead reckoning from the start pose before.
+  // Dead reckoning put into the world by SLAM's correction once it has one, by the start
+  // pose before (the origin when that is unknown too).
   grid_ = new TeamGrid(
       coordinator_,
-      [tours = tours_](int robot) {
-        const auto corrected = tours->correctedPose(robot);
-        return corrected ? corrected : tours->uncorrectedPose(robot);
+      [tours = tours_](int robot) -> std::optional<GridPose> {
+        const auto odometry = tours->deadReckoning(robot);
+        if (!odometry) return std::nullopt;
+        return GridPose{*odometry, tours->odometryCorrection(robot).value_or(Eigen::Vector3d::Zero())};
       },
       options_.grid, this);
   connect(slam_, &SlamFeed::deadReckoningFed, tours_, &TourController::setDeadReckoning);

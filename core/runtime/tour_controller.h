@@ -93,7 +93,13 @@ class TourController : public QObject {
   /// No more commands from here on (the runtime shuts down).
   void stop() { stopped_ = true; }
 
+  /// C: SLAM's map→odometry correction, or the start pose before SLAM has one.
   std::optional<Eigen::Vector3d> odometryCorrection(int robot) const;
+  /// The last dead-reckoning pose fed (odometry frame).
+  std::optional<Eigen::Vector3d> deadReckoning(int robot) const {
+    const auto dr = lastDeadReckoning_.constFind(robot);
+    return dr == lastDeadReckoning_.constEnd() ? std::nullopt : std::optional<Eigen::Vector3d>(*dr);
+  }
   /// The last dead-reckoning pose put into the world frame by C, and by the start pose only
   /// (what the robot would believe without correction).
   std::optional<Eigen::Vector3d> correctedPose(int robot) const;

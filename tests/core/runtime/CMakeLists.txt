@@ -11,6 +11,8 @@ endfunction()
 
 # The scenario reader on the seeds of fuzz_scenario, through its properties.
 cairn_add_test(test_scenario SOURCES test_scenario.cpp ${CMAKE_SOURCE_DIR}/tests/fuzz/scenario_fuzz.cpp LIBS cairn_runtime)
+# The online grid re-inserting scans when SLAM's correction jumps (issue 15).
+cairn_add_test(test_team_grid SOURCES test_team_grid.cpp LIBS cairn_runtime)
 # The SLAM worker on its own thread, fed synthetic scans.
 cairn_add_test(test_slam_worker SOURCES test_slam_worker.cpp LIBS cairn_runtime LABELS integration TIMEOUT 60)
 # The SLAM feed on a replayed MRCLAM import: velocity-only odometry on the dataset's clock (issue 20).
