@@ -29,7 +29,7 @@ const CommandSpec &runSpec() {
       "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--speed X|max]\n"
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-      "                 [--motion wheels|fused] [--seed-offset N] [--no-grid-reinsert] [--center udp:HOST:PORT --coordinator N "
+      "                 [--motion wheels|fused] [--seed-offset N] [--grid-reinsert] [--center udp:HOST:PORT --coordinator N "
       "--key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
       "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
@@ -71,9 +71,10 @@ const CommandSpec &runSpec() {
         "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
         "gyro and compass through the pose-fusion filter for every robot that has\n"
         "an IMU (the others stay on wheels); the report's \"motion\" says which"},
-       {"no-grid-reinsert", nullptr,
-        "keep the online grid's scans where they were put when SLAM's correction\n"
-        "jumps (default: move the scans since the last jump; for comparison)"},
+       {"grid-reinsert", nullptr,
+        "when SLAM's correction jumps a robot by more than a grid cell, move its scans\n"
+        "since the last jump by their share of it and insert them again (default: off;\n"
+        "for drifted odometry whose loops SLAM closes)"},
        {"seed-offset", "N",
         "add N to every robot's noise seed (the scenario's, else its id): the same\n"
         "scenario with other sensor noise and wheel slip, for spreads over seeds"},
@@ -179,7 +180,7 @@ int runRunCommand(const QStringList &args) {
   options.databaseUri = db;
   options.withTrajectories = trajectories;
   options.poseCorrection = poseCorrection;
-  options.gridReinsert = !parser.isSet("no-grid-reinsert");
+  options.gridReinsert = parser.isSet("grid-reinsert");
   options.localizeAgainst = priorMap;
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
@@ -372,7 +373,7 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
   if (const auto &g = r.report.grid)
     out() << QString(
                  "grid: %1 %2 cm cells seen of %3 (%4 %), %5 % agreeing with the true grid, walls found %6 %; %7 scans, "
-                 "%8 re-inserted after %9 jumps of the correction\n")
+                 "%9 jumps of the correction beyond a cell, %8 scans re-inserted\n")
                  .arg(g->seen)
                  .arg(g->resolution * 100.0, 0, 'f', 0)
                  .arg(g->referenceCells)

@@ -41,7 +41,7 @@ struct ScenarioRunOptions {
   double joinTimeout = 15.0;           ///< [s] every robot must be heard within this
   double landmarkMatchDistance = 0.5;  ///< [m] a map point without a known signature lies on the nearest true landmark this close
   bool poseCorrection = true;          ///< false: tours driven by dead reckoning alone (for comparison)
-  bool gridReinsert = true;            ///< false: the online grid keeps scans where they were put (for comparison)
+  bool gridReinsert = false;           ///< true: the online grid re-inserts scans when a correction jumps (team_grid.h)
   bool stopWhenToursFinished = false;  ///< end the run early once every robot finished its tour
   QString localizeAgainst;             ///< a line-map XML: localization mode (walls fixed, poses estimated) instead of SLAM
   double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none

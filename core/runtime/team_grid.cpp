@@ -94,9 +94,12 @@ void TeamGrid::insert(int robot, double time, RangeSensorKind kind, const maps::
     // Where the previous correction would put the robot now, against where the new one does.
     const Eigen::Vector3d before = slam::composePoses(track.last->correction, pose->odometry);
     const Eigen::Vector3d after = slam::composePoses(pose->correction, pose->odometry);
-    if (options_.reinsertOnJump && ((after - before).head<2>().norm() > options_.jump.translationTolerance ||
-                                    std::abs(normaliseAngle(after.z() - before.z())) > options_.jump.rotationTolerance))
-      followJump(robot, track, slam::composePoses(pose->correction, slam::invertPose(track.last->correction)));
+    if ((after - before).head<2>().norm() > options_.jump.translationTolerance ||
+        std::abs(normaliseAngle(after.z() - before.z())) > options_.jump.rotationTolerance) {
+      ++counters_.jumps;
+      if (options_.reinsertOnJump)
+        followJump(robot, track, slam::composePoses(pose->correction, slam::invertPose(track.last->correction)));
+    }
   }
   track.last = pose;
   const Eigen::Vector3d world = slam::composePoses(pose->correction, pose->odometry);
@@ -113,7 +116,6 @@ void TeamGrid::insert(int robot, double time, RangeSensorKind kind, const maps::
 }
 
 void TeamGrid::followJump(int robot, Track &track, const Eigen::Vector3d &jump) {
-  ++counters_.jumps;
   // The window: the scans since the last jump, within reinsertWindowS of the newest.
   std::vector<Placement> &kept = track.sinceJump;
   if (kept.empty()) return;

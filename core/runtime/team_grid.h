@@ -45,9 +45,18 @@ struct TeamGridOptions {
   double speedOfSound = 343.0;      ///< m/s: ultrasonic echo times become ranges (SPEC §3)
   double freeThreshold = 0.35;      ///< read-out: p(occupied) at or below is free …
   double occupiedThreshold = 0.65;  ///< … at or above is occupied, between is unknown
-  bool reinsertOnJump = true;       ///< move past scans when the correction jumps (above)
-  maps::ReinsertOptions jump;       ///< what counts as a jump of the robot's pose; scans moved less stay
-  double reinsertWindowS = 30.0;    ///< scans older than this are never moved (bounds a jump's cost)
+  /// Move past scans when the correction jumps (above). Off by default: on the shipped
+  /// scenarios SLAM holds the robots to about a centimetre, and the corrections that move a
+  /// robot by more than a cell are the correction's own jitter (the snapshot's pose against
+  /// a dead-reckoning pose of another instant), not a past trajectory corrected — moving
+  /// scans for them cost agreement (12 seeds: −0.06 to −0.09 points, median). For robots
+  /// whose SLAM closes loops on drifted odometry, where the jump is real (test_team_grid).
+  bool reinsertOnJump = false;
+  /// What counts as a jump of the robot's pose, and how far a scan must move to be moved:
+  /// a cell, and the turn that moves a return 4 m away (a laser's typical range) by a
+  /// cell; finer moves change no cell's state.
+  maps::ReinsertOptions jump{0.05, 0.05 / 4.0};
+  double reinsertWindowS = 30.0;  ///< scans older than this are never moved (bounds a jump's cost)
 };
 
 struct TeamGridCounters {
@@ -55,7 +64,7 @@ struct TeamGridCounters {
   long ultrasonicReports = 0;
   long infraredReports = 0;
   long withoutPose = 0;  ///< reports of a robot whose pose is not known yet: left out
-  long jumps = 0;        ///< corrections that moved a robot beyond the tolerances
+  long jumps = 0;        ///< corrections that moved a robot beyond the tolerances (re-inserting or not)
   long scansReinserted = 0;
 };
 

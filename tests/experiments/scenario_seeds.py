@@ -6,7 +6,7 @@ their per-seed ratio to the first one's (the same seed offsets, so the same nois
 where the scenarios share robots).
 
   tests/experiments/scenario_seeds.py --seeds 20 thesis-office thesis-office-laser-mount
-  tests/experiments/scenario_seeds.py --seeds 20 thesis-office "thesis-office --no-grid-reinsert"
+  tests/experiments/scenario_seeds.py --seeds 20 thesis-office "thesis-office --grid-reinsert"
 
 Each positional argument is a scenario, optionally followed by more `cairn run` options in
 the same (quoted) argument: a variant of it, compared seed by seed.
@@ -53,7 +53,7 @@ def figures(report):
 
 def run(cairn, variant, offset, duration, folder, real_time):
     words = shlex.split(variant)
-    name = "-".join(w.strip("-") for w in words)
+    name = "-".join([os.path.splitext(os.path.basename(words[0]))[0]] + [w.strip("-") for w in words[1:]])
     report = os.path.join(folder, f"{name}-{offset}.json")
     args = [cairn, "run", "--scenario", words[0], "--seed-offset", str(offset), "--report", report,
             *([] if real_time else ["--speed", "max"]), "--db", os.path.join(folder, f"{name}-{offset}.db"), "--map-interval", "0", "--estimate-rate", "0"] + words[1:]

@@ -104,7 +104,7 @@ class TestTeamGrid : public QObject {
       emit d.coordinator.laserScanReceived(scanAt(t));
       error[reinsert] = d.wallError(0.5, 4.0);
       reinserted[reinsert] = d.grid.counters().scansReinserted;
-      QCOMPARE(d.grid.counters().jumps, reinsert ? 1L : 0L);
+      QCOMPARE(d.grid.counters().jumps, 1L);  // seen either way
     }
     qInfo("wall cells off the true wall: %.4f m with re-insertion (%ld scans moved), %.4f m without", error[1], reinserted[1],
           error[0]);
@@ -116,7 +116,9 @@ class TestTeamGrid : public QObject {
   }
 
   void aSmallCorrectionMovesNothing() {
-    Drive d(TeamGridOptions{});
+    TeamGridOptions options;
+    options.reinsertOnJump = true;
+    Drive d(options);
     double t = 0.0;
     d.drive(0.0, 1.0, &t);
     d.now.correction = {0.005, -0.01, 0.002};  // 1.1 cm, 0.11°: within the tolerances
@@ -127,6 +129,7 @@ class TestTeamGrid : public QObject {
 
   void scansBeforeTheWindowStay() {
     TeamGridOptions options;
+    options.reinsertOnJump = true;
     options.reinsertWindowS = 5.0;  // 50 scans at 10 Hz
     Drive d(options);
     double t = 0.0;
