@@ -543,6 +543,7 @@ void MainWindow::start() {
           runtimeOptions.slam = runtime::mrclamWorkerOptions();
       }
   runtime_ = new runtime::TeamRuntime(coordinator_, runtimeOptions, this);
+  for (auto it = sensorMounts_.cbegin(); it != sensorMounts_.cend(); ++it) runtime_->setSensorMounts(it.key(), it.value());
   connect(runtime_, &runtime::TeamRuntime::snapshotReady, this, &MainWindow::showSlamSnapshot);
   connect(runtime_, &runtime::TeamRuntime::problem, this, &MainWindow::showProblem);
   connect(runtime_, &runtime::TeamRuntime::tourSent, this, [this](int robot, int waypoints) {
@@ -707,6 +708,11 @@ void MainWindow::updateAlerts(qint64 nowMs, const QList<RobotInfo> &robots) {
 }
 
 QString MainWindow::alertText() const { return alertBanner_->text(); }
+
+void MainWindow::useSensorMounts(int robot, const QList<SensorDefinition> &sensors) {
+  sensorMounts_.insert(robot, sensors);
+  if (runtime_) runtime_->setSensorMounts(robot, sensors);
+}
 
 QString MainWindow::runtimeStatusText() const { return runtime_ ? runtime_->status().summary() : QString(); }
 

@@ -8,6 +8,7 @@
 #include "runtime/team_alerts.h"
 #include "widgets/coordinator_settings.h"
 
+#include "fleet/robot_definition.h"
 #include "links/link.h"
 #include "team/coordinator.h"
 
@@ -83,6 +84,11 @@ class MainWindow : public QMainWindow {
   bool showTab(const QString &name);
   /// The Map, 3D Map and Map Editor tabs.
   MapTabs *mapTabs() const { return mapTabs_; }
+  /// The team runtime (SLAM, the grid, tours, recording); null before start().
+  runtime::TeamRuntime *runtime() const { return runtime_; }
+  /// A robot's sensors as its definition places them (the wizard, the team database): to
+  /// SLAM and the online grid now, or when the team runtime starts.
+  void useSensorMounts(int robot, const QList<cairn::SensorDefinition> &sensors);
   /// A SLAM snapshot for the Map and 3D Map tabs (robot poses with covariance, line and point
   /// features). The SLAM worker's snapshotReady is connected here (queued, GUI thread).
   void showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot);
@@ -151,6 +157,7 @@ class MainWindow : public QMainWindow {
   Coordinator *coordinator_ = nullptr;
   runtime::SimulatedTeam *team_ = nullptr;
   runtime::TeamRuntime *runtime_ = nullptr;
+  QHash<int, QList<cairn::SensorDefinition>> sensorMounts_;  ///< by robot, for a runtime made later
   QList<Link *> links_;
   QHash<quint64, PendingRequest> pending_;
   QHash<int, qint64> lastRebootQueryMs_;  ///< per robot: when a restart last made us read it

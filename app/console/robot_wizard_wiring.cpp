@@ -140,7 +140,8 @@ void RobotWizardWiring::makeLive(const RobotDefinition &robot) {
   Coordinator *coordinator = window_->coordinator();
   coordinator->setRobotName(uint8_t(robot.networkId), robot.name);
   if (layout.ok()) coordinator->setRobotLayout(uint8_t(robot.networkId), layout.layout);
-  window_->mapTabs()->setRobotDefinition(robot);  // sensor frames and model in the 3D view
+  window_->mapTabs()->setRobotDefinition(robot);             // sensor frames and model in the 3D view
+  window_->useSensorMounts(robot.networkId, robot.sensors);  // … and in SLAM and the online grid
   window_->robotList()->setConfiguredRobot(robot.networkId, robot.name, robot.linkUri.trimmed());  // greyed until heard
   const QString uri = normalisedUri(robot.linkUri);
   if (uri.isEmpty()) return;

@@ -52,9 +52,11 @@ QStringList kinematicsOf(const QString &robotClass) {
 }
 
 QStringList sensorTypes() {
-  return {QStringLiteral("odometry"), QStringLiteral("encoders"), QStringLiteral("laser"),        QStringLiteral("ultrasonic"),
-          QStringLiteral("infrared"), QStringLiteral("bumpers"),  QStringLiteral("compass"),      QStringLiteral("imu"),
-          QStringLiteral("gps"),      QStringLiteral("battery"),  QStringLiteral("depth_camera"), QStringLiteral("camera")};
+  return {QStringLiteral("odometry"),     QStringLiteral("encoders"),     QStringLiteral("laser"),
+          QStringLiteral("ultrasonic"),   QStringLiteral("infrared"),     QStringLiteral("bumpers"),
+          QStringLiteral("compass"),      QStringLiteral("imu"),          QStringLiteral("gps"),
+          QStringLiteral("battery"),      QStringLiteral("depth_camera"), QStringLiteral("camera"),
+          QStringLiteral("range_bearing")};
 }
 
 QString identity(const RobotDefinition &r, const TeamRoster &team) {

@@ -23,7 +23,7 @@ add_library(cairn_runtime STATIC
   prior_map_file.cpp prior_map_file.h)
 target_include_directories(cairn_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(cairn_runtime PRIVATE CAIRN_SOURCE_RESOURCES="${CMAKE_SOURCE_DIR}/resources")
-target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_eval cairn_store
+target_link_libraries(cairn_runtime PUBLIC cairn_protocol cairn_team cairn_slam cairn_eval cairn_store cairn_fleet
   cairn_recording cairn_sim cairn_fusion cairn_maps Qt6::Core
   cairn_sim_clock  # the clock file a faster-than-real-time run shares with its robots (stepped_clock)
   cairn_firmware)  # the firmware's waypoint controller, run for robots without one (coordinator_navigation)

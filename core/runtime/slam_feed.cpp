@@ -58,6 +58,9 @@ void SlamFeed::start(qint64 originMs) {
       Qt::DirectConnection);
   connect(worker_, &SlamWorker::problem, this, &SlamFeed::problem);
   for (auto it = laserMounts_.cbegin(); it != laserMounts_.cend(); ++it) worker_->setLaserMount(it.key(), it.value());
+  for (auto it = depthMounts_.cbegin(); it != depthMounts_.cend(); ++it) worker_->setDepthMount(it.key(), it.value());
+  for (auto it = rangeBearingMounts_.cbegin(); it != rangeBearingMounts_.cend(); ++it)
+    worker_->setRangeBearingMount(it.key(), it.value());
   thread_->start();
 
   const double origin = originMs_ / 1000.0;
@@ -89,6 +92,16 @@ void SlamFeed::setRobotSubjects(const QHash<int, int> &subjects) {
 void SlamFeed::setLaserMount(int robot, const Eigen::Vector3d &mount) {
   laserMounts_.insert(robot, mount);
   post([robot, mount](SlamWorker *w) { w->setLaserMount(robot, mount); });
+}
+
+void SlamFeed::setDepthMount(int robot, const DepthMount &mount) {
+  depthMounts_.insert(robot, mount);
+  post([robot, mount](SlamWorker *w) { w->setDepthMount(robot, mount); });
+}
+
+void SlamFeed::setRangeBearingMount(int robot, const Eigen::Vector3d &mount) {
+  rangeBearingMounts_.insert(robot, mount);
+  post([robot, mount](SlamWorker *w) { w->setRangeBearingMount(robot, mount); });
 }
 
 void SlamFeed::setPriorMap(slam::PriorMap walls) {

@@ -83,6 +83,14 @@ class SlamFeed : public QObject {
   void setPriorMap(slam::PriorMap walls);
   /// Where the robot carries its laser (x, y [m], yaw [rad]); before or after start().
   void setLaserMount(int robot, const Eigen::Vector3d &mount);
+  /// Its depth camera (SlamWorker::setDepthMount) and range-bearing sensor (x, y, yaw);
+  /// before or after start().
+  void setDepthMount(int robot, const DepthMount &mount);
+  void setRangeBearingMount(int robot, const Eigen::Vector3d &mount);
+  /// The mounts set, by robot (what the worker is given).
+  const QHash<int, Eigen::Vector3d> &laserMounts() const { return laserMounts_; }
+  const QHash<int, DepthMount> &depthMounts() const { return depthMounts_; }
+  const QHash<int, Eigen::Vector3d> &rangeBearingMounts() const { return rangeBearingMounts_; }
   /// Subjects of range-bearing sightings that are robots of the team (subject → robot ID,
   /// ReplayReader::robotSubjects for a replayed dataset): observed as robots, not landmarks.
   void setRobotSubjects(const QHash<int, int> &subjects);
@@ -140,6 +148,8 @@ class SlamFeed : public QObject {
   std::unique_ptr<PoseFusionFeed> fusion_;  ///< with Fused, made at start()
   QHash<int, bool> joined_;
   QHash<int, Eigen::Vector3d> laserMounts_;  ///< handed to the worker at start() and on change
+  QHash<int, DepthMount> depthMounts_;       ///< the same
+  QHash<int, Eigen::Vector3d> rangeBearingMounts_;
   /// Dead reckoning integrated from velocity-only reports (an imported MRCLAM session has
   /// v and w, no pose): the command in force until the next report, as the dataset means.
   struct VelocityDeadReckoning {

@@ -5,6 +5,7 @@
 
 #include "slam/ekf_slam.h"
 #include "slam/odometry_increment.h"
+#include "slam/range_bearing_model.h"
 
 #include <Eigen/Geometry>
 
@@ -142,14 +143,16 @@ void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
     ++counters_.cloudsOfUnknownRobots;
     return;
   }
-  // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r).
-  const DepthMount &m = options_.depthMount;
+  // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r, the
+  // default mount's height).
+  const auto own = depthMounts_.find(robot);
+  const DepthMount &m = own != depthMounts_.end() ? own->second : options_.depthMount;
   const Eigen::Matrix3f R =
       (Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(m.pitch, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(m.roll, Eigen::Vector3d::UnitX()))
           .toRotationMatrix()
           .cast<float>();
-  const Eigen::Vector3f t(float(m.x), float(m.y), 0.0f);
+  const Eigen::Vector3f t(float(m.x), float(m.y), float(m.z - options_.depthMount.z));
   std::vector<Eigen::Vector3f> points;
   points.reserve(cloud.pointCount());
   for (std::size_t i = 0; i < cloud.pointCount(); ++i)
@@ -185,16 +188,25 @@ void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
   const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
   const double rr = options_.robotRangeSigma, rb = options_.robotBearingSigma;
   const Eigen::Matrix2d robotR = Eigen::Vector2d(rr * rr, rb * rb).asDiagonal();
+  const auto mount = rangeBearingMounts_.find(robot);
+  const bool mounted = mount != rangeBearingMounts_.end() && !mount->second.isZero();
+  // The sighting as from the robot's origin, where the filter's model measures.
+  auto onRobot = [&](const Eigen::Vector2d &z, const Eigen::Matrix2d &noise) -> std::optional<slam::RangeBearingModel::OnRobot> {
+    if (!mounted) return slam::RangeBearingModel::OnRobot{z, noise};
+    return slam::RangeBearingModel::fromMount(mount->second, z, noise);
+  };
   std::vector<slam::PointObservation> obs;
   std::vector<slam::RobotObservation> robots;
   obs.reserve(sightings.readings.size());
   for (const auto &r : sightings.readings) {
+    const Eigen::Vector2d z(r.range, r.bearing);
     if (const auto seen = options_.robotSubjects.find(r.subject); r.subject > 0 && seen != options_.robotSubjects.end()) {
-      if (seen->second != robot) robots.push_back({seen->second, Eigen::Vector2d(r.range, r.bearing), robotR});
+      if (seen->second != robot)
+        if (const auto s = onRobot(z, robotR)) robots.push_back({seen->second, s->z, s->noise});
       continue;  // a robot is never a landmark (and never sees itself)
     }
     const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
-    obs.push_back({Eigen::Vector2d(r.range, r.bearing), R, signature});
+    if (const auto s = onRobot(z, R)) obs.push_back({s->z, s->noise, signature});
   }
   const double time = std::max(sightings.receivedAt, lastDataTime_);
   lastDataTime_ = time;

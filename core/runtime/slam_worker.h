@@ -123,6 +123,12 @@ class SlamWorker : public QObject {
   void laserScan(const cairn::LaserScan &scan);
   /// Where robot `robot` carries its laser (x, y [m], yaw [rad]); the centre until set.
   void setLaserMount(int robot, const Eigen::Vector3d &mount) { laserMounts_[robot] = mount; }
+  /// The robot's depth camera, instead of options.depthMount (whose height stays the
+  /// filter's plane sensor height: a camera higher or lower has its points moved to it).
+  void setDepthMount(int robot, const DepthMount &mount) { depthMounts_[robot] = mount; }
+  /// Where the robot's range-bearing sensor sits (x, y [m], yaw [rad]): its sightings are
+  /// turned into ones from the robot's origin (RangeBearingModel::fromMount).
+  void setRangeBearingMount(int robot, const Eigen::Vector3d &mount) { rangeBearingMounts_[robot] = mount; }
   void setRobotSubjects(std::map<int, int> subjects) { options_.robotSubjects = std::move(subjects); }
   /// Localization mode from now on (walls in the filter's frame); null: back to mapping.
   void setPriorMap(std::shared_ptr<const slam::PriorMap> walls) { options_.priorMap = std::move(walls); }
@@ -159,6 +165,8 @@ class SlamWorker : public QObject {
   };
   std::map<int, RobotTrack> tracks_;
   std::map<int, Eigen::Vector3d> laserMounts_;
+  std::map<int, DepthMount> depthMounts_;
+  std::map<int, Eigen::Vector3d> rangeBearingMounts_;
   QTimer *throttle_ = nullptr;  ///< child, so it moves with the worker
   QElapsedTimer clock_;         ///< monotonic, for the snapshot rate
   qint64 lastPublishMs_ = -1;

@@ -86,6 +86,7 @@ class TeamGrid : public QObject {
 
   /// Where the robot carries a sensor kind (robot frame); the centre until set.
   void setMount(int robot, RangeSensorKind kind, const maps::SensorMount &mount);
+  maps::SensorMount mount(int robot, RangeSensorKind kind) const { return mounts_.value(robot).value(int(kind)); }
   /// A new, empty grid over [min, max] (a scenario's world, before the robots drive).
   void setExtent(maps::WorldPoint min, maps::WorldPoint max);
   /// Seconds of the scans' clock (the coordinator's report times, epoch seconds) at time 0.

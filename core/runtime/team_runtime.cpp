@@ -7,6 +7,7 @@
 #include "team/coordinator.h"
 
 #include <QLoggingCategory>
+#include <QSet>
 #include <QStringList>
 
 #include <cmath>
@@ -118,6 +119,28 @@ void TeamRuntime::setRobotSubjects(const QHash<int, int> &subjects) { slam_->set
 void TeamRuntime::setLaserMount(int robot, const Eigen::Vector3d &mount) {
   slam_->setLaserMount(robot, mount);
   grid_->setMount(robot, RangeSensorKind::Laser, maps::SensorMount{mount.x(), mount.y(), mount.z()});
+}
+
+void TeamRuntime::setSensorMounts(int robot, const QList<SensorDefinition> &sensors) {
+  QSet<QString> placed;
+  for (const SensorDefinition &s : sensors) {
+    if (placed.contains(s.type)) continue;
+    const SensorMount &m = s.mount;
+    const Eigen::Vector3d planar(m.x, m.y, m.yaw);
+    if (s.type == QLatin1String("laser"))
+      setLaserMount(robot, planar);
+    else if (s.type == QLatin1String("depth_camera"))
+      slam_->setDepthMount(robot, DepthMount{m.x, m.y, m.z, m.roll, m.pitch, m.yaw});
+    else if (s.type == QLatin1String("range_bearing"))
+      slam_->setRangeBearingMount(robot, planar);
+    else if (s.type == QLatin1String("ultrasonic"))
+      grid_->setMount(robot, RangeSensorKind::Ultrasonic, maps::SensorMount{m.x, m.y, m.yaw});
+    else if (s.type == QLatin1String("infrared"))
+      grid_->setMount(robot, RangeSensorKind::Infrared, maps::SensorMount{m.x, m.y, m.yaw});
+    else
+      continue;
+    placed.insert(s.type);
+  }
 }
 
 void TeamRuntime::setStartPose(int robot, double x, double y, double theta) {

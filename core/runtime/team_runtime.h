@@ -17,6 +17,7 @@
 #include "runtime/scenario.h"
 #include "runtime/slam_feed.h"
 #include "runtime/slam_recording.h"
+#include "fleet/robot_definition.h"
 #include "runtime/team_grid.h"
 #include "runtime/tour_controller.h"
 
@@ -90,6 +91,12 @@ class TeamRuntime : public QObject {
   /// Where robot `robot` carries its laser (x, y [m], yaw [rad] in the robot frame): its
   /// scans reach SLAM and the online grid from there. The centre until set.
   void setLaserMount(int robot, const Eigen::Vector3d &mount);
+  /// Every sensor mount of the robot's definition (wizard, team database) where SLAM and
+  /// the grid use it: laser (SLAM and grid), depth_camera and range_bearing (SLAM),
+  /// ultrasonic and infrared rings (grid). The first sensor of a type counts; the rest of
+  /// the types are used by neither. Takes effect from the robot's next report, also while
+  /// running (an edit in the wizard).
+  void setSensorMounts(int robot, const QList<SensorDefinition> &sensors);
   /// Robot `robot` joins SLAM at this world pose (x, y [m], θ [rad]) at its first report.
   void setStartPose(int robot, double x, double y, double theta);
   /// Where the filter's frame origin lies in the world frame (map_frame.h); call before start().
@@ -107,6 +114,7 @@ class TeamRuntime : public QObject {
 
   /// The one sender of tours and modes (the Waypoints tab and the map editor use it too).
   TourController *tours() const { return tours_; }
+  const SlamFeed *slamFeed() const { return slam_; }
   std::optional<Eigen::Vector3d> odometryCorrection(int robot) const { return tours_->odometryCorrection(robot); }
   std::optional<Eigen::Vector3d> correctedPose(int robot) const { return tours_->correctedPose(robot); }
   std::optional<Eigen::Vector3d> uncorrectedPose(int robot) const { return tours_->uncorrectedPose(robot); }

@@ -35,4 +35,13 @@ RangeBearingModel::Measurement RangeBearingModel::residual(const Measurement &z,
   return {z(0) - predicted(0), normaliseAngle(z(1) - predicted(1))};
 }
 
+std::optional<RangeBearingModel::OnRobot> RangeBearingModel::fromMount(const Eigen::Vector3d &mount, const Measurement &z,
+                                                                       const Eigen::Matrix2d &noise) {
+  const Inverse atMount = inverse(mount, z);
+  if (!(atMount.feature.norm() > 1e-9)) return std::nullopt;
+  const Prediction fromOrigin = predict(Eigen::Vector3d::Zero(), atMount.feature);
+  const Eigen::Matrix2d J = fromOrigin.Hf * atMount.Gz;
+  return OnRobot{fromOrigin.z, J * noise * J.transpose()};
+}
+
 }  // namespace cairn::slam

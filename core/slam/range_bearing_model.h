@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <optional>
+
 namespace cairn::slam {
 
 class RangeBearingModel {
@@ -28,6 +30,16 @@ class RangeBearingModel {
   static Inverse inverse(const Eigen::Vector3d &robot, const Measurement &z);
   /// z − ẑ with the bearing normalised.
   static Measurement residual(const Measurement &z, const Measurement &predicted);
+
+  struct OnRobot {
+    Measurement z;
+    Eigen::Matrix2d noise;
+  };
+  /// A sighting by a sensor mounted at `mount` (x, y [m], yaw [rad] on the robot) as seen
+  /// from the robot's origin: the same point (inverse at the mount, predict from the
+  /// origin), its noise carried through ∂z'/∂z = Hf · Gz. Nothing when the point lies at
+  /// the robot's origin, where it has no bearing.
+  static std::optional<OnRobot> fromMount(const Eigen::Vector3d &mount, const Measurement &z, const Eigen::Matrix2d &noise);
 };
 
 }  // namespace cairn::slam

@@ -7,6 +7,7 @@
 // (docs/screenshot-wizard*.png come from test_robot_wizard).
 #include "console/main_window.h"
 #include "console/robot_wizard_wiring.h"
+#include "runtime/team_runtime.h"
 #include "fleet/robot_catalog.h"
 #include "store/schema.h"
 #include "widgets/robot_list_widget.h"
@@ -136,7 +137,22 @@ void TestRobotWizardLive::addedRobotIsDecodedWithoutRestart() {
   QCOMPARE(edit->definition().name, QStringLiteral("Scout"));
   QCOMPARE(edit->problem(RobotWizard::IdentityStep), QString());
   QCOMPARE(parseLayout(edit->definition().layoutJson).layout->name, std::string("scout"));
+  // … and a mount edited there reaches the running SLAM and grid (issue 15): the laser
+  // 0.20 m ahead and turned 5°, the landmark reader and the depth camera elsewhere.
+  RobotDefinition moved = edit->definition();
+  moved.sensors = {{QStringLiteral("laser"), QStringLiteral("front laser"), {0.2, 0.0, 0.3, 0.0, 0.0, 5.0 * M_PI / 180.0}},
+                   {QStringLiteral("range_bearing"), QStringLiteral("tag reader"), {-0.1, 0.05, 0.4, 0.0, 0.0, M_PI}},
+                   {QStringLiteral("depth_camera"), QStringLiteral("kinect"), {0.15, 0.0, 0.45, 0.0, 0.1, 0.0}},
+                   {QStringLiteral("ultrasonic"), QStringLiteral("ring"), {0.05, 0.0, 0.2, 0.0, 0.0, 0.0}}};
   edit->close();
+  QCOMPARE(window.robotWizard()->commit(moved, 7), QString());
+  const runtime::SlamFeed *slam = window.runtime()->slamFeed();
+  QVERIFY(slam->laserMounts().value(7).isApprox(Eigen::Vector3d(0.2, 0.0, 5.0 * M_PI / 180.0)));
+  QVERIFY(slam->rangeBearingMounts().value(7).isApprox(Eigen::Vector3d(-0.1, 0.05, M_PI)));
+  QCOMPARE(slam->depthMounts().value(7).z, 0.45);
+  QCOMPARE(slam->depthMounts().value(7).pitch, 0.1);
+  QCOMPARE(window.runtime()->grid()->mount(7, runtime::RangeSensorKind::Laser).x, 0.2);
+  QCOMPARE(window.runtime()->grid()->mount(7, runtime::RangeSensorKind::Ultrasonic).x, 0.05);
   window.close();
 
   // Another window on the same database decodes robot 7 by its layout from the start.

@@ -7,6 +7,7 @@
 #include "slam/differential_drive_model.h"
 #include "core/slam/laser_test_helpers.h"
 #include "slam/odometry_increment.h"
+#include "team/coordinator.h"
 
 #include <QElapsedTimer>
 #include <QSignalSpy>
@@ -129,6 +130,78 @@ class TestSlamWorker : public QObject {
     thread.quit();
     QVERIFY(thread.wait(5000));
     // The worker is deleted on its thread's finish; nothing left to check on it.
+  }
+
+  // A landmark reader 0.3 m ahead, 0.1 m left and turned 10° (issue 15): with its mount
+  // set, a tag seen by it is mapped where it is; without, 0.3 m off.
+  void rangeBearingSightingsFromAMountedSensor() {
+    const Eigen::Vector3d mount(0.3, 0.1, 10.0 * M_PI / 180.0);
+    const Eigen::Vector3d robotPose(1.0, 2.0, 0.5);
+    const Eigen::Vector2d tag(4.0, 3.5);  // world
+    // What the mounted reader measures: the tag from the sensor's pose in the world.
+    const Eigen::Vector3d sensorPose(robotPose.x() + std::cos(robotPose.z()) * mount.x() - std::sin(robotPose.z()) * mount.y(),
+                                     robotPose.y() + std::sin(robotPose.z()) * mount.x() + std::cos(robotPose.z()) * mount.y(),
+                                     robotPose.z() + mount.z());
+    const Eigen::Vector2d d = tag - sensorPose.head<2>();
+    RangeBearingReading reading;
+    reading.subject = 31;
+    reading.range = d.norm();
+    reading.bearing = slam::normaliseAngle(std::atan2(d.y(), d.x()) - sensorPose.z());
+    double error[2] = {0, 0};
+    for (const bool mounted : {true, false}) {
+      runtime::SlamWorkerOptions opt;
+      opt.initialPoseSigma = 0.001;
+      runtime::SlamWorker worker(opt);
+      std::optional<slam::SlamSnapshot> last;
+      connect(&worker, &runtime::SlamWorker::snapshotReady, this, [&](const slam::SlamSnapshot &s) { last = s; });
+      if (mounted) worker.setRangeBearingMount(1, mount);
+      worker.deadReckoning(1, robotPose.x(), robotPose.y(), robotPose.z(), 0.0);
+      worker.addRobot(1, robotPose.x(), robotPose.y(), robotPose.z(), 0.0);
+      for (int k = 1; k <= 5; ++k) {
+        worker.deadReckoning(1, robotPose.x(), robotPose.y(), robotPose.z(), 0.1 * k);
+        RangeBearingSightings s;
+        s.robot = 1;
+        s.receivedAt = 0.1 * k;
+        s.readings = {reading};
+        worker.rangeBearing(s);
+      }
+      worker.publishNow();
+      QVERIFY(last && last->points.size() == 1);
+      error[mounted] = (last->points[0].position - tag).norm();
+    }
+    qInfo("tag mapped %.4f m from the truth with the mount, %.4f m without", error[1], error[0]);
+    QVERIFY2(error[1] < 0.01, qPrintable(QString::number(error[1])));
+    QVERIFY(error[0] > 0.2);
+  }
+
+  // A depth camera turned 90° to the left on one robot (issue 15): the wall 2 m ahead of
+  // the camera is the wall y = 2 of the robot at the origin; with the default mount it
+  // would be x = 2.
+  void depthCloudsFromARobotsOwnMount() {
+    DepthCloud cloud;
+    cloud.robot = 1;
+    for (int i = 0; i < 40; ++i)
+      for (int j = 0; j < 30; ++j) cloud.xyz.insert(cloud.xyz.end(), {2.0f, -1.0f + i * 0.05f, -0.4f + j * 0.027f});
+    double azimuth[2] = {0, 0};
+    for (const bool mounted : {true, false}) {
+      runtime::SlamWorker worker{runtime::SlamWorkerOptions{}};
+      std::optional<slam::SlamSnapshot> last;
+      connect(&worker, &runtime::SlamWorker::snapshotReady, this, [&](const slam::SlamSnapshot &s) { last = s; });
+      if (mounted) worker.setDepthMount(1, runtime::DepthMount{0.1, 0.0, 0.5, 0.0, 0.0, M_PI / 2});
+      worker.deadReckoning(1, 0, 0, 0, 0.0);
+      worker.addRobot(1, 0, 0, 0, 0.0);
+      for (int k = 1; k <= 5; ++k) {
+        worker.deadReckoning(1, 0, 0, 0, 0.2 * k);
+        cloud.receivedAt = 0.2 * k;
+        worker.depthCloud(cloud);
+      }
+      worker.publishNow();
+      QVERIFY(last && !last->planes.empty());
+      QVERIFY2(std::abs(last->planes[0].params(0) - 2.0) < 0.05, qPrintable(QString::number(last->planes[0].params(0))));
+      azimuth[mounted] = last->planes[0].params(1);
+    }
+    QVERIFY2(std::abs(slam::normaliseAngle(azimuth[1] - M_PI / 2)) < 0.02, qPrintable(QString::number(azimuth[1])));
+    QVERIFY2(std::abs(slam::normaliseAngle(azimuth[0])) < 0.02, qPrintable(QString::number(azimuth[0])));
   }
 };
 

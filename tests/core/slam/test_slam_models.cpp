@@ -119,6 +119,26 @@ class TestSlamModels : public QObject {
     }
   }
 
+  // A sighting by a mounted sensor, as from the robot's origin: the same point, and the
+  // noise through the numeric Jacobian of that change of frame.
+  void rangeBearingFromAMount() {
+    const Eigen::Vector3d mount(0.3, 0.1, 10.0 * M_PI / 180.0);
+    const Eigen::Vector2d point(3.0, 1.0);  // robot frame
+    const Eigen::Vector2d z = RangeBearingModel::predict(mount, point).z;
+    const Eigen::Matrix2d noise = Eigen::Vector2d(0.03 * 0.03, 0.0175 * 0.0175).asDiagonal();
+    const auto onRobot = RangeBearingModel::fromMount(mount, z, noise);
+    QVERIFY(onRobot);
+    QVERIFY(close(onRobot->z, Eigen::Vector2d(std::sqrt(10.0), std::atan2(1.0, 3.0)), 1e-12));
+    auto f = [&](const Eigen::VectorXd &x) -> Eigen::VectorXd { return RangeBearingModel::fromMount(mount, x, noise)->z; };
+    const Eigen::MatrixXd J = numericJacobian(f, z, {1});
+    QVERIFY(close(onRobot->noise, J * noise * J.transpose()));
+    // An unmounted sensor changes nothing; a point on the robot's origin has no bearing.
+    const auto same = RangeBearingModel::fromMount(Eigen::Vector3d::Zero(), z, noise);
+    QVERIFY(close(same->z, z, 1e-12) && close(same->noise, noise, 1e-15));
+    QVERIFY(!RangeBearingModel::fromMount(mount, Eigen::Vector2d(mount.head<2>().norm(), M_PI + std::atan2(0.1, 0.3) - mount.z()),
+                                          noise));
+  }
+
   void robotRangeBearingJacobians() {
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-4, 4);
