@@ -69,7 +69,7 @@ function(cairn_add_test NAME)
 endfunction()
 
 add_subdirectory(support)
-foreach(area core/protocol core/links core/team core/slam core/fusion core/eval core/store core/sim core/maps core/runtime core/globalmap core/center firmware app/cli)
+foreach(area core/protocol core/links core/team core/slam core/fusion core/eval core/store core/sim core/maps core/runtime core/globalmap core/center firmware app/cli installer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()
