@@ -155,6 +155,7 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   connect(coordinator_, &Coordinator::depthCloudReceived, mapTabs_, &MapTabs::onDepthCloud);
   connect(mapTabs_, &MapTabs::robotPicked, this, [this](int robot) { robotList_->selectRobot(robot); });
   connect(mapTabs_, &MapTabs::problem, this, &MainWindow::showProblem);
+  connect(mapTabs_, &MapTabs::editorRequested, this, [this] { showTab(QStringLiteral("editor")); });
   // The editor's "Send to robot": the path becomes that robot's waypoint list and is sent.
   connect(mapTabs_, &MapTabs::pathSendRequested, this, [this](int robot, const QList<widgets::Waypoint> &tour) {
     robotList_->selectRobot(robot);

@@ -27,6 +27,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenu>
+#include <QTime>
 #include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
@@ -246,6 +247,9 @@ void MapTabs::buildMapPage(QWidget *parent) {
                                       : maps::writeMapInfoFile(teamMap_->onlineGrid(), path.toStdString());
     if (!saved) emit problem(tr("the online grid was not saved: %1").arg(QString::fromStdString(saved.error)));
   });
+  // Hand corrections and planning on what the team has seen: the grid as it is now becomes
+  // the editor's document (one undo step); the live grid goes on growing beside it.
+  bar->addAction(tr("Edit online grid"), this, [this] { editOnlineGrid(); });
   onlineGridStatus_ = new QLabel(mapPage_);
   onlineGridStatus_->setObjectName(QStringLiteral("onlineGridStatus"));
   onlineGridStatus_->setContentsMargins(8, 0, 8, 0);
@@ -431,6 +435,17 @@ void MapTabs::setWaypoints(int robot, const QList<widgets::Waypoint> &tour) {
   }
   teamMap_->setWaypoints(robot, points);
   if (view3d_) view3d_->setPath(robot, path);
+}
+
+bool MapTabs::editOnlineGrid() {
+  if (teamMap_->onlineGrid().empty()) {
+    emit problem(tr("no online grid yet: the robots' range sensors have not reported"));
+    return false;
+  }
+  editor_->openGrid(teamMap_->onlineGrid(),
+                    tr("the online grid of %1").arg(QTime::currentTime().toString(QStringLiteral("hh:mm:ss"))));
+  emit editorRequested();
+  return true;
 }
 
 void MapTabs::setOnlineGrid(const maps::OccupancyGrid &grid, const std::vector<maps::FrontierRegion> &frontiers) {

@@ -97,6 +97,9 @@ class MapTabs : public QObject {
   /// The team's online occupancy grid (the runtime's TeamGrid read out), drawn over the
   /// world, with its frontiers (cells of that grid); "Save online grid…" writes the latest
   /// as MAPINFO XML or map_server YAML.
+  /// The online grid as it is now into the Map Editor, for hand corrections and planning;
+  /// false (and problem()) when there is none yet.
+  bool editOnlineGrid();
   void setOnlineGrid(const maps::OccupancyGrid &grid, const std::vector<maps::FrontierRegion> &frontiers = {});
   /// Frame timer: the Map tab repaints if something changed (the 3D view has its own timer).
   void redraw();
@@ -118,6 +121,8 @@ class MapTabs : public QObject {
   void draftWaypointMoved(int robot, int index, QPointF world);
   void draftWaypointDeleted(int robot, int index);
   void problem(const QString &message);
+  /// The editor has a new document to show (Edit online grid).
+  void editorRequested();
 
  private:
   void build3dPage(QWidget *parent);

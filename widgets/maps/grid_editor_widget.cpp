@@ -241,8 +241,8 @@ QWidget *GridEditorWidget::buildPanel() {
   connect(generateButton, &QPushButton::clicked, this, [this] {
     // Hand edits since the last automatic grid would be replaced: ask once.
     const bool handEdits = undo_->index() != generatedAtIndex_ && generatedAtIndex_ >= 0;
-    const QString hazard = handEdits ? tr("Generate replaces the hand edits made since the last automatic grid (Undo brings them back)")
-                                     : QString();
+    const QString hazard =
+        handEdits ? tr("Generate replaces the hand edits made since the last automatic grid (Undo brings them back)") : QString();
     if (!confirmGenerate_->pass(QStringLiteral("generate"), hazard)) {
       showError(tr("%1. Click Generate again to go on.").arg(hazard));
       return;
@@ -415,37 +415,43 @@ bool GridEditorWidget::openPlan(const QString &path) {
 }
 
 bool GridEditorWidget::openMap(const QString &path) {
-  GridEditorState s = canvas_->state();
   const std::string file = path.toStdString();
+  maps::OccupancyGrid grid;
   if (path.endsWith(QLatin1String(".yaml"), Qt::CaseInsensitive) || path.endsWith(QLatin1String(".yml"), Qt::CaseInsensitive)) {
     auto r = maps::readMapServerYaml(file);
     if (!r) {
       showError(QString::fromStdString(r.error()));
       return false;
     }
-    s.grid = std::move(r.value().grid);
+    grid = std::move(r.value().grid);
   } else {
     auto r = maps::readMapInfoFile(file);
     if (!r) {
       showError(QString::fromStdString(r.error()));
       return false;
     }
-    s.grid = std::move(r.value());
+    grid = std::move(r.value());
   }
+  openGrid(grid, QFileInfo(path).fileName());
+  return true;
+}
+
+void GridEditorWidget::openGrid(const maps::OccupancyGrid &grid, const QString &name) {
+  GridEditorState s = canvas_->state();
+  s.grid = grid;
   // A map opened by hand replaces the generated one: stop the preview from overwriting it.
   {
     const QSignalBlocker block(livePreview_);
     livePreview_->setChecked(false);
   }
-  canvas_->changeState(s, tr("Open %1").arg(QFileInfo(path).fileName()));
+  canvas_->changeState(s, tr("Open %1").arg(name));
   showOk(tr("%1: %2 × %3 cells of %4 × %5 cm")
-             .arg(QFileInfo(path).fileName())
+             .arg(name)
              .arg(s.grid.cols())
              .arg(s.grid.rows())
              .arg(s.grid.cellWidth() * 100, 0, 'g', 4)
              .arg(s.grid.cellHeight() * 100, 0, 'g', 4));
   canvas_->fitAll();
-  return true;
 }
 
 bool GridEditorWidget::saveMap(const QString &path) {

@@ -48,6 +48,9 @@ class GridEditorWidget : public QWidget {
   bool openPlan(const QString &path);
   /// MAPINFO .xml or map_server .yaml.
   bool openMap(const QString &path);
+  /// A grid from elsewhere (the team's online grid) as the document, named `name` in the
+  /// undo history and the status line; one undo step, like opening a file.
+  void openGrid(const maps::OccupancyGrid &grid, const QString &name);
   /// By the suffix: .xml MAPINFO, .yaml map_server (+ .pgm beside it), .png/.pgm/.bmp image export.
   bool saveMap(const QString &path);
   /// The last error shown, or empty after a success.
@@ -108,10 +111,10 @@ class GridEditorWidget : public QWidget {
   QUndoStack *undo_ = nullptr;
   GridEditorCanvas *canvas_ = nullptr;
   QLabel *status_ = nullptr;
-  QLabel *saved_ = nullptr;           ///< "saved as …" / "● unsaved changes"
+  QLabel *saved_ = nullptr;  ///< "saved as …" / "● unsaved changes"
   QString savedAs_;
   ConfirmGuard *confirmGenerate_ = nullptr;
-  int generatedAtIndex_ = -1;         ///< undo index right after the last automatic grid
+  int generatedAtIndex_ = -1;  ///< undo index right after the last automatic grid
   QLabel *message_ = nullptr;
   QDoubleSpinBox *cmPerPixel_ = nullptr, *originX_ = nullptr, *originY_ = nullptr;
   QDoubleSpinBox *cellCm_ = nullptr, *freePercent_ = nullptr, *unknownPercent_ = nullptr;

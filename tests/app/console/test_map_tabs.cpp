@@ -49,6 +49,19 @@ DecodedReport deadReckoning(const ProtocolLayoutPtr &layout, uint8_t robot, doub
   r.values = decodePayload(*r.packetLayout, payload.bytes);
   return r;
 }
+// A console window without simulated robots, shown.
+struct ShownWindow {
+  ConsoleOptions options = [] {
+    ConsoleOptions o;
+    o.simulate = false;
+    return o;
+  }();
+  MainWindow window{options};
+  ShownWindow() {
+    window.resize(1400, 900);
+    window.show();
+  }
+};
 }  // namespace
 
 class TestMapTabs : public QObject {
@@ -144,11 +157,8 @@ class TestMapTabs : public QObject {
   }
 
   void editorPathBecomesTheRobotsTour() {
-    ConsoleOptions options;
-    options.simulate = false;
-    MainWindow window(options);
-    window.resize(1400, 900);
-    window.show();
+    ShownWindow shown;
+    MainWindow &window = shown.window;
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     for (const char *name : {"map", "3d", "editor"}) QVERIFY(window.showTab(QLatin1String(name)));
     QCOMPARE(window.tabs()->currentWidget(), window.mapTabs()->editorPage());
@@ -171,6 +181,52 @@ class TestMapTabs : public QObject {
     QVERIFY(window.waypoints()->robot() != 4);
     const QString problem = window.findChild<QLabel *>(QStringLiteral("problemLabel"))->text();
     QVERIFY2(problem.contains(QStringLiteral("robot 4")), qPrintable(problem));
+  }
+
+  // Edit online grid (issue 15): what the team has seen becomes the editor's document,
+  // one undo step, and the planner plans on it — through the seen free space, not the
+  // unknown rest.
+  void onlineGridIntoTheEditor() {
+    ShownWindow shown;
+    MainWindow &window = shown.window;
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.showTab(QStringLiteral("map")));
+    QSignalSpy problems(window.mapTabs(), &MapTabs::problem);
+    QVERIFY(!window.mapTabs()->editOnlineGrid());  // nothing seen yet
+    QCOMPARE(problems.size(), 1);
+    // Seen: an L of free corridor (x 0–4 m at y 0–1, then x 3–4 m up to y 4), walls around.
+    maps::OccupancyGrid seen(60, 60, 0.1, 0.1, {-1.0, -1.0}, maps::CellState::Unknown);
+    for (int c = 0; c < 60; ++c)
+      for (int r = 0; r < 60; ++r) {
+        const maps::WorldPoint p = seen.cellCentre({c, r});
+        const bool corridor = (p.x > 0 && p.x < 4 && p.y > 0 && p.y < 1) || (p.x > 3 && p.x < 4 && p.y > 0 && p.y < 4);
+        const bool wall =
+            !corridor && p.x > -0.2 && p.x < 4.2 && p.y > -0.2 && p.y < 4.2 && ((p.y < 1.2 && p.x < 4.2) || (p.x > 2.8));
+        if (corridor)
+          seen.set(c, r, maps::CellState::Free);
+        else if (wall)
+          seen.set(c, r, maps::CellState::Occupied);
+      }
+    window.mapTabs()->setOnlineGrid(seen, {});
+    widgets::GridEditorWidget *editor = window.mapTabs()->editor();
+    const int undoBefore = editor->undoStack()->count();
+    QVERIFY(window.mapTabs()->editOnlineGrid());
+    QCOMPARE(window.tabs()->currentWidget(), window.mapTabs()->editorPage());
+    QVERIFY(editor->grid() == seen);
+    QCOMPARE(editor->undoStack()->count(), undoBefore + 1);
+    editor->setAlgorithm(maps::SearchAlgorithm::AStar, maps::Heuristic::Euclidean);
+    editor->setRobotRadius(0.1);
+    editor->setStart({0.5, 0.5});
+    editor->addGoal({3.5, 3.5});
+    QVERIFY2(editor->planText().contains(QStringLiteral("expanded")), qPrintable(editor->planText()));
+    const QList<widgets::Waypoint> tour = editor->pathTour();
+    QVERIFY(!tour.isEmpty());
+    for (const widgets::Waypoint &w : tour)  // along the corridor: never through the unknown
+      QVERIFY2((w.y < 1.0 + 1e-6) || (w.x > 3.0 - 1e-6), qPrintable(QStringLiteral("%1, %2").arg(w.x).arg(w.y)));
+    // … so it turns in the corner of the L.
+    QVERIFY(std::any_of(tour.begin(), tour.end(), [](const widgets::Waypoint &w) { return w.x > 3.0 && w.y < 1.0; }));
+    editor->undoStack()->undo();
+    QVERIFY(!(editor->grid() == seen));
   }
 };
 
