@@ -29,11 +29,11 @@ const CommandSpec &runSpec() {
       "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--speed X|max]\n"
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-      "                 [--motion wheels|fused] [--seed-offset N] [--grid-reinsert] [--center udp:HOST:PORT --coordinator N "
-      "--key FILE]\n"
+      "                 [--motion wheels|fused] [--seed-offset N] [--grid-reinsert]\n"
+      "                 [--center udp:HOST:PORT --coordinator N --key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
       "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
-      "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P]",
+      "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P] [--seed-offset N]",
       "",
       {{"scenario", "FILE|NAME",
         "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -77,7 +77,8 @@ const CommandSpec &runSpec() {
         "for drifted odometry whose loops SLAM closes)"},
        {"seed-offset", "N",
         "add N to every robot's noise seed (the scenario's, else its id): the same\n"
-        "scenario with other sensor noise and wheel slip, for spreads over seeds"},
+        "scenario with other sensor noise and wheel slip, for spreads over seeds;\n"
+        "with --deployment, every coordinator's"},
        {"localize-against", "LINES.xml",
         "localization mode: a line map (SPEC §6 XML, e.g. from cairn lines-from-plan)\n"
         "is the fixed map; scan lines correct the poses only, nothing is mapped"},
@@ -110,6 +111,16 @@ const CommandSpec &runSpec() {
 }
 
 void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap);
+/// --seed-offset into `offset` (0 when not given); an exit code on bad usage.
+std::optional<int> seedOffsetOf(const OptionParser &parser, quint64 *offset) {
+  *offset = 0;
+  if (!parser.isSet("seed-offset")) return std::nullopt;
+  bool ok = false;
+  const QString v = parser.value("seed-offset");
+  *offset = v.toULongLong(&ok);
+  if (!ok || *offset > (quint64(1) << 40)) return parser.usageError("--seed-offset needs a whole number ≥ 0, not '" + v + "'");
+  return std::nullopt;
+}
 int runDeploymentCommand(const OptionParser &parser, double duration);
 /// The uplink to a control center that --center asks for: nothing when not asked, an exit
 /// code on bad usage.
@@ -169,13 +180,11 @@ int runRunCommand(const QStringList &args) {
   if (!scenario) return parser.failure(error);
   runtime::ScenarioRunOptions options;
   options.scenario = *scenario;
-  if (parser.isSet("seed-offset")) {
-    bool ok = false;
-    const QString v = parser.value("seed-offset");
-    const quint64 offset = v.toULongLong(&ok);
-    if (!ok || offset > (quint64(1) << 40)) return parser.usageError("--seed-offset needs a whole number ≥ 0, not '" + v + "'");
-    for (runtime::ScenarioRobot &robot : options.scenario.robots) robot.seed = robot.seed.value_or(quint64(robot.id)) + offset;
-  }
+  quint64 seedOffset = 0;
+  if (const auto exit = seedOffsetOf(parser, &seedOffset)) return *exit;
+  if (seedOffset > 0)
+    for (runtime::ScenarioRobot &robot : options.scenario.robots)
+      robot.seed = robot.seed.value_or(quint64(robot.id)) + seedOffset;
   options.duration = duration;
   options.databaseUri = db;
   options.withTrajectories = trajectories;
@@ -262,6 +271,7 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
   options.duration = duration;
   options.workDirectory = parser.value("work-dir");
   options.databaseUri = parser.value("db");
+  if (const auto exit = seedOffsetOf(parser, &options.seedOffset)) return *exit;
   for (auto [name, target] : {std::pair{"loss", &options.relay.loss}, std::pair{"duplicate", &options.relay.duplicate},
                               std::pair{"reorder", &options.relay.reorder}, std::pair{"corrupt", &options.relay.corrupt},
                               std::pair{"replay", &options.relay.replay}})

@@ -246,7 +246,8 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
                     QStringLiteral("--center"), QStringLiteral("udp:127.0.0.1:%1").arg(coordinatorsTo),
                     QStringLiteral("--coordinator"), QString::number(c.id), QStringLiteral("--key"), keyPath,
                     QStringLiteral("--db"),
-                    options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri},
+                    options.databaseUri.isEmpty() ? dir.absoluteFilePath(stem + QStringLiteral(".db")) : options.databaseUri,
+                    QStringLiteral("--seed-offset"), QString::number(options.seedOffset)},
         logOf(stem));
     parts.push_back(std::move(part));
   }

@@ -41,6 +41,7 @@ struct DeploymentRunOptions {
   /// a coordinator the deployment does not list, sealed with the right key.
   bool attack = false;
   quint16 centerPort = 0;  ///< 0: the deployment's (two runs side by side need two ports)
+  quint64 seedOffset = 0;  ///< added to every coordinator's robots' noise seeds (cairn run --seed-offset)
 };
 
 struct DeploymentRunResult {
