@@ -99,6 +99,23 @@ bool parseScenarioFiles(Parser &p, const QJsonObject &o, const QString &baseDir,
   return true;
 }
 
+// A sensor's place on the robot, "KEY": [x, y, yaw] in metres and degrees; absent: unset.
+bool parseMount(Parser &p, const QJsonObject &r, const QString &key, const QString &at, std::optional<Eigen::Vector3d> *mount) {
+  if (!r.contains(key)) return true;
+  const QString mat = at + QLatin1Char('.') + key;
+  const QJsonArray m = r.value(key).toArray();
+  if (!r.value(key).isArray() || m.size() != 3)
+    return p.fail(mat, QStringLiteral("needs [x, y, yaw]: metres ahead and left of the axle centre, degrees"));
+  double x = 0, y = 0, yawDeg = 0;
+  if (!p.number(m[0], mat + QStringLiteral("[0]"), &x) || !p.number(m[1], mat + QStringLiteral("[1]"), &y) ||
+      !p.number(m[2], mat + QStringLiteral("[2]"), &yawDeg))
+    return false;
+  if (std::abs(x) > 1.0 || std::abs(y) > 1.0 || std::abs(yawDeg) > 180.0)
+    return p.fail(mat, QStringLiteral("needs |x|, |y| ≤ 1 m and |yaw| ≤ 180°"));
+  *mount = Eigen::Vector3d(x, y, yawDeg * M_PI / 180.0);
+  return true;
+}
+
 /// A robot's id, start pose, seed and wheel error.
 bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<int> &ids, ScenarioRobot &robot) {
   double id = 0;
@@ -129,19 +146,9 @@ bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<i
       return p.fail(at + QStringLiteral(".wheel_error"), QStringLiteral("needs a number from -0.2 to 0.2"));
     robot.wheelError = e;
   }
-  if (r.contains(QStringLiteral("laser_mount"))) {
-    const QString mat = at + QStringLiteral(".laser_mount");
-    const QJsonArray m = r.value(QStringLiteral("laser_mount")).toArray();
-    if (!r.value(QStringLiteral("laser_mount")).isArray() || m.size() != 3)
-      return p.fail(mat, QStringLiteral("needs [x, y, yaw]: metres ahead and left of the axle centre, degrees"));
-    double x = 0, y = 0, yawDeg = 0;
-    if (!p.number(m[0], mat + QStringLiteral("[0]"), &x) || !p.number(m[1], mat + QStringLiteral("[1]"), &y) ||
-        !p.number(m[2], mat + QStringLiteral("[2]"), &yawDeg))
-      return false;
-    if (std::abs(x) > 1.0 || std::abs(y) > 1.0 || std::abs(yawDeg) > 180.0)
-      return p.fail(mat, QStringLiteral("needs |x|, |y| ≤ 1 m and |yaw| ≤ 180°"));
-    robot.laserMount = Eigen::Vector3d(x, y, yawDeg * M_PI / 180.0);
-  }
+  for (auto [key, mount] : {std::pair{"laser_mount", &robot.laserMount}, std::pair{"depth_mount", &robot.depthMount},
+                            std::pair{"landmark_mount", &robot.landmarkMount}})
+    if (!parseMount(p, r, QLatin1String(key), at, mount)) return false;
   return true;
 }
 
@@ -209,9 +216,10 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
     return p.fail(QStringLiteral("robots"), QStringLiteral("needs a non-empty list of robots"));
   const QJsonArray robots = robotsValue.toArray();
   if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
-  static const QSet<QString> robotFields{QStringLiteral("id"),          QStringLiteral("start"),   QStringLiteral("seed"),
-                                         QStringLiteral("wheel_error"), QStringLiteral("sensors"), QStringLiteral("tour"),
-                                         QStringLiteral("laser_mount")};
+  static const QSet<QString> robotFields{
+      QStringLiteral("id"),          QStringLiteral("start"),       QStringLiteral("seed"),
+      QStringLiteral("wheel_error"), QStringLiteral("sensors"),     QStringLiteral("tour"),
+      QStringLiteral("laser_mount"), QStringLiteral("depth_mount"), QStringLiteral("landmark_mount")};
   QSet<int> ids;
   for (qsizetype i = 0; i < robots.size(); ++i) {
     const QString at = QStringLiteral("robots[%1]").arg(i);
@@ -220,7 +228,8 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
     for (auto it = r.begin(); it != r.end(); ++it)
       if (!robotFields.contains(it.key()))
         return p.fail(at + QLatin1Char('.') + it.key(),
-                      QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, laser_mount, tour)"));
+                      QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, laser_mount, "
+                                     "depth_mount, landmark_mount, tour)"));
     ScenarioRobot robot;
     if (!parseRobotBasics(p, r, at, ids, robot)) return false;
     if (!checkFree(at + QStringLiteral(".start"), robot.id, robot.x, robot.y)) return false;

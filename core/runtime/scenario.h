@@ -15,6 +15,8 @@
 //     "robots": [ { "id": 1, "start": [1.0, 6.0, 0.0],   // x, y [m], θ [rad]
 //                   "seed": 11, "wheel_error": 0.002,     // optional
 //                   "sensors": ["laser", "depth"],        // optional: cairn-robot --sensors
+//                   "laser_mount": [0.2, 0.0, 5.0],       // optional, also "depth_mount" and
+//                                                         // "landmark_mount": x, y [m], yaw [°]
 //                   "tour": [[2.45, 6.0], [2.45, 10.0, 1.57], …] } ] }  // [x, y(, θ)]
 // A waypoint without θ faces the next waypoint (the last one keeps the previous heading).
 
@@ -42,6 +44,9 @@ struct ScenarioRobot {
   /// Where the laser sits on the robot: x ahead, y left [m], yaw [rad] (JSON "laser_mount":
   /// [x, y, yaw in degrees]); the simulator scans from there and SLAM and the grid know it.
   std::optional<Eigen::Vector3d> laserMount;
+  /// The same for the depth camera ("depth_mount"; its height is the simulator's 0.3 m) and
+  /// the landmark reader ("landmark_mount").
+  std::optional<Eigen::Vector3d> depthMount, landmarkMount;
   QList<ScenarioWaypoint> tour;  ///< world frame; θ filled in
 };
 

@@ -58,12 +58,14 @@ bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
                            QStringLiteral("%1,%2,%3").arg(r.x, 0, 'g', 10).arg(r.y, 0, 'g', 10).arg(r.theta, 0, 'g', 10)};
     if (r.seed) spec.extraArguments << QStringLiteral("--seed") << QString::number(*r.seed);
     if (r.wheelError) spec.extraArguments << QStringLiteral("--wheel-error") << QString::number(*r.wheelError, 'g', 10);
-    if (r.laserMount)
-      spec.extraArguments << QStringLiteral("--laser-mount")
-                          << QStringLiteral("%1,%2,%3")
-                                 .arg(r.laserMount->x(), 0, 'g', 10)
-                                 .arg(r.laserMount->y(), 0, 'g', 10)
-                                 .arg(r.laserMount->z() * 180.0 / M_PI, 0, 'g', 10);
+    for (auto [option, mount] : {std::pair{"--laser-mount", &r.laserMount}, std::pair{"--depth-mount", &r.depthMount},
+                                 std::pair{"--landmark-mount", &r.landmarkMount}})
+      if (*mount)
+        spec.extraArguments << QLatin1String(option)
+                            << QStringLiteral("%1,%2,%3")
+                                   .arg((*mount)->x(), 0, 'g', 10)
+                                   .arg((*mount)->y(), 0, 'g', 10)
+                                   .arg((*mount)->z() * 180.0 / M_PI, 0, 'g', 10);
     if (!r.sensors.isEmpty()) spec.extraArguments << QStringLiteral("--sensors") << r.sensors.join(QLatin1Char(','));
     // The default sensor set carries the landmark reader; a listed set only when it names it.
     if (!scenario.landmarksPath.isEmpty() && (r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks"))))

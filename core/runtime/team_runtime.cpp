@@ -159,6 +159,14 @@ void TeamRuntime::useScenario(const Scenario &scenario) {
   for (const ScenarioRobot &r : scenario.robots) {
     setStartPose(r.id, r.x, r.y, r.theta);
     if (r.laserMount) setLaserMount(r.id, *r.laserMount);
+    if (r.depthMount) {  // planar: the camera keeps the simulator's (and the filter's) height
+      DepthMount m = options_.slam.depthMount;
+      m.x = r.depthMount->x();
+      m.y = r.depthMount->y();
+      m.yaw = r.depthMount->z();
+      slam_->setDepthMount(r.id, m);
+    }
+    if (r.landmarkMount) slam_->setRangeBearingMount(r.id, *r.landmarkMount);
     if (!r.tour.isEmpty()) setTour(r.id, r.tour);
   }
 }

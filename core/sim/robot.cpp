@@ -197,6 +197,11 @@ void Robot::takeVisionFrame() {
   visionInFlight_.push_back(r);
 }
 
+Pose2D PlanarMount::on(const Pose2D &robot) const {
+  const double c = std::cos(robot.theta), s = std::sin(robot.theta);
+  return {robot.x + x * c - y * s, robot.y + x * s + y * c, normaliseAngle(robot.theta + yaw)};
+}
+
 int64_t Robot::leftTicks() const { return int64_t(std::floor(state_.encoderLeft)); }
 int64_t Robot::rightTicks() const { return int64_t(std::floor(state_.encoderRight)); }
 
@@ -206,10 +211,8 @@ OdometryReading Robot::odometry() const {
 
 double Robot::laserRange(double bearing, double maxRange) {
   const LaserOptions &o = options_.sensors.laser;
-  const Pose2D &p = state_.pose;
-  const double c = std::cos(p.theta), s = std::sin(p.theta);
-  const double sx = p.x + o.mountX * c - o.mountY * s, sy = p.y + o.mountX * s + o.mountY * c;
-  double r = world_.castRay(sx, sy, p.theta + o.mountYaw + bearing, maxRange);
+  const Pose2D at = o.mount.on(state_.pose);
+  double r = world_.castRay(at.x, at.y, at.theta + bearing, maxRange);
   if (r < 0.0) return -1.0;
   r += rng_[kLaser].gaussian(o.sigma);
   return (r < o.minRange || r > maxRange) ? -1.0 : r;
@@ -318,7 +321,7 @@ LandmarkReading Robot::landmarks(double maxRange, double fovDeg) {
   Rng &rng = rng_[kLandmark];
   LandmarkReading r;
   r.time = time_;
-  const Pose2D &p = state_.pose;
+  const Pose2D p = o.mount.on(state_.pose);  // the reader's pose: ranges and bearings are from it
   for (const Landmark &l : world_.landmarks()) {
     const double dx = l.x - p.x, dy = l.y - p.y, d = std::hypot(dx, dy);
     if (d > maxRange) continue;
@@ -353,7 +356,7 @@ PointCloud Robot::depthCloud(const DepthCameraOptions &o) {
   Rng &rng = rng_[kDepth];
   PointCloud cloud;
   cloud.time = time_;
-  const Pose2D &p = state_.pose;
+  const Pose2D p = o.mount.on(state_.pose);  // the camera's pose: the points are in its frame
   const int w = std::max(1, o.width), h = std::max(1, o.height);
   cloud.points.reserve(std::size_t(w) * std::size_t(h));
   for (int j = 0; j < w; ++j) {

@@ -2,6 +2,8 @@
 // Options (one struct per sensor, defaults in class) and readings of the simulated
 // sensors. A sensor with rateHz ≤ 0 or enabled = false produces no scheduled readings;
 // the firmware HAL may still poll it on demand. Units: metres, radians, seconds.
+#include "sim/world.h"
+
 #include <cstdint>
 #include <variant>
 #include <vector>
@@ -16,13 +18,13 @@ struct BodyOptions {
   double pulsesPerRev = 500.0;    ///< C_e
   double leftWheelError = 0.002;  ///< systematic: true diameter = nominal · (1 + error)
   double rightWheelError = -0.002;
-  double wheelBaseError = 0.005;   ///< systematic: true base = nominal · (1 + error)
-  double slipSigma = 0.001;        /// random: wheel travel noise, metres per √metre travelled
+  double wheelBaseError = 0.005;  ///< systematic: true base = nominal · (1 + error)
+  double slipSigma = 0.001;       /// random: wheel travel noise, metres per √metre travelled
   // Slip events (off by default): now and then one wheel loses part of its ground travel
   // for a stretch while its encoder keeps counting, as on a dusty or wet patch.
-  double slipEventRate = 0.0;    ///< events per metre travelled; 0 = none
-  double slipEventLength = 0.2;  ///< metres of travel an event lasts
-  double slipEventLoss = 0.3;    ///< fraction of the slipping wheel's ground travel lost
+  double slipEventRate = 0.0;      ///< events per metre travelled; 0 = none
+  double slipEventLength = 0.2;    ///< metres of travel an event lasts
+  double slipEventLoss = 0.3;      ///< fraction of the slipping wheel's ground travel lost
   double topSpeed = 1.0;           ///< wheel surface speed at 100 % duty, m/s
   double motorTimeConstant = 0.1;  ///< first-order wheel lag, s
   double radius = 0.2;             ///< collision disc, metres
@@ -34,6 +36,16 @@ struct OdometryOptions {
   double rateHz = 10.0;  ///< the thesis experiment's odometry rate
 };
 
+/// Where a sensor sits on the robot, in the plane: ahead of and left of the body centre,
+/// and its 0° against the robot's heading (issue 15: SLAM and the grid are told the same).
+struct PlanarMount {
+  double x = 0.0;    ///< metres
+  double y = 0.0;    ///< metres
+  double yaw = 0.0;  ///< radians
+  /// The sensor's pose in the world when the robot is at `robot`.
+  Pose2D on(const Pose2D &robot) const;
+};
+
 struct LaserOptions {
   bool enabled = true;
   double rateHz = 5.0;
@@ -41,10 +53,8 @@ struct LaserOptions {
   double resolutionDeg = 0.5;
   double maxRange = 20.0;
   double minRange = 0.02;
-  double sigma = 0.01;    ///< range noise, metres
-  double mountX = 0.0;    ///< ahead of the body centre, metres
-  double mountY = 0.0;    ///< left of it, metres
-  double mountYaw = 0.0;  ///< the scanner's 0° against the robot's heading, radians
+  double sigma = 0.01;  ///< range noise, metres
+  PlanarMount mount;
 };
 
 /// A ring of range sensors; sensor i of n looks at 2π i / n (0 forward, CCW).
@@ -99,7 +109,7 @@ struct GyroOptions {
 struct AccelerometerOptions {
   bool enabled = true;
   double rateHz = 50.0;
-  double sigma = 0.02;  ///< m/s²
+  double sigma = 0.02;      ///< m/s²
   double bias = 0.0;        ///< added to ax (longitudinal), m/s²
   double scaleError = 0.0;  ///< ax = (1 + scaleError) · true acceleration + bias + noise
 };
@@ -110,10 +120,10 @@ struct AccelerometerOptions {
 struct VisionHeadingOptions {
   bool enabled = false;
   double rateHz = 5.0;
-  double latency = 0.2;       ///< s from acquisition to delivery
-  double sigmaDeg = 0.3;      ///< Gaussian error ...
-  double boundDeg = 1.0;      ///< ... clipped to ± this (the error is bounded)
-  double dropout = 0.05;      ///< probability a frame yields no heading
+  double latency = 0.2;   ///< s from acquisition to delivery
+  double sigmaDeg = 0.3;  ///< Gaussian error ...
+  double boundDeg = 1.0;  ///< ... clipped to ± this (the error is bounded)
+  double dropout = 0.05;  ///< probability a frame yields no heading
 };
 
 struct LandmarkOptions {
@@ -123,6 +133,7 @@ struct LandmarkOptions {
   double fovDeg = 360.0;
   double rangeSigma = 0.03;
   double bearingSigmaDeg = 1.0;
+  PlanarMount mount;  ///< ranges and bearings are from here
 };
 
 struct BatteryOptions {
@@ -148,6 +159,7 @@ struct DepthCameraOptions {
   double height_m = 0.3;  ///< camera height above the floor
   double maxRange = 4.0;
   double sigma = 0.01;
+  PlanarMount mount;  ///< the points are in the camera's frame, placed here (height_m above the floor)
 };
 
 struct SensorSetOptions {

@@ -177,9 +177,12 @@ int main(int argc, char **argv) {
   config.seed = options.seed;
   config.left_wheel_error = options.wheel_error;
   config.right_wheel_error = -options.wheel_error;
-  config.laser_mount_x = options.laser_mount[0];
-  config.laser_mount_y = options.laser_mount[1];
-  config.laser_mount_yaw = options.laser_mount[2] * 3.14159265358979323846 / 180.0;
+  for (int i = 0; i < 3; ++i) { /* yaw: degrees on the command line, radians in the simulator */
+    const double scale = i == 2 ? 3.14159265358979323846 / 180.0 : 1.0;
+    config.laser_mount[i] = options.laser_mount[i] * scale;
+    config.depth_mount[i] = options.depth_mount[i] * scale;
+    config.landmark_mount[i] = options.landmark_mount[i] * scale;
+  }
   config.sensors = options.sensors;
   if (!options.world_path) {
     if (find_room_world(room_path, sizeof room_path, error, sizeof error) != 0) {

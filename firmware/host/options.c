@@ -37,6 +37,9 @@ void options_usage(FILE *out) {
       "                        (default 0.002)\n"
       "  --laser-mount X,Y,YAW where the laser sits: metres ahead and left of the axle\n"
       "                        centre, degrees from the heading (default 0,0,0)\n"
+      "  --depth-mount X,Y,YAW the same for the depth camera (its height stays 0.3 m)\n"
+      "  --landmark-mount X,Y,YAW\n"
+      "                        the same for the landmark (RFID) reader\n"
       "  --world FILE          drive in this world instead of the room: an occupancy\n"
       "                        grid (MAPINFO .xml, map_server .yaml), a line map\n"
       "                        (LINEMAP .xml) or a floor plan image at 2 cm/px\n"
@@ -118,6 +121,8 @@ enum option_id {
   OPT_SENSORS,
   OPT_LANDMARKS,
   OPT_LASER_MOUNT,
+  OPT_DEPTH_MOUNT,
+  OPT_LANDMARK_MOUNT,
   OPT_CLOCK
 };
 
@@ -139,6 +144,8 @@ static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HEL
                                              {"sensors", required_argument, NULL, OPT_SENSORS},
                                              {"landmarks", required_argument, NULL, OPT_LANDMARKS},
                                              {"laser-mount", required_argument, NULL, OPT_LASER_MOUNT},
+                                             {"depth-mount", required_argument, NULL, OPT_DEPTH_MOUNT},
+                                             {"landmark-mount", required_argument, NULL, OPT_LANDMARK_MOUNT},
                                              {"clock", required_argument, NULL, OPT_CLOCK},
                                              {NULL, 0, NULL, 0}};
 
@@ -159,6 +166,19 @@ static const char *option_name(int val, char *buffer, size_t size) {
 static int take_file_name(const char **out, const char *value, const char *what, char *error, size_t size) {
   if (strlen(value) == 0) return fail(error, size, what, NULL);
   *out = value;
+  return 0;
+}
+
+/* X,Y,YAW of a sensor on the robot (--laser-mount, --depth-mount, --landmark-mount): metres
+ * ahead and left of the axle centre within 1 m, degrees within 180. */
+static int take_mount(double out[3], const char *value, const char *name, char *error, size_t size) {
+  char tail;
+  char what[128];
+  if (sscanf(value, "%lf,%lf,%lf%c", &out[0], &out[1], &out[2], &tail) != 3 || !(fabs(out[0]) <= 1.0) || !(fabs(out[1]) <= 1.0) ||
+      !(fabs(out[2]) <= 180.0)) {
+    snprintf(what, sizeof what, "%s needs X,Y,YAW (|x|, |y| <= 1 m ahead and left of the axle, |yaw| <= 180 deg), not", name);
+    return fail(error, size, what, value);
+  }
   return 0;
 }
 
@@ -220,12 +240,9 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
         return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
       return 0;
     case OPT_WORLD: return take_file_name(&o->world_path, next, "--world needs a file name", error, size);
-    case OPT_LASER_MOUNT:
-      if (sscanf(next, "%lf,%lf,%lf%c", &o->laser_mount[0], &o->laser_mount[1], &o->laser_mount[2], &tail) != 3 ||
-          !(fabs(o->laser_mount[0]) <= 1.0) || !(fabs(o->laser_mount[1]) <= 1.0) || !(fabs(o->laser_mount[2]) <= 180.0))
-        return fail(error, size,
-                    "--laser-mount needs X,Y,YAW (|x|, |y| <= 1 m ahead and left of the axle, |yaw| <= 180 deg), not", next);
-      return 0;
+    case OPT_LASER_MOUNT: return take_mount(o->laser_mount, next, "--laser-mount", error, size);
+    case OPT_DEPTH_MOUNT: return take_mount(o->depth_mount, next, "--depth-mount", error, size);
+    case OPT_LANDMARK_MOUNT: return take_mount(o->landmark_mount, next, "--landmark-mount", error, size);
     case OPT_POSE:
       if (sscanf(next, "%lf,%lf,%lf%c", &o->pose[0], &o->pose[1], &o->pose[2], &tail) != 3 || !isfinite(o->pose[0]) ||
           !isfinite(o->pose[1]) || !isfinite(o->pose[2]))

@@ -210,9 +210,9 @@ cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
   s.infrared.ringRadius = c.ring_radius;
   s.infrared.sigma = c.infrared_sigma;
   s.laser.sigma = c.laser_sigma;
-  s.laser.mountX = c.laser_mount_x;
-  s.laser.mountY = c.laser_mount_y;
-  s.laser.mountYaw = c.laser_mount_yaw;
+  s.laser.mount = {c.laser_mount[0], c.laser_mount[1], c.laser_mount[2]};
+  s.depthCamera.mount = {c.depth_mount[0], c.depth_mount[1], c.depth_mount[2]};
+  s.landmarks.mount = {c.landmark_mount[0], c.landmark_mount[1], c.landmark_mount[2]};
   s.laser.maxRange = 80.0;  // the firmware's request sets the real limit
   s.compass.sigmaDeg = c.compass_sigma_deg;
   s.gps.enabled = true;
@@ -247,7 +247,7 @@ void sim_config_defaults(sim_config *c) {
   c->ultrasonic_sigma = 0.01;
   c->infrared_sigma = 0.005;
   c->laser_sigma = 0.01;
-  c->laser_mount_x = c->laser_mount_y = c->laser_mount_yaw = 0.0;
+  for (int i = 0; i < 3; ++i) c->laser_mount[i] = c->depth_mount[i] = c->landmark_mount[i] = 0.0;
   c->compass_sigma_deg = 0.5;
   c->gps_sigma = 0.3;
   c->gps_origin_lat = 45.815;

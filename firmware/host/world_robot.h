@@ -32,7 +32,9 @@ typedef struct sim_config {
   int ultrasonic_count, infrared_count;
   double ring_radius;                                   /* ultrasonic and infrared sit on this ring, m */
   double ultrasonic_sigma, infrared_sigma, laser_sigma; /* m */
-  double laser_mount_x, laser_mount_y, laser_mount_yaw; /* m, m, rad: the laser on the robot */
+  /* Where the laser, the depth camera and the landmark reader sit on the robot: x, y (m,
+   * ahead and left of the axle centre), yaw (rad). */
+  double laser_mount[3], depth_mount[3], landmark_mount[3];
   double compass_sigma_deg;
   double gps_sigma;                      /* m */
   double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */

@@ -33,7 +33,7 @@ struct Driver {
   std::size_t next = 0;
   std::optional<WorldPoint> goal;
   std::optional<WorldPoint> lookAt;  ///< the frontier: faced on arrival (the laser sees ahead only)
-  bool facing = false;                ///< arrived and turned to lookAt
+  bool facing = false;               ///< arrived and turned to lookAt
   // Progress watch: a robot with legs to drive that has neither moved nor turned for
   // kStuckAfter is stuck (against a wall the grid does not show yet); it backs off.
   double watchSince = 0.0;
@@ -52,7 +52,8 @@ constexpr double kReverse = 1.0;           ///< s of backing off at a fifth of t
 /// over the true grid inflated by the radius), and the free cells its body covers there.
 /// The true grid's own flood is a point's: it leaks through joints of the line map narrower
 /// than any robot (into corner rooms and round the outside of the building).
-std::vector<std::size_t> bodyReachable(const maps::OccupancyGrid &truth, const std::vector<Eigen::Vector2d> &starts, double radius) {
+std::vector<std::size_t> bodyReachable(const maps::OccupancyGrid &truth, const std::vector<Eigen::Vector2d> &starts,
+                                       double radius) {
   const maps::PlanningGrid pg = maps::planningGridFromOccupancy(truth, {radius, false});
   std::vector<uint8_t> reached(truth.cellCount(), 0);
   std::vector<maps::CellIndex> stack;
@@ -125,13 +126,15 @@ maps::MapResult<Result> run(const Options &o) {
   const WorldPoint shift = lineMap->cornerFrameOffset();
   eval::WallList walls;
   for (const auto &s : lineMap->segments())
-    walls.emplace_back(Eigen::Vector2d(s.start.x + shift.x, s.start.y + shift.y), Eigen::Vector2d(s.end.x + shift.x, s.end.y + shift.y));
+    walls.emplace_back(Eigen::Vector2d(s.start.x + shift.x, s.start.y + shift.y),
+                       Eigen::Vector2d(s.end.x + shift.x, s.end.y + shift.y));
   const auto [min, max] = eval::boundsOfWalls(walls, 1.0);
   std::vector<Eigen::Vector2d> starts;
   for (const RobotStart &r : o.reachableFrom.empty() ? o.robots : o.reachableFrom) starts.emplace_back(r.x, r.y);
   const maps::OccupancyGrid truth = eval::trueGridOfWalls(walls, starts, o.resolution, min, max);
   maps::OnlineGrid team = maps::OnlineGrid::covering(min, max, o.resolution);
-  if (team.cols() != truth.cols() || team.rows() != truth.rows()) return R::failure("explore_sim: team and true grids differ in size");
+  if (team.cols() != truth.cols() || team.rows() != truth.rows())
+    return R::failure("explore_sim: team and true grids differ in size");
   const double bodyRadius = sim::RobotOptions{}.body.radius;
   const std::vector<std::size_t> reachable = bodyReachable(truth, starts, bodyRadius);
   if (reachable.empty()) return R::failure("explore_sim: no reachable free cell (a start inside a wall?)");
@@ -154,7 +157,8 @@ maps::MapResult<Result> run(const Options &o) {
     robots.push_back(&simulator.addRobot(ro));
   }
   const sim::LaserOptions &laser = robots.front()->options().sensors.laser;
-  const maps::RangeSensor sensor{{laser.mountX, laser.mountY, 0.0}, maps::laserModel(laser.maxRange, laser.sigma, laser.minRange)};
+  const maps::RangeSensor sensor{{laser.mount.x, laser.mount.y, 0.0},
+                                 maps::laserModel(laser.maxRange, laser.sigma, laser.minRange)};
   for (std::size_t i = 0; i < robots.size(); ++i) {
     sim::Robot *robot = robots[i];
     const int id = o.robots[i].id;
@@ -190,7 +194,8 @@ maps::MapResult<Result> run(const Options &o) {
       nextSample += o.sampleStep;
     }
     // Re-plan on the period, and sooner (not more than once a second) when a robot waits.
-    const bool waiting = std::any_of(drivers.begin(), drivers.end(), [&](const Driver &d) { return (d.goal && d.idle()) || d.stuck; });
+    const bool waiting =
+        std::any_of(drivers.begin(), drivers.end(), [&](const Driver &d) { return (d.goal && d.idle()) || d.stuck; });
     if (now >= nextPlan - 1e-9 || (waiting && now >= nextPlan - o.replanPeriod + 1.0)) {
       std::vector<globalmap::ExplorerRobot> in;
       for (std::size_t i = 0; i < robots.size(); ++i) {

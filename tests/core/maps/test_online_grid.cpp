@@ -437,7 +437,7 @@ class TestOnlineGrid : public QObject {
     cairn::sim::Robot robot(simWorld, options);
     const auto &lo = options.sensors.laser;
     const auto &uo = options.sensors.ultrasonic;
-    const RangeSensor simLaser{{lo.mountX, 0, 0}, laserModel(lo.maxRange, lo.sigma, lo.minRange)};
+    const RangeSensor simLaser{{lo.mount.x, 0, 0}, laserModel(lo.maxRange, lo.sigma, lo.minRange)};
     const RangeSensor simSonar{{}, ultrasonicModel(0.5 * uo.beamWidthDeg, uo.maxRange, uo.sigma, uo.ringRadius)};
     OnlineGrid laserGrid(120, 80, kRes), sonarGrid(120, 80, kRes);
     int k = 0;

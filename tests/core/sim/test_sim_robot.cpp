@@ -1,6 +1,8 @@
 // Robots and sensors: the same seed gives the same data, the laser against known walls,
 // a robot driven into a wall stops at it with its bumper pressed, odometry drift,
 // compass disturbance, gyro bias, landmarks behind walls, the depth camera's cloud.
+#include "common/angle.h"
+
 #include <QtTest>
 
 #include <cmath>
@@ -206,6 +208,33 @@ class TestSimRobot : public QObject {
       if (!p.floor) {
         ++near;
         QVERIFY(std::fabs(p.x - 2.0f) < 0.1f && p.z >= 0.0f && p.z <= 2.5f);
+      }
+    QVERIFY(near > 100);
+  }
+
+  // A reader and a camera off the body centre (issue 15): they sense from where they sit.
+  void mountedLandmarkReaderAndCamera() {
+    World w = boxSegments();
+    w.addLandmark({3, 2, 4});
+    RobotOptions o = allSensors({5, 5, 0});
+    o.sensors.landmarks.maxRange = 4.0;
+    o.sensors.landmarks.mount = {-0.5, 0.2, M_PI / 2};  // behind, left, looking left
+    o.sensors.depthCamera.mount = {0.5, 0.0, M_PI / 2};
+    Robot r(w, o);
+    const LandmarkReading seen = r.landmarks();
+    QCOMPARE(int(seen.seen.size()), 1);
+    // From the reader at (4.5, 5.2) facing +y.
+    QVERIFY2(std::fabs(seen.seen[0].range - std::hypot(2.5, 1.2)) < 0.15, qPrintable(QString::number(seen.seen[0].range)));
+    QVERIFY2(std::fabs(cairn::normaliseAngle(seen.seen[0].bearing - (std::atan2(-1.2, -2.5) - M_PI / 2))) < 0.07,
+             qPrintable(QString::number(seen.seen[0].bearing)));
+    // The camera at (8.5, 6.5) faces the north wall y = 8, 1.5 m away; from the body centre
+    // facing east it would see the east wall 2 m away.
+    r.teleport({8, 6.5, 0});
+    int near = 0;
+    for (const auto &p : r.depthCloud().points)
+      if (!p.floor) {
+        ++near;
+        QVERIFY2(std::fabs(p.x - 1.5f) < 0.1f, qPrintable(QString::number(p.x)));
       }
     QVERIFY(near > 100);
   }
