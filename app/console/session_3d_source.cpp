@@ -244,9 +244,9 @@ QString Session3dSource::showMapUntil(double timeS, view3d::VtkViewWidget *view)
       errors << error;
       return false;
     }
-    // Taken as shown even when it does not decode: its error is given once, not at every
-    // move of the slider, and the map shown stays the last good one.
-    *shown = {id, row->timeS};
+    // Tried even when it does not decode: its error is given once, not at every move of
+    // the slider, and the map shown (and its time) stays the last good one.
+    shown->id = id;
     return true;
   };
   MapSnapshotRow row;
@@ -255,15 +255,17 @@ QString Session3dSource::showMapUntil(double timeS, view3d::VtkViewWidget *view)
     if (std::optional<slam::SlamSnapshot> map = runtime::map_snapshot::featuresOf(row.featuresJson, &error)) {
       view->showSnapshot(*map);  // replaces the features shown; its robots list is empty
       linesShown_ = static_cast<int>(map->lines.size());
+      featuresShown_.timeS = row.timeS;
     } else {
       errors << QStringLiteral("map snapshot %1 of session %2: %3").arg(featuresShown_.id).arg(session_.id).arg(error);
     }
   }
   if (newest(runtime::map_snapshot::kGridKind, &gridShown_, &row)) {
     QString error;
-    if (std::optional<maps::OccupancyGrid> grid = runtime::map_snapshot::gridOf(row.featuresJson, row.cells, &error))
+    if (std::optional<maps::OccupancyGrid> grid = runtime::map_snapshot::gridOf(row.featuresJson, row.cells, &error)) {
       view->setFloor(view3d::floorFromGrid(*grid));
-    else
+      gridShown_.timeS = row.timeS;
+    } else
       errors << QStringLiteral("grid snapshot %1 of session %2: %3").arg(gridShown_.id).arg(session_.id).arg(error);
   }
   return errors.join(QStringLiteral("; "));

@@ -84,8 +84,8 @@ class Session3dSource {
   QString showMapUntil(double timeS, view3d::VtkViewWidget *view);
 
   struct ShownSnapshot {
-    qint64 id = 0;
-    double timeS = 0;
+    qint64 id = 0;     ///< the newest row tried
+    double timeS = 0;  ///< the time of the one shown (the last that decoded)
   };
 
   const StoreSettings settings_;

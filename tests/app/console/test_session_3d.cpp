@@ -271,6 +271,7 @@ class TestSession3d : public QObject {
     QVERIFY2(problems[0].contains(QLatin1String("map snapshot")) && problems[0].contains(QLatin1String("feature 0")),
              qPrintable(problems[0]));
     QCOMPARE(view->scene().statistics().lineFeatures, 2);
+    QCOMPARE(panel->source()->featuresShownAtS(), kT0 + 20);  // the label says which map it is
     panel->setPosition(0.85);
     QCOMPARE(problems.size(), 1);
 
