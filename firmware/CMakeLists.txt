@@ -77,7 +77,8 @@ add_library(cairn_firmware_world STATIC host/world_robot.cpp host/world_robot.h)
 target_link_libraries(cairn_firmware_world PUBLIC cairn_firmware_host cairn_sim)
 set_target_properties(cairn_firmware_world PROPERTIES AUTOMOC OFF AUTOUIC OFF AUTORCC OFF POSITION_INDEPENDENT_CODE ON)
 
-add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h)
+add_executable(cairn-robot host/main.c host/transport.c host/transport.h host/options.c host/options.h
+  host/link_delay.c host/link_delay.h)
 target_link_libraries(cairn-robot PRIVATE cairn_firmware_world cairn_sim_clock util)
 target_compile_definitions(cairn-robot PRIVATE _DEFAULT_SOURCE _POSIX_C_SOURCE=200809L
   # Where the room (room.xml) is found: the source tree, then the installed share/cairn.

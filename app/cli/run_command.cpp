@@ -16,6 +16,7 @@
 #include <QSaveFile>
 #include <QTextStream>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -30,6 +31,7 @@ const CommandSpec &runSpec() {
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
       "                 [--motion wheels|fused] [--seed-offset N] [--grid-reinsert]\n"
+      "                 [--timing device|arrival] [--link-delay MS[,JITTER]] [--clock-drift PPM]\n"
       "                 [--center udp:HOST:PORT --coordinator N --key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
       "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
@@ -71,6 +73,17 @@ const CommandSpec &runSpec() {
         "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
         "gyro and compass through the pose-fusion filter for every robot that has\n"
         "an IMU (the others stay on wheels); the report's \"motion\" says which"},
+       {"timing", "device|arrival",
+        "what times the reports for SLAM: the robot's own clock, mapped onto the\n"
+        "console's by its estimated offset and drift, each scan placed by the pose\n"
+        "at its acquisition (default, firmware 1.2 on); or their arrival (as older\n"
+        "firmware, for comparison)"},
+       {"link-delay", "MS[,JITTER]",
+        "every robot's link holds its reports MS ms (± JITTER ms) before they go\n"
+        "out, in order (cairn-robot --link-delay), instead of the scenario's"},
+       {"clock-drift", "PPM",
+        "every robot's clock runs PPM parts per million fast (cairn-robot\n"
+        "--clock-drift), instead of the scenario's"},
        {"grid-reinsert", nullptr,
         "when SLAM's correction jumps a robot by more than a grid cell, move its scans\n"
         "since the last jump by their share of it and insert them again (default: off;\n"
@@ -156,6 +169,32 @@ int runRunCommand(const QStringList &args) {
     if (!m) return parser.usageError("--motion needs wheels or fused, not '" + v + "'");
     motion = *m;
   }
+  ReportTiming timing = ReportTiming::Device;
+  if (parser.isSet("timing")) {
+    const QString v = parser.value("timing");
+    if (v != "device" && v != "arrival") return parser.usageError("--timing needs device or arrival, not '" + v + "'");
+    timing = v == "device" ? ReportTiming::Device : ReportTiming::Arrival;
+  }
+  std::optional<std::pair<int, int>> linkDelay;
+  if (parser.isSet("link-delay")) {
+    const QString v = parser.value("link-delay");
+    const QStringList parts = v.split(',');
+    bool ok = false;
+    const int latency = parts.value(0).toInt(&ok);
+    bool jitterOk = true;
+    const int jitter = parts.size() == 2 ? parts[1].toInt(&jitterOk) : 0;
+    if (!ok || !jitterOk || parts.size() > 2 || latency < 0 || latency > 2000 || jitter < 0 || jitter > latency)
+      return parser.usageError("--link-delay needs MS or MS,JITTER (0-2000 ms, jitter at most the delay), not '" + v + "'");
+    linkDelay = {latency, jitter};
+  }
+  std::optional<double> clockDrift;
+  if (parser.isSet("clock-drift")) {
+    const QString v = parser.value("clock-drift");
+    bool ok = false;
+    clockDrift = v.toDouble(&ok);
+    if (!ok || !(std::abs(*clockDrift) <= 1000))
+      return parser.usageError("--clock-drift needs ppm from -1000 to 1000, not '" + v + "'");
+  }
   std::optional<double> speed;
   if (parser.isSet("speed")) {
     const QString v = parser.value("speed");
@@ -185,6 +224,10 @@ int runRunCommand(const QStringList &args) {
   if (seedOffset > 0)
     for (runtime::ScenarioRobot &robot : options.scenario.robots)
       robot.seed = robot.seed.value_or(quint64(robot.id)) + seedOffset;
+  for (runtime::ScenarioRobot &robot : options.scenario.robots) {
+    if (linkDelay) robot.linkLatencyMs = linkDelay->first, robot.linkJitterMs = linkDelay->second;
+    if (clockDrift) robot.clockDriftPpm = *clockDrift;
+  }
   options.duration = duration;
   options.databaseUri = db;
   options.withTrajectories = trajectories;
@@ -194,6 +237,7 @@ int runRunCommand(const QStringList &args) {
   options.estimateRateHz = estimateRate;
   options.mapSnapshotInterval = mapInterval;
   options.motion = motion;
+  options.timing = timing;
   options.speed = speed;
   if (const auto exit = centerUplink(parser, *scenario, options)) return *exit;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "

@@ -15,7 +15,7 @@ namespace cairn {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpeedOfSound = 343.0;          // m/s, the coordinator's default (SPEC §3)
-constexpr std::size_t kRangesPerFragment = 122;  // (253 − 9 header bytes) / 2
+constexpr std::size_t kRangesPerFragment = 120;  // (253 − 13 header bytes) / 2
 // Module IDs of resources/protocol/cairn-robot.json.
 constexpr uint8_t kDeadReckoning = 2, kUltrasonic = 5, kCompass = 6, kInfrared = 7, kBumpers = 8, kImu = 9, kBattery = 10,
                   kGps = 13, kLaser = 14, kRangeBearing = 16;
@@ -118,7 +118,7 @@ void UsarsimLinkWorker::connected(Robot *r) {
   for (uint8_t m : {kDeadReckoning, kUltrasonic, kCompass, kInfrared, kBumpers, kImu, kBattery, kGps, kLaser, kRangeBearing})
     mask |= 1u << m;
   report(r, packet_type::kBootUp,
-         {{"firmware_version", {256.0}},
+         {{"firmware_version", {double(kTimedFirmwareVersion)}},  // speaks the current layout
           {"robot_class", {0}},
           {"module_mask", {double(mask)}},
           {"tick_ms", {10}},
@@ -219,7 +219,7 @@ void UsarsimLinkWorker::onOdometry(Robot *r, const gamebots::Message &m, double 
           {"right_ticks", {double(r->rightTicks)}}});
 }
 
-void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, double) {
+void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, double time) {
   using gamebots::parseNumber;
   using gamebots::parseNumbers;
   const auto ranges = parseNumbers(m.value("Range").value_or(""));
@@ -236,19 +236,22 @@ void UsarsimLinkWorker::onRangeScanner(Robot *r, const gamebots::Message &m, dou
     return;
   }
   const uint16_t id = r->scanId++;
+  // As the firmware does: as few fragments as fit, the ranges shared evenly.
   const std::size_t fragments = (ranges->size() + kRangesPerFragment - 1) / kRangesPerFragment;
+  const std::size_t perFragment = fragments ? (ranges->size() + fragments - 1) / fragments : 0;
   for (std::size_t f = 0; f < fragments; ++f) {
     std::vector<double> part;
-    for (std::size_t i = f * kRangesPerFragment; i < std::min(ranges->size(), (f + 1) * kRangesPerFragment); ++i) {
+    for (std::size_t i = f * perFragment; i < std::min(ranges->size(), (f + 1) * perFragment); ++i) {
       const double range = (*ranges)[i];
       part.push_back(range >= settings_.usarsim.laserMaxRange - 1e-3 || range <= 0 || range > 65.0 ? 0.0
                                                                                                    : range);  // 0 = no return
     }
     report(r, packet_type::kModuleDataBase + kLaser,
-           {{"scan_id", {double(id)}},
+           {{"time", {time}},
+            {"scan_id", {double(id)}},
             {"fragment", {double(f)}},
             {"fragment_count", {double(fragments)}},
-            {"first_index", {double(f * kRangesPerFragment)}},
+            {"first_index", {double(f * perFragment)}},
             {"angle_min", {minDeg}},
             {"angle_step", {stepDeg}},
             {"range", part}});
@@ -324,7 +327,7 @@ void UsarsimLinkWorker::onIns(Robot *r, const gamebots::Message &m, double time)
   r->insTime = time, r->insX = x, r->insY = y, r->insRoll = roll, r->insPitch = pitch, r->insYaw = yaw;
 }
 
-void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double) {
+void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double time) {
   using gamebots::parseNumber;
   using gamebots::parseNumbers;
   // {ID n} {Location x,y,z} per tag, in the robot frame (the server sends one tag a
@@ -350,7 +353,8 @@ void UsarsimLinkWorker::onRfidTag(Robot *r, const gamebots::Message &m, double) 
   }
   if (!barcodes.empty())
     report(r, packet_type::kModuleDataBase + kRangeBearing,
-           {{"count", {double(barcodes.size())}},
+           {{"time", {time}},
+            {"count", {double(barcodes.size())}},
             {"barcode", barcodes},
             {"subject", barcodes},
             {"range", ranges},

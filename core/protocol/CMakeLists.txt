@@ -15,4 +15,4 @@ set_target_properties(cairn_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
 qt_add_resources(cairn_protocol "cairn_protocol"
   PREFIX "/cairn/protocol"
   BASE ${CMAKE_SOURCE_DIR}/resources/protocol
-  FILES ${CMAKE_SOURCE_DIR}/resources/protocol/cairn-robot.json)
+  FILES ${CMAKE_SOURCE_DIR}/resources/protocol/cairn-robot.json ${CMAKE_SOURCE_DIR}/resources/protocol/cairn-robot-v1.json)

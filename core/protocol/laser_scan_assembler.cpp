@@ -56,14 +56,15 @@ std::vector<LaserScan> LaserScanAssembler::add(uint8_t robot, const DecodedPaylo
     p.scan.angleMin = angleMin;
     p.scan.angleStep = angleStep;
     p.scan.receivedAt = stampS;
+    p.scan.deviceTime = f.deviceTime();
     p.arrivalS = arrivalS;
     p.fragmentCount = static_cast<uint8_t>(count);
     p.received.assign(count, false);
     it = pending_.emplace(robot, std::move(p)).first;
   }
   Pending &p = it->second;
-  const bool contradicts =
-      p.fragmentCount != count || std::abs(p.scan.angleMin - angleMin) > 1e-9 || std::abs(p.scan.angleStep - angleStep) > 1e-9;
+  const bool contradicts = p.fragmentCount != count || std::abs(p.scan.angleMin - angleMin) > 1e-9 ||
+                           std::abs(p.scan.angleStep - angleStep) > 1e-9 || !sameDeviceTime(p.scan.deviceTime, f.deviceTime());
   if (contradicts) {
     ++stats_.scansInconsistent;
     pending_.erase(it);

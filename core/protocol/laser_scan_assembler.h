@@ -7,6 +7,7 @@
 #include <QMetaType>
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct LaserScan {
   std::vector<double> ranges;  ///< metres; NaN = missing fragment or no return
   bool complete = true;
   double receivedAt = 0;  ///< seconds, clock of the caller, at the first fragment
+  /// Robot clock [s] when the scan was taken (layout version 2); NaN from older firmware.
+  double deviceTime = std::numeric_limits<double>::quiet_NaN();
+  /// When it was taken on the consumer's clock (SlamFeed: deviceTime through the robot's
+  /// DeviceClock); NaN: unknown, placed as of its arrival.
+  double takenAt = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LaserAssemblerStats {

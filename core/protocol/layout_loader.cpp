@@ -272,14 +272,27 @@ LayoutLoadResult loadLayoutFile(const QString &path) {
   return parseLayout(file.readAll(), path);
 }
 
+namespace {
+ProtocolLayoutPtr loadShipped(const char *resource) {
+  auto result = loadLayoutFile(QString::fromLatin1(resource));
+  // The shipped files are checked by the tests; failing here is a build defect.
+  Q_ASSERT_X(result.ok(), "builtinRobotLayout", qPrintable(result.error));
+  return result.layout;
+}
+}  // namespace
+
 ProtocolLayoutPtr builtinRobotLayout() {
-  static const ProtocolLayoutPtr layout = [] {
-    auto result = loadLayoutFile(QStringLiteral(":/cairn/protocol/cairn-robot.json"));
-    // The shipped file is checked by the tests; failing here is a build defect.
-    Q_ASSERT_X(result.ok(), "builtinRobotLayout", qPrintable(result.error));
-    return result.layout;
-  }();
+  static const ProtocolLayoutPtr layout = loadShipped(":/cairn/protocol/cairn-robot.json");
   return layout;
+}
+
+ProtocolLayoutPtr builtinRobotLayoutForFirmware(int firmwareVersion) {
+  static const ProtocolLayoutPtr v1 = loadShipped(":/cairn/protocol/cairn-robot-v1.json");
+  return firmwareVersion >= 0 && firmwareVersion < kTimedFirmwareVersion ? v1 : builtinRobotLayout();
+}
+
+bool isBuiltinRobotLayout(const ProtocolLayoutPtr &layout) {
+  return layout && (layout == builtinRobotLayout() || layout == builtinRobotLayoutForFirmware(0));
 }
 
 QByteArray layoutToJson(const ProtocolLayout &layout) {

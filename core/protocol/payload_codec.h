@@ -4,6 +4,8 @@
 
 #include "protocol/protocol_layout.h"
 
+#include <cmath>
+#include <limits>
 #include <map>
 #include <span>
 #include <string>
@@ -27,7 +29,14 @@ struct DecodedPayload {
   bool ok() const { return error.empty(); }
   const FieldValue *find(std::string_view name) const;
   double value(std::string_view name, double fallback = 0.0) const;
+  /// The robot's clock [s] a report was taken at: its `time` field (dead reckoning, IMU,
+  /// and from layout version 2 the laser, depth and landmark reports); NaN without one.
+  double deviceTime() const { return value("time", std::numeric_limits<double>::quiet_NaN()); }
 };
+
+/// Whether two fragments of one scan or cloud carry the same acquisition time (both none,
+/// or equal): fragments of different acquisitions under one id contradict each other.
+inline bool sameDeviceTime(double a, double b) { return (std::isnan(a) && std::isnan(b)) || a == b; }
 
 /// Where a decoded field's bytes lie in the payload: [begin, end) for fields[field]. A
 /// plain field is one run; a group's child has one run per element, interleaved with its

@@ -116,7 +116,7 @@ bool parseMount(Parser &p, const QJsonObject &r, const QString &key, const QStri
   return true;
 }
 
-/// A robot's id, start pose, seed and wheel error.
+/// A robot's id, start pose, seed, wheel error, sensor mounts, link delay and clock drift.
 bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<int> &ids, ScenarioRobot &robot) {
   double id = 0;
   if (!p.number(r.value(QStringLiteral("id")), at + QStringLiteral(".id"), &id)) return false;
@@ -149,6 +149,27 @@ bool parseRobotBasics(Parser &p, const QJsonObject &r, const QString &at, QSet<i
   for (auto [key, mount] : {std::pair{"laser_mount", &robot.laserMount}, std::pair{"depth_mount", &robot.depthMount},
                             std::pair{"landmark_mount", &robot.landmarkMount}})
     if (!parseMount(p, r, QLatin1String(key), at, mount)) return false;
+  if (r.contains(QStringLiteral("link_delay"))) {
+    const QString lat = at + QStringLiteral(".link_delay");
+    const QJsonArray d = r.value(QStringLiteral("link_delay")).toArray();
+    double latency = 0, jitter = 0;
+    if (!r.value(QStringLiteral("link_delay")).isArray() || d.size() != 2)
+      return p.fail(lat, QStringLiteral("needs [latency, jitter] in milliseconds"));
+    if (!p.number(d[0], lat + QStringLiteral("[0]"), &latency) || !p.number(d[1], lat + QStringLiteral("[1]"), &jitter))
+      return false;
+    if (latency != std::floor(latency) || jitter != std::floor(jitter) || latency < 0 || latency > 2000 || jitter < 0 ||
+        jitter > latency)
+      return p.fail(lat, QStringLiteral("needs whole milliseconds, latency 0–2000 and jitter at most the latency"));
+    robot.linkLatencyMs = int(latency);
+    robot.linkJitterMs = int(jitter);
+  }
+  if (r.contains(QStringLiteral("clock_drift_ppm"))) {
+    double ppm = 0;
+    if (!p.number(r.value(QStringLiteral("clock_drift_ppm")), at + QStringLiteral(".clock_drift_ppm"), &ppm)) return false;
+    if (std::abs(ppm) > 1000)
+      return p.fail(at + QStringLiteral(".clock_drift_ppm"), QStringLiteral("needs ppm from -1000 to 1000"));
+    robot.clockDriftPpm = ppm;
+  }
   return true;
 }
 
@@ -217,9 +238,10 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
   const QJsonArray robots = robotsValue.toArray();
   if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
   static const QSet<QString> robotFields{
-      QStringLiteral("id"),          QStringLiteral("start"),       QStringLiteral("seed"),
-      QStringLiteral("wheel_error"), QStringLiteral("sensors"),     QStringLiteral("tour"),
-      QStringLiteral("laser_mount"), QStringLiteral("depth_mount"), QStringLiteral("landmark_mount")};
+      QStringLiteral("id"),          QStringLiteral("start"),          QStringLiteral("seed"),
+      QStringLiteral("wheel_error"), QStringLiteral("sensors"),        QStringLiteral("tour"),
+      QStringLiteral("laser_mount"), QStringLiteral("depth_mount"),    QStringLiteral("landmark_mount"),
+      QStringLiteral("link_delay"),  QStringLiteral("clock_drift_ppm")};
   QSet<int> ids;
   for (qsizetype i = 0; i < robots.size(); ++i) {
     const QString at = QStringLiteral("robots[%1]").arg(i);
@@ -229,7 +251,7 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
       if (!robotFields.contains(it.key()))
         return p.fail(at + QLatin1Char('.') + it.key(),
                       QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, laser_mount, "
-                                     "depth_mount, landmark_mount, tour)"));
+                                     "depth_mount, landmark_mount, link_delay, clock_drift_ppm, tour)"));
     ScenarioRobot robot;
     if (!parseRobotBasics(p, r, at, ids, robot)) return false;
     if (!checkFree(at + QStringLiteral(".start"), robot.id, robot.x, robot.y)) return false;

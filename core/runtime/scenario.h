@@ -17,6 +17,8 @@
 //                   "sensors": ["laser", "depth"],        // optional: cairn-robot --sensors
 //                   "laser_mount": [0.2, 0.0, 5.0],       // optional, also "depth_mount" and
 //                                                         // "landmark_mount": x, y [m], yaw [°]
+//                   "link_delay": [50, 20],               // optional: latency ± jitter [ms]
+//                   "clock_drift_ppm": 80,                // optional: its clock runs fast
 //                   "tour": [[2.45, 6.0], [2.45, 10.0, 1.57], …] } ] }  // [x, y(, θ)]
 // A waypoint without θ faces the next waypoint (the last one keeps the previous heading).
 
@@ -47,6 +49,10 @@ struct ScenarioRobot {
   /// The same for the depth camera ("depth_mount"; its height is the simulator's 0.3 m) and
   /// the landmark reader ("landmark_mount").
   std::optional<Eigen::Vector3d> depthMount, landmarkMount;
+  /// Its link's latency and jitter [ms] (JSON "link_delay": [ms, jitter]; cairn-robot
+  /// --link-delay) and its clock's drift [ppm] ("clock_drift_ppm"; --clock-drift).
+  std::optional<int> linkLatencyMs, linkJitterMs;
+  std::optional<double> clockDriftPpm;
   QList<ScenarioWaypoint> tour;  ///< world frame; θ filled in
 };
 

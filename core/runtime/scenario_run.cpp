@@ -298,6 +298,8 @@ void snapshotFigures(const slam::SlamSnapshot &snapshot, const TeamRuntime &runt
                    {"odometry_reports", c.odometryReports},
                    {"landmark_reports", c.landmarkReports},
                    {"landmark_sightings", c.landmarkSightings},
+                   {"placed_at_acquisition", c.placedAtAcquisition},
+                   {"placed_at_arrival", c.placedAtArrival},
                    {"duplicates_merged", stats.duplicatesMerged}};
   report.recoveries = stats.recoveries;
   report.consistencyFailures = stats.consistencyFailures;
@@ -317,26 +319,29 @@ QJsonObject runContext(const ScenarioRunOptions &options, double duration, const
                         {"advances", qint64(c.advances)},
                         {"slam_waits", qint64(c.slamWaits)}};
   }
-  return QJsonObject{{"scenario", options.scenario.name},
-                     {"clock", clock},
-                     {"scenario_file", options.scenario.path},
-                     {"duration_s", duration},
-                     {"pose_correction", options.poseCorrection},
-                     {"mode", localization ? QStringLiteral("localization") : QStringLiteral("slam")},
-                     {"prior_map", !localization ? QJsonValue()
-                                                 : QJsonValue(QJsonObject{{"file", options.localizeAgainst},
-                                                                          {"walls", result.priorWalls},
-                                                                          {"lines_matched", qint64(result.priorMatched)},
-                                                                          {"lines_unmatched", qint64(result.priorUnmatched)}})},
-                     {"recorder", QJsonObject{{"database", result.database},
-                                              {"session", result.sessionId},
-                                              {"rows_written", qint64(result.rowsWritten)},
-                                              {"rows_refused", qint64(result.rowsRefused)},
-                                              {"rows_lost", qint64(result.rowsLost)},
-                                              {"estimated_poses", qint64(result.estimatedPoses)},
-                                              {"map_snapshots", qint64(result.mapSnapshots)},
-                                              {"estimate_rate_hz", options.estimateRateHz},
-                                              {"map_interval_s", options.mapSnapshotInterval}}}};
+  return QJsonObject{
+      {"scenario", options.scenario.name},
+      {"clock", clock},
+      {"scenario_file", options.scenario.path},
+      {"duration_s", duration},
+      {"pose_correction", options.poseCorrection},
+      {"timing_source", QJsonObject{{"reports", QLatin1String(options.timing == ReportTiming::Device ? "device" : "arrival")},
+                                    {"robots", result.deviceClocks}}},
+      {"mode", localization ? QStringLiteral("localization") : QStringLiteral("slam")},
+      {"prior_map", !localization ? QJsonValue()
+                                  : QJsonValue(QJsonObject{{"file", options.localizeAgainst},
+                                                           {"walls", result.priorWalls},
+                                                           {"lines_matched", qint64(result.priorMatched)},
+                                                           {"lines_unmatched", qint64(result.priorUnmatched)}})},
+      {"recorder", QJsonObject{{"database", result.database},
+                               {"session", result.sessionId},
+                               {"rows_written", qint64(result.rowsWritten)},
+                               {"rows_refused", qint64(result.rowsRefused)},
+                               {"rows_lost", qint64(result.rowsLost)},
+                               {"estimated_poses", qint64(result.estimatedPoses)},
+                               {"map_snapshots", qint64(result.mapSnapshots)},
+                               {"estimate_rate_hz", options.estimateRateHz},
+                               {"map_interval_s", options.mapSnapshotInterval}}}};
 }
 
 /// Every robot's figures against its ground truth (read into `truth`); an error's text, or empty.
@@ -356,7 +361,7 @@ QString evaluateRobots(const ScenarioRunOptions &options, const TeamRuntime &run
 }
 
 /// The runtime's counts after the run into `result`; an error's text when SLAM produced no map.
-QString collectRuntime(const TeamRuntime &runtime, ScenarioRunResult &result) {
+QString collectRuntime(const ScenarioRunOptions &options, const TeamRuntime &runtime, ScenarioRunResult &result) {
   const TeamRuntimeStatus status = runtime.status();
   result.sessionId = status.sessionId;
   result.database = status.database;
@@ -368,6 +373,17 @@ QString collectRuntime(const TeamRuntime &runtime, ScenarioRunResult &result) {
   result.report.problems = std::make_pair(status.problems, status.lastProblem.toStdString());
   result.priorMatched = runtime.slamCounters().priorMatched;
   result.priorUnmatched = runtime.slamCounters().priorUnmatched;
+  for (const ScenarioRobot &r : options.scenario.robots) {
+    QJsonObject c{{"link_latency_ms", r.linkLatencyMs.value_or(0)},
+                  {"link_jitter_ms", r.linkJitterMs.value_or(0)},
+                  {"clock_drift_ppm", r.clockDriftPpm.value_or(0.0)}};
+    if (const DeviceClock *clock = runtime.slamFeed()->deviceClock(r.id)) {
+      c.insert("estimated_drift_ppm", clock->clockFast() * 1e6);
+      c.insert("estimated_offset_s", clock->offset());
+      c.insert("clock_resets", clock->resets());
+    }
+    result.deviceClocks.insert(QString::number(r.id), c);
+  }
   if (!runtime.latestSnapshot()) return QStringLiteral("SLAM produced no map: no robot reported its dead reckoning");
   snapshotFigures(*runtime.latestSnapshot(), runtime, result.report);
   return {};
@@ -402,6 +418,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   runtimeOptions.estimateRateHz = options.estimateRateHz;
   runtimeOptions.mapSnapshotInterval = options.mapSnapshotInterval;
   runtimeOptions.motion = options.motion;
+  runtimeOptions.timing = options.timing;
   TeamRuntime runtime(&coordinator, runtimeOptions);
   runtime.useScenario(scenario);
   if (!options.localizeAgainst.isEmpty()) {
@@ -438,7 +455,7 @@ ScenarioRunResult runScenario(const ScenarioRunOptions &options) {
   result.report.wallSeconds = wall.elapsed() / 1000.0;
   result.report.processTimes = eval::ProcessTimes{processCpuSeconds() - cpu0, childrenCpuSeconds() - children0, 0.0};
   if (!failure.isEmpty()) return fail(failure);
-  if (const QString error = collectRuntime(runtime, result); !error.isEmpty()) return fail(error);
+  if (const QString error = collectRuntime(options, runtime, result); !error.isEmpty()) return fail(error);
 
   Truth truth;
   if (const QString error = evaluateRobots(options, runtime, team, truthDir, log, truth, result.report); !error.isEmpty())

@@ -14,6 +14,7 @@
 #include "runtime/pose_fusion_feed.h"
 #include "runtime/scenario.h"
 #include "runtime/stepped_clock.h"
+#include "team/device_clock.h"
 
 #include <QJsonObject>
 #include <QObject>
@@ -47,6 +48,7 @@ struct ScenarioRunOptions {
   double estimateRateHz = 10.0;        ///< [Hz] SLAM poses per robot recorded (TeamRuntimeOptions); 0: none
   double mapSnapshotInterval = 10.0;   ///< [s] between recorded map snapshots; 0: only the final one
   MotionSource motion = MotionSource::Wheels;  ///< SLAM's motion input (TeamRuntimeOptions::motion)
+  ReportTiming timing = ReportTiming::Device;  ///< what times the reports (TeamRuntimeOptions::timing)
   /// None: real time, each robot on its own clock. A value: the robots and the console on one
   /// stepped clock (SteppedClock) at that many simulated seconds per wall second, 0 = as fast
   /// as the machine allows; `duration` is then simulated time.
@@ -72,8 +74,11 @@ struct ScenarioRunResult {
   long priorMatched = 0;    ///< … scan lines paired with one of them
   long priorUnmatched = 0;
   std::optional<SteppedClockFigures> clock;  ///< with a speed: how the stepped clock ran
-  QJsonObject json;                          ///< the report as written (eval::reportJson)
-  maps::OccupancyGrid grid;                  ///< the team's online occupancy grid at the end (free / occupied / unknown)
+  /// Per robot: its link delay and clock drift as simulated, and the offset and drift its
+  /// DeviceClock estimated (the report's "timing_source" object).
+  QJsonObject deviceClocks;
+  QJsonObject json;          ///< the report as written (eval::reportJson)
+  maps::OccupancyGrid grid;  ///< the team's online occupancy grid at the end (free / occupied / unknown)
 };
 
 ScenarioRunResult runScenario(const ScenarioRunOptions &options);

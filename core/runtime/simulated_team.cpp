@@ -66,6 +66,10 @@ bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
                                    .arg((*mount)->x(), 0, 'g', 10)
                                    .arg((*mount)->y(), 0, 'g', 10)
                                    .arg((*mount)->z() * 180.0 / M_PI, 0, 'g', 10);
+    if (r.linkLatencyMs)
+      spec.extraArguments << QStringLiteral("--link-delay")
+                          << QStringLiteral("%1,%2").arg(*r.linkLatencyMs).arg(r.linkJitterMs.value_or(0));
+    if (r.clockDriftPpm) spec.extraArguments << QStringLiteral("--clock-drift") << QString::number(*r.clockDriftPpm, 'g', 10);
     if (!r.sensors.isEmpty()) spec.extraArguments << QStringLiteral("--sensors") << r.sensors.join(QLatin1Char(','));
     // The default sensor set carries the landmark reader; a listed set only when it names it.
     if (!scenario.landmarksPath.isEmpty() && (r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks"))))

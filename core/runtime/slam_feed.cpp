@@ -65,20 +65,20 @@ void SlamFeed::start(qint64 originMs) {
 
   const double origin = originMs_ / 1000.0;
   connect(coordinator_, &Coordinator::reportReceived, this, &SlamFeed::onReport);
-  connect(coordinator_, &Coordinator::laserScanReceived, this, [this, origin](const LaserScan &scan) {
-    LaserScan copy = scan;
-    copy.receivedAt = scan.receivedAt - origin;
-    post([copy](SlamWorker *w) { w->laserScan(copy); });
-  });
-  connect(coordinator_, &Coordinator::depthCloudReceived, this, [this, origin](const DepthCloud &cloud) {
-    DepthCloud copy = cloud;
-    copy.receivedAt = cloud.receivedAt - origin;
-    post([copy](SlamWorker *w) { w->depthCloud(copy); });
-  });
-  connect(coordinator_, &Coordinator::rangeBearingReceived, this, [this, origin](const RangeBearingSightings &sightings) {
-    RangeBearingSightings copy = sightings;
-    copy.receivedAt = sightings.receivedAt - origin;
-    post([copy](SlamWorker *w) { w->rangeBearing(copy); });
+  // Each observation is timed (takenAt) when it was taken; a device time NaN leaves it NaN.
+  auto timed = [this, origin](auto observation) {
+    observation.takenAt = std::isfinite(observation.deviceTime) && timing_ == ReportTiming::Device
+                              ? timeOf(observation.robot, observation.deviceTime, observation.receivedAt)
+                              : std::nan("");
+    observation.receivedAt -= origin;
+    return observation;
+  };
+  connect(coordinator_, &Coordinator::laserScanReceived, this,
+          [this, timed](const LaserScan &scan) { post([copy = timed(scan)](SlamWorker *w) { w->laserScan(copy); }); });
+  connect(coordinator_, &Coordinator::depthCloudReceived, this,
+          [this, timed](const DepthCloud &cloud) { post([copy = timed(cloud)](SlamWorker *w) { w->depthCloud(copy); }); });
+  connect(coordinator_, &Coordinator::rangeBearingReceived, this, [this, timed](const RangeBearingSightings &sightings) {
+    post([copy = timed(sightings)](SlamWorker *w) { w->rangeBearing(copy); });
   });
 }
 
@@ -111,13 +111,26 @@ void SlamFeed::setPriorMap(slam::PriorMap walls) {
   post([inFilterFrame](SlamWorker *w) { w->setPriorMap(inFilterFrame); });
 }
 
+double SlamFeed::timeOf(int robot, double deviceSeconds, double arrivalEpochS) const {
+  const double arrival = arrivalEpochS - originMs_ / 1000.0;
+  const DeviceClock *clock = timing_ == ReportTiming::Device ? deviceClock(robot) : nullptr;
+  if (!clock || !std::isfinite(deviceSeconds)) return arrival;
+  return std::min(clock->toLocal(deviceSeconds) - originMs_ / 1000.0, arrival);
+}
+
 void SlamFeed::onReport(const DecodedReport &report) {
   if (!worker_ || !report.packetLayout) return;
-  if (fusion_)
-    for (const FusedMotion &m : fusion_->onReport(report)) feedMotion(m.robot, m.fused, m.wheels, secondsOf(m.receivedAtMs));
-  if (report.packetLayout->name != "DeadReckoningData") return;
   const int robot = report.robot;
-  const double t = secondsOf(report.receivedAtMs);
+  const double device = report.values.deviceTime();
+  const double arrivalS = report.receivedAtMs / 1000.0;
+  // Every report with the robot's clock refines its estimate (laser fragments too), before
+  // the report itself is timed by it.
+  if (std::isfinite(device)) clocks_[robot].observe(device, arrivalS);
+  if (fusion_)
+    for (const FusedMotion &m : fusion_->onReport(report))
+      feedMotion(m.robot, m.fused, m.wheels, timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
+  if (report.packetLayout->name != "DeadReckoningData") return;
+  const double t = timeOf(robot, device, arrivalS);
   Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
   if (!report.values.find("x") && report.values.find("v") && report.values.find("w"))
     dr = integrateVelocity(robot, field(report.values, "v"), field(report.values, "w"), t);
@@ -176,6 +189,7 @@ void SlamFeed::stop() {
     QMetaObject::invokeMethod(
         worker_,
         [w = worker_, &counters] {
+          w->applyAllWaiting();
           w->publishNow();
           counters = w->counters();
         },

@@ -6,8 +6,12 @@
 // sighting updates the map. A robot joins SLAM at its first dead-reckoning report, at its
 // start pose (setStartPose) composed with that report (the odometry frame starts at the
 // true start pose on boot), or, without a start pose, at the report's pose. All times given
-// to SLAM are seconds since start() on the coordinator's clock (the time a report was
-// received), so odometry and scans share one clock.
+// to SLAM are seconds since start() on the coordinator's clock, so odometry and scans share
+// one clock. With ReportTiming::Device (the default) a report that carries the robot's
+// clock (layout version 2: odometry, IMU, laser, depth and landmark reports) is timed by it,
+// mapped onto the coordinator's clock by the robot's DeviceClock (offset and drift from the
+// stream), and a scan is placed by the pose at its acquisition (SlamWorker); reports without
+// it, and everything with ReportTiming::Arrival, are timed by their arrival.
 //
 // Motion input (setMotionSource, before start()): Wheels feeds each DeadReckoningData
 // report's own x, y, θ; Fused feeds, for a robot that sends ImuData, the pose-fusion
@@ -32,6 +36,7 @@
 #include "eval/trajectory_error.h"
 #include "slam/prior_map.h"
 #include "slam/slam_snapshot.h"
+#include "team/device_clock.h"
 
 #include <QHash>
 #include <QObject>
@@ -72,6 +77,14 @@ class SlamFeed : public QObject {
   /// Wheels (the default) or Fused; before start().
   void setMotionSource(MotionSource source) { motion_ = source; }
   MotionSource motionSource() const { return motion_; }
+  /// Device (the default) or Arrival; before start().
+  void setReportTiming(ReportTiming timing) { timing_ = timing; }
+  ReportTiming reportTiming() const { return timing_; }
+  /// The robot's clock as estimated from its reports; null before one carried its time.
+  const DeviceClock *deviceClock(int robot) const {
+    const auto it = clocks_.find(robot);
+    return it == clocks_.end() ? nullptr : &it.value();
+  }
   /// Fused: whether the robot's motion input went through the filter (it sent ImuData).
   bool fusedRobot(int robot) const { return fusion_ && fusion_->fuses(robot); }
   /// Fused: the adapter (its filters and counters), or null with Wheels.
@@ -121,6 +134,9 @@ class SlamFeed : public QObject {
   void feedMotion(int robot, const Eigen::Vector3d &motion, const Eigen::Vector3d &wheels, double t);
   void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
   double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
+  /// A report's time for SLAM [s since start()]: with Device timing and a device time, that
+  /// time on the coordinator's clock (never later than its arrival), else its arrival.
+  double timeOf(int robot, double deviceSeconds, double arrivalEpochS) const;
   /// Runs `call(worker)` on the SLAM thread, queued behind what came before.
   template <typename Call>
   void post(Call call) {
@@ -145,6 +161,8 @@ class SlamFeed : public QObject {
   std::optional<slam::PriorMap> priorMap_;  ///< world frame
   QHash<int, Eigen::Vector3d> startPoses_;
   MotionSource motion_ = MotionSource::Wheels;
+  ReportTiming timing_ = ReportTiming::Device;
+  QHash<int, DeviceClock> clocks_;
   std::unique_ptr<PoseFusionFeed> fusion_;  ///< with Fused, made at start()
   QHash<int, bool> joined_;
   QHash<int, Eigen::Vector3d> laserMounts_;  ///< handed to the worker at start() and on change

@@ -1,10 +1,12 @@
 #include "runtime/slam_worker.h"
 
+#include "common/angle.h"
 #include "common/run_clock.h"
 #include "eval/mrclam_runner.h"
 
 #include "slam/ekf_slam.h"
 #include "slam/odometry_increment.h"
+#include "slam/pose_composition.h"
 #include "slam/range_bearing_model.h"
 
 #include <Eigen/Geometry>
@@ -78,6 +80,14 @@ void SlamWorker::addRobot(int robot, double x, double y, double theta, double ti
   changed();
 }
 
+namespace {
+/// The pose a fraction `a` of the way from `from` to `to` (the heading along the shorter turn).
+Eigen::Vector3d interpolatePose(const Eigen::Vector3d &from, const Eigen::Vector3d &to, double a) {
+  return {from.x() + a * (to.x() - from.x()), from.y() + a * (to.y() - from.y()),
+          normaliseAngle(from.z() + a * normaliseAngle(to.z() - from.z()))};
+}
+}  // namespace
+
 void SlamWorker::deadReckoning(int robot, double x, double y, double theta, double time) {
   ++counters_.odometryReports;
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(theta) || !std::isfinite(time)) {
@@ -91,8 +101,26 @@ void SlamWorker::deadReckoning(int robot, double x, double y, double theta, doub
     return;
   }
   if (t.hasReport && slam_->hasRobot(robot)) {
-    // The dead-reckoning frame is the robot's own; its increments are frame-free.
-    for (const auto &u : slam::incrementsBetween(t.lastReport, now, time - t.lastTime)) slam_->predict(robot, u, time);
+    // The dead-reckoning frame is the robot's own; its increments are frame-free. The step
+    // is split at each observation taken inside it, applied at the pose of its instant.
+    Eigen::Vector3d from = t.lastReport;
+    double fromTime = t.lastTime;
+    splitting_ = true;
+    while (!t.waiting.empty() && t.waiting.front().takenAt <= time) {
+      const Waiting w = std::move(t.waiting.front());
+      t.waiting.pop_front();
+      const double span = time - fromTime;
+      const double a = span > 0 ? std::clamp((w.takenAt - fromTime) / span, 0.0, 1.0) : 1.0;
+      const Eigen::Vector3d at = interpolatePose(from, now, a);
+      const double atTime = fromTime + a * span;
+      for (const auto &u : slam::incrementsBetween(from, at, atTime - fromTime)) slam_->predict(robot, u, atTime);
+      from = at;
+      fromTime = atTime;
+      ++counters_.placedAtAcquisition;
+      w.apply(Eigen::Vector3d::Zero(), std::max(atTime, lastDataTime_));
+    }
+    for (const auto &u : slam::incrementsBetween(from, now, time - fromTime)) slam_->predict(robot, u, time);
+    splitting_ = false;
     changed();
   } else if (!slam_->hasRobot(robot)) {
     ++counters_.odometryBeforeJoin;
@@ -100,26 +128,88 @@ void SlamWorker::deadReckoning(int robot, double x, double y, double theta, doub
   t.lastReport = now;
   t.lastTime = time;
   t.hasReport = true;
+  t.history.emplace_back(time, now);
+  while (t.history.size() > 2 && t.history.front().first < time - options_.placementHistorySeconds) t.history.pop_front();
   lastDataTime_ = std::max(lastDataTime_, time);
+  applyOverdue();
+}
+
+void SlamWorker::place(int robot, double takenAt, double arrivalTime, Placement apply) {
+  RobotTrack &t = tracks_[robot];
+  const auto now = [&] {
+    ++counters_.placedAtArrival;
+    apply(Eigen::Vector3d::Zero(), std::max(arrivalTime, lastDataTime_));
+  };
+  if (!std::isfinite(takenAt) || !t.hasReport) return now();
+  if (takenAt > t.lastTime) {
+    if (takenAt - t.lastTime > options_.maxPlacementWaitSeconds) return now();  // its odometry stalled
+    auto at =
+        std::upper_bound(t.waiting.begin(), t.waiting.end(), takenAt, [](double v, const Waiting &w) { return v < w.takenAt; });
+    t.waiting.insert(at, Waiting{takenAt, std::move(apply)});
+    return;
+  }
+  // Taken before the last odometry report: the robot's pose then, seen from its pose now.
+  if (t.history.empty() || takenAt < t.history.front().first) return now();
+  const auto after =
+      std::lower_bound(t.history.begin(), t.history.end(), takenAt, [](const auto &h, double v) { return h.first < v; });
+  Eigen::Vector3d then = after->second;
+  if (after != t.history.begin() && after->first > takenAt) {
+    const auto before = std::prev(after);
+    then = interpolatePose(before->second, after->second, (takenAt - before->first) / (after->first - before->first));
+  }
+  ++counters_.placedAtAcquisition;
+  apply(slam::relativePose(t.lastReport, then), std::max(takenAt, lastDataTime_));
+}
+
+template <typename Observation>
+void SlamWorker::admit(const Observation &observation, long &ofUnknownRobots,
+                       void (SlamWorker::*apply)(const Observation &, const Eigen::Vector3d &, double)) {
+  if (!slam_->hasRobot(observation.robot)) {
+    ++ofUnknownRobots;
+    return;
+  }
+  place(observation.robot, observation.takenAt, observation.receivedAt,
+        [this, observation, apply](const Eigen::Vector3d &delta, double time) { (this->*apply)(observation, delta, time); });
+}
+
+void SlamWorker::applyOverdue() {
+  for (auto &[robot, t] : tracks_)
+    while (!t.waiting.empty() && t.waiting.front().takenAt + options_.maxPlacementWaitSeconds < lastDataTime_) {
+      const Waiting w = std::move(t.waiting.front());
+      t.waiting.pop_front();
+      ++counters_.placedAtArrival;
+      w.apply(Eigen::Vector3d::Zero(), lastDataTime_);
+    }
+}
+
+void SlamWorker::applyAllWaiting() {
+  for (auto &[robot, t] : tracks_)
+    while (!t.waiting.empty()) {
+      const Waiting w = std::move(t.waiting.front());
+      t.waiting.pop_front();
+      ++counters_.placedAtArrival;
+      w.apply(Eigen::Vector3d::Zero(), lastDataTime_);
+    }
 }
 
 void SlamWorker::laserScan(const cairn::LaserScan &scan) {
   ++counters_.scans;
+  admit(scan, counters_.scansOfUnknownRobots, &SlamWorker::applyLaser);
+}
+
+void SlamWorker::applyLaser(const cairn::LaserScan &scan, const Eigen::Vector3d &delta, double time) {
   const int robot = scan.robot;
-  if (!slam_->hasRobot(robot)) {
-    ++counters_.scansOfUnknownRobots;
-    return;
-  }
+  if (!slam_->hasRobot(robot)) return;
   const auto &lines = extractor_.extract(scan.ranges, scan.angleMin, scan.angleStep);
   std::vector<slam::LineObservation> obs;
   obs.reserve(lines.size());
   const auto mount = laserMounts_.find(robot);
-  const bool mounted = mount != laserMounts_.end() && !mount->second.isZero();
+  const Eigen::Vector3d placed = slam::composePoses(delta, mount != laserMounts_.end() ? mount->second : Eigen::Vector3d::Zero());
+  const bool moved = !placed.isZero();
   for (const auto &l : lines) {
     const slam::LineObservation o = slam::toLineObservation(l, options_.rhoSigmaFloor, options_.alphaSigmaFloor);
-    obs.push_back(mounted ? slam::lineInRobotFrame(o, mount->second) : o);
+    obs.push_back(moved ? slam::lineInRobotFrame(o, placed) : o);
   }
-  const double time = std::max(scan.receivedAt, lastDataTime_);
   if (!obs.empty() && options_.priorMap) {
     const slam::PriorMapOutcome out = options_.priorMap->localize(*slam_, robot, obs);
     counters_.priorMatched += out.matched;
@@ -138,21 +228,24 @@ void SlamWorker::laserScan(const cairn::LaserScan &scan) {
 
 void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
   ++counters_.clouds;
+  admit(cloud, counters_.cloudsOfUnknownRobots, &SlamWorker::applyDepth);
+}
+
+void SlamWorker::applyDepth(const cairn::DepthCloud &cloud, const Eigen::Vector3d &delta, double time) {
   const int robot = cloud.robot;
-  if (!slam_->hasRobot(robot)) {
-    ++counters_.cloudsOfUnknownRobots;
-    return;
-  }
+  if (!slam_->hasRobot(robot)) return;
   // Camera frame → the robot frame raised to the sensor height (PlaneModel's z_r, the
-  // default mount's height).
+  // default mount's height), then by `delta` into the robot's current frame.
   const auto own = depthMounts_.find(robot);
   const DepthMount &m = own != depthMounts_.end() ? own->second : options_.depthMount;
-  const Eigen::Matrix3f R =
+  const Eigen::Matrix3d Rd = Eigen::AngleAxisd(delta.z(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d mountR =
       (Eigen::AngleAxisd(m.yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(m.pitch, Eigen::Vector3d::UnitY()) *
        Eigen::AngleAxisd(m.roll, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix()
-          .cast<float>();
-  const Eigen::Vector3f t(float(m.x), float(m.y), float(m.z - options_.depthMount.z));
+          .toRotationMatrix();
+  const Eigen::Matrix3f R = (Rd * mountR).cast<float>();
+  const Eigen::Vector3f t =
+      (Rd * Eigen::Vector3d(m.x, m.y, m.z - options_.depthMount.z) + Eigen::Vector3d(delta.x(), delta.y(), 0.0)).cast<float>();
   std::vector<Eigen::Vector3f> points;
   points.reserve(cloud.pointCount());
   for (std::size_t i = 0; i < cloud.pointCount(); ++i)
@@ -168,7 +261,6 @@ void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
     o.boundary = p.boundary;
     obs.push_back(std::move(o));
   }
-  const double time = std::max(cloud.receivedAt, lastDataTime_);
   if (!obs.empty()) {
     counters_.planeObservations += long(obs.size());
     slam_->observePlanes(robot, time, obs);
@@ -179,21 +271,28 @@ void SlamWorker::depthCloud(const cairn::DepthCloud &cloud) {
 
 void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
   ++counters_.landmarkReports;
-  const int robot = sightings.robot;
-  if (!slam_->hasRobot(robot)) {
-    ++counters_.landmarksOfUnknownRobots;
+  if (slam_->hasRobot(sightings.robot) && sightings.readings.empty()) {  // nothing in view: nothing to place
+    lastDataTime_ = std::max(sightings.receivedAt, lastDataTime_);
     return;
   }
+  admit(sightings, counters_.landmarksOfUnknownRobots, &SlamWorker::applyRangeBearing);
+}
+
+void SlamWorker::applyRangeBearing(const cairn::RangeBearingSightings &sightings, const Eigen::Vector3d &delta, double time) {
+  const int robot = sightings.robot;
+  if (!slam_->hasRobot(robot)) return;
   const double sr = options_.landmarkRangeSigma, sb = options_.landmarkBearingSigma;
   const Eigen::Matrix2d R = Eigen::Vector2d(sr * sr, sb * sb).asDiagonal();
   const double rr = options_.robotRangeSigma, rb = options_.robotBearingSigma;
   const Eigen::Matrix2d robotR = Eigen::Vector2d(rr * rr, rb * rb).asDiagonal();
   const auto mount = rangeBearingMounts_.find(robot);
-  const bool mounted = mount != rangeBearingMounts_.end() && !mount->second.isZero();
+  const Eigen::Vector3d placed =
+      slam::composePoses(delta, mount != rangeBearingMounts_.end() ? mount->second : Eigen::Vector3d::Zero());
+  const bool moved = !placed.isZero();
   // The sighting as from the robot's origin, where the filter's model measures.
   auto onRobot = [&](const Eigen::Vector2d &z, const Eigen::Matrix2d &noise) -> std::optional<slam::RangeBearingModel::OnRobot> {
-    if (!mounted) return slam::RangeBearingModel::OnRobot{z, noise};
-    return slam::RangeBearingModel::fromMount(mount->second, z, noise);
+    if (!moved) return slam::RangeBearingModel::OnRobot{z, noise};
+    return slam::RangeBearingModel::fromMount(placed, z, noise);
   };
   std::vector<slam::PointObservation> obs;
   std::vector<slam::RobotObservation> robots;
@@ -208,7 +307,6 @@ void SlamWorker::rangeBearing(const cairn::RangeBearingSightings &sightings) {
     const int signature = r.subject > 0 ? r.subject : (r.barcode > 0 ? r.barcode : -1);
     if (const auto s = onRobot(z, R)) obs.push_back({s->z, s->noise, signature});
   }
-  const double time = std::max(sightings.receivedAt, lastDataTime_);
   lastDataTime_ = time;
   if (obs.empty() && robots.empty()) return;
   if (!obs.empty()) {
@@ -255,6 +353,7 @@ void SlamWorker::publishNow() {
 // left over is published by the next one or by publishNow.
 void SlamWorker::changed() {
   dirty_ = true;
+  if (splitting_) return;  // deadReckoning() calls again once the step is whole
   if (runClockSimulated()) {
     const double interval = 1.0 / std::max(options_.maxSnapshotRate, 0.1);
     if (lastPublishMs_ < 0 || lastDataTime_ - lastPublishDataTime_ >= interval) publish();

@@ -4,6 +4,15 @@
 // times a second. SPEC Table 6.1: odometry → predict that robot; scan → segment, fit lines,
 // associate, update or queue as tentative.
 //
+// Placement in time: an observation with a takenAt (SlamFeed: the robot's clock at
+// acquisition) is applied at the robot's pose of that instant. Taken after the robot's last
+// odometry report, it waits for the report that passes its time, and the prediction is
+// split there (the odometry pose interpolated at takenAt). Taken before it, it is moved into
+// the robot's current frame by the odometry between the two instants (a virtual mount, as a
+// sensor mount is), from the last `placementHistorySeconds` of odometry. Without takenAt
+// (older firmware), or after waiting `maxPlacementWaitSeconds` of data time for odometry,
+// it is applied at the current pose, as of its arrival.
+//
 // Thread affinity: create it, then moveToThread() onto its own QThread (it is not a
 // QThread); call its slots only through queued connections or QMetaObject::invokeMethod.
 // Everything inside runs on that thread; no locks. snapshotReady carries a value copy, so the
@@ -27,6 +36,8 @@
 
 #include <Eigen/Core>
 
+#include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 
@@ -71,8 +82,10 @@ struct SlamWorkerOptions {
   /// dataset's barcode table: MRCLAM's robots carry markers like its landmarks) are
   /// robot-to-robot observations, not landmarks; a robot is a wider target than a tag.
   std::map<int, int> robotSubjects;
-  double robotRangeSigma = 0.2;     ///< [m]
-  double robotBearingSigma = 0.06;  ///< [rad]
+  double robotRangeSigma = 0.2;          ///< [m]
+  double robotBearingSigma = 0.06;       ///< [rad]
+  double placementHistorySeconds = 2.0;  ///< [s] odometry kept to place late observations
+  double maxPlacementWaitSeconds = 0.5;  ///< [s] an observation waits at most this for odometry
   /// Localization mode (issue 7): set, the scans' lines are matched against these fixed
   /// walls (in the filter's frame) and correct the robot poses only; nothing is mapped.
   std::shared_ptr<const slam::PriorMap> priorMap;
@@ -100,6 +113,8 @@ struct SlamWorkerCounters {
   long priorMatched = 0;            ///< localization mode: lines paired with a wall of the prior map
   long priorUnmatched = 0;          ///< … and lines that matched no wall (left out)
   long timeWentBackwards = 0;       ///< reports older than the robot's last one, dropped
+  long placedAtAcquisition = 0;     ///< observations applied at the pose of their takenAt
+  long placedAtArrival = 0;         ///< … applied at the current pose: no takenAt, waited too long, older than the history
   long snapshots = 0;
 };
 
@@ -142,6 +157,9 @@ class SlamWorker : public QObject {
   void reset();
   /// Publishes a snapshot now (e.g. when a view opens).
   void publishNow();
+  /// Applies every observation still waiting for odometry at the current pose (the feed
+  /// stops: no more odometry will come).
+  void applyAllWaiting();
 
  signals:
   void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
@@ -151,6 +169,22 @@ class SlamWorker : public QObject {
  private:
   /// After an observation call: a new consistency failure becomes a problem, a snapshot is due.
   void observed();
+  /// Applies one observation: `delta` is the robot's pose when it was taken, in the frame
+  /// of the filter's current pose of it (zero: now), `time` the filter time to apply it at.
+  using Placement = std::function<void(const Eigen::Vector3d &delta, double time)>;
+  /// Applies `apply` at the pose of `takenAt` now, later (once odometry passes it), or at
+  /// the current pose (see the header's "Placement in time").
+  void place(int robot, double takenAt, double arrivalTime, Placement apply);
+  /// A scan, cloud or sighting of a robot in the filter is placed (place()) and applied by
+  /// `apply`; one of a robot not in it is counted in `ofUnknownRobots`.
+  template <typename Observation>
+  void admit(const Observation &observation, long &ofUnknownRobots,
+             void (SlamWorker::*apply)(const Observation &, const Eigen::Vector3d &, double));
+  /// Observations that waited past maxPlacementWaitSeconds of data time: at the current pose.
+  void applyOverdue();
+  void applyLaser(const cairn::LaserScan &scan, const Eigen::Vector3d &delta, double time);
+  void applyDepth(const cairn::DepthCloud &cloud, const Eigen::Vector3d &delta, double time);
+  void applyRangeBearing(const cairn::RangeBearingSightings &sightings, const Eigen::Vector3d &delta, double time);
   void changed();
   void publish();
 
@@ -158,10 +192,16 @@ class SlamWorker : public QObject {
   std::unique_ptr<slam::EkfSlam> slam_;
   slam::LaserLineExtractor extractor_;
   slam::PlaneExtractor planeExtractor_;
+  struct Waiting {
+    double takenAt = 0.0;
+    Placement apply;
+  };
   struct RobotTrack {
     Eigen::Vector3d lastReport = Eigen::Vector3d::Zero();
     double lastTime = 0.0;
     bool hasReport = false;
+    std::deque<std::pair<double, Eigen::Vector3d>> history;  ///< (time, odometry pose), oldest first
+    std::deque<Waiting> waiting;                             ///< taken after lastTime, by takenAt
   };
   std::map<int, RobotTrack> tracks_;
   std::map<int, Eigen::Vector3d> laserMounts_;
@@ -174,6 +214,9 @@ class SlamWorker : public QObject {
   double lastDataTime_ = 0.0;
   double lastDuplicateCheck_ = 0.0;
   bool dirty_ = false;
+  /// Set while one odometry step is split for the observations inside it: no snapshot then,
+  /// since the robot's pose is not yet at the odometry pose it will be paired with.
+  bool splitting_ = false;
   long reportedConsistencyFailures_ = 0;
   SlamWorkerCounters counters_;
 };

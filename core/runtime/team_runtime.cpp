@@ -54,6 +54,7 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
     : QObject(parent), coordinator_(coordinator), options_(std::move(options)) {
   slam_ = new SlamFeed(coordinator_, options_.slam, options_.keepTrajectories, this);
   slam_->setMotionSource(options_.motion);
+  slam_->setReportTiming(options_.timing);
   tours_ = new TourController(
       coordinator_, {options_.poseCorrection, options_.correctionDistance, options_.correctionAngle, options_.correctionInterval},
       this);

@@ -43,6 +43,8 @@ struct TeamRuntimeOptions {
   /// SLAM's motion input per robot: its wheel dead reckoning, or wheels + gyro + compass
   /// fused (pose_fusion_feed.h) for a robot that sends ImuData (the others stay on wheels).
   MotionSource motion = MotionSource::Wheels;
+  /// What times the reports for SLAM (slam_feed.h): the robot's clock where it sends one.
+  ReportTiming timing = ReportTiming::Device;
   bool keepTrajectories = false;     ///< remember every SLAM and dead-reckoning pose (for `cairn run`)
   bool poseCorrection = true;        ///< false: tours stay in the odometry frame of the start pose
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …

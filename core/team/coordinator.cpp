@@ -1,6 +1,7 @@
 #include "team/coordinator.h"
 
 #include "common/run_clock.h"
+#include "protocol/layout_loader.h"
 
 #include <cmath>
 #include <utility>
@@ -139,6 +140,7 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
 
   const uint8_t type = rp.packet.type;
   bool restarted = false;
+  bool layoutSwitched = false;
   if (type == packet_type::kBootUp) {
     const int bootCount = static_cast<int>(report.values.value("boot_count", -1));
     info.firmwareVersion = static_cast<int>(report.values.value("firmware_version", -1));
@@ -148,9 +150,19 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
     // (a repeated frame must not make the console query the sender again).
     restarted = known && bootCount != info.bootCount;
     info.bootCount = bootCount;
+    // A Cairn robot says by its firmware version which shipped layout its reports follow
+    // (1.1 and older: no acquisition times); a layout given for the robot is kept.
+    if (isBuiltinRobotLayout(info.layout)) {
+      const ProtocolLayoutPtr spoken = builtinRobotLayoutForFirmware(info.firmwareVersion);
+      if (spoken != info.layout) {
+        info.layout = spoken;
+        layoutSwitched = true;
+      }
+    }
   }
   // Announced after its boot-up is read, so whoever listens knows what the robot carries.
   if (!known) emit robotDiscovered(src);
+  if (layoutSwitched) emit robotLayoutChanged(src);
   if (wasSilent) emit robotHeardAgain(src);
   if (type == packet_type::kBootUp) {
     if (restarted) emit robotRebooted(src, info.bootCount);
@@ -165,7 +177,11 @@ void Coordinator::handleReport(Link *link, const ReceivedPacket &rp) {
       emit laserScanReceived(scan);
   } else if (report.packetLayout->role == ModuleRole::Data && report.packetLayout->name == kRangeBearingPacket) {
     std::string error;
-    RangeBearingSightings sightings{src, rp.receivedAtMs / 1000.0, rangeBearingReadings(report.values, &error)};
+    RangeBearingSightings sightings;
+    sightings.robot = src;
+    sightings.receivedAt = rp.receivedAtMs / 1000.0;
+    sightings.deviceTime = report.values.deviceTime();
+    sightings.readings = rangeBearingReadings(report.values, &error);
     if (!error.empty()) {
       ++info.decodeErrors;
       emit decodeFailed(src, rp, QString::fromStdString(error));

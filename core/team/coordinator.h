@@ -48,7 +48,11 @@ struct DecodedReport {
 /// The landmarks one RangeBearingData report saw (either layout, range_bearing_report.h).
 struct RangeBearingSightings {
   uint8_t robot = 0;
-  double receivedAt = 0;                      ///< seconds, the report's arrival (the scan it carries is that fresh)
+  double receivedAt = 0;                                         ///< seconds, the report's arrival
+  double deviceTime = std::numeric_limits<double>::quiet_NaN();  ///< robot clock [s] of the scan (layout version 2)
+  /// When it was taken on the consumer's clock (SlamFeed: deviceTime through the robot's
+  /// DeviceClock); NaN: unknown, placed as of its arrival.
+  double takenAt = std::numeric_limits<double>::quiet_NaN();
   std::vector<RangeBearingReading> readings;  ///< empty: nothing in view
 };
 

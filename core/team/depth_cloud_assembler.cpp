@@ -44,13 +44,14 @@ std::vector<DepthCloud> DepthCloudAssembler::add(uint8_t robot, const DecodedPay
     p.cloud.robot = robot;
     p.cloud.cloudId = cloudId;
     p.cloud.receivedAt = stampS;
+    p.cloud.deviceTime = f.deviceTime();
     p.arrivalS = arrivalS;
     p.fragmentCount = static_cast<uint8_t>(count);
     p.received.assign(count, false);
     it = pending_.emplace(robot, std::move(p)).first;
   }
   Pending &p = it->second;
-  if (p.fragmentCount != count) {
+  if (p.fragmentCount != count || !sameDeviceTime(p.cloud.deviceTime, f.deviceTime())) {
     ++stats_.cloudsInconsistent;
     pending_.erase(it);
     return done;

@@ -9,6 +9,7 @@
 #include <QMetaType>
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <vector>
 
@@ -19,6 +20,11 @@ struct DepthCloud {
   uint16_t cloudId = 0;
   std::vector<float> xyz;  ///< x0 y0 z0 x1 y1 z1 …: camera frame (x forward, y left, z up), metres
   double receivedAt = 0;   ///< seconds, clock of the caller, at the first fragment
+  /// Robot clock [s] when the cloud was taken (layout version 2); NaN from older firmware.
+  double deviceTime = std::numeric_limits<double>::quiet_NaN();
+  /// When it was taken on the consumer's clock (SlamFeed: deviceTime through the robot's
+  /// DeviceClock); NaN: unknown, placed as of its arrival.
+  double takenAt = std::numeric_limits<double>::quiet_NaN();
   std::size_t pointCount() const { return xyz.size() / 3; }
 };
 

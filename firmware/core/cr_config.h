@@ -3,7 +3,9 @@
 #ifndef CR_CONFIG_H
 #define CR_CONFIG_H
 
-#define CR_FIRMWARE_VERSION 0x0101u /* major * 256 + minor; 1.1: range_bearing (16), BootUp module_mask u32 */
+#define CR_FIRMWARE_VERSION                                                                                                  \
+  0x0102u /* major * 256 + minor; 1.1: range_bearing (16), BootUp module_mask u32; 1.2: acquisition time in laser, depth and \
+             landmark reports (layout version 2) */
 #define CR_ROBOT_CLASS_GROUND 0u
 
 /* Bytes of the report queue (frames are stored back to back with a 2-byte length). */

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include "options.h"
+#include "link_delay.h"
 #include "sim_clock.h"
 #include "transport.h"
 #include "world_robot.h"
@@ -59,7 +60,7 @@ static const char *eeprom_fault_text(int fault) {
 }
 
 static size_t write_to_link(void *context, const uint8_t *bytes, size_t n) {
-  return transport_write((transport *)context, bytes, n);
+  return link_delay_write((link_delay *)context, bytes, n);
 }
 
 static void add_ms(struct timespec *t, long ms) {
@@ -143,6 +144,7 @@ int main(int argc, char **argv) {
   unsigned long device_ms = 0; /* firmware time, for the truth lines */
   unsigned long next_truth_ms = 0;
   sim_clock clock = {NULL, -1}; /* --clock */
+  link_delay delay;             /* --link-delay: between the firmware and the link */
   int64_t tick_at_ns = 0;       /* on the clock: the simulated time of the next tick */
 
   if (options_parse(&options, argc, argv, error, sizeof error) != 0) {
@@ -184,6 +186,8 @@ int main(int argc, char **argv) {
     config.landmark_mount[i] = options.landmark_mount[i] * scale;
   }
   config.sensors = options.sensors;
+  config.clock_drift_ppm = options.clock_drift_ppm;
+  link_delay_init(&delay, &link, options.link_latency_ms, options.link_jitter_ms, options.seed);
   if (!options.world_path) {
     if (find_room_world(room_path, sizeof room_path, error, sizeof error) != 0) {
       fprintf(stderr, "cairn-robot: %s\n", error);
@@ -198,7 +202,7 @@ int main(int argc, char **argv) {
     }
   }
   robot = cr_world_robot_create(options.world_path, options.landmarks_path, options.pose_given ? options.pose : NULL, &config,
-                                (uint8_t)options.id, options.eeprom_path, write_to_link, &link, error, sizeof error);
+                                (uint8_t)options.id, options.eeprom_path, write_to_link, &delay, error, sizeof error);
   if (!robot) {
     fprintf(stderr, "cairn-robot: %s\n", error);
     transport_close(&link);
@@ -249,6 +253,7 @@ int main(int argc, char **argv) {
       next_truth_ms += 100;
     }
     device_ms += cr_world_robot_tick_ms(robot);
+    link_delay_advance(&delay, device_ms); /* what is due goes out before this tick's reports */
     cr_world_robot_step(robot);
 
     if (clock.shared) {
@@ -262,6 +267,7 @@ int main(int argc, char **argv) {
     while (!stop_requested && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, NULL) == EINTR) {}
   }
   sim_clock_close(&clock);
+  link_delay_free(&delay);
   transport_close(&link);
   if (truth) fclose(truth);
   cr_world_robot_destroy(robot);

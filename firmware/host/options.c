@@ -1,5 +1,6 @@
 #include "options.h"
 
+#include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -35,6 +36,12 @@ void options_usage(FILE *out) {
       "  --seed S              seed of the sensor noise (default: the ID)\n"
       "  --wheel-error E       systematic wheel diameter error, left +E right -E\n"
       "                        (default 0.002)\n"
+      "  --link-delay MS[,JITTER]\n"
+      "                        hold every report MS ms (± JITTER ms, uniform, seeded)\n"
+      "                        before it goes out, in order, as a slow radio would\n"
+      "                        (default 0: at once); up to 2000 ms\n"
+      "  --clock-drift PPM     the firmware clock runs PPM parts per million fast\n"
+      "                        (negative: slow), within ±1000 (default 0)\n"
       "  --laser-mount X,Y,YAW where the laser sits: metres ahead and left of the axle\n"
       "                        centre, degrees from the heading (default 0,0,0)\n"
       "  --depth-mount X,Y,YAW the same for the depth camera (its height stays 0.3 m)\n"
@@ -123,7 +130,9 @@ enum option_id {
   OPT_LASER_MOUNT,
   OPT_DEPTH_MOUNT,
   OPT_LANDMARK_MOUNT,
-  OPT_CLOCK
+  OPT_CLOCK,
+  OPT_LINK_DELAY,
+  OPT_CLOCK_DRIFT
 };
 
 static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HELP},
@@ -147,6 +156,8 @@ static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HEL
                                              {"depth-mount", required_argument, NULL, OPT_DEPTH_MOUNT},
                                              {"landmark-mount", required_argument, NULL, OPT_LANDMARK_MOUNT},
                                              {"clock", required_argument, NULL, OPT_CLOCK},
+                                             {"link-delay", required_argument, NULL, OPT_LINK_DELAY},
+                                             {"clock-drift", required_argument, NULL, OPT_CLOCK_DRIFT},
                                              {NULL, 0, NULL, 0}};
 
 /* "--name" of the option whose getopt value is val. */
@@ -238,6 +249,28 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
       o->wheel_error = strtod(next, &end);
       if (end == next || *end || o->wheel_error < -0.2 || o->wheel_error > 0.2)
         return fail(error, size, "--wheel-error needs a number from -0.2 to 0.2, not", next);
+      return 0;
+    case OPT_LINK_DELAY: {
+      unsigned long latency, jitter = 0;
+      int bad;
+      errno = 0;
+      latency = strtoul(next, &end, 10);
+      bad = end == next || !isdigit((unsigned char)next[0]);
+      if (!bad && *end == ',') {
+        const char *j = end + 1;
+        jitter = strtoul(j, &end, 10);
+        bad = end == j || !isdigit((unsigned char)j[0]);
+      }
+      if (bad || errno || *end || latency > 2000 || jitter > latency)
+        return fail(error, size, "--link-delay needs MS or MS,JITTER (0-2000 ms, jitter at most the delay), not", next);
+      o->link_latency_ms = (unsigned)latency;
+      o->link_jitter_ms = (unsigned)jitter;
+      return 0;
+    }
+    case OPT_CLOCK_DRIFT:
+      o->clock_drift_ppm = strtod(next, &end);
+      if (end == next || *end || !(o->clock_drift_ppm >= -1000.0 && o->clock_drift_ppm <= 1000.0))
+        return fail(error, size, "--clock-drift needs parts per million from -1000 to 1000, not", next);
       return 0;
     case OPT_WORLD: return take_file_name(&o->world_path, next, "--world needs a file name", error, size);
     case OPT_LASER_MOUNT: return take_mount(o->laser_mount, next, "--laser-mount", error, size);

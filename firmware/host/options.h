@@ -22,11 +22,13 @@ typedef struct robot_options {
   char eeprom_path[OPTIONS_PATH_MAX];
   uint64_t seed;
   double wheel_error;
-  double laser_mount[3];    /* --laser-mount: x, y (m), yaw (deg) of the laser on the robot */
-  double depth_mount[3];    /* --depth-mount: the same for the depth camera */
-  double landmark_mount[3]; /* --landmark-mount: the same for the landmark reader */
-  const char *world_path;   /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
-  int pose_given;           /* --pose X,Y,THETA */
+  unsigned link_latency_ms, link_jitter_ms; /* --link-delay MS[,JITTER] */
+  double clock_drift_ppm;                   /* --clock-drift: the firmware clock runs this fast */
+  double laser_mount[3];                    /* --laser-mount: x, y (m), yaw (deg) of the laser on the robot */
+  double depth_mount[3];                    /* --depth-mount: the same for the depth camera */
+  double landmark_mount[3];                 /* --landmark-mount: the same for the landmark reader */
+  const char *world_path;                   /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
+  int pose_given;                           /* --pose X,Y,THETA */
   double pose[3];
   const char *truth_path;            /* --truth: ground-truth poses written here (with --world) */
   const char *landmarks_path;        /* --landmarks: "ID X Y" lines (with --world) */

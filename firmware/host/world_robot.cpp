@@ -29,6 +29,8 @@ struct cr_world_robot {
   cr_sim_write_fn write = nullptr;
   void *writeContext = nullptr;
   uint32_t nowMs = 0;
+  double trueMs = 0.0;      ///< simulated time since boot
+  double clockDrift = 0.0;  ///< sim_config::clock_drift_ppm · 1e-6
 };
 
 namespace {
@@ -288,6 +290,7 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   robot->body->setScheduledReadings(false);  // the firmware polls at its own rates
   robot->write = write;
   robot->writeContext = write_context;
+  robot->clockDrift = config->clock_drift_ppm * 1e-6;
   cr_hal *hal = &robot->hal;
   std::memset(hal, 0, sizeof *hal);
   hal->user = robot.get();
@@ -362,7 +365,9 @@ void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t 
 void cr_world_robot_step(cr_world_robot *robot) {
   const uint8_t tickMs = cr_robot_tick_ms(&robot->firmware);
   robot->body->step(tickMs * 1e-3);
-  robot->nowMs += tickMs;
+  // The firmware's clock: the true time scaled by its drift (a crystal's error).
+  robot->trueMs += tickMs;
+  robot->nowMs = static_cast<uint32_t>(std::llround(robot->trueMs * (1.0 + robot->clockDrift)));
   cr_robot_tick(&robot->firmware);
 }
 

@@ -39,7 +39,8 @@ typedef struct sim_config {
   double gps_sigma;                      /* m */
   double gps_origin_lat, gps_origin_lon; /* degrees, at the world origin */
   double battery_capacity_ah;
-  unsigned sensors; /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
+  unsigned sensors;       /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
+  double clock_drift_ppm; /* the firmware clock (now_ms) runs this many ppm fast */
 } sim_config;
 
 /* The robot cairn-robot simulates: 0.1 m wheels, 0.35 m base, 30:1, 500 pulses, wheels

@@ -57,7 +57,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
     QCOMPARE(int(boot.dst), 0);
-    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x01, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // 1.1, modules 1–16
+    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x02, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // 1.2, modules 1–16
   }
 
   void getModuleSettingsForEveryModule() {
@@ -112,15 +112,21 @@ class TestFwCommands : public QObject {
         QCOMPARE(int(cr_reader_remaining(&reader)), 0);
       }
     }
-    // The laser's 361 ranges go as three fragments of 122 + 122 + 117.
+    // The laser's 361 ranges go as four fragments, shared evenly: 91 + 91 + 91 + 88, each
+    // with the time the scan was taken.
     auto reports = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_LASER));
     std::vector<int> sizes;
     for (const auto &rep : reports)
-      if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_LASER) sizes.push_back(int(rep.payload.size() - 9) / 2);
-    QCOMPARE(sizes, (std::vector<int>{122, 122, 117}));
+      if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_LASER)
+        sizes.push_back(int(rep.payload.size() - CR_LASER_FRAGMENT_HEADER) / 2);
+    QCOMPARE(sizes, (std::vector<int>{91, 91, 91, 88}));
     const Report *first = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER);
-    QCOMPARE(int(int16_t(first->payload[6] | first->payload[7] << 8)), -9000);
-    QCOMPARE(int(first->payload[8]), 50);
+    const uint32_t taken =
+        first->payload[0] | first->payload[1] << 8 | first->payload[2] << 16 | uint32_t(first->payload[3]) << 24;
+    QCOMPARE(taken, r.robot->laser.scan_time_ms);
+    QVERIFY(taken >= 1000 && taken <= r.hw.nowMs);
+    QCOMPARE(int(int16_t(first->payload[10] | first->payload[11] << 8)), -9000);
+    QCOMPARE(int(first->payload[12]), 50);
     // Compass data carry the HAL's heading.
     reports = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_COMPASS));
     const Report *c = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMPASS);
@@ -140,12 +146,14 @@ class TestFwCommands : public QObject {
     const auto reports = r.reports();
     const Report *d = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING);
     QVERIFY(d);
-    QCOMPARE(d->payload, (std::vector<uint8_t>{2, 7, 0, 12, 0, 7, 0, 0, 0, 0x29, 0x09, 0x2C, 0x03, 0x23, 0x06, 0x06, 0xFF}));
-    // Asked again before the next scan: nothing new, count 0.
+    // Taken at 1.2 s (the fake's clock starts at 1 s, the scan runs at tick 10).
+    QCOMPARE(d->payload, (std::vector<uint8_t>{0xB0, 0x04, 0,    0,    2,    7,    0,    12,   0,    7,   0,
+                                               0,    0,    0x29, 0x09, 0x2C, 0x03, 0x23, 0x06, 0x06, 0xFF}));
+    // Asked again before the next scan: nothing new, count 0 (with the last scan's time).
     auto again = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_RANGE_BEARING));
     const Report *empty = findReport(again, CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING);
     QVERIFY(empty);
-    QCOMPARE(empty->payload, (std::vector<uint8_t>{0}));
+    QCOMPARE(empty->payload, (std::vector<uint8_t>{0xB0, 0x04, 0, 0, 0}));
     // A shorter reach leaves the far tag out.
     auto s = settingsOf(r, CR_MOD_RANGE_BEARING);
     s[4] = 0xE8, s[5] = 0x03;  // max_range 1000 mm
@@ -162,13 +170,13 @@ class TestFwCommands : public QObject {
       r.tick();
       near = r.reports();
       for (const Report &rep : near)
-        if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING && rep.payload[0] > 0) one = &rep;
+        if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_RANGE_BEARING && rep.payload[4] > 0) one = &rep;  // after time u32
       if (!one) QCOMPARE(r.hw.landmarkScans, scans);  // no scan went unreported past its tick
     }
     QVERIFY(one);
     QCOMPARE(r.hw.landmarkScans, scans + 1);
-    QCOMPARE(int(one->payload[0]), 1);
-    QCOMPARE(int(one->payload[1]), 12);
+    QCOMPARE(int(one->payload[4]), 1);
+    QCOMPARE(int(one->payload[5]), 12);
   }
 
   void updateThenDefaultForEveryModule() {
@@ -405,7 +413,7 @@ class TestFwCommands : public QObject {
     auto reports = r.reports();
     QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEAD_RECKONING), 100);  // 10 Hz
     QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMPASS), 10);          // 1 Hz
-    QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 150);           // 5 Hz x 3 fragments
+    QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 200);           // 5 Hz x 4 fragments
     QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_COMMUNICATION), 0);     // auto_report off
     for (const auto &rep : reports) QCOMPARE(int(rep.dst), 0);
     // A new interval, and auto_report off, and a disabled module.
@@ -428,8 +436,8 @@ class TestFwCommands : public QObject {
     QCOMPARE(r.hw.laserScans, scansBefore);  // disabled: not even scanned
   }
 
-  // Depth clouds: 40 x 30 points streamed as 30 fragments (41 points each, 11 in the
-  // last), in order, one cloud a second, never dropped for a full queue.
+  // Depth clouds: 40 x 30 points streamed as 30 fragments of 40, in order, one cloud a
+  // second, never dropped for a full queue; every fragment carries the capture's time.
   void depthCloudsAreStreamedInFragments() {
     FakeRobot r;
     r.hw.sent.clear();
@@ -437,22 +445,24 @@ class TestFwCommands : public QObject {
     std::map<int, std::vector<const Report *>> clouds;
     const auto reports = r.reports();
     for (const auto &rep : reports)
-      if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA) clouds[rep.payload[0] | rep.payload[1] << 8].push_back(&rep);
+      if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA) clouds[rep.payload[4] | rep.payload[5] << 8].push_back(&rep);
     QCOMPARE(int(clouds.size()), 3);
     for (const auto &[id, fragments] : clouds) {
       QCOMPARE(int(fragments.size()), 30);
       int next = 0;
       for (int f = 0; f < 30; ++f) {
         const auto &p = fragments[std::size_t(f)]->payload;
-        QCOMPARE(int(p[2]), f);
-        QCOMPARE(int(p[3]), 30);
-        QCOMPARE(int(p[4] | p[5] << 8), next);
+        QCOMPARE(std::vector<uint8_t>(p.begin(), p.begin() + 4),
+                 std::vector<uint8_t>(fragments[0]->payload.begin(), fragments[0]->payload.begin() + 4));
+        QCOMPARE(int(p[6]), f);
+        QCOMPARE(int(p[7]), 30);
+        QCOMPARE(int(p[8] | p[9] << 8), next);
         const int n = int(p.size() - CR_DEPTH_FRAGMENT_HEADER) / 6;
         QCOMPARE(int(p.size() - CR_DEPTH_FRAGMENT_HEADER) % 6, 0);
-        QCOMPARE(n, f < 29 ? 41 : 1200 - 29 * 41);
+        QCOMPARE(n, 40);
         for (int k = 0; k < n; ++k) {
-          QCOMPARE(int(int16_t(p[6 + 6 * k] | p[7 + 6 * k] << 8)), 2000);      // x: the wall
-          QCOMPARE(int(int16_t(p[8 + 6 * k] | p[9 + 6 * k] << 8)), next + k);  // y: the point's index
+          QCOMPARE(int(int16_t(p[10 + 6 * k] | p[11 + 6 * k] << 8)), 2000);      // x: the wall
+          QCOMPARE(int(int16_t(p[12 + 6 * k] | p[13 + 6 * k] << 8)), next + k);  // y: the point's index
         }
         next += n;
       }
@@ -460,7 +470,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(r.robot->depth_camera.clouds_sent, uint32_t(3));
     QCOMPARE(r.robot->tx_dropped, uint32_t(0));
     // The laser keeps its 5 Hz beside the stream.
-    QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 17 * 3);
+    QCOMPARE(countReports(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_LASER), 17 * 4);
   }
 
   void depthCloudSettings() {
@@ -479,7 +489,7 @@ class TestFwCommands : public QObject {
     const Report *d = findReport(reports, CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA);
     QVERIFY(d);
     QCOMPARE(int(d->payload.size()), int(CR_DEPTH_FRAGMENT_HEADER));
-    QCOMPARE(int(d->payload[3]), 1);
+    QCOMPARE(int(d->payload[7]), 1);
   }
 
   void ultrasonicSensorsArePolledInTurn() {

@@ -1,6 +1,7 @@
 // The real cairn-robot process: bytes over its pty (boot-up report, a command answered,
 // a console that closes and reopens the link, restart with the EEPROM kept), its TCP
 // transport, its command line, and a clean exit on SIGTERM.
+#include <QElapsedTimer>
 #include <QProcess>
 #include <QNetworkDatagram>
 #include <QTcpSocket>
@@ -138,6 +139,34 @@ class TestFwProcess : public QObject {
     QVERIFY(help.waitForFinished(5000));
     QCOMPARE(help.exitCode(), 0);
     QVERIFY(help.readAllStandardOutput().contains("--tcp-listen"));
+  }
+
+  // --link-delay (issue 16): reports are held by the delay before they go out. The boot-up
+  // report is written before the first tick and held 400 ms of ticks (19 sleeps after the
+  // pty is printed); the bound below leaves room for reading the pty line late, and a
+  // loaded machine only delays it more.
+  void aDelayedLinkHoldsItsReports() {
+    for (const QStringList &bad : {QStringList{"10,20"}, QStringList{"-5"}, QStringList{"3000"}, QStringList{"50,x"}}) {
+      QProcess p;
+      p.start(robotBinary, QStringList{"--id", "3", "--pty", "--link-delay"} + bad);
+      QVERIFY(p.waitForFinished(5000));
+      QVERIFY2(p.exitCode() == 2, qPrintable(bad.join(' ')));
+      QVERIFY(p.readAllStandardError().contains("--link-delay"));
+    }
+    Robot robot;
+    QVERIFY(robot.start({"--id", "8", "--pty", "--eeprom", dir_.filePath("robot-8.eeprom"), "--link-delay", "400,0"}));
+    QElapsedTimer since;
+    since.start();
+    const int fd = openSlave(robot.pty);
+    QVERIFY(fd >= 0);
+    Reader reader;
+    QVERIFY(readUntil(fd, reader, [&] { return !reader.frames.empty(); }));
+    const qint64 waited = since.elapsed();
+    qInfo("the boot-up report arrived %lld ms after the pty was printed (delay 400 ms)", waited);
+    QCOMPARE(int(reader.frames.front().type), int(CR_PT_BOOT_UP));
+    QVERIFY2(waited >= 300, qPrintable(QString::number(waited)));  // without the delay: within a tick
+    ::close(fd);
+    QVERIFY(robot.stop());
   }
 
   void talksOverThePty() {

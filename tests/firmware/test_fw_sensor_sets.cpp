@@ -103,14 +103,16 @@ class TestFwSensorSets : public QObject {
       if (rep.type != CR_PT_MODULE_DATA_BASE + CR_MOD_DEPTH_CAMERA) continue;
       const auto &p = rep.payload;
       QVERIFY(p.size() >= CR_DEPTH_FRAGMENT_HEADER && (p.size() - CR_DEPTH_FRAGMENT_HEADER) % 6 == 0);
-      Cloud &c = clouds[p[0] | p[1] << 8];
-      c.fragmentCount = p[3];
+      // time u32, cloud_id u16, fragment u8, fragment_count u8, first_index u16, points
+      Cloud &c = clouds[p[4] | p[5] << 8];
+      c.fragmentCount = p[7];
       const int n = int(p.size() - CR_DEPTH_FRAGMENT_HEADER) / 6;
-      QVERIFY(!c.points.count(p[2]));
-      c.firstIndex[p[2]] = p[4] | p[5] << 8;
-      c.points[p[2]] = n;
+      QVERIFY(!c.points.count(p[6]));
+      c.firstIndex[p[6]] = p[8] | p[9] << 8;
+      c.points[p[6]] = n;
+      const int at = int(CR_DEPTH_FRAGMENT_HEADER);
       for (int k = 0; k < n; ++k)
-        c.xyz.push_back({i16(p, 6 + 6 * k) * 1e-3, i16(p, 8 + 6 * k) * 1e-3, i16(p, 10 + 6 * k) * 1e-3});
+        c.xyz.push_back({i16(p, at + 6 * k) * 1e-3, i16(p, at + 2 + 6 * k) * 1e-3, i16(p, at + 4 + 6 * k) * 1e-3});
     }
     QCOMPARE(int(clouds.size()), 3);  // at 1, 2 and 3 s
     const double cameraHeight = 0.3;  // core/sim DepthCameraOptions::height_m

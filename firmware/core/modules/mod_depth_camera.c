@@ -32,6 +32,7 @@ static void acquire(cr_robot *robot) {
   if (!cr_robot_poll_result(robot, CR_MOD_DEPTH_CAMERA, robot->hal.depth_cloud(robot->hal.user, &request, c->cloud, &count), 0))
     return;
   c->cloud_count = count > CR_DEPTH_MAX_POINTS ? (uint16_t)CR_DEPTH_MAX_POINTS : count;
+  c->cloud_time_ms = robot->hal.now_ms(robot->hal.user);
   c->cloud_id++;
   c->has_cloud = 1;
 }
@@ -49,6 +50,7 @@ static void flush(cr_robot *robot) {
     if (n > CR_DEPTH_POINTS_PER_FRAGMENT) n = CR_DEPTH_POINTS_PER_FRAGMENT;
     payload = (uint16_t)(CR_DEPTH_FRAGMENT_HEADER + 6u * n);
     if (cr_record_queue_free(&robot->reports) < 2u + CR_FRAME_OVERHEAD + payload) return;
+    c->data.time_ms = c->cloud_time_ms;
     c->data.cloud_id = c->cloud_id;
     c->data.fragment = c->next_fragment;
     c->data.fragment_count = c->fragment_count;

@@ -12,8 +12,8 @@
 extern "C" {
 #endif
 
-#define CR_DEPTH_FRAGMENT_HEADER 6u
-#define CR_DEPTH_POINTS_PER_FRAGMENT 41u /* (253 - 6) / 6 */
+#define CR_DEPTH_FRAGMENT_HEADER 10u
+#define CR_DEPTH_POINTS_PER_FRAGMENT 40u /* (253 - 10) / 6 */
 
 typedef struct cr_depth_camera_settings {
   uint8_t width;  /* points across the down-sampled image */
@@ -25,6 +25,7 @@ typedef struct cr_depth_camera_settings {
 
 /* One fragment, the payload of a DepthCameraData report. */
 typedef struct cr_depth_camera_data {
+  uint32_t time_ms; /* robot clock at capture */
   uint16_t cloud_id;
   uint8_t fragment;
   uint8_t fragment_count;
@@ -39,6 +40,7 @@ typedef struct cr_depth_camera {
   cr_depth_point cloud[CR_DEPTH_MAX_POINTS];
   uint16_t cloud_count; /* points in cloud (pixels without a return are left out) */
   uint16_t cloud_id;
+  uint32_t cloud_time_ms; /* when cloud was taken */
   uint8_t has_cloud;
   uint8_t next_fragment;  /* of the cloud being streamed */
   uint8_t fragment_count; /* of the cloud being streamed; next_fragment == it: idle */

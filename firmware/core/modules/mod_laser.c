@@ -21,6 +21,7 @@ static void acquire(cr_robot *robot) {
   request.max_range_mm = l->settings.max_range_mm;
   if (!cr_robot_poll_result(robot, CR_MOD_LASER, robot->hal.laser_scan(robot->hal.user, &request, l->ranges_mm), 0)) return;
   l->scan = request;
+  l->scan_time_ms = robot->hal.now_ms(robot->hal.user);
   l->scan_id++;
   l->has_scan = 1;
 }
@@ -28,15 +29,19 @@ static void acquire(cr_robot *robot) {
 /* Every fragment repeats the scan geometry so the console can place it alone. */
 static void send_data(cr_robot *robot) {
   cr_laser *l = &robot->laser;
-  uint16_t first;
+  uint16_t first, per_fragment;
   uint8_t fragment = 0;
   uint8_t fragment_count;
   if (!l->has_scan && robot->hal.laser_scan) acquire(robot);
   if (!l->has_scan) return;
+  /* As few fragments as fit, the ranges shared evenly (361: 91 + 91 + 91 + 88), so no
+   * fragment is a stub. */
   fragment_count = (uint8_t)((l->scan.count + CR_LASER_RANGES_PER_FRAGMENT - 1u) / CR_LASER_RANGES_PER_FRAGMENT);
-  for (first = 0; first < l->scan.count; first = (uint16_t)(first + CR_LASER_RANGES_PER_FRAGMENT)) {
+  per_fragment = (uint16_t)((l->scan.count + fragment_count - 1u) / fragment_count);
+  for (first = 0; first < l->scan.count; first = (uint16_t)(first + per_fragment)) {
     uint16_t n = (uint16_t)(l->scan.count - first);
-    if (n > CR_LASER_RANGES_PER_FRAGMENT) n = CR_LASER_RANGES_PER_FRAGMENT;
+    if (n > per_fragment) n = per_fragment;
+    l->data.time_ms = l->scan_time_ms;
     l->data.scan_id = l->scan_id;
     l->data.fragment = fragment++;
     l->data.fragment_count = fragment_count;

@@ -9,8 +9,8 @@
 extern "C" {
 #endif
 
-#define CR_LASER_FRAGMENT_HEADER 9u
-#define CR_LASER_RANGES_PER_FRAGMENT 122u /* (253 - 9) / 2 */
+#define CR_LASER_FRAGMENT_HEADER 13u
+#define CR_LASER_RANGES_PER_FRAGMENT 120u /* (253 - 13) / 2 */
 
 typedef struct cr_laser_settings {
   uint16_t fov_cdeg;
@@ -20,6 +20,7 @@ typedef struct cr_laser_settings {
 
 /* One fragment, the payload of a LaserData report. */
 typedef struct cr_laser_data {
+  uint32_t time_ms; /* robot clock at acquisition */
   uint16_t scan_id;
   uint8_t fragment;
   uint8_t fragment_count;
@@ -36,6 +37,7 @@ typedef struct cr_laser {
   uint16_t ranges_mm[CR_LASER_MAX_RANGES];
   cr_laser_request scan; /* geometry of the scan in ranges_mm */
   uint16_t scan_id;
+  uint32_t scan_time_ms; /* when ranges_mm was taken */
   uint8_t has_scan;
 } cr_laser;
 

@@ -20,6 +20,7 @@ static void acquire(cr_robot *robot) {
   if (!cr_robot_poll_result(robot, CR_MOD_RANGE_BEARING, robot->hal.landmarks(robot->hal.user, &request, rb->seen, &count), 0))
     return;
   rb->seen_count = count > CR_MAX_LANDMARKS ? (uint8_t)CR_MAX_LANDMARKS : count;
+  rb->seen_time_ms = robot->hal.now_ms(robot->hal.user);
   rb->fresh = 1;
   rb->sightings_total += rb->seen_count;
   /* The periodic report goes out in this tick's output phase, whatever the phase of its
@@ -32,6 +33,7 @@ static void acquire(cr_robot *robot) {
 static void refresh_data(cr_robot *robot) {
   cr_range_bearing *rb = &robot->range_bearing;
   uint8_t i, n = rb->fresh ? rb->seen_count : 0;
+  rb->data.time_ms = rb->seen_time_ms;
   rb->data.count = n;
   for (i = 0; i < n; ++i) {
     rb->data.barcode[i] = rb->seen[i].barcode;

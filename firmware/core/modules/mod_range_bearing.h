@@ -1,6 +1,6 @@
 /* Range-bearing landmark sensor (an RFID reader or a barcode camera, SPEC §10): the
  * landmarks in view with their signature, range and bearing. With auto_report on, each
- * scan is reported in the tick it is taken (the coordinator stamps sightings on arrival),
+ * scan is reported in the tick it is taken, stamped with the robot clock of its acquisition,
  * and only once: a report without a scan since the last one (report_interval shorter than
  * scan_interval, or GetModuleData) carries count 0, so no sighting is fused twice. The data fields are those of the
  * range_bearing module of resources/protocol/mrclam-robot.json (barcode, subject, range,
@@ -21,6 +21,7 @@ typedef struct cr_range_bearing_settings {
 } cr_range_bearing_settings;
 
 typedef struct cr_range_bearing_data {
+  uint32_t time_ms; /* robot clock at the scan reported (0 with count 0 and no scan yet) */
   uint8_t count;
   uint16_t barcode[CR_MAX_LANDMARKS];
   uint16_t subject[CR_MAX_LANDMARKS];
@@ -33,6 +34,7 @@ typedef struct cr_range_bearing {
   cr_range_bearing_data data;
   cr_landmark_sighting seen[CR_MAX_LANDMARKS];
   uint8_t seen_count;
+  uint32_t seen_time_ms;    /* when seen was taken */
   uint8_t fresh;            /* an acquisition not reported yet */
   uint32_t sightings_total; /* for the tests and the host's statistics */
 } cr_range_bearing;

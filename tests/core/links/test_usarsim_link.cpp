@@ -118,7 +118,7 @@ class TestUsarsimLink : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(link.state() == LinkState::Up, 5000);
     QTRY_COMPARE_WITH_TIMEOUT(discovered.count(), 1, 5000);
     QCOMPARE(discovered.at(0).at(0).value<uint8_t>(), uint8_t(3));
-    QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == 256,
+    QTRY_VERIFY_WITH_TIMEOUT(coordinator.robot(3) && coordinator.robot(3)->firmwareVersion == kTimedFirmwareVersion,
                              3000);  // from the BootUp report
     // The BootUp report goes out with INIT, before the server has spawned the robot.
     QTRY_VERIFY_WITH_TIMEOUT(server->robotNamed("Cairn3"), 3000);

@@ -8,10 +8,11 @@ using namespace cairn;
 
 namespace {
 
-// Splits a scan into fragments of at most 122 ranges, as the firmware sends them.
+// Splits a scan into fragments of at most 122 ranges, as firmware 1.1 sends them (layout
+// version 1: no acquisition time; the reassembly is the same for both versions).
 std::vector<DecodedPayload> fragmentsOf(uint16_t scanId, const std::vector<double> &ranges, double angleMinDeg = -90,
                                         double stepDeg = 0.5) {
-  const auto *layout = builtinRobotLayout()->findByName("LaserData");
+  const auto *layout = builtinRobotLayoutForFirmware(0x0101)->findByName("LaserData");
   const std::size_t per = 122;
   const std::size_t count = (ranges.size() + per - 1) / per;
   std::vector<DecodedPayload> out;
@@ -26,7 +27,7 @@ std::vector<DecodedPayload> fragmentsOf(uint16_t scanId, const std::vector<doubl
                    {"angle_step", {stepDeg}},
                    {"range", std::vector<double>(ranges.begin() + long(first), ranges.begin() + long(first + n))}};
     auto enc = encodePayload(*layout, in);
-    Q_ASSERT(enc.ok());
+    if (!enc.ok()) qFatal("%s", enc.error.c_str());
     out.push_back(decodePayload(*layout, enc.bytes));
   }
   return out;
@@ -43,6 +44,40 @@ std::vector<double> sampleRanges(std::size_t n) {
 class TestLaserScanAssembler : public QObject {
   Q_OBJECT
  private slots:
+  // Layout version 2: every fragment carries the time the scan was taken; the scan keeps
+  // it, and a fragment of the same id with another time is of another scan (contradicts).
+  void fragmentsCarryTheirAcquisitionTime() {
+    const auto *layout = builtinRobotLayout()->findByName("LaserData");
+    auto fragment = [&](int index, double time) {
+      const FieldInputs in{{"time", {time}},
+                           {"scan_id", {3}},
+                           {"fragment", {double(index)}},
+                           {"fragment_count", {2}},
+                           {"first_index", {double(index * 2)}},
+                           {"angle_min", {-90}},
+                           {"angle_step", {1}},
+                           {"range", {1.0, 2.0}}};
+      const auto enc = encodePayload(*layout, in);
+      if (!enc.ok()) qFatal("%s", enc.error.c_str());
+      return decodePayload(*layout, enc.bytes);
+    };
+    LaserScanAssembler a;
+    QVERIFY(a.add(1, fragment(0, 61.22), 70.0, 70.0).empty());
+    const auto done = a.add(1, fragment(1, 61.22), 70.1, 70.1);
+    QCOMPARE(done.size(), std::size_t{1});
+    QCOMPARE(done[0].deviceTime, 61.22);
+    QCOMPARE(done[0].receivedAt, 70.0);
+    QVERIFY(std::isnan(done[0].takenAt));  // the consumer's to set
+    QVERIFY(a.add(1, fragment(0, 62.0), 71.0, 71.0).empty());
+    QVERIFY(a.add(1, fragment(1, 62.2), 71.1, 71.1).empty());
+    QCOMPARE(a.stats().scansInconsistent, uint64_t{1});
+    // Version 1 fragments have no time.
+    const auto old = fragmentsOf(8, sampleRanges(10));
+    const auto oldDone = a.add(2, old[0], 0, 0);
+    QCOMPARE(oldDone.size(), std::size_t{1});
+    QVERIFY(std::isnan(oldDone[0].deviceTime));
+  }
+
   void a361BeamScanIsThreeFragments() {
     auto frags = fragmentsOf(7, sampleRanges(361));
     QCOMPARE(frags.size(), std::size_t{3});

@@ -124,7 +124,7 @@ class TestPayloadCodec : public QObject {
     QVERIFY(QString::fromStdString(decodePayload(*p, std::vector<uint8_t>{1, 2, 3}).error).contains("ends inside field 'w'"));
     QVERIFY(QString::fromStdString(decodePayload(*p, std::vector<uint8_t>{1, 2, 3, 4, 5}).error).contains("1 bytes more"));
     const auto *laser = layout_->findByName("LaserData");
-    QVERIFY(QString::fromStdString(decodePayload(*laser, std::vector<uint8_t>(9 + 3, 0)).error).contains("whole number"));
+    QVERIFY(QString::fromStdString(decodePayload(*laser, std::vector<uint8_t>(13 + 3, 0)).error).contains("whole number"));
     const auto *us = layout_->findByName("UltrasonicData");
     QVERIFY(!decodePayload(*us, std::vector<uint8_t>{5, 1, 0}).ok());  // count 5, one echo
   }

@@ -174,6 +174,62 @@ class TestSlamWorker : public QObject {
     QVERIFY(error[0] > 0.2);
   }
 
+  // Placement in time (issue 16): a robot turning on the spot at 1 rad/s sights a tag 3.5 m
+  // away. Sightings taken between two odometry reports, delivered after the later one
+  // ("late") or before it ("early"), are placed by the pose of their instant and map the
+  // tag where it is; stamped on arrival they are placed up to 0.05 rad off.
+  void sightingsArePlacedAtTheirAcquisition() {
+    const Eigen::Vector2d tag(4.0, 3.5);
+    auto poseAt = [](double t) { return Eigen::Vector3d(1.0, 2.0, slam::normaliseAngle(0.5 + 1.0 * t)); };
+    auto sightingAt = [&](double t) {
+      const Eigen::Vector3d p = poseAt(t);
+      const Eigen::Vector2d d = tag - p.head<2>();
+      RangeBearingSightings s;
+      s.robot = 1;
+      RangeBearingReading r;
+      r.subject = 31;
+      r.range = d.norm();
+      r.bearing = slam::normaliseAngle(std::atan2(d.y(), d.x()) - p.z());
+      s.readings = {r};
+      return s;
+    };
+    enum Case { Late, Early, Arrival };
+    double error[3] = {0, 0, 0};
+    long placed[3] = {0, 0, 0};
+    for (const Case c : {Late, Early, Arrival}) {
+      runtime::SlamWorkerOptions opt;
+      opt.initialPoseSigma = 0.001;
+      runtime::SlamWorker worker(opt);
+      std::optional<slam::SlamSnapshot> last;
+      connect(&worker, &runtime::SlamWorker::snapshotReady, this, [&](const slam::SlamSnapshot &s) { last = s; });
+      const Eigen::Vector3d start = poseAt(0.0);
+      worker.deadReckoning(1, start.x(), start.y(), start.z(), 0.0);
+      worker.addRobot(1, start.x(), start.y(), start.z(), 0.0);
+      for (int k = 1; k <= 20; ++k) {
+        const double t = 0.1 * k;
+        RangeBearingSightings s = sightingAt(t - 0.05);
+        s.receivedAt = t;
+        s.takenAt = c == Arrival ? std::nan("") : t - 0.05;
+        if (c == Early) worker.rangeBearing(s);  // taken after the last report: waits for the next
+        const Eigen::Vector3d p = poseAt(t);
+        worker.deadReckoning(1, p.x(), p.y(), p.z(), t);
+        if (c != Early) worker.rangeBearing(s);
+      }
+      worker.applyAllWaiting();
+      worker.publishNow();
+      QVERIFY(last && last->points.size() == 1);
+      error[c] = (last->points[0].position - tag).norm();
+      placed[c] = worker.counters().placedAtAcquisition;
+    }
+    qInfo("tag mapped %.4f m off (late), %.4f m (early), %.4f m (on arrival)", error[Late], error[Early], error[Arrival]);
+    QVERIFY2(error[Late] < 0.01, qPrintable(QString::number(error[Late])));
+    QVERIFY2(error[Early] < 0.01, qPrintable(QString::number(error[Early])));
+    QVERIFY2(error[Arrival] > 0.05, qPrintable(QString::number(error[Arrival])));
+    QCOMPARE(placed[Late], 20L);
+    QCOMPARE(placed[Early], 20L);
+    QCOMPARE(placed[Arrival], 0L);
+  }
+
   // A depth camera turned 90° to the left on one robot (issue 15): the wall 2 m ahead of
   // the camera is the wall y = 2 of the robot at the origin; with the default mount it
   // would be x = 2.

@@ -10,6 +10,8 @@
 #include <QSignalSpy>
 #include <QtTest>
 
+#include <cmath>
+
 using namespace cairn;
 
 class TestCoordinator : public QObject {
@@ -84,7 +86,8 @@ class TestCoordinator : public QObject {
     QSignalSpy clouds(coordinator_, &Coordinator::depthCloudReceived);
     QSignalSpy scans(coordinator_, &Coordinator::laserScanReceived);
     auto fragment = [&](int cloudId, int index, int count, int first, int n) {
-      FieldInputs v{{"cloud_id", {double(cloudId)}},
+      FieldInputs v{{"time", {7.5}},
+                    {"cloud_id", {double(cloudId)}},
                     {"fragment", {double(index)}},
                     {"fragment_count", {double(count)}},
                     {"first_index", {double(first)}},
@@ -98,25 +101,26 @@ class TestCoordinator : public QObject {
       }
       pty_->write(report(6, "DepthCameraData", v));
     };
-    fragment(1, 0, 3, 0, 41);
-    fragment(1, 2, 3, 82, 10);  // out of order is fine
-    fragment(1, 2, 3, 82, 10);  // a duplicate
-    fragment(1, 1, 3, 41, 41);
+    fragment(1, 0, 3, 0, 40);
+    fragment(1, 2, 3, 80, 10);  // out of order is fine
+    fragment(1, 2, 3, 80, 10);  // a duplicate
+    fragment(1, 1, 3, 40, 40);
     QTRY_COMPARE(clouds.count(), 1);
     const auto cloud = clouds.at(0).at(0).value<DepthCloud>();
     QCOMPARE(int(cloud.robot), 6);
     QCOMPARE(int(cloud.cloudId), 1);
-    QCOMPARE(int(cloud.pointCount()), 92);
+    QCOMPARE(int(cloud.pointCount()), 90);
+    QCOMPARE(cloud.deviceTime, 7.5);
     for (std::size_t i = 0; i < cloud.pointCount(); ++i) QCOMPARE(qRound(cloud.xyz[3 * i + 1] * 1000), int(i));
     QCOMPARE(cloud.xyz[0], 2.0f);
 
-    fragment(2, 0, 3, 0, 41);  // fragment 1 of cloud 2 is lost
-    fragment(2, 2, 3, 82, 10);
-    fragment(3, 0, 2, 0, 41);
-    fragment(3, 1, 2, 41, 5);
+    fragment(2, 0, 3, 0, 40);  // fragment 1 of cloud 2 is lost
+    fragment(2, 2, 3, 80, 10);
+    fragment(3, 0, 2, 0, 40);
+    fragment(3, 1, 2, 40, 5);
     QTRY_COMPARE(clouds.count(), 2);
     QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().cloudId), 3);
-    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().pointCount()), 46);
+    QCOMPARE(int(clouds.at(1).at(0).value<DepthCloud>().pointCount()), 45);
     const DepthAssemblerStats &s = coordinator_->depthStats();
     QCOMPARE(s.fragments, uint64_t(8));
     QCOMPARE(s.duplicates, uint64_t(1));
@@ -124,11 +128,53 @@ class TestCoordinator : public QObject {
     QCOMPARE(s.cloudsDropped, uint64_t(1));
     QCOMPARE(s.cloudsInconsistent, uint64_t(0));
     // A cloud left incomplete is dropped after the timeout, never delivered.
-    fragment(4, 0, 2, 0, 41);
+    fragment(4, 0, 2, 0, 40);
     QTRY_VERIFY_WITH_TIMEOUT(coordinator_->depthStats().cloudsDropped == 2, 4000);
     QCOMPARE(clouds.count(), 2);
     QCOMPARE(scans.count(), 0);
     QCOMPARE(coordinator_->laserStats().fragments, uint64_t(0));
+  }
+
+  // Layout versions (issue 16): a robot that boots with firmware 1.1 is decoded by the
+  // shipped version-1 layout (its laser fragments have no time); one of 1.2 by the current
+  // one, and its scans carry the time they were taken.
+  void eachFirmwareIsDecodedByItsLayoutVersion() {
+    const ProtocolLayoutPtr v1 = builtinRobotLayoutForFirmware(0x0101);
+    QVERIFY(v1 && v1 != layout_);
+    QCOMPARE(v1->version, 1);
+    QCOMPARE(layout_->version, 2);
+    QCOMPARE(builtinRobotLayoutForFirmware(kTimedFirmwareVersion), layout_);
+    QSignalSpy scans(coordinator_, &Coordinator::laserScanReceived);
+    QSignalSpy changed(coordinator_, &Coordinator::robotLayoutChanged);
+    QSignalSpy failed(coordinator_, &Coordinator::decodeFailed);
+    FieldInputs boot{{"robot_class", {0}}, {"module_mask", {0x7FFE}}, {"tick_ms", {20}}, {"boot_count", {1}}};
+    boot["firmware_version"] = {0x0101};
+    pty_->write(report(5, "BootUp", boot));
+    boot["firmware_version"] = {double(kTimedFirmwareVersion)};
+    pty_->write(report(6, "BootUp", boot));
+    FieldInputs scan{{"scan_id", {4}},     {"fragment", {0}},   {"fragment_count", {1}},   {"first_index", {0}},
+                     {"angle_min", {-90}}, {"angle_step", {1}}, {"range", {1.0, 2.0, 3.0}}};
+    const auto *oldLaser = v1->findByName("LaserData");
+    QVERIFY(oldLaser && !oldLaser->fields.empty() && oldLaser->fields.front().name == "scan_id");
+    const auto oldBytes = encodePayload(*oldLaser, scan);
+    QVERIFY2(oldBytes.ok(), oldBytes.error.c_str());
+    pty_->write(buildFrame(PacketKind::Report, 254, 5, oldLaser->type, oldBytes.bytes));
+    scan["time"] = {12.34};
+    pty_->write(report(6, "LaserData", scan));
+    QTRY_COMPARE(scans.count(), 2);
+    QCOMPARE(failed.count(), 0);
+    QCOMPARE(changed.count(), 1);  // robot 5 left the default
+    QCOMPARE(coordinator_->robot(5)->layout, v1);
+    QCOMPARE(coordinator_->robot(6)->layout, layout_);
+    const auto old = scans.at(0).at(0).value<LaserScan>();
+    const auto timed = scans.at(1).at(0).value<LaserScan>();
+    QCOMPARE(int(old.robot), 5);
+    QCOMPARE(old.ranges.size(), std::size_t(3));
+    QCOMPARE(old.ranges[2], 3.0);
+    QVERIFY(std::isnan(old.deviceTime));
+    QCOMPARE(int(timed.robot), 6);
+    QCOMPARE(timed.ranges.size(), std::size_t(3));
+    QCOMPARE(timed.deviceTime, 12.34);
   }
 
   void aBootUpFromAKnownRobotIsARestart() {
@@ -225,7 +271,8 @@ class TestCoordinator : public QObject {
     QTRY_COMPARE(failed.count(), 1);
     const QString message = failed.at(0).at(2).toString();
     qInfo("%s", qPrintable(message));
-    QVERIFY2(message.contains(QLatin1String("BootUp")) && message.contains(QLatin1String("layout 'cairn-robot' version 1")) &&
+    QVERIFY2(message.contains(QLatin1String("BootUp")) &&
+                 message.contains(QStringLiteral("layout 'cairn-robot' version %1").arg(layout_->version)) &&
                  message.contains(QLatin1String("8 bytes")) && message.contains(QLatin1String("not admitted")),
              qPrintable(message));
     QCOMPARE(coordinator_->refusedReports(linkName), before + 1);

@@ -139,12 +139,12 @@ SETTINGS = {
 DATA = {
     "ultrasonic": {"count": 3, "echo": [5831, 0, 17492]},
     "infrared": {"count": 2, "range": [0.412, 1.5]},
-    "laser": {"scan_id": 42, "fragment": 1, "fragment_count": 3, "first_index": 122, "angle_min": -90,
-              "angle_step": 0.5, "range": [round(1.0 + 0.011 * k, 3) for k in range(122)]},
-    "depth_camera": {"cloud_id": 7, "fragment": 2, "fragment_count": 30, "first_index": 82,
-                     "point.x": [round(1.5 + 0.01 * k, 3) for k in range(41)],
-                     "point.y": [round(0.6 - 0.03 * k, 3) for k in range(41)],
-                     "point.z": [round(-0.3 + 0.02 * k, 3) for k in range(41)]},
+    "laser": {"time": 61.22, "scan_id": 42, "fragment": 1, "fragment_count": 4, "first_index": 91, "angle_min": -90,
+              "angle_step": 0.5, "range": [round(1.0 + 0.011 * k, 3) for k in range(120)]},
+    "depth_camera": {"time": 4294967.295, "cloud_id": 7, "fragment": 2, "fragment_count": 30, "first_index": 80,
+                     "point.x": [round(1.5 + 0.01 * k, 3) for k in range(40)],
+                     "point.y": [round(0.6 - 0.03 * k, 3) for k in range(40)],
+                     "point.z": [round(-0.3 + 0.02 * k, 3) for k in range(40)]},
     "dead_reckoning": {"time": 12.34, "x": 1.2345, "y": -0.5, "theta": -3.1415, "v": 0.25, "w": -0.125,
                        "left_ticks": 1234567, "right_ticks": -7654321},
     "compass": {"heading": 359.99, "accepted": 1},
@@ -159,7 +159,7 @@ for p in LAYOUT["packets"]:
         values = {"append": 0, "count": 2, "waypoint.x": [1.5, -2.25], "waypoint.y": [0.75, 3.0],
                   "waypoint.theta": [1.571, -3.141]}
     elif p["name"] == "BootUp":
-        values = {"firmware_version": 256, "robot_class": 0, "module_mask": 98302, "tick_ms": 20, "boot_count": 7}
+        values = {"firmware_version": 258, "robot_class": 0, "module_mask": 98302, "tick_ms": 20, "boot_count": 7}
     elif p["name"] == "Ack":
         values = {"command": 0x73, "module": 3, "status": 4}
     elif p["name"] == "Error":
@@ -185,14 +185,15 @@ for m in LAYOUT["modules"]:
 mods = {m["name"]: m for m in LAYOUT["modules"]}
 case("UltrasonicData no sensors", "report", 0x35, "UltrasonicData", mods["ultrasonic"]["data"], {"count": 0, "echo": []})
 case("LaserData no ranges", "report", 0x3E, "LaserData", mods["laser"]["data"],
-     {"scan_id": 0, "fragment": 0, "fragment_count": 1, "first_index": 0, "angle_min": 0, "angle_step": 0.01, "range": []})
+     {"time": 0, "scan_id": 0, "fragment": 0, "fragment_count": 1, "first_index": 0, "angle_min": 0, "angle_step": 0.01,
+      "range": []})
 case("LaserData last fragment", "report", 0x3E, "LaserData", mods["laser"]["data"],
-     {"scan_id": 65535, "fragment": 2, "fragment_count": 3, "first_index": 244, "angle_min": -90, "angle_step": 0.5,
-      "range": [0 if k % 10 == 0 else round(0.5 + 0.1 * k, 3) for k in range(117)]})
+     {"time": 0.02, "scan_id": 65535, "fragment": 3, "fragment_count": 4, "first_index": 273, "angle_min": -90,
+      "angle_step": 0.5, "range": [0 if k % 10 == 0 else round(0.5 + 0.1 * k, 3) for k in range(88)]})
 case("DepthCameraData no points", "report", 0x3F, "DepthCameraData", mods["depth_camera"]["data"],
-     {"cloud_id": 1, "fragment": 0, "fragment_count": 1, "first_index": 0, "point.x": [], "point.y": [], "point.z": []})
+     {"time": 1.5, "cloud_id": 1, "fragment": 0, "fragment_count": 1, "first_index": 0, "point.x": [], "point.y": [], "point.z": []})
 case("RangeBearingData nothing in view", "report", 0x40, "RangeBearingData", mods["range_bearing"]["data"],
-     {"count": 0, "barcode": [], "subject": [], "range": [], "bearing": []})
+     {"time": 0, "count": 0, "barcode": [], "subject": [], "range": [], "bearing": []})
 gms = next(p for p in LAYOUT["packets"] if p["name"] == "GetModuleSettings")
 case("GetModuleSettings broadcast all modules", "command", 0x51, "GetModuleSettings", gms["fields"], {"module": 0}, dst=0)
 wp = next(p for p in LAYOUT["packets"] if p["name"] == "Waypoints")

@@ -259,7 +259,9 @@ void TestRobotWizard::wizardStoresWhatThePagesHold() {
 
   // Finish stores; reading the file back gives what the pages held.
   QCOMPARE(wizard.currentId(), int(RobotWizard::SummaryStep));
-  QVERIFY(child<QLabel>(wizard, "summaryText")->text().contains(QStringLiteral("scout version 1")));
+  QVERIFY(child<QLabel>(wizard, "summaryText")
+              ->text()
+              .contains(QStringLiteral("scout version %1").arg(builtinRobotLayout()->version)));
   const RobotDefinition held = wizard.definition();
   wizard.button(QWizard::FinishButton)->click();
   QCOMPARE(commits, 1);
@@ -314,8 +316,10 @@ void TestRobotWizard::catalogEditKeepsSensorsAndRefusesAChangedLayout() {
   r.layoutJson = table->toJson();
   r.name = QStringLiteral("Renamed");
   const IdResult refused = catalog.saveTeamRobot(r, 6, 3.0);
-  QVERIFY2(refused.error.contains(QStringLiteral("a different layout 'cairn-robot' version 1 is already stored")),
-           qPrintable(refused.error));
+  QVERIFY2(
+      refused.error.contains(
+          QStringLiteral("a different layout 'cairn-robot' version %1 is already stored").arg(builtinRobotLayout()->version)),
+      qPrintable(refused.error));
   QCOMPARE(catalog.teamRobot(6)->name, QStringLiteral("Atlas"));
   // A removed sensor goes.
   r = *catalog.teamRobot(6);
