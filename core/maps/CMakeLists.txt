@@ -12,6 +12,7 @@ add_library(cairn_maps STATIC
   map_server_format.cpp map_server_format.h
   grid_image.cpp grid_image.h
   plan_image.cpp plan_image.h
+  image_header.cpp image_header.h
   automatic_grid.cpp automatic_grid.h
   line_map_segment.cpp line_map_segment.h
   line_map.cpp line_map.h

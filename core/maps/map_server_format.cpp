@@ -1,6 +1,7 @@
 #include "maps/map_server_format.h"
 
 #include "maps/grid_image.h"
+#include "maps/image_header.h"
 #include "maps/text_numbers.h"
 
 #include <opencv2/imgcodecs.hpp>
@@ -196,6 +197,8 @@ MapResult<MapServerMap> parseMapServerYaml(const std::string &yaml, const std::s
   const std::string imageName = source + ": image \"" + options.image + "\"";
   std::error_code ec;
   if (!fs::is_regular_file(imagePath, ec)) return Result::failure(imageName + ": no such file (" + imagePath.string() + ")");
+  std::string why;
+  if (readImageHeader(imagePath.string(), &why).format.empty()) return Result::failure(imageName + ": " + why);
   cv::Mat image;
   try {
     image = cv::imread(imagePath.string(), cv::IMREAD_UNCHANGED);

@@ -1,5 +1,7 @@
 #include "maps/plan_image.h"
 
+#include "maps/image_header.h"
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -29,6 +31,8 @@ cv::Mat toGrayscale8(const cv::Mat &image) {
 MapResult<cv::Mat> loadPlanImage(const std::string &path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return MapResult<cv::Mat>::failure(path + ": no such file");
+  std::string why;
+  if (readImageHeader(path, &why).format.empty()) return MapResult<cv::Mat>::failure(path + ": " + why);
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);

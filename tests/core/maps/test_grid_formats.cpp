@@ -289,7 +289,7 @@ class TestGridFormats : public QObject {
     QTest::newRow("bad mode") << "image: trinary_golden.pgm\nresolution: 0.05\n" + origin + "mode: fancy\n"
                               << "line 4: mode: expected trinary, scale or raw";
     QTest::newRow("no file") << "image: nothing.pgm\nresolution: 0.05\n" + origin << "image \"nothing.pgm\": no such file";
-    QTest::newRow("not an image") << "image: trinary_golden.yaml\nresolution: 0.05\n" + origin << "not an image";
+    QTest::newRow("not an image") << "image: trinary_golden.yaml\nresolution: 0.05\n" + origin << "not a PNG, JPEG";
     QTest::newRow("garbage line") << "image: a.pgm\nthis is not yaml\n"
                                   << "line 2: expected \"key: value\"";
     QTest::newRow("duplicate") << "image: a.pgm\nimage: b.pgm\n"
