@@ -10,6 +10,7 @@
 #include <QStringList>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace cairn::widgets {
@@ -51,8 +52,12 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   table_ = new QTableWidget(0, ColumnCount, this);
   table_->setObjectName(QStringLiteral("robotTable"));
   table_->setHorizontalHeaderLabels({tr("ID"), tr("Name"), tr("Class"), tr("Link"), tr("Link state"), tr("Link quality"),
-                                     tr("Mode"), tr("Battery"), tr("Firmware"), tr("Packets"), tr("Decode errors"),
+                                     tr("Mode"), tr("Battery"), tr("Firmware"), tr("Clock"), tr("Packets"), tr("Decode errors"),
                                      tr("Last report")});
+  table_->horizontalHeaderItem(ClockColumn)
+      ->setToolTip(tr("The robot's clock as estimated from its reports: how many ppm it runs fast (or slow) against "
+                      "the console's (its tooltip: how much later than the fastest path its latest report came). SLAM times "
+                      "every report by this clock; \"—\": the robot's reports carry no time (firmware 1.1)."));
   table_->horizontalHeaderItem(QualityColumn)
       ->setToolTip(tr("Share of the link's frames accepted over the last %1 s, and its packets per second")
                        .arg(LinkStatistics::kQualityWindowMs / 1000));
@@ -66,8 +71,12 @@ RobotListWidget::RobotListWidget(QWidget *parent) : QWidget(parent) {
   // Cells that change every frame get fixed widths: a column sized to its contents is
   // measured again on each change, row by row, on the UI thread.
   const int digit = table_->fontMetrics().horizontalAdvance(QLatin1Char('0'));
-  for (const auto &[column, digits] :
-       {std::pair{QualityColumn, 13}, {ModeColumn, 0}, {BatteryColumn, 13}, {PacketsColumn, 10}, {AgeColumn, 10}}) {
+  for (const auto &[column, digits] : {std::pair{QualityColumn, 13},
+                                       {ModeColumn, 0},
+                                       {BatteryColumn, 13},
+                                       {ClockColumn, 14},
+                                       {PacketsColumn, 10},
+                                       {AgeColumn, 10}}) {
     header->setSectionResizeMode(column, QHeaderView::Interactive);
     table_->setColumnWidth(column, digit * digits);
   }
@@ -127,8 +136,8 @@ void RobotListWidget::setCell(int row, Column column, const QString &text) {
   QTableWidgetItem *item = table_->item(row, column);
   if (!item) {
     item = new QTableWidgetItem;
-    if (column == IdColumn || column == FirmwareColumn || column == PacketsColumn || column == ErrorsColumn ||
-        column == AgeColumn || column == QualityColumn || column == BatteryColumn)
+    if (column == IdColumn || column == FirmwareColumn || column == ClockColumn || column == PacketsColumn ||
+        column == ErrorsColumn || column == AgeColumn || column == QualityColumn || column == BatteryColumn)
       item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
     table_->setItem(row, column, item);
   }
@@ -164,8 +173,8 @@ void RobotListWidget::showConfigured(const QSet<int> &heard) {
     setCell(row, NameColumn, it->name.isEmpty() ? QStringLiteral("—") : it->name);
     setCell(row, LinkColumn, it->linkUri.isEmpty() ? tr("no link set") : it->linkUri);
     setCell(row, LinkStateColumn, tr("not heard yet"));
-    for (Column c :
-         {ClassColumn, QualityColumn, ModeColumn, BatteryColumn, FirmwareColumn, PacketsColumn, ErrorsColumn, AgeColumn})
+    for (Column c : {ClassColumn, QualityColumn, ModeColumn, BatteryColumn, FirmwareColumn, ClockColumn, PacketsColumn,
+                     ErrorsColumn, AgeColumn})
       setCell(row, c, QStringLiteral("—"));
     if (table_->item(row, IdColumn)->data(SilentConfiguredRole).toBool()) continue;
     table_->item(row, IdColumn)->setData(SilentConfiguredRole, true);
@@ -228,6 +237,23 @@ void RobotListWidget::showRobots(const QList<RobotInfo> &robots, const QHash<QSt
     setCell(row, FirmwareColumn, firmwareText(robot.firmwareVersion));
     const QString bootTip = robot.bootCount >= 0 ? tr("boot count %1").arg(robot.bootCount) : QString();
     if (QTableWidgetItem *item = table_->item(row, FirmwareColumn); item->toolTip() != bootTip) item->setToolTip(bootTip);
+    const auto clock = clocks_.constFind(robot.id);
+    // The drift with its spread once there is one (a few seconds of reports); the latest
+    // report's delay and the restarts in the tooltip.
+    const bool clocked = clock != clocks_.constEnd();
+    setCell(row, ClockColumn,
+            !clocked ? QStringLiteral("—")
+            : std::isfinite(clock->fastSigmaPpm)
+                ? QStringLiteral("%1 ± %2 ppm").arg(clock->fastPpm, 0, 'f', 0).arg(clock->fastSigmaPpm, 0, 'f', 0)
+                : tr("measuring"));
+    QString clockTip;
+    if (clocked) {
+      clockTip = tr("latest report %1 ms later than the fastest path").arg(std::max(0.0, clock->delayMs), 0, 'f', 0);
+      if (clock->resets > 0)
+        clockTip +=
+            tr("; the estimate started afresh %n time(s) (the robot rebooted or its clock jumped)", nullptr, clock->resets);
+    }
+    if (QTableWidgetItem *item = table_->item(row, ClockColumn); item->toolTip() != clockTip) item->setToolTip(clockTip);
     setCell(row, PacketsColumn, QString::number(robot.packets));
     setCell(row, ErrorsColumn, QString::number(robot.decodeErrors));
     setCell(row, AgeColumn, ageText(robot.lastHeardMs, nowMs));

@@ -14,6 +14,8 @@
 #include <QSet>
 #include <QWidget>
 
+#include <limits>
+
 class QTableWidget;
 
 namespace cairn::widgets {
@@ -31,6 +33,7 @@ class RobotListWidget : public QWidget {
     ModeColumn,
     BatteryColumn,
     FirmwareColumn,
+    ClockColumn,
     PacketsColumn,
     ErrorsColumn,
     AgeColumn,
@@ -45,6 +48,14 @@ class RobotListWidget : public QWidget {
     quint64 rejected = 0;  ///< frames rejected so far (bad checksum, length, …)
     double packetsPerSecond = 0;
     double quality = -1;  ///< LinkStatistics::quality: share accepted over its window, −1 nothing heard yet
+  };
+
+  /// What the console estimated of a robot's clock (team/device_clock.h), for its Clock cell.
+  struct ClockSummary {
+    double fastPpm = 0.0;                                           ///< how much faster the robot's clock runs than the console's
+    double fastSigmaPpm = std::numeric_limits<double>::infinity();  ///< its standard error
+    double delayMs = 0.0;                                           ///< its latest report's delay beyond the fastest seen
+    int resets = 0;                                                 ///< the estimate started afresh (reboots)
   };
 
   explicit RobotListWidget(QWidget *parent = nullptr);
@@ -63,6 +74,9 @@ class RobotListWidget : public QWidget {
   /// Keeps the robot's newest mode (a data report with an enumerated "mode" field) and
   /// battery (a battery data report's "charge" and "voltage"); shown at the next showRobots.
   void noteReport(const DecodedReport &report);
+  /// The robot's clock estimate; shown at the next showRobots. A robot never given one (its
+  /// reports carry no acquisition time: firmware 1.1) shows "—".
+  void noteClock(int robot, const ClockSummary &clock) { clocks_.insert(robot, clock); }
   /// The selected robot's ID, or -1.
   int selectedRobot() const;
   void selectRobot(int robot);
@@ -93,6 +107,7 @@ class RobotListWidget : public QWidget {
   int lastSelected_ = -1;
   QHash<int, Telemetry> telemetry_;
   QHash<int, Configured> configured_;
+  QHash<int, ClockSummary> clocks_;
 };
 
 }  // namespace cairn::widgets

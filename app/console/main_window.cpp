@@ -727,6 +727,11 @@ void MainWindow::redraw() {
     linkStatus_->showLink(link->settings(), link->state(), link->stateReason(), stats);
   }
   const QList<RobotInfo> robots = coordinator_->robots();
+  if (runtime_)
+    for (const RobotInfo &r : robots)
+      if (const DeviceClock *clock = runtime_->slamFeed()->deviceClock(r.id); clock && clock->valid())
+        robotList_->noteClock(r.id,
+                              {clock->clockFast() * 1e6, clock->driftSigma() * 1e6, clock->lastDelay() * 1e3, clock->resets()});
   robotList_->showRobots(robots, linkSummaries, now);
   QList<QPair<int, ProtocolLayoutPtr>> composerRobots;
   for (const RobotInfo &r : robots) composerRobots.append({r.id, r.layout});

@@ -379,6 +379,7 @@ QString collectRuntime(const ScenarioRunOptions &options, const TeamRuntime &run
                   {"clock_drift_ppm", r.clockDriftPpm.value_or(0.0)}};
     if (const DeviceClock *clock = runtime.slamFeed()->deviceClock(r.id)) {
       c.insert("estimated_drift_ppm", clock->clockFast() * 1e6);
+      c.insert("estimated_drift_sigma_ppm", clock->driftSigma() * 1e6);
       c.insert("estimated_offset_s", clock->offset());
       c.insert("clock_resets", clock->resets());
     }

@@ -4,7 +4,7 @@
 // coordinator stamps them on arrival. Arrival = offset + (1 + drift)·device + latency with
 // latency ≥ 0, so the pairs lie above a line, and the fastest reports lie on it. The
 // estimate keeps, per bucket of device time, the pair with the least latency (the lower
-// envelope) and fits that line through the buckets of a sliding window: the offset and the
+// envelope) and lays the line under them over a sliding window: the offset and the
 // drift, free of the latency's jitter. toLocal() is then when a report taken at that device
 // time would have arrived by the fastest path seen — the same shift for every report of the
 // robot, so scans and odometry stay in step whatever the link's jitter.
@@ -15,6 +15,7 @@
 // Plain C++; no Qt. One owner, no threads.
 
 #include <deque>
+#include <limits>
 
 namespace cairn {
 
@@ -44,9 +45,15 @@ class DeviceClock {
   /// How much faster the robot's clock runs than the coordinator's (a crystal 80 ppm fast:
   /// 80e-6; drift() is then about −80e-6).
   double clockFast() const { return 1.0 / (1.0 + drift_) - 1.0; }
+  /// How far to trust drift() and clockFast(), a rough spread (device_clock.cpp; infinite
+  /// with fewer than three buckets).
+  double driftSigma() const { return driftSigma_; }
   /// How often the estimate started afresh (reboot, wrap, jump).
   int resets() const { return resets_; }
   long observations() const { return observations_; }
+  /// How much later than the fastest path seen the latest report arrived [s]: the link's
+  /// delay beyond its least (queueing, jitter).
+  double lastDelay() const { return lastDelay_; }
 
  private:
   struct Bucket {
@@ -59,7 +66,9 @@ class DeviceClock {
   DeviceClockOptions options_;
   std::deque<Bucket> buckets_;  ///< oldest first, by index
   double offset_ = 0.0, drift_ = 0.0;
+  double driftSigma_ = std::numeric_limits<double>::infinity();
   double lastDevice_ = 0.0;
+  double lastDelay_ = 0.0;
   int resets_ = 0;
   long observations_ = 0;
 };

@@ -58,6 +58,24 @@ class TestRobotListWidget : public QObject {
     QVERIFY(list.rowIsSilentConfigured(2));
   }
 
+  // The Clock column (issue 16): the console's estimate of each robot's clock; a robot
+  // without one (firmware 1.1) shows "—"; a restarted estimate is said in the tooltip.
+  void clocksAreShownPerRobot() {
+    RobotListWidget list;
+    list.noteClock(2, {80.4, 6.2, 12.3, 0});
+    list.noteClock(5, {-20.0, std::numeric_limits<double>::infinity(), -0.2, 1});
+    list.showRobots({heardRobot(2), heardRobot(3), heardRobot(5)}, {}, 1'500);
+    QCOMPARE(list.cellText(0, RobotListWidget::ClockColumn), QStringLiteral("80 ± 6 ppm"));
+    QCOMPARE(list.cellText(1, RobotListWidget::ClockColumn), QStringLiteral("—"));
+    QCOMPARE(list.cellText(2, RobotListWidget::ClockColumn), QStringLiteral("measuring"));
+    auto *table = list.findChild<QTableWidget *>(QStringLiteral("robotTable"));
+    QCOMPARE(table->item(0, RobotListWidget::ClockColumn)->toolTip(),
+             QStringLiteral("latest report 12 ms later than the fastest path"));
+    QVERIFY(table->item(1, RobotListWidget::ClockColumn)->toolTip().isEmpty());
+    QVERIFY(table->item(2, RobotListWidget::ClockColumn)->toolTip().contains(QStringLiteral("afresh 1 time")));
+    QVERIFY(!table->horizontalHeaderItem(RobotListWidget::ClockColumn)->toolTip().isEmpty());
+  }
+
   void heightFitsItsRowsAndModeWidthIsFixed() {
     RobotListWidget list;
     list.showRobots({heardRobot(1)}, {}, 1'500);

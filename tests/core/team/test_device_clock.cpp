@@ -45,9 +45,29 @@ class TestDeviceClock : public QObject {
     for (double t = s.boot + 70; t < s.boot + 120; t += 1.3)
       worst = std::max(worst, std::abs(clock.toLocal(s.deviceAt(t)) - (t + fastest)));
     qInfo("mapped time off by at most %.2f ms; clock %.1f ppm fast (true 80)", worst * 1e3, clock.clockFast() * 1e6);
-    QVERIFY2(worst < 0.004, qPrintable(QString::number(worst)));
-    QVERIFY(std::abs(clock.clockFast() * 1e6 - 80.0) < 30.0);
+    QVERIFY2(worst < 0.002, qPrintable(QString::number(worst)));
+    QVERIFY(std::abs(clock.clockFast() * 1e6 - 80.0) < 10.0);
+    // Its standard error is finite and the truth within 3 of it.
+    QVERIFY(std::isfinite(clock.driftSigma()));
+    QVERIFY2(std::abs(-clock.drift() - 80e-6) < 3 * clock.driftSigma() + 1e-6,
+             qPrintable(QString::number(clock.driftSigma() * 1e6)));
     // Arrival timing would be off by the jitter itself: up to 40 ms between two reports.
+  }
+
+  // The console busy for the first 8 s (every report 60–100 ms late, as at start-up): the
+  // line rests on the fast reports after it, not tilted by the slow stretch.
+  void aBusyStretchDoesNotTiltTheLine() {
+    SimulatedStream s;
+    DeviceClock clock;
+    std::uniform_real_distribution<double> busy(0.06, 0.10);
+    for (double t = s.boot; t < s.boot + 8.0; t += 0.1) clock.observe(s.deviceAt(t), t + s.latency + busy(s.rng));
+    s.feed(clock, s.boot + 8.0, s.boot + 40.0);
+    const double fastest = s.latency - s.jitter;
+    const double off = clock.toLocal(s.deviceAt(s.boot + 39.0)) - (s.boot + 39.0 + fastest);
+    qInfo("after a busy start: mapped %.2f ms off, clock %.1f ± %.1f ppm fast (true 80)", off * 1e3, clock.clockFast() * 1e6,
+          clock.driftSigma() * 1e6);
+    QVERIFY2(std::abs(off) < 0.002, qPrintable(QString::number(off)));
+    QVERIFY(std::abs(clock.clockFast() * 1e6 - 80.0) < 20.0);
   }
 
   // A scan's fragments go out over later ticks with the time it was taken: older times are
