@@ -133,7 +133,6 @@ class SlamFeed : public QObject {
   /// of the same report (for the correction), equal to `motion` with Wheels.
   void feedMotion(int robot, const Eigen::Vector3d &motion, const Eigen::Vector3d &wheels, double t);
   void onSnapshot(const slam::SlamSnapshot &filterFrame, const std::map<int, Eigen::Vector3d> &fedDeadReckoning);
-  double secondsOf(qint64 epochMs) const { return (epochMs - originMs_) / 1000.0; }
   /// A report's time for SLAM [s since start()]: with Device timing and a device time, that
   /// time on the coordinator's clock (never later than its arrival), else its arrival.
   double timeOf(int robot, double deviceSeconds, double arrivalEpochS) const;

@@ -131,7 +131,7 @@ void SlamWorker::deadReckoning(int robot, double x, double y, double theta, doub
   t.history.emplace_back(time, now);
   while (t.history.size() > 2 && t.history.front().first < time - options_.placementHistorySeconds) t.history.pop_front();
   lastDataTime_ = std::max(lastDataTime_, time);
-  applyOverdue();
+  applyWaiting(false);
 }
 
 void SlamWorker::place(int robot, double takenAt, double arrivalTime, Placement apply) {
@@ -172,19 +172,9 @@ void SlamWorker::admit(const Observation &observation, long &ofUnknownRobots,
         [this, observation, apply](const Eigen::Vector3d &delta, double time) { (this->*apply)(observation, delta, time); });
 }
 
-void SlamWorker::applyOverdue() {
+void SlamWorker::applyWaiting(bool all) {
   for (auto &[robot, t] : tracks_)
-    while (!t.waiting.empty() && t.waiting.front().takenAt + options_.maxPlacementWaitSeconds < lastDataTime_) {
-      const Waiting w = std::move(t.waiting.front());
-      t.waiting.pop_front();
-      ++counters_.placedAtArrival;
-      w.apply(Eigen::Vector3d::Zero(), lastDataTime_);
-    }
-}
-
-void SlamWorker::applyAllWaiting() {
-  for (auto &[robot, t] : tracks_)
-    while (!t.waiting.empty()) {
+    while (!t.waiting.empty() && (all || t.waiting.front().takenAt + options_.maxPlacementWaitSeconds < lastDataTime_)) {
       const Waiting w = std::move(t.waiting.front());
       t.waiting.pop_front();
       ++counters_.placedAtArrival;

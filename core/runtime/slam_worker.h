@@ -159,7 +159,7 @@ class SlamWorker : public QObject {
   void publishNow();
   /// Applies every observation still waiting for odometry at the current pose (the feed
   /// stops: no more odometry will come).
-  void applyAllWaiting();
+  void applyAllWaiting() { applyWaiting(true); }
 
  signals:
   void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
@@ -180,8 +180,9 @@ class SlamWorker : public QObject {
   template <typename Observation>
   void admit(const Observation &observation, long &ofUnknownRobots,
              void (SlamWorker::*apply)(const Observation &, const Eigen::Vector3d &, double));
-  /// Observations that waited past maxPlacementWaitSeconds of data time: at the current pose.
-  void applyOverdue();
+  /// Waiting observations at the current pose: those that waited past
+  /// maxPlacementWaitSeconds of data time, or with `all` every one.
+  void applyWaiting(bool all);
   void applyLaser(const cairn::LaserScan &scan, const Eigen::Vector3d &delta, double time);
   void applyDepth(const cairn::DepthCloud &cloud, const Eigen::Vector3d &delta, double time);
   void applyRangeBearing(const cairn::RangeBearingSightings &sightings, const Eigen::Vector3d &delta, double time);
