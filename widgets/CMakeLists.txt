@@ -16,12 +16,13 @@ add_library(cairn_widgets STATIC
   waypoint_list_widget.cpp waypoint_list_widget.h
   time_plot_widget.cpp time_plot_widget.h
   sensor_data_widget.cpp sensor_data_widget.h
+  pose_fusion_widget.cpp pose_fusion_widget.h
   packet_debugger_tree.cpp packet_debugger_tree.h
   command_composer_widget.cpp command_composer_widget.h
   confirm_guard.cpp confirm_guard.h
   fleet_settings_widget.cpp fleet_settings_widget.h)
 target_include_directories(cairn_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_widgets PUBLIC cairn_team Qt6::Widgets)
+target_link_libraries(cairn_widgets PUBLIC cairn_team cairn_fusion Qt6::Widgets)
 add_subdirectory(view3d)
 add_subdirectory(robot_wizard)
 add_subdirectory(maps)

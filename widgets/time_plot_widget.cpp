@@ -172,6 +172,14 @@ void TimePlotWidget::paintPane(QPainter &p, const Pane &pane, const QRectF &plot
   p.setRenderHint(QPainter::Antialiasing, true);
   for (int i : pane.series) {
     const PlotSeries &s = series_[i];
+    if (s.dots) {
+      p.setPen(Qt::NoPen);
+      p.setBrush(s.color);
+      for (const QPointF &pt : s.points)
+        if (pt.x() >= -span_ * 1.02 && std::isfinite(pt.y())) p.drawEllipse(QPointF(xPixel(pt.x()), yPixel(pt.y())), 2.2, 2.2);
+      p.setBrush(Qt::NoBrush);
+      continue;
+    }
     QPainterPath path;
     bool pen = false;
     for (const QPointF &pt : s.points) {
@@ -214,7 +222,14 @@ void TimePlotWidget::paintPane(QPainter &p, const Pane &pane, const QRectF &plot
     if (!s.unit.isEmpty()) text += QLatin1Char(' ') + s.unit;
     const QRect box(int(plot.left()) + 6, y, fm.horizontalAdvance(text) + 22, fm.height() + 2);
     p.fillRect(box, back);
-    p.fillRect(QRect(box.left() + 3, box.center().y() - 1, 12, 3), s.color);
+    if (s.dots) {
+      p.setPen(Qt::NoPen);
+      p.setBrush(s.color);
+      p.drawEllipse(QPointF(box.left() + 9, box.center().y()), 3, 3);
+      p.setBrush(Qt::NoBrush);
+    } else {
+      p.fillRect(QRect(box.left() + 3, box.center().y() - 1, 12, 3), s.color);
+    }
     p.setPen(palette().text().color());
     p.drawText(box.adjusted(18, 0, 0, 0), Qt::AlignVCenter | Qt::AlignLeft, text);
     y += fm.height() + 3;

@@ -22,6 +22,7 @@ struct PlotSeries {
   QString unit;
   QColor color;
   std::vector<QPointF> points;  ///< x: seconds relative to the right edge (≤ 0), y: value
+  bool dots = false;            ///< one dot per point (sparse readings) instead of a line
 };
 
 class TimePlotWidget : public QWidget {

@@ -34,7 +34,10 @@ QString consoleOptionsHelp() {
              "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
              "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
-             "                        links, map, 3d or editor\n"
+             "                        links, fusion, map, 3d or editor\n"
+             "  --motion wheels|fused SLAM's motion input: the robots' wheel dead reckoning (default), or\n"
+             "                        the pose-fusion filter over wheels, gyro and compass for robots with\n"
+             "                        an IMU. The Pose Fusion tab shows the filter either way\n"
              "  --view-session ID[@FRACTION]\n"
              "                        the 3D tab shows recorded session ID of the --db database (its estimated\n"
              "                        trajectories, scans and map) up to FRACTION of its length (0-1, default 1)\n"
@@ -164,12 +167,20 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       const auto v = value();
       if (!v) break;
       if (!QStringList{QStringLiteral("sensors"), QStringLiteral("waypoints"), QStringLiteral("packets"),
-                       QStringLiteral("settings"), QStringLiteral("fleet"), QStringLiteral("links"), QStringLiteral("map"),
-                       QStringLiteral("3d"), QStringLiteral("editor")}
+                       QStringLiteral("settings"), QStringLiteral("fleet"), QStringLiteral("links"), QStringLiteral("fusion"),
+                       QStringLiteral("map"), QStringLiteral("3d"), QStringLiteral("editor")}
                .contains(*v))
         result.error =
-            QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, fleet, packets, links, map, 3d or editor").arg(*v);
+            QStringLiteral("--tab: '%1' is not sensors, waypoints, settings, fleet, packets, links, fusion, map, 3d or editor")
+                .arg(*v);
       o.initialTab = *v;
+    } else if (arg == QLatin1String("--motion")) {
+      const auto v = value();
+      if (!v) break;
+      if (const auto source = runtime::motionSourceFromName(v->toUtf8().constData()))
+        o.motion = *source;
+      else
+        result.error = QStringLiteral("--motion: '%1' is not wheels or fused").arg(*v);
     } else if (arg == QLatin1String("--view-session")) {
       const auto v = value();
       if (!v) break;

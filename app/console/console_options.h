@@ -1,6 +1,8 @@
 #pragma once
 // What `cairn [window options]` asked for, parsed once so MainWindow and the tests share it.
 
+#include "runtime/pose_fusion_feed.h"
+
 #include <QString>
 #include <QStringList>
 
@@ -25,6 +27,7 @@ struct ConsoleOptions {
   QString databaseUri;      ///< --db; empty: the default SQLite file
   bool record = false;      ///< record the session; the command line's default is true (--no-db: false)
   QString localizeAgainst;  ///< a line-map XML: SLAM in localization mode against it (walls fixed)
+  runtime::MotionSource motion = runtime::MotionSource::Wheels;  ///< --motion: SLAM's motion input
   /// --center: a deployment (file or shipped name); the window is then the control center
   /// (center_window.h) instead of the coordinator's, with --key and --port for it.
   QString centerDeployment;

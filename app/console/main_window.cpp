@@ -24,6 +24,7 @@
 #include "widgets/command_composer_widget.h"
 #include "widgets/fleet_settings_widget.h"
 #include "widgets/coordinator_settings_dialog.h"
+#include "widgets/pose_fusion_widget.h"
 #include "widgets/sensor_data_widget.h"
 #include "widgets/teleop_widget.h"
 #include "widgets/waypoint_list_widget.h"
@@ -98,6 +99,8 @@ MainWindow::MainWindow(ConsoleOptions options, QWidget *parent) : QMainWindow(pa
   tabs_->addTab(packetsPage_, tr("Packet Debugger"));
   connections_ = new ConnectionManagerWiring(this, linkStatus_);  // the statistics table inside the manager
   tabs_->addTab(connections_->widget(), tr("Links"));
+  poseFusion_ = new widgets::PoseFusionWidget(this);
+  tabs_->addTab(poseFusion_, tr("Pose Fusion"));
   mapTabs_ = new MapTabs(this);
   tabs_->addTab(mapTabs_->mapPage(), tr("Map"));
   tabs_->addTab(mapTabs_->view3dPage(), tr("3D Map"));
@@ -289,6 +292,7 @@ bool MainWindow::showTab(const QString &name) {
                   : name == QLatin1String("fleet")     ? static_cast<QWidget *>(fleet_)
                   : name == QLatin1String("packets")   ? packetsPage_
                   : name == QLatin1String("links")     ? static_cast<QWidget *>(connections_->widget())
+                  : name == QLatin1String("fusion")    ? static_cast<QWidget *>(poseFusion_)
                   : name == QLatin1String("map")       ? mapTabs_->mapPage()
                   : name == QLatin1String("3d")        ? mapTabs_->view3dPage()
                   : name == QLatin1String("editor")    ? mapTabs_->editorPage()
@@ -533,6 +537,7 @@ void MainWindow::start() {
   runtime::TeamRuntimeOptions runtimeOptions;
   runtimeOptions.record = options_.record;
   runtimeOptions.databaseUri = options_.databaseUri;
+  runtimeOptions.motion = options_.motion;
   // A replayed MRCLAM session is mapped with the dataset's noise models, not the simulator's.
   for (const QString &uri : options_.linkUris)
     if (const auto settings = LinkSettings::fromUri(uri); settings && settings->kind == LinkKind::Replay)
@@ -756,6 +761,7 @@ void MainWindow::redraw() {
     robotList_->selectRobot(robotList_->cellText(0, widgets::RobotListWidget::IdColumn).toInt());
   packetLog_->refresh(now);
   sensorData_->refresh(now);
+  if (tabs_->currentWidget() == poseFusion_) showPoseFusion();
   if (runtime_ && runtime_->tours()->coordinatorNavigation().serves(waypoints_->robot())) {
     // A robot without a waypoint module: the coordinator's stand-in says what the module would.
     const runtime::CoordinatorNavigationState s = runtime_->tours()->coordinatorNavigation().state(waypoints_->robot());
@@ -811,11 +817,27 @@ QString MainWindow::summaryText() const {
              .arg(rejected);
 }
 
+void MainWindow::showPoseFusion() {
+  const int robot = robotList_->selectedRobot();
+  const runtime::PoseFusionFeed *feed = runtime_ ? runtime_->poseFusion() : nullptr;
+  if (!feed || robot < 0) {
+    poseFusion_->showRobot(robot, nullptr, nullptr, QString(), 0);
+    return;
+  }
+  const fusion::PoseFusionFilter *filter = feed->filter(robot);
+  const QString note = runtime_->fusedRobot(robot)
+                           ? tr("SLAM's motion input is this fused pose (--motion fused).")
+                           : tr("SLAM's motion input is the wheel odometry (--motion wheels); start with --motion fused "
+                                "to map with this pose.");
+  poseFusion_->showRobot(robot, feed->trace(robot), filter, note, feed->counters(robot).compassFirmwareRefused);
+}
+
 void MainWindow::showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot) { mapTabs_->showSlamSnapshot(snapshot); }
 
 void MainWindow::onRobotSelected(int robot) {
   mapTabs_->setSelectedRobot(robot);
   sensorData_->setRobot(robot, robot >= 0 ? coordinator_->layoutOf(uint8_t(robot)) : nullptr);
+  showPoseFusion();
   if (robot != waypoints_->robot()) {
     latestNavigation_.reset();
     waypoints_->setRobot(robot);

@@ -31,6 +31,7 @@ class PacketLogWidget;
 class RobotListWidget;
 class CommandComposerWidget;
 class FleetSettingsWidget;
+class PoseFusionWidget;
 class SensorDataWidget;
 class TeleopWidget;
 class WaypointListWidget;
@@ -71,6 +72,8 @@ class MainWindow : public QMainWindow {
   /// The Links tab: add and remove links, replay controls (connection_manager_wiring.h).
   ConnectionManagerWiring *connectionManager() const { return connections_; }
   widgets::SensorDataWidget *sensorData() const { return sensorData_; }
+  /// The Pose Fusion tab: the selected robot's headings by source and its filter's estimates.
+  widgets::PoseFusionWidget *poseFusion() const { return poseFusion_; }
   widgets::WaypointListWidget *waypoints() const { return waypoints_; }
   widgets::TeleopWidget *teleopPanel() const { return teleopWidget_; }
   TeleopController *teleop() const { return teleop_; }
@@ -92,6 +95,8 @@ class MainWindow : public QMainWindow {
   /// A SLAM snapshot for the Map and 3D Map tabs (robot poses with covariance, line and point
   /// features). The SLAM worker's snapshotReady is connected here (queued, GUI thread).
   void showSlamSnapshot(const cairn::slam::SlamSnapshot &snapshot);
+  /// The Pose Fusion tab brought up to date for the selected robot (while it is shown).
+  void showPoseFusion();
 
   const widgets::CoordinatorSettings &coordinatorSettings() const { return settings_; }
   /// Applies new coordinator settings to teleop, the views and the timer; `save` stores them.
@@ -179,6 +184,7 @@ class MainWindow : public QMainWindow {
   widgets::LinkStatusWidget *linkStatus_ = nullptr;
   ConnectionManagerWiring *connections_ = nullptr;
   widgets::SensorDataWidget *sensorData_ = nullptr;
+  widgets::PoseFusionWidget *poseFusion_ = nullptr;
   widgets::WaypointListWidget *waypoints_ = nullptr;
   widgets::TeleopWidget *teleopWidget_ = nullptr;
   TeleopController *teleop_ = nullptr;

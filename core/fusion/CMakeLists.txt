@@ -6,6 +6,7 @@ add_library(cairn_fusion STATIC
   error_models.cpp error_models.h
   pose_fusion_options.h
   pose_fusion_filter.cpp pose_fusion_filter.h
+  heading_trace.h
   inertial_odometry.cpp inertial_odometry.h
 )
 target_include_directories(cairn_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

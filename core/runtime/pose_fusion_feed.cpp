@@ -93,6 +93,11 @@ const fusion::PoseFusionFilter *PoseFusionFeed::filter(int robot) const {
   return it == robots_.end() ? nullptr : it->second.filter.get();
 }
 
+const fusion::HeadingTrace *PoseFusionFeed::trace(int robot) const {
+  const auto it = robots_.find(robot);
+  return it == robots_.end() || !it->second.filter ? nullptr : &it->second.trace;
+}
+
 PoseFusionFeedCounters PoseFusionFeed::counters(int robot) const {
   const auto it = robots_.find(robot);
   return it == robots_.end() ? PoseFusionFeedCounters{} : it->second.counters;
@@ -136,12 +141,14 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
     if (it == robots_.end() || !it->second.filter || !settings_.useCompass || !it->second.startHeading) return out;
     Robot &r = it->second;
     const double headingDeg = field(report, "heading"), fieldUt = field(report, "field"), accepted = field(report, "accepted");
-    if (!std::isfinite(headingDeg) || !std::isfinite(fieldUt) || !(accepted > 0.5)) {
-      ++r.counters.compassRefused;
-      return out;
-    }
     // Clockwise from north → counter-clockwise from world +x (east), then the odometry frame.
     const double world = (90.0 - headingDeg) * kDeg;
+    if (!std::isfinite(headingDeg) || !std::isfinite(fieldUt) || !(accepted > 0.5)) {
+      ++r.counters.compassRefused;
+      ++r.counters.compassFirmwareRefused;
+      if (std::isfinite(world)) r.trace.addCompass({r.lastDeviceTime, normaliseAngle(world), false});
+      return out;
+    }
     const double odometry = normaliseAngle(world - *r.startHeading);
     // CompassData carries no time: it goes out in the tick of the last report before it
     // (DeadReckoningData of the same tick), and is applied after the step that ends there.
@@ -155,7 +162,9 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
 }
 
 void PoseFusionFeed::applyCompass(Robot &r, const Compass &c) {
-  const fusion::CompassVerdict v = r.filter->addCompass(std::min(c.time, r.filter->time()), c.heading, c.field);
+  const double time = std::min(c.time, r.filter->time());
+  const fusion::CompassVerdict v = r.filter->addCompass(time, c.heading, c.field);
+  r.trace.addCompass({time, normaliseAngle(c.heading + r.startHeading.value_or(0.0)), v == fusion::CompassVerdict::Accepted});
   if (v == fusion::CompassVerdict::Accepted) {
     ++r.counters.compassApplied;
     return;
@@ -171,6 +180,7 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
     r.pending.pop_front();
     if (!r.filter) {
       r.filter = std::make_unique<fusion::PoseFusionFilter>(settings_.filter, p.wheels.x(), p.wheels.y(), p.wheels.z(), p.time);
+      r.gyroOnly = r.wheelsUnwrapped = p.wheels.z();
     } else {
       fusion::MotionInput u;
       u.time = p.time;
@@ -181,6 +191,8 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
       u.hasAccel = settings_.useAccelerometer;
       u.accel = u.hasAccel ? meanOver(r.imu, r.lastTime, p.time, &Sample::accel) : 0.0;
       if (r.filter->step(u)) ++r.counters.steps;
+      if (std::isfinite(u.gyroRate)) r.gyroOnly += u.gyroRate * u.dt;
+      r.wheelsUnwrapped += normaliseAngle(p.wheels.z() - r.wheelsUnwrapped);
     }
     r.lastTime = p.time;
     r.lastLeft = p.left;
@@ -190,6 +202,8 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
       r.compass.pop_front();
     }
     const fusion::PoseFusionFilter &f = *r.filter;
+    const double toWorld = r.startHeading.value_or(0.0);
+    r.trace.addStep({p.time, r.wheelsUnwrapped + toWorld, r.gyroOnly + toWorld, f.heading() + toWorld});
     out.push_back({id, p.time, p.receivedAtMs, Eigen::Vector3d(f.x(), f.y(), normaliseAngle(f.heading())), p.wheels});
   }
 }

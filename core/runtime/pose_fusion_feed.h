@@ -18,6 +18,7 @@
 // tighter field rule and innovation gate on top.
 //
 // Plain C++ (no QObject); the owner's thread only.
+#include "fusion/heading_trace.h"
 #include "fusion/pose_fusion_filter.h"
 
 #include <Eigen/Core>
@@ -58,20 +59,21 @@ PoseFusionFeedSettings builtInRobotFusionSettings();
 /// One fused pose, due for one dead-reckoning report.
 struct FusedMotion {
   int robot = 0;
-  double deviceTime = 0.0;          ///< the report's time on the robot's clock, seconds
-  int64_t receivedAtMs = 0;          ///< when the report arrived (the SLAM feed's clock)
-  Eigen::Vector3d fused;            ///< odometry frame, θ wrapped to (−π, π]
-  Eigen::Vector3d wheels;           ///< the report's own wheel pose, odometry frame
+  double deviceTime = 0.0;   ///< the report's time on the robot's clock, seconds
+  int64_t receivedAtMs = 0;  ///< when the report arrived (the SLAM feed's clock)
+  Eigen::Vector3d fused;     ///< odometry frame, θ wrapped to (−π, π]
+  Eigen::Vector3d wheels;    ///< the report's own wheel pose, odometry frame
 };
 
 struct PoseFusionFeedCounters {
-  long steps = 0;               ///< filter steps
-  long compassApplied = 0;      ///< readings handed to the filter and accepted by it
-  long compassRefused = 0;      ///< by the firmware's flag, the filter's field rule or its gate (all three)
-  long compassFieldRefused = 0; ///< … of those by the filter's field rule (|B| off its start value)
-  long compassGateRefused = 0;  ///< … of those by the filter's innovation gate
+  long steps = 0;                   ///< filter steps
+  long compassApplied = 0;          ///< readings handed to the filter and accepted by it
+  long compassRefused = 0;          ///< by the firmware's flag, the filter's field rule or its gate (all three)
+  long compassFieldRefused = 0;     ///< … of those by the filter's field rule (|B| off its start value)
+  long compassGateRefused = 0;      ///< … of those by the filter's innovation gate
+  long compassFirmwareRefused = 0;  ///< … of those by the firmware's flag (or a non-finite reading)
   long imuReports = 0;
-  long outOfOrder = 0;          ///< reports older than the last one of their kind, dropped
+  long outOfOrder = 0;  ///< reports older than the last one of their kind, dropped
 };
 
 class PoseFusionFeed {
@@ -90,6 +92,9 @@ class PoseFusionFeed {
   /// The robot's filter, or null before it started.
   const fusion::PoseFusionFilter *filter(int robot) const;
   PoseFusionFeedCounters counters(int robot) const;
+  /// The robot's headings by source over the last two minutes (the pose-fusion view), or
+  /// null before its filter started.
+  const fusion::HeadingTrace *trace(int robot) const;
   const PoseFusionFeedSettings &settings() const { return settings_; }
 
  private:
@@ -114,6 +119,9 @@ class PoseFusionFeed {
     double lastTime = 0.0;
     int32_t lastLeft = 0, lastRight = 0;
     double lastDeviceTime = -1.0;  ///< the latest device time any report gave
+    fusion::HeadingTrace trace;
+    double gyroOnly = 0.0;         ///< the raw gyro integrated from the filter's start (odometry frame)
+    double wheelsUnwrapped = 0.0;  ///< the reports' wheel heading, unwrapped (odometry frame)
     PoseFusionFeedCounters counters;
   };
   void drain(int robot, Robot &r, std::vector<FusedMotion> &out);

@@ -207,7 +207,7 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
   }
   tourFigures(r, t, runtime, log, f);
   f.motion = runtime.fusedRobot(r.id) ? "fused" : "wheels";
-  if (const PoseFusionFeed *fusion = runtime.poseFusion(); fusion && fusion->filter(r.id)) {
+  if (const PoseFusionFeed *fusion = runtime.poseFusion(); fusion && runtime.fusedRobot(r.id)) {
     const PoseFusionFeedCounters c = fusion->counters(r.id);
     f.motionCounters = {{"fusion_steps", c.steps},
                         {"compass_applied", c.compassApplied},

@@ -37,7 +37,7 @@ void SlamFeed::setStartPose(int robot, const Eigen::Vector3d &pose) {
 void SlamFeed::start(qint64 originMs) {
   if (thread_) return;
   originMs_ = originMs;
-  if (motion_ == MotionSource::Fused && !fusion_) {
+  if (!fusion_) {
     fusion_ = std::make_unique<PoseFusionFeed>();
     for (auto it = startPoses_.cbegin(); it != startPoses_.cend(); ++it) fusion_->setStartHeading(it.key(), it.value().z());
   }
@@ -128,14 +128,15 @@ void SlamFeed::onReport(const DecodedReport &report) {
   if (std::isfinite(device)) clocks_[robot].observe(device, arrivalS);
   if (fusion_)
     for (const FusedMotion &m : fusion_->onReport(report))
-      feedMotion(m.robot, m.fused, m.wheels, timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
+      if (motion_ == MotionSource::Fused)
+        feedMotion(m.robot, m.fused, m.wheels, timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
   if (report.packetLayout->name != "DeadReckoningData") return;
   const double t = timeOf(robot, device, arrivalS);
   Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));
   if (!report.values.find("x") && report.values.find("v") && report.values.find("w"))
     dr = integrateVelocity(robot, field(report.values, "v"), field(report.values, "w"), t);
   if (dr.allFinite()) emit deadReckoningFed(robot, dr);  // the robot's own odometry frame: what it steers by
-  if (fusion_ && fusion_->fuses(robot)) return;          // its motion input comes from the filter (above)
+  if (fusedRobot(robot)) return;                         // its motion input comes from the filter (above)
   feedMotion(robot, dr, dr, t);
 }
 

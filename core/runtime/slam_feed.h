@@ -20,6 +20,8 @@
 // deadReckoningFed signal and the map→odometry correction keep using the wheel pose: the
 // robot steers by its own wheel odometry, so the correction must map into that frame
 // (C = S ⊕ W⁻¹ with W the wheel pose of the report whose fused pose S was predicted from).
+// The filter runs with Wheels too, for every robot that sends ImuData: the console's
+// pose-fusion view shows what it would give, whichever input SLAM is fed.
 //
 // For every robot in a snapshot the feed also estimates the map→odometry correction
 // C = S ⊕ D⁻¹ (SLAM pose S ⊖ the dead-reckoning pose D it was predicted from). The D a
@@ -86,8 +88,9 @@ class SlamFeed : public QObject {
     return it == clocks_.end() ? nullptr : &it.value();
   }
   /// Fused: whether the robot's motion input went through the filter (it sent ImuData).
-  bool fusedRobot(int robot) const { return fusion_ && fusion_->fuses(robot); }
-  /// Fused: the adapter (its filters and counters), or null with Wheels.
+  bool fusedRobot(int robot) const { return motion_ == MotionSource::Fused && fusion_ && fusion_->fuses(robot); }
+  /// The pose-fusion adapter (its filters, traces and counters) whatever the motion
+  /// source; null before start().
   const PoseFusionFeed *poseFusion() const { return fusion_.get(); }
   /// Where the filter's frame origin lies in the world frame (map_frame.h); before start().
   void setMapOrigin(const Eigen::Vector2d &origin) { mapOrigin_ = origin; }
@@ -162,7 +165,7 @@ class SlamFeed : public QObject {
   MotionSource motion_ = MotionSource::Wheels;
   ReportTiming timing_ = ReportTiming::Device;
   QHash<int, DeviceClock> clocks_;
-  std::unique_ptr<PoseFusionFeed> fusion_;  ///< with Fused, made at start()
+  std::unique_ptr<PoseFusionFeed> fusion_;  ///< made at start()
   QHash<int, bool> joined_;
   QHash<int, Eigen::Vector3d> laserMounts_;  ///< handed to the worker at start() and on change
   QHash<int, DepthMount> depthMounts_;       ///< the same

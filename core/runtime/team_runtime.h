@@ -140,7 +140,7 @@ class TeamRuntime : public QObject {
   MotionSource motionSource() const { return slam_->motionSource(); }
   /// Whether the robot's motion input went through the pose-fusion filter (Fused and ImuData seen).
   bool fusedRobot(int robot) const { return slam_->fusedRobot(robot); }
-  /// With Fused: the adapter with every robot's filter; null with Wheels.
+  /// The pose-fusion adapter with every robot's filter (it runs with Wheels too).
   const PoseFusionFeed *poseFusion() const { return slam_->poseFusion(); }
   /// The team's online occupancy grid, fed by every range sensor at the corrected poses.
   TeamGrid *grid() const { return grid_; }

@@ -68,11 +68,16 @@ class TestMapTabs : public QObject {
   Q_OBJECT
  private slots:
   void tabNamesParse() {
-    for (const char *name : {"map", "3d", "editor"}) {
+    for (const char *name : {"map", "3d", "editor", "fusion"}) {
       const ConsoleOptionsParse p = parseConsoleOptions({QStringLiteral("--tab"), QLatin1String(name)});
       QVERIFY2(p.ok(), qPrintable(p.error));
     }
     QVERIFY(!parseConsoleOptions({QStringLiteral("--tab"), QStringLiteral("4d")}).ok());
+    // SLAM's motion input: wheels unless asked.
+    QCOMPARE(parseConsoleOptions({}).options.motion, runtime::MotionSource::Wheels);
+    QCOMPARE(parseConsoleOptions({QStringLiteral("--motion"), QStringLiteral("fused")}).options.motion,
+             runtime::MotionSource::Fused);
+    QVERIFY(!parseConsoleOptions({QStringLiteral("--motion"), QStringLiteral("gyro")}).ok());
   }
 
   void viewSessionParses() {

@@ -39,6 +39,8 @@ cairn_add_runtime_test(test_localization_run TIMEOUT 180)
 # SLAM's motion input (issue 16's wiring): a short fused run of the thesis-office scenario fuses
 # the robot with an IMU, leaves the one without on its wheels, and reports which; the default is wheels.
 cairn_add_runtime_test(test_fused_motion TIMEOUT 120)
+# The pose-fusion adapter's heading trace (the console's pose-fusion view) from decoded reports.
+cairn_add_test(test_pose_fusion_feed SOURCES test_pose_fusion_feed.cpp LIBS cairn_runtime)
 # The thesis-office scenario's published figures, 120 s of real time (structure issue's golden run).
 cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
 # Localization against the office's line map with the simulator (issue 7).
