@@ -205,11 +205,11 @@ void PoseFusionWidget::showVerdicts(const fusion::HeadingTrace &trace, const fus
   QStringList lines;
   lines << tr("Compass since the start: %1 used · %2 refused, field strength away from its start value %3 µT · %4 "
               "refused, too far from the estimate (gate) · %5 refused near a disturbance · %6 refused by the firmware "
-              "(its field threshold)")
+              "(its field threshold) · %7 gate lock-outs ended")
                .arg(locale.toString(qulonglong(c.compassAccepted)), locale.toString(qulonglong(c.compassDisturbed)))
                .arg(filter.referenceField(), 0, 'f', 1)
                .arg(locale.toString(qulonglong(c.compassInnovation)), locale.toString(qulonglong(c.compassNearDisturbance)),
-                    locale.toString(compassRefusedByFirmware));
+                    locale.toString(compassRefusedByFirmware), locale.toString(qulonglong(c.compassRecoveries)));
   if (c.visionApplied + c.visionTooOld + c.visionInFuture == 0 && trace.vision().empty()) {
     lines << tr("Vision: no heading received (the robot has no vision heading sensor, or it has seen nothing yet).");
   } else {

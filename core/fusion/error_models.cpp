@@ -134,7 +134,9 @@ RowJacobian compassHeadingJacobian() {
   return H;
 }
 
-double absoluteHeading(const State &x, double gyroRate, double lead) { return x[kGyroHeading] + correctedRate(x, gyroRate) * lead; }
+double absoluteHeading(const State &x, double gyroRate, double lead) {
+  return x[kGyroHeading] + correctedRate(x, gyroRate) * lead;
+}
 
 RowJacobian absoluteHeadingJacobian(const State &x, double gyroRate, double lead) {
   RowJacobian H = RowJacobian::Zero();

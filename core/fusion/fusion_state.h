@@ -32,13 +32,13 @@ using RowJacobian = Eigen::Matrix<double, 1, kStateSize>;
 
 /// The increments of one filter step, ending at `time`.
 struct MotionInput {
-  double time = 0.0;        ///< end of the step, seconds (the robot's clock)
-  double dt = 0.0;          ///< step length, seconds
-  double leftTravel = 0.0;  ///< encoder travel over the step with the nominal wheel, metres
-  double rightTravel = 0.0; ///<
-  double gyroRate = 0.0;    ///< raw gyro reading for the step, rad/s
-  double accel = 0.0;       ///< raw longitudinal accelerometer reading, m/s²
-  bool hasAccel = true;     ///< false: v_a follows the wheels (no accelerometer)
+  double time = 0.0;         ///< end of the step, seconds (the robot's clock)
+  double dt = 0.0;           ///< step length, seconds
+  double leftTravel = 0.0;   ///< encoder travel over the step with the nominal wheel, metres
+  double rightTravel = 0.0;  ///<
+  double gyroRate = 0.0;     ///< raw gyro reading for the step, rad/s
+  double accel = 0.0;        ///< raw longitudinal accelerometer reading, m/s²
+  bool hasAccel = true;      ///< false: v_a follows the wheels (no accelerometer)
 };
 
 /// The noise one step adds (the process noise's sources, each a standard deviation).

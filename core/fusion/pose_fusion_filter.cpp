@@ -9,7 +9,7 @@
 namespace cairn::fusion {
 
 PoseFusionFilter::PoseFusionFilter(PoseFusionOptions options, double x, double y, double theta, double time)
-    : options_(options), time_(time) {
+    : options_(options), time_(time), calibrated_(x, y, theta) {
   x_.setZero();
   x_[kX] = x;
   x_[kY] = y;
@@ -17,8 +17,9 @@ PoseFusionFilter::PoseFusionFilter(PoseFusionOptions options, double x, double y
   x_[kGyroHeading] = theta;
   const PoseFusionOptions &o = options_;
   State sigma;
-  sigma << o.positionSigma, o.positionSigma, o.headingSigma, o.headingSigma, o.wheelScaleSigma, o.wheelScaleSigma, o.wheelBaseSigma,
-      o.gyroScaleSigma, o.gyroBiasSigma, o.accelVelocitySigma, o.accelScaleSigma, o.accelBiasSigma, o.compassBiasSigma;
+  sigma << o.positionSigma, o.positionSigma, o.headingSigma, o.headingSigma, o.wheelScaleSigma, o.wheelScaleSigma,
+      o.wheelBaseSigma, o.gyroScaleSigma, o.gyroBiasSigma, o.accelVelocitySigma, o.accelScaleSigma, o.accelBiasSigma,
+      o.compassBiasSigma;
   P_ = sigma.cwiseAbs2().asDiagonal();
   // Both headings start from the same known start heading: their errors are one error.
   P_(kWheelHeading, kGyroHeading) = P_(kGyroHeading, kWheelHeading) = o.headingSigma * o.headingSigma;
@@ -62,7 +63,8 @@ void PoseFusionFilter::predictAndAgree(const MotionInput &input) {
   time_ = u.time;
   ++counters_.steps;
 
-  if (o.useWheelHeading) update(-headingAgreement(x_), headingAgreementJacobian(), o.headingAgreementSigma * o.headingAgreementSigma);
+  if (o.useWheelHeading)
+    update(-headingAgreement(x_), headingAgreementJacobian(), o.headingAgreementSigma * o.headingAgreementSigma);
   if (u.hasAccel && u.dt > 0.0) {
     // The wheels' mean speed over the step carries their slip; the accelerometer's
     // mid-step speed its reading noise and the sample-and-hold of a changing acceleration.
@@ -87,11 +89,23 @@ void PoseFusionFilter::applyAbsolute(const Absolute &a) {
 }
 
 bool PoseFusionFilter::step(const MotionInput &u) {
-  const bool finite = std::isfinite(u.time) && std::isfinite(u.dt) && std::isfinite(u.leftTravel) && std::isfinite(u.rightTravel) &&
-                      std::isfinite(u.gyroRate) && (!u.hasAccel || std::isfinite(u.accel));
+  const bool finite = std::isfinite(u.time) && std::isfinite(u.dt) && std::isfinite(u.leftTravel) &&
+                      std::isfinite(u.rightTravel) && std::isfinite(u.gyroRate) && (!u.hasAccel || std::isfinite(u.accel));
   if (!finite || !(u.dt > 0.0)) {
     ++counters_.invalidInputs;
     return false;
+  }
+  {
+    // The increment as the estimates stand, turned from the filter's heading into the
+    // calibrated odometry's (they part where an update corrected the heading).
+    MotionInput pure = u;
+    pure.hasAccel = pure.hasAccel && options_.useAccelerometer;
+    const State predicted = propagate(x_, pure, options_.wheelBase);
+    const double turn = calibrated_.z() - x_[kGyroHeading];
+    const double dx = predicted[kX] - x_[kX], dy = predicted[kY] - x_[kY];
+    calibrated_.x() += std::cos(turn) * dx - std::sin(turn) * dy;
+    calibrated_.y() += std::sin(turn) * dx + std::cos(turn) * dy;
+    calibrated_.z() += predicted[kGyroHeading] - x_[kGyroHeading];
   }
   history_.push_back(Record{u, x_, P_, regressor_, {}});
   predictAndAgree(u);
@@ -115,6 +129,7 @@ CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double 
   if (std::fabs(fieldStrength - referenceField_) > options_.fieldThresholdPercent * 0.01 * referenceField_) {
     ++counters_.compassDisturbed;
     lastDisturbed_ = time;
+    gateStreak_ = {};  // a lock-out is judged on calm readings only
     // Held readings taken shortly before: already near the disturbance.
     while (!heldCompass_.empty() && heldCompass_.back().time >= time - hold) {
       heldCompass_.pop_back();
@@ -131,10 +146,11 @@ CompassVerdict PoseFusionFilter::addCompass(double time, double heading, double 
     confirmCompass();
     return CompassVerdict::Held;
   }
-  if (!passesCompassGate(heading)) {
+  if (!passesCompassGate(heading) && !recoverFromLockOut(time, heading)) {
     ++counters_.compassInnovation;
     return CompassVerdict::Innovation;
   }
+  gateStreak_ = {};
   const Absolute a{AbsoluteKind::Compass, time, heading, 0.0, 0.0};
   applyAbsolute(a);
   if (!history_.empty()) history_.back().absolutes.push_back(a);
@@ -148,6 +164,23 @@ bool PoseFusionFilter::passesCompassGate(double heading) const {
   const RowJacobian H = compassHeadingJacobian();
   const double S = (H * P_ * H.transpose())(0, 0) + options_.compassSigma * options_.compassSigma;
   return innovation * innovation <= options_.compassGateSigmas * options_.compassGateSigmas * S;
+}
+
+bool PoseFusionFilter::recoverFromLockOut(double time, double heading) {
+  const int needed = options_.compassRecoverReadings;
+  if (needed <= 0) return false;
+  const double innovation = normaliseAngle(heading - compassHeading(x_));
+  const double side = innovation >= 0.0 ? 1.0 : -1.0;
+  if (gateStreak_.count == 0 || side != gateStreak_.side) gateStreak_ = {0, time, side};
+  ++gateStreak_.count;
+  if (gateStreak_.count < needed || time - gateStreak_.since < options_.compassRecoverSeconds) return false;
+  // The wheels' and the gyro's headings are held together by their agreement: widen
+  // their common part, leave their difference as known.
+  const double widen = innovation * innovation;
+  for (int i : {kWheelHeading, kGyroHeading})
+    for (int j : {kWheelHeading, kGyroHeading}) P_(i, j) += widen;
+  ++counters_.compassRecoveries;
+  return true;
 }
 
 bool PoseFusionFilter::insertAt(Absolute a, bool compassGate) {

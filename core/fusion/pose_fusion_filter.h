@@ -24,11 +24,11 @@ namespace cairn::fusion {
 
 enum class CompassVerdict {
   Accepted,
-  FieldDisturbed,  ///< |B| left the threshold around its start value
-  Innovation,      ///< further from the estimate than compassGateSigmas allows
-  Invalid,         ///< a non-finite heading or field strength
-  Held,            ///< waiting compassConfirmSeconds for the field to stay calm around it
-  NearDisturbance, ///< within compassConfirmSeconds after a disturbed reading
+  FieldDisturbed,   ///< |B| left the threshold around its start value
+  Innovation,       ///< further from the estimate than compassGateSigmas allows
+  Invalid,          ///< a non-finite heading or field strength
+  Held,             ///< waiting compassConfirmSeconds for the field to stay calm around it
+  NearDisturbance,  ///< within compassConfirmSeconds after a disturbed reading
 };
 
 enum class DelayedVerdict {
@@ -44,6 +44,7 @@ struct FusionCounters {
   uint64_t compassAccepted = 0, compassDisturbed = 0, compassInnovation = 0;
   uint64_t compassNearDisturbance = 0;  ///< refused or dropped for a disturbed reading within compassConfirmSeconds
   uint64_t compassTooOld = 0;           ///< held longer than the history reaches
+  uint64_t compassRecoveries = 0;       ///< gate lock-outs ended (options' compassRecoverReadings)
   uint64_t visionApplied = 0, visionTooOld = 0, visionInFuture = 0;
   uint64_t replayedSteps = 0;  ///< steps run again for late measurements
 };
@@ -69,6 +70,12 @@ class PoseFusionFilter {
   double x() const { return x_[kX]; }
   double y() const { return x_[kY]; }
   double heading() const { return x_[kGyroHeading]; }  ///< unwrapped
+  /// The calibrated odometry: each step's dead-reckoning increment with the sensor errors
+  /// estimated so far (wheel scales, gyro scale and bias) taken out, integrated from the
+  /// start pose — without the updates' pose corrections (the compass's and vision's jumps
+  /// of the heading). A relative-motion input whose error grows smoothly with the travel,
+  /// as a SLAM motion model expects; (x, y, θ unwrapped).
+  const Eigen::Vector3d &calibratedPose() const { return calibrated_; }
   /// The error state: always zero between calls, the estimate having been fed back.
   State errorState() const { return State::Zero(); }
   /// The error estimate the last update fed back.
@@ -104,6 +111,9 @@ class PoseFusionFilter {
   void update(double innovation, const RowJacobian &H, double variance);
   void trimHistory();
   bool passesCompassGate(double heading) const;
+  /// After a gate refusal of `heading` at `time`: whether the refusals in a row amount to a
+  /// lock-out; if so the heading's variance is widened so the reading can be applied.
+  bool recoverFromLockOut(double time, double heading);
   /// Applies `a` at its time (back in the history, then the later steps again); with
   /// compassGate, only if it passes the compass gate there. Returns whether it was applied.
   bool insertAt(Absolute a, bool compassGate);
@@ -114,11 +124,18 @@ class PoseFusionFilter {
   Covariance P_;
   double time_ = 0.0;
   State lastCorrection_ = State::Zero();
+  Eigen::Vector3d calibrated_;
   double referenceField_ = 0.0;
   Regressor regressor_;
   std::deque<Record> history_;
   std::deque<Absolute> heldCompass_;
   double lastDisturbed_ = -std::numeric_limits<double>::infinity();
+  /// The compass readings refused by the gate in a row (a lock-out in the making).
+  struct GateStreak {
+    int count = 0;
+    double since = 0.0;  ///< the first one's time
+    double side = 0.0;   ///< the sign of their innovations
+  } gateStreak_;
   FusionCounters counters_;
 };
 

@@ -209,13 +209,15 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
   f.motion = runtime.fusedRobot(r.id) ? "fused" : "wheels";
   if (const PoseFusionFeed *fusion = runtime.poseFusion(); fusion && runtime.fusedRobot(r.id)) {
     const PoseFusionFeedCounters c = fusion->counters(r.id);
-    f.motionCounters = {{"fusion_steps", c.steps},
-                        {"compass_applied", c.compassApplied},
-                        {"compass_refused", c.compassRefused},
-                        {"compass_refused_field", c.compassFieldRefused},
-                        {"compass_refused_gate", c.compassGateRefused},
-                        {"imu_reports", c.imuReports},
-                        {"out_of_order", c.outOfOrder}};
+    f.motionCounters = {
+        {"fusion_steps", c.steps},
+        {"compass_applied", c.compassApplied},
+        {"compass_refused", c.compassRefused},
+        {"compass_refused_field", c.compassFieldRefused},
+        {"compass_refused_gate", c.compassGateRefused},
+        {"imu_reports", c.imuReports},
+        {"out_of_order", c.outOfOrder},
+        {"compass_lockouts_ended", fusion->filter(r.id) ? long(fusion->filter(r.id)->counters().compassRecoveries) : 0L}};
   }
   return f;
 }

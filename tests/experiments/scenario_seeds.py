@@ -34,6 +34,12 @@ def figures(report):
     for rid, robot in sorted(report["robots"].items(), key=lambda kv: int(kv[0])):
         if robot.get("ate_rmse") is not None:
             out[f"robot {rid} ATE [m]"] = robot["ate_rmse"]
+        if robot.get("dead_reckoning_ate_rmse") is not None:  # what SLAM was fed (wheels or fused)
+            out[f"robot {rid} motion ATE [m]"] = robot["dead_reckoning_ate_rmse"]
+        counts = robot.get("motion_counters") or {}
+        for key in ("compass_refused_gate", "compass_lockouts_ended"):
+            if key in counts:
+                out[f"robot {rid} {key.replace('_', ' ')}"] = counts[key]
     m = report["map"]
     if m.get("matched_lines"):  # a map without lines has no line error
         out["line RMSE [m]"] = m.get("line_rmse")

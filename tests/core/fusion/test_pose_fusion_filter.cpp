@@ -63,6 +63,96 @@ class TestPoseFusionFilter : public QObject {
     QCOMPARE(f.counters().compassInnovation, uint64_t(1));
   }
 
+  void compassLockOutEnds() {
+    // A filter too sure of its gyro (bias prior 1e-6 rad/s, no random walk, no wheels to
+    // compare with) while the gyro is 0.05 rad/s off: each 1 Hz reading is ~2.9° from a
+    // heading it believes to 0.5°. Without recovery the gate refuses them all and the
+    // heading runs away; with it, the refusals in a row end the lock-out.
+    auto run = [](int recoverReadings, double *finalError, double *meanError) {
+      PoseFusionOptions o;
+      o.useWheelHeading = false;
+      o.useAccelerometer = false;
+      o.gyroBiasSigma = 1e-6;
+      o.gyroBiasRandomWalk = 0.0;
+      o.compassRecoverReadings = recoverReadings;
+      PoseFusionFilter f(o, 0, 0, 0, 0);
+      double truth = 0.0, sum = 0.0;
+      int n = 0;
+      for (int k = 1; k <= 60 * 50; ++k) {
+        MotionInput u;
+        u.time = k * kDt;
+        u.dt = kDt;
+        u.leftTravel = u.rightTravel = 0.3 * kDt;
+        u.gyroRate = 0.1 + 0.05;  // true 0.1 rad/s
+        u.hasAccel = false;
+        truth += 0.1 * kDt;
+        f.step(u);
+        if (k % 50 == 0) f.addCompass(u.time, std::remainder(truth, 2 * M_PI), 47.0);
+        if (u.time > 30.0) {
+          sum += std::fabs(std::remainder(f.heading() - truth, 2 * M_PI));
+          ++n;
+        }
+      }
+      *finalError = std::fabs(std::remainder(f.heading() - truth, 2 * M_PI)) / kDeg;
+      *meanError = sum / n / kDeg;
+      return f.counters();
+    };
+    double lockedFinal = 0, lockedMean = 0, recoveredFinal = 0, recoveredMean = 0;
+    const FusionCounters locked = run(0, &lockedFinal, &lockedMean);
+    const FusionCounters recovered = run(3, &recoveredFinal, &recoveredMean);
+    qInfo(
+        "locked out: %.1f° off at the end (mean %.1f°), %llu of 60 readings used; with recovery: %.2f° (mean %.2f°), "
+        "%llu used, %llu recoveries",
+        lockedFinal, lockedMean, (unsigned long long)locked.compassAccepted, recoveredFinal, recoveredMean,
+        (unsigned long long)recovered.compassAccepted, (unsigned long long)recovered.compassRecoveries);
+    QVERIFY(locked.compassAccepted <= 2 && locked.compassRecoveries == 0);
+    QVERIFY(lockedMean > 45.0);
+    // Bounded by what three refusals in a row let the heading drift (3 × 2.9°), not runaway.
+    QVERIFY2(recoveredMean < 10.0, qPrintable(QString::number(recoveredMean)));
+    QVERIFY(recovered.compassRecoveries >= 10);
+  }
+
+  void briefOrScatteredRefusalsAreNoLockOut() {
+    PoseFusionOptions o;
+    PoseFusionFilter f(o, 0, 0, 0, 0);
+    QCOMPARE(f.addCompass(0, 0.0, 47.0), CompassVerdict::Accepted);
+    auto still = [&f](double t) {
+      MotionInput u;
+      u.time = t;
+      u.dt = t - f.time();
+      u.hasAccel = false;
+      QVERIFY(f.step(u));
+    };
+    // Three readings 10° off on one side, but within 1 s (a deflection near iron).
+    for (double t : {0.4, 0.8, 1.2}) {
+      still(t);
+      QCOMPARE(f.addCompass(t, 10 * kDeg, 47.0), CompassVerdict::Innovation);
+    }
+    // Alternating sides over seconds: scattered, not a wrong estimate.
+    double side = 1.0;
+    for (double t = 2.0; t < 8.0; t += 1.0, side = -side) {
+      still(t);
+      QCOMPARE(f.addCompass(t, side * 10 * kDeg, 47.0), CompassVerdict::Innovation);
+    }
+    // A disturbed reading breaks a streak: two before, one after, never three calm in a row.
+    for (double t : {9.0, 10.5}) {
+      still(t);
+      QCOMPARE(f.addCompass(t, 10 * kDeg, 47.0), CompassVerdict::Innovation);
+    }
+    still(11.0);
+    QCOMPARE(f.addCompass(11.0, 10 * kDeg, 60.0), CompassVerdict::FieldDisturbed);
+    still(12.5);
+    QCOMPARE(f.addCompass(12.5, 10 * kDeg, 47.0), CompassVerdict::Innovation);
+    QCOMPARE(f.counters().compassRecoveries, uint64_t(0));
+    // Then a real lock-out: the same side, calm, over 2 s (12.5, 14.0, 15.5).
+    still(14.0);
+    QCOMPARE(f.addCompass(14.0, 10 * kDeg, 47.0), CompassVerdict::Innovation);
+    still(15.5);
+    QCOMPARE(f.addCompass(15.5, 10 * kDeg, 47.0), CompassVerdict::Accepted);
+    QCOMPARE(f.counters().compassRecoveries, uint64_t(1));
+    QVERIFY2(std::fabs(f.heading() - 10 * kDeg) < 1.0 * kDeg, qPrintable(QString::number(f.heading() / kDeg)));
+  }
+
   void heldCompassAppliedAtItsTimeEqualsTheThesisRule() {
     // No disturbance: holding a reading 0.3 s and applying it at its time gives what
     // applying it at once gives.
@@ -109,7 +199,7 @@ class TestPoseFusionFilter : public QObject {
     advance(20);                                                         // 0.4 s: confirmed
     QCOMPARE(f.counters().compassAccepted, uint64_t(1));
     QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::Held);
-    advance(5);                                                                     // 0.1 s later ...
+    advance(5);                                                                          // 0.1 s later ...
     QCOMPARE(f.addCompass(t, truth.theta, 47.0 * 1.1), CompassVerdict::FieldDisturbed);  // ... iron
     advance(5);
     QCOMPARE(f.addCompass(t, truth.theta, 47.0), CompassVerdict::NearDisturbance);  // 0.1 s after it
@@ -206,7 +296,8 @@ class TestPoseFusionFilter : public QObject {
       if (k == delivered) QCOMPARE(late.addAbsoluteHeading(takenTime, takenHeading), DelayedVerdict::Applied);
       if (k > taken && k < delivered) QVERIFY(maxDifference(onTime.state(), late.state()) > 0.0);
     }
-    QVERIFY2(maxDifference(onTime.state(), late.state()) < 1e-9, qPrintable(QString::number(maxDifference(onTime.state(), late.state()))));
+    QVERIFY2(maxDifference(onTime.state(), late.state()) < 1e-9,
+             qPrintable(QString::number(maxDifference(onTime.state(), late.state()))));
     QVERIFY((onTime.covariance() - late.covariance()).cwiseAbs().maxCoeff() < 1e-12);
     QCOMPARE(late.counters().replayedSteps, uint64_t(delivered - taken + 1));
     QCOMPARE(late.counters().steps, onTime.counters().steps);
