@@ -10,7 +10,7 @@
 set(CAIRN_FIRMWARE_MODULES
   communication dead_reckoning motor_driver velocity_pid ultrasonic compass infrared
   bumpers imu battery waypoint_navigation obstacle_avoidance gps laser depth_camera
-  range_bearing)
+  range_bearing vision_heading)
 set(cairn_firmware_module_sources)
 foreach(module ${CAIRN_FIRMWARE_MODULES})
   list(APPEND cairn_firmware_module_sources core/modules/mod_${module}.c core/modules/mod_${module}.h)

@@ -4,8 +4,8 @@
 #define CR_CONFIG_H
 
 #define CR_FIRMWARE_VERSION                                                                                                  \
-  0x0102u /* major * 256 + minor; 1.1: range_bearing (16), BootUp module_mask u32; 1.2: acquisition time in laser, depth and \
-             landmark reports (layout version 2) */
+  0x0103u /* major * 256 + minor; 1.1: range_bearing (16), BootUp module_mask u32; 1.2: acquisition time in laser, depth and \
+             landmark reports (layout version 2); 1.3: vision_heading (17), same layout version */
 #define CR_ROBOT_CLASS_GROUND 0u
 
 /* Bytes of the report queue (frames are stored back to back with a 2-byte length). */

@@ -10,7 +10,7 @@ extern "C" {
 #endif
 
 #define CR_EEPROM_MAGIC 0x454E5243ul /* "CRNE" little-endian */
-#define CR_EEPROM_LAYOUT_VERSION 3u  /* 2: the depth camera module (15); 3: range_bearing (16) */
+#define CR_EEPROM_LAYOUT_VERSION 4u  /* 2: the depth camera module (15); 3: range_bearing (16); 4: vision_heading (17) */
 #define CR_EEPROM_HEADER_BYTES 10u
 #define CR_EEPROM_IMAGE_MAX 256u /* bytes the HAL's storage must offer */
 

@@ -37,6 +37,15 @@ typedef struct cr_imu_sample {
   float gx, gy, gz; /* rad/s */
 } cr_imu_sample;
 
+/* One absolute heading from vision (a camera with its own processor and frame rate: a
+ * stereo rig against the mapped scene, a visual compass). The result is late: the frame
+ * was taken at taken_ms, some processing time before the HAL hands it over. */
+typedef struct cr_vision_heading_sample {
+  uint8_t fresh;     /* 1: a frame finished since the last call; 0: none (the rest unset) */
+  uint32_t taken_ms; /* now_ms() clock when the frame was taken */
+  float heading_deg; /* clockwise from north, 0..360, as the compass sample */
+} cr_vision_heading_sample;
+
 typedef struct cr_battery_sample {
   float voltage_v;
   float current_a; /* positive while discharging */
@@ -120,6 +129,9 @@ typedef struct cr_hal {
   /* The landmarks in view now: fills sightings[0..*count), at most request->capacity
    * (the nearest first when more are in view). */
   int (*landmarks)(void *user, const cr_landmark_request *request, cr_landmark_sighting *sightings, uint8_t *count);
+  /* The newest vision heading that finished since the last call (older ones finished
+   * since then are skipped); sample->fresh = 0 when none did. No frame is not a failure. */
+  int (*vision_heading)(void *user, cr_vision_heading_sample *sample);
 } cr_hal;
 
 #ifdef __cplusplus

@@ -40,6 +40,10 @@ typedef struct cr_module_info {
   void (*acquire)(struct cr_robot *robot);
   /* Fills the data struct from the module state just before a data report. */
   void (*refresh_data)(struct cr_robot *robot);
+  /* Periodic reports only when this returns 1 (a sensor with its own frame rate: a report
+   * per new frame, none for a dropped one); the report goes out at the first tick it does
+   * once report_interval has passed. NULL = every report_interval. */
+  int (*report_due)(const struct cr_robot *robot);
   /* Sends the data report itself instead of the generic single packet (laser). */
   void (*send_data)(struct cr_robot *robot);
   /* Output phase, every tick while fitted and enabled, after the periodic reports: a

@@ -30,6 +30,7 @@ static const cr_module_info *const module_table[CR_MODULE_COUNT] = {
     &cr_module_laser,
     &cr_module_depth_camera,
     &cr_module_range_bearing,
+    &cr_module_vision_heading,
 };
 
 const cr_module_info *cr_module_find(uint8_t id) {

@@ -297,6 +297,7 @@ static void choose_velocity(cr_robot *robot) {
 static void periodic_reports(cr_robot *robot) {
   uint8_t m;
   for (m = 1; m <= CR_MODULE_COUNT; ++m) {
+    const cr_module_info *info = cr_module_find(m);
     cr_module_runtime *rt = &robot->runtime[m];
     const cr_general_settings *g = &robot->general[m];
     if (!cr_robot_module_fitted(robot, m) || !g->enable || !g->auto_report) continue;
@@ -304,6 +305,7 @@ static void periodic_reports(cr_robot *robot) {
       rt->report_countdown--;
       continue;
     }
+    if (info->report_due && !info->report_due(robot)) continue; /* stays due until there is news */
     rt->report_countdown = g->report_interval;
     cr_robot_send_data(robot, m);
   }

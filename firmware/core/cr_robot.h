@@ -28,6 +28,7 @@
 #include "modules/mod_range_bearing.h"
 #include "modules/mod_ultrasonic.h"
 #include "modules/mod_velocity_pid.h"
+#include "modules/mod_vision_heading.h"
 #include "modules/mod_waypoint_navigation.h"
 
 #ifdef __cplusplus
@@ -96,6 +97,7 @@ typedef struct cr_robot {
   cr_laser laser;
   cr_depth_camera depth_camera;
   cr_range_bearing range_bearing;
+  cr_vision_heading vision_heading;
 } cr_robot;
 
 /* Start-up: module init, settings from EEPROM (defaults when blank or corrupt),

@@ -39,6 +39,14 @@ struct FakeHardware {
   std::vector<cr_landmark_sighting> landmarks{{7, 7, 2345, 1571}, {12, 0, 812, -250}};
   int landmarkScans = 0;
   cr_landmark_request lastLandmarkRequest{};
+  // Vision frames the camera will have finished: each poll hands over every one whose
+  // finishedMs has come, the newest of them (as cr_hal.h says), none between.
+  struct VisionFrame {
+    uint32_t finishedMs, takenMs;
+    float headingDeg;
+  };
+  std::vector<VisionFrame> visionFrames;
+  int visionPolls = 0;
 
   cr_hal hal() {
     cr_hal h;
@@ -134,6 +142,16 @@ struct FakeHardware {
       for (const auto &l : s->landmarks)
         if (n < rq->capacity && l.range_mm <= rq->max_range_mm) out[n++] = l;
       *count = n;
+      return 0;
+    };
+    h.vision_heading = [](void *u, cr_vision_heading_sample *out) {
+      auto *s = self(u);
+      s->visionPolls++;
+      out->fresh = 0;
+      while (!s->visionFrames.empty() && s->visionFrames.front().finishedMs <= s->nowMs) {
+        *out = {1, s->visionFrames.front().takenMs, s->visionFrames.front().headingDeg};
+        s->visionFrames.erase(s->visionFrames.begin());
+      }
       return 0;
     };
     return h;

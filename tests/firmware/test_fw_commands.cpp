@@ -2,6 +2,8 @@
 // intervals, report-queue overflow and the error reports of the firmware.
 #include <QtTest>
 
+#include <map>
+
 #include <cmath>
 
 #include "fake_robot.h"
@@ -57,7 +59,7 @@ class TestFwCommands : public QObject {
     QCOMPARE(int(boot.type), int(CR_PT_BOOT_UP));
     QCOMPARE(int(boot.src), 7);
     QCOMPARE(int(boot.dst), 0);
-    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x02, 0x01, 0, 0xFE, 0xFF, 0x01, 0x00, 20, 1, 0}));  // 1.2, modules 1–16
+    QCOMPARE(boot.payload, (std::vector<uint8_t>{0x03, 0x01, 0, 0xFE, 0xFF, 0x03, 0x00, 20, 1, 0}));  // 1.3, modules 1–17
   }
 
   void getModuleSettingsForEveryModule() {
@@ -177,6 +179,43 @@ class TestFwCommands : public QObject {
     QCOMPARE(r.hw.landmarkScans, scans + 1);
     QCOMPARE(int(one->payload[4]), 1);
     QCOMPARE(int(one->payload[5]), 12);
+  }
+
+  // The vision_heading module: one report per frame the camera finished, in the tick it
+  // finished, stamped with the frame's own time and its age; nothing in a tick without a
+  // frame, only the newest of two finished together, nothing for a frame older than max_age.
+  void visionHeadingReportsEachFrameInItsTick() {
+    FakeRobot r;
+    r.tick(5);  // the fake clock: 1000 ms at start, 20 ms a tick
+    QCOMPARE(countReports(r.reports(), CR_PT_MODULE_DATA_BASE + CR_MOD_VISION_HEADING), 0);
+    QVERIFY(r.hw.visionPolls >= 5);
+    QCOMPARE(r.hw.nowMs, 1100u);
+    r.hw.visionFrames = {
+        {1160, 1060, 123.45f}, {1300, 1200, 359.996f}, {1400, 1340, 10.0f}, {1400, 1360, 20.0f}, {1500, 400, 30.0f}};
+    std::map<uint32_t, std::vector<uint8_t>> sentAt;  // tick time → the vision report's payload
+    while (r.hw.nowMs < 1600) {
+      r.hw.sent.clear();
+      r.tick();
+      for (const Report &rep : r.reports())
+        if (rep.type == CR_PT_MODULE_DATA_BASE + CR_MOD_VISION_HEADING) {
+          QVERIFY2(!sentAt.count(r.hw.nowMs), "two reports in one tick");
+          sentAt[r.hw.nowMs] = rep.payload;
+        }
+    }
+    auto payload = [](uint32_t time, uint16_t cdeg, uint16_t latency) {
+      return std::vector<uint8_t>{uint8_t(time), uint8_t(time >> 8), uint8_t(time >> 16), uint8_t(time >> 24),
+                                  uint8_t(cdeg), uint8_t(cdeg >> 8), uint8_t(latency),    uint8_t(latency >> 8)};
+    };
+    const std::map<uint32_t, std::vector<uint8_t>> expected{
+        {1160, payload(1060, 12345, 100)}, {1300, payload(1200, 0, 100)}, {1400, payload(1360, 2000, 40)}};
+    QCOMPARE(sentAt, expected);
+    QCOMPARE(r.robot->vision_heading.frames_total, 4u);
+    QCOMPARE(r.robot->vision_heading.frames_stale, 1u);
+    // Asked for, the last frame again: same time, so a consumer knows it for a repeat.
+    const auto again = r.command(CR_PT_GET_MODULE_DATA, u8(CR_MOD_VISION_HEADING));
+    const Report *d = findReport(again, CR_PT_MODULE_DATA_BASE + CR_MOD_VISION_HEADING);
+    QVERIFY(d);
+    QCOMPARE(d->payload, payload(1360, 2000, uint16_t(r.hw.nowMs - 1360)));
   }
 
   void updateThenDefaultForEveryModule() {
@@ -310,7 +349,7 @@ class TestFwCommands : public QObject {
     cr_robot_init(robot, &hal, 4);
     const auto boot = parseReports(hw.sent).front();
     const int mask = boot.payload[3] | boot.payload[4] << 8 | boot.payload[5] << 16 | boot.payload[6] << 24;
-    QCOMPARE(mask, 0x1FFFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
+    QCOMPARE(mask, 0x3FFFE & ~(1 << CR_MOD_GPS) & ~(1 << CR_MOD_LASER));
     hw.sent.clear();
     auto f = commandFrame(4, CR_PT_GET_MODULE_SETTINGS, u8(CR_MOD_GPS));
     cr_robot_receive(robot, f.data(), f.size());

@@ -148,6 +148,7 @@ DATA = {
     "dead_reckoning": {"time": 12.34, "x": 1.2345, "y": -0.5, "theta": -3.1415, "v": 0.25, "w": -0.125,
                        "left_ticks": 1234567, "right_ticks": -7654321},
     "compass": {"heading": 359.99, "accepted": 1},
+    "vision_heading": {"time": 12.26, "heading": 271.5, "latency": 0.2},
     "gps": {"lat": 45.815, "lon": 15.9819, "alt": 120.5, "fix": 2, "satellites": 9},
     "range_bearing": {"count": 3, "barcode": [7, 12, 301], "subject": [7, 12, 0], "range": [2.345, 0.812, 7.95],
                       "bearing": [1.571, -0.25, -3.141]},
