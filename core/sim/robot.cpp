@@ -56,7 +56,19 @@ void Robot::step(double dt) {
   if (dt <= 0.0) return;
   physics(dt);
   time_ += dt;
-  if (scheduled_) publishDue();
+  if (scheduled_)
+    publishDue();
+  else if (visionSchedule_.due(time_))
+    takeVisionFrame();
+}
+
+std::vector<VisionHeadingReading> Robot::takeArrivedVisionHeadings() {
+  const double t = time_ + 1e-9;  // the schedules' slack
+  const auto arrived =
+      std::find_if(visionInFlight_.begin(), visionInFlight_.end(), [t](const VisionHeadingReading &r) { return r.arrival > t; });
+  std::vector<VisionHeadingReading> out(visionInFlight_.begin(), arrived);
+  visionInFlight_.erase(visionInFlight_.begin(), arrived);
+  return out;
 }
 
 void Robot::physics(double dt) {

@@ -61,7 +61,9 @@ class Robot {
   std::vector<SensorReading> takeReadings();
   /// Instead of queueing, hand every scheduled reading to sink (null: queue again).
   void setReadingSink(std::function<void(const SensorReading &)> sink) { sink_ = std::move(sink); }
-  /// Off: no scheduled readings at all (the firmware polls on demand instead).
+  /// Off: no scheduled readings at all (the firmware polls on demand instead) — except
+  /// the vision heading, a camera with its own frame rate and processing delay: its frames
+  /// are still taken on schedule and wait for takeArrivedVisionHeadings().
   void setScheduledReadings(bool on) { scheduled_ = on; }
   static constexpr std::size_t kMaxQueued = 20000;
 
@@ -90,6 +92,9 @@ class Robot {
   /// A cloud with other camera settings than the robot's (the firmware's depth_camera
   /// module asks for its own resolution, field of view and range).
   PointCloud depthCloud(const DepthCameraOptions &camera);
+  /// With scheduled readings off: the vision headings whose latency has passed since the
+  /// last call, oldest first (with them on, they are published instead).
+  std::vector<VisionHeadingReading> takeArrivedVisionHeadings();
   /// Ground truth of the gyro's current bias (rad/s), for estimators' tests.
   double gyroBias() const { return gyroBias_; }
   double batteryVoltage() const;

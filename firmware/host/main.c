@@ -187,6 +187,13 @@ int main(int argc, char **argv) {
   }
   config.sensors = options.sensors;
   config.clock_drift_ppm = options.clock_drift_ppm;
+  if (options.vision_given) {
+    config.vision_rate_hz = options.vision[0];
+    config.vision_latency_s = options.vision[1];
+    config.vision_sigma_deg = options.vision[2];
+    config.vision_bound_deg = options.vision[3];
+    config.vision_dropout = options.vision[4];
+  }
   link_delay_init(&delay, &link, options.link_latency_ms, options.link_jitter_ms, options.seed);
   if (!options.world_path) {
     if (find_room_world(room_path, sizeof room_path, error, sizeof error) != 0) {

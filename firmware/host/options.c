@@ -57,11 +57,16 @@ void options_usage(FILE *out) {
       "                        (Unix time and firmware time in seconds, metres, radians)\n"
       "  --sensors LIST        the sensors the robot carries, comma-separated, from:\n"
       "                        laser, ultrasonic, infrared, bumpers, compass, imu,\n"
-      "                        gps, battery, depth, landmarks (default: all but\n"
-      "                        depth; depth and landmarks need --world). Left-out\n"
-      "                        sensors' modules are absent.\n"
+      "                        gps, battery, depth, landmarks, vision (default: all\n"
+      "                        but depth and vision; depth and landmarks need\n"
+      "                        --world). Left-out sensors' modules are absent.\n"
       "  --landmarks FILE      with --world: landmarks the range-bearing sensor sees,\n"
       "                        one \"ID X Y\" a line (world frame, metres)\n"
+      "  --vision HZ,LATENCY,SIGMA,BOUND,DROPOUT\n"
+      "                        the vision heading (sensor \"vision\"): frames a second,\n"
+      "                        seconds from frame to result, error sigma and bound\n"
+      "                        in degrees, share of frames without a result\n"
+      "                        (default 5,0.2,0.3,1,0.05)\n"
       "  --clock FILE:SLOT     run on the simulated time of a clock file (made by\n"
       "                        `cairn run --speed`) instead of real time: wait for it\n"
       "                        before each tick and report each tick in slot SLOT;\n"
@@ -132,7 +137,8 @@ enum option_id {
   OPT_LANDMARK_MOUNT,
   OPT_CLOCK,
   OPT_LINK_DELAY,
-  OPT_CLOCK_DRIFT
+  OPT_CLOCK_DRIFT,
+  OPT_VISION
 };
 
 static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HELP},
@@ -158,6 +164,7 @@ static const struct option long_options[] = {{"help", no_argument, NULL, OPT_HEL
                                              {"clock", required_argument, NULL, OPT_CLOCK},
                                              {"link-delay", required_argument, NULL, OPT_LINK_DELAY},
                                              {"clock-drift", required_argument, NULL, OPT_CLOCK_DRIFT},
+                                             {"vision", required_argument, NULL, OPT_VISION},
                                              {NULL, 0, NULL, 0}};
 
 /* "--name" of the option whose getopt value is val. */
@@ -272,6 +279,16 @@ static int apply_option(robot_options *o, int id, const char *next, char *error,
       if (end == next || *end || !(o->clock_drift_ppm >= -1000.0 && o->clock_drift_ppm <= 1000.0))
         return fail(error, size, "--clock-drift needs parts per million from -1000 to 1000, not", next);
       return 0;
+    case OPT_VISION: {
+      double *v = o->vision;
+      if (sscanf(next, "%lf,%lf,%lf,%lf,%lf%c", &v[0], &v[1], &v[2], &v[3], &v[4], &tail) != 5 || !(v[0] > 0.0 && v[0] <= 50.0) ||
+          !(v[1] >= 0.0 && v[1] <= 10.0) || !(v[2] >= 0.0 && v[2] <= 90.0) || !(v[3] >= 0.0 && v[3] <= 180.0) ||
+          !(v[4] >= 0.0 && v[4] <= 1.0))
+        return fail(error, size,
+                    "--vision needs HZ,LATENCY,SIGMA,BOUND,DROPOUT (0-50 Hz, 0-10 s, 0-90 and 0-180 degrees, 0-1), not", next);
+      o->vision_given = 1;
+      return 0;
+    }
     case OPT_WORLD: return take_file_name(&o->world_path, next, "--world needs a file name", error, size);
     case OPT_LASER_MOUNT: return take_mount(o->laser_mount, next, "--laser-mount", error, size);
     case OPT_DEPTH_MOUNT: return take_mount(o->depth_mount, next, "--depth-mount", error, size);
@@ -338,6 +355,8 @@ int options_parse(robot_options *o, int argc, char **argv, char *error, size_t s
     return fail(error, size, "--landmarks needs the landmarks sensor in --sensors", NULL);
   if (o->sensors_given && (o->sensors & SIM_SENSOR_LANDMARKS) && !o->world_path)
     return fail(error, size, "the landmark sensor needs --world (the default room has no landmarks)", NULL);
+  if (o->vision_given && !(o->sensors & SIM_SENSOR_VISION))
+    return fail(error, size, "--vision needs the vision sensor in --sensors", NULL);
   if (!o->seed_given) o->seed = (uint64_t)o->id;
   if (!o->eeprom_path[0] && default_eeprom_path(o, error, size)) return -1;
   return 0;

@@ -30,9 +30,11 @@ typedef struct robot_options {
   const char *world_path;                   /* --world: a core/sim world file; NULL = the 8 m x 6 m room */
   int pose_given;                           /* --pose X,Y,THETA */
   double pose[3];
-  const char *truth_path;            /* --truth: ground-truth poses written here (with --world) */
-  const char *landmarks_path;        /* --landmarks: "ID X Y" lines (with --world) */
-  unsigned sensors;                  /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
+  const char *truth_path;     /* --truth: ground-truth poses written here (with --world) */
+  const char *landmarks_path; /* --landmarks: "ID X Y" lines (with --world) */
+  unsigned sensors;           /* --sensors: SIM_SENSOR_* bits (sensor_set.h) */
+  int vision_given;           /* --vision HZ,LATENCY,SIGMA,BOUND,DROPOUT */
+  double vision[5];
   char clock_path[OPTIONS_PATH_MAX]; /* --clock FILE:SLOT: simulated time from a clock file (sim_clock.h); empty = real time */
   int clock_slot;
   int help;

@@ -14,7 +14,8 @@
   X(SIM_SENSOR_GPS, "gps", gps)                           \
   X(SIM_SENSOR_BATTERY, "battery", battery)               \
   X(SIM_SENSOR_DEPTH, "depth", depth_cloud)               \
-  X(SIM_SENSOR_LANDMARKS, "landmarks", landmarks)
+  X(SIM_SENSOR_LANDMARKS, "landmarks", landmarks)         \
+  X(SIM_SENSOR_VISION, "vision", vision_heading)
 
 #define SENSOR_ROW(bit, name, hook) {name, bit},
 static const struct {

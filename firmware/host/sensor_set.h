@@ -23,11 +23,13 @@ enum sim_sensor {
   SIM_SENSOR_GPS = 1u << 6,
   SIM_SENSOR_BATTERY = 1u << 7,
   SIM_SENSOR_DEPTH = 1u << 8,
-  SIM_SENSOR_LANDMARKS = 1u << 9 /* range-bearing landmark sensor; a world robot only */
+  SIM_SENSOR_LANDMARKS = 1u << 9, /* range-bearing landmark sensor; a world robot only */
+  SIM_SENSOR_VISION = 1u << 10    /* vision heading (late absolute heading); not in the default set */
 };
 
-/* Everything but the depth camera: what a robot carried before sensor sets existed, and
- * the landmark reader (in a world without landmarks it reports nothing in view). */
+/* Everything but the depth camera and the vision heading: what a robot carried before
+ * sensor sets existed, and the landmark reader (in a world without landmarks it reports
+ * nothing in view). */
 #define SIM_SENSORS_DEFAULT                                                                                                    \
   (SIM_SENSOR_LASER | SIM_SENSOR_ULTRASONIC | SIM_SENSOR_INFRARED | SIM_SENSOR_BUMPERS | SIM_SENSOR_COMPASS | SIM_SENSOR_IMU | \
    SIM_SENSOR_GPS | SIM_SENSOR_BATTERY | SIM_SENSOR_LANDMARKS)

@@ -1,5 +1,6 @@
 #include "world_robot.h"
 
+#include "common/angle.h"
 #include "sim/robot.h"
 #include "sim/world.h"
 
@@ -31,6 +32,10 @@ struct cr_world_robot {
   uint32_t nowMs = 0;
   double trueMs = 0.0;      ///< simulated time since boot
   double clockDrift = 0.0;  ///< sim_config::clock_drift_ppm · 1e-6
+
+  /// The firmware's clock at a simulated time since boot [ms]: the true time scaled by its
+  /// drift (a crystal's error). now_ms and every time stamp the HAL hands over use it.
+  uint32_t firmwareMs(double simMs) const { return static_cast<uint32_t>(std::llround(simMs * (1.0 + clockDrift))); }
 };
 
 namespace {
@@ -187,6 +192,20 @@ int halLandmarks(void *user, const cr_landmark_request *request, cr_landmark_sig
   return 0;
 }
 
+// The camera's newest result since the last poll, stamped with the firmware clock of its
+// frame. The body's clock started with the firmware's (both at boot), so its time is the
+// firmware's true time — a sum of floating-point steps where trueMs sums whole ticks:
+// rounded to the microsecond, a frame taken in a tick gets that tick's now_ms exactly.
+int halVisionHeading(void *user, cr_vision_heading_sample *sample) {
+  cr_world_robot *r = self(user);
+  const std::vector<cairn::sim::VisionHeadingReading> arrived = r->body->takeArrivedVisionHeadings();
+  sample->fresh = arrived.empty() ? 0 : 1;
+  if (arrived.empty()) return 0;
+  sample->taken_ms = r->firmwareMs(std::round(arrived.back().time * 1e6) * 1e-3);
+  sample->heading_deg = float(cairn::bearingDegreesOfHeading(arrived.back().theta));
+  return 0;
+}
+
 cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
   cairn::sim::RobotOptions o;
   o.name = "robot-" + std::to_string(id);
@@ -221,6 +240,13 @@ cairn::sim::RobotOptions bodyOptions(const sim_config &c, uint8_t id) {
   s.gps.sigma = c.gps_sigma;
   s.gps.originLat = c.gps_origin_lat;
   s.gps.originLon = c.gps_origin_lon;
+  auto &v = s.visionHeading;
+  v.enabled = (c.sensors & SIM_SENSOR_VISION) != 0;  // its frames run on their own schedule
+  v.rateHz = c.vision_rate_hz;
+  v.latency = c.vision_latency_s;
+  v.sigmaDeg = c.vision_sigma_deg;
+  v.boundDeg = c.vision_bound_deg;
+  v.dropout = c.vision_dropout;
   return o;
 }
 
@@ -256,6 +282,12 @@ void sim_config_defaults(sim_config *c) {
   c->gps_origin_lon = 15.9819;
   c->battery_capacity_ah = 7.0;
   c->sensors = SIM_SENSORS_DEFAULT;
+  const cairn::sim::VisionHeadingOptions vision;
+  c->vision_rate_hz = vision.rateHz;
+  c->vision_latency_s = vision.latency;
+  c->vision_sigma_deg = vision.sigmaDeg;
+  c->vision_bound_deg = vision.boundDeg;
+  c->vision_dropout = vision.dropout;
 }
 
 cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose, const sim_config *config, uint8_t id,
@@ -311,6 +343,7 @@ cr_world_robot *cr_world_robot_create_in(const World &world, const double *pose,
   hal->laser_scan = halLaser;
   hal->depth_cloud = halDepth;
   hal->landmarks = halLandmarks;
+  hal->vision_heading = halVisionHeading;
   sim_sensor_set_apply(hal, config->sensors);
   // Start-up rewrites the image (boot_count, defaults for a corrupt one): held in memory
   // until a corrupt image has been copied, so no settings are lost without a trace.
@@ -365,9 +398,8 @@ void cr_world_robot_receive(cr_world_robot *robot, const uint8_t *bytes, size_t 
 void cr_world_robot_step(cr_world_robot *robot) {
   const uint8_t tickMs = cr_robot_tick_ms(&robot->firmware);
   robot->body->step(tickMs * 1e-3);
-  // The firmware's clock: the true time scaled by its drift (a crystal's error).
   robot->trueMs += tickMs;
-  robot->nowMs = static_cast<uint32_t>(std::llround(robot->trueMs * (1.0 + robot->clockDrift)));
+  robot->nowMs = robot->firmwareMs(robot->trueMs);
   cr_robot_tick(&robot->firmware);
 }
 

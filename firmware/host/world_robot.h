@@ -41,11 +41,16 @@ typedef struct sim_config {
   double battery_capacity_ah;
   unsigned sensors;       /* SIM_SENSOR_* bits (sensor_set.h): the sensors fitted */
   double clock_drift_ppm; /* the firmware clock (now_ms) runs this many ppm fast */
+  /* The vision heading (SIM_SENSOR_VISION): frames a second, seconds from acquisition to
+   * the result, its Gaussian error and the bound that error is clipped to (degrees), the
+   * share of frames without a result. */
+  double vision_rate_hz, vision_latency_s, vision_sigma_deg, vision_bound_deg, vision_dropout;
 } sim_config;
 
 /* The robot cairn-robot simulates: 0.1 m wheels, 0.35 m base, 30:1, 500 pulses, wheels
  * 0.2 % larger and smaller than nominal and the base 0.5 % wider, 8 ultrasonic and 4
- * infrared on a 0.18 m ring, 7 Ah, GPS around Zagreb, SIM_SENSORS_DEFAULT. */
+ * infrared on a 0.18 m ring, 7 Ah, GPS around Zagreb, the simulator's vision heading
+ * (5 Hz, 0.2 s late, 0.3° within ±1°, 5 % dropped), SIM_SENSORS_DEFAULT. */
 void sim_config_defaults(sim_config *config);
 
 /* Receives the firmware's outgoing bytes; returns how many it took. */

@@ -14,3 +14,6 @@ add_dependencies(test_fw_world cairn-robot)
 cairn_add_test(test_fw_sensor_sets SOURCES test_fw_sensor_sets.cpp fake_robot.h LIBS cairn_firmware_world LABELS integration TIMEOUT 60)
 # The aerial robot's tracking controller (issue 18).
 cairn_add_test(test_fw_tracking SOURCES test_fw_tracking.cpp LIBS cairn_firmware LABELS unit)
+# The vision heading sensor (issue 16): the firmware module on a core/sim robot, each frame
+# reported with its acquisition time on the robot's clock and the true heading within the bound.
+cairn_add_test(test_fw_vision_heading SOURCES test_fw_vision_heading.cpp fake_robot.h LIBS cairn_firmware_world LABELS integration TIMEOUT 60)
