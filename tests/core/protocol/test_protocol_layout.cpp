@@ -14,9 +14,11 @@ class TestProtocolLayout : public QObject {
     auto result = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-robot.json"));
     QVERIFY2(result.ok(), qPrintable(result.error));
     const auto &layout = *result.layout;
-    QCOMPARE(layout.modules().size(), std::size_t{16});  // 15: depth_camera, 16: range_bearing
+    QCOMPARE(layout.modules().size(), std::size_t{17});  // 15: depth_camera, 16: range_bearing, 17: vision_heading
     QCOMPARE(layout.findByName("RangeBearingData")->type, uint8_t{0x40});
     QCOMPARE(layout.findByName("UpdateRangeBearingSettings")->type, uint8_t{0x80});
+    QCOMPARE(layout.findByName("VisionHeadingData")->type, uint8_t{0x41});
+    QCOMPARE(layout.findByName("UpdateVisionHeadingSettings")->type, uint8_t{0x81});
     const auto *compass = layout.moduleByName("compass");
     QVERIFY(compass);
     const auto *settings = layout.find(PacketKind::Report, static_cast<uint8_t>(packet_type::kModuleSettingsBase + compass->id));
