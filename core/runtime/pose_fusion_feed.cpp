@@ -73,6 +73,10 @@ PoseFusionFeedSettings builtInRobotFusionSettings() {
   const double fieldUt = std::hypot(compass.horizontalFieldUt, compass.verticalFieldUt);
   o.fieldThresholdPercent = 100.0 * 3.0 * compass.fieldSigmaUt / fieldUt;
   o.compassConfirmSeconds = 0.0;  // the shipped worlds have no magnetic zones: the thesis's rule
+  // The vision heading's error is Gaussian clipped to its bound: at most its sigma. Its
+  // frames arrive `latency` late (0.2 s), well within the history.
+  const sim::VisionHeadingOptions vision;
+  o.visionSigma = vision.sigmaDeg * kDeg;
   o.historySeconds = 1.0;
   return s;
 }
@@ -140,18 +144,58 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
       ++r.counters.compassRefused;
       return out;
     }
-    // Clockwise from north → counter-clockwise from world +x (east), then the odometry frame.
-    const double world = (90.0 - headingDeg) * kDeg;
-    const double odometry = normaliseAngle(world - *r.startHeading);
     // CompassData carries no time: it goes out in the tick of the last report before it
     // (DeadReckoningData of the same tick), and is applied after the step that ends there.
-    const Compass reading{r.lastDeviceTime, odometry, fieldUt};
+    const Compass reading{r.lastDeviceTime, odometryHeading(r, headingDeg), fieldUt};
     if (reading.time <= r.filter->time())
       applyCompass(r, reading);
     else
       r.compass.push_back(reading);
+  } else if (name == "VisionHeadingData" && settings_.useVision) {
+    onVision(robots_[id], report);
   }
   return out;
+}
+
+double PoseFusionFeed::odometryHeading(const Robot &r, double bearingDeg) {
+  return normaliseAngle(headingOfBearingDegrees(bearingDeg) - *r.startHeading);
+}
+
+void PoseFusionFeed::onVision(Robot &r, const DecodedReport &report) {
+  const double t = field(report, "time"), headingDeg = field(report, "heading"), latency = field(report, "latency");
+  if (!r.filter || !r.startHeading) {
+    ++r.counters.visionRefused;
+    ++r.counters.visionBeforeStart;
+    return;
+  }
+  if (!std::isfinite(t) || !std::isfinite(headingDeg)) {
+    ++r.counters.visionRefused;
+    return;
+  }
+  if (t <= r.lastVisionTime) {  // a repeat (GetModuleData) or a reordered report
+    ++r.counters.outOfOrder;
+    return;
+  }
+  r.lastVisionTime = t;
+  const Vision v{t, odometryHeading(r, headingDeg), latency};
+  // Taken after the latest step: applied once a step reaches its time, not extrapolated.
+  if (v.time <= r.filter->time())
+    applyVision(r, v);
+  else
+    r.vision.push_back(v);
+}
+
+void PoseFusionFeed::applyVision(Robot &r, const Vision &v) {
+  switch (r.filter->addAbsoluteHeading(v.time, v.heading)) {
+    case fusion::DelayedVerdict::Applied:
+      ++r.counters.visionApplied;
+      r.counters.visionLatency = v.latency;
+      return;
+    case fusion::DelayedVerdict::TooOld: ++r.counters.visionTooOld; break;
+    case fusion::DelayedVerdict::InFuture: ++r.counters.visionInFuture; break;
+    case fusion::DelayedVerdict::Invalid: break;
+  }
+  ++r.counters.visionRefused;
 }
 
 void PoseFusionFeed::applyCompass(Robot &r, const Compass &c) {
@@ -188,6 +232,10 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
     while (!r.compass.empty() && r.compass.front().time <= p.time) {
       applyCompass(r, r.compass.front());
       r.compass.pop_front();
+    }
+    while (!r.vision.empty() && r.vision.front().time <= p.time) {
+      applyVision(r, r.vision.front());
+      r.vision.pop_front();
     }
     const fusion::PoseFusionFilter &f = *r.filter;
     out.push_back({id, p.time, p.receivedAtMs, Eigen::Vector3d(f.x(), f.y(), normaliseAngle(f.heading())), p.wheels});

@@ -6,6 +6,8 @@
 //   DeadReckoningData  time, left_ticks, right_ticks (and x, y, θ: where the filter starts)
 //   ImuData            time, gz (yaw rate), ax (longitudinal)
 //   CompassData        heading (clockwise from north, degrees), field (µT), accepted
+//   VisionHeadingData  time (when the frame was taken), heading (clockwise from north, as
+//                      the compass), latency
 // One filter step per dead-reckoning report: the encoder travel since the last report and
 // the gyro's mean rate over the same device-time interval (trapezoid over the IMU samples,
 // interpolated at the two report times). A report waits until an IMU sample at or after its
@@ -15,7 +17,11 @@
 // that never sends ImuData stays on its wheels. The compass is used only when the robot's
 // world start heading is known (setStartHeading: the odometry frame is the start pose) and
 // the firmware accepted the reading (its field_threshold rule); the filter applies its own,
-// tighter field rule and innovation gate on top.
+// tighter field rule and innovation gate on top. A vision heading, late by its camera's
+// processing, goes into the same odometry frame as the compass and is applied at the time
+// its frame was taken (the filter's history replays the steps since); one taken after the
+// filter's latest step waits for the step that reaches it. One that arrives before the
+// filter started, or without a start heading, is dropped and counted.
 //
 // Plain C++ (no QObject); the owner's thread only.
 #include "fusion/pose_fusion_filter.h"
@@ -24,6 +30,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -49,6 +56,7 @@ struct PoseFusionFeedSettings {
   double metresPerTick = 0.0;  ///< encoder count → nominal wheel travel
   bool useAccelerometer = false;
   bool useCompass = true;
+  bool useVision = true;  ///< the vision heading (VisionHeadingData), where the robot has it
 };
 
 /// The settings for a built-in robot (cairn-robot: firmware defaults on the simulator's
@@ -58,20 +66,28 @@ PoseFusionFeedSettings builtInRobotFusionSettings();
 /// One fused pose, due for one dead-reckoning report.
 struct FusedMotion {
   int robot = 0;
-  double deviceTime = 0.0;          ///< the report's time on the robot's clock, seconds
-  int64_t receivedAtMs = 0;          ///< when the report arrived (the SLAM feed's clock)
-  Eigen::Vector3d fused;            ///< odometry frame, θ wrapped to (−π, π]
-  Eigen::Vector3d wheels;           ///< the report's own wheel pose, odometry frame
+  double deviceTime = 0.0;   ///< the report's time on the robot's clock, seconds
+  int64_t receivedAtMs = 0;  ///< when the report arrived (the SLAM feed's clock)
+  Eigen::Vector3d fused;     ///< odometry frame, θ wrapped to (−π, π]
+  Eigen::Vector3d wheels;    ///< the report's own wheel pose, odometry frame
 };
 
 struct PoseFusionFeedCounters {
-  long steps = 0;               ///< filter steps
-  long compassApplied = 0;      ///< readings handed to the filter and accepted by it
-  long compassRefused = 0;      ///< by the firmware's flag, the filter's field rule or its gate (all three)
-  long compassFieldRefused = 0; ///< … of those by the filter's field rule (|B| off its start value)
-  long compassGateRefused = 0;  ///< … of those by the filter's innovation gate
+  long steps = 0;                ///< filter steps
+  long compassApplied = 0;       ///< readings handed to the filter and accepted by it
+  long compassRefused = 0;       ///< by the firmware's flag, the filter's field rule or its gate (all three)
+  long compassFieldRefused = 0;  ///< … of those by the filter's field rule (|B| off its start value)
+  long compassGateRefused = 0;   ///< … of those by the filter's innovation gate
   long imuReports = 0;
-  long outOfOrder = 0;          ///< reports older than the last one of their kind, dropped
+  long outOfOrder = 0;         ///< reports older than the last one of their kind, dropped
+  long visionApplied = 0;      ///< vision headings the filter applied at their frame's time
+  long visionRefused = 0;      ///< not applied, for any of the reasons below
+  long visionBeforeStart = 0;  ///< … arrived before the filter started or without a start heading
+  long visionTooOld = 0;       ///< … taken before the filter's history reaches back
+  long visionInFuture = 0;     ///< … taken after the filter's time
+  /// The last applied heading's delay on the robot's clock [s]: the report's own latency
+  /// (robot clock at sending − frame time), NaN before the first.
+  double visionLatency = std::numeric_limits<double>::quiet_NaN();
 };
 
 class PoseFusionFeed {
@@ -105,11 +121,16 @@ class PoseFusionFeed {
   struct Compass {
     double time, heading, field;  ///< heading in the odometry frame
   };
+  struct Vision {
+    double time, heading, latency;  ///< heading in the odometry frame
+  };
   struct Robot {
     std::optional<double> startHeading;
     std::deque<Sample> imu;  ///< the last second or so
     std::deque<Pending> pending;
     std::deque<Compass> compass;  ///< waiting for the step at their time
+    std::deque<Vision> vision;    ///< taken after the filter's latest step: waiting for the step past them
+    double lastVisionTime = -1.0;
     std::unique_ptr<fusion::PoseFusionFilter> filter;
     double lastTime = 0.0;
     int32_t lastLeft = 0, lastRight = 0;
@@ -118,6 +139,11 @@ class PoseFusionFeed {
   };
   void drain(int robot, Robot &r, std::vector<FusedMotion> &out);
   void applyCompass(Robot &r, const Compass &c);
+  void applyVision(Robot &r, const Vision &v);
+  void onVision(Robot &r, const DecodedReport &report);
+  /// A bearing as the compass and the vision heading report it (degrees clockwise from
+  /// north) in the robot's odometry frame (its start pose; startHeading must be set).
+  static double odometryHeading(const Robot &r, double bearingDeg);
   /// Mean of `value` over [t0, t1] (piecewise linear through the samples; held past the ends).
   static double meanOver(const std::deque<Sample> &samples, double t0, double t1, double Sample::*value);
 

@@ -57,3 +57,8 @@ endif()
 # Faster-than-real-time runs (issue 19): the clock file, the console's stepped clock, a real
 # cairn-robot ticking on it, and the door scenario as fast as possible.
 cairn_add_runtime_test(test_stepped_clock TIMEOUT 180)
+# PoseFusionFeed's vision heading (issue 16): the firmware on a core/sim robot with IMU and
+# vision, decoded by the built-in layout; late headings keep the fused heading on the truth
+# where the feed without them drifts; headings before the start, repeated or too old are counted.
+cairn_add_test(test_pose_fusion_feed SOURCES test_pose_fusion_feed.cpp LIBS cairn_runtime cairn_firmware_world cairn_test_support
+  LABELS integration TIMEOUT 60)
