@@ -11,6 +11,7 @@
 #include <QJsonObject>
 #include <QSet>
 
+#include <algorithm>
 #include <cmath>
 
 #ifndef CAIRN_SOURCE_RESOURCES
@@ -26,10 +27,10 @@ const ScenarioRobot *Scenario::robot(int id) const {
 }
 
 const QStringList &scenarioSensorNames() {
-  static const QStringList names{QStringLiteral("laser"),    QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
-                                 QStringLiteral("bumpers"),  QStringLiteral("compass"),    QStringLiteral("imu"),
-                                 QStringLiteral("gps"),      QStringLiteral("battery"),    QStringLiteral("depth"),
-                                 QStringLiteral("landmarks")};
+  static const QStringList names{QStringLiteral("laser"),     QStringLiteral("ultrasonic"), QStringLiteral("infrared"),
+                                 QStringLiteral("bumpers"),   QStringLiteral("compass"),    QStringLiteral("imu"),
+                                 QStringLiteral("gps"),       QStringLiteral("battery"),    QStringLiteral("depth"),
+                                 QStringLiteral("landmarks"), QStringLiteral("vision")};
   return names;
 }
 
@@ -195,6 +196,41 @@ bool parseRobotSensors(Parser &p, const QJsonObject &r, const QString &at, Scena
   return true;
 }
 
+/// "vision": {rate_hz, latency_s, sigma_deg, bound_deg, dropout}, each optional, in
+/// cairn-robot --vision's ranges; the sensor itself must be listed.
+bool parseRobotVision(Parser &p, const QJsonObject &r, const QString &at, ScenarioRobot &robot) {
+  if (!r.contains(QStringLiteral("vision"))) return true;
+  const QString vat = at + QStringLiteral(".vision");
+  if (!r.value(QStringLiteral("vision")).isObject())
+    return p.fail(vat, QStringLiteral("needs an object of rate_hz, latency_s, sigma_deg, bound_deg, dropout"));
+  if (!robot.sensors.contains(QStringLiteral("vision")))
+    return p.fail(vat, QStringLiteral("needs \"vision\" in the robot's sensors"));
+  const QJsonObject o = r.value(QStringLiteral("vision")).toObject();
+  sim::VisionHeadingOptions v;
+  const struct {
+    const char *key;
+    double *value, lo, hi;
+    bool positive;
+  } fields[] = {{"rate_hz", &v.rateHz, 0.0, 50.0, true},
+                {"latency_s", &v.latency, 0.0, 10.0, false},
+                {"sigma_deg", &v.sigmaDeg, 0.0, 90.0, false},
+                {"bound_deg", &v.boundDeg, 0.0, 180.0, false},
+                {"dropout", &v.dropout, 0.0, 1.0, false}};
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    const auto *f =
+        std::find_if(std::begin(fields), std::end(fields), [&](const auto &f) { return it.key() == QLatin1String(f.key); });
+    if (f == std::end(fields))
+      return p.fail(vat + QLatin1Char('.') + it.key(),
+                    QStringLiteral("unknown field (known: rate_hz, latency_s, sigma_deg, bound_deg, dropout)"));
+    const QString fat = vat + QLatin1Char('.') + it.key();
+    if (!p.number(it.value(), fat, f->value)) return false;
+    if (*f->value < f->lo || *f->value > f->hi || (f->positive && *f->value <= 0.0))
+      return p.fail(fat, QStringLiteral("needs a number %1 %2 to %3").arg(f->positive ? "above" : "from").arg(f->lo).arg(f->hi));
+  }
+  robot.vision = v;
+  return true;
+}
+
 /// Headings not given face the next waypoint, so the robot does not stop to turn twice.
 void faceNextWaypoints(ScenarioRobot &robot, const QList<bool> &headingGiven) {
   for (qsizetype k = 0; k < robot.tour.size(); ++k) {
@@ -238,10 +274,10 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
   const QJsonArray robots = robotsValue.toArray();
   if (robots.size() > kMaxRobots) return p.fail(QStringLiteral("robots"), QStringLiteral("at most %1 robots").arg(kMaxRobots));
   static const QSet<QString> robotFields{
-      QStringLiteral("id"),          QStringLiteral("start"),          QStringLiteral("seed"),
-      QStringLiteral("wheel_error"), QStringLiteral("sensors"),        QStringLiteral("tour"),
-      QStringLiteral("laser_mount"), QStringLiteral("depth_mount"),    QStringLiteral("landmark_mount"),
-      QStringLiteral("link_delay"),  QStringLiteral("clock_drift_ppm")};
+      QStringLiteral("id"),          QStringLiteral("start"),           QStringLiteral("seed"),
+      QStringLiteral("wheel_error"), QStringLiteral("sensors"),         QStringLiteral("tour"),
+      QStringLiteral("laser_mount"), QStringLiteral("depth_mount"),     QStringLiteral("landmark_mount"),
+      QStringLiteral("link_delay"),  QStringLiteral("clock_drift_ppm"), QStringLiteral("vision")};
   QSet<int> ids;
   for (qsizetype i = 0; i < robots.size(); ++i) {
     const QString at = QStringLiteral("robots[%1]").arg(i);
@@ -251,11 +287,12 @@ bool parseRobots(Parser &p, const QJsonValue &robotsValue, const CheckFree &chec
       if (!robotFields.contains(it.key()))
         return p.fail(at + QLatin1Char('.') + it.key(),
                       QStringLiteral("unknown field (known: id, start, seed, wheel_error, sensors, laser_mount, "
-                                     "depth_mount, landmark_mount, link_delay, clock_drift_ppm, tour)"));
+                                     "depth_mount, landmark_mount, link_delay, clock_drift_ppm, vision, tour)"));
     ScenarioRobot robot;
     if (!parseRobotBasics(p, r, at, ids, robot)) return false;
     if (!checkFree(at + QStringLiteral(".start"), robot.id, robot.x, robot.y)) return false;
-    if (!parseRobotSensors(p, r, at, robot) || !parseRobotTour(p, r, at, checkFree, robot)) return false;
+    if (!parseRobotSensors(p, r, at, robot) || !parseRobotVision(p, r, at, robot) || !parseRobotTour(p, r, at, checkFree, robot))
+      return false;
     s.robots.append(robot);
   }
   return true;

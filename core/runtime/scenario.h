@@ -19,12 +19,17 @@
 //                                                         // "landmark_mount": x, y [m], yaw [°]
 //                   "link_delay": [50, 20],               // optional: latency ± jitter [ms]
 //                   "clock_drift_ppm": 80,                // optional: its clock runs fast
+//                   "vision": {"rate_hz": 5, "latency_s": 0.2,  // optional, with "vision" in
+//                              "sigma_deg": 0.3, "bound_deg": 1,  // sensors: cairn-robot
+//                              "dropout": 0.05},                  // --vision (each field optional)
 //                   "tour": [[2.45, 6.0], [2.45, 10.0, 1.57], …] } ] }  // [x, y(, θ)]
 // A waypoint without θ faces the next waypoint (the last one keeps the previous heading).
 
 #include <QList>
 #include <QString>
 #include <QStringList>
+
+#include "sim/sensors.h"
 
 #include <Eigen/Core>
 
@@ -53,6 +58,9 @@ struct ScenarioRobot {
   /// --link-delay) and its clock's drift [ppm] ("clock_drift_ppm"; --clock-drift).
   std::optional<int> linkLatencyMs, linkJitterMs;
   std::optional<double> clockDriftPpm;
+  /// The vision heading's frame rate, latency, error and dropout (JSON "vision"; cairn-robot
+  /// --vision); unset: the simulator's defaults. Needs "vision" in sensors (`enabled` unused).
+  std::optional<sim::VisionHeadingOptions> vision;
   QList<ScenarioWaypoint> tour;  ///< world frame; θ filled in
 };
 

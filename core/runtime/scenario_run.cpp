@@ -215,7 +215,13 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
                         {"compass_refused_field", c.compassFieldRefused},
                         {"compass_refused_gate", c.compassGateRefused},
                         {"imu_reports", c.imuReports},
-                        {"out_of_order", c.outOfOrder}};
+                        {"out_of_order", c.outOfOrder},
+                        {"vision_applied", c.visionApplied},
+                        {"vision_refused", c.visionRefused},
+                        {"vision_refused_before_start", c.visionBeforeStart},
+                        {"vision_refused_too_old", c.visionTooOld},
+                        {"vision_refused_in_future", c.visionInFuture}};
+    if (std::isfinite(c.visionLatency)) f.motionCounters["vision_latency_ms"] = std::lround(c.visionLatency * 1000.0);
   }
   return f;
 }

@@ -71,6 +71,14 @@ bool SimulatedTeam::start(const Scenario &scenario, QString *error) {
                           << QStringLiteral("%1,%2").arg(*r.linkLatencyMs).arg(r.linkJitterMs.value_or(0));
     if (r.clockDriftPpm) spec.extraArguments << QStringLiteral("--clock-drift") << QString::number(*r.clockDriftPpm, 'g', 10);
     if (!r.sensors.isEmpty()) spec.extraArguments << QStringLiteral("--sensors") << r.sensors.join(QLatin1Char(','));
+    if (r.vision)
+      spec.extraArguments << QStringLiteral("--vision")
+                          << QStringLiteral("%1,%2,%3,%4,%5")
+                                 .arg(r.vision->rateHz, 0, 'g', 10)
+                                 .arg(r.vision->latency, 0, 'g', 10)
+                                 .arg(r.vision->sigmaDeg, 0, 'g', 10)
+                                 .arg(r.vision->boundDeg, 0, 'g', 10)
+                                 .arg(r.vision->dropout, 0, 'g', 10);
     // The default sensor set carries the landmark reader; a listed set only when it names it.
     if (!scenario.landmarksPath.isEmpty() && (r.sensors.isEmpty() || r.sensors.contains(QStringLiteral("landmarks"))))
       spec.extraArguments << QStringLiteral("--landmarks") << scenario.landmarksPath;

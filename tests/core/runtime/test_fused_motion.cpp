@@ -1,7 +1,8 @@
 // SLAM's motion input (issue 16's wiring, headless): a short run of the thesis-office
 // scenario (runScenario, as `cairn run`) with motion = Fused feeds the pose-fusion filter
 // from real cairn-robot reports — robot 1 with its IMU and compass fused, robot 2 without an
-// IMU staying on its wheels — and reports which input each robot had, with finite poses;
+// IMU staying on its wheels — and reports which input each robot had, with finite poses,
+// and that robot 1's late vision headings reached its filter;
 // the default stays the wheels, and the report says so.
 #include "runtime/pose_fusion_feed.h"
 #include "runtime/scenario.h"
@@ -83,6 +84,12 @@ class TestFusedMotion : public QObject {
     QCOMPARE(options.scenario.robots.size(), 2);
     // Robot 2 without an IMU: it has no gyro to fuse and must stay on its wheels.
     options.scenario.robots[1].sensors = QStringList{"laser", "ultrasonic", "infrared", "bumpers", "compass", "battery"};
+    // Robot 1 with its default sensors and the vision heading, 0.3 s late: through cairn-robot --sensors and
+    // --vision, the console's layout and SlamFeed into the filter, applied at its frames' time.
+    options.scenario.robots[0].sensors =
+        QStringList{"laser", "ultrasonic", "infrared", "bumpers", "compass", "imu", "gps", "battery", "landmarks", "vision"};
+    options.scenario.robots[0].vision = sim::VisionHeadingOptions{};
+    options.scenario.robots[0].vision->latency = 0.3;
     const runtime::ScenarioRunResult r = runtime::runScenario(options);
     QVERIFY2(r.ok, qPrintable(r.error));
     QCOMPARE(r.json.value(QStringLiteral("motion")).toString(), QStringLiteral("fused"));
@@ -100,6 +107,12 @@ class TestFusedMotion : public QObject {
     QVERIFY(counters.value(QStringLiteral("imu_reports")).toInt() > 60);
     QVERIFY2(counters.value(QStringLiteral("compass_applied")).toInt() > 0, "no compass reading reached the filter");
     QCOMPARE(counters.value(QStringLiteral("out_of_order")).toInt(), 0);
+    qInfo("robot 1: vision %d applied / %d refused, latency %d ms", counters.value("vision_applied").toInt(),
+          counters.value("vision_refused").toInt(), counters.value("vision_latency_ms").toInt());
+    // 5 Hz, 5 % dropped, for the 12 s less the join; none too old for the 1 s history.
+    QVERIFY2(counters.value(QStringLiteral("vision_applied")).toInt() > 30, "the vision headings did not reach the filter");
+    QCOMPARE(counters.value(QStringLiteral("vision_refused_too_old")).toInt(), 0);
+    QCOMPARE(counters.value(QStringLiteral("vision_latency_ms")).toInt(), 300);
 
     for (const int id : {1, 2}) {
       const eval::RobotFigures &f = r.report.robots.at(id);
