@@ -66,6 +66,11 @@ int cairnFuzzScenario(const uint8_t *data, size_t size) {
     check(r.tour.size() <= 250);
     for (const ScenarioWaypoint &w : r.tour) check(isFiniteNumber(w.x) && isFiniteNumber(w.y) && isFiniteNumber(w.theta));
     for (const QString &sensor : r.sensors) check(scenarioSensorNames().contains(sensor) && r.sensors.count(sensor) == 1);
+    // The vision options only with the sensor, within what cairn-robot --vision takes.
+    if (r.vision)
+      check(r.sensors.contains(QStringLiteral("vision")) && r.vision->rateHz > 0 && r.vision->rateHz <= 50 &&
+            r.vision->latency >= 0 && r.vision->latency <= 10 && r.vision->sigmaDeg >= 0 && r.vision->sigmaDeg <= 90 &&
+            r.vision->boundDeg >= 0 && r.vision->boundDeg <= 180 && r.vision->dropout >= 0 && r.vision->dropout <= 1);
   }
   for (const Scenario::Landmark &l : s->landmarks) check(isFiniteNumber(l.x) && isFiniteNumber(l.y));
   return 0;
