@@ -30,7 +30,7 @@ const CommandSpec &runSpec() {
       "--scenario FILE|NAME [--duration SECONDS] --report FILE.json [--db URI] [--speed X|max]\n"
       "                 [--trajectories] [--no-pose-correction] [--localize-against LINES.xml]\n"
       "                 [--grid-out FILE.xml|FILE.yaml] [--estimate-rate HZ] [--map-interval SECONDS]\n"
-      "                 [--motion wheels|fused] [--seed-offset N] [--grid-reinsert]\n"
+      "                 [--motion wheels|fused|calibrated] [--seed-offset N] [--grid-reinsert]\n"
       "                 [--timing device|arrival] [--link-delay MS[,JITTER]] [--clock-drift PPM]\n"
       "                 [--center udp:HOST:PORT --coordinator N --key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
@@ -69,10 +69,12 @@ const CommandSpec &runSpec() {
        {"map-interval", "S",
         "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
         "every S seconds (default 10, 0: only at the end)"},
-       {"motion", "wheels|fused",
+       {"motion", "wheels|fused|calibrated",
         "SLAM's motion input: the robots' wheel dead reckoning (default), or wheels,\n"
         "gyro and compass through the pose-fusion filter for every robot that has\n"
-        "an IMU (the others stay on wheels); the report's \"motion\" says which"},
+        "an IMU (the others stay on wheels), or the filter's calibrated odometry\n"
+        "(its sensor-error estimates applied, without its compass and vision\n"
+        "heading jumps); the report's \"motion\" says which"},
        {"timing", "device|arrival",
         "what times the reports for SLAM: the robot's own clock, mapped onto the\n"
         "console's by its estimated offset and drift, each scan placed by the pose\n"
@@ -166,7 +168,7 @@ int runRunCommand(const QStringList &args) {
   if (parser.isSet("motion")) {
     const QString v = parser.value("motion");
     const auto m = runtime::motionSourceFromName(v.toUtf8().constData());
-    if (!m) return parser.usageError("--motion needs wheels or fused, not '" + v + "'");
+    if (!m) return parser.usageError("--motion needs wheels, fused or calibrated, not '" + v + "'");
     motion = *m;
   }
   ReportTiming timing = ReportTiming::Device;
@@ -242,7 +244,8 @@ int runRunCommand(const QStringList &args) {
   if (const auto exit = centerUplink(parser, *scenario, options)) return *exit;
   err() << "cairn run: " << scenario->name << ": " << scenario->robots.size() << " robots for "
         << (duration > 0 ? duration : scenario->duration) << " s" << (poseCorrection ? "" : ", without pose correction")
-        << (motion == runtime::MotionSource::Fused ? ", fused motion input" : "")
+        << (motion != runtime::MotionSource::Wheels ? QStringLiteral(", %1 motion input").arg(runtime::motionSourceName(motion))
+                                                    : QString())
         << (!speed       ? QString()
             : *speed > 0 ? QStringLiteral(", at %1x on a stepped clock").arg(*speed)
                          : QStringLiteral(", as fast as possible"))
@@ -371,7 +374,9 @@ void printFigures(const runtime::ScenarioRunResult &r, const QString &priorMap) 
                  .arg(f.deadReckoningAteUnaligned, 0, 'f', 3)
                  .arg(f.distance, 0, 'f', 1)
                  .arg(f.tourSent ? "" : " (its tour was not sent)")
-                 .arg(f.motion == "fused" ? "fused dead reckoning" : "dead reckoning")
+                 .arg(f.motion == "wheels" || f.motion.empty()
+                          ? QStringLiteral("dead reckoning")
+                          : QString::fromStdString(f.motion) + QStringLiteral(" dead reckoning"))
                  .arg(f.neesMean, 0, 'f', 2)
                  .arg(100.0 * f.neesShareAbove, 0, 'f', 1);
   for (const auto &[id, f] : r.report.robots)

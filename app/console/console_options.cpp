@@ -35,9 +35,11 @@ QString consoleOptionsHelp() {
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
              "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
              "                        links, fusion, map, 3d or editor\n"
-             "  --motion wheels|fused SLAM's motion input: the robots' wheel dead reckoning (default), or\n"
-             "                        the pose-fusion filter over wheels, gyro and compass for robots with\n"
-             "                        an IMU. The Pose Fusion tab shows the filter either way\n"
+             "  --motion wheels|fused|calibrated\n"
+             "                        SLAM's motion input: the robots' wheel dead reckoning (default), the\n"
+             "                        pose-fusion filter over wheels, gyro, compass and vision for robots\n"
+             "                        with an IMU, or its calibrated odometry (sensor errors taken out, no\n"
+             "                        heading jumps). The Pose Fusion tab shows the filter either way\n"
              "  --view-session ID[@FRACTION]\n"
              "                        the 3D tab shows recorded session ID of the --db database (its estimated\n"
              "                        trajectories, scans and map) up to FRACTION of its length (0-1, default 1)\n"
@@ -180,7 +182,7 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       if (const auto source = runtime::motionSourceFromName(v->toUtf8().constData()))
         o.motion = *source;
       else
-        result.error = QStringLiteral("--motion: '%1' is not wheels or fused").arg(*v);
+        result.error = QStringLiteral("--motion: '%1' is not wheels, fused or calibrated").arg(*v);
     } else if (arg == QLatin1String("--view-session")) {
       const auto v = value();
       if (!v) break;

@@ -825,10 +825,13 @@ void MainWindow::showPoseFusion() {
     return;
   }
   const fusion::PoseFusionFilter *filter = feed->filter(robot);
-  const QString note = runtime_->fusedRobot(robot)
+  const QString note = !runtime_->fusedRobot(robot)
+                           ? tr("SLAM's motion input is the wheel odometry (--motion wheels); start with --motion fused "
+                                "or calibrated to map with the filter's pose.")
+                       : runtime_->motionSource() == runtime::MotionSource::Fused
                            ? tr("SLAM's motion input is this fused pose (--motion fused).")
-                           : tr("SLAM's motion input is the wheel odometry (--motion wheels); start with --motion fused "
-                                "to map with this pose.");
+                           : tr("SLAM's motion input is the filter's calibrated odometry: its sensor errors taken out, "
+                                "without the compass and vision heading jumps (--motion calibrated).");
   poseFusion_->showRobot(robot, feed->trace(robot), filter, note, feed->counters(robot).compassFirmwareRefused);
 }
 

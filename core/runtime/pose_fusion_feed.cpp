@@ -27,12 +27,20 @@ double field(const DecodedReport &r, std::string_view name) {
 
 }  // namespace
 
-const char *motionSourceName(MotionSource source) { return source == MotionSource::Fused ? "fused" : "wheels"; }
+const char *motionSourceName(MotionSource source) {
+  switch (source) {
+    case MotionSource::Fused: return "fused";
+    case MotionSource::Calibrated: return "calibrated";
+    case MotionSource::Wheels: break;
+  }
+  return "wheels";
+}
 
 std::optional<MotionSource> motionSourceFromName(const char *name) {
   if (!name) return std::nullopt;
   if (std::strcmp(name, "wheels") == 0) return MotionSource::Wheels;
   if (std::strcmp(name, "fused") == 0) return MotionSource::Fused;
+  if (std::strcmp(name, "calibrated") == 0) return MotionSource::Calibrated;
   return std::nullopt;
 }
 
@@ -73,6 +81,10 @@ PoseFusionFeedSettings builtInRobotFusionSettings() {
   const double fieldUt = std::hypot(compass.horizontalFieldUt, compass.verticalFieldUt);
   o.fieldThresholdPercent = 100.0 * 3.0 * compass.fieldSigmaUt / fieldUt;
   o.compassConfirmSeconds = 0.0;  // the shipped worlds have no magnetic zones: the thesis's rule
+  // The vision heading's error is Gaussian clipped to its bound: at most its sigma. Its
+  // frames arrive `latency` late (0.2 s), well within the history.
+  const sim::VisionHeadingOptions vision;
+  o.visionSigma = vision.sigmaDeg * kDeg;
   o.historySeconds = 1.0;
   return s;
 }
@@ -141,24 +153,67 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
     if (it == robots_.end() || !it->second.filter || !settings_.useCompass || !it->second.startHeading) return out;
     Robot &r = it->second;
     const double headingDeg = field(report, "heading"), fieldUt = field(report, "field"), accepted = field(report, "accepted");
-    // Clockwise from north → counter-clockwise from world +x (east), then the odometry frame.
-    const double world = (90.0 - headingDeg) * kDeg;
     if (!std::isfinite(headingDeg) || !std::isfinite(fieldUt) || !(accepted > 0.5)) {
       ++r.counters.compassRefused;
       ++r.counters.compassFirmwareRefused;
-      if (std::isfinite(world)) r.trace.addCompass({r.lastDeviceTime, normaliseAngle(world), false});
+      if (std::isfinite(headingDeg))
+        r.trace.addCompass({r.lastDeviceTime, normaliseAngle(headingOfBearingDegrees(headingDeg)), false});
       return out;
     }
-    const double odometry = normaliseAngle(world - *r.startHeading);
     // CompassData carries no time: it goes out in the tick of the last report before it
     // (DeadReckoningData of the same tick), and is applied after the step that ends there.
-    const Compass reading{r.lastDeviceTime, odometry, fieldUt};
+    const Compass reading{r.lastDeviceTime, odometryHeading(r, headingDeg), fieldUt};
     if (reading.time <= r.filter->time())
       applyCompass(r, reading);
     else
       r.compass.push_back(reading);
+  } else if (name == "VisionHeadingData" && settings_.useVision) {
+    onVision(robots_[id], report);
   }
   return out;
+}
+
+double PoseFusionFeed::odometryHeading(const Robot &r, double bearingDeg) {
+  return normaliseAngle(headingOfBearingDegrees(bearingDeg) - *r.startHeading);
+}
+
+void PoseFusionFeed::onVision(Robot &r, const DecodedReport &report) {
+  const double t = field(report, "time"), headingDeg = field(report, "heading"), latency = field(report, "latency");
+  if (!r.filter || !r.startHeading) {
+    ++r.counters.visionRefused;
+    ++r.counters.visionBeforeStart;
+    return;
+  }
+  if (!std::isfinite(t) || !std::isfinite(headingDeg)) {
+    ++r.counters.visionRefused;
+    return;
+  }
+  if (t <= r.lastVisionTime) {  // a repeat (GetModuleData) or a reordered report
+    ++r.counters.outOfOrder;
+    return;
+  }
+  r.lastVisionTime = t;
+  const Vision v{t, odometryHeading(r, headingDeg), latency};
+  // Taken after the latest step: applied once a step reaches its time, not extrapolated.
+  if (v.time <= r.filter->time())
+    applyVision(r, v);
+  else
+    r.vision.push_back(v);
+}
+
+void PoseFusionFeed::applyVision(Robot &r, const Vision &v) {
+  const fusion::DelayedVerdict verdict = r.filter->addAbsoluteHeading(v.time, v.heading);
+  r.trace.addVision({v.time, normaliseAngle(v.heading + *r.startHeading), verdict == fusion::DelayedVerdict::Applied, v.latency});
+  switch (verdict) {
+    case fusion::DelayedVerdict::Applied:
+      ++r.counters.visionApplied;
+      r.counters.visionLatency = v.latency;
+      return;
+    case fusion::DelayedVerdict::TooOld: ++r.counters.visionTooOld; break;
+    case fusion::DelayedVerdict::InFuture: ++r.counters.visionInFuture; break;
+    case fusion::DelayedVerdict::Invalid: break;
+  }
+  ++r.counters.visionRefused;
 }
 
 void PoseFusionFeed::applyCompass(Robot &r, const Compass &c) {
@@ -201,10 +256,16 @@ void PoseFusionFeed::drain(int id, Robot &r, std::vector<FusedMotion> &out) {
       applyCompass(r, r.compass.front());
       r.compass.pop_front();
     }
+    while (!r.vision.empty() && r.vision.front().time <= p.time) {
+      applyVision(r, r.vision.front());
+      r.vision.pop_front();
+    }
     const fusion::PoseFusionFilter &f = *r.filter;
     const double toWorld = r.startHeading.value_or(0.0);
     r.trace.addStep({p.time, r.wheelsUnwrapped + toWorld, r.gyroOnly + toWorld, f.heading() + toWorld});
-    out.push_back({id, p.time, p.receivedAtMs, Eigen::Vector3d(f.x(), f.y(), normaliseAngle(f.heading())), p.wheels});
+    const Eigen::Vector3d &c = f.calibratedPose();
+    out.push_back({id, p.time, p.receivedAtMs, Eigen::Vector3d(f.x(), f.y(), normaliseAngle(f.heading())), p.wheels,
+                   Eigen::Vector3d(c.x(), c.y(), normaliseAngle(c.z()))});
   }
 }
 

@@ -206,7 +206,7 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
     f.deadReckoningAteUnaligned = e.ateUnaligned;
   }
   tourFigures(r, t, runtime, log, f);
-  f.motion = runtime.fusedRobot(r.id) ? "fused" : "wheels";
+  f.motion = motionSourceName(runtime.fusedRobot(r.id) ? runtime.motionSource() : MotionSource::Wheels);
   if (const PoseFusionFeed *fusion = runtime.poseFusion(); fusion && runtime.fusedRobot(r.id)) {
     const PoseFusionFeedCounters c = fusion->counters(r.id);
     f.motionCounters = {
@@ -217,7 +217,13 @@ eval::RobotFigures robotFigures(const ScenarioRobot &r, const std::vector<TruthS
         {"compass_refused_gate", c.compassGateRefused},
         {"imu_reports", c.imuReports},
         {"out_of_order", c.outOfOrder},
+        {"vision_applied", c.visionApplied},
+        {"vision_refused", c.visionRefused},
+        {"vision_refused_before_start", c.visionBeforeStart},
+        {"vision_refused_too_old", c.visionTooOld},
+        {"vision_refused_in_future", c.visionInFuture},
         {"compass_lockouts_ended", fusion->filter(r.id) ? long(fusion->filter(r.id)->counters().compassRecoveries) : 0L}};
+    if (std::isfinite(c.visionLatency)) f.motionCounters["vision_latency_ms"] = std::lround(c.visionLatency * 1000.0);
   }
   return f;
 }

@@ -128,8 +128,9 @@ void SlamFeed::onReport(const DecodedReport &report) {
   if (std::isfinite(device)) clocks_[robot].observe(device, arrivalS);
   if (fusion_)
     for (const FusedMotion &m : fusion_->onReport(report))
-      if (motion_ == MotionSource::Fused)
-        feedMotion(m.robot, m.fused, m.wheels, timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
+      if (motion_ != MotionSource::Wheels)
+        feedMotion(m.robot, motion_ == MotionSource::Fused ? m.fused : m.calibrated, m.wheels,
+                   timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
   if (report.packetLayout->name != "DeadReckoningData") return;
   const double t = timeOf(robot, device, arrivalS);
   Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));

@@ -87,8 +87,8 @@ class SlamFeed : public QObject {
     const auto it = clocks_.find(robot);
     return it == clocks_.end() ? nullptr : &it.value();
   }
-  /// Fused: whether the robot's motion input went through the filter (it sent ImuData).
-  bool fusedRobot(int robot) const { return motion_ == MotionSource::Fused && fusion_ && fusion_->fuses(robot); }
+  /// Fused or Calibrated: whether the robot's motion input went through the filter (it sent ImuData).
+  bool fusedRobot(int robot) const { return motion_ != MotionSource::Wheels && fusion_ && fusion_->fuses(robot); }
   /// The pose-fusion adapter (its filters, traces and counters) whatever the motion
   /// source; null before start().
   const PoseFusionFeed *poseFusion() const { return fusion_.get(); }

@@ -112,6 +112,45 @@ class TestPoseFusionFilter : public QObject {
     QVERIFY(recovered.compassRecoveries >= 10);
   }
 
+  void calibratedOdometryHasNoHeadingJumps() {
+    PoseFusionOptions o;
+    o.useWheelHeading = false;
+    o.useAccelerometer = false;
+    o.compassBiasSigma = 0.01 * kDeg;  // the reading moves the heading, not the compass bias
+    PoseFusionFilter f(o, 1.0, 2.0, 0.5, 0.0);
+    auto drive = [&f](int steps, double rate) {
+      for (int k = 0; k < steps; ++k) {
+        MotionInput u;
+        u.time = f.time() + kDt;
+        u.dt = kDt;
+        u.leftTravel = u.rightTravel = 0.3 * kDt;
+        u.gyroRate = rate;
+        u.hasAccel = false;
+        QVERIFY(f.step(u));
+      }
+    };
+    // Without updates the calibrated odometry is the filter's pose.
+    drive(100, 0.2);
+    const Eigen::Vector3d before(f.x(), f.y(), f.heading());
+    QVERIFY2((f.calibratedPose() - before).norm() < 1e-12, "no update, yet the two differ");
+    // A compass reading 1° off turns the filter's heading, not the calibrated one.
+    QCOMPARE(f.addCompass(f.time(), f.heading() + 1.0 * kDeg, 47.0), CompassVerdict::Accepted);
+    const double jump = f.heading() - before.z();
+    QVERIFY2(jump > 0.3 * kDeg, qPrintable(QString::number(jump / kDeg)));
+    QVERIFY(std::fabs(f.calibratedPose().z() - before.z()) < 1e-12);
+    // From then on both move by the same increments, each in its own heading.
+    const Eigen::Vector3d calibrated = f.calibratedPose();
+    const double fusedHeading = f.heading(), fx = f.x(), fy = f.y();
+    drive(50, 0.0);
+    QVERIFY(std::fabs((f.calibratedPose().z() - calibrated.z()) - (f.heading() - fusedHeading)) < 1e-9);
+    const double along = std::hypot(f.x() - fx, f.y() - fy);
+    const Eigen::Vector2d moved = f.calibratedPose().head<2>() - calibrated.head<2>();
+    QVERIFY(std::fabs(moved.norm() - along) < 1e-9);
+    // … turned by the offset the compass put between the two headings.
+    const double offset = std::atan2(moved.y(), moved.x()) - std::atan2(f.y() - fy, f.x() - fx);
+    QVERIFY2(std::fabs(offset - (calibrated.z() - fusedHeading)) < 1e-9, qPrintable(QString::number(offset / kDeg)));
+  }
+
   void briefOrScatteredRefusalsAreNoLockOut() {
     PoseFusionOptions o;
     PoseFusionFilter f(o, 0, 0, 0, 0);

@@ -39,8 +39,6 @@ cairn_add_runtime_test(test_localization_run TIMEOUT 180)
 # SLAM's motion input (issue 16's wiring): a short fused run of the thesis-office scenario fuses
 # the robot with an IMU, leaves the one without on its wheels, and reports which; the default is wheels.
 cairn_add_runtime_test(test_fused_motion TIMEOUT 120)
-# The pose-fusion adapter's heading trace (the console's pose-fusion view) from decoded reports.
-cairn_add_test(test_pose_fusion_feed SOURCES test_pose_fusion_feed.cpp LIBS cairn_runtime)
 # The thesis-office scenario's published figures, 120 s of real time (structure issue's golden run).
 cairn_add_runtime_test(test_scenario_golden TIMEOUT 300)
 # Localization against the office's line map with the simulator (issue 7).
@@ -59,3 +57,9 @@ endif()
 # Faster-than-real-time runs (issue 19): the clock file, the console's stepped clock, a real
 # cairn-robot ticking on it, and the door scenario as fast as possible.
 cairn_add_runtime_test(test_stepped_clock TIMEOUT 180)
+# PoseFusionFeed's vision heading (issue 16): the firmware on a core/sim robot with IMU and
+# vision, decoded by the built-in layout; late headings keep the fused heading on the truth
+# where the feed without them drifts; headings before the start, repeated or too old are counted;
+# the heading trace the console's Pose Fusion tab draws.
+cairn_add_test(test_pose_fusion_feed SOURCES test_pose_fusion_feed.cpp LIBS cairn_runtime cairn_firmware_world cairn_test_support
+  LABELS integration TIMEOUT 60)
