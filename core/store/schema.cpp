@@ -136,6 +136,11 @@ Migration writerCommits() {
                           "row_count BIGINT NOT NULL, committed_at_s DOUBLE PRECISION NOT NULL)")}};
 }
 
+// The vision heading's own table (issue 16): before, its reports went to generic_reports.
+Migration visionHeadings() {
+  return {10, QStringLiteral("vision headings: absolute headings from vision with their frame's time"), reportTablesOf(10)};
+}
+
 QStringList existingTables(StoreConnection &connection) {
   QStringList tables = connection.database().tables(QSql::Tables);
   tables.removeIf([](const QString &t) { return t.startsWith(QLatin1String("sqlite_")); });
@@ -147,9 +152,9 @@ QStringList existingTables(StoreConnection &connection) {
 }  // namespace
 
 const std::vector<Migration> &Schema::migrations() {
-  static const std::vector<Migration> list{identityTables(),     sensorTables(),    posesAndMaps(),
-                                           teamRobots(),         genericReports(),  mapSnapshotCells(),
-                                           sessionCoordinator(), operatorActions(), writerCommits()};
+  static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),       teamRobots(),
+                                           genericReports(), mapSnapshotCells(), sessionCoordinator(), operatorActions(),
+                                           writerCommits(),  visionHeadings()};
   return list;
 }
 

@@ -239,6 +239,20 @@ void addPoseAndGenericTables(std::vector<SensorTable> &t) {
        "every report no table above takes, with its decoded fields"});
 }
 
+// Migration 10: the vision heading (firmware 1.3's module 17, issue 16).
+void addVisionTable(std::vector<SensorTable> &t) {
+  t.push_back({"vision_heading",
+               "vision_heading",
+               10,
+               TableFill::Report,
+               "VisionHeadingData",
+               {col("device_time_s", T::Real, kNullable, "s", S::Field, "time", nullptr,
+                    "robot clock when the frame was taken (time_s is the report's arrival)"),
+                col("heading_deg", T::Real, kNotNull, "deg", S::Field, "heading", nullptr, "clockwise from north"),
+                col("latency_s", T::Real, kNullable, "s", S::Field, "latency", nullptr, "from the frame to its report")},
+               "absolute headings from vision, stamped with their frame's time"});
+}
+
 std::vector<SensorTable> describe() {
   std::vector<SensorTable> t;
   // Migration 2: one report table per sensor type.
@@ -247,6 +261,7 @@ std::vector<SensorTable> describe() {
   addHeadingAndStateTables(t);
   addCloudAndLandmarkTables(t);
   addPoseAndGenericTables(t);
+  addVisionTable(t);
   return t;
 }
 

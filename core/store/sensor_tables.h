@@ -104,7 +104,7 @@ struct SensorRow {
 
 namespace sensor_tables {
 
-/// Every report table in creation order; generic_reports last.
+/// Every report table in creation order (by migration: generic_reports, of migration 5, before vision_heading, of 10).
 const std::vector<SensorTable> &all();
 /// nullptr when `name` is no report table.
 const SensorTable *find(QAnyStringView name);

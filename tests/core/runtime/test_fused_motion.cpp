@@ -11,6 +11,8 @@
 #include "support/team_harness.h"
 
 #include <QJsonObject>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 #include <QStandardPaths>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -113,6 +115,30 @@ class TestFusedMotion : public QObject {
     QVERIFY2(counters.value(QStringLiteral("vision_applied")).toInt() > 30, "the vision headings did not reach the filter");
     QCOMPARE(counters.value(QStringLiteral("vision_refused_too_old")).toInt(), 0);
     QCOMPARE(counters.value(QStringLiteral("vision_latency_ms")).toInt(), 300);
+    {
+      // Recorded into their own table, each with its frame's time 0.3 s before its arrival.
+      QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("fused-check"));
+      db.setDatabaseName(dir_.filePath(QStringLiteral("fused.sqlite")));
+      QVERIFY(db.open());
+      QSqlQuery q(db);
+      QVERIFY(
+          q.exec(QStringLiteral("SELECT COUNT(*), MIN(latency_s), MAX(latency_s), SUM(heading_deg < 0 OR heading_deg >= 360), "
+                                "SUM(device_time_s IS NULL) FROM vision_heading")));
+      QVERIFY(q.next());
+      qInfo("vision_heading: %lld rows, latency %.3f-%.3f s", q.value(0).toLongLong(), q.value(1).toDouble(),
+            q.value(2).toDouble());
+      QVERIFY(q.value(0).toLongLong() >= counters.value(QStringLiteral("vision_applied")).toInt());
+      QCOMPARE(q.value(1).toDouble(), 0.3);
+      QCOMPARE(q.value(2).toDouble(), 0.3);
+      QCOMPARE(q.value(3).toLongLong(), 0LL);
+      QCOMPARE(q.value(4).toLongLong(), 0LL);
+      QVERIFY(q.exec(QStringLiteral("SELECT COUNT(*) FROM generic_reports WHERE packet_name = 'VisionHeadingData'")));
+      QVERIFY(q.next());
+      QCOMPARE(q.value(0).toLongLong(), 0LL);
+      q = QSqlQuery();
+      db.close();
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("fused-check"));
 
     for (const int id : {1, 2}) {
       const eval::RobotFigures &f = r.report.robots.at(id);

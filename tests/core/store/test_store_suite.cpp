@@ -300,6 +300,9 @@ class TestStoreSuite : public test::DatabaseTest {
     b.rangeBearing.push_back({{t.session, t.robot1, 0, 1011}, 14, 2, 3.787, -0.257});
     b.estimatedPoses.push_back({{t.session, t.robot1, 0, 1012}, 1, 2, 3, {1, 0, 0, 0, 1, 0, 0, 0, 1}, QStringLiteral("ekf")});
     b.referencePoses.push_back({{t.session, t.robot1, 0, 1013}, 4, 5, 6, {}, QStringLiteral("truth")});
+    // A table without a typed row: by its description, as the recorder writes it.
+    b.sensorRows.push_back(
+        {sensor_tables::find(QStringLiteral("vision_heading")), {t.session, t.robot1, 0, 1016}, {1015.7, 359.5, 0.3}});
     RawPacketRow raw;
     raw.sessionId = t.session;
     raw.link = QStringLiteral("serial:/dev/ttyUSB0");
