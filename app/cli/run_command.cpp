@@ -65,7 +65,9 @@ const CommandSpec &runSpec() {
         "map_server YAML + PGM (.yaml)"},
        {"estimate-rate", "HZ",
         "record every robot's SLAM pose and covariance into estimated_poses this\n"
-        "often (of data time; default 10, 0: not at all)"},
+        "often (of data time; default 10, 0: not at all), and so the pose-fusion\n"
+        "filter's of every robot with an IMU (source pose_fusion, its sensor-error\n"
+        "estimates into pose_fusion)"},
        {"map-interval", "S",
         "record the map (SLAM features and the occupancy grid) into map_snapshots\n"
         "every S seconds (default 10, 0: only at the end)"},

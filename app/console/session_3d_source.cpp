@@ -155,6 +155,8 @@ QString Session3dSource::showUntil(double timeS, view3d::VtkViewWidget *view) {
   std::vector<PoseRow> estimated, reference;
   std::vector<LaserScanRow> scans;
   if (QString error = queries.poses(QStringLiteral("estimated_poses"), window, &estimated); !error.isEmpty()) return error;
+  // The robot's map estimate; the pose-fusion filter's dead reckoning beside it would make one track of two.
+  std::erase_if(estimated, [](const PoseRow &r) { return r.source == QLatin1String("pose_fusion"); });
   if (QString error = queries.poses(QStringLiteral("reference_poses"), window, &reference); !error.isEmpty()) return error;
   if (QString error = queries.laserScans(window, &scans); !error.isEmpty()) return error;
   shown_ = true;

@@ -247,6 +247,27 @@ void SessionRecorder::recordEstimatedPoses(const std::vector<EstimatedPose> &pos
   submit(std::move(batch));
 }
 
+void SessionRecorder::recordPoseFusion(const std::vector<PoseFusionEstimate> &estimates) {
+  if (!sessionId_) return;
+  const SensorTable *table = sensor_tables::find(QStringLiteral("pose_fusion"));
+  ReportBatch batch;
+  for (const PoseFusionEstimate &e : estimates) {
+    if (!recordsRobot(e.pose.robot)) continue;
+    const qint64 robot = robotId(static_cast<uint8_t>(e.pose.robot));
+    if (!robot || e.errors.size() != table->columns.size()) {
+      ++stats_.unrecordedRows;
+      continue;
+    }
+    const ReportStamp stamp{sessionId_, robot, 0, e.pose.timeS};
+    batch.estimatedPoses.push_back({stamp, e.pose.x, e.pose.y, e.pose.theta, e.pose.covariance, QStringLiteral("pose_fusion")});
+    QVariantList values;
+    for (const double v : e.errors) values << (std::isfinite(v) ? QVariant(v) : QVariant());
+    batch.sensorRows.push_back({table, stamp, values});
+  }
+  stats_.estimatedPoses += batch.estimatedPoses.size();
+  submit(std::move(batch));
+}
+
 void SessionRecorder::recordMapSnapshots(std::vector<MapSnapshotRow> rows) {
   if (!sessionId_) return;
   for (MapSnapshotRow &r : rows) r.sessionId = sessionId_;

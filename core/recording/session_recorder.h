@@ -44,6 +44,13 @@ struct EstimatedPose {
   std::vector<float> covariance;  ///< 3×3 row-major (x, y, θ), empty when unknown
 };
 
+/// The pose-fusion filter's state for one robot at one instant (issue 16): its pose (world
+/// frame) → estimated_poses (source pose_fusion), its sensor-error estimates → pose_fusion.
+struct PoseFusionEstimate {
+  EstimatedPose pose;
+  std::vector<double> errors;  ///< pose_fusion's columns in order: value, σ, value, σ, …
+};
+
 /// A hazardous command an operator confirmed, for operator_actions (issue 21).
 struct OperatorAction {
   int robot = 0;     ///< network ID
@@ -96,6 +103,8 @@ class SessionRecorder : public QObject {
   void recordDepthCloud(const cairn::DepthCloud &cloud);
   /// An estimator's poses → estimated_poses, one batch (robots of replay links left out).
   void recordEstimatedPoses(const std::vector<cairn::EstimatedPose> &poses, const QString &source = QStringLiteral("ekf"));
+  /// The filters' estimates → estimated_poses and pose_fusion, one batch (replay robots left out).
+  void recordPoseFusion(const std::vector<cairn::PoseFusionEstimate> &estimates);
   /// Rows for map_snapshots, one batch; the session is filled in here.
   void recordMapSnapshots(std::vector<cairn::MapSnapshotRow> rows);
   /// A confirmed hazardous command → operator_actions, through the writer like every row.

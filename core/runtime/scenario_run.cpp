@@ -347,6 +347,7 @@ QJsonObject runContext(const ScenarioRunOptions &options, double duration, const
                                {"rows_refused", qint64(result.rowsRefused)},
                                {"rows_lost", qint64(result.rowsLost)},
                                {"estimated_poses", qint64(result.estimatedPoses)},
+                               {"pose_fusion_estimates", qint64(result.poseFusionEstimates)},
                                {"map_snapshots", qint64(result.mapSnapshots)},
                                {"estimate_rate_hz", options.estimateRateHz},
                                {"map_interval_s", options.mapSnapshotInterval}}}};
@@ -377,6 +378,7 @@ QString collectRuntime(const ScenarioRunOptions &options, const TeamRuntime &run
   result.rowsRefused = status.rowsRefused;
   result.rowsLost = status.rowsLost;
   result.estimatedPoses = runtime.slamRecordingCounters().poses;
+  result.poseFusionEstimates = runtime.slamRecordingCounters().fusionEstimates;
   result.mapSnapshots = runtime.slamRecordingCounters().mapSnapshots;
   result.report.problems = std::make_pair(status.problems, status.lastProblem.toStdString());
   result.priorMatched = runtime.slamCounters().priorMatched;

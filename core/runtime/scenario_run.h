@@ -66,12 +66,13 @@ struct ScenarioRunResult {
   qint64 sessionId = 0;
   QString database;
   quint64 rowsWritten = 0;
-  quint64 rowsRefused = 0;  ///< by the writer's full queue
-  quint64 rowsLost = 0;     ///< accepted but never written (disk full, server gone)
-  long estimatedPoses = 0;  ///< SLAM poses handed to the recorder (estimated_poses)
-  long mapSnapshots = 0;    ///< map snapshots handed to it (map_snapshots; the final one included)
-  int priorWalls = 0;       ///< localization mode: walls of the prior map
-  long priorMatched = 0;    ///< … scan lines paired with one of them
+  quint64 rowsRefused = 0;       ///< by the writer's full queue
+  quint64 rowsLost = 0;          ///< accepted but never written (disk full, server gone)
+  long estimatedPoses = 0;       ///< SLAM poses handed to the recorder (estimated_poses, source ekf)
+  long poseFusionEstimates = 0;  ///< pose-fusion estimates (estimated_poses, source pose_fusion, and pose_fusion)
+  long mapSnapshots = 0;         ///< map snapshots handed to it (map_snapshots; the final one included)
+  int priorWalls = 0;            ///< localization mode: walls of the prior map
+  long priorMatched = 0;         ///< … scan lines paired with one of them
   long priorUnmatched = 0;
   std::optional<SteppedClockFigures> clock;  ///< with a speed: how the stepped clock ran
   /// Per robot: its link delay and clock drift as simulated, and the offset and drift its

@@ -127,10 +127,13 @@ void SlamFeed::onReport(const DecodedReport &report) {
   // the report itself is timed by it.
   if (std::isfinite(device)) clocks_[robot].observe(device, arrivalS);
   if (fusion_)
-    for (const FusedMotion &m : fusion_->onReport(report))
+    for (const FusedMotion &m : fusion_->onReport(report)) {
+      const double t = timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0);
       if (motion_ != MotionSource::Wheels)
-        feedMotion(m.robot, motion_ == MotionSource::Fused ? m.fused : m.calibrated, m.wheels,
-                   timeOf(m.robot, m.deviceTime, m.receivedAtMs / 1000.0));
+        feedMotion(m.robot, motion_ == MotionSource::Fused ? m.fused : m.calibrated, m.wheels, t);
+      const Eigen::Vector3d origin = startPoses_.value(m.robot, Eigen::Vector3d::Zero());
+      emit poseFused(m.robot, t, slam::composePoses(origin, m.fused), origin.z());
+    }
   if (report.packetLayout->name != "DeadReckoningData") return;
   const double t = timeOf(robot, device, arrivalS);
   Eigen::Vector3d dr(field(report.values, "x"), field(report.values, "y"), field(report.values, "theta"));

@@ -128,6 +128,10 @@ class SlamFeed : public QObject {
   /// The map→odometry correction C of a robot, from the snapshot about to be published.
   void correctionEstimated(int robot, const Eigen::Vector3d &correction);
   void snapshotReady(const cairn::slam::SlamSnapshot &snapshot);
+  /// A pose-fusion step of a robot (whatever SLAM's motion input): the filter's pose in the
+  /// world frame at `time` (seconds from the feed's origin); `frameTurn` turns the filter's
+  /// odometry frame into the world's. The filter is poseFusion()->filter(robot).
+  void poseFused(int robot, double time, const Eigen::Vector3d &worldPose, double frameTurn);
   void problem(const QString &message);
 
  private:

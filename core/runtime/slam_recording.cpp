@@ -12,6 +12,7 @@ void SlamRecording::begin(SessionRecorder *recorder, double originS) {
   recorder_ = recorder;
   originS_ = originS;
   nextPoseDue_.clear();
+  nextFusionDue_.clear();
   nextMapDue_.reset();
   lastMapTime_ = -1.0;
 }
@@ -49,6 +50,38 @@ void SlamRecording::onSnapshot(const slam::SlamSnapshot &s) {
       nextMapDue_ = s.time + options_.mapInterval;
     }
   }
+}
+
+void SlamRecording::onPoseFusion(int robot, double time, const Eigen::Vector3d &worldPose, double frameTurn,
+                                 const fusion::PoseFusionFilter &filter) {
+  if (!recorder_ || !(options_.estimateRateHz > 0) || !worldPose.allFinite()) return;
+  const auto due = nextFusionDue_.try_emplace(robot, time).first;
+  if (time < due->second) return;
+  const double period = 1.0 / options_.estimateRateHz;
+  due->second = due->second + period > time ? due->second + period : time + period;
+  PoseFusionEstimate e;
+  e.pose.robot = robot;
+  e.pose.timeS = originS_ + time;
+  e.pose.x = worldPose.x();
+  e.pose.y = worldPose.y();
+  e.pose.theta = worldPose.z();
+  // (x, y, θ) of the filter, its odometry frame turned into the world's.
+  const int index[3] = {fusion::kX, fusion::kY, fusion::kGyroHeading};
+  Eigen::Matrix3d P;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) P(i, j) = filter.covariance()(index[i], index[j]);
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  R.topLeftCorner<2, 2>() << std::cos(frameTurn), -std::sin(frameTurn), std::sin(frameTurn), std::cos(frameTurn);
+  const Eigen::Matrix3d world = R * P * R.transpose();
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) e.pose.covariance.push_back(static_cast<float>(world(i, j)));
+  for (const int k : {fusion::kLeftScale, fusion::kRightScale, fusion::kBaseError, fusion::kGyroScale, fusion::kGyroBias,
+                      fusion::kAccelScale, fusion::kAccelBias, fusion::kCompassBias}) {
+    e.errors.push_back(filter.state()[k]);
+    e.errors.push_back(std::sqrt(std::max(0.0, filter.covariance()(k, k))));
+  }
+  ++counters_.fusionEstimates;
+  recorder_->recordPoseFusion({e});
 }
 
 void SlamRecording::finish(const std::optional<slam::SlamSnapshot> &last) {

@@ -8,6 +8,7 @@
 //
 // Thread affinity: the Coordinator's (snapshots arrive there from the SlamFeed).
 
+#include "fusion/pose_fusion_filter.h"
 #include "maps/occupancy_grid.h"
 #include "slam/slam_snapshot.h"
 
@@ -28,8 +29,9 @@ struct SlamRecordingOptions {
 };
 
 struct SlamRecordingCounters {
-  long poses = 0;         ///< estimated poses handed to the recorder
-  long mapSnapshots = 0;  ///< map snapshots (features and grid count as one)
+  long poses = 0;            ///< estimated poses handed to the recorder
+  long fusionEstimates = 0;  ///< pose-fusion estimates (pose and sensor errors) handed to it
+  long mapSnapshots = 0;     ///< map snapshots (features and grid count as one)
 };
 
 class SlamRecording {
@@ -41,6 +43,11 @@ class SlamRecording {
   void begin(SessionRecorder *recorder, double originS);
   /// A SLAM snapshot (world frame): the poses that are due, the map when its interval has passed.
   void onSnapshot(const slam::SlamSnapshot &snapshot);
+  /// One pose-fusion step of a robot at `time` (seconds from the origin, as snapshots): its
+  /// pose in the world frame and the filter's state (odometry frame, turned by `frameTurn`
+  /// into the world), when due at the estimate rate.
+  void onPoseFusion(int robot, double time, const Eigen::Vector3d &worldPose, double frameTurn,
+                    const fusion::PoseFusionFilter &filter);
   /// The final map: `last` (the last snapshot, if any) and the grid as it is now. Stops recording.
   void finish(const std::optional<slam::SlamSnapshot> &last);
 
@@ -54,7 +61,8 @@ class SlamRecording {
   GridSource grid_;
   SessionRecorder *recorder_ = nullptr;
   double originS_ = 0.0;
-  std::map<int, double> nextPoseDue_;  ///< robot → data time its next pose is due
+  std::map<int, double> nextPoseDue_;    ///< robot → data time its next pose is due
+  std::map<int, double> nextFusionDue_;  ///< the same for the pose-fusion estimates
   std::optional<double> nextMapDue_;
   double lastMapTime_ = -1.0;
   SlamRecordingCounters counters_;

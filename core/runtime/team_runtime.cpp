@@ -78,6 +78,10 @@ TeamRuntime::TeamRuntime(Coordinator *coordinator, TeamRuntimeOptions options, Q
   // Recorded before the views see it, so what is drawn has been handed to the writer.
   connect(slam_, &SlamFeed::snapshotReady, this, [this](const slam::SlamSnapshot &s) { slamRecording_->onSnapshot(s); });
   connect(slam_, &SlamFeed::snapshotReady, this, &TeamRuntime::snapshotReady);
+  connect(slam_, &SlamFeed::poseFused, this, [this](int robot, double time, const Eigen::Vector3d &pose, double turn) {
+    if (const fusion::PoseFusionFilter *filter = slam_->poseFusion()->filter(robot))
+      slamRecording_->onPoseFusion(robot, time, pose, turn, *filter);
+  });
   connect(slam_, &SlamFeed::problem, this, &TeamRuntime::report);
   connect(tours_, &TourController::problem, this, &TeamRuntime::report);
   connect(recording_, &RecordingSession::problem, this, &TeamRuntime::report);

@@ -136,9 +136,11 @@ Migration writerCommits() {
                           "row_count BIGINT NOT NULL, committed_at_s DOUBLE PRECISION NOT NULL)")}};
 }
 
-// The vision heading's own table (issue 16): before, its reports went to generic_reports.
-Migration visionHeadings() {
-  return {10, QStringLiteral("vision headings: absolute headings from vision with their frame's time"), reportTablesOf(10)};
+// Pose fusion (issue 16): the vision heading's own table (before, its reports went to
+// generic_reports) and the filter's sensor-error estimates.
+Migration poseFusionTables() {
+  return {10, QStringLiteral("pose fusion: vision headings with their frame's time, the filter's sensor-error estimates"),
+          reportTablesOf(10)};
 }
 
 QStringList existingTables(StoreConnection &connection) {
@@ -154,7 +156,7 @@ QStringList existingTables(StoreConnection &connection) {
 const std::vector<Migration> &Schema::migrations() {
   static const std::vector<Migration> list{identityTables(), sensorTables(),     posesAndMaps(),       teamRobots(),
                                            genericReports(), mapSnapshotCells(), sessionCoordinator(), operatorActions(),
-                                           writerCommits(),  visionHeadings()};
+                                           writerCommits(),  poseFusionTables()};
   return list;
 }
 

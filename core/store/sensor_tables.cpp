@@ -239,8 +239,9 @@ void addPoseAndGenericTables(std::vector<SensorTable> &t) {
        "every report no table above takes, with its decoded fields"});
 }
 
-// Migration 10: the vision heading (firmware 1.3's module 17, issue 16).
-void addVisionTable(std::vector<SensorTable> &t) {
+// Migration 10, pose fusion (issue 16): the vision heading (firmware 1.3's module 17) and
+// the filter's estimates.
+void addPoseFusionTables(std::vector<SensorTable> &t) {
   t.push_back({"vision_heading",
                "vision_heading",
                10,
@@ -251,6 +252,27 @@ void addVisionTable(std::vector<SensorTable> &t) {
                 col("heading_deg", T::Real, kNotNull, "deg", S::Field, "heading", nullptr, "clockwise from north"),
                 col("latency_s", T::Real, kNullable, "s", S::Field, "latency", nullptr, "from the frame to its report")},
                "absolute headings from vision, stamped with their frame's time"});
+  // The pose-fusion filter's estimates of the robot's sensor errors (core/fusion/fusion_state.h);
+  // its pose goes to estimated_poses with source 'pose_fusion'.
+  const std::vector<SensorColumn> errors{
+      col("left_scale", T::Real, kNullable, "", S::None),
+      col("left_scale_sigma", T::Real, kNullable, "", S::None, nullptr, nullptr, "its standard deviation"),
+      col("right_scale", T::Real, kNullable, "", S::None),
+      col("right_scale_sigma", T::Real, kNullable, "", S::None, nullptr, nullptr, "its standard deviation"),
+      col("base_error", T::Real, kNullable, "", S::None),
+      col("base_error_sigma", T::Real, kNullable, "", S::None, nullptr, nullptr, "its standard deviation"),
+      col("gyro_scale", T::Real, kNullable, "", S::None),
+      col("gyro_scale_sigma", T::Real, kNullable, "", S::None, nullptr, nullptr, "its standard deviation"),
+      col("gyro_bias", T::Real, kNullable, "rad/s", S::None),
+      col("gyro_bias_sigma", T::Real, kNullable, "rad/s", S::None, nullptr, nullptr, "its standard deviation"),
+      col("accel_scale", T::Real, kNullable, "", S::None),
+      col("accel_scale_sigma", T::Real, kNullable, "", S::None, nullptr, nullptr, "its standard deviation"),
+      col("accel_bias", T::Real, kNullable, "m/s2", S::None),
+      col("accel_bias_sigma", T::Real, kNullable, "m/s2", S::None, nullptr, nullptr, "its standard deviation"),
+      col("compass_bias", T::Real, kNullable, "rad", S::None),
+      col("compass_bias_sigma", T::Real, kNullable, "rad", S::None, nullptr, nullptr, "its standard deviation")};
+  t.push_back({"pose_fusion", nullptr, 10, TableFill::Computed, nullptr, errors,
+               "the pose-fusion filter's sensor-error estimates (true = reading corrected by them), each with its σ"});
 }
 
 std::vector<SensorTable> describe() {
@@ -261,7 +283,7 @@ std::vector<SensorTable> describe() {
   addHeadingAndStateTables(t);
   addCloudAndLandmarkTables(t);
   addPoseAndGenericTables(t);
-  addVisionTable(t);
+  addPoseFusionTables(t);
   return t;
 }
 

@@ -86,13 +86,15 @@ class TestCliRunEstimates : public QObject {
                       &out, &err) == 0,
              qPrintable(err));
     const QList<QStringList> poses = parseCsv(QString::fromUtf8(out));
-    QCOMPARE(qint64(poses.size() - 1), recorder.value(QStringLiteral("estimated_poses")).toInteger());
+    // SLAM's (ekf) and the pose-fusion filter's (pose_fusion) poses.
+    QCOMPARE(qint64(poses.size() - 1), recorder.value(QStringLiteral("estimated_poses")).toInteger() +
+                                           recorder.value(QStringLiteral("pose_fusion_estimates")).toInteger());
     std::map<QString, std::vector<double>> times;  // robot_id → time_s
     for (qsizetype i = 1; i < poses.size(); ++i) {
       QCOMPARE(poses[i].size(), 10);
       QCOMPARE(poses[i][8].split(QLatin1Char(' ')).size(), 9);  // the covariance
-      QCOMPARE(poses[i][9], QStringLiteral("ekf"));
-      times[poses[i][2]].push_back(poses[i][4].toDouble());
+      QVERIFY(poses[i][9] == QStringLiteral("ekf") || poses[i][9] == QStringLiteral("pose_fusion"));
+      if (poses[i][9] == QStringLiteral("ekf")) times[poses[i][2]].push_back(poses[i][4].toDouble());
     }
     QCOMPARE(times.size(), 2u);
     for (const auto &[robot, t] : times) {

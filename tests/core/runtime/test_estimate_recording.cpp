@@ -213,7 +213,7 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
   std::map<int, std::vector<RecordedPose>> poses;
   QVERIFY(
       q.exec(QStringLiteral("SELECT r.network_id, e.time_s, e.x, e.y, e.theta, e.covariance, e.source, e.session_id, e.id "
-                            "FROM estimated_poses e JOIN robots r ON r.id = e.robot_id ORDER BY e.id")));
+                            "FROM estimated_poses e JOIN robots r ON r.id = e.robot_id WHERE e.source = 'ekf' ORDER BY e.id")));
   qint64 rows = 0;
   while (q.next()) {
     ++rows;
@@ -225,6 +225,22 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
     poses[q.value(0).toInt()].push_back(std::move(p));
   }
   QCOMPARE(rows, qint64(r.estimatedPoses));
+  {
+    // The pose-fusion filter's estimates beside SLAM's, at the same rate: its pose with a
+    // covariance, and a pose_fusion row of sensor errors with their σ at the same instant.
+    QVERIFY(
+        q.exec(QStringLiteral("SELECT COUNT(*), SUM(p.gyro_bias_sigma > 0 AND p.left_scale_sigma > 0), "
+                              "SUM(ABS(p.left_scale) < 0.05) FROM estimated_poses e JOIN pose_fusion p ON "
+                              "p.robot_id = e.robot_id AND p.time_s = e.time_s AND p.session_id = e.session_id "
+                              "WHERE e.source = 'pose_fusion'")));
+    QVERIFY(q.next());
+    const qint64 fused = q.value(0).toLongLong();
+    qInfo("%lld pose-fusion estimates", fused);
+    QVERIFY(fused > 0);
+    QCOMPARE(fused, qint64(r.poseFusionEstimates));
+    QCOMPARE(q.value(1).toLongLong(), fused);
+    QCOMPARE(q.value(2).toLongLong(), fused);
+  }
   QCOMPARE(int(poses.size()), int(options.scenario.robots.size()));
   for (const auto &[robot, track] : poses) {
     const QString who = QStringLiteral("robot %1: %2 poses").arg(robot).arg(track.size());
@@ -286,7 +302,7 @@ void TestEstimateRecording::shortRunRecordsPosesAndMaps() {
   const QList<QStringList> posesCsv = exported(c, QStringLiteral("estimated_poses"));
   QCOMPARE(posesCsv.value(0).join(QLatin1Char(',')),
            QStringLiteral("id,session_id,robot_id,sensor_id,time_s,x,y,theta,covariance,source"));
-  QCOMPARE(qint64(posesCsv.size()), rows + 1);
+  QCOMPARE(qint64(posesCsv.size()), rows + r.poseFusionEstimates + 1);  // SLAM's and the pose-fusion filter's
   QVERIFY(q.exec(QStringLiteral("SELECT id, time_s, x, y, theta, covariance FROM estimated_poses ORDER BY id")));
   for (qsizetype i = 1; q.next(); ++i) {
     const QStringList &f = posesCsv[i];

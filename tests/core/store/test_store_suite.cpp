@@ -303,6 +303,11 @@ class TestStoreSuite : public test::DatabaseTest {
     // A table without a typed row: by its description, as the recorder writes it.
     b.sensorRows.push_back(
         {sensor_tables::find(QStringLiteral("vision_heading")), {t.session, t.robot1, 0, 1016}, {1015.7, 359.5, 0.3}});
+    {
+      QVariantList errors;
+      for (int i = 0; i < 16; ++i) errors << (i == 5 ? QVariant() : QVariant(0.001 * i));  // a NULL σ among them
+      b.sensorRows.push_back({sensor_tables::find(QStringLiteral("pose_fusion")), {t.session, t.robot1, 0, 1017}, errors});
+    }
     RawPacketRow raw;
     raw.sessionId = t.session;
     raw.link = QStringLiteral("serial:/dev/ttyUSB0");
