@@ -299,8 +299,7 @@ void UsarsimLinkWorker::onIns(Robot *r, const gamebots::Message &m, double time)
     return;
   }
   const double roll = (*orientation)[0], pitch = (*orientation)[1], yaw = (*orientation)[2];
-  double heading = std::fmod(90.0 - yaw * 180.0 / kPi, 360.0);
-  if (heading < 0) heading += 360.0;
+  double heading = bearingDegreesOfHeading(yaw);
   if (heading >= 359.995) heading = 0.0;  // 36000 cdeg would wrap the u16 field
   report(r, packet_type::kModuleDataBase + kCompass,
          {{"heading", {heading}}, {"mx", {0}}, {"my", {0}}, {"mz", {0}}, {"field", {0}}, {"accepted", {1}}});

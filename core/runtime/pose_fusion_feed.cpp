@@ -156,8 +156,7 @@ std::vector<FusedMotion> PoseFusionFeed::onReport(const DecodedReport &report) {
     if (!std::isfinite(headingDeg) || !std::isfinite(fieldUt) || !(accepted > 0.5)) {
       ++r.counters.compassRefused;
       ++r.counters.compassFirmwareRefused;
-      if (std::isfinite(headingDeg))
-        r.trace.addCompass({r.lastDeviceTime, normaliseAngle(headingOfBearingDegrees(headingDeg)), false});
+      if (std::isfinite(headingDeg)) r.trace.addCompass({r.lastDeviceTime, headingOfBearingDegrees(headingDeg), false});
       return out;
     }
     // CompassData carries no time: it goes out in the tick of the last report before it

@@ -159,6 +159,14 @@ struct FakeHardware {
   static FakeHardware *self(void *u) { return static_cast<FakeHardware *>(u); }
 };
 
+// A firmware transport's send callback that appends what it sends to the
+// std::vector<uint8_t> its context points to.
+inline size_t appendSent(void *context, const uint8_t *bytes, size_t n) {
+  auto *sent = static_cast<std::vector<uint8_t> *>(context);
+  sent->insert(sent->end(), bytes, bytes + n);
+  return n;
+}
+
 // Splits captured bytes into report frames with the firmware's own framer.
 inline std::vector<Report> parseReports(const std::vector<uint8_t> &bytes, cr_framer_stats *stats = nullptr) {
   std::vector<Report> out;

@@ -15,11 +15,6 @@
 using cairn::sim::World;
 
 namespace {
-size_t capture(void *context, const uint8_t *bytes, size_t n) {
-  static_cast<std::vector<uint8_t> *>(context)->insert(static_cast<std::vector<uint8_t> *>(context)->end(), bytes, bytes + n);
-  return n;
-}
-
 int16_t i16(const std::vector<uint8_t> &p, std::size_t at) { return int16_t(p[at] | p[at + 1] << 8); }
 
 struct Run {
@@ -36,7 +31,7 @@ Run run(const World &world, unsigned sensors, double seconds) {
   config.sensors = sensors;
   const double pose[3] = {10.0, 6.0, 0.0};
   char error[256] = "";
-  cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 3, nullptr, capture, &r.sent, error, sizeof error);
+  cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 3, nullptr, appendSent, &r.sent, error, sizeof error);
   if (!robot) qFatal("%s", error);
   r.mask = cr_world_robot_firmware(robot)->module_mask;
   const int ticks = int(seconds * 1000 / cr_world_robot_tick_ms(robot));

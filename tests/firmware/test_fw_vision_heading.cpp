@@ -20,12 +20,6 @@ using cairn::sim::World;
 
 namespace {
 
-size_t capture(void *context, const uint8_t *bytes, size_t n) {
-  auto *sent = static_cast<std::vector<uint8_t> *>(context);
-  sent->insert(sent->end(), bytes, bytes + n);
-  return n;
-}
-
 uint32_t u32(const std::vector<uint8_t> &p, std::size_t at) {
   return uint32_t(p[at]) | uint32_t(p[at + 1]) << 8 | uint32_t(p[at + 2]) << 16 | uint32_t(p[at + 3]) << 24;
 }
@@ -57,7 +51,7 @@ Run run(const World &world, unsigned sensors, double latency, double dropout, do
   const double pose[3] = {10.0, 6.0, 0.0};
   char error[256] = "";
   std::vector<uint8_t> sent;
-  cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 3, nullptr, capture, &sent, error, sizeof error);
+  cr_world_robot *robot = cr_world_robot_create_in(world, pose, &config, 3, nullptr, appendSent, &sent, error, sizeof error);
   if (!robot) qFatal("%s", error);
   cr_robot *firmware = cr_world_robot_firmware(robot);
   r.mask = firmware->module_mask;

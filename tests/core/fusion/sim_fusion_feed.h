@@ -41,7 +41,7 @@ class SimFusionFeed {
       if (auto *p = std::get_if<sim::GyroReading>(&r)) gyro = p;
       if (auto *p = std::get_if<sim::AccelReading>(&r)) accel = p;
       if (auto *p = std::get_if<sim::CompassReading>(&r))  // clockwise from north → CCW from east
-        out.compass = FeedCompass{p->time, normaliseAngle((90.0 - p->headingDeg) * M_PI / 180.0), p->fieldStrength};
+        out.compass = FeedCompass{p->time, headingOfBearingDegrees(p->headingDeg), p->fieldStrength};
       if (auto *p = std::get_if<sim::VisionHeadingReading>(&r)) out.vision.push_back(*p);
     }
     if (out.odometry && gyro) {

@@ -136,10 +136,8 @@ class ReportMaker {
   }
   DecodedReport imu(int robot, double t, double gz) const { return make(robot, t, imu_, {{"time", t}, {"gz", gz}, {"ax", 0.0}}); }
   DecodedReport compass(int robot, double t, double worldHeading, double fieldUt, bool accepted) const {
-    const double clockwiseFromNorth = 90.0 - worldHeading * 180.0 / M_PI;
-    return make(
-        robot, t, compass_,
-        {{"heading", std::fmod(clockwiseFromNorth + 720.0, 360.0)}, {"field", fieldUt}, {"accepted", accepted ? 1.0 : 0.0}});
+    return make(robot, t, compass_,
+                {{"heading", bearingDegreesOfHeading(worldHeading)}, {"field", fieldUt}, {"accepted", accepted ? 1.0 : 0.0}});
   }
 
  private:
