@@ -24,7 +24,7 @@ const CommandSpec &centerSpec() {
   static const CommandSpec spec{
       "center",
       "--deployment FILE|NAME [--key FILE] [--port PORT] [--duration S] [--report FILE.json] [--db URI]\n"
-      "                 [--map-interval S]",
+      "                 [--map-interval S] [--explore-at S]",
       "",
       {{"deployment", "FILE|NAME",
         "the deployment (resources/deployments/*.json, or the name of a shipped one:\n"
@@ -38,6 +38,9 @@ const CommandSpec &centerSpec() {
         "the central database (FILE, sqlite:FILE or postgresql://…): the center's session with the\n"
         "global map, the coordinators' placements and the missions in map_snapshots (default: none)"},
        {"map-interval", "S", "record the global map every S seconds (default 10; 0: only at the end)"},
+       {"explore-at", "S",
+        "S seconds in, explore the fused grid with every robot of every placed coordinator (as the\n"
+        "window's Explore button): tours to frontiers until none reachable is left"},
        {"report", "FILE",
         "JSON at the end: every coordinator (joined, restarts, map version, placement, transform,\n"
         "reason), every pair of maps tried, the global map, datagrams refused by reason, update CPU time"}},
@@ -88,6 +91,12 @@ int runCenterCommand(const QStringList &args) {
     mapInterval = parser.value("map-interval").toDouble(&ok);
     if (!ok || mapInterval < 0) return parser.usageError("--map-interval needs a number of seconds, 0 or more");
   }
+  double exploreAt = -1.0;
+  if (parser.isSet("explore-at")) {
+    bool ok = false;
+    exploreAt = parser.value("explore-at").toDouble(&ok);
+    if (!ok || exploreAt < 0) return parser.usageError("--explore-at needs a number of seconds, 0 or more");
+  }
   const QString reportPath = parser.value("report");
 
   center::ControlCenter center(options);
@@ -106,6 +115,11 @@ int runCenterCommand(const QStringList &args) {
       recordTimer.start(int(mapInterval * 1000));
     }
   }
+  if (exploreAt >= 0)
+    QTimer::singleShot(int(exploreAt * 1000), &center, [&center] {
+      if (const QString why = center.startExplore({}, std::nullopt); !why.isEmpty())
+        err() << "cairn center: explore: " << why << "\n";
+    });
   quitOnStopSignals();
   if (duration > 0) QTimer::singleShot(int(duration * 1000), qApp, &QCoreApplication::quit);
   QCoreApplication::exec();

@@ -35,7 +35,8 @@ const CommandSpec &runSpec() {
       "                 [--center udp:HOST:PORT --coordinator N --key FILE]\n"
       "       cairn run --deployment FILE|NAME --report FILE.json [--duration SECONDS] [--work-dir DIR]\n"
       "                 [--loss P] [--duplicate P] [--reorder P] [--corrupt P] [--replay P] [--relay-seed N]\n"
-      "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P] [--seed-offset N]",
+      "                 [--restart-center-at S] [--restart-coordinator N@S] [--attack] [--center-port P] [--seed-offset N]\n"
+      "                 [--explore-at S]",
       "",
       {{"scenario", "FILE|NAME",
         "a scenario file (resources/scenarios/*.json) or the name of a shipped\n"
@@ -118,6 +119,9 @@ const CommandSpec &runSpec() {
        {"replay", "P", "… records this share and sends it again 3 s later (replays)"},
        {"relay-seed", "N", "the relay's random seed (default 1)"},
        {"restart-center-at", "S", "with --deployment: kill the center S seconds in, start it again"},
+       {"explore-at", "S",
+        "with --deployment: S seconds in, the center explores its fused grid with every robot\n"
+        "(report: center.explore, free m² of the fused grid at every plan)"},
        {"restart-coordinator", "N@S", "with --deployment: kill coordinator N S seconds in, start it again"},
        {"attack", nullptr,
         "with --deployment: send the center forged datagrams (a guessed key) and\n"
@@ -345,6 +349,11 @@ int runDeploymentCommand(const OptionParser &parser, double duration) {
       return parser.usageError("--restart-coordinator needs N@S: a coordinator of the deployment and seconds above 0");
   }
   options.attack = parser.isSet("attack");
+  if (parser.isSet("explore-at")) {
+    bool ok = false;
+    options.exploreAt = parser.value("explore-at").toDouble(&ok);
+    if (!ok || options.exploreAt < 0) return parser.usageError("--explore-at needs a number of seconds, 0 or more");
+  }
   if (parser.isSet("center-port")) {
     bool ok = false;
     const uint port = parser.value("center-port").toUInt(&ok);

@@ -68,7 +68,8 @@ class InteractionWatch : public QObject {
   bool eventFilter(QObject *watched, QEvent *event) override {
     if (autoFit_ && (event->type() == QEvent::Wheel || event->type() == QEvent::MouseButtonPress)) *autoFit_ = false;
     if (auto *mouse = dynamic_cast<QMouseEvent *>(event); mouse && mouse->button() == Qt::LeftButton) {
-      if (event->type() == QEvent::MouseButtonPress) pressAt_ = mouse->position();
+      if (event->type() == QEvent::MouseButtonPress)
+        pressAt_ = mouse->position();
       else if (event->type() == QEvent::MouseButtonRelease && (mouse->position() - pressAt_).manhattanLength() < 4)
         clicked_(mouse->position());
     }
@@ -112,9 +113,8 @@ QRectF boundsOf(const slam::SlamSnapshot &s) {
 
 widgets::TeamMapView *centerMapView(QWidget *parent) {
   auto *view = new widgets::TeamMapView(parent);
-  // The center has no floor plan, no online grid and no scans: only features and robots.
-  for (const auto layer : {widgets::MapLayer::WorldMap, widgets::MapLayer::OnlineGrid, widgets::MapLayer::Scans})
-    view->setLayerVisible(layer, false);
+  // The center has no floor plan and no scans: features, robots and the coordinators' grids fused.
+  for (const auto layer : {widgets::MapLayer::WorldMap, widgets::MapLayer::Scans}) view->setLayerVisible(layer, false);
   return view;
 }
 
@@ -221,12 +221,18 @@ void CenterWindow::buildLayout() {
   auto *buttons = new QHBoxLayout;
   editTour_ = new QPushButton(tr("Edit tour"), missionBox);
   editTour_->setCheckable(true);
-  editTour_->setToolTip(tr("Click on the global map to place the selected robot's waypoints; drag one to move it, right-click to delete it"));
+  editTour_->setToolTip(
+      tr("Click on the global map to place the selected robot's waypoints; drag one to move it, right-click to delete it"));
   sendTour_ = new QPushButton(tr("Send tour"), missionBox);
   clearTour_ = new QPushButton(tr("Clear tour"), missionBox);
   stopRobot_ = new QPushButton(tr("Stop robot"), missionBox);
   stopAll_ = new QPushButton(tr("Stop all"), missionBox);
-  for (auto *b : {editTour_, sendTour_, clearTour_, stopRobot_, stopAll_}) buttons->addWidget(b);
+  explore_ = new QPushButton(tr("Explore"), missionBox);
+  explore_->setCheckable(true);
+  explore_->setToolTip(
+      tr("Explore the fused grid with every robot of every placed coordinator: the center sends each one "
+         "a tour to a frontier, again every few seconds, until no reachable frontier is left"));
+  for (auto *b : {editTour_, sendTour_, clearTour_, stopRobot_, stopAll_, explore_}) buttons->addWidget(b);
   missionLayout->addLayout(buttons);
   message_ = new QLabel(missionBox);
   message_->setWordWrap(true);
@@ -253,9 +259,8 @@ void CenterWindow::buildLayout() {
     globalView_->setTourEditing(on);
     if (on) anchor_->setChecked(false);
   });
-  connect(globalView_, &widgets::TeamMapView::draftWaypointPlaced, this, [this](int robot, QPointF world) {
-    setDraft(robot, drafts_[robot] << world);
-  });
+  connect(globalView_, &widgets::TeamMapView::draftWaypointPlaced, this,
+          [this](int robot, QPointF world) { setDraft(robot, drafts_[robot] << world); });
   connect(globalView_, &widgets::TeamMapView::draftWaypointMoved, this, [this](int robot, int index, QPointF world) {
     QList<QPointF> d = drafts_[robot];
     if (index >= 0 && index < d.size()) d[index] = world;
@@ -273,13 +278,30 @@ void CenterWindow::buildLayout() {
   connect(stopRobot_, &QPushButton::clicked, this, [this] {
     if (selected_ < 0) return say(tr("Select a robot first (in the table or on the map)."), true);
     if (!stopRobotGuard_->pass(QStringLiteral("stop %1").arg(selected_), tr("stop robot %1").arg(selected_)))
-      return say(tr("Click \"Stop robot\" again within %1 s to stop robot %2.").arg(widgets::ConfirmGuard::kConfirmWindowMs / 1000).arg(selected_), false);
+      return say(tr("Click \"Stop robot\" again within %1 s to stop robot %2.")
+                     .arg(widgets::ConfirmGuard::kConfirmWindowMs / 1000)
+                     .arg(selected_),
+                 false);
     stop(selected_);
   });
   connect(stopAll_, &QPushButton::clicked, this, [this] {
     if (!stopAllGuard_->pass(QStringLiteral("stop all"), tr("stop every robot")))
-      return say(tr("Click \"Stop all\" again within %1 s to stop every robot of every coordinator.").arg(widgets::ConfirmGuard::kConfirmWindowMs / 1000), false);
+      return say(tr("Click \"Stop all\" again within %1 s to stop every robot of every coordinator.")
+                     .arg(widgets::ConfirmGuard::kConfirmWindowMs / 1000),
+                 false);
     stop(0);
+  });
+  connect(explore_, &QPushButton::toggled, this, [this](bool on) {
+    if (on == center_->exploration().active) return;  // the window following the center
+    if (!on) {
+      center_->stopExplore();
+      return say(tr("Exploration stopped; every exploring robot was sent a stop."), false);
+    }
+    if (const QString error = center_->startExplore({}, std::nullopt); !error.isEmpty()) {
+      explore_->setChecked(false);
+      return say(error, true);
+    }
+    say(tr("Exploring: %1").arg(QString::fromStdString(center_->exploration().reason)), false);
   });
   selectRobot(-1);
   anchorStep();
@@ -307,11 +329,10 @@ void CenterWindow::anchorStep() {
     anchorNote_->setText(tr("Place coordinator %1 by hand: two walls it shares with a placed map.").arg(b));
     return;
   }
-  static const char *steps[] = {
-      QT_TR_NOOP("1/4: click a wall of coordinator %1 here, in its own frame."),
-      QT_TR_NOOP("2/4: click the same wall on the global map."),
-      QT_TR_NOOP("3/4: click a second wall of coordinator %1 here, not parallel to the first."),
-      QT_TR_NOOP("4/4: click that wall on the global map.")};
+  static const char *steps[] = {QT_TR_NOOP("1/4: click a wall of coordinator %1 here, in its own frame."),
+                                QT_TR_NOOP("2/4: click the same wall on the global map."),
+                                QT_TR_NOOP("3/4: click a second wall of coordinator %1 here, not parallel to the first."),
+                                QT_TR_NOOP("4/4: click that wall on the global map.")};
   const QString step = tr(steps[anchorPicks_.size()]);
   anchorNote_->setText(step.contains(QLatin1String("%1")) ? step.arg(b) : step);
 }
@@ -352,8 +373,9 @@ void CenterWindow::anchorPick(bool global, QPointF widgetPosition) {
   if (anchorPicks_.size() < 4) return anchorStep();
   const int a = anchorPicks_[1].coordinator;
   using globalmap::FeaturePair;
-  const globalmap::Alignment r = center_->anchorByHand(a, b, {FeaturePair::Kind::Line, anchorPicks_[1].line, anchorPicks_[0].line},
-                                                      {FeaturePair::Kind::Line, anchorPicks_[3].line, anchorPicks_[2].line});
+  const globalmap::Alignment r =
+      center_->anchorByHand(a, b, {FeaturePair::Kind::Line, anchorPicks_[1].line, anchorPicks_[0].line},
+                            {FeaturePair::Kind::Line, anchorPicks_[3].line, anchorPicks_[2].line});
   anchorPicks_.clear();
   anchor_->setChecked(false);
   anchorNote_->setText(r.aligned() ? tr("Coordinator %1 anchored to coordinator %2 by hand.").arg(b).arg(a)
@@ -369,7 +391,7 @@ void CenterWindow::say(const QString &message, bool error) {
 }
 
 QColor CenterWindow::coordinatorColour(int coordinator) const {
-  static const QColor palette[] = {QColor(0, 114, 178), QColor(213, 94, 0), QColor(0, 158, 115), QColor(204, 121, 167),
+  static const QColor palette[] = {QColor(0, 114, 178), QColor(213, 94, 0),  QColor(0, 158, 115), QColor(204, 121, 167),
                                    QColor(230, 159, 0), QColor(86, 180, 233)};  // Okabe–Ito: tells apart for colour-blind eyes
   return coordinator <= 0 ? QColor(120, 120, 120) : palette[(coordinator - 1) % std::size(palette)];
 }
@@ -401,7 +423,9 @@ void CenterWindow::setDraft(int robot, const QList<QPointF> &draft) {
 void CenterWindow::sendTour() {
   const QList<QPointF> d = draft();
   if (selected_ < 0) return say(tr("Select a robot first (in the table or on the map)."), true);
-  if (d.isEmpty()) return say(tr("The tour of robot %1 is empty: turn on \"Edit tour\" and click waypoints on the global map.").arg(selected_), true);
+  if (d.isEmpty())
+    return say(tr("The tour of robot %1 is empty: turn on \"Edit tour\" and click waypoints on the global map.").arg(selected_),
+               true);
   std::vector<Eigen::Vector3d> waypoints;
   for (int i = 0; i < d.size(); ++i) {
     // Each waypoint faces the next one (the last keeps the heading it arrives with).
@@ -412,7 +436,11 @@ void CenterWindow::sendTour() {
     return say(tr("Tour not sent: %1.").arg(error), true);
   globalView_->setWaypoints(selected_, d);
   setDraft(selected_, {});
-  say(tr("Tour of %1 waypoints sent to robot %2 through coordinator %3.").arg(d.size()).arg(selected_).arg(center_->coordinatorOf(selected_)), false);
+  say(tr("Tour of %1 waypoints sent to robot %2 through coordinator %3.")
+          .arg(d.size())
+          .arg(selected_)
+          .arg(center_->coordinatorOf(selected_)),
+      false);
   refreshTables();
 }
 
@@ -439,7 +467,9 @@ std::optional<CenterWindow::GlobalPose> CenterWindow::globalPose(int coordinator
 
 void CenterWindow::refresh() {
   refreshTables();
-  const bool changed = std::exchange(mapDirty_, false);
+  // The fused grid is rebuilt on the center's timer, not on a message: its count says when.
+  const bool changed = std::exchange(mapDirty_, false) || center_->globalGridRebuilds() != shownGridRebuilds_ ||
+                       explore_->isChecked() != center_->exploration().active;
   if (changed) refreshGlobalView();
   refreshLocalView(changed);
   globalView_->refresh();
@@ -454,9 +484,12 @@ void CenterWindow::refreshTables() {
     widgets::CoordinatorRow row;
     row.id = id;
     row.colour = coordinatorColour(id);
-    if (c.lastHeard < 0) row.link = tr("never heard");
-    else if (now - c.lastHeard > center_->options().silentAfter) row.link = tr("silent %1 s").arg(int(now - c.lastHeard));
-    else row.link = tr("joined");
+    if (c.lastHeard < 0)
+      row.link = tr("never heard");
+    else if (now - c.lastHeard > center_->options().silentAfter)
+      row.link = tr("silent %1 s").arg(int(now - c.lastHeard));
+    else
+      row.link = tr("joined");
     row.restarts = c.restarts;
     row.mapVersion = int(c.receiver.version());
     row.lines = int(c.receiver.map().lines.size());
@@ -465,7 +498,10 @@ void CenterWindow::refreshTables() {
     row.placement = QString::fromLatin1(globalmap::placementName(p.kind));
     if (p.placed()) {
       const Eigen::Vector3d sigma = p.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
-      row.transform = QStringLiteral("%1 ± %2 m, %3°").arg(poseText(p.pose)).arg(sigma.head<2>().maxCoeff(), 0, 'f', 3).arg(sigma.z() * 180.0 / M_PI, 0, 'f', 2);
+      row.transform = QStringLiteral("%1 ± %2 m, %3°")
+                          .arg(poseText(p.pose))
+                          .arg(sigma.head<2>().maxCoeff(), 0, 'f', 3)
+                          .arg(sigma.z() * 180.0 / M_PI, 0, 'f', 2);
     }
     row.reason = QString::fromStdString(p.reason);
     // Its robots as its hello named them, and any it reports poses of (a robot that booted
@@ -476,9 +512,12 @@ void CenterWindow::refreshTables() {
     for (const int r : robots) {
       widgets::CoordinatorRow::Robot robot{r, {}};
       const auto pose = c.poses.find(r);
-      if (pose == c.poses.end()) robot.pose = tr("no pose yet");
-      else if (const auto g = globalPose(id, pose->second)) robot.pose = poseText(g->pose);
-      else robot.pose = tr("%1 in its own frame").arg(poseText(pose->second.pose));
+      if (pose == c.poses.end())
+        robot.pose = tr("no pose yet");
+      else if (const auto g = globalPose(id, pose->second))
+        robot.pose = poseText(g->pose);
+      else
+        robot.pose = tr("%1 in its own frame").arg(poseText(pose->second.pose));
       row.robots << robot;
     }
     rows << row;
@@ -494,13 +533,14 @@ void CenterWindow::refreshTables() {
     row.walls = s.alignment.best.walls;
     row.secondWalls = s.alignment.second.walls;
     if (s.alignment.second.score() > 0)
-      row.second = QStringLiteral("%1 m, %2°").arg(s.alignment.secondDistance, 0, 'f', 2).arg(s.alignment.secondHeadingDeg, 0, 'f', 1);
+      row.second =
+          QStringLiteral("%1 m, %2°").arg(s.alignment.secondDistance, 0, 'f', 2).arg(s.alignment.secondHeadingDeg, 0, 'f', 1);
     row.reason = QString::fromStdString(s.alignment.reason);
     pairs << row;
   }
   pairs_->showPairs(pairs);
   // An empty table must not look like a fault: with every frame known nothing is aligned.
-  pairBox_->setTitle(!pairs.isEmpty()                             ? tr("Fusion of local maps (per pair)")
+  pairBox_->setTitle(!pairs.isEmpty()                            ? tr("Fusion of local maps (per pair)")
                      : center_->options().deployment.framesKnown ? tr("Fusion of local maps: none needed, every frame is known")
                                                                  : tr("Fusion of local maps: nothing tried yet"));
 
@@ -523,7 +563,8 @@ void CenterWindow::refreshTables() {
   commands_->showCommands(commands);
 
   const auto &d = center_->datagramCounters();
-  datagrams_->setText(tr("datagrams: %1 accepted · refused: %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too short, %7 misdirected")
+  datagrams_->setText(tr("datagrams: %1 accepted · refused: %2 bad tag, %3 replayed, %4 stale session, %5 unknown sender, %6 too "
+                         "short, %7 misdirected")
                           .arg(d.accepted)
                           .arg(d.badTag)
                           .arg(d.replayed)
@@ -540,6 +581,15 @@ void CenterWindow::refreshGlobalView() {
     for (const auto &[robot, pose] : c.poses)
       if (const auto g = globalPose(id, pose)) view.robots.push_back({robot, g->pose, g->covariance});
   globalView_->showSnapshot(view);
+  if (center_->globalGridRebuilds() != shownGridRebuilds_) {
+    shownGridRebuilds_ = center_->globalGridRebuilds();
+    globalView_->setOnlineGrid(center_->globalGrid());
+  }
+  const center::ExploreMission &mission = center_->exploration();
+  if (explore_->isChecked() != mission.active) {
+    explore_->setChecked(mission.active);
+    if (mission.done) say(tr("Exploration done: %1").arg(QString::fromStdString(mission.reason)), false);
+  }
   if (autoFit_)
     if (const QRectF r = boundsOf(view); !r.isEmpty()) globalView_->fitRect(r);
 }
@@ -549,8 +599,9 @@ void CenterWindow::refreshLocalView(bool changed) {
   const auto state = center_->coordinators().find(c);
   const int version = state == center_->coordinators().end() ? -1 : int(state->second.receiver.version());
   const globalmap::Placement p = center_->globalMap().placement(c);
-  localNote_->setText(p.placed() ? tr("placed (%1) in the global map").arg(QString::fromLatin1(globalmap::placementName(p.kind)))
-                                 : tr("not placed: %1").arg(QString::fromStdString(p.reason.empty() ? std::string("no map yet") : p.reason)));
+  localNote_->setText(
+      p.placed() ? tr("placed (%1) in the global map").arg(QString::fromLatin1(globalmap::placementName(p.kind)))
+                 : tr("not placed: %1").arg(QString::fromStdString(p.reason.empty() ? std::string("no map yet") : p.reason)));
   if (c == shownLocal_ && version == shownLocalVersion_ && !changed) return;
   const bool fit = c != shownLocal_ || shownLocalVersion_ <= 0;  // a new choice, or its first map
   shownLocal_ = c;

@@ -62,6 +62,8 @@ class CenterWindow : public QMainWindow {
   QPushButton *stopRobotButton() const { return stopRobot_; }
   QPushButton *stopAllButton() const { return stopAll_; }
   QPushButton *anchorButton() const { return anchor_; }
+  /// Checked while the center explores the fused grid with every robot.
+  QPushButton *exploreButton() const { return explore_; }
   /// The anchor tool's instruction or result.
   QString anchorMessage() const;
   /// Anchor tool: a click at a widget position of the own-frame view (`global` false) or of
@@ -114,6 +116,8 @@ class CenterWindow : public QMainWindow {
   QPushButton *clearTour_ = nullptr;
   QPushButton *stopRobot_ = nullptr;
   QPushButton *stopAll_ = nullptr;
+  QPushButton *explore_ = nullptr;
+  int shownGridRebuilds_ = -1;
   widgets::ConfirmGuard *stopRobotGuard_ = nullptr;
   widgets::ConfirmGuard *stopAllGuard_ = nullptr;
   QPushButton *anchor_ = nullptr;
@@ -128,9 +132,9 @@ class CenterWindow : public QMainWindow {
   QTimer *frame_ = nullptr;
   int selected_ = -1;
   std::map<int, QList<QPointF>> drafts_;
-  bool mapDirty_ = true;    ///< the global map or a pose changed since the views were drawn
-  bool autoFit_ = true;     ///< fit the views to the map until the operator moves them
-  int shownLocal_ = -1;     ///< the coordinator the own-frame view shows
+  bool mapDirty_ = true;  ///< the global map or a pose changed since the views were drawn
+  bool autoFit_ = true;   ///< fit the views to the map until the operator moves them
+  int shownLocal_ = -1;   ///< the coordinator the own-frame view shows
   int shownLocalVersion_ = -1;
 };
 

@@ -10,6 +10,7 @@
 #include "widgets/view3d/vtk_view_widget.h"
 
 #include <QApplication>
+#include <QPushButton>
 #include <QPixmap>
 #include <QTextStream>
 #include <QTimer>
@@ -62,6 +63,10 @@ int runConsole(int argc, char **argv, const QString &commandLineHelp) {
     if (const QString error = center->start(); !error.isEmpty()) {
       QTextStream(stderr) << "cairn: --center: " << error << "\n";
       return 1;
+    }
+    if (options.exploreAt >= 0) {
+      QPushButton *explore = center->exploreButton();
+      QTimer::singleShot(int(options.exploreAt * 1000), explore, [explore] { explore->setChecked(true); });
     }
     shown = std::move(center);
   } else {

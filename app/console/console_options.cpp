@@ -31,6 +31,7 @@ QString consoleOptionsHelp() {
              "                        local map go to it, its tours and stops are carried out (needs --key)\n"
              "  --key FILE            with --center: the deployment's shared secret (default: its center.key)\n"
              "  --port PORT           with --center: the UDP port to listen on (default: the deployment's)\n"
+             "  --explore-at S        with --center: press Explore S seconds in (every robot explores the fused grid)\n"
              "  --screenshot FILE     save a PNG of the window just before --quit-after ends it\n"
              "  --quit-after SECONDS  close the window after SECONDS (for demos and documentation)\n"
              "  --tab NAME            show this tab first: sensors, waypoints, settings, fleet, packets,\n"
@@ -154,6 +155,13 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
       const uint port = v->toUInt(&ok);
       if (!ok || port == 0 || port > 65535) result.error = QStringLiteral("--port: '%1' is not a UDP port").arg(*v);
       o.centerPort = quint16(port);
+    } else if (arg == QLatin1String("--explore-at")) {
+      const auto v = value();
+      if (!v) break;
+      bool ok = false;
+      o.exploreAt = v->toDouble(&ok);
+      if (!ok || o.exploreAt < 0)
+        result.error = QStringLiteral("--explore-at: '%1' is not a number of seconds, 0 or more").arg(*v);
     } else if (arg == QLatin1String("--screenshot")) {
       const auto v = value();
       if (!v) break;
@@ -209,6 +217,8 @@ ConsoleOptionsParse parseConsoleOptions(const QStringList &arguments) {
     result.error = QStringLiteral("--view-session needs --db: the database that holds the session");
   if (result.ok() && !o.isCenter() && o.reportTo.isEmpty() && (!o.centerKey.isEmpty() || o.centerPort != 0))
     result.error = QStringLiteral("--key and --port belong to --center");
+  if (result.ok() && !o.isCenter() && o.exploreAt >= 0)
+    result.error = QStringLiteral("--explore-at belongs to --center DEPLOYMENT");
   if (!plainRobots && o.scenario.isEmpty()) o.scenario = QString::fromLatin1(kDefaultScenario);
   if (o.simulatedRobots == 0) o.simulate = false;
   return result;

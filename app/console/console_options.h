@@ -31,8 +31,9 @@ struct ConsoleOptions {
   /// --center: a deployment (file or shipped name); the window is then the control center
   /// (center_window.h) instead of the coordinator's, with --key and --port for it.
   QString centerDeployment;
-  QString centerKey;       ///< --key; empty: the deployment's
-  quint16 centerPort = 0;  ///< --port; 0: the deployment's
+  QString centerKey;        ///< --key; empty: the deployment's
+  quint16 centerPort = 0;   ///< --port; 0: the deployment's
+  double exploreAt = -1.0;  ///< --explore-at: with --center, press Explore this many seconds in (< 0: never)
   bool isCenter() const { return !centerDeployment.isEmpty(); }
   /// --center udp:HOST:PORT --coordinator N --key FILE: this console reports to a control
   /// center as coordinator N (center/coordinator_uplink.h).

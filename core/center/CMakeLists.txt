@@ -9,9 +9,10 @@ add_library(cairn_center_link STATIC
   secure_datagram.cpp secure_datagram.h
   center_channel.cpp center_channel.h
   map_transfer.cpp map_transfer.h
+  grid_transfer.cpp grid_transfer.h
   fault_relay.cpp fault_relay.h)
 target_include_directories(cairn_center_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(cairn_center_link PUBLIC cairn_protocol cairn_slam Qt6::Core Qt6::Network PRIVATE PkgConfig::SODIUM)
+target_link_libraries(cairn_center_link PUBLIC cairn_protocol cairn_slam cairn_maps Qt6::Core Qt6::Network PRIVATE PkgConfig::SODIUM)
 qt_add_resources(cairn_center_link "cairn_center_link"
   PREFIX "/cairn/center"
   BASE ${CMAKE_SOURCE_DIR}/resources/protocol

@@ -24,8 +24,8 @@ namespace {
 
 // Packet names in the order of CenterMessage's alternatives.
 constexpr std::array<std::string_view, std::variant_size_v<CenterMessage>> kPacketNames{
-    "Hello",     "HelloAck", "RobotPoses", "LocalMapFragment", "MapAck", "RequestPoses", "RequestFullMap",
-    "Waypoints", "Explore",  "Stop",       "CommandAck"};
+    "Hello",     "HelloAck", "RobotPoses", "LocalMapFragment", "MapAck",   "RequestPoses", "RequestFullMap",
+    "Waypoints", "Explore",  "Stop",       "CommandAck",       "GridTile", "GridAck"};
 
 const PacketLayout &packetLayout(std::string_view name) {
   const PacketLayout *p = builtinCenterLayout()->findByName(name);
@@ -226,6 +226,31 @@ Encoder encodeFields(const CommandAck &m) {
   return e;
 }
 
+Encoder encodeFields(const GridTile &m) {
+  Encoder e;
+  e.set("revision", m.revision);
+  e.set("origin_x", m.origin.x());
+  e.set("origin_y", m.origin.y());
+  e.set("origin_theta", m.origin.z());
+  e.set("resolution", m.resolution);
+  e.set("tile_col", m.tileCol);
+  e.set("tile_row", m.tileRow);
+  e.set("encoding", static_cast<double>(m.encoding));
+  auto &cells = e["cells"];
+  for (uint8_t b : m.cells) cells.push_back(b);
+  return e;
+}
+
+Encoder encodeFields(const GridAck &m) {
+  Encoder e;
+  for (const auto &t : m.tiles) {
+    e["tile.tile_col"].push_back(t.tileCol);
+    e["tile.tile_row"].push_back(t.tileRow);
+    e["tile.revision"].push_back(t.revision);
+  }
+  return e;
+}
+
 /// Reads decoded columns by name; a missing column means the compiled-in layout and this
 /// file disagree, which is reported, not assumed.
 struct Fields {
@@ -401,6 +426,26 @@ CenterMessage decodeRequestFullMap(const Fields &f) {
 
 CenterMessage decodeRequestPoses(const Fields &) { return RequestPoses{}; }
 
+CenterMessage decodeGridTile(const Fields &f) {
+  GridTile m;
+  m.revision = static_cast<uint32_t>(f.one("revision"));
+  m.origin = {f.one("origin_x"), f.one("origin_y"), f.one("origin_theta")};
+  m.resolution = f.one("resolution");
+  m.tileCol = static_cast<uint16_t>(f.one("tile_col"));
+  m.tileRow = static_cast<uint16_t>(f.one("tile_row"));
+  m.encoding = static_cast<GridTileEncoding>(f.enumValue("encoding", 0, 2));
+  for (double b : f.col("cells")) m.cells.push_back(static_cast<uint8_t>(b));
+  return m;
+}
+
+CenterMessage decodeGridAck(const Fields &f) {
+  GridAck m;
+  for (std::size_t i = 0, n = f.col("tile.tile_col").size(); i < n; ++i)
+    m.tiles.push_back({static_cast<uint16_t>(f.at("tile.tile_col", i)), static_cast<uint16_t>(f.at("tile.tile_row", i)),
+                       static_cast<uint32_t>(f.at("tile.revision", i))});
+  return m;
+}
+
 struct Decoder {
   PacketKind kind;
   std::string_view name;
@@ -412,6 +457,7 @@ constexpr std::array kDecoders{
     Decoder{PacketKind::Report, "RobotPoses", &decodeRobotPoses},
     Decoder{PacketKind::Report, "LocalMapFragment", &decodeFragment},
     Decoder{PacketKind::Report, "CommandAck", &decodeCommandAck},
+    Decoder{PacketKind::Report, "GridTile", &decodeGridTile},
     Decoder{PacketKind::Command, "HelloAck", &decodeHelloAck},
     Decoder{PacketKind::Command, "MapAck", &decodeMapAck},
     Decoder{PacketKind::Command, "RequestPoses", &decodeRequestPoses},
@@ -419,6 +465,7 @@ constexpr std::array kDecoders{
     Decoder{PacketKind::Command, "Waypoints", &decodeWaypoints},
     Decoder{PacketKind::Command, "Explore", &decodeExplore},
     Decoder{PacketKind::Command, "Stop", &decodeStop},
+    Decoder{PacketKind::Command, "GridAck", &decodeGridAck},
 };
 
 }  // namespace

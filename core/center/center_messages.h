@@ -25,6 +25,8 @@ constexpr uint8_t kProtocolVersion = 1;       ///< Hello.protocolVersion of this
 constexpr std::size_t kMaxPlaneCorners = 12;  ///< a plane's boundary on the wire is at most this many corners
 constexpr std::size_t kMaxPosesPerPacket = 7;
 constexpr std::size_t kMaxWaypointsPerPacket = 24;
+constexpr int kGridTileCells = 16;  ///< a grid tile is 16 × 16 cells
+constexpr std::size_t kMaxGridAcksPerPacket = 30;
 
 enum class RobotClass : uint8_t { Ground = 0, Aerial = 1 };
 enum class FullMapReason : uint8_t { Operator = 0, Gap = 1, CenterRestart = 2 };
@@ -119,8 +121,34 @@ struct CommandAck {
   bool operator==(const CommandAck &) const = default;
 };
 
+/// Cell states on the wire (cairn-center.json GridTile.cells).
+enum class GridCellWire : uint8_t { Unknown = 0, Free = 1, Occupied = 2 };
+enum class GridTileEncoding : uint8_t { Packed = 0, Runs = 1 };
+
+/// 16 × 16 cells of a coordinator's occupancy grid (grid_transfer.h). The grid's frame —
+/// the outer corner of its cell (0, 0) and its x axis — is given in the coordinator's frame.
+struct GridTile {
+  uint32_t revision = 0;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< x, y [m], θ [rad]
+  double resolution = 0.1;                           ///< [m] a cell's side
+  uint16_t tileCol = 0, tileRow = 0;
+  GridTileEncoding encoding = GridTileEncoding::Packed;
+  std::vector<uint8_t> cells;  ///< encoded (grid_transfer.h encodeTileCells)
+  bool operator==(const GridTile &) const = default;
+};
+
+struct GridAck {
+  struct Tile {
+    uint16_t tileCol = 0, tileRow = 0;
+    uint32_t revision = 0;  ///< held at the center
+    bool operator==(const Tile &) const = default;
+  };
+  std::vector<Tile> tiles;  ///< at most kMaxGridAcksPerPacket
+  bool operator==(const GridAck &) const = default;
+};
+
 using CenterMessage = std::variant<Hello, HelloAck, RobotPoses, LocalMapFragment, MapAck, RequestPoses, RequestFullMap, Waypoints,
-                                   Explore, Stop, CommandAck>;
+                                   Explore, Stop, CommandAck, GridTile, GridAck>;
 
 /// resources/protocol/cairn-center.json as compiled into the library.
 ProtocolLayoutPtr builtinCenterLayout();

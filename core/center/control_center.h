@@ -9,8 +9,10 @@
 // seconds, during which the center must keep taking datagrams and answering them.
 
 #include "center/deployment.h"
+#include "center/grid_transfer.h"
 #include "center/map_transfer.h"
 #include "center/message_socket.h"
+#include "globalmap/frontier_explorer.h"
 #include "globalmap/global_map.h"
 
 #include <QElapsedTimer>
@@ -34,6 +36,18 @@ struct ControlCenterOptions {
   double silentAfter = 5.0;     ///< [s] a coordinator not heard this long is shown silent
   double commandResend = 1.0;   ///< [s] a command not acknowledged is sent again this often …
   int commandTries = 10;        ///< … this many times
+  double gridResolution = 0.1;  ///< [m] the fused grid's cell (the coordinators send theirs at it)
+  double gridInterval = 1.0;    ///< [s] between rebuilds of the fused grid (only when a tile or a placement changed)
+  double explorePeriod = 3.0;   ///< [s] between exploration plans (sooner when a robot reached its goal)
+  double stuckAfter = 10.0;     ///< [s] a robot with a goal that has not moved this long gets a new plan
+  /// The planner keeps the simulated body (0.2 m radius) plus a cell's diagonal off the
+  /// walls, as bench_explore does: a path that grazes a wall cell makes the firmware's
+  /// obstacle avoidance stop the robot there.
+  globalmap::ExplorerOptions explorer = [] {
+    globalmap::ExplorerOptions o;
+    o.robotRadius = 0.2 + 0.1 * 1.41421356;
+    return o;
+  }();
 };
 
 /// What the center knows of one coordinator of the deployment.
@@ -49,8 +63,10 @@ struct CoordinatorState {
   std::map<int, RobotPose> poses;  ///< its frame
   double posesTime = 0.0;
   LocalMapReceiver receiver;
-  int mapVersionsFused = 0;    ///< local-map versions handed to the global map
-  uint64_t bytesReceived = 0;  ///< authentic datagrams from it
+  GridTileReceiver grid;                ///< its occupancy grid, in tiles
+  std::vector<GridAck::Tile> gridAcks;  ///< to send at the next tick
+  int mapVersionsFused = 0;             ///< local-map versions handed to the global map
+  uint64_t bytesReceived = 0;           ///< authentic datagrams from it
   uint64_t messages = 0;
 };
 
@@ -62,6 +78,32 @@ struct CenterCommand {
   double lastSent = -1e9;
   std::optional<CommandStatus> status;  ///< from its CommandAck
 };
+
+/// "Explore area" across coordinators: the center plans on the fused grid and sends each
+/// robot its tour through its coordinator, again every explorePeriod, until no reachable
+/// frontier is left.
+struct ExploreMission {
+  bool active = false;
+  bool done = false;                       ///< the explorer said so (reason)
+  std::vector<int> robots;                 ///< asked for; empty: every robot of every placed coordinator
+  std::optional<globalmap::AreaBox> area;  ///< none: the whole fused grid
+  double started = 0.0;                    ///< [s] center time
+  double ended = -1.0;
+  double lastPlan = -1e9;
+  int plans = 0;
+  int toursSent = 0;
+  std::map<int, maps::WorldPoint> goals;                        ///< per robot, global frame
+  std::map<int, std::pair<maps::WorldPoint, double>> progress;  ///< per robot: where and when it last moved on
+  int stuck = 0;                                                ///< goals dropped because the robot made no progress
+  std::vector<double> planSeconds;                              ///< wall time of each plan (on the worker)
+  std::string reason;                                           ///< of the last plan: done, or why it could not plan
+  /// (s since the start, m² of free cells in the fused grid) at every plan: how fast the
+  /// teams together see the building.
+  std::vector<std::pair<double, double>> freeArea;
+};
+
+/// A robot that moved less than this has made no progress (metres).
+constexpr double kProgressDistance = 0.3;
 
 class ControlCenter : public QObject {
   Q_OBJECT
@@ -99,6 +141,17 @@ class ControlCenter : public QObject {
   void startGlobalMapUpdate();
   /// Whether a worker is updating the global map.
   bool updating() const { return updateInFlight_; }
+  /// The coordinators' grids fused in the global frame (placed coordinators only); empty
+  /// before any tile of a placed coordinator.
+  const maps::OccupancyGrid &globalGrid() const { return globalGrid_; }
+  /// Grows with every rebuild of globalGrid() (a cheap "did it change" for a view).
+  int globalGridRebuilds() const { return int(gridSeconds_.size()); }
+  /// Starts exploring `area` (none: all the fused grid) with `robots` (empty: all). Empty
+  /// on success, else why not.
+  QString startExplore(const std::vector<int> &robots, const std::optional<globalmap::AreaBox> &area);
+  void stopExplore();
+  const ExploreMission &exploration() const { return explore_; }
+
   /// The operator's anchor of b's local map to a's by two picked feature pairs
   /// (GlobalMap::anchorByHand); when taken, the global map is updated at once.
   globalmap::Alignment anchorByHand(int a, int b, const globalmap::FeaturePair &first, const globalmap::FeaturePair &second);
@@ -117,6 +170,8 @@ class ControlCenter : public QObject {
   void heard(CoordinatorState &c, const ReceivedMessage &m);
   void tick();
   QString queueCommand(int coordinator, CenterMessage message, uint32_t id);
+  /// Sends the commands not acknowledged whose resend time has come.
+  void sendDueCommands(double t);
   void sendTo(CoordinatorState &c, const CenterMessage &message);
   /// Applies a change of the inputs (a local map, a frame, an anchor) to the global map, and
   /// keeps it for the copy a worker is updating, to be applied to its result as well.
@@ -124,6 +179,12 @@ class ControlCenter : public QObject {
   /// A worker's updated copy becomes the global map, with the changes made meanwhile.
   void takeUpdate();
   void finishUpdate();
+  void rebuildGrid();
+  void planExploration();
+  void applyPlan();
+  void watchExploration(double t);
+  /// The robot's pose in the global frame; none while its coordinator is unplaced.
+  std::optional<Eigen::Vector3d> globalRobotPose(int robot) const;
 
   ControlCenterOptions options_;
   MessageSocket *socket_;
@@ -141,6 +202,18 @@ class ControlCenter : public QObject {
   bool mapChanged_ = false;
   double lastUpdate_ = -1e9;
   std::vector<double> updateSeconds_;
+  maps::OccupancyGrid globalGrid_;
+  bool gridDirty_ = false;
+  double lastGrid_ = -1e9;
+  std::vector<double> gridSeconds_;  ///< CPU of each fused-grid rebuild
+  ExploreMission explore_;
+  struct PlanOutcome {
+    std::optional<globalmap::ExplorationPlan> plan;
+    std::string error;
+    double seconds = 0.0;
+  };
+  QFutureWatcher<PlanOutcome> planWatcher_;
+  bool planning_ = false;  ///< a plan is on the worker
   double lastTick_ = -1.0;
   double longestTickGap_ = 0.0;  ///< [s] the longest time between two ticks: how long the thread was held
   QTimer timer_;

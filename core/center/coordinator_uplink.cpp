@@ -50,7 +50,7 @@ std::optional<CoordinatorUplinkOptions> uplinkOptions(const QString &centerUri, 
 }
 
 CoordinatorUplink::CoordinatorUplink(runtime::TeamRuntime &runtime, CoordinatorUplinkOptions options, QObject *parent)
-    : QObject(parent), runtime_(runtime), options_(std::move(options)) {
+    : QObject(parent), runtime_(runtime), options_(std::move(options)), gridSender_(options_.grid) {
   ChannelOptions channel;
   channel.key = options_.key;
   channel.ownId = uint8_t(options_.coordinatorId);
@@ -141,6 +141,12 @@ void CoordinatorUplink::tick() {
     lastMap_ = t;
   }
   for (const auto &fragment : sender_.packetsToSend(t)) send(fragment);
+  if (runtime_.grid() && t - lastGrid_ >= options_.gridInterval) {
+    // The grid's axes are the runtime's frame: in the coordinator's frame they lie at frame⁻¹.
+    gridSender_.setGrid(runtime_.grid()->occupancy(), slam::invertPose(options_.frame), t);
+    lastGrid_ = t;
+  }
+  for (const auto &tile : gridSender_.packetsToSend(t)) send(tile);
   socket_->flush();
 }
 
@@ -154,6 +160,7 @@ void CoordinatorUplink::onMessage(const ReceivedMessage &m) {
       session_ = ack->sessionNonce;
       done_.clear();
       sender_.onFullMapRequested();
+      gridSender_.resendAll();
       ++counters_.sessions;
       qCInfo(lcUplink) << "coordinator" << options_.coordinatorId << "joined the center";
     }
@@ -162,6 +169,8 @@ void CoordinatorUplink::onMessage(const ReceivedMessage &m) {
   if (!session_) return;
   if (const auto *ack = std::get_if<MapAck>(&m.message)) {
     sender_.onAck(*ack);
+  } else if (const auto *gridAck = std::get_if<GridAck>(&m.message)) {
+    gridSender_.onAck(*gridAck);
   } else if (std::holds_alternative<RequestFullMap>(m.message)) {
     sender_.onFullMapRequested();
   } else if (std::holds_alternative<RequestPoses>(m.message)) {

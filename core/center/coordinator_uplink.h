@@ -2,11 +2,13 @@
 // A coordinator's side of the link to the control center (SPEC §10): says hello, sends its
 // robots' SLAM poses and its local map (versioned deltas resent until acknowledged), in the
 // coordinator's own frame — its first robot's start pose — and carries out the center's
-// commands (a tour for a robot, stop) through the team runtime. The team keeps mapping on
+// commands (a tour for a robot, stop) through the team runtime. Its occupancy grid goes
+// in tiles (grid_transfer.h), for the center's fused grid and its exploration. The team keeps mapping on
 // its own whether the center answers or not; a silent center is greeted again until it is
 // back (it may have started again), and then gets the whole map.
 // Lives on the runtime's thread (the caller's, with an event loop).
 
+#include "center/grid_transfer.h"
 #include "center/map_transfer.h"
 #include "center/message_socket.h"
 #include "runtime/team_runtime.h"
@@ -32,6 +34,8 @@ struct CoordinatorUplinkOptions {
   double mapInterval = 1.0;        ///< [s] between local-map versions (when the map changed)
   double helloInterval = 1.0;      ///< [s] between hellos until the center answers
   double centerSilentAfter = 5.0;  ///< [s] no datagram from the center this long: greet it again
+  double gridInterval = 1.0;       ///< [s] between read-outs of the team grid for the center
+  GridTransferOptions grid;        ///< its tiles' resolution, pacing and byte budget
 };
 
 struct UplinkCounters {
@@ -61,6 +65,7 @@ class CoordinatorUplink : public QObject {
   bool connected() const { return session_ != 0; }
   const UplinkCounters &counters() const { return counters_; }
   const SenderCounters &mapCounters() const { return sender_.counters(); }
+  const GridSenderCounters &gridCounters() const { return gridSender_.counters(); }
   const SocketCounters &socketCounters() const { return socket_->counters(); }
   const DatagramCounters &datagramCounters() const { return socket_->datagramCounters(); }
 
@@ -77,10 +82,11 @@ class CoordinatorUplink : public QObject {
   CoordinatorUplinkOptions options_;
   MessageSocket *socket_;
   LocalMapSender sender_;
+  GridTileSender gridSender_;
   std::optional<slam::SlamSnapshot> latest_;  ///< in the coordinator's frame
   bool mapDirty_ = false;
   uint64_t session_ = 0;  ///< the center's nonce, 0 until it answered our hello
-  double lastFromCenter_ = -1e9, lastHello_ = -1e9, lastPoses_ = -1e9, lastMap_ = -1e9;
+  double lastFromCenter_ = -1e9, lastHello_ = -1e9, lastPoses_ = -1e9, lastMap_ = -1e9, lastGrid_ = -1e9;
   std::set<uint32_t> done_;  ///< command IDs carried out (this center session)
   UplinkCounters counters_;
   QTimer timer_;

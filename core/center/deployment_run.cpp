@@ -177,6 +177,28 @@ QString deploymentSummary(const QJsonObject &report) {
               .arg(u.value("cpu_p95_ms").toDouble(), 0, 'f', 3)
               .arg(u.value("cpu_max_ms").toDouble(), 0, 'f', 3)
               .arg(u.value("longest_tick_gap_ms").toDouble(), 0, 'f', 1);
+  const QJsonObject grid = report.value("center").toObject().value("global_grid").toObject();
+  text += QString("center: fused grid %1 × %2 cells of %3 m, %4 m² free, %5 m² occupied; %6 rebuilds, median %7 ms\n")
+              .arg(grid.value("cols").toInt())
+              .arg(grid.value("rows").toInt())
+              .arg(grid.value("resolution").toDouble(), 0, 'f', 2)
+              .arg(grid.value("free_cells").toDouble() * std::pow(grid.value("resolution").toDouble(), 2), 0, 'f', 0)
+              .arg(grid.value("occupied_cells").toDouble() * std::pow(grid.value("resolution").toDouble(), 2), 0, 'f', 0)
+              .arg(grid.value("rebuilds").toInt())
+              .arg(grid.value("rebuild_median_ms").toDouble(), 0, 'f', 1);
+  const QJsonObject e = report.value("center").toObject().value("explore").toObject();
+  if (e.value("plans").toInt() > 0) {
+    const QJsonArray area = e.value("free_m2").toArray();
+    text += QString("explore: %1 plans, %2 tours sent, %3 m² free at the last plan (%4 s in); %5: %6\n")
+                .arg(e.value("plans").toInt())
+                .arg(e.value("tours_sent").toInt())
+                .arg(area.isEmpty() ? 0.0 : area.last().toArray().at(1).toDouble(), 0, 'f', 0)
+                .arg(area.isEmpty() ? 0.0 : area.last().toArray().at(0).toDouble(), 0, 'f', 0)
+                .arg(e.value("done").toBool()     ? QStringLiteral("done")
+                     : e.value("active").toBool() ? QStringLiteral("still exploring")
+                                                  : QStringLiteral("stopped"))
+                .arg(e.value("reason").toString());
+  }
   return text;
 }
 
@@ -221,6 +243,7 @@ DeploymentRunResult runDeployment(const DeploymentRunOptions &options) {
                             QStringLiteral("--duration"), QString::number(centerSeconds), QStringLiteral("--report"),
                             centerReport, QStringLiteral("--port"), QString::number(centerPort)},
                 logOf(QStringLiteral("center")));
+    if (options.exploreAt >= 0) center.arguments << QStringLiteral("--explore-at") << QString::number(options.exploreAt);
     center.arguments << QStringLiteral("--db")
                      << (options.databaseUri.isEmpty() ? dir.absoluteFilePath(QStringLiteral("center.db")) : options.databaseUri);
     parts.push_back(std::move(center));

@@ -40,8 +40,9 @@ struct DeploymentRunOptions {
   /// claims to be coordinator 1 and carries walls 500 m away, and a hello and such a map from
   /// a coordinator the deployment does not list, sealed with the right key.
   bool attack = false;
-  quint16 centerPort = 0;  ///< 0: the deployment's (two runs side by side need two ports)
-  quint64 seedOffset = 0;  ///< added to every coordinator's robots' noise seeds (cairn run --seed-offset)
+  quint16 centerPort = 0;   ///< 0: the deployment's (two runs side by side need two ports)
+  quint64 seedOffset = 0;   ///< added to every coordinator's robots' noise seeds (cairn run --seed-offset)
+  double exploreAt = -1.0;  ///< ≥ 0: the center explores with every robot from this many seconds in
 };
 
 struct DeploymentRunResult {

@@ -8,6 +8,7 @@ add_library(cairn_globalmap STATIC
   map_alignment.cpp map_alignment.h
   global_map.cpp global_map.h
   frontier_explorer.cpp frontier_explorer.h
+  grid_fusion.cpp grid_fusion.h
 )
 target_include_directories(cairn_globalmap PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(cairn_globalmap PUBLIC Eigen3::Eigen cairn_slam cairn_maps cairn_common)

@@ -21,6 +21,16 @@ slam::SlamSnapshot buildingLocalMap(const QString &name, const Eigen::Vector3d &
   return globalmap::transformSnapshot(*world, slam::invertPose(frame));
 }
 
+maps::OccupancyGrid halfSeenRoom() {
+  maps::OccupancyGrid room(60, 40, 0.1, 0.1, {-1.0, -2.0});
+  for (int r = 0; r < room.rows(); ++r)
+    for (int c = 0; c < room.cols(); ++c) {
+      if (room.cellCentre({c, r}).x > 3.0) continue;
+      room.set(c, r, c == 0 || r == 0 || r == room.rows() - 1 ? maps::CellState::Occupied : maps::CellState::Free);
+    }
+  return room;
+}
+
 bool waitFor(const std::function<bool()> &done, int ms) {
   QElapsedTimer t;
   t.start();
@@ -34,7 +44,8 @@ DeploymentKey testKey(uint8_t seed) {
   return k;
 }
 
-FakeCoordinator::FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key) : id(id_), epoch(epoch_) {
+FakeCoordinator::FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, const DeploymentKey &key)
+    : id(id_), epoch(epoch_) {
   center = {QHostAddress::LocalHost, centerPort};
   ChannelOptions o;
   o.key = key;
@@ -49,6 +60,8 @@ FakeCoordinator::FakeCoordinator(int id_, uint32_t epoch_, quint16 centerPort, c
       if (ack->coordinatorEpoch == epoch) session = ack->sessionNonce;
     } else if (const auto *mapAck = std::get_if<MapAck>(&m.message)) {
       sender.onAck(*mapAck);
+    } else if (const auto *gridAck = std::get_if<GridAck>(&m.message)) {
+      gridSender.onAck(*gridAck);
     } else if (std::holds_alternative<RequestFullMap>(m.message)) {
       sender.onFullMapRequested();
     } else if (const auto *w = std::get_if<Waypoints>(&m.message); w && ackCommands) {
@@ -95,6 +108,19 @@ bool FakeCoordinator::sendMap(const slam::SlamSnapshot &map) {
     QTest::qWait(20);
   }
   return sender.idle();
+}
+
+bool FakeCoordinator::sendGrid(const maps::OccupancyGrid &grid) {
+  QElapsedTimer t;
+  t.start();
+  gridSender.setGrid(grid, Eigen::Vector3d::Zero(), 0.0);
+  while (gridSender.pendingTiles() > 0 && t.elapsed() < 8000) {
+    for (const auto &tile : gridSender.packetsToSend(t.elapsed() / 1000.0))
+      if (!socket->send(tile, kCenterId, center, session).isEmpty()) return false;
+    socket->flush();
+    QTest::qWait(20);
+  }
+  return gridSender.pendingTiles() == 0;
 }
 
 }  // namespace cairn::testing

@@ -6,6 +6,7 @@
 // put into each coordinator's own frame. Thread affinity: the test's thread.
 
 #include "center/center_messages.h"
+#include "center/grid_transfer.h"
 #include "center/map_transfer.h"
 #include "center/message_socket.h"
 #include "center/secure_datagram.h"
@@ -28,6 +29,10 @@ inline const Eigen::Vector3d kWestFrame(7.2, 10.0, 1.57079633), kSouthFrame(10.0
 /// The final SLAM map of building-NAME ("west", "south", "east"), in the frame `frame`.
 slam::SlamSnapshot buildingLocalMap(const QString &name, const Eigen::Vector3d &frame);
 
+/// A room of 6 × 4 m (0.1 m cells, corner (−1, −2)) seen up to x = 3 m: walls west, south
+/// and north, free inside, the east half unknown — a frontier at x = 3 m.
+maps::OccupancyGrid halfSeenRoom();
+
 /// Spins the event loop until `done` or `ms` pass; returns `done()`.
 bool waitFor(const std::function<bool()> &done, int ms = 8000);
 
@@ -40,6 +45,7 @@ struct FakeCoordinator {
   center::Peer center;
   std::unique_ptr<center::MessageSocket> socket;
   center::LocalMapSender sender;
+  center::GridTileSender gridSender;
   uint64_t session = 0;
   std::vector<center::CenterMessage> received;
   bool ackCommands = true;  ///< answer Waypoints and Stop with an Accepted CommandAck
@@ -52,6 +58,8 @@ struct FakeCoordinator {
   void sendPose(int robot, const Eigen::Vector3d &pose);
   /// Sends the map and keeps resending until the center holds it.
   bool sendMap(const slam::SlamSnapshot &map);
+  /// Sends the grid (its axes = the coordinator's frame) in tiles until the center holds them all.
+  bool sendGrid(const maps::OccupancyGrid &grid);
   template <class T>
   int count() const {
     int n = 0;

@@ -73,6 +73,7 @@ class TestCenterWindow : public QObject {
   void tourClickedOnTheMapReachesTheCoordinatorInItsFrame();
   void stopNeedsASecondClick();
   void anchorByHandPlacesAnUnplacedMap();
+  void exploreShowsTheFusedGridAndSendsTours();
 };
 
 void TestCenterWindow::tablesShowLinkPlacementAndReason() {
@@ -250,6 +251,30 @@ void TestCenterWindow::anchorByHandPlacesAnUnplacedMap() {
            qPrintable(QStringLiteral("off by %1 m").arg((p.pose.head<2>() - frame.head<2>()).norm())));
   QVERIFY(std::abs(slam::normaliseAngle(p.pose.z() - frame.z())) < 0.5 * M_PI / 180.0);
   QTRY_COMPARE_WITH_TIMEOUT(w->coordinatorTable()->text(3, Column::Placement), QStringLiteral("manual"), 5000);
+}
+
+void TestCenterWindow::exploreShowsTheFusedGridAndSendsTours() {
+  auto w = shownWindow(true);
+  auto south = joinedSouth(*w, {1.0, 0.5, 0.0});
+  QVERIFY(south->sendGrid(halfSeenRoom()));
+  QVERIFY(waitFor([&] {
+    w->refresh();
+    return !w->globalView()->onlineGrid().empty();
+  }));
+  QVERIFY(w->globalView()->onlineGridShown());
+  const maps::OccupancyGrid &shown = w->globalView()->onlineGrid();
+  const Eigen::Vector3d wall = slam::composePoses(kSouthFrame, {-0.95, 0.0, 0.0});
+  QCOMPARE(int(shown.at(*shown.cellAt({wall.x(), wall.y()}))), int(maps::CellState::Occupied));
+
+  w->exploreButton()->click();
+  QVERIFY(w->exploreButton()->isChecked());
+  QVERIFY(waitFor([&] { return south->count<center::Waypoints>() >= 1; }));
+  QCOMPARE(int(south->last<center::Waypoints>()->robot), 3);
+  QVERIFY2(w->missionMessage().contains(QStringLiteral("Exploring")), qPrintable(w->missionMessage()));
+  w->exploreButton()->click();
+  QVERIFY(!w->exploreButton()->isChecked());
+  QVERIFY(!w->center().exploration().active);
+  QVERIFY(waitFor([&] { return south->count<center::Stop>() >= 1; }));
 }
 
 QTEST_MAIN(TestCenterWindow)

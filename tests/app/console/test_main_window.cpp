@@ -86,6 +86,15 @@ void TestMainWindow::optionsParse() {
   QVERIFY2(parsed.ok(), qPrintable(parsed.error));
   QVERIFY(!parsed.options.simulate);
   QVERIFY(console::consoleOptionsHelp().contains(QStringLiteral("--sim-robots")));
+  // --explore-at presses the center window's Explore: only with --center DEPLOYMENT.
+  parsed = parseConsoleOptions(
+      {QStringLiteral("--center"), QStringLiteral("building-3"), QStringLiteral("--explore-at"), QStringLiteral("12.5")});
+  QVERIFY2(parsed.ok(), qPrintable(parsed.error));
+  QCOMPARE(parsed.options.exploreAt, 12.5);
+  QVERIFY(!parseConsoleOptions({QStringLiteral("--explore-at"), QStringLiteral("5")}).ok());
+  QVERIFY(!parseConsoleOptions(
+               {QStringLiteral("--center"), QStringLiteral("building-3"), QStringLiteral("--explore-at"), QStringLiteral("-1")})
+               .ok());
 }
 
 void TestMainWindow::robotOnAPtyAppearsInTheWindow() {

@@ -84,9 +84,9 @@ class TestCenterMessages : public QObject {
     auto file = loadLayoutFile(QStringLiteral(CAIRN_SOURCE_DIR "/resources/protocol/cairn-center.json"));
     QVERIFY2(file.ok(), qPrintable(file.error));
     QCOMPARE(layoutToJson(*builtinCenterLayout()), layoutToJson(*file.layout));
-    for (const char *name : {"Hello", "RobotPoses", "LocalMapFragment", "CommandAck"})
+    for (const char *name : {"Hello", "RobotPoses", "LocalMapFragment", "CommandAck", "GridTile"})
       QVERIFY(file.layout->findByName(name)->kind == PacketKind::Report);
-    for (const char *name : {"HelloAck", "MapAck", "RequestPoses", "RequestFullMap", "Waypoints", "Explore", "Stop"})
+    for (const char *name : {"HelloAck", "MapAck", "RequestPoses", "RequestFullMap", "Waypoints", "Explore", "Stop", "GridAck"})
       QVERIFY(file.layout->findByName(name)->kind == PacketKind::Command);
   }
 
@@ -156,6 +156,20 @@ class TestCenterMessages : public QObject {
     QCOMPARE(e2.max, e.max);
     QCOMPARE(roundTrip(Stop{79, 0}), (Stop{79, 0}));
     QCOMPARE(roundTrip(CommandAck{79, CommandStatus::UnknownRobot}), (CommandAck{79, CommandStatus::UnknownRobot}));
+
+    GridTile tile;
+    tile.revision = 4000000000u;
+    tile.origin = {-12.345, 6.789, -3.1};
+    tile.resolution = 0.1;
+    tile.tileCol = 1023;
+    tile.tileRow = 7;
+    tile.encoding = GridTileEncoding::Packed;
+    for (int i = 0; i < 64; ++i) tile.cells.push_back(uint8_t((i * 37) & 0xAA));
+    QCOMPARE(roundTrip(tile), tile);
+    GridAck gridAck;
+    for (uint16_t i = 0; i < kMaxGridAcksPerPacket; ++i) gridAck.tiles.push_back({i, uint16_t(2 * i), 100000u + i});
+    QCOMPARE(roundTrip(gridAck), gridAck);
+    QCOMPARE(static_cast<int>(encoded(gridAck).payloadSize), 1 + 8 * int(kMaxGridAcksPerPacket));
   }
 
   void packetsGoTheDirectionsOfTheLayout() {
@@ -252,7 +266,8 @@ class TestCenterMessages : public QObject {
         p.type = layout.type;
         p.payloadSize = static_cast<uint8_t>(std::uniform_int_distribution<int>(0, frame::kMaxPayload)(rng));
         for (uint8_t k = 0; k < p.payloadSize; ++k) p.payloadBytes[k] = static_cast<uint8_t>(rng());
-        if (i % 2) p.payloadBytes[std::uniform_int_distribution<int>(0, 12)(rng)] = static_cast<uint8_t>(rng() % 4);  // small counts
+        if (i % 2)
+          p.payloadBytes[std::uniform_int_distribution<int>(0, 12)(rng)] = static_cast<uint8_t>(rng() % 4);  // small counts
         const DecodeResult d = decodeMessage(p);
         QVERIFY(d.ok() != !d.error.empty());
         decoded += d.ok();

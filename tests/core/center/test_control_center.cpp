@@ -38,8 +38,9 @@ Deployment twoCoordinators(bool framesKnown) {
   return d;
 }
 
-std::unique_ptr<ControlCenter> startCenter(bool framesKnown) {
+std::unique_ptr<ControlCenter> startCenter(bool framesKnown, double stuckAfter = 10.0) {
   ControlCenterOptions o;
+  o.stuckAfter = stuckAfter;
   o.deployment = twoCoordinators(framesKnown);
   o.key = testKey(1);
   o.updateInterval = 0.1;
@@ -60,6 +61,7 @@ class TestControlCenter : public QObject {
   void restartedCoordinatorReplacesItsMap();
   void toursGoInTheCoordinatorsFrameAndAreResent();
   void anUpdateOnAWorkerKeepsWhatArrivesMeanwhile();
+  void fusesGridTilesAndExploresOnThem();
 };
 
 void TestControlCenter::fusesMapsOfUnknownFrames() {
@@ -243,6 +245,41 @@ void TestControlCenter::toursGoInTheCoordinatorsFrameAndAreResent() {
   QVERIFY(w);
   const Eigen::Vector3d expected = slam::relativePose(kSouthFrame, goal);
   QVERIFY((w->waypoints.front().head<2>() - expected.head<2>()).norm() < 0.002);
+}
+
+void TestControlCenter::fusesGridTilesAndExploresOnThem() {
+  auto center = startCenter(true, 1.5);
+  FakeCoordinator south(2, 1000, center->port(), testKey(1));
+  QVERIFY(south.join({3}));
+  south.sendPose(3, {1.0, 0.5, 0.0});
+  QVERIFY(south.sendMap(localMap("south", kSouthFrame)));
+  QVERIFY(waitFor([&] { return center->globalMap().placement(2).placed(); }));
+  QVERIFY(center->startExplore({}, std::nullopt).isEmpty());
+  QCOMPARE(center->exploration().reason, std::string("no grid from a placed coordinator yet"));
+  // A room in the coordinator's frame, seen up to x = 3 m: the rest is a frontier.
+  QVERIFY(south.sendGrid(testing::halfSeenRoom()));
+  QVERIFY(south.count<GridAck>() >= 1);
+  QVERIFY(waitFor([&] { return !center->globalGrid().empty(); }, 4000));
+  // The room's corner wall and a free cell, at the coordinator's known frame.
+  const maps::OccupancyGrid &g = center->globalGrid();
+  const Eigen::Vector3d wall = slam::composePoses(kSouthFrame, {-0.95, 0.0, 0.0});
+  const Eigen::Vector3d free = slam::composePoses(kSouthFrame, {1.0, 0.0, 0.0});
+  QCOMPARE(int(g.at(*g.cellAt({wall.x(), wall.y()}))), int(maps::CellState::Occupied));
+  QCOMPARE(int(g.at(*g.cellAt({free.x(), free.y()}))), int(maps::CellState::Free));
+  // The explorer sends robot 3 toward the unseen half, in the coordinator's frame.
+  QVERIFY(waitFor([&] { return south.count<Waypoints>() >= 1; }, 8000));
+  const Waypoints *w = south.last<Waypoints>();
+  QCOMPARE(w->robot, uint8_t{3});
+  QVERIFY(!w->waypoints.empty());
+  QVERIFY2(w->waypoints.back().x() > 2.0 && w->waypoints.back().x() < 3.2, qPrintable(QString::number(w->waypoints.back().x())));
+  QVERIFY(center->exploration().active);
+  QVERIFY(center->exploration().toursSent >= 1);
+  // The robot does not move (nobody drives it): after stuckAfter its goal is dropped and it
+  // gets a tour again.
+  QVERIFY(waitFor([&] { return center->exploration().stuck >= 1 && south.count<Waypoints>() >= 2; }, 8000));
+  center->stopExplore();
+  QVERIFY(!center->exploration().active);
+  QVERIFY(waitFor([&] { return south.count<Stop>() >= 1; }));
 }
 
 QTEST_GUILESS_MAIN(TestControlCenter)

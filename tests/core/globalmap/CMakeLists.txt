@@ -9,3 +9,5 @@ cairn_add_test(test_global_map SOURCES test_global_map.cpp building_local_maps.h
 # the simulator (explore_sim, which bench_explore shares).
 cairn_add_test(test_frontier_explorer SOURCES test_frontier_explorer.cpp explore_sim.cpp explore_sim.h
   LIBS cairn_globalmap cairn_maps cairn_eval cairn_sim Qt6::Core TIMEOUT 300)
+# The center's fused occupancy grid from placed coordinator grids.
+cairn_add_test(test_grid_fusion SOURCES test_grid_fusion.cpp LIBS cairn_globalmap)
