@@ -60,6 +60,83 @@ int closest(const std::vector<F> &fused, const std::vector<std::set<int>> &sourc
   return best;
 }
 
+using Line = slam::SlamSnapshot::Line;
+
+/// χ² of the difference of `l` and `f` (independent estimates; l in f's representation), or
+/// kFar when their extents, on f's line, overlap by less than `minOverlap` (negative: a gap).
+double lineDistance2(const Line &l, const Line &f, double minOverlap) {
+  if (overlapAlong(f.segment, l.segment) < minOverlap) return kFar;
+  const auto res = lineResidual(l.params, f.params);
+  return res.r.dot((res.sign * l.covariance * res.sign + f.covariance).inverse() * res.r);
+}
+
+/// `l` fused into `f`: (ρ, α) the information-weighted mean, the extent the union of both on
+/// the fused line.
+void mergeLineInto(Line &f, const Line &l) {
+  const auto res = lineResidual(l.params, f.params);
+  fuseEstimates<2>(f.params, f.covariance, Eigen::Vector2d(f.params + res.r), res.sign * l.covariance * res.sign);
+  f.params(1) = slam::normaliseAngle(f.params(1));
+  f.segment = slam::LineSegment::merged(f.segment, l.segment, f.params(0), f.params(1));
+  f.observations += l.observations;
+}
+
+/// Merges two of `lines` (each with the sources it holds) whose difference passes `gate` and
+/// whose extents overlap, closest pair first, until no pair passes; returns the merges.
+/// Lines of different sources may leave a gap of `overlapTolerance` between their extents (one
+/// map saw the wall to its end, the other stopped short); lines sharing a source must overlap:
+/// collinear pieces of one map that merely come near each other are what one SLAM maps on the
+/// two sides of a doorway. Closest first and every pair tried (not one pass in arrival order),
+/// because a merged line grows and can then overlap a line it did not reach before, and of a
+/// wall mapped twice beside a parallel wall the two copies are nearer each other than either
+/// is to the other wall. `withinSources` false: lines sharing a source never merge.
+long mergeClosestLines(std::vector<Line> &lines, std::vector<std::set<int>> &sources, double gate, double overlapTolerance,
+                       bool withinSources) {
+  struct Candidate {
+    double d2;
+    int keep, gone;
+  };
+  const int n = int(lines.size());
+  std::vector<Candidate> candidates;
+  std::vector<bool> alive(size_t(n), true);
+  const auto consider = [&](int i, int j) {
+    const auto &si = sources[size_t(i)], &sj = sources[size_t(j)];
+    const bool shared = std::any_of(si.begin(), si.end(), [&](int s) { return sj.count(s) > 0; });
+    if (shared && !withinSources) return;
+    const double d2 = lineDistance2(lines[size_t(j)], lines[size_t(i)], shared ? 0.0 : -overlapTolerance);
+    if (!(d2 < gate)) return;
+    // The better-observed line keeps its id (the SLAM's own rule for its duplicates).
+    const bool iStays = lines[size_t(i)].observations >= lines[size_t(j)].observations;
+    candidates.push_back({d2, iStays ? i : j, iStays ? j : i});
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) consider(i, j);
+  long merged = 0;
+  while (!candidates.empty()) {
+    const Candidate best = *std::min_element(candidates.begin(), candidates.end(),
+                                             [](const Candidate &a, const Candidate &b) { return a.d2 < b.d2; });
+    mergeLineInto(lines[size_t(best.keep)], lines[size_t(best.gone)]);
+    sources[size_t(best.keep)].insert(sources[size_t(best.gone)].begin(), sources[size_t(best.gone)].end());
+    alive[size_t(best.gone)] = false;
+    ++merged;
+    // The kept line moved and grew: its pairs are tested again; the other one's are void.
+    std::erase_if(candidates, [&](const Candidate &c) {
+      return c.keep == best.keep || c.gone == best.keep || c.keep == best.gone || c.gone == best.gone;
+    });
+    for (int k = 0; k < n; ++k)
+      if (k != best.keep && alive[size_t(k)]) consider(best.keep, k);
+  }
+  int kept = 0;
+  for (int k = 0; k < n; ++k)
+    if (alive[size_t(k)]) {
+      lines[size_t(kept)] = lines[size_t(k)];
+      sources[size_t(kept)] = sources[size_t(k)];
+      ++kept;
+    }
+  lines.resize(size_t(kept));
+  sources.resize(size_t(kept));
+  return merged;
+}
+
 template <typename F>
 void append(std::vector<F> &fused, std::vector<std::set<int>> &sources, const F &feature, int source) {
   fused.push_back(feature);
@@ -80,8 +157,17 @@ const char *placementName(PlacementKind kind) {
   return "?";
 }
 
+slam::SlamSnapshot mergeOwnLines(const slam::SlamSnapshot &map, double mergeProbability, long *mergedLines) {
+  slam::SlamSnapshot out = map;
+  // One source for all: its lines merge only where they overlap (the tolerance is unused).
+  std::vector<std::set<int>> sources(out.lines.size(), std::set<int>{0});
+  const long n = mergeClosestLines(out.lines, sources, slam::chiSquareQuantile(2, mergeProbability), 0.0, true);
+  if (mergedLines) *mergedLines = n;
+  return out;
+}
+
 slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>> &maps, double mergeProbability,
-                            double overlapTolerance, long *mergedLines, long *mergedPoints) {
+                            double overlapTolerance, long *mergedLines, long *mergedPoints, bool mergeWithinSources) {
   const double gate = slam::chiSquareQuantile(2, mergeProbability);
   slam::SlamSnapshot out;
   std::vector<std::set<int>> lineSources, pointSources;
@@ -92,25 +178,8 @@ slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>
     out.planes.insert(out.planes.end(), map.planes.begin(), map.planes.end());
     out.tentativeFeatures += map.tentativeFeatures;
     for (const auto &l : map.lines) {
-      // The closest line of another source that is collinear within the gate and overlaps:
-      // lines of the same source were already kept apart by its own SLAM.
-      const int best = closest(out.lines, lineSources, source, gate, [&](const slam::SlamSnapshot::Line &f) {
-        const auto res = lineResidual(l.params, f.params);
-        if (overlapAlong(f.segment, l.segment) < -overlapTolerance) return kFar;
-        return res.r.dot((res.sign * l.covariance * res.sign + f.covariance).inverse() * res.r);
-      });
-      if (best < 0) {
-        append(out.lines, lineSources, l, source);
-        continue;
-      }
-      auto &f = out.lines[best];
-      const auto res = lineResidual(l.params, f.params);
-      fuseEstimates<2>(f.params, f.covariance, Eigen::Vector2d(f.params + res.r), res.sign * l.covariance * res.sign);
-      f.params(1) = slam::normaliseAngle(f.params(1));
-      f.segment = slam::LineSegment::merged(f.segment, l.segment, f.params(0), f.params(1));
-      f.observations += l.observations;
-      lineSources[best].insert(source);
-      ++nl;
+      out.lines.push_back(l);
+      lineSources.push_back({source});
     }
     for (const auto &p : map.points) {
       // Equal known signatures are the same landmark whatever the distance; different ones never.
@@ -131,6 +200,10 @@ slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>
       ++np;
     }
   }
+  // All pairs, closest first, lines holding a common source too (where they overlap): two
+  // pieces of one map that another map's lines have joined into one wall are one wall.
+  nl = mergeClosestLines(out.lines, lineSources, gate, overlapTolerance, mergeWithinSources);
+  for (int k = 0; k < int(out.lines.size()); ++k) out.lines[k].id = k;
   for (int k = 0; k < int(out.planes.size()); ++k) out.planes[k].id = k;
   if (mergedLines) *mergedLines = nl;
   if (mergedPoints) *mergedPoints = np;
@@ -222,7 +295,10 @@ slam::SlamSnapshot GlobalMap::placedUnion(int exclude) const {
   std::vector<std::pair<int, slam::SlamSnapshot>> maps;
   for (const auto &[c, p] : placements_)
     if (p.placed() && c != exclude) maps.emplace_back(c, transformSnapshot(locals_.at(c).map, p.pose, p.covariance));
-  return fuseMaps(maps, options_.mergeProbability, options_.alignment.overlapTolerance);
+  // Alignment sees the maps as their SLAMs made them, a coordinator's own lines unmerged: in
+  // six replays of building-3 runs' maps, aligning on cleaned maps put coordinator 2 0.03–0.05 m
+  // off its true frame in three, where the maps as made gave 0.005–0.023 m.
+  return fuseMaps(maps, options_.mergeProbability, options_.alignment.overlapTolerance, nullptr, nullptr, false);
 }
 
 bool GlobalMap::tryPlace(int c) {
@@ -389,11 +465,19 @@ void GlobalMap::update() {
 
 void GlobalMap::rebuildFused() {
   std::vector<std::pair<int, slam::SlamSnapshot>> maps;
-  for (const auto &[c, p] : placements_)
-    if (p.placed() && locals_.count(c)) maps.emplace_back(c, transformSnapshot(locals_.at(c).map, p.pose, p.covariance));
+  ownMergedLines_ = 0;
+  for (const auto &[c, p] : placements_) {
+    if (!p.placed() || !locals_.count(c)) continue;
+    // A coordinator's own duplicate walls (its SLAM mapped a wall twice) are merged in its own
+    // frame first, where the two copies share no transform error that would widen the gate.
+    long own = 0;
+    const slam::SlamSnapshot clean = mergeOwnLines(locals_.at(c).map, options_.mergeProbability, &own);
+    ownMergedLines_ += own;
+    maps.emplace_back(c, transformSnapshot(clean, p.pose, p.covariance));
+  }
   long nl = 0, np = 0;
   fused_ = fuseMaps(maps, options_.mergeProbability, options_.alignment.overlapTolerance, &nl, &np);
-  mergedLines_ = nl;
+  mergedLines_ = nl + ownMergedLines_;
   mergedPoints_ = np;
   fusedDirty_ = false;
 }

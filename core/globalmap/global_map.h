@@ -1,8 +1,10 @@
 #pragma once
 // The control center's global map: every coordinator's local map put into one frame — by a
 // known frame from the deployment, by a hand anchor, or by aligning it against the maps
-// already placed — and fused, duplicates across coordinators merged by the segment-overlap
-// rule. A coordinator that cannot be placed unambiguously stays apart, in its own frame.
+// already placed — and fused, duplicates merged by the segment-overlap rule: a coordinator's
+// own (its SLAM mapped a wall twice) in its frame, then every pair of the placed maps' lines
+// in the global frame. A coordinator that cannot be placed unambiguously stays apart, in its
+// own frame.
 
 #include "globalmap/map_alignment.h"
 #include "slam/slam_snapshot.h"
@@ -20,7 +22,8 @@ namespace cairn::globalmap {
 
 struct GlobalMapOptions {
   AlignmentOptions alignment;
-  /// χ² quantile (2 dof) of the test that two coordinators' lines or points are one feature.
+  /// χ² quantile (2 dof) of the test that two lines (of two coordinators, or of one) or two
+  /// points are one feature.
   /// Higher than the SLAM's 0.95: only features whose extents already overlap are tested,
   /// and at 0.95 one true pair in twenty would stay a duplicate wall.
   double mergeProbability = 0.999;
@@ -85,7 +88,10 @@ class GlobalMap {
   long alignmentsTried() const { return alignmentsTried_; }
   long ignoredVersions() const { return ignoredVersions_; }
   long rejectedFeatures() const { return rejectedFeatures_; }
+  /// Lines merged into the fused map: within a placed coordinator's own map and across them.
   long mergedLines() const { return mergedLines_; }
+  /// Of mergedLines(), those merged within a placed coordinator's own map.
+  long ownMergedLines() const { return ownMergedLines_; }
   long mergedPoints() const { return mergedPoints_; }
   /// [s] thread CPU time of the last update() and of all of them.
   double lastUpdateSeconds() const { return lastUpdateSeconds_; }
@@ -126,15 +132,26 @@ class GlobalMap {
   long ignoredVersions_ = 0;
   long rejectedFeatures_ = 0;
   long mergedLines_ = 0;
+  long ownMergedLines_ = 0;
   long mergedPoints_ = 0;
   double lastUpdateSeconds_ = 0.0;
   double totalUpdateSeconds_ = 0.0;
 };
 
-/// Every map of `maps` (already in one frame) fused: a line of one source merges with a line
-/// of another when collinear within the χ² gate and their extents overlap; points merge on
-/// equal signatures or within the gate. Returns the merge counts through the pointers.
+/// `map` with its own duplicate lines merged: two of its lines whose extents overlap along
+/// the line and whose difference passes the χ² gate (2 dof, `mergeProbability`) become one,
+/// the information-weighted mean, closest pair first, until no pair passes. The gate comes
+/// from the lines' own covariances, so two parallel walls (a thin wall's faces, a corridor)
+/// stay apart unless the map cannot tell them apart. The count merged through the pointer.
+slam::SlamSnapshot mergeOwnLines(const slam::SlamSnapshot &map, double mergeProbability, long *mergedLines = nullptr);
+
+/// Every map of `maps` (already in one frame) fused: two lines merge when collinear within the
+/// χ² gate and their extents overlap (lines of different sources: within `overlapTolerance`),
+/// closest pair first, merged lines again with the rest, also two lines holding one source
+/// (unless `mergeWithinSources` is false: then only lines of disjoint sources merge); points
+/// merge on equal signatures or within the gate. Returns the merge counts through the pointers.
 slam::SlamSnapshot fuseMaps(const std::vector<std::pair<int, slam::SlamSnapshot>> &maps, double mergeProbability,
-                            double overlapTolerance, long *mergedLines = nullptr, long *mergedPoints = nullptr);
+                            double overlapTolerance, long *mergedLines = nullptr, long *mergedPoints = nullptr,
+                            bool mergeWithinSources = true);
 
 }  // namespace cairn::globalmap

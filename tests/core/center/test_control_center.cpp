@@ -202,8 +202,11 @@ void TestControlCenter::restartedCoordinatorReplacesItsMap() {
   FakeCoordinator west(1, 1000, center->port(), testKey(1));
   QVERIFY(west.join({1, 2}));
   const slam::SlamSnapshot map = localMap("west", kWestFrame);
+  // Alone in the global map: its lines, its own duplicate walls merged (the recorded map has one).
+  const std::size_t alone = globalmap::mergeOwnLines(map, globalmap::GlobalMapOptions{}.mergeProbability).lines.size();
+  QVERIFY(alone < map.lines.size());
   QVERIFY(west.sendMap(map));
-  QVERIFY(waitFor([&] { return center->globalMap().fused().lines.size() == map.lines.size(); }));
+  QVERIFY(waitFor([&] { return center->globalMap().fused().lines.size() == alone; }));
   {
     // The same coordinator, started again: a newer epoch, its map from the start.
     FakeCoordinator again(1, 1001, center->port(), testKey(1));
@@ -213,7 +216,9 @@ void TestControlCenter::restartedCoordinatorReplacesItsMap() {
     QVERIFY(again.sendMap(map));
     QVERIFY(waitFor([&] { return center->coordinators().at(1).receiver.version() > 0; }));
     center->updateGlobalMap();
-    QCOMPARE(center->globalMap().fused().lines.size(), map.lines.size());  // replaced, not doubled
+    // Replaced, not doubled (the receiver's map too: the global map would merge a doubled one).
+    QCOMPARE(center->coordinators().at(1).receiver.map().lines.size(), map.lines.size());
+    QCOMPARE(center->globalMap().fused().lines.size(), alone);
   }
   // The old start's datagrams are refused now.
   const auto before = center->datagramCounters().replayed + center->datagramCounters().staleSession;

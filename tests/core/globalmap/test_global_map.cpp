@@ -5,6 +5,7 @@
 #include "globalmap/global_map.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <QtTest>
 
 #include <numbers>
@@ -28,7 +29,8 @@ World makeWorld(const std::vector<eval::Wall> &walls, int seed, double share = 1
   World w;
   std::mt19937 rng(seed);
   for (const auto &r : w.regions) w.frames.push_back(randomFrame(r, rng));
-  for (size_t i = 0; i < w.regions.size(); ++i) w.maps.push_back(makeLocalMap(walls, w.regions[i].grown(share), w.frames[i], rng));
+  for (size_t i = 0; i < w.regions.size(); ++i)
+    w.maps.push_back(makeLocalMap(walls, w.regions[i].grown(share), w.frames[i], rng));
   return w;
 }
 
@@ -39,7 +41,8 @@ void checkPlacement(const GlobalMap &g, const World &w, int c) {
   const Eigen::Vector3d truth = trueTransform(w.frames[0], w.frames[c]);
   const double dt = (p.pose.head<2>() - truth.head<2>()).norm();
   const double dh = std::abs(slam::normaliseAngle(p.pose.z() - truth.z())) / kDeg;
-  QVERIFY2(dt <= 0.1 && dh <= 0.5, qPrintable(QStringLiteral("coordinator %1 placed %2 m %3° off (%4)").arg(c).arg(dt).arg(dh).arg(p.reason.c_str())));
+  QVERIFY2(dt <= 0.1 && dh <= 0.5,
+           qPrintable(QStringLiteral("coordinator %1 placed %2 m %3° off (%4)").arg(c).arg(dt).arg(dh).arg(p.reason.c_str())));
 }
 
 void checkFused(const GlobalMap &g, const World &w, const std::vector<eval::Wall> &walls) {
@@ -51,9 +54,43 @@ void checkFused(const GlobalMap &g, const World &w, const std::vector<eval::Wall
   for (const auto &p : f.points) QVERIFY(p.covariance.llt().info() == Eigen::Success);
   const auto figures = evaluateInWorld(f, w.frames[0], walls, seen);
   qInfo("fused: %d lines, %d on walls, rmse %.4f m, %d duplicates, %d spurious, %d of %d walls mapped", figures.lines,
-        figures.matchedLines, figures.lineRmse, figures.duplicates, figures.spuriousLines, figures.wallsMapped, figures.wallsSeen);
+        figures.matchedLines, figures.lineRmse, figures.duplicates, figures.spuriousLines, figures.wallsMapped,
+        figures.wallsSeen);
   QVERIFY(figures.lineRmse <= 0.03);
   QCOMPARE(figures.duplicates, 0);
+}
+
+/// The line through a and b (map frame) with σ of its offset at the middle and of its
+/// direction, exactly on it (no noise drawn).
+slam::SlamSnapshot::Line lineBetween(const Eigen::Vector2d &a, const Eigen::Vector2d &b, double sigmaOffset, double sigmaAlpha,
+                                     int observations = 20) {
+  const Eigen::Vector2d dir = (b - a).normalized(), mid = 0.5 * (a + b);
+  Eigen::Vector2d n(-dir.y(), dir.x());
+  if (n.dot(mid) < 0) n = -n;
+  slam::SlamSnapshot::Line l;
+  l.params << n.dot(mid), std::atan2(n.y(), n.x());
+  Eigen::Matrix2d J;  // (offset at the middle, α) → (ρ, α): ∂ρ/∂α = t·m
+  J << 1.0, Eigen::Vector2d(-n.y(), n.x()).dot(mid), 0.0, 1.0;
+  l.covariance = J * Eigen::Vector2d(sigmaOffset * sigmaOffset, sigmaAlpha * sigmaAlpha).asDiagonal() * J.transpose();
+  l.segment = {a, b};
+  l.observations = observations;
+  return l;
+}
+
+slam::SlamSnapshot mapOf(const std::vector<slam::SlamSnapshot::Line> &lines) {
+  slam::SlamSnapshot m;
+  for (const auto &l : lines) {
+    m.lines.push_back(l);
+    m.lines.back().id = int(m.lines.size()) - 1;
+  }
+  return m;
+}
+
+/// `map` as the one coordinator of a global map (the reference), fused.
+slam::SlamSnapshot fusedAlone(const slam::SlamSnapshot &map, GlobalMap &g) {
+  g.setLocalMap(1, map, 1);
+  g.update();
+  return g.fused();
 }
 
 }  // namespace
@@ -112,6 +149,97 @@ class TestGlobalMap : public QObject {
     QCOMPARE(g.alignmentsTried(), 0L);
     QVERIFY(g.mergedLines() > 0);
     checkFused(g, w, walls_);
+  }
+
+  void ownDuplicateMerged() {
+    // One coordinator's SLAM mapped the wall y = 3 twice (copies 2 cm apart, overlapping over
+    // 2 m), beside a wall across it: the global map holds the wall once, fused.
+    const double sigma = 0.01, sigmaA = 0.2 * kDeg;
+    const auto first = lineBetween({0.0, 3.0}, {4.0, 3.0}, sigma, sigmaA, 30);
+    const auto second = lineBetween({2.0, 3.02}, {6.0, 3.02}, sigma, sigmaA, 10);
+    const auto across = lineBetween({7.0, -1.0}, {7.0, 4.0}, sigma, sigmaA);
+    GlobalMap g;
+    const auto f = fusedAlone(mapOf({first, second, across}), g);
+    QCOMPARE(int(f.lines.size()), 2);
+    QCOMPARE(g.mergedLines(), 1L);
+    QCOMPARE(g.ownMergedLines(), 1L);
+    // The local map stays as received: alignment and the operator's picks work on it.
+    QCOMPARE(int(g.localMap(1)->lines.size()), 3);
+    const auto &wall = f.lines[0];
+    QCOMPARE(wall.observations, 40);
+    // Between both copies, more certain than either; the extent both together.
+    QVERIFY(wall.params(0) > 3.001 && wall.params(0) < 3.019);
+    QVERIFY(wall.covariance.determinant() < 0.5 * std::min(first.covariance.determinant(), second.covariance.determinant()));
+    QVERIFY(std::abs(wall.segment.length() - 6.0) < 1e-3);
+    QVERIFY(std::abs(f.lines[1].params(0) - 7.0) < 1e-9);
+  }
+
+  void ownDuplicatesInTheBuilding() {
+    // Every local map of known frames with a third of its long walls mapped a second time,
+    // off by a draw from the wall's covariance and over part of its length: the fused map has
+    // no duplicate walls.
+    World w = makeWorld(walls_, 2);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g1(0.0, 1.0);
+    size_t copies = 0;
+    for (auto &m : w.maps) {
+      const size_t n = m.lines.size();
+      for (size_t i = 0; i < n; i += 3) {
+        const auto &l = m.lines[i];
+        if (l.segment.length() < 2.0) continue;
+        auto copy = l;
+        copy.id = int(m.lines.size());
+        copy.params += l.covariance.llt().matrixL() * Eigen::Vector2d(g1(rng), g1(rng));
+        copy.segment =
+            slam::LineSegment{l.segment.a, 0.4 * l.segment.a + 0.6 * l.segment.b}.projectedOnto(copy.params(0), copy.params(1));
+        m.lines.push_back(copy);
+        ++copies;
+      }
+    }
+    QVERIFY(copies > 10);
+    GlobalMap g;
+    for (int c = 0; c < 3; ++c) {
+      g.setLocalMap(c, w.maps[c], 1);
+      g.setKnownFrame(c, trueTransform(w.frames[0], w.frames[c]), Eigen::Matrix3d::Identity() * 1e-6);
+    }
+    g.update();
+    qInfo("%zu copies, %ld merged within a map, %ld in all", copies, g.ownMergedLines(), g.mergedLines());
+    QVERIFY(g.ownMergedLines() >= long(copies));
+    checkFused(g, w, walls_);
+  }
+
+  void parallelWallsStayApart() {
+    // Walls one map really has twice side by side stay two: both faces of a thin wall 0.15 m
+    // apart with tight covariances, and a corridor's walls 2.4 m apart even when their
+    // positions are poorly known (σ 0.2 m, a drifted SLAM).
+    const double sigmaA = 0.2 * kDeg;
+    for (const auto &[gap, sigma] : {std::pair{0.15, 0.01}, std::pair{1.0, 0.1}, std::pair{2.4, 0.2}}) {
+      GlobalMap g;
+      const auto f = fusedAlone(mapOf({lineBetween({0.0, 3.0}, {5.0, 3.0}, sigma, sigmaA),
+                                       lineBetween({1.0, 3.0 + gap}, {6.0, 3.0 + gap}, sigma, sigmaA)}),
+                                g);
+      QVERIFY2(f.lines.size() == 2, qPrintable(QStringLiteral("walls %1 m apart (σ %2 m) merged").arg(gap).arg(sigma)));
+      QCOMPARE(g.mergedLines(), 0L);
+    }
+    // A wall mapped twice beside the other face of a thin wall: the copies merge with each
+    // other, not with the other face, and the fused wall stays on its own side.
+    GlobalMap g;
+    const double sigma = 0.02;
+    const auto f = fusedAlone(
+        mapOf({lineBetween({0.0, 3.0}, {5.0, 3.0}, sigma, sigmaA), lineBetween({0.0, 3.15}, {5.0, 3.15}, sigma, sigmaA),
+               lineBetween({1.0, 3.03}, {4.0, 3.03}, sigma, sigmaA)}),
+        g);
+    QCOMPARE(int(f.lines.size()), 2);
+    QCOMPARE(g.ownMergedLines(), 1L);
+    QVERIFY(std::abs(f.lines[0].params(0) - 3.015) < 0.01);
+    QVERIFY(std::abs(f.lines[1].params(0) - 3.15) < 1e-9);
+    // Two collinear pieces of one map with a gap between (a doorway) are two walls.
+    GlobalMap d;
+    QCOMPARE(
+        int(fusedAlone(
+                mapOf({lineBetween({0.0, 3.0}, {2.0, 3.0}, 0.01, sigmaA), lineBetween({2.1, 3.0}, {5.0, 3.0}, 0.01, sigmaA)}), d)
+                .lines.size()),
+        2);
   }
 
   void growingMapsNoEarlyFusion() {
