@@ -234,6 +234,9 @@ void CenterWindow::buildLayout() {
          "a tour to a frontier, again every few seconds, until no reachable frontier is left"));
   for (auto *b : {editTour_, sendTour_, clearTour_, stopRobot_, stopAll_, explore_}) buttons->addWidget(b);
   missionLayout->addLayout(buttons);
+  exploreNote_ = new QLabel(missionBox);
+  exploreNote_->setWordWrap(true);
+  missionLayout->addWidget(exploreNote_);
   message_ = new QLabel(missionBox);
   message_->setWordWrap(true);
   message_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -301,7 +304,7 @@ void CenterWindow::buildLayout() {
       explore_->setChecked(false);
       return say(error, true);
     }
-    say(tr("Exploring: %1").arg(QString::fromStdString(center_->exploration().reason)), false);
+    say(tr("Exploring with every robot of every placed coordinator."), false);
   });
   selectRobot(-1);
   anchorStep();
@@ -574,6 +577,21 @@ void CenterWindow::refreshTables() {
                           .arg(d.misdirected));
 }
 
+QString CenterWindow::exploreText() const {
+  const center::ExploreMission &m = center_->exploration();
+  if (m.plans == 0 && !m.active) return {};
+  const double freeM2 = m.freeArea.empty() ? 0.0 : m.freeArea.back().second;
+  return tr("Exploration %1: %2 plans, %3 tours sent, %4 m² of the fused grid seen free, %5 robots unstuck; %6")
+      .arg(m.done     ? tr("done")
+           : m.active ? tr("running")
+                      : tr("stopped"))
+      .arg(m.plans)
+      .arg(m.toursSent)
+      .arg(freeM2, 0, 'f', 0)
+      .arg(m.stuck)
+      .arg(QString::fromStdString(m.reason));
+}
+
 void CenterWindow::refreshGlobalView() {
   slam::SlamSnapshot view = center_->globalMap().fused();
   view.robots.clear();
@@ -586,6 +604,7 @@ void CenterWindow::refreshGlobalView() {
     globalView_->setOnlineGrid(center_->globalGrid());
   }
   const center::ExploreMission &mission = center_->exploration();
+  exploreNote_->setText(exploreText());
   if (explore_->isChecked() != mission.active) {
     explore_->setChecked(mission.active);
     if (mission.done) say(tr("Exploration done: %1").arg(QString::fromStdString(mission.reason)), false);

@@ -69,6 +69,8 @@ class CenterWindow : public QMainWindow {
   /// Anchor tool: a click at a widget position of the own-frame view (`global` false) or of
   /// the global map; the tool takes it as the next wall of its four (what a mouse click does).
   void anchorPick(bool global, QPointF widgetPosition);
+  /// What the exploration is doing (empty before the first).
+  QString exploreText() const;
   /// The mission tools' last message (what was sent, or why not).
   QString missionMessage() const;
   QString datagramText() const;
@@ -117,6 +119,7 @@ class CenterWindow : public QMainWindow {
   QPushButton *stopRobot_ = nullptr;
   QPushButton *stopAll_ = nullptr;
   QPushButton *explore_ = nullptr;
+  QLabel *exploreNote_ = nullptr;  ///< the exploration's state: plans, tours, free area, the last plan's reason
   int shownGridRebuilds_ = -1;
   widgets::ConfirmGuard *stopRobotGuard_ = nullptr;
   widgets::ConfirmGuard *stopAllGuard_ = nullptr;

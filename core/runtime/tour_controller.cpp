@@ -5,6 +5,7 @@
 #include "team/coordinator.h"
 
 #include <QLoggingCategory>
+#include <QTimer>
 
 #include <cmath>
 
@@ -39,7 +40,11 @@ TourController::TourController(Coordinator *coordinator, TourControllerOptions o
     interrupt(robot, QStringLiteral("fell silent (nothing heard for %1 s)").arg(silentMs / 1000.0, 0, 'f', 1));
   });
   connect(coordinator_, &Coordinator::reportReceived, this, [this](const DecodedReport &report) {
-    if (report.packetLayout && report.packetLayout->name == "WaypointNavigationData") onNavigationReport(report);
+    if (!report.packetLayout) return;
+    if (report.packetLayout->name == "WaypointNavigationData")
+      onNavigationReport(report);
+    else if (report.packetLayout->name == "Error")
+      onErrorReport(report);
   });
 }
 
@@ -218,6 +223,37 @@ void TourController::onNavigationReport(const DecodedReport &report) {
   onNavigationProgress(report.robot, int(index), int(count), report.receivedAtMs);
 }
 
+void TourController::onErrorReport(const DecodedReport &report) {
+  const FieldSpec *code = report.packetLayout->field("code");
+  const double raw = field(report.values, "code");
+  if (!code || !std::isfinite(raw) || code->enumName(int64_t(raw)) != "bumper_contact") return;
+  const int robot = report.robot;
+  const auto t = driving_.find(robot);
+  if (t == driving_.end() || t->finished || t->interrupted || t->backingOff || stopped_ || !(options_.backOffSpeed > 0)) return;
+  // The firmware cancelled its velocity and holds navigation while the bumper is pressed;
+  // a velocity command may drive it away (manual mode first, so navigation does not fight it).
+  if (const QString error = sendMode(robot, ControlMode::Manual); !error.isEmpty())
+    return emit problem(QStringLiteral("robot %1 hit something and cannot back off: %2").arg(robot).arg(error));
+  if (const QString error = coordinator_->sendVelocity(uint8_t(robot), -options_.backOffSpeed, 0.0); !error.isEmpty())
+    return emit problem(QStringLiteral("robot %1 hit something and cannot back off: %2").arg(robot).arg(error));
+  t->backingOff = true;
+  ++t->backOffs;
+  qCInfo(lcTours) << "robot" << robot << "hit something on its tour: backing off" << options_.backOffSeconds << "s";
+  emit backingOff(robot);
+  QTimer::singleShot(int(options_.backOffSeconds * 1000), this, [this, robot] {
+    const auto t = driving_.find(robot);
+    if (t == driving_.end() || !t->backingOff) return;
+    t->backingOff = false;
+    if (stopped_) return;
+    coordinator_->sendVelocity(uint8_t(robot), 0.0, 0.0);
+    if (t->finished || t->interrupted) return;
+    if (const QString error = uploadWaypoints(robot, uploadCorrection(robot)); !error.isEmpty())
+      return emit problem(QStringLiteral("robot %1's tour not sent after backing off: %2").arg(robot).arg(error));
+    if (const QString error = sendMode(robot, ControlMode::Autonomous); !error.isEmpty())
+      emit problem(QStringLiteral("robot %1 not switched to autonomous after backing off: %2").arg(robot).arg(error));
+  });
+}
+
 void TourController::onNavigationProgress(int robot, int index, int count, qint64 receivedAtMs) {
   const auto t = driving_.find(robot);
   if (t == driving_.end() || t->finished || t->interrupted) return;
@@ -265,6 +301,7 @@ TourProgress TourController::tourProgress(int robot) const {
     p.listStart = t->first;
     p.finished = t->finished;
     p.interrupted = t->interrupted;
+    p.backOffs = t->backOffs;
   } else if (const auto w = waiting_.constFind(robot); w != waiting_.constEnd()) {
     p.waypoints = int(w->size());
   }

@@ -23,6 +23,12 @@
 // Reports after the interruption do not move the tour on; a new tour (sendTour, setTour)
 // replaces it. The firmware itself boots into manual mode with an empty list.
 //
+// A bumper contact on the tour (an Error report bumper_contact) stops the robot in the
+// firmware, which then holds its navigation while the bumper is pressed: the robot is
+// backed off (Mode manual, Velocity −backOffSpeed for backOffSeconds, Velocity 0) and the
+// rest of its tour sent again with the autonomous mode. A robot left against a wall would
+// otherwise wait there for good.
+//
 // A robot without a waypoint module of its own (CoordinatorNavigation::serves) is given its
 // list and mode by the coordinator's stand-in for that module instead of packets; it holds
 // them at once (no Acks to wait for) and reports its progress as the module would.
@@ -55,6 +61,11 @@ struct TourControllerOptions {
   double correctionDistance = 0.05;  ///< [m] re-send when the correction moves the robot this much …
   double correctionAngle = 2.0 * 3.14159265358979323846 / 180.0;  ///< [rad] … or turns it this much
   double correctionInterval = 1.0;                                ///< [s] between two uploads of one robot at least
+  /// A robot whose bumper stopped it on its tour (the firmware then holds its navigation
+  /// while the bumper is pressed) backs off at this speed for backOffSeconds, then drives
+  /// the rest of its tour again; 0: it waits for the operator.
+  double backOffSpeed = 0.1;    ///< [m/s]
+  double backOffSeconds = 1.5;  ///< [s]: 15 cm at 0.1 m/s, clear of the firmware's 25 cm stop distance once turned
 };
 
 /// How far a robot is along its tour; a plain copy.
@@ -65,6 +76,7 @@ struct TourProgress {
   int listStart = 0;  ///< tour index of the robot's list[0] (a re-sent rest starts later)
   bool finished = false;
   bool interrupted = false;  ///< stopped by a restart or a silence of the robot (tourInterrupted); not re-sent
+  int backOffs = 0;          ///< bumper contacts backed off from
   /// Sent, not finished, not interrupted: the robot is meant to be driving it.
   bool running() const { return waypoints > 0 && !finished && !interrupted && reached < waypoints; }
 };
@@ -125,6 +137,8 @@ class TourController : public QObject {
   /// The robot restarted or fell silent while driving: the tour is stopped after `reached`
   /// waypoints and the robot told to stop; `reason` says what happened, for people.
   void tourInterrupted(int robot, int reached, const QString &reason);
+  /// The robot's bumper stopped it on its tour; it backs off, then its tour goes on.
+  void backingOff(int robot);
   void problem(const QString &message);
 
  private:
@@ -139,6 +153,8 @@ class TourController : public QObject {
     Eigen::Vector3d correction = Eigen::Vector3d::Zero();  ///< C the last upload was made with
     bool finished = false;
     bool interrupted = false;
+    bool backingOff = false;
+    int backOffs = 0;
   };
 
   void onRobotHeard(int robot);
@@ -146,6 +162,8 @@ class TourController : public QObject {
   void interrupt(int robot, const QString &what);
   void onAck(int robot, int command, int status);
   void onNavigationReport(const DecodedReport &report);
+  /// A bumper contact on the tour: back off, then the rest of the tour again.
+  void onErrorReport(const DecodedReport &report);
   /// The robot's list index and length at `receivedAtMs`, from its module or the stand-in.
   void onNavigationProgress(int robot, int index, int count, qint64 receivedAtMs);
   /// The correction a new upload uses: C, or the start pose alone without pose correction.

@@ -271,6 +271,10 @@ void TestCenterWindow::exploreShowsTheFusedGridAndSendsTours() {
   QVERIFY(waitFor([&] { return south->count<center::Waypoints>() >= 1; }));
   QCOMPARE(int(south->last<center::Waypoints>()->robot), 3);
   QVERIFY2(w->missionMessage().contains(QStringLiteral("Exploring")), qPrintable(w->missionMessage()));
+  QVERIFY(waitFor([&] {
+    w->refresh();
+    return w->exploreText().contains(QStringLiteral("tours sent")) && w->exploreText().contains(QStringLiteral("frontiers"));
+  }));
   w->exploreButton()->click();
   QVERIFY(!w->exploreButton()->isChecked());
   QVERIFY(!w->center().exploration().active);

@@ -208,6 +208,39 @@ class TestTourController : public QObject {
     QCOMPARE(interrupted.count(), 0);
     QCOMPARE(commands(typeOf("Velocity")).size(), 0);
   }
+
+  void aBumperContactOnTheTourBacksOffAndGoesOn() {
+    driveToTheFirstWaypoint();
+    const int modes = int(commands(typeOf("Mode")).size()), lists = int(commands(typeOf("Waypoints")).size());
+    QSignalSpy backing(tours_.get(), &TourController::backingOff);
+    send("Error", {{"module", {8}}, {"code", {5}}, {"detail", {1}}});  // the front bumper
+    QTRY_COMPARE(backing.size(), 1);
+    QTRY_COMPARE(int(commands(typeOf("Velocity")).size()), 1);
+    QCOMPARE(int(commands(typeOf("Mode")).back().payload()[0]), int(ControlMode::Manual));
+    const auto back = decodePayload(*layout_->findByName("Velocity"), commands(typeOf("Velocity")).back().payload());
+    QCOMPARE(back.value("v"), -0.1);
+    QCOMPARE(back.value("w"), 0.0);
+    // A second contact while backing off starts no second back-off.
+    send("Error", {{"module", {8}}, {"code", {5}}, {"detail", {1}}});
+    // Then: stopped, the rest of the tour (waypoints 1 and 2) again, autonomous. The robot
+    // keeps reporting meanwhile (the test's coordinator calls it silent after 0.6 s).
+    for (int i = 0; i < 20 && int(commands(typeOf("Waypoints")).size()) < lists + 1; ++i) {
+      navigation(1, 3);
+      QTest::qWait(200);
+    }
+    QCOMPARE(int(commands(typeOf("Waypoints")).size()), lists + 1);
+    QTRY_COMPARE(int(commands(typeOf("Mode")).size()), modes + 2);
+    QCOMPARE(int(commands(typeOf("Mode")).back().payload()[0]), int(ControlMode::Autonomous));
+    QCOMPARE(int(commands(typeOf("Velocity")).size()), 2);
+    QCOMPARE(decodePayload(*layout_->findByName("Velocity"), commands(typeOf("Velocity")).back().payload()).value("v"), 0.0);
+    QCOMPARE(backing.size(), 1);
+    QCOMPARE(tours_->tourProgress(kRobot).backOffs, 1);
+    QCOMPARE(tours_->tourProgress(kRobot).listStart, 1);
+    // Other errors are not contacts.
+    send("Error", {{"module", {8}}, {"code", {4}}, {"detail", {0}}});
+    QTest::qWait(200);
+    QCOMPARE(backing.size(), 1);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestTourController)
