@@ -605,6 +605,11 @@ void CenterWindow::refreshGlobalView() {
   }
   const center::ExploreMission &mission = center_->exploration();
   exploreNote_->setText(exploreText());
+  for (const auto &[robot, tour] : mission.tours) {
+    QList<QPointF> drawn;
+    for (const maps::WorldPoint &p : tour) drawn.append({p.x, p.y});
+    globalView_->setWaypoints(robot, drawn);
+  }
   if (explore_->isChecked() != mission.active) {
     explore_->setChecked(mission.active);
     if (mission.done) say(tr("Exploration done: %1").arg(QString::fromStdString(mission.reason)), false);

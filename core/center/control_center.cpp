@@ -450,6 +450,7 @@ void ControlCenter::applyPlan() {
     }
     if (const QString error = sendTour(a.robot, tour); error.isEmpty()) {
       ++explore_.toursSent;
+      explore_.tours[a.robot] = a.tour;
       explore_.progress[a.robot] = {{start->x(), start->y()}, now()};  // a new tour: its time to move starts now
     } else {
       qCWarning(lcCenter) << "explore: robot" << a.robot << ":" << error;

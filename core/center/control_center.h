@@ -93,6 +93,7 @@ struct ExploreMission {
   int plans = 0;
   int toursSent = 0;
   std::map<int, maps::WorldPoint> goals;                        ///< per robot, global frame
+  std::map<int, std::vector<maps::WorldPoint>> tours;           ///< the last tour sent to each robot, global frame
   std::map<int, std::pair<maps::WorldPoint, double>> progress;  ///< per robot: where and when it last moved on
   int stuck = 0;                                                ///< goals dropped because the robot made no progress
   std::vector<double> planSeconds;                              ///< wall time of each plan (on the worker)
