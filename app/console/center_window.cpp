@@ -599,11 +599,27 @@ void CenterWindow::refreshGlobalView() {
     for (const auto &[robot, pose] : c.poses)
       if (const auto g = globalPose(id, pose)) view.robots.push_back({robot, g->pose, g->covariance});
   globalView_->showSnapshot(view);
-  if (center_->globalGridRebuilds() != shownGridRebuilds_) {
-    shownGridRebuilds_ = center_->globalGridRebuilds();
-    globalView_->setOnlineGrid(center_->globalGrid());
-  }
   const center::ExploreMission &mission = center_->exploration();
+  if (center_->globalGridRebuilds() != shownGridRebuilds_ || mission.planRevision != shownPlanRevision_) {
+    shownGridRebuilds_ = center_->globalGridRebuilds();
+    shownPlanRevision_ = mission.planRevision;
+    const maps::OccupancyGrid &grid = center_->globalGrid();
+    globalView_->setOnlineGrid(grid);
+    // The last plan's frontiers onto the grid as it is now (it may have grown since).
+    std::vector<maps::FrontierRegion> regions;
+    if (mission.active)
+      for (const auto &f : mission.frontiers) {
+        maps::FrontierRegion r;
+        for (const maps::WorldPoint &p : f.cells)
+          if (const auto c = grid.cellAt(p)) r.cells.push_back(*c);
+        const auto goal = f.target ? grid.cellAt(*f.target) : std::nullopt;
+        if (r.cells.empty() || !goal) continue;
+        r.nearestCell = *goal;
+        r.centre = *f.target;
+        regions.push_back(std::move(r));
+      }
+    globalView_->setFrontiers(regions);
+  }
   exploreNote_->setText(exploreText());
   for (const auto &[robot, tour] : mission.tours) {
     QList<QPointF> drawn;

@@ -121,6 +121,7 @@ class CenterWindow : public QMainWindow {
   QPushButton *explore_ = nullptr;
   QLabel *exploreNote_ = nullptr;  ///< the exploration's state: plans, tours, free area, the last plan's reason
   int shownGridRebuilds_ = -1;
+  int shownPlanRevision_ = -1;
   widgets::ConfirmGuard *stopRobotGuard_ = nullptr;
   widgets::ConfirmGuard *stopAllGuard_ = nullptr;
   QPushButton *anchor_ = nullptr;

@@ -410,6 +410,9 @@ void ControlCenter::planExploration() {
     auto plan = globalmap::FrontierExplorer(options).plan(grid, area, robots);
     PlanOutcome out;
     out.seconds = timer.nsecsElapsed() * 1e-9;
+    out.origin = grid.origin();
+    out.cellWidth = grid.cellWidth();
+    out.cellHeight = grid.cellHeight();
     if (plan)
       out.plan = std::move(plan).value();
     else
@@ -429,6 +432,16 @@ void ControlCenter::applyPlan() {
     return;
   }
   const globalmap::ExplorationPlan &plan = *outcome.plan;
+  ++explore_.planRevision;
+  explore_.frontiers.clear();
+  for (const globalmap::Frontier &f : plan.frontiers) {
+    ExploreMission::FrontierDrawn d;
+    for (const maps::CellIndex &c : f.cells)
+      d.cells.push_back(
+          {outcome.origin.x + (c.col + 0.5) * outcome.cellWidth, outcome.origin.y + (c.row + 0.5) * outcome.cellHeight});
+    d.target = f.target;
+    explore_.frontiers.push_back(std::move(d));
+  }
   for (const globalmap::RobotAssignment &a : plan.robots) {
     const auto start = globalRobotPose(a.robot);
     if (!a.goal || a.tour.empty() || !start) {

@@ -92,8 +92,16 @@ struct ExploreMission {
   double lastPlan = -1e9;
   int plans = 0;
   int toursSent = 0;
-  std::map<int, maps::WorldPoint> goals;                        ///< per robot, global frame
-  std::map<int, std::vector<maps::WorldPoint>> tours;           ///< the last tour sent to each robot, global frame
+  std::map<int, maps::WorldPoint> goals;               ///< per robot, global frame
+  std::map<int, std::vector<maps::WorldPoint>> tours;  ///< the last tour sent to each robot, global frame
+  /// The last plan's frontiers (global frame: the grid may be rebuilt since): their cells'
+  /// centres and each one's target, if it has one.
+  struct FrontierDrawn {
+    std::vector<maps::WorldPoint> cells;
+    std::optional<maps::WorldPoint> target;
+  };
+  std::vector<FrontierDrawn> frontiers;
+  int planRevision = 0;                                         ///< grows with every plan applied
   std::map<int, std::pair<maps::WorldPoint, double>> progress;  ///< per robot: where and when it last moved on
   int stuck = 0;                                                ///< goals dropped because the robot made no progress
   std::vector<double> planSeconds;                              ///< wall time of each plan (on the worker)
@@ -212,6 +220,8 @@ class ControlCenter : public QObject {
     std::optional<globalmap::ExplorationPlan> plan;
     std::string error;
     double seconds = 0.0;
+    maps::WorldPoint origin;  ///< the planned grid's geometry: its frontier cells' frame
+    double cellWidth = 0.1, cellHeight = 0.1;
   };
   QFutureWatcher<PlanOutcome> planWatcher_;
   bool planning_ = false;  ///< a plan is on the worker

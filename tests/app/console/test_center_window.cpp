@@ -275,6 +275,7 @@ void TestCenterWindow::exploreShowsTheFusedGridAndSendsTours() {
     w->refresh();
     return w->exploreText().contains(QStringLiteral("tours sent")) && w->exploreText().contains(QStringLiteral("frontiers"));
   }));
+  QVERIFY(w->globalView()->frontierCount() >= 1);  // the plan's frontier, at the room's unseen half
   w->exploreButton()->click();
   QVERIFY(!w->exploreButton()->isChecked());
   QVERIFY(!w->center().exploration().active);
